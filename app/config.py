@@ -1,0 +1,35 @@
+"""One settings object for the whole service (pydantic-settings, env prefix ``STABDB_``)."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="STABDB_", extra="ignore")
+
+    database_url: str = Field(
+        default="sqlite:///./stabdb.sqlite3",
+        description="SQLAlchemy URL: sqlite:///path or postgresql+psycopg://user@host:port/db",
+    )
+    max_upload_mb: float = Field(default=512.0, gt=0, description="Largest accepted upload [MiB]")
+    seed_dir: Path = Field(default=REPO_ROOT / "seed_data")
+    frontend_dir: Path = Field(default=REPO_ROOT / "frontend")
+    error_list_cap: int = Field(default=1000, ge=1, description="Errors returned per report")
+    ingest_chunk_rows: int = Field(default=65536, ge=1024)
+    spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
+
+    @property
+    def max_upload_bytes(self) -> int:
+        return int(self.max_upload_mb * 1024 * 1024)
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    return Settings()

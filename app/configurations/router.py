@@ -1,0 +1,40 @@
+from __future__ import annotations
+
+from fastapi import APIRouter, Depends, Path
+from sqlalchemy.orm import Session
+
+from app.configurations import service
+from app.configurations.schemas import ConfigurationIn, ConfigurationOut, ConfigurationPatch, MassCaseIn
+from app.db import get_session
+from app.errors import ERROR_RESPONSES
+from app.schemas_common import SLUG_PATTERN
+
+router = APIRouter(prefix="/api/v1/configurations", tags=["configurations"], responses=ERROR_RESPONSES)
+SlugPath = Path(pattern=SLUG_PATTERN, description="configuration slug")
+
+
+@router.get("", response_model=list[ConfigurationOut], summary="List configurations with their mass cases")
+def list_configurations(db: Session = Depends(get_session)) -> list[ConfigurationOut]:
+    return [ConfigurationOut.model_validate(c) for c in service.list_configurations(db)]
+
+
+@router.post("", response_model=ConfigurationOut, status_code=201, summary="Create a configuration")
+def create_configuration(body: ConfigurationIn, db: Session = Depends(get_session)) -> ConfigurationOut:
+    return ConfigurationOut.model_validate(service.create_configuration(db, body))
+
+
+@router.get("/{slug}", response_model=ConfigurationOut, summary="One configuration")
+def get_configuration(slug: str = SlugPath, db: Session = Depends(get_session)) -> ConfigurationOut:
+    return ConfigurationOut.model_validate(service.get_configuration(db, slug))
+
+
+@router.patch("/{slug}", response_model=ConfigurationOut, summary="Update reference data of a configuration")
+def update_configuration(body: ConfigurationPatch, slug: str = SlugPath,
+                         db: Session = Depends(get_session)) -> ConfigurationOut:
+    return ConfigurationOut.model_validate(service.update_configuration(db, slug, body))
+
+
+@router.put("/{slug}/mass-cases/{name}", response_model=ConfigurationOut, summary="Create or replace a mass case")
+def put_mass_case(body: MassCaseIn, slug: str = SlugPath, name: str = Path(min_length=1, max_length=64),
+                  db: Session = Depends(get_session)) -> ConfigurationOut:
+    return ConfigurationOut.model_validate(service.put_mass_case(db, slug, name, body))

@@ -1,0 +1,61 @@
+"""Configuration use cases; each public function owns its transaction."""
+
+from __future__ import annotations
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from app.configurations.models import Configuration, MassCase
+from app.configurations.schemas import ConfigurationIn, ConfigurationPatch, MassCaseIn
+from app.errors import Conflict, NotFound
+
+
+def list_configurations(db: Session) -> list[Configuration]:
+    return list(db.scalars(select(Configuration).order_by(Configuration.slug)))
+
+
+def get_configuration(db: Session, slug: str) -> Configuration:
+    cfg = db.scalar(select(Configuration).where(Configuration.slug == slug))
+    if cfg is None:
+        raise NotFound(f"no configuration with slug {slug!r}",
+                       [{"field": "configuration", "value": slug, "message": "unknown slug"}])
+    return cfg
+
+
+def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
+    if db.scalar(select(Configuration.id).where(Configuration.slug == data.slug)) is not None:
+        raise Conflict(f"configuration {data.slug!r} exists already",
+                       [{"field": "slug", "value": data.slug, "message": "already used"}])
+    names = [m.name for m in data.mass_cases]
+    if len(names) != len(set(names)):
+        raise Conflict("mass case names must be unique", [{"field": "mass_cases", "value": names, "message": "repeated"}])
+    cfg = Configuration(**data.model_dump(exclude={"mass_cases"}))
+    cfg.mass_cases = [MassCase(**m.model_dump()) for m in data.mass_cases]
+    db.add(cfg)
+    db.commit()
+    return cfg
+
+
+def update_configuration(db: Session, slug: str, patch: ConfigurationPatch) -> Configuration:
+    cfg = get_configuration(db, slug)
+    for key, val in patch.model_dump(exclude_unset=True).items():
+        if val is None and key in {"name", "vehicle_kind", "s_ref", "b_ref", "c_ref", "description", "mrp_datum"}:
+            continue
+        setattr(cfg, key, val)
+    db.commit()
+    return cfg
+
+
+def put_mass_case(db: Session, slug: str, name: str, data: MassCaseIn) -> Configuration:
+    cfg = get_configuration(db, slug)
+    values = data.model_dump()
+    values["name"] = name
+    existing = next((m for m in cfg.mass_cases if m.name == name), None)
+    if existing is None:
+        cfg.mass_cases.append(MassCase(**values))
+    else:
+        for key, val in values.items():
+            setattr(existing, key, val)
+    db.commit()
+    db.refresh(cfg)
+    return cfg

@@ -1,0 +1,72 @@
+from __future__ import annotations
+
+from typing import Literal
+
+from fastapi import APIRouter, Depends, Path, Query
+from fastapi.responses import JSONResponse
+from sqlalchemy.orm import Session
+
+from app.db import get_session
+from app.derivatives import service
+from app.derivatives.schemas import CoefficientOut, DerivativePage, DerivativeWrite
+from app.errors import ERROR_RESPONSES
+from app.ingest.router import report_response
+from app.ingest.schemas import IngestReportOut
+from app.ingest.service import ingest_rows
+from app.ingest.validate import IngestOptions
+
+router = APIRouter(prefix="/api/v1", tags=["derivatives"], responses=ERROR_RESPONSES)
+
+
+@router.get("/derivatives", response_model=DerivativePage, summary="Stored values filtered by any index field")
+def list_derivatives(
+    configuration: str | None = Query(default=None, description="configuration slug"),
+    source: str | None = Query(default=None, description="source slug"),
+    coefficient: str | None = Query(default=None, description="canonical name, e.g. Cm_q"),
+    mach: float | None = Query(default=None, ge=0, description="Mach number"),
+    alpha_deg: float | None = Query(default=None, ge=-180, le=180, description="angle of attack [deg]"),
+    alpha_min: float | None = Query(default=None, ge=-180, le=180, description="α lower bound [deg]"),
+    alpha_max: float | None = Query(default=None, ge=-180, le=180, description="α upper bound [deg]"),
+    beta_deg: float | None = Query(default=None, ge=-90, le=90, description="sideslip [deg]"),
+    offset_x: float | None = Query(default=None, description="formation offset x"),
+    offset_y: float | None = Query(default=None, description="formation offset y"),
+    offset_z: float | None = Query(default=None, description="formation offset z"),
+    single_vehicle: bool | None = Query(default=None, description="true: no formation offset; false: only offsets"),
+    delta_deg: float | None = Query(default=None, description="control deflection [deg]"),
+    k: float | None = Query(default=None, ge=0, description="reduced frequency"),
+    amplitude_deg: float | None = Query(default=None, gt=0, description="oscillation amplitude [deg]"),
+    reynolds: float | None = Query(default=None, gt=0),
+    axes: Literal["body", "stability"] | None = Query(default=None),
+    batch: int | None = Query(default=None, ge=1, description="ingest batch id"),
+    limit: int = Query(default=100, ge=1, le=10_000),
+    offset: int = Query(default=0, ge=0),
+    db: Session = Depends(get_session),
+) -> DerivativePage:
+    f = service.DerivativeFilter(
+        configuration=configuration, source=source, coefficient=coefficient, mach=mach, alpha_deg=alpha_deg,
+        alpha_min=alpha_min, alpha_max=alpha_max, beta_deg=beta_deg, offset_x=offset_x, offset_y=offset_y,
+        offset_z=offset_z, single_vehicle=single_vehicle, delta_deg=delta_deg, k=k, amplitude_deg=amplitude_deg,
+        reynolds=reynolds, axes=axes, batch=batch,
+    )
+    return service.list_derivatives(db, f, limit, offset)
+
+
+@router.post("/derivatives", summary="Write values (validated like a CSV ingest; one batch, all or nothing)",
+             response_model=IngestReportOut, status_code=201)
+def write_derivatives(body: DerivativeWrite) -> JSONResponse:
+    rows = [v.model_dump() for v in body.values]
+    report = ingest_rows(rows, "api", IngestOptions(on_conflict=body.on_conflict, dry_run=body.dry_run))
+    return report_response(report)
+
+
+@router.get("/coefficients", response_model=list[CoefficientOut], summary="The registry of canonical names")
+def list_coefficients(
+    family: Literal["static", "dynamic_direct", "cross", "cross_coupling", "control", "absolute", "combined"]
+    | None = Query(default=None),
+) -> list[CoefficientOut]:
+    return service.list_coefficients(family)
+
+
+@router.get("/coefficients/{name}", response_model=CoefficientOut, summary="One canonical name")
+def get_coefficient(name: str = Path(max_length=64)) -> CoefficientOut:
+    return service.get_coefficient(name)

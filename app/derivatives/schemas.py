@@ -1,0 +1,86 @@
+"""API shapes for stored derivative values and the coefficient registry."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, Field
+
+from app.schemas_common import Finite, Slug
+
+Angle = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False)]
+
+
+class DerivativeOut(BaseModel):
+    id: int
+    configuration: str = Field(description="configuration slug")
+    source: str = Field(description="source slug")
+    source_kind: str
+    coefficient: str = Field(description="canonical name (GET /api/v1/coefficients)")
+    mach: float
+    alpha_deg: float = Field(description="angle of attack [deg]")
+    beta_deg: float = Field(description="sideslip [deg]")
+    offset_x: float | None = Field(description="formation offset x; null = single vehicle")
+    offset_y: float | None
+    offset_z: float | None
+    delta_deg: float | None = Field(description="control deflection [deg]")
+    k: float | None = Field(description="reduced frequency ωℓ/2V")
+    amplitude_deg: float | None = Field(description="oscillation amplitude [deg]")
+    reynolds: float | None
+    axes: str = Field(description="body | stability")
+    value: float = Field(description="per radian (derivatives) or absolute (coefficients)")
+    uncertainty: float | None = Field(description="1-sigma, same units as value")
+    batch: int = Field(description="ingest batch id")
+
+
+class DerivativePage(BaseModel):
+    total: int
+    limit: int
+    offset: int
+    items: list[DerivativeOut]
+
+
+class DerivativeIn(BaseModel):
+    """One value to write; the fields and units of the long CSV shape."""
+
+    configuration: Slug
+    source: Slug
+    coefficient: str = Field(min_length=1, max_length=64)
+    mach: Annotated[float, Field(ge=0, le=50, allow_inf_nan=False)]
+    alpha_deg: Angle
+    beta_deg: Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False)]
+    value: Finite
+    uncertainty: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    offset_x: Finite | None = None
+    offset_y: Finite | None = None
+    offset_z: Finite | None = None
+    delta_deg: Angle | None = None
+    k: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    amplitude_deg: Annotated[float, Field(gt=0, le=90, allow_inf_nan=False)] | None = None
+    reynolds: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    axes: Literal["body", "stability"] = "body"
+    units: Literal["per_rad", "per_deg"] = "per_rad"
+
+
+class DerivativeWrite(BaseModel):
+    values: list[DerivativeIn] = Field(min_length=1, max_length=100_000)
+    on_conflict: Literal["reject", "replace", "skip"] = "reject"
+    dry_run: bool = False
+
+
+class PartOut(BaseModel):
+    name: str
+    sign: float
+    factor: str = Field(description="1, cos (cos α0), sin (sin α0) or k2 (k²)")
+
+
+class CoefficientOut(BaseModel):
+    name: str
+    family: str
+    coupling: str = Field(description="longitudinal | lateral | cross_coupling (β-parity in the symmetry check)")
+    definition: str
+    coefficient: str
+    variable: str | None
+    per_degree_converts: bool = Field(description="per-degree input is multiplied by 180/π at ingestion")
+    parts: list[PartOut] = Field(default_factory=list, description="terms of a combined form")
+    measured_by: str | None = Field(default=None, description="primary/secondary oscillation that measures it")

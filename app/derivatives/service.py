@@ -1,0 +1,108 @@
+"""Reading stored values; writing goes through app.ingest (one path for every write)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy import Select, func, select
+from sqlalchemy.orm import Session
+
+from app import registry
+from app.configurations.models import Configuration
+from app.derivatives.models import DerivativeValue
+from app.derivatives.schemas import CoefficientOut, DerivativeOut, DerivativePage, PartOut
+from app.errors import NotFound
+from app.sources.models import Source
+
+
+@dataclass
+class DerivativeFilter:
+    configuration: str | None = None
+    source: str | None = None
+    coefficient: str | None = None
+    mach: float | None = None
+    alpha_deg: float | None = None
+    beta_deg: float | None = None
+    alpha_min: float | None = None
+    alpha_max: float | None = None
+    offset_x: float | None = None
+    offset_y: float | None = None
+    offset_z: float | None = None
+    single_vehicle: bool | None = None
+    delta_deg: float | None = None
+    k: float | None = None
+    amplitude_deg: float | None = None
+    reynolds: float | None = None
+    axes: str | None = None
+    batch: int | None = None
+
+
+def _apply(stmt: Select[Any], f: DerivativeFilter) -> Select[Any]:
+    dv = DerivativeValue
+    if f.configuration is not None:
+        stmt = stmt.where(Configuration.slug == f.configuration)
+    if f.source is not None:
+        stmt = stmt.where(Source.slug == f.source)
+    if f.coefficient is not None:
+        stmt = stmt.where(dv.coefficient == f.coefficient)
+    for name in ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
+                 "amplitude_deg", "reynolds", "axes"):
+        val = getattr(f, name)
+        if val is not None:
+            stmt = stmt.where(getattr(dv, name) == val)
+    if f.alpha_min is not None:
+        stmt = stmt.where(dv.alpha_deg >= f.alpha_min)
+    if f.alpha_max is not None:
+        stmt = stmt.where(dv.alpha_deg <= f.alpha_max)
+    if f.single_vehicle is True:
+        stmt = stmt.where(dv.offset_x.is_(None), dv.offset_y.is_(None), dv.offset_z.is_(None))
+    elif f.single_vehicle is False:
+        stmt = stmt.where(dv.offset_x.is_not(None) | dv.offset_y.is_not(None) | dv.offset_z.is_not(None))
+    if f.batch is not None:
+        stmt = stmt.where(dv.batch_id == f.batch)
+    return stmt
+
+
+def list_derivatives(db: Session, f: DerivativeFilter, limit: int, offset: int) -> DerivativePage:
+    dv = DerivativeValue
+    base = select(dv).join(Configuration, Configuration.id == dv.configuration_id).join(
+        Source, Source.id == dv.source_id)
+    base = _apply(base, f)
+    total = db.scalar(select(func.count()).select_from(base.order_by(None).subquery())) or 0
+    rows = db.execute(
+        base.with_only_columns(dv, Configuration.slug, Source.slug, Source.kind)
+        .order_by(Configuration.slug, dv.coefficient, dv.mach, dv.beta_deg, Source.slug, dv.alpha_deg, dv.id)
+        .limit(limit).offset(offset)
+    ).all()
+    items = [
+        DerivativeOut(
+            id=v.id, configuration=cslug, source=sslug, source_kind=skind, coefficient=v.coefficient,
+            mach=v.mach, alpha_deg=v.alpha_deg, beta_deg=v.beta_deg, offset_x=v.offset_x, offset_y=v.offset_y,
+            offset_z=v.offset_z, delta_deg=v.delta_deg, k=v.k, amplitude_deg=v.amplitude_deg, reynolds=v.reynolds,
+            axes=v.axes, value=v.value, uncertainty=v.uncertainty, batch=v.batch_id,
+        )
+        for v, cslug, sslug, skind in rows
+    ]
+    return DerivativePage(total=total, limit=limit, offset=offset, items=items)
+
+
+def _coef_out(c: registry.Coefficient) -> CoefficientOut:
+    return CoefficientOut(
+        name=c.name, family=c.family.value, coupling=c.coupling.value, definition=c.definition,
+        coefficient=c.coefficient, variable=c.variable, per_degree_converts=c.angle_units,
+        parts=[PartOut(name=p.name, sign=p.sign, factor=p.factor) for p in c.parts], measured_by=c.measured_by,
+    )
+
+
+def list_coefficients(family: str | None = None) -> list[CoefficientOut]:
+    return [_coef_out(c) for c in registry.REGISTRY.values() if family is None or c.family.value == family]
+
+
+def get_coefficient(name: str) -> CoefficientOut:
+    c = registry.get(name)
+    if c is None:
+        hint = registry.suggest(name)
+        raise NotFound(f"unknown coefficient {name!r}" + (f"; did you mean {hint!r}?" if hint else ""),
+                       [{"field": "name", "value": name, "message": "not a canonical name"}])
+    return _coef_out(c)

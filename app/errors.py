@@ -1,0 +1,134 @@
+"""One error envelope for every 4xx and 5xx: ``{"error": {"code", "message", "details"}}``."""
+
+from __future__ import annotations
+
+import logging
+import math
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from pydantic import BaseModel, Field
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+log = logging.getLogger("stabdb.errors")
+
+
+class ErrorDetail(BaseModel):
+    field: str | None = Field(default=None, description="Field (or CSV column) at fault")
+    value: Any = Field(default=None, description="The offending value, as received")
+    message: str
+    line: int | None = Field(default=None, description="1-based line in the uploaded file")
+    column: str | None = None
+
+
+class ErrorBody(BaseModel):
+    code: str
+    message: str
+    details: list[dict[str, Any]] = Field(default_factory=list)
+
+
+class ErrorEnvelope(BaseModel):
+    error: ErrorBody
+
+
+ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
+    code: {"model": ErrorEnvelope, "description": desc}
+    for code, desc in [
+        (400, "Bad request"),
+        (404, "Not found"),
+        (409, "Conflict with stored data"),
+        (413, "Upload too large"),
+        (422, "Invalid input: the details name field and value"),
+    ]
+}
+
+
+class AppError(Exception):
+    status = 400
+    code = "bad_request"
+
+    def __init__(self, message: str, details: list[dict[str, Any]] | None = None, **kw: Any):
+        super().__init__(message)
+        self.message = message
+        self.details = details or []
+        self.extra = kw
+
+
+class NotFound(AppError):
+    status = 404
+    code = "not_found"
+
+
+class Conflict(AppError):
+    status = 409
+    code = "conflict"
+
+
+class Invalid(AppError):
+    status = 422
+    code = "invalid"
+
+
+class TooLarge(AppError):
+    status = 413
+    code = "too_large"
+
+
+def _clean(value: Any) -> Any:
+    """JSON-safe copy of an offending value (NaN and ±inf become strings)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, bytes):
+        return value[:200].decode("utf-8", "replace")
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return value if not isinstance(value, str) else value[:200]
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in list(value.items())[:20]}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in list(value)[:20]]
+    return str(value)[:200]
+
+
+def envelope(status: int, code: str, message: str, details: list[dict[str, Any]] | None = None,
+             headers: dict[str, str] | None = None, **extra: Any) -> JSONResponse:
+    body: dict[str, Any] = {"code": code, "message": message, "details": [_clean(d) for d in details or []]}
+    body.update({k: _clean(v) for k, v in extra.items()})
+    return JSONResponse(status_code=status, content={"error": body}, headers=headers)
+
+
+def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
+    out = []
+    for err in exc.errors():
+        loc = [str(p) for p in err.get("loc", ()) if p not in ("body", "query", "path", "form")]
+        out.append({"field": ".".join(loc) or None, "value": err.get("input"), "message": err.get("msg", "")})
+    return out
+
+
+_STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404: "not_found",
+                 405: "method_not_allowed", 409: "conflict", 413: "too_large", 415: "unsupported_media_type",
+                 422: "invalid", 429: "too_many_requests"}
+
+
+def install(app: FastAPI) -> None:
+    @app.exception_handler(AppError)
+    async def _app_error(_req: Request, exc: AppError) -> JSONResponse:
+        return envelope(exc.status, exc.code, exc.message, exc.details, **exc.extra)
+
+    @app.exception_handler(RequestValidationError)
+    async def _validation(_req: Request, exc: RequestValidationError) -> JSONResponse:
+        details = _validation_details(exc)
+        first = details[0] if details else {}
+        msg = f"invalid {first.get('field') or 'input'}: {first.get('message', '')}".strip()
+        return envelope(422, "invalid", msg, details)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http(_req: Request, exc: StarletteHTTPException) -> JSONResponse:
+        code = _STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
+        return envelope(exc.status_code, code, str(exc.detail), headers=getattr(exc, "headers", None))
+
+    @app.exception_handler(Exception)
+    async def _unhandled(req: Request, exc: Exception) -> JSONResponse:
+        log.exception("unhandled error on %s %s", req.method, req.url.path)
+        return envelope(500, "internal", "internal error; the server log has the details")

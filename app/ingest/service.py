@@ -1,0 +1,254 @@
+"""Ingestion: validate every row, write in one transaction or not at all; batch rollback."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import Any, BinaryIO
+
+import pyarrow as pa
+from sqlalchemy import Connection, DateTime, Engine, bindparam, insert, literal, select, text, update
+from sqlalchemy.exc import IntegrityError
+
+from app.config import get_settings
+from app.configurations.models import Configuration
+from app.db import get_engine
+from app.derivatives.models import DerivativeValue, ValueHistory
+from app.errors import Conflict, Invalid, NotFound
+from app.ingest.models import IngestBatch
+from app.ingest.reader import Chunk, CsvStream, sha256_of
+from app.ingest.validate import ChunkValidator, ErrorCollector, IngestOptions, check_header, detect_shape
+from app.ingest.writer import VALUE_COLUMNS, BulkWriter
+from app.sources.models import Source
+from app.timeutil import utcnow
+
+try:  # raw-driver unique violations (COPY, executemany) are not wrapped by SQLAlchemy
+    from psycopg.errors import UniqueViolation as _PgUnique
+except ImportError:  # pragma: no cover
+    _PgUnique = IntegrityError  # type: ignore[misc,assignment]
+import sqlite3
+
+
+@dataclass
+class IngestReport:
+    status: str  # committed | rejected | dry_run | already_ingested
+    file_name: str
+    sha256: str
+    shape: str
+    batch: int | None = None
+    rows_total: int = 0
+    inserted: int = 0
+    replaced: int = 0
+    skipped: int = 0
+    error_count: int = 0
+    errors: list[dict[str, Any]] = field(default_factory=list)
+    on_conflict: str = "reject"
+    elapsed_s: float = 0.0
+    message: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.status in ("committed", "dry_run", "already_ingested") and self.error_count == 0
+
+    def as_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+class _Resolver:
+    def __init__(self, conn: Connection, model: type[Configuration] | type[Source]):
+        self.conn, self.model, self.cache = conn, model, {}  # type: ignore[var-annotated]
+
+    def __call__(self, slug: str) -> int | None:
+        if slug not in self.cache:
+            self.cache[slug] = self.conn.execute(select(self.model.id).where(self.model.slug == slug)).scalar()
+        return self.cache[slug]  # type: ignore[no-any-return]
+
+
+ChunkSource = Callable[[], tuple[list[str], dict[str, str], int, Iterable[Chunk]]]
+
+
+def _csv_chunks(fh: BinaryIO, chunk_rows: int) -> ChunkSource:
+    def open_stream() -> tuple[list[str], dict[str, str], int, Iterable[Chunk]]:
+        stream = CsvStream(fh, chunk_rows)
+        return stream.header.columns, stream.header.directives, stream.header.header_line, stream
+    return open_stream
+
+
+def ingest_file(fh: BinaryIO, file_name: str, opts: IngestOptions, *, created_by: str = "",
+                kind: str = "csv", engine: Engine | None = None,
+                progress: Callable[[int], None] | None = None) -> IngestReport:
+    """Ingest one CSV file (long or wide shape) from an open binary file."""
+    opts.check()
+    sha = sha256_of(fh)
+    settings = get_settings()
+    return _ingest(_csv_chunks(fh, settings.ingest_chunk_rows), file_name, sha, opts, created_by, kind,
+                   engine or get_engine(), progress)
+
+
+def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions, *, created_by: str = "",
+                kind: str = "api", engine: Engine | None = None) -> IngestReport:
+    """Ingest values given as dicts with the long-shape column names (item n = line n)."""
+    import hashlib
+    import json
+
+    opts.check()
+    columns = ["configuration", "source", "coefficient", "mach", "alpha_deg", "beta_deg", "value",
+               "uncertainty", "offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg",
+               "reynolds", "axes", "units"]
+
+    def cell(v: Any) -> str:
+        return "" if v is None else repr(v) if isinstance(v, float) else str(v)
+
+    table = pa.table({c: pa.array([cell(r.get(c)) for r in rows], pa.string()) for c in columns})
+    sha = hashlib.sha256(json.dumps(rows, sort_keys=True, default=str).encode()).hexdigest()
+    import numpy as np
+
+    chunk = Chunk(table, np.arange(1, len(rows) + 1, dtype=np.int64))
+    return _ingest(lambda: (columns, {}, 0, [chunk]), file_name, sha, opts, created_by, kind,
+                   engine or get_engine(), None)
+
+
+def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOptions, created_by: str,
+            kind: str, engine: Engine, progress: Callable[[int], None] | None) -> IngestReport:
+    t0 = time.perf_counter()
+    columns, directives, header_line, _ = open_chunks()
+    shape = detect_shape(columns)
+    report = IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=shape,
+                          on_conflict=opts.on_conflict)
+    header_errors = check_header(columns, shape, opts if not directives else IngestOptions(
+        configuration=opts.configuration or directives.get("configuration"),
+        source=opts.source or directives.get("source")), header_line)
+    if header_errors:
+        return _finish(report, header_errors, len(header_errors), t0)
+
+    staging = opts.dry_run or opts.on_conflict != "reject"
+    try:
+        return _run(open_chunks, report, opts, created_by, kind, engine, staging, progress, t0)
+    except (IntegrityError, _PgUnique, sqlite3.IntegrityError):
+        if staging:
+            raise
+        # Optimistic direct write hit the unique index: redo on a staging table to list every
+        # duplicate and conflict by line (nothing from the first attempt was committed).
+        return _run(open_chunks, IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=shape,
+                                              on_conflict=opts.on_conflict),
+                    opts, created_by, kind, engine, True, None, t0)
+
+
+def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: float,
+            status: str = "rejected") -> IngestReport:
+    report.errors = sorted(errors, key=lambda e: (e.get("line") or 0, e.get("column") or ""))
+    report.error_count = total
+    report.status = status
+    report.elapsed_s = round(time.perf_counter() - t0, 4)
+    if total and not report.message:
+        first = report.errors[0]
+        where = f"line {first.get('line')}" + (f", column {first['column']}" if first.get("column") else "")
+        report.message = f"{total} error(s); nothing was written. First: {where}: {first['message']}"
+    return report
+
+
+def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, created_by: str, kind: str,
+         engine: Engine, staging: bool, progress: Callable[[int], None] | None, t0: float) -> IngestReport:
+    cap = get_settings().error_list_cap
+    columns, directives, _line, chunks = open_chunks()
+    with engine.connect() as conn:
+        with conn.begin() as tx:
+            if not opts.dry_run and opts.on_conflict == "reject":
+                prior = conn.execute(select(IngestBatch.id).where(
+                    IngestBatch.sha256 == report.sha256, IngestBatch.status == "committed")).scalar()
+                if prior is not None:
+                    report.batch = prior
+                    report.message = f"this file (sha256 {report.sha256[:12]}…) is already ingested as batch {prior}"
+                    tx.rollback()
+                    return _finish(report, [], 0, t0, "already_ingested")
+            now = utcnow()
+            batch_id = None
+            if not opts.dry_run:
+                batch_id = conn.execute(insert(IngestBatch).values(
+                    file_name=report.file_name[:255], sha256=report.sha256, kind=kind, status="committed",
+                    on_conflict=opts.on_conflict, created_at=now, created_by=created_by[:200], notes="",
+                    rows_total=0, rows_inserted=0, rows_replaced=0, rows_skipped=0,
+                ).returning(IngestBatch.id)).scalar_one()
+            errors = ErrorCollector(cap=cap)
+            validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration), _Resolver(conn, Source),
+                                       errors, directives)
+            writer = BulkWriter(conn, batch_id, now, staging=staging)
+            total_rows = 0
+            for chunk in chunks:
+                total_rows += chunk.table.num_rows
+                typed = validator.validate(chunk.table, chunk.lines)
+                if typed is not None and errors.total == 0:
+                    writer.write(typed)
+                if progress:
+                    progress(chunk.table.num_rows)
+            report.rows_total = writer.rows if errors.total == 0 else total_rows
+            if errors.total:
+                tx.rollback()
+                return _finish(report, errors.sorted_items(), errors.total, t0)
+            if not staging:
+                counts = {"inserted": writer.rows, "replaced": 0, "skipped": 0}
+            else:
+                n_dup, dups = writer.duplicates(cap)
+                n_conf, confs = (0, []) if opts.on_conflict != "reject" else writer.conflicts(cap)
+                if n_dup or n_conf:
+                    tx.rollback()
+                    return _finish(report, (dups + confs)[:cap], n_dup + n_conf, t0)
+                counts = writer.apply(opts.on_conflict)
+            report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
+            if opts.dry_run:
+                tx.rollback()
+                report.message = "dry run: nothing was written"
+                return _finish(report, [], 0, t0, "dry_run")
+            conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
+                rows_total=report.rows_total, rows_inserted=report.inserted, rows_replaced=report.replaced,
+                rows_skipped=report.skipped))
+            report.batch = batch_id
+        report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
+                         f"{report.skipped} skipped"
+        return _finish(report, [], 0, t0, "committed")
+
+
+def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any]:
+    """Undo a committed batch: its values go to the history, the values it replaced come back."""
+    engine = engine or get_engine()
+    with engine.begin() as conn:
+        batch = conn.execute(select(IngestBatch).where(IngestBatch.id == batch_id)).first()
+        if batch is None:
+            raise NotFound(f"no ingest batch {batch_id}", [{"field": "batch", "value": batch_id, "message": "unknown"}])
+        if batch.status != "committed":
+            raise Conflict(f"batch {batch_id} is {batch.status}, not committed",
+                           [{"field": "batch", "value": batch_id, "message": batch.status}])
+        later = conn.execute(text(
+            "SELECT DISTINCT h.replaced_by_batch_id FROM value_history h JOIN ingest_batch b "
+            "ON b.id = h.replaced_by_batch_id WHERE h.batch_id = :b AND h.reason = 'replaced' "
+            "AND b.status = 'committed' AND h.replaced_by_batch_id <> :b"), {"b": batch_id}).scalars().all()
+        if later:
+            raise Conflict(f"values of batch {batch_id} were since replaced by batch(es) "
+                           f"{', '.join(map(str, sorted(later)))}; roll those back first",
+                           [{"field": "batch", "value": b, "message": "later batch replaced values"} for b in later])
+        now = utcnow()
+        cols = ", ".join(VALUE_COLUMNS)
+        dv = DerivativeValue.__table__
+        moved = conn.execute(insert(ValueHistory).from_select(
+            ["value_id", *VALUE_COLUMNS, "batch_id", "reason", "recorded_at"],
+            select(dv.c.id, *[dv.c[c] for c in VALUE_COLUMNS], dv.c.batch_id,
+                   literal("rolled_back"), literal(now, DateTime(timezone=True))).where(dv.c.batch_id == batch_id),
+        )).rowcount
+        conn.execute(dv.delete().where(dv.c.batch_id == batch_id))
+        restored = conn.execute(text(
+            f"INSERT INTO derivative_value (id, {cols}, batch_id, updated_at) "
+            f"SELECT h.value_id, {', '.join('h.' + c for c in VALUE_COLUMNS)}, h.batch_id, :now "
+            f"FROM value_history h WHERE h.replaced_by_batch_id = :b AND h.reason = 'replaced'"
+        ).bindparams(bindparam("now", type_=DateTime(timezone=True))), {"b": batch_id, "now": now}).rowcount
+        conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
+            status="rolled_back", rolled_back_at=now))
+    return {"batch": batch_id, "status": "rolled_back", "removed": moved - restored, "restored": restored,
+            "history_rows": moved}
+
+
+def ensure_valid_batch_id(value: str) -> int:
+    try:
+        return int(value)
+    except ValueError as exc:
+        raise Invalid(f"batch must be an integer id, not {value!r}") from exc

@@ -1,0 +1,347 @@
+"""Column-wise validation of ingested rows (numpy / Arrow, no Python loop per row).
+
+Each chunk of strings becomes typed columns ready for the database, or errors that
+name the line, the column, the value and what is wrong with it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.compute as pc
+
+from app import registry
+from app.derivatives.models import AXES
+from app.errors import Invalid
+
+LONG_REQUIRED = ("configuration", "source", "coefficient", "mach", "alpha_deg", "beta_deg", "value")
+LONG_OPTIONAL = ("uncertainty", "offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg",
+                 "reynolds", "axes", "units")
+WIDE_INDEX_REQUIRED = ("mach", "alpha_deg", "beta_deg")
+WIDE_INDEX_OPTIONAL = ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds",
+                       "axes", "units", "configuration", "source")
+UNITS = ("per_rad", "per_deg")
+ANGLE_UNITS = ("deg", "rad")
+ON_CONFLICT = ("reject", "replace", "skip")
+RAD2DEG = 180.0 / math.pi
+
+# (low, high, inclusive-low) bounds per numeric column; None = only finiteness
+BOUNDS: dict[str, tuple[float, float, bool]] = {
+    "mach": (0.0, 50.0, True),
+    "alpha_deg": (-180.0, 180.0, True),
+    "beta_deg": (-90.0, 90.0, True),
+    "offset_x": (-1e6, 1e6, True),
+    "offset_y": (-1e6, 1e6, True),
+    "offset_z": (-1e6, 1e6, True),
+    "delta_deg": (-180.0, 180.0, True),
+    "k": (0.0, 100.0, True),
+    "amplitude_deg": (0.0, 90.0, False),
+    "reynolds": (0.0, 1e12, False),
+    "uncertainty": (0.0, 1e12, True),
+    "value": (-1e12, 1e12, True),
+}
+FLOAT_COLUMNS = ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
+                 "amplitude_deg", "reynolds", "value", "uncertainty")
+OUTPUT_COLUMNS = ("line", "configuration_id", "source_id", "coefficient", *FLOAT_COLUMNS[:10], "axes",
+                  "value", "uncertainty")
+
+
+@dataclass
+class IngestOptions:
+    configuration: str | None = None
+    source: str | None = None
+    units: str = "per_rad"
+    angle_units: str = "deg"
+    axes: str = "body"
+    on_conflict: str = "reject"
+    dry_run: bool = False
+
+    def check(self) -> None:
+        for name, val, allowed in [("units", self.units, UNITS), ("angle_units", self.angle_units, ANGLE_UNITS),
+                                   ("axes", self.axes, AXES), ("on_conflict", self.on_conflict, ON_CONFLICT)]:
+            if val not in allowed:
+                raise Invalid(f"{name} must be one of {', '.join(allowed)}, not {val!r}",
+                              [{"field": name, "value": val, "message": f"one of {', '.join(allowed)}"}])
+
+
+@dataclass
+class ErrorCollector:
+    cap: int = 1000
+    total: int = 0
+    items: list[dict[str, Any]] = field(default_factory=list)
+
+    def add(self, line: int | None, column: str | None, value: Any, message: str) -> None:
+        self.total += 1
+        if len(self.items) < self.cap:
+            self.items.append({"line": line, "column": column, "value": value, "message": message})
+
+    def add_mask(self, mask: np.ndarray, lines: np.ndarray, column: str, values: Any,
+                 message: str | Callable[[Any], str]) -> None:
+        idx = np.flatnonzero(mask)
+        if idx.size == 0:
+            return
+        room = max(self.cap - len(self.items), 0)
+        self.total += int(idx.size)
+        for i in idx[:room]:
+            v = values[i] if values is not None else None
+            v = v.as_py() if isinstance(v, pa.Scalar) else (v.item() if isinstance(v, np.generic) else v)
+            msg = message(v) if callable(message) else message
+            self.items.append({"line": int(lines[i]), "column": column, "value": v, "message": msg})
+
+    def sorted_items(self) -> list[dict[str, Any]]:
+        return sorted(self.items, key=lambda e: (e["line"] or 0, e["column"] or ""))
+
+
+Resolver = Callable[[str], int | None]
+
+
+def detect_shape(columns: list[str]) -> str:
+    return "long" if "coefficient" in columns and "value" in columns else "wide"
+
+
+def check_header(columns: list[str], shape: str, opts: IngestOptions, line: int) -> list[dict[str, Any]]:
+    """Header-level errors: missing, unknown or repeated columns."""
+    errs: list[dict[str, Any]] = []
+    seen: set[str] = set()
+    for c in columns:
+        if c in seen:
+            errs.append({"line": line, "column": c, "value": c, "message": "column appears twice"})
+        seen.add(c)
+    if shape == "long":
+        for c in LONG_REQUIRED:
+            if c not in seen:
+                errs.append({"line": line, "column": c, "value": None, "message": f"required column {c!r} missing"})
+        for c in columns:
+            if c not in LONG_REQUIRED and c not in LONG_OPTIONAL:
+                errs.append({"line": line, "column": c, "value": c, "message": "unknown column for the long shape"})
+        return errs
+    for c in WIDE_INDEX_REQUIRED:
+        if c not in seen:
+            errs.append({"line": line, "column": c, "value": None, "message": f"required column {c!r} missing"})
+    coefs = [c for c in columns if c not in WIDE_INDEX_REQUIRED and c not in WIDE_INDEX_OPTIONAL]
+    if not coefs:
+        errs.append({"line": line, "column": None, "value": None,
+                     "message": "no coefficient columns: a long file needs 'coefficient' and 'value', "
+                                "a wide file one column per canonical name"})
+    for c in coefs:
+        if c not in registry.NAMES:
+            hint = registry.suggest(c)
+            errs.append({"line": line, "column": c, "value": c,
+                         "message": "unknown coefficient name" + (f" (did you mean {hint!r}?)" if hint else "")})
+    for name, opt in (("configuration", opts.configuration), ("source", opts.source)):
+        if name not in seen and not opt:
+            errs.append({"line": line, "column": name, "value": None,
+                         "message": f"a wide file needs --{name} (or a '# {name} = slug' line or column)"})
+    return errs
+
+
+def _to_float(col: pa.ChunkedArray | pa.Array, lines: np.ndarray, name: str,
+              errors: ErrorCollector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Values, null mask (empty or bad), and the mask of truly empty cells."""
+    """Strings -> float64 values and a null mask; bad cells become errors."""
+    arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
+    empty = pc.equal(pc.utf8_length(pc.utf8_trim_whitespace(arr)), 0).to_numpy(zero_copy_only=False)
+    try:
+        vals = pc.cast(pc.if_else(pc.invert(pa.array(empty)), arr, pa.scalar(None, pa.string())),
+                       pa.float64()).to_numpy(zero_copy_only=False)
+        vals = np.where(empty, np.nan, vals).astype(np.float64)
+    except pa.ArrowInvalid:
+        raw = arr.to_pylist()
+        vals = np.full(len(raw), np.nan)
+        bad = np.zeros(len(raw), dtype=bool)
+        for i, s in enumerate(raw):
+            if empty[i]:
+                continue
+            try:
+                vals[i] = float(s)
+            except ValueError:
+                bad[i] = True
+        errors.add_mask(bad, lines, name, raw, "not a number")
+        return vals, empty | bad, empty
+    return vals, empty, empty
+
+
+def _check_numeric(vals: np.ndarray, null: np.ndarray, lines: np.ndarray, name: str, errors: ErrorCollector,
+                   required: bool, missing: np.ndarray) -> None:
+    present = ~null
+    nonfinite = present & ~np.isfinite(vals)
+    errors.add_mask(nonfinite, lines, name, vals, lambda v: f"{v} is not a finite number")
+    if required:
+        errors.add_mask(missing, lines, name, None, "missing value (required)")
+    lo, hi, inc_lo = BOUNDS[name]
+    with np.errstate(invalid="ignore"):
+        below = (vals < lo) if inc_lo else (vals <= lo)
+        out = present & np.isfinite(vals) & (below | (vals > hi))
+    rng = f"[{lo:g}, {hi:g}]" if inc_lo else f"({lo:g}, {hi:g}]"
+    errors.add_mask(out, lines, name, vals, lambda v: f"{v} outside the allowed range {rng}")
+
+
+def _strings(col: pa.ChunkedArray) -> pa.Array:
+    return pc.utf8_trim_whitespace(col.combine_chunks())
+
+
+def _resolve(col: pa.Array, lines: np.ndarray, name: str, resolver: Resolver,
+             errors: ErrorCollector) -> np.ndarray:
+    uniq = pc.unique(col).to_pylist()
+    ids = {}
+    for slug in uniq:
+        ids[slug] = resolver(slug) if slug else None
+    idx = pc.index_in(col, value_set=pa.array(uniq, pa.string())).to_numpy(zero_copy_only=False)
+    lookup = np.array([ids[s] if ids[s] is not None else -1 for s in uniq], dtype=np.int64)
+    out = lookup[idx]
+    missing = out < 0
+    empty = pc.equal(pc.utf8_length(col), 0).to_numpy(zero_copy_only=False)
+    errors.add_mask(missing & empty, lines, name, None, f"missing {name} slug (required)")
+    errors.add_mask(missing & ~empty, lines, name, col, lambda v: f"no {name} with slug {v!r}")
+    return out
+
+
+class ChunkValidator:
+    """Turns string chunks into typed, converted columns, or into errors."""
+
+    def __init__(self, columns: list[str], opts: IngestOptions, resolve_configuration: Resolver,
+                 resolve_source: Resolver, errors: ErrorCollector, directives: dict[str, str] | None = None):
+        self.columns = columns
+        self.shape = detect_shape(columns)
+        d = directives or {}
+        self.opts = IngestOptions(
+            configuration=opts.configuration or d.get("configuration"),
+            source=opts.source or d.get("source"),
+            units=d.get("units", opts.units) if opts.units == "per_rad" else opts.units,
+            angle_units=d.get("angle_units", opts.angle_units) if opts.angle_units == "deg" else opts.angle_units,
+            axes=d.get("axes", opts.axes) if opts.axes == "body" else opts.axes,
+            on_conflict=opts.on_conflict,
+            dry_run=opts.dry_run,
+        )
+        self.opts.check()
+        self.resolve_configuration = resolve_configuration
+        self.resolve_source = resolve_source
+        self.errors = errors
+        self.coef_columns = [c for c in columns if c not in WIDE_INDEX_REQUIRED and c not in WIDE_INDEX_OPTIONAL]
+        self.angle_names = registry.angle_unit_names()
+
+    def _slug_ids(self, table: pa.Table, lines: np.ndarray, name: str, default: str | None,
+                  resolver: Resolver) -> np.ndarray:
+        n = table.num_rows
+        if name in table.column_names:
+            col = _strings(table.column(name))
+            if default:
+                col = pc.if_else(pc.equal(pc.utf8_length(col), 0), pa.scalar(default), col)
+            return _resolve(col, lines, name, resolver, self.errors)
+        assert default is not None
+        ident = resolver(default)
+        if ident is None:
+            self.errors.add(int(lines[0]) if n else None, name, default, f"no {name} with slug {default!r}")
+            return np.full(n, -1, dtype=np.int64)
+        return np.full(n, ident, dtype=np.int64)
+
+    def _choice(self, table: pa.Table, lines: np.ndarray, name: str, default: str,
+                allowed: tuple[str, ...]) -> pa.Array:
+        n = table.num_rows
+        if name not in table.column_names:
+            return pa.array(np.full(n, default, dtype=object), pa.string())
+        col = _strings(table.column(name))
+        col = pc.if_else(pc.equal(pc.utf8_length(col), 0), pa.scalar(default), col)
+        bad = pc.invert(pc.is_in(col, value_set=pa.array(allowed))).to_numpy(zero_copy_only=False)
+        self.errors.add_mask(bad, lines, name, col, lambda v: f"{v!r} is not one of {', '.join(allowed)}")
+        return col
+
+    def _floats(self, table: pa.Table, lines: np.ndarray, name: str, required: bool) -> tuple[np.ndarray, np.ndarray]:
+        n = table.num_rows
+        if name not in table.column_names:
+            return np.full(n, np.nan), np.ones(n, dtype=bool)
+        vals, null, empty = _to_float(table.column(name), lines, name, self.errors)
+        _check_numeric(vals, null, lines, name, self.errors, required, empty)
+        return vals, null
+
+    def validate(self, table: pa.Table, lines: np.ndarray) -> pa.Table | None:
+        """Typed output table for this chunk, or None when it had any error."""
+        before = self.errors.total
+        out = self._validate_long(table, lines) if self.shape == "long" else self._validate_wide(table, lines)
+        return out if self.errors.total == before else None
+
+    def _index_columns(self, table: pa.Table, lines: np.ndarray) -> dict[str, Any]:
+        cols: dict[str, Any] = {}
+        cols["configuration_id"] = self._slug_ids(table, lines, "configuration", self.opts.configuration,
+                                                  self.resolve_configuration)
+        cols["source_id"] = self._slug_ids(table, lines, "source", self.opts.source, self.resolve_source)
+        for name in ("mach", "alpha_deg", "beta_deg"):
+            v, null = self._floats(table, lines, name, required=True)
+            if self.opts.angle_units == "rad" and name != "mach":
+                v = np.round(v * RAD2DEG, 9)
+                _check_numeric(v, null, lines, name, self.errors, False, np.zeros_like(null))
+            cols[name] = (v, null)
+        for name in ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds"):
+            cols[name] = self._floats(table, lines, name, required=False)
+        cols["axes"] = self._choice(table, lines, "axes", self.opts.axes, AXES)
+        cols["units"] = self._choice(table, lines, "units", self.opts.units, UNITS)
+        return cols
+
+    def _validate_long(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
+        cols = self._index_columns(table, lines)
+        coef = _strings(table.column("coefficient"))
+        known = pc.is_in(coef, value_set=pa.array(sorted(registry.NAMES))).to_numpy(zero_copy_only=False)
+
+        def unknown_msg(v: Any) -> str:
+            hint = registry.suggest(v) if v else None
+            return "missing coefficient name" if not v else (
+                f"unknown coefficient {v!r}" + (f" (did you mean {hint!r}?)" if hint else ""))
+
+        self.errors.add_mask(~known, lines, "coefficient", coef, unknown_msg)
+        value, _ = self._floats(table, lines, "value", required=True)
+        unc, unc_null = self._floats(table, lines, "uncertainty", required=False)
+        angle = pc.is_in(coef, value_set=pa.array(sorted(self.angle_names))).to_numpy(zero_copy_only=False)
+        return self._assemble(cols, lines, coef, value, unc, unc_null, angle)
+
+    def _validate_wide(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
+        cols = self._index_columns(table, lines)
+        parts = []
+        for name in self.coef_columns:
+            if name not in registry.NAMES:
+                continue
+            col = table.column(name)
+            vals, null, _empty = _to_float(col, lines, name, self.errors)
+            _check_numeric(vals, null, lines, name if name in BOUNDS else "value", self.errors, False,
+                           np.zeros_like(null))
+            keep = ~null
+            if not keep.any():
+                continue
+            sub = {k: (v[0][keep], v[1][keep]) if isinstance(v, tuple) else
+                   (v.filter(pa.array(keep)) if isinstance(v, pa.Array) else v[keep]) for k, v in cols.items()}
+            n = int(keep.sum())
+            coef = pa.array(np.full(n, name, dtype=object), pa.string())
+            angle = np.full(n, name in self.angle_names)
+            parts.append(self._assemble(sub, lines[keep], coef, vals[keep], np.full(n, np.nan),
+                                        np.ones(n, dtype=bool), angle))
+        if not parts:
+            return pa.table({c: pa.array([], type=_OUT_TYPES[c]) for c in OUTPUT_COLUMNS})
+        return pa.concat_tables(parts)
+
+    def _assemble(self, cols: dict[str, Any], lines: np.ndarray, coef: pa.Array, value: np.ndarray,
+                  unc: np.ndarray, unc_null: np.ndarray, angle: np.ndarray) -> pa.Table:
+        per_deg = pc.equal(cols["units"], "per_deg").to_numpy(zero_copy_only=False)
+        factor = np.where(per_deg & angle, RAD2DEG, 1.0)  # per degree -> per radian (SPEC §1)
+        data: dict[str, pa.Array] = {
+            "line": pa.array(lines, pa.int64()),
+            "configuration_id": pa.array(cols["configuration_id"], pa.int64()),
+            "source_id": pa.array(cols["source_id"], pa.int64()),
+            "coefficient": coef,
+        }
+        for name in FLOAT_COLUMNS[:10]:
+            v, null = cols[name]
+            data[name] = pa.array(v, pa.float64(), mask=null)
+        data["axes"] = cols["axes"]
+        data["value"] = pa.array(value * factor, pa.float64())
+        data["uncertainty"] = pa.array(unc * factor, pa.float64(), mask=unc_null)
+        return pa.table(data)
+
+
+_OUT_TYPES: dict[str, pa.DataType] = {
+    "line": pa.int64(), "configuration_id": pa.int64(), "source_id": pa.int64(), "coefficient": pa.string(),
+    "axes": pa.string(), **{c: pa.float64() for c in FLOAT_COLUMNS},
+}

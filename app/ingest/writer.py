@@ -1,0 +1,126 @@
+"""Bulk writers per engine: PostgreSQL COPY, SQLite executemany, and the set-based SQL
+that checks duplicates and conflicts and applies the conflict policy on a staging table."""
+
+from __future__ import annotations
+
+import io
+from datetime import datetime
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.csv as pacsv
+from sqlalchemy import Connection, text
+
+from app.derivatives.models import NULL_SENTINEL_SQL, OPTIONAL_INDEX
+
+VALUE_COLUMNS = ("configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg",
+                 *OPTIONAL_INDEX, "axes", "value", "uncertainty")
+STAGING = "stg_ingest"
+
+
+def _k(alias: str, col: str) -> str:
+    return f"coalesce({alias}.{col}, {NULL_SENTINEL_SQL})" if col in OPTIONAL_INDEX else f"{alias}.{col}"
+
+
+KEY_COLUMNS = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z",
+               "source_id", "alpha_deg", "delta_deg", "k", "amplitude_deg", "reynolds")
+KEY_JOIN = " AND ".join(f"{_k('d', c)} = {_k('s', c)}" for c in KEY_COLUMNS)
+KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
+
+
+class BulkWriter:
+    """Writes validated Arrow tables into ``derivative_value`` (direct) or the staging table."""
+
+    def __init__(self, conn: Connection, batch_id: int | None, now: datetime, staging: bool):
+        self.conn = conn
+        self.batch_id = batch_id
+        self.now = now
+        self.staging = staging
+        self.pg = conn.dialect.name == "postgresql"
+        self.rows = 0
+        if staging:
+            self._create_staging()
+        dt_type = conn.dialect.type_descriptor(__import__("sqlalchemy").DateTime(timezone=True))
+        proc = dt_type.bind_processor(conn.dialect)
+        self.now_db: Any = proc(now) if proc else now
+
+    def _create_staging(self) -> None:
+        cols = ", ".join(
+            f"{c} {'BIGINT' if c.endswith('_id') else 'VARCHAR(64)' if c in ('coefficient', 'axes') else 'DOUBLE PRECISION'}"
+            for c in VALUE_COLUMNS)
+        self.conn.execute(text(f"DROP TABLE IF EXISTS {STAGING}"))
+        self.conn.execute(text(f"CREATE TEMPORARY TABLE {STAGING} (line BIGINT NOT NULL, {cols})"))
+
+    @property
+    def target(self) -> tuple[str, tuple[str, ...]]:
+        if self.staging:
+            return STAGING, ("line", *VALUE_COLUMNS)
+        return "derivative_value", (*VALUE_COLUMNS, "batch_id", "updated_at")
+
+    def write(self, table: pa.Table) -> None:
+        if table.num_rows == 0:
+            return
+        name, cols = self.target
+        if not self.staging:
+            n = table.num_rows
+            table = table.append_column("batch_id", pa.array([self.batch_id] * n, pa.int64()))
+            table = table.append_column("updated_at", pa.array([self.now.isoformat() if self.pg else self.now_db] * n,
+                                                              pa.string()))
+        table = table.select(list(cols))
+        raw = self.conn.connection.driver_connection
+        if self.pg:
+            buf = io.BytesIO()
+            pacsv.write_csv(table, buf, pacsv.WriteOptions(include_header=False, quoting_style="needed"))
+            with raw.cursor() as cur, cur.copy(f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT csv)") as cp:
+                cp.write(buf.getbuffer())
+        else:
+            placeholders = ", ".join("?" for _ in cols)
+            rows = zip(*(table.column(c).to_pylist() for c in cols), strict=True)
+            cur = raw.cursor()
+            try:
+                cur.executemany(f"INSERT INTO {name} ({', '.join(cols)}) VALUES ({placeholders})", rows)
+            finally:
+                cur.close()
+        self.rows += table.num_rows
+
+    # -- staging-table checks ----------------------------------------------------------
+    def duplicates(self, limit: int) -> tuple[int, list[dict[str, Any]]]:
+        sql = (f"SELECT min(s.line) AS first, max(s.line) AS last, count(*) AS n, min(s.coefficient) AS coef "
+               f"FROM {STAGING} s GROUP BY {KEY_GROUP} HAVING count(*) > 1 ORDER BY first")
+        rows = self.conn.execute(text(sql)).all()
+        errs = [{"line": int(r.last), "column": "coefficient", "value": r.coef,
+                 "message": f"duplicate index: same {r.coef} index as line {int(r.first)}"
+                            + (f" ({int(r.n)} rows in all)" if r.n > 2 else "")} for r in rows[:limit]]
+        return len(rows), errs
+
+    def conflicts(self, limit: int) -> tuple[int, list[dict[str, Any]]]:
+        total = self.conn.execute(text(f"SELECT count(*) FROM {STAGING} s JOIN derivative_value d ON {KEY_JOIN}")).scalar_one()
+        rows = self.conn.execute(text(
+            f"SELECT s.line, s.coefficient, s.value AS new, d.value AS old, d.batch_id FROM {STAGING} s "
+            f"JOIN derivative_value d ON {KEY_JOIN} ORDER BY s.line LIMIT :lim"), {"lim": limit}).all()
+        errs = [{"line": int(r.line), "column": "value", "value": r.new,
+                 "message": f"conflicts with the stored {r.coefficient} = {r.old!r} (batch {r.batch_id}); "
+                            f"use on_conflict=replace or skip"} for r in rows]
+        return int(total), errs
+
+    def apply(self, policy: str) -> dict[str, int]:
+        """Move staging rows into the store under ``policy``; returns counts."""
+        params = {"b": self.batch_id, "now": self.now_db}
+        replaced = 0
+        cols = ", ".join(VALUE_COLUMNS)
+        if policy == "replace":
+            replaced = self.conn.execute(text(
+                f"INSERT INTO value_history (value_id, {cols}, batch_id, replaced_by_batch_id, reason, recorded_at) "
+                f"SELECT d.id, {', '.join('d.' + c for c in VALUE_COLUMNS)}, d.batch_id, :b, 'replaced', :now "
+                f"FROM derivative_value d JOIN {STAGING} s ON {KEY_JOIN}"), params).rowcount
+            self.conn.execute(text(
+                f"UPDATE derivative_value SET value = s.value, uncertainty = s.uncertainty, axes = s.axes, "
+                f"batch_id = :b, updated_at = :now FROM {STAGING} s "
+                f"WHERE {KEY_JOIN.replace('d.', 'derivative_value.')}"), params)
+        inserted = self.conn.execute(text(
+            f"INSERT INTO derivative_value ({cols}, batch_id, updated_at) "
+            f"SELECT {', '.join('s.' + c for c in VALUE_COLUMNS)}, :b, :now FROM {STAGING} s "
+            f"WHERE NOT EXISTS (SELECT 1 FROM derivative_value d WHERE {KEY_JOIN})"), params).rowcount
+        total = self.conn.execute(text(f"SELECT count(*) FROM {STAGING}")).scalar_one()
+        self.conn.execute(text(f"DROP TABLE {STAGING}"))
+        return {"inserted": inserted, "replaced": replaced, "skipped": int(total) - inserted - replaced}

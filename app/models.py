@@ -1,0 +1,11 @@
+"""Every table, imported in one place so Alembic and tests see the whole schema."""
+
+from app.configurations.models import Configuration, MassCase
+from app.db import Base
+from app.derivatives.models import DerivativeValue, ValueHistory
+from app.ingest.models import IngestBatch
+from app.sources.models import Source
+
+metadata = Base.metadata
+
+__all__ = ["Configuration", "DerivativeValue", "IngestBatch", "MassCase", "Source", "ValueHistory", "metadata"]

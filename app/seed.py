@@ -1,0 +1,71 @@
+"""Load ``seed_data/``: configurations, sources, then every CSV, once and idempotently."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import select
+
+from app.configurations.models import Configuration, MassCase
+from app.configurations.schemas import ConfigurationIn
+from app.db import session_scope
+from app.ingest.service import IngestReport, ingest_file
+from app.ingest.validate import IngestOptions
+from app.sources.models import Source
+from app.sources.schemas import SourceIn
+
+FT = 0.3048  # [m]
+SLUG = 14.59390294  # [kg]
+SLUG_FT2 = SLUG * FT * FT  # [kg m^2]
+
+_LENGTHS = ("b_ref", "c_ref", "length", "mrp_x", "mrp_y", "mrp_z")
+_MC_LENGTHS = ("cg_x", "cg_y", "cg_z")
+
+
+def to_si(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Convert a configuration given in US customary units (ft, ft², slug, slug·ft²) to SI."""
+    out = {k: v for k, v in cfg.items() if k != "units"}
+    if cfg.get("units", "si") == "si":
+        return out
+    if cfg["units"] != "us":
+        raise ValueError(f"units must be si or us, not {cfg['units']!r}")
+    out["s_ref"] = cfg["s_ref"] * FT * FT
+    for key in _LENGTHS:
+        if out.get(key) is not None:
+            out[key] = cfg[key] * FT
+    cases = []
+    for mc in cfg.get("mass_cases", []):
+        m = dict(mc)
+        m["mass"] = mc["mass"] * SLUG
+        for key in ("ix", "iy", "iz", "ixz"):
+            m[key] = mc.get(key, 0.0) * SLUG_FT2
+        for key in _MC_LENGTHS:
+            if m.get(key) is not None:
+                m[key] = mc[key] * FT
+        cases.append(m)
+    out["mass_cases"] = cases
+    return out
+
+
+def load_seed(seed_dir: Path) -> list[IngestReport]:
+    configs = json.loads((seed_dir / "configurations.json").read_text())
+    sources = json.loads((seed_dir / "sources.json").read_text())
+    with session_scope() as db:
+        for raw in configs:
+            data = ConfigurationIn.model_validate(to_si(raw))
+            if db.scalar(select(Configuration.id).where(Configuration.slug == data.slug)) is None:
+                cfg = Configuration(**data.model_dump(exclude={"mass_cases"}, mode="json"))
+                cfg.mass_cases = [MassCase(**m.model_dump()) for m in data.mass_cases]
+                db.add(cfg)
+        for raw in sources:
+            src = SourceIn.model_validate(raw)
+            if db.scalar(select(Source.id).where(Source.slug == src.slug)) is None:
+                db.add(Source(**src.model_dump(mode="json")))
+        db.commit()
+    reports = []
+    for path in sorted(seed_dir.glob("*.csv")):
+        with path.open("rb") as fh:
+            reports.append(ingest_file(fh, path.name, IngestOptions(), created_by="stabdb seed", kind="seed"))
+    return reports
