@@ -1,0 +1,94 @@
+"""The store's guarantees: uniqueness over the full index, and one range scan per curve."""
+
+from __future__ import annotations
+
+import pytest
+from sqlalchemy import Engine, insert, literal_column, select, text
+from sqlalchemy.exc import IntegrityError
+
+from app.configurations.models import Configuration
+from app.derivatives.models import NULL_SENTINEL_SQL, DerivativeValue, keyed
+from app.ingest.models import IngestBatch
+from app.sources.models import Source
+
+NULL_KEY = literal_column(NULL_SENTINEL_SQL)
+
+
+def _setup(engine: Engine) -> tuple[int, int, int]:
+    with engine.begin() as conn:
+        cid = conn.execute(insert(Configuration).values(
+            slug="c", name="c", vehicle_kind="aircraft", description="", s_ref=1, b_ref=1, c_ref=1, mrp_datum="",
+            created_at=text("CURRENT_TIMESTAMP"), updated_at=text("CURRENT_TIMESTAMP")).returning(Configuration.id)).scalar_one()
+        sid = conn.execute(insert(Source).values(
+            slug="s", kind="measured", name="s", facility="", method="", citation="", date="", notes="",
+            created_at=text("CURRENT_TIMESTAMP")).returning(Source.id)).scalar_one()
+        bid = conn.execute(insert(IngestBatch).values(
+            file_name="f", sha256="0" * 64, kind="csv", status="committed", on_conflict="reject", rows_total=0,
+            rows_inserted=0, rows_replaced=0, rows_skipped=0, created_by="", notes="",
+            created_at=text("CURRENT_TIMESTAMP")).returning(IngestBatch.id)).scalar_one()
+    return cid, sid, bid
+
+
+def _row(cid: int, sid: int, bid: int, **kw: object) -> dict[str, object]:
+    row: dict[str, object] = dict(configuration_id=cid, source_id=sid, coefficient="Cm_q", mach=0.7, alpha_deg=10.0,
+                                  beta_deg=0.0, axes="body", value=-5.0, batch_id=bid)
+    row.update(kw)
+    return row
+
+
+def test_same_full_index_twice_is_refused_even_with_nulls(engine: Engine) -> None:
+    cid, sid, bid = _setup(engine)
+    with engine.begin() as conn:
+        conn.execute(insert(DerivativeValue).values(**_row(cid, sid, bid)))
+    with pytest.raises(IntegrityError), engine.begin() as conn:
+        conn.execute(insert(DerivativeValue).values(**_row(cid, sid, bid, value=-6.0)))
+
+
+def test_values_differing_in_any_index_field_coexist(engine: Engine) -> None:
+    cid, sid, bid = _setup(engine)
+    variants = [{}, {"offset_x": 3.0}, {"offset_y": 1.5}, {"offset_z": 0.1}, {"delta_deg": 0.0}, {"k": 0.09},
+                {"amplitude_deg": 1.0}, {"reynolds": 1.6e6}, {"alpha_deg": 11.0}, {"beta_deg": 5.0}, {"mach": 0.25},
+                {"coefficient": "Cm_alpha"}]
+    with engine.begin() as conn:
+        for v in variants:
+            conn.execute(insert(DerivativeValue).values(**_row(cid, sid, bid, **v)))
+        assert conn.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == len(variants)
+
+
+def _curve_sql(engine: Engine) -> str:
+    dv = DerivativeValue
+    stmt = (select(dv.alpha_deg, dv.value).where(
+        dv.configuration_id == 1, dv.coefficient == "Cm_q", dv.mach == 0.7, dv.beta_deg == 5.0,
+        keyed(dv.offset_x) == NULL_KEY, keyed(dv.offset_y) == NULL_KEY, keyed(dv.offset_z) == NULL_KEY)
+        .order_by(dv.source_id, dv.alpha_deg))
+    return str(stmt.compile(engine, compile_kwargs={"literal_binds": True}))
+
+
+def test_curve_query_is_one_index_range_scan(engine: Engine) -> None:
+    cid, sid, bid = _setup(engine)
+    rows = [_row(cid, sid, bid, coefficient=c, mach=m, beta_deg=b, alpha_deg=float(a))
+            for c in ("Cm_q", "Cn_r", "Cl_p") for m in (0.25, 0.7) for b in (-5.0, 0.0, 5.0) for a in range(0, 41)]
+    with engine.begin() as conn:
+        conn.execute(insert(DerivativeValue), rows)
+        if engine.dialect.name == "postgresql":
+            conn.exec_driver_sql("ANALYZE derivative_value")
+    sql = _curve_sql(engine).replace("configuration_id = 1", f"configuration_id = {cid}")
+    with engine.connect() as conn:
+        if engine.dialect.name == "sqlite":
+            plan = " | ".join(r[-1] for r in conn.exec_driver_sql("EXPLAIN QUERY PLAN " + sql))
+            assert "USING INDEX uq_derivative_value_index" in plan, plan
+            assert "TEMP B-TREE" not in plan, plan  # rows come out in index order: no sort
+            assert plan.count("SEARCH") == 1, plan
+        else:
+            # With 41 rows PostgreSQL may prefer a bitmap scan plus a sort; with those off it must
+            # still answer from one ordered scan of the index, every predicate in the Index Cond.
+            conn.exec_driver_sql("SET enable_seqscan = off")
+            conn.exec_driver_sql("SET enable_bitmapscan = off")
+            plan = "\n".join(r[0] for r in conn.exec_driver_sql("EXPLAIN " + sql))
+            assert "Index Scan using uq_derivative_value_index" in plan, plan
+            assert "Sort" not in plan, plan
+            cond = next(line for line in plan.splitlines() if "Index Cond" in line)
+            for col in ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z"):
+                assert col in cond, (col, cond)
+        got = conn.exec_driver_sql(sql).all()
+    assert [a for a, _ in got] == [float(a) for a in range(41)]

@@ -1,0 +1,47 @@
+from app import registry
+from app.registry import Coupling, Family
+
+
+def test_spec_names_present_with_their_families() -> None:
+    # SPEC §1 lists these names and groups.
+    groups = {
+        Family.static: "CL_alpha CD_alpha Cm_alpha CY_beta Cl_beta Cn_beta CL_mach CD_u",
+        Family.dynamic_direct: "Cm_q Cm_alphadot CL_q CL_alphadot Cl_p Cn_r CY_r CY_p",
+        Family.cross: "Cl_r Cn_p",
+        Family.cross_coupling: "Cl_q Cn_q Cm_p Cm_r Cl_alphadot Cn_alphadot Cm_betadot",
+        Family.control: "Cm_de Cl_da Cn_da Cl_dr Cn_dr CY_dr CL_de",
+        Family.absolute: "CL CD CY Cl Cm Cn",
+        Family.combined: "Cm_q+Cm_alphadot Cn_r-Cn_betadot*cos(alpha) Cl_p+Cl_betadot*sin(alpha) "
+                         "Cl_q+Cl_alphadot Cm_r-Cm_betadot*cos(alpha) Cm_alpha-k2*Cm_qdot",
+    }
+    for fam, names in groups.items():
+        for n in names.split():
+            assert registry.get(n) is not None, n
+            assert registry.get(n).family is fam, (n, registry.get(n).family)  # type: ignore[union-attr]
+
+
+def test_names_are_case_sensitive() -> None:
+    assert registry.get("Cn").coupling is Coupling.lateral  # type: ignore[union-attr]
+    assert registry.get("CN").coupling is Coupling.longitudinal  # type: ignore[union-attr]
+    assert registry.get("cm_q") is None
+    assert registry.suggest("cm_q") == "Cm_q"
+
+
+def test_combined_forms_follow_seed000_tables() -> None:
+    # Table 1, yaw/pitch dynamic: M_r - M_betadot cos(alpha0)
+    c = registry.get("Cm_r-Cm_betadot*cos(alpha)")
+    assert c is not None and c.measured_by == "yaw/pitch"
+    assert [(p.name, p.sign, p.factor) for p in c.parts] == [("Cm_r", 1, "1"), ("Cm_betadot", -1, "cos")]
+    assert c.coupling is Coupling.cross_coupling
+    # Table 2, roll direct: L_p + L_betadot sin(alpha0) is lateral-only
+    c = registry.get("Cl_p+Cl_betadot*sin(alpha)")
+    assert c is not None and c.coupling is Coupling.lateral
+    for comb in registry.REGISTRY.values():
+        for part in comb.parts:
+            assert part.name in registry.REGISTRY
+
+
+def test_per_degree_conversion_applies_to_angle_derivatives_only() -> None:
+    conv = registry.angle_unit_names()
+    assert "Cm_alpha" in conv and "Cm_q" in conv and "Cn_dr" in conv
+    assert "CL" not in conv and "CD_mach" not in conv and "Cm_u" not in conv
