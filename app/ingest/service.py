@@ -163,13 +163,12 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                     tx.rollback()
                     return _finish(report, [], 0, t0, "already_ingested")
             now = utcnow()
-            batch_id = None
-            if not opts.dry_run:
-                batch_id = conn.execute(insert(IngestBatch).values(
-                    file_name=report.file_name[:255], sha256=report.sha256, kind=kind, status="committed",
-                    on_conflict=opts.on_conflict, created_at=now, created_by=created_by[:200], notes="",
-                    rows_total=0, rows_inserted=0, rows_replaced=0, rows_skipped=0,
-                ).returning(IngestBatch.id)).scalar_one()
+            # A dry run writes its batch row too, inside the transaction it then rolls back.
+            batch_id = conn.execute(insert(IngestBatch).values(
+                file_name=report.file_name[:255], sha256=report.sha256, kind=kind, status="committed",
+                on_conflict=opts.on_conflict, created_at=now, created_by=created_by[:200], notes="",
+                rows_total=0, rows_inserted=0, rows_replaced=0, rows_skipped=0,
+            ).returning(IngestBatch.id)).scalar_one()
             errors = ErrorCollector(cap=cap)
             validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration), _Resolver(conn, Source),
                                        errors, directives)
@@ -230,12 +229,12 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
         now = utcnow()
         cols = ", ".join(VALUE_COLUMNS)
         dv = DerivativeValue.__table__
-        moved = conn.execute(insert(ValueHistory).from_select(
+        conn.execute(insert(ValueHistory).from_select(
             ["value_id", *VALUE_COLUMNS, "batch_id", "reason", "recorded_at"],
             select(dv.c.id, *[dv.c[c] for c in VALUE_COLUMNS], dv.c.batch_id,
                    literal("rolled_back"), literal(now, DateTime(timezone=True))).where(dv.c.batch_id == batch_id),
-        )).rowcount
-        conn.execute(dv.delete().where(dv.c.batch_id == batch_id))
+        ))
+        moved = conn.execute(dv.delete().where(dv.c.batch_id == batch_id)).rowcount
         restored = conn.execute(text(
             f"INSERT INTO derivative_value (id, {cols}, batch_id, updated_at) "
             f"SELECT h.value_id, {', '.join('h.' + c for c in VALUE_COLUMNS)}, h.batch_id, :now "
