@@ -55,7 +55,7 @@ def create_app() -> FastAPI:
         try:
             with get_engine().connect() as conn:
                 conn.execute(text("SELECT 1"))
-        except Exception as exc:  # noqa: BLE001 - report, never raise, from a probe
+        except Exception as exc:
             log.warning("readiness check failed: %s", exc)
             return errors.envelope(503, "unavailable", "database not reachable")
         return JSONResponse({"status": "ready"})

@@ -5,10 +5,10 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Any, BinaryIO
+from typing import Any, BinaryIO, cast
 
 import pyarrow as pa
-from sqlalchemy import Connection, DateTime, Engine, bindparam, insert, literal, select, text, update
+from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import IntegrityError
 
 from app.config import get_settings
@@ -228,7 +228,7 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
                            [{"field": "batch", "value": b, "message": "later batch replaced values"} for b in later])
         now = utcnow()
         cols = ", ".join(VALUE_COLUMNS)
-        dv = DerivativeValue.__table__
+        dv = cast(Table, DerivativeValue.__table__)
         conn.execute(insert(ValueHistory).from_select(
             ["value_id", *VALUE_COLUMNS, "batch_id", "reason", "recorded_at"],
             select(dv.c.id, *[dv.c[c] for c in VALUE_COLUMNS], dv.c.batch_id,

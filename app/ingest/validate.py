@@ -193,7 +193,7 @@ def _resolve(col: pa.Array, lines: np.ndarray, name: str, resolver: Resolver,
         ids[slug] = resolver(slug) if slug else None
     idx = pc.index_in(col, value_set=pa.array(uniq, pa.string())).to_numpy(zero_copy_only=False)
     lookup = np.array([ids[s] if ids[s] is not None else -1 for s in uniq], dtype=np.int64)
-    out = lookup[idx]
+    out: np.ndarray = lookup[idx]
     missing = out < 0
     empty = pc.equal(pc.utf8_length(col), 0).to_numpy(zero_copy_only=False)
     errors.add_mask(missing & empty, lines, name, None, f"missing {name} slug (required)")

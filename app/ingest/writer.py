@@ -67,7 +67,7 @@ class BulkWriter:
             table = table.append_column("updated_at", pa.array([self.now.isoformat() if self.pg else self.now_db] * n,
                                                               pa.string()))
         table = table.select(list(cols))
-        raw = self.conn.connection.driver_connection
+        raw: Any = self.conn.connection.driver_connection
         if self.pg:
             buf = io.BytesIO()
             pacsv.write_csv(table, buf, pacsv.WriteOptions(include_header=False, quoting_style="needed"))

@@ -35,7 +35,7 @@ def test_write_and_read_back(client: TestClient, seeded: Engine) -> None:
     assert r.status_code == 201, r.text
     batch = r.json()["batch"]
     items = client.get("/api/v1/derivatives", params={"batch": batch}).json()["items"]
-    assert [i["value"] for i in items][0] == -1.5
+    assert items[0]["value"] == -1.5
     assert math.isclose(items[1]["value"], -0.02 * 180 / math.pi)
 
 

@@ -14,7 +14,7 @@ from app.ingest.validate import IngestOptions
 from tests.conftest import assert_envelope, count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value,uncertainty\n"
-ROWS = ["saccon,seed001-saccon-fluent,Cm_q,0.147,{a},0,{v},0.05\n".format(a=a, v=-1.0 - a / 100) for a in range(0, 25, 5)]
+ROWS = [f"saccon,seed001-saccon-fluent,Cm_q,0.147,{a},0,{-1.0 - a / 100},0.05\n" for a in range(0, 25, 5)]
 
 
 def _write(tmp_path: Path, name: str, content: str | bytes) -> Path:

@@ -1,0 +1,41 @@
+# StabDB: `make run` serves the seeded store on http://127.0.0.1:8000; `make test` runs every check.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
+
+.PHONY: venv run migrate seed test lint typecheck pytest bench clean
+
+$(BIN)/stabdb: pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[dev]'
+	touch $(BIN)/stabdb
+
+venv: $(BIN)/stabdb
+
+migrate: venv
+	$(BIN)/stabdb db upgrade
+
+seed: migrate
+	$(BIN)/stabdb seed
+
+run: seed
+	$(BIN)/stabdb serve --host 127.0.0.1 --port 8000
+
+lint: venv
+	$(BIN)/ruff check app tests bench migrations
+
+typecheck: venv
+	$(BIN)/mypy app
+
+pytest: venv
+	$(BIN)/pytest -q -p no:cacheprovider tests
+
+test: lint typecheck pytest
+
+bench: venv
+	$(BIN)/python bench/ingest_bench.py
+
+clean:
+	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache

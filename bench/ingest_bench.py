@@ -1,0 +1,204 @@
+"""Issue 3 figures: 1,000,000-row long CSV ingested end to end vs. the raw engine loaders.
+
+Run: ``make bench`` (or ``.venv/bin/python bench/ingest_bench.py [--rows N] [--no-postgres]``).
+Each engine gets a fresh, migrated database. The raw baselines load the same rows into the same
+table (same indexes) with ``sqlite3.executemany`` and psycopg binary COPY, from tuples already in
+memory; StabDB's figure is from the file on disk, fully validated, committed. Peak RSS is read from a
+child process running only the ingest. The rejected-file check hashes the SQLite file before/after.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from datetime import UTC, datetime
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+PG_ADMIN = os.environ.get("STABDB_TEST_POSTGRES_URL", "postgresql+psycopg://postgres@127.0.0.1:5432/test")
+COEFS = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "CY_beta", "Cm_alphadot", "CL_q",
+         "Cn_p", "Cl_r", "CY_p", "CY_r", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "CD_alpha", "Cm_de", "CL", "CD", "Cm", "Cl",
+         "Cn", "CY", "Cl_da", "Cn_dr", "Cl_dr", "Cn_da"]
+
+
+def rows(n: int) -> list[tuple[str, str, str, float, float, float, float, float]]:
+    out = []
+    sources = ["bench-measured", "bench-cfd", "bench-estimated"]
+    i = 0
+    for src in sources:
+        for c in COEFS:
+            for m in range(12):
+                for b in (-5.0, 0.0, 5.0):
+                    for a in range(0, 400):
+                        if i >= n:
+                            return out
+                        out.append(("bench-cfg", src, c, round(0.1 + 0.07 * m, 3), a * 0.1, b, -0.001 * a + m, 0.01))
+                        i += 1
+    if i < n:
+        raise SystemExit(f"grid holds {i} rows; asked for {n}")
+    return out
+
+
+def write_csv(path: Path, data: list[tuple[str, str, str, float, float, float, float, float]], bad_last: bool) -> None:
+    with path.open("w") as f:
+        f.write("configuration,source,coefficient,mach,alpha_deg,beta_deg,value,uncertainty\n")
+        f.writelines(f"{r[0]},{r[1]},{r[2]},{r[3]!r},{r[4]!r},{r[5]!r},{r[6]!r},{r[7]!r}\n" for r in data[:-1])
+        last = data[-1]
+        f.write(f"{last[0]},{last[1]},{last[2]},{last[3]},{last[4]},{last[5]},{'oops' if bad_last else last[6]},"
+                f"{last[7]}\n")
+
+
+def prepare(url: str) -> tuple[int, dict[str, int], int]:
+    from alembic import command
+    from sqlalchemy import insert
+
+    from app.configurations.models import Configuration
+    from app.db import make_engine
+    from app.ingest.models import IngestBatch
+    from app.sources.models import Source
+    from tests.conftest import alembic_config
+
+    command.upgrade(alembic_config(url), "head")
+    eng = make_engine(url)
+    now = datetime.now(UTC)
+    with eng.begin() as conn:
+        cid = conn.execute(insert(Configuration).values(slug="bench-cfg", name="bench", vehicle_kind="aircraft",
+                                                        description="", s_ref=1, b_ref=1, c_ref=1, mrp_datum="",
+                                                        created_at=now, updated_at=now).returning(Configuration.id)).scalar_one()
+        sids = {}
+        for s, kind in (("bench-measured", "measured"), ("bench-cfd", "cfd"), ("bench-estimated", "estimated")):
+            sids[s] = conn.execute(insert(Source).values(slug=s, kind=kind, name=s, facility="", method="", citation="",
+                                                         date="", notes="", created_at=now).returning(Source.id)).scalar_one()
+        bid = conn.execute(insert(IngestBatch).values(file_name="raw", sha256="0" * 64, kind="raw", status="committed",
+                                                      on_conflict="reject", rows_total=0, rows_inserted=0, rows_replaced=0,
+                                                      rows_skipped=0, created_by="", notes="", created_at=now)
+                           .returning(IngestBatch.id)).scalar_one()
+    eng.dispose()
+    return cid, sids, bid
+
+
+COLS = "configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, value, uncertainty, axes, batch_id, updated_at"
+
+
+def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
+    import sqlite3
+
+    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S.%f")
+    tuples = [(cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now) for r in data]
+    con = sqlite3.connect(path, isolation_level=None)
+    con.execute("PRAGMA journal_mode=WAL")
+    con.execute("PRAGMA synchronous=NORMAL")
+    t0 = time.perf_counter()
+    con.execute("BEGIN")
+    con.executemany(f"INSERT INTO derivative_value ({COLS}) VALUES (?,?,?,?,?,?,?,?,?,?,?)", tuples)
+    con.execute("COMMIT")
+    dt = time.perf_counter() - t0
+    con.execute("DELETE FROM derivative_value")
+    con.close()
+    return dt
+
+
+def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
+    import psycopg
+    from sqlalchemy.engine import make_url
+
+    u = make_url(url)
+    now = datetime.now(UTC)
+    tuples = [(cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now) for r in data]
+    with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database) as con:
+        t0 = time.perf_counter()
+        with con.cursor() as cur, cur.copy(f"COPY derivative_value ({COLS}) FROM STDIN (FORMAT BINARY)") as cp:
+            cp.set_types(["int4", "int4", "varchar", "float8", "float8", "float8", "float8", "float8", "varchar", "int4",
+                          "timestamptz"])
+            for t in tuples:
+                cp.write_row(t)
+        con.commit()
+        dt = time.perf_counter() - t0
+        con.execute("DELETE FROM derivative_value")
+        con.commit()
+    return dt
+
+
+def ingest_child(url: str, csv: Path) -> dict[str, float]:
+    code = ("import json,sys,time,resource;from app.ingest.service import ingest_file;"
+            "from app.ingest.validate import IngestOptions;t=time.perf_counter();"
+            f"r=ingest_file(open({str(csv)!r},'rb'),'bench.csv',IngestOptions());"
+            "print(json.dumps({'status':r.status,'inserted':r.inserted,'errors':r.error_count,"
+            "'s':time.perf_counter()-t,'rss_mb':resource.getrusage(resource.RUSAGE_SELF).ru_maxrss/1024}))")
+    env = {**os.environ, "STABDB_DATABASE_URL": url}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])  # type: ignore[no-any-return]
+
+
+def sha_file(p: Path) -> str:
+    import sqlite3
+
+    con = sqlite3.connect(p)
+    con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    con.close()
+    return hashlib.sha256(p.read_bytes()).hexdigest()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rows", type=int, default=1_000_000)
+    ap.add_argument("--no-postgres", action="store_true")
+    args = ap.parse_args()
+    data = rows(args.rows)
+    tmp = Path(tempfile.mkdtemp(prefix="stabdb-bench-"))
+    good, bad = tmp / "good.csv", tmp / "bad.csv"
+    write_csv(good, data, bad_last=False)
+    write_csv(bad, data, bad_last=True)
+    print(f"{len(data):,} rows, {good.stat().st_size / 1e6:.1f} MB CSV")
+    results = {}
+
+    db = tmp / "bench.sqlite3"
+    url = f"sqlite:///{db}"
+    cid, sids, bid = prepare(url)
+    raw = raw_sqlite(db, data, cid, sids, bid)
+    res = ingest_child(url, good)
+    assert res["status"] == "committed" and res["inserted"] == len(data), res
+    before = sha_file(db)
+    rej = ingest_child(url, bad)
+    unchanged = sha_file(db) == before
+    results["sqlite"] = (raw, res, rej, unchanged)
+
+    if not args.no_postgres:
+        from tests.conftest import create_pg_database, drop_pg_database
+
+        os.environ.setdefault("STABDB_TEST_POSTGRES_URL", PG_ADMIN)
+        import tests.conftest as tc
+
+        tc.PG_URL = os.environ["STABDB_TEST_POSTGRES_URL"]
+        pg = create_pg_database("stabdb_bench")
+        try:
+            cid, sids, bid = prepare(pg)
+            raw = raw_postgres(pg, data, cid, sids, bid)
+            res = ingest_child(pg, good)
+            assert res["status"] == "committed" and res["inserted"] == len(data), res
+            rej = ingest_child(pg, bad)
+            results["postgres"] = (raw, res, rej, None)
+        finally:
+            drop_pg_database(pg)
+
+    n = len(data)
+    for engine, (raw, res, rej, unchanged) in results.items():
+        ours = n / res["s"]
+        print(f"{engine:9s} raw loader {n / raw:10,.0f} rows/s | StabDB end-to-end {ours:10,.0f} rows/s "
+              f"({res['s']:.2f} s, ratio to raw {ours / (n / raw):.2f}) | peak RSS {res['rss_mb']:.0f} MB | "
+              f"rejected file: {rej['status']} in {rej['s']:.2f} s"
+              + ("" if unchanged is None else f", database file unchanged: {unchanged}"))
+    print(f"(resource limits: {resource.getrlimit(resource.RLIMIT_AS)})")
+
+
+if __name__ == "__main__":
+    main()

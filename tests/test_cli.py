@@ -1,0 +1,102 @@
+"""The `stabdb` command on a real database: exit codes, JSON report, and a SIGKILL mid-ingest."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from sqlalchemy import Engine, text
+
+from tests.conftest import count_values
+
+STABDB = [sys.executable, "-m", "app.cli_entry"]
+HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
+
+
+def _run(engine: Engine, *args: str) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "STABDB_DATABASE_URL": engine.url.render_as_string(hide_password=False)}
+    return subprocess.run([*STABDB, *args], capture_output=True, text=True, env=env, timeout=300, check=False)
+
+
+def test_ingest_exit_codes_and_json(seeded: Engine, tmp_path: Path) -> None:
+    good = tmp_path / "good.csv"
+    good.write_text(HEAD + "saccon,seed001-saccon-fluent,Cm_q,0.2,3,0,-1.4\n")
+    res = _run(seeded, "ingest", str(good), "--json")
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["status"] == "committed"
+    bad = tmp_path / "bad.csv"
+    bad.write_text(HEAD + "saccon,seed001-saccon-fluent,Cm_q,0.2,4,0,oops\n")
+    res = _run(seeded, "ingest", str(bad), "--json")
+    assert res.returncode == 1
+    rep = json.loads(res.stdout)
+    assert rep["errors"][0]["line"] == 2 and rep["errors"][0]["column"] == "value"
+    assert _run(seeded, "ingest", str(bad), "--on-conflict", "overwrite").returncode == 2
+    assert _run(seeded, "ingest", str(tmp_path / "missing.csv")).returncode == 2
+    dry = _run(seeded, "ingest", str(good), "--dry-run", "--on-conflict", "replace", "--json")
+    assert dry.returncode == 0 and json.loads(dry.stdout)["status"] == "dry_run"
+
+
+def test_seed_twice_changes_nothing(engine: Engine) -> None:
+    assert _run(engine, "seed").returncode == 0
+    n = count_values(engine)
+    assert n == 366
+    assert _run(engine, "seed").returncode == 0
+    assert count_values(engine) == n
+
+
+def _big_file(path: Path, n_coef: int = 20) -> int:
+    coefs = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "CY_beta", "Cm_alphadot", "CL_q",
+             "Cn_p", "Cl_r", "CY_p", "CY_r", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "CD_alpha", "Cm_de"][:n_coef]
+    lines = [HEAD]
+    n = 0
+    for c in coefs:
+        for m in range(100):
+            mach = 0.1 + m * 0.01
+            lines.append("".join(f"saccon,seed001-saccon-fluent,{c},{mach:.2f},{a * 0.5},0,{-0.001 * a}\n"
+                                 for a in range(200)))
+            n += 200
+    path.write_text("".join(lines))
+    return n
+
+
+def _writing(engine: Engine, db_path: Path | None) -> bool:
+    if db_path is not None:
+        wal = Path(str(db_path) + "-wal")
+        return wal.exists() and wal.stat().st_size > 4_000_000
+    with engine.connect() as conn:
+        return bool(conn.execute(text("SELECT count(*) FROM pg_stat_activity WHERE query ILIKE 'COPY derivative_value%' "
+                                      "AND state = 'active'")).scalar_one())
+
+
+def test_sigkill_mid_ingest_leaves_store_as_before(seeded: Engine, tmp_path: Path) -> None:
+    big = tmp_path / "big.csv"
+    n = _big_file(big)
+    before = count_values(seeded)
+    with seeded.connect() as conn:
+        batches = conn.execute(text("SELECT count(*) FROM ingest_batch")).scalar_one()
+    db_path = Path(seeded.url.database) if seeded.dialect.name == "sqlite" and seeded.url.database else None
+    env = {**os.environ, "STABDB_DATABASE_URL": seeded.url.render_as_string(hide_password=False),
+           "STABDB_INGEST_CHUNK_ROWS": "8192"}
+    proc = subprocess.Popen([*STABDB, "ingest", str(big)], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not _writing(seeded, db_path):
+        assert proc.poll() is None, "ingest finished before it could be killed: make the file larger"
+        assert time.monotonic() < deadline
+        time.sleep(0.005)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    assert proc.returncode == -signal.SIGKILL
+    time.sleep(0.2)  # PostgreSQL notices the dropped connection and aborts its transaction
+    assert count_values(seeded) == before
+    with seeded.connect() as conn:
+        assert conn.execute(text("SELECT count(*) FROM ingest_batch")).scalar_one() == batches
+    res = _run(seeded, "ingest", str(big), "--json")
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["inserted"] == n
+    assert count_values(seeded) == before + n
