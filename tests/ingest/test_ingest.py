@@ -162,3 +162,22 @@ def test_http_ingest_dry_run_commit_get_delete(client: TestClient, seeded: Engin
     bad = client.post("/api/v1/ingest", files={"file": ("y.csv", data + b"saccon,seed001-saccon-fluent,Cm_q,0.147,9,0,zz,\n")})
     err = assert_envelope(bad, 422)
     assert err["details"][0] == {"line": 7, "column": "value", "value": "zz", "message": "not a number"}
+
+
+def test_upload_over_the_limit_is_413(engine: Engine, monkeypatch: pytest.MonkeyPatch) -> None:
+    from app.config import get_settings
+    from app.main import create_app
+
+    monkeypatch.setenv("STABDB_MAX_UPLOAD_MB", "0.5")
+    get_settings.cache_clear()
+    try:
+        small = TestClient(create_app(), raise_server_exceptions=False)
+        big = HEAD.encode() + b"x" * (2 * 1024 * 1024)
+        assert_envelope(small.post("/api/v1/ingest", files={"file": ("big.csv", big)}), 413)
+        # within the middleware's 1 MiB multipart allowance: the router's own byte count stops it
+        err = assert_envelope(small.post("/api/v1/ingest", files={"file": ("big.csv", HEAD.encode() + b"y" * 700_000)}),
+                              413)
+        assert "STABDB_MAX_UPLOAD_MB" in err["message"]
+        assert count_values(engine) == 0
+    finally:
+        get_settings.cache_clear()
