@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
+import sqlite3
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any, BinaryIO, cast
 
+import numpy as np
 import pyarrow as pa
 from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import IntegrityError
@@ -27,7 +31,6 @@ try:  # raw-driver unique violations (COPY, executemany) are not wrapped by SQLA
     from psycopg.errors import UniqueViolation as _PgUnique
 except ImportError:  # pragma: no cover
     _PgUnique = IntegrityError  # type: ignore[misc,assignment]
-import sqlite3
 
 
 @dataclass
@@ -89,9 +92,6 @@ def ingest_file(fh: BinaryIO, file_name: str, opts: IngestOptions, *, created_by
 def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions, *, created_by: str = "",
                 kind: str = "api", engine: Engine | None = None) -> IngestReport:
     """Ingest values given as dicts with the long-shape column names (item n = line n)."""
-    import hashlib
-    import json
-
     opts.check()
     columns = ["configuration", "source", "coefficient", "mach", "alpha_deg", "beta_deg", "value",
                "uncertainty", "offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg",
@@ -102,8 +102,6 @@ def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions,
 
     table = pa.table({c: pa.array([cell(r.get(c)) for r in rows], pa.string()) for c in columns})
     sha = hashlib.sha256(json.dumps(rows, sort_keys=True, default=str).encode()).hexdigest()
-    import numpy as np
-
     chunk = Chunk(table, np.arange(1, len(rows) + 1, dtype=np.int64))
     return _ingest(lambda: (columns, {}, 0, [chunk]), file_name, sha, opts, created_by, kind,
                    engine or get_engine(), None)

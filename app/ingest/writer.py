@@ -9,7 +9,7 @@ from typing import Any
 
 import pyarrow as pa
 import pyarrow.csv as pacsv
-from sqlalchemy import Connection, text
+from sqlalchemy import Connection, DateTime, text
 
 from app.derivatives.models import NULL_SENTINEL_SQL, OPTIONAL_INDEX
 
@@ -40,7 +40,7 @@ class BulkWriter:
         self.rows = 0
         if staging:
             self._create_staging()
-        dt_type = conn.dialect.type_descriptor(__import__("sqlalchemy").DateTime(timezone=True))
+        dt_type = conn.dialect.type_descriptor(DateTime(timezone=True))
         proc = dt_type.bind_processor(conn.dialect)
         self.now_db: Any = proc(now) if proc else now
 
