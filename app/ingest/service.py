@@ -114,9 +114,7 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOpti
     shape = detect_shape(columns)
     report = IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=shape,
                           on_conflict=opts.on_conflict)
-    header_errors = check_header(columns, shape, opts if not directives else IngestOptions(
-        configuration=opts.configuration or directives.get("configuration"),
-        source=opts.source or directives.get("source")), header_line)
+    header_errors = check_header(columns, shape, opts.with_directives(directives), header_line)
     if header_errors:
         return _finish(report, header_errors, len(header_errors), t0)
 

@@ -61,6 +61,18 @@ class IngestOptions:
     on_conflict: str = "reject"
     dry_run: bool = False
 
+    def with_directives(self, d: dict[str, str]) -> IngestOptions:
+        """Options with the file's ``# key = value`` lines filled in where no option was given."""
+        return IngestOptions(
+            configuration=self.configuration or d.get("configuration"),
+            source=self.source or d.get("source"),
+            units=d.get("units", self.units) if self.units == "per_rad" else self.units,
+            angle_units=d.get("angle_units", self.angle_units) if self.angle_units == "deg" else self.angle_units,
+            axes=d.get("axes", self.axes) if self.axes == "body" else self.axes,
+            on_conflict=self.on_conflict,
+            dry_run=self.dry_run,
+        )
+
     def check(self) -> None:
         for name, val, allowed in [("units", self.units, UNITS), ("angle_units", self.angle_units, ANGLE_UNITS),
                                    ("axes", self.axes, AXES), ("on_conflict", self.on_conflict, ON_CONFLICT)]:
@@ -208,16 +220,7 @@ class ChunkValidator:
                  resolve_source: Resolver, errors: ErrorCollector, directives: dict[str, str] | None = None):
         self.columns = columns
         self.shape = detect_shape(columns)
-        d = directives or {}
-        self.opts = IngestOptions(
-            configuration=opts.configuration or d.get("configuration"),
-            source=opts.source or d.get("source"),
-            units=d.get("units", opts.units) if opts.units == "per_rad" else opts.units,
-            angle_units=d.get("angle_units", opts.angle_units) if opts.angle_units == "deg" else opts.angle_units,
-            axes=d.get("axes", opts.axes) if opts.axes == "body" else opts.axes,
-            on_conflict=opts.on_conflict,
-            dry_run=opts.dry_run,
-        )
+        self.opts = opts.with_directives(directives or {})
         self.opts.check()
         self.resolve_configuration = resolve_configuration
         self.resolve_source = resolve_source
