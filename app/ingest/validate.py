@@ -179,13 +179,14 @@ def _to_float(col: pa.ChunkedArray | pa.Array, lines: np.ndarray, name: str,
 
 
 def _check_numeric(vals: np.ndarray, null: np.ndarray, lines: np.ndarray, name: str, errors: ErrorCollector,
-                   required: bool, missing: np.ndarray) -> None:
+                   required: bool, missing: np.ndarray, bounds: str | None = None) -> None:
+    """Finiteness, presence and range of one column; ``bounds`` names its BOUNDS entry if not ``name``."""
     present = ~null
     nonfinite = present & ~np.isfinite(vals)
     errors.add_mask(nonfinite, lines, name, vals, lambda v: f"{v} is not a finite number")
     if required:
         errors.add_mask(missing, lines, name, None, "missing value (required)")
-    lo, hi, inc_lo = BOUNDS[name]
+    lo, hi, inc_lo = BOUNDS[bounds or name]
     with np.errstate(invalid="ignore"):
         below = (vals < lo) if inc_lo else (vals <= lo)
         out = present & np.isfinite(vals) & (below | (vals > hi))
@@ -309,8 +310,7 @@ class ChunkValidator:
                 continue
             col = table.column(name)
             vals, null, _empty = _to_float(col, lines, name, self.errors)
-            _check_numeric(vals, null, lines, name if name in BOUNDS else "value", self.errors, False,
-                           np.zeros_like(null))
+            _check_numeric(vals, null, lines, name, self.errors, False, np.zeros_like(null), bounds="value")
             keep = ~null
             if not keep.any():
                 continue

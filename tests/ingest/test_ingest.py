@@ -181,3 +181,11 @@ def test_upload_over_the_limit_is_413(engine: Engine, monkeypatch: pytest.Monkey
         assert count_values(engine) == 0
     finally:
         get_settings.cache_clear()
+
+
+def test_wide_shape_bad_cell_names_its_coefficient_column(seeded: Engine, tmp_path: Path) -> None:
+    body = "mach,alpha_deg,beta_deg,CL_alpha,Cm_q\n0.3,0,0,4.5,-10\n0.3,5,0,inf,abc\n"
+    rep = _ingest(_write(tmp_path, "wide_bad.csv", body), configuration="saccon", source="seed001-saccon-fluent")
+    assert rep.status == "rejected"  # type: ignore[attr-defined]
+    got = [(e["line"], e["column"], e["message"]) for e in rep.errors]  # type: ignore[attr-defined]
+    assert got == [(3, "CL_alpha", "inf is not a finite number"), (3, "Cm_q", "not a number")], got
