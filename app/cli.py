@@ -123,6 +123,104 @@ def ingest(
     raise typer.Exit(0 if report.ok else 1)
 
 
+import_cli = typer.Typer(help="Import Digital DATCOM output, DAVE-ML models and AVL ST output", no_args_is_help=True)
+cli.add_typer(import_cli, name="import")
+
+
+def _import(fmt: str, file: Path, configuration: str | None, source: str | None, on_conflict: str, dry_run: bool,
+            as_json: bool, kind: str | None = None, length_unit: str = "m") -> None:
+    from app.errors import AppError
+    from app.formats.service import IMPORTERS, ImportOptions
+
+    if on_conflict not in ("reject", "replace", "skip"):
+        err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
+        raise typer.Exit(2)
+    opts = ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict, dry_run=dry_run,
+                         kind=kind, length_unit=length_unit)
+    try:
+        result = IMPORTERS[fmt](file.read_bytes(), file.name, opts, "cli")
+    except AppError as exc:
+        if as_json:
+            print(json.dumps({"status": "rejected", "message": exc.message, "errors": exc.details}))
+        else:
+            err.print(f"rejected: {exc.message}")
+        code = 2 if exc.__class__.__name__ == "Invalid" and any(
+            d.get("field") in ("configuration", "length_unit", "kind") for d in exc.details) else 1
+        raise typer.Exit(code) from exc
+    if as_json:
+        print(json.dumps(result.as_dict(), default=str))
+    else:
+        _print_report(result.report)
+        if result.ok:
+            out.print(f"configuration(s): {', '.join(result.configurations)}; source(s): {', '.join(result.sources)}")
+        for n in result.notes:
+            err.print(f"note: {n}")
+    raise typer.Exit(0 if result.ok else 1)
+
+
+FileArg = Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]
+ConfOpt = Annotated[str | None, typer.Option(help="configuration slug (created from the file when new)")]
+SrcOpt = Annotated[str | None, typer.Option(help="source slug (created when new)")]
+ConflictOpt = Annotated[str, typer.Option(help="reject | replace | skip")]
+DryOpt = Annotated[bool, typer.Option("--dry-run", help="parse and validate, write nothing")]
+JsonReportOpt = Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")]
+
+
+@import_cli.command("datcom")
+def import_datcom(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
+                  dry_run: DryOpt = False, as_json: JsonReportOpt = False) -> None:
+    """Digital DATCOM print output (for006.dat). Exit 0 committed, 1 rejected, 2 usage error."""
+    _import("datcom", file, configuration, source, on_conflict, dry_run, as_json)
+
+
+@import_cli.command("daveml")
+def import_daveml(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
+                  dry_run: DryOpt = False, as_json: JsonReportOpt = False) -> None:
+    """A DAVE-ML 2.0 model (AIAA S-119): its function tables over α, β and Mach."""
+    _import("daveml", file, configuration, source, on_conflict, dry_run, as_json)
+
+
+@import_cli.command("avl")
+def import_avl(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
+               dry_run: DryOpt = False, as_json: JsonReportOpt = False,
+               kind: Annotated[str | None, typer.Option(help="cfd (default) | estimated")] = None,
+               length_unit: Annotated[str, typer.Option(help="unit of the file's Sref, Cref, Bref: m ft in cm mm")] = "m",
+               ) -> None:
+    """AVL's ST (stability derivatives) output for one run case."""
+    _import("avl", file, configuration, source, on_conflict, dry_run, as_json, kind, length_unit)
+
+
+@cli.command("export")
+def export(
+    fmt: Annotated[str, typer.Argument(help="daveml | jsbsim")],
+    configuration: Annotated[str, typer.Option(help="configuration slug")],
+    source: Annotated[str, typer.Option(help="source slug")],
+    output: Annotated[Path | None, typer.Option("--output", "-o", help="file to write (default: stdout)")] = None,
+) -> None:
+    """Export a configuration's values from one source as DAVE-ML 2.0 or a JSBSim <aerodynamics> fragment."""
+    from app.db import session_scope
+    from app.errors import AppError
+    from app.formats import service
+
+    if fmt not in ("daveml", "jsbsim"):
+        err.print(f"usage: format must be daveml or jsbsim, not {fmt!r}")
+        raise typer.Exit(2)
+    try:
+        with session_scope() as db:
+            xml, notes = (service.export_daveml if fmt == "daveml" else service.export_jsbsim)(db, configuration, source)
+    except AppError as exc:
+        err.print(f"error: {exc.message}")
+        raise typer.Exit(1) from exc
+    text = service.with_notes(xml, notes)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        output.write_text(text, encoding="utf-8")
+        err.print(f"wrote {output}")
+    for n in notes:
+        err.print(f"note: {n}")
+
+
 def _print_report(report: object) -> None:
     from app.ingest.service import IngestReport
 

@@ -19,6 +19,7 @@ from app.config import get_settings
 from app.configurations.router import router as configurations_router
 from app.db import get_engine
 from app.derivatives.router import router as derivatives_router
+from app.formats.router import router as formats_router
 from app.ingest.router import router as ingest_router
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
@@ -61,7 +62,7 @@ def create_app() -> FastAPI:
     app.add_middleware(BodyLimit, limit=settings.max_upload_bytes + 1024 * 1024, limit_mb=settings.max_upload_mb)
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
-              query_router, reduction_router):
+              query_router, reduction_router, formats_router):
         app.include_router(r)
 
     @app.get("/healthz", tags=["health"], summary="The process is up")

@@ -89,9 +89,15 @@ def ingest_file(fh: BinaryIO, file_name: str, opts: IngestOptions, *, created_by
                    engine or get_engine(), progress)
 
 
+Prepare = Callable[[Connection], None]
+
+
 def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions, *, created_by: str = "",
-                kind: str = "api", engine: Engine | None = None) -> IngestReport:
-    """Ingest values given as dicts with the long-shape column names (item n = line n)."""
+                kind: str = "api", engine: Engine | None = None, sha256: str | None = None,
+                lines: list[int] | None = None, prepare: Prepare | None = None) -> IngestReport:
+    """Ingest values given as dicts with the long-shape column names (item n = line n unless ``lines`` gives
+    each row's line in the file it came from). ``prepare`` runs first inside the write transaction (an importer
+    creates the configuration and source there, so a rejected file leaves nothing behind)."""
     opts.check()
     columns = ["configuration", "source", "coefficient", "mach", "alpha_deg", "beta_deg", "value",
                "uncertainty", "offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg",
@@ -101,14 +107,16 @@ def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions,
         return "" if v is None else repr(v) if isinstance(v, float) else str(v)
 
     table = pa.table({c: pa.array([cell(r.get(c)) for r in rows], pa.string()) for c in columns})
-    sha = hashlib.sha256(json.dumps(rows, sort_keys=True, default=str).encode()).hexdigest()
-    chunk = Chunk(table, np.arange(1, len(rows) + 1, dtype=np.int64))
+    sha = sha256 or hashlib.sha256(json.dumps(rows, sort_keys=True, default=str).encode()).hexdigest()
+    line_no = np.asarray(lines, dtype=np.int64) if lines is not None else np.arange(1, len(rows) + 1, dtype=np.int64)
+    chunk = Chunk(table, line_no)
     return _ingest(lambda: (columns, {}, 0, [chunk]), file_name, sha, opts, created_by, kind,
-                   engine or get_engine(), None)
+                   engine or get_engine(), None, prepare)
 
 
 def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOptions, created_by: str,
-            kind: str, engine: Engine, progress: Callable[[int], None] | None) -> IngestReport:
+            kind: str, engine: Engine, progress: Callable[[int], None] | None,
+            prepare: Prepare | None = None) -> IngestReport:
     t0 = time.perf_counter()
     columns, directives, header_line, _ = open_chunks()
     shape = detect_shape(columns)
@@ -120,7 +128,7 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOpti
 
     staging = opts.dry_run or opts.on_conflict != "reject"
     try:
-        return _run(open_chunks, report, opts, created_by, kind, engine, staging, progress, t0)
+        return _run(open_chunks, report, opts, created_by, kind, engine, staging, progress, t0, prepare)
     except (IntegrityError, _PgUnique, sqlite3.IntegrityError):
         if staging:
             raise
@@ -128,7 +136,7 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOpti
         # duplicate and conflict by line (nothing from the first attempt was committed).
         return _run(open_chunks, IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=shape,
                                               on_conflict=opts.on_conflict),
-                    opts, created_by, kind, engine, True, None, t0)
+                    opts, created_by, kind, engine, True, None, t0, prepare)
 
 
 def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: float,
@@ -145,7 +153,8 @@ def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: 
 
 
 def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, created_by: str, kind: str,
-         engine: Engine, staging: bool, progress: Callable[[int], None] | None, t0: float) -> IngestReport:
+         engine: Engine, staging: bool, progress: Callable[[int], None] | None, t0: float,
+         prepare: Prepare | None = None) -> IngestReport:
     cap = get_settings().error_list_cap
     columns, directives, _line, chunks = open_chunks()
     with engine.connect() as conn:
@@ -158,6 +167,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                     report.message = f"this file (sha256 {report.sha256[:12]}…) is already ingested as batch {prior}"
                     tx.rollback()
                     return _finish(report, [], 0, t0, "already_ingested")
+            if prepare is not None:
+                prepare(conn)
             now = utcnow()
             # A dry run writes its batch row too, inside the transaction it then rolls back.
             batch_id = conn.execute(insert(IngestBatch).values(

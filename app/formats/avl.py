@@ -1,0 +1,142 @@
+"""AVL (Drela & Youngren) stability-derivative output of the ``ST`` command, for one run case. Pure.
+
+What is read: the run-case header (Sref, Cref, Bref, Xref/Yref/Zref, Alpha, Beta, Mach, the total
+coefficients) and the ``Stability-axis derivatives...`` section: α and β derivatives, the rate
+derivatives with respect to p̂' = p'b/2V, q̂ = qc̄/2V, r̂' = r'b/2V (stability-axis rates, so the cross
+terms Cl'q, Cn'q, Cm p', Cm r' included), and the control derivatives ``CLd1``… with the control names from
+the column header (``elevator d1  rudder d2``). AVL gives α/β/rate derivatives per radian and control
+derivatives per degree of deflection; both are stored per radian. Values glued to the ``=`` or to the
+previous number (``Cmb =-10.123``) are read as AVL prints them.
+
+Not read (listed in the import notes): the body/geometry-axis section of the ``SB`` command, control
+surfaces that are not elevator, aileron or rudder, hinge moments, and the Trefftz-plane quantities.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+_PAIR = re.compile(r"([A-Za-z][A-Za-z0-9_']*)\s*=\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+)?)")
+_CONTROL_HEAD = re.compile(r"([A-Za-z][\w\-]*)\s+(d\d+)\b")
+
+# AVL stability-axis names → canonical names (per radian, stability axes).
+STABILITY = {
+    "CLa": "CL_alpha", "CYa": "CY_alpha", "Cla": "Cl_alpha", "Cma": "Cm_alpha", "Cna": "Cn_alpha", "CDa": "CD_alpha",
+    "CLb": "CL_beta", "CYb": "CY_beta", "Clb": "Cl_beta", "Cmb": "Cm_beta", "Cnb": "Cn_beta", "CDb": "CD_beta",
+    "CLp": "CL_p", "CLq": "CL_q", "CLr": "CL_r", "CYp": "CY_p", "CYq": "CY_q", "CYr": "CY_r",
+    "Clp": "Cl_p", "Clq": "Cl_q", "Clr": "Cl_r", "Cmp": "Cm_p", "Cmq": "Cm_q", "Cmr": "Cm_r",
+    "Cnp": "Cn_p", "Cnq": "Cn_q", "Cnr": "Cn_r",
+}
+TOTALS = {"CLtot": "CL", "CDtot": "CD", "CYtot": "CY", "Cmtot": "Cm", "Cl'tot": "Cl", "Cn'tot": "Cn"}
+_CONTROL_KIND = (("elev", "de"), ("ail", "da"), ("rud", "dr"))
+
+
+class AvlError(ValueError):
+    def __init__(self, line: int | None, message: str, column: str | None = None, value: str | None = None):
+        super().__init__(f"line {line}: {message}" if line else message)
+        self.line, self.message, self.column, self.value = line, message, column, value
+
+
+@dataclass(frozen=True)
+class Entry:
+    name: str  # canonical
+    value: float  # per radian
+    source_name: str  # as AVL prints it
+    line: int
+
+
+@dataclass(frozen=True)
+class RunCase:
+    configuration: str
+    run_case: str
+    s_ref: float
+    c_ref: float
+    b_ref: float
+    xref: float
+    yref: float
+    zref: float
+    alpha_deg: float
+    beta_deg: float
+    mach: float
+    entries: tuple[Entry, ...]
+    notes: tuple[str, ...]
+
+
+def _pairs(line: str) -> list[tuple[str, float]]:
+    return [(k, float(v.replace("D", "E").replace("d", "e"))) for k, v in _PAIR.findall(line)]
+
+
+def parse(text: str) -> RunCase:
+    lines = text.splitlines()
+    start = next((i for i, ln in enumerate(lines) if "Vortex Lattice Output" in ln), None)
+    if start is None:
+        raise AvlError(1, "no 'Vortex Lattice Output -- Total Forces' heading: not AVL ST output")
+    stab = next((i for i, ln in enumerate(lines) if "Stability-axis derivatives" in ln), None)
+    if stab is None:
+        raise AvlError(len(lines), "no 'Stability-axis derivatives...' section: not the output of AVL's ST command")
+    if stab < start:
+        raise AvlError(stab + 1, "stability-axis section before the total-forces heading")
+    header: dict[str, float] = {}
+    config = run_case = ""
+    for ln in lines[start:stab]:
+        s = ln.strip()
+        if s.startswith("Configuration:"):
+            config = s.split(":", 1)[1].strip()
+        elif s.startswith("Run case:"):
+            run_case = s.split(":", 1)[1].strip()
+        for k, v in _pairs(ln):
+            header.setdefault(k, v)
+    missing = [k for k in ("Sref", "Cref", "Bref", "Alpha", "Beta", "Mach") if k not in header]
+    if missing:
+        raise AvlError(stab + 1, f"the run-case header lacks {', '.join(missing)}", missing[0])
+    for k in ("Sref", "Cref", "Bref"):
+        if not header[k] > 0:
+            raise AvlError(start + 1, f"{k} must be positive, not {header[k]}", k, str(header[k]))
+    end = next((i for i in range(stab + 1, len(lines))
+                if re.search(r"(Body|Geometry)-axis derivatives|Neutral point", lines[i])), len(lines))
+    controls: dict[str, str] = {}
+    entries: list[Entry] = []
+    notes: list[str] = []
+    seen: set[str] = set()
+    for i in range(stab + 1, end):
+        ln = lines[i]
+        if "|" not in ln:
+            for name, dn in _CONTROL_HEAD.findall(ln):
+                controls[dn.lstrip("d").lstrip("0") or "0"] = name
+            continue
+        for k, v in _pairs(ln.split("|", 1)[1]):
+            if not math.isfinite(v):
+                raise AvlError(i + 1, f"{k} = {v} is not finite", k, str(v))
+            if k in seen:
+                raise AvlError(i + 1, f"{k} appears twice in the stability-axis section", k)
+            seen.add(k)
+            if k in STABILITY:
+                entries.append(Entry(STABILITY[k], v, k, i + 1))
+                continue
+            m = re.match(r"^(CL|CY|Cl|Cm|Cn|CD)d0*(\d+)$", k)
+            if m:
+                cname = controls.get(m.group(2), f"d{m.group(2)}")
+                var = next((code for key, code in _CONTROL_KIND if key in cname.lower()), None)
+                if var is None or f"{m.group(1)}_{var}" not in _KNOWN_CONTROLS:
+                    notes.append(f"{k} ({cname}) not stored: no canonical name")
+                    continue
+                entries.append(Entry(f"{m.group(1)}_{var}", v * 180.0 / math.pi, k, i + 1))  # AVL: per degree
+            elif not k.startswith(("CDff", "e")):
+                notes.append(f"{k} not stored: no canonical name")
+    if not any(e.name in STABILITY.values() for e in entries):
+        raise AvlError(stab + 1, "the stability-axis section holds no derivatives (truncated file?)")
+    for k, name in TOTALS.items():
+        if k in header:
+            entries.append(Entry(name, header[k], k, next(i + 1 for i in range(start, stab) if k + " " in lines[i]
+                                                         or k + "=" in lines[i])))
+    if end < len(lines) and re.search(r"(Body|Geometry)-axis derivatives", lines[end]):
+        notes.append(f"the body/geometry-axis section at line {end + 1} is not stored: the stability-axis set is, "
+                     "and the store converts axes on request")
+    return RunCase(config, run_case, header["Sref"], header["Cref"], header["Bref"], header.get("Xref", 0.0),
+                   header.get("Yref", 0.0), header.get("Zref", 0.0), header["Alpha"], header["Beta"], header["Mach"],
+                   tuple(entries), tuple(notes))
+
+
+_KNOWN_CONTROLS = {"Cm_de", "CL_de", "CD_de", "CZ_de", "Cl_da", "Cn_da", "CY_da", "Cl_dr", "Cn_dr", "CY_dr"}

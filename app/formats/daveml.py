@@ -1,0 +1,440 @@
+"""DAVE-ML 2.0 (ANSI/AIAA S-119-2011): read function tables of derivatives, write a store selection back.
+
+Pure: bytes in, frozen dataclasses out; XML text out. Parsing goes through defusedxml: no entity
+expansion, no external entities or DTD retrieval (the DOCTYPE line itself is allowed and ignored).
+
+Read: ``variableDef`` (units, initial values, reference geometry), ``breakpointDef``, ``griddedTableDef``
+and ``ungriddedTableDef`` (top level or inline in ``functionDefn``), the simple ``independentVarPts`` /
+``dependentVarPts`` form, and ``uncertainty`` (normal or uniform, additive / multiplicative / percentage /
+absolute bounds), turned into a 1σ absolute uncertainty per point. Gridded data are unravelled with the
+last breakpoint set varying fastest, as S-119 defines.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+from xml.sax.saxutils import escape, quoteattr
+
+from defusedxml import DefusedXmlException
+from defusedxml.ElementTree import DefusedXMLParser
+
+NS = "http://daveml.org/2010/DAVEML"
+_SPLIT = re.compile(r"[,\s]+")
+
+
+class DaveError(ValueError):
+    def __init__(self, line: int | None, message: str, column: str | None = None, value: Any = None):
+        super().__init__(f"line {line}: {message}" if line else message)
+        self.line, self.message, self.column, self.value = line, message, column, value
+
+
+class _LineBuilder(ET.TreeBuilder):
+    """A tree builder that notes the source line of every element (``el.attrib['__line']``)."""
+
+    parser: Any = None
+
+    def start(self, tag: Any, attrs: Any) -> ET.Element:
+        el = super().start(tag, attrs)
+        el.set("__line", str(self.parser.parser.CurrentLineNumber if self.parser else 0))
+        return el
+
+
+def _local(tag: str) -> str:
+    return tag.rsplit("}", 1)[-1]
+
+
+def _children(el: ET.Element, name: str) -> list[ET.Element]:
+    return [c for c in el if _local(c.tag) == name]
+
+
+def _child(el: ET.Element, name: str) -> ET.Element | None:
+    found = _children(el, name)
+    return found[0] if found else None
+
+
+def _line(el: ET.Element) -> int:
+    return int(el.get("__line", "0"))
+
+
+def _floats(text: str | None, el: ET.Element, what: str) -> list[float]:
+    out: list[float] = []
+    body = re.sub(r"<!--.*?-->", " ", text or "", flags=re.S)
+    for tok in _SPLIT.split(body.strip()):
+        if not tok:
+            continue
+        try:
+            v = float(tok)
+        except ValueError as exc:
+            raise DaveError(_line(el), f"{what}: {tok!r} is not a number", what, tok) from exc
+        if not math.isfinite(v):
+            raise DaveError(_line(el), f"{what}: {tok!r} is not finite", what, tok)
+        out.append(v)
+    return out
+
+
+@dataclass(frozen=True)
+class Variable:
+    var_id: str
+    name: str
+    units: str
+    initial: float | None
+    description: str
+    line: int
+
+
+@dataclass(frozen=True)
+class Function:
+    """A table: ``points[i]`` are the independent values (in ``inputs`` order), ``values[i]`` the output."""
+
+    name: str
+    output: str  # varID
+    inputs: tuple[str, ...]  # varIDs
+    points: tuple[tuple[float, ...], ...]
+    values: tuple[float, ...]
+    sigma: tuple[float | None, ...]  # 1σ absolute uncertainty per point, None where not given
+    line: int
+
+
+@dataclass(frozen=True)
+class Model:
+    name: str
+    author: str
+    created: str
+    description: str
+    variables: dict[str, Variable]
+    functions: tuple[Function, ...]
+    check_cases: int = 0
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+
+def _sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[float | None]:
+    """1σ absolute uncertainty per point from an S-119 ``uncertainty`` element."""
+    if unc is None:
+        return [None] * n
+    effect = unc.get("effect", "additive")
+    pdf = _child(unc, "normalPDF")
+    if pdf is not None:
+        try:
+            k = float(pdf.get("numSigmas", "1"))
+        except ValueError as exc:
+            raise DaveError(_line(pdf), "numSigmas is not a number", "numSigmas", pdf.get("numSigmas")) from exc
+        if not k > 0:
+            raise DaveError(_line(pdf), "numSigmas must be positive", "numSigmas", k)
+        bounds = _children(pdf, "bounds")[:1]
+    else:
+        pdf = _child(unc, "uniformPDF")
+        if pdf is None:
+            raise DaveError(_line(unc), "uncertainty without normalPDF or uniformPDF")
+        k = math.sqrt(3.0)  # a uniform half-width b has σ = b/√3
+        bounds = _children(pdf, "bounds")
+    if not bounds:
+        raise DaveError(_line(pdf), "uncertainty without bounds")
+    halves: list[list[float]] = []
+    for b in bounds:
+        table = _child(b, "dataTable")
+        vals = _floats(table.text if table is not None else b.text, b, "bounds")
+        if len(vals) == 1:
+            vals = vals * n
+        if len(vals) != n:
+            raise DaveError(_line(b), f"uncertainty bounds hold {len(vals)} values for a table of {n}", "bounds", len(vals))
+        halves.append([abs(v) for v in vals])
+    half = [sum(h[i] for h in halves) / len(halves) for i in range(n)]  # two uniform bounds: mean half-width
+    scale: list[float]
+    if effect in ("additive", "absolute"):
+        scale = [1.0] * n
+    elif effect == "multiplicative":
+        scale = [abs(v) for v in values]
+    elif effect == "percentage":
+        scale = [abs(v) / 100.0 for v in values]
+    else:
+        raise DaveError(_line(unc), f"unknown uncertainty effect {effect!r}", "effect", effect)
+    return [h * s / k for h, s in zip(half, scale, strict=True)]
+
+
+def _gridded(tab: ET.Element, bps: Mapping[str, list[float]]) -> tuple[list[tuple[float, ...]], list[float], list[float | None]]:
+    refs = _child(tab, "breakpointRefs")
+    if refs is None:
+        raise DaveError(_line(tab), "griddedTableDef without breakpointRefs")
+    axes: list[list[float]] = []
+    for r in _children(refs, "bpRef"):
+        bp = r.get("bpID", "")
+        if bp not in bps:
+            raise DaveError(_line(r), f"bpRef to unknown breakpointDef {bp!r}", "bpID", bp)
+        axes.append(bps[bp])
+    data = _child(tab, "dataTable")
+    if data is None:
+        raise DaveError(_line(tab), "griddedTableDef without dataTable")
+    values = _floats(data.text, data, "dataTable")
+    size = math.prod(len(a) for a in axes)
+    if len(values) != size:
+        raise DaveError(_line(data), f"dataTable holds {len(values)} values; the breakpoints "
+                                     f"({' × '.join(str(len(a)) for a in axes)}) need {size}", "dataTable", len(values))
+    points: list[tuple[float, ...]] = [()]
+    for a in axes:  # last breakpoint set varies fastest (S-119 §dataTable)
+        points = [(*p, v) for p in points for v in a]
+    return points, values, _sigma(_child(tab, "uncertainty"), values, len(values))
+
+
+def _ungridded(tab: ET.Element, n_in: int) -> tuple[list[tuple[float, ...]], list[float], list[float | None]]:
+    points, values = [], []
+    for dp in _children(tab, "dataPoint"):
+        row = _floats(dp.text, dp, "dataPoint")
+        if len(row) != n_in + 1:
+            raise DaveError(_line(dp), f"dataPoint holds {len(row)} numbers; {n_in} inputs and one output need {n_in + 1}",
+                            "dataPoint", len(row))
+        points.append(tuple(row[:n_in]))
+        values.append(row[n_in])
+    if not points:
+        raise DaveError(_line(tab), "ungriddedTableDef without dataPoint")
+    return points, values, _sigma(_child(tab, "uncertainty"), values, len(values))
+
+
+def parse(data: bytes) -> Model:
+    builder = _LineBuilder()
+    parser = DefusedXMLParser(target=builder, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+    builder.parser = parser
+    try:
+        parser.feed(data)
+        root = parser.close()
+    except ET.ParseError as exc:
+        line = exc.position[0] if getattr(exc, "position", None) else None
+        raise DaveError(line, f"not well-formed XML: {exc}") from exc
+    except DefusedXmlException as exc:
+        raise DaveError(None, f"refused: {exc} (entity declarations and external references are not read)") from exc
+    if _local(root.tag) != "DAVEfunc":
+        raise DaveError(_line(root), f"root element is {_local(root.tag)!r}, not DAVEfunc")
+    header = _child(root, "fileHeader")
+    author = _child(header, "author") if header is not None else None
+    created = _child(header, "creationDate") if header is not None else None
+    desc = _child(header, "description") if header is not None else None
+    variables: dict[str, Variable] = {}
+    for v in _children(root, "variableDef"):
+        vid = v.get("varID")
+        if not vid:
+            raise DaveError(_line(v), "variableDef without varID", "varID")
+        init = v.get("initialValue")
+        try:
+            initial = float(init) if init not in (None, "") else None
+        except ValueError as exc:
+            raise DaveError(_line(v), f"initialValue {init!r} is not a number", "initialValue", init) from exc
+        d = _child(v, "description")
+        variables[vid] = Variable(vid, v.get("name", vid), v.get("units", ""), initial,
+                                  (d.text or "").strip() if d is not None else "", _line(v))
+    bps: dict[str, list[float]] = {}
+    for bp in _children(root, "breakpointDef"):
+        vals = _child(bp, "bpVals")
+        if vals is None:
+            raise DaveError(_line(bp), "breakpointDef without bpVals")
+        bps[bp.get("bpID", "")] = _floats(vals.text, vals, "bpVals")
+    tables = {t.get("gtID", ""): t for t in _children(root, "griddedTableDef")}
+    utables = {t.get("utID", ""): t for t in _children(root, "ungriddedTableDef")}
+    functions: list[Function] = []
+    for fn in _children(root, "function"):
+        name = fn.get("name", "")
+        dep = _child(fn, "dependentVarRef")
+        if dep is None:  # the simple form: independentVarPts + dependentVarPts
+            ipts = _children(fn, "independentVarPts")
+            dpts = _child(fn, "dependentVarPts")
+            if not ipts or dpts is None:
+                raise DaveError(_line(fn), f"function {name!r} has neither dependentVarRef nor dependentVarPts")
+            axes = [_floats(p.text, p, "independentVarPts") for p in ipts]
+            dep_vals = _floats(dpts.text, dpts, "dependentVarPts")
+            size = math.prod(len(a) for a in axes)
+            if len(dep_vals) != size:
+                raise DaveError(_line(dpts), f"dependentVarPts holds {len(dep_vals)} values; the inputs need {size}",
+                                "dependentVarPts", len(dep_vals))
+            pts: list[tuple[float, ...]] = [()]
+            for a in axes:
+                pts = [(*p, x) for p in pts for x in a]
+            functions.append(Function(name, dpts.get("varID", ""), tuple(p.get("varID", "") for p in ipts),
+                                      tuple(pts), tuple(dep_vals), (None,) * len(dep_vals), _line(fn)))
+            continue
+        inputs = tuple(r.get("varID", "") for r in _children(fn, "independentVarRef"))
+        defn = _child(fn, "functionDefn")
+        if defn is None:
+            raise DaveError(_line(fn), f"function {name!r} without functionDefn")
+        body = next(iter(defn), None)
+        if body is None:
+            raise DaveError(_line(defn), f"function {name!r}: empty functionDefn")
+        kind = _local(body.tag)
+        if kind == "griddedTableRef":
+            ref = body.get("gtID", "")
+            if ref not in tables:
+                raise DaveError(_line(body), f"griddedTableRef to unknown gtID {ref!r}", "gtID", ref)
+            body, kind = tables[ref], "griddedTableDef"
+        elif kind == "ungriddedTableRef":
+            ref = body.get("utID", "")
+            if ref not in utables:
+                raise DaveError(_line(body), f"ungriddedTableRef to unknown utID {ref!r}", "utID", ref)
+            body, kind = utables[ref], "ungriddedTableDef"
+        if kind in ("griddedTableDef", "griddedTable"):
+            points, values, sigma = _gridded(body, bps)
+            n_axes = len(points[0]) if points else 0
+            if n_axes != len(inputs):
+                raise DaveError(_line(body), f"function {name!r}: {len(inputs)} independentVarRef for a table of "
+                                             f"{n_axes} breakpoint sets")
+        elif kind in ("ungriddedTableDef", "ungriddedTable"):
+            points, values, sigma = _ungridded(body, len(inputs))
+        else:
+            raise DaveError(_line(body), f"function {name!r}: unsupported functionDefn content {kind!r}")
+        functions.append(Function(name, dep.get("varID", ""), inputs, tuple(points), tuple(values), tuple(sigma), _line(fn)))
+    check = _child(root, "checkData")
+    return Model(
+        name=header.get("name", "") if header is not None else "",
+        author=", ".join(x for x in (author.get("name", ""), author.get("org", "")) if x) if author is not None else "",
+        created=created.get("date", "") if created is not None else "",
+        description=" ".join((desc.text or "").split()) if desc is not None else "",
+        variables=variables, functions=tuple(functions),
+        check_cases=len(_children(check, "staticShot")) if check is not None else 0,
+    )
+
+
+# ---------------------------------------------------------------- export
+
+@dataclass(frozen=True)
+class ExportTable:
+    """One coefficient's stored values over (Mach, α [deg], β [deg]) for export."""
+
+    coefficient: str
+    units: str  # "1/rad" or "ND"
+    points: tuple[tuple[float, float, float], ...]  # (mach, alpha_deg, beta_deg)
+    values: tuple[float, ...]
+    sigma: tuple[float | None, ...]
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class ExportHeader:
+    name: str
+    author: str
+    org: str
+    created: str  # ISO date
+    description: str
+    provenance: str
+    s_ref: float  # [m^2]
+    b_ref: float  # [m]
+    c_ref: float  # [m]
+
+
+_INPUTS = (("MACH", "mach", "ND"), ("ALPHA", "angleOfAttack", "deg"), ("BETA", "angleOfSideslip", "deg"))
+
+
+def var_id(name: str) -> str:
+    """A canonical name as an XML ID (``Cm_q+Cm_alphadot`` → ``Cm_q_p_Cm_alphadot``); the name attribute keeps it."""
+    s = name.replace("+", "_p_").replace("-", "_m_").replace("*", "_x_")
+    s = re.sub(r"[^A-Za-z0-9_]", "_", s)
+    return s if re.match(r"[A-Za-z_]", s) else "_" + s
+
+
+def _fmt(v: float) -> str:
+    return repr(float(v))
+
+
+def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3) -> str:
+    """A DAVE-ML 2.0 document: one function per coefficient, gridded over the breakpoints it has when the
+    stored points fill the grid, ungridded otherwise; uncertainty as additive 1σ normal bounds; and
+    ``checkData`` static shots taken from the stored values themselves."""
+    out: list[str] = ['<?xml version="1.0" encoding="UTF-8"?>',
+                      '<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"',
+                      '  "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">',
+                      f'<DAVEfunc xmlns="{NS}">',
+                      f"  <fileHeader name={quoteattr(header.name)}>",
+                      f"    <author name={quoteattr(header.author)} org={quoteattr(header.org)}/>",
+                      f"    <creationDate date={quoteattr(header.created)}/>",
+                      f"    <description>{escape(header.description)}</description>",
+                      "  </fileHeader>"]
+    for vid, name, units in _INPUTS:
+        out.append(f'  <variableDef name="{name}" varID="{vid}" units="{units}"><isInput/><isStdAIAA/></variableDef>')
+    out.append(f'  <variableDef name="referenceWingArea" varID="SREF" units="m2" initialValue="{_fmt(header.s_ref)}">'
+               "<isStdAIAA/></variableDef>")
+    out.append(f'  <variableDef name="referenceWingSpan" varID="BREF" units="m" initialValue="{_fmt(header.b_ref)}">'
+               "<isStdAIAA/></variableDef>")
+    out.append(f'  <variableDef name="referenceWingChord" varID="CBAR" units="m" initialValue="{_fmt(header.c_ref)}">'
+               "<isStdAIAA/></variableDef>")
+    for t in tables:
+        out.append(f"  <variableDef name={quoteattr(t.coefficient)} varID={quoteattr(var_id(t.coefficient))} "
+                   f'units="{t.units}"><isOutput/></variableDef>')
+    grids: list[tuple[ExportTable, list[list[float]] | None]] = []
+    bp_lines: list[str] = []
+    for t in tables:
+        axes = [sorted({p[d] for p in t.points}) for d in range(3)]
+        dims = [0, 1] + ([2] if len(axes[2]) > 1 or axes[2] != [0.0] else [])
+        full = len(set(t.points)) == len(t.points) == math.prod(len(axes[d]) for d in dims) \
+            and all(len(axes[d]) == 1 for d in range(3) if d not in dims)
+        if full:
+            kept = [axes[d] for d in dims]
+            for d, vals in zip(dims, kept, strict=True):
+                bp_lines.append(f'  <breakpointDef bpID="{var_id(t.coefficient)}_{_INPUTS[d][0]}" '
+                                f'units="{_INPUTS[d][2]}"><bpVals>{", ".join(map(_fmt, vals))}</bpVals></breakpointDef>')
+            grids.append((t, [list(map(float, dims)), *kept]))
+        else:
+            grids.append((t, None))
+    out.extend(bp_lines)
+    prov_done = False
+    for t, grid in grids:
+        vid = var_id(t.coefficient)
+        out.append(f"  <function name={quoteattr(t.coefficient)}>")
+        if t.description:
+            out.append(f"    <description>{escape(t.description)}</description>")
+        if not prov_done:
+            out.append('    <provenance provID="STORE">')
+            out.append(f"      <author name={quoteattr(header.author)} org={quoteattr(header.org)}/>")
+            out.append(f"      <creationDate date={quoteattr(header.created)}/>")
+            out.append(f"      <description>{escape(header.provenance)}</description>")
+            out.append("    </provenance>")
+            prov_done = True
+        else:
+            out.append('    <provenanceRef provID="STORE"/>')
+        if grid is not None:
+            dims = [int(d) for d in grid[0]]
+            for d in dims:
+                out.append(f'    <independentVarRef varID="{_INPUTS[d][0]}"/>')
+            out.append(f'    <dependentVarRef varID="{vid}"/>')
+            lookup = {tuple(p[d] for d in dims): (v, s) for p, v, s in zip(t.points, t.values, t.sigma, strict=True)}
+            keys: list[tuple[float, ...]] = [()]
+            for axis in grid[1:]:
+                keys = [(*k, x) for k in keys for x in axis]
+            out.append(f'    <functionDefn><griddedTableDef gtID="{vid}_table"><breakpointRefs>')
+            out.extend(f'      <bpRef bpID="{vid}_{_INPUTS[d][0]}"/>' for d in dims)
+            out.append("    </breakpointRefs>")
+            if any(s is not None for s in t.sigma):
+                sig = ", ".join(_fmt(lookup[k][1] or 0.0) for k in keys)
+                out.append('    <uncertainty effect="additive"><normalPDF numSigmas="1"><bounds>'
+                           f"<dataTable>{sig}</dataTable></bounds></normalPDF></uncertainty>")
+            out.append(f"    <dataTable>{', '.join(_fmt(lookup[k][0]) for k in keys)}</dataTable>")
+            out.append("    </griddedTableDef></functionDefn>")
+        else:
+            for vid_in, _n, _u in _INPUTS:
+                out.append(f'    <independentVarRef varID="{vid_in}"/>')
+            out.append(f'    <dependentVarRef varID="{vid}"/>')
+            out.append(f'    <functionDefn><ungriddedTableDef utID="{vid}_table">')
+            out.extend(f"      <dataPoint>{', '.join(map(_fmt, p))}, {_fmt(v)}</dataPoint>"
+                       for p, v in zip(t.points, t.values, strict=True))
+            out.append("    </ungriddedTableDef></functionDefn>")
+        out.append("  </function>")
+    shots = []
+    for t in tables:
+        idx = sorted({0, len(t.points) // 2, len(t.points) - 1})[:checks]
+        for i in idx:
+            shots.append((t, t.points[i], t.values[i]))
+    if shots:
+        out.append("  <checkData>")
+        for n, (t, p, v) in enumerate(shots, 1):
+            out.append(f'    <staticShot name="stored value {n}: {escape(t.coefficient)}">')
+            out.append("      <checkInputs>")
+            for (_vid, name, units), x in zip(_INPUTS, p, strict=True):
+                out.append(f"        <signal><signalName>{name}</signalName><signalUnits>{units}</signalUnits>"
+                           f"<signalValue>{_fmt(x)}</signalValue></signal>")
+            out.append("      </checkInputs>")
+            out.append(f"      <checkOutputs><signal><signalName>{escape(t.coefficient)}</signalName>"
+                       f"<signalUnits>{t.units}</signalUnits><signalValue>{_fmt(v)}</signalValue>"
+                       f"<tol>{_fmt(max(abs(v) * 1e-9, 1e-12))}</tol></signal></checkOutputs>")
+            out.append("    </staticShot>")
+        out.append("  </checkData>")
+    out.append("</DAVEfunc>")
+    return "\n".join(out) + "\n"

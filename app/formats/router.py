@@ -1,0 +1,59 @@
+from __future__ import annotations
+
+from typing import Literal
+
+from fastapi import APIRouter, Depends, File, Form, Path, Query, UploadFile
+from fastapi.responses import JSONResponse, Response
+from sqlalchemy.orm import Session
+
+from app.config import get_settings
+from app.db import get_session
+from app.errors import ERROR_RESPONSES, TooLarge, envelope
+from app.formats import service
+from app.formats.schemas import ImportReportOut
+
+router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
+
+
+def _read(file: UploadFile) -> bytes:
+    limit = get_settings().max_upload_bytes
+    data = file.file.read(limit + 1)
+    if len(data) > limit:
+        raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
+    return data
+
+
+@router.post("/api/v1/import/{fmt}", response_model=ImportReportOut, status_code=201,
+             summary="Import a Digital DATCOM output, a DAVE-ML model or an AVL ST output, all or nothing",
+             responses={200: {"model": ImportReportOut, "description": "dry run or already imported"}})
+def import_file(
+    fmt: Literal["datcom", "daveml", "avl"] = Path(description="file format"),
+    file: UploadFile = File(description="the file as the tool wrote it"),
+    configuration: str | None = Form(default=None, description="configuration slug (created from the file when new)"),
+    source: str | None = Form(default=None, description="source slug (created when new)"),
+    on_conflict: Literal["reject", "replace", "skip"] = Form(default="reject"),
+    dry_run: bool = Form(default=False, description="parse, validate and report; write nothing"),
+    kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
+    length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
+) -> JSONResponse:
+    opts = service.ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict,
+                                 dry_run=dry_run, kind=kind, length_unit=length_unit)
+    result = service.IMPORTERS[fmt](_read(file), file.filename or f"upload.{fmt}", opts, "api")
+    body = ImportReportOut.model_validate(result.as_dict()).model_dump(mode="json")
+    if result.report.status == "rejected":
+        return envelope(422, "rejected", result.report.message or "rejected", body["errors"], report=body)
+    return JSONResponse(status_code=201 if result.report.status == "committed" else 200, content=body)
+
+
+@router.get("/api/v1/export/{fmt}", summary="Export a configuration's values from one source as DAVE-ML or JSBSim XML",
+            response_class=Response, responses={200: {"content": {"application/xml": {}}}})
+def export_file(
+    fmt: Literal["daveml", "jsbsim"] = Path(description="file format"),
+    configuration: str = Query(description="configuration slug"),
+    source: str = Query(description="source slug"),
+    db: Session = Depends(get_session),
+) -> Response:
+    xml, notes = (service.export_daveml if fmt == "daveml" else service.export_jsbsim)(db, configuration, source)
+    ext = "dml" if fmt == "daveml" else "xml"
+    return Response(content=service.with_notes(xml, notes), media_type="application/xml",
+                    headers={"Content-Disposition": f'attachment; filename="{configuration}-{source}.{ext}"'})
