@@ -14,7 +14,12 @@ async function send(dryRun) {
   form.append("file", file);
   form.append("on_conflict", $("i-conflict").value);
   form.append("dry_run", String(dryRun));
-  const r = await fetch("/api/v1/ingest", { method: "POST", body: form });
+  for (const key of ["configuration", "source"]) {
+    const v = $(`i-${key}`).value.trim();
+    if (v) form.append(key, v);
+  }
+  const fmt = $("i-format").value;
+  const r = await fetch(fmt === "csv" ? "/api/v1/ingest" : `/api/v1/import/${fmt}`, { method: "POST", body: form });
   const body = await r.json();
   const report = body.error ? body.error.report : body;
   const errors = body.error ? body.error.details : [];
@@ -25,8 +30,10 @@ async function send(dryRun) {
   }));
   if (!report) { showError(body.error ? body.error.message : "The server gave no report."); return; }
   const total = report.error_count ?? errors.length;
-  $("i-status").textContent = `${report.file_name}: ${report.status} — ${report.message}`
-    + (total ? ` (${total} error${total === 1 ? "" : "s"}; the file was not written)` : "");
+  const where = report.configurations ? ` → ${report.configurations.join(", ")} / ${report.sources.join(", ")}` : "";
+  $("i-status").textContent = `${report.file_name}: ${report.status} — ${report.message}${where}`
+    + (total ? ` (${total} error${total === 1 ? "" : "s"}; the file was not written)` : "")
+    + (report.notes && report.notes.length ? `. Not stored: ${report.notes.join("; ")}` : "");
   $("i-commit").disabled = !(dryRun && r.ok && report.status === "dry_run");
   if (!dryRun) await batches();
 }
@@ -56,7 +63,9 @@ export async function showIngest() {
     ready = true;
     $("i-dry").addEventListener("click", () => send(true).catch((e) => showError(`Could not check the file: ${e.message}`)));
     $("i-commit").addEventListener("click", () => send(false).catch((e) => showError(`Could not ingest the file: ${e.message}`)));
-    $("i-file").addEventListener("change", () => { $("i-commit").disabled = true; });
+    for (const id of ["i-file", "i-format", "i-configuration", "i-source"]) {
+      $(id).addEventListener("change", () => { $("i-commit").disabled = true; });
+    }
   }
   try { await batches(); } catch (e) { showError(`Could not list the batches: ${e.message}`); }
 }

@@ -255,6 +255,40 @@ def test_ingest_view_shows_the_bad_cell(live: str, browser: Any) -> None:
     pg.close()
 
 
+def test_datcom_import_in_the_browser_then_its_curve_beside_the_tunnel(live: str, browser: Any) -> None:
+    ft = 0.3048
+    cfg = {"slug": "navion-ui", "name": "Navion", "vehicle_kind": "aircraft", "s_ref": 184.0 * ft * ft,
+           "b_ref": 33.4 * ft, "c_ref": 5.7 * ft}
+    assert httpx.post(f"{live}/api/v1/configurations", json=cfg).status_code == 201
+    assert httpx.post(f"{live}/api/v1/sources", json={"slug": "navion-ui-tunnel", "kind": "measured",
+                                                      "name": "Navion tunnel (test)"}).status_code == 201
+    csv = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n" + "".join(
+        f"navion-ui,navion-ui-tunnel,Cm_q,0.158,{a},0,{-15.0 + a / 10}\n" for a in (0, 4, 8))
+    assert httpx.post(f"{live}/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
+    pg = Page(browser)
+    pg.page.goto(f"{live}/?view=ingest")
+    pg.page.wait_for_function("document.body.dataset.view === 'ingest'")
+    pg.page.select_option("#i-format", "datcom")
+    pg.page.fill("#i-configuration", "navion-ui")
+    pg.page.fill("#i-source", "navion-ui-datcom")
+    data = (REPO_ROOT / "tests/formats/data/Navion_excerpt.out").read_bytes()
+    pg.page.set_input_files("#i-file", files=[{"name": "Navion.out", "mimeType": "text/plain", "buffer": data}])
+    pg.page.click("#i-dry")
+    pg.page.wait_for_function("!document.getElementById('i-commit').disabled")
+    pg.page.click("#i-commit")
+    pg.page.wait_for_function("document.getElementById('i-status').textContent.includes('committed')")
+    assert "navion-ui-datcom" in pg.page.inner_text("#i-status")
+    pg.page.goto(f"{live}/?view=curves&configuration=navion-ui&coefficient=Cm_q&mach=0.158")
+    pg.wait("curvesDrawn", 1)
+    names = pg.page.evaluate("document.getElementById('c-plot').data.map(t => t.name)")
+    assert any("navion-ui-datcom" in n for n in names) and any("navion-ui-tunnel" in n for n in names), names
+    datcom_trace = pg.page.evaluate("document.getElementById('c-plot').data.find(t => t.name.includes('datcom')).y")
+    assert datcom_trace == [-14.87] * 9
+    pg.shot("curves-datcom")
+    pg.clean()
+    pg.close()
+
+
 def test_phone_viewport_and_labels(live: str, browser: Any) -> None:
     pg = Page(browser, 390, 844)
     pg.page.goto(f"{live}/?view=curves&configuration=btt-missile&coefficient=Cm_q&mach=0.8")
