@@ -21,7 +21,7 @@ seed: migrate
 	$(BIN)/stabdb seed
 
 run: seed
-	$(BIN)/stabdb serve --host 127.0.0.1 --port 8000
+	STABDB_WRITE_AUTH=open-local $(BIN)/stabdb serve --host 127.0.0.1 --port 8000
 
 lint: venv
 	$(BIN)/ruff check app tests bench migrations

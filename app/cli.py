@@ -53,10 +53,70 @@ def _redacted(url: str) -> str:
     return make_url(url).render_as_string(hide_password=True)
 
 
+keys_cli = typer.Typer(help="API keys (access control)", no_args_is_help=True)
+cli.add_typer(keys_cli, name="keys")
+
+
+@keys_cli.command("create")
+def keys_create(role: Annotated[str, typer.Option(help="reader | writer | admin")],
+                name: Annotated[str, typer.Option(help="who or what uses the key")] = "") -> None:
+    """Create a key; it is printed once, alone on the last line of stdout (only its hash is stored)."""
+    from app.auth.models import ROLES
+    from app.auth.service import create_key
+    from app.db import session_scope
+
+    if role not in ROLES:
+        err.print(f"usage: --role must be one of {', '.join(ROLES)}, not {role!r}")
+        raise typer.Exit(2)
+    with session_scope() as db:
+        row, key = create_key(db, role, name)
+    print(f"# key {row.id} ({row.role}{', ' + row.name if row.name else ''}); store it now, it is not shown again")
+    print(key)
+
+
+@keys_cli.command("list")
+def keys_list() -> None:
+    """List keys (id, role, name, prefix, created, revoked)."""
+    from app.auth.service import list_keys
+    from app.db import session_scope
+
+    table = Table("id", "role", "name", "prefix", "created", "revoked")
+    with session_scope() as db:
+        for k in list_keys(db):
+            table.add_row(str(k.id), k.role, k.name, k.prefix + "…", str(k.created_at), str(k.revoked_at or ""))
+    out.print(table)
+
+
+@keys_cli.command("revoke")
+def keys_revoke(key_id: int) -> None:
+    """Revoke a key: it stops working at once."""
+    from app.auth.service import revoke_key
+    from app.db import session_scope
+    from app.errors import AppError
+
+    try:
+        with session_scope() as db:
+            revoke_key(db, key_id)
+    except AppError as exc:
+        err.print(f"error: {exc.message}")
+        raise typer.Exit(1) from exc
+    err.print(f"key {key_id} revoked")
+
+
 @cli.command()
 def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: bool = False) -> None:
-    """Serve the API and the dashboard."""
+    """Serve the API and the dashboard. Refuses to start with writes open (open-local) on a non-loopback address."""
     import uvicorn
+
+    from app.auth.service import is_loopback
+
+    settings = get_settings()
+    if settings.write_auth == "open-local":
+        if not is_loopback(host if host != "localhost" else "127.0.0.1"):
+            err.print(f"refusing to serve on {host}: STABDB_WRITE_AUTH=open-local opens writes without a key; "
+                      "use STABDB_WRITE_AUTH=required (and `stabdb keys create`) on a non-loopback address")
+            raise typer.Exit(2)
+        err.print("[bold yellow]development mode: writes from 127.0.0.1 need no key (STABDB_WRITE_AUTH=open-local)[/]")
 
     err.print(f"StabDB on http://{host}:{port}  (database {_redacted(get_settings().database_url)})")
     uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info")

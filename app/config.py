@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
+from typing import Literal
 
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -24,6 +25,11 @@ class Settings(BaseSettings):
     error_list_cap: int = Field(default=1000, ge=1, description="Errors returned per report")
     ingest_chunk_rows: int = Field(default=65536, ge=1024)
     spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
+    write_auth: Literal["required", "open-local"] = Field(
+        default="required",
+        description="required: every write needs a writer key (production); open-local: writes from 127.0.0.1/::1 "
+                    "need no key (development; never behind a reverse proxy on the same host)")
+    read_auth: Literal["open", "required"] = Field(default="open", description="required: reads need any valid key")
 
     @property
     def max_upload_bytes(self) -> int:

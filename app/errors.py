@@ -37,6 +37,8 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
     code: {"model": ErrorEnvelope, "description": desc}
     for code, desc in [
         (400, "Bad request"),
+        (401, "No valid API key (writes need a writer key)"),
+        (403, "The key's role does not allow this"),
         (404, "Not found"),
         (409, "Conflict with stored data"),
         (413, "Upload too large"),
@@ -76,6 +78,16 @@ class Invalid(AppError):
         carry the field, the offending value and the message."""
         prefix = f"{where}: " if where else ""
         return cls(f"{prefix}{field}: {message}", [{"field": field, "value": value, "message": message}])
+
+
+class Unauthorized(AppError):
+    status = 401
+    code = "unauthorized"
+
+
+class Forbidden(AppError):
+    status = 403
+    code = "forbidden"
 
 
 class TooLarge(AppError):

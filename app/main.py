@@ -6,7 +6,7 @@ import logging
 from pathlib import Path
 
 import plotly
-from fastapi import FastAPI
+from fastapi import Depends, FastAPI
 from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
@@ -15,6 +15,8 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 
 from app import __version__, errors
 from app.analysis.router import router as analysis_router
+from app.auth.deps import read_guard
+from app.auth.router import router as keys_router
 from app.config import get_settings
 from app.configurations.router import router as configurations_router
 from app.db import get_engine
@@ -56,13 +58,16 @@ def create_app() -> FastAPI:
         description="Stability-derivative store, query API and analysis service. Derivatives are per radian; "
                     "angles in the index are degrees; SI units for geometry and mass.",
         docs_url=None, redoc_url=None,  # served below from the vendored Swagger UI (frontend/vendor): no CDN
+        dependencies=[Depends(read_guard)],
     )
+    if settings.write_auth == "open-local":
+        log.warning("STABDB_WRITE_AUTH=open-local: writes from 127.0.0.1/::1 need no key (development mode)")
     errors.install(app)
 
     app.add_middleware(BodyLimit, limit=settings.max_upload_bytes + 1024 * 1024, limit_mb=settings.max_upload_mb)
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
-              query_router, reduction_router, formats_router):
+              query_router, reduction_router, formats_router, keys_router):
         app.include_router(r)
 
     @app.get("/healthz", tags=["health"], summary="The process is up")

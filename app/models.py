@@ -1,5 +1,6 @@
 """Every table, imported in one place so Alembic and tests see the whole schema."""
 
+from app.auth.models import ApiKey
 from app.configurations.models import Configuration, MassCase
 from app.db import Base
 from app.derivatives.models import DerivativeValue, ValueHistory
@@ -8,4 +9,4 @@ from app.sources.models import Source
 
 metadata = Base.metadata
 
-__all__ = ["Configuration", "DerivativeValue", "IngestBatch", "MassCase", "Source", "ValueHistory", "metadata"]
+__all__ = ["ApiKey", "Configuration", "DerivativeValue", "IngestBatch", "MassCase", "Source", "ValueHistory", "metadata"]

@@ -22,7 +22,7 @@ from app.config import REPO_ROOT
 from app.db import make_engine, set_engine
 
 PG_URL = os.environ.get("STABDB_TEST_POSTGRES_URL")
-TABLES = ("value_history", "derivative_value", "mass_case", "ingest_batch", "source", "configuration")
+TABLES = ("value_history", "derivative_value", "mass_case", "ingest_batch", "source", "configuration", "api_key")
 BACKENDS = ["sqlite", "postgres"]
 
 
@@ -87,6 +87,19 @@ def engine(request: pytest.FixtureRequest, _engines: dict[str, Engine]) -> Itera
 
 @pytest.fixture
 def client(engine: Engine) -> TestClient:
+    """The app with an admin key in every request (writes need one; STABDB_WRITE_AUTH=required is the default)."""
+    from app.auth.service import create_key
+    from app.db import session_factory
+    from app.main import app
+
+    with session_factory()() as db:
+        _, key = create_key(db, "admin", "tests")
+    return TestClient(app, raise_server_exceptions=False, headers={"Authorization": f"Bearer {key}"})
+
+
+@pytest.fixture
+def anonymous(engine: Engine) -> TestClient:
+    """The app without a key."""
     from app.main import app
 
     return TestClient(app, raise_server_exceptions=False)

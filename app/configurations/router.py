@@ -3,6 +3,7 @@ from __future__ import annotations
 from fastapi import APIRouter, Depends, Path
 from sqlalchemy.orm import Session
 
+from app.auth.deps import writer
 from app.configurations import service
 from app.configurations.schemas import ConfigurationIn, ConfigurationOut, ConfigurationPatch, MassCaseIn
 from app.db import get_session
@@ -18,7 +19,8 @@ def list_configurations(db: Session = Depends(get_session)) -> list[Configuratio
     return [ConfigurationOut.model_validate(c) for c in service.list_configurations(db)]
 
 
-@router.post("", response_model=ConfigurationOut, status_code=201, summary="Create a configuration")
+@router.post("", response_model=ConfigurationOut, status_code=201, summary="Create a configuration",
+             dependencies=[Depends(writer)])
 def create_configuration(body: ConfigurationIn, db: Session = Depends(get_session)) -> ConfigurationOut:
     return ConfigurationOut.model_validate(service.create_configuration(db, body))
 
@@ -28,13 +30,15 @@ def get_configuration(slug: str = SlugPath, db: Session = Depends(get_session)) 
     return ConfigurationOut.model_validate(service.get_configuration(db, slug))
 
 
-@router.patch("/{slug}", response_model=ConfigurationOut, summary="Update reference data of a configuration")
+@router.patch("/{slug}", response_model=ConfigurationOut, summary="Update reference data of a configuration",
+             dependencies=[Depends(writer)])
 def update_configuration(body: ConfigurationPatch, slug: str = SlugPath,
                          db: Session = Depends(get_session)) -> ConfigurationOut:
     return ConfigurationOut.model_validate(service.update_configuration(db, slug, body))
 
 
-@router.put("/{slug}/mass-cases/{name}", response_model=ConfigurationOut, summary="Create or replace a mass case")
+@router.put("/{slug}/mass-cases/{name}", response_model=ConfigurationOut, summary="Create or replace a mass case",
+             dependencies=[Depends(writer)])
 def put_mass_case(body: MassCaseIn, slug: str = SlugPath, name: str = Path(min_length=1, max_length=64),
                   db: Session = Depends(get_session)) -> ConfigurationOut:
     return ConfigurationOut.model_validate(service.put_mass_case(db, slug, name, body))

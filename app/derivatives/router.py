@@ -6,6 +6,8 @@ from fastapi import APIRouter, Depends, Path, Query
 from fastapi.responses import JSONResponse, Response
 from sqlalchemy.orm import Session
 
+from app.auth.deps import writer
+from app.auth.service import Principal
 from app.db import get_session
 from app.derivatives import service
 from app.derivatives.lookup import Condition
@@ -55,9 +57,10 @@ def list_derivatives(
 
 @router.post("/derivatives", summary="Write values (validated like a CSV ingest; one batch, all or nothing)",
              response_model=IngestReportOut, status_code=201)
-def write_derivatives(body: DerivativeWrite) -> JSONResponse:
+def write_derivatives(body: DerivativeWrite, who: Principal = Depends(writer)) -> JSONResponse:
     rows = [v.model_dump() for v in body.values]
-    report = ingest_rows(rows, "api", IngestOptions(on_conflict=body.on_conflict, dry_run=body.dry_run))
+    report = ingest_rows(rows, "api", IngestOptions(on_conflict=body.on_conflict, dry_run=body.dry_run),
+                         created_by=who.label)
     return report_response(report)
 
 

@@ -6,6 +6,8 @@ from fastapi import APIRouter, Depends, File, Form, Path, Query, UploadFile
 from fastapi.responses import JSONResponse, Response
 from sqlalchemy.orm import Session
 
+from app.auth.deps import writer
+from app.auth.service import Principal
 from app.config import get_settings
 from app.db import get_session
 from app.errors import ERROR_RESPONSES, TooLarge, envelope
@@ -35,10 +37,11 @@ def import_file(
     dry_run: bool = Form(default=False, description="parse, validate and report; write nothing"),
     kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
     length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
+    who: Principal = Depends(writer),
 ) -> JSONResponse:
     opts = service.ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict,
                                  dry_run=dry_run, kind=kind, length_unit=length_unit)
-    result = service.IMPORTERS[fmt](_read(file), file.filename or f"upload.{fmt}", opts, "api")
+    result = service.IMPORTERS[fmt](_read(file), file.filename or f"upload.{fmt}", opts, who.label)
     body = ImportReportOut.model_validate(result.as_dict()).model_dump(mode="json")
     if result.report.status == "rejected":
         return envelope(422, "rejected", result.report.message or "rejected", body["errors"], report=body)

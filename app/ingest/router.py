@@ -8,6 +8,8 @@ from fastapi.responses import JSONResponse
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from app.auth.deps import writer
+from app.auth.service import Principal
 from app.config import get_settings
 from app.db import get_session
 from app.errors import ERROR_RESPONSES, NotFound, TooLarge, envelope
@@ -39,6 +41,7 @@ def ingest(
     angle_units: Literal["deg", "rad"] = Form(default="deg", description="units of alpha_deg and beta_deg"),
     axes: Literal["body", "stability"] = Form(default="body", description="axis system of rows without one"),
     dry_run: bool = Form(default=False, description="validate and report, write nothing"),
+    who: Principal = Depends(writer),
 ) -> JSONResponse:
     limit = get_settings().max_upload_bytes
     with tempfile.TemporaryFile(dir=get_settings().spool_dir) as spool:
@@ -51,7 +54,7 @@ def ingest(
         spool.seek(0)
         opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
                              angle_units=angle_units, axes=axes, dry_run=dry_run)
-        report = service.ingest_file(spool, file.filename or "upload.csv", opts)
+        report = service.ingest_file(spool, file.filename or "upload.csv", opts, created_by=who.label)
     return report_response(report)
 
 
@@ -68,6 +71,7 @@ def get_batch(batch: int = Path(ge=1), db: Session = Depends(get_session)) -> Ba
     return BatchOut.model_validate(row)
 
 
-@router.delete("/{batch}", response_model=RollbackOut, summary="Roll a batch back, restoring what it replaced")
+@router.delete("/{batch}", response_model=RollbackOut, summary="Roll a batch back, restoring what it replaced",
+               dependencies=[Depends(writer)])
 def rollback(batch: int = Path(ge=1)) -> RollbackOut:
     return RollbackOut(**service.rollback_batch(batch))

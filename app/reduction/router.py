@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Literal
 
-from fastapi import APIRouter, Depends, File, Form, Response, UploadFile
+from fastapi import APIRouter, Depends, File, Form, Request, Response, UploadFile
 from sqlalchemy.orm import Session
 
+from app.auth.service import authorise
 from app.config import get_settings
 from app.db import get_session
 from app.errors import ERROR_RESPONSES, TooLarge
@@ -19,6 +20,7 @@ router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=ERR
 
 @router.post("/oscillation", response_model=ReductionOut, summary="Reduce forced-oscillation runs (CSV or a zip of CSVs)")
 def oscillation(
+    request: Request,
     file: UploadFile = File(description="CSV: time [s], theta|psi|phi, then any of Cl Cm Cn CL CD CY CX CZ; or a zip of runs"),
     configuration: str = Form(description="configuration slug (reference lengths)"),
     primary_axis: Literal["pitch", "yaw", "roll"] = Form(description="axis of the forced oscillation (body axes)"),
@@ -38,6 +40,11 @@ def oscillation(
     db: Session = Depends(get_session),
 ) -> Response:
     """Fits C0 + a·sin ωt + b·cos ωt over whole cycles (seed 001 eqs 5-7) and names each result by seed 000 Tables 1-2."""
+    who = None
+    if store:  # reducing is a computation; storing the result is a write
+        s = get_settings()
+        who = authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
+                        "writer", s.write_auth, s.read_auth)
     data = file.file.read(get_settings().max_upload_bytes + 1)
     if len(data) > get_settings().max_upload_bytes:
         raise TooLarge("upload larger than STABDB_MAX_UPLOAD_MB")
@@ -45,4 +52,5 @@ def oscillation(
                            mach=mach, velocity=velocity, reduced_frequency=reduced_frequency, amplitude_deg=amplitude_deg,
                            frequency_hz=frequency_hz, angle_units=angle_units, transient_s=transient_s, trim=trim,
                            reynolds=reynolds, source=source)
-    return json_response(service.reduce_upload(db, data, file.filename or "upload.csv", meta, store))
+    return json_response(service.reduce_upload(db, data, file.filename or "upload.csv", meta, store,
+                                               who.label if who else ""))

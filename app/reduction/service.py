@@ -121,7 +121,8 @@ def _runs(data: bytes, file_name: str, meta: RunMeta) -> Iterator[tuple[str, Run
         yield file_name, m, cols
 
 
-def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store: bool) -> ReductionOut:
+def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store: bool,
+                  created_by: str = "") -> ReductionOut:
     config = get_configuration(db, meta.configuration)
     runs: list[RunOut] = []
     rows: list[dict[str, object]] = []
@@ -159,7 +160,8 @@ def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store
     if store:
         if not meta.source and any(r["source"] is None for r in rows):
             raise Invalid.at("source", None, "store=true needs the source the derivatives belong to", file_name)
-        report = ingest_rows(rows, f"reduction:{file_name}", IngestOptions(on_conflict="reject"), kind="reduction")
+        report = ingest_rows(rows, f"reduction:{file_name}", IngestOptions(on_conflict="reject"), kind="reduction",
+                             created_by=created_by)
         if not report.ok:
             raise Invalid(f"storing the reduced derivatives was refused: {report.message}", report.errors[:50])
         stored = report.as_dict()

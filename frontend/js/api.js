@@ -11,13 +11,23 @@ function explain(status, body) {
   return [err.message, ...details].filter(Boolean).join(" — ");
 }
 
+// The API key (when the server needs one for writes, or for reads): kept for this browser tab only.
+export function authHeaders() {
+  const key = sessionStorage.getItem("stabdb-key");
+  return key ? { authorization: `Bearer ${key}` } : {};
+}
+
+export function setKey(key) {
+  if (key) sessionStorage.setItem("stabdb-key", key); else sessionStorage.removeItem("stabdb-key");
+}
+
 export async function api(path, { params = {}, body, method, form } = {}) {
   const url = new URL(path, location.origin);
   for (const [k, v] of Object.entries(params)) {
     if (v === "" || v == null) continue;
     (Array.isArray(v) ? v : [v]).forEach((x) => url.searchParams.append(k, x));
   }
-  const init = { method: method || (body || form ? "POST" : "GET"), headers: {} };
+  const init = { method: method || (body || form ? "POST" : "GET"), headers: authHeaders() };
   if (body !== undefined) { init.body = JSON.stringify(body); init.headers["content-type"] = "application/json"; }
   if (form) init.body = form;
   let r;

@@ -1,5 +1,5 @@
 // Ingest view: dry run with the rejected cells in a table, then commit; batches with rollback.
-import { api, showError } from "./api.js";
+import { api, authHeaders, showError } from "./api.js";
 
 const $ = (id) => document.getElementById(id);
 let ready = false;
@@ -19,7 +19,8 @@ async function send(dryRun) {
     if (v) form.append(key, v);
   }
   const fmt = $("i-format").value;
-  const r = await fetch(fmt === "csv" ? "/api/v1/ingest" : `/api/v1/import/${fmt}`, { method: "POST", body: form });
+  const r = await fetch(fmt === "csv" ? "/api/v1/ingest" : `/api/v1/import/${fmt}`, { method: "POST", body: form,
+    headers: authHeaders() });
   const body = await r.json();
   const report = body.error ? body.error.report : body;
   const errors = body.error ? body.error.details : [];

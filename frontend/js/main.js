@@ -3,7 +3,7 @@ import { showCurves } from "./curves.js";
 import { showIngest } from "./ingest.js";
 import { showModes } from "./modes.js";
 import { showReduce } from "./reduce.js";
-import { showError } from "./api.js";
+import { setKey, showError } from "./api.js";
 
 const VIEWS = { curves: showCurves, modes: showModes, ingest: showIngest, reduce: showReduce };
 
@@ -24,5 +24,8 @@ async function show(view) {
   document.body.dataset.view = name;
 }
 
+const keyInput = document.getElementById("api-key");
+keyInput.value = sessionStorage.getItem("stabdb-key") || "";
+keyInput.addEventListener("change", () => setKey(keyInput.value.trim()));
 document.querySelectorAll("nav button").forEach((b) => b.addEventListener("click", () => show(b.dataset.view)));
 show(new URLSearchParams(location.search).get("view") || "curves");

@@ -200,7 +200,7 @@ async function response() {
 async function report() {
   showError("");
   try {
-    const r = await fetch("/api/v1/analysis/report", { method: "POST", headers: { "content-type": "application/json" },
+    const r = await fetch("/api/v1/analysis/report", { method: "POST", headers: { "content-type": "application/json", ...authHeaders() },
       body: JSON.stringify(body({ derivative: $("m-derivative").value, range: [Number($("m-lo").value), Number($("m-hi").value)], steps: 201 })) });
     if (!r.ok) throw new Error((await r.json()).error.message);
     const url = URL.createObjectURL(await r.blob());

@@ -46,7 +46,7 @@ def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactor
         url = create_pg_database("stabdb_ui")
     else:
         url = f"sqlite:///{tmp_path_factory.mktemp('ui') / 'ui.sqlite3'}"
-    env = {**os.environ, "STABDB_DATABASE_URL": url}
+    env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "open-local"}  # as `make run`
     for args in (["db", "upgrade"], ["seed"]):
         subprocess.run([sys.executable, "-m", "app.cli_entry", *args], env=env, check=True, capture_output=True, cwd=REPO_ROOT)
     port = _free_port()

@@ -172,7 +172,12 @@ def test_upload_over_the_limit_is_413(engine: Engine, monkeypatch: pytest.Monkey
     monkeypatch.setenv("STABDB_MAX_UPLOAD_MB", "0.5")
     get_settings.cache_clear()
     try:
-        small = TestClient(create_app(), raise_server_exceptions=False)
+        from app.auth.service import create_key
+        from app.db import session_factory
+
+        with session_factory()() as db:
+            _, key = create_key(db, "writer")
+        small = TestClient(create_app(), raise_server_exceptions=False, headers={"Authorization": f"Bearer {key}"})
         big = HEAD.encode() + b"x" * (2 * 1024 * 1024)
         assert_envelope(small.post("/api/v1/ingest", files={"file": ("big.csv", big)}), 413)
         # within the middleware's 1 MiB multipart allowance: the router's own byte count stops it

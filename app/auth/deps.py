@@ -1,0 +1,44 @@
+"""FastAPI dependencies: ``Depends(writer)`` on a route makes it need a writer key (or open-local mode)."""
+
+from __future__ import annotations
+
+from fastapi import Depends, Request
+from sqlalchemy.orm import Session
+
+from app.auth.service import Principal, authorise
+from app.config import get_settings
+from app.db import get_session
+
+
+def _need(role: str):  # type: ignore[no-untyped-def]
+    def dep(request: Request, db: Session = Depends(get_session)) -> Principal:
+        s = get_settings()
+        return authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
+                         role, s.write_auth, s.read_auth)
+    dep.__name__ = f"require_{role}"
+    return dep
+
+
+reader = _need("reader")
+writer = _need("writer")
+admin = _need("admin")
+
+
+async def read_guard(request: Request) -> None:
+    """App-wide: with STABDB_READ_AUTH=required every /api/ request needs a valid key (any role).
+
+    Async and a no-op in the default open mode, so reads pay nothing for it; the key lookup runs in the
+    thread pool only when reads are keyed."""
+    s = get_settings()
+    if s.read_auth == "open" or not request.url.path.startswith("/api/"):
+        return
+    from starlette.concurrency import run_in_threadpool
+
+    from app.db import session_factory
+
+    def check() -> None:
+        with session_factory()() as db:
+            authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
+                      "reader", s.write_auth, s.read_auth)
+
+    await run_in_threadpool(check)

@@ -1,0 +1,99 @@
+"""Key management and request authorisation.
+
+Keys are ``sdb_`` + 32 random bytes (URL-safe base64): with that much entropy a plain SHA-256 is the right
+hash (no salt or slow KDF is needed; those protect guessable passwords). Comparison is by hash lookup.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import ipaddress
+import secrets
+from dataclasses import dataclass
+
+from sqlalchemy import select, update
+from sqlalchemy.orm import Session
+
+from app.auth.models import ROLES, ApiKey
+from app.errors import Forbidden, Invalid, NotFound, Unauthorized
+from app.timeutil import utcnow
+
+RANK = {r: i for i, r in enumerate(ROLES)}
+
+
+@dataclass(frozen=True)
+class Principal:
+    """Who is asking: a key (id, name, role) or the open-local development mode."""
+
+    role: str
+    key_id: int | None
+    label: str  # what a batch records as created_by
+
+
+def _hash(key: str) -> str:
+    return hashlib.sha256(key.encode()).hexdigest()
+
+
+def create_key(db: Session, role: str, name: str = "") -> tuple[ApiKey, str]:
+    if role not in ROLES:
+        raise Invalid.at("role", role, f"one of {', '.join(ROLES)}")
+    key = "sdb_" + secrets.token_urlsafe(32)
+    row = ApiKey(name=name[:100], role=role, prefix=key[:12], key_hash=_hash(key))
+    db.add(row)
+    db.commit()
+    return row, key
+
+
+def list_keys(db: Session) -> list[ApiKey]:
+    return list(db.scalars(select(ApiKey).order_by(ApiKey.id)))
+
+
+def revoke_key(db: Session, key_id: int) -> ApiKey:
+    row = db.get(ApiKey, key_id)
+    if row is None:
+        raise NotFound(f"no API key {key_id}", [{"field": "key", "value": key_id, "message": "unknown"}])
+    if row.revoked_at is None:
+        db.execute(update(ApiKey).where(ApiKey.id == key_id).values(revoked_at=utcnow()))
+        db.commit()
+        db.refresh(row)
+    return row
+
+
+def principal_for(db: Session, authorization: str | None) -> Principal | None:
+    """The key named by an ``Authorization: Bearer …`` header; None without a header; 401 for a bad key."""
+    if not authorization:
+        return None
+    scheme, _, token = authorization.partition(" ")
+    if scheme.lower() != "bearer" or not token.strip():
+        raise Unauthorized("the Authorization header must be 'Bearer <key>'",
+                           [{"field": "Authorization", "value": scheme, "message": "Bearer scheme expected"}])
+    row = db.scalar(select(ApiKey).where(ApiKey.key_hash == _hash(token.strip())))
+    if row is None or row.revoked_at is not None:
+        raise Unauthorized("unknown or revoked API key",
+                           [{"field": "Authorization", "value": token.strip()[:12] + "…", "message": "not a valid key"}])
+    return Principal(row.role, row.id, f"key {row.id} ({row.name or row.prefix})")
+
+
+def is_loopback(host: str | None) -> bool:
+    try:
+        return host is not None and ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def authorise(db: Session, authorization: str | None, client_host: str | None, need: str, write_auth: str,
+              read_auth: str) -> Principal:
+    """The principal for a request that needs role ``need`` (reader | writer | admin), or 401/403."""
+    p = principal_for(db, authorization)
+    if p is not None:
+        if RANK[p.role] < RANK[need]:
+            raise Forbidden(f"this needs a {need} key; key {p.key_id} is a {p.role} key",
+                            [{"field": "Authorization", "value": p.role, "message": f"{need} role needed"}])
+        return p
+    if need == "reader" and read_auth == "open":
+        return Principal("reader", None, "anonymous")
+    if write_auth == "open-local" and is_loopback(client_host):
+        return Principal("admin", None, f"open-local {client_host}")
+    raise Unauthorized(f"this needs a {need} key: send 'Authorization: Bearer <key>' "
+                       "(create one with `stabdb keys create --role writer`)",
+                       [{"field": "Authorization", "value": None, "message": f"{need} key required"}])
