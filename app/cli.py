@@ -53,6 +53,22 @@ def _redacted(url: str) -> str:
     return make_url(url).render_as_string(hide_password=True)
 
 
+@cli.command()
+def restore(file: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]) -> None:
+    """Load a `stabdb export --all` dump into an empty, migrated store (one transaction; refused otherwise)."""
+    from app.backup import restore as do_restore
+    from app.db import get_engine
+    from app.errors import AppError
+
+    try:
+        with file.open(encoding="utf-8") as fh:
+            counts = do_restore(get_engine(), fh)
+    except AppError as exc:
+        err.print(f"refused: {exc.message}")
+        raise typer.Exit(1) from exc
+    err.print("restored " + ", ".join(f"{n} {t}" for t, n in counts.items()))
+
+
 keys_cli = typer.Typer(help="API keys (access control)", no_args_is_help=True)
 cli.add_typer(keys_cli, name="keys")
 
@@ -252,18 +268,29 @@ def import_avl(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = No
 
 @cli.command("export")
 def export(
-    fmt: Annotated[str, typer.Argument(help="daveml | jsbsim")],
-    configuration: Annotated[str, typer.Option(help="configuration slug")],
-    source: Annotated[str, typer.Option(help="source slug")],
+    fmt: Annotated[str | None, typer.Argument(help="daveml | jsbsim (or --all for the whole store)")] = None,
+    configuration: Annotated[str | None, typer.Option(help="configuration slug")] = None,
+    source: Annotated[str | None, typer.Option(help="source slug")] = None,
     output: Annotated[Path | None, typer.Option("--output", "-o", help="file to write (default: stdout)")] = None,
+    everything: Annotated[bool, typer.Option("--all", help="dump the whole store losslessly (JSON Lines)")] = False,
 ) -> None:
-    """Export a configuration's values from one source as DAVE-ML 2.0 or a JSBSim <aerodynamics> fragment."""
-    from app.db import session_scope
+    """Export one configuration/source as DAVE-ML 2.0 or JSBSim, or (--all) dump the whole store for `stabdb restore`."""
+    from app.db import get_engine, session_scope
     from app.errors import AppError
     from app.formats import service
 
-    if fmt not in ("daveml", "jsbsim"):
-        err.print(f"usage: format must be daveml or jsbsim, not {fmt!r}")
+    if everything:
+        from app.backup import dump
+
+        if output is None:
+            counts = dump(get_engine(), sys.stdout)
+        else:
+            with output.open("w", encoding="utf-8") as fh:
+                counts = dump(get_engine(), fh)
+        err.print("dumped " + ", ".join(f"{n} {t}" for t, n in counts.items()))
+        return
+    if fmt not in ("daveml", "jsbsim") or not configuration or not source:
+        err.print("usage: stabdb export daveml|jsbsim --configuration SLUG --source SLUG [-o FILE], or stabdb export --all")
         raise typer.Exit(2)
     try:
         with session_scope() as db:
