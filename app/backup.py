@@ -120,7 +120,7 @@ def restore(engine: Engine, fh: IO[str]) -> dict[str, int]:
             table = tables[name]
             row = dict(rec["r"])
             for col in table.columns:
-                if isinstance(col.type, DateTime) and row.get(col.name) is not None:
+                if isinstance(getattr(col.type, "impl", col.type), DateTime) and row.get(col.name) is not None:
                     row[col.name] = datetime.fromisoformat(row[col.name])
             pending[name].append(row)
             counts[name] += 1

@@ -10,6 +10,7 @@ from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
+from sqlalchemy.exc import DataError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 log = logging.getLogger("stabdb.errors")
@@ -130,6 +131,21 @@ _STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404:
                  422: "invalid", 429: "too_many_requests"}
 
 
+def _allowed(req: Request) -> list[str]:
+    """The methods the OpenAPI document declares for the request's path (what a 405's Allow must list)."""
+    import re
+
+    path = req.url.path
+    methods: set[str] = set()
+    for template, ops in req.app.openapi().get("paths", {}).items():
+        pattern = "^" + re.sub(r"\\\{[^/]+?\\\}", "[^/]+", re.escape(template)) + "$"
+        if re.match(pattern, path):
+            methods |= {m.upper() for m in ops if m in ("get", "put", "post", "delete", "patch")}
+    if "GET" in methods:
+        methods.add("HEAD")
+    return sorted(methods)
+
+
 def install(app: FastAPI) -> None:
     @app.exception_handler(AppError)
     async def _app_error(_req: Request, exc: AppError) -> JSONResponse:
@@ -143,9 +159,20 @@ def install(app: FastAPI) -> None:
         return envelope(422, "invalid", msg, details)
 
     @app.exception_handler(StarletteHTTPException)
-    async def _http(_req: Request, exc: StarletteHTTPException) -> JSONResponse:
+    async def _http(req: Request, exc: StarletteHTTPException) -> JSONResponse:
         code = _STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
-        return envelope(exc.status_code, code, str(exc.detail), headers=getattr(exc, "headers", None))
+        headers = dict(getattr(exc, "headers", None) or {})
+        if exc.status_code == 405:  # Allow lists every method of the path, not only the first matching route's
+            headers["Allow"] = ", ".join(_allowed(req))
+        return envelope(exc.status_code, code, str(exc.detail), headers=headers or None)
+
+    @app.exception_handler(DataError)
+    async def _data(req: Request, exc: DataError) -> JSONResponse:
+        # the database refused a value the schema let through (a NUL character in text, an out-of-range number)
+        reason = str(getattr(exc, "orig", exc)).splitlines()[0][:200]
+        log.info("database refused a value on %s %s: %s", req.method, req.url.path, reason)
+        return envelope(422, "invalid", f"a value could not be stored or compared: {reason}",
+                        [{"field": None, "value": None, "message": reason}])
 
     @app.exception_handler(Exception)
     async def _unhandled(req: Request, exc: Exception) -> JSONResponse:

@@ -6,7 +6,7 @@ import logging
 from pathlib import Path
 
 import plotly
-from fastapi import Depends, FastAPI
+from fastapi import Depends, FastAPI, Request
 from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
@@ -48,6 +48,21 @@ class BodyLimit:
                     await response(scope, receive, send)
                     return
         await self.app(scope, receive, send)
+
+
+class Frontend(StaticFiles):
+    """The dashboard's files at "/". A path under /api/ that no route took is the API's 404 (or 405 when the
+    path exists with other methods), in the error envelope, never a static-file lookup."""
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] == "http" and str(scope.get("path", "")).startswith("/api/"):
+            from starlette.exceptions import HTTPException
+
+            from app.errors import _allowed
+
+            allowed = _allowed(Request(scope))
+            raise HTTPException(405 if allowed else 404, "Method Not Allowed" if allowed else "Not Found")
+        await super().__call__(scope, receive, send)
 
 
 def create_app() -> FastAPI:
@@ -95,7 +110,7 @@ def create_app() -> FastAPI:
         return FileResponse(PLOTLY_JS, media_type="application/javascript")
 
     if settings.frontend_dir.is_dir():
-        app.mount("/", StaticFiles(directory=settings.frontend_dir, html=True), name="frontend")
+        app.mount("/", Frontend(directory=settings.frontend_dir, html=True), name="frontend")
     return app
 
 

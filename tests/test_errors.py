@@ -8,22 +8,32 @@ from app.main import app
 from tests.conftest import assert_envelope
 
 
-def test_every_route_answers_errors_in_the_envelope(client: TestClient) -> None:
-    """Walk every API route with a request it must refuse (bad path value or bad body)."""
-    for route in app.routes:
-        path = getattr(route, "path", "")
+def test_every_route_answers_errors_in_the_envelope(client: TestClient, anonymous: TestClient) -> None:
+    """Walk every operation of the OpenAPI document with a request it must refuse (bad path value or bad body),
+    with a key and without one."""
+    import re
+
+    walked = 0
+    for path, ops in app.openapi()["paths"].items():
         if not path.startswith("/api/"):
             continue
-        for method in sorted(getattr(route, "methods", set()) - {"HEAD", "OPTIONS"}):
-            url = path.replace("{slug}", "no-such-slug").replace("{batch}", "999999").replace(
-                "{name}", "NoSuchName")
-            if method in ("POST", "PUT", "PATCH"):
-                resp = client.request(method, url, content=b"{not json", headers={"content-type": "application/json"})
-            else:
-                resp = client.request(method, url, params={"mach": "not-a-number"} if "{" not in path else None)
-            if resp.status_code < 400:
-                continue  # e.g. a list route ignores nothing it was given: fine
-            assert_envelope(resp, resp.status_code)
+        for method in ops:
+            url = re.sub(r"\{[^}]+\}", "999999", path.replace("{slug}", "no-such-slug").replace("{name}", "NoSuchName"))
+            for c in (client, anonymous):
+                if method in ("post", "put", "patch"):
+                    resp = c.request(method, url, content=b"{not json", headers={"content-type": "application/json"})
+                else:
+                    resp = c.request(method, url, params={"mach": "not-a-number"} if "{" not in path else None)
+                if resp.status_code < 400:
+                    continue  # e.g. a list route ignores nothing it was given: fine
+                assert_envelope(resp, resp.status_code)
+                walked += 1
+        # a method the path does not have: 405 in the envelope, Allow listing the declared ones
+        resp = client.request("TRACE", re.sub(r"\{[^}]+\}", "x", path))
+        err = assert_envelope(resp, 405)
+        assert err["code"] == "method_not_allowed"
+        assert set(resp.headers["allow"].split(", ")) >= {m.upper() for m in ops}
+    assert walked > 40
 
 
 def test_unknown_route_and_wrong_method(client: TestClient) -> None:
@@ -57,3 +67,14 @@ def test_api_docs_are_served_without_a_cdn(client: TestClient) -> None:
     assert "cdn.jsdelivr" not in r.text and "unpkg" not in r.text
     assert client.get("/vendor/swagger-ui/swagger-ui-bundle.js").status_code == 200
     assert client.get("/vendor/swagger-ui/swagger-ui.css").status_code == 200
+
+
+def test_nul_characters_are_a_422_not_a_database_error(client: TestClient) -> None:
+    """Found by the schemathesis run: PostgreSQL text cannot hold NUL; the answer must be a 4xx, never a 500."""
+    resp = client.get("/api/v1/index", params={"configuration": "\x00"})
+    assert resp.status_code in (404, 422)
+    assert_envelope(resp, resp.status_code)
+    resp = client.post("/api/v1/sources", json={"slug": "nul-src", "kind": "cfd", "name": "a\x00b"})
+    assert resp.status_code in (201, 422)  # SQLite stores NUL; PostgreSQL refuses it with a 422
+    if resp.status_code == 422:
+        assert_envelope(resp, 422)

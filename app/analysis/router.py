@@ -60,7 +60,7 @@ def response(body: ResponseRequest) -> Response:
 
 
 @router.post("/report", summary="The modes (and a root locus) as a standalone HTML report, plotly.js inlined",
-             response_class=HTMLResponse)
+             response_class=Response, responses={200: {"content": {"text/html": {}}, "description": "the report"}})
 def report(body: RootLocusRequest) -> HTMLResponse:
     """Same body as root-locus; without 'derivative' only the modes are drawn. Works offline once saved."""
     disposition = 'attachment; filename="stabdb-modes-report.html"'

@@ -6,33 +6,33 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.schemas_common import Slug
+from app.schemas_common import Num, Slug
 
 
 class MassIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    mass: float = Field(gt=0, description="mass [kg] or [slug]")
-    Ix: float = Field(gt=0, description="body-axis roll inertia [kg m²] or [slug ft²]")
-    Iy: float = Field(gt=0, description="body-axis pitch inertia")
-    Iz: float = Field(gt=0, description="body-axis yaw inertia")
-    Ixz: float = Field(default=0.0, description="body-axis product of inertia ∫xz dm")
+    mass: Num = Field(gt=0, description="mass [kg] or [slug]")
+    Ix: Num = Field(gt=0, description="body-axis roll inertia [kg m²] or [slug ft²]")
+    Iy: Num = Field(gt=0, description="body-axis pitch inertia")
+    Iz: Num = Field(gt=0, description="body-axis yaw inertia")
+    Ixz: Num = Field(default=0.0, description="body-axis product of inertia ∫xz dm")
 
 
 class ReferenceIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    S: float = Field(gt=0, description="reference area [m²] or [ft²]")
-    b: float = Field(gt=0, description="lateral reference length (span, or missile diameter d) [m] or [ft]")
-    c: float = Field(gt=0, description="longitudinal reference length (c̄, or d) [m] or [ft]")
+    S: Num = Field(gt=0, description="reference area [m²] or [ft²]")
+    b: Num = Field(gt=0, description="lateral reference length (span, or missile diameter d) [m] or [ft]")
+    c: Num = Field(gt=0, description="longitudinal reference length (c̄, or d) [m] or [ft]")
 
 
 class ConditionIn(BaseModel):
     """Either V and ρ, or Mach and altitude (ISA); Mach with V and ρ is only needed for *_mach derivatives."""
 
     model_config = ConfigDict(extra="forbid")
-    V: float | None = Field(default=None, gt=0, description="true airspeed [m/s] or [ft/s]")
-    rho: float | None = Field(default=None, gt=0, description="air density [kg/m³] or [slug/ft³]")
-    mach: float | None = Field(default=None, gt=0, lt=30, description="Mach number")
-    altitude: float | None = Field(default=None, ge=-5000, le=80000, description="geopotential altitude [m] or [ft] (ISA)")
+    V: Num | None = Field(default=None, gt=0, description="true airspeed [m/s] or [ft/s]")
+    rho: Num | None = Field(default=None, gt=0, description="air density [kg/m³] or [slug/ft³]")
+    mach: Num | None = Field(default=None, gt=0, lt=30, description="Mach number")
+    altitude: Num | None = Field(default=None, ge=-5000, le=80000, description="geopotential altitude [m] or [ft] (ISA)")
 
     @model_validator(mode="after")
     def _complete(self) -> ConditionIn:
@@ -45,10 +45,10 @@ class ConditionIn(BaseModel):
 
 class MotionIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    alpha_deg: float | None = Field(default=None, gt=-90, lt=90,
+    alpha_deg: Num | None = Field(default=None, gt=-90, lt=90,
                                     description="reference α [deg]; from the store it may be omitted and solved from C_L(α)")
-    gamma_deg: float = Field(default=0.0, ge=-90, le=90, description="climb angle [deg] (wings-level flight only)")
-    load_factor: float = Field(default=1.0, ge=1.0, le=100.0, description="n of a steady level coordinated turn [g]")
+    gamma_deg: Num = Field(default=0.0, ge=-90, le=90, description="climb angle [deg] (wings-level flight only)")
+    load_factor: Num = Field(default=1.0, ge=1.0, le=100.0, description="n of a steady level coordinated turn [g]")
 
 
 class CriteriaIn(BaseModel):
@@ -65,10 +65,10 @@ class InlineModel(BaseModel):
     condition: ConditionIn
     motion: MotionIn
     axes: Literal["body", "stability"] = Field(default="stability", description="axes of Cl/Cn and p/r derivatives")
-    coefficients: dict[str, float] = Field(default_factory=dict, description="reference CL, CD (and CY, Cl, Cm, Cn)")
-    derivatives: dict[str, float] | None = Field(default=None, description="non-dimensional, canonical names, per rad")
-    uncertainties: dict[str, float] = Field(default_factory=dict, description="1-σ per derivative (same units as the values)")
-    dimensional: dict[str, float | bool] | None = Field(
+    coefficients: dict[str, Num] = Field(default_factory=dict, description="reference CL, CD (and CY, Cl, Cm, Cn)")
+    derivatives: dict[str, Num] | None = Field(default=None, description="non-dimensional, canonical names, per rad")
+    uncertainties: dict[str, Num] = Field(default_factory=dict, description="1-σ per derivative (same units as the values)")
+    dimensional: dict[str, Num | bool] | None = Field(
         default=None, description="Heffley & Jewell dimensional derivatives (stability axes) in the declared units, "
                                   "plus 'primed': true when L and N have Ixz folded in")
 
@@ -91,8 +91,8 @@ class StoredModel(BaseModel):
     motion: MotionIn
     sources: list[Slug] | None = Field(
         default=None, description="source precedence (default: measured > cfd > estimated > illustrative)")
-    beta_deg: float = Field(default=0.0, ge=-90, le=90, description="sideslip of the stored data to use [deg]")
-    offset: tuple[float, float, float] | None = Field(
+    beta_deg: Num = Field(default=0.0, ge=-90, le=90, description="sideslip of the stored data to use [deg]")
+    offset: tuple[Num, Num, Num] | None = Field(
         default=None, description="formation offset (x, y, z); null = single vehicle")
     combined: Literal["pure_rate", "split"] = Field(
         default="pure_rate", description="combined forms (SPEC §1): take a combination as its pure rate term, or split it "
@@ -229,11 +229,11 @@ class _ModelRequest(BaseModel):
 class RootLocusRequest(_ModelRequest):
     derivative: str | None = Field(default=None, description="the derivative to sweep (canonical or dimensional name)")
     derivatives: list[str] | None = Field(default=None, description="several derivatives: one locus each")
-    range: tuple[float, float] | None = Field(
+    range: tuple[Num, Num] | None = Field(
         default=None, description="[lo, hi] per rad; default ±1000 for moment rate derivatives, ±500 for force and "
                                   "cross-coupling (seed 003)")
     steps: int = Field(default=201, ge=2, le=10_000, description="number of values in the sweep")
-    zeta_target: float | None = Field(default=None, ge=-1, le=1, description="also find where a mode's ζ crosses this value")
+    zeta_target: Num | None = Field(default=None, ge=-1, le=1, description="also find where a mode's ζ crosses this value")
 
 
 class LocusPointOut(BaseModel):
@@ -328,14 +328,14 @@ class CorrelationIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     a: str
     b: str
-    rho: float = Field(ge=-1, le=1)
+    rho: Num = Field(ge=-1, le=1)
 
 
 class UncertaintyRequest(_ModelRequest):
     samples: int = Field(default=2000, ge=1, le=50_000,
                          description="Monte-Carlo samples, solved as one batched eigenproblem")
     seed: int = Field(default=0, description="random seed (results are reproducible)")
-    uncertainties: dict[str, float] | None = Field(default=None,
+    uncertainties: dict[str, Num] | None = Field(default=None,
                                                    description="1-σ per derivative; overrides stored/inline values")
     correlations: list[CorrelationIn] = Field(default_factory=list)
     cloud_points: int = Field(default=500, ge=0, le=50_000, description="samples per mode returned for plotting")
@@ -363,17 +363,17 @@ class InputIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     control: Literal["de", "da", "dr"] = Field(default="de", description="elevator/pitch, aileron/roll, rudder/yaw control")
     shape: Literal["doublet", "step", "pulse"] = "doublet"
-    amplitude_deg: float = Field(default=1.0, description="[deg]")
-    width: float = Field(default=0.5, gt=0, description="pulse or half-doublet length [s]")
-    start: float = Field(default=0.0, ge=0, description="[s]")
+    amplitude_deg: Num = Field(default=1.0, description="[deg]")
+    width: Num = Field(default=0.5, gt=0, description="pulse or half-doublet length [s]")
+    start: Num = Field(default=0.0, ge=0, description="[s]")
 
 
 class ResponseRequest(_ModelRequest):
     input: InputIn | None = Field(default=None, description="a control input (the model needs that control's derivatives)")
-    initial: dict[str, float] | None = Field(default=None, description="initial perturbation per state (SI: m/s, rad/s, rad)")
-    duration: float = Field(default=10.0, gt=0, le=3600, description="[s]")
-    dt: float = Field(default=0.01, gt=0, description="output and hold step [s]")
-    overrides: dict[str, float] = Field(default_factory=dict, description="derivative values to use instead of nominal")
+    initial: dict[str, Num] | None = Field(default=None, description="initial perturbation per state (SI: m/s, rad/s, rad)")
+    duration: Num = Field(default=10.0, gt=0, le=3600, description="[s]")
+    dt: Num = Field(default=0.01, gt=0, description="output and hold step [s]")
+    overrides: dict[str, Num] = Field(default_factory=dict, description="derivative values to use instead of nominal")
 
 
 class ResponseOut(BaseModel):

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from datetime import datetime
 
-from sqlalchemy import CheckConstraint, DateTime, Double, ForeignKey, String, Text, UniqueConstraint
+from sqlalchemy import CheckConstraint, Double, ForeignKey, String, Text, UniqueConstraint
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
 from app.db import Base
-from app.timeutil import utcnow
+from app.timeutil import UtcDateTime, utcnow
 
 
 class Configuration(Base):
@@ -32,8 +32,8 @@ class Configuration(Base):
     mrp_y: Mapped[float | None] = mapped_column(Double, nullable=True, comment="[m] from datum")
     mrp_z: Mapped[float | None] = mapped_column(Double, nullable=True, comment="[m] from datum")
     mrp_datum: Mapped[str] = mapped_column(String(200), default="")
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow, onupdate=utcnow)
+    created_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow, onupdate=utcnow)
 
     mass_cases: Mapped[list[MassCase]] = relationship(
         back_populates="configuration", cascade="all, delete-orphan", order_by="MassCase.id", lazy="selectin"

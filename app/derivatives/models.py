@@ -16,7 +16,6 @@ from typing import Any
 from sqlalchemy import (
     CheckConstraint,
     ColumnElement,
-    DateTime,
     Double,
     ForeignKey,
     Index,
@@ -28,7 +27,7 @@ from sqlalchemy import (
 from sqlalchemy.orm import Mapped, mapped_column
 
 from app.db import Base
-from app.timeutil import utcnow
+from app.timeutil import UtcDateTime, utcnow
 
 # No valid optional index value can equal this (validation bounds every field far inside it).
 NULL_SENTINEL_SQL = "-999999999"
@@ -65,7 +64,7 @@ class DerivativeValue(Base):
     value: Mapped[float] = mapped_column(Double, comment="per radian (derivatives) or absolute")
     uncertainty: Mapped[float | None] = mapped_column(Double, nullable=True, comment="1-sigma, same units")
     batch_id: Mapped[int] = mapped_column(ForeignKey("ingest_batch.id", ondelete="RESTRICT"), index=True)
-    updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    updated_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
 
     __table_args__ = (
         CheckConstraint("alpha_deg >= -180 AND alpha_deg <= 180", name="alpha_range"),
@@ -122,4 +121,4 @@ class ValueHistory(Base):
         ForeignKey("ingest_batch.id", ondelete="RESTRICT"), nullable=True, index=True
     )
     reason: Mapped[str] = mapped_column(String(16))
-    recorded_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    recorded_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)

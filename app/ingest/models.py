@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from datetime import datetime
 
-from sqlalchemy import CheckConstraint, DateTime, Integer, String, Text
+from sqlalchemy import CheckConstraint, Integer, String, Text
 from sqlalchemy.orm import Mapped, mapped_column
 
 from app.db import Base
-from app.timeutil import utcnow
+from app.timeutil import UtcDateTime, utcnow
 
 BATCH_STATUSES = ("committed", "rolled_back")
 
@@ -27,7 +27,7 @@ class IngestBatch(Base):
     rows_inserted: Mapped[int] = mapped_column(Integer, default=0)
     rows_replaced: Mapped[int] = mapped_column(Integer, default=0)
     rows_skipped: Mapped[int] = mapped_column(Integer, default=0)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    created_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
     created_by: Mapped[str] = mapped_column(String(200), default="")
-    rolled_back_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True), nullable=True)
+    rolled_back_at: Mapped[datetime | None] = mapped_column(UtcDateTime(), nullable=True)
     notes: Mapped[str] = mapped_column(Text, default="")

@@ -6,6 +6,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.schemas_common import Num
+
 XVar = Literal["alpha_deg", "mach", "beta_deg", "offset_x", "offset_y", "offset_z"]
 
 
@@ -68,36 +70,36 @@ class CompareOut(BaseModel):
 
 class ConvertAxesIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    alpha_deg: float = Field(ge=-90, le=90, description="reference angle of attack α0 of the rotation [deg]")
+    alpha_deg: Num = Field(ge=-90, le=90, description="reference angle of attack α0 of the rotation [deg]")
     from_axes: Literal["body", "stability"] = Field(alias="from")
     to_axes: Literal["body", "stability"] = Field(alias="to")
-    derivatives: dict[str, float] = Field(description="canonical names, per rad; coefficients Cl, Cn allowed too")
+    derivatives: dict[str, Num] = Field(description="canonical names, per rad; coefficients Cl, Cn allowed too")
 
 
 class ConvertUnitsIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     from_units: Literal["per_rad", "per_deg"] = Field(alias="from")
     to_units: Literal["per_rad", "per_deg"] = Field(alias="to")
-    derivatives: dict[str, float]
+    derivatives: dict[str, Num]
 
 
 class ConvertMrpIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    dx: float = Field(description="new MRP minus old, along x (forward) of the data's axes [m]")
-    dz: float = Field(default=0.0, description="new MRP minus old, along z (down) [m]")
-    b: float = Field(gt=0, description="lateral reference length [m]")
-    c: float = Field(gt=0, description="longitudinal reference length [m]")
+    dx: Num = Field(description="new MRP minus old, along x (forward) of the data's axes [m]")
+    dz: Num = Field(default=0.0, description="new MRP minus old, along z (down) [m]")
+    b: Num = Field(gt=0, description="lateral reference length [m]")
+    c: Num = Field(gt=0, description="longitudinal reference length [m]")
     axes: Literal["body", "stability"] = Field(default="stability")
-    alpha_deg: float = Field(default=0.0, description="α0 of body-axis data (resolves lift and drag) [deg]")
-    coefficients: dict[str, float] = Field(default_factory=dict, description="reference CL, CD (for the lift/drag terms)")
-    derivatives: dict[str, float] = Field(description="about the old MRP, per rad")
+    alpha_deg: Num = Field(default=0.0, description="α0 of body-axis data (resolves lift and drag) [deg]")
+    coefficients: dict[str, Num] = Field(default_factory=dict, description="reference CL, CD (for the lift/drag terms)")
+    derivatives: dict[str, Num] = Field(description="about the old MRP, per rad")
 
 
 class ConvertCombinedIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    alpha_deg: float = Field(description="α0 at which cos α / sin α factors are evaluated [deg]")
-    k: float | None = Field(default=None, ge=0, description="reduced frequency for k² forms")
-    derivatives: dict[str, float] = Field(description="parts and/or combined forms, per rad")
+    alpha_deg: Num = Field(description="α0 at which cos α / sin α factors are evaluated [deg]")
+    k: Num | None = Field(default=None, ge=0, description="reduced frequency for k² forms")
+    derivatives: dict[str, Num] = Field(description="parts and/or combined forms, per rad")
 
 
 class ConvertOut(BaseModel):

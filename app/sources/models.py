@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from datetime import datetime
 
-from sqlalchemy import CheckConstraint, DateTime, Double, String, Text
+from sqlalchemy import CheckConstraint, Double, String, Text
 from sqlalchemy.orm import Mapped, mapped_column
 
 from app.db import Base
-from app.timeutil import utcnow
+from app.timeutil import UtcDateTime, utcnow
 
 # SPEC §2's three kinds, extended by `illustrative` for numbers no paper gives
 # (filled in only to make a demonstration complete; never mixed with real data).
@@ -33,4 +33,4 @@ class Source(Base):
     default_k: Mapped[float | None] = mapped_column(Double, nullable=True, comment="reduced frequency")
     default_amplitude_deg: Mapped[float | None] = mapped_column(Double, nullable=True)
     default_reynolds: Mapped[float | None] = mapped_column(Double, nullable=True)
-    created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
+    created_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
