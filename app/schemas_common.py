@@ -10,7 +10,7 @@ from pydantic import BaseModel, Field
 SLUG_PATTERN = r"^[a-z0-9][a-z0-9-]{0,63}$"
 Slug = Annotated[str, Field(pattern=SLUG_PATTERN, description="lower-case, URL-safe identifier", examples=["saccon"])]
 # Request-body numbers: strict, so a JSON true/false is refused instead of read as 1/0
-Num = Annotated[float, Field(strict=True)]
+Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False, strict=True)]
 Finite = Annotated[float, Field(allow_inf_nan=False, strict=True)]
 

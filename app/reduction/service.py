@@ -12,9 +12,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from sqlalchemy.orm import Session
 
+from app.config import get_settings
 from app.configurations.service import get_configuration
 from app.dynamics.reduction import COEFFICIENT_COLUMNS, PRIMARY_COLUMN, ReductionError, reduce_oscillation
-from app.errors import Invalid
+from app.errors import Invalid, TooLarge
 from app.ingest.service import ingest_rows
 from app.ingest.validate import IngestOptions
 from app.reduction.schemas import FitOut, ReducedDerivative, ReductionOut, RunOut
@@ -109,8 +110,24 @@ def _runs(data: bytes, file_name: str, meta: RunMeta) -> Iterator[tuple[str, Run
             raise Invalid.at("file", file_name, "the zip holds no .csv runs", file_name)
         if len(names) > MAX_RUNS:
             raise Invalid.at("file", len(names), f"at most {MAX_RUNS} runs per request", file_name)
+        limit = get_settings().max_upload_bytes
+        bad = [n for n in names if n.startswith(("/", "\\")) or ".." in n.replace("\\", "/").split("/")]
+        if bad:
+            raise Invalid.at("file", bad[0], "member names may not be absolute or climb out with '..'", file_name)
+        if sum(i.file_size for i in archive.infolist() if i.filename in names) > limit:
+            raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UPLOAD_MB")
+        unpacked = 0
         for n in names:
-            m, cols = parse_run(archive.read(n).decode("utf-8-sig"), n, meta)
+            with archive.open(n) as fh:  # read at most the limit: a member's declared size can lie (zip bomb)
+                raw = fh.read(limit - unpacked + 1)
+            unpacked += len(raw)
+            if unpacked > limit:
+                raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UPLOAD_MB")
+            try:
+                text = raw.decode("utf-8-sig")
+            except UnicodeDecodeError as exc:
+                raise Invalid.at("file", n, "not UTF-8 text", file_name) from exc
+            m, cols = parse_run(text, n, meta)
             yield n, m, cols
     else:
         try:
