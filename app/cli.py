@@ -135,7 +135,23 @@ def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: b
         err.print("[bold yellow]development mode: writes from 127.0.0.1 need no key (STABDB_WRITE_AUTH=open-local)[/]")
 
     err.print(f"StabDB on http://{host}:{port}  (database {_redacted(get_settings().database_url)})")
-    uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info")
+    uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info",
+                log_config=log_config(), access_log=False)  # stabdb.access replaces uvicorn's access lines
+
+
+def log_config() -> dict[str, Any]:
+    """uvicorn's logging plus ours: one JSON line per request on stderr (logger stabdb.access), the rest plain."""
+    import copy
+
+    from uvicorn.config import LOGGING_CONFIG
+
+    cfg = copy.deepcopy(LOGGING_CONFIG)
+    cfg["formatters"]["json_line"] = {"format": "%(message)s"}
+    cfg["handlers"]["stabdb_access"] = {"class": "logging.StreamHandler", "formatter": "json_line",
+                                        "stream": "ext://sys.stderr"}
+    cfg["loggers"]["stabdb.access"] = {"handlers": ["stabdb_access"], "level": "INFO", "propagate": False}
+    cfg["loggers"]["stabdb"] = {"handlers": ["default"], "level": "INFO", "propagate": False}
+    return cfg
 
 
 @cli.command()

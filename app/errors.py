@@ -176,5 +176,6 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(Exception)
     async def _unhandled(req: Request, exc: Exception) -> JSONResponse:
-        log.exception("unhandled error on %s %s", req.method, req.url.path)
+        rid = req.scope.get("state", {}).get("request_id", "-")
+        log.exception("unhandled error on %s %s (request %s)", req.method, req.url.path, rid)
         return envelope(500, "internal", "internal error; the server log has the details")

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import json
 import logging
+import re
+import time
+import uuid
+from datetime import UTC, datetime
 from pathlib import Path
 
 import plotly
@@ -11,7 +16,8 @@ from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import text
-from starlette.types import ASGIApp, Receive, Scope, Send
+from starlette.datastructures import MutableHeaders
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import __version__, errors
 from app.analysis.router import router as analysis_router
@@ -29,6 +35,44 @@ from app.sources.router import router as sources_router
 
 PLOTLY_JS = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
 log = logging.getLogger("stabdb")
+
+
+_RID = re.compile(r"^[A-Za-z0-9._-]{1,64}$")
+access_log = logging.getLogger("stabdb.access")
+
+
+class RequestLog:
+    """One JSON line per request on the ``stabdb.access`` logger, and an ``X-Request-ID`` on every response
+    (the caller's, when it sends a sane one, else a new one). Pure ASGI, so it costs microseconds."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        given = next((v.decode("latin-1") for k, v in scope.get("headers", ()) if k == b"x-request-id"), "")
+        rid = given if _RID.match(given) else uuid.uuid4().hex
+        scope.setdefault("state", {})["request_id"] = rid
+        status = [500]
+        t0 = time.perf_counter()
+
+        async def send_with_id(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                status[0] = message["status"]
+                MutableHeaders(scope=message)["x-request-id"] = rid
+            await send(message)
+
+        try:
+            await self.app(scope, receive, send_with_id)
+        finally:
+            if access_log.isEnabledFor(logging.INFO):
+                client = scope.get("client")
+                access_log.info(json.dumps({
+                    "ts": datetime.now(UTC).isoformat(timespec="milliseconds"), "level": "info", "request_id": rid,
+                    "method": scope.get("method"), "path": scope.get("path"), "status": status[0],
+                    "ms": round((time.perf_counter() - t0) * 1e3, 2), "client": client[0] if client else None}))
 
 
 class BodyLimit:
@@ -80,6 +124,7 @@ def create_app() -> FastAPI:
     errors.install(app)
 
     app.add_middleware(BodyLimit, limit=settings.max_upload_bytes + 1024 * 1024, limit_mb=settings.max_upload_mb)
+    app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
               query_router, reduction_router, formats_router, keys_router):
