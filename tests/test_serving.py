@@ -1,0 +1,82 @@
+"""Production serving: `stabdb serve --workers 2` against PostgreSQL, keyed writes, concurrent reads."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import httpx
+import pytest
+
+from app.config import REPO_ROOT
+from tests.conftest import PG_URL, create_pg_database, drop_pg_database
+
+pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
+
+
+def _port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for p in Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                if int((p / "stat").read_text().split(") ", 1)[1].split()[1]) == pid:
+                    out.append(int(p.name))
+            except (OSError, IndexError, ValueError):
+                continue
+    return out
+
+
+def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
+    url = create_pg_database("stabdb_srv")
+    env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required"}
+    cli = [sys.executable, "-m", "app.cli_entry"]
+    try:
+        for args in (["db", "upgrade"], ["seed"]):
+            subprocess.run([*cli, *args], env=env, check=True, capture_output=True, cwd=REPO_ROOT)
+        key = subprocess.run([*cli, "keys", "create", "--role", "writer"], env=env, check=True, capture_output=True,
+                             text=True, cwd=REPO_ROOT).stdout.strip().splitlines()[-1]
+        port = _port()
+        proc = subprocess.Popen([*cli, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", "2"], env=env,
+                                cwd=REPO_ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                start_new_session=True)
+        base = f"http://127.0.0.1:{port}"
+        try:
+            for _ in range(300):
+                try:
+                    if httpx.get(f"{base}/readyz", timeout=1).status_code == 200:
+                        break
+                except httpx.TransportError:
+                    time.sleep(0.1)
+            assert httpx.get(f"{base}/readyz").json()["status"] == "ready"
+            time.sleep(0.5)
+            assert len(_children(proc.pid)) >= 2  # the supervisor and its two workers
+
+            def curve(_: int) -> int:
+                return httpx.get(f"{base}/api/v1/curves", params={"configuration": "btt-missile", "coefficient": "Cm_q",
+                                                                   "mach": 0.8}, timeout=30).status_code
+
+            with ThreadPoolExecutor(8) as pool:
+                codes = list(pool.map(curve, range(80)))
+            assert codes == [200] * 80
+            cfg = {"slug": "srv", "name": "s", "vehicle_kind": "aircraft", "s_ref": 1.0, "b_ref": 1.0, "c_ref": 1.0}
+            assert httpx.post(f"{base}/api/v1/configurations", json=cfg).status_code == 401
+            ok = httpx.post(f"{base}/api/v1/configurations", json=cfg, headers={"Authorization": f"Bearer {key}"})
+            assert ok.status_code == 201 and ok.headers["x-request-id"]
+        finally:
+            os.killpg(proc.pid, signal.SIGTERM)
+            _, stderr = proc.communicate(timeout=30)
+        assert b'"path": "/api/v1/curves"' in stderr  # one JSON log line per request
+    finally:
+        drop_pg_database(url)
