@@ -39,6 +39,7 @@ bench: venv
 	$(BIN)/python bench/modes_bench.py
 	$(BIN)/python bench/studies_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/query_bench.py
+	$(BIN)/python bench/load_test.py
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache

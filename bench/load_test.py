@@ -1,0 +1,192 @@
+"""Issue 10 load test: mixed traffic against `stabdb serve --workers 2` on PostgreSQL, with a 1M-row ingest running.
+
+Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--rows 1000000] [--users 16]``.
+Bounded: 127.0.0.1 only, at most ``--max-requests`` requests and ``--duration`` seconds of load.
+
+1. A fresh PostgreSQL database is migrated and seeded; a writer key is made; two uvicorn workers serve it.
+2. The ingest alone: a 1M-row CSV POSTed to /api/v1/ingest with nothing else running (the baseline).
+3. The load: ``--users`` concurrent clients send a mix of curve queries (60 %), interpolations (15 %), inline
+   modal analyses (20 %) and 201-step root loci (5 %) for ``--duration`` s, while a second 1M-row file (another
+   source) is ingested. Reported per kind: requests/s, p50/p99 [ms], errors (non-2xx or transport errors);
+   and the ingest's time under load over its time alone.
+
+The load generator runs on the same machine as the server and the database (2 cores here), so it takes
+CPU from them: the figures are a floor for what a separate client machine would see.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import os
+import random
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import httpx
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("STABDB_TEST_POSTGRES_URL", "postgresql+psycopg://postgres@127.0.0.1:5432/test")
+
+from bench.modes_bench import INLINE  # noqa: E402
+from tests.conftest import create_pg_database, drop_pg_database  # noqa: E402
+
+COEFS = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "CY_beta", "Cm_alphadot", "CL_q",
+         "Cn_p", "Cl_r", "CY_p", "CY_r", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "CD_alpha", "Cm_de", "CL", "CD", "Cm", "Cl",
+         "Cn", "CY", "Cl_da", "Cn_dr", "Cl_dr", "Cn_da"]
+LOCUS = {"stored": {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048.0},
+                    "motion": {"alpha_deg": 1.5}}, "derivative": "Cm_q", "steps": 201}
+
+
+def write_csv(path: Path, source: str, n: int) -> int:
+    i = 0
+    with path.open("w") as f:
+        f.write("configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n")
+        for c in COEFS:
+            for m in range(12):
+                for b in (-5.0, 0.0, 5.0):
+                    for a in range(926):
+                        if i >= n:
+                            return i
+                        f.write(f"bench-cfg,{source},{c},{0.1 + 0.07 * m:.2f},{a / 10:.1f},{b},{-0.001 * a + m}\n")
+                        i += 1
+    return i
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def ingest(base: str, key: str, csv: Path) -> tuple[float, int]:
+    t0 = time.perf_counter()
+    with csv.open("rb") as fh:
+        r = httpx.post(f"{base}/api/v1/ingest", files={"file": (csv.name, fh, "text/csv")},
+                       headers={"Authorization": f"Bearer {key}"}, timeout=1800)
+    return time.perf_counter() - t0, r.status_code
+
+
+MIXES = {"curves": (1.0, 1.0, 1.0), "modes": (0.0, 0.0, 1.0), "mixed": (0.60, 0.75, 0.95)}
+
+
+async def user(client: httpx.AsyncClient, stop: float, budget: list[int], stats: dict[str, list[float]],
+               errors: dict[str, int], rng: random.Random, mix: tuple[float, float, float]) -> None:
+    machs = [0.8, 1.1]
+    while time.perf_counter() < stop and budget[0] > 0:
+        budget[0] -= 1
+        x = rng.random()
+        x = x * mix[0] if mix[0] >= 1.0 else (mix[1] + x * (mix[2] - mix[1]) if mix[0] == 0.0 else x)
+        if x < mix[0]:
+            kind, req = "curves", client.get("/api/v1/curves", params={
+                "configuration": "btt-missile", "coefficient": rng.choice(["Cm_q", "Cn_r", "Cl_p", "Cm_alpha"]),
+                "mach": rng.choice(machs)})
+        elif x < mix[1]:
+            kind, req = "interpolate", client.get("/api/v1/values/interpolate", params={
+                "configuration": "btt-missile", "coefficient": "Cm_q", "mach": 0.9, "alpha_deg": rng.uniform(2, 9)})
+        elif x < mix[2]:
+            kind, req = "modes", client.post("/api/v1/analysis/modes", json=INLINE)
+        else:
+            kind, req = "root-locus", client.post("/api/v1/analysis/root-locus", json=LOCUS)
+        t0 = time.perf_counter()
+        try:
+            r = await req
+            ok = r.status_code == 200
+        except httpx.HTTPError:
+            ok = False
+        stats[kind].append((time.perf_counter() - t0) * 1e3)
+        if not ok:
+            errors[kind] += 1
+
+
+async def load(base: str, users: int, duration: float, max_requests: int,
+               mix: tuple[float, float, float]) -> tuple[dict[str, list[float]], dict[str, int], float]:
+    stats: dict[str, list[float]] = {k: [] for k in ("curves", "interpolate", "modes", "root-locus")}
+    errors = dict.fromkeys(stats, 0)
+    budget = [max_requests]
+    limits = httpx.Limits(max_connections=users, max_keepalive_connections=users)
+    async with httpx.AsyncClient(base_url=base, timeout=60, limits=limits) as client:
+        t0 = time.perf_counter()
+        stop = t0 + duration
+        await asyncio.gather(*(user(client, stop, budget, stats, errors, random.Random(i), mix) for i in range(users)))
+        return stats, errors, time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--rows", type=int, default=1_000_000)
+    ap.add_argument("--users", type=int, default=16)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--max-requests", type=int, default=200_000)
+    ap.add_argument("--phases", default="curves,modes,mixed", help="curves (figure 1), modes (figure 2), mixed")
+    args = ap.parse_args()
+    url = create_pg_database("stabdb_load")
+    env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required"}
+    cli = [sys.executable, "-m", "app.cli_entry"]
+    work = Path(tempfile.mkdtemp(prefix="stabdb-load-"))
+    proc = None
+    try:
+        for a in (["db", "upgrade"], ["seed"]):
+            subprocess.run([*cli, *a], env=env, check=True, capture_output=True, cwd=ROOT)
+        key = subprocess.run([*cli, "keys", "create", "--role", "writer", "--name", "load test"], env=env, check=True,
+                             capture_output=True, text=True, cwd=ROOT).stdout.strip().splitlines()[-1]
+        phases = [p for p in args.phases.split(",") if p]
+        alone_csv = work / "alone.csv"
+        n = write_csv(alone_csv, "bench-alone", args.rows)
+        for ph in phases:
+            write_csv(work / f"{ph}.csv", f"bench-{ph}", args.rows)
+        port = free_port()
+        proc = subprocess.Popen([*cli, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers",
+                                 str(args.workers)], env=env, cwd=ROOT, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, start_new_session=True)
+        base = f"http://127.0.0.1:{port}"
+        auth = {"Authorization": f"Bearer {key}"}
+        for _ in range(300):
+            try:
+                if httpx.get(f"{base}/readyz", timeout=1).status_code == 200:
+                    break
+            except httpx.TransportError:
+                time.sleep(0.1)
+        httpx.post(f"{base}/api/v1/configurations", headers=auth, json={
+            "slug": "bench-cfg", "name": "load test", "vehicle_kind": "missile", "s_ref": 0.1, "b_ref": 0.3, "c_ref": 0.3})
+        for s in ["bench-alone", *(f"bench-{ph}" for ph in phases)]:
+            httpx.post(f"{base}/api/v1/sources", headers=auth, json={"slug": s, "kind": "cfd", "name": s})
+        alone_s, code = ingest(base, key, alone_csv)
+        print(f"ingest alone: {n:,} rows in {alone_s:.1f} s ({n / alone_s:,.0f} rows/s), HTTP {code}")
+        for ph in phases:
+            result: dict[str, float] = {}
+
+            def background(csv: Path = work / f"{ph}.csv", out: dict[str, float] = result) -> None:
+                out["s"], out["code"] = ingest(base, key, csv)
+
+            t = threading.Thread(target=background)
+            t.start()
+            stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, MIXES[ph]))
+            t.join()
+            print(f"phase {ph}: {args.users} clients for {elapsed:.1f} s, {args.workers} workers, PostgreSQL, "
+                  f"a {n:,}-row ingest running; {sum(len(v) for v in stats.values()):,} requests")
+            for kind, xs in stats.items():
+                if xs:
+                    a = np.asarray(xs)
+                    print(f"  {kind:12s} {len(xs) / elapsed:7.1f} req/s  p50 {np.percentile(a, 50):6.1f} ms  "
+                          f"p99 {np.percentile(a, 99):6.1f} ms  errors {errors[kind]}")
+            print(f"  ingest under load: {result['s']:.1f} s, HTTP {int(result['code'])}; "
+                  f"{result['s'] / alone_s:.2f}x its time alone (target <= 2x)")
+    finally:
+        if proc is not None:
+            os.killpg(proc.pid, signal.SIGTERM)
+            proc.wait(30)
+        drop_pg_database(url)
+
+
+if __name__ == "__main__":
+    main()
