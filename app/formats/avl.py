@@ -29,7 +29,12 @@ STABILITY = {
     "Clp": "Cl_p", "Clq": "Cl_q", "Clr": "Cl_r", "Cmp": "Cm_p", "Cmq": "Cm_q", "Cmr": "Cm_r",
     "Cnp": "Cn_p", "Cnq": "Cn_q", "Cnr": "Cn_r",
 }
-TOTALS = {"CLtot": "CL", "CDtot": "CD", "CYtot": "CY", "Cmtot": "Cm", "Cl'tot": "Cl", "Cn'tot": "Cn"}
+# Run-case totals: stability axes (CL, CD, CY, Cm, Cl', Cn') and body axes in AVL's "standard orientation"
+# (X forward, Z down: CX, CZ). The body-axis Cl and Cn share their names with the stability-axis Cl', Cn' stored
+# here and are left out (the store converts axes on request).
+TOTALS = {"CLtot": ("CL", "stability"), "CDtot": ("CD", "stability"), "CYtot": ("CY", "stability"),
+          "Cmtot": ("Cm", "stability"), "Cl'tot": ("Cl", "stability"), "Cn'tot": ("Cn", "stability"),
+          "CXtot": ("CX", "body"), "CZtot": ("CZ", "body")}
 _CONTROL_KIND = (("elev", "de"), ("ail", "da"), ("rud", "dr"))
 
 
@@ -45,6 +50,7 @@ class Entry:
     value: float  # per radian
     source_name: str  # as AVL prints it
     line: int
+    axes: str = "stability"
 
 
 @dataclass(frozen=True)
@@ -127,10 +133,15 @@ def parse(text: str) -> RunCase:
                 notes.append(f"{k} not stored: no canonical name")
     if not any(e.name in STABILITY.values() for e in entries):
         raise AvlError(stab + 1, "the stability-axis section holds no derivatives (truncated file?)")
-    for k, name in TOTALS.items():
+    if "Standard axis orientation" not in text[: text.find("Stability-axis")]:
+        notes.append("no 'Standard axis orientation' line: body-axis totals CX, CZ not stored")
+        totals = {k: v for k, v in TOTALS.items() if v[1] == "stability"}
+    else:
+        totals = TOTALS
+    for k, (name, ax) in totals.items():
         if k in header:
-            entries.append(Entry(name, header[k], k, next(i + 1 for i in range(start, stab) if k + " " in lines[i]
-                                                         or k + "=" in lines[i])))
+            line = next(i + 1 for i in range(start, stab) if k + " " in lines[i] or k + "=" in lines[i])
+            entries.append(Entry(name, header[k], k, line, ax))
     if end < len(lines) and re.search(r"(Body|Geometry)-axis derivatives", lines[end]):
         notes.append(f"the body/geometry-axis section at line {end + 1} is not stored: the stability-axis set is, "
                      "and the store converts axes on request")

@@ -297,7 +297,7 @@ def import_avl(data: bytes, file_name: str, opts: ImportOptions, created_by: str
     sslug = opts.source or slugify(f"avl-{cslug}")
     rows = [{"configuration": cslug, "source": sslug, "coefficient": e.name, "mach": case.mach,
              "alpha_deg": case.alpha_deg, "beta_deg": case.beta_deg, "value": e.value, "units": "per_rad",
-             "axes": "stability"} for e in case.entries]
+             "axes": e.axes} for e in case.entries]
     configs = [ConfigSpec(slug=cslug, name=title, s_ref=case.s_ref * k * k, b_ref=case.b_ref * k, c_ref=case.c_ref * k,
                           mrp=(case.xref * k, case.yref * k, case.zref * k),
                           mrp_datum="AVL geometry origin (X aft, Y right, Z up)",

@@ -134,6 +134,8 @@ def test_avl_stability_axis_set_with_controls() -> None:
     assert v["Cm_de"] == pytest.approx(-0.012331 * 180 / math.pi)  # AVL control derivatives are per degree
     assert v["Cn_dr"] == pytest.approx(0.000328 * 180 / math.pi)
     assert v["CL"] == 1.23521 and v["Cm"] == -0.23110
+    assert v["CX"] == 0.21849 and v["CZ"] == -1.21585  # body-axis totals, AVL's standard orientation
+    assert {e.name: e.axes for e in rc.entries}["CZ"] == "body"
     assert not any(n.startswith("CDff") or n.startswith("e") for n in v)
 
 
