@@ -37,7 +37,7 @@ sys.path.insert(0, str(ROOT))
 os.environ.setdefault("STABDB_TEST_POSTGRES_URL", "postgresql+psycopg://postgres@127.0.0.1:5432/test")
 
 from bench.modes_bench import INLINE  # noqa: E402
-from tests.conftest import create_pg_database, drop_pg_database  # noqa: E402
+from tests.conftest import create_pg_database, drop_pg_database, wait_ready  # noqa: E402
 
 COEFS = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "CY_beta", "Cm_alphadot", "CL_q",
          "Cn_p", "Cl_r", "CY_p", "CY_r", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "CD_alpha", "Cm_de", "CL", "CD", "Cm", "Cl",
@@ -150,12 +150,7 @@ def main() -> None:
                                 stderr=subprocess.DEVNULL, start_new_session=True)
         base = f"http://127.0.0.1:{port}"
         auth = {"Authorization": f"Bearer {key}"}
-        for _ in range(300):
-            try:
-                if httpx.get(f"{base}/readyz", timeout=1).status_code == 200:
-                    break
-            except httpx.TransportError:
-                time.sleep(0.1)
+        wait_ready(base)
         httpx.post(f"{base}/api/v1/configurations", headers=auth, json={
             "slug": "bench-cfg", "name": "load test", "vehicle_kind": "missile", "s_ref": 0.1, "b_ref": 0.3, "c_ref": 0.3})
         for s in ["bench-alone", *(f"bench-{ph}" for ph in phases)]:

@@ -136,3 +136,19 @@ def assert_envelope(resp: object, status: int) -> dict:  # type: ignore[type-arg
     assert isinstance(err["message"], str) and err["message"]
     assert isinstance(err["details"], list)
     return err  # type: ignore[no-any-return]
+
+
+def wait_ready(base: str, path: str = "/readyz", tries: int = 300) -> None:
+    """Poll a just-started server until ``path`` answers 200 (about 30 s at most)."""
+    import time
+
+    import httpx
+
+    for _ in range(tries):
+        try:
+            if httpx.get(f"{base}{path}", timeout=1).status_code == 200:
+                return
+        except httpx.TransportError:
+            pass
+        time.sleep(0.1)
+    raise RuntimeError(f"{base}{path} did not answer")

@@ -15,7 +15,7 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.conftest import PG_URL, create_pg_database, drop_pg_database
+from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
 
 pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
 
@@ -53,12 +53,7 @@ def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
                                 start_new_session=True)
         base = f"http://127.0.0.1:{port}"
         try:
-            for _ in range(300):
-                try:
-                    if httpx.get(f"{base}/readyz", timeout=1).status_code == 200:
-                        break
-                except httpx.TransportError:
-                    time.sleep(0.1)
+            wait_ready(base)
             assert httpx.get(f"{base}/readyz").json()["status"] == "ready"
             time.sleep(0.5)
             assert len(_children(proc.pid)) >= 2  # the supervisor and its two workers
