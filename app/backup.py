@@ -24,7 +24,8 @@ BATCH = 5000
 
 
 def _tables() -> list[Table]:
-    return list(models.metadata.sorted_tables)
+    # store_version is bookkeeping for caches, not data: a restore bumps it instead
+    return [t for t in models.metadata.sorted_tables if t.name != "store_version"]
 
 
 def _revision(conn: Any) -> str:
@@ -131,6 +132,9 @@ def restore(engine: Engine, fh: IO[str]) -> dict[str, int]:
         if {k: v for k, v in trailer.items() if v} != {k: v for k, v in counts.items() if v}:
             raise Invalid(f"the dump's trailer says {trailer}, its lines hold {counts}: damaged; nothing was restored")
         flush(len(order) - 1)
+        from app import versioning
+
+        versioning.bump(conn)  # caches in running servers must not keep answers from before the restore
         if engine.dialect.name == "postgresql":  # ids were kept: move each sequence past them
             for name, table in tables.items():
                 if "id" in table.columns:

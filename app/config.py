@@ -29,6 +29,8 @@ class Settings(BaseSettings):
         default="required",
         description="required: every write needs a writer key (production); open-local: writes from 127.0.0.1/::1 "
                     "need no key (development; never behind a reverse proxy on the same host)")
+    query_cache_entries: int = Field(default=1024, ge=0, description="curve and interpolation answers kept per process "
+                                     "(invalidated by any write through the store version); 0 turns the cache off")
     read_auth: Literal["open", "required"] = Field(default="open", description="required: reads need any valid key")
 
     @property

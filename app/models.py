@@ -6,7 +6,11 @@ from app.db import Base
 from app.derivatives.models import DerivativeValue, ValueHistory
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
+from app.versioning import StoreVersion
 
 metadata = Base.metadata
 
-__all__ = ["ApiKey", "Configuration", "DerivativeValue", "IngestBatch", "MassCase", "Source", "ValueHistory", "metadata"]
+__all__ = [
+    "ApiKey", "Configuration", "DerivativeValue", "IngestBatch", "MassCase",
+    "Source", "StoreVersion", "ValueHistory", "metadata",
+]

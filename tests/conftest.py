@@ -81,6 +81,7 @@ def engine(request: pytest.FixtureRequest, _engines: dict[str, Engine]) -> Itera
     with eng.begin() as conn:
         for t in TABLES:
             conn.execute(text(f"DELETE FROM {t}"))
+        conn.execute(text("UPDATE store_version SET version = version + 1"))  # an out-of-band write, as any other
     set_engine(eng)
     yield eng
 

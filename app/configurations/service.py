@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from app import versioning
 from app.configurations.models import Configuration, MassCase
 from app.configurations.schemas import ConfigurationIn, ConfigurationPatch, MassCaseIn
 from app.errors import Conflict, NotFound
@@ -49,6 +50,7 @@ def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
     cfg = Configuration(**data.model_dump(exclude={"mass_cases"}))
     cfg.mass_cases = [MassCase(**m.model_dump()) for m in data.mass_cases]
     db.add(cfg)
+    versioning.bump(db)
     db.commit()
     return cfg
 
@@ -59,6 +61,7 @@ def update_configuration(db: Session, slug: str, patch: ConfigurationPatch) -> C
         if val is None and key in {"name", "vehicle_kind", "s_ref", "b_ref", "c_ref", "description", "mrp_datum"}:
             continue
         setattr(cfg, key, val)
+    versioning.bump(db)
     db.commit()
     return cfg
 
@@ -73,6 +76,7 @@ def put_mass_case(db: Session, slug: str, name: str, data: MassCaseIn) -> Config
     else:
         for key, val in values.items():
             setattr(existing, key, val)
+    versioning.bump(db)
     db.commit()
     db.refresh(cfg)
     return cfg

@@ -17,7 +17,6 @@ from app.ingest.router import report_response
 from app.ingest.schemas import IngestReportOut
 from app.ingest.service import ingest_rows
 from app.ingest.validate import IngestOptions
-from app.schemas_common import json_response
 
 router = APIRouter(prefix="/api/v1", tags=["derivatives"], responses=ERROR_RESPONSES)
 
@@ -101,5 +100,6 @@ def interpolate_value(
     offset = (float(offset_x), float(offset_y), float(offset_z)) if offset_x is not None and offset_y is not None \
         and offset_z is not None else None
     slugs = [s.strip() for s in sources.split(",") if s.strip()] if sources else None
-    return json_response(service.interpolate_value(db, configuration, coefficient, Condition(mach, alpha_deg, beta_deg, offset),
-                                                   slugs, extrapolate == "nearest"))
+    body = service.interpolate_cached(db, configuration, coefficient, Condition(mach, alpha_deg, beta_deg, offset),
+                                      slugs, extrapolate == "nearest")
+    return Response(content=body, media_type="application/json")

@@ -125,3 +125,20 @@ def interpolate_value(db: Session, configuration: str, coefficient: str, cond: C
     return InterpolatedOut(configuration=config.slug, coefficient=coefficient, value=f.result.value,
                            uncertainty=f.result.uncertainty, source=f.source.slug, kind=f.source.kind, axes=f.axes,
                            points_used=pts, extrapolated=list(f.result.extrapolated), skipped_sources=skipped)
+
+
+def interpolate_cached(db: Session, configuration: str, coefficient: str, cond: Condition, sources: list[str] | None,
+                       nearest: bool) -> bytes:
+    """The serialised interpolation answer, from the per-process cache while the store version is unchanged
+    (errors are not cached: they are raised each time)."""
+    from app import versioning
+
+    version = versioning.current(db)
+    key = ("interpolate", configuration, coefficient, cond, tuple(sources) if sources else None, nearest)
+    hit = versioning.result_cache().get(key, version)
+    if hit is not None:
+        return hit  # type: ignore[no-any-return]
+    body = interpolate_value(db, configuration, coefficient, cond, sources, nearest).model_dump_json().encode()
+    versioning.result_cache().put(key, version, body)
+    return body
+

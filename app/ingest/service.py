@@ -15,6 +15,7 @@ import pyarrow as pa
 from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import IntegrityError
 
+from app import versioning
 from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
@@ -209,6 +210,7 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
                 rows_total=report.rows_total, rows_inserted=report.inserted, rows_replaced=report.replaced,
                 rows_skipped=report.skipped))
+            versioning.bump(conn)
             report.batch = batch_id
         report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
                          f"{report.skipped} skipped"
@@ -249,6 +251,7 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
         ).bindparams(bindparam("now", type_=DateTime(timezone=True))), {"b": batch_id, "now": now}).rowcount
         conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
             status="rolled_back", rolled_back_at=now))
+        versioning.bump(conn)
     return {"batch": batch_id, "status": "rolled_back", "removed": moved - restored, "restored": restored,
             "history_rows": moved}
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Literal
 
 from fastapi import APIRouter, Depends, Query
-from fastapi.responses import PlainTextResponse, Response
+from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
 from app.db import get_session
@@ -23,7 +23,6 @@ from app.query.schemas import (
     QualityOut,
     XVar,
 )
-from app.schemas_common import json_response
 
 router = APIRouter(prefix="/api/v1", tags=["query"], responses=ERROR_RESPONSES)
 
@@ -63,10 +62,8 @@ async def curve_query(
             responses={200: {"content": {"text/csv": {}}}})
 def curves(q: service.CurveQuery = Depends(curve_query), format: Literal["json", "csv"] = Query(default="json"),
            db: Session = Depends(get_session)) -> Response:
-    result = service.curves(db, q)
-    if format == "csv":
-        return PlainTextResponse(service.curves_csv(result), media_type="text/csv")
-    return json_response(result)
+    body, media = service.curves_cached(db, q, format)
+    return Response(content=body, media_type=media)
 
 
 @router.get("/compare", response_model=CompareOut, summary="One coefficient from two or more sources on their common points")

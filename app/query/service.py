@@ -14,7 +14,7 @@ from typing import Any
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
-from app import registry
+from app import registry, versioning
 from app.configurations.service import configuration_ref
 from app.derivatives.models import DerivativeValue
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
@@ -174,6 +174,20 @@ def curves_csv(result: CurvesOut) -> str:
             w.writerow([result.configuration, s.coefficient, s.source, s.kind, s.axes, s.units,
                         *["" if d.get(c) is None else d.get(c) for c in cols]])
     return buf.getvalue()
+
+
+def curves_cached(db: Session, q: CurveQuery, fmt: str) -> tuple[bytes, str]:
+    """The serialised curves answer, from the per-process cache while the store version is unchanged."""
+    version = versioning.current(db)  # read first: an answer is filed under the version it was computed after
+    key = ("curves", q, fmt)
+    hit = versioning.result_cache().get(key, version)
+    if hit is not None:
+        return hit  # type: ignore[no-any-return]
+    result = curves(db, q)
+    out = (curves_csv(result).encode(), "text/csv; charset=utf-8") if fmt == "csv" else \
+        (result.model_dump_json().encode(), "application/json")
+    versioning.result_cache().put(key, version, out)
+    return out
 
 
 def compare(db: Session, q: CurveQuery) -> CompareOut:
