@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import json
 import os
 import random
 import signal
@@ -28,6 +29,7 @@ import tempfile
 import threading
 import time
 from pathlib import Path
+from urllib.parse import urlencode
 
 import httpx
 import numpy as np
@@ -75,10 +77,39 @@ def ingest(base: str, key: str, csv: Path) -> tuple[float, int]:
     return time.perf_counter() - t0, r.status_code
 
 
+class Conn:
+    """One keep-alive HTTP/1.1 connection with a minimal client (like wrk's): a Python HTTP library would spend
+    more CPU per request than the server does, on the same two cores, and the figures would measure it instead."""
+
+    def __init__(self, host: str, port: int) -> None:
+        self.host, self.port = host, port
+        self.reader: asyncio.StreamReader | None = None
+        self.writer: asyncio.StreamWriter | None = None
+
+    async def request(self, method: str, path: str, body: bytes = b"") -> int:
+        if self.writer is None:
+            self.reader, self.writer = await asyncio.open_connection(self.host, self.port)
+        assert self.reader is not None
+        head = f"{method} {path} HTTP/1.1\r\nHost: {self.host}\r\n"
+        if body:
+            head += f"Content-Type: application/json\r\nContent-Length: {len(body)}\r\n"
+        self.writer.write(head.encode() + b"\r\n" + body)
+        raw = await self.reader.readuntil(b"\r\n\r\n")
+        lines = raw.decode("latin-1").split("\r\n")
+        status = int(lines[0].split(" ", 2)[1])
+        length = next((int(ln.split(":", 1)[1]) for ln in lines if ln.lower().startswith("content-length:")), 0)
+        await self.reader.readexactly(length)
+        return status
+
+
 MIXES = {"curves": (1.0, 1.0, 1.0), "modes": (0.0, 0.0, 1.0), "mixed": (0.60, 0.75, 0.95)}
 
 
-async def user(client: httpx.AsyncClient, stop: float, budget: list[int], stats: dict[str, list[float]],
+INLINE_BODY = json.dumps(INLINE).encode()
+LOCUS_BODY = json.dumps(LOCUS).encode()
+
+
+async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list[float]],
                errors: dict[str, int], rng: random.Random, mix: tuple[float, float, float]) -> None:
     machs = [0.8, 1.1]
     while time.perf_counter() < stop and budget[0] > 0:
@@ -86,22 +117,23 @@ async def user(client: httpx.AsyncClient, stop: float, budget: list[int], stats:
         x = rng.random()
         x = x * mix[0] if mix[0] >= 1.0 else (mix[1] + x * (mix[2] - mix[1]) if mix[0] == 0.0 else x)
         if x < mix[0]:
-            kind, req = "curves", client.get("/api/v1/curves", params={
-                "configuration": "btt-missile", "coefficient": rng.choice(["Cm_q", "Cn_r", "Cl_p", "Cm_alpha"]),
-                "mach": rng.choice(machs)})
+            kind, method, body = "curves", "GET", b""
+            path = "/api/v1/curves?" + urlencode({"configuration": "btt-missile", "mach": rng.choice(machs),
+                                                  "coefficient": rng.choice(["Cm_q", "Cn_r", "Cl_p", "Cm_alpha"])})
         elif x < mix[1]:
-            kind, req = "interpolate", client.get("/api/v1/values/interpolate", params={
-                "configuration": "btt-missile", "coefficient": "Cm_q", "mach": 0.9, "alpha_deg": rng.uniform(2, 9)})
+            kind, method, body = "interpolate", "GET", b""
+            path = "/api/v1/values/interpolate?" + urlencode({"configuration": "btt-missile", "coefficient": "Cm_q",
+                                                              "mach": 0.9, "alpha_deg": round(rng.uniform(2, 9), 1)})
         elif x < mix[2]:
-            kind, req = "modes", client.post("/api/v1/analysis/modes", json=INLINE)
+            kind, method, path, body = "modes", "POST", "/api/v1/analysis/modes", INLINE_BODY
         else:
-            kind, req = "root-locus", client.post("/api/v1/analysis/root-locus", json=LOCUS)
+            kind, method, path, body = "root-locus", "POST", "/api/v1/analysis/root-locus", LOCUS_BODY
         t0 = time.perf_counter()
         try:
-            r = await req
-            ok = r.status_code == 200
-        except httpx.HTTPError:
+            ok = await conn.request(method, path, body) == 200
+        except (OSError, asyncio.IncompleteReadError, ValueError):
             ok = False
+            conn.writer = None
         stats[kind].append((time.perf_counter() - t0) * 1e3)
         if not ok:
             errors[kind] += 1
@@ -112,19 +144,22 @@ async def load(base: str, users: int, duration: float, max_requests: int,
     stats: dict[str, list[float]] = {k: [] for k in ("curves", "interpolate", "modes", "root-locus")}
     errors = dict.fromkeys(stats, 0)
     budget = [max_requests]
-    limits = httpx.Limits(max_connections=users, max_keepalive_connections=users)
-    async with httpx.AsyncClient(base_url=base, timeout=60, limits=limits) as client:
-        t0 = time.perf_counter()
-        stop = t0 + duration
-        await asyncio.gather(*(user(client, stop, budget, stats, errors, random.Random(i), mix) for i in range(users)))
-        return stats, errors, time.perf_counter() - t0
+    host, port = base.removeprefix("http://").split(":")
+    conns = [Conn(host, int(port)) for _ in range(users)]
+    t0 = time.perf_counter()
+    stop = t0 + duration
+    await asyncio.gather(*(user(c, stop, budget, stats, errors, random.Random(i), mix) for i, c in enumerate(conns)))
+    for c in conns:
+        if c.writer is not None:
+            c.writer.close()
+    return stats, errors, time.perf_counter() - t0
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--rows", type=int, default=1_000_000)
-    ap.add_argument("--users", type=int, default=16)
+    ap.add_argument("--users", type=int, default=8)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--max-requests", type=int, default=200_000)
     ap.add_argument("--phases", default="curves,modes,mixed", help="curves (figure 1), modes (figure 2), mixed")

@@ -113,6 +113,13 @@ def measure(url: str, label: str, port: int) -> None:
             assert r.status_code == 200, r.text
             if i >= 20:
                 interp.append(dt)
+        warm = []  # the same queries again: answered from the per-process result cache (no write in between)
+        for cfg, coef, m, b, s in cases[20:]:
+            params = {"configuration": cfg, "coefficient": coef, "mach": m, "beta_deg": b, "source": s}
+            t0 = time.perf_counter()
+            r = client.get("/api/v1/curves", params=params)
+            warm.append((time.perf_counter() - t0) * 1e3)
+            assert r.status_code == 200
     p = pct
     base = p(raw[20:], 50)
     print(f"{label}: raw index lookup (SQLAlchemy Core) p50 {base:.3f} ms")
@@ -120,6 +127,8 @@ def measure(url: str, label: str, port: int) -> None:
           f"ratio {p(curve, 50) / base:.0f}x")
     print(f"{label}: interpolated value over HTTP    p50 {p(interp, 50):.2f} ms  p99 {p(interp, 99):.2f} ms  "
           f"ratio {p(interp, 50) / base:.0f}x")
+    print(f"{label}: the same curves repeated (cached) p50 {p(warm, 50):.2f} ms  p99 {p(warm, 99):.2f} ms  "
+          f"(the first pass above is the uncached figure)")
 
 
 def main() -> None:
