@@ -1,17 +1,22 @@
 """Issue 10 load test: mixed traffic against `stabdb serve --workers 2` on PostgreSQL, with a 1M-row ingest running.
 
-Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--rows 1000000] [--users 16]``.
-Bounded: 127.0.0.1 only, at most ``--max-requests`` requests and ``--duration`` seconds of load.
+Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--rows 1000000] [--users 8]
+[--phases curves,modes,mixed]``. Bounded: 127.0.0.1 only, at most ``--max-requests`` requests and
+``--duration`` seconds of load per phase.
 
 1. A fresh PostgreSQL database is migrated and seeded; a writer key is made; two uvicorn workers serve it.
 2. The ingest alone: a 1M-row CSV POSTed to /api/v1/ingest with nothing else running (the baseline).
-3. The load: ``--users`` concurrent clients send a mix of curve queries (60 %), interpolations (15 %), inline
-   modal analyses (20 %) and 201-step root loci (5 %) for ``--duration`` s, while a second 1M-row file (another
-   source) is ingested. Reported per kind: requests/s, p50/p99 [ms], errors (non-2xx or transport errors);
-   and the ingest's time under load over its time alone.
+3. Three phases of ``--duration`` s, each while another 1M-row file (its own source) is being ingested:
+   ``curves`` (curve queries only: the issue's first figure), ``modes`` (inline modal analyses only: the
+   second), ``mixed`` (curves 60 %, interpolations 15 %, inline modal analyses 20 %, 201-step stored root loci
+   5 %). ``--users`` concurrent keep-alive connections, each sending its next request when the last one is
+   answered. Reported per kind: requests/s, p50/p99 [ms], errors (non-2xx or transport errors); and the
+   ingest's time under load over its time alone.
 
-The load generator runs on the same machine as the server and the database (2 cores here), so it takes
-CPU from them: the figures are a floor for what a separate client machine would see.
+The load generator runs on the same machine as the server and the database (2 cores here) and takes CPU
+from them; it is a minimal HTTP/1.1 client for that reason (httpx cost more CPU per request than the server).
+The curve queries repeat a small set (4 coefficients × 2 Mach), so after the first of each they are answered
+from the workers' result caches until a write changes the store version; the ingest commits once, at its end.
 """
 
 from __future__ import annotations
