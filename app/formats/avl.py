@@ -18,6 +18,8 @@ import math
 import re
 from dataclasses import dataclass
 
+from app.formats.errors import FormatError
+
 _PAIR = re.compile(r"([A-Za-z][A-Za-z0-9_']*)\s*=\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+)?)")
 _CONTROL_HEAD = re.compile(r"([A-Za-z][\w\-]*)\s+(d\d+)\b")
 
@@ -38,10 +40,8 @@ TOTALS = {"CLtot": ("CL", "stability"), "CDtot": ("CD", "stability"), "CYtot": (
 _CONTROL_KIND = (("elev", "de"), ("ail", "da"), ("rud", "dr"))
 
 
-class AvlError(ValueError):
-    def __init__(self, line: int | None, message: str, column: str | None = None, value: str | None = None):
-        super().__init__(f"line {line}: {message}" if line else message)
-        self.line, self.message, self.column, self.value = line, message, column, value
+class AvlError(FormatError):
+    """A file that cannot be read as AVL ST output."""
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,10 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
+
+from app.formats.errors import FormatError
 
 _LENGTH = {"FT": 0.3048, "IN": 0.0254, "M": 1.0, "CM": 0.01}
 _MISSING = {"NA", "NDM"}
@@ -42,12 +45,8 @@ DYNAMIC_COLUMNS: dict[str, tuple[str, str] | None] = {
 }
 
 
-class DatcomError(ValueError):
+class DatcomError(FormatError):
     """A file that cannot be read as DATCOM output; ``line`` is 1-based."""
-
-    def __init__(self, line: int, message: str, column: str | None = None, value: str | None = None):
-        super().__init__(f"line {line}: {message}")
-        self.line, self.message, self.column, self.value = line, message, column, value
 
 
 @dataclass(frozen=True)
@@ -144,9 +143,9 @@ class _Lines:
         self.body = [ln[1:] for ln in raw]
         self.n = len(raw)
 
-    def find(self, start: int, pred: object, limit: int = 40) -> int | None:
+    def find(self, start: int, pred: Callable[[str], bool], limit: int = 40) -> int | None:
         for i in range(start, min(self.n, start + limit)):
-            if pred(self.body[i]):  # type: ignore[operator]
+            if pred(self.body[i]):
                 return i
         return None
 

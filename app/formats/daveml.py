@@ -23,14 +23,14 @@ from xml.sax.saxutils import escape, quoteattr
 from defusedxml import DefusedXmlException
 from defusedxml.ElementTree import DefusedXMLParser
 
+from app.formats.errors import FormatError
+
 NS = "http://daveml.org/2010/DAVEML"
 _SPLIT = re.compile(r"[,\s]+")
 
 
-class DaveError(ValueError):
-    def __init__(self, line: int | None, message: str, column: str | None = None, value: Any = None):
-        super().__init__(f"line {line}: {message}" if line else message)
-        self.line, self.message, self.column, self.value = line, message, column, value
+class DaveError(FormatError):
+    """A file that cannot be read as DAVE-ML."""
 
 
 class _LineBuilder(ET.TreeBuilder):
@@ -359,7 +359,8 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     for t in tables:
         out.append(f"  <variableDef name={quoteattr(t.coefficient)} varID={quoteattr(var_id(t.coefficient))} "
                    f'units="{t.units}"><isOutput/></variableDef>')
-    grids: list[tuple[ExportTable, list[list[float]] | None]] = []
+    # per table: the input dimensions (indexes into _INPUTS) and their breakpoints, or None for an ungridded table
+    grids: list[tuple[ExportTable, tuple[list[int], list[list[float]]] | None]] = []
     bp_lines: list[str] = []
     for t in tables:
         axes = [sorted({p[d] for p in t.points}) for d in range(3)]
@@ -371,7 +372,7 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
             for d, vals in zip(dims, kept, strict=True):
                 bp_lines.append(f'  <breakpointDef bpID="{var_id(t.coefficient)}_{_INPUTS[d][0]}" '
                                 f'units="{_INPUTS[d][2]}"><bpVals>{", ".join(map(_fmt, vals))}</bpVals></breakpointDef>')
-            grids.append((t, [list(map(float, dims)), *kept]))
+            grids.append((t, (dims, kept)))
         else:
             grids.append((t, None))
     out.extend(bp_lines)
@@ -391,13 +392,13 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
         else:
             out.append('    <provenanceRef provID="STORE"/>')
         if grid is not None:
-            dims = [int(d) for d in grid[0]]
+            dims, breakpoints = grid
             for d in dims:
                 out.append(f'    <independentVarRef varID="{_INPUTS[d][0]}"/>')
             out.append(f'    <dependentVarRef varID="{vid}"/>')
             lookup = {tuple(p[d] for d in dims): (v, s) for p, v, s in zip(t.points, t.values, t.sigma, strict=True)}
             keys: list[tuple[float, ...]] = [()]
-            for axis in grid[1:]:
+            for axis in breakpoints:
                 keys = [(*k, x) for k in keys for x in axis]
             out.append(f'    <functionDefn><griddedTableDef gtID="{vid}_table"><breakpointRefs>')
             out.extend(f'      <bpRef bpID="{vid}_{_INPUTS[d][0]}"/>' for d in dims)

@@ -22,6 +22,7 @@ from app.configurations.models import Configuration
 from app.derivatives.models import DerivativeValue
 from app.errors import Conflict, Invalid, NotFound
 from app.formats import avl, datcom, daveml, jsbsim, names
+from app.formats.errors import FormatError
 from app.ingest.service import IngestReport, ingest_rows
 from app.ingest.validate import IngestOptions
 from app.sources.models import Source
@@ -154,7 +155,7 @@ def import_datcom(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     try:
         parsed = datcom.parse(datcom.decode(data))
         values, notes = datcom.values(parsed)
-    except datcom.DatcomError as exc:
+    except FormatError as exc:
         return _rejected("datcom", file_name, sha, exc.line, exc.message, exc.column, exc.value)
     cases = list(dict.fromkeys(v.case for v in values))
     if opts.configuration and len(cases) > 1:
@@ -229,7 +230,7 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     sha = hashlib.sha256(data).hexdigest()
     try:
         model = daveml.parse(data)
-    except daveml.DaveError as exc:
+    except FormatError as exc:
         return _rejected("daveml", file_name, sha, exc.line, exc.message, exc.column, exc.value)
     notes: list[str] = []
     ref = _ref_from(model)
@@ -289,7 +290,7 @@ def import_avl(data: bytes, file_name: str, opts: ImportOptions, created_by: str
         raise Invalid.at("kind", opts.kind, "an AVL source is cfd (vortex lattice) or estimated")
     try:
         case = avl.parse(datcom.decode(data))
-    except (avl.AvlError, datcom.DatcomError) as exc:
+    except FormatError as exc:
         return _rejected("avl", file_name, sha, exc.line, exc.message, exc.column, exc.value)
     k = _LENGTH_UNITS[opts.length_unit]
     title = case.configuration or file_name
