@@ -106,6 +106,7 @@ export async function drawCurves() {
     const res = await api("/api/v1/curves", { params: withOffset(base, off) });
     traces = res.series.map((s) => traceFor(s, `${s.coefficient} — ${s.source} (${s.kind})`, units, "alpha_deg"));
     summary = res.series.map((s) => `${s.coefficient} · ${s.source}: ${s.points.length} points`).join("; ");
+    exportLinks(cfg, [...new Set(res.series.map((s) => s.source))]);
   }
   const layout = { xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: `${coefs.join(", ")} [${units}]` } },
     margin: { t: 20, r: 10 }, legend: { orientation: "h", y: -0.2 } };
@@ -118,6 +119,20 @@ export async function drawCurves() {
     units: base.units, axes: base.axes, mode: view });
   timings.lastDraw = performance.now() - t0;
   document.body.dataset.curvesDrawn = String(Number(document.body.dataset.curvesDrawn || 0) + 1);
+}
+
+function exportLinks(cfg, sources) {
+  // every source of the configuration in the field's exchange formats (GET /api/v1/export/...)
+  const links = sources.flatMap((src) => ["daveml", "jsbsim"].map((fmt) => {
+    const a = document.createElement("a");
+    a.href = `/api/v1/export/${fmt}?configuration=${encodeURIComponent(cfg)}&source=${encodeURIComponent(src)}`;
+    a.textContent = `${src} as ${fmt === "daveml" ? "DAVE-ML" : "JSBSim"}`;
+    a.setAttribute("download", "");
+    return a;
+  }));
+  const box = $("c-exports");
+  box.replaceChildren(...(links.length ? [document.createTextNode("Export: ")] : []));
+  links.forEach((a, i) => { if (i) box.append(" · "); box.append(a); });
 }
 
 async function update(level) {

@@ -284,6 +284,8 @@ def test_datcom_import_in_the_browser_then_its_curve_beside_the_tunnel(live: str
     assert any("navion-ui-datcom" in n for n in names) and any("navion-ui-tunnel" in n for n in names), names
     datcom_trace = pg.page.evaluate("document.getElementById('c-plot').data.find(t => t.name.includes('datcom')).y")
     assert datcom_trace == [-14.87] * 9
+    href = pg.page.get_attribute("#c-exports a:has-text('navion-ui-datcom as DAVE-ML')", "href")
+    assert href and httpx.get(f"{live}{href}").text.count("<function ") == 19  # every DATCOM coefficient
     pg.shot("curves-datcom")
     pg.clean()
     pg.close()
