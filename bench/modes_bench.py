@@ -8,6 +8,7 @@ ratio of each end-to-end time to the bare single eigen-solve measured in the sam
 
 from __future__ import annotations
 
+import json
 import statistics
 import sys
 import time
@@ -17,7 +18,7 @@ import numpy as np
 from scipy import linalg
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from bench.common import pct, seeded_sqlite, server, timeit
+from bench.common import RawHttp, pct, seeded_sqlite, server, timeit
 
 STORED = {"stored": {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048.0},
                      "motion": {"alpha_deg": 3.0}}}
@@ -45,8 +46,15 @@ def main() -> None:
 
     with server(url, 8765) as client:
         assert client.post("/api/v1/analysis/modes", json=STORED).status_code == 200
-        http_stored = timeit(lambda: client.post("/api/v1/analysis/modes", json=STORED), 300)
-        http_inline = timeit(lambda: client.post("/api/v1/analysis/modes", json=INLINE), 300)
+        httpx_inline = timeit(lambda: client.post("/api/v1/analysis/modes", json=INLINE), 300)
+        floor_httpx = timeit(lambda: client.get("/healthz"), 300)
+        raw = RawHttp(8765)
+        stored_body, inline_body = json.dumps(STORED).encode(), json.dumps(INLINE).encode()
+        assert raw.request("POST", "/api/v1/analysis/modes", stored_body)[0] == 200
+        http_stored = timeit(lambda: raw.request("POST", "/api/v1/analysis/modes", stored_body), 300)
+        http_inline = timeit(lambda: raw.request("POST", "/api/v1/analysis/modes", inline_body), 300)
+        floor_raw = timeit(lambda: raw.request("GET", "/healthz"), 300)
+        raw.close()
     base = statistics.median(single)
     print(f"batched numpy eigvals, 8x8:        {batched_us:8.1f} µs per matrix")
     print(f"scipy.linalg.eig left+right, 8x8:   p50 {base * 1e3:8.1f} µs")
@@ -56,6 +64,8 @@ def main() -> None:
         goal = f"  (target p50 <= {target} ms)" if target else ""
         print(f"{label:34s} p50 {pct(xs, 50):7.2f} ms  p99 {pct(xs, 99):7.2f} ms  "
               f"ratio to one eig {pct(xs, 50) / base:6.0f}x{goal}")
+    print(f"HTTP floor (/healthz), minimal client: p50 {pct(floor_raw, 50):.2f} ms; with httpx: {pct(floor_httpx, 50):.2f} ms; "
+          f"inline analysis with httpx: p50 {pct(httpx_inline, 50):.2f} ms")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ PostgreSQL runs when STABDB_BENCH_POSTGRES_URL (a server URL; a scratch database
 
 from __future__ import annotations
 
+import json
 import os
 import random
 import sys
@@ -16,12 +17,13 @@ import tempfile
 import time
 import uuid
 from pathlib import Path
+from urllib.parse import urlencode
 
 from sqlalchemy import create_engine, select, text
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from bench.common import cli, pct, server  # noqa: E402
+from bench.common import RawHttp, cli, pct, server  # noqa: E402
 
 COEFS = ["CL_alpha", "CD_alpha", "Cm_alpha", "CY_beta", "Cl_beta", "Cn_beta", "Cm_q", "Cm_alphadot", "CL_q", "CL_alphadot",
          "Cl_p", "Cn_r", "CY_p", "CY_r", "Cl_r", "Cn_p", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "Cl_alphadot", "Cn_alphadot",
@@ -95,31 +97,32 @@ def measure(url: str, label: str, port: int) -> None:
             ).order_by(dv.alpha_deg)).all()
             raw.append((time.perf_counter() - t0) * 1e3)
             assert len(rows) == 41
-    with server(url, port) as client:
+    with server(url, port):
+        client = RawHttp(port)  # a minimal client: httpx's own CPU per request would be timed too
         curve, interp = [], []
         for i, (cfg, coef, m, b, s) in enumerate(cases):
             params = {"configuration": cfg, "coefficient": coef, "mach": m, "beta_deg": b, "source": s}
             t0 = time.perf_counter()
-            r = client.get("/api/v1/curves", params=params)
+            status, data = client.request("GET", "/api/v1/curves?" + urlencode(params))
             dt = (time.perf_counter() - t0) * 1e3
-            assert r.status_code == 200 and len(r.json()["series"][0]["points"]) == 41, r.text
+            assert status == 200 and len(json.loads(data)["series"][0]["points"]) == 41, data[:300]
             if i >= 20:
                 curve.append(dt)
             q = {"configuration": cfg, "coefficient": coef, "mach": m + 0.05 if m < 2.0 else 1.9, "alpha_deg": 13.3,
                  "beta_deg": 2.0}
             t0 = time.perf_counter()
-            r = client.get("/api/v1/values/interpolate", params=q)
+            status, data = client.request("GET", "/api/v1/values/interpolate?" + urlencode(q))
             dt = (time.perf_counter() - t0) * 1e3
-            assert r.status_code == 200, r.text
+            assert status == 200, data[:300]
             if i >= 20:
                 interp.append(dt)
         warm = []  # the same queries again: answered from the per-process result cache (no write in between)
         for cfg, coef, m, b, s in cases[20:]:
             params = {"configuration": cfg, "coefficient": coef, "mach": m, "beta_deg": b, "source": s}
             t0 = time.perf_counter()
-            r = client.get("/api/v1/curves", params=params)
+            status, _ = client.request("GET", "/api/v1/curves?" + urlencode(params))
             warm.append((time.perf_counter() - t0) * 1e3)
-            assert r.status_code == 200
+            assert status == 200
     p = pct
     base = p(raw[20:], 50)
     print(f"{label}: raw index lookup (SQLAlchemy Core) p50 {base:.3f} ms")

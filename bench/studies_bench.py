@@ -15,7 +15,7 @@ import numpy as np
 from scipy import linalg
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from bench.common import pct, seeded_sqlite, server, timeit
+from bench.common import RawHttp, pct, seeded_sqlite, server, timeit
 
 STORED = {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048.0},
           "motion": {"alpha_deg": 5.8, "load_factor": 5.0}}
@@ -39,10 +39,12 @@ def main() -> None:
     bare_mc = timeit(lambda: np.linalg.eigvals(mats), 50, 5)
     n_sens = len(prep.default_set)
     bare_sens = timeit(lambda: [linalg.eig(prep.model.A, left=True, right=True) for _ in range(1)], 200, 10)
-    with server(url, 8768) as client:
+    with server(url, 8768):
+        raw = RawHttp(8768)  # a minimal client: httpx's own CPU per request would be timed too
+
         def post(path: str, body: dict[str, object]) -> None:
-            r = client.post(path, json=body)
-            assert r.status_code == 200, r.text
+            status, data = raw.post_json(path, body)
+            assert status == 200, data[:300]
 
         locus_body = {"stored": STORED, "derivative": "Cm_q", "steps": 1000}
         locus = timeit(lambda: post("/api/v1/analysis/root-locus", locus_body), 40, 3)
