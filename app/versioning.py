@@ -35,11 +35,22 @@ _READ = text("SELECT version FROM store_version WHERE id = 1")
 def bump(conn: Connection | Session) -> None:
     """Mark the store changed; call inside the write's transaction."""
     conn.execute(_BUMP)
+    if isinstance(conn, Session):
+        conn.info.pop("store_version", None)
 
 
 def current(db: Session) -> tuple[int, int]:
-    """(engine identity, version): one process may hold several engines (tests), each with its own count."""
-    return id(db.get_bind()), int(db.execute(_READ).scalar() or 0)
+    """(engine identity, version): one process may hold several engines (tests), each with its own count.
+
+    Read once per transaction: a request's lookups share one reading (a later one in the same transaction would
+    at most see a newer version, which only makes a cached answer miss)."""
+    txn = db.get_transaction()
+    memo = db.info.get("store_version")
+    if txn is not None and memo is not None and memo[0] is txn:
+        return memo[1]  # type: ignore[no-any-return]
+    version = (id(db.get_bind()), int(db.execute(_READ).scalar() or 0))
+    db.info["store_version"] = (db.get_transaction(), version)
+    return version
 
 
 class ResultCache:

@@ -32,12 +32,19 @@ class ConfigurationRef:
 
 
 def configuration_ref(db: Session, slug: str) -> ConfigurationRef:
-    """Id and slug only (one indexed lookup, no mass cases): for the read paths that just filter by it."""
+    """Id and slug only (no mass cases): for the read paths that just filter by it. Kept in the result cache
+    under the store version, so a read path pays one query for it only after a write."""
+    version = versioning.current(db)
+    hit = versioning.result_cache().get(("configuration_ref", slug), version)
+    if hit is not None:
+        return hit  # type: ignore[no-any-return]
     cid = db.scalar(select(Configuration.id).where(Configuration.slug == slug))
     if cid is None:
         raise NotFound(f"no configuration with slug {slug!r}",
                        [{"field": "configuration", "value": slug, "message": "unknown slug"}])
-    return ConfigurationRef(cid, slug)
+    ref = ConfigurationRef(cid, slug)
+    versioning.result_cache().put(("configuration_ref", slug), version, ref)
+    return ref
 
 
 def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:

@@ -7,14 +7,16 @@ per (coefficient, source), then the rows at those breakpoints. Interpolation its
 
 from __future__ import annotations
 
+import bisect
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from sqlalchemy import ColumnElement, and_, case, func, literal, literal_column, select
+from sqlalchemy import ColumnElement, and_, literal, literal_column, select
 from sqlalchemy.orm import Session
 
+from app import versioning
 from app.derivatives.models import NULL_SENTINEL_SQL, DerivativeValue, keyed
 from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
 from app.errors import Invalid, NotFound
@@ -54,8 +56,14 @@ class LookupResult:
 
 
 def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
-    """Sources in precedence order: as listed, or by kind (measured > cfd > estimated > illustrative)."""
-    all_sources = list(db.scalars(select(Source)))
+    """Sources in precedence order: as listed, or by kind (measured > cfd > estimated > illustrative).
+
+    The source rows are kept in the result cache under the store version (loaded objects, only read)."""
+    version = versioning.current(db)
+    cached = versioning.result_cache().get(("sources",), version)
+    all_sources: list[Source] = cached if cached is not None else list(db.scalars(select(Source)))
+    if cached is None:
+        versioning.result_cache().put(("sources",), version, all_sources)
     by_slug = {s.slug: s for s in all_sources}
     if slugs:
         missing = [s for s in slugs if s not in by_slug]
@@ -91,20 +99,48 @@ def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequen
     )
 
 
+Breakpoints = dict[tuple[str, int], tuple[list[float], list[float]]]
+
+
+def _breakpoints(db: Session, configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
+                 offset: tuple[float, float, float] | None) -> Breakpoints:
+    """Per (coefficient, source): the sorted stored Mach and β breakpoints. They change only when the store does,
+    so they are kept in the result cache under the store version (the values themselves are read every time)."""
+    version = versioning.current(db)
+    key = ("breakpoints", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
+    hit = versioning.result_cache().get(key, version)
+    if hit is not None:
+        return hit  # type: ignore[no-any-return]
+    dv = DerivativeValue
+    machs: dict[tuple[str, int], set[float]] = defaultdict(set)
+    betas: dict[tuple[str, int], set[float]] = defaultdict(set)
+    for coef, sid, m, b in db.execute(select(dv.coefficient, dv.source_id, dv.mach, dv.beta_deg).distinct().where(
+            _base(configuration_id, coefficients, source_ids, offset))):
+        machs[(coef, sid)].add(m)
+        betas[(coef, sid)].add(b)
+    out: Breakpoints = {k: (sorted(machs[k]), sorted(betas[k])) for k in machs}
+    versioning.result_cache().put(key, version, out)
+    return out
+
+
+def _around(xs: list[float], x: float) -> tuple[float | None, float | None]:
+    """The largest stored breakpoint ≤ x and the smallest ≥ x (None where there is none)."""
+    i = bisect.bisect_right(xs, x)
+    lo = xs[i - 1] if i > 0 else None
+    j = bisect.bisect_left(xs, x)
+    hi = xs[j] if j < len(xs) else None
+    return lo, hi
+
+
 def _brackets(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
               cond: Condition, nearest: bool, out: LookupResult, with_beta: bool = True) -> dict[tuple[str, int], _Bracket]:
-    """Per (coefficient, source): the stored Mach (and β) breakpoints that bracket the request, in one query."""
-    dv = DerivativeValue
-    m_lo = func.max(case((dv.mach <= cond.mach, dv.mach)))
-    m_hi = func.min(case((dv.mach >= cond.mach, dv.mach)))
-    b_lo = func.max(case((dv.beta_deg <= cond.beta_deg, dv.beta_deg)))
-    b_hi = func.min(case((dv.beta_deg >= cond.beta_deg, dv.beta_deg)))
-    rows = db.execute(
-        select(dv.coefficient, dv.source_id, m_lo, m_hi, func.min(dv.mach), func.max(dv.mach), b_lo, b_hi,
-               func.min(dv.beta_deg), func.max(dv.beta_deg))
-        .where(_base(configuration_id, coefficients, [s.id for s in sources], cond.offset))
-        .group_by(dv.coefficient, dv.source_id)
-    ).all()
+    """Per (coefficient, source): the stored Mach (and β) breakpoints that bracket the request."""
+    grid = _breakpoints(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
+    rows = []
+    for (coef, sid), (ms, bs) in grid.items():
+        mlo, mhi = _around(ms, cond.mach)
+        blo, bhi = _around(bs, cond.beta_deg)
+        rows.append((coef, sid, mlo, mhi, ms[0], ms[-1], blo, bhi, bs[0], bs[-1]))
     slug_of = {s.id: s.slug for s in sources}
     result: dict[tuple[str, int], _Bracket] = {}
     for coef, sid, mlo, mhi, mmin, mmax, blo, bhi, bmin, bmax in rows:
