@@ -33,7 +33,7 @@ from app.analysis.schemas import (
     UsedDerivative,
     VerdictOut,
 )
-from app.configurations.service import get_configuration
+from app.configurations.service import configuration_view
 from app.db import session_scope
 from app.derivatives.lookup import Condition, LookupResult, fetch, lookup, points_used, resolve_sources
 from app.dynamics import (
@@ -212,7 +212,7 @@ def _apply_combined(values: dict[str, float], found_combined: Mapping[str, float
 
 
 def prepare_stored(db: Session, s: StoredModel) -> Prepared:
-    config = get_configuration(db, s.configuration)
+    config = configuration_view(db, s.configuration)
     if not config.mass_cases:
         raise Invalid.at("stored.mass_case", None,
                          f"configuration {config.slug} has no mass case; add one or use an inline model")

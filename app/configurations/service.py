@@ -47,6 +47,41 @@ def configuration_ref(db: Session, slug: str) -> ConfigurationRef:
     return ref
 
 
+@dataclass(frozen=True)
+class MassCaseView:
+    name: str
+    mass: float
+    ix: float
+    iy: float
+    iz: float
+    ixz: float
+
+
+@dataclass(frozen=True)
+class ConfigurationView:
+    """A read-only snapshot of a configuration and its mass cases, for the analysis read path."""
+
+    id: int
+    slug: str
+    s_ref: float
+    b_ref: float
+    c_ref: float
+    mass_cases: tuple[MassCaseView, ...]
+
+
+def configuration_view(db: Session, slug: str) -> ConfigurationView:
+    """The configuration as a frozen snapshot, kept in the result cache under the store version."""
+    version = versioning.current(db)
+    hit = versioning.result_cache().get(("configuration_view", slug), version)
+    if hit is not None:
+        return hit  # type: ignore[no-any-return]
+    cfg = get_configuration(db, slug)
+    view = ConfigurationView(cfg.id, cfg.slug, cfg.s_ref, cfg.b_ref, cfg.c_ref,
+                             tuple(MassCaseView(m.name, m.mass, m.ix, m.iy, m.iz, m.ixz) for m in cfg.mass_cases))
+    versioning.result_cache().put(("configuration_view", slug), version, view)
+    return view
+
+
 def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
     if db.scalar(select(Configuration.id).where(Configuration.slug == data.slug)) is not None:
         raise Conflict(f"configuration {data.slug!r} exists already",

@@ -95,7 +95,7 @@ def interpolate(points: Sequence[Point], target: Sequence[float | None], nearest
     if not points:
         raise OutOfRange(DIMENSIONS[0], target[0], (None, None))
     extrapolated: set[str] = set()
-    keyed = [(tuple(_key(c) for c in p.coords), p) for p in points]
+    keyed = [(tuple(map(_key, p.coords)), p) for p in points]
     used = [(p, w) for p, w in _interp(keyed, target, 0, nearest, extrapolated) if w > 0.0]
     value = math.fsum(p.value * w for p, w in used)
     if all(p.uncertainty is not None for p, _ in used):
