@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import threading
 from collections import OrderedDict
-from collections.abc import Hashable
-from typing import Any
+from collections.abc import Callable, Hashable
+from typing import Any, TypeVar
 
 from sqlalchemy import Connection, Integer, text
 from sqlalchemy.orm import Mapped, Session, mapped_column
@@ -99,3 +99,21 @@ def result_cache() -> ResultCache:
 
         _CACHE = ResultCache(get_settings().query_cache_entries)
     return _CACHE
+
+
+T = TypeVar("T")
+
+
+def cached(db: Session, key: Hashable, compute: Callable[[], T]) -> T:
+    """``compute()``'s answer for ``key``, from this process's cache while the store version is unchanged.
+
+    The version is read before computing, so an answer is filed under a version no newer than its data; an
+    exception (a 404, a 422) is raised each time and never cached."""
+    version = current(db)
+    hit = result_cache().get(key, version)
+    if hit is not None:
+        return hit  # type: ignore[no-any-return]
+    value = compute()
+    result_cache().put(key, version, value)
+    return value
+

@@ -34,17 +34,14 @@ class ConfigurationRef:
 def configuration_ref(db: Session, slug: str) -> ConfigurationRef:
     """Id and slug only (no mass cases): for the read paths that just filter by it. Kept in the result cache
     under the store version, so a read path pays one query for it only after a write."""
-    version = versioning.current(db)
-    hit = versioning.result_cache().get(("configuration_ref", slug), version)
-    if hit is not None:
-        return hit  # type: ignore[no-any-return]
-    cid = db.scalar(select(Configuration.id).where(Configuration.slug == slug))
-    if cid is None:
-        raise NotFound(f"no configuration with slug {slug!r}",
-                       [{"field": "configuration", "value": slug, "message": "unknown slug"}])
-    ref = ConfigurationRef(cid, slug)
-    versioning.result_cache().put(("configuration_ref", slug), version, ref)
-    return ref
+    def compute() -> ConfigurationRef:
+        cid = db.scalar(select(Configuration.id).where(Configuration.slug == slug))
+        if cid is None:
+            raise NotFound(f"no configuration with slug {slug!r}",
+                           [{"field": "configuration", "value": slug, "message": "unknown slug"}])
+        return ConfigurationRef(cid, slug)
+
+    return versioning.cached(db, ("configuration_ref", slug), compute)
 
 
 @dataclass(frozen=True)
@@ -71,15 +68,12 @@ class ConfigurationView:
 
 def configuration_view(db: Session, slug: str) -> ConfigurationView:
     """The configuration as a frozen snapshot, kept in the result cache under the store version."""
-    version = versioning.current(db)
-    hit = versioning.result_cache().get(("configuration_view", slug), version)
-    if hit is not None:
-        return hit  # type: ignore[no-any-return]
-    cfg = get_configuration(db, slug)
-    view = ConfigurationView(cfg.id, cfg.slug, cfg.s_ref, cfg.b_ref, cfg.c_ref,
-                             tuple(MassCaseView(m.name, m.mass, m.ix, m.iy, m.iz, m.ixz) for m in cfg.mass_cases))
-    versioning.result_cache().put(("configuration_view", slug), version, view)
-    return view
+    def compute() -> ConfigurationView:
+        cfg = get_configuration(db, slug)
+        return ConfigurationView(cfg.id, cfg.slug, cfg.s_ref, cfg.b_ref, cfg.c_ref,
+                                 tuple(MassCaseView(m.name, m.mass, m.ix, m.iy, m.iz, m.ixz) for m in cfg.mass_cases))
+
+    return versioning.cached(db, ("configuration_view", slug), compute)
 
 
 def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:

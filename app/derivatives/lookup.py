@@ -59,11 +59,7 @@ def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
     """Sources in precedence order: as listed, or by kind (measured > cfd > estimated > illustrative).
 
     The source rows are kept in the result cache under the store version (loaded objects, only read)."""
-    version = versioning.current(db)
-    cached = versioning.result_cache().get(("sources",), version)
-    all_sources: list[Source] = cached if cached is not None else list(db.scalars(select(Source)))
-    if cached is None:
-        versioning.result_cache().put(("sources",), version, all_sources)
+    all_sources = versioning.cached(db, ("sources",), lambda: list(db.scalars(select(Source))))
     by_slug = {s.slug: s for s in all_sources}
     if slugs:
         missing = [s for s in slugs if s not in by_slug]
@@ -106,21 +102,18 @@ def _breakpoints(db: Session, configuration_id: int, coefficients: Sequence[str]
                  offset: tuple[float, float, float] | None) -> Breakpoints:
     """Per (coefficient, source): the sorted stored Mach and β breakpoints. They change only when the store does,
     so they are kept in the result cache under the store version (the values themselves are read every time)."""
-    version = versioning.current(db)
+    def compute() -> Breakpoints:
+        dv = DerivativeValue
+        machs: dict[tuple[str, int], set[float]] = defaultdict(set)
+        betas: dict[tuple[str, int], set[float]] = defaultdict(set)
+        for coef, sid, m, b in db.execute(select(dv.coefficient, dv.source_id, dv.mach, dv.beta_deg).distinct().where(
+                _base(configuration_id, coefficients, source_ids, offset))):
+            machs[(coef, sid)].add(m)
+            betas[(coef, sid)].add(b)
+        return {k: (sorted(machs[k]), sorted(betas[k])) for k in machs}
+
     key = ("breakpoints", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
-    hit = versioning.result_cache().get(key, version)
-    if hit is not None:
-        return hit  # type: ignore[no-any-return]
-    dv = DerivativeValue
-    machs: dict[tuple[str, int], set[float]] = defaultdict(set)
-    betas: dict[tuple[str, int], set[float]] = defaultdict(set)
-    for coef, sid, m, b in db.execute(select(dv.coefficient, dv.source_id, dv.mach, dv.beta_deg).distinct().where(
-            _base(configuration_id, coefficients, source_ids, offset))):
-        machs[(coef, sid)].add(m)
-        betas[(coef, sid)].add(b)
-    out: Breakpoints = {k: (sorted(machs[k]), sorted(betas[k])) for k in machs}
-    versioning.result_cache().put(key, version, out)
-    return out
+    return versioning.cached(db, key, compute)
 
 
 def _around(xs: list[float], x: float) -> tuple[float | None, float | None]:

@@ -133,12 +133,7 @@ def interpolate_cached(db: Session, configuration: str, coefficient: str, cond: 
     (errors are not cached: they are raised each time)."""
     from app import versioning
 
-    version = versioning.current(db)
     key = ("interpolate", configuration, coefficient, cond, tuple(sources) if sources else None, nearest)
-    hit = versioning.result_cache().get(key, version)
-    if hit is not None:
-        return hit  # type: ignore[no-any-return]
-    body = interpolate_value(db, configuration, coefficient, cond, sources, nearest).model_dump_json().encode()
-    versioning.result_cache().put(key, version, body)
-    return body
+    return versioning.cached(db, key, lambda: interpolate_value(db, configuration, coefficient, cond, sources,
+                                                                nearest).model_dump_json().encode())
 

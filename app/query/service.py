@@ -178,16 +178,13 @@ def curves_csv(result: CurvesOut) -> str:
 
 def curves_cached(db: Session, q: CurveQuery, fmt: str) -> tuple[bytes, str]:
     """The serialised curves answer, from the per-process cache while the store version is unchanged."""
-    version = versioning.current(db)  # read first: an answer is filed under the version it was computed after
-    key = ("curves", q, fmt)
-    hit = versioning.result_cache().get(key, version)
-    if hit is not None:
-        return hit  # type: ignore[no-any-return]
-    result = curves(db, q)
-    out = (curves_csv(result).encode(), "text/csv; charset=utf-8") if fmt == "csv" else \
-        (result.model_dump_json().encode(), "application/json")
-    versioning.result_cache().put(key, version, out)
-    return out
+    def compute() -> tuple[bytes, str]:
+        result = curves(db, q)
+        if fmt == "csv":
+            return curves_csv(result).encode(), "text/csv; charset=utf-8"
+        return result.model_dump_json().encode(), "application/json"
+
+    return versioning.cached(db, ("curves", q, fmt), compute)
 
 
 def compare(db: Session, q: CurveQuery) -> CompareOut:
