@@ -11,6 +11,7 @@ the reference length b and p̂, r̂ share b/2V, so no length ratio enters.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Mapping
 
@@ -20,6 +21,7 @@ _ROW_PAIR = ("Cl", "Cn")
 _COL_PAIR = ("p", "r")
 
 
+@functools.lru_cache(maxsize=4096)  # pure, and called for every name of every model build
 def split_name(name: str) -> tuple[str, str | None]:
     """``"Cl_p"`` → ``("Cl", "p")``, ``"CL"`` → ``("CL", None)``; raise ValueError for anything else."""
     coef, sep, var = name.partition("_")
@@ -32,14 +34,19 @@ def join_name(coef: str, var: str | None) -> str:
     return coef if var is None else f"{coef}_{var}"
 
 
-def _rotate(values: Mapping[str, float], alpha0: float, sign: float) -> dict[str, float]:
-    """Apply ``T`` (sign=+1, body→stability) or ``Tᵀ`` (sign=-1, stability→body) to rows and columns."""
+Plan = tuple[tuple[str, bool, tuple[tuple[str, float], ...]], ...]  # (target, is an input name, (source, weight)…)
+
+
+@functools.lru_cache(maxsize=1024)
+def _plan(names: tuple[str, ...], alpha0: float, sign: float) -> Plan:
+    """Which inputs make up each output of the rotation, with their weights (depends only on the names and α0,
+    so the 30-odd model rebuilds of a sensitivity table or a family share one)."""
     c, s = math.cos(alpha0), sign * math.sin(alpha0)
     rot = {(_ROW_PAIR[0], _ROW_PAIR[0]): c, (_ROW_PAIR[0], _ROW_PAIR[1]): s,
            (_ROW_PAIR[1], _ROW_PAIR[0]): -s, (_ROW_PAIR[1], _ROW_PAIR[1]): c}
     crot = {(_COL_PAIR[0], _COL_PAIR[0]): c, (_COL_PAIR[0], _COL_PAIR[1]): s,
             (_COL_PAIR[1], _COL_PAIR[0]): -s, (_COL_PAIR[1], _COL_PAIR[1]): c}
-    parsed = {split_name(k): float(v) for k, v in values.items()}
+    parsed = {split_name(k): k for k in names}
 
     def row_weights(coef: str) -> list[tuple[str, float]]:
         if coef in _ROW_PAIR:
@@ -56,14 +63,23 @@ def _rotate(values: Mapping[str, float], alpha0: float, sign: float) -> dict[str
         for rc in (_ROW_PAIR if coef in _ROW_PAIR else (coef,)):
             for cv in (_COL_PAIR if var in _COL_PAIR else (var,)):
                 targets.add((rc, cv))
-    out: dict[str, float] = {}
+    plan = []
     for coef, var in sorted(targets, key=lambda t: (t[0], t[1] or "")):
+        terms = tuple((parsed[(rsrc, csrc)], rw * cw) for rsrc, rw in row_weights(coef) for csrc, cw in col_weights(var)
+                      if (rsrc, csrc) in parsed)
+        plan.append((join_name(coef, var), (coef, var) in parsed, terms))
+    return tuple(plan)
+
+
+def _rotate(values: Mapping[str, float], alpha0: float, sign: float) -> dict[str, float]:
+    """Apply ``T`` (sign=+1, body→stability) or ``Tᵀ`` (sign=-1, stability→body) to rows and columns."""
+    out: dict[str, float] = {}
+    for target, given, terms in _plan(tuple(sorted(values)), float(alpha0), sign):
         total = 0.0
-        for rsrc, rw in row_weights(coef):
-            for csrc, cw in col_weights(var):
-                total += rw * cw * parsed.get((rsrc, csrc), 0.0)
-        if (coef, var) in parsed or total != 0.0:
-            out[join_name(coef, var)] = total
+        for src, w in terms:
+            total += w * float(values[src])
+        if given or total != 0.0:
+            out[target] = total
     return out
 
 
