@@ -135,7 +135,9 @@ def root_locus(family: AffineFamily, name: str, values: NDArray[np.float64], V: 
         cols = _align(roots[k], w)
         sampled[int(k)] = [nm[c] for c in cols]
     keys = np.array(sorted(sampled))
-    names = tuple(tuple(sampled[int(keys[np.argmin(np.abs(keys - k))])]) for k in range(n))
+    per_key = [tuple(sampled[int(k)]) for k in keys]
+    nearest = np.abs(np.arange(n)[:, None] - keys[None, :]).argmin(axis=1)  # each step's nearest named step
+    names = tuple(per_key[i] for i in nearest.tolist())
     nominal_names = tuple(names0)
     upper = tuple(bool(z.imag >= -1e-12 * max(1.0, abs(z))) for z in start)
     crossings = _crossings(family, name, values, roots, names, upper, V, zeta_target)

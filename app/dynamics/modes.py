@@ -138,7 +138,10 @@ def classify(eigvals: CArray, scaled_vectors: CArray, threshold: float = PARTICI
     """
     n = len(eigvals)
     names: list[tuple[str, bool]] = [("coupled", False)] * n
-    shares = [_participation(scaled_vectors[:, i]) for i in range(n)]
+    energy = np.abs(scaled_vectors) ** 2  # one pass for every column (same as _participation per column)
+    totals = energy.sum(axis=0)
+    lon_energy = energy[list(LONGITUDINAL)].sum(axis=0)
+    shares = [min(1.0, float(lon_energy[i] / totals[i])) if totals[i] > 0 else 0.0 for i in range(n)]
     lon = [i for i in range(n) if shares[i] >= threshold]
     lat = [i for i in range(n) if 1.0 - shares[i] >= threshold]
 
