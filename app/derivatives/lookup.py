@@ -129,24 +129,19 @@ def _brackets(db: Session, configuration_id: int, coefficients: Sequence[str], s
               cond: Condition, nearest: bool, out: LookupResult, with_beta: bool = True) -> dict[tuple[str, int], _Bracket]:
     """Per (coefficient, source): the stored Mach (and β) breakpoints that bracket the request."""
     grid = _breakpoints(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
-    rows = []
-    for (coef, sid), (ms, bs) in grid.items():
-        mlo, mhi = _around(ms, cond.mach)
-        blo, bhi = _around(bs, cond.beta_deg)
-        rows.append((coef, sid, mlo, mhi, ms[0], ms[-1], blo, bhi, bs[0], bs[-1]))
     slug_of = {s.id: s.slug for s in sources}
     result: dict[tuple[str, int], _Bracket] = {}
-    for coef, sid, mlo, mhi, mmin, mmax, blo, bhi, bmin, bmax in rows:
+    for (coef, sid), (ms, bs) in grid.items():
         picked = []
-        for dim, req, lo, hi, vmin, vmax in (("mach", cond.mach, mlo, mhi, mmin, mmax),
-                                             ("beta_deg", cond.beta_deg, blo, bhi, bmin, bmax)):
+        for dim, req, xs in (("mach", cond.mach, ms), ("beta_deg", cond.beta_deg, bs)):
+            lo, hi = _around(xs, req)
             if lo is None or hi is None:
                 if not nearest:
                     out.not_covered.setdefault(coef, []).append(
-                        (slug_of[sid], f"{dim} = {req} is outside the stored data ({vmin} to {vmax})"))
+                        (slug_of[sid], f"{dim} = {req} is outside the stored data ({xs[0]} to {xs[-1]})"))
                     break
-                lo = vmin if lo is None else lo
-                hi = vmax if hi is None else hi
+                lo = xs[0] if lo is None else lo
+                hi = xs[-1] if hi is None else hi
             picked.append(frozenset({lo, hi}))
         else:
             result[(coef, sid)] = _Bracket(picked[0], picked[1] if with_beta else None)
