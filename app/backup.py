@@ -15,7 +15,7 @@ from typing import IO, Any
 
 from sqlalchemy import DateTime, Engine, Table, func, insert, inspect, select, text
 
-from app import models
+from app import models, versioning
 from app.errors import Conflict, Invalid
 
 FORMAT = "stabdb-dump"
@@ -94,16 +94,17 @@ def restore(engine: Engine, fh: IO[str]) -> dict[str, int]:
         if busy:
             raise Conflict(f"restore needs an empty store; these tables hold rows: {', '.join(busy)}",
                            [{"field": t, "value": None, "message": "not empty"} for t in busy])
-        pending: dict[str, list[dict[str, Any]]] = {n: [] for n in tables}
         order = list(tables)
-        done_upto = -1
+        stamps = {n: [c.name for c in t.columns if isinstance(getattr(c.type, "impl", c.type), DateTime)]
+                  for n, t in tables.items()}
+        current: str | None = None  # rows come table by table in foreign-key order: one batch at a time
+        batch: list[dict[str, Any]] = []
         trailer: dict[str, int] | None = None
 
-        def flush(upto: int) -> None:
-            for name in order[: upto + 1]:
-                if pending[name]:
-                    conn.execute(insert(tables[name]), pending[name])
-                    pending[name] = []
+        def flush() -> None:
+            if batch:
+                conn.execute(insert(tables[current or ""]), batch)
+                batch.clear()
 
         for line_no, rec in lines:
             if "end" in rec:
@@ -112,28 +113,24 @@ def restore(engine: Engine, fh: IO[str]) -> dict[str, int]:
             name = rec.get("t")
             if name not in tables:
                 raise Invalid(f"line {line_no}: unknown table {name!r}; nothing was restored")
-            idx = order.index(name)
-            if idx < done_upto:
-                raise Invalid(f"line {line_no}: table {name} out of foreign-key order; nothing was restored")
-            if idx > done_upto:
-                flush(len(order) - 1)
-                done_upto = idx
-            table = tables[name]
+            if name != current:
+                if current is not None and order.index(name) < order.index(current):
+                    raise Invalid(f"line {line_no}: table {name} out of foreign-key order; nothing was restored")
+                flush()
+                current = name
             row = dict(rec["r"])
-            for col in table.columns:
-                if isinstance(getattr(col.type, "impl", col.type), DateTime) and row.get(col.name) is not None:
-                    row[col.name] = datetime.fromisoformat(row[col.name])
-            pending[name].append(row)
+            for col in stamps[name]:
+                if row.get(col) is not None:
+                    row[col] = datetime.fromisoformat(row[col])
+            batch.append(row)
             counts[name] += 1
-            if len(pending[name]) >= BATCH:
-                flush(len(order) - 1)
+            if len(batch) >= BATCH:
+                flush()
         if trailer is None:
             raise Invalid("the dump ends without its trailer line: truncated; nothing was restored")
         if {k: v for k, v in trailer.items() if v} != {k: v for k, v in counts.items() if v}:
             raise Invalid(f"the dump's trailer says {trailer}, its lines hold {counts}: damaged; nothing was restored")
-        flush(len(order) - 1)
-        from app import versioning
-
+        flush()
         versioning.bump(conn)  # caches in running servers must not keep answers from before the restore
         if engine.dialect.name == "postgresql":  # ids were kept: move each sequence past them
             for name, table in tables.items():
