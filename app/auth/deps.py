@@ -10,11 +10,16 @@ from app.config import get_settings
 from app.db import get_session
 
 
+def authorise_request(db: Session, request: Request, role: str) -> Principal:
+    """The request's principal for ``role`` under the current settings (its key, or open-local), or 401/403."""
+    s = get_settings()
+    return authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
+                     role, s.write_auth, s.read_auth)
+
+
 def _need(role: str):  # type: ignore[no-untyped-def]
     def dep(request: Request, db: Session = Depends(get_session)) -> Principal:
-        s = get_settings()
-        return authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
-                         role, s.write_auth, s.read_auth)
+        return authorise_request(db, request, role)
     dep.__name__ = f"require_{role}"
     return dep
 
@@ -29,8 +34,7 @@ async def read_guard(request: Request) -> None:
 
     Async and a no-op in the default open mode, so reads pay nothing for it; the key lookup runs in the
     thread pool only when reads are keyed."""
-    s = get_settings()
-    if s.read_auth == "open" or not request.url.path.startswith("/api/"):
+    if get_settings().read_auth == "open" or not request.url.path.startswith("/api/"):
         return
     from starlette.concurrency import run_in_threadpool
 
@@ -38,7 +42,6 @@ async def read_guard(request: Request) -> None:
 
     def check() -> None:
         with session_factory()() as db:
-            authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
-                      "reader", s.write_auth, s.read_auth)
+            authorise_request(db, request, "reader")
 
     await run_in_threadpool(check)

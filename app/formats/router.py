@@ -8,21 +8,13 @@ from sqlalchemy.orm import Session
 
 from app.auth.deps import writer
 from app.auth.service import Principal
-from app.config import get_settings
 from app.db import get_session
-from app.errors import ERROR_RESPONSES, TooLarge, envelope
+from app.errors import ERROR_RESPONSES, envelope
 from app.formats import service
 from app.formats.schemas import ImportReportOut
+from app.uploads import read_upload
 
 router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
-
-
-def _read(file: UploadFile) -> bytes:
-    limit = get_settings().max_upload_bytes
-    data = file.file.read(limit + 1)
-    if len(data) > limit:
-        raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
-    return data
 
 
 @router.post("/api/v1/import/{fmt}", response_model=ImportReportOut, status_code=201,
@@ -41,7 +33,7 @@ def import_file(
 ) -> JSONResponse:
     opts = service.ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict,
                                  dry_run=dry_run, kind=kind, length_unit=length_unit)
-    result = service.IMPORTERS[fmt](_read(file), file.filename or f"upload.{fmt}", opts, who.label)
+    result = service.IMPORTERS[fmt](read_upload(file), file.filename or f"upload.{fmt}", opts, who.label)
     body = ImportReportOut.model_validate(result.as_dict()).model_dump(mode="json")
     if result.report.status == "rejected":
         return envelope(422, "rejected", result.report.message or "rejected", body["errors"], report=body)

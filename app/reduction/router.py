@@ -7,13 +7,13 @@ from typing import Literal
 from fastapi import APIRouter, Depends, File, Form, Request, Response, UploadFile
 from sqlalchemy.orm import Session
 
-from app.auth.service import authorise
-from app.config import get_settings
+from app.auth.deps import authorise_request
 from app.db import get_session
-from app.errors import ERROR_RESPONSES, TooLarge
+from app.errors import ERROR_RESPONSES
 from app.reduction import service
 from app.reduction.schemas import ReductionOut
 from app.schemas_common import json_response
+from app.uploads import read_upload
 
 router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=ERROR_RESPONSES)
 
@@ -40,14 +40,9 @@ def oscillation(
     db: Session = Depends(get_session),
 ) -> Response:
     """Fits C0 + a·sin ωt + b·cos ωt over whole cycles (seed 001 eqs 5-7) and names each result by seed 000 Tables 1-2."""
-    who = None
-    if store:  # reducing is a computation; storing the result is a write
-        s = get_settings()
-        who = authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
-                        "writer", s.write_auth, s.read_auth)
-    data = file.file.read(get_settings().max_upload_bytes + 1)
-    if len(data) > get_settings().max_upload_bytes:
-        raise TooLarge("upload larger than STABDB_MAX_UPLOAD_MB")
+    # reducing is a computation; storing the result is a write
+    who = authorise_request(db, request, "writer") if store else None
+    data = read_upload(file)
     meta = service.RunMeta(configuration=configuration, primary_axis=primary_axis, alpha0_deg=alpha0_deg, beta0_deg=beta0_deg,
                            mach=mach, velocity=velocity, reduced_frequency=reduced_frequency, amplitude_deg=amplitude_deg,
                            frequency_hz=frequency_hz, angle_units=angle_units, transient_s=transient_s, trim=trim,
