@@ -344,10 +344,11 @@ def _plain_points(rows: Sequence[DerivativeValue]) -> tuple[dict[str, list[Deriv
     notes = [f"{left} value(s) at a formation offset or control deflection left out (the export indexes Mach, α, β)"] \
         if left else []
     for name, rs in list(by.items()):
-        keys = [(r.mach, r.alpha_deg, r.beta_deg) for r in rs]
-        if len(set(keys)) != len(keys):  # several reduced frequencies at one point: keep the first
-            seen: set[tuple[float, float, float]] = set()
-            by[name] = [r for r, k in zip(rs, keys, strict=True) if not (k in seen or seen.add(k))]  # type: ignore[func-returns-value]
+        first: dict[tuple[float, float, float], DerivativeValue] = {}
+        for r in rs:
+            first.setdefault((r.mach, r.alpha_deg, r.beta_deg), r)
+        if len(first) != len(rs):  # several reduced frequencies at one point: keep the first
+            by[name] = list(first.values())
             notes.append(f"{name}: several values per (Mach, α, β) (reduced frequencies); the first of each is exported")
     return by, notes
 
