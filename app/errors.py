@@ -131,7 +131,7 @@ _STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404:
                  422: "invalid", 429: "too_many_requests"}
 
 
-def _allowed(req: Request) -> list[str]:
+def allowed_methods(req: Request) -> list[str]:
     """The methods the OpenAPI document declares for the request's path (what a 405's Allow must list)."""
     import re
 
@@ -163,7 +163,7 @@ def install(app: FastAPI) -> None:
         code = _STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
         headers = dict(getattr(exc, "headers", None) or {})
         if exc.status_code == 405:  # Allow lists every method of the path, not only the first matching route's
-            headers["Allow"] = ", ".join(_allowed(req))
+            headers["Allow"] = ", ".join(allowed_methods(req))
         return envelope(exc.status_code, code, str(exc.detail), headers=headers or None)
 
     @app.exception_handler(DataError)

@@ -17,6 +17,7 @@ from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import text
 from starlette.datastructures import MutableHeaders
+from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import __version__, errors
@@ -100,11 +101,7 @@ class Frontend(StaticFiles):
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "http" and str(scope.get("path", "")).startswith("/api/"):
-            from starlette.exceptions import HTTPException
-
-            from app.errors import _allowed
-
-            allowed = _allowed(Request(scope))
+            allowed = errors.allowed_methods(Request(scope))
             raise HTTPException(405 if allowed else 404, "Method Not Allowed" if allowed else "Not Found")
         await super().__call__(scope, receive, send)
 
