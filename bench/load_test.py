@@ -119,8 +119,7 @@ async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list
     machs = [0.8, 1.1]
     while time.perf_counter() < stop and budget[0] > 0:
         budget[0] -= 1
-        x = rng.random()
-        x = x * mix[0] if mix[0] >= 1.0 else (mix[1] + x * (mix[2] - mix[1]) if mix[0] == 0.0 else x)
+        x = rng.random()  # cumulative shares: below mix[0] a curve, below mix[1] an interpolation, …
         if x < mix[0]:
             kind, method, body = "curves", "GET", b""
             path = "/api/v1/curves?" + urlencode({"configuration": "btt-missile", "mach": rng.choice(machs),
