@@ -17,6 +17,9 @@ import httpx
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from tests.conftest import wait_ready  # noqa: E402
 
 
 def cli(url: str, *args: str) -> None:
@@ -41,13 +44,8 @@ def server(url: str, port: int) -> Iterator[httpx.Client]:
     proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "app.main:create_app", "--factory", "--port", str(port),
                              "--log-level", "warning"], env=env, cwd=ROOT)
     try:
+        wait_ready(f"http://127.0.0.1:{port}", "/healthz")
         with httpx.Client(base_url=f"http://127.0.0.1:{port}", timeout=60) as client:
-            for _ in range(300):
-                try:
-                    if client.get("/healthz").status_code == 200:
-                        break
-                except httpx.TransportError:
-                    time.sleep(0.1)
             yield client
     finally:
         proc.terminate()

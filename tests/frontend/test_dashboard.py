@@ -22,7 +22,7 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.conftest import PG_URL, create_pg_database, drop_pg_database
+from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
 
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("STABDB_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
@@ -54,12 +54,7 @@ def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactor
                              "--port", str(port), "--log-level", "warning"], env=env, cwd=REPO_ROOT)
     base = f"http://127.0.0.1:{port}"
     try:
-        for _ in range(200):
-            try:
-                if httpx.get(f"{base}/healthz").status_code == 200:
-                    break
-            except httpx.TransportError:
-                time.sleep(0.05)
+        wait_ready(base, "/healthz")
         yield base
     finally:
         proc.terminate()
