@@ -123,19 +123,18 @@ def _runs(data: bytes, file_name: str, meta: RunMeta) -> Iterator[tuple[str, Run
             unpacked += len(raw)
             if unpacked > limit:
                 raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UPLOAD_MB")
-            try:
-                text = raw.decode("utf-8-sig")
-            except UnicodeDecodeError as exc:
-                raise Invalid.at("file", n, "not UTF-8 text", file_name) from exc
-            m, cols = parse_run(text, n, meta)
-            yield n, m, cols
+            yield n, *_parse_bytes(raw, n, file_name, meta)
     else:
-        try:
-            text = data.decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            raise Invalid.at("file", file_name, "not UTF-8 text", file_name) from exc
-        m, cols = parse_run(text, file_name, meta)
-        yield file_name, m, cols
+        yield file_name, *_parse_bytes(data, file_name, file_name, meta)
+
+
+def _parse_bytes(raw: bytes, name: str, file_name: str, meta: RunMeta) -> tuple[RunMeta, dict[str, np.ndarray]]:
+    """One run from its bytes (UTF-8, BOM allowed); a 422 naming the run otherwise."""
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise Invalid.at("file", name, "not UTF-8 text", file_name) from exc
+    return parse_run(text, name, meta)
 
 
 def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store: bool,
