@@ -55,19 +55,22 @@ class LookupResult:
     not_covered: dict[str, list[tuple[str, str]]] = field(default_factory=dict)
 
 
-def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
-    """Sources in precedence order: as listed, or by kind (measured > cfd > estimated > illustrative).
+def all_sources(db: Session) -> list[Source]:
+    """Every source row, kept in the result cache under the store version (loaded objects, only read)."""
+    return versioning.cached(db, ("sources",), lambda: list(db.scalars(select(Source))))
 
-    The source rows are kept in the result cache under the store version (loaded objects, only read)."""
-    all_sources = versioning.cached(db, ("sources",), lambda: list(db.scalars(select(Source))))
-    by_slug = {s.slug: s for s in all_sources}
+
+def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
+    """Sources in precedence order: as listed, or by kind (measured > cfd > estimated > illustrative)."""
+    sources = all_sources(db)
+    by_slug = {s.slug: s for s in sources}
     if slugs:
         missing = [s for s in slugs if s not in by_slug]
         if missing:
             raise NotFound(f"unknown source '{missing[0]}'", [{"field": "sources", "value": missing[0],
                                                                "message": "no source with this slug"}])
         return [by_slug[s] for s in slugs]
-    return sorted(all_sources, key=lambda s: (KIND_PRECEDENCE.index(s.kind) if s.kind in KIND_PRECEDENCE else 99, s.slug))
+    return sorted(sources, key=lambda s: (KIND_PRECEDENCE.index(s.kind) if s.kind in KIND_PRECEDENCE else 99, s.slug))
 
 
 def _offset_filter(offset: tuple[float, float, float] | None) -> ColumnElement[bool]:

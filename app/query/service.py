@@ -16,6 +16,7 @@ from sqlalchemy.orm import Session
 
 from app import registry, versioning
 from app.configurations.service import configuration_ref
+from app.derivatives.lookup import all_sources as lookup_sources
 from app.derivatives.models import DerivativeValue
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
 from app.dynamics.mrp import transfer
@@ -78,7 +79,7 @@ def _partners(name: str) -> set[str]:
 
 def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, list[Any], dict[int, Source]]:
     config = configuration_ref(db, q.configuration)
-    all_sources = {s.id: s for s in db.scalars(select(Source))}
+    all_sources = {s.id: s for s in lookup_sources(db)}
     dv = DerivativeValue
     stmt = select(dv).where(dv.configuration_id == config.id, dv.coefficient.in_(sorted(names)))
     if q.sources:
@@ -302,7 +303,7 @@ def parity(c: registry.Coefficient) -> str:
 
 def quality(db: Session, configuration: str, source: str | None, tolerance: float) -> QualityOut:
     config = configuration_ref(db, configuration)
-    sources = {s.id: s for s in db.scalars(select(Source))}
+    sources = {s.id: s for s in lookup_sources(db)}
     dv = DerivativeValue
     stmt = select(dv.source_id, dv.coefficient, dv.mach, dv.alpha_deg, dv.beta_deg, dv.offset_x, dv.offset_y, dv.offset_z,
                   dv.k, dv.amplitude_deg, dv.delta_deg, dv.reynolds, dv.value).where(dv.configuration_id == config.id)
