@@ -541,7 +541,7 @@ def _run_study(kind: str, body: dict[str, object], as_json: bool) -> None:
     for w in data.get("warnings", []):
         err.print("note: " + w)
     if kind == "locus":
-        for loc in data["loci"]:
+        for loc in data["loci"] or [data]:
             out.print(f"{loc['derivative']} from {loc['range'][0]:g} to {loc['range'][1]:g} ({loc['steps']} steps), "
                       f"nominal {loc['nominal']['value']:g}")
             for c in loc["neutral"]:

@@ -281,7 +281,9 @@ class LocusOut(BaseModel):
 
 
 class RootLocusResponse(LocusOut):
-    loci: list[LocusOut] = Field(description="one locus per requested derivative (the first is also at top level)")
+    loci: list[LocusOut] | None = Field(
+        default=None, description="with several derivatives, one locus per derivative (the first is also at top level); "
+                                  "null when one derivative was asked for (the answer is its locus)")
     warnings: list[str]
 
 

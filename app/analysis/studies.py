@@ -84,7 +84,9 @@ def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
         values = np.linspace(lo, hi, req.steps)
         loc = root_locus(fam, name, values, prep.model.V, req.zeta_target)
         loci.append(_locus_out(loc, lo, hi, req.steps))
-    return {**loci[0], "loci": loci, "warnings": prep.warnings}
+    # one derivative: the answer is its locus; several: the first at top level and all of them in "loci"
+    # (not repeated for one, which would double a 1,000-step answer's 1 MB)
+    return {**loci[0], "loci": loci if len(loci) > 1 else None, "warnings": prep.warnings}
 
 
 def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityResponse:

@@ -190,11 +190,18 @@ def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sour
     """Interpolate every coefficient at ``cond``; the first source in ``sources`` that covers it wins.
 
     Rows are read in rounds: first only each coefficient's first candidate source; a coefficient whose
-    candidate does not cover the point (e.g. α outside its table) moves to its next source.
+    candidate does not cover the point (e.g. α outside its table) moves to its next source. The answer is
+    kept in the result cache under the store version; callers only read it.
     """
-    out = LookupResult()
     if not coefficients or not sources:
-        return out
+        return LookupResult()
+    key = ("lookup", configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond, nearest)
+    return versioning.cached(db, key, lambda: _lookup(db, configuration_id, coefficients, sources, cond, nearest))
+
+
+def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
+            cond: Condition, nearest: bool) -> LookupResult:
+    out = LookupResult()
     brackets = _brackets(db, configuration_id, coefficients, sources, cond, nearest, out)
     by_id = {s.id: s for s in sources}
     queue = {coef: [s.id for s in sources if (coef, s.id) in brackets] for coef in coefficients}

@@ -7,6 +7,7 @@ Brent's method on the branch itself, not read off the grid.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,7 +18,7 @@ from app.dynamics.family import AffineFamily
 from app.dynamics.modes import _scale_vector, _select, classify
 
 CArray = NDArray[np.complex128]
-MAX_NAMED_STEPS = 51  # names along a branch are computed on at most this many evenly spaced steps
+COARSE_NAMED_STEPS = 17  # names along a branch: computed on this many evenly spaced steps, then bisected
 
 
 @dataclass(frozen=True)
@@ -111,6 +112,33 @@ def _align(reference: CArray, roots: CArray) -> NDArray[np.int64]:
     return np.asarray(cols, dtype=np.int64)
 
 
+def _names_along(A: NDArray[np.float64], roots: CArray, V: float) -> tuple[tuple[str, ...], ...]:
+    """Mode names per step and branch. Named on COARSE_NAMED_STEPS evenly spaced steps, then by bisection
+    between neighbours whose names differ until they are adjacent steps, so every change of name is placed
+    at the exact step; a step between two equally named steps takes their names. (A name that changes and
+    changes back between two coarse steps, within 1/16 of the range, is not seen.)"""
+    n = len(roots)
+    named: dict[int, tuple[str, ...]] = {}
+
+    def name_steps(steps: list[int]) -> None:
+        ws, vs = np.linalg.eig(A[steps])  # one batched LAPACK call per round
+        for i, k in enumerate(steps):
+            w, nm = names_of(A[k], V, (ws[i], vs[i]))
+            named[k] = tuple(nm[c] for c in _align(roots[k], w))
+
+    todo = sorted(set(np.linspace(0, n - 1, min(n, COARSE_NAMED_STEPS)).round().astype(int).tolist()))
+    while todo:
+        name_steps(todo)
+        keys = sorted(named)
+        todo = [(a + b) // 2 for a, b in itertools.pairwise(keys) if b - a > 1 and named[a] != named[b]]
+    keys = sorted(named)
+    out: list[tuple[str, ...]] = []
+    for a, b in itertools.pairwise(keys):
+        out.extend([named[a]] * (b - a))  # equal names at a and b, or b = a + 1
+    out.append(named[keys[-1]])
+    return tuple(out)
+
+
 def root_locus(family: AffineFamily, name: str, values: NDArray[np.float64], V: float,
                zeta_target: float | None = None) -> Locus:
     """Sweep ``name`` over ``values`` [per rad], others nominal; V [m/s] scales the eigenvectors for naming."""
@@ -125,19 +153,7 @@ def root_locus(family: AffineFamily, name: str, values: NDArray[np.float64], V: 
         raise ValueError("sweep values must be strictly increasing")
     start = np.asarray(w0, dtype=complex)
     roots = _track_from(family, name, values, raw, nominal, start)
-    # names along each branch on a decimated set of steps, carried to the steps in between
-    n = len(values)
-    sample = np.unique(np.linspace(0, n - 1, min(n, MAX_NAMED_STEPS)).round().astype(int))
-    sampled: dict[int, list[str]] = {}
-    ws, vs = np.linalg.eig(A[sample])  # one batched LAPACK call for every sampled step
-    for i, k in enumerate(sample):
-        w, nm = names_of(A[k], V, (ws[i], vs[i]))
-        cols = _align(roots[k], w)
-        sampled[int(k)] = [nm[c] for c in cols]
-    keys = np.array(sorted(sampled))
-    per_key = [tuple(sampled[int(k)]) for k in keys]
-    nearest = np.abs(np.arange(n)[:, None] - keys[None, :]).argmin(axis=1)  # each step's nearest named step
-    names = tuple(per_key[i] for i in nearest.tolist())
+    names = _names_along(A, roots, V)
     nominal_names = tuple(names0)
     upper = tuple(bool(z.imag >= -1e-12 * max(1.0, abs(z))) for z in start)
     crossings = _crossings(family, name, values, roots, names, upper, V, zeta_target)

@@ -31,6 +31,8 @@ def test_root_locus_from_the_store_matches_the_modes(seeded: Any, client: TestCl
     two = client.post("/api/v1/analysis/root-locus", json={"stored": STORED, "derivatives": ["Cl_p", "Cn_r"], "steps": 51,
                                                            "zeta_target": 0.1}).json()
     assert [x["derivative"] for x in two["loci"]] == ["Cl_p", "Cn_r"]
+    assert two["derivative"] == "Cl_p" and two["branches"] == two["loci"][0]["branches"]
+    assert body["loci"] is None  # one derivative: the answer is its locus, not repeated
 
 
 def test_root_locus_inline_and_errors(client: TestClient) -> None:

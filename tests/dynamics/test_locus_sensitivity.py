@@ -51,6 +51,24 @@ def test_every_locus_point_equals_the_rebuilt_model(name: str, n: float) -> None
     assert len(loc.names) == len(values) and k0 >= 0
 
 
+@pytest.mark.parametrize(("name", "n"), [("Cl_q", 1.0), ("Cn_beta", 5.0), ("Cl_p", 5.0)])
+def test_names_along_a_branch_are_the_names_at_each_step(name: str, n: float) -> None:
+    """Names are computed on a coarse set of steps and bisected where they change: every step must carry the
+    names the classifier gives that step's own eigenvectors, and a change of name must actually occur."""
+    from app.dynamics.locus import _align, names_of
+
+    d, rebuild = _btt_parts(n, 5.8 if n > 1 else cases.BTT_ALPHA_DEG)
+    fam = affine_family(rebuild, d, [name])
+    values = np.linspace(*default_range(name, d.get(name, 0.0)), 301)
+    loc = root_locus(fam, name, values, cases.BTT_V)
+    direct = []
+    for k, v in enumerate(values):
+        w, nm = names_of(rebuild({**d, name: float(v)}).A, cases.BTT_V)
+        direct.append(tuple(nm[c] for c in _align(loc.roots[k], w)))
+    assert list(loc.names) == direct
+    assert len(set(direct)) > 1  # the sweep changes some mode's name (seed 003 §4.2.1)
+
+
 def test_branches_do_not_swap_between_the_decoupled_blocks() -> None:
     """Level flight, no cross-coupling: sweeping Cn_r carries the dutch roll across the short period (equal
     inertias, nearly equal frequencies); every root of a branch must stay a root of its own 4×4 block."""
