@@ -6,6 +6,9 @@ fields are NULL when not applicable (offset NULL = single vehicle). SQL treats N
 distinct in a unique index, so the uniqueness index folds NULL into a sentinel with
 COALESCE; the same expressions serve the curve query (one range scan, ordered by
 source then α), so no second index is needed.
+
+The references to configuration, source and batch are checked once per ingest, not by a per-row foreign
+key (migration 0004 says why); triggers refuse to delete a referenced configuration, source or batch.
 """
 
 from __future__ import annotations
@@ -47,8 +50,10 @@ class DerivativeValue(Base):
     __tablename__ = "derivative_value"
 
     id: Mapped[int] = mapped_column(primary_key=True)
-    configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="RESTRICT"))
-    source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="RESTRICT"))
+    # configuration_id, source_id and batch_id reference their tables without a per-row foreign key
+    # (migration 0004): the ingest checks and locks them once per batch, delete triggers guard them
+    configuration_id: Mapped[int] = mapped_column(Integer)
+    source_id: Mapped[int] = mapped_column(Integer)
     coefficient: Mapped[str] = mapped_column(String(64), comment="canonical name (app.registry)")
     mach: Mapped[float] = mapped_column(Double)
     alpha_deg: Mapped[float] = mapped_column(Double, comment="angle of attack [deg]")
@@ -63,10 +68,11 @@ class DerivativeValue(Base):
     axes: Mapped[str] = mapped_column(String(16), default="body")
     value: Mapped[float] = mapped_column(Double, comment="per radian (derivatives) or absolute")
     uncertainty: Mapped[float | None] = mapped_column(Double, nullable=True, comment="1-sigma, same units")
-    batch_id: Mapped[int] = mapped_column(ForeignKey("ingest_batch.id", ondelete="RESTRICT"), index=True)
+    batch_id: Mapped[int] = mapped_column(Integer)
     updated_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
 
     __table_args__ = (
+        Index("ix_derivative_value_batch_id", "batch_id", postgresql_using="brin"),
         CheckConstraint("alpha_deg >= -180 AND alpha_deg <= 180", name="alpha_range"),
         CheckConstraint("beta_deg >= -90 AND beta_deg <= 90", name="beta_range"),
         CheckConstraint("mach >= 0 AND mach <= 50", name="mach_range"),

@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+import queue
 import sqlite3
+import threading
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from typing import Any, BinaryIO, cast
 
@@ -24,7 +26,7 @@ from app.errors import Conflict, Invalid, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.reader import Chunk, CsvStream, sha256_of
 from app.ingest.validate import ChunkValidator, ErrorCollector, IngestOptions, check_header, detect_shape
-from app.ingest.writer import VALUE_COLUMNS, BulkWriter
+from app.ingest.writer import VALUE_COLUMNS, BulkWriter, Encoded
 from app.sources.models import Source
 from app.timeutil import utcnow
 
@@ -60,13 +62,61 @@ class IngestReport:
 
 
 class _Resolver:
-    def __init__(self, conn: Connection, model: type[Configuration] | type[Source]):
-        self.conn, self.model, self.cache = conn, model, {}  # type: ignore[var-annotated]
+    def __init__(self, conn: Connection, model: type[Configuration] | type[Source], lock: threading.Lock):
+        self.conn, self.model, self.lock, self.cache = conn, model, lock, {}  # type: ignore[var-annotated]
 
     def __call__(self, slug: str) -> int | None:
-        if slug not in self.cache:
-            self.cache[slug] = self.conn.execute(select(self.model.id).where(self.model.slug == slug)).scalar()
+        if slug in self.cache:
+            return self.cache[slug]  # type: ignore[no-any-return]
+        with self.lock:
+            # FOR KEY SHARE (PostgreSQL; SQLite's write transaction excludes every other writer): the row cannot
+            # be deleted until this ingest ends, which the per-row foreign key used to ensure (migration 0004)
+            self.cache[slug] = self.conn.execute(
+                select(self.model.id).where(self.model.slug == slug).with_for_update(read=True, key_share=True)).scalar()
         return self.cache[slug]  # type: ignore[no-any-return]
+
+
+_END = object()
+
+
+def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkWriter, errors: ErrorCollector,
+               db_lock: threading.Lock) -> Iterator[tuple[int, Encoded | None]]:
+    """(rows, encoded chunk or None when it had errors), read, validated and encoded on a second thread while
+    this one writes the previous chunk, so parsing overlaps the database's own work (PostgreSQL's COPY runs in
+    the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat."""
+    q: queue.Queue[Any] = queue.Queue(maxsize=1)
+    stop = threading.Event()
+
+    def put(item: Any) -> bool:
+        while not stop.is_set():
+            try:
+                q.put(item, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def produce() -> None:
+        try:
+            for chunk in chunks:
+                typed = validator.validate(chunk.table, chunk.lines)
+                encoded = writer.encode(typed) if typed is not None and errors.total == 0 else None
+                if not put((chunk.table.num_rows, encoded)):
+                    return
+            put(_END)
+        except BaseException as exc:  # handed to the writing thread, raised there
+            put(exc)
+
+    thread = threading.Thread(target=produce, name="stabdb-ingest-read", daemon=True)
+    thread.start()
+    try:
+        while (item := q.get()) is not _END:
+            if isinstance(item, BaseException):
+                raise item
+            yield item
+    finally:
+        stop.set()
+        thread.join()
 
 
 ChunkSource = Callable[[], tuple[list[str], dict[str, str], int, Iterable[Chunk]]]
@@ -178,17 +228,18 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 rows_total=0, rows_inserted=0, rows_replaced=0, rows_skipped=0,
             ).returning(IngestBatch.id)).scalar_one()
             errors = ErrorCollector(cap=cap)
-            validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration), _Resolver(conn, Source),
-                                       errors, directives)
+            db_lock = threading.Lock()  # the reading thread resolves slugs on the connection the writes use
+            validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration, db_lock),
+                                       _Resolver(conn, Source, db_lock), errors, directives)
             writer = BulkWriter(conn, batch_id, now, staging=staging)
             total_rows = 0
-            for chunk in chunks:
-                total_rows += chunk.table.num_rows
-                typed = validator.validate(chunk.table, chunk.lines)
-                if typed is not None and errors.total == 0:
-                    writer.write(typed)
+            for n, encoded in _pipelined(chunks, validator, writer, errors, db_lock):
+                total_rows += n
+                if encoded is not None and errors.total == 0:
+                    with db_lock:
+                        writer.send(encoded)
                 if progress:
-                    progress(chunk.table.num_rows)
+                    progress(n)
             report.rows_total = writer.rows if errors.total == 0 else total_rows
             if errors.total:
                 tx.rollback()
