@@ -23,7 +23,9 @@ class Settings(BaseSettings):
     seed_dir: Path = Field(default=REPO_ROOT / "seed_data")
     frontend_dir: Path = Field(default=REPO_ROOT / "frontend")
     error_list_cap: int = Field(default=1000, ge=1, description="Errors returned per report")
-    ingest_chunk_rows: int = Field(default=65536, ge=1024)
+    ingest_chunk_rows: int = Field(default=16384, ge=1024, description=(
+        "Rows per ingest chunk; about four chunks are in memory at once (reading, queued, writing), so this "
+        "bounds the ingest's memory"))
     spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
     write_auth: Literal["required", "open-local"] = Field(
         default="required",

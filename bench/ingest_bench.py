@@ -4,7 +4,7 @@ Run: ``make bench`` (or ``.venv/bin/python bench/ingest_bench.py [--rows N] [--n
 Each engine gets a fresh, migrated database. The raw baselines load the same rows into the same
 table (same indexes) with ``sqlite3.executemany`` and psycopg binary COPY, from tuples already in
 memory; StabDB's figure is from the file on disk, fully validated, committed. Peak RSS is read from a
-child process running only the ingest. The rejected-file check hashes the SQLite file before/after.
+child process running only the ingest (VmHWM). The rejected-file check hashes the SQLite file before/after.
 """
 
 from __future__ import annotations
@@ -13,11 +13,11 @@ import argparse
 import hashlib
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -30,31 +30,36 @@ COEFS = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "
          "Cn", "CY", "Cl_da", "Cn_dr", "Cl_dr", "Cn_da"]
 
 
-def rows(n: int) -> list[tuple[str, str, str, float, float, float, float, float]]:
-    out = []
-    sources = ["bench-measured", "bench-cfd", "bench-estimated"]
+Row = tuple[str, str, str, float, float, float, float, float]
+
+
+def grid(n: int) -> Iterator[Row]:
+    """The first ``n`` rows of a 5,184,000-point grid (3 sources × 30 coefficients × 48 Mach × 3 β × 400 α)."""
     i = 0
-    for src in sources:
+    for src in ("bench-measured", "bench-cfd", "bench-estimated"):
         for c in COEFS:
-            for m in range(12):
+            for m in range(48):
                 for b in (-5.0, 0.0, 5.0):
                     for a in range(0, 400):
                         if i >= n:
-                            return out
-                        out.append(("bench-cfg", src, c, round(0.1 + 0.07 * m, 3), a * 0.1, b, -0.001 * a + m, 0.01))
+                            return
+                        yield ("bench-cfg", src, c, round(0.1 + 0.07 * m, 3), a * 0.1, b, -0.001 * a + m, 0.01)
                         i += 1
     if i < n:
         raise SystemExit(f"grid holds {i} rows; asked for {n}")
-    return out
 
 
-def write_csv(path: Path, data: list[tuple[str, str, str, float, float, float, float, float]], bad_last: bool) -> None:
+def rows(n: int) -> list[Row]:
+    return list(grid(n))
+
+
+def write_csv(path: Path, n: int, bad_last: bool) -> None:
+    """Streamed to disk (a 5M-row file is never a list in memory); ``bad_last`` puts a text cell in the last row."""
     with path.open("w") as f:
         f.write("configuration,source,coefficient,mach,alpha_deg,beta_deg,value,uncertainty\n")
-        f.writelines(f"{r[0]},{r[1]},{r[2]},{r[3]!r},{r[4]!r},{r[5]!r},{r[6]!r},{r[7]!r}\n" for r in data[:-1])
-        last = data[-1]
-        f.write(f"{last[0]},{last[1]},{last[2]},{last[3]},{last[4]},{last[5]},{'oops' if bad_last else last[6]},"
-                f"{last[7]}\n")
+        for i, r in enumerate(grid(n)):
+            value = "oops" if bad_last and i == n - 1 else repr(r[6])
+            f.write(f"{r[0]},{r[1]},{r[2]},{r[3]!r},{r[4]!r},{r[5]!r},{value},{r[7]!r}\n")
 
 
 def prepare(url: str) -> tuple[int, dict[str, int], int]:
@@ -102,7 +107,6 @@ def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int)
     con.executemany(f"INSERT INTO derivative_value ({COLS}) VALUES (?,?,?,?,?,?,?,?,?,?,?)", tuples)
     con.execute("COMMIT")
     dt = time.perf_counter() - t0
-    con.execute("DELETE FROM derivative_value")
     con.close()
     return dt
 
@@ -123,17 +127,19 @@ def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int)
                 cp.write_row(t)
         con.commit()
         dt = time.perf_counter() - t0
-        con.execute("DELETE FROM derivative_value")
-        con.commit()
     return dt
 
 
 def ingest_child(url: str, csv: Path) -> dict[str, float]:
-    code = ("import json,sys,time,resource;from app.ingest.service import ingest_file;"
+    # peak RSS from VmHWM, which exec resets; ru_maxrss would carry the parent's peak (the in-memory rows) over
+    code = ("import json,sys,time\n"
+            "def hwm():\n"
+            " return next(int(x.split()[1]) / 1024 for x in open('/proc/self/status') if x.startswith('VmHWM'))\n"
+            "from app.ingest.service import ingest_file;"
             "from app.ingest.validate import IngestOptions;t=time.perf_counter();"
             f"r=ingest_file(open({str(csv)!r},'rb'),'bench.csv',IngestOptions());"
             "print(json.dumps({'status':r.status,'inserted':r.inserted,'errors':r.error_count,"
-            "'s':time.perf_counter()-t,'rss_mb':resource.getrusage(resource.RUSAGE_SELF).ru_maxrss/1024}))")
+            "'s':time.perf_counter()-t,'rss_mb':hwm()}))")
     env = {**os.environ, "STABDB_DATABASE_URL": url}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])  # type: ignore[no-any-return]
@@ -151,26 +157,33 @@ def sha_file(p: Path) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--rows", type=int, default=1_000_000)
+    ap.add_argument("--big-rows", type=int, default=5_000_000, help="file for the flat-memory check (0: skip)")
     ap.add_argument("--no-postgres", action="store_true")
     args = ap.parse_args()
-    data = rows(args.rows)
+    n = args.rows
     tmp = Path(tempfile.mkdtemp(prefix="stabdb-bench-"))
-    good, bad = tmp / "good.csv", tmp / "bad.csv"
-    write_csv(good, data, bad_last=False)
-    write_csv(bad, data, bad_last=True)
-    print(f"{len(data):,} rows, {good.stat().st_size / 1e6:.1f} MB CSV")
+    good, bad, big = tmp / "good.csv", tmp / "bad.csv", tmp / "big.csv"
+    write_csv(good, n, bad_last=False)
+    write_csv(bad, n, bad_last=True)
+    if args.big_rows:
+        write_csv(big, args.big_rows, bad_last=False)
+    print(f"{n:,} rows, {good.stat().st_size / 1e6:.1f} MB CSV"
+          + (f"; {args.big_rows:,} rows, {big.stat().st_size / 1e6:.0f} MB" if args.big_rows else ""))
+    data = rows(n)
     results = {}
 
-    db = tmp / "bench.sqlite3"
+    # the raw loader gets its own database: its rows deleted afterwards would leave dead index entries behind
+    raw_db, db = tmp / "raw.sqlite3", tmp / "bench.sqlite3"
+    raw = raw_sqlite(raw_db, data, *prepare(f"sqlite:///{raw_db}"))
     url = f"sqlite:///{db}"
-    cid, sids, bid = prepare(url)
-    raw = raw_sqlite(db, data, cid, sids, bid)
+    prepare(url)
     res = ingest_child(url, good)
-    assert res["status"] == "committed" and res["inserted"] == len(data), res
+    assert res["status"] == "committed" and res["inserted"] == n, res
     before = sha_file(db)
     rej = ingest_child(url, bad)
     unchanged = sha_file(db) == before
-    results["sqlite"] = (raw, res, rej, unchanged)
+    big_res = _big(f"sqlite:///{tmp / 'big.sqlite3'}", big, args.big_rows)
+    results["sqlite"] = (raw, res, rej, unchanged, big_res)
 
     if not args.no_postgres:
         from tests.conftest import create_pg_database, drop_pg_database
@@ -179,25 +192,42 @@ def main() -> None:
         import tests.conftest as tc
 
         tc.PG_URL = os.environ["STABDB_TEST_POSTGRES_URL"]
-        pg = create_pg_database("stabdb_bench")
+        made = []
         try:
-            cid, sids, bid = prepare(pg)
-            raw = raw_postgres(pg, data, cid, sids, bid)
+            made.append(pg_raw := create_pg_database("stabdb_bench_raw"))
+            raw = raw_postgres(pg_raw, data, *prepare(pg_raw))
+            made.append(pg := create_pg_database("stabdb_bench"))
+            prepare(pg)
             res = ingest_child(pg, good)
-            assert res["status"] == "committed" and res["inserted"] == len(data), res
+            assert res["status"] == "committed" and res["inserted"] == n, res
             rej = ingest_child(pg, bad)
-            results["postgres"] = (raw, res, rej, None)
+            big_res = None
+            if args.big_rows:
+                made.append(pg_big := create_pg_database("stabdb_bench_big"))
+                big_res = _big(pg_big, big, args.big_rows)
+            results["postgres"] = (raw, res, rej, None, big_res)
         finally:
-            drop_pg_database(pg)
+            for u in made:
+                drop_pg_database(u)
 
-    n = len(data)
-    for engine, (raw, res, rej, unchanged) in results.items():
+    for engine, (raw, res, rej, unchanged, big_res) in results.items():
         ours = n / res["s"]
         print(f"{engine:9s} raw loader {n / raw:10,.0f} rows/s | StabDB end-to-end {ours:10,.0f} rows/s "
               f"({res['s']:.2f} s, ratio to raw {ours / (n / raw):.2f}) | peak RSS {res['rss_mb']:.0f} MB | "
               f"rejected file: {rej['status']} in {rej['s']:.2f} s"
               + ("" if unchanged is None else f", database file unchanged: {unchanged}"))
-    print(f"(resource limits: {resource.getrlimit(resource.RLIMIT_AS)})")
+        if big_res is not None:
+            print(f"{engine:9s} {args.big_rows:,} rows: {args.big_rows / big_res['s']:,.0f} rows/s, peak RSS "
+                  f"{big_res['rss_mb']:.0f} MB ({big_res['rss_mb'] - res['rss_mb']:+.0f} MB against {n:,} rows)")
+
+
+def _big(url: str, path: Path, n: int) -> dict[str, float] | None:
+    if not n:
+        return None
+    prepare(url)
+    res = ingest_child(url, path)
+    assert res["status"] == "committed" and res["inserted"] == n, res
+    return res
 
 
 if __name__ == "__main__":

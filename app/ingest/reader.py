@@ -22,7 +22,7 @@ import pyarrow.csv as pacsv
 
 from app.errors import Invalid
 
-BLOCK = 8 * 1024 * 1024
+BLOCK = 1024 * 1024
 MAX_LINE = 64 * 1024  # a longer line is hostile or broken; refuse it
 _DIRECTIVE = re.compile(rb"^#\s*([A-Za-z_]+)\s*[=:]\s*(\S+)\s*$")
 
@@ -61,7 +61,7 @@ def _decode_header(raw: bytes, line_no: int) -> str:
 class CsvStream:
     """Iterate a CSV file as chunks of at most ``chunk_rows`` data rows."""
 
-    def __init__(self, fh: BinaryIO, chunk_rows: int = 65536):
+    def __init__(self, fh: BinaryIO, chunk_rows: int = 16384):
         self.fh = fh
         self.chunk_rows = chunk_rows
         fh.seek(0)
@@ -119,6 +119,43 @@ class CsvStream:
             return CsvHeader(cols, delimiter, self._line, directives)
 
     # -- chunks ----------------------------------------------------------------------
+    def _buffered(self) -> bytes:
+        """What the header reader had read beyond the header, as bytes starting at a line start."""
+        rest = b"".join(line + b"\n" for line in self._pending) + self._carry
+        self._pending, self._carry = [], b""
+        return rest
+
+    def _check_line_length(self, buf: bytes) -> None:
+        tail = len(buf) - (buf.rfind(b"\n") + 1)
+        if tail > MAX_LINE:
+            line = self._line + buf.count(b"\n") + 1
+            raise Invalid(f"line {line}: longer than {MAX_LINE} bytes", [{"line": line, "message": "line too long"}])
+
+    def _pieces(self) -> Iterator[bytes]:
+        """Blocks of whole lines, at most ``chunk_rows`` lines each, cut with numpy on the raw bytes (no Python
+        object per line): a 1M-row file never exists as a million ``bytes`` objects."""
+        buf = self._buffered()
+        eof = self._eof
+        while True:
+            while not eof and buf.count(b"\n") < self.chunk_rows:
+                block = self.fh.read(BLOCK)
+                if not block:
+                    eof = True
+                    break
+                buf += block
+                self._check_line_length(buf)
+            if not buf:
+                return
+            newlines = np.flatnonzero(np.frombuffer(buf, dtype=np.uint8) == 10)
+            if len(newlines) >= self.chunk_rows:
+                cut = int(newlines[self.chunk_rows - 1]) + 1
+            elif eof:
+                cut = len(buf)
+            else:  # pragma: no cover - the read loop above stops only at EOF or with enough lines
+                cut = int(newlines[-1]) + 1
+            piece, buf = buf[:cut], buf[cut:]
+            yield piece if piece.endswith(b"\n") else piece + b"\n"
+
     def __iter__(self) -> Iterator[Chunk]:
         header_bytes = self.header.delimiter.join(f'"{c}"' for c in self.header.columns).encode() + b"\n"
         ncols = len(self.header.columns)
@@ -127,37 +164,26 @@ class CsvStream:
                                         ignore_empty_lines=False)
         opts_conv = pacsv.ConvertOptions(column_types={c: pa.string() for c in self.header.columns},
                                          strings_can_be_null=False, quoted_strings_can_be_null=False)
-        while True:
-            rows: list[bytes] = []
-            lines: list[int] = []
-            while len(rows) < self.chunk_rows:
-                if not self._pending and not self._more():
-                    break
-                take = self._pending[: self.chunk_rows - len(rows)]
-                del self._pending[: len(take)]
-                start = self._line + 1
-                self._line += len(take)
-                joined = b"\n".join(take)
-                if b"#" not in joined and b"\n\n" not in joined and b"\n\r\n" not in joined \
-                        and take and take[0].strip(b"\r") and take[-1].strip(b"\r"):
-                    rows.extend(take)
-                    lines.extend(range(start, start + len(take)))
-                else:
-                    for i, raw in enumerate(take):
-                        s = raw.strip()
-                        if not s or s.startswith(b"#"):
-                            continue
-                        rows.append(raw)
-                        lines.append(start + i)
-            if not rows:
-                return
-            buf = header_bytes + b"\n".join(rows) + b"\n"
+        for piece in self._pieces():
+            start = self._line + 1
+            n = piece.count(b"\n")
+            self._line += n
+            if b"#" not in piece and b"\n\n" not in piece and b"\n\r\n" not in piece \
+                    and piece[:1] not in (b"\n", b"\r") and not piece.endswith(b"\n\r\n"):
+                data, lines = piece, np.arange(start, start + n, dtype=np.int64)
+            else:  # comment or blank lines inside: drop them, keep every other line's number
+                kept = [(i, raw) for i, raw in enumerate(piece[:-1].split(b"\n")) if raw.strip()
+                        and not raw.strip().startswith(b"#")]
+                if not kept:
+                    continue
+                data = b"\n".join(raw for _, raw in kept) + b"\n"
+                lines = np.fromiter((start + i for i, _ in kept), dtype=np.int64, count=len(kept))
             try:
-                table = pacsv.read_csv(io.BytesIO(buf), read_options=opts_read, parse_options=opts_parse,
-                                       convert_options=opts_conv)
+                table = pacsv.read_csv(io.BytesIO(header_bytes + data), read_options=opts_read,
+                                       parse_options=opts_parse, convert_options=opts_conv)
             except (pa.ArrowInvalid, UnicodeDecodeError) as exc:
-                raise self._locate_parse_error(rows, lines, ncols, exc) from exc
-            yield Chunk(table, np.asarray(lines, dtype=np.int64))
+                raise self._locate_parse_error(data[:-1].split(b"\n"), lines.tolist(), ncols, exc) from exc
+            yield Chunk(table, lines)
 
     def _locate_parse_error(self, rows: list[bytes], lines: list[int], ncols: int, exc: Exception) -> Invalid:
         """Arrow reports a structural error without a usable line: find the row ourselves."""

@@ -4,9 +4,11 @@ that checks duplicates and conflicts and applies the conflict policy on a stagin
 from __future__ import annotations
 
 import io
+from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.csv as pacsv
 from sqlalchemy import Connection, DateTime, text
@@ -26,6 +28,15 @@ KEY_COLUMNS = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x"
                "source_id", "alpha_deg", "delta_deg", "k", "amplitude_deg", "reynolds")
 KEY_JOIN = " AND ".join(f"{_k('d', c)} = {_k('s', c)}" for c in KEY_COLUMNS)
 KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
+
+
+@dataclass(frozen=True)
+class Encoded:
+    """One chunk ready for its engine: CSV bytes for COPY (PostgreSQL) or column lists for executemany."""
+
+    rows: int
+    statement: str
+    payload: Any
 
 
 class BulkWriter:
@@ -58,30 +69,46 @@ class BulkWriter:
         return "derivative_value", (*VALUE_COLUMNS, "batch_id", "updated_at")
 
     def write(self, table: pa.Table) -> None:
-        if table.num_rows == 0:
-            return
+        self.send(self.encode(table))
+
+    def encode(self, table: pa.Table) -> Encoded:
+        """The chunk in the form its engine takes (no database access: runs on the ingest's reading thread)."""
         name, cols = self.target
-        if not self.staging:
-            n = table.num_rows
-            table = table.append_column("batch_id", pa.array([self.batch_id] * n, pa.int64()))
-            table = table.append_column("updated_at", pa.array([self.now.isoformat() if self.pg else self.now_db] * n,
-                                                              pa.string()))
-        table = table.select(list(cols))
+        # an optional column that is empty in the whole chunk is left to its NULL default: binding or copying
+        # seven NULLs per row cost a third of SQLite's insert time
+        cols = tuple(c for c in cols if c not in OPTIONAL_INDEX or table.column(c).null_count < table.num_rows)
+        n = table.num_rows
+        if self.pg:
+            if not self.staging:
+                table = table.append_column("batch_id", pa.array(np.full(n, self.batch_id, dtype=np.int64)))
+                table = table.append_column("updated_at", pa.repeat(pa.scalar(self.now.isoformat()), n))
+            buf = io.BytesIO()
+            if n:
+                pacsv.write_csv(table.select(list(cols)), buf, pacsv.WriteOptions(include_header=False,
+                                                                                  quoting_style="needed"))
+            return Encoded(n, f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT csv)", buf.getvalue())
+        # the batch's own id and timestamp are constants of the statement, not parameters of every row
+        literal = {} if self.staging else {"batch_id": str(int(self.batch_id or 0)),
+                                           "updated_at": "'" + str(self.now_db).replace("'", "''") + "'"}
+        values = ", ".join(literal.get(c, "?") for c in cols)
+        return Encoded(n, f"INSERT INTO {name} ({', '.join(cols)}) VALUES ({values})",
+                       [table.column(c).to_pylist() for c in cols if c not in literal])
+
+    def send(self, enc: Encoded) -> None:
+        """Write one encoded chunk on this writer's connection."""
+        if enc.rows == 0:
+            return
         raw: Any = self.conn.connection.driver_connection
         if self.pg:
-            buf = io.BytesIO()
-            pacsv.write_csv(table, buf, pacsv.WriteOptions(include_header=False, quoting_style="needed"))
-            with raw.cursor() as cur, cur.copy(f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT csv)") as cp:
-                cp.write(buf.getbuffer())
+            with raw.cursor() as cur, cur.copy(enc.statement) as cp:
+                cp.write(enc.payload)
         else:
-            placeholders = ", ".join("?" for _ in cols)
-            rows = zip(*(table.column(c).to_pylist() for c in cols), strict=True)
             cur = raw.cursor()
             try:
-                cur.executemany(f"INSERT INTO {name} ({', '.join(cols)}) VALUES ({placeholders})", rows)
+                cur.executemany(enc.statement, zip(*enc.payload, strict=True))
             finally:
                 cur.close()
-        self.rows += table.num_rows
+        self.rows += enc.rows
 
     # -- staging-table checks ----------------------------------------------------------
     def duplicates(self, limit: int) -> tuple[int, list[dict[str, Any]]]:
