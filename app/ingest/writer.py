@@ -18,6 +18,7 @@ from app.derivatives.models import NULL_SENTINEL_SQL, OPTIONAL_INDEX
 VALUE_COLUMNS = ("configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg",
                  *OPTIONAL_INDEX, "axes", "value", "uncertainty")
 STAGING = "stg_ingest"
+ROWS_PER_INSERT = 32
 
 
 def _k(alias: str, col: str) -> str:
@@ -32,7 +33,8 @@ KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
 
 @dataclass(frozen=True)
 class Encoded:
-    """One chunk ready for its engine: CSV bytes for COPY (PostgreSQL) or column lists for executemany."""
+    """One chunk ready for its engine: CSV bytes for COPY (PostgreSQL), or for SQLite the parameters of
+    32-row INSERTs (``statement`` is the one-row form, for the rows left over)."""
 
     rows: int
     statement: str
@@ -90,9 +92,17 @@ class BulkWriter:
         # the batch's own id and timestamp are constants of the statement, not parameters of every row
         literal = {} if self.staging else {"batch_id": str(int(self.batch_id or 0)),
                                            "updated_at": "'" + str(self.now_db).replace("'", "''") + "'"}
-        values = ", ".join(literal.get(c, "?") for c in cols)
-        return Encoded(n, f"INSERT INTO {name} ({', '.join(cols)}) VALUES ({values})",
-                       [table.column(c).to_pylist() for c in cols if c not in literal])
+        one = "(" + ", ".join(literal.get(c, "?") for c in cols) + ")"
+        insert = f"INSERT INTO {name} ({', '.join(cols)}) VALUES "
+        bound = [c for c in cols if c not in literal]
+        # ROWS_PER_INSERT rows per statement: one VM run and one GIL hand-over per 32 rows instead of per row
+        # (SQLite's own per-statement limit is 32,766 parameters; 32 rows bind at most 32 × 18)
+        flat = np.empty((n, len(bound)), dtype=object)
+        for j, c in enumerate(bound):
+            flat[:, j] = np.array(table.column(c).to_pylist(), dtype=object)
+        m = n // ROWS_PER_INSERT * ROWS_PER_INSERT
+        groups = flat[:m].reshape(-1, ROWS_PER_INSERT * len(bound)).tolist()
+        return Encoded(n, insert + one, (insert + ", ".join([one] * ROWS_PER_INSERT), groups, flat[m:].tolist()))
 
     def send(self, enc: Encoded) -> None:
         """Write one encoded chunk on this writer's connection."""
@@ -105,7 +115,11 @@ class BulkWriter:
         else:
             cur = raw.cursor()
             try:
-                cur.executemany(enc.statement, zip(*enc.payload, strict=True))
+                many, groups, rest = enc.payload
+                if groups:
+                    cur.executemany(many, groups)
+                if rest:
+                    cur.executemany(enc.statement, rest)
             finally:
                 cur.close()
         self.rows += enc.rows
