@@ -118,6 +118,7 @@ def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int)
     u = make_url(url)
     now = datetime.now(UTC)
     tuples = [(cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now) for r in data]
+    checkpoint(url)
     with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database) as con:
         t0 = time.perf_counter()
         with con.cursor() as cur, cur.copy(f"COPY derivative_value ({COLS}) FROM STDIN (FORMAT BINARY)") as cp:
@@ -130,7 +131,20 @@ def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int)
     return dt
 
 
+def checkpoint(url: str) -> None:
+    """PostgreSQL: flush the dirty pages of earlier loads first, so that no load pays for another's checkpoint."""
+    if not url.startswith("postgresql"):
+        return
+    import psycopg
+    from sqlalchemy.engine import make_url
+
+    u = make_url(url)
+    with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database, autocommit=True) as con:
+        con.execute("CHECKPOINT")
+
+
 def ingest_child(url: str, csv: Path) -> dict[str, float]:
+    checkpoint(url)
     # peak RSS from VmHWM, which exec resets; ru_maxrss would carry the parent's peak (the in-memory rows) over
     code = ("import json,sys,time\n"
             "def hwm():\n"
@@ -152,6 +166,23 @@ def sha_file(p: Path) -> str:
     con.execute("PRAGMA wal_checkpoint(TRUNCATE)")
     con.close()
     return hashlib.sha256(p.read_bytes()).hexdigest()
+
+
+def pg_digest(url: str) -> str:
+    """Every table's rows, hashed in a fixed order: the logical content of the PostgreSQL database (its files
+    also hold dead tuples and sequence counters, which PostgreSQL never rolls back)."""
+    import psycopg
+    from sqlalchemy.engine import make_url
+
+    u = make_url(url)
+    h = hashlib.sha256()
+    with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database) as con:
+        tables = [r[0] for r in con.execute("SELECT tablename FROM pg_tables WHERE schemaname = 'public' ORDER BY 1")]
+        for t in tables:
+            h.update(t.encode())
+            for (chunk,) in con.execute(f"SELECT md5(string_agg(x::text, '|' ORDER BY x::text)) FROM {t} x"):
+                h.update((chunk or "").encode())
+    return h.hexdigest()
 
 
 def main() -> None:
@@ -200,12 +231,14 @@ def main() -> None:
             prepare(pg)
             res = ingest_child(pg, good)
             assert res["status"] == "committed" and res["inserted"] == n, res
+            before_pg = pg_digest(pg)
             rej = ingest_child(pg, bad)
+            pg_unchanged = pg_digest(pg) == before_pg
             big_res = None
             if args.big_rows:
                 made.append(pg_big := create_pg_database("stabdb_bench_big"))
                 big_res = _big(pg_big, big, args.big_rows)
-            results["postgres"] = (raw, res, rej, None, big_res)
+            results["postgres"] = (raw, res, rej, pg_unchanged, big_res)
         finally:
             for u in made:
                 drop_pg_database(u)
@@ -215,7 +248,8 @@ def main() -> None:
         print(f"{engine:9s} raw loader {n / raw:10,.0f} rows/s | StabDB end-to-end {ours:10,.0f} rows/s "
               f"({res['s']:.2f} s, ratio to raw {ours / (n / raw):.2f}) | peak RSS {res['rss_mb']:.0f} MB | "
               f"rejected file: {rej['status']} in {rej['s']:.2f} s"
-              + ("" if unchanged is None else f", database file unchanged: {unchanged}"))
+              + (f", database file unchanged: {unchanged}" if engine == "sqlite" else
+                 f", every table's rows unchanged: {unchanged}"))
         if big_res is not None:
             print(f"{engine:9s} {args.big_rows:,} rows: {args.big_rows / big_res['s']:,.0f} rows/s, peak RSS "
                   f"{big_res['rss_mb']:.0f} MB ({big_res['rss_mb'] - res['rss_mb']:+.0f} MB against {n:,} rows)")

@@ -1,19 +1,18 @@
-"""Bulk writers per engine: PostgreSQL COPY, SQLite executemany, and the set-based SQL
+"""Bulk writers per engine: PostgreSQL binary COPY, SQLite executemany, and the set-based SQL
 that checks duplicates and conflicts and applies the conflict policy on a staging table."""
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.csv as pacsv
 from sqlalchemy import Connection, DateTime, text
 
 from app.derivatives.models import NULL_SENTINEL_SQL, OPTIONAL_INDEX
+from app.ingest import pgcopy
 
 VALUE_COLUMNS = ("configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg",
                  *OPTIONAL_INDEX, "axes", "value", "uncertainty")
@@ -33,7 +32,7 @@ KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
 
 @dataclass(frozen=True)
 class Encoded:
-    """One chunk ready for its engine: CSV bytes for COPY (PostgreSQL), or for SQLite the parameters of
+    """One chunk ready for its engine: binary COPY data (PostgreSQL), or for SQLite the parameters of
     32-row INSERTs (``statement`` is the one-row form, for the rows left over)."""
 
     rows: int
@@ -83,12 +82,12 @@ class BulkWriter:
         if self.pg:
             if not self.staging:
                 table = table.append_column("batch_id", pa.array(np.full(n, self.batch_id, dtype=np.int64)))
-                table = table.append_column("updated_at", pa.repeat(pa.scalar(self.now.isoformat()), n))
-            buf = io.BytesIO()
-            if n:
-                pacsv.write_csv(table.select(list(cols)), buf, pacsv.WriteOptions(include_header=False,
-                                                                                  quoting_style="needed"))
-            return Encoded(n, f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT csv)", buf.getvalue())
+                table = table.append_column("updated_at", pa.array(np.full(n, pgcopy.timestamptz(self.now))))
+            # the column types of derivative_value (INTEGER ids, microsecond timestamps) or of the staging table
+            ids = "int8" if self.staging else "int4"
+            kinds = {c: "int8" if c in ("line", "updated_at") else ids if c.endswith("_id")
+                     else "text" if c in ("coefficient", "axes") else "float8" for c in cols}
+            return Encoded(n, f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT binary)", pgcopy.encode(table, kinds))
         # the batch's own id and timestamp are constants of the statement, not parameters of every row
         literal = {} if self.staging else {"batch_id": str(int(self.batch_id or 0)),
                                            "updated_at": "'" + str(self.now_db).replace("'", "''") + "'"}

@@ -38,7 +38,7 @@ def _ingest(path: Path, **kw: object) -> object:
 def test_referenced_rows_cannot_be_deleted_or_renumbered(seeded: Engine, table: str, where: str) -> None:
     before = count_values(seeded)
     for sql in (f"DELETE FROM {table} WHERE {where}", f"UPDATE {table} SET id = id + 100000 WHERE {where}"):
-        with pytest.raises(IntegrityError, match="(?i)foreign key|references"), seeded.begin() as c:
+        with pytest.raises(IntegrityError, match=r"(?i)foreign key|references"), seeded.begin() as c:
             c.execute(text(sql))
     assert count_values(seeded) == before
 
