@@ -13,6 +13,7 @@ import argparse
 import hashlib
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -191,8 +192,15 @@ def main() -> None:
     ap.add_argument("--big-rows", type=int, default=5_000_000, help="file for the flat-memory check (0: skip)")
     ap.add_argument("--no-postgres", action="store_true")
     args = ap.parse_args()
-    n = args.rows
     tmp = Path(tempfile.mkdtemp(prefix="stabdb-bench-"))
+    try:
+        run(args, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)  # a 5M-row run leaves ~1 GB of files behind otherwise
+
+
+def run(args: argparse.Namespace, tmp: Path) -> None:
+    n = args.rows
     good, bad, big = tmp / "good.csv", tmp / "bad.csv", tmp / "big.csv"
     write_csv(good, n, bad_last=False)
     write_csv(bad, n, bad_last=True)

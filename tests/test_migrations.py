@@ -71,3 +71,58 @@ def test_unique_index_exists_with_expressions(empty_url: str) -> None:
     assert "UNIQUE" in sql.upper()
     for col in ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds"):
         assert f"coalesce({col}" in sql.lower()
+
+
+def _foreign_keys(url: str) -> list[str]:
+    eng = make_engine(url)
+    try:
+        return sorted(fk["referred_table"] for fk in inspect(eng).get_foreign_keys("derivative_value"))
+    finally:
+        eng.dispose()
+
+
+def test_0004_keeps_stored_values_and_moves_the_foreign_keys_to_delete_guards(empty_url: str) -> None:
+    """An existing store goes through 0004 with its values; the per-row foreign keys give way to triggers
+    (the same refusal), and downgrading brings the foreign keys back."""
+    from sqlalchemy import text
+    from sqlalchemy.exc import IntegrityError
+
+    cfg = alembic_config(empty_url)
+    command.upgrade(cfg, "0003")
+    assert _foreign_keys(empty_url) == ["configuration", "ingest_batch", "source"]
+    eng = make_engine(empty_url)
+    with eng.begin() as c:
+        c.execute(text("INSERT INTO configuration (id, slug, name, vehicle_kind, description, s_ref, b_ref, c_ref, mrp_datum, "
+                       "created_at, updated_at) VALUES (7, 'c', 'c', 'aircraft', '', 1, 1, 1, '', '2026-01-01', '2026-01-01')"))
+        c.execute(text("INSERT INTO source (id, slug, kind, name, facility, method, citation, date, notes, created_at) "
+                       "VALUES (8, 's', 'measured', 's', '', '', '', '', '', '2026-01-01')"))
+        c.execute(text("INSERT INTO ingest_batch (id, file_name, sha256, kind, status, on_conflict, rows_total, rows_inserted, "
+                       "rows_replaced, rows_skipped, created_by, notes, created_at) VALUES "
+                       "(9, 'f', 'x', 'csv', 'committed', 'reject', 1, 1, 0, 0, '', '', '2026-01-01')"))
+        c.execute(text("INSERT INTO derivative_value (id, configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, "
+                       "axes, value, batch_id, updated_at) VALUES (11, 7, 8, 'Cm_q', 0.3, 2.0, 0.0, 'body', -9.5, 9, "
+                       "'2026-01-01')"))
+    eng.dispose()
+    command.upgrade(cfg, "head")
+    assert _foreign_keys(empty_url) == []
+    eng = make_engine(empty_url)
+    try:
+        with eng.connect() as c:
+            assert c.execute(text("SELECT id, value, batch_id FROM derivative_value")).one() == (11, -9.5, 9)
+        for table in ("configuration", "source", "ingest_batch"):
+            with pytest.raises(IntegrityError), eng.begin() as c:
+                c.execute(text(f"DELETE FROM {table}"))
+        with pytest.raises(IntegrityError), eng.begin() as c:  # the unique index came through the rebuild
+            c.execute(text("INSERT INTO derivative_value (configuration_id, source_id, coefficient, mach, alpha_deg, "
+                           "beta_deg, axes, value, batch_id, updated_at) "
+                           "VALUES (7, 8, 'Cm_q', 0.3, 2.0, 0.0, 'body', -1, 9, '2026-01-01')"))
+    finally:
+        eng.dispose()
+    command.downgrade(cfg, "0003")
+    assert _foreign_keys(empty_url) == ["configuration", "ingest_batch", "source"]
+    eng = make_engine(empty_url)
+    try:
+        with eng.connect() as c:
+            assert c.execute(text("SELECT id, value FROM derivative_value")).one() == (11, -9.5)
+    finally:
+        eng.dispose()
