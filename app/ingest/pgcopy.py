@@ -35,36 +35,39 @@ def encode(table: pa.Table, kinds: dict[str, str]) -> bytes:
     """Binary COPY data (with signature and trailer) of ``table``'s columns ``kinds`` (in that order)."""
     names = list(kinds)
     n = table.num_rows
-    key_parts: list[np.ndarray] = []
+    key_parts: list[tuple[np.ndarray, int]] = []  # (per-row code, number of codes)
     numeric: dict[str, np.ndarray] = {}
     nulls: dict[str, np.ndarray] = {}
     texts: dict[str, list[bytes]] = {}
     for name in names:
         col = table.column(name)
-        if kinds[name] == "text":
-            enc = pc.dictionary_encode(col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col)
-            texts[name] = [s.encode() for s in enc.dictionary.to_pylist()]
-            key_parts.append(enc.indices.to_numpy(zero_copy_only=False).astype(np.int64))
-            continue
         arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
+        if kinds[name] == "text":
+            enc = pc.dictionary_encode(arr)
+            texts[name] = [s.encode() for s in enc.dictionary.to_pylist()]
+            key_parts.append((enc.indices.to_numpy(zero_copy_only=False).astype(np.int64), max(len(texts[name]), 1)))
+            continue
         if arr.null_count:
             nulls[name] = arr.is_null().to_numpy(zero_copy_only=False)
-            key_parts.append(nulls[name].astype(np.int64))
+            key_parts.append((nulls[name].astype(np.int64), 2))
             arr = arr.fill_null(0)
         numeric[name] = arr.to_numpy(zero_copy_only=False)
-    if key_parts:
-        keys = np.column_stack(key_parts)
-        uniq, group = np.unique(keys, axis=0, return_inverse=True)
-        group = group.reshape(-1)
-    else:
-        uniq, group = np.zeros((1, 0), dtype=np.int64), np.zeros(n, dtype=np.int64)
-    order = np.argsort(group, kind="stable")
-    bounds = np.searchsorted(group[order], np.arange(len(uniq) + 1))
+    # one mixed-radix code per row for its layout, one stable sort, groups where the code changes
+    code = np.zeros(n, dtype=np.int64)
+    radix = []
+    mult = 1
+    for part, size in key_parts:
+        code += part * mult
+        radix.append(mult)
+        mult *= size
+    order = np.argsort(code, kind="stable")
+    sorted_code = code[order]
+    starts = np.flatnonzero(np.r_[True, sorted_code[1:] != sorted_code[:-1]]) if n else np.zeros(0, dtype=np.int64)
+    bounds = np.r_[starts, n]
+    uniq = [[int(c) // m % size for m, (_, size) in zip(radix, key_parts, strict=True)] for c in sorted_code[starts]]
     out = [SIGNATURE]
     for g, key in enumerate(uniq):
         rows = order[bounds[g]:bounds[g + 1]]
-        if len(rows) == 0:
-            continue
         fields: list[tuple[str, str]] = [("count", ">i2")]
         fill: dict[str, object] = {"count": len(names)}
         k = 0

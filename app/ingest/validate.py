@@ -154,9 +154,15 @@ def check_header(columns: list[str], shape: str, opts: IngestOptions, line: int)
 
 def _to_float(col: pa.ChunkedArray | pa.Array, lines: np.ndarray, name: str,
               errors: ErrorCollector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Values, null mask (empty or bad), and the mask of truly empty cells."""
-    """Strings -> float64 values and a null mask; bad cells become errors."""
+    """Strings -> float64 values, the null mask (empty or bad) and the mask of truly empty cells; bad cells
+    become errors."""
     arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
+    try:  # the common case, every cell a plain number: one cast (an empty or odd cell makes it raise)
+        vals = pc.cast(arr, pa.float64()).to_numpy(zero_copy_only=False)
+        none = np.zeros(len(vals), dtype=bool)
+        return vals, none, none
+    except pa.ArrowInvalid:
+        pass
     empty = pc.equal(pc.utf8_length(pc.utf8_trim_whitespace(arr)), 0).to_numpy(zero_copy_only=False)
     try:
         vals = pc.cast(pc.if_else(pc.invert(pa.array(empty)), arr, pa.scalar(None, pa.string())),
@@ -248,7 +254,7 @@ class ChunkValidator:
                 allowed: tuple[str, ...]) -> pa.Array:
         n = table.num_rows
         if name not in table.column_names:
-            return pa.array(np.full(n, default, dtype=object), pa.string())
+            return pa.repeat(pa.scalar(default, pa.string()), n)
         col = _strings(table.column(name))
         col = pc.if_else(pc.equal(pc.utf8_length(col), 0), pa.scalar(default), col)
         bad = pc.invert(pc.is_in(col, value_set=pa.array(allowed))).to_numpy(zero_copy_only=False)
@@ -317,7 +323,7 @@ class ChunkValidator:
             sub = {k: (v[0][keep], v[1][keep]) if isinstance(v, tuple) else
                    (v.filter(pa.array(keep)) if isinstance(v, pa.Array) else v[keep]) for k, v in cols.items()}
             n = int(keep.sum())
-            coef = pa.array(np.full(n, name, dtype=object), pa.string())
+            coef = pa.repeat(pa.scalar(name, pa.string()), n)
             angle = np.full(n, name in self.angle_names)
             parts.append(self._assemble(sub, lines[keep], coef, vals[keep], np.full(n, np.nan),
                                         np.ones(n, dtype=bool), angle))
