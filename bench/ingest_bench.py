@@ -233,8 +233,11 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
         tc.PG_URL = os.environ["STABDB_TEST_POSTGRES_URL"]
         made = []
         try:
-            made.append(pg_raw := create_pg_database("stabdb_bench_raw"))
-            raw = raw_postgres(pg_raw, data, *prepare(pg_raw))
+            pg_raw = create_pg_database("stabdb_bench_raw")
+            try:
+                raw = raw_postgres(pg_raw, data, *prepare(pg_raw))
+            finally:  # dropped at once: autovacuum would otherwise work on its 1M new rows during the next load
+                drop_pg_database(pg_raw)
             made.append(pg := create_pg_database("stabdb_bench"))
             prepare(pg)
             res = ingest_child(pg, good)
