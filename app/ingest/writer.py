@@ -69,9 +69,6 @@ class BulkWriter:
             return STAGING, ("line", *VALUE_COLUMNS)
         return "derivative_value", (*VALUE_COLUMNS, "batch_id", "updated_at")
 
-    def write(self, table: pa.Table) -> None:
-        self.send(self.encode(table))
-
     def encode(self, table: pa.Table) -> Encoded:
         """The chunk in the form its engine takes (no database access: runs on the ingest's reading thread)."""
         name, cols = self.target
