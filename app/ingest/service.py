@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import queue
 import sqlite3
 import threading
@@ -15,7 +16,7 @@ from typing import Any, BinaryIO, cast
 import numpy as np
 import pyarrow as pa
 from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
-from sqlalchemy.exc import IntegrityError
+from sqlalchemy.exc import DBAPIError, IntegrityError
 
 from app import versioning
 from app.config import get_settings
@@ -29,6 +30,9 @@ from app.ingest.validate import ChunkValidator, ErrorCollector, IngestOptions, c
 from app.ingest.writer import VALUE_COLUMNS, BulkWriter, Encoded
 from app.sources.models import Source
 from app.timeutil import utcnow
+
+log = logging.getLogger("stabdb.ingest")
+ANALYZE_AFTER_ROWS = 50_000  # a batch this large changes the table enough to re-plan its lookups
 
 try:  # raw-driver unique violations (COPY, executemany) are not wrapped by SQLAlchemy
     from psycopg.errors import UniqueViolation as _PgUnique
@@ -263,9 +267,25 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 rows_skipped=report.skipped))
             versioning.bump(conn)
             report.batch = batch_id
+        if report.inserted + report.replaced >= ANALYZE_AFTER_ROWS:
+            _analyze(conn)
         report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
                          f"{report.skipped} skipped"
         return _finish(report, [], 0, t0, "committed")
+
+
+def _analyze(conn: Connection) -> None:
+    """PostgreSQL: refresh derivative_value's planner statistics after a large batch. Until autovacuum gets to
+    it (a minute or more), the planner would plan every lookup for the table as it was before: right after a
+    1M-row load into an empty store, interpolations took 11 ms instead of 6. It samples 30,000 rows: 0.13 s at 1M.
+    SQLite's planner keeps no statistics unless asked, so nothing to do there."""
+    if conn.dialect.name != "postgresql":
+        return
+    try:
+        with conn.begin():
+            conn.execute(text("ANALYZE derivative_value"))
+    except DBAPIError as exc:  # not the table's owner, say: the batch is committed either way
+        log.warning("ANALYZE derivative_value after a large batch failed: %s", str(exc).splitlines()[0])
 
 
 def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any]:

@@ -195,3 +195,32 @@ def test_wide_shape_bad_cell_names_its_coefficient_column(seeded: Engine, tmp_pa
     assert rep.status == "rejected"  # type: ignore[attr-defined]
     got = [(e["line"], e["column"], e["message"]) for e in rep.errors]  # type: ignore[attr-defined]
     assert got == [(3, "CL_alpha", "inf is not a finite number"), (3, "Cm_q", "not a number")], got
+
+
+def test_a_large_batch_refreshes_the_planner_statistics(seeded: Engine, tmp_path: Path) -> None:
+    """PostgreSQL: after a batch of ANALYZE_AFTER_ROWS or more, the table's statistics describe it (reltuples
+    is what ANALYZE sets); a small batch leaves that to autovacuum."""
+    from app.ingest.service import ANALYZE_AFTER_ROWS
+
+    if seeded.dialect.name != "postgresql":
+        pytest.skip("SQLite keeps no planner statistics unless asked")
+
+    def estimate_and_count() -> tuple[float, int]:
+        with seeded.connect() as conn:
+            return (float(conn.execute(text("SELECT reltuples FROM pg_class WHERE relname = 'derivative_value'")).scalar_one()),
+                    int(conn.execute(text("SELECT count(*) FROM derivative_value")).scalar_one()))
+
+    with seeded.begin() as conn:
+        conn.execute(text("ANALYZE derivative_value"))  # a known starting point: the seeded rows
+    small = _write(tmp_path, "small.csv", HEAD + "".join(
+        f"saccon,seed001-saccon-fluent,Cl_p,0.5,{a / 10},0,-0.4,0.01\n" for a in range(100)))
+    assert _ingest(small).status == "committed"  # type: ignore[attr-defined]
+    before, count = estimate_and_count()
+    assert before < count - 50  # not re-analysed for 100 rows
+    mach = [0.31 + i / 1000 for i in range(ANALYZE_AFTER_ROWS // 300 + 1)]
+    big = _write(tmp_path, "big.csv", HEAD + "".join(
+        f"saccon,seed001-saccon-fluent,Cn_r,{m:.3f},{a / 10},0,-0.1,0.01\n" for m in mach for a in range(300)))
+    report = _ingest(big)
+    assert report.status == "committed" and report.inserted >= ANALYZE_AFTER_ROWS  # type: ignore[attr-defined]
+    after, count = estimate_and_count()
+    assert abs(after - count) <= 0.02 * count
