@@ -1,17 +1,20 @@
 """Modal-analysis latency (issue 5 figures): the bare eigen-solves, in-process and over HTTP, stored and inline.
 
 Prints p50/p99 of: batched numpy.linalg.eigvals on 8×8 matrices (per matrix), one scipy.linalg.eig with left
-and right vectors, one stored analysis in-process (fetch + interpolate ~30 derivatives, build, solve, classify),
+and right vectors, one stored analysis in-process (fetch + interpolate ~30 derivatives, build, solve, classify) at a new α
+each call, and at one repeated condition (the lookup then comes from the result cache),
 the same over HTTP (uvicorn on 127.0.0.1, SQLite seed database), and an inline analysis over HTTP; with the
 ratio of each end-to-end time to the bare single eigen-solve measured in the same run.
 """
 
 from __future__ import annotations
 
+import itertools
 import json
 import statistics
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +33,13 @@ INLINE = {"inline": {"units": "si", "mass": {"mass": 1247.0, "Ix": 1421.0, "Iy":
                                      "Cl_p": -0.41, "Cn_p": -0.0575, "Cl_r": 0.107, "Cn_r": -0.125}}}
 
 
+def fresh_conditions() -> Iterator[dict[str, object]]:
+    """The stored request at a new α each call: the lookup (values fetched and interpolated) is never a cache
+    hit, only the breakpoints and the configuration are. Repeating one condition measures the lookup cache."""
+    for i in itertools.count(1):
+        yield {"stored": {**STORED["stored"], "motion": {"alpha_deg": 3.0 + i * 1e-6}}}
+
+
 def main() -> None:
     url = seeded_sqlite("stabdb-bench-modes-")
     from app.analysis.service import modes
@@ -41,7 +51,9 @@ def main() -> None:
         np.linalg.eigvals(mats)
     batched_us = (time.perf_counter() - t0) / 10 / 1000 * 1e6
     single = timeit(lambda: linalg.eig(mats[0], left=True, right=True), 2000)
-    in_proc = timeit(lambda: modes(STORED), 300)
+    in_proc_repeat = timeit(lambda: modes(STORED), 300)
+    fresh = fresh_conditions()
+    in_proc = timeit(lambda: modes(next(fresh)), 300)
     in_proc_inline = timeit(lambda: modes(INLINE), 300)
 
     with server(url, 8765) as client:
@@ -51,15 +63,18 @@ def main() -> None:
         raw = RawHttp(8765)
         stored_body, inline_body = json.dumps(STORED).encode(), json.dumps(INLINE).encode()
         assert raw.request("POST", "/api/v1/analysis/modes", stored_body)[0] == 200
-        http_stored = timeit(lambda: raw.request("POST", "/api/v1/analysis/modes", stored_body), 300)
+        http_stored_repeat = timeit(lambda: raw.request("POST", "/api/v1/analysis/modes", stored_body), 300)
+        http_stored = timeit(lambda: raw.request("POST", "/api/v1/analysis/modes", json.dumps(next(fresh)).encode()), 300)
         http_inline = timeit(lambda: raw.request("POST", "/api/v1/analysis/modes", inline_body), 300)
         floor_raw = timeit(lambda: raw.request("GET", "/healthz"), 300)
         raw.close()
     base = statistics.median(single)
     print(f"batched numpy eigvals, 8x8:        {batched_us:8.1f} µs per matrix")
     print(f"scipy.linalg.eig left+right, 8x8:   p50 {base * 1e3:8.1f} µs")
-    rows = (("stored analysis, in-process", in_proc, 5.0), ("inline analysis, in-process", in_proc_inline, None),
-            ("stored analysis, HTTP (SQLite)", http_stored, 15.0), ("inline analysis, HTTP", http_inline, 3.0))
+    rows = (("stored analysis, in-process", in_proc, 5.0), ("  same condition repeated", in_proc_repeat, None),
+            ("inline analysis, in-process", in_proc_inline, None),
+            ("stored analysis, HTTP (SQLite)", http_stored, 15.0), ("  same condition repeated", http_stored_repeat, None),
+            ("inline analysis, HTTP", http_inline, 3.0))
     for label, xs, target in rows:
         goal = f"  (target p50 <= {target} ms)" if target else ""
         print(f"{label:34s} p50 {pct(xs, 50):7.2f} ms  p99 {pct(xs, 99):7.2f} ms  "

@@ -8,6 +8,7 @@ per derivative for the sensitivity table.
 
 from __future__ import annotations
 
+import itertools
 import sys
 from pathlib import Path
 
@@ -47,13 +48,18 @@ def main() -> None:
             assert status == 200, data[:300]
 
         locus_body = {"stored": STORED, "derivative": "Cm_q", "steps": 1000}
-        locus = timeit(lambda: post("/api/v1/analysis/root-locus", locus_body), 40, 3)
-        sens = timeit(lambda: post("/api/v1/analysis/sensitivity", {"stored": STORED}), 60, 5)
-        mc = timeit(lambda: post("/api/v1/analysis/uncertainty", {"stored": STORED, "samples": 2000, "uncertainties": SIGMA}),
+        locus_repeat = timeit(lambda: post("/api/v1/analysis/root-locus", locus_body), 40, 3)
+        # a new flight condition each call (α moved by 1e-6 deg): the stored lookup is never a cache hit
+        fresh = ({"stored": {**STORED, "motion": {**STORED["motion"], "alpha_deg": 5.8 + i * 1e-6}}}
+                 for i in itertools.count(1))
+        locus = timeit(lambda: post("/api/v1/analysis/root-locus", {**locus_body, **next(fresh)}), 40, 3)
+        sens = timeit(lambda: post("/api/v1/analysis/sensitivity", next(fresh)), 60, 5)
+        mc = timeit(lambda: post("/api/v1/analysis/uncertainty", {**next(fresh), "samples": 2000, "uncertainties": SIGMA}),
                     40, 3)
     print(f"bare batched eigvals, 1,000 8x8:      p50 {pct(bare_locus, 50):7.2f} ms")
     print(f"root locus 1,000 steps, HTTP:          p50 {pct(locus, 50):7.2f} ms  p99 {pct(locus, 99):7.2f} ms  "
-          f"ratio {pct(locus, 50) / pct(bare_locus, 50):5.1f}x  (target p50 <= 40 ms)")
+          f"ratio {pct(locus, 50) / pct(bare_locus, 50):5.1f}x  (target p50 <= 40 ms; a new condition each call)")
+    print(f"  the same request repeated:           p50 {pct(locus_repeat, 50):7.2f} ms  (stored lookup from the result cache)")
     print(f"one eig with left+right vectors:       p50 {pct(bare_sens, 50) * 1e3:7.1f} µs")
     print(f"sensitivity table ({n_sens} derivatives), HTTP: p50 {pct(sens, 50):7.2f} ms  p99 {pct(sens, 99):7.2f} ms  "
           f"ratio {pct(sens, 50) / pct(bare_sens, 50):5.0f}x  (target <= 20 ms)")
