@@ -43,6 +43,8 @@ def encode(table: pa.Table, kinds: dict[str, str]) -> bytes:
         col = table.column(name)
         arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
         if kinds[name] == "text":
+            if arr.null_count:  # never the case for the columns the ingest sends (both are validated non-empty)
+                raise ValueError(f"{name}: NULL in a text column is not supported")
             enc = pc.dictionary_encode(arr)
             texts[name] = [s.encode() for s in enc.dictionary.to_pylist()]
             key_parts.append((enc.indices.to_numpy(zero_copy_only=False).astype(np.int64), max(len(texts[name]), 1)))

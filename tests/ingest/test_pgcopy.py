@@ -1,4 +1,5 @@
-"""Binary COPY data built with numpy, read back by the PostgreSQL server itself: every value bit for bit."""
+"""Binary COPY data built with numpy: one row checked byte by byte against the format, and thousands read back by
+the PostgreSQL server itself, every value bit for bit."""
 
 from __future__ import annotations
 
@@ -13,8 +14,6 @@ from sqlalchemy import Engine, text
 from app.ingest import pgcopy
 from tests.conftest import PG_URL
 
-pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
-
 
 def _postgres(engine: Engine) -> Engine:
     if engine.dialect.name != "postgresql":
@@ -22,6 +21,18 @@ def _postgres(engine: Engine) -> Engine:
     return engine
 
 
+def test_layout_of_one_row_by_hand() -> None:
+    """One row against the format as the PostgreSQL docs spell it, byte by byte."""
+    data = pgcopy.encode(pa.table({"a": pa.array([7], pa.int64()), "s": ["Cm_q"], "x": pa.array([None], pa.float64()),
+                                   "y": [0.5]}), {"a": "int4", "s": "text", "x": "float8", "y": "float8"})
+    row = (4).to_bytes(2, "big") + (4).to_bytes(4, "big") + (7).to_bytes(4, "big") + (4).to_bytes(4, "big") + b"Cm_q" \
+        + (-1).to_bytes(4, "big", signed=True) + (8).to_bytes(4, "big") + bytes.fromhex("3fe0000000000000")
+    assert data == b"PGCOPY\n\xff\r\n\x00" + bytes(8) + row + b"\xff\xff"
+    with pytest.raises(ValueError, match="NULL"):
+        pgcopy.encode(pa.table({"s": pa.array(["a", None])}), {"s": "text"})
+
+
+@pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
 def test_every_value_null_and_string_length_round_trips(engine: Engine) -> None:
     eng = _postgres(engine)
     rng = np.random.default_rng(3)
