@@ -83,8 +83,8 @@ class _Resolver:
 _END = object()
 
 
-def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkWriter, errors: ErrorCollector,
-               db_lock: threading.Lock) -> Iterator[tuple[int, Encoded | None]]:
+def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator,
+               writer: BulkWriter) -> Iterator[tuple[int, Encoded | None]]:
     """(rows, encoded chunk or None when it had errors), read, validated and encoded on a second thread while
     this one writes the previous chunk, so parsing overlaps the database's own work (PostgreSQL's COPY runs in
     the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat."""
@@ -104,7 +104,7 @@ def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkW
         try:
             for chunk in chunks:
                 typed = validator.validate(chunk.table, chunk.lines)
-                encoded = writer.encode(typed) if typed is not None and errors.total == 0 else None
+                encoded = writer.encode(typed) if typed is not None and validator.errors.total == 0 else None
                 if not put((chunk.table.num_rows, encoded)):
                     return
             put(_END)
@@ -237,7 +237,7 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                                        _Resolver(conn, Source, db_lock), errors, directives)
             writer = BulkWriter(conn, batch_id, now, staging=staging)
             total_rows = 0
-            for n, encoded in _pipelined(chunks, validator, writer, errors, db_lock):
+            for n, encoded in _pipelined(chunks, validator, writer):
                 total_rows += n
                 if encoded is not None and errors.total == 0:
                     with db_lock:
