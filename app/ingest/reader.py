@@ -146,13 +146,9 @@ class CsvStream:
                 self._check_line_length(buf)
             if not buf:
                 return
+            # the read loop stops with chunk_rows whole lines in hand, or at the end of the file (take the rest)
             newlines = np.flatnonzero(np.frombuffer(buf, dtype=np.uint8) == 10)
-            if len(newlines) >= self.chunk_rows:
-                cut = int(newlines[self.chunk_rows - 1]) + 1
-            elif eof:
-                cut = len(buf)
-            else:  # pragma: no cover - the read loop above stops only at EOF or with enough lines
-                cut = int(newlines[-1]) + 1
+            cut = int(newlines[self.chunk_rows - 1]) + 1 if len(newlines) >= self.chunk_rows else len(buf)
             piece, buf = buf[:cut], buf[cut:]
             yield piece if piece.endswith(b"\n") else piece + b"\n"
 
