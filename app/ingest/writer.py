@@ -30,14 +30,26 @@ KEY_JOIN = " AND ".join(f"{_k('d', c)} = {_k('s', c)}" for c in KEY_COLUMNS)
 KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
 
 
+def _kind(column: str, staging: bool) -> str:
+    """A column's type as binary COPY sends it: the staging table holds BIGINT ids, derivative_value INTEGER
+    ones; timestamps go as int8 microseconds."""
+    if column in ("line", "updated_at"):
+        return "int8"
+    if column.endswith("_id"):
+        return "int8" if staging else "int4"
+    return "text" if column in ("coefficient", "axes") else "float8"
+
+
+_STAGING_SQL = {"int8": "BIGINT", "text": "VARCHAR(64)", "float8": "DOUBLE PRECISION"}
+
+
 @dataclass(frozen=True)
 class Encoded:
-    """One chunk ready for its engine: binary COPY data (PostgreSQL), or for SQLite the parameters of
-    32-row INSERTs (``statement`` is the one-row form, for the rows left over)."""
+    """One chunk ready for its engine, as (statement, data) steps: one binary COPY (PostgreSQL), or for
+    SQLite the 32-row INSERT with its parameter groups and the one-row INSERT for the rows left over."""
 
     rows: int
-    statement: str
-    payload: Any
+    steps: tuple[tuple[str, Any], ...]
 
 
 class BulkWriter:
@@ -57,9 +69,7 @@ class BulkWriter:
         self.now_db: Any = proc(now) if proc else now
 
     def _create_staging(self) -> None:
-        cols = ", ".join(
-            f"{c} {'BIGINT' if c.endswith('_id') else 'VARCHAR(64)' if c in ('coefficient', 'axes') else 'DOUBLE PRECISION'}"
-            for c in VALUE_COLUMNS)
+        cols = ", ".join(f"{c} {_STAGING_SQL[_kind(c, staging=True)]}" for c in VALUE_COLUMNS)
         self.conn.execute(text(f"DROP TABLE IF EXISTS {STAGING}"))
         self.conn.execute(text(f"CREATE TEMPORARY TABLE {STAGING} (line BIGINT NOT NULL, {cols})"))
 
@@ -80,11 +90,9 @@ class BulkWriter:
             if not self.staging:
                 table = table.append_column("batch_id", pa.array(np.full(n, self.batch_id, dtype=np.int64)))
                 table = table.append_column("updated_at", pa.array(np.full(n, pgcopy.timestamptz(self.now))))
-            # the column types of derivative_value (INTEGER ids, microsecond timestamps) or of the staging table
-            ids = "int8" if self.staging else "int4"
-            kinds = {c: "int8" if c in ("line", "updated_at") else ids if c.endswith("_id")
-                     else "text" if c in ("coefficient", "axes") else "float8" for c in cols}
-            return Encoded(n, f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT binary)", pgcopy.encode(table, kinds))
+            kinds = {c: _kind(c, self.staging) for c in cols}
+            return Encoded(n, ((f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT binary)",
+                                pgcopy.encode(table, kinds)),))
         # the batch's own id and timestamp are constants of the statement, not parameters of every row
         literal = {} if self.staging else {"batch_id": str(int(self.batch_id or 0)),
                                            "updated_at": "'" + str(self.now_db).replace("'", "''") + "'"}
@@ -98,26 +106,23 @@ class BulkWriter:
             flat[:, j] = np.array(table.column(c).to_pylist(), dtype=object)
         m = n // ROWS_PER_INSERT * ROWS_PER_INSERT
         groups = flat[:m].reshape(-1, ROWS_PER_INSERT * len(bound)).tolist()
-        return Encoded(n, insert + one, (insert + ", ".join([one] * ROWS_PER_INSERT), groups, flat[m:].tolist()))
+        return Encoded(n, ((insert + ", ".join([one] * ROWS_PER_INSERT), groups), (insert + one, flat[m:].tolist())))
 
     def send(self, enc: Encoded) -> None:
         """Write one encoded chunk on this writer's connection."""
         if enc.rows == 0:
             return
         raw: Any = self.conn.connection.driver_connection
-        if self.pg:
-            with raw.cursor() as cur, cur.copy(enc.statement) as cp:
-                cp.write(enc.payload)
-        else:
-            cur = raw.cursor()
-            try:
-                many, groups, rest = enc.payload
-                if groups:
-                    cur.executemany(many, groups)
-                if rest:
-                    cur.executemany(enc.statement, rest)
-            finally:
-                cur.close()
+        for statement, data in enc.steps:
+            if self.pg:
+                with raw.cursor() as cur, cur.copy(statement) as cp:
+                    cp.write(data)
+            elif data:
+                cur = raw.cursor()
+                try:
+                    cur.executemany(statement, data)
+                finally:
+                    cur.close()
         self.rows += enc.rows
 
     # -- staging-table checks ----------------------------------------------------------
