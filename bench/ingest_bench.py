@@ -21,6 +21,7 @@ import time
 from collections.abc import Iterator
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -112,15 +113,20 @@ def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int)
     return dt
 
 
-def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
+def pg_connect(url: str, autocommit: bool = False) -> Any:
+    """A raw psycopg connection to the database of a SQLAlchemy URL."""
     import psycopg
     from sqlalchemy.engine import make_url
 
     u = make_url(url)
+    return psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database, autocommit=autocommit)
+
+
+def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
     now = datetime.now(UTC)
     tuples = [(cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now) for r in data]
     checkpoint(url)
-    with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database) as con:
+    with pg_connect(url) as con:
         t0 = time.perf_counter()
         with con.cursor() as cur, cur.copy(f"COPY derivative_value ({COLS}) FROM STDIN (FORMAT BINARY)") as cp:
             cp.set_types(["int4", "int4", "varchar", "float8", "float8", "float8", "float8", "float8", "varchar", "int4",
@@ -136,11 +142,7 @@ def checkpoint(url: str) -> None:
     """PostgreSQL: flush the dirty pages of earlier loads first, so that no load pays for another's checkpoint."""
     if not url.startswith("postgresql"):
         return
-    import psycopg
-    from sqlalchemy.engine import make_url
-
-    u = make_url(url)
-    with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database, autocommit=True) as con:
+    with pg_connect(url, autocommit=True) as con:
         con.execute("CHECKPOINT")
 
 
@@ -172,12 +174,8 @@ def sha_file(p: Path) -> str:
 def pg_digest(url: str) -> str:
     """Every table's rows, hashed in a fixed order: the logical content of the PostgreSQL database (its files
     also hold dead tuples and sequence counters, which PostgreSQL never rolls back)."""
-    import psycopg
-    from sqlalchemy.engine import make_url
-
-    u = make_url(url)
     h = hashlib.sha256()
-    with psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database) as con:
+    with pg_connect(url) as con:
         tables = [r[0] for r in con.execute("SELECT tablename FROM pg_tables WHERE schemaname = 'public' ORDER BY 1")]
         for t in tables:
             h.update(t.encode())
