@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import socket
@@ -12,6 +13,7 @@ import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import httpx
 import numpy as np
@@ -50,6 +52,14 @@ def server(url: str, port: int) -> Iterator[httpx.Client]:
     finally:
         proc.terminate()
         proc.wait(10)
+
+
+def new_conditions(stored: dict[str, Any]) -> Iterator[dict[str, Any]]:
+    """The ``stored`` model request at a new α on every call (moved by 1e-6 deg each time), so the stored lookup
+    is never answered from the result cache; timing one repeated request would time a cache hit."""
+    alpha0 = float(stored["motion"]["alpha_deg"])
+    for i in itertools.count(1):
+        yield {"stored": {**stored, "motion": {**stored["motion"], "alpha_deg": alpha0 + i * 1e-6}}}
 
 
 def timeit(fn: Callable[[], object], n: int, warmup: int = 10) -> list[float]:

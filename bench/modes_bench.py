@@ -9,19 +9,17 @@ ratio of each end-to-end time to the bare single eigen-solve measured in the sam
 
 from __future__ import annotations
 
-import itertools
 import json
 import statistics
 import sys
 import time
-from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
 from scipy import linalg
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from bench.common import RawHttp, pct, seeded_sqlite, server, timeit
+from bench.common import RawHttp, new_conditions, pct, seeded_sqlite, server, timeit
 
 STORED = {"stored": {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048.0},
                      "motion": {"alpha_deg": 3.0}}}
@@ -31,13 +29,6 @@ INLINE = {"inline": {"units": "si", "mass": {"mass": 1247.0, "Ix": 1421.0, "Iy":
                      "derivatives": {"CL_alpha": 4.44, "CD_alpha": 0.33, "Cm_alpha": -0.683, "Cm_alphadot": -4.36,
                                      "CL_q": 3.8, "Cm_q": -9.96, "CY_beta": -0.564, "Cl_beta": -0.074, "Cn_beta": 0.071,
                                      "Cl_p": -0.41, "Cn_p": -0.0575, "Cl_r": 0.107, "Cn_r": -0.125}}}
-
-
-def fresh_conditions() -> Iterator[dict[str, object]]:
-    """The stored request at a new α each call: the lookup (values fetched and interpolated) is never a cache
-    hit, only the breakpoints and the configuration are. Repeating one condition measures the lookup cache."""
-    for i in itertools.count(1):
-        yield {"stored": {**STORED["stored"], "motion": {"alpha_deg": 3.0 + i * 1e-6}}}
 
 
 def main() -> None:
@@ -52,7 +43,7 @@ def main() -> None:
     batched_us = (time.perf_counter() - t0) / 10 / 1000 * 1e6
     single = timeit(lambda: linalg.eig(mats[0], left=True, right=True), 2000)
     in_proc_repeat = timeit(lambda: modes(STORED), 300)
-    fresh = fresh_conditions()
+    fresh = new_conditions(STORED["stored"])
     in_proc = timeit(lambda: modes(next(fresh)), 300)
     in_proc_inline = timeit(lambda: modes(INLINE), 300)
 

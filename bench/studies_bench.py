@@ -8,7 +8,6 @@ per derivative for the sensitivity table.
 
 from __future__ import annotations
 
-import itertools
 import sys
 from pathlib import Path
 
@@ -16,7 +15,7 @@ import numpy as np
 from scipy import linalg
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from bench.common import RawHttp, pct, seeded_sqlite, server, timeit
+from bench.common import RawHttp, new_conditions, pct, seeded_sqlite, server, timeit
 
 STORED = {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048.0},
           "motion": {"alpha_deg": 5.8, "load_factor": 5.0}}
@@ -49,9 +48,7 @@ def main() -> None:
 
         locus_body = {"stored": STORED, "derivative": "Cm_q", "steps": 1000}
         locus_repeat = timeit(lambda: post("/api/v1/analysis/root-locus", locus_body), 40, 3)
-        # a new flight condition each call (α moved by 1e-6 deg): the stored lookup is never a cache hit
-        fresh = ({"stored": {**STORED, "motion": {**STORED["motion"], "alpha_deg": 5.8 + i * 1e-6}}}
-                 for i in itertools.count(1))
+        fresh = new_conditions(STORED)  # a new flight condition each call: the stored lookup is never a cache hit
         locus = timeit(lambda: post("/api/v1/analysis/root-locus", {**locus_body, **next(fresh)}), 40, 3)
         sens = timeit(lambda: post("/api/v1/analysis/sensitivity", next(fresh)), 60, 5)
         mc = timeit(lambda: post("/api/v1/analysis/uncertainty", {**next(fresh), "samples": 2000, "uncertainties": SIGMA}),
