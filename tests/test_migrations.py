@@ -69,8 +69,15 @@ def test_unique_index_exists_with_expressions(empty_url: str) -> None:
                 "SELECT indexdef FROM pg_indexes WHERE indexname = 'uq_derivative_value_index'").scalar_one()
     eng.dispose()
     assert "UNIQUE" in sql.upper()
-    for col in ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds"):
-        assert f"coalesce({col}" in sql.lower()
+    optional = ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds")
+    if eng.dialect.name == "sqlite":  # NULL folded into a sentinel: SQLite's unique index keeps NULLs distinct
+        for col in optional:
+            assert f"coalesce({col}" in sql.lower()
+    else:  # plain columns, one NULL equal to another (migration 0005)
+        assert "NULLS NOT DISTINCT" in sql.upper()
+        assert "coalesce" not in sql.lower()
+        for col in optional:
+            assert col in sql
 
 
 def _foreign_keys(url: str) -> list[str]:
@@ -126,3 +133,63 @@ def test_0004_keeps_stored_values_and_moves_the_foreign_keys_to_delete_guards(em
             assert c.execute(text("SELECT id, value FROM derivative_value")).one() == (11, -9.5)
     finally:
         eng.dispose()
+
+
+def test_0005_keeps_values_and_uniqueness_with_a_leaner_postgres_key(empty_url: str) -> None:
+    """0005 on a store with values: on PostgreSQL the unique index becomes plain columns with NULLS NOT DISTINCT
+    (a second single-vehicle value at the same index is still refused), coefficient takes the C collation, ids
+    become BIGINT drawn in blocks of 1,024; downgrading restores 0004's shape. On SQLite 0005 changes nothing."""
+    from sqlalchemy import text
+    from sqlalchemy.exc import IntegrityError
+
+    cfg = alembic_config(empty_url)
+    command.upgrade(cfg, "0004")
+    value = ("INSERT INTO derivative_value ({id}configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, "
+             "offset_x, offset_y, offset_z, axes, value, batch_id, updated_at) VALUES ({idv}7, 8, 'Cm_q', 0.3, 2.0, 0.0, "
+             "{off}, 'body', -9.5, 9, '2026-01-01')")
+    eng = make_engine(empty_url)
+    with eng.begin() as c:
+        c.execute(text("INSERT INTO configuration (id, slug, name, vehicle_kind, description, s_ref, b_ref, c_ref, mrp_datum, "
+                       "created_at, updated_at) VALUES (7, 'c', 'c', 'aircraft', '', 1, 1, 1, '', '2026-01-01', '2026-01-01')"))
+        c.execute(text("INSERT INTO source (id, slug, kind, name, facility, method, citation, date, notes, created_at) "
+                       "VALUES (8, 's', 'measured', 's', '', '', '', '', '', '2026-01-01')"))
+        c.execute(text("INSERT INTO ingest_batch (id, file_name, sha256, kind, status, on_conflict, rows_total, rows_inserted, "
+                       "rows_replaced, rows_skipped, created_by, notes, created_at) VALUES "
+                       "(9, 'f', 'x', 'csv', 'committed', 'reject', 2, 2, 0, 0, '', '', '2026-01-01')"))
+        c.execute(text(value.format(id="id, ", idv="11, ", off="NULL, NULL, NULL")))
+        c.execute(text(value.format(id="id, ", idv="12, ", off="1.5, 0, 0")))
+    eng.dispose()
+    command.upgrade(cfg, "head")
+    eng = make_engine(empty_url)
+    pg = eng.dialect.name == "postgresql"
+    try:
+        with eng.connect() as c:
+            assert c.execute(text("SELECT id, offset_x FROM derivative_value ORDER BY id")).all() == [(11, None), (12, 1.5)]
+            if pg:
+                assert c.execute(text("SELECT data_type FROM information_schema.columns WHERE table_name = "
+                                      "'derivative_value' AND column_name = 'id'")).scalar_one() == "bigint"
+                assert c.execute(text("SELECT collation_name FROM information_schema.columns WHERE table_name = "
+                                      "'derivative_value' AND column_name = 'coefficient'")).scalar_one() == "C"
+                assert c.execute(text("SELECT data_type FROM information_schema.columns WHERE table_name = "
+                                      "'value_history' AND column_name = 'value_id'")).scalar_one() == "bigint"
+        for off in ("NULL, NULL, NULL", "1.5, 0, 0"):  # the same index again, single vehicle and in formation
+            with pytest.raises(IntegrityError), eng.begin() as c:
+                c.execute(text(value.format(id="", idv="", off=off)))
+        with eng.begin() as c:  # a new index is taken, numbered by the default
+            new_id = c.execute(text(value.format(id="", idv="", off="NULL, NULL, 2").replace("-9.5, 9,", "-1, 9,")
+                                    + " RETURNING id")).scalar_one()
+            again = c.execute(text(value.format(id="", idv="", off="NULL, NULL, 3") + " RETURNING id")).scalar_one()
+        assert again - new_id == (1024 if pg else 1)
+    finally:
+        eng.dispose()
+    command.downgrade(cfg, "0004")
+    if pg:
+        eng = make_engine(empty_url)
+        try:
+            with eng.connect() as c:
+                sql = c.execute(text("SELECT indexdef FROM pg_indexes WHERE indexname = 'uq_derivative_value_index'")
+                                ).scalar_one()
+                assert "coalesce(offset_x" in sql.lower() and "NULLS NOT DISTINCT" not in sql.upper()
+                assert c.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == 4
+        finally:
+            eng.dispose()

@@ -11,19 +11,17 @@ import bisect
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
-from sqlalchemy import ColumnElement, and_, literal, literal_column, select
+from sqlalchemy import ColumnElement, and_, literal, select
 from sqlalchemy.orm import Session
 
 from app import versioning
-from app.derivatives.models import NULL_SENTINEL_SQL, DerivativeValue, keyed
+from app.derivatives.models import DerivativeValue, absent, absent_or, present
 from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
 
 KIND_PRECEDENCE = ("measured", "cfd", "estimated", "illustrative")
-_SENTINEL: ColumnElement[Any] = literal_column(NULL_SENTINEL_SQL)
 
 
 @dataclass(frozen=True)
@@ -74,11 +72,11 @@ def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
 
 
 def _offset_filter(offset: tuple[float, float, float] | None) -> ColumnElement[bool]:
-    # written on the coalesced expressions the unique index stores, so the filter is answered from the index
+    # written in the unique index's own terms (app.derivatives.models), so the index answers the filter
     dv = DerivativeValue
     if offset is None:
-        return and_(keyed(dv.offset_x) == _SENTINEL, keyed(dv.offset_y) == _SENTINEL, keyed(dv.offset_z) == _SENTINEL)
-    return keyed(dv.offset_x) != _SENTINEL
+        return and_(absent(dv.offset_x), absent(dv.offset_y), absent(dv.offset_z))
+    return present(dv.offset_x)
 
 
 @dataclass(frozen=True)
@@ -94,7 +92,7 @@ def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequen
         DerivativeValue.coefficient.in_(list(coefficients)),
         DerivativeValue.source_id.in_(list(source_ids)),
         _offset_filter(offset),
-        keyed(DerivativeValue.delta_deg).in_([_SENTINEL, literal(0.0)]),
+        absent_or(DerivativeValue.delta_deg, literal(0.0)),
     )
 
 

@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import pytest
-from sqlalchemy import Engine, insert, literal_column, select, text
+from sqlalchemy import Engine, insert, select, text
 from sqlalchemy.exc import IntegrityError
 
 from app.configurations.models import Configuration
-from app.derivatives.models import NULL_SENTINEL_SQL, DerivativeValue, keyed
+from app.derivatives.models import DerivativeValue, absent
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
-
-NULL_KEY = literal_column(NULL_SENTINEL_SQL)
 
 
 def _setup(engine: Engine) -> tuple[int, int, int]:
@@ -59,8 +57,11 @@ def _curve_sql(engine: Engine) -> str:
     dv = DerivativeValue
     stmt = (select(dv.alpha_deg, dv.value).where(
         dv.configuration_id == 1, dv.coefficient == "Cm_q", dv.mach == 0.7, dv.beta_deg == 5.0,
-        keyed(dv.offset_x) == NULL_KEY, keyed(dv.offset_y) == NULL_KEY, keyed(dv.offset_z) == NULL_KEY)
-        .order_by(dv.source_id, dv.alpha_deg))
+        absent(dv.offset_x), absent(dv.offset_y), absent(dv.offset_z))
+        # on PostgreSQL the offsets lead the order too: its planner takes "IS NULL" as a filter, not as a constant
+        # that drops out of the index order (as "=" does); they are constant in the answer anyway
+        .order_by(*([dv.offset_x, dv.offset_y, dv.offset_z] if engine.dialect.name == "postgresql" else []),
+                  dv.source_id, dv.alpha_deg))
     return str(stmt.compile(engine, compile_kwargs={"literal_binds": True}))
 
 
