@@ -235,7 +235,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             db_lock = threading.Lock()  # the reading thread resolves slugs on the connection the writes use
             validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration, db_lock),
                                        _Resolver(conn, Source, db_lock), errors, directives)
-            writer = BulkWriter(conn, batch_id, now, staging=staging)
+            writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock,
+                                chunk_rows=get_settings().ingest_chunk_rows)
             total_rows = 0
             for n, encoded in _pipelined(chunks, validator, writer):
                 total_rows += n

@@ -3,6 +3,7 @@ that checks duplicates and conflicts and applies the conflict policy on a stagin
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Any
@@ -33,7 +34,7 @@ KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
 def _kind(column: str, staging: bool) -> str:
     """A column's type as binary COPY sends it: the staging table holds BIGINT ids, derivative_value INTEGER
     ones; timestamps go as int8 microseconds."""
-    if column in ("line", "updated_at"):
+    if column in ("id", "line", "updated_at"):
         return "int8"
     if column.endswith("_id"):
         return "int8" if staging else "int4"
@@ -52,16 +53,69 @@ class Encoded:
     steps: tuple[tuple[str, Any], ...]
 
 
-class BulkWriter:
-    """Writes validated Arrow tables into ``derivative_value`` (direct) or the staging table."""
+class IdPool:
+    """Value ids for a PostgreSQL bulk load. The sequence hands out a block of ids per nextval (1,024 since
+    migration 0005) and the ingest numbers its rows itself: one sequence call per block instead of the server
+    calling nextval for every row, which was 8-10% of its COPY time. A sequence never gives a value twice, so
+    the ids are unique whatever else inserts meanwhile.
 
-    def __init__(self, conn: Connection, batch_id: int | None, now: datetime, staging: bool):
+    The writing thread tops the pool up between chunks, holding the connection lock; the reading thread takes
+    from it while it encodes a chunk, and draws on the connection itself (under the lock) only if the pool ran
+    short."""
+
+    def __init__(self, conn: Connection, lock: threading.Lock):
+        self.conn = conn
+        self.lock = lock
+        self._mutex = threading.Lock()
+        self._ids = np.empty(0, dtype=np.int64)
+        self._want = 0
+        self.seq = conn.execute(text("SELECT pg_get_serial_sequence('derivative_value', 'id')")).scalar_one()
+        self.block = int(conn.execute(text("SELECT seqincrement FROM pg_sequence WHERE seqrelid = CAST(:s AS regclass)"),
+                                      {"s": self.seq}).scalar_one())
+        if self.block < 1:
+            raise RuntimeError(f"{self.seq} counts down (increment {self.block}); ids need an increasing sequence")
+
+    def top_up(self, rows: int) -> None:
+        """Have at least ``rows`` ids in hand, and three chunks' worth of the largest chunk taken so far
+        (call with the connection lock held)."""
+        with self._mutex:
+            short = max(rows, 3 * self._want) - len(self._ids)
+        if short <= 0:
+            return
+        k = -(-short // self.block)
+        starts = np.fromiter(self.conn.execute(text("SELECT nextval(CAST(:s AS regclass)) FROM generate_series(1, :k)"),
+                                               {"s": self.seq, "k": k}).scalars(), dtype=np.int64, count=k)
+        more = (starts[:, None] + np.arange(self.block, dtype=np.int64)).ravel()
+        with self._mutex:
+            self._ids = np.concatenate([self._ids, more])
+
+    def take(self, n: int) -> np.ndarray:
+        with self._mutex:
+            self._want = max(self._want, n)
+            if len(self._ids) >= n:
+                out, self._ids = self._ids[:n], self._ids[n:]
+                return out
+        with self.lock:
+            self.top_up(n)
+        return self.take(n)
+
+
+class BulkWriter:
+    """Writes validated Arrow tables into ``derivative_value`` (direct) or the staging table. ``lock`` guards the
+    connection, which the reading thread shares (slug lookups, value ids)."""
+
+    def __init__(self, conn: Connection, batch_id: int | None, now: datetime, staging: bool,
+                 lock: threading.Lock | None = None, chunk_rows: int = 0):
         self.conn = conn
         self.batch_id = batch_id
         self.now = now
         self.staging = staging
         self.pg = conn.dialect.name == "postgresql"
         self.rows = 0
+        self.ids: IdPool | None = None
+        if self.pg and not staging:
+            self.ids = IdPool(conn, lock or threading.Lock())
+            self.ids.top_up(3 * chunk_rows)
         if staging:
             self._create_staging()
         dt_type = conn.dialect.type_descriptor(DateTime(timezone=True))
@@ -77,6 +131,8 @@ class BulkWriter:
     def target(self) -> tuple[str, tuple[str, ...]]:
         if self.staging:
             return STAGING, ("line", *VALUE_COLUMNS)
+        if self.ids is not None:
+            return "derivative_value", ("id", *VALUE_COLUMNS, "batch_id", "updated_at")
         return "derivative_value", (*VALUE_COLUMNS, "batch_id", "updated_at")
 
     def encode(self, table: pa.Table) -> Encoded:
@@ -87,6 +143,8 @@ class BulkWriter:
         cols = tuple(c for c in cols if c not in OPTIONAL_INDEX or table.column(c).null_count < table.num_rows)
         n = table.num_rows
         if self.pg:
+            if self.ids is not None:
+                table = table.append_column("id", pa.array(self.ids.take(n)))
             if not self.staging:
                 table = table.append_column("batch_id", pa.array(np.full(n, self.batch_id, dtype=np.int64)))
                 table = table.append_column("updated_at", pa.array(np.full(n, pgcopy.timestamptz(self.now))))
@@ -109,7 +167,7 @@ class BulkWriter:
         return Encoded(n, ((insert + ", ".join([one] * ROWS_PER_INSERT), groups), (insert + one, flat[m:].tolist())))
 
     def send(self, enc: Encoded) -> None:
-        """Write one encoded chunk on this writer's connection."""
+        """Write one encoded chunk on this writer's connection (the caller holds the connection lock)."""
         if enc.rows == 0:
             return
         raw: Any = self.conn.connection.driver_connection
@@ -124,6 +182,8 @@ class BulkWriter:
                 finally:
                     cur.close()
         self.rows += enc.rows
+        if self.ids is not None:
+            self.ids.top_up(0)
 
     # -- staging-table checks ----------------------------------------------------------
     def duplicates(self, limit: int) -> tuple[int, list[dict[str, Any]]]:
