@@ -12,8 +12,10 @@ On PostgreSQL a bulk load spends most of its time in the server keeping the 13-c
   PostgreSQL 15 treats the C.UTF-8 locale as a full locale.
 - derivative_value.id becomes BIGINT and its sequence hands out blocks of 1,024: a bulk load draws one
   sequence value per 1,024 rows and numbers them itself (app/ingest/writer.py), instead of the server calling
-  nextval for every row. Single-row inserts still take nextval and use the first id of a block. Ids stay
-  unique and grow with insertion order, and are never reused. value_history.value_id follows.
+  nextval for every row. Inserts through the column default (single values, and the INSERT ... SELECT of
+  a replace or skip ingest) take nextval and use the first id of a block: a BIGINT has room for 9e15 of
+  those. Ids stay unique and grow with insertion order, and are never reused. value_history.value_id
+  follows.
 
 SQLite keeps its COALESCE index (it has no NULLS NOT DISTINCT) and its rowid ids: nothing changes there.
 
