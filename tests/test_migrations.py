@@ -10,7 +10,7 @@ import pytest
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
-from sqlalchemy import inspect
+from sqlalchemy import Connection, inspect, text
 
 from app.db import make_engine
 from app.models import metadata
@@ -88,10 +88,20 @@ def _foreign_keys(url: str) -> list[str]:
         eng.dispose()
 
 
+def _parents(c: Connection) -> None:
+    """Configuration 7, source 8 and batch 9, for values inserted by hand."""
+    c.execute(text("INSERT INTO configuration (id, slug, name, vehicle_kind, description, s_ref, b_ref, c_ref, mrp_datum, "
+                   "created_at, updated_at) VALUES (7, 'c', 'c', 'aircraft', '', 1, 1, 1, '', '2026-01-01', '2026-01-01')"))
+    c.execute(text("INSERT INTO source (id, slug, kind, name, facility, method, citation, date, notes, created_at) "
+                   "VALUES (8, 's', 'measured', 's', '', '', '', '', '', '2026-01-01')"))
+    c.execute(text("INSERT INTO ingest_batch (id, file_name, sha256, kind, status, on_conflict, rows_total, rows_inserted, "
+                   "rows_replaced, rows_skipped, created_by, notes, created_at) VALUES "
+                   "(9, 'f', 'x', 'csv', 'committed', 'reject', 1, 1, 0, 0, '', '', '2026-01-01')"))
+
+
 def test_0004_keeps_stored_values_and_moves_the_foreign_keys_to_delete_guards(empty_url: str) -> None:
     """An existing store goes through 0004 with its values; the per-row foreign keys give way to triggers
     (the same refusal), and downgrading brings the foreign keys back."""
-    from sqlalchemy import text
     from sqlalchemy.exc import IntegrityError
 
     cfg = alembic_config(empty_url)
@@ -99,13 +109,7 @@ def test_0004_keeps_stored_values_and_moves_the_foreign_keys_to_delete_guards(em
     assert _foreign_keys(empty_url) == ["configuration", "ingest_batch", "source"]
     eng = make_engine(empty_url)
     with eng.begin() as c:
-        c.execute(text("INSERT INTO configuration (id, slug, name, vehicle_kind, description, s_ref, b_ref, c_ref, mrp_datum, "
-                       "created_at, updated_at) VALUES (7, 'c', 'c', 'aircraft', '', 1, 1, 1, '', '2026-01-01', '2026-01-01')"))
-        c.execute(text("INSERT INTO source (id, slug, kind, name, facility, method, citation, date, notes, created_at) "
-                       "VALUES (8, 's', 'measured', 's', '', '', '', '', '', '2026-01-01')"))
-        c.execute(text("INSERT INTO ingest_batch (id, file_name, sha256, kind, status, on_conflict, rows_total, rows_inserted, "
-                       "rows_replaced, rows_skipped, created_by, notes, created_at) VALUES "
-                       "(9, 'f', 'x', 'csv', 'committed', 'reject', 1, 1, 0, 0, '', '', '2026-01-01')"))
+        _parents(c)
         c.execute(text("INSERT INTO derivative_value (id, configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, "
                        "axes, value, batch_id, updated_at) VALUES (11, 7, 8, 'Cm_q', 0.3, 2.0, 0.0, 'body', -9.5, 9, "
                        "'2026-01-01')"))
@@ -139,7 +143,6 @@ def test_0005_keeps_values_and_uniqueness_with_a_leaner_postgres_key(empty_url: 
     """0005 on a store with values: on PostgreSQL the unique index becomes plain columns with NULLS NOT DISTINCT
     (a second single-vehicle value at the same index is still refused), coefficient takes the C collation, ids
     become BIGINT drawn in blocks of 1,024; downgrading restores 0004's shape. On SQLite 0005 changes nothing."""
-    from sqlalchemy import text
     from sqlalchemy.exc import IntegrityError
 
     cfg = alembic_config(empty_url)
@@ -149,13 +152,7 @@ def test_0005_keeps_values_and_uniqueness_with_a_leaner_postgres_key(empty_url: 
              "{off}, 'body', -9.5, 9, '2026-01-01')")
     eng = make_engine(empty_url)
     with eng.begin() as c:
-        c.execute(text("INSERT INTO configuration (id, slug, name, vehicle_kind, description, s_ref, b_ref, c_ref, mrp_datum, "
-                       "created_at, updated_at) VALUES (7, 'c', 'c', 'aircraft', '', 1, 1, 1, '', '2026-01-01', '2026-01-01')"))
-        c.execute(text("INSERT INTO source (id, slug, kind, name, facility, method, citation, date, notes, created_at) "
-                       "VALUES (8, 's', 'measured', 's', '', '', '', '', '', '2026-01-01')"))
-        c.execute(text("INSERT INTO ingest_batch (id, file_name, sha256, kind, status, on_conflict, rows_total, rows_inserted, "
-                       "rows_replaced, rows_skipped, created_by, notes, created_at) VALUES "
-                       "(9, 'f', 'x', 'csv', 'committed', 'reject', 2, 2, 0, 0, '', '', '2026-01-01')"))
+        _parents(c)
         c.execute(text(value.format(id="id, ", idv="11, ", off="NULL, NULL, NULL")))
         c.execute(text(value.format(id="id, ", idv="12, ", off="1.5, 0, 0")))
     eng.dispose()
