@@ -32,8 +32,8 @@ KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
 
 
 def _kind(column: str, staging: bool) -> str:
-    """A column's type as binary COPY sends it: the staging table holds BIGINT ids, derivative_value INTEGER
-    ones; timestamps go as int8 microseconds."""
+    """A column's type as binary COPY sends it: the staging table holds BIGINT references, derivative_value
+    INTEGER ones; its own (BIGINT) id and timestamps (microseconds) go as int8."""
     if column in ("id", "line", "updated_at"):
         return "int8"
     if column.endswith("_id"):
