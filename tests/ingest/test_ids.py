@@ -64,16 +64,13 @@ def test_ids_are_unique_against_single_row_inserts_and_a_second_ingest(seeded: E
     before = count_values(seeded)
     meanwhile: list[int] = []
     others: list[object] = []
-    with _csv(tmp_path / "other.csv", "Cn_q", 2500).open("rb") as other_file:
-        other = other_file.read()
-
-    (tmp_path / "other2.csv").write_bytes(other)
+    other = _csv(tmp_path / "other.csv", "Cn_q", 2500)
     pg = seeded.dialect.name == "postgresql"
 
     def interleave(_rows: int) -> None:  # inside the first ingest's transaction, after each of its chunks
         meanwhile.append(_default_numbered_row(seeded, float(len(meanwhile))))
         if len(meanwhile) == 2:  # a whole second ingest, committed while the first is half-way
-            others.append(_ingest(tmp_path / "other2.csv", seeded))
+            others.append(_ingest(other, seeded))
 
     # SQLite has one writer at a time: there the other writes come after the ingest instead of during it
     with _csv(tmp_path / "a.csv", "Cm_q", 5000).open("rb") as fh:
