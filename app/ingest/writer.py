@@ -105,7 +105,7 @@ class BulkWriter:
     connection, which the reading thread shares (slug lookups, value ids)."""
 
     def __init__(self, conn: Connection, batch_id: int | None, now: datetime, staging: bool,
-                 lock: threading.Lock | None = None, chunk_rows: int = 0):
+                 lock: threading.Lock, chunk_rows: int):
         self.conn = conn
         self.batch_id = batch_id
         self.now = now
@@ -114,7 +114,7 @@ class BulkWriter:
         self.rows = 0
         self.ids: IdPool | None = None
         if self.pg and not staging:
-            self.ids = IdPool(conn, lock or threading.Lock())
+            self.ids = IdPool(conn, lock)
             self.ids.top_up(3 * chunk_rows)
         if staging:
             self._create_staging()
