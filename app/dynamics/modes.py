@@ -108,10 +108,12 @@ def _scale_vector(V: float) -> NDArray[np.float64]:
     return s
 
 
-def _participation(vec: CArray) -> float:
-    e = np.abs(vec) ** 2
-    total = float(e.sum())
-    return min(1.0, float(e[list(LONGITUDINAL)].sum()) / total) if total > 0 else 0.0
+def _participations(vectors: CArray) -> NDArray[np.float64]:
+    """Per column: the longitudinal share of its energy |v|² (at most 1; 0 for a zero column)."""
+    energy = np.abs(vectors) ** 2
+    totals = energy.sum(axis=0)
+    lon = energy[list(LONGITUDINAL)].sum(axis=0)
+    return np.where(totals > 0, np.minimum(1.0, lon / np.where(totals > 0, totals, 1.0)), 0.0)
 
 
 def _is_real(lam: complex) -> bool:
@@ -138,10 +140,7 @@ def classify(eigvals: CArray, scaled_vectors: CArray, threshold: float = PARTICI
     """
     n = len(eigvals)
     names: list[tuple[str, bool]] = [("coupled", False)] * n
-    energy = np.abs(scaled_vectors) ** 2  # one pass for every column (same as _participation per column)
-    totals = energy.sum(axis=0)
-    lon_energy = energy[list(LONGITUDINAL)].sum(axis=0)
-    shares = [min(1.0, float(lon_energy[i] / totals[i])) if totals[i] > 0 else 0.0 for i in range(n)]
+    shares = _participations(scaled_vectors).tolist()
     lon = [i for i in range(n) if shares[i] >= threshold]
     lat = [i for i in range(n) if 1.0 - shares[i] >= threshold]
 
@@ -230,7 +229,7 @@ def analyse(model: LinearModel, threshold: float = PARTICIPATION_THRESHOLD) -> M
         modes.append(Mode(name=name, eigenvalue=lam, wn=float(f["wn"] or 0.0), zeta=float(f["zeta"] or 0.0),
                           period=f["period"], t_half=f["t_half"], t_double=f["t_double"],
                           cycles_to_half=f["cycles_to_half"], time_constant=f["time_constant"],
-                          longitudinal_participation=_participation(vec), aperiodic=aperiodic and name in (
+                          longitudinal_participation=float(_participations(vec[:, None])[0]), aperiodic=aperiodic and name in (
                               "short_period", "phugoid", "dutch_roll"),
                           stable=lam.real < 0, eigenvector=comps,
                           resembles=loose[k][0] if name == "coupled" and loose[k][0] != "coupled" else None))
