@@ -90,12 +90,15 @@ class RawHttp:
         self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.buf = b""
 
+    def _recv(self) -> None:
+        chunk = self.sock.recv(65536)
+        if not chunk:
+            raise ConnectionError("server closed the connection")
+        self.buf += chunk
+
     def _read_until(self, marker: bytes) -> bytes:
         while marker not in self.buf:
-            chunk = self.sock.recv(65536)
-            if not chunk:
-                raise ConnectionError("server closed the connection")
-            self.buf += chunk
+            self._recv()
         head, _, self.buf = self.buf.partition(marker)
         return head
 
@@ -108,10 +111,7 @@ class RawHttp:
         status = int(lines[0].split(" ", 2)[1])
         length = next((int(ln.split(":", 1)[1]) for ln in lines if ln.lower().startswith("content-length:")), 0)
         while len(self.buf) < length:
-            chunk = self.sock.recv(65536)
-            if not chunk:
-                raise ConnectionError("server closed the connection")
-            self.buf += chunk
+            self._recv()
         data, self.buf = self.buf[:length], self.buf[length:]
         return status, data
 
