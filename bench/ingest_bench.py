@@ -93,20 +93,29 @@ def prepare(url: str) -> tuple[int, dict[str, int], int]:
     return cid, sids, bid
 
 
-COLS = "configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, value, uncertainty, axes, batch_id, updated_at"
+COLS = ("series_id, configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, value, uncertainty, axes, "
+        "batch_id, updated_at")
+
+
+def _series(data: list) -> list[int]:  # type: ignore[type-arg]
+    """Each row's series number (one per source, coefficient, Mach and β: the α-sweep), numbered in file order.
+    The raw loaders write derivative_value alone: the series table holds a few thousand rows."""
+    ids: dict[tuple[str, str, float, float], int] = {}
+    return [ids.setdefault((r[1], r[2], r[3], r[5]), len(ids) + 1) for r in data]
 
 
 def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
     import sqlite3
 
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S.%f")
-    tuples = [(cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now) for r in data]
+    tuples = [(k, cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now)
+              for k, r in zip(_series(data), data, strict=True)]
     con = sqlite3.connect(path, isolation_level=None)
     con.execute("PRAGMA journal_mode=WAL")
     con.execute("PRAGMA synchronous=NORMAL")
     t0 = time.perf_counter()
     con.execute("BEGIN")
-    con.executemany(f"INSERT INTO derivative_value ({COLS}) VALUES (?,?,?,?,?,?,?,?,?,?,?)", tuples)
+    con.executemany(f"INSERT INTO derivative_value ({COLS}) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)", tuples)
     con.execute("COMMIT")
     dt = time.perf_counter() - t0
     con.close()
@@ -124,12 +133,13 @@ def pg_connect(url: str, autocommit: bool = False) -> Any:
 
 def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
     now = datetime.now(UTC)
-    tuples = [(cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now) for r in data]
+    tuples = [(k, cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now)
+              for k, r in zip(_series(data), data, strict=True)]
     checkpoint(url)
     with pg_connect(url) as con:
         t0 = time.perf_counter()
         with con.cursor() as cur, cur.copy(f"COPY derivative_value ({COLS}) FROM STDIN (FORMAT BINARY)") as cp:
-            cp.set_types(["int4", "int4", "varchar", "float8", "float8", "float8", "float8", "float8", "varchar", "int4",
+            cp.set_types(["int8", "int4", "int4", "varchar", "float8", "float8", "float8", "float8", "float8", "varchar", "int4",
                           "timestamptz"])
             for t in tuples:
                 cp.write_row(t)

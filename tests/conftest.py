@@ -10,19 +10,20 @@ import os
 import uuid
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 from alembic import command
 from alembic.config import Config
 from fastapi.testclient import TestClient
-from sqlalchemy import Engine, create_engine, text
+from sqlalchemy import Connection, Engine, create_engine, text
 from sqlalchemy.engine import make_url
 
 from app.config import REPO_ROOT
 from app.db import make_engine, set_engine
 
 PG_URL = os.environ.get("STABDB_TEST_POSTGRES_URL")
-TABLES = ("value_history", "derivative_value", "mass_case", "ingest_batch", "source", "configuration", "api_key")
+TABLES = ("value_history", "derivative_value", "value_series", "mass_case", "ingest_batch", "source", "configuration", "api_key")
 BACKENDS = ["sqlite", "postgres"]
 
 
@@ -118,6 +119,20 @@ def seeded(engine: Engine) -> Engine:
 @pytest.fixture
 def data_dir() -> Path:
     return Path(__file__).parent / "data"
+
+
+def insert_values(conn: Connection, rows: list[dict[str, Any]]) -> list[int]:
+    """Values written by hand (not by an ingest), each in its series as the ingest would put it; their ids."""
+    import threading
+
+    from sqlalchemy import insert
+
+    from app.derivatives.models import DerivativeValue
+    from app.ingest.writer import SeriesIds
+
+    series = SeriesIds(conn, threading.Lock(), defer=False).for_rows(rows)
+    return [int(conn.execute(insert(DerivativeValue).values(**row, series_id=sid).returning(DerivativeValue.id))
+                .scalar_one()) for row, sid in zip(rows, series, strict=True)]
 
 
 def count_values(engine: Engine) -> int:

@@ -57,23 +57,30 @@ def test_autogenerate_finds_no_difference(empty_url: str) -> None:
     assert diff == []
 
 
-def test_unique_index_exists_with_expressions(empty_url: str) -> None:
+def test_unique_keys_are_the_series_and_the_point(empty_url: str) -> None:
+    """value_series is unique over its twelve fields with one NULL equal to another (SQLite: COALESCE sentinel;
+    PostgreSQL: plain columns, NULLS NOT DISTINCT); derivative_value over (series, α) (migration 0006)."""
     command.upgrade(alembic_config(empty_url), "head")
     eng = make_engine(empty_url)
     with eng.connect() as conn:
         if eng.dialect.name == "sqlite":
-            sql = conn.exec_driver_sql(
-                "SELECT sql FROM sqlite_master WHERE name = 'uq_derivative_value_index'").scalar_one()
+            sql, point = (conn.exec_driver_sql(f"SELECT sql FROM sqlite_master WHERE name = '{n}'").scalar_one()
+                          for n in ("uq_value_series_key", "uq_derivative_value_point"))
+            old = conn.exec_driver_sql("SELECT count(*) FROM sqlite_master WHERE name = 'uq_derivative_value_index'")
         else:
-            sql = conn.exec_driver_sql(
-                "SELECT indexdef FROM pg_indexes WHERE indexname = 'uq_derivative_value_index'").scalar_one()
+            sql, point = (conn.exec_driver_sql(f"SELECT indexdef FROM pg_indexes WHERE indexname = '{n}'").scalar_one()
+                          for n in ("uq_value_series_key", "uq_derivative_value_point"))
+            old = conn.exec_driver_sql("SELECT count(*) FROM pg_indexes WHERE indexname = 'uq_derivative_value_index'")
+        assert old.scalar_one() == 0
     eng.dispose()
-    assert "UNIQUE" in sql.upper()
+    assert "UNIQUE" in sql.upper() and "UNIQUE" in point.upper()
+    assert point.replace('"', "").endswith("(series_id, alpha_deg)"), point
     optional = ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds")
+    assert "alpha_deg" not in sql
     if eng.dialect.name == "sqlite":  # NULL folded into a sentinel: SQLite's unique index keeps NULLs distinct
         for col in optional:
             assert f"coalesce({col}" in sql.lower()
-    else:  # plain columns, one NULL equal to another (migration 0005)
+    else:  # plain columns, one NULL equal to another
         assert "NULLS NOT DISTINCT" in sql.upper()
         assert "coalesce" not in sql.lower()
         for col in optional:
@@ -156,7 +163,7 @@ def test_0005_keeps_values_and_uniqueness_with_a_leaner_postgres_key(empty_url: 
         c.execute(text(value.format(id="id, ", idv="11, ", off="NULL, NULL, NULL")))
         c.execute(text(value.format(id="id, ", idv="12, ", off="1.5, 0, 0")))
     eng.dispose()
-    command.upgrade(cfg, "head")
+    command.upgrade(cfg, "0005")
     eng = make_engine(empty_url)
     pg = eng.dialect.name == "postgresql"
     try:
@@ -190,3 +197,58 @@ def test_0005_keeps_values_and_uniqueness_with_a_leaner_postgres_key(empty_url: 
                 assert c.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == 4
         finally:
             eng.dispose()
+
+
+def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
+    """0006 on a store with values and history: one series per distinct twelve fields (NULL equal to NULL), every
+    value and history row pointing at the series with its own fields; the same point is refused again through
+    (series, α); downgrading restores the 13-column unique index with every value."""
+    from sqlalchemy.exc import IntegrityError
+
+    cfg = alembic_config(empty_url)
+    command.upgrade(cfg, "0005")
+    value = ("INSERT INTO derivative_value (configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, "
+             "offset_x, offset_y, offset_z, k, axes, value, batch_id, updated_at) VALUES (7, 8, '{c}', 0.3, {a}, 0.0, "
+             "{off}, {k}, 'body', -9.5, 9, '2026-01-01')")
+    rows = [(c, a, off, k) for c in ("Cm_q", "Cl_p") for a in (0.0, 2.0, 4.0)
+            for off in ("NULL, NULL, NULL", "1.5, 0, 0") for k in ("NULL", "0.05")]
+    eng = make_engine(empty_url)
+    with eng.begin() as c:
+        _parents(c)
+        for coef, a, off, k in rows:
+            c.execute(text(value.format(c=coef, a=a, off=off, k=k)))
+        c.execute(text("INSERT INTO value_history (value_id, configuration_id, source_id, coefficient, mach, alpha_deg, "
+                       "beta_deg, k, axes, value, batch_id, reason, recorded_at) VALUES (1, 7, 8, 'Cl_p', 0.3, 2.0, 0.0, "
+                       "0.05, 'body', 1.0, 9, 'replaced', '2026-01-01')"))
+    eng.dispose()
+    command.upgrade(cfg, "head")
+    eng = make_engine(empty_url)
+    try:
+        with eng.connect() as c:
+            assert c.execute(text("SELECT count(*) FROM value_series")).scalar_one() == 2 * 2 * 2
+            assert c.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == len(rows)
+            same = " AND ".join(f"(s.{f} = d.{f} OR (s.{f} IS NULL AND d.{f} IS NULL))" for f in (
+                "configuration_id", "source_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z",
+                "delta_deg", "k", "amplitude_deg", "reynolds"))
+            for table in ("derivative_value", "value_history"):
+                assert c.execute(text(f"SELECT count(*) FROM {table} d JOIN value_series s ON s.id = d.series_id "
+                                      f"WHERE {same}")).scalar_one() == c.execute(
+                    text(f"SELECT count(*) FROM {table}")).scalar_one()
+            series = c.execute(text("SELECT series_id FROM derivative_value WHERE coefficient = 'Cm_q' AND alpha_deg = 2 "
+                                    "AND offset_x IS NULL AND k IS NULL")).scalar_one()
+        with pytest.raises(IntegrityError), eng.begin() as c:
+            c.execute(text("INSERT INTO derivative_value (series_id, configuration_id, source_id, coefficient, mach, "
+                           "alpha_deg, beta_deg, axes, value, batch_id, updated_at) VALUES "
+                           f"({series}, 7, 8, 'Cm_q', 0.3, 2.0, 0.0, 'body', 1.0, 9, '2026-01-01')"))
+    finally:
+        eng.dispose()
+    command.downgrade(cfg, "0005")
+    assert "value_series" not in _tables(empty_url)
+    eng = make_engine(empty_url)
+    try:
+        with eng.begin() as c:
+            assert c.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == len(rows)
+        with pytest.raises(IntegrityError), eng.begin() as c:  # the 13-column key is back
+            c.execute(text(value.format(c="Cm_q", a=2.0, off="NULL, NULL, NULL", k="NULL")))
+    finally:
+        eng.dispose()

@@ -12,11 +12,11 @@ from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from sqlalchemy import ColumnElement, and_, literal, select
+from sqlalchemy import ColumnElement, and_, exists, literal, select
 from sqlalchemy.orm import Session
 
 from app import versioning
-from app.derivatives.models import DerivativeValue, absent, absent_or, present
+from app.derivatives.models import DerivativeValue, ValueSeries, absent, absent_or, present
 from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
@@ -72,11 +72,11 @@ def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
 
 
 def _offset_filter(offset: tuple[float, float, float] | None) -> ColumnElement[bool]:
-    # written in the unique index's own terms (app.derivatives.models), so the index answers the filter
-    dv = DerivativeValue
+    # written in the series key's own terms (app.derivatives.models), so the index answers the filter
+    vs = ValueSeries
     if offset is None:
-        return and_(absent(dv.offset_x), absent(dv.offset_y), absent(dv.offset_z))
-    return present(dv.offset_x)
+        return and_(absent(vs.offset_x), absent(vs.offset_y), absent(vs.offset_z))
+    return present(vs.offset_x)
 
 
 @dataclass(frozen=True)
@@ -87,12 +87,13 @@ class _Bracket:
 
 def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
           offset: tuple[float, float, float] | None) -> ColumnElement[bool]:
+    """The series of these coefficients and sources (clean configuration: δ absent or 0)."""
     return and_(
-        DerivativeValue.configuration_id == configuration_id,
-        DerivativeValue.coefficient.in_(list(coefficients)),
-        DerivativeValue.source_id.in_(list(source_ids)),
+        ValueSeries.configuration_id == configuration_id,
+        ValueSeries.coefficient.in_(list(coefficients)),
+        ValueSeries.source_id.in_(list(source_ids)),
         _offset_filter(offset),
-        absent_or(DerivativeValue.delta_deg, literal(0.0)),
+        absent_or(ValueSeries.delta_deg, literal(0.0)),
     )
 
 
@@ -104,11 +105,12 @@ def _breakpoints(db: Session, configuration_id: int, coefficients: Sequence[str]
     """Per (coefficient, source): the sorted stored Mach and β breakpoints. They change only when the store does,
     so they are kept in the result cache under the store version (the values themselves are read every time)."""
     def compute() -> Breakpoints:
-        dv = DerivativeValue
+        vs = ValueSeries
         machs: dict[tuple[str, int], set[float]] = defaultdict(set)
         betas: dict[tuple[str, int], set[float]] = defaultdict(set)
-        for coef, sid, m, b in db.execute(select(dv.coefficient, dv.source_id, dv.mach, dv.beta_deg).distinct().where(
-                _base(configuration_id, coefficients, source_ids, offset))):
+        holds_values = exists().where(DerivativeValue.series_id == vs.id)
+        for coef, sid, m, b in db.execute(select(vs.coefficient, vs.source_id, vs.mach, vs.beta_deg).distinct().where(
+                _base(configuration_id, coefficients, source_ids, offset), holds_values)):
             machs[(coef, sid)].add(m)
             betas[(coef, sid)].add(b)
         return {k: (sorted(machs[k]), sorted(betas[k])) for k in machs}
@@ -156,14 +158,14 @@ def _rows(db: Session, configuration_id: int, pairs: dict[tuple[str, int], _Brac
     axes_of: dict[tuple[str, int], str] = {}
     if not pairs:
         return points, axes_of
-    dv = DerivativeValue
+    dv, vs = DerivativeValue, ValueSeries
     machs = sorted({m for b in pairs.values() for m in b.machs})
-    where = [_base(configuration_id, sorted({c for c, _ in pairs}), sorted({s for _, s in pairs}), offset), dv.mach.in_(machs)]
+    where = [_base(configuration_id, sorted({c for c, _ in pairs}), sorted({s for _, s in pairs}), offset), vs.mach.in_(machs)]
     if all(b.betas is not None for b in pairs.values()):
-        where.append(dv.beta_deg.in_(sorted({x for b in pairs.values() for x in (b.betas or ())})))
+        where.append(vs.beta_deg.in_(sorted({x for b in pairs.values() for x in (b.betas or ())})))
     rows = db.execute(
-        select(dv.coefficient, dv.source_id, dv.mach, dv.beta_deg, dv.offset_x, dv.offset_y, dv.offset_z, dv.alpha_deg,
-               dv.value, dv.uncertainty, dv.axes, dv.batch_id, dv.id).where(*where)
+        select(vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z, dv.alpha_deg,
+               dv.value, dv.uncertainty, dv.axes, dv.batch_id, dv.id).join_from(vs, dv, dv.series_id == vs.id).where(*where)
     ).all()
     # plain tuple unpacking: Row attribute access costs more than the rest of the loop
     for coef, sid, mach, beta, ox, oy, oz, alpha, value, unc, axes, batch, rid in rows:

@@ -1,13 +1,18 @@
-"""Derivative values and their history.
+"""Derivative values, the α-sweeps they belong to, and their history.
 
 The full index of a value is (configuration, source, coefficient, Mach, α, β, offset x/y/z,
 control deflection, reduced frequency k, amplitude, Reynolds number). Optional index
 fields are NULL when not applicable (offset NULL = single vehicle), and one NULL must equal
-another in the unique index. PostgreSQL (15+) says so with NULLS NOT DISTINCT on the plain
-columns; SQLite treats NULLs as distinct there, so its index folds NULL into a sentinel with
-COALESCE (migration 0005). ``keyed`` gives the column as the index stores it, and ``absent``,
-``present`` and ``absent_or`` filter in the index's own terms on each engine, so the lookups are
-answered from the index (one range scan, ordered by source then α) on both.
+another.
+
+Everything but α names a *series*: one α-sweep of one coefficient, the unit a stability engineer reads
+(a DATCOM table, a tunnel polar, a JSBSim function of α). ``value_series`` holds each series once, unique over
+its twelve fields; ``derivative_value`` is unique over (series, α) (migration 0006). A value keeps its own
+copy of the series fields, so every row still reads as a whole; the ingest, the only writer, sets both.
+Unique keys on the series fields: PostgreSQL (15+) says one NULL equals another with NULLS NOT DISTINCT on
+the plain columns; SQLite treats NULLs as distinct there, so its index folds NULL into a sentinel with
+COALESCE. ``keyed`` gives the column as the index stores it, and ``absent``, ``present`` and ``absent_or``
+filter in the index's own terms on each engine, so lookups are answered from the index on both.
 
 The references to configuration, source and batch are checked once per ingest, not by a per-row foreign
 key (migration 0004 says why); triggers refuse to delete a referenced configuration, source or batch.
@@ -45,6 +50,9 @@ NULL_SENTINEL = -999999999.0
 
 OPTIONAL_INDEX = ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds")
 INDEX_FIELDS = ("configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg", *OPTIONAL_INDEX)
+# a series is every index field but α; its unique key in this order (filters lead with the usual constants)
+SERIES_KEY = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z", "source_id",
+              "delta_deg", "k", "amplitude_deg", "reynolds")
 AXES = ("body", "stability")
 
 
@@ -104,11 +112,45 @@ def absent_or(col: Any, value: Any) -> ColumnElement[bool]:
     return _OnIndex(col, "absent_or", value)
 
 
+def _series_key_index(name: str) -> Index:
+    return Index(name, *[keyed(literal_column(c)) if c in OPTIONAL_INDEX else c for c in SERIES_KEY],
+                 unique=True, postgresql_nulls_not_distinct=True)
+
+
+class ValueSeries(Base):
+    """One α-sweep: a coefficient from one source for one configuration at one Mach, β, offset, δ, k,
+    amplitude and Reynolds number. Rows are created by the ingest as values arrive, and removed with the last
+    value (batch rollback) or with their configuration or source (ON DELETE CASCADE: a series without values
+    is only an index entry; the delete guards of migration 0004 refuse while values exist)."""
+
+    __tablename__ = "value_series"
+
+    id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), primary_key=True)
+    configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="CASCADE"))
+    source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="CASCADE"))
+    coefficient: Mapped[str] = mapped_column(String(64).with_variant(String(64, collation="C"), "postgresql"),
+                                             comment="canonical name (app.registry)")
+    mach: Mapped[float] = mapped_column(Double)
+    beta_deg: Mapped[float] = mapped_column(Double, comment="sideslip [deg]")
+    offset_x: Mapped[float | None] = mapped_column(Double, nullable=True, comment="formation offset; NULL = single vehicle")
+    offset_y: Mapped[float | None] = mapped_column(Double, nullable=True)
+    offset_z: Mapped[float | None] = mapped_column(Double, nullable=True)
+    delta_deg: Mapped[float | None] = mapped_column(Double, nullable=True, comment="control deflection [deg]")
+    k: Mapped[float | None] = mapped_column(Double, nullable=True, comment="reduced frequency")
+    amplitude_deg: Mapped[float | None] = mapped_column(Double, nullable=True, comment="oscillation amplitude [deg]")
+    reynolds: Mapped[float | None] = mapped_column(Double, nullable=True)
+
+    # AUTOINCREMENT on SQLite: the id of a series removed by a rollback is never given to another
+    __table_args__ = (_series_key_index("uq_value_series_key"), {"sqlite_autoincrement": True})
+
+
 class DerivativeValue(Base):
     __tablename__ = "derivative_value"
 
     # BIGINT drawn in blocks of 1,024 on PostgreSQL (migration 0005); SQLite's rowid
     id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), primary_key=True)
+    # value_series.id (migration 0006): set by the ingest with the series fields below, no per-row foreign key
+    series_id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), comment="value_series.id")
     # configuration_id, source_id and batch_id reference their tables without a per-row foreign key
     # (migration 0004): the ingest checks and locks them once per batch, delete triggers guard them
     configuration_id: Mapped[int] = mapped_column(Integer)
@@ -137,24 +179,8 @@ class DerivativeValue(Base):
         CheckConstraint("beta_deg >= -90 AND beta_deg <= 90", name="beta_range"),
         CheckConstraint("mach >= 0 AND mach <= 50", name="mach_range"),
         CheckConstraint("axes IN ('body', 'stability')", name="axes_known"),
-        Index(
-            "uq_derivative_value_index",
-            "configuration_id",
-            "coefficient",
-            "mach",
-            "beta_deg",
-            keyed(literal_column("offset_x")),
-            keyed(literal_column("offset_y")),
-            keyed(literal_column("offset_z")),
-            "source_id",
-            "alpha_deg",
-            keyed(literal_column("delta_deg")),
-            keyed(literal_column("k")),
-            keyed(literal_column("amplitude_deg")),
-            keyed(literal_column("reynolds")),
-            unique=True,
-            postgresql_nulls_not_distinct=True,
-        ),
+        # one value per α of a series (migration 0006): 24-byte index entries, appended in order by a bulk load
+        Index("uq_derivative_value_point", "series_id", "alpha_deg", unique=True),
     )
 
 
@@ -167,6 +193,8 @@ class ValueHistory(Base):
     id: Mapped[int] = mapped_column(primary_key=True)
     value_id: Mapped[int | None] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), index=True,
                                                  comment="derivative_value.id it was")
+    series_id: Mapped[int | None] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), nullable=True,
+                                                  comment="value_series.id it belonged to (set since migration 0006)")
     configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="RESTRICT"))
     source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="RESTRICT"))
     coefficient: Mapped[str] = mapped_column(String(64))

@@ -12,7 +12,7 @@ from app import registry
 from app.configurations.models import Configuration
 from app.configurations.service import configuration_ref
 from app.derivatives.lookup import Condition, points_used, resolve_sources, single_value
-from app.derivatives.models import DerivativeValue
+from app.derivatives.models import SERIES_KEY, DerivativeValue, ValueSeries, absent, present
 from app.derivatives.schemas import CoefficientOut, DerivativeOut, DerivativePage, InterpolatedOut, PartOut, PointUsed
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
@@ -41,26 +41,30 @@ class DerivativeFilter:
 
 
 def _apply(stmt: Select[Any], f: DerivativeFilter) -> Select[Any]:
-    dv = DerivativeValue
+    dv, vs = DerivativeValue, ValueSeries
+
+    def col(name: str) -> Any:  # filters on the series where they can be, so its key answers them
+        return getattr(vs if name in SERIES_KEY else dv, name)
+
     if f.configuration is not None:
         stmt = stmt.where(Configuration.slug == f.configuration)
     if f.source is not None:
         stmt = stmt.where(Source.slug == f.source)
     if f.coefficient is not None:
-        stmt = stmt.where(dv.coefficient == f.coefficient)
+        stmt = stmt.where(vs.coefficient == f.coefficient)
     for name in ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
                  "amplitude_deg", "reynolds", "axes"):
         val = getattr(f, name)
         if val is not None:
-            stmt = stmt.where(getattr(dv, name) == val)
+            stmt = stmt.where(col(name) == val)
     if f.alpha_min is not None:
         stmt = stmt.where(dv.alpha_deg >= f.alpha_min)
     if f.alpha_max is not None:
         stmt = stmt.where(dv.alpha_deg <= f.alpha_max)
     if f.single_vehicle is True:
-        stmt = stmt.where(dv.offset_x.is_(None), dv.offset_y.is_(None), dv.offset_z.is_(None))
+        stmt = stmt.where(absent(vs.offset_x), absent(vs.offset_y), absent(vs.offset_z))
     elif f.single_vehicle is False:
-        stmt = stmt.where(dv.offset_x.is_not(None) | dv.offset_y.is_not(None) | dv.offset_z.is_not(None))
+        stmt = stmt.where(present(vs.offset_x) | present(vs.offset_y) | present(vs.offset_z))
     if f.batch is not None:
         stmt = stmt.where(dv.batch_id == f.batch)
     return stmt
@@ -68,8 +72,9 @@ def _apply(stmt: Select[Any], f: DerivativeFilter) -> Select[Any]:
 
 def list_derivatives(db: Session, f: DerivativeFilter, limit: int, offset: int) -> DerivativePage:
     dv = DerivativeValue
-    base = select(dv).join(Configuration, Configuration.id == dv.configuration_id).join(
-        Source, Source.id == dv.source_id)
+    vs = ValueSeries
+    base = select(dv).join(vs, vs.id == dv.series_id).join(Configuration, Configuration.id == vs.configuration_id).join(
+        Source, Source.id == vs.source_id)
     base = _apply(base, f)
     total = db.scalar(select(func.count()).select_from(base.order_by(None).subquery())) or 0
     rows = db.execute(

@@ -284,7 +284,7 @@ def _analyze(conn: Connection) -> None:
         return
     try:
         with conn.begin():
-            conn.execute(text("ANALYZE derivative_value"))
+            conn.execute(text("ANALYZE derivative_value, value_series"))
     except DBAPIError as exc:  # not the table's owner, say: the batch is committed either way
         log.warning("ANALYZE derivative_value after a large batch failed: %s", str(exc).splitlines()[0])
 
@@ -321,6 +321,11 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
             f"SELECT h.value_id, {', '.join('h.' + c for c in VALUE_COLUMNS)}, h.batch_id, :now "
             f"FROM value_history h WHERE h.replaced_by_batch_id = :b AND h.reason = 'replaced'"
         ).bindparams(bindparam("now", type_=DateTime(timezone=True))), {"b": batch_id, "now": now}).rowcount
+        # the series the batch brought go with their last value (a series is only the index of its values)
+        conn.execute(text(
+            "DELETE FROM value_series WHERE id IN (SELECT h.series_id FROM value_history h WHERE h.batch_id = :b "
+            "AND h.reason = 'rolled_back') AND NOT EXISTS (SELECT 1 FROM derivative_value d "
+            "WHERE d.series_id = value_series.id)"), {"b": batch_id})
         conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
             status="rolled_back", rolled_back_at=now))
         versioning.bump(conn)

@@ -10,31 +10,27 @@ from typing import Any
 
 import numpy as np
 import pyarrow as pa
-from sqlalchemy import Connection, DateTime, text
+from sqlalchemy import Connection, DateTime, select, text, tuple_
+from sqlalchemy.dialects import postgresql, sqlite
 
-from app.derivatives.models import NULL_SENTINEL_SQL, OPTIONAL_INDEX
+from app.derivatives.models import NULL_SENTINEL, OPTIONAL_INDEX, SERIES_KEY, ValueSeries
 from app.ingest import pgcopy
 
-VALUE_COLUMNS = ("configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg",
+VALUE_COLUMNS = ("series_id", "configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg",
                  *OPTIONAL_INDEX, "axes", "value", "uncertainty")
 STAGING = "stg_ingest"
 ROWS_PER_INSERT = 32
+SERIES_PER_INSERT = 1000  # 12 parameters a row: well inside SQLite's 32,766 per statement
 
-
-def _k(alias: str, col: str) -> str:
-    return f"coalesce({alias}.{col}, {NULL_SENTINEL_SQL})" if col in OPTIONAL_INDEX else f"{alias}.{col}"
-
-
-KEY_COLUMNS = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z",
-               "source_id", "alpha_deg", "delta_deg", "k", "amplitude_deg", "reynolds")
-KEY_JOIN = " AND ".join(f"{_k('d', c)} = {_k('s', c)}" for c in KEY_COLUMNS)
-KEY_GROUP = ", ".join(_k("s", c) for c in KEY_COLUMNS)
+# a value's identity is its series and α (migration 0006); the series carries the other twelve index fields
+KEY_JOIN = "d.series_id = s.series_id AND d.alpha_deg = s.alpha_deg"
+KEY_GROUP = "s.series_id, s.alpha_deg"
 
 
 def _kind(column: str, staging: bool) -> str:
     """A column's type as binary COPY sends it: the staging table holds BIGINT references, derivative_value
-    INTEGER ones; its own (BIGINT) id and timestamps (microseconds) go as int8."""
-    if column in ("id", "line", "updated_at"):
+    INTEGER ones but for its series; its own (BIGINT) id and timestamps (microseconds) go as int8."""
+    if column in ("id", "series_id", "line", "updated_at"):
         return "int8"
     if column.endswith("_id"):
         return "int8" if staging else "int4"
@@ -63,13 +59,13 @@ class IdPool:
     from it while it encodes a chunk, and draws on the connection itself (under the lock) only if the pool ran
     short."""
 
-    def __init__(self, conn: Connection, lock: threading.Lock):
+    def __init__(self, conn: Connection, lock: threading.Lock, table: str = "derivative_value"):
         self.conn = conn
         self.lock = lock
         self._mutex = threading.Lock()
         self._ids = np.empty(0, dtype=np.int64)
         self._want = 0
-        self.seq = conn.execute(text("SELECT pg_get_serial_sequence('derivative_value', 'id')")).scalar_one()
+        self.seq = conn.execute(text("SELECT pg_get_serial_sequence(:t, 'id')"), {"t": table}).scalar_one()
         self.block = int(conn.execute(text("SELECT seqincrement FROM pg_sequence WHERE seqrelid = CAST(:s AS regclass)"),
                                       {"s": self.seq}).scalar_one())
         if self.block < 1:
@@ -100,6 +96,135 @@ class IdPool:
         return self.take(n)
 
 
+def _codes(values: np.ndarray) -> tuple[np.ndarray, int]:
+    """Dense codes 0..k-1 of a column's values in a chunk (a constant column is all zeros), and k."""
+    if len(values) == 0 or values.min() == values.max():
+        return np.zeros(len(values), dtype=np.int64), 1
+    uniq, inverse = np.unique(values, return_inverse=True)
+    return inverse.astype(np.int64), len(uniq)
+
+
+SeriesKey = tuple[object, ...]
+
+
+def group_series(table: pa.Table) -> tuple[list[SeriesKey], np.ndarray]:
+    """The distinct series of a validated chunk (their twelve fields in SERIES_KEY order, None for NULL) and the
+    number of each row's series in that list. Columns are coded densely one by one and the codes combined,
+    re-densified after each column, so the code stays below the row count however many columns vary."""
+    n = table.num_rows
+    code = np.zeros(n, dtype=np.int64)
+    for c in SERIES_KEY:
+        col = table.column(c)
+        if col.null_count == n:
+            continue
+        if c == "coefficient":
+            values = col.combine_chunks().dictionary_encode().indices.to_numpy(zero_copy_only=False)
+        else:  # validated: no NaN, and nothing as far out as the sentinel
+            values = col.fill_null(NULL_SENTINEL).to_numpy(zero_copy_only=False)
+        part, k = _codes(values)
+        if k > 1:
+            code, _ = _codes(code * k + part)
+    _, first, inverse = np.unique(code, return_index=True, return_inverse=True)
+    keys = [tuple(r[c] for c in SERIES_KEY) for r in table.select(list(SERIES_KEY)).take(first).to_pylist()]
+    return keys, inverse.reshape(-1)
+
+
+class SeriesIds:
+    """The value_series id of every row of a chunk, and the series a file brings (migration 0006).
+
+    A chunk's rows are grouped by their twelve series fields with numpy (dense codes per column, combined); each
+    distinct series is looked up once per ingest. The first time a (configuration, source) comes up, every stored
+    series of it is read at once (a query per pair, not per chunk: the reading thread then never waits for the
+    connection while a chunk is being written); a series not among them is new.
+
+    ``defer`` (the direct write): a new series is numbered here (PostgreSQL: from its sequence, like values;
+    SQLite: after the largest id, as this ingest holds SQLite's one write lock) and its row waits in ``pending``
+    to be written just before the first values that use it. A concurrent ingest that created the same series
+    meanwhile makes that insert fail on the series key, and the ingest is redone on the staging path. Without
+    ``defer`` new series are inserted at once, ON CONFLICT DO NOTHING, and read back: a concurrent ingest's
+    series is then shared (PostgreSQL waits for it to end). The reading thread calls ``ids``; the database is
+    used under the connection lock."""
+
+    def __init__(self, conn: Connection, lock: threading.Lock, defer: bool):
+        self.conn = conn
+        self.lock = lock
+        self.defer = defer
+        self.known: dict[SeriesKey, int] = {}
+        self.pending: list[dict[str, Any]] = []
+        self._loaded: set[tuple[object, ...]] = set()
+        pg = conn.dialect.name == "postgresql"
+        self.pool = IdPool(conn, lock, "value_series") if defer and pg else None
+        self._next = 0
+        if defer and not pg:
+            self._next = 1 + int(conn.execute(text(
+                "SELECT max(coalesce((SELECT seq FROM sqlite_sequence WHERE name = 'value_series'), 0), "
+                "coalesce((SELECT max(id) FROM value_series), 0))")).scalar_one())
+        dialect = postgresql if pg else sqlite
+        self._insert = dialect.insert(ValueSeries.__table__).on_conflict_do_nothing()  # type: ignore[attr-defined]
+
+    def ids(self, table: pa.Table) -> np.ndarray:
+        keys, inverse = group_series(table)
+        self._learn(keys)
+        ids = np.fromiter((self.known[key] for key in keys), dtype=np.int64, count=len(keys))
+        per_row: np.ndarray = ids[inverse]
+        return per_row
+
+    def for_rows(self, rows: list[dict[str, Any]]) -> list[int]:
+        """The series id of each row given as a dict with (at least) the series fields; absent fields are NULL."""
+        keys = [tuple(r.get(c) for c in SERIES_KEY) for r in rows]
+        self._learn(keys)
+        return [self.known[key] for key in keys]
+
+    def take_pending(self) -> list[dict[str, Any]]:
+        out, self.pending = self.pending, []
+        return out
+
+    def _learn(self, keys: list[SeriesKey]) -> None:
+        missing = [key for key in dict.fromkeys(keys) if key not in self.known]
+        if not missing:
+            return
+        self._preload({(k[0], k[7]) for k in missing})  # (configuration, source)
+        new = [key for key in missing if key not in self.known]
+        if not new:
+            return
+        if not self.defer:
+            self._insert_now(new)
+            return
+        ids = self.pool.take(len(new)).tolist() if self.pool is not None else list(range(self._next, self._next + len(new)))
+        self._next += len(new)
+        for sid, key in zip(ids, new, strict=True):
+            self.known[key] = sid
+            self.pending.append({"id": sid, **dict(zip(SERIES_KEY, key, strict=True))})
+
+    def _preload(self, triples: set[tuple[object, ...]]) -> None:
+        todo = sorted(triples - self._loaded, key=repr)
+        if not todo:
+            return
+        vs = ValueSeries.__table__.c
+        with self.lock:
+            found = self.conn.execute(select(vs.id, *[vs[c] for c in SERIES_KEY]).where(
+                tuple_(vs.configuration_id, vs.source_id).in_(todo))).all()
+        for sid, *key in found:
+            self.known[tuple(key)] = sid
+        self._loaded.update(todo)
+
+    def _insert_now(self, keys: list[SeriesKey]) -> None:
+        rows = [dict(zip(SERIES_KEY, key, strict=True)) for key in keys]
+        vs = ValueSeries.__table__.c
+        lead = {c: list({r[c] for r in rows}) for c in ("configuration_id", "source_id", "coefficient", "mach")}
+        with self.lock:
+            for i in range(0, len(rows), SERIES_PER_INSERT):
+                self.conn.execute(self._insert, rows[i:i + SERIES_PER_INSERT])
+            # read back (ours, or a concurrent ingest's): every series sharing their leading fields, matched below
+            found = self.conn.execute(select(vs.id, *[vs[c] for c in SERIES_KEY]).where(
+                *[vs[c].in_(v) for c, v in lead.items()])).all()
+        for sid, *key in found:
+            self.known[tuple(key)] = sid
+        lost = [key for key in keys if key not in self.known]
+        if lost:  # cannot happen short of a bug: the insert above made every one of them exist
+            raise RuntimeError(f"value_series rows not found after insert: {lost[:3]}")
+
+
 class BulkWriter:
     """Writes validated Arrow tables into ``derivative_value`` (direct) or the staging table. ``lock`` guards the
     connection, which the reading thread shares (slug lookups, value ids)."""
@@ -112,6 +237,7 @@ class BulkWriter:
         self.staging = staging
         self.pg = conn.dialect.name == "postgresql"
         self.rows = 0
+        self.series = SeriesIds(conn, lock, defer=not staging)
         self.ids: IdPool | None = None
         if self.pg and not staging:
             self.ids = IdPool(conn, lock)
@@ -136,8 +262,10 @@ class BulkWriter:
         return "derivative_value", (*VALUE_COLUMNS, "batch_id", "updated_at")
 
     def encode(self, table: pa.Table) -> Encoded:
-        """The chunk in the form its engine takes (no database access: runs on the ingest's reading thread)."""
+        """The chunk in the form its engine takes, with its series ids (runs on the ingest's reading thread; it uses
+        the database, under the lock, only for series and value ids it does not hold yet)."""
         name, cols = self.target
+        table = table.append_column("series_id", pa.array(self.series.ids(table)))
         # an optional column that is empty in the whole chunk is left to its NULL default: binding or copying
         # seven NULLs per row cost a third of SQLite's insert time
         cols = tuple(c for c in cols if c not in OPTIONAL_INDEX or table.column(c).null_count < table.num_rows)
@@ -149,8 +277,8 @@ class BulkWriter:
                 table = table.append_column("batch_id", pa.array(np.full(n, self.batch_id, dtype=np.int64)))
                 table = table.append_column("updated_at", pa.array(np.full(n, pgcopy.timestamptz(self.now))))
             kinds = {c: _kind(c, self.staging) for c in cols}
-            return Encoded(n, ((f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT binary)",
-                                pgcopy.encode(table, kinds)),))
+            return Encoded(n, (*self._new_series(), (f"COPY {name} ({', '.join(cols)}) FROM STDIN (FORMAT binary)",
+                                                     pgcopy.encode(table, kinds))))
         # the batch's own id and timestamp are constants of the statement, not parameters of every row
         literal = {} if self.staging else {"batch_id": str(int(self.batch_id or 0)),
                                            "updated_at": "'" + str(self.now_db).replace("'", "''") + "'"}
@@ -164,7 +292,23 @@ class BulkWriter:
             flat[:, j] = np.array(table.column(c).to_pylist(), dtype=object)
         m = n // ROWS_PER_INSERT * ROWS_PER_INSERT
         groups = flat[:m].reshape(-1, ROWS_PER_INSERT * len(bound)).tolist()
-        return Encoded(n, ((insert + ", ".join([one] * ROWS_PER_INSERT), groups), (insert + one, flat[m:].tolist())))
+        return Encoded(n, (*self._new_series(), (insert + ", ".join([one] * ROWS_PER_INSERT), groups),
+                           (insert + one, flat[m:].tolist())))
+
+    def _new_series(self) -> tuple[tuple[str, Any], ...]:
+        """The step writing the series this chunk is the first to use (none without ``defer``)."""
+        rows = self.series.take_pending()
+        if not rows:
+            return ()
+        cols = ("id", *SERIES_KEY)
+        if self.pg:
+            kinds = {c: "int8" if c == "id" else "int4" if c.endswith("_id") else
+                     "text" if c == "coefficient" else "float8" for c in cols}
+            table = pa.table({c: pa.array([r[c] for r in rows], pa.string() if kinds[c] == "text" else
+                                          pa.int64() if kinds[c].startswith("int") else pa.float64()) for c in cols})
+            return ((f"COPY value_series ({', '.join(cols)}) FROM STDIN (FORMAT binary)", pgcopy.encode(table, kinds)),)
+        return ((f"INSERT INTO value_series ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
+                 [tuple(r[c] for c in cols) for r in rows]),)
 
     def send(self, enc: Encoded) -> None:
         """Write one encoded chunk on this writer's connection (the caller holds the connection lock)."""
@@ -182,8 +326,9 @@ class BulkWriter:
                 finally:
                     cur.close()
         self.rows += enc.rows
-        if self.ids is not None:
-            self.ids.top_up(0)
+        for pool in (self.ids, self.series.pool):
+            if pool is not None:
+                pool.top_up(0)
 
     # -- staging-table checks ----------------------------------------------------------
     def duplicates(self, limit: int) -> tuple[int, list[dict[str, Any]]]:

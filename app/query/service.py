@@ -17,7 +17,7 @@ from sqlalchemy.orm import Session
 from app import registry, versioning
 from app.configurations.service import configuration_ref
 from app.derivatives.lookup import all_sources as lookup_sources
-from app.derivatives.models import DerivativeValue
+from app.derivatives.models import SERIES_KEY, DerivativeValue, ValueSeries, absent, present
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
 from app.dynamics.mrp import transfer
 from app.errors import Invalid, NotFound
@@ -80,32 +80,36 @@ def _partners(name: str) -> set[str]:
 def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, list[Any], dict[int, Source]]:
     config = configuration_ref(db, q.configuration)
     all_sources = {s.id: s for s in lookup_sources(db)}
-    dv = DerivativeValue
-    stmt = select(dv).where(dv.configuration_id == config.id, dv.coefficient.in_(sorted(names)))
+    dv, vs = DerivativeValue, ValueSeries
+
+    def col(name: str) -> Any:  # filters on the series where they can be, so its key answers them
+        return getattr(vs if name in SERIES_KEY else dv, name)
+
+    stmt = select(dv).join(vs, vs.id == dv.series_id).where(vs.configuration_id == config.id,
+                                                            vs.coefficient.in_(sorted(names)))
     if q.sources:
         by_slug = {s.slug: s for s in all_sources.values()}
         missing = [s for s in q.sources if s not in by_slug]
         if missing:
             raise NotFound(f"unknown source '{missing[0]}'",
                            [{"field": "source", "value": missing[0], "message": "no such source"}])
-        stmt = stmt.where(dv.source_id.in_([by_slug[s].id for s in q.sources]))
+        stmt = stmt.where(vs.source_id.in_([by_slug[s].id for s in q.sources]))
     fixed = {"mach": q.mach, "beta_deg": q.beta_deg, "alpha_deg": q.alpha_deg}
     for dim, val in fixed.items():
         if dim == q.x:
             continue
         if val is None:
             raise Invalid.at(dim, None, f"required when x = {q.x}")
-        stmt = stmt.where(getattr(dv, dim) == val)
+        stmt = stmt.where(col(dim) == val)
     for comp, val in zip(("offset_x", "offset_y", "offset_z"), q.offset, strict=True):
-        col = getattr(dv, comp)
         if comp == q.x:
-            stmt = stmt.where(col.is_not(None))
+            stmt = stmt.where(present(col(comp)))
         elif val is None:
             if q.x.startswith("offset_"):
                 raise Invalid.at(comp, None, f"required when x = {q.x} (the other offset components are held fixed)")
-            stmt = stmt.where(col.is_(None))
+            stmt = stmt.where(absent(col(comp)))
         else:
-            stmt = stmt.where(col == val)
+            stmt = stmt.where(col(comp) == val)
     rows = list(db.scalars(stmt.order_by(dv.source_id, dv.coefficient, getattr(dv, q.x), dv.id)))
     return config, rows, all_sources
 
@@ -306,12 +310,13 @@ def quality(db: Session, configuration: str, source: str | None, tolerance: floa
     sources = {s.id: s for s in lookup_sources(db)}
     dv = DerivativeValue
     stmt = select(dv.source_id, dv.coefficient, dv.mach, dv.alpha_deg, dv.beta_deg, dv.offset_x, dv.offset_y, dv.offset_z,
-                  dv.k, dv.amplitude_deg, dv.delta_deg, dv.reynolds, dv.value).where(dv.configuration_id == config.id)
+                  dv.k, dv.amplitude_deg, dv.delta_deg, dv.reynolds, dv.value).join_from(
+        ValueSeries, dv, dv.series_id == ValueSeries.id).where(ValueSeries.configuration_id == config.id)
     if source is not None:
         match = [s for s in sources.values() if s.slug == source]
         if not match:
             raise NotFound(f"unknown source '{source}'", [{"field": "source", "value": source, "message": "no such source"}])
-        stmt = stmt.where(dv.source_id == match[0].id)
+        stmt = stmt.where(ValueSeries.source_id == match[0].id)
     pairs: dict[tuple[Any, ...], dict[int, float]] = defaultdict(dict)
     by_index: dict[tuple[Any, ...], dict[int, float]] = defaultdict(dict)
     for r in db.execute(stmt):
@@ -359,19 +364,22 @@ def quality(db: Session, configuration: str, source: str | None, tolerance: floa
 def index(db: Session, configuration: str, coefficients: Sequence[str] | None) -> IndexOut:
     """Distinct index values stored for a configuration (and coefficients): counts, Mach, β, offsets, sources."""
     config = configuration_ref(db, configuration)
-    dv = DerivativeValue
-    where = [dv.configuration_id == config.id]
+    dv, vs = DerivativeValue, ValueSeries
+    where = [vs.configuration_id == config.id]
     if coefficients:
-        where.append(dv.coefficient.in_(list(coefficients)))
-    coefs = db.execute(select(dv.coefficient, func.count()).where(*where).group_by(dv.coefficient).order_by(dv.coefficient)).all()
-    machs = [m for (m,) in db.execute(select(dv.mach).where(*where).distinct().order_by(dv.mach))]
-    betas = [b for (b,) in db.execute(select(dv.beta_deg).where(*where).distinct().order_by(dv.beta_deg))]
-    offsets = [tuple(r) for r in db.execute(select(dv.offset_x, dv.offset_y, dv.offset_z).where(*where).distinct())]
+        where.append(vs.coefficient.in_(list(coefficients)))
+
+    def values(*cols: Any) -> Any:  # the configuration's values, picked through their series
+        return select(*cols).join_from(vs, dv, dv.series_id == vs.id).where(*where)
+
+    coefs = db.execute(values(vs.coefficient, func.count()).group_by(vs.coefficient).order_by(vs.coefficient)).all()
+    machs = [m for (m,) in db.execute(values(vs.mach).distinct().order_by(vs.mach))]
+    betas = [b for (b,) in db.execute(values(vs.beta_deg).distinct().order_by(vs.beta_deg))]
+    offsets = [tuple(r) for r in db.execute(values(vs.offset_x, vs.offset_y, vs.offset_z).distinct())]
     offsets.sort(key=lambda o: tuple(-1e300 if v is None else v for v in o))
-    srcs = db.execute(select(Source.slug, Source.kind, Source.name, func.count()).select_from(dv)
-                      .join(Source, Source.id == dv.source_id)
-                      .where(*where).group_by(Source.slug, Source.kind, Source.name).order_by(Source.slug)).all()
-    lo, hi = db.execute(select(func.min(dv.alpha_deg), func.max(dv.alpha_deg)).where(*where)).one()
+    srcs = db.execute(values(Source.slug, Source.kind, Source.name, func.count()).join(Source, Source.id == vs.source_id)
+                      .group_by(Source.slug, Source.kind, Source.name).order_by(Source.slug)).all()
+    lo, hi = db.execute(values(func.min(dv.alpha_deg), func.max(dv.alpha_deg))).one()
     return IndexOut(configuration=config.slug, coefficients=[IndexEntry(name=c, count=n) for c, n in coefs], machs=machs,
                     betas=betas, offsets=offsets,  # type: ignore[arg-type]
                     sources=[SourceEntry(slug=s, kind=k, name=nm, count=n) for s, k, nm, n in srcs],

@@ -1,4 +1,4 @@
-"""The store's guarantees: uniqueness over the full index, and one range scan per curve."""
+"""The store's guarantees: uniqueness over the full index, and a curve read as one series and one range scan."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ from sqlalchemy import Engine, insert, select, text
 from sqlalchemy.exc import IntegrityError
 
 from app.configurations.models import Configuration
-from app.derivatives.models import DerivativeValue, absent
+from app.derivatives.models import DerivativeValue, ValueSeries, absent
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
+from tests.conftest import insert_values
 
 
 def _setup(engine: Engine) -> tuple[int, int, int]:
@@ -37,9 +38,9 @@ def _row(cid: int, sid: int, bid: int, **kw: object) -> dict[str, object]:
 def test_same_full_index_twice_is_refused_even_with_nulls(engine: Engine) -> None:
     cid, sid, bid = _setup(engine)
     with engine.begin() as conn:
-        conn.execute(insert(DerivativeValue).values(**_row(cid, sid, bid)))
+        insert_values(conn, [_row(cid, sid, bid)])
     with pytest.raises(IntegrityError), engine.begin() as conn:
-        conn.execute(insert(DerivativeValue).values(**_row(cid, sid, bid, value=-6.0)))
+        insert_values(conn, [_row(cid, sid, bid, value=-6.0)])
 
 
 def test_values_differing_in_any_index_field_coexist(engine: Engine) -> None:
@@ -48,47 +49,48 @@ def test_values_differing_in_any_index_field_coexist(engine: Engine) -> None:
                 {"amplitude_deg": 1.0}, {"reynolds": 1.6e6}, {"alpha_deg": 11.0}, {"beta_deg": 5.0}, {"mach": 0.25},
                 {"coefficient": "Cm_alpha"}]
     with engine.begin() as conn:
-        for v in variants:
-            conn.execute(insert(DerivativeValue).values(**_row(cid, sid, bid, **v)))
+        insert_values(conn, [_row(cid, sid, bid, **v) for v in variants])
         assert conn.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == len(variants)
 
 
 def _curve_sql(engine: Engine) -> str:
-    dv = DerivativeValue
-    stmt = (select(dv.alpha_deg, dv.value).where(
-        dv.configuration_id == 1, dv.coefficient == "Cm_q", dv.mach == 0.7, dv.beta_deg == 5.0,
-        absent(dv.offset_x), absent(dv.offset_y), absent(dv.offset_z))
-        # on PostgreSQL the offsets lead the order too: its planner takes "IS NULL" as a filter, not as a constant
-        # that drops out of the index order (as "=" does); they are constant in the answer anyway
-        .order_by(*([dv.offset_x, dv.offset_y, dv.offset_z] if engine.dialect.name == "postgresql" else []),
-                  dv.source_id, dv.alpha_deg))
+    """A curve as the query API reads it: the series by its key, then its values in α order."""
+    dv, vs = DerivativeValue, ValueSeries
+    stmt = (select(dv.alpha_deg, dv.value).join_from(vs, dv, dv.series_id == vs.id).where(
+        vs.configuration_id == 1, vs.coefficient == "Cm_q", vs.mach == 0.7, vs.beta_deg == 5.0,
+        absent(vs.offset_x), absent(vs.offset_y), absent(vs.offset_z))
+        .order_by(vs.source_id, dv.alpha_deg))
     return str(stmt.compile(engine, compile_kwargs={"literal_binds": True}))
 
 
-def test_curve_query_is_one_index_range_scan(engine: Engine) -> None:
+def test_curve_query_is_one_series_lookup_and_one_range_scan(engine: Engine) -> None:
     cid, sid, bid = _setup(engine)
     rows = [_row(cid, sid, bid, coefficient=c, mach=m, beta_deg=b, alpha_deg=float(a))
             for c in ("Cm_q", "Cn_r", "Cl_p") for m in (0.25, 0.7) for b in (-5.0, 0.0, 5.0) for a in range(0, 41)]
     with engine.begin() as conn:
-        conn.execute(insert(DerivativeValue), rows)
+        insert_values(conn, rows)
+        assert conn.execute(text("SELECT count(*) FROM value_series")).scalar_one() == 3 * 2 * 3
         if engine.dialect.name == "postgresql":
-            conn.exec_driver_sql("ANALYZE derivative_value")
+            conn.exec_driver_sql("ANALYZE derivative_value, value_series")
     sql = _curve_sql(engine).replace("configuration_id = 1", f"configuration_id = {cid}")
     with engine.connect() as conn:
         if engine.dialect.name == "sqlite":
             plan = " | ".join(r[-1] for r in conn.exec_driver_sql("EXPLAIN QUERY PLAN " + sql))
-            assert "USING INDEX uq_derivative_value_index" in plan, plan
-            assert "TEMP B-TREE" not in plan, plan  # rows come out in index order: no sort
-            assert plan.count("SEARCH") == 1, plan
+            assert "USING INDEX uq_value_series_key" in plan, plan
+            assert "USING INDEX uq_derivative_value_point" in plan, plan
+            # rows come out in source order; only the α order within each series is sorted ("RIGHT PART")
+            assert "TEMP B-TREE FOR ORDER BY" not in plan, plan
+            assert "SCAN" not in plan.replace("SEARCH", ""), plan
         else:
-            # With 41 rows PostgreSQL may prefer a bitmap scan plus a sort; with those off it must
-            # still answer from one ordered scan of the index, every predicate in the Index Cond.
+            # With so few rows PostgreSQL may prefer a bitmap or sequential scan; with those off it must still
+            # find the series by its key and read its values from the (series, α) index
             conn.exec_driver_sql("SET enable_seqscan = off")
             conn.exec_driver_sql("SET enable_bitmapscan = off")
             plan = "\n".join(r[0] for r in conn.exec_driver_sql("EXPLAIN " + sql))
-            assert "Index Scan using uq_derivative_value_index" in plan, plan
-            assert "Sort" not in plan, plan
-            cond = next(line for line in plan.splitlines() if "Index Cond" in line)
+            assert "uq_value_series_key" in plan, plan
+            assert "uq_derivative_value_point" in plan, plan
+            assert "Seq Scan" not in plan, plan
+            cond = next(line for line in plan.splitlines() if "Index Cond" in line and "coefficient" in line)
             for col in ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z"):
                 assert col in cond, (col, cond)
         got = conn.exec_driver_sql(sql).all()

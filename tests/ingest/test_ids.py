@@ -15,7 +15,7 @@ from sqlalchemy import Engine, text
 from app.config import get_settings
 from app.ingest.service import ingest_file
 from app.ingest.validate import IngestOptions
-from tests.conftest import count_values
+from tests.conftest import count_values, insert_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 
@@ -39,10 +39,9 @@ def _default_numbered_row(engine: Engine, alpha: float) -> int:
         cid, sid, bid = c.execute(text(
             "SELECT (SELECT id FROM configuration WHERE slug = 'saccon'), "
             "(SELECT id FROM source WHERE slug = 'seed001-saccon-fluent'), (SELECT min(id) FROM ingest_batch)")).one()
-        return int(c.execute(text(
-            "INSERT INTO derivative_value (configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, axes, "
-            "value, batch_id, updated_at) VALUES (:c, :s, 'CY_r', 4.5, :a, 0, 'body', 0, :b, :t) RETURNING id"),
-            {"c": cid, "s": sid, "a": alpha, "b": bid, "t": datetime.now(UTC)}).scalar_one())
+        return insert_values(c, [{"configuration_id": cid, "source_id": sid, "coefficient": "CY_r", "mach": 4.5,
+                                  "alpha_deg": alpha, "beta_deg": 0.0, "axes": "body", "value": 0.0, "batch_id": bid,
+                                  "updated_at": datetime.now(UTC)}])[0]
 
 
 def _ids(engine: Engine, report: object) -> list[int]:
