@@ -3,8 +3,10 @@
 Run: ``make bench`` (or ``.venv/bin/python bench/ingest_bench.py [--rows N] [--no-postgres]``).
 Each engine gets a fresh, migrated database. The raw baselines load the same rows into the same
 table (same indexes) with ``sqlite3.executemany`` and psycopg binary COPY, from tuples already in
-memory; StabDB's figure is from the file on disk, fully validated, committed. Peak RSS is read from a
-child process running only the ingest (VmHWM). The rejected-file check hashes the SQLite file before/after.
+memory, and again into a bare copy of the table (no index, no constraint: what the issue's 670k/450k rows/s
+figures measure, and a gauge of the machine's speed in this run); StabDB's figure is from the file on disk,
+fully validated, committed. Peak RSS is read from a child process running only the ingest (VmHWM). The
+rejected-file check hashes the SQLite file before/after.
 """
 
 from __future__ import annotations
@@ -104,7 +106,9 @@ def _series(data: list) -> list[int]:  # type: ignore[type-arg]
     return [ids.setdefault((r[1], r[2], r[3], r[5]), len(ids) + 1) for r in data]
 
 
-def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
+def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int,  # type: ignore[type-arg]
+               bare: bool = False) -> float:
+    """``bare``: into a copy of derivative_value without any index or constraint (the issue's own baseline)."""
     import sqlite3
 
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M:%S.%f")
@@ -113,9 +117,13 @@ def raw_sqlite(path: Path, data: list, cid: int, sids: dict[str, int], bid: int)
     con = sqlite3.connect(path, isolation_level=None)
     con.execute("PRAGMA journal_mode=WAL")
     con.execute("PRAGMA synchronous=NORMAL")
+    table = "derivative_value"
+    if bare:
+        table = "bare_value"
+        con.execute("CREATE TABLE bare_value AS SELECT * FROM derivative_value WHERE 0")
     t0 = time.perf_counter()
     con.execute("BEGIN")
-    con.executemany(f"INSERT INTO derivative_value ({COLS}) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)", tuples)
+    con.executemany(f"INSERT INTO {table} ({COLS}) VALUES (?,?,?,?,?,?,?,?,?,?,?,?)", tuples)
     con.execute("COMMIT")
     dt = time.perf_counter() - t0
     con.close()
@@ -131,14 +139,21 @@ def pg_connect(url: str, autocommit: bool = False) -> Any:
     return psycopg.connect(host=u.host, port=u.port, user=u.username, dbname=u.database, autocommit=autocommit)
 
 
-def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int) -> float:  # type: ignore[type-arg]
+def raw_postgres(url: str, data: list, cid: int, sids: dict[str, int], bid: int,  # type: ignore[type-arg]
+                 bare: bool = False) -> float:
+    """``bare``: into a copy of derivative_value without any index or constraint (the issue's own baseline)."""
     now = datetime.now(UTC)
     tuples = [(k, cid, sids[r[1]], r[2], r[3], r[4], r[5], r[6], r[7], "body", bid, now)
               for k, r in zip(_series(data), data, strict=True)]
     checkpoint(url)
+    table = "derivative_value"
+    if bare:
+        table = "bare_value"
+        with pg_connect(url, autocommit=True) as con:
+            con.execute("CREATE TABLE bare_value (LIKE derivative_value INCLUDING DEFAULTS)")
     with pg_connect(url) as con:
         t0 = time.perf_counter()
-        with con.cursor() as cur, cur.copy(f"COPY derivative_value ({COLS}) FROM STDIN (FORMAT BINARY)") as cp:
+        with con.cursor() as cur, cur.copy(f"COPY {table} ({COLS}) FROM STDIN (FORMAT BINARY)") as cp:
             cp.set_types(["int8", "int4", "int4", "varchar", "float8", "float8", "float8", "float8", "float8", "varchar", "int4",
                           "timestamptz"])
             for t in tuples:
@@ -221,7 +236,9 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
 
     # the raw loader gets its own database: its rows deleted afterwards would leave dead index entries behind
     raw_db, db = tmp / "raw.sqlite3", tmp / "bench.sqlite3"
-    raw = raw_sqlite(raw_db, data, *prepare(f"sqlite:///{raw_db}"))
+    ids = prepare(f"sqlite:///{raw_db}")
+    raw = raw_sqlite(raw_db, data, *ids)
+    bare = raw_sqlite(raw_db, data, *ids, bare=True)
     url = f"sqlite:///{db}"
     prepare(url)
     res = ingest_child(url, good)
@@ -230,7 +247,7 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
     rej = ingest_child(url, bad)
     unchanged = sha_file(db) == before
     big_res = _big(f"sqlite:///{tmp / 'big.sqlite3'}", big, args.big_rows)
-    results["sqlite"] = (raw, res, rej, unchanged, big_res)
+    results["sqlite"] = (raw, bare, res, rej, unchanged, big_res)
 
     if not args.no_postgres:
         from tests.conftest import create_pg_database, drop_pg_database
@@ -243,7 +260,9 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
         try:
             pg_raw = create_pg_database("stabdb_bench_raw")
             try:
-                raw = raw_postgres(pg_raw, data, *prepare(pg_raw))
+                ids = prepare(pg_raw)
+                raw = raw_postgres(pg_raw, data, *ids)
+                bare = raw_postgres(pg_raw, data, *ids, bare=True)
             finally:  # dropped at once: autovacuum would otherwise work on its 1M new rows during the next load
                 drop_pg_database(pg_raw)
             made.append(pg := create_pg_database("stabdb_bench"))
@@ -257,15 +276,16 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
             if args.big_rows:
                 made.append(pg_big := create_pg_database("stabdb_bench_big"))
                 big_res = _big(pg_big, big, args.big_rows)
-            results["postgres"] = (raw, res, rej, pg_unchanged, big_res)
+            results["postgres"] = (raw, bare, res, rej, pg_unchanged, big_res)
         finally:
             for u in made:
                 drop_pg_database(u)
 
-    for engine, (raw, res, rej, unchanged, big_res) in results.items():
+    for engine, (raw, bare, res, rej, unchanged, big_res) in results.items():
         ours = n / res["s"]
-        print(f"{engine:9s} raw loader {n / raw:10,.0f} rows/s | StabDB end-to-end {ours:10,.0f} rows/s "
-              f"({res['s']:.2f} s, ratio to raw {ours / (n / raw):.2f}) | peak RSS {res['rss_mb']:.0f} MB | "
+        print(f"{engine:9s} raw loader {n / raw:10,.0f} rows/s (bare table {n / bare:,.0f}) | StabDB end-to-end "
+              f"{ours:10,.0f} rows/s ({res['s']:.2f} s, ratio to raw {ours / (n / raw):.2f}, to bare "
+              f"{ours / (n / bare):.2f}) | peak RSS {res['rss_mb']:.0f} MB | "
               f"rejected file: {rej['status']} in {rej['s']:.2f} s"
               + (f", database file unchanged: {unchanged}" if engine == "sqlite" else
                  f", every table's rows unchanged: {unchanged}"))
