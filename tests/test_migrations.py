@@ -199,6 +199,11 @@ def test_0005_keeps_values_and_uniqueness_with_a_leaner_postgres_key(empty_url: 
             eng.dispose()
 
 
+def _pk(c: Connection) -> int:
+    return int(c.execute(text("SELECT count(*) FROM pg_constraint WHERE conrelid = 'derivative_value'::regclass "
+                              "AND contype = 'p'")).scalar_one())
+
+
 def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
     """0006 on a store with values and history: one series per distinct twelve fields (NULL equal to NULL), every
     value and history row pointing at the series with its own fields; the same point is refused again through
@@ -206,6 +211,7 @@ def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
     from sqlalchemy.exc import IntegrityError
 
     cfg = alembic_config(empty_url)
+    pg = empty_url.startswith("postgresql")
     command.upgrade(cfg, "0005")
     value = ("INSERT INTO derivative_value (configuration_id, source_id, coefficient, mach, alpha_deg, beta_deg, "
              "offset_x, offset_y, offset_z, k, axes, value, batch_id, updated_at) VALUES (7, 8, '{c}', 0.3, {a}, 0.0, "
@@ -236,6 +242,10 @@ def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
                     text(f"SELECT count(*) FROM {table}")).scalar_one()
             series = c.execute(text("SELECT series_id FROM derivative_value WHERE coefficient = 'Cm_q' AND alpha_deg = 2 "
                                     "AND offset_x IS NULL AND k IS NULL")).scalar_one()
+            if pg:  # the (series, α) key is the table's identity; id keeps no index of its own
+                assert _pk(c) == 0
+                assert c.execute(text("SELECT relreplident FROM pg_class WHERE relname = 'derivative_value'")
+                                 ).scalar_one() == "i"
         with pytest.raises(IntegrityError), eng.begin() as c:
             c.execute(text("INSERT INTO derivative_value (series_id, configuration_id, source_id, coefficient, mach, "
                            "alpha_deg, beta_deg, axes, value, batch_id, updated_at) VALUES "
@@ -248,6 +258,8 @@ def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
     try:
         with eng.begin() as c:
             assert c.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == len(rows)
+            if pg:
+                assert _pk(c) == 1
         with pytest.raises(IntegrityError), eng.begin() as c:  # the 13-column key is back
             c.execute(text(value.format(c="Cm_q", a=2.0, off="NULL, NULL, NULL", k="NULL")))
     finally:

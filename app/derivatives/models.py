@@ -147,7 +147,9 @@ class ValueSeries(Base):
 class DerivativeValue(Base):
     __tablename__ = "derivative_value"
 
-    # BIGINT drawn in blocks of 1,024 on PostgreSQL (migration 0005); SQLite's rowid
+    # BIGINT drawn in blocks of 1,024 on PostgreSQL (migration 0005), unique as the sequence never repeats, and
+    # without an index of its own there (0006: nothing looks a value up by id; (series_id, alpha_deg) is the
+    # key); SQLite's rowid. The ORM identifies a row by it.
     id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), primary_key=True)
     # value_series.id (migration 0006): set by the ingest with the series fields below, no per-row foreign key
     series_id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), comment="value_series.id")

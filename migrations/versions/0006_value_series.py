@@ -12,6 +12,11 @@ one coefficient (a DATCOM table, a tunnel polar). So:
   The ingest numbers new series as it meets them, so a file's rows go in at the right-hand end of this index,
   in its own order. The 13-column index goes; a value keeps its copy of the series fields.
 - value_history records the series a value belonged to, so a rollback puts a replaced value back in it.
+- PostgreSQL: (series_id, alpha_deg) is the table's key, and derivative_value.id loses its own index (the
+  primary-key constraint): nothing looks a value up by id, and that second btree cost a sixth of a bulk load
+  (docs/benchmarks.md, session 6). Ids stay unique as they come from the sequence (in blocks, migration 0005)
+  and are never written twice: a rollback restores a replaced value under the id it had, after deleting the
+  row that held it. The key's index is the table's replica identity. SQLite keeps id as its rowid (free).
 
 Existing values are grouped into series here. Downgrade restores the 13-column index (0005's form on
 PostgreSQL, 0004's on SQLite) and drops the series.
@@ -113,10 +118,16 @@ def upgrade() -> None:
     else:
         op.alter_column('derivative_value', 'series_id', nullable=False)
     op.create_index('uq_derivative_value_point', 'derivative_value', ['series_id', 'alpha_deg'], unique=True)
+    if not sqlite:
+        op.execute('ALTER TABLE derivative_value REPLICA IDENTITY USING INDEX uq_derivative_value_point')
+        op.drop_constraint('pk_derivative_value', 'derivative_value', type_='primary')
 
 
 def downgrade() -> None:
     sqlite = op.get_bind().dialect.name == 'sqlite'
+    if not sqlite:  # fails, changing nothing, if two values somehow share an id
+        op.create_primary_key('pk_derivative_value', 'derivative_value', ['id'])
+        op.execute('ALTER TABLE derivative_value REPLICA IDENTITY DEFAULT')
     op.drop_index('uq_derivative_value_point', table_name='derivative_value')
     _unique('uq_derivative_value_index', 'derivative_value', VALUE_KEY, sqlite)
     op.drop_column('value_history', 'series_id')
