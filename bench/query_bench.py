@@ -79,6 +79,7 @@ def measure(url: str, label: str, port: int) -> None:
     engine = create_engine(url)
     from app.configurations.models import Configuration
     from app.derivatives.models import DerivativeValue as dv
+    from app.derivatives.models import ValueSeries as vs
     from app.sources.models import Source
 
     with engine.connect() as conn:
@@ -91,9 +92,10 @@ def measure(url: str, label: str, port: int) -> None:
     with engine.connect() as conn:
         for cfg, coef, m, b, s in cases:
             t0 = time.perf_counter()
-            rows = conn.execute(select(dv.alpha_deg, dv.value).where(
-                dv.configuration_id == cids[cfg], dv.coefficient == coef, dv.mach == m, dv.beta_deg == b,
-                dv.offset_x.is_(None), dv.offset_y.is_(None), dv.offset_z.is_(None), dv.source_id == sids[s]
+            # the series by its key, then its values in α order (migration 0006)
+            rows = conn.execute(select(dv.alpha_deg, dv.value).join_from(vs, dv, dv.series_id == vs.id).where(
+                vs.configuration_id == cids[cfg], vs.coefficient == coef, vs.mach == m, vs.beta_deg == b,
+                vs.offset_x.is_(None), vs.offset_y.is_(None), vs.offset_z.is_(None), vs.source_id == sids[s]
             ).order_by(dv.alpha_deg)).all()
             raw.append((time.perf_counter() - t0) * 1e3)
             assert len(rows) == 41
