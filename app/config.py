@@ -27,6 +27,9 @@ class Settings(BaseSettings):
         "Rows per ingest chunk; about four chunks are in memory at once (reading, queued, writing), so this "
         "bounds the ingest's memory"))
     spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
+    ingest_processes: int = Field(default=2, ge=0, description=(
+        "Processes per web worker that ingest uploaded files (each has its own interpreter lock, so a large "
+        "ingest neither stalls the worker's other requests nor waits for them); 0 ingests in the worker itself"))
     write_auth: Literal["required", "open-local"] = Field(
         default="required",
         description="required: every write needs a writer key (production); open-local: writes from 127.0.0.1/::1 "

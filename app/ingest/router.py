@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import tempfile
+from pathlib import Path as PathLib
 from typing import Literal
 
 from fastapi import APIRouter, Depends, File, Form, Path, UploadFile
@@ -13,7 +14,7 @@ from app.auth.service import Principal
 from app.config import get_settings
 from app.db import get_session
 from app.errors import ERROR_RESPONSES, NotFound, TooLarge, envelope
-from app.ingest import service
+from app.ingest import process, service
 from app.ingest.models import IngestBatch
 from app.ingest.schemas import BatchOut, IngestReportOut, RollbackOut
 from app.ingest.validate import IngestOptions
@@ -44,17 +45,17 @@ def ingest(
     who: Principal = Depends(writer),
 ) -> JSONResponse:
     limit = get_settings().max_upload_bytes
-    with tempfile.TemporaryFile(dir=get_settings().spool_dir) as spool:
+    with tempfile.NamedTemporaryFile(dir=get_settings().spool_dir, prefix="stabdb-upload-") as spool:
         size = 0
         while block := file.file.read(1024 * 1024):
             size += len(block)
             if size > limit:
                 raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
             spool.write(block)
-        spool.seek(0)
+        spool.flush()
         opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
                              angle_units=angle_units, axes=axes, dry_run=dry_run)
-        report = service.ingest_file(spool, file.filename or "upload.csv", opts, created_by=who.label)
+        report = process.ingest_path(PathLib(spool.name), file.filename or "upload.csv", opts, created_by=who.label)
     return report_response(report)
 
 
