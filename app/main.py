@@ -7,6 +7,8 @@ import logging
 import re
 import time
 import uuid
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -29,6 +31,7 @@ from app.configurations.router import router as configurations_router
 from app.db import get_engine
 from app.derivatives.router import router as derivatives_router
 from app.formats.router import router as formats_router
+from app.ingest import process as ingest_process
 from app.ingest.router import router as ingest_router
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
@@ -106,9 +109,17 @@ class Frontend(StaticFiles):
         await super().__call__(scope, receive, send)
 
 
+@asynccontextmanager
+async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
+    ingest_process.warm()  # the first upload should not wait for its ingest process to start
+    yield
+    ingest_process.shutdown()
+
+
 def create_app() -> FastAPI:
     settings = get_settings()
     app = FastAPI(
+        lifespan=lifespan,
         title="StabDB",
         version=__version__,
         description="Stability-derivative store, query API and analysis service. Derivatives are per radian; "

@@ -2,7 +2,7 @@
 lock with everything else in it, so a 1M-row ingest run there slowed its neighbours' requests and was slowed
 by them (under the issue 10 load test it took 3.3-3.8x its time alone; in its own process 1.3-2.0x,
 docs/benchmarks.md, session 6). The pool is started on first use and kept: spawning a process and importing the
-ingest costs about a second, once per web worker.
+ingest costs about a second, so the web app starts one as it starts (``warm``), not on the first upload.
 
 An application error raised in the ingest process (an invalid option, say) comes back as the same error
 class, so the error envelope is the same as in-process."""
@@ -54,6 +54,26 @@ def _executor(size: int) -> ProcessPoolExecutor:
         if _pool is None:
             _pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"))
         return _pool
+
+
+def _ready() -> bool:
+    return True
+
+
+def warm() -> None:
+    """Start an ingest process now, without waiting for it (web app startup)."""
+    size = get_settings().ingest_processes
+    if size:
+        _executor(size).submit(_ready)
+
+
+def shutdown() -> None:
+    """Let a running ingest finish, drop queued ones, and stop the ingest processes (web app shutdown)."""
+    global _pool
+    with _pool_lock:
+        pool, _pool = _pool, None
+    if pool is not None:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str = "") -> IngestReport:

@@ -4,6 +4,7 @@ the web worker, on both engines; with STABDB_INGEST_PROCESSES=0 in the worker it
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
 import pytest
@@ -53,3 +54,20 @@ def test_zero_processes_ingests_in_the_caller(seeded: Engine, tmp_path: Path, mo
         assert report.status == "committed" and report.inserted == 3
     finally:
         get_settings.cache_clear()
+
+
+def test_the_web_app_starts_an_ingest_process_and_stops_it(engine: Engine) -> None:
+    from fastapi.testclient import TestClient
+
+    from app.main import app
+
+    process.shutdown()
+    with TestClient(app) as client:  # runs the app's startup and shutdown
+        assert client.get("/healthz").status_code == 200
+        pool = process._pool
+        assert pool is not None
+        deadline = time.monotonic() + 60
+        while not pool._processes and time.monotonic() < deadline:  # type: ignore[attr-defined]
+            time.sleep(0.05)
+        assert pool._processes  # type: ignore[attr-defined]
+    assert process._pool is None
