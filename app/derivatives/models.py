@@ -117,17 +117,10 @@ def _series_key_index(name: str) -> Index:
                  unique=True, postgresql_nulls_not_distinct=True)
 
 
-class ValueSeries(Base):
-    """One α-sweep: a coefficient from one source for one configuration at one Mach, β, offset, δ, k,
-    amplitude and Reynolds number. Rows are created by the ingest as values arrive, and removed with the last
-    value (batch rollback) or with their configuration or source (ON DELETE CASCADE: a series without values
-    is only an index entry; the delete guards of migration 0004 refuse while values exist)."""
+class SeriesFields:
+    """The fields naming an α-sweep besides configuration and source, as value_series and derivative_value both
+    hold them (a value keeps its own copy)."""
 
-    __tablename__ = "value_series"
-
-    id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), primary_key=True)
-    configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="CASCADE"))
-    source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="CASCADE"))
     coefficient: Mapped[str] = mapped_column(String(64).with_variant(String(64, collation="C"), "postgresql"),
                                              comment="canonical name (app.registry)")
     mach: Mapped[float] = mapped_column(Double)
@@ -140,11 +133,24 @@ class ValueSeries(Base):
     amplitude_deg: Mapped[float | None] = mapped_column(Double, nullable=True, comment="oscillation amplitude [deg]")
     reynolds: Mapped[float | None] = mapped_column(Double, nullable=True)
 
+
+class ValueSeries(SeriesFields, Base):
+    """One α-sweep: a coefficient from one source for one configuration at one Mach, β, offset, δ, k,
+    amplitude and Reynolds number. Rows are created by the ingest as values arrive, and removed with the last
+    value (batch rollback) or with their configuration or source (ON DELETE CASCADE: a series without values
+    is only an index entry; the delete guards of migration 0004 refuse while values exist)."""
+
+    __tablename__ = "value_series"
+
+    id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), primary_key=True)
+    configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="CASCADE"))
+    source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="CASCADE"))
+
     # AUTOINCREMENT on SQLite: the id of a series removed by a rollback is never given to another
     __table_args__ = (_series_key_index("uq_value_series_key"), {"sqlite_autoincrement": True})
 
 
-class DerivativeValue(Base):
+class DerivativeValue(SeriesFields, Base):
     __tablename__ = "derivative_value"
 
     # BIGINT drawn in blocks of 1,024 on PostgreSQL (migration 0005), unique as the sequence never repeats, and
@@ -157,18 +163,7 @@ class DerivativeValue(Base):
     # (migration 0004): the ingest checks and locks them once per batch, delete triggers guard them
     configuration_id: Mapped[int] = mapped_column(Integer)
     source_id: Mapped[int] = mapped_column(Integer)
-    coefficient: Mapped[str] = mapped_column(String(64).with_variant(String(64, collation="C"), "postgresql"),
-                                             comment="canonical name (app.registry)")
-    mach: Mapped[float] = mapped_column(Double)
     alpha_deg: Mapped[float] = mapped_column(Double, comment="angle of attack [deg]")
-    beta_deg: Mapped[float] = mapped_column(Double, comment="sideslip [deg]")
-    offset_x: Mapped[float | None] = mapped_column(Double, nullable=True, comment="formation offset; NULL = single vehicle")
-    offset_y: Mapped[float | None] = mapped_column(Double, nullable=True)
-    offset_z: Mapped[float | None] = mapped_column(Double, nullable=True)
-    delta_deg: Mapped[float | None] = mapped_column(Double, nullable=True, comment="control deflection [deg]")
-    k: Mapped[float | None] = mapped_column(Double, nullable=True, comment="reduced frequency")
-    amplitude_deg: Mapped[float | None] = mapped_column(Double, nullable=True, comment="oscillation amplitude [deg]")
-    reynolds: Mapped[float | None] = mapped_column(Double, nullable=True)
     axes: Mapped[str] = mapped_column(String(16), default="body")
     value: Mapped[float] = mapped_column(Double, comment="per radian (derivatives) or absolute")
     uncertainty: Mapped[float | None] = mapped_column(Double, nullable=True, comment="1-sigma, same units")
