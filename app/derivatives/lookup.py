@@ -16,7 +16,7 @@ from sqlalchemy import ColumnElement, and_, exists, literal, select
 from sqlalchemy.orm import Session
 
 from app import versioning
-from app.derivatives.models import DerivativeValue, ValueSeries, absent, absent_or, present
+from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, absent_or, present
 from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
@@ -108,7 +108,7 @@ def _breakpoints(db: Session, configuration_id: int, coefficients: Sequence[str]
         vs = ValueSeries
         machs: dict[tuple[str, int], set[float]] = defaultdict(set)
         betas: dict[tuple[str, int], set[float]] = defaultdict(set)
-        holds_values = exists().where(DerivativeValue.series_id == vs.id)
+        holds_values = exists().where(IN_SERIES)
         for coef, sid, m, b in db.execute(select(vs.coefficient, vs.source_id, vs.mach, vs.beta_deg).distinct().where(
                 _base(configuration_id, coefficients, source_ids, offset), holds_values)):
             machs[(coef, sid)].add(m)
@@ -165,7 +165,7 @@ def _rows(db: Session, configuration_id: int, pairs: dict[tuple[str, int], _Brac
         where.append(vs.beta_deg.in_(sorted({x for b in pairs.values() for x in (b.betas or ())})))
     rows = db.execute(
         select(vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z, dv.alpha_deg,
-               dv.value, dv.uncertainty, dv.axes, dv.batch_id, dv.id).join_from(vs, dv, dv.series_id == vs.id).where(*where)
+               dv.value, dv.uncertainty, dv.axes, dv.batch_id, dv.id).join_from(vs, dv, IN_SERIES).where(*where)
     ).all()
     # plain tuple unpacking: Row attribute access costs more than the rest of the loop
     for coef, sid, mach, beta, ox, oy, oz, alpha, value, unc, axes, batch, rid in rows:

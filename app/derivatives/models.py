@@ -181,6 +181,16 @@ class DerivativeValue(SeriesFields, Base):
     )
 
 
+# reads join a value to its series on this, and filter on the series' columns where it has them, so its key
+# answers the filter (migration 0006)
+IN_SERIES = DerivativeValue.series_id == ValueSeries.id
+
+
+def filter_column(name: str) -> Any:
+    """The column to filter an index field on: the series' (``SERIES_KEY``), else the value's (α, axes, ...)."""
+    return getattr(ValueSeries if name in SERIES_KEY else DerivativeValue, name)
+
+
 class ValueHistory(Base):
     """Every value that was replaced or removed, with its full index: nothing is lost."""
 

@@ -12,7 +12,7 @@ from app import registry
 from app.configurations.models import Configuration
 from app.configurations.service import configuration_ref
 from app.derivatives.lookup import Condition, points_used, resolve_sources, single_value
-from app.derivatives.models import SERIES_KEY, DerivativeValue, ValueSeries, absent, present
+from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, filter_column, present
 from app.derivatives.schemas import CoefficientOut, DerivativeOut, DerivativePage, InterpolatedOut, PartOut, PointUsed
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
@@ -41,11 +41,7 @@ class DerivativeFilter:
 
 
 def _apply(stmt: Select[Any], f: DerivativeFilter) -> Select[Any]:
-    dv, vs = DerivativeValue, ValueSeries
-
-    def col(name: str) -> Any:  # filters on the series where they can be, so its key answers them
-        return getattr(vs if name in SERIES_KEY else dv, name)
-
+    dv, vs, col = DerivativeValue, ValueSeries, filter_column
     if f.configuration is not None:
         stmt = stmt.where(Configuration.slug == f.configuration)
     if f.source is not None:
@@ -73,7 +69,7 @@ def _apply(stmt: Select[Any], f: DerivativeFilter) -> Select[Any]:
 def list_derivatives(db: Session, f: DerivativeFilter, limit: int, offset: int) -> DerivativePage:
     dv = DerivativeValue
     vs = ValueSeries
-    base = select(dv).join(vs, vs.id == dv.series_id).join(Configuration, Configuration.id == vs.configuration_id).join(
+    base = select(dv).join(vs, IN_SERIES).join(Configuration, Configuration.id == vs.configuration_id).join(
         Source, Source.id == vs.source_id)
     base = _apply(base, f)
     total = db.scalar(select(func.count()).select_from(base.order_by(None).subquery())) or 0

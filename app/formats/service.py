@@ -19,7 +19,7 @@ from sqlalchemy.orm import Session
 
 from app import registry
 from app.configurations.models import Configuration
-from app.derivatives.models import DerivativeValue, ValueSeries
+from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries
 from app.errors import Conflict, Invalid, NotFound
 from app.formats import avl, datcom, daveml, jsbsim, names
 from app.formats.errors import FormatError
@@ -323,7 +323,7 @@ def _selection(db: Session, configuration: str, source: str) -> tuple[Configurat
     src = db.scalar(select(Source).where(Source.slug == source))
     if src is None:
         raise NotFound(f"no source with slug {source!r}", [{"field": "source", "value": source, "message": "unknown slug"}])
-    rows = list(db.scalars(select(DerivativeValue).join(ValueSeries, ValueSeries.id == DerivativeValue.series_id).where(
+    rows = list(db.scalars(select(DerivativeValue).join(ValueSeries, IN_SERIES).where(
         ValueSeries.configuration_id == cfg.id, ValueSeries.source_id == src.id).order_by(
         DerivativeValue.coefficient, DerivativeValue.mach, DerivativeValue.alpha_deg, DerivativeValue.beta_deg)))
     if not rows:

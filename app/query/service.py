@@ -17,7 +17,7 @@ from sqlalchemy.orm import Session
 from app import registry, versioning
 from app.configurations.service import configuration_ref
 from app.derivatives.lookup import all_sources as lookup_sources
-from app.derivatives.models import SERIES_KEY, DerivativeValue, ValueSeries, absent, present
+from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, filter_column, present
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
 from app.dynamics.mrp import transfer
 from app.errors import Invalid, NotFound
@@ -80,12 +80,8 @@ def _partners(name: str) -> set[str]:
 def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, list[Any], dict[int, Source]]:
     config = configuration_ref(db, q.configuration)
     all_sources = {s.id: s for s in lookup_sources(db)}
-    dv, vs = DerivativeValue, ValueSeries
-
-    def col(name: str) -> Any:  # filters on the series where they can be, so its key answers them
-        return getattr(vs if name in SERIES_KEY else dv, name)
-
-    stmt = select(dv).join(vs, vs.id == dv.series_id).where(vs.configuration_id == config.id,
+    dv, vs, col = DerivativeValue, ValueSeries, filter_column
+    stmt = select(dv).join(vs, IN_SERIES).where(vs.configuration_id == config.id,
                                                             vs.coefficient.in_(sorted(names)))
     if q.sources:
         by_slug = {s.slug: s for s in all_sources.values()}
@@ -311,7 +307,7 @@ def quality(db: Session, configuration: str, source: str | None, tolerance: floa
     dv = DerivativeValue
     stmt = select(dv.source_id, dv.coefficient, dv.mach, dv.alpha_deg, dv.beta_deg, dv.offset_x, dv.offset_y, dv.offset_z,
                   dv.k, dv.amplitude_deg, dv.delta_deg, dv.reynolds, dv.value).join_from(
-        ValueSeries, dv, dv.series_id == ValueSeries.id).where(ValueSeries.configuration_id == config.id)
+        ValueSeries, dv, IN_SERIES).where(ValueSeries.configuration_id == config.id)
     if source is not None:
         match = [s for s in sources.values() if s.slug == source]
         if not match:
@@ -370,7 +366,7 @@ def index(db: Session, configuration: str, coefficients: Sequence[str] | None) -
         where.append(vs.coefficient.in_(list(coefficients)))
 
     def values(*cols: Any) -> Any:  # the configuration's values, picked through their series
-        return select(*cols).join_from(vs, dv, dv.series_id == vs.id).where(*where)
+        return select(*cols).join_from(vs, dv, IN_SERIES).where(*where)
 
     coefs = db.execute(values(vs.coefficient, func.count()).group_by(vs.coefficient).order_by(vs.coefficient)).all()
     machs = [m for (m,) in db.execute(values(vs.mach).distinct().order_by(vs.mach))]
