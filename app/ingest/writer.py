@@ -38,6 +38,7 @@ def _kind(column: str, staging: bool) -> str:
 
 
 _STAGING_SQL = {"int8": "BIGINT", "text": "VARCHAR(64)", "float8": "DOUBLE PRECISION"}
+_ARROW = {"int4": pa.int64(), "int8": pa.int64(), "text": pa.string(), "float8": pa.float64()}
 
 
 @dataclass(frozen=True)
@@ -190,22 +191,28 @@ class SeriesIds:
         if not self.defer:
             self._insert_now(new)
             return
-        ids = self.pool.take(len(new)).tolist() if self.pool is not None else list(range(self._next, self._next + len(new)))
-        self._next += len(new)
+        if self.pool is not None:
+            ids = self.pool.take(len(new)).tolist()
+        else:
+            ids = list(range(self._next, self._next + len(new)))
+            self._next += len(new)
         for sid, key in zip(ids, new, strict=True):
             self.known[key] = sid
             self.pending.append({"id": sid, **dict(zip(SERIES_KEY, key, strict=True))})
 
-    def _preload(self, triples: set[tuple[object, ...]]) -> None:
-        todo = sorted(triples - self._loaded, key=repr)
+    def _read(self, *where: Any) -> None:
+        """Learn the ids of the stored series matching ``where`` (call with the connection lock held)."""
+        vs = ValueSeries.__table__.c
+        for sid, *key in self.conn.execute(select(vs.id, *[vs[c] for c in SERIES_KEY]).where(*where)):
+            self.known[tuple(key)] = sid
+
+    def _preload(self, pairs: set[tuple[object, ...]]) -> None:
+        todo = sorted(pairs - self._loaded, key=repr)
         if not todo:
             return
         vs = ValueSeries.__table__.c
         with self.lock:
-            found = self.conn.execute(select(vs.id, *[vs[c] for c in SERIES_KEY]).where(
-                tuple_(vs.configuration_id, vs.source_id).in_(todo))).all()
-        for sid, *key in found:
-            self.known[tuple(key)] = sid
+            self._read(tuple_(vs.configuration_id, vs.source_id).in_(todo))
         self._loaded.update(todo)
 
     def _insert_now(self, keys: list[SeriesKey]) -> None:
@@ -215,11 +222,8 @@ class SeriesIds:
         with self.lock:
             for i in range(0, len(rows), SERIES_PER_INSERT):
                 self.conn.execute(self._insert, rows[i:i + SERIES_PER_INSERT])
-            # read back (ours, or a concurrent ingest's): every series sharing their leading fields, matched below
-            found = self.conn.execute(select(vs.id, *[vs[c] for c in SERIES_KEY]).where(
-                *[vs[c].in_(v) for c, v in lead.items()])).all()
-        for sid, *key in found:
-            self.known[tuple(key)] = sid
+            # read back (ours, or a concurrent ingest's): every series sharing their leading fields, matched exactly
+            self._read(*[vs[c].in_(v) for c, v in lead.items()])
         lost = [key for key in keys if key not in self.known]
         if lost:  # cannot happen short of a bug: the insert above made every one of them exist
             raise RuntimeError(f"value_series rows not found after insert: {lost[:3]}")
@@ -302,10 +306,8 @@ class BulkWriter:
             return ()
         cols = ("id", *SERIES_KEY)
         if self.pg:
-            kinds = {c: "int8" if c == "id" else "int4" if c.endswith("_id") else
-                     "text" if c == "coefficient" else "float8" for c in cols}
-            table = pa.table({c: pa.array([r[c] for r in rows], pa.string() if kinds[c] == "text" else
-                                          pa.int64() if kinds[c].startswith("int") else pa.float64()) for c in cols})
+            kinds = {c: _kind(c, staging=False) for c in cols}
+            table = pa.table({c: pa.array([r[c] for r in rows], _ARROW[kinds[c]]) for c in cols})
             return ((f"COPY value_series ({', '.join(cols)}) FROM STDIN (FORMAT binary)", pgcopy.encode(table, kinds)),)
         return ((f"INSERT INTO value_series ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})",
                  [tuple(r[c] for c in cols) for r in rows]),)
