@@ -365,6 +365,10 @@ def modes(
     inline: Annotated[Path | None, typer.Option(help="JSON file with a whole modes request (inline or stored)")] = None,
     vehicle_class: Annotated[str | None, typer.Option("--class", help="MIL-F-8785C class (I, II, II-L, II-C, III, IV)")] = None,
     category: Annotated[str | None, typer.Option(help="MIL-F-8785C flight-phase category (A, B, C)")] = None,
+    assume_zero: Annotated[list[str] | None, typer.Option("--assume-zero", help="a derivative to take as zero where "
+                                                          "nothing gives it (repeat)")] = None,
+    allow_missing: Annotated[bool, typer.Option("--allow-missing", help="accept a model lacking decisive derivatives "
+                                                "(every mode they affect is then flagged)")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the API's JSON answer")] = False,
 ) -> None:
     """Modal analysis (the same computation as POST /api/v1/analysis/modes), printed as a mode table."""
@@ -385,6 +389,11 @@ def modes(
         raise typer.Exit(2)
     if vehicle_class and category:
         request["criteria"] = {"vehicle_class": vehicle_class, "category": category}
+    if assume_zero or allow_missing:
+        model = request.get("stored") or request.get("inline")
+        if isinstance(model, dict):
+            model["assume_zero"] = [*model.get("assume_zero", []), *(assume_zero or [])]
+            model["allow_missing"] = model.get("allow_missing", False) or allow_missing
     try:
         result = run_modes(request)
     except ValidationError as exc:
@@ -403,20 +412,23 @@ def modes(
     def fmt(x: float | None, spec: str = ".4g") -> str:
         return "—" if x is None else format(x, spec)
 
+    for w in result.warnings:  # above the table, not after it
+        err.print("warning: " + w)
     for m in result.modes:
         lam = f"{m.eigenvalue.re:.4g} ± {m.eigenvalue.im:.4g}j" if m.eigenvalue.im else f"{m.eigenvalue.re:.4g}"
         half = fmt(m.t_half) if m.t_half is not None else (f"T2 {fmt(m.t_double)}" if m.t_double is not None else "—")
         name = m.name + (f" (~{m.resembles})" if m.resembles else "") + (" aperiodic" if m.aperiodic else "")
-        t.add_row(name, lam, fmt(m.wn), fmt(m.zeta, ".3f"), fmt(m.period), half, fmt(m.cycles_to_half, ".3g"),
-                  f"{m.longitudinal_participation:.2f}")
+        t.add_row(name + (" [!]" if m.warnings else ""), lam, fmt(m.wn), fmt(m.zeta, ".3f"), fmt(m.period), half,
+                  fmt(m.cycles_to_half, ".3g"), f"{m.longitudinal_participation:.2f}")
     out.print(t)
+    for m in result.modes:
+        for w in m.warnings:
+            out.print(f"[!] {m.name}: {w}")
     for v in result.criteria:
         level = f"level {v.level}; " if v.level is not None else ""
         out.print(f"{'PASS' if v.passed else 'FAIL'}  {v.criterion}: {fmt(v.value)} ({level}{v.limits})")
     if result.assumed_zero:
         out.print("assumed zero: " + ", ".join(result.assumed_zero))
-    for w in result.warnings:
-        err.print("note: " + w)
 
 
 @cli.command()

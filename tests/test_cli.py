@@ -117,7 +117,11 @@ def test_modes_command_prints_the_table_and_json(seeded: Engine, tmp_path: Path)
                                           "condition": {"V": 53.6, "rho": 1.225}, "motion": {"alpha_deg": 0.6},
                                           "coefficients": {"CL": 0.41, "CD": 0.05},
                                           "derivatives": {"CL_alpha": 4.44, "Cm_alpha": -0.683, "Cm_q": -9.96}}}))
-    assert _run(seeded, "modes", "--inline", str(req)).returncode == 0
+    refused = _run(seeded, "modes", "--inline", str(req))  # no silent zeros: the lateral statics and dampings lack
+    assert refused.returncode == 1 and "CY_beta" in refused.stderr and "allow_missing" in refused.stderr
+    allowed = _run(seeded, "modes", "--inline", str(req), "--allow-missing")
+    assert allowed.returncode == 0, allowed.stderr
+    assert "warning: assumed zero on request" in allowed.stderr and "[!]" in allowed.stdout
     bad = _run(seeded, "modes", "--configuration", "btt-missile", "--mach", "9", "--altitude", "3048", "--alpha", "1.5")
     assert bad.returncode == 1 and "outside" in bad.stderr
     assert _run(seeded, "modes").returncode == 2

@@ -64,13 +64,22 @@ class InlineModel(BaseModel):
     reference: ReferenceIn | None = Field(default=None, description="needed with non-dimensional derivatives")
     condition: ConditionIn
     motion: MotionIn
-    axes: Literal["body", "stability"] = Field(default="stability", description="axes of Cl/Cn and p/r derivatives")
+    axes: Literal["body", "stability"] = Field(
+        default="stability", description="axes the derivatives are given in: Cl/Cn and p/r of non-dimensional ones; "
+                                         "every dimensional one (the model is then built in those axes)")
     coefficients: dict[str, Num] = Field(default_factory=dict, description="reference CL, CD (and CY, Cl, Cm, Cn)")
     derivatives: dict[str, Num] | None = Field(default=None, description="non-dimensional, canonical names, per rad")
     uncertainties: dict[str, Num] = Field(default_factory=dict, description="1-σ per derivative (same units as the values)")
     dimensional: dict[str, Num | bool] | None = Field(
-        default=None, description="Heffley & Jewell dimensional derivatives (stability axes) in the declared units, "
-                                  "plus 'primed': true when L and N have Ixz folded in")
+        default=None, description="Heffley & Jewell dimensional derivatives in the declared units and in the axes "
+                                  "'axes' names (body or stability at α0), plus 'primed': true when L and N have Ixz "
+                                  "folded in (with the inertias of those axes)")
+    assume_zero: list[str] = Field(
+        default_factory=list, description="derivatives the request accepts as zero where nothing gives them (each one "
+                                          "is then named in the warnings of every mode it affects)")
+    allow_missing: bool = Field(
+        default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
+                                   "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
 
     @model_validator(mode="after")
     def _one_form(self) -> InlineModel:
@@ -98,6 +107,12 @@ class StoredModel(BaseModel):
         default="pure_rate", description="combined forms (SPEC §1): take a combination as its pure rate term, or split it "
                                          "when the other parts are known")
     extrapolate: Literal["none", "nearest"] = Field(default="none", description="outside the stored data: assume zero, or clamp")
+    assume_zero: list[str] = Field(
+        default_factory=list, description="derivatives the request accepts as zero where nothing gives them (each one "
+                                          "is then named in the warnings of every mode it affects)")
+    allow_missing: bool = Field(
+        default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
+                                   "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
 
 
 class ModesRequest(BaseModel):
@@ -139,6 +154,7 @@ class ModeOut(BaseModel):
     stable: bool
     resembles: str | None = Field(default=None, description="for a coupled mode: the plane that dominates it")
     eigenvector: list[EigenComponentOut] = Field(description="scaled: u/V, v/V, w/V, rates [rad/s]·1 s, angles [rad]")
+    warnings: list[str] = Field(default_factory=list, description="assumed-zero derivatives this mode's eigenvector involves")
 
 
 class QuarticOut(BaseModel):
@@ -166,7 +182,10 @@ class VerdictOut(BaseModel):
 class UsedDerivative(BaseModel):
     name: str
     value: float = Field(description="per rad, as entered into the model")
-    axes: str
+    axes: str = Field(description="axes of 'value' (as entered into the model)")
+    given_axes: str = Field(description="axes the value was given or stored in (differs from 'axes' when rotated)")
+    model_axes: str = Field(description="axes of the model's states (body, or stability for dimensional "
+                                        "stability-axis input)")
     source: str | None = None
     kind: str | None = None
     points: list[dict[str, float | int | None]] = Field(default_factory=list, description="stored points and weights")

@@ -53,7 +53,8 @@ from app.dynamics import (
 from app.dynamics.axes import body_to_stability
 from app.dynamics.criteria import mil_f_8785c, one_cycle_to_half
 from app.dynamics.interpolate import OutOfRange, interpolate
-from app.dynamics.model import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES
+from app.dynamics.model import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
+from app.dynamics.modes import involved
 from app.errors import Invalid, NotFound
 
 FT = 0.3048
@@ -63,7 +64,8 @@ STATE_UNITS = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"]
 
 # dimensional derivatives carrying a length in US units: factor to SI (Appendix B units)
 _DIM_LENGTH_POWER = {"Xq": 1, "Zq": 1, "Yp": 1, "Yr": 1, "Ybeta": 1, "Xde": 1, "Zde": 1, "Yda": 1, "Ydr": 1,
-                     "Mu": -1, "Mw": -1, "Mwdot": -1, "Lv": -1, "Nv": -1}
+                     "Mu": -1, "Mw": -1, "Mudot": -1, "Mwdot": -1, "Lv": -1, "Nv": -1, "Lu": -1, "Lw": -1, "Nu": -1,
+                     "Nw": -1}
 
 
 @dataclass
@@ -80,6 +82,7 @@ class Prepared:
     default_set: tuple[str, ...] = ()  # names a sensitivity table covers by default
     sigma: dict[str, float] = field(default_factory=dict)  # stated 1-σ per derivative [per rad]
     lengths: tuple[float, float] | None = None  # reference b, c̄ [m] of non-dimensional models
+    assumed: tuple[str, ...] = ()  # derivatives taken as zero on the request's word (assume_zero / allow_missing)
 
 
 @functools.lru_cache(maxsize=4096)
@@ -107,6 +110,28 @@ def _model_error(exc: ModelError, prefix: str) -> Invalid:
     return Invalid.at(f"{prefix}.{exc.field}", None, exc.message)
 
 
+def _check_missing(prefix: str, field_name: str, given: Mapping[str, float], dimensional: bool,
+                   assume_zero: list[str], allow_missing: bool, where: str, reasons: Mapping[str, str] | None = None,
+                   ) -> tuple[tuple[str, ...], list[str]]:
+    """No silent zeros (docs/conventions.md): the decisive derivatives nothing gave are a 422 naming each one and
+    where it was looked for, unless the request assumes them zero. Returns the names assumed and the warnings."""
+    missing = missing_decisive(given, dimensional)
+    refused = [n for n in missing if n not in assume_zero and not allow_missing]
+    if refused:
+        reasons = reasons or {}
+        details = [{"field": f"{prefix}.{field_name}", "value": n,
+                    "message": f"missing ({where}){'; ' + reasons[n] if n in reasons else ''}: give it, list it in "
+                               "assume_zero, or set allow_missing: true"} for n in refused]
+        raise Invalid(f"{prefix}: the model lacks {', '.join(refused)}, without which its modes are not defined "
+                      f"({where}); give them, list them in assume_zero, or set allow_missing: true", details)
+    assumed = tuple(dict.fromkeys([*missing, *(n for n in assume_zero if n not in given)]))
+    warnings = []
+    if missing:
+        warnings.append(f"assumed zero on request: {', '.join(missing)}: a mode that depends on them is not physically "
+                        "meaningful (see each mode's warnings)")
+    return assumed, warnings
+
+
 def prepare_inline(m: InlineModel) -> Prepared:
     us = m.units == "us"
     length, mass_u = (FT, SLUG) if us else (1.0, 1.0)
@@ -125,7 +150,8 @@ def prepare_inline(m: InlineModel) -> Prepared:
                 return build_model(mass, geo, cond, motion, Aerodynamics(dict(vals), coefs, axes))
 
             model = rebuild(m.derivatives)
-            used = [UsedDerivative(name=k, value=v, axes=m.axes, note="inline") for k, v in model.used.items()]
+            used = [UsedDerivative(name=k, value=v, axes=m.axes, given_axes=m.axes, model_axes=model.axes, note="inline")
+                    for k, v in model.used.items()]
             nominal, sweepable = dict(model.used), MODEL_DERIVATIVES
             default_set = tuple(dict.fromkeys([*model.used, *ESSENTIAL_DERIVATIVES]))
             lengths: tuple[float, float] | None = (geo.b, geo.c)
@@ -139,11 +165,14 @@ def prepare_inline(m: InlineModel) -> Prepared:
                 if isinstance(v, bool):
                     raise Invalid.at(f"inline.dimensional.{k}", v, "must be a number")
                 values[k] = float(v) * (length ** _DIM_LENGTH_POWER.get(k, 0))
+            dim_axes = m.axes
+
             def rebuild(vals: Mapping[str, float]) -> LinearModel:
-                return build_model_dimensional(mass, cond, motion, DimensionalDerivatives(dict(vals), primed))
+                return build_model_dimensional(mass, cond, motion, DimensionalDerivatives(dict(vals), primed, dim_axes))
 
             model = rebuild(values)
-            used = [UsedDerivative(name=k, value=v, axes="stability", note="inline dimensional, SI")
+            note = "inline dimensional, SI" + (", primed" if primed else "")
+            used = [UsedDerivative(name=k, value=v, axes=m.axes, given_axes=m.axes, model_axes=model.axes, note=note)
                     for k, v in model.used.items()]
             nominal, sweepable = dict(model.used), DIMENSIONAL_NAMES
             default_set = tuple(dict.fromkeys([*model.used, *model.assumed_zero]))
@@ -157,7 +186,11 @@ def prepare_inline(m: InlineModel) -> Prepared:
             warnings = [f"unknown dimensional names ignored: {', '.join(unknown)} (known: {', '.join(DIMENSIONAL_NAMES)})"]
     sigma = {k: v * (length ** _DIM_LENGTH_POWER.get(k, 0)) if m.dimensional is not None else v
              for k, v in m.uncertainties.items()}
-    return Prepared(model, cond, used, warnings, rebuild, nominal, sweepable, default_set, sigma, lengths)
+    field_name = "derivatives" if m.derivatives is not None else "dimensional"
+    assumed, more = _check_missing("inline", field_name, model.used, m.dimensional is not None, m.assume_zero,
+                                   m.allow_missing, "not in the inline model")
+    return Prepared(model, cond, used, [*more, *warnings], rebuild, nominal, sweepable, default_set, sigma, lengths,
+                    assumed)
 
 
 def _solve_trim_alpha(db: Session, config_id: int, sources: list[Any], mach: float, beta: float,
@@ -285,23 +318,33 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         if hit is not None:
             note = ("extrapolated (nearest) in " + ", ".join(hit.result.extrapolated)) if hit.result.extrapolated else (
                 "rotated from body axes" if hit.axes == "body" else None)
-            used.append(UsedDerivative(name=name, value=value, axes="stability", source=hit.source.slug, kind=hit.source.kind,
-                                       points=points_used(hit), note=note))
+            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes=hit.axes, model_axes=model.axes,
+                                       source=hit.source.slug, kind=hit.source.kind, points=points_used(hit), note=note))
         else:
-            used.append(UsedDerivative(name=name, value=value, axes="stability", note=notes.get(name, "from rotation")))
+            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes="body" if name not in notes
+                                       else "stability", model_axes=model.axes, note=notes.get(name, "from rotation")))
     for name, reasons in res.not_covered.items():
         if name not in res.found and (name in ESSENTIAL_DERIVATIVES or name in ("CL", "CD")):
             warnings.append(f"{name} stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in reasons))
     sigma = {n: f.result.uncertainty for n, f in res.found.items()
              if n in model.used and f.result.uncertainty is not None and f.axes == "stability"}
     default_set = tuple(dict.fromkeys([*model.used, *ESSENTIAL_DERIVATIVES]))
-    return Prepared(model, cond, used, warnings, rebuild, dict(model.used), MODEL_DERIVATIVES, default_set, sigma,
-                    (geo.b, geo.c))
+    src_names = ", ".join(src.slug for src in sources)
+    where = (f"configuration {config.slug}, sources {src_names}, Mach {cond.mach:g}, α {alpha_deg:g} deg, "
+             f"β {s.beta_deg:g} deg" + (f", offset {tuple(s.offset)}" if s.offset is not None else ""))
+    uncovered = {n: "stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in rs)
+                 for n, rs in res.not_covered.items()}
+    assumed, more = _check_missing("stored", "derivatives", model.used, False, s.assume_zero, s.allow_missing, where,
+                                   uncovered)
+    return Prepared(model, cond, used, [*more, *warnings], rebuild, dict(model.used), MODEL_DERIVATIVES, default_set,
+                    sigma, (geo.b, geo.c), assumed)
 
 
-def _mode_out(m: Any) -> ModeOut:
+def _mode_out(m: Any, assumed: tuple[str, ...] = ()) -> ModeOut:
+    hits = involved(m, assumed) if assumed else []
+    warnings = [f"assumed zero and involved in this mode: {', '.join(hits)}"] if hits else []
     return ModeOut(name=m.name, eigenvalue=Complex(re=m.eigenvalue.real, im=m.eigenvalue.imag), wn=m.wn, zeta=m.zeta,
-                   period=m.period, t_half=m.t_half, t_double=m.t_double, cycles_to_half=m.cycles_to_half,
+                   warnings=warnings, period=m.period, t_half=m.t_half, t_double=m.t_double, cycles_to_half=m.cycles_to_half,
                    time_constant=m.time_constant, longitudinal_participation=m.longitudinal_participation,
                    aperiodic=m.aperiodic, stable=m.stable, resembles=m.resembles,
                    eigenvector=[EigenComponentOut(state=c.state, magnitude=c.magnitude, phase_deg=c.phase_deg)
@@ -319,7 +362,7 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
         verdicts = mil_f_8785c(result.modes, criteria.vehicle_class, criteria.category) + verdicts
     t = model.trim
     return ModesResponse(
-        modes=[_mode_out(m) for m in result.modes],
+        modes=[_mode_out(m, prep.assumed) for m in result.modes],
         eigenvalues=[Complex(re=z.real, im=z.imag) for z in result.eigenvalues],
         states=list(model.states), state_units=STATE_UNITS, state_axes=model.axes,
         state_matrix=np.asarray(model.A).tolist(), control_matrix=np.asarray(model.B).tolist(), controls=list(model.controls),
@@ -329,7 +372,8 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
         trim=TrimOut(V=cond.V, rho=cond.rho, mach=cond.mach, qbar=t.qbar, alpha_deg=math.degrees(t.alpha),
                      theta_deg=math.degrees(t.theta), phi_deg=math.degrees(t.phi), turn_rate_deg_s=math.degrees(t.turn_rate),
                      P0=t.P0, Q0=t.Q0, R0=t.R0, CL=_finite(t.CL), CD=_finite(t.CD)),
-        derivatives_used=prep.used, assumed_zero=list(model.assumed_zero), not_used=list(model.not_used),
+        derivatives_used=prep.used, assumed_zero=list(dict.fromkeys([*prep.assumed, *model.assumed_zero])),
+        not_used=list(model.not_used),
         criteria=[VerdictOut(criterion=v.criterion, paragraph=v.paragraph, mode=v.mode, quantity=v.quantity, value=v.value,
                              level=v.level, passed=v.passed, limits=v.limits) for v in verdicts],
         warnings=prep.warnings,

@@ -111,7 +111,7 @@ def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityRespo
             if comp["q"] > 0 and comp["r"] > 0 and m.name in ("short_period", "dutch_roll", "coupled"):
                 ratios += term_ratios(values, alpha0, geo_b, geo_c, comp["r"] / comp["q"], f"|r|/|q| of the {m.name} mode")
     return SensitivityResponse(
-        modes=[_mode_out(m) for m in result.modes], derivatives=out, ranking=ranking(sens),
+        modes=[_mode_out(m, prep.assumed) for m in result.modes], derivatives=out, ranking=ranking(sens),
         thresholds={"relative_wn_change": RELATIVE_THRESHOLD, "zeta_change": ZETA_THRESHOLD, "test_fraction": TEST_FRACTION},
         term_ratios=[TermRatioOut(equation=t.equation, expression=t.expression, rate_ratio=t.rate_ratio, r_over_q=t.r_over_q,
                                   value=t.value) for t in ratios],

@@ -9,7 +9,7 @@ Controls ``δ = [δe, δa, δr]`` [rad] (pitch, roll and yaw control of a missil
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -102,25 +102,49 @@ class Aerodynamics:
     axes: Literal["body", "stability"] = "stability"
 
 
-# Names of the dimensional (Heffley & Jewell / Teper / Nelson) derivatives, SPEC Appendix B.
+# Names of the dimensional (Heffley & Jewell / Teper / Nelson) derivatives, docs/conventions.md "Dimensional
+# derivatives". The u̇ terms (Xudot, Zudot, Mudot) appear when ẇ terms are rotated between body and stability
+# axes (docs/axes.md); Yu, Lu, Nu, Yw, Lw, Nw when the reference motion is a turn (reference rates and side-plane
+# coefficients vary with the speed), and their w forms in body axes where W0 ≠ 0.
 DIMENSIONAL_NAMES: tuple[str, ...] = (
-    "Xu", "Xw", "Xq", "Xwdot", "Zu", "Zw", "Zwdot", "Zq", "Mu", "Mw", "Mwdot", "Mq", "Mp", "Mr",
-    "Yv", "Ybeta", "Yp", "Yr", "Lbeta", "Lv", "Lp", "Lr", "Lq", "Nbeta", "Nv", "Np", "Nr", "Nq",
+    "Xu", "Xw", "Xq", "Xudot", "Xwdot", "Zu", "Zw", "Zudot", "Zwdot", "Zq",
+    "Mu", "Mw", "Mudot", "Mwdot", "Mq", "Mp", "Mr",
+    "Yv", "Ybeta", "Yp", "Yr", "Yu", "Yw", "Lbeta", "Lv", "Lp", "Lr", "Lq", "Lu", "Lw",
+    "Nbeta", "Nv", "Np", "Nr", "Nq", "Nu", "Nw",
     "Xde", "Zde", "Mde", "Yda", "Ydr", "Lda", "Ldr", "Nda", "Ndr",
 )
+
+# The derivatives without which a mode does not exist at all (docs/conventions.md "No silent zeros"): each entry
+# is a group of alternatives, any one of which supplies it. Missing ones refuse an analysis unless assumed zero.
+DECISIVE_DERIVATIVES: tuple[tuple[str, ...], ...] = (
+    ("CL_alpha", "CN_alpha", "CZ_alpha"), ("Cm_alpha",), ("CY_beta",), ("Cn_beta",), ("Cl_beta",),
+    ("Cm_q",), ("Cl_p",), ("Cn_r",),
+)
+DECISIVE_DIMENSIONAL: tuple[tuple[str, ...], ...] = (
+    ("Zw",), ("Mw",), ("Yv", "Ybeta"), ("Nbeta", "Nv"), ("Lbeta", "Lv"), ("Mq",), ("Lp",), ("Nr",),
+)
+
+
+def missing_decisive(given: Iterable[str], dimensional: bool = False) -> tuple[str, ...]:
+    """The first name of every decisive group none of whose alternatives is in ``given``."""
+    names = set(given)
+    groups = DECISIVE_DIMENSIONAL if dimensional else DECISIVE_DERIVATIVES
+    return tuple(g[0] for g in groups if not names.intersection(g))
 
 
 @dataclass(frozen=True)
 class DimensionalDerivatives:
-    """Dimensional derivatives in stability axes, SI, per unit mass (X, Y, Z) or inertia (L, M, N).
+    """Dimensional derivatives in body or stability axes at α0, SI, per unit mass (X, Y, Z) or inertia (L, M, N).
 
-    Units: Xu, Xw, Zu, Zw, Yv [1/s]; Xq, Zq, Yp, Yr [m/s]; Zwdot, Xwdot [-]; Mu, Mw [1/(m·s)];
-    Mwdot [1/m]; Mq, Mp, Mr, Lp, Lr, Lq, Np, Nr, Nq [1/s]; Lbeta, Nbeta [1/s²]; Lv, Nv [1/(m·s)];
-    Ybeta [m/s²]; control derivatives per rad. ``primed``: L and N have Ixz folded in (Appendix B).
+    Units: Xu, Xw, Zu, Zw, Yv, Yu, Yw [1/s]; Xq, Zq, Yp, Yr [m/s]; Xudot, Zudot, Zwdot, Xwdot [-];
+    Mu, Mw, Lu, Lw, Nu, Nw [1/(m·s)]; Mudot, Mwdot [1/m]; Mq, Mp, Mr, Lp, Lr, Lq, Np, Nr, Nq [1/s];
+    Lbeta, Nbeta [1/s²]; Lv, Nv [1/(m·s)]; Ybeta [m/s²]; control derivatives per rad. ``primed``: L and N
+    have Ixz folded in with the inertias of ``axes`` (docs/conventions.md "Dimensional derivatives").
     """
 
     values: Mapping[str, float]
     primed: bool = False
+    axes: Literal["body", "stability"] = "stability"
 
 
 @dataclass(frozen=True)
@@ -354,6 +378,12 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
     c0 = np.array([-cd0 * ca + cl0 * sa, coefs.get("CY", 0.0), -cd0 * sa - cl0 * ca,
                    moments["Cl"], coefs.get("Cm", 0.0), moments["Cn"]])
     D[:, col["u"]] += 2.0 * c0  # q̄ varies with V²: ΔC ⊃ 2·C0·ΔV/V
+    # p̂ = p·b/2V (and q̂, r̂) is normalised by the perturbed speed: Δp̂ = (b/2V)·Δp − p̂0·ΔV/V, which matters
+    # when the reference motion has rates (a turn); docs/conventions.md "Linear model"
+    rate_hat0 = {"p": trim.P0 * geometry.b / (2 * cond.V), "q": trim.Q0 * geometry.c / (2 * cond.V),
+                 "r": trim.R0 * geometry.b / (2 * cond.V)}
+    for var, hat0 in rate_hat0.items():
+        D[:, col["u"]] -= D[:, col[var]] * hat0
 
     V, U0, W0 = cond.V, trim.U0, trim.W0
     b, c = geometry.b, geometry.c
@@ -386,11 +416,13 @@ def rotate_inertia(mass: MassProperties, angle: float) -> MassProperties:
 
 def build_model_dimensional(mass: MassProperties, cond: FlightCondition, motion: ReferenceMotion,
                             dim: DimensionalDerivatives) -> LinearModel:
-    """Linear model from dimensional stability-axis derivatives (SPEC Appendix B), states in stability axes.
+    """Linear model from dimensional derivatives (docs/conventions.md "Dimensional derivatives"), built in the
+    axes the derivatives are given in, so nothing is rotated and nothing is dropped.
 
-    The model's x axis is the reference velocity (α = 0 in these axes), so U0 = V, W0 = 0 and Θ0 = γ;
-    body-axis inertias are rotated to stability axes at α0. Primed L', N' are unfolded with
-    L = L' − (Ixz/Ix)·N', N = N' − (Ixz/Iz)·L' so that Ixz is applied exactly once.
+    Stability axes: x along the reference velocity (U0 = V, W0 = 0, Θ0 = γ) and the body-axis inertias
+    rotated to those axes at α0. Body axes: U0 = V cos α0, W0 = V sin α0, Θ0 = α0 + γ and the inertias as
+    given. Primed L', N' are unfolded with the inertias of the same axes, L = L' − (Ixz/Ix)·N',
+    N = N' − (Ixz/Iz)·L', so that Ixz is applied exactly once.
     """
     _check_inputs(mass, cond)
     vals: dict[str, float] = {}
@@ -406,17 +438,24 @@ def build_model_dimensional(mass: MassProperties, cond: FlightCondition, motion:
     for a, b_ in (("Ybeta", "Yv"), ("Lbeta", "Lv"), ("Nbeta", "Nv")):
         if a in vals and b_ in vals:
             raise ModelError(f"dimensional.{a}", f"give {a} or {b_}, not both")
-    ms = rotate_inertia(mass, math.radians(motion.alpha_deg))
-    trim = trim_state(motion, cond, 0.0, float("nan"), float("nan"), 0.5 * cond.rho * V**2)
+    alpha0 = math.radians(motion.alpha_deg)
+    if not -math.pi / 2 < alpha0 < math.pi / 2:
+        raise ModelError("motion.alpha_deg", f"must lie in (-90, 90), got {motion.alpha_deg}")
+    if dim.axes == "body":
+        ms, frame_alpha = mass, alpha0
+    else:
+        ms, frame_alpha = rotate_inertia(mass, alpha0), 0.0
+    trim = trim_state(motion, cond, frame_alpha, float("nan"), float("nan"), 0.5 * cond.rho * V**2)
 
     def d(name: str) -> float:
         return vals.get(name, 0.0)
 
-    yv = d("Yv") + d("Ybeta") / V
-    lat = {"L": {"v": d("Lv") + d("Lbeta") / V, "p": d("Lp"), "r": d("Lr"), "q": d("Lq"), "da": d("Lda"), "dr": d("Ldr")},
-           "N": {"v": d("Nv") + d("Nbeta") / V, "p": d("Np"), "r": d("Nr"), "q": d("Nq"), "da": d("Nda"), "dr": d("Ndr")}}
-    if dim.primed:  # SPEC Appendix B: L'x = (Lx + (Ixz/Ix)Nx)/(1 − Ixz²/(Ix Iz)) inverted
-        for k in lat["L"]:
+    lat_vars = ("v", "p", "r", "q", "u", "w", "da", "dr")
+    lat = {key: {var: d(f"{key}{var}") for var in lat_vars} for key in ("L", "N")}
+    for key in ("L", "N"):
+        lat[key]["v"] += d(f"{key}beta") / V  # L_β = V·L_v (β = v/V)
+    if dim.primed:  # L'x = (Lx + (Ixz/Ix)Nx)/(1 − Ixz²/(Ix Iz)) inverted
+        for k in lat_vars:
             lp, np_ = lat["L"][k], lat["N"][k]
             lat["L"][k] = lp - ms.Ixz / ms.Ix * np_
             lat["N"][k] = np_ - ms.Ixz / ms.Iz * lp
@@ -425,15 +464,13 @@ def build_model_dimensional(mass: MassProperties, cond: FlightCondition, motion:
     ea = np.zeros((6, 3))
     ga = np.zeros((6, 3))
     u, v, w, p, q, r = range(6)
-    fa[0, [u, w, q]] = [m * d("Xu"), m * d("Xw"), m * d("Xq")]
-    ea[0, 2] = m * d("Xwdot")
-    fa[1, [v, p, r]] = [m * yv, m * d("Yp"), m * d("Yr")]
-    fa[2, [u, w, q]] = [m * d("Zu"), m * d("Zw"), m * d("Zq")]
-    ea[2, 2] = m * d("Zwdot")
-    fa[4, [u, w, q, p, r]] = [ms.Iy * d("Mu"), ms.Iy * d("Mw"), ms.Iy * d("Mq"), ms.Iy * d("Mp"), ms.Iy * d("Mr")]
-    ea[4, 2] = ms.Iy * d("Mwdot")
+    for i, key, scale in ((0, "X", m), (2, "Z", m), (4, "M", ms.Iy)):  # symmetric-plane equations
+        fa[i, [u, w, q]] = [scale * d(f"{key}u"), scale * d(f"{key}w"), scale * d(f"{key}q")]
+        ea[i, [0, 2]] = [scale * d(f"{key}udot"), scale * d(f"{key}wdot")]
+    fa[4, [p, r]] = [ms.Iy * d("Mp"), ms.Iy * d("Mr")]
+    fa[1, [v, p, r, u, w]] = [m * (d("Yv") + d("Ybeta") / V), m * d("Yp"), m * d("Yr"), m * d("Yu"), m * d("Yw")]
     for i, key, inertia in ((3, "L", ms.Ix), (5, "N", ms.Iz)):
-        fa[i, [v, p, r, q]] = [inertia * lat[key]["v"], inertia * lat[key]["p"], inertia * lat[key]["r"], inertia * lat[key]["q"]]
+        fa[i, [v, p, r, q, u, w]] = [inertia * lat[key][k] for k in ("v", "p", "r", "q", "u", "w")]
         ga[i, 1:] = [inertia * lat[key]["da"], inertia * lat[key]["dr"]]
     ga[0, 0], ga[2, 0], ga[4, 0] = m * d("Xde"), m * d("Zde"), ms.Iy * d("Mde")
     ga[1, 1:] = [m * d("Yda"), m * d("Ydr")]
@@ -444,4 +481,4 @@ def build_model_dimensional(mass: MassProperties, cond: FlightCondition, motion:
     for a, b_ in (("Lbeta", "Lv"), ("Nbeta", "Nv")):
         if a not in vals and b_ not in vals:
             missing.append(a)
-    return _finish(ms, trim, cond, fa, ea, ga, "stability", vals, tuple(missing), tuple(not_used))
+    return _finish(ms, trim, cond, fa, ea, ga, dim.axes, vals, tuple(missing), tuple(not_used))

@@ -7,6 +7,7 @@ T½ = ln2/(−σ) (σ < 0) or T2 = ln2/σ (σ > 0), C½ = T½/P. One entry per c
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -238,3 +239,34 @@ def analyse(model: LinearModel, threshold: float = PARTICIPATION_THRESHOLD) -> M
     decoupled, quartics = _quartics(model.A)
     return ModalAnalysis(modes=tuple(modes), eigenvalues=tuple(complex(x) for x in eigvals), decoupled=decoupled,
                          quartics=quartics)
+
+
+# Which state an equation drives and which state a variable is: a derivative C_{row}_{var} (or a dimensional
+# X_u-style name) connects the two (docs/conventions.md "No silent zeros").
+INVOLVEMENT = 0.05  # a mode involves a derivative when both its states carry ≥ 5 % of the largest scaled component
+_ROW_STATE = {"CL": "w", "CZ": "w", "CN": "w", "CD": "u", "CX": "u", "CA": "u", "CY": "v", "Cl": "p", "Cm": "q",
+              "Cn": "r", "X": "u", "Y": "v", "Z": "w", "L": "p", "M": "q", "N": "r"}
+_VAR_STATE = {"u": "u", "mach": "u", "alpha": "w", "alphadot": "w", "beta": "v", "betadot": "v", "p": "p", "q": "q",
+              "r": "r", "v": "v", "w": "w", "udot": "u", "wdot": "w"}
+
+
+def derivative_states(name: str) -> tuple[str, str] | None:
+    """(state of the equation, state of the variable) of a derivative; None for control or unknown names."""
+    row, sep, var = name.partition("_")
+    if not sep:  # dimensional: first letter is the force or moment, the rest the variable
+        row, var = name[:1], name[1:]
+    if row not in _ROW_STATE or var not in _VAR_STATE:
+        return None
+    return _ROW_STATE[row], _VAR_STATE[var]
+
+
+def involved(mode: Mode, names: Iterable[str], threshold: float = INVOLVEMENT) -> list[str]:
+    """The derivatives among ``names`` whose two states both carry at least ``threshold`` of the mode's largest
+    scaled eigenvector component (the vector is normalised so that component is 1)."""
+    mags = {STATES[i]: c.magnitude for i, c in enumerate(mode.eigenvector)}
+    out = []
+    for n in names:
+        states = derivative_states(n)
+        if states is not None and all(mags.get(s, 0.0) >= threshold for s in states):
+            out.append(n)
+    return out

@@ -33,7 +33,8 @@ def _check_navion(body: dict[str, Any]) -> None:
 
 
 def test_contract_example_runs(client: TestClient) -> None:
-    """The issue's example body, verbatim: a Navion-like airplane with two derivatives."""
+    """The first modes contract's example body: a Navion-like airplane with two derivatives. It lacks six that
+    decide whether a mode exists, so it is refused naming each; with allow_missing it runs and says so."""
     body = {"inline": {
         "units": "si",
         "mass": {"mass": 1247.0, "Ix": 1421.0, "Iy": 4067.0, "Iz": 4786.0, "Ixz": 0.0},
@@ -44,9 +45,15 @@ def test_contract_example_runs(client: TestClient) -> None:
         "coefficients": {"CL": 0.41, "CD": 0.05},
         "derivatives": {"CL_alpha": 4.44, "Cm_q": -9.96},
     }}
+    refused = assert_envelope(client.post("/api/v1/analysis/modes", json=body), 422)
+    assert [d["value"] for d in refused["details"]] == ["Cm_alpha", "CY_beta", "Cn_beta", "Cl_beta", "Cl_p", "Cn_r"]
+    assert all(d["field"] == "inline.derivatives" for d in refused["details"])
+    body["inline"]["allow_missing"] = True
     r = client.post("/api/v1/analysis/modes", json=body)
     assert r.status_code == 200, r.text
     out = r.json()
+    assert any("Cm_alpha" in w and "not physically meaningful" in w for w in out["warnings"])
+    assert any(m["warnings"] for m in out["modes"])
     assert out["states"] == ["u", "v", "w", "p", "q", "r", "phi", "theta"]
     assert len(out["state_matrix"]) == 8 and all(len(row) == 8 for row in out["state_matrix"])
     assert "Cm_alpha" in out["assumed_zero"] and "CL_alpha" not in out["assumed_zero"]
