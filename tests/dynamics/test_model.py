@@ -210,11 +210,15 @@ def test_implicit_alphadot_terms_solved_not_dropped() -> None:
 
 
 def test_turn_reference_rates_follow_seed_003() -> None:
+    """n = 2: the flight path is banked 60° (seed 003's arccos(1/n)); the body axes, 6° above the velocity,
+    have the Euler bank tanΦ0 = tan60°/cos6° and the turn is coordinated (no side force needed)."""
     mass, geo, cond = _navion_parts()
     model = build_model(mass, geo, cond, ReferenceMotion(6.0, load_factor=2.0), Aerodynamics(RICH, {}, "stability"))
     t = model.trim
-    assert math.degrees(t.phi) == pytest.approx(60.0)
+    assert math.tan(t.phi) == pytest.approx(math.tan(math.radians(60.0)) / math.cos(math.radians(6.0)))
     assert t.turn_rate == pytest.approx(G * math.tan(math.radians(60.0)) / cond.V)
+    # coordinated: the side-force equation balances with CY0 = 0, m(R0 U0 − P0 W0) = m g cosΘ0 sinΦ0
+    assert pytest.approx(G * math.cos(t.theta) * math.sin(t.phi), rel=1e-12) == t.R0 * t.U0 - t.P0 * t.W0
     omega_body = math.sqrt(t.P0**2 + t.Q0**2 + t.R0**2)
     assert omega_body == pytest.approx(t.turn_rate)
     # level turn: the velocity vector is horizontal, sinγ = cosα sinΘ − sinα cosΘ cosΦ = 0
