@@ -124,30 +124,24 @@ def reduce_oscillation(t: Array, primary: Array, coefficients: Mapping[str, Arra
     if not coefficients:
         raise ReductionError("file", f"no coefficient column (expected any of {', '.join(COEFFICIENT_COLUMNS)})")
     keep = t >= t[0] + transient_s
-    t, x = t[keep], x[keep]
-    coefs = {k: np.asarray(v, dtype=float)[keep] for k, v in coefficients.items()}
-    omega = 2 * math.pi * frequency_hz if frequency_hz else estimate_frequency(t, x)
-    period = 2 * math.pi / omega
-    dt = float(np.median(np.diff(t)))
-    span = float(t[-1] - t[0] + dt)
-    n = span / period
-    whole = math.floor(n + CYCLE_TOLERANCE)
-    if whole < 1:
-        raise ReductionError("file", f"the record holds {n:.2f} cycles at {omega / (2 * math.pi):.4g} Hz: "
-                                     "at least one whole cycle is needed")
-    if abs(n - round(n)) > CYCLE_TOLERANCE and not trim:
-        raise ReductionError("file", f"the record holds {n:.2f} cycles at {omega / (2 * math.pi):.4g} Hz, not a whole number; "
-                                     "cut it to whole cycles or ask for trim=true")
-    t_end = t[0] + whole * period - 0.5 * dt
-    sel = t <= t_end
-    t, x = t[sel], x[sel]
-    coefs = {k: v[sel] for k, v in coefs.items()}
-    dropped = _transient_cycles(t, x, coefs, omega, period, whole) if detect_transient else 0
-    if dropped:
-        sel = t >= t[0] + dropped * period - 0.5 * dt
-        t, x = t[sel], x[sel]
-        coefs = {k: v[sel] for k, v in coefs.items()}
-        whole -= dropped
+    tb, xb = t[keep], x[keep]
+    cb = {k: np.asarray(v, dtype=float)[keep] for k, v in coefficients.items()}
+    omega = 2 * math.pi * frequency_hz if frequency_hz else estimate_frequency(tb, xb)
+    dt = float(np.median(np.diff(tb)))
+    start, dropped = float(tb[0]), 0
+    # Whole cycles from the start, then any leading cycles that are start-up transient; when the frequency is
+    # estimated, it is estimated again on what is kept (a ramped start biases a whole-record estimate) and the
+    # record re-cut, until nothing more is dropped (docs/reduction.md "Frequency and transient").
+    for attempt in range(4):
+        sel = tb >= start - 0.5 * dt
+        t, x, coefs, whole, period = _whole_cycles(tb[sel], xb[sel], {k: v[sel] for k, v in cb.items()}, omega, dt, trim)
+        more = _transient_cycles(t, x, coefs, omega, period, whole) if detect_transient and attempt < 3 else 0
+        if not more:
+            break
+        start, dropped = float(t[0]) + more * period, dropped + more
+        if not frequency_hz:
+            kept = tb >= start - 0.5 * dt
+            omega = estimate_frequency(tb[kept], xb[kept])
     (_, xs, xc), x_rms = _fit(t, x, omega)
     amp = math.hypot(xs, xc)
     r2 = 1.0 - x_rms**2 / float(np.var(x)) if np.var(x) > 0 else 0.0
@@ -195,6 +189,23 @@ def reduce_oscillation(t: Array, primary: Array, coefficients: Mapping[str, Arra
                        f"{math.degrees(declared_amplitude):.4g}°")
     return Reduction(tuple(derivs), omega / (2 * math.pi), omega, k, amp, whole, float(t[0]), float(t[-1]), r2, dropped,
                      residual, mean, loops, tuple(unnamed))
+
+
+def _whole_cycles(t: Array, x: Array, coefs: dict[str, Array], omega: float, dt: float, trim: bool,
+                  ) -> tuple[Array, Array, dict[str, Array], int, float]:
+    """The record cut to a whole number of cycles at ω from its first sample (refused when it is not whole to
+    within CYCLE_TOLERANCE, unless ``trim``); returns the cut arrays, the number of cycles and the period [s]."""
+    period = 2 * math.pi / omega
+    n = float(t[-1] - t[0] + dt) / period
+    whole = math.floor(n + CYCLE_TOLERANCE)
+    if whole < 1:
+        raise ReductionError("file", f"the record holds {n:.2f} cycles at {omega / (2 * math.pi):.4g} Hz: "
+                                     "at least one whole cycle is needed")
+    if abs(n - round(n)) > CYCLE_TOLERANCE and not trim:
+        raise ReductionError("file", f"the record holds {n:.2f} cycles at {omega / (2 * math.pi):.4g} Hz, not a whole number; "
+                                     "cut it to whole cycles or ask for trim=true")
+    sel = t <= t[0] + whole * period - 0.5 * dt
+    return t[sel], x[sel], {k: v[sel] for k, v in coefs.items()}, whole, period
 
 
 def _transient_cycles(t: Array, x: Array, coefs: Mapping[str, Array], omega: float, period: float, whole: int) -> int:

@@ -146,3 +146,24 @@ def test_start_up_transient_is_detected_and_dropped() -> None:
     kept_all = reduce_oscillation(t, ang, dirty, "pitch", 1.0, reduced_frequency=k, detect_transient=False)
     assert abs({d.name: d.value for d in kept_all.derivatives}["Cm_q+Cm_alphadot"] - want["Cm_q+Cm_alphadot"]) > \
         abs(got["Cm_q+Cm_alphadot"] - want["Cm_q+Cm_alphadot"])
+
+
+@pytest.mark.parametrize("noise", [0.0, 1e-4])
+def test_frequency_is_estimated_after_a_ramped_start(noise: float) -> None:
+    """A 3.000 Hz pitch run whose motion and response ramp up linearly over the first two cycles (a rig spinning
+    up), no frequency given: the estimate over the whole record is biased (3.0027 Hz before this was fixed);
+    estimated again on the kept cycles it is 3.000 Hz, and the derivatives come out to the noise level."""
+    k, f = 0.09, 3.0
+    t, ang, out = synthesise("pitch", 5.0, PARTS, k, f=f, cycles=10, noise=noise, seed=3)
+    ramp = np.clip(t * f / 2.0, 0.0, 1.0)
+    ang = ang * ramp
+    out = {c: (v - 0.01) * ramp + 0.01 if c == "Cm" else v * ramp for c, v in out.items()}
+    red = reduce_oscillation(t, ang, out, "pitch", 0.5, reduced_frequency=k)
+    assert red.frequency_hz == pytest.approx(f, abs=5e-5)
+    assert red.transient_cycles == 2 and red.cycles == 8
+    got = {d.name: d for d in red.derivatives}
+    for name, value in _expected("pitch", 5.0, k).items():
+        d = got[name]
+        # the noise level: the cycle-to-cycle scatter of the estimate over the square root of the cycles used
+        level = 4 * (d.uncertainty or 0.0) / math.sqrt(red.cycles) + 1e-9
+        assert abs(d.value - value) <= level, (name, d.value, value, level)
