@@ -25,7 +25,7 @@ function model() {
   return { stored: { configuration: $("m-configuration").value, mass_case: $("m-mass").value || null,
     condition: { mach: Number($("m-mach").value), altitude: Number($("m-altitude").value) },
     motion: { alpha_deg: alpha === "" ? null : Number(alpha), load_factor: Number($("m-n").value || 1) },
-    sources: sources.length ? sources : null } };
+    sources: sources.length ? sources : null, allow_missing: $("m-allow-missing").checked } };
 }
 
 function body(extra = {}) {
@@ -38,6 +38,7 @@ function saveState() {
   setState({ view: "modes", model: $("m-source").value, configuration: $("m-configuration").value, mass: $("m-mass").value,
     mach: $("m-mach").value, altitude: $("m-altitude").value, alpha: $("m-alpha").value, n: $("m-n").value,
     sources: $("m-sources").value, class: $("m-class").value, category: $("m-category").value,
+    missing: $("m-allow-missing").checked ? "allow" : "",
     derivative: $("m-derivative").value, lo: $("m-lo").value, hi: $("m-hi").value, steps: $("m-steps").value });
 }
 
@@ -49,7 +50,8 @@ function renderTable(res) {
     tr.className = verdicts.length ? (ok ? "pass" : "fail") : "";
     const lam = m.eigenvalue.im ? `${fmt(m.eigenvalue.re)} ± ${fmt(m.eigenvalue.im)}j` : fmt(m.eigenvalue.re);
     const half = m.t_half != null ? fmt(m.t_half) : (m.t_double != null ? `T2 ${fmt(m.t_double)}` : "—");
-    const name = m.name + (m.resembles ? ` (~${m.resembles})` : "") + (m.aperiodic ? " (aperiodic)" : "");
+    const name = (m.warnings.length ? "⚠ " : "") + m.name + (m.resembles ? ` (~${m.resembles})` : "") + (m.aperiodic ? " (aperiodic)" : "");
+    if (m.warnings.length) { tr.classList.add("warn"); tr.title = m.warnings.join("; "); }
     [name, lam, fmt(m.wn), fmt(m.zeta, 3), fmt(m.period), half, fmt(m.cycles_to_half, 3), Number(m.longitudinal_participation).toFixed(2)]
       .forEach((t) => { const td = document.createElement("td"); td.textContent = t; tr.append(td); });
     const td = document.createElement("td");
@@ -65,6 +67,17 @@ function renderTable(res) {
     return tr;
   });
   $("m-table").tBodies[0].replaceChildren(...rows);
+  renderWarnings(res);
+}
+
+// Assumed-zero derivatives are said above the mode table, not in a footnote: the answer's own warnings, then
+// each mode that involves one of them.
+function renderWarnings(res) {
+  const box = $("m-warnings");
+  const items = [...res.warnings.filter((w) => w.startsWith("assumed zero")),
+    ...res.modes.filter((m) => m.warnings.length).map((m) => `${m.name}: ${m.warnings.join("; ")}`)];
+  box.replaceChildren(...items.map((t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
+  box.hidden = items.length === 0;
 }
 
 function zetaLines(extent, res) {
@@ -108,8 +121,10 @@ async function analyse() {
     document.body.dataset.modesDrawn = String(Number(document.body.dataset.modesDrawn || 0) + 1);
   } catch (e) {
     $("m-table").tBodies[0].replaceChildren();
+    $("m-warnings").hidden = true;
     Plotly.purge("m-locus-plot");
-    showError(`Could not analyse the modes: ${e.message}`);
+    const missing = /lacks/.test(e.message) ? " Tick \"Allow missing derivatives\" to analyse with them assumed zero." : "";
+    showError(`Could not analyse the modes: ${e.message}${missing}`);
   }
 }
 
@@ -238,6 +253,7 @@ export async function showModes() {
     ["m-class", "class"], ["m-category", "category"], ["m-lo", "lo"], ["m-hi", "hi"], ["m-steps", "steps"], ["m-source", "model"]]) {
     if (q.get(key) != null) $(id).value = q.get(key);
   }
+  $("m-allow-missing").checked = q.get("missing") === "allow";
   const toggle = () => { $("m-stored").hidden = $("m-source").value !== "stored"; $("m-inline").hidden = $("m-source").value === "stored"; };
   $("m-source").addEventListener("change", toggle);
   toggle();

@@ -222,6 +222,34 @@ def test_modes_view_and_root_locus(live: str, browser: Any) -> None:
     print(f"\n1,000-step root locus drawn {locus_time * 1e3:.0f} ms after the click")
 
 
+def test_modes_view_refuses_then_flags_assumed_zero_derivatives(live: str, browser: Any) -> None:
+    """The seeded yaw-to-turn missile has no static derivatives: the view says which are missing and how to go
+    on; with "allow missing" ticked the warnings stand above the mode table and the affected rows are marked."""
+    pg = Page(browser)
+    pg.page.goto(f"{live}/?view=modes&configuration=ytt-missile&mach=1.3&altitude=3048&alpha=6.5&n=1")
+    pg.page.wait_for_function("document.getElementById('error').textContent.length > 0")
+    text = pg.page.inner_text("#error")
+    assert "Cm_alpha" in text and "Cn_beta" in text and "Allow missing derivatives" in text
+    assert pg.page.locator("#m-warnings").is_hidden()
+    pg.page.check("#m-allow-missing")
+    before = int(pg.page.evaluate("Number(document.body.dataset.modesDrawn || 0)"))
+    pg.page.click("#m-run")
+    pg.wait("modesDrawn", before + 1)
+    box = pg.page.locator("#m-warnings")
+    assert box.is_visible()
+    assert "assumed zero on request: CL_alpha, Cm_alpha, CY_beta, Cn_beta, Cl_beta" in box.inner_text()
+    # above the table, not below it
+    assert pg.page.evaluate("document.getElementById('m-warnings').compareDocumentPosition("
+                            "document.getElementById('m-table')) & Node.DOCUMENT_POSITION_FOLLOWING") > 0
+    flagged = pg.page.locator("#m-table tbody tr.warn")
+    assert flagged.count() >= 1 and "⚠" in flagged.first.inner_text()
+    assert "allow" in pg.page.url  # the choice is kept in the URL
+    pg.shot("modes-assumed-zero")
+    pg.errors = [e for e in pg.errors if "422" not in e]
+    pg.clean()
+    pg.close()
+
+
 def test_ingest_view_shows_the_bad_cell(live: str, browser: Any) -> None:
     pg = Page(browser)
     pg.page.goto(f"{live}/?view=ingest")
