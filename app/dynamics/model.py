@@ -104,8 +104,8 @@ class Aerodynamics:
 
 # Names of the dimensional (Heffley & Jewell / Teper / Nelson) derivatives, docs/conventions.md "Dimensional
 # derivatives". The u̇ terms (Xudot, Zudot, Mudot) appear when ẇ terms are rotated between body and stability
-# axes (docs/axes.md); Yu, Lu, Nu, Yw, Lw, Nw when the reference motion is a turn (reference rates and side-plane
-# coefficients vary with the speed), and their w forms in body axes where W0 ≠ 0.
+# axes (docs/conventions.md "Body and stability axes"); Yu, Lu, Nu, Yw, Lw, Nw when the reference motion is a
+# turn (reference rates and side-plane coefficients vary with the speed), and their w forms in body axes.
 DIMENSIONAL_NAMES: tuple[str, ...] = (
     "Xu", "Xw", "Xq", "Xudot", "Xwdot", "Zu", "Zw", "Zudot", "Zwdot", "Zq",
     "Mu", "Mw", "Mudot", "Mwdot", "Mq", "Mp", "Mr",
@@ -195,7 +195,7 @@ def trim_state(motion: ReferenceMotion, cond: FlightCondition, frame_alpha: floa
     turns at Ω = g·tanμ/V about the vertical; its axes have Euler angles (γ, μ). The model frame is those axes
     rotated by ``frame_alpha`` about y, so its Euler angles come from the direction cosines and its rates are
     Ω times the vertical expressed in it. With β0 = 0 this is coordinated at every α0 (no side force), and one
-    motion whichever frame the model uses; at α0 = 0 it is SPEC Appendix A's Φ0 = arccos(1/n) exactly.
+    motion whichever frame the model uses; at α0 = 0 it is the body-axis Φ0 = arccos(1/n) of AEDC missile sensitivity (docs/references.md).
     """
     n = motion.load_factor
     gamma = math.radians(motion.gamma_deg)

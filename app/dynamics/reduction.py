@@ -131,7 +131,7 @@ def reduce_oscillation(t: Array, primary: Array, coefficients: Mapping[str, Arra
     start, dropped = float(tb[0]), 0
     # Whole cycles from the start, then any leading cycles that are start-up transient; when the frequency is
     # estimated, it is estimated again on what is kept (a ramped start biases a whole-record estimate) and the
-    # record re-cut, until nothing more is dropped (docs/reduction.md "Frequency and transient").
+    # record re-cut, until nothing more is dropped (docs/conventions.md "Forced-oscillation reduction").
     for attempt in range(4):
         sel = tb >= start - 0.5 * dt
         t, x, coefs, whole, period = _whole_cycles(tb[sel], xb[sel], {k: v[sel] for k, v in cb.items()}, omega, dt, trim)
