@@ -195,7 +195,8 @@ def trim_state(motion: ReferenceMotion, cond: FlightCondition, frame_alpha: floa
     turns at Ω = g·tanμ/V about the vertical; its axes have Euler angles (γ, μ). The model frame is those axes
     rotated by ``frame_alpha`` about y, so its Euler angles come from the direction cosines and its rates are
     Ω times the vertical expressed in it. With β0 = 0 this is coordinated at every α0 (no side force), and one
-    motion whichever frame the model uses; at α0 = 0 it is the body-axis Φ0 = arccos(1/n) of AEDC missile sensitivity (docs/references.md).
+    motion whichever frame the model uses; at α0 = 0 it is the body-axis Φ0 = arccos(1/n) of the AEDC missile
+    sensitivity report (docs/references.md).
     """
     n = motion.load_factor
     gamma = math.radians(motion.gamma_deg)
