@@ -37,10 +37,28 @@ class Settings(BaseSettings):
     query_cache_entries: int = Field(default=1024, ge=0, description="curve and interpolation answers kept per process "
                                      "(invalidated by any write through the store version); 0 turns the cache off")
     read_auth: Literal["open", "required"] = Field(default="open", description="required: reads need any valid key")
+    max_json_mb: float = Field(default=2.0, gt=0, description="Largest JSON (or other non-upload) request body [MiB]")
+    max_unzipped_mb: float = Field(default=64.0, gt=0, description=(
+        "Largest total a zip of runs may unpack to [MiB]; each member is also capped at this, read as a stream"))
+    analysis_concurrency: int = Field(default=2, ge=1, description=(
+        "Analysis and reduction requests computed at once per worker; beyond it a 503 with Retry-After"))
+    analysis_max_points: int = Field(default=20_000, ge=100, description=(
+        "Budget of one analysis request: locus derivatives × steps (and 5× this in response samples)"))
+    rate_limit_per_minute: float = Field(default=120.0, ge=0, description=(
+        "Heavy requests (analysis, reduction) a minute per key, or per address without one; 0 turns it off"))
+    rate_limit_loopback: bool = Field(default=False, description="also rate-limit clients on 127.0.0.1/::1")
 
     @property
     def max_upload_bytes(self) -> int:
         return int(self.max_upload_mb * 1024 * 1024)
+
+    @property
+    def max_json_bytes(self) -> int:
+        return int(self.max_json_mb * 1024 * 1024)
+
+    @property
+    def max_unzipped_bytes(self) -> int:
+        return int(self.max_unzipped_mb * 1024 * 1024)
 
 
 @lru_cache(maxsize=1)

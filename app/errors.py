@@ -121,6 +121,11 @@ def envelope(status: int, code: str, message: str, details: list[dict[str, Any]]
 def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
     out = []
     for err in exc.errors():
+        if err.get("type") == "json_invalid":  # loc is ("body", character offset)
+            pos = err.get("loc", ("body", None))[-1]
+            reason = (err.get("ctx") or {}).get("error", "")
+            out.append({"field": "body", "value": None, "message": f"not valid JSON at character {pos}: {reason}"})
+            continue
         loc = [str(p) for p in err.get("loc", ()) if p not in ("body", "query", "path", "form")]
         out.append({"field": ".".join(loc) or None, "value": err.get("input"), "message": err.get("msg", "")})
     return out
@@ -128,7 +133,7 @@ def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
 
 _STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404: "not_found",
                  405: "method_not_allowed", 409: "conflict", 413: "too_large", 415: "unsupported_media_type",
-                 422: "invalid", 429: "too_many_requests"}
+                 422: "invalid", 429: "too_many_requests", 503: "unavailable"}
 
 
 def allowed_methods(req: Request) -> list[str]:

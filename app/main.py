@@ -33,6 +33,7 @@ from app.derivatives.router import router as derivatives_router
 from app.formats.router import router as formats_router
 from app.ingest import process as ingest_process
 from app.ingest.router import router as ingest_router
+from app.limits import Guard
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
 from app.sources.router import router as sources_router
@@ -79,25 +80,6 @@ class RequestLog:
                     "ms": round((time.perf_counter() - t0) * 1e3, 2), "client": client[0] if client else None}))
 
 
-class BodyLimit:
-    """Refuse a declared body over the upload limit before reading it (pure ASGI: no per-request task overhead)."""
-
-    def __init__(self, app: ASGIApp, limit: int, limit_mb: float) -> None:
-        self.app = app
-        self.limit = limit
-        self.limit_mb = limit_mb
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] == "http":
-            for key, value in scope.get("headers", ()):
-                if key == b"content-length" and value.isdigit() and int(value) > self.limit:
-                    message = f"request body over STABDB_MAX_UPLOAD_MB ({self.limit_mb:g} MiB)"
-                    response = errors.envelope(413, "too_large", message)
-                    await response(scope, receive, send)
-                    return
-        await self.app(scope, receive, send)
-
-
 class Frontend(StaticFiles):
     """The dashboard's files at "/". A path under /api/ that no route took is the API's 404 (or 405 when the
     path exists with other methods), in the error envelope, never a static-file lookup."""
@@ -131,7 +113,7 @@ def create_app() -> FastAPI:
         log.warning("STABDB_WRITE_AUTH=open-local: writes from 127.0.0.1/::1 need no key (development mode)")
     errors.install(app)
 
-    app.add_middleware(BodyLimit, limit=settings.max_upload_bytes + 1024 * 1024, limit_mb=settings.max_upload_mb)
+    app.add_middleware(Guard, fastapi_app=app)  # body limits as bytes arrive, early key check, HEAD
     app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
@@ -139,7 +121,7 @@ def create_app() -> FastAPI:
         app.include_router(r)
 
     @app.get("/healthz", tags=["health"], summary="The process is up")
-    def healthz() -> dict[str, str]:
+    async def healthz() -> dict[str, str]:  # async: never waits for a thread while heavy requests hold them
         return {"status": "ok"}
 
     @app.get("/readyz", tags=["health"], summary="The database answers")

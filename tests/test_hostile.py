@@ -55,7 +55,7 @@ FORM = {"configuration": "saccon", "primary_axis": "pitch", "alpha0_deg": "0", "
 
 
 def test_zip_bomb_is_413(seeded: Engine, client: TestClient, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("STABDB_MAX_UPLOAD_MB", "1")
+    monkeypatch.setenv("STABDB_MAX_UNZIPPED_MB", "1")
     get_settings.cache_clear()
     try:
         bomb = _zip({"run.csv": b"time,theta,Cm\n" + b"0" * (40 * 1024 * 1024)})

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pydantic_core
-from fastapi import APIRouter, Response
+from fastapi import APIRouter, Depends, Response
 from fastapi.responses import HTMLResponse
 
 from app.analysis import service, studies
@@ -21,9 +21,10 @@ from app.analysis.schemas import (
     UncertaintyResponse,
 )
 from app.errors import ERROR_RESPONSES
+from app.limits import heavy
 from app.schemas_common import json_response
 
-router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=ERROR_RESPONSES)
+router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=ERROR_RESPONSES, dependencies=[Depends(heavy)])
 # No per-request session dependency: an inline model never touches the store, and a stored one opens its
 # own short session inside the service (one threadpool hop per request instead of three).
 

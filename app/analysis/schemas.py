@@ -2,35 +2,37 @@
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from app.schemas_common import Num, Slug
+from app.config import get_settings
+from app.schemas_common import MAX_DERIVATIVES, DerivativeValue, Num, Slug
 
 
 class MassIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    mass: Num = Field(gt=0, description="mass [kg] or [slug]")
-    Ix: Num = Field(gt=0, description="body-axis roll inertia [kg m²] or [slug ft²]")
-    Iy: Num = Field(gt=0, description="body-axis pitch inertia")
-    Iz: Num = Field(gt=0, description="body-axis yaw inertia")
-    Ixz: Num = Field(default=0.0, description="body-axis product of inertia ∫xz dm")
+    mass: Num = Field(gt=0, le=1e9, description="mass [kg] or [slug]")
+    Ix: Num = Field(gt=0, le=1e13, description="body-axis roll inertia [kg m²] or [slug ft²]")
+    Iy: Num = Field(gt=0, le=1e13, description="body-axis pitch inertia")
+    Iz: Num = Field(gt=0, le=1e13, description="body-axis yaw inertia")
+    Ixz: Num = Field(default=0.0, ge=-1e13, le=1e13, description="body-axis product of inertia ∫xz dm")
 
 
 class ReferenceIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    S: Num = Field(gt=0, description="reference area [m²] or [ft²]")
-    b: Num = Field(gt=0, description="lateral reference length (span, or missile diameter d) [m] or [ft]")
-    c: Num = Field(gt=0, description="longitudinal reference length (c̄, or d) [m] or [ft]")
+    S: Num = Field(gt=0, le=1e5, description="reference area [m²] or [ft²]")
+    b: Num = Field(gt=0, le=1e3, description="lateral reference length (span, or missile diameter d) [m] or [ft]")
+    c: Num = Field(gt=0, le=1e3, description="longitudinal reference length (c̄, or d) [m] or [ft]")
 
 
 class ConditionIn(BaseModel):
     """Either V and ρ, or Mach and altitude (ISA); Mach with V and ρ is only needed for *_mach derivatives."""
 
     model_config = ConfigDict(extra="forbid")
-    V: Num | None = Field(default=None, gt=0, description="true airspeed [m/s] or [ft/s]")
-    rho: Num | None = Field(default=None, gt=0, description="air density [kg/m³] or [slug/ft³]")
+    V: Num | None = Field(default=None, ge=0.1, le=1e4, description="true airspeed [m/s] or [ft/s]")
+    rho: Num | None = Field(default=None, ge=1e-9, le=100, description="air density [kg/m³] or [slug/ft³]")
     mach: Num | None = Field(default=None, gt=0, lt=30, description="Mach number")
     altitude: Num | None = Field(default=None, ge=-5000, le=80000, description="geopotential altitude [m] or [ft] (ISA)")
 
@@ -67,16 +69,20 @@ class InlineModel(BaseModel):
     axes: Literal["body", "stability"] = Field(
         default="stability", description="axes the derivatives are given in: Cl/Cn and p/r of non-dimensional ones; "
                                          "every dimensional one (the model is then built in those axes)")
-    coefficients: dict[str, Num] = Field(default_factory=dict, description="reference CL, CD (and CY, Cl, Cm, Cn)")
-    derivatives: dict[str, Num] | None = Field(default=None, description="non-dimensional, canonical names, per rad")
-    uncertainties: dict[str, Num] = Field(default_factory=dict, description="1-σ per derivative (same units as the values)")
-    dimensional: dict[str, Num | bool] | None = Field(
-        default=None, description="Heffley & Jewell dimensional derivatives in the declared units and in the axes "
-                                  "'axes' names (body or stability at α0), plus 'primed': true when L and N have Ixz "
-                                  "folded in (with the inertias of those axes)")
+    coefficients: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=6,
+                                                  description="reference CL, CD (and CY, Cl, Cm, Cn)")
+    derivatives: dict[str, DerivativeValue] | None = Field(default=None, max_length=MAX_DERIVATIVES,
+                                                          description="non-dimensional, canonical names, per rad")
+    uncertainties: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
+                                                   description="1-σ per derivative (same units as the values)")
+    dimensional: dict[str, DerivativeValue | bool] | None = Field(
+        default=None, max_length=MAX_DERIVATIVES,
+        description="Heffley & Jewell dimensional derivatives in the declared units and in the axes 'axes' names (body "
+                    "or stability at α0), plus 'primed': true when L and N have Ixz folded in (with those axes' inertias)")
     assume_zero: list[str] = Field(
-        default_factory=list, description="derivatives the request accepts as zero where nothing gives them (each one "
-                                          "is then named in the warnings of every mode it affects)")
+        default_factory=list, max_length=MAX_DERIVATIVES,
+        description="derivatives the request accepts as zero where nothing gives them (each one is then named in the "
+                    "warnings of every mode it affects)")
     allow_missing: bool = Field(
         default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
                                    "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
@@ -108,8 +114,9 @@ class StoredModel(BaseModel):
                                          "when the other parts are known")
     extrapolate: Literal["none", "nearest"] = Field(default="none", description="outside the stored data: assume zero, or clamp")
     assume_zero: list[str] = Field(
-        default_factory=list, description="derivatives the request accepts as zero where nothing gives them (each one "
-                                          "is then named in the warnings of every mode it affects)")
+        default_factory=list, max_length=MAX_DERIVATIVES,
+        description="derivatives the request accepts as zero where nothing gives them (each one is then named in the "
+                    "warnings of every mode it affects)")
     allow_missing: bool = Field(
         default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
                                    "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
@@ -247,12 +254,22 @@ class _ModelRequest(BaseModel):
 
 class RootLocusRequest(_ModelRequest):
     derivative: str | None = Field(default=None, description="the derivative to sweep (canonical or dimensional name)")
-    derivatives: list[str] | None = Field(default=None, description="several derivatives: one locus each")
-    range: tuple[Num, Num] | None = Field(
+    derivatives: list[str] | None = Field(default=None, max_length=20, description="several derivatives: one locus each")
+    range: tuple[DerivativeValue, DerivativeValue] | None = Field(
         default=None, description="[lo, hi] per rad; default ±1000 for moment rate derivatives, ±500 for force and "
                                   "cross-coupling (seed 003)")
     steps: int = Field(default=201, ge=2, le=10_000, description="number of values in the sweep")
     zeta_target: Num | None = Field(default=None, ge=-1, le=1, description="also find where a mode's ζ crosses this value")
+
+    @model_validator(mode="after")
+    def _budget(self) -> RootLocusRequest:
+        """Derivatives × steps within STABDB_ANALYSIS_MAX_POINTS, checked before any work starts."""
+        n = (1 if self.derivative else 0) + len(self.derivatives or [])
+        limit = get_settings().analysis_max_points
+        if n * self.steps > limit:
+            raise ValueError(f"{n} derivatives × {self.steps} steps = {n * self.steps} locus points, over the budget of "
+                             f"{limit} per request (STABDB_ANALYSIS_MAX_POINTS)")
+        return self
 
 
 class LocusPointOut(BaseModel):
@@ -356,9 +373,9 @@ class UncertaintyRequest(_ModelRequest):
     samples: int = Field(default=2000, ge=1, le=50_000,
                          description="Monte-Carlo samples, solved as one batched eigenproblem")
     seed: int = Field(default=0, description="random seed (results are reproducible)")
-    uncertainties: dict[str, Num] | None = Field(default=None,
+    uncertainties: dict[str, DerivativeValue] | None = Field(default=None, max_length=MAX_DERIVATIVES,
                                                    description="1-σ per derivative; overrides stored/inline values")
-    correlations: list[CorrelationIn] = Field(default_factory=list)
+    correlations: list[CorrelationIn] = Field(default_factory=list, max_length=MAX_DERIVATIVES)
     cloud_points: int = Field(default=500, ge=0, le=50_000, description="samples per mode returned for plotting")
 
 
@@ -384,17 +401,29 @@ class InputIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     control: Literal["de", "da", "dr"] = Field(default="de", description="elevator/pitch, aileron/roll, rudder/yaw control")
     shape: Literal["doublet", "step", "pulse"] = "doublet"
-    amplitude_deg: Num = Field(default=1.0, description="[deg]")
-    width: Num = Field(default=0.5, gt=0, description="pulse or half-doublet length [s]")
-    start: Num = Field(default=0.0, ge=0, description="[s]")
+    amplitude_deg: Num = Field(default=1.0, ge=-90, le=90, description="[deg]")
+    width: Num = Field(default=0.5, gt=0, le=3600, description="pulse or half-doublet length [s]")
+    start: Num = Field(default=0.0, ge=0, le=3600, description="[s]")
 
 
 class ResponseRequest(_ModelRequest):
     input: InputIn | None = Field(default=None, description="a control input (the model needs that control's derivatives)")
-    initial: dict[str, Num] | None = Field(default=None, description="initial perturbation per state (SI: m/s, rad/s, rad)")
+    initial: dict[str, DerivativeValue] | None = Field(default=None, max_length=8,
+                                                    description="initial perturbation per state (SI: m/s, rad/s, rad)")
     duration: Num = Field(default=10.0, gt=0, le=3600, description="[s]")
-    dt: Num = Field(default=0.01, gt=0, description="output and hold step [s]")
-    overrides: dict[str, Num] = Field(default_factory=dict, description="derivative values to use instead of nominal")
+    dt: Num = Field(default=0.01, ge=1e-5, le=60, description="output and hold step [s]")
+    overrides: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
+                                                 description="derivative values to use instead of nominal")
+
+    @model_validator(mode="after")
+    def _budget(self) -> ResponseRequest:
+        """duration / dt samples within STABDB_ANALYSIS_MAX_POINTS, checked before any work starts."""
+        n = math.ceil(self.duration / self.dt) + 1
+        limit = get_settings().analysis_max_points * 5
+        if n > limit:
+            raise ValueError(f"duration {self.duration:g} s at dt {self.dt:g} s is {n} samples, over the budget of {limit} "
+                             "per request (5 × STABDB_ANALYSIS_MAX_POINTS)")
+        return self
 
 
 class ResponseOut(BaseModel):

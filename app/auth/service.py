@@ -74,6 +74,11 @@ def principal_for(db: Session, authorization: str | None) -> Principal | None:
     return Principal(row.role, row.id, f"key {row.id} ({row.name or row.prefix})")
 
 
+def _a(role: str) -> str:
+    """The role with its article: "a writer", "an admin"."""
+    return f"{'an' if role[:1] in 'aeiou' else 'a'} {role}"
+
+
 def is_loopback(host: str | None) -> bool:
     try:
         return host is not None and ipaddress.ip_address(host).is_loopback
@@ -87,13 +92,13 @@ def authorise(db: Session, authorization: str | None, client_host: str | None, n
     p = principal_for(db, authorization)
     if p is not None:
         if RANK[p.role] < RANK[need]:
-            raise Forbidden(f"this needs a {need} key; key {p.key_id} is a {p.role} key",
+            raise Forbidden(f"this needs {_a(need)} key; key {p.key_id} is {_a(p.role)} key",
                             [{"field": "Authorization", "value": p.role, "message": f"{need} role needed"}])
         return p
     if need == "reader" and read_auth == "open":
         return Principal("reader", None, "anonymous")
     if write_auth == "open-local" and is_loopback(client_host):
         return Principal("admin", None, f"open-local {client_host}")
-    raise Unauthorized(f"this needs a {need} key: send 'Authorization: Bearer <key>' "
-                       "(create one with `stabdb keys create --role writer`)",
+    raise Unauthorized(f"this needs {_a(need)} key: send 'Authorization: Bearer <key>' "
+                       f"(create one with `stabdb keys create --role {need}`)",
                        [{"field": "Authorization", "value": None, "message": f"{need} key required"}])

@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import io
 import re
+from collections import deque
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import BinaryIO
@@ -24,6 +25,7 @@ from app.errors import Invalid
 
 BLOCK = 1024 * 1024
 MAX_LINE = 64 * 1024  # a longer line is hostile or broken; refuse it
+CHUNK_BYTES = 16 * 1024 * 1024  # a chunk is cut at this size too, so long lines cannot make it large
 _DIRECTIVE = re.compile(rb"^#\s*([A-Za-z_]+)\s*[=:]\s*(\S+)\s*$")
 
 
@@ -68,7 +70,7 @@ class CsvStream:
         self._carry = b""
         self._line = 0  # physical lines consumed so far
         self._eof = False
-        self._pending: list[bytes] = []
+        self._pending: deque[bytes] = deque()  # popleft is O(1): 400k blank lines stay linear
         self.header = self._read_header()
 
     # -- raw line access -------------------------------------------------------------
@@ -96,7 +98,7 @@ class CsvStream:
             if not self._more():
                 return None
         self._line += 1
-        return self._pending.pop(0)
+        return self._pending.popleft()
 
     def _read_header(self) -> CsvHeader:
         directives: dict[str, str] = {}
@@ -122,7 +124,7 @@ class CsvStream:
     def _buffered(self) -> bytes:
         """What the header reader had read beyond the header, as bytes starting at a line start."""
         rest = b"".join(line + b"\n" for line in self._pending) + self._carry
-        self._pending, self._carry = [], b""
+        self._pending, self._carry = deque(), b""
         return rest
 
     def _check_line_length(self, buf: bytes) -> None:
@@ -137,7 +139,7 @@ class CsvStream:
         buf = self._buffered()
         eof = self._eof
         while True:
-            while not eof and buf.count(b"\n") < self.chunk_rows:
+            while not eof and len(buf) < CHUNK_BYTES and buf.count(b"\n") < self.chunk_rows:
                 block = self.fh.read(BLOCK)
                 if not block:
                     eof = True
@@ -146,9 +148,12 @@ class CsvStream:
                 self._check_line_length(buf)
             if not buf:
                 return
-            # the read loop stops with chunk_rows whole lines in hand, or at the end of the file (take the rest)
+            # the read loop stops with chunk_rows whole lines or CHUNK_BYTES in hand, or at the end of the file
             newlines = np.flatnonzero(np.frombuffer(buf, dtype=np.uint8) == 10)
             cut = int(newlines[self.chunk_rows - 1]) + 1 if len(newlines) >= self.chunk_rows else len(buf)
+            if cut > CHUNK_BYTES:  # cut by size as well: the last whole line within CHUNK_BYTES
+                within = newlines[newlines < CHUNK_BYTES]
+                cut = int(within[-1]) + 1 if len(within) else cut
             piece, buf = buf[:cut], buf[cut:]
             yield piece if piece.endswith(b"\n") else piece + b"\n"
 

@@ -24,6 +24,9 @@ SERIES_PER_INSERT = 1000  # 12 parameters a row: well inside SQLite's 32,766 per
 
 # a value's identity is its series and α (migration 0006); the series carries the other twelve index fields
 KEY_JOIN = "d.series_id = s.series_id AND d.alpha_deg = s.alpha_deg"
+# a staged value differs from the stored one at its key (NULL uncertainty equal to NULL, on both engines)
+CHANGED = ("NOT (d.value = s.value AND d.axes = s.axes AND (d.uncertainty = s.uncertainty "
+           "OR (d.uncertainty IS NULL AND s.uncertainty IS NULL)))")
 KEY_GROUP = "s.series_id, s.alpha_deg"
 
 
@@ -357,15 +360,16 @@ class BulkWriter:
         params = {"b": self.batch_id, "now": self.now_db}
         replaced = 0
         cols = ", ".join(VALUE_COLUMNS)
-        if policy == "replace":
+        if policy == "replace":  # a value sent again unchanged stays as it is: no history, not counted replaced
             replaced = self.conn.execute(text(
                 f"INSERT INTO value_history (value_id, {cols}, batch_id, replaced_by_batch_id, reason, recorded_at) "
                 f"SELECT d.id, {', '.join('d.' + c for c in VALUE_COLUMNS)}, d.batch_id, :b, 'replaced', :now "
-                f"FROM derivative_value d JOIN {STAGING} s ON {KEY_JOIN}"), params).rowcount
+                f"FROM derivative_value d JOIN {STAGING} s ON {KEY_JOIN} WHERE {CHANGED}"), params).rowcount
+            changed = CHANGED.replace("d.", "derivative_value.")
             self.conn.execute(text(
                 f"UPDATE derivative_value SET value = s.value, uncertainty = s.uncertainty, axes = s.axes, "
                 f"batch_id = :b, updated_at = :now FROM {STAGING} s "
-                f"WHERE {KEY_JOIN.replace('d.', 'derivative_value.')}"), params)
+                f"WHERE {KEY_JOIN.replace('d.', 'derivative_value.')} AND {changed}"), params)
         inserted = self.conn.execute(text(
             f"INSERT INTO derivative_value ({cols}, batch_id, updated_at) "
             f"SELECT {', '.join('s.' + c for c in VALUE_COLUMNS)}, :b, :now FROM {STAGING} s "

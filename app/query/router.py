@@ -37,12 +37,15 @@ def _split(values: list[str] | None) -> tuple[str, ...] | None:
 async def curve_query(
     configuration: str = Query(description="configuration slug"),
     coefficient: list[str] = Query(description="canonical name; repeat (or comma-separate) for several"),
-    mach: float | None = Query(default=None, ge=0, description="Mach number (fixed unless x = mach)"),
-    beta_deg: float = Query(default=0.0, ge=-90, le=90, description="sideslip [deg] (fixed unless x = beta_deg)"),
-    alpha_deg: float | None = Query(default=None, ge=-180, le=180, description="angle of attack [deg], fixed when x is not α"),
-    offset_x: float | None = Query(default=None, description="formation offset x [as stored]; omit for the single vehicle"),
-    offset_y: float | None = Query(default=None, description="formation offset y"),
-    offset_z: float | None = Query(default=None, description="formation offset z"),
+    mach: float | None = Query(allow_inf_nan=False, default=None, ge=0, description="Mach number (fixed unless x = mach)"),
+    beta_deg: float = Query(allow_inf_nan=False, default=0.0, ge=-90, le=90,
+                            description="sideslip [deg] (fixed unless x = beta_deg)"),
+    alpha_deg: float | None = Query(allow_inf_nan=False, default=None, ge=-180, le=180,
+                                    description="angle of attack [deg], fixed when x is not α"),
+    offset_x: float | None = Query(allow_inf_nan=False, default=None,
+                                   description="formation offset x [as stored]; omit for the single vehicle"),
+    offset_y: float | None = Query(allow_inf_nan=False, default=None, description="formation offset y"),
+    offset_z: float | None = Query(allow_inf_nan=False, default=None, description="formation offset z"),
     source: list[str] | None = Query(default=None, description="source slug; repeat for several (default: all)"),
     x: XVar = Query(default="alpha_deg", description="the variable the curve runs along"),
     units: Literal["per_rad", "per_deg"] = Query(default="per_rad", description="angle derivatives per rad or per deg"),
@@ -96,7 +99,7 @@ def convert_combined(body: ConvertCombinedIn) -> ConvertOut:
 @router.get("/quality", response_model=QualityOut, summary="β-symmetry (seed 000 Fig. 9) and per-degree suspicion checks")
 def quality(configuration: str = Query(description="configuration slug"),
             source: str | None = Query(default=None, description="only this source"),
-            tolerance: float = Query(default=0.2, gt=0,
+            tolerance: float = Query(allow_inf_nan=False, default=0.2, gt=0,
                                      description="flag a curve when max |C(+β) ∓ C(−β)| / max |C| exceeds this"),
             db: Session = Depends(get_session)) -> QualityOut:
     return service.quality(db, configuration, source, tolerance)

@@ -10,12 +10,13 @@ from sqlalchemy.orm import Session
 from app.auth.deps import authorise_request
 from app.db import get_session
 from app.errors import ERROR_RESPONSES
+from app.limits import heavy
 from app.reduction import service
 from app.reduction.schemas import ReductionOut
 from app.schemas_common import json_response
 from app.uploads import read_upload
 
-router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=ERROR_RESPONSES)
+router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=ERROR_RESPONSES, dependencies=[Depends(heavy)])
 
 
 @router.post("/oscillation", response_model=ReductionOut, summary="Reduce forced-oscillation runs (CSV or a zip of CSVs)")
@@ -24,17 +25,20 @@ def oscillation(
     file: UploadFile = File(description="CSV: time [s], theta|psi|phi, then any of Cl Cm Cn CL CD CY CX CZ; or a zip of runs"),
     configuration: str = Form(description="configuration slug (reference lengths)"),
     primary_axis: Literal["pitch", "yaw", "roll"] = Form(description="axis of the forced oscillation (body axes)"),
-    alpha0_deg: float = Form(description="mean angle of attack [deg]"),
-    beta0_deg: float = Form(default=0.0, description="mean sideslip [deg]"),
-    mach: float = Form(ge=0, description="Mach number"),
-    velocity: float | None = Form(default=None, gt=0, description="free-stream speed [m/s] (or give reduced_frequency)"),
-    reduced_frequency: float | None = Form(default=None, gt=0, description="k = ωℓ/2V"),
-    amplitude_deg: float | None = Form(default=None, gt=0, description="declared amplitude [deg] (checked against the fit)"),
-    frequency_hz: float | None = Form(default=None, gt=0, description="oscillation frequency [Hz]; default: from the primary"),
+    alpha0_deg: float = Form(allow_inf_nan=False, ge=-90, le=90, description="mean angle of attack [deg]"),
+    beta0_deg: float = Form(allow_inf_nan=False, default=0.0, ge=-90, le=90, description="mean sideslip [deg]"),
+    mach: float = Form(allow_inf_nan=False, ge=0, le=30, description="Mach number"),
+    velocity: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=1e4,
+                                  description="free-stream speed [m/s] (or give reduced_frequency)"),
+    reduced_frequency: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=100, description="k = ωℓ/2V"),
+    amplitude_deg: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=90,
+                                       description="declared amplitude [deg] (checked against the fit)"),
+    frequency_hz: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=1e4,
+                                      description="oscillation frequency [Hz]; default: from the primary"),
     angle_units: Literal["deg", "rad"] = Form(default="deg", description="units of the primary angle column"),
-    transient_s: float = Form(default=0.0, ge=0, description="start-up transient to drop [s]"),
+    transient_s: float = Form(allow_inf_nan=False, default=0.0, ge=0, le=1e6, description="start-up transient to drop [s]"),
     trim: bool = Form(default=False, description="cut a record that is not a whole number of cycles instead of refusing"),
-    reynolds: float | None = Form(default=None, gt=0),
+    reynolds: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=1e12),
     store: bool = Form(default=False, description="write the derivatives as one ingest batch"),
     source: str | None = Form(default=None, description="source slug of the stored values"),
     db: Session = Depends(get_session),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 import zipfile
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
@@ -59,6 +60,8 @@ def parse_run(text: str, file_name: str, meta: RunMeta) -> tuple[RunMeta, dict[s
                     overrides[key] = float(value)
                 except ValueError as exc:
                     raise Invalid.at(key, value.strip(), "not a number", file_name) from exc
+                if not math.isfinite(float(overrides[key])):  # type: ignore[arg-type]
+                    raise Invalid.at(key, value.strip(), "must be finite", file_name)
             elif sep and key in ("primary_axis", "angle_units", "configuration", "source"):
                 overrides[key] = value.strip()
             elif sep and key == "trim":
@@ -84,19 +87,39 @@ def parse_run(text: str, file_name: str, meta: RunMeta) -> tuple[RunMeta, dict[s
     if unknown:
         raise Invalid.at("header", unknown[0], f"unknown column '{unknown[0]}' (known: time, {primary}, "
                                                f"{', '.join(COEFFICIENT_COLUMNS)})", file_name)
-    cols: dict[str, list[float]] = {c: [] for c in header}
-    for lineno, row in enumerate(reader, start=2):
-        if len(row) != len(header):
-            raise Invalid.at("row", row, f"line {lineno} has {len(row)} cells, the header {len(header)}", file_name)
-        for name, cell in zip(header, row, strict=True):
-            try:
-                v = float(cell)
-            except ValueError as exc:
-                raise Invalid.at(name, cell, f"line {lineno}: not a number", file_name) from exc
-            if not math.isfinite(v):
-                raise Invalid.at(name, cell, f"line {lineno}: not finite", file_name)
-            cols[name].append(v)
-    return meta, {k: np.asarray(v) for k, v in cols.items()}
+    data = _numbers(lines[1:], delim, header, file_name)
+    return meta, {c: data[:, i] for i, c in enumerate(header)}
+
+
+_LOADTXT_ROW = re.compile(r"(?:at )?row (\d+)")
+
+
+def _numbers(rows: list[str], delim: str, header: list[str], file_name: str) -> np.ndarray:
+    """The data rows as one float array, parsed by numpy's C reader (8 bytes a cell, not a Python float each);
+    a 422 naming the line (the header is line 1) and the column of the first bad cell."""
+    if not rows:
+        return np.empty((0, len(header)))
+    try:
+        data = np.loadtxt(rows, delimiter=delim, ndmin=2, dtype=np.float64, comments=None)
+    except ValueError as exc:
+        text = str(exc)
+        m = _LOADTXT_ROW.search(text)
+        line = int(m.group(1)) + 1 if m else None
+        if line is not None and "number of columns" in text:
+            cells = next(csv.reader([rows[line - 2]], delimiter=delim))
+            raise Invalid.at("row", cells, f"line {line} has {len(cells)} cells, the header {len(header)}",
+                             file_name) from exc
+        col = re.search(r"column (\d+)", text)
+        name = header[int(col.group(1)) - 1] if col and int(col.group(1)) <= len(header) else "row"
+        cell = re.search(r"string '([^']*)'", text)
+        raise Invalid.at(name, cell.group(1) if cell else None, f"line {line}: not a number", file_name) from exc
+    if data.shape[1] != len(header):
+        raise Invalid.at("row", None, f"line 2 has {data.shape[1]} cells, the header {len(header)}", file_name)
+    bad = ~np.isfinite(data)
+    if bad.any():
+        r, c = (int(i) for i in np.argwhere(bad)[0])
+        raise Invalid.at(header[c], str(data[r, c]), f"line {r + 2}: not finite", file_name)
+    return data
 
 
 def _runs(data: bytes, file_name: str, meta: RunMeta) -> Iterator[tuple[str, RunMeta, dict[str, np.ndarray]]]:
@@ -110,19 +133,19 @@ def _runs(data: bytes, file_name: str, meta: RunMeta) -> Iterator[tuple[str, Run
             raise Invalid.at("file", file_name, "the zip holds no .csv runs", file_name)
         if len(names) > MAX_RUNS:
             raise Invalid.at("file", len(names), f"at most {MAX_RUNS} runs per request", file_name)
-        limit = get_settings().max_upload_bytes
+        limit = get_settings().max_unzipped_bytes
         bad = [n for n in names if n.startswith(("/", "\\")) or ".." in n.replace("\\", "/").split("/")]
         if bad:
             raise Invalid.at("file", bad[0], "member names may not be absolute or climb out with '..'", file_name)
         if sum(i.file_size for i in archive.infolist() if i.filename in names) > limit:
-            raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UPLOAD_MB")
+            raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UNZIPPED_MB")
         unpacked = 0
         for n in names:
             with archive.open(n) as fh:  # read at most the limit: a member's declared size can lie (zip bomb)
                 raw = fh.read(limit - unpacked + 1)
             unpacked += len(raw)
             if unpacked > limit:
-                raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UPLOAD_MB")
+                raise TooLarge(f"{file_name}: the runs unpack to more than STABDB_MAX_UNZIPPED_MB")
             yield n, *_parse_bytes(raw, n, file_name, meta)
     else:
         yield file_name, *_parse_bytes(data, file_name, file_name, meta)

@@ -224,3 +224,21 @@ def test_a_large_batch_refreshes_the_planner_statistics(seeded: Engine, tmp_path
     assert report.status == "committed" and report.inserted >= ANALYZE_AFTER_ROWS  # type: ignore[attr-defined]
     after, count = estimate_and_count()
     assert abs(after - count) <= 0.02 * count
+
+
+def test_replace_with_identical_values_changes_and_records_nothing(seeded: Engine, tmp_path: Path) -> None:
+    """The same values sent again under replace (another file name, so not 'already ingested') are unchanged,
+    not replaced: no history row, the stored rows keep their batch; one changed value is the only replacement."""
+    first = _ingest(_write(tmp_path, "a.csv", HEAD + "".join(ROWS)))
+    same = _ingest(_write(tmp_path, "a-again.csv", "# sent again\n" + HEAD + "".join(ROWS)), on_conflict="replace")
+    assert (same.inserted, same.replaced, same.skipped) == (0, 0, len(ROWS))  # type: ignore[attr-defined]
+    one = HEAD + "".join(ROWS[:-1]) + ROWS[-1].replace(",0.05", ",0.06")
+    rep = _ingest(_write(tmp_path, "a-one.csv", one), on_conflict="replace")
+    assert (rep.inserted, rep.replaced, rep.skipped) == (0, 1, len(ROWS) - 1)  # type: ignore[attr-defined]
+    with seeded.connect() as conn:
+        hist = conn.execute(text("SELECT replaced_by_batch_id, count(*) FROM value_history GROUP BY 1")).all()
+        batches = conn.execute(text("SELECT batch_id, count(*) FROM derivative_value WHERE coefficient = 'Cm_q' AND "
+                                    "configuration_id = (SELECT id FROM configuration WHERE slug = 'saccon') "
+                                    "GROUP BY 1 ORDER BY 1")).all()
+    assert [tuple(h) for h in hist] == [(rep.batch, 1)]  # type: ignore[attr-defined]
+    assert [tuple(b) for b in batches] == [(first.batch, len(ROWS) - 1), (rep.batch, 1)]  # type: ignore[attr-defined]

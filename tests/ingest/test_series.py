@@ -115,7 +115,8 @@ def test_series_follow_the_transaction(seeded: Engine, tmp_path: Path, case: str
     assert len(_series(seeded)) == (2 if case == "replace" else 0)
     if case == "replace":  # and again under replace: the same series, no new ones
         again = _series(seeded)
-        assert _ingest(path, seeded, on_conflict="replace").replaced == 2
+        same = _ingest(path, seeded, on_conflict="replace")  # identical values: unchanged, not replaced
+        assert (same.replaced, same.skipped) == (0, 2)
         assert _series(seeded) == again
 
 

@@ -1,0 +1,235 @@
+"""What no client can take from the server: body sizes counted as bytes arrive, the key checked before the body
+is read, HEAD on every GET route, and a bounded pool (plus a rate limit) for the heavy endpoints.
+
+``Guard`` is pure ASGI and wraps the whole app; ``heavy`` is the dependency of the analysis and reduction
+routers. Every refusal is the one error envelope (``app.errors``).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import anyio
+from fastapi import FastAPI, Request
+from fastapi.routing import APIRoute
+from starlette.exceptions import HTTPException
+from starlette.routing import Match
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from app import errors
+from app.config import get_settings
+
+_UPLOAD_TYPES = (b"multipart/", b"text/", b"application/octet-stream", b"application/zip",
+                 b"application/vnd.apache.parquet", b"application/xml")
+_WRITE_METHODS = frozenset({"POST", "PUT", "PATCH", "DELETE"})
+_FRAMING = 1024 * 1024
+
+
+class BodyTooLarge(HTTPException):
+    """Raised from ``receive`` once a body passes its limit; the app's error handler makes it the 413 envelope."""
+
+    def __init__(self, what: str, limit_mb: float) -> None:
+        super().__init__(413, f"request body over {what} ({limit_mb:g} MiB)")
+
+
+def _header(scope: Scope, name: bytes) -> bytes:
+    return next((v for k, v in scope.get("headers", ()) if k == name), b"")
+
+
+def _route_roles(app: FastAPI) -> list[tuple[APIRoute, str]]:
+    """(route, role) for every route whose dependencies need a writer or admin key."""
+    from app.auth.deps import admin, writer
+
+    def needs(dependant: Any) -> str | None:
+        found: str | None = None
+        for dep in dependant.dependencies:
+            if dep.call is admin:
+                return "admin"
+            if dep.call is writer:
+                found = "writer"
+            inner = needs(dep)
+            if inner == "admin":
+                return "admin"
+            found = found or inner
+        return found
+
+    out = []
+    for route in app.routes:
+        if isinstance(route, APIRoute):
+            role = needs(route.dependant)
+            if role:
+                out.append((route, role))
+    return out
+
+
+class Guard:
+    """Outer ASGI layer of every HTTP request.
+
+    - HEAD is served as GET without the body, so every GET route answers HEAD.
+    - The body limit is STABDB_MAX_UPLOAD_MB for uploads (multipart, CSV, zip, …) and STABDB_MAX_JSON_MB for
+      everything else; a declared Content-Length over it is refused before anything is read, and a chunked
+      body is counted as it arrives and cut off with a 413 the moment it passes, without spooling the rest.
+    - A write to a route that needs a writer (or admin) key is authorised from its headers before its body is
+      read, so an anonymous client cannot make the server receive, spool or parse an upload first.
+    """
+
+    def __init__(self, app: ASGIApp, fastapi_app: FastAPI) -> None:
+        self.app = app
+        self.fastapi_app = fastapi_app
+        self._roles: list[tuple[APIRoute, str]] | None = None
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        head = scope["method"] == "HEAD"
+        if head:
+            scope = dict(scope, method="GET")
+            send = _drop_body(send)
+        s = get_settings()
+        upload = any(_header(scope, b"content-type").lower().startswith(t) for t in _UPLOAD_TYPES)
+        # an upload may carry its multipart framing on top of the file itself
+        limit, what, limit_mb = ((s.max_upload_bytes + _FRAMING, "STABDB_MAX_UPLOAD_MB", s.max_upload_mb) if upload
+                                 else (s.max_json_bytes, "STABDB_MAX_JSON_MB", s.max_json_mb))
+        declared = _header(scope, b"content-length")
+        if declared.isdigit() and int(declared) > limit:
+            await errors.envelope(413, "too_large", f"request body over {what} ({limit_mb:g} MiB)")(scope, receive, send)
+            return
+        if scope["method"] in _WRITE_METHODS:
+            refusal = await self._authorise_early(scope)
+            if refusal is not None:
+                await refusal(scope, receive, send)
+                return
+        await self.app(scope, _counting(receive, limit, what, limit_mb), send)
+
+    async def _authorise_early(self, scope: Scope) -> Any:
+        if self._roles is None:
+            self._roles = _route_roles(self.fastapi_app)
+        role = next((r for route, r in self._roles if route.matches(scope)[0] == Match.FULL), None)
+        if role is None:
+            return None
+        from app.auth.deps import authorise_request
+        from app.db import session_factory
+        from app.errors import AppError
+
+        request = Request(scope)
+
+        def check() -> AppError | None:
+            try:
+                with session_factory()() as db:
+                    authorise_request(db, request, role)
+            except AppError as exc:
+                return exc
+            return None
+
+        exc = await anyio.to_thread.run_sync(check)
+        if exc is None:
+            return None
+        return errors.envelope(exc.status, exc.code, exc.message, exc.details)
+
+
+def _counting(receive: Receive, limit: int, what: str, limit_mb: float) -> Receive:
+    seen = 0
+
+    async def counted() -> Message:
+        nonlocal seen
+        message = await receive()
+        if message["type"] == "http.request":
+            seen += len(message.get("body", b""))
+            if seen > limit:
+                raise BodyTooLarge(what, limit_mb)
+        return message
+
+    return counted
+
+
+def _drop_body(send: Send) -> Send:
+    async def headers_only(message: Message) -> None:
+        if message["type"] == "http.response.body":
+            if message.get("more_body", False):
+                return
+            message = {"type": "http.response.body", "body": b"", "more_body": False}
+        await send(message)
+
+    return headers_only
+
+
+class _Pool:
+    """A non-blocking counting semaphore per worker process, sized from the settings when first used."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._busy = 0
+
+    def try_acquire(self, size: int) -> bool:
+        with self._lock:
+            if self._busy >= size:
+                return False
+            self._busy += 1
+            return True
+
+    def release(self) -> None:
+        with self._lock:
+            self._busy -= 1
+
+
+class _Buckets:
+    """Token buckets per client (key prefix or address): ``rate`` requests per minute, bursts of ``rate/6``."""
+
+    def __init__(self, clock: Callable[[], float] = time.monotonic) -> None:
+        self._lock = threading.Lock()
+        self._state: dict[str, tuple[float, float]] = {}
+        self._clock = clock
+
+    def take(self, who: str, rate: float) -> float:
+        """0 when a request may go now, else the seconds until it may."""
+        burst = max(1.0, rate / 6.0)
+        now = self._clock()
+        with self._lock:
+            tokens, last = self._state.get(who, (burst, now))
+            tokens = min(burst, tokens + (now - last) * rate / 60.0)
+            if tokens >= 1.0:
+                self._state[who] = (tokens - 1.0, now)
+                if len(self._state) > 100_000:  # forget the oldest clients rather than grow without bound
+                    for k in list(self._state)[:50_000]:
+                        del self._state[k]
+                return 0.0
+            self._state[who] = (tokens, now)
+            return (1.0 - tokens) * 60.0 / rate
+
+
+POOL = _Pool()
+BUCKETS = _Buckets()
+
+
+def _client(request: Request) -> tuple[str, bool]:
+    from app.auth.service import is_loopback
+
+    auth = request.headers.get("authorization", "")
+    host = request.client.host if request.client else None
+    who = f"key {auth.partition(' ')[2].strip()[:16]}" if auth else f"address {host}"
+    return who, is_loopback(host)
+
+
+def heavy(request: Request) -> Iterator[None]:
+    """Dependency of the heavy routes (analysis, reduction): the client's rate limit, then a place in the
+    worker's pool of STABDB_ANALYSIS_CONCURRENCY, or a 503 with Retry-After. The place is held until the
+    response is produced."""
+    s = get_settings()
+    who, loopback = _client(request)
+    if s.rate_limit_per_minute > 0 and (s.rate_limit_loopback or not loopback):
+        wait = BUCKETS.take(who, s.rate_limit_per_minute)
+        if wait > 0:
+            raise HTTPException(429, f"more than {s.rate_limit_per_minute:g} heavy requests a minute from {who} "
+                                     "(STABDB_RATE_LIMIT_PER_MINUTE)", headers={"Retry-After": str(math.ceil(wait))})
+    if not POOL.try_acquire(s.analysis_concurrency):
+        raise HTTPException(503, f"the server's {s.analysis_concurrency} analysis places are all busy "
+                                 "(STABDB_ANALYSIS_CONCURRENCY); try again shortly", headers={"Retry-After": "1"})
+    try:
+        yield
+    finally:
+        POOL.release()
