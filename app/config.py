@@ -40,8 +40,11 @@ class Settings(BaseSettings):
     max_json_mb: float = Field(default=2.0, gt=0, description="Largest JSON (or other non-upload) request body [MiB]")
     max_unzipped_mb: float = Field(default=64.0, gt=0, description=(
         "Largest total a zip of runs may unpack to [MiB]; each member is also capped at this, read as a stream"))
-    analysis_concurrency: int = Field(default=2, ge=1, description=(
-        "Analysis and reduction requests computed at once per worker; beyond it a 503 with Retry-After"))
+    analysis_concurrency: int = Field(default=1, ge=1, description=(
+        "Analysis and reduction requests computed at once per worker (one per core with one worker per core keeps "
+        "/healthz and reads answering); more wait in the queue"))
+    analysis_queue: int = Field(default=8, ge=0, description=(
+        "Heavy requests per worker that may wait (up to 2 s) for a place; beyond it a 503 with Retry-After"))
     analysis_max_points: int = Field(default=20_000, ge=100, description=(
         "Budget of one analysis request: locus derivatives × steps (and 5× this in response samples)"))
     rate_limit_per_minute: float = Field(default=120.0, ge=0, description=(

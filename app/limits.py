@@ -8,6 +8,7 @@ routers. Every refusal is the one error envelope (``app.errors``).
 from __future__ import annotations
 
 import math
+import re
 import threading
 import time
 from collections.abc import Callable, Iterator
@@ -17,7 +18,6 @@ import anyio
 from fastapi import FastAPI, Request
 from fastapi.routing import APIRoute
 from starlette.exceptions import HTTPException
-from starlette.routing import Match
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import errors
@@ -40,8 +40,17 @@ def _header(scope: Scope, name: bytes) -> bytes:
     return next((v for k, v in scope.get("headers", ()) if k == name), b"")
 
 
-def _route_roles(app: FastAPI) -> list[tuple[APIRoute, str]]:
-    """(route, role) for every route whose dependencies need a writer or admin key."""
+def _api_routes(routes: Any, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
+    """(full path template, route) of every API route, through included routers."""
+    for r in routes:
+        if isinstance(r, APIRoute):
+            yield prefix + r.path, r
+        elif hasattr(r, "original_router"):  # FastAPI's included router
+            yield from _api_routes(r.original_router.routes, prefix + r.include_context.prefix)
+
+
+def _route_roles(app: FastAPI) -> list[tuple[re.Pattern[str], frozenset[str], str]]:
+    """(path pattern, methods, role) for every route whose dependencies need a writer or admin key."""
     from app.auth.deps import admin, writer
 
     def needs(dependant: Any) -> str | None:
@@ -58,11 +67,11 @@ def _route_roles(app: FastAPI) -> list[tuple[APIRoute, str]]:
         return found
 
     out = []
-    for route in app.routes:
-        if isinstance(route, APIRoute):
-            role = needs(route.dependant)
-            if role:
-                out.append((route, role))
+    for path, route in _api_routes(app.router.routes):
+        role = needs(route.dependant)
+        if role:
+            pattern = re.compile("^" + re.sub(r"\\\{[^/]+?\\\}", "[^/]+", re.escape(path)) + "$")
+            out.append((pattern, frozenset(route.methods or ()), role))
     return out
 
 
@@ -80,7 +89,7 @@ class Guard:
     def __init__(self, app: ASGIApp, fastapi_app: FastAPI) -> None:
         self.app = app
         self.fastapi_app = fastapi_app
-        self._roles: list[tuple[APIRoute, str]] | None = None
+        self._roles: list[tuple[re.Pattern[str], frozenset[str], str]] | None = None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -109,7 +118,8 @@ class Guard:
     async def _authorise_early(self, scope: Scope) -> Any:
         if self._roles is None:
             self._roles = _route_roles(self.fastapi_app)
-        role = next((r for route, r in self._roles if route.matches(scope)[0] == Match.FULL), None)
+        path, method = scope.get("path", ""), scope["method"]
+        role = next((r for pattern, methods, r in self._roles if method in methods and pattern.match(path)), None)
         if role is None:
             return None
         from app.auth.deps import authorise_request
@@ -159,22 +169,35 @@ def _drop_body(send: Send) -> Send:
 
 
 class _Pool:
-    """A non-blocking counting semaphore per worker process, sized from the settings when first used."""
+    """Places for heavy work in this worker process: ``size`` run at once, up to ``queue`` more wait (at most
+    ``wait`` seconds each) for a place, and anything beyond is refused at once. Waiting costs no CPU, so a burst
+    of analyses from several users queues briefly instead of failing, while a flood cannot pile up."""
 
     def __init__(self) -> None:
-        self._lock = threading.Lock()
+        self._cond = threading.Condition()
         self._busy = 0
+        self._waiting = 0
 
-    def try_acquire(self, size: int) -> bool:
-        with self._lock:
-            if self._busy >= size:
+    def acquire(self, size: int, queue: int, wait: float) -> bool:
+        with self._cond:
+            if self._busy < size:
+                self._busy += 1
+                return True
+            if self._waiting >= queue:
                 return False
-            self._busy += 1
-            return True
+            self._waiting += 1
+            try:
+                if not self._cond.wait_for(lambda: self._busy < size, timeout=wait):
+                    return False
+                self._busy += 1
+                return True
+            finally:
+                self._waiting -= 1
 
     def release(self) -> None:
-        with self._lock:
+        with self._cond:
             self._busy -= 1
+            self._cond.notify()
 
 
 class _Buckets:
@@ -203,6 +226,7 @@ class _Buckets:
 
 
 POOL = _Pool()
+QUEUE_WAIT = 2.0  # [s] the longest a queued heavy request waits for a place before its 503
 BUCKETS = _Buckets()
 
 
@@ -217,8 +241,8 @@ def _client(request: Request) -> tuple[str, bool]:
 
 def heavy(request: Request) -> Iterator[None]:
     """Dependency of the heavy routes (analysis, reduction): the client's rate limit, then a place in the
-    worker's pool of STABDB_ANALYSIS_CONCURRENCY, or a 503 with Retry-After. The place is held until the
-    response is produced."""
+    worker's pool of STABDB_ANALYSIS_CONCURRENCY (waiting up to QUEUE_WAIT in a queue of STABDB_ANALYSIS_QUEUE),
+    or a 503 with Retry-After. The place is held until the response is produced."""
     s = get_settings()
     who, loopback = _client(request)
     if s.rate_limit_per_minute > 0 and (s.rate_limit_loopback or not loopback):
@@ -226,9 +250,10 @@ def heavy(request: Request) -> Iterator[None]:
         if wait > 0:
             raise HTTPException(429, f"more than {s.rate_limit_per_minute:g} heavy requests a minute from {who} "
                                      "(STABDB_RATE_LIMIT_PER_MINUTE)", headers={"Retry-After": str(math.ceil(wait))})
-    if not POOL.try_acquire(s.analysis_concurrency):
-        raise HTTPException(503, f"the server's {s.analysis_concurrency} analysis places are all busy "
-                                 "(STABDB_ANALYSIS_CONCURRENCY); try again shortly", headers={"Retry-After": "1"})
+    if not POOL.acquire(s.analysis_concurrency, s.analysis_queue, QUEUE_WAIT):
+        raise HTTPException(503, f"the server's {s.analysis_concurrency} analysis places and {s.analysis_queue} queue "
+                                 "places are all busy (STABDB_ANALYSIS_CONCURRENCY, STABDB_ANALYSIS_QUEUE); try again "
+                                 "shortly", headers={"Retry-After": "1"})
     try:
         yield
     finally:

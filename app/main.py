@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import logging
 import re
+import sys
 import time
 import uuid
 from collections.abc import AsyncIterator
@@ -93,6 +94,9 @@ class Frontend(StaticFiles):
 
 @asynccontextmanager
 async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
+    # The event loop waits for the interpreter lock whenever an analysis thread holds it; the default 5 ms hand-over
+    # made /healthz wait tens of ms behind a root locus. 1 ms keeps it answering (docs/benchmarks.md, hostile bench).
+    sys.setswitchinterval(0.001)
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
     yield
     ingest_process.shutdown()

@@ -242,3 +242,20 @@ def test_replace_with_identical_values_changes_and_records_nothing(seeded: Engin
                                     "GROUP BY 1 ORDER BY 1")).all()
     assert [tuple(h) for h in hist] == [(rep.batch, 1)]  # type: ignore[attr-defined]
     assert [tuple(b) for b in batches] == [(first.batch, len(ROWS) - 1), (rep.batch, 1)]  # type: ignore[attr-defined]
+
+
+def test_long_lines_cut_chunks_by_bytes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Chunks are cut at CHUNK_BYTES as well as at chunk_rows, so a file of 60 KB lines cannot make a chunk of
+    16,384 × 60 KB = 1 GB: with a 1 MiB cut, no chunk holds more than 1 MiB of lines (17 of them)."""
+    from app.ingest import reader
+
+    monkeypatch.setattr(reader, "CHUNK_BYTES", 1024 * 1024)
+    long = "x" * (60 * 1024)
+    body = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n" + "".join(
+        f"saccon,{long},Cm_q,0.2,{i},0,-1\n" for i in range(300))
+    path = _write(tmp_path, "long.csv", body)
+    with path.open("rb") as fh:
+        chunks = list(reader.CsvStream(fh, chunk_rows=16384))
+    sizes = [c.table.num_rows for c in chunks]
+    assert sum(sizes) == 300 and max(sizes) <= 1024 * 1024 // (60 * 1024) + 1, sizes
+    assert [int(c.lines[0]) for c in chunks][:2] == [2, 2 + sizes[0]]  # physical line numbers survive the cut

@@ -1,0 +1,160 @@
+"""A real StabDB server process for tests: a migrated, seeded store on SQLite or PostgreSQL, `stabdb serve` on a
+free loopback port with the environment the test asks for, a writer key, and the process tree's memory."""
+
+from __future__ import annotations
+
+import os
+import select
+import socket
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from urllib.parse import urlparse
+
+from app.config import REPO_ROOT
+from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
+
+CLI = [sys.executable, "-m", "app.cli_entry"]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for p in Path("/proc").iterdir():
+        if p.name.isdigit():
+            try:
+                if int((p / "stat").read_text().split(") ", 1)[1].split()[1]) == pid:
+                    out.append(int(p.name))
+            except (OSError, IndexError, ValueError):
+                continue
+    return out
+
+
+def tree_rss(pid: int) -> int:
+    """Resident memory [bytes] of a process and all its descendants."""
+    total, todo = 0, [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            for line in Path(f"/proc/{p}/status").read_text().splitlines():
+                if line.startswith("VmRSS:"):
+                    total += int(line.split()[1]) * 1024
+        except OSError:
+            continue
+        todo.extend(_children(p))
+    return total
+
+
+@dataclass
+class Server:
+    base: str
+    pid: int
+    key: str  # a writer key
+    admin: str  # an admin key
+    spool: Path
+
+    @contextmanager
+    def peak_rss(self) -> Iterator[list[int]]:
+        """Sample the tree's RSS every 20 ms while the block runs; yields [baseline, peak] (filled on exit)."""
+        out = [tree_rss(self.pid), 0]
+        stop = threading.Event()
+
+        def sample() -> None:
+            while not stop.is_set():
+                out[1] = max(out[1], tree_rss(self.pid))
+                stop.wait(0.02)
+
+        t = threading.Thread(target=sample, daemon=True)
+        t.start()
+        try:
+            yield out
+        finally:
+            stop.set()
+            t.join()
+            out[1] = max(out[1], tree_rss(self.pid))
+
+
+@contextmanager
+def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Server]:
+    """A seeded store on ``backend`` served by `stabdb serve` with ``STABDB_*`` overrides."""
+    if backend == "postgres":
+        assert PG_URL
+        url = create_pg_database("stabdb_hs")
+    else:
+        url = f"sqlite:///{tmp / 'hostile.sqlite3'}"
+    spool = tmp / "spool"
+    spool.mkdir(parents=True, exist_ok=True)
+    full = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
+            "TMPDIR": str(spool), **env}
+    try:
+        for args in (["db", "upgrade"], ["seed"]):
+            subprocess.run([*CLI, *args], env=full, check=True, capture_output=True, cwd=REPO_ROOT)
+        keys = [subprocess.run([*CLI, "keys", "create", "--role", role], env=full, check=True, capture_output=True,
+                               text=True, cwd=REPO_ROOT).stdout.strip().splitlines()[-1] for role in ("writer", "admin")]
+        port = free_port()
+        proc = subprocess.Popen([*CLI, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers)],
+                                env=full, cwd=REPO_ROOT,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        base = f"http://127.0.0.1:{port}"
+        try:
+            wait_ready(base)
+            time.sleep(0.3)  # the ingest process starts with the worker
+            yield Server(base, proc.pid, keys[0], keys[1], spool)
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+    finally:
+        if backend == "postgres":
+            drop_pg_database(url)
+
+
+def chunked_post(base: str, path: str, headers: dict[str, str], total: int, piece: int = 64 * 1024,
+             prefix: bytes = b"") -> tuple[int, int, float]:
+    """POST ``prefix`` then ``total`` bytes with Transfer-Encoding: chunked on a raw socket, stopping as soon as the
+    server answers. Returns (status, bytes sent, seconds)."""
+    u = urlparse(base)
+    sock = socket.create_connection((u.hostname, u.port))
+    head = [f"POST {path} HTTP/1.1", f"Host: {u.hostname}:{u.port}", "Transfer-Encoding: chunked", "Connection: close",
+            *(f"{k}: {v}" for k, v in headers.items())]
+    t0 = time.perf_counter()
+    sock.sendall(("\r\n".join(head) + "\r\n\r\n").encode())
+    if prefix:
+        sock.sendall(f"{len(prefix):x}\r\n".encode() + prefix + b"\r\n")
+    block = b"0123456789abcdef" * (piece // 16)
+    frame = f"{len(block):x}\r\n".encode() + block + b"\r\n"
+    sent = 0
+    try:
+        while sent < total:
+            if select.select([sock], [], [], 0)[0]:
+                break  # the server has answered (or closed): stop sending
+            try:
+                sock.sendall(frame)
+            except (BrokenPipeError, ConnectionResetError):
+                break
+            sent += len(block)
+        else:
+            sock.sendall(b"0\r\n\r\n")
+        sock.settimeout(10)
+        reply = b""
+        while b"\r\n" not in reply:
+            more = sock.recv(4096)
+            if not more:
+                break
+            reply += more
+    finally:
+        sock.close()
+    status = int(reply.split(b" ", 2)[1]) if reply.startswith(b"HTTP/") else 0
+    return status, sent, time.perf_counter() - t0
