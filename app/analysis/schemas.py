@@ -13,18 +13,18 @@ from app.schemas_common import MAX_DERIVATIVES, DerivativeValue, Num, Slug
 
 class MassIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    mass: Num = Field(gt=0, le=1e9, description="mass [kg] or [slug]")
-    Ix: Num = Field(gt=0, le=1e13, description="body-axis roll inertia [kg m²] or [slug ft²]")
-    Iy: Num = Field(gt=0, le=1e13, description="body-axis pitch inertia")
-    Iz: Num = Field(gt=0, le=1e13, description="body-axis yaw inertia")
+    mass: Num = Field(ge=1e-6, le=1e9, description="mass [kg] or [slug]")
+    Ix: Num = Field(ge=1e-12, le=1e13, description="body-axis roll inertia [kg m²] or [slug ft²]")
+    Iy: Num = Field(ge=1e-12, le=1e13, description="body-axis pitch inertia")
+    Iz: Num = Field(ge=1e-12, le=1e13, description="body-axis yaw inertia")
     Ixz: Num = Field(default=0.0, ge=-1e13, le=1e13, description="body-axis product of inertia ∫xz dm")
 
 
 class ReferenceIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    S: Num = Field(gt=0, le=1e5, description="reference area [m²] or [ft²]")
-    b: Num = Field(gt=0, le=1e3, description="lateral reference length (span, or missile diameter d) [m] or [ft]")
-    c: Num = Field(gt=0, le=1e3, description="longitudinal reference length (c̄, or d) [m] or [ft]")
+    S: Num = Field(ge=1e-8, le=1e5, description="reference area [m²] or [ft²]")
+    b: Num = Field(ge=1e-6, le=1e3, description="lateral reference length (span, or missile diameter d) [m] or [ft]")
+    c: Num = Field(ge=1e-6, le=1e3, description="longitudinal reference length (c̄, or d) [m] or [ft]")
 
 
 class ConditionIn(BaseModel):
@@ -324,7 +324,8 @@ class RootLocusResponse(LocusOut):
 
 
 class SensitivityRequest(_ModelRequest):
-    derivatives: list[str] | None = Field(default=None, description="default: every derivative the model uses or lists as zero")
+    derivatives: list[str] | None = Field(default=None, max_length=200,
+                                          description="default: every derivative the model uses or lists as zero")
 
 
 class ModeSensitivityOut(BaseModel):

@@ -91,7 +91,7 @@ def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
 
 def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityResponse:
     prep = prepare(db, req.modes_request())
-    names = list(req.derivatives) if req.derivatives else list(prep.default_set)
+    names = list(dict.fromkeys(req.derivatives)) if req.derivatives else list(prep.default_set)  # each name once
     _check_names(prep, names, "derivatives")
     fam = _family(prep, names)
     result = analyse(prep.model)

@@ -23,6 +23,7 @@ G0 = 9.80665  # standard gravity [m/s²]
 STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta")
 CONTROLS = ("de", "da", "dr")
 LONGITUDINAL = (0, 2, 4, 7)  # u, w, q, θ
+MAX_RATE = 1e12  # [1/s] a state-matrix entry beyond this is no vehicle (and would overflow a quartic's coefficients)
 LATERAL = (1, 3, 5, 6)  # v, p, r, φ
 
 # Aerodynamic variables the coefficient increments are linear in (SPEC §1 non-dimensional rates).
@@ -299,6 +300,9 @@ def _finish(mass: MassProperties, trim: TrimState, cond: FlightCondition, fa: Ar
         raise ModelError("derivatives", "the α̇/β̇ terms make the mass matrix E singular") from exc
     if not (np.all(np.isfinite(A)) and np.all(np.isfinite(B))):
         raise ModelError("derivatives", "the model has non-finite entries")
+    if float(np.abs(A).max(initial=0.0)) > MAX_RATE:
+        raise ModelError("derivatives", f"the model's state matrix reaches {float(np.abs(A).max()):.3g} 1/s, beyond any "
+                                        f"physical vehicle ({MAX_RATE:g}): check the units of the inputs")
     return LinearModel(states=STATES, controls=CONTROLS, E=E, F=F, G=G, A=A, B=B, V=cond.V, trim=trim, axes=axes,
                        used=dict(used), assumed_zero=assumed_zero, not_used=not_used)
 
