@@ -116,6 +116,24 @@ def test_blank_line_flood_before_the_header_is_linear(server: Server) -> None:
     assert r.json()["status"] == "dry_run" and r.json()["rows_total"] == 1
 
 
+# 5. long lines do not make the ingest's memory grow with the file
+def test_long_lines_keep_the_ingest_flat(tmp_path: Path) -> None:
+    """100 MB of 60 KB lines: the reader cuts chunks at 4 MiB as well as at 16,384 rows, so the server tree grows
+    by well under 300 MB (cut by rows alone the whole file was one chunk, about 4x its size in memory)."""
+    line = ("saccon,seed001-saccon-fluent,Cm_q,0.2,1,0," + "9" * (60 * 1024) + "\n").encode()
+    path = tmp_path / "long.csv"
+    with path.open("wb") as fh:
+        fh.write(b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n")
+        for _ in range(100 * MB // len(line)):
+            fh.write(line)
+    with serve("sqlite", tmp_path / "srv", STABDB_MAX_UPLOAD_MB="128") as s, path.open("rb") as fh:
+        with s.peak_rss() as mem:
+            r = httpx.post(s.base + "/api/v1/ingest", files={"file": ("long.csv", fh)}, data={"dry_run": "true"},
+                           headers={"Authorization": f"Bearer {s.key}"}, timeout=300)
+    assert r.status_code == 422 and "not a number" in json.dumps(r.json()) or "finite" in json.dumps(r.json()), r.text[:300]
+    assert mem[1] - mem[0] < MEMORY, (mem[1] - mem[0]) / MB
+
+
 # 6. finite extremes are 422s naming the field, never 500s
 @pytest.mark.parametrize(("mutate", "field"), [
     (lambda b: b["inline"]["mass"].update(Ixz=1e308), "inline.mass.Ixz"),

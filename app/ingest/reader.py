@@ -25,7 +25,7 @@ from app.errors import Invalid
 
 BLOCK = 1024 * 1024
 MAX_LINE = 64 * 1024  # a longer line is hostile or broken; refuse it
-CHUNK_BYTES = 16 * 1024 * 1024  # a chunk is cut at this size too, so long lines cannot make it large
+CHUNK_BYTES = 4 * 1024 * 1024  # a chunk is cut at this size too (a 16,384-row chunk of normal rows is ~1 MB)
 _DIRECTIVE = re.compile(rb"^#\s*([A-Za-z_]+)\s*[=:]\s*(\S+)\s*$")
 
 

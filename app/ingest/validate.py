@@ -81,6 +81,13 @@ class IngestOptions:
                               [{"field": name, "value": val, "message": f"one of {', '.join(allowed)}"}])
 
 
+SHOWN = 200  # characters of an offending cell kept in a report (a 60 KB cell must not become a 60 MB report)
+
+
+def _shown(value: Any) -> Any:
+    return value[:SHOWN] + "…" if isinstance(value, str) and len(value) > SHOWN else value
+
+
 @dataclass
 class ErrorCollector:
     cap: int = 1000
@@ -90,7 +97,7 @@ class ErrorCollector:
     def add(self, line: int | None, column: str | None, value: Any, message: str) -> None:
         self.total += 1
         if len(self.items) < self.cap:
-            self.items.append({"line": line, "column": column, "value": value, "message": message})
+            self.items.append({"line": line, "column": column, "value": _shown(value), "message": message})
 
     def add_mask(self, mask: np.ndarray, lines: np.ndarray, column: str, values: Any,
                  message: str | Callable[[Any], str]) -> None:
@@ -101,7 +108,7 @@ class ErrorCollector:
         self.total += int(idx.size)
         for i in idx[:room]:
             v = values[i] if values is not None else None
-            v = v.as_py() if isinstance(v, pa.Scalar) else (v.item() if isinstance(v, np.generic) else v)
+            v = _shown(v.as_py() if isinstance(v, pa.Scalar) else (v.item() if isinstance(v, np.generic) else v))
             msg = message(v) if callable(message) else message
             self.items.append({"line": int(lines[i]), "column": column, "value": v, "message": msg})
 
