@@ -126,11 +126,10 @@ def test_long_lines_keep_the_ingest_flat(tmp_path: Path) -> None:
         fh.write(b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n")
         for _ in range(100 * MB // len(line)):
             fh.write(line)
-    with serve("sqlite", tmp_path / "srv", STABDB_MAX_UPLOAD_MB="128") as s, path.open("rb") as fh:
-        with s.peak_rss() as mem:
-            r = httpx.post(s.base + "/api/v1/ingest", files={"file": ("long.csv", fh)}, data={"dry_run": "true"},
-                           headers={"Authorization": f"Bearer {s.key}"}, timeout=300)
-    assert r.status_code == 422 and "not a number" in json.dumps(r.json()) or "finite" in json.dumps(r.json()), r.text[:300]
+    with serve("sqlite", tmp_path / "srv", STABDB_MAX_UPLOAD_MB="128") as s, path.open("rb") as fh, s.peak_rss() as mem:
+        r = httpx.post(s.base + "/api/v1/ingest", files={"file": ("long.csv", fh)}, data={"dry_run": "true"},
+                       headers={"Authorization": f"Bearer {s.key}"}, timeout=300)
+    assert r.status_code == 422 and "not a finite number" in r.json()["error"]["message"], r.text[:300]
     assert mem[1] - mem[0] < MEMORY, (mem[1] - mem[0]) / MB
 
 
