@@ -4,38 +4,19 @@ from __future__ import annotations
 
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 import httpx
 import pytest
 
 from app.config import REPO_ROOT
 from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
+from tests.helpers.server import children, free_port
 
 pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
-
-
-def _port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def _children(pid: int) -> list[int]:
-    out = []
-    for p in Path("/proc").iterdir():
-        if p.name.isdigit():
-            try:
-                if int((p / "stat").read_text().split(") ", 1)[1].split()[1]) == pid:
-                    out.append(int(p.name))
-            except (OSError, IndexError, ValueError):
-                continue
-    return out
 
 
 def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
@@ -47,7 +28,7 @@ def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
             subprocess.run([*cli, *args], env=env, check=True, capture_output=True, cwd=REPO_ROOT)
         key = subprocess.run([*cli, "keys", "create", "--role", "writer"], env=env, check=True, capture_output=True,
                              text=True, cwd=REPO_ROOT).stdout.strip().splitlines()[-1]
-        port = _port()
+        port = free_port()
         proc = subprocess.Popen([*cli, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", "2"], env=env,
                                 cwd=REPO_ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                 start_new_session=True)
@@ -56,7 +37,7 @@ def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
             wait_ready(base)
             assert httpx.get(f"{base}/readyz").json()["status"] == "ready"
             time.sleep(0.5)
-            assert len(_children(proc.pid)) >= 2  # the supervisor and its two workers
+            assert len(children(proc.pid)) >= 2  # the supervisor and its two workers
 
             def curve(_: int) -> int:
                 return httpx.get(f"{base}/api/v1/curves", params={"configuration": "btt-missile", "coefficient": "Cm_q",

@@ -59,7 +59,19 @@ class CriteriaIn(BaseModel):
     category: Literal["A", "B", "C"] = Field(description="MIL-F-8785C flight-phase category")
 
 
-class InlineModel(BaseModel):
+class MissingPolicy(BaseModel):
+    """What a model request says about derivatives nothing gives (docs/conventions.md "No silent zeros")."""
+
+    assume_zero: list[str] = Field(
+        default_factory=list, max_length=MAX_DERIVATIVES,
+        description="derivatives the request accepts as zero where nothing gives them (each one is then named in the "
+                    "warnings of every mode it affects)")
+    allow_missing: bool = Field(
+        default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
+                                   "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
+
+
+class InlineModel(MissingPolicy):
     model_config = ConfigDict(extra="forbid")
     units: Literal["si", "us"] = Field(default="si", description="si: m, kg, s; us: ft, slug, s")
     mass: MassIn
@@ -79,13 +91,6 @@ class InlineModel(BaseModel):
         default=None, max_length=MAX_DERIVATIVES,
         description="Heffley & Jewell dimensional derivatives in the declared units and in the axes 'axes' names (body "
                     "or stability at α0), plus 'primed': true when L and N have Ixz folded in (with those axes' inertias)")
-    assume_zero: list[str] = Field(
-        default_factory=list, max_length=MAX_DERIVATIVES,
-        description="derivatives the request accepts as zero where nothing gives them (each one is then named in the "
-                    "warnings of every mode it affects)")
-    allow_missing: bool = Field(
-        default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
-                                   "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
 
     @model_validator(mode="after")
     def _one_form(self) -> InlineModel:
@@ -98,7 +103,7 @@ class InlineModel(BaseModel):
         return self
 
 
-class StoredModel(BaseModel):
+class StoredModel(MissingPolicy):
     model_config = ConfigDict(extra="forbid")
     configuration: Slug = Field(description="configuration slug")
     mass_case: str | None = Field(default=None, description="mass case name (default: the first)")
@@ -113,13 +118,6 @@ class StoredModel(BaseModel):
         default="pure_rate", description="combined forms (SPEC §1): take a combination as its pure rate term, or split it "
                                          "when the other parts are known")
     extrapolate: Literal["none", "nearest"] = Field(default="none", description="outside the stored data: assume zero, or clamp")
-    assume_zero: list[str] = Field(
-        default_factory=list, max_length=MAX_DERIVATIVES,
-        description="derivatives the request accepts as zero where nothing gives them (each one is then named in the "
-                    "warnings of every mode it affects)")
-    allow_missing: bool = Field(
-        default=False, description="accept a model that lacks a derivative deciding whether a mode exists (C_Lα, C_mα, "
-                                   "C_Yβ, C_nβ, C_lβ, C_mq, C_lp, C_nr or their dimensional forms); false: 422 naming them")
 
 
 class ModesRequest(BaseModel):

@@ -28,7 +28,7 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def _children(pid: int) -> list[int]:
+def children(pid: int) -> list[int]:
     out = []
     for p in Path("/proc").iterdir():
         if p.name.isdigit():
@@ -51,7 +51,7 @@ def tree_rss(pid: int) -> int:
                     total += int(line.split()[1]) * 1024
         except OSError:
             continue
-        todo.extend(_children(p))
+        todo.extend(children(p))
     return total
 
 
