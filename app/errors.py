@@ -46,6 +46,12 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
         (422, "Invalid input: the details name field and value"),
     ]
 }
+# the analysis and reduction routes also answer these (app/limits.py: rate limit, full pool)
+HEAVY_RESPONSES: dict[int | str, dict[str, Any]] = {
+    **ERROR_RESPONSES,
+    429: {"model": ErrorEnvelope, "description": "Too many heavy requests from this key or address (see Retry-After)"},
+    503: {"model": ErrorEnvelope, "description": "Every analysis place of this worker is busy (see Retry-After)"},
+}
 
 
 class AppError(Exception):

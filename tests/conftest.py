@@ -23,6 +23,9 @@ from app.config import REPO_ROOT
 from app.db import make_engine, set_engine
 
 PG_URL = os.environ.get("STABDB_TEST_POSTGRES_URL")
+# The in-process client calls from "testclient", which is not loopback, so the heavy routes' rate limit would
+# apply to the whole suite; it is off here and tested on its own server (tests/test_hostile_server.py).
+os.environ.setdefault("STABDB_RATE_LIMIT_PER_MINUTE", "0")
 TABLES = ("value_history", "derivative_value", "value_series", "mass_case", "ingest_batch", "source", "configuration", "api_key")
 BACKENDS = ["sqlite", "postgres"]
 

@@ -20,11 +20,11 @@ from app.analysis.schemas import (
     UncertaintyRequest,
     UncertaintyResponse,
 )
-from app.errors import ERROR_RESPONSES
+from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
 from app.schemas_common import json_response
 
-router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=ERROR_RESPONSES, dependencies=[Depends(heavy)])
+router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=HEAVY_RESPONSES, dependencies=[Depends(heavy)])
 # No per-request session dependency: an inline model never touches the store, and a stored one opens its
 # own short session inside the service (one threadpool hop per request instead of three).
 

@@ -9,14 +9,14 @@ from sqlalchemy.orm import Session
 
 from app.auth.deps import authorise_request
 from app.db import get_session
-from app.errors import ERROR_RESPONSES
+from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
 from app.reduction import service
 from app.reduction.schemas import ReductionOut
 from app.schemas_common import json_response
 from app.uploads import read_upload
 
-router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=ERROR_RESPONSES, dependencies=[Depends(heavy)])
+router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=HEAVY_RESPONSES, dependencies=[Depends(heavy)])
 
 
 @router.post("/oscillation", response_model=ReductionOut, summary="Reduce forced-oscillation runs (CSV or a zip of CSVs)")
