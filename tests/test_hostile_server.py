@@ -126,9 +126,16 @@ def test_long_lines_keep_the_ingest_flat(tmp_path: Path) -> None:
         fh.write(b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n")
         for _ in range(100 * MB // len(line)):
             fh.write(line)
-    with serve("sqlite", tmp_path / "srv", STABDB_MAX_UPLOAD_MB="128") as s, path.open("rb") as fh, s.peak_rss() as mem:
-        r = httpx.post(s.base + "/api/v1/ingest", files={"file": ("long.csv", fh)}, data={"dry_run": "true"},
-                       headers={"Authorization": f"Bearer {s.key}"}, timeout=300)
+    # one ingest process, warmed by a small file first: what is measured is what the long lines cost, not the
+    # start of a second process (ProcessPoolExecutor spawns on demand)
+    with serve("sqlite", tmp_path / "srv", STABDB_MAX_UPLOAD_MB="128", STABDB_INGEST_PROCESSES="1") as s:
+        auth = {"Authorization": f"Bearer {s.key}"}
+        warm = b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\nsaccon,seed001-saccon-fluent,Cm_q,0.2,1,0,-1\n"
+        assert httpx.post(s.base + "/api/v1/ingest", files={"file": ("w.csv", warm)}, data={"dry_run": "true"},
+                          headers=auth).status_code == 200
+        with path.open("rb") as fh, s.peak_rss() as mem:
+            r = httpx.post(s.base + "/api/v1/ingest", files={"file": ("long.csv", fh)}, data={"dry_run": "true"},
+                           headers=auth, timeout=300)
     assert r.status_code == 422 and "not a finite number" in r.json()["error"]["message"], r.text[:300]
     assert mem[1] - mem[0] < MEMORY, (mem[1] - mem[0]) / MB
 
