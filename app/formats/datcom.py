@@ -7,10 +7,13 @@ Pure: text in, frozen dataclasses out (no database). What the parser relies on, 
 - Columns are identified by position: every number is given to the header column whose centre is nearest
   to its own (the fields are fixed-width and right-aligned under the names), never by splitting and counting.
   A blank cell therefore stays blank instead of shifting the row left.
-- Values printed only in the first α row (DATCOM prints CYB, CNB, CLQ, CMQ once because its methods give
-  them independent of α) are carried to every α of that table; a column with values in several rows and
-  blanks in others keeps its blanks as "no value".
-- ``NA`` (method not applicable) and ``NDM`` (no DATCOM method) are "no value": never zero.
+- Only CYB, CNB, CLQ and CMQ, which DATCOM prints once in the first α row because its methods give them
+  independent of α, are carried to every α of their table (``CARRIED_COLUMNS``). Any other column printed
+  in some rows only is stored at those α alone: a blank cell is "no value" (docs/formats.md, rules per column).
+- ``NA`` (method not applicable), ``NDM`` (no DATCOM method) and ``******`` (a number too wide for its print
+  field) are "no value": never zero. A row with NDM under ALPHA is left out and listed.
+- A case's configuration is its geometry: reference dimensions, components and the geometry cards of its
+  input echo (``_echoes``), so cases with titles in common are never merged unless their geometry is one.
 - ``DERIVATIVE (PER DEGREE)`` / ``(PER RADIAN)`` in each table's header says the units of its derivatives.
 - Dimensions are converted with the units line of the flight-condition header (FT, IN, M, CM).
 - A file without DATCOM's ``END OF JOB`` line is truncated; a table cut short by the end of the file, a
@@ -28,6 +31,14 @@ from app.formats.errors import FormatError
 
 _LENGTH = {"FT": 0.3048, "IN": 0.0254, "M": 1.0, "CM": 0.01}
 _MISSING = {"NA", "NDM"}
+_OVERFLOW = re.compile(r"^\*+$")  # DATCOM's mark for a number too wide for its print field
+# Columns DATCOM prints once per table, in the first α row, because its method makes them independent of α
+# (AFFDL-TR-79-3032 Vol. I §6 "output"; docs/formats.md "Printed once"). Nothing else is carried down a table.
+CARRIED_COLUMNS = frozenset({"CYB", "CNB", "CLQ", "CMQ"})
+# The namelists that define the vehicle's geometry in DATCOM's input echo (AFFDL-TR-79-3032 Vol. I §3):
+# two cases with the same cards (and reference dimensions) are one configuration.
+GEOMETRY_NAMELISTS = frozenset({"BODY", "WGPLNF", "WGSCHR", "HTPLNF", "HTSCHR", "VTPLNF", "VTSCHR", "VFPLNF",
+                                "VFSCHR", "SYNTHS", "LARWB", "TVTPAN", "OPTINS", "PROPWR", "JETPWR", "GRNDEF"})
 _NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([EeDd][-+]?\d+)?$")
 _CONFIG_SEP = re.compile(r"\s*-\s*")
 
@@ -59,7 +70,7 @@ class Condition:
     reynolds_per_m: float | None  # [1/m]
     s_ref: float  # [m^2]
     c_ref: float  # [m] longitudinal reference length
-    b_ref: float  # [m] lateral reference length
+    b_ref: float | None  # [m] lateral reference length; None where DATCOM prints NA (a lifting body without BLREF)
     mrp_x: float | None  # [m] moment reference centre, horizontal
     mrp_z: float | None  # [m] vertical
     line: int
@@ -75,6 +86,8 @@ class Table:
     columns: dict[str, tuple[float | None, ...]]
     lines: tuple[int, ...]  # file line of each α row
     carried: tuple[str, ...]  # columns printed in the first row only, carried to every α
+    overflow: tuple[tuple[int, str], ...] = ()  # (line, column) of each ``******`` cell
+    dropped: tuple[int, ...] = ()  # lines of rows without an angle of attack (NDM under ALPHA)
 
 
 @dataclass(frozen=True)
@@ -84,6 +97,7 @@ class Block:
     condition: Condition
     table: Table
     line: int
+    geometry: str = ""  # the geometry cards of the case's input echo (DIM and GEOMETRY_NAMELISTS), normalised
 
     @property
     def components(self) -> int:
@@ -109,7 +123,7 @@ def decode(data: bytes) -> str:
 
 
 def _num(tok: str, line: int, column: str) -> float | None:
-    if tok in _MISSING:
+    if tok in _MISSING or _OVERFLOW.match(tok):
         return None
     if not _NUMBER.match(tok):
         raise DatcomError(line, f"cell {tok!r} under {column} is not a number, NA or NDM", column, tok)
@@ -155,9 +169,9 @@ def _header_condition(ls: _Lines, i_fc: int) -> Condition:
     names, units_i = ls.body[i_fc + 1], i_fc + 3
     units = _spans(ls.body[units_i])
     merged: list[tuple[int, int, str]] = []
-    for a, b, tok in units:  # "DEG R" / "DEG K" is one unit
-        if merged and merged[-1][2] == "DEG" and tok in ("R", "K"):
-            merged[-1] = (merged[-1][0], b, "DEG " + tok)
+    for a, b, tok in units:  # "DEG R" / "DEG K", "N/ M**2", "1/ M" are one unit each
+        if merged and ((merged[-1][2] == "DEG" and tok in ("R", "K")) or merged[-1][2].endswith("/")):
+            merged[-1] = (merged[-1][0], b, merged[-1][2] + ("" if merged[-1][2].endswith("/") else " ") + tok)
         else:
             merged.append((a, b, tok))
     mach_at = names.find("MACH")
@@ -187,7 +201,7 @@ def _header_condition(ls: _Lines, i_fc: int) -> Condition:
         raise DatcomError(data_i + 1, "flight condition without a Mach number", "MACH")
     s_ref, c_ref, b_ref = length("S", 2), length("LONG"), length("LAT")
     for key, dim_val in (("REF. AREA", s_ref), ("LONG.", c_ref), ("LAT.", b_ref)):
-        if dim_val is None or dim_val <= 0:
+        if (dim_val is None and key != "LAT.") or (dim_val is not None and dim_val <= 0):
             raise DatcomError(data_i + 1, f"reference dimension {key} missing or not positive", key)
     re_unit = unit_of["RE"].split("/")[-1]
     re_per = vals.get("RE")
@@ -220,17 +234,21 @@ def _table(ls: _Lines, start: int, kind: str, known: dict[str, tuple[str, str] |
     alphas: list[float] = []
     rows: list[dict[str, str]] = []
     lines: list[int] = []
+    dropped: list[int] = []
     i = i_head + 1
     while i < ls.n and not ls.body[i].strip():
         i += 1
-    while i < ls.n and ls.cc[i] == " " and ls.body[i].strip():
+    while i < ls.n and ls.cc[i] == " " and ls.body[i].strip() and not ls.body[i].startswith("Return to main"):
         cells = _assign(ls.body[i], anchors, i + 1)
         a = _num(cells["ALPHA"], i + 1, "ALPHA") if "ALPHA" in cells else None
         if a is None:
-            raise DatcomError(i + 1, "table row without an angle of attack under ALPHA", "ALPHA")
-        alphas.append(a)
-        rows.append(cells)
-        lines.append(i + 1)
+            if cells.get("ALPHA") not in _MISSING:
+                raise DatcomError(i + 1, "table row without an angle of attack under ALPHA", "ALPHA")
+            dropped.append(i + 1)  # DATCOM prints NDM for an α the input schedule does not define
+        else:
+            alphas.append(a)
+            rows.append(cells)
+            lines.append(i + 1)
         i += 1
     if i >= ls.n:
         raise DatcomError(ls.n, f"the file ends inside the {kind} table that starts at line {i_head + 1}: truncated")
@@ -238,14 +256,50 @@ def _table(ls: _Lines, start: int, kind: str, known: dict[str, tuple[str, str] |
         raise DatcomError(i + 1, f"{kind} table at line {i_head + 1} has no rows")
     columns: dict[str, tuple[float | None, ...]] = {}
     carried: list[str] = []
+    overflow: list[tuple[int, str]] = []
     for name in names[1:]:
         vals = [_num(r[name], ln, name) if name in r else None for r, ln in zip(rows, lines, strict=True)]
+        overflow.extend((ln, name) for r, ln in zip(rows, lines, strict=True) if _OVERFLOW.match(r.get(name, "")))
         printed = [name in r for r in rows]
-        if len(rows) > 1 and printed[0] and not any(printed[1:]):
+        if name in CARRIED_COLUMNS and len(rows) > 1 and printed[0] and not any(printed[1:]):
             vals = [vals[0]] * len(rows)  # printed once: independent of α in DATCOM's method
             carried.append(name)
         columns[name] = tuple(vals)
-    return Table(kind, per, tuple(alphas), columns, tuple(lines), tuple(carried)), i
+    return Table(kind, per, tuple(alphas), columns, tuple(lines), tuple(carried), tuple(sorted(overflow)),
+                 tuple(dropped)), i
+
+
+_NAMELIST = re.compile(r"\$\s*([A-Z]+)(.*?)\$", re.S)
+
+
+def _echoes(ls: _Lines) -> list[tuple[int, str]]:
+    """(line index, geometry key) of every input echo ("THE FOLLOWING IS A LIST OF ALL INPUT CARDS FOR THIS
+    CASE"), which DATCOM prints before the case's output. A case with ``SAVE`` hands its cards on to the next
+    case, which then overrides only the namelists it gives again (AFFDL-TR-79-3032 Vol. I §2, case control)."""
+    out: list[tuple[int, str]] = []
+    kept: dict[str, str] = {}
+    dim = "FT"
+    for i in range(ls.n):
+        if "LIST OF ALL INPUT CARDS FOR THIS CASE" not in ls.body[i]:
+            continue
+        cards: list[str] = []
+        j = i + 1
+        while j < ls.n and ls.cc[j] != "1" and "INPUT DIMENSIONS ARE" not in ls.body[j]:
+            cards.append(ls.body[j])
+            j += 1
+            if cards[-1].strip() == "NEXT CASE":
+                break
+        text = "\n".join(cards)
+        given: dict[str, str] = {}
+        for m in _NAMELIST.finditer(text):
+            if m.group(1) in GEOMETRY_NAMELISTS:
+                given[m.group(1)] = given.get(m.group(1), "") + re.sub(r"\s+", "", m.group(2))
+        words = [c.split()[:2] for c in cards if c.strip()]
+        dim = next((w[1] for w in words if len(w) == 2 and w[0] == "DIM"), dim)
+        merged = {**kept, **{k: f"{kept[k]}|{v}" if k in kept else v for k, v in given.items()}}
+        out.append((i, f"DIM {dim}; " + "; ".join(f"{k}:{merged[k]}" for k in sorted(merged))))
+        kept = merged if any(w[:1] == ["SAVE"] for w in words) else {}
+    return out
 
 
 def parse(text: str) -> DatcomFile:
@@ -257,12 +311,15 @@ def parse(text: str) -> DatcomFile:
         raise DatcomError(ls.n, "the file ends without DATCOM's END OF JOB line: truncated")
     blocks: list[Block] = []
     skipped: list[str] = []
+    echoes = _echoes(ls)
     i = 0
     while i < ls.n:
         if "AUTOMATED STABILITY AND CONTROL METHODS" not in ls.body[i] or i + 1 >= ls.n:
             i += 1
             continue
         title = ls.body[i + 1].strip()
+        if "VERSION OF DATCOM" in title and i + 2 < ls.n:  # the hypersonic pages print the banner on two lines
+            title = ls.body[i + 2].strip()
         kind = "static" if title.startswith("CHARACTERISTICS AT ANGLE OF ATTACK") else \
             "dynamic" if title == "DYNAMIC DERIVATIVES" else None
         if kind is None:
@@ -279,11 +336,14 @@ def parse(text: str) -> DatcomFile:
                 and not lb.startswith("JET POWER") and not lb.startswith("GROUND EFFECT")]
         cond = _header_condition(ls, i_fc)
         table, i_end = _table(ls, cond.line, kind, STATIC_COLUMNS if kind == "static" else DYNAMIC_COLUMNS)
+        geometry = next((g for at, g in reversed(echoes) if at < i), "")
         blocks.append(Block(case=rest[-1] if rest else "", configuration=config.removesuffix("CONFIGURATION").strip(),
-                            condition=cond, table=table, line=i + 1))
+                            condition=cond, table=table, line=i + 1, geometry=geometry))
         i = i_end
     if not blocks:
-        raise DatcomError(1, "no CHARACTERISTICS AT ANGLE OF ATTACK or DYNAMIC DERIVATIVES table in the file")
+        held = f" (it holds: {'; '.join(skipped)})" if skipped else ""
+        raise DatcomError(1, "no CHARACTERISTICS AT ANGLE OF ATTACK or DYNAMIC DERIVATIVES table in the file"
+                             f"{held}: nothing the store can index by α")
     return DatcomFile(version=version, blocks=tuple(blocks), skipped=tuple(skipped))
 
 
@@ -304,6 +364,12 @@ class Value:
     line: int
 
 
+def _listed(items: list[str], limit: int = 12) -> str:
+    """At most ``limit`` items, then how many more: a note stays a screenful."""
+    more = len(items) - limit
+    return "; ".join(items[:limit]) + (f"; and {more} more" if more > 0 else "")
+
+
 def values(f: DatcomFile) -> tuple[list[Value], list[str]]:
     """Every stored value of the complete configuration of each case; notes on what was left out.
 
@@ -321,6 +387,17 @@ def values(f: DatcomFile) -> tuple[list[Value], list[str]]:
     if f.skipped:
         notes.append("tables not imported: " + "; ".join(f.skipped))
     out: list[Value] = []
+    overflow = [f"line {ln} {col}" for b in f.blocks for ln, col in b.table.overflow]
+    if overflow:
+        notes.append("****** (a number wider than DATCOM's print field) is no value: " + _listed(overflow))
+    dropped = [f"line {ln}" for b in f.blocks for ln in b.table.dropped]
+    if dropped:
+        notes.append("rows without an angle of attack (NDM under ALPHA: the input's α schedule is shorter than "
+                     "NALPHA) not stored: " + _listed(dropped))
+    no_span = sorted({f"line {b.condition.line}" for b in f.blocks if b.condition.b_ref is None})
+    if no_span:
+        notes.append("no lateral reference length printed (LAT. NA) at " + _listed(no_span) + ": rolling- and "
+                     "yawing-moment coefficients there are not stored (their reference length is unknown)")
     for b in f.blocks:
         if b.components < best[b.case]:
             continue
@@ -331,6 +408,8 @@ def values(f: DatcomFile) -> tuple[list[Value], list[str]]:
             if target is None:
                 continue
             name, axes = target
+            if b.condition.b_ref is None and name.startswith(("Cl_", "Cn_")):
+                continue
             for a, v, ln in zip(b.table.alpha_deg, vals, b.table.lines, strict=True):
                 if v is not None:
                     out.append(Value(b.case, b.configuration, b.condition.altitude, name, b.condition.mach, a, v,

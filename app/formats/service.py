@@ -94,6 +94,19 @@ def slugify(text: str, fallback: str = "import", limit: int = 40) -> str:
     return s.strip("-")
 
 
+def slug_ends(text: str, fallback: str = "import", limit: int = 64) -> str:
+    """A slug that keeps both ends of a long title (``datcom-includes-body-and-…-prob-3-case-2``): case titles
+    that differ only at the end (``…, CASE 1`` / ``…, CASE 2``) keep their difference."""
+    s = slugify(text, fallback, limit=10_000)
+    if len(s) <= limit:
+        return s
+    head = slugify(s, fallback, limit=limit // 2)
+    tail = s[-(limit - len(head) - 1):]
+    if s[-len(tail) - 1] != "-" and "-" in tail:  # start the tail at a word
+        tail = tail.split("-", 1)[1]
+    return f"{head}-{tail.lstrip('-')}"
+
+
 def _rejected(fmt: str, file_name: str, sha: str, line: int | None, message: str, column: str | None = None,
               value: Any = None) -> ImportResult:
     where = f"line {line}: " if line else ""
@@ -158,43 +171,79 @@ def import_datcom(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     except FormatError as exc:
         return _rejected("datcom", file_name, sha, exc.line, exc.message, exc.column, exc.value)
     cases = list(dict.fromkeys(v.case for v in values))
-    if opts.configuration and len(cases) > 1:
-        raise Invalid.at("configuration", opts.configuration, f"the file holds {len(cases)} cases "
-                         f"({'; '.join(cases)}); one configuration slug cannot name them all: omit it to get one "
-                         "configuration per case")
-    configs: list[ConfigSpec] = []
-    sources: list[SourceSpec] = []
-    slug_of: dict[tuple[str, float | None], tuple[str, str]] = {}
+    # A configuration is its geometry: the reference dimensions, the components and the geometry cards of
+    # the input echo. Cases that share them are one configuration with several conditions (one source per
+    # case); cases that do not are separate configurations, each with its own slug (docs/formats.md).
+    groups: dict[tuple[Any, ...], list[str]] = {}
+    first: dict[str, datcom.Block] = {}
     for case in cases:
         blocks = [b for b in parsed.blocks if b.case == case]
         ref = blocks[0].condition
         for b in blocks[1:]:
             c = b.condition
-            if any(abs(x - y) > REF_TOLERANCE * abs(x) for x, y in ((ref.s_ref, c.s_ref), (ref.b_ref, c.b_ref),
-                                                                    (ref.c_ref, c.c_ref))):
+            if any((x is not None and y is not None and abs(x - y) > REF_TOLERANCE * abs(x)) or (x is None) != (y is None)
+                   for x, y in ((ref.s_ref, c.s_ref), (ref.b_ref, c.b_ref), (ref.c_ref, c.c_ref))):
                 return _rejected("datcom", file_name, sha, c.line, f"case {case!r} changes its reference dimensions "
                                  f"between blocks (line {ref.line} and line {c.line})")
-        cslug = opts.configuration or slugify(case, slugify(file_name.rsplit(".", 1)[0]))
+        full = max(blocks, key=lambda b: b.components)
+        first[case] = full
+        key = (full.configuration, full.geometry, *(None if x is None else float(f"{x:.4g}") for x in
+                                                    (ref.s_ref, ref.c_ref, ref.b_ref, ref.mrp_x, ref.mrp_z)))
+        groups.setdefault(key, []).append(case)
+    if opts.configuration and len(groups) > 1:
+        raise Invalid.at("configuration", opts.configuration, f"the file holds {len(groups)} configurations "
+                         f"(cases {'; '.join(' + '.join(g) for g in groups.values())}); one configuration slug "
+                         "cannot name them all: omit it to get one configuration per geometry")
+    configs: list[ConfigSpec] = []
+    sources: list[SourceSpec] = []
+    slug_of: dict[tuple[str, float | None], tuple[str, str]] = {}
+    used: set[str] = set()
+
+    def unique(slug: str) -> str:
+        out, n = slug, 1
+        while out in used:
+            n += 1
+            out = f"{slug[:58].rstrip('-')}-dup{n}"
+        used.add(out)
+        return out
+
+    stem = slugify(file_name.rsplit(".", 1)[0])
+    for group in groups.values():
+        lead = first[group[0]]
+        ref = lead.condition
+        cslug = opts.configuration or unique(slug_ends(group[0], stem))
+        if ref.b_ref is None and opts.configuration is None:
+            return _rejected("datcom", file_name, sha, ref.line, f"case {group[0]!r} prints no lateral reference "
+                             "length (LAT. NA), and a new configuration needs S, b and c̄: name an existing "
+                             "configuration with the same S and c̄ (--configuration) to import its values. Its "
+                             "rolling- and yawing-moment coefficients are not stored either way", "LAT.", "NA")
         configs.append(ConfigSpec(
-            slug=cslug, name=case or file_name, s_ref=ref.s_ref, b_ref=ref.b_ref, c_ref=ref.c_ref,
+            slug=cslug, name=" / ".join(group) or file_name, s_ref=ref.s_ref, b_ref=ref.b_ref, c_ref=ref.c_ref,
             mrp=(ref.mrp_x, 0.0 if ref.mrp_x is not None else None, ref.mrp_z),
             mrp_datum="DATCOM body-axis origin (X aft from the nose datum, Z up, as DATCOM's input)",
-            description=f"created by importing {file_name} (Digital DATCOM, {blocks[0].configuration} configuration)"))
-        by_mach: dict[float, set[float | None]] = {}
-        for b in blocks:
-            by_mach.setdefault(b.condition.mach, set()).add(b.condition.altitude)
-        several = any(len(a) > 1 for a in by_mach.values())
-        base = opts.source or slugify(f"datcom-{cslug}")
-        for alt in sorted({b.condition.altitude for b in blocks}, key=lambda a: -1.0 if a is None else a):
-            sslug = base if not several else f"{base}-alt-{0 if alt is None else round(alt)}m"
-            slug_of[(case, alt)] = (cslug, sslug)
-            res = [b.condition.reynolds_per_m for b in blocks if b.condition.altitude == alt]
-            sources.append(SourceSpec(
-                slug=sslug, kind="estimated", name=f"Digital DATCOM: {case or file_name}"
-                + (f" at {alt:.0f} m" if several and alt is not None else ""),
-                facility=f"USAF Digital DATCOM {parsed.version}".strip(), method="DATCOM handbook methods",
-                citation=file_name, notes="; ".join(notes),
-                reynolds=None if res[0] is None else res[0] * ref.c_ref))
+            description=f"created by importing {file_name} (Digital DATCOM, {lead.configuration} configuration"
+                        f"{'; cases ' + '; '.join(group) if len(group) > 1 else ''})"))
+        for case in group:
+            blocks = [b for b in parsed.blocks if b.case == case]
+            by_mach: dict[float, set[float | None]] = {}
+            for b in blocks:
+                by_mach.setdefault(b.condition.mach, set()).add(b.condition.altitude)
+            several = any(len(a) > 1 for a in by_mach.values())
+            base = opts.source if opts.source and len(cases) == 1 else \
+                unique(slug_ends(f"datcom-{case or cslug}", limit=54)) if not opts.source else \
+                unique(slug_ends(f"{opts.source}-{case}", limit=54))
+            for alt in sorted({b.condition.altitude for b in blocks}, key=lambda a: -1.0 if a is None else a):
+                sslug = base if not several else unique(f"{base}-alt-{0 if alt is None else round(alt)}m")
+                slug_of[(case, alt)] = (cslug, sslug)
+                if any(src.slug == sslug for src in sources):
+                    continue
+                res = [b.condition.reynolds_per_m for b in blocks if b.condition.altitude == alt]
+                sources.append(SourceSpec(
+                    slug=sslug, kind="estimated", name=f"Digital DATCOM: {case or file_name}"
+                    + (f" at {alt:.0f} m" if several and alt is not None else ""),
+                    facility=f"USAF Digital DATCOM {parsed.version}".strip(), method="DATCOM handbook methods",
+                    citation=file_name, notes="; ".join(notes),
+                    reynolds=None if res[0] is None else res[0] * ref.c_ref))
     rows, lines = [], []
     for v in values:
         cslug, sslug = slug_of[(v.case, v.altitude)]
