@@ -220,15 +220,18 @@ cli.add_typer(import_cli, name="import")
 
 
 def _import(fmt: str, file: Path, configuration: str | None, source: str | None, on_conflict: str, dry_run: bool,
-            as_json: bool, kind: str | None = None, length_unit: str = "m") -> None:
+            as_json: bool, kind: str | None = None, length_unit: str = "m", axes: str | None = None) -> None:
     from app.errors import AppError
     from app.formats.service import IMPORTERS, ImportOptions
 
     if on_conflict not in ("reject", "replace", "skip"):
         err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
         raise typer.Exit(2)
+    if axes not in (None, "body", "stability"):
+        err.print(f"usage: --axes must be body or stability, not {axes!r}")
+        raise typer.Exit(2)
     opts = ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict, dry_run=dry_run,
-                         kind=kind, length_unit=length_unit)
+                         kind=kind, length_unit=length_unit, axes=axes)
     try:
         result = IMPORTERS[fmt](file.read_bytes(), file.name, opts, "cli")
     except AppError as exc:
@@ -267,9 +270,11 @@ def import_datcom(file: FileArg, configuration: ConfOpt = None, source: SrcOpt =
 
 @import_cli.command("daveml")
 def import_daveml(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
-                  dry_run: DryOpt = False, as_json: JsonReportOpt = False) -> None:
-    """A DAVE-ML 2.0 model (AIAA S-119): its function tables over α, β and Mach."""
-    _import("daveml", file, configuration, source, on_conflict, dry_run, as_json)
+                  dry_run: DryOpt = False, as_json: JsonReportOpt = False,
+                  axes: Annotated[str | None, typer.Option(
+                      help="body | stability: axes of outputs the file declares none for")] = None) -> None:
+    """A DAVE-ML 2.0 model (AIAA S-119): tables over α, β, Mach; build-ups sampled; checkData run first."""
+    _import("daveml", file, configuration, source, on_conflict, dry_run, as_json, axes=axes)
 
 
 @import_cli.command("avl")

@@ -15,8 +15,8 @@ from app.ingest.service import IngestReport, ingest_file
 from app.ingest.validate import IngestOptions
 from app.sources.models import Source
 from app.sources.schemas import SourceIn
+from app.units import FT
 
-FT = 0.3048  # [m]
 SLUG = 14.59390294  # [kg]
 SLUG_FT2 = SLUG * FT * FT  # [kg m^2]
 

@@ -56,8 +56,8 @@ from app.dynamics.interpolate import OutOfRange, interpolate
 from app.dynamics.model import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
 from app.dynamics.modes import involved
 from app.errors import Invalid, NotFound
+from app.units import FT
 
-FT = 0.3048
 SLUG = 14.59390294
 G0 = 9.80665
 STATE_UNITS = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad"]

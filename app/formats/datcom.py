@@ -28,8 +28,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from app.formats.errors import FormatError
+from app.units import CM, FT, INCH
 
-_LENGTH = {"FT": 0.3048, "IN": 0.0254, "M": 1.0, "CM": 0.01}
+_LENGTH = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
 _MISSING = {"NA", "NDM"}
 _OVERFLOW = re.compile(r"^\*+$")  # DATCOM's mark for a number too wide for its print field
 # Columns DATCOM prints once per table, in the first α row, because its method makes them independent of α

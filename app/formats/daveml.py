@@ -85,6 +85,14 @@ class Variable:
     initial: float | None
     description: str
     line: int
+    calculation: ET.Element | None = None  # the MathML <math> element of a <calculation>
+    axis_system: str = ""  # the axisSystem attribute, as written
+    standard: bool = False  # <isStdAIAA/>: the name is an S-119 standard name
+    is_input: bool = False
+    is_output: bool = False
+    min_value: float | None = None
+    max_value: float | None = None
+    uncertainty: ET.Element | None = None  # a variable-level <uncertainty>, applied to the function writing it
 
 
 @dataclass(frozen=True)
@@ -98,6 +106,27 @@ class Function:
     values: tuple[float, ...]
     sigma: tuple[float | None, ...]  # 1σ absolute uncertainty per point, None where not given
     line: int
+    grid: tuple[tuple[float, ...], ...] | None = None  # a gridded table's breakpoints per input
+    extrapolate: tuple[str, ...] = ()  # per input: neither | min | max | both (S-119 independentVarRef)
+    interpolate: tuple[str, ...] = ()  # per input: linear (default) | discrete | floor | ceiling | …
+
+
+@dataclass(frozen=True)
+class Signal:
+    name: str  # signalName (a variable's name) or varID
+    units: str
+    value: float
+    tol: float | None = None
+
+
+@dataclass(frozen=True)
+class CheckCase:
+    """One ``checkData`` static shot: inputs, and the outputs the model must give within their tolerance."""
+
+    name: str
+    line: int
+    inputs: tuple[Signal, ...]
+    outputs: tuple[Signal, ...]
 
 
 @dataclass(frozen=True)
@@ -110,6 +139,7 @@ class Model:
     functions: tuple[Function, ...]
     check_cases: int = 0
     notes: tuple[str, ...] = field(default_factory=tuple)
+    checks: tuple[CheckCase, ...] = ()
 
 
 def _sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[float | None]:
@@ -156,13 +186,14 @@ def _sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[floa
     return [h * s / k for h, s in zip(half, scale, strict=True)]
 
 
-def _gridded(tab: ET.Element, bps: Mapping[str, list[float]]) -> tuple[list[tuple[float, ...]], list[float], list[float | None]]:
+def _gridded(tab: ET.Element, bps: Mapping[str, list[float]]) -> tuple[
+        list[tuple[float, ...]], list[float], list[float | None], tuple[tuple[float, ...], ...]]:
     refs = _child(tab, "breakpointRefs")
     if refs is None:
         raise DaveError(_line(tab), "griddedTableDef without breakpointRefs")
     axes: list[list[float]] = []
     for r in _children(refs, "bpRef"):
-        bp = r.get("bpID", "")
+        bp = r.get("bpID", "").strip()
         if bp not in bps:
             raise DaveError(_line(r), f"bpRef to unknown breakpointDef {bp!r}", "bpID", bp)
         axes.append(bps[bp])
@@ -177,7 +208,7 @@ def _gridded(tab: ET.Element, bps: Mapping[str, list[float]]) -> tuple[list[tupl
     points: list[tuple[float, ...]] = [()]
     for a in axes:  # last breakpoint set varies fastest (S-119 §dataTable)
         points = [(*p, v) for p in points for v in a]
-    return points, values, _sigma(_child(tab, "uncertainty"), values, len(values))
+    return points, values, _sigma(_child(tab, "uncertainty"), values, len(values)), tuple(tuple(a) for a in axes)
 
 
 def _ungridded(tab: ET.Element, n_in: int) -> tuple[list[tuple[float, ...]], list[float], list[float | None]]:
@@ -223,16 +254,32 @@ def parse(data: bytes) -> Model:
         except ValueError as exc:
             raise DaveError(_line(v), f"initialValue {init!r} is not a number", "initialValue", init) from exc
         d = _child(v, "description")
-        variables[vid] = Variable(vid, v.get("name", vid), v.get("units", ""), initial,
-                                  (d.text or "").strip() if d is not None else "", _line(v))
+        calc = _child(v, "calculation")
+        math_el = _child(calc, "math") if calc is not None else None
+        if calc is not None and math_el is None:
+            raise DaveError(_line(calc), f"variableDef {vid!r}: <calculation> without a MathML <math> element")
+        limits = []
+        for attr in ("minValue", "maxValue"):
+            raw = v.get(attr)
+            try:
+                limits.append(float(raw) if raw not in (None, "") else None)
+            except ValueError as exc:
+                raise DaveError(_line(v), f"{attr} {raw!r} is not a number", attr, raw) from exc
+        variables[vid] = Variable(vid, v.get("name", vid).strip(), v.get("units", "").strip(), initial,
+                                  " ".join((d.text or "").split()) if d is not None else "", _line(v),
+                                  calculation=math_el, axis_system=v.get("axisSystem", "").strip(),
+                                  standard=_child(v, "isStdAIAA") is not None,
+                                  is_input=_child(v, "isInput") is not None,
+                                  is_output=_child(v, "isOutput") is not None,
+                                  min_value=limits[0], max_value=limits[1], uncertainty=_child(v, "uncertainty"))
     bps: dict[str, list[float]] = {}
     for bp in _children(root, "breakpointDef"):
         vals = _child(bp, "bpVals")
         if vals is None:
             raise DaveError(_line(bp), "breakpointDef without bpVals")
-        bps[bp.get("bpID", "")] = _floats(vals.text, vals, "bpVals")
-    tables = {t.get("gtID", ""): t for t in _children(root, "griddedTableDef")}
-    utables = {t.get("utID", ""): t for t in _children(root, "ungriddedTableDef")}
+        bps[bp.get("bpID", "").strip()] = _floats(vals.text, vals, "bpVals")
+    tables = {t.get("gtID", "").strip(): t for t in _children(root, "griddedTableDef")}
+    utables = {t.get("utID", "").strip(): t for t in _children(root, "ungriddedTableDef")}
     functions: list[Function] = []
     for fn in _children(root, "function"):
         name = fn.get("name", "")
@@ -254,7 +301,10 @@ def parse(data: bytes) -> Model:
             functions.append(Function(name, dpts.get("varID", ""), tuple(p.get("varID", "") for p in ipts),
                                       tuple(pts), tuple(dep_vals), (None,) * len(dep_vals), _line(fn)))
             continue
-        inputs = tuple(r.get("varID", "") for r in _children(fn, "independentVarRef"))
+        refs = _children(fn, "independentVarRef")
+        inputs = tuple(r.get("varID", "").strip() for r in refs)
+        extrapolate = tuple(r.get("extrapolate", "neither").strip() for r in refs)
+        interpolate = tuple(r.get("interpolate", "linear").strip() for r in refs)
         defn = _child(fn, "functionDefn")
         if defn is None:
             raise DaveError(_line(fn), f"function {name!r} without functionDefn")
@@ -263,35 +313,68 @@ def parse(data: bytes) -> Model:
             raise DaveError(_line(defn), f"function {name!r}: empty functionDefn")
         kind = _local(body.tag)
         if kind == "griddedTableRef":
-            ref = body.get("gtID", "")
+            ref = body.get("gtID", "").strip()  # an ID is a name token: surrounding blanks are not part of it
             if ref not in tables:
-                raise DaveError(_line(body), f"griddedTableRef to unknown gtID {ref!r}", "gtID", ref)
+                also = " (an ungriddedTableDef has that utID: the file refers to it with the wrong element)" \
+                    if ref in utables else ""
+                raise DaveError(_line(body), f"griddedTableRef to unknown gtID {ref!r}{also}", "gtID", ref)
             body, kind = tables[ref], "griddedTableDef"
         elif kind == "ungriddedTableRef":
-            ref = body.get("utID", "")
+            ref = body.get("utID", "").strip()
             if ref not in utables:
                 raise DaveError(_line(body), f"ungriddedTableRef to unknown utID {ref!r}", "utID", ref)
             body, kind = utables[ref], "ungriddedTableDef"
+        out_id = dep.get("varID", "").strip()
+        out_var = variables.get(out_id)
+        grid: tuple[tuple[float, ...], ...] | None = None
         if kind in ("griddedTableDef", "griddedTable"):
-            points, values, sigma = _gridded(body, bps)
-            n_axes = len(points[0]) if points else 0
-            if n_axes != len(inputs):
+            points, values, sigma, grid = _gridded(body, bps)
+            if len(grid) != len(inputs):
                 raise DaveError(_line(body), f"function {name!r}: {len(inputs)} independentVarRef for a table of "
-                                             f"{n_axes} breakpoint sets")
+                                             f"{len(grid)} breakpoint sets")
         elif kind in ("ungriddedTableDef", "ungriddedTable"):
             points, values, sigma = _ungridded(body, len(inputs))
         else:
             raise DaveError(_line(body), f"function {name!r}: unsupported functionDefn content {kind!r}")
-        functions.append(Function(name, dep.get("varID", ""), inputs, tuple(points), tuple(values), tuple(sigma), _line(fn)))
+        if all(x is None for x in sigma) and out_var is not None and out_var.uncertainty is not None:
+            sigma = _sigma(out_var.uncertainty, values, len(values))  # the output variable's own uncertainty
+        functions.append(Function(name, out_id, inputs, tuple(points), tuple(values), tuple(sigma), _line(fn),
+                                  grid=grid, extrapolate=extrapolate, interpolate=interpolate))
     check = _child(root, "checkData")
+    checks = tuple(_check_case(shot) for shot in (_children(check, "staticShot") if check is not None else []))
     return Model(
         name=header.get("name", "") if header is not None else "",
         author=", ".join(x for x in (author.get("name", ""), author.get("org", "")) if x) if author is not None else "",
         created=created.get("date", "") if created is not None else "",
         description=" ".join((desc.text or "").split()) if desc is not None else "",
         variables=variables, functions=tuple(functions),
-        check_cases=len(_children(check, "staticShot")) if check is not None else 0,
+        check_cases=len(checks), checks=checks,
     )
+
+
+def _signals(parent: ET.Element | None, what: str) -> tuple[Signal, ...]:
+    out: list[Signal] = []
+    for sig in _children(parent, "signal") if parent is not None else []:
+        name_el = _child(sig, "signalName")
+        if name_el is None:
+            name_el = _child(sig, "varID")
+        value_el = _child(sig, "signalValue")
+        if name_el is None or value_el is None:
+            raise DaveError(_line(sig), f"{what} signal without signalName (or varID) and signalValue")
+        vals = _floats(value_el.text, value_el, "signalValue")
+        if len(vals) != 1:
+            raise DaveError(_line(value_el), f"signalValue holds {len(vals)} numbers", "signalValue", len(vals))
+        tol_el = _child(sig, "tol")
+        tol = _floats(tol_el.text, tol_el, "tol") if tol_el is not None else []
+        units_el = _child(sig, "signalUnits")
+        out.append(Signal((name_el.text or "").strip(), (units_el.text or "").strip() if units_el is not None else "",
+                          vals[0], tol[0] if tol else None))
+    return tuple(out)
+
+
+def _check_case(shot: ET.Element) -> CheckCase:
+    return CheckCase(shot.get("name", "").strip(), _line(shot), _signals(_child(shot, "checkInputs"), "checkInputs"),
+                     _signals(_child(shot, "checkOutputs"), "checkOutputs"))
 
 
 # ---------------------------------------------------------------- export
@@ -306,6 +389,8 @@ class ExportTable:
     values: tuple[float, ...]
     sigma: tuple[float | None, ...]
     description: str = ""
+    axes: str = "stability"  # written as the output's axisSystem, read back by the importer
+    var_id: str = ""  # the output's varID (default: from the coefficient; distinct when one name has two axes)
 
 
 @dataclass(frozen=True)
@@ -357,20 +442,21 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     out.append(f'  <variableDef name="referenceWingChord" varID="CBAR" units="m" initialValue="{_fmt(header.c_ref)}">'
                "<isStdAIAA/></variableDef>")
     for t in tables:
-        out.append(f"  <variableDef name={quoteattr(t.coefficient)} varID={quoteattr(var_id(t.coefficient))} "
-                   f'units="{t.units}"><isOutput/></variableDef>')
+        out.append(f"  <variableDef name={quoteattr(t.coefficient)} varID={quoteattr(t.var_id or var_id(t.coefficient))} "
+                   f'units="{t.units}" axisSystem={quoteattr(t.axes)}><isOutput/></variableDef>')
     # per table: the input dimensions (indexes into _INPUTS) and their breakpoints, or None for an ungridded table
     grids: list[tuple[ExportTable, tuple[list[int], list[list[float]]] | None]] = []
     bp_lines: list[str] = []
     for t in tables:
         axes = [sorted({p[d] for p in t.points}) for d in range(3)]
+        tid = t.var_id or var_id(t.coefficient)
         dims = [0, 1] + ([2] if len(axes[2]) > 1 or axes[2] != [0.0] else [])
         full = len(set(t.points)) == len(t.points) == math.prod(len(axes[d]) for d in dims) \
             and all(len(axes[d]) == 1 for d in range(3) if d not in dims)
         if full:
             kept = [axes[d] for d in dims]
             for d, vals in zip(dims, kept, strict=True):
-                bp_lines.append(f'  <breakpointDef bpID="{var_id(t.coefficient)}_{_INPUTS[d][0]}" '
+                bp_lines.append(f'  <breakpointDef bpID="{tid}_{_INPUTS[d][0]}" '
                                 f'units="{_INPUTS[d][2]}"><bpVals>{", ".join(map(_fmt, vals))}</bpVals></breakpointDef>')
             grids.append((t, (dims, kept)))
         else:
@@ -378,7 +464,7 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     out.extend(bp_lines)
     prov_done = False
     for t, grid in grids:
-        vid = var_id(t.coefficient)
+        vid = t.var_id or var_id(t.coefficient)
         out.append(f"  <function name={quoteattr(t.coefficient)}>")
         if t.description:
             out.append(f"    <description>{escape(t.description)}</description>")

@@ -17,8 +17,8 @@ from collections.abc import Mapping
 from xml.sax.saxutils import escape
 
 from app.dynamics import axes
+from app.units import FT
 
-FT = 0.3048
 AXIS = {"CL": "LIFT", "CD": "DRAG", "CY": "SIDE", "Cl": "ROLL", "Cm": "PITCH", "Cn": "YAW"}
 _LENGTH = {"Cl": "metrics/bw-ft", "Cn": "metrics/bw-ft", "Cm": "metrics/cbarw-ft"}
 MULTIPLIER: dict[str | None, tuple[str, ...]] = {

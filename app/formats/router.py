@@ -29,10 +29,12 @@ def import_file(
     dry_run: bool = Form(default=False, description="parse, validate and report; write nothing"),
     kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
     length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
+    axes: Literal["body", "stability"] | None = Form(
+        default=None, description="DAVE-ML: axes of outputs whose file declares none (no axisSystem or standard name)"),
     who: Principal = Depends(writer),
 ) -> JSONResponse:
     opts = service.ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict,
-                                 dry_run=dry_run, kind=kind, length_unit=length_unit)
+                                 dry_run=dry_run, kind=kind, length_unit=length_unit, axes=axes)
     result = service.IMPORTERS[fmt](read_upload(file), file.filename or f"upload.{fmt}", opts, who.label)
     body = ImportReportOut.model_validate(result.as_dict()).model_dump(mode="json")
     if result.report.status == "rejected":

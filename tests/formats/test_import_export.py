@@ -191,3 +191,32 @@ def test_cli_import_exit_codes_and_export(engine: Engine, tmp_path: Path) -> Non
                "-o", str(out))
     assert exp.returncode == 0, exp.stderr
     assert len(daveml.parse(out.read_bytes()).functions) == 19
+
+
+def test_jsbsim_values_read_back_from_the_xml_are_the_stored_values_in_body_axes(client: TestClient,
+                                                                               engine: Engine) -> None:
+    """Every exported table, read back from the XML: axis-invariant terms equal the stored values; Cl_beta is
+    rotated to body axes by hand here, l_b = cos α · l_s − sin α · n_s (Etkin & Reid §4.4)."""
+    import xml.etree.ElementTree as ET
+
+    assert _post(client, "datcom", "Navion_excerpt.out", configuration="nav", source="nav-datcom").status_code == 201
+    xml = client.get("/api/v1/export/jsbsim", params={"configuration": "nav", "source": "nav-datcom"}).text
+    tables: dict[str, dict[float, float]] = {}
+    for fn in ET.fromstring(xml).iter("function"):
+        data = fn.find(".//tableData")
+        if data is None or data.text is None:
+            continue
+        pairs = [line.split() for line in data.text.strip().splitlines()]
+        tables[fn.get("name", "").rsplit("/", 1)[-1]] = {round(math.degrees(float(a)), 6): float(v) for a, v in pairs}
+    with engine.connect() as c:
+        stored = {(r.coefficient, r.alpha_deg): (r.value, r.axes) for r in c.execute(text(
+            "SELECT coefficient, alpha_deg, value, axes FROM derivative_value"))}
+    for name in ("Cm_q", "CL", "CD", "CY_beta", "CL_q", "CL_alphadot"):  # CL_alpha: in the CL table already
+        assert name in tables, sorted(tables)
+        for alpha, v in tables[name].items():
+            assert v == pytest.approx(stored[(name, alpha)][0], rel=1e-7)
+    alpha = 4.0
+    a = math.radians(alpha)
+    expect = math.cos(a) * stored[("Cl_beta", alpha)][0] - math.sin(a) * stored[("Cn_beta", alpha)][0]
+    assert stored[("Cl_beta", alpha)][1] == "stability"
+    assert tables["Cl_beta"][alpha] == pytest.approx(expect, rel=1e-7)

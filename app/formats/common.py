@@ -1,0 +1,164 @@
+"""What every import shares: the specs of what a file creates, the options, the result, slugs, and the one
+door to the store (``store``: the ingestion path, one transaction for configuration, source, batch and values).
+
+An import parses the whole file first (a malformed file is refused with its line number before anything is
+touched), then writes through the ingestion path in one transaction: the configuration and source it
+creates or reuses, the batch and every value commit together or not at all.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from datetime import date
+from typing import Any
+
+from sqlalchemy import Connection, insert, select
+
+from app.configurations.models import Configuration
+from app.errors import Conflict, Invalid
+from app.ingest.service import IngestReport, ingest_rows
+from app.ingest.validate import IngestOptions
+from app.sources.models import Source
+from app.units import LENGTH_UNITS
+
+__all__ = ["LENGTH_UNITS", "REF_TOLERANCE", "ConfigSpec", "ImportOptions", "ImportResult", "SourceSpec", "rejected",
+           "slug_ends", "slugify", "store"]
+
+REF_TOLERANCE = 0.005  # relative: reference dimensions of a reused configuration must agree this well
+
+
+@dataclass(frozen=True)
+class ConfigSpec:
+    slug: str
+    name: str
+    s_ref: float | None  # [m^2]; None: the file gives none (the configuration must exist)
+    b_ref: float | None
+    c_ref: float | None
+    mrp: tuple[float | None, float | None, float | None] = (None, None, None)
+    mrp_datum: str = ""
+    vehicle_kind: str = "aircraft"
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class SourceSpec:
+    slug: str
+    kind: str
+    name: str
+    facility: str = ""
+    method: str = ""
+    citation: str = ""
+    notes: str = ""
+    reynolds: float | None = None
+
+
+@dataclass
+class ImportResult:
+    format: str
+    report: IngestReport
+    configurations: list[str]
+    sources: list[str]
+    notes: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        d = self.report.as_dict()
+        d.update(format=self.format, configuration=self.configurations[0] if self.configurations else None,
+                 source=self.sources[0] if self.sources else None, configurations=self.configurations,
+                 sources=self.sources, notes=self.notes)
+        return d
+
+    @property
+    def ok(self) -> bool:
+        return self.report.ok
+
+
+@dataclass(frozen=True)
+class ImportOptions:
+    configuration: str | None = None
+    source: str | None = None
+    on_conflict: str = "reject"
+    dry_run: bool = False
+    kind: str | None = None  # source kind override (AVL: "estimated" instead of "cfd")
+    length_unit: str = "m"  # AVL geometry is unit-free: the unit its Sref/Cref/Bref are in
+    axes: str | None = None  # DAVE-ML: the axes of outputs whose file declares none (body | stability)
+
+
+def slugify(text: str, fallback: str = "import", limit: int = 40) -> str:
+    """Lower-case, hyphenated, cut at a word boundary to at most ``limit`` characters."""
+    s = re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or fallback
+    if len(s) > limit:
+        cut = s[:limit + 1].rfind("-")
+        s = s[:cut] if cut > limit // 2 else s[:limit]
+    return s.strip("-")
+
+
+def slug_ends(text: str, fallback: str = "import", limit: int = 64) -> str:
+    """A slug that keeps both ends of a long title (``datcom-includes-body-and-…-prob-3-case-2``): case titles
+    that differ only at the end (``…, CASE 1`` / ``…, CASE 2``) keep their difference."""
+    s = slugify(text, fallback, limit=10_000)
+    if len(s) <= limit:
+        return s
+    head = slugify(s, fallback, limit=limit // 2)
+    tail = s[-(limit - len(head) - 1):]
+    if s[-len(tail) - 1] != "-" and "-" in tail:  # start the tail at a word
+        tail = tail.split("-", 1)[1]
+    return f"{head}-{tail.lstrip('-')}"
+
+
+def rejected(fmt: str, file_name: str, sha: str, line: int | None, message: str, column: str | None = None,
+              value: Any = None) -> ImportResult:
+    where = f"line {line}: " if line else ""
+    rep = IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=fmt, error_count=1,
+                       errors=[{"line": line, "column": column, "value": value, "message": message}],
+                       message=f"{where}{message}; nothing was written")
+    return ImportResult(fmt, rep, [], [])
+
+
+def _ensure(conn: Connection, configs: Sequence[ConfigSpec], sources: Sequence[SourceSpec]) -> None:
+    """Create what does not exist; a reused configuration must have the file's reference dimensions."""
+    for c in configs:
+        row = conn.execute(select(Configuration.s_ref, Configuration.b_ref, Configuration.c_ref)
+                           .where(Configuration.slug == c.slug)).first()
+        if row is None:
+            if c.s_ref is None or c.b_ref is None or c.c_ref is None:
+                raise Invalid.at("configuration", c.slug, "unknown configuration, and the file gives no complete "
+                                 "reference geometry (S, b, c̄) to create it from: create it first or name one")
+            conn.execute(insert(Configuration).values(
+                slug=c.slug, name=c.name[:200], vehicle_kind=c.vehicle_kind, description=c.description,
+                s_ref=c.s_ref, b_ref=c.b_ref, c_ref=c.c_ref, mrp_x=c.mrp[0], mrp_y=c.mrp[1], mrp_z=c.mrp[2],
+                mrp_datum=c.mrp_datum[:200]))
+            continue
+        for label, have, want in (("s_ref", row.s_ref, c.s_ref), ("b_ref", row.b_ref, c.b_ref),
+                                  ("c_ref", row.c_ref, c.c_ref)):
+            if want is not None and abs(have - want) > REF_TOLERANCE * abs(have):
+                raise Conflict(f"configuration {c.slug!r} has {label} = {have:.6g}, the file's values are referred to "
+                               f"{want:.6g}: coefficients with different references cannot share a configuration",
+                               [{"field": label, "value": want, "message": f"stored {have:.6g}"}])
+    for s in sources:
+        if conn.execute(select(Source.id).where(Source.slug == s.slug)).first() is None:
+            conn.execute(insert(Source).values(
+                slug=s.slug, kind=s.kind, name=s.name[:200], facility=s.facility[:200], method=s.method[:200],
+                citation=s.citation, notes=s.notes, date=date.today().isoformat(), default_reynolds=s.reynolds))
+
+
+def store(fmt: str, file_name: str, sha: str, rows: list[dict[str, Any]], lines: list[int],
+           configs: list[ConfigSpec], sources: list[SourceSpec], opts: ImportOptions, notes: list[str],
+           created_by: str) -> ImportResult:
+    if not rows:
+        return rejected(fmt, file_name, sha, None, "the file holds no value that maps to a canonical coefficient"
+                         + (f" ({'; '.join(notes)})" if notes else ""))
+    iopts = IngestOptions(on_conflict=opts.on_conflict, dry_run=opts.dry_run)
+    # Idempotency key: the file and where it goes (the same file into another configuration is another write).
+    sha = hashlib.sha256(f"{sha}|{configs[0].slug}|{','.join(s.slug for s in sources)}".encode()).hexdigest()
+
+    def prepare(conn: Connection) -> None:
+        _ensure(conn, configs, sources)
+
+    report = ingest_rows(rows, file_name, iopts, created_by=created_by, kind=fmt, sha256=sha, lines=lines,
+                         prepare=prepare)
+    return ImportResult(fmt, report, [c.slug for c in configs], [s.slug for s in sources], notes)
+
+

@@ -1,0 +1,114 @@
+"""Import a Digital DATCOM print file (app.formats.datcom reads it; docs/formats.md says what is stored)."""
+
+from __future__ import annotations
+
+import hashlib
+from typing import Any
+
+from app.errors import Invalid
+from app.formats import datcom
+from app.formats.common import (
+    REF_TOLERANCE,
+    ConfigSpec,
+    ImportOptions,
+    ImportResult,
+    SourceSpec,
+    rejected,
+    slug_ends,
+    slugify,
+    store,
+)
+from app.formats.errors import FormatError
+
+
+def import_datcom(data: bytes, file_name: str, opts: ImportOptions, created_by: str = "") -> ImportResult:
+    sha = hashlib.sha256(data).hexdigest()
+    try:
+        parsed = datcom.parse(datcom.decode(data))
+        values, notes = datcom.values(parsed)
+    except FormatError as exc:
+        return rejected("datcom", file_name, sha, exc.line, exc.message, exc.column, exc.value)
+    cases = list(dict.fromkeys(v.case for v in values))
+    # A configuration is its geometry: the reference dimensions, the components and the geometry cards of
+    # the input echo. Cases that share them are one configuration with several conditions (one source per
+    # case); cases that do not are separate configurations, each with its own slug (docs/formats.md).
+    groups: dict[tuple[Any, ...], list[str]] = {}
+    first: dict[str, datcom.Block] = {}
+    for case in cases:
+        blocks = [b for b in parsed.blocks if b.case == case]
+        ref = blocks[0].condition
+        for b in blocks[1:]:
+            c = b.condition
+            if any((x is not None and y is not None and abs(x - y) > REF_TOLERANCE * abs(x)) or (x is None) != (y is None)
+                   for x, y in ((ref.s_ref, c.s_ref), (ref.b_ref, c.b_ref), (ref.c_ref, c.c_ref))):
+                return rejected("datcom", file_name, sha, c.line, f"case {case!r} changes its reference dimensions "
+                                 f"between blocks (line {ref.line} and line {c.line})")
+        full = max(blocks, key=lambda b: b.components)
+        first[case] = full
+        key = (full.configuration, full.geometry, *(None if x is None else float(f"{x:.4g}") for x in
+                                                    (ref.s_ref, ref.c_ref, ref.b_ref, ref.mrp_x, ref.mrp_z)))
+        groups.setdefault(key, []).append(case)
+    if opts.configuration and len(groups) > 1:
+        raise Invalid.at("configuration", opts.configuration, f"the file holds {len(groups)} configurations "
+                         f"(cases {'; '.join(' + '.join(g) for g in groups.values())}); one configuration slug "
+                         "cannot name them all: omit it to get one configuration per geometry")
+    configs: list[ConfigSpec] = []
+    sources: list[SourceSpec] = []
+    slug_of: dict[tuple[str, float | None], tuple[str, str]] = {}
+    used: set[str] = set()
+
+    def unique(slug: str) -> str:
+        out, n = slug, 1
+        while out in used:
+            n += 1
+            out = f"{slug[:58].rstrip('-')}-dup{n}"
+        used.add(out)
+        return out
+
+    stem = slugify(file_name.rsplit(".", 1)[0])
+    for group in groups.values():
+        lead = first[group[0]]
+        ref = lead.condition
+        cslug = opts.configuration or unique(slug_ends(group[0], stem))
+        if ref.b_ref is None and opts.configuration is None:
+            return rejected("datcom", file_name, sha, ref.line, f"case {group[0]!r} prints no lateral reference "
+                             "length (LAT. NA), and a new configuration needs S, b and c̄: name an existing "
+                             "configuration with the same S and c̄ (--configuration) to import its values. Its "
+                             "rolling- and yawing-moment coefficients are not stored either way", "LAT.", "NA")
+        configs.append(ConfigSpec(
+            slug=cslug, name=" / ".join(group) or file_name, s_ref=ref.s_ref, b_ref=ref.b_ref, c_ref=ref.c_ref,
+            mrp=(ref.mrp_x, 0.0 if ref.mrp_x is not None else None, ref.mrp_z),
+            mrp_datum="DATCOM body-axis origin (X aft from the nose datum, Z up, as DATCOM's input)",
+            description=f"created by importing {file_name} (Digital DATCOM, {lead.configuration} configuration"
+                        f"{'; cases ' + '; '.join(group) if len(group) > 1 else ''})"))
+        for case in group:
+            blocks = [b for b in parsed.blocks if b.case == case]
+            by_mach: dict[float, set[float | None]] = {}
+            for b in blocks:
+                by_mach.setdefault(b.condition.mach, set()).add(b.condition.altitude)
+            several = any(len(a) > 1 for a in by_mach.values())
+            base = opts.source if opts.source and len(cases) == 1 else \
+                unique(slug_ends(f"datcom-{case or cslug}", limit=54)) if not opts.source else \
+                unique(slug_ends(f"{opts.source}-{case}", limit=54))
+            for alt in sorted({b.condition.altitude for b in blocks}, key=lambda a: -1.0 if a is None else a):
+                sslug = base if not several else unique(f"{base}-alt-{0 if alt is None else round(alt)}m")
+                slug_of[(case, alt)] = (cslug, sslug)
+                if any(src.slug == sslug for src in sources):
+                    continue
+                res = [b.condition.reynolds_per_m for b in blocks if b.condition.altitude == alt]
+                sources.append(SourceSpec(
+                    slug=sslug, kind="estimated", name=f"Digital DATCOM: {case or file_name}"
+                    + (f" at {alt:.0f} m" if several and alt is not None else ""),
+                    facility=f"USAF Digital DATCOM {parsed.version}".strip(), method="DATCOM handbook methods",
+                    citation=file_name, notes="; ".join(notes),
+                    reynolds=None if res[0] is None else res[0] * ref.c_ref))
+    rows, lines = [], []
+    for v in values:
+        cslug, sslug = slug_of[(v.case, v.altitude)]
+        rows.append({"configuration": cslug, "source": sslug, "coefficient": v.coefficient, "mach": v.mach,
+                     "alpha_deg": v.alpha_deg, "beta_deg": 0.0, "value": v.value,
+                     "units": "per_deg" if v.per == "deg" else "per_rad", "axes": v.axes, "reynolds": v.reynolds})
+        lines.append(v.line)
+    return store("datcom", file_name, sha, rows, lines, configs, sources, opts, notes, created_by)
+
+

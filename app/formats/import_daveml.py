@@ -1,0 +1,257 @@
+"""Import a DAVE-ML 2.0 model (ANSI/AIAA S-119): tables the store can index, build-up outputs sampled on the
+model's own breakpoints, every ``checkData`` static shot run first (docs/formats.md "DAVE-ML").
+
+What is stored, per output variable of the model (written by a function or a calculation):
+
+- A table over α, β and Mach only: its points, exactly as printed.
+- An output computed from α, β and Mach through other tables and calculations (a build-up, or a table
+  over total angle of attack): sampled on the breakpoints the model's own tables give those inputs, inside
+  their ranges; said in the notes.
+- Anything depending on another input (a control deflection, a body rate, altitude…): not stored, listed.
+
+Names come from what the file declares: the S-119 standard name, then the words of the function's name
+or description, then the varID/name spelling (``names.canonical``). Axes come from the variable's
+``axisSystem``, its standard name, the standard outputs it feeds, or the quantity itself when the two
+axis systems agree for it; otherwise from the ``axes`` option, and without it the output is not stored.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from itertools import product
+from typing import Any
+
+from app.dynamics.axes import split_name
+from app.formats import daveml, names
+from app.formats.common import (
+    LENGTH_UNITS,
+    ConfigSpec,
+    ImportOptions,
+    ImportResult,
+    SourceSpec,
+    rejected,
+    slugify,
+    store,
+)
+from app.formats.daveml_eval import Evaluator, breakpoints_of, run_checks
+from app.formats.errors import FormatError
+from app.formats.mathml import MathError
+
+SCREEN = 12  # a refusal or a note lists at most this many items and counts the rest
+MAX_SAMPLES = 20_000  # points sampled from one model's calculations, at most
+
+_REF_VARS = {"s_ref": ("referencewingarea", "referencearea", "sref", "swing"),
+             "b_ref": ("referencewingspan", "lateralreferencelength", "bref", "bwing", "bspan"),
+             "c_ref": ("referencewingchord", "longitudinalreferencelength", "cbar", "cref", "cbarw")}
+
+
+def _listed(items: list[str]) -> str:
+    more = len(items) - SCREEN
+    return "; ".join(items[:SCREEN]) + (f"; and {more} more" if more > 0 else "")
+
+
+def _ref_from(model: daveml.Model) -> dict[str, float | None]:
+    out: dict[str, float | None] = dict.fromkeys(_REF_VARS)
+    for v in model.variables.values():
+        key = next((k for k, ids in _REF_VARS.items() if v.var_id.lower() in ids or v.name.lower() in ids), None)
+        if key is None or v.initial is None:
+            continue
+        unit = v.units.lower().rstrip("2").replace("^", "").replace("sq", "")
+        factor = LENGTH_UNITS.get(unit)
+        if factor is None:
+            continue
+        out[key] = v.initial * (factor ** 2 if key == "s_ref" else factor)
+    return out
+
+
+def _axes_matter(name: str) -> bool:
+    """Whether body- and stability-axis values of ``name`` differ: rolling and yawing moments and the roll
+    and yaw rates rotate with α (app.dynamics.axes); CL, CD are wind-axis and CX, CZ, CN, CA body-axis by
+    definition; side force and pitching moment, and derivatives by α, β, q, α̇, controls, are shared."""
+    try:
+        coef, var = split_name(name)
+    except ValueError:
+        return True
+    return coef in ("Cl", "Cn") or var in ("p", "r", "u")
+
+
+_NATURAL = {"CL": "stability", "CD": "stability", "CX": "body", "CZ": "body", "CN": "body", "CA": "body"}
+
+
+_QUALIFIERS = ("uncertain", "uncertainty")  # "Uncertain Cm" written Cm_u: u marks uncertain, not speed
+
+
+def _name_of(var: daveml.Variable | None, vid: str, fn: daveml.Function | None) -> tuple[str | None, str, str]:
+    """(canonical name or None, axes the standard name declares or "", why, when the name is not taken).
+
+    The S-119 standard name is taken as declared. Otherwise the varID / name spelling (``names.canonical``)
+    is taken unless the function's name or the variable's description declares another coefficient; the
+    one exception is a table declared "uncertain X" and spelled ``X_u`` (S-119's own example), which is X.
+    A description alone never names a value (``absCl0``, "absolute value of rolling moment coefficient",
+    is not Cl)."""
+    label = var.name if var is not None else vid
+    for spelling in (vid, label):
+        std = names.STANDARD_OUTPUTS.get(spelling.lower())
+        if std is not None:
+            return std[0], std[1], ""
+    spelled = names.canonical(vid, label)
+    if spelled is None:
+        return None, "", ""
+    texts = [t for t in ((fn.name if fn is not None else ""), (var.description if var is not None else "")) if t]
+    said = {d for d in (names.declared(t) for t in texts) if d is not None and d != spelled}
+    if not said:
+        return spelled, "", ""
+    base = spelled.split("_", 1)[0]
+    if said == {base} and spelled.endswith("_u") and any(q in t.lower() for t in texts for q in _QUALIFIERS):
+        return base, "", ""
+    return None, "", (f"the varID/name spells {spelled} but {' / '.join(repr(t) for t in texts)} declare(s) "
+                      f"{', '.join(sorted(said))}: two declarations disagree, so neither is taken")
+
+
+def _axes_of(ev: Evaluator, vid: str, name: str, std_axes: str, opts: ImportOptions) -> tuple[str | None, str]:
+    """(axes, how they were found) or (None, why not)."""
+    var = ev.model.variables.get(vid)
+    declared = (var.axis_system.lower() if var is not None else "")
+    if declared.startswith(("body", "stab")):
+        return ("body" if declared.startswith("body") else "stability"), f"axisSystem {var.axis_system!r}" \
+            if var is not None else ""
+    if std_axes:
+        return std_axes, "standard name"
+    coef = name.split("_", 1)[0]
+    if not _axes_matter(name):
+        return _NATURAL.get(coef, "stability"), ""
+    fed: set[str] = set()
+    for u in ev.users(vid):
+        uv = ev.model.variables.get(u)
+        std = names.STANDARD_OUTPUTS.get(u.lower()) or (names.STANDARD_OUTPUTS.get(uv.name.lower()) if uv else None)
+        if std is not None:
+            fed.add(std[1])
+        elif uv is not None and uv.axis_system.lower().startswith(("body", "stab")):
+            fed.add("body" if uv.axis_system.lower().startswith("body") else "stability")
+    if len(fed) == 1:
+        axes = fed.pop()
+        return axes, f"feeds the model's {axes}-axis standard outputs"
+    if opts.axes in ("body", "stability"):
+        return opts.axes, "the axes option"
+    return None, "its axes are not declared (no axisSystem, no standard name, feeds no standard output): give axes"
+
+
+def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: str = "") -> ImportResult:
+    sha = hashlib.sha256(data).hexdigest()
+    try:
+        model = daveml.parse(data)
+    except FormatError as exc:
+        return rejected("daveml", file_name, sha, exc.line, exc.message, exc.column, exc.value)
+    notes: list[str] = []
+    checks = run_checks(model)
+    failed = [c for c in checks if not c.passed]
+    if failed:
+        items = [f"{c.case!r} (line {c.line}): {c.error or c.worst}" for c in failed]
+        return rejected("daveml", file_name, sha, failed[0].line,
+                        f"{len(failed)} of {len(checks)} checkData static shot(s) fail through the store's evaluator: "
+                        + _listed(items), "staticShot", failed[0].case)
+    if checks:
+        notes.append(f"all {len(checks)} checkData static shot(s) pass through the store's evaluator")
+    ev = Evaluator(model)
+    ref = _ref_from(model)
+    title = model.name or file_name
+    cslug = opts.configuration or slugify(title)
+    sslug = opts.source or slugify(f"daveml-{title}")
+    rows: list[dict[str, Any]] = []
+    lines: list[int] = []
+    skipped: list[str] = []
+    sampled: list[str] = []
+    outputs = [f.output for f in model.functions] + [v.var_id for v in model.variables.values()
+                                                      if v.calculation is not None and v.var_id not in ev.writer]
+    budget = MAX_SAMPLES
+    for vid in dict.fromkeys(outputs):
+        var = model.variables.get(vid)
+        fn = ev.writer.get(vid)
+        name, std_axes, why = _name_of(var, vid, fn)
+        if name is None and why:
+            skipped.append(f"{vid}: {why}")
+            continue
+        if name is None:
+            if fn is not None or (var is not None and (var.is_output or var.standard)):
+                skipped.append(f"{vid} ({var.name if var else fn.name if fn else ''}): no canonical coefficient name")
+            continue
+        axes, how = _axes_of(ev, vid, name, std_axes, opts)
+        if axes is None:
+            skipped.append(f"{vid} ({name}): {how}")
+            continue
+        if how and how != "standard name":
+            notes.append(f"{vid} ({name}) in {axes} axes: {how}")
+        out_units = var.units if var is not None else ""
+        units = "per_deg" if names.per_degree(out_units) else "per_rad"
+        dims = [names.dimension(i, model.variables[i].name, model.variables[i].units) if i in model.variables
+                else f"{i!r} is not defined" for i in (fn.inputs if fn is not None else ())]
+        base: dict[str, Any] = {"configuration": cslug, "source": sslug, "coefficient": name, "mach": 0.0,
+                                "alpha_deg": 0.0, "beta_deg": 0.0, "units": units, "axes": axes}
+        if fn is not None and dims and all(not isinstance(d, str) for d in dims):
+            for p, v, s in zip(fn.points, fn.values, fn.sigma, strict=True):  # the table as printed
+                row = dict(base, value=v)
+                for d, x in zip(dims, p, strict=True):
+                    assert not isinstance(d, str)
+                    row[d[0]] = x * d[1]
+                if s is not None:
+                    row["uncertainty"] = s
+                rows.append(row)
+                lines.append(fn.line)
+            continue
+        free = sorted(ev.free_inputs(vid))
+        free_dims = {f: names.dimension(f, model.variables[f].name, model.variables[f].units)
+                     for f in free if f in model.variables}
+        other = [str(d) for f, d in free_dims.items() if isinstance(d, str)] + \
+            [f"{f!r} is not defined" for f in free if f not in model.variables]
+        if not free:
+            skipped.append(f"{vid} ({name}): a constant, not a table over α, β or Mach")
+            continue
+        if other:
+            skipped.append(f"{vid} ({name}) depends on {', '.join(other)}")
+            continue
+        grids = {f: breakpoints_of(model, f) for f in free}
+        if any(not g for g in grids.values()):
+            skipped.append(f"{vid} ({name}): no table of the model gives breakpoints for "
+                           + ", ".join(f for f, g in grids.items() if not g))
+            continue
+        n = 0
+        for combo in product(*(grids[f] for f in free)):
+            if budget <= 0:
+                break
+            budget -= 1
+            try:
+                value = ev.run(dict(zip(free, combo, strict=True)), strict=True)(vid)
+            except MathError:
+                continue  # outside a table's breakpoints (the model would clamp) or undefined there
+            row = dict(base, value=value)
+            for f, x in zip(free, combo, strict=True):
+                d = free_dims[f]
+                assert not isinstance(d, str)
+                row[d[0]] = x * d[1]
+            rows.append(row)
+            lines.append(var.line if var is not None else fn.line if fn is not None else 0)
+            n += 1
+        if n:
+            sampled.append(f"{vid} ({name}) at {n} point(s) over {' × '.join(free)}")
+        else:
+            skipped.append(f"{vid} ({name}): no sample point inside the model's tables")
+    if sampled:
+        notes.append("sampled from the model's calculations on its own breakpoints (not printed in the file as "
+                     "a table): " + _listed(sampled))
+    if skipped:
+        notes.append("not stored: " + _listed(skipped))
+    consts = [f"{v.var_id} = {v.initial}" for v in model.variables.values() if v.initial is not None
+              and v.calculation is None and v.var_id not in ev.writer and names.canonical(v.var_id, v.name)]
+    if consts:
+        notes.append("constant outputs not stored (no table over α, β or Mach): " + _listed(consts))
+    correlated = [f"{v.var_id}" for v in model.variables.values() if v.uncertainty is not None
+                  and any(c.tag.rsplit("}", 1)[-1] in ("correlatesWith", "correlation") for c in v.uncertainty.iter())]
+    if correlated:
+        notes.append("correlated uncertainty (each value keeps its own 1σ; the correlation is not a stored "
+                     "quantity): " + ", ".join(correlated))
+    configs = [ConfigSpec(slug=cslug, name=title, s_ref=ref["s_ref"], b_ref=ref["b_ref"], c_ref=ref["c_ref"],
+                          description=f"created by importing {file_name} (DAVE-ML)")]
+    sources = [SourceSpec(slug=sslug, kind=opts.kind or "estimated", name=f"DAVE-ML: {title}",
+                          facility=model.author, method="DAVE-ML model", citation=file_name,
+                          notes="; ".join([model.description[:1500], *notes])[:4000])]
+    return store("daveml", file_name, sha, rows, lines, configs, sources, opts, notes, created_by)

@@ -1,0 +1,18 @@
+"""The unit constants, defined once (in the manner of AeroSandbox's ``tools/units.py``): every length,
+angle and unit-name table the code converts with comes from here. SI inside: multiply a value in the named
+unit by its constant to get SI.
+"""
+
+from __future__ import annotations
+
+import math
+
+FT = 0.3048  # [m] international foot (exact)
+INCH = 0.0254  # [m] (exact)
+CM = 0.01  # [m]
+MM = 0.001  # [m]
+DEG = math.pi / 180.0  # [rad]
+RAD_TO_DEG = 180.0 / math.pi  # [deg/rad]
+
+# length unit names as files and users write them → metres
+LENGTH_UNITS: dict[str, float] = {"m": 1.0, "ft": FT, "in": INCH, "cm": CM, "mm": MM}
