@@ -75,9 +75,19 @@ def _pairs(line: str) -> list[tuple[str, float]]:
 
 
 def parse(text: str) -> RunCase:
+    """Either layout: AVL's printed ``ST`` output, or the machine-readable ``DERMATS`` file of AVL 3.5x."""
+    first = [ln.strip() for ln in text.splitlines()[:2]]
+    if first and first[0] == "DERMATS":
+        return parse_mrf(text)
     lines = text.splitlines()
     start = next((i for i, ln in enumerate(lines) if "Vortex Lattice Output" in ln), None)
     if start is None:
+        block = next((i for i, ln in enumerate(lines) if re.search(r"(Body|Geometry|Stability)-axis derivatives", ln)),
+                     None)
+        if block is not None:
+            raise AvlError(block + 1, "a derivative block without AVL's run-case header ('Vortex Lattice Output -- "
+                                      "Total Forces', Sref, Alpha, Mach): the file is an excerpt, and values "
+                                      "without their reference geometry and flight condition cannot be indexed")
         raise AvlError(1, "no 'Vortex Lattice Output -- Total Forces' heading: not AVL ST output")
     stab = next((i for i, ln in enumerate(lines) if "Stability-axis derivatives" in ln), None)
     if stab is None:
@@ -148,6 +158,115 @@ def parse(text: str) -> RunCase:
     return RunCase(config, run_case, header["Sref"], header["Cref"], header["Bref"], header.get("Xref", 0.0),
                    header.get("Yref", 0.0), header.get("Zref", 0.0), header["Alpha"], header["Beta"], header["Mach"],
                    tuple(entries), tuple(notes))
+
+
+_NUM = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+)?$")
+
+
+def _mrf_line(line: str, n: int) -> tuple[list[float], list[str]]:
+    """``  1.0E+00  2.0E+00  | z' force CL  : CLa, CLb`` → ([1.0, 2.0], ["CLa", "CLb"])."""
+    data, _, label = line.partition("|")
+    toks = data.split()
+    if not all(_NUM.match(t) for t in toks):
+        raise AvlError(n, f"values {data.strip()!r} before '|' are not numbers", "value", data.strip())
+    values = [float(t.replace("D", "E").replace("d", "e")) for t in toks]
+    _, colon, names = label.partition(":")
+    names = names if colon else label
+    keys = [k.strip().split()[-1] if k.strip() else "" for k in names.split(",")]
+    return values, keys
+
+
+def parse_mrf(text: str) -> RunCase:
+    """AVL 3.5x machine-readable stability-derivative file (``DERMATS``, ``VERSION 1.0``), laid out as AVL's
+    ``DERMATS``/``MRFTOT`` routines write it (aoutput.f, aoutmrf.f): ``values | label`` lines, controls as a
+    count, their names one per line, then one line of values per coefficient (``CLd*``). The same names,
+    units (control derivatives per degree) and axes as the printed layout."""
+    lines = text.splitlines()
+    if len(lines) < 2 or not lines[1].strip().startswith("VERSION"):
+        raise AvlError(2, "a DERMATS file's second line is its VERSION", "VERSION")
+    header: dict[str, tuple[float, int]] = {}
+    config = run_case = ""
+    entries: list[Entry] = []
+    notes: list[str] = []
+    seen: set[str] = set()
+    stab = next((row for row, ln in enumerate(lines) if ln.strip().startswith("Stability-axis derivatives")), None)
+    if stab is None:
+        raise AvlError(len(lines), "no 'Stability-axis derivatives...' line: truncated DERMATS file?")
+    labelled = [row for row in range(2, stab) if "|" in lines[row]]
+    if "Vortex Lattice Output" in lines[2]:
+        config = lines[3].strip() if len(lines) > 3 else ""
+    for row in range(2, stab):  # the run-case title follows the axis-orientation line
+        if lines[row].strip().startswith(("Standard axis orientation", "Geometric axis orientation")):
+            run_case = lines[row + 1].strip() if row + 1 < stab and "|" not in lines[row + 1] else ""
+    for row in labelled:
+        vals, keys = _mrf_line(lines[row], row + 1)
+        for key, v in zip(keys, vals, strict=False):
+            header.setdefault(key, (v, row + 1))
+    missing = [k for k in ("Sref", "Cref", "Bref", "Alpha", "Beta", "Mach") if k not in header]
+    if missing:
+        raise AvlError(stab + 1, f"the run-case header lacks {', '.join(missing)}", missing[0])
+    for k in ("Sref", "Cref", "Bref"):
+        if not header[k][0] > 0:
+            raise AvlError(header[k][1], f"{k} must be positive, not {header[k][0]}", k, str(header[k][0]))
+    i = stab + 1
+    controls: list[str] = []
+    while i < len(lines):
+        ln = lines[i]
+        if "|" not in ln or "Neutral point" in ln or "Clb Cnr / Clr Cnb" in ln:
+            i += 1
+            continue
+        vals, keys = _mrf_line(ln, i + 1)
+        if "# control vars" in ln or "# design vars" in ln:
+            count = int(vals[0]) if vals else 0
+            names = [lines[i + 1 + j].strip() for j in range(count)]
+            if "# control vars" in ln:
+                controls = names
+            i += 1 + count
+            continue
+        if len(keys) == 1 and keys[0].endswith("*"):
+            stem = keys[0][:-1]
+            n_expect = len(controls) if stem.endswith("d") else None
+            if n_expect is not None and len(vals) != n_expect:
+                raise AvlError(i + 1, f"{keys[0]} holds {len(vals)} values for {n_expect} controls", keys[0])
+            if stem.endswith("d"):
+                keys = [f"{stem}{j + 1:02d}" for j in range(len(vals))]
+            else:
+                i += 1
+                continue  # design-variable sensitivities (CLg*…) are not derivatives the store holds
+        if len(vals) != len(keys):
+            raise AvlError(i + 1, f"{len(vals)} value(s) for {len(keys)} label(s) {', '.join(keys)}", keys[0])
+        for k, v in zip(keys, vals, strict=True):
+            if not math.isfinite(v):
+                raise AvlError(i + 1, f"{k} = {v} is not finite", k, str(v))
+            if k in seen:
+                raise AvlError(i + 1, f"{k} appears twice in the stability-axis section", k)
+            seen.add(k)
+            if k in STABILITY:
+                entries.append(Entry(STABILITY[k], v, k, i + 1))
+                continue
+            m = re.match(r"^(CL|CY|Cl|Cm|Cn|CD)d0*(\d+)$", k)
+            if m:
+                j = int(m.group(2)) - 1
+                cname = controls[j] if 0 <= j < len(controls) else f"d{m.group(2)}"
+                var = next((code for key, code in _CONTROL_KIND if key in cname.lower()), None)
+                if var is None or f"{m.group(1)}_{var}" not in _KNOWN_CONTROLS:
+                    notes.append(f"{k} ({cname}) not stored: no canonical name")
+                    continue
+                entries.append(Entry(f"{m.group(1)}_{var}", v * 180.0 / math.pi, k, i + 1))  # per degree in AVL
+            elif not k.startswith(("CDff", "e")):
+                notes.append(f"{k} not stored: no canonical name")
+        i += 1
+    if not any(e.name in STABILITY.values() for e in entries):
+        raise AvlError(stab + 1, "the stability-axis section holds no derivatives (truncated file?)")
+    body_axes = any(ln.strip().startswith("Standard axis orientation") for ln in lines[2:stab])
+    for k, (name, ax) in TOTALS.items():
+        if k in header and (ax == "stability" or body_axes):
+            entries.append(Entry(name, header[k][0], k, header[k][1], ax))
+    if not body_axes:
+        notes.append("no 'Standard axis orientation' line: body-axis totals CX, CZ not stored")
+    return RunCase(config, run_case, header["Sref"][0], header["Cref"][0], header["Bref"][0],
+                   header.get("Xref", (0.0, 0))[0], header.get("Yref", (0.0, 0))[0], header.get("Zref", (0.0, 0))[0],
+                   header["Alpha"][0], header["Beta"][0], header["Mach"][0], tuple(entries), tuple(notes))
 
 
 _KNOWN_CONTROLS = {"Cm_de", "CL_de", "CD_de", "CZ_de", "Cl_da", "Cn_da", "CY_da", "Cl_dr", "Cn_dr", "CY_dr"}

@@ -1,0 +1,83 @@
+"""Real AVL output (tests/formats/data/real/avl, provenance in its README) in both layouts, on both engines.
+
+Expected numbers are read off b737.st (the line is named). AVL prints control derivatives per degree.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+from sqlalchemy import Engine, text
+
+from app.formats import avl
+
+DATA = Path(__file__).parent / "data"
+REAL = DATA / "real" / "avl"
+FT = 0.3048
+PER_DEG = 180.0 / math.pi
+
+
+def _import(client: TestClient, path: Path, **form: str) -> dict:  # type: ignore[type-arg]
+    r = client.post("/api/v1/import/avl", files={"file": (path.name, path.read_bytes())}, data=form)
+    assert r.status_code in (200, 201, 422), r.text
+    body = r.json()
+    return body["error"]["report"] if r.status_code == 422 else body  # type: ignore[no-any-return]
+
+
+def _stored(engine: Engine, source: str) -> dict[str, tuple[float, str]]:
+    with engine.connect() as c:
+        return {r.coefficient: (r.value, r.axes) for r in c.execute(text(
+            "SELECT v.coefficient, v.value, v.axes FROM derivative_value v JOIN source s ON s.id = v.source_id "
+            "WHERE s.slug = :s"), {"s": source})}
+
+
+def test_the_boeing_737_st_file_of_an_avl_wrapper(client: TestClient, engine: Engine) -> None:
+    body = _import(client, REAL / "b737.st", length_unit="ft", source="b737-st")
+    assert body["status"] == "committed", body
+    geo = client.get(f"/api/v1/configurations/{body['configuration']}").json()
+    assert geo["s_ref"] == pytest.approx(1260.0 * FT**2) and geo["b_ref"] == pytest.approx(113.0 * FT)  # line 9
+    v = _stored(engine, "b737-st")
+    assert v["CL_alpha"] == (7.299206, "stability")  # line 42
+    assert v["Cm_q"] == (-84.906515, "stability")  # line 53
+    assert v["Cl_p"] == (-0.570732, "stability")  # line 52
+    assert v["Cm_de"][0] == pytest.approx(-0.071575 * PER_DEG)  # line 61, elevator d4, per degree
+    assert v["Cl_da"][0] == pytest.approx(0.002762 * PER_DEG)  # line 60, aileron d3
+    assert v["Cn_dr"][0] == pytest.approx(0.004367 * PER_DEG)  # line 62, rudder d5
+    assert v["CX"] == (0.00770, "body") and v["CL"] == (0.54444, "stability")  # lines 20, 24
+    assert "slat" in " ".join(body["notes"]) and "flap" in " ".join(body["notes"])  # no canonical name: listed
+    with engine.connect() as c:
+        point = c.execute(text("SELECT DISTINCT mach, alpha_deg, beta_deg FROM derivative_value")).one()
+    assert tuple(point) == (0.7, 1.9184, 0.0)  # lines 16-18
+
+
+def test_the_machine_readable_layout_reads_to_the_same_values() -> None:
+    """b737_dermats_mrf.txt holds b737.st's numbers in the layout AVL 3.5x's DERMATS routine writes."""
+    classic = avl.parse((REAL / "b737.st").read_text())
+    mrf = avl.parse((DATA / "b737_dermats_mrf.txt").read_text())
+    assert {(e.name, e.value, e.axes) for e in mrf.entries} == {(e.name, e.value, e.axes) for e in classic.entries}
+    assert (mrf.s_ref, mrf.c_ref, mrf.b_ref, mrf.alpha_deg, mrf.beta_deg, mrf.mach, mrf.configuration) == \
+        (classic.s_ref, classic.c_ref, classic.b_ref, classic.alpha_deg, classic.beta_deg, classic.mach,
+         classic.configuration)
+
+
+@pytest.mark.parametrize(("edit", "line", "words"), [
+    (("  | y  mom.  Cm  : Cmp, Cmq, Cmr", "  | y  mom.  Cm  : Cmp, Cmq"), 43, "3 value(s) for 2 label(s)"),
+    (("VERSION 1.0", "VERSION"), None, None),
+    (("  1.260000000000000E+03", "  -1.26000000000000E+03"), 8, "Sref must be positive"),
+])
+def test_machine_readable_errors_name_their_line(edit: tuple[str, str], line: int | None, words: str | None) -> None:
+    text_ = (DATA / "b737_dermats_mrf.txt").read_text().replace(*edit, 1)
+    if line is None:
+        assert avl.parse(text_).mach == 0.7  # "VERSION" alone is still a version line
+        return
+    with pytest.raises(avl.AvlError) as exc:
+        avl.parse(text_)
+    assert exc.value.line == line and words in exc.value.message
+
+
+def test_an_excerpt_without_the_run_case_header_is_refused(client: TestClient) -> None:
+    body = _import(client, REAL / "aircraft-1.sb")
+    assert body["status"] == "rejected" and body["errors"][0]["line"] == 1 and "excerpt" in body["message"]
