@@ -246,6 +246,11 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         notes.append("constant outputs not stored (no table over α, β or Mach): " + _listed(consts))
     correlated = [f"{v.var_id}" for v in model.variables.values() if v.uncertainty is not None
                   and any(c.tag.rsplit("}", 1)[-1] in ("correlatesWith", "correlation") for c in v.uncertainty.iter())]
+    asym = [v.var_id for v in model.variables.values() if v.uncertainty is not None
+            and len({(b.text or "").strip() for b in v.uncertainty.iter() if b.tag.rsplit("}", 1)[-1] == "bounds"}) > 1]
+    if asym:
+        notes.append("asymmetric uniform bounds: each value keeps the 1σ of its interval (width/√12); the interval's "
+                     "centre is not the tabulated value and is not stored: " + ", ".join(asym))
     if correlated:
         notes.append("correlated uncertainty (each value keeps its own 1σ; the correlation is not a stored "
                      "quantity): " + ", ".join(correlated))

@@ -163,3 +163,51 @@ def test_round_trip_keeps_values_names_and_axes(client: TestClient, engine: Engi
     b = {(r.coefficient, r.mach, r.alpha_deg, r.beta_deg): (r.value, r.axes) for r in rows if r.slug == "nav-back"}
     assert a == b and len(a) == 167
     assert {ax for _, ax in a.values()} == {"stability", "body"}
+
+
+@pytest.mark.parametrize(("name", "coef", "point", "value"), [
+    ("simple_aero.dml", "CL", (0.0, 4.0, 0.0), None),  # independentVarPts/dependentVarPts over alpha
+    ("simplest_aero.dml", "CL", (0.0, 4.0, 0.0), None),
+    ("twoD_table.dml", "CL", None, None),  # over Mach and alpha
+    ("uncertain_variable_asym.dml", "Cm", (0.0, 0.0, 0.0), 5.2),
+])
+def test_tables_without_reference_geometry_import_into_a_named_configuration(
+        client: TestClient, engine: Engine, name: str, coef: str, point: tuple[float, float, float] | None,
+        value: float | None) -> None:
+    cfg = {"slug": "wing", "name": "Wing", "vehicle_kind": "aircraft", "s_ref": 10.0, "b_ref": 8.0, "c_ref": 1.25}
+    assert client.post("/api/v1/configurations", json=cfg).status_code == 201
+    model = _model(name)
+    body = _import(client, name, configuration="wing")
+    assert body["status"] == "committed", body
+    stored = _rows(engine, "wing", coef)
+    fn = model.functions[0]
+    assert len(stored) == len(fn.values)
+    if point is not None:
+        assert point in stored
+    if value is not None:
+        assert stored[point][0] == value  # type: ignore[index]
+
+
+def test_asymmetric_uniform_bounds_keep_the_one_sigma_of_the_interval(client: TestClient, engine: Engine) -> None:
+    """uncertain_variable_asym.dml: additive uniform bounds 0.50 and 0.00, an interval 0.5 wide: σ = 0.5/√12."""
+    cfg = {"slug": "wing", "name": "Wing", "vehicle_kind": "aircraft", "s_ref": 10.0, "b_ref": 8.0, "c_ref": 1.25}
+    assert client.post("/api/v1/configurations", json=cfg).status_code == 201
+    body = _import(client, "uncertain_variable_asym.dml", configuration="wing")
+    assert _rows(engine, "wing", "Cm")[(0.0, 10.0, 0.0)][2] == pytest.approx(0.5 / math.sqrt(12))
+    assert any("asymmetric" in n for n in body["notes"])
+
+
+def test_correlated_uncertainty_keeps_each_sigma_and_names_the_correlation(client: TestClient,
+                                                                          engine: Engine) -> None:
+    """uncertain_correl_variables.dml with its ninth CL value (line 46) removed, so that the table fits its
+    eight breakpoints: CL 20 % multiplicative at 3σ, Cm 30 % at 3σ, correlated."""
+    data = (REAL / "uncertain_correl_variables.dml").read_bytes().replace(b"0.5, 0.45, 0.30 </dataTable>",
+                                                                          b"0.5, 0.45 </dataTable>")
+    cfg = {"slug": "wing", "name": "Wing", "vehicle_kind": "aircraft", "s_ref": 10.0, "b_ref": 8.0, "c_ref": 1.25}
+    assert client.post("/api/v1/configurations", json=cfg).status_code == 201
+    r = client.post("/api/v1/import/daveml", files={"file": ("c.dml", data)}, data={"configuration": "wing"})
+    assert r.status_code == 201, r.text
+    assert _rows(engine, "wing", "CL")[(0.0, 10.0, 0.0)] == (0.2, "stability", pytest.approx(0.20 * 0.2 / 3))
+    assert _rows(engine, "wing", "Cm")[(0.0, 10.0, 0.0)][2] == pytest.approx(0.30 * 3.1 / 3)
+    notes = " ".join(r.json()["notes"])
+    assert "correlated uncertainty" in notes and "CL_u" in notes and "Cm_u" in notes
