@@ -34,9 +34,11 @@ _LENGTH = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
 _MISSING = {"NA", "NDM"}
 _OVERFLOW = re.compile(r"^\*+$")  # DATCOM's mark for a number too wide for its print field
 # Columns DATCOM prints once per table, in the first α row, because its method makes them independent of α
-# (AFFDL-TR-79-3032 Vol. I §6 "output"; docs/formats.md "Printed once"). Nothing else is carried down a table.
+# (AFFDL-TR-79-3032 Vol. I, the description of the printed output; docs/formats.md "Rules per column").
+# Nothing else is carried down a table.
 CARRIED_COLUMNS = frozenset({"CYB", "CNB", "CLQ", "CMQ"})
-# The namelists that define the vehicle's geometry in DATCOM's input echo (AFFDL-TR-79-3032 Vol. I §3):
+# The namelists that define the vehicle's geometry in DATCOM's input echo (AFFDL-TR-79-3032 Vol. I, the input
+# namelists):
 # two cases with the same cards (and reference dimensions) are one configuration.
 GEOMETRY_NAMELISTS = frozenset({"BODY", "WGPLNF", "WGSCHR", "HTPLNF", "HTSCHR", "VTPLNF", "VTSCHR", "VFPLNF",
                                 "VFSCHR", "SYNTHS", "LARWB", "TVTPAN", "OPTINS", "PROPWR", "JETPWR", "GRNDEF"})
@@ -276,7 +278,7 @@ _NAMELIST = re.compile(r"\$\s*([A-Z]+)(.*?)\$", re.S)
 def _echoes(ls: _Lines) -> list[tuple[int, str]]:
     """(line index, geometry key) of every input echo ("THE FOLLOWING IS A LIST OF ALL INPUT CARDS FOR THIS
     CASE"), which DATCOM prints before the case's output. A case with ``SAVE`` hands its cards on to the next
-    case, which then overrides only the namelists it gives again (AFFDL-TR-79-3032 Vol. I §2, case control)."""
+    case, which then overrides only the namelists it gives again (AFFDL-TR-79-3032 Vol. I, the case-control cards)."""
     out: list[tuple[int, str]] = []
     kept: dict[str, str] = {}
     dim = "FT"

@@ -142,7 +142,7 @@ class Model:
     checks: tuple[CheckCase, ...] = ()
 
 
-def _sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[float | None]:
+def sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[float | None]:
     """1σ absolute uncertainty per point from an S-119 ``uncertainty`` element."""
     if unc is None:
         return [None] * n
@@ -164,7 +164,7 @@ def _sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[floa
         bounds = _children(pdf, "bounds")
     if not bounds:
         raise DaveError(_line(pdf), "uncertainty without bounds")
-    halves: list[list[float]] = []
+    raw: list[list[float]] = []
     for b in bounds:
         table = _child(b, "dataTable")
         vals = _floats(table.text if table is not None else b.text, b, "bounds")
@@ -172,10 +172,24 @@ def _sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[floa
             vals = vals * n
         if len(vals) != n:
             raise DaveError(_line(b), f"uncertainty bounds hold {len(vals)} values for a table of {n}", "bounds", len(vals))
-        halves.append([abs(v) for v in vals])
-    half = [sum(h[i] for h in halves) / len(halves) for i in range(n)]  # two uniform bounds: mean half-width
+        raw.append(vals)
+    if effect == "absolute":
+        # S-119 §uniformPDF: absolute bounds are the range the value takes, and must bracket the nominal value;
+        # a uniform distribution over [lo, hi] has σ = (hi − lo)/√12.
+        if _local(pdf.tag) != "uniformPDF" or len(raw) != 2:
+            raise DaveError(_line(unc), "absolute uncertainty is a uniformPDF with two bounds (the range of the "
+                                        "value), as S-119 defines it", "effect", effect)
+        out: list[float | None] = []
+        for lo, hi, v in zip(raw[0], raw[1], values, strict=True):
+            lo, hi = min(lo, hi), max(lo, hi)
+            if not lo <= v <= hi:
+                raise DaveError(_line(bounds[0]), f"absolute bounds {lo:g} … {hi:g} do not bracket the nominal value "
+                                                  f"{v:g}", "bounds", v)
+            out.append((hi - lo) / math.sqrt(12.0))
+        return out
+    half = [sum(abs(h[i]) for h in raw) / len(raw) for i in range(n)]  # two uniform bounds: mean half-width
     scale: list[float]
-    if effect in ("additive", "absolute"):
+    if effect == "additive":
         scale = [1.0] * n
     elif effect == "multiplicative":
         scale = [abs(v) for v in values]
@@ -208,7 +222,7 @@ def _gridded(tab: ET.Element, bps: Mapping[str, list[float]]) -> tuple[
     points: list[tuple[float, ...]] = [()]
     for a in axes:  # last breakpoint set varies fastest (S-119 §dataTable)
         points = [(*p, v) for p in points for v in a]
-    return points, values, _sigma(_child(tab, "uncertainty"), values, len(values)), tuple(tuple(a) for a in axes)
+    return points, values, sigma(_child(tab, "uncertainty"), values, len(values)), tuple(tuple(a) for a in axes)
 
 
 def _ungridded(tab: ET.Element, n_in: int) -> tuple[list[tuple[float, ...]], list[float], list[float | None]]:
@@ -222,7 +236,7 @@ def _ungridded(tab: ET.Element, n_in: int) -> tuple[list[tuple[float, ...]], lis
         values.append(row[n_in])
     if not points:
         raise DaveError(_line(tab), "ungriddedTableDef without dataPoint")
-    return points, values, _sigma(_child(tab, "uncertainty"), values, len(values))
+    return points, values, sigma(_child(tab, "uncertainty"), values, len(values))
 
 
 def parse(data: bytes) -> Model:
@@ -328,17 +342,17 @@ def parse(data: bytes) -> Model:
         out_var = variables.get(out_id)
         grid: tuple[tuple[float, ...], ...] | None = None
         if kind in ("griddedTableDef", "griddedTable"):
-            points, values, sigma, grid = _gridded(body, bps)
+            points, values, sig, grid = _gridded(body, bps)
             if len(grid) != len(inputs):
                 raise DaveError(_line(body), f"function {name!r}: {len(inputs)} independentVarRef for a table of "
                                              f"{len(grid)} breakpoint sets")
         elif kind in ("ungriddedTableDef", "ungriddedTable"):
-            points, values, sigma = _ungridded(body, len(inputs))
+            points, values, sig = _ungridded(body, len(inputs))
         else:
             raise DaveError(_line(body), f"function {name!r}: unsupported functionDefn content {kind!r}")
-        if all(x is None for x in sigma) and out_var is not None and out_var.uncertainty is not None:
-            sigma = _sigma(out_var.uncertainty, values, len(values))  # the output variable's own uncertainty
-        functions.append(Function(name, out_id, inputs, tuple(points), tuple(values), tuple(sigma), _line(fn),
+        if all(x is None for x in sig) and out_var is not None and out_var.uncertainty is not None:
+            sig = sigma(out_var.uncertainty, values, len(values))  # the output variable's own uncertainty
+        functions.append(Function(name, out_id, inputs, tuple(points), tuple(values), tuple(sig), _line(fn),
                                   grid=grid, extrapolate=extrapolate, interpolate=interpolate))
     check = _child(root, "checkData")
     checks = tuple(_check_case(shot) for shot in (_children(check, "staticShot") if check is not None else []))

@@ -211,3 +211,13 @@ def test_correlated_uncertainty_keeps_each_sigma_and_names_the_correlation(clien
     assert _rows(engine, "wing", "Cm")[(0.0, 10.0, 0.0)][2] == pytest.approx(0.30 * 3.1 / 3)
     notes = " ".join(r.json()["notes"])
     assert "correlated uncertainty" in notes and "CL_u" in notes and "Cm_u" in notes
+
+
+def test_absolute_uniform_bounds_are_the_range_of_the_value() -> None:
+    """uncertain_variable.dml: CDo = 0.005 may take any value in [0.001, 0.010] (S-119's own example):
+    σ = 0.009/√12, not a half-width around the nominal; bounds that do not bracket it are an error."""
+    var = _model("uncertain_variable.dml").variables["CDo"]
+    assert var.uncertainty is not None
+    assert daveml.sigma(var.uncertainty, [0.005], 1) == [pytest.approx(0.009 / math.sqrt(12))]
+    with pytest.raises(daveml.DaveError, match="do not bracket"):
+        daveml.sigma(var.uncertainty, [0.02], 1)
