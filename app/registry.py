@@ -1,4 +1,4 @@
-"""Canonical coefficient names (SPEC §1), their families and what each one means.
+"""Canonical coefficient names (docs/conventions.md, Non-dimensional derivatives), their families and what each one means.
 
 Every stored value names one of these. Names are case-sensitive: ``Cn`` is the yawing
 moment, ``CN`` the normal force. Derivatives are per radian of the angle or of the
@@ -24,7 +24,7 @@ class Family(StrEnum):
 
 
 class Coupling(StrEnum):
-    """Which degrees of freedom a name connects: drives the β-symmetry check (SPEC §5)."""
+    """Which degrees of freedom a name connects: drives the β-symmetry check (docs/conventions.md, Data checks)."""
 
     longitudinal = "longitudinal"
     lateral = "lateral"
@@ -123,7 +123,7 @@ def _family(coef: str, var: str) -> Family:
 
 
 _SIMPLE_NAMES = [
-    # static (SPEC §1) and speed terms
+    # static (docs/conventions.md, Non-dimensional derivatives) and speed terms
     "CL_alpha", "CD_alpha", "Cm_alpha", "CY_beta", "Cl_beta", "Cn_beta",
     "CX_alpha", "CZ_alpha", "CN_alpha", "CA_alpha",
     "CL_mach", "CD_mach", "Cm_mach", "CL_u", "CD_u", "Cm_u", "CX_u", "CZ_u",
@@ -132,7 +132,7 @@ _SIMPLE_NAMES = [
     "Cl_p", "Cn_r", "CY_r", "CY_p", "Cl_betadot", "Cn_betadot", "CY_betadot",
     # cross
     "Cl_r", "Cn_p",
-    # cross-coupling, static (seed 000 Table 1) and dynamic
+    # cross-coupling, static (Orlik-Rückemann Table 1) and dynamic
     "Cm_beta", "Cl_alpha", "Cn_alpha", "CY_alpha", "CL_beta", "CD_beta",
     "Cl_q", "Cn_q", "Cm_p", "Cm_r", "Cl_alphadot", "Cn_alphadot", "Cm_betadot",
     "CY_q", "CL_p", "CL_r",
@@ -187,7 +187,7 @@ def _combined(name: str, parts: list[tuple[str, float, str]], measured_by: str) 
 
 _REG_SIMPLE: dict[str, Coefficient] = {n: _simple(n) for n in _SIMPLE_NAMES}
 
-# Seed 000 Table 2 (direct) and Table 1 (cross, cross-coupling); seed 001 eqs 5-7.
+# Orlik-Rückemann Table 2 (direct) and Table 1 (cross, cross-coupling); SACCON formation CFD eqs 5-7.
 # Each entry: name, parts, which (primary/secondary) oscillation measures it.
 _COMBINED_DEFS: list[tuple[str, list[tuple[str, float, str]], str]] = [
     ("Cm_q+Cm_alphadot", [("Cm_q", 1, "1"), ("Cm_alphadot", 1, "1")], "pitch/pitch"),
@@ -222,7 +222,7 @@ NAMES: frozenset[str] = frozenset(REGISTRY)
 
 
 def form_combined(c: Coefficient, values: Mapping[str, float], alpha0: float, k: float | None = None) -> float | None:
-    """A combined form's value from its parts (seed 000 Tables 1-2), or None when a part or a factor is unknown."""
+    """A combined form's value from its parts (Orlik-Rückemann Tables 1-2), or None when a part or a factor is unknown."""
     factors = [p.factor_at(alpha0, k) for p in c.parts]
     if not c.parts or any(p.name not in values for p in c.parts) or any(f is None for f in factors):
         return None

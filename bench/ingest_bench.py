@@ -1,4 +1,4 @@
-"""Issue 3 figures: 1,000,000-row long CSV ingested end to end vs. the raw engine loaders.
+"""Ingest figures: a 1,000,000-row long CSV ingested end to end vs. the raw engine loaders.
 
 Run: ``make bench`` (or ``.venv/bin/python bench/ingest_bench.py [--rows N] [--no-postgres]``).
 Each engine gets a fresh, migrated database. The raw baselines load the same rows into the same

@@ -1,4 +1,4 @@
-"""Issue 10 load test: mixed traffic against `stabdb serve --workers 2` on PostgreSQL, with a 1M-row ingest running.
+"""Load test: mixed traffic against `stabdb serve --workers 2` on PostgreSQL, with a 1M-row ingest running.
 
 Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--rows 1000000] [--users 8]
 [--phases curves,modes,mixed]``. Bounded: 127.0.0.1 only, at most ``--max-requests`` requests and

@@ -1,4 +1,4 @@
-"""Modal-analysis latency (issue 5 figures): the bare eigen-solves, in-process and over HTTP, stored and inline.
+"""Modal-analysis latency: the bare eigen-solves, in-process and over HTTP, stored and inline.
 
 Prints p50/p99 of: batched numpy.linalg.eigvals on 8×8 matrices (per matrix), one scipy.linalg.eig with left
 and right vectors, one stored analysis in-process (fetch + interpolate ~30 derivatives, build, solve, classify) at a new α

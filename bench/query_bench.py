@@ -1,4 +1,4 @@
-"""Query latency on 1,000,000 stored values (issue 4 figures), SQLite and PostgreSQL.
+"""Query latency on 1,000,000 stored values, SQLite and PostgreSQL.
 
 Grid: 10 configurations × 3 sources × 30 coefficients × 9 Mach × 3 β × 41 α = 996,300 values, loaded with
 the normal ingestion path. Measured over HTTP (uvicorn, 127.0.0.1): one 41-point curve (random configuration,

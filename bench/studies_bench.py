@@ -1,6 +1,6 @@
-"""Root locus, sensitivity and Monte-Carlo latency over HTTP (issue 6 figures) against the bare eigen-solves.
+"""Root locus, sensitivity and Monte-Carlo latency over HTTP against the bare eigen-solves.
 
-Model: seed 003's bank-to-turn missile from the seeded SQLite store (M 0.8, 10,000 ft, 5-g turn, so the 8×8
+Model: AEDC missile sensitivity's bank-to-turn missile from the seeded SQLite store (M 0.8, 10,000 ft, 5-g turn, so the 8×8
 model is fully coupled). Baselines measured in the same run: numpy.linalg.eigvals on the same batch of
 matrices (1,000 for the locus, 2,000 for the Monte-Carlo) and one scipy.linalg.eig with left/right vectors
 per derivative for the sensitivity table.

@@ -3,7 +3,7 @@ from app.registry import Coupling, Family
 
 
 def test_spec_names_present_with_their_families() -> None:
-    # SPEC §1 lists these names and groups.
+    # docs/conventions.md, Non-dimensional derivatives lists these names and groups.
     groups = {
         Family.static: "CL_alpha CD_alpha Cm_alpha CY_beta Cl_beta Cn_beta CL_mach CD_u",
         Family.dynamic_direct: "Cm_q Cm_alphadot CL_q CL_alphadot Cl_p Cn_r CY_r CY_p",

@@ -38,13 +38,14 @@ def modes(body: ModesRequest) -> Response:
 
 @router.post("/root-locus", response_model=RootLocusResponse, summary="Root locus as one (or several) derivatives are swept")
 def root_locus(body: RootLocusRequest) -> Response:
-    """Branches joined by assignment, mode names along them, neutral-stability values by root-finding (seed 003 §4)."""
+    """Branches joined by assignment, mode names along them, neutral-stability values by root-finding
+    (AEDC missile sensitivity §4)."""
     return Response(content=pydantic_core.to_json(studies.root_loci(None, body)), media_type="application/json")
 
 
 @router.post("/sensitivity", response_model=SensitivityResponse, summary="∂λ/∂d for every mode and derivative, ranked")
 def sensitivity(body: SensitivityRequest) -> Response:
-    """From left and right eigenvectors; verdicts per derivative; seed 000 term ratios (eqs 13-15)."""
+    """From left and right eigenvectors; verdicts per derivative; Orlik-Rückemann term ratios (eqs 13-15)."""
     return json_response(studies.sensitivity(None, body))
 
 
@@ -56,7 +57,7 @@ def uncertainty(body: UncertaintyRequest) -> Response:
 
 @router.post("/response", response_model=ResponseOut, summary="Time response to a control input or an initial disturbance")
 def response(body: ResponseRequest) -> Response:
-    """Exact zero-order-hold discretisation of the same linear model (seed 003 Figs 9b-43b)."""
+    """Exact zero-order-hold discretisation of the same linear model (AEDC missile sensitivity Figs 9b-43b)."""
     return json_response(studies.response(None, body))
 
 

@@ -1,4 +1,4 @@
-"""Request and response shapes of /api/v1/analysis (contract of issue 5; units in every description)."""
+"""Request and response shapes of /api/v1/analysis (units in every description)."""
 
 from __future__ import annotations
 
@@ -115,7 +115,8 @@ class StoredModel(MissingPolicy):
     offset: tuple[Num, Num, Num] | None = Field(
         default=None, description="formation offset (x, y, z); null = single vehicle")
     combined: Literal["pure_rate", "split"] = Field(
-        default="pure_rate", description="combined forms (SPEC §1): take a combination as its pure rate term, or split it "
+        default="pure_rate", description="combined forms (docs/conventions.md, Non-dimensional derivatives): take a "
+                    "combination as its pure rate term, or split it "
                                          "when the other parts are known")
     extrapolate: Literal["none", "nearest"] = Field(default="none", description="outside the stored data: assume zero, or clamp")
 
@@ -255,7 +256,7 @@ class RootLocusRequest(_ModelRequest):
     derivatives: list[str] | None = Field(default=None, max_length=20, description="several derivatives: one locus each")
     range: tuple[DerivativeValue, DerivativeValue] | None = Field(
         default=None, description="[lo, hi] per rad; default ±1000 for moment rate derivatives, ±500 for force and "
-                                  "cross-coupling (seed 003)")
+                                  "cross-coupling (AEDC missile sensitivity)")
     steps: int = Field(default=201, ge=2, le=10_000, description="number of values in the sweep")
     zeta_target: Num | None = Field(default=None, ge=-1, le=1, description="also find where a mode's ζ crosses this value")
 

@@ -1,7 +1,8 @@
-"""Modal analysis on request: inline models or derivatives interpolated from the store (issue 5).
+"""Modal analysis on request: inline models or derivatives interpolated from the store.
 
 Thin glue around the pure core (`app.dynamics`): unit conversion at the edge, ISA through `ambiance`,
-store lookup with source precedence, the combined-form policy of SPEC §1, then build → analyse → verdicts.
+store lookup with source precedence, the combined-form policy of docs/conventions.md, Non-dimensional
+derivatives, then build → analyse → verdicts.
 ``modes(request)`` is the notebook entry point; the router and the CLI call the same function.
 """
 
@@ -221,7 +222,8 @@ def _solve_trim_alpha(db: Session, config_id: int, sources: list[Any], mach: flo
 
 def _apply_combined(values: dict[str, float], found_combined: Mapping[str, float], policy: str, alpha0: float,
                     notes: dict[str, str]) -> None:
-    """SPEC §1 policy: 'pure_rate' takes a combination as its first (pure) term, as seed 003 did;
+    """docs/conventions.md, Non-dimensional derivatives (combined forms): 'pure_rate' takes a combination
+    as its first (pure) term, as AEDC missile sensitivity did;
     'split' solves for the one unknown part when the others are known."""
     for name, value in found_combined.items():
         coef = registry.get(name)
@@ -287,7 +289,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         if name in MODEL_DERIVATIVES:
             by_axes[f.axes if f.axes in by_axes else "body"][name] = f.result.value
     values = dict(by_axes["stability"])
-    if by_axes["body"]:  # bring body-axis values to stability axes at α0 (SPEC §1 rotation)
+    if by_axes["body"]:  # bring body-axis values to stability axes at α0 (docs/conventions.md, Body and stability axes)
         rotated = body_to_stability(by_axes["body"], alpha0)
         for k, v in rotated.items():
             values.setdefault(k, v)

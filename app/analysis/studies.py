@@ -1,4 +1,4 @@
-"""Root loci, sensitivities, uncertainty and time responses on request (issue 6): glue around the pure core."""
+"""Root loci, sensitivities, uncertainty and time responses on request: glue around the pure core."""
 
 from __future__ import annotations
 

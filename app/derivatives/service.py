@@ -113,7 +113,7 @@ def get_coefficient(name: str) -> CoefficientOut:
 
 def interpolate_value(db: Session, configuration: str, coefficient: str, cond: Condition, sources: list[str] | None,
                       nearest: bool) -> InterpolatedOut:
-    """One coefficient at an arbitrary condition, first source in the precedence that covers it (issue 4)."""
+    """One coefficient at an arbitrary condition, first source in the precedence that covers it."""
     if registry.get(coefficient) is None:
         hint = registry.suggest(coefficient)
         raise Invalid(f"unknown coefficient '{coefficient}'" + (f"; did you mean '{hint}'?" if hint else ""),

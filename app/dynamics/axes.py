@@ -1,4 +1,4 @@
-"""Body ↔ stability axis transforms of a derivative set (SPEC §1; Etkin & Reid ch. 4).
+"""Body ↔ stability axis transforms of a derivative set (docs/conventions.md, Non-dimensional derivatives; Etkin & Reid ch. 4).
 
 Stability axes are body axes rotated by the reference angle of attack α0 about y. Rolling and yawing
 moments rotate together, and so do the roll and yaw rates they are differentiated by:

@@ -1,9 +1,10 @@
-"""Flying-qualities verdicts: MIL-F-8785C levels and seed 002's one-cycle-to-half-amplitude rule.
+"""Flying-qualities verdicts: MIL-F-8785C levels and Delta damping 1953's one-cycle-to-half-amplitude rule.
 
 One data table, one row per requirement, each citing its paragraph of MIL-F-8785C (5 Nov 1980), so a
-corrected number is a one-line change. The numbers follow SPEC Appendix D, which says they are recalled
-and must be verified against the specification; the spiral Level 2 time to double is 8 s here (as
-MIL-F-8785C Table VIII is reprinted in Cook, *Flight Dynamics Principles*), where SPEC Appendix D has 12 s.
+corrected number is a one-line change. The numbers are those of docs/conventions.md, Flying-qualities
+thresholds, which says they were transcribed from secondary sources and must be verified against the
+specification; the spiral Level 2 time to double is 8 s here (as MIL-F-8785C Table VIII is reprinted in
+Cook, *Flight Dynamics Principles*), where another transcription has 12 s.
 Applied to piloted-airplane classes I-IV; for a missile the verdicts are a reference only.
 """
 
@@ -151,13 +152,13 @@ def mil_f_8785c(modes: Sequence[Mode], vehicle_class: str, category: str) -> lis
 
 
 def one_cycle_to_half(modes: Sequence[Mode]) -> list[Verdict]:
-    """Seed 002 §8: an oscillation should damp to half amplitude within one cycle (C½ ≤ 1)."""
+    """Delta damping 1953 §8: an oscillation should damp to half amplitude within one cycle (C½ ≤ 1)."""
     out = []
     for mode in modes:
         if not mode.oscillatory:
             continue
         c = mode.cycles_to_half
         ok = c is not None and c <= 1.0
-        out.append(Verdict("seed 002 one cycle to half amplitude", "seed 002 §8", mode.name, "cycles_to_half", c, None, ok,
+        out.append(Verdict("Delta damping 1953 one cycle to half amplitude", "Delta damping 1953 §8", mode.name, "cycles_to_half", c, None, ok,
                            "C½ ≤ 1 (unstable or undamped: fails)"))
     return out

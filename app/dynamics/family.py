@@ -1,7 +1,7 @@
 """Models as exact affine functions of their derivatives: E(d) = E0 + Σ dᵢ·Eᵢ, F(d) = F0 + Σ dᵢ·Fᵢ.
 
-Every aerodynamic derivative enters the coefficient matrix D linearly and E, F, G are linear in D (SPEC
-Appendix A), so two builds per derivative give its exact direction; sweeps and Monte-Carlo samples are then
+Every aerodynamic derivative enters the coefficient matrix D linearly and E, F, G are linear in D (docs/conventions.md,
+Linear model), so two builds per derivative give its exact direction; sweeps and Monte-Carlo samples are then
 batched linear algebra instead of thousands of rebuilds. Tests rebuild the model at sampled values and
 compare, so the affine claim is checked, not assumed.
 """

@@ -1,6 +1,6 @@
 """Linear interpolation of stored derivative values in every indexed dimension, never silent extrapolation.
 
-Stored data are tables by breakpoint, not always full grids (DATCOM and seed 003 tabulate α per Mach),
+Stored data are tables by breakpoint, not always full grids (DATCOM and AEDC missile sensitivity tabulate α per Mach),
 so interpolation is nested one-dimensional linear interpolation: the outer dimensions (Mach, β, offsets)
 are bracketed by their stored breakpoints and the inner table (α) is interpolated inside each bracket.
 On a full rectilinear grid this is exactly multilinear interpolation. Weights are kept so the answer

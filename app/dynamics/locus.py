@@ -1,4 +1,4 @@
-"""Root loci as one derivative is swept (seed 003 §4): continuous branches, names along them, crossings.
+"""Root loci as one derivative is swept (AEDC missile sensitivity §4): continuous branches, names along them, crossings.
 
 Branches are joined step to step by optimal assignment (Hungarian method on |λᵢ(k) − λⱼ(k+1)|), never by
 sorting, so they do not swap at near-crossings. Neutral stability and criterion crossings are found by
@@ -207,7 +207,7 @@ def _crossings(family: AffineFamily, name: str, values: NDArray[np.float64], roo
 
 
 def default_range(name: str, nominal: float) -> tuple[float, float]:
-    """Seed 003's sweep: ±1000 per rad for moment rate derivatives, ±500 for force and cross-coupling
+    """AEDC missile sensitivity's sweep: ±1000 per rad for moment rate derivatives, ±500 for force and cross-coupling
     derivatives; a static derivative gets nominal ± max(1, 2·|nominal|)."""
     coef, _, var = name.partition("_")
     rate = var in ("p", "q", "r", "alphadot", "betadot")

@@ -1,4 +1,4 @@
-"""The linearised rigid-body model about a reference motion (SPEC §3, Appendix A).
+"""The linearised rigid-body model about a reference motion (docs/conventions.md, Linear model).
 
 States ``x = [u, v, w, p, q, r, φ, θ]`` in body axes [m/s, rad/s, rad]; ψ and position are neutral
 and left out. Equations are assembled in the implicit form ``E·ẋ = F·x + G·δ`` (α̇ and β̇ terms put
@@ -26,7 +26,7 @@ LONGITUDINAL = (0, 2, 4, 7)  # u, w, q, θ
 MAX_RATE = 1e12  # [1/s] a state-matrix entry beyond this is no vehicle (and would overflow a quartic's coefficients)
 LATERAL = (1, 3, 5, 6)  # v, p, r, φ
 
-# Aerodynamic variables the coefficient increments are linear in (SPEC §1 non-dimensional rates).
+# Aerodynamic variables the coefficient increments are linear in (docs/conventions.md, Non-dimensional derivatives).
 _AERO_VARS = ("u", "alpha", "beta", "p", "q", "r", "alphadot", "betadot")
 _ROWS = ("CX", "CY", "CZ", "Cl", "Cm", "Cn")  # body-axis force and moment coefficients
 
@@ -237,7 +237,7 @@ def _check_inputs(mass: MassProperties, cond: FlightCondition) -> None:
 
 
 def _assemble(mass: MassProperties, trim: TrimState, g: float, fa: Array, ea: Array, ga: Array) -> tuple[Array, Array, Array]:
-    """Rigid-body terms of SPEC Appendix A around the aerodynamic Jacobians.
+    """Rigid-body terms of docs/conventions.md, Linear model around the aerodynamic Jacobians.
 
     ``fa`` (6×8): ΔX, ΔY, ΔZ [N], ΔL, ΔM, ΔN [N·m] per unit state; ``ea`` (6×3): per unit u̇, v̇, ẇ;
     ``ga`` (6×3): per unit control [rad]. Inertias are those of the model's axes.
@@ -309,9 +309,10 @@ def _finish(mass: MassProperties, trim: TrimState, cond: FlightCondition, fa: Ar
 
 def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightCondition, motion: ReferenceMotion,
                 aero: Aerodynamics) -> LinearModel:
-    """Linear model from non-dimensional derivatives (SPEC Appendix A), states in body axes.
+    """Linear model from non-dimensional derivatives (docs/conventions.md, Linear model), states in body axes.
 
-    Coefficient increments are linear in ΔV/V, Δα, Δβ, p̂, q̂, r̂, α̇̂, β̇̂ (SPEC §1); lift and drag
+    Coefficient increments are linear in ΔV/V, Δα, Δβ, p̂, q̂, r̂, α̇̂, β̇̂ (docs/conventions.md,
+    Non-dimensional derivatives); lift and drag
     are rotated into body axes at the perturbed α, so their α-derivative includes the rotation; a
     reference coefficient C0 contributes 2·C0·ΔV/V through q̄. Thrust balances drag and is constant.
     """
@@ -342,7 +343,7 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
             raise ModelError(f"coefficients.{name}", "reference coefficients are CL, CD, CY, Cl, Cm, Cn")
     m, g = mass.mass, cond.g
     cl0 = coefs.get("CL")
-    if cl0 is None:  # trim lift: L = n·m·g·cosγ (level turn or climb), SPEC §3
+    if cl0 is None:  # trim lift: L = n·m·g·cosγ (level turn or climb), docs/conventions.md, Linear model
         cl0 = motion.load_factor * m * g * math.cos(math.radians(motion.gamma_deg)) / (qbar * geometry.S)
     cd0 = coefs.get("CD", 0.0)
     used = dict(derivs)
@@ -373,7 +374,7 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
             kind = "wind" if coef in ("CL", "CD") else "body"
             if seen_force.setdefault(var, kind) != kind:
                 raise ModelError(f"derivatives.{name}", f"give lift/drag or body-axis force derivatives for '{var}', not both")
-        if coef == "CL":  # C_X = −C_D cosα + C_L sinα, C_Z = −C_D sinα − C_L cosα (SPEC Appendix A)
+        if coef == "CL":  # C_X = −C_D cosα + C_L sinα, C_Z = −C_D sinα − C_L cosα (docs/conventions.md, Linear model)
             mat[row["CX"], j] += value * sa
             mat[row["CZ"], j] -= value * ca
         elif coef == "CD":

@@ -1,6 +1,8 @@
-"""Eigen-analysis of a linear model: per-mode figures, names from eigenvectors, quartics (SPEC §3, App. C).
+"""Eigen-analysis of a linear model: per-mode figures, names from eigenvectors, quartics.
 
-Per eigenvalue λ = σ ± jω (seed 003 Fig. 5; seed 002 eqs 7-8): ω_n = |λ|, ζ = −σ/ω_n, P = 2π/ω,
+Sources: docs/conventions.md, Linear model and Mode naming.
+
+Per eigenvalue λ = σ ± jω (AEDC missile sensitivity Fig. 5; Delta damping 1953 eqs 7-8): ω_n = |λ|, ζ = −σ/ω_n, P = 2π/ω,
 T½ = ln2/(−σ) (σ < 0) or T2 = ln2/σ (σ > 0), C½ = T½/P. One entry per conjugate pair (ω > 0).
 """
 
@@ -17,8 +19,8 @@ from scipy import linalg
 from app.dynamics.model import LATERAL, LONGITUDINAL, STATES, LinearModel
 
 LN2 = math.log(2.0)
-PARTICIPATION_THRESHOLD = 0.9  # SPEC Appendix C: a mode is longitudinal or lateral above this share
-RATE_TIME = 1.0  # [s] rates are multiplied by this to compare with angles (SPEC Appendix C)
+PARTICIPATION_THRESHOLD = 0.9  # docs/conventions.md, Mode naming: a mode is longitudinal or lateral above this share
+RATE_TIME = 1.0  # [s] rates are multiplied by this to compare with angles (docs/conventions.md, Mode naming)
 SCALED_STATES = ("u/V", "v/V", "w/V", "p", "q", "r", "phi", "theta")
 
 CArray = NDArray[np.complex128]
@@ -27,7 +29,7 @@ CArray = NDArray[np.complex128]
 @dataclass(frozen=True)
 class Quartic:
     """Monic characteristic polynomial Aλ⁴ + Bλ³ + Cλ² + Dλ + E of a decoupled block (A = 1) and
-    Routh's discriminant R = BCD − AD² − B²E (seed 002 §4, eqs 5-6): with A..E > 0, stable iff R > 0."""
+    Routh's discriminant R = BCD − AD² − B²E (Delta damping 1953 §4, eqs 5-6): with A..E > 0, stable iff R > 0."""
 
     block: str
     A: float
@@ -89,7 +91,8 @@ class ModalAnalysis:
 
 
 def figures(lam: complex) -> dict[str, float | None]:
-    """ω_n, ζ, period, T½, T2, C½ and time constant of one eigenvalue (seed 003 Fig. 5, seed 002 eq 8)."""
+    """ω_n, ζ, period, T½, T2, C½ and time constant of one eigenvalue (AEDC missile sensitivity Fig. 5,
+    Delta damping 1953 eq 8)."""
     sigma, omega = lam.real, abs(lam.imag)
     wn = abs(lam)
     zeta = -sigma / wn if wn > 0 else 0.0
@@ -134,7 +137,7 @@ def _select(eigvals: CArray, eigvecs: CArray) -> list[tuple[complex, CArray]]:
 
 
 def classify(eigvals: CArray, scaled_vectors: CArray, threshold: float = PARTICIPATION_THRESHOLD) -> list[tuple[str, bool]]:
-    """Mode names (SPEC Appendix C) for selected eigenvalues and their *scaled* eigenvectors (columns).
+    """Mode names (docs/conventions.md, Mode naming) for selected eigenvalues and their *scaled* eigenvectors (columns).
 
     Returns ``(name, aperiodic)`` per eigenvalue. Depends only on the eigenvalues and the direction of each
     eigenvector, never on the order LAPACK returns them in.
@@ -168,7 +171,7 @@ def classify(eigvals: CArray, scaled_vectors: CArray, threshold: float = PARTICI
     if pairs and not dutch:  # no pair carries sideslip: the one with most of it is still the dutch roll
         best = max(pairs, key=yaw_share)
         names[best] = ("dutch_roll", False)
-    if len(reals) >= 3 and not pairs:  # the dutch roll has split into two real roots (seed 003 §4.2.1)
+    if len(reals) >= 3 and not pairs:  # the dutch roll has split into two real roots (AEDC missile sensitivity §4.2.1)
         names[reals[0]] = ("roll", True)
         names[reals[-1]] = ("spiral", True)
         for i in reals[1:-1]:
@@ -205,7 +208,7 @@ def _quartics(A: NDArray[np.float64]) -> tuple[bool, tuple[Quartic, ...]]:
     out = []
     for block, idx in (("longitudinal", lon), ("lateral", lat)):
         a, b, c, d, e = _charpoly4(A[np.ix_(idx, idx)])
-        out.append(Quartic(block, a, b, c, d, e, b * c * d - a * d * d - b * b * e))  # seed 002 Routh R
+        out.append(Quartic(block, a, b, c, d, e, b * c * d - a * d * d - b * b * e))  # Delta damping 1953 Routh R
     return True, tuple(out)
 
 

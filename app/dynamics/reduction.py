@@ -1,9 +1,12 @@
-"""Forced-oscillation data reduction (SPEC §4; seed 001 eqs 5-7; seed 000 Tables 1-2).
+"""Forced-oscillation data reduction.
+
+Sources: docs/conventions.md, Forced-oscillation reduction; SACCON formation CFD eqs 5-7; Orlik-Rückemann
+Tables 1-2.
 
 A primary angular oscillation θ, ψ or φ = Θ·sin(ωt) about a body axis at (α0, β0); every recorded coefficient
 is fitted over whole cycles by least squares as C(t) = C0 + a·sin ωt + b·cos ωt (time shifted so the primary
 is a pure sine). In-phase derivative a/Θ, out-of-phase derivative b/(k·Θ) with k = ωℓ/2V (ℓ = c̄ for pitch,
-b for yaw and roll), each named by the combination that oscillation measures (seed 000 Tables 1 and 2).
+b for yaw and roll), each named by the combination that oscillation measures (Orlik-Rückemann Tables 1 and 2).
 """
 
 from __future__ import annotations
@@ -20,8 +23,8 @@ from app.dynamics.errors import InputError
 
 Array = NDArray[np.float64]
 
-# (primary axis, coefficient) → (in-phase name, out-of-phase name); seed 000 Table 2 (direct), Table 1 (cross,
-# cross-coupling), seed 001 eqs 5-7 for pitch (the in-phase pitch term carries −k²·Cm_qdot).
+# (primary axis, coefficient) → (in-phase name, out-of-phase name); Orlik-Rückemann Table 2 (direct), Table 1 (cross,
+# cross-coupling), SACCON formation CFD eqs 5-7 for pitch (the in-phase pitch term carries −k²·Cm_qdot).
 MEASURES: dict[tuple[str, str], tuple[str | None, str | None]] = {
     ("pitch", "Cm"): ("Cm_alpha-k2*Cm_qdot", "Cm_q+Cm_alphadot"),
     ("pitch", "CL"): ("CL_alpha", "CL_q+CL_alphadot"),
@@ -173,8 +176,8 @@ def reduce_oscillation(t: Array, primary: Array, coefficients: Mapping[str, Arra
             m = cycle_index == c
             if m.sum() >= 4:
                 (_, ac, bc), _ = _fit(tau[m], y[m], omega)
-                per_in.append(ac / amp)  # in-phase / amplitude (seed 001 eq 7)
-                per_out.append(bc / (k * amp))  # out-of-phase / (k·amplitude) (seed 001 eq 6)
+                per_in.append(ac / amp)  # in-phase / amplitude (SACCON formation CFD eq 7)
+                per_out.append(bc / (k * amp))  # out-of-phase / (k·amplitude) (SACCON formation CFD eq 6)
         for kind, nm, val, per in (("in_phase", in_name, a / amp, per_in), ("out_of_phase", out_name, b / (k * amp), per_out)):
             if nm is None:
                 unnamed.append(f"{name} {kind} ({axis} primary)")

@@ -1,4 +1,4 @@
-"""Time responses of the linear model (seed 003 Figs 9b-43b): exact zero-order-hold discretisation.
+"""Time responses of the linear model (AEDC missile sensitivity Figs 9b-43b): exact zero-order-hold discretisation.
 
 x[k+1] = Φ·x[k] + Γ·u[k] with [Φ Γ; 0 I] = expm([A B; 0 0]·Δt), exact for inputs that are constant over
 each step (doublets, steps and pulses whose switching times fall on the grid).

@@ -1,4 +1,6 @@
-"""Eigenvalue sensitivities from left and right eigenvectors (SPEC §3) and seed 000's term ratios (eqs 13-15).
+"""Eigenvalue sensitivities from left and right eigenvectors and Orlik-Rückemann's term ratios (eqs 13-15).
+
+Sources: docs/conventions.md, Linear model.
 
 ∂λ/∂d = wᴴ(∂A/∂d)v / (wᴴv) with ∂A/∂d = E⁻¹(∂F/∂d − ∂E/∂d·A) for the implicit model E·ẋ = F·x.
 """
@@ -17,7 +19,7 @@ from app.dynamics.modes import ModalAnalysis
 
 RELATIVE_THRESHOLD = 0.01  # a derivative "matters" for a mode when its test change moves ω_n (or a real root) by ≥ 1 %
 ZETA_THRESHOLD = 0.005  # … or the damping ratio of an oscillatory mode by ≥ 0.005
-TEST_FRACTION = 0.1  # test change: 10 % of the derivative, or 1 per rad where it is zero (seed 003 started at 1)
+TEST_FRACTION = 0.1  # test change: 10 % of the derivative, or 1 per rad where it is zero (AEDC missile sensitivity started at 1)
 
 
 @dataclass(frozen=True)
@@ -93,8 +95,8 @@ class TermRatio:
 
 
 def term_ratios(d: Mapping[str, float], alpha0: float, b: float, c: float, r_over_q: float = 1.0,
-                label: str = "r/q = 1 (seed 000)") -> list[TermRatio]:
-    """Seed 000 eqs 13-15: size of each dynamic cross-coupling term against the traditional term in its equation."""
+                label: str = "r/q = 1 (Orlik-Rückemann)") -> list[TermRatio]:
+    """Orlik-Rückemann eqs 13-15: size of each dynamic cross-coupling term against the traditional term in its equation."""
     ca = math.cos(alpha0)
 
     def g(n: str) -> float:
@@ -104,11 +106,11 @@ def term_ratios(d: Mapping[str, float], alpha0: float, b: float, c: float, r_ove
         return None if den == 0.0 else num / den
 
     q_over_r = 1.0 / r_over_q if r_over_q != 0 else math.inf
-    e13 = ratio((c / b) * q_over_r * (g("Cl_q") + g("Cl_alphadot")), g("Cl_r") - g("Cl_betadot") * ca)  # seed 000 eq 13
-    e14 = ratio((b / c) * r_over_q * (g("Cm_r") - g("Cm_betadot") * ca), g("Cm_q") + g("Cm_alphadot"))  # seed 000 eq 14
-    e15 = ratio((c / b) * q_over_r * (g("Cn_q") + g("Cn_alphadot")), g("Cn_r") - g("Cn_betadot") * ca)  # seed 000 eq 15
+    e13 = ratio((c / b) * q_over_r * (g("Cl_q") + g("Cl_alphadot")), g("Cl_r") - g("Cl_betadot") * ca)  # Orlik-Rückemann eq 13
+    e14 = ratio((b / c) * r_over_q * (g("Cm_r") - g("Cm_betadot") * ca), g("Cm_q") + g("Cm_alphadot"))  # Orlik-Rückemann eq 14
+    e15 = ratio((c / b) * q_over_r * (g("Cn_q") + g("Cn_alphadot")), g("Cn_r") - g("Cn_betadot") * ca)  # Orlik-Rückemann eq 15
     return [
-        TermRatio("seed 000 eq 13", "(c̄q/br)(Cl_q + Cl_alphadot)/(Cl_r − Cl_betadot cos α0)", label, r_over_q, e13),
-        TermRatio("seed 000 eq 14", "(br/c̄q)(Cm_r − Cm_betadot cos α0)/(Cm_q + Cm_alphadot)", label, r_over_q, e14),
-        TermRatio("seed 000 eq 15", "(c̄q/br)(Cn_q + Cn_alphadot)/(Cn_r − Cn_betadot cos α0)", label, r_over_q, e15),
+        TermRatio("Orlik-Rückemann eq 13", "(c̄q/br)(Cl_q + Cl_alphadot)/(Cl_r − Cl_betadot cos α0)", label, r_over_q, e13),
+        TermRatio("Orlik-Rückemann eq 14", "(br/c̄q)(Cm_r − Cm_betadot cos α0)/(Cm_q + Cm_alphadot)", label, r_over_q, e14),
+        TermRatio("Orlik-Rückemann eq 15", "(c̄q/br)(Cn_q + Cn_alphadot)/(Cn_r − Cn_betadot cos α0)", label, r_over_q, e15),
     ]

@@ -1,4 +1,4 @@
-"""Monte-Carlo propagation of derivative uncertainty to the modes, as one batched eigenproblem (issue 6).
+"""Monte-Carlo propagation of derivative uncertainty to the modes, as one batched eigenproblem.
 
 Samples d ~ N(d0, Σ) (independent unless correlations are given) enter the exact affine family, so each
 sample costs one batched solve and eigvals; sample roots are matched to the nominal roots by assignment.

@@ -4,7 +4,8 @@ JSBSim's conventions: forces on the LIFT, DRAG and SIDE axes (wind axes), moment
 (body axes); every function is ``qbar-psf · Sw-sqft [· bw-ft | cbarw-ft] · multiplier · table``, tables over
 ``aero/alpha-rad`` (rows) and ``velocities/mach`` (columns) with α in radians; rate terms use JSBSim's
 ``aero/bi2vel`` (b/2V) and ``aero/ci2vel`` (c̄/2V) times the body rate in rad/s. Rolling and yawing moment
-derivatives stored in stability axes are rotated to body axes at each α first (app.dynamics.axes, SPEC §1),
+derivatives stored in stability axes are rotated to body axes at each α first (app.dynamics.axes;
+docs/conventions.md, Body and stability axes),
 with a missing partner taken as zero (said in the function's description). Where a table of the absolute
 coefficient (CL, CD, Cm) exists, the matching α derivative is left out, because the table already holds it.
 """

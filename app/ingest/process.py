@@ -1,6 +1,6 @@
 """Uploads ingested in a separate process: a web worker serves requests on threads that share one interpreter
 lock with everything else in it, so a 1M-row ingest run there slowed its neighbours' requests and was slowed
-by them (under the issue 10 load test it took 3.3-3.8x its time alone; in its own process 1.3-2.0x,
+by them (under the ingest load test (docs/benchmarks.md) it took 3.3-3.8x its time alone; in its own process 1.3-2.0x,
 docs/benchmarks.md, session 6). The pool is started on first use and kept: spawning a process and importing the
 ingest costs about a second, so the web app starts one as it starts (``warm``), not on the first upload.
 

@@ -341,7 +341,8 @@ class ChunkValidator:
     def _assemble(self, cols: dict[str, Any], lines: np.ndarray, coef: pa.Array, value: np.ndarray,
                   unc: np.ndarray, unc_null: np.ndarray, angle: np.ndarray) -> pa.Table:
         per_deg = pc.equal(cols["units"], "per_deg").to_numpy(zero_copy_only=False)
-        factor = np.where(per_deg & angle, RAD2DEG, 1.0)  # per degree -> per radian (SPEC §1)
+        # per degree -> per radian (docs/conventions.md, Non-dimensional derivatives)
+        factor = np.where(per_deg & angle, RAD2DEG, 1.0)
         data: dict[str, pa.Array] = {
             "line": pa.array(lines, pa.int64()),
             "configuration_id": pa.array(cols["configuration_id"], pa.int64()),

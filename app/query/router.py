@@ -91,12 +91,13 @@ def convert_mrp(body: ConvertMrpIn) -> ConvertOut:
     return service.convert_mrp(body)
 
 
-@router.post("/convert/combined", response_model=ConvertOut, summary="Form or split the combined forms of seed 000 Tables 1-2")
+@router.post("/convert/combined", response_model=ConvertOut,
+             summary="Form or split the combined forms (Orlik-Rückemann Tables 1-2)")
 def convert_combined(body: ConvertCombinedIn) -> ConvertOut:
     return service.convert_combined(body)
 
 
-@router.get("/quality", response_model=QualityOut, summary="β-symmetry (seed 000 Fig. 9) and per-degree suspicion checks")
+@router.get("/quality", response_model=QualityOut, summary="β-symmetry (Orlik-Rückemann Fig. 9) and per-degree suspicion checks")
 def quality(configuration: str = Query(description="configuration slug"),
             source: str | None = Query(default=None, description="only this source"),
             tolerance: float = Query(allow_inf_nan=False, default=0.2, gt=0,

@@ -1,4 +1,4 @@
-"""Shapes of the query API (issue 4 contract: curves, compare, conversions, data quality)."""
+"""Shapes of the query API (curves, compare, conversions, data quality)."""
 
 from __future__ import annotations
 
@@ -110,7 +110,7 @@ class ConvertOut(BaseModel):
 class SymmetryFinding(BaseModel):
     source: str
     coefficient: str
-    parity: Literal["even", "odd"] = Field(description="even: C(+β) = C(−β); odd: C(+β) = −C(−β) (seed 000 Fig. 9)")
+    parity: Literal["even", "odd"] = Field(description="even: C(+β) = C(−β); odd: C(+β) = −C(−β) (Orlik-Rückemann Fig. 9)")
     mach: float
     beta_deg: float = Field(description="|β| of the pair [deg]")
     offset: tuple[float | None, float | None, float | None]

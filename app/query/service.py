@@ -1,4 +1,4 @@
-"""Curves, source comparison, conversions and data-quality checks straight from the store (issue 4)."""
+"""Curves, source comparison, conversions and data-quality checks straight from the store."""
 
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ from app.registry import Coupling, Family
 from app.sources.models import Source
 
 DEG = math.pi / 180.0
-PER_DEG_RATIO = 180.0 / math.pi  # 57.2958: seed 000 reports exactly such a lost factor
+PER_DEG_RATIO = 180.0 / math.pi  # 57.2958: Orlik-Rückemann reports exactly such a lost factor
 _INDEX = ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "k", "amplitude_deg", "delta_deg", "reynolds")
 
 
@@ -70,7 +70,7 @@ class CurveQuery:
 
 
 def _partners(name: str) -> set[str]:
-    """Names a body↔stability rotation of ``name`` needs at the same index (SPEC §1)."""
+    """Names a body↔stability rotation of ``name`` needs at the same index (docs/conventions.md, Non-dimensional derivatives)."""
     coef, var = split_name(name)
     rows = {"Cl", "Cn"} if coef in ("Cl", "Cn") else {coef}
     cols: set[str | None] = {"p", "r"} if var in ("p", "r") else {var}
@@ -294,7 +294,7 @@ def convert_combined(body: ConvertCombinedIn) -> ConvertOut:
 # ---- data quality ------------------------------------------------------------------------------------------
 
 def parity(c: registry.Coefficient) -> str:
-    """Seed 000 Fig. 9: longitudinal-only and lateral-only derivatives are even in β, cross-coupling odd;
+    """Orlik-Rückemann Fig. 9: longitudinal-only and lateral-only derivatives are even in β, cross-coupling odd;
     absolute lateral coefficients (C_Y, C_l, C_n) are odd, absolute longitudinal ones even."""
     if c.family == Family.absolute:
         return "even" if c.coupling == Coupling.longitudinal else "odd"

@@ -43,7 +43,8 @@ def oscillation(
     source: str | None = Form(default=None, description="source slug of the stored values"),
     db: Session = Depends(get_session),
 ) -> Response:
-    """Fits C0 + a·sin ωt + b·cos ωt over whole cycles (seed 001 eqs 5-7) and names each result by seed 000 Tables 1-2."""
+    """Fits C0 + a·sin ωt + b·cos ωt over whole cycles (SACCON formation CFD eqs 5-7) and names each result
+    by Orlik-Rückemann Tables 1-2."""
     # reducing is a computation; storing the result is a write
     who = authorise_request(db, request, "writer") if store else None
     data = read_upload(file)

@@ -1,4 +1,4 @@
-"""Shapes of POST /api/v1/reduction/oscillation (issue 7 contract)."""
+"""Shapes of POST /api/v1/reduction/oscillation."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ from pydantic import BaseModel, Field
 
 
 class ReducedDerivative(BaseModel):
-    name: str = Field(description="canonical (combined) name of what this oscillation measures (seed 000 Tables 1-2)")
+    name: str = Field(description="canonical (combined) name of what this oscillation measures (Orlik-Rückemann Tables 1-2)")
     coefficient: str = Field(description="the recorded coefficient it came from")
     value: float = Field(description="per rad")
     uncertainty: float | None = Field(description="cycle-to-cycle scatter (sample standard deviation), per rad")

@@ -10,7 +10,7 @@ from sqlalchemy.orm import Mapped, mapped_column
 from app.db import Base
 from app.timeutil import UtcDateTime, utcnow
 
-# SPEC §2's three kinds, extended by `illustrative` for numbers no paper gives
+# The three kinds of docs/conventions.md, Sources, extended by `illustrative` for numbers no paper gives
 # (filled in only to make a demonstration complete; never mixed with real data).
 SOURCE_KINDS = ("measured", "estimated", "cfd", "illustrative")
 

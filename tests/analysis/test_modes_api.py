@@ -129,7 +129,7 @@ def test_stored_btt_missile_uses_seed_003_values_with_provenance(seeded: Any, cl
     assert r.status_code == 200, r.text
     body = r.json()
     used = {u["name"]: u for u in body["derivatives_used"]}
-    assert used["Cm_q"]["value"] == pytest.approx(-264.9)  # seed 003 Table 1a, α 1.5° exactly stored
+    assert used["Cm_q"]["value"] == pytest.approx(-264.9)  # AEDC missile sensitivity Table 1a, α 1.5° exactly stored
     assert used["Cm_q"]["source"] == "seed003-btt-datcom" and used["Cm_q"]["kind"] == "estimated"
     assert [p["alpha_deg"] for p in used["Cm_q"]["points"]] == [1.5]
     assert used["Cm_alpha"]["source"] == "illustrative-btt-static"

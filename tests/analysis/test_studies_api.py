@@ -17,7 +17,7 @@ def test_root_locus_from_the_store_matches_the_modes(seeded: Any, client: TestCl
     r = client.post("/api/v1/analysis/root-locus", json={"stored": STORED, "derivative": "Cm_q", "steps": 301})
     assert r.status_code == 200, r.text
     body = r.json()
-    assert body["derivative"] == "Cm_q" and body["range"] == [-1000.0, 1000.0]  # seed 003 default for Cm_q
+    assert body["derivative"] == "Cm_q" and body["range"] == [-1000.0, 1000.0]  # AEDC missile sensitivity default for Cm_q
     assert len(body["branches"]) == 8 and all(len(b["points"]) == 301 for b in body["branches"])
     modes = client.post("/api/v1/analysis/modes", json={"stored": STORED}).json()["modes"]
     upper = {b["mode"] for b in body["branches"] if b["upper"]}
@@ -54,9 +54,9 @@ def test_sensitivity_table(seeded: Any, client: TestClient) -> None:
     body = r.json()
     by = {d["name"]: d for d in body["derivatives"]}
     assert "short_period" in by["Cm_alpha"]["matters_for"]
-    assert by["CL_q"]["verdict"] == "negligible"  # seed 003: C_L_q does not matter
+    assert by["CL_q"]["verdict"] == "negligible"  # AEDC missile sensitivity: C_L_q does not matter
     assert body["ranking"]["short_period"][0] in ("Cm_alpha", "CL_alpha")
-    assert {t["equation"] for t in body["term_ratios"]} == {"seed 000 eq 13", "seed 000 eq 14", "seed 000 eq 15"}
+    assert {t["equation"] for t in body["term_ratios"]} == {f"Orlik-Rückemann eq {n}" for n in (13, 14, 15)}
     assert body["thresholds"]["relative_wn_change"] == 0.01
     assert_envelope(client.post("/api/v1/analysis/sensitivity", json={"stored": STORED, "derivatives": ["nope"]}), 422)
 

@@ -42,7 +42,7 @@ def test_seed_configurations_listed(client: TestClient, seeded: object) -> None:
     slugs = {c["slug"] for c in client.get("/api/v1/configurations").json()}
     assert slugs == {"btt-missile", "ytt-missile", "saccon", "nae-aircraft-model"}
     btt = client.get("/api/v1/configurations/btt-missile").json()
-    # seed 003 Table 3: 5.75 slug, Iy 34.1 slug ft^2, S 0.458 ft^2, d 0.7633 ft, converted to SI
+    # AEDC missile sensitivity Table 3: 5.75 slug, Iy 34.1 slug ft^2, S 0.458 ft^2, d 0.7633 ft, converted to SI
     assert abs(btt["mass_cases"][0]["mass"] - 5.75 * 14.59390294) < 1e-9
     assert abs(btt["mass_cases"][0]["iy"] - 34.1 * 14.59390294 * 0.3048**2) < 1e-9
     assert abs(btt["s_ref"] - 0.458 * 0.3048**2) < 1e-12 and btt["b_ref"] == btt["c_ref"]

@@ -16,7 +16,7 @@ def test_list_filters_paging_total(client: TestClient, seeded: Engine) -> None:
                                                   "mach": 0.8, "limit": 4})
     page = r.json()
     assert r.status_code == 200 and page["total"] == 6 and len(page["items"]) == 4
-    # seed 003 Table 1a/1b: Cm_q at M 0.8 sorted by alpha
+    # AEDC missile sensitivity Table 1a/1b: Cm_q at M 0.8 sorted by alpha
     rest = client.get("/api/v1/derivatives", params={"configuration": "btt-missile", "coefficient": "Cm_q",
                                                      "mach": 0.8, "limit": 4, "offset": 4}).json()["items"]
     alphas = [i["alpha_deg"] for i in page["items"] + rest]

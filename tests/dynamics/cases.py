@@ -8,8 +8,8 @@ worked examples and the eigenvalues published there:
 Mass and geometry as in the same book: W 2750 lb, Ix 1048, Iy 3000, Iz 3530 slug·ft², S 184 ft²,
 b 33.4 ft, c̄ 5.7 ft (the contract example of the modes endpoint is this airplane in SI).
 
-BTT: seed 003's bank-to-turn missile, Table 3 mass/geometry and Table 1a (M 0.8, 10,000 ft, 1 g,
-α 1.5°) dynamic derivatives; the static derivatives are *illustrative* (seed 003 does not print
+BTT: AEDC missile sensitivity's bank-to-turn missile, Table 3 mass/geometry and Table 1a (M 0.8, 10,000 ft, 1 g,
+α 1.5°) dynamic derivatives; the static derivatives are *illustrative* (AEDC missile sensitivity does not print
 them): CL_alpha chosen so that 1-g trim at M 0.8 / 10,000 ft ISA gives the tabulated α = 1.5°,
 the others typical of a slender finned missile. Same numbers as seed_data/seed003_btt_illustrative_static.csv.
 """
@@ -52,7 +52,8 @@ def navion_dimensional_si() -> dict[str, float]:
 
 def navion_nondimensional() -> tuple[dict[str, float], dict[str, float]]:
     """The same airplane as non-dimensional derivatives: Nelson's dimensional values inverted through
-    the textbook relations (SPEC Appendix B) at his q̄, so that both input forms describe one airplane.
+    the textbook relations (docs/conventions.md, Dimensional derivatives) at his q̄, so that both input
+    forms describe one airplane.
     (Nelson's own coefficient table rounds differently by up to 2 %.)"""
     d = navion_dimensional_si()
     m, ix, iy, iz = NAVION_MASS["mass"], NAVION_MASS["Ix"], NAVION_MASS["Iy"], NAVION_MASS["Iz"]
@@ -79,7 +80,7 @@ def navion_nondimensional() -> tuple[dict[str, float], dict[str, float]]:
     return derivs, coefs
 
 
-# seed 003 Table 3 (US units) and Table 1a trim values, M 0.8, 10,000 ft, 1 g
+# AEDC missile sensitivity Table 3 (US units) and Table 1a trim values, M 0.8, 10,000 ft, 1 g
 BTT_MASS = {"mass": 5.75 * SLUG, "Ix": 0.34 * SLUG_FT2, "Iy": 34.1 * SLUG_FT2, "Iz": 34.15 * SLUG_FT2, "Ixz": 0.0}
 BTT_REF = {"S": 0.458 * FT**2, "b": 0.7633 * FT, "c": 0.7633 * FT}
 BTT_RHO_10KFT = 0.904637  # ISA 3048 m [kg/m³]

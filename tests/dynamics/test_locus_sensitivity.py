@@ -66,7 +66,7 @@ def test_names_along_a_branch_are_the_names_at_each_step(name: str, n: float) ->
         w, nm = names_of(rebuild({**d, name: float(v)}).A, cases.BTT_V)
         direct.append(tuple(nm[c] for c in _align(loc.roots[k], w)))
     assert list(loc.names) == direct
-    assert len(set(direct)) > 1  # the sweep changes some mode's name (seed 003 §4.2.1)
+    assert len(set(direct)) > 1  # the sweep changes some mode's name (AEDC missile sensitivity §4.2.1)
 
 
 def test_branches_do_not_swap_between_the_decoupled_blocks() -> None:
@@ -94,7 +94,7 @@ def test_neutral_stability_found_by_root_finding() -> None:
     fam = affine_family(rebuild, d, ["Cm_q"])
     loc = root_locus(fam, "Cm_q", np.linspace(-1000.0, 1000.0, 201), cases.BTT_V)
     neutral = [c for c in loc.crossings if c.kind == "neutral"]
-    assert neutral, "the short period goes unstable for positive Cm_q (seed 003 Fig. 6)"
+    assert neutral, "the short period goes unstable for positive Cm_q (AEDC missile sensitivity Fig. 6)"
     for c in neutral:
         w = np.linalg.eigvals(rebuild({**d, "Cm_q": c.value}).A)
         assert np.min(np.abs(w.real)) < 1e-8
@@ -132,13 +132,13 @@ def test_analytical_sensitivities_agree_with_central_differences() -> None:
     assert order["short_period"][0] in ("Cm_alpha", "Cm_q", "Cm_alphadot")
     by = {s.name: s for s in sens}
     assert "short_period" in by["Cm_alpha"].matters_for and "dutch_roll" in by["Cn_beta"].matters_for
-    assert "short_period" not in by["CL_q"].matters_for  # seed 003: C_L_q leaves the modes unchanged
+    assert "short_period" not in by["CL_q"].matters_for  # AEDC missile sensitivity: C_L_q leaves the modes unchanged
 
 
 def test_term_ratios_seed_000() -> None:
     d = {"Cl_q": 0.4, "Cl_alphadot": 0.1, "Cl_r": 0.2, "Cl_betadot": -0.05, "Cm_r": 0.3, "Cm_q": -10.0, "Cm_alphadot": -2.0,
          "Cn_q": -0.2, "Cn_r": -0.3}
-    a, b, c = math.radians(20), 0.206, 0.0744  # seed 000 model: b/c̄ = 2.77
+    a, b, c = math.radians(20), 0.206, 0.0744  # Orlik-Rückemann model: b/c̄ = 2.77
     r13, r14, r15 = (t.value for t in term_ratios(d, a, b, c))
     assert r13 == pytest.approx((c / b) * 0.5 / (0.2 + 0.05 * math.cos(a)))
     assert r14 == pytest.approx((b / c) * 0.3 / -12.0)

@@ -44,7 +44,8 @@ def _navion_parts() -> tuple[MassProperties, ReferenceGeometry, FlightCondition]
 def _classical(mass: MassProperties, geo: ReferenceGeometry, cond: FlightCondition, d: dict[str, float],
                c: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """Longitudinal [u, w, q, θ] and lateral [v, p, r, φ] 4×4 matrices in the textbook (Nelson/Etkin) form,
-    level flight, stability axes, built from SPEC Appendix B dimensional derivatives, not from the 8×8 code."""
+    level flight, stability axes, built from the dimensional derivatives of docs/conventions.md,
+    Dimensional derivatives, not from the 8×8 code."""
     U, m = cond.V, mass.mass
     Q = 0.5 * cond.rho * U**2 * geo.S
     cbar, b = geo.c, geo.b
@@ -136,7 +137,7 @@ def test_primed_dimensional_derivatives_apply_ixz_once() -> None:
     unprimed = build_model_dimensional(mass, cond, ReferenceMotion(0.0), DimensionalDerivatives(dim))
     k = 1.0 - mass.Ixz**2 / (mass.Ix * mass.Iz)
     primed = dict(dim)
-    for x in ("beta", "p", "r"):  # SPEC Appendix B: L' = (L + Ixz/Ix N)/k, N' = (N + Ixz/Iz L)/k
+    for x in ("beta", "p", "r"):  # docs/conventions.md, Dimensional derivatives: L' = (L + Ixz/Ix N)/k, N' = (N + Ixz/Iz L)/k
         L, N = dim[f"L{x}"], dim[f"N{x}"]
         primed[f"L{x}"] = (L + mass.Ixz / mass.Ix * N) / k
         primed[f"N{x}"] = (N + mass.Ixz / mass.Iz * L) / k
@@ -210,7 +211,7 @@ def test_implicit_alphadot_terms_solved_not_dropped() -> None:
 
 
 def test_turn_reference_rates_follow_seed_003() -> None:
-    """n = 2: the flight path is banked 60° (seed 003's arccos(1/n)); the body axes, 6° above the velocity,
+    """n = 2: the flight path is banked 60° (AEDC missile sensitivity's arccos(1/n)); the body axes, 6° above the velocity,
     have the Euler bank tanΦ0 = tan60°/cos6° and the turn is coordinated (no side force needed)."""
     mass, geo, cond = _navion_parts()
     model = build_model(mass, geo, cond, ReferenceMotion(6.0, load_factor=2.0), Aerodynamics(RICH, {}, "stability"))

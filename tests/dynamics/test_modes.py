@@ -1,4 +1,4 @@
-"""Modes: figures against closed forms, naming properties (hypothesis), seed 003's missile results, criteria."""
+"""Modes: figures against closed forms, naming properties (hypothesis), AEDC missile sensitivity's missile results, criteria."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from tests.dynamics.test_model import RICH, RICH_COEFS, _navion_parts, _sorted
 
 
 def test_figures_closed_form() -> None:
-    # seed 003 Fig. 5 / seed 002 eq 8: C½ = T½/P = (ln2/|σ|)/(2π/ω) = 0.110·ω/|σ|
+    # AEDC missile sensitivity Fig. 5 / Delta damping 1953 eq 8: C½ = T½/P = (ln2/|σ|)/(2π/ω) = 0.110·ω/|σ|
     f = figures(complex(-0.5, 3.0))
     assert f["wn"] == pytest.approx(math.hypot(0.5, 3.0))
     assert f["zeta"] == pytest.approx(0.5 / math.hypot(0.5, 3.0))
@@ -116,7 +116,7 @@ def test_seed003_cl_q_alone_puts_roll_into_the_short_period_and_cm_p_pitch_into_
 
 
 def test_seed003_cl_q_with_cm_p_couples_short_period_and_dutch_roll() -> None:
-    """Seed 003 §4.2.3: with Cl_q and Cm_p nonzero (nominal 100 per rad) the short period and the dutch
+    """AEDC missile sensitivity §4.2.3: with Cl_q and Cm_p nonzero (nominal 100 per rad) the short period and the dutch
     roll become one coupled pair of modes whose roots move with Cm_p; Cm_p = 0 removes it in level flight."""
     _, base = _btt()
     nominal = {"Cl_q": 100.0, "Cn_q": 100.0}
@@ -134,7 +134,7 @@ def test_seed003_cl_q_with_cm_p_couples_short_period_and_dutch_roll() -> None:
 
 
 def test_seed003_cl_q_variation_leaves_every_mode_essentially_unchanged() -> None:
-    """Seed 003 conclusion: C_L_q over ±500 per rad changes no mode appreciably."""
+    """AEDC missile sensitivity conclusion: C_L_q over ±500 per rad changes no mode appreciably."""
     _, base = _btt()
     for value in (-500.0, 500.0):
         _, varied = _btt({"CL_q": value})

@@ -165,7 +165,7 @@ def _assert_A_equal(A: np.ndarray, A_ref: np.ndarray) -> float:
 
 
 def test_missile_in_a_10g_turn_at_25_degrees_matches_the_nonlinear_linearisation() -> None:
-    """A slender finned missile (seed 003's bank-to-turn airframe, tests/dynamics/cases.py) pulling 10 g at
+    """A slender finned missile (AEDC missile sensitivity's bank-to-turn airframe, tests/dynamics/cases.py) pulling 10 g at
     α0 = 25°, with cross-coupling rate derivatives and non-zero reference moments."""
     from tests.dynamics import cases
 

@@ -52,7 +52,7 @@ PARTS = {"Cm_alpha": -0.4, "Cm_q": -8.0, "Cm_alphadot": -2.0, "Cm_qdot": -0.5, "
 def _expected(axis: str, a0: float, k: float) -> dict[str, float]:
     c, s = math.cos(a0 * D), math.sin(a0 * D)
     p = PARTS
-    if axis == "pitch":  # seed 000 Tables 1-2, seed 001 eqs 5-7
+    if axis == "pitch":  # Orlik-Rückemann Tables 1-2, SACCON formation CFD eqs 5-7
         return {"Cm_alpha-k2*Cm_qdot": p["Cm_alpha"] - k**2 * p["Cm_qdot"], "Cm_q+Cm_alphadot": p["Cm_q"] + p["Cm_alphadot"],
                 "Cl_alpha": p["Cl_alpha"], "Cl_q+Cl_alphadot": p["Cl_q"] + p["Cl_alphadot"],
                 "Cn_alpha": p["Cn_alpha"], "Cn_q+Cn_alphadot": p["Cn_q"] + p["Cn_alphadot"]}
@@ -84,7 +84,7 @@ def test_round_trip_recovers_the_seed_000_combinations(axis: str, alpha0: float)
 
 
 def test_seed_001_validation_case() -> None:
-    """M 0.147, k 0.0903, Δα = 1° sin(6πt), α0 = 0, Cm_q + Cm_alphadot = −1.20 built in (seed 001 Table 2)."""
+    """M 0.147, k 0.0903, Δα = 1° sin(6πt), α0 = 0, Cm_q + Cm_alphadot = −1.20 built in (SACCON formation CFD Table 2)."""
     c, f = 0.479, 3.0
     V = 2 * math.pi * f * c / (2 * 0.0903)
     t, ang, coefs = synthesise("pitch", 0.0, {"Cm_alpha": -0.05, "Cm_q": -0.9, "Cm_alphadot": -0.3}, 0.0903, 1.0, f, cycles=4,

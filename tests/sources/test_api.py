@@ -24,6 +24,6 @@ def test_bad_kind_and_unknown_slug(client: TestClient) -> None:
 
 def test_seed_sources_have_the_kinds_the_papers_give(client: TestClient, seeded: object) -> None:
     kinds = {s["slug"]: s["kind"] for s in client.get("/api/v1/sources").json()}
-    assert kinds["seed003-btt-datcom"] == "estimated"  # seed 003: DATCOM estimates
-    assert kinds["seed003-ytt-tunnel"] == "measured"  # seed 003: tunnel data
+    assert kinds["seed003-btt-datcom"] == "estimated"  # AEDC missile sensitivity: DATCOM estimates
+    assert kinds["seed003-ytt-tunnel"] == "measured"  # AEDC missile sensitivity: tunnel data
     assert kinds["seed001-saccon-fluent"] == "cfd"
