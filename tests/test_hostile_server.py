@@ -136,7 +136,7 @@ def test_long_lines_keep_the_ingest_flat(tmp_path: Path) -> None:
         with path.open("rb") as fh, s.peak_rss() as mem:
             r = httpx.post(s.base + "/api/v1/ingest", files={"file": ("long.csv", fh)}, data={"dry_run": "true"},
                            headers=auth, timeout=300)
-    assert r.status_code == 422 and "not a finite number" in r.json()["error"]["message"], r.text[:300]
+    assert r.status_code == 422 and "not a number" in r.json()["error"]["message"], r.text[:300]
     assert mem[1] - mem[0] < MEMORY, (mem[1] - mem[0]) / MB
 
 

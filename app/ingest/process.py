@@ -38,12 +38,13 @@ class _Raised:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: str) -> IngestReport | _Raised:
+def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: str,
+         sha256: str | None = None) -> IngestReport | _Raised:
     """In the ingest process."""
     engine = _engines.get(url) or _engines.setdefault(url, make_engine(url))
     try:
         with open(path, "rb") as fh:
-            return ingest_file(fh, file_name, opts, created_by=created_by, engine=engine)
+            return ingest_file(fh, file_name, opts, created_by=created_by, engine=engine, sha256=sha256)
     except errors.AppError as exc:
         return _Raised(type(exc).__name__, exc.message, exc.details, exc.extra)
 
@@ -76,17 +77,19 @@ def shutdown() -> None:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str = "") -> IngestReport:
+def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str = "",
+                sha256: str | None = None) -> IngestReport:
     """Ingest the file at ``path`` into the app's database, in an ingest process (``STABDB_INGEST_PROCESSES``;
-    0: here). The file must stay in place until this returns."""
+    0: here). The file must stay in place until this returns. ``sha256``: the file's, when the caller hashed
+    it as it arrived (the file is then not read twice)."""
     global _pool
     size = get_settings().ingest_processes
     if size == 0:
         with path.open("rb") as fh:
-            return ingest_file(fh, file_name, opts, created_by=created_by)
+            return ingest_file(fh, file_name, opts, created_by=created_by, sha256=sha256)
     url = get_engine().url.render_as_string(hide_password=False)
     try:
-        out = _executor(size).submit(_run, url, str(path), file_name, opts, created_by).result()
+        out = _executor(size).submit(_run, url, str(path), file_name, opts, created_by, sha256).result()
     except BrokenProcessPool:  # the ingest process died (killed, out of memory): its transaction never committed
         with _pool_lock:
             _pool = None

@@ -10,7 +10,6 @@ source). UTF-8 with or without BOM, comma or semicolon delimiters, LF or CRLF.
 from __future__ import annotations
 
 import hashlib
-import io
 import re
 from collections import deque
 from collections.abc import Iterator
@@ -127,50 +126,63 @@ class CsvStream:
         self._pending, self._carry = deque(), b""
         return rest
 
-    def _check_line_length(self, buf: bytes) -> None:
+    def _check_line_length(self, buf: bytearray, newlines: int) -> None:
         tail = len(buf) - (buf.rfind(b"\n") + 1)
         if tail > MAX_LINE:
-            line = self._line + buf.count(b"\n") + 1
+            line = self._line + newlines + 1
             raise Invalid(f"line {line}: longer than {MAX_LINE} bytes", [{"line": line, "message": "line too long"}])
 
-    def _pieces(self) -> Iterator[bytes]:
-        """Blocks of whole lines, at most ``chunk_rows`` lines each, cut with numpy on the raw bytes (no Python
-        object per line): a 1M-row file never exists as a million ``bytes`` objects."""
-        buf = self._buffered()
+    def _pieces(self) -> Iterator[tuple[bytes, np.ndarray]]:
+        """Blocks of whole lines, at most ``chunk_rows`` lines and about ``CHUNK_BYTES`` each, cut with numpy on
+        the raw bytes (no Python object per line): a 1M-row file never exists as a million ``bytes`` objects.
+        The buffer grows in place and only each new block's newlines are counted, so reading stays linear
+        however long the lines are."""
+        buf = bytearray(self._buffered())
+        newlines = buf.count(b"\n")
         eof = self._eof
         while True:
-            while not eof and len(buf) < CHUNK_BYTES and buf.count(b"\n") < self.chunk_rows:
+            while not eof and len(buf) < CHUNK_BYTES and newlines < self.chunk_rows:
                 block = self.fh.read(BLOCK)
                 if not block:
                     eof = True
                     break
                 buf += block
-                self._check_line_length(buf)
+                newlines += block.count(b"\n")
+                self._check_line_length(buf, newlines)
             if not buf:
                 return
             # the read loop stops with chunk_rows whole lines or CHUNK_BYTES in hand, or at the end of the file
-            newlines = np.flatnonzero(np.frombuffer(buf, dtype=np.uint8) == 10)
-            cut = int(newlines[self.chunk_rows - 1]) + 1 if len(newlines) >= self.chunk_rows else len(buf)
+            where = np.flatnonzero(np.frombuffer(buf, dtype=np.uint8) == 10)
+            cut = int(where[self.chunk_rows - 1]) + 1 if len(where) >= self.chunk_rows else len(buf)
             if cut > CHUNK_BYTES:  # cut by size as well: the last whole line within CHUNK_BYTES
-                within = newlines[newlines < CHUNK_BYTES]
+                within = where[where < CHUNK_BYTES]
                 cut = int(within[-1]) + 1 if len(within) else cut
-            piece, buf = buf[:cut], buf[cut:]
-            yield piece if piece.endswith(b"\n") else piece + b"\n"
+            piece = bytes(buf[:cut])
+            del buf[:cut]
+            k = int(np.searchsorted(where, cut))
+            newlines = len(where) - k
+            ends = where[:k]
+            if not piece.endswith(b"\n"):
+                piece += b"\n"
+                ends = np.append(ends, len(piece) - 1)
+            yield piece, ends
 
     def __iter__(self) -> Iterator[Chunk]:
-        header_bytes = self.header.delimiter.join(f'"{c}"' for c in self.header.columns).encode() + b"\n"
         ncols = len(self.header.columns)
-        opts_read = pacsv.ReadOptions(column_names=None, autogenerate_column_names=False, use_threads=True)
+        names = [f"c{i}" for i in range(ncols)]  # positional: the header may repeat or blank a name
+        opts_read = pacsv.ReadOptions(column_names=names, autogenerate_column_names=False, use_threads=True)
         opts_parse = pacsv.ParseOptions(delimiter=self.header.delimiter, newlines_in_values=False,
                                         ignore_empty_lines=False)
-        opts_conv = pacsv.ConvertOptions(column_types={c: pa.string() for c in self.header.columns},
+        opts_conv = pacsv.ConvertOptions(column_types={c: pa.string() for c in names},
                                          strings_can_be_null=False, quoted_strings_can_be_null=False)
-        for piece in self._pieces():
+        for piece, ends in self._pieces():
             start = self._line + 1
-            n = piece.count(b"\n")
+            n = len(ends)
             self._line += n
-            if b"#" not in piece and b"\n\n" not in piece and b"\n\r\n" not in piece \
-                    and piece[:1] not in (b"\n", b"\r") and not piece.endswith(b"\n\r\n"):
+            # a line shorter than the header's delimiters can only be blank (LF, CRLF, spaces) or broken: such a
+            # piece, or one with a comment, goes the slow way, line by line
+            lengths = np.diff(ends, prepend=-1) - 1
+            if b"#" not in piece and not bool(np.any(lengths < ncols - 1)):
                 data, lines = piece, np.arange(start, start + n, dtype=np.int64)
             else:  # comment or blank lines inside: drop them, keep every other line's number
                 kept = [(i, raw) for i, raw in enumerate(piece[:-1].split(b"\n")) if raw.strip()
@@ -180,8 +192,9 @@ class CsvStream:
                 data = b"\n".join(raw for _, raw in kept) + b"\n"
                 lines = np.fromiter((start + i for i, _ in kept), dtype=np.int64, count=len(kept))
             try:
-                table = pacsv.read_csv(io.BytesIO(header_bytes + data), read_options=opts_read,
+                table = pacsv.read_csv(pa.BufferReader(data), read_options=opts_read,
                                        parse_options=opts_parse, convert_options=opts_conv)
+                table = table.rename_columns(self.header.columns)
             except (pa.ArrowInvalid, UnicodeDecodeError) as exc:
                 raise self._locate_parse_error(data[:-1].split(b"\n"), lines.tolist(), ncols, exc) from exc
             yield Chunk(table, lines)

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import hashlib
 import tempfile
 from pathlib import Path as PathLib
 from typing import Literal
@@ -47,15 +48,18 @@ def ingest(
     limit = get_settings().max_upload_bytes
     with tempfile.NamedTemporaryFile(dir=get_settings().spool_dir, prefix="stabdb-upload-") as spool:
         size = 0
+        digest = hashlib.sha256()  # hashed as it is copied: the ingest does not read the file twice
         while block := file.file.read(1024 * 1024):
             size += len(block)
             if size > limit:
                 raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
             spool.write(block)
+            digest.update(block)
         spool.flush()
         opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
                              angle_units=angle_units, axes=axes, dry_run=dry_run)
-        report = process.ingest_path(PathLib(spool.name), file.filename or "upload.csv", opts, created_by=who.label)
+        report = process.ingest_path(PathLib(spool.name), file.filename or "upload.csv", opts, created_by=who.label,
+                                     sha256=digest.hexdigest())
     return report_response(report)
 
 

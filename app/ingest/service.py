@@ -135,10 +135,10 @@ def _csv_chunks(fh: BinaryIO, chunk_rows: int) -> ChunkSource:
 
 def ingest_file(fh: BinaryIO, file_name: str, opts: IngestOptions, *, created_by: str = "",
                 kind: str = "csv", engine: Engine | None = None,
-                progress: Callable[[int], None] | None = None) -> IngestReport:
-    """Ingest one CSV file (long or wide shape) from an open binary file."""
+                progress: Callable[[int], None] | None = None, sha256: str | None = None) -> IngestReport:
+    """Ingest one CSV file (long or wide shape) from an open binary file (``sha256``: its hash, when known)."""
     opts.check()
-    sha = sha256_of(fh)
+    sha = sha256 or sha256_of(fh)
     settings = get_settings()
     return _ingest(_csv_chunks(fh, settings.ingest_chunk_rows), file_name, sha, opts, created_by, kind,
                    engine or get_engine(), progress)

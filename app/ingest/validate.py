@@ -159,11 +159,21 @@ def check_header(columns: list[str], shape: str, opts: IngestOptions, line: int)
     return errs
 
 
+MAX_NUMBER_CHARS = 100  # a cell longer than this is no number a file means (a float's repr is ≤ 24 characters)
+
+
 def _to_float(col: pa.ChunkedArray | pa.Array, lines: np.ndarray, name: str,
               errors: ErrorCollector) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Strings -> float64 values, the null mask (empty or bad) and the mask of truly empty cells; bad cells
-    become errors."""
+    become errors. Cells longer than ``MAX_NUMBER_CHARS`` are refused before any parsing, so a file of
+    60 KB digit strings costs no more to refuse than to read."""
     arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
+    long = pc.greater(pc.binary_length(arr), MAX_NUMBER_CHARS).to_numpy(zero_copy_only=False)
+    if long.any():
+        errors.add_mask(long, lines, name, arr, f"longer than {MAX_NUMBER_CHARS} characters: not a number")
+        vals, none, empty = _to_float(pc.if_else(pa.array(~long), arr, pa.scalar("", pa.string())), lines, name,
+                                      errors)
+        return vals, none | long, empty & ~long
     try:  # the common case, every cell a plain number: one cast (an empty or odd cell makes it raise)
         vals = pc.cast(arr, pa.float64()).to_numpy(zero_copy_only=False)
         none = np.zeros(len(vals), dtype=bool)

@@ -259,3 +259,19 @@ def test_long_lines_cut_chunks_by_bytes(tmp_path: Path, monkeypatch: pytest.Monk
     sizes = [c.table.num_rows for c in chunks]
     assert sum(sizes) == 300 and max(sizes) <= 1024 * 1024 // (60 * 1024) + 1, sizes
     assert [int(c.lines[0]) for c in chunks][:2] == [2, 2 + sizes[0]]  # physical line numbers survive the cut
+
+
+@pytest.mark.parametrize("blank", ["\n", "\r\n", "   \n"])
+def test_blank_lines_between_rows_keep_every_line_number(seeded: Engine, tmp_path: Path, blank: str) -> None:
+    """An empty line (LF, CRLF or blanks) inside a chunk is dropped and the rows after it keep their lines."""
+    body = HEAD + ROWS[0] + blank + ROWS[1] + ROWS[2].replace("-1.1", "nope")
+    rep = _ingest(_write(tmp_path, "blank.csv", body))
+    assert rep.status == "rejected" and [e["line"] for e in rep.errors] == [5], rep.errors  # type: ignore[attr-defined]
+
+
+def test_a_number_cell_longer_than_100_characters_is_refused_unparsed(seeded: Engine, tmp_path: Path) -> None:
+    body = HEAD + ROWS[0] + ROWS[1].replace("-1.05", "1" + "0" * 150) + ROWS[2].replace("-1.1", "-1." + "1" * 90)
+    rep = _ingest(_write(tmp_path, "long.csv", body))
+    assert rep.status == "rejected" and rep.error_count == 1  # type: ignore[attr-defined]
+    err = rep.errors[0]  # type: ignore[attr-defined]
+    assert err["line"] == 3 and err["column"] == "value" and "longer than 100 characters" in err["message"]
