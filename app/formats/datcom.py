@@ -13,7 +13,7 @@ Pure: text in, frozen dataclasses out (no database). What the parser relies on, 
 - ``NA`` (method not applicable), ``NDM`` (no DATCOM method) and ``******`` (a number too wide for its print
   field) are "no value": never zero. A row with NDM under ALPHA is left out and listed.
 - A case's configuration is its geometry: reference dimensions, components and the geometry cards of its
-  input echo (``_echoes``), so cases with titles in common are never merged unless their geometry is one.
+  input echo (``datcom_echo.echoes``), so cases with titles in common are never merged unless their geometry is one.
 - ``DERIVATIVE (PER DEGREE)`` / ``(PER RADIAN)`` in each table's header says the units of its derivatives.
 - Dimensions are converted with the units line of the flight-condition header (FT, IN, M, CM).
 - A file without DATCOM's ``END OF JOB`` line is truncated; a table cut short by the end of the file, a
@@ -27,6 +27,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from app.formats.datcom_echo import echoes
 from app.formats.errors import FormatError
 from app.units import CM, FT, INCH
 
@@ -37,11 +38,6 @@ _OVERFLOW = re.compile(r"^\*+$")  # DATCOM's mark for a number too wide for its 
 # (AFFDL-TR-79-3032 Vol. I, the description of the printed output; docs/formats.md "Rules per column").
 # Nothing else is carried down a table.
 CARRIED_COLUMNS = frozenset({"CYB", "CNB", "CLQ", "CMQ"})
-# The namelists that define the vehicle's geometry in DATCOM's input echo (AFFDL-TR-79-3032 Vol. I, the input
-# namelists):
-# two cases with the same cards (and reference dimensions) are one configuration.
-GEOMETRY_NAMELISTS = frozenset({"BODY", "WGPLNF", "WGSCHR", "HTPLNF", "HTSCHR", "VTPLNF", "VTSCHR", "VFPLNF",
-                                "VFSCHR", "SYNTHS", "LARWB", "TVTPAN", "OPTINS", "PROPWR", "JETPWR", "GRNDEF"})
 _NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([EeDd][-+]?\d+)?$")
 _CONFIG_SEP = re.compile(r"\s*-\s*")
 
@@ -272,39 +268,6 @@ def _table(ls: _Lines, start: int, kind: str, known: dict[str, tuple[str, str] |
                  tuple(dropped)), i
 
 
-_NAMELIST = re.compile(r"\$\s*([A-Z]+)(.*?)\$", re.S)
-
-
-def _echoes(ls: _Lines) -> list[tuple[int, str]]:
-    """(line index, geometry key) of every input echo ("THE FOLLOWING IS A LIST OF ALL INPUT CARDS FOR THIS
-    CASE"), which DATCOM prints before the case's output. A case with ``SAVE`` hands its cards on to the next
-    case, which then overrides only the namelists it gives again (AFFDL-TR-79-3032 Vol. I, the case-control cards)."""
-    out: list[tuple[int, str]] = []
-    kept: dict[str, str] = {}
-    dim = "FT"
-    for i in range(ls.n):
-        if "LIST OF ALL INPUT CARDS FOR THIS CASE" not in ls.body[i]:
-            continue
-        cards: list[str] = []
-        j = i + 1
-        while j < ls.n and ls.cc[j] != "1" and "INPUT DIMENSIONS ARE" not in ls.body[j]:
-            cards.append(ls.body[j])
-            j += 1
-            if cards[-1].strip() == "NEXT CASE":
-                break
-        text = "\n".join(cards)
-        given: dict[str, str] = {}
-        for m in _NAMELIST.finditer(text):
-            if m.group(1) in GEOMETRY_NAMELISTS:
-                given[m.group(1)] = given.get(m.group(1), "") + re.sub(r"\s+", "", m.group(2))
-        words = [c.split()[:2] for c in cards if c.strip()]
-        dim = next((w[1] for w in words if len(w) == 2 and w[0] == "DIM"), dim)
-        merged = {**kept, **{k: f"{kept[k]}|{v}" if k in kept else v for k, v in given.items()}}
-        out.append((i, f"DIM {dim}; " + "; ".join(f"{k}:{merged[k]}" for k in sorted(merged))))
-        kept = merged if any(w[:1] == ["SAVE"] for w in words) else {}
-    return out
-
-
 def parse(text: str) -> DatcomFile:
     ls = _Lines(text)
     if not any("DIGITAL DATCOM" in b or "DATCOM" in b for b in ls.body[:200]):
@@ -314,7 +277,7 @@ def parse(text: str) -> DatcomFile:
         raise DatcomError(ls.n, "the file ends without DATCOM's END OF JOB line: truncated")
     blocks: list[Block] = []
     skipped: list[str] = []
-    echoes = _echoes(ls)
+    found = echoes(ls.cc, ls.body)
     i = 0
     while i < ls.n:
         if "AUTOMATED STABILITY AND CONTROL METHODS" not in ls.body[i] or i + 1 >= ls.n:
@@ -339,7 +302,7 @@ def parse(text: str) -> DatcomFile:
                 and not lb.startswith("JET POWER") and not lb.startswith("GROUND EFFECT")]
         cond = _header_condition(ls, i_fc)
         table, i_end = _table(ls, cond.line, kind, STATIC_COLUMNS if kind == "static" else DYNAMIC_COLUMNS)
-        geometry = next((g for at, g in reversed(echoes) if at < i), "")
+        geometry = next((g for at, g in reversed(found) if at < i), "")
         blocks.append(Block(case=rest[-1] if rest else "", configuration=config.removesuffix("CONFIGURATION").strip(),
                             condition=cond, table=table, line=i + 1, geometry=geometry))
         i = i_end

@@ -12,7 +12,7 @@ from app import registry
 from app.configurations.models import Configuration
 from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries
 from app.errors import NotFound
-from app.formats import daveml, jsbsim
+from app.formats import daveml_export, jsbsim
 from app.sources.models import Source
 
 
@@ -63,21 +63,21 @@ def export_daveml(db: Session, configuration: str, source: str) -> tuple[str, li
         kinds = sorted({r.axes for r in all_rs})
         for axes in kinds:  # one function per axis system, each saying its axes (axisSystem)
             rs = [r for r in all_rs if r.axes == axes]
-            tables.append(daveml.ExportTable(
+            tables.append(daveml_export.ExportTable(
                 coefficient=name, units="1/rad" if reg is not None and reg.angle_units and reg.variable else "ND",
                 points=tuple((r.mach, r.alpha_deg, r.beta_deg) for r in rs), values=tuple(r.value for r in rs),
                 sigma=tuple(r.uncertainty for r in rs), axes=axes,
-                var_id=daveml.var_id(name) + (f"_{axes}" if len(kinds) > 1 else ""),
+                var_id=daveml_export.var_id(name) + (f"_{axes}" if len(kinds) > 1 else ""),
                 description=f"{name} ({axes} axes), {reg.definition if reg else ''}; StabDB batches "
                             f"{', '.join(str(b) for b in sorted({r.batch_id for r in rs}))}"))
-    header = daveml.ExportHeader(
+    header = daveml_export.ExportHeader(
         name=f"{cfg.name} — {src.name}", author="StabDB export", org=src.facility or "StabDB",
         created=date.today().isoformat(),
         description=f"Configuration {cfg.slug} (S = {cfg.s_ref} m², b = {cfg.b_ref} m, c̄ = {cfg.c_ref} m), "
                     f"source {src.slug} ({src.kind}). Derivatives per radian; α and β in degrees.",
         provenance=f"{src.kind} source {src.slug}: {src.name}; facility {src.facility}; method {src.method}; "
                    f"citation {src.citation}", s_ref=cfg.s_ref, b_ref=cfg.b_ref, c_ref=cfg.c_ref)
-    return daveml.export(header, tables), notes
+    return daveml_export.export(header, tables), notes
 
 
 def export_jsbsim(db: Session, configuration: str, source: str) -> tuple[str, list[str]]:

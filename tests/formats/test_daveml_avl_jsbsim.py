@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from lxml import etree
 
-from app.formats import avl, daveml, jsbsim, names
+from app.formats import avl, daveml, daveml_export, jsbsim, names
 
 DATA = Path(__file__).parent / "data"
 
@@ -96,14 +96,14 @@ def test_entity_expansion_is_refused() -> None:
 
 
 def _export() -> str:
-    header = daveml.ExportHeader(name="t", author="StabDB", org="o", created="2026-12-13", description="d",
+    header = daveml_export.ExportHeader(name="t", author="StabDB", org="o", created="2026-12-13", description="d",
                                  provenance="p", s_ref=2.0, b_ref=3.0, c_ref=0.5)
-    grid = daveml.ExportTable("Cm_q+Cm_alphadot", "1/rad", ((0.2, 0.0, 0.0), (0.2, 10.0, 0.0), (0.5, 0.0, 0.0),
+    grid = daveml_export.ExportTable("Cm_q+Cm_alphadot", "1/rad", ((0.2, 0.0, 0.0), (0.2, 10.0, 0.0), (0.5, 0.0, 0.0),
                                                            (0.5, 10.0, 0.0)), (-10.0, -11.0, -12.0, -13.0),
                               (0.5, None, 0.25, 0.1))
-    sparse = daveml.ExportTable("CL", "ND", ((0.2, 0.0, 0.0), (0.5, 4.0, 0.0), (0.5, 8.0, 2.0)), (0.1, 0.5, 0.9),
+    sparse = daveml_export.ExportTable("CL", "ND", ((0.2, 0.0, 0.0), (0.5, 4.0, 0.0), (0.5, 8.0, 2.0)), (0.1, 0.5, 0.9),
                                 (None, None, None))
-    return daveml.export(header, [grid, sparse])
+    return daveml_export.export(header, [grid, sparse])
 
 
 def test_export_is_valid_against_the_s119_content_models() -> None:

@@ -1,0 +1,162 @@
+"""Write a store selection as DAVE-ML 2.0 (ANSI/AIAA S-119): one function per coefficient and axis system,
+gridded when the stored points fill the grid, ungridded otherwise; uncertainty as additive 1σ normal
+bounds; provenance; ``checkData`` static shots taken from the stored values (docs/formats.md, DAVE-ML).
+Pure: dataclasses in, XML text out."""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from xml.sax.saxutils import escape, quoteattr
+
+from app.formats.daveml import NS
+
+
+@dataclass(frozen=True)
+class ExportTable:
+    """One coefficient's stored values over (Mach, α [deg], β [deg]) for export."""
+
+    coefficient: str
+    units: str  # "1/rad" or "ND"
+    points: tuple[tuple[float, float, float], ...]  # (mach, alpha_deg, beta_deg)
+    values: tuple[float, ...]
+    sigma: tuple[float | None, ...]
+    description: str = ""
+    axes: str = "stability"  # written as the output's axisSystem, read back by the importer
+    var_id: str = ""  # the output's varID (default: from the coefficient; distinct when one name has two axes)
+
+
+@dataclass(frozen=True)
+class ExportHeader:
+    name: str
+    author: str
+    org: str
+    created: str  # ISO date
+    description: str
+    provenance: str
+    s_ref: float  # [m^2]
+    b_ref: float  # [m]
+    c_ref: float  # [m]
+
+
+_INPUTS = (("MACH", "mach", "ND"), ("ALPHA", "angleOfAttack", "deg"), ("BETA", "angleOfSideslip", "deg"))
+
+
+def var_id(name: str) -> str:
+    """A canonical name as an XML ID (``Cm_q+Cm_alphadot`` → ``Cm_q_p_Cm_alphadot``); the name attribute keeps it."""
+    s = name.replace("+", "_p_").replace("-", "_m_").replace("*", "_x_")
+    s = re.sub(r"[^A-Za-z0-9_]", "_", s)
+    return s if re.match(r"[A-Za-z_]", s) else "_" + s
+
+
+def _fmt(v: float) -> str:
+    return repr(float(v))
+
+
+def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3) -> str:
+    """A DAVE-ML 2.0 document: one function per coefficient, gridded over the breakpoints it has when the
+    stored points fill the grid, ungridded otherwise; uncertainty as additive 1σ normal bounds; and
+    ``checkData`` static shots taken from the stored values themselves."""
+    out: list[str] = ['<?xml version="1.0" encoding="UTF-8"?>',
+                      '<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"',
+                      '  "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">',
+                      f'<DAVEfunc xmlns="{NS}">',
+                      f"  <fileHeader name={quoteattr(header.name)}>",
+                      f"    <author name={quoteattr(header.author)} org={quoteattr(header.org)}/>",
+                      f"    <creationDate date={quoteattr(header.created)}/>",
+                      f"    <description>{escape(header.description)}</description>",
+                      "  </fileHeader>"]
+    for vid, name, units in _INPUTS:
+        out.append(f'  <variableDef name="{name}" varID="{vid}" units="{units}"><isInput/><isStdAIAA/></variableDef>')
+    out.append(f'  <variableDef name="referenceWingArea" varID="SREF" units="m2" initialValue="{_fmt(header.s_ref)}">'
+               "<isStdAIAA/></variableDef>")
+    out.append(f'  <variableDef name="referenceWingSpan" varID="BREF" units="m" initialValue="{_fmt(header.b_ref)}">'
+               "<isStdAIAA/></variableDef>")
+    out.append(f'  <variableDef name="referenceWingChord" varID="CBAR" units="m" initialValue="{_fmt(header.c_ref)}">'
+               "<isStdAIAA/></variableDef>")
+    for t in tables:
+        out.append(f"  <variableDef name={quoteattr(t.coefficient)} varID={quoteattr(t.var_id or var_id(t.coefficient))} "
+                   f'units="{t.units}" axisSystem={quoteattr(t.axes)}><isOutput/></variableDef>')
+    # per table: the input dimensions (indexes into _INPUTS) and their breakpoints, or None for an ungridded table
+    grids: list[tuple[ExportTable, tuple[list[int], list[list[float]]] | None]] = []
+    bp_lines: list[str] = []
+    for t in tables:
+        axes = [sorted({p[d] for p in t.points}) for d in range(3)]
+        tid = t.var_id or var_id(t.coefficient)
+        dims = [0, 1] + ([2] if len(axes[2]) > 1 or axes[2] != [0.0] else [])
+        full = len(set(t.points)) == len(t.points) == math.prod(len(axes[d]) for d in dims) \
+            and all(len(axes[d]) == 1 for d in range(3) if d not in dims)
+        if full:
+            kept = [axes[d] for d in dims]
+            for d, vals in zip(dims, kept, strict=True):
+                bp_lines.append(f'  <breakpointDef bpID="{tid}_{_INPUTS[d][0]}" '
+                                f'units="{_INPUTS[d][2]}"><bpVals>{", ".join(map(_fmt, vals))}</bpVals></breakpointDef>')
+            grids.append((t, (dims, kept)))
+        else:
+            grids.append((t, None))
+    out.extend(bp_lines)
+    prov_done = False
+    for t, grid in grids:
+        vid = t.var_id or var_id(t.coefficient)
+        out.append(f"  <function name={quoteattr(t.coefficient)}>")
+        if t.description:
+            out.append(f"    <description>{escape(t.description)}</description>")
+        if not prov_done:
+            out.append('    <provenance provID="STORE">')
+            out.append(f"      <author name={quoteattr(header.author)} org={quoteattr(header.org)}/>")
+            out.append(f"      <creationDate date={quoteattr(header.created)}/>")
+            out.append(f"      <description>{escape(header.provenance)}</description>")
+            out.append("    </provenance>")
+            prov_done = True
+        else:
+            out.append('    <provenanceRef provID="STORE"/>')
+        if grid is not None:
+            dims, breakpoints = grid
+            for d in dims:
+                out.append(f'    <independentVarRef varID="{_INPUTS[d][0]}"/>')
+            out.append(f'    <dependentVarRef varID="{vid}"/>')
+            lookup = {tuple(p[d] for d in dims): (v, s) for p, v, s in zip(t.points, t.values, t.sigma, strict=True)}
+            keys: list[tuple[float, ...]] = [()]
+            for axis in breakpoints:
+                keys = [(*k, x) for k in keys for x in axis]
+            out.append(f'    <functionDefn><griddedTableDef gtID="{vid}_table"><breakpointRefs>')
+            out.extend(f'      <bpRef bpID="{vid}_{_INPUTS[d][0]}"/>' for d in dims)
+            out.append("    </breakpointRefs>")
+            if any(s is not None for s in t.sigma):
+                sig = ", ".join(_fmt(lookup[k][1] or 0.0) for k in keys)
+                out.append('    <uncertainty effect="additive"><normalPDF numSigmas="1"><bounds>'
+                           f"<dataTable>{sig}</dataTable></bounds></normalPDF></uncertainty>")
+            out.append(f"    <dataTable>{', '.join(_fmt(lookup[k][0]) for k in keys)}</dataTable>")
+            out.append("    </griddedTableDef></functionDefn>")
+        else:
+            for vid_in, _n, _u in _INPUTS:
+                out.append(f'    <independentVarRef varID="{vid_in}"/>')
+            out.append(f'    <dependentVarRef varID="{vid}"/>')
+            out.append(f'    <functionDefn><ungriddedTableDef utID="{vid}_table">')
+            out.extend(f"      <dataPoint>{', '.join(map(_fmt, p))}, {_fmt(v)}</dataPoint>"
+                       for p, v in zip(t.points, t.values, strict=True))
+            out.append("    </ungriddedTableDef></functionDefn>")
+        out.append("  </function>")
+    shots = []
+    for t in tables:
+        idx = sorted({0, len(t.points) // 2, len(t.points) - 1})[:checks]
+        for i in idx:
+            shots.append((t, t.points[i], t.values[i]))
+    if shots:
+        out.append("  <checkData>")
+        for n, (t, p, v) in enumerate(shots, 1):
+            out.append(f'    <staticShot name="stored value {n}: {escape(t.coefficient)}">')
+            out.append("      <checkInputs>")
+            for (_vid, name, units), x in zip(_INPUTS, p, strict=True):
+                out.append(f"        <signal><signalName>{name}</signalName><signalUnits>{units}</signalUnits>"
+                           f"<signalValue>{_fmt(x)}</signalValue></signal>")
+            out.append("      </checkInputs>")
+            out.append(f"      <checkOutputs><signal><signalName>{escape(t.coefficient)}</signalName>"
+                       f"<signalUnits>{t.units}</signalUnits><signalValue>{_fmt(v)}</signalValue>"
+                       f"<tol>{_fmt(max(abs(v) * 1e-9, 1e-12))}</tol></signal></checkOutputs>")
+            out.append("    </staticShot>")
+        out.append("  </checkData>")
+    out.append("</DAVEfunc>")
+    return "\n".join(out) + "\n"
