@@ -23,8 +23,12 @@ seed: migrate
 run: seed
 	STABDB_WRITE_AUTH=open-local $(BIN)/stabdb serve --host 127.0.0.1 --port 8000
 
-lint: venv
+node_modules/.package-lock.json: package.json package-lock.json
+	npm ci --no-audit --no-fund --silent
+
+lint: venv node_modules/.package-lock.json
 	$(BIN)/ruff check app tests bench migrations
+	npx --no-install eslint frontend/js
 
 typecheck: venv
 	$(BIN)/mypy app

@@ -33,7 +33,7 @@ export async function api(path, { params = {}, body, method, form } = {}) {
   let r;
   try { r = await fetch(url, init); } catch (e) { throw new ApiError(`The StabDB server could not be reached (${e.message}).`); }
   const text = await r.text();
-  let data = null;
+  let data;
   try { data = text ? JSON.parse(text) : null; } catch { data = null; }
   if (!r.ok) throw new ApiError(explain(r.status, data));
   return data;

@@ -1,6 +1,6 @@
 // Modes view: mode table with verdicts, root locus in the s-plane, ζ/ω_n against the swept derivative,
 // time response to a control doublet, uncertainty clouds, HTML report.
-import { api, fill, showError } from "./api.js";
+import { api, authHeaders, fill, showError } from "./api.js";
 import { plotConfig } from "./plots.js";
 import { getState, setState } from "./state.js";
 
@@ -17,7 +17,7 @@ export const timings = { locus: 0 };
 function model() {
   if ($("m-source").value === "inline") {
     let inline;
-    try { inline = JSON.parse($("m-json").value); } catch (e) { throw new Error(`the inline model is not valid JSON (${e.message})`); }
+    try { inline = JSON.parse($("m-json").value); } catch (e) { throw new Error(`the inline model is not valid JSON (${e.message})`, { cause: e }); }
     return { inline: inline.inline || inline };
   }
   const alpha = $("m-alpha").value;
