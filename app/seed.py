@@ -11,6 +11,7 @@ from sqlalchemy import select
 from app.configurations.models import Configuration, MassCase
 from app.configurations.schemas import ConfigurationIn
 from app.db import session_scope
+from app.formats.service import IMPORTERS, ImportOptions
 from app.ingest.service import IngestReport, ingest_file
 from app.ingest.validate import IngestOptions
 from app.sources.models import Source
@@ -68,4 +69,17 @@ def load_seed(seed_dir: Path) -> list[IngestReport]:
     for path in sorted(seed_dir.glob("*.csv")):
         with path.open("rb") as fh:
             reports.append(ingest_file(fh, path.name, IngestOptions(), created_by="stabdb seed", kind="seed"))
+    for fmt, name, configuration, source, kind in REAL_FILES:  # through the product's own importers
+        path = seed_dir / "real" / name
+        if path.is_file():
+            opts = ImportOptions(configuration=configuration, source=source, kind=kind)
+            reports.append(IMPORTERS[fmt](path.read_bytes(), name, opts, "stabdb seed").report)
     return reports
+
+
+# Real aircraft (seed_data/SOURCES.md): (format, file in seed_data/real, configuration, source, kind or None)
+REAL_FILES = (
+    ("datcom", "Navion.out", "navion", "datcom-navion", None),
+    ("datcom", "SenecaII.out", "seneca-ii", "datcom-seneca-ii", None),
+    ("daveml", "F16_aero.dml", "f-16", "nasa-f16-wind-tunnel", "measured"),
+)

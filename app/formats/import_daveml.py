@@ -75,6 +75,7 @@ def _axes_matter(name: str) -> bool:
     return coef in ("Cl", "Cn") or var in ("p", "r", "u")
 
 
+_AT = {"mach": "Mach", "alpha_deg": "α", "beta_deg": "β"}  # a table without that input is stored at 0 in it
 _NATURAL = {"CL": "stability", "CD": "stability", "CX": "body", "CZ": "body", "CN": "body", "CA": "body"}
 
 
@@ -164,6 +165,7 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     outputs = [f.output for f in model.functions] + [v.var_id for v in model.variables.values()
                                                       if v.calculation is not None and v.var_id not in ev.writer]
     budget = MAX_SAMPLES
+    implicit: set[str] = set()
     for vid in dict.fromkeys(outputs):
         var = model.variables.get(vid)
         fn = ev.writer.get(vid)
@@ -188,6 +190,8 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         base: dict[str, Any] = {"configuration": cslug, "source": sslug, "coefficient": name, "mach": 0.0,
                                 "alpha_deg": 0.0, "beta_deg": 0.0, "units": units, "axes": axes}
         if fn is not None and dims and all(not isinstance(d, str) for d in dims):
+            given = {d[0] for d in dims if not isinstance(d, str)}
+            implicit.update(v for k, v in _AT.items() if k not in given)
             for p, v, s in zip(fn.points, fn.values, fn.sigma, strict=True):  # the table as printed
                 row = dict(base, value=v)
                 for d, x in zip(dims, p, strict=True):
@@ -223,6 +227,8 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
                 value = ev.run(dict(zip(free, combo, strict=True)), strict=True)(vid)
             except MathError:
                 continue  # outside a table's breakpoints (the model would clamp) or undefined there
+            implicit.update(v for k, v in _AT.items() if k not in {d[0] for d in free_dims.values()
+                                                                   if not isinstance(d, str)})
             row = dict(base, value=value)
             for f, x in zip(free, combo, strict=True):
                 d = free_dims[f]
@@ -235,6 +241,10 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
             sampled.append(f"{vid} ({name}) at {n} point(s) over {' × '.join(free)}")
         else:
             skipped.append(f"{vid} ({name}): no sample point inside the model's tables")
+    if implicit:
+        where = "; ".join(f"tables without a {d} input are stored at {d} = 0" for d in sorted(implicit))
+        notes.append(f"{where} (the index needs a value, and the model gives the same number at any): a lookup at "
+                     "another value there clamps to it only with extrapolate='nearest'")
     if sampled:
         notes.append("sampled from the model's calculations on its own breakpoints (not printed in the file as "
                      "a table): " + _listed(sampled))

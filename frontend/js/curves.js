@@ -26,10 +26,15 @@ async function loadRegistry() {
 
 function selected(sel) { return [...sel.selectedOptions].map((o) => o.value); }
 
+// The first screen, when the link names nothing: a real aircraft's static stability curve (seed_data/SOURCES.md).
+const FIRST_SCREEN = { configuration: "seneca-ii", coefficient: "Cm_alpha" };
+
 async function refreshChoices(level, q) {
+  const fresh = !q.get("configuration");
   if (level <= 0) {
     const cfgs = await api("/api/v1/configurations");
-    fill($("c-configuration"), cfgs.map((c) => ({ value: c.slug, label: c.name })), q.get("configuration"));
+    fill($("c-configuration"), cfgs.map((c) => ({ value: c.slug, label: c.name })),
+      q.get("configuration") ?? FIRST_SCREEN.configuration);
   }
   const cfg = $("c-configuration").value;
   if (level <= 1) {
@@ -41,7 +46,8 @@ async function refreshChoices(level, q) {
       if (!groups.has(fam)) groups.set(fam, []);
       groups.get(fam).push(c);
     });
-    const want = q.getAll("coefficient");
+    const want = q.getAll("coefficient").length ? q.getAll("coefficient")
+      : (fresh && cfg === FIRST_SCREEN.configuration ? [FIRST_SCREEN.coefficient] : []);
     const opts = [...groups].map(([fam, cs]) => {
       const g = document.createElement("optgroup");
       g.label = FAMILY_LABEL[fam] || fam;
@@ -85,7 +91,7 @@ export async function drawCurves() {
   const units = $("c-units").value === "per_deg" ? "per deg" : "per rad";
   const reg = await loadRegistry();
   let traces = [];
-  let summary = "";
+  let summary;
   if (view === "formation") {
     const keys = [...$("c-offset").options].map((o) => o.value);
     const all = await Promise.all(keys.map((k) => api("/api/v1/curves", { params: withOffset(base, k) })));
@@ -101,7 +107,7 @@ export async function drawCurves() {
       traces.push(traceFor(s, `${odd ? "−" : ""}${s.coefficient} at β = −${beta}° — ${s.source}`, units, "alpha_deg", odd ? -1 : 1,
         { line: { dash: "dot", width: 2 }, marker: { symbol: "circle-open", size: 8 } }));
     });
-    summary = "Seed 000 Fig. 9: longitudinal-only and lateral-only derivatives should coincide at ±β; cross-coupling ones are sign-flipped here.";
+    summary = "Orlik-Rückemann Fig. 9: longitudinal-only and lateral-only derivatives should coincide at ±β; cross-coupling ones are sign-flipped here.";
   } else {
     const res = await api("/api/v1/curves", { params: withOffset(base, off) });
     traces = res.series.map((s) => traceFor(s, `${s.coefficient} — ${s.source} (${s.kind})`, units, "alpha_deg"));

@@ -155,6 +155,21 @@ def test_curves_view(live: str, browser: Any) -> None:
     print(f"\ncurves view: first render {first * 1e3:.0f} ms, redraw after a Mach change {redraw * 1e3:.0f} ms")
 
 
+def test_first_screen_is_a_real_aircraft_curve(live: str, browser: Any) -> None:
+    """Opened with no link state, the dashboard shows the Seneca II's DATCOM C_mα over 16 α (seed_data/real)."""
+    pg = Page(browser)
+    pg.page.goto(f"{live}/")
+    pg.wait("curvesDrawn", 1)
+    assert pg.page.input_value("#c-configuration") == "seneca-ii"
+    traces = pg.page.evaluate("document.getElementById('c-plot').data.map(t => ({n: t.x.length, name: t.name}))")
+    ref = _api(live, "/api/v1/curves", configuration="seneca-ii", coefficient="Cm_alpha", mach=0.242)
+    assert [t["n"] for t in traces] == [len(s["points"]) for s in ref["series"]] and all(t["n"] > 10 for t in traces)
+    assert "datcom-seneca-ii" in traces[0]["name"]
+    pg.shot("first-screen")
+    pg.clean()
+    pg.close()
+
+
 def test_formation_and_symmetry_views(live: str, browser: Any) -> None:
     rows = []
     for a in (0.0, 5.0, 10.0):
@@ -209,6 +224,12 @@ def test_modes_view_and_root_locus(live: str, browser: Any) -> None:
     assert pg.page.evaluate("document.getElementById('m-damping-plot').data.length") > 0
     pg.page.click("#m-response")
     pg.page.wait_for_function("(document.getElementById('m-response-plot').data || []).length > 0")
+    with pg.page.expect_download() as got:  # the HTML report: downloaded, and a page with its plots in it
+        pg.page.click("#m-report")
+    html = Path(got.value.path()).read_text()
+    assert got.value.suggested_filename == "stabdb-modes-report.html" and html.lstrip().lower().startswith("<!doctype html")
+    assert "Plotly.newPlot" in html or "plotly" in html.lower()
+    assert not pg.page.inner_text("#error")
     pg.shot("modes")
     # an API error is shown in plain words, not as a blank plot
     pg.page.select_option("#m-source", "inline")
