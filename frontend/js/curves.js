@@ -88,34 +88,42 @@ export async function drawCurves() {
     units: $("c-units").value, axes: $("c-axes").value };
   const off = $("c-offset").value;
   const withOffset = (p, key) => (key === "single" ? p : { ...p, offset_x: key.split(",")[0], offset_y: key.split(",")[1], offset_z: key.split(",")[2] });
-  const units = $("c-units").value === "per_deg" ? "per deg" : "per rad";
+  const perAngle = $("c-units").value === "per_deg" ? "per deg" : "per rad";
   const reg = await loadRegistry();
+  // absolute coefficients and derivatives by a non-angle variable carry no angle unit: "[–]" (non-dimensional)
+  const unitOf = (c) => (reg[c] && reg[c].family !== "absolute" && reg[c].per_degree_converts ? perAngle : "–");
   let traces = [];
   let summary;
   if (view === "formation") {
     const keys = [...$("c-offset").options].map((o) => o.value);
     const all = await Promise.all(keys.map((k) => api("/api/v1/curves", { params: withOffset(base, k) })));
     all.forEach((res, i) => res.series.forEach((s) => traces.push(traceFor(s, `${s.coefficient} — ${offsetLabel(keys[i])} — ${s.source}`,
-      units, "alpha_deg", 1, { line: { dash: i === 0 ? "solid" : "dash", width: i === 0 ? 3 : 1.5 } }))));
+      unitOf(s.coefficient), "alpha_deg", 1, { line: { dash: i === 0 ? "solid" : "dash", width: i === 0 ? 3 : 1.5 } }))));
     summary = `${keys.length} formation positions.`;
   } else if (view === "symmetry") {
     const beta = Math.abs(Number($("c-beta").value)) || 5;
     const [plus, minus] = await Promise.all([beta, -beta].map((b) => api("/api/v1/curves", { params: withOffset({ ...base, beta_deg: b }, off) })));
-    plus.series.forEach((s) => traces.push(traceFor(s, `${s.coefficient} at β = +${beta}° — ${s.source}`, units, "alpha_deg")));
+    plus.series.forEach((s) => traces.push(traceFor(s, `${s.coefficient} at β = +${beta}° — ${s.source}`, unitOf(s.coefficient), "alpha_deg")));
     minus.series.forEach((s) => {
       const odd = reg[s.coefficient] && reg[s.coefficient].coupling === "cross_coupling";
-      traces.push(traceFor(s, `${odd ? "−" : ""}${s.coefficient} at β = −${beta}° — ${s.source}`, units, "alpha_deg", odd ? -1 : 1,
+      traces.push(traceFor(s, `${odd ? "−" : ""}${s.coefficient} at β = −${beta}° — ${s.source}`, unitOf(s.coefficient), "alpha_deg", odd ? -1 : 1,
         { line: { dash: "dot", width: 2 }, marker: { symbol: "circle-open", size: 8 } }));
     });
     summary = "Orlik-Rückemann Fig. 9: longitudinal-only and lateral-only derivatives should coincide at ±β; cross-coupling ones are sign-flipped here.";
   } else {
     const res = await api("/api/v1/curves", { params: withOffset(base, off) });
-    traces = res.series.map((s) => traceFor(s, `${s.coefficient} — ${s.source} (${s.kind})`, units, "alpha_deg"));
+    traces = res.series.map((s) => traceFor(s, `${s.coefficient} — ${s.source} (${s.kind})`, unitOf(s.coefficient), "alpha_deg"));
     summary = res.series.map((s) => `${s.coefficient} · ${s.source}: ${s.points.length} points`).join("; ");
     exportLinks(cfg, [...new Set(res.series.map((s) => s.source))]);
   }
-  const layout = { xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: `${coefs.join(", ")} [${units}]` } },
-    margin: { t: 20, r: 10 }, legend: { orientation: "h", y: -0.2 } };
+  // a plot that stands alone (an exported PNG keeps it): what, of which configuration, at which condition
+  const cfgName = $("c-configuration").selectedOptions[0] ? $("c-configuration").selectedOptions[0].textContent : cfg;
+  const where = `Mach ${base.mach}, β ${view === "symmetry" ? "±" + (Math.abs(Number(base.beta_deg)) || 5) : base.beta_deg}°`
+    + (view === "formation" ? ", every formation offset" : off === "single" ? "" : `, offset (${off})`);
+  const ylabel = coefs.map((c) => `${c} [${unitOf(c)}]`).join(", ");
+  const layout = { title: { text: `${cfgName}: ${coefs.join(", ")} at ${where}`, font: { size: 14 } },
+    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: ylabel } },
+    showlegend: true, margin: { t: 40, r: 10 }, legend: { orientation: "h", y: -0.2 } };
   await Plotly.react("c-plot", traces, layout, plotConfig(`${cfg}-${coefs.join("-")}`));
   $("c-summary").textContent = traces.length ? summary : "No stored values for this choice.";
   const csv = new URL("/api/v1/curves", location.origin);

@@ -52,7 +52,8 @@ function renderTable(res) {
     const half = m.t_half != null ? fmt(m.t_half) : (m.t_double != null ? `T2 ${fmt(m.t_double)}` : "—");
     const name = (m.warnings.length ? "⚠ " : "") + m.name + (m.resembles ? ` (~${m.resembles})` : "") + (m.aperiodic ? " (aperiodic)" : "");
     if (m.warnings.length) { tr.classList.add("warn"); tr.title = m.warnings.join("; "); }
-    [name, lam, fmt(m.wn), fmt(m.zeta, 3), fmt(m.period), half, fmt(m.cycles_to_half, 3), Number(m.longitudinal_participation).toFixed(2)]
+    const zeta = m.eigenvalue.im ? fmt(m.zeta, 3) : "—";  // a real root has no damping ratio (its T½ or T2 says it)
+    [name, lam, fmt(m.wn), zeta, fmt(m.period), half, fmt(m.cycles_to_half, 3), Number(m.longitudinal_participation).toFixed(2)]
       .forEach((t) => { const td = document.createElement("td"); td.textContent = t; tr.append(td); });
     const td = document.createElement("td");
     td.className = "verdict";

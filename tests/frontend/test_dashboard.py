@@ -165,6 +165,14 @@ def test_first_screen_is_a_real_aircraft_curve(live: str, browser: Any) -> None:
     ref = _api(live, "/api/v1/curves", configuration="seneca-ii", coefficient="Cm_alpha", mach=0.242)
     assert [t["n"] for t in traces] == [len(s["points"]) for s in ref["series"]] and all(t["n"] > 10 for t in traces)
     assert "datcom-seneca-ii" in traces[0]["name"]
+    # the plot stands alone: title (configuration, coefficient, condition), legend even for one trace, units
+    layout = pg.page.evaluate("(() => { const l = document.getElementById('c-plot').layout; return {title: l.title.text, "
+                              "legend: l.showlegend, y: l.yaxis.title.text}; })()")
+    assert "Seneca II" in layout["title"] and "Cm_alpha" in layout["title"] and "Mach 0.242" in layout["title"]
+    assert layout["legend"] is True and layout["y"] == "Cm_alpha [per rad]"
+    pg.page.select_option("#c-coefficient", ["CL"])  # an absolute coefficient has no angle unit
+    pg.wait("curvesDrawn", 2)
+    assert pg.page.evaluate("document.getElementById('c-plot').layout.yaxis.title.text") == "CL [–]"
     pg.shot("first-screen")
     pg.clean()
     pg.close()
@@ -206,6 +214,9 @@ def test_modes_view_and_root_locus(live: str, browser: Any) -> None:
                                                                                                           "load_factor": 1}},
         "criteria": {"vehicle_class": "IV", "category": "B"}}).json()
     assert rows.count() == len(modes["modes"])
+    zetas = pg.page.evaluate("[...document.querySelectorAll('#m-table tbody tr')].map(r => r.cells[3].textContent)")
+    for m, z in zip(modes["modes"], zetas, strict=True):  # a real root shows no damping ratio, never ζ = ±1
+        assert (z == "—") == (m["eigenvalue"]["im"] == 0), (m["name"], z)
     pg.page.fill("#m-steps", "1000")
     t0 = time.perf_counter()
     pg.page.click("#m-locus")
