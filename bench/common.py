@@ -21,7 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from tests.conftest import wait_ready  # noqa: E402
+from tests.helpers.api import wait_ready  # noqa: E402
 
 
 def cli(url: str, *args: str) -> None:

@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from bench.common import pct  # noqa: E402
-from tests.analysis.test_modes_api import _navion_inline_nd  # noqa: E402
+from tests.helpers.models import navion_inline_nd  # noqa: E402
 from tests.helpers.server import Server, chunked_post, serve  # noqa: E402
 
 MB = 1024 * 1024
@@ -63,7 +63,7 @@ def part1(backend: str, tmp: Path) -> list[tuple[str, int, float, float]]:
         big = _long_lines(tmp / "long.csv", 200 * MB)
         flood = ("\n" * 400_000 + "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
                  "saccon,seed001-saccon-fluent,Cm_q,0.2,1,0,-1\n").encode()
-        huge_locus = {**_navion_inline_nd(), "derivatives": ["Cm_q"] * 50, "steps": 10000}
+        huge_locus = {**navion_inline_nd(), "derivatives": ["Cm_q"] * 50, "steps": 10000}
 
         def upload(path: Path) -> int:
             with path.open("rb") as fh:
@@ -91,7 +91,7 @@ def part1(backend: str, tmp: Path) -> list[tuple[str, int, float, float]]:
                 timeout=120).status_code),
             ("200 MB CSV of 60 KB lines (dry run)", lambda: upload(big)),
             ("inline mass.Ixz = 1e308", lambda: httpx.post(s.base + "/api/v1/analysis/modes", json={
-                "inline": {**_navion_inline_nd()["inline"], "mass": {"mass": 1247, "Ix": 1421, "Iy": 4067, "Iz": 4786,
+                "inline": {**navion_inline_nd()["inline"], "mass": {"mass": 1247, "Ix": 1421, "Iy": 4067, "Iz": 4786,
                                                                      "Ixz": 1e308}}}).status_code),
         ]
         for name, fn in cases:
@@ -119,7 +119,7 @@ def _healthz_p99(s: Server, seconds: float) -> tuple[float, float, int]:
 def _hammer(base: str, clients: int, stop_at: float, out: Any) -> None:
     """In a process of its own (so the measuring client shares no interpreter lock with it): ``clients`` threads
     posting 10,000-step loci until ``stop_at``; the status counts go to ``out``."""
-    body = {**_navion_inline_nd(), "derivative": "Cm_q", "steps": 10000}
+    body = {**navion_inline_nd(), "derivative": "Cm_q", "steps": 10000}
     codes: dict[int, int] = {}
     lock = threading.Lock()
 

@@ -74,7 +74,7 @@ def prepare(url: str) -> tuple[int, dict[str, int], int]:
     from app.db import make_engine
     from app.ingest.models import IngestBatch
     from app.sources.models import Source
-    from tests.conftest import alembic_config
+    from tests.helpers.db import alembic_config
 
     command.upgrade(alembic_config(url), "head")
     eng = make_engine(url)
@@ -250,10 +250,10 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
     results["sqlite"] = (raw, bare, res, rej, unchanged, big_res)
 
     if not args.no_postgres:
-        from tests.conftest import create_pg_database, drop_pg_database
+        from tests.helpers.db import create_pg_database, drop_pg_database
 
         os.environ.setdefault("STABDB_TEST_POSTGRES_URL", PG_ADMIN)
-        import tests.conftest as tc
+        import tests.helpers.db as tc
 
         tc.PG_URL = os.environ["STABDB_TEST_POSTGRES_URL"]
         made = []

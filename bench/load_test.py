@@ -44,7 +44,8 @@ sys.path.insert(0, str(ROOT))
 os.environ.setdefault("STABDB_TEST_POSTGRES_URL", "postgresql+psycopg://postgres@127.0.0.1:5432/test")
 
 from bench.modes_bench import INLINE  # noqa: E402
-from tests.conftest import create_pg_database, drop_pg_database, wait_ready  # noqa: E402
+from tests.helpers.api import wait_ready  # noqa: E402
+from tests.helpers.db import create_pg_database, drop_pg_database  # noqa: E402
 
 COEFS = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "CY_beta", "Cm_alphadot", "CL_q",
          "Cn_p", "Cl_r", "CY_p", "CY_r", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "CD_alpha", "Cm_de", "CL", "CD", "Cm", "Cl",

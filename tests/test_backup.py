@@ -16,7 +16,7 @@ from app.errors import AppError
 from app.formats.service import ImportOptions, import_datcom
 from app.ingest.service import ingest_file, rollback_batch
 from app.ingest.validate import IngestOptions
-from tests.conftest import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
 
 DATA = Path(__file__).parent / "formats" / "data"
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from sqlalchemy import Engine, text
 
-from tests.conftest import count_values
+from tests.helpers.api import count_values
 
 STABDB = [sys.executable, "-m", "app.cli_entry"]
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
@@ -44,7 +44,9 @@ def test_ingest_exit_codes_and_json(seeded: Engine, tmp_path: Path) -> None:
 def test_seed_twice_changes_nothing(engine: Engine) -> None:
     assert _run(engine, "seed").returncode == 0
     n = count_values(engine)
-    assert n == 548  # 366 transcribed from seeds 001 and 003 + 182 illustrative
+    # 366 transcribed from the papers + 182 illustrative + the real aircraft of seed_data/real: Navion 167 and
+    # Seneca II 196 (DATCOM), F-16 444 (DAVE-ML)
+    assert n == 548 + 167 + 196 + 444
     assert _run(engine, "seed").returncode == 0
     assert count_values(engine) == n
 
@@ -154,10 +156,10 @@ def test_study_commands(seeded: Engine) -> None:
 
 
 def test_reduce_command(seeded: Engine, tmp_path: Path) -> None:
-    from tests.reduction.test_reduction_api import _csv
+    from tests.helpers.oscillation import run_csv
 
     for a in (0, 15):
-        (tmp_path / f"run{a}.csv").write_bytes(_csv("roll", float(a), extra=f"# alpha0_deg = {a}"))
+        (tmp_path / f"run{a}.csv").write_bytes(run_csv("roll", float(a), extra=f"# alpha0_deg = {a}"))
     res = _run(seeded, "reduce", str(tmp_path), "--configuration", "saccon", "--axis", "roll", "--mach", "0.147", "--k", "0.06",
                "--store", "--source", "seed001-saccon-fluent", "--json")
     assert res.returncode == 0, res.stderr

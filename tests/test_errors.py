@@ -5,7 +5,7 @@ from __future__ import annotations
 from fastapi.testclient import TestClient
 
 from app.main import app
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
 
 
 def test_every_route_answers_errors_in_the_envelope(client: TestClient, anonymous: TestClient) -> None:

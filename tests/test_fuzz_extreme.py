@@ -14,7 +14,7 @@ from fastapi.testclient import TestClient
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from tests.analysis.test_modes_api import _navion_inline_nd
+from tests.helpers.models import navion_inline_nd
 
 EXTREME = st.sampled_from([1e308, -1e308, 1.7976931348623157e308, 5e-324, -5e-324, 2.2250738585072014e-308, 1e-320,
                            0.0, -0.0, 1e-300, 1e300, 4.9e-324, 123456789012345.0]) | st.floats(allow_nan=False,
@@ -55,7 +55,7 @@ def _check(r: Any) -> None:
         assert set(body) == {"error"} and {"code", "message", "details"} <= set(body["error"]), body
 
 
-BASE = _navion_inline_nd()
+BASE = navion_inline_nd()
 NUMBER_PATHS = list(_paths(BASE))
 
 

@@ -15,8 +15,8 @@ from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 
 from app.config import get_settings
-from tests.analysis.test_modes_api import _navion_inline_nd
-from tests.conftest import assert_envelope, count_values
+from tests.helpers.api import assert_envelope, count_values
+from tests.helpers.models import navion_inline_nd
 
 
 def _modes(client: TestClient, body: dict[str, Any] | str) -> Any:
@@ -32,13 +32,13 @@ def _modes(client: TestClient, body: dict[str, Any] | str) -> Any:
     lambda b: b["inline"]["mass"].update(mass=True),
 ])
 def test_numbers_that_would_break_the_solve_are_422(client: TestClient, mutate: Any) -> None:
-    body = _navion_inline_nd()
+    body = navion_inline_nd()
     mutate(body)
     assert_envelope(_modes(client, body), 422)
 
 
 def test_nan_literal_is_422(client: TestClient) -> None:
-    text = json.dumps(_navion_inline_nd()).replace('"Cm_q": ', '"Cm_q": NaN, "x_": ', 1)
+    text = json.dumps(navion_inline_nd()).replace('"Cm_q": ', '"Cm_q": NaN, "x_": ', 1)
     err = assert_envelope(_modes(client, text), 422)
     assert err["details"]
 

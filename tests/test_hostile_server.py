@@ -22,8 +22,8 @@ from typing import Any
 import httpx
 import pytest
 
-from tests.analysis.test_modes_api import _navion_inline_nd
-from tests.conftest import PG_URL
+from tests.helpers.db import PG_URL
+from tests.helpers.models import navion_inline_nd
 from tests.helpers.server import Server, chunked_post, serve
 
 MB = 1024 * 1024
@@ -50,14 +50,14 @@ def _envelope(r: httpx.Response, status: int) -> dict[str, Any]:
 
 # 1. huge analysis requests are refused before any work
 def test_huge_locus_and_report_requests_are_refused_by_budget(server: Server) -> None:
-    body = {**_navion_inline_nd(), "derivatives": ["Cm_q"] * 50, "steps": 10000}
+    body = {**navion_inline_nd(), "derivatives": ["Cm_q"] * 50, "steps": 10000}
     for path in ("/api/v1/analysis/root-locus", "/api/v1/analysis/report"):
         with server.peak_rss() as mem:
             r = httpx.post(server.base + path, json=body, timeout=30)
         err = _envelope(r, 422)
         assert "derivatives" in json.dumps(err)  # at most 20 in a list
         assert mem[1] - mem[0] < MEMORY
-    body = {**_navion_inline_nd(), "derivatives": ["Cm_q"] * 10, "steps": 10000}
+    body = {**navion_inline_nd(), "derivatives": ["Cm_q"] * 10, "steps": 10000}
     err = _envelope(httpx.post(server.base + "/api/v1/analysis/root-locus", json=body, timeout=30), 422)
     assert "STABDB_ANALYSIS_MAX_POINTS" in err["message"] and "100000" in err["message"]
 
@@ -150,7 +150,7 @@ def test_long_lines_keep_the_ingest_flat(tmp_path: Path) -> None:
     (lambda b: b.update(uncertainties={"Cm_q": 1e308}), "uncertainties.Cm_q"),
 ])
 def test_finite_extremes_name_their_field(server: Server, mutate: Any, field: str) -> None:
-    body = _navion_inline_nd()
+    body = navion_inline_nd()
     mutate(body)
     path = "/api/v1/analysis/uncertainty" if "uncertainties" in body else "/api/v1/analysis/modes"
     err = _envelope(httpx.post(server.base + path, json=body), 422)
@@ -158,7 +158,7 @@ def test_finite_extremes_name_their_field(server: Server, mutate: Any, field: st
 
 
 def test_locus_range_and_reduction_extremes_are_422(server: Server) -> None:
-    body = {**_navion_inline_nd(), "derivative": "Cm_q", "range": [-1e308, 1e308]}
+    body = {**navion_inline_nd(), "derivative": "Cm_q", "range": [-1e308, 1e308]}
     assert _envelope(httpx.post(server.base + "/api/v1/analysis/root-locus", json=body), 422)["details"][0]["field"] \
         .startswith("range")
     run = b"time,theta,Cm\n" + b"".join(f"{i / 100},{math.sin(i / 100 * 6 * math.pi)},{0.01 * i}\n".encode()
@@ -214,7 +214,7 @@ def test_replace_with_identical_values_over_http_changes_nothing(server: Server)
 
 # heavy work cannot stall the server: a full pool answers 503 with Retry-After while /healthz keeps answering
 def test_full_analysis_pool_is_503_and_healthz_keeps_answering(server: Server) -> None:
-    body = {**_navion_inline_nd(), "derivative": "Cm_q", "steps": 10000}
+    body = {**navion_inline_nd(), "derivative": "Cm_q", "steps": 10000}
     with ThreadPoolExecutor(6) as pool:
         futures = [pool.submit(httpx.post, server.base + "/api/v1/analysis/root-locus", json=body, timeout=60)
                    for _ in range(6)]
@@ -232,12 +232,12 @@ def test_full_analysis_pool_is_503_and_healthz_keeps_answering(server: Server) -
 def test_a_burst_of_analyses_queues_instead_of_failing(tmp_path: Path) -> None:
     """With the default pool (one place, eight waiting, per worker) six users analysing at once all get answers."""
     with serve("sqlite", tmp_path) as s, ThreadPoolExecutor(6) as pool:
-        codes = list(pool.map(lambda _: httpx.post(s.base + "/api/v1/analysis/modes", json=_navion_inline_nd(),
+        codes = list(pool.map(lambda _: httpx.post(s.base + "/api/v1/analysis/modes", json=navion_inline_nd(),
                                                    timeout=30).status_code, range(6)))
     assert codes == [200] * 6, codes
 
 
 def test_rate_limit_per_address(tmp_path: Path) -> None:
     with serve("sqlite", tmp_path, STABDB_RATE_LIMIT_PER_MINUTE="12", STABDB_RATE_LIMIT_LOOPBACK="true") as s:
-        codes = [httpx.post(s.base + "/api/v1/analysis/modes", json=_navion_inline_nd()).status_code for _ in range(4)]
+        codes = [httpx.post(s.base + "/api/v1/analysis/modes", json=navion_inline_nd()).status_code for _ in range(4)]
     assert codes[:2] == [200, 200] and codes[-1] == 429, codes

@@ -14,7 +14,7 @@ from sqlalchemy import Connection, inspect, text
 
 from app.db import make_engine
 from app.models import metadata
-from tests.conftest import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
 
 
 @pytest.fixture(params=["sqlite", "postgres"])

@@ -13,7 +13,8 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
+from tests.helpers.api import wait_ready
+from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
 from tests.helpers.server import children, free_port
 
 pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 from ambiance import Atmosphere
+from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app import registry
@@ -37,6 +38,7 @@ from app.analysis.schemas import (
 from app.configurations.service import configuration_view
 from app.db import session_scope
 from app.derivatives.lookup import Condition, LookupResult, fetch, lookup, points_used, resolve_sources
+from app.derivatives.models import ValueSeries
 from app.dynamics import (
     Aerodynamics,
     DimensionalDerivatives,
@@ -331,7 +333,8 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     sigma = {n: f.result.uncertainty for n, f in res.found.items()
              if n in model.used and f.result.uncertainty is not None and f.axes == "stability"}
     default_set = tuple(dict.fromkeys([*model.used, *ESSENTIAL_DERIVATIVES]))
-    src_names = ", ".join(src.slug for src in sources)
+    held = set(db.scalars(select(ValueSeries.source_id).where(ValueSeries.configuration_id == config.id).distinct()))
+    src_names = ", ".join(src.slug for src in sources if src.id in held) or "none with values of it"
     where = (f"configuration {config.slug}, sources {src_names}, Mach {cond.mach:g}, α {alpha_deg:g} deg, "
              f"β {s.beta_deg:g} deg" + (f", offset {tuple(s.offset)}" if s.offset is not None else ""))
     uncovered = {n: "stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in rs)

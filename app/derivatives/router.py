@@ -13,7 +13,7 @@ from app.derivatives import service
 from app.derivatives.lookup import Condition
 from app.derivatives.schemas import CoefficientOut, DerivativePage, DerivativeWrite, InterpolatedOut
 from app.errors import ERROR_RESPONSES, Invalid
-from app.ingest.router import report_response
+from app.ingest.responses import report_response
 from app.ingest.schemas import IngestReportOut
 from app.ingest.service import ingest_rows
 from app.ingest.validate import IngestOptions

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from app.formats.errors import FormatError
@@ -74,6 +75,34 @@ def _pairs(line: str) -> list[tuple[str, float]]:
     return [(k, float(v.replace("D", "E").replace("d", "e"))) for k, v in _PAIR.findall(line)]
 
 
+def _by_number(names: list[str]) -> Callable[[str], str]:
+    """The control named by AVL's number ``d01``… in the machine-readable layout's list of control names."""
+    return lambda d: names[int(d) - 1] if 0 < int(d) <= len(names) else f"d{d}"
+
+
+def _take(k: str, v: float, line: int, control_name: Callable[[str], str], seen: set[str], entries: list[Entry],
+          notes: list[str]) -> None:
+    """One ``name = value`` of the stability-axis section, in either layout: a canonical entry, or a note."""
+    if not math.isfinite(v):
+        raise AvlError(line, f"{k} = {v} is not finite", k, str(v))
+    if k in seen:
+        raise AvlError(line, f"{k} appears twice in the stability-axis section", k)
+    seen.add(k)
+    if k in STABILITY:
+        entries.append(Entry(STABILITY[k], v, k, line))
+        return
+    m = re.match(r"^(CL|CY|Cl|Cm|Cn|CD)d0*(\d+)$", k)
+    if m:
+        cname = control_name(m.group(2))
+        var = next((code for key, code in _CONTROL_KIND if key in cname.lower()), None)
+        if var is None or f"{m.group(1)}_{var}" not in _KNOWN_CONTROLS:
+            notes.append(f"{k} ({cname}) not stored: no canonical name")
+            return
+        entries.append(Entry(f"{m.group(1)}_{var}", v * 180.0 / math.pi, k, line))  # AVL: per degree of deflection
+    elif not k.startswith(("CDff", "e")):
+        notes.append(f"{k} not stored: no canonical name")
+
+
 def parse(text: str) -> RunCase:
     """Either layout: AVL's printed ``ST`` output, or the machine-readable ``DERMATS`` file of AVL 3.5x."""
     first = [ln.strip() for ln in text.splitlines()[:2]]
@@ -123,24 +152,7 @@ def parse(text: str) -> RunCase:
                 controls[dn.lstrip("d").lstrip("0") or "0"] = name
             continue
         for k, v in _pairs(ln.split("|", 1)[1]):
-            if not math.isfinite(v):
-                raise AvlError(i + 1, f"{k} = {v} is not finite", k, str(v))
-            if k in seen:
-                raise AvlError(i + 1, f"{k} appears twice in the stability-axis section", k)
-            seen.add(k)
-            if k in STABILITY:
-                entries.append(Entry(STABILITY[k], v, k, i + 1))
-                continue
-            m = re.match(r"^(CL|CY|Cl|Cm|Cn|CD)d0*(\d+)$", k)
-            if m:
-                cname = controls.get(m.group(2), f"d{m.group(2)}")
-                var = next((code for key, code in _CONTROL_KIND if key in cname.lower()), None)
-                if var is None or f"{m.group(1)}_{var}" not in _KNOWN_CONTROLS:
-                    notes.append(f"{k} ({cname}) not stored: no canonical name")
-                    continue
-                entries.append(Entry(f"{m.group(1)}_{var}", v * 180.0 / math.pi, k, i + 1))  # AVL: per degree
-            elif not k.startswith(("CDff", "e")):
-                notes.append(f"{k} not stored: no canonical name")
+            _take(k, v, i + 1, lambda d: controls.get(d, f"d{d}"), seen, entries, notes)
     if not any(e.name in STABILITY.values() for e in entries):
         raise AvlError(stab + 1, "the stability-axis section holds no derivatives (truncated file?)")
     if "Standard axis orientation" not in text[: text.find("Stability-axis")]:
@@ -236,25 +248,7 @@ def parse_mrf(text: str) -> RunCase:
         if len(vals) != len(keys):
             raise AvlError(i + 1, f"{len(vals)} value(s) for {len(keys)} label(s) {', '.join(keys)}", keys[0])
         for k, v in zip(keys, vals, strict=True):
-            if not math.isfinite(v):
-                raise AvlError(i + 1, f"{k} = {v} is not finite", k, str(v))
-            if k in seen:
-                raise AvlError(i + 1, f"{k} appears twice in the stability-axis section", k)
-            seen.add(k)
-            if k in STABILITY:
-                entries.append(Entry(STABILITY[k], v, k, i + 1))
-                continue
-            m = re.match(r"^(CL|CY|Cl|Cm|Cn|CD)d0*(\d+)$", k)
-            if m:
-                j = int(m.group(2)) - 1
-                cname = controls[j] if 0 <= j < len(controls) else f"d{m.group(2)}"
-                var = next((code for key, code in _CONTROL_KIND if key in cname.lower()), None)
-                if var is None or f"{m.group(1)}_{var}" not in _KNOWN_CONTROLS:
-                    notes.append(f"{k} ({cname}) not stored: no canonical name")
-                    continue
-                entries.append(Entry(f"{m.group(1)}_{var}", v * 180.0 / math.pi, k, i + 1))  # per degree in AVL
-            elif not k.startswith(("CDff", "e")):
-                notes.append(f"{k} not stored: no canonical name")
+            _take(k, v, i + 1, _by_number(controls), seen, entries, notes)
         i += 1
     if not any(e.name in STABILITY.values() for e in entries):
         raise AvlError(stab + 1, "the stability-axis section holds no derivatives (truncated file?)")

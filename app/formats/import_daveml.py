@@ -242,7 +242,7 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         else:
             skipped.append(f"{vid} ({name}): no sample point inside the model's tables")
     if implicit:
-        where = "; ".join(f"tables without a {d} input are stored at {d} = 0" for d in sorted(implicit))
+        where = "; ".join(f"tables without {d} as an input are stored at {d} = 0" for d in sorted(implicit))
         notes.append(f"{where} (the index needs a value, and the model gives the same number at any): a lookup at "
                      "another value there clamps to it only with extrapolate='nearest'")
     if sampled:

@@ -14,21 +14,14 @@ from app.auth.deps import writer
 from app.auth.service import Principal
 from app.config import get_settings
 from app.db import get_session
-from app.errors import ERROR_RESPONSES, NotFound, TooLarge, envelope
+from app.errors import ERROR_RESPONSES, NotFound, TooLarge
 from app.ingest import process, service
 from app.ingest.models import IngestBatch
+from app.ingest.responses import report_response
 from app.ingest.schemas import BatchOut, IngestReportOut, RollbackOut
 from app.ingest.validate import IngestOptions
 
 router = APIRouter(prefix="/api/v1/ingest", tags=["ingest"], responses=ERROR_RESPONSES)
-
-
-def report_response(report: service.IngestReport) -> JSONResponse:
-    """Committed: 201; dry run or already ingested: 200; rejected: 422 envelope with the report."""
-    body = IngestReportOut.model_validate(report.as_dict()).model_dump(mode="json")
-    if report.status == "rejected":
-        return envelope(422, "rejected", report.message or "rejected", body["errors"], report=body)
-    return JSONResponse(status_code=201 if report.status == "committed" else 200, content=body)
 
 
 @router.post("", summary="Ingest a CSV file (long or wide shape), all or nothing",

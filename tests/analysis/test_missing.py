@@ -10,8 +10,8 @@ from fastapi.testclient import TestClient
 
 from app.analysis.service import modes
 from app.errors import Invalid
-from tests.conftest import assert_envelope
 from tests.dynamics import cases
+from tests.helpers.api import assert_envelope
 
 YTT = {"configuration": "ytt-missile", "condition": {"mach": 1.3, "altitude": 3048.0}, "motion": {"alpha_deg": 6.5}}
 STATICS = ["CL_alpha", "Cm_alpha", "CY_beta", "Cn_beta", "Cl_beta"]

@@ -8,19 +8,11 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.conftest import assert_envelope
 from tests.dynamics import cases
+from tests.helpers.api import assert_envelope
+from tests.helpers.models import navion_inline_nd
 
 FT, SLUG = cases.FT, cases.SLUG
-
-
-def _navion_inline_nd() -> dict[str, Any]:
-    derivs, coefs = cases.navion_nondimensional()
-    return {"inline": {
-        "units": "si", "mass": dict(cases.NAVION_MASS), "reference": dict(cases.NAVION_REF),
-        "condition": {"V": cases.NAVION_V, "rho": cases.NAVION_RHO},
-        "motion": {"alpha_deg": 0.0, "gamma_deg": 0, "load_factor": 1}, "axes": "stability",
-        "coefficients": coefs, "derivatives": derivs}, "criteria": {"vehicle_class": "I", "category": "B"}}
 
 
 def _check_navion(body: dict[str, Any]) -> None:
@@ -65,7 +57,7 @@ def test_contract_example_runs(client: TestClient) -> None:
 
 
 def test_navion_nondimensional_over_http(client: TestClient) -> None:
-    r = client.post("/api/v1/analysis/modes", json=_navion_inline_nd())
+    r = client.post("/api/v1/analysis/modes", json=navion_inline_nd())
     assert r.status_code == 200, r.text
     body = r.json()
     _check_navion(body)
@@ -102,7 +94,7 @@ def test_navion_dimensional_in_us_units_over_http(client: TestClient) -> None:
     ],
 )
 def test_bad_requests_get_the_envelope_naming_the_field(client: TestClient, mutate: Any, field: str) -> None:
-    body = _navion_inline_nd()
+    body = navion_inline_nd()
     mutate(body)
     r = client.post("/api/v1/analysis/modes", content=_json_with_inf(body), headers={"content-type": "application/json"})
     assert r.status_code == 422, r.text
@@ -175,6 +167,6 @@ def test_stored_outside_the_data_and_unknowns(seeded: Any, client: TestClient) -
 def test_python_function_gives_the_same_answer(client: TestClient) -> None:
     from app.analysis.service import modes
 
-    direct = modes(_navion_inline_nd())
-    over_http = client.post("/api/v1/analysis/modes", json=_navion_inline_nd()).json()
+    direct = modes(navion_inline_nd())
+    over_http = client.post("/api/v1/analysis/modes", json=navion_inline_nd()).json()
     assert [m.wn for m in direct.modes] == [m["wn"] for m in over_http["modes"]]

@@ -7,8 +7,8 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.analysis.test_modes_api import _navion_inline_nd
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
+from tests.helpers.models import navion_inline_nd
 
 STORED = {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048.0}, "motion": {"alpha_deg": 1.5}}
 
@@ -36,7 +36,7 @@ def test_root_locus_from_the_store_matches_the_modes(seeded: Any, client: TestCl
 
 
 def test_root_locus_inline_and_errors(client: TestClient) -> None:
-    body = {**_navion_inline_nd(), "derivative": "Cn_beta", "range": [-0.1, 0.3], "steps": 41}
+    body = {**navion_inline_nd(), "derivative": "Cn_beta", "range": [-0.1, 0.3], "steps": 41}
     r = client.post("/api/v1/analysis/root-locus", json=body)
     assert r.status_code == 200, r.text
     assert r.json()["range"] == [-0.1, 0.3]

@@ -14,7 +14,7 @@ from sqlalchemy import Engine, text
 from app.auth.service import create_key
 from app.config import get_settings
 from app.db import session_factory
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
 
 CFG = {"slug": "k-test", "name": "k", "vehicle_kind": "aircraft", "s_ref": 1.0, "b_ref": 1.0, "c_ref": 1.0}
 CSV = b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\nk-test,k-src,Cm_q,0.2,0,0,-3\n"

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 from fastapi.testclient import TestClient
 
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
 
 CFG = {"slug": "f16-like", "name": "F-16-like", "vehicle_kind": "aircraft", "s_ref": 27.87, "b_ref": 9.144,
        "c_ref": 3.45, "mrp_x": 0.35, "mrp_datum": "fraction of c from LE",
@@ -40,7 +40,7 @@ def test_bad_configuration_names_field_and_value(client: TestClient) -> None:
 
 def test_seed_configurations_listed(client: TestClient, seeded: object) -> None:
     slugs = {c["slug"] for c in client.get("/api/v1/configurations").json()}
-    assert slugs == {"btt-missile", "ytt-missile", "saccon", "nae-aircraft-model"}
+    assert slugs == {"btt-missile", "ytt-missile", "saccon", "nae-aircraft-model", "navion", "seneca-ii", "f-16"}
     btt = client.get("/api/v1/configurations/btt-missile").json()
     # AEDC missile sensitivity Table 3: 5.75 slug, Iy 34.1 slug ft^2, S 0.458 ft^2, d 0.7633 ft, converted to SI
     assert abs(btt["mass_cases"][0]["mass"] - 5.75 * 14.59390294) < 1e-9

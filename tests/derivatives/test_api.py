@@ -5,7 +5,7 @@ import math
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 
-from tests.conftest import assert_envelope, count_values
+from tests.helpers.api import assert_envelope, count_values
 
 GOOD = {"configuration": "saccon", "source": "seed001-saccon-fluent", "coefficient": "Cm_q", "mach": 0.147,
         "alpha_deg": 5.0, "beta_deg": 0.0, "value": -1.5}

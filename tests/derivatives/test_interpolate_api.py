@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
 
 URL = "/api/v1/values/interpolate"
 

@@ -10,7 +10,7 @@ from app.configurations.models import Configuration
 from app.derivatives.models import DerivativeValue, ValueSeries, absent
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
-from tests.conftest import insert_values
+from tests.helpers.api import insert_values
 
 
 def _setup(engine: Engine) -> tuple[int, int, int]:

@@ -17,7 +17,7 @@ from app.dynamics.response import Input, simulate
 from app.dynamics.sensitivity import eigen_sensitivities, ranking, term_ratios
 from app.dynamics.uncertainty import monte_carlo
 from tests.dynamics import cases
-from tests.dynamics.test_model import _sorted
+from tests.helpers.models import sorted_roots
 
 
 def _btt_parts(n: float = 1.0, alpha: float = cases.BTT_ALPHA_DEG) -> tuple:
@@ -43,11 +43,11 @@ def test_every_locus_point_equals_the_rebuilt_model(name: str, n: float) -> None
     loc = root_locus(fam, name, values, cases.BTT_V)
     for k in (0, 37, 100, 163, 200):
         ref = np.linalg.eigvals(rebuild({**d, name: float(values[k])}).A)
-        assert np.allclose(_sorted(loc.roots[k]), _sorted(ref), rtol=1e-9, atol=1e-9)
+        assert np.allclose(sorted_roots(loc.roots[k]), sorted_roots(ref), rtol=1e-9, atol=1e-9)
     # the nominal point sits on the branches
     k0 = np.abs(values - d.get(name, 0.0)).argmin()
     assert loc.nominal_value == d.get(name, 0.0)
-    assert np.allclose(_sorted(loc.nominal_roots), _sorted(np.linalg.eigvals(rebuild(d).A)), rtol=1e-9)
+    assert np.allclose(sorted_roots(loc.nominal_roots), sorted_roots(np.linalg.eigvals(rebuild(d).A)), rtol=1e-9)
     assert len(loc.names) == len(values) and k0 >= 0
 
 

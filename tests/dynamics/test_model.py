@@ -23,23 +23,9 @@ from app.dynamics import (
 from app.dynamics.axes import body_to_stability, stability_to_body
 from app.dynamics.model import LATERAL, LONGITUDINAL, rotate_inertia
 from tests.dynamics import cases
+from tests.helpers.models import RICH, RICH_COEFS, navion_parts, sorted_roots
 
 G = 9.80665
-
-# A rich, airplane-like derivative set (per rad) used where the published case has too few terms.
-RICH = {
-    "CL_alpha": 5.1, "CD_alpha": 0.28, "Cm_alpha": -0.9, "CL_u": 0.05, "CD_u": 0.02, "Cm_u": -0.01,
-    "CL_alphadot": 1.6, "Cm_alphadot": -5.2, "CL_q": 4.1, "Cm_q": -14.0,
-    "CY_beta": -0.6, "Cl_beta": -0.08, "Cn_beta": 0.09, "CY_p": -0.05, "CY_r": 0.3,
-    "Cl_p": -0.45, "Cl_r": 0.12, "Cn_p": -0.04, "Cn_r": -0.16,
-}
-RICH_COEFS = {"CL": 0.45, "CD": 0.04}
-
-
-def _navion_parts() -> tuple[MassProperties, ReferenceGeometry, FlightCondition]:
-    return (MassProperties(**cases.NAVION_MASS), ReferenceGeometry(**cases.NAVION_REF),
-            FlightCondition(V=cases.NAVION_V, rho=cases.NAVION_RHO))
-
 
 def _classical(mass: MassProperties, geo: ReferenceGeometry, cond: FlightCondition, d: dict[str, float],
                c: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
@@ -84,18 +70,14 @@ def _classical(mass: MassProperties, geo: ReferenceGeometry, cond: FlightConditi
     return lon, lat
 
 
-def _sorted(values: np.ndarray) -> np.ndarray:
-    return np.array(sorted(np.asarray(values, dtype=complex), key=lambda z: (round(z.real, 9), z.imag)))
-
-
 @pytest.mark.parametrize("ixz_fraction", [0.0, 0.08])
 def test_decoupled_model_equals_classical_quartics(ixz_fraction: float) -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     mass = MassProperties(mass.mass, mass.Ix, mass.Iy, mass.Iz, ixz_fraction * mass.Ix)
     model = build_model(mass, geo, cond, ReferenceMotion(0.0), Aerodynamics(RICH, RICH_COEFS, "stability"))
     lon, lat = _classical(mass, geo, cond, RICH, RICH_COEFS)
-    ours = _sorted(np.linalg.eigvals(model.A))
-    ref = _sorted(np.concatenate([np.linalg.eigvals(lon), np.linalg.eigvals(lat)]))
+    ours = sorted_roots(np.linalg.eigvals(model.A))
+    ref = sorted_roots(np.concatenate([np.linalg.eigvals(lon), np.linalg.eigvals(lat)]))
     assert np.allclose(ours, ref, rtol=1e-9, atol=1e-12)
     result = analyse(model)
     assert result.decoupled
@@ -118,20 +100,20 @@ def _check_published(result_modes: list, tol: float = 0.01) -> None:
 
 
 def test_navion_dimensional_form_reproduces_published_modes() -> None:
-    mass, _, cond = _navion_parts()
+    mass, _, cond = navion_parts()
     model = build_model_dimensional(mass, cond, ReferenceMotion(0.0), DimensionalDerivatives(cases.navion_dimensional_si()))
     _check_published(list(analyse(model).modes))
 
 
 def test_navion_nondimensional_form_reproduces_published_modes() -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     derivs, coefs = cases.navion_nondimensional()
     model = build_model(mass, geo, cond, ReferenceMotion(0.0), Aerodynamics(derivs, coefs, "stability"))
     _check_published(list(analyse(model).modes))
 
 
 def test_primed_dimensional_derivatives_apply_ixz_once() -> None:
-    mass, _, cond = _navion_parts()
+    mass, _, cond = navion_parts()
     mass = MassProperties(mass.mass, mass.Ix, mass.Iy, mass.Iz, 0.1 * mass.Ix)
     dim = cases.navion_dimensional_si()
     unprimed = build_model_dimensional(mass, cond, ReferenceMotion(0.0), DimensionalDerivatives(dim))
@@ -142,7 +124,7 @@ def test_primed_dimensional_derivatives_apply_ixz_once() -> None:
         primed[f"L{x}"] = (L + mass.Ixz / mass.Ix * N) / k
         primed[f"N{x}"] = (N + mass.Ixz / mass.Iz * L) / k
     model = build_model_dimensional(mass, cond, ReferenceMotion(0.0), DimensionalDerivatives(primed, primed=True))
-    assert np.allclose(_sorted(np.linalg.eigvals(model.A)), _sorted(np.linalg.eigvals(unprimed.A)), rtol=1e-9)
+    assert np.allclose(sorted_roots(np.linalg.eigvals(model.A)), sorted_roots(np.linalg.eigvals(unprimed.A)), rtol=1e-9)
 
 
 def _rotate_by_hand(d: dict[str, float], a: float) -> dict[str, float]:
@@ -174,7 +156,7 @@ def test_axis_rotation_matches_hand_written_relations() -> None:
 def test_body_axis_model_equals_stability_axis_dimensional_model() -> None:
     """At α0 = 8°: the 8×8 body-axis build from stability-axis coefficients against the stability-axis
     build from Appendix B dimensional derivatives with the inertia rotated to stability axes."""
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     mass = MassProperties(mass.mass, mass.Ix, mass.Iy, mass.Iz, 0.05 * mass.Ix)
     alpha = 8.0
     motion = ReferenceMotion(alpha)
@@ -197,23 +179,23 @@ def test_body_axis_model_equals_stability_axis_dimensional_model() -> None:
         "Nr": d["Cn_r"] * (b / (2 * U)) * Q * b / ms.Iz,
     }
     stab_model = build_model_dimensional(mass, cond, motion, DimensionalDerivatives(dim))
-    assert np.allclose(_sorted(np.linalg.eigvals(body_model.A)), _sorted(np.linalg.eigvals(stab_model.A)), rtol=1e-9)
+    assert np.allclose(sorted_roots(np.linalg.eigvals(body_model.A)), sorted_roots(np.linalg.eigvals(stab_model.A)), rtol=1e-9)
 
 
 def test_implicit_alphadot_terms_solved_not_dropped() -> None:
     """E⁻¹F against the generalised eigenproblem F v = λ E v, with large α̇ and β̇ derivatives present."""
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     d = dict(RICH, CL_alphadot=3.0, Cm_alphadot=-9.0, CY_betadot=0.4, Cn_betadot=-0.2, Cl_betadot=0.1, Cm_betadot=0.3)
     model = build_model(mass, geo, cond, ReferenceMotion(5.0), Aerodynamics(d, RICH_COEFS, "stability"))
     assert not np.allclose(model.E, np.diag(np.diag(model.E)))
     gen = linalg.eigvals(model.F, model.E)
-    assert np.allclose(_sorted(np.linalg.eigvals(model.A)), _sorted(gen), rtol=1e-9)
+    assert np.allclose(sorted_roots(np.linalg.eigvals(model.A)), sorted_roots(gen), rtol=1e-9)
 
 
 def test_turn_reference_rates_follow_seed_003() -> None:
     """n = 2: the flight path is banked 60° (AEDC missile sensitivity's arccos(1/n)); the body axes, 6° above the velocity,
     have the Euler bank tanΦ0 = tan60°/cos6° and the turn is coordinated (no side force needed)."""
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     model = build_model(mass, geo, cond, ReferenceMotion(6.0, load_factor=2.0), Aerodynamics(RICH, {}, "stability"))
     t = model.trim
     assert math.tan(t.phi) == pytest.approx(math.tan(math.radians(60.0)) / math.cos(math.radians(6.0)))
@@ -237,7 +219,7 @@ def test_turn_reference_rates_follow_seed_003() -> None:
      ({"alpha_deg": 95.0}, "motion.alpha_deg")],
 )
 def test_impossible_reference_motions_are_refused(kwargs: dict[str, float], field: str) -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     args = {"alpha_deg": 2.0, **kwargs}
     with pytest.raises(ModelError) as err:
         build_model(mass, geo, cond, ReferenceMotion(**args), Aerodynamics(RICH, RICH_COEFS))
@@ -245,7 +227,7 @@ def test_impossible_reference_motions_are_refused(kwargs: dict[str, float], fiel
 
 
 def test_missing_derivatives_are_listed_and_unknown_names_not_used() -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     model = build_model(mass, geo, cond, ReferenceMotion(0.0),
                         Aerodynamics({"CL_alpha": 4.4, "Cm_q": -9.9, "Cm_alpha-k2*Cm_qdot": -0.5}, {"CL": 0.4}))
     assert "Cm_alpha" in model.assumed_zero and "CD" in model.assumed_zero
@@ -254,7 +236,7 @@ def test_missing_derivatives_are_listed_and_unknown_names_not_used() -> None:
 
 
 def test_blocks_split_exactly_without_cross_coupling() -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     model = build_model(mass, geo, cond, ReferenceMotion(4.0), Aerodynamics(RICH, RICH_COEFS, "stability"))
     assert np.all(model.A[np.ix_(LONGITUDINAL, LATERAL)] == 0.0)
     assert np.all(model.A[np.ix_(LATERAL, LONGITUDINAL)] == 0.0)

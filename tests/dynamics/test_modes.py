@@ -13,7 +13,7 @@ from app.dynamics import Aerodynamics, FlightCondition, MassProperties, Referenc
 from app.dynamics.criteria import mil_f_8785c, one_cycle_to_half
 from app.dynamics.modes import ModalAnalysis, Mode, _scale_vector, classify, figures
 from tests.dynamics import cases
-from tests.dynamics.test_model import RICH, RICH_COEFS, _navion_parts, _sorted
+from tests.helpers.models import RICH, RICH_COEFS, navion_parts, sorted_roots
 
 
 def test_figures_closed_form() -> None:
@@ -42,7 +42,7 @@ derivative_sets = st.fixed_dictionaries({
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(d=derivative_sets, alpha=st.floats(-4.0, 16.0), n=st.floats(1.0, 3.0), ixz=st.floats(0.0, 0.1))
 def test_properties_of_any_vehicle(d: dict[str, float], alpha: float, n: float, ixz: float) -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     mass = MassProperties(mass.mass, mass.Ix, mass.Iy, mass.Iz, ixz * mass.Ix)
     motion = ReferenceMotion(alpha, load_factor=n)
     stab = build_model(mass, geo, cond, motion, Aerodynamics(d, RICH_COEFS, "stability"))
@@ -50,7 +50,7 @@ def test_properties_of_any_vehicle(d: dict[str, float], alpha: float, n: float, 
     # every root accounted for once: one entry per conjugate pair, with ω > 0
     assert sum(1 if m.period is None else 2 for m in result.modes) == 8
     ev = np.asarray(result.eigenvalues)
-    assert np.allclose(_sorted(ev), _sorted(np.conj(ev)), rtol=1e-9, atol=1e-12)
+    assert np.allclose(sorted_roots(ev), sorted_roots(np.conj(ev)), rtol=1e-9, atol=1e-12)
     for m in result.modes:
         assert -1.0 - 1e-12 <= m.zeta <= 1.0 + 1e-12
         assert m.eigenvalue.imag >= 0.0
@@ -59,13 +59,13 @@ def test_properties_of_any_vehicle(d: dict[str, float], alpha: float, n: float, 
     from app.dynamics.axes import stability_to_body
 
     body = build_model(mass, geo, cond, motion, Aerodynamics(stability_to_body(d, math.radians(alpha)), RICH_COEFS, "body"))
-    assert np.allclose(_sorted(np.linalg.eigvals(body.A)), _sorted(ev), rtol=1e-8, atol=1e-10)
+    assert np.allclose(sorted_roots(np.linalg.eigvals(body.A)), sorted_roots(ev), rtol=1e-8, atol=1e-10)
 
 
 @settings(max_examples=40, deadline=None)
 @given(d=derivative_sets, seed=st.integers(0, 2**31 - 1))
 def test_names_do_not_depend_on_eigen_order_or_vector_scaling(d: dict[str, float], seed: int) -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     model = build_model(mass, geo, cond, ReferenceMotion(3.0), Aerodynamics(d, RICH_COEFS, "stability"))
     w, v = np.linalg.eig(model.A)
     keep = [i for i in range(8) if w[i].imag >= 0 or abs(w[i].imag) < 1e-12]
@@ -105,7 +105,7 @@ def test_seed003_cl_q_alone_puts_roll_into_the_short_period_and_cm_p_pitch_into_
     for name, driven, pure in (("Cl_q", "short_period", "dutch_roll"), ("Cm_p", "dutch_roll", "short_period")):
         _, one = _btt({name: 100.0})
         assert not one.decoupled
-        assert np.allclose(_sorted(np.array(one.eigenvalues)), _sorted(np.array(base.eigenvalues)), rtol=1e-9)
+        assert np.allclose(sorted_roots(np.array(one.eigenvalues)), sorted_roots(np.array(base.eigenvalues)), rtol=1e-9)
         def same_root(mode_name: str, result: ModalAnalysis = one) -> Mode:
             (ref,) = base.by_name(mode_name)
             return min(result.modes, key=lambda m: abs(m.eigenvalue - ref.eigenvalue))
@@ -121,13 +121,13 @@ def test_seed003_cl_q_with_cm_p_couples_short_period_and_dutch_roll() -> None:
     _, base = _btt()
     nominal = {"Cl_q": 100.0, "Cn_q": 100.0}
     _, both = _btt(dict(nominal, Cm_p=100.0))
-    ev0, ev1 = _sorted(np.array(base.eigenvalues)), _sorted(np.array(both.eigenvalues))
+    ev0, ev1 = sorted_roots(np.array(base.eigenvalues)), sorted_roots(np.array(both.eigenvalues))
     assert np.abs(ev1 - ev0).max() > 0.05  # [1/s] the fast roots move
     fast = [m for m in both.modes if m.oscillatory and m.wn > 1.0]
     assert len(fast) == 2 and all(m.name == "coupled" for m in fast)
     assert all(0.1 < m.longitudinal_participation < 0.9 for m in fast)
     _, removed = _btt(dict(nominal, Cm_p=0.0))
-    assert np.allclose(_sorted(np.array(removed.eigenvalues)), ev0, rtol=1e-9)
+    assert np.allclose(sorted_roots(np.array(removed.eigenvalues)), ev0, rtol=1e-9)
     _, turn = _btt(dict(nominal, Cm_p=0.0), n=5.0, alpha=5.8)  # in a turn the inertial terms still couple
     _, turn0 = _btt({}, n=5.0, alpha=5.8)
     assert not turn.decoupled and not turn0.decoupled
@@ -145,7 +145,7 @@ def test_seed003_cl_q_variation_leaves_every_mode_essentially_unchanged() -> Non
 
 
 def test_mil_f_8785c_levels_for_the_navion() -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     derivs, coefs = cases.navion_nondimensional()
     result = analyse(build_model(mass, geo, cond, ReferenceMotion(0.0), Aerodynamics(derivs, coefs)))
     verdicts = {(v.mode, v.quantity): v for v in mil_f_8785c(result.modes, "I", "B")}
@@ -164,7 +164,7 @@ def test_mil_f_8785c_levels_for_the_navion() -> None:
 
 
 def test_criteria_levels_degrade_with_damping() -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     derivs, coefs = cases.navion_nondimensional()
     weak = dict(derivs, Cn_r=derivs["Cn_r"] * 0.05, Cl_p=derivs["Cl_p"])
     result = analyse(build_model(mass, geo, cond, ReferenceMotion(0.0), Aerodynamics(weak, coefs)))
@@ -177,6 +177,6 @@ def test_criteria_levels_degrade_with_damping() -> None:
 
 
 def test_rich_model_names_every_mode() -> None:
-    mass, geo, cond = _navion_parts()
+    mass, geo, cond = navion_parts()
     result = analyse(build_model(mass, geo, cond, ReferenceMotion(2.0), Aerodynamics(RICH, RICH_COEFS)))
     assert sorted(m.name for m in result.modes) == ["dutch_roll", "phugoid", "roll", "short_period", "spiral"]

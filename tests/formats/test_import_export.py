@@ -14,7 +14,7 @@ from fastapi.testclient import TestClient
 from sqlalchemy import Engine, text
 
 from app.formats import daveml
-from tests.conftest import assert_envelope, count_values
+from tests.helpers.api import assert_envelope, count_values
 
 DATA = Path(__file__).parent / "data"
 NAVION = {"slug": "navion", "name": "Navion", "vehicle_kind": "aircraft", "s_ref": 184.0 * 0.3048**2,

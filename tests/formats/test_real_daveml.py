@@ -226,6 +226,6 @@ def test_absolute_uniform_bounds_are_the_range_of_the_value() -> None:
 def test_a_table_without_a_mach_input_says_where_it_is_stored(client: TestClient, engine: Engine) -> None:
     """The F-16 tables are over α (and β) only: stored at Mach 0, and the notes say so."""
     body = _import(client, "F16_aero.dml")
-    assert any("without a Mach input are stored at Mach = 0" in n for n in body["notes"]), body["notes"]
+    assert any("without Mach as an input are stored at Mach = 0" in n for n in body["notes"]), body["notes"]
     with engine.connect() as c:
         assert c.execute(text("SELECT DISTINCT mach FROM derivative_value")).scalars().all() == [0.0]

@@ -22,7 +22,8 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
+from tests.helpers.api import wait_ready
+from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
 
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("STABDB_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
@@ -366,12 +367,12 @@ def test_phone_viewport_and_labels(live: str, browser: Any) -> None:
 
 
 def test_reduce_view_draws_the_loop_and_stores(live: str, browser: Any) -> None:
-    from tests.reduction.test_reduction_api import _csv
+    from tests.helpers.oscillation import run_csv
 
     pg = Page(browser)
     pg.page.goto(f"{live}/?view=reduce")
     pg.page.wait_for_function("document.getElementById('r-configuration').options.length > 0")
-    pg.page.set_input_files("#r-file", files=[{"name": "pitch.csv", "mimeType": "text/csv", "buffer": _csv("pitch", 0.0)}])
+    pg.page.set_input_files("#r-file", files=[{"name": "pitch.csv", "mimeType": "text/csv", "buffer": run_csv("pitch", 0.0)}])
     pg.page.fill("#r-k", "0.06")
     pg.page.dispatch_event("#r-k", "change")
     assert "k=0.06" in pg.page.url  # the view's state lives in the URL

@@ -17,7 +17,8 @@ from pathlib import Path
 from urllib.parse import urlparse
 
 from app.config import REPO_ROOT
-from tests.conftest import PG_URL, create_pg_database, drop_pg_database, wait_ready
+from tests.helpers.api import wait_ready
+from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
 
 CLI = [sys.executable, "-m", "app.cli_entry"]
 

@@ -12,7 +12,7 @@ from sqlalchemy import Engine, text
 
 from app.ingest.service import IngestReport, ingest_file
 from app.ingest.validate import IngestOptions
-from tests.conftest import PG_URL
+from tests.helpers.db import PG_URL
 
 pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"

@@ -15,7 +15,7 @@ from sqlalchemy import Engine, text
 from app.config import get_settings
 from app.ingest.service import ingest_file
 from app.ingest.validate import IngestOptions
-from tests.conftest import count_values, insert_values
+from tests.helpers.api import count_values, insert_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 

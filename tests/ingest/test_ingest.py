@@ -11,7 +11,7 @@ from sqlalchemy import Engine, text
 
 from app.ingest.service import ingest_file, rollback_batch
 from app.ingest.validate import IngestOptions
-from tests.conftest import assert_envelope, count_values
+from tests.helpers.api import assert_envelope, count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value,uncertainty\n"
 ROWS = [f"saccon,seed001-saccon-fluent,Cm_q,0.147,{a},0,{-1.0 - a / 100},0.05\n" for a in range(0, 25, 5)]
@@ -151,7 +151,8 @@ def test_http_ingest_dry_run_commit_get_delete(client: TestClient, seeded: Engin
     data = (HEAD + "".join(ROWS)).encode()
     r = client.post("/api/v1/ingest", files={"file": ("x.csv", data)}, data={"dry_run": "true"})
     assert r.status_code == 200 and r.json()["status"] == "dry_run" and r.json()["inserted"] == 5
-    assert count_values(seeded) == 548  # 366 from the seeds + 182 illustrative
+    # 366 from the papers + 182 illustrative + the real aircraft (Navion 167, Seneca II 196, F-16 444)
+    assert count_values(seeded) == 548 + 167 + 196 + 444
     r = client.post("/api/v1/ingest", files={"file": ("x.csv", data)})
     assert r.status_code == 201, r.text
     batch = r.json()["batch"]

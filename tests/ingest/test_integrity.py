@@ -13,7 +13,7 @@ from sqlalchemy.exc import DBAPIError, IntegrityError, OperationalError
 
 from app.ingest.service import ingest_file
 from app.ingest.validate import IngestOptions
-from tests.conftest import count_values
+from tests.helpers.api import count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 

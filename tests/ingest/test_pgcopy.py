@@ -12,7 +12,7 @@ import pytest
 from sqlalchemy import Engine, text
 
 from app.ingest import pgcopy
-from tests.conftest import PG_URL
+from tests.helpers.db import PG_URL
 
 
 def _postgres(engine: Engine) -> Engine:

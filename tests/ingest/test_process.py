@@ -14,7 +14,7 @@ from app.config import get_settings
 from app.errors import Invalid
 from app.ingest import process
 from app.ingest.validate import IngestOptions
-from tests.conftest import count_values
+from tests.helpers.api import count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 

@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
 
 D = math.pi / 180
 

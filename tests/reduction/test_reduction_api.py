@@ -7,26 +7,13 @@ import math
 import zipfile
 from typing import Any
 
-import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.conftest import assert_envelope
-from tests.dynamics.test_reduction import PARTS, synthesise
+from tests.helpers.api import assert_envelope
+from tests.helpers.oscillation import PARTS, run_csv
 
 URL = "/api/v1/reduction/oscillation"
-
-
-def _csv(axis: str, alpha0: float, degrees: bool = True, drop: int = 0, extra: str = "", cols: tuple[str, ...] | None = None,
-         noise: float = 0.0) -> bytes:
-    t, ang, coefs = synthesise(axis, alpha0, PARTS, 0.06, noise=noise)
-    col = {"pitch": "theta", "yaw": "psi", "roll": "phi"}[axis]
-    names = list(cols or coefs)
-    a = np.degrees(ang) if degrees else ang
-    n = len(t) - drop
-    lines = [extra + ",".join(["time", col, *names])] if not extra else [extra, ",".join(["time", col, *names])]
-    lines += [",".join(repr(float(x)) for x in (t[i], a[i], *[coefs[c][i] for c in names])) for i in range(n)]
-    return ("\n".join(lines) + "\n").encode()
 
 
 def _form(**kw: Any) -> dict[str, str]:
@@ -36,7 +23,7 @@ def _form(**kw: Any) -> dict[str, str]:
 
 
 def test_preview_and_units(seeded: Any, client: TestClient) -> None:
-    r = client.post(URL, files={"file": ("run.csv", _csv("yaw", 20.0), "text/csv")}, data=_form())
+    r = client.post(URL, files={"file": ("run.csv", run_csv("yaw", 20.0), "text/csv")}, data=_form())
     assert r.status_code == 200, r.text
     body = r.json()
     got = {d["name"]: d for d in body["derivatives"]}
@@ -45,14 +32,14 @@ def test_preview_and_units(seeded: Any, client: TestClient) -> None:
     assert got["-Cm_beta*cos(alpha)"]["kind"] == "in_phase"
     assert body["fit"]["cycles"] == 6 and body["fit"]["reduced_frequency"] == 0.06
     assert set(body["loops"]["Cn"]) == {"angle_deg", "value", "fit"}
-    rad = client.post(URL, files={"file": ("run.csv", _csv("yaw", 20.0, degrees=False), "text/csv")},
+    rad = client.post(URL, files={"file": ("run.csv", run_csv("yaw", 20.0, degrees=False), "text/csv")},
                       data=_form(angle_units="rad")).json()
     for d in rad["derivatives"]:
         assert d["value"] == pytest.approx(got[d["name"]]["value"], rel=1e-9)
 
 
 def test_store_writes_one_batch_with_k_and_amplitude(seeded: Any, client: TestClient) -> None:
-    r = client.post(URL, files={"file": ("run.csv", _csv("pitch", 0.0), "text/csv")},
+    r = client.post(URL, files={"file": ("run.csv", run_csv("pitch", 0.0), "text/csv")},
                     data=_form(primary_axis="pitch", alpha0_deg=0, store=True, source="seed001-saccon-fluent", reynolds=1.64e6))
     assert r.status_code == 200, r.text
     stored = r.json()["stored"]
@@ -61,7 +48,7 @@ def test_store_writes_one_batch_with_k_and_amplitude(seeded: Any, client: TestCl
     assert {row["coefficient"] for row in rows} >= {"Cm_q+Cm_alphadot", "Cl_q+Cl_alphadot"}
     assert all(row["k"] == pytest.approx(0.06) and row["amplitude_deg"] == pytest.approx(1.0) and row["reynolds"] == 1.64e6
                for row in rows)
-    assert_envelope(client.post(URL, files={"file": ("run.csv", _csv("pitch", 0.0), "text/csv")},
+    assert_envelope(client.post(URL, files={"file": ("run.csv", run_csv("pitch", 0.0), "text/csv")},
                                 data=_form(primary_axis="pitch", alpha0_deg=0, store=True)), 422)  # no source
 
 
@@ -69,7 +56,7 @@ def test_zip_of_runs_gives_a_curve(seeded: Any, client: TestClient) -> None:
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w") as z:
         for a in (0, 10, 20, 30):
-            z.writestr(f"yaw_{a:02d}.csv", _csv("yaw", float(a), extra=f"# alpha0_deg = {a}"))
+            z.writestr(f"yaw_{a:02d}.csv", run_csv("yaw", float(a), extra=f"# alpha0_deg = {a}"))
     r = client.post(URL, files={"file": ("runs.zip", buf.getvalue(), "application/zip")},
                     data=_form(store=True, source="seed001-saccon-fluent"))
     assert r.status_code == 200, r.text
@@ -86,12 +73,12 @@ def test_zip_of_runs_gives_a_curve(seeded: Any, client: TestClient) -> None:
 @pytest.mark.parametrize(
     ("body", "form", "needle"),
     [
-        (lambda: _csv("yaw", 20.0, drop=130), {}, "not a whole number"),
-        (lambda: _csv("yaw", 20.0).replace(b"psi", b"theta", 1), {}, "missing column 'psi'"),
-        (lambda: _csv("yaw", 20.0), {"frequency_hz": 4.0}, "wrong frequency"),
+        (lambda: run_csv("yaw", 20.0, drop=130), {}, "not a whole number"),
+        (lambda: run_csv("yaw", 20.0).replace(b"psi", b"theta", 1), {}, "missing column 'psi'"),
+        (lambda: run_csv("yaw", 20.0), {"frequency_hz": 4.0}, "wrong frequency"),
         (lambda: b"time,psi,Cn\n" + b"".join(f"{i / 100},1.0,0.1\n".encode() for i in range(300)), {}, "constant"),
-        (lambda: _csv("yaw", 20.0).replace(b",Cl\n", b",Cq\n", 1), {}, "unknown column"),
-        (lambda: _csv("yaw", 20.0), {"reduced_frequency": ""}, "velocity"),
+        (lambda: run_csv("yaw", 20.0).replace(b",Cl\n", b",Cq\n", 1), {}, "unknown column"),
+        (lambda: run_csv("yaw", 20.0), {"reduced_frequency": ""}, "velocity"),
     ],
 )
 def test_refused_runs_get_a_clear_4xx(seeded: Any, client: TestClient, body: Any, form: dict[str, Any], needle: str) -> None:

@@ -2,7 +2,7 @@ from __future__ import annotations
 
 from fastapi.testclient import TestClient
 
-from tests.conftest import assert_envelope
+from tests.helpers.api import assert_envelope
 
 SRC = {"slug": "ames-6x6", "kind": "measured", "name": "Ames 6x6", "facility": "NASA Ames", "default_k": 0.08}
 

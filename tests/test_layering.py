@@ -1,0 +1,59 @@
+"""The package layering, read from the imports: the pure core stays pure, routers stay at the top, and
+tests share helpers through tests/helpers/ only."""
+
+from __future__ import annotations
+
+import ast
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+STDLIB = set(sys.stdlib_module_names)
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(), str(path))
+    out: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            out.add(node.module)
+            out.update(f"{node.module}.{a.name}" for a in node.names)
+    return out
+
+
+def _modules(folder: str) -> list[Path]:
+    return sorted((ROOT / folder).rglob("*.py"))
+
+
+def test_the_numerical_core_imports_only_numpy_scipy_and_itself() -> None:
+    bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.split(".")[0] not in STDLIB | {"numpy", "scipy"}
+                                            and not m.startswith("app.dynamics"))
+           for p in _modules("app/dynamics")}
+    assert not {k: v for k, v in bad.items() if v}, bad
+
+
+PURE_READERS = ("avl", "datcom", "datcom_echo", "daveml", "daveml_eval", "daveml_export", "jsbsim", "mathml", "names")
+
+
+def test_the_file_readers_touch_no_database_and_no_web_framework() -> None:
+    for name in PURE_READERS:
+        path = ROOT / "app" / "formats" / f"{name}.py"
+        heavy = {m for m in _imports(path) if m.split(".")[0] in ("sqlalchemy", "fastapi", "starlette", "pydantic")}
+        upward = {m for m in _imports(path) if m.startswith("app.") and not m.startswith(
+            ("app.formats", "app.dynamics", "app.registry", "app.units"))}
+        assert not heavy and not upward, (name, heavy, upward)
+
+
+def test_no_module_imports_a_router_but_the_app_factory() -> None:
+    users = {str(p.relative_to(ROOT)) for p in _modules("app") for m in _imports(p)
+             if m.endswith(".router") or ".router." in m} - {"app/main.py"}
+    assert not users, users
+
+
+def test_test_modules_share_helpers_only_through_tests_helpers() -> None:
+    bad = sorted(f"{p.relative_to(ROOT)}: {m}" for folder in ("tests", "bench") for p in _modules(folder)
+                 for m in _imports(p) if m.startswith("tests.") and any(
+                     part.startswith("test_") or part == "conftest" for part in m.split(".")[1:]))
+    assert not bad, bad
