@@ -48,3 +48,15 @@ export function fill(select, options, current) {
   const values = [...select.options].map((o) => o.value);
   if (current != null && values.includes(String(current))) select.value = String(current);
 }
+
+// One number format for every table and note: 4 significant digits, engineering notation (exponent a multiple
+// of 3) outside 0.001 … 9999, so 6.32e-8 and 2.33e-6 read alike ("63.20e-9", "2.330e-6").
+export function eng(x, digits = 4) {
+  if (x == null || Number.isNaN(Number(x))) return "—";
+  const v = Number(x);
+  if (v === 0 || !Number.isFinite(v)) return String(v);
+  const a = Math.abs(v);
+  if (a >= 1e-3 && a < 1e4) return v.toPrecision(digits);
+  const e3 = Math.floor(Math.log10(a) / 3) * 3;
+  return `${(v / 10 ** e3).toPrecision(digits)}e${e3}`;
+}

@@ -50,6 +50,9 @@ async function batches() {
       const btn = document.createElement("button");
       btn.type = "button"; btn.textContent = "Roll back"; btn.setAttribute("aria-label", `roll back batch ${b.id}`);
       btn.addEventListener("click", async () => {
+        // a rollback removes every value of the batch (restoring what it replaced): asked once, never in one click
+        if (!window.confirm(`Roll back batch ${b.id} (${b.file_name}, ${b.rows_inserted} rows)? Its values are removed and `
+          + "any it replaced are restored.")) return;
         try { await api(`/api/v1/ingest/${b.id}`, { method: "DELETE" }); await batches(); } catch (e) { showError(`Could not roll back: ${e.message}`); }
       });
       td.append(btn);

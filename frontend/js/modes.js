@@ -1,6 +1,6 @@
 // Modes view: mode table with verdicts, root locus in the s-plane, ζ/ω_n against the swept derivative,
 // time response to a control doublet, uncertainty clouds, HTML report.
-import { api, authHeaders, fill, showError } from "./api.js";
+import { api, authHeaders, eng, fill, showError } from "./api.js";
 import { plotConfig } from "./plots.js";
 import { getState, setState } from "./state.js";
 
@@ -32,7 +32,7 @@ function body(extra = {}) {
   return { ...model(), criteria: { vehicle_class: $("m-class").value, category: $("m-category").value }, ...extra };
 }
 
-function fmt(x, digits = 4) { return x == null ? "—" : Number(x).toPrecision(digits); }
+function fmt(x, digits = 4) { return eng(x, digits); }
 
 function saveState() {
   setState({ view: "modes", model: $("m-source").value, configuration: $("m-configuration").value, mass: $("m-mass").value,
@@ -81,14 +81,27 @@ function renderWarnings(res) {
   box.hidden = items.length === 0;
 }
 
+function niceStep(x) {
+  const p = 10 ** Math.floor(Math.log10(x));
+  return [1, 2, 5, 10].map((m) => m * p).find((v) => x / v <= 4) || 10 * p;
+}
+
 function zetaLines(extent, res) {
+  // the s-plane grid: labelled constant-ζ rays in both half-planes and constant-ω_n circles (left half)
   const out = [];
-  const lines = [0.1, 0.2, 0.35, 0.5, 0.7];
-  for (const z of lines) {
-    const th = Math.acos(z);
-    const r = extent * 1.5;
-    out.push({ x: [0, -r * z], y: [0, r * Math.sin(th)], mode: "lines", line: { color: "#ddd", width: 1, dash: "dot" },
-      hoverinfo: "skip", showlegend: false });
+  const r = extent * 1.5;
+  for (const z of [0.1, 0.2, 0.35, 0.5, 0.7, 0.9]) {
+    const s = Math.sin(Math.acos(z));
+    out.push({ x: [-r * z, 0, -r * z], y: [r * s, 0, -r * s], mode: "lines+text", name: `ζ = ${z}`,
+      text: [[0.1, 0.35, 0.7].includes(z) ? `ζ ${z}` : "", "", ""],
+      textposition: "top left", textfont: { size: 10, color: "#888" }, line: { color: "#ccc", width: 1, dash: "dot" },
+      hoverinfo: "name", showlegend: false });
+  }
+  const step = niceStep(extent);
+  for (let w = step; w <= r; w += step) {
+    const th = Array.from({ length: 61 }, (_, i) => Math.PI / 2 + (i * Math.PI) / 60);
+    out.push({ x: th.map((t) => w * Math.cos(t)), y: th.map((t) => w * Math.sin(t)), mode: "lines", name: `ω_n = ${w}`,
+      line: { color: "#e4e4e4", width: 1 }, hoverinfo: "name", showlegend: false });
   }
   // MIL-F-8785C Level 1 dutch-roll boundaries for the chosen class/category, drawn faintly: ζ and ζω_n minima
   const dr = res ? res.criteria.filter((v) => v.mode === "dutch_roll") : [];
@@ -130,8 +143,10 @@ async function analyse() {
 }
 
 function sPlaneLayout(title) {
-  return { title: { text: title }, xaxis: { title: { text: "σ [1/s]" }, zeroline: true }, yaxis: { title: { text: "ω [rad/s]" } },
-    margin: { t: 40, r: 10 }, legend: { orientation: "h", y: -0.25 }, hovermode: "closest" };
+  // equal aspect: a constant-ζ ray is drawn at its true angle; the legend sits below the axes, clear of the title
+  return { title: { text: title, y: 0.97 }, xaxis: { title: { text: "σ [1/s]" }, zeroline: true },
+    yaxis: { title: { text: "ω [rad/s]" }, scaleanchor: "x", scaleratio: 1 },
+    margin: { t: 50, r: 10 }, legend: { orientation: "h", y: -0.3 }, hovermode: "closest" };
 }
 
 
@@ -153,7 +168,7 @@ async function locus() {
     const neutral = { x: res.neutral.map((c) => c.re), y: res.neutral.map((c) => c.im), mode: "markers", name: "neutral stability",
       marker: { symbol: "x", size: 13, color: "#000" }, customdata: res.neutral.map((c) => [c.value, c.mode]),
       hovertemplate: `${d} = %{customdata[0]:.6g}: %{customdata[1]} neutral<extra></extra>` };
-    const extent = Math.max(1, ...upper.flatMap((b) => b.points.map((p) => Math.abs(p.im))));
+    const extent = Math.max(1, ...upper.flatMap((b) => b.points.map((p) => Math.max(Math.abs(p.im), Math.abs(p.re)))));
     await Plotly.react("m-locus-plot", [...zetaLines(extent, lastModes), ...traces, nominal, neutral],
       sPlaneLayout(`Root locus, ${d} from ${res.range[0]} to ${res.range[1]} per rad`), plotConfig(`locus-${d}`));
     const osc = upper.filter((b) => b.points.some((p) => Math.abs(p.im) > 1e-9));

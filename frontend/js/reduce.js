@@ -77,6 +77,15 @@ export async function showReduce() {
     const [cfgs, srcs] = await Promise.all([api("/api/v1/configurations"), api("/api/v1/sources")]);
     fill($("r-configuration"), cfgs.map((c) => ({ value: c.slug, label: c.name })), q.get("configuration") || "saccon");
     fill($("r-source"), srcs.map((s) => ({ value: s.slug, label: `${s.slug} (${s.kind})` })), q.get("source"));
+    // without a source in the link: one that already holds values of the selected configuration (its own)
+    const ownSource = async () => {
+      if (q.get("source")) return;
+      const idx = await api("/api/v1/index", { params: { configuration: $("r-configuration").value } });
+      const own = idx.sources.find((s) => s.kind === "measured") || idx.sources[0];
+      if (own) $("r-source").value = own.slug;
+    };
+    await ownSource();
+    $("r-configuration").addEventListener("change", () => ownSource().catch((e) => showError(e.message)));
     for (const [id, key] of FIELDS) {
       if (q.get(key) != null && $(id).tagName !== "SELECT") $(id).value = q.get(key);
       if (q.get(key) != null && id === "r-axis") $(id).value = q.get(key);

@@ -233,6 +233,10 @@ def test_modes_view_and_root_locus(live: str, browser: Any) -> None:
         assert any(abs(x - m["eigenvalue"]["re"]) < 1e-9 and abs(y - m["eigenvalue"]["im"]) < 1e-9
                    for x, y in zip(nominal["x"], nominal["y"], strict=True))
     assert "destabilising" in pg.page.inner_text("#m-notes")
+    grid = pg.page.evaluate("(() => { const g = document.getElementById('m-locus-plot'); "
+                            "return {aspect: g.layout.yaxis.scaleanchor, names: g.data.map(t => t.name || '')}; })()")
+    assert grid["aspect"] == "x"  # equal aspect: ζ rays at their true angles
+    assert {"ζ = 0.1", "ζ = 0.5", "ζ = 0.9"} <= set(grid["names"]) and any(n.startswith("ω_n = ") for n in grid["names"])
     assert pg.page.evaluate("document.getElementById('m-damping-plot').data.length") > 0
     pg.page.click("#m-response")
     pg.page.wait_for_function("(document.getElementById('m-response-plot').data || []).length > 0")
@@ -303,7 +307,13 @@ def test_ingest_view_shows_the_bad_cell(live: str, browser: Any) -> None:
     pg.page.wait_for_function("[...document.querySelectorAll('#i-batches td')].some(td => td.textContent === 'good.csv')")
     pg.shot("ingest")
     row = pg.page.locator("#i-batches tbody tr", has_text="good.csv")
-    row.get_by_role("button", name="Roll back").click()  # rollback from the batch list
+    asked: list[str] = []
+    pg.page.once("dialog", lambda d: (asked.append(d.message), d.dismiss()))
+    row.get_by_role("button", name="Roll back").click()  # first asked, and refused: nothing happens
+    pg.page.wait_for_timeout(300)
+    assert asked and "good.csv" in asked[0] and "rolled_back" not in row.inner_text()
+    pg.page.once("dialog", lambda d: d.accept())
+    row.get_by_role("button", name="Roll back").click()  # rollback from the batch list, confirmed
     pg.page.wait_for_function("[...document.querySelectorAll('#i-batches tr')].some(tr => tr.textContent.includes('good.csv')"
                               " && tr.textContent.includes('rolled_back'))")
     pg.errors = [e for e in pg.errors if "422" not in e]
@@ -352,6 +362,8 @@ def test_phone_viewport_and_labels(live: str, browser: Any) -> None:
     pg.page.goto(f"{live}/?view=curves&configuration=btt-missile&coefficient=Cm_q&mach=0.8")
     pg.wait("curvesDrawn", 1)
     assert pg.page.evaluate("document.documentElement.scrollWidth") <= 392
+    top = pg.page.evaluate("document.getElementById('c-plot').getBoundingClientRect().top")
+    assert top < 844 and top < pg.page.evaluate("document.getElementById('c-configuration').getBoundingClientRect().top")
     unlabelled = pg.page.evaluate("[...document.querySelectorAll('select, input, textarea')]"
                                   ".filter(c => c.type !== 'radio' && c.labels.length === 0).map(c => c.id)")
     assert unlabelled == []
@@ -372,6 +384,8 @@ def test_reduce_view_draws_the_loop_and_stores(live: str, browser: Any) -> None:
     pg = Page(browser)
     pg.page.goto(f"{live}/?view=reduce")
     pg.page.wait_for_function("document.getElementById('r-configuration').options.length > 0")
+    # the source to store under defaults to one that holds values of the selected configuration (SACCON's)
+    pg.page.wait_for_function("document.getElementById('r-source').value.startsWith('seed001-saccon')")
     pg.page.set_input_files("#r-file", files=[{"name": "pitch.csv", "mimeType": "text/csv", "buffer": run_csv("pitch", 0.0)}])
     pg.page.fill("#r-k", "0.06")
     pg.page.dispatch_event("#r-k", "change")
