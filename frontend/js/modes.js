@@ -179,7 +179,10 @@ async function locus() {
         yaxis: "y2", line: { color: MODE_COLOUR[b.mode], dash: "dot" } })),
     ];
     await Plotly.react("m-damping-plot", damping, { title: { text: "Damping ratio and frequency" }, xaxis: { title: { text: `${d} [per rad]` } },
-      yaxis: { title: { text: "ζ" } }, yaxis2: { title: { text: "ω_n [rad/s]" }, overlaying: "y", side: "right" },
+      // each axis its own plain ticks (not synchronised to the other's), ζ shown whole from its least value
+      yaxis: { title: { text: "ζ" }, rangemode: "tozero", tickmode: "auto", nticks: 6 },
+      yaxis2: { title: { text: "ω_n [rad/s]" }, overlaying: "y", side: "right", rangemode: "tozero", tickmode: "auto", nticks: 6,
+        showgrid: false },
       margin: { t: 40 }, legend: { orientation: "h", y: -0.3 } }, plotConfig(`damping-${d}`));
     $("m-notes").textContent = res.neutral.length
       ? res.neutral.map((c) => `${c.mode} ${c.direction} at ${d} = ${Number(c.value).toPrecision(6)} per rad.`).join(" ")
