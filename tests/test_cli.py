@@ -13,14 +13,13 @@ from pathlib import Path
 from sqlalchemy import Engine, text
 
 from tests.helpers.api import count_values
+from tests.helpers.cli import run_cli
 
 STABDB = [sys.executable, "-m", "app.cli_entry"]
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 
 
-def _run(engine: Engine, *args: str) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200", "STABDB_DATABASE_URL": engine.url.render_as_string(hide_password=False)}
-    return subprocess.run([*STABDB, *args], capture_output=True, text=True, env=env, timeout=300, check=False)
+_run = run_cli  # in process; the SIGKILL test below starts a real process
 
 
 def test_ingest_exit_codes_and_json(seeded: Engine, tmp_path: Path) -> None:

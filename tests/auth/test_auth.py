@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
 from collections.abc import Iterator
 
 import pytest
@@ -15,6 +12,7 @@ from app.auth.service import create_key
 from app.config import get_settings
 from app.db import session_factory
 from tests.helpers.api import assert_envelope
+from tests.helpers.cli import run_cli
 
 CFG = {"slug": "k-test", "name": "k", "vehicle_kind": "aircraft", "s_ref": 1.0, "b_ref": 1.0, "c_ref": 1.0}
 CSV = b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\nk-test,k-src,Cm_q,0.2,0,0,-3\n"
@@ -105,10 +103,7 @@ def test_keyed_reads(engine: Engine, settings_env: pytest.MonkeyPatch) -> None:
     assert _app_client(_key("reader")).get("/api/v1/configurations").status_code == 200
 
 
-def _cli(engine: Engine, *args: str, **env: str) -> subprocess.CompletedProcess[str]:
-    e = {**os.environ, "COLUMNS": "200", "STABDB_DATABASE_URL": engine.url.render_as_string(hide_password=False), **env}
-    return subprocess.run([sys.executable, "-m", "app.cli_entry", *args], capture_output=True, text=True, env=e,
-                          timeout=120, check=False)
+_cli = run_cli  # the stabdb command, in process
 
 
 def test_cli_keys_create_prints_the_key_last_and_it_works(engine: Engine) -> None:

@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -15,6 +12,7 @@ from sqlalchemy import Engine, text
 
 from app.formats import daveml
 from tests.helpers.api import assert_envelope, count_values
+from tests.helpers.cli import run_cli
 
 DATA = Path(__file__).parent / "data"
 NAVION = {"slug": "navion", "name": "Navion", "vehicle_kind": "aircraft", "s_ref": 184.0 * 0.3048**2,
@@ -169,10 +167,7 @@ def test_jsbsim_export(client: TestClient, engine: Engine) -> None:
     assert_envelope(client.get("/api/v1/export/jsbsim", params={"configuration": "nav", "source": "nope"}), 404)
 
 
-def _cli(engine: Engine, *args: str) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "COLUMNS": "200", "STABDB_DATABASE_URL": engine.url.render_as_string(hide_password=False)}
-    return subprocess.run([sys.executable, "-m", "app.cli_entry", *args], capture_output=True, text=True, env=env,
-                          timeout=300, check=False)
+_cli = run_cli  # the stabdb command, in process
 
 
 def test_cli_import_exit_codes_and_export(engine: Engine, tmp_path: Path) -> None:
