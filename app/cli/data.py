@@ -1,0 +1,256 @@
+"""Commands that move data in and out: CSV ingest, file imports, exports, rollback, curves and lookups."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from app.cli.app import JsonOpt, cli, err, out, refused
+
+
+@cli.command(rich_help_panel="Data")
+def ingest(
+    file: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)],
+    configuration: Annotated[str | None, typer.Option(help="configuration slug (wide files)")] = None,
+    source: Annotated[str | None, typer.Option(help="source slug (wide files)")] = None,
+    on_conflict: Annotated[str, typer.Option(help="reject | replace | skip")] = "reject",
+    units: Annotated[str, typer.Option(help="per_rad | per_deg")] = "per_rad",
+    angle_units: Annotated[str, typer.Option(help="deg | rad, for alpha_deg and beta_deg")] = "deg",
+    axes: Annotated[str, typer.Option(help="body | stability, for rows without one")] = "body",
+    dry_run: Annotated[bool, typer.Option("--dry-run", help="validate and report, write nothing")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")] = False,
+) -> None:
+    """Ingest a CSV file. Exit 0: committed (or clean dry run); 1: rejected; 2: usage error."""
+    from app.ingest.service import ingest_file
+    from app.ingest.validate import IngestOptions
+
+    opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
+                         angle_units=angle_units, axes=axes, dry_run=dry_run)
+    with refused(code=2, prefix="usage"):
+        opts.check()
+    with refused(prefix="rejected", as_json=as_json), \
+            Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=err,
+                     transient=True, disable=as_json or not err.is_terminal) as bar, file.open("rb") as fh:
+        task = bar.add_task("rows 0", total=None)
+        done = [0]
+
+        def tick(n: int) -> None:
+            done[0] += n
+            bar.update(task, description=f"rows {done[0]:,}")
+
+        report = ingest_file(fh, file.name, opts, created_by="cli", progress=tick)
+    if as_json:
+        print(json.dumps(report.as_dict(), default=str))
+    else:
+        _print_report(report)
+    raise typer.Exit(0 if report.ok else 1)
+
+
+import_cli = typer.Typer(help="Import Digital DATCOM output, DAVE-ML models and AVL ST output", no_args_is_help=True)
+cli.add_typer(import_cli, name="import", rich_help_panel="Data")
+
+
+def _import(fmt: str, file: Path, configuration: str | None, source: str | None, on_conflict: str, dry_run: bool,
+            as_json: bool, kind: str | None = None, length_unit: str = "m", axes: str | None = None) -> None:
+    from app.errors import AppError
+    from app.formats.service import IMPORTERS, ImportOptions
+
+    if on_conflict not in ("reject", "replace", "skip"):
+        err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
+        raise typer.Exit(2)
+    if axes not in (None, "body", "stability"):
+        err.print(f"usage: --axes must be body or stability, not {axes!r}")
+        raise typer.Exit(2)
+    opts = ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict, dry_run=dry_run,
+                         kind=kind, length_unit=length_unit, axes=axes)
+    try:
+        result = IMPORTERS[fmt](file.read_bytes(), file.name, opts, "cli")
+    except AppError as exc:
+        if as_json:
+            print(json.dumps({"status": "rejected", "message": exc.message, "errors": exc.details}))
+        else:
+            err.print(f"rejected: {exc.message}")
+        code = 2 if exc.__class__.__name__ == "Invalid" and any(
+            d.get("field") in ("configuration", "length_unit", "kind") for d in exc.details) else 1
+        raise typer.Exit(code) from exc
+    if as_json:
+        print(json.dumps(result.as_dict(), default=str))
+    else:
+        _print_report(result.report)
+        if result.ok:
+            out.print(f"configuration(s): {', '.join(result.configurations)}; source(s): {', '.join(result.sources)}")
+        for n in result.notes:
+            err.print(f"note: {n}")
+    raise typer.Exit(0 if result.ok else 1)
+
+
+FileArg = Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]
+ConfOpt = Annotated[str | None, typer.Option(help="configuration slug (created from the file when new)")]
+SrcOpt = Annotated[str | None, typer.Option(help="source slug (created when new)")]
+ConflictOpt = Annotated[str, typer.Option(help="reject | replace | skip")]
+DryOpt = Annotated[bool, typer.Option("--dry-run", help="parse and validate, write nothing")]
+JsonReportOpt = Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")]
+
+
+@import_cli.command("datcom")
+def import_datcom(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
+                  dry_run: DryOpt = False, as_json: JsonReportOpt = False) -> None:
+    """Digital DATCOM print output (for006.dat). Exit 0 committed, 1 rejected, 2 usage error."""
+    _import("datcom", file, configuration, source, on_conflict, dry_run, as_json)
+
+
+@import_cli.command("daveml")
+def import_daveml(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
+                  dry_run: DryOpt = False, as_json: JsonReportOpt = False,
+                  axes: Annotated[str | None, typer.Option(
+                      help="body | stability: axes of outputs the file declares none for")] = None) -> None:
+    """A DAVE-ML 2.0 model (AIAA S-119): tables over α, β, Mach; build-ups sampled; checkData run first."""
+    _import("daveml", file, configuration, source, on_conflict, dry_run, as_json, axes=axes)
+
+
+@import_cli.command("avl")
+def import_avl(file: FileArg, configuration: ConfOpt = None, source: SrcOpt = None, on_conflict: ConflictOpt = "reject",
+               dry_run: DryOpt = False, as_json: JsonReportOpt = False,
+               kind: Annotated[str | None, typer.Option(help="cfd (default) | estimated")] = None,
+               length_unit: Annotated[str, typer.Option(help="unit of the file's Sref, Cref, Bref: m ft in cm mm")] = "m",
+               ) -> None:
+    """AVL's ST (stability derivatives) output for one run case."""
+    _import("avl", file, configuration, source, on_conflict, dry_run, as_json, kind, length_unit)
+
+
+@cli.command("export", rich_help_panel="Data")
+def export(
+    fmt: Annotated[str | None, typer.Argument(help="daveml | jsbsim (or --all for the whole store)")] = None,
+    configuration: Annotated[str | None, typer.Option(help="configuration slug")] = None,
+    source: Annotated[str | None, typer.Option(help="source slug")] = None,
+    output: Annotated[Path | None, typer.Option("--output", "-o", help="file to write (default: stdout)")] = None,
+    everything: Annotated[bool, typer.Option("--all", help="dump the whole store losslessly (JSON Lines)")] = False,
+) -> None:
+    """Export one configuration/source as DAVE-ML 2.0 or JSBSim, or (--all) dump the whole store for `stabdb restore`."""
+    from app.db import get_engine, session_scope
+    from app.formats import service
+
+    if everything:
+        from app.backup import dump
+
+        if output is None:
+            counts = dump(get_engine(), sys.stdout)
+        else:
+            with output.open("w", encoding="utf-8") as fh:
+                counts = dump(get_engine(), fh)
+        err.print("dumped " + ", ".join(f"{n} {t}" for t, n in counts.items()))
+        return
+    if fmt not in ("daveml", "jsbsim") or not configuration or not source:
+        err.print("usage: stabdb export daveml|jsbsim --configuration SLUG --source SLUG [-o FILE], or stabdb export --all")
+        raise typer.Exit(2)
+    with refused(prefix="error"), session_scope() as db:
+        xml, notes = (service.export_daveml if fmt == "daveml" else service.export_jsbsim)(db, configuration, source)
+    text = service.with_notes(xml, notes)
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        output.write_text(text, encoding="utf-8")
+        err.print(f"wrote {output}")
+    for n in notes:
+        err.print(f"note: {n}")
+
+
+def _print_report(report: object) -> None:
+    from app.ingest.service import IngestReport
+
+    assert isinstance(report, IngestReport)
+    console = out if report.ok else err
+    console.print(f"{report.file_name}: {report.status} — {report.message} "
+                  f"({report.rows_total:,} rows, {report.elapsed_s:.2f} s)")
+    if report.errors:
+        t = Table("line", "column", "value", "message", title=f"{report.error_count} error(s)")
+        for e in report.errors[:50]:
+            t.add_row(str(e.get("line")), str(e.get("column") or ""), repr(e.get("value")), e["message"])
+        err.print(t)
+
+
+@cli.command(rich_help_panel="Data")
+def rollback(batch: int) -> None:
+    """Roll an ingest batch back (its values go to the history, replaced values come back)."""
+    from app.ingest.service import rollback_batch
+
+    with refused():
+        res = rollback_batch(batch)
+    out.print(res)
+
+
+
+
+@cli.command(rich_help_panel="Data")
+def curve(
+    configuration: Annotated[str, typer.Argument(help="configuration slug")],
+    coefficient: Annotated[list[str], typer.Argument(help="canonical name(s)")],
+    mach: Annotated[float | None, typer.Option(help="Mach number")] = None,
+    beta: Annotated[float, typer.Option("--beta", help="sideslip [deg]")] = 0.0,
+    alpha: Annotated[float | None, typer.Option("--alpha", help="α [deg], fixed when --x is not alpha_deg")] = None,
+    x: Annotated[str, typer.Option(help="alpha_deg | mach | beta_deg | offset_x | offset_y | offset_z")] = "alpha_deg",
+    source: Annotated[list[str] | None, typer.Option(help="source slug (repeat)")] = None,
+    units: Annotated[str, typer.Option(help="per_rad | per_deg")] = "per_rad",
+    axes: Annotated[str, typer.Option(help="stored | body | stability")] = "stored",
+    as_csv: Annotated[bool, typer.Option("--csv", help="print CSV")] = False,
+) -> None:
+    """A derivative curve from the store, one column per source (GET /api/v1/curves)."""
+    from app.db import session_scope
+    from app.query.service import CurveQuery, curves, curves_csv
+
+    q = CurveQuery(configuration=configuration, coefficients=tuple(coefficient), mach=mach, beta_deg=beta, alpha_deg=alpha,
+                   offset=(None, None, None), sources=tuple(source) if source else None, x=x, units=units, axes=axes)
+    with refused(), session_scope() as db:
+        result = curves(db, q)
+    if as_csv:
+        print(curves_csv(result), end="")
+        return
+    for s in result.series:
+        t = Table(x, "value", "uncertainty", "batch", title=f"{s.coefficient} — {s.source} ({s.kind}, {s.axes}, {s.units})")
+        for p in s.points:
+            unc = "" if p.uncertainty is None else f"{p.uncertainty:.4g}"
+            t.add_row(f"{getattr(p, x):g}", f"{p.value:.6g}", unc, str(p.batch))
+        out.print(t)
+    if not result.series:
+        err.print("no stored values match")
+        raise typer.Exit(1)
+
+
+@cli.command(rich_help_panel="Data")
+def interp(
+    configuration: Annotated[str, typer.Argument(help="configuration slug")],
+    coefficient: Annotated[str, typer.Argument(help="canonical name")],
+    mach: Annotated[float, typer.Option(help="Mach number")],
+    alpha: Annotated[float, typer.Option("--alpha", help="angle of attack [deg]")],
+    beta: Annotated[float, typer.Option("--beta", help="sideslip [deg]")] = 0.0,
+    sources: Annotated[str | None, typer.Option(help="source precedence, comma-separated")] = None,
+    nearest: Annotated[bool, typer.Option(help="clamp outside the data instead of refusing")] = False,
+    as_json: JsonOpt = False,
+) -> None:
+    """A coefficient interpolated at (Mach, α, β) with its provenance (GET /api/v1/values/interpolate)."""
+    from app.db import session_scope
+    from app.derivatives.lookup import Condition
+    from app.derivatives.service import interpolate_value
+
+    with refused(), session_scope() as db:
+        res = interpolate_value(db, configuration, coefficient, Condition(mach, alpha, beta, None),
+                                [s for s in sources.split(",") if s] if sources else None, nearest)
+    if as_json:
+        print(res.model_dump_json())
+        return
+    unc = "" if res.uncertainty is None else f" ± {res.uncertainty:.4g}"
+    out.print(f"{coefficient} = {res.value:.6g}{unc}  from {res.source} ({res.kind}, {res.axes} axes)"
+              + (f"  extrapolated in {', '.join(res.extrapolated)}" if res.extrapolated else ""))
+    t = Table("mach", "alpha_deg", "beta_deg", "value", "weight", "batch", title="stored points used")
+    for p in res.points_used:
+        t.add_row(f"{p.mach:g}", f"{p.alpha_deg:g}", f"{p.beta_deg:g}", f"{p.value:.6g}", f"{p.weight:.4f}", str(p.batch))
+    out.print(t)
+
+
+# Options every analysis command shares (a stored model by configuration and condition, or a request file).

@@ -1,0 +1,152 @@
+"""Commands that keep the store: schema migrations, seed, backup restore, API keys, the server."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.table import Table
+
+from app.cli.app import cli, err, out, refused
+from app.config import REPO_ROOT, get_settings
+
+db_cli = typer.Typer(help="Database schema (Alembic)", no_args_is_help=True)
+cli.add_typer(db_cli, name="db", rich_help_panel="Store")
+
+
+def _alembic_config() -> object:
+    from alembic.config import Config
+
+    cfg = Config(str(REPO_ROOT / "alembic.ini"))
+    cfg.set_main_option("script_location", str(REPO_ROOT / "migrations"))
+    return cfg
+
+
+@db_cli.command("upgrade")
+def db_upgrade(revision: str = "head") -> None:
+    """Migrate the database to REVISION (default: head)."""
+    from alembic import command
+
+    command.upgrade(_alembic_config(), revision)  # type: ignore[arg-type]
+    err.print(f"database at {revision}: {_redacted(get_settings().database_url)}")
+
+
+@db_cli.command("downgrade")
+def db_downgrade(revision: str = "base") -> None:
+    """Migrate the database down to REVISION (default: base, i.e. empty)."""
+    from alembic import command
+
+    command.downgrade(_alembic_config(), revision)  # type: ignore[arg-type]
+
+
+def _redacted(url: str) -> str:
+    from sqlalchemy.engine import make_url
+
+    return make_url(url).render_as_string(hide_password=True)
+
+
+@cli.command(rich_help_panel="Store")
+def restore(file: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]) -> None:
+    """Load a `stabdb export --all` dump into an empty, migrated store (one transaction; refused otherwise)."""
+    from app.backup import restore as do_restore
+    from app.db import get_engine
+
+    with refused(), file.open(encoding="utf-8") as fh:
+        counts = do_restore(get_engine(), fh)
+    err.print("restored " + ", ".join(f"{n} {t}" for t, n in counts.items()))
+
+
+keys_cli = typer.Typer(help="API keys (access control)", no_args_is_help=True)
+cli.add_typer(keys_cli, name="keys", rich_help_panel="Store")
+
+
+@keys_cli.command("create")
+def keys_create(role: Annotated[str, typer.Option(help="reader | writer | admin")],
+                name: Annotated[str, typer.Option(help="who or what uses the key")] = "") -> None:
+    """Create a key; it is printed once, alone on the last line of stdout (only its hash is stored)."""
+    from app.auth.models import ROLES
+    from app.auth.service import create_key
+    from app.db import session_scope
+
+    if role not in ROLES:
+        err.print(f"usage: --role must be one of {', '.join(ROLES)}, not {role!r}")
+        raise typer.Exit(2)
+    with session_scope() as db:
+        row, key = create_key(db, role, name)
+    print(f"# key {row.id} ({row.role}{', ' + row.name if row.name else ''}); store it now, it is not shown again")
+    print(key)
+
+
+@keys_cli.command("list")
+def keys_list() -> None:
+    """List keys (id, role, name, prefix, created, revoked)."""
+    from app.auth.service import list_keys
+    from app.db import session_scope
+
+    table = Table("id", "role", "name", "prefix", "created", "revoked")
+    with session_scope() as db:
+        for k in list_keys(db):
+            table.add_row(str(k.id), k.role, k.name, k.prefix + "…", str(k.created_at), str(k.revoked_at or ""))
+    out.print(table)
+
+
+@keys_cli.command("revoke")
+def keys_revoke(key_id: int) -> None:
+    """Revoke a key: it stops working at once."""
+    from app.auth.service import revoke_key
+    from app.db import session_scope
+
+    with refused(prefix="error"), session_scope() as db:
+        revoke_key(db, key_id)
+    err.print(f"key {key_id} revoked")
+
+
+@cli.command(rich_help_panel="Store")
+def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: bool = False) -> None:
+    """Serve the API and the dashboard. Refuses to start with writes open (open-local) on a non-loopback address."""
+    import uvicorn
+
+    from app.auth.service import is_loopback
+
+    settings = get_settings()
+    if settings.write_auth == "open-local":
+        if not is_loopback(host if host != "localhost" else "127.0.0.1"):
+            err.print(f"refusing to serve on {host}: STABDB_WRITE_AUTH=open-local opens writes without a key; "
+                      "use STABDB_WRITE_AUTH=required (and `stabdb keys create`) on a non-loopback address")
+            raise typer.Exit(2)
+        err.print("[bold yellow]development mode: writes from 127.0.0.1 need no key (STABDB_WRITE_AUTH=open-local)[/]")
+
+    err.print(f"StabDB on http://{host}:{port}  (database {_redacted(get_settings().database_url)})")
+    uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info",
+                log_config=log_config(), access_log=False)  # stabdb.access replaces uvicorn's access lines
+
+
+def log_config() -> dict[str, Any]:
+    """uvicorn's logging plus ours: one JSON line per request on stderr (logger stabdb.access), the rest plain."""
+    import copy
+
+    from uvicorn.config import LOGGING_CONFIG
+
+    cfg = copy.deepcopy(LOGGING_CONFIG)
+    cfg["formatters"]["json_line"] = {"format": "%(message)s"}
+    cfg["handlers"]["stabdb_access"] = {"class": "logging.StreamHandler", "formatter": "json_line",
+                                        "stream": "ext://sys.stderr"}
+    cfg["loggers"]["stabdb.access"] = {"handlers": ["stabdb_access"], "level": "INFO", "propagate": False}
+    cfg["loggers"]["stabdb"] = {"handlers": ["default"], "level": "INFO", "propagate": False}
+    return cfg
+
+
+@cli.command(rich_help_panel="Store")
+def seed(directory: Annotated[Path | None, typer.Option("--dir")] = None) -> None:
+    """Load seed_data/ (configurations, sources, CSVs); running it again changes nothing."""
+    from app.seed import load_seed
+
+    reports = load_seed(directory or get_settings().seed_dir)
+    failed = False
+    for r in reports:
+        err.print(f"{r.file_name}: {r.status} {r.message}")
+        failed |= not r.ok
+    raise typer.Exit(1 if failed else 0)
+
+
