@@ -8,6 +8,8 @@ from typing import Any
 import numpy as np
 from sqlalchemy.orm import Session
 
+from app.analysis.prepare import Prepared, prepare
+from app.analysis.present import mode_out
 from app.analysis.schemas import (
     Complex,
     DerivativeSensitivityOut,
@@ -22,7 +24,6 @@ from app.analysis.schemas import (
     UncertaintyRequest,
     UncertaintyResponse,
 )
-from app.analysis.service import Prepared, _mode_out, prepare
 from app.dynamics import analyse
 from app.dynamics.family import AffineFamily, affine_family
 from app.dynamics.locus import Locus, default_range, root_locus
@@ -111,7 +112,7 @@ def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityRespo
             if comp["q"] > 0 and comp["r"] > 0 and m.name in ("short_period", "dutch_roll", "coupled"):
                 ratios += term_ratios(values, alpha0, geo_b, geo_c, comp["r"] / comp["q"], f"|r|/|q| of the {m.name} mode")
     return SensitivityResponse(
-        modes=[_mode_out(m, prep.assumed) for m in result.modes], derivatives=out, ranking=ranking(sens),
+        modes=[mode_out(m, prep.assumed) for m in result.modes], derivatives=out, ranking=ranking(sens),
         thresholds={"relative_wn_change": RELATIVE_THRESHOLD, "zeta_change": ZETA_THRESHOLD, "test_fraction": TEST_FRACTION},
         term_ratios=[TermRatioOut(equation=t.equation, expression=t.expression, rate_ratio=t.rate_ratio, r_over_q=t.r_over_q,
                                   value=t.value) for t in ratios],
