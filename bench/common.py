@@ -102,8 +102,10 @@ class RawHttp:
         head, _, self.buf = self.buf.partition(marker)
         return head
 
-    def request(self, method: str, path: str, body: bytes = b"") -> tuple[int, bytes]:
+    def request(self, method: str, path: str, body: bytes = b"", accept: str | None = None) -> tuple[int, bytes]:
         head = f"{method} {path} HTTP/1.1\r\nHost: {self.host}\r\n"
+        if accept:
+            head += f"Accept: {accept}\r\n"
         if body:
             head += f"Content-Type: application/json\r\nContent-Length: {len(body)}\r\n"
         self.sock.sendall(head.encode() + b"\r\n" + body)
@@ -115,8 +117,8 @@ class RawHttp:
         data, self.buf = self.buf[:length], self.buf[length:]
         return status, data
 
-    def post_json(self, path: str, payload: object) -> tuple[int, bytes]:
-        return self.request("POST", path, json.dumps(payload).encode())
+    def post_json(self, path: str, payload: object, accept: str | None = None) -> tuple[int, bytes]:
+        return self.request("POST", path, json.dumps(payload).encode(), accept)
 
     def close(self) -> None:
         self.sock.close()

@@ -50,6 +50,36 @@ def main() -> None:
         locus_repeat = timeit(lambda: post("/api/v1/analysis/root-locus", locus_body), 40, 3)
         fresh = new_conditions(STORED)  # a new flight condition each call: the stored lookup is never a cache hit
         locus = timeit(lambda: post("/api/v1/analysis/root-locus", {**locus_body, **next(fresh)}), 40, 3)
+        # timed to arrays in the client (numpy per branch), as a notebook would use them
+        import json
+
+        import pyarrow as pa
+
+        def parsed_points() -> None:
+            status, data = raw.post_json("/api/v1/analysis/root-locus", {**locus_body, **next(fresh)})
+            assert status == 200
+            for b in json.loads(data)["branches"]:
+                np.array([[p["re"], p["im"]] for p in b["points"]])
+
+        def parsed_columnar() -> None:
+            status, data = raw.post_json("/api/v1/analysis/root-locus", {**locus_body, **next(fresh), "format": "columnar"})
+            assert status == 200
+            for b in json.loads(data)["branches"]:
+                np.asarray(b["re"]), np.asarray(b["im"])
+
+        def parsed_arrow() -> None:
+            status, data = raw.post_json("/api/v1/analysis/root-locus", {**locus_body, **next(fresh)},
+                                         accept="application/vnd.apache.arrow.stream")
+            assert status == 200
+            t = pa.ipc.open_stream(data).read_all()
+            t["re"].to_numpy(), t["im"].to_numpy()
+
+        to_points = timeit(parsed_points, 30, 3)
+        to_columnar = timeit(parsed_columnar, 30, 3)
+        to_arrow = timeit(parsed_arrow, 30, 3)
+        sizes = [len(raw.post_json("/api/v1/analysis/root-locus", {**locus_body, **extra}, accept=acc)[1])
+                 for extra, acc in (({}, None), ({"format": "columnar"}, None),
+                                    ({}, "application/vnd.apache.arrow.stream"))]
         sens = timeit(lambda: post("/api/v1/analysis/sensitivity", next(fresh)), 60, 5)
         mc = timeit(lambda: post("/api/v1/analysis/uncertainty", {**next(fresh), "samples": 2000, "uncertainties": SIGMA}),
                     40, 3)
@@ -57,6 +87,11 @@ def main() -> None:
     print(f"root locus 1,000 steps, HTTP:          p50 {pct(locus, 50):7.2f} ms  p99 {pct(locus, 99):7.2f} ms  "
           f"ratio {pct(locus, 50) / pct(bare_locus, 50):5.1f}x  (target p50 <= 40 ms; a new condition each call)")
     print(f"  the same request repeated:           p50 {pct(locus_repeat, 50):7.2f} ms  (stored lookup from the result cache)")
+    for label, times, size, target in (("points JSON", to_points, sizes[0], 40), ("columnar JSON", to_columnar, sizes[1], 40),
+                                       ("Arrow IPC", to_arrow, sizes[2], 25)):
+        ratio = pct(times, 50) / pct(bare_locus, 50)
+        print(f"  to parsed arrays, {label:13s}:    p50 {pct(times, 50):7.2f} ms  ratio {ratio:5.1f}x  "
+              f"{size / 1e6:5.2f} MB  (target <= {target} ms)")
     print(f"one eig with left+right vectors:       p50 {pct(bare_sens, 50) * 1e3:7.1f} µs")
     print(f"sensitivity table ({n_sens} derivatives), HTTP: p50 {pct(sens, 50):7.2f} ms  p99 {pct(sens, 99):7.2f} ms  "
           f"ratio {pct(sens, 50) / pct(bare_sens, 50):5.0f}x  (target <= 20 ms)")

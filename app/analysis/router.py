@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pydantic_core
-from fastapi import APIRouter, Depends, Response
+from fastapi import APIRouter, Depends, Header, Response
 from fastapi.responses import HTMLResponse
 
 from app.analysis import service, studies
@@ -13,6 +13,7 @@ from app.analysis.schemas import (
     ModesResponse,
     ResponseOut,
     ResponseRequest,
+    RootLocusColumnarResponse,
     RootLocusRequest,
     RootLocusResponse,
     SensitivityRequest,
@@ -36,10 +37,20 @@ def modes(body: ModesRequest) -> Response:
     return json_response(service.analyse_modes(None, body))
 
 
-@router.post("/root-locus", response_model=RootLocusResponse, summary="Root locus as one (or several) derivatives are swept")
-def root_locus(body: RootLocusRequest) -> Response:
+ARROW = "application/vnd.apache.arrow.stream"
+
+
+@router.post("/root-locus", response_model=RootLocusResponse | RootLocusColumnarResponse,
+             summary="Root locus as one (or several) derivatives are swept",
+             responses={200: {"content": {ARROW: {"schema": {"type": "string", "format": "binary"}}},
+                              "description": "points or columnar JSON (\"format\"), or an Arrow IPC stream "
+                                             f"(Accept: {ARROW}; one row per locus, branch and swept value)"}})
+def root_locus(body: RootLocusRequest, accept: str = Header(default="application/json")) -> Response:
     """Branches joined by assignment, mode names along them, neutral-stability values by root-finding
-    (AEDC missile sensitivity §4)."""
+    (AEDC missile sensitivity §4). ``"format": "columnar"`` gives one array per branch and quantity."""
+    if ARROW in accept:
+        answer = studies.root_loci(None, body.model_copy(update={"format": "columnar"}))
+        return Response(content=studies.locus_arrow(answer), media_type=ARROW)
     return Response(content=pydantic_core.to_json(studies.root_loci(None, body)), media_type="application/json")
 
 

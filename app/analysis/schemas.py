@@ -259,6 +259,10 @@ class RootLocusRequest(_ModelRequest):
                                   "cross-coupling (AEDC missile sensitivity)")
     steps: int = Field(default=201, ge=2, le=10_000, description="number of values in the sweep")
     zeta_target: Num | None = Field(default=None, ge=-1, le=1, description="also find where a mode's ζ crosses this value")
+    format: Literal["points", "columnar"] = Field(
+        default="points", description="points: one object per locus point (as before); columnar: one array per branch "
+                                      "and quantity, mode names run-length encoded (RootLocusColumnarResponse). "
+                                      "Accept: application/vnd.apache.arrow.stream gives an Arrow IPC stream instead")
 
     @model_validator(mode="after")
     def _budget(self) -> RootLocusRequest:
@@ -313,6 +317,32 @@ class LocusOut(BaseModel):
     nominal: NominalOut
     neutral: list[CrossingOut] = Field(description="values where a mode's real part crosses zero")
     zeta_crossings: list[CrossingOut] = Field(default_factory=list)
+
+
+class ColumnarBranchOut(BaseModel):
+    mode: str = Field(description="mode name at the nominal value")
+    upper: bool
+    re: list[float] = Field(description="[1/s], one per swept value")
+    im: list[float] = Field(description="[rad/s]")
+    wn: list[float] = Field(description="[rad/s]")
+    zeta: list[float]
+    modes: list[tuple[str, int]] = Field(description="the mode name along the branch, run-length encoded: (name, count)")
+
+
+class ColumnarLocusOut(BaseModel):
+    derivative: str
+    range: tuple[float, float]
+    steps: int
+    values: list[float] = Field(description="the swept derivative values [per rad], shared by every branch")
+    branches: list[ColumnarBranchOut]
+    nominal: NominalOut
+    neutral: list[CrossingOut]
+    zeta_crossings: list[CrossingOut] = Field(default_factory=list)
+
+
+class RootLocusColumnarResponse(ColumnarLocusOut):
+    loci: list[ColumnarLocusOut] | None = None
+    warnings: list[str]
 
 
 class RootLocusResponse(LocusOut):

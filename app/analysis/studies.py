@@ -57,6 +57,11 @@ def _locus_out(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, Any]:
                for k, (v, re, im, w, ze) in enumerate(zip(values, col.real.tolist(), col.imag.tolist(), wn.tolist(),
                                                           zeta.tolist(), strict=True))]
         branches.append({"mode": loc.nominal_names[j], "upper": loc.upper[j], "points": pts})
+    return {"derivative": loc.derivative, "range": [lo, hi], "steps": steps, "branches": branches, **_locus_extras(loc)}
+
+
+def _locus_extras(loc: Locus) -> dict[str, Any]:
+    """The nominal roots and the crossings, the same in either format."""
     nominal = {"value": loc.nominal_value, "roots": [{"re": float(z.real), "im": float(z.imag), "mode": loc.nominal_names[j]}
                                                       for j, z in enumerate(loc.nominal_roots)]}
 
@@ -64,8 +69,64 @@ def _locus_out(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, Any]:
         return [{"value": c.value, "mode": c.mode, "direction": c.direction, "re": c.eigenvalue.real, "im": c.eigenvalue.imag}
                 for c in loc.crossings if c.kind == kind]
 
-    return {"derivative": loc.derivative, "range": [lo, hi], "steps": steps, "branches": branches, "nominal": nominal,
-            "neutral": cross("neutral"), "zeta_crossings": cross("zeta")}
+    return {"nominal": nominal, "neutral": cross("neutral"), "zeta_crossings": cross("zeta")}
+
+
+def _runs(names: list[str]) -> list[tuple[str, int]]:
+    """Run-length encoding of a mode name along a branch: ["dutch_roll", "dutch_roll", "roll"] → [(dutch_roll, 2), (roll, 1)]."""
+    out: list[tuple[str, int]] = []
+    for n in names:
+        if out and out[-1][0] == n:
+            out[-1] = (n, out[-1][1] + 1)
+        else:
+            out.append((n, 1))
+    return out
+
+
+def _locus_columnar(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, Any]:
+    """JSON-ready dict in the shape of ColumnarLocusOut: one array per branch and quantity."""
+    branches = []
+    for j in range(loc.roots.shape[1]):
+        col = loc.roots[:, j]
+        wn = np.abs(col)
+        zeta = np.where(wn > 0, -col.real / np.where(wn > 0, wn, 1.0), 0.0)
+        branches.append({"mode": loc.nominal_names[j], "upper": loc.upper[j], "re": col.real.tolist(),
+                         "im": col.imag.tolist(), "wn": wn.tolist(), "zeta": zeta.tolist(),
+                         "modes": _runs([loc.names[k][j] for k in range(len(loc.values))])})
+    return {"derivative": loc.derivative, "range": [lo, hi], "steps": steps, "values": loc.values.tolist(),
+            "branches": branches, **_locus_extras(loc)}
+
+
+def locus_arrow(answer: dict[str, Any]) -> bytes:
+    """A columnar root-locus answer as an Arrow IPC stream: one row per (locus, branch, swept value) with columns
+    derivative, branch, mode_at_nominal, upper, value [per rad], re [1/s], im [rad/s], wn [rad/s], zeta, mode;
+    the nominal roots, crossings and warnings as JSON in the schema metadata."""
+    import json
+
+    import pyarrow as pa
+
+    cols: dict[str, list[Any]] = {k: [] for k in ("derivative", "branch", "mode_at_nominal", "upper", "value", "re", "im",
+                                                  "wn", "zeta", "mode")}
+    for loc in answer["loci"] or [answer]:
+        n = len(loc["values"])
+        for j, b in enumerate(loc["branches"]):
+            cols["derivative"] += [loc["derivative"]] * n
+            cols["branch"] += [j] * n
+            cols["mode_at_nominal"] += [b["mode"]] * n
+            cols["upper"] += [b["upper"]] * n
+            cols["value"] += loc["values"]
+            for q in ("re", "im", "wn", "zeta"):
+                cols[q] += b[q]
+            cols["mode"] += [name for name, count in b["modes"] for _ in range(count)]
+    meta = {"loci": json.dumps([{k: loc[k] for k in ("derivative", "range", "steps", "nominal", "neutral",
+                                                      "zeta_crossings")} for loc in answer["loci"] or [answer]]),
+            "warnings": json.dumps(answer["warnings"])}
+    table = pa.table({k: pa.array(v).dictionary_encode() if k in ("derivative", "mode_at_nominal", "mode") else
+                      pa.array(v, pa.int16() if k == "branch" else None) for k, v in cols.items()}).replace_schema_metadata(meta)
+    sink = pa.BufferOutputStream()
+    with pa.ipc.new_stream(sink, table.schema) as writer:
+        writer.write_table(table)
+    return bytes(sink.getvalue().to_pybytes())
 
 
 def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
@@ -84,7 +145,7 @@ def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
             raise Invalid("range: lo must be below hi", [{"field": "range", "value": [lo, hi], "message": "empty range"}])
         values = np.linspace(lo, hi, req.steps)
         loc = root_locus(fam, name, values, prep.model.V, req.zeta_target)
-        loci.append(_locus_out(loc, lo, hi, req.steps))
+        loci.append((_locus_columnar if req.format == "columnar" else _locus_out)(loc, lo, hi, req.steps))
     # one derivative: the answer is its locus; several: the first at top level and all of them in "loci"
     # (not repeated for one, which would double a 1,000-step answer's 1 MB)
     return {**loci[0], "loci": loci if len(loci) > 1 else None, "warnings": prep.warnings}

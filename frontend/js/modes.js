@@ -155,27 +155,31 @@ async function locus() {
   const t0 = performance.now();
   try {
     const d = $("m-derivative").value;
+    // the compact answer: one array per branch and quantity, the mode names run-length encoded
     const res = await api("/api/v1/analysis/root-locus", { body: body({ derivative: d, range: [Number($("m-lo").value), Number($("m-hi").value)],
-      steps: Number($("m-steps").value) }) });
+      steps: Number($("m-steps").value), format: "columnar" }) });
+    const expand = (runs) => runs.flatMap(([name, count]) => Array(count).fill(name));
     const upper = res.branches.filter((b) => b.upper);
-    const traces = res.branches.map((b) => ({ x: b.points.map((p) => p.re), y: b.points.map((p) => p.im), mode: "lines",
-      name: `${b.mode} branch`, legendgroup: b.mode, showlegend: b.upper, line: { color: MODE_COLOUR[b.mode] || "#444", width: 2 },
-      customdata: b.points.map((p) => [p.value, p.mode, p.zeta, p.wn]),
-      hovertemplate: `${d} = %{customdata[0]:.4g}<br>%{customdata[1]}<br>σ %{x:.4g}, ω %{y:.4g}<br>ζ %{customdata[2]:.3f}, ω_n %{customdata[3]:.4g}<extra></extra>` }));
+    const traces = res.branches.map((b) => {
+      const modes = expand(b.modes);
+      return { x: b.re, y: b.im, mode: "lines", name: `${b.mode} branch`, legendgroup: b.mode, showlegend: b.upper,
+        line: { color: MODE_COLOUR[b.mode] || "#444", width: 2 },
+        customdata: res.values.map((v, k) => [v, modes[k], b.zeta[k], b.wn[k]]),
+        hovertemplate: `${d} = %{customdata[0]:.4g}<br>%{customdata[1]}<br>σ %{x:.4g}, ω %{y:.4g}<br>ζ %{customdata[2]:.3f}, ω_n %{customdata[3]:.4g}<extra></extra>` };
+    });
     const nominal = { x: res.nominal.roots.map((r) => r.re), y: res.nominal.roots.map((r) => r.im), mode: "markers", name: "nominal",
       marker: { size: 11, color: res.nominal.roots.map((r) => MODE_COLOUR[r.mode] || "#444"), line: { width: 1, color: "#000" } },
       customdata: res.nominal.roots.map((r) => r.mode), hovertemplate: "nominal %{customdata}<extra></extra>" };
     const neutral = { x: res.neutral.map((c) => c.re), y: res.neutral.map((c) => c.im), mode: "markers", name: "neutral stability",
       marker: { symbol: "x", size: 13, color: "#000" }, customdata: res.neutral.map((c) => [c.value, c.mode]),
       hovertemplate: `${d} = %{customdata[0]:.6g}: %{customdata[1]} neutral<extra></extra>` };
-    const extent = Math.max(1, ...upper.flatMap((b) => b.points.map((p) => Math.max(Math.abs(p.im), Math.abs(p.re)))));
+    const extent = Math.max(1, ...upper.flatMap((b) => b.re.map((re, k) => Math.max(Math.abs(b.im[k]), Math.abs(re)))));
     await Plotly.react("m-locus-plot", [...zetaLines(extent, lastModes), ...traces, nominal, neutral],
       sPlaneLayout(`Root locus, ${d} from ${res.range[0]} to ${res.range[1]} per rad`), plotConfig(`locus-${d}`));
-    const osc = upper.filter((b) => b.points.some((p) => Math.abs(p.im) > 1e-9));
+    const osc = upper.filter((b) => b.im.some((im) => Math.abs(im) > 1e-9));
     const damping = [
-      ...osc.map((b) => ({ x: b.points.map((p) => p.value), y: b.points.map((p) => p.zeta), mode: "lines", name: `ζ ${b.mode}`,
-        line: { color: MODE_COLOUR[b.mode] } })),
-      ...osc.map((b) => ({ x: b.points.map((p) => p.value), y: b.points.map((p) => p.wn), mode: "lines", name: `ω_n ${b.mode}`,
+      ...osc.map((b) => ({ x: res.values, y: b.zeta, mode: "lines", name: `ζ ${b.mode}`, line: { color: MODE_COLOUR[b.mode] } })),
+      ...osc.map((b) => ({ x: res.values, y: b.wn, mode: "lines", name: `ω_n ${b.mode}`,
         yaxis: "y2", line: { color: MODE_COLOUR[b.mode], dash: "dot" } })),
     ];
     await Plotly.react("m-damping-plot", damping, { title: { text: "Damping ratio and frequency" }, xaxis: { title: { text: `${d} [per rad]` } },

@@ -35,6 +35,36 @@ def test_root_locus_from_the_store_matches_the_modes(seeded: Any, client: TestCl
     assert body["loci"] is None  # one derivative: the answer is its locus, not repeated
 
 
+def test_the_columnar_and_arrow_locus_carry_the_same_numbers(seeded: Any, client: TestClient) -> None:
+    """format: columnar (one array per branch, mode names run-length encoded) and the Arrow IPC stream hold
+    exactly the points of the default answer."""
+    import pyarrow as pa
+
+    req = {"stored": STORED, "derivatives": ["Cm_q", "Cn_r"], "steps": 121}
+    pts = client.post("/api/v1/analysis/root-locus", json=req).json()
+    col = client.post("/api/v1/analysis/root-locus", json={**req, "format": "columnar"}).json()
+    for lp, lc in zip(pts["loci"], col["loci"], strict=True):
+        assert lc["nominal"] == lp["nominal"] and lc["neutral"] == lp["neutral"] and len(lc["values"]) == 121
+        for bp, bc in zip(lp["branches"], lc["branches"], strict=True):
+            assert (bc["mode"], bc["upper"]) == (bp["mode"], bp["upper"])
+            assert [p["value"] for p in bp["points"]] == lc["values"]
+            for q in ("re", "im", "wn", "zeta"):
+                assert bc[q] == [p[q] for p in bp["points"]]
+            assert [n for n, k in bc["modes"] for _ in range(k)] == [p["mode"] for p in bp["points"]]
+            assert sum(k for _, k in bc["modes"]) == 121 and len(bc["modes"]) < 121
+    r = client.post("/api/v1/analysis/root-locus", json=req,
+                    headers={"Accept": "application/vnd.apache.arrow.stream"})
+    assert r.status_code == 200 and r.headers["content-type"] == "application/vnd.apache.arrow.stream"
+    table = pa.ipc.open_stream(r.content).read_all()
+    assert table.num_rows == 2 * 8 * 121
+    first = table.filter(pa.compute.and_(pa.compute.equal(table["derivative"].cast(pa.string()), "Cn_r"),
+                                         pa.compute.equal(table["branch"], 3)))
+    branch = col["loci"][1]["branches"][3]
+    assert first["re"].to_pylist() == branch["re"] and first["zeta"].to_pylist() == branch["zeta"]
+    assert first["mode"].cast(pa.string()).to_pylist() == [n for n, k in branch["modes"] for _ in range(k)]
+    assert b"loci" in table.schema.metadata and b"warnings" in table.schema.metadata
+
+
 def test_root_locus_inline_and_errors(client: TestClient) -> None:
     body = {**navion_inline_nd(), "derivative": "Cn_beta", "range": [-0.1, 0.3], "steps": 41}
     r = client.post("/api/v1/analysis/root-locus", json=body)
