@@ -28,7 +28,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from app.formats.datcom_echo import echoes
-from app.formats.errors import FormatError
+from app.formats.errors import FormatError, listed
 from app.units import CM, FT, INCH
 
 _LENGTH = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
@@ -330,12 +330,6 @@ class Value:
     line: int
 
 
-def _listed(items: list[str], limit: int = 12) -> str:
-    """At most ``limit`` items, then how many more: a note stays a screenful."""
-    more = len(items) - limit
-    return "; ".join(items[:limit]) + (f"; and {more} more" if more > 0 else "")
-
-
 def values(f: DatcomFile) -> tuple[list[Value], list[str]]:
     """Every stored value of the complete configuration of each case; notes on what was left out.
 
@@ -355,14 +349,14 @@ def values(f: DatcomFile) -> tuple[list[Value], list[str]]:
     out: list[Value] = []
     overflow = [f"line {ln} {col}" for b in f.blocks for ln, col in b.table.overflow]
     if overflow:
-        notes.append("****** (a number wider than DATCOM's print field) is no value: " + _listed(overflow))
+        notes.append("****** (a number wider than DATCOM's print field) is no value: " + listed(overflow))
     dropped = [f"line {ln}" for b in f.blocks for ln in b.table.dropped]
     if dropped:
         notes.append("rows without an angle of attack (NDM under ALPHA: the input's α schedule is shorter than "
-                     "NALPHA) not stored: " + _listed(dropped))
+                     "NALPHA) not stored: " + listed(dropped))
     no_span = sorted({f"line {b.condition.line}" for b in f.blocks if b.condition.b_ref is None})
     if no_span:
-        notes.append("no lateral reference length printed (LAT. NA) at " + _listed(no_span) + ": rolling- and "
+        notes.append("no lateral reference length printed (LAT. NA) at " + listed(no_span) + ": rolling- and "
                      "yawing-moment coefficients there are not stored (their reference length is unknown)")
     for b in f.blocks:
         if b.components < best[b.case]:

@@ -34,20 +34,14 @@ from app.formats.common import (
     store,
 )
 from app.formats.daveml_eval import Evaluator, breakpoints_of, run_checks
-from app.formats.errors import FormatError
+from app.formats.errors import FormatError, listed
 from app.formats.mathml import MathError
 
-SCREEN = 12  # a refusal or a note lists at most this many items and counts the rest
 MAX_SAMPLES = 20_000  # points sampled from one model's calculations, at most
 
 _REF_VARS = {"s_ref": ("referencewingarea", "referencearea", "sref", "swing"),
              "b_ref": ("referencewingspan", "lateralreferencelength", "bref", "bwing", "bspan"),
              "c_ref": ("referencewingchord", "longitudinalreferencelength", "cbar", "cref", "cbarw")}
-
-
-def _listed(items: list[str]) -> str:
-    more = len(items) - SCREEN
-    return "; ".join(items[:SCREEN]) + (f"; and {more} more" if more > 0 else "")
 
 
 def _ref_from(model: daveml.Model) -> dict[str, float | None]:
@@ -150,7 +144,7 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         items = [f"{c.case!r} (line {c.line}): {c.error or c.worst}" for c in failed]
         return rejected("daveml", file_name, sha, failed[0].line,
                         f"{len(failed)} of {len(checks)} checkData static shot(s) fail through the store's evaluator: "
-                        + _listed(items), "staticShot", failed[0].case)
+                        + listed(items), "staticShot", failed[0].case)
     if checks:
         notes.append(f"all {len(checks)} checkData static shot(s) pass through the store's evaluator")
     ev = Evaluator(model)
@@ -247,13 +241,13 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
                      "another value there clamps to it only with extrapolate='nearest'")
     if sampled:
         notes.append("sampled from the model's calculations on its own breakpoints (not printed in the file as "
-                     "a table): " + _listed(sampled))
+                     "a table): " + listed(sampled))
     if skipped:
-        notes.append("not stored: " + _listed(skipped))
+        notes.append("not stored: " + listed(skipped))
     consts = [f"{v.var_id} = {v.initial}" for v in model.variables.values() if v.initial is not None
               and v.calculation is None and v.var_id not in ev.writer and names.canonical(v.var_id, v.name)]
     if consts:
-        notes.append("constant outputs not stored (no table over α, β or Mach): " + _listed(consts))
+        notes.append("constant outputs not stored (no table over α, β or Mach): " + listed(consts))
     correlated = [f"{v.var_id}" for v in model.variables.values() if v.uncertainty is not None
                   and any(c.tag.rsplit("}", 1)[-1] in ("correlatesWith", "correlation") for c in v.uncertainty.iter())]
     asym = [v.var_id for v in model.variables.values() if v.uncertainty is not None
