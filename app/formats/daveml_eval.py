@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from itertools import product
 
 import numpy as np
@@ -171,8 +172,9 @@ class Evaluator:
                 free.add(v)
         return free
 
-    def users(self, vid: str) -> set[str]:
-        """Every variable whose value depends on ``vid`` (through functions and calculations)."""
+    @cached_property
+    def _direct_users(self) -> dict[str, set[str]]:
+        """For each variable, the functions' outputs and calculated variables that read it directly."""
         direct: dict[str, set[str]] = {}
         for f in self.model.functions:
             for i in f.inputs:
@@ -181,6 +183,11 @@ class Evaluator:
             if v.calculation is not None:
                 for i in mathml.names(v.calculation):
                     direct.setdefault(i, set()).add(v.var_id)
+        return direct
+
+    def users(self, vid: str) -> set[str]:
+        """Every variable whose value depends on ``vid`` (through functions and calculations)."""
+        direct = self._direct_users
         out: set[str] = set()
         stack = [vid]
         while stack:
