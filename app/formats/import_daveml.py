@@ -221,8 +221,6 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
                 value = ev.run(dict(zip(free, combo, strict=True)), strict=True)(vid)
             except MathError:
                 continue  # outside a table's breakpoints (the model would clamp) or undefined there
-            implicit.update(v for k, v in _AT.items() if k not in {d[0] for d in free_dims.values()
-                                                                   if not isinstance(d, str)})
             row = dict(base, value=value)
             for f, x in zip(free, combo, strict=True):
                 d = free_dims[f]
@@ -232,6 +230,8 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
             lines.append(var.line if var is not None else fn.line if fn is not None else 0)
             n += 1
         if n:
+            given = {d[0] for d in free_dims.values() if not isinstance(d, str)}
+            implicit.update(v for k, v in _AT.items() if k not in given)
             sampled.append(f"{vid} ({name}) at {n} point(s) over {' × '.join(free)}")
         else:
             skipped.append(f"{vid} ({name}): no sample point inside the model's tables")
