@@ -96,13 +96,15 @@ def _model_error(exc: ModelError, prefix: str) -> Invalid:
 
 
 def _check_missing(prefix: str, field_name: str, given: Mapping[str, float], dimensional: bool,
-                   assume_zero: list[str], allow_missing: bool, where: str, reasons: Mapping[str, str] | None = None,
-                   ) -> tuple[tuple[str, ...], list[str]]:
+                   assume_zero: list[str], allow_missing: bool, looked_in: Callable[[], str],
+                   reasons: Mapping[str, str] | None = None) -> tuple[tuple[str, ...], list[str]]:
     """No silent zeros (docs/conventions.md): the decisive derivatives nothing gave are a 422 naming each one and
-    where it was looked for, unless the request assumes them zero. Returns the names assumed and the warnings."""
+    where it was looked for, unless the request assumes them zero. Returns the names assumed and the warnings.
+    ``looked_in`` says where they were looked for; it is called only to refuse."""
     missing = missing_decisive(given, dimensional)
     refused = [n for n in missing if n not in assume_zero and not allow_missing]
     if refused:
+        where = looked_in()
         reasons = reasons or {}
         details = [{"field": f"{prefix}.{field_name}", "value": n,
                     "message": f"missing ({where}){'; ' + reasons[n] if n in reasons else ''}: give it, list it in "
@@ -173,7 +175,7 @@ def prepare_inline(m: InlineModel) -> Prepared:
              for k, v in m.uncertainties.items()}
     field_name = "derivatives" if m.derivatives is not None else "dimensional"
     assumed, more = _check_missing("inline", field_name, model.used, m.dimensional is not None, m.assume_zero,
-                                   m.allow_missing, "not in the inline model")
+                                   m.allow_missing, lambda: "not in the inline model")
     return Prepared(model, cond, used, [*more, *warnings], rebuild, nominal, sweepable, default_set, sigma, lengths,
                     assumed)
 
@@ -315,10 +317,14 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     sigma = {n: f.result.uncertainty for n, f in res.found.items()
              if n in model.used and f.result.uncertainty is not None and f.axes == "stability"}
     default_set = tuple(dict.fromkeys([*model.used, *ESSENTIAL_DERIVATIVES]))
-    held = set(db.scalars(select(ValueSeries.source_id).where(ValueSeries.configuration_id == config.id).distinct()))
-    src_names = ", ".join(src.slug for src in sources if src.id in held) or "none with values of it"
-    where = (f"configuration {config.slug}, sources {src_names}, Mach {cond.mach:g}, α {alpha_deg:g} deg, "
-             f"β {s.beta_deg:g} deg" + (f", offset {tuple(s.offset)}" if s.offset is not None else ""))
+
+    def where() -> str:  # a query of its own, run only when the analysis is refused
+        held = set(db.scalars(select(ValueSeries.source_id).where(ValueSeries.configuration_id == config.id)
+                              .distinct()))
+        src_names = ", ".join(src.slug for src in sources if src.id in held) or "none with values of it"
+        return (f"configuration {config.slug}, sources {src_names}, Mach {cond.mach:g}, α {alpha_deg:g} deg, "
+                f"β {s.beta_deg:g} deg" + (f", offset {tuple(s.offset)}" if s.offset is not None else ""))
+
     uncovered = {n: "stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in rs)
                  for n, rs in res.not_covered.items()}
     assumed, more = _check_missing("stored", "derivatives", model.used, False, s.assume_zero, s.allow_missing, where,
