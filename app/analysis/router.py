@@ -49,8 +49,7 @@ def root_locus(body: RootLocusRequest, accept: str = Header(default="application
     """Branches joined by assignment, mode names along them, neutral-stability values by root-finding
     (AEDC missile sensitivity §4). ``"format": "columnar"`` gives one array per branch and quantity."""
     if ARROW in accept:
-        answer = studies.root_loci(None, body.model_copy(update={"format": "columnar"}))
-        return Response(content=studies.locus_arrow(answer), media_type=ARROW)
+        return Response(content=studies.locus_arrow(None, body), media_type=ARROW)
     return Response(content=pydantic_core.to_json(studies.root_loci(None, body)), media_type="application/json")
 
 

@@ -45,14 +45,19 @@ def _family(prep: Prepared, names: list[str]) -> AffineFamily:
     return affine_family(prep.rebuild, prep.nominal, names)
 
 
+def _polar(col: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """ω_n = |λ| [rad/s] and ζ = -Re λ / |λ| (0 at the origin) of a branch's roots."""
+    wn = np.abs(col)
+    return wn, np.where(wn > 0, -col.real / np.where(wn > 0, wn, 1.0), 0.0)
+
+
 def _locus_out(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, Any]:
     """JSON-ready dict in the shape of LocusOut (thousands of points: plain dicts, serialised once in Rust)."""
     branches = []
     values = loc.values.tolist()
     for j in range(loc.roots.shape[1]):
         col = loc.roots[:, j]
-        wn = np.abs(col)
-        zeta = np.where(wn > 0, -col.real / np.where(wn > 0, wn, 1.0), 0.0)
+        wn, zeta = _polar(col)
         pts = [{"value": v, "re": re, "im": im, "mode": loc.names[k][j], "wn": w, "zeta": ze}
                for k, (v, re, im, w, ze) in enumerate(zip(values, col.real.tolist(), col.imag.tolist(), wn.tolist(),
                                                           zeta.tolist(), strict=True))]
@@ -61,7 +66,7 @@ def _locus_out(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, Any]:
 
 
 def _locus_extras(loc: Locus) -> dict[str, Any]:
-    """The nominal roots and the crossings, the same in either format."""
+    """The nominal roots and the crossings, the same in every format."""
     nominal = {"value": loc.nominal_value, "roots": [{"re": float(z.real), "im": float(z.imag), "mode": loc.nominal_names[j]}
                                                       for j, z in enumerate(loc.nominal_roots)]}
 
@@ -88,8 +93,7 @@ def _locus_columnar(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, A
     branches = []
     for j in range(loc.roots.shape[1]):
         col = loc.roots[:, j]
-        wn = np.abs(col)
-        zeta = np.where(wn > 0, -col.real / np.where(wn > 0, wn, 1.0), 0.0)
+        wn, zeta = _polar(col)
         branches.append({"mode": loc.nominal_names[j], "upper": loc.upper[j], "re": col.real.tolist(),
                          "im": col.imag.tolist(), "wn": wn.tolist(), "zeta": zeta.tolist(),
                          "modes": _runs([loc.names[k][j] for k in range(len(loc.values))])})
@@ -97,40 +101,8 @@ def _locus_columnar(loc: Locus, lo: float, hi: float, steps: int) -> dict[str, A
             "branches": branches, **_locus_extras(loc)}
 
 
-def locus_arrow(answer: dict[str, Any]) -> bytes:
-    """A columnar root-locus answer as an Arrow IPC stream: one row per (locus, branch, swept value) with columns
-    derivative, branch, mode_at_nominal, upper, value [per rad], re [1/s], im [rad/s], wn [rad/s], zeta, mode;
-    the nominal roots, crossings and warnings as JSON in the schema metadata."""
-    import json
-
-    import pyarrow as pa
-
-    cols: dict[str, list[Any]] = {k: [] for k in ("derivative", "branch", "mode_at_nominal", "upper", "value", "re", "im",
-                                                  "wn", "zeta", "mode")}
-    for loc in answer["loci"] or [answer]:
-        n = len(loc["values"])
-        for j, b in enumerate(loc["branches"]):
-            cols["derivative"] += [loc["derivative"]] * n
-            cols["branch"] += [j] * n
-            cols["mode_at_nominal"] += [b["mode"]] * n
-            cols["upper"] += [b["upper"]] * n
-            cols["value"] += loc["values"]
-            for q in ("re", "im", "wn", "zeta"):
-                cols[q] += b[q]
-            cols["mode"] += [name for name, count in b["modes"] for _ in range(count)]
-    meta = {"loci": json.dumps([{k: loc[k] for k in ("derivative", "range", "steps", "nominal", "neutral",
-                                                      "zeta_crossings")} for loc in answer["loci"] or [answer]]),
-            "warnings": json.dumps(answer["warnings"])}
-    table = pa.table({k: pa.array(v).dictionary_encode() if k in ("derivative", "mode_at_nominal", "mode") else
-                      pa.array(v, pa.int16() if k == "branch" else None) for k, v in cols.items()}).replace_schema_metadata(meta)
-    sink = pa.BufferOutputStream()
-    with pa.ipc.new_stream(sink, table.schema) as writer:
-        writer.write_table(table)
-    return bytes(sink.getvalue().to_pybytes())
-
-
-def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
-    """The root-locus answer as a JSON-ready dict in the shape of RootLocusResponse."""
+def _loci(db: Session | None, req: RootLocusRequest) -> tuple[list[tuple[Locus, float, float]], list[str]]:
+    """Each requested derivative's locus with its swept range [lo, hi], and the model's warnings."""
     names = ([req.derivative] if req.derivative else []) + list(req.derivatives or [])
     if not names:
         raise Invalid("give 'derivative' (or 'derivatives')", [{"field": "derivative", "value": None, "message": "required"}])
@@ -143,12 +115,53 @@ def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
         lo, hi = req.range if req.range is not None else default_range(name, nominal)
         if not lo < hi:
             raise Invalid("range: lo must be below hi", [{"field": "range", "value": [lo, hi], "message": "empty range"}])
-        values = np.linspace(lo, hi, req.steps)
-        loc = root_locus(fam, name, values, prep.model.V, req.zeta_target)
-        loci.append((_locus_columnar if req.format == "columnar" else _locus_out)(loc, lo, hi, req.steps))
+        loci.append((root_locus(fam, name, np.linspace(lo, hi, req.steps), prep.model.V, req.zeta_target), lo, hi))
+    return loci, prep.warnings
+
+
+def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
+    """The root-locus answer as a JSON-ready dict in the shape of RootLocusResponse."""
+    loci, warnings = _loci(db, req)
+    shape = _locus_columnar if req.format == "columnar" else _locus_out
+    out = [shape(loc, lo, hi, req.steps) for loc, lo, hi in loci]
     # one derivative: the answer is its locus; several: the first at top level and all of them in "loci"
     # (not repeated for one, which would double a 1,000-step answer's 1 MB)
-    return {**loci[0], "loci": loci if len(loci) > 1 else None, "warnings": prep.warnings}
+    return {**out[0], "loci": out if len(out) > 1 else None, "warnings": warnings}
+
+
+def locus_arrow(db: Session | None, req: RootLocusRequest) -> bytes:
+    """The root locus as an Arrow IPC stream: one row per (locus, branch, swept value) with columns
+    derivative, branch, mode_at_nominal, upper, value [per rad], re [1/s], im [rad/s], wn [rad/s], zeta, mode;
+    the nominal roots, crossings and warnings as JSON in the schema metadata. Built from the loci's arrays
+    directly, never through the JSON shapes."""
+    import json
+
+    import pyarrow as pa
+
+    loci, warnings = _loci(db, req)
+    text: dict[str, list[str]] = {"derivative": [], "mode_at_nominal": [], "mode": []}
+    numbers: dict[str, list[np.ndarray]] = {k: [] for k in ("branch", "upper", "value", "re", "im", "wn", "zeta")}
+    for loc, _, _ in loci:
+        n, nb = loc.roots.shape
+        text["derivative"] += [loc.derivative] * (n * nb)
+        for j in range(nb):
+            col = loc.roots[:, j]
+            wn, zeta = _polar(col)
+            text["mode_at_nominal"] += [loc.nominal_names[j]] * n
+            text["mode"] += [loc.names[k][j] for k in range(n)]
+            for k, v in (("branch", np.full(n, j, np.int16)), ("upper", np.full(n, loc.upper[j], bool)),
+                         ("value", loc.values), ("re", col.real), ("im", col.imag), ("wn", wn), ("zeta", zeta)):
+                numbers[k].append(v)
+    columns = {k: pa.array(text[k]).dictionary_encode() if k in text else pa.array(np.concatenate(numbers[k]))
+               for k in ("derivative", "branch", "mode_at_nominal", "upper", "value", "re", "im", "wn", "zeta", "mode")}
+    meta = {"loci": json.dumps([{"derivative": loc.derivative, "range": [lo, hi], "steps": req.steps, **_locus_extras(loc)}
+                                for loc, lo, hi in loci]),
+            "warnings": json.dumps(warnings)}
+    table = pa.table(columns).replace_schema_metadata(meta)
+    sink = pa.BufferOutputStream()
+    with pa.ipc.new_stream(sink, table.schema) as writer:
+        writer.write_table(table)
+    return bytes(sink.getvalue().to_pybytes())
 
 
 def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityResponse:
