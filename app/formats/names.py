@@ -96,12 +96,6 @@ def dimension(var_id: str, name: str, units: str) -> tuple[str, float] | str:
     return f"{var_id!r} ({name}: {what}not α, β or Mach)"
 
 
-def independent(var_id: str, name: str, units: str) -> tuple[str, float] | None:
-    """``dimension`` without the reason."""
-    d = dimension(var_id, name, units)
-    return None if isinstance(d, str) else d
-
-
 _PHRASES = {"coefficient of lift": "CL", "lift coefficient": "CL", "coefficient of drag": "CD",
             "drag coefficient": "CD", "coefficient of pitching moment": "Cm", "pitching moment coefficient": "Cm",
             "pitching-moment coefficient": "Cm", "sideforce coefficient": "CY", "side force coefficient": "CY",

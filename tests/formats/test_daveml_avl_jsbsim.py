@@ -21,7 +21,7 @@ def test_uncertain_table_sample_values_and_sigma() -> None:
     assert fn.values == (5.2, 4.3, 3.1, 1.8, 0.3, 0.1, 0.0, -0.1)
     # multiplicative, 3σ bounds 0.10 at α = 0: σ = 0.10·5.2/3; 0.12 at 35°: σ = 0.12·0.1/3
     assert fn.sigma[0] == pytest.approx(0.10 * 5.2 / 3) and fn.sigma[-1] == pytest.approx(0.12 * 0.1 / 3)
-    assert names.independent("Alpha_deg", "angleOfAttack_d", "d") == ("alpha_deg", 1.0)
+    assert names.dimension("Alpha_deg", "angleOfAttack_d", "d") == ("alpha_deg", 1.0)
 
 
 def test_cannonball_header_constants_and_checks() -> None:
