@@ -23,6 +23,7 @@ from defusedxml import DefusedXmlException
 from defusedxml.ElementTree import DefusedXMLParser
 
 from app.formats.errors import FormatError
+from app.formats.mathml import local_name
 
 NS = "http://daveml.org/2010/DAVEML"
 _SPLIT = re.compile(r"[,\s]+")
@@ -43,12 +44,8 @@ class _LineBuilder(ET.TreeBuilder):
         return el
 
 
-def _local(tag: str) -> str:
-    return tag.rsplit("}", 1)[-1]
-
-
 def _children(el: ET.Element, name: str) -> list[ET.Element]:
-    return [c for c in el if _local(c.tag) == name]
+    return [c for c in el if local_name(c.tag) == name]
 
 
 def _child(el: ET.Element, name: str) -> ET.Element | None:
@@ -175,7 +172,7 @@ def sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[float
     if effect == "absolute":
         # S-119 §uniformPDF: absolute bounds are the range the value takes, and must bracket the nominal value;
         # a uniform distribution over [lo, hi] has σ = (hi − lo)/√12.
-        if _local(pdf.tag) != "uniformPDF" or len(raw) != 2:
+        if local_name(pdf.tag) != "uniformPDF" or len(raw) != 2:
             raise DaveError(_line(unc), "absolute uncertainty is a uniformPDF with two bounds (the range of the "
                                         "value), as S-119 defines it", "effect", effect)
         out: list[float | None] = []
@@ -250,8 +247,8 @@ def parse(data: bytes) -> Model:
         raise DaveError(line, f"not well-formed XML: {exc}") from exc
     except DefusedXmlException as exc:
         raise DaveError(None, f"refused: {exc} (entity declarations and external references are not read)") from exc
-    if _local(root.tag) != "DAVEfunc":
-        raise DaveError(_line(root), f"root element is {_local(root.tag)!r}, not DAVEfunc")
+    if local_name(root.tag) != "DAVEfunc":
+        raise DaveError(_line(root), f"root element is {local_name(root.tag)!r}, not DAVEfunc")
     header = _child(root, "fileHeader")
     author = _child(header, "author") if header is not None else None
     created = _child(header, "creationDate") if header is not None else None
@@ -324,7 +321,7 @@ def parse(data: bytes) -> Model:
         body = next(iter(defn), None)
         if body is None:
             raise DaveError(_line(defn), f"function {name!r}: empty functionDefn")
-        kind = _local(body.tag)
+        kind = local_name(body.tag)
         if kind == "griddedTableRef":
             ref = body.get("gtID", "").strip()  # an ID is a name token: surrounding blanks are not part of it
             if ref not in tables:

@@ -35,7 +35,7 @@ from app.formats.common import (
 )
 from app.formats.daveml_eval import Evaluator, breakpoints_of, run_checks
 from app.formats.errors import FormatError, listed
-from app.formats.mathml import MathError
+from app.formats.mathml import MathError, local_name
 
 MAX_SAMPLES = 20_000  # points sampled from one model's calculations, at most
 
@@ -249,9 +249,9 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     if consts:
         notes.append("constant outputs not stored (no table over α, β or Mach): " + listed(consts))
     correlated = [f"{v.var_id}" for v in model.variables.values() if v.uncertainty is not None
-                  and any(c.tag.rsplit("}", 1)[-1] in ("correlatesWith", "correlation") for c in v.uncertainty.iter())]
+                  and any(local_name(c.tag) in ("correlatesWith", "correlation") for c in v.uncertainty.iter())]
     asym = [v.var_id for v in model.variables.values() if v.uncertainty is not None
-            and len({(b.text or "").strip() for b in v.uncertainty.iter() if b.tag.rsplit("}", 1)[-1] == "bounds"}) > 1]
+            and len({(b.text or "").strip() for b in v.uncertainty.iter() if local_name(b.tag) == "bounds"}) > 1]
     if asym:
         notes.append("asymmetric uniform bounds: each value keeps the 1σ of its interval (width/√12); the interval's "
                      "centre is not the tabulated value and is not stored: " + ", ".join(asym))

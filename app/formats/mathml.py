@@ -23,7 +23,8 @@ class MathError(FormatError):
     """A calculation outside the S-119 subset, or one that cannot be evaluated (division by zero…)."""
 
 
-def _local(tag: str) -> str:
+def local_name(tag: str) -> str:
+    """An element's name without its XML namespace: ``{http://www.w3.org/1998/Math/MathML}apply`` → ``apply``."""
     return tag.rsplit("}", 1)[-1]
 
 
@@ -33,7 +34,7 @@ def _line(el: ET.Element) -> int | None:
 
 
 def _kids(el: ET.Element) -> list[ET.Element]:
-    return [c for c in el if _local(c.tag) not in ("bvar", "annotation", "annotation-xml")]
+    return [c for c in el if local_name(c.tag) not in ("bvar", "annotation", "annotation-xml")]
 
 
 def _nary(fn: Callable[[float, float], float]) -> Callable[[Sequence[float]], float]:
@@ -79,7 +80,7 @@ _OPS: dict[str, tuple[int, int, Callable[[Sequence[float]], float]]] = {  # name
 
 
 def _number(el: ET.Element) -> float:
-    parts = [(el.text or "").strip()] + [(c.tail or "").strip() for c in el if _local(c.tag) == "sep"]
+    parts = [(el.text or "").strip()] + [(c.tail or "").strip() for c in el if local_name(c.tag) == "sep"]
     try:
         if el.get("type") == "e-notation" and len(parts) == 2:
             return float(parts[0]) * 10.0 ** float(parts[1])  # type: ignore[no-any-return]
@@ -89,7 +90,7 @@ def _number(el: ET.Element) -> float:
 
 
 def _operator(el: ET.Element) -> str:
-    name = _local(el.tag)
+    name = local_name(el.tag)
     if name == "csymbol":
         url = el.get("definitionURL", "")
         name = url.rsplit("#", 1)[-1] if "#" in url else (el.text or "").strip()
@@ -98,7 +99,7 @@ def _operator(el: ET.Element) -> str:
 
 def evaluate(el: ET.Element, value_of: Callable[[str], float]) -> float:
     """The value of one MathML content element; ``value_of(varID)`` gives each ``<ci>``."""
-    tag = _local(el.tag)
+    tag = local_name(el.tag)
     if tag == "math":
         kids = _kids(el)
         if len(kids) != 1:
@@ -110,7 +111,7 @@ def evaluate(el: ET.Element, value_of: Callable[[str], float]) -> float:
         return _number(el)
     if tag == "piecewise":
         for piece in _kids(el):
-            kind = _local(piece.tag)
+            kind = local_name(piece.tag)
             parts = _kids(piece)
             if kind == "piece" and len(parts) == 2:
                 if evaluate(parts[1], value_of):
@@ -124,7 +125,7 @@ def evaluate(el: ET.Element, value_of: Callable[[str], float]) -> float:
         kids = _kids(el)
         if not kids:
             raise MathError(_line(el), "empty <apply>")
-        if len(kids) == 1 and _local(kids[0].tag) in ("piecewise", "apply", "ci", "cn"):
+        if len(kids) == 1 and local_name(kids[0].tag) in ("piecewise", "apply", "ci", "cn"):
             return evaluate(kids[0], value_of)  # <apply><piecewise>…</piecewise></apply>, as S-119 files write it
         op = _operator(kids[0])
         spec = _OPS.get(op)
@@ -145,4 +146,4 @@ def evaluate(el: ET.Element, value_of: Callable[[str], float]) -> float:
 
 def names(el: ET.Element) -> set[str]:
     """Every ``<ci>`` varID the expression refers to."""
-    return {(c.text or "").strip() for c in el.iter() if _local(c.tag) == "ci"}
+    return {(c.text or "").strip() for c in el.iter() if local_name(c.tag) == "ci"}
