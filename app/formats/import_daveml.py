@@ -103,13 +103,18 @@ def _name_of(var: daveml.Variable | None, vid: str, fn: daveml.Function | None) 
                       f"{', '.join(sorted(said))}: two declarations disagree, so neither is taken")
 
 
+def _declared(axis_system: str) -> str | None:
+    """The axes an S-119 ``axisSystem`` attribute names ("body"…, "stab"…), or None."""
+    low = axis_system.lower()
+    return "body" if low.startswith("body") else "stability" if low.startswith("stab") else None
+
+
 def _axes_of(ev: Evaluator, vid: str, name: str, std_axes: str, opts: ImportOptions) -> tuple[str | None, str]:
     """(axes, how they were found) or (None, why not)."""
     var = ev.model.variables.get(vid)
-    declared = (var.axis_system.lower() if var is not None else "")
-    if declared.startswith(("body", "stab")):
-        return ("body" if declared.startswith("body") else "stability"), f"axisSystem {var.axis_system!r}" \
-            if var is not None else ""
+    declared = _declared(var.axis_system) if var is not None else None
+    if var is not None and declared is not None:
+        return declared, f"axisSystem {var.axis_system!r}"
     if std_axes:
         return std_axes, "standard name"
     coef = name.split("_", 1)[0]
@@ -121,8 +126,8 @@ def _axes_of(ev: Evaluator, vid: str, name: str, std_axes: str, opts: ImportOpti
         std = names.STANDARD_OUTPUTS.get(u.lower()) or (names.STANDARD_OUTPUTS.get(uv.name.lower()) if uv else None)
         if std is not None:
             fed.add(std[1])
-        elif uv is not None and uv.axis_system.lower().startswith(("body", "stab")):
-            fed.add("body" if uv.axis_system.lower().startswith("body") else "stability")
+        elif uv is not None and (uv_axes := _declared(uv.axis_system)) is not None:
+            fed.add(uv_axes)
     if len(fed) == 1:
         axes = fed.pop()
         return axes, f"feeds the model's {axes}-axis standard outputs"
