@@ -15,7 +15,7 @@ from typing import IO, Any
 
 from sqlalchemy import DateTime, Engine, Table, func, insert, inspect, select, text
 
-from app import models, versioning
+from app import models, store_version
 from app.errors import Conflict, Invalid
 
 FORMAT = "stabdb-dump"
@@ -131,7 +131,7 @@ def restore(engine: Engine, fh: IO[str]) -> dict[str, int]:
         if {k: v for k, v in trailer.items() if v} != {k: v for k, v in counts.items() if v}:
             raise Invalid(f"the dump's trailer says {trailer}, its lines hold {counts}: damaged; nothing was restored")
         flush()
-        versioning.bump(conn)  # caches in running servers must not keep answers from before the restore
+        store_version.bump(conn)  # caches in running servers must not keep answers from before the restore
         if engine.dialect.name == "postgresql":  # ids were kept: move each sequence past them
             for name, table in tables.items():
                 if "id" in table.columns:

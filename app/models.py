@@ -6,7 +6,7 @@ from app.db import Base
 from app.derivatives.models import DerivativeValue, ValueHistory, ValueSeries
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
-from app.versioning import StoreVersion
+from app.store_version import StoreVersion
 
 metadata = Base.metadata
 

@@ -202,7 +202,7 @@ def curve(
 ) -> None:
     """A derivative curve from the store, one column per source (GET /api/v1/curves)."""
     from app.db import session_scope
-    from app.query.service import CurveQuery, curves, curves_csv
+    from app.query.curves import CurveQuery, curves, curves_csv
 
     q = CurveQuery(configuration=configuration, coefficients=tuple(coefficient), mach=mach, beta_deg=beta, alpha_deg=alpha,
                    offset=(None, None, None), sources=tuple(source) if source else None, x=x, units=units, axes=axes)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from app import versioning
+from app import read_cache, store_version
 from app.configurations.models import Configuration, MassCase
 from app.configurations.schemas import ConfigurationIn, ConfigurationPatch, MassCaseIn
 from app.errors import Conflict, NotFound
@@ -41,7 +41,7 @@ def configuration_ref(db: Session, slug: str) -> ConfigurationRef:
                            [{"field": "configuration", "value": slug, "message": "unknown slug"}])
         return ConfigurationRef(cid, slug)
 
-    return versioning.cached(db, ("configuration_ref", slug), compute)
+    return read_cache.cached(db, ("configuration_ref", slug), compute)
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ def configuration_view(db: Session, slug: str) -> ConfigurationView:
         return ConfigurationView(cfg.id, cfg.slug, cfg.s_ref, cfg.b_ref, cfg.c_ref,
                                  tuple(MassCaseView(m.name, m.mass, m.ix, m.iy, m.iz, m.ixz) for m in cfg.mass_cases))
 
-    return versioning.cached(db, ("configuration_view", slug), compute)
+    return read_cache.cached(db, ("configuration_view", slug), compute)
 
 
 def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
@@ -86,7 +86,7 @@ def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
     cfg = Configuration(**data.model_dump(exclude={"mass_cases"}))
     cfg.mass_cases = [MassCase(**m.model_dump()) for m in data.mass_cases]
     db.add(cfg)
-    versioning.bump(db)
+    store_version.bump(db)
     db.commit()
     return cfg
 
@@ -97,7 +97,7 @@ def update_configuration(db: Session, slug: str, patch: ConfigurationPatch) -> C
         if val is None and key in {"name", "vehicle_kind", "s_ref", "b_ref", "c_ref", "description", "mrp_datum"}:
             continue
         setattr(cfg, key, val)
-    versioning.bump(db)
+    store_version.bump(db)
     db.commit()
     return cfg
 
@@ -112,7 +112,7 @@ def put_mass_case(db: Session, slug: str, name: str, data: MassCaseIn) -> Config
     else:
         for key, val in values.items():
             setattr(existing, key, val)
-    versioning.bump(db)
+    store_version.bump(db)
     db.commit()
     db.refresh(cfg)
     return cfg

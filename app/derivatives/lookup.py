@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from sqlalchemy import ColumnElement, and_, exists, literal, select
 from sqlalchemy.orm import Session
 
-from app import versioning
+from app import read_cache
 from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, absent_or, present
 from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
 from app.errors import Invalid, NotFound
@@ -55,7 +55,7 @@ class LookupResult:
 
 def all_sources(db: Session) -> list[Source]:
     """Every source row, kept in the result cache under the store version (loaded objects, only read)."""
-    return versioning.cached(db, ("sources",), lambda: list(db.scalars(select(Source))))
+    return read_cache.cached(db, ("sources",), lambda: list(db.scalars(select(Source))))
 
 
 def resolve_sources(db: Session, slugs: Sequence[str] | None) -> list[Source]:
@@ -116,7 +116,7 @@ def _breakpoints(db: Session, configuration_id: int, coefficients: Sequence[str]
         return {k: (sorted(machs[k]), sorted(betas[k])) for k in machs}
 
     key = ("breakpoints", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
-    return versioning.cached(db, key, compute)
+    return read_cache.cached(db, key, compute)
 
 
 def _around(xs: list[float], x: float) -> tuple[float | None, float | None]:
@@ -196,7 +196,7 @@ def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sour
     if not coefficients or not sources:
         return LookupResult()
     key = ("lookup", configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond, nearest)
-    return versioning.cached(db, key, lambda: _lookup(db, configuration_id, coefficients, sources, cond, nearest))
+    return read_cache.cached(db, key, lambda: _lookup(db, configuration_id, coefficients, sources, cond, nearest))
 
 
 def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],

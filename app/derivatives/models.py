@@ -49,7 +49,10 @@ NULL_SENTINEL_SQL = "-999999999"
 NULL_SENTINEL = -999999999.0
 
 OPTIONAL_INDEX = ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds")
-INDEX_FIELDS = ("configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg", *OPTIONAL_INDEX)
+# the flight condition of a value: every index field but configuration, source and coefficient
+REQUIRED_CONDITION = ("mach", "alpha_deg", "beta_deg")
+CONDITION_FIELDS = (*REQUIRED_CONDITION, *OPTIONAL_INDEX)
+INDEX_FIELDS = ("configuration_id", "source_id", "coefficient", *CONDITION_FIELDS)
 # a series is every index field but α; its unique key in this order (filters lead with the usual constants)
 SERIES_KEY = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z", "source_id",
               "delta_deg", "k", "amplitude_deg", "reynolds")

@@ -12,7 +12,7 @@ from app import registry
 from app.configurations.models import Configuration
 from app.configurations.service import configuration_ref
 from app.derivatives.lookup import Condition, points_used, resolve_sources, single_value
-from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, filter_column, present
+from app.derivatives.models import CONDITION_FIELDS, IN_SERIES, DerivativeValue, ValueSeries, absent, filter_column, present
 from app.derivatives.schemas import CoefficientOut, DerivativeOut, DerivativePage, InterpolatedOut, PartOut, PointUsed
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
@@ -48,8 +48,7 @@ def _apply(stmt: Select[Any], f: DerivativeFilter) -> Select[Any]:
         stmt = stmt.where(Source.slug == f.source)
     if f.coefficient is not None:
         stmt = stmt.where(vs.coefficient == f.coefficient)
-    for name in ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
-                 "amplitude_deg", "reynolds", "axes"):
+    for name in (*CONDITION_FIELDS, "axes"):
         val = getattr(f, name)
         if val is not None:
             stmt = stmt.where(col(name) == val)
@@ -132,9 +131,9 @@ def interpolate_cached(db: Session, configuration: str, coefficient: str, cond: 
                        nearest: bool) -> bytes:
     """The serialised interpolation answer, from the per-process cache while the store version is unchanged
     (errors are not cached: they are raised each time)."""
-    from app import versioning
+    from app import read_cache
 
     key = ("interpolate", configuration, coefficient, cond, tuple(sources) if sources else None, nearest)
-    return versioning.cached(db, key, lambda: interpolate_value(db, configuration, coefficient, cond, sources,
+    return read_cache.cached(db, key, lambda: interpolate_value(db, configuration, coefficient, cond, sources,
                                                                 nearest).model_dump_json().encode())
 

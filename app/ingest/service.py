@@ -18,7 +18,7 @@ import pyarrow as pa
 from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import DBAPIError, IntegrityError
 
-from app import versioning
+from app import store_version
 from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
@@ -26,7 +26,15 @@ from app.derivatives.models import DerivativeValue, ValueHistory
 from app.errors import Conflict, Invalid, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.reader import Chunk, CsvStream, sha256_of
-from app.ingest.validate import ChunkValidator, ErrorCollector, IngestOptions, check_header, detect_shape
+from app.ingest.validate import (
+    LONG_OPTIONAL,
+    LONG_REQUIRED,
+    ChunkValidator,
+    ErrorCollector,
+    IngestOptions,
+    check_header,
+    detect_shape,
+)
 from app.ingest.writer import VALUE_COLUMNS, BulkWriter, Encoded
 from app.sources.models import Source
 from app.timeutil import utcnow
@@ -154,9 +162,7 @@ def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions,
     each row's line in the file it came from). ``prepare`` runs first inside the write transaction (an importer
     creates the configuration and source there, so a rejected file leaves nothing behind)."""
     opts.check()
-    columns = ["configuration", "source", "coefficient", "mach", "alpha_deg", "beta_deg", "value",
-               "uncertainty", "offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg",
-               "reynolds", "axes", "units"]
+    columns = [*LONG_REQUIRED, *LONG_OPTIONAL]
 
     def cell(v: Any) -> str:
         return "" if v is None else repr(v) if isinstance(v, float) else str(v)
@@ -266,7 +272,7 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
                 rows_total=report.rows_total, rows_inserted=report.inserted, rows_replaced=report.replaced,
                 rows_skipped=report.skipped))
-            versioning.bump(conn)
+            store_version.bump(conn)
             report.batch = batch_id
         if report.inserted + report.replaced >= ANALYZE_AFTER_ROWS:
             _analyze(conn)
@@ -328,7 +334,7 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
             "WHERE d.series_id = value_series.id)"), {"b": batch_id})
         conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
             status="rolled_back", rolled_back_at=now))
-        versioning.bump(conn)
+        store_version.bump(conn)
     return {"batch": batch_id, "status": "rolled_back", "removed": moved - restored, "restored": restored,
             "history_rows": moved}
 

@@ -6,7 +6,6 @@ name the line, the column, the value and what is wrong with it.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -16,19 +15,17 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from app import registry
-from app.derivatives.models import AXES
+from app.derivatives.models import AXES, CONDITION_FIELDS, OPTIONAL_INDEX, REQUIRED_CONDITION
 from app.errors import Invalid
+from app.units import RAD_TO_DEG
 
-LONG_REQUIRED = ("configuration", "source", "coefficient", "mach", "alpha_deg", "beta_deg", "value")
-LONG_OPTIONAL = ("uncertainty", "offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg",
-                 "reynolds", "axes", "units")
-WIDE_INDEX_REQUIRED = ("mach", "alpha_deg", "beta_deg")
-WIDE_INDEX_OPTIONAL = ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds",
-                       "axes", "units", "configuration", "source")
+LONG_REQUIRED = ("configuration", "source", "coefficient", *REQUIRED_CONDITION, "value")
+LONG_OPTIONAL = ("uncertainty", *OPTIONAL_INDEX, "axes", "units")
+WIDE_INDEX_REQUIRED = REQUIRED_CONDITION
+WIDE_INDEX_OPTIONAL = (*OPTIONAL_INDEX, "axes", "units", "configuration", "source")
 UNITS = ("per_rad", "per_deg")
 ANGLE_UNITS = ("deg", "rad")
 ON_CONFLICT = ("reject", "replace", "skip")
-RAD2DEG = 180.0 / math.pi
 
 # (low, high, inclusive-low) bounds per numeric column; None = only finiteness
 BOUNDS: dict[str, tuple[float, float, bool]] = {
@@ -45,9 +42,8 @@ BOUNDS: dict[str, tuple[float, float, bool]] = {
     "uncertainty": (0.0, 1e12, True),
     "value": (-1e12, 1e12, True),
 }
-FLOAT_COLUMNS = ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
-                 "amplitude_deg", "reynolds", "value", "uncertainty")
-OUTPUT_COLUMNS = ("line", "configuration_id", "source_id", "coefficient", *FLOAT_COLUMNS[:10], "axes",
+FLOAT_COLUMNS = (*CONDITION_FIELDS, "value", "uncertainty")
+OUTPUT_COLUMNS = ("line", "configuration_id", "source_id", "coefficient", *CONDITION_FIELDS, "axes",
                   "value", "uncertainty")
 
 
@@ -297,13 +293,13 @@ class ChunkValidator:
         cols["configuration_id"] = self._slug_ids(table, lines, "configuration", self.opts.configuration,
                                                   self.resolve_configuration)
         cols["source_id"] = self._slug_ids(table, lines, "source", self.opts.source, self.resolve_source)
-        for name in ("mach", "alpha_deg", "beta_deg"):
+        for name in REQUIRED_CONDITION:
             v, null = self._floats(table, lines, name, required=True)
             if self.opts.angle_units == "rad" and name != "mach":
-                v = np.round(v * RAD2DEG, 9)
+                v = np.round(v * RAD_TO_DEG, 9)
                 _check_numeric(v, null, lines, name, self.errors, False, np.zeros_like(null))
             cols[name] = (v, null)
-        for name in ("offset_x", "offset_y", "offset_z", "delta_deg", "k", "amplitude_deg", "reynolds"):
+        for name in OPTIONAL_INDEX:
             cols[name] = self._floats(table, lines, name, required=False)
         cols["axes"] = self._choice(table, lines, "axes", self.opts.axes, AXES)
         cols["units"] = self._choice(table, lines, "units", self.opts.units, UNITS)
@@ -352,7 +348,7 @@ class ChunkValidator:
                   unc: np.ndarray, unc_null: np.ndarray, angle: np.ndarray) -> pa.Table:
         per_deg = pc.equal(cols["units"], "per_deg").to_numpy(zero_copy_only=False)
         # per degree -> per radian (docs/conventions.md, Non-dimensional derivatives)
-        factor = np.where(per_deg & angle, RAD2DEG, 1.0)
+        factor = np.where(per_deg & angle, RAD_TO_DEG, 1.0)
         data: dict[str, pa.Array] = {
             "line": pa.array(lines, pa.int64()),
             "configuration_id": pa.array(cols["configuration_id"], pa.int64()),

@@ -13,11 +13,11 @@ import pyarrow as pa
 from sqlalchemy import Connection, DateTime, select, text, tuple_
 from sqlalchemy.dialects import postgresql, sqlite
 
-from app.derivatives.models import NULL_SENTINEL, OPTIONAL_INDEX, SERIES_KEY, ValueSeries
+from app.derivatives.models import CONDITION_FIELDS, NULL_SENTINEL, OPTIONAL_INDEX, SERIES_KEY, ValueSeries
 from app.ingest import pgcopy
 
-VALUE_COLUMNS = ("series_id", "configuration_id", "source_id", "coefficient", "mach", "alpha_deg", "beta_deg",
-                 *OPTIONAL_INDEX, "axes", "value", "uncertainty")
+VALUE_COLUMNS = ("series_id", "configuration_id", "source_id", "coefficient", *CONDITION_FIELDS, "axes", "value",
+                 "uncertainty")
 STAGING = "stg_ingest"
 ROWS_PER_INSERT = 32
 SERIES_PER_INSERT = 1000  # 12 parameters a row: well inside SQLite's 32,766 per statement

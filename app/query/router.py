@@ -1,4 +1,5 @@
-"""Query API: curves, comparison, conversions, data quality (thin: parse, call one service function)."""
+"""Query API: curves, comparison, conversions, data quality (thin: parse, call one service function; the media
+types are chosen here)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,10 @@ from sqlalchemy.orm import Session
 
 from app.db import get_session
 from app.errors import ERROR_RESPONSES, Invalid
-from app.query import service
+from app.query import compare as compare_service
+from app.query import convert
+from app.query import quality as quality_service
+from app.query.curves import CurveQuery, curves_cached
 from app.query.schemas import (
     CompareOut,
     ConvertAxesIn,
@@ -23,7 +27,9 @@ from app.query.schemas import (
     QualityOut,
     XVar,
 )
+from app.query.stored_index import stored_index as index_service
 
+_MEDIA = {"json": "application/json", "csv": "text/csv; charset=utf-8"}
 router = APIRouter(prefix="/api/v1", tags=["query"], responses=ERROR_RESPONSES)
 
 
@@ -51,11 +57,11 @@ async def curve_query(
     units: Literal["per_rad", "per_deg"] = Query(default="per_rad", description="angle derivatives per rad or per deg"),
     axes: Literal["stored", "body", "stability"] = Query(
         default="stored", description="rotate to body or stability axes at each point's α"),
-) -> service.CurveQuery:
+) -> CurveQuery:
     names = _split(coefficient)
     if not names:
         raise Invalid("coefficient: give at least one name", [{"field": "coefficient", "value": coefficient, "message": "empty"}])
-    return service.CurveQuery(configuration=configuration, coefficients=names, mach=mach, beta_deg=beta_deg,
+    return CurveQuery(configuration=configuration, coefficients=names, mach=mach, beta_deg=beta_deg,
                               alpha_deg=alpha_deg, offset=(offset_x, offset_y, offset_z), sources=_split(source), x=x,
                               units=units, axes=axes)
 
@@ -63,38 +69,37 @@ async def curve_query(
 @router.get("/curves", response_model=CurvesOut,
             summary="Coefficient(s) against α (or Mach, β, an offset), one series per source",
             responses={200: {"content": {"text/csv": {}}}})
-def curves(q: service.CurveQuery = Depends(curve_query), format: Literal["json", "csv"] = Query(default="json"),
+def curves(q: CurveQuery = Depends(curve_query), format: Literal["json", "csv"] = Query(default="json"),
            db: Session = Depends(get_session)) -> Response:
-    body, media = service.curves_cached(db, q, format)
-    return Response(content=body, media_type=media)
+    return Response(content=curves_cached(db, q, format), media_type=_MEDIA[format])
 
 
 @router.get("/compare", response_model=CompareOut, summary="One coefficient from two or more sources on their common points")
-def compare(q: service.CurveQuery = Depends(curve_query), db: Session = Depends(get_session)) -> CompareOut:
+def compare(q: CurveQuery = Depends(curve_query), db: Session = Depends(get_session)) -> CompareOut:
     """Differences last − first source, flagged where they exceed the combined stated 1-σ uncertainty."""
-    return service.compare(db, q)
+    return compare_service.compare(db, q)
 
 
 @router.post("/convert/axes", response_model=ConvertOut,
              summary="Body ↔ stability axes at α0 (moments and rates rotate together)")
 def convert_axes(body: ConvertAxesIn) -> ConvertOut:
-    return service.convert_axes(body)
+    return convert.convert_axes(body)
 
 
 @router.post("/convert/units", response_model=ConvertOut, summary="Per rad ↔ per deg for angle derivatives")
 def convert_units(body: ConvertUnitsIn) -> ConvertOut:
-    return service.convert_units(body)
+    return convert.convert_units(body)
 
 
 @router.post("/convert/mrp", response_model=ConvertOut, summary="Move the moment reference point (static and rate derivatives)")
 def convert_mrp(body: ConvertMrpIn) -> ConvertOut:
-    return service.convert_mrp(body)
+    return convert.convert_mrp(body)
 
 
 @router.post("/convert/combined", response_model=ConvertOut,
              summary="Form or split the combined forms (Orlik-Rückemann Tables 1-2)")
 def convert_combined(body: ConvertCombinedIn) -> ConvertOut:
-    return service.convert_combined(body)
+    return convert.convert_combined(body)
 
 
 @router.get("/quality", response_model=QualityOut, summary="β-symmetry (Orlik-Rückemann Fig. 9) and per-degree suspicion checks")
@@ -103,7 +108,7 @@ def quality(configuration: str = Query(description="configuration slug"),
             tolerance: float = Query(allow_inf_nan=False, default=0.2, gt=0,
                                      description="flag a curve when max |C(+β) ∓ C(−β)| / max |C| exceeds this"),
             db: Session = Depends(get_session)) -> QualityOut:
-    return service.quality(db, configuration, source, tolerance)
+    return quality_service.quality(db, configuration, source, tolerance)
 
 
 @router.get("/index", response_model=IndexOut,
@@ -111,4 +116,4 @@ def quality(configuration: str = Query(description="configuration slug"),
 def stored_index(configuration: str = Query(description="configuration slug"),
                  coefficient: list[str] | None = Query(default=None, description="restrict to these coefficients"),
                  db: Session = Depends(get_session)) -> IndexOut:
-    return service.index(db, configuration, _split(coefficient))
+    return index_service(db, configuration, _split(coefficient))

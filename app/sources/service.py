@@ -3,7 +3,7 @@ from __future__ import annotations
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from app import versioning
+from app import store_version
 from app.errors import Conflict, NotFound
 from app.sources.models import Source
 from app.sources.schemas import SourceIn, SourcePatch
@@ -26,7 +26,7 @@ def create_source(db: Session, data: SourceIn) -> Source:
                        [{"field": "slug", "value": data.slug, "message": "already used"}])
     src = Source(**data.model_dump(mode="json"))
     db.add(src)
-    versioning.bump(db)
+    store_version.bump(db)
     db.commit()
     return src
 
@@ -37,6 +37,6 @@ def update_source(db: Session, slug: str, patch: SourcePatch) -> Source:
         if val is None and key in {"kind", "name", "facility", "method", "citation", "date", "notes"}:
             continue
         setattr(src, key, val)
-    versioning.bump(db)
+    store_version.bump(db)
     db.commit()
     return src

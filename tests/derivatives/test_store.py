@@ -7,7 +7,15 @@ from sqlalchemy import Engine, insert, select, text
 from sqlalchemy.exc import IntegrityError
 
 from app.configurations.models import Configuration
-from app.derivatives.models import DerivativeValue, ValueSeries, absent
+from app.derivatives.models import (
+    CONDITION_FIELDS,
+    INDEX_FIELDS,
+    OPTIONAL_INDEX,
+    SERIES_KEY,
+    DerivativeValue,
+    ValueSeries,
+    absent,
+)
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
 from tests.helpers.api import insert_values
@@ -95,3 +103,15 @@ def test_curve_query_is_one_series_lookup_and_one_range_scan(engine: Engine) -> 
                 assert col in cond, (col, cond)
         got = conn.exec_driver_sql(sql).all()
     assert [a for a, _ in got] == [float(a) for a in range(41)]
+
+
+def test_the_index_field_lists_are_the_models_columns() -> None:
+    """The one list of index fields every reader and writer uses is the value table's key: a series is every index
+    field but α, each a column of both tables, nullable exactly when optional."""
+    values, series = DerivativeValue.__table__.columns, ValueSeries.__table__.columns
+    assert set(INDEX_FIELDS) == set(SERIES_KEY) | {"alpha_deg"} and len(set(INDEX_FIELDS)) == len(INDEX_FIELDS)
+    assert set(CONDITION_FIELDS) == set(INDEX_FIELDS) - {"configuration_id", "source_id", "coefficient"}
+    for name in INDEX_FIELDS:
+        assert values[name].nullable is (name in OPTIONAL_INDEX), name
+    for name in SERIES_KEY:
+        assert series[name].nullable is (name in OPTIONAL_INDEX), name

@@ -1,11 +1,8 @@
-"""A store-wide version number, bumped inside every write transaction, and a per-process result cache keyed on it.
+"""A per-process cache of read answers, keyed on the store version (app/store_version.py).
 
-Every write (ingest commit, batch rollback, configuration, mass-case and source writes, restore) adds one to
-``store_version.version`` in the same transaction as its data, just before commit (so the row lock is held
-for the shortest time). A read path that caches its answer reads the version first and stores the answer
-under it: a request that sees a newer version misses, so an answer is never served after the data it was
-computed from changed, in any worker process. The cache is bounded (LRU) and off with
-STABDB_QUERY_CACHE_ENTRIES=0.
+A read path that caches its answer reads the version first and stores the answer under it: a request that sees a
+newer version misses, so an answer is never served after the data it was computed from changed, in any worker
+process. The cache is bounded (LRU) and off with STABDB_QUERY_CACHE_ENTRIES=0.
 """
 
 from __future__ import annotations
@@ -15,42 +12,9 @@ from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from typing import Any, TypeVar
 
-from sqlalchemy import Connection, Integer, text
-from sqlalchemy.orm import Mapped, Session, mapped_column
+from sqlalchemy.orm import Session
 
-from app.db import Base
-
-
-class StoreVersion(Base):
-    __tablename__ = "store_version"
-
-    id: Mapped[int] = mapped_column(Integer, primary_key=True)
-    version: Mapped[int] = mapped_column(Integer, default=0)
-
-
-_BUMP = text("UPDATE store_version SET version = version + 1 WHERE id = 1")
-_READ = text("SELECT version FROM store_version WHERE id = 1")
-
-
-def bump(conn: Connection | Session) -> None:
-    """Mark the store changed; call inside the write's transaction."""
-    conn.execute(_BUMP)
-    if isinstance(conn, Session):
-        conn.info.pop("store_version", None)
-
-
-def current(db: Session) -> tuple[int, int]:
-    """(engine identity, version): one process may hold several engines (tests), each with its own count.
-
-    Read once per transaction: a request's lookups share one reading (a later one in the same transaction would
-    at most see a newer version, which only makes a cached answer miss)."""
-    txn = db.get_transaction()
-    memo = db.info.get("store_version")
-    if txn is not None and memo is not None and memo[0] is txn:
-        return memo[1]  # type: ignore[no-any-return]
-    version = (id(db.get_bind()), int(db.execute(_READ).scalar() or 0))
-    db.info["store_version"] = (db.get_transaction(), version)
-    return version
+from app.store_version import current
 
 
 class ResultCache:

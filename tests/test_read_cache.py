@@ -5,7 +5,7 @@ from __future__ import annotations
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 
-from app import versioning
+from app import read_cache, store_version
 
 Q = {"configuration": "btt-missile", "coefficient": "Cm_q", "mach": 0.8}
 CSV = b"configuration,source,coefficient,mach,alpha_deg,beta_deg,value\nbtt-missile,seed003-btt-datcom,Cm_q,0.8,12,0,-7.5\n"
@@ -18,7 +18,7 @@ def _points(client: TestClient) -> list[tuple[float, float]]:
 
 
 def test_every_write_invalidates_cached_curves(seeded: Engine, client: TestClient) -> None:
-    cache = versioning.result_cache()
+    cache = read_cache.result_cache()
     first = _points(client)
     hits = cache.hits
     assert _points(client) == first and cache.hits == hits + 1  # served from the cache
@@ -30,7 +30,7 @@ def test_every_write_invalidates_cached_curves(seeded: Engine, client: TestClien
     assert _points(client) == first  # rolled back: the cached answer with the value is not served
     name = client.get("/api/v1/curves", params=Q).json()["series"][0]["source"]
     assert client.patch(f"/api/v1/sources/{name}", json={"name": "renamed"}).status_code == 200
-    v = versioning.current
+    v = store_version.current
     with seeded.connect() as c:
         from sqlalchemy.orm import Session
 
@@ -54,10 +54,10 @@ def test_interpolation_is_cached_and_invalidated(seeded: Engine, client: TestCli
 
 
 def test_disabled_cache_stores_nothing() -> None:
-    c = versioning.ResultCache(0)
+    c = read_cache.ResultCache(0)
     c.put("k", (1, 1), b"x")
     assert c.get("k", (1, 1)) is None
-    lru = versioning.ResultCache(2)
+    lru = read_cache.ResultCache(2)
     for k in "abc":
         lru.put(k, (1, 1), k)
     assert lru.get("a", (1, 1)) is None and lru.get("c", (1, 1)) == "c" and lru.get("c", (1, 2)) is None

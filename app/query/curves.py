@@ -1,0 +1,172 @@
+"""Curves straight from the store: one series per (source, coefficient) along α, Mach, β or an offset, in the units
+and axes asked (rotated at each point's α: docs/conventions.md, Non-dimensional derivatives)."""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections import defaultdict
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from app import read_cache, registry
+from app.configurations.service import configuration_ref
+from app.derivatives.lookup import all_sources as lookup_sources
+from app.derivatives.models import (
+    CONDITION_FIELDS,
+    IN_SERIES,
+    DerivativeValue,
+    ValueSeries,
+    absent,
+    filter_column,
+    present,
+)
+from app.dynamics.axes import body_to_stability, split_name, stability_to_body
+from app.errors import Invalid, NotFound
+from app.query.schemas import CurvePoint, CurvesOut, Series
+from app.registry import Family
+from app.sources.models import Source
+from app.units import DEG
+
+
+def known(name: str, field: str = "coefficient") -> registry.Coefficient:
+    c = registry.get(name)
+    if c is None:
+        hint = registry.suggest(name)
+        raise Invalid.at(field, name, "not a canonical name" + (f"; did you mean {hint!r}?" if hint else ""))
+    return c
+
+
+@dataclass(frozen=True)
+class CurveQuery:
+    configuration: str
+    coefficients: tuple[str, ...]
+    mach: float | None
+    beta_deg: float
+    alpha_deg: float | None
+    offset: tuple[float | None, float | None, float | None]
+    sources: tuple[str, ...] | None
+    x: str = "alpha_deg"
+    units: str = "per_rad"
+    axes: str = "stored"
+
+
+def _partners(name: str) -> set[str]:
+    """Names a body↔stability rotation of ``name`` needs at the same index (docs/conventions.md, Non-dimensional derivatives)."""
+    coef, var = split_name(name)
+    rows = {"Cl", "Cn"} if coef in ("Cl", "Cn") else {coef}
+    cols: set[str | None] = {"p", "r"} if var in ("p", "r") else {var}
+    return {r if v is None else f"{r}_{v}" for r in rows for v in cols}
+
+
+def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, list[Any], dict[int, Source]]:
+    config = configuration_ref(db, q.configuration)
+    all_sources = {s.id: s for s in lookup_sources(db)}
+    dv, vs, col = DerivativeValue, ValueSeries, filter_column
+    stmt = select(dv).join(vs, IN_SERIES).where(vs.configuration_id == config.id,
+                                                            vs.coefficient.in_(sorted(names)))
+    if q.sources:
+        by_slug = {s.slug: s for s in all_sources.values()}
+        missing = [s for s in q.sources if s not in by_slug]
+        if missing:
+            raise NotFound(f"unknown source '{missing[0]}'",
+                           [{"field": "source", "value": missing[0], "message": "no such source"}])
+        stmt = stmt.where(vs.source_id.in_([by_slug[s].id for s in q.sources]))
+    fixed = {"mach": q.mach, "beta_deg": q.beta_deg, "alpha_deg": q.alpha_deg}
+    for dim, val in fixed.items():
+        if dim == q.x:
+            continue
+        if val is None:
+            raise Invalid.at(dim, None, f"required when x = {q.x}")
+        stmt = stmt.where(col(dim) == val)
+    for comp, val in zip(("offset_x", "offset_y", "offset_z"), q.offset, strict=True):
+        if comp == q.x:
+            stmt = stmt.where(present(col(comp)))
+        elif val is None:
+            if q.x.startswith("offset_"):
+                raise Invalid.at(comp, None, f"required when x = {q.x} (the other offset components are held fixed)")
+            stmt = stmt.where(absent(col(comp)))
+        else:
+            stmt = stmt.where(col(comp) == val)
+    rows = list(db.scalars(stmt.order_by(dv.source_id, dv.coefficient, getattr(dv, q.x), dv.id)))
+    return config, rows, all_sources
+
+
+def curves(db: Session, q: CurveQuery) -> CurvesOut:
+    """One series per (source, coefficient) with every stored point of the curve, in the units and axes asked."""
+    for name in q.coefficients:
+        c = known(name)
+        if q.axes != "stored" and c.family == Family.combined:
+            raise Invalid.at("axes", q.axes, f"{name} is a combined form; rotate its parts instead")
+    names = set(q.coefficients)
+    if q.axes != "stored":
+        for name in q.coefficients:
+            names |= _partners(name)
+    config, rows, sources = _fetch_curves(db, q, names)
+    per_deg = registry.angle_unit_names() if q.units == "per_deg" else frozenset()
+    groups: dict[tuple[Any, ...], dict[str, DerivativeValue]] = defaultdict(dict)
+    stored_axes: dict[tuple[int, str], set[str]] = defaultdict(set)
+    for r in rows:
+        groups[(r.source_id, *(getattr(r, f) for f in CONDITION_FIELDS))][r.coefficient] = r
+        stored_axes[(r.source_id, r.coefficient)].add(r.axes)
+    series: dict[tuple[int, str], list[CurvePoint]] = defaultdict(list)
+    for key, by_name in groups.items():
+        for name in q.coefficients:
+            if name not in by_name:
+                continue
+            row = by_name[name]
+            value, unc, note = row.value, row.uncertainty, None
+            if q.axes != "stored" and row.axes != q.axes:
+                closure = {n: by_name[n].value for n in _partners(name) if n in by_name}
+                missing = sorted(_partners(name) - set(closure))
+                rot = (stability_to_body if q.axes == "body" else body_to_stability)(closure, row.alpha_deg * DEG)
+                value = rot.get(name, 0.0)
+                unc = None if len(closure) > 1 else unc
+                note = f"rotated from {row.axes} axes at α = {row.alpha_deg:g}°" + (
+                    f"; {', '.join(missing)} not stored, taken as zero" if missing else "")
+            if name in per_deg:
+                value *= DEG
+                unc = None if unc is None else unc * DEG
+            pt = {f: getattr(row, f) for f in CONDITION_FIELDS}
+            series[(key[0], name)].append(CurvePoint(value=value, uncertainty=unc, batch=row.batch_id, note=note, **pt))
+    out = []
+    for (sid, name), pts in sorted(series.items(), key=lambda kv: (sources[kv[0][0]].slug, kv[0][1])):
+        src = sources[sid]
+        pts.sort(key=lambda p: getattr(p, q.x))
+        c = registry.REGISTRY[name]
+        units = "absolute" if c.family == Family.absolute else (q.units if name in registry.angle_unit_names() else "per_unit")
+        kinds = stored_axes[(sid, name)]
+        axes = q.axes if q.axes != "stored" else (next(iter(kinds)) if len(kinds) == 1 else "mixed")
+        out.append(Series(source=src.slug, kind=src.kind, coefficient=name, axes=axes, units=units, points=pts))
+    fixed = {"mach": q.mach, "beta_deg": q.beta_deg, "alpha_deg": q.alpha_deg,
+             "offset_x": q.offset[0], "offset_y": q.offset[1], "offset_z": q.offset[2]}
+    fixed.pop(q.x, None)
+    if q.x == "alpha_deg":
+        fixed.pop("alpha_deg", None)
+    return CurvesOut(configuration=config.slug, x=q.x, fixed=fixed, series=out)  # type: ignore[arg-type]
+
+
+def curves_csv(result: CurvesOut) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    cols = [result.x, "value", "uncertainty", "batch", *[f for f in CONDITION_FIELDS if f != result.x], "note"]
+    w.writerow(["configuration", "coefficient", "source", "kind", "axes", "units", *cols])
+    for s in result.series:
+        for p in s.points:
+            d = p.model_dump()
+            w.writerow([result.configuration, s.coefficient, s.source, s.kind, s.axes, s.units,
+                        *["" if d.get(c) is None else d.get(c) for c in cols]])
+    return buf.getvalue()
+
+
+def curves_cached(db: Session, q: CurveQuery, fmt: str) -> bytes:
+    """The curves answer serialised as ``fmt`` (json or csv), from the per-process cache while the store version
+    is unchanged."""
+    def compute() -> bytes:
+        result = curves(db, q)
+        return curves_csv(result).encode() if fmt == "csv" else result.model_dump_json().encode()
+
+    return read_cache.cached(db, ("curves", q, fmt), compute)
