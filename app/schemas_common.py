@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import Response
-from pydantic import BaseModel, Field
+from pydantic import Field
 
 SLUG_PATTERN = r"^[a-z0-9][a-z0-9-]{0,63}$"
 Slug = Annotated[str, Field(pattern=SLUG_PATTERN, description="lower-case, URL-safe identifier", examples=["saccon"])]
@@ -18,8 +17,3 @@ Finite = Annotated[float, Field(allow_inf_nan=False, strict=True)]
 DerivativeValue = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
 MAX_DERIVATIVES = 500  # entries in one derivative map or list of a request
 
-
-def json_response(model: BaseModel, status_code: int = 200) -> Response:
-    """Serialise an already-validated response model once (pydantic-core), skipping FastAPI's re-validation.
-    Endpoints keep ``response_model=`` so the OpenAPI schema still documents the shape."""
-    return Response(content=model.model_dump_json(), status_code=status_code, media_type="application/json")

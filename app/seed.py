@@ -12,13 +12,12 @@ from app.configurations.models import Configuration, MassCase
 from app.configurations.schemas import ConfigurationIn
 from app.db import session_scope
 from app.formats.service import IMPORTERS, ImportOptions
+from app.ingest.options import IngestOptions
 from app.ingest.service import IngestReport, ingest_file
-from app.ingest.validate import IngestOptions
 from app.sources.models import Source
 from app.sources.schemas import SourceIn
-from app.units import FT
+from app.units import FT, SLUG
 
-SLUG = 14.59390294  # [kg]
 SLUG_FT2 = SLUG * FT * FT  # [kg m^2]
 
 _LENGTHS = ("b_ref", "c_ref", "length", "mrp_x", "mrp_y", "mrp_z")

@@ -13,6 +13,8 @@ CM = 0.01  # [m]
 MM = 0.001  # [m]
 DEG = math.pi / 180.0  # [rad]
 RAD_TO_DEG = 180.0 / math.pi  # [deg/rad]
+SLUG = 14.59390294  # [kg] (lbf s²/ft)
+G0 = 9.80665  # [m/s²] standard gravity (exact)
 
 # length unit names as files and users write them → metres
 LENGTH_UNITS: dict[str, float] = {"m": 1.0, "ft": FT, "in": INCH, "cm": CM, "mm": MM}

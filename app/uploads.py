@@ -1,11 +1,24 @@
-"""Reading a small multipart upload into memory, bounded by STABDB_MAX_UPLOAD_MB (large CSVs are spooled instead)."""
+"""Reading an upload, bounded by STABDB_MAX_UPLOAD_MB as its bytes arrive: a small file into memory, a large CSV
+spooled to disk and hashed as it is copied."""
 
 from __future__ import annotations
+
+import hashlib
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
 
 from fastapi import UploadFile
 
 from app.config import get_settings
 from app.errors import TooLarge
+
+BLOCK = 1024 * 1024
+
+
+def _too_large(limit: int) -> TooLarge:
+    return TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
 
 
 def read_upload(file: UploadFile) -> bytes:
@@ -13,5 +26,24 @@ def read_upload(file: UploadFile) -> bytes:
     limit = get_settings().max_upload_bytes
     data = file.file.read(limit + 1)
     if len(data) > limit:
-        raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
+        raise _too_large(limit)
     return data
+
+
+@contextmanager
+def spooled(file: UploadFile) -> Iterator[tuple[Path, str]]:
+    """The upload copied to a file in STABDB_SPOOL_DIR, and its SHA-256 (hashed as it is copied, so the ingest
+    does not read it twice); a 413 as soon as the copy passes the limit. The file is gone on leaving."""
+    settings = get_settings()
+    limit = settings.max_upload_bytes
+    with tempfile.NamedTemporaryFile(dir=settings.spool_dir, prefix="stabdb-upload-") as spool:
+        size = 0
+        digest = hashlib.sha256()
+        while block := file.file.read(BLOCK):
+            size += len(block)
+            if size > limit:
+                raise _too_large(limit)
+            spool.write(block)
+            digest.update(block)
+        spool.flush()
+        yield Path(spool.name), digest.hexdigest()

@@ -178,7 +178,7 @@ def ingest_child(url: str, csv: Path) -> dict[str, float]:
             "def hwm():\n"
             " return next(int(x.split()[1]) / 1024 for x in open('/proc/self/status') if x.startswith('VmHWM'))\n"
             "from app.ingest.service import ingest_file;"
-            "from app.ingest.validate import IngestOptions;t=time.perf_counter();"
+            "from app.ingest.options import IngestOptions;t=time.perf_counter();"
             f"r=ingest_file(open({str(csv)!r},'rb'),'bench.csv',IngestOptions());"
             "print(json.dumps({'status':r.status,'inserted':r.inserted,'errors':r.error_count,"
             "'s':time.perf_counter()-t,'rss_mb':hwm()}))")

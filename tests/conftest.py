@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 from alembic import command
@@ -88,7 +87,3 @@ def seeded(engine: Engine) -> Engine:
     assert all(r.status == "committed" for r in reports), [r.message for r in reports]
     return engine
 
-
-@pytest.fixture
-def data_dir() -> Path:
-    return Path(__file__).parent / "data"

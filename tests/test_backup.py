@@ -14,8 +14,8 @@ from app.backup import dump, restore
 from app.db import make_engine
 from app.errors import AppError
 from app.formats.service import ImportOptions, import_datcom
+from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_file, rollback_batch
-from app.ingest.validate import IngestOptions
 from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
 
 DATA = Path(__file__).parent / "formats" / "data"

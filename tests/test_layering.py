@@ -29,9 +29,47 @@ def _modules(folder: str) -> list[Path]:
 
 def test_the_numerical_core_imports_only_numpy_scipy_and_itself() -> None:
     bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.split(".")[0] not in STDLIB | {"numpy", "scipy"}
-                                            and not m.startswith("app.dynamics"))
+                                            and not m.startswith(("app.dynamics", "app.units")))
            for p in _modules("app/dynamics")}
     assert not {k: v for k, v in bad.items() if v}, bad
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+CORE = ("app.units", "app.timeutil")
+FOUNDATION = ("app.config", "app.errors", "app.registry", "app.db", "app.schemas_common", "app.store_version",
+              "app.read_cache")
+WEB = ("app.limits", "app.uploads", "app.responses")
+
+
+def _layer(module: str) -> int:
+    """0 the pure core and unit constants, 1 settings, errors, names, the engine and the caches, 2 tables,
+    schemas and option records, 3 services (everything of a domain but its web edge), 4 the web edge (routers, request
+    dependencies), 5 the entry points (the app factory and the CLI)."""
+    last = module.split(".")[-1]
+    if module in ("app.main", "app.cli_entry") or module.startswith("app.cli"):
+        return 5
+    if last in ("router", "deps") or module in WEB:
+        return 4
+    if module.startswith("app.dynamics") or module in CORE:
+        return 0
+    if module in FOUNDATION:
+        return 1
+    return 2 if last in ("models", "schemas", "options") else 3
+
+
+def test_no_module_imports_from_a_layer_above_its_own() -> None:
+    known = {_module_name(p) for p in _modules("app")}
+    bad = []
+    for path in _modules("app"):
+        name = _module_name(path)
+        for m in _imports(path):
+            if m in known and m != "app" and _layer(m) > _layer(name):
+                bad.append(f"{name} (layer {_layer(name)}) imports {m} (layer {_layer(m)})")
+    assert not bad, bad
 
 
 PURE_READERS = ("avl", "datcom", "datcom_echo", "daveml", "daveml_eval", "daveml_export", "jsbsim", "mathml", "names")

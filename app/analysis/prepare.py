@@ -8,9 +8,10 @@ import functools
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
 from ambiance import Atmosphere
+from pydantic import BaseModel
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
@@ -42,10 +43,15 @@ from app.dynamics.axes import body_to_stability
 from app.dynamics.interpolate import OutOfRange, interpolate
 from app.dynamics.model import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
 from app.errors import Invalid, NotFound
-from app.units import FT
+from app.units import FT, G0, SLUG
 
-SLUG = 14.59390294
-G0 = 9.80665
+Request = Mapping[str, Any]  # a request body as the API takes it (JSON object), before validation
+R = TypeVar("R", bound=BaseModel)
+
+
+def as_request(request: Request | R, model: type[R]) -> R:
+    """The request validated as ``model`` (as the API does), or as given when already validated."""
+    return request if isinstance(request, model) else model.model_validate(request)
 
 # dimensional derivatives carrying a length in US units: factor to SI (Appendix B units)
 _DIM_LENGTH_POWER = {"Xq": 1, "Zq": 1, "Yp": 1, "Yr": 1, "Ybeta": 1, "Xde": 1, "Zde": 1, "Yda": 1, "Ydr": 1,

@@ -11,8 +11,8 @@ import plotly.graph_objects as go
 from sqlalchemy.orm import Session
 
 from app.analysis.schemas import RootLocusRequest
-from app.analysis.service import analyse_modes
-from app.analysis.studies import root_loci
+from app.analysis.service import modes as analyse
+from app.analysis.studies import root_locus
 
 MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "#d62728", "roll": "#2ca02c",
                 "spiral": "#9467bd", "roll_spiral": "#8c564b", "coupled": "#7f7f7f"}
@@ -22,11 +22,11 @@ def _fmt(x: float | None, spec: str = ".4g") -> str:
     return "—" if x is None else format(x, spec)
 
 
-def report_html(db: Session | None, req: RootLocusRequest) -> str:
-    modes = analyse_modes(db, req.modes_request())
+def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
+    modes = analyse(req.modes_request(), db)
     fig = go.Figure()
     if req.derivative or req.derivatives:
-        loc = root_loci(db, req)
+        loc = root_locus(req, db)
         for b in loc["branches"]:
             pts = b["points"]
             fig.add_trace(go.Scatter(x=[p["re"] for p in pts], y=[p["im"] for p in pts], mode="lines",

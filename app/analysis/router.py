@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import pydantic_core
 from fastapi import APIRouter, Depends, Header, Response
 from fastapi.responses import HTMLResponse
 
@@ -23,7 +22,7 @@ from app.analysis.schemas import (
 )
 from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
-from app.schemas_common import json_response
+from app.responses import ARROW, json_response
 
 router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=HEAVY_RESPONSES, dependencies=[Depends(heavy)])
 # No per-request session dependency: an inline model never touches the store, and a stored one opens its
@@ -34,10 +33,7 @@ router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=HEAVY
 def modes(body: ModesRequest) -> Response:
     """Eigenvalues, named modes (ω_n [rad/s], ζ, period [s], T½/T2 [s], cycles to half), eigenvectors, the
     state matrix (states u, v, w [m/s], p, q, r [rad/s], φ, θ [rad]), quartics and flying-qualities verdicts."""
-    return json_response(service.analyse_modes(None, body))
-
-
-ARROW = "application/vnd.apache.arrow.stream"
+    return json_response(service.modes(body))
 
 
 @router.post("/root-locus", response_model=RootLocusResponse | RootLocusColumnarResponse,
@@ -49,26 +45,26 @@ def root_locus(body: RootLocusRequest, accept: str = Header(default="application
     """Branches joined by assignment, mode names along them, neutral-stability values by root-finding
     (AEDC missile sensitivity §4). ``"format": "columnar"`` gives one array per branch and quantity."""
     if ARROW in accept:
-        return Response(content=studies.locus_arrow(None, body), media_type=ARROW)
-    return Response(content=pydantic_core.to_json(studies.root_loci(None, body)), media_type="application/json")
+        return Response(content=studies.root_locus_arrow(body), media_type=ARROW)
+    return json_response(studies.root_locus(body))
 
 
 @router.post("/sensitivity", response_model=SensitivityResponse, summary="∂λ/∂d for every mode and derivative, ranked")
 def sensitivity(body: SensitivityRequest) -> Response:
     """From left and right eigenvectors; verdicts per derivative; Orlik-Rückemann term ratios (eqs 13-15)."""
-    return json_response(studies.sensitivity(None, body))
+    return json_response(studies.sensitivity(body))
 
 
 @router.post("/uncertainty", response_model=UncertaintyResponse, summary="Monte-Carlo of the modes from derivative uncertainty")
 def uncertainty(body: UncertaintyRequest) -> Response:
     """Normal samples (independent unless correlated), one batched eigenproblem; quantiles and probabilities per mode."""
-    return json_response(studies.uncertainty(None, body))
+    return json_response(studies.uncertainty(body))
 
 
 @router.post("/response", response_model=ResponseOut, summary="Time response to a control input or an initial disturbance")
 def response(body: ResponseRequest) -> Response:
     """Exact zero-order-hold discretisation of the same linear model (AEDC missile sensitivity Figs 9b-43b)."""
-    return json_response(studies.response(None, body))
+    return json_response(studies.response(body))
 
 
 @router.post("/report", summary="The modes (and a root locus) as a standalone HTML report, plotly.js inlined",
@@ -76,4 +72,4 @@ def response(body: ResponseRequest) -> Response:
 def report(body: RootLocusRequest) -> HTMLResponse:
     """Same body as root-locus; without 'derivative' only the modes are drawn. Works offline once saved."""
     disposition = 'attachment; filename="stabdb-modes-report.html"'
-    return HTMLResponse(report_html(None, body), headers={"Content-Disposition": disposition})
+    return HTMLResponse(report_html(body), headers={"Content-Disposition": disposition})

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from sqlalchemy.orm import Session
 
-from app.analysis.prepare import Prepared, prepare
+from app.analysis.prepare import Prepared, Request, as_request, prepare
 from app.analysis.present import mode_out
 from app.analysis.schemas import (
     Complex,
@@ -25,8 +25,9 @@ from app.analysis.schemas import (
     UncertaintyResponse,
 )
 from app.dynamics import analyse
+from app.dynamics import locus as core_locus
 from app.dynamics.family import AffineFamily, affine_family
-from app.dynamics.locus import Locus, default_range, root_locus
+from app.dynamics.locus import Locus, default_range
 from app.dynamics.response import Input, simulate
 from app.dynamics.sensitivity import RELATIVE_THRESHOLD, TEST_FRACTION, ZETA_THRESHOLD, eigen_sensitivities, ranking, term_ratios
 from app.dynamics.uncertainty import QUANTILES, monte_carlo
@@ -115,12 +116,13 @@ def _loci(db: Session | None, req: RootLocusRequest) -> tuple[list[tuple[Locus, 
         lo, hi = req.range if req.range is not None else default_range(name, nominal)
         if not lo < hi:
             raise Invalid("range: lo must be below hi", [{"field": "range", "value": [lo, hi], "message": "empty range"}])
-        loci.append((root_locus(fam, name, np.linspace(lo, hi, req.steps), prep.model.V, req.zeta_target), lo, hi))
+        loci.append((core_locus.root_locus(fam, name, np.linspace(lo, hi, req.steps), prep.model.V, req.zeta_target), lo, hi))
     return loci, prep.warnings
 
 
-def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
+def root_locus(request: Request | RootLocusRequest, db: Session | None = None) -> dict[str, Any]:
     """The root-locus answer as a JSON-ready dict in the shape of RootLocusResponse."""
+    req = as_request(request, RootLocusRequest)
     loci, warnings = _loci(db, req)
     shape = _locus_columnar if req.format == "columnar" else _locus_out
     out = [shape(loc, lo, hi, req.steps) for loc, lo, hi in loci]
@@ -129,11 +131,12 @@ def root_loci(db: Session | None, req: RootLocusRequest) -> dict[str, Any]:
     return {**out[0], "loci": out if len(out) > 1 else None, "warnings": warnings}
 
 
-def locus_arrow(db: Session | None, req: RootLocusRequest) -> bytes:
+def root_locus_arrow(request: Request | RootLocusRequest, db: Session | None = None) -> bytes:
     """The root locus as an Arrow IPC stream: one row per (locus, branch, swept value) with columns
     derivative, branch, mode_at_nominal, upper, value [per rad], re [1/s], im [rad/s], wn [rad/s], zeta, mode;
     the nominal roots, crossings and warnings as JSON in the schema metadata. Built from the loci's arrays
     directly, never through the JSON shapes."""
+    req = as_request(request, RootLocusRequest)
     import json
 
     import pyarrow as pa
@@ -164,7 +167,8 @@ def locus_arrow(db: Session | None, req: RootLocusRequest) -> bytes:
     return bytes(sink.getvalue().to_pybytes())
 
 
-def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityResponse:
+def sensitivity(request: Request | SensitivityRequest, db: Session | None = None) -> SensitivityResponse:
+    req = as_request(request, SensitivityRequest)
     prep = prepare(db, req.modes_request())
     names = list(dict.fromkeys(req.derivatives)) if req.derivatives else list(prep.default_set)  # each name once
     _check_names(prep, names, "derivatives")
@@ -193,7 +197,8 @@ def sensitivity(db: Session | None, req: SensitivityRequest) -> SensitivityRespo
         warnings=prep.warnings)
 
 
-def uncertainty(db: Session | None, req: UncertaintyRequest) -> UncertaintyResponse:
+def uncertainty(request: Request | UncertaintyRequest, db: Session | None = None) -> UncertaintyResponse:
+    req = as_request(request, UncertaintyRequest)
     prep = prepare(db, req.modes_request())
     sigma = dict(prep.sigma)
     if req.uncertainties:
@@ -229,7 +234,8 @@ def uncertainty(db: Session | None, req: UncertaintyRequest) -> UncertaintyRespo
                                warnings=warnings)
 
 
-def response(db: Session | None, req: ResponseRequest) -> ResponseOut:
+def response(request: Request | ResponseRequest, db: Session | None = None) -> ResponseOut:
+    req = as_request(request, ResponseRequest)
     prep = prepare(db, req.modes_request())
     model = prep.model
     if req.overrides:
@@ -257,23 +263,3 @@ def response(db: Session | None, req: ResponseRequest) -> ResponseOut:
     return ResponseOut(t=r.t.tolist(), states={s: r.x[:, i].tolist() for i, s in enumerate(model.states)},
                        alpha_deg=np.degrees(r.alpha).tolist(), beta_deg=np.degrees(r.beta).tolist(),
                        controls={c: r.u[:, i].tolist() for i, c in enumerate(model.controls)}, warnings=warnings)
-
-
-def locus(request: dict[str, Any], db: Session | None = None) -> dict[str, Any]:
-    """Notebook entry point for POST /api/v1/analysis/root-locus."""
-    return root_loci(db, RootLocusRequest.model_validate(request))
-
-
-def sensitivities(request: dict[str, Any], db: Session | None = None) -> SensitivityResponse:
-    """Notebook entry point for POST /api/v1/analysis/sensitivity."""
-    return sensitivity(db, SensitivityRequest.model_validate(request))
-
-
-def monte_carlo_modes(request: dict[str, Any], db: Session | None = None) -> UncertaintyResponse:
-    """Notebook entry point for POST /api/v1/analysis/uncertainty."""
-    return uncertainty(db, UncertaintyRequest.model_validate(request))
-
-
-def time_response(request: dict[str, Any], db: Session | None = None) -> ResponseOut:
-    """Notebook entry point for POST /api/v1/analysis/response."""
-    return response(db, ResponseRequest.model_validate(request))

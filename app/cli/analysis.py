@@ -113,8 +113,8 @@ def _run_study(kind: str, body: dict[str, object], as_json: bool) -> None:
     from app.analysis import studies
     from app.errors import AppError
 
-    fns: dict[str, Any] = {"locus": studies.locus, "sensitivity": studies.sensitivities,
-                           "uncertainty": studies.monte_carlo_modes, "response": studies.time_response}
+    fns: dict[str, Any] = {"locus": studies.root_locus, "sensitivity": studies.sensitivity,
+                           "uncertainty": studies.uncertainty, "response": studies.response}
     try:
         result = fns[kind](body)
     except ValidationError as exc:

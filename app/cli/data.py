@@ -27,8 +27,8 @@ def ingest(
     as_json: Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")] = False,
 ) -> None:
     """Ingest a CSV file. Exit 0: committed (or clean dry run); 1: rejected; 2: usage error."""
+    from app.ingest.options import IngestOptions
     from app.ingest.service import ingest_file
-    from app.ingest.validate import IngestOptions
 
     opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
                          angle_units=angle_units, axes=axes, dry_run=dry_run)

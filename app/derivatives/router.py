@@ -3,20 +3,16 @@ from __future__ import annotations
 from typing import Literal
 
 from fastapi import APIRouter, Depends, Path, Query
-from fastapi.responses import JSONResponse, Response
+from fastapi.responses import Response
 from sqlalchemy.orm import Session
 
-from app.auth.deps import writer
-from app.auth.service import Principal
 from app.db import get_session
 from app.derivatives import service
 from app.derivatives.lookup import Condition
-from app.derivatives.schemas import CoefficientOut, DerivativePage, DerivativeWrite, InterpolatedOut
+from app.derivatives.schemas import CoefficientOut, DerivativePage, InterpolatedOut
 from app.errors import ERROR_RESPONSES, Invalid
-from app.ingest.responses import report_response
-from app.ingest.schemas import IngestReportOut
-from app.ingest.service import ingest_rows
-from app.ingest.validate import IngestOptions
+from app.registry import Family
+from app.responses import JSON
 
 router = APIRouter(prefix="/api/v1", tags=["derivatives"], responses=ERROR_RESPONSES)
 
@@ -54,19 +50,9 @@ def list_derivatives(
     return service.list_derivatives(db, f, limit, offset)
 
 
-@router.post("/derivatives", summary="Write values (validated like a CSV ingest; one batch, all or nothing)",
-             response_model=IngestReportOut, status_code=201)
-def write_derivatives(body: DerivativeWrite, who: Principal = Depends(writer)) -> JSONResponse:
-    rows = [v.model_dump() for v in body.values]
-    report = ingest_rows(rows, "api", IngestOptions(on_conflict=body.on_conflict, dry_run=body.dry_run),
-                         created_by=who.label)
-    return report_response(report)
-
-
 @router.get("/coefficients", response_model=list[CoefficientOut], summary="The registry of canonical names")
 def list_coefficients(
-    family: Literal["static", "dynamic_direct", "cross", "cross_coupling", "control", "absolute", "combined"]
-    | None = Query(default=None),
+    family: Family | None = Query(default=None),
 ) -> list[CoefficientOut]:
     return service.list_coefficients(family)
 
@@ -102,4 +88,4 @@ def interpolate_value(
     slugs = [s.strip() for s in sources.split(",") if s.strip()] if sources else None
     body = service.interpolate_cached(db, configuration, coefficient, Condition(mach, alpha_deg, beta_deg, offset),
                                       slugs, extrapolate == "nearest")
-    return Response(content=body, media_type="application/json")
+    return Response(content=body, media_type=JSON)

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated
 
 from pydantic import BaseModel, Field
-
-from app.schemas_common import Finite, Slug
 
 Angle = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False)]
 
@@ -38,34 +36,6 @@ class DerivativePage(BaseModel):
     limit: int
     offset: int
     items: list[DerivativeOut]
-
-
-class DerivativeIn(BaseModel):
-    """One value to write; the fields and units of the long CSV shape."""
-
-    configuration: Slug
-    source: Slug
-    coefficient: str = Field(min_length=1, max_length=64)
-    mach: Annotated[float, Field(ge=0, le=50, allow_inf_nan=False)]
-    alpha_deg: Angle
-    beta_deg: Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False)]
-    value: Finite
-    uncertainty: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
-    offset_x: Finite | None = None
-    offset_y: Finite | None = None
-    offset_z: Finite | None = None
-    delta_deg: Angle | None = None
-    k: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
-    amplitude_deg: Annotated[float, Field(gt=0, le=90, allow_inf_nan=False)] | None = None
-    reynolds: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
-    axes: Literal["body", "stability"] = "body"
-    units: Literal["per_rad", "per_deg"] = "per_rad"
-
-
-class DerivativeWrite(BaseModel):
-    values: list[DerivativeIn] = Field(min_length=1, max_length=100_000)
-    on_conflict: Literal["reject", "replace", "skip"] = "reject"
-    dry_run: bool = False
 
 
 class PartOut(BaseModel):

@@ -97,7 +97,7 @@ def _coef_out(c: registry.Coefficient) -> CoefficientOut:
     )
 
 
-def list_coefficients(family: str | None = None) -> list[CoefficientOut]:
+def list_coefficients(family: registry.Family | None = None) -> list[CoefficientOut]:
     return [_coef_out(c) for c in registry.REGISTRY.values() if family is None or c.family.value == family]
 
 

@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 
 from app.dynamics.axes import split_name, stability_to_body
 from app.dynamics.errors import InputError
+from app.units import G0
 
-G0 = 9.80665  # standard gravity [m/s²]
 STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta")
 CONTROLS = ("de", "da", "dr")
 LONGITUDINAL = (0, 2, 4, 7)  # u, w, q, θ

@@ -19,8 +19,8 @@ from sqlalchemy import Connection, insert, select
 
 from app.configurations.models import Configuration
 from app.errors import Conflict, Invalid
+from app.ingest.options import IngestOptions
 from app.ingest.service import IngestReport, ingest_rows
-from app.ingest.validate import IngestOptions
 from app.sources.models import Source
 from app.units import LENGTH_UNITS
 

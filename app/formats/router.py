@@ -9,9 +9,11 @@ from sqlalchemy.orm import Session
 from app.auth.deps import writer
 from app.auth.service import Principal
 from app.db import get_session
-from app.errors import ERROR_RESPONSES, envelope
+from app.errors import ERROR_RESPONSES
 from app.formats import service
 from app.formats.schemas import ImportReportOut
+from app.ingest.options import OnConflict
+from app.responses import XML, report_response
 from app.uploads import read_upload
 
 router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
@@ -25,7 +27,7 @@ def import_file(
     file: UploadFile = File(description="the file as the tool wrote it"),
     configuration: str | None = Form(default=None, description="configuration slug (created from the file when new)"),
     source: str | None = Form(default=None, description="source slug (created when new)"),
-    on_conflict: Literal["reject", "replace", "skip"] = Form(default="reject"),
+    on_conflict: OnConflict = Form(default="reject"),
     dry_run: bool = Form(default=False, description="parse, validate and report; write nothing"),
     kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
     length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
@@ -36,10 +38,7 @@ def import_file(
     opts = service.ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict,
                                  dry_run=dry_run, kind=kind, length_unit=length_unit, axes=axes)
     result = service.IMPORTERS[fmt](read_upload(file), file.filename or f"upload.{fmt}", opts, who.label)
-    body = ImportReportOut.model_validate(result.as_dict()).model_dump(mode="json")
-    if result.report.status == "rejected":
-        return envelope(422, "rejected", result.report.message or "rejected", body["errors"], report=body)
-    return JSONResponse(status_code=201 if result.report.status == "committed" else 200, content=body)
+    return report_response(result.report, result.as_dict(), ImportReportOut)
 
 
 @router.get("/api/v1/export/{fmt}", summary="Export a configuration's values from one source as DAVE-ML or JSBSim XML",
@@ -52,5 +51,5 @@ def export_file(
 ) -> Response:
     xml, notes = (service.export_daveml if fmt == "daveml" else service.export_jsbsim)(db, configuration, source)
     ext = "dml" if fmt == "daveml" else "xml"
-    return Response(content=service.with_notes(xml, notes), media_type="application/xml",
+    return Response(content=service.with_notes(xml, notes), media_type=XML,
                     headers={"Content-Disposition": f'attachment; filename="{configuration}-{source}.{ext}"'})

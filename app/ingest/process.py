@@ -22,8 +22,8 @@ from sqlalchemy import Engine
 from app import errors
 from app.config import get_settings
 from app.db import get_engine, make_engine
+from app.ingest.options import IngestOptions
 from app.ingest.service import IngestReport, ingest_file
-from app.ingest.validate import IngestOptions
 
 _pool: ProcessPoolExecutor | None = None
 _pool_lock = threading.Lock()

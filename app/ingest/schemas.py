@@ -1,9 +1,14 @@
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Any
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
+
+from app.ingest.options import DerivativeUnits, OnConflict
+from app.schemas_common import Finite, Slug
+
+Angle = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False)]
 
 
 class RowError(BaseModel):
@@ -53,3 +58,31 @@ class RollbackOut(BaseModel):
     removed: int = Field(description="values the batch had inserted, now moved to the history")
     restored: int = Field(description="values the batch had replaced, now back in the store")
     history_rows: int
+
+
+class DerivativeIn(BaseModel):
+    """One value to write; the fields and units of the long CSV shape."""
+
+    configuration: Slug
+    source: Slug
+    coefficient: str = Field(min_length=1, max_length=64)
+    mach: Annotated[float, Field(ge=0, le=50, allow_inf_nan=False)]
+    alpha_deg: Angle
+    beta_deg: Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False)]
+    value: Finite
+    uncertainty: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    offset_x: Finite | None = None
+    offset_y: Finite | None = None
+    offset_z: Finite | None = None
+    delta_deg: Angle | None = None
+    k: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
+    amplitude_deg: Annotated[float, Field(gt=0, le=90, allow_inf_nan=False)] | None = None
+    reynolds: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
+    axes: Literal["body", "stability"] = "body"
+    units: DerivativeUnits = "per_rad"
+
+
+class DerivativeWrite(BaseModel):
+    values: list[DerivativeIn] = Field(min_length=1, max_length=100_000)
+    on_conflict: OnConflict = "reject"
+    dry_run: bool = False

@@ -23,15 +23,15 @@ from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
 from app.derivatives.models import DerivativeValue, ValueHistory
-from app.errors import Conflict, Invalid, NotFound
+from app.errors import Conflict, NotFound
 from app.ingest.models import IngestBatch
+from app.ingest.options import IngestOptions
 from app.ingest.reader import Chunk, CsvStream, sha256_of
 from app.ingest.validate import (
     LONG_OPTIONAL,
     LONG_REQUIRED,
     ChunkValidator,
     ErrorCollector,
-    IngestOptions,
     check_header,
     detect_shape,
 )
@@ -338,9 +338,3 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
     return {"batch": batch_id, "status": "rolled_back", "removed": moved - restored, "restored": restored,
             "history_rows": moved}
 
-
-def ensure_valid_batch_id(value: str) -> int:
-    try:
-        return int(value)
-    except ValueError as exc:
-        raise Invalid(f"batch must be an integer id, not {value!r}") from exc

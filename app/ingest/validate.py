@@ -16,16 +16,13 @@ import pyarrow.compute as pc
 
 from app import registry
 from app.derivatives.models import AXES, CONDITION_FIELDS, OPTIONAL_INDEX, REQUIRED_CONDITION
-from app.errors import Invalid
+from app.ingest.options import UNITS, IngestOptions
 from app.units import RAD_TO_DEG
 
 LONG_REQUIRED = ("configuration", "source", "coefficient", *REQUIRED_CONDITION, "value")
 LONG_OPTIONAL = ("uncertainty", *OPTIONAL_INDEX, "axes", "units")
 WIDE_INDEX_REQUIRED = REQUIRED_CONDITION
 WIDE_INDEX_OPTIONAL = (*OPTIONAL_INDEX, "axes", "units", "configuration", "source")
-UNITS = ("per_rad", "per_deg")
-ANGLE_UNITS = ("deg", "rad")
-ON_CONFLICT = ("reject", "replace", "skip")
 
 # (low, high, inclusive-low) bounds per numeric column; None = only finiteness
 BOUNDS: dict[str, tuple[float, float, bool]] = {
@@ -45,36 +42,6 @@ BOUNDS: dict[str, tuple[float, float, bool]] = {
 FLOAT_COLUMNS = (*CONDITION_FIELDS, "value", "uncertainty")
 OUTPUT_COLUMNS = ("line", "configuration_id", "source_id", "coefficient", *CONDITION_FIELDS, "axes",
                   "value", "uncertainty")
-
-
-@dataclass
-class IngestOptions:
-    configuration: str | None = None
-    source: str | None = None
-    units: str = "per_rad"
-    angle_units: str = "deg"
-    axes: str = "body"
-    on_conflict: str = "reject"
-    dry_run: bool = False
-
-    def with_directives(self, d: dict[str, str]) -> IngestOptions:
-        """Options with the file's ``# key = value`` lines filled in where no option was given."""
-        return IngestOptions(
-            configuration=self.configuration or d.get("configuration"),
-            source=self.source or d.get("source"),
-            units=d.get("units", self.units) if self.units == "per_rad" else self.units,
-            angle_units=d.get("angle_units", self.angle_units) if self.angle_units == "deg" else self.angle_units,
-            axes=d.get("axes", self.axes) if self.axes == "body" else self.axes,
-            on_conflict=self.on_conflict,
-            dry_run=self.dry_run,
-        )
-
-    def check(self) -> None:
-        for name, val, allowed in [("units", self.units, UNITS), ("angle_units", self.angle_units, ANGLE_UNITS),
-                                   ("axes", self.axes, AXES), ("on_conflict", self.on_conflict, ON_CONFLICT)]:
-            if val not in allowed:
-                raise Invalid(f"{name} must be one of {', '.join(allowed)}, not {val!r}",
-                              [{"field": name, "value": val, "message": f"one of {', '.join(allowed)}"}])
 
 
 SHOWN = 200  # characters of an offending cell kept in a report (a 60 KB cell must not become a 60 MB report)

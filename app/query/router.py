@@ -28,8 +28,9 @@ from app.query.schemas import (
     XVar,
 )
 from app.query.stored_index import stored_index as index_service
+from app.responses import CSV, JSON
 
-_MEDIA = {"json": "application/json", "csv": "text/csv; charset=utf-8"}
+_MEDIA = {"json": JSON, "csv": CSV}
 router = APIRouter(prefix="/api/v1", tags=["query"], responses=ERROR_RESPONSES)
 
 

@@ -13,7 +13,7 @@ from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
 from app.reduction import service
 from app.reduction.schemas import ReductionOut
-from app.schemas_common import json_response
+from app.responses import json_response
 from app.uploads import read_upload
 
 router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=HEAVY_RESPONSES, dependencies=[Depends(heavy)])

@@ -17,8 +17,8 @@ from app.config import get_settings
 from app.configurations.service import get_configuration
 from app.dynamics.reduction import COEFFICIENT_COLUMNS, PRIMARY_COLUMN, ReductionError, reduce_oscillation
 from app.errors import Invalid, TooLarge
+from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_rows
-from app.ingest.validate import IngestOptions
 from app.reduction.schemas import FitOut, ReducedDerivative, ReductionOut, RunOut
 
 MAX_RUNS = 500

@@ -14,7 +14,6 @@ const FAMILY_LABEL = { static: "static", dynamic_direct: "direct damping", cross
   control: "control", absolute: "absolute coefficients", combined: "combined (as measured)" };
 let registry = null;
 let ready = false;
-export const timings = { lastDraw: 0 };
 
 function offsetKey(o) { return o.every((v) => v === null) ? "single" : o.join(","); }
 function offsetLabel(key) { return key === "single" ? "single vehicle" : `offset (${key})`; }
@@ -80,7 +79,6 @@ function traceFor(series, name, unitsLabel, x, sign = 1, extra = {}) {
 }
 
 export async function drawCurves() {
-  const t0 = performance.now();
   const cfg = $("c-configuration").value;
   const coefs = selected($("c-coefficient"));
   const view = document.querySelector("input[name=c-view]:checked").value;
@@ -131,7 +129,6 @@ export async function drawCurves() {
   $("c-csv").href = csv.pathname + csv.search;
   setState({ view: "curves", configuration: cfg, coefficient: coefs, mach: base.mach, beta_deg: base.beta_deg, offset: off,
     units: base.units, axes: base.axes, mode: view });
-  timings.lastDraw = performance.now() - t0;
   document.body.dataset.curvesDrawn = String(Number(document.body.dataset.curvesDrawn || 0) + 1);
 }
 

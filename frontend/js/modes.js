@@ -12,7 +12,6 @@ const DERIVATIVES = ["Cm_q", "Cm_alphadot", "Cm_alpha", "CL_q", "CL_alphadot", "
 const SEED003_RANGE = (d) => (/^C[lmn]_(p|q|r|alphadot|betadot)$/.test(d) && !["Cl_q", "Cn_q", "Cm_p", "Cm_r"].includes(d) ? 1000 : 500);
 let ready = false;
 let lastModes = null;
-export const timings = { locus: 0 };
 
 function model() {
   if ($("m-source").value === "inline") {
@@ -152,7 +151,6 @@ function sPlaneLayout(title) {
 
 async function locus() {
   showError("");
-  const t0 = performance.now();
   try {
     const d = $("m-derivative").value;
     // the compact answer: one array per branch and quantity, the mode names run-length encoded
@@ -191,7 +189,6 @@ async function locus() {
     $("m-notes").textContent = res.neutral.length
       ? res.neutral.map((c) => `${c.mode} ${c.direction} at ${d} = ${Number(c.value).toPrecision(6)} per rad.`).join(" ")
       : `No mode changes stability for ${d} in this range.`;
-    timings.locus = performance.now() - t0;
     saveState();
     document.body.dataset.locusDrawn = String(Number(document.body.dataset.locusDrawn || 0) + 1);
   } catch (e) {

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 from sqlalchemy import Engine, text
 
+from app.ingest.options import IngestOptions
 from app.ingest.service import IngestReport, ingest_file
-from app.ingest.validate import IngestOptions
 from tests.helpers.db import PG_URL
 
 pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")

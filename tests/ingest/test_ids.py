@@ -13,8 +13,8 @@ import pytest
 from sqlalchemy import Engine, text
 
 from app.config import get_settings
+from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_file
-from app.ingest.validate import IngestOptions
 from tests.helpers.api import count_values, insert_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"

@@ -9,8 +9,8 @@ import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, text
 
+from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_file, rollback_batch
-from app.ingest.validate import IngestOptions
 from tests.helpers.api import assert_envelope, count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value,uncertainty\n"

@@ -11,8 +11,8 @@ import pytest
 from sqlalchemy import Engine, text
 from sqlalchemy.exc import DBAPIError, IntegrityError, OperationalError
 
+from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_file
-from app.ingest.validate import IngestOptions
 from tests.helpers.api import count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"

@@ -13,7 +13,7 @@ from sqlalchemy import Engine
 from app.config import get_settings
 from app.errors import Invalid
 from app.ingest import process
-from app.ingest.validate import IngestOptions
+from app.ingest.options import IngestOptions
 from tests.helpers.api import count_values
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
