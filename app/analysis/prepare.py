@@ -16,13 +16,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app import registry
-from app.analysis.schemas import (
-    ConditionIn,
-    InlineModel,
-    ModesRequest,
-    StoredModel,
-    UsedDerivative,
-)
+from app.analysis.schemas import ConditionIn, InlineModel, ModesRequest, StoredModel, UsedDerivative
 from app.configurations.service import configuration_view
 from app.db import session_scope
 from app.derivatives.lookup import Condition, LookupResult, fetch, lookup, points_used, resolve_sources
@@ -40,8 +34,8 @@ from app.dynamics import (
     build_model_dimensional,
 )
 from app.dynamics.axes import body_to_stability
+from app.dynamics.inputs import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
 from app.dynamics.interpolate import OutOfRange, interpolate
-from app.dynamics.model import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
 from app.errors import Invalid, NotFound
 from app.units import FT, G0, SLUG
 

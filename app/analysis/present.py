@@ -9,16 +9,7 @@ from typing import Any
 import numpy as np
 
 from app.analysis.prepare import Prepared
-from app.analysis.schemas import (
-    Complex,
-    CriteriaIn,
-    EigenComponentOut,
-    ModeOut,
-    ModesResponse,
-    QuarticOut,
-    TrimOut,
-    VerdictOut,
-)
+from app.analysis.schemas import Complex, CriteriaIn, EigenComponentOut, ModeOut, ModesResponse, QuarticOut, TrimOut, VerdictOut
 from app.dynamics import (
     ModalAnalysis,
 )

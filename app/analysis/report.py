@@ -10,9 +10,9 @@ import numpy as np
 import plotly.graph_objects as go
 from sqlalchemy.orm import Session
 
-from app.analysis.schemas import RootLocusRequest
 from app.analysis.service import modes as analyse
 from app.analysis.studies import root_locus
+from app.analysis.study_schemas import RootLocusRequest
 
 MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "#d62728", "roll": "#2ca02c",
                 "spiral": "#9467bd", "roll_spiral": "#8c564b", "coupled": "#7f7f7f"}

@@ -7,9 +7,8 @@ from fastapi.responses import HTMLResponse
 
 from app.analysis import service, studies
 from app.analysis.report import report_html
-from app.analysis.schemas import (
-    ModesRequest,
-    ModesResponse,
+from app.analysis.schemas import ModesRequest, ModesResponse
+from app.analysis.study_schemas import (
     ResponseOut,
     ResponseRequest,
     RootLocusColumnarResponse,

@@ -10,8 +10,8 @@ from sqlalchemy.orm import Session
 
 from app.analysis.prepare import Prepared, Request, as_request, prepare
 from app.analysis.present import mode_out
-from app.analysis.schemas import (
-    Complex,
+from app.analysis.schemas import Complex
+from app.analysis.study_schemas import (
     DerivativeSensitivityOut,
     ModeCloudOut,
     ModeSensitivityOut,

@@ -4,18 +4,16 @@ Nothing here imports FastAPI, SQLAlchemy or pydantic; inputs and outputs are fro
 units. The service layer (`app.analysis`) converts requests and stored data into these types.
 """
 
-from app.dynamics.model import (
+from app.dynamics.inputs import (
     Aerodynamics,
     DimensionalDerivatives,
     FlightCondition,
-    LinearModel,
     MassProperties,
     ModelError,
     ReferenceGeometry,
     ReferenceMotion,
-    build_model,
-    build_model_dimensional,
 )
+from app.dynamics.model import LinearModel, build_model, build_model_dimensional
 from app.dynamics.modes import ModalAnalysis, Mode, analyse
 
 __all__ = [

@@ -11,8 +11,9 @@ from scipy import integrate
 
 from app.dynamics import Aerodynamics, FlightCondition, MassProperties, ReferenceGeometry, ReferenceMotion, analyse, build_model
 from app.dynamics.family import affine_family
+from app.dynamics.inputs import ESSENTIAL_DERIVATIVES
 from app.dynamics.locus import default_range, root_locus
-from app.dynamics.model import ESSENTIAL_DERIVATIVES, LinearModel
+from app.dynamics.model import LinearModel
 from app.dynamics.response import Input, simulate
 from app.dynamics.sensitivity import eigen_sensitivities, ranking, term_ratios
 from app.dynamics.uncertainty import monte_carlo
