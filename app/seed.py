@@ -6,16 +6,15 @@ import json
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import select
-
-from app.configurations.models import Configuration, MassCase
+from app import store_version
 from app.configurations.schemas import ConfigurationIn
+from app.configurations.service import add_configuration, configuration_exists
 from app.db import session_scope
 from app.formats.service import IMPORTERS, ImportOptions
 from app.ingest.options import IngestOptions
 from app.ingest.service import IngestReport, ingest_file
-from app.sources.models import Source
 from app.sources.schemas import SourceIn
+from app.sources.service import add_source, source_exists
 from app.units import FT, SLUG
 
 SLUG_FT2 = SLUG * FT * FT  # [kg m^2]
@@ -55,14 +54,13 @@ def load_seed(seed_dir: Path) -> list[IngestReport]:
     with session_scope() as db:
         for raw in configs:
             data = ConfigurationIn.model_validate(to_si(raw))
-            if db.scalar(select(Configuration.id).where(Configuration.slug == data.slug)) is None:
-                cfg = Configuration(**data.model_dump(exclude={"mass_cases"}, mode="json"))
-                cfg.mass_cases = [MassCase(**m.model_dump()) for m in data.mass_cases]
-                db.add(cfg)
+            if not configuration_exists(db, data.slug):
+                add_configuration(db, data)
         for raw in sources:
             src = SourceIn.model_validate(raw)
-            if db.scalar(select(Source.id).where(Source.slug == src.slug)) is None:
-                db.add(Source(**src.model_dump(mode="json")))
+            if not source_exists(db, src.slug):
+                add_source(db, src)
+        store_version.bump(db)
         db.commit()
     reports = []
     for path in sorted(seed_dir.glob("*.csv")):

@@ -95,3 +95,25 @@ def test_test_modules_share_helpers_only_through_tests_helpers() -> None:
                  for m in _imports(p) if m.startswith("tests.") and any(
                      part.startswith("test_") or part == "conftest" for part in m.split(".")[1:]))
     assert not bad, bad
+
+
+ROW_OWNERS = {"Configuration": "app/configurations/service.py", "MassCase": "app/configurations/service.py",
+              "Source": "app/sources/service.py"}
+
+
+def test_configurations_and_sources_are_made_only_by_their_services() -> None:
+    """No module but the owning service builds a Configuration, MassCase or Source row or inserts into its table
+    (the seed, the importers and the API all go through ``add_configuration`` / ``add_source``)."""
+    bad = []
+    for path in _modules("app"):
+        rel = str(path.relative_to(ROOT))
+        for node in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(node, ast.Call):
+                continue
+            target = node.func
+            if isinstance(target, ast.Name) and target.id == "insert" and node.args \
+                    and isinstance(node.args[0], ast.Name):
+                target = node.args[0]
+            if isinstance(target, ast.Name) and target.id in ROW_OWNERS and ROW_OWNERS[target.id] != rel:
+                bad.append(f"{rel}:{node.lineno} makes a {target.id}")
+    assert not bad, bad

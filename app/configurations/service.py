@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sqlalchemy import select
+from sqlalchemy import Connection, insert, select
 from sqlalchemy.orm import Session
 
 from app import read_cache, store_version
@@ -76,19 +76,32 @@ def configuration_view(db: Session, slug: str) -> ConfigurationView:
     return read_cache.cached(db, ("configuration_view", slug), compute)
 
 
-def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
-    if db.scalar(select(Configuration.id).where(Configuration.slug == data.slug)) is not None:
-        raise Conflict(f"configuration {data.slug!r} exists already",
-                       [{"field": "slug", "value": data.slug, "message": "already used"}])
+def configuration_exists(db: Session | Connection, slug: str) -> bool:
+    return db.execute(select(Configuration.id).where(Configuration.slug == slug)).first() is not None
+
+
+def add_configuration(db: Session | Connection, data: ConfigurationIn) -> int:
+    """Insert a configuration and its mass cases inside the caller's transaction, and return its id: the one
+    place a configuration row is made (the API, the seed and the importers all come here). The caller bumps the
+    store version and commits with the rest of its write."""
     names = [m.name for m in data.mass_cases]
     if len(names) != len(set(names)):
         raise Conflict("mass case names must be unique", [{"field": "mass_cases", "value": names, "message": "repeated"}])
-    cfg = Configuration(**data.model_dump(exclude={"mass_cases"}))
-    cfg.mass_cases = [MassCase(**m.model_dump()) for m in data.mass_cases]
-    db.add(cfg)
+    cid: int = db.execute(insert(Configuration).values(**data.model_dump(exclude={"mass_cases"}, mode="json"))
+                          .returning(Configuration.id)).scalar_one()
+    for m in data.mass_cases:
+        db.execute(insert(MassCase).values(configuration_id=cid, **m.model_dump(mode="json")))
+    return cid
+
+
+def create_configuration(db: Session, data: ConfigurationIn) -> Configuration:
+    if configuration_exists(db, data.slug):
+        raise Conflict(f"configuration {data.slug!r} exists already",
+                       [{"field": "slug", "value": data.slug, "message": "already used"}])
+    add_configuration(db, data)
     store_version.bump(db)
     db.commit()
-    return cfg
+    return get_configuration(db, data.slug)
 
 
 def update_configuration(db: Session, slug: str, patch: ConfigurationPatch) -> Configuration:

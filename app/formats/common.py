@@ -13,20 +13,25 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from datetime import date
-from typing import Any
+from typing import Any, TypeVar
 
-from sqlalchemy import Connection, insert, select
+from pydantic import BaseModel, ValidationError
+from sqlalchemy import Connection, select
 
 from app.configurations.models import Configuration
+from app.configurations.schemas import ConfigurationIn
+from app.configurations.service import add_configuration
 from app.errors import Conflict, Invalid
 from app.ingest.options import IngestOptions
 from app.ingest.service import IngestReport, ingest_rows
-from app.sources.models import Source
+from app.sources.schemas import SourceIn
+from app.sources.service import add_source, source_exists
 from app.units import LENGTH_UNITS
 
 __all__ = ["LENGTH_UNITS", "REF_TOLERANCE", "ConfigSpec", "ImportOptions", "ImportResult", "SourceSpec", "rejected",
            "slug_ends", "slugify", "store"]
 
+M = TypeVar("M", bound=BaseModel)
 REF_TOLERANCE = 0.005  # relative: reference dimensions of a reused configuration must agree this well
 
 
@@ -117,8 +122,19 @@ def rejected(fmt: str, file_name: str, sha: str, line: int | None, message: str,
     return ImportResult(fmt, rep, [], [])
 
 
+def _validated(schema: type[M], what: str, values: dict[str, Any]) -> M:
+    """The file's description of a configuration or source as the API would take it, or a 422 naming the field."""
+    try:
+        return schema.model_validate(values)
+    except ValidationError as exc:
+        e = exc.errors()[0]
+        name = ".".join(str(p) for p in e["loc"])
+        raise Invalid.at(f"{what}.{name}", e.get("input"), f"the file's {name}: {e['msg']}") from exc
+
+
 def _ensure(conn: Connection, configs: Sequence[ConfigSpec], sources: Sequence[SourceSpec]) -> None:
-    """Create what does not exist; a reused configuration must have the file's reference dimensions."""
+    """Create what does not exist (through the configuration and source services, in this transaction); a
+    reused configuration must have the file's reference dimensions."""
     for c in configs:
         row = conn.execute(select(Configuration.s_ref, Configuration.b_ref, Configuration.c_ref)
                            .where(Configuration.slug == c.slug)).first()
@@ -126,10 +142,10 @@ def _ensure(conn: Connection, configs: Sequence[ConfigSpec], sources: Sequence[S
             if c.s_ref is None or c.b_ref is None or c.c_ref is None:
                 raise Invalid.at("configuration", c.slug, "unknown configuration, and the file gives no complete "
                                  "reference geometry (S, b, c̄) to create it from: create it first or name one")
-            conn.execute(insert(Configuration).values(
+            add_configuration(conn, _validated(ConfigurationIn, "configuration", dict(
                 slug=c.slug, name=c.name[:200], vehicle_kind=c.vehicle_kind, description=c.description,
                 s_ref=c.s_ref, b_ref=c.b_ref, c_ref=c.c_ref, mrp_x=c.mrp[0], mrp_y=c.mrp[1], mrp_z=c.mrp[2],
-                mrp_datum=c.mrp_datum[:200]))
+                mrp_datum=c.mrp_datum[:200])))
             continue
         for label, have, want in (("s_ref", row.s_ref, c.s_ref), ("b_ref", row.b_ref, c.b_ref),
                                   ("c_ref", row.c_ref, c.c_ref)):
@@ -138,10 +154,10 @@ def _ensure(conn: Connection, configs: Sequence[ConfigSpec], sources: Sequence[S
                                f"{want:.6g}: coefficients with different references cannot share a configuration",
                                [{"field": label, "value": want, "message": f"stored {have:.6g}"}])
     for s in sources:
-        if conn.execute(select(Source.id).where(Source.slug == s.slug)).first() is None:
-            conn.execute(insert(Source).values(
+        if not source_exists(conn, s.slug):
+            add_source(conn, _validated(SourceIn, "source", dict(
                 slug=s.slug, kind=s.kind, name=s.name[:200], facility=s.facility[:200], method=s.method[:200],
-                citation=s.citation, notes=s.notes, date=date.today().isoformat(), default_reynolds=s.reynolds))
+                citation=s.citation, notes=s.notes, date=date.today().isoformat(), default_reynolds=s.reynolds)))
 
 
 def store(fmt: str, file_name: str, sha: str, rows: list[dict[str, Any]], lines: list[int],

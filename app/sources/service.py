@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from sqlalchemy import select
+from sqlalchemy import Connection, insert, select
 from sqlalchemy.orm import Session
 
 from app import store_version
@@ -20,15 +20,25 @@ def get_source(db: Session, slug: str) -> Source:
     return src
 
 
+def source_exists(db: Session | Connection, slug: str) -> bool:
+    return db.execute(select(Source.id).where(Source.slug == slug)).first() is not None
+
+
+def add_source(db: Session | Connection, data: SourceIn) -> int:
+    """Insert a source inside the caller's transaction and return its id: the one place a source row is made
+    (the API, the seed and the importers all come here). The caller bumps the store version and commits."""
+    sid: int = db.execute(insert(Source).values(**data.model_dump(mode="json")).returning(Source.id)).scalar_one()
+    return sid
+
+
 def create_source(db: Session, data: SourceIn) -> Source:
-    if db.scalar(select(Source.id).where(Source.slug == data.slug)) is not None:
+    if source_exists(db, data.slug):
         raise Conflict(f"source {data.slug!r} exists already",
                        [{"field": "slug", "value": data.slug, "message": "already used"}])
-    src = Source(**data.model_dump(mode="json"))
-    db.add(src)
+    add_source(db, data)
     store_version.bump(db)
     db.commit()
-    return src
+    return get_source(db, data.slug)
 
 
 def update_source(db: Session, slug: str, patch: SourcePatch) -> Source:
