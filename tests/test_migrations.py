@@ -10,7 +10,8 @@ import pytest
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
-from sqlalchemy import Connection, inspect, text
+from sqlalchemy import CheckConstraint, Connection, inspect, text
+from sqlalchemy.exc import IntegrityError
 
 from app.db import make_engine
 from app.models import metadata
@@ -55,6 +56,25 @@ def test_autogenerate_finds_no_difference(empty_url: str) -> None:
         diff = compare_metadata(MigrationContext.configure(conn), metadata)
     eng.dispose()
     assert diff == []
+
+
+def test_check_constraints_carry_the_names_the_models_give(empty_url: str) -> None:
+    """Each check constraint is named once by the convention (``ck_<table>_<name>``), as the models name it; 0004
+    had doubled the prefix on derivative_value (``ck_derivative_value_ck_derivative_value_…``) until 0007."""
+    command.upgrade(alembic_config(empty_url), "head")
+    want = {(t.name, str(c.name)) for t in metadata.tables.values() for c in t.constraints
+            if isinstance(c, CheckConstraint)}  # the name the convention gives (app/db.py NAMING)
+    eng = make_engine(empty_url)
+    try:
+        insp = inspect(eng)
+        have = {(t, c["name"]) for t in insp.get_table_names() for c in insp.get_check_constraints(t)}
+        with eng.connect() as conn, pytest.raises(IntegrityError, match="alpha_range"):  # and still enforced
+            conn.execute(text("INSERT INTO derivative_value (series_id, configuration_id, source_id, coefficient, "
+                              "mach, alpha_deg, beta_deg, axes, value, batch_id, updated_at) "
+                              "VALUES (1, 1, 1, 'Cm_q', 0.5, 500, 0, 'body', 1.0, 1, CURRENT_TIMESTAMP)"))
+    finally:
+        eng.dispose()
+    assert len(want) == 13 and have == want
 
 
 def test_unique_keys_are_the_series_and_the_point(empty_url: str) -> None:
