@@ -92,8 +92,7 @@ def test_no_module_imports_a_router_but_the_app_factory() -> None:
 
 def test_test_modules_share_helpers_only_through_tests_helpers() -> None:
     bad = sorted(f"{p.relative_to(ROOT)}: {m}" for folder in ("tests", "bench") for p in _modules(folder)
-                 for m in _imports(p) if m.startswith("tests.") and any(
-                     part.startswith("test_") or part == "conftest" for part in m.split(".")[1:]))
+                 for m in _imports(p) if m.startswith("tests.") and not m.startswith("tests.helpers"))
     assert not bad, bad
 
 

@@ -283,8 +283,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
 
 def _analyze(conn: Connection) -> None:
     """PostgreSQL: refresh derivative_value's planner statistics after a large batch. Until autovacuum gets to
-    it (a minute or more), the planner would plan every lookup for the table as it was before: right after a
-    1M-row load into an empty store, interpolations took 11 ms instead of 6. It samples 30,000 rows: 0.13 s at 1M.
+    it (a minute or more), the planner would plan every lookup for the table as it was before the load, and
+    lookups right after a bulk load were measurably slower (docs/benchmarks.md, Session 4, "Query API again").
     SQLite's planner keeps no statistics unless asked, so nothing to do there."""
     if conn.dialect.name != "postgresql":
         return

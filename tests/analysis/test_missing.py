@@ -10,7 +10,7 @@ from fastapi.testclient import TestClient
 
 from app.analysis.service import modes
 from app.errors import Invalid
-from tests.dynamics import cases
+from tests.helpers import cases
 from tests.helpers.api import assert_envelope
 
 YTT = {"configuration": "ytt-missile", "condition": {"mach": 1.3, "altitude": 3048.0}, "motion": {"alpha_deg": 6.5}}

@@ -8,7 +8,7 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.dynamics import cases
+from tests.helpers import cases
 from tests.helpers.api import assert_envelope
 from tests.helpers.models import navion_inline_nd
 

@@ -17,7 +17,7 @@ from app.dynamics.model import LinearModel
 from app.dynamics.response import Input, simulate
 from app.dynamics.sensitivity import eigen_sensitivities, ranking, term_ratios
 from app.dynamics.uncertainty import monte_carlo
-from tests.dynamics import cases
+from tests.helpers import cases
 from tests.helpers.models import sorted_roots
 
 

@@ -22,7 +22,7 @@ from app.dynamics import (
 )
 from app.dynamics.axes import body_to_stability, stability_to_body
 from app.dynamics.model import LATERAL, LONGITUDINAL, rotate_inertia
-from tests.dynamics import cases
+from tests.helpers import cases
 from tests.helpers.models import RICH, RICH_COEFS, navion_parts, sorted_roots
 
 G = 9.80665

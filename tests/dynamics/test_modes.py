@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from app.dynamics import Aerodynamics, FlightCondition, MassProperties, ReferenceGeometry, ReferenceMotion, analyse, build_model
 from app.dynamics.criteria import mil_f_8785c, one_cycle_to_half
 from app.dynamics.modes import ModalAnalysis, Mode, _scale_vector, classify, figures
-from tests.dynamics import cases
+from tests.helpers import cases
 from tests.helpers.models import RICH, RICH_COEFS, navion_parts, sorted_roots
 
 

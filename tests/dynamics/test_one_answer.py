@@ -165,9 +165,9 @@ def _assert_A_equal(A: np.ndarray, A_ref: np.ndarray) -> float:
 
 
 def test_missile_in_a_10g_turn_at_25_degrees_matches_the_nonlinear_linearisation() -> None:
-    """A slender finned missile (AEDC missile sensitivity's bank-to-turn airframe, tests/dynamics/cases.py) pulling 10 g at
+    """A slender finned missile (AEDC missile sensitivity's bank-to-turn airframe, tests/helpers/cases.py) pulling 10 g at
     α0 = 25°, with cross-coupling rate derivatives and non-zero reference moments."""
-    from tests.dynamics import cases
+    from tests.helpers import cases
 
     m = cases.BTT_MASS
     ref = cases.BTT_REF
@@ -183,8 +183,8 @@ def test_missile_in_a_10g_turn_at_25_degrees_matches_the_nonlinear_linearisation
 
 
 def test_light_aircraft_in_a_3g_turn_matches_the_nonlinear_linearisation() -> None:
-    """The Navion of Nelson (tests/dynamics/cases.py) with Ixz, in a 3 g level turn at α0 = 8°."""
-    from tests.dynamics import cases
+    """The Navion of Nelson (tests/helpers/cases.py) with Ixz, in a 3 g level turn at α0 = 8°."""
+    from tests.helpers import cases
 
     derivs, coefs = cases.navion_nondimensional()
     derivs = {**derivs, "CL_q": 3.9, "CL_alphadot": 1.7, "CY_r": 0.2, "CY_p": -0.05, "Cm_u": 0.01}

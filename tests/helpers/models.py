@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from app.dynamics import FlightCondition, MassProperties, ReferenceGeometry
-from tests.dynamics import cases
+from tests.helpers import cases
 
 # A rich, airplane-like derivative set (per rad) used where the published case has too few terms.
 RICH = {
