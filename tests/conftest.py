@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterator
+from typing import Any
 
 import pytest
 from alembic import command
 from fastapi.testclient import TestClient
-from sqlalchemy import Engine, text
+from sqlalchemy import Engine, insert, select, text
 
 from app.config import REPO_ROOT
 from app.db import make_engine, set_engine
@@ -79,11 +80,30 @@ def anonymous(engine: Engine) -> TestClient:
     return TestClient(app, raise_server_exceptions=False)
 
 
+_SEEDED: dict[str, dict[str, list[dict[str, Any]]]] = {}  # per engine: every row load_seed left, by table
+
+
 @pytest.fixture
 def seeded(engine: Engine) -> Engine:
+    """The seed data (seed_data/) in the emptied store. The first test on each engine loads it through the product's
+    own seed (``load_seed``: the ingest and the importers) and keeps what it wrote; later tests put those same rows
+    back directly, ids included, in a fraction of the time."""
+    from app.models import metadata
     from app.seed import load_seed
 
-    reports = load_seed(REPO_ROOT / "seed_data")
-    assert all(r.status == "committed" for r in reports), [r.message for r in reports]
+    tables = [t for t in metadata.sorted_tables if t.name in TABLES]
+    kept = _SEEDED.get(engine.url.render_as_string())
+    if kept is None:
+        reports = load_seed(REPO_ROOT / "seed_data")
+        assert all(r.status == "committed" for r in reports), [r.message for r in reports]
+        with engine.connect() as conn:
+            kept = {t.name: [dict(r._mapping) for r in conn.execute(select(t))] for t in tables}
+        _SEEDED[engine.url.render_as_string()] = kept
+        return engine
+    with engine.begin() as conn:
+        for t in tables:  # parents first
+            if kept[t.name]:
+                conn.execute(insert(t), kept[t.name])
+        conn.execute(text("UPDATE store_version SET version = version + 1"))
     return engine
 

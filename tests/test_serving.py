@@ -15,7 +15,7 @@ import pytest
 from app.config import REPO_ROOT
 from tests.helpers.api import wait_ready
 from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
-from tests.helpers.server import children, free_port
+from tests.helpers.server import children, free_port, prepare_store
 
 pytestmark = pytest.mark.skipif(not PG_URL, reason="STABDB_TEST_POSTGRES_URL not set")
 
@@ -25,10 +25,7 @@ def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
     env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required"}
     cli = [sys.executable, "-m", "app.cli_entry"]
     try:
-        for args in (["db", "upgrade"], ["seed"]):
-            subprocess.run([*cli, *args], env=env, check=True, capture_output=True, cwd=REPO_ROOT)
-        key = subprocess.run([*cli, "keys", "create", "--role", "writer"], env=env, check=True, capture_output=True,
-                             text=True, cwd=REPO_ROOT).stdout.strip().splitlines()[-1]
+        [key] = prepare_store(url, ["writer"])
         port = free_port()
         proc = subprocess.Popen([*cli, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", "2"], env=env,
                                 cwd=REPO_ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import subprocess
 import sys
 import time
@@ -24,18 +23,13 @@ import pytest
 from app.config import REPO_ROOT
 from tests.helpers.api import wait_ready
 from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
+from tests.helpers.server import free_port, prepare_store
 
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("STABDB_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
 # .ci/run installs chromium and sets STABDB_REQUIRE_BROWSER, so in CI a missing browser fails instead of skipping
 pytestmark = pytest.mark.skipif(not Path(CHROMIUM).exists() and not os.environ.get("STABDB_REQUIRE_BROWSER"),
                                 reason="Debian chromium is not installed (apt-get install chromium)")
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
 
 
 @pytest.fixture(scope="module", params=["sqlite", "postgres"])
@@ -48,9 +42,8 @@ def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactor
     else:
         url = f"sqlite:///{tmp_path_factory.mktemp('ui') / 'ui.sqlite3'}"
     env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "open-local"}  # as `make run`
-    for args in (["db", "upgrade"], ["seed"]):
-        subprocess.run([sys.executable, "-m", "app.cli_entry", *args], env=env, check=True, capture_output=True, cwd=REPO_ROOT)
-    port = _free_port()
+    prepare_store(url)
+    port = free_port()
     proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "app.main:create_app", "--factory", "--host", "127.0.0.1",
                              "--port", str(port), "--log-level", "warning"], env=env, cwd=REPO_ROOT)
     base = f"http://127.0.0.1:{port}"

@@ -10,15 +10,18 @@ import subprocess
 import sys
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import urlparse
 
+from alembic import command
+
 from app.config import REPO_ROOT
+from app.db import get_engine, make_engine, session_factory, set_engine
 from tests.helpers.api import wait_ready
-from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
 
 CLI = [sys.executable, "-m", "app.cli_entry"]
 
@@ -54,6 +57,26 @@ def tree_rss(pid: int) -> int:
             continue
         todo.extend(children(p))
     return total
+
+
+def prepare_store(url: str, roles: Sequence[str] = ()) -> list[str]:
+    """Migrate and seed the store at ``url`` and create one key per role (returned in order), here in the test
+    process: what `stabdb db upgrade`, `stabdb seed` and `stabdb keys create` do (tests/test_cli.py runs those
+    commands themselves), without an interpreter start-up for each. The app's engine is left as it was."""
+    from app.auth.service import create_key
+    from app.seed import load_seed
+
+    command.upgrade(alembic_config(url), "head")
+    previous, engine = get_engine(), make_engine(url)
+    set_engine(engine)
+    try:
+        reports = load_seed(REPO_ROOT / "seed_data")
+        assert all(r.status == "committed" for r in reports), [r.message for r in reports]
+        with session_factory()() as db:
+            return [create_key(db, role, "tests")[1] for role in roles]
+    finally:
+        set_engine(previous)
+        engine.dispose()
 
 
 @dataclass
@@ -98,10 +121,7 @@ def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Ser
     full = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
             "TMPDIR": str(spool), **env}
     try:
-        for args in (["db", "upgrade"], ["seed"]):
-            subprocess.run([*CLI, *args], env=full, check=True, capture_output=True, cwd=REPO_ROOT)
-        keys = [subprocess.run([*CLI, "keys", "create", "--role", role], env=full, check=True, capture_output=True,
-                               text=True, cwd=REPO_ROOT).stdout.strip().splitlines()[-1] for role in ("writer", "admin")]
+        keys = prepare_store(url, ("writer", "admin"))
         port = free_port()
         proc = subprocess.Popen([*CLI, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers)],
                                 env=full, cwd=REPO_ROOT,
