@@ -17,7 +17,7 @@ from sqlalchemy.orm import Session
 
 from app import registry
 from app.analysis.schemas import ConditionIn, InlineModel, ModesRequest, StoredModel, UsedDerivative
-from app.configurations.service import configuration_view
+from app.configurations.service import ConfigurationView, MassCaseView, configuration_view
 from app.db import session_scope
 from app.derivatives.lookup import Condition, LookupResult, fetch, lookup, points_used, resolve_sources
 from app.derivatives.models import ValueSeries
@@ -39,6 +39,7 @@ from app.dynamics.interpolate import OutOfRange, interpolate
 from app.errors import Invalid, NotFound
 from app.units import FT, G0, SLUG
 
+COMBINED_NAMES = tuple(c.name for c in registry.REGISTRY.values() if c.parts)  # the forms a tunnel measures
 Request = Mapping[str, Any]  # a request body as the API takes it (JSON object), before validation
 R = TypeVar("R", bound=BaseModel)
 
@@ -232,19 +233,58 @@ def _apply_combined(values: dict[str, float], found_combined: Mapping[str, float
                 f" ({others} assumed zero inside it)" if others else "")
 
 
-def prepare_stored(db: Session, s: StoredModel) -> Prepared:
-    config = configuration_view(db, s.configuration)
+def _mass_case(config: ConfigurationView, name: str | None) -> MassCaseView:
+    """The named mass case of the configuration (its first when none is named)."""
     if not config.mass_cases:
         raise Invalid.at("stored.mass_case", None,
                          f"configuration {config.slug} has no mass case; add one or use an inline model")
-    if s.mass_case is None:
-        mc = config.mass_cases[0]
-    else:
-        matches = [m for m in config.mass_cases if m.name == s.mass_case]
-        if not matches:
-            raise NotFound(f"configuration {config.slug} has no mass case '{s.mass_case}'",
-                           [{"field": "stored.mass_case", "value": s.mass_case, "message": "unknown mass case"}])
-        mc = matches[0]
+    if name is None:
+        return config.mass_cases[0]
+    matches = [m for m in config.mass_cases if m.name == name]
+    if not matches:
+        raise NotFound(f"configuration {config.slug} has no mass case '{name}'",
+                       [{"field": "stored.mass_case", "value": name, "message": "unknown mass case"}])
+    return matches[0]
+
+
+def _stability_values(res: LookupResult, alpha_deg: float, combined: str, warnings: list[str],
+                      notes: dict[str, str]) -> dict[str, float]:
+    """The looked-up derivatives in stability axes at α0: body-axis values rotated (docs/conventions.md, Body and
+    stability axes), then the combined forms applied by the request's policy (``notes`` says what each gave)."""
+    alpha0 = math.radians(alpha_deg)
+    by_axes: dict[str, dict[str, float]] = {"stability": {}, "body": {}}
+    for name, f in res.found.items():
+        if name in MODEL_DERIVATIVES:
+            by_axes[f.axes if f.axes in by_axes else "body"][name] = f.result.value
+    values = dict(by_axes["stability"])
+    if by_axes["body"]:
+        for k, v in body_to_stability(by_axes["body"], alpha0).items():
+            values.setdefault(k, v)
+        warnings.append(f"{len(by_axes['body'])} body-axis values rotated to stability axes at α0 = {alpha_deg:g} deg")
+    combined_found = {n: f.result.value for n, f in res.found.items() if n in COMBINED_NAMES}
+    _apply_combined(values, combined_found, combined, alpha0, notes)
+    return values
+
+
+def _used(model: LinearModel, res: LookupResult, notes: dict[str, str]) -> list[UsedDerivative]:
+    """Every derivative the model used, with where it came from (a stored value, a rotation, a combined form)."""
+    used: list[UsedDerivative] = []
+    for name, value in model.used.items():
+        hit = res.found.get(name)
+        if hit is not None:
+            note = ("extrapolated (nearest) in " + ", ".join(hit.result.extrapolated)) if hit.result.extrapolated else (
+                "rotated from body axes" if hit.axes == "body" else None)
+            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes=hit.axes, model_axes=model.axes,
+                                       source=hit.source.slug, kind=hit.source.kind, points=points_used(hit), note=note))
+        else:
+            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes="body" if name not in notes
+                                       else "stability", model_axes=model.axes, note=notes.get(name, "from rotation")))
+    return used
+
+
+def prepare_stored(db: Session, s: StoredModel) -> Prepared:
+    config = configuration_view(db, s.configuration)
+    mc = _mass_case(config, s.mass_case)
     cond = flight_condition(s.condition)
     if cond.mach is None:
         raise Invalid.at("stored.condition.mach", None, "the store is indexed by Mach: give mach (or altitude with V and rho)")
@@ -259,8 +299,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         warnings.append(f"trim α = {alpha_deg:.4f} deg solved from the stored CL of {cl_src} (CL = {cl_required:.4f})")
     else:
         alpha_deg = s.motion.alpha_deg
-    combined_names = [c.name for c in registry.REGISTRY.values() if c.parts]
-    wanted = [*MODEL_DERIVATIVES, *combined_names, "CL", "CD"]
+    wanted = [*MODEL_DERIVATIVES, *COMBINED_NAMES, "CL", "CD"]
     res = lookup(db, config.id, wanted, sources, Condition(cond.mach, alpha_deg, s.beta_deg, s.offset),
                  nearest=s.extrapolate == "nearest")
     if not any(n in MODEL_DERIVATIVES for n in res.found):
@@ -269,20 +308,8 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         first = misses[0][2] if misses else "nothing stored for this configuration and these sources"
         raise Invalid(f"no stored derivative of {config.slug} covers this condition ({first}); "
                       "use extrapolate='nearest' to clamp, or another condition", details)
-    alpha0 = math.radians(alpha_deg)
-    by_axes: dict[str, dict[str, float]] = {"stability": {}, "body": {}}
-    for name, f in res.found.items():
-        if name in MODEL_DERIVATIVES:
-            by_axes[f.axes if f.axes in by_axes else "body"][name] = f.result.value
-    values = dict(by_axes["stability"])
-    if by_axes["body"]:  # bring body-axis values to stability axes at α0 (docs/conventions.md, Body and stability axes)
-        rotated = body_to_stability(by_axes["body"], alpha0)
-        for k, v in rotated.items():
-            values.setdefault(k, v)
-        warnings.append(f"{len(by_axes['body'])} body-axis values rotated to stability axes at α0 = {alpha_deg:g} deg")
     notes: dict[str, str] = {}
-    combined_found = {n: f.result.value for n, f in res.found.items() if n in combined_names}
-    _apply_combined(values, combined_found, s.combined, alpha0, notes)
+    values = _stability_values(res, alpha_deg, s.combined, warnings, notes)
     coefficients: dict[str, float] = {"CL": cl_required}
     if "CL" in res.found:
         cl_stored = res.found["CL"].result.value
@@ -300,17 +327,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         model = rebuild(values)
     except ModelError as exc:
         raise _model_error(exc, "stored") from exc
-    used: list[UsedDerivative] = []
-    for name, value in model.used.items():
-        hit = res.found.get(name)
-        if hit is not None:
-            note = ("extrapolated (nearest) in " + ", ".join(hit.result.extrapolated)) if hit.result.extrapolated else (
-                "rotated from body axes" if hit.axes == "body" else None)
-            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes=hit.axes, model_axes=model.axes,
-                                       source=hit.source.slug, kind=hit.source.kind, points=points_used(hit), note=note))
-        else:
-            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes="body" if name not in notes
-                                       else "stability", model_axes=model.axes, note=notes.get(name, "from rotation")))
+    used = _used(model, res, notes)
     for name, reasons in res.not_covered.items():
         if name not in res.found and (name in ESSENTIAL_DERIVATIVES or name in ("CL", "CD")):
             warnings.append(f"{name} stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in reasons))

@@ -32,10 +32,8 @@ def modes(
     as_json: Annotated[bool, typer.Option("--json", help="print the API's JSON answer")] = False,
 ) -> None:
     """Modal analysis (the same computation as POST /api/v1/analysis/modes), printed as a mode table."""
-    from pydantic import ValidationError
 
     from app.analysis.service import modes as run_modes
-    from app.errors import AppError
 
     if inline is not None:
         request = json.loads(inline.read_text(encoding="utf-8"))
@@ -54,15 +52,8 @@ def modes(
         if isinstance(model, dict):
             model["assume_zero"] = [*model.get("assume_zero", []), *(assume_zero or [])]
             model["allow_missing"] = model.get("allow_missing", False) or allow_missing
-    try:
+    with refused():
         result = run_modes(request)
-    except ValidationError as exc:
-        for e in exc.errors():
-            err.print(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}")
-        raise typer.Exit(2) from exc
-    except AppError as exc:
-        err.print(f"refused: {exc.message}")
-        raise typer.Exit(1) from exc
     if as_json:
         print(result.model_dump_json())
         return
@@ -108,22 +99,13 @@ def _model_part(configuration: str | None, mach: float | None, altitude: float |
 
 
 def _run_study(kind: str, body: dict[str, object], as_json: bool) -> None:
-    from pydantic import ValidationError
 
     from app.analysis import studies
-    from app.errors import AppError
 
     fns: dict[str, Any] = {"locus": studies.root_locus, "sensitivity": studies.sensitivity,
                            "uncertainty": studies.uncertainty, "response": studies.response}
-    try:
+    with refused():
         result = fns[kind](body)
-    except ValidationError as exc:
-        for e in exc.errors():
-            err.print(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}")
-        raise typer.Exit(2) from exc
-    except AppError as exc:
-        err.print(f"refused: {exc.message}")
-        raise typer.Exit(1) from exc
     data = result if isinstance(result, dict) else result.model_dump()
     if as_json:
         print(json.dumps(data, default=str))

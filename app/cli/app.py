@@ -29,11 +29,18 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="print the API's JSON answ
 @contextmanager
 def refused(code: int = 1, prefix: str = "refused", as_json: bool = False) -> Iterator[None]:
     """The one way a command refuses: the error's message on stderr (or the envelope as JSON on stdout) and
-    exit ``code`` (1: refused by the store, 2: a usage error)."""
+    exit ``code`` (1: refused by the store, 2: a usage error). A request that fails validation lists each
+    field and exits 2."""
+    from pydantic import ValidationError
+
     from app.errors import AppError
 
     try:
         yield
+    except ValidationError as exc:
+        for e in exc.errors():
+            err.print(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}")
+        raise typer.Exit(2) from exc
     except AppError as exc:
         if as_json:
             print(json.dumps({"status": "rejected", "message": exc.message, "errors": exc.details}))
