@@ -91,7 +91,7 @@ def seeded(engine: Engine) -> Engine:
     from app.models import metadata
     from app.seed import load_seed
 
-    tables = [t for t in metadata.sorted_tables if t.name in TABLES]
+    tables = [t for t in metadata.sorted_tables if t.name in TABLES and t.name != "api_key"]  # keys: the test's own
     kept = _SEEDED.get(engine.url.render_as_string())
     if kept is None:
         reports = load_seed(REPO_ROOT / "seed_data")
