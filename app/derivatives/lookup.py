@@ -1,8 +1,12 @@
 """Values at an arbitrary flight condition from the store: source precedence + linear interpolation.
 
-Two queries per lookup whatever the number of coefficients: the Mach breakpoints that bracket the request
-per (coefficient, source), then the rows at those breakpoints. Interpolation itself is the pure
-`app.dynamics.interpolate` (nested linear, never silent extrapolation).
+A lookup reads only what it interpolates, whatever else is stored: the catalogue of α-sweeps (value_series,
+cached under the store version) gives each (coefficient, source)'s Mach × β × offset grid; the interpolation's
+own bracketing rule (``app.dynamics.interpolate.bracketing``) picks the ≤ 2 breakpoints per dimension it uses;
+one query then reads, of those sweeps only, the two stored α around the request (two seeks on the (series, α)
+key each). Every coefficient of a request shares that one query; a coefficient whose first source does not cover
+the condition moves to its next source in another. Interpolation itself is the pure ``app.dynamics.interpolate``
+(nested linear, never silent extrapolation).
 """
 
 from __future__ import annotations
@@ -11,13 +15,14 @@ import bisect
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
-from sqlalchemy import ColumnElement, and_, exists, literal, select
-from sqlalchemy.orm import Session
+from sqlalchemy import ColumnElement, and_, exists, func, literal, or_, select
+from sqlalchemy.orm import Session, aliased
 
 from app import read_cache
 from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, absent_or, present
-from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
+from app.dynamics.interpolate import Interpolated, OutOfRange, Point, bracketing, interpolate
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
 
@@ -51,6 +56,7 @@ class LookupResult:
     found: dict[str, Found] = field(default_factory=dict)
     # coefficient → [(source slug, reason)] for sources that hold it but do not cover the condition
     not_covered: dict[str, list[tuple[str, str]]] = field(default_factory=dict)
+    rows_read: int = 0  # stored values read to answer (only the bracketing points of the sweeps used)
 
 
 def all_sources(db: Session) -> list[Source]:
@@ -97,25 +103,34 @@ def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequen
     )
 
 
-Breakpoints = dict[tuple[str, int], tuple[list[float], list[float]]]
+SeriesCoords = tuple[float, float, float | None, float | None, float | None]  # Mach, β, offset x, y, z
 
 
-def _breakpoints(db: Session, configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
-                 offset: tuple[float, float, float] | None) -> Breakpoints:
-    """Per (coefficient, source): the sorted stored Mach and β breakpoints. They change only when the store does,
-    so they are kept in the result cache under the store version (the values themselves are read every time)."""
-    def compute() -> Breakpoints:
+@dataclass(frozen=True)
+class _Series:
+    id: int
+    coords: SeriesCoords
+
+
+Catalogue = dict[tuple[str, int], list[_Series]]
+
+
+def _catalogue(db: Session, configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
+               offset: tuple[float, float, float] | None) -> Catalogue:
+    """Per (coefficient, source): every stored α-sweep (value_series row) with its Mach, β and offset. It changes
+    only when the store does, so it is kept in the result cache under the store version; the values themselves
+    are read every time, and only those an interpolation uses."""
+    def compute() -> Catalogue:
         vs = ValueSeries
-        machs: dict[tuple[str, int], set[float]] = defaultdict(set)
-        betas: dict[tuple[str, int], set[float]] = defaultdict(set)
+        out: Catalogue = defaultdict(list)
         holds_values = exists().where(IN_SERIES)
-        for coef, sid, m, b in db.execute(select(vs.coefficient, vs.source_id, vs.mach, vs.beta_deg).distinct().where(
-                _base(configuration_id, coefficients, source_ids, offset), holds_values)):
-            machs[(coef, sid)].add(m)
-            betas[(coef, sid)].add(b)
-        return {k: (sorted(machs[k]), sorted(betas[k])) for k in machs}
+        for sid_, coef, src, m, b, ox, oy, oz in db.execute(
+                select(vs.id, vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z)
+                .where(_base(configuration_id, coefficients, source_ids, offset), holds_values)):
+            out[(coef, src)].append(_Series(sid_, (m, b, ox, oy, oz)))
+        return dict(out)
 
-    key = ("breakpoints", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
+    key = ("series", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
     return read_cache.cached(db, key, compute)
 
 
@@ -130,11 +145,14 @@ def _around(xs: list[float], x: float) -> tuple[float | None, float | None]:
 
 def _brackets(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
               cond: Condition, nearest: bool, out: LookupResult, with_beta: bool = True) -> dict[tuple[str, int], _Bracket]:
-    """Per (coefficient, source): the stored Mach (and β) breakpoints that bracket the request."""
-    grid = _breakpoints(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
+    """Per (coefficient, source): the stored Mach (and β) breakpoints that bracket the request (the trim solve's
+    read: every α and, without ``with_beta``, every β at those Mach numbers)."""
+    catalogue = _catalogue(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
     slug_of = {s.id: s.slug for s in sources}
     result: dict[tuple[str, int], _Bracket] = {}
-    for (coef, sid), (ms, bs) in grid.items():
+    for (coef, sid), series in catalogue.items():
+        ms = sorted({x.coords[0] for x in series})
+        bs = sorted({x.coords[1] for x in series})
         picked = []
         for dim, req, xs in (("mach", cond.mach, ms), ("beta_deg", cond.beta_deg, bs)):
             lo, hi = _around(xs, req)
@@ -178,6 +196,71 @@ def _rows(db: Session, configuration_id: int, pairs: dict[tuple[str, int], _Brac
     return points, axes_of
 
 
+def _bracketing_series(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
+                       cond: Condition, nearest: bool, out: LookupResult) -> dict[tuple[str, int], list[int]]:
+    """Per (coefficient, source): the ids of the α-sweeps an interpolation at ``cond`` uses, picked from the
+    catalogue by the interpolation's own bracketing rule (at most two per dimension: ≤ 32 of the Mach × β ×
+    offset grid); a source that does not cover the condition is listed in ``out.not_covered`` with the reason."""
+    catalogue = _catalogue(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
+    slug_of = {s.id: s.slug for s in sources}
+    target = cond.target()[:-1]  # everything but α, which the value query brackets
+    picked: dict[tuple[str, int], list[int]] = {}
+    for (coef, sid), series in catalogue.items():
+        try:
+            picked[(coef, sid)] = [series[i].id for i in bracketing([x.coords for x in series], target, nearest)]
+        except OutOfRange as exc:
+            out.not_covered.setdefault(coef, []).append((slug_of[sid], str(exc)))
+    return picked
+
+
+_VALUE_COLUMNS = (ValueSeries.id.label("sweep"), ValueSeries.coefficient, ValueSeries.source_id, ValueSeries.mach,
+                  ValueSeries.beta_deg, ValueSeries.offset_x, ValueSeries.offset_y, ValueSeries.offset_z,
+                  DerivativeValue.alpha_deg, DerivativeValue.value, DerivativeValue.uncertainty, DerivativeValue.axes,
+                  DerivativeValue.batch_id, DerivativeValue.id.label("row"))
+
+
+def _alpha_points(db: Session, series_ids: Sequence[int], alpha: float | None) -> list[Any]:
+    """The stored values of these α-sweeps at the two α breakpoints around ``alpha`` (the one equal to it; the
+    sweep's end when it lies outside), or with ``alpha`` None at each sweep's first and last α: one query, each
+    breakpoint found by a seek on the (series, α) key."""
+    dv, vs, d2 = DerivativeValue, ValueSeries, aliased(DerivativeValue)
+    if alpha is None:
+        lo = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id).scalar_subquery()
+        hi = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id).scalar_subquery()
+    else:
+        lo = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg <= alpha).scalar_subquery()
+        hi = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg >= alpha).scalar_subquery()
+    around = select(vs.id.label("sid"), lo.label("lo"), hi.label("hi")).where(vs.id.in_(list(series_ids))).subquery()
+    return list(db.execute(select(*_VALUE_COLUMNS).select_from(around).join(vs, vs.id == around.c.sid)
+                           .join(dv, dv.series_id == around.c.sid)
+                           .where(or_(dv.alpha_deg == around.c.lo, dv.alpha_deg == around.c.hi))).all())
+
+
+def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha: float, nearest: bool
+                     ) -> tuple[dict[tuple[str, int], list[Point]], dict[tuple[str, int], str]]:
+    """The stored points an interpolation at α uses, of the given α-sweeps: the bracketing α of each. Where α
+    lies outside a sweep and no clamping is asked, that sweep's two ends are read as well, so the refusal names
+    the range the sweep covers."""
+    points: dict[tuple[str, int], list[Point]] = defaultdict(list)
+    axes_of: dict[tuple[str, int], str] = {}
+    ids = sorted({i for v in pairs.values() for i in v})
+    if not ids:
+        return points, axes_of
+    alpha = round(alpha, 9)  # breakpoints are compared to 1e-9, as the interpolation compares them
+    rows = _alpha_points(db, ids, alpha)
+    if not nearest:
+        below = {r.sweep for r in rows if r.alpha_deg <= alpha}
+        above = {r.sweep for r in rows if r.alpha_deg >= alpha}
+        outside = sorted(below ^ above)  # α beyond one end of the sweep: only that end came back
+        if outside:
+            seen = {r.row for r in rows}
+            rows += [r for r in _alpha_points(db, outside, None) if r.row not in seen]
+    for _series, coef, sid, mach, beta, ox, oy, oz, a, value, unc, axes, batch, rid in rows:
+        points[(coef, sid)].append(Point((mach, beta, ox, oy, oz, a), value, unc, {"id": rid, "batch": batch}))
+        axes_of[(coef, sid)] = axes
+    return points, axes_of
+
+
 def fetch(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
           cond: Condition, nearest: bool, out: LookupResult) -> dict[tuple[str, int], list[Point]]:
     """Stored points of every (coefficient, source) at the Mach breakpoints that bracket ``cond.mach`` (all β)."""
@@ -202,14 +285,15 @@ def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sour
 def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
             cond: Condition, nearest: bool) -> LookupResult:
     out = LookupResult()
-    brackets = _brackets(db, configuration_id, coefficients, sources, cond, nearest, out)
+    brackets = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
     by_id = {s.id: s for s in sources}
     queue = {coef: [s.id for s in sources if (coef, s.id) in brackets] for coef in coefficients}
     while True:
         pending = {(coef, sids[0]): brackets[(coef, sids[0])] for coef, sids in queue.items() if sids}
         if not pending:
             break
-        points, axes_of = _rows(db, configuration_id, pending, cond.offset)
+        points, axes_of = _bracketing_rows(db, pending, cond.alpha_deg, nearest)
+        out.rows_read += sum(len(v) for v in points.values())
         for coef, sid in pending:
             queue[coef].pop(0)
             try:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 
 DIMENSIONS = ("mach", "beta_deg", "offset_x", "offset_y", "offset_z", "alpha_deg")  # outermost first
@@ -51,42 +51,66 @@ def _key(v: float | None) -> float | None:
 Keyed = tuple[tuple[float | None, ...], Point]  # coordinates rounded to 1e-9 once, and the point
 
 
+def _bracket(keys: Collection[float | None], x: float | None, dim: str, nearest: bool,
+             extrapolated: set[str]) -> list[tuple[float | None, float]]:
+    """The stored breakpoints of one dimension that an interpolation at ``x`` uses, with their weights: the one
+    equal to ``x``, the two around it, or (``nearest``, outside the data) the closest end."""
+    if x is None or None in keys:
+        if _key(x) not in keys:
+            raise OutOfRange(dim, x, (None, None))
+        return [(_key(x), 1.0)]
+    xs = sorted(k for k in keys if k is not None)
+    lo, hi = xs[0], xs[-1]
+    kx = _key(x)
+    if kx in keys:
+        return [(kx, 1.0)]
+    if x < lo or x > hi:
+        if not nearest:
+            raise OutOfRange(dim, x, (lo, hi))
+        extrapolated.add(dim)
+        return [(lo if x < lo else hi, 1.0)]
+    i = bisect.bisect_left(xs, x)
+    left, right = xs[i - 1], xs[i]
+    t = (x - left) / (right - left)
+    return [(left, 1.0 - t), (right, t)]
+
+
 def _interp(points: Sequence[Keyed], target: Sequence[float | None], level: int, nearest: bool,
             extrapolated: set[str]) -> list[tuple[Point, float]]:
     if level == len(DIMENSIONS):
         # several stored variants at one coordinate (k, amplitude, Reynolds): equal weights
         w = 1.0 / len(points)
         return [(p, w) for _, p in points]
-    dim = DIMENSIONS[level]
-    x = target[level]
     groups: dict[float | None, list[Keyed]] = {}
     for kp in points:  # breakpoints of this dimension (stored values, compared to 1e-9)
         groups.setdefault(kp[0][level], []).append(kp)
-    if x is None or None in groups:
-        subset = groups.get(_key(x), [])
-        if not subset:
-            raise OutOfRange(dim, x, (None, None))
-        return _interp(subset, target, level + 1, nearest, extrapolated)
-    xs = sorted(k for k in groups if k is not None)
-    lo, hi = xs[0], xs[-1]
-    kx = _key(x)
-    if kx in groups:
-        brackets = [(kx, 1.0)]
-    elif x < lo or x > hi:
-        if not nearest:
-            raise OutOfRange(dim, x, (lo, hi))
-        extrapolated.add(dim)
-        brackets = [(lo if x < lo else hi, 1.0)]
-    else:
-        i = bisect.bisect_left(xs, x)
-        left, right = xs[i - 1], xs[i]
-        t = (x - left) / (right - left)
-        brackets = [(left, 1.0 - t), (right, t)]
     out: list[tuple[Point, float]] = []
-    for bv, bw in brackets:
+    for bv, bw in _bracket(groups.keys(), target[level], DIMENSIONS[level], nearest, extrapolated):
         for p, w in _interp(groups[bv], target, level + 1, nearest, extrapolated):
             out.append((p, w * bw))
     return out
+
+
+def bracketing(coords: Sequence[Sequence[float | None]], target: Sequence[float | None],
+               nearest: bool = False) -> list[int]:
+    """Which of the given coordinates an interpolation at ``target`` uses: the indices of those whose leading
+    dimensions (DIMENSIONS order, as many as ``target`` gives) the nested brackets pick, by the same rule as
+    ``interpolate``. A store reads only these before interpolating in the remaining dimensions. Raises
+    OutOfRange as ``interpolate`` would (unless ``nearest``)."""
+    keyed = [(tuple(map(_key, c)), i) for i, c in enumerate(coords)]
+
+    def pick(items: list[tuple[tuple[float | None, ...], int]], level: int) -> list[int]:
+        if level == len(target):
+            return [i for _, i in items]
+        groups: dict[float | None, list[tuple[tuple[float | None, ...], int]]] = {}
+        for item in items:
+            groups.setdefault(item[0][level], []).append(item)
+        return [i for bv, _ in _bracket(groups.keys(), target[level], DIMENSIONS[level], nearest, set())
+                for i in pick(groups[bv], level + 1)]
+
+    if not keyed:
+        raise OutOfRange(DIMENSIONS[0], target[0], (None, None))
+    return sorted(pick(keyed, 0))
 
 
 def interpolate(points: Sequence[Point], target: Sequence[float | None], nearest: bool = False) -> Interpolated:
