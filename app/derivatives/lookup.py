@@ -12,17 +12,18 @@ the condition moves to its next source in another. Interpolation itself is the p
 from __future__ import annotations
 
 import bisect
+import functools
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from sqlalchemy import ColumnElement, and_, exists, func, literal, or_, select
+from sqlalchemy import ColumnElement, Double, and_, bindparam, exists, func, literal, or_, select
 from sqlalchemy.orm import Session, aliased
 
 from app import read_cache
 from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries, absent, absent_or, present
-from app.dynamics.interpolate import Interpolated, OutOfRange, Point, bracketing, interpolate
+from app.dynamics.interpolate import GridIndex, Interpolated, OutOfRange, Point, bracketing, grid_index, interpolate
 from app.errors import Invalid, NotFound
 from app.sources.models import Source
 
@@ -103,32 +104,36 @@ def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequen
     )
 
 
-SeriesCoords = tuple[float, float, float | None, float | None, float | None]  # Mach, β, offset x, y, z
-
-
 @dataclass(frozen=True)
-class _Series:
-    id: int
-    coords: SeriesCoords
+class _Sweeps:
+    """One coefficient and source's α-sweeps: indexed by Mach, β and offset (their ids), and the stored Mach and β
+    breakpoints as stored."""
+
+    index: GridIndex
+    machs: list[float]
+    betas: list[float]
 
 
-Catalogue = dict[tuple[str, int], list[_Series]]
+Catalogue = dict[tuple[str, int], _Sweeps]
 
 
 def _catalogue(db: Session, configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
                offset: tuple[float, float, float] | None) -> Catalogue:
-    """Per (coefficient, source): every stored α-sweep (value_series row) with its Mach, β and offset. It changes
-    only when the store does, so it is kept in the result cache under the store version; the values themselves
-    are read every time, and only those an interpolation uses."""
+    """Per (coefficient, source): every stored α-sweep (value_series row) by its Mach, β and offset, indexed for
+    bracketing. It changes only when the store does, so it is kept in the result cache under the store version;
+    the values themselves are read every time, and only those an interpolation uses."""
     def compute() -> Catalogue:
         vs = ValueSeries
-        out: Catalogue = defaultdict(list)
+        coords: dict[tuple[str, int], list[tuple[float | None, ...]]] = defaultdict(list)
+        ids: dict[tuple[str, int], list[int]] = defaultdict(list)
         holds_values = exists().where(IN_SERIES)
         for sid_, coef, src, m, b, ox, oy, oz in db.execute(
                 select(vs.id, vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z)
                 .where(_base(configuration_id, coefficients, source_ids, offset), holds_values)):
-            out[(coef, src)].append(_Series(sid_, (m, b, ox, oy, oz)))
-        return dict(out)
+            coords[(coef, src)].append((m, b, ox, oy, oz))
+            ids[(coef, src)].append(sid_)
+        return {k: _Sweeps(grid_index(v, ids[k]), sorted({float(c[0] or 0.0) for c in v}),
+                           sorted({float(c[1] or 0.0) for c in v})) for k, v in coords.items()}  # Mach, β: never NULL
 
     key = ("series", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
     return read_cache.cached(db, key, compute)
@@ -150,9 +155,8 @@ def _brackets(db: Session, configuration_id: int, coefficients: Sequence[str], s
     catalogue = _catalogue(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
     slug_of = {s.id: s.slug for s in sources}
     result: dict[tuple[str, int], _Bracket] = {}
-    for (coef, sid), series in catalogue.items():
-        ms = sorted({x.coords[0] for x in series})
-        bs = sorted({x.coords[1] for x in series})
+    for (coef, sid), sweeps in catalogue.items():
+        ms, bs = sweeps.machs, sweeps.betas
         picked = []
         for dim, req, xs in (("mach", cond.mach, ms), ("beta_deg", cond.beta_deg, bs)):
             lo, hi = _around(xs, req)
@@ -205,9 +209,9 @@ def _bracketing_series(db: Session, configuration_id: int, coefficients: Sequenc
     slug_of = {s.id: s.slug for s in sources}
     target = cond.target()[:-1]  # everything but α, which the value query brackets
     picked: dict[tuple[str, int], list[int]] = {}
-    for (coef, sid), series in catalogue.items():
+    for (coef, sid), sweeps in catalogue.items():
         try:
-            picked[(coef, sid)] = [series[i].id for i in bracketing([x.coords for x in series], target, nearest)]
+            picked[(coef, sid)] = bracketing(sweeps.index, target, nearest)
         except OutOfRange as exc:
             out.not_covered.setdefault(coef, []).append((slug_of[sid], str(exc)))
     return picked
@@ -219,21 +223,31 @@ _VALUE_COLUMNS = (ValueSeries.id.label("sweep"), ValueSeries.coefficient, ValueS
                   DerivativeValue.batch_id, DerivativeValue.id.label("row"))
 
 
+@functools.cache
+def _alpha_points_statement(ends: bool) -> Any:  # a Select of _VALUE_COLUMNS
+    """The value query of ``_alpha_points``, built once (its parameters: ``ids``, and ``alpha`` unless ``ends``)."""
+    dv, vs, d2 = DerivativeValue, ValueSeries, aliased(DerivativeValue)
+    if ends:
+        lo = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id).scalar_subquery()
+        hi = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id).scalar_subquery()
+    else:
+        alpha: Any = bindparam("alpha", type_=Double())
+        lo = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg <= alpha).scalar_subquery()
+        hi = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg >= alpha).scalar_subquery()
+    around = (select(vs.id.label("sid"), lo.label("lo"), hi.label("hi"))
+              .where(vs.id.in_(bindparam("ids", expanding=True))).subquery())
+    return (select(*_VALUE_COLUMNS).select_from(around).join(vs, vs.id == around.c.sid)
+            .join(dv, dv.series_id == around.c.sid).where(or_(dv.alpha_deg == around.c.lo, dv.alpha_deg == around.c.hi)))
+
+
 def _alpha_points(db: Session, series_ids: Sequence[int], alpha: float | None) -> list[Any]:
     """The stored values of these α-sweeps at the two α breakpoints around ``alpha`` (the one equal to it; the
     sweep's end when it lies outside), or with ``alpha`` None at each sweep's first and last α: one query, each
     breakpoint found by a seek on the (series, α) key."""
-    dv, vs, d2 = DerivativeValue, ValueSeries, aliased(DerivativeValue)
-    if alpha is None:
-        lo = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id).scalar_subquery()
-        hi = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id).scalar_subquery()
-    else:
-        lo = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg <= alpha).scalar_subquery()
-        hi = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg >= alpha).scalar_subquery()
-    around = select(vs.id.label("sid"), lo.label("lo"), hi.label("hi")).where(vs.id.in_(list(series_ids))).subquery()
-    return list(db.execute(select(*_VALUE_COLUMNS).select_from(around).join(vs, vs.id == around.c.sid)
-                           .join(dv, dv.series_id == around.c.sid)
-                           .where(or_(dv.alpha_deg == around.c.lo, dv.alpha_deg == around.c.hi))).all())
+    params: dict[str, Any] = {"ids": list(series_ids)}
+    if alpha is not None:
+        params["alpha"] = alpha
+    return list(db.execute(_alpha_points_statement(alpha is None), params).all())
 
 
 def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha: float, nearest: bool

@@ -13,6 +13,7 @@ import bisect
 import math
 from collections.abc import Collection, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 DIMENSIONS = ("mach", "beta_deg", "offset_x", "offset_y", "offset_z", "alpha_deg")  # outermost first
 
@@ -91,26 +92,35 @@ def _interp(points: Sequence[Keyed], target: Sequence[float | None], level: int,
     return out
 
 
-def bracketing(coords: Sequence[Sequence[float | None]], target: Sequence[float | None],
-               nearest: bool = False) -> list[int]:
-    """Which of the given coordinates an interpolation at ``target`` uses: the indices of those whose leading
-    dimensions (DIMENSIONS order, as many as ``target`` gives) the nested brackets pick, by the same rule as
+GridIndex = dict[float | None, Any]  # nested by dimension: breakpoint → sub-index; the innermost holds the ids
+
+
+def grid_index(coords: Sequence[Sequence[float | None]], ids: Sequence[int]) -> GridIndex:
+    """Stored coordinates (each the leading dimensions of DIMENSIONS, all of one length) nested by dimension, for
+    ``bracketing``: build once, bracket many times."""
+    root: GridIndex = {}
+    for c, i in zip(coords, ids, strict=True):
+        node = root
+        for v in c[:-1]:
+            node = node.setdefault(_key(v), {})
+        node.setdefault(_key(c[-1]), []).append(i)
+    return root
+
+
+def bracketing(index: GridIndex, target: Sequence[float | None], nearest: bool = False) -> list[int]:
+    """Which stored coordinates an interpolation at ``target`` uses: the ids, from a ``grid_index`` of them, whose
+    leading dimensions (DIMENSIONS order, as many as ``target`` gives) the nested brackets pick, by the same rule as
     ``interpolate``. A store reads only these before interpolating in the remaining dimensions. Raises
     OutOfRange as ``interpolate`` would (unless ``nearest``)."""
-    keyed = [(tuple(map(_key, c)), i) for i, c in enumerate(coords)]
-
-    def pick(items: list[tuple[tuple[float | None, ...], int]], level: int) -> list[int]:
+    def pick(node: Any, level: int) -> list[int]:
         if level == len(target):
-            return [i for _, i in items]
-        groups: dict[float | None, list[tuple[tuple[float | None, ...], int]]] = {}
-        for item in items:
-            groups.setdefault(item[0][level], []).append(item)
-        return [i for bv, _ in _bracket(groups.keys(), target[level], DIMENSIONS[level], nearest, set())
-                for i in pick(groups[bv], level + 1)]
+            return list(node)
+        return [i for bv, _ in _bracket(node.keys(), target[level], DIMENSIONS[level], nearest, set())
+                for i in pick(node[bv], level + 1)]
 
-    if not keyed:
+    if not index:
         raise OutOfRange(DIMENSIONS[0], target[0], (None, None))
-    return sorted(pick(keyed, 0))
+    return sorted(pick(index, 0))
 
 
 def interpolate(points: Sequence[Point], target: Sequence[float | None], nearest: bool = False) -> Interpolated:

@@ -1,12 +1,15 @@
-"""Nested linear interpolation against hand-computed values on known grids."""
+"""Nested linear interpolation against hand-computed values on known grids; the bracketing a store reads by against
+the interpolation over everything."""
 
 from __future__ import annotations
 
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from app.dynamics.interpolate import OutOfRange, Point, interpolate
+from app.dynamics.interpolate import OutOfRange, Point, bracketing, grid_index, interpolate
 
 
 def _grid() -> list[Point]:
@@ -55,3 +58,37 @@ def test_formation_offsets_are_a_dimension_and_single_vehicle_is_separate() -> N
     pts.append(Point((0.2, 0.0, None, None, None, 0.0), 99.0))
     assert interpolate(pts, (0.2, 0.0, 3.0, 1.75, 0.0, 0.0)).value == pytest.approx(1.75)
     assert interpolate(pts, (0.2, 0.0, None, None, None, 0.0)).value == 99.0
+
+
+_sweeps = st.lists(st.tuples(st.sampled_from([0.3, 0.6, 0.9]), st.sampled_from([-4.0, 0.0, 4.0]),
+                             st.sampled_from([-1.0, 0.0, 2.0]), st.sampled_from([1.0, 2.0]), st.just(0.0)),
+                   min_size=1, max_size=40, unique=True)
+_targets = st.tuples(st.floats(0.2, 1.0), st.floats(-5.0, 5.0), st.sampled_from([-1.0, -0.5, 0.0, 1.0, 2.0, 2.5]),
+                     st.sampled_from([1.0, 1.5, 2.0]), st.just(0.0), st.floats(-1.0, 11.0))
+
+
+@settings(max_examples=300, deadline=None)
+@given(_sweeps, _targets, st.booleans())
+def test_bracketing_picks_exactly_the_sweeps_the_interpolation_uses(sweeps: list[tuple[float, ...]],
+                                                                    target: tuple[float, ...], nearest: bool) -> None:
+    """``bracketing`` over the sweeps' leading coordinates, then interpolating over the picked sweeps only, gives
+    the interpolation over every point (same value, same points), or refuses when it refuses."""
+    points = [Point((*c, a), c[0] + 0.1 * c[1] - c[2] * c[3] + 0.05 * a * c[0], None, i)
+              for i, c in enumerate(sweeps) for a in (0.0, 5.0, 10.0)]
+    try:
+        full = interpolate(points, target, nearest=nearest)
+    except OutOfRange:
+        full = None
+    try:
+        picked = set(bracketing(grid_index(sweeps, list(range(len(sweeps)))), target[:5], nearest))
+    except OutOfRange:
+        assert full is None
+        return
+    try:
+        part = interpolate([p for p in points if p.ref in picked], target, nearest=nearest)
+    except OutOfRange:
+        assert full is None  # both refuse (α is bracketed by interpolate itself)
+        return
+    assert full is not None
+    assert part.value == full.value and {p.ref for p, _ in part.used} <= picked
+    assert sorted((p.coords, w) for p, w in part.used) == sorted((p.coords, w) for p, w in full.used)
