@@ -99,7 +99,8 @@ def cases(n: int) -> list[tuple[float, float, float, float, float]]:
     return [(off(MACHS), off(BETAS), off(OFFSET_X), off(OFFSET_Y), off(ALPHAS)) for _ in range(n)]
 
 
-def measure(url: str, label: str, port: int, n: int = 400) -> None:
+def measure(url: str, label: str, port: int) -> None:
+    n = int(os.environ.get("STABDB_BENCH_CALLS", "400"))  # calls per figure (the first 20 are warm-up)
     engine = create_engine(url)
     from app.derivatives.models import DerivativeValue as dv
     from app.derivatives.models import ValueSeries as vs

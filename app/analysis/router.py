@@ -16,6 +16,7 @@ from app.analysis.study_schemas import (
     RootLocusResponse,
     SensitivityRequest,
     SensitivityResponse,
+    UncertaintyColumnarResponse,
     UncertaintyRequest,
     UncertaintyResponse,
 )
@@ -54,15 +55,25 @@ def sensitivity(body: SensitivityRequest) -> Response:
     return json_response(studies.sensitivity(body))
 
 
-@router.post("/uncertainty", response_model=UncertaintyResponse, summary="Monte-Carlo of the modes from derivative uncertainty")
-def uncertainty(body: UncertaintyRequest) -> Response:
+@router.post("/uncertainty", response_model=UncertaintyResponse | UncertaintyColumnarResponse,
+             summary="Monte-Carlo of the modes from derivative uncertainty",
+             responses={200: {"content": {ARROW: {"schema": {"type": "string", "format": "binary"}}},
+                              "description": "points or columnar JSON (\"format\"), or an Arrow IPC stream "
+                                             f"(Accept: {ARROW}; one row per mode and cloud sample)"}})
+def uncertainty(body: UncertaintyRequest, accept: str = Header(default="application/json")) -> Response:
     """Normal samples (independent unless correlated), one batched eigenproblem; quantiles and probabilities per mode."""
+    if ARROW in accept:
+        return Response(content=studies.uncertainty_arrow(body), media_type=ARROW)
     return json_response(studies.uncertainty(body))
 
 
-@router.post("/response", response_model=ResponseOut, summary="Time response to a control input or an initial disturbance")
-def response(body: ResponseRequest) -> Response:
+@router.post("/response", response_model=ResponseOut, summary="Time response to a control input or an initial disturbance",
+             responses={200: {"content": {ARROW: {"schema": {"type": "string", "format": "binary"}}},
+                              "description": f"JSON, or an Arrow IPC stream (Accept: {ARROW}; one row per time step)"}})
+def response(body: ResponseRequest, accept: str = Header(default="application/json")) -> Response:
     """Exact zero-order-hold discretisation of the same linear model (AEDC missile sensitivity Figs 9b-43b)."""
+    if ARROW in accept:
+        return Response(content=studies.response_arrow(body), media_type=ARROW)
     return json_response(studies.response(body))
 
 

@@ -13,6 +13,7 @@ from app.analysis.present import mode_out
 from app.analysis.schemas import Complex
 from app.analysis.study_schemas import (
     DerivativeSensitivityOut,
+    ModeCloudColumnarOut,
     ModeCloudOut,
     ModeSensitivityOut,
     ResponseOut,
@@ -21,6 +22,7 @@ from app.analysis.study_schemas import (
     SensitivityRequest,
     SensitivityResponse,
     TermRatioOut,
+    UncertaintyColumnarResponse,
     UncertaintyRequest,
     UncertaintyResponse,
 )
@@ -137,8 +139,6 @@ def root_locus_arrow(request: Request | RootLocusRequest, db: Session | None = N
     the nominal roots, crossings and warnings as JSON in the schema metadata. Built from the loci's arrays
     directly, never through the JSON shapes."""
     req = as_request(request, RootLocusRequest)
-    import json
-
     import pyarrow as pa
 
     loci, warnings = _loci(db, req)
@@ -157,10 +157,19 @@ def root_locus_arrow(request: Request | RootLocusRequest, db: Session | None = N
                 numbers[k].append(v)
     columns = {k: pa.array(text[k]).dictionary_encode() if k in text else pa.array(np.concatenate(numbers[k]))
                for k in ("derivative", "branch", "mode_at_nominal", "upper", "value", "re", "im", "wn", "zeta", "mode")}
-    meta = {"loci": json.dumps([{"derivative": loc.derivative, "range": [lo, hi], "steps": req.steps, **_locus_extras(loc)}
-                                for loc, lo, hi in loci]),
-            "warnings": json.dumps(warnings)}
-    table = pa.table(columns).replace_schema_metadata(meta)
+    meta = {"loci": [{"derivative": loc.derivative, "range": [lo, hi], "steps": req.steps, **_locus_extras(loc)}
+                     for loc, lo, hi in loci], "warnings": warnings}
+    return _arrow_stream(columns, meta)
+
+
+def _arrow_stream(columns: dict[str, Any], meta: dict[str, Any]) -> bytes:
+    """One Arrow IPC stream of these columns, with ``meta`` (JSON-encoded, each key) in the schema metadata."""
+    import json
+
+    import pyarrow as pa
+
+    table = pa.table({k: v if isinstance(v, pa.Array) else pa.array(v) for k, v in columns.items()})
+    table = table.replace_schema_metadata({k: json.dumps(v) for k, v in meta.items()})
     sink = pa.BufferOutputStream()
     with pa.ipc.new_stream(sink, table.schema) as writer:
         writer.write_table(table)
@@ -197,8 +206,32 @@ def sensitivity(request: Request | SensitivityRequest, db: Session | None = None
         warnings=prep.warnings)
 
 
-def uncertainty(request: Request | UncertaintyRequest, db: Session | None = None) -> UncertaintyResponse:
+def uncertainty(request: Request | UncertaintyRequest, db: Session | None = None
+                ) -> UncertaintyResponse | UncertaintyColumnarResponse:
+    """The Monte-Carlo of the modes; ``"format": "columnar"`` gives each cloud as two arrays."""
     req = as_request(request, UncertaintyRequest)
+    answer = _uncertainty(req, db)
+    if req.format != "columnar":
+        return answer
+    return UncertaintyColumnarResponse(samples=answer.samples, sigma=answer.sigma, warnings=answer.warnings, modes=[
+        ModeCloudColumnarOut(**m.model_dump(exclude={"cloud"}), cloud_re=[z.re for z in m.cloud],
+                             cloud_im=[z.im for z in m.cloud]) for m in answer.modes])
+
+
+def uncertainty_arrow(request: Request | UncertaintyRequest, db: Session | None = None) -> bytes:
+    """The returned cloud samples as an Arrow IPC stream, one row per (mode, sample): columns mode, re [1/s],
+    im [rad/s]; each mode's nominal root, quantiles and probabilities, sigma, samples and warnings as JSON in the
+    schema metadata."""
+    import pyarrow as pa
+
+    answer = _uncertainty(as_request(request, UncertaintyRequest), db)
+    columns = {"mode": pa.array([m.mode for m in answer.modes for _ in m.cloud]).dictionary_encode(),
+               "re": [z.re for m in answer.modes for z in m.cloud], "im": [z.im for m in answer.modes for z in m.cloud]}
+    return _arrow_stream(columns, {"modes": [m.model_dump(exclude={"cloud"}) for m in answer.modes],
+                                   "sigma": answer.sigma, "samples": answer.samples, "warnings": answer.warnings})
+
+
+def _uncertainty(req: UncertaintyRequest, db: Session | None) -> UncertaintyResponse:
     prep = prepare(db, req.modes_request())
     sigma = dict(prep.sigma)
     if req.uncertainties:
@@ -232,6 +265,14 @@ def uncertainty(request: Request | UncertaintyRequest, db: Session | None = None
             cloud=[Complex(re=float(z.real), im=float(z.imag)) for z in cl.samples[np.sort(pick)]]))
     return UncertaintyResponse(samples=mc.n, sigma={k: v for k, v in mc.sigma.items() if k in names}, modes=modes,
                                warnings=warnings)
+
+
+def response_arrow(request: Request | ResponseRequest, db: Session | None = None) -> bytes:
+    """The time response as an Arrow IPC stream: one row per time step, columns t [s], each state (SI), alpha_deg,
+    beta_deg [deg] and each control [rad]; the warnings as JSON in the schema metadata."""
+    r = response(request, db)
+    return _arrow_stream({"t": r.t, **r.states, "alpha_deg": r.alpha_deg, "beta_deg": r.beta_deg, **r.controls},
+                         {"warnings": r.warnings})
 
 
 def response(request: Request | ResponseRequest, db: Session | None = None) -> ResponseOut:

@@ -195,6 +195,10 @@ class UncertaintyRequest(_ModelRequest):
                                                    description="1-σ per derivative; overrides stored/inline values")
     correlations: list[CorrelationIn] = Field(default_factory=list, max_length=MAX_DERIVATIVES)
     cloud_points: int = Field(default=500, ge=0, le=50_000, description="samples per mode returned for plotting")
+    format: Literal["points", "columnar"] = Field(
+        default="points", description="points: each cloud sample an object {re, im} (as before); columnar: each "
+                                      "mode's cloud as two arrays, cloud_re and cloud_im (UncertaintyColumnarResponse). "
+                                      "Accept: application/vnd.apache.arrow.stream gives an Arrow IPC stream instead")
 
 
 class ModeCloudOut(BaseModel):
@@ -215,6 +219,25 @@ class UncertaintyResponse(BaseModel):
     warnings: list[str]
 
 
+class ModeCloudColumnarOut(BaseModel):
+    mode: str
+    nominal: Complex
+    quantile_levels: list[float]
+    quantiles: dict[str, list[float]] = Field(description="ω_n [rad/s], ζ, T½ [s], T2 [s] at the quantile levels")
+    p_unstable: float
+    p_fails_one_cycle: float | None
+    p_fails_level1: float | None
+    cloud_re: list[float] = Field(description="[1/s], one per returned sample")
+    cloud_im: list[float] = Field(description="[rad/s]")
+
+
+class UncertaintyColumnarResponse(BaseModel):
+    samples: int
+    sigma: dict[str, float]
+    modes: list[ModeCloudColumnarOut]
+    warnings: list[str]
+
+
 class InputIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     control: Literal["de", "da", "dr"] = Field(default="de", description="elevator/pitch, aileron/roll, rudder/yaw control")
@@ -232,6 +255,9 @@ class ResponseRequest(_ModelRequest):
     dt: Num = Field(default=0.01, ge=1e-5, le=60, description="output and hold step [s]")
     overrides: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
                                                  description="derivative values to use instead of nominal")
+    format: Literal["columnar"] = Field(
+        default="columnar", description="the answer is columnar already: one array per quantity, sharing t. "
+                                        "Accept: application/vnd.apache.arrow.stream gives an Arrow IPC stream instead")
 
     @model_validator(mode="after")
     def _budget(self) -> ResponseRequest:

@@ -201,8 +201,9 @@ async function cloud() {
   try {
     const nominal = (lastModes || await api("/api/v1/analysis/modes", { body: body() })).derivatives_used;
     const sigma = Object.fromEntries(nominal.filter((u) => u.value !== 0).map((u) => [u.name, Math.abs(u.value) * 0.1]));
-    const res = await api("/api/v1/analysis/uncertainty", { body: body({ samples: 2000, uncertainties: sigma, cloud_points: 400 }) });
-    const traces = res.modes.map((m) => ({ x: m.cloud.map((z) => z.re), y: m.cloud.map((z) => z.im), mode: "markers", name: `${m.mode} cloud`,
+    const res = await api("/api/v1/analysis/uncertainty", { body: body({ samples: 2000, uncertainties: sigma, cloud_points: 400,
+      format: "columnar" }) });
+    const traces = res.modes.map((m) => ({ x: m.cloud_re, y: m.cloud_im, mode: "markers", name: `${m.mode} cloud`,
       marker: { size: 3, opacity: 0.4, color: MODE_COLOUR[m.mode] } }));
     await Plotly.addTraces("m-locus-plot", traces);
     $("m-notes").textContent = res.modes.map((m) => `${m.mode}: ζ ${fmt(m.quantiles.zeta[0], 3)}–${fmt(m.quantiles.zeta[4], 3)} (5–95 %),`

@@ -110,6 +110,39 @@ def test_uncertainty_monte_carlo(seeded: Any, client: TestClient) -> None:
     assert_envelope(bad, 422)
 
 
+def test_the_columnar_and_arrow_uncertainty_and_response_carry_the_same_numbers(seeded: Any, client: TestClient) -> None:
+    """Uncertainty: ``"format": "columnar"`` gives each cloud as cloud_re/cloud_im and the Arrow stream one row per
+    (mode, sample), with the same numbers as the default answer (the same seed). Response: the Arrow stream holds
+    the JSON answer's arrays, one row per time step."""
+    import json
+
+    import pyarrow as pa
+
+    arrow = {"Accept": "application/vnd.apache.arrow.stream"}
+    req = {"stored": STORED, "samples": 300, "uncertainties": {"Cm_q": 30.0, "Cn_r": 5.0}, "cloud_points": 40}
+    points = client.post("/api/v1/analysis/uncertainty", json=req).json()
+    col = client.post("/api/v1/analysis/uncertainty", json={**req, "format": "columnar"}).json()
+    assert [m["mode"] for m in col["modes"]] == [m["mode"] for m in points["modes"]] and col["sigma"] == points["sigma"]
+    for m, c in zip(points["modes"], col["modes"], strict=True):
+        assert c["cloud_re"] == [z["re"] for z in m["cloud"]] and c["cloud_im"] == [z["im"] for z in m["cloud"]]
+        assert c["quantiles"] == m["quantiles"] and c["p_unstable"] == m["p_unstable"] and "cloud" not in c
+    r = client.post("/api/v1/analysis/uncertainty", json=req, headers=arrow)
+    assert r.status_code == 200 and r.headers["content-type"] == "application/vnd.apache.arrow.stream"
+    table = pa.ipc.open_stream(r.content).read_all()
+    assert table.column("mode").to_pylist() == [m["mode"] for m in points["modes"] for _ in m["cloud"]]
+    assert table.column("re").to_pylist() == [z["re"] for m in points["modes"] for z in m["cloud"]]
+    assert table.column("im").to_pylist() == [z["im"] for m in points["modes"] for z in m["cloud"]]
+    meta = {k.decode(): json.loads(v) for k, v in table.schema.metadata.items()}
+    assert meta["samples"] == points["samples"] and [m["mode"] for m in meta["modes"]] == [m["mode"] for m in points["modes"]]
+    resp = {"stored": STORED, "input": {"control": "de", "width": 0.2}, "duration": 1.0, "dt": 0.01}
+    body = client.post("/api/v1/analysis/response", json=resp).json()
+    assert client.post("/api/v1/analysis/response", json={**resp, "format": "columnar"}).json() == body
+    t = pa.ipc.open_stream(client.post("/api/v1/analysis/response", json=resp, headers=arrow).content).read_all()
+    assert t.column("t").to_pylist() == body["t"] and t.column("q").to_pylist() == body["states"]["q"]
+    assert t.column("alpha_deg").to_pylist() == body["alpha_deg"] and t.column("de").to_pylist() == body["controls"]["de"]
+    assert t.num_rows == 101
+
+
 def test_time_response(seeded: Any, client: TestClient) -> None:
     r = client.post("/api/v1/analysis/response", json={"stored": STORED, "input": {"control": "de", "width": 0.2},
                                                        "duration": 2.0, "dt": 0.01, "overrides": {"Cm_de": -20.0}})

@@ -231,6 +231,12 @@ def test_modes_view_and_root_locus(live: str, browser: Any) -> None:
     assert grid["aspect"] == "x"  # equal aspect: ζ rays at their true angles
     assert {"ζ = 0.1", "ζ = 0.5", "ζ = 0.9"} <= set(grid["names"]) and any(n.startswith("ω_n = ") for n in grid["names"])
     assert pg.page.evaluate("document.getElementById('m-damping-plot').data.length") > 0
+    pg.page.click("#m-cloud")  # the Monte-Carlo clouds, drawn from the columnar answer
+    pg.page.wait_for_function("document.getElementById('m-locus-plot').data.some(t => (t.name || '').endsWith(' cloud'))")
+    clouds = pg.page.evaluate("document.getElementById('m-locus-plot').data.filter(t => (t.name || '').endsWith(' cloud'))"
+                              ".map(t => ({n: t.x.length, ny: t.y.length, finite: t.x.every(Number.isFinite)}))")
+    assert len(clouds) == len(modes["modes"]) and all(c["n"] == c["ny"] == 400 and c["finite"] for c in clouds), clouds
+    assert "P(unstable)" in pg.page.inner_text("#m-notes")
     pg.page.click("#m-response")
     pg.page.wait_for_function("(document.getElementById('m-response-plot').data || []).length > 0")
     with pg.page.expect_download() as got:  # the HTML report: downloaded, and a page with its plots in it
