@@ -234,8 +234,10 @@ def _alpha_points_statement(ends: bool) -> Any:  # a Select of _VALUE_COLUMNS
         alpha: Any = bindparam("alpha", type_=Double())
         lo = select(func.max(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg <= alpha).scalar_subquery()
         hi = select(func.min(d2.alpha_deg)).where(d2.series_id == vs.id, d2.alpha_deg >= alpha).scalar_subquery()
+    # OFFSET 0 keeps the planner from folding this into the join: PostgreSQL would otherwise run both seeks once
+    # per stored α of every sweep instead of once per sweep
     around = (select(vs.id.label("sid"), lo.label("lo"), hi.label("hi"))
-              .where(vs.id.in_(bindparam("ids", expanding=True))).subquery())
+              .where(vs.id.in_(bindparam("ids", expanding=True))).offset(0).subquery())
     return (select(*_VALUE_COLUMNS).select_from(around).join(vs, vs.id == around.c.sid)
             .join(dv, dv.series_id == around.c.sid).where(or_(dv.alpha_deg == around.c.lo, dv.alpha_deg == around.c.hi)))
 
