@@ -6,10 +6,10 @@ export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 
 .PHONY: venv run migrate seed test lint typecheck pytest bench clean
 
-$(BIN)/stabdb: pyproject.toml
+$(BIN)/stabdb: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet -c constraints.txt -e '.[dev]'
 	touch $(BIN)/stabdb
 
 venv: $(BIN)/stabdb

@@ -27,6 +27,9 @@ class Settings(BaseSettings):
         "Rows per ingest chunk; about four chunks are in memory at once (reading, queued, writing), so this "
         "bounds the ingest's memory"))
     spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
+    bootstrap_admin_key_file: Path | None = Field(default=None, description=(
+        "A file holding the first admin key (a container secret): `stabdb keys bootstrap` registers it while the "
+        "store has no admin key; without it a new key is printed once"))
     ingest_processes: int = Field(default=2, ge=0, description=(
         "Processes per web worker that ingest uploaded files (each has its own interpreter lock, so a large "
         "ingest neither stalls the worker's other requests nor waits for them); 0 ingests in the worker itself"))

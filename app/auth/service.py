@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import ipaddress
+import re
 import secrets
 from dataclasses import dataclass
 
@@ -15,7 +16,7 @@ from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
 from app.auth.models import ROLES, ApiKey
-from app.errors import Forbidden, Invalid, NotFound, Unauthorized
+from app.errors import Conflict, Forbidden, Invalid, NotFound, Unauthorized
 from app.timeutil import utcnow
 
 RANK = {r: i for i, r in enumerate(ROLES)}
@@ -34,14 +35,35 @@ def _hash(key: str) -> str:
     return hashlib.sha256(key.encode()).hexdigest()
 
 
-def create_key(db: Session, role: str, name: str = "") -> tuple[ApiKey, str]:
+KEY_PATTERN = re.compile(r"^sdb_[A-Za-z0-9_-]{32,200}$")
+
+
+def create_key(db: Session, role: str, name: str = "", key: str | None = None) -> tuple[ApiKey, str]:
+    """A new key for ``role``: random, or ``key`` when one is given (a secret handed to a container), which must
+    look like one of ours (``sdb_`` and at least 32 URL-safe characters) and not be registered already."""
     if role not in ROLES:
         raise Invalid.at("role", role, f"one of {', '.join(ROLES)}")
-    key = "sdb_" + secrets.token_urlsafe(32)
+    if key is None:
+        key = "sdb_" + secrets.token_urlsafe(32)
+    elif not KEY_PATTERN.match(key):
+        raise Invalid.at("key", key[:4] + "…", "a key is sdb_ followed by 32 to 200 URL-safe characters "
+                         "(letters, digits, - and _)")
+    elif db.scalar(select(ApiKey.id).where(ApiKey.key_hash == _hash(key))) is not None:
+        raise Conflict("that key is registered already", [{"field": "key", "value": key[:12] + "…",
+                                                            "message": "already registered"}])
     row = ApiKey(name=name[:100], role=role, prefix=key[:12], key_hash=_hash(key))
     db.add(row)
     db.commit()
     return row, key
+
+
+def bootstrap_admin(db: Session, key: str | None = None) -> tuple[ApiKey, str] | None:
+    """The store's first admin key, made only while it has no admin key that works: ``key`` when given, else a
+    new one. None when there is one already (so a container can run this at every start)."""
+    active = db.scalar(select(ApiKey.id).where(ApiKey.role == "admin", ApiKey.revoked_at.is_(None)).limit(1))
+    if active is not None:
+        return None
+    return create_key(db, "admin", "bootstrap", key)
 
 
 def list_keys(db: Session) -> list[ApiKey]:

@@ -78,6 +78,31 @@ def keys_create(role: Annotated[str, typer.Option(help="reader | writer | admin"
     print(key)
 
 
+@keys_cli.command("bootstrap")
+def keys_bootstrap() -> None:
+    """The first admin key, only while the store has none: the key in STABDB_BOOTSTRAP_ADMIN_KEY_FILE (never
+    printed), or a new one printed once, alone on the last line of stdout. Nothing when an admin key exists."""
+    from app.auth.service import bootstrap_admin
+    from app.db import session_scope
+
+    path = get_settings().bootstrap_admin_key_file
+    with refused(code=2, prefix="error"):
+        try:
+            given = path.read_text(encoding="utf-8").strip() if path is not None else None
+        except OSError as exc:
+            err.print(f"error: STABDB_BOOTSTRAP_ADMIN_KEY_FILE {path}: {exc.strerror}")
+            raise typer.Exit(2) from exc
+        with session_scope() as db:
+            made = bootstrap_admin(db, given)
+    if made is None:
+        print("# an admin key exists: no key made")
+    elif given is not None:
+        print(f"# admin key {made[0].id} registered from STABDB_BOOTSTRAP_ADMIN_KEY_FILE")
+    else:
+        print(f"# admin key {made[0].id} created; store it now, it is not shown again")
+        print(made[1])
+
+
 @keys_cli.command("list")
 def keys_list() -> None:
     """List keys (id, role, name, prefix, created, revoked)."""

@@ -121,3 +121,23 @@ def test_cli_keys_create_prints_the_key_last_and_it_works(engine: Engine) -> Non
 def test_serve_refuses_open_writes_on_a_public_address(engine: Engine) -> None:
     r = _cli(engine, "serve", "--host", "0.0.0.0", "--port", "1", STABDB_WRITE_AUTH="open-local")
     assert r.returncode == 2 and "refusing" in r.stderr
+
+
+def test_the_first_admin_key_is_made_once_and_a_given_key_must_be_one_of_ours(engine: Engine) -> None:
+    from app.auth.service import bootstrap_admin, principal_for, revoke_key
+    from app.errors import Conflict, Invalid
+
+    given = "sdb_" + "Z9-_" * 10
+    with session_factory()() as db:
+        with pytest.raises(Invalid, match="sdb_ followed by"):
+            bootstrap_admin(db, "sdb_short")
+        made = bootstrap_admin(db, given)
+        assert made is not None and made[1] == given and made[0].role == "admin"
+        assert bootstrap_admin(db, None) is None and bootstrap_admin(db, given) is None  # one exists: nothing
+        p = principal_for(db, f"Bearer {given}")
+        assert p is not None and p.role == "admin"
+        with pytest.raises(Conflict):
+            create_key(db, "writer", "again", given)  # one key, one row
+        revoke_key(db, made[0].id)
+        fresh = bootstrap_admin(db, None)  # no admin key works any more: a new one
+        assert fresh is not None and fresh[1].startswith("sdb_") and fresh[1] != given
