@@ -18,6 +18,7 @@ JSON = "application/json"
 CSV = "text/csv; charset=utf-8"
 XML = "application/xml"
 ARROW = "application/vnd.apache.arrow.stream"
+MAT = "application/x-matlab-data"
 
 
 def json_response(data: BaseModel | Any, status_code: int = 200) -> Response:

@@ -16,7 +16,8 @@ from app.formats import daveml_export, jsbsim
 from app.sources.models import Source
 
 
-def _selection(db: Session, configuration: str, source: str) -> tuple[Configuration, Source, list[DerivativeValue]]:
+def configuration_and_source(db: Session, configuration: str, source: str) -> tuple[Configuration, Source]:
+    """The two rows an export is of, or a 404 naming the unknown slug."""
     cfg = db.scalar(select(Configuration).where(Configuration.slug == configuration))
     if cfg is None:
         raise NotFound(f"no configuration with slug {configuration!r}",
@@ -24,12 +25,21 @@ def _selection(db: Session, configuration: str, source: str) -> tuple[Configurat
     src = db.scalar(select(Source).where(Source.slug == source))
     if src is None:
         raise NotFound(f"no source with slug {source!r}", [{"field": "source", "value": source, "message": "unknown slug"}])
+    return cfg, src
+
+
+def no_values(configuration: str, source: str) -> NotFound:
+    return NotFound(f"no stored values for configuration {configuration!r} from source {source!r}",
+                    [{"field": "source", "value": source, "message": "no values for this configuration"}])
+
+
+def _selection(db: Session, configuration: str, source: str) -> tuple[Configuration, Source, list[DerivativeValue]]:
+    cfg, src = configuration_and_source(db, configuration, source)
     rows = list(db.scalars(select(DerivativeValue).join(ValueSeries, IN_SERIES).where(
         ValueSeries.configuration_id == cfg.id, ValueSeries.source_id == src.id).order_by(
         DerivativeValue.coefficient, DerivativeValue.mach, DerivativeValue.alpha_deg, DerivativeValue.beta_deg)))
     if not rows:
-        raise NotFound(f"no stored values for configuration {configuration!r} from source {source!r}",
-                       [{"field": "source", "value": source, "message": "no values for this configuration"}])
+        raise no_values(configuration, source)
     return cfg, src, rows
 
 

@@ -13,7 +13,7 @@ from app.errors import ERROR_RESPONSES
 from app.formats import service
 from app.formats.schemas import ImportReportOut
 from app.ingest.options import OnConflict
-from app.responses import XML, report_response
+from app.responses import MAT, XML, report_response
 from app.uploads import read_upload
 
 router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
@@ -41,14 +41,19 @@ def import_file(
     return report_response(result.report, result.as_dict(), ImportReportOut)
 
 
-@router.get("/api/v1/export/{fmt}", summary="Export a configuration's values from one source as DAVE-ML or JSBSim XML",
-            response_class=Response, responses={200: {"content": {"application/xml": {}}}})
+@router.get("/api/v1/export/{fmt}", summary="Export a configuration's values from one source as DAVE-ML, JSBSim XML "
+            "or a MATLAB file of gridded tables", response_class=Response,
+            responses={200: {"content": {"application/xml": {}, MAT: {}}}})
 def export_file(
-    fmt: Literal["daveml", "jsbsim"] = Path(description="file format"),
+    fmt: Literal["daveml", "jsbsim", "mat"] = Path(description="file format; mat: MATLAB v5, one struct per "
+                                                               "coefficient with breakpoint vectors (interpn-ready)"),
     configuration: str = Query(description="configuration slug"),
     source: str = Query(description="source slug"),
     db: Session = Depends(get_session),
 ) -> Response:
+    if fmt == "mat":
+        return Response(content=service.export_mat(db, configuration, source), media_type=MAT,
+                        headers={"Content-Disposition": f'attachment; filename="{configuration}-{source}.mat"'})
     xml, notes = (service.export_daveml if fmt == "daveml" else service.export_jsbsim)(db, configuration, source)
     ext = "dml" if fmt == "daveml" else "xml"
     return Response(content=service.with_notes(xml, notes), media_type=XML,

@@ -163,10 +163,14 @@ def curves_csv(result: CurvesOut) -> str:
 
 
 def curves_cached(db: Session, q: CurveQuery, fmt: str) -> bytes:
-    """The curves answer serialised as ``fmt`` (json or csv), from the per-process cache while the store version
+    """The curves answer serialised as ``fmt`` (json, csv or mat: MATLAB v5), from the per-process cache while the store version
     is unchanged."""
     def compute() -> bytes:
         result = curves(db, q)
+        if fmt == "mat":
+            from app.formats.export_mat import curves_mat  # scipy.io, only when asked
+
+            return curves_mat(result)
         return curves_csv(result).encode() if fmt == "csv" else result.model_dump_json().encode()
 
     return read_cache.cached(db, ("curves", q, fmt), compute)
