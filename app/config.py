@@ -27,6 +27,9 @@ class Settings(BaseSettings):
         "Rows per ingest chunk; about four chunks are in memory at once (reading, queued, writing), so this "
         "bounds the ingest's memory"))
     spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
+    parquet_max_row_group_mb: float = Field(default=512.0, gt=0, description=(
+        "Largest Parquet row group an ingest reads [MiB, uncompressed as the file's footer states]; larger is "
+        "refused before any data is read (a small file can hold a huge row group)"))
     bootstrap_admin_key_file: Path | None = Field(default=None, description=(
         "A file holding the first admin key (a container secret): `stabdb keys bootstrap` registers it while the "
         "store has no admin key; without it a new key is printed once"))

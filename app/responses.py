@@ -19,6 +19,7 @@ CSV = "text/csv; charset=utf-8"
 XML = "application/xml"
 ARROW = "application/vnd.apache.arrow.stream"
 MAT = "application/x-matlab-data"
+PARQUET = "application/vnd.apache.parquet"
 
 
 def json_response(data: BaseModel | Any, status_code: int = 200) -> Response:

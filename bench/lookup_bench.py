@@ -61,6 +61,14 @@ def write_csv(path: Path) -> int:
 
 
 def setup(url: str, csv_path: Path) -> None:
+    setup_store(url)
+    t0 = time.perf_counter()
+    cli(url, "ingest", str(csv_path))
+    print(f"  loaded in {time.perf_counter() - t0:.1f} s")
+
+
+def setup_store(url: str) -> None:
+    """A migrated store with the formation configuration (and its mass case) and source, no values yet."""
     cli(url, "db", "upgrade")
     os.environ["STABDB_DATABASE_URL"] = url
     from app.config import get_settings
@@ -78,9 +86,6 @@ def setup(url: str, csv_path: Path) -> None:
             slug=CONFIG, name="wingman of a flying-wing pair", vehicle_kind="flying_wing", s_ref=0.77, b_ref=1.53,
             c_ref=0.48, mass_cases=[MassCaseIn(name="nominal", mass=20.0, ix=1.1, iy=1.4, iz=2.4, ixz=0.0)]))
         create_source(db, SourceIn(slug=SOURCE, kind="cfd", name="formation CFD (synthetic)"))
-    t0 = time.perf_counter()
-    cli(url, "ingest", str(csv_path))
-    print(f"  loaded in {time.perf_counter() - t0:.1f} s")
 
 
 def _around(xs: list[float], x: float) -> list[float]:

@@ -12,12 +12,13 @@ from app.derivatives.lookup import Condition
 from app.derivatives.schemas import CoefficientOut, DerivativePage, InterpolatedOut
 from app.errors import ERROR_RESPONSES, Invalid
 from app.registry import Family
-from app.responses import JSON
+from app.responses import JSON, PARQUET, json_response
 
 router = APIRouter(prefix="/api/v1", tags=["derivatives"], responses=ERROR_RESPONSES)
 
 
-@router.get("/derivatives", response_model=DerivativePage, summary="Stored values filtered by any index field")
+@router.get("/derivatives", response_model=DerivativePage, summary="Stored values filtered by any index field",
+            responses={200: {"content": {"application/vnd.apache.parquet": {}}}})
 def list_derivatives(
     configuration: str | None = Query(default=None, description="configuration slug"),
     source: str | None = Query(default=None, description="source slug"),
@@ -39,15 +40,21 @@ def list_derivatives(
     batch: int | None = Query(default=None, ge=1, description="ingest batch id"),
     limit: int = Query(default=100, ge=1, le=10_000),
     offset: int = Query(default=0, ge=0),
+    format: Literal["json", "parquet"] = Query(
+        default="json", description="json, or parquet: the page's items one row each (total, limit and offset in "
+                                    "the file's key-value metadata)"),
     db: Session = Depends(get_session),
-) -> DerivativePage:
+) -> Response:
     f = service.DerivativeFilter(
         configuration=configuration, source=source, coefficient=coefficient, mach=mach, alpha_deg=alpha_deg,
         alpha_min=alpha_min, alpha_max=alpha_max, beta_deg=beta_deg, offset_x=offset_x, offset_y=offset_y,
         offset_z=offset_z, single_vehicle=single_vehicle, delta_deg=delta_deg, k=k, amplitude_deg=amplitude_deg,
         reynolds=reynolds, axes=axes, batch=batch,
     )
-    return service.list_derivatives(db, f, limit, offset)
+    page = service.list_derivatives(db, f, limit, offset)
+    if format == "parquet":
+        return Response(content=service.page_parquet(page), media_type=PARQUET)
+    return json_response(page)
 
 
 @router.get("/coefficients", response_model=list[CoefficientOut], summary="The registry of canonical names")

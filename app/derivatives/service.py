@@ -89,6 +89,27 @@ def list_derivatives(db: Session, f: DerivativeFilter, limit: int, offset: int) 
     return DerivativePage(total=total, limit=limit, offset=offset, items=items)
 
 
+def page_parquet(page: DerivativePage) -> bytes:
+    """A page of stored values as a Parquet file: one row per value, the JSON items' fields as typed columns;
+    total, limit and offset in the file's key-value metadata."""
+    import io
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    fields = list(DerivativeOut.model_fields)
+    text = {"configuration", "source", "source_kind", "coefficient", "axes"}
+    ints = {"id", "batch"}
+    items = [i.model_dump() for i in page.items]
+    table = pa.table({f: pa.array([i[f] for i in items], pa.string() if f in text else pa.int64() if f in ints
+                                  else pa.float64()) for f in fields})
+    table = table.replace_schema_metadata({"total": str(page.total), "limit": str(page.limit),
+                                           "offset": str(page.offset)})
+    buf = io.BytesIO()
+    pq.write_table(table, buf)
+    return buf.getvalue()
+
+
 def _coef_out(c: registry.Coefficient) -> CoefficientOut:
     return CoefficientOut(
         name=c.name, family=c.family.value, coupling=c.coupling.value, definition=c.definition,

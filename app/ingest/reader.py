@@ -20,6 +20,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.csv as pacsv
 
+from app.config import get_settings
 from app.errors import Invalid
 
 BLOCK = 1024 * 1024
@@ -212,3 +213,58 @@ class CsvStream:
                 return Invalid(msg, [{"line": line, "value": text[:200], "message": msg}])
         msg = f"unreadable CSV: {str(exc).splitlines()[0]}"
         return Invalid(msg, [{"line": lines[0] if lines else None, "message": msg}])
+
+
+PARQUET_MAGIC = b"PAR1"
+TEXT_COLUMNS = frozenset({"configuration", "source", "coefficient", "axes", "units"})  # read as text whatever their type
+
+
+def is_parquet(fh: BinaryIO) -> bool:
+    """Whether the file starts with Parquet's magic bytes (the position is left at the start)."""
+    fh.seek(0)
+    head = fh.read(len(PARQUET_MAGIC))
+    fh.seek(0)
+    return head == PARQUET_MAGIC
+
+
+class ParquetStream:
+    """A Parquet file (long or wide shape, the CSV shapes' column names) as the same chunks the CSV reader makes:
+    read a batch at a time (row group by row group); numeric columns stay numbers (the validator takes them as
+    they are, a NULL as an empty cell), every other column becomes the strings a CSV would hold; row numbers,
+    counted from 1, stand in for line numbers. The footer is checked before any data is read: a row group whose
+    stated uncompressed size passes STABDB_PARQUET_MAX_ROW_GROUP_MB is refused."""
+
+    def __init__(self, fh: BinaryIO, chunk_rows: int = 16384):
+        import pyarrow.parquet as pq
+
+        try:
+            self.file = pq.ParquetFile(fh)
+        except (pa.ArrowInvalid, OSError) as exc:
+            raise Invalid(f"not a readable Parquet file: {exc}", [{"line": None, "message": "unreadable Parquet"}]) \
+                from exc
+        meta = self.file.metadata
+        limit = int(get_settings().parquet_max_row_group_mb * 1024 * 1024)
+        for i in range(meta.num_row_groups):
+            size = meta.row_group(i).total_byte_size
+            if size > limit:
+                raise Invalid(f"row group {i} holds {size:,} bytes uncompressed, over STABDB_PARQUET_MAX_ROW_GROUP_MB "
+                              f"({limit:,} bytes); write the file with smaller row groups",
+                              [{"line": None, "column": None, "value": size, "message": "row group too large"}])
+        self.columns = list(self.file.schema_arrow.names)
+        self.chunk_rows = chunk_rows
+
+    def __iter__(self) -> Iterator[Chunk]:
+        import pyarrow.compute as pc
+
+        row = 0
+        try:
+            for batch in self.file.iter_batches(batch_size=self.chunk_rows):
+                cols = {name: col if (pa.types.is_floating(col.type) or pa.types.is_integer(col.type))
+                        and name not in TEXT_COLUMNS else pc.fill_null(pc.cast(col, pa.string()), "")
+                        for name, col in zip(batch.schema.names, batch.columns, strict=True)}
+                n = batch.num_rows
+                yield Chunk(pa.table(cols), np.arange(row + 1, row + n + 1, dtype=np.int64))
+                row += n
+        except (pa.ArrowInvalid, pa.ArrowNotImplementedError, OSError) as exc:
+            raise Invalid(f"Parquet file unreadable after row {row}: {exc}",
+                          [{"line": row + 1, "message": "unreadable Parquet"}]) from exc

@@ -26,7 +26,7 @@ from app.derivatives.models import DerivativeValue, ValueHistory
 from app.errors import Conflict, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
-from app.ingest.reader import Chunk, CsvStream, sha256_of
+from app.ingest.reader import Chunk, CsvStream, ParquetStream, is_parquet, sha256_of
 from app.ingest.validate import (
     LONG_OPTIONAL,
     LONG_REQUIRED,
@@ -141,15 +141,27 @@ def _csv_chunks(fh: BinaryIO, chunk_rows: int) -> ChunkSource:
     return open_stream
 
 
+def _parquet_chunks(fh: BinaryIO, chunk_rows: int) -> ChunkSource:
+    def open_stream() -> tuple[list[str], dict[str, str], int, Iterable[Chunk]]:
+        stream = ParquetStream(fh, chunk_rows)
+        return stream.columns, {}, 0, stream
+    return open_stream
+
+
 def ingest_file(fh: BinaryIO, file_name: str, opts: IngestOptions, *, created_by: str = "",
                 kind: str = "csv", engine: Engine | None = None,
                 progress: Callable[[int], None] | None = None, sha256: str | None = None) -> IngestReport:
-    """Ingest one CSV file (long or wide shape) from an open binary file (``sha256``: its hash, when known)."""
+    """Ingest one CSV or Parquet file (long or wide shape; Parquet known by its magic bytes) from an open binary
+    file (``sha256``: its hash, when known). The same validation and write either way."""
     opts.check()
     sha = sha256 or sha256_of(fh)
     settings = get_settings()
-    return _ingest(_csv_chunks(fh, settings.ingest_chunk_rows), file_name, sha, opts, created_by, kind,
-                   engine or get_engine(), progress)
+    if is_parquet(fh):
+        chunks = _parquet_chunks(fh, settings.ingest_chunk_rows)
+        kind = "parquet" if kind == "csv" else kind
+    else:
+        chunks = _csv_chunks(fh, settings.ingest_chunk_rows)
+    return _ingest(chunks, file_name, sha, opts, created_by, kind, engine or get_engine(), progress)
 
 
 Prepare = Callable[[Connection], None]

@@ -131,6 +131,10 @@ def _to_float(col: pa.ChunkedArray | pa.Array, lines: np.ndarray, name: str,
     become errors. Cells longer than ``MAX_NUMBER_CHARS`` are refused before any parsing, so a file of
     60 KB digit strings costs no more to refuse than to read."""
     arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
+    if pa.types.is_floating(arr.type) or pa.types.is_integer(arr.type):  # typed already (Parquet): no parsing
+        none = arr.is_null().to_numpy(zero_copy_only=False)
+        vals = pc.fill_null(pc.cast(arr, pa.float64()), float("nan")).to_numpy(zero_copy_only=False)
+        return vals, none, none
     long = pc.greater(pc.binary_length(arr), MAX_NUMBER_CHARS).to_numpy(zero_copy_only=False)
     if long.any():
         errors.add_mask(long, lines, name, arr, f"longer than {MAX_NUMBER_CHARS} characters: not a number")

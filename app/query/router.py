@@ -28,9 +28,9 @@ from app.query.schemas import (
     XVar,
 )
 from app.query.stored_index import stored_index as index_service
-from app.responses import CSV, JSON, MAT
+from app.responses import CSV, JSON, MAT, PARQUET
 
-_MEDIA = {"json": JSON, "csv": CSV, "mat": MAT}
+_MEDIA = {"json": JSON, "csv": CSV, "mat": MAT, "parquet": PARQUET}
 router = APIRouter(prefix="/api/v1", tags=["query"], responses=ERROR_RESPONSES)
 
 
@@ -69,9 +69,11 @@ async def curve_query(
 
 @router.get("/curves", response_model=CurvesOut,
             summary="Coefficient(s) against α (or Mach, β, an offset), one series per source",
-            responses={200: {"content": {"text/csv": {}, "application/x-matlab-data": {}}}})
-def curves(q: CurveQuery = Depends(curve_query), format: Literal["json", "csv", "mat"] = Query(
-               default="json", description="json, csv, or mat: a MATLAB v5 file, a cell array 'series' of structs"),
+            responses={200: {"content": {"text/csv": {}, "application/vnd.apache.parquet": {},
+                                         "application/x-matlab-data": {}}}})
+def curves(q: CurveQuery = Depends(curve_query), format: Literal["json", "csv", "parquet", "mat"] = Query(
+               default="json", description="json, csv, parquet (one row per point, typed), or mat: a MATLAB v5 file, "
+                                           "a cell array 'series' of structs"),
            db: Session = Depends(get_session)) -> Response:
     return Response(content=curves_cached(db, q, format), media_type=_MEDIA[format])
 

@@ -1,0 +1,74 @@
+"""Parquet against CSV ingest: the same 1,004,500 rows (the formation grid of bench/lookup_bench.py, long shape) as a
+CSV file and as a Parquet file (row groups of 131,072 rows, snappy), each through `stabdb ingest` into a new store,
+SQLite and (with STABDB_BENCH_POSTGRES_URL) PostgreSQL. Prints rows/s of each and the ratio Parquet / CSV (the
+issue asks for ≥ 1)."""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import time
+import uuid
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.csv as pacsv
+import pyarrow.parquet as pq
+from sqlalchemy import create_engine, text
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from bench import lookup_bench  # noqa: E402
+from bench.common import cli  # noqa: E402
+
+
+def _load(url: str, path: Path) -> float:
+    lookup_bench.setup_store(url)
+    t0 = time.perf_counter()
+    cli(url, "ingest", str(path))
+    return time.perf_counter() - t0
+
+
+def _pg_url(pg: str) -> tuple[str, str]:
+    name = f"stabdb_bench_{uuid.uuid4().hex[:8]}"
+    admin = create_engine(pg, isolation_level="AUTOCOMMIT")
+    with admin.connect() as conn:
+        conn.execute(text(f'CREATE DATABASE "{name}"'))
+    return pg.rsplit("/", 1)[0] + "/" + name, name
+
+
+def _drop(pg: str, name: str) -> None:
+    admin = create_engine(pg, isolation_level="AUTOCOMMIT")
+    with admin.connect() as conn:
+        conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+
+
+def main() -> None:
+    work = Path(tempfile.mkdtemp(prefix="stabdb-bench-parquet-"))
+    csv_path, pq_path = work / "grid.csv", work / "grid.parquet"
+    n = lookup_bench.write_csv(csv_path)
+    table = pacsv.read_csv(csv_path, convert_options=pacsv.ConvertOptions(
+        column_types={"configuration": pa.string(), "source": pa.string(), "coefficient": pa.string()}))
+    pq.write_table(table, pq_path, row_group_size=131_072, compression="snappy")
+    print(f"{n:,} rows: CSV {csv_path.stat().st_size / 1e6:.1f} MB, Parquet {pq_path.stat().st_size / 1e6:.1f} MB")
+    engines = [("SQLite", lambda tag: (f"sqlite:///{work / f'{tag}.sqlite3'}", None))]
+    pg = os.environ.get("STABDB_BENCH_POSTGRES_URL")
+    if pg:
+        engines.append(("PostgreSQL", lambda tag: _pg_url(pg)))
+    for label, make in engines:
+        times = {}
+        for fmt, path in (("CSV", csv_path), ("Parquet", pq_path)):
+            url, name = make(fmt.lower())
+            try:
+                times[fmt] = _load(url, path)
+            finally:
+                if name and pg:
+                    _drop(pg, name)
+        print(f"{label}: CSV {n / times['CSV']:,.0f} rows/s ({times['CSV']:.2f} s), Parquet "
+              f"{n / times['Parquet']:,.0f} rows/s ({times['Parquet']:.2f} s), ratio Parquet/CSV "
+              f"{times['CSV'] / times['Parquet']:.2f} (target >= 1)")
+
+
+if __name__ == "__main__":
+    main()
