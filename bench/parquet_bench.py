@@ -1,7 +1,7 @@
 """Parquet against CSV ingest: the same 1,004,500 rows (the formation grid of bench/lookup_bench.py, long shape) as a
 CSV file and as a Parquet file (row groups of 131,072 rows, snappy), each through `stabdb ingest` into a new store,
-SQLite and (with STABDB_BENCH_POSTGRES_URL) PostgreSQL. Prints rows/s of each and the ratio Parquet / CSV (the
-issue asks for ≥ 1)."""
+SQLite and (with STABDB_BENCH_POSTGRES_URL) PostgreSQL, alternating, best of two each. Prints rows/s of each and
+the ratio Parquet / CSV (the issue asks for ≥ 1)."""
 
 from __future__ import annotations
 
@@ -57,11 +57,14 @@ def main() -> None:
     if pg:
         engines.append(("PostgreSQL", lambda tag: _pg_url(pg)))
     for label, make in engines:
-        times = {}
-        for fmt, path in (("CSV", csv_path), ("Parquet", pq_path)):
-            url, name = make(fmt.lower())
+        times: dict[str, float] = {}
+        # alternating, best of two each: the server's state after one load (checkpoints, caches) must not favour
+        # whichever format happens to go second
+        for rnd, (fmt, path) in enumerate([("CSV", csv_path), ("Parquet", pq_path), ("Parquet", pq_path),
+                                           ("CSV", csv_path)]):
+            url, name = make(f"{fmt.lower()}{rnd}")
             try:
-                times[fmt] = _load(url, path)
+                times[fmt] = min(times.get(fmt, float("inf")), _load(url, path))
             finally:
                 if name and pg:
                     _drop(pg, name)
