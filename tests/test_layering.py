@@ -116,3 +116,12 @@ def test_configurations_and_sources_are_made_only_by_their_services() -> None:
             if isinstance(target, ast.Name) and target.id in ROW_OWNERS and ROW_OWNERS[target.id] != rel:
                 bad.append(f"{rel}:{node.lineno} makes a {target.id}")
     assert not bad, bad
+
+
+def test_the_client_needs_nothing_of_the_server() -> None:
+    """app.client talks HTTP: it imports no web framework, ORM or server module, only what a notebook has."""
+    allowed = STDLIB | {"httpx", "numpy", "pandas", "pyarrow", "xarray"}
+    bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.split(".")[0] not in allowed
+                                            and not m.startswith("app.client") and m != "app")
+           for p in _modules("app/client")}
+    assert not {k: v for k, v in bad.items() if v}, bad
