@@ -182,6 +182,10 @@ class Client:
                            "dimension_units": {d: UNITS[d] for d in dims}})
         return full
 
+    def convert(self, kind: str, body: dict[str, Any]) -> dict[str, Any]:
+        """POST /api/v1/convert/{axes|units|mrp|combined}: derivatives given in ``body``, converted."""
+        return self._json("POST", f"/api/v1/convert/{kind}", json=body)  # type: ignore[no-any-return]
+
     def interpolate(self, configuration: str, coefficient: str, mach: float, alpha_deg: float, beta_deg: float = 0.0,
                     **options: Any) -> dict[str, Any]:
         return self._json("GET", "/api/v1/values/interpolate", params={  # type: ignore[no-any-return]
@@ -293,6 +297,17 @@ class Client:
         """GET /api/v1/export/{daveml|jsbsim|mat}: the file's bytes."""
         return self._call("GET", f"/api/v1/export/{fmt}", params={"configuration": configuration,
                                                                   "source": source}).content
+
+    def keys(self) -> pd.DataFrame:
+        """API keys (admin key needed): id, role, name, prefix, created, revoked."""
+        return pd.DataFrame(self._json("GET", "/api/v1/keys"))
+
+    def create_key(self, role: str, name: str = "") -> dict[str, Any]:
+        """A new key (admin key needed); the answer holds the key itself, shown this once."""
+        return self._json("POST", "/api/v1/keys", json={"role": role, "name": name})  # type: ignore[no-any-return]
+
+    def revoke_key(self, key_id: int) -> dict[str, Any]:
+        return self._json("DELETE", f"/api/v1/keys/{key_id}")  # type: ignore[no-any-return]
 
     def batches(self) -> pd.DataFrame:
         return pd.DataFrame(self._json("GET", "/api/v1/ingest"))

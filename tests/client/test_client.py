@@ -96,3 +96,16 @@ def test_the_example_notebook_runs_top_to_bottom(server: Server, tmp_path: Path)
         os.environ.pop("STABDB_URL")
         os.environ.pop("STABDB_KEY")
     assert isinstance(ns["modes"], Modes) and not ns["curve"].empty
+
+
+def test_keys_and_conversions(server: Server) -> None:
+    with Client(server.base, key=server.admin) as admin:
+        made = admin.create_key("reader", "notebook")
+        assert made["key"].startswith("sdb_") and made["role"] == "reader"
+        assert "notebook" in set(admin.keys()["name"])
+        assert admin.revoke_key(made["id"])["revoked_at"] is not None
+        out = admin.convert("units", {"derivatives": {"Cm_q": -5.0}, "from": "per_rad", "to": "per_deg"})
+        assert math.isclose(out["derivatives"]["Cm_q"], -5.0 * math.pi / 180)
+    with Client(server.base, key=server.key) as writer, pytest.raises(StabDBError) as err:
+        writer.keys()
+    assert err.value.status == 403
