@@ -29,6 +29,25 @@ def cli(url: str, *args: str) -> None:
     subprocess.run([sys.executable, "-m", "app.cli_entry", *args], env=env, check=True, capture_output=True, cwd=ROOT)
 
 
+@contextmanager
+def scratch_postgres(server_url: str) -> Iterator[str]:
+    """A new, empty database on the PostgreSQL server at ``server_url``; its URL, dropped on leaving."""
+    import uuid
+
+    from sqlalchemy import create_engine, text
+
+    name = f"stabdb_bench_{uuid.uuid4().hex[:8]}"
+    admin = create_engine(server_url, isolation_level="AUTOCOMMIT")
+    with admin.connect() as conn:
+        conn.execute(text(f'CREATE DATABASE "{name}"'))
+    try:
+        yield server_url.rsplit("/", 1)[0] + "/" + name
+    finally:
+        with admin.connect() as conn:
+            conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
+        admin.dispose()
+
+
 def seeded_sqlite(prefix: str) -> str:
     """A new SQLite file, migrated and seeded; also made the in-process database (STABDB_DATABASE_URL)."""
     work = Path(tempfile.mkdtemp(prefix=prefix))

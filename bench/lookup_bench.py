@@ -22,15 +22,14 @@ import random
 import sys
 import tempfile
 import time
-import uuid
 from pathlib import Path
 from urllib.parse import urlencode
 
-from sqlalchemy import create_engine, select, text
+from sqlalchemy import create_engine, select
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from bench.common import RawHttp, cli, pct, server  # noqa: E402
+from bench.common import RawHttp, cli, pct, scratch_postgres, server  # noqa: E402
 
 COEFS = ["CL_alpha", "CD_alpha", "Cm_alpha", "CY_beta", "Cl_beta", "Cn_beta", "Cm_q", "Cl_p", "Cn_r", "Cl_r"]
 OFFSET_X = [-3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0]  # [spans]
@@ -162,17 +161,9 @@ def main() -> None:
     measure(url, "SQLite", 8776)
     pg = os.environ.get("STABDB_BENCH_POSTGRES_URL")
     if pg:
-        name = f"stabdb_bench_{uuid.uuid4().hex[:8]}"
-        admin = create_engine(pg, isolation_level="AUTOCOMMIT")
-        with admin.connect() as conn:
-            conn.execute(text(f'CREATE DATABASE "{name}"'))
-        url_pg = pg.rsplit("/", 1)[0] + "/" + name
-        try:
+        with scratch_postgres(pg) as url_pg:
             setup(url_pg, csv_path)
             measure(url_pg, "PostgreSQL", 8777)
-        finally:
-            with admin.connect() as conn:
-                conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
 
 
 if __name__ == "__main__":

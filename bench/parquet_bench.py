@@ -9,18 +9,16 @@ import os
 import sys
 import tempfile
 import time
-import uuid
 from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
-from sqlalchemy import create_engine, text
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from bench import lookup_bench  # noqa: E402
-from bench.common import cli  # noqa: E402
+from bench.common import cli, scratch_postgres  # noqa: E402
 
 
 def _load(url: str, path: Path) -> float:
@@ -28,20 +26,6 @@ def _load(url: str, path: Path) -> float:
     t0 = time.perf_counter()
     cli(url, "ingest", str(path))
     return time.perf_counter() - t0
-
-
-def _pg_url(pg: str) -> tuple[str, str]:
-    name = f"stabdb_bench_{uuid.uuid4().hex[:8]}"
-    admin = create_engine(pg, isolation_level="AUTOCOMMIT")
-    with admin.connect() as conn:
-        conn.execute(text(f'CREATE DATABASE "{name}"'))
-    return pg.rsplit("/", 1)[0] + "/" + name, name
-
-
-def _drop(pg: str, name: str) -> None:
-    admin = create_engine(pg, isolation_level="AUTOCOMMIT")
-    with admin.connect() as conn:
-        conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
 
 
 def main() -> None:
@@ -52,22 +36,22 @@ def main() -> None:
         column_types={"configuration": pa.string(), "source": pa.string(), "coefficient": pa.string()}))
     pq.write_table(table, pq_path, row_group_size=131_072, compression="snappy")
     print(f"{n:,} rows: CSV {csv_path.stat().st_size / 1e6:.1f} MB, Parquet {pq_path.stat().st_size / 1e6:.1f} MB")
-    engines = [("SQLite", lambda tag: (f"sqlite:///{work / f'{tag}.sqlite3'}", None))]
+    engines = [("SQLite", None)]
     pg = os.environ.get("STABDB_BENCH_POSTGRES_URL")
     if pg:
-        engines.append(("PostgreSQL", lambda tag: _pg_url(pg)))
-    for label, make in engines:
+        engines.append(("PostgreSQL", pg))
+    for label, server_url in engines:
         times: dict[str, float] = {}
         # alternating, best of two each: the server's state after one load (checkpoints, caches) must not favour
         # whichever format happens to go second
         for rnd, (fmt, path) in enumerate([("CSV", csv_path), ("Parquet", pq_path), ("Parquet", pq_path),
                                            ("CSV", csv_path)]):
-            url, name = make(f"{fmt.lower()}{rnd}")
-            try:
-                times[fmt] = min(times.get(fmt, float("inf")), _load(url, path))
-            finally:
-                if name and pg:
-                    _drop(pg, name)
+            if server_url is None:
+                took = _load(f"sqlite:///{work / f'{fmt.lower()}{rnd}.sqlite3'}", path)
+            else:
+                with scratch_postgres(server_url) as url:
+                    took = _load(url, path)
+            times[fmt] = min(times.get(fmt, float("inf")), took)
         print(f"{label}: CSV {n / times['CSV']:,.0f} rows/s ({times['CSV']:.2f} s), Parquet "
               f"{n / times['Parquet']:,.0f} rows/s ({times['Parquet']:.2f} s), ratio Parquet/CSV "
               f"{times['CSV'] / times['Parquet']:.2f} (target >= 1)")

@@ -15,15 +15,14 @@ import random
 import sys
 import tempfile
 import time
-import uuid
 from pathlib import Path
 from urllib.parse import urlencode
 
-from sqlalchemy import create_engine, select, text
+from sqlalchemy import create_engine, select
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from bench.common import RawHttp, cli, pct, server  # noqa: E402
+from bench.common import RawHttp, cli, pct, scratch_postgres, server  # noqa: E402
 
 COEFS = ["CL_alpha", "CD_alpha", "Cm_alpha", "CY_beta", "Cl_beta", "Cn_beta", "Cm_q", "Cm_alphadot", "CL_q", "CL_alphadot",
          "Cl_p", "Cn_r", "CY_p", "CY_r", "Cl_r", "Cn_p", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "Cl_alphadot", "Cn_alphadot",
@@ -146,17 +145,9 @@ def main() -> None:
     measure(url, "SQLite", 8766)
     pg = os.environ.get("STABDB_BENCH_POSTGRES_URL")
     if pg:
-        name = f"stabdb_bench_{uuid.uuid4().hex[:8]}"
-        admin = create_engine(pg, isolation_level="AUTOCOMMIT")
-        with admin.connect() as conn:
-            conn.execute(text(f'CREATE DATABASE "{name}"'))
-        url_pg = pg.rsplit("/", 1)[0] + "/" + name
-        try:
+        with scratch_postgres(pg) as url_pg:
             setup(url_pg, csv_path)
             measure(url_pg, "PostgreSQL", 8767)
-        finally:
-            with admin.connect() as conn:
-                conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
 
 
 if __name__ == "__main__":

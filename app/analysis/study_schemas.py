@@ -201,7 +201,7 @@ class UncertaintyRequest(_ModelRequest):
                                       "Accept: application/vnd.apache.arrow.stream gives an Arrow IPC stream instead")
 
 
-class ModeCloudOut(BaseModel):
+class _ModeCloudSummary(BaseModel):
     mode: str
     nominal: Complex
     quantile_levels: list[float]
@@ -209,6 +209,9 @@ class ModeCloudOut(BaseModel):
     p_unstable: float
     p_fails_one_cycle: float | None
     p_fails_level1: float | None = Field(description="with criteria: probability of missing MIL-F-8785C Level 1")
+
+
+class ModeCloudOut(_ModeCloudSummary):
     cloud: list[Complex]
 
 
@@ -219,14 +222,7 @@ class UncertaintyResponse(BaseModel):
     warnings: list[str]
 
 
-class ModeCloudColumnarOut(BaseModel):
-    mode: str
-    nominal: Complex
-    quantile_levels: list[float]
-    quantiles: dict[str, list[float]] = Field(description="ω_n [rad/s], ζ, T½ [s], T2 [s] at the quantile levels")
-    p_unstable: float
-    p_fails_one_cycle: float | None
-    p_fails_level1: float | None
+class ModeCloudColumnarOut(_ModeCloudSummary):
     cloud_re: list[float] = Field(description="[1/s], one per returned sample")
     cloud_im: list[float] = Field(description="[rad/s]")
 
