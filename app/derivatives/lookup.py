@@ -11,7 +11,6 @@ the condition moves to its next source in another. Interpolation itself is the p
 
 from __future__ import annotations
 
-import bisect
 import functools
 from collections import defaultdict
 from collections.abc import Sequence
@@ -86,12 +85,6 @@ def _offset_filter(offset: tuple[float, float, float] | None) -> ColumnElement[b
     return present(vs.offset_x)
 
 
-@dataclass(frozen=True)
-class _Bracket:
-    machs: frozenset[float]
-    betas: frozenset[float] | None  # None: every stored β (the trim solve needs them all)
-
-
 def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
           offset: tuple[float, float, float] | None) -> ColumnElement[bool]:
     """The series of these coefficients and sources (clean configuration: δ absent or 0)."""
@@ -104,17 +97,7 @@ def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequen
     )
 
 
-@dataclass(frozen=True)
-class _Sweeps:
-    """One coefficient and source's α-sweeps: indexed by Mach, β and offset (their ids), and the stored Mach and β
-    breakpoints as stored."""
-
-    index: GridIndex
-    machs: list[float]
-    betas: list[float]
-
-
-Catalogue = dict[tuple[str, int], _Sweeps]
+Catalogue = dict[tuple[str, int], GridIndex]
 
 
 def _catalogue(db: Session, configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
@@ -132,72 +115,10 @@ def _catalogue(db: Session, configuration_id: int, coefficients: Sequence[str], 
                 .where(_base(configuration_id, coefficients, source_ids, offset), holds_values)):
             coords[(coef, src)].append((m, b, ox, oy, oz))
             ids[(coef, src)].append(sid_)
-        return {k: _Sweeps(grid_index(v, ids[k]), sorted({float(c[0] or 0.0) for c in v}),
-                           sorted({float(c[1] or 0.0) for c in v})) for k, v in coords.items()}  # Mach, β: never NULL
+        return {k: grid_index(v, ids[k]) for k, v in coords.items()}
 
     key = ("series", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
     return read_cache.cached(db, key, compute)
-
-
-def _around(xs: list[float], x: float) -> tuple[float | None, float | None]:
-    """The largest stored breakpoint ≤ x and the smallest ≥ x (None where there is none)."""
-    i = bisect.bisect_right(xs, x)
-    lo = xs[i - 1] if i > 0 else None
-    j = bisect.bisect_left(xs, x)
-    hi = xs[j] if j < len(xs) else None
-    return lo, hi
-
-
-def _brackets(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
-              cond: Condition, nearest: bool, out: LookupResult, with_beta: bool = True) -> dict[tuple[str, int], _Bracket]:
-    """Per (coefficient, source): the stored Mach (and β) breakpoints that bracket the request (the trim solve's
-    read: every α and, without ``with_beta``, every β at those Mach numbers)."""
-    catalogue = _catalogue(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
-    slug_of = {s.id: s.slug for s in sources}
-    result: dict[tuple[str, int], _Bracket] = {}
-    for (coef, sid), sweeps in catalogue.items():
-        ms, bs = sweeps.machs, sweeps.betas
-        picked = []
-        for dim, req, xs in (("mach", cond.mach, ms), ("beta_deg", cond.beta_deg, bs)):
-            lo, hi = _around(xs, req)
-            if lo is None or hi is None:
-                if not nearest:
-                    out.not_covered.setdefault(coef, []).append(
-                        (slug_of[sid], f"{dim} = {req} is outside the stored data ({xs[0]} to {xs[-1]})"))
-                    break
-                lo = xs[0] if lo is None else lo
-                hi = xs[-1] if hi is None else hi
-            picked.append(frozenset({lo, hi}))
-        else:
-            result[(coef, sid)] = _Bracket(picked[0], picked[1] if with_beta else None)
-    return result
-
-
-def _rows(db: Session, configuration_id: int, pairs: dict[tuple[str, int], _Bracket],
-          offset: tuple[float, float, float] | None) -> tuple[dict[tuple[str, int], list[Point]], dict[tuple[str, int], str]]:
-    """Stored points of the given (coefficient, source) pairs at their bracketing breakpoints (one query)."""
-    points: dict[tuple[str, int], list[Point]] = defaultdict(list)
-    axes_of: dict[tuple[str, int], str] = {}
-    if not pairs:
-        return points, axes_of
-    dv, vs = DerivativeValue, ValueSeries
-    machs = sorted({m for b in pairs.values() for m in b.machs})
-    where = [_base(configuration_id, sorted({c for c, _ in pairs}), sorted({s for _, s in pairs}), offset), vs.mach.in_(machs)]
-    if all(b.betas is not None for b in pairs.values()):
-        where.append(vs.beta_deg.in_(sorted({x for b in pairs.values() for x in (b.betas or ())})))
-    rows = db.execute(
-        select(vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z, dv.alpha_deg,
-               dv.value, dv.uncertainty, dv.axes, dv.batch_id, dv.id).join_from(vs, dv, IN_SERIES).where(*where)
-    ).all()
-    # plain tuple unpacking: Row attribute access costs more than the rest of the loop
-    for coef, sid, mach, beta, ox, oy, oz, alpha, value, unc, axes, batch, rid in rows:
-        key = (coef, sid)
-        br = pairs.get(key)
-        if br is None or mach not in br.machs or (br.betas is not None and beta not in br.betas):
-            continue
-        points[key].append(Point((mach, beta, ox, oy, oz, alpha), value, unc, {"id": rid, "batch": batch}))
-        axes_of[key] = axes
-    return points, axes_of
 
 
 def _bracketing_series(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
@@ -209,9 +130,9 @@ def _bracketing_series(db: Session, configuration_id: int, coefficients: Sequenc
     slug_of = {s.id: s.slug for s in sources}
     target = cond.target()[:-1]  # everything but α, which the value query brackets
     picked: dict[tuple[str, int], list[int]] = {}
-    for (coef, sid), sweeps in catalogue.items():
+    for (coef, sid), index in catalogue.items():
         try:
-            picked[(coef, sid)] = bracketing(sweeps.index, target, nearest)
+            picked[(coef, sid)] = bracketing(index, target, nearest)
         except OutOfRange as exc:
             out.not_covered.setdefault(coef, []).append((slug_of[sid], str(exc)))
     return picked
@@ -257,11 +178,9 @@ def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha
     """The stored points an interpolation at α uses, of the given α-sweeps: the bracketing α of each. Where α
     lies outside a sweep and no clamping is asked, that sweep's two ends are read as well, so the refusal names
     the range the sweep covers."""
-    points: dict[tuple[str, int], list[Point]] = defaultdict(list)
-    axes_of: dict[tuple[str, int], str] = {}
     ids = sorted({i for v in pairs.values() for i in v})
     if not ids:
-        return points, axes_of
+        return {}, {}
     alpha = round(alpha, 9)  # breakpoints are compared to 1e-9, as the interpolation compares them
     rows = _alpha_points(db, ids, alpha)
     if not nearest:
@@ -271,17 +190,36 @@ def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha
         if outside:
             seen = {r.row for r in rows}
             rows += [r for r in _alpha_points(db, outside, None) if r.row not in seen]
-    for _series, coef, sid, mach, beta, ox, oy, oz, a, value, unc, axes, batch, rid in rows:
+    return _points(rows)
+
+
+def _points(rows: Sequence[Any]) -> tuple[dict[tuple[str, int], list[Point]], dict[tuple[str, int], str]]:
+    """Rows of ``_VALUE_COLUMNS`` as interpolation points per (coefficient, source), and each pair's axes."""
+    points: dict[tuple[str, int], list[Point]] = defaultdict(list)
+    axes_of: dict[tuple[str, int], str] = {}
+    # plain tuple unpacking: Row attribute access costs more than the rest of the loop
+    for _sweep, coef, sid, mach, beta, ox, oy, oz, a, value, unc, axes, batch, rid in rows:
         points[(coef, sid)].append(Point((mach, beta, ox, oy, oz, a), value, unc, {"id": rid, "batch": batch}))
         axes_of[(coef, sid)] = axes
     return points, axes_of
 
 
+@functools.cache
+def _sweeps_statement() -> Any:  # a Select of _VALUE_COLUMNS
+    """Every stored value of the α-sweeps ``ids``, built once."""
+    return (select(*_VALUE_COLUMNS).join_from(ValueSeries, DerivativeValue, IN_SERIES)
+            .where(ValueSeries.id.in_(bindparam("ids", expanding=True))))
+
+
 def fetch(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
           cond: Condition, nearest: bool, out: LookupResult) -> dict[tuple[str, int], list[Point]]:
-    """Stored points of every (coefficient, source) at the Mach breakpoints that bracket ``cond.mach`` (all β)."""
-    pairs = _brackets(db, configuration_id, coefficients, sources, cond, nearest, out, with_beta=False)
-    return dict(_rows(db, configuration_id, pairs, cond.offset)[0])
+    """Every stored α of the α-sweeps that bracket ``cond`` in Mach, β and offset (by the interpolation's own
+    rule), per (coefficient, source): what a trim solve, which scans α, needs."""
+    picked = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
+    ids = sorted({i for v in picked.values() for i in v})
+    if not ids:
+        return {}
+    return dict(_points(db.execute(_sweeps_statement(), {"ids": ids}).all())[0])
 
 
 def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
