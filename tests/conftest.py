@@ -15,9 +15,8 @@ from alembic import command
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, insert, select, text
 
-from app.config import REPO_ROOT
 from app.db import make_engine, set_engine
-from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database, load_seed_data
 
 # The in-process client calls from "testclient", which is not loopback, so the heavy routes' rate limit would
 # apply to the whole suite; it is off here and tested on its own server (tests/test_hostile_server.py).
@@ -89,13 +88,11 @@ def seeded(engine: Engine) -> Engine:
     own seed (``load_seed``: the ingest and the importers) and keeps what it wrote; later tests put those same rows
     back directly, ids included, in a fraction of the time."""
     from app.models import metadata
-    from app.seed import load_seed
 
     tables = [t for t in metadata.sorted_tables if t.name in TABLES and t.name != "api_key"]  # keys: the test's own
     kept = _SEEDED.get(engine.url.render_as_string())
     if kept is None:
-        reports = load_seed(REPO_ROOT / "seed_data")
-        assert all(r.status == "committed" for r in reports), [r.message for r in reports]
+        load_seed_data()
         with engine.connect() as conn:
             kept = {t.name: [dict(r._mapping) for r in conn.execute(select(t))] for t in tables}
         _SEEDED[engine.url.render_as_string()] = kept

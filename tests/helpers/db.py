@@ -38,3 +38,11 @@ def drop_pg_database(url: str) -> None:
     with admin.connect() as conn:
         conn.execute(text(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)'))
     admin.dispose()
+
+
+def load_seed_data() -> None:
+    """seed_data/ into the app's current engine through the product's own seed; every file must commit."""
+    from app.seed import load_seed
+
+    reports = load_seed(REPO_ROOT / "seed_data")
+    assert all(r.status == "committed" for r in reports), [r.message for r in reports]

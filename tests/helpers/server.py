@@ -21,7 +21,7 @@ from alembic import command
 from app.config import REPO_ROOT
 from app.db import get_engine, make_engine, session_factory, set_engine
 from tests.helpers.api import wait_ready
-from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database, load_seed_data
 
 CLI = [sys.executable, "-m", "app.cli_entry"]
 
@@ -64,14 +64,12 @@ def prepare_store(url: str, roles: Sequence[str] = ()) -> list[str]:
     process: what `stabdb db upgrade`, `stabdb seed` and `stabdb keys create` do (tests/test_cli.py runs those
     commands themselves), without an interpreter start-up for each. The app's engine is left as it was."""
     from app.auth.service import create_key
-    from app.seed import load_seed
 
     command.upgrade(alembic_config(url), "head")
     previous, engine = get_engine(), make_engine(url)
     set_engine(engine)
     try:
-        reports = load_seed(REPO_ROOT / "seed_data")
-        assert all(r.status == "committed" for r in reports), [r.message for r in reports]
+        load_seed_data()
         with session_factory()() as db:
             return [create_key(db, role, "tests")[1] for role in roles]
     finally:
