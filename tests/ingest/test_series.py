@@ -141,3 +141,38 @@ def test_a_series_created_meanwhile_by_another_transaction_is_shared(seeded: Eng
     assert reports and reports[0].status == "committed", reports and reports[0].message
     assert _series(seeded) == {("Cm_de", 0.3, None): sid}
     assert _series_of_values(seeded, reports[0].batch) == {sid}  # type: ignore[arg-type]
+
+
+def test_each_stored_value_reads_back_as_its_file_row_and_agrees_with_its_series(seeded: Engine,
+                                                                                 tmp_path: Path) -> None:
+    """The direct write takes a value's series fields from its series row (SQLite: a join inside the INSERT) and
+    binds only what is the value's own. Every field of every row is read back against the file, in a chunk
+    where axes vary, uncertainty is partly empty and every optional index field is used somewhere."""
+    head = ("configuration,source,coefficient,mach,alpha_deg,beta_deg,offset_x,offset_y,offset_z,delta_deg,k,"
+            "amplitude_deg,reynolds,axes,value,uncertainty\n")
+    rows = []
+    for i in range(203):  # 6 full 32-row statements and 11 left over
+        off = ("", "", "") if i % 3 else (str(1.5 + i % 2), "0", "-0.25")
+        extra = (str(10.0 * (i % 2)) if i % 5 == 0 else "", "0.05" if i % 7 == 0 else "", "2" if i % 11 == 0 else "",
+                 "1600000" if i % 13 == 0 else "")
+        rows.append(("saccon", "seed001-saccon-fluent", ("Cm_de", "Cn_dr", "Cl_p")[i % 3], str(0.3 + 0.1 * (i % 4)),
+                     str(i * 0.5 - 40), str(-5.0 * (i % 2)), *off, *extra, ("body", "stability")[i % 4 == 1],
+                     repr(0.001 * i - 0.07), "" if i % 2 else repr(0.001 + i * 1e-5)))
+    path = tmp_path / "mixed.csv"
+    path.write_text(head + "".join(",".join(r) + "\n" for r in rows))
+    rep = _ingest(path, seeded)
+    assert rep.status == "committed" and rep.inserted == len(rows), rep.message
+    fields = ("coefficient", "mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
+              "amplitude_deg", "reynolds", "axes", "value", "uncertainty")
+    with seeded.connect() as c:
+        got = c.execute(text(f"SELECT {', '.join('d.' + f for f in fields)} FROM derivative_value d "
+                             "WHERE d.batch_id = :b ORDER BY d.id"), {"b": rep.batch}).all()
+        wrong = c.execute(text("SELECT count(*) FROM derivative_value d JOIN value_series s ON s.id = d.series_id "
+                               "WHERE d.batch_id = :b AND NOT (" + " AND ".join(
+                                   f"d.{f} IS NOT DISTINCT FROM s.{f}" if seeded.dialect.name == "postgresql"
+                                   else f"d.{f} IS s.{f}" for f in (*SERIES_KEY,)) + ")"),
+                          {"b": rep.batch}).scalar_one()
+    assert wrong == 0
+    want = sorted((r[2], *[float(x) if x else None for x in r[3:13]], r[13], float(r[14]),
+                   float(r[15]) if r[15] else None) for r in rows)
+    assert sorted(tuple(g) for g in got) == want
