@@ -184,23 +184,50 @@ def _check_numeric(vals: np.ndarray, null: np.ndarray, lines: np.ndarray, name: 
     errors.add_mask(out, lines, name, vals, lambda v: f"{v} outside the allowed range {rng}")
 
 
-def _strings(col: pa.ChunkedArray) -> pa.Array:
-    return pc.utf8_trim_whitespace(col.combine_chunks())
+@dataclass(frozen=True)
+class _Text:
+    """A text column as its distinct cells, whitespace-trimmed (an empty one replaced by the default), and each
+    row's code into them: every check and lookup runs once per distinct cell, not once per row, and a chunk of
+    16,384 rows naming one source is trimmed and looked up once."""
+
+    values: list[str]
+    codes: np.ndarray
+    raw: list[str]  # the distinct cells as the file has them
+
+    def per_row(self, per_value: np.ndarray) -> np.ndarray:
+        out: np.ndarray = per_value[self.codes]
+        return out
+
+    def rows(self) -> np.ndarray:
+        """Each row's (trimmed) cell, as objects: for error messages, which name the value."""
+        return self.per_row(np.array(self.values, dtype=object))
+
+    def array(self, original: pa.Array) -> pa.Array:
+        """The column as trimmed strings (``original`` itself when no cell needed trimming or a default)."""
+        if self.values == self.raw:
+            return original
+        return pc.take(pa.array(self.values, pa.string()), pa.array(self.codes))
 
 
-def _resolve(col: pa.Array, lines: np.ndarray, name: str, resolver: Resolver,
-             errors: ErrorCollector) -> np.ndarray:
-    uniq = pc.unique(col).to_pylist()
-    ids = {}
-    for slug in uniq:
-        ids[slug] = resolver(slug) if slug else None
-    idx = pc.index_in(col, value_set=pa.array(uniq, pa.string())).to_numpy(zero_copy_only=False)
-    lookup = np.array([ids[s] if ids[s] is not None else -1 for s in uniq], dtype=np.int64)
-    out: np.ndarray = lookup[idx]
+def _text(col: pa.ChunkedArray, default: str | None = None) -> tuple[_Text, pa.Array]:
+    arr = col.combine_chunks()
+    enc = pc.dictionary_encode(arr, null_encoding="encode")
+    raw = enc.dictionary.to_pylist()
+    values = pc.utf8_trim_whitespace(enc.dictionary).to_pylist()
+    if default:
+        values = [v or default for v in values]
+    return _Text(values, enc.indices.to_numpy(zero_copy_only=False).astype(np.int64), raw), arr
+
+
+def _resolve(text: _Text, lines: np.ndarray, name: str, resolver: Resolver, errors: ErrorCollector) -> np.ndarray:
+    ids = {slug: resolver(slug) if slug else None for slug in dict.fromkeys(text.values)}
+    lookup = np.array([ids[s] if ids[s] is not None else -1 for s in text.values], dtype=np.int64)
+    out = text.per_row(lookup)
     missing = out < 0
-    empty = pc.equal(pc.utf8_length(col), 0).to_numpy(zero_copy_only=False)
-    errors.add_mask(missing & empty, lines, name, None, f"missing {name} slug (required)")
-    errors.add_mask(missing & ~empty, lines, name, col, lambda v: f"no {name} with slug {v!r}")
+    if missing.any():
+        empty = text.per_row(np.array([not s for s in text.values], dtype=bool))
+        errors.add_mask(missing & empty, lines, name, None, f"missing {name} slug (required)")
+        errors.add_mask(missing & ~empty, lines, name, text.rows(), lambda v: f"no {name} with slug {v!r}")
     return out
 
 
@@ -223,10 +250,7 @@ class ChunkValidator:
                   resolver: Resolver) -> np.ndarray:
         n = table.num_rows
         if name in table.column_names:
-            col = _strings(table.column(name))
-            if default:
-                col = pc.if_else(pc.equal(pc.utf8_length(col), 0), pa.scalar(default), col)
-            return _resolve(col, lines, name, resolver, self.errors)
+            return _resolve(_text(table.column(name), default)[0], lines, name, resolver, self.errors)
         assert default is not None
         ident = resolver(default)
         if ident is None:
@@ -239,11 +263,11 @@ class ChunkValidator:
         n = table.num_rows
         if name not in table.column_names:
             return pa.repeat(pa.scalar(default, pa.string()), n)
-        col = _strings(table.column(name))
-        col = pc.if_else(pc.equal(pc.utf8_length(col), 0), pa.scalar(default), col)
-        bad = pc.invert(pc.is_in(col, value_set=pa.array(allowed))).to_numpy(zero_copy_only=False)
-        self.errors.add_mask(bad, lines, name, col, lambda v: f"{v!r} is not one of {', '.join(allowed)}")
-        return col
+        text, arr = _text(table.column(name), default)
+        bad = text.per_row(np.array([v not in allowed for v in text.values], dtype=bool))
+        if bad.any():
+            self.errors.add_mask(bad, lines, name, text.rows(), lambda v: f"{v!r} is not one of {', '.join(allowed)}")
+        return text.array(arr)
 
     def _floats(self, table: pa.Table, lines: np.ndarray, name: str, required: bool) -> tuple[np.ndarray, np.ndarray]:
         n = table.num_rows
@@ -278,18 +302,20 @@ class ChunkValidator:
 
     def _validate_long(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
         cols = self._index_columns(table, lines)
-        coef = _strings(table.column("coefficient"))
-        known = pc.is_in(coef, value_set=pa.array(sorted(registry.NAMES))).to_numpy(zero_copy_only=False)
+        text, arr = _text(table.column("coefficient"))
+        coef = text.array(arr)
+        known = text.per_row(np.array([v in registry.NAMES for v in text.values], dtype=bool))
 
         def unknown_msg(v: Any) -> str:
             hint = registry.suggest(v) if v else None
             return "missing coefficient name" if not v else (
                 f"unknown coefficient {v!r}" + (f" (did you mean {hint!r}?)" if hint else ""))
 
-        self.errors.add_mask(~known, lines, "coefficient", coef, unknown_msg)
+        if not known.all():
+            self.errors.add_mask(~known, lines, "coefficient", text.rows(), unknown_msg)
         value, _ = self._floats(table, lines, "value", required=True)
         unc, unc_null = self._floats(table, lines, "uncertainty", required=False)
-        angle = pc.is_in(coef, value_set=pa.array(sorted(self.angle_names))).to_numpy(zero_copy_only=False)
+        angle = text.per_row(np.array([v in self.angle_names for v in text.values], dtype=bool))
         return self._assemble(cols, lines, coef, value, unc, unc_null, angle)
 
     def _validate_wide(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
