@@ -203,3 +203,29 @@ def test_ingest_path_loads_no_web_framework_or_unused_driver() -> None:
             "print(sorted(m for m in ('fastapi', 'starlette', 'psycopg', 'uvicorn') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
+
+
+def test_arrow_builds_arrays_without_loading_pandas_and_pandas_still_works_after() -> None:
+    """`stabdb ingest` lets pyarrow's first array find no pandas (app/cli/app.py, arrow_without_pandas): no 0.13-0.2 s
+    import in the first chunk. pandas stays importable, and pyarrow converts to and from it when asked."""
+    code = ("import sys; from app.cli.app import arrow_without_pandas; arrow_without_pandas(); import pyarrow as pa; "
+            "pa.array([1.0]); pa.scalar('x'); print('pandas' in sys.modules); import pandas as pd; "
+            "t = pa.Table.from_pandas(pd.DataFrame({'x': [1.5]})); print(type(t.to_pandas()).__name__, t.num_rows)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split("\n")[:2] == ["False", "DataFrame 1"], out.stdout + out.stderr
+
+
+def test_cli_ingest_does_not_load_pandas(seeded: Engine, tmp_path: Path) -> None:
+    """The real command, end to end: the pandas-free first array is in its path."""
+    good = tmp_path / "one.csv"
+    good.write_text("configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
+                    "saccon,seed001-saccon-fluent,Cm_de,0.3,1.25,0,-0.01\n")
+    code = ("import sys; sys.argv = ['stabdb', 'ingest', sys.argv[1], '--json']; import app.cli\n"
+            "try:\n    app.cli.cli()\nexcept SystemExit:\n    pass\nprint('pandas' in sys.modules)")
+    env = {**os.environ, "STABDB_DATABASE_URL": str(seeded.url.render_as_string(hide_password=False))}
+    seeded.dispose()
+    out = subprocess.run([sys.executable, "-c", code, str(good)], capture_output=True, text=True, env=env)
+    lines = out.stdout.strip().splitlines()
+    assert lines, out.stderr
+    assert json.loads(lines[0])["status"] == "committed", out.stdout + out.stderr
+    assert lines[-1] == "False"

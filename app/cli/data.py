@@ -14,7 +14,7 @@ import typer
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from app.cli.app import JsonOpt, cli, err, out, refused
+from app.cli.app import JsonOpt, arrow_without_pandas, cli, err, out, refused
 
 
 @cli.command(rich_help_panel="Data")
@@ -31,6 +31,7 @@ def ingest(
 ) -> None:
     """Ingest a CSV or Parquet file. Exit 0: committed (or clean dry run); 1: rejected; 2: usage error."""
     sha256 = _hash_in_background(file)  # while the services below are imported
+    arrow_without_pandas()
     from app.ingest.options import IngestOptions
     from app.ingest.service import ingest_file
 
@@ -86,6 +87,7 @@ cli.add_typer(import_cli, name="import", rich_help_panel="Data")
 
 def _import(fmt: str, file: Path, configuration: str | None, source: str | None, on_conflict: str, dry_run: bool,
             as_json: bool, kind: str | None = None, length_unit: str = "m", axes: str | None = None) -> None:
+    arrow_without_pandas()
     from app.errors import AppError
     from app.formats.service import IMPORTERS, ImportOptions
 
