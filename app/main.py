@@ -32,6 +32,7 @@ from app.config import get_settings
 from app.configurations.router import router as configurations_router
 from app.db import get_engine
 from app.derivatives.router import router as derivatives_router
+from app.estimates.router import router as estimates_router
 from app.formats.router import router as formats_router
 from app.ingest import process as ingest_process
 from app.ingest.router import router as ingest_router
@@ -141,7 +142,7 @@ def create_app() -> FastAPI:
     app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
-              query_router, reduction_router, formats_router, keys_router):
+              query_router, reduction_router, formats_router, estimates_router, keys_router):
         app.include_router(r)
 
     @app.get("/healthz", tags=["health"], summary="The process is up")

@@ -8,7 +8,7 @@ import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
@@ -88,7 +88,6 @@ cli.add_typer(import_cli, name="import", rich_help_panel="Data")
 def _import(fmt: str, file: Path, configuration: str | None, source: str | None, on_conflict: str, dry_run: bool,
             as_json: bool, kind: str | None = None, length_unit: str = "m", axes: str | None = None) -> None:
     arrow_without_pandas()
-    from app.errors import AppError
     from app.formats.service import IMPORTERS, ImportOptions
 
     if on_conflict not in ("reject", "replace", "skip"):
@@ -99,18 +98,27 @@ def _import(fmt: str, file: Path, configuration: str | None, source: str | None,
         raise typer.Exit(2)
     opts = ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict, dry_run=dry_run,
                          kind=kind, length_unit=length_unit, axes=axes)
+    _report_import(lambda: IMPORTERS[fmt](file.read_bytes(), file.name, opts, "cli"), as_json)
+
+
+def _report_import(run: Callable[[], Any], as_json: bool) -> None:
+    """Run an import (or an estimate) and report it as ``stabdb import`` does: exit 0 committed or dry run, 1
+    rejected, 2 a usage error (an unknown slug option and the like)."""
+    from app.errors import AppError
+
     try:
-        result = IMPORTERS[fmt](file.read_bytes(), file.name, opts, "cli")
+        shown = run()
     except AppError as exc:
         if as_json:
             print(json.dumps({"status": "rejected", "message": exc.message, "errors": exc.details}))
         else:
             err.print(f"rejected: {exc.message}")
         code = 2 if exc.__class__.__name__ == "Invalid" and any(
-            d.get("field") in ("configuration", "length_unit", "kind") for d in exc.details) else 1
+            d.get("field") in ("configuration", "length_unit", "kind", "case") for d in exc.details) else 1
         raise typer.Exit(code) from exc
+    result = getattr(shown, "result", shown)  # an estimate carries its import result
     if as_json:
-        print(json.dumps(result.as_dict(), default=str))
+        print(json.dumps(shown.as_dict(), default=str))
     else:
         _print_report(result.report)
         if result.ok:
@@ -118,6 +126,29 @@ def _import(fmt: str, file: Path, configuration: str | None, source: str | None,
         for n in result.notes:
             err.print(f"note: {n}")
     raise typer.Exit(0 if result.ok else 1)
+
+
+@cli.command(rich_help_panel="Data")
+def estimate(
+    deck: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True, help="Digital DATCOM input deck")],
+    configuration: Annotated[str | None, typer.Option(help="configuration slug (created from the deck when new)")] = None,
+    source: Annotated[str | None, typer.Option(help="source slug for the estimate (created when new)")] = None,
+    case: Annotated[int | None, typer.Option(min=1, help="the deck's case to estimate (needed when several)")] = None,
+    on_conflict: Annotated[str, typer.Option(help="reject | replace | skip")] = "reject",
+    dry_run: Annotated[bool, typer.Option("--dry-run", help="answer the tables, store nothing")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")] = False,
+) -> None:
+    """Estimate a deck's derivatives by the DATCOM methods and store them as an estimated source.
+    Exit 0 committed (or dry run), 1 rejected, 2 usage error."""
+    if on_conflict not in ("reject", "replace", "skip"):
+        err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
+        raise typer.Exit(2)
+    arrow_without_pandas()
+    from app.estimates.service import estimate_deck
+    from app.formats.service import ImportOptions
+
+    opts = ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict, dry_run=dry_run)
+    _report_import(lambda: estimate_deck(deck.read_bytes(), deck.name, opts, "cli", case), as_json)
 
 
 FileArg = Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from datetime import datetime
 from enum import StrEnum
@@ -36,8 +37,10 @@ class MassCaseIn(BaseModel):
 
     @model_validator(mode="after")
     def _inertia(self) -> MassCaseIn:
-        if self.ix * self.iz - self.ixz**2 <= 0:
-            raise ValueError(f"inertia is not positive definite: Ix*Iz - Ixz^2 = {self.ix * self.iz - self.ixz**2:g}")
+        # |Ixz| < √Ix √Iz is Ix Iz - Ixz² > 0 without overflowing for large finite values (1e200² is inf)
+        if not abs(self.ixz) < math.sqrt(self.ix) * math.sqrt(self.iz):
+            raise ValueError(f"inertia is not positive definite: Ix*Iz - Ixz^2 <= 0 (Ix {self.ix:g}, Iz {self.iz:g}, "
+                             f"Ixz {self.ixz:g})")
         return self
 
 

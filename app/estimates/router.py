@@ -1,0 +1,97 @@
+"""``POST /api/v1/estimate/datcom``: a deck as a multipart file, or a stored configuration's geometry as JSON; the
+answer is the import report with the estimate's tables (docs/estimation.md, "Estimates on request")."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fastapi import APIRouter, Depends, Request
+from fastapi.concurrency import run_in_threadpool
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from pydantic import TypeAdapter, ValidationError
+from starlette.datastructures import UploadFile
+
+from app.auth.deps import writer
+from app.auth.service import Principal
+from app.db import session_scope
+from app.errors import ERROR_RESPONSES, Invalid
+from app.estimates import service
+from app.estimates.schemas import EstimateReportOut, EstimateRequest
+from app.formats.common import ImportOptions
+from app.ingest.options import ON_CONFLICT
+from app.responses import report_response
+from app.uploads import read_upload
+
+router = APIRouter(prefix="/api/v1", tags=["estimates"], responses=ERROR_RESPONSES)
+
+_FORM_FIELDS = ("configuration", "source", "on_conflict", "dry_run", "case")
+_MULTIPART = {"multipart/form-data": {"schema": {"type": "object", "required": ["file"], "properties": {
+    "file": {"type": "string", "format": "binary", "description": "a Digital DATCOM input deck (for005)"},
+    "configuration": {"type": "string", "description": "configuration slug (created from the deck when new)"},
+    "source": {"type": "string", "description": "source slug for the estimate (created when new)"},
+    "on_conflict": {"type": "string", "enum": list(ON_CONFLICT), "default": "reject"},
+    "dry_run": {"type": "boolean", "default": False, "description": "answer the tables, store nothing"},
+    "case": {"type": "integer", "minimum": 1, "description": "the deck's case to estimate (needed when several)"},
+}}}}
+_JSON = {"application/json": {"schema": EstimateRequest.model_json_schema(ref_template="#/components/schemas/{model}")}}
+
+
+def _flag(name: str, raw: Any) -> bool:
+    if raw is None:
+        return False
+    text = str(raw).strip().lower()
+    if text not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
+        raise Invalid.at(name, raw, "a boolean (true or false)")
+    return text in ("true", "1", "yes", "on")
+
+
+@router.post("/estimate/datcom", response_model=EstimateReportOut, status_code=201,
+             summary="Estimate derivatives by the DATCOM methods from a deck or a stored geometry; store them as "
+                     "an estimated source (a dry run stores nothing)",
+             responses={200: {"model": EstimateReportOut, "description": "dry run or already stored"}},
+             openapi_extra={"requestBody": {"required": True, "content": {**_MULTIPART, **_JSON}}})
+async def estimate_datcom(request: Request, who: Principal = Depends(writer)) -> JSONResponse:
+    kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+    if kind == "multipart/form-data":
+        form = await request.form(max_files=1, max_fields=len(_FORM_FIELDS) + 1)
+        upload = form.get("file")
+        if not isinstance(upload, UploadFile):
+            raise Invalid.at("file", None, "a deck file is required (multipart field 'file')")
+        unknown = sorted(k for k in form if k not in (*_FORM_FIELDS, "file"))
+        if unknown:
+            raise Invalid.at(unknown[0], None, f"unknown field (known: file, {', '.join(_FORM_FIELDS)})")
+        on_conflict = str(form.get("on_conflict") or "reject")
+        if on_conflict not in ON_CONFLICT:
+            raise Invalid.at("on_conflict", on_conflict, f"one of {', '.join(ON_CONFLICT)}")
+        case_raw = form.get("case")
+        case = None
+        if case_raw not in (None, ""):
+            try:
+                case = int(str(case_raw))
+            except ValueError:
+                raise Invalid.at("case", case_raw, "an integer case number") from None
+        opts = ImportOptions(configuration=str(form["configuration"]) if form.get("configuration") else None,
+                             source=str(form["source"]) if form.get("source") else None, on_conflict=on_conflict,
+                             dry_run=_flag("dry_run", form.get("dry_run")))
+        data = await run_in_threadpool(read_upload, upload)
+        result = await run_in_threadpool(service.estimate_deck, data, upload.filename or "deck.dcm", opts, who.label,
+                                         case)
+    elif kind == "application/json":
+        try:
+            body = TypeAdapter(EstimateRequest).validate_json(await request.body())
+        except ValidationError as exc:
+            raise RequestValidationError(exc.errors(include_url=False)) from exc
+        opts = ImportOptions(configuration=body.configuration, source=body.source, on_conflict=body.on_conflict,
+                             dry_run=body.dry_run)
+
+        def stored() -> service.EstimateResult:
+            with session_scope() as db:
+                return service.estimate_stored(db, body.configuration, body.conditions.mach,
+                                               body.conditions.alpha_deg, opts, who.label)
+
+        result = await run_in_threadpool(stored)
+    else:
+        raise Invalid.at("content-type", kind or None, "multipart/form-data (a deck file) or application/json (a "
+                         "stored configuration and conditions)")
+    return report_response(result.result.report, result.as_dict(), EstimateReportOut)

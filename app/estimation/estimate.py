@@ -1,0 +1,305 @@
+"""A configuration's longitudinal derivatives from its DATCOM geometry, subsonic, in the linear range
+(docs/estimation.md, "The methods" and "What is estimated").
+
+``estimate`` takes the namelists of one case (a deck read by ``app.estimation.deck`` or a stored geometry
+document), the Mach numbers and angles of attack, and builds the configuration up as the USAF DATCOM does:
+the exposed wing panels (4.1.3.2), their interference with the body (4.3.1.2) and the body nose ahead of them
+(4.2.1.1), the horizontal tail the same way, behind the wing's downwash (4.4.1), combined by 4.5.1.1 (lift) and
+4.5.2.1 (moment); the pitch-rate and α̇ derivatives by 7.1.1.1 and 7.4.1.1-7.4.1.4. A deck asking for what these
+methods do not cover is refused with the namelist and variable that asks for it (``Refused``); every input
+default assumed and every approximation used is listed in the answer's ``notes``.
+
+Pure Python and numpy: frozen dataclasses in and out. Lengths in the deck's DIM unit become metres here.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+from app.estimation import methods as m
+from app.estimation.planform import Body, Panel
+from app.units import CM, FT, INCH, RAD_TO_DEG
+
+Value = float | bool
+Namelists = Mapping[str, Mapping[str, Value | tuple[Value, ...]]]
+
+DIM_METRES = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
+MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
+LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
+
+# Namelists whose effects these methods do not model: a deck giving one is refused, naming it.
+UNMODELLED = {
+    "PROPWR": "propeller power effects", "JETPWR": "jet power effects", "TRNJET": "transverse-jet control",
+    "LARWB": "low-aspect-ratio wing-body methods", "HYPEFF": "hypersonic flap effects",
+    "GRNDEF": "ground effect", "TVTPAN": "twin vertical panels", "VFPLNF": "a ventral fin",
+}
+# Namelists read only for what this estimate leaves out (lateral derivatives, control devices): kept, noted.
+NOT_USED = {"VTPLNF": "the vertical tail (lateral derivatives are not estimated yet)",
+            "VTSCHR": "the vertical tail's section", "VFSCHR": "the ventral fin's section",
+            "SYMFLP": "symmetric flaps (control derivatives are not estimated)",
+            "ASYFLP": "asymmetric controls (control derivatives are not estimated)",
+            "CONTAB": "control tabs", "EXPR01": "experimental data"}
+
+DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
+
+
+class Refused(ValueError):
+    """The deck asks for what the implemented methods do not cover (or gives too little to use them)."""
+
+    def __init__(self, namelist: str, variable: str | None, message: str) -> None:
+        where = f"${namelist}" + (f" {variable}" if variable else "")
+        super().__init__(f"{where}: {message}")
+        self.namelist, self.variable, self.message = namelist, variable, message
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """The estimated derivatives [1/rad] at each Mach (one value per Mach: constant over the linear α range,
+    given at ``alphas_deg``), the DATCOM sections each came from, the intermediate quantities the handbook's
+    build-up prints (``parts``, per Mach), and every default and approximation used (``notes``)."""
+
+    configuration: str
+    machs: tuple[float, ...]
+    alphas_deg: tuple[float, ...]
+    values: Mapping[str, tuple[float, ...]]
+    sections: Mapping[str, tuple[str, ...]]
+    parts: Mapping[str, tuple[float, ...]]
+    notes: tuple[str, ...] = field(default=())
+
+
+class _Reader:
+    """Typed access to the namelists, in metres, with every default it falls back on noted."""
+
+    def __init__(self, namelists: Namelists, dim: str):
+        self.nl = namelists
+        self.scale = DIM_METRES[dim]
+        self.notes: list[str] = []
+
+    def has(self, namelist: str) -> bool:
+        return bool(self.nl.get(namelist))
+
+    def raw(self, namelist: str, name: str) -> Value | tuple[Value, ...] | None:
+        return self.nl.get(namelist, {}).get(name)
+
+    def number(self, namelist: str, name: str, default: float | None = None, length: bool = False,
+               why: str = "") -> float:
+        v = self.raw(namelist, name)
+        if isinstance(v, tuple):
+            v = v[0] if v else None
+        if v is None or isinstance(v, bool):
+            if default is None:
+                raise Refused(namelist, name, "required by the methods and not given")
+            self.notes.append(f"${namelist} {name} not given: {default:g} assumed" + (f" ({why})" if why else ""))
+            return default * (self.scale if length else 1.0)
+        return float(v) * (self.scale if length else 1.0)
+
+    def array(self, namelist: str, name: str, length: bool = False) -> tuple[float, ...] | None:
+        v = self.raw(namelist, name)
+        if v is None:
+            return None
+        vals = v if isinstance(v, tuple) else (v,)
+        if any(isinstance(x, bool) for x in vals):
+            raise Refused(namelist, name, "a logical where numbers are expected")
+        return tuple(float(x) * (self.scale if length else 1.0) for x in vals)
+
+    def panel(self, namelist: str, xname: str, zname: str) -> Panel:
+        typ = self.raw(namelist, "TYPE")
+        if typ is not None and float(typ) != 1.0:  # type: ignore[arg-type]
+            raise Refused(namelist, "TYPE", f"planform type {typ:g} (only straight-tapered, TYPE=1, is implemented)")
+        for cranked in ("SSPNOP", "CHRDBP", "SAVSO"):
+            if self.raw(namelist, cranked) is not None:
+                raise Refused(namelist, cranked, "a cranked or double-delta planform (only straight-tapered is "
+                                                 "implemented)")
+        twist = self.raw(namelist, "TWISTA")
+        if twist not in (None, 0.0):
+            self.notes.append(f"${namelist} TWISTA={twist}: twist changes zero lift, not the slopes estimated here")
+        semispan = self.number(namelist, "SSPN", length=True)
+        chstat = self.number(namelist, "CHSTAT", 0.0, why="the sweep is the leading edge's, DATCOM's default")
+        return Panel(root_chord=self.number(namelist, "CHRDR", length=True),
+                     tip_chord=self.number(namelist, "CHRDTP", length=True), semispan=semispan,
+                     semispan_exposed=self.number(namelist, "SSPNE", semispan / self.scale, length=True,
+                                                  why="no body inside the panel"),
+                     sweep=math.radians(self.number(namelist, "SAVSI", length=False)), sweep_chord=chstat,
+                     x_apex=self.number("SYNTHS", xname, 0.0, length=True, why="DATCOM's default"),
+                     z=self.number("SYNTHS", zname, 0.0, length=True, why="DATCOM's default"))
+
+    def body(self) -> Body | None:
+        if not self.has("BODY"):
+            return None
+        x = self.array("BODY", "X", length=True)
+        r = self.array("BODY", "R", length=True)
+        s = self.array("BODY", "S", length=False)
+        if x is None:
+            raise Refused("BODY", "X", "body stations are required")
+        if r is None and s is not None:
+            area = self.scale ** 2
+            r = tuple(math.sqrt(max(a, 0.0) * area / math.pi) for a in s)
+            self.notes.append("$BODY R not given: radii from the areas S, a body of revolution assumed")
+        if r is None:
+            raise Refused("BODY", "R", "body radii (R, or areas S) are required")
+        n = int(self.number("BODY", "NX", float(len(x))))
+        if len(x) < n or len(r) < n or n < 2:
+            raise Refused("BODY", "NX", f"NX={n} but X has {len(x)} and R {len(r)} values")
+        if any(b <= a for a, b in itertools.pairwise(x[:n])):
+            raise Refused("BODY", "X", "stations must increase")
+        return Body(x=x[:n], r=r[:n])
+
+
+def _section_slopes(rd: _Reader, namelist: str, machs: tuple[float, ...], surface: str,
+                    naca: Mapping[str, str]) -> tuple[float, ...]:
+    """The section lift-curve slope [1/rad] at each Mach: ``CLALPA`` (per degree, one per Mach; the first for
+    the rest when fewer are given) or thin-airfoil theory."""
+    given = rd.array(namelist, "CLALPA")
+    if given:
+        if len(given) < len(machs):
+            rd.notes.append(f"${namelist} CLALPA gives {len(given)} value(s) for {len(machs)} Mach numbers: the last "
+                            "one used for the rest")
+        return tuple(RAD_TO_DEG * given[min(i, len(given) - 1)] for i in range(len(machs)))
+    rd.notes.append(f"{surface} section lift-curve slope from thin-airfoil theory, 2π/β"
+                    + (f" (NACA {naca[surface]})" if surface in naca else "")
+                    + ": DATCOM 4.1.1.2's thickness and viscous corrections are not applied")
+    return tuple(m.section_slope_thin_airfoil(mach) for mach in machs)
+
+
+def _refuse_unmodelled(rd: _Reader) -> None:
+    for namelist, what in UNMODELLED.items():
+        if rd.has(namelist):
+            name = next(iter(rd.nl[namelist]))
+            raise Refused(namelist, name, f"{what} are not among the implemented methods")
+    if rd.raw("FLTCON", "HYPERS") is True:
+        raise Refused("FLTCON", "HYPERS", "hypersonic methods are not implemented")
+    for namelist, what in NOT_USED.items():
+        if rd.has(namelist):
+            rd.notes.append(f"${namelist} not used: {what}")
+
+
+def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | None = None,
+             alphas_deg: tuple[float, ...] | None = None, naca: Mapping[str, str] | None = None) -> Estimate:
+    """The estimate of one case. ``machs`` and ``alphas_deg`` default to the case's $FLTCON (MACH, ALSCHD);
+    ``naca`` maps a surface (W, H, V, F) to its NACA designation, as the deck's NACA cards give it."""
+    rd = _Reader(namelists, dim)
+    naca = naca or {}
+    _refuse_unmodelled(rd)
+    machs = machs if machs is not None else rd.array("FLTCON", "MACH")
+    if not machs:
+        raise Refused("FLTCON", "MACH", "no Mach number given")
+    for i, mach in enumerate(machs):
+        if not 0.0 <= mach <= MAX_MACH:
+            raise Refused("FLTCON", f"MACH({i + 1})", f"Mach {mach:g}: only subsonic flight below Mach "
+                                                      f"{MAX_MACH:g} (subcritical) is implemented")
+    alphas = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD")
+    if not alphas:
+        raise Refused("FLTCON", "ALSCHD", "no angle of attack given")
+    linear = tuple(a for a in alphas if abs(a) <= LINEAR_ALPHA_DEG)
+    if not linear:
+        raise Refused("FLTCON", "ALSCHD", f"no angle of attack within the linear range (±{LINEAR_ALPHA_DEG:g}°)")
+    if len(linear) < len(alphas):
+        rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only: the α-dependence of DATCOM's "
+                        "nonlinear methods (4.1.3.3, 4.3.1.3) is not estimated")
+    if not rd.has("WGPLNF"):
+        raise Refused("WGPLNF", None, "no wing: body-alone and body-tail estimates are not implemented")
+    wing = rd.panel("WGPLNF", "XW", "ZW")
+    body = rd.body()
+    tail = rd.panel("HTPLNF", "XH", "ZH") if rd.has("HTPLNF") else None
+    if tail is not None and tail.x_quarter_mac() < wing.x_quarter_mac():
+        raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing (a canard): not implemented")
+    s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area") * rd.scale ** 2
+    c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord")
+    x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
+    eta = 1.0
+    if tail is not None:
+        rd.notes.append("tail dynamic-pressure ratio q_H/q = 1 assumed (DATCOM 4.4.1's wake method is not applied)")
+    wing_slopes = _section_slopes(rd, "WGSCHR", machs, "W", naca)
+    tail_slopes = _section_slopes(rd, "HTSCHR", machs, "H", naca) if tail is not None else ()
+
+    k2k1 = m.apparent_mass(body.fineness) if body is not None else 0.0
+    if body is not None:
+        rd.notes.append(f"body apparent-mass factor k2-k1 = {k2k1:.4f}: the prolate spheroid of fineness "
+                        f"{body.fineness:.2f}")
+        rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
+                        "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
+                        "centre of pressure (an approximation of DATCOM 4.3.2.2)")
+
+    def surface(p: Panel, slope: float, mach: float) -> tuple[float, float, float, float]:
+        """(lift slope of panels + carry-over + nose, referred to S_ref; its x_ac; K_W(B); K_B(W))."""
+        e = p.exposed()
+        cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5))
+        tau = p.body_semiwidth / p.semispan if body is not None else 0.0
+        kw, kb = m.interference(tau)
+        panels = (kw + kb) * cla_e * e.area / s_ref
+        # the panels' own lift at their quarter-MAC, the carry-over onto the body at the exposed root chord's
+        # quarter chord (an approximation of DATCOM 4.3.2.2's chart for the carry-over's centre)
+        x_panels = (kw * e.x_quarter_mac() + kb * (e.x_apex + 0.25 * e.root_chord)) / (kw + kb)
+        if body is None or p is not wing:
+            return panels, x_panels, kw, kb
+        x_nose_end = e.x_apex
+        nose = m.nose_lift_slope(k2k1, body.area_at(x_nose_end), s_ref)
+        area_end = body.area_at(x_nose_end)
+        x_nose = x_nose_end - body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
+        total = panels + nose
+        return total, (panels * x_panels + nose * x_nose) / total, kw, kb
+
+    values: dict[str, list[float]] = {d: [] for d in DERIVATIVES}
+    parts: dict[str, list[float]] = {k: [] for k in ("CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)",
+                                                      "K_B(H)", "deps_dalpha", "CLa_W_exposed")}
+    for i, mach in enumerate(machs):
+        cla_wb, xac_wb, kw, kb = surface(wing, wing_slopes[i], mach)
+        e = wing.exposed()
+        parts["CLa_W_exposed"].append(m.lift_curve_slope(e.aspect, mach, wing_slopes[i], e.tan_sweep(0.5))
+                                      * e.area / s_ref)
+        parts["CLa_WB"].append(cla_wb)
+        parts["xac_WB"].append(xac_wb)
+        parts["K_W(B)"].append(kw)
+        parts["K_B(W)"].append(kb)
+        cl_alpha = cla_wb
+        cm_alpha = -cla_wb * (xac_wb - x_cg) / c_ref
+        x_wing = (xac_wb - x_cg) / c_ref
+        # 7.1.1.1 for the wing-body, per the reference area and chord (the body's own pitch-rate lift is left out)
+        cl_q = m.wing_pitch_rate_lift(cla_wb, x_wing)
+        cm_q = cl_ad = cm_ad = 0.0
+        if tail is not None:
+            cla_h, xac_h, kh, kbh = surface(tail, tail_slopes[i], mach)
+            slope_ratio = (m.lift_curve_slope(wing.aspect, mach, wing_slopes[i], wing.tan_sweep(0.5))
+                           / m.lift_curve_slope(wing.aspect, 0.0, wing_slopes[i] * m.prandtl_glauert_beta(mach),
+                                                wing.tan_sweep(0.5)))
+            deps = m.downwash_gradient(wing.aspect, wing.taper, wing.tan_sweep(0.25), (tail.z - wing.z) / wing.span,
+                                       (tail.x_quarter_mac() - wing.x_quarter_mac()) / wing.span, slope_ratio)
+            arm = (xac_h - x_cg) / c_ref
+            cl_alpha += cla_h * eta * (1.0 - deps)
+            cm_alpha -= cla_h * eta * (1.0 - deps) * arm
+            cl_q += m.tail_pitch_rate_lift(cla_h, eta, arm)
+            cm_q = m.tail_pitch_damping(cla_h, eta, arm)
+            cl_ad = m.tail_alphadot_lift(cla_h, eta, deps, arm)
+            cm_ad = m.tail_alphadot_moment(cla_h, eta, deps, arm)
+            for k, v in (("CLa_H", cla_h), ("K_H(B)", kh), ("K_B(H)", kbh), ("deps_dalpha", deps)):
+                parts[k].append(v)
+        for k, v in (("CL_alpha", cl_alpha), ("Cm_alpha", cm_alpha), ("CL_q", cl_q), ("Cm_q", cm_q),
+                     ("CL_alphadot", cl_ad), ("Cm_alphadot", cm_ad)):
+            values[k].append(v)
+
+    sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"), "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"),
+                "CL_q": ("7.1.1.1",)}
+    if tail is None:
+        for d in ("Cm_q", "CL_alphadot", "Cm_alphadot"):
+            del values[d]
+        rd.notes.append("no horizontal tail: Cm_q, CL_alphadot and Cm_alphadot are not estimated (the wing's own "
+                        "terms, DATCOM 7.1.1.3 and 7.1.1.4, are not implemented)")
+        config = "WING-BODY" if body is not None else "WING"
+    else:
+        sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.1.1"),
+                    "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.2.1"),
+                    "CL_q": ("7.1.1.1", "7.4.1.1"), "Cm_q": ("7.4.1.3",),
+                    "CL_alphadot": ("4.4.1", "7.4.1.4"), "Cm_alphadot": ("4.4.1", "7.4.1.4")}
+        rd.notes.append("Cm_q: the horizontal tail's term (DATCOM 7.4.1.3) only; the wing-body's own pitch damping "
+                        "(7.3.1.3) is not included")
+        config = ("WING-BODY" if body is not None else "WING") + "-HORIZONTAL TAIL"
+    parts = {k: v for k, v in parts.items() if v}
+    return Estimate(configuration=config, machs=tuple(machs), alphas_deg=linear,
+                    values=MappingProxyType({k: tuple(v) for k, v in values.items()}),
+                    sections=MappingProxyType({k: sections[k] for k in values}),
+                    parts=MappingProxyType({k: tuple(v) for k, v in parts.items()}),
+                    notes=tuple(dict.fromkeys(rd.notes)))

@@ -1,0 +1,123 @@
+"""The USAF Stability and Control DATCOM methods, subsonic (docs/estimation.md, "The methods"; the handbook is
+USAF-DATCOM in docs/references.md, cited here by its section numbers). Each function is one method, written from
+the handbook's equations; every input and output is non-dimensional unless its unit is given in brackets.
+Derivatives are per radian.
+
+Approximations (each also listed in an estimate's notes when it is used):
+- ``section_slope_thin_airfoil``: without a given section slope (``CLALPA``), thin-airfoil theory with the
+  Prandtl-Glauert factor; DATCOM 4.1.1.2's thickness and trailing-edge-angle terms and its empirical viscous
+  correction (a chart) are not applied.
+- ``apparent_mass``: Munk's apparent-mass factor (k₂ − k₁) of the body taken as that of the prolate spheroid of
+  the body's fineness ratio (Lamb, Hydrodynamics §373), which is what DATCOM's chart of (k₂ − k₁) plots.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+def prandtl_glauert_beta(mach: float) -> float:
+    """β = √(1 − M²), subsonic only."""
+    if not 0.0 <= mach < 1.0:
+        raise ValueError(f"Mach {mach} is not subsonic")
+    return math.sqrt(1.0 - mach * mach)
+
+
+def section_slope_thin_airfoil(mach: float) -> float:
+    """Section lift-curve slope [1/rad] by thin-airfoil theory: 2π/β (an approximation, see the module)."""
+    return 2.0 * math.pi / prandtl_glauert_beta(mach)
+
+
+def lift_curve_slope(aspect: float, mach: float, section_slope: float, tan_half_chord_sweep: float) -> float:
+    """Wing lift-curve slope [1/rad], DATCOM 4.1.3.2 (subsonic, straight-tapered, below the critical Mach):
+
+        C_Lα = 2πA / (2 + √(A²β²/κ² (1 + tan²Λ_c/2 / β²) + 4)),   κ = (c_lα)_M / (2π/β),
+
+    with the section slope (c_lα)_M [1/rad] at the same Mach number."""
+    beta = prandtl_glauert_beta(mach)
+    kappa = section_slope / (2.0 * math.pi / beta)
+    root = math.sqrt(aspect ** 2 * beta ** 2 / kappa ** 2 * (1.0 + tan_half_chord_sweep ** 2 / beta ** 2) + 4.0)
+    return 2.0 * math.pi * aspect / (2.0 + root)
+
+
+def interference(tau: float) -> tuple[float, float]:
+    """(K_W(B), K_B(W)) for a wing on a body of radius r, τ = r/s (s the semispan from the body axis); DATCOM
+    4.3.1.2, from slender-body theory (Pitts, Nielsen and Kaattari, NACA Report 1307):
+
+        K_W(B) = (2/π) [(1 + τ⁴)(½ arctan(½(1/τ − τ)) + π/4) − τ²((1/τ − τ) + 2 arctan τ)] / (1 − τ)²
+        K_B(W) = (1 − τ²)²/(1 − τ)² − K_W(B)
+
+    the lift of the panels in the presence of the body, and that carried over onto the body, each as a ratio to
+    the lift of the exposed panels joined together alone."""
+    if tau <= 0.0:
+        return 1.0, 0.0
+    if tau >= 1.0:
+        raise ValueError(f"body radius / semispan = {tau} ≥ 1: no exposed panel")
+    a = 1.0 / tau - tau
+    kwb = (2.0 / math.pi) * ((1.0 + tau ** 4) * (0.5 * math.atan(0.5 * a) + math.pi / 4.0)
+                             - tau ** 2 * (a + 2.0 * math.atan(tau))) / (1.0 - tau) ** 2
+    return kwb, (1.0 - tau ** 2) ** 2 / (1.0 - tau) ** 2 - kwb
+
+
+def apparent_mass(fineness: float) -> float:
+    """Munk's apparent-mass factor k₂ − k₁ of a prolate spheroid of fineness ratio l/d (Lamb §373): with
+    e = √(1 − 1/f²), α₀ = 2(1 − e²)/e³ (½ ln((1 + e)/(1 − e)) − e), β₀ = 1/e² − (1 − e²)/(2e³) ln((1 + e)/(1 − e)),
+    k₁ = α₀/(2 − α₀), k₂ = β₀/(2 − β₀). The curve of DATCOM 4.2.1.1's chart of (k₂ − k₁) against fineness."""
+    if fineness <= 1.0:
+        return 0.0
+    e = math.sqrt(1.0 - 1.0 / fineness ** 2)
+    log = math.log((1.0 + e) / (1.0 - e))
+    a0 = 2.0 * (1.0 - e * e) / e ** 3 * (0.5 * log - e)
+    b0 = 1.0 / (e * e) - (1.0 - e * e) / (2.0 * e ** 3) * log
+    return float(b0 / (2.0 - b0) - a0 / (2.0 - a0))
+
+
+def nose_lift_slope(k2_k1: float, area_at_end: float, s_ref: float) -> float:
+    """Normal-force slope [1/rad] of a body nose ending at cross-section ``area_at_end`` [m²], referred to
+    ``s_ref`` [m²]: 2 (k₂ − k₁) S/S_ref (slender-body theory, the linear term of DATCOM 4.2.1.1)."""
+    return 2.0 * k2_k1 * area_at_end / s_ref
+
+
+def downwash_gradient(aspect: float, taper: float, tan_quarter_sweep: float, h_over_b: float, l_over_b: float,
+                      slope_ratio: float) -> float:
+    """dε/dα at the horizontal tail, DATCOM 4.4.1 (subsonic, the linear range):
+
+        dε/dα = 4.44 [K_A K_λ K_H √cos Λ_c/4]^1.19 · (C_Lα)_M / (C_Lα)_M=0,
+        K_A = 1/A − 1/(1 + A^1.7),  K_λ = (10 − 3λ)/7,  K_H = (1 − |h_H/b|) / (2 l_H/b)^(1/3),
+
+    with the wing's aspect ratio, taper and quarter-chord sweep, h_H the height of the tail above the wing's
+    root-chord plane and l_H the distance from the wing's to the tail's quarter-chord point of the mean
+    aerodynamic chord, both over the wing span b."""
+    ka = 1.0 / aspect - 1.0 / (1.0 + aspect ** 1.7)
+    kl = (10.0 - 3.0 * taper) / 7.0
+    kh = (1.0 - abs(h_over_b)) / (2.0 * l_over_b) ** (1.0 / 3.0)
+    cos_sweep = 1.0 / math.sqrt(1.0 + tan_quarter_sweep ** 2)
+    return float(4.44 * (ka * kl * kh * math.sqrt(cos_sweep)) ** 1.19 * slope_ratio)
+
+
+def wing_pitch_rate_lift(lift_slope: float, x_ac_aft_of_cg_over_c: float) -> float:
+    """C_Lq of a wing [1/rad] per its own area and mean chord, DATCOM 7.1.1.1 (subsonic):
+    C_Lq = (½ + 2 x̄/c̄) C_Lα, x̄ the distance of the aerodynamic centre aft of the moment centre."""
+    return (0.5 + 2.0 * x_ac_aft_of_cg_over_c) * lift_slope
+
+
+def tail_pitch_rate_lift(tail_lift_slope: float, eta: float, arm_over_c: float) -> float:
+    """C_Lq of a horizontal tail [1/rad], DATCOM 7.4.1.1: 2 (C_Lα)_H η_H l_H/c̄, with the tail's lift slope
+    referred to the reference area and l_H the tail's aerodynamic centre aft of the moment centre."""
+    return 2.0 * tail_lift_slope * eta * arm_over_c
+
+
+def tail_pitch_damping(tail_lift_slope: float, eta: float, arm_over_c: float) -> float:
+    """C_mq of a horizontal tail [1/rad], DATCOM 7.4.1.3: −2 (C_Lα)_H η_H (l_H/c̄)²."""
+    return -2.0 * tail_lift_slope * eta * arm_over_c ** 2
+
+
+def tail_alphadot_lift(tail_lift_slope: float, eta: float, downwash: float, arm_over_c: float) -> float:
+    """C_Lα̇ of a horizontal tail [1/rad], DATCOM 7.4.1.4: 2 (C_Lα)_H η_H (dε/dα) l_H/c̄ (the lag of the
+    downwash reaching the tail)."""
+    return 2.0 * tail_lift_slope * eta * downwash * arm_over_c
+
+
+def tail_alphadot_moment(tail_lift_slope: float, eta: float, downwash: float, arm_over_c: float) -> float:
+    """C_mα̇ of a horizontal tail [1/rad], DATCOM 7.4.1.4: −2 (C_Lα)_H η_H (dε/dα) (l_H/c̄)²."""
+    return -2.0 * tail_lift_slope * eta * downwash * arm_over_c ** 2

@@ -1,0 +1,131 @@
+"""``POST /api/v1/estimate/datcom`` and ``stabdb estimate`` on both engines: a deck or a stored geometry in, an
+estimated source out through the one ingest path; dry runs, refusals and bad requests."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+from sqlalchemy import Engine, text
+
+from tests.helpers.api import assert_envelope, count_values
+from tests.helpers.cli import run_cli
+from tests.helpers.decks import ex3
+
+CASEID = "EXAMPLE 3 WING-BODY-TAIL"
+
+
+def _post(client: TestClient, deck: str, name: str = "ex3.dcm", **form: str) -> object:
+    return client.post("/api/v1/estimate/datcom", files={"file": (name, deck.encode())}, data=form)
+
+
+def test_a_deck_becomes_a_configuration_with_its_geometry_and_an_estimated_source(client: TestClient,
+                                                                                   engine: Engine) -> None:
+    r = _post(client, ex3())
+    assert r.status_code == 201, r.text  # type: ignore[attr-defined]
+    body = r.json()  # type: ignore[attr-defined]
+    assert body["status"] == "committed" and body["format"] == "estimate"
+    est = body["estimate"]
+    assert est["configuration"] == "WING-BODY-HORIZONTAL TAIL" and est["mach"] == [0.6]
+    assert est["alpha_deg"] == [-2.0, 0.0, 2.0, 4.0]  # 12° is outside the linear range
+    assert body["inserted"] == 6 * 4
+    assert "4.1.3.2" in est["sections"]["CL_alpha"] and est["sections"]["Cm_q"] == ["7.4.1.3"]
+    cfg, src = body["configuration"], body["source"]
+    assert cfg == "example-3-wing-body-tail" and src == "estimate-example-3-wing-body-tail"
+    source = client.get(f"/api/v1/sources/{src}").json()
+    assert source["kind"] == "estimated" and "USAF DATCOM 4.1.3.2" in source["method"]
+    assert "q_H/q = 1 assumed" in source["notes"]  # every default assumed is kept with the values
+    geometry = client.get(f"/api/v1/configurations/{cfg}/geometry").json()
+    assert geometry["version"] == 1 and geometry["document"]["namelists"]["WGPLNF"]["SSPN"] == 1.5
+    config = client.get(f"/api/v1/configurations/{cfg}").json()
+    assert config["s_ref"] == pytest.approx(2.25 * 0.3048 ** 2) and config["c_ref"] == pytest.approx(0.822 * 0.3048)
+    # the values land as a normal batch: the curves serve them under the canonical names, per radian
+    curve = client.get("/api/v1/curves", params={"configuration": cfg, "coefficient": "CL_alpha", "mach": 0.6}).json()
+    (series,) = [s for s in curve["series"] if s["source"] == src]
+    assert [p["alpha_deg"] for p in series["points"]] == [-2.0, 0.0, 2.0, 4.0]
+    assert series["points"][0]["value"] == pytest.approx(est["values"]["CL_alpha"][0])
+    again = _post(client, ex3())
+    assert again.status_code == 200 and again.json()["status"] == "already_ingested"  # type: ignore[attr-defined]
+
+
+def test_a_dry_run_answers_the_tables_and_stores_nothing(client: TestClient, engine: Engine) -> None:
+    before = count_values(engine)
+    r = _post(client, ex3(), dry_run="true")
+    assert r.status_code == 200, r.text  # type: ignore[attr-defined]
+    body = r.json()  # type: ignore[attr-defined]
+    assert body["status"] == "dry_run" and body["estimate"]["values"]["CL_alpha"][0] > 0
+    assert count_values(engine) == before
+    with engine.connect() as c:
+        assert c.execute(text("SELECT count(*) FROM configuration WHERE slug = 'example-3-wing-body-tail'")).scalar_one() == 0
+
+
+def test_a_deck_outside_the_methods_is_refused_naming_namelist_and_variable(client: TestClient, engine: Engine) -> None:
+    before = count_values(engine)
+    err = assert_envelope(_post(client, ex3(("MACH(1)=0.6", "MACH(1)=1.4"))), 422)
+    assert err["details"][0]["column"] == "$FLTCON MACH(1)" and "Mach 1.4" in err["message"]
+    bad = assert_envelope(_post(client, ex3(("SSPN=1.5,", "SSPN=1.5 SSPNE=,"))), 422)
+    assert bad["details"][0]["column"].startswith("column ") and bad["message"].startswith("line ")
+    assert count_values(engine) == before
+
+
+def test_bad_requests_name_the_field(client: TestClient) -> None:
+    two = ex3() + "NEXT CASE\n" + ex3()
+    err = assert_envelope(_post(client, two), 422)
+    assert err["details"][0]["field"] == "case"
+    assert _post(client, two, case="2").status_code == 201  # type: ignore[attr-defined]
+    assert assert_envelope(_post(client, ex3(), case="x"), 422)["details"][0]["field"] == "case"
+    assert assert_envelope(_post(client, ex3(), dry_run="maybe"), 422)["details"][0]["field"] == "dry_run"
+    assert assert_envelope(_post(client, ex3(), colour="red"), 422)["details"][0]["field"] == "colour"
+    assert assert_envelope(client.post("/api/v1/estimate/datcom", content=b"x", headers={"content-type": "text/plain"}),
+                           422)["details"][0]["field"] == "content-type"
+    r = client.post("/api/v1/estimate/datcom", json={"configuration": "nope", "conditions": {"mach": [0.3]}})
+    assert any("alpha_deg" in str(e.get("field")) for e in assert_envelope(r, 422)["details"])
+    r = client.post("/api/v1/estimate/datcom", json={"configuration": "nope",
+                                                    "conditions": {"mach": [0.3], "alpha_deg": [0.0]}})
+    assert r.status_code == 404
+
+
+def test_a_stored_geometry_is_estimated_at_the_conditions_given(client: TestClient, engine: Engine) -> None:
+    assert _post(client, ex3(), dry_run="false").status_code == 201  # type: ignore[attr-defined]
+    r = client.post("/api/v1/estimate/datcom", json={
+        "configuration": "example-3-wing-body-tail", "source": "ex3-estimate-m02",
+        "conditions": {"mach": [0.2, 0.4], "alpha_deg": [0.0, 5.0]}})
+    assert r.status_code == 201, r.text
+    body = r.json()
+    assert body["source"] == "ex3-estimate-m02" and body["estimate"]["mach"] == [0.2, 0.4]
+    assert body["inserted"] == 6 * 2 * 2
+    refused = client.post("/api/v1/estimate/datcom", json={
+        "configuration": "example-3-wing-body-tail", "conditions": {"mach": [0.95], "alpha_deg": [0.0]}})
+    assert assert_envelope(refused, 422)["details"][0]["column"] == "$FLTCON MACH(1)"
+    # a configuration without a geometry has nothing to estimate from
+    assert client.post("/api/v1/configurations", json={"slug": "bare", "name": "bare", "vehicle_kind": "aircraft",
+                                                       "s_ref": 1.0, "b_ref": 1.0, "c_ref": 1.0}).status_code == 201
+    none = client.post("/api/v1/estimate/datcom", json={"configuration": "bare",
+                                                        "conditions": {"mach": [0.2], "alpha_deg": [0.0]}})
+    assert none.status_code == 404
+
+
+def test_estimate_needs_a_writer(anonymous: TestClient) -> None:
+    assert anonymous.post("/api/v1/estimate/datcom", files={"file": ("d", ex3().encode())}).status_code in (401, 403)
+
+
+def test_the_cli(engine: Engine, tmp_path: Path) -> None:
+    deck = tmp_path / "ex3.dcm"
+    deck.write_text(ex3())
+    dry = run_cli(engine, "estimate", str(deck), "--dry-run", "--json")
+    assert dry.returncode == 0, dry.stderr
+    report = json.loads(dry.stdout)
+    assert report["status"] == "dry_run" and report["configuration"] == "example-3-wing-body-tail"
+    assert report["estimate"]["values"]["Cm_q"][0] < 0
+    ok = run_cli(engine, "estimate", str(deck), "--configuration", "ex3", "--source", "ex3-datcom-est", "--json")
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert json.loads(ok.stdout)["source"] == "ex3-datcom-est"
+    refused = tmp_path / "super.dcm"
+    refused.write_text(ex3(("MACH(1)=0.6", "MACH(1)=1.4")))
+    rej = run_cli(engine, "estimate", str(refused))
+    assert rej.returncode == 1 and "$FLTCON MACH(1)" in rej.stdout + rej.stderr
+    two = tmp_path / "two.dcm"
+    two.write_text(ex3() + "NEXT CASE\n" + ex3())
+    assert run_cli(engine, "estimate", str(two)).returncode == 2

@@ -1,0 +1,75 @@
+"""The estimate's build-up (app/estimation/estimate.py): what it refuses, naming the namelist and variable, and
+what it says it assumed."""
+
+from __future__ import annotations
+
+import pytest
+
+from app.estimation.deck import parse_deck
+from app.estimation.estimate import Refused, estimate
+from tests.helpers.decks import ex3
+
+
+def _run(deck: str) -> object:
+    case = parse_deck(deck).cases[0]
+    return estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+
+
+@pytest.mark.parametrize(("deck", "namelist", "variable"), [
+    (ex3(("MACH(1)=0.6", "MACH(1)=1.4")), "FLTCON", "MACH(1)"),
+    (ex3(("NMACH=1.0, MACH(1)=0.6", "NMACH=2.0, MACH(1)=0.6,0.9")), "FLTCON", "MACH(2)"),
+    (ex3(("TYPE=1.0$\n $WGSCHR", "TYPE=2.0$\n $WGSCHR")), "WGPLNF", "TYPE"),
+    (ex3(("SSPN=1.5,", "SSPN=1.5, SSPNOP=0.5,")), "WGPLNF", "SSPNOP"),
+    (ex3(extra=" $TVTPAN BVP=0.5, BV=0.3$\n"), "TVTPAN", "BVP"),
+    (ex3(extra=" $PROPWR AIETLP=0.0, NENGSP=1.0$\n"), "PROPWR", "AIETLP"),
+    (ex3(extra=" $JETPWR AIETLJ=0.0, NENGSJ=1.0$\n"), "JETPWR", "AIETLJ"),
+    (ex3(extra=" $VFPLNF CHRDR=0.2, CHRDTP=0.1, SSPN=0.2, SSPNE=0.2, SAVSI=30.0$\n"), "VFPLNF", "CHRDR"),
+    (ex3(("XH=3.93", "XH=0.20")), "SYNTHS", "XH"),
+    (ex3(("ALSCHD(1)=-2.0,0.0,2.0,4.0,12.0", "ALSCHD(1)=12.0,16.0")), "FLTCON", "ALSCHD"),
+    (ex3(("RNNUB(1)=4.26E6$", "RNNUB(1)=4.26E6, HYPERS=.TRUE.$")), "FLTCON", "HYPERS"),
+])
+def test_decks_outside_the_methods_are_refused_naming_namelist_and_variable(deck: str, namelist: str,
+                                                                            variable: str) -> None:
+    with pytest.raises(Refused) as err:
+        _run(deck)
+    assert (err.value.namelist, err.value.variable) == (namelist, variable)
+    assert str(err.value).startswith(f"${namelist} {variable}:")
+
+
+def test_no_wing_is_refused() -> None:
+    deck = ex3(("$WGPLNF CHRDTP", "$HTPLNF CHRDTP"))  # two tails, no wing
+    deck = "\n".join(line for line in deck.splitlines() if "WGSCHR" not in line)
+    with pytest.raises(Refused) as err:
+        _run(deck)
+    assert err.value.namelist == "WGPLNF"
+
+
+def test_every_default_assumed_is_in_the_notes() -> None:
+    deck = ex3(("$OPTINS SREF=2.25, CBARR=0.822, BLREF=3.00$\n", ""), (" $WGSCHR TOVC=.06, CLALPA(1)=0.131$\n", ""),
+               (", CHSTAT=0.25, TWISTA=0.0, TYPE=1.0$\n $HTPLNF", ", TYPE=1.0$\n $HTPLNF"), ("XCG=2.60, ", ""))
+    e = _run(deck)
+    notes = "\n".join(e.notes)  # type: ignore[attr-defined]
+    for said in ("$OPTINS SREF not given", "$OPTINS CBARR not given", "$SYNTHS XCG not given",
+                 "$WGPLNF CHSTAT not given", "W section lift-curve slope from thin-airfoil theory",
+                 "q_H/q = 1 assumed", "k2-k1", "values given at α within ±8°"):
+        assert said in notes, said
+    assert "$HTPLNF CHSTAT" not in notes  # given for the tail
+
+
+def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
+    case = parse_deck(ex3()).cases[0]
+    namelists = {k: v for k, v in case.namelists.items() if k not in ("HTPLNF", "HTSCHR")}
+    e = estimate(namelists, case.dim)
+    assert e.configuration == "WING-BODY"
+    assert set(e.values) == {"CL_alpha", "Cm_alpha", "CL_q"}
+    assert any("Cm_q, CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
+
+
+def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> None:
+    e = _run(ex3(("NMACH=1.0, MACH(1)=0.6", "NMACH=2.0, MACH(1)=0.2,0.6"), (", CLALPA(1)=0.131", ""),
+                 (", CLALPA(1)=.131", "")))  # thin-airfoil sections at each Mach
+    assert e.alphas_deg == (-2.0, 0.0, 2.0, 4.0)  # type: ignore[attr-defined]
+    assert e.machs == (0.2, 0.6)  # type: ignore[attr-defined]
+    cla = e.values["CL_alpha"]  # type: ignore[attr-defined]
+    assert cla[1] > cla[0] > 0  # Prandtl-Glauert: the lift slope grows with Mach
+    assert all(v < 0 for v in e.values["Cm_q"])  # type: ignore[attr-defined]

@@ -1,0 +1,119 @@
+"""The DATCOM methods (app/estimation/methods.py) against closed forms, published tables and the intermediate
+quantities real Digital DATCOM print files print (their PART output and their component build-up)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from app.estimation import methods as m
+from app.estimation.estimate import UNMODELLED, estimate
+from tests.helpers.datcom import cases, part, printed, section_slopes
+
+
+@given(st.floats(0.05, 0.3), st.floats(0.0, 0.6), st.floats(0.0, 1.2))
+def test_lift_curve_slope_tends_to_slender_wing_theory_at_small_aspect_ratio(aspect: float, mach: float,
+                                                                              tan_sweep: float) -> None:
+    """R. T. Jones's slender-wing result C_Lα = πA/2, whatever the Mach number and sweep, as A → 0."""
+    cla = m.lift_curve_slope(aspect, mach, 2 * math.pi / m.prandtl_glauert_beta(mach), tan_sweep)
+    assert cla == pytest.approx(math.pi * aspect / 2, rel=0.2 * aspect ** 2)  # the next term is O(A²)
+
+
+@given(st.floats(0.0, 0.6))
+def test_lift_curve_slope_tends_to_the_section_slope_at_large_aspect_ratio(mach: float) -> None:
+    section = 2 * math.pi / m.prandtl_glauert_beta(mach)
+    assert m.lift_curve_slope(1e5, mach, section, 0.0) == pytest.approx(section, rel=1e-4)
+
+
+@given(st.floats(0.01, 0.6))
+def test_interference_factors_sum_to_slender_body_theory(tau: float) -> None:
+    """K_W(B) + K_B(W) = (1 + r/s)² (NACA Report 1307); both positive, K_W(B) ≥ 1."""
+    kw, kb = m.interference(tau)
+    assert kw + kb == pytest.approx((1 + tau) ** 2, rel=1e-12)
+    assert kw >= 1.0 and kb > 0.0
+    assert m.interference(0.0) == (1.0, 0.0)
+
+
+@pytest.mark.parametrize(("fineness", "k1", "k2"), [(4.0, 0.082, 0.860), (6.0, 0.045, 0.918), (10.0, 0.021, 0.960)])
+def test_apparent_mass_factor_is_lambs_prolate_spheroid(fineness: float, k1: float, k2: float) -> None:
+    """Lamb's (Hydrodynamics §373) k₁ and k₂ of prolate spheroids, as Munk tabulated them to three decimals."""
+    assert m.apparent_mass(fineness) == pytest.approx(k2 - k1, abs=2e-3)
+    assert m.apparent_mass(1.0) == 0.0
+
+
+def _with_datcom_sections(name: str) -> tuple[dict[str, dict[str, object]], str, float]:
+    """The case's namelists with the section slopes DATCOM itself printed (so that the planform and
+    interference methods are compared alone), the power namelists left out (they do not change the planform)."""
+    case = cases(name)[0]
+    nl: dict[str, dict[str, object]] = {k: dict(v) for k, v in case.namelists.items() if k not in UNMODELLED}
+    slopes = section_slopes(name)
+    for surface, namelist in (("WING", "WGSCHR"), ("HORIZONTAL TAIL", "HTSCHR")):
+        if surface in slopes:
+            nl.setdefault(namelist, {})["CLALPA"] = (slopes[surface],)
+    mach = case.get("FLTCON", "MACH")
+    return nl, case.dim, float(mach[0] if isinstance(mach, tuple) else mach)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("name", ["Navion", "Citation_simple"])
+def test_interference_and_exposed_wing_match_datcom_part_output(name: str) -> None:
+    nl, dim, mach = _with_datcom_sections(name)
+    e = estimate(nl, dim, machs=(mach,))  # type: ignore[arg-type]
+    printed_part = part(name)
+    assert e.parts["K_W(B)"][0] == pytest.approx(printed_part["K-W(B)"], rel=0.005)
+    assert e.parts["K_B(W)"][0] == pytest.approx(printed_part["K-B(W)"], rel=0.03)
+    assert e.parts["K_H(B)"][0] == pytest.approx(printed_part["K-H(B)"], rel=0.005)
+    assert e.parts["K_B(H)"][0] == pytest.approx(printed_part["K-B(H)"], rel=0.03)
+    # CLA-W(B) = K_W(B) (C_Lα)_e S_e/S, printed per degree
+    cla_wb = e.parts["K_W(B)"][0] * e.parts["CLa_W_exposed"][0] * math.pi / 180
+    assert cla_wb == pytest.approx(printed_part["CLA-W(B)"], rel=0.005)
+
+
+def test_wing_alone_and_wing_body_of_the_manuals_example_3() -> None:
+    """User's-manual example 3 gives its section slope (CLALPA) and prints the build-up: the exposed wing alone and
+    the wing-body, at Mach 0.6."""
+    case = cases("ex3")[0]
+    e = estimate(case.namelists, case.dim, machs=(0.6,))
+    wing = printed("ex3", case.caseid or "", "WING ALONE", 0.6, "CLA")
+    wb = printed("ex3", case.caseid or "", "WING-BODY", 0.6, "CLA")
+    assert e.parts["CLa_W_exposed"][0] == pytest.approx(wing[0.0], rel=0.01)
+    assert e.parts["CLa_WB"][0] == pytest.approx(wb[0.0], rel=0.01)
+    wbh = printed("ex3", case.caseid or "", "WING-BODY-HORIZONTAL TAIL", 0.6, "CLA")
+    assert e.values["CL_alpha"][0] == pytest.approx(wbh[0.0], rel=0.02)
+
+
+def test_tail_terms_of_the_dynamic_derivatives_against_the_navion() -> None:
+    """DATCOM 7.4.1.3/7.4.1.4 with DATCOM's own tail lift slope and downwash (printed by the Navion's PART output):
+    the tail's C_mq, C_Lα̇ and C_mα̇ as the Navion's table prints them (its wing-body terms are small)."""
+    p = part("Navion")
+    case = cases("Navion")[0]
+    tail_slope = (p["CLA-H(B)"] + p["CLA-B(H)"]) * 180 / math.pi  # per radian, referred to S
+    arm = (23.2 - 8.03) / 5.7  # the tail's MAC quarter chord (printed X(MAC)) aft of XCG, over c̄
+    deps = 0.662  # printed at α = 0
+    cmq = printed("Navion", case.caseid or "", "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", 0.158, "CMQ")
+    clad = printed("Navion", case.caseid or "", "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", 0.158, "CLAD")
+    cmad = printed("Navion", case.caseid or "", "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", 0.158, "CMAD")
+    assert m.tail_pitch_damping(tail_slope, 1.0, arm) == pytest.approx(cmq[-2.0], rel=0.01)
+    assert m.tail_alphadot_lift(tail_slope, 1.0, deps, arm) == pytest.approx(clad[0.0], rel=0.01)
+    assert m.tail_alphadot_moment(tail_slope, 1.0, deps, arm) == pytest.approx(cmad[0.0], rel=0.01)
+
+
+def test_downwash_gradient_of_example_3() -> None:
+    """DATCOM 4.4.1's empirical downwash gradient against the one example 3 prints (0.617, constant over α): within
+    6 %. (Digital DATCOM's own downwash for the Navion, 0.662, is 0.42 by this formula: docs/estimation.md lists it.)"""
+    case = cases("ex3")[0]
+    e = estimate(case.namelists, case.dim, machs=(0.6,))
+    assert e.parts["deps_dalpha"][0] == pytest.approx(0.617, rel=0.06)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.sampled_from(["FT", "IN", "M", "CM"]))
+def test_derivatives_do_not_depend_on_the_length_unit(dim: str) -> None:
+    """Every estimated derivative is non-dimensional: the same deck in any DIM unit gives the same numbers."""
+    case = cases("ex3")[0]
+    ref = estimate(case.namelists, case.dim, machs=(0.6,))
+    other = estimate(case.namelists, dim, machs=(0.6,))
+    for k, v in ref.values.items():
+        assert other.values[k] == pytest.approx(v, rel=1e-9)

@@ -1,0 +1,53 @@
+"""Numbers a real Digital DATCOM print file prints, for checking the estimation methods against them: the input
+deck it echoes, its tables by case and configuration, and the intermediate quantities of its PART output."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from app.estimation.deck import Case, deck_from_output, parse_deck
+from app.formats import datcom
+
+OUTPUTS = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
+_PART = re.compile(r"([A-Z][A-Z/-]*\([A-Z]\))=\s*(-?[\d.]+E[+-]\d+)")
+_SECTION = re.compile(r"^\s*(WING|HORIZONTAL TAIL|VERTICAL TAIL|VENTRAL FIN) SECTION DEFINITION")
+_SLOPE = re.compile(r"MACH=\s*([\d.]+)\s+LIFT-CURVE-SLOPE =\s*([\d.]+) /DEG")
+
+
+def text(name: str) -> str:
+    return (OUTPUTS / f"{name}.out").read_text()
+
+
+def cases(name: str) -> tuple[Case, ...]:
+    return parse_deck(deck_from_output(text(name))).cases
+
+
+def printed(name: str, case: str, configuration: str, mach: float, column: str) -> dict[float, float]:
+    """α [deg] → the printed value of ``column`` (per radian) in the block of ``case``/``configuration`` at ``mach``."""
+    out: dict[float, float] = {}
+    for b in datcom.parse(text(name)).blocks:
+        if (b.case or "").strip() != case.strip() or b.configuration != configuration or abs(b.condition.mach - mach) > 1e-6:
+            continue
+        per = 180.0 / 3.141592653589793 if b.table.per == "deg" else 1.0
+        for a, v in zip(b.table.alpha_deg, b.table.columns.get(column, ()), strict=False):
+            if v is not None:
+                out[a] = v * per
+    return out
+
+
+def part(name: str) -> dict[str, float]:
+    """The PART output's interference line values (``CLA-W(B)``, ``K-W(B)``, ... as printed, the slopes per degree)."""
+    return {k: float(v) for line in text(name).splitlines() if "K-" in line for k, v in _PART.findall(line)}
+
+
+def section_slopes(name: str) -> dict[str, float]:
+    """Surface → the section lift-curve slope DATCOM printed at the flight Mach [1/deg] (the first of each)."""
+    out: dict[str, float] = {}
+    surface = None
+    for line in text(name).splitlines():
+        if m := _SECTION.match(line):
+            surface = m.group(1)
+        elif (m := _SLOPE.search(line)) and surface and surface not in out:
+            out[surface] = float(m.group(2))
+    return out
