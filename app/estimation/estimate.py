@@ -30,6 +30,7 @@ Namelists = Mapping[str, Mapping[str, Value | tuple[Value, ...]]]
 DIM_METRES = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
+AC_UNCERTAINTY = 0.05  # [c̄] how well the wing-body aerodynamic centre is placed (ex3's against DATCOM: 3 % c̄)
 
 # Namelists whose effects these methods do not model: a deck giving one is refused, naming it.
 UNMODELLED = {
@@ -151,18 +152,18 @@ class _Reader:
 
 def _section_slopes(rd: _Reader, namelist: str, machs: tuple[float, ...], surface: str,
                     naca: Mapping[str, str]) -> tuple[float, ...]:
-    """The section lift-curve slope [1/rad] at each Mach: ``CLALPA`` (per degree, one per Mach; the first for
-    the rest when fewer are given) or thin-airfoil theory."""
+    """The section lift-curve slope [1/rad] at each Mach: ``CLALPA`` (per degree, one per Mach; the last for
+    the rest when fewer are given) or the empirical mean of NACA sections."""
     given = rd.array(namelist, "CLALPA")
     if given:
         if len(given) < len(machs):
             rd.notes.append(f"${namelist} CLALPA gives {len(given)} value(s) for {len(machs)} Mach numbers: the last "
                             "one used for the rest")
         return tuple(RAD_TO_DEG * given[min(i, len(given) - 1)] for i in range(len(machs)))
-    rd.notes.append(f"{surface} section lift-curve slope from thin-airfoil theory, 2π/β"
-                    + (f" (NACA {naca[surface]})" if surface in naca else "")
-                    + ": DATCOM 4.1.1.2's thickness and viscous corrections are not applied")
-    return tuple(m.section_slope_thin_airfoil(mach) for mach in machs)
+    rd.notes.append(f"{surface} section lift-curve slope 0.1/deg/β, the empirical mean of NACA sections"
+                    + (f" (NACA {naca[surface]} not analysed)" if surface in naca else "")
+                    + ": DATCOM 4.1.1.2's section method is not applied (±10 % against DATCOM's own)")
+    return tuple(m.section_slope_empirical(mach) for mach in machs)
 
 
 def _refuse_unmodelled(rd: _Reader) -> None:
@@ -207,6 +208,10 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     tail = rd.panel("HTPLNF", "XH", "ZH") if rd.has("HTPLNF") else None
     if tail is not None and tail.x_quarter_mac() < wing.x_quarter_mac():
         raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing (a canard): not implemented")
+    if tail is not None and tail.area > wing.area:
+        # DATCOM's canard convention: the forward surface is $WGPLNF and the main wing behind it $HTPLNF
+        raise Refused("HTPLNF", "SSPN", "the horizontal surface is larger than the wing: a canard configuration as "
+                                        "DATCOM describes one (its canard downwash method is not implemented)")
     s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area") * rd.scale ** 2
     c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord")
     x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
@@ -257,9 +262,10 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         parts["K_B(W)"].append(kb)
         cl_alpha = cla_wb
         cm_alpha = -cla_wb * (xac_wb - x_cg) / c_ref
-        x_wing = (xac_wb - x_cg) / c_ref
-        # 7.1.1.1 for the wing-body, per the reference area and chord (the body's own pitch-rate lift is left out)
-        cl_q = m.wing_pitch_rate_lift(cla_wb, x_wing)
+        # 7.3.1.1: the exposed panels' C_Lq (7.1.1.1, about their own quarter-MAC and chord) times K_W(B) + K_B(W),
+        # referred to S and c̄; the body's own pitch-rate lift (7.2.1.1) is left out
+        cla_e = parts["CLa_W_exposed"][-1]
+        cl_q = (kw + kb) * m.wing_pitch_rate_lift(cla_e, (e.x_quarter_mac() - x_cg) / e.mac) * e.mac / c_ref
         cm_q = cl_ad = cm_ad = 0.0
         if tail is not None:
             cla_h, xac_h, kh, kbh = surface(tail, tail_slopes[i], mach)
@@ -282,7 +288,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
             values[k].append(v)
 
     sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"), "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"),
-                "CL_q": ("7.1.1.1",)}
+                "CL_q": ("7.1.1.1", "7.3.1.1")}
     if tail is None:
         for d in ("Cm_q", "CL_alphadot", "Cm_alphadot"):
             del values[d]
@@ -292,11 +298,19 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     else:
         sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.1.1"),
                     "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.2.1"),
-                    "CL_q": ("7.1.1.1", "7.4.1.1"), "Cm_q": ("7.4.1.3",),
+                    "CL_q": ("7.1.1.1", "7.3.1.1", "7.4.1.1"), "Cm_q": ("7.4.1.3",),
                     "CL_alphadot": ("4.4.1", "7.4.1.4"), "Cm_alphadot": ("4.4.1", "7.4.1.4")}
         rd.notes.append("Cm_q: the horizontal tail's term (DATCOM 7.4.1.3) only; the wing-body's own pitch damping "
                         "(7.3.1.3) is not included")
         config = ("WING-BODY" if body is not None else "WING") + "-HORIZONTAL TAIL"
+    # The aerodynamic centre is estimated to within a few per cent of the chord (docs/estimation.md, "Accuracy"):
+    # with the moment centre nearer than that, not even the sign of Cm_alpha is known, and none is given.
+    margins = [-cma / cla for cma, cla in zip(values["Cm_alpha"], values["CL_alpha"], strict=True)]
+    if any(abs(h) < AC_UNCERTAINTY for h in margins):
+        del values["Cm_alpha"]
+        rd.notes.append(f"Cm_alpha not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
+                        f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
+                        "accuracy of the aerodynamic-centre estimate")
     parts = {k: v for k, v in parts.items() if v}
     return Estimate(configuration=config, machs=tuple(machs), alphas_deg=linear,
                     values=MappingProxyType({k: tuple(v) for k, v in values.items()}),

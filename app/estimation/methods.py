@@ -4,9 +4,11 @@ the handbook's equations; every input and output is non-dimensional unless its u
 Derivatives are per radian.
 
 Approximations (each also listed in an estimate's notes when it is used):
-- ``section_slope_thin_airfoil``: without a given section slope (``CLALPA``), thin-airfoil theory with the
-  Prandtl-Glauert factor; DATCOM 4.1.1.2's thickness and trailing-edge-angle terms and its empirical viscous
-  correction (a chart) are not applied.
+- ``section_slope_empirical``: without a given section slope (``CLALPA``), the slope measured NACA sections
+  cluster around, 0.1 per degree (Abbott and von Doenhoff's section data), with the Prandtl-Glauert factor; DATCOM
+  4.1.1.2's own method (thickness, trailing-edge angle and a chart of its viscous correction against Reynolds
+  number) is not applied. Against the section slopes Digital DATCOM printed for five aircraft it is within ±10 %
+  (thin-airfoil theory's 2π/β is 10 % high on average).
 - ``apparent_mass``: Munk's apparent-mass factor (k₂ − k₁) of the body taken as that of the prolate spheroid of
   the body's fineness ratio (Lamb, Hydrodynamics §373), which is what DATCOM's chart of (k₂ − k₁) plots.
 """
@@ -23,9 +25,17 @@ def prandtl_glauert_beta(mach: float) -> float:
     return math.sqrt(1.0 - mach * mach)
 
 
+SECTION_SLOPE_PER_DEG = 0.1  # [1/deg] at low Mach: the empirical mean of NACA sections (see the module)
+
+
 def section_slope_thin_airfoil(mach: float) -> float:
-    """Section lift-curve slope [1/rad] by thin-airfoil theory: 2π/β (an approximation, see the module)."""
+    """Section lift-curve slope [1/rad] by thin-airfoil theory: 2π/β."""
     return 2.0 * math.pi / prandtl_glauert_beta(mach)
+
+
+def section_slope_empirical(mach: float) -> float:
+    """Section lift-curve slope [1/rad]: 0.1 per degree at low Mach, over β (an approximation, see the module)."""
+    return SECTION_SLOPE_PER_DEG * 180.0 / math.pi / prandtl_glauert_beta(mach)
 
 
 def lift_curve_slope(aspect: float, mach: float, section_slope: float, tan_half_chord_sweep: float) -> float:

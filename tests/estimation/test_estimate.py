@@ -50,7 +50,7 @@ def test_every_default_assumed_is_in_the_notes() -> None:
     e = _run(deck)
     notes = "\n".join(e.notes)  # type: ignore[attr-defined]
     for said in ("$OPTINS SREF not given", "$OPTINS CBARR not given", "$SYNTHS XCG not given",
-                 "$WGPLNF CHSTAT not given", "W section lift-curve slope from thin-airfoil theory",
+                 "$WGPLNF CHSTAT not given", "W section lift-curve slope 0.1/deg/β",
                  "q_H/q = 1 assumed", "k2-k1", "values given at α within ±8°"):
         assert said in notes, said
     assert "$HTPLNF CHSTAT" not in notes  # given for the tail
@@ -61,13 +61,18 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     namelists = {k: v for k, v in case.namelists.items() if k not in ("HTPLNF", "HTSCHR")}
     e = estimate(namelists, case.dim)
     assert e.configuration == "WING-BODY"
-    assert set(e.values) == {"CL_alpha", "Cm_alpha", "CL_q"}
     assert any("Cm_q, CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
+    # example 3's wing-body has its moment centre almost at its aerodynamic centre (DATCOM prints C_mα = -0.106
+    # against C_Lα = 3.59, a margin of 3 % c̄): inside the accuracy of the estimated centre, so no C_mα is given
+    assert set(e.values) == {"CL_alpha", "CL_q"}
+    assert any(n.startswith("Cm_alpha not given: the moment centre is within 5%") for n in e.notes)
+    moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": 2.0}}  # the cg 0.6 ft ahead: stable, and given
+    assert estimate(moved, case.dim).values["Cm_alpha"][0] < 0
 
 
 def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> None:
     e = _run(ex3(("NMACH=1.0, MACH(1)=0.6", "NMACH=2.0, MACH(1)=0.2,0.6"), (", CLALPA(1)=0.131", ""),
-                 (", CLALPA(1)=.131", "")))  # thin-airfoil sections at each Mach
+                 (", CLALPA(1)=.131", "")))  # empirical sections at each Mach
     assert e.alphas_deg == (-2.0, 0.0, 2.0, 4.0)  # type: ignore[attr-defined]
     assert e.machs == (0.2, 0.6)  # type: ignore[attr-defined]
     cla = e.values["CL_alpha"]  # type: ignore[attr-defined]

@@ -117,3 +117,14 @@ def test_derivatives_do_not_depend_on_the_length_unit(dim: str) -> None:
     other = estimate(case.namelists, dim, machs=(0.6,))
     for k, v in ref.values.items():
         assert other.values[k] == pytest.approx(v, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["Navion", "B-737", "Citation_simple", "ASW-20", "SenecaII"])
+def test_the_empirical_section_slope_is_within_ten_percent_of_datcoms(name: str) -> None:
+    """Without CLALPA the estimate takes 0.1/deg/β for a section (methods.py says why); Digital DATCOM's own
+    section method printed these slopes for the wing and tails of five aircraft."""
+    case = cases(name)[0]
+    mach = case.get("FLTCON", "MACH")
+    mach = float(mach[0] if isinstance(mach, tuple) else mach)  # type: ignore[arg-type]
+    for surface, slope in section_slopes(name).items():
+        assert m.section_slope_empirical(mach) * math.pi / 180 == pytest.approx(slope, rel=0.10), surface
