@@ -266,10 +266,37 @@ def _stability_values(res: LookupResult, alpha_deg: float, combined: str, warnin
     return values
 
 
-def _used(model: LinearModel, res: LookupResult, notes: dict[str, str]) -> list[UsedDerivative]:
-    """Every derivative the model used, with where it came from (a stored value, a rotation, a combined form)."""
+def _fill_from_estimate(db: Session, config: ConfigurationView, mach: float, alpha_deg: float,
+                        values: dict[str, float], warnings: list[str]) -> dict[str, str]:
+    """Add to ``values`` the derivatives the store lacks that the DATCOM-method estimate gives (name → the note
+    that says so); the estimate is made on request from the configuration's latest geometry, never stored."""
+    from app.estimates.service import estimate_for_analysis
+
+    e, version = estimate_for_analysis(db, config.id, config.slug, mach, alpha_deg)
+    added: dict[str, str] = {}
+    for name, per_mach in e.values.items():
+        if name in MODEL_DERIVATIVES and name not in values:
+            values[name] = per_mach[0]
+            added[name] = (f"estimated from geometry v{version} by the DATCOM methods ({', '.join(e.sections[name])}), "
+                           "not stored")
+    if added:
+        warnings.append(f"fill_missing: {', '.join(added)} estimated from the geometry (DATCOM methods); the "
+                        f"estimate's notes: {'; '.join(e.notes)}")
+    else:
+        warnings.append("fill_missing: the store already holds every derivative the DATCOM-method estimate gives")
+    return added
+
+
+def _used(model: LinearModel, res: LookupResult, notes: dict[str, str],
+          estimated: Mapping[str, str] | None = None) -> list[UsedDerivative]:
+    """Every derivative the model used, with where it came from (a stored value, a rotation, a combined form, an
+    estimate on request)."""
     used: list[UsedDerivative] = []
     for name, value in model.used.items():
+        if estimated and name in estimated:
+            used.append(UsedDerivative(name=name, value=value, axes="stability", given_axes="stability",
+                                       model_axes=model.axes, source=None, kind="estimated", note=estimated[name]))
+            continue
         hit = res.found.get(name)
         if hit is not None:
             note = ("extrapolated (nearest) in " + ", ".join(hit.result.extrapolated)) if hit.result.extrapolated else (
@@ -302,7 +329,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     wanted = [*MODEL_DERIVATIVES, *COMBINED_NAMES, "CL", "CD"]
     res = lookup(db, config.id, wanted, sources, Condition(cond.mach, alpha_deg, s.beta_deg, s.offset),
                  nearest=s.extrapolate == "nearest")
-    if not any(n in MODEL_DERIVATIVES for n in res.found):
+    if not any(n in MODEL_DERIVATIVES for n in res.found) and s.fill_missing == "none":
         misses = [(n, sl, msg) for n, rs in sorted(res.not_covered.items()) for sl, msg in rs]
         details = [{"field": "stored.condition", "value": n, "message": f"{sl}: {msg}"} for n, sl, msg in misses[:50]]
         first = misses[0][2] if misses else "nothing stored for this configuration and these sources"
@@ -310,6 +337,10 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
                       "use extrapolate='nearest' to clamp, or another condition", details)
     notes: dict[str, str] = {}
     values = _stability_values(res, alpha_deg, s.combined, warnings, notes)
+    estimated: dict[str, str] = {}
+    if s.fill_missing == "estimate":
+        estimated = _fill_from_estimate(db, config, cond.mach, alpha_deg, values, warnings)
+        notes.update(estimated)
     coefficients: dict[str, float] = {"CL": cl_required}
     if "CL" in res.found:
         cl_stored = res.found["CL"].result.value
@@ -327,7 +358,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         model = rebuild(values)
     except ModelError as exc:
         raise _model_error(exc, "stored") from exc
-    used = _used(model, res, notes)
+    used = _used(model, res, notes, estimated)
     for name, reasons in res.not_covered.items():
         if name not in res.found and (name in ESSENTIAL_DERIVATIVES or name in ("CL", "CD")):
             warnings.append(f"{name} stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in reasons))

@@ -117,6 +117,10 @@ class StoredModel(MissingPolicy):
                     "combination as its pure rate term, or split it "
                                          "when the other parts are known")
     extrapolate: Literal["none", "nearest"] = Field(default="none", description="outside the stored data: assume zero, or clamp")
+    fill_missing: Literal["none", "estimate"] = Field(
+        default="none", description="estimate: derivatives the store lacks at this condition are estimated from the "
+                                    "configuration's geometry by the DATCOM methods (docs/estimation.md), each listed as "
+                                    "estimated in 'used'; none: they stay missing (no silent zeros either way)")
 
 
 class ModesRequest(BaseModel):

@@ -166,3 +166,24 @@ def estimate_stored(db: Session, slug: str, mach: list[float], alpha_deg: list[f
     return _store(e, geom, file_name, sha, slug, opts.source, None,
                   ImportOptions(configuration=slug, source=opts.source, on_conflict=opts.on_conflict,
                                 dry_run=opts.dry_run), created_by, f"{slug} geometry v{version}")
+
+
+def estimate_for_analysis(db: Session, configuration_id: int, slug: str, mach: float,
+                          alpha_deg: float) -> tuple[Estimate, int]:
+    """The estimate of a stored configuration at one condition, for a modal analysis to fill what the store lacks
+    (``fill_missing: "estimate"``); nothing is stored. Raises ``Invalid`` on ``stored.fill_missing`` when the
+    configuration has no geometry or the methods refuse it there."""
+    have = latest(db, configuration_id)
+    if have is None:
+        raise Invalid.at("stored.fill_missing", "estimate", f"configuration {slug!r} has no geometry to estimate "
+                         "from: add one (PUT /api/v1/configurations/{slug}/geometry) or leave fill_missing out")
+    version, doc = have
+    geom = DatcomGeometry.model_validate(doc)
+    namelists = {k: {n: tuple(v) if isinstance(v, list) else v for n, v in vs.items()} for k, vs in geom.namelists.items()}
+    try:
+        e = estimate(namelists, geom.dim, machs=(mach,), alphas_deg=(alpha_deg,),
+                     naca={c.surface: c.designation for c in geom.naca})
+    except Refused as exc:
+        raise Invalid.at("stored.fill_missing", "estimate", f"the DATCOM methods cannot estimate {slug!r} here: "
+                         f"{exc}") from exc
+    return e, version

@@ -129,3 +129,37 @@ def test_the_cli(engine: Engine, tmp_path: Path) -> None:
     two = tmp_path / "two.dcm"
     two.write_text(ex3() + "NEXT CASE\n" + ex3())
     assert run_cli(engine, "estimate", str(two)).returncode == 2
+
+
+def test_a_stored_modal_analysis_fills_what_the_store_lacks_from_the_geometry_on_request(client: TestClient) -> None:
+    """fill_missing: "estimate": the longitudinal derivatives no chosen source holds are estimated from the
+    configuration's geometry and listed as estimated; without it the same request is refused naming them."""
+    deck = ex3(("XCG=2.60", "XCG=2.30"))  # the cg ahead of the neutral point: C_mα is given
+    assert _post(client, deck, dry_run="false").status_code == 201  # type: ignore[attr-defined]
+    cfg = "example-3-wing-body-tail"
+    assert client.put(f"/api/v1/configurations/{cfg}/mass-cases/nominal", json={
+        "name": "nominal", "mass": 12.0, "ix": 0.4, "iy": 0.6, "iz": 0.9}).status_code == 200
+    assert client.post("/api/v1/sources", json={"slug": "ex3-tunnel", "kind": "measured",
+                                                "name": "lateral balance data (test)"}).status_code == 201
+    values = {"CL_alpha": 3.9, "CY_beta": -0.35, "Cn_beta": 0.08, "Cl_beta": -0.06, "Cl_p": -0.4, "Cn_r": -0.12}
+    csv = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n" + "".join(
+        f"{cfg},ex3-tunnel,{k},{m},{a},0,{v}\n" for k, v in values.items() for m in (0.2, 0.4) for a in (0, 4))
+    assert client.post("/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
+    stored = {"configuration": cfg, "condition": {"mach": 0.3, "altitude": 0.0}, "motion": {"alpha_deg": 2.0},
+              "sources": ["ex3-tunnel"]}
+    refused = assert_envelope(client.post("/api/v1/analysis/modes", json={"stored": stored}), 422)
+    assert "Cm_alpha" in [d["value"] for d in refused["details"]]
+    r = client.post("/api/v1/analysis/modes", json={"stored": {**stored, "fill_missing": "estimate"}})
+    assert r.status_code == 200, r.text
+    used = {u["name"]: u for u in r.json()["derivatives_used"]}
+    assert used["CL_alpha"]["kind"] == "measured" and used["CL_alpha"]["value"] == pytest.approx(3.9)
+    for name in ("Cm_alpha", "Cm_q", "CL_q", "Cm_alphadot"):
+        assert used[name]["kind"] == "estimated" and used[name]["source"] is None
+        assert used[name]["note"].startswith("estimated from geometry v1 by the DATCOM methods")
+    est = client.post("/api/v1/estimate/datcom", json={"configuration": cfg, "dry_run": True,
+                                                      "conditions": {"mach": [0.3], "alpha_deg": [2.0]}}).json()
+    assert used["Cm_q"]["value"] == pytest.approx(est["estimate"]["values"]["Cm_q"][0])
+    assert any(w.startswith("fill_missing: ") for w in r.json()["warnings"])
+    high = client.post("/api/v1/analysis/modes", json={"stored": {**stored, "fill_missing": "estimate",
+                                                                  "condition": {"mach": 0.9, "altitude": 0.0}}})
+    assert assert_envelope(high, 422)["details"][0]["field"] == "stored.fill_missing"
