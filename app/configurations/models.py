@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from datetime import datetime
 
-from sqlalchemy import JSON, CheckConstraint, Double, ForeignKey, String, Text, UniqueConstraint
-from sqlalchemy.orm import Mapped, mapped_column, relationship
+from sqlalchemy import JSON, CheckConstraint, Double, ForeignKey, String, Text, UniqueConstraint, func, select
+from sqlalchemy.orm import Mapped, column_property, mapped_column, relationship
 
 from app.db import Base
 from app.timeutil import UtcDateTime, utcnow
@@ -77,3 +77,11 @@ class ConfigurationGeometry(Base):
     document: Mapped[dict[str, object]] = mapped_column(JSON, comment="DatcomGeometry (app/configurations/schemas.py)")
     origin: Mapped[str] = mapped_column(String(300), default="", comment="who or which import wrote it")
     created_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
+
+
+# The latest geometry version of each configuration, read with it (None: it has none): one subquery, so a list of
+# configurations says which can be estimated without a request per configuration.
+Configuration.geometry_version = column_property(  # type: ignore[attr-defined]
+    select(func.max(ConfigurationGeometry.version))
+    .where(ConfigurationGeometry.configuration_id == Configuration.id)
+    .correlate_except(ConfigurationGeometry).scalar_subquery())

@@ -85,6 +85,8 @@ class ConfigurationOut(ConfigurationBase):
     model_config = ConfigDict(from_attributes=True)
     slug: str
     mass_cases: list[MassCaseOut]
+    geometry_version: int | None = Field(default=None, description="the latest geometry version (none: no geometry, "
+                                                                    "nothing to estimate from)")
     created_at: datetime
     updated_at: datetime
 

@@ -128,10 +128,47 @@ function exportLinks(cfg, sources) {
   links.forEach((a, i) => { if (i) box.append(" · "); box.append(a); });
 }
 
+// The Estimate action: shown for a configuration with a geometry; estimates at the chosen Mach over the linear α
+// range (POST /api/v1/estimate/datcom, stored as an estimated source) and redraws, so the estimate overlays the
+// measured and CFD curves.
+const ESTIMATE_ALPHAS = [-4, -2, 0, 2, 4, 6, 8];
+
+async function offerEstimate(cfg) {
+  const btn = $("c-estimate");
+  const config = await api(`/api/v1/configurations/${encodeURIComponent(cfg)}`);
+  if (btn.dataset.configuration !== cfg) $("c-estimate-status").textContent = "";  // what was said of another one
+  btn.hidden = config.geometry_version == null;  // no geometry: nothing to estimate from
+  btn.dataset.configuration = cfg;
+  btn.dataset.version = btn.hidden ? "" : String(config.geometry_version);
+}
+
+async function runEstimate() {
+  const cfg = $("c-estimate").dataset.configuration;
+  const mach = Number($("c-mach").value);
+  const status = $("c-estimate-status");
+  status.textContent = "Estimating…";
+  let body;
+  try {
+    body = await api("/api/v1/estimate/datcom", { body: { configuration: cfg,
+      conditions: { mach: [mach], alpha_deg: ESTIMATE_ALPHAS } } });
+  } catch (e) {
+    const report = e.body && e.body.error && e.body.error.report;
+    status.textContent = `Not estimated: ${report && report.message ? report.message : e.message}`;
+    document.body.dataset.estimated = String(Number(document.body.dataset.estimated || 0) + 1);
+    return;
+  }
+  const est = body.estimate;
+  status.textContent = `${body.status}: ${Object.keys(est.values).join(", ")} at Mach ${est.mach.join(", ")} stored as `
+    + `${body.source} (${est.configuration}). Assumed: ${est.notes.join("; ")}`;
+  await update(1);
+  document.body.dataset.estimated = String(Number(document.body.dataset.estimated || 0) + 1);
+}
+
 async function update(level) {
   showError("");
   try {
     await refreshChoices(level, getState());
+    if (level <= 1) await offerEstimate($("c-configuration").value);
     await drawCurves();
   } catch (e) {
     Plotly.purge("c-plot");
@@ -148,6 +185,7 @@ export async function showCurves() {
     if (q.get("axes")) $("c-axes").value = q.get("axes");
     if (q.get("mode")) document.querySelector(`input[name=c-view][value=${q.get("mode")}]`)?.click();
     $("c-configuration").addEventListener("change", () => update(1));
+    $("c-estimate").addEventListener("click", () => runEstimate().catch((e) => showError(`Could not estimate: ${e.message}`)));
     $("c-coefficient").addEventListener("change", () => update(2));
     for (const id of ["c-mach", "c-beta", "c-offset", "c-units", "c-axes"]) $(id).addEventListener("change", () => update(3));
     document.querySelectorAll("input[name=c-view]").forEach((r) => r.addEventListener("change", () => update(3)));

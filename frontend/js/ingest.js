@@ -20,7 +20,8 @@ async function send(dryRun) {
   let body;
   let ok = true;
   try {
-    body = await api(fmt === "csv" ? "/api/v1/ingest" : `/api/v1/import/${fmt}`, { form });
+    const path = fmt === "csv" ? "/api/v1/ingest" : fmt === "estimate" ? "/api/v1/estimate/datcom" : `/api/v1/import/${fmt}`;
+    body = await api(path, { form });
   } catch (e) {
     if (!(e instanceof ApiError) || !e.body) throw e;
     body = e.body; ok = false;  // a rejected file: its report and the cells at fault ride in the error envelope

@@ -375,6 +375,58 @@ def test_datcom_import_in_the_browser_then_its_curve_beside_the_tunnel(live: str
     pg.close()
 
 
+def test_estimate_a_deck_in_the_ingest_view_then_estimate_again_from_the_curves_view(live: str, browser: Any) -> None:
+    """The Digital DATCOM deck format of the ingest view estimates and stores; the curves view offers "Estimate"
+    on a configuration with geometry, estimates at the chosen Mach and overlays it on the measured data; a
+    configuration the methods refuse says why; one without geometry is not offered the action."""
+    from tests.helpers.decks import ex3
+
+    pg = Page(browser)
+    pg.page.goto(f"{live}/?view=ingest")
+    pg.page.wait_for_function("document.body.dataset.view === 'ingest'")
+    pg.page.select_option("#i-format", "estimate")
+    pg.page.fill("#i-configuration", "ex3-ui")
+    pg.page.set_input_files("#i-file", files=[{"name": "ex3.dcm", "mimeType": "text/plain", "buffer": ex3().encode()}])
+    pg.page.click("#i-dry")
+    pg.page.wait_for_function("!document.getElementById('i-commit').disabled")
+    pg.page.click("#i-commit")
+    pg.page.wait_for_function("document.getElementById('i-status').textContent.includes('committed')")
+    csv = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n" + "".join(
+        f"ex3-ui,ex3-ui-tunnel,CL_alpha,0.3,{a},0,{3.5 + a / 50}\n" for a in (-4, 0, 4, 8))
+    assert httpx.post(f"{live}/api/v1/sources", json={"slug": "ex3-ui-tunnel", "kind": "measured",
+                                                      "name": "ex3 tunnel (test)"}).status_code == 201
+    assert httpx.post(f"{live}/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
+    pg.page.goto(f"{live}/?view=curves&configuration=ex3-ui&coefficient=CL_alpha&mach=0.3")
+    pg.wait("curvesDrawn", 1)
+    assert pg.page.is_visible("#c-estimate")
+    before = pg.page.evaluate("document.getElementById('c-plot').data.map(t => t.name)")
+    assert not any("estimate" in n for n in before), before  # the deck was estimated at Mach 0.6 only
+    pg.page.click("#c-estimate")
+    pg.wait("estimated", 1)
+    pg.wait("curvesDrawn", 2)
+    status = pg.page.inner_text("#c-estimate-status")
+    assert status.startswith("committed: CL_alpha") and "Mach 0.3" in status and "q_H/q = 1 assumed" in status
+    names = pg.page.evaluate("document.getElementById('c-plot').data.map(t => t.name)")
+    assert any("ex3-ui-tunnel" in n for n in names) and any("(estimated)" in n for n in names), names
+    est = pg.page.evaluate("document.getElementById('c-plot').data.find(t => t.name.includes('(estimated)')).x")
+    assert est == [-4, -2, 0, 2, 4, 6, 8]
+    pg.shot("curves-estimate")
+    # the Seneca II's deck (kept with its DATCOM import) has propeller power: refused, and the view says why
+    pg.page.goto(f"{live}/?view=curves&configuration=seneca-ii&coefficient=Cm_alpha")
+    pg.wait("curvesDrawn", 1)
+    assert pg.page.is_visible("#c-estimate")
+    pg.page.click("#c-estimate")
+    pg.wait("estimated", 1)
+    assert "$PROPWR" in pg.page.inner_text("#c-estimate-status")
+    pg.errors = [e for e in pg.errors if "422" not in e]  # the browser logs the refused request itself
+    # a configuration without geometry is not offered the action
+    pg.page.select_option("#c-configuration", "btt-missile")
+    pg.wait("curvesDrawn", 2)
+    assert not pg.page.is_visible("#c-estimate")
+    pg.clean()
+    pg.close()
+
+
 def test_phone_viewport_and_labels(live: str, browser: Any) -> None:
     pg = Page(browser, 390, 844)
     pg.page.goto(f"{live}/?view=curves&configuration=btt-missile&coefficient=Cm_q&mach=0.8")
