@@ -17,6 +17,7 @@ async function send(dryRun) {
     if (v) form.append(key, v);
   }
   const fmt = $("i-format").value;
+  if (fmt === "estimate" && $("i-case").value.trim()) form.append("case", $("i-case").value.trim());
   let body;
   let ok = true;
   try {
@@ -71,7 +72,7 @@ export async function showIngest() {
     ready = true;
     $("i-dry").addEventListener("click", () => send(true).catch((e) => showError(`Could not check the file: ${e.message}`)));
     $("i-commit").addEventListener("click", () => send(false).catch((e) => showError(`Could not ingest the file: ${e.message}`)));
-    for (const id of ["i-file", "i-format", "i-configuration", "i-source"]) {
+    for (const id of ["i-file", "i-format", "i-configuration", "i-source", "i-case"]) {
       $(id).addEventListener("change", () => { $("i-commit").disabled = true; });
     }
   }

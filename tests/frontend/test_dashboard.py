@@ -386,7 +386,13 @@ def test_estimate_a_deck_in_the_ingest_view_then_estimate_again_from_the_curves_
     pg.page.wait_for_function("document.body.dataset.view === 'ingest'")
     pg.page.select_option("#i-format", "estimate")
     pg.page.fill("#i-configuration", "ex3-ui")
-    pg.page.set_input_files("#i-file", files=[{"name": "ex3.dcm", "mimeType": "text/plain", "buffer": ex3().encode()}])
+    two = ex3() + "NEXT CASE\n" + ex3()  # a deck of two cases: the case to estimate is asked for
+    pg.page.set_input_files("#i-file", files=[{"name": "ex3.dcm", "mimeType": "text/plain", "buffer": two.encode()}])
+    pg.page.click("#i-dry")
+    pg.page.wait_for_function("document.getElementById('error').textContent.includes('case')"
+                              " || document.getElementById('i-status').textContent.includes('case')")
+    pg.errors = [e for e in pg.errors if "422" not in e]
+    pg.page.fill("#i-case", "2")
     pg.page.click("#i-dry")
     pg.page.wait_for_function("!document.getElementById('i-commit').disabled")
     pg.page.click("#i-commit")
