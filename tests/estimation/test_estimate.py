@@ -4,6 +4,8 @@ what it says it assumed."""
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from app.estimation.deck import parse_deck
 from app.estimation.estimate import Refused, estimate
@@ -78,3 +80,21 @@ def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> 
     cla = e.values["CL_alpha"]  # type: ignore[attr-defined]
     assert cla[1] > cla[0] > 0  # Prandtl-Glauert: the lift slope grows with Mach
     assert all(v < 0 for v in e.values["Cm_q"])  # type: ignore[attr-defined]
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(1.6, 2.4), st.floats(-0.3, 0.3))
+def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg: float, dx: float) -> None:
+    """C_mα about a point dx further aft is C_mα + C_Lα dx/c̄ (the lift's moment transfer); the lift derivatives do
+    not depend on the moment centre at all."""
+    case = parse_deck(ex3()).cases[0]
+
+    def at(x: float) -> object:
+        nl = {**case.namelists, "SYNTHS": {**case.namelists["SYNTHS"], "XCG": x}}
+        return estimate(nl, case.dim)
+
+    a, b = at(x_cg), at(x_cg + dx)
+    assert b.values["CL_alpha"] == a.values["CL_alpha"]  # type: ignore[attr-defined]
+    assert b.values["Cm_alpha"][0] == pytest.approx(  # type: ignore[attr-defined]
+        a.values["Cm_alpha"][0] + a.values["CL_alpha"][0] * dx / 0.822, rel=1e-9, abs=1e-12)  # type: ignore[attr-defined]
+    assert b.values["Cm_q"][0] < 0 and a.values["Cm_q"][0] < 0  # type: ignore[attr-defined]
