@@ -15,17 +15,17 @@ from starlette.datastructures import UploadFile
 from app.auth.deps import writer
 from app.auth.service import Principal
 from app.db import session_scope
-from app.errors import ERROR_RESPONSES, Invalid
+from app.errors import ERROR_RESPONSES, Invalid, TooLarge
 from app.estimates import service
 from app.estimates.schemas import EstimateReportOut, EstimateRequest
 from app.formats.common import ImportOptions
 from app.ingest.options import ON_CONFLICT
 from app.responses import report_response
-from app.uploads import read_upload
 
 router = APIRouter(prefix="/api/v1", tags=["estimates"], responses=ERROR_RESPONSES)
 
 _FORM_FIELDS = ("configuration", "source", "on_conflict", "dry_run", "case")
+MAX_DECK_BYTES = 256 * 1024  # Digital DATCOM decks are a few kB (300 cards of 80 columns is 24 kB)
 _MULTIPART = {"multipart/form-data": {"schema": {"type": "object", "required": ["file"], "properties": {
     "file": {"type": "string", "format": "binary", "description": "a Digital DATCOM input deck (for005)"},
     "configuration": {"type": "string", "description": "configuration slug (created from the deck when new)"},
@@ -74,7 +74,9 @@ async def estimate_datcom(request: Request, who: Principal = Depends(writer)) ->
         opts = ImportOptions(configuration=str(form["configuration"]) if form.get("configuration") else None,
                              source=str(form["source"]) if form.get("source") else None, on_conflict=on_conflict,
                              dry_run=_flag("dry_run", form.get("dry_run")))
-        data = await run_in_threadpool(read_upload, upload)
+        data = await run_in_threadpool(upload.file.read, MAX_DECK_BYTES + 1)
+        if len(data) > MAX_DECK_BYTES:  # a deck is a few kB of cards: its parse is bounded before it starts
+            raise TooLarge(f"a DATCOM deck larger than {MAX_DECK_BYTES // 1024} KiB")
         result = await run_in_threadpool(service.estimate_deck, data, upload.filename or "deck.dcm", opts, who.label,
                                          case)
     elif kind == "application/json":

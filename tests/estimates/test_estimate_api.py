@@ -80,6 +80,8 @@ def test_bad_requests_name_the_field(client: TestClient) -> None:
     assert assert_envelope(_post(client, ex3(), colour="red"), 422)["details"][0]["field"] == "colour"
     assert assert_envelope(client.post("/api/v1/estimate/datcom", content=b"x", headers={"content-type": "text/plain"}),
                            422)["details"][0]["field"] == "content-type"
+    big = assert_envelope(_post(client, ex3() + ("*" + " " * 78 + "\n") * 4000), 413)  # 320 kB of comment cards
+    assert "256 KiB" in big["message"]
     r = client.post("/api/v1/estimate/datcom", json={"configuration": "nope", "conditions": {"mach": [0.3]}})
     assert any("alpha_deg" in str(e.get("field")) for e in assert_envelope(r, 422)["details"])
     r = client.post("/api/v1/estimate/datcom", json={"configuration": "nope",
