@@ -128,3 +128,28 @@ def test_the_empirical_section_slope_is_within_ten_percent_of_datcoms(name: str)
     mach = float(mach[0] if isinstance(mach, tuple) else mach)  # type: ignore[arg-type]
     for surface, slope in section_slopes(name).items():
         assert m.section_slope_empirical(mach) * math.pi / 180 == pytest.approx(slope, rel=0.10), surface
+
+
+@given(st.floats(0.5, 12.0), st.floats(0.5, 12.0), st.floats(0.0, 0.6), st.floats(0.0, 1.0))
+def test_lift_curve_slope_grows_with_aspect_ratio_and_falls_with_sweep(a1: float, a2: float, mach: float,
+                                                                        tan_sweep: float) -> None:
+    """Physical monotonicity of 4.1.3.2: a larger aspect ratio lifts more per radian, a swept wing less, and no
+    wing more than its section."""
+    section = 2 * math.pi / m.prandtl_glauert_beta(mach)
+    lo, hi = sorted((a1, a2))
+    assert m.lift_curve_slope(lo, mach, section, tan_sweep) <= m.lift_curve_slope(hi, mach, section, tan_sweep) + 1e-12
+    assert m.lift_curve_slope(hi, mach, section, tan_sweep) <= m.lift_curve_slope(hi, mach, section, 0.0) + 1e-12
+    assert m.lift_curve_slope(hi, mach, section, tan_sweep) < section
+
+
+@given(st.floats(0.01, 0.5), st.floats(0.01, 0.5))
+def test_a_fatter_body_carries_more_of_the_lift(t1: float, t2: float) -> None:
+    lo, hi = sorted((t1, t2))
+    assert m.interference(lo)[0] <= m.interference(hi)[0] + 1e-12
+    assert m.interference(lo)[1] <= m.interference(hi)[1] + 1e-12
+
+
+@given(st.floats(1.01, 50.0), st.floats(1.01, 50.0))
+def test_apparent_mass_factor_grows_with_fineness_towards_one(f1: float, f2: float) -> None:
+    lo, hi = sorted((f1, f2))
+    assert 0.0 <= m.apparent_mass(lo) <= m.apparent_mass(hi) + 1e-12 < 1.0
