@@ -24,8 +24,9 @@ from app.formats import datcom  # noqa: E402
 
 DATA = ROOT / "tests" / "formats" / "data" / "real" / "datcom"
 COLUMNS = {"CL_alpha": "CLA", "Cm_alpha": "CMA", "CL_q": "CLQ", "Cm_q": "CMQ", "CL_alphadot": "CLAD",
-           "Cm_alphadot": "CMAD"}
-GOAL = {"CL_alpha": 0.05, "CL_q": 0.05, "Cm_q": 0.05, "Cm_alpha": 0.10, "CL_alphadot": 0.10, "Cm_alphadot": 0.10}
+           "Cm_alphadot": "CMAD", "Cl_p": "CLP"}
+GOAL = {"CL_alpha": 0.05, "CL_q": 0.05, "Cm_q": 0.05, "Cm_alpha": 0.10, "CL_alphadot": 0.10, "Cm_alphadot": 0.10,
+        "Cl_p": 0.10}
 
 
 def rows() -> list[tuple[str, str, str, str]]:

@@ -22,6 +22,7 @@ from types import MappingProxyType
 
 from app.estimation import methods as m
 from app.estimation.planform import Body, Panel
+from app.estimation.vortex import roll_damping
 from app.units import CM, FT, INCH, RAD_TO_DEG
 
 Value = float | bool
@@ -45,7 +46,7 @@ NOT_USED = {"VTPLNF": "the vertical tail (lateral derivatives are not estimated 
             "ASYFLP": "asymmetric controls (control derivatives are not estimated)",
             "CONTAB": "control tabs", "EXPR01": "experimental data"}
 
-DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
+DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot", "Cl_p")
 
 
 class Refused(ValueError):
@@ -214,7 +215,10 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
                                         "DATCOM describes one (its canard downwash method is not implemented)")
     s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area") * rd.scale ** 2
     c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord")
+    b_ref = rd.number("OPTINS", "BLREF", wing.span / rd.scale, length=True, why="the wing span")
     x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
+    z_cg = rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default")
+    dihedral = math.radians(rd.number("WGPLNF", "DHDADI", 0.0, why="no dihedral"))
     eta = 1.0
     if tail is not None:
         rd.notes.append("tail dynamic-pressure ratio q_H/q = 1 assumed (DATCOM 4.4.1's wake method is not applied)")
@@ -283,12 +287,21 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
             cm_ad = m.tail_alphadot_moment(cla_h, eta, deps, arm)
             for k, v in (("CLa_H", cla_h), ("K_H(B)", kh), ("K_B(H)", kbh), ("deps_dalpha", deps)):
                 parts[k].append(v)
+        # roll damping, 7.1.2.1 (the theoretical wing, by the vortex lattice: app/estimation/vortex.py) with its
+        # dihedral factor, and 7.4.2.1's horizontal-tail term
+        beta = m.prandtl_glauert_beta(mach)
+        kappa_w = wing_slopes[i] / (2.0 * math.pi / beta)
+        cl_p = (roll_damping(wing, mach, kappa_w) * wing.area / s_ref * (wing.span / b_ref) ** 2
+                * m.roll_damping_dihedral_factor((wing.z - z_cg) / wing.span, dihedral))
+        if tail is not None:
+            kappa_h = tail_slopes[i] / (2.0 * math.pi / beta)
+            cl_p += m.tail_roll_damping(roll_damping(tail, mach, kappa_h), tail.area / s_ref, tail.span / b_ref)
         for k, v in (("CL_alpha", cl_alpha), ("Cm_alpha", cm_alpha), ("CL_q", cl_q), ("Cm_q", cm_q),
-                     ("CL_alphadot", cl_ad), ("Cm_alphadot", cm_ad)):
+                     ("CL_alphadot", cl_ad), ("Cm_alphadot", cm_ad), ("Cl_p", cl_p)):
             values[k].append(v)
 
     sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"), "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"),
-                "CL_q": ("7.1.1.1", "7.3.1.1")}
+                "CL_q": ("7.1.1.1", "7.3.1.1"), "Cl_p": ("7.1.2.1",)}
     if tail is None:
         for d in ("Cm_q", "CL_alphadot", "Cm_alphadot"):
             del values[d]
@@ -299,7 +312,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.1.1"),
                     "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.2.1"),
                     "CL_q": ("7.1.1.1", "7.3.1.1", "7.4.1.1"), "Cm_q": ("7.4.1.3",),
-                    "CL_alphadot": ("4.4.1", "7.4.1.4"), "Cm_alphadot": ("4.4.1", "7.4.1.4")}
+                    "CL_alphadot": ("4.4.1", "7.4.1.4"), "Cm_alphadot": ("4.4.1", "7.4.1.4"),
+                    "Cl_p": ("7.1.2.1", "7.4.2.1")}
         rd.notes.append("Cm_q: the horizontal tail's term (DATCOM 7.4.1.3) only; the wing-body's own pitch damping "
                         "(7.3.1.3) is not included")
         config = ("WING-BODY" if body is not None else "WING") + "-HORIZONTAL TAIL"
@@ -311,6 +325,9 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         rd.notes.append(f"Cm_alpha not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
                         "accuracy of the aerodynamic-centre estimate")
+    rd.notes.append("Cl_p: the wing's lifting-surface roll damping by a vortex lattice (the theory DATCOM 7.1.2.1's "
+                    "chart plots), its dihedral factor and the horizontal tail's term; the vertical tail's term of "
+                    "7.4.2.1 and the drag term are not included")
     parts = {k: v for k, v in parts.items() if v}
     return Estimate(configuration=config, machs=tuple(machs), alphas_deg=linear,
                     values=MappingProxyType({k: tuple(v) for k, v in values.items()}),

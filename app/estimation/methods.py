@@ -131,3 +131,16 @@ def tail_alphadot_lift(tail_lift_slope: float, eta: float, downwash: float, arm_
 def tail_alphadot_moment(tail_lift_slope: float, eta: float, downwash: float, arm_over_c: float) -> float:
     """C_mα̇ of a horizontal tail [1/rad], DATCOM 7.4.1.4: −2 (C_Lα)_H η_H (dε/dα) (l_H/c̄)²."""
     return -2.0 * tail_lift_slope * eta * downwash * arm_over_c ** 2
+
+
+def roll_damping_dihedral_factor(z_over_b: float, dihedral: float) -> float:
+    """(C_lp)_Γ / (C_lp)_Γ=0 of a wing with dihedral Γ [rad] whose root chord is z above the moment centre, over
+    the span b; DATCOM 7.1.2.1: 1 − 4 (z/b) sin Γ + 12 (z/b)² sin² Γ."""
+    sg = math.sin(dihedral)
+    return 1.0 - 4.0 * z_over_b * sg + 12.0 * z_over_b ** 2 * sg ** 2
+
+
+def tail_roll_damping(tail_roll_damping_own: float, area_ratio: float, span_ratio: float) -> float:
+    """The horizontal tail's part of a configuration's C_lp, DATCOM 7.4.2.1: ½ (C_lp)_H (S_H/S)(b_H/b)², with the
+    tail's own roll damping referred to its own area and span."""
+    return 0.5 * tail_roll_damping_own * area_ratio * span_ratio ** 2

@@ -30,7 +30,7 @@ def test_a_deck_becomes_a_configuration_with_its_geometry_and_an_estimated_sourc
     est = body["estimate"]
     assert est["configuration"] == "WING-BODY-HORIZONTAL TAIL" and est["mach"] == [0.6]
     assert est["alpha_deg"] == [-2.0, 0.0, 2.0, 4.0]  # 12° is outside the linear range
-    assert body["inserted"] == 6 * 4
+    assert body["inserted"] == 7 * 4  # seven derivatives at four α
     assert "4.1.3.2" in est["sections"]["CL_alpha"] and est["sections"]["Cm_q"] == ["7.4.1.3"]
     cfg, src = body["configuration"], body["source"]
     assert cfg == "example-3-wing-body-tail" and src == "estimate-example-3-wing-body-tail"
@@ -97,7 +97,7 @@ def test_a_stored_geometry_is_estimated_at_the_conditions_given(client: TestClie
     assert r.status_code == 201, r.text
     body = r.json()
     assert body["source"] == "ex3-estimate-m02" and body["estimate"]["mach"] == [0.2, 0.4]
-    assert body["inserted"] == 6 * 2 * 2
+    assert body["inserted"] == 7 * 2 * 2
     refused = client.post("/api/v1/estimate/datcom", json={
         "configuration": "example-3-wing-body-tail", "conditions": {"mach": [0.95], "alpha_deg": [0.0]}})
     assert assert_envelope(refused, 422)["details"][0]["column"] == "$FLTCON MACH(1)"

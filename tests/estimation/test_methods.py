@@ -153,3 +153,54 @@ def test_a_fatter_body_carries_more_of_the_lift(t1: float, t2: float) -> None:
 def test_apparent_mass_factor_grows_with_fineness_towards_one(f1: float, f2: float) -> None:
     lo, hi = sorted((f1, f2))
     assert 0.0 <= m.apparent_mass(lo) <= m.apparent_mass(hi) + 1e-12 < 1.0
+
+
+def test_roll_damping_matches_datcoms_own_lifting_surface_values() -> None:
+    """The vortex lattice (app/estimation/vortex.py) against the wing roll damping Digital DATCOM printed: the
+    Navion's "CLP(GAMMA=CL=0)" of its PART output, and example 5's wing-body C_lp at α = 0 (its body adds none),
+    each with the section slope DATCOM used."""
+    from app.estimation.planform import Panel
+    from app.estimation.vortex import roll_damping
+
+    mach = 0.158
+    navion = Panel(7.29, 3.73, 16.7, 14.43, math.radians(1.0), 0.25)
+    kappa = section_slopes("Navion")["WING"] * 180 / math.pi / (2 * math.pi / m.prandtl_glauert_beta(mach))
+    assert roll_damping(navion, mach, kappa) == pytest.approx(-0.42661, rel=0.02)
+    case = cases("ex5")[0]
+    ex5 = Panel(1.16, 0.346, 1.5, 1.29, math.radians(45.0), 0.25)
+    kappa5 = 0.131 * 180 / math.pi / (2 * math.pi / 0.8)
+    printed_clp = printed("ex5", case.caseid or "", "WING-BODY", 0.6, "CLP")[0.0]
+    assert roll_damping(ex5, 0.6, kappa5) * ex5.area / 2.25 == pytest.approx(printed_clp, rel=0.03)
+
+
+def test_the_lattice_tends_to_strip_theory_on_a_very_long_wing() -> None:
+    """At large aspect ratio the roll damping of a tapered wing tends to strip theory's −(2π/12)(1 + 3λ)/(1 + λ)
+    (the lattice's own sections are thin-airfoil sections)."""
+    from app.estimation.planform import Panel
+    from app.estimation.vortex import converged
+
+    for lam in (1.0, 0.5, 0.25):
+        chord = 4.0 / (400.0 * (1 + lam))
+        wing = Panel(chord, lam * chord, 1.0, 1.0, 0.0, 0.25)
+        assert converged(wing).cl_p == pytest.approx(-2 * math.pi / 12 * (1 + 3 * lam) / (1 + lam), rel=0.02)
+
+
+@pytest.mark.parametrize(("aspect", "taper", "sweep_deg", "mach"), [(4, 0.3, 45, 0.0), (4, 0.3, 45, 0.6), (8, 0.4, 30, 0.3),
+                                                                   (3, 0.5, 35, 0.5)])
+def test_the_lattice_lift_slope_agrees_with_the_handbook_formula(aspect: float, taper: float, sweep_deg: float,
+                                                                 mach: float) -> None:
+    """Two independent routes to a swept wing's lift-curve slope: the lattice (with the Prandtl-Glauert stretch)
+    and DATCOM 4.1.3.2's formula, within 3 %."""
+    from app.estimation.planform import Panel
+    from app.estimation.vortex import converged
+
+    chord = 4.0 / (aspect * (1 + taper))
+    wing = Panel(chord, taper * chord, 1.0, 1.0, math.radians(sweep_deg), 0.25)
+    formula = m.lift_curve_slope(wing.aspect, mach, 2 * math.pi / m.prandtl_glauert_beta(mach), wing.tan_sweep(0.5))
+    assert converged(wing, mach).cl_alpha == pytest.approx(formula, rel=0.03)
+
+
+def test_roll_damping_dihedral_factor_is_the_navions() -> None:
+    """The Navion's PART output prints CLP(GAMMA)/CLP(GAMMA=0) = 1.0298 for its 8.5° dihedral, the wing root
+    1.65 ft below the moment centre (ZW −2.12, ZCG −0.47) and a 33.4 ft span."""
+    assert m.roll_damping_dihedral_factor((-2.12 + 0.47) / 33.4, math.radians(8.5)) == pytest.approx(1.0298, abs=1e-4)
