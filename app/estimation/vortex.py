@@ -60,24 +60,22 @@ def lattice(panel: Panel, mach: float = 0.0, n_span: int = 16, n_chord: int = 4)
     edges = np.concatenate([-half[::-1], half[1:]])
     tan_le = panel.tan_sweep(0.0)
 
-    def le(y: np.ndarray) -> np.ndarray:
-        return np.abs(y) * tan_le / beta  # leading edge, stretched by 1/β
+    def le(y: float) -> float:
+        return abs(y) * tan_le / beta  # leading edge, stretched by 1/β
 
-    def chord(y: np.ndarray) -> np.ndarray:
-        return (panel.root_chord - (panel.root_chord - panel.tip_chord) * np.abs(y) / s) / beta
+    def chord(y: float) -> float:
+        return (panel.root_chord - (panel.root_chord - panel.tip_chord) * abs(y) / s) / beta
 
     a_pts, b_pts, ctrl, dy, yc = [], [], [], [], []
-    for y0, y1 in itertools.pairwise(edges):
+    for y0, y1 in itertools.pairwise(edges.tolist()):
         ym = 0.5 * (y0 + y1)
         for j in range(n_chord):
             f0, f1 = j / n_chord, (j + 1) / n_chord
             fq = f0 + 0.25 * (f1 - f0)
-            xa = le(np.array(y0)) + fq * chord(np.array(y0))
-            xb = le(np.array(y1)) + fq * chord(np.array(y1))
-            a_pts.append((float(xa), y0))
-            b_pts.append((float(xb), y1))
+            a_pts.append((le(y0) + fq * chord(y0), y0))
+            b_pts.append((le(y1) + fq * chord(y1), y1))
             fc = f0 + 0.75 * (f1 - f0)
-            ctrl.append((float(le(np.array(ym)) + fc * chord(np.array(ym))), ym))
+            ctrl.append((le(ym) + fc * chord(ym), ym))
             dy.append(y1 - y0)
             yc.append(ym)
     a = np.array(a_pts)
