@@ -28,8 +28,20 @@ FAR = 1000.0  # trailing legs end this many spans downstream
 
 @dataclass(frozen=True)
 class LatticeResult:
-    cl_alpha: float  # [1/rad], referred to the panel's own area
-    cl_p: float  # [1/rad] per pb/2V, referred to its own area and span
+    """Derivatives of a flat wing [1/rad], referred to its own area, mean aerodynamic chord and span; the pitching
+    ones about ``x_ref`` (rates non-dimensional: qc̄/2V, pb/2V)."""
+
+    cl_alpha: float
+    cm_alpha: float
+    cl_q: float
+    cm_q: float
+    cl_p: float
+
+    def combine(self, other: LatticeResult, f: float, g: float) -> LatticeResult:
+        return LatticeResult(*(f * x + g * y for x, y in zip(self.values(), other.values(), strict=True)))
+
+    def values(self) -> tuple[float, ...]:
+        return (self.cl_alpha, self.cm_alpha, self.cl_q, self.cm_q, self.cl_p)
 
 
 def _segments_w(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -51,8 +63,10 @@ def _segments_w(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def lattice(panel: Panel, mach: float = 0.0, n_span: int = 16, n_chord: int = 4) -> LatticeResult:
-    """C_Lα and C_lp of the flat wing ``panel`` (its theoretical planform, both halves) at ``mach``."""
+def lattice(panel: Panel, mach: float = 0.0, x_ref: float | None = None, n_span: int = 16,
+            n_chord: int = 4) -> LatticeResult:
+    """The flat wing ``panel`` (its whole planform, both halves) at ``mach``; ``x_ref`` [m] the moment centre
+    (default: the apex), in the panel's x (its apex at ``panel.x_apex``)."""
     beta = math.sqrt(1.0 - mach * mach)
     s = panel.semispan
     # spanwise edges, cosine-spaced (fine at the tips), both halves
@@ -61,7 +75,7 @@ def lattice(panel: Panel, mach: float = 0.0, n_span: int = 16, n_chord: int = 4)
     tan_le = panel.tan_sweep(0.0)
 
     def le(y: float) -> float:
-        return abs(y) * tan_le / beta  # leading edge, stretched by 1/β
+        return abs(y) * tan_le / beta  # leading edge from the apex, stretched by 1/β
 
     def chord(y: float) -> float:
         return (panel.root_chord - (panel.root_chord - panel.tip_chord) * abs(y) / s) / beta
@@ -88,25 +102,32 @@ def lattice(panel: Panel, mach: float = 0.0, n_span: int = 16, n_chord: int = 4)
     influence = _segments_w(cp, a_far, a) + _segments_w(cp, a, b) + _segments_w(cp, b, b_far)
     y = np.array(yc)
     width = np.array(dy)
-    area = panel.area  # physical; the stretched wing's is area/β
-    span = panel.span
-    # unit V: α = 1 rad gives w = -1; a roll rate pb/2V = 1 gives w = -p y = -2y/b (right wing down)
-    rhs = np.stack([-np.ones(len(y)), -2.0 * y / span], axis=1)
+    area, span, mac = panel.area, panel.span, panel.mac
+    # physical distance aft of the moment centre: β times the stretched one
+    ref = 0.0 if x_ref is None else x_ref - panel.x_apex
+    x_ctrl = beta * cp[:, 0] - ref
+    x_bound = beta * 0.5 * (a[:, 0] + b[:, 0]) - ref
+    # unit V: α = 1 rad gives w = -1; a pitch rate qc̄/2V = 1 (q = 2/c̄, nose up) w = -q x; a roll rate pb/2V = 1
+    # (p = 2/b, right wing down) w = -p y
+    rhs = np.stack([-np.ones(len(y)), -2.0 / mac * x_ctrl, -2.0 * y / span], axis=1)
     gamma = np.linalg.solve(influence, rhs)
-    # panel forces ρVΓΔy (ρ = V = 1), the compressible ones by the transformation; q = 1/2
+    # panel forces ρVΓΔy (ρ = V = 1): the compressible ones, by the transformation; q∞ = 1/2
     force = gamma * width[:, None]
-    lift = force.sum(axis=0)
-    roll = -(force * y[:, None]).sum(axis=0)  # positive: right wing down
-    return LatticeResult(cl_alpha=float(lift[0] / (0.5 * area)), cl_p=float(roll[1] / (0.5 * area * span)))
+    lift = force.sum(axis=0) / (0.5 * area)
+    moment = -(force * x_bound[:, None]).sum(axis=0) / (0.5 * area * mac)  # nose up
+    roll = -(force * y[:, None]).sum(axis=0) / (0.5 * area * span)  # right wing down
+    return LatticeResult(cl_alpha=float(lift[0]), cm_alpha=float(moment[0]), cl_q=float(lift[1]),
+                         cm_q=float(moment[1]), cl_p=float(roll[2]))
 
 
-def converged(panel: Panel, mach: float = 0.0, n_span: int = 16, n_chord: int = 4) -> LatticeResult:
+def converged(panel: Panel, mach: float = 0.0, x_ref: float | None = None, n_span: int = 16,
+              n_chord: int = 4) -> LatticeResult:
     """The lattice's answer extrapolated to an infinitely fine spanwise division (Richardson, from ``n_span`` and
     2 ``n_span`` strips: the error of the discrete horseshoes falls as 1/n_span). On the Navion's wing it moves
     C_lp from −0.460 (16 strips) and −0.444 (64) to −0.426."""
-    a = lattice(panel, mach, n_span, n_chord)
-    b = lattice(panel, mach, 2 * n_span, n_chord)
-    return LatticeResult(cl_alpha=2 * b.cl_alpha - a.cl_alpha, cl_p=2 * b.cl_p - a.cl_p)
+    coarse = lattice(panel, mach, x_ref, n_span, n_chord)
+    fine = lattice(panel, mach, x_ref, 2 * n_span, n_chord)
+    return fine.combine(coarse, 2.0, -1.0)
 
 
 def roll_damping(panel: Panel, mach: float, kappa: float) -> float:

@@ -204,3 +204,22 @@ def test_roll_damping_dihedral_factor_is_the_navions() -> None:
     """The Navion's PART output prints CLP(GAMMA)/CLP(GAMMA=0) = 1.0298 for its 8.5° dihedral, the wing root
     1.65 ft below the moment centre (ZW −2.12, ZCG −0.47) and a 33.4 ft span."""
     assert m.roll_damping_dihedral_factor((-2.12 + 0.47) / 33.4, math.radians(8.5)) == pytest.approx(1.0298, abs=1e-4)
+
+
+def test_the_lattice_pitching_derivatives_tend_to_thin_airfoil_theory() -> None:
+    """A very long rectangular wing pitching: quasi-steady thin-airfoil theory gives, per radian and per qc/2V,
+    C_Lα = 2π and C_mα = −π/2 about the leading edge, C_Lq = 3π about it and C_mq = −π/4 about the quarter chord.
+    (The estimate uses DATCOM 7.1.1.1 for C_Lq, whose ½ + 2x̄/c̄ is not this theory's 1 + 2x̄/c̄:
+    docs/estimation.md, "The methods".)"""
+    from app.estimation.planform import Panel
+    from app.estimation.vortex import converged
+
+    chord = 4.0 / 400.0
+    wing = Panel(chord, chord, 1.0, 1.0, 0.0, 0.25)
+    le = converged(wing, x_ref=0.0, n_span=8, n_chord=16)
+    assert le.cl_alpha == pytest.approx(2 * math.pi, rel=0.02)
+    assert le.cm_alpha == pytest.approx(-math.pi / 2, rel=0.02)
+    assert le.cl_q == pytest.approx(3 * math.pi, rel=0.02)
+    quarter = converged(wing, x_ref=chord / 4, n_span=8, n_chord=16)
+    assert quarter.cm_q == pytest.approx(-math.pi / 4, rel=0.02)
+    assert abs(quarter.cm_alpha) < 0.01
