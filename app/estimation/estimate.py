@@ -254,7 +254,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
 
     values: dict[str, list[float]] = {d: [] for d in DERIVATIVES}
     parts: dict[str, list[float]] = {k: [] for k in ("CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)",
-                                                      "K_B(H)", "deps_dalpha", "CLa_W_exposed")}
+                                                      "K_B(H)", "deps_dalpha", "CLa_W_exposed", "Clp_wing",
+                                                      "Clp_dihedral_factor")}
     for i, mach in enumerate(machs):
         cla_wb, xac_wb, kw, kb = surface(wing, wing_slopes[i], mach)
         e = wing.exposed()
@@ -291,8 +292,11 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         # dihedral factor, and 7.4.2.1's horizontal-tail term
         beta = m.prandtl_glauert_beta(mach)
         kappa_w = wing_slopes[i] / (2.0 * math.pi / beta)
-        cl_p = (roll_damping(wing, mach, kappa_w) * wing.area / s_ref * (wing.span / b_ref) ** 2
-                * m.roll_damping_dihedral_factor((wing.z - z_cg) / wing.span, dihedral))
+        clp_wing = roll_damping(wing, mach, kappa_w)
+        dihedral_factor = m.roll_damping_dihedral_factor((wing.z - z_cg) / wing.span, dihedral)
+        parts["Clp_wing"].append(clp_wing)
+        parts["Clp_dihedral_factor"].append(dihedral_factor)
+        cl_p = clp_wing * wing.area / s_ref * (wing.span / b_ref) ** 2 * dihedral_factor
         if tail is not None:
             kappa_h = tail_slopes[i] / (2.0 * math.pi / beta)
             cl_p += m.tail_roll_damping(roll_damping(tail, mach, kappa_h), tail.area / s_ref, tail.span / b_ref)

@@ -223,3 +223,13 @@ def test_the_lattice_pitching_derivatives_tend_to_thin_airfoil_theory() -> None:
     quarter = converged(wing, x_ref=chord / 4, n_span=8, n_chord=16)
     assert quarter.cm_q == pytest.approx(-math.pi / 4, rel=0.02)
     assert abs(quarter.cm_alpha) < 0.01
+
+
+def test_the_estimate_of_the_navion_carries_its_roll_damping_parts() -> None:
+    """The estimate's parts say how C_lp was built: the wing's own (per its area and span, the empirical section
+    slope) and the dihedral factor DATCOM prints for the Navion."""
+    case = cases("Navion")[0]
+    e = estimate(case.namelists, case.dim)
+    assert e.parts["Clp_dihedral_factor"][0] == pytest.approx(1.0298, abs=1e-4)
+    assert -0.45 < e.parts["Clp_wing"][0] < -0.38  # DATCOM's −0.4266 with its own (10 % steeper) section slope
+    assert e.values["Cl_p"][0] == pytest.approx(e.parts["Clp_wing"][0] * 1.0298, rel=0.03)  # the tail adds ~1 %
