@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import NamedTuple
 
 from app.estimation import methods as m
 from app.estimation.planform import Body, Panel
@@ -70,7 +71,22 @@ class Estimate:
     values: Mapping[str, tuple[float, ...]]
     sections: Mapping[str, tuple[str, ...]]
     parts: Mapping[str, tuple[float, ...]]
+    s_ref: float  # [m²] the reference area the coefficients are referred to
+    b_ref: float  # [m] lateral reference length
+    c_ref: float  # [m] longitudinal reference length
+    moment_centre: tuple[float, float]  # (x, z) [m] of XCG, ZCG in the deck's axes (x aft from the nose, z up)
     notes: tuple[str, ...] = field(default=())
+
+
+class _Surface(NamedTuple):
+    """A lifting surface with its body, referred to S_ref: lift slope [1/rad] (panels, carry-over, nose), the
+    centre of that lift [m], K_W(B) and K_B(W), and the exposed panels' own lift slope [1/rad]."""
+
+    lift: float
+    x_ac: float
+    k_panels: float
+    k_body: float
+    exposed: float
 
 
 class _Reader:
@@ -88,7 +104,9 @@ class _Reader:
         return self.nl.get(namelist, {}).get(name)
 
     def number(self, namelist: str, name: str, default: float | None = None, length: bool = False,
-               why: str = "") -> float:
+               why: str = "", positive: bool = False) -> float:
+        """The variable's value (in metres when ``length``), or ``default`` noted as assumed; ``positive``: a value
+        that is not above zero is refused (a zero span or chord would divide by zero in the methods)."""
         v = self.raw(namelist, name)
         if isinstance(v, tuple):
             v = v[0] if v else None
@@ -97,6 +115,8 @@ class _Reader:
                 raise Refused(namelist, name, "required by the methods and not given")
             self.notes.append(f"${namelist} {name} not given: {default:g} assumed" + (f" ({why})" if why else ""))
             return default * (self.scale if length else 1.0)
+        if positive and not float(v) > 0.0:
+            raise Refused(namelist, name, f"{float(v):g}: must be positive")
         return float(v) * (self.scale if length else 1.0)
 
     def array(self, namelist: str, name: str, length: bool = False) -> tuple[float, ...] | None:
@@ -119,12 +139,17 @@ class _Reader:
         twist = self.raw(namelist, "TWISTA")
         if twist not in (None, 0.0):
             self.notes.append(f"${namelist} TWISTA={twist}: twist changes zero lift, not the slopes estimated here")
-        semispan = self.number(namelist, "SSPN", length=True)
+        semispan = self.number(namelist, "SSPN", length=True, positive=True)
+        exposed = self.number(namelist, "SSPNE", semispan / self.scale, length=True, why="no body inside the panel",
+                              positive=True)
+        if exposed > semispan:
+            raise Refused(namelist, "SSPNE", "the exposed semispan is larger than the theoretical one (SSPN)")
+        tip = self.number(namelist, "CHRDTP", length=True)
+        if tip < 0.0:
+            raise Refused(namelist, "CHRDTP", f"{tip / self.scale:g}: a chord cannot be negative")
         chstat = self.number(namelist, "CHSTAT", 0.0, why="the sweep is the leading edge's, DATCOM's default")
-        return Panel(root_chord=self.number(namelist, "CHRDR", length=True),
-                     tip_chord=self.number(namelist, "CHRDTP", length=True), semispan=semispan,
-                     semispan_exposed=self.number(namelist, "SSPNE", semispan / self.scale, length=True,
-                                                  why="no body inside the panel"),
+        return Panel(root_chord=self.number(namelist, "CHRDR", length=True, positive=True),
+                     tip_chord=tip, semispan=semispan, semispan_exposed=exposed,
                      sweep=math.radians(self.number(namelist, "SAVSI", length=False)), sweep_chord=chstat,
                      x_apex=self.number("SYNTHS", xname, 0.0, length=True, why="DATCOM's default"),
                      z=self.number("SYNTHS", zname, 0.0, length=True, why="DATCOM's default"))
@@ -148,6 +173,9 @@ class _Reader:
             raise Refused("BODY", "NX", f"NX={n} but X has {len(x)} and R {len(r)} values")
         if any(b <= a for a, b in itertools.pairwise(x[:n])):
             raise Refused("BODY", "X", "stations must increase")
+        if any(v < 0.0 for v in r[:n]) or max(r[:n]) <= 0.0:
+            raise Refused("BODY", "R" if self.raw("BODY", "R") is not None else "S",
+                          "radii must not be negative, and some must be positive")
         return Body(x=x[:n], r=r[:n])
 
 
@@ -213,9 +241,11 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         # DATCOM's canard convention: the forward surface is $WGPLNF and the main wing behind it $HTPLNF
         raise Refused("HTPLNF", "SSPN", "the horizontal surface is larger than the wing: a canard configuration as "
                                         "DATCOM describes one (its canard downwash method is not implemented)")
-    s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area") * rd.scale ** 2
-    c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord")
-    b_ref = rd.number("OPTINS", "BLREF", wing.span / rd.scale, length=True, why="the wing span")
+    s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area",
+                      positive=True) * rd.scale ** 2
+    c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord",
+                      positive=True)
+    b_ref = rd.number("OPTINS", "BLREF", wing.span / rd.scale, length=True, why="the wing span", positive=True)
     x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
     z_cg = rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default")
     dihedral = math.radians(rd.number("WGPLNF", "DHDADI", 0.0, why="no dihedral"))
@@ -233,47 +263,47 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
                         "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
                         "centre of pressure (an approximation of DATCOM 4.3.2.2)")
 
-    def surface(p: Panel, slope: float, mach: float) -> tuple[float, float, float, float]:
-        """(lift slope of panels + carry-over + nose, referred to S_ref; its x_ac; K_W(B); K_B(W))."""
-        e = p.exposed()
-        cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5))
+    wing_exposed = wing.exposed()
+    tail_exposed = tail.exposed() if tail is not None else None
+
+    def surface(p: Panel, e: Panel, slope: float, mach: float) -> _Surface:
+        """The panel ``p`` (exposed part ``e``) with its body: panels, carry-over and, for the wing, the nose."""
+        cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5)) * e.area / s_ref
         tau = p.body_semiwidth / p.semispan if body is not None else 0.0
         kw, kb = m.interference(tau)
-        panels = (kw + kb) * cla_e * e.area / s_ref
+        panels = (kw + kb) * cla_e
         # the panels' own lift at their quarter-MAC, the carry-over onto the body at the exposed root chord's
         # quarter chord (an approximation of DATCOM 4.3.2.2's chart for the carry-over's centre)
         x_panels = (kw * e.x_quarter_mac() + kb * (e.x_apex + 0.25 * e.root_chord)) / (kw + kb)
         if body is None or p is not wing:
-            return panels, x_panels, kw, kb
+            return _Surface(panels, x_panels, kw, kb, cla_e)
         x_nose_end = e.x_apex
-        nose = m.nose_lift_slope(k2k1, body.area_at(x_nose_end), s_ref)
         area_end = body.area_at(x_nose_end)
+        nose = m.nose_lift_slope(k2k1, area_end, s_ref)
         x_nose = x_nose_end - body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
         total = panels + nose
-        return total, (panels * x_panels + nose * x_nose) / total, kw, kb
+        return _Surface(total, (panels * x_panels + nose * x_nose) / total, kw, kb, cla_e)
 
     values: dict[str, list[float]] = {d: [] for d in DERIVATIVES}
     parts: dict[str, list[float]] = {k: [] for k in ("CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)",
                                                       "K_B(H)", "deps_dalpha", "CLa_W_exposed", "Clp_wing",
                                                       "Clp_dihedral_factor")}
     for i, mach in enumerate(machs):
-        cla_wb, xac_wb, kw, kb = surface(wing, wing_slopes[i], mach)
-        e = wing.exposed()
-        parts["CLa_W_exposed"].append(m.lift_curve_slope(e.aspect, mach, wing_slopes[i], e.tan_sweep(0.5))
-                                      * e.area / s_ref)
-        parts["CLa_WB"].append(cla_wb)
-        parts["xac_WB"].append(xac_wb)
-        parts["K_W(B)"].append(kw)
-        parts["K_B(W)"].append(kb)
-        cl_alpha = cla_wb
-        cm_alpha = -cla_wb * (xac_wb - x_cg) / c_ref
+        wb = surface(wing, wing_exposed, wing_slopes[i], mach)
+        for k, v in (("CLa_W_exposed", wb.exposed), ("CLa_WB", wb.lift), ("xac_WB", wb.x_ac), ("K_W(B)", wb.k_panels),
+                     ("K_B(W)", wb.k_body)):
+            parts[k].append(v)
+        cl_alpha = wb.lift
+        cm_alpha = -wb.lift * (wb.x_ac - x_cg) / c_ref
         # 7.3.1.1: the exposed panels' C_Lq (7.1.1.1, about their own quarter-MAC and chord) times K_W(B) + K_B(W),
         # referred to S and c̄; the body's own pitch-rate lift (7.2.1.1) is left out
-        cla_e = parts["CLa_W_exposed"][-1]
-        cl_q = (kw + kb) * m.wing_pitch_rate_lift(cla_e, (e.x_quarter_mac() - x_cg) / e.mac) * e.mac / c_ref
+        e = wing_exposed
+        cl_q = (wb.k_panels + wb.k_body) * m.wing_pitch_rate_lift(wb.exposed, (e.x_quarter_mac() - x_cg) / e.mac) \
+            * e.mac / c_ref
         cm_q = cl_ad = cm_ad = 0.0
-        if tail is not None:
-            cla_h, xac_h, kh, kbh = surface(tail, tail_slopes[i], mach)
+        if tail is not None and tail_exposed is not None:
+            ht = surface(tail, tail_exposed, tail_slopes[i], mach)
+            cla_h, xac_h = ht.lift, ht.x_ac
             slope_ratio = (m.lift_curve_slope(wing.aspect, mach, wing_slopes[i], wing.tan_sweep(0.5))
                            / m.lift_curve_slope(wing.aspect, 0.0, wing_slopes[i] * m.prandtl_glauert_beta(mach),
                                                 wing.tan_sweep(0.5)))
@@ -286,7 +316,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
             cm_q = m.tail_pitch_damping(cla_h, eta, arm)
             cl_ad = m.tail_alphadot_lift(cla_h, eta, deps, arm)
             cm_ad = m.tail_alphadot_moment(cla_h, eta, deps, arm)
-            for k, v in (("CLa_H", cla_h), ("K_H(B)", kh), ("K_B(H)", kbh), ("deps_dalpha", deps)):
+            for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body), ("deps_dalpha", deps)):
                 parts[k].append(v)
         # roll damping, 7.1.2.1 (the theoretical wing, by the vortex lattice: app/estimation/vortex.py) with its
         # dihedral factor, and 7.4.2.1's horizontal-tail term
@@ -312,12 +342,11 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         rd.notes.append("no horizontal tail: Cm_q, CL_alphadot and Cm_alphadot are not estimated (the wing's own "
                         "terms, DATCOM 7.1.1.3 and 7.1.1.4, are not implemented)")
         config = "WING-BODY" if body is not None else "WING"
-    else:
-        sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.1.1"),
-                    "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1", "4.4.1", "4.5.2.1"),
-                    "CL_q": ("7.1.1.1", "7.3.1.1", "7.4.1.1"), "Cm_q": ("7.4.1.3",),
-                    "CL_alphadot": ("4.4.1", "7.4.1.4"), "Cm_alphadot": ("4.4.1", "7.4.1.4"),
-                    "Cl_p": ("7.1.2.1", "7.4.2.1")}
+    else:  # the tail's methods after the wing-body's
+        for name, more in (("CL_alpha", ("4.4.1", "4.5.1.1")), ("Cm_alpha", ("4.4.1", "4.5.2.1")), ("CL_q", ("7.4.1.1",)),
+                           ("Cm_q", ("7.4.1.3",)), ("CL_alphadot", ("4.4.1", "7.4.1.4")),
+                           ("Cm_alphadot", ("4.4.1", "7.4.1.4")), ("Cl_p", ("7.4.2.1",))):
+            sections[name] = sections.get(name, ()) + more
         rd.notes.append("Cm_q: the horizontal tail's term (DATCOM 7.4.1.3) only; the wing-body's own pitch damping "
                         "(7.3.1.3) is not included")
         config = ("WING-BODY" if body is not None else "WING") + "-HORIZONTAL TAIL"
@@ -337,4 +366,5 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
                     values=MappingProxyType({k: tuple(v) for k, v in values.items()}),
                     sections=MappingProxyType({k: sections[k] for k in values}),
                     parts=MappingProxyType({k: tuple(v) for k, v in parts.items()}),
+                    s_ref=s_ref, b_ref=b_ref, c_ref=c_ref, moment_centre=(x_cg, z_cg),
                     notes=tuple(dict.fromkeys(rd.notes)))

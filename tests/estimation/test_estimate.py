@@ -29,6 +29,14 @@ def _run(deck: str) -> object:
     (ex3(("XH=3.93", "XH=0.20")), "SYNTHS", "XH"),
     (ex3(("ALSCHD(1)=-2.0,0.0,2.0,4.0,12.0", "ALSCHD(1)=12.0,16.0")), "FLTCON", "ALSCHD"),
     (ex3(("RNNUB(1)=4.26E6$", "RNNUB(1)=4.26E6, HYPERS=.TRUE.$")), "FLTCON", "HYPERS"),
+    # geometry that would divide by zero or build a panel that cannot exist
+    (ex3(("SREF=2.25", "SREF=0.0")), "OPTINS", "SREF"),
+    (ex3(("CBARR=0.822", "CBARR=-1.0")), "OPTINS", "CBARR"),
+    (ex3(("SSPN=1.5,", "SSPN=0.0,")), "WGPLNF", "SSPN"),
+    (ex3(("CHRDR=1.16", "CHRDR=0.0")), "WGPLNF", "CHRDR"),
+    (ex3(("SSPNE=1.29", "SSPNE=1.9")), "WGPLNF", "SSPNE"),
+    (ex3(("CHRDTP=0.253", "CHRDTP=-0.1")), "HTPLNF", "CHRDTP"),
+    (ex3(("R(1)=0.0,.0417,.0833,.125,.1665,.208,.208,.208,.178,.138", "R(1)=10*0.0")), "BODY", "R"),
 ])
 def test_decks_outside_the_methods_are_refused_naming_namelist_and_variable(deck: str, namelist: str,
                                                                             variable: str) -> None:
