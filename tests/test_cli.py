@@ -12,6 +12,7 @@ from pathlib import Path
 
 from sqlalchemy import Engine, text
 
+from app.ingest import process as ingest_process
 from tests.helpers.api import count_values
 from tests.helpers.cli import run_cli
 
@@ -177,7 +178,8 @@ def test_real_process_exit_codes_output_and_closed_store(seeded: Engine, tmp_pat
     good = tmp_path / "good.csv"
     good.write_text(HEAD + "".join(f"saccon,seed001-saccon-fluent,Cm_q,0.2,{a},0,-1.4\n" for a in range(40, 80)))
     env = {**os.environ, "STABDB_DATABASE_URL": seeded.url.render_as_string(hide_password=False)}
-    seeded.dispose()  # this process's pooled connections would keep SQLite's WAL open
+    seeded.dispose()  # this process's pooled connections would keep SQLite's WAL open,
+    ingest_process.shutdown()  # and so would the ingest processes an earlier test's upload started
     ok = subprocess.run([*STABDB, "ingest", str(good), "--json"], env=env, capture_output=True, text=True)
     assert ok.returncode == 0, ok.stderr
     rep = json.loads(ok.stdout)
