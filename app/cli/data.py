@@ -8,13 +8,16 @@ import sys
 import threading
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from app.cli.app import JsonOpt, arrow_without_pandas, cli, err, out, refused
+
+if TYPE_CHECKING:  # the import services load SQLAlchemy: only when a command runs
+    from app.formats.common import ImportResult
 
 
 @cli.command(rich_help_panel="Data")
@@ -90,9 +93,7 @@ def _import(fmt: str, file: Path, configuration: str | None, source: str | None,
     arrow_without_pandas()
     from app.formats.service import IMPORTERS, ImportOptions
 
-    if on_conflict not in ("reject", "replace", "skip"):
-        err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
-        raise typer.Exit(2)
+    _check_on_conflict(on_conflict)
     if axes not in (None, "body", "stability"):
         err.print(f"usage: --axes must be body or stability, not {axes!r}")
         raise typer.Exit(2)
@@ -101,13 +102,20 @@ def _import(fmt: str, file: Path, configuration: str | None, source: str | None,
     _report_import(lambda: IMPORTERS[fmt](file.read_bytes(), file.name, opts, "cli"), as_json)
 
 
-def _report_import(run: Callable[[], Any], as_json: bool) -> None:
+def _check_on_conflict(on_conflict: str) -> None:
+    """A usage error (exit 2) unless ``--on-conflict`` is one of the policies (checked before any import)."""
+    if on_conflict not in ("reject", "replace", "skip"):
+        err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
+        raise typer.Exit(2)
+
+
+def _report_import(run: Callable[[], ImportResult], as_json: bool) -> None:
     """Run an import (or an estimate) and report it as ``stabdb import`` does: exit 0 committed or dry run, 1
     rejected, 2 a usage error (an unknown slug option and the like)."""
     from app.errors import AppError
 
     try:
-        shown = run()
+        result = run()
     except AppError as exc:
         if as_json:
             print(json.dumps({"status": "rejected", "message": exc.message, "errors": exc.details}))
@@ -116,9 +124,8 @@ def _report_import(run: Callable[[], Any], as_json: bool) -> None:
         code = 2 if exc.__class__.__name__ == "Invalid" and any(
             d.get("field") in ("configuration", "length_unit", "kind", "case") for d in exc.details) else 1
         raise typer.Exit(code) from exc
-    result = getattr(shown, "result", shown)  # an estimate carries its import result
     if as_json:
-        print(json.dumps(shown.as_dict(), default=str))
+        print(json.dumps(result.as_dict(), default=str))
     else:
         _print_report(result.report)
         if result.ok:
@@ -140,9 +147,7 @@ def estimate(
 ) -> None:
     """Estimate a deck's derivatives by the DATCOM methods and store them as an estimated source.
     Exit 0 committed (or dry run), 1 rejected, 2 usage error."""
-    if on_conflict not in ("reject", "replace", "skip"):
-        err.print(f"usage: --on-conflict must be reject, replace or skip, not {on_conflict!r}")
-        raise typer.Exit(2)
+    _check_on_conflict(on_conflict)
     arrow_without_pandas()
     from app.estimates.service import estimate_deck
     from app.formats.service import ImportOptions

@@ -96,4 +96,4 @@ async def estimate_datcom(request: Request, who: Principal = Depends(writer)) ->
     else:
         raise Invalid.at("content-type", kind or None, "multipart/form-data (a deck file) or application/json (a "
                          "stored configuration and conditions)")
-    return report_response(result.result.report, result.as_dict(), EstimateReportOut)
+    return report_response(result.report, result.as_dict(), EstimateReportOut)
