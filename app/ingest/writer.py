@@ -234,6 +234,11 @@ class SeriesIds:
             raise RuntimeError(f"value_series rows not found after insert: {lost[:3]}")
 
 
+def _sql_text(value: str) -> str:
+    """A string as an SQL literal (quotes doubled)."""
+    return "'" + value.replace("'", "''") + "'"
+
+
 def _pylist(col: pa.ChunkedArray) -> list[Any]:
     """A column as Python objects: through numpy when it has no NULLs (several times faster than to_pylist)."""
     if col.null_count == 0 and pa.types.is_primitive(col.type):
@@ -325,18 +330,22 @@ class BulkWriter:
         series row, written just before, by one rowid lookup inside SQLite. A third of the parameters of a
         full row, bound under the GIL, and the rest copied in C (1M rows: 2.6 → 1.6 s of inserts)."""
         bound = ["series_id", "alpha_deg", "value"]
-        sel = {"series_id": "s.id", "alpha_deg": "v.column2", "value": "v.column3", "batch_id": str(int(self.batch_id or 0)),
-               "updated_at": "'" + str(self.now_db).replace("'", "''") + "'"}
-        for c in ("uncertainty", "axes"):
-            col = table.column(c)
-            first = col[0].as_py() if table.num_rows else None
-            if c == "uncertainty" and col.null_count == table.num_rows:
-                sel[c] = "NULL"
-            elif c == "axes" and pc.all(pc.equal(col, first)).as_py():
-                sel[c] = "'" + str(first).replace("'", "''") + "'"
-            else:
-                bound.append(c)
-                sel[c] = f"v.column{len(bound)}"
+        sel = {"series_id": "s.id", "alpha_deg": "v.column2", "value": "v.column3",
+               "batch_id": str(int(self.batch_id or 0)), "updated_at": _sql_text(str(self.now_db))}
+
+        def bind(c: str) -> None:
+            bound.append(c)
+            sel[c] = f"v.column{len(bound)}"
+
+        if table.column("uncertainty").null_count == table.num_rows:
+            sel["uncertainty"] = "NULL"
+        else:
+            bind("uncertainty")
+        axes = pc.unique(table.column("axes"))
+        if len(axes) == 1:  # one axis system in the whole chunk: a constant of the statement
+            sel["axes"] = _sql_text(str(axes[0].as_py()))
+        else:
+            bind("axes")
         cols = ("series_id", "configuration_id", "source_id", "coefficient", *CONDITION_FIELDS, "axes", "value",
                 "uncertainty", "batch_id", "updated_at")
         exprs = ", ".join(sel.get(c, f"s.{c}") for c in cols)
