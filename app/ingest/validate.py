@@ -193,6 +193,7 @@ class _Text:
     values: list[str]
     codes: np.ndarray
     raw: list[str]  # the distinct cells as the file has them
+    column: pa.Array  # the column itself
 
     def per_row(self, per_value: np.ndarray) -> np.ndarray:
         out: np.ndarray = per_value[self.codes]
@@ -202,21 +203,21 @@ class _Text:
         """Each row's (trimmed) cell, as objects: for error messages, which name the value."""
         return self.per_row(np.array(self.values, dtype=object))
 
-    def array(self, original: pa.Array) -> pa.Array:
-        """The column as trimmed strings (``original`` itself when no cell needed trimming or a default)."""
+    def array(self) -> pa.Array:
+        """The column as trimmed strings (the column itself when no cell needed trimming or a default)."""
         if self.values == self.raw:
-            return original
+            return self.column
         return pc.take(pa.array(self.values, pa.string()), pa.array(self.codes))
 
 
-def _text(col: pa.ChunkedArray, default: str | None = None) -> tuple[_Text, pa.Array]:
+def _text(col: pa.ChunkedArray, default: str | None = None) -> _Text:
     arr = col.combine_chunks()
     enc = pc.dictionary_encode(arr, null_encoding="encode")
     raw = enc.dictionary.to_pylist()
     values = pc.utf8_trim_whitespace(enc.dictionary).to_pylist()
     if default:
         values = [v or default for v in values]
-    return _Text(values, enc.indices.to_numpy(zero_copy_only=False).astype(np.int64), raw), arr
+    return _Text(values, enc.indices.to_numpy(zero_copy_only=False).astype(np.int64), raw, arr)
 
 
 def _resolve(text: _Text, lines: np.ndarray, name: str, resolver: Resolver, errors: ErrorCollector) -> np.ndarray:
@@ -250,7 +251,7 @@ class ChunkValidator:
                   resolver: Resolver) -> np.ndarray:
         n = table.num_rows
         if name in table.column_names:
-            return _resolve(_text(table.column(name), default)[0], lines, name, resolver, self.errors)
+            return _resolve(_text(table.column(name), default), lines, name, resolver, self.errors)
         assert default is not None
         ident = resolver(default)
         if ident is None:
@@ -263,11 +264,11 @@ class ChunkValidator:
         n = table.num_rows
         if name not in table.column_names:
             return pa.repeat(pa.scalar(default, pa.string()), n)
-        text, arr = _text(table.column(name), default)
+        text = _text(table.column(name), default)
         bad = text.per_row(np.array([v not in allowed for v in text.values], dtype=bool))
         if bad.any():
             self.errors.add_mask(bad, lines, name, text.rows(), lambda v: f"{v!r} is not one of {', '.join(allowed)}")
-        return text.array(arr)
+        return text.array()
 
     def _floats(self, table: pa.Table, lines: np.ndarray, name: str, required: bool) -> tuple[np.ndarray, np.ndarray]:
         n = table.num_rows
@@ -302,8 +303,8 @@ class ChunkValidator:
 
     def _validate_long(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
         cols = self._index_columns(table, lines)
-        text, arr = _text(table.column("coefficient"))
-        coef = text.array(arr)
+        text = _text(table.column("coefficient"))
+        coef = text.array()
         known = text.per_row(np.array([v in registry.NAMES for v in text.values], dtype=bool))
 
         def unknown_msg(v: Any) -> str:
