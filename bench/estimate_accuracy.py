@@ -21,6 +21,7 @@ sys.path.insert(0, str(ROOT))
 from app.estimation.deck import deck_from_output, parse_deck  # noqa: E402
 from app.estimation.estimate import LINEAR_ALPHA_DEG, MAX_MACH, Refused, estimate  # noqa: E402
 from app.formats import datcom  # noqa: E402
+from app.units import RAD_TO_DEG  # noqa: E402
 
 DATA = ROOT / "tests" / "formats" / "data" / "real" / "datcom"
 COLUMNS = {"CL_alpha": "CLA", "Cm_alpha": "CMA", "CL_q": "CLQ", "Cm_q": "CMQ", "CL_alphadot": "CLAD",
@@ -65,7 +66,7 @@ def rows() -> list[tuple[str, str, str, str]]:
                 for b in blocks:
                     if b.components != top or b.condition.mach not in e.machs or column not in b.table.columns:
                         continue
-                    per = 57.29577951308232 if b.table.per == "deg" else 1.0
+                    per = RAD_TO_DEG if b.table.per == "deg" else 1.0
                     ours = e.values[name][e.machs.index(b.condition.mach)]
                     for a, v in zip(b.table.alpha_deg, b.table.columns[column], strict=False):
                         if v is not None and abs(a) <= LINEAR_ALPHA_DEG and v != 0:

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from app.estimation import methods as m
 from app.estimation.estimate import UNMODELLED, estimate
+from app.units import RAD_TO_DEG
 from tests.helpers.datcom import cases, part, printed, section_slopes
 
 
@@ -67,7 +68,7 @@ def test_interference_and_exposed_wing_match_datcom_part_output(name: str) -> No
     assert e.parts["K_H(B)"][0] == pytest.approx(printed_part["K-H(B)"], rel=0.005)
     assert e.parts["K_B(H)"][0] == pytest.approx(printed_part["K-B(H)"], rel=0.03)
     # CLA-W(B) = K_W(B) (C_Lα)_e S_e/S, printed per degree
-    cla_wb = e.parts["K_W(B)"][0] * e.parts["CLa_W_exposed"][0] * math.pi / 180
+    cla_wb = e.parts["K_W(B)"][0] * e.parts["CLa_W_exposed"][0] / RAD_TO_DEG
     assert cla_wb == pytest.approx(printed_part["CLA-W(B)"], rel=0.005)
 
 
@@ -89,7 +90,7 @@ def test_tail_terms_of_the_dynamic_derivatives_against_the_navion() -> None:
     the tail's C_mq, C_Lα̇ and C_mα̇ as the Navion's table prints them (its wing-body terms are small)."""
     p = part("Navion")
     case = cases("Navion")[0]
-    tail_slope = (p["CLA-H(B)"] + p["CLA-B(H)"]) * 180 / math.pi  # per radian, referred to S
+    tail_slope = (p["CLA-H(B)"] + p["CLA-B(H)"]) * RAD_TO_DEG  # per radian, referred to S
     arm = (23.2 - 8.03) / 5.7  # the tail's MAC quarter chord (printed X(MAC)) aft of XCG, over c̄
     deps = 0.662  # printed at α = 0
     cmq = printed("Navion", case.caseid or "", "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", 0.158, "CMQ")
@@ -127,7 +128,7 @@ def test_the_empirical_section_slope_is_within_ten_percent_of_datcoms(name: str)
     mach = case.get("FLTCON", "MACH")
     mach = float(mach[0] if isinstance(mach, tuple) else mach)  # type: ignore[arg-type]
     for surface, slope in section_slopes(name).items():
-        assert m.section_slope_empirical(mach) * math.pi / 180 == pytest.approx(slope, rel=0.10), surface
+        assert m.section_slope_empirical(mach) / RAD_TO_DEG == pytest.approx(slope, rel=0.10), surface
 
 
 @given(st.floats(0.5, 12.0), st.floats(0.5, 12.0), st.floats(0.0, 0.6), st.floats(0.0, 1.0))
@@ -164,11 +165,11 @@ def test_roll_damping_matches_datcoms_own_lifting_surface_values() -> None:
 
     mach = 0.158
     navion = Panel(7.29, 3.73, 16.7, 14.43, math.radians(1.0), 0.25)
-    kappa = section_slopes("Navion")["WING"] * 180 / math.pi / (2 * math.pi / m.prandtl_glauert_beta(mach))
+    kappa = section_slopes("Navion")["WING"] * RAD_TO_DEG / (2 * math.pi / m.prandtl_glauert_beta(mach))
     assert roll_damping(navion, mach, kappa) == pytest.approx(-0.42661, rel=0.02)
     case = cases("ex5")[0]
     ex5 = Panel(1.16, 0.346, 1.5, 1.29, math.radians(45.0), 0.25)
-    kappa5 = 0.131 * 180 / math.pi / (2 * math.pi / 0.8)
+    kappa5 = 0.131 * RAD_TO_DEG / (2 * math.pi / 0.8)
     printed_clp = printed("ex5", case.caseid or "", "WING-BODY", 0.6, "CLP")[0.0]
     assert roll_damping(ex5, 0.6, kappa5) * ex5.area / 2.25 == pytest.approx(printed_clp, rel=0.03)
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from app.estimation.deck import Case, deck_from_output, parse_deck
 from app.formats import datcom
+from app.units import RAD_TO_DEG
 
 OUTPUTS = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
 _PART = re.compile(r"([A-Z][A-Z/-]*\([A-Z]\))=\s*(-?[\d.]+E[+-]\d+)")
@@ -29,7 +30,7 @@ def printed(name: str, case: str, configuration: str, mach: float, column: str) 
     for b in datcom.parse(text(name)).blocks:
         if (b.case or "").strip() != case.strip() or b.configuration != configuration or abs(b.condition.mach - mach) > 1e-6:
             continue
-        per = 180.0 / 3.141592653589793 if b.table.per == "deg" else 1.0
+        per = RAD_TO_DEG if b.table.per == "deg" else 1.0
         for a, v in zip(b.table.alpha_deg, b.table.columns.get(column, ()), strict=False):
             if v is not None:
                 out[a] = v * per
