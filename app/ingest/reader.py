@@ -26,6 +26,9 @@ from app.errors import Invalid
 BLOCK = 1024 * 1024
 MAX_LINE = 64 * 1024  # a longer line is hostile or broken; refuse it
 CHUNK_BYTES = 4 * 1024 * 1024  # a chunk is cut at this size too (a 16,384-row chunk of normal rows is ~1 MB)
+# the first chunk is small and each next one twice the last, up to chunk_rows: the database starts writing
+# after ~15 ms of reading and validating instead of ~60 ms, while the reading thread gets ahead
+FIRST_CHUNK_ROWS = 2048
 _DIRECTIVE = re.compile(rb"^#\s*([A-Za-z_]+)\s*[=:]\s*(\S+)\s*$")
 
 
@@ -134,15 +137,17 @@ class CsvStream:
             raise Invalid(f"line {line}: longer than {MAX_LINE} bytes", [{"line": line, "message": "line too long"}])
 
     def _pieces(self) -> Iterator[tuple[bytes, np.ndarray]]:
-        """Blocks of whole lines, at most ``chunk_rows`` lines and about ``CHUNK_BYTES`` each, cut with numpy on
+        """Blocks of whole lines, at most ``chunk_rows`` lines (``FIRST_CHUNK_ROWS`` for the first, doubling) and
+        about ``CHUNK_BYTES`` each, cut with numpy on
         the raw bytes (no Python object per line): a 1M-row file never exists as a million ``bytes`` objects.
         The buffer grows in place and only each new block's newlines are counted, so reading stays linear
         however long the lines are."""
         buf = bytearray(self._buffered())
         newlines = buf.count(b"\n")
         eof = self._eof
+        rows = min(FIRST_CHUNK_ROWS, self.chunk_rows)
         while True:
-            while not eof and len(buf) < CHUNK_BYTES and newlines < self.chunk_rows:
+            while not eof and len(buf) < CHUNK_BYTES and newlines < rows:
                 block = self.fh.read(BLOCK)
                 if not block:
                     eof = True
@@ -154,7 +159,7 @@ class CsvStream:
                 return
             # the read loop stops with chunk_rows whole lines or CHUNK_BYTES in hand, or at the end of the file
             where = np.flatnonzero(np.frombuffer(buf, dtype=np.uint8) == 10)
-            cut = int(where[self.chunk_rows - 1]) + 1 if len(where) >= self.chunk_rows else len(buf)
+            cut = int(where[rows - 1]) + 1 if len(where) >= rows else len(buf)
             if cut > CHUNK_BYTES:  # cut by size as well: the last whole line within CHUNK_BYTES
                 within = where[where < CHUNK_BYTES]
                 cut = int(within[-1]) + 1 if len(within) else cut
@@ -166,6 +171,7 @@ class CsvStream:
             if not piece.endswith(b"\n"):
                 piece += b"\n"
                 ends = np.append(ends, len(piece) - 1)
+            rows = min(2 * rows, self.chunk_rows)
             yield piece, ends
 
     def __iter__(self) -> Iterator[Chunk]:

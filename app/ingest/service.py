@@ -41,6 +41,7 @@ from app.timeutil import utcnow
 
 log = logging.getLogger("stabdb.ingest")
 ANALYZE_AFTER_ROWS = 50_000  # a batch this large changes the table enough to re-plan its lookups
+ANALYZE_STATISTICS_TARGET = 10  # PostgreSQL samples 300 rows per unit of target
 
 
 def _is_unique_violation(exc: BaseException) -> bool:
@@ -275,11 +276,17 @@ def _analyze(conn: Connection) -> None:
     """PostgreSQL: refresh derivative_value's planner statistics after a large batch. Until autovacuum gets to
     it (a minute or more), the planner would plan every lookup for the table as it was before the load, and
     lookups right after a bulk load were measurably slower (docs/benchmarks.md, Session 4, "Query API again").
-    SQLite's planner keeps no statistics unless asked, so nothing to do there."""
+    SQLite's planner keeps no statistics unless asked, so nothing to do there.
+
+    The sample is small (``ANALYZE_STATISTICS_TARGET``: 3,000 rows instead of the default 30,000, which on a
+    1M-value table is every page of it): 18 ms instead of 160 ms after a 1M-row load, and the plans of the
+    curve, interpolation and index queries came out the same with either sample (docs/benchmarks.md, session
+    15). The statistics then stay that coarse until autovacuum next analyses the table, with its own target."""
     if conn.dialect.name != "postgresql":
         return
     try:
         with conn.begin():
+            conn.execute(text(f"SET LOCAL default_statistics_target = {ANALYZE_STATISTICS_TARGET}"))
             conn.execute(text("ANALYZE derivative_value, value_series"))
     except DBAPIError as exc:  # not the table's owner, say: the batch is committed either way
         log.warning("ANALYZE derivative_value after a large batch failed: %s", str(exc).splitlines()[0])
