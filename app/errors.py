@@ -107,6 +107,11 @@ class TooLarge(AppError):
     code = "too_large"
 
 
+class Unsupported(AppError):
+    status = 415
+    code = "unsupported_media_type"
+
+
 def _clean(value: Any) -> Any:
     """JSON-safe copy of an offending value (NaN and ±inf become strings)."""
     if isinstance(value, float) and not math.isfinite(value):

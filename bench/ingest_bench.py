@@ -293,11 +293,13 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
     unchanged = sha_file(db) == before
     big_res = _big(f"sqlite:///{tmp / 'big.sqlite3'}", big, args.big_rows)
 
-    def sqlite_pair(k: int) -> tuple[float, float]:
+    def sqlite_pair(k: int) -> tuple[float, float, float]:
         raw_k = tmp / f"raw{k}.sqlite3"
         raw_t = raw_sqlite(raw_k, data, *prepare(f"sqlite:///{raw_k}"))
         prepare(cli_url := f"sqlite:///{tmp / f'cli{k}.sqlite3'}")
-        return raw_t, _cli_ok(cli_child(cli_url, good), n)
+        cli_t = _cli_ok(cli_child(cli_url, good), n)
+        prepare(srv_url := f"sqlite:///{tmp / f'srv{k}.sqlite3'}")
+        return raw_t, cli_t, _cli_ok(cli_server_child(srv_url, good, warm), n)
 
     results["sqlite"] = (raw, bare, res, rej, unchanged, big_res, _best(sqlite_pair, args.cli_runs))
 
@@ -362,8 +364,9 @@ def run(args: argparse.Namespace, tmp: Path) -> None:
               f"loader) {n / cli_best:,.0f} rows/s ({cli_best:.2f} s) | raw loader best {n / raw_best:,.0f} rows/s "
               f"({raw_best:.2f} s) | ratio {raw_best / cli_best:.2f} (target >= 0.8)")
         for t in server_best:
-            print(f"{engine:9s} `stabdb ingest --server` (a running server's ingest process) {n / t:,.0f} rows/s "
-                  f"({t:.2f} s) | ratio to the raw loader's best {raw_best / t:.2f}")
+            print(f"{engine:9s} `stabdb ingest --server` (process start to exit, the file streamed to a running "
+                  f"server's ingest process, best of {args.cli_runs}) {n / t:,.0f} rows/s ({t:.2f} s) | ratio to the "
+                  f"raw loader's best {raw_best / t:.2f} (target >= 0.8)")
         if big_res is not None:
             print(f"{engine:9s} {args.big_rows:,} rows: {args.big_rows / big_res['s']:,.0f} rows/s, peak RSS "
                   f"{big_res['rss_mb']:.0f} MB ({big_res['rss_mb'] - res['rss_mb']:+.0f} MB against {n:,} rows)")

@@ -208,9 +208,9 @@ def test_ingest_path_loads_no_web_framework_or_unused_driver() -> None:
 
 
 def test_arrow_builds_arrays_without_loading_pandas_and_pandas_still_works_after() -> None:
-    """`stabdb ingest` lets pyarrow's first array find no pandas (app/cli/app.py, arrow_without_pandas): no 0.13-0.2 s
-    import in the first chunk. pandas stays importable, and pyarrow converts to and from it when asked."""
-    code = ("import sys; from app.cli.app import arrow_without_pandas; arrow_without_pandas(); import pyarrow as pa; "
+    """`stabdb ingest` and the ingest processes let pyarrow's first array find no pandas (app/arrow_start.py): no
+    0.13-0.2 s import in the first chunk. pandas stays importable, and pyarrow converts to and from it when asked."""
+    code = ("import sys; from app.arrow_start import arrow_without_pandas; arrow_without_pandas(); import pyarrow as pa; "
             "pa.array([1.0]); pa.scalar('x'); print('pandas' in sys.modules); import pandas as pd; "
             "t = pa.Table.from_pandas(pd.DataFrame({'x': [1.5]})); print(type(t.to_pandas()).__name__, t.num_rows)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

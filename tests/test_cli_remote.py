@@ -52,6 +52,16 @@ def test_a_file_sent_to_the_server_is_stored_and_reported(server: Server, tmp_pa
     assert code == 0 and "good.csv: already_ingested" in out, out + err
 
 
+def test_stabdb_server_in_the_environment_is_the_default_server(server: Server, tmp_path: Path) -> None:
+    good = tmp_path / "env.csv"
+    good.write_text(HEAD + "saccon,seed001-saccon-fluent,Cm_q,0.25,8.5,0,-2.5\n")
+    env = {**os.environ, "STABDB_SERVER": server.base, "STABDB_KEY": server.key,
+           "STABDB_DATABASE_URL": "sqlite:////nonexistent/never-opened.sqlite3"}
+    out = subprocess.run([*CLI, "ingest", str(good), "--json"], capture_output=True, text=True, env=env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["status"] == "committed" and _curve(server, 8.5) == [-2.5]
+
+
 def test_a_rejected_file_gives_the_servers_report_and_exit_1(server: Server, tmp_path: Path) -> None:
     bad = tmp_path / "bad.csv"
     bad.write_text(HEAD + "saccon,seed001-saccon-fluent,Cm_q,0.25,4.5,0,oops\n")
@@ -83,7 +93,8 @@ def test_the_command_loads_nothing_of_the_ingest_stack(server: Server, tmp_path:
     good.write_text(HEAD + "saccon,seed001-saccon-fluent,Cm_q,0.25,6.5,0,-1.75\n")
     code = ("import sys; sys.argv = ['stabdb', 'ingest', sys.argv[1], '--server', sys.argv[2], '--json']\n"
             "import app.cli\ntry:\n    app.cli.cli()\nexcept SystemExit:\n    pass\n"
-            "print(sorted(m for m in ('sqlalchemy', 'numpy', 'pyarrow', 'psycopg', 'fastapi') if m in sys.modules))")
+            "heavy = ('sqlalchemy', 'numpy', 'pyarrow', 'psycopg', 'fastapi', 'pydantic_settings')\n"
+            "print(sorted(m for m in heavy if m in sys.modules))")
     env = {**os.environ, "STABDB_KEY": server.key}
     out = subprocess.run([sys.executable, "-c", code, str(good), server.base], capture_output=True, text=True,
                          env=env, timeout=120)

@@ -84,6 +84,8 @@ def test_chunked_upload_without_a_key_is_401_before_the_body(server: Server) -> 
     status, sent, _ = chunked_post(server.base, "/api/v1/ingest", {"Content-Type": "multipart/form-data; boundary=xx"},
                                 3 * 1024 * MB, prefix=MULTIPART_START)
     assert status == 401 and sent < 64 * MB, (status, sent / MB)
+    status, sent, _ = chunked_post(server.base, "/api/v1/ingest/stream", {"Content-Type": "text/csv"}, 3 * 1024 * MB)
+    assert status == 401 and sent < 64 * MB, (status, sent / MB)
     after = sum(f.stat().st_size for f in server.spool.rglob("*") if f.is_file())
     assert after - before < MB
 
@@ -95,6 +97,13 @@ def test_chunked_bodies_over_the_limits_are_413_as_they_arrive(server: Server) -
                                     {**auth, "Content-Type": "multipart/form-data; boundary=xx"}, 3 * 1024 * MB,
                                     prefix=MULTIPART_START)
     assert status == 413 and sent < 64 * MB, (status, sent / MB)
+    # the streamed ingest is parsing and writing these rows as they come: refused at the limit, nothing kept
+    batches = httpx.get(server.base + "/api/v1/ingest").json()
+    rows = b"".join(b"saccon,seed001-saccon-fluent,Cm_q,0.41,%d,0,-1.0\n" % a for a in range(1000))
+    status, sent, _ = chunked_post(server.base, "/api/v1/ingest/stream", {**auth, "Content-Type": "text/csv"},
+                                   3 * 1024 * MB, prefix=MULTIPART_START.split(b"\r\n\r\n")[1], block=rows)
+    assert status == 413 and sent < 64 * MB, (status, sent / MB)
+    assert httpx.get(server.base + "/api/v1/ingest").json() == batches
     for path in ("/api/v1/analysis/modes", "/api/v1/derivatives"):
         status, sent, _ = chunked_post(server.base, path, {**auth, "Content-Type": "application/json"}, 400 * MB)
         assert status == 413 and sent < 64 * MB, (path, status, sent / MB)

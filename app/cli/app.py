@@ -11,8 +11,12 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
+from app.arrow_start import arrow_without_pandas
+
 cli = typer.Typer(help="StabDB: stability-derivative store and analysis service", no_args_is_help=True,
                   pretty_exceptions_enable=False)
+__all__ = ["arrow_without_pandas", "cli", "err", "out", "refused"]
+
 err = Console(stderr=True)
 out = Console()
 
@@ -47,32 +51,3 @@ def refused(code: int = 1, prefix: str = "refused", as_json: bool = False) -> It
         else:
             err.print(f"{prefix}: {exc.message}")
         raise typer.Exit(code) from exc
-
-
-class _NoPandas:
-    """A meta-path finder that refuses ``import pandas`` while it is installed (``arrow_without_pandas``)."""
-
-    @staticmethod
-    def find_spec(name: str, path: object = None, target: object = None) -> None:
-        if name == "pandas" or name.startswith("pandas."):
-            raise ImportError("pandas is not loaded by this command")
-
-
-def arrow_without_pandas() -> None:
-    """Let pyarrow's first array look for pandas and find none.
-
-    pyarrow imports pandas, when it is installed, the first time it builds any array or scalar, only to recognise
-    pandas objects handed to it (0.13-0.2 s, paid by the ingest's first chunk). The store's commands never hand
-    it one. With this, that one look finds no pandas; pyarrow then still imports pandas itself the moment a
-    ``to_pandas`` or ``from_pandas`` asks for it, and ``import pandas`` works as before for anyone else."""
-    import sys
-
-    if "pandas" in sys.modules:
-        return
-    import pyarrow as pa
-
-    sys.meta_path.insert(0, _NoPandas)  # type: ignore[arg-type]
-    try:
-        pa.array([0])
-    finally:
-        sys.meta_path.remove(_NoPandas)  # type: ignore[arg-type]

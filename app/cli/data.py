@@ -32,9 +32,10 @@ def ingest(
     axes: Annotated[str, typer.Option(help="body | stability, for rows without one")] = "body",
     dry_run: Annotated[bool, typer.Option("--dry-run", help="validate and report, write nothing")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")] = False,
-    server: Annotated[str | None, typer.Option(help=(
-        "a running StabDB server (http://host:port): the file goes to its POST /api/v1/ingest and its resident "
-        "ingest process does the work, instead of this process writing to STABDB_DATABASE_URL"))] = None,
+    server: Annotated[str | None, typer.Option(envvar="STABDB_SERVER", help=(
+        "a running StabDB server (http://host:port): the file goes to its POST /api/v1/ingest/stream and its resident "
+        "ingest process does the work as the file arrives, instead of this process writing to STABDB_DATABASE_URL"
+    ))] = None,
     key: Annotated[str | None, typer.Option(envvar="STABDB_KEY", help="writer key for --server")] = None,
 ) -> None:
     """Ingest a CSV or Parquet file. Exit 0: committed (or clean dry run); 1: rejected; 2: usage error."""
@@ -78,11 +79,13 @@ def _answer(report: IngestReport, as_json: bool) -> NoReturn:
 def _ingest_remote(server: str, file: Path, fields: dict[str, str], key: str | None, as_json: bool) -> NoReturn:
     """``stabdb ingest --server``: the server's report, printed and answered with the exit code of a local ingest;
     a refusal without a report (no key, a body over the limit) exits 1, an option the server names as invalid 2."""
-    from app.cli.remote import Unreachable, post_file
+    from app.cli.remote import Unreachable, post_body, post_file
     from app.ingest.report import IngestReport
 
     try:
-        answer = post_file(server, "/api/v1/ingest", file, fields, key)
+        answer = post_body(server, "/api/v1/ingest/stream", file, {**fields, "file_name": file.name}, key)
+        if answer.status == 405:  # a server from before the streamed route (POST /ingest/{batch}: 405)
+            answer = post_file(server, "/api/v1/ingest", file, fields, key)
     except Unreachable as exc:
         err.print(f"usage: {exc}")
         raise typer.Exit(2) from exc

@@ -3,20 +3,32 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.table import Table
 
 from app.cli.app import cli, err, out, refused
-from app.config import REPO_ROOT, get_settings
+
+if TYPE_CHECKING:
+    from app.config import Settings
 
 db_cli = typer.Typer(help="Database schema (Alembic)", no_args_is_help=True)
 cli.add_typer(db_cli, name="db", rich_help_panel="Store")
 
 
+def _settings() -> Settings:
+    """The settings, imported when a command needs them: pydantic-settings costs ~0.15 s of start-up that
+    ``stabdb ingest --server`` and ``--help`` have no use for."""
+    from app.config import get_settings
+
+    return get_settings()
+
+
 def _alembic_config() -> object:
     from alembic.config import Config
+
+    from app.config import REPO_ROOT
 
     cfg = Config(str(REPO_ROOT / "alembic.ini"))
     cfg.set_main_option("script_location", str(REPO_ROOT / "migrations"))
@@ -29,7 +41,7 @@ def db_upgrade(revision: str = "head") -> None:
     from alembic import command
 
     command.upgrade(_alembic_config(), revision)  # type: ignore[arg-type]
-    err.print(f"database at {revision}: {_redacted(get_settings().database_url)}")
+    err.print(f"database at {revision}: {_redacted(_settings().database_url)}")
 
 
 @db_cli.command("downgrade")
@@ -85,7 +97,7 @@ def keys_bootstrap() -> None:
     from app.auth.service import bootstrap_admin
     from app.db import session_scope
 
-    path = get_settings().bootstrap_admin_key_file
+    path = _settings().bootstrap_admin_key_file
     with refused(code=2, prefix="error"):
         try:
             given = path.read_text(encoding="utf-8").strip() if path is not None else None
@@ -134,7 +146,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: b
 
     from app.auth.service import is_loopback
 
-    settings = get_settings()
+    settings = _settings()
     if settings.write_auth == "open-local":
         if not is_loopback(host if host != "localhost" else "127.0.0.1"):
             err.print(f"refusing to serve on {host}: STABDB_WRITE_AUTH=open-local opens writes without a key; "
@@ -142,7 +154,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: b
             raise typer.Exit(2)
         err.print("[bold yellow]development mode: writes from 127.0.0.1 need no key (STABDB_WRITE_AUTH=open-local)[/]")
 
-    err.print(f"StabDB on http://{host}:{port}  (database {_redacted(get_settings().database_url)})")
+    err.print(f"StabDB on http://{host}:{port}  (database {_redacted(_settings().database_url)})")
     uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info",
                 log_config=log_config(), access_log=False)  # stabdb.access replaces uvicorn's access lines
 
@@ -167,7 +179,7 @@ def seed(directory: Annotated[Path | None, typer.Option("--dir")] = None) -> Non
     """Load seed_data/ (configurations, sources, CSVs); running it again changes nothing."""
     from app.seed import load_seed
 
-    reports = load_seed(directory or get_settings().seed_dir)
+    reports = load_seed(directory or _settings().seed_dir)
     failed = False
     for r in reports:
         err.print(f"{r.file_name}: {r.status} {r.message}")

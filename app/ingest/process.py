@@ -9,23 +9,35 @@ class, so the error envelope is the same as in-process."""
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
+import functools
+import io
+import logging
 import multiprocessing
 import threading
+from collections.abc import AsyncIterator
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import anyio
 from sqlalchemy import Engine
 
 from app import errors
+from app.arrow_start import arrow_without_pandas
 from app.config import get_settings
 from app.db import get_engine, make_engine
+from app.errors import TooLarge
+from app.ingest.arriving import Abandoned, Arrival, ArrivingFile
 from app.ingest.options import IngestOptions
+from app.ingest.reader import BLOCK
 from app.ingest.report import IngestReport
 from app.ingest.service import ingest_file
 
+log = logging.getLogger("stabdb.ingest")
 _pool: ProcessPoolExecutor | None = None
 _pool_lock = threading.Lock()
 _engines: dict[str, Engine] = {}  # in the ingest process: one engine per database URL
@@ -40,21 +52,43 @@ class _Raised:
 
 
 def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: str,
-         sha256: str | None = None) -> IngestReport | _Raised:
-    """In the ingest process."""
+         sha256: str | None = None, arriving: bool = False) -> IngestReport | _Raised:
+    """In the ingest process. ``arriving``: the file is still being written (``app.ingest.arriving``)."""
     engine = _engines.get(url) or _engines.setdefault(url, make_engine(url))
     try:
+        if arriving:
+            raw = ArrivingFile(Path(path))
+            with io.BufferedReader(raw, buffer_size=BLOCK) as fh:
+                return ingest_file(fh, file_name, opts, created_by=created_by, engine=engine, sha256=raw.sha256)
         with open(path, "rb") as fh:
             return ingest_file(fh, file_name, opts, created_by=created_by, engine=engine, sha256=sha256)
     except errors.AppError as exc:
         return _Raised(type(exc).__name__, exc.message, exc.details, exc.extra)
+    except Abandoned as exc:  # nobody waits for this answer: the web worker answers with its own error
+        return _Raised("AppError", str(exc))
+
+
+def _start(url: str) -> None:
+    """In each ingest process as it starts: what the first ingest would otherwise pay in its hot path (measured,
+    1M rows on PostgreSQL: 3.5-4.0 s in a process that had not ingested before against 3.1-3.2 s in one that had,
+    docs/benchmarks.md, session 15): pyarrow's first array without its look for pandas, the database driver's
+    import and the engine's first connection."""
+    arrow_without_pandas()
+    engine = _engines.get(url) or _engines.setdefault(url, make_engine(url))
+    try:
+        with engine.connect():
+            pass
+    except Exception:  # a database down at start-up is reported by the first ingest, not here
+        log.warning("the ingest process could not connect at start-up", exc_info=True)
 
 
 def _executor(size: int) -> ProcessPoolExecutor:
     global _pool
     with _pool_lock:
         if _pool is None:
-            _pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"))
+            url = get_engine().url.render_as_string(hide_password=False)
+            _pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
+                                        initializer=_start, initargs=(url,))
         return _pool
 
 
@@ -63,10 +97,13 @@ def _ready() -> bool:
 
 
 def warm() -> None:
-    """Start an ingest process now, without waiting for it (web app startup)."""
+    """Start every ingest process now, without waiting for them (web app startup): processes start on demand, one
+    per job submitted while none is idle, so ``size`` jobs at once start ``size`` of them."""
     size = get_settings().ingest_processes
     if size:
-        _executor(size).submit(_ready)
+        pool = _executor(size)
+        for _ in range(size):
+            pool.submit(_ready)
 
 
 def shutdown() -> None:
@@ -95,7 +132,61 @@ def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str
         with _pool_lock:
             _pool = None
         raise
+    return _answer(out)
+
+
+def _answer(out: IngestReport | _Raised) -> IngestReport:
     if isinstance(out, _Raised):
         cls = getattr(errors, out.kind, errors.AppError)
         raise cls(out.message, out.details, **out.extra)
     return out
+
+
+async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOptions,
+                      created_by: str = "") -> IngestReport:
+    """Ingest a request body as it arrives (``POST /api/v1/ingest/stream``): each block goes to a spool file that
+    the ingest process reads behind it (``app.ingest.arriving``), so the file is parsed and written while it is
+    still being sent; with ``STABDB_INGEST_PROCESSES=0`` it is spooled whole, then ingested here. A body over
+    STABDB_MAX_UPLOAD_MB is a 413 and a client that goes away ends the ingest; either way its transaction is
+    rolled back before this returns, so nothing of it is written."""
+    global _pool
+    opts.check()  # an invalid option is answered before the body is read
+    settings = get_settings()
+    arrival = Arrival(settings.spool_dir, settings.max_upload_bytes)
+    try:
+        size = settings.ingest_processes
+        if size == 0:
+            async for block in body:
+                _append(arrival, block)
+            arrival.end()
+            with arrival.path.open("rb") as fh:
+                return await anyio.to_thread.run_sync(functools.partial(
+                    ingest_file, fh, file_name, opts, created_by=created_by, sha256=arrival.sha256))
+        url = get_engine().url.render_as_string(hide_password=False)
+        future = _executor(size).submit(_run, url, str(arrival.path), file_name, opts, created_by, None, True)
+        try:
+            async for block in body:
+                # answered before the end (a header error, say): the rest is only hashed, for the report
+                _append(arrival, block, keep=not future.done())
+            arrival.end()
+        except BaseException:
+            arrival.abandon()
+            if not future.cancel():
+                with contextlib.suppress(Exception):
+                    await asyncio.wrap_future(future)  # its transaction rolled back before the error is answered
+            raise
+        try:
+            report = _answer(await asyncio.wrap_future(future))
+        except BrokenProcessPool:
+            with _pool_lock:
+                _pool = None
+            raise
+        report.sha256 = report.sha256 or arrival.sha256
+        return report
+    finally:
+        arrival.close()
+
+
+def _append(arrival: Arrival, block: bytes, keep: bool = True) -> None:
+    if not arrival.write(block, keep):
+        raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({arrival.limit // (1024 * 1024)} MiB)")

@@ -1,8 +1,8 @@
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, File, Form, Path, UploadFile
+from fastapi import APIRouter, Depends, File, Form, Header, Path, Query, Request, UploadFile
 from fastapi.responses import JSONResponse
 from sqlalchemy import select
 from sqlalchemy.orm import Session
@@ -10,7 +10,7 @@ from sqlalchemy.orm import Session
 from app.auth.deps import writer
 from app.auth.service import Principal
 from app.db import get_session
-from app.errors import ERROR_RESPONSES, NotFound
+from app.errors import ERROR_RESPONSES, NotFound, Unsupported
 from app.ingest import process, service
 from app.ingest.models import IngestBatch
 from app.ingest.options import AngleUnits, DerivativeUnits, IngestOptions, OnConflict
@@ -39,6 +39,42 @@ def ingest(
         opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
                              angle_units=angle_units, axes=axes, dry_run=dry_run)
         report = process.ingest_path(path, file.filename or "upload.csv", opts, created_by=who.label, sha256=sha256)
+    return report_response(report)
+
+
+STREAM_TYPES = ("text/csv", "text/plain", "application/octet-stream", "application/vnd.apache.parquet")
+_STREAM_BODY = {"required": True, "description": "the file itself, CSV (UTF-8, BOM allowed) or Parquet",
+                "content": {t: {"schema": {"type": "string", "format": "binary"}} for t in STREAM_TYPES}}
+
+
+@router.post("/ingest/stream", summary="Ingest a file sent as the request body, parsed and written as it arrives",
+             response_model=IngestReportOut, status_code=201, openapi_extra={"requestBody": _STREAM_BODY},
+             responses={200: {"model": IngestReportOut, "description": "dry run or already ingested"}},
+             description="The same ingest and report as `POST /api/v1/ingest`, with the options as query "
+                         "parameters and the file as the whole body (no multipart framing): the ingest starts "
+                         "on the first block and runs while the rest is sent. A body over STABDB_MAX_UPLOAD_MB "
+                         "is a 413 and nothing is written; so is a client that goes away before the end.")
+async def ingest_stream(
+    request: Request,
+    content_type: Annotated[str, Header(description=f"one of {', '.join(STREAM_TYPES)}")],
+    file_name: Annotated[str, Query(max_length=255, description="the file's name, for the report and batch")
+                         ] = "upload.csv",
+    configuration: Annotated[str | None, Query(description="configuration slug (wide files)")] = None,
+    source: Annotated[str | None, Query(description="source slug (wide files)")] = None,
+    on_conflict: OnConflict = "reject",
+    units: Annotated[DerivativeUnits, Query(description="derivative units of the file")] = "per_rad",
+    angle_units: Annotated[AngleUnits, Query(description="units of alpha_deg and beta_deg")] = "deg",
+    axes: Annotated[Literal["body", "stability"], Query(description="axis system of rows without one")] = "body",
+    dry_run: Annotated[bool, Query(description="validate and report, write nothing")] = False,
+    who: Principal = Depends(writer),
+) -> JSONResponse:
+    media = content_type.split(";")[0].strip().lower()
+    if media not in STREAM_TYPES:
+        raise Unsupported(f"Content-Type must be one of {', '.join(STREAM_TYPES)}, not {media!r}",
+                          [{"field": "Content-Type", "value": media, "message": f"one of {', '.join(STREAM_TYPES)}"}])
+    opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
+                         angle_units=angle_units, axes=axes, dry_run=dry_run)
+    report = await process.ingest_body(request.stream(), file_name, opts, created_by=who.label)
     return report_response(report)
 
 

@@ -127,9 +127,11 @@ def _parquet_chunks(fh: BinaryIO, chunk_rows: int) -> ChunkSource:
 
 def ingest_file(fh: BinaryIO, file_name: str, opts: IngestOptions, *, created_by: str = "",
                 kind: str = "csv", engine: Engine | None = None,
-                progress: Callable[[int], None] | None = None, sha256: str | None = None) -> IngestReport:
+                progress: Callable[[int], None] | None = None,
+                sha256: str | Callable[[], str] | None = None) -> IngestReport:
     """Ingest one CSV or Parquet file (long or wide shape; Parquet known by its magic bytes) from an open binary
-    file (``sha256``: its hash, when known). The same validation and write either way."""
+    file (``sha256``: its hash, when known; or a function that gives it once the file has been read, for a file
+    still arriving, ``app.ingest.arriving``). The same validation and write either way."""
     opts.check()
     sha = sha256 or sha256_of(fh)
     settings = get_settings()
@@ -164,13 +166,17 @@ def ingest_rows(rows: list[dict[str, Any]], file_name: str, opts: IngestOptions,
                    engine or get_engine(), None, prepare)
 
 
-def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOptions, created_by: str,
-            kind: str, engine: Engine, progress: Callable[[int], None] | None,
+def _ingest(open_chunks: ChunkSource, file_name: str, sha: str | Callable[[], str], opts: IngestOptions,
+            created_by: str, kind: str, engine: Engine, progress: Callable[[int], None] | None,
             prepare: Prepare | None = None) -> IngestReport:
+    """``sha`` as a function: the hash is known only once the file is read (the report of a file refused at its
+    header then has sha256 "", for the caller to fill in)."""
     t0 = time.perf_counter()
     columns, directives, header_line, _ = open_chunks()
     shape = detect_shape(columns)
-    report = IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=shape,
+    known = sha if isinstance(sha, str) else ""
+    later = None if isinstance(sha, str) else sha
+    report = IngestReport(status="rejected", file_name=file_name, sha256=known, shape=shape,
                           on_conflict=opts.on_conflict)
     header_errors = check_header(columns, shape, opts.with_directives(directives), header_line)
     if header_errors:
@@ -178,7 +184,7 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOpti
 
     staging = opts.dry_run or opts.on_conflict != "reject"
     try:
-        return _run(open_chunks, report, opts, created_by, kind, engine, staging, progress, t0, prepare)
+        return _run(open_chunks, report, opts, created_by, kind, engine, staging, progress, t0, prepare, later)
     except Exception as exc:
         if not (isinstance(exc, (IntegrityError, sqlite3.IntegrityError)) or _is_unique_violation(exc)):
             raise
@@ -186,9 +192,9 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str, opts: IngestOpti
             raise
         # Optimistic direct write hit the unique index: redo on a staging table to list every
         # duplicate and conflict by line (nothing from the first attempt was committed).
-        return _run(open_chunks, IngestReport(status="rejected", file_name=file_name, sha256=sha, shape=shape,
-                                              on_conflict=opts.on_conflict),
-                    opts, created_by, kind, engine, True, None, t0, prepare)
+        return _run(open_chunks, IngestReport(status="rejected", file_name=file_name, sha256=report.sha256,
+                                              shape=shape, on_conflict=opts.on_conflict),
+                    opts, created_by, kind, engine, True, None, t0, prepare, None if report.sha256 else later)
 
 
 def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: float,
@@ -206,19 +212,19 @@ def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: 
 
 def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, created_by: str, kind: str,
          engine: Engine, staging: bool, progress: Callable[[int], None] | None, t0: float,
-         prepare: Prepare | None = None) -> IngestReport:
+         prepare: Prepare | None = None, later_sha: Callable[[], str] | None = None) -> IngestReport:
+    """One attempt in one transaction. ``later_sha``: the file's hash is known only once it is all read, so the
+    check that it is not already ingested comes after the rows are sent (and rolls them back if it is)."""
     cap = get_settings().error_list_cap
     columns, directives, _line, chunks = open_chunks()
+    check_prior = not opts.dry_run and opts.on_conflict == "reject"
     with engine.connect() as conn:
         with conn.begin() as tx:
-            if not opts.dry_run and opts.on_conflict == "reject":
-                prior = conn.execute(select(IngestBatch.id).where(
-                    IngestBatch.sha256 == report.sha256, IngestBatch.status == "committed")).scalar()
+            if check_prior and later_sha is None:
+                prior = _prior_batch(conn, report.sha256)
                 if prior is not None:
-                    report.batch = prior
-                    report.message = f"this file (sha256 {report.sha256[:12]}…) is already ingested as batch {prior}"
                     tx.rollback()
-                    return _finish(report, [], 0, t0, "already_ingested")
+                    return _already(report, prior, t0)
             if prepare is not None:
                 prepare(conn)
             now = utcnow()
@@ -243,6 +249,12 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 if progress:
                     progress(n)
             report.rows_total = writer.rows if errors.total == 0 else total_rows
+            if later_sha is not None:
+                report.sha256 = later_sha()
+                prior = _prior_batch(conn, report.sha256, batch_id) if check_prior else None
+                if prior is not None:
+                    tx.rollback()
+                    return _already(report, prior, t0)
             if errors.total:
                 tx.rollback()
                 return _finish(report, errors.sorted_items(), errors.total, t0)
@@ -261,8 +273,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 report.message = "dry run: nothing was written"
                 return _finish(report, [], 0, t0, "dry_run")
             conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
-                rows_total=report.rows_total, rows_inserted=report.inserted, rows_replaced=report.replaced,
-                rows_skipped=report.skipped))
+                sha256=report.sha256, rows_total=report.rows_total, rows_inserted=report.inserted,
+                rows_replaced=report.replaced, rows_skipped=report.skipped))
             store_version.bump(conn)
             report.batch = batch_id
         if report.inserted + report.replaced >= ANALYZE_AFTER_ROWS:
@@ -270,6 +282,21 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
         report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
                          f"{report.skipped} skipped"
         return _finish(report, [], 0, t0, "committed")
+
+
+def _prior_batch(conn: Connection, sha256: str, this_batch: int | None = None) -> int | None:
+    """The committed batch of the file with this hash, other than ``this_batch``."""
+    query = select(IngestBatch.id).where(IngestBatch.sha256 == sha256, IngestBatch.status == "committed")
+    if this_batch is not None:
+        query = query.where(IngestBatch.id != this_batch)
+    return conn.execute(query.order_by(IngestBatch.id).limit(1)).scalar()
+
+
+def _already(report: IngestReport, prior: int, t0: float) -> IngestReport:
+    report.batch = prior
+    report.message = f"this file (sha256 {report.sha256[:12]}…) is already ingested as batch {prior}"
+    report.rows_total = report.inserted = report.replaced = report.skipped = 0
+    return _finish(report, [], 0, t0, "already_ingested")
 
 
 def _analyze(conn: Connection) -> None:

@@ -152,9 +152,10 @@ def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Ser
 
 
 def chunked_post(base: str, path: str, headers: dict[str, str], total: int, piece: int = 64 * 1024,
-             prefix: bytes = b"") -> tuple[int, int, float]:
-    """POST ``prefix`` then ``total`` bytes with Transfer-Encoding: chunked on a raw socket, stopping as soon as the
-    server answers. Returns (status, bytes sent, seconds)."""
+             prefix: bytes = b"", block: bytes | None = None) -> tuple[int, int, float]:
+    """POST ``prefix`` then ``total`` bytes (``block`` repeated, by default ``piece`` bytes of hex digits) with
+    Transfer-Encoding: chunked on a raw socket, stopping as soon as the server answers. Returns (status, bytes
+    sent, seconds)."""
     u = urlparse(base)
     sock = socket.create_connection((u.hostname, u.port))
     head = [f"POST {path} HTTP/1.1", f"Host: {u.hostname}:{u.port}", "Transfer-Encoding: chunked", "Connection: close",
@@ -163,7 +164,7 @@ def chunked_post(base: str, path: str, headers: dict[str, str], total: int, piec
     sock.sendall(("\r\n".join(head) + "\r\n\r\n").encode())
     if prefix:
         sock.sendall(f"{len(prefix):x}\r\n".encode() + prefix + b"\r\n")
-    block = b"0123456789abcdef" * (piece // 16)
+    block = block or b"0123456789abcdef" * (piece // 16)
     frame = f"{len(block):x}\r\n".encode() + block + b"\r\n"
     sent = 0
     try:

@@ -3,15 +3,18 @@ the web worker, on both engines; with STABDB_INGEST_PROCESSES=0 in the worker it
 
 from __future__ import annotations
 
+import hashlib
 import os
 import time
+from collections.abc import AsyncIterator
 from pathlib import Path
 
+import anyio
 import pytest
 from sqlalchemy import Engine
 
 from app.config import get_settings
-from app.errors import Invalid
+from app.errors import Invalid, TooLarge
 from app.ingest import process
 from app.ingest.options import IngestOptions
 from tests.helpers.api import count_values
@@ -71,3 +74,55 @@ def test_the_web_app_starts_an_ingest_process_and_stops_it(engine: Engine) -> No
             time.sleep(0.05)
         assert pool._processes  # type: ignore[attr-defined]
     assert process._pool is None
+
+
+async def _pieces(data: bytes, piece: int = 4096) -> AsyncIterator[bytes]:
+    for i in range(0, len(data), piece):
+        await anyio.sleep(0)
+        yield data[i:i + piece]
+
+
+def _body(seeded: Engine, data: bytes, name: str, opts: IngestOptions | None = None) -> object:
+    return anyio.run(process.ingest_body, _pieces(data), name, opts or IngestOptions(), "tests")
+
+
+@pytest.mark.parametrize("processes", ["2", "0"])
+def test_a_body_is_ingested_as_it_arrives_in_the_pool_or_here(seeded: Engine, tmp_path: Path, processes: str,
+                                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("STABDB_INGEST_PROCESSES", processes)
+    monkeypatch.setenv("STABDB_SPOOL_DIR", str(tmp_path))
+    get_settings.cache_clear()
+    try:
+        before = count_values(seeded)
+        data = _csv(tmp_path / "d.csv", 150).read_bytes()
+        report = _body(seeded, data, "d.csv")
+        assert report.status == "committed" and report.inserted == 150, report.message  # type: ignore[attr-defined]
+        assert report.sha256 == hashlib.sha256(data).hexdigest()  # type: ignore[attr-defined]
+        assert count_values(seeded) == before + 150
+        assert _body(seeded, data, "d.csv").status == "already_ingested"  # type: ignore[attr-defined]
+        with pytest.raises(Invalid):  # an invalid option, before the body is read
+            _body(seeded, data, "d.csv", IngestOptions(units="per_furlong"))
+        assert list(tmp_path.glob("stabdb-upload-*")) == []
+    finally:
+        get_settings.cache_clear()
+
+
+@pytest.mark.parametrize("processes", ["2", "0"])
+def test_a_body_over_the_limit_is_413_and_rolled_back(seeded: Engine, tmp_path: Path, processes: str,
+                                                      monkeypatch: pytest.MonkeyPatch) -> None:
+    """The ingest process has read and written part of the body when the limit is passed: all of it goes."""
+    monkeypatch.setenv("STABDB_INGEST_PROCESSES", processes)
+    monkeypatch.setenv("STABDB_SPOOL_DIR", str(tmp_path))
+    monkeypatch.setenv("STABDB_MAX_UPLOAD_MB", "0.5")
+    get_settings.cache_clear()
+    try:
+        before = count_values(seeded)
+        data = (HEAD + "".join(f"saccon,seed001-saccon-fluent,Cm_de,{0.6 + a // 8000 / 100},{a % 100},"
+                               f"{a // 100 % 80},0.1\n" for a in range(20_000))).encode()
+        assert len(data) > 512 * 1024
+        with pytest.raises(TooLarge):
+            _body(seeded, data, "big.csv")
+        assert count_values(seeded) == before
+        assert list(tmp_path.glob("stabdb-upload-*")) == []
+    finally:
+        get_settings.cache_clear()
