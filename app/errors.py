@@ -155,15 +155,21 @@ _STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404:
 
 
 def allowed_methods(req: Request) -> list[str]:
-    """The methods the OpenAPI document declares for the request's path (what a 405's Allow must list)."""
-    import re
+    """The methods of the documented routes that take the request's path (what a 405's Allow must list), matched
+    as the router matches them (``/ingest/{batch:int}`` does not take ``/ingest/abc``), a concrete path before its
+    templated counterparts, as OpenAPI says: /ingest/stream is not also /ingest/{batch}."""
+    from starlette.routing import compile_path
+
+    from app.limits import api_routes
 
     path = req.url.path
-    methods: set[str] = set()
-    for template, ops in req.app.openapi().get("paths", {}).items():
-        pattern = "^" + re.sub(r"\\\{[^/]+?\\\}", "[^/]+", re.escape(template)) + "$"
-        if re.match(pattern, path):
-            methods |= {m.upper() for m in ops if m in ("get", "put", "post", "delete", "patch")}
+    found: list[tuple[bool, set[str]]] = []
+    for template, route in api_routes(req.app.router.routes):
+        regex, path_format, _ = compile_path(template)
+        if route.include_in_schema and regex.match(path):
+            found.append((path_format == path, set(route.methods or ())))
+    concrete = [m for exact, m in found if exact]
+    methods = set().union(*(concrete or [m for _, m in found])) & {"GET", "PUT", "POST", "DELETE", "PATCH"}
     if "GET" in methods:
         methods.add("HEAD")
     return sorted(methods)

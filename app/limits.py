@@ -18,6 +18,7 @@ import anyio
 from fastapi import FastAPI, Request
 from fastapi.routing import APIRoute
 from starlette.exceptions import HTTPException
+from starlette.routing import compile_path
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import errors
@@ -40,13 +41,13 @@ def _header(scope: Scope, name: bytes) -> bytes:
     return next((v for k, v in scope.get("headers", ()) if k == name), b"")
 
 
-def _api_routes(routes: Any, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
+def api_routes(routes: Any, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
     """(full path template, route) of every API route, through included routers."""
     for r in routes:
         if isinstance(r, APIRoute):
             yield prefix + r.path, r
         elif hasattr(r, "original_router"):  # FastAPI's included router
-            yield from _api_routes(r.original_router.routes, prefix + r.include_context.prefix)
+            yield from api_routes(r.original_router.routes, prefix + r.include_context.prefix)
 
 
 def _route_roles(app: FastAPI) -> list[tuple[re.Pattern[str], frozenset[str], str]]:
@@ -67,11 +68,10 @@ def _route_roles(app: FastAPI) -> list[tuple[re.Pattern[str], frozenset[str], st
         return found
 
     out = []
-    for path, route in _api_routes(app.router.routes):
+    for path, route in api_routes(app.router.routes):
         role = needs(route.dependant)
         if role:
-            pattern = re.compile("^" + re.sub(r"\\\{[^/]+?\\\}", "[^/]+", re.escape(path)) + "$")
-            out.append((pattern, frozenset(route.methods or ()), role))
+            out.append((compile_path(path)[0], frozenset(route.methods or ()), role))
     return out
 
 

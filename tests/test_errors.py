@@ -29,16 +29,24 @@ def test_every_route_answers_errors_in_the_envelope(client: TestClient, anonymou
                 assert_envelope(resp, resp.status_code)
                 walked += 1
         # a method the path does not have: 405 in the envelope, Allow listing the declared ones
-        resp = client.request("TRACE", re.sub(r"\{[^}]+\}", "x", path))
+        resp = client.request("TRACE", re.sub(r"\{[^}]+\}", "1", path))  # "1": a slug, a name or a batch number
         err = assert_envelope(resp, 405)
         assert err["code"] == "method_not_allowed"
-        assert set(resp.headers["allow"].split(", ")) >= {m.upper() for m in ops}
+        declared = {m.upper() for m in ops} | ({"HEAD"} if "get" in ops else set())
+        allow = set(resp.headers["allow"].split(", "))
+        # a concrete path lists its own methods only (POST /ingest/stream is not also /ingest/{batch})
+        assert allow == declared if "{" not in path else allow >= declared, (path, allow)
     assert walked > 40
 
 
 def test_unknown_route_and_wrong_method(client: TestClient) -> None:
     assert_envelope(client.get("/api/v1/nothing-here"), 404)
     assert_envelope(client.delete("/api/v1/configurations"), 405)
+    # a batch is a number: /ingest/stream is the upload route only, and /ingest/abc no route at all
+    resp = client.get("/api/v1/ingest/stream")
+    assert assert_envelope(resp, 405) and resp.headers["allow"] == "POST"
+    assert_envelope(client.get("/api/v1/ingest/abc"), 404)
+    assert client.get("/api/v1/ingest/999999").status_code == 404
 
 
 def test_query_validation_names_the_field(client: TestClient) -> None:

@@ -92,7 +92,7 @@ def list_batches(db: Session = Depends(get_session)) -> list[BatchOut]:
     return [BatchOut.model_validate(b) for b in db.scalars(select(IngestBatch).order_by(IngestBatch.id.desc()))]
 
 
-@router.get("/ingest/{batch}", response_model=BatchOut, summary="One ingest batch")
+@router.get("/ingest/{batch:int}", response_model=BatchOut, summary="One ingest batch")
 def get_batch(batch: int = Path(ge=1), db: Session = Depends(get_session)) -> BatchOut:
     row = db.get(IngestBatch, batch)
     if row is None:
@@ -100,7 +100,7 @@ def get_batch(batch: int = Path(ge=1), db: Session = Depends(get_session)) -> Ba
     return BatchOut.model_validate(row)
 
 
-@router.delete("/ingest/{batch}", response_model=RollbackOut, summary="Roll a batch back, restoring what it replaced",
+@router.delete("/ingest/{batch:int}", response_model=RollbackOut, summary="Roll a batch back, restoring what it replaced",
                dependencies=[Depends(writer)])
 def rollback(batch: int = Path(ge=1)) -> RollbackOut:
     return RollbackOut(**service.rollback_batch(batch))
