@@ -103,6 +103,70 @@ def test_the_command_loads_nothing_of_the_ingest_stack(server: Server, tmp_path:
     assert lines[-1] == "[]"
 
 
+def test_the_scripted_form_loads_not_even_typer(server: Server, tmp_path: Path) -> None:
+    """`stabdb ingest FILE --server URL --json` runs in app/cli/quick.py before Typer is imported: the process's
+    whole import list (``-X importtime``) has the standard library, ``app.cli`` and the report, nothing else."""
+    good = tmp_path / "quick.csv"
+    good.write_text(HEAD + "saccon,seed001-saccon-fluent,Cm_q,0.25,9.5,0,-2.75\n")
+    env = {**os.environ, "STABDB_KEY": server.key}
+    out = subprocess.run([sys.executable, "-X", "importtime", "-m", "app.cli_entry", "ingest", str(good),
+                          "--server", server.base, "--json", "--units=per_rad"], capture_output=True, text=True,
+                         env=env, timeout=120)
+    assert out.returncode == 0 and json.loads(out.stdout)["status"] == "committed", out.stdout + out.stderr[-2000:]
+    imported = {line.rsplit("|", 1)[-1].strip().split(".")[0] for line in out.stderr.splitlines()
+                if line.startswith("import time:")}
+    assert "app" in imported and "http" in imported
+    assert not imported & {"typer", "rich", "click", "pydantic", "sqlalchemy", "numpy", "pyarrow", "psycopg"}, \
+        sorted(imported)
+    assert _curve(server, 9.5) == [-2.75]
+
+
+def test_the_quick_parser_knows_exactly_the_commands_options() -> None:
+    import typer.main
+
+    from app.cli import cli
+    from app.cli.quick import DEFAULTS, ENVVARS, FLAGS, VALUED
+
+    command = typer.main.get_command(cli).commands["ingest"]  # type: ignore[attr-defined]
+    options = {p.name: p for p in command.params if p.param_type_name == "option"}
+    assert {o for p in options.values() for o in p.opts} == set(VALUED) | set(FLAGS)
+    assert {p.name for p in options.values() if p.is_flag} == set(FLAGS.values())
+    assert {n: p.default for n, p in options.items() if p.default is not None} == DEFAULTS
+    assert {n: p.envvar for n, p in options.items() if p.envvar} == ENVVARS
+
+
+@pytest.mark.parametrize("argv", [
+    ["ingest", "{f}", "--server", "http://h", "--help", "--json"],  # help: Typer's
+    ["ingest", "{f}", "--server", "http://h"],  # the human report: Typer's, with Rich
+    ["ingest", "{f}", "--json"],  # no server: the local ingest
+    ["ingest", "{f}", "--server", "http://h", "--json", "--on-conflit", "skip"],  # a typo: Typer names it
+    ["ingest", "/nonexistent.csv", "--server", "http://h", "--json"],  # Typer says the file does not exist
+    ["ingest", "{f}", "{f}", "--server", "http://h", "--json"],
+    ["ingest", "{f}", "--server", "--json"],
+    ["import", "{f}", "--server", "http://h", "--json"],
+])
+def test_anything_else_goes_to_typer(argv: list[str], tmp_path: Path) -> None:
+    from app.cli.quick import fast
+
+    f = tmp_path / "x.csv"
+    f.write_text(HEAD)
+    assert fast([a.format(f=f) for a in argv], {}) is None
+
+
+def test_the_quick_parser_reads_both_option_forms_and_the_environment(tmp_path: Path) -> None:
+    from app.cli.quick import _parse, remote_fields
+
+    f = tmp_path / "x.csv"
+    f.write_text(HEAD)
+    p = _parse([str(f), "--json", "--units=per_deg", "--source", "wt", "--dry-run"],
+               {"STABDB_SERVER": "http://h:1", "STABDB_KEY": "k"})
+    assert p is not None and (p["server"], p["key"], p["file"]) == ("http://h:1", "k", f)
+    assert remote_fields(p) == {"on_conflict": "reject", "units": "per_deg", "angle_units": "deg", "axes": "body",
+                                "dry_run": "true", "source": "wt"}
+    p = _parse([str(f), "--json", "--server", "http://given"], {"STABDB_SERVER": "http://env"})
+    assert p is not None and p["server"] == "http://given" and "key" not in p
+
+
 def test_a_parquet_file_goes_through_the_same_door(server: Server, tmp_path: Path) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq

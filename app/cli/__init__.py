@@ -5,7 +5,8 @@ export, rollback, curve, interp) and ``analysis`` (modes, locus, sensitivity, un
 
 Each command imports the services it calls inside its own body, on purpose: ``stabdb --help`` and the light
 commands then load Typer and Rich only, not the web framework, the ORM and the numerical stack every command
-would otherwise pay for at start-up (docs/benchmarks.md, Session 9, "CLI start-up").
+would otherwise pay for at start-up (docs/benchmarks.md, Session 9, "CLI start-up"). ``stabdb ingest FILE
+--server URL --json`` loads not even those: ``main`` runs it through ``app.cli.quick`` before Typer is imported.
 
 The process ends through ``os._exit`` once the command has returned, its output is flushed and its database
 connections are closed (SQLite checkpoints its WAL then): tearing down the interpreter's modules one by one
@@ -19,16 +20,33 @@ import importlib
 import logging
 import os
 import sys
-
-from app.cli.app import cli, err, out
-
-for _group in ("store", "data", "analysis"):  # importing a group registers its commands, in this order
-    importlib.import_module(f"app.cli.{_group}")
+from typing import Any
 
 __all__ = ["cli", "err", "main", "out"]
 
 
+def __getattr__(name: str) -> Any:
+    """``cli``, ``err`` and ``out``: the Typer application with every command registered, imported on first use,
+    so that ``main`` can run ``stabdb ingest --server … --json`` without it (``app.cli.quick``)."""
+    if name not in ("cli", "err", "out"):
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from app.cli import app
+
+    for group in ("store", "data", "analysis"):  # importing a group registers its commands, in this order
+        importlib.import_module(f"app.cli.{group}")
+    return getattr(app, name)
+
+
 def main() -> None:
+    from app.cli.quick import fast
+
+    quick = fast(sys.argv[1:], os.environ)
+    _exit(quick if quick is not None else _typer())
+
+
+def _typer() -> int:
+    from app.cli import cli
+
     try:
         cli()
         code = 0
@@ -46,7 +64,7 @@ def main() -> None:
         print("stabdb: the store has no schema, or an older one (a table is missing): run `stabdb db upgrade` "
               f"first ({_first_line(exc)})", file=sys.stderr)
         code = 2
-    _exit(code)
+    return code
 
 
 def _unmigrated(exc: BaseException) -> bool:

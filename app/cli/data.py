@@ -39,11 +39,12 @@ def ingest(
     key: Annotated[str | None, typer.Option(envvar="STABDB_KEY", help="writer key for --server")] = None,
 ) -> None:
     """Ingest a CSV or Parquet file. Exit 0: committed (or clean dry run); 1: rejected; 2: usage error."""
-    if server is not None:
-        fields = {"on_conflict": on_conflict, "units": units, "angle_units": angle_units, "axes": axes,
-                  "dry_run": str(dry_run).lower()}
-        fields.update({k: v for k, v in (("configuration", configuration), ("source", source)) if v is not None})
-        _ingest_remote(server, file, fields, key, as_json)
+    if server is not None:  # `--json` with nothing else unusual never gets here (app/cli/quick.py)
+        from app.cli.quick import ingest_remote, remote_fields
+
+        fields = remote_fields({"on_conflict": on_conflict, "units": units, "angle_units": angle_units, "axes": axes,
+                                "dry_run": dry_run, "configuration": configuration, "source": source})
+        raise typer.Exit(ingest_remote(server, file, fields, key, as_json, _print_report))
     sha256 = _hash_in_background(file)  # while the services below are imported
     arrow_without_pandas()
     from app.ingest.options import IngestOptions
@@ -74,31 +75,6 @@ def _answer(report: IngestReport, as_json: bool) -> NoReturn:
     else:
         _print_report(report)
     raise typer.Exit(0 if report.ok else 1)
-
-
-def _ingest_remote(server: str, file: Path, fields: dict[str, str], key: str | None, as_json: bool) -> NoReturn:
-    """``stabdb ingest --server``: the server's report, printed and answered with the exit code of a local ingest;
-    a refusal without a report (no key, a body over the limit) exits 1, an option the server names as invalid 2."""
-    from app.cli.remote import Unreachable, post_body, post_file
-    from app.ingest.report import IngestReport
-
-    try:
-        answer = post_body(server, "/api/v1/ingest/stream", file, {**fields, "file_name": file.name}, key)
-        if answer.status == 405:  # a server from before the streamed route (POST /ingest/{batch}: 405)
-            answer = post_file(server, "/api/v1/ingest", file, fields, key)
-    except Unreachable as exc:
-        err.print(f"usage: {exc}")
-        raise typer.Exit(2) from exc
-    error = answer.body.get("error")
-    if isinstance(error, dict) and not isinstance(error.get("report"), dict):
-        details = error.get("details") or []
-        if as_json:
-            print(json.dumps({"status": "rejected", "message": error.get("message"), "errors": details}))
-        else:
-            err.print(f"rejected: {error.get('message')} (HTTP {answer.status})")
-        named = any(isinstance(d, dict) and d.get("field") in fields for d in details)
-        raise typer.Exit(2 if answer.status in (400, 422) and named else 1)
-    _answer(IngestReport.from_dict(error["report"] if isinstance(error, dict) else answer.body), as_json)
 
 
 def _hash_in_background(path: Path) -> Callable[[], str]:
