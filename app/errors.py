@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, Field
@@ -17,6 +18,7 @@ if TYPE_CHECKING:
     from fastapi import FastAPI, Request
     from fastapi.exceptions import RequestValidationError
     from fastapi.responses import JSONResponse
+    from fastapi.routing import APIRoute
 
 log = logging.getLogger("stabdb.errors")
 
@@ -154,13 +156,22 @@ _STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404:
                  422: "invalid", 429: "too_many_requests", 503: "unavailable"}
 
 
+def api_routes(routes: Any, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
+    """(full path template, route) of every API route, through included routers."""
+    from fastapi.routing import APIRoute
+
+    for r in routes:
+        if isinstance(r, APIRoute):
+            yield prefix + r.path, r
+        elif hasattr(r, "original_router"):  # FastAPI's included router
+            yield from api_routes(r.original_router.routes, prefix + r.include_context.prefix)
+
+
 def allowed_methods(req: Request) -> list[str]:
     """The methods of the documented routes that take the request's path (what a 405's Allow must list), matched
     as the router matches them (``/ingest/{batch:int}`` does not take ``/ingest/abc``), a concrete path before its
     templated counterparts, as OpenAPI says: /ingest/stream is not also /ingest/{batch}."""
     from starlette.routing import compile_path
-
-    from app.limits import api_routes
 
     path = req.url.path
     found: list[tuple[bool, set[str]]] = []

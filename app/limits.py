@@ -16,13 +16,13 @@ from typing import Any
 
 import anyio
 from fastapi import FastAPI, Request
-from fastapi.routing import APIRoute
 from starlette.exceptions import HTTPException
 from starlette.routing import compile_path
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import errors
 from app.config import get_settings
+from app.errors import api_routes
 
 _UPLOAD_TYPES = (b"multipart/", b"text/", b"application/octet-stream", b"application/zip",
                  b"application/vnd.apache.parquet", b"application/xml")
@@ -39,15 +39,6 @@ class BodyTooLarge(HTTPException):
 
 def _header(scope: Scope, name: bytes) -> bytes:
     return next((v for k, v in scope.get("headers", ()) if k == name), b"")
-
-
-def api_routes(routes: Any, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
-    """(full path template, route) of every API route, through included routers."""
-    for r in routes:
-        if isinstance(r, APIRoute):
-            yield prefix + r.path, r
-        elif hasattr(r, "original_router"):  # FastAPI's included router
-            yield from api_routes(r.original_router.routes, prefix + r.include_context.prefix)
 
 
 def _route_roles(app: FastAPI) -> list[tuple[re.Pattern[str], frozenset[str], str]]:
