@@ -108,6 +108,11 @@ class TooLarge(AppError):
     status = 413
     code = "too_large"
 
+    @classmethod
+    def upload(cls, limit: int) -> TooLarge:
+        """An upload past STABDB_MAX_UPLOAD_MB (``limit`` [bytes])."""
+        return cls(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
+
 
 class Unsupported(AppError):
     status = 415

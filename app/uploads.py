@@ -17,16 +17,12 @@ from app.errors import TooLarge
 BLOCK = 1024 * 1024
 
 
-def _too_large(limit: int) -> TooLarge:
-    return TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({limit // (1024 * 1024)} MiB)")
-
-
 def read_upload(file: UploadFile) -> bytes:
     """The whole upload, or a 413 as soon as it passes the limit (never more than limit + 1 bytes are read)."""
     limit = get_settings().max_upload_bytes
     data = file.file.read(limit + 1)
     if len(data) > limit:
-        raise _too_large(limit)
+        raise TooLarge.upload(limit)
     return data
 
 
@@ -42,7 +38,7 @@ def spooled(file: UploadFile) -> Iterator[tuple[Path, str]]:
         while block := file.file.read(BLOCK):
             size += len(block)
             if size > limit:
-                raise _too_large(limit)
+                raise TooLarge.upload(limit)
             spool.write(block)
             digest.update(block)
         spool.flush()

@@ -48,7 +48,6 @@ class Arrival:
         self.limit = limit
         self.size = 0
         self._digest = hashlib.sha256()
-        self.ended = False
 
     def write(self, block: bytes, keep: bool = True) -> bool:
         """Append ``block`` (``keep`` False: only count and hash it, for the rest of a body whose ingest has
@@ -76,7 +75,6 @@ class Arrival:
     def end(self) -> None:
         """The body is complete: its size and hash for the reader."""
         self._mark({"size": self.size, "sha256": self.sha256})
-        self.ended = True
 
     def abandon(self) -> None:
         self._mark({"abandoned": True})

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import functools
 import io
 import logging
 import multiprocessing
@@ -54,7 +53,7 @@ class _Raised:
 def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: str,
          sha256: str | None = None, arriving: bool = False) -> IngestReport | _Raised:
     """In the ingest process. ``arriving``: the file is still being written (``app.ingest.arriving``)."""
-    engine = _engines.get(url) or _engines.setdefault(url, make_engine(url))
+    engine = _engine(url)
     try:
         if arriving:
             raw = ArrivingFile(Path(path))
@@ -68,28 +67,44 @@ def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: s
         return _Raised("AppError", str(exc))
 
 
+def _engine(url: str) -> Engine:
+    """In the ingest process: its one engine for ``url``."""
+    return _engines.get(url) or _engines.setdefault(url, make_engine(url))
+
+
 def _start(url: str) -> None:
     """In each ingest process as it starts: what the first ingest would otherwise pay in its hot path (measured,
-    1M rows on PostgreSQL: 3.5-4.0 s in a process that had not ingested before against 3.1-3.2 s in one that had,
+    1M rows on PostgreSQL: 3.4-4.0 s in a process that had not ingested before against 3.1-3.2 s in one that had,
     docs/benchmarks.md, session 15): pyarrow's first array without its look for pandas, the database driver's
     import and the engine's first connection."""
     arrow_without_pandas()
-    engine = _engines.get(url) or _engines.setdefault(url, make_engine(url))
     try:
-        with engine.connect():
+        with _engine(url).connect():
             pass
     except Exception:  # a database down at start-up is reported by the first ingest, not here
         log.warning("the ingest process could not connect at start-up", exc_info=True)
+
+
+def _url() -> str:
+    """The app's database URL, password included, for the ingest processes."""
+    return get_engine().url.render_as_string(hide_password=False)
 
 
 def _executor(size: int) -> ProcessPoolExecutor:
     global _pool
     with _pool_lock:
         if _pool is None:
-            url = get_engine().url.render_as_string(hide_password=False)
             _pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
-                                        initializer=_start, initargs=(url,))
+                                        initializer=_start, initargs=(_url(),))
         return _pool
+
+
+def _forget_pool() -> None:
+    """The ingest process died (killed, out of memory; its transaction never committed): the next ingest starts a
+    new pool."""
+    global _pool
+    with _pool_lock:
+        _pool = None
 
 
 def _ready() -> bool:
@@ -120,17 +135,14 @@ def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str
     """Ingest the file at ``path`` into the app's database, in an ingest process (``STABDB_INGEST_PROCESSES``;
     0: here). The file must stay in place until this returns. ``sha256``: the file's, when the caller hashed
     it as it arrived (the file is then not read twice)."""
-    global _pool
     size = get_settings().ingest_processes
     if size == 0:
         with path.open("rb") as fh:
             return ingest_file(fh, file_name, opts, created_by=created_by, sha256=sha256)
-    url = get_engine().url.render_as_string(hide_password=False)
     try:
-        out = _executor(size).submit(_run, url, str(path), file_name, opts, created_by, sha256).result()
-    except BrokenProcessPool:  # the ingest process died (killed, out of memory): its transaction never committed
-        with _pool_lock:
-            _pool = None
+        out = _executor(size).submit(_run, _url(), str(path), file_name, opts, created_by, sha256).result()
+    except BrokenProcessPool:
+        _forget_pool()
         raise
     return _answer(out)
 
@@ -149,7 +161,6 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
     still being sent; with ``STABDB_INGEST_PROCESSES=0`` it is spooled whole, then ingested here. A body over
     STABDB_MAX_UPLOAD_MB is a 413 and a client that goes away ends the ingest; either way its transaction is
     rolled back before this returns, so nothing of it is written."""
-    global _pool
     opts.check()  # an invalid option is answered before the body is read
     settings = get_settings()
     arrival = Arrival(settings.spool_dir, settings.max_upload_bytes)
@@ -159,11 +170,9 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
             async for block in body:
                 _append(arrival, block)
             arrival.end()
-            with arrival.path.open("rb") as fh:
-                return await anyio.to_thread.run_sync(functools.partial(
-                    ingest_file, fh, file_name, opts, created_by=created_by, sha256=arrival.sha256))
-        url = get_engine().url.render_as_string(hide_password=False)
-        future = _executor(size).submit(_run, url, str(arrival.path), file_name, opts, created_by, None, True)
+            return await anyio.to_thread.run_sync(
+                ingest_path, arrival.path, file_name, opts, created_by, arrival.sha256)
+        future = _executor(size).submit(_run, _url(), str(arrival.path), file_name, opts, created_by, None, True)
         try:
             async for block in body:
                 # answered before the end (a header error, say): the rest is only hashed, for the report
@@ -178,8 +187,7 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
         try:
             report = _answer(await asyncio.wrap_future(future))
         except BrokenProcessPool:
-            with _pool_lock:
-                _pool = None
+            _forget_pool()
             raise
         report.sha256 = report.sha256 or arrival.sha256
         return report
@@ -189,4 +197,4 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
 
 def _append(arrival: Arrival, block: bytes, keep: bool = True) -> None:
     if not arrival.write(block, keep):
-        raise TooLarge(f"upload larger than STABDB_MAX_UPLOAD_MB ({arrival.limit // (1024 * 1024)} MiB)")
+        raise TooLarge.upload(arrival.limit)
