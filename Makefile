@@ -1,8 +1,11 @@
-# StabDB: `make run` serves the seeded store on http://127.0.0.1:8000; `make test` runs every check.
+# StabDB: `make run` serves the seeded store on http://127.0.0.1:8000 (PORT=, HOST= to move it); `make test` runs every check.
 PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
+# `make run PORT=8123 HOST=127.0.0.1`: where `make run` serves (open-local writes refuse a non-loopback HOST)
+HOST ?= 127.0.0.1
+PORT ?= 8000
 
 .PHONY: venv run migrate seed test lint typecheck pytest bench clean
 
@@ -21,7 +24,7 @@ seed: migrate
 	$(BIN)/stabdb seed
 
 run: seed
-	STABDB_WRITE_AUTH=open-local $(BIN)/stabdb serve --host 127.0.0.1 --port 8000
+	STABDB_WRITE_AUTH=open-local $(BIN)/stabdb serve --host $(HOST) --port $(PORT)
 
 node_modules/.package-lock.json: package.json package-lock.json
 	npm ci --no-audit --no-fund --silent
