@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
@@ -256,12 +257,84 @@ def angle_unit_names() -> frozenset[str]:
     return frozenset(n for n, c in REGISTRY.items() if c.angle_units)
 
 
+# Digital DATCOM's column heads (the "DERIVATIVE (PER DEGREE)" and "DYNAMIC DERIVATIVES" tables of its output;
+# USAF Digital DATCOM user's manual, section 6): all upper case, with CLL/CLN for the rolling and yawing moments and
+# CLB/CLP/CLR for the rolling moment's derivatives, so they are read from this table, never from the pattern below
+# (which would take CLB for the lift's C_Lβ). DATCOM prints them per degree; the name does not carry the unit.
+DATCOM_COLUMNS: dict[str, str] = {
+    "CM": "Cm", "CLL": "Cl", "CLN": "Cn",
+    "CLA": "CL_alpha", "CMA": "Cm_alpha", "CYB": "CY_beta", "CNB": "Cn_beta", "CLB": "Cl_beta",
+    "CLQ": "CL_q", "CMQ": "Cm_q", "CLAD": "CL_alphadot", "CMAD": "Cm_alphadot",
+    "CLP": "Cl_p", "CYP": "CY_p", "CNP": "Cn_p", "CNR": "Cn_r", "CLR": "Cl_r", "CYR": "CY_r",
+}
+# ANSI/AIAA S-119-2011 Annex A standard names of the total coefficients (lower-cased), with the axes they are in.
+STANDARD_NAMES: dict[str, tuple[str, str]] = {
+    "totalcoefficientoflift": ("CL", "stability"), "totalcoefficientofdrag": ("CD", "stability"),
+    "aerobodyforcecoefficient_x": ("CX", "body"), "aerobodyforcecoefficient_y": ("CY", "body"),
+    "aerobodyforcecoefficient_z": ("CZ", "body"),
+    "aerobodymomentcoefficient_roll": ("Cl", "body"), "aerobodymomentcoefficient_pitch": ("Cm", "body"),
+    "aerobodymomentcoefficient_yaw": ("Cn", "body"),
+}
+# AVL's and JSBSim's spellings are a coefficient and a variable abbreviation run together (AVL ``Cma``, ``CYb``,
+# ``Clp``; JSBSim ``CLalpha``, ``Cmadot``, ``Clda``). The coefficient part keeps its case where case carries
+# meaning (``Cl`` rolling moment, ``CL`` lift); the variable part is matched case-insensitively.
+_SPELLED_COEFS = ("CL", "CD", "Cm", "CX", "CZ", "CN", "CA", "CY", "Cl", "Cn")
+_SPELLED_VARS = {
+    "alpha": ("a", "alpha", "alf", "alfa", "aoa"),
+    "beta": ("b", "beta", "bet"),
+    "alphadot": ("ad", "adot", "alphadot", "alfadot", "alpha_dot"),
+    "betadot": ("bd", "bdot", "betadot", "beta_dot"),
+    "p": ("p", "phat"), "q": ("q", "qhat"), "r": ("r", "rhat"),
+    "qdot": ("qdot", "qd"), "u": ("u",), "mach": ("m", "mach"),
+    "de": ("de", "dele", "delta_e", "elevator"), "da": ("da", "dela", "delta_a", "aileron"),
+    "dr": ("dr", "delr", "delta_r", "rudder"),
+}
+_VAR_ALIAS = {alias: var for var, aliases in _SPELLED_VARS.items() for alias in aliases}
+_SPELLED = re.compile(r"^(CL|CD|Cm|CM|CX|CZ|CN|CA|CY|Cl|Cn)_?([A-Za-z_]+)$")
+
+
+@functools.lru_cache(maxsize=4096)  # a wide file names each column once, a long one a few names many times
+def canonical_name(spelling: str) -> str | None:
+    """The canonical name a spelling of the field stands for, or None: a canonical name itself; Digital DATCOM's
+    column heads (``CMA``, ``CLB``, ``CLAD``); the S-119 standard names (``aeroBodyMomentCoefficient_Pitch``); AVL's
+    and JSBSim's run-together forms (``Cma``, ``CLa``, ``Cnb``, ``CLalpha``, ``Cmadot``, ``Cm_q``)."""
+    s = spelling.strip()
+    if s in NAMES:
+        return s
+    if s in DATCOM_COLUMNS:
+        return DATCOM_COLUMNS[s]
+    if s.lower() in STANDARD_NAMES:
+        return STANDARD_NAMES[s.lower()][0]
+    return spelled(s)
+
+
+def spelled(s: str) -> str | None:
+    """A canonical name or AVL's and JSBSim's run-together form of one, as its canonical name, or None. Without
+    DATCOM's heads: a model file's ``CNB`` (normal force or yawing moment?) is no safe guess."""
+    if s in NAMES:
+        return s
+    m = _SPELLED.match(s)
+    if m is None:
+        return None
+    coef = "Cm" if m.group(1) == "CM" else m.group(1)
+    var = _VAR_ALIAS.get(m.group(2).lower().strip("_"))
+    name = f"{coef}_{var}" if var is not None else None
+    return name if name in NAMES else None
+
+
+def as_canonical(name: str) -> str:
+    """``canonical_name(name)``, or the name as given (for the caller's own "unknown" answer)."""
+    return canonical_name(name) or name
+
+
 def suggest(name: str) -> str | None:
-    """A close canonical name for an unknown one (case slips, missing underscore)."""
+    """A close canonical name for an unknown one (case slips, missing underscore, the field's spellings)."""
     import difflib
 
     low = {n.lower(): n for n in REGISTRY}
     if name.lower() in low:
         return low[name.lower()]
+    if name.upper() in DATCOM_COLUMNS:
+        return DATCOM_COLUMNS[name.upper()]
     hits = difflib.get_close_matches(name, list(REGISTRY), n=1, cutoff=0.75)
     return hits[0] if hits else None

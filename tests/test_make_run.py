@@ -1,4 +1,4 @@
-"""The README's quick start: `make run PORT=… HOST=…` serves where it is told (issue 38, item 1)."""
+"""The README's quick start: `make run PORT=… HOST=…` serves where it is told."""
 
 from __future__ import annotations
 

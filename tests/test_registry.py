@@ -60,3 +60,64 @@ def test_combined_forms_form_and_split_and_never_assume_k_zero() -> None:
     assert form_combined(k2, {"Cm_alpha": -0.5, "Cm_qdot": 2.0}, 0.0) is None  # k unknown
     assert split_combined(k2, -0.6, {"Cm_qdot": 2.0}, 0.0) is None  # a k² term is not taken as zero
     assert split_combined(k2, -0.6, {"Cm_qdot": 2.0}, 0.0, k=0.1) == ("Cm_alpha", -0.6 + 0.01 * 2.0)
+
+
+# Digital DATCOM's column heads, as its user's manual defines them (USAF Digital DATCOM user's manual vol. I, the
+# output tables "DERIVATIVE (PER DEGREE)" and "DYNAMIC DERIVATIVES"): CLB, CLP and CLR are the ROLLING moment's.
+DATCOM_HEADS = {"CM": "Cm", "CLA": "CL_alpha", "CMA": "Cm_alpha", "CYB": "CY_beta", "CNB": "Cn_beta",
+                "CLB": "Cl_beta", "CLQ": "CL_q", "CMQ": "Cm_q", "CLAD": "CL_alphadot", "CMAD": "Cm_alphadot",
+                "CLP": "Cl_p", "CYP": "CY_p", "CNP": "Cn_p", "CNR": "Cn_r", "CLR": "Cl_r"}
+# JSBSim's usual function names (aircraft/*/*.xml: aero/coefficient/CLalpha, Cmadot, Clda, …) and S-119's
+# standard names (ANSI/AIAA S-119-2011 Annex A).
+OTHER_SPELLINGS = {"CLalpha": "CL_alpha", "Cmalpha": "Cm_alpha", "Cmadot": "Cm_alphadot", "CLadot": "CL_alphadot",
+                   "Cmde": "Cm_de", "Clda": "Cl_da", "Cndr": "Cn_dr", "CYb": "CY_beta", "Clb": "Cl_beta",
+                   "aeroBodyMomentCoefficient_Pitch": "Cm", "totalCoefficientOfLift": "CL", "Cm_q": "Cm_q"}
+
+
+def test_the_field_spellings_name_their_canonical_coefficient() -> None:
+    for spelling, name in {**DATCOM_HEADS, **OTHER_SPELLINGS}.items():
+        assert registry.canonical_name(spelling) == name, spelling
+    assert registry.canonical_name("CMX") is None and registry.canonical_name("Cmzz") is None
+
+
+def test_every_head_of_the_real_datcom_derivative_tables_is_read() -> None:
+    """The heads printed above the α tables of the public DATCOM outputs kept in tests/formats/data/real/datcom."""
+    from app.config import REPO_ROOT
+
+    heads: set[str] = set()
+    for path in (REPO_ROOT / "tests/formats/data/real/datcom").glob("*.out"):
+        for line in path.read_text(errors="replace").splitlines():
+            words = line.split()
+            if len(words) > 2 and words[0] == "0" and words[1] == "ALPHA":
+                heads |= {w for w in words[2:] if w.startswith("C") and not w.startswith("CH(")}  # hinge: not stored
+    assert {"CLA", "CMA", "CLQ", "CMQ", "CLAD", "CLP", "CNR"} <= heads  # the files print them
+    assert {h: registry.canonical_name(h) for h in heads if registry.canonical_name(h) is None} == {}
+
+
+def test_avl_labels_name_the_row_and_column_they_stand_in() -> None:
+    """AVL's ST files print each derivative in a row headed by its coefficient (``y  mom.  Cm |``) under the
+    variable it is taken with (``Cma``, ``Cmb``): every one read names that coefficient and variable."""
+    import re
+
+    from app.config import REPO_ROOT
+
+    row_coef = {"CL": "CL", "CY": "CY", "Cl'": "Cl", "Cm": "Cm", "Cn'": "Cn"}
+    var_of = {"a": "alpha", "b": "beta", "p": "p", "q": "q", "r": "r"}
+    seen = 0
+    for line in (REPO_ROOT / "tests/formats/data/real/avl/b737.st").read_text().splitlines():
+        m = re.match(r"^\s*\S+'?\s+\S+\s+(CL|CY|Cl'|Cm|Cn')\s*\|(.*)$", line)
+        if not m:
+            continue
+        for label in re.findall(r"(\w+)\s*=", m.group(2)):
+            name = registry.canonical_name(label)
+            if label[-1] not in var_of or (label[-1] == "q" and row_coef[m.group(1)] not in ("CL", "Cm")):
+                continue
+            if name is None:  # AVL prints cross terms the store has no name for (CYq, Cnq): none of the above
+                continue
+            assert name == f"{row_coef[m.group(1)]}_{var_of[label[-1]]}", (line, label)
+            seen += 1
+    assert seen >= 20
+
+
+def test_a_datcom_head_suggests_its_name_in_any_case() -> None:
+    assert registry.suggest("cma") == "Cm_alpha"

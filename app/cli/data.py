@@ -273,7 +273,7 @@ def rollback(batch: int) -> None:
 @cli.command(rich_help_panel="Data")
 def curve(
     configuration: Annotated[str, typer.Argument(help="configuration slug")],
-    coefficient: Annotated[list[str], typer.Argument(help="canonical name(s)")],
+    coefficient: Annotated[list[str], typer.Argument(help="canonical name(s), or DATCOM's, AVL's or JSBSim's spelling")],
     mach: Annotated[float | None, typer.Option(help="Mach number")] = None,
     beta: Annotated[float, typer.Option("--beta", help="sideslip [deg]")] = 0.0,
     alpha: Annotated[float | None, typer.Option("--alpha", help="α [deg], fixed when --x is not alpha_deg")] = None,
@@ -284,10 +284,12 @@ def curve(
     as_csv: Annotated[bool, typer.Option("--csv", help="print CSV")] = False,
 ) -> None:
     """A derivative curve from the store, one column per source (GET /api/v1/curves)."""
+    from app import registry
     from app.db import session_scope
     from app.query.curves import CurveQuery, curves, curves_csv
 
-    q = CurveQuery(configuration=configuration, coefficients=tuple(coefficient), mach=mach, beta_deg=beta, alpha_deg=alpha,
+    names = tuple(registry.as_canonical(c) for c in coefficient)  # DATCOM's CMA, AVL's Cma: Cm_alpha
+    q = CurveQuery(configuration=configuration, coefficients=names, mach=mach, beta_deg=beta, alpha_deg=alpha,
                    offset=(None, None, None), sources=tuple(source) if source else None, x=x, units=units, axes=axes)
     with refused(), session_scope() as db:
         result = curves(db, q)
@@ -308,7 +310,7 @@ def curve(
 @cli.command(rich_help_panel="Data")
 def interp(
     configuration: Annotated[str, typer.Argument(help="configuration slug")],
-    coefficient: Annotated[str, typer.Argument(help="canonical name")],
+    coefficient: Annotated[str, typer.Argument(help="canonical name, or DATCOM's, AVL's or JSBSim's spelling")],
     mach: Annotated[float, typer.Option(help="Mach number")],
     alpha: Annotated[float, typer.Option("--alpha", help="angle of attack [deg]")],
     beta: Annotated[float, typer.Option("--beta", help="sideslip [deg]")] = 0.0,

@@ -123,7 +123,7 @@ def list_coefficients(family: registry.Family | None = None) -> list[Coefficient
 
 
 def get_coefficient(name: str) -> CoefficientOut:
-    c = registry.get(name)
+    c = registry.get(registry.as_canonical(name))
     if c is None:
         hint = registry.suggest(name)
         raise NotFound(f"unknown coefficient {name!r}" + (f"; did you mean {hint!r}?" if hint else ""),
@@ -133,7 +133,9 @@ def get_coefficient(name: str) -> CoefficientOut:
 
 def interpolate_value(db: Session, configuration: str, coefficient: str, cond: Condition, sources: list[str] | None,
                       nearest: bool) -> InterpolatedOut:
-    """One coefficient at an arbitrary condition, first source in the precedence that covers it."""
+    """One coefficient at an arbitrary condition, first source in the precedence that covers it (a field spelling
+    such as DATCOM's CMA is read as its canonical name)."""
+    coefficient = registry.as_canonical(coefficient)
     if registry.get(coefficient) is None:
         hint = registry.suggest(coefficient)
         raise Invalid(f"unknown coefficient '{coefficient}'" + (f"; did you mean '{hint}'?" if hint else ""),

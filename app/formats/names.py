@@ -13,46 +13,19 @@ import re
 from app import registry
 
 _COEFS = ("CL", "CD", "Cm", "CX", "CZ", "CN", "CA", "CY", "Cl", "Cn")
-_VARS = {
-    "alpha": ("a", "alpha", "alf", "alfa", "aoa"),
-    "beta": ("b", "beta", "bet"),
-    "alphadot": ("ad", "adot", "alphadot", "alfadot", "alpha_dot"),
-    "betadot": ("bd", "bdot", "betadot", "beta_dot"),
-    "p": ("p", "phat"), "q": ("q", "qhat"), "r": ("r", "rhat"),
-    "qdot": ("qdot", "qd"), "u": ("u",), "mach": ("m", "mach"),
-    "de": ("de", "dele", "delta_e", "elevator"), "da": ("da", "dela", "delta_a", "aileron"),
-    "dr": ("dr", "delr", "delta_r", "rudder"),
-}
-_VAR_ALIAS = {alias: var for var, aliases in _VARS.items() for alias in aliases}
 
 
 def canonical(*spellings: str) -> str | None:
-    """The first spelling that names a canonical coefficient or derivative, or None."""
+    """The first spelling that names a canonical coefficient or derivative (``registry.spelled``), or None."""
     for s in spellings:
-        if not s:
-            continue
-        if s in registry.NAMES:
-            return s
-        m = re.match(r"^(CL|CD|Cm|CM|CX|CZ|CN|CA|CY|Cl|Cn)_?([A-Za-z_]+)$", s)
-        if not m:
-            continue
-        coef = "Cm" if m.group(1) == "CM" else m.group(1)
-        var = _VAR_ALIAS.get(m.group(2).lower().strip("_"))
-        if coef in _COEFS and var is not None:
-            name = f"{coef}_{var}"
-            if name in registry.NAMES:
-                return name
+        name = registry.spelled(s) if s else None
+        if name is not None:
+            return name
     return None
 
 
 # ANSI/AIAA S-119-2011 Annex A standard variable names (lower-cased) → (canonical coefficient, axes).
-STANDARD_OUTPUTS: dict[str, tuple[str, str]] = {
-    "totalcoefficientoflift": ("CL", "stability"), "totalcoefficientofdrag": ("CD", "stability"),
-    "aerobodyforcecoefficient_x": ("CX", "body"), "aerobodyforcecoefficient_y": ("CY", "body"),
-    "aerobodyforcecoefficient_z": ("CZ", "body"),
-    "aerobodymomentcoefficient_roll": ("Cl", "body"), "aerobodymomentcoefficient_pitch": ("Cm", "body"),
-    "aerobodymomentcoefficient_yaw": ("Cn", "body"),
-}
+STANDARD_OUTPUTS: dict[str, tuple[str, str]] = registry.STANDARD_NAMES
 # Inputs the store indexes, by exact name or varID (lower-cased, a unit suffix removed): never by substring,
 # so totalAlpha / alphaT / alphaDot are not α.
 _DIMENSIONS: dict[str, tuple[str, ...]] = {

@@ -7,7 +7,7 @@ name the line, the column, the value and what is wrong with it.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -110,11 +110,18 @@ def check_header(columns: list[str], shape: str, opts: IngestOptions, line: int)
         errs.append({"line": line, "column": None, "value": None,
                      "message": "no coefficient columns: a long file needs 'coefficient' and 'value', "
                                 "a wide file one column per canonical name"})
+    named: dict[str, str] = {}  # canonical name -> the column that gave it
     for c in coefs:
-        if c not in registry.NAMES:
+        canon = registry.canonical_name(c)
+        if canon is None:
             hint = registry.suggest(c)
             errs.append({"line": line, "column": c, "value": c,
                          "message": "unknown coefficient name" + (f" (did you mean {hint!r}?)" if hint else "")})
+        elif canon in named and named[canon] != c:  # (the same head twice is said above)
+            errs.append({"line": line, "column": c, "value": c,
+                         "message": f"{c!r} and {named[canon]!r} both name {canon}"})
+        else:
+            named[canon] = c
     for name, opt in (("configuration", opts.configuration), ("source", opts.source)):
         if name not in seen and not opt:
             errs.append({"line": line, "column": name, "value": None,
@@ -304,6 +311,7 @@ class ChunkValidator:
     def _validate_long(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
         cols = self._index_columns(table, lines)
         text = _text(table.column("coefficient"))
+        text = replace(text, values=[registry.as_canonical(v) for v in text.values])  # DATCOM's CMA is Cm_alpha
         coef = text.array()
         known = text.per_row(np.array([v in registry.NAMES for v in text.values], dtype=bool))
 
@@ -322,12 +330,13 @@ class ChunkValidator:
     def _validate_wide(self, table: pa.Table, lines: np.ndarray) -> pa.Table:
         cols = self._index_columns(table, lines)
         parts = []
-        for name in self.coef_columns:
-            if name not in registry.NAMES:
+        for column in self.coef_columns:
+            name = registry.canonical_name(column)  # the column as the file heads it, the values under its name
+            if name is None:
                 continue
-            col = table.column(name)
-            vals, null, _empty = _to_float(col, lines, name, self.errors)
-            _check_numeric(vals, null, lines, name, self.errors, False, np.zeros_like(null), bounds="value")
+            col = table.column(column)
+            vals, null, _empty = _to_float(col, lines, column, self.errors)
+            _check_numeric(vals, null, lines, column, self.errors, False, np.zeros_like(null), bounds="value")
             keep = ~null
             if not keep.any():
                 continue

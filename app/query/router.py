@@ -8,6 +8,7 @@ from typing import Literal
 from fastapi import APIRouter, Depends, Query
 from fastapi.responses import Response
 
+from app import registry
 from app.deps import ReadSessionDep
 from app.errors import ERROR_RESPONSES, Invalid
 from app.query import compare as compare_service
@@ -39,10 +40,17 @@ def _split(values: list[str] | None) -> tuple[str, ...] | None:
     return tuple(v.strip() for item in values for v in item.split(",") if v.strip())
 
 
+def _coefficients(values: list[str] | None) -> tuple[str, ...] | None:
+    """The names asked for, each field spelling (DATCOM's CMA, AVL's Cma, JSBSim's Cmalpha) as its canonical name."""
+    names = _split(values)
+    return None if names is None else tuple(registry.as_canonical(n) for n in names)
+
+
 # async: pure parsing, so FastAPI runs it on the event loop instead of a worker thread
 async def curve_query(
     configuration: str = Query(description="configuration slug"),
-    coefficient: list[str] = Query(description="canonical name; repeat (or comma-separate) for several"),
+    coefficient: list[str] = Query(description="canonical name (or DATCOM's, AVL's or JSBSim's spelling, answered as "
+                                               "the canonical one); repeat (or comma-separate) for several"),
     mach: float | None = Query(allow_inf_nan=False, default=None, ge=0, description="Mach number (fixed unless x = mach)"),
     beta_deg: float = Query(allow_inf_nan=False, default=0.0, ge=-90, le=90,
                             description="sideslip [deg] (fixed unless x = beta_deg)"),
@@ -58,7 +66,7 @@ async def curve_query(
     axes: Literal["stored", "body", "stability"] = Query(
         default="stored", description="rotate to body or stability axes at each point's α"),
 ) -> CurveQuery:
-    names = _split(coefficient)
+    names = _coefficients(coefficient)
     if not names:
         raise Invalid("coefficient: give at least one name", [{"field": "coefficient", "value": coefficient, "message": "empty"}])
     return CurveQuery(configuration=configuration, coefficients=names, mach=mach, beta_deg=beta_deg,
@@ -116,4 +124,4 @@ def quality(db: ReadSessionDep, configuration: str = Query(description="configur
             summary="What is stored for a configuration: coefficients, Mach, β, offsets, sources")
 def stored_index(db: ReadSessionDep, configuration: str = Query(description="configuration slug"),
                  coefficient: list[str] | None = Query(default=None, description="restrict to these coefficients")) -> IndexOut:
-    return index_service(db, configuration, _split(coefficient))
+    return index_service(db, configuration, _coefficients(coefficient))
