@@ -32,7 +32,7 @@ def __getattr__(name: str) -> Any:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     from app.cli import app
 
-    for group in ("store", "data", "analysis"):  # importing a group registers its commands, in this order
+    for group in ("store", "data", "catalog", "analysis"):  # importing a group registers its commands, in this order
         importlib.import_module(f"app.cli.{group}")
     return getattr(app, name)
 

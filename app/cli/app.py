@@ -14,6 +14,7 @@ from rich.console import Console
 from app.arrow_start import arrow_without_pandas
 
 cli = typer.Typer(help="StabDB: stability-derivative store and analysis service", no_args_is_help=True,
+                  rich_markup_mode="markdown",  # help says units in [brackets]: not rich markup, which drops them
                   pretty_exceptions_enable=False)
 __all__ = ["arrow_without_pandas", "cli", "err", "out", "refused"]
 

@@ -51,11 +51,21 @@ def _shown(value: Any) -> Any:
     return value[:SHOWN] + "…" if isinstance(value, str) and len(value) > SHOWN else value
 
 
+# How to make what a file names and the store lacks (README, "Command line": the CLI has the API's fields).
+CREATE_HINT = {
+    "configuration": "stabdb configurations create {slug} --name NAME --vehicle-kind aircraft --s-ref S --b-ref B "
+                     "--c-ref C (or POST /api/v1/configurations)",
+    "source": "stabdb sources create {slug} --kind measured --name NAME (or POST /api/v1/sources)",
+}
+
+
 @dataclass
 class ErrorCollector:
     cap: int = 1000
     total: int = 0
     items: list[dict[str, Any]] = field(default_factory=list)
+    _missing: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)
+    _rows: dict[tuple[str, str], int] = field(default_factory=dict)
 
     def add(self, line: int | None, column: str | None, value: Any, message: str) -> None:
         self.total += 1
@@ -74,6 +84,23 @@ class ErrorCollector:
             v = _shown(v.as_py() if isinstance(v, pa.Scalar) else (v.item() if isinstance(v, np.generic) else v))
             msg = message(v) if callable(message) else message
             self.items.append({"line": int(lines[i]), "column": column, "value": v, "message": msg})
+
+    def missing(self, name: str, slugs: np.ndarray, lines: np.ndarray) -> None:
+        """Rows naming a configuration or source the store does not have: one error per slug for the whole file
+        (its first line, the count of rows, and how to create it), however many rows and chunks name it."""
+        for slug in dict.fromkeys(slugs.tolist()):
+            at = slugs == slug
+            entry = self._missing.get((name, slug))
+            if entry is None:
+                self.total += 1
+                entry = {"line": int(lines[at][0]), "column": name, "value": _shown(slug), "message": ""}
+                self._missing[(name, slug)] = entry
+                self._rows[(name, slug)] = 0
+                if len(self.items) < self.cap:
+                    self.items.append(entry)
+            n = self._rows[(name, slug)] = self._rows[(name, slug)] + int(at.sum())
+            entry["message"] = (f"no {name} with slug {slug!r} ({n} row{'s' * (n != 1)}, from this line on); "
+                                f"create it first: {CREATE_HINT[name].format(slug=slug)}")
 
     def sorted_items(self) -> list[dict[str, Any]]:
         return sorted(self.items, key=lambda e: (e["line"] or 0, e["column"] or ""))
@@ -235,7 +262,9 @@ def _resolve(text: _Text, lines: np.ndarray, name: str, resolver: Resolver, erro
     if missing.any():
         empty = text.per_row(np.array([not s for s in text.values], dtype=bool))
         errors.add_mask(missing & empty, lines, name, None, f"missing {name} slug (required)")
-        errors.add_mask(missing & ~empty, lines, name, text.rows(), lambda v: f"no {name} with slug {v!r}")
+        unknown = missing & ~empty
+        if unknown.any():
+            errors.missing(name, text.rows()[unknown], lines[unknown])
     return out
 
 
