@@ -25,7 +25,7 @@ out = Console()
 ConfigOpt = Annotated[str | None, typer.Option(help="configuration slug")]
 MachOpt = Annotated[float | None, typer.Option(help="Mach number")]
 AltitudeOpt = Annotated[float | None, typer.Option(help="ISA altitude [m]")]
-AlphaOpt = Annotated[float | None, typer.Option("--alpha", help="α0 [deg]")]
+AlphaOpt = Annotated[float | None, typer.Option("--alpha-deg", "--alpha", help="α0 [deg]")]
 LoadOpt = Annotated[float, typer.Option(help="n of a level coordinated turn")]
 RequestOpt = Annotated[Path | None, typer.Option(help="JSON file with the model part (stored or inline)")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="print the API's JSON answer")]
