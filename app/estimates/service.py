@@ -22,6 +22,7 @@ from app.estimation.deck import Case, DeckError, parse_deck
 from app.estimation.estimate import estimate
 from app.estimation.reader import DIM_METRES, Refused
 from app.estimation.result import Estimate
+from app.formats import datcom_echo
 from app.formats.common import ConfigSpec, ImportOptions, ImportResult, SourceSpec, rejected, slug_ends, slugify, store
 
 FORMAT = "estimate"
@@ -83,6 +84,13 @@ def _store(e: Estimate, config: ConfigSpec, file_name: str, sha: str, opts: Impo
     return EstimateResult.of(res, e)
 
 
+OUTPUT_WITHOUT_ECHO = ("a Digital DATCOM output without its input echo (\"LIST OF ALL INPUT CARDS\"): store "
+                       "DATCOM's own tables with `stabdb import datcom FILE` (POST /api/v1/import/datcom), or give "
+                       "the input deck to estimate")
+FROM_ECHO = ("the deck was rebuilt from the Digital DATCOM output's input echo; DATCOM's own tables in that file are "
+             "stored with `stabdb import datcom FILE`")
+
+
 def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: str = "",
                   case_number: int | None = None) -> EstimateResult:
     """Estimate one case of a Digital DATCOM input deck (``case_number``, 1-based; needed when the deck has
@@ -94,6 +102,12 @@ def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     except UnicodeDecodeError as exc:
         return EstimateResult.of(rejected(FORMAT, file_name, sha, None, f"the deck is not UTF-8 text ({exc.reason})"),
                                  None)
+    echoed = None
+    if datcom_echo.is_output(text):  # a print file (for006.dat): its input echo is the deck it was made from
+        echoed = datcom_echo.deck_from_output(text)
+        if echoed is None:
+            return EstimateResult.of(rejected(FORMAT, file_name, sha, None, OUTPUT_WITHOUT_ECHO), None)
+        text = echoed
     try:
         deck = parse_deck(text)
     except DeckError as exc:
@@ -111,6 +125,8 @@ def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     try:
         e = _with_note(estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
                                 reynolds_per_m=reynolds), note)
+        if echoed is not None:
+            e = replace(e, notes=(*e.notes, FROM_ECHO))
     except Refused as exc:
         return _refusal(file_name, sha, exc)
     what = case.caseid or file_name

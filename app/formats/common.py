@@ -11,7 +11,7 @@ from __future__ import annotations
 import hashlib
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import date
 from typing import Any, TypeVar
 
@@ -168,12 +168,46 @@ def _ensure(conn: Connection, configs: Sequence[ConfigSpec], sources: Sequence[S
                 citation=s.citation, notes=s.notes, date=date.today().isoformat(), default_reynolds=s.reynolds)))
 
 
+SAME_REFERENCE = 1e-6  # relative: a file's S, b and c̄ that name a stored configuration without being told
+
+
+def _file_under_a_match(spec: ConfigSpec, rows: list[dict[str, Any]],
+                        notes: list[str]) -> tuple[list[ConfigSpec], list[dict[str, Any]], list[str]]:
+    """A file that names no configuration and would make a new one: filed under the one stored configuration with
+    the same reference geometry (S, b, c̄ to 1e-6) when exactly one has it, preferring one whose name shares a word
+    with the file's when several do; otherwise made new, and the notes say which and how to file it elsewhere."""
+    from app.db import get_engine
+
+    refs = (spec.s_ref, spec.b_ref, spec.c_ref)
+    with get_engine().connect() as conn:
+        if conn.execute(select(Configuration.id).where(Configuration.slug == spec.slug)).first() is not None:
+            return [spec], rows, notes  # the name the file gives is stored: _ensure checks its references
+        stored = conn.execute(select(Configuration.slug, Configuration.name, Configuration.s_ref, Configuration.b_ref,
+                                     Configuration.c_ref)).all()
+    same = [r for r in stored if None not in refs and all(
+        abs(have - want) <= SAME_REFERENCE * abs(have) for have, want in zip((r.s_ref, r.b_ref, r.c_ref), refs,
+                                                                              strict=True))]
+    words = {w for w in re.split(r"[^a-z0-9]+", spec.name.lower()) if len(w) > 2}
+    named = [r for r in same if words & set(re.split(r"[^a-z0-9]+", f"{r.name} {r.slug}".lower()))]
+    pick = same if len(same) == 1 else named if len(named) == 1 else []
+    if not pick:
+        also = f" ({', '.join(repr(r.slug) for r in same)} have its S, b and c̄)" if same else ""
+        return [spec], rows, [*notes, f"made the configuration {spec.slug!r}{also}; to file the values under another, "
+                              "roll this batch back and import again with --configuration SLUG (configuration=SLUG)"]
+    slug = pick[0].slug
+    moved = [{**r, "configuration": slug} if r.get("configuration") == spec.slug else r for r in rows]
+    return [replace(spec, slug=slug)], moved, [*notes, f"filed under the stored configuration {slug!r}: it has the "
+                                               "file's S, b and c̄; give --configuration SLUG to file it elsewhere"]
+
+
 def store(fmt: str, file_name: str, sha: str, rows: list[dict[str, Any]], lines: list[int],
            configs: list[ConfigSpec], sources: list[SourceSpec], opts: ImportOptions, notes: list[str],
            created_by: str) -> ImportResult:
     if not rows:
         return rejected(fmt, file_name, sha, None, "the file holds no value that maps to a canonical coefficient"
                          + (f" ({'; '.join(notes)})" if notes else ""))
+    if opts.configuration is None and len(configs) == 1:
+        configs, rows, notes = _file_under_a_match(configs[0], rows, notes)
     iopts = IngestOptions(on_conflict=opts.on_conflict, dry_run=opts.dry_run)
     # Idempotency key: the file and where it goes (the same file into another configuration is another write).
     sha = hashlib.sha256(f"{sha}|{configs[0].slug}|{','.join(s.slug for s in sources)}".encode()).hexdigest()

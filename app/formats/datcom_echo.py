@@ -44,3 +44,43 @@ def echoes(cc: Sequence[str], body: Sequence[str]) -> list[tuple[int, str]]:
         out.append((i, f"DIM {dim}; " + "; ".join(f"{k}:{merged[k]}" for k in sorted(merged))))
         kept = merged if any(w[:1] == ["SAVE"] for w in words) else {}
     return out
+
+
+ECHO_HEADER = "LIST OF ALL INPUT CARDS FOR THIS CASE"
+# What every print file says before its first case: the banner and the input checking (CONERR).
+_OUTPUT_MARK = re.compile(r"STABILITY AND CONTROL\s+DIGITAL DATCOM|CONERR - INPUT ERROR CHECKING")
+
+
+def is_output(text: str) -> bool:
+    """A Digital DATCOM print file (for006.dat) rather than an input deck: its banner, its input checking or an
+    input echo."""
+    head = text[:200_000]
+    return ECHO_HEADER in head or _OUTPUT_MARK.search(head) is not None
+
+
+def deck_from_output(text: str) -> str | None:
+    """The input deck a Digital DATCOM print file was made from, rebuilt from the input echo DATCOM prints before
+    each case (the cards as read, the carriage-control column removed), cases joined by ``NEXT CASE``; None when
+    the file has no echo. A case's ``SAVE`` stays in its cards, so the rebuilt deck hands them on as the original
+    did (AFFDL-TR-79-3032 Vol. I, the case-control cards). DATCOM's notes on the cards (``ERROR ** FLAP INBOARD
+    SPAN …``), printed after them, are not cards."""
+    lines = text.splitlines()
+    cc = [ln[:1] for ln in lines]
+    body = [ln[1:].rstrip() for ln in lines]
+    cases: list[list[str]] = []
+    for i, _ in echoes(cc, body):
+        cards: list[str] = []
+        j = i + 1
+        while j < len(body) and cc[j] != "1" and "INPUT DIMENSIONS ARE" not in body[j]:
+            if cc[j] == "0" and body[j].lstrip().startswith("ERROR"):  # DATCOM's notes on the cards follow them
+                break
+            if body[j].strip() and body[j].strip() != "NEXT CASE":
+                cards.append(body[j])
+            if body[j].strip() == "NEXT CASE":
+                break
+            j += 1
+        if cards:  # the echo DATCOM prints before END OF JOB holds none
+            cases.append(cards)
+    if not cases:
+        return None
+    return "\nNEXT CASE\n".join("\n".join(c) for c in cases) + "\n"
