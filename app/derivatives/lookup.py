@@ -15,7 +15,7 @@ import functools
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from sqlalchemy import ColumnElement, Double, and_, bindparam, exists, func, literal, or_, select
 from sqlalchemy.orm import Session, aliased
@@ -86,56 +86,69 @@ def _offset_filter(offset: tuple[float, float, float] | None) -> ColumnElement[b
 
 
 def _base(configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
-          offset: tuple[float, float, float] | None) -> ColumnElement[bool]:
-    """The series of these coefficients and sources (clean configuration: δ absent or 0)."""
+          offset: tuple[float, float, float] | None, delta_deg: float | None = None) -> ColumnElement[bool]:
+    """The series of these coefficients and sources (clean configuration: δ absent or 0; or at δ = ``delta_deg``)."""
     return and_(
         ValueSeries.configuration_id == configuration_id,
         ValueSeries.coefficient.in_(list(coefficients)),
         ValueSeries.source_id.in_(list(source_ids)),
         _offset_filter(offset),
-        absent_or(ValueSeries.delta_deg, literal(0.0)),
+        absent_or(ValueSeries.delta_deg, literal(0.0)) if delta_deg is None else ValueSeries.delta_deg == delta_deg,
     )
 
 
 Catalogue = dict[tuple[str, int], GridIndex]
+# (coefficient, source) → the Mach its series are keyed at, for pairs whose every series is Mach-independent
+# (migration 0010): they answer at any Mach from that one key
+MachFree = dict[tuple[str, int], float]
 
 
 def _catalogue(db: Session, configuration_id: int, coefficients: Sequence[str], source_ids: Sequence[int],
-               offset: tuple[float, float, float] | None) -> Catalogue:
+               offset: tuple[float, float, float] | None, delta_deg: float | None = None
+               ) -> tuple[Catalogue, MachFree]:
     """Per (coefficient, source): every stored α-sweep (value_series row) by its Mach, β and offset, indexed for
     bracketing. It changes only when the store does, so it is kept in the result cache under the store version;
-    the values themselves are read every time, and only those an interpolation uses."""
-    def compute() -> Catalogue:
+    the values themselves are read every time, and only those an interpolation uses. A pair whose every series is
+    Mach-independent (and keyed at one Mach) is listed with that Mach in the second dict."""
+    def compute() -> tuple[Catalogue, MachFree]:
         vs = ValueSeries
         coords: dict[tuple[str, int], list[tuple[float | None, ...]]] = defaultdict(list)
         ids: dict[tuple[str, int], list[int]] = defaultdict(list)
+        free: dict[tuple[str, int], set[float | None]] = defaultdict(set)
         holds_values = exists().where(IN_SERIES)
-        for sid_, coef, src, m, b, ox, oy, oz in db.execute(
-                select(vs.id, vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z)
-                .where(_base(configuration_id, coefficients, source_ids, offset), holds_values)):
+        for sid_, coef, src, m, b, ox, oy, oz, independent in db.execute(
+                select(vs.id, vs.coefficient, vs.source_id, vs.mach, vs.beta_deg, vs.offset_x, vs.offset_y, vs.offset_z,
+                       vs.mach_independent)
+                .where(_base(configuration_id, coefficients, source_ids, offset, delta_deg), holds_values)):
             coords[(coef, src)].append((m, b, ox, oy, oz))
             ids[(coef, src)].append(sid_)
-        return {k: grid_index(v, ids[k]) for k, v in coords.items()}
+            free[(coef, src)].add(m if independent else None)
+        mach_free = {k: next(iter(v)) for k, v in free.items() if len(v) == 1 and None not in v}
+        return {k: grid_index(v, ids[k]) for k, v in coords.items()}, cast(MachFree, mach_free)
 
-    key = ("series", configuration_id, tuple(coefficients), tuple(source_ids), offset is None)
+    key = ("series", configuration_id, tuple(coefficients), tuple(source_ids), offset is None, delta_deg)
     return read_cache.cached(db, key, compute)
 
 
 def _bracketing_series(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
-                       cond: Condition, nearest: bool, out: LookupResult) -> dict[tuple[str, int], list[int]]:
+                       cond: Condition, nearest: bool, out: LookupResult, delta_deg: float | None = None
+                       ) -> tuple[dict[tuple[str, int], list[int]], MachFree]:
     """Per (coefficient, source): the ids of the α-sweeps an interpolation at ``cond`` uses, picked from the
     catalogue by the interpolation's own bracketing rule (at most two per dimension: ≤ 32 of the Mach × β ×
-    offset grid); a source that does not cover the condition is listed in ``out.not_covered`` with the reason."""
-    catalogue = _catalogue(db, configuration_id, coefficients, [s.id for s in sources], cond.offset)
+    offset grid); a source that does not cover the condition is listed in ``out.not_covered`` with the reason.
+    A Mach-independent pair is bracketed at the Mach it is keyed at, whatever Mach is asked (returned with it)."""
+    catalogue, mach_free = _catalogue(db, configuration_id, coefficients, [s.id for s in sources], cond.offset,
+                                      delta_deg)
     slug_of = {s.id: s.slug for s in sources}
     target = cond.target()[:-1]  # everything but α, which the value query brackets
     picked: dict[tuple[str, int], list[int]] = {}
     for (coef, sid), index in catalogue.items():
+        at = (mach_free[(coef, sid)], *target[1:]) if (coef, sid) in mach_free else target
         try:
-            picked[(coef, sid)] = bracketing(index, target, nearest)
+            picked[(coef, sid)] = bracketing(index, at, nearest)
         except OutOfRange as exc:
             out.not_covered.setdefault(coef, []).append((slug_of[sid], str(exc)))
-    return picked
+    return picked, mach_free
 
 
 _VALUE_COLUMNS = (ValueSeries.id.label("sweep"), ValueSeries.coefficient, ValueSeries.source_id, ValueSeries.mach,
@@ -173,7 +186,8 @@ def _alpha_points(db: Session, series_ids: Sequence[int], alpha: float | None) -
     return list(db.execute(_alpha_points_statement(alpha is None), params).all())
 
 
-def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha: float, nearest: bool
+def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha: float, nearest: bool,
+                     mach_free: MachFree, mach: float
                      ) -> tuple[dict[tuple[str, int], list[Point]], dict[tuple[str, int], str]]:
     """The stored points an interpolation at α uses, of the given α-sweeps: the bracketing α of each. Where α
     lies outside a sweep and no clamping is asked, that sweep's two ends are read as well, so the refusal names
@@ -190,16 +204,25 @@ def _bracketing_rows(db: Session, pairs: dict[tuple[str, int], list[int]], alpha
         if outside:
             seen = {r.row for r in rows}
             rows += [r for r in _alpha_points(db, outside, None) if r.row not in seen]
-    return _points(rows)
+    return _points(rows, mach_free, mach)
 
 
-def _points(rows: Sequence[Any]) -> tuple[dict[tuple[str, int], list[Point]], dict[tuple[str, int], str]]:
-    """Rows of ``_VALUE_COLUMNS`` as interpolation points per (coefficient, source), and each pair's axes."""
+def _points(rows: Sequence[Any], mach_free: MachFree | None = None, at_mach: float = 0.0
+            ) -> tuple[dict[tuple[str, int], list[Point]], dict[tuple[str, int], str]]:
+    """Rows of ``_VALUE_COLUMNS`` as interpolation points per (coefficient, source), and each pair's axes. The
+    points of a Mach-independent pair (``mach_free``) stand at the Mach asked, ``at_mach``: they hold at every
+    Mach, so the interpolation there is exact and nothing is extrapolated (their ``ref`` says ``any_mach``)."""
     points: dict[tuple[str, int], list[Point]] = defaultdict(list)
     axes_of: dict[tuple[str, int], str] = {}
+    free = mach_free or {}
     # plain tuple unpacking: Row attribute access costs more than the rest of the loop
     for _sweep, coef, sid, mach, beta, ox, oy, oz, a, value, unc, axes, batch, rid in rows:
-        points[(coef, sid)].append(Point((mach, beta, ox, oy, oz, a), value, unc, {"id": rid, "batch": batch}))
+        if (coef, sid) in free:
+            points[(coef, sid)].append(Point((at_mach, beta, ox, oy, oz, a), value, unc,
+                                             {"id": rid, "batch": batch, "axes": axes, "any_mach": True}))
+        else:
+            points[(coef, sid)].append(Point((mach, beta, ox, oy, oz, a), value, unc,
+                                             {"id": rid, "batch": batch, "axes": axes}))
         axes_of[(coef, sid)] = axes
     return points, axes_of
 
@@ -212,14 +235,29 @@ def _sweeps_statement() -> Any:  # a Select of _VALUE_COLUMNS
 
 
 def fetch(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
-          cond: Condition, nearest: bool, out: LookupResult) -> dict[tuple[str, int], list[Point]]:
+          cond: Condition, nearest: bool, out: LookupResult, delta_deg: float | None = None
+          ) -> dict[tuple[str, int], list[Point]]:
     """Every stored α of the α-sweeps that bracket ``cond`` in Mach, β and offset (by the interpolation's own
-    rule), per (coefficient, source): what a trim solve, which scans α, needs."""
-    picked = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
+    rule), per (coefficient, source): what a trim solve, which scans α, needs. The clean configuration (δ absent
+    or 0), or the sweeps stored at control deflection ``delta_deg``."""
+    picked, mach_free = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out, delta_deg)
     ids = sorted({i for v in picked.values() for i in v})
     if not ids:
         return {}
-    return dict(_points(db.execute(_sweeps_statement(), {"ids": ids}).all())[0])
+    return dict(_points(db.execute(_sweeps_statement(), {"ids": ids}).all(), mach_free, cond.mach)[0])
+
+
+def stored_breakpoints(db: Session, configuration_id: int, coefficient: str, source_id: int, column: str
+                       ) -> list[float]:
+    """The distinct stored values of one series field (``beta_deg`` or ``delta_deg``; NULL left out) of a
+    coefficient of one source: the breakpoints a slope over that variable is taken on."""
+    col = ValueSeries.__table__.c[column]
+    def compute() -> list[float]:
+        return sorted(float(v) for v in db.scalars(select(col).where(
+            ValueSeries.configuration_id == configuration_id, ValueSeries.coefficient == coefficient,
+            ValueSeries.source_id == source_id, col.is_not(None)).distinct()))
+
+    return read_cache.cached(db, ("breakpoints", configuration_id, coefficient, source_id, column), compute)
 
 
 def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
@@ -239,14 +277,14 @@ def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sour
 def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
             cond: Condition, nearest: bool) -> LookupResult:
     out = LookupResult()
-    brackets = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
+    brackets, mach_free = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
     by_id = {s.id: s for s in sources}
     queue = {coef: [s.id for s in sources if (coef, s.id) in brackets] for coef in coefficients}
     while True:
         pending = {(coef, sids[0]): brackets[(coef, sids[0])] for coef, sids in queue.items() if sids}
         if not pending:
             break
-        points, axes_of = _bracketing_rows(db, pending, cond.alpha_deg, nearest)
+        points, axes_of = _bracketing_rows(db, pending, cond.alpha_deg, nearest, mach_free, cond.mach)
         out.rows_read += sum(len(v) for v in points.values())
         for coef, sid in pending:
             queue[coef].pop(0)
@@ -285,7 +323,8 @@ def points_used(found: Found) -> list[dict[str, float | int | None]]:
     out: list[dict[str, float | int | None]] = []
     for p, w in found.result.used:
         ref = p.ref if isinstance(p.ref, dict) else {}
-        out.append({"mach": p.coords[0], "beta_deg": p.coords[1], "offset_x": p.coords[2], "offset_y": p.coords[3],
+        out.append({"mach": None if ref.get("any_mach") else p.coords[0],  # None: a Mach-independent table
+                    "beta_deg": p.coords[1], "offset_x": p.coords[2], "offset_y": p.coords[3],
                     "offset_z": p.coords[4], "alpha_deg": p.coords[5], "value": p.value, "weight": w,
                     "batch": ref.get("batch"), "id": ref.get("id")})
     return out

@@ -33,6 +33,7 @@ from sqlalchemy import (
     Index,
     Integer,
     String,
+    false,
     func,
     literal_column,
 )
@@ -148,6 +149,11 @@ class ValueSeries(SeriesFields, Base):
     id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), primary_key=True)
     configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="CASCADE"))
     source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="CASCADE"))
+    # migration 0010: set by the ingest for a table without Mach among its inputs; its mach (0) is then only the
+    # key's placeholder, and lookups, curves and interpolation use the series at any Mach
+    mach_independent: Mapped[bool] = mapped_column(
+        Boolean, default=False, server_default=false(),
+        comment="the series holds at every Mach (its mach is only a key value)")
 
     # AUTOINCREMENT on SQLite: the id of a series removed by a rollback is never given to another
     __table_args__ = (_series_key_index("uq_value_series_key"), {"sqlite_autoincrement": True})

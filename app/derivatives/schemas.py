@@ -57,7 +57,7 @@ class CoefficientOut(BaseModel):
 
 
 class PointUsed(BaseModel):
-    mach: float
+    mach: float | None = Field(description="None: a Mach-independent table, which holds at every Mach")
     alpha_deg: float
     beta_deg: float
     offset_x: float | None

@@ -170,11 +170,11 @@ def _ensure(conn: Connection, configs: Sequence[ConfigSpec], sources: Sequence[S
 
 def store(fmt: str, file_name: str, sha: str, rows: list[dict[str, Any]], lines: list[int],
            configs: list[ConfigSpec], sources: list[SourceSpec], opts: ImportOptions, notes: list[str],
-           created_by: str) -> ImportResult:
+           created_by: str, mach_independent: tuple[str, ...] = ()) -> ImportResult:
     if not rows:
         return rejected(fmt, file_name, sha, None, "the file holds no value that maps to a canonical coefficient"
                          + (f" ({'; '.join(notes)})" if notes else ""))
-    iopts = IngestOptions(on_conflict=opts.on_conflict, dry_run=opts.dry_run)
+    iopts = IngestOptions(on_conflict=opts.on_conflict, dry_run=opts.dry_run, mach_independent=mach_independent)
     # Idempotency key: the file and where it goes (the same file into another configuration is another write).
     sha = hashlib.sha256(f"{sha}|{configs[0].slug}|{','.join(s.slug for s in sources)}".encode()).hexdigest()
 

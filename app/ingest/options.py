@@ -26,6 +26,8 @@ class IngestOptions:
     axes: str = "body"
     on_conflict: str = "reject"
     dry_run: bool = False
+    # coefficients whose series this ingest writes hold at every Mach (migration 0010); "*" = all of them
+    mach_independent: tuple[str, ...] = ()
 
     def with_directives(self, d: dict[str, str]) -> IngestOptions:
         """Options with the file's ``# key = value`` lines filled in where no option was given."""
@@ -37,6 +39,7 @@ class IngestOptions:
             axes=d.get("axes", self.axes) if self.axes == "body" else self.axes,
             on_conflict=self.on_conflict,
             dry_run=self.dry_run,
+            mach_independent=self.mach_independent or (("*",) if d.get("mach") == "independent" else ()),
         )
 
     def check(self) -> None:

@@ -14,14 +14,14 @@ from typing import Any, BinaryIO, cast
 
 import numpy as np
 import pyarrow as pa
-from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
+from sqlalchemy import ColumnElement, Connection, DateTime, Engine, Table, and_, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import DBAPIError, IntegrityError
 
 from app import store_version
 from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
-from app.derivatives.models import DerivativeValue, ValueHistory
+from app.derivatives.models import DerivativeValue, ValueHistory, ValueSeries
 from app.errors import Conflict, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
@@ -268,6 +268,9 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                     return _finish(report, (dups + confs)[:cap], n_dup + n_conf, t0)
                 counts = writer.apply(opts.on_conflict)
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
+            mach_free = opts.with_directives(directives).mach_independent  # the option, or `# mach = independent`
+            if mach_free:
+                _mark_mach_independent(conn, batch_id, mach_free)
             if opts.dry_run:
                 tx.rollback()
                 report.message = "dry run: nothing was written"
@@ -282,6 +285,17 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
         report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
                          f"{report.skipped} skipped"
         return _finish(report, [], 0, t0, "committed")
+
+
+def _mark_mach_independent(conn: Connection, batch_id: int, coefficients: tuple[str, ...]) -> None:
+    """Flag the series this batch wrote values to (of these coefficients; "*" all) as holding at every Mach
+    (migration 0010), in the ingest's own transaction."""
+    vs = cast(Table, ValueSeries.__table__)
+    dv = DerivativeValue.__table__.c
+    cond: ColumnElement[bool] = vs.c.id.in_(select(dv.series_id).where(dv.batch_id == batch_id).distinct())
+    if "*" not in coefficients:
+        cond = and_(cond, vs.c.coefficient.in_(list(coefficients)))
+    conn.execute(update(vs).where(cond).values(mach_independent=True))
 
 
 def _prior_batch(conn: Connection, sha256: str, this_batch: int | None = None) -> int | None:

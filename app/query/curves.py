@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import select
+from sqlalchemy import or_, select
 from sqlalchemy.orm import Session
 
 from app import read_cache, registry
@@ -69,7 +69,8 @@ _N_HEAD = 6
 # the tables' own columns, not the ORM attributes: a cached statement built from annotated attributes is matched
 # to its compiled form column by column on every call (~0.4 ms for this select)
 _DV, _VS = DerivativeValue.__table__.c, ValueSeries.__table__.c
-_SELECT_POINTS = select(*(_DV[c] for c in _POINT_COLUMNS)).join_from(
+# the last column: the series holds at every Mach (migration 0010)
+_SELECT_POINTS = select(*(_DV[c] for c in _POINT_COLUMNS), _VS.mach_independent).join_from(
     DerivativeValue.__table__, ValueSeries.__table__, _DV.series_id == _VS.id)
 
 
@@ -92,7 +93,8 @@ def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, Seq
             continue
         if val is None:
             raise Invalid.at(dim, None, f"required when x = {q.x}")
-        stmt = stmt.where(col(dim) == val)
+        # a Mach-independent table answers at every Mach
+        stmt = stmt.where(or_(col(dim) == val, _VS.mach_independent) if dim == "mach" else col(dim) == val)
     for comp, val in zip(("offset_x", "offset_y", "offset_z"), q.offset, strict=True):
         if comp == q.x:
             stmt = stmt.where(present(col(comp)))
@@ -122,8 +124,12 @@ def curves(db: Session, q: CurveQuery) -> CurvesOut:
     # (source, condition) -> coefficient -> (axes, value, uncertainty, batch): the rows of one index point
     groups: dict[tuple[Any, ...], dict[str, tuple[Any, ...]]] = defaultdict(dict)
     stored_axes: dict[tuple[int, str], set[str]] = defaultdict(set)
+    mach_at = _N_HEAD + CONDITION_FIELDS.index("mach")
     for r in rows:
-        groups[(r[0], *r[_N_HEAD:])][r[1]] = r[2:_N_HEAD]
+        cond_of = list(r[_N_HEAD:-1])
+        if r[-1] and q.x != "mach":  # Mach-independent: the point stands at the Mach asked, not at its key's 0
+            cond_of[mach_at - _N_HEAD] = q.mach
+        groups[(r[0], *cond_of)][r[1]] = r[2:_N_HEAD]
         stored_axes[(r[0], r[1])].add(r[2])
     alpha_at = CONDITION_FIELDS.index("alpha_deg")
     series: dict[tuple[int, str], list[CurvePoint]] = defaultdict(list)
