@@ -45,8 +45,9 @@ def test_seed_twice_changes_nothing(engine: Engine) -> None:
     assert _run(engine, "seed").returncode == 0
     n = count_values(engine)
     # 366 transcribed from the papers + 182 illustrative + the real aircraft of seed_data/real: Navion 167 and
-    # Seneca II 196 (DATCOM), F-16 444 (DAVE-ML)
-    assert n == 548 + 167 + 196 + 444
+    # Seneca II 196 (DATCOM), F-16 1812 (DAVE-ML: 444 tables over α, β plus the static parts of its six standard
+    # outputs: CX 60, Cm 60 over α × δe, CY, Cl, Cn 156 over α × β, CZ 780 over α × β × δe)
+    assert n == 548 + 167 + 196 + 1812
     assert _run(engine, "seed").returncode == 0
     assert count_values(engine) == n
 

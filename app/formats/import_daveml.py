@@ -36,6 +36,7 @@ from app.formats.common import (
 from app.formats.daveml_eval import Evaluator, breakpoints_of, run_checks
 from app.formats.errors import FormatError, listed
 from app.formats.mathml import MathError, local_name
+from app.formats.mathml import names as mathml_names
 
 MAX_SAMPLES = 20_000  # points sampled from one model's calculations, at most
 
@@ -136,6 +137,67 @@ def _axes_of(ev: Evaluator, vid: str, name: str, std_axes: str, opts: ImportOpti
     return None, "its axes are not declared (no axisSystem, no standard name, feeds no standard output): give axes"
 
 
+# S-119 standard inputs an output's static part is taken without: the body rates (their terms are the rate
+# derivatives' own tables) and the other controls, held at 0; the airspeed, which must then not matter
+_RATES = ("bodyangularrate_roll", "bodyangularrate_pitch", "bodyangularrate_yaw")
+_HELD_CONTROLS = ("ailerondeflection", "rudderdeflection")
+_AIRSPEED = ("trueairspeed",)
+_ELEVATOR = ("elevatordeflection",)  # the δ of the store's index (delta_deg) for a longitudinal table
+_SPEEDS = (100.0, 1000.0)  # two airspeeds (in the model's units) the static part must not tell apart
+
+
+class _SpeedDependent(Exception):
+    """An output's static part (body rates at 0) still depends on the airspeed."""
+
+
+def _held_inputs(model: daveml.Model, inputs: list[str]) -> dict[str, float]:
+    """The inputs of a standard output held for its static part: body rates and controls other than the
+    elevator at 0, the airspeed at the first of ``_SPEEDS`` (checked by ``_static_value`` not to matter)."""
+    held: dict[str, float] = {}
+    for f in inputs:
+        label = model.variables[f].name.strip().lower() if f in model.variables else ""
+        if label in _RATES or label in _HELD_CONTROLS:
+            held[f] = 0.0
+        elif label in _AIRSPEED:
+            held[f] = _SPEEDS[0]
+    return held
+
+
+def _input_dimension(model: daveml.Model, f: str) -> tuple[str, float] | str:
+    """``names.dimension``, plus the elevator deflection as the store's control deflection δ (delta_deg)."""
+    v = model.variables[f]
+    if v.name.strip().lower() in _ELEVATOR:
+        factor = names.angle_factor(v.units)
+        return ("delta_deg", factor) if factor is not None else f"{v.name} has units {v.units!r}, not an angle"
+    return names.dimension(f, v.name, v.units)
+
+
+def _static_value(ev: Evaluator, vid: str, point: dict[str, float], held: dict[str, float]) -> float:
+    """The output at ``point`` with the held inputs; with an airspeed among them, the same at both ``_SPEEDS``."""
+    value = ev.run({**point, **held}, strict=True)(vid)
+    speeds = [f for f, x in held.items() if x == _SPEEDS[0]]
+    if speeds and ev.run({**point, **held, **dict.fromkeys(speeds, _SPEEDS[1])}, strict=True)(vid) != value:
+        raise _SpeedDependent(vid)
+    return value
+
+
+def _grid(model: daveml.Model, ev: Evaluator, f: str) -> list[float]:
+    """The breakpoints of ``f``: those of the tables over it, and the values of ``f`` at which a variable
+    computed from ``f`` alone (|β|, say) meets the breakpoints of its own tables (tried at ±b, kept when exact)."""
+    vals = set(breakpoints_of(model, f))
+    for v in model.variables.values():
+        if v.calculation is None or v.var_id in ev.writer or mathml_names(v.calculation) != {f}:
+            continue
+        for b in breakpoints_of(model, v.var_id):
+            for x in (b, -b):
+                try:
+                    if ev.run({f: x})(v.var_id) == b:
+                        vals.add(x)
+                except MathError:
+                    continue
+    return sorted(vals)
+
+
 def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: str = "") -> ImportResult:
     sha = hashlib.sha256(data).hexdigest()
     try:
@@ -165,6 +227,8 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
                                                       if v.calculation is not None and v.var_id not in ev.writer]
     budget = MAX_SAMPLES
     implicit: set[str] = set()
+    mach_free: set[str] = set()  # coefficients whose every table has no Mach input: they hold at any Mach
+    mach_dep: set[str] = set()
     for vid in dict.fromkeys(outputs):
         var = model.variables.get(vid)
         fn = ev.writer.get(vid)
@@ -191,6 +255,7 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         if fn is not None and dims and all(not isinstance(d, str) for d in dims):
             given = {d[0] for d in dims if not isinstance(d, str)}
             implicit.update(v for k, v in _AT.items() if k not in given)
+            (mach_dep if "mach" in given else mach_free).add(name)
             for p, v, s in zip(fn.points, fn.values, fn.sigma, strict=True):  # the table as printed
                 row = dict(base, value=v)
                 for d, x in zip(dims, p, strict=True):
@@ -201,31 +266,37 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
                 rows.append(row)
                 lines.append(fn.line)
             continue
-        free = sorted(ev.free_inputs(vid))
-        free_dims = {f: names.dimension(f, model.variables[f].name, model.variables[f].units)
-                     for f in free if f in model.variables}
+        every = sorted(ev.free_inputs(vid))
+        held = _held_inputs(model, every) if var is not None and var.standard else {}
+        free = [f for f in every if f not in held]
+        free_dims = {f: _input_dimension(model, f) for f in free if f in model.variables}
         other = [str(d) for f, d in free_dims.items() if isinstance(d, str)] + \
             [f"{f!r} is not defined" for f in free if f not in model.variables]
         if not free:
-            skipped.append(f"{vid} ({name}): a constant, not a table over α, β or Mach")
+            why = (f" once {', '.join(model.variables[f].name for f in sorted(held))} are held (its static part)"
+                   if held else "")
+            skipped.append(f"{vid} ({name}): a constant{why}, not a table over α, β or Mach")
             continue
         if other:
             skipped.append(f"{vid} ({name}) depends on {', '.join(other)}")
             continue
-        grids = {f: breakpoints_of(model, f) for f in free}
+        grids = {f: _grid(model, ev, f) for f in free}
         if any(not g for g in grids.values()):
             skipped.append(f"{vid} ({name}): no table of the model gives breakpoints for "
                            + ", ".join(f for f, g in grids.items() if not g))
             continue
-        n = 0
+        n, start = 0, len(rows)
         for combo in product(*(grids[f] for f in free)):
             if budget <= 0:
                 break
             budget -= 1
             try:
-                value = ev.run(dict(zip(free, combo, strict=True)), strict=True)(vid)
+                value = _static_value(ev, vid, dict(zip(free, combo, strict=True)), held)
             except MathError:
                 continue  # outside a table's breakpoints (the model would clamp) or undefined there
+            except _SpeedDependent:
+                n = -1
+                break
             row = dict(base, value=value)
             for f, x in zip(free, combo, strict=True):
                 d = free_dims[f]
@@ -234,12 +305,24 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
             rows.append(row)
             lines.append(var.line if var is not None else fn.line if fn is not None else 0)
             n += 1
+        if n < 0:
+            del rows[start:], lines[start:]
+            skipped.append(f"{vid} ({name}) depends on the airspeed with the body rates at zero")
+            continue
         if n:
             given = {d[0] for d in free_dims.values() if not isinstance(d, str)}
             implicit.update(v for k, v in _AT.items() if k not in given)
-            sampled.append(f"{vid} ({name}) at {n} point(s) over {' × '.join(free)}")
+            (mach_dep if "mach" in given else mach_free).add(name)
+            sampled.append(f"{vid} ({name}) at {n} point(s) over {' × '.join(free)}"
+                           + (f", its static part ({', '.join(sorted(held))} held: body rates and other controls at 0, "
+                              "the airspeed checked not to matter)" if held else ""))
         else:
             skipped.append(f"{vid} ({name}): no sample point inside the model's tables")
+    independent = tuple(sorted(mach_free - mach_dep))
+    implicit.discard("Mach")
+    if independent:
+        notes.append(f"Mach-independent (no table of theirs has Mach as an input): {', '.join(independent)}; stored "
+                     "once and used at every Mach")
     if implicit:
         where = "; ".join(f"tables without {d} as an input are stored at {d} = 0" for d in sorted(implicit))
         notes.append(f"{where} (the index needs a value, and the model gives the same number at any): a lookup at "
@@ -268,4 +351,4 @@ def import_daveml(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     sources = [SourceSpec(slug=sslug, kind=opts.kind or "estimated", name=f"DAVE-ML: {title}",
                           facility=model.author, method="DAVE-ML model", citation=file_name,
                           notes="; ".join([model.description[:1500], *notes])[:4000])]
-    return store("daveml", file_name, sha, rows, lines, configs, sources, opts, notes, created_by)
+    return store("daveml", file_name, sha, rows, lines, configs, sources, opts, notes, created_by, independent)

@@ -75,6 +75,11 @@ _ANGLE_UNITS = {"d": 1.0, "deg": 1.0, "degree": 1.0, "degrees": 1.0,
                 "radian": 180.0 / 3.141592653589793, "radians": 180.0 / 3.141592653589793}
 
 
+def angle_factor(units: str) -> float | None:
+    """Factor from an angle in ``units`` to degrees, or None when the units are no angle's."""
+    return _ANGLE_UNITS.get(units.strip().lower())
+
+
 def dimension(var_id: str, name: str, units: str) -> tuple[str, float] | str:
     """("alpha_deg" | "beta_deg" | "mach", factor to the store's units) for an input variable, or the reason
     it is not one (a string). Matched on the exact varID or name, never on a part of it."""

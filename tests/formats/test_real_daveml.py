@@ -83,9 +83,15 @@ def test_f16_stores_its_alpha_tables_in_body_axes_and_lists_what_it_cannot_index
     assert cl_da[(0.0, -10.0, -30.0)][0] == pytest.approx(-0.041 * PER_DEG)
     notes = " ".join(body["notes"])
     assert "all 16 checkData static shot(s) pass" in notes
-    assert "elevatorDeflection" in notes and "bodyAngularRate_Pitch" in notes  # cx, cm… depend on them
     assert "cn1: the varID/name spells Cn" in notes  # named "Cn", described as rolling moment: not taken
-    assert _rows(engine, cfg, "Cl") == {} and _rows(engine, cfg, "CX") == {}  # absCl0 is |Cl0|, cxt is over δe
+    # the standard outputs' static parts (body rates 0; airspeed checked not to matter); δe is the δ index
+    assert "cx (CX) at 60 point(s) over alpha × el, its static part (q, vt held" in notes
+    with engine.connect() as c:
+        cx = {(r.delta_deg, r.alpha_deg): r.value for r in c.execute(text(
+            "SELECT v.delta_deg, v.alpha_deg, v.value FROM derivative_value v WHERE v.coefficient = 'CX'"))}
+    assert cx[(0.0, -10.0)] == pytest.approx(-0.022) and cx[(-24.0, 45.0)] == pytest.approx(0.166)  # CX_table
+    cl = _rows(engine, cfg, "Cl")  # Cl0 = ±|Cl0| by the sign of β (Cl0_table at β = 5, α = -10: -.001)
+    assert cl[(0.0, -10.0, 5.0)][0] == pytest.approx(-0.001) and cl[(0.0, -10.0, -5.0)][0] == pytest.approx(0.001)
 
 
 def test_total_angle_of_attack_is_never_alpha_and_the_build_up_is_sampled(client: TestClient, engine: Engine) -> None:
@@ -224,8 +230,13 @@ def test_absolute_uniform_bounds_are_the_range_of_the_value() -> None:
 
 
 def test_a_table_without_a_mach_input_says_where_it_is_stored(client: TestClient, engine: Engine) -> None:
-    """The F-16 tables are over α (and β) only: stored at Mach 0, and the notes say so."""
+    """The F-16 tables are over α (and β, δe) only: stored once as Mach-independent (migration 0010; the mach
+    column keeps 0 as the key's placeholder), and the notes say so."""
     body = _import(client, "F16_aero.dml")
-    assert any("without Mach as an input are stored at Mach = 0" in n for n in body["notes"]), body["notes"]
+    assert any(n.startswith("Mach-independent (no table of theirs has Mach as an input): CX, CX_q")
+               for n in body["notes"]), body["notes"]
+    assert not any("stored at Mach = 0" in n for n in body["notes"])
     with engine.connect() as c:
         assert c.execute(text("SELECT DISTINCT mach FROM derivative_value")).scalars().all() == [0.0]
+        flags = c.execute(text("SELECT DISTINCT mach_independent FROM value_series")).scalars().all()
+    assert [bool(f) for f in flags] == [True]

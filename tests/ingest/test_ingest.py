@@ -151,8 +151,8 @@ def test_http_ingest_dry_run_commit_get_delete(client: TestClient, seeded: Engin
     data = (HEAD + "".join(ROWS)).encode()
     r = client.post("/api/v1/ingest", files={"file": ("x.csv", data)}, data={"dry_run": "true"})
     assert r.status_code == 200 and r.json()["status"] == "dry_run" and r.json()["inserted"] == 5
-    # 366 from the papers + 182 illustrative + the real aircraft (Navion 167, Seneca II 196, F-16 444)
-    assert count_values(seeded) == 548 + 167 + 196 + 444
+    # 366 from the papers + 182 illustrative + the real aircraft (Navion 167, Seneca II 196, F-16 1812)
+    assert count_values(seeded) == 548 + 167 + 196 + 1812
     r = client.post("/api/v1/ingest", files={"file": ("x.csv", data)})
     assert r.status_code == 201, r.text
     batch = r.json()["batch"]
