@@ -14,6 +14,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from app import registry
+from app.analysis import derived
 from app.analysis.schemas import ConditionIn, InlineModel, ModesRequest, StoredModel, UsedDerivative
 from app.atmosphere import isa
 from app.configurations.service import ConfigurationView, MassCaseView, configuration_view
@@ -199,6 +200,50 @@ def _solve_trim_alpha(db: Session, config_id: int, sources: list[Any], mach: flo
     raise Invalid.at("stored.motion.alpha_deg", None, f"no CL stored at Mach {mach} to solve the trim α from; give alpha_deg")
 
 
+def _trim(db: Session, config_id: int, sources: list[Any], mach: float, s: StoredModel, cl_required: float
+          ) -> tuple[float, float | None, str]:
+    """The reference α [deg], the trim δ [deg] or None, and the note saying how (docs/conventions.md,
+    Derivatives from coefficient tables): α and δ from the tables when the pitching moment is stored over δ;
+    else α from the stored C_L, or from the lift the body-axis C_X, C_Z give when no C_L is stored."""
+    tables = derived.load_tables(db, config_id, sources, Condition(mach, 0.0, s.beta_deg, s.offset))
+    cm = tables.get("Cm")
+    if cm is None or len(cm.deltas) < 2:
+        try:
+            alpha, src = _solve_trim_alpha(db, config_id, sources, mach, s.beta_deg, s.offset, cl_required)
+            return alpha, None, f"trim α = {alpha:.4f} deg solved from the stored CL of {src} (CL = {cl_required:.4f})"
+        except Invalid:
+            if "CL" in tables or not derived.has_lift(tables):
+                raise
+    trim = derived.solve_trim(tables, cl_required)
+    assert trim is not None  # has_lift
+    return trim.alpha_deg, trim.delta_deg, trim.note
+
+
+def _with_derived(db: Session, config_id: int, sources: list[Any], at: Condition, delta: float | None,
+                  res: LookupResult) -> tuple[LookupResult, derived.Derived]:
+    """The lookup with the derivatives the coefficient tables give added where nothing is stored as such."""
+    got = derived.derive(db, config_id, sources, at, delta, res)
+    if not got.found:
+        return res, got
+    merged = LookupResult({**res.found, **got.found}, dict(res.not_covered), res.rows_read)
+    for name in got.found:
+        merged.not_covered.pop(name, None)
+    return merged, got
+
+
+def _mark_derived(used: list[UsedDerivative], got: derived.Derived) -> list[UsedDerivative]:
+    """Each value taken from a coefficient table, listed as derived, with its note and the stored points (and
+    their weights) it came from."""
+    out = []
+    for u in used:
+        if u.name in got.notes:
+            rotated = "; rotated from body axes" if u.given_axes == "body" else ""
+            u = u.model_copy(update={"kind": "derived", "note": got.notes[u.name] + rotated,
+                                     "points": got.points[u.name]})
+        out.append(u)
+    return out
+
+
 def _apply_combined(values: dict[str, float], found_combined: Mapping[str, float], policy: str, alpha0: float,
                     notes: dict[str, str]) -> None:
     """docs/conventions.md, Non-dimensional derivatives (combined forms): 'pure_rate' takes a combination
@@ -313,9 +358,10 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     qbar = 0.5 * cond.rho * cond.V**2
     cl_required = s.motion.load_factor * mass.mass * G0 * math.cos(math.radians(s.motion.gamma_deg)) / (qbar * geo.S)
     warnings: list[str] = []
+    trim_delta: float | None = None
     if s.motion.alpha_deg is None:
-        alpha_deg, cl_src = _solve_trim_alpha(db, config.id, sources, cond.mach, s.beta_deg, s.offset, cl_required)
-        warnings.append(f"trim α = {alpha_deg:.4f} deg solved from the stored CL of {cl_src} (CL = {cl_required:.4f})")
+        alpha_deg, trim_delta, trim_note = _trim(db, config.id, sources, cond.mach, s, cl_required)
+        warnings.append(trim_note)
     else:
         alpha_deg = s.motion.alpha_deg
     wanted = [*MODEL_DERIVATIVES, *COMBINED_NAMES, "CL", "CD"]
@@ -327,6 +373,8 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         first = misses[0][2] if misses else "nothing stored for this configuration and these sources"
         raise Invalid(f"no stored derivative of {config.slug} covers this condition ({first}); "
                       "use extrapolate='nearest' to clamp, or another condition", details)
+    res, from_tables = _with_derived(db, config.id, sources, Condition(cond.mach, alpha_deg, s.beta_deg, s.offset),
+                                     trim_delta, res)
     notes: dict[str, str] = {}
     values = _stability_values(res, alpha_deg, s.combined, warnings, notes)
     estimated: dict[str, str] = {}
@@ -342,6 +390,8 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
                             "the model uses the trim value")
     if "CD" in res.found:
         coefficients["CD"] = res.found["CD"].result.value
+    elif from_tables.cd0 is not None:
+        coefficients["CD"] = from_tables.cd0
     motion = ReferenceMotion(alpha_deg, s.motion.gamma_deg, s.motion.load_factor)
 
     def rebuild(vals: Mapping[str, float]) -> LinearModel:
@@ -351,7 +401,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
         model = rebuild(values)
     except ModelError as exc:
         raise _model_error(exc, "stored") from exc
-    used = _used(model, res, notes, estimated)
+    used = _mark_derived(_used(model, res, notes, estimated), from_tables)
     for name, reasons in res.not_covered.items():
         if name not in res.found and (name in ESSENTIAL_DERIVATIVES or name in ("CL", "CD")):
             warnings.append(f"{name} stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in reasons))
