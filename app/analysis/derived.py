@@ -2,20 +2,19 @@
 Derivatives from coefficient tables).
 
 When a static or control derivative is not stored but its coefficient is stored over that variable (C_m over α,
-C_Y, C_l, C_n over β, C_X, C_Z, C_L, C_D over α, any of them over δ), the analysis takes the local slope of the
+C_Y, C_l, C_n over β, C_X, C_Z, C_L, C_D over α, C_X, C_Z, C_m over δ), the analysis takes the local slope of the
 stored table at the reference point. The table is what the store interpolates: piecewise linear between its
-breakpoints, so the slope used is that of the piecewise-linear table itself:
+breakpoints, so the slope used is that of the table itself (docs/conventions.md gives the error orders):
 
-- inside an interval [x_i, x_i+1]:  C' = (C_i+1 − C_i)/(x_i+1 − x_i), the exact derivative of the table there;
-  as an estimate of a smooth C(x) its error is (x − x_mid)·C'' + O(h²): first order, second order at the
-  interval's midpoint;
-- on a breakpoint x_i inside the table: the centred difference (C_i+1 − C_i−1)/(x_i+1 − x_i−1), error
-  O(h²) (h²·C'''/6 on equal spacing) [Fornberg 1988; any numerical-analysis text];
+- inside an interval [x_i, x_i+1]: (C_i+1 − C_i)/(x_i+1 − x_i), exact for the table; first order as an
+  estimate of a smooth C(x), second order at the interval's midpoint;
+- on an inner breakpoint: the centred difference (C_i+1 − C_i−1)/(x_i+1 − x_i−1), second order;
 - on the table's first or last breakpoint: the one interval there (first order).
 
 Body-axis force coefficients turn into lift and drag at α (C_L = −C_Z cos α + C_X sin α, C_D = −C_X cos α
-− C_Z sin α, docs/conventions.md Linear model), so their α-derivatives carry the rotation of the reference
-forces: C_Lα = −C_Zα cos α + C_Xα sin α + C_Z sin α + C_X cos α, C_Dα = −C_Xα cos α + C_Zα sin α ... (below).
+− C_Z sin α; docs/conventions.md, Linear model), so their α-derivatives carry the rotation of the reference
+forces: C_Lα = −C_Zα cos α + C_Xα sin α + C_Z sin α + C_X cos α, C_Dα = −C_Xα cos α − C_Zα sin α + C_X sin α
+− C_Z cos α [Etkin & Reid §4.5].
 
 Every value is a linear combination of stored values; ``Lin`` keeps the stored points with their weights, so
 ``derivatives_used`` lists the points each derived value came from and how much each counted.

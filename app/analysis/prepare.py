@@ -207,14 +207,18 @@ def _trim(db: Session, config_id: int, sources: list[Any], mach: float, s: Store
     else α from the stored C_L, or from the lift the body-axis C_X, C_Z give when no C_L is stored."""
     tables = derived.load_tables(db, config_id, sources, Condition(mach, 0.0, s.beta_deg, s.offset))
     cm = tables.get("Cm")
-    if cm is None or len(cm.deltas) < 2:
+    if not derived.has_lift(tables) or cm is None or len(cm.deltas) < 2:
         try:
             alpha, src = _solve_trim_alpha(db, config_id, sources, mach, s.beta_deg, s.offset, cl_required)
             return alpha, None, f"trim α = {alpha:.4f} deg solved from the stored CL of {src} (CL = {cl_required:.4f})"
         except Invalid:
             if "CL" in tables or not derived.has_lift(tables):
                 raise
-    trim = derived.solve_trim(tables, cl_required)
+    try:
+        trim = derived.solve_trim(tables, cl_required)
+    except (OutOfRange, ValueError) as exc:  # a table not covering δ = 0, or a crossing Brent's method cannot close
+        raise Invalid.at("stored.motion.alpha_deg", None, f"no trim from the stored tables: {exc}; give alpha_deg") \
+            from exc
     assert trim is not None  # has_lift
     return trim.alpha_deg, trim.delta_deg, trim.note
 
