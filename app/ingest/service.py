@@ -270,7 +270,12 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
             mach_free = opts.with_directives(directives).mach_independent  # the option, or `# mach = independent`
             if mach_free:
-                _mark_mach_independent(conn, batch_id, mach_free)
+                wrong = _mark_mach_independent(conn, batch_id, mach_free)
+                if wrong is not None:
+                    tx.rollback()
+                    return _finish(report, [{"line": None, "column": "mach", "value": wrong[1], "message":
+                                             f"{wrong[0]}: a Mach-independent table is stored once, at mach 0 "
+                                             "(`# mach = independent`)"}], 1, t0)
             if opts.dry_run:
                 tx.rollback()
                 report.message = "dry run: nothing was written"
@@ -287,15 +292,21 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
         return _finish(report, [], 0, t0, "committed")
 
 
-def _mark_mach_independent(conn: Connection, batch_id: int, coefficients: tuple[str, ...]) -> None:
+def _mark_mach_independent(conn: Connection, batch_id: int, coefficients: tuple[str, ...]
+                           ) -> tuple[str, float] | None:
     """Flag the series this batch wrote values to (of these coefficients; "*" all) as holding at every Mach
-    (migration 0010), in the ingest's own transaction."""
+    (migration 0010), in the ingest's own transaction; or, when one of them is not keyed at Mach 0, its
+    (coefficient, Mach) and nothing flagged."""
     vs = cast(Table, ValueSeries.__table__)
     dv = DerivativeValue.__table__.c
     cond: ColumnElement[bool] = vs.c.id.in_(select(dv.series_id).where(dv.batch_id == batch_id).distinct())
     if "*" not in coefficients:
         cond = and_(cond, vs.c.coefficient.in_(list(coefficients)))
+    wrong = conn.execute(select(vs.c.coefficient, vs.c.mach).where(cond, vs.c.mach != 0.0).limit(1)).first()
+    if wrong is not None:
+        return str(wrong[0]), float(wrong[1])
     conn.execute(update(vs).where(cond).values(mach_independent=True))
+    return None
 
 
 def _prior_batch(conn: Connection, sha256: str, this_batch: int | None = None) -> int | None:

@@ -7,14 +7,18 @@ DAVE-ML model (tests/helpers/f16_linear.py); the slope rule against closed forms
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 from sqlalchemy import Engine
 
+from app.analysis.derived import stencil
 from tests.helpers.cli import run_cli
 from tests.helpers.f16_linear import F16, Vehicle
 
@@ -211,6 +215,8 @@ def test_a_csv_that_says_mach_independent_holds_at_every_mach(seeded: Engine, cl
     used = _used(client, "quad", 2.5, mach=0.6)
     assert used["Cm_alpha"]["value"] == pytest.approx(_dq(CM, 2.5) * RAD, rel=1e-9)
     assert used["Cm_q"]["note"] is None and used["Cm_q"]["points"][0]["mach"] is None
+    r = client.post("/api/v1/ingest", files={"file": ("m.csv", _tables("quad", "# mach = independent").encode())})
+    assert r.status_code == 422 and "mach 0" in r.text  # at Mach 0.2: refused, not silently a Mach-0.2 condition
     _cfg(client, "quad2")  # without the directive: Mach 0 is a condition, and Mach 0.6 is outside it
     _ingest(client, _tables("quad2").replace(",0.2,", ",0,"))
     r = client.post("/api/v1/analysis/modes", json={"stored": {
@@ -234,3 +240,26 @@ def test_seed_f16_stays_idempotent_with_its_flags(engine: Engine) -> None:
 
 
 
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(-40.0, 40.0, allow_nan=False), min_size=3, max_size=12, unique=True),
+       st.floats(0.0, 1.0), st.floats(-2.0, 2.0), st.floats(-0.1, 0.1))
+def test_the_stencil_brackets_the_reference_and_is_exact_for_quadratics_at_its_centre(
+        xs: list[float], u: float, c1: float, c2: float) -> None:
+    """For any breakpoints and reference x inside them, the two breakpoints picked hold x (or are its neighbours
+    on a breakpoint), and the difference quotient of a quadratic over them is its derivative at their midpoint
+    (C(b) − C(a))/(b − a) = c1 + c2·(a + b), a closed form."""
+    xs = sorted(xs)
+    assume(min(b - a for a, b in itertools.pairwise(xs)) >= 1e-3)
+    x = xs[0] + u * (xs[-1] - xs[0])
+    lo, hi = stencil(xs, x, "alpha_deg")
+    assert lo in xs and hi in xs and lo < hi
+    assert lo <= x <= hi
+    inner = [v for v in xs if lo < v < hi]
+    assert inner == [] or (len(inner) == 1 and abs(inner[0] - x) <= 1e-9)
+
+    def c(v: float) -> float:
+        return c1 * v + c2 * v * v
+
+    assert (c(hi) - c(lo)) / (hi - lo) == pytest.approx(c1 + c2 * (lo + hi), rel=1e-9, abs=1e-9)
