@@ -286,8 +286,8 @@ def derive(db: Session, configuration_id: int, sources: Sequence[Source], cond: 
             return
         found[name], notes[name], lins[name] = _found(name, lin, src, axes), note, lin
 
-    def slope_note(what: str, var: str, t: Table) -> str:
-        return (f"derived: slope of the stored {what} table of {t.source.slug} over {var} at {at} (piecewise-linear "
+    def slope_note(what: str, var: str, t: Table, where: str = at) -> str:
+        return (f"derived: slope of the stored {what} table of {t.source.slug} over {var} at {where} (piecewise-linear "
                 "table: the interval's slope, or the centred difference on a breakpoint; docs/conventions.md, "
                 "Derivatives from coefficient tables)")
 
@@ -354,7 +354,8 @@ def derive(db: Session, configuration_id: int, sources: Sequence[Source], cond: 
 
 
 def _lateral(db: Session, configuration_id: int, sources: Sequence[Source], cond: Condition,
-             put: Callable[[str, Lin, Source, str, str], None], slope_note: Callable[[str, str, Table], str]) -> None:
+             put: Callable[[str, Lin, Source, str, str], None],
+             slope_note: Callable[[str, str, Table, str], str]) -> None:
     """C_Yβ, C_lβ, C_nβ from C_Y, C_l, C_n stored over β (clean configuration): the tables at the two stored β
     of the stencil around the reference β."""
     for coef in ("CY", "Cl", "Cn"):
@@ -373,5 +374,6 @@ def _lateral(db: Session, configuration_id: int, sources: Sequence[Source], cond
                 lin = combine((RAD / (hi - lo), t_hi.at(cond.alpha_deg)), (-RAD / (hi - lo), t_lo.at(cond.alpha_deg)))
             except OutOfRange:
                 continue
-            put(f"{coef}_beta", lin, src, t_lo.axes, slope_note(coef, "β", t_lo))
+            put(f"{coef}_beta", lin, src, t_lo.axes,
+                slope_note(coef, "β", t_lo, f"α = {cond.alpha_deg:.4g} deg, β = {cond.beta_deg:g} deg (clean configuration)"))
             break

@@ -71,9 +71,9 @@ def test_f16_modes_at_mach_0_3_match_an_independent_linearisation_of_its_dml(see
     assert not any("nearest" in w for w in body["warnings"])
 
 
-def test_f16_cm_alpha_is_the_slope_of_its_own_table(seeded: Engine, client: TestClient) -> None:
-    """C_mα at the trim point from the DAVE-ML file directly (evaluator, small central difference in α at the
-    trim δe): the stored table's interval slope is the same number."""
+def test_f16_slopes_over_alpha_and_the_elevator_are_those_of_its_own_dml(seeded: Engine, client: TestClient) -> None:
+    """C_mα, C_mδe and C_Lδe at the trim point from the DAVE-ML file directly (its evaluator, a small central
+    difference in α or δe): the stored tables' interval slopes are the same numbers."""
     ref = _reference(client)
     body = client.post("/api/v1/analysis/modes", json={"stored": F16_AT}).json()
     used = {u["name"]: u for u in body["derivatives_used"]}
@@ -84,6 +84,16 @@ def test_f16_cm_alpha_is_the_slope_of_its_own_table(seeded: Engine, client: Test
 
     direct = (cm(ref.alpha + h) - cm(ref.alpha - h)) / (2 * h) * RAD
     assert used["Cm_alpha"]["value"] == pytest.approx(direct, rel=5e-3)
+
+    def at_de(de: float) -> dict[str, float]:  # over the elevator: C_m, and the lift C_X, C_Z give at α
+        c = ref.coefficients(ref.V, ref.alpha, 0.0, 0.0, 0.0, 0.0, de)
+        a = math.radians(ref.alpha)
+        return {"Cm": c["cm"], "CL": -c["cz"] * math.cos(a) + c["cx"] * math.sin(a)}
+
+    hi, lo = at_de(ref.de + h), at_de(ref.de - h)
+    for name, coef in (("Cm_de", "Cm"), ("CL_de", "CL")):
+        assert used[name]["kind"] == "derived"
+        assert used[name]["value"] == pytest.approx((hi[coef] - lo[coef]) / (2 * h) * RAD, rel=5e-3), name
 
 
 def test_f16_modes_from_the_cli(seeded: Engine) -> None:
