@@ -332,7 +332,8 @@ def interp(
               + (f"  extrapolated in {', '.join(res.extrapolated)}" if res.extrapolated else ""))
     t = Table("mach", "alpha_deg", "beta_deg", "value", "weight", "batch", title="stored points used")
     for p in res.points_used:
-        t.add_row(f"{p.mach:g}", f"{p.alpha_deg:g}", f"{p.beta_deg:g}", f"{p.value:.6g}", f"{p.weight:.4f}", str(p.batch))
+        at = "any" if p.mach is None else f"{p.mach:g}"  # None: a Mach-independent table
+        t.add_row(at, f"{p.alpha_deg:g}", f"{p.beta_deg:g}", f"{p.value:.6g}", f"{p.weight:.4f}", str(p.batch))
     out.print(t)
 
 

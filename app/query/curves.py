@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import or_, select
+from sqlalchemy import literal, or_, select
 from sqlalchemy.orm import Session
 
 from app import read_cache, registry
@@ -21,6 +21,7 @@ from app.derivatives.models import (
     DerivativeValue,
     ValueSeries,
     absent,
+    absent_or,
     filter_column,
     present,
 )
@@ -52,6 +53,7 @@ class CurveQuery:
     x: str = "alpha_deg"
     units: str = "per_rad"
     axes: str = "stored"
+    delta_deg: float | None = None  # control deflection [deg]; None: the clean configuration (δ absent or 0)
 
 
 def _partners(name: str) -> set[str]:
@@ -95,6 +97,8 @@ def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, Seq
             raise Invalid.at(dim, None, f"required when x = {q.x}")
         # a Mach-independent table answers at every Mach
         stmt = stmt.where(or_(col(dim) == val, _VS.mach_independent) if dim == "mach" else col(dim) == val)
+    delta = col("delta_deg")
+    stmt = stmt.where(absent_or(delta, literal(0.0)) if q.delta_deg is None else delta == q.delta_deg)
     for comp, val in zip(("offset_x", "offset_y", "offset_z"), q.offset, strict=True):
         if comp == q.x:
             stmt = stmt.where(present(col(comp)))

@@ -57,13 +57,16 @@ async def curve_query(
     units: Literal["per_rad", "per_deg"] = Query(default="per_rad", description="angle derivatives per rad or per deg"),
     axes: Literal["stored", "body", "stability"] = Query(
         default="stored", description="rotate to body or stability axes at each point's α"),
+    delta_deg: float | None = Query(allow_inf_nan=False, default=None, ge=-180, le=180,
+                                    description="control deflection [deg]; omitted: the clean configuration (δ "
+                                                "absent or 0), as lookups take it"),
 ) -> CurveQuery:
     names = _split(coefficient)
     if not names:
         raise Invalid("coefficient: give at least one name", [{"field": "coefficient", "value": coefficient, "message": "empty"}])
     return CurveQuery(configuration=configuration, coefficients=names, mach=mach, beta_deg=beta_deg,
                               alpha_deg=alpha_deg, offset=(offset_x, offset_y, offset_z), sources=_split(source), x=x,
-                              units=units, axes=axes)
+                              units=units, axes=axes, delta_deg=delta_deg)
 
 
 @router.get("/curves", response_model=CurvesOut,

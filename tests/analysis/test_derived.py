@@ -122,6 +122,23 @@ def test_a_mach_independent_table_answers_at_any_mach_without_extrapolation(seed
     assert len(series["points"]) == 12 and {p["mach"] for p in series["points"]} == {mach}
 
 
+def test_curves_of_a_table_over_the_elevator_are_the_clean_one_unless_a_deflection_is_asked(
+        seeded: Engine, client: TestClient) -> None:
+    """F16_aero.dml CX_table (DE1 × ALPHA1): at δe = 0, α = −10 … 45: −.022 … .138; at δe = −12: −.048 … .167."""
+    def cx(**q: float) -> list[float]:
+        got = client.get("/api/v1/curves", params={"configuration": "f-16", "coefficient": "CX", "mach": 0.4, **q})
+        assert got.status_code == 200, got.text
+        (series,) = got.json()["series"]
+        return [p["value"] for p in series["points"]]
+
+    clean, down = cx(), cx(delta_deg=-12.0)
+    assert len(clean) == len(down) == 12
+    assert (clean[0], clean[-1]) == (pytest.approx(-0.022), pytest.approx(0.138))
+    assert (down[0], down[-1]) == (pytest.approx(-0.048), pytest.approx(0.167))
+    res = run_cli(seeded, "interp", "f-16", "Cm_q", "--mach", "0.7", "--alpha", "5")
+    assert res.returncode == 0 and "any" in res.stdout  # the stored point of a Mach-independent table
+
+
 def _cfg(client: TestClient, slug: str) -> None:
     cfg = {"slug": slug, "name": slug, "vehicle_kind": "aircraft", "s_ref": 16.0, "b_ref": 10.0, "c_ref": 1.6,
            "mass_cases": [{"name": "m", "mass": 1000.0, "ix": 1500.0, "iy": 3000.0, "iz": 4000.0, "ixz": 0.0}]}
