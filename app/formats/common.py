@@ -202,13 +202,13 @@ def _file_under_a_match(spec: ConfigSpec, rows: list[dict[str, Any]],
 
 def store(fmt: str, file_name: str, sha: str, rows: list[dict[str, Any]], lines: list[int],
            configs: list[ConfigSpec], sources: list[SourceSpec], opts: ImportOptions, notes: list[str],
-           created_by: str) -> ImportResult:
+           created_by: str, mach_independent: tuple[str, ...] = ()) -> ImportResult:
     if not rows:
         return rejected(fmt, file_name, sha, None, "the file holds no value that maps to a canonical coefficient"
                          + (f" ({'; '.join(notes)})" if notes else ""))
     if opts.configuration is None and len(configs) == 1:
         configs, rows, notes = _file_under_a_match(configs[0], rows, notes)
-    iopts = IngestOptions(on_conflict=opts.on_conflict, dry_run=opts.dry_run)
+    iopts = IngestOptions(on_conflict=opts.on_conflict, dry_run=opts.dry_run, mach_independent=mach_independent)
     # Idempotency key: the file and where it goes (the same file into another configuration is another write).
     sha = hashlib.sha256(f"{sha}|{configs[0].slug}|{','.join(s.slug for s in sources)}".encode()).hexdigest()
 
