@@ -24,7 +24,7 @@ from starlette.datastructures import MutableHeaders
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app import __version__, errors
+from app import __version__, errors, spool
 from app.analysis.router import router as analysis_router
 from app.auth.deps import read_guard
 from app.auth.router import router as keys_router
@@ -117,10 +117,12 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # The event loop waits for the interpreter lock whenever an analysis thread holds it; the default 5 ms hand-over
     # made /healthz wait tens of ms behind a root locus. 1 ms keeps it answering (docs/benchmarks.md, hostile bench).
     sys.setswitchinterval(0.001)
+    spool.sweep()  # the spool files of a worker that was killed (docs/ingest_crashes.md)
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
     threading.Thread(target=_warm_reads, name="stabdb-warm-reads", daemon=True).start()
     yield
     ingest_process.shutdown()
+    spool.release()
 
 
 def create_app() -> FastAPI:

@@ -35,6 +35,7 @@ from app.ingest.options import IngestOptions
 from app.ingest.reader import BLOCK
 from app.ingest.report import IngestReport
 from app.ingest.service import ingest_file
+from app.spool import own_spool
 
 log = logging.getLogger("stabdb.ingest")
 _pool: ProcessPoolExecutor | None = None
@@ -163,7 +164,7 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
     rolled back before this returns, so nothing of it is written."""
     opts.check()  # an invalid option is answered before the body is read
     settings = get_settings()
-    arrival = Arrival(settings.spool_dir, settings.max_upload_bytes)
+    arrival = Arrival(own_spool(), settings.max_upload_bytes)
     try:
         size = settings.ingest_processes
         if size == 0:
