@@ -119,6 +119,13 @@ class Unsupported(AppError):
     code = "unsupported_media_type"
 
 
+class Unavailable(AppError):
+    """Try again shortly; raised with ``headers={"Retry-After": "<s>"}``, which go on the response (``envelope``)."""
+
+    status = 503
+    code = "unavailable"
+
+
 def _clean(value: Any) -> Any:
     """JSON-safe copy of an offending value (NaN and ±inf become strings)."""
     if isinstance(value, float) and not math.isfinite(value):

@@ -5,31 +5,46 @@ docs/benchmarks.md, session 6). The pool is started on first use and kept: spawn
 ingest costs about a second, so the web app starts one as it starts (``warm``), not on the first upload.
 
 An application error raised in the ingest process (an invalid option, say) comes back as the same error
-class, so the error envelope is the same as in-process."""
+class, so the error envelope is the same as in-process.
+
+The ingest processes live and die with the web worker that started them (docs/ingest_crashes.md): on
+Linux the kernel kills them when it ends (``prctl(PR_SET_PDEATHSIG, SIGKILL)``); elsewhere, and as a second guard,
+a thread in each polls its parent pid and ends the process when the parent is gone; and a commit checks the parent
+right before COMMIT, so a batch whose client can no longer be told is not committed. Killing an ingest process
+closes its database connection, which rolls back its transaction (PostgreSQL aborts a transaction whose client is
+gone; SQLite's write lock is a file lock the kernel releases, and a transaction without its commit record is
+ignored by the next reader). An ingest process that dies under a running ingest is answered with a 503
+and Retry-After, and a new pool is started for the next ingest."""
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import ctypes
 import io
 import logging
 import multiprocessing
+import os
+import queue
+import signal
+import sys
 import threading
-from collections.abc import AsyncIterator
-from concurrent.futures import ProcessPoolExecutor
+import time
+from collections.abc import AsyncIterator, Callable
+from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import anyio
-from sqlalchemy import Engine
+from sqlalchemy import Connection, Engine, event
 
 from app import errors
 from app.arrow_start import arrow_without_pandas
 from app.config import get_settings
 from app.db import get_engine, make_engine
-from app.errors import TooLarge
+from app.errors import TooLarge, Unavailable
 from app.ingest.arriving import Abandoned, Arrival, ArrivingFile
 from app.ingest.options import IngestOptions
 from app.ingest.reader import BLOCK
@@ -37,10 +52,15 @@ from app.ingest.report import IngestReport
 from app.ingest.service import ingest_file
 from app.spool import own_spool
 
+T = TypeVar("T")
 log = logging.getLogger("stabdb.ingest")
 _pool: ProcessPoolExecutor | None = None
 _pool_lock = threading.Lock()
 _engines: dict[str, Engine] = {}  # in the ingest process: one engine per database URL
+_parent: int | None = None  # in the ingest process: the pid of the web worker that started it
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+WATCH_S = 0.05  # [s] how often an ingest process checks that its web worker is still there (the fallback guard)
+RETRY_AFTER_S = 1  # [s] a 503 for a lost ingest process: a new pool is ready in about a second
 
 
 @dataclass(frozen=True)
@@ -69,15 +89,55 @@ def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: s
 
 
 def _engine(url: str) -> Engine:
-    """In the ingest process: its one engine for ``url``."""
-    return _engines.get(url) or _engines.setdefault(url, make_engine(url))
+    """In the ingest process: its one engine for ``url``, which commits only while the web worker is alive."""
+    if url not in _engines:
+        engine = make_engine(url)
+        event.listen(engine, "commit", _commit_guard)
+        _engines[url] = engine
+    return _engines[url]
 
 
-def _start(url: str) -> None:
-    """In each ingest process as it starts: what the first ingest would otherwise pay in its hot path (measured,
-    1M rows on PostgreSQL: 3.4-4.0 s in a process that had not ingested before against 3.1-3.2 s in one that had,
-    docs/benchmarks.md, session 15): pyarrow's first array without its look for pandas, the database driver's
-    import and the engine's first connection."""
+def _commit_guard(_conn: Connection) -> None:
+    """Right before COMMIT (SQLAlchemy's ``commit`` event fires just before the driver's commit): if the web
+    worker has gone, nobody can be told of the batch, so end the process instead: its connection drops and the
+    database rolls the transaction back."""
+    if _parent is not None and os.getppid() != _parent:
+        os._exit(70)  # nothing to answer to; exiting drops the connection, which rolls the transaction back
+
+
+def _watch_parent(parent: int) -> None:
+    """The portable guard (and the one that covers a lost death signal): end this process once its parent is gone
+    (the process is then re-parented, so ``getppid`` changes)."""
+    while os.getppid() == parent:
+        time.sleep(WATCH_S)
+    os._exit(70)
+
+
+def _bind_to_parent(parent: int) -> None:
+    """In each ingest process as it starts: end with the web worker ``parent``. On Linux the kernel sends SIGKILL
+    the moment the parent thread ends (prctl(2), PR_SET_PDEATHSIG); the pool starts its processes from one thread
+    that lives as long as the worker (``_on_keeper``). A parent that died before the signal was asked for is seen
+    by the ``getppid`` check after it."""
+    global _parent
+    _parent = parent
+    if sys.platform == "linux":
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(PR_SET_PDEATHSIG, ctypes.c_ulong(signal.SIGKILL), ctypes.c_ulong(0), ctypes.c_ulong(0),
+                      ctypes.c_ulong(0)) != 0:
+            log.warning("prctl(PR_SET_PDEATHSIG) failed (errno %d): only the parent watch ends this process",
+                        ctypes.get_errno())
+    if os.getppid() != parent:
+        os._exit(70)
+    threading.Thread(target=_watch_parent, args=(parent,), name="stabdb-parent-watch", daemon=True).start()
+
+
+def _start(url: str, parent: int | None = None) -> None:
+    """In each ingest process as it starts: bound to its web worker ``parent`` (``_bind_to_parent``), then what
+    the first ingest would otherwise pay in its hot path (measured, 1M rows on PostgreSQL: 3.4-4.0 s in a process
+    that had not ingested before against 3.1-3.2 s in one that had, docs/benchmarks.md, session 15): pyarrow's
+    first array without its look for pandas, the database driver's import and the engine's first connection."""
+    if parent is not None:
+        _bind_to_parent(parent)
     arrow_without_pandas()
     try:
         with _engine(url).connect():
@@ -91,21 +151,66 @@ def _url() -> str:
     return get_engine().url.render_as_string(hide_password=False)
 
 
+_keeper: threading.Thread | None = None
+_keeper_jobs: queue.SimpleQueue[tuple[Callable[[], Any], Future[Any]]] = queue.SimpleQueue()
+
+
+def _keep() -> None:
+    while True:
+        job, done = _keeper_jobs.get()
+        try:
+            done.set_result(job())
+        except BaseException as exc:
+            done.set_exception(exc)
+
+
+def _on_keeper(job: Callable[[], T]) -> T:
+    """``job()`` on the one thread that starts ingest processes. PR_SET_PDEATHSIG fires when the thread that
+    started a process ends, not its process (prctl(2)), and request threads come and go (anyio ends a thread idle
+    for 10 s), so the processes are all started from this thread, which lives as long as the web worker."""
+    global _keeper
+    if threading.current_thread() is _keeper:
+        return job()
+    if _keeper is None or not _keeper.is_alive():
+        _keeper = threading.Thread(target=_keep, name="stabdb-ingest-keeper", daemon=True)
+        _keeper.start()
+    done: Future[T] = Future()
+    _keeper_jobs.put((job, done))
+    return done.result()
+
+
+def _new_pool(size: int) -> ProcessPoolExecutor:
+    """A pool with its ``size`` processes started (on the keeper thread), not waited for: processes start on
+    demand, one per job submitted while none is idle, so ``size`` jobs at once start ``size`` of them, and no
+    later submit starts another."""
+    pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_start, initargs=(_url(), os.getpid()))
+    for _ in range(size):
+        pool.submit(_ready)
+    return pool
+
+
 def _executor(size: int) -> ProcessPoolExecutor:
     global _pool
     with _pool_lock:
         if _pool is None:
-            _pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
-                                        initializer=_start, initargs=(_url(),))
+            _pool = _on_keeper(lambda: _new_pool(size))
         return _pool
 
 
-def _forget_pool() -> None:
-    """The ingest process died (killed, out of memory; its transaction never committed): the next ingest starts a
-    new pool."""
+def _lost(broken: ProcessPoolExecutor, exc: BrokenProcessPool) -> Unavailable:
+    """An ingest process died under an ingest (killed, out of memory; its transaction never committed): a new pool
+    for the next one (unless another request has already started it), and the 503 to answer."""
     global _pool
+    log.error("an ingest process died during an ingest: %s", exc)
     with _pool_lock:
-        _pool = None
+        if _pool is broken:
+            _pool = None
+    broken.shutdown(wait=False, cancel_futures=True)
+    with contextlib.suppress(Exception):  # a pool that cannot start is reported by the next ingest
+        warm()
+    return Unavailable("the ingest process died during this ingest (nothing of it was written); try again",
+                       headers={"Retry-After": str(RETRY_AFTER_S)})
 
 
 def _ready() -> bool:
@@ -113,13 +218,10 @@ def _ready() -> bool:
 
 
 def warm() -> None:
-    """Start every ingest process now, without waiting for them (web app startup): processes start on demand, one
-    per job submitted while none is idle, so ``size`` jobs at once start ``size`` of them."""
+    """Start every ingest process now, without waiting for them (web app startup)."""
     size = get_settings().ingest_processes
     if size:
-        pool = _executor(size)
-        for _ in range(size):
-            pool.submit(_ready)
+        _executor(size)
 
 
 def shutdown() -> None:
@@ -140,11 +242,11 @@ def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str
     if size == 0:
         with path.open("rb") as fh:
             return ingest_file(fh, file_name, opts, created_by=created_by, sha256=sha256)
+    pool = _executor(size)
     try:
-        out = _executor(size).submit(_run, _url(), str(path), file_name, opts, created_by, sha256).result()
-    except BrokenProcessPool:
-        _forget_pool()
-        raise
+        out = pool.submit(_run, _url(), str(path), file_name, opts, created_by, sha256).result()
+    except BrokenProcessPool as exc:
+        raise _lost(pool, exc) from exc
     return _answer(out)
 
 
@@ -173,11 +275,17 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
             arrival.end()
             return await anyio.to_thread.run_sync(
                 ingest_path, arrival.path, file_name, opts, created_by, arrival.sha256)
-        future = _executor(size).submit(_run, _url(), str(arrival.path), file_name, opts, created_by, None, True)
+        pool = _executor(size)
+        try:
+            future = pool.submit(_run, _url(), str(arrival.path), file_name, opts, created_by, None, True)
+        except BrokenProcessPool as exc:
+            raise _lost(pool, exc) from exc
         try:
             async for block in body:
                 # answered before the end (a header error, say): the rest is only hashed, for the report
                 _append(arrival, block, keep=not future.done())
+                if future.done() and isinstance(future.exception(), BrokenProcessPool):
+                    break  # the ingest process died: answered now, not after the rest of the body
             arrival.end()
         except BaseException:
             arrival.abandon()
@@ -187,9 +295,8 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
             raise
         try:
             report = _answer(await asyncio.wrap_future(future))
-        except BrokenProcessPool:
-            _forget_pool()
-            raise
+        except BrokenProcessPool as exc:
+            raise _lost(pool, exc) from exc
         report.sha256 = report.sha256 or arrival.sha256
         return report
     finally:

@@ -127,28 +127,65 @@ def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Ser
         url = f"sqlite:///{tmp / 'hostile.sqlite3'}"
     spool = tmp / "spool"
     spool.mkdir(parents=True, exist_ok=True)
-    full = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
-            "TMPDIR": str(spool), **env}
     try:
         keys = prepare_store(url, ("writer", "admin"))
-        port = free_port()
-        proc = subprocess.Popen([*CLI, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers)],
-                                env=full, cwd=REPO_ROOT,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-        base = f"http://127.0.0.1:{port}"
-        try:
-            wait_ready(base)
-            time.sleep(0.3)  # the ingest process starts with the worker
-            yield Server(base, proc.pid, keys[0], keys[1], spool)
-        finally:
-            proc.terminate()
-            try:
-                proc.wait(10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+        with launch(url, spool, keys, workers, **env) as (_proc, server):
+            yield server
     finally:
         if backend == "postgres":
             drop_pg_database(url)
+
+
+@contextmanager
+def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
+           **env: str) -> Iterator[tuple[subprocess.Popen[bytes], Server]]:
+    """`stabdb serve` on the prepared store at ``url`` (``keys``: its writer and admin keys), spooling to ``spool``;
+    stopped (SIGTERM, then SIGKILL) on leaving unless the test already ended it. Launched again on the same store
+    and spool, it is the same server restarted."""
+    spool.mkdir(parents=True, exist_ok=True)
+    full = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
+            "TMPDIR": str(spool), **env}
+    port = free_port()
+    proc = subprocess.Popen([*CLI, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers)],
+                            env=full, cwd=REPO_ROOT,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        wait_ready(base)
+        time.sleep(0.3)  # the ingest process starts with the worker
+        yield proc, Server(base, proc.pid, keys[0], keys[1], spool)
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+def descendants(pid: int) -> list[int]:
+    """Every process below ``pid`` (children, their children, ...)."""
+    out, todo = [], [pid]
+    while todo:
+        kids = children(todo.pop())
+        out.extend(kids)
+        todo.extend(kids)
+    return out
+
+
+def alive(pid: int) -> bool:
+    """The process exists and is not a zombie (one whose parent has not yet collected it has ended all the same)."""
+    try:
+        return (Path(f"/proc/{pid}/stat").read_text().split(") ", 1)[1].split()[0]) not in ("Z", "X")
+    except (OSError, IndexError):
+        return False
+
+
+def cmdline(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace").strip()
+    except OSError:
+        return ""
 
 
 def chunked_post(base: str, path: str, headers: dict[str, str], total: int, piece: int = 64 * 1024,
