@@ -27,7 +27,7 @@ _OWNED = re.compile(rf"^{PREFIX}(\d+)$")
 _NEW = ".stabdb-spool-new-"  # made and locked under this name, then renamed: never seen unlocked by a sweep
 _NEW_STALE_S = 60.0  # [s] a directory left under the new name (killed between mkdir and rename) goes after this
 log = logging.getLogger("stabdb.spool")
-_own: tuple[int, Path, int] | None = None  # (pid, directory, descriptor holding its lock)
+_own: dict[Path, tuple[int, Path, int]] = {}  # spool root: (pid, directory, descriptor holding its lock)
 _own_lock = threading.Lock()
 
 
@@ -44,11 +44,11 @@ def _try_lock(fd: int) -> bool:
 
 
 def own_spool() -> Path:
-    """This process's spool directory, made (and locked) on first use."""
-    global _own
+    """This process's spool directory in STABDB_SPOOL_DIR, made (and locked) on first use."""
+    root = _root()
     with _own_lock:
-        if _own is None or _own[0] != os.getpid():
-            root = _root()
+        mine = _own.get(root)
+        if mine is None or mine[0] != os.getpid():  # none yet, or one inherited through fork
             root.mkdir(parents=True, exist_ok=True)
             fresh = Path(tempfile.mkdtemp(dir=root, prefix=_NEW))
             fd = os.open(fresh, os.O_RDONLY)  # not inherited by the ingest processes (PEP 446)
@@ -57,8 +57,8 @@ def own_spool() -> Path:
             if final.exists():  # a dead process's of the same pid (this one has none yet)
                 shutil.rmtree(final, ignore_errors=True)
             os.rename(fresh, final)
-            _own = (os.getpid(), final, fd)
-        return _own[1]
+            mine = _own[root] = (os.getpid(), final, fd)
+        return mine[1]
 
 
 def _gone(entry: Path) -> bool:
@@ -81,10 +81,10 @@ def sweep() -> list[Path]:
         entries = list(root.iterdir())
     except FileNotFoundError:
         return removed
-    own = _own[1] if _own is not None else None
+    own = {d for pid, d, _fd in _own.values() if pid == os.getpid()}
     for entry in entries:
         owned = _OWNED.match(entry.name)
-        if entry == own or not entry.is_dir() or not (owned or entry.name.startswith(_NEW)):
+        if entry in own or not entry.is_dir() or not (owned or entry.name.startswith(_NEW)):
             continue
         if entry.name.startswith(_NEW) and time.time() - entry.stat().st_mtime < _NEW_STALE_S:
             continue  # another worker is making its own right now
@@ -98,10 +98,10 @@ def sweep() -> list[Path]:
 
 
 def release() -> None:
-    """Remove this process's spool directory (web app shutdown)."""
-    global _own
+    """Remove this process's spool directories (web app shutdown)."""
     with _own_lock:
-        if _own is not None and _own[0] == os.getpid():
-            shutil.rmtree(_own[1], ignore_errors=True)
-            os.close(_own[2])
-        _own = None
+        for pid, directory, fd in _own.values():
+            if pid == os.getpid():
+                shutil.rmtree(directory, ignore_errors=True)
+                os.close(fd)
+        _own.clear()

@@ -163,6 +163,11 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
             proc.wait()
 
 
+def spool_files(spool: Path) -> list[str]:
+    """Every file under ``spool`` (each web worker spools in a directory of its own there), relative to it."""
+    return sorted(str(p.relative_to(spool)) for p in spool.rglob("*") if p.is_file())
+
+
 def descendants(pid: int) -> list[int]:
     """Every process below ``pid`` (children, their children, ...)."""
     out, todo = [], [pid]

@@ -18,6 +18,7 @@ from app.errors import Invalid, TooLarge
 from app.ingest import process
 from app.ingest.options import IngestOptions
 from tests.helpers.api import count_values
+from tests.helpers.server import spool_files
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 
@@ -102,7 +103,7 @@ def test_a_body_is_ingested_as_it_arrives_in_the_pool_or_here(seeded: Engine, tm
         assert _body(seeded, data, "d.csv").status == "already_ingested"  # type: ignore[attr-defined]
         with pytest.raises(Invalid):  # an invalid option, before the body is read
             _body(seeded, data, "d.csv", IngestOptions(units="per_furlong"))
-        assert list(tmp_path.glob("stabdb-upload-*")) == []
+        assert spool_files(tmp_path) == ["d.csv"]  # the test's own file, nothing spooled
     finally:
         get_settings.cache_clear()
 
@@ -123,6 +124,6 @@ def test_a_body_over_the_limit_is_413_and_rolled_back(seeded: Engine, tmp_path: 
         with pytest.raises(TooLarge):
             _body(seeded, data, "big.csv")
         assert count_values(seeded) == before
-        assert list(tmp_path.glob("stabdb-upload-*")) == []
+        assert spool_files(tmp_path) == []
     finally:
         get_settings.cache_clear()

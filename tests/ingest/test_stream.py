@@ -9,14 +9,13 @@ import hashlib
 import socket
 import time
 from collections.abc import Iterator
-from pathlib import Path
 from urllib.parse import urlparse
 
 import httpx
 import pytest
 
 from tests.helpers.api import assert_envelope
-from tests.helpers.server import Server, serve_param
+from tests.helpers.server import Server, serve_param, spool_files
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 ROUTE = "/api/v1/ingest/stream"
@@ -63,7 +62,7 @@ def _batches(server: Server) -> list[int]:
 def _spool_empty(server: Server, wait: float = 20.0) -> bool:
     deadline = time.monotonic() + wait
     while time.monotonic() < deadline:
-        if not any(p.name.startswith("stabdb-upload-") for p in server.spool.iterdir()):
+        if not spool_files(server.spool):
             return True
         time.sleep(0.05)
     return False
@@ -178,4 +177,3 @@ def test_the_openapi_schema_documents_the_body(server: Server) -> None:
 
 def test_no_spool_file_outlives_its_request(server: Server) -> None:
     assert _spool_empty(server)
-    assert not list(Path(server.spool).glob("stabdb-upload-*"))
