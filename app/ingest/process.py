@@ -60,6 +60,7 @@ _engines: dict[str, Engine] = {}  # in the ingest process: one engine per databa
 _parent: int | None = None  # in the ingest process: the pid of the web worker that started it
 PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
 WATCH_S = 0.05  # [s] how often an ingest process checks that its web worker is still there (the fallback guard)
+CLIENT_CHECK_MS = 1000  # [ms] PostgreSQL: how often a busy ingest backend checks that its client is there
 RETRY_AFTER_S = 1  # [s] a 503 for a lost ingest process: a new pool is ready in about a second
 
 
@@ -93,8 +94,24 @@ def _engine(url: str) -> Engine:
     if url not in _engines:
         engine = make_engine(url)
         event.listen(engine, "commit", _commit_guard)
+        if engine.dialect.name == "postgresql":
+            event.listen(engine, "connect", _check_client)
         _engines[url] = engine
     return _engines[url]
+
+
+def _check_client(dbapi_conn: Any, _record: Any) -> None:
+    """PostgreSQL: the backend of an ingest connection checks every ``CLIENT_CHECK_MS`` during a statement that its
+    client is still there, and aborts the statement and the transaction if not (``client_connection_check_interval``,
+    PostgreSQL 14+, docs/ingest_crashes.md). Without it, a killed ingest process's backend waiting on a lock, or
+    busy with a long statement, keeps its transaction and its locks until that statement ends."""
+    try:
+        with dbapi_conn.cursor() as cur:
+            cur.execute(f"SET client_connection_check_interval = {CLIENT_CHECK_MS}")
+        dbapi_conn.commit()
+    except Exception as exc:  # a server before 14: ingests work, a dead client's statement runs to its end
+        dbapi_conn.rollback()
+        log.warning("client_connection_check_interval not set on the ingest connection: %s", exc)
 
 
 def _commit_guard(_conn: Connection) -> None:

@@ -10,7 +10,7 @@ from sqlalchemy.orm import Session
 from app.auth.deps import writer
 from app.auth.service import Principal
 from app.db import get_session
-from app.errors import ERROR_RESPONSES, NotFound, Unsupported
+from app.errors import ERROR_RESPONSES, ErrorEnvelope, NotFound, Unsupported
 from app.ingest import process, service
 from app.ingest.models import IngestBatch
 from app.ingest.options import AngleUnits, DerivativeUnits, IngestOptions, OnConflict
@@ -19,11 +19,15 @@ from app.responses import report_response
 from app.uploads import spooled
 
 router = APIRouter(prefix="/api/v1", tags=["ingest"], responses=ERROR_RESPONSES)
+_UPLOAD_RESPONSES: dict[int | str, dict[str, object]] = {
+    200: {"model": IngestReportOut, "description": "dry run or already ingested"},
+    503: {"model": ErrorEnvelope, "description": "the ingest process died during the ingest; nothing of it was "
+                                                 "written (see Retry-After)"}}
 
 
 @router.post("/ingest", summary="Ingest a CSV file (long or wide shape), all or nothing",
              response_model=IngestReportOut, status_code=201,
-             responses={200: {"model": IngestReportOut, "description": "dry run or already ingested"}})
+             responses=_UPLOAD_RESPONSES)
 def ingest(
     file: UploadFile = File(description="CSV, UTF-8 (BOM allowed), comma or semicolon"),
     configuration: str | None = Form(default=None, description="configuration slug (wide files)"),
@@ -49,7 +53,7 @@ _STREAM_BODY = {"required": True, "description": "the file itself, CSV (UTF-8, B
 
 @router.post("/ingest/stream", summary="Ingest a file sent as the request body, parsed and written as it arrives",
              response_model=IngestReportOut, status_code=201, openapi_extra={"requestBody": _STREAM_BODY},
-             responses={200: {"model": IngestReportOut, "description": "dry run or already ingested"}},
+             responses=_UPLOAD_RESPONSES,
              description="The same ingest and report as `POST /api/v1/ingest`, with the options as query "
                          "parameters and the file as the whole body (no multipart framing): the ingest starts "
                          "on the first block and runs while the rest is sent. A body over STABDB_MAX_UPLOAD_MB "

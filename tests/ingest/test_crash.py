@@ -26,7 +26,7 @@ from app.config import REPO_ROOT
 from app.db import make_engine
 from tests.helpers.api import count_values
 from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
-from tests.helpers.server import Server, alive, cmdline, descendants, launch, prepare_store
+from tests.helpers.server import Server, alive, cmdline, descendants, launch, prepare_store, spool_files
 
 ROWS = 200_000  # big enough that the ingest is still running when the test has seen it start and kills
 GONE_S = 5.0  # [s] what the processes and transactions of a killed server may take to go
@@ -183,7 +183,7 @@ def test_a_server_killed_mid_ingest_leaves_nothing_behind(store: Store, big_csv:
         seen["values added"] = count_values(store.engine) - before
         seen["batches"] = _batches(store)
         with launch(store.url, store.spool, store.keys) as (_proc, again):
-            seen["spool files"] = [str(p.relative_to(store.spool)) for p in store.spool.rglob("*") if p.is_file()]
+            seen["spool files"] = spool_files(store.spool)
             seen["spool of the killed server"] = [p.name for p in store.spool.iterdir() if str(old_pid) in p.name]
             try:
                 retry = _post(again, stream, big_csv)
@@ -201,16 +201,30 @@ def test_a_server_killed_mid_ingest_leaves_nothing_behind(store: Store, big_csv:
     assert seen == expected
 
 
-def test_a_killed_ingest_process_is_a_503_and_the_next_ingest_works(store: Store, big_csv: bytes) -> None:
+@pytest.mark.parametrize("stream", [False, True], ids=["multipart", "stream"])
+def test_a_killed_ingest_process_is_a_503_and_the_next_ingest_works(store: Store, big_csv: bytes,
+                                                                    stream: bool) -> None:
     before = count_values(store.engine)
     with launch(store.url, store.spool, store.keys, STABDB_INGEST_PROCESSES="1") as (_proc, server):
-        headers, body = _multipart(big_csv)
-        sock = _request(server, "/api/v1/ingest", headers, len(body))
+        if stream:  # half the body now, the rest after the kill
+            sock = _request(server, "/api/v1/ingest/stream?file_name=crash.csv", {"Content-Type": "text/csv"},
+                            len(big_csv))
+            body, rest = big_csv[: len(big_csv) // 2], big_csv[len(big_csv) // 2:]
+        else:
+            headers, body = _multipart(big_csv)
+            sock, rest = _request(server, "/api/v1/ingest", headers, len(body)), b""
         sock.sendall(body)
         assert _poll(lambda: _writing(store), 60, sock), "the ingest never started writing"
         workers = [p for p in descendants(server.pid) if "spawn_main" in cmdline(p)]
         assert len(workers) == 1, [cmdline(p) for p in descendants(server.pid)]
         os.kill(workers[0], signal.SIGKILL)
+        for i in range(0, len(rest), 64 * 1024):  # the rest, until the server answers (it need not read it all)
+            if select.select([sock], [], [], 0)[0]:
+                break
+            try:
+                sock.sendall(rest[i:i + 64 * 1024])
+            except (BrokenPipeError, ConnectionResetError):
+                break
         reply = _reply(sock)
         head, _, payload = reply.partition(b"\r\n\r\n")
         status_line, *header_lines = head.decode().split("\r\n")
@@ -220,7 +234,7 @@ def test_a_killed_ingest_process_is_a_503_and_the_next_ingest_works(store: Store
         err = httpx.Response(503, content=payload).json()["error"]
         assert err["code"] == "unavailable" and "ingest process" in err["message"], err
         assert count_values(store.engine) == before and _batches(store) == []
-        retry = _post(server, False, big_csv)
+        retry = _post(server, stream, big_csv)
         assert retry.status_code == 201, retry.text
         assert retry.json()["inserted"] == ROWS
         assert [p for p in descendants(server.pid) if "spawn_main" in cmdline(p)] != workers  # a new process did it
@@ -284,3 +298,46 @@ def test_the_parent_watch_ends_an_ingest_process_without_the_death_signal() -> N
     finally:
         if alive(watched):
             os.kill(watched, signal.SIGKILL)
+
+
+_BLOCKED = """
+import sys
+from sqlalchemy import text
+from app.ingest import process
+with process._engine(sys.argv[1]).connect() as conn:
+    conn.execute(text("SELECT 1"))
+    print("locking", flush=True)
+    conn.execute(text("LOCK TABLE store_version IN EXCLUSIVE MODE"))
+"""
+
+
+def _waiting_on_locks(engine: Engine) -> int:
+    with engine.connect() as conn:
+        return int(conn.execute(text("SELECT count(*) FROM pg_stat_activity WHERE datname = current_database() "
+                                     "AND wait_event_type = 'Lock'")).scalar_one())
+
+
+def test_a_killed_ingest_process_waiting_on_a_lock_lets_go_of_its_transaction(tmp_path: Path) -> None:
+    """PostgreSQL: the backend of a killed ingest process that was waiting on a lock (or busy with one long
+    statement) sees within about a second that its client is gone, and ends its transaction, instead of keeping
+    it and its locks until the lock is granted."""
+    if not PG_URL:
+        pytest.skip("STABDB_TEST_POSTGRES_URL not set")
+    url = create_pg_database("stabdb_crash")
+    engine = make_engine(url)
+    try:
+        prepare_store(url)
+        with engine.connect() as holder, holder.begin():
+            holder.execute(text("LOCK TABLE store_version IN ACCESS EXCLUSIVE MODE"))
+            child = subprocess.Popen([sys.executable, "-c", _BLOCKED, url], cwd=REPO_ROOT, stdout=subprocess.PIPE,
+                                     text=True)
+            try:
+                assert child.stdout is not None and child.stdout.readline().strip() == "locking"
+                assert _poll(lambda: _waiting_on_locks(engine) == 1, 60), "the ingest connection never waited"
+            finally:
+                child.kill()
+                child.wait()
+            assert _poll(lambda: _waiting_on_locks(engine) == 0, GONE_S), "its backend still waits on the lock"
+    finally:
+        engine.dispose()
+        drop_pg_database(url)
