@@ -1,7 +1,8 @@
 """Write a store selection as DAVE-ML 2.0 (ANSI/AIAA S-119): one function per coefficient and axis system,
 gridded when the stored points fill the grid, ungridded otherwise; uncertainty as additive 1σ normal
 bounds; provenance; ``checkData`` static shots taken from the stored values (docs/formats.md, DAVE-ML).
-Pure: dataclasses in, XML text out."""
+Pure: dataclasses in, XML text out. Names and descriptions (user text) go into element text and attributes,
+escaped (app.formats.xmltext), never into a comment."""
 
 from __future__ import annotations
 
@@ -9,8 +10,8 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from xml.sax.saxutils import escape, quoteattr
 
+from app.formats import xmltext
 from app.formats.daveml import NS
 
 
@@ -63,10 +64,10 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
                       '<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"',
                       '  "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">',
                       f'<DAVEfunc xmlns="{NS}">',
-                      f"  <fileHeader name={quoteattr(header.name)}>",
-                      f"    <author name={quoteattr(header.author)} org={quoteattr(header.org)}/>",
-                      f"    <creationDate date={quoteattr(header.created)}/>",
-                      f"    <description>{escape(header.description)}</description>",
+                      f"  <fileHeader name={xmltext.attr(header.name)}>",
+                      f"    <author name={xmltext.attr(header.author)} org={xmltext.attr(header.org)}/>",
+                      f"    <creationDate date={xmltext.attr(header.created)}/>",
+                      f"    <description>{xmltext.text(header.description)}</description>",
                       "  </fileHeader>"]
     for vid, name, units in _INPUTS:
         out.append(f'  <variableDef name="{name}" varID="{vid}" units="{units}"><isInput/><isStdAIAA/></variableDef>')
@@ -77,8 +78,8 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     out.append(f'  <variableDef name="referenceWingChord" varID="CBAR" units="m" initialValue="{_fmt(header.c_ref)}">'
                "<isStdAIAA/></variableDef>")
     for t in tables:
-        out.append(f"  <variableDef name={quoteattr(t.coefficient)} varID={quoteattr(t.var_id or var_id(t.coefficient))} "
-                   f'units="{t.units}" axisSystem={quoteattr(t.axes)}><isOutput/></variableDef>')
+        out.append(f"  <variableDef name={xmltext.attr(t.coefficient)} varID={xmltext.attr(t.var_id or var_id(t.coefficient))} "
+                   f'units="{t.units}" axisSystem={xmltext.attr(t.axes)}><isOutput/></variableDef>')
     # per table: the input dimensions (indexes into _INPUTS) and their breakpoints, or None for an ungridded table
     grids: list[tuple[ExportTable, tuple[list[int], list[list[float]]] | None]] = []
     bp_lines: list[str] = []
@@ -100,14 +101,14 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     prov_done = False
     for t, grid in grids:
         vid = t.var_id or var_id(t.coefficient)
-        out.append(f"  <function name={quoteattr(t.coefficient)}>")
+        out.append(f"  <function name={xmltext.attr(t.coefficient)}>")
         if t.description:
-            out.append(f"    <description>{escape(t.description)}</description>")
+            out.append(f"    <description>{xmltext.text(t.description)}</description>")
         if not prov_done:
             out.append('    <provenance provID="STORE">')
-            out.append(f"      <author name={quoteattr(header.author)} org={quoteattr(header.org)}/>")
-            out.append(f"      <creationDate date={quoteattr(header.created)}/>")
-            out.append(f"      <description>{escape(header.provenance)}</description>")
+            out.append(f"      <author name={xmltext.attr(header.author)} org={xmltext.attr(header.org)}/>")
+            out.append(f"      <creationDate date={xmltext.attr(header.created)}/>")
+            out.append(f"      <description>{xmltext.text(header.provenance)}</description>")
             out.append("    </provenance>")
             prov_done = True
         else:
@@ -147,13 +148,13 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     if shots:
         out.append("  <checkData>")
         for n, (t, p, v) in enumerate(shots, 1):
-            out.append(f'    <staticShot name="stored value {n}: {escape(t.coefficient)}">')
+            out.append(f"    <staticShot name={xmltext.attr(f'stored value {n}: {t.coefficient}')}>")
             out.append("      <checkInputs>")
             for (_vid, name, units), x in zip(_INPUTS, p, strict=True):
                 out.append(f"        <signal><signalName>{name}</signalName><signalUnits>{units}</signalUnits>"
                            f"<signalValue>{_fmt(x)}</signalValue></signal>")
             out.append("      </checkInputs>")
-            out.append(f"      <checkOutputs><signal><signalName>{escape(t.coefficient)}</signalName>"
+            out.append(f"      <checkOutputs><signal><signalName>{xmltext.text(t.coefficient)}</signalName>"
                        f"<signalUnits>{t.units}</signalUnits><signalValue>{_fmt(v)}</signalValue>"
                        f"<tol>{_fmt(max(abs(v) * 1e-9, 1e-12))}</tol></signal></checkOutputs>")
             out.append("    </staticShot>")

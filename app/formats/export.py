@@ -12,7 +12,7 @@ from app import registry
 from app.configurations.models import Configuration
 from app.derivatives.models import IN_SERIES, DerivativeValue, ValueSeries
 from app.errors import NotFound
-from app.formats import daveml_export, jsbsim
+from app.formats import daveml_export, jsbsim, xmltext
 from app.sources.models import Source
 
 
@@ -108,7 +108,8 @@ def export_jsbsim(db: Session, configuration: str, source: str) -> tuple[str, li
 
 
 def with_notes(xml: str, notes: Sequence[str]) -> str:
-    """The notes as XML comments after the declaration (``--`` is not allowed inside a comment)."""
+    """The notes as XML comments after the declaration, each through ``xmltext.comment`` (``--`` is not allowed
+    inside a comment)."""
     if not notes:
         return xml
     head, _, rest = xml.partition("\n")
@@ -117,4 +118,4 @@ def with_notes(xml: str, notes: Sequence[str]) -> str:
 
 
 def escape_comment(text: str) -> str:
-    return text.replace("--", "- -")
+    return xmltext.comment(text)

@@ -8,6 +8,10 @@ derivatives stored in stability axes are rotated to body axes at each α first (
 docs/conventions.md, Body and stability axes),
 with a missing partner taken as zero (said in the function's description). Where a table of the absolute
 coefficient (CL, CD, Cm) exists, the matching α derivative is left out, because the table already holds it.
+
+The title (configuration and source names: user text) is the ``name`` attribute of ``<aerodynamics>``, which
+JSBSim reads as the model's name (``FGAerodynamics::Load``), never a comment: a ``--`` in a name would end the
+file's well-formedness there (XML 1.0 §2.5; app.formats.xmltext).
 """
 
 from __future__ import annotations
@@ -15,9 +19,9 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
-from xml.sax.saxutils import escape
 
 from app.dynamics import axes
+from app.formats.xmltext import attr, text
 from app.units import FT
 
 AXIS = {"CL": "LIFT", "CD": "DRAG", "CY": "SIDE", "Cl": "ROLL", "Cm": "PITCH", "Cn": "YAW"}
@@ -81,8 +85,9 @@ def _table(values: Mapping[Point, float]) -> list[str] | None:
 
 def aerodynamics(tables: Mapping[str, Mapping[Point, float]], title: str, *, s_ref: float, b_ref: float,
                  c_ref: float) -> tuple[str, list[str]]:
-    """The fragment and notes on what was left out. s_ref [m^2], b_ref and c_ref [m] go in a comment
-    giving the ``<metrics>`` the aircraft file must declare (in ft, as JSBSim's properties are)."""
+    """The fragment and notes on what was left out. ``title`` is the fragment's name attribute; s_ref [m^2],
+    b_ref and c_ref [m] go in a comment giving the ``<metrics>`` the aircraft file must declare (in ft, as
+    JSBSim's properties are)."""
     notes: list[str] = []
     by_axis: dict[str, list[str]] = {a: [] for a in AXIS.values()}
     for name in sorted(tables):
@@ -105,7 +110,7 @@ def aerodynamics(tables: Mapping[str, Mapping[Point, float]], title: str, *, s_r
         desc = f"{name}{' (body axes; stability-axis partners rotated at each alpha)' if coef in ('Cl', 'Cn') else ''}"
         by_axis[AXIS[coef]].append("\n".join([
             f"    <function name=\"{fname}\">",
-            f"      <description>{escape(desc)}</description>",
+            f"      <description>{text(desc)}</description>",
             "      <product>",
             *[f"        <property>{p}</property>" for p in props],
             *["  " + ln for ln in body],
@@ -113,10 +118,10 @@ def aerodynamics(tables: Mapping[str, Mapping[Point, float]], title: str, *, s_r
             "    </function>"]))
     lines = [
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>",
-        f"<!-- JSBSim aerodynamics exported by StabDB: {escape(title)} -->",
+        "<!-- JSBSim aerodynamics exported by StabDB; its name attribute says of what -->",
         f"<!-- expects <metrics>: wingarea {s_ref / FT ** 2:.6g} FT2, wingspan {b_ref / FT:.6g} FT, "
         f"chord {c_ref / FT:.6g} FT -->",
-        "<aerodynamics>",
+        f"<aerodynamics name={attr(title)}>",
     ]
     for axis_name in ("LIFT", "DRAG", "SIDE", "ROLL", "PITCH", "YAW"):
         lines.append(f"  <axis name=\"{axis_name}\">")

@@ -163,7 +163,7 @@ def test_jsbsim_export(client: TestClient, engine: Engine) -> None:
     assert _post(client, "datcom", "Navion_excerpt.out", configuration="nav", source="nav-datcom").status_code == 201
     r = client.get("/api/v1/export/jsbsim", params={"configuration": "nav", "source": "nav-datcom"})
     assert r.status_code == 200
-    assert "<aerodynamics>" in r.text and 'name="aero/coefficient/Cm_q"' in r.text and "aero/ci2vel" in r.text
+    assert "<aerodynamics name=" in r.text and 'name="aero/coefficient/Cm_q"' in r.text and "aero/ci2vel" in r.text
     assert_envelope(client.get("/api/v1/export/jsbsim", params={"configuration": "nav", "source": "nope"}), 404)
 
 
