@@ -48,6 +48,7 @@ bench: venv
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/parquet_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/scale_bench.py
 	$(BIN)/python bench/load_test.py
+	$(BIN)/python bench/health_under_load.py
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache

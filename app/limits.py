@@ -75,12 +75,17 @@ class Guard:
       body is counted as it arrives and cut off with a 413 the moment it passes, without spooling the rest.
     - A write to a route that needs a writer (or admin) key is authorised from its headers before its body is
       read, so an anonymous client cannot make the server receive, spool or parse an upload first.
+    - A heavy request (analysis, reduction) over its client's rate limit, or arriving while every analysis place
+      and queue place is taken, is refused here too (429, 503), before its body is read and parsed: at the rate
+      limit's edge most heavy requests are refusals, and each cost the event loop a body, a JSON parse and a
+      thread hop that /healthz and reads queued behind (docs/benchmarks.md, /healthz under load).
     """
 
     def __init__(self, app: ASGIApp, fastapi_app: FastAPI) -> None:
         self.app = app
         self.fastapi_app = fastapi_app
         self._roles: list[tuple[re.Pattern[str], frozenset[str], str]] | None = None
+        self._heavy: list[tuple[re.Pattern[str], frozenset[str]]] | None = None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -91,6 +96,11 @@ class Guard:
             scope = dict(scope, method="GET")
             send = _drop_body(send)
         s = get_settings()
+        if self._is_heavy(scope):
+            refusal = heavy_refusal(Request(scope))
+            if refusal is not None:
+                await refusal(scope, receive, send)
+                return
         upload = any(_header(scope, b"content-type").lower().startswith(t) for t in _UPLOAD_TYPES)
         # an upload may carry its multipart framing on top of the file itself
         limit, what, limit_mb = ((s.max_upload_bytes + _FRAMING, "STABDB_MAX_UPLOAD_MB", s.max_upload_mb) if upload
@@ -105,6 +115,14 @@ class Guard:
                 await refusal(scope, receive, send)
                 return
         await self.app(scope, _counting(receive, limit, what, limit_mb), send)
+
+    def _is_heavy(self, scope: Scope) -> bool:
+        if self._heavy is None:
+            self._heavy = [(compile_path(path)[0], frozenset(route.methods or ()))
+                           for path, route in api_routes(self.fastapi_app.router.routes)
+                           if any(dep.call is heavy for dep in route.dependant.dependencies)]
+        path, method = scope.get("path", ""), scope["method"]
+        return any(method in methods and pattern.match(path) for pattern, methods in self._heavy)
 
     async def _authorise_early(self, scope: Scope) -> Any:
         if self._roles is None:
@@ -185,6 +203,11 @@ class _Pool:
             finally:
                 self._waiting -= 1
 
+    def full(self, size: int, queue: int) -> bool:
+        """Whether ``acquire`` would refuse at once now (every place and every queue place taken)."""
+        with self._cond:
+            return self._busy >= size and self._waiting >= queue
+
     def release(self) -> None:
         with self._cond:
             self._busy -= 1
@@ -230,22 +253,59 @@ def _client(request: Request) -> tuple[str, bool]:
     return who, is_loopback(host)
 
 
-def heavy(request: Request) -> Iterator[None]:
-    """Dependency of the heavy routes (analysis, reduction): the client's rate limit, then a place in the
-    worker's pool of STABDB_ANALYSIS_CONCURRENCY (waiting up to QUEUE_WAIT in a queue of STABDB_ANALYSIS_QUEUE),
-    or a 503 with Retry-After. The place is held until the response is produced."""
+def _busy() -> str:
+    s = get_settings()
+    return (f"the server's {s.analysis_concurrency} analysis places and {s.analysis_queue} queue places are all busy "
+            "(STABDB_ANALYSIS_CONCURRENCY, STABDB_ANALYSIS_QUEUE); try again shortly")
+
+
+def heavy_refusal(request: Request) -> Any:
+    """In ``Guard``, before a heavy request's body is read: the client's rate limit (one token taken), then a
+    503 when the pool could not even queue it; the refusal's envelope, or None to let the request in."""
     s = get_settings()
     who, loopback = _client(request)
     if s.rate_limit_per_minute > 0 and (s.rate_limit_loopback or not loopback):
         wait = BUCKETS.take(who, s.rate_limit_per_minute)
         if wait > 0:
-            raise HTTPException(429, f"more than {s.rate_limit_per_minute:g} heavy requests a minute from {who} "
-                                     "(STABDB_RATE_LIMIT_PER_MINUTE)", headers={"Retry-After": str(math.ceil(wait))})
+            return errors.envelope(429, "too_many_requests", f"more than {s.rate_limit_per_minute:g} heavy requests a "
+                                   f"minute from {who} (STABDB_RATE_LIMIT_PER_MINUTE)",
+                                   headers={"Retry-After": str(math.ceil(wait))})
+    if POOL.full(s.analysis_concurrency, s.analysis_queue):
+        return errors.envelope(503, "unavailable", _busy(), headers={"Retry-After": "1"})
+    return None
+
+
+def heavy(request: Request) -> Iterator[None]:
+    """Dependency of the heavy routes (analysis, reduction): a place in the worker's pool of
+    STABDB_ANALYSIS_CONCURRENCY (waiting up to QUEUE_WAIT in a queue of STABDB_ANALYSIS_QUEUE), or a 503 with
+    Retry-After (the client's rate limit was taken in ``Guard``). The place is held until the response is
+    produced."""
+    s = get_settings()
     if not POOL.acquire(s.analysis_concurrency, s.analysis_queue, QUEUE_WAIT):
-        raise HTTPException(503, f"the server's {s.analysis_concurrency} analysis places and {s.analysis_queue} queue "
-                                 "places are all busy (STABDB_ANALYSIS_CONCURRENCY, STABDB_ANALYSIS_QUEUE); try again "
-                                 "shortly", headers={"Retry-After": "1"})
+        raise HTTPException(503, _busy(), headers={"Retry-After": "1"})
     try:
         yield
     finally:
         POOL.release()
+
+
+_HEALTH_BODY = b'{"status":"ok"}'
+_HEALTH_START: Message = {"type": "http.response.start", "status": 200, "headers": [
+    (b"content-type", b"application/json"), (b"content-length", str(len(_HEALTH_BODY)).encode())]}
+
+
+class Health:
+    """``GET``/``HEAD /healthz`` answered here, a few microseconds of the event loop, before the body limits, the
+    router, the app-wide dependencies and the response model (which cost ~1 ms of interpreter time a request, time
+    the loop waits for behind analysis threads); every other request passes on. The route in the app stays for
+    the OpenAPI schema and gives the same answer."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] == "http" and scope["path"] == "/healthz" and scope["method"] in ("GET", "HEAD"):
+            await send(dict(_HEALTH_START, headers=list(_HEALTH_START["headers"])))
+            await send({"type": "http.response.body", "body": b"" if scope["method"] == "HEAD" else _HEALTH_BODY})
+            return
+        await self.app(scope, receive, send)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import logging
 import re
@@ -36,7 +37,7 @@ from app.estimates.router import router as estimates_router
 from app.formats.router import router as formats_router
 from app.ingest import process as ingest_process
 from app.ingest.router import router as ingest_router
-from app.limits import Guard
+from app.limits import Guard, Health
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
 from app.sources.router import router as sources_router
@@ -117,6 +118,10 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # The event loop waits for the interpreter lock whenever an analysis thread holds it; the default 5 ms hand-over
     # made /healthz wait tens of ms behind a root locus. 1 ms keeps it answering (docs/benchmarks.md, hostile bench).
     sys.setswitchinterval(0.001)
+    # A full collection walks every object the imports made (~170,000): tens of ms with the interpreter lock held,
+    # stalling /healthz with everything else whenever load made one due. Frozen, they are never walked again
+    # (Python docs, gc.freeze; docs/benchmarks.md, /healthz under load).
+    gc.freeze()
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
     threading.Thread(target=_warm_reads, name="stabdb-warm-reads", daemon=True).start()
     yield
@@ -139,6 +144,7 @@ def create_app() -> FastAPI:
     errors.install(app)
 
     app.add_middleware(Guard, fastapi_app=app)  # body limits as bytes arrive, early key check, HEAD
+    app.add_middleware(Health)  # /healthz answered before everything but the request log (app.limits)
     app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
