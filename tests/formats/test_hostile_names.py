@@ -12,9 +12,10 @@ from fastapi.testclient import TestClient
 from hypothesis import given
 from hypothesis import strategies as st
 from lxml import etree
-from sqlalchemy import Engine, text
+from sqlalchemy import Engine
 
 from app.formats import daveml, xmltext
+from tests.helpers.api import values_of
 
 CFG_NAME = 'Model A -- rev 2 <b>x</b> & "q" \'s\' ]]> <!-- end -->-'
 SRC_NAME = "Tunnel -- <a href=\"https://example.invalid/x\">&amp;</a> ]]>\x07 --"
@@ -81,11 +82,7 @@ def test_daveml_export_of_hostile_names_parses_and_imports_back(client: TestClie
     r = client.post("/api/v1/import/daveml", files={"file": ("back.dml", data)},
                     data={"configuration": "hostile", "source": "hostile-back"})
     assert r.status_code == 201, r.text
-    with engine.connect() as c:
-        rows = c.execute(text("SELECT s.slug, v.coefficient, v.alpha_deg, v.beta_deg, v.value FROM derivative_value v "
-                              "JOIN source s ON s.id = v.source_id")).all()
-    back = {(r.coefficient, r.alpha_deg, r.beta_deg): r.value for r in rows if r.slug == "hostile-back"}
-    assert back == pytest.approx(VALUES)
+    assert values_of(engine, "hostile-back") == pytest.approx({(c, 0.2, a, b): v for (c, a, b), v in VALUES.items()})
 
 
 @given(st.text())

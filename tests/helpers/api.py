@@ -27,6 +27,14 @@ def count_values(engine: Engine) -> int:
         return int(conn.execute(text("SELECT count(*) FROM derivative_value")).scalar_one())
 
 
+def values_of(engine: Engine, source: str) -> dict[tuple[str, float, float, float], float]:
+    """Every stored value of one source (by slug), keyed by (coefficient, Mach, α, β)."""
+    with engine.connect() as conn:
+        rows = conn.execute(text("SELECT v.coefficient, v.mach, v.alpha_deg, v.beta_deg, v.value FROM derivative_value v "
+                                 "JOIN source s ON s.id = v.source_id WHERE s.slug = :slug"), {"slug": source}).all()
+    return {(r.coefficient, r.mach, r.alpha_deg, r.beta_deg): r.value for r in rows}
+
+
 def assert_envelope(resp: object, status: int) -> dict:  # type: ignore[type-arg]
     from httpx import Response
 
