@@ -18,12 +18,34 @@ MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "
                 "spiral": "#9467bd", "roll_spiral": "#8c564b", "coupled": "#7f7f7f"}
 
 
+def plot_text(s: str) -> str:
+    """``s`` for a Plotly label: plotly.js reads titles, legend entries and hover text as a subset of HTML (<b>,
+    <a href>, <br>, …) with character references (src/lib/svg_text_utils.js), so ``&<>"'%`` are written as numeric
+    references and a name is drawn as typed, never as markup (the dashboard's plotText, frontend/js/plots.js)."""
+    return "".join(f"&#{ord(c)};" if c in "&<>\"'%" else c for c in s)
+
+
 def _fmt(x: float | None, spec: str = ".4g") -> str:
     return "—" if x is None else format(x, spec)
 
 
+def _of(req: RootLocusRequest, db: Session | None) -> str:
+    """What the report is of: the stored configuration's name (user text: escaped wherever it goes), or an inline
+    model."""
+    if req.stored is None:
+        return "an inline model"
+    from app.configurations.service import get_configuration
+    from app.db import read_session_scope
+
+    if db is not None:
+        return get_configuration(db, req.stored.configuration).name
+    with read_session_scope() as s:
+        return get_configuration(s, req.stored.configuration).name
+
+
 def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
     modes = analyse(req.modes_request(), db)
+    of = _of(req, db)
     fig = go.Figure()
     if req.derivative or req.derivatives:
         loc = root_locus(req, db)
@@ -31,20 +53,20 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
             pts = b["points"]
             fig.add_trace(go.Scatter(x=[p["re"] for p in pts], y=[p["im"] for p in pts], mode="lines",
                                      line={"color": MODE_COLOURS.get(b["mode"], "#444"), "width": 1.5},
-                                     name=f"{b['mode']} ({loc['derivative']} sweep)", legendgroup=b["mode"],
+                                     name=plot_text(f"{b['mode']} ({loc['derivative']} sweep)"), legendgroup=b["mode"],
                                      showlegend=b["upper"]))
         for c in loc["neutral"]:
             fig.add_trace(go.Scatter(x=[c["re"]], y=[c["im"]], mode="markers",
                                      marker={"symbol": "x", "size": 11, "color": "#000"},
-                                     name=f"neutral: {loc['derivative']} = {c['value']:.4g}"))
-        title = f"Root locus: {loc['derivative']} from {loc['range'][0]:g} to {loc['range'][1]:g} per rad"
+                                     name=plot_text(f"neutral: {loc['derivative']} = {c['value']:.4g}")))
+        title = plot_text(f"Root locus: {loc['derivative']} from {loc['range'][0]:g} to {loc['range'][1]:g} per rad, {of}")
     else:
-        title = "Modes in the s-plane"
+        title = plot_text(f"Modes in the s-plane, {of}")
     for m in modes.modes:
         for sign in (1, -1):
             fig.add_trace(go.Scatter(x=[m.eigenvalue.re], y=[sign * m.eigenvalue.im], mode="markers",
                                      marker={"size": 10, "color": MODE_COLOURS.get(m.name, "#444"), "line": {"width": 1}},
-                                     name=m.name, showlegend=sign == 1, legendgroup=m.name))
+                                     name=plot_text(m.name), showlegend=sign == 1, legendgroup=m.name))
     wmax = max([abs(z.im) for z in modes.eigenvalues] + [1.0])
     for zeta in (0.1, 0.2, 0.35, 0.5, 0.7):  # lines of constant damping ratio
         th = math.acos(zeta)
@@ -64,11 +86,11 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
                    f"<td>{html.escape(u.source or u.note or '')}</td></tr>" for u in modes.derivatives_used)
     figure = fig.to_html(include_plotlyjs=True, full_html=False)
     parts: list[Any] = [
-        "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>StabDB modes report</title>",
+        f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>StabDB modes report: {html.escape(of)}</title>",
         "<style>body{font-family:system-ui,sans-serif;margin:1.5rem;color:#1b2430}table{border-collapse:collapse;margin:.5rem 0}"
         "td,th{border:1px solid #ccd;padding:.2rem .5rem;text-align:right}td:first-child{text-align:left}"
         ".pass{background:#e6f4ea}.fail{background:#fce8e6}</style></head><body>",
-        "<h1>StabDB modes report</h1>",
+        f"<h1>StabDB modes report: {html.escape(of)}</h1>",
         f"<p>V = {t.V:.2f} m/s, ρ = {t.rho:.4g} kg/m³, Mach {_fmt(t.mach)}, α0 = {t.alpha_deg:.3f}°, φ0 = {t.phi_deg:.2f}°, "
         f"turn rate {t.turn_rate_deg_s:.3f}°/s; states in {html.escape(modes.state_axes)} axes.</p>",
         "<h2>Modes</h2><table><tr><th>mode</th><th>λ [1/s]</th><th>ω_n [rad/s]</th><th>ζ</th><th>period [s]</th>"

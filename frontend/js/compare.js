@@ -3,7 +3,7 @@
 // curves over Mach or β, and a map over (α, β) or over the formation offsets at one α.
 import { api, eng, showError } from "./api.js";
 import { $, fill } from "./dom.js";
-import { plotConfig } from "./plots.js";
+import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { KIND_STYLE, loadRegistry, offsetKey, offsetLabel, offsetParams, selected, unitLabel } from "./vocab.js";
 
@@ -17,16 +17,16 @@ function bandTraces(series, colour, unit) {
   const pts = series.points;
   const x = pts.map((p) => p.alpha_deg);
   const st = KIND_STYLE[series.kind] || KIND_STYLE.measured;
-  const line = { x, y: pts.map((p) => p.value), mode: "lines+markers", name: `${series.source} (${series.kind})`,
+  const line = { x, y: pts.map((p) => p.value), mode: "lines+markers", name: plotText(`${series.source} (${series.kind})`),
     legendgroup: series.source, line: { color: colour, dash: st.dash }, marker: { symbol: st.symbol, color: colour, size: 7 },
     customdata: pts.map((p) => [p.uncertainty, p.batch]),
-    hovertemplate: `${series.source}<br>α %{x}°<br>%{y:.5g} ${unit} ± %{customdata[0]}<br>batch %{customdata[1]}<extra></extra>` };
+    hovertemplate: `${plotText(series.source)}<br>α %{x}°<br>%{y:.5g} ${plotText(unit)} ± %{customdata[0]}<br>batch %{customdata[1]}<extra></extra>` };
   if (!pts.some((p) => p.uncertainty)) return [line];
   // the ±1σ band: the upper edge, then the lower edge filled up to it
   const hi = { x, y: pts.map((p) => p.value + (p.uncertainty || 0)), mode: "lines", line: { width: 0, color: colour },
     legendgroup: series.source, showlegend: false, hoverinfo: "skip" };
   const lo = { x, y: pts.map((p) => p.value - (p.uncertainty || 0)), mode: "lines", line: { width: 0, color: colour },
-    fill: "tonexty", fillcolor: `${colour}33`, name: `${series.source} ±1σ`, legendgroup: series.source, hoverinfo: "skip" };
+    fill: "tonexty", fillcolor: `${colour}33`, name: plotText(`${series.source} ±1σ`), legendgroup: series.source, hoverinfo: "skip" };
   return [hi, lo, line];
 }
 
@@ -59,7 +59,7 @@ async function drawOverlay(base, reg) {
   if (cmp && cmp.points.length) {
     const pts = cmp.points;
     traces.push({ x: pts.map((p) => p.x), y: pts.map((p) => p.difference), mode: "lines+markers", xaxis: "x", yaxis: "y2",
-      name: `${cmp.sources[cmp.sources.length - 1]} − ${cmp.sources[0]}`, line: { color: "#444" }, marker: { size: 5, color: "#444" } });
+      name: plotText(`${cmp.sources[cmp.sources.length - 1]} − ${cmp.sources[0]}`), line: { color: "#444" }, marker: { size: 5, color: "#444" } });
     const band = pts.filter((p) => p.combined_uncertainty !== null);
     if (band.length) {
       traces.push({ x: band.map((p) => p.x), y: band.map((p) => p.combined_uncertainty), mode: "lines", yaxis: "y2",
@@ -74,10 +74,10 @@ async function drawOverlay(base, reg) {
   const cfgName = $("k-configuration").selectedOptions[0]?.textContent || base.configuration;
   const where = `Mach ${base.mach}, β ${base.beta_deg}°${$("k-offset").value === "single" ? "" : `, ${offsetLabel($("k-offset").value)}`}`;
   await Plotly.react("k-plot", traces, {
-    title: { text: `${cfgName}: ${coef} from ${series.length} source${series.length === 1 ? "" : "s"} at ${where}`, font: { size: 14 } },
+    title: { text: plotText(`${cfgName}: ${coef} from ${series.length} source${series.length === 1 ? "" : "s"} at ${where}`), font: { size: 14 } },
     grid: { rows: 2, columns: 1, pattern: "coupled", roworder: "top to bottom" },
-    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: `${coef} [${unit}]` }, domain: [0.38, 1] },
-    yaxis2: { title: { text: `difference [${unit}]` }, domain: [0, 0.26], zeroline: true },
+    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: plotText(`${coef} [${unit}]`) }, domain: [0.38, 1] },
+    yaxis2: { title: { text: plotText(`difference [${unit}]`) }, domain: [0, 0.26], zeroline: true },
     showlegend: true, legend: { orientation: "h", y: -0.18 }, margin: { t: 40, r: 10 } }, plotConfig(`compare-${base.configuration}-${coef}`));
   $("k-words").textContent = words(cmp, unit);
   return series;
@@ -93,8 +93,8 @@ async function drawCarpet(base, reg) {
   const traces = answers.flatMap((a, i) => a.series.map((s) => ({ x: s.points.map((p) => p.alpha_deg), y: s.points.map((p) => p.value),
     mode: "lines+markers", marker: { size: 4 }, name: `${over === "mach" ? "Mach" : "β"} ${steps[i]}${over === "mach" ? "" : "°"}` })));
   await Plotly.react("k-carpet-plot", traces, {
-    title: { text: `${coef} of ${first} over ${over === "mach" ? "Mach" : "β"} (${traces.length} curve${traces.length === 1 ? "" : "s"})`, font: { size: 13 } },
-    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: `${coef} [${unitLabel(reg, coef)}]` } },
+    title: { text: plotText(`${coef} of ${first} over ${over === "mach" ? "Mach" : "β"} (${traces.length} curve${traces.length === 1 ? "" : "s"})`), font: { size: 13 } },
+    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: plotText(`${coef} [${unitLabel(reg, coef)}]`) } },
     showlegend: true, legend: { orientation: "h", y: -0.25 }, margin: { t: 40, r: 10 } }, plotConfig(`carpet-${coef}`));
 }
 
@@ -118,9 +118,9 @@ async function drawMap(base, reg) {
   const why = !page.items.length ? ": nothing stored" : flat ? `: one ${ys.length < 2 ? (offsets ? "offset y" : "β") : (offsets ? "offset x" : "α")} `
     + "stored, no map" : "";
   await Plotly.react("k-heat-plot", page.items.length && !flat ? [{ type: "heatmap", x: xs, y: ys, z, colorscale: "RdBu", reversescale: true,
-    colorbar: { title: { text: unit } }, name: coef,
-    hovertemplate: `${kx} %{x}<br>${ky} %{y}<br>${coef} %{z:.5g} ${unit}<extra></extra>` }] : [], {
-    title: { text: `${coef} of ${first} ${what}, Mach ${base.mach}${why}`, font: { size: 13 } },
+    colorbar: { title: { text: plotText(unit) } }, name: plotText(coef),
+    hovertemplate: `${kx} %{x}<br>${ky} %{y}<br>${plotText(coef)} %{z:.5g} ${plotText(unit)}<extra></extra>` }] : [], {
+    title: { text: plotText(`${coef} of ${first} ${what}, Mach ${base.mach}${why}`), font: { size: 13 } },
     xaxis: { title: { text: offsets ? "offset x" : "α [deg]" } }, yaxis: { title: { text: offsets ? "offset y" : "β [deg]" } },
     margin: { t: 40, r: 10 } }, plotConfig(`map-${coef}`));
 }

@@ -1,6 +1,6 @@
 // Curves view: derivatives against α (one trace per source), formation and β-symmetry views.
 import { api, showError } from "./api.js";
-import { plotConfig } from "./plots.js";
+import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { $, fill } from "./dom.js";
 import { KIND_STYLE, loadRegistry, offsetKey, offsetLabel, offsetParams, selected, unitLabel } from "./vocab.js";
@@ -52,11 +52,11 @@ function traceFor(series, name, unitsLabel, x, sign = 1, extra = {}) {
   const st = KIND_STYLE[series.kind] || KIND_STYLE.measured;
   const pts = series.points;
   return {
-    name, x: pts.map((p) => p[x]), y: pts.map((p) => sign * p.value), mode: "lines+markers",
+    name: plotText(name), x: pts.map((p) => p[x]), y: pts.map((p) => sign * p.value), mode: "lines+markers",
     marker: { symbol: st.symbol, color: st.color, size: 7 }, line: { dash: st.dash, color: st.color },
     error_y: { type: "data", array: pts.map((p) => p.uncertainty || 0), visible: pts.some((p) => p.uncertainty) },
-    customdata: pts.map((p) => [series.source, p.batch, p.mach, p.beta_deg, p.offset_x, p.offset_y, p.k, p.note || ""]),
-    hovertemplate: `%{customdata[0]}<br>${x} %{x}<br>value %{y:.5g} ${unitsLabel}<br>Mach %{customdata[2]} · β %{customdata[3]}°`
+    customdata: pts.map((p) => [plotText(series.source), p.batch, p.mach, p.beta_deg, p.offset_x, p.offset_y, p.k, plotText(p.note)]),
+    hovertemplate: `%{customdata[0]}<br>${x} %{x}<br>value %{y:.5g} ${plotText(unitsLabel)}<br>Mach %{customdata[2]} · β %{customdata[3]}°`
       + "<br>offset %{customdata[4]}, %{customdata[5]} · k %{customdata[6]}<br>batch %{customdata[1]}<br>%{customdata[7]}<extra></extra>",
     ...extra,
   };
@@ -101,8 +101,8 @@ export async function drawCurves() {
   const where = `Mach ${base.mach}, β ${view === "symmetry" ? "±" + (Math.abs(Number(base.beta_deg)) || 5) : base.beta_deg}°`
     + (view === "formation" ? ", every formation offset" : off === "single" ? "" : `, offset (${off})`);
   const ylabel = coefs.map((c) => `${c} [${unitOf(c)}]`).join(", ");
-  const layout = { title: { text: `${cfgName}: ${coefs.join(", ")} at ${where}`, font: { size: 14 } },
-    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: ylabel } },
+  const layout = { title: { text: plotText(`${cfgName}: ${coefs.join(", ")} at ${where}`), font: { size: 14 } },
+    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: plotText(ylabel) } },
     showlegend: true, margin: { t: 40, r: 10 }, legend: { orientation: "h", y: -0.2 } };
   await Plotly.react("c-plot", traces, layout, plotConfig(`${cfg}-${coefs.join("-")}`));
   $("c-summary").textContent = traces.length ? summary : "No stored values for this choice.";

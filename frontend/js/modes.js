@@ -1,7 +1,7 @@
 // Modes view: mode table with verdicts, root locus in the s-plane, ζ/ω_n against the swept derivative,
 // time response to a control doublet, uncertainty clouds, HTML report.
 import { api, eng, showError } from "./api.js";
-import { plotConfig } from "./plots.js";
+import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { $, cell, download, fill } from "./dom.js";
 
@@ -175,17 +175,17 @@ async function locus() {
       return { x: b.re, y: b.im, mode: "lines", name: `${b.mode} branch`, legendgroup: b.mode, showlegend: b.upper,
         line: { color: MODE_COLOUR[b.mode] || "#444", width: 2 },
         customdata: res.values.map((v, k) => [v, modes[k], b.zeta[k], b.wn[k]]),
-        hovertemplate: `${d} = %{customdata[0]:.4g}<br>%{customdata[1]}<br>σ %{x:.4g}, ω %{y:.4g}<br>ζ %{customdata[2]:.3f}, ω_n %{customdata[3]:.4g}<extra></extra>` };
+        hovertemplate: `${plotText(d)} = %{customdata[0]:.4g}<br>%{customdata[1]}<br>σ %{x:.4g}, ω %{y:.4g}<br>ζ %{customdata[2]:.3f}, ω_n %{customdata[3]:.4g}<extra></extra>` };
     });
     const nominal = { x: res.nominal.roots.map((r) => r.re), y: res.nominal.roots.map((r) => r.im), mode: "markers", name: "nominal",
       marker: { size: 11, color: res.nominal.roots.map((r) => MODE_COLOUR[r.mode] || "#444"), line: { width: 1, color: "#000" } },
       customdata: res.nominal.roots.map((r) => r.mode), hovertemplate: "nominal %{customdata}<extra></extra>" };
     const neutral = { x: res.neutral.map((c) => c.re), y: res.neutral.map((c) => c.im), mode: "markers", name: "neutral stability",
       marker: { symbol: "x", size: 13, color: "#000" }, customdata: res.neutral.map((c) => [c.value, c.mode]),
-      hovertemplate: `${d} = %{customdata[0]:.6g}: %{customdata[1]} neutral<extra></extra>` };
+      hovertemplate: `${plotText(d)} = %{customdata[0]:.6g}: %{customdata[1]} neutral<extra></extra>` };
     const extent = Math.max(1, ...upper.flatMap((b) => b.re.map((re, k) => Math.max(Math.abs(b.im[k]), Math.abs(re)))));
     await Plotly.react("m-locus-plot", [...zetaLines(extent, lastModes), ...traces, nominal, neutral],
-      sPlaneLayout(`Root locus, ${d}<br>${eng(res.range[0])} to ${eng(res.range[1])} per rad (nominal ${eng(res.nominal.value)})`),
+      sPlaneLayout(`Root locus, ${plotText(d)}<br>${eng(res.range[0])} to ${eng(res.range[1])} per rad (nominal ${eng(res.nominal.value)})`),
       plotConfig(`locus-${d}`));
     const osc = upper.filter((b) => b.im.some((im) => Math.abs(im) > 1e-9));
     const damping = [
@@ -195,7 +195,7 @@ async function locus() {
       ...osc.map((b) => ({ x: res.values, y: b.wn, mode: "lines", name: `ω_n ${b.mode}`,
         yaxis: "y2", line: { color: MODE_COLOUR[b.mode], dash: "dot" } })),
     ];
-    await Plotly.react("m-damping-plot", damping, { title: { text: "Damping ratio and frequency" }, xaxis: { title: { text: `${d} [per rad]` } },
+    await Plotly.react("m-damping-plot", damping, { title: { text: "Damping ratio and frequency" }, xaxis: { title: { text: plotText(`${d} [per rad]`) } },
       // each axis its own plain ticks (not synchronised to the other's), ζ shown whole from its least value
       yaxis: { title: { text: "ζ" }, rangemode: "tozero", tickmode: "auto", nticks: 6 },
       yaxis2: { title: { text: "ω_n [rad/s]" }, overlaying: "y", side: "right", rangemode: "tozero", tickmode: "auto", nticks: 6,

@@ -1,6 +1,6 @@
 // Reduce view: an oscillation time history in, hysteresis loops and fitted derivatives out, then stored.
 import { api, eng, showError } from "./api.js";
-import { plotConfig } from "./plots.js";
+import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { $, cell, fill } from "./dom.js";
 
@@ -36,11 +36,11 @@ async function run(store) {
     const traces = [];
     Object.entries(res.loops).forEach(([c, loop], i) => {
       const colour = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#7f7f7f"][i % 8];
-      traces.push({ x: loop.angle_deg, y: loop.value, mode: "markers", name: `${c} measured`, marker: { size: 3, color: colour, opacity: 0.5 } });
-      traces.push({ x: loop.angle_deg, y: loop.fit, mode: "lines", name: `${c} fit`, line: { color: colour } });
+      traces.push({ x: loop.angle_deg, y: loop.value, mode: "markers", name: plotText(`${c} measured`), marker: { size: 3, color: colour, opacity: 0.5 } });
+      traces.push({ x: loop.angle_deg, y: loop.fit, mode: "lines", name: plotText(`${c} fit`), line: { color: colour } });
     });
     const axisName = { pitch: "θ", yaw: "ψ", roll: "φ" }[$("r-axis").value];
-    await Plotly.react("r-plot", traces, { title: { text: `Hysteresis loops (${res.runs[0].file_name})` },
+    await Plotly.react("r-plot", traces, { title: { text: plotText(`Hysteresis loops (${res.runs[0].file_name})`) },
       xaxis: { title: { text: `${axisName} [deg]` } }, yaxis: { title: { text: "coefficient" } }, margin: { t: 40 },
       legend: { orientation: "h", y: -0.25 } }, plotConfig("hysteresis"));
     const f = res.fit;
