@@ -305,6 +305,9 @@ def curve(
         out.print(t)
     if not result.series:
         err.print("no stored values match")
+        for n in result.nearest:
+            err.print(f"  {n.source} stores {n.field} " + ", ".join(f"{v:g}" for v in n.stored)
+                      + (f" (nearest to {n.asked:g})" if n.asked is not None else ""))
         raise typer.Exit(1)
 
 

@@ -27,7 +27,7 @@ from app.derivatives.models import (
 )
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
 from app.errors import Invalid, NotFound
-from app.query.schemas import CurvePoint, CurvesOut, Series
+from app.query.schemas import CurvePoint, CurvesOut, NearMiss, Series
 from app.registry import Family
 from app.sources.models import Source
 from app.units import DEG
@@ -171,7 +171,35 @@ def curves(db: Session, q: CurveQuery) -> CurvesOut:
     fixed.pop(q.x, None)
     if q.x == "alpha_deg":
         fixed.pop("alpha_deg", None)
-    return CurvesOut(configuration=config.slug, x=q.x, fixed=fixed, series=out)  # type: ignore[arg-type]
+    near = _near_misses(db, config.id, names, sources, fixed, q.sources) if not out else []
+    return CurvesOut(configuration=config.slug, x=q.x, fixed=fixed, series=out, nearest=near)  # type: ignore[arg-type]
+
+
+def _near_misses(db: Session, config_id: int, names: set[str], sources: dict[int, Source],
+                 fixed: dict[str, float | None], only: tuple[str, ...] | None) -> list[NearMiss]:
+    """For an empty curve: per source of these coefficients, each fixed index value it does not store and the (at
+    most 3) stored values nearest to it. One grouped query per index field; only run when nothing matched."""
+    vs, dv = _VS, _DV
+    wanted = {s.id for s in sources.values() if only is None or s.slug in only}
+    out: list[NearMiss] = []
+    for field, asked in fixed.items():
+        cols = dv if field == "alpha_deg" else vs  # α is a value's index, the others its series'
+        stmt = (select(cols.source_id, cols[field]).distinct()
+                .where(cols.configuration_id == config_id, cols.coefficient.in_(sorted(names)),
+                       cols.source_id.in_(wanted)))
+        if field == "mach":
+            stmt = stmt.where(vs.mach_independent.is_(False))  # a Mach-independent table is no near miss
+        by_source: dict[int, list[float]] = defaultdict(list)
+        for sid, value in db.connection().execute(stmt):
+            if value is not None:
+                by_source[sid].append(float(value))
+        for sid, values in sorted(by_source.items(), key=lambda kv: sources[kv[0]].slug):
+            if asked is not None and asked in values:
+                continue
+            key = (lambda v: abs(v - asked)) if asked is not None else abs  # noqa: B023 (used at once)
+            out.append(NearMiss(source=sources[sid].slug, field=field, asked=asked,
+                                stored=sorted(values, key=key)[:3]))
+    return out
 
 
 def _curve_table(result: CurvesOut) -> tuple[list[str], list[list[Any]]]:

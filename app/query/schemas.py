@@ -40,11 +40,24 @@ class Series(BaseModel):
     points: list[CurvePoint]
 
 
+class NearMiss(BaseModel):
+    """What one source stores near an index value a curve asked for and found nothing at."""
+
+    source: str
+    field: str = Field(description="the index held fixed: mach, beta_deg, alpha_deg, offset_x, offset_y, offset_z")
+    asked: float | None
+    stored: list[float] = Field(description="the source's stored values of that index for the coefficients asked, "
+                                            "nearest first (at most 3)")
+
+
 class CurvesOut(BaseModel):
     configuration: str
     x: XVar
     fixed: dict[str, float | None] = Field(description="the index values held fixed")
     series: list[Series]
+    nearest: list[NearMiss] = Field(default_factory=list, description=(
+        "only when no series matched: per source, the stored values nearest to each fixed index value that the "
+        "source does not store (curves at Mach 0.24 where 0.242 is stored answer 200, no series, and this)"))
 
 
 class ComparePoint(BaseModel):

@@ -63,3 +63,25 @@ def test_the_cli_curve_and_interp_take_a_datcom_head(seeded: Any) -> None:
     assert "Cm_alpha" in curve.stdout and "CMA" not in curve.stdout
     interp = run_cli(seeded, "interp", "navion", "CLQ", "--mach", "0.158", "--alpha", "2", "--json")
     assert interp.returncode == 0 and '"coefficient":"CL_q"' in interp.stdout
+
+
+def test_a_near_miss_names_what_each_source_stores_nearest(seeded: Any, client: TestClient) -> None:
+    """Curves at Mach 0.24 of the Seneca II, whose DATCOM output prints its tables at Mach .242: no series, and
+    the stored Mach."""
+    r = client.get("/api/v1/curves", params={"configuration": "seneca-ii", "coefficient": "CL_alpha", "mach": 0.24})
+    assert r.status_code == 200 and r.json()["series"] == []
+    near = r.json()["nearest"]
+    assert [(n["source"], n["field"], n["asked"]) for n in near] == [("datcom-seneca-ii", "mach", 0.24)]
+    assert near[0]["stored"] == [0.242]
+    hit = client.get("/api/v1/curves", params={"configuration": "seneca-ii", "coefficient": "CL_alpha",
+                                              "mach": near[0]["stored"][0]}).json()
+    assert hit["series"] and hit["nearest"] == []
+    beta = client.get("/api/v1/curves", params={"configuration": "seneca-ii", "coefficient": "CL_alpha",
+                                               "mach": near[0]["stored"][0], "beta_deg": 3}).json()
+    assert [(n["field"], n["stored"]) for n in beta["nearest"]] == [("beta_deg", [0.0])]
+
+
+def test_the_cli_says_what_is_stored_near_a_miss(seeded: Any) -> None:
+    ran = run_cli(seeded, "curve", "seneca-ii", "CLA", "--mach", "0.24")
+    assert ran.returncode == 1
+    assert "datcom-seneca-ii stores mach 0.242 (nearest to 0.24)" in ran.stderr
