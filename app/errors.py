@@ -146,13 +146,15 @@ def envelope(status: int, code: str, message: str, details: list[dict[str, Any]]
 def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
     out = []
     for err in exc.errors():
-        if err.get("type") == "json_invalid":  # loc is ("body", character offset)
-            pos = err.get("loc", ("body", None))[-1]
+        loc = tuple(err.get("loc") or ())
+        if err.get("type") == "json_invalid":  # loc is ("body", character offset), or () from validate_json
+            pos = loc[-1] if loc and isinstance(loc[-1], int) else None
             reason = (err.get("ctx") or {}).get("error", "")
-            out.append({"field": "body", "value": None, "message": f"not valid JSON at character {pos}: {reason}"})
+            where = f" at character {pos}" if pos is not None else ""
+            out.append({"field": "body", "value": None, "message": f"not valid JSON{where}: {reason}"})
             continue
-        loc = [str(p) for p in err.get("loc", ()) if p not in ("body", "query", "path", "form")]
-        out.append({"field": ".".join(loc) or None, "value": err.get("input"), "message": err.get("msg", "")})
+        names = [str(p) for p in loc if p not in ("body", "query", "path", "form")]
+        out.append({"field": ".".join(names) or None, "value": err.get("input"), "message": err.get("msg", "")})
     return out
 
 
@@ -191,6 +193,11 @@ def allowed_methods(req: Request) -> list[str]:
     return sorted(methods)
 
 
+def _is_json(req: Request) -> bool:
+    kind = req.headers.get("content-type", "").split(";")[0].strip().lower()
+    return kind == "application/json" or (kind.startswith("application/") and kind.endswith("+json"))
+
+
 def install(app: FastAPI) -> None:
     from fastapi.exceptions import RequestValidationError
     from sqlalchemy.exc import DataError
@@ -209,6 +216,12 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(req: Request, exc: StarletteHTTPException) -> JSONResponse:
+        cause = exc.__cause__
+        if exc.status_code == 400 and isinstance(cause, UnicodeError) and _is_json(req):
+            # FastAPI's "error parsing the body" for a JSON body that is not even text: malformed JSON, a 422
+            reason = f"not valid JSON: not UTF-8 text ({str(cause)[:120]})"
+            return envelope(422, "invalid", f"invalid body: {reason}", [{"field": "body", "value": None,
+                                                                          "message": reason}])
         code = _STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
         headers = dict(getattr(exc, "headers", None) or {})
         if exc.status_code == 405:  # Allow lists every method of the path, not only the first matching route's

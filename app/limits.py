@@ -73,7 +73,7 @@ class Guard:
     - The body limit is STABDB_MAX_UPLOAD_MB for uploads (multipart, CSV, zip, …) and STABDB_MAX_JSON_MB for
       everything else; a declared Content-Length over it is refused before anything is read, and a chunked
       body is counted as it arrives and cut off with a 413 the moment it passes, without spooling the rest.
-    - A write to a route that needs a writer (or admin) key is authorised from its headers before its body is
+    - A request to a route that needs a writer (or admin) key is authorised from its headers before its body is
       read, so an anonymous client cannot make the server receive, spool or parse an upload first.
     """
 
@@ -99,18 +99,22 @@ class Guard:
         if declared.isdigit() and int(declared) > limit:
             await errors.envelope(413, "too_large", f"request body over {what} ({limit_mb:g} MiB)")(scope, receive, send)
             return
-        if scope["method"] in _WRITE_METHODS:
-            refusal = await self._authorise_early(scope)
-            if refusal is not None:
-                await refusal(scope, receive, send)
-                return
+        refusal = await self._authorise_early(scope, s.read_auth == "required")
+        if refusal is not None:
+            await refusal(scope, receive, send)
+            return
         await self.app(scope, _counting(receive, limit, what, limit_mb), send)
 
-    async def _authorise_early(self, scope: Scope) -> Any:
+    async def _authorise_early(self, scope: Scope, read_keyed: bool) -> Any:
+        """Any request to a route that needs a role, and under STABDB_READ_AUTH=required any /api/ request with a
+        body, is authorised before its query, form or body is looked at: a missing key is a 401 whatever else
+        the request gets wrong (docs/conventions.md, "Strict inputs")."""
         if self._roles is None:
             self._roles = _route_roles(self.fastapi_app)
         path, method = scope.get("path", ""), scope["method"]
         role = next((r for pattern, methods, r in self._roles if method in methods and pattern.match(path)), None)
+        if role is None and read_keyed and method in _WRITE_METHODS and path.startswith("/api/"):
+            role = "reader"  # a GET has no body to parse: the app-wide read_guard runs before anything else
         if role is None:
             return None
         from app.auth.deps import authorise_request
