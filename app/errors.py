@@ -143,7 +143,7 @@ def envelope(status: int, code: str, message: str, details: list[dict[str, Any]]
     return JSONResponse(status_code=status, content={"error": body}, headers=headers)
 
 
-def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
+def _validation_details(exc: RequestValidationError, route: Any = None) -> list[dict[str, Any]]:
     out = []
     for err in exc.errors():
         loc = tuple(err.get("loc") or ())
@@ -153,8 +153,19 @@ def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
             where = f" at character {pos}" if pos is not None else ""
             out.append({"field": "body", "value": None, "message": f"not valid JSON{where}: {reason}"})
             continue
-        names = [str(p) for p in loc if p not in ("body", "query", "path", "form")]
-        out.append({"field": ".".join(names) or None, "value": err.get("input"), "message": err.get("msg", "")})
+        in_body = bool(loc) and loc[0] == "body"
+        loc = tuple(p for p in loc if p not in ("body", "query", "path", "form"))
+        field = ".".join(str(p) for p in loc) or None
+        if err.get("type") == "extra_forbidden" and loc:  # a JSON field the model does not have
+            from app.known_names import body_type, known_fields, unknown_message
+
+            known = (err.get("ctx") or {}).get("known")
+            if known is None:
+                known = known_fields(body_type(route), loc[:-1]) if in_body else ()
+            out.append({"field": field, "value": err.get("input"),
+                        "message": unknown_message(str(loc[-1]), "field", known)})
+            continue
+        out.append({"field": field, "value": err.get("input"), "message": err.get("msg", "")})
     return out
 
 
@@ -208,10 +219,15 @@ def install(app: FastAPI) -> None:
         return envelope(exc.status, exc.code, exc.message, exc.details, **exc.extra)
 
     @app.exception_handler(RequestValidationError)
-    async def _validation(_req: Request, exc: RequestValidationError) -> JSONResponse:
-        details = _validation_details(exc)
+    async def _validation(req: Request, exc: RequestValidationError) -> JSONResponse:
+        details = _validation_details(exc, req.scope.get("route"))
+        # an unknown (misspelt) field first: the "field required" beside it is most likely the same slip
+        details.sort(key=lambda d: not str(d.get("message", "")).startswith("unknown "))
         first = details[0] if details else {}
-        msg = f"invalid {first.get('field') or 'input'}: {first.get('message', '')}".strip()
+        if str(first.get("message", "")).startswith("unknown "):  # "dry_runn: unknown field; did you mean dry_run?"
+            msg = f"{first.get('field')}: {first['message']}"
+        else:
+            msg = f"invalid {first.get('field') or 'input'}: {first.get('message', '')}".strip()
         return envelope(422, "invalid", msg, details)
 
     @app.exception_handler(StarletteHTTPException)

@@ -40,6 +40,7 @@ from app.limits import Guard
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
 from app.sources.router import router as sources_router
+from app.strict import strict_inputs
 
 PLOTLY_JS = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
 log = logging.getLogger("stabdb")
@@ -132,7 +133,7 @@ def create_app() -> FastAPI:
         description="Stability-derivative store, query API and analysis service. Derivatives are per radian; "
                     "angles in the index are degrees; SI units for geometry and mass.",
         docs_url=None, redoc_url=None,  # served below from the vendored Swagger UI (frontend/vendor): no CDN
-        dependencies=[Depends(read_guard)],
+        dependencies=[Depends(read_guard), Depends(strict_inputs)],  # keys first, then unknown inputs
     )
     if settings.write_auth == "open-local":
         log.warning("STABDB_WRITE_AUTH=open-local: writes from 127.0.0.1/::1 need no key (development mode)")

@@ -10,11 +10,11 @@ import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 
-from app.config import get_settings
 from app.main import app
 from tests.helpers.api import assert_envelope
 from tests.helpers.openapi import Operation, operations
 from tests.helpers.server import Server, serve_param
+from tests.helpers.settings import settings_from
 
 BROKEN = [b'{"__invalid__":', b"{", b'{"a": 1}}', b"[1, 2", b"nul", b'{"a": "\x80"}', b"\xff\xfe\x00", b"{'a': 1}"]
 JSON = {"content-type": "application/json"}
@@ -57,19 +57,11 @@ def test_the_reported_estimate_body_is_a_422_not_a_500(client: TestClient) -> No
     assert err["details"][0]["message"].startswith("not valid JSON at character 15")
 
 
-@pytest.fixture
-def keyed_reads(monkeypatch: pytest.MonkeyPatch) -> Iterator[None]:
-    monkeypatch.setenv("STABDB_READ_AUTH", "required")
-    get_settings.cache_clear()
-    yield
-    monkeypatch.undo()
-    get_settings.cache_clear()
-
-
-def test_with_keyed_reads_a_missing_key_comes_before_the_parse(engine: Engine, keyed_reads: None) -> None:
+def test_with_keyed_reads_a_missing_key_comes_before_the_parse(engine: Engine, monkeypatch: pytest.MonkeyPatch) -> None:
     anonymous = TestClient(app, raise_server_exceptions=False)
-    for op in _json_ops():
-        assert_envelope(anonymous.request(op.method, op.url, content=BROKEN[0], headers=JSON), 401)
+    with settings_from(monkeypatch, STABDB_READ_AUTH="required"):
+        for op in _json_ops():
+            assert_envelope(anonymous.request(op.method, op.url, content=BROKEN[0], headers=JSON), 401)
 
 
 @pytest.fixture(params=["sqlite", "postgres"])

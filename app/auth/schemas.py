@@ -7,6 +7,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 
 class KeyIn(BaseModel):
+    model_config = ConfigDict(extra="forbid")
     role: Literal["reader", "writer", "admin"]
     name: str = Field(default="", max_length=100, description="who or what uses the key")
 

@@ -24,6 +24,7 @@ class VehicleKind(StrEnum):
 
 
 class MassCaseIn(BaseModel):
+    model_config = ConfigDict(extra="forbid")
     name: str = Field(min_length=1, max_length=64, examples=["nominal"])
     mass: Positive = Field(description="mass [kg]")
     ix: Positive = Field(description="body-axis Ix [kg m^2]")
@@ -45,7 +46,7 @@ class MassCaseIn(BaseModel):
 
 
 class MassCaseOut(MassCaseIn):
-    model_config = ConfigDict(from_attributes=True)
+    model_config = ConfigDict(from_attributes=True, extra="ignore")
 
 
 class ConfigurationBase(BaseModel):
@@ -63,11 +64,13 @@ class ConfigurationBase(BaseModel):
 
 
 class ConfigurationIn(ConfigurationBase):
+    model_config = ConfigDict(extra="forbid")
     slug: Slug
     mass_cases: list[MassCaseIn] = Field(default_factory=list)
 
 
 class ConfigurationPatch(BaseModel):
+    model_config = ConfigDict(extra="forbid")
     name: str | None = Field(default=None, min_length=1, max_length=200)
     vehicle_kind: VehicleKind | None = None
     description: str | None = None

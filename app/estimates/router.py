@@ -3,11 +3,10 @@ answer is the import report with the estimate's tables (docs/estimation.md, "Est
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Request
+from fastapi import APIRouter, Depends, Query, Request
 from fastapi.concurrency import run_in_threadpool
-from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import TypeAdapter, ValidationError
 from starlette.datastructures import UploadFile
@@ -21,6 +20,7 @@ from app.estimates.schemas import EstimateReportOut, EstimateRequest
 from app.formats.common import ImportOptions
 from app.ingest.options import ON_CONFLICT
 from app.responses import report_response
+from app.strict import unknown_form_field, validation_error
 
 router = APIRouter(prefix="/api/v1", tags=["estimates"], responses=ERROR_RESPONSES)
 
@@ -46,12 +46,27 @@ def _flag(name: str, raw: Any) -> bool:
     return text in ("true", "1", "yes", "on")
 
 
+def _dry_run(query: bool | None, body: bool, in_body: bool) -> bool:
+    """``?dry_run=`` means what the body's (or form's) ``dry_run`` means; given in both, they must agree."""
+    if query is None:
+        return body
+    if in_body and body != query:
+        raise Invalid.at("dry_run", query, f"the query says {str(query).lower()} and the body {str(body).lower()}; "
+                                           "give it once")
+    return query
+
+
 @router.post("/estimate/datcom", response_model=EstimateReportOut, status_code=201,
              summary="Estimate derivatives by the DATCOM methods from a deck or a stored geometry; store them as "
                      "an estimated source (a dry run stores nothing)",
              responses={200: {"model": EstimateReportOut, "description": "dry run or already stored"}},
              openapi_extra={"requestBody": {"required": True, "content": {**_MULTIPART, **_JSON}}})
-async def estimate_datcom(request: Request, who: Principal = Depends(writer)) -> JSONResponse:
+async def estimate_datcom(
+    request: Request,
+    dry_run: Annotated[bool | None, Query(description="the same as the body's (or form's) dry_run: answer the "
+                                                      "tables, store nothing")] = None,
+    who: Principal = Depends(writer),
+) -> JSONResponse:
     kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
     if kind == "multipart/form-data":
         form = await request.form(max_files=1, max_fields=len(_FORM_FIELDS) + 1)
@@ -60,7 +75,7 @@ async def estimate_datcom(request: Request, who: Principal = Depends(writer)) ->
             raise Invalid.at("file", None, "a deck file is required (multipart field 'file')")
         unknown = sorted(k for k in form if k not in (*_FORM_FIELDS, "file"))
         if unknown:
-            raise Invalid.at(unknown[0], None, f"unknown field (known: file, {', '.join(_FORM_FIELDS)})")
+            raise unknown_form_field(unknown[0], form[unknown[0]], ("file", *_FORM_FIELDS))
         on_conflict = str(form.get("on_conflict") or "reject")
         if on_conflict not in ON_CONFLICT:
             raise Invalid.at("on_conflict", on_conflict, f"one of {', '.join(ON_CONFLICT)}")
@@ -73,7 +88,7 @@ async def estimate_datcom(request: Request, who: Principal = Depends(writer)) ->
                 raise Invalid.at("case", case_raw, "an integer case number") from None
         opts = ImportOptions(configuration=str(form["configuration"]) if form.get("configuration") else None,
                              source=str(form["source"]) if form.get("source") else None, on_conflict=on_conflict,
-                             dry_run=_flag("dry_run", form.get("dry_run")))
+                             dry_run=_dry_run(dry_run, _flag("dry_run", form.get("dry_run")), "dry_run" in form))
         data = await run_in_threadpool(upload.file.read, MAX_DECK_BYTES + 1)
         if len(data) > MAX_DECK_BYTES:  # a deck is a few kB of cards: its parse is bounded before it starts
             raise TooLarge(f"a DATCOM deck larger than {MAX_DECK_BYTES // 1024} KiB")
@@ -83,9 +98,9 @@ async def estimate_datcom(request: Request, who: Principal = Depends(writer)) ->
         try:
             body = TypeAdapter(EstimateRequest).validate_json(await request.body())
         except ValidationError as exc:
-            raise RequestValidationError(exc.errors(include_url=False)) from exc
+            raise validation_error(exc, EstimateRequest) from exc
         opts = ImportOptions(configuration=body.configuration, source=body.source, on_conflict=body.on_conflict,
-                             dry_run=body.dry_run)
+                             dry_run=_dry_run(dry_run, body.dry_run, "dry_run" in body.model_fields_set))
 
         def stored() -> service.EstimateResult:
             with session_scope() as db:

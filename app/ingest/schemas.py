@@ -63,6 +63,7 @@ class RollbackOut(BaseModel):
 class DerivativeIn(BaseModel):
     """One value to write; the fields and units of the long CSV shape."""
 
+    model_config = ConfigDict(extra="forbid")
     configuration: Slug
     source: Slug
     coefficient: str = Field(min_length=1, max_length=64)
@@ -83,6 +84,7 @@ class DerivativeIn(BaseModel):
 
 
 class DerivativeWrite(BaseModel):
+    model_config = ConfigDict(extra="forbid")
     values: list[DerivativeIn] = Field(min_length=1, max_length=100_000)
     on_conflict: OnConflict = "reject"
     dry_run: bool = False

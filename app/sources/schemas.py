@@ -32,10 +32,12 @@ class SourceBase(BaseModel):
 
 
 class SourceIn(SourceBase):
+    model_config = ConfigDict(extra="forbid")
     slug: Slug
 
 
 class SourcePatch(BaseModel):
+    model_config = ConfigDict(extra="forbid")
     kind: SourceKind | None = None
     name: str | None = Field(default=None, min_length=1, max_length=200)
     facility: str | None = Field(default=None, max_length=200)
