@@ -154,7 +154,8 @@ def _validation_details(exc: RequestValidationError, route: Any = None) -> list[
             out.append({"field": "body", "value": None, "message": f"not valid JSON{where}: {reason}"})
             continue
         in_body = bool(loc) and loc[0] == "body"
-        loc = tuple(p for p in loc if p not in ("body", "query", "path", "form"))
+        if loc and loc[0] in ("body", "query", "path", "form"):  # where it came from; a field may be named "path"
+            loc = loc[1:]
         field = ".".join(str(p) for p in loc) or None
         if err.get("type") == "extra_forbidden" and loc:  # a JSON field the model does not have
             from app.known_names import body_type, known_fields, unknown_message
