@@ -150,16 +150,30 @@ def envelope(status: int, code: str, message: str, details: list[dict[str, Any]]
     return JSONResponse(status_code=status, content={"error": body}, headers=headers)
 
 
-def _validation_details(exc: RequestValidationError) -> list[dict[str, Any]]:
+def _validation_details(exc: RequestValidationError, route: Any = None) -> list[dict[str, Any]]:
     out = []
     for err in exc.errors():
-        if err.get("type") == "json_invalid":  # loc is ("body", character offset)
-            pos = err.get("loc", ("body", None))[-1]
+        loc = tuple(err.get("loc") or ())
+        if err.get("type") == "json_invalid":  # loc is ("body", character offset), or () from validate_json
+            pos = loc[-1] if loc and isinstance(loc[-1], int) else None
             reason = (err.get("ctx") or {}).get("error", "")
-            out.append({"field": "body", "value": None, "message": f"not valid JSON at character {pos}: {reason}"})
+            where = f" at character {pos}" if pos is not None else ""
+            out.append({"field": "body", "value": None, "message": f"not valid JSON{where}: {reason}"})
             continue
-        loc = [str(p) for p in err.get("loc", ()) if p not in ("body", "query", "path", "form")]
-        out.append({"field": ".".join(loc) or None, "value": err.get("input"), "message": err.get("msg", "")})
+        in_body = bool(loc) and loc[0] == "body"
+        if loc and loc[0] in ("body", "query", "path", "form"):  # where it came from; a field may be named "path"
+            loc = loc[1:]
+        field = ".".join(str(p) for p in loc) or None
+        if err.get("type") == "extra_forbidden" and loc:  # a JSON field the model does not have
+            from app.known_names import body_type, known_fields, unknown_message
+
+            known = (err.get("ctx") or {}).get("known")
+            if known is None:
+                known = known_fields(body_type(route), loc[:-1]) if in_body else ()
+            out.append({"field": field, "value": err.get("input"),
+                        "message": unknown_message(str(loc[-1]), "field", known)})
+            continue
+        out.append({"field": field, "value": err.get("input"), "message": err.get("msg", "")})
     return out
 
 
@@ -198,6 +212,11 @@ def allowed_methods(req: Request) -> list[str]:
     return sorted(methods)
 
 
+def _is_json(req: Request) -> bool:
+    kind = req.headers.get("content-type", "").split(";")[0].strip().lower()
+    return kind == "application/json" or (kind.startswith("application/") and kind.endswith("+json"))
+
+
 def install(app: FastAPI) -> None:
     from fastapi.exceptions import RequestValidationError
     from sqlalchemy.exc import DataError
@@ -208,14 +227,25 @@ def install(app: FastAPI) -> None:
         return envelope(exc.status, exc.code, exc.message, exc.details, **exc.extra)
 
     @app.exception_handler(RequestValidationError)
-    async def _validation(_req: Request, exc: RequestValidationError) -> JSONResponse:
-        details = _validation_details(exc)
+    async def _validation(req: Request, exc: RequestValidationError) -> JSONResponse:
+        details = _validation_details(exc, req.scope.get("route"))
+        # an unknown (misspelt) field first: the "field required" beside it is most likely the same slip
+        details.sort(key=lambda d: not str(d.get("message", "")).startswith("unknown "))
         first = details[0] if details else {}
-        msg = f"invalid {first.get('field') or 'input'}: {first.get('message', '')}".strip()
+        if str(first.get("message", "")).startswith("unknown "):  # "dry_runn: unknown field; did you mean dry_run?"
+            msg = f"{first.get('field')}: {first['message']}"
+        else:
+            msg = f"invalid {first.get('field') or 'input'}: {first.get('message', '')}".strip()
         return envelope(422, "invalid", msg, details)
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(req: Request, exc: StarletteHTTPException) -> JSONResponse:
+        cause = exc.__cause__
+        if exc.status_code == 400 and isinstance(cause, UnicodeError) and _is_json(req):
+            # FastAPI's "error parsing the body" for a JSON body that is not even text: malformed JSON, a 422
+            reason = f"not valid JSON: not UTF-8 text ({str(cause)[:120]})"
+            return envelope(422, "invalid", f"invalid body: {reason}", [{"field": "body", "value": None,
+                                                                          "message": reason}])
         code = _STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
         headers = dict(getattr(exc, "headers", None) or {})
         if exc.status_code == 405:  # Allow lists every method of the path, not only the first matching route's
