@@ -1,8 +1,9 @@
 """Root loci as one derivative is swept (AEDC missile sensitivity §4): continuous branches, names along them, crossings.
 
 Branches are joined step to step by optimal assignment (Hungarian method on |λᵢ(k) − λⱼ(k+1)|), never by
-sorting, so they do not swap at near-crossings. Neutral stability and criterion crossings are found by
-Brent's method on the branch itself, not read off the grid.
+sorting, so they do not swap at near-crossings. Neutral stability and ζ crossings do not depend on the branches:
+they are bracketed on the count of roots that fail the test at each step and located by Brent's method
+(``stability_changes``), so the same crossings are found whatever the number of steps.
 """
 
 from __future__ import annotations
@@ -157,53 +158,114 @@ def root_locus(family: AffineFamily, name: str, values: NDArray[np.float64], V: 
     names = _names_along(A, roots, V)
     nominal_names = tuple(names0)
     upper = tuple(bool(z.imag >= -1e-12 * max(1.0, abs(z))) for z in start)
-    crossings = _crossings(family, name, values, roots, names, upper, V, zeta_target)
+    crossings = _crossings(family, name, values, raw, roots, V, zeta_target)
     return Locus(name, values, roots, names, nominal, start, nominal_names, upper, tuple(crossings))
 
 
-def _branch_root(family: AffineFamily, name: str, value: float, guess: complex) -> complex:
-    w = np.linalg.eigvals(family.sweep(name, np.array([value]))[0])
-    return complex(w[int(np.argmin(np.abs(w - guess)))])
+ZERO_TOL = 64 * float(np.finfo(float).eps)  # |Re λ| at most this × the sweep's largest |λ| is zero (rounding)
+LOCATE_XTOL = 1e-12  # crossings are located to this × max(|lo|, |hi|) of the sweep (the brief asks 1e-9)
 
 
-def _crossings(family: AffineFamily, name: str, values: NDArray[np.float64], roots: CArray,
-               names: tuple[tuple[str, ...], ...], upper: tuple[bool, ...], V: float,
+@dataclass(frozen=True)
+class _Test:
+    """One stability test on a step's eigenvalues: ``score`` is continuous in λ and negative where the test fails
+    (Re λ > 0 for "neutral", ζ < target for "zeta"); its k-th smallest value over a step's roots is then a
+    continuous function of the swept value whose zeros are the crossings."""
+
+    kind: str
+    target: float
+
+    def score(self, w: CArray) -> NDArray[np.float64]:
+        if self.kind == "neutral":
+            return np.asarray(-w.real, dtype=np.float64)
+        return np.asarray(-w.real - self.target * np.abs(w), dtype=np.float64)  # ζ − target, times |λ|
+
+
+def _eigvals(family: AffineFamily, name: str, x: float) -> CArray:
+    return np.asarray(np.linalg.eigvals(family.sweep(name, np.array([x]))[0]), dtype=np.complex128)
+
+
+def _locate(family: AffineFamily, name: str, test: _Test, a: float, b: float, k: int, tol: float,
+            xtol: float) -> tuple[float, complex]:
+    """Brent's method on the k-th smallest score (0-based) minus ``tol`` between a and b, where it changes sign."""
+
+    def g(x: float) -> float:
+        return float(np.sort(test.score(_eigvals(family, name, x)))[k] + tol)
+
+    x = float(optimize.brentq(g, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=200))
+    w = _eigvals(family, name, x)
+    lam = complex(w[int(np.argsort(test.score(w), kind="stable")[k])])
+    return x, complex(lam.real, abs(lam.imag))
+
+
+def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray,
+                      zeta_target: float | None = None) -> list[tuple[str, float, str, complex]]:
+    """Every change of stability (Re λ = 0) and of ζ against ``zeta_target`` along a sweep, found from the
+    eigenvalues at each step without branch labels: ``(kind, value [per rad], direction, eigenvalue [1/s])``.
+
+    Per step, the number of roots that fail the test (Re λ > 0; ζ < target) is counted, with |score| up to
+    ZERO_TOL × the sweep's largest |λ| taken as zero. Where the count differs between adjacent steps, the k-th
+    smallest score is a continuous function of the swept value that changes sign there, and Brent's method
+    (Brent 1973, ch. 4) locates its zero to LOCATE_XTOL × max(|lo|, |hi|): the same point whatever the grid.
+    A root at zero on a grid step that no such change brackets (the sweep ends there, or the root touches the
+    axis and returns) is reported at that step, once. A conjugate pair crossing together is one crossing; a
+    ζ crossing is reported only for an oscillatory root (a real root through the origin is a neutral point).
+    Two crossings between the same two steps that cancel (out and back) are not seen by any grid."""
+    n = len(values)
+    if n == 0:
+        return []
+    tol = ZERO_TOL * max(float(np.abs(raw).max()), float(np.finfo(float).tiny))
+    xtol = LOCATE_XTOL * max(abs(float(values[0])), abs(float(values[-1])), float(values[-1] - values[0]))
+    tests = [_Test("neutral", 0.0)] + ([_Test("zeta", float(zeta_target))] if zeta_target is not None else [])
+    out: list[tuple[str, float, str, complex]] = []
+    for test in tests:
+        score = test.score(raw)  # (n, 8)
+        failing = (score < -tol).sum(axis=1)
+        zero = (np.abs(score) <= tol).sum(axis=1)
+        found: list[tuple[float, str, complex]] = []
+        for i in np.nonzero(failing[:-1] != failing[1:])[0]:
+            a, b = float(values[i]), float(values[i + 1])
+            lo_count, hi_count = sorted((int(failing[i]), int(failing[i + 1])))
+            rising = failing[i + 1] > failing[i]
+            for k in range(lo_count, hi_count):  # the (k+1)-th smallest score changes sign between a and b
+                x, lam = _locate(family, name, test, a, b, k, tol, xtol)
+                found.append((x, _direction(test, rising), lam))
+        for i in np.nonzero(zero > 0)[0]:
+            neighbours = [zero[j] for j in (i - 1, i + 1) if 0 <= j < n]
+            if all(zero[i] > z for z in neighbours):  # a root on the axis at this step only
+                x = float(values[i])
+                w = raw[i]
+                lam = complex(w[int(np.argmin(np.abs(test.score(w))))])
+                j = i + 1 if i + 1 < n else i - 1  # the root's score at a neighbour says which way it goes
+                s_j = float(test.score(raw[j])[int(np.argmin(np.abs(raw[j] - lam)))])
+                found.append((x, _direction(test, (s_j < 0) == (j > i)), complex(lam.real, abs(lam.imag))))
+        found.sort(key=lambda c: c[0])
+        for x, direction, lam in found:
+            if test.kind == "zeta" and abs(lam.imag) <= tol:
+                continue  # a real root through the origin: a neutral point, reported as such
+            if any(kind == test.kind and abs(x - y) <= 10 * xtol for kind, y, _, _ in out):
+                continue  # the conjugate partner, or the same root found from the grid and from a bracket
+            out.append((test.kind, x, direction, lam))
+    out.sort(key=lambda c: c[1])
+    return out
+
+
+def _direction(test: _Test, rising: bool) -> str:
+    if test.kind == "neutral":
+        return "destabilising" if rising else "stabilising"
+    return "below" if rising else "above"
+
+
+def _crossings(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray, roots: CArray, V: float,
                zeta_target: float | None) -> list[Crossing]:
+    """The stability changes with the nearest branch and the mode name the classifier gives the crossing root."""
     out: list[Crossing] = []
-    for j in range(roots.shape[1]):
-        if not upper[j]:
-            continue  # the conjugate partner crosses at the same value
-        branch = roots[:, j]
-        re = branch.real
-        for k in np.nonzero(np.sign(re[:-1]) * np.sign(re[1:]) < 0)[0]:
-            a, b = float(values[k]), float(values[k + 1])
-            ga, gb = branch[k], branch[k + 1]
-
-            def f(x: float, a: float = a, b: float = b, ga: complex = ga, gb: complex = gb) -> float:
-                t = (x - a) / (b - a)
-                return _branch_root(family, name, x, ga + t * (gb - ga)).real
-
-            x = optimize.brentq(f, a, b, xtol=1e-14, rtol=4 * np.finfo(float).eps, maxiter=200)
-            lam = _branch_root(family, name, x, ga + (x - a) / (b - a) * (gb - ga))
-            out.append(Crossing(float(x), j, names[k][j], "neutral",
-                                "destabilising" if re[k + 1] > re[k] else "stabilising", lam))
-        if zeta_target is not None:
-            wn = np.abs(branch)
-            zeta = np.where(wn > 0, -branch.real / np.where(wn > 0, wn, 1.0), 0.0)
-            osc = np.abs(branch.imag) > 1e-9 * np.maximum(1.0, wn)
-            g = zeta - zeta_target
-            for k in np.nonzero((np.sign(g[:-1]) * np.sign(g[1:]) < 0) & osc[:-1] & osc[1:])[0]:
-                a, b = float(values[k]), float(values[k + 1])
-                ga, gb = branch[k], branch[k + 1]
-
-                def h(x: float, a: float = a, b: float = b, ga: complex = ga, gb: complex = gb) -> float:
-                    lam = _branch_root(family, name, x, ga + (x - a) / (b - a) * (gb - ga))
-                    return -lam.real / abs(lam) - zeta_target if abs(lam) > 0 else -zeta_target
-
-                x = optimize.brentq(h, a, b, xtol=1e-14, rtol=4 * np.finfo(float).eps, maxiter=200)
-                lam = _branch_root(family, name, x, ga + (x - a) / (b - a) * (gb - ga))
-                out.append(Crossing(float(x), j, names[k][j], "zeta", "below" if g[k + 1] < g[k] else "above", lam))
-    out.sort(key=lambda c: c.value)
+    for kind, x, direction, lam in stability_changes(family, name, values, raw, zeta_target):
+        k = int(np.clip(np.searchsorted(values, x), 0, len(values) - 1))
+        w, nm = names_of(family.sweep(name, np.array([x]))[0], V)
+        mode = nm[int(np.argmin(np.abs(w - lam)))]
+        branch = int(np.argmin(np.minimum(np.abs(roots[k] - lam), np.abs(roots[k] - lam.conjugate()))))
+        out.append(Crossing(x, branch, mode, kind, direction, lam))
     return out
 
 
