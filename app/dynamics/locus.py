@@ -203,14 +203,16 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
     """Every change of stability (Re λ = 0) and of ζ against ``zeta_target`` along a sweep, found from the
     eigenvalues at each step without branch labels: ``(kind, value [per rad], direction, eigenvalue [1/s])``.
 
-    Per step, the number of roots that fail the test (Re λ > 0; ζ < target) is counted, with |score| up to
-    ZERO_TOL × the sweep's largest |λ| taken as zero. Where the count differs between adjacent steps, the k-th
-    smallest score is a continuous function of the swept value that changes sign there, and Brent's method
-    (Brent 1973, ch. 4) locates its zero to LOCATE_XTOL × max(|lo|, |hi|): the same point whatever the grid.
-    A root at zero on a grid step that no such change brackets (the sweep ends there, or the root touches the
-    axis and returns) is reported at that step, once. A conjugate pair crossing together is one crossing; a
-    ζ crossing is reported only for an oscillatory root (a real root through the origin is a neutral point).
-    Two crossings between the same two steps that cancel (out and back) are not seen by any grid."""
+    Per step, the roots that fail the test (Re λ > 0; ζ < target) are counted, with |score| up to ZERO_TOL × the
+    sweep's largest |λ| taken as zero, and each root is matched to its nearest at the next step (optimal assignment)
+    to see whether its own score changes sign. A step where the count changes, or a root's sign does, brackets
+    crossings. Where they all go one way the k-th smallest score is a continuous function of the swept value that
+    changes sign there, and Brent's method (Brent 1973, ch. 4) locates each zero to LOCATE_XTOL × max(|lo|, |hi|):
+    the same point whatever the grid. Where roots cross both ways between two steps the step is bisected until
+    they do not (at most MAX_SPLITS times). A root at zero on a grid step that no such change brackets (the sweep
+    ends there, or the root touches the axis and returns) is reported at that step, once. A conjugate pair
+    crossing together is one crossing; a ζ crossing is reported only for an oscillatory root (a real root through
+    the origin is a neutral point). A root that crosses and crosses back between two steps is seen by no grid."""
     n = len(values)
     if n == 0:
         return []
@@ -223,13 +225,10 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
         failing = (score < -tol).sum(axis=1)
         zero = (np.abs(score) <= tol).sum(axis=1)
         found: list[tuple[float, str, complex]] = []
-        for i in np.nonzero(failing[:-1] != failing[1:])[0]:
-            a, b = float(values[i]), float(values[i + 1])
-            lo_count, hi_count = sorted((int(failing[i]), int(failing[i + 1])))
-            rising = failing[i + 1] > failing[i]
-            for k in range(lo_count, hi_count):  # the (k+1)-th smallest score changes sign between a and b
-                x, lam = _locate(family, name, test, a, b, k, tol, xtol)
-                found.append((x, _direction(test, rising), lam))
+        turned = _sign_changes(raw, score, tol)
+        for i in np.nonzero((failing[:-1] != failing[1:]) | turned)[0]:
+            found.extend(_resolve(family, name, test, float(values[i]), raw[i], float(values[i + 1]), raw[i + 1],
+                                  tol, xtol, 0))
         for i in np.nonzero(zero > 0)[0]:
             neighbours = [zero[j] for j in (i - 1, i + 1) if 0 <= j < n]
             if all(zero[i] > z for z in neighbours):  # a root on the axis at this step only
@@ -248,6 +247,50 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
             out.append((test.kind, x, direction, lam))
     out.sort(key=lambda c: c[1])
     return out
+
+
+MAX_SPLITS = 60  # bisections of one step where roots cross both ways (the step shrinks by 2⁻⁶⁰)
+
+
+def _moves(test: _Test, wa: CArray, wb: CArray, tol: float) -> tuple[int, int]:
+    """Roots that start failing and roots that stop failing between two steps, each matched to its nearest."""
+    _, cols = optimize.linear_sum_assignment(np.abs(wa[:, None] - wb[None, :]))
+    sa, sb = test.score(wa), test.score(wb[cols])
+    return int(((sa > tol) & (sb < -tol)).sum()), int(((sa < -tol) & (sb > tol)).sum())
+
+
+def _sign_changes(raw: CArray, score: NDArray[np.float64], tol: float) -> NDArray[np.bool_]:
+    """Per pair of adjacent steps: does some root's score change sign (roots matched to their nearest, by the
+    vectorised test where it is unambiguous and by optimal assignment elsewhere)?"""
+    if len(raw) < 2:
+        return np.zeros(0, dtype=bool)
+    ok, perm = _unambiguous(raw[:-1], raw[1:])
+    nxt = np.take_along_axis(score[1:], perm, axis=1)
+    out = np.asarray(((score[:-1] > tol) & (nxt < -tol) | (score[:-1] < -tol) & (nxt > tol)).any(axis=1), dtype=bool)
+    for i in np.nonzero(~ok)[0]:
+        _, cols = optimize.linear_sum_assignment(np.abs(raw[i][:, None] - raw[i + 1][None, :]))
+        sa, sb = score[i], score[i + 1][cols]
+        out[i] = bool(((sa > tol) & (sb < -tol) | (sa < -tol) & (sb > tol)).any())
+    return out
+
+
+def _resolve(family: AffineFamily, name: str, test: _Test, a: float, wa: CArray, b: float, wb: CArray, tol: float,
+             xtol: float, depth: int) -> list[tuple[float, str, complex]]:
+    """The crossings between two steps: located where they all go one way, else after bisecting the step."""
+    ca, cb = int((test.score(wa) < -tol).sum()), int((test.score(wb) < -tol).sum())
+    up, down = _moves(test, wa, wb, tol)
+    if (up == 0 or down == 0) and (ca != cb or up + down == 0):
+        found = []
+        for k in range(min(ca, cb), max(ca, cb)):  # the (k+1)-th smallest score changes sign between a and b
+            x, lam = _locate(family, name, test, a, b, k, tol, xtol)
+            found.append((x, _direction(test, cb > ca), lam))
+        return found
+    if depth >= MAX_SPLITS or b - a <= xtol:
+        return []
+    m = 0.5 * (a + b)
+    wm = _eigvals(family, name, m)
+    return [*_resolve(family, name, test, a, wa, m, wm, tol, xtol, depth + 1),
+            *_resolve(family, name, test, m, wm, b, wb, tol, xtol, depth + 1)]
 
 
 def _direction(test: _Test, rising: bool) -> str:
