@@ -9,7 +9,17 @@ from typing import Any
 import numpy as np
 
 from app.analysis.prepare import Prepared
-from app.analysis.schemas import Complex, CriteriaIn, EigenComponentOut, ModeOut, ModesResponse, QuarticOut, TrimOut, VerdictOut
+from app.analysis.schemas import (
+    Complex,
+    CriteriaIn,
+    EigenComponentOut,
+    ModeOut,
+    ModesResponse,
+    QuarticOut,
+    RealRootOut,
+    TrimOut,
+    VerdictOut,
+)
 from app.dynamics import (
     ModalAnalysis,
 )
@@ -25,7 +35,8 @@ def mode_out(m: Any, assumed: tuple[str, ...] = ()) -> ModeOut:
     return ModeOut(name=m.name, eigenvalue=Complex(re=m.eigenvalue.real, im=m.eigenvalue.imag), wn=m.wn, zeta=m.zeta,
                    warnings=warnings, period=m.period, t_half=m.t_half, t_double=m.t_double, cycles_to_half=m.cycles_to_half,
                    time_constant=m.time_constant, longitudinal_participation=m.longitudinal_participation,
-                   aperiodic=m.aperiodic, stable=m.stable, resembles=m.resembles,
+                   aperiodic=m.aperiodic, stable=m.stable, resembles=m.resembles, overdamped=m.overdamped,
+                   roots=[RealRootOut(re=r.eigenvalue, time_constant=r.time_constant) for r in m.roots],
                    eigenvector=[EigenComponentOut(state=c.state, magnitude=c.magnitude, phase_deg=c.phase_deg)
                                 for c in m.eigenvector])
 
@@ -54,7 +65,8 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
         derivatives_used=prep.used, assumed_zero=list(dict.fromkeys([*prep.assumed, *model.assumed_zero])),
         not_used=list(model.not_used),
         criteria=[VerdictOut(criterion=v.criterion, paragraph=v.paragraph, mode=v.mode, quantity=v.quantity, value=v.value,
-                             level=v.level, passed=v.passed, limits=v.limits) for v in verdicts],
+                             level=v.level, passed=v.passed, limits=v.limits,
+                             sentence=v.sentence) for v in verdicts],
         warnings=prep.warnings,
     )
 

@@ -147,11 +147,19 @@ class EigenComponentOut(BaseModel):
     phase_deg: float
 
 
+class RealRootOut(BaseModel):
+    re: float = Field(description="real root [1/s]")
+    time_constant: float = Field(description="1/|re| [s]")
+
+
 class ModeOut(BaseModel):
     name: str = Field(description="short_period|phugoid|roll|spiral|dutch_roll|roll_spiral|coupled")
-    eigenvalue: Complex = Field(description="[1/s]; one entry per conjugate pair (im > 0)")
-    wn: float = Field(description="undamped natural frequency [rad/s]")
-    zeta: float
+    eigenvalue: Complex = Field(description="[1/s]; one entry per conjugate pair (im > 0); an overdamped pair: its "
+                                            "slower root")
+    wn: float = Field(description="undamped natural frequency [rad/s]; an overdamped pair: √(λ₁λ₂)")
+    zeta: float = Field(description="damping ratio; an overdamped pair: −(λ₁+λ₂)/(2√(λ₁λ₂)), above 1")
+    overdamped: bool = Field(default=False, description="an oscillatory mode split into two real roots of one sign")
+    roots: list[RealRootOut] = Field(default_factory=list, description="an overdamped pair: both real roots, fast first")
     period: float | None = Field(description="[s]")
     t_half: float | None = Field(description="time to half amplitude [s]")
     t_double: float | None = Field(description="time to double amplitude [s]")
@@ -185,6 +193,8 @@ class VerdictOut(BaseModel):
     level: int | None
     passed: bool
     limits: str
+    sentence: str = Field(default="", description="the verdict as a reviewer reads it: level, value against the "
+                                                  "bound that decides it, and the paragraph")
 
 
 class UsedDerivative(BaseModel):

@@ -22,11 +22,13 @@ CATEGORIES = ("A", "B", "C")
 
 @dataclass(frozen=True)
 class Band:
-    """Level thresholds: a value passes a level when ``lo <= value <= hi`` (None = unbounded)."""
+    """One level's bound on one quantity: met when ``lo <= value <= hi`` (None = unbounded). ``quantity`` None is
+    the requirement's own quantity. A level with no band in a requirement has no bound there (met)."""
 
     level: int
     lo: float | None
     hi: float | None
+    quantity: str | None = None
 
 
 @dataclass(frozen=True)
@@ -40,8 +42,8 @@ class Requirement:
     unit: str = ""
 
 
-def _b(level: int, lo: float | None, hi: float | None) -> Band:
-    return Band(level, lo, hi)
+def _b(level: int, lo: float | None, hi: float | None, quantity: str | None = None) -> Band:
+    return Band(level, lo, hi, quantity)
 
 
 _ALL = CLASSES
@@ -55,8 +57,9 @@ REQUIREMENTS: tuple[Requirement, ...] = (
                 (_b(1, 0.35, 1.30), _b(2, 0.25, 2.00), _b(3, 0.15, None))),
     Requirement("3.2.2.1.2 (Table IV)", "zeta", "short_period", _ALL, ("B",),
                 (_b(1, 0.30, 2.00), _b(2, 0.20, 2.00), _b(3, 0.15, None))),
-    Requirement("3.2.1.2", "zeta", "phugoid", _ALL, CATEGORIES, (_b(1, 0.04, None), _b(2, 0.0, None))),
-    Requirement("3.2.1.2", "t_double", "phugoid", _ALL, CATEGORIES, (_b(3, 55.0, None),), "s"),
+    # 3.2.1.2: Level 1 ζ ≥ 0.04, Level 2 ζ ≥ 0, Level 3 T2 ≥ 55 s (one requirement: a stable phugoid is Level 1)
+    Requirement("3.2.1.2", "zeta", "phugoid", _ALL, CATEGORIES, (_b(1, 0.04, None), _b(2, 0.0, None),
+                                                                  _b(3, 55.0, None, "t_double"))),
     # 3.3.1.1 Table VI: dutch roll minimum ζ, ζω_n [rad/s], ω_n [rad/s]
     Requirement("3.3.1.1 (Table VI)", "zeta", "dutch_roll", _I_IV, ("A",), (_b(1, 0.19, None), _b(2, 0.02, None), _b(3, 0.0, None))),
     Requirement("3.3.1.1 (Table VI)", "zeta_wn", "dutch_roll", _I_IV, ("A",), (_b(1, 0.35, None), _b(2, 0.05, None)), "rad/s"),
@@ -88,8 +91,8 @@ REQUIREMENTS: tuple[Requirement, ...] = (
 
 @dataclass(frozen=True)
 class Verdict:
-    """``level`` is the best level met (1-3), or None when even Level 3 is not met; ``passed`` means the
-    best level the row defines is met (Level 1, or Level 3 for the phugoid's time-to-double floor)."""
+    """``level`` is the best level met (1-3), or None when even Level 3 is not met; ``passed`` means Level 1 is
+    met (or, for a rule without levels, the rule is). ``sentence`` says it as a reviewer reads it."""
 
     criterion: str
     paragraph: str
@@ -99,9 +102,20 @@ class Verdict:
     level: int | None
     passed: bool
     limits: str
+    sentence: str = ""
+
+
+OSCILLATORY = ("short_period", "phugoid", "dutch_roll")
+SYMBOLS = {"zeta": "ζ", "wn": "ω_n", "zeta_wn": "ζω_n", "time_constant": "τ_R", "t_double": "T2"}
+UNITS = {"zeta": "", "wn": " rad/s", "zeta_wn": " rad/s", "time_constant": " s", "t_double": " s"}
+LEVELS = (1, 2, 3)
 
 
 def _quantity(mode: Mode, quantity: str) -> float | None:
+    """The mode's value of ``quantity``; None where it has none (ζ and ω_n of an oscillatory mode that is one real
+    root, or two of opposite sign: no damped quadratic). A stable mode's T2 and an unstable one's τ are ∞."""
+    if quantity in ("zeta", "wn", "zeta_wn") and mode.name in OSCILLATORY and mode.aperiodic and not mode.overdamped:
+        return None
     if quantity == "zeta":
         return mode.zeta
     if quantity == "wn":
@@ -109,18 +123,81 @@ def _quantity(mode: Mode, quantity: str) -> float | None:
     if quantity == "zeta_wn":
         return mode.zeta * mode.wn
     if quantity == "time_constant":
-        return mode.time_constant if mode.stable else math.inf
+        return mode.time_constant if mode.stable and mode.time_constant is not None else math.inf
     if quantity == "t_double":
         return mode.t_double if mode.t_double is not None else math.inf
     raise ValueError(quantity)
 
 
-def _limits(bands: Sequence[Band], unit: str) -> str:
+def _meets(band: Band, value: float | None) -> bool:
+    return value is not None and (band.lo is None or value >= band.lo) and (band.hi is None or value <= band.hi)
+
+
+def _num(x: float, bound: float | None = None) -> str:
+    """x to 3 significant figures, or more where that would print a bound it is not equal to."""
+    text = f"{x:.0f}" if abs(x) >= 100 else f"{x:#.3g}".rstrip(".")
+    if bound is not None and x != bound and float(text) == bound:
+        text = f"{x:.6g}"
+    return text
+
+
+def _lim(x: float, q: str) -> str:
+    """A bound as the specification's tables print it: damping ratios to two decimals, the rest as typed."""
+    return f"{x:.2f}" if q == "zeta" else f"{x:g}"
+
+
+def _bound_text(band: Band, q: str) -> str:
+    sym, unit = SYMBOLS[q], UNITS[q]
+    if band.lo is not None and band.hi is not None:
+        return f"{_lim(band.lo, q)} ≤ {sym} ≤ {_lim(band.hi, q)}{unit}"
+    if band.lo is not None:
+        return f"{sym} ≥ {_lim(band.lo, q)}{unit}"
+    assert band.hi is not None
+    return f"{sym} ≤ {_lim(band.hi, q)}{unit}"
+
+
+def _why(band: Band, q: str, value: float | None, mode: Mode, met: bool) -> str:
+    """One band against the mode's value: 'ζ 0.21 ≥ 0.08', 'ζ 2.81 > 2', 'spiral stable (no T2)'."""
+    sym, unit = SYMBOLS[q], UNITS[q]
+    label = mode.name.replace("_", " ")
+    if value is None:
+        return f"{label} is not a damped oscillation ({sym} undefined: real roots of opposite sign)"
+    if math.isinf(value):
+        return f"{label} stable (no {sym})" if q == "t_double" else f"{label} unstable (no {sym})"
+    if met:
+        if band.lo is not None and band.hi is not None:
+            return f"{sym} {_num(value)} within {_lim(band.lo, q)}-{_lim(band.hi, q)}{unit}"
+        bound = band.lo if band.lo is not None else band.hi
+        assert bound is not None
+        return f"{sym} {_num(value, bound)}{unit} {'≥' if band.lo is not None else '≤'} {_lim(bound, q)}{unit}"
+    if band.lo is not None and value < band.lo:
+        return f"{sym} {_num(value, band.lo)}{unit} < {_lim(band.lo, q)}{unit}"
+    assert band.hi is not None
+    return f"{sym} {_num(value, band.hi)}{unit} > {_lim(band.hi, q)}{unit}"
+
+
+def _judge(req: Requirement, mode: Mode) -> tuple[int | None, str]:
+    """The best level whose every band holds (a level without a band has no bound), and the sentence."""
+    values = {q: _quantity(mode, q) for q in {b.quantity or req.quantity for b in req.bands}}
+    failed: list[str] = []  # why each better level is not met
+    for level in LEVELS:
+        bands = [b for b in req.bands if b.level == level]
+        misses = [b for b in bands if not _meets(b, values[b.quantity or req.quantity])]
+        if not misses:
+            held = [_why(b, b.quantity or req.quantity, values[b.quantity or req.quantity], mode, True) for b in bands]
+            reason = "; ".join(held) if held else f"no Level {level} bound on {SYMBOLS[req.quantity]}"
+            tail = f" (Level {level - 1} needs {'; '.join(failed)})" if failed else ""
+            return level, f"Level {level}: {reason}{tail}, {req.paragraph}"
+        failed = [_bound_text(b, b.quantity or req.quantity) for b in misses]
+        last = [_why(b, b.quantity or req.quantity, values[b.quantity or req.quantity], mode, False) for b in misses]
+    return None, f"No level: {'; '.join(last)} (Level 3 needs {'; '.join(failed)}), {req.paragraph}"
+
+
+def _limits(bands: Sequence[Band], quantity: str) -> str:
     parts = []
     for band in bands:
-        lo = "" if band.lo is None else f"{band.lo:g} ≤ "
-        hi = "" if band.hi is None else f" ≤ {band.hi:g}"
-        parts.append(f"L{band.level}: {lo}x{hi}{(' ' + unit) if unit else ''}")
+        q = band.quantity or quantity
+        parts.append(f"L{band.level}: {_bound_text(band, q)}")
     return "; ".join(parts)
 
 
@@ -138,16 +215,10 @@ def mil_f_8785c(modes: Sequence[Mode], vehicle_class: str, category: str) -> lis
             if mode.name != req.mode:
                 continue
             value = _quantity(mode, req.quantity)
-            level = None
-            if value is not None:
-                for band in sorted(req.bands, key=lambda b: b.level):
-                    if (band.lo is None or value >= band.lo) and (band.hi is None or value <= band.hi):
-                        level = band.level
-                        break
-            best = min(b.level for b in req.bands)
+            level, sentence = _judge(req, mode)
             shown = None if value is None or math.isinf(value) else float(value)
             out.append(Verdict(f"MIL-F-8785C {req.mode} {req.quantity}", req.paragraph, mode.name, req.quantity, shown,
-                               level, level is not None and level == best, _limits(req.bands, req.unit)))
+                               level, level == 1, _limits(req.bands, req.quantity), sentence))
     return out
 
 
@@ -159,6 +230,12 @@ def one_cycle_to_half(modes: Sequence[Mode]) -> list[Verdict]:
             continue
         c = mode.cycles_to_half
         ok = c is not None and c <= 1.0
-        out.append(Verdict("Delta damping 1953 one cycle to half amplitude", "Delta damping 1953 §8", mode.name, "cycles_to_half", c, None, ok,
-                           "C½ ≤ 1 (unstable or undamped: fails)"))
+        label = mode.name.replace("_", " ")
+        if c is None:
+            why = f"Fails: the {label} does not damp ({'undamped' if mode.eigenvalue.real == 0 else 'unstable'})"
+        else:
+            why = f"{'Passes' if ok else 'Fails'}: the {label} halves in {_num(c, 1.0)} cycles {'≤' if ok else '>'} 1"
+        out.append(Verdict("Delta damping 1953 one cycle to half amplitude", "Delta damping 1953 §8", mode.name,
+                           "cycles_to_half", c, None, ok, "C½ ≤ 1 (unstable or undamped: fails)",
+                           f"{why}, Delta damping 1953 §8"))
     return out

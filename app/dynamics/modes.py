@@ -69,10 +69,23 @@ class Mode:
     stable: bool
     eigenvector: tuple[EigenComponent, ...]
     resembles: str | None = None  # a coupled mode: the name it gets when the dominant plane decides (share ≥ 0.5)
+    roots: tuple[RealRoot, ...] = ()  # an overdamped pair: both real roots (``eigenvalue`` is the slower one)
 
     @property
     def oscillatory(self) -> bool:
         return self.period is not None
+
+    @property
+    def overdamped(self) -> bool:
+        return len(self.roots) == 2
+
+
+@dataclass(frozen=True)
+class RealRoot:
+    """One real root of an overdamped pair: λ [1/s] and its time constant 1/|λ| [s]."""
+
+    eigenvalue: float
+    time_constant: float
 
 
 @dataclass(frozen=True)
@@ -237,11 +250,41 @@ def analyse(model: LinearModel, threshold: float = PARTICIPATION_THRESHOLD) -> M
                               "short_period", "phugoid", "dutch_roll"),
                           stable=lam.real < 0, eigenvector=comps,
                           resembles=loose[k][0] if name == "coupled" and loose[k][0] != "coupled" else None))
+    modes = _overdamped_pairs(modes)
     order = {"short_period": 0, "phugoid": 1, "dutch_roll": 2, "roll": 3, "spiral": 4, "roll_spiral": 5, "coupled": 6}
     modes.sort(key=lambda m: (order[m.name], -m.wn))
     decoupled, quartics = _quartics(model.A)
     return ModalAnalysis(modes=tuple(modes), eigenvalues=tuple(complex(x) for x in eigvals), decoupled=decoupled,
                          quartics=quartics)
+
+
+OSCILLATORY_NAMES = ("short_period", "phugoid", "dutch_roll")
+
+
+def _overdamped_pairs(modes: list[Mode]) -> list[Mode]:
+    """A named oscillatory mode that has split into two real roots λ₁, λ₂ of one sign becomes one mode: the
+    quadratic (s − λ₁)(s − λ₂) = s² + 2ζω_n s + ω_n², so ω_n = √(λ₁λ₂) and ζ = −(λ₁ + λ₂)/(2√(λ₁λ₂)), |ζ| ≥ 1
+    (docs/conventions.md, Overdamped pairs; Nelson 1998 §4.3 for the quadratic of the short period). Its
+    eigenvalue, eigenvector and T½ / T2 are those of the slower root, which the response shows last; both roots are
+    listed with their time constants. A pair with a root either side of zero (λ₁λ₂ < 0) has no real ω_n and stays
+    two real roots."""
+    out = [m for m in modes if not (m.name in OSCILLATORY_NAMES and m.aperiodic)]
+    for name in OSCILLATORY_NAMES:
+        reals = [m for m in modes if m.name == name and m.aperiodic]
+        l1, l2 = (m.eigenvalue.real for m in reals) if len(reals) == 2 else (0.0, 0.0)
+        if len(reals) != 2 or not l1 * l2 > 0:
+            out.extend(reals)
+            continue
+        slow, fast = sorted(reals, key=lambda m: abs(m.eigenvalue.real))
+        wn = math.sqrt(l1 * l2)
+        roots = tuple(RealRoot(m.eigenvalue.real, 1.0 / abs(m.eigenvalue.real)) for m in (fast, slow))
+        rising = max(l1, l2)
+        out.append(Mode(name=name, eigenvalue=slow.eigenvalue, wn=wn, zeta=-(l1 + l2) / (2.0 * wn), period=None,
+                        t_half=LN2 / -slow.eigenvalue.real if rising < 0 else None,
+                        t_double=LN2 / rising if rising > 0 else None, cycles_to_half=None, time_constant=None,
+                        longitudinal_participation=slow.longitudinal_participation, aperiodic=True,
+                        stable=rising < 0, eigenvector=slow.eigenvector, roots=roots))
+    return out
 
 
 # Which state an equation drives and which state a variable is: a derivative C_{row}_{var} (or a dimensional

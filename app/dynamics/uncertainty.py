@@ -60,7 +60,7 @@ def _level1_fail(mode: str, lam: NDArray[np.complex128], vehicle_class: str, cat
         band = next((b for b in req.bands if b.level == 1), None)
         if band is None:
             continue
-        x = quantity[req.quantity]
+        x = quantity[band.quantity or req.quantity]
         bad = np.zeros(len(lam), dtype=bool)
         if band.lo is not None:
             bad |= x < band.lo

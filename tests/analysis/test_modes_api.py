@@ -49,7 +49,7 @@ def test_contract_example_runs(client: TestClient) -> None:
     assert out["states"] == ["u", "v", "w", "p", "q", "r", "phi", "theta"]
     assert len(out["state_matrix"]) == 8 and all(len(row) == 8 for row in out["state_matrix"])
     assert "Cm_alpha" in out["assumed_zero"] and "CL_alpha" not in out["assumed_zero"]
-    assert sum(1 if m["period"] is None else 2 for m in out["modes"]) == 8
+    assert sum(len(m["roots"]) or (1 if m["period"] is None else 2) for m in out["modes"]) == 8
     for key in ("name", "eigenvalue", "wn", "zeta", "period", "t_half", "t_double", "cycles_to_half",
                 "longitudinal_participation", "eigenvector"):
         assert key in out["modes"][0]

@@ -48,11 +48,17 @@ def test_properties_of_any_vehicle(d: dict[str, float], alpha: float, n: float, 
     stab = build_model(mass, geo, cond, motion, Aerodynamics(d, RICH_COEFS, "stability"))
     result = analyse(stab)
     # every root accounted for once: one entry per conjugate pair, with ω > 0
-    assert sum(1 if m.period is None else 2 for m in result.modes) == 8
+    # (an overdamped pair is one mode listing both its real roots)
+    assert sum(len(m.roots) or (1 if m.period is None else 2) for m in result.modes) == 8
     ev = np.asarray(result.eigenvalues)
     assert np.allclose(sorted_roots(ev), sorted_roots(np.conj(ev)), rtol=1e-9, atol=1e-12)
     for m in result.modes:
-        assert -1.0 - 1e-12 <= m.zeta <= 1.0 + 1e-12
+        if m.overdamped:  # the quadratic (s − λ₁)(s − λ₂) = s² + 2ζω_n s + ω_n²
+            l1, l2 = (r.eigenvalue for r in m.roots)
+            assert m.wn**2 == pytest.approx(l1 * l2, rel=1e-12) and 2 * m.zeta * m.wn == pytest.approx(-(l1 + l2), rel=1e-12)
+            assert abs(m.zeta) >= 1.0 - 1e-12
+        else:
+            assert -1.0 - 1e-12 <= m.zeta <= 1.0 + 1e-12
         assert m.eigenvalue.imag >= 0.0
         assert 0.0 <= m.longitudinal_participation <= 1.0
     # the same vehicle given in body axes (rotated by hand-independent code path) has the same modes
