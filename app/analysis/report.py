@@ -10,6 +10,7 @@ import numpy as np
 import plotly.graph_objects as go
 from sqlalchemy.orm import Session
 
+from app.analysis.schemas import ModeOut
 from app.analysis.service import modes as analyse
 from app.analysis.studies import root_locus
 from app.analysis.study_schemas import RootLocusRequest
@@ -20,6 +21,13 @@ MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "
 
 def _fmt(x: float | None, spec: str = ".4g") -> str:
     return "—" if x is None else format(x, spec)
+
+
+def _roots(m: ModeOut) -> str:
+    """λ [1/s] of a mode: a conjugate pair, a real root, or an overdamped pair's two roots with their time constants."""
+    if m.overdamped:
+        return ", ".join(f"{r.re:.4g} (τ {r.time_constant:.3g} s)" for r in m.roots)
+    return f"{m.eigenvalue.re:.4g} ± {abs(m.eigenvalue.im):.4g}j" if m.eigenvalue.im else f"{m.eigenvalue.re:.4g}"
 
 
 def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
@@ -53,12 +61,12 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
                                  line={"color": "#ccc", "width": 0.8, "dash": "dot"}))
     fig.update_layout(title=title, xaxis_title="σ [1/s]", yaxis_title="ω [rad/s]", template="plotly_white", height=560)
     rows = "".join(
-        f"<tr><td>{html.escape(m.name)}</td><td>{m.eigenvalue.re:.4g} ± {abs(m.eigenvalue.im):.4g}j</td><td>{m.wn:.4g}</td>"
+        f"<tr><td>{html.escape(m.name)}{' (overdamped)' if m.overdamped else ''}</td><td>{_roots(m)}</td><td>{m.wn:.4g}</td>"
         f"<td>{m.zeta:.3f}</td><td>{_fmt(m.period)}</td><td>{_fmt(m.t_half if m.t_half is not None else m.t_double)}</td>"
         f"<td>{_fmt(m.cycles_to_half, '.3g')}</td><td>{m.longitudinal_participation:.2f}</td></tr>" for m in modes.modes)
-    verdicts = "".join(
-        f"<tr class='{'pass' if v.passed else 'fail'}'><td>{html.escape(v.criterion)}</td><td>{html.escape(v.paragraph)}</td>"
-        f"<td>{_fmt(v.value)}</td><td>{v.level or '—'}</td><td>{html.escape(v.limits)}</td></tr>" for v in modes.criteria)
+    verdicts = "".join(  # the sentence a reviewer reads, not the code's names of the quantities
+        f"<tr class='{'pass' if v.passed else 'fail'}'><td>{html.escape(v.mode.replace('_', ' '))}</td>"
+        f"<td>{html.escape(v.sentence)}</td><td>{html.escape(v.limits)}</td></tr>" for v in modes.criteria)
     t = modes.trim
     used = "".join(f"<tr><td>{html.escape(u.name)}</td><td>{u.value:.5g}</td>"
                    f"<td>{html.escape(u.source or u.note or '')}</td></tr>" for u in modes.derivatives_used)
@@ -73,7 +81,7 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         f"turn rate {t.turn_rate_deg_s:.3f}°/s; states in {html.escape(modes.state_axes)} axes.</p>",
         "<h2>Modes</h2><table><tr><th>mode</th><th>λ [1/s]</th><th>ω_n [rad/s]</th><th>ζ</th><th>period [s]</th>"
         "<th>T½ / T2 [s]</th><th>C½</th><th>long. share</th></tr>", rows, "</table>",
-        "<h2>Criteria</h2><table><tr><th>criterion</th><th>paragraph</th><th>value</th><th>level</th><th>limits</th></tr>",
+        "<h2>Criteria</h2><table><tr><th>mode</th><th>verdict</th><th>limits</th></tr>",
         verdicts, "</table>", figure,
         "<h2>Derivatives used</h2><table><tr><th>name</th><th>value [per rad]</th><th>source</th></tr>", used, "</table>",
         f"<p>Assumed zero: {html.escape(', '.join(modes.assumed_zero)) or 'none'}.</p>",

@@ -66,18 +66,19 @@ def modes(
     for w in result.warnings:  # above the table, not after it
         err.print("warning: " + w)
     for m in result.modes:
-        lam = f"{m.eigenvalue.re:.4g} ± {m.eigenvalue.im:.4g}j" if m.eigenvalue.im else f"{m.eigenvalue.re:.4g}"
+        lam = (", ".join(f"{r.re:.4g} (τ {r.time_constant:.3g} s)" for r in m.roots) if m.overdamped else
+               f"{m.eigenvalue.re:.4g} ± {m.eigenvalue.im:.4g}j" if m.eigenvalue.im else f"{m.eigenvalue.re:.4g}")
         half = fmt(m.t_half) if m.t_half is not None else (f"T2 {fmt(m.t_double)}" if m.t_double is not None else "—")
-        name = m.name + (f" (~{m.resembles})" if m.resembles else "") + (" aperiodic" if m.aperiodic else "")
+        shape = " overdamped" if m.overdamped else " aperiodic" if m.aperiodic else ""
+        name = m.name + (f" (~{m.resembles})" if m.resembles else "") + shape
         t.add_row(name + (" [!]" if m.warnings else ""), lam, fmt(m.wn), fmt(m.zeta, ".3f"), fmt(m.period), half,
                   fmt(m.cycles_to_half, ".3g"), f"{m.longitudinal_participation:.2f}")
     out.print(t)
     for m in result.modes:
         for w in m.warnings:
             out.print(f"[!] {m.name}: {w}")
-    for v in result.criteria:
-        level = f"level {v.level}; " if v.level is not None else ""
-        out.print(f"{'PASS' if v.passed else 'FAIL'}  {v.criterion}: {fmt(v.value)} ({level}{v.limits})")
+    for v in result.criteria:  # the sentence a reviewer reads
+        out.print(f"{'PASS' if v.passed else 'FAIL'}  {v.mode.replace('_', ' ')}: {v.sentence}")
     if result.assumed_zero:
         out.print("assumed zero: " + ", ".join(result.assumed_zero))
 

@@ -56,20 +56,23 @@ function renderTable(res) {
     const ok = verdicts.every((v) => v.passed);
     const tr = document.createElement("tr");
     tr.className = verdicts.length ? (ok ? "pass" : "fail") : "";
-    const lam = m.eigenvalue.im ? `${fmt(m.eigenvalue.re)} ± ${fmt(m.eigenvalue.im)}j` : fmt(m.eigenvalue.re);
+    // an overdamped pair: both real roots with their time constants, and the pair's quadratic ζ and ω_n
+    const lam = m.overdamped ? m.roots.map((r) => `${fmt(r.re)} (τ ${fmt(r.time_constant)} s)`).join(", ")
+      : (m.eigenvalue.im ? `${fmt(m.eigenvalue.re)} ± ${fmt(m.eigenvalue.im)}j` : fmt(m.eigenvalue.re));
     const half = m.t_half != null ? fmt(m.t_half) : (m.t_double != null ? `T2 ${fmt(m.t_double)}` : "—");
-    const name = (m.warnings.length ? "⚠ " : "") + m.name + (m.resembles ? ` (~${m.resembles})` : "") + (m.aperiodic ? " (aperiodic)" : "");
+    const name = (m.warnings.length ? "⚠ " : "") + m.name + (m.resembles ? ` (~${m.resembles})` : "") + (m.overdamped ? " (overdamped)" : m.aperiodic ? " (aperiodic)" : "");
     if (m.warnings.length) { tr.classList.add("warn"); tr.title = m.warnings.join("; "); }
-    const zeta = m.eigenvalue.im ? fmt(m.zeta, 3) : "—";  // a real root has no damping ratio (its T½ or T2 says it)
+    // a real root has no damping ratio (its T½ or T2 says it); an overdamped pair has its quadratic's
+    const zeta = m.eigenvalue.im || m.overdamped ? fmt(m.zeta, 3) : "—";
     [name, lam, fmt(m.wn), zeta, fmt(m.period), half, fmt(m.cycles_to_half, 3), Number(m.longitudinal_participation).toFixed(2)]
       .forEach((t, i) => tr.append(cell(t, i ? "num" : "")));
     const td = document.createElement("td");
     td.className = "verdict";
     verdicts.forEach((v) => {
       const b = document.createElement("span");
-      b.className = `badge ${v.passed ? "pass" : "fail"}`;
-      b.title = `${v.criterion} (${v.paragraph}): ${fmt(v.value)}; ${v.limits}`;
-      b.textContent = `${v.quantity}${v.level ? ` L${v.level}` : ""}`;
+      b.className = `badge sentence ${v.passed ? "pass" : "fail"}`;
+      b.title = `${v.criterion} (${v.paragraph}): ${v.limits}`;
+      b.textContent = v.sentence;  // "Level 1: ζ 0.205 ≥ 0.08, 3.3.1.1 (Table VI)", never a code name
       td.append(b);
     });
     tr.append(td);
@@ -116,7 +119,7 @@ function zetaLines(extent, res) {
   const dr = res ? res.criteria.filter((v) => v.mode === "dutch_roll") : [];
   const zmin = dr.find((v) => v.quantity === "zeta");
   const zwmin = dr.find((v) => v.quantity === "zeta_wn");
-  const lim = (v) => (v ? Number((v.limits.match(/L1: ([\d.]+)/) || [])[1]) : NaN);
+  const lim = (v) => (v ? Number((v.limits.match(/L1: \D*([\d.]+)/) || [])[1]) : NaN);
   if (!Number.isNaN(lim(zmin))) {
     const th = Math.acos(lim(zmin));
     out.push({ x: [0, -extent * 1.5 * lim(zmin)], y: [0, extent * 1.5 * Math.sin(th)], mode: "lines", name: `MIL-F-8785C L1 ζ ≥ ${lim(zmin)}`,
@@ -136,7 +139,9 @@ async function analyse() {
     lastModes = res;
     renderTable(res);
     const extent = Math.max(1, ...res.eigenvalues.map((z) => Math.abs(z.im)), ...res.eigenvalues.map((z) => Math.abs(z.re)));
-    const markers = res.modes.map((m) => ({ x: [m.eigenvalue.re, m.eigenvalue.re], y: [m.eigenvalue.im, -m.eigenvalue.im], mode: "markers",
+    const markers = res.modes.map((m) => ({ mode: "markers", ...(m.overdamped
+      ? { x: m.roots.map((r) => r.re), y: m.roots.map(() => 0) }  // both roots of an overdamped pair
+      : { x: [m.eigenvalue.re, m.eigenvalue.re], y: [m.eigenvalue.im, -m.eigenvalue.im] }),
       name: m.name, marker: { size: 11, color: MODE_COLOUR[m.name], line: { width: 1, color: "#000" } } }));
     await Plotly.react("m-locus-plot", [...zetaLines(extent, res), ...markers], sPlaneLayout("Modes"), plotConfig("modes"));
     $("m-notes").textContent = [res.assumed_zero.length ? `Assumed zero: ${res.assumed_zero.join(", ")}.` : "", ...res.warnings].join(" ");
