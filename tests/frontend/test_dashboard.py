@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -17,19 +16,9 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.helpers.browser import ARTIFACTS, NEEDS_BROWSER, Page, launch_browser, live_server
+from tests.helpers.browser import ARTIFACTS, NEEDS_BROWSER, Page
 
 pytestmark = NEEDS_BROWSER
-
-
-@pytest.fixture(scope="module", params=["sqlite", "postgres"])
-def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    yield from live_server(request.param, tmp_path_factory)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from launch_browser()
 
 
 def _api(base: str, path: str, **params: Any) -> Any:

@@ -4,26 +4,13 @@ dashboard's default 201 steps, and the verdicts read as sentences, never as code
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator
 from typing import Any
 
-import pytest
-
-from tests.helpers.browser import NEEDS_BROWSER, Page, launch_browser, live_server
+from tests.helpers.browser import NEEDS_BROWSER, Page
 
 pytestmark = NEEDS_BROWSER
 
 NAVION = "configuration=navion&mach=0.158&altitude=0&alpha=0.6&n=1&missing=allow&class=I&category=B"
-
-
-@pytest.fixture(scope="module", params=["sqlite", "postgres"])
-def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    yield from live_server(request.param, tmp_path_factory)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from launch_browser()
 
 
 def test_the_neutral_point_and_the_verdict_sentences(live: str, browser: Any) -> None:
