@@ -192,7 +192,11 @@ def _locate(family: AffineFamily, name: str, test: _Test, a: float, b: float, k:
     def g(x: float) -> float:
         return float(np.sort(test.score(_eigvals(family, name, x)))[k] + tol)
 
-    x = float(optimize.brentq(g, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=200))
+    ga, gb = g(a), g(b)
+    if ga * gb < 0:
+        x = float(optimize.brentq(g, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps, maxiter=200))
+    else:  # the batched and the single eigenvalue solvers round apart at a grid step that is itself the crossing
+        x = a if abs(ga) <= abs(gb) else b
     w = _eigvals(family, name, x)
     lam = complex(w[int(np.argsort(test.score(w), kind="stable")[k])])
     return x, complex(lam.real, abs(lam.imag))
@@ -216,7 +220,8 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
     n = len(values)
     if n == 0:
         return []
-    tol = ZERO_TOL * max(float(np.abs(raw).max()), float(np.finfo(float).tiny))
+    finite = np.isfinite(raw).all(axis=1)  # a step whose matrix could not be formed brackets nothing
+    tol = ZERO_TOL * max(float(np.abs(raw[finite]).max(initial=0.0)), float(np.finfo(float).tiny))
     xtol = LOCATE_XTOL * max(abs(float(values[0])), abs(float(values[-1])), float(values[-1] - values[0]))
     tests = [_Test("neutral", 0.0)] + ([_Test("zeta", float(zeta_target))] if zeta_target is not None else [])
     out: list[tuple[str, float, str, complex]] = []
@@ -226,7 +231,7 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
         zero = (np.abs(score) <= tol).sum(axis=1)
         found: list[tuple[float, str, complex]] = []
         turned = _sign_changes(raw, score, tol)
-        for i in np.nonzero((failing[:-1] != failing[1:]) | turned)[0]:
+        for i in np.nonzero(((failing[:-1] != failing[1:]) | turned) & finite[:-1] & finite[1:])[0]:
             found.extend(_resolve(family, name, test, float(values[i]), raw[i], float(values[i + 1]), raw[i + 1],
                                   tol, xtol, 0))
         for i in np.nonzero(zero > 0)[0]:
@@ -250,6 +255,7 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
 
 
 MAX_SPLITS = 60  # bisections of one step where roots cross both ways (the step shrinks by 2⁻⁶⁰)
+MAX_AMBIGUOUS_SPLITS = 24  # ... or where the nearest-root matching is ambiguous (roots about to meet or split)
 
 
 def _moves(test: _Test, wa: CArray, wb: CArray, tol: float) -> tuple[int, int]:
@@ -279,13 +285,23 @@ def _resolve(family: AffineFamily, name: str, test: _Test, a: float, wa: CArray,
     """The crossings between two steps: located where they all go one way, else after bisecting the step."""
     ca, cb = int((test.score(wa) < -tol).sum()), int((test.score(wb) < -tol).sum())
     up, down = _moves(test, wa, wb, tol)
-    if (up == 0 or down == 0) and (ca != cb or up + down == 0):
+    # the matching is trusted where every root moves by less than a third of the gap to its nearest neighbour
+    clear = bool(_unambiguous(wa[None], wb[None])[0][0]) or depth >= MAX_AMBIGUOUS_SPLITS
+    if clear and (up == 0 or down == 0) and (ca != cb or up + down == 0):
         found = []
         for k in range(min(ca, cb), max(ca, cb)):  # the (k+1)-th smallest score changes sign between a and b
             x, lam = _locate(family, name, test, a, b, k, tol, xtol)
             found.append((x, _direction(test, cb > ca), lam))
-        return found
-    if depth >= MAX_SPLITS or b - a <= xtol:
+        # the constant term of the characteristic polynomial, det A = Πλ, changes sign exactly when an odd number of
+        # real roots pass zero (a conjugate pair contributes |λ|² > 0): if the crossings found disagree, a pair
+        # split and a real root crossed inside the step, and the nearest-root matching was fooled; bisect
+        real = sum(abs(lam.imag) <= tol for _, _, lam in found)
+        flipped = float(np.prod(wa).real) * float(np.prod(wb).real) < 0
+        if test.kind != "neutral" or real % 2 == int(flipped) or depth >= MAX_SPLITS or b - a <= xtol:
+            return found
+    elif depth >= MAX_SPLITS or b - a <= xtol:
+        return []
+    if ca == cb and up + down == 0 and depth >= MAX_AMBIGUOUS_SPLITS:
         return []
     m = 0.5 * (a + b)
     wm = _eigvals(family, name, m)

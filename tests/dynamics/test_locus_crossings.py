@@ -75,24 +75,25 @@ def test_every_sign_change_of_the_largest_real_part_has_a_neutral_point(
     scale = max(abs(lo), abs(hi))
     for k in np.nonzero(np.sign(top[:-1]) * np.sign(top[1:]) < 0)[0]:
         a, b = values[k], values[k + 1]
-        assert any(a - 1e-9 * scale <= x <= b + 1e-9 * scale for x in points), (k, a, b, points)
+        assert any(a - 1e-9 * scale <= x <= b + 1e-9 * scale for x in points), (case, steps, k, a, b, points)
     for x in points:  # each reported point is on the axis: an eigenvalue there has Re λ = 0 (to rounding)
         w = np.linalg.eigvals(fam.sweep(name, np.array([x]))[0])
         assert np.abs(w.real).min() <= 1e-9 * max(1.0, np.abs(w).max())
-    # ζ crossings: at each, an oscillatory root has ζ = target; every change of the count of roots below it between
-    # adjacent steps (oscillatory at both) has one inside
+    # ζ crossings: at each, an oscillatory root has ζ = target. Every change between adjacent steps of the number of
+    # roots with ζ < target (a real root: ζ = ±1) has a ζ crossing inside, or a real root through the origin
     target = 0.3
-    zc = [(x, lam) for kind, x, _, lam in stability_changes(fam, name, values, raw, target) if kind == "zeta"]
+    changes = stability_changes(fam, name, values, raw, target)
+    zc = [(x, lam) for kind, x, _, lam in changes if kind == "zeta"]
+    origin = [x for kind, x, _, lam in changes if kind == "neutral" and lam.imag == 0]
     for x, lam in zc:
         w = np.linalg.eigvals(fam.sweep(name, np.array([x]))[0])
         osc = w[np.abs(w.imag) > 1e-6 * np.abs(w)]
         assert np.abs(-osc.real / np.abs(osc) - target).min() <= 1e-9 and lam.imag > 0
-    osc = np.abs(raw.imag) > 1e-6 * np.abs(raw)
-    below = ((-raw.real < target * np.abs(raw)) & osc).sum(axis=1)
-    steady = osc.sum(axis=1)
-    for k in np.nonzero((below[:-1] != below[1:]) & (steady[:-1] == steady[1:]))[0]:
+    below = (-raw.real < target * np.abs(raw)).sum(axis=1)
+    for k in np.nonzero(below[:-1] != below[1:])[0]:
         a, b = values[k], values[k + 1]
-        assert any(a - 1e-9 * scale <= x <= b + 1e-9 * scale for x, _ in zc), (k, a, b, zc)
+        assert any(a - 1e-9 * scale <= x <= b + 1e-9 * scale for x in [*(x for x, _ in zc), *origin]), \
+            (str(case), steps, k, a, b, changes)
 
 
 @settings(max_examples=EXAMPLES // 2, deadline=None, suppress_health_check=[HealthCheck.too_slow],
