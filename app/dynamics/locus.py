@@ -220,7 +220,8 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
     n = len(values)
     if n == 0:
         return []
-    finite = np.isfinite(raw).all(axis=1)  # a step whose matrix could not be formed brackets nothing
+    # a step whose matrix could not be formed brackets nothing
+    finite: NDArray[np.bool_] = np.asarray(np.isfinite(raw).all(axis=1), dtype=np.bool_)
     tol = ZERO_TOL * max(float(np.abs(raw[finite]).max(initial=0.0)), float(np.finfo(float).tiny))
     xtol = LOCATE_XTOL * max(abs(float(values[0])), abs(float(values[-1])), float(values[-1] - values[0]))
     tests = [_Test("neutral", 0.0)] + ([_Test("zeta", float(zeta_target))] if zeta_target is not None else [])
@@ -231,7 +232,8 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
         zero = (np.abs(score) <= tol).sum(axis=1)
         found: list[tuple[float, str, complex]] = []
         turned = _sign_changes(raw, score, tol)
-        for i in np.nonzero(((failing[:-1] != failing[1:]) | turned) & finite[:-1] & finite[1:])[0]:
+        bracketed = np.asarray(((failing[:-1] != failing[1:]) | turned) & finite[:-1] & finite[1:], dtype=np.bool_)
+        for i in np.nonzero(bracketed)[0]:
             found.extend(_resolve(family, name, test, float(values[i]), raw[i], float(values[i + 1]), raw[i + 1],
                                   tol, xtol, 0))
         for i in np.nonzero(zero > 0)[0]:
