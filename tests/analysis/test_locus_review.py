@@ -1,4 +1,4 @@
-"""Issue 36: the seeded Navion's static-stability boundary in a C_mα sweep, whatever the number of steps, through
+"""The seeded Navion's static-stability boundary in a C_mα sweep, whatever the number of steps, through
 the API (both engines) and the command line."""
 
 from __future__ import annotations

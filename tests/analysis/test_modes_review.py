@@ -1,4 +1,4 @@
-"""Issue 36, points 2 and 3 through the API (both engines), the HTML report and the command line: an overdamped
+"""Overdamped pairs and verdict sentences through the API (both engines), the HTML report and the command line: an overdamped
 short period as its quadratic, and verdicts as sentences a reviewer reads."""
 
 from __future__ import annotations

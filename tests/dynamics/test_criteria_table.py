@@ -1,4 +1,4 @@
-"""MIL-F-8785C verdicts boundary by boundary (issue 36, point 3).
+"""MIL-F-8785C verdicts boundary by boundary.
 
 The boundaries are typed here from the specification's tables (MIL-F-8785C, 5 November 1980), independently of
 app/dynamics/criteria.py's table, and every one is tried on, just inside and just outside, for every class and

@@ -1,4 +1,4 @@
-"""Stability changes along a sweep, found by the mathematics and not by the grid (issue 36, point 1): property
+"""Stability changes along a sweep, found by the mathematics and not by the grid: property
 tests over random physically valid airplanes, against the eigenvalues of every step and against closed forms."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Overdamped pairs reported as their quadratic (issue 36, point 2): Nelson's Navion with M_q scaled until the short
+"""Overdamped pairs reported as their quadratic: Nelson's Navion with M_q scaled until the short
 period splits into two real roots, against the eigenvalues of the longitudinal block computed here."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Issue 36 in a real browser (both engines): the Navion's C_mα sweep lists its neutral point at C_mα = 0 at the
+"""Review answers in a real browser (both engines): the Navion's C_mα sweep lists its neutral point at C_mα = 0 at the
 dashboard's default 201 steps, and the verdicts read as sentences, never as code names like "t_double L3"."""
 
 from __future__ import annotations
