@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -17,20 +16,9 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.helpers.browser import ARTIFACTS, Page, chromium, live_server, needs_browser
+from tests.helpers.browser import ARTIFACTS, NEEDS_BROWSER, Page
 
-pytestmark = needs_browser
-
-
-@pytest.fixture(scope="module", params=["sqlite", "postgres"])
-def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    """A seeded database on one backend and uvicorn serving it; yields the base URL."""
-    yield from live_server(request, tmp_path_factory)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from chromium()
+pytestmark = NEEDS_BROWSER
 
 
 def _api(base: str, path: str, **params: Any) -> Any:
@@ -148,7 +136,7 @@ def test_modes_view_and_root_locus(live: str, browser: Any) -> None:
     assert rows.count() == len(modes["modes"])
     zetas = pg.page.evaluate("[...document.querySelectorAll('#m-table tbody tr')].map(r => r.cells[3].textContent)")
     for m, z in zip(modes["modes"], zetas, strict=True):  # a real root shows no damping ratio, never ζ = ±1
-        assert (z == "—") == (m["eigenvalue"]["im"] == 0), (m["name"], z)
+        assert (z == "—") == (m["eigenvalue"]["im"] == 0 and not m["overdamped"]), (m["name"], z)  # a pair: its ζ
     pg.page.fill("#m-steps", "1000")
     t0 = time.perf_counter()
     pg.page.click("#m-locus")

@@ -12,10 +12,10 @@ from typing import Any
 import httpx
 import pytest
 
-from tests.helpers.browser import Page, chromium, live_server, needs_browser
+from tests.helpers.browser import NEEDS_BROWSER, Page, live_server
 from tests.helpers.oscillation import run_csv
 
-pytestmark = needs_browser
+pytestmark = NEEDS_BROWSER
 
 HOSTILE = '<b>Bold</b> <a href="https://example.invalid/x">link</a> <img src=x onerror=alert(1)> 50%{x} &amp;'
 FILE = '<b>run</b><img src=x onerror=alert(2)>.csv'
@@ -36,7 +36,7 @@ MARKUP = """(ids) => ids.map((id) => {
 def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """The seeded store with two configurations renamed to HOSTILE, and a source named with it (the plots show
     its slug) holding Cm_q of the first."""
-    for base in live_server(request, tmp_path_factory):
+    for base in live_server(request.param, tmp_path_factory):
         for slug, suffix in (("btt-missile", ""), ("saccon", " SACCON")):
             r = httpx.patch(f"{base}/api/v1/configurations/{slug}", json={"name": HOSTILE + suffix})
             assert r.status_code == 200, r.text
@@ -47,11 +47,6 @@ def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactor
         r = httpx.post(f"{base}/api/v1/derivatives", json={"values": values})
         assert r.status_code in (200, 201), r.text
         yield base
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from chromium()
 
 
 class Watched(Page):
