@@ -3,7 +3,7 @@
 from app.auth.models import ApiKey
 from app.configurations.models import Configuration, ConfigurationGeometry, MassCase
 from app.db import Base
-from app.derivatives.models import DerivativeValue, ValueHistory, ValueSeries
+from app.derivatives.models import DerivativeValue, SuspectFlag, ValueHistory, ValueSeries
 from app.ingest.models import IngestBatch
 from app.sources.models import Source
 from app.store_version import StoreVersion
@@ -12,5 +12,5 @@ metadata = Base.metadata
 
 __all__ = [
     "ApiKey", "Configuration", "ConfigurationGeometry", "DerivativeValue", "IngestBatch", "MassCase",
-    "Source", "StoreVersion", "ValueHistory", "ValueSeries", "metadata",
+    "Source", "StoreVersion", "SuspectFlag", "ValueHistory", "ValueSeries", "metadata",
 ]

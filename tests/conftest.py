@@ -21,7 +21,8 @@ from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg
 # The in-process client calls from "testclient", which is not loopback, so the heavy routes' rate limit would
 # apply to the whole suite; it is off here and tested on its own server (tests/test_hostile_server.py).
 os.environ.setdefault("STABDB_RATE_LIMIT_PER_MINUTE", "0")
-TABLES = ("value_history", "derivative_value", "value_series", "mass_case", "configuration_geometry", "ingest_batch", "source",
+TABLES = ("suspect_flag",  # references ingest_batch, configuration and source (migration 0009)
+          "value_history", "derivative_value", "value_series", "mass_case", "configuration_geometry", "ingest_batch", "source",
           "configuration", "api_key")
 BACKENDS = ["sqlite", "postgres"]
 

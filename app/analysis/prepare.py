@@ -20,6 +20,7 @@ from app.configurations.service import ConfigurationView, MassCaseView, configur
 from app.db import read_session_scope
 from app.derivatives.lookup import Condition, LookupResult, fetch, lookup, points_used, resolve_sources
 from app.derivatives.models import ValueSeries
+from app.derivatives.suspects import suspect_warnings
 from app.dynamics import (
     Aerodynamics,
     DimensionalDerivatives,
@@ -352,6 +353,8 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     except ModelError as exc:
         raise _model_error(exc, "stored") from exc
     used = _used(model, res, notes, estimated)
+    warnings += suspect_warnings(db, config.id, {n: f for n, f in res.found.items()
+                                                 if n in model.used or n in COMBINED_NAMES})
     for name, reasons in res.not_covered.items():
         if name not in res.found and (name in ESSENTIAL_DERIVATIVES or name in ("CL", "CD")):
             warnings.append(f"{name} stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in reasons))

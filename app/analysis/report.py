@@ -13,6 +13,7 @@ from sqlalchemy.orm import Session
 from app.analysis.service import modes as analyse
 from app.analysis.studies import root_locus
 from app.analysis.study_schemas import RootLocusRequest
+from app.derivatives.suspects import SUSPECT_PREFIX
 
 MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "#d62728", "roll": "#2ca02c",
                 "spiral": "#9467bd", "roll_spiral": "#8c564b", "coupled": "#7f7f7f"}
@@ -20,6 +21,15 @@ MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "
 
 def _fmt(x: float | None, spec: str = ".4g") -> str:
     return "—" if x is None else format(x, spec)
+
+
+def _suspects_block(warnings: list[str]) -> str:
+    """The suspect stored values the analysis used (app.derivatives.suspects), above everything they affect."""
+    items = [w for w in warnings if w.startswith(SUSPECT_PREFIX)]
+    if not items:
+        return ""
+    return ("<div class='suspects' id='suspects'><h2>Warnings: suspect values used</h2><ul>"
+            + "".join(f"<li>{html.escape(w)}</li>" for w in items) + "</ul></div>")
 
 
 def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
@@ -67,8 +77,10 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>StabDB modes report</title>",
         "<style>body{font-family:system-ui,sans-serif;margin:1.5rem;color:#1b2430}table{border-collapse:collapse;margin:.5rem 0}"
         "td,th{border:1px solid #ccd;padding:.2rem .5rem;text-align:right}td:first-child{text-align:left}"
-        ".pass{background:#e6f4ea}.fail{background:#fce8e6}</style></head><body>",
+        ".pass{background:#e6f4ea}.fail{background:#fce8e6}.suspects{background:#fff4e5;border:1px solid #e8a33d;"
+        "padding:.3rem 1rem}</style></head><body>",
         "<h1>StabDB modes report</h1>",
+        _suspects_block(modes.warnings),
         f"<p>V = {t.V:.2f} m/s, ρ = {t.rho:.4g} kg/m³, Mach {_fmt(t.mach)}, α0 = {t.alpha_deg:.3f}°, φ0 = {t.phi_deg:.2f}°, "
         f"turn rate {t.turn_rate_deg_s:.3f}°/s; states in {html.escape(modes.state_axes)} axes.</p>",
         "<h2>Modes</h2><table><tr><th>mode</th><th>λ [1/s]</th><th>ω_n [rad/s]</th><th>ζ</th><th>period [s]</th>"
@@ -77,7 +89,7 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         verdicts, "</table>", figure,
         "<h2>Derivatives used</h2><table><tr><th>name</th><th>value [per rad]</th><th>source</th></tr>", used, "</table>",
         f"<p>Assumed zero: {html.escape(', '.join(modes.assumed_zero)) or 'none'}.</p>",
-        "".join(f"<p>Note: {html.escape(w)}</p>" for w in modes.warnings),
+        "".join(f"<p>Note: {html.escape(w)}</p>" for w in modes.warnings if not w.startswith(SUSPECT_PREFIX)),
         "</body></html>",
     ]
     return "".join(parts)

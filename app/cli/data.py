@@ -256,6 +256,62 @@ def _print_report(report: object) -> None:
         for e in report.errors[:50]:
             t.add_row(str(e.get("line")), str(e.get("column") or ""), repr(e.get("value")), e["message"])
         err.print(t)
+    if report.suspects:
+        _print_suspects(report.suspects, f"{len(report.suspects)} suspect series (stabdb suspects review ID if right)")
+
+
+def _print_suspects(flags: list[dict[str, object]], title: str) -> None:
+    t = Table("id", "configuration", "source", "coefficient", "mach", "β [deg]", "check", "ratio", "reason",
+              "reviewed", title=title)
+    for f in flags:
+        ratio = f.get("ratio")
+        t.add_row(str(f.get("id") or "—"), str(f.get("configuration")), str(f.get("source")), str(f["coefficient"]),
+                  f"{f['mach']:g}", f"{f['beta_deg']:g}", str(f["check"]),
+                  f"{ratio:.4g}" if isinstance(ratio, float) else "", str(f["reason"]),
+                  f"{f['reviewed_by']} {f['reviewed_at']}" if f.get("reviewed_at") else "")
+    out.print(t)
+
+
+suspects_cli = typer.Typer(help="Suspect stored values (per degree, unconventional sign) and their review",
+                           no_args_is_help=True)
+cli.add_typer(suspects_cli, name="suspects", rich_help_panel="Data")
+
+
+@suspects_cli.command("list")
+def suspects_list(
+    configuration: Annotated[str | None, typer.Option(help="configuration slug (default: every one)")] = None,
+    show_all: Annotated[bool, typer.Option("--all", help="reviewed flags too")] = False,
+    as_json: JsonOpt = False,
+) -> None:
+    """The α-sweeps the ingests flagged (open ones; --all: reviewed ones too), newest first."""
+    from app.db import read_session_scope
+    from app.derivatives.suspects import list_suspects
+
+    with refused(as_json=as_json), read_session_scope() as db:
+        flags = list_suspects(db, configuration, None if show_all else False)
+    if as_json:
+        print(json.dumps(flags, default=str))
+    else:
+        _print_suspects(flags, f"{len(flags)} suspect series")
+
+
+@suspects_cli.command("review")
+def suspects_review(
+    flag_id: Annotated[int, typer.Argument(help="flag id (stabdb suspects list)")],
+    by: Annotated[str, typer.Option(help="who reviewed it (kept with the flag)")] = "cli",
+    as_json: JsonOpt = False,
+) -> None:
+    """Mark a flag reviewed (who and when): analyses stop warning of it."""
+    from app.db import session_scope
+    from app.derivatives.suspects import review
+
+    with refused(as_json=as_json), session_scope() as db:
+        flag = review(db, flag_id, by)
+    if as_json:
+        print(json.dumps(flag, default=str))
+    else:
+        out.print(f"flag {flag['id']} ({flag['coefficient']} from {flag['source']}) reviewed by {flag['reviewed_by']} "
+                  f"at {flag['reviewed_at']}")
 
 
 @cli.command(rich_help_panel="Data")

@@ -230,3 +230,34 @@ class ValueHistory(Base):
     )
     reason: Mapped[str] = mapped_column(String(16))
     recorded_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
+
+
+SUSPECT_CHECKS = ("per_degree_vs_source", "per_degree_bounds", "sign")
+
+
+class SuspectFlag(SeriesFields, Base):
+    """One α-sweep an ingest found implausible (app.derivatives.suspects, migration 0009): it looks per degree
+    against another source of the same derivative or against a physical bound, or its sign is the one no
+    conventional vehicle has. The batch whose values raised it keeps it; it is live while the series still holds
+    values of that batch, until a writer marks it reviewed (who and when)."""
+
+    __tablename__ = "suspect_flag"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    batch_id: Mapped[int] = mapped_column(ForeignKey("ingest_batch.id", ondelete="CASCADE"), index=True,
+                                          comment="the batch whose values raised it")
+    series_id: Mapped[int] = mapped_column(BigInteger().with_variant(Integer, "sqlite"), index=True,
+                                           comment="value_series.id (no foreign key: a rollback removes the series)")
+    configuration_id: Mapped[int] = mapped_column(ForeignKey("configuration.id", ondelete="CASCADE"), index=True)
+    source_id: Mapped[int] = mapped_column(ForeignKey("source.id", ondelete="CASCADE"))
+    check_name: Mapped[str] = mapped_column(String(32), comment="SUSPECT_CHECKS: per_degree_vs_source | "
+                                                                 "per_degree_bounds | sign")
+    reason: Mapped[str] = mapped_column(String(500))
+    ratio: Mapped[float | None] = mapped_column(Double, nullable=True,
+                                                comment="other source / this one on the common α (vs_source)")
+    other_source_id: Mapped[int | None] = mapped_column(ForeignKey("source.id", ondelete="CASCADE"), nullable=True)
+    points: Mapped[int] = mapped_column(Integer, comment="values the check used")
+    typical: Mapped[float] = mapped_column(Double, comment="mean |value| of the series [per rad]")
+    created_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
+    reviewed_by: Mapped[str | None] = mapped_column(String(200), nullable=True)
+    reviewed_at: Mapped[datetime | None] = mapped_column(UtcDateTime(), nullable=True)

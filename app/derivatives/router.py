@@ -1,19 +1,39 @@
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from fastapi import APIRouter, Path, Query
+from fastapi import APIRouter, Depends, Path, Query
 from fastapi.responses import Response
 
-from app.deps import ReadSessionDep
-from app.derivatives import service
+from app.auth.deps import writer
+from app.auth.service import Principal
+from app.deps import ReadSessionDep, SessionDep
+from app.derivatives import service, suspects
 from app.derivatives.lookup import Condition
-from app.derivatives.schemas import CoefficientOut, DerivativePage, InterpolatedOut
+from app.derivatives.schemas import CoefficientOut, DerivativePage, InterpolatedOut, SuspectOut
 from app.errors import ERROR_RESPONSES, Invalid
 from app.registry import Family
 from app.responses import JSON, PARQUET, json_response
 
 router = APIRouter(prefix="/api/v1", tags=["derivatives"], responses=ERROR_RESPONSES)
+WriterDep = Annotated[Principal, Depends(writer)]
+
+
+@router.get("/derivatives/suspects", response_model=list[SuspectOut],
+            summary="α-sweeps an ingest flagged as suspect (per degree, or an unconventional sign)")
+def list_suspects(
+    db: ReadSessionDep,
+    configuration: str | None = Query(default=None, description="configuration slug (default: every one)"),
+    reviewed: bool | None = Query(default=None, description="true: only reviewed; false: only open; unset: both"),
+) -> list[SuspectOut]:
+    return [SuspectOut(**f) for f in suspects.list_suspects(db, configuration, reviewed)]
+
+
+@router.post("/derivatives/suspects/{flag_id}/review", response_model=SuspectOut,
+             summary="Mark a suspect sweep reviewed: analyses stop warning of it (writer key)")
+def review_suspect(db: SessionDep, who: WriterDep, flag_id: int = Path(ge=1)) -> SuspectOut:
+    """Keeps who (the key's name, as a batch's created_by) and when; a second review keeps the first."""
+    return SuspectOut(**suspects.review(db, flag_id, who.label))
 
 
 @router.get("/derivatives", response_model=DerivativePage, summary="Stored values filtered by any index field",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from datetime import datetime
 from typing import Annotated
 
 from pydantic import BaseModel, Field
@@ -80,3 +81,31 @@ class InterpolatedOut(BaseModel):
     points_used: list[PointUsed]
     extrapolated: list[str] = Field(description="dimensions clamped to the nearest stored breakpoint")
     skipped_sources: list[str] = Field(description="earlier sources in the precedence that do not cover the point, and why")
+
+
+class SuspectOut(BaseModel):
+    """One α-sweep an ingest flagged (app/derivatives/suspects.py; docs/conventions.md, Suspect values)."""
+
+    id: int | None = Field(description="flag id (null in a dry run: nothing was kept)")
+    series: int = Field(description="value_series id of the sweep")
+    batch: int | None = Field(description="the ingest batch whose values raised it")
+    configuration: str | None
+    source: str | None
+    coefficient: str
+    mach: float
+    beta_deg: float = Field(description="sideslip [deg]")
+    offset_x: float | None = None
+    offset_y: float | None = None
+    offset_z: float | None = None
+    delta_deg: float | None = Field(default=None, description="control deflection [deg]")
+    k: float | None = None
+    amplitude_deg: float | None = Field(default=None, description="[deg]")
+    reynolds: float | None = None
+    check: str = Field(description="per_degree_vs_source | per_degree_bounds | sign")
+    reason: str
+    ratio: float | None = Field(default=None, description="mean |other source| / mean |this| on the common α")
+    other_source: str | None = None
+    points: int = Field(description="values the check used")
+    typical: float = Field(description="mean |value| of the sweep [per rad]")
+    reviewed_by: str | None = Field(default=None, description="the key name (created_by) that reviewed it")
+    reviewed_at: datetime | None = None

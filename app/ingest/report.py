@@ -23,6 +23,8 @@ class IngestReport:
     on_conflict: str = "reject"
     elapsed_s: float = 0.0
     message: str = ""
+    # α-sweeps the batch wrote that look per degree or have an unconventional sign (app.derivatives.suspects)
+    suspects: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:

@@ -5,6 +5,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.derivatives.schemas import SuspectOut
 from app.ingest.options import DerivativeUnits, OnConflict
 from app.schemas_common import Finite, Slug
 
@@ -33,6 +34,7 @@ class IngestReportOut(BaseModel):
     errors: list[RowError]
     elapsed_s: float
     message: str
+    suspects: list[SuspectOut] = Field(default_factory=list, description="α-sweeps of the batch flagged as suspect")
 
 
 class BatchOut(BaseModel):

@@ -22,6 +22,7 @@ from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
 from app.derivatives.models import DerivativeValue, ValueHistory
+from app.derivatives.suspects import check_batch
 from app.errors import Conflict, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
@@ -268,7 +269,10 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                     return _finish(report, (dups + confs)[:cap], n_dup + n_conf, t0)
                 counts = writer.apply(opts.on_conflict)
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
+            report.suspects = check_batch(conn, batch_id)  # per series, after the rows are written
             if opts.dry_run:
+                for s in report.suspects:
+                    s["id"] = s["batch"] = None  # rolled back with the batch
                 tx.rollback()
                 report.message = "dry run: nothing was written"
                 return _finish(report, [], 0, t0, "dry_run")
@@ -281,6 +285,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             _analyze(conn)
         report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
                          f"{report.skipped} skipped"
+        if report.suspects:
+            report.message += f"; {len(report.suspects)} suspect series flagged (see suspects)"
         return _finish(report, [], 0, t0, "committed")
 
 

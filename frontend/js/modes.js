@@ -79,12 +79,12 @@ function renderTable(res) {
   renderWarnings(res);
 }
 
-// Assumed-zero derivatives are said above the mode table, not in a footnote: the answer's own warnings, then
-// each mode that involves one of them.
+// Assumed-zero and suspect stored derivatives are said above the mode table, not in a footnote: the answer's own
+// warnings, then each mode that involves an assumed zero.
 function renderWarnings(res) {
   const box = $("m-warnings");
   const ask = classNote();
-  const items = [...(ask ? [ask] : []), ...res.warnings.filter((w) => w.startsWith("assumed zero")),
+  const items = [...(ask ? [ask] : []), ...res.warnings.filter((w) => w.startsWith("assumed zero") || w.startsWith("suspect value")),
     ...res.modes.filter((m) => m.warnings.length).map((m) => `${m.name}: ${m.warnings.join("; ")}`)];
   box.replaceChildren(...items.map((t) => { const li = document.createElement("li"); li.textContent = t; return li; }));
   box.hidden = items.length === 0;

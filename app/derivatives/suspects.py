@@ -1,0 +1,202 @@
+"""Suspect values: the plausibility checks of ``/compare`` and ``/quality`` (app/query/quality.py), run once per
+ingest on the α-sweeps the batch wrote, kept as ``suspect_flag`` rows (migration 0009), named in every analysis
+that uses a flagged value, and silenced by a writer's review (docs/conventions.md, Suspect values).
+
+The check is per series, never per row: one grouped query gives each sweep of the batch its count, mean |value|
+and sign count; a second one, over the sweeps of the same derivative at the same index from other sources,
+gives the ratio of their mean magnitudes on the α they share. A 1M-row batch is two aggregate scans of its own
+rows, whatever else is stored.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy import Connection, and_, bindparam, case, func, insert, select, update
+from sqlalchemy.orm import Session, aliased
+
+from app import store_version
+from app.configurations.models import Configuration
+from app.derivatives.lookup import Found
+from app.derivatives.models import OPTIONAL_INDEX, DerivativeValue, SuspectFlag, ValueSeries
+from app.errors import NotFound
+from app.ingest.models import IngestBatch
+from app.query.quality import bounds_suspect, near_degree_ratio, sign_suspect
+from app.sources.models import Source
+from app.timeutil import utcnow
+
+SUSPECT_PREFIX = "suspect value used: "  # how an analysis's warning about one begins (the report and dashboard pick it)
+_CHUNK = 500  # series ids per IN list (SQLite's parameter limit is far above it)
+
+
+@dataclass(frozen=True)
+class SeriesStats:
+    """What the grouped query says of one α-sweep of the batch [values per rad]."""
+
+    series_id: int
+    points: int
+    mean_abs: float
+    positive: int
+    negative: int
+
+
+def _series_stats(conn: Connection, batch_id: int) -> list[SeriesStats]:
+    dv = DerivativeValue.__table__.c
+    rows = conn.execute(
+        select(dv.series_id, func.count(), func.avg(func.abs(dv.value)),
+               func.sum(case((dv.value > 0, 1), else_=0)), func.sum(case((dv.value < 0, 1), else_=0)))
+        .where(dv.batch_id == batch_id).group_by(dv.series_id))
+    return [SeriesStats(int(s), int(n), float(m or 0.0), int(p or 0), int(q or 0)) for s, n, m, p, q in rows]
+
+
+_SAME_CONDITION = ("offset_x", "offset_y", "offset_z", "delta_deg")
+
+
+def _same_index(a: Any, b: Any) -> Any:
+    """Two sweeps of one derivative of one configuration from two sources at the same Mach, β, offset and δ, as
+    ``/compare`` puts them side by side: whatever their k, amplitude and Reynolds number (a DATCOM estimate states
+    its Re, a tunnel upload often none; neither changes a derivative 57-fold)."""
+    return and_(a.configuration_id == b.configuration_id, a.coefficient == b.coefficient, a.mach == b.mach,
+                a.beta_deg == b.beta_deg, *(getattr(a, f).is_not_distinct_from(getattr(b, f)) for f in _SAME_CONDITION),
+                a.source_id != b.source_id)
+
+
+def _ratios(conn: Connection, batch_id: int, ids: Sequence[int]) -> dict[int, list[tuple[int, int, float]]]:
+    """Per sweep of the batch: (other source id, common α, mean |other| / mean |this|) for every other source's
+    sweep of the same derivative at the same index, on the α both hold."""
+    mine, theirs = aliased(ValueSeries), aliased(ValueSeries)
+    a, b = aliased(DerivativeValue), aliased(DerivativeValue)
+    stmt = (select(mine.id, theirs.source_id, func.count(), func.sum(func.abs(a.value)), func.sum(func.abs(b.value)))
+            .select_from(mine).join(theirs, _same_index(mine, theirs))
+            .join(a, and_(a.series_id == mine.id, a.batch_id == batch_id))
+            .join(b, and_(b.series_id == theirs.id, b.alpha_deg == a.alpha_deg))
+            .where(mine.id.in_(bindparam("ids", expanding=True)))
+            .group_by(mine.id, theirs.source_id))
+    out: dict[int, list[tuple[int, int, float]]] = {}
+    for i in range(0, len(ids), _CHUNK):
+        for sid, other, n, s_mine, s_theirs in conn.execute(stmt, {"ids": list(ids[i:i + _CHUNK])}):
+            if s_mine:
+                out.setdefault(int(sid), []).append((int(other), int(n), float(s_theirs) / float(s_mine)))
+    return out
+
+
+def check_batch(conn: Connection, batch_id: int) -> list[dict[str, Any]]:
+    """Flag the implausible sweeps among those batch ``batch_id`` wrote (inside its transaction, after its rows)
+    and return them as the ingest report lists them. Each sweep: looks per degree against another source of the
+    same derivative (ratio within 10 % of 57.3, the check of ``/compare``), else against the physical bound of
+    its derivative, and separately a sign no conventional vehicle has (app/query/quality.py)."""
+    stats = {s.series_id: s for s in _series_stats(conn, batch_id)}
+    if not stats:
+        return []
+    ratios = _ratios(conn, batch_id, sorted(stats))
+    series: dict[int, Any] = {}
+    ordered = sorted(stats)
+    for i in range(0, len(ordered), _CHUNK):
+        series.update({r.id: r for r in conn.execute(select(ValueSeries.__table__).where(
+            ValueSeries.id.in_(ordered[i:i + _CHUNK])))})
+    slugs = dict(conn.execute(select(Source.id, Source.slug)).all())
+    flags: list[dict[str, Any]] = []
+    for sid, st in sorted(stats.items()):
+        s = series[sid]
+        found: list[tuple[str, str, float | None, int | None, int]] = []
+        per_degree = [(o, n, r) for o, n, r in ratios.get(sid, []) if near_degree_ratio(r) and r > 1.0]
+        if per_degree:
+            o, n, r = per_degree[0]
+            found.append(("per_degree_vs_source",
+                          f"looks per degree: {r:.3g}× smaller than source {slugs[o]} on {n} common α "
+                          f"(57.3 is the per-degree factor; stored without a units line?)", r, o, n))
+        elif (why := bounds_suspect(s.coefficient, st.mean_abs)) is not None:
+            found.append(("per_degree_bounds", why, None, None, st.points))
+        if (why := sign_suspect(s.coefficient, st.positive, st.negative)) is not None:
+            found.append(("sign", why, None, None, st.points))
+        for check, reason, ratio, other, n in found:
+            flags.append({"batch_id": batch_id, "series_id": sid, "configuration_id": s.configuration_id,
+                          "source_id": s.source_id, "coefficient": s.coefficient, "mach": s.mach,
+                          "beta_deg": s.beta_deg, **{f: getattr(s, f) for f in OPTIONAL_INDEX},
+                          "check_name": check, "reason": reason[:500], "ratio": ratio, "other_source_id": other,
+                          "points": n, "typical": st.mean_abs, "created_at": utcnow()})
+    if not flags:
+        return []
+    ids = conn.execute(insert(SuspectFlag).returning(SuspectFlag.id), flags).scalars().all()
+    configs = dict(conn.execute(select(Configuration.id, Configuration.slug).where(
+        Configuration.id.in_({f["configuration_id"] for f in flags}))).all())
+    return [_entry(i, f, configs, slugs) for i, f in zip(ids, flags, strict=True)]
+
+
+def _entry(flag_id: int | None, f: Mapping[str, Any], configs: Mapping[int, str],
+           slugs: Mapping[int, str]) -> dict[str, Any]:
+    """A flag as the ingest report, the listing and the CLI give it."""
+    other = f.get("other_source_id")
+    return {"id": flag_id, "series": f["series_id"], "batch": f["batch_id"],
+            "configuration": configs.get(f["configuration_id"]), "source": slugs.get(f["source_id"]),
+            "coefficient": f["coefficient"], "mach": f["mach"], "beta_deg": f["beta_deg"],
+            **{k: f.get(k) for k in OPTIONAL_INDEX}, "check": f["check_name"], "reason": f["reason"],
+            "ratio": f.get("ratio"), "other_source": slugs.get(other) if other is not None else None,
+            "points": f["points"], "typical": f["typical"], "reviewed_by": f.get("reviewed_by"),
+            "reviewed_at": f.get("reviewed_at")}
+
+
+def _as_dicts(db: Session, flags: Sequence[SuspectFlag]) -> list[dict[str, Any]]:
+    slugs = dict(db.execute(select(Source.id, Source.slug)).all())
+    configs = dict(db.execute(select(Configuration.id, Configuration.slug)).all())
+    return [_entry(f.id, {c.key: getattr(f, c.key) for c in SuspectFlag.__table__.c}, configs, slugs) for f in flags]
+
+
+def list_suspects(db: Session, configuration: str | None, reviewed: bool | None) -> list[dict[str, Any]]:
+    """The flags of a configuration (every one without), newest first, of committed batches; ``reviewed``: only
+    the reviewed (True) or only the open (False) ones, None both."""
+    stmt = (select(SuspectFlag).join(IngestBatch, IngestBatch.id == SuspectFlag.batch_id)
+            .where(IngestBatch.status == "committed").order_by(SuspectFlag.id.desc()))
+    if configuration is not None:
+        cid = db.scalar(select(Configuration.id).where(Configuration.slug == configuration))
+        if cid is None:
+            raise NotFound(f"unknown configuration '{configuration}'",
+                           [{"field": "configuration", "value": configuration, "message": "no such configuration"}])
+        stmt = stmt.where(SuspectFlag.configuration_id == cid)
+    if reviewed is not None:
+        stmt = stmt.where(SuspectFlag.reviewed_at.is_not(None) if reviewed else SuspectFlag.reviewed_at.is_(None))
+    return _as_dicts(db, list(db.scalars(stmt)))
+
+
+def review(db: Session, flag_id: int, by: str) -> dict[str, Any]:
+    """Mark flag ``flag_id`` reviewed by ``by`` (a key's name, or the CLI's user) now: analyses stop warning of
+    it. Reviewing it again keeps the first review."""
+    flag = db.get(SuspectFlag, flag_id)
+    if flag is None:
+        raise NotFound(f"no suspect flag {flag_id}", [{"field": "id", "value": flag_id, "message": "unknown flag"}])
+    if flag.reviewed_at is None:
+        db.execute(update(SuspectFlag).where(SuspectFlag.id == flag_id, SuspectFlag.reviewed_at.is_(None))
+                   .values(reviewed_by=by[:200] or "unnamed", reviewed_at=utcnow()))
+        store_version.bump(db)
+        db.commit()
+        db.refresh(flag)
+    return _as_dicts(db, [flag])[0]
+
+
+def suspect_warnings(db: Session, configuration_id: int, found: Mapping[str, Found]) -> list[str]:
+    """A warning for every open flag on a stored value an analysis used: the flag's batch wrote one of the points
+    the value was interpolated from (with a weight), in the sweep of that derivative, source, Mach, β and
+    offset. Names the derivative, the source and the reason."""
+    used: dict[tuple[str, int, int], set[tuple[Any, ...]]] = {}
+    for name, hit in found.items():
+        for p, w in hit.result.used:
+            batch = p.ref.get("batch") if isinstance(p.ref, dict) else None
+            if w != 0.0 and batch is not None:
+                used.setdefault((name, hit.source.id, int(batch)), set()).add(tuple(p.coords[:5]))
+    if not used:
+        return []
+    flags = db.scalars(select(SuspectFlag).where(
+        SuspectFlag.configuration_id == configuration_id, SuspectFlag.reviewed_at.is_(None),
+        SuspectFlag.batch_id.in_({b for _, _, b in used}), SuspectFlag.coefficient.in_({n for n, _, _ in used}))
+        .order_by(SuspectFlag.id)).all()
+    out = []
+    for f in flags:
+        where = (f.mach, f.beta_deg, f.offset_x, f.offset_y, f.offset_z)
+        if where in used.get((f.coefficient, f.source_id, f.batch_id), set()):
+            out.append(f"{SUSPECT_PREFIX}{f.coefficient} from source {found[f.coefficient].source.slug} "
+                       f"(batch {f.batch_id}, Mach {f.mach:g}, β {f.beta_deg:g} deg): {f.reason}; if it is right, "
+                       f"mark it reviewed: POST /api/v1/derivatives/suspects/{f.id}/review or stabdb suspects "
+                       f"review {f.id}")
+    return out
