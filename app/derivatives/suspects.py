@@ -2,15 +2,16 @@
 ingest on the α-sweeps the batch wrote, kept as ``suspect_flag`` rows (migration 0009), named in every analysis
 that uses a flagged value, and silenced by a writer's review (docs/conventions.md, Suspect values).
 
-The check is per series, never per row: one grouped query gives each sweep of the batch its count, mean |value|
-and sign count; a second one, over the sweeps of the same derivative at the same index from other sources,
-gives the ratio of their mean magnitudes on the α they share. A 1M-row batch is two aggregate scans of its own
-rows, whatever else is stored.
+The check is per series, never per row, and reads only the sweeps a check applies to: the series catalogue of the
+batch's configurations and sources says which sweeps have a derivative with an expected sign or bound, or another
+source's sweep of the same derivative at the same index; one grouped query (per 500 sweeps) gives each its count,
+mean |value| and signs, another the ratio of the two sources' mean magnitudes on the α they share. A batch of
+derivatives nothing checks and no other source holds reads none of its values again.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,7 +24,13 @@ from app.derivatives.lookup import Found
 from app.derivatives.models import OPTIONAL_INDEX, DerivativeValue, SuspectFlag, ValueSeries
 from app.errors import NotFound
 from app.ingest.models import IngestBatch
-from app.query.quality import bounds_suspect, near_degree_ratio, sign_suspect
+from app.query.quality import (
+    EXPECTED_SIGN,
+    MIN_MAGNITUDE_PER_RAD,
+    bounds_suspect,
+    near_degree_ratio,
+    sign_suspect,
+)
 from app.sources.models import Source
 from app.timeutil import utcnow
 
@@ -33,22 +40,13 @@ _CHUNK = 500  # series ids per IN list (SQLite's parameter limit is far above it
 
 @dataclass(frozen=True)
 class SeriesStats:
-    """What the grouped query says of one α-sweep of the batch [values per rad]."""
+    """What the grouped query says of one α-sweep as it stands after the batch [values per rad]."""
 
     series_id: int
     points: int
     mean_abs: float
     positive: int
     negative: int
-
-
-def _series_stats(conn: Connection, batch_id: int) -> list[SeriesStats]:
-    dv = DerivativeValue.__table__.c
-    rows = conn.execute(
-        select(dv.series_id, func.count(), func.avg(func.abs(dv.value)),
-               func.sum(case((dv.value > 0, 1), else_=0)), func.sum(case((dv.value < 0, 1), else_=0)))
-        .where(dv.batch_id == batch_id).group_by(dv.series_id))
-    return [SeriesStats(int(s), int(n), float(m or 0.0), int(p or 0), int(q or 0)) for s, n, m, p, q in rows]
 
 
 _SAME_CONDITION = ("offset_x", "offset_y", "offset_z", "delta_deg")
@@ -63,39 +61,77 @@ def _same_index(a: Any, b: Any) -> Any:
                 a.source_id != b.source_id)
 
 
-def _ratios(conn: Connection, batch_id: int, ids: Sequence[int]) -> dict[int, list[tuple[int, int, float]]]:
-    """Per sweep of the batch: (other source id, common α, mean |other| / mean |this|) for every other source's
-    sweep of the same derivative at the same index, on the α both hold."""
+def _chunks(ids: Sequence[int]) -> Iterator[list[int]]:
+    for i in range(0, len(ids), _CHUNK):
+        yield list(ids[i:i + _CHUNK])
+
+
+def _candidates(conn: Connection, configuration_ids: Sequence[int], source_ids: Sequence[int]
+                ) -> tuple[set[int], dict[int, set[int]]]:
+    """From the series catalogue alone (no values read): the sweeps of the batch's configurations and sources
+    that a check applies to (a derivative with an expected sign or bound), and every such sweep paired with the
+    other sources' sweeps of the same derivative at the same index (series id → their series ids)."""
+    vs, mine, theirs = ValueSeries, aliased(ValueSeries), aliased(ValueSeries)
+    checked = {int(i) for i in conn.execute(select(vs.id).where(
+        vs.configuration_id.in_(configuration_ids), vs.source_id.in_(source_ids),
+        vs.coefficient.in_(sorted({*EXPECTED_SIGN, *MIN_MAGNITUDE_PER_RAD})))).scalars()}
+    pairs: dict[int, set[int]] = {}
+    for m, t in conn.execute(select(mine.id, theirs.id).join(theirs, _same_index(mine, theirs)).where(
+            mine.configuration_id.in_(configuration_ids), mine.source_id.in_(source_ids))):
+        pairs.setdefault(int(m), set()).add(int(t))
+    return checked, pairs
+
+
+def _series_stats(conn: Connection, batch_id: int, ids: Sequence[int]) -> list[SeriesStats]:
+    """One grouped query per 500 sweeps, each read by its (series, α) key: the sweeps the batch wrote to."""
+    dv = DerivativeValue.__table__.c
+    stmt = (select(dv.series_id, func.count(), func.avg(func.abs(dv.value)),
+                   func.sum(case((dv.value > 0, 1), else_=0)), func.sum(case((dv.value < 0, 1), else_=0)),
+                   func.sum(case((dv.batch_id == batch_id, 1), else_=0)))
+            .where(dv.series_id.in_(bindparam("ids", expanding=True))).group_by(dv.series_id))
+    return [SeriesStats(int(s), int(n), float(m or 0.0), int(p or 0), int(q or 0))
+            for chunk in _chunks(ids) for s, n, m, p, q, mine in conn.execute(stmt, {"ids": chunk}) if mine]
+
+
+def _ratios(conn: Connection, pairs: Mapping[int, set[int]]) -> dict[int, list[tuple[int, int, float]]]:
+    """Per paired sweep: (other source id, common α, mean |other| / mean |this|) on the α both hold, one grouped
+    query per 500 sweeps, driven from the sweeps (their (series, α) keys), never from the batch's rows."""
     mine, theirs = aliased(ValueSeries), aliased(ValueSeries)
     a, b = aliased(DerivativeValue), aliased(DerivativeValue)
     stmt = (select(mine.id, theirs.source_id, func.count(), func.sum(func.abs(a.value)), func.sum(func.abs(b.value)))
             .select_from(mine).join(theirs, _same_index(mine, theirs))
-            .join(a, and_(a.series_id == mine.id, a.batch_id == batch_id))
+            .join(a, a.series_id == mine.id)
             .join(b, and_(b.series_id == theirs.id, b.alpha_deg == a.alpha_deg))
             .where(mine.id.in_(bindparam("ids", expanding=True)))
             .group_by(mine.id, theirs.source_id))
     out: dict[int, list[tuple[int, int, float]]] = {}
-    for i in range(0, len(ids), _CHUNK):
-        for sid, other, n, s_mine, s_theirs in conn.execute(stmt, {"ids": list(ids[i:i + _CHUNK])}):
+    for chunk in _chunks(sorted(pairs)):
+        for sid, other, n, s_mine, s_theirs in conn.execute(stmt, {"ids": chunk}):
             if s_mine:
                 out.setdefault(int(sid), []).append((int(other), int(n), float(s_theirs) / float(s_mine)))
     return out
 
 
-def check_batch(conn: Connection, batch_id: int) -> list[dict[str, Any]]:
-    """Flag the implausible sweeps among those batch ``batch_id`` wrote (inside its transaction, after its rows)
-    and return them as the ingest report lists them. Each sweep: looks per degree against another source of the
-    same derivative (ratio within 10 % of 57.3, the check of ``/compare``), else against the physical bound of
-    its derivative, and separately a sign no conventional vehicle has (app/query/quality.py)."""
-    stats = {s.series_id: s for s in _series_stats(conn, batch_id)}
+def check_batch(conn: Connection, batch_id: int, configuration_ids: Iterable[int | None],
+                source_ids: Iterable[int | None]) -> list[dict[str, Any]]:
+    """Flag the implausible sweeps among those batch ``batch_id`` wrote (inside its transaction, after its rows;
+    ``configuration_ids`` and ``source_ids``: those its rows named) and return them as the ingest report lists
+    them. Each sweep: looks per degree against another source of the same derivative (the band of ``/compare``),
+    else against the physical bound of its derivative, and separately a sign no conventional vehicle has
+    (app/query/quality.py). Bounded by the sweeps, not the rows: the catalogue says which sweeps a check applies
+    to, and only theirs are read."""
+    configs_ = sorted({c for c in configuration_ids if c is not None})
+    sources_ = sorted({s for s in source_ids if s is not None})
+    if not configs_ or not sources_:
+        return []
+    checked, pairs = _candidates(conn, configs_, sources_)
+    stats = {s.series_id: s for s in _series_stats(conn, batch_id, sorted(checked | set(pairs)))}
     if not stats:
         return []
-    ratios = _ratios(conn, batch_id, sorted(stats))
+    ratios = _ratios(conn, {k: v for k, v in pairs.items() if k in stats})
     series: dict[int, Any] = {}
-    ordered = sorted(stats)
-    for i in range(0, len(ordered), _CHUNK):
-        series.update({r.id: r for r in conn.execute(select(ValueSeries.__table__).where(
-            ValueSeries.id.in_(ordered[i:i + _CHUNK])))})
+    for chunk in _chunks(sorted(stats)):
+        series.update({r.id: r for r in conn.execute(select(ValueSeries.__table__).where(ValueSeries.id.in_(chunk)))})
     slugs = dict(conn.execute(select(Source.id, Source.slug)).all())
     flags: list[dict[str, Any]] = []
     for sid, st in sorted(stats.items()):

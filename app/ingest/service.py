@@ -237,8 +237,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             ).returning(IngestBatch.id)).scalar_one()
             errors = ErrorCollector(cap=cap)
             db_lock = threading.Lock()  # the reading thread resolves slugs on the connection the writes use
-            validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration, db_lock),
-                                       _Resolver(conn, Source, db_lock), errors, directives)
+            configs, sources = _Resolver(conn, Configuration, db_lock), _Resolver(conn, Source, db_lock)
+            validator = ChunkValidator(columns, opts, configs, sources, errors, directives)
             writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock,
                                 chunk_rows=get_settings().ingest_chunk_rows)
             total_rows = 0
@@ -269,7 +269,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                     return _finish(report, (dups + confs)[:cap], n_dup + n_conf, t0)
                 counts = writer.apply(opts.on_conflict)
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
-            report.suspects = check_batch(conn, batch_id)  # per series, after the rows are written
+            # per series, after the rows are written, of the configurations and sources the rows named
+            report.suspects = check_batch(conn, batch_id, configs.cache.values(), sources.cache.values())
             if opts.dry_run:
                 for s in report.suspects:
                     s["id"] = s["batch"] = None  # rolled back with the batch
