@@ -2,11 +2,10 @@
 ingest on the α-sweeps the batch wrote, kept as ``suspect_flag`` rows (migration 0009), named in every analysis
 that uses a flagged value, and silenced by a writer's review (docs/conventions.md, Suspect values).
 
-The check is per series, never per row, and reads only the sweeps a check applies to: the series catalogue of the
-batch's configurations and sources says which sweeps have a derivative with an expected sign or bound, or another
-source's sweep of the same derivative at the same index; one grouped query (per 500 sweeps) gives each its count,
-mean |value| and signs, another the ratio of the two sources' mean magnitudes on the α they share. A batch of
-derivatives nothing checks and no other source holds reads none of its values again.
+The check is per series, never per row: the sign and bound checks use sums per sweep that ``SweepStats`` gathers
+from the ingest's validated chunks as they pass (no value is read back); the per-degree check against another
+source reads, of the sweeps another source also holds (the series catalogue says which), the values on the α
+both hold, in one grouped query per 500 sweeps. A batch nothing else overlaps costs two catalogue queries.
 """
 
 from __future__ import annotations
@@ -15,13 +14,15 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import pyarrow as pa
+import pyarrow.compute as pc
 from sqlalchemy import Connection, and_, bindparam, case, func, insert, select, update
 from sqlalchemy.orm import Session, aliased
 
 from app import store_version
 from app.configurations.models import Configuration
 from app.derivatives.lookup import Found
-from app.derivatives.models import OPTIONAL_INDEX, DerivativeValue, SuspectFlag, ValueSeries
+from app.derivatives.models import OPTIONAL_INDEX, SERIES_KEY, DerivativeValue, SuspectFlag, ValueSeries
 from app.errors import NotFound
 from app.ingest.models import IngestBatch
 from app.query.quality import (
@@ -66,54 +67,79 @@ def _chunks(ids: Sequence[int]) -> Iterator[list[int]]:
         yield list(ids[i:i + _CHUNK])
 
 
-def _candidates(conn: Connection, configuration_ids: Sequence[int], source_ids: Sequence[int]
-                ) -> tuple[set[int], dict[int, set[int]]]:
-    """From the series catalogue alone (no values read): the sweeps of the batch's configurations and sources
-    that a check applies to (a derivative with an expected sign or bound), and every such sweep paired with the
-    other sources' sweeps of the same derivative at the same index (series id → their series ids)."""
-    vs, mine, theirs = ValueSeries, aliased(ValueSeries), aliased(ValueSeries)
-    checked = {int(i) for i in conn.execute(select(vs.id).where(
-        vs.configuration_id.in_(configuration_ids), vs.source_id.in_(source_ids),
-        vs.coefficient.in_(sorted({*EXPECTED_SIGN, *MIN_MAGNITUDE_PER_RAD})))).scalars()}
-    pairs: dict[int, set[int]] = {}
-    for m, t in conn.execute(select(mine.id, theirs.id).join(theirs, _same_index(mine, theirs)).where(
-            mine.configuration_id.in_(configuration_ids), mine.source_id.in_(source_ids))):
-        pairs.setdefault(int(m), set()).add(int(t))
-    return checked, pairs
+CHECKED = tuple(sorted({*EXPECTED_SIGN, *MIN_MAGNITUDE_PER_RAD}))  # derivatives with an expected sign or bound
+SeriesKey = tuple[Any, ...]  # SERIES_KEY's twelve fields, None for NULL
 
 
-def _series_stats(conn: Connection, batch_id: int, ids: Sequence[int]) -> list[SeriesStats]:
-    """One grouped query per 500 sweeps, each read by its (series, α) key: the sweeps the batch wrote to."""
-    dv = DerivativeValue.__table__.c
-    stmt = (select(dv.series_id, func.count(), func.avg(func.abs(dv.value)),
-                   func.sum(case((dv.value > 0, 1), else_=0)), func.sum(case((dv.value < 0, 1), else_=0)),
-                   func.sum(case((dv.batch_id == batch_id, 1), else_=0)))
-            .where(dv.series_id.in_(bindparam("ids", expanding=True))).group_by(dv.series_id))
-    return [SeriesStats(int(s), int(n), float(m or 0.0), int(p or 0), int(q or 0))
-            for chunk in _chunks(ids) for s, n, m, p, q, mine in conn.execute(stmt, {"ids": chunk}) if mine]
+class SweepStats:
+    """Per α-sweep of the derivatives in ``CHECKED``: count, Σ|value|, positive and negative values, gathered from
+    the ingest's validated chunks as they pass (on its reading thread, vectorised by Arrow), so no value is read
+    back for the sign and bound checks. A chunk of other derivatives costs one membership test of its names."""
+
+    def __init__(self) -> None:
+        self.by_key: dict[SeriesKey, list[float]] = {}
+        self._names = pa.array(CHECKED)
+
+    def add(self, typed: pa.Table) -> None:
+        rows = typed.filter(pc.is_in(typed.column("coefficient"), value_set=self._names))
+        if rows.num_rows == 0:
+            return
+        value = rows.column("value")
+        rows = (rows.select(list(SERIES_KEY)).append_column("abs", pc.abs(value))
+                .append_column("pos", pc.cast(pc.greater(value, 0.0), pa.int64()))
+                .append_column("neg", pc.cast(pc.less(value, 0.0), pa.int64())))
+        grouped = rows.group_by(list(SERIES_KEY)).aggregate(
+            [("abs", "count"), ("abs", "sum"), ("pos", "sum"), ("neg", "sum")]).to_pylist()
+        for g in grouped:
+            acc = self.by_key.setdefault(tuple(g[f] for f in SERIES_KEY), [0.0, 0.0, 0.0, 0.0])
+            for i, name in enumerate(("abs_count", "abs_sum", "pos_sum", "neg_sum")):
+                acc[i] += g[name]
 
 
-def _ratios(conn: Connection, pairs: Mapping[int, set[int]]) -> dict[int, list[tuple[int, int, float]]]:
-    """Per paired sweep: (other source id, common α, mean |other| / mean |this|) on the α both hold, one grouped
-    query per 500 sweeps, driven from the sweeps (their (series, α) keys), never from the batch's rows."""
+def _pairs(conn: Connection, configuration_ids: Sequence[int], source_ids: Sequence[int]) -> list[int]:
+    """From the series catalogue alone: the sweeps of the batch's configurations and sources that another source
+    also holds (same derivative, same index)."""
+    mine, theirs = aliased(ValueSeries), aliased(ValueSeries)
+    return sorted({int(m) for m in conn.execute(select(mine.id).join(theirs, _same_index(mine, theirs)).where(
+        mine.configuration_id.in_(configuration_ids), mine.source_id.in_(source_ids))).scalars()})
+
+
+def _series_stats(conn: Connection, sweeps: SweepStats, configuration_ids: Sequence[int],
+                  source_ids: Sequence[int]) -> list[SeriesStats]:
+    """The gathered sweeps with their value_series ids (one catalogue query of the checked derivatives)."""
+    if not sweeps.by_key:
+        return []
+    vs = ValueSeries.__table__.c
+    ids = {tuple(r[1:]): int(r[0]) for r in conn.execute(select(vs.id, *(vs[f] for f in SERIES_KEY)).where(
+        vs.configuration_id.in_(configuration_ids), vs.source_id.in_(source_ids), vs.coefficient.in_(CHECKED)))}
+    return [SeriesStats(ids[k], int(n), total / n if n else 0.0, int(p), int(q))
+            for k, (n, total, p, q) in sweeps.by_key.items() if k in ids]
+
+
+def _ratios(conn: Connection, batch_id: int, ids: Sequence[int]) -> dict[int, list[tuple[int, int, float, float]]]:
+    """Per paired sweep the batch wrote to: (other source id, common α, mean |other| / mean |this|, mean |this|) on
+    the α both hold, one grouped query per 500 sweeps, driven from the sweeps (their (series, α) keys), never from
+    the batch's rows."""
     mine, theirs = aliased(ValueSeries), aliased(ValueSeries)
     a, b = aliased(DerivativeValue), aliased(DerivativeValue)
-    stmt = (select(mine.id, theirs.source_id, func.count(), func.sum(func.abs(a.value)), func.sum(func.abs(b.value)))
+    stmt = (select(mine.id, theirs.source_id, func.count(), func.sum(func.abs(a.value)), func.sum(func.abs(b.value)),
+                   func.sum(case((a.batch_id == batch_id, 1), else_=0)))
             .select_from(mine).join(theirs, _same_index(mine, theirs))
             .join(a, a.series_id == mine.id)
             .join(b, and_(b.series_id == theirs.id, b.alpha_deg == a.alpha_deg))
             .where(mine.id.in_(bindparam("ids", expanding=True)))
             .group_by(mine.id, theirs.source_id))
-    out: dict[int, list[tuple[int, int, float]]] = {}
-    for chunk in _chunks(sorted(pairs)):
-        for sid, other, n, s_mine, s_theirs in conn.execute(stmt, {"ids": chunk}):
-            if s_mine:
-                out.setdefault(int(sid), []).append((int(other), int(n), float(s_theirs) / float(s_mine)))
+    out: dict[int, list[tuple[int, int, float, float]]] = {}
+    for chunk in _chunks(ids):
+        for sid, other, n, s_mine, s_theirs, touched in conn.execute(stmt, {"ids": chunk}):
+            if s_mine and touched:
+                out.setdefault(int(sid), []).append((int(other), int(n), float(s_theirs) / float(s_mine),
+                                                     float(s_mine) / int(n)))
     return out
 
 
 def check_batch(conn: Connection, batch_id: int, configuration_ids: Iterable[int | None],
-                source_ids: Iterable[int | None]) -> list[dict[str, Any]]:
+                source_ids: Iterable[int | None], sweeps: SweepStats) -> list[dict[str, Any]]:
     """Flag the implausible sweeps among those batch ``batch_id`` wrote (inside its transaction, after its rows;
     ``configuration_ids`` and ``source_ids``: those its rows named) and return them as the ingest report lists
     them. Each sweep: looks per degree against another source of the same derivative (the band of ``/compare``),
@@ -124,11 +150,12 @@ def check_batch(conn: Connection, batch_id: int, configuration_ids: Iterable[int
     sources_ = sorted({s for s in source_ids if s is not None})
     if not configs_ or not sources_:
         return []
-    checked, pairs = _candidates(conn, configs_, sources_)
-    stats = {s.series_id: s for s in _series_stats(conn, batch_id, sorted(checked | set(pairs)))}
+    stats = {s.series_id: s for s in _series_stats(conn, sweeps, configs_, sources_)}
+    ratios = _ratios(conn, batch_id, _pairs(conn, configs_, sources_))
+    for sid, rs in ratios.items():  # a paired sweep of a derivative nothing else checks: its mean on the common α
+        stats.setdefault(sid, SeriesStats(sid, max(n for _, n, _, _ in rs), rs[0][3], 0, 0))
     if not stats:
         return []
-    ratios = _ratios(conn, {k: v for k, v in pairs.items() if k in stats})
     series: dict[int, Any] = {}
     for chunk in _chunks(sorted(stats)):
         series.update({r.id: r for r in conn.execute(select(ValueSeries.__table__).where(ValueSeries.id.in_(chunk)))})
@@ -137,7 +164,7 @@ def check_batch(conn: Connection, batch_id: int, configuration_ids: Iterable[int
     for sid, st in sorted(stats.items()):
         s = series[sid]
         found: list[tuple[str, str, float | None, int | None, int]] = []
-        per_degree = [(o, n, r) for o, n, r in ratios.get(sid, []) if near_degree_ratio(r) and r > 1.0]
+        per_degree = [(o, n, r) for o, n, r, _ in ratios.get(sid, []) if near_degree_ratio(r) and r > 1.0]
         if per_degree:
             o, n, r = per_degree[0]
             found.append(("per_degree_vs_source",

@@ -22,7 +22,7 @@ from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
 from app.derivatives.models import DerivativeValue, ValueHistory
-from app.derivatives.suspects import check_batch
+from app.derivatives.suspects import SweepStats, check_batch
 from app.errors import Conflict, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
@@ -69,8 +69,8 @@ class _Resolver:
 _END = object()
 
 
-def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator,
-               writer: BulkWriter) -> Iterator[tuple[int, Encoded | None]]:
+def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkWriter,
+               sweeps: SweepStats) -> Iterator[tuple[int, Encoded | None]]:
     """(rows, encoded chunk or None when it had errors), read, validated and encoded on a second thread while
     this one writes the previous chunk, so parsing overlaps the database's own work (PostgreSQL's COPY runs in
     the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat."""
@@ -91,6 +91,8 @@ def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator,
             for chunk in chunks:
                 typed = validator.validate(chunk.table, chunk.lines)
                 encoded = writer.encode(typed) if typed is not None and validator.errors.total == 0 else None
+                if encoded is not None and typed is not None:
+                    sweeps.add(typed)  # per-sweep sums for the suspect checks (app.derivatives.suspects)
                 if not put((chunk.table.num_rows, encoded)):
                     return
             put(_END)
@@ -242,7 +244,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock,
                                 chunk_rows=get_settings().ingest_chunk_rows)
             total_rows = 0
-            for n, encoded in _pipelined(chunks, validator, writer):
+            sweeps = SweepStats()
+            for n, encoded in _pipelined(chunks, validator, writer, sweeps):
                 total_rows += n
                 if encoded is not None and errors.total == 0:
                     with db_lock:
@@ -270,7 +273,7 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 counts = writer.apply(opts.on_conflict)
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
             # per series, after the rows are written, of the configurations and sources the rows named
-            report.suspects = check_batch(conn, batch_id, configs.cache.values(), sources.cache.values())
+            report.suspects = check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
             if opts.dry_run:
                 for s in report.suspects:
                     s["id"] = s["batch"] = None  # rolled back with the batch
