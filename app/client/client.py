@@ -207,6 +207,16 @@ class Client:
     def quality(self, configuration: str, **options: Any) -> dict[str, Any]:
         return self._json("GET", "/api/v1/quality", params={"configuration": configuration, **options})  # type: ignore[no-any-return]
 
+    def suspects(self, configuration: str | None = None, reviewed: bool | None = None) -> pd.DataFrame:
+        """The sweeps the ingests flagged as suspect (GET /api/v1/derivatives/suspects), one row each."""
+        params = {k: v for k, v in (("configuration", configuration),
+                                    ("reviewed", None if reviewed is None else str(reviewed).lower())) if v is not None}
+        return pd.DataFrame(self._json("GET", "/api/v1/derivatives/suspects", params=params))
+
+    def review_suspect(self, flag_id: int) -> dict[str, Any]:
+        """Mark a flag reviewed by this client's key (analyses stop warning of it)."""
+        return self._json("POST", f"/api/v1/derivatives/suspects/{flag_id}/review")  # type: ignore[no-any-return]
+
     def index(self, configuration: str) -> dict[str, Any]:
         return self._json("GET", "/api/v1/index", params={"configuration": configuration})  # type: ignore[no-any-return]
 

@@ -19,6 +19,7 @@ import pytest
 from app.client import Client, Modes, StabDBError
 from app.config import REPO_ROOT
 from tests.helpers.server import Server, serve_param
+from tests.helpers.suspects import DATCOM_ALPHAS, MEASURED, PER_DEGREE_CN_BETA
 
 STORED = {"configuration": "btt-missile", "condition": {"mach": 0.8, "altitude": 3048},
           "motion": {"alpha_deg": 1.5, "load_factor": 1}}
@@ -83,6 +84,19 @@ def test_ingest_a_dataframe_and_roll_it_back_and_errors_carry_the_envelope(db: C
     with pytest.raises(StabDBError) as err:
         db.curves("no-such-configuration", "Cm_q", mach=0.8)
     assert err.value.status == 404 and err.value.code == "not_found"
+
+
+def test_suspects_are_listed_and_reviewed(db: Client) -> None:
+    db.create_source(MEASURED)
+    report = db.write_values([{"configuration": "navion", "source": MEASURED["slug"], "coefficient": "Cn_beta",
+                               "mach": 0.158, "alpha_deg": a, "beta_deg": 0.0, "value": PER_DEGREE_CN_BETA}
+                              for a in DATCOM_ALPHAS])
+    [flag] = report["suspects"]
+    listed = db.suspects("navion", reviewed=False)
+    assert list(listed["id"]) == [flag["id"]] and list(listed["coefficient"]) == ["Cn_beta"]
+    assert db.review_suspect(flag["id"])["reviewed_at"] is not None
+    assert db.suspects("navion", reviewed=False).empty
+    assert db.rollback(report["batch"])["status"] == "rolled_back"
 
 
 def test_the_example_notebook_runs_top_to_bottom(server: Server, tmp_path: Path) -> None:
