@@ -17,7 +17,7 @@ import httpx
 import pytest
 
 from app.config import REPO_ROOT
-from tests.helpers.browser import ARTIFACTS, Page, chromium, needs_browser, seeded_server
+from tests.helpers.browser import ARTIFACTS, Page, chromium, live_server, needs_browser
 
 pytestmark = needs_browser
 
@@ -25,14 +25,12 @@ pytestmark = needs_browser
 @pytest.fixture(scope="module", params=["sqlite", "postgres"])
 def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """A seeded database on one backend and uvicorn serving it; yields the base URL."""
-    with seeded_server(request.param, tmp_path_factory) as base:
-        yield base
+    yield from live_server(request, tmp_path_factory)
 
 
 @pytest.fixture(scope="module")
 def browser() -> Iterator[Any]:
-    with chromium() as b:
-        yield b
+    yield from chromium()
 
 
 def _api(base: str, path: str, **params: Any) -> Any:

@@ -10,7 +10,7 @@ from typing import Any
 import httpx
 import pytest
 
-from tests.helpers.browser import Page, chromium, needs_browser, seeded_server
+from tests.helpers.browser import Page, chromium, live_server, needs_browser
 from tests.helpers.suspects import MEASURED, per_degree_csv
 
 pytestmark = needs_browser
@@ -19,14 +19,12 @@ NAVION_VIEW = "/?view=modes&configuration=navion&mach=0.158&altitude=609.6&alpha
 
 @pytest.fixture(scope="module", params=["sqlite", "postgres"])
 def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    with seeded_server(request.param, tmp_path_factory, "suspects") as base:
-        yield base
+    yield from live_server(request, tmp_path_factory)
 
 
 @pytest.fixture(scope="module")
 def browser() -> Iterator[Any]:
-    with chromium() as b:
-        yield b
+    yield from chromium()
 
 
 def _run(pg: Page, base: str) -> Any:

@@ -1,5 +1,6 @@
-"""The browser tests' shared pieces: Debian's Chromium through Playwright, a seeded uvicorn server per backend (as
-`make run` serves it) and a page that records console errors and refuses any request leaving 127.0.0.1."""
+"""The dashboard in a real browser, shared by the browser tests: Debian's Chromium driven by Playwright, a seeded
+store on one backend served by uvicorn on 127.0.0.1, and a page that records console errors and refuses (and
+records) any request leaving 127.0.0.1. Screenshots go to ``test-artifacts/`` (STABDB_TEST_ARTIFACTS overrides)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,6 @@ import os
 import subprocess
 import sys
 from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 from urllib.parse import urlparse
@@ -26,15 +26,15 @@ needs_browser = pytest.mark.skipif(not Path(CHROMIUM).exists() and not os.enviro
                                    reason="Debian chromium is not installed (apt-get install chromium)")
 
 
-@contextmanager
-def seeded_server(backend: str, tmp_path_factory: pytest.TempPathFactory, name: str = "ui") -> Iterator[str]:
-    """A seeded database on ``backend`` (sqlite | postgres) and uvicorn serving it; yields the base URL."""
-    if backend == "postgres":
+def live_server(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """The body of a module fixture with ``params=["sqlite", "postgres"]``: a seeded database on that backend and
+    uvicorn serving it; yields the base URL."""
+    if request.param == "postgres":
         if not PG_URL:
             pytest.skip("STABDB_TEST_POSTGRES_URL not set")
-        url = create_pg_database(f"stabdb_{name}")
+        url = create_pg_database("stabdb_ui")
     else:
-        url = f"sqlite:///{tmp_path_factory.mktemp(name) / f'{name}.sqlite3'}"
+        url = f"sqlite:///{tmp_path_factory.mktemp('ui') / 'ui.sqlite3'}"
     env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "open-local"}  # as `make run`
     prepare_store(url)
     port = free_port()
@@ -47,12 +47,12 @@ def seeded_server(backend: str, tmp_path_factory: pytest.TempPathFactory, name: 
     finally:
         proc.terminate()
         proc.wait(10)
-        if backend == "postgres":
+        if request.param == "postgres":
             drop_pg_database(url)
 
 
-@contextmanager
 def chromium() -> Iterator[Any]:
+    """The body of a module fixture: a headless Chromium."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
