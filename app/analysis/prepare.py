@@ -353,11 +353,11 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     except ModelError as exc:
         raise _model_error(exc, "stored") from exc
     used = _used(model, res, notes, estimated)
-    warnings += suspect_warnings(db, config.id, {n: f for n, f in res.found.items()
-                                                 if n in model.used or n in COMBINED_NAMES})
     for name, reasons in res.not_covered.items():
         if name not in res.found and (name in ESSENTIAL_DERIVATIVES or name in ("CL", "CD")):
             warnings.append(f"{name} stored but not at this condition: " + "; ".join(f"{sl}: {msg}" for sl, msg in reasons))
+    warnings += suspect_warnings(db, config.id, {n: f for n, f in res.found.items()
+                                                 if n in model.used or n in COMBINED_NAMES})
     sigma = {n: f.result.uncertainty for n, f in res.found.items()
              if n in model.used and f.result.uncertainty is not None and f.axes == "stability"}
     default_set = tuple(dict.fromkeys([*model.used, *ESSENTIAL_DERIVATIVES]))

@@ -23,15 +23,6 @@ def _fmt(x: float | None, spec: str = ".4g") -> str:
     return "—" if x is None else format(x, spec)
 
 
-def _suspects_block(warnings: list[str]) -> str:
-    """The suspect stored values the analysis used (app.derivatives.suspects), above everything they affect."""
-    items = [w for w in warnings if w.startswith(SUSPECT_PREFIX)]
-    if not items:
-        return ""
-    return ("<div class='suspects' id='suspects'><h2>Warnings: suspect values used</h2><ul>"
-            + "".join(f"<li>{html.escape(w)}</li>" for w in items) + "</ul></div>")
-
-
 def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
     modes = analyse(req.modes_request(), db)
     fig = go.Figure()
@@ -77,12 +68,11 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>StabDB modes report</title>",
         "<style>body{font-family:system-ui,sans-serif;margin:1.5rem;color:#1b2430}table{border-collapse:collapse;margin:.5rem 0}"
         "td,th{border:1px solid #ccd;padding:.2rem .5rem;text-align:right}td:first-child{text-align:left}"
-        ".pass{background:#e6f4ea}.fail{background:#fce8e6}.suspects{background:#fff4e5;border:1px solid #e8a33d;"
-        "padding:.3rem 1rem}</style></head><body>",
+        ".pass{background:#e6f4ea}.fail{background:#fce8e6}</style></head><body>",
         "<h1>StabDB modes report</h1>",
-        _suspects_block(modes.warnings),
         f"<p>V = {t.V:.2f} m/s, ρ = {t.rho:.4g} kg/m³, Mach {_fmt(t.mach)}, α0 = {t.alpha_deg:.3f}°, φ0 = {t.phi_deg:.2f}°, "
         f"turn rate {t.turn_rate_deg_s:.3f}°/s; states in {html.escape(modes.state_axes)} axes.</p>",
+        _suspects_block(modes.warnings),
         "<h2>Modes</h2><table><tr><th>mode</th><th>λ [1/s]</th><th>ω_n [rad/s]</th><th>ζ</th><th>period [s]</th>"
         "<th>T½ / T2 [s]</th><th>C½</th><th>long. share</th></tr>", rows, "</table>",
         "<h2>Criteria</h2><table><tr><th>criterion</th><th>paragraph</th><th>value</th><th>level</th><th>limits</th></tr>",
@@ -93,3 +83,13 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         "</body></html>",
     ]
     return "".join(parts)
+
+
+def _suspects_block(warnings: list[str]) -> str:
+    """The suspect stored values the analysis used (app.derivatives.suspects), above everything they affect."""
+    items = [w for w in warnings if w.startswith(SUSPECT_PREFIX)]
+    if not items:
+        return ""
+    return ("<div class='suspects' id='suspects' style='background:#fff4e5;border:1px solid #e8a33d;padding:.3rem 1rem'>"
+            "<h2>Warnings: suspect values used</h2><ul>"
+            + "".join(f"<li>{html.escape(w)}</li>" for w in items) + "</ul></div>")

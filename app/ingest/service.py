@@ -272,17 +272,18 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                     return _finish(report, (dups + confs)[:cap], n_dup + n_conf, t0)
                 counts = writer.apply(opts.on_conflict)
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
-            # per series, after the rows are written, of the configurations and sources the rows named
-            report.suspects = check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
             if opts.dry_run:
-                for s in report.suspects:
-                    s["id"] = s["batch"] = None  # rolled back with the batch
+                report.suspects = [{**s, "id": None, "batch": None}  # listed, then rolled back with the batch
+                                   for s in check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(),
+                                                        sweeps)]
                 tx.rollback()
                 report.message = "dry run: nothing was written"
                 return _finish(report, [], 0, t0, "dry_run")
             conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
                 sha256=report.sha256, rows_total=report.rows_total, rows_inserted=report.inserted,
                 rows_replaced=report.replaced, rows_skipped=report.skipped))
+            # per series, after the rows are written, of the configurations and sources the rows named
+            report.suspects = check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
             store_version.bump(conn)
             report.batch = batch_id
         if report.inserted + report.replaced >= ANALYZE_AFTER_ROWS:

@@ -88,7 +88,7 @@ def test_per_degree_cn_beta_is_flagged_warned_of_everywhere_and_silenced_by_revi
         assert _suspect_warnings(r.json()) == [warning], path
     html = client.post("/api/v1/analysis/report", json={"stored": NAVION_MODEL})
     assert html.status_code == 200
-    block = html.text.split("<div class='suspects' id='suspects'>", 1)[1].split("</div>", 1)[0]
+    block = html.text.split("id='suspects'", 1)[1].split("</div>", 1)[0]
     assert "Cn_beta" in block and MEASURED["slug"] in block and "looks per degree" in block
 
     listed = client.get("/api/v1/derivatives/suspects", params={"configuration": "navion"}).json()
