@@ -17,12 +17,12 @@ import pyarrow as pa
 from sqlalchemy import Connection, DateTime, Engine, Table, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import DBAPIError, IntegrityError
 
+import app.derivatives.suspects as suspects  # the per-series checks after the write
 from app import store_version
 from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
 from app.derivatives.models import DerivativeValue, ValueHistory
-from app.derivatives.suspects import SweepStats, check_batch
 from app.errors import Conflict, NotFound
 from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
@@ -70,7 +70,7 @@ _END = object()
 
 
 def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkWriter,
-               sweeps: SweepStats) -> Iterator[tuple[int, Encoded | None]]:
+               sweeps: suspects.SweepStats) -> Iterator[tuple[int, Encoded | None]]:
     """(rows, encoded chunk or None when it had errors), read, validated and encoded on a second thread while
     this one writes the previous chunk, so parsing overlaps the database's own work (PostgreSQL's COPY runs in
     the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat."""
@@ -244,7 +244,7 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock,
                                 chunk_rows=get_settings().ingest_chunk_rows)
             total_rows = 0
-            sweeps = SweepStats()
+            sweeps = suspects.SweepStats()
             for n, encoded in _pipelined(chunks, validator, writer, sweeps):
                 total_rows += n
                 if encoded is not None and errors.total == 0:
@@ -273,9 +273,8 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 counts = writer.apply(opts.on_conflict)
             report.inserted, report.replaced, report.skipped = counts["inserted"], counts["replaced"], counts["skipped"]
             if opts.dry_run:
-                report.suspects = [{**s, "id": None, "batch": None}  # listed, then rolled back with the batch
-                                   for s in check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(),
-                                                        sweeps)]
+                found = suspects.check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
+                report.suspects = [{**s, "id": None, "batch": None} for s in found]  # rolled back with the batch
                 tx.rollback()
                 report.message = "dry run: nothing was written"
                 return _finish(report, [], 0, t0, "dry_run")
@@ -283,7 +282,7 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 sha256=report.sha256, rows_total=report.rows_total, rows_inserted=report.inserted,
                 rows_replaced=report.replaced, rows_skipped=report.skipped))
             # per series, after the rows are written, of the configurations and sources the rows named
-            report.suspects = check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
+            report.suspects = suspects.check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
             store_version.bump(conn)
             report.batch = batch_id
         if report.inserted + report.replaced >= ANALYZE_AFTER_ROWS:
