@@ -1,30 +1,18 @@
 """Suspect values in the dashboard (issue 36 point 5): a per-degree C_nβ uploaded without a units line is named
 above the modes table, with its source and reason, until a writer reviews it. Real browser, real server, each
-backend."""
+backend (the ``live`` and ``browser`` fixtures of tests/frontend/conftest.py)."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from typing import Any
 
 import httpx
-import pytest
 
-from tests.helpers.browser import Page, chromium, live_server, needs_browser
+from tests.helpers.browser import NEEDS_BROWSER, Page
 from tests.helpers.suspects import MEASURED, per_degree_csv
 
-pytestmark = needs_browser
+pytestmark = NEEDS_BROWSER
 NAVION_VIEW = "/?view=modes&configuration=navion&mach=0.158&altitude=609.6&alpha=0.6&n=1"
-
-
-@pytest.fixture(scope="module", params=["sqlite", "postgres"])
-def live(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    yield from live_server(request, tmp_path_factory)
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    yield from chromium()
 
 
 def _run(pg: Page, base: str) -> Any:

@@ -1,6 +1,5 @@
-"""The dashboard in a real browser, shared by the browser tests: Debian's Chromium driven by Playwright, a seeded
-store on one backend served by uvicorn on 127.0.0.1, and a page that records console errors and refuses (and
-records) any request leaving 127.0.0.1. Screenshots go to ``test-artifacts/`` (STABDB_TEST_ARTIFACTS overrides)."""
+"""The browser tests' shared machinery: a seeded database on one backend with uvicorn serving it, Debian's Chromium
+through Playwright, and a page that fails on console errors and refuses requests leaving 127.0.0.1."""
 
 from __future__ import annotations
 
@@ -22,14 +21,13 @@ from tests.helpers.server import free_port, prepare_store
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("STABDB_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
 # .ci/run installs chromium and sets STABDB_REQUIRE_BROWSER, so in CI a missing browser fails instead of skipping
-needs_browser = pytest.mark.skipif(not Path(CHROMIUM).exists() and not os.environ.get("STABDB_REQUIRE_BROWSER"),
+NEEDS_BROWSER = pytest.mark.skipif(not Path(CHROMIUM).exists() and not os.environ.get("STABDB_REQUIRE_BROWSER"),
                                    reason="Debian chromium is not installed (apt-get install chromium)")
 
 
-def live_server(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    """The body of a module fixture with ``params=["sqlite", "postgres"]``: a seeded database on that backend and
-    uvicorn serving it; yields the base URL."""
-    if request.param == "postgres":
+def live_server(backend: str, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """A seeded database on one backend and uvicorn serving it; yields the base URL."""
+    if backend == "postgres":
         if not PG_URL:
             pytest.skip("STABDB_TEST_POSTGRES_URL not set")
         url = create_pg_database("stabdb_ui")
@@ -47,12 +45,11 @@ def live_server(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPat
     finally:
         proc.terminate()
         proc.wait(10)
-        if request.param == "postgres":
+        if backend == "postgres":
             drop_pg_database(url)
 
 
-def chromium() -> Iterator[Any]:
-    """The body of a module fixture: a headless Chromium."""
+def launch_browser() -> Iterator[Any]:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
