@@ -14,6 +14,7 @@ from app.analysis.schemas import ModeOut
 from app.analysis.service import modes as analyse
 from app.analysis.studies import root_locus
 from app.analysis.study_schemas import RootLocusRequest
+from app.derivatives.suspects import SUSPECT_PREFIX
 
 MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "#d62728", "roll": "#2ca02c",
                 "spiral": "#9467bd", "roll_spiral": "#8c564b", "coupled": "#7f7f7f"}
@@ -101,13 +102,24 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         f"<h1>StabDB modes report: {html.escape(of)}</h1>",
         f"<p>V = {t.V:.2f} m/s, ρ = {t.rho:.4g} kg/m³, Mach {_fmt(t.mach)}, α0 = {t.alpha_deg:.3f}°, φ0 = {t.phi_deg:.2f}°, "
         f"turn rate {t.turn_rate_deg_s:.3f}°/s; states in {html.escape(modes.state_axes)} axes.</p>",
+        _suspects_block(modes.warnings),
         "<h2>Modes</h2><table><tr><th>mode</th><th>λ [1/s]</th><th>ω_n [rad/s]</th><th>ζ</th><th>period [s]</th>"
         "<th>T½ / T2 [s]</th><th>C½</th><th>long. share</th></tr>", rows, "</table>",
         "<h2>Criteria</h2><table><tr><th>mode</th><th>verdict</th><th>limits</th></tr>",
         verdicts, "</table>", figure,
         "<h2>Derivatives used</h2><table><tr><th>name</th><th>value [per rad]</th><th>source</th></tr>", used, "</table>",
         f"<p>Assumed zero: {html.escape(', '.join(modes.assumed_zero)) or 'none'}.</p>",
-        "".join(f"<p>Note: {html.escape(w)}</p>" for w in modes.warnings),
+        "".join(f"<p>Note: {html.escape(w)}</p>" for w in modes.warnings if not w.startswith(SUSPECT_PREFIX)),
         "</body></html>",
     ]
     return "".join(parts)
+
+
+def _suspects_block(warnings: list[str]) -> str:
+    """The suspect stored values the analysis used (app.derivatives.suspects), above everything they affect."""
+    items = [w for w in warnings if w.startswith(SUSPECT_PREFIX)]
+    if not items:
+        return ""
+    return ("<div class='suspects' id='suspects' style='background:#fff4e5;border:1px solid #e8a33d;padding:.3rem 1rem'>"
+            "<h2>Warnings: suspect values used</h2><ul>"
+            + "".join(f"<li>{html.escape(w)}</li>" for w in items) + "</ul></div>")

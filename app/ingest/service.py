@@ -17,6 +17,7 @@ import pyarrow as pa
 from sqlalchemy import ColumnElement, Connection, DateTime, Engine, Table, and_, bindparam, insert, literal, select, text, update
 from sqlalchemy.exc import DBAPIError, IntegrityError
 
+import app.derivatives.suspects as suspects  # the per-series checks after the write
 from app import store_version
 from app.config import get_settings
 from app.configurations.models import Configuration
@@ -68,8 +69,8 @@ class _Resolver:
 _END = object()
 
 
-def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator,
-               writer: BulkWriter) -> Iterator[tuple[int, Encoded | None]]:
+def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkWriter,
+               sweeps: suspects.SweepStats) -> Iterator[tuple[int, Encoded | None]]:
     """(rows, encoded chunk or None when it had errors), read, validated and encoded on a second thread while
     this one writes the previous chunk, so parsing overlaps the database's own work (PostgreSQL's COPY runs in
     the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat."""
@@ -90,6 +91,8 @@ def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator,
             for chunk in chunks:
                 typed = validator.validate(chunk.table, chunk.lines)
                 encoded = writer.encode(typed) if typed is not None and validator.errors.total == 0 else None
+                if encoded is not None and typed is not None:
+                    sweeps.add(typed)  # per-sweep sums for the suspect checks (app.derivatives.suspects)
                 if not put((chunk.table.num_rows, encoded)):
                     return
             put(_END)
@@ -236,12 +239,13 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             ).returning(IngestBatch.id)).scalar_one()
             errors = ErrorCollector(cap=cap)
             db_lock = threading.Lock()  # the reading thread resolves slugs on the connection the writes use
-            validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration, db_lock),
-                                       _Resolver(conn, Source, db_lock), errors, directives)
+            configs, sources = _Resolver(conn, Configuration, db_lock), _Resolver(conn, Source, db_lock)
+            validator = ChunkValidator(columns, opts, configs, sources, errors, directives)
             writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock,
                                 chunk_rows=get_settings().ingest_chunk_rows)
             total_rows = 0
-            for n, encoded in _pipelined(chunks, validator, writer):
+            sweeps = suspects.SweepStats()
+            for n, encoded in _pipelined(chunks, validator, writer, sweeps):
                 total_rows += n
                 if encoded is not None and errors.total == 0:
                     with db_lock:
@@ -277,18 +281,24 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                                              f"{wrong[0]}: a Mach-independent table is stored once, at mach 0 "
                                              "(`# mach = independent`)"}], 1, t0)
             if opts.dry_run:
+                found = suspects.check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
+                report.suspects = [{**s, "id": None, "batch": None} for s in found]  # rolled back with the batch
                 tx.rollback()
                 report.message = "dry run: nothing was written"
                 return _finish(report, [], 0, t0, "dry_run")
             conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
                 sha256=report.sha256, rows_total=report.rows_total, rows_inserted=report.inserted,
                 rows_replaced=report.replaced, rows_skipped=report.skipped))
+            # per series, after the rows are written, of the configurations and sources the rows named
+            report.suspects = suspects.check_batch(conn, batch_id, configs.cache.values(), sources.cache.values(), sweeps)
             store_version.bump(conn)
             report.batch = batch_id
         if report.inserted + report.replaced >= ANALYZE_AFTER_ROWS:
             _analyze(conn)
         report.message = f"batch {batch_id}: {report.inserted} inserted, {report.replaced} replaced, " \
                          f"{report.skipped} skipped"
+        if report.suspects:
+            report.message += f"; {len(report.suspects)} suspect series flagged (see suspects)"
         return _finish(report, [], 0, t0, "committed")
 
 

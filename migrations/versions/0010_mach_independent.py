@@ -5,7 +5,7 @@ that answers at any Mach; its ``mach`` column keeps 0 only because the series ke
 says that number is not a condition (docs/conventions.md, Mach-independent tables).
 
 Revision ID: 0010
-Revises: 0008
+Revises: 0009
 Create Date: 2026-12-23 20:20:00
 """
 
@@ -17,7 +17,7 @@ import sqlalchemy as sa
 from alembic import op
 
 revision: str = '0010'
-down_revision: str | None = '0008'
+down_revision: str | None = '0009'
 branch_labels: str | Sequence[str] | None = None
 depends_on: str | Sequence[str] | None = None
 
