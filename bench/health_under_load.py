@@ -1,4 +1,4 @@
-"""/healthz while uncertainty requests arrive at the rate limit's edge (issue 43, point 5).
+"""/healthz while uncertainty requests arrive at the rate limit's edge.
 
     python bench/health_under_load.py [--postgres] [--count 2000] [--seconds 20] [--workers 1]
 

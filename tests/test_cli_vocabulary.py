@@ -31,6 +31,8 @@ COMMAND_ROUTE = {
     ("configurations", "create"): ("post", "/api/v1/configurations"),
     ("sources", "create"): ("post", "/api/v1/sources"),
     ("keys", "create"): ("post", "/api/v1/keys"),
+    ("suspects", "list"): ("get", "/api/v1/derivatives/suspects"),
+    ("suspects", "review"): ("post", "/api/v1/derivatives/suspects/{flag_id}/review"),
 }
 # Options of the command line's own, with what stands for them in the API.
 CLI_ONLY = {
@@ -38,7 +40,9 @@ CLI_ONLY = {
     "inline": "the whole request body from a file", "from_json": "the whole request body from a file",
     "server": "the URL of the API itself", "key": "the Authorization header", "output": "the response body",
     "lo": "range[0]", "hi": "range[1]", "nearest": "extrapolate=nearest (the flag of `stabdb interp`)",
-    "all": "`stabdb export --all` dumps the whole store for `stabdb restore`; no route does",
+    "all": "`stabdb export --all` dumps the whole store for `stabdb restore` (no route does); `stabdb suspects list "
+           "--all` is `reviewed` left unset",
+    "by": "who reviewed: the API takes it from the writer key's name",
     "allow_missing": "model.allow_missing", "case": "the deck's case number (the route takes one deck)",
 }
 

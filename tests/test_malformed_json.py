@@ -48,7 +48,7 @@ def test_every_json_route_refuses_malformed_json(client: TestClient, anonymous: 
 
 
 def test_the_reported_estimate_body_is_a_422_not_a_500(client: TestClient) -> None:
-    """Issue 43: `{"__invalid__":` to the estimate (which reads its JSON by hand) was an IndexError."""
+    """`{"__invalid__":` to the estimate (which reads its JSON by hand) was an IndexError."""
     resp = client.post("/api/v1/estimate/datcom", content=b'{"__invalid__":', headers=JSON)
     err = assert_envelope(resp, 422)
     assert err["message"].startswith("invalid body: not valid JSON") and "EOF" in err["message"]

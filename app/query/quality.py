@@ -26,7 +26,7 @@ DEGREE_RATIO_FACTOR = 1.5  # how far from 57.3 (either way) a ratio still reads 
 def near_degree_ratio(r: float, factor: float = DEGREE_RATIO_FACTOR) -> bool:
     """A ratio within a factor ``factor`` of 57.3 or of 1/57.3: the factor a per-degree value stored as per-radian
     leaves (Orlik-Rückemann reports exactly such a lost factor), on top of whatever the two sources honestly
-    differ by. An estimate 30 % off a measurement entered per degree gives 42 (issue 36: the Navion's C_nβ 0.0012
+    differ by. An estimate 30 % off a measurement entered per degree gives 42 (the Navion's C_nβ 0.0012
     against DATCOM's 0.0507), which a 10 % band around 57.3 missed; two sound sources are never 57.3/1.5 = 38
     times apart (docs/conventions.md, Suspect values)."""
     if r <= 0.0 or not math.isfinite(r):

@@ -38,7 +38,7 @@ def _suspect_warnings(body: dict[str, Any]) -> list[str]:
 
 def test_per_degree_cn_beta_is_flagged_warned_of_everywhere_and_silenced_by_review(
         seeded: Engine, client: TestClient) -> None:
-    """Issue 36 point 5, reproduced: without the flag the dutch roll's ω_n drops with no word; now the ingest
+    """The per-degree C_nβ reproduced: without the flag the dutch roll's ω_n drops with no word; now the ingest
     report lists the series, every analysis names Cn_beta, the source and the reason, and a review silences it."""
     assert client.post("/api/v1/sources", json=MEASURED).status_code == 201
     before = client.post("/api/v1/analysis/modes", json={"stored": NAVION_MODEL}).json()

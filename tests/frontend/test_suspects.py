@@ -1,4 +1,4 @@
-"""Suspect values in the dashboard (issue 36 point 5): a per-degree C_nβ uploaded without a units line is named
+"""Suspect values in the dashboard: a per-degree C_nβ uploaded without a units line is named
 above the modes table, with its source and reason, until a writer reviews it. Real browser, real server, each
 backend (the ``live`` and ``browser`` fixtures of tests/frontend/conftest.py)."""
 

@@ -1,4 +1,4 @@
-"""The finding of issue 36 point 5, shared by the API, CLI and browser tests of suspect values: the Navion's C_nβ
+"""The per-degree upload, shared by the API, CLI and browser tests of suspect values: the Navion's C_nβ
 measured per degree (0.0012; Nelson's 0.071 per rad is 0.00124 per degree) uploaded without a units line, so it is
 stored as per radian, beside the seeded DATCOM estimate (0.0507 per rad, seed_data/real/Navion.out)."""
 

@@ -13,7 +13,7 @@ DEG = 180.0 / math.pi  # the lost factor, written out here rather than taken fro
 
 @pytest.mark.parametrize(("ratio", "flagged"), [
     (DEG, True), (1 / DEG, True), (DEG * 1.45, True), (DEG / 1.45, True), (1 / (DEG * 1.45), True),
-    (0.0507 / 0.0012, True),  # issue 36: DATCOM's Navion C_nβ against the per-degree upload
+    (0.0507 / 0.0012, True),  # DATCOM's Navion C_nβ against the per-degree upload
     (DEG * 1.55, False), (DEG / 1.55, False), (1.0, False), (10.0, False), (0.0, False), (-DEG, False),
     (math.inf, False), (math.nan, False)])
 def test_a_ratio_reads_as_a_lost_degree_factor_within_a_factor_1_5(ratio: float, flagged: bool) -> None:
