@@ -6,11 +6,12 @@ import hashlib
 import json
 import logging
 import queue
+import random
 import sqlite3
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
-from typing import Any, BinaryIO, cast
+from typing import Any, BinaryIO, TypeVar, cast
 
 import numpy as np
 import pyarrow as pa
@@ -22,7 +23,7 @@ from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
 from app.derivatives.models import DerivativeValue, ValueHistory
-from app.errors import Conflict, NotFound
+from app.errors import Conflict, NotFound, Unavailable
 from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
 from app.ingest.reader import Chunk, CsvStream, ParquetStream, is_parquet, sha256_of
@@ -35,7 +36,7 @@ from app.ingest.validate import (
     check_header,
     detect_shape,
 )
-from app.ingest.writer import VALUE_COLUMNS, BulkWriter, Encoded
+from app.ingest.writer import VALUE_COLUMNS, BulkWriter, Encoded, PairLocks
 from app.sources.models import Source
 from app.timeutil import utcnow
 
@@ -48,6 +49,46 @@ def _is_unique_violation(exc: BaseException) -> bool:
     """psycopg's UniqueViolation (SQLSTATE 23505), matched without importing the driver: the CLI ingesting into
     SQLite does not load it at start-up. Raw-driver errors (COPY, executemany) are not wrapped by SQLAlchemy."""
     return getattr(exc, "sqlstate", None) == "23505"
+
+
+WRITE_ATTEMPTS = 4  # a write that lost to a concurrent one is run again, from the start, this many times in all
+TRANSIENT_SQLSTATES = ("40P01", "40001")  # deadlock_detected, serialization_failure (PostgreSQL, Appendix A)
+
+
+def is_transient(exc: BaseException) -> bool:
+    """The transaction lost to a concurrent one and may simply be run again: PostgreSQL aborted it as a deadlock
+    or serialization victim, or SQLite's write lock stayed taken past busy_timeout ("database is locked",
+    SQLITE_BUSY). Raw-driver errors (COPY, executemany) come unwrapped, the others inside SQLAlchemy's."""
+    orig = getattr(exc, "orig", None) or exc
+    if getattr(orig, "sqlstate", None) in TRANSIENT_SQLSTATES:
+        return True
+    if isinstance(orig, sqlite3.OperationalError):
+        message = str(orig).lower()
+        return "locked" in message or "busy" in message
+    return False
+
+
+T = TypeVar("T")
+
+
+def retrying(what: str, attempt: Callable[[int], T]) -> T:
+    """``attempt(n)`` for n = 1, 2, …, each a whole transaction, until one ends without losing to a concurrent
+    write (``is_transient``); a short random pause between, so two victims do not meet again at once. After
+    WRITE_ATTEMPTS lost ones: a 503, and nothing written (each attempt rolled back whole)."""
+    for n in range(1, WRITE_ATTEMPTS + 1):
+        try:
+            return attempt(n)
+        except Exception as exc:
+            if not is_transient(exc):
+                raise
+            reason = str(getattr(exc, "orig", None) or exc).splitlines()[0][:200]
+            if n == WRITE_ATTEMPTS:
+                log.warning("%s lost to concurrent writes %d times; giving up: %s", what, n, reason)
+                raise Unavailable(f"{what} lost to concurrent writes {n} times and was not written; try again",
+                                  [{"field": None, "value": None, "message": reason}]) from exc
+            log.info("%s lost to a concurrent write (attempt %d), running it again: %s", what, n, reason)
+            time.sleep(random.uniform(0.05, 0.25) * n)
+    raise AssertionError("unreachable")
 
 
 class _Resolver:
@@ -183,18 +224,31 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str | Callable[[], st
         return _finish(report, header_errors, len(header_errors), t0)
 
     staging = opts.dry_run or opts.on_conflict != "reject"
-    try:
-        return _run(open_chunks, report, opts, created_by, kind, engine, staging, progress, t0, prepare, later)
-    except Exception as exc:
-        if not (isinstance(exc, (IntegrityError, sqlite3.IntegrityError)) or _is_unique_violation(exc)):
-            raise
-        if staging:
-            raise
+    pairs: set[tuple[int, int]] = set()  # (configuration, source) pairs met, locked at once by a retry
+
+    def fresh() -> IngestReport:
+        return IngestReport(status="rejected", file_name=file_name, sha256=report.sha256, shape=shape,
+                            on_conflict=opts.on_conflict)
+
+    def attempt(n: int) -> IngestReport:
+        # a retry (a deadlock or lock-timeout victim) runs the whole file again from its start
+        first = report if n == 1 else fresh()
+        sha_later = None if first.sha256 else later
+        try:
+            return _run(open_chunks, first, opts, created_by, kind, engine, staging, progress if n == 1 else None,
+                        t0, prepare, sha_later, pairs)
+        except Exception as exc:
+            if not (isinstance(exc, (IntegrityError, sqlite3.IntegrityError)) or _is_unique_violation(exc)):
+                raise
+            if staging:
+                raise
         # Optimistic direct write hit the unique index: redo on a staging table to list every
         # duplicate and conflict by line (nothing from the first attempt was committed).
-        return _run(open_chunks, IngestReport(status="rejected", file_name=file_name, sha256=report.sha256,
-                                              shape=shape, on_conflict=opts.on_conflict),
-                    opts, created_by, kind, engine, True, None, t0, prepare, None if report.sha256 else later)
+        again = fresh()
+        return _run(open_chunks, again, opts, created_by, kind, engine, True, None, t0, prepare,
+                    None if again.sha256 else later, pairs)
+
+    return retrying(f"the ingest of {file_name!r}", attempt)
 
 
 def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: float,
@@ -212,34 +266,39 @@ def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: 
 
 def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, created_by: str, kind: str,
          engine: Engine, staging: bool, progress: Callable[[int], None] | None, t0: float,
-         prepare: Prepare | None = None, later_sha: Callable[[], str] | None = None) -> IngestReport:
+         prepare: Prepare | None = None, later_sha: Callable[[], str] | None = None,
+         pairs: set[tuple[int, int]] | None = None) -> IngestReport:
     """One attempt in one transaction. ``later_sha``: the file's hash is known only once it is all read, so the
-    check that it is not already ingested comes after the rows are sent (and rolls them back if it is)."""
+    check that it is not already ingested comes after the rows are sent (and rolls them back if it is).
+    ``pairs``: the (configuration, source) pairs an earlier attempt met (``writer.PairLocks``)."""
     cap = get_settings().error_list_cap
     columns, directives, _line, chunks = open_chunks()
     check_prior = not opts.dry_run and opts.on_conflict == "reject"
     with engine.connect() as conn:
         with conn.begin() as tx:
-            if check_prior and later_sha is None:
-                prior = _prior_batch(conn, report.sha256)
-                if prior is not None:
-                    tx.rollback()
-                    return _already(report, prior, t0)
-            if prepare is not None:
-                prepare(conn)
             now = utcnow()
-            # A dry run writes its batch row too, inside the transaction it then rolls back.
+            # The batch row comes first: on SQLite that write takes the one write lock (waiting busy_timeout for
+            # it) before anything is read; a read first would pin a snapshot that a writer committing meanwhile
+            # makes stale, and the first write then fails at once with "database is locked" (SQLITE_BUSY_SNAPSHOT,
+            # sqlite.org/wal.html). A dry run writes its batch row too, inside the transaction it rolls back.
             batch_id = conn.execute(insert(IngestBatch).values(
                 file_name=report.file_name[:255], sha256=report.sha256, kind=kind, status="committed",
                 on_conflict=opts.on_conflict, created_at=now, created_by=created_by[:200], notes="",
                 rows_total=0, rows_inserted=0, rows_replaced=0, rows_skipped=0,
             ).returning(IngestBatch.id)).scalar_one()
+            if check_prior and later_sha is None:
+                prior = _prior_batch(conn, report.sha256, batch_id)
+                if prior is not None:
+                    tx.rollback()
+                    return _already(report, prior, t0)
+            if prepare is not None:
+                prepare(conn)
             errors = ErrorCollector(cap=cap)
             db_lock = threading.Lock()  # the reading thread resolves slugs on the connection the writes use
             validator = ChunkValidator(columns, opts, _Resolver(conn, Configuration, db_lock),
                                        _Resolver(conn, Source, db_lock), errors, directives)
             writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock,
-                                chunk_rows=get_settings().ingest_chunk_rows)
+                                chunk_rows=get_settings().ingest_chunk_rows, pairs=pairs)
             total_rows = 0
             for n, encoded in _pipelined(chunks, validator, writer):
                 total_rows += n
@@ -320,15 +379,32 @@ def _analyze(conn: Connection) -> None:
 
 
 def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any]:
-    """Undo a committed batch: its values go to the history, the values it replaced come back."""
-    engine = engine or get_engine()
+    """Undo a committed batch: its values go to the history, the values it replaced come back. Of two
+    rollbacks of one batch at once, one does it and the other is a 409."""
+    return retrying(f"the rollback of batch {batch_id}", lambda _n: _rollback(batch_id, engine or get_engine()))
+
+
+def _rollback(batch_id: int, engine: Engine) -> dict[str, Any]:
     with engine.begin() as conn:
-        batch = conn.execute(select(IngestBatch).where(IngestBatch.id == batch_id)).first()
-        if batch is None:
-            raise NotFound(f"no ingest batch {batch_id}", [{"field": "batch", "value": batch_id, "message": "unknown"}])
-        if batch.status != "committed":
-            raise Conflict(f"batch {batch_id} is {batch.status}, not committed",
-                           [{"field": "batch", "value": batch_id, "message": batch.status}])
+        now = utcnow()
+        # The batch is claimed first, by a conditional UPDATE: a second rollback at once waits for the first's row
+        # lock (PostgreSQL re-checks the condition on the row the first committed; SQLite's second writer waits for
+        # the write lock this first write takes) and then finds the batch no longer committed.
+        claimed = conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id, IngestBatch.status == "committed")
+                               .values(status="rolled_back", rolled_back_at=now)).rowcount
+        if not claimed:
+            status = conn.execute(select(IngestBatch.status).where(IngestBatch.id == batch_id)).scalar()
+            if status is None:
+                raise NotFound(f"no ingest batch {batch_id}",
+                               [{"field": "batch", "value": batch_id, "message": "unknown"}])
+            raise Conflict(f"batch {batch_id} is {status}, not committed",
+                           [{"field": "batch", "value": batch_id, "message": status}])
+        # its values' (configuration, source) pairs, locked before anything is read, as an ingest locks them
+        pairs = conn.execute(text(
+            "SELECT configuration_id, source_id FROM derivative_value WHERE batch_id = :b UNION "
+            "SELECT configuration_id, source_id FROM value_history WHERE batch_id = :b OR replaced_by_batch_id = :b"),
+            {"b": batch_id}).all()
+        PairLocks(conn).take((int(c), int(s)) for c, s in pairs)
         later = conn.execute(text(
             "SELECT DISTINCT h.replaced_by_batch_id FROM value_history h JOIN ingest_batch b "
             "ON b.id = h.replaced_by_batch_id WHERE h.batch_id = :b AND h.reason = 'replaced' "
@@ -337,7 +413,6 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
             raise Conflict(f"values of batch {batch_id} were since replaced by batch(es) "
                            f"{', '.join(map(str, sorted(later)))}; roll those back first",
                            [{"field": "batch", "value": b, "message": "later batch replaced values"} for b in later])
-        now = utcnow()
         cols = ", ".join(VALUE_COLUMNS)
         dv = cast(Table, DerivativeValue.__table__)
         conn.execute(insert(ValueHistory).from_select(
@@ -356,8 +431,6 @@ def rollback_batch(batch_id: int, engine: Engine | None = None) -> dict[str, Any
             "DELETE FROM value_series WHERE id IN (SELECT h.series_id FROM value_history h WHERE h.batch_id = :b "
             "AND h.reason = 'rolled_back') AND NOT EXISTS (SELECT 1 FROM derivative_value d "
             "WHERE d.series_id = value_series.id)"), {"b": batch_id})
-        conn.execute(update(IngestBatch).where(IngestBatch.id == batch_id).values(
-            status="rolled_back", rolled_back_at=now))
         store_version.bump(conn)
     return {"batch": batch_id, "status": "rolled_back", "removed": moved - restored, "restored": restored,
             "history_rows": moved}

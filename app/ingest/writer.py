@@ -4,10 +4,10 @@ that checks duplicates and conflicts and applies the conflict policy on a stagin
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from datetime import datetime
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pyarrow as pa
@@ -135,6 +135,37 @@ def group_series(table: pa.Table) -> tuple[list[SeriesKey], np.ndarray]:
     return keys, inverse.reshape(-1)
 
 
+class PairLocks:
+    """PostgreSQL: one transaction-level advisory lock per (configuration, source) a write touches, so two writes
+    of the same values take turns instead of inserting the same series and values in two different orders, which
+    deadlocked on the series key (issue 43: two ingests of the same 200,000 points, one file in reverse order,
+    one answered 500 in 3 runs of 3). Every series and value belongs to one pair, so writers of different pairs
+    still run side by side. The locks go when the transaction ends (PostgreSQL docs, "Advisory Locks").
+
+    Pairs are locked in sorted order within one call. A file is read as it arrives, so a pair it reaches later is
+    locked later: two multi-pair files can still wait on each other, and PostgreSQL then aborts one of them
+    (deadlock_timeout, 1 s by default); the ingest retries that one with every pair of the file, as ``seen``
+    records them, locked at the start in sorted order (``app.ingest.service``). SQLite needs none of this: a
+    write transaction holds the database's one write lock."""
+
+    def __init__(self, conn: Connection, seen: set[tuple[int, int]] | None = None):
+        self.conn = conn
+        self.pg = conn.dialect.name == "postgresql"
+        self.seen = seen if seen is not None else set()
+        self._held: set[tuple[int, int]] = set()
+
+    def take(self, pairs: Iterable[tuple[int, int]]) -> None:
+        """Hold the lock of each (configuration id, source id) pair, waiting for the writer that has it
+        (call with the connection lock held)."""
+        todo = sorted({(int(c), int(s)) for c, s in pairs} - self._held)
+        self.seen.update(todo)
+        if not self.pg:
+            return
+        for configuration_id, source_id in todo:
+            self.conn.execute(text("SELECT pg_advisory_xact_lock(:c, :s)"), {"c": configuration_id, "s": source_id})
+            self._held.add((configuration_id, source_id))
+
+
 class SeriesIds:
     """The value_series id of every row of a chunk, and the series a file brings (migration 0006).
 
@@ -151,10 +182,11 @@ class SeriesIds:
     series is then shared (PostgreSQL waits for it to end). The reading thread calls ``ids``; the database is
     used under the connection lock."""
 
-    def __init__(self, conn: Connection, lock: threading.Lock, defer: bool):
+    def __init__(self, conn: Connection, lock: threading.Lock, defer: bool, pairs: PairLocks | None = None):
         self.conn = conn
         self.lock = lock
         self.defer = defer
+        self.pairs = pairs  # the ingest's locks; a writer without them (a test's hand-written rows) takes none
         self.known: dict[SeriesKey, int] = {}
         self.pending: list[dict[str, Any]] = []
         self._loaded: set[tuple[object, ...]] = set()
@@ -217,6 +249,8 @@ class SeriesIds:
             return
         vs = ValueSeries.__table__.c
         with self.lock:
+            if self.pairs is not None:  # before the read: a writer of the same pair has committed or rolled back
+                self.pairs.take(cast(list[tuple[int, int]], todo))
             self._read(tuple_(vs.configuration_id, vs.source_id).in_(todo))
         self._loaded.update(todo)
 
@@ -266,14 +300,18 @@ class BulkWriter:
     connection, which the reading thread shares (slug lookups, value ids)."""
 
     def __init__(self, conn: Connection, batch_id: int | None, now: datetime, staging: bool,
-                 lock: threading.Lock, chunk_rows: int):
+                 lock: threading.Lock, chunk_rows: int, pairs: set[tuple[int, int]] | None = None):
+        """``pairs``: the (configuration, source) pairs an earlier attempt at the same file met, locked here at
+        once in sorted order; the pairs this attempt meets are added to it."""
         self.conn = conn
         self.batch_id = batch_id
         self.now = now
         self.staging = staging
         self.pg = conn.dialect.name == "postgresql"
         self.rows = 0
-        self.series = SeriesIds(conn, lock, defer=not staging)
+        locks = PairLocks(conn, pairs)
+        locks.take(sorted(locks.seen))
+        self.series = SeriesIds(conn, lock, defer=not staging, pairs=locks)
         self.ids: IdPool | None = None
         if self.pg and not staging:
             self.ids = IdPool(conn, lock)

@@ -85,6 +85,7 @@ class Server:
     key: str  # a writer key
     admin: str  # an admin key
     spool: Path
+    url: str = ""  # the store's database URL, for tests that check what was written
 
     @contextmanager
     def peak_rss(self) -> Iterator[list[int]]:
@@ -139,7 +140,7 @@ def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Ser
         try:
             wait_ready(base)
             time.sleep(0.3)  # the ingest process starts with the worker
-            yield Server(base, proc.pid, keys[0], keys[1], spool)
+            yield Server(base, proc.pid, keys[0], keys[1], spool, url)
         finally:
             proc.terminate()
             try:

@@ -20,8 +20,8 @@ from tests.helpers.api import count_values, insert_values
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
 
 
-def _csv(path: Path, coefficient: str, n: int) -> Path:
-    path.write_text(HEAD + "".join(f"saccon,seed001-saccon-fluent,{coefficient},{3 + i // 1000 * 0.01:.2f},"
+def _csv(path: Path, coefficient: str, n: int, source: str = "seed001-saccon-fluent") -> Path:
+    path.write_text(HEAD + "".join(f"saccon,{source},{coefficient},{3 + i // 1000 * 0.01:.2f},"
                                    f"{(i % 1000) * 0.1:.1f},0,{i}\n" for i in range(n)))
     return path
 
@@ -63,7 +63,8 @@ def test_ids_are_unique_against_single_row_inserts_and_a_second_ingest(seeded: E
     before = count_values(seeded)
     meanwhile: list[int] = []
     others: list[object] = []
-    other = _csv(tmp_path / "other.csv", "Cn_q", 2500)
+    # of another source: an ingest of the same (configuration, source) waits for the first to end (PairLocks)
+    other = _csv(tmp_path / "other.csv", "Cn_q", 2500, "seed001-saccon-dnw-nwb")
     pg = seeded.dialect.name == "postgresql"
 
     def interleave(_rows: int) -> None:  # inside the first ingest's transaction, after each of its chunks
