@@ -141,3 +141,15 @@ def test_the_first_admin_key_is_made_once_and_a_given_key_must_be_one_of_ours(en
         revoke_key(db, made[0].id)
         fresh = bootstrap_admin(db, None)  # no admin key works any more: a new one
         assert fresh is not None and fresh[1].startswith("sdb_") and fresh[1] != given
+
+
+@pytest.mark.parametrize("scheme", ["bearer", "BEARER", "bEaReR", "Bearer "])
+def test_the_scheme_name_is_case_insensitive(engine: Engine, scheme: str) -> None:
+    """RFC 7235 §2.1 (the scheme is a case-insensitive token, then one or more spaces) and RFC 6750 §2.1."""
+    key = _key("writer")
+    client = TestClient(_app_client().app, raise_server_exceptions=False,
+                        headers={"Authorization": f"{scheme} {key}"})
+    r = client.post("/api/v1/configurations", json=CFG)
+    assert r.status_code == 201, r.text
+    assert_envelope(TestClient(client.app, raise_server_exceptions=False,
+                               headers={"Authorization": f"{scheme.strip()}{key}"}).post("/api/v1/configurations", json=CFG), 401)
