@@ -2,22 +2,29 @@
 server with two ingest processes, in any row order and under any conflict policy, end as if one had run after the
 other. The store is checked against both serial orders worked out here from the files alone (which points each
 file brings, with which values, under which policy): the values and batches stored, the history rows and both
-answers must be exactly those of one of the two orders. On both engines."""
+answers must be exactly those of one of the two orders. On both engines. And in process, on PostgreSQL: a
+deadlock made on purpose is retried whole."""
 
 from __future__ import annotations
 
 import itertools
+import logging
 import random
 import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import httpx
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from sqlalchemy import bindparam, create_engine, text
+from sqlalchemy import Engine, bindparam, create_engine, text
 
+from app.config import get_settings
+from app.ingest.options import IngestOptions
+from app.ingest.report import IngestReport
+from app.ingest.service import ingest_file
 from tests.helpers.server import Server, serve_param
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n"
@@ -253,3 +260,53 @@ def test_200k_points_in_reverse_order_never_deadlock(server: Server, second: str
     other = tuple((p, f"{-0.7 - p[2] / 10**4:.6f}") for p in reversed(grid))
     check_overlapping(server, (Upload("sorted.csv", rows, "reject", "ingest"),
                                Upload("reversed.csv", other, second, "stream")))
+
+
+def test_a_deadlock_victim_is_run_again_whole(seeded: Engine, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                             caplog: pytest.LogCaptureFixture) -> None:
+    """Two files over the same two (configuration, source) pairs, in opposite order, each holding its first pair
+    when the other asks for it: PostgreSQL aborts one as a deadlock, and the ingest runs it again with both pairs
+    locked first; the two then end as one after the other (SQLite's one writer cannot deadlock)."""
+    if seeded.dialect.name != "postgresql":
+        pytest.skip("SQLite has one writer at a time")
+    monkeypatch.setenv("STABDB_INGEST_CHUNK_ROWS", "1024")
+    get_settings.cache_clear()
+    pairs = ["seed001-saccon-fluent", "seed001-saccon-dnw-nwb"]
+    rows = [f"saccon,{src},Cl_r,{5 + m / 100:.2f},{a / 10:.1f},0," for src in pairs for m in range(5) for a in range(1000)]
+    paths = []
+    for i, order in enumerate([rows, rows[5000:] + rows[:5000]]):  # the second file starts with the other pair
+        path = tmp_path / f"f{i}.csv"
+        path.write_text(HEAD + "".join(f"{r}{-1 - i}\n" for r in order))
+        paths.append(path)
+    both_hold_their_first = threading.Barrier(2, timeout=60)
+    reports: list[IngestReport] = []
+
+    def run(path: Path) -> None:
+        waited: list[int] = []
+
+        def progress(_rows: int) -> None:  # after the first chunk only: this ingest holds its first pair, not yet the other
+            if not waited:
+                waited.append(1)
+                both_hold_their_first.wait()
+
+        with path.open("rb") as fh:
+            reports.append(ingest_file(fh, path.name, IngestOptions(), engine=seeded, progress=progress))
+
+    caplog.set_level(logging.INFO, logger="stabdb.ingest")
+    try:
+        threads = [threading.Thread(target=run, args=(p,)) for p in paths]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(300)
+    finally:
+        get_settings.cache_clear()
+    assert sorted((r.status, r.inserted, r.error_count) for r in reports) == [("committed", 10_000, 0),
+                                                                            ("rejected", 0, 10_000)], reports
+    assert any("running it again" in r.getMessage() and "deadlock" in r.getMessage() for r in caplog.records)
+    winner = next(r for r in reports if r.status == "committed")
+    with seeded.connect() as c:
+        stored = c.execute(text("SELECT count(*), count(DISTINCT value), min(batch_id), max(batch_id) "
+                                "FROM derivative_value WHERE coefficient = 'Cl_r' AND mach >= 5 AND source_id IN "
+                                "(SELECT id FROM source WHERE slug LIKE 'seed001-saccon-%')")).one()
+    assert tuple(stored) == (10_000, 1, winner.batch, winner.batch)
