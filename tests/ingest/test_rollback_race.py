@@ -4,13 +4,17 @@ to the history once. Both used to answer 200 on PostgreSQL; on SQLite the second
 from __future__ import annotations
 
 import threading
+from pathlib import Path
 from typing import Any
 
+import pytest
 from fastapi.testclient import TestClient
-from sqlalchemy import Engine, text
+from sqlalchemy import Engine, event, text
 
-from app.errors import AppError
-from app.ingest.service import rollback_batch
+from app.db import make_engine
+from app.errors import AppError, Unavailable
+from app.ingest.options import IngestOptions
+from app.ingest.service import ingest_file, rollback_batch
 from tests.helpers.api import assert_envelope
 
 CFG = {"slug": "rb-race", "name": "race", "vehicle_kind": "aircraft", "s_ref": 1.0, "b_ref": 1.0, "c_ref": 1.0}
@@ -74,3 +78,33 @@ def test_two_rollbacks_at_once_one_200_one_409(client: TestClient, engine: Engin
     err = assert_envelope(client.delete(f"/api/v1/ingest/{batch}"), 409)
     assert err["details"][0] == {"field": "batch", "value": batch, "message": "rolled_back"}
     assert_envelope(client.delete("/api/v1/ingest/999999"), 404)
+
+
+def test_sqlite_locked_past_busy_timeout_is_a_503_and_nothing_written(client: TestClient, engine: Engine,
+                                                                      tmp_path: Path) -> None:
+    """SQLite: a write that cannot get the write lock within busy_timeout ("database is locked") is tried again
+    and then answered 503 (Unavailable), never 500; the ingest and the rollback write nothing."""
+    if engine.dialect.name != "sqlite":
+        pytest.skip("SQLite's write lock")
+    assert client.post("/api/v1/configurations", json=CFG).status_code == 201
+    assert client.post("/api/v1/sources", json=SOURCE).status_code == 201
+    batch = _batch(client, -1.0, n_mach=2, n_alpha=10)
+    impatient = make_engine(engine.url.render_as_string(hide_password=False))
+    event.listen(impatient, "connect", lambda dbapi, _r: dbapi.execute("PRAGMA busy_timeout = 20"))
+    path = tmp_path / "more.csv"
+    path.write_text(HEAD + "rb-race,rb-src,Cm_q,0.9,1.0,0,-3\n")
+    holder = engine.raw_connection()  # the driver's own connection: no BEGIN from SQLAlchemy before ours
+    try:
+        holder.cursor().execute("BEGIN IMMEDIATE")  # another writer holds the lock throughout
+        with pytest.raises(Unavailable, match="lost to concurrent writes 4 times"):
+            rollback_batch(batch, impatient)
+        with pytest.raises(Unavailable, match="lost to concurrent writes 4 times"), path.open("rb") as fh:
+            ingest_file(fh, path.name, IngestOptions(), engine=impatient)
+        holder.cursor().execute("ROLLBACK")
+    finally:
+        holder.close()
+        impatient.dispose()
+    assert _counts(engine, batch) == (20, 0, 0, "committed")
+    with engine.connect() as c:
+        assert c.execute(text("SELECT count(*) FROM derivative_value WHERE mach = 0.9")).scalar_one() == 0
+    assert Unavailable.status == 503 and Unavailable.headers == {"Retry-After": "1"}
