@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Iterator
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, Field
 
@@ -64,7 +64,6 @@ HEAVY_RESPONSES: dict[int | str, dict[str, Any]] = {
 class AppError(Exception):
     status = 400
     code = "bad_request"
-    headers: ClassVar[dict[str, str]] = {}
 
     def __init__(self, message: str, details: list[dict[str, Any]] | None = None, **kw: Any):
         super().__init__(message)
@@ -121,11 +120,10 @@ class Unsupported(AppError):
 
 
 class Unavailable(AppError):
-    """The request lost to concurrent writes too often and was not carried out: worth sending again."""
+    """Try again shortly; raised with ``headers={"Retry-After": "<s>"}``, which go on the response (``envelope``)."""
 
     status = 503
     code = "unavailable"
-    headers: ClassVar[dict[str, str]] = {"Retry-After": "1"}
 
 
 def _clean(value: Any) -> Any:
@@ -207,7 +205,7 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(AppError)
     async def _app_error(_req: Request, exc: AppError) -> JSONResponse:
-        return envelope(exc.status, exc.code, exc.message, exc.details, headers=exc.headers or None, **exc.extra)
+        return envelope(exc.status, exc.code, exc.message, exc.details, **exc.extra)
 
     @app.exception_handler(RequestValidationError)
     async def _validation(_req: Request, exc: RequestValidationError) -> JSONResponse:

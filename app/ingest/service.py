@@ -85,7 +85,8 @@ def retrying(what: str, attempt: Callable[[int], T]) -> T:
             if n == WRITE_ATTEMPTS:
                 log.warning("%s lost to concurrent writes %d times; giving up: %s", what, n, reason)
                 raise Unavailable(f"{what} lost to concurrent writes {n} times and was not written; try again",
-                                  [{"field": None, "value": None, "message": reason}]) from exc
+                                  [{"field": None, "value": None, "message": reason}],
+                                  headers={"Retry-After": "1"}) from exc
             log.info("%s lost to a concurrent write (attempt %d), running it again: %s", what, n, reason)
             time.sleep(random.uniform(0.05, 0.25) * n)
     raise AssertionError("unreachable")

@@ -96,7 +96,7 @@ def test_sqlite_locked_past_busy_timeout_is_a_503_and_nothing_written(client: Te
     holder = engine.raw_connection()  # the driver's own connection: no BEGIN from SQLAlchemy before ours
     try:
         holder.cursor().execute("BEGIN IMMEDIATE")  # another writer holds the lock throughout
-        with pytest.raises(Unavailable, match="lost to concurrent writes 4 times"):
+        with pytest.raises(Unavailable, match="lost to concurrent writes 4 times") as refused:
             rollback_batch(batch, impatient)
         with pytest.raises(Unavailable, match="lost to concurrent writes 4 times"), path.open("rb") as fh:
             ingest_file(fh, path.name, IngestOptions(), engine=impatient)
@@ -107,4 +107,4 @@ def test_sqlite_locked_past_busy_timeout_is_a_503_and_nothing_written(client: Te
     assert _counts(engine, batch) == (20, 0, 0, "committed")
     with engine.connect() as c:
         assert c.execute(text("SELECT count(*) FROM derivative_value WHERE mach = 0.9")).scalar_one() == 0
-    assert Unavailable.status == 503 and Unavailable.headers == {"Retry-After": "1"}
+    assert refused.value.status == 503 and refused.value.extra["headers"] == {"Retry-After": "1"}
