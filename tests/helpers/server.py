@@ -85,6 +85,7 @@ class Server:
     key: str  # a writer key
     admin: str  # an admin key
     spool: Path
+    url: str = ""  # the store's database URL, for tests that check what was written
 
     @contextmanager
     def peak_rss(self) -> Iterator[list[int]]:
@@ -153,7 +154,7 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
     try:
         wait_ready(base)
         time.sleep(0.3)  # the ingest process starts with the worker
-        yield proc, Server(base, proc.pid, keys[0], keys[1], spool)
+        yield proc, Server(base, proc.pid, keys[0], keys[1], spool, url)
     finally:
         proc.terminate()
         try:
