@@ -68,7 +68,7 @@ def test_every_command_of_the_tutorial_runs_as_it_says(backend: str, tmp_path: P
         pytest.skip("STABDB_TEST_POSTGRES_URL not set")
     work = tmp_path / "work"
     work.mkdir()
-    for server in serve(backend, tmp_path):
+    with serve(backend, tmp_path) as server:
         env = {**os.environ, "STABDB_DATABASE_URL": server.url, "STABDB": server.base, "COLUMNS": "200",
                "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}"}
         for cmd in commands(TUTORIAL.read_text()):

@@ -16,7 +16,7 @@ from typing import Any
 
 import pyarrow as pa
 import pyarrow.compute as pc
-from sqlalchemy import Connection, and_, bindparam, case, func, insert, select, update
+from sqlalchemy import Connection, and_, bindparam, case, exists, func, insert, select, update
 from sqlalchemy.orm import Session, aliased
 
 from app import store_version
@@ -208,10 +208,13 @@ def _as_dicts(db: Session, flags: Sequence[SuspectFlag]) -> list[dict[str, Any]]
 
 
 def list_suspects(db: Session, configuration: str | None, reviewed: bool | None) -> list[dict[str, Any]]:
-    """The flags of a configuration (every one without), newest first, of committed batches; ``reviewed``: only
-    the reviewed (True) or only the open (False) ones, None both."""
+    """The flags of a configuration (every one without), newest first, of committed batches whose values still
+    stand in the flagged sweep (a batch that replaced them all ends the flag, as it ends the warning; rolling that
+    batch back brings both back); ``reviewed``: only the reviewed (True) or only the open (False) ones, None both."""
+    standing = exists().where(DerivativeValue.series_id == SuspectFlag.series_id,
+                              DerivativeValue.batch_id == SuspectFlag.batch_id)
     stmt = (select(SuspectFlag).join(IngestBatch, IngestBatch.id == SuspectFlag.batch_id)
-            .where(IngestBatch.status == "committed").order_by(SuspectFlag.id.desc()))
+            .where(IngestBatch.status == "committed", standing).order_by(SuspectFlag.id.desc()))
     if configuration is not None:
         cid = db.scalar(select(Configuration.id).where(Configuration.slug == configuration))
         if cid is None:

@@ -127,9 +127,13 @@ def test_the_value_given_per_degree_is_not_flagged_and_a_replacement_ends_the_wa
     used = next(u for u in body["derivatives_used"] if u["name"] == "Cn_beta")
     assert used["value"] == pytest.approx(PER_DEGREE_CN_BETA * RAD_TO_DEG, rel=1e-3)
     assert _suspect_warnings(body) == []  # the flagged batch's values are no longer used
+    listed = client.get("/api/v1/derivatives/suspects", params={"configuration": "navion"})
+    assert listed.json() == []  # nor listed: nothing of that batch stands in the sweep
     assert client.delete(f"/api/v1/ingest/{fixed['batch']}").status_code == 200
     back = client.post("/api/v1/analysis/modes", json={"stored": NAVION_MODEL}).json()
     assert len(_suspect_warnings(back)) == 1  # the suspect values are back, and so is the warning
+    again = client.get("/api/v1/derivatives/suspects", params={"configuration": "navion"}).json()
+    assert [f["batch"] for f in again] == [flagged["batch"]]
     assert client.delete(f"/api/v1/ingest/{flagged['batch']}").status_code == 200
     assert client.get("/api/v1/derivatives/suspects", params={"configuration": "navion"}).json() == []
 
