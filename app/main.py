@@ -14,6 +14,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from datetime import UTC, datetime
 from pathlib import Path
+from typing import Any
 
 import plotly
 from fastapi import Depends, FastAPI, Request
@@ -38,6 +39,7 @@ from app.formats.router import router as formats_router
 from app.ingest import process as ingest_process
 from app.ingest.router import router as ingest_router
 from app.limits import Guard, Health
+from app.openapi_examples import add_examples
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
 from app.sources.router import router as sources_router
@@ -153,6 +155,15 @@ def create_app() -> FastAPI:
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
               query_router, reduction_router, formats_router, estimates_router, keys_router):
         app.include_router(r)
+
+    generated = app.openapi
+
+    def openapi() -> dict[str, Any]:  # the generated document, with each POST route's example (app/openapi_examples.py)
+        if app.openapi_schema is None:
+            app.openapi_schema = add_examples(generated())
+        return app.openapi_schema
+
+    app.openapi = openapi  # type: ignore[method-assign]
 
     @app.get("/healthz", tags=["health"], summary="The process is up")
     async def healthz() -> dict[str, str]:  # async: never waits for a thread while heavy requests hold them
