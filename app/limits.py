@@ -308,7 +308,8 @@ class Health:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] == "http" and scope["path"] == "/healthz" and scope["method"] in ("GET", "HEAD"):
+        if (scope["type"] == "http" and scope["path"] == "/healthz" and scope["method"] in ("GET", "HEAD")
+                and not scope.get("query_string")):  # a query goes the long way, to be refused (app/strict.py)
             await send(dict(_HEALTH_START, headers=list(_HEALTH_START["headers"])))
             await send({"type": "http.response.body", "body": b"" if scope["method"] == "HEAD" else _HEALTH_BODY})
             return

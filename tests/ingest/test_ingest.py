@@ -224,9 +224,10 @@ def test_a_large_batch_refreshes_the_planner_statistics(seeded: Engine, tmp_path
     report = _ingest(big)
     assert report.status == "committed" and report.inserted >= ANALYZE_AFTER_ROWS  # type: ignore[attr-defined]
     after, count = estimate_and_count()
-    # ANALYZE samples 3,000 rows (service.ANALYZE_STATISTICS_TARGET), so the row count is an estimate: within 5 %
-    # here, where the 100-row batch left it 50,000 short
-    assert abs(after - count) <= 0.05 * count
+    # ANALYZE samples 3,000 rows (service.ANALYZE_STATISTICS_TARGET), so the row count is an estimate (seen 6.7 %
+    # off on 53,000 rows, of pages filled unevenly by the seed and the big batch): within 10 % here, where the
+    # 100-row batch left it 50,000 (95 %) short
+    assert abs(after - count) <= 0.10 * count
 
 
 def test_replace_with_identical_values_changes_and_records_nothing(seeded: Engine, tmp_path: Path) -> None:
