@@ -8,6 +8,7 @@ COPY app app
 COPY migrations migrations
 COPY seed_data seed_data
 COPY frontend frontend
+COPY docs docs
 COPY docker docker
 RUN pip install --no-cache-dir -c constraints.txt -e . \
  && useradd --system --uid 10001 --home-dir /srv/stabdb --shell /usr/sbin/nologin stabdb \

@@ -19,7 +19,7 @@ from typing import Any
 import plotly
 from fastapi import Depends, FastAPI, Request
 from fastapi.openapi.docs import get_swagger_ui_html
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import text
 from starlette.datastructures import MutableHeaders
@@ -30,7 +30,7 @@ from app import __version__, errors, spool
 from app.analysis.router import router as analysis_router
 from app.auth.deps import read_guard
 from app.auth.router import router as keys_router
-from app.config import get_settings
+from app.config import REPO_ROOT, get_settings
 from app.configurations.router import router as configurations_router
 from app.db import get_engine
 from app.derivatives.router import router as derivatives_router
@@ -46,6 +46,8 @@ from app.sources.router import router as sources_router
 from app.strict import strict_inputs
 
 PLOTLY_JS = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+DOCS_DIR = REPO_ROOT / "docs"  # the repository's docs/, served at /guide/
+GUIDE_NAME = re.compile(r"[a-z_]+\.md")
 log = logging.getLogger("stabdb")
 
 
@@ -184,6 +186,16 @@ def create_app() -> FastAPI:
         return get_swagger_ui_html(openapi_url=app.openapi_url or "/openapi.json", title="StabDB API",
                                    swagger_js_url="/vendor/swagger-ui/swagger-ui-bundle.js",
                                    swagger_css_url="/vendor/swagger-ui/swagger-ui.css", swagger_favicon_url="/favicon.svg")
+
+    @app.get("/guide/{name}", include_in_schema=False)
+    def guide(name: str) -> Response:
+        """The repository's docs/ (the tutorial, conventions, formats, estimation) as plain text, linked from the
+        dashboard's header: a name of docs/ only, never a path."""
+        path = DOCS_DIR / name
+        if not GUIDE_NAME.fullmatch(name) or not path.is_file():
+            return errors.envelope(404, "not_found", f"no document {name!r} in docs/",
+                                   [{"field": "name", "value": name[:200], "message": "not a document of docs/"}])
+        return Response(path.read_bytes(), media_type="text/plain; charset=utf-8")
 
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js() -> FileResponse:
