@@ -138,7 +138,7 @@ def group_series(table: pa.Table) -> tuple[list[SeriesKey], np.ndarray]:
 class PairLocks:
     """PostgreSQL: one transaction-level advisory lock per (configuration, source) a write touches, so two writes
     of the same values take turns instead of inserting the same series and values in two different orders, which
-    deadlocked on the series key (issue 43: two ingests of the same 200,000 points, one file in reverse order,
+    deadlocked on the series key (two ingests of the same 200,000 points, one file in reverse order,
     one answered 500 in 3 runs of 3). Every series and value belongs to one pair, so writers of different pairs
     still run side by side. The locks go when the transaction ends (PostgreSQL docs, "Advisory Locks").
 

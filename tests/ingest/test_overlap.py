@@ -1,4 +1,4 @@
-"""Overlapping writes never answer 5xx (issue 43, point 2): two ingests of overlapping points sent at once to a real
+"""Overlapping writes never answer 5xx: two ingests of overlapping points sent at once to a real
 server with two ingest processes, in any row order and under any conflict policy, end as if one had run after the
 other. The store is checked against both serial orders worked out here from the files alone (which points each
 file brings, with which values, under which policy): the values and batches stored, the history rows and both
@@ -253,7 +253,7 @@ def test_two_overlapping_ingests_end_as_one_after_the_other(server: Server, ups:
 
 @pytest.mark.parametrize("second", ["reject", "replace"])
 def test_200k_points_in_reverse_order_never_deadlock(server: Server, second: str) -> None:
-    """The finding of issue 43: the same 200,000 points, one file in reverse row order, sent at once (PostgreSQL
+    """The deadlock as it was found: the same 200,000 points, one file in reverse row order, sent at once (PostgreSQL
     answered 500 after a deadlock on the series key, 3 runs of 3)."""
     grid = [(s, m, a) for s in range(4) for m in range(50) for a in range(1000)]
     rows = tuple((p, f"{-0.5 - p[2] / 10**4:.6f}") for p in grid)

@@ -1,4 +1,4 @@
-"""Two rollbacks of one batch at once (issue 43, point 3): one rolls it back, the other is a 409, and the values go
+"""Two rollbacks of one batch at once: one rolls it back, the other is a 409, and the values go
 to the history once. Both used to answer 200 on PostgreSQL; on SQLite the second failed with "database is locked"."""
 
 from __future__ import annotations
