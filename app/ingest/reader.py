@@ -9,12 +9,13 @@ source). UTF-8 with or without BOM, comma or semicolon delimiters, LF or CRLF.
 
 from __future__ import annotations
 
+import csv
 import hashlib
 import re
 from collections import deque
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
 import numpy as np
 import pyarrow as pa
@@ -36,6 +37,8 @@ _DIRECTIVE = re.compile(rb"^#\s*([A-Za-z_]+)\s*[=:]\s*(\S+)\s*$")
 class Chunk:
     table: pa.Table  # every column as string (parsed later, cell by cell where needed)
     lines: np.ndarray  # int64 physical line numbers, one per row
+    # rows the reader had to drop (ragged: not the header's number of fields), as report errors; empty as a rule
+    problems: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass
@@ -198,13 +201,42 @@ class CsvStream:
                     continue
                 data = b"\n".join(raw for _, raw in kept) + b"\n"
                 lines = np.fromiter((start + i for i, _ in kept), dtype=np.int64, count=len(kept))
+            problems: list[dict[str, Any]] = []
             try:
                 table = pacsv.read_csv(pa.BufferReader(data), read_options=opts_read,
                                        parse_options=opts_parse, convert_options=opts_conv)
-                table = table.rename_columns(self.header.columns)
             except (pa.ArrowInvalid, UnicodeDecodeError) as exc:
-                raise self._locate_parse_error(data[:-1].split(b"\n"), lines.tolist(), ncols, exc) from exc
-            yield Chunk(table, lines)
+                # only now, on a broken piece: drop its ragged rows (each one error) and read the rest
+                rows = data[:-1].split(b"\n")
+                problems, keep = self._ragged(rows, lines.tolist(), ncols)
+                if not problems:
+                    raise self._locate_parse_error(rows, lines.tolist(), ncols, exc) from exc
+                lines = lines[keep]
+                data = b"".join(rows[i] + b"\n" for i in np.flatnonzero(keep))
+                try:
+                    table = pacsv.read_csv(pa.BufferReader(data), read_options=opts_read,
+                                           parse_options=opts_parse, convert_options=opts_conv)
+                except (pa.ArrowInvalid, UnicodeDecodeError) as again:
+                    raise self._locate_parse_error(data[:-1].split(b"\n"), lines.tolist(), ncols, again) from again
+            yield Chunk(table.rename_columns(self.header.columns), lines, problems)
+
+    def _ragged(self, rows: list[bytes], lines: list[int], ncols: int) -> tuple[list[dict[str, Any]], np.ndarray]:
+        """The rows of a piece that have not the header's number of fields (quoted fields counted as the csv
+        module reads them), as errors, and the mask of the other rows."""
+        problems: list[dict[str, Any]] = []
+        keep = np.ones(len(rows), dtype=bool)
+        for i, (raw, line) in enumerate(zip(rows, lines, strict=True)):
+            try:
+                text = raw.decode("utf-8").rstrip("\r")
+            except UnicodeDecodeError:
+                continue  # said by _locate_parse_error if the rest does not read
+            n = len(next(csv.reader([text], delimiter=self.header.delimiter))) if '"' in text \
+                else len(text.split(self.header.delimiter))
+            if n != ncols:
+                keep[i] = False
+                problems.append({"line": line, "column": None, "value": text[:200],
+                                 "message": f"{n} fields, the header has {ncols}: the row was not checked"})
+        return problems, keep
 
     def _locate_parse_error(self, rows: list[bytes], lines: list[int], ncols: int, exc: Exception) -> Invalid:
         """Arrow reports a structural error without a usable line: find the row ourselves."""

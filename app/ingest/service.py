@@ -34,6 +34,7 @@ from app.ingest.validate import (
     LONG_REQUIRED,
     ChunkValidator,
     ErrorCollector,
+    HeaderCheck,
     check_header,
     detect_shape,
 )
@@ -112,10 +113,13 @@ _END = object()
 
 
 def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkWriter,
-               sweeps: suspects.SweepStats) -> Iterator[tuple[int, Encoded | None]]:
+               sweeps: suspects.SweepStats, keep_checking: bool,
+               drop: frozenset[int] = frozenset()) -> Iterator[tuple[int, Encoded | None]]:
     """(rows, encoded chunk or None when it had errors), read, validated and encoded on a second thread while
     this one writes the previous chunk, so parsing overlaps the database's own work (PostgreSQL's COPY runs in
-    the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat."""
+    the server, SQLite's inserts without the GIL). One chunk waits in between, so memory stays flat.
+    ``keep_checking`` (a staging write): once there are errors, the rows that have none are still encoded, for
+    the duplicate and conflict checks. ``drop``: the positions of columns whose cells are not checked."""
     q: queue.Queue[Any] = queue.Queue(maxsize=1)
     stop = threading.Event()
 
@@ -131,9 +135,15 @@ def _pipelined(chunks: Iterable[Chunk], validator: ChunkValidator, writer: BulkW
     def produce() -> None:
         try:
             for chunk in chunks:
-                typed = validator.validate(chunk.table, chunk.lines)
-                encoded = writer.encode(typed) if typed is not None and validator.errors.total == 0 else None
-                if encoded is not None and typed is not None:
+                for p in chunk.problems:  # rows the reader could not split into the header's columns
+                    validator.errors.add(p["line"], p["column"], p["value"], p["message"])
+                table = chunk.table
+                if drop:
+                    table = table.select([i for i in range(table.num_columns) if i not in drop])
+                typed = validator.validate(table, chunk.lines, keep_clean=keep_checking)
+                clean = validator.errors.total == 0
+                encoded = writer.encode(typed) if typed is not None and (clean or keep_checking) else None
+                if encoded is not None and typed is not None and clean:
                     sweeps.add(typed)  # per-sweep sums for the suspect checks (app.derivatives.suspects)
                 if not put((chunk.table.num_rows, encoded)):
                     return
@@ -223,11 +233,13 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str | Callable[[], st
     later = None if isinstance(sha, str) else sha
     report = IngestReport(status="rejected", file_name=file_name, sha256=known, shape=shape,
                           on_conflict=opts.on_conflict)
-    header_errors = check_header(columns, shape, opts.with_directives(directives), header_line)
-    if header_errors:
-        return _finish(report, header_errors, len(header_errors), t0)
+    header = check_header(columns, shape, opts.with_directives(directives), header_line)
+    if not header.rows_checkable:
+        _finish(report, header.errors, len(header.errors), t0)
+        report.message += " (the rows were not checked: they cannot be until the header is fixed)"
+        return report
 
-    staging = opts.dry_run or opts.on_conflict != "reject"
+    staging = opts.dry_run or opts.on_conflict != "reject" or bool(header.errors)
     pairs: set[tuple[int, int]] = set()  # (configuration, source) pairs met, locked at once by a retry
 
     def fresh() -> IngestReport:
@@ -240,19 +252,26 @@ def _ingest(open_chunks: ChunkSource, file_name: str, sha: str | Callable[[], st
         sha_later = None if first.sha256 else later
         try:
             return _run(open_chunks, first, opts, created_by, kind, engine, staging, progress if n == 1 else None,
-                        t0, prepare, sha_later, pairs)
+                        t0, prepare, sha_later, pairs, header)
+        except _Recheck:
+            pass
         except Exception as exc:
             if not (isinstance(exc, (IntegrityError, sqlite3.IntegrityError)) or _is_unique_violation(exc)):
                 raise
             if staging:
                 raise
-        # Optimistic direct write hit the unique index: redo on a staging table to list every
-        # duplicate and conflict by line (nothing from the first attempt was committed).
+        # Optimistic direct write hit the unique index, or found errors: redo on a staging table to list every
+        # error, duplicate and conflict by line at once (nothing from the first attempt was committed).
         again = fresh()
         return _run(open_chunks, again, opts, created_by, kind, engine, True, None, t0, prepare,
-                    None if again.sha256 else later, pairs)
+                    None if again.sha256 else later, pairs, header)
 
     return retrying(f"the ingest of {file_name!r}", attempt)
+
+
+class _Recheck(Exception):
+    """A direct write met an error: it stops there, and the file is checked again on a staging table, which
+    keeps checking past errors (a clean file is read once; only a refused one twice)."""
 
 
 def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: float,
@@ -271,10 +290,12 @@ def _finish(report: IngestReport, errors: list[dict[str, Any]], total: int, t0: 
 def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, created_by: str, kind: str,
          engine: Engine, staging: bool, progress: Callable[[int], None] | None, t0: float,
          prepare: Prepare | None = None, later_sha: Callable[[], str] | None = None,
-         pairs: set[tuple[int, int]] | None = None) -> IngestReport:
+         pairs: set[tuple[int, int]] | None = None, header: HeaderCheck | None = None) -> IngestReport:
     """One attempt in one transaction. ``later_sha``: the file's hash is known only once it is all read, so the
     check that it is not already ingested comes after the rows are sent (and rolls them back if it is).
-    ``pairs``: the (configuration, source) pairs an earlier attempt met (``writer.PairLocks``)."""
+    ``pairs``: the (configuration, source) pairs an earlier attempt met (``writer.PairLocks``). ``header``: its
+    errors are listed with the rows' and its unknown columns left out of the checks. A direct (not staging)
+    attempt raises ``_Recheck`` at its first error."""
     cap = get_settings().error_list_cap
     columns, directives, _line, chunks = open_chunks()
     check_prior = not opts.dry_run and opts.on_conflict == "reject"
@@ -298,6 +319,12 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
             if prepare is not None:
                 prepare(conn)
             errors = ErrorCollector(cap=cap)
+            drop: frozenset[int] = frozenset()
+            if header is not None and header.errors:
+                for e in header.errors:
+                    errors.add(e["line"], e["column"], e["value"], e["message"])
+                drop = header.drop
+                columns = [c for i, c in enumerate(columns) if i not in drop]
             db_lock = threading.Lock()  # the reading thread resolves slugs on the connection the writes use
             configs, sources = _Resolver(conn, Configuration, db_lock), _Resolver(conn, Source, db_lock)
             validator = ChunkValidator(columns, opts, configs, sources, errors, directives)
@@ -305,9 +332,11 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                                 chunk_rows=get_settings().ingest_chunk_rows, pairs=pairs)
             total_rows = 0
             sweeps = suspects.SweepStats()
-            for n, encoded in _pipelined(chunks, validator, writer, sweeps):
+            for n, encoded in _pipelined(chunks, validator, writer, sweeps, staging, drop):
                 total_rows += n
-                if encoded is not None and errors.total == 0:
+                if errors.total and not staging:
+                    raise _Recheck
+                if encoded is not None:
                     with db_lock:
                         writer.send(encoded)
                 if progress:
@@ -319,9 +348,12 @@ def _run(open_chunks: ChunkSource, report: IngestReport, opts: IngestOptions, cr
                 if prior is not None:
                     tx.rollback()
                     return _already(report, prior, t0)
-            if errors.total:
+            if errors.total:  # and every duplicate and conflict of the rows without errors, in the same report
+                n_dup, dups = writer.duplicates(cap)
+                n_conf, confs = (0, []) if opts.on_conflict != "reject" else writer.conflicts(cap)
                 tx.rollback()
-                return _finish(report, errors.sorted_items(), errors.total, t0)
+                listed = sorted([*errors.items, *dups, *confs], key=lambda e: (e["line"] or 0, e["column"] or ""))
+                return _finish(report, listed[:cap], errors.total + n_dup + n_conf, t0)
             if not staging:
                 counts = {"inserted": writer.rows, "replaced": 0, "skipped": 0}
             else:

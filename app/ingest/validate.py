@@ -66,8 +66,15 @@ class ErrorCollector:
     items: list[dict[str, Any]] = field(default_factory=list)
     _missing: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)
     _rows: dict[tuple[str, str], int] = field(default_factory=dict)
+    marked: list[np.ndarray] | None = None  # while a chunk is checked row by row: the lines of its errors
+
+    def _mark(self, lines: np.ndarray) -> None:
+        if self.marked is not None:
+            self.marked.append(np.asarray(lines, dtype=np.int64))
 
     def add(self, line: int | None, column: str | None, value: Any, message: str) -> None:
+        if line is not None:
+            self._mark(np.array([line]))
         self.total += 1
         if len(self.items) < self.cap:
             self.items.append({"line": line, "column": column, "value": _shown(value), "message": message})
@@ -79,6 +86,7 @@ class ErrorCollector:
             return
         room = max(self.cap - len(self.items), 0)
         self.total += int(idx.size)
+        self._mark(lines[idx])
         for i in idx[:room]:
             v = values[i] if values is not None else None
             v = _shown(v.as_py() if isinstance(v, pa.Scalar) else (v.item() if isinstance(v, np.generic) else v))
@@ -88,6 +96,7 @@ class ErrorCollector:
     def missing(self, name: str, slugs: np.ndarray, lines: np.ndarray) -> None:
         """Rows naming a configuration or source the store does not have: one error per slug for the whole file
         (its first line, the count of rows, and how to create it), however many rows and chunks name it."""
+        self._mark(lines)
         for slug in dict.fromkeys(slugs.tolist()):
             at = slugs == slug
             entry = self._missing.get((name, slug))
@@ -113,47 +122,75 @@ def detect_shape(columns: list[str]) -> str:
     return "long" if "coefficient" in columns and "value" in columns else "wide"
 
 
-def check_header(columns: list[str], shape: str, opts: IngestOptions, line: int) -> list[dict[str, Any]]:
+UNCHECKED = "; its cells were not checked"
+
+
+@dataclass(frozen=True)
+class HeaderCheck:
+    """What the header says is wrong, and what the rows can still be checked by: ``drop``, the positions of the
+    columns whose cells cannot be checked (unknown, or a second of one name), and ``rows_checkable``, False
+    when a problem of the header leaves no row checkable (a required column missing, say)."""
+
+    errors: list[dict[str, Any]]
+    drop: frozenset[int]
+    rows_checkable: bool
+
+
+def check_header(columns: list[str], shape: str, opts: IngestOptions, line: int) -> HeaderCheck:
     """Header-level errors: missing, unknown or repeated columns."""
     errs: list[dict[str, Any]] = []
+    drop: set[int] = set()
+    blocking = False
     seen: set[str] = set()
-    for c in columns:
+    for i, c in enumerate(columns):
         if c in seen:
-            errs.append({"line": line, "column": c, "value": c, "message": "column appears twice"})
+            errs.append({"line": line, "column": c, "value": c, "message": "column appears twice" + UNCHECKED})
+            drop.add(i)
         seen.add(c)
     if shape == "long":
         for c in LONG_REQUIRED:
             if c not in seen:
+                blocking = True
                 errs.append({"line": line, "column": c, "value": None, "message": f"required column {c!r} missing"})
-        for c in columns:
+        for i, c in enumerate(columns):
             if c not in LONG_REQUIRED and c not in LONG_OPTIONAL:
-                errs.append({"line": line, "column": c, "value": c, "message": "unknown column for the long shape"})
-        return errs
+                drop.add(i)
+                errs.append({"line": line, "column": c, "value": c,
+                             "message": "unknown column for the long shape" + UNCHECKED})
+        return HeaderCheck(errs, frozenset(drop), not blocking)
     for c in WIDE_INDEX_REQUIRED:
         if c not in seen:
+            blocking = True
             errs.append({"line": line, "column": c, "value": None, "message": f"required column {c!r} missing"})
-    coefs = [c for c in columns if c not in WIDE_INDEX_REQUIRED and c not in WIDE_INDEX_OPTIONAL]
+    coefs = [(i, c) for i, c in enumerate(columns) if c not in WIDE_INDEX_REQUIRED and c not in WIDE_INDEX_OPTIONAL]
     if not coefs:
+        blocking = True
         errs.append({"line": line, "column": None, "value": None,
                      "message": "no coefficient columns: a long file needs 'coefficient' and 'value', "
                                 "a wide file one column per canonical name"})
     named: dict[str, str] = {}  # canonical name -> the column that gave it
-    for c in coefs:
+    for i, c in coefs:
         canon = registry.canonical_name(c)
         if canon is None:
             hint = registry.suggest(c)
+            drop.add(i)
             errs.append({"line": line, "column": c, "value": c,
-                         "message": "unknown coefficient name" + (f" (did you mean {hint!r}?)" if hint else "")})
+                         "message": "unknown coefficient name" + (f" (did you mean {hint!r}?)" if hint else "")
+                                    + UNCHECKED})
         elif canon in named and named[canon] != c:  # (the same head twice is said above)
+            drop.add(i)
             errs.append({"line": line, "column": c, "value": c,
-                         "message": f"{c!r} and {named[canon]!r} both name {canon}"})
+                         "message": f"{c!r} and {named[canon]!r} both name {canon}" + UNCHECKED})
         else:
             named[canon] = c
     for name, opt in (("configuration", opts.configuration), ("source", opts.source)):
         if name not in seen and not opt:
+            blocking = True
             errs.append({"line": line, "column": name, "value": None,
                          "message": f"a wide file needs --{name} (or a '# {name} = slug' line or column)"})
-    return errs
+    if not blocking and len(drop) == len(coefs):
+        blocking = True  # every coefficient column unknown: nothing left to check
+    return HeaderCheck(errs, frozenset(drop), not blocking)
 
 
 MAX_NUMBER_CHARS = 100  # a cell longer than this is no number a file means (a float's repr is ≤ 24 characters)
@@ -314,11 +351,25 @@ class ChunkValidator:
         _check_numeric(vals, null, lines, name, self.errors, required, empty)
         return vals, null
 
-    def validate(self, table: pa.Table, lines: np.ndarray) -> pa.Table | None:
-        """Typed output table for this chunk, or None when it had any error."""
+    def validate(self, table: pa.Table, lines: np.ndarray, keep_clean: bool = False) -> pa.Table | None:
+        """Typed output table for this chunk, or None when it had any error; with ``keep_clean``, the rows of a
+        chunk with errors that have none themselves (for the duplicate and conflict checks of a file refused
+        anyway: one report lists every problem)."""
         before = self.errors.total
-        out = self._validate_long(table, lines) if self.shape == "long" else self._validate_wide(table, lines)
-        return out if self.errors.total == before else None
+        self.errors.marked = [] if keep_clean else None
+        try:
+            out = self._validate_long(table, lines) if self.shape == "long" else self._validate_wide(table, lines)
+            if self.errors.total == before:
+                return out
+            if not keep_clean:
+                return None
+            bad = np.concatenate(self.errors.marked) if self.errors.marked else np.zeros(0, dtype=np.int64)
+        finally:
+            self.errors.marked = None
+        line = out.column("line").to_numpy()
+        ok = ~np.isin(line, bad) & (out.column("configuration_id").to_numpy() >= 0) \
+            & (out.column("source_id").to_numpy() >= 0)
+        return out.filter(pa.array(ok))
 
     def _index_columns(self, table: pa.Table, lines: np.ndarray) -> dict[str, Any]:
         cols: dict[str, Any] = {}
