@@ -124,3 +124,27 @@ def test_over_the_cap_the_first_thousand_are_listed_and_all_counted(seeded: Engi
     assert len(err["details"]) == 1000
     assert err["report"]["error_count"] == 1201
     assert err["details"][0] == {"line": 2, "column": "value", "value": "x0", "message": "not a number"}
+
+
+def test_a_file_streamed_as_it_arrives_gets_the_same_report(seeded: Engine, client: TestClient) -> None:
+    _store_one(client)  # the refused direct write re-reads the spool file on the staging table
+    r = client.post("/api/v1/ingest/stream", params={"file_name": "five.csv"}, content=FIVE.encode(),
+                    headers={"Content-Type": "text/csv"})
+    err = assert_envelope(r, 422)
+    assert _where(err["details"]) == EXPECTED and err["report"]["error_count"] == 5
+
+
+def test_rows_with_too_many_or_quoted_fields_are_each_one_error(seeded: Engine, client: TestClient) -> None:
+    body = HEAD + f"{PREFIX},0.147,140,0,-1,0.05,extra\n" f'{PREFIX},0.147,141,0,"-1,5"\n' \
+        f'"saccon","seed001-saccon-fluent","Cm_q",0.147,142,0,-1,0.05\n' f"{PREFIX},0.147,143,0,-1,0.05,,\n"
+    err = assert_envelope(client.post("/api/v1/ingest", files={"file": ("r.csv", body.encode())}), 422)
+    assert _where(err["details"]) == [(2, None), (3, None), (5, None)]  # line 4's quotes keep it 8 fields
+    assert [e["message"].split(",")[0] for e in err["details"]] == ["9 fields", "7 fields", "10 fields"]
+
+
+def test_a_repeated_column_is_said_once_and_its_first_still_checked(seeded: Engine, client: TestClient) -> None:
+    body = HEAD.replace("\n", ",mach\n") + f"{PREFIX},0.147,150,0,zz,0.05,oops\n{PREFIX},-2,151,0,-1,0.05,0.1\n"
+    err = assert_envelope(client.post("/api/v1/ingest", files={"file": ("rep.csv", body.encode())}), 422)
+    assert _where(err["details"]) == [(1, "mach"), (2, "value"), (3, "mach")]
+    assert err["details"][0]["message"].startswith("column appears twice")
+    assert err["details"][2]["value"] == -2.0  # the first mach column's cell, not the second's
