@@ -67,14 +67,19 @@ class ErrorCollector:
     _missing: dict[tuple[str, str], dict[str, Any]] = field(default_factory=dict)
     _rows: dict[tuple[str, str], int] = field(default_factory=dict)
     marked: list[np.ndarray] | None = None  # while a chunk is checked row by row: the lines of its errors
+    # rows found wrong so far, each time: a slug said once for the file still makes every chunk naming it wrong
+    rows_wrong: int = 0
 
     def _mark(self, lines: np.ndarray) -> None:
+        self.rows_wrong += max(int(np.size(lines)), 1)
         if self.marked is not None:
             self.marked.append(np.asarray(lines, dtype=np.int64))
 
     def add(self, line: int | None, column: str | None, value: Any, message: str) -> None:
         if line is not None:
             self._mark(np.array([line]))
+        else:
+            self.rows_wrong += 1
         self.total += 1
         if len(self.items) < self.cap:
             self.items.append({"line": line, "column": column, "value": _shown(value), "message": message})
@@ -355,11 +360,11 @@ class ChunkValidator:
         """Typed output table for this chunk, or None when it had any error; with ``keep_clean``, the rows of a
         chunk with errors that have none themselves (for the duplicate and conflict checks of a file refused
         anyway: one report lists every problem)."""
-        before = self.errors.total
+        before = self.errors.rows_wrong
         self.errors.marked = [] if keep_clean else None
         try:
             out = self._validate_long(table, lines) if self.shape == "long" else self._validate_wide(table, lines)
-            if self.errors.total == before:
+            if self.errors.rows_wrong == before:
                 return out
             if not keep_clean:
                 return None
