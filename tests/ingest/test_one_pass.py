@@ -1,4 +1,4 @@
-"""One pass: a refused file's report lists every problem it has at once (issue 38, item 3): ragged rows, bad
+"""One pass: a refused file's report lists every problem it has at once: ragged rows, bad
 cells, duplicates within the file and conflicts with the store, each by line and column, up to the list's cap."""
 
 from __future__ import annotations
