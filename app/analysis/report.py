@@ -57,7 +57,7 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
     of = _of(req, db)
     fig = go.Figure()
     if req.derivative or req.derivatives:
-        loc = root_locus(req, db)
+        loc = root_locus(req.model_copy(update={"format": "points"}), db)  # the figure draws points
         for b in loc["branches"]:
             pts = b["points"]
             fig.add_trace(go.Scatter(x=[p["re"] for p in pts], y=[p["im"] for p in pts], mode="lines",

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, model_validator
 
 from app.analysis.schemas import (
     Complex,
@@ -188,13 +188,13 @@ class CorrelationIn(BaseModel):
 
 
 class UncertaintyRequest(_ModelRequest):
-    samples: int = Field(default=2000, ge=1, le=50_000,
+    samples: StrictInt = Field(default=2000, ge=1, le=50_000,
                          description="Monte-Carlo samples, solved as one batched eigenproblem")
-    seed: int = Field(default=0, description="random seed (results are reproducible)")
+    seed: StrictInt = Field(default=0, description="random seed (results are reproducible)")
     uncertainties: dict[str, DerivativeValue] | None = Field(default=None, max_length=MAX_DERIVATIVES,
                                                    description="1-σ per derivative; overrides stored/inline values")
     correlations: list[CorrelationIn] = Field(default_factory=list, max_length=MAX_DERIVATIVES)
-    cloud_points: int = Field(default=500, ge=0, le=50_000, description="samples per mode returned for plotting")
+    cloud_points: StrictInt = Field(default=500, ge=0, le=50_000, description="samples per mode returned for plotting")
     format: Literal["points", "columnar"] = Field(
         default="points", description="points: each cloud sample an object {re, im} (as before); columnar: each "
                                       "mode's cloud as two arrays, cloud_re and cloud_im (UncertaintyColumnarResponse). "
@@ -205,7 +205,9 @@ class _ModeCloudSummary(BaseModel):
     mode: str
     nominal: Complex
     quantile_levels: list[float]
-    quantiles: dict[str, list[float]] = Field(description="ω_n [rad/s], ζ, T½ [s], T2 [s] at the quantile levels")
+    quantiles: dict[str, list[float | None]] = Field(
+        description="ω_n [rad/s], ζ, T½ [s], T2 [s] at the quantile levels; null where the quantity is undefined "
+                    "(a stable mode's T2, an unstable one's T½)")
     p_unstable: float
     p_fails_one_cycle: float | None
     p_fails_level1: float | None = Field(description="with criteria: probability of missing MIL-F-8785C Level 1")

@@ -94,8 +94,11 @@ def _fit(t: Array, y: Array, omega: float) -> tuple[Array, float]:
 
 def estimate_frequency(t: Array, x: Array) -> float:
     """ω [rad/s] of the primary: FFT peak refined by least squares on the sine fit."""
-    dt = float(np.median(np.diff(t)))
     n = len(t)
+    if n < 4:  # after a start-up transient longer than the record, nothing is left to find a frequency in
+        raise ReductionError("transient_s", f"{n} samples left to estimate the oscillation frequency from: at least "
+                             "4 are needed (is the transient longer than the record?)")
+    dt = float(np.median(np.diff(t)))
     spec = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(n)))
     freqs = np.fft.rfftfreq(n, dt)
     i = int(np.argmax(spec[1:]) + 1)

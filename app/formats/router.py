@@ -1,6 +1,6 @@
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Path, Query, UploadFile
 from fastapi.responses import JSONResponse, Response
@@ -14,6 +14,7 @@ from app.formats import service
 from app.formats.schemas import ImportReportOut
 from app.ingest.options import OnConflict
 from app.responses import MAT, XML, report_response
+from app.schemas_common import FormBool
 from app.uploads import read_upload
 
 router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
@@ -28,7 +29,7 @@ def import_file(
     configuration: str | None = Form(default=None, description="configuration slug (created from the file when new)"),
     source: str | None = Form(default=None, description="source slug (created when new)"),
     on_conflict: OnConflict = Form(default="reject"),
-    dry_run: bool = Form(default=False, description="parse, validate and report; write nothing"),
+    dry_run: Annotated[FormBool, Form(description="parse, validate and report; write nothing")] = False,
     kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
     length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
     axes: Literal["body", "stability"] | None = Form(

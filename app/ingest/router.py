@@ -16,6 +16,7 @@ from app.ingest.models import IngestBatch
 from app.ingest.options import AngleUnits, DerivativeUnits, IngestOptions, OnConflict
 from app.ingest.schemas import BatchOut, DerivativeWrite, IngestReportOut, RollbackOut
 from app.responses import report_response
+from app.schemas_common import FormBool
 from app.uploads import spooled
 
 router = APIRouter(prefix="/api/v1", tags=["ingest"], responses=ERROR_RESPONSES)
@@ -36,7 +37,7 @@ def ingest(
     units: DerivativeUnits = Form(default="per_rad", description="derivative units of the file"),
     angle_units: AngleUnits = Form(default="deg", description="units of alpha_deg and beta_deg"),
     axes: Literal["body", "stability"] = Form(default="body", description="axis system of rows without one"),
-    dry_run: bool = Form(default=False, description="validate and report, write nothing"),
+    dry_run: Annotated[FormBool, Form(description="validate and report, write nothing")] = False,
     who: Principal = Depends(writer),
 ) -> JSONResponse:
     with spooled(file) as (path, sha256):
@@ -83,7 +84,8 @@ async def ingest_stream(
 
 
 @router.post("/derivatives", summary="Write values (validated like a CSV ingest; one batch, all or nothing)",
-             response_model=IngestReportOut, status_code=201, tags=["derivatives"])
+             response_model=IngestReportOut, status_code=201, tags=["derivatives"],
+             responses={200: {"model": IngestReportOut, "description": "a dry run, or values already ingested"}})
 def write_derivatives(body: DerivativeWrite, who: Principal = Depends(writer)) -> JSONResponse:
     rows = [v.model_dump() for v in body.values]
     report = service.ingest_rows(rows, "api", IngestOptions(on_conflict=body.on_conflict, dry_run=body.dry_run),

@@ -3,7 +3,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StrictBool
 
 from app.derivatives.schemas import SuspectOut
 from app.ingest.options import DerivativeUnits, OnConflict
@@ -89,4 +89,4 @@ class DerivativeWrite(BaseModel):
     model_config = ConfigDict(extra="forbid")
     values: list[DerivativeIn] = Field(min_length=1, max_length=100_000)
     on_conflict: OnConflict = "reject"
-    dry_run: bool = False
+    dry_run: StrictBool = False  # JSON true or false: 0 and "no" are refused, not read as false

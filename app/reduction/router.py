@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Request, Response, UploadFile
 from sqlalchemy.orm import Session
@@ -14,6 +14,7 @@ from app.limits import heavy
 from app.reduction import service
 from app.reduction.schemas import ReductionOut
 from app.responses import json_response
+from app.schemas_common import FormBool
 from app.uploads import read_upload
 
 router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=HEAVY_RESPONSES, dependencies=[Depends(heavy)])
@@ -37,9 +38,9 @@ def oscillation(
                                       description="oscillation frequency [Hz]; default: from the primary"),
     angle_units: Literal["deg", "rad"] = Form(default="deg", description="units of the primary angle column"),
     transient_s: float = Form(allow_inf_nan=False, default=0.0, ge=0, le=1e6, description="start-up transient to drop [s]"),
-    trim: bool = Form(default=False, description="cut a record that is not a whole number of cycles instead of refusing"),
+    trim: Annotated[FormBool, Form(description="cut a record that is not a whole number of cycles instead of refusing")] = False,
     reynolds: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=1e12),
-    store: bool = Form(default=False, description="write the derivatives as one ingest batch"),
+    store: Annotated[FormBool, Form(description="write the derivatives as one ingest batch")] = False,
     source: str | None = Form(default=None, description="source slug of the stored values"),
     db: Session = Depends(get_session),
 ) -> Response:

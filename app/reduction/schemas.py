@@ -11,7 +11,7 @@ class ReducedDerivative(BaseModel):
     value: float = Field(description="per rad")
     uncertainty: float | None = Field(description="cycle-to-cycle scatter (sample standard deviation), per rad")
     kind: str = Field(description="in_phase | out_of_phase")
-    per_cycle: list[float]
+    per_cycle: list[float | None] = Field(description="the value from each cycle alone; null where one cycle gives none")
 
 
 class FitOut(BaseModel):

@@ -183,6 +183,10 @@ def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store
                                      None if m.amplitude_deg is None else math.radians(m.amplitude_deg))
         except ReductionError as exc:
             raise Invalid.at(exc.field, None, exc.message, name) from exc
+        degenerate = [d.name for d in red.derivatives if not math.isfinite(d.value)]
+        if degenerate:  # never a NaN for a derivative: the record cannot give it
+            raise Invalid.at("file", None, f"the run gives no finite value for {', '.join(degenerate)} (a record "
+                             "too short, flat or noisy for the fit)", name)
         derivs = [ReducedDerivative(name=d.name, coefficient=d.coefficient, value=d.value, uncertainty=d.uncertainty, kind=d.kind,
                                     per_cycle=list(d.per_cycle)) for d in red.derivatives]
         fit = FitOut(frequency_hz=red.frequency_hz, reduced_frequency=red.k, amplitude_deg=math.degrees(red.amplitude),
