@@ -37,6 +37,7 @@ from app.dynamics import (
 from app.dynamics.axes import body_to_stability
 from app.dynamics.inputs import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
 from app.dynamics.interpolate import OutOfRange, interpolate
+from app.dynamics.load_factor import LoadPerAlpha, from_heave_damping, from_lift_slope
 from app.errors import Invalid, NotFound
 from app.units import FT, G0, SLUG
 
@@ -70,6 +71,7 @@ class Prepared:
     sigma: dict[str, float] = field(default_factory=dict)  # stated 1-σ per derivative [per rad]
     lengths: tuple[float, float] | None = None  # reference b, c̄ [m] of non-dimensional models
     assumed: tuple[str, ...] = ()  # derivatives taken as zero on the request's word (assume_zero / allow_missing)
+    n_alpha: LoadPerAlpha | None = None  # [g/rad] for the short-period frequency requirement (MIL-F-8785C §3.2.2.1.1)
 
 
 def flight_condition(c: ConditionIn, units: str = "si") -> FlightCondition:
@@ -137,6 +139,7 @@ def prepare_inline(m: InlineModel) -> Prepared:
             nominal, sweepable = dict(model.used), MODEL_DERIVATIVES
             default_set = tuple(dict.fromkeys([*model.used, *ESSENTIAL_DERIVATIVES]))
             lengths: tuple[float, float] | None = (geo.b, geo.c)
+            n_alpha = from_lift_slope(model.trim.qbar, geo.S, mass.mass * cond.g, model.used)
         else:
             assert m.dimensional is not None
             primed = bool(m.dimensional.get("primed", False))
@@ -159,6 +162,7 @@ def prepare_inline(m: InlineModel) -> Prepared:
             nominal, sweepable = dict(model.used), DIMENSIONAL_NAMES
             default_set = tuple(dict.fromkeys([*model.used, *model.assumed_zero]))
             lengths = None
+            n_alpha = from_heave_damping(cond.V, cond.g, model.used, model.axes, math.radians(motion.alpha_deg))
     except ModelError as exc:
         raise _model_error(exc, "inline") from exc
     warnings = [f"not used by the 8-state model: {', '.join(model.not_used)}"] if model.not_used else []
@@ -172,7 +176,7 @@ def prepare_inline(m: InlineModel) -> Prepared:
     assumed, more = _check_missing("inline", field_name, model.used, m.dimensional is not None, m.assume_zero,
                                    m.allow_missing, lambda: "not in the inline model")
     return Prepared(model, cond, used, [*more, *warnings], rebuild, nominal, sweepable, default_set, sigma, lengths,
-                    assumed)
+                    assumed, n_alpha)
 
 
 def _solve_trim_alpha(db: Session, config_id: int, sources: list[Any], mach: float, beta: float,
@@ -427,8 +431,9 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
                  for n, rs in res.not_covered.items()}
     assumed, more = _check_missing("stored", "derivatives", model.used, False, s.assume_zero, s.allow_missing, where,
                                    uncovered)
+    n_alpha = from_lift_slope(model.trim.qbar, geo.S, mass.mass * cond.g, model.used)
     return Prepared(model, cond, used, [*more, *warnings], rebuild, dict(model.used), MODEL_DERIVATIVES, default_set,
-                    sigma, (geo.b, geo.c), assumed)
+                    sigma, (geo.b, geo.c), assumed, n_alpha)
 
 
 def prepare(db: Session | None, req: ModesRequest) -> Prepared:

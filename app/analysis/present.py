@@ -49,7 +49,7 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
     model, cond = prep.model, prep.cond
     verdicts = one_cycle_to_half(result.modes)
     if criteria is not None:
-        verdicts = mil_f_8785c(result.modes, criteria.vehicle_class, criteria.category) + verdicts
+        verdicts = mil_f_8785c(result.modes, criteria.vehicle_class, criteria.category, prep.n_alpha) + verdicts
     t = model.trim
     return ModesResponse(
         modes=[mode_out(m, prep.assumed) for m in result.modes],
@@ -66,7 +66,7 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
         not_used=list(model.not_used),
         criteria=[VerdictOut(criterion=v.criterion, paragraph=v.paragraph, mode=v.mode, quantity=v.quantity, value=v.value,
                              level=v.level, passed=v.passed, limits=v.limits,
-                             sentence=v.sentence) for v in verdicts],
+                             sentence=v.sentence, n_alpha=v.n_alpha) for v in verdicts],
         warnings=prep.warnings,
     )
 

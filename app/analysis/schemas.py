@@ -195,6 +195,8 @@ class VerdictOut(BaseModel):
     limits: str
     sentence: str = Field(default="", description="the verdict as a reviewer reads it: level, value against the "
                                                   "bound that decides it, and the paragraph")
+    n_alpha: float | None = Field(default=None, description="[g/rad] the n/α the short-period frequency "
+                                                            "requirement's CAP = ω_n²/(n/α) was formed with")
 
 
 class UsedDerivative(BaseModel):

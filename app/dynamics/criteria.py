@@ -14,6 +14,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from app.dynamics.load_factor import LoadPerAlpha
 from app.dynamics.modes import Mode
 
 CLASSES = ("I", "II", "II-L", "II-C", "III", "IV")
@@ -40,6 +41,7 @@ class Requirement:
     categories: tuple[str, ...]
     bands: tuple[Band, ...]
     unit: str = ""
+    note: str = ""  # what the row does not carry, said in every verdict it gives
 
 
 def _b(level: int, lo: float | None, hi: float | None, quantity: str | None = None) -> Band:
@@ -86,6 +88,22 @@ REQUIREMENTS: tuple[Requirement, ...] = (
     Requirement("3.3.1.3 (Table VIII)", "t_double", "spiral", _I_IV, ("A",), (_b(1, 12.0, None), _b(2, 8.0, None), _b(3, 4.0, None)), "s"),
     Requirement("3.3.1.3 (Table VIII)", "t_double", "spiral", _I_IV, ("B", "C"), (_b(1, 20.0, None), _b(2, 8.0, None), _b(3, 4.0, None)), "s"),
     Requirement("3.3.1.3 (Table VIII)", "t_double", "spiral", _II_III, CATEGORIES, (_b(1, 20.0, None), _b(2, 8.0, None), _b(3, 4.0, None)), "s"),
+    # 3.2.2.1.1 Figures 1-3: short-period frequency, lines of constant CAP = ω_n²/(n/α) [1/(g·s²)] and ω_n minima
+    # [rad/s]. Category A (Figure 1): repository UASLab/OpenFlightAnalysis, Utilities/HandlingQualities/
+    # ShortTermPitch/ShortPeriodCrit.m, commit 78f21d90084d4038a0ab809c3a24d46332c5bad1 (C. Regan; its Level 3
+    # line is the CAP 0.16 line without the ω_n floor).
+    Requirement("3.2.2.1.1 (Figure 1)", "cap", "short_period", _ALL, ("A",),
+                (_b(1, 0.28, 3.6), _b(1, 1.0, None, "wn"), _b(2, 0.16, 10.0), _b(2, 0.6, None, "wn"), _b(3, 0.16, None)),
+                "1/(g·s²)"),
+    # Category B (Figure 2, no ω_n minima): the same repository's CapCrit.m (Category B CAP bounds) and
+    # cfsengineering/CEASIOMpy, ceasiompy/StabilityDynamic/func/func_dynamic.py, commit
+    # 399611149151db7fd707b83dbca8e38fb7d6c0f7, cap_rating; neither gives a Level 3 CAP line.
+    Requirement("3.2.2.1.1 (Figure 2)", "cap", "short_period", _ALL, ("B",), (_b(1, 0.085, 3.6), _b(2, 0.038, 10.0)),
+                "1/(g·s²)", "no Level 3 boundary carried for Category B"),
+    # Category C (Figure 3): CEASIOMpy (as above), short_period_frequency_rating, CAP lines 0.16-3.6 and 0.096-10;
+    # its class-dependent ω_n minima mix ω_n and ω_n² and are not carried, nor is a Level 3 line.
+    Requirement("3.2.2.1.1 (Figure 3)", "cap", "short_period", _ALL, ("C",), (_b(1, 0.16, 3.6), _b(2, 0.096, 10.0)),
+                "1/(g·s²)", "no ω_n minimum or Level 3 boundary carried for Category C"),
 )
 
 
@@ -103,19 +121,24 @@ class Verdict:
     passed: bool
     limits: str
     sentence: str = ""
+    n_alpha: float | None = None  # [g/rad], the short-period frequency requirement's n/α
 
 
 OSCILLATORY = ("short_period", "phugoid", "dutch_roll")
-SYMBOLS = {"zeta": "ζ", "wn": "ω_n", "zeta_wn": "ζω_n", "time_constant": "τ_R", "t_double": "T2"}
-UNITS = {"zeta": "", "wn": " rad/s", "zeta_wn": " rad/s", "time_constant": " s", "t_double": " s"}
+SYMBOLS = {"zeta": "ζ", "wn": "ω_n", "zeta_wn": "ζω_n", "time_constant": "τ_R", "t_double": "T2", "cap": "CAP"}
+UNITS = {"zeta": "", "wn": " rad/s", "zeta_wn": " rad/s", "time_constant": " s", "t_double": " s",
+         "cap": " 1/(g·s²)"}
 LEVELS = (1, 2, 3)
 
 
-def _quantity(mode: Mode, quantity: str) -> float | None:
+def _quantity(mode: Mode, quantity: str, n_alpha: float | None = None) -> float | None:
     """The mode's value of ``quantity``; None where it has none (ζ and ω_n of an oscillatory mode that is one real
-    root, or two of opposite sign: no damped quadratic). A stable mode's T2 and an unstable one's τ are ∞."""
-    if quantity in ("zeta", "wn", "zeta_wn") and mode.name in OSCILLATORY and mode.aperiodic and not mode.overdamped:
+    root, or two of opposite sign: no damped quadratic). A stable mode's T2 and an unstable one's τ are ∞.
+    CAP = ω_n²/(n/α) [1/(g·s²)] (MIL-F-8785C §3.2.2.1.1) needs ``n_alpha`` [g/rad]."""
+    if quantity in ("zeta", "wn", "zeta_wn", "cap") and mode.name in OSCILLATORY and mode.aperiodic and not mode.overdamped:
         return None
+    if quantity == "cap":
+        return None if n_alpha is None else mode.wn**2 / n_alpha
     if quantity == "zeta":
         return mode.zeta
     if quantity == "wn":
@@ -176,9 +199,14 @@ def _why(band: Band, q: str, value: float | None, mode: Mode, met: bool) -> str:
     return f"{sym} {_num(value, band.hi)}{unit} > {_lim(band.hi, q)}{unit}"
 
 
-def _judge(req: Requirement, mode: Mode) -> tuple[int | None, str]:
-    """The best level whose every band holds (a level without a band has no bound), and the sentence."""
-    values = {q: _quantity(mode, q) for q in {b.quantity or req.quantity for b in req.bands}}
+def _judge(req: Requirement, mode: Mode, n_alpha: LoadPerAlpha | None = None) -> tuple[int | None, str]:
+    """The best level whose every band holds (a level without a band has no bound), and the sentence: the level,
+    the value against the bound that decides it, the bound a better level needs, what the row does not carry,
+    the n/α a CAP was formed with, and the paragraph."""
+    na = n_alpha.value if n_alpha is not None else None
+    values = {q: _quantity(mode, q, na) for q in {b.quantity or req.quantity for b in req.bands}}
+    context = "".join(f"; {x}" for x in (req.note, f"n/α {_num(na)} g/rad ({n_alpha.basis})" if n_alpha and na else "")
+                      if x)
     failed: list[str] = []  # why each better level is not met
     for level in LEVELS:
         bands = [b for b in req.bands if b.level == level]
@@ -187,10 +215,10 @@ def _judge(req: Requirement, mode: Mode) -> tuple[int | None, str]:
             held = [_why(b, b.quantity or req.quantity, values[b.quantity or req.quantity], mode, True) for b in bands]
             reason = "; ".join(held) if held else f"no Level {level} bound on {SYMBOLS[req.quantity]}"
             tail = f" (Level {level - 1} needs {'; '.join(failed)})" if failed else ""
-            return level, f"Level {level}: {reason}{tail}, {req.paragraph}"
+            return level, f"Level {level}: {reason}{tail}{context}, {req.paragraph}"
         failed = [_bound_text(b, b.quantity or req.quantity) for b in misses]
         last = [_why(b, b.quantity or req.quantity, values[b.quantity or req.quantity], mode, False) for b in misses]
-    return None, f"No level: {'; '.join(last)} (Level 3 needs {'; '.join(failed)}), {req.paragraph}"
+    return None, f"No level: {'; '.join(last)} (Level 3 needs {'; '.join(failed)}){context}, {req.paragraph}"
 
 
 def _limits(bands: Sequence[Band], quantity: str) -> str:
@@ -201,24 +229,41 @@ def _limits(bands: Sequence[Band], quantity: str) -> str:
     return "; ".join(parts)
 
 
-def mil_f_8785c(modes: Sequence[Mode], vehicle_class: str, category: str) -> list[Verdict]:
-    """MIL-F-8785C verdicts for every named mode present; class I-IV (II-L / II-C), category A-C."""
+def _not_judged(req: Requirement, mode: Mode, n_alpha: LoadPerAlpha | None) -> str | None:
+    """Why a CAP requirement cannot be judged on a damped short period (no n/α), or None when it can."""
+    if req.quantity != "cap" or _quantity(mode, "wn") is None:
+        return None
+    if n_alpha is None or n_alpha.value is None:
+        why = n_alpha.basis if n_alpha is not None else "no n/α was given"
+        return f"Not judged: {why}, so CAP = ω_n²/(n/α) cannot be formed, {req.paragraph}"
+    return None
+
+
+def mil_f_8785c(modes: Sequence[Mode], vehicle_class: str, category: str,
+                n_alpha: LoadPerAlpha | None = None) -> list[Verdict]:
+    """MIL-F-8785C verdicts for every named mode present; class I-IV (II-L / II-C), category A-C. ``n_alpha``:
+    the model's n/α [g/rad] (``app.dynamics.load_factor``) for the short-period frequency requirement
+    (§3.2.2.1.1), whose verdict says why when its value is None; without it that requirement is not judged."""
     if vehicle_class not in CLASSES:
         raise ValueError(f"class must be one of {', '.join(CLASSES)}")
     if category not in CATEGORIES:
         raise ValueError(f"category must be one of {', '.join(CATEGORIES)}")
     out: list[Verdict] = []
     for req in REQUIREMENTS:
-        if vehicle_class not in req.classes or category not in req.categories:
+        if vehicle_class not in req.classes or category not in req.categories or (req.quantity == "cap" and
+                                                                                   n_alpha is None):
             continue
+        na = n_alpha.value if n_alpha is not None and req.quantity == "cap" else None
         for mode in modes:
             if mode.name != req.mode:
                 continue
-            value = _quantity(mode, req.quantity)
-            level, sentence = _judge(req, mode)
+            value = _quantity(mode, req.quantity, na)
+            refused = _not_judged(req, mode, n_alpha)
+            level, sentence = (None, refused) if refused else _judge(req, mode, n_alpha if req.quantity == "cap" else None)
             shown = None if value is None or math.isinf(value) else float(value)
             out.append(Verdict(f"MIL-F-8785C {req.mode} {req.quantity}", req.paragraph, mode.name, req.quantity, shown,
-                               level, level == 1, _limits(req.bands, req.quantity), sentence))
+                               level, level == 1, _limits(req.bands, req.quantity) + (f"; {req.note}" if req.note else ""),
+                               sentence, na))
     return out
 
 

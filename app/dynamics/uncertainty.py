@@ -57,6 +57,8 @@ def _level1_fail(mode: str, lam: NDArray[np.complex128], vehicle_class: str, cat
     for req in REQUIREMENTS:
         if req.mode != mode or vehicle_class not in req.classes or category not in req.categories:
             continue
+        if req.quantity not in quantity:  # CAP (§3.2.2.1.1) needs n/α, which the samples do not carry
+            continue
         band = next((b for b in req.bands if b.level == 1), None)
         if band is None:
             continue

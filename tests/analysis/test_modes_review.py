@@ -49,7 +49,7 @@ def test_an_overdamped_short_period_is_one_mode(client: TestClient, factor: floa
     assert sp["overdamped"] and sp["wn"] == pytest.approx(wn, rel=1e-9) and sp["zeta"] == pytest.approx(zeta, rel=1e-9)
     assert [x["re"] for x in sp["roots"]] == pytest.approx(real, rel=1e-9)  # fast first
     assert [x["time_constant"] for x in sp["roots"]] == pytest.approx([-1 / x for x in real], rel=1e-9)
-    (v,) = [v for v in body["criteria"] if v["mode"] == "short_period"]
+    (v,) = [v for v in body["criteria"] if v["mode"] == "short_period" and v["quantity"] == "zeta"]
     # MIL-F-8785C 3.2.2.1.2 Table IV, Category B: Level 1 0.30-2.00, Level 3 ≥ 0.15
     assert v["value"] == pytest.approx(zeta) and v["level"] == level and v["sentence"].startswith(f"Level {level}: ζ ")
     assert f"{zeta:.2f}" in v["sentence"] and v["sentence"].endswith("3.2.2.1.2 (Table IV)")
