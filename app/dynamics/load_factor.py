@@ -46,7 +46,7 @@ def from_lift_slope(qbar: float, area: float, weight: float, derivatives: Mappin
         if name in derivatives:
             slope = sign * float(derivatives[name])
             return _positive(qbar * area * slope / weight, f"q̄SC_Lα/W with {label} = {slope:.4g} /rad", label)
-    return LoadPerAlpha(None, "the model has no C_Lα (nor C_Nα, C_Zα), so n/α = q̄SC_Lα/W cannot be formed")
+    return LoadPerAlpha(None, "the model has no C_Lα (nor C_Nα, C_Zα) to form n/α = q̄SC_Lα/W")
 
 
 def from_heave_damping(speed: float, g: float, dimensional: Mapping[str, float], axes: Literal["body", "stability"],
@@ -57,7 +57,7 @@ def from_heave_damping(speed: float, g: float, dimensional: Mapping[str, float],
     and Z_s = Z cosα0 − X sinα0, Z_w,s = X_u sin²α0 − (X_w + Z_u) sinα0 cosα0 + Z_w cos²α0 (docs/conventions.md,
     Body and stability axes)."""
     if "Zw" not in dimensional:
-        return LoadPerAlpha(None, "the model has no Z_w, so n/α = −VZ_w/g cannot be formed")
+        return LoadPerAlpha(None, "the model has no Z_w to form n/α = −VZ_w/g")
     zw = float(dimensional["Zw"])
     how = "−VZ_w/g = V/(gT_θ2)"
     if axes == "body" and alpha0 != 0.0:

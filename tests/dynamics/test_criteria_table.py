@@ -2,7 +2,10 @@
 
 The boundaries are typed here from the specification's tables (MIL-F-8785C, 5 November 1980), independently of
 app/dynamics/criteria.py's table, and every one is tried on, just inside and just outside, for every class and
-category the requirement covers. Class II without L or C is taken as land-based (II-L), as the code does.
+category the requirement covers. Class II without L or C is taken as land-based (II-L), as the code does. The
+short-period frequency requirement (3.2.2.1.1, Figures 1-3) is typed from the public transcriptions that
+docs/conventions.md, Flying-qualities thresholds names: its CAP lines are tried at n/α = 100 g/rad (where no
+ω_n minimum binds) and its ω_n minima at n/α = 1 g/rad (CAP ≈ ω_n², inside every Level 1 and 2 CAP band).
 """
 
 from __future__ import annotations
@@ -11,8 +14,11 @@ import math
 from collections.abc import Iterator
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from app.dynamics.criteria import mil_f_8785c
+from app.dynamics.load_factor import LoadPerAlpha
 from app.dynamics.modes import EigenComponent, Mode, RealRoot
 
 CLASSES = ("I", "II", "II-L", "II-C", "III", "IV")
@@ -41,6 +47,16 @@ TABLE_VII = {("A", ("I", "IV")): (1.0, 1.4, 10.0), ("A", ("II", "II-L", "II-C", 
 # 3.3.1.3 Spiral stability, Table VIII: minimum time to double amplitude T2 [s], Levels 1, 2, 3
 TABLE_VIII = {(("I", "IV"), ("A",)): (12.0, 8.0, 4.0), (("I", "IV"), ("B", "C")): (20.0, 8.0, 4.0),
               (("II", "II-L", "II-C", "III"), CATEGORIES): (20.0, 8.0, 4.0)}
+# 3.2.2.1.1 Short-period frequency, Figures 1-3, every class: CAP = ω_n²/(n/α) [1/(g·s²)] and ω_n [rad/s] bounds.
+# Figure 1 (A): Level 3 is the CAP 0.16 line without the ω_n floor; Figures 2-3 (B, C): no Level 3 line carried,
+# nor Figure 3's ω_n minima.
+FIGURE_CAP: dict[str, dict[int, Bound]] = {
+    "A": {1: (0.28, 3.6), 2: (0.16, 10.0), 3: (0.16, None)},
+    "B": {1: (0.085, 3.6), 2: (0.038, 10.0)},
+    "C": {1: (0.16, 3.6), 2: (0.096, 10.0)},
+}
+FIGURE_WN: dict[str, dict[int, Bound]] = {"A": {1: (1.0, None), 2: (0.6, None)}, "B": {}, "C": {}}
+FIGURE_WN_TRIED = (1.0, 0.6)  # Figure 1's ω_n minima, tried in every category (B and C must not apply them)
 
 
 def _pick(table: dict, cls: str, cat: str) -> tuple:  # type: ignore[type-arg]
@@ -48,13 +64,21 @@ def _pick(table: dict, cls: str, cat: str) -> tuple:  # type: ignore[type-arg]
     return row  # type: ignore[no-any-return]
 
 
+def _holds(bounds: dict[int, Bound], level: int, value: float) -> bool:
+    lo, hi = bounds.get(level, (None, None))
+    return (lo is None or value >= lo) and (hi is None or value <= hi)
+
+
 def _expected(bounds: dict[int, Bound], value: float) -> int | None:
     """The best level whose bound holds (a level without a bound holds)."""
-    for level in (1, 2, 3):
-        lo, hi = bounds.get(level, (None, None))
-        if (lo is None or value >= lo) and (hi is None or value <= hi):
-            return level
-    return None
+    return next((level for level in (1, 2, 3) if _holds(bounds, level, value)), None)
+
+
+def expected_frequency_level(category: str, wn: float, n_alpha: float) -> int | None:
+    """The best level of 3.2.2.1.1 whose CAP band and ω_n minimum both hold."""
+    cap = wn**2 / n_alpha
+    return next((level for level in (1, 2, 3) if _holds(FIGURE_CAP[category], level, cap)
+                 and _holds(FIGURE_WN[category], level, wn)), None)
 
 
 def _trials(bounds: dict[int, Bound]) -> Iterator[float]:
@@ -87,18 +111,29 @@ def _mode(name: str, *, zeta: float = 0.5, wn: float = 2.0, time_constant: float
                 t2, None, None, 1.0, False, sigma < 0, vec)
 
 
-def _rows() -> Iterator[tuple[str, str, str, str, Mode, int | None, str]]:
-    """(class, category, mode, quantity, the mode, expected level, paragraph)."""
+def _frequency_rows(cat: str) -> Iterator[tuple[str, Mode, int | None, float]]:
+    """(quantity, the mode, expected level, n/α [g/rad]) on, inside and outside each line of the category's figure."""
+    for n_alpha, wns in ((100.0, [math.sqrt(c * 100.0) for c in _trials(FIGURE_CAP[cat])]),
+                         (1.0, [w for b in FIGURE_WN_TRIED for w in (b, b * 0.999, b * 1.001)])):
+        for wn in wns:
+            yield "cap", _mode("short_period", zeta=0.5, wn=wn), expected_frequency_level(cat, wn, n_alpha), n_alpha
+
+
+def _rows() -> Iterator[tuple[str, str, str, str, Mode, int | None, str, float | None]]:
+    """(class, category, mode, quantity, the mode, expected level, paragraph, n/α [g/rad] or None)."""
     for cls in CLASSES:
         for cat in CATEGORIES:
+            for q, m, level, n_alpha in _frequency_rows(cat):
+                yield cls, cat, "short_period", q, m, level, "3.2.2.1.1", n_alpha
             for z in _trials(TABLE_IV[cat]):
-                yield cls, cat, "short_period", "zeta", _mode("short_period", zeta=z), _expected(TABLE_IV[cat], z), "3.2.2.1.2"
+                yield (cls, cat, "short_period", "zeta", _mode("short_period", zeta=z), _expected(TABLE_IV[cat], z),
+                       "3.2.2.1.2", None)
             for z in _trials(PHUGOID_ZETA):
-                yield cls, cat, "phugoid", "zeta", _mode("phugoid", zeta=z, wn=0.2), _expected(PHUGOID_ZETA, z), "3.2.1.2"
+                yield cls, cat, "phugoid", "zeta", _mode("phugoid", zeta=z, wn=0.2), _expected(PHUGOID_ZETA, z), "3.2.1.2", None
             for t2 in (PHUGOID_T2_LEVEL3, PHUGOID_T2_LEVEL3 * 0.999, PHUGOID_T2_LEVEL3 * 1.001):  # ζ < 0: Level 3 or none
                 wn = 0.2
                 m = _mode("phugoid", zeta=-math.log(2) / t2 / wn, wn=wn, t_double=t2)
-                yield cls, cat, "phugoid", "zeta", m, 3 if t2 >= PHUGOID_T2_LEVEL3 else None, "3.2.1.2"
+                yield cls, cat, "phugoid", "zeta", m, 3 if t2 >= PHUGOID_T2_LEVEL3 else None, "3.2.1.2", None
             l1 = _pick(TABLE_VI_LEVEL1, cls, cat)
             for i, q in enumerate(("zeta", "zeta_wn", "wn")):
                 bounds: dict[int, Bound] = {1: (l1[i], None), 2: (TABLE_VI_LEVEL2[i], None)}
@@ -107,41 +142,45 @@ def _rows() -> Iterator[tuple[str, str, str, str, Mode, int | None, str]]:
                 for x in _trials(bounds):
                     m = (_mode("dutch_roll", zeta=x) if q == "zeta" else _mode("dutch_roll", zeta=x / 2, wn=2.0)
                          if q == "zeta_wn" else _mode("dutch_roll", zeta=0.5, wn=x))
-                    yield cls, cat, "dutch_roll", q, m, _expected(bounds, x), "3.3.1.1"
+                    yield cls, cat, "dutch_roll", q, m, _expected(bounds, x), "3.3.1.1", None
             tr = _pick(TABLE_VII, cls, cat)
             roll: dict[int, Bound] = {level: (None, tr[level - 1]) for level in (1, 2, 3)}
             for tau in _trials(roll):
-                yield cls, cat, "roll", "time_constant", _mode("roll", time_constant=tau), _expected(roll, tau), "3.3.1.2"
+                yield cls, cat, "roll", "time_constant", _mode("roll", time_constant=tau), _expected(roll, tau), "3.3.1.2", None
             t2s = _pick(TABLE_VIII, cls, cat)
             spiral: dict[int, Bound] = {level: (t2s[level - 1], None) for level in (1, 2, 3)}
             for t2 in _trials(spiral):
-                yield cls, cat, "spiral", "t_double", _mode("spiral", t_double=t2), _expected(spiral, t2), "3.3.1.3"
+                yield cls, cat, "spiral", "t_double", _mode("spiral", t_double=t2), _expected(spiral, t2), "3.3.1.3", None
             # a requirement met at every level earns Level 1: a stable spiral has no time to double
-            yield cls, cat, "spiral", "t_double", _mode("spiral"), 1, "3.3.1.3"
+            yield cls, cat, "spiral", "t_double", _mode("spiral"), 1, "3.3.1.3", None
             # an unstable roll mode has no time constant: no level
-            yield cls, cat, "roll", "time_constant", _mode("roll", time_constant=-0.5), None, "3.3.1.2"
+            yield cls, cat, "roll", "time_constant", _mode("roll", time_constant=-0.5), None, "3.3.1.2", None
 
 
 ROWS = list(_rows())
 
 
 def test_the_table_has_every_boundary() -> None:
-    assert len(ROWS) == 18 * 68  # class-category pairs × (22 bounds × on/inside/outside, phugoid T2 × 3, 2 extremes)
+    # class-category pairs × (22 bounds × on/inside/outside, phugoid T2 × 3, 2 extremes) = 1,224, and the
+    # short-period frequency: 5 (A) or 4 (B, C) CAP bounds and 2 ω_n minima, each × 3, over the 6 classes
+    assert len(ROWS) == 18 * 68 + 6 * ((5 + 2) * 3 + 2 * (4 + 2) * 3)
 
 
 @pytest.mark.parametrize(("cls", "cat"), [(c, k) for c in CLASSES for k in CATEGORIES])
 def test_every_boundary_on_inside_and_outside(cls: str, cat: str) -> None:
     wrong = []
-    for c, k, name, quantity, mode, level, paragraph in ROWS:
+    for c, k, name, quantity, mode, level, paragraph, n_alpha in ROWS:
         if (c, k) != (cls, cat):
             continue
-        verdicts = [v for v in mil_f_8785c([mode], cls, cat) if v.quantity == quantity]
+        given = LoadPerAlpha(n_alpha, "typed") if n_alpha is not None else None
+        verdicts = [v for v in mil_f_8785c([mode], cls, cat, given) if v.quantity == quantity]
         assert len(verdicts) == 1, (name, quantity, verdicts)  # one verdict per requirement (no 'phugoid t_double')
         (v,) = verdicts
         ok = (v.level == level and v.passed == (level == 1) and paragraph in v.paragraph
               and v.sentence.startswith(f"Level {level}:" if level else "No level:") and v.sentence.endswith(v.paragraph))
         if not ok:
-            wrong.append((name, quantity, mode.zeta, mode.wn, mode.time_constant, mode.t_double, level, v.level, v.sentence))
+            wrong.append((name, quantity, mode.zeta, mode.wn, mode.time_constant, mode.t_double, n_alpha, level, v.level,
+                          v.sentence))
     assert not wrong, wrong
 
 
@@ -155,6 +194,10 @@ def test_each_class_and_category_gets_each_requirement_once() -> None:
                                   ("dutch_roll", "zeta_wn"), ("dutch_roll", "wn"), ("roll", "time_constant"),
                                   ("spiral", "t_double")])
             assert all(v.level == 1 for v in mil_f_8785c(modes, cls, cat))
+            # with the model's n/α the short-period frequency is judged too (ω_n 2 rad/s, n/α 10 g/rad: CAP 0.4)
+            with_cap = mil_f_8785c(modes, cls, cat, LoadPerAlpha(10.0, "typed"))
+            assert sorted((v.mode, v.quantity) for v in with_cap) == sorted([*got, ("short_period", "cap")])
+            assert all(v.level == 1 for v in with_cap)
 
 
 def test_the_sentences_read_as_the_issue_asks() -> None:
@@ -166,3 +209,62 @@ def test_the_sentences_read_as_the_issue_asks() -> None:
     assert v.level == 3 and v.sentence == "Level 3: ζ 2.81 ≥ 0.15 (Level 2 needs 0.20 ≤ ζ ≤ 2.00), 3.2.2.1.2 (Table IV)"
     (v,) = mil_f_8785c([_mode("spiral")], "I", "A")
     assert v.level == 1 and "stable" in v.sentence and v.value is None
+
+
+def test_the_frequency_sentences_say_cap_n_alpha_and_what_is_not_carried() -> None:
+    given = LoadPerAlpha(10.9, "q̄SC_Lα/W with C_Lα = 4.44 /rad")
+    (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=3.6)], "I", "A", given) if v.quantity == "cap"]
+    assert v.level == 1 and v.value == pytest.approx(3.6**2 / 10.9) and v.n_alpha == 10.9
+    assert v.sentence == ("Level 1: CAP 1.19 within 0.28-3.6 1/(g·s²); ω_n 3.60 rad/s ≥ 1 rad/s; n/α 10.9 g/rad "
+                          "(q̄SC_Lα/W with C_Lα = 4.44 /rad), 3.2.2.1.1 (Figure 1)")
+    (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=0.9)], "IV", "A", LoadPerAlpha(1.0, "typed"))
+            if v.quantity == "cap"]
+    assert v.level == 2 and v.sentence.startswith(
+        "Level 2: CAP 0.810 within 0.16-10 1/(g·s²); ω_n 0.900 rad/s ≥ 0.6 rad/s (Level 1 needs ω_n ≥ 1 rad/s)")
+    (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=12.0)], "II", "B", LoadPerAlpha(10.0, "typed"))
+            if v.quantity == "cap"]
+    assert v.level == 3 and "no Level 3 boundary carried for Category B" in v.sentence
+    assert "no Level 3 boundary carried for Category B" in v.limits
+    (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=3.0)], "III", "C", LoadPerAlpha(10.0, "typed"))
+            if v.quantity == "cap"]
+    assert v.level == 1 and "no ω_n minimum or Level 3 boundary carried for Category C" in v.sentence
+    assert v.sentence.endswith("3.2.2.1.1 (Figure 3)")
+
+
+def test_without_n_alpha_the_verdict_says_why() -> None:
+    why = LoadPerAlpha(None, "the model has no C_Lα (nor C_Nα, C_Zα) to form n/α = q̄SC_Lα/W")
+    for cat, figure in (("A", 1), ("B", 2), ("C", 3)):
+        (v,) = [v for v in mil_f_8785c([_mode("short_period")], "I", cat, why) if v.quantity == "cap"]
+        assert v.level is None and not v.passed and v.value is None and v.n_alpha is None
+        assert v.sentence == (f"Not judged: {why.basis}, so CAP = ω_n²/(n/α) cannot be formed, 3.2.2.1.1 "
+                              f"(Figure {figure})")
+    # a short period that is no damped quadratic has no ω_n, whatever n/α is
+    split = _mode("short_period", zeta=0.5)
+    split = Mode(split.name, complex(-1.0, 0.0), 1.0, 1.0, None, None, None, None, 1.0, 1.0, True, True, split.eigenvector)
+    (v,) = [v for v in mil_f_8785c([split], "I", "A", LoadPerAlpha(5.0, "typed")) if v.quantity == "cap"]
+    assert v.level is None and v.value is None and "not a damped oscillation" in v.sentence
+
+
+_RANK = {1: 1, 2: 2, 3: 3, None: 4}
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from(CATEGORIES), st.sampled_from(CLASSES), st.floats(0.05, 200.0), st.floats(0.05, 40.0),
+       st.floats(0.05, 40.0))
+def test_the_level_is_monotone_in_frequency_on_each_side_of_the_cap_band(cat: str, cls: str, n_alpha: float,
+                                                                         w1: float, w2: float) -> None:
+    """At fixed n/α, a quicker short period is never worse while CAP stays below the Level 1 band's top, and never
+    better once CAP is above its bottom and every ω_n minimum holds; the level is the typed figure's."""
+    lo_w, hi_w = sorted((w1, w2))
+    level = {}
+    for w in (lo_w, hi_w):
+        (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=w)], cls, cat, LoadPerAlpha(n_alpha, "typed"))
+                if v.quantity == "cap"]
+        assert v.level == expected_frequency_level(cat, w, n_alpha) and v.value == pytest.approx(w**2 / n_alpha)
+        level[w] = _RANK[v.level]
+    top, bottom = FIGURE_CAP[cat][1]
+    assert bottom is not None and top is not None
+    if hi_w**2 / n_alpha <= top:
+        assert level[hi_w] <= level[lo_w]
+    if lo_w**2 / n_alpha >= bottom and lo_w >= max(FIGURE_WN_TRIED):
+        assert level[hi_w] >= level[lo_w]

@@ -10,9 +10,11 @@ before it honoured the axes) the dutch roll damping is wrong by a factor of thre
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
@@ -74,3 +76,29 @@ def test_the_same_numbers_read_as_stability_axes_are_far_off() -> None:
     assert got["dutch_roll_zeta"] < 0 < PUBLISHED["dutch_roll_zeta"]
     assert abs(got["roll_inv_T"] / PUBLISHED["roll_inv_T"] - 1) > 0.15
     assert abs(got["phugoid_zeta"] / PUBLISHED["phugoid_zeta"] - 1) > 0.5
+
+
+def test_the_747_cruise_short_period_frequency_from_the_published_derivatives() -> None:
+    """MIL-F-8785C 3.2.2.1.1 on published inputs: CR-2144's body-axis X_u, X_w, Z_u, Z_w rotated to stability
+    axes at α0 = 4.6° give Z_w = −0.313 1/s, so n/α = −V·Z_w/g = 7.53 g/rad; with the published ω_sp 0.964 rad/s
+    CAP = 0.123 1/(g·s²). Cruise is Category B (Figure 2, Level 1 0.085-3.6); the same aircraft would miss even
+    Level 3 of Category A (below the CAP 0.16 line). No published verdict was found to compare with: the level is
+    the figure's, the inputs are the report's."""
+    d, fc = DATA["table_IX_4_p230_body"], DATA["table_IX_3_p229"]
+    a = math.radians(fc["alpha_deg"])
+    r = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])  # stability → body in the x-z plane
+    zw = float((r.T @ np.array([[d["Xu"], d["Xw"]], [d["Zu"], d["Zw"]]]) @ r)[1, 1])
+    n_alpha = -fc["VTo_ft_s"] * zw / G_US
+    assert n_alpha == pytest.approx(7.53, abs=0.01)
+    req = _request("body")
+    by_category = {}
+    for category in ("B", "A"):
+        req["criteria"] = {"vehicle_class": "III", "category": category}
+        out = modes(req).model_dump()
+        (v,) = [v for v in out["criteria"] if v["quantity"] == "cap"]
+        assert v["n_alpha"] == pytest.approx(n_alpha, rel=1e-3)  # g: 9.80665 m/s² here, 32.174 ft/s² in the report
+        wn = PUBLISHED["short_period_wn"]
+        assert v["value"] == pytest.approx(wn**2 / n_alpha, rel=0.02)  # the model's ω_sp within 1 % of the report's
+        by_category[category] = v
+    assert by_category["B"]["level"] == 1 and "rotated from body axes at α0 = 4.6 deg" in by_category["B"]["sentence"]
+    assert by_category["A"]["level"] is None and by_category["A"]["sentence"].startswith("No level: CAP 0.12")
