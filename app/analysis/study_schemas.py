@@ -210,7 +210,9 @@ class _ModeCloudSummary(BaseModel):
                     "(a stable mode's T2, an unstable one's T½)")
     p_unstable: float
     p_fails_one_cycle: float | None
-    p_fails_level1: float | None = Field(description="with criteria: probability of missing MIL-F-8785C Level 1")
+    p_fails_level1: float | None = Field(description="with criteria: probability of missing MIL-F-8785C Level 1 "
+                                                     "(the short-period frequency requirement, 3.2.2.1.1, left out: "
+                                                     "the samples carry no n/α)")
 
 
 class ModeCloudOut(_ModeCloudSummary):
