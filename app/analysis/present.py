@@ -66,7 +66,7 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
         not_used=list(model.not_used),
         criteria=[VerdictOut(criterion=v.criterion, paragraph=v.paragraph, mode=v.mode, quantity=v.quantity, value=v.value,
                              level=v.level, passed=v.passed, limits=v.limits,
-                             sentence=v.sentence, n_alpha=v.n_alpha) for v in verdicts],
+                             sentence=v.sentence, n_alpha=v.n_alpha, judged=v.judged) for v in verdicts],
         warnings=prep.warnings,
     )
 

@@ -197,6 +197,8 @@ class VerdictOut(BaseModel):
                                                   "bound that decides it, and the paragraph")
     n_alpha: float | None = Field(default=None, description="[g/rad] the n/α the short-period frequency "
                                                             "requirement's CAP = ω_n²/(n/α) was formed with")
+    judged: bool = Field(default=True, description="false: the requirement could not be judged (no n/α, say); the "
+                                                   "sentence says why, and passed is false without it being a fail")
 
 
 class UsedDerivative(BaseModel):

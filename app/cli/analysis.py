@@ -80,7 +80,7 @@ def modes(
         for w in m.warnings:
             out.print(f"[!] {m.name}: {w}")
     for v in result.criteria:  # the sentence a reviewer reads
-        out.print(f"{'PASS' if v.passed else 'FAIL'}  {v.mode.replace('_', ' ')}: {v.sentence}")
+        out.print(f"{'PASS' if v.passed else 'FAIL' if v.judged else 'N/A '}  {v.mode.replace('_', ' ')}: {v.sentence}")
     if result.assumed_zero:
         out.print("assumed zero: " + ", ".join(result.assumed_zero))
 

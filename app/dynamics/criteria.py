@@ -42,6 +42,7 @@ class Requirement:
     bands: tuple[Band, ...]
     unit: str = ""
     note: str = ""  # what the row does not carry, said in every verdict it gives
+    lowest: int = 3  # the worst level whose boundary the row carries: beyond it no level is given (not Level 3)
 
 
 def _b(level: int, lo: float | None, hi: float | None, quantity: str | None = None) -> Band:
@@ -99,11 +100,11 @@ REQUIREMENTS: tuple[Requirement, ...] = (
     # cfsengineering/CEASIOMpy, ceasiompy/StabilityDynamic/func/func_dynamic.py, commit
     # 399611149151db7fd707b83dbca8e38fb7d6c0f7, cap_rating; neither gives a Level 3 CAP line.
     Requirement("3.2.2.1.1 (Figure 2)", "cap", "short_period", _ALL, ("B",), (_b(1, 0.085, 3.6), _b(2, 0.038, 10.0)),
-                "1/(g·s²)", "no Level 3 boundary carried for Category B"),
+                "1/(g·s²)", "no Level 3 boundary carried for Category B", lowest=2),
     # Category C (Figure 3): CEASIOMpy (as above), short_period_frequency_rating, CAP lines 0.16-3.6 and 0.096-10;
     # its class-dependent ω_n minima mix ω_n and ω_n² and are not carried, nor is a Level 3 line.
     Requirement("3.2.2.1.1 (Figure 3)", "cap", "short_period", _ALL, ("C",), (_b(1, 0.16, 3.6), _b(2, 0.096, 10.0)),
-                "1/(g·s²)", "no ω_n minimum or Level 3 boundary carried for Category C"),
+                "1/(g·s²)", "no ω_n minimum or Level 3 boundary carried for Category C", lowest=2),
 )
 
 
@@ -122,6 +123,7 @@ class Verdict:
     limits: str
     sentence: str = ""
     n_alpha: float | None = None  # [g/rad], the short-period frequency requirement's n/α
+    judged: bool = True  # False: the requirement could not be judged (the sentence says why); ``passed`` is False
 
 
 OSCILLATORY = ("short_period", "phugoid", "dutch_roll")
@@ -208,7 +210,7 @@ def _judge(req: Requirement, mode: Mode, n_alpha: LoadPerAlpha | None = None) ->
     context = "".join(f"; {x}" for x in (req.note, f"n/α {_num(na)} g/rad ({n_alpha.basis})" if n_alpha and na else "")
                       if x)
     failed: list[str] = []  # why each better level is not met
-    for level in LEVELS:
+    for level in LEVELS[:req.lowest]:
         bands = [b for b in req.bands if b.level == level]
         misses = [b for b in bands if not _meets(b, values[b.quantity or req.quantity])]
         if not misses:
@@ -218,6 +220,9 @@ def _judge(req: Requirement, mode: Mode, n_alpha: LoadPerAlpha | None = None) ->
             return level, f"Level {level}: {reason}{tail}{context}, {req.paragraph}"
         failed = [_bound_text(b, b.quantity or req.quantity) for b in misses]
         last = [_why(b, b.quantity or req.quantity, values[b.quantity or req.quantity], mode, False) for b in misses]
+    if req.lowest < LEVELS[-1]:  # beyond the last boundary carried: not judged further, never a Level 3 by default
+        return None, (f"Beyond Level {req.lowest}: {'; '.join(last)} (Level {req.lowest} needs {'; '.join(failed)}); "
+                      f"no level given{context}, {req.paragraph}")
     return None, f"No level: {'; '.join(last)} (Level 3 needs {'; '.join(failed)}){context}, {req.paragraph}"
 
 
@@ -263,7 +268,7 @@ def mil_f_8785c(modes: Sequence[Mode], vehicle_class: str, category: str,
             shown = None if value is None or math.isinf(value) else float(value)
             out.append(Verdict(f"MIL-F-8785C {req.mode} {req.quantity}", req.paragraph, mode.name, req.quantity, shown,
                                level, level == 1, _limits(req.bands, req.quantity) + (f"; {req.note}" if req.note else ""),
-                               sentence, na))
+                               sentence, na, refused is None))
     return out
 
 

@@ -52,7 +52,7 @@ def test_navion_non_dimensional_cap_from_q_s_cl_alpha_over_w(client: TestClient,
 def test_a_sluggish_short_period_by_category(client: TestClient) -> None:
     """C_mα and C_mq at 2 % of the Navion's: ω_n ≈ 0.8 rad/s at the same n/α, CAP ≈ 0.06. Figure 1 (A): below the
     CAP 0.16 line, no level; Figure 2 (B): within 0.038-10, Level 2; Figure 3 (C): below 0.096, and no Level 3
-    line is carried: Level 3, saying so."""
+    line is carried: no level given (never a Level 3 by default), saying so."""
     req = navion_inline_nd()
     for name in ("Cm_alpha", "Cm_q", "Cm_alphadot"):
         req["inline"]["derivatives"][name] *= 0.02
@@ -66,7 +66,9 @@ def test_a_sluggish_short_period_by_category(client: TestClient) -> None:
     assert 0.038 < cap < 0.085, cap
     assert got["A"]["level"] is None and got["A"]["sentence"].startswith("No level: CAP ")
     assert got["B"]["level"] == 2 and "(Level 1 needs 0.085 ≤ CAP ≤ 3.6 1/(g·s²))" in got["B"]["sentence"]
-    assert got["C"]["level"] == 3 and "no ω_n minimum or Level 3 boundary carried for Category C" in got["C"]["sentence"]
+    assert got["C"]["level"] is None and got["C"]["sentence"].startswith("Beyond Level 2: CAP ")
+    assert "no ω_n minimum or Level 3 boundary carried for Category C" in got["C"]["sentence"]
+    assert got["C"]["judged"] and not got["C"]["passed"]
 
 
 def test_navion_dimensional_n_alpha_is_minus_v_zw_over_g(client: TestClient) -> None:
@@ -92,7 +94,7 @@ def test_without_c_l_alpha_the_verdict_says_why(client: TestClient) -> None:
     r = client.post("/api/v1/analysis/modes", json=req)
     assert r.status_code == 200, r.text
     v = _cap_verdict(r.json())
-    assert v["level"] is None and not v["passed"] and v["value"] is None and v["n_alpha"] is None
+    assert v["level"] is None and not v["passed"] and not v["judged"] and v["value"] is None and v["n_alpha"] is None
     assert v["sentence"] == ("Not judged: the model has no C_Lα (nor C_Nα, C_Zα) to form n/α = q̄SC_Lα/W, "
                              "so CAP = ω_n²/(n/α) cannot be formed, 3.2.2.1.1 (Figure 2)")
 

@@ -69,15 +69,17 @@ def _holds(bounds: dict[int, Bound], level: int, value: float) -> bool:
     return (lo is None or value >= lo) and (hi is None or value <= hi)
 
 
-def _expected(bounds: dict[int, Bound], value: float) -> int | None:
-    """The best level whose bound holds (a level without a bound holds)."""
-    return next((level for level in (1, 2, 3) if _holds(bounds, level, value)), None)
+def _expected(bounds: dict[int, Bound], value: float, lowest: int = 3) -> int | None:
+    """The best level whose bound holds (a level without a bound holds), down to ``lowest``, the worst level whose
+    boundary is carried: beyond it no level."""
+    return next((level for level in (1, 2, 3)[:lowest] if _holds(bounds, level, value)), None)
 
 
 def expected_frequency_level(category: str, wn: float, n_alpha: float) -> int | None:
-    """The best level of 3.2.2.1.1 whose CAP band and ω_n minimum both hold."""
+    """The best level of 3.2.2.1.1 whose CAP band and ω_n minimum both hold, among the levels whose boundary is
+    carried (beyond the last: no level, never Level 3 by default)."""
     cap = wn**2 / n_alpha
-    return next((level for level in (1, 2, 3) if _holds(FIGURE_CAP[category], level, cap)
+    return next((level for level in sorted(FIGURE_CAP[category]) if _holds(FIGURE_CAP[category], level, cap)
                  and _holds(FIGURE_WN[category], level, wn)), None)
 
 
@@ -177,7 +179,8 @@ def test_every_boundary_on_inside_and_outside(cls: str, cat: str) -> None:
         assert len(verdicts) == 1, (name, quantity, verdicts)  # one verdict per requirement (no 'phugoid t_double')
         (v,) = verdicts
         ok = (v.level == level and v.passed == (level == 1) and paragraph in v.paragraph
-              and v.sentence.startswith(f"Level {level}:" if level else "No level:") and v.sentence.endswith(v.paragraph))
+              and v.sentence.startswith(f"Level {level}:" if level else ("No level:", "Beyond Level 2:"))
+              and v.sentence.endswith(v.paragraph))
         if not ok:
             wrong.append((name, quantity, mode.zeta, mode.wn, mode.time_constant, mode.t_double, n_alpha, level, v.level,
                           v.sentence))
@@ -223,7 +226,8 @@ def test_the_frequency_sentences_say_cap_n_alpha_and_what_is_not_carried() -> No
         "Level 2: CAP 0.810 within 0.16-10 1/(g·s²); ω_n 0.900 rad/s ≥ 0.6 rad/s (Level 1 needs ω_n ≥ 1 rad/s)")
     (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=12.0)], "II", "B", LoadPerAlpha(10.0, "typed"))
             if v.quantity == "cap"]
-    assert v.level == 3 and "no Level 3 boundary carried for Category B" in v.sentence
+    assert v.level is None and v.sentence.startswith("Beyond Level 2: CAP 14.4 1/(g·s²) > 10 1/(g·s²)")
+    assert "no Level 3 boundary carried for Category B" in v.sentence and "no level given" in v.sentence
     assert "no Level 3 boundary carried for Category B" in v.limits
     (v,) = [v for v in mil_f_8785c([_mode("short_period", wn=3.0)], "III", "C", LoadPerAlpha(10.0, "typed"))
             if v.quantity == "cap"]
@@ -235,7 +239,7 @@ def test_without_n_alpha_the_verdict_says_why() -> None:
     why = LoadPerAlpha(None, "the model has no C_Lα (nor C_Nα, C_Zα) to form n/α = q̄SC_Lα/W")
     for cat, figure in (("A", 1), ("B", 2), ("C", 3)):
         (v,) = [v for v in mil_f_8785c([_mode("short_period")], "I", cat, why) if v.quantity == "cap"]
-        assert v.level is None and not v.passed and v.value is None and v.n_alpha is None
+        assert v.level is None and not v.passed and not v.judged and v.value is None and v.n_alpha is None
         assert v.sentence == (f"Not judged: {why.basis}, so CAP = ω_n²/(n/α) cannot be formed, 3.2.2.1.1 "
                               f"(Figure {figure})")
     # a short period that is no damped quadratic has no ω_n, whatever n/α is
