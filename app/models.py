@@ -3,8 +3,7 @@
 from app.auth.models import ApiKey
 from app.configurations.models import Configuration, ConfigurationGeometry, MassCase
 from app.db import Base
-from app.derivatives.models import DerivativeValue, SuspectFlag, ValueHistory, ValueSeries
-from app.ingest.models import IngestBatch
+from app.derivatives.models import DerivativeValue, IngestBatch, SuspectFlag, ValueHistory, ValueSeries
 from app.sources.models import Source
 from app.store_version import StoreVersion
 

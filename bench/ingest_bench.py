@@ -72,7 +72,7 @@ def prepare(url: str) -> tuple[int, dict[str, int], int]:
 
     from app.configurations.models import Configuration
     from app.db import make_engine
-    from app.ingest.models import IngestBatch
+    from app.derivatives.models import IngestBatch
     from app.sources.models import Source
     from tests.helpers.db import alembic_config
 

@@ -43,7 +43,7 @@ def _module_name(path: Path) -> str:
 CORE = ("app.units", "app.timeutil")
 FOUNDATION = ("app.config", "app.errors", "app.registry", "app.db", "app.schemas_common", "app.store_version",
               "app.read_cache", "app.known_names")
-WEB = ("app.limits", "app.uploads", "app.responses")
+WEB = ("app.limits", "app.uploads", "app.responses", "app.ingest.responses")
 
 
 def _layer(module: str) -> int:
@@ -70,6 +70,62 @@ def test_no_module_imports_from_a_layer_above_its_own() -> None:
         for m in _imports(path):
             if m in known and m != "app" and _layer(m) > _layer(name):
                 bad.append(f"{name} (layer {_layer(name)}) imports {m} (layer {_layer(m)})")
+    assert not bad, bad
+
+
+def _package(module: str) -> str:
+    """``app.query.curves`` -> ``app.query``; a top-level module (``app.errors``) is its own package."""
+    return ".".join(module.split(".")[:2])
+
+
+def _package_graph() -> dict[str, dict[str, list[str]]]:
+    """package -> package it imports -> the module imports that make the edge (function-level imports too)."""
+    known = {_module_name(p) for p in _modules("app")}
+    graph: dict[str, dict[str, list[str]]] = {}
+    for path in _modules("app"):
+        name = _module_name(path)
+        for m in sorted(_imports(path)):
+            if m in known and m != "app" and _package(m) != _package(name):
+                graph.setdefault(_package(name), {}).setdefault(_package(m), []).append(f"{name} -> {m}")
+    return graph
+
+
+def _cycles(graph: dict[str, dict[str, list[str]]]) -> list[list[str]]:
+    """Every cycle a depth-first search meets (each closing edge once), as the packages around it."""
+    state: dict[str, int] = {}
+    path: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(u: str) -> None:
+        state[u] = 1
+        path.append(u)
+        for v in sorted(graph.get(u, {})):
+            if state.get(v) == 1:
+                found.append([*path[path.index(v):], v])
+            elif v not in state:
+                visit(v)
+        state[u] = 2
+        path.pop()
+
+    for node in sorted(graph):
+        if node not in state:
+            visit(node)
+    return found
+
+
+def test_the_cycle_finder_finds_a_mutual_and_a_longer_cycle() -> None:
+    mutual = {"a": {"b": ["a.x -> b.y"]}, "b": {"a": ["b.y -> a.z"]}}
+    ring = {"a": {"b": []}, "b": {"c": []}, "c": {"a": []}, "d": {"a": []}}
+    assert _cycles(mutual) == [["a", "b", "a"]]
+    assert _cycles(ring) == [["a", "b", "c", "a"]]
+    assert _cycles({"a": {"b": []}, "b": {}}) == []
+
+
+def test_every_import_runs_downhill_between_packages() -> None:
+    """No two packages of app/ import each other, directly or round a longer ring: the packages form a
+    hierarchy, so each can be read (and tested) knowing only those below it."""
+    graph = _package_graph()
+    bad = [" -> ".join(c) + ": " + "; ".join(graph[c[-2]][c[-1]][:3]) for c in _cycles(graph)]
     assert not bad, bad
 
 

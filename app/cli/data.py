@@ -343,7 +343,8 @@ def curve(
     """A derivative curve from the store, one column per source (GET /api/v1/curves)."""
     from app import registry
     from app.db import session_scope
-    from app.query.curves import CurveQuery, curves, curves_csv
+    from app.query.curves import CurveQuery, curves
+    from app.query.files import curves_csv
 
     names = tuple(registry.as_canonical(c) for c in coefficient)  # DATCOM's CMA, AVL's Cma: Cm_alpha
     q = CurveQuery(configuration=configuration, coefficients=names, mach=mach, beta_deg=beta, alpha_deg=alpha,

@@ -1,4 +1,4 @@
-"""Derivative values, the α-sweeps they belong to, and their history.
+"""Derivative values, the α-sweeps they belong to, their history and the ingest batches that wrote them.
 
 The full index of a value is (configuration, source, coefficient, Mach, α, β, offset x/y/z,
 control deflection, reduced frequency k, amplitude, Reynolds number). Optional index
@@ -33,6 +33,7 @@ from sqlalchemy import (
     Index,
     Integer,
     String,
+    Text,
     false,
     func,
     literal_column,
@@ -58,6 +59,30 @@ INDEX_FIELDS = ("configuration_id", "source_id", "coefficient", *CONDITION_FIELD
 SERIES_KEY = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z", "source_id",
               "delta_deg", "k", "amplitude_deg", "reynolds")
 AXES = ("body", "stability")
+
+
+# Ingest batches: every stored value belongs to exactly one.
+BATCH_STATUSES = ("committed", "rolled_back")
+
+
+class IngestBatch(Base):
+    __tablename__ = "ingest_batch"
+    __table_args__ = (CheckConstraint("status IN ('committed', 'rolled_back')", name="status_known"),)
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    file_name: Mapped[str] = mapped_column(String(255))
+    sha256: Mapped[str] = mapped_column(String(64), index=True)
+    kind: Mapped[str] = mapped_column(String(32), default="csv", comment="csv | api | seed | datcom | ...")
+    status: Mapped[str] = mapped_column(String(16), default="committed")
+    on_conflict: Mapped[str] = mapped_column(String(16), default="reject")
+    rows_total: Mapped[int] = mapped_column(Integer, default=0)
+    rows_inserted: Mapped[int] = mapped_column(Integer, default=0)
+    rows_replaced: Mapped[int] = mapped_column(Integer, default=0)
+    rows_skipped: Mapped[int] = mapped_column(Integer, default=0)
+    created_at: Mapped[datetime] = mapped_column(UtcDateTime(), default=utcnow)
+    created_by: Mapped[str] = mapped_column(String(200), default="")
+    rolled_back_at: Mapped[datetime | None] = mapped_column(UtcDateTime(), nullable=True)
+    notes: Mapped[str] = mapped_column(Text, default="")
 
 
 class _OnIndex(ColumnElement[Any]):

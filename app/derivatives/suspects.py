@@ -1,4 +1,4 @@
-"""Suspect values: the plausibility checks of ``/compare`` and ``/quality`` (app/query/quality.py), run once per
+"""Suspect values: the plausibility checks of ``/compare`` and ``/quality`` (app/derivatives/plausibility.py), run once per
 ingest on the α-sweeps the batch wrote, kept as ``suspect_flag`` rows (migration 0009), named in every analysis
 that uses a flagged value, and silenced by a writer's review (docs/conventions.md, Suspect values).
 
@@ -22,16 +22,15 @@ from sqlalchemy.orm import Session, aliased
 from app import store_version
 from app.configurations.models import Configuration
 from app.derivatives.lookup import Found
-from app.derivatives.models import OPTIONAL_INDEX, SERIES_KEY, DerivativeValue, SuspectFlag, ValueSeries
-from app.errors import NotFound
-from app.ingest.models import IngestBatch
-from app.query.quality import (
+from app.derivatives.models import OPTIONAL_INDEX, SERIES_KEY, DerivativeValue, IngestBatch, SuspectFlag, ValueSeries
+from app.derivatives.plausibility import (
     EXPECTED_SIGN,
     MIN_MAGNITUDE_PER_RAD,
     bounds_suspect,
     near_degree_ratio,
     sign_suspect,
 )
+from app.errors import NotFound
 from app.sources.models import Source
 from app.timeutil import utcnow
 
@@ -144,7 +143,7 @@ def check_batch(conn: Connection, batch_id: int, configuration_ids: Iterable[int
     ``configuration_ids`` and ``source_ids``: those its rows named) and return them as the ingest report lists
     them. Each sweep: looks per degree against another source of the same derivative (the band of ``/compare``),
     else against the physical bound of its derivative, and separately a sign no conventional vehicle has
-    (app/query/quality.py). Bounded by the sweeps, not the rows: the catalogue says which sweeps a check applies
+    (app/derivatives/plausibility.py). Bounded by the sweeps, not the rows: the catalogue says which sweeps a check applies
     to, and only theirs are read."""
     configs_ = sorted({c for c in configuration_ids if c is not None})
     sources_ = sorted({s for s in source_ids if s is not None})

@@ -19,7 +19,7 @@ from app.estimates import service
 from app.estimates.schemas import EstimateReportOut, EstimateRequest
 from app.formats.common import ImportOptions
 from app.ingest.options import ON_CONFLICT
-from app.responses import report_response
+from app.ingest.responses import report_response
 from app.strict import unknown_form_field, validation_error
 
 router = APIRouter(prefix="/api/v1", tags=["estimates"], responses=ERROR_RESPONSES)

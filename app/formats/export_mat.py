@@ -1,4 +1,4 @@
-"""MATLAB files (v5, scipy.io): a configuration's tables from one source, and curves.
+"""MATLAB files (v5, scipy.io): a configuration's tables from one source (a curves answer as MATLAB: app/query/files.py).
 
 ``export_mat``: one struct per coefficient, gridded over every index field that varies in its stored values
 (``dims``, outermost first in the index's order: mach, alpha_deg, beta_deg, offset_x, …), with a breakpoint vector
@@ -25,7 +25,6 @@ from sqlalchemy.orm import Session
 from app.derivatives.models import CONDITION_FIELDS, IN_SERIES, DerivativeValue, ValueSeries
 from app.errors import Invalid
 from app.formats.export import configuration_and_source, no_values
-from app.query.schemas import CurvesOut
 
 OFFSETS = ("offset_x", "offset_y", "offset_z")
 
@@ -88,21 +87,4 @@ def export_mat(db: Session, configuration: str, source: str) -> bytes:
                      "coefficients": np.array(sorted(groups), dtype=object)}
     buf = io.BytesIO()
     scipy.io.savemat(buf, out, format="5", long_field_names=True, do_compression=True, oned_as="column")
-    return buf.getvalue()
-
-
-def curves_mat(result: CurvesOut) -> bytes:
-    """A curves answer as a .mat file: a cell array ``series`` of structs (coefficient, source, kind, axes, units,
-    the x variable's name and vector, value, uncertainty (NaN where none is stated), batch), and ``fixed``."""
-    cells = np.empty((len(result.series),), dtype=object)
-    for i, s in enumerate(result.series):
-        cells[i] = {"coefficient": s.coefficient, "source": s.source, "kind": s.kind, "axes": s.axes, "units": s.units,
-                    "x_name": result.x, "x": np.array([float(getattr(p, result.x)) for p in s.points]),
-                    "value": np.array([p.value for p in s.points]),
-                    "uncertainty": np.array([np.nan if p.uncertainty is None else p.uncertainty for p in s.points]),
-                    "batch": np.array([p.batch for p in s.points], dtype=float)}
-    fixed = {k: (np.nan if v is None else float(v)) for k, v in result.fixed.items()}
-    buf = io.BytesIO()
-    scipy.io.savemat(buf, {"configuration": result.configuration, "series": cells, "fixed": fixed or np.zeros((0,))},
-                     format="5", long_field_names=True, do_compression=True, oned_as="column")
     return buf.getvalue()

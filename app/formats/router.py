@@ -13,7 +13,8 @@ from app.errors import ERROR_RESPONSES
 from app.formats import service
 from app.formats.schemas import ImportReportOut
 from app.ingest.options import OnConflict
-from app.responses import MAT, XML, report_response
+from app.ingest.responses import report_response
+from app.responses import MAT, XML
 from app.schemas_common import FormBool
 from app.uploads import read_upload
 

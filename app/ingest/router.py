@@ -10,12 +10,12 @@ from sqlalchemy.orm import Session
 from app.auth.deps import writer
 from app.auth.service import Principal
 from app.db import get_session
+from app.derivatives.models import IngestBatch
 from app.errors import ERROR_RESPONSES, ErrorEnvelope, NotFound, Unsupported
 from app.ingest import process, service
-from app.ingest.models import IngestBatch
 from app.ingest.options import AngleUnits, DerivativeUnits, IngestOptions, OnConflict
+from app.ingest.responses import report_response
 from app.ingest.schemas import BatchOut, DerivativeWrite, IngestReportOut, RollbackOut
-from app.responses import report_response
 from app.schemas_common import FormBool
 from app.uploads import spooled
 

@@ -23,9 +23,8 @@ from app import store_version
 from app.config import get_settings
 from app.configurations.models import Configuration
 from app.db import get_engine
-from app.derivatives.models import DerivativeValue, ValueHistory, ValueSeries
+from app.derivatives.models import DerivativeValue, IngestBatch, ValueHistory, ValueSeries
 from app.errors import Conflict, NotFound, Unavailable
-from app.ingest.models import IngestBatch
 from app.ingest.options import IngestOptions
 from app.ingest.reader import Chunk, CsvStream, ParquetStream, is_parquet, sha256_of
 from app.ingest.report import IngestReport

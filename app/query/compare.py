@@ -8,9 +8,9 @@ import statistics
 
 from sqlalchemy.orm import Session
 
+from app.derivatives.plausibility import near_degree_ratio
 from app.errors import Invalid
 from app.query.curves import CurveQuery, curves
-from app.query.quality import near_degree_ratio
 from app.query.schemas import CompareOut, ComparePoint, CurvePoint
 
 

@@ -3,8 +3,6 @@ and axes asked (rotated at each point's α: docs/conventions.md, Non-dimensional
 
 from __future__ import annotations
 
-import csv
-import io
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -27,6 +25,7 @@ from app.derivatives.models import (
 )
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
 from app.errors import Invalid, NotFound
+from app.query import files
 from app.query.schemas import CurvePoint, CurvesOut, NearMiss, Series
 from app.registry import Family
 from app.sources.models import Source
@@ -202,52 +201,11 @@ def _near_misses(db: Session, config_id: int, names: set[str], sources: dict[int
     return out
 
 
-def _curve_table(result: CurvesOut) -> tuple[list[str], list[list[Any]]]:
-    """The curves answer as one row per point: the columns of the CSV and Parquet forms, and the rows."""
-    cols = [result.x, "value", "uncertainty", "batch", *[f for f in CONDITION_FIELDS if f != result.x], "note"]
-    rows = []
-    for s in result.series:
-        for p in s.points:
-            d = p.model_dump()
-            rows.append([result.configuration, s.coefficient, s.source, s.kind, s.axes, s.units, *[d.get(c) for c in cols]])
-    return ["configuration", "coefficient", "source", "kind", "axes", "units", *cols], rows
-
-
-def curves_csv(result: CurvesOut) -> str:
-    header, rows = _curve_table(result)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
-    w.writerows(["" if v is None else v for v in row] for row in rows)
-    return buf.getvalue()
-
-
-def curves_parquet(result: CurvesOut) -> bytes:
-    """The curves answer as a Parquet file: the CSV form's columns, typed (numbers float64, batch int64; NULL
-    where the CSV has an empty cell)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    header, rows = _curve_table(result)
-    text_cols = {"configuration", "coefficient", "source", "kind", "axes", "units", "note"}
-    types = {c: pa.string() if c in text_cols else pa.int64() if c == "batch" else pa.float64() for c in header}
-    table = pa.table({c: pa.array([row[i] for row in rows], types[c]) for i, c in enumerate(header)})
-    buf = io.BytesIO()
-    pq.write_table(table, buf)
-    return buf.getvalue()
-
-
 def curves_cached(db: Session, q: CurveQuery, fmt: str) -> bytes:
     """The curves answer serialised as ``fmt`` (json, csv, parquet or mat: MATLAB v5), from the per-process cache
     while the store version is unchanged."""
     def compute() -> bytes:
         result = curves(db, q)
-        if fmt == "parquet":
-            return curves_parquet(result)
-        if fmt == "mat":
-            from app.formats.export_mat import curves_mat  # scipy.io, only when asked
-
-            return curves_mat(result)
-        return curves_csv(result).encode() if fmt == "csv" else result.model_dump_json().encode()
+        return files.encode(result, fmt)
 
     return read_cache.cached(db, ("curves", q, fmt), compute)

@@ -13,10 +13,10 @@ from app.derivatives.models import (
     OPTIONAL_INDEX,
     SERIES_KEY,
     DerivativeValue,
+    IngestBatch,
     ValueSeries,
     absent,
 )
-from app.ingest.models import IngestBatch
 from app.sources.models import Source
 from tests.helpers.api import insert_values
 

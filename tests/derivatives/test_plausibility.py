@@ -1,4 +1,4 @@
-"""The plausibility rules of app/query/quality.py that /compare, /quality and the ingest's suspect check share."""
+"""The plausibility rules of app/derivatives/plausibility.py that /compare, /quality and the ingest's suspect check share."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from app.query.quality import bounds_suspect, near_degree_ratio, sign_suspect
+from app.derivatives.plausibility import bounds_suspect, near_degree_ratio, sign_suspect
 
 DEG = 180.0 / math.pi  # the lost factor, written out here rather than taken from app.units
 
