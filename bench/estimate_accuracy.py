@@ -18,12 +18,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from app.aerodynamics import LINEAR_ALPHA_DEG, MAX_MACH, Refused, estimate  # noqa: E402
+from app.aerodynamics.vortex import induced_drag  # noqa: E402
+from app.configurations.deck import parse_deck  # noqa: E402
 from app.estimates.service import deck_reynolds  # noqa: E402
-from app.estimation.deck import deck_from_output, parse_deck  # noqa: E402
-from app.estimation.estimate import LINEAR_ALPHA_DEG, MAX_MACH, estimate  # noqa: E402
-from app.estimation.reader import Refused  # noqa: E402
-from app.estimation.vortex import induced_drag  # noqa: E402
 from app.formats import datcom  # noqa: E402
+from app.formats.datcom_echo import deck_from_output  # noqa: E402
 from app.units import RAD_TO_DEG  # noqa: E402
 
 DATA = ROOT / "tests" / "formats" / "data" / "real" / "datcom"
@@ -46,7 +46,7 @@ def rows() -> list[tuple[str, str, str, str]]:
         except datcom.DatcomError as exc:
             out.append((path.stem, "-", "-", f"not compared: {exc.message}"))
             continue
-        for case in parse_deck(deck_from_output(text)).cases:
+        for case in parse_deck(deck_from_output(text) or "").cases:
             title = (case.caseid or "").strip()
             label = f"{path.stem}: {title[:40] or '(untitled)'}"
             blocks = [b for b in parsed.blocks if (b.case or "").strip() == title]
@@ -101,7 +101,7 @@ def rows() -> list[tuple[str, str, str, str]]:
 def timing() -> tuple[float, float]:
     """(estimate, deck reading) [ms], median of 200 runs each, the Navion's deck; each estimate from cold (the
     lattice's induced-drag cache cleared, so that no run reuses an earlier one's solve)."""
-    deck_text = deck_from_output((DATA / "Navion.out").read_text())
+    deck_text = deck_from_output((DATA / "Navion.out").read_text()) or ""
     case = parse_deck(deck_text).cases[0]
     naca = {c.surface: c.designation for c in case.naca}
 

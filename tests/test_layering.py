@@ -28,10 +28,10 @@ def _modules(folder: str) -> list[Path]:
 
 
 def test_the_numerical_core_imports_only_numpy_scipy_and_itself() -> None:
-    """app/dynamics and its sibling app/estimation (the DATCOM methods and their deck reader)."""
+    """app/dynamics and its sibling app/aerodynamics (the DATCOM methods)."""
     bad = {str(p.relative_to(ROOT)): sorted(m for m in _imports(p) if m.split(".")[0] not in STDLIB | {"numpy", "scipy"}
-                                            and not m.startswith(("app.dynamics", "app.estimation", "app.units")))
-           for p in [*_modules("app/dynamics"), *_modules("app/estimation")]}
+                                            and not m.startswith(("app.dynamics", "app.aerodynamics", "app.units")))
+           for p in [*_modules("app/dynamics"), *_modules("app/aerodynamics")]}
     assert not {k: v for k, v in bad.items() if v}, bad
 
 
@@ -40,7 +40,7 @@ def _module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-CORE = ("app.units", "app.timeutil")
+CORE = ("app.units", "app.timeutil", "app.configurations.deck")  # the deck reader: stdlib only (tested below)
 FOUNDATION = ("app.config", "app.errors", "app.registry", "app.db", "app.schemas_common", "app.store_version",
               "app.read_cache", "app.known_names")
 WEB = ("app.limits", "app.uploads", "app.responses", "app.ingest.responses")
@@ -55,7 +55,7 @@ def _layer(module: str) -> int:
         return 5
     if last in ("router", "deps") or module in WEB:
         return 4
-    if module.startswith(("app.dynamics", "app.estimation")) or module in CORE:
+    if module.startswith(("app.dynamics", "app.aerodynamics")) or module in CORE:
         return 0
     if module in FOUNDATION:
         return 1
@@ -133,8 +133,9 @@ PURE_READERS = ("avl", "datcom", "datcom_echo", "daveml", "daveml_eval", "daveml
 
 
 def test_the_file_readers_touch_no_database_and_no_web_framework() -> None:
-    for name in PURE_READERS:
-        path = ROOT / "app" / "formats" / f"{name}.py"
+    for path in [*(ROOT / "app" / "formats" / f"{name}.py" for name in PURE_READERS),
+                 ROOT / "app" / "configurations" / "deck.py"]:
+        name = path.stem
         heavy = {m for m in _imports(path) if m.split(".")[0] in ("sqlalchemy", "fastapi", "starlette", "pydantic")}
         upward = {m for m in _imports(path) if m.startswith("app.") and not m.startswith(
             ("app.formats", "app.dynamics", "app.registry", "app.units"))}
@@ -182,3 +183,13 @@ def test_the_client_needs_nothing_of_the_server() -> None:
                                             and not m.startswith("app.client") and m != "app")
            for p in _modules("app/client")}
     assert not {k: v for k, v in bad.items() if v}, bad
+
+
+def test_the_readme_layout_names_every_package_and_module() -> None:
+    readme = (ROOT / "README.md").read_text()
+    layout = readme[readme.index("## Layout"):]
+    layout = layout[:layout.find("\n## ", 5)] if "\n## " in layout[5:] else layout
+    names = [f"`{p.name}/`" for p in sorted((ROOT / "app").iterdir()) if p.is_dir() and (p / "__init__.py").exists()]
+    names += [f"`{p.name}`" for p in sorted((ROOT / "app").glob("*.py")) if p.name != "__init__.py"]
+    missing = [n for n in names if n not in layout]
+    assert not missing, missing

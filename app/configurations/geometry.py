@@ -7,11 +7,11 @@ from sqlalchemy import Connection, insert, select
 from sqlalchemy.orm import Session
 
 from app import store_version
+from app.configurations.deck import Case
 from app.configurations.models import ConfigurationGeometry
 from app.configurations.schemas import GEOMETRY_NAMELISTS, DatcomGeometry, GeometryOut, NacaCardIn
 from app.configurations.service import configuration_ref
 from app.errors import NotFound
-from app.estimation.deck import Case
 
 
 def from_deck_case(case: Case) -> DatcomGeometry:

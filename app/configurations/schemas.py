@@ -10,7 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from app.estimation.deck import NAMELISTS
+from app.configurations.deck import NAMELISTS
 from app.schemas_common import Finite, Positive, Slug
 
 

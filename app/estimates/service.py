@@ -1,5 +1,5 @@
 """Estimates on request (docs/estimation.md, "Estimates on request"): a DATCOM deck, or a stored configuration's
-geometry and flight conditions, through the DATCOM methods (``app.estimation.estimate``) into an ``estimated``
+geometry and flight conditions, through the DATCOM methods (``app.aerodynamics.estimate``) into an ``estimated``
 source, stored through the one ingest path like an import (``app.formats.common.store``). A dry run answers the
 tables and stores nothing."""
 
@@ -13,15 +13,13 @@ from typing import Any
 
 from sqlalchemy.orm import Session
 
+from app.aerodynamics import DIM_METRES, Estimate, Refused, estimate
 from app.atmosphere import isa
+from app.configurations.deck import Case, DeckError, parse_deck
 from app.configurations.geometry import from_deck_case, latest
 from app.configurations.schemas import DatcomGeometry
 from app.configurations.service import configuration_ref
 from app.errors import Invalid, NotFound
-from app.estimation.deck import Case, DeckError, parse_deck
-from app.estimation.estimate import estimate
-from app.estimation.reader import DIM_METRES, Refused
-from app.estimation.result import Estimate
 from app.formats import datcom_echo
 from app.formats.common import ConfigSpec, ImportOptions, ImportResult, SourceSpec, rejected, slug_ends, slugify, store
 

@@ -59,28 +59,18 @@ def is_output(text: str) -> bool:
 
 
 def deck_from_output(text: str) -> str | None:
-    """The input deck a Digital DATCOM print file was made from, rebuilt from the input echo DATCOM prints before
-    each case (the cards as read, the carriage-control column removed), cases joined by ``NEXT CASE``; None when
-    the file has no echo. A case's ``SAVE`` stays in its cards, so the rebuilt deck hands them on as the original
-    did (AFFDL-TR-79-3032 Vol. I, the case-control cards). DATCOM's notes on the cards (``ERROR ** FLAP INBOARD
-    SPAN …``), printed after them, are not cards."""
+    """The input deck a Digital DATCOM print file (for006) was made from, as DATCOM prints it back under ``INPUT DATA
+    CARDS`` before anything else: its cards, without the print file's carriage-control column, up to the first
+    case's output; None when the file has no such echo. This is the whole deck as read (``SAVE`` and ``NEXT CASE``
+    included), more faithful than the per-case listings (``echoes``), which leave out cards such as the Navion's
+    ``$BODY ZL`` (docs/estimation.md, "The input deck")."""
     lines = text.splitlines()
-    cc = [ln[:1] for ln in lines]
-    body = [ln[1:].rstrip() for ln in lines]
-    cases: list[list[str]] = []
-    for i, _ in echoes(cc, body):
-        cards: list[str] = []
-        j = i + 1
-        while j < len(body) and cc[j] != "1" and "INPUT DIMENSIONS ARE" not in body[j]:
-            if cc[j] == "0" and body[j].lstrip().startswith("ERROR"):  # DATCOM's notes on the cards follow them
-                break
-            if body[j].strip() and body[j].strip() != "NEXT CASE":
-                cards.append(body[j])
-            if body[j].strip() == "NEXT CASE":
-                break
-            j += 1
-        if cards:  # the echo DATCOM prints before END OF JOB holds none
-            cases.append(cards)
-    if not cases:
+    start = next((k for k, line in enumerate(lines) if "INPUT DATA CARDS" in line), None)
+    if start is None:
         return None
-    return "\nNEXT CASE\n".join("\n".join(c) for c in cases) + "\n"
+    out = []
+    for line in lines[start + 1:]:
+        if line[:1] == "1" or "THE FOLLOWING IS A LIST OF ALL INPUT CARDS" in line or "ERROR" in line[:12]:
+            break
+        out.append(line[1:].rstrip())
+    return "\n".join(out) + "\n"

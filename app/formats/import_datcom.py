@@ -5,9 +5,9 @@ from __future__ import annotations
 import hashlib
 from typing import Any
 
+from app.configurations.deck import Case, DeckError, parse_deck
 from app.configurations.geometry import from_deck_case
 from app.errors import Invalid
-from app.estimation.deck import Case, DeckError, deck_from_output, parse_deck
 from app.formats import datcom
 from app.formats.common import (
     REF_TOLERANCE,
@@ -20,6 +20,7 @@ from app.formats.common import (
     slugify,
     store,
 )
+from app.formats.datcom_echo import deck_from_output
 from app.formats.errors import FormatError
 
 
@@ -127,8 +128,12 @@ def _echoed_cases(text: str, notes: list[str]) -> dict[str, Case]:
     """The cases of the input deck the print file echoes, by CASEID title (the first of a title wins): their
     geometry goes with the configuration (docs/estimation.md). An echo that cannot be read costs the geometry only,
     and the notes say so."""
+    echoed = deck_from_output(text)
+    if echoed is None:
+        notes.append("the print file echoes no input deck: no geometry is kept")
+        return {}
     try:
-        deck = parse_deck(deck_from_output(text))
+        deck = parse_deck(echoed)
     except DeckError as exc:
         notes.append(f"the echoed input deck could not be read ({exc}): no geometry is kept")
         return {}

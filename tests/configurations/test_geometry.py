@@ -8,11 +8,11 @@ from typing import Any
 
 from fastapi.testclient import TestClient
 
+from app.configurations.deck import parse_deck
 from app.configurations.geometry import from_deck_case
-from app.estimation.deck import parse_deck
 from tests.helpers.api import assert_envelope
 
-DECK = Path(__file__).parents[1] / "estimation" / "data" / "real" / "SenecaII.dcm"
+DECK = Path(__file__).parents[1] / "aerodynamics" / "data" / "real" / "SenecaII.dcm"
 
 
 def test_a_datcom_import_keeps_the_geometry_its_deck_gives(seeded: Any, client: TestClient) -> None:

@@ -1,5 +1,5 @@
 """An estimate from what users have: a Digital DATCOM output (for006.dat) stands for the deck DATCOM echoed in it.
-Checked against the real input deck of the same aircraft (tests/estimation/data/real/SenecaII.dcm, the deck of
+Checked against the real input deck of the same aircraft (tests/aerodynamics/data/real/SenecaII.dcm, the deck of
 tests/formats/data/real/datcom/SenecaII.out). Both engines, the API and the CLI."""
 
 from __future__ import annotations
@@ -11,14 +11,14 @@ from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 
 from app.config import REPO_ROOT
-from app.estimation.deck import parse_deck
+from app.configurations.deck import parse_deck
 from app.formats.datcom_echo import deck_from_output, is_output
 from tests.helpers.api import count_values
 from tests.helpers.cli import run_cli
 
 OUTPUTS = REPO_ROOT / "tests/formats/data/real/datcom"
 SENECA_OUT = OUTPUTS / "SenecaII.out"
-SENECA_DECK = REPO_ROOT / "tests/estimation/data/real/SenecaII.dcm"
+SENECA_DECK = REPO_ROOT / "tests/aerodynamics/data/real/SenecaII.dcm"
 
 
 def test_the_rebuilt_deck_is_the_real_input_deck() -> None:
@@ -59,7 +59,7 @@ def test_the_api_estimates_an_output_as_its_deck(client: TestClient, engine: Eng
 def test_an_output_without_its_echo_says_to_import_it(engine: Engine, tmp_path: object) -> None:
     from pathlib import Path
 
-    text = SENECA_OUT.read_text().replace("LIST OF ALL INPUT CARDS FOR THIS CASE", "(echo removed)")
+    text = SENECA_OUT.read_text().replace("INPUT DATA CARDS", "(echo removed)")
     path = Path(str(tmp_path)) / "no-echo.out"
     path.write_text(text)
     ran = run_cli(engine, "estimate", str(path), "--dry-run", "--json")

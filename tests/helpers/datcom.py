@@ -6,8 +6,9 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from app.estimation.deck import Case, deck_from_output, parse_deck
+from app.configurations.deck import Case, parse_deck
 from app.formats import datcom
+from app.formats.datcom_echo import deck_from_output
 from app.units import RAD_TO_DEG
 
 OUTPUTS = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
@@ -21,7 +22,9 @@ def text(name: str) -> str:
 
 
 def cases(name: str) -> tuple[Case, ...]:
-    return parse_deck(deck_from_output(text(name))).cases
+    deck = deck_from_output(text(name))
+    assert deck is not None, name
+    return parse_deck(deck).cases
 
 
 COEFFICIENTS = frozenset({"CD", "CL", "CM", "CN", "CA", "XCP"})  # printed as they are, whatever DERIV says

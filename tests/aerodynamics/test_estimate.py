@@ -1,4 +1,4 @@
-"""The estimate's build-up (app/estimation/estimate.py): what it refuses, naming the namelist and variable, and
+"""The estimate's build-up (app/aerodynamics/estimate.py): what it refuses, naming the namelist and variable, and
 what it says it assumed."""
 
 from __future__ import annotations
@@ -9,9 +9,9 @@ import pytest
 from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
-from app.estimation.deck import parse_deck
-from app.estimation.estimate import estimate
-from app.estimation.reader import Refused
+from app.aerodynamics.estimate import estimate
+from app.aerodynamics.reader import Refused
+from app.configurations.deck import parse_deck
 from tests.helpers.datcom import cases, printed
 from tests.helpers.decks import FIN, ex3
 

@@ -334,18 +334,3 @@ def parse_deck(text: str) -> Deck:
     if not cases:
         raise DeckError(1, 1, "the deck holds no case (no namelist, NACA or control card)")
     return Deck(tuple(cases))
-
-
-def deck_from_output(text: str) -> str:
-    """The input deck a Digital DATCOM print file (for006) echoes under ``INPUT DATA CARDS``: its cards, without the
-    print file's carriage-control column, up to the first case's output."""
-    lines = text.splitlines()
-    start = next((k for k, line in enumerate(lines) if "INPUT DATA CARDS" in line), None)
-    if start is None:
-        raise DeckError(1, 1, "not a DATCOM print file: no 'INPUT DATA CARDS' echo")
-    out = []
-    for line in lines[start + 1:]:
-        if line[:1] == "1" or "THE FOLLOWING IS A LIST OF ALL INPUT CARDS" in line or "ERROR" in line[:12]:
-            break
-        out.append(line[1:].rstrip())
-    return "\n".join(out) + "\n"

@@ -1,5 +1,5 @@
-"""The drag polar and the zero-lift angle (app/estimation/drag.py, app/estimation/sections.py and the induced drag
-of app/estimation/vortex.py) against closed forms and the component drags real Digital DATCOM print files print
+"""The drag polar and the zero-lift angle (app/aerodynamics/drag.py, app/aerodynamics/sections.py and the induced drag
+of app/aerodynamics/vortex.py) against closed forms and the component drags real Digital DATCOM print files print
 (their BASIC BODY and BASIC PLANFORM PROPERTIES tables)."""
 
 from __future__ import annotations
@@ -8,12 +8,12 @@ import math
 
 import pytest
 
-from app.estimation import drag
-from app.estimation.estimate import estimate
-from app.estimation.planform import Panel
-from app.estimation.reader import NamelistReader
-from app.estimation.sections import series_of, thickness, zero_lift_angle, zero_lift_moment
-from app.estimation.vortex import induced_drag_factor
+from app.aerodynamics import drag
+from app.aerodynamics.estimate import estimate
+from app.aerodynamics.planform import Panel
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.sections import series_of, thickness, zero_lift_angle, zero_lift_moment
+from app.aerodynamics.vortex import induced_drag_factor
 from app.units import FT
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
 

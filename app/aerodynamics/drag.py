@@ -16,9 +16,9 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from app.estimation.planform import Body, Panel
-from app.estimation.reader import NamelistReader
-from app.estimation.sections import thickness
+from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.sections import thickness
 
 DRAG_NOTES = (
     "CD: turbulent skin friction by Prandtl-Schlichting with (1 + 0.144 M²)^-0.65 for DATCOM 4.1.5.1's chart, no "

@@ -1,4 +1,4 @@
-"""The DATCOM input-deck reader (app/estimation/deck.py) on real decks and on the ones real print files echo, and
+"""The DATCOM input-deck reader (app/configurations/deck.py) on real decks and on the ones real print files echo, and
 its refusals, each naming the line and column."""
 
 from __future__ import annotations
@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from app.estimation.deck import DeckError, parse_deck
+from app.configurations.deck import DeckError, parse_deck
 
-REAL = Path(__file__).parent / "data" / "real"
+REAL = Path(__file__).parents[1] / "aerodynamics" / "data" / "real"
 OUTPUTS = sorted((Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom").glob("*.out"))
 
 
@@ -36,10 +36,10 @@ def test_the_seneca_deck() -> None:
 
 
 def test_the_seneca_deck_is_the_one_its_print_file_echoes() -> None:
-    from app.estimation.deck import deck_from_output
+    from app.formats.datcom_echo import deck_from_output
 
     own = parse_deck((REAL / "SenecaII.dcm").read_text()).cases[0]
-    echoed = parse_deck(deck_from_output((OUTPUTS[0].parent / "SenecaII.out").read_text(errors="replace"))).cases[0]
+    echoed = parse_deck(deck_from_output((OUTPUTS[0].parent / "SenecaII.out").read_text(errors="replace")) or "").cases[0]
     assert {k: dict(v) for k, v in own.namelists.items()} == {k: dict(v) for k, v in echoed.namelists.items()}
     assert [n.designation for n in own.naca] == [n.designation for n in echoed.naca]
 
@@ -66,10 +66,10 @@ def _case_listings(text: str) -> list[str]:
 def test_every_echoed_deck_reads_as_datcom_read_it(path: Path) -> None:
     """The deck a print file echoes (INPUT DATA CARDS) parses whole, into as many cases as DATCOM ran, and each
     case holds exactly the cards DATCOM listed for it: assignments, CASEID and NACA cards."""
-    from app.estimation.deck import deck_from_output
+    from app.formats.datcom_echo import deck_from_output
 
     text = path.read_text(errors="replace")
-    deck = parse_deck(deck_from_output(text))
+    deck = parse_deck(deck_from_output(text) or "")
     listed = _case_listings(text)
     assert len(deck.cases) == len(listed) >= 1
     for case, cards in zip(deck.cases, listed, strict=True):

@@ -1,7 +1,7 @@
 """A configuration's longitudinal derivatives from its DATCOM geometry, subsonic, in the linear range
 (docs/estimation.md, "The methods" and "What is estimated").
 
-``estimate`` takes the namelists of one case (a deck read by ``app.estimation.deck`` or a stored geometry
+``estimate`` takes the namelists of one case (a deck read by ``app.configurations.deck`` or a stored geometry
 document), the Mach numbers and angles of attack, and builds the configuration up as the USAF DATCOM does:
 the exposed wing panels (4.1.3.2), their interference with the body (4.3.1.2) and the body nose ahead of them
 (4.2.1.1), the horizontal tail the same way, behind the wing's downwash (4.4.1), combined by 4.5.1.1 (lift) and
@@ -19,9 +19,9 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from app.estimation import methods as m
-from app.estimation.body_tail import estimate_body_tail
-from app.estimation.buildup import (
+from app.aerodynamics import methods as m
+from app.aerodynamics.body_tail import estimate_body_tail
+from app.aerodynamics.buildup import (
     Lifting,
     PanelsOnBody,
     apparent_mass,
@@ -30,12 +30,12 @@ from app.estimation.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
-from app.estimation.drag import DRAG_NOTES, zero_lift_drag
-from app.estimation.lateral import Fin, Surface, lateral, lateral_notes
-from app.estimation.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
-from app.estimation.result import Estimate
-from app.estimation.tail_lattice import junction
-from app.estimation.vortex import induced_drag_factor, roll_damping
+from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
+from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
+from app.aerodynamics.result import Estimate
+from app.aerodynamics.tail_lattice import junction
+from app.aerodynamics.vortex import induced_drag_factor, roll_damping
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
@@ -53,7 +53,7 @@ NOT_USED = {"SYMFLP": "symmetric flaps (control derivatives are not estimated)",
             "CONTAB": "control tabs", "EXPR01": "experimental data"}
 
 DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot", "Cl_p")
-LATERAL = ("CY_beta", "Cn_beta", "Cl_beta", "Cn_r", "Cl_r")  # varying with α (app/estimation/lateral.py)
+LATERAL = ("CY_beta", "Cn_beta", "Cl_beta", "Cn_r", "Cl_r")  # varying with α (app/aerodynamics/lateral.py)
 
 
 def _refuse_unmodelled(rd: NamelistReader) -> None:
@@ -199,7 +199,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
             lifting.append(Lifting(cla_h * eta * (1.0 - deps), (zero_h - deps * zero_w) / (1.0 - deps), xac_h))
             for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body), ("deps_dalpha", deps)):
                 parts[k].append(v)
-        # roll damping, 7.1.2.1 (the theoretical wing, by the vortex lattice: app/estimation/vortex.py) with its
+        # roll damping, 7.1.2.1 (the theoretical wing, by the vortex lattice: app/aerodynamics/vortex.py) with its
         # dihedral factor, and 7.4.2.1's horizontal-tail term
         kappa_w = m.section_slope_ratio(wing_slopes[i], mach)
         clp_wing = roll_damping(wing, mach, kappa_w)

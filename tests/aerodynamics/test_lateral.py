@@ -1,5 +1,5 @@
-"""The lateral-directional build-up (app/estimation/lateral.py, the sideslip lattice of app/estimation/vortex.py
-and DATCOM Section 5's methods in app/estimation/methods.py) against closed forms and against the numbers real
+"""The lateral-directional build-up (app/aerodynamics/lateral.py, the sideslip lattice of app/aerodynamics/vortex.py
+and DATCOM Section 5's methods in app/aerodynamics/methods.py) against closed forms and against the numbers real
 Digital DATCOM print files print: example problem 3's component build-up (body, wing, horizontal and vertical
 tail alone, and their combinations, Mach 0.6) and the Navion's partial output."""
 
@@ -14,12 +14,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from app.estimation import methods as m
-from app.estimation.estimate import estimate
-from app.estimation.planform import Crank, Panel
-from app.estimation.reader import NamelistReader, Refused
-from app.estimation.tail_lattice import fin_side_force_slope_converged
-from app.estimation.vortex import (
+from app.aerodynamics import methods as m
+from app.aerodynamics.estimate import estimate
+from app.aerodynamics.planform import Crank, Panel
+from app.aerodynamics.reader import NamelistReader, Refused
+from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
+from app.aerodynamics.vortex import (
     converged,
     induced_drag_factor,
     roll_damping,

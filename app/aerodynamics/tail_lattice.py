@@ -9,7 +9,7 @@ each with a horseshoe vortex on its quarter-chord line and trailing legs to far 
 velocity at each three-quarter-chord point is zero with the sideslip's (Katz & Plotkin, docs/references.md). The
 sideslip wets only the fin; the horizontal tail carries the antisymmetric load the fin induces on it, which raises
 the fin's own load as an end plate does, at the root, the tip or (a cruciform tail) where its plane cuts the
-fin. Compressibility by the Prandtl-Glauert stretch of x by 1/β, as in ``app.estimation.vortex``. The body is
+fin. Compressibility by the Prandtl-Glauert stretch of x by 1/β, as in ``app.aerodynamics.vortex``. The body is
 not modelled (its end-plate effect is DATCOM 5.3.1.1's A_v(B)/A_v chart, not written here).
 
 Lengths [m]; pure numpy.
@@ -23,7 +23,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from app.estimation.planform import Panel
+from app.aerodynamics.planform import Panel
 
 FAR = 1000.0  # trailing legs end this many fin spans downstream
 
@@ -137,6 +137,6 @@ def fin_side_force_slope(fin: Panel, tail: Panel | None, mach: float = 0.0, up: 
 def fin_side_force_slope_converged(fin: Panel, tail: Panel | None, mach: float = 0.0, up: bool = True,
                                    n_span: int = 8, n_chord: int = 4) -> float:
     """``fin_side_force_slope`` extrapolated to an infinitely fine spanwise division (Richardson, from n_span and
-    2 n_span strips, as ``app.estimation.vortex.converged``)."""
+    2 n_span strips, as ``app.aerodynamics.vortex.converged``)."""
     return 2.0 * fin_side_force_slope(fin, tail, mach, up, 2 * n_span, n_chord) \
         - fin_side_force_slope(fin, tail, mach, up, n_span, n_chord)

@@ -1,4 +1,4 @@
-"""The DATCOM methods (app/estimation/methods.py) against closed forms, published tables and the intermediate
+"""The DATCOM methods (app/aerodynamics/methods.py) against closed forms, published tables and the intermediate
 quantities real Digital DATCOM print files print (their PART output and their component build-up)."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from app.estimation import methods as m
-from app.estimation.estimate import UNMODELLED, estimate
+from app.aerodynamics import methods as m
+from app.aerodynamics.estimate import UNMODELLED, estimate
 from app.units import RAD_TO_DEG
 from tests.helpers.datcom import cases, part, printed, section_slopes
 
@@ -157,11 +157,11 @@ def test_apparent_mass_factor_grows_with_fineness_towards_one(f1: float, f2: flo
 
 
 def test_roll_damping_matches_datcoms_own_lifting_surface_values() -> None:
-    """The vortex lattice (app/estimation/vortex.py) against the wing roll damping Digital DATCOM printed: the
+    """The vortex lattice (app/aerodynamics/vortex.py) against the wing roll damping Digital DATCOM printed: the
     Navion's "CLP(GAMMA=CL=0)" of its PART output, and example 5's wing-body C_lp at α = 0 (its body adds none),
     each with the section slope DATCOM used."""
-    from app.estimation.planform import Panel
-    from app.estimation.vortex import roll_damping
+    from app.aerodynamics.planform import Panel
+    from app.aerodynamics.vortex import roll_damping
 
     mach = 0.158
     navion = Panel(7.29, 3.73, 16.7, 14.43, math.radians(1.0), 0.25)
@@ -177,8 +177,8 @@ def test_roll_damping_matches_datcoms_own_lifting_surface_values() -> None:
 def test_the_lattice_tends_to_strip_theory_on_a_very_long_wing() -> None:
     """At large aspect ratio the roll damping of a tapered wing tends to strip theory's −(2π/12)(1 + 3λ)/(1 + λ)
     (the lattice's own sections are thin-airfoil sections)."""
-    from app.estimation.planform import Panel
-    from app.estimation.vortex import converged
+    from app.aerodynamics.planform import Panel
+    from app.aerodynamics.vortex import converged
 
     for lam in (1.0, 0.5, 0.25):
         chord = 4.0 / (400.0 * (1 + lam))
@@ -192,8 +192,8 @@ def test_the_lattice_lift_slope_agrees_with_the_handbook_formula(aspect: float, 
                                                                  mach: float) -> None:
     """Two independent routes to a swept wing's lift-curve slope: the lattice (with the Prandtl-Glauert stretch)
     and DATCOM 4.1.3.2's formula, within 3 %."""
-    from app.estimation.planform import Panel
-    from app.estimation.vortex import converged
+    from app.aerodynamics.planform import Panel
+    from app.aerodynamics.vortex import converged
 
     chord = 4.0 / (aspect * (1 + taper))
     wing = Panel(chord, taper * chord, 1.0, 1.0, math.radians(sweep_deg), 0.25)
@@ -212,8 +212,8 @@ def test_the_lattice_pitching_derivatives_tend_to_thin_airfoil_theory() -> None:
     C_Lα = 2π and C_mα = −π/2 about the leading edge, C_Lq = 3π about it and C_mq = −π/4 about the quarter chord.
     (The estimate uses DATCOM 7.1.1.1 for C_Lq, whose ½ + 2x̄/c̄ is not this theory's 1 + 2x̄/c̄:
     docs/estimation.md, "The methods".)"""
-    from app.estimation.planform import Panel
-    from app.estimation.vortex import converged
+    from app.aerodynamics.planform import Panel
+    from app.aerodynamics.vortex import converged
 
     chord = 4.0 / 400.0
     wing = Panel(chord, chord, 1.0, 1.0, 0.0, 0.25)

@@ -1,5 +1,5 @@
-"""The pieces both build-ups share, the wing's (``app.estimation.estimate``) and the wingless body's
-(``app.estimation.body_tail``) (docs/estimation.md, "The methods"): a surface's exposed panels on the body, the
+"""The pieces both build-ups share, the wing's (``app.aerodynamics.estimate``) and the wingless body's
+(``app.aerodynamics.body_tail``) (docs/estimation.md, "The methods"): a surface's exposed panels on the body, the
 body's apparent-mass factor, the lift and pitching moment of the lifting parts at each α, and the answer's
 assembly.
 
@@ -15,11 +15,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from app.estimation import methods as m
-from app.estimation.planform import Body, Panel
-from app.estimation.reader import NamelistReader, section_moment, zero_lift
-from app.estimation.result import Estimate
-from app.estimation.vortex import twist
+from app.aerodynamics import methods as m
+from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
+from app.aerodynamics.result import Estimate
+from app.aerodynamics.vortex import twist
 
 
 class PanelsOnBody(NamedTuple):

@@ -2,7 +2,7 @@
 configurations), subsonic, in the linear range (docs/estimation.md, "Bodies and their tails"): the body by
 slender-body theory with its viscous cut-off (DATCOM 4.2.1.1, 4.2.2.1), a horizontal tail on it as a wing on a
 body (4.1.3.2, 4.3.1.2) without downwash, its pitch-rate terms (7.4.1.1, 7.4.1.3), and the lateral build-up of
-``app.estimation.lateral`` without a wing. Called by ``app.estimation.estimate.estimate`` for a deck without
+``app.aerodynamics.lateral`` without a wing. Called by ``app.aerodynamics.estimate.estimate`` for a deck without
 ``$WGPLNF``.
 
 Pure Python and numpy: frozen dataclasses out. Lengths [m].
@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from app.estimation import methods as m
-from app.estimation.buildup import (
+from app.aerodynamics import methods as m
+from app.aerodynamics.buildup import (
     Lifting,
     apparent_mass,
     assemble,
@@ -22,10 +22,10 @@ from app.estimation.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
-from app.estimation.lateral import Fin, Surface, body_slender, lateral, lateral_notes
-from app.estimation.reader import NamelistReader, Refused, section_slopes, ventral_fin
-from app.estimation.result import Estimate
-from app.estimation.tail_lattice import junction
+from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
+from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
+from app.aerodynamics.result import Estimate
+from app.aerodynamics.tail_lattice import junction
 
 
 def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],

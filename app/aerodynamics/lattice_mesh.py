@@ -3,7 +3,7 @@
 panel's quarter-chord line and its trailing legs to infinity downstream; the normal velocity its unit vortices
 induce at every control point (Biot-Savart for straight segments in the plane, the semi-infinite legs in closed
 form). Compressibility by the Prandtl-Glauert transformation: the planform is stretched chordwise by 1/β (Katz &
-Plotkin, docs/references.md). ``app.estimation.vortex`` solves it for each motion.
+Plotkin, docs/references.md). ``app.aerodynamics.vortex`` solves it for each motion.
 
 Lengths [m]; pure numpy.
 """
@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from app.estimation.planform import Panel
+from app.aerodynamics.planform import Panel
 
 
 class Rays(NamedTuple):

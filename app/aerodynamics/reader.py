@@ -1,7 +1,7 @@
 """Typed access to one case's namelists for the DATCOM methods (docs/estimation.md, "What is estimated"): values
 in metres from the deck's DIM unit, each default it falls back on noted, and the refusals that name the namelist
 and variable the implemented methods cannot take (``Refused``). Planforms and bodies come out as the frozen
-dataclasses of ``app.estimation.planform``."""
+dataclasses of ``app.aerodynamics.planform``."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ import itertools
 import math
 from collections.abc import Mapping
 
-from app.estimation import methods as m
-from app.estimation.planform import Body, Crank, Panel
-from app.estimation.sections import zero_lift_angle, zero_lift_moment
+from app.aerodynamics import methods as m
+from app.aerodynamics.planform import Body, Crank, Panel
+from app.aerodynamics.sections import zero_lift_angle, zero_lift_moment
 from app.units import CM, FT, INCH, RAD_TO_DEG
 
 Value = float | bool
@@ -196,7 +196,7 @@ def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: fl
     """The angle of attack [rad] of a surface's zero lift: its section's, less its incidence (``incidence``,
     e.g. $SYNTHS ALIW). The section's is ``ALPHAO`` when given; else α_i − c_li/c_lα from its ideal angle and
     design lift coefficient (``ALPHAI``, ``CLI``) when given; else thin-airfoil theory on the NACA card's mean
-    line (app/estimation/sections.py); else zero, noted."""
+    line (app/aerodynamics/sections.py); else zero, noted."""
     alpha0 = rd.raw(namelist, "ALPHAO")
     cli = rd.raw(namelist, "CLI")
     if isinstance(alpha0, float):
@@ -217,7 +217,7 @@ def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: fl
 
 def section_moment(rd: NamelistReader, namelist: str, surface: str, naca: Mapping[str, str]) -> float:
     """The section's zero-lift pitching moment about its quarter chord, c_m0 (nose up positive): ``CMO`` when
-    given; else thin-airfoil theory on the NACA card's mean line (app/estimation/sections.py); else zero, noted."""
+    given; else thin-airfoil theory on the NACA card's mean line (app/aerodynamics/sections.py); else zero, noted."""
     given = rd.raw(namelist, "CMO")
     if isinstance(given, float):
         return given

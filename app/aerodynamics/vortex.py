@@ -4,7 +4,7 @@ taper and Λ_β), its rolling moment in sideslip (5.1.2.1's C_lβ/C_L and C_lβ/
 that drag and of its load in a yaw rate (4.1.5.2's C_Di/C_L², 7.1.3.3's C_nr/C_L², 7.1.3.2's C_lr/C_L), and the
 terms of a linear twist (4.1.3.1, 4.1.4.1, 7.1.3.2); the lattice computes the quantities those charts plot.
 
-The mesh (``app.estimation.lattice_mesh``): a flat wing, both halves, its true outline (straight-tapered or
+The mesh (``app.aerodynamics.lattice_mesh``): a flat wing, both halves, its true outline (straight-tapered or
 cranked), ``n_span`` strips per half (cosine spacing) by ``n_chord`` chordwise panels, each a horseshoe vortex whose
 normal velocity at its three-quarter-chord point cancels the motion's (Katz & Plotkin, docs/references.md);
 compressibility by the Prandtl-Glauert transformation, the panel forces of the stretched wing in incompressible
@@ -24,8 +24,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from app.estimation.lattice_mesh import Mesh, build_mesh, influence, on_wing, wake
-from app.estimation.planform import Panel
+from app.aerodynamics.lattice_mesh import Mesh, build_mesh, influence, on_wing, wake
+from app.aerodynamics.planform import Panel
 
 
 @dataclass(frozen=True)

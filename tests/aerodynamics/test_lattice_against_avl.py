@@ -1,6 +1,6 @@
-"""The vortex lattice (app/estimation/vortex.py) against AVL 3.40 on flat wings: rectangular (A = 6), tapered
+"""The vortex lattice (app/aerodynamics/vortex.py) against AVL 3.40 on flat wings: rectangular (A = 6), tapered
 (A = 8, λ = 0.5) and 45°-swept (A = 4, λ = 0.5, at Mach 0 and 0.6). AVL's machine-readable ST files and the inputs
-that produced them are in tests/estimation/data/avl (README there); its numbers are read with the AVL reader.
+that produced them are in tests/aerodynamics/data/avl (README there); its numbers are read with the AVL reader.
 
 Compared where the two models are the same lifting-surface theory: the lift and roll-damping derivatives, the
 aerodynamic centre and the pitch damping (at AVL's own chordwise division), and the induced drag in the Trefftz
@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from app.estimation import vortex
-from app.estimation.planform import Panel
+from app.aerodynamics import vortex
+from app.aerodynamics.planform import Panel
 from app.formats import avl
 
 DATA = Path(__file__).parent / "data" / "avl"

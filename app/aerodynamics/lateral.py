@@ -9,7 +9,7 @@ estimate.
 
 Approximations, each also in an estimate's notes when used:
 - the vertical tail's side-force slope is the vortex lattice's of the fin with the horizontal tail
-  (``app.estimation.tail_lattice``: 5.3.1.1's horizontal-tail end-plate effect computed) from thin-airfoil
+  (``app.aerodynamics.tail_lattice``: 5.3.1.1's horizontal-tail end-plate effect computed) from thin-airfoil
   sections scaled by κ; the body's end-plate effect (5.3.1.1's chart of A_v(B)/A_v) is not included;
 - the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
   x₀, which is what DATCOM prints for a body alone), without 5.2.1.1's factor of the wing's height; its yawing
@@ -30,10 +30,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.estimation import methods as m
-from app.estimation.planform import Body, Panel
-from app.estimation.tail_lattice import fin_side_force_slope_converged
-from app.estimation.vortex import sideslip_converged, twist, yaw_damping_per_lift_squared, yaw_roll_per_lift
+from app.aerodynamics import methods as m
+from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
+from app.aerodynamics.vortex import sideslip_converged, twist, yaw_damping_per_lift_squared, yaw_roll_per_lift
 
 
 @dataclass(frozen=True)
