@@ -25,22 +25,14 @@ def _settings() -> Settings:
     return get_settings()
 
 
-def _alembic_config() -> object:
-    from alembic.config import Config
-
-    from app.config import REPO_ROOT
-
-    cfg = Config(str(REPO_ROOT / "alembic.ini"))
-    cfg.set_main_option("script_location", str(REPO_ROOT / "migrations"))
-    return cfg
-
-
 @db_cli.command("upgrade")
 def db_upgrade(revision: str = "head") -> None:
     """Migrate the database to REVISION (default: head)."""
     from alembic import command
 
-    command.upgrade(_alembic_config(), revision)  # type: ignore[arg-type]
+    from app.revisions import alembic_config
+
+    command.upgrade(alembic_config(), revision)
     err.print(f"database at {revision}: {_redacted(_settings().database_url)}")
 
 
@@ -49,7 +41,9 @@ def db_downgrade(revision: str = "base") -> None:
     """Migrate the database down to REVISION (default: base, i.e. empty)."""
     from alembic import command
 
-    command.downgrade(_alembic_config(), revision)  # type: ignore[arg-type]
+    from app.revisions import alembic_config
+
+    command.downgrade(alembic_config(), revision)
 
 
 def _redacted(url: str) -> str:
@@ -60,13 +54,17 @@ def _redacted(url: str) -> str:
 
 @cli.command(rich_help_panel="Store")
 def restore(file: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]) -> None:
-    """Load a `stabdb export --all` dump into an empty, migrated store (one transaction; refused otherwise)."""
+    """Load a `stabdb export --all` dump into an empty, migrated store (one transaction; refused otherwise).
+
+    A dump from an earlier schema revision is upgraded on the way in; one from a later revision is refused."""
     from app.backup import restore as do_restore
     from app.db import get_engine
 
     with refused(), file.open(encoding="utf-8") as fh:
-        counts = do_restore(get_engine(), fh)
-    err.print("restored " + ", ".join(f"{n} {t}" for t, n in counts.items()))
+        done = do_restore(get_engine(), fh)
+    err.print("restored " + ", ".join(f"{n} {t}" for t, n in done.counts.items()))
+    if done.dump_revision != done.revision:
+        err.print(f"the dump was of schema revision {done.dump_revision}, upgraded to {done.revision}")
 
 
 keys_cli = typer.Typer(help="API keys (access control)", no_args_is_help=True)
