@@ -16,6 +16,7 @@ is refused naming both revisions.
 from __future__ import annotations
 
 import json
+import warnings
 from collections.abc import Iterator
 from dataclasses import dataclass
 from datetime import UTC, datetime
@@ -39,22 +40,20 @@ class Restored:
 
 
 def _tables(conn: Connection) -> list[Table]:
-    """The models' tables as this store has them: all of them at the head revision; at an earlier one (a store not
-    yet upgraded, or an empty one taken down to a dump's revision) those it has, with the columns it has, typed as
-    the models type them. store_version is bookkeeping for caches, not data: a restore bumps it instead."""
-    tables = [t for t in models.metadata.sorted_tables if t.name != "store_version"]
+    """The models' tables as this store has them, parents first: all of them at the head revision; at an earlier one
+    (a store not yet upgraded, or an empty one taken down to a dump's revision) those it has, with the columns it
+    has, typed as the models type them, in the order of the foreign keys it has (before 0004 derivative_value
+    referenced its batch and source). store_version is bookkeeping for caches, not data: a restore bumps it."""
+    tables = {t.name: t for t in models.metadata.sorted_tables if t.name != "store_version"}
     if revisions.current(conn) in ("", revisions.head()):
-        return tables
-    insp = inspect(conn)
-    present = set(insp.get_table_names())
-    out = []
-    for table in tables:
-        if table.name not in present:
-            continue
-        cols = {c["name"] for c in insp.get_columns(table.name)}
-        out.append(Table(table.name, MetaData(), *[Column(c.name, c.type, primary_key=c.primary_key)
-                                                    for c in table.columns if c.name in cols]))
-    return out
+        return list(tables.values())
+    stored = MetaData()
+    with warnings.catch_warnings():  # SQLite's expression indexes are not reflected; only columns and keys are read
+        warnings.simplefilter("ignore")
+        stored.reflect(conn, only=[n for n in inspect(conn).get_table_names() if n in tables])
+    return [Table(t.name, MetaData(), *[Column(c.name, c.type, primary_key=c.primary_key)
+                                        for c in tables[t.name].columns if c.name in t.columns])
+            for t in stored.sorted_tables]
 
 
 def _encode(table: Table, row: Any) -> dict[str, Any]:

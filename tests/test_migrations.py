@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import io
-import json
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
@@ -13,27 +11,23 @@ import pytest
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.migration import MigrationContext
-from fastapi.testclient import TestClient
-from sqlalchemy import CheckConstraint, Connection, Engine, inspect, text
+from sqlalchemy import CheckConstraint, Connection, inspect, text
 from sqlalchemy.exc import IntegrityError
 
 from app import revisions
-from app.backup import dump
 from app.db import make_engine
 from app.models import metadata
 from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
 from tests.helpers.revisions import (
-    CONFIG,
     CONTENT_FROM,
     GEOMETRY,
-    MACH,
-    REVOKED_KEY,
-    SERIES_FIELDS,
-    TUNNEL,
-    WRITER_KEY,
+    answers,
+    content_of,
+    engine_for,
     fill,
     navion_values,
     replacement,
+    snapshot,
 )
 
 
@@ -307,9 +301,6 @@ def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
 
 # --- Upgrades that lose nothing: a store at each earlier revision, filled as that revision's StabDB left it ---
 
-_ALIVE: list[Engine] = []  # engines of this module, kept referenced: the read cache keys on id(engine)
-
-
 @pytest.fixture(scope="module")
 def fresh_store(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
     """An empty store on each call: a new SQLite file, or this module's PostgreSQL database with its schema dropped
@@ -335,75 +326,6 @@ def fresh_store(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
         drop_pg_database(url)
 
 
-def _content(revision: str) -> str:
-    """The newest revision at or before ``revision`` that brought a kind of data (the same data, written the
-    head way, answers for every revision in between)."""
-    return max(r for r in ("0001", *CONTENT_FROM.values()) if r <= revision)
-
-
-def _snapshot(engine: Engine) -> dict[str, list[str]]:
-    """Every row of every table (the dump), value_series ids replaced by the series' fields: the migration
-    numbers series by its own query, the head ingest in arrival order."""
-    buf = io.StringIO()
-    dump(engine, buf)
-    lines = [json.loads(line) for line in buf.getvalue().splitlines()[1:-1]]
-    key = {r["r"]["id"]: [r["r"][f] for f in SERIES_FIELDS] for r in lines if r["t"] == "value_series"}
-    out: dict[str, list[str]] = {}
-    for rec in lines:
-        row = dict(rec["r"])
-        if rec["t"] == "value_series":
-            row.pop("id")
-        elif "series_id" in row:  # a series removed by a rollback: the history keeps its id (head) or none (0006)
-            row["series_id"] = key.get(row["series_id"])
-        out.setdefault(rec["t"], []).append(json.dumps(row, sort_keys=True))
-    return {t: sorted(r) for t, r in out.items()}
-
-
-def _curve(c: TestClient) -> list[tuple[float, float]]:
-    r = c.get("/api/v1/curves", params={"configuration": CONFIG, "coefficient": "Cm_q", "mach": MACH,
-                                        "source": TUNNEL})
-    assert r.status_code == 200, r.text
-    (series,) = r.json()["series"]
-    return [(p["alpha_deg"], p["value"]) for p in series["points"]]
-
-
-def _answers(engine: Engine, content: str) -> dict[str, Any]:
-    """What the store answers through the API: a curve, a modal analysis of stored values, keys, geometry and
-    suspect flags, rolling back the replacing batch and the reduction's."""
-    from app.auth.service import create_key
-    from app.db import session_factory, set_engine
-    from app.main import app
-
-    set_engine(engine)
-    client = TestClient(app, raise_server_exceptions=False)
-    if content >= CONTENT_FROM["api_key"]:
-        key = WRITER_KEY
-    else:  # no keys before 0002: the operator makes one after upgrading
-        with session_factory()() as db:
-            _, key = create_key(db, "writer", "after the upgrade")
-    auth = {"Authorization": f"Bearer {key}"}
-    out: dict[str, Any] = {"curve": _curve(client)}
-    modes = client.post("/api/v1/analysis/modes", json={"stored": {
-        "configuration": CONFIG, "condition": {"mach": MACH, "altitude": 0.0}, "motion": {"alpha_deg": 2.0},
-        "sources": [TUNNEL]}})
-    assert modes.status_code == 200, modes.text
-    out["modes"] = modes.json()
-    if content >= CONTENT_FROM["api_key"]:
-        revoked = client.delete("/api/v1/ingest/2", headers={"Authorization": f"Bearer {REVOKED_KEY}"})
-        out["revoked"] = revoked.status_code, revoked.json()["error"]["code"]
-    if content >= CONTENT_FROM["configuration_geometry"]:
-        out["geometry"] = client.get(f"/api/v1/configurations/{CONFIG}/geometry").json()
-    if content >= CONTENT_FROM["suspect_flag"]:
-        out["suspects"] = [{k: v for k, v in f.items() if k != "series_id"}
-                           for f in client.get("/api/v1/derivatives/suspects").json()]
-    out["rollbacks"] = [client.delete(f"/api/v1/ingest/{b}", headers=auth).json() for b in (2, 4)]
-    out["after"] = _curve(client)
-    with engine.connect() as conn:
-        out["history"] = conn.execute(text("SELECT reason, batch_id, count(*) FROM value_history "
-                                           "GROUP BY reason, batch_id ORDER BY reason, batch_id")).all()
-    return out
-
-
 @pytest.fixture(scope="module")
 def head_way(fresh_store: Any) -> Any:
     """Per engine and kind of data: (snapshot, answers) of a store made at head and filled the head way."""
@@ -413,13 +335,12 @@ def head_way(fresh_store: Any) -> Any:
         if (kind, content) not in cache:
             url = fresh_store(kind)
             command.upgrade(alembic_config(url), "head")
-            eng = make_engine(url)
-            _ALIVE.append(eng)
+            eng = engine_for(url)
             with eng.begin() as conn:
                 written = fill(conn, revisions.head(), content)
-            snap = _snapshot(eng)
+            snap = snapshot(eng)
             assert {t: len(r) for t, r in snap.items()} == {t: len(r) for t, r in written.items()}
-            cache[(kind, content)] = snap, _answers(eng, content)
+            cache[(kind, content)] = snap, answers(eng, content)
             eng.dispose()
         return cache[(kind, content)]
 
@@ -434,19 +355,18 @@ def test_upgrading_from_each_revision_loses_nothing(kind: str, revision: str, he
     head: every row of every table is the one the same data written at head has, and the store answers as that
     one does (a curve, the modal analysis of its values, keys, geometry, suspect flags, batch rollbacks that put the
     replaced value back from the history), and as the data says."""
-    content = _content(revision)
-    snap, answers = head_way(kind, content)  # first: on PostgreSQL both use the module's one database
+    content = content_of(revision)
+    snap, expected = head_way(kind, content)  # first: on PostgreSQL both use the module's one database
     url = fresh_store(kind)
     command.upgrade(alembic_config(url), revision)
-    eng = make_engine(url)
-    _ALIVE.append(eng)
+    eng = engine_for(url)
     with eng.begin() as conn:
         fill(conn, revision, revision)
     command.upgrade(alembic_config(url), "head")
-    assert _snapshot(eng) == snap
-    got = _answers(eng, content)
+    assert snapshot(eng) == snap
+    got = answers(eng, content)
     eng.dispose()
-    assert got == answers
+    assert got == expected
     values = navion_values()
     assert got["curve"] == [(0.0, replacement()), (4.0, values[("Cm_q", 4.0)])]
     assert got["after"] == [(0.0, values[("Cm_q", 0.0)]), (4.0, values[("Cm_q", 4.0)])]  # bit for bit, from history

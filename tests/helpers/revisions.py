@@ -16,13 +16,17 @@ and a revoked reader's); from 0008 a DATCOM geometry; from 0009 a suspect flag.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import math
 from datetime import UTC, datetime, timedelta
 from typing import Any
 
-from sqlalchemy import Connection, text
+from fastapi.testclient import TestClient
+from sqlalchemy import Connection, Engine, text
 
+from app.backup import dump
+from app.db import make_engine
 from tests.helpers import cases
 
 # what each revision added (migrations/versions): a table, or a column of a table that already existed
@@ -186,3 +190,81 @@ def fill(conn: Connection, shape: str, content: str) -> dict[str, list[dict[str,
         if not sqlite:  # ids were given: the sequence moves past them, as an ingest's would have
             conn.execute(text(f"SELECT setval(pg_get_serial_sequence('{name}', 'id'), (SELECT max(id) FROM {name}))"))
     return tables
+
+
+_ALIVE: list[Engine] = []  # every engine made here stays referenced: the read cache keys on id(engine)
+
+
+def engine_for(url: str) -> Engine:
+    """An engine on a store these tests fill and ask, never garbage-collected (its id is never another's)."""
+    _ALIVE.append(make_engine(url))
+    return _ALIVE[-1]
+
+
+def content_of(revision: str) -> str:
+    """The newest revision at or before ``revision`` that brought a kind of data (the same data, written the
+    head way, answers for every revision in between)."""
+    return max(r for r in ("0001", *CONTENT_FROM.values()) if r <= revision)
+
+
+def snapshot(engine: Engine) -> dict[str, list[str]]:
+    """Every row of every table (the dump), value_series ids replaced by the series' fields: the migration
+    numbers series by its own query, the head ingest in arrival order."""
+    buf = io.StringIO()
+    dump(engine, buf)
+    lines = [json.loads(line) for line in buf.getvalue().splitlines()[1:-1]]
+    key = {r["r"]["id"]: [r["r"][f] for f in SERIES_FIELDS] for r in lines if r["t"] == "value_series"}
+    out: dict[str, list[str]] = {}
+    for rec in lines:
+        row = dict(rec["r"])
+        if rec["t"] == "value_series":
+            row.pop("id")
+        elif "series_id" in row:  # a series removed by a rollback: the history keeps its id (head) or none (0006)
+            row["series_id"] = key.get(row["series_id"])
+        out.setdefault(rec["t"], []).append(json.dumps(row, sort_keys=True))
+    return {t: sorted(r) for t, r in out.items()}
+
+
+def curve(c: TestClient) -> list[tuple[float, float]]:
+    r = c.get("/api/v1/curves", params={"configuration": CONFIG, "coefficient": "Cm_q", "mach": MACH,
+                                        "source": TUNNEL})
+    assert r.status_code == 200, r.text
+    (series,) = r.json()["series"]
+    return [(p["alpha_deg"], p["value"]) for p in series["points"]]
+
+
+def answers(engine: Engine, content: str) -> dict[str, Any]:
+    """What the store answers through the API: a curve, a modal analysis of stored values, keys, geometry and
+    suspect flags, rolling back the replacing batch and the reduction's."""
+    from app.auth.service import create_key
+    from app.db import session_factory, set_engine
+    from app.main import app
+
+    set_engine(engine)
+    client = TestClient(app, raise_server_exceptions=False)
+    if content >= CONTENT_FROM["api_key"]:
+        key = WRITER_KEY
+    else:  # no keys before 0002: the operator makes one after upgrading
+        with session_factory()() as db:
+            _, key = create_key(db, "writer", "after the upgrade")
+    auth = {"Authorization": f"Bearer {key}"}
+    out: dict[str, Any] = {"curve": curve(client)}
+    modes = client.post("/api/v1/analysis/modes", json={"stored": {
+        "configuration": CONFIG, "condition": {"mach": MACH, "altitude": 0.0}, "motion": {"alpha_deg": 2.0},
+        "sources": [TUNNEL]}})
+    assert modes.status_code == 200, modes.text
+    out["modes"] = modes.json()
+    if content >= CONTENT_FROM["api_key"]:
+        revoked = client.delete("/api/v1/ingest/2", headers={"Authorization": f"Bearer {REVOKED_KEY}"})
+        out["revoked"] = revoked.status_code, revoked.json()["error"]["code"]
+    if content >= CONTENT_FROM["configuration_geometry"]:
+        out["geometry"] = client.get(f"/api/v1/configurations/{CONFIG}/geometry").json()
+    if content >= CONTENT_FROM["suspect_flag"]:
+        out["suspects"] = [{k: v for k, v in f.items() if k != "series_id"}
+                           for f in client.get("/api/v1/derivatives/suspects").json()]
+    out["rollbacks"] = [client.delete(f"/api/v1/ingest/{b}", headers=auth).json() for b in (2, 4)]
+    out["after"] = curve(client)
+    with engine.connect() as conn:
+        out["history"] = conn.execute(text("SELECT reason, batch_id, count(*) FROM value_history "
+                                           "GROUP BY reason, batch_id ORDER BY reason, batch_id")).all()
+    return out
