@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 from alembic import command
-from sqlalchemy import Engine, text
+from sqlalchemy import Engine, inspect, text
 
 from app import revisions
 from app.backup import dump, restore
@@ -17,6 +17,7 @@ from app.errors import AppError
 from app.formats.service import ImportOptions, import_datcom
 from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_file, rollback_batch
+from app.models import metadata
 from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
 from tests.helpers.revisions import (
     REPLACED,
@@ -207,7 +208,8 @@ def test_this_exporter_on_an_earlier_store_writes_what_that_release_wrote(kind: 
 
 def test_restore_refuses_a_later_or_unknown_revision_naming_both(tmp_path: Path) -> None:
     """A dump from a later revision than the store's, or one this StabDB does not know, is refused with both
-    revisions named, and nothing is written; the CLI says so and exits 1, and says when it upgraded a dump."""
+    revisions named, and nothing is written; an earlier one refused on the way in (truncated) leaves the store at
+    its own revision, every table there; the CLI refuses with exit 1, and says when it upgraded a dump."""
     import os
     import subprocess
     import sys
@@ -224,9 +226,14 @@ def test_restore_refuses_a_later_or_unknown_revision_naming_both(tmp_path: Path)
     with pytest.raises(AppError, match=f"revision 0099_future, which this StabDB does not know .*store is at "
                                        f"{revisions.head()}"):
         restore(empty, io.StringIO("\n".join([unknown, *lines[1:]])))
+    cut = EARLIER_DUMPS["0003"].read_text(encoding="utf-8").splitlines()[:-1]  # taken down to 0003, then refused
+    with pytest.raises(AppError, match="truncated"):
+        restore(empty, io.StringIO("\n".join(cut)))
     with older.connect() as c, empty.connect() as e:
         assert c.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == 0
         assert e.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == 0
+        assert revisions.current(e) == revisions.head()  # the migrations down and up went with the rest
+        assert set(inspect(e).get_table_names()) == {*metadata.tables, "alembic_version"}
     env = {**os.environ, "STABDB_DATABASE_URL": str(older.url)}
     for dump_file, code, said in ((tmp_path / "later.jsonl", 1, "later than this store's 0008"),
                                   (EARLIER_DUMPS["0003"], 0, "the dump was of schema revision 0003, upgraded to 0008")):
