@@ -226,6 +226,10 @@ def test_restore_refuses_a_later_or_unknown_revision_naming_both(tmp_path: Path)
     with pytest.raises(AppError, match=f"revision 0099_future, which this StabDB does not know .*store is at "
                                        f"{revisions.head()}"):
         restore(empty, io.StringIO("\n".join([unknown, *lines[1:]])))
+    row = json.loads(lines[1])
+    bogus = json.dumps({"t": row["t"], "r": {**row["r"], "bogus": 1}})
+    with pytest.raises(AppError, match=f"line 2: table {row['t']} has no column 'bogus' at schema revision"):
+        restore(empty, io.StringIO("\n".join([lines[0], bogus, *lines[2:]])))
     cut = EARLIER_DUMPS["0003"].read_text(encoding="utf-8").splitlines()[:-1]  # taken down to 0003, then refused
     with pytest.raises(AppError, match="truncated"):
         restore(empty, io.StringIO("\n".join(cut)))

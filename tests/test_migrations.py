@@ -370,7 +370,7 @@ def test_upgrading_from_each_revision_loses_nothing(kind: str, revision: str, he
     values = navion_values()
     assert got["curve"] == [(0.0, replacement()), (4.0, values[("Cm_q", 4.0)])]
     assert got["after"] == [(0.0, values[("Cm_q", 0.0)]), (4.0, values[("Cm_q", 4.0)])]  # bit for bit, from history
-    assert [r["restored"] for r in got["rollbacks"]] == [1, 0]
+    assert [(r["restored"], r["removed"]) for r in got["rollbacks"]] == [(1, 0), (0, 4)]  # the fix; the reduction
     used = {u["name"]: u for u in got["modes"]["derivatives_used"]}
     assert used["Cm_q"]["value"] == pytest.approx((replacement() + values[("Cm_q", 4.0)]) / 2)
     assert sorted(m["name"] for m in got["modes"]["modes"]) == ["dutch_roll", "phugoid", "roll", "short_period",
