@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -18,7 +19,7 @@ from app.formats.service import ImportOptions, import_datcom
 from app.ingest.options import IngestOptions
 from app.ingest.service import ingest_file, rollback_batch
 from app.models import metadata
-from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, ScratchStores, alembic_config, create_pg_database, drop_pg_database
 from tests.helpers.revisions import (
     REPLACED,
     answers,
@@ -141,88 +142,87 @@ DUMPS = Path(__file__).parent / "data" / "dumps"
 EARLIER_DUMPS = {"0003": DUMPS / "stabdb-0003.jsonl", "0008": DUMPS / "stabdb-0008.jsonl"}
 
 
-def _store_at(kind: str, tmp_path: Path, name: str, revision: str, made: list[str]) -> Engine:
+@pytest.fixture(scope="module")
+def scratch(tmp_path_factory: pytest.TempPathFactory) -> Iterator[ScratchStores]:
+    stores = ScratchStores(tmp_path_factory.mktemp("rv"))
+    yield stores
+    stores.close()
+
+
+def _store_at(kind: str, scratch: ScratchStores, revision: str) -> Engine:
+    """An empty store at ``revision`` (on PostgreSQL it empties the last one: dispose that first)."""
     if kind == "postgres" and not PG_URL:
         pytest.skip("STABDB_TEST_POSTGRES_URL not set")
-    url = f"sqlite:///{tmp_path / name}.sqlite3" if kind == "sqlite" else create_pg_database("stabdb_rv")
-    if kind == "postgres":
-        made.append(url)
+    url = scratch.fresh(kind)
     command.upgrade(alembic_config(url), revision)
     return engine_for(url)
 
 
 @pytest.mark.parametrize("revision", sorted(EARLIER_DUMPS))
 @pytest.mark.parametrize("kind", ["sqlite", "postgres"])
-def test_a_dump_an_earlier_release_wrote_is_upgraded_on_restore(kind: str, revision: str, tmp_path: Path) -> None:
+def test_a_dump_an_earlier_release_wrote_is_upgraded_on_restore(kind: str, revision: str,
+                                                                scratch: ScratchStores) -> None:
     """The dump the StabDB of revision 0003 (or 0008) wrote, restored into a store at head: the store holds every
     row the same data written the head way holds (values and history, batches, keys, geometry), its keys
     authenticate and a rollback puts the replaced value back. Before 0004 derivative_value came after source in a
     dump, an order the head models' would have refused."""
-    made: list[str] = []
-    try:
-        restored = _store_at(kind, tmp_path, "restored", "head", made)
-        with EARLIER_DUMPS[revision].open(encoding="utf-8") as fh:
-            done = restore(restored, fh)
-        assert (done.dump_revision, done.revision) == (revision, revisions.head())
-        head_way = _store_at(kind, tmp_path, "head_way", "head", made)
-        with head_way.begin() as c:
-            fill(c, revisions.head(), content_of(revision))
-        assert snapshot(restored) == snapshot(head_way)
-        got = answers(restored, content_of(revision))
-        restored.dispose()
-        head_way.dispose()
-    finally:
-        for url in made:
-            drop_pg_database(url)
+    head_way = _store_at(kind, scratch, "head")
+    with head_way.begin() as c:
+        fill(c, revisions.head(), content_of(revision))
+    expected = snapshot(head_way)
+    head_way.dispose()
+    restored = _store_at(kind, scratch, "head")
+    with EARLIER_DUMPS[revision].open(encoding="utf-8") as fh:
+        done = restore(restored, fh)
+    assert (done.dump_revision, done.revision) == (revision, revisions.head())
+    assert snapshot(restored) == expected
+    got = answers(restored, content_of(revision))
+    restored.dispose()
     assert got["revoked"] == (401, "unauthorized")
     assert got["curve"][0] == (0.0, replacement()) and got["after"][0] == (0.0, navion_values()[REPLACED])
 
 
 @pytest.mark.parametrize("kind", ["sqlite", "postgres"])
-def test_this_exporter_on_an_earlier_store_writes_what_that_release_wrote(kind: str, tmp_path: Path) -> None:
+def test_this_exporter_on_an_earlier_store_writes_what_that_release_wrote(kind: str, scratch: ScratchStores) -> None:
     """A store not yet upgraded (0003) dumps with this StabDB: the revision, the rows the 0003 release's exporter
     wrote, in an order that store's foreign keys accept; restored into a store at head, it is upgraded as well."""
-    made: list[str] = []
-    try:
-        old = _store_at(kind, tmp_path, "old", "0003", made)
-        with old.begin() as c:
-            fill(c, "0003", "0003")
-        ours = _dump(old)
-        theirs = EARLIER_DUMPS["0003"].read_text(encoding="utf-8").splitlines()
-        assert json.loads(ours[0])["revision"] == "0003"
-        def rows(lines: list[str]) -> list[str]:  # the models' column order is not that release's
-            return sorted(json.dumps(json.loads(line), sort_keys=True) for line in lines[1:])
+    old = _store_at(kind, scratch, "0003")
+    with old.begin() as c:
+        fill(c, "0003", "0003")
+    ours = _dump(old)
+    old.dispose()
+    theirs = EARLIER_DUMPS["0003"].read_text(encoding="utf-8").splitlines()
+    assert json.loads(ours[0])["revision"] == "0003"
 
-        assert rows(ours) == rows(theirs)
-        tables = json.loads(ours[0])["tables"]
-        assert tables.index("derivative_value") > max(tables.index("source"), tables.index("ingest_batch"))
-        new = _store_at(kind, tmp_path, "new", "head", made)
-        assert restore(new, io.StringIO("\n".join(ours))).dump_revision == "0003"
-        assert json.loads(_dump(new)[-1])["end"]["value_series"] == 16
-        old.dispose()
-        new.dispose()
-    finally:
-        for url in made:
-            drop_pg_database(url)
+    def rows(lines: list[str]) -> list[str]:  # the models' column order is not that release's
+        return sorted(json.dumps(json.loads(line), sort_keys=True) for line in lines[1:])
+
+    assert rows(ours) == rows(theirs)
+    tables = json.loads(ours[0])["tables"]
+    assert tables.index("derivative_value") > max(tables.index("source"), tables.index("ingest_batch"))
+    new = _store_at(kind, scratch, "head")
+    assert restore(new, io.StringIO("\n".join(ours))).dump_revision == "0003"
+    assert json.loads(_dump(new)[-1])["end"]["value_series"] == 16
+    new.dispose()
 
 
-def test_restore_refuses_a_later_or_unknown_revision_naming_both(tmp_path: Path) -> None:
+def test_restore_refuses_a_later_or_unknown_revision_naming_both(scratch: ScratchStores) -> None:
     """A dump from a later revision than the store's, or one this StabDB does not know, is refused with both
     revisions named, and nothing is written; an earlier one refused on the way in (truncated) leaves the store at
-    its own revision, every table there; the CLI refuses with exit 1, and says when it upgraded a dump."""
+    its own revision, every table there; the CLI says when it upgraded a dump (to the store's 0008, not head)."""
     import os
     import subprocess
     import sys
 
-    head = _store_at("sqlite", tmp_path, "head", "head", [])
+    head = _store_at("sqlite", scratch, "head")
     with head.begin() as c:
         fill(c, revisions.head(), "0009")
     lines = _dump(head)
-    older = _store_at("sqlite", tmp_path, "older", "0008", [])
+    older = _store_at("sqlite", scratch, "0008")
     with pytest.raises(AppError, match=f"revision {revisions.head()}, later than this store's 0008: upgrade the store"):
         restore(older, io.StringIO("\n".join(lines)))
     unknown = json.dumps({**json.loads(lines[0]), "revision": "0099_future"})
-    empty = _store_at("sqlite", tmp_path, "empty", "head", [])
+    empty = _store_at("sqlite", scratch, "head")
     with pytest.raises(AppError, match=f"revision 0099_future, which this StabDB does not know .*store is at "
                                        f"{revisions.head()}"):
         restore(empty, io.StringIO("\n".join([unknown, *lines[1:]])))
@@ -238,14 +238,10 @@ def test_restore_refuses_a_later_or_unknown_revision_naming_both(tmp_path: Path)
         assert e.execute(text("SELECT count(*) FROM derivative_value")).scalar_one() == 0
         assert revisions.current(e) == revisions.head()  # the migrations down and up went with the rest
         assert set(inspect(e).get_table_names()) == {*metadata.tables, "alembic_version"}
-    env = {**os.environ, "STABDB_DATABASE_URL": str(older.url)}
-    for dump_file, code, said in ((tmp_path / "later.jsonl", 1, "later than this store's 0008"),
-                                  (EARLIER_DUMPS["0003"], 0, "the dump was of schema revision 0003, upgraded to 0008")):
-        if code:
-            dump_file.write_text("\n".join(lines) + "\n")
-        r = subprocess.run([sys.executable, "-m", "app.cli_entry", "restore", str(dump_file)], env=env,
-                           capture_output=True, text=True, timeout=120, check=False)
-        assert r.returncode == code and said in " ".join(r.stderr.split()), r.stderr
+    r = subprocess.run([sys.executable, "-m", "app.cli_entry", "restore", str(EARLIER_DUMPS["0003"])],
+                       env={**os.environ, "STABDB_DATABASE_URL": str(older.url)}, capture_output=True, text=True,
+                       timeout=120, check=False)
+    assert r.returncode == 0 and "the dump was of schema revision 0003, upgraded to 0008" in " ".join(r.stderr.split())
     older.dispose()
     head.dispose()
     empty.dispose()

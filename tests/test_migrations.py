@@ -17,7 +17,7 @@ from sqlalchemy.exc import IntegrityError
 from app import revisions
 from app.db import make_engine
 from app.models import metadata
-from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, ScratchStores, alembic_config, create_pg_database, drop_pg_database
 from tests.helpers.revisions import (
     CONTENT_FROM,
     GEOMETRY,
@@ -303,28 +303,16 @@ def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
 
 @pytest.fixture(scope="module")
 def fresh_store(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
-    """An empty store on each call: a new SQLite file, or this module's PostgreSQL database with its schema dropped
-    and made again (0.4 s against 4.3 s to create and drop a database, measured under load; every engine on it is
-    disposed by then)."""
-    made: list[str] = []
+    """An empty store on each call (SQLite: a new file; PostgreSQL: this module's database, emptied)."""
+    stores = ScratchStores(tmp_path_factory.mktemp("up"))
 
     def fresh(kind: str) -> str:
-        if kind == "sqlite":
-            return f"sqlite:///{tmp_path_factory.mktemp('up') / 'store.sqlite3'}"
-        if not PG_URL:
+        if kind == "postgres" and not PG_URL:
             pytest.skip("STABDB_TEST_POSTGRES_URL not set")
-        if not made:
-            made.append(create_pg_database("stabdb_up"))
-        admin = make_engine(made[0])
-        with admin.begin() as conn:
-            conn.execute(text("DROP SCHEMA public CASCADE"))
-            conn.execute(text("CREATE SCHEMA public"))
-        admin.dispose()
-        return made[0]
+        return stores.fresh(kind)
 
     yield fresh
-    for url in made:
-        drop_pg_database(url)
+    stores.close()
 
 
 @pytest.fixture(scope="module")
