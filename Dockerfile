@@ -1,7 +1,14 @@
 # StabDB as an operator runs it: docker/entrypoint.sh migrates, seeds once, makes the first admin key
 # (STABDB_BOOTSTRAP_ADMIN_KEY_FILE, or printed once to the log) and execs the server as PID 1, so `docker stop`
 # stops it gracefully. Runs as an unprivileged user; every Python package pinned by constraints.txt.
-FROM python:3.11-slim
+# BASE: any Debian-family image with python3 >= 3.11 and its venv module. The default comes from a registry;
+# without one, docker/base.sh makes a Debian bookworm base from Debian's own packages (README, "Running in a
+# container"). The packages go into a virtual environment, so the base's own Python is never changed.
+ARG BASE=python:3.11-slim
+FROM ${BASE}
+ENV VIRTUAL_ENV=/opt/stabdb \
+    PATH=/opt/stabdb/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+    PYTHONUNBUFFERED=1
 WORKDIR /srv/stabdb
 COPY pyproject.toml README.md alembic.ini constraints.txt ./
 COPY app app
@@ -10,7 +17,8 @@ COPY seed_data seed_data
 COPY frontend frontend
 COPY docs docs
 COPY docker docker
-RUN pip install --no-cache-dir -c constraints.txt -e . \
+RUN python3 -m venv /opt/stabdb \
+ && pip install --no-cache-dir --disable-pip-version-check -c constraints.txt -e . \
  && useradd --system --uid 10001 --home-dir /srv/stabdb --shell /usr/sbin/nologin stabdb \
  && mkdir -p /data && chown stabdb /data
 ENV STABDB_DATABASE_URL=sqlite:////data/stabdb.sqlite3 \
@@ -18,6 +26,7 @@ ENV STABDB_DATABASE_URL=sqlite:////data/stabdb.sqlite3 \
 USER stabdb
 VOLUME /data
 EXPOSE 8000
+# the port the entrypoint serves on (STABDB_PORT, 8000 unless set); GET /healthz answers before anything else
 HEALTHCHECK --interval=30s --timeout=5s --start-period=30s --retries=3 \
-  CMD ["python", "-c", "import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/healthz', timeout=4)"]
+  CMD ["python", "-c", "import os, urllib.request; urllib.request.urlopen('http://127.0.0.1:%s/healthz' % os.environ.get('STABDB_PORT', '8000'), timeout=4)"]
 ENTRYPOINT ["/srv/stabdb/docker/entrypoint.sh"]

@@ -7,7 +7,7 @@ export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: venv run migrate seed test lint typecheck pytest bench clean
+.PHONY: venv run migrate seed test lint typecheck pytest bench container-test clean
 
 $(BIN)/stabdb: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -52,6 +52,11 @@ bench: venv
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/scale_bench.py
 	$(BIN)/python bench/load_test.py
 	$(BIN)/python bench/health_under_load.py
+
+# the image built and run without Docker or a registry: a Debian base by mmdebstrap (docker/base.sh, cached), the
+# Dockerfile built on it and its ENTRYPOINT run by buildah, every check printed (root; tests/container/check_image.py)
+container-test:
+	$(PY) tests/container/check_image.py
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache

@@ -15,7 +15,10 @@ services:
       timeout: 5s
       retries: 10
   stabdb:
-    build: .
+    build:
+      context: .
+      args:  # STABDB_BASE=$(sh docker/base.sh) where no registry is reachable (README, "Running in a container")
+        BASE: ${STABDB_BASE:-python:3.11-slim}
     depends_on:
       db:
         condition: service_healthy
