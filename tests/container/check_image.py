@@ -34,7 +34,7 @@ ROOT = Path(__file__).resolve().parents[2]
 UID = 10001  # the Dockerfile's user stabdb
 STOP_LIMIT = 10.0  # docker stop's grace period before SIGKILL [s]
 START_LIMIT = 240.0  # migrate + seed + serve on a loaded 2-core machine [s]
-BUILD_LIMIT = 1800  # mmdebstrap, or the image's pip install, on a loaded machine [s]
+BUILD_LIMIT = 900  # mmdebstrap, or the image's pip install: 6 min each seen at load average 25 [s]
 CFG = {"slug": "ctr-check", "name": "container check", "vehicle_kind": "aircraft", "s_ref": 1.0, "b_ref": 1.0,
        "c_ref": 1.0}
 RESULTS: list[bool] = []
