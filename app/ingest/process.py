@@ -30,7 +30,7 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import AsyncIterator, Callable
+from collections.abc import AsyncIterator, Callable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
@@ -56,6 +56,7 @@ T = TypeVar("T")
 log = logging.getLogger("stabdb.ingest")
 _pool: ProcessPoolExecutor | None = None
 _pool_lock = threading.Lock()
+_busy = 0  # ingests submitted to the pool and not yet answered (under _pool_lock)
 _engines: dict[str, Engine] = {}  # in the ingest process: one engine per database URL
 _parent: int | None = None  # in the ingest process: the pid of the web worker that started it
 PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
@@ -241,13 +242,38 @@ def warm() -> None:
         _executor(size)
 
 
+@contextlib.contextmanager
+def _ingesting() -> Iterator[None]:
+    """Count an ingest submitted to the pool while it runs, so a shutdown knows whether one is running."""
+    global _busy
+    with _pool_lock:
+        _busy += 1
+    try:
+        yield
+    finally:
+        with _pool_lock:
+            _busy -= 1
+
+
 def shutdown() -> None:
-    """Let a running ingest finish, drop queued ones, and stop the ingest processes (web app shutdown)."""
+    """Let a running ingest finish, drop queued ones, and stop the ingest processes (web app shutdown). With no
+    ingest running, the processes are ended at once: one still starting (importing pyarrow, connecting) holds no
+    transaction, and waiting for it made a stop right after a start take over 10 s on a loaded machine, past a
+    container's stop grace period."""
     global _pool
     with _pool_lock:
-        pool, _pool = _pool, None
-    if pool is not None:
-        pool.shutdown(wait=True, cancel_futures=True)
+        pool, _pool, idle = _pool, None, _busy == 0
+    if pool is None:
+        return
+    if idle:
+        processes = list(getattr(pool, "_processes", {}).values())  # the executor's own record of its processes
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in processes:
+            proc.terminate()
+        for proc in processes:
+            proc.join(timeout=5)
+        return
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str = "",
@@ -261,7 +287,8 @@ def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str
             return ingest_file(fh, file_name, opts, created_by=created_by, sha256=sha256)
     pool = _executor(size)
     try:
-        out = pool.submit(_run, _url(), str(path), file_name, opts, created_by, sha256).result()
+        with _ingesting():
+            out = pool.submit(_run, _url(), str(path), file_name, opts, created_by, sha256).result()
     except BrokenProcessPool as exc:
         raise _lost(pool, exc) from exc
     return _answer(out)
@@ -284,6 +311,13 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
     opts.check()  # an invalid option is answered before the body is read
     settings = get_settings()
     arrival = Arrival(own_spool(), settings.max_upload_bytes)
+    with _ingesting():
+        return await _ingest_arriving(body, arrival, file_name, opts, created_by)
+
+
+async def _ingest_arriving(body: AsyncIterator[bytes], arrival: Arrival, file_name: str, opts: IngestOptions,
+                           created_by: str) -> IngestReport:
+    settings = get_settings()
     try:
         size = settings.ingest_processes
         if size == 0:

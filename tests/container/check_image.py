@@ -167,52 +167,17 @@ def _gone(pid: int) -> bool:
         return True
 
 
-def _cpu_ticks(pid: int) -> int:
-    try:
-        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    except OSError:
-        return -1
-    return int(fields[11]) + int(fields[12])  # utime + stime (proc(5))
-
-
-def _children(pid: int) -> list[int]:
-    out = []
-    for p in Path("/proc").glob("[0-9]*/status"):
-        try:
-            if f"\nPPid:\t{pid}\n" in p.read_text():
-                out.append(int(p.parent.name))
-        except OSError:
-            continue
-    return out
-
-
-def settle(s: Server, limit: float = 120.0) -> float:
-    """Wait until the server's child processes (its ingest processes, spawned at start-up) use no CPU for 1 s: a
-    stop right at start waits for their imports (the pool's shutdown joins them), which on a loaded machine can
-    outlast docker's 10 s. An operator's stop comes later than that."""
-    t0 = time.perf_counter()
-    last: list[int] = []
-    while time.perf_counter() - t0 < limit:
-        now = [_cpu_ticks(c) for c in sorted(_children(s.pid))]
-        if now and now == last:
-            break
-        last = now
-        time.sleep(1.0)
-    return time.perf_counter() - t0
-
-
 @dataclass
 class Stopped:
     took: float  # SIGTERM to the server's end [s]
-    settled: float  # the wait before it for the ingest processes to be up [s]
     out: str
     err: str
 
 
 def stop(s: Server) -> Stopped:
     """SIGTERM to the server, as `docker stop` sends it to PID 1; seconds until that process has ended (docker's
-    measure: the container stops when its PID 1 does), its stdout and stderr."""
-    settled = settle(s)
+    measure: the container stops when its PID 1 does), its stdout and stderr. Sent as soon as the checks are done,
+    the ingest processes perhaps still starting: they are ended at once (app/ingest/process.py, shutdown)."""
     t0 = time.perf_counter()
     os.kill(s.pid, signal.SIGTERM)
     while not _gone(s.pid) and time.perf_counter() - t0 < STOP_LIMIT + 5:
@@ -224,14 +189,13 @@ def stop(s: Server) -> Stopped:
         s.proc.kill()
         s.proc.wait(timeout=30)
     remove_container(s.ctr)
-    return Stopped(took, settled, s.out.read_text(), s.err.read_text())
+    return Stopped(took, s.out.read_text(), s.err.read_text())
 
 
 def check_stop(what: str, st: Stopped) -> None:
     finished = "Finished server process" in st.err
     if not check(f"{what}: SIGTERM stops it cleanly within {STOP_LIMIT:.0f} s", finished and st.took < STOP_LIMIT,
-                 f"{st.took:.2f} s, 'Finished server process' {'logged' if finished else 'NOT logged'} "
-                 f"(ingest processes up {st.settled:.1f} s before)"):
+                 f"{st.took:.2f} s, 'Finished server process' {'logged' if finished else 'NOT logged'}"):
         print(st.err[-2000:])
 
 
