@@ -6,7 +6,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, ValidationInfo, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -56,6 +56,28 @@ class Settings(BaseSettings):
     rate_limit_per_minute: float = Field(default=120.0, ge=0, description=(
         "Heavy requests (analysis, reduction) a minute per key, or per address without one; 0 turns it off"))
     rate_limit_loopback: bool = Field(default=False, description="also rate-limit clients on 127.0.0.1/::1")
+    read_database_url: str = Field(default="", description=(
+        "PostgreSQL streaming replicas of STABDB_DATABASE_URL, comma separated: reads go to one of them, writes and "
+        "any read inside a write to the primary (app/replicas.py); empty: every request uses the primary"))
+    replica_max_lag_s: float = Field(default=5.0, gt=0, description=(
+        "A replica further behind the primary than this [s] is skipped (reads go to another one, or the primary)"))
+
+    @field_validator("read_database_url")
+    @classmethod
+    def _replicas_on_postgres(cls, value: str, info: ValidationInfo) -> str:
+        """Replicas are PostgreSQL's streaming standbys of a PostgreSQL primary: SQLite has none, refused here."""
+        urls = [u.strip() for u in value.split(",") if u.strip()]
+        for name, url in (("STABDB_DATABASE_URL", str(info.data.get("database_url", ""))),
+                          *(("STABDB_READ_DATABASE_URL", u) for u in urls)):
+            if urls and not url.startswith("postgresql"):
+                raise ValueError(f"STABDB_READ_DATABASE_URL needs PostgreSQL (streaming replicas of a PostgreSQL "
+                                 f"primary), and {name} is {url.split(':', 1)[0]!r}: unset STABDB_READ_DATABASE_URL")
+        return value
+
+    @property
+    def read_urls(self) -> list[str]:
+        """STABDB_READ_DATABASE_URL as a list (empty entries dropped)."""
+        return [u.strip() for u in self.read_database_url.split(",") if u.strip()]
 
     @property
     def max_upload_bytes(self) -> int:

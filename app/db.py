@@ -84,6 +84,9 @@ def dispose_engines() -> None:
 
 def _drop_read_engine() -> None:
     global _read
+    from app.replicas import close_replicas
+
+    close_replicas()
     if _read is not None and _read[1] is not _read[0]:
         _read[1].dispose()
     _read = None
@@ -98,16 +101,25 @@ def read_session_factory() -> sessionmaker[Session]:
     sees does not change: under READ COMMITTED, PostgreSQL's default and ours, every statement takes its own
     snapshot inside a transaction too, and the read cache reads the store version before the data either way
     (app/read_cache.py). Nothing that writes may use these sessions: writes go through the ingest path and
-    the services' own transactions on ``get_engine()``. On SQLite the read sessions are the ordinary ones."""
+    the services' own transactions on ``get_engine()``. On SQLite the read sessions are the ordinary ones.
+
+    On PostgreSQL a read session picks its database at its first statement: a streaming replica when
+    STABDB_READ_DATABASE_URL names any and the request may read one, else the primary (app/replicas.py). Its
+    ``info["store"]`` names the primary, so cached answers are keyed alike wherever they were read."""
     global _read
     engine = get_engine()
     if _read is None or _read[0] is not engine:
         _drop_read_engine()
         if engine.dialect.name == "postgresql":
+            from app.replicas import ReadSession
+
             reader = create_engine(engine.url, pool_pre_ping=True, isolation_level="AUTOCOMMIT")
+            sessions: sessionmaker[Session] = sessionmaker(reader, class_=ReadSession, expire_on_commit=False,
+                                                           info={"store": id(reader)})
         else:
             reader = engine
-        _read = (engine, reader, sessionmaker(reader, expire_on_commit=False))
+            sessions = sessionmaker(reader, expire_on_commit=False)
+        _read = (engine, reader, sessions)
     return _read[2]
 
 

@@ -35,11 +35,13 @@ def current(db: Session) -> tuple[int, int]:
     """(engine identity, version): one process may hold several engines (tests), each with its own count.
 
     Read once per transaction: a request's lookups share one reading (a later one in the same transaction would
-    at most see a newer version, which only makes a cached answer miss)."""
+    at most see a newer version, which only makes a cached answer miss). A read session names its store in
+    ``info["store"]`` (app/db.py): the primary's, whether it reads the primary or one of its replicas, which hold
+    the same data at the same version."""
     txn = db.get_transaction()
     memo = db.info.get("store_version")
     if txn is not None and memo is not None and memo[0] is txn:
         return memo[1]  # type: ignore[no-any-return]
-    version = (id(db.get_bind()), int(db.execute(_READ).scalar() or 0))
+    version = (db.info.get("store") or id(db.get_bind()), int(db.execute(_READ).scalar() or 0))
     db.info["store_version"] = (db.get_transaction(), version)
     return version

@@ -8,13 +8,17 @@ from sqlalchemy.orm import Session
 from app.auth.service import Principal, authorise
 from app.config import get_settings
 from app.db import get_session
+from app.replicas import mark_write
 
 
 def authorise_request(db: Session, request: Request, role: str) -> Principal:
     """The request's principal for ``role`` under the current settings (its key, or open-local), or 401/403."""
     s = get_settings()
-    return authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
-                     role, s.write_auth, s.read_auth)
+    who = authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
+                    role, s.write_auth, s.read_auth)
+    if role != "reader":
+        mark_write()  # a write: its reads go to the primary, its answer carries the store version (app/replicas.py)
+    return who
 
 
 def _need(role: str):  # type: ignore[no-untyped-def]

@@ -146,7 +146,8 @@ def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: b
 
     from app.auth.service import is_loopback
 
-    settings = _settings()
+    with refused(code=2, prefix="error"):  # a setting refused (replicas of SQLite, say): its message, exit 2
+        settings = _settings()
     if settings.write_auth == "open-local":
         if not is_loopback(host if host != "localhost" else "127.0.0.1"):
             err.print(f"refusing to serve on {host}: STABDB_WRITE_AUTH=open-local opens writes without a key; "

@@ -60,17 +60,19 @@ def tree_rss(pid: int) -> int:
     return total
 
 
-def prepare_store(url: str, roles: Sequence[str] = ()) -> list[str]:
+def prepare_store(url: str, roles: Sequence[str] = (), seed: bool = True) -> list[str]:
     """Migrate and seed the store at ``url`` and create one key per role (returned in order), here in the test
     process: what `stabdb db upgrade`, `stabdb seed` and `stabdb keys create` do (tests/test_cli.py runs those
-    commands themselves), without an interpreter start-up for each. The app's engine is left as it was."""
+    commands themselves), without an interpreter start-up for each. The app's engine is left as it was.
+    ``seed=False``: migrated only, for a test that writes the little data it needs."""
     from app.auth.service import create_key
 
     command.upgrade(alembic_config(url), "head")
     previous, engine = get_engine(), make_engine(url)
     set_engine(engine)
     try:
-        load_seed_data()
+        if seed:
+            load_seed_data()
         with session_factory()() as db:
             return [create_key(db, role, "tests")[1] for role in roles]
     finally:
