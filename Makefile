@@ -7,7 +7,7 @@ export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: venv run migrate seed test lint typecheck pytest bench clean
+.PHONY: venv run migrate seed test lint typecheck pytest bench loadtest clean
 
 $(BIN)/stabdb: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -52,6 +52,11 @@ bench: venv
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/scale_bench.py
 	$(BIN)/python bench/load_test.py
 	$(BIN)/python bench/health_under_load.py
+
+# Mixed reads against 1 and 2 workers, with and without an ingest and a streaming replica (its own primary and
+# replica on loopback, started and removed by the script); about 2 minutes: bench/load_test.py --matrix.
+loadtest: venv
+	$(BIN)/python bench/load_test.py --matrix
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache

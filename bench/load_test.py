@@ -13,6 +13,14 @@ Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--
    answered. Reported per kind: requests/s, p50/p99 [ms], errors (non-2xx or transport errors); and the
    ingest's time under load over its time alone.
 
+``--matrix`` (``make loadtest``): the same mixed reads against 1 and 2 workers, each with and without a concurrent
+ingest and with and without a streaming replica taking the reads, on a primary and a replica this script starts
+itself (tests/helpers/replication.py: initdb, ``pg_basebackup -R``, two loopback ports), so nothing else is
+needed. Each of the 8 runs is ``--duration`` s (8 by default) and ``--max-requests`` at most; one table at the
+end: per run and route, requests/s, p50/p99 [ms], errors, and requests/s as a ratio to the first run (one
+worker, no ingest, no replica). About 2 minutes in all on an idle machine; no run starts after ``--max-total`` s
+(240), so a busy machine prints fewer runs rather than running on.
+
 The load generator runs on the same machine as the server and the database (2 cores here) and takes CPU
 from them; it is a minimal HTTP/1.1 client for that reason (httpx cost more CPU per request than the server).
 The curve queries repeat a small set (4 coefficients × 2 Mach), so after the first of each they are answered
@@ -26,6 +34,7 @@ import asyncio
 import json
 import os
 import random
+import shutil
 import signal
 import socket
 import subprocess
@@ -160,6 +169,87 @@ async def load(base: str, users: int, duration: float, max_requests: int,
     return stats, errors, time.perf_counter() - t0
 
 
+def summary(stats: dict[str, list[float]], errors: dict[str, int], elapsed: float) -> dict[str, tuple[float, ...]]:
+    """Per route (and "all"): (requests/s, p50 [ms], p99 [ms], errors)."""
+    out = {}
+    everything = [x for xs in stats.values() for x in xs]
+    for kind, xs in [*stats.items(), ("all", everything)]:
+        if xs:
+            a = np.asarray(xs)
+            err = sum(errors.values()) if kind == "all" else errors[kind]
+            out[kind] = (len(xs) / elapsed, float(np.percentile(a, 50)), float(np.percentile(a, 99)), float(err))
+    return out
+
+
+def _ingest_into(out: dict[str, float], base: str, key: str, csv: Path) -> None:
+    out["s"], out["code"] = ingest(base, key, csv)
+
+
+def matrix(args: argparse.Namespace) -> None:
+    """The ``--matrix`` runs (module docstring): a table of 8 runs × the routes, ratios to the first run."""
+    from tests.helpers.replication import cluster
+    from tests.helpers.server import launch, prepare_store
+
+    work = Path(tempfile.mkdtemp(prefix="stabdb-loadtest-"))
+    runs = [(w, ing, rep) for w in (1, 2) for ing in (False, True) for rep in (False, True)]
+    rows: list[tuple[str, dict[str, tuple[float, ...]], str]] = []
+    t_start = time.perf_counter()
+    with cluster(durable=True) as c:
+        keys = prepare_store(c.primary.url, ("writer", "admin"))
+        auth = {"Authorization": f"Bearer {keys[0]}"}
+        for n, (workers, with_ingest, with_replica) in enumerate(runs):
+            if n and time.perf_counter() - t_start > args.max_total:
+                print(f"run {n + 1}/{len(runs)} and later: skipped, past --max-total {args.max_total:.0f} s",
+                      flush=True)
+                break
+            env = {"STABDB_READ_DATABASE_URL": c.replica.url} if with_replica else {}
+            with launch(c.primary.url, work / "spool", keys, workers, **env) as (_proc, server):
+                base = server.base
+                if n == 0:
+                    httpx.post(f"{base}/api/v1/configurations", headers=auth, json={
+                        "slug": "bench-cfg", "name": "load test", "vehicle_kind": "missile", "s_ref": 0.1,
+                        "b_ref": 0.3, "c_ref": 0.3}).raise_for_status()
+                csv = work / f"run{n}.csv"
+                if with_ingest:
+                    httpx.post(f"{base}/api/v1/sources", headers=auth, json={
+                        "slug": f"bench-run{n}", "kind": "cfd", "name": f"load test run {n}"}).raise_for_status()
+                    write_csv(csv, f"bench-run{n}", args.rows)
+                c.wait_replayed()
+                if with_replica:  # until the workers' health checks have seen the replica
+                    deadline = time.monotonic() + 10
+                    while time.monotonic() < deadline and httpx.get(
+                            f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
+                        time.sleep(0.1)
+                asyncio.run(load(base, args.users, 1.0, 10_000, MIXES["mixed"]))  # warm: caches, connections
+                ingest_out: dict[str, float] = {}
+                t = None
+                if with_ingest:
+                    t = threading.Thread(target=_ingest_into, args=(ingest_out, base, keys[0], csv))
+                    t.start()
+                stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests,
+                                                          MIXES["mixed"]))
+                if t is not None:
+                    t.join()
+                note = (f"ingest of {args.rows:,} rows {ingest_out['s']:.1f} s, HTTP {int(ingest_out['code'])}"
+                        if with_ingest else "")
+                name = f"{workers} worker{'s' * (workers > 1)}, {'ingest' if with_ingest else 'no ingest'}, " \
+                       f"{'replica' if with_replica else 'primary only'}"
+                rows.append((name, summary(stats, errors, elapsed), note))
+                print(f"run {n + 1}/{len(runs)}: {name} done", flush=True)
+    base_run = rows[0][1]
+    print(f"\nload test: {args.users} clients, mixed reads (curves 60 %, interpolations 15 %, inline modes 20 %, "
+          f"stored root loci 5 %), {args.duration:.0f} s a run, loopback; {time.perf_counter() - t_start:.0f} s in all")
+    print(f"{'run':38s} {'route':12s} {'req/s':>8s} {'p50 ms':>8s} {'p99 ms':>8s} {'errors':>6s} {'× run 1':>8s}")
+    for name, per_route, note in rows:
+        for kind, (rps, p50, p99, err) in per_route.items():
+            ratio = rps / base_run[kind][0] if kind in base_run else float("nan")
+            print(f"{name:38s} {kind:12s} {rps:8.1f} {p50:8.1f} {p99:8.1f} {int(err):6d} {ratio:8.2f}")
+            name = ""
+        if note:
+            print(f"{'':38s} {note}")
+    shutil.rmtree(work, ignore_errors=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=60.0)
@@ -168,7 +258,17 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--max-requests", type=int, default=200_000)
     ap.add_argument("--phases", default="curves,modes,mixed", help="curves (figure 1), modes (figure 2), mixed")
+    ap.add_argument("--max-total", type=float, default=240.0, help="--matrix: start no run after this many s")
+    ap.add_argument("--matrix", action="store_true", help="`make loadtest`: 1 and 2 workers, with and without an "
+                    "ingest and a replica, on a primary and replica started here (defaults: 8 s, 200,000 rows)")
     args = ap.parse_args()
+    if args.matrix:
+        if "--duration" not in sys.argv:
+            args.duration = 8.0
+        if "--rows" not in sys.argv:
+            args.rows = 200_000
+        matrix(args)
+        return
     url = create_pg_database("stabdb_load")
     env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required"}
     cli = [sys.executable, "-m", "app.cli_entry"]

@@ -28,6 +28,21 @@ export function setKey(key) {
   if (key) sessionStorage.setItem("stabdb-key", key); else sessionStorage.removeItem("stabdb-key");
 }
 
+// Read your own writes behind read replicas: a write's answer names the store version it made (StabDB-Version);
+// every request sends the highest one seen back, so a read is answered from a replica that has it, or from the
+// primary (docs/deployment.md). Kept for this tab, as the key is.
+function sentVersion(headers) {
+  const seen = sessionStorage.getItem("stabdb-version");
+  if (seen) headers["stabdb-version"] = seen;
+}
+
+function keepVersion(response) {
+  const v = Number(response.headers.get("stabdb-version"));
+  if (Number.isSafeInteger(v) && v > Number(sessionStorage.getItem("stabdb-version") || 0)) {
+    sessionStorage.setItem("stabdb-version", String(v));
+  }
+}
+
 // ``raw``: the Response itself once it is known to be a success (downloads read it as a Blob); an error is
 // always an ApiError with the envelope kept.
 export async function api(path, { params = {}, body, method, form, raw = false } = {}) {
@@ -39,8 +54,10 @@ export async function api(path, { params = {}, body, method, form, raw = false }
   const init = { method: method || (body || form ? "POST" : "GET"), headers: authHeaders() };
   if (body !== undefined) { init.body = JSON.stringify(body); init.headers["content-type"] = "application/json"; }
   if (form) init.body = form;
+  sentVersion(init.headers);
   let r;
   try { r = await fetch(url, init); } catch (e) { throw new ApiError(`The StabDB server could not be reached (${e.message}).`); }
+  keepVersion(r);
   if (raw && r.ok) return r;
   const text = await r.text();
   let data;
