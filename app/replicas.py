@@ -254,14 +254,16 @@ class ReadRouting:
         routing = Routing(wanted)
         token = _routing.set(routing)
         kept: list[Message] | None = []
+        kept_bytes = 0
         started = False
 
         async def keeping() -> Message:
-            nonlocal kept
+            nonlocal kept, kept_bytes
             message = await receive()
             if kept is not None:
                 kept.append(message)
-                if sum(len(m.get("body", b"")) for m in kept) > REPLAY_MAX_BYTES:
+                kept_bytes += len(message.get("body", b""))
+                if kept_bytes > REPLAY_MAX_BYTES:
                     kept = None  # too big to keep: this request cannot run twice
             return message
 

@@ -201,3 +201,23 @@ def test_sqlite_refuses_replicas(tmp_path: object) -> None:
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2, done.stderr
     assert "STABDB_READ_DATABASE_URL needs PostgreSQL" in " ".join(done.stderr.split())
+
+
+def test_a_replica_is_usable_only_up_fresh_within_the_lag_and_at_the_version_sent() -> None:
+    """The rules of the module docstring, on health states as the checks set them; usable ones in turn."""
+    from sqlalchemy import create_engine
+
+    from app.replicas import STALE_S, Health, Replica
+
+    engine = create_engine("postgresql+psycopg://r@127.0.0.1:1/db")  # never connected
+    now = time.monotonic()
+    up = Replica("up", engine, Health(True, 10, 0.0, now))
+    assert up.usable(None, 5.0, now) and up.usable(10, 5.0, now)
+    assert not up.usable(11, 5.0, now)  # has not replayed the client's write
+    assert not Replica("down", engine, Health(False, 10, 0.0, now)).usable(None, 5.0, now)
+    assert not Replica("lagging", engine, Health(True, 10, 5.5, now)).usable(None, 5.0, now)
+    assert Replica("behind", engine, Health(True, 9, 4.0, now)).usable(9, 5.0, now)
+    assert not Replica("unchecked", engine, Health(True, 10, 0.0, now - STALE_S - 1)).usable(None, 5.0, now)
+    up.failed(RuntimeError("server closed the connection unexpectedly"))
+    assert not up.usable(None, 5.0, time.monotonic())
+    engine.dispose()
