@@ -102,7 +102,7 @@ def test_a_paused_replica_answers_no_read_that_sent_a_newer_version(stack: Stack
 
 def test_replica_killed_under_load_costs_no_error_and_no_stale_read(stack: Stack) -> None:
     """Three readers and a writer that reads back each write with its version; the replica is killed
-    (immediate shutdown) a second in and started again two seconds later. Every answer is a 2xx, every read-back
+    (immediate shutdown) a second in and started again two seconds later. Every answer is a 200, every read-back
     holds its write, the readers were answered by the primary meanwhile and by the replica again after, and the
     replica ends with every write."""
     stop = threading.Event()
@@ -153,7 +153,13 @@ def test_replica_killed_under_load_costs_no_error_and_no_stale_read(stack: Stack
         with lock:
             during = Counter(sources)
         stack.cluster.start_replica()
-        time.sleep(1.5)
+        deadline = time.monotonic() + 15
+        while time.monotonic() < deadline:  # until the readers are answered by the replica again
+            time.sleep(0.25)
+            with lock:
+                if sources["replica"] > during["replica"] + 10:
+                    break
+        time.sleep(0.5)
     finally:
         stop.set()
         for t in threads:
