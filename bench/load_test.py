@@ -42,6 +42,7 @@ import sys
 import tempfile
 import threading
 import time
+from collections import Counter
 from pathlib import Path
 from urllib.parse import urlencode
 
@@ -117,6 +118,7 @@ class Conn:
         return status
 
 
+STATUSES: Counter[int] = Counter()  # every answer's status (0: no answer), for --matrix to say what failed
 MIXES = {"curves": (1.0, 1.0, 1.0), "modes": (0.0, 0.0, 1.0), "mixed": (0.60, 0.75, 0.95)}
 
 
@@ -144,10 +146,12 @@ async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list
             kind, method, path, body = "root-locus", "POST", "/api/v1/analysis/root-locus", LOCUS_BODY
         t0 = time.perf_counter()
         try:
-            ok = await conn.request(method, path, body) == 200
+            status = await conn.request(method, path, body)
         except (OSError, asyncio.IncompleteReadError, ValueError):
-            ok = False
+            status = 0
             conn.writer = None
+        ok = status == 200
+        STATUSES[status] += 1
         stats[kind].append((time.perf_counter() - t0) * 1e3)
         if not ok:
             errors[kind] += 1
@@ -223,6 +227,7 @@ def matrix(args: argparse.Namespace) -> None:
                 asyncio.run(load(base, args.users, 1.0, 10_000, MIXES["mixed"]))  # warm: caches, connections
                 ingest_out: dict[str, float] = {}
                 t = None
+                STATUSES.clear()
                 if with_ingest:
                     t = threading.Thread(target=_ingest_into, args=(ingest_out, base, keys[0], csv))
                     t.start()
@@ -230,8 +235,10 @@ def matrix(args: argparse.Namespace) -> None:
                                                           MIXES["mixed"]))
                 if t is not None:
                     t.join()
-                note = (f"ingest of {args.rows:,} rows {ingest_out['s']:.1f} s, HTTP {int(ingest_out['code'])}"
-                        if with_ingest else "")
+                other = ", ".join(f"{code or 'no answer'}×{k}" for code, k in sorted(STATUSES.items()) if code != 200)
+                note = "; ".join(x for x in (
+                    f"ingest of {args.rows:,} rows {ingest_out['s']:.1f} s, HTTP {int(ingest_out['code'])}"
+                    if with_ingest else "", f"answers other than 200: {other}" if other else "") if x)
                 name = f"{workers} worker{'s' * (workers > 1)}, {'ingest' if with_ingest else 'no ingest'}, " \
                        f"{'replica' if with_replica else 'primary only'}"
                 rows.append((name, summary(stats, errors, elapsed), note))
