@@ -12,6 +12,10 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
+def _split_urls(value: str) -> list[str]:
+    return [u.strip() for u in value.split(",") if u.strip()]
+
+
 class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="STABDB_", extra="ignore")
 
@@ -66,7 +70,7 @@ class Settings(BaseSettings):
     @classmethod
     def _replicas_on_postgres(cls, value: str, info: ValidationInfo) -> str:
         """Replicas are PostgreSQL's streaming standbys of a PostgreSQL primary: SQLite has none, refused here."""
-        urls = [u.strip() for u in value.split(",") if u.strip()]
+        urls = _split_urls(value)
         for name, url in (("STABDB_DATABASE_URL", str(info.data.get("database_url", ""))),
                           *(("STABDB_READ_DATABASE_URL", u) for u in urls)):
             if urls and not url.startswith("postgresql"):
@@ -77,7 +81,7 @@ class Settings(BaseSettings):
     @property
     def read_urls(self) -> list[str]:
         """STABDB_READ_DATABASE_URL as a list (empty entries dropped)."""
-        return [u.strip() for u in self.read_database_url.split(",") if u.strip()]
+        return _split_urls(self.read_database_url)
 
     @property
     def max_upload_bytes(self) -> int:

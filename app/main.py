@@ -41,8 +41,8 @@ from app.ingest.router import router as ingest_router
 from app.limits import Guard, Health
 from app.openapi_examples import add_examples
 from app.query.router import router as query_router
+from app.read_routing import ReadRouting
 from app.reduction.router import router as reduction_router
-from app.replicas import ReadRouting
 from app.sources.router import router as sources_router
 from app.strict import strict_inputs
 
@@ -151,7 +151,7 @@ def create_app() -> FastAPI:
         log.warning("STABDB_WRITE_AUTH=open-local: writes from 127.0.0.1/::1 need no key (development mode)")
     errors.install(app)
 
-    app.add_middleware(ReadRouting)  # innermost: reads to a replica, a write's StabDB-Version (app/replicas.py)
+    app.add_middleware(ReadRouting)  # innermost: reads to a replica, a write's StabDB-Version (app/read_routing.py)
     app.add_middleware(Guard, fastapi_app=app)  # body limits as bytes arrive, early key check, HEAD
     app.add_middleware(Health)  # /healthz answered before everything but the request log (app.limits)
     app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id

@@ -12,7 +12,7 @@ interpolations, stored analyses) picks its database at its first statement, once
 A poller thread per process checks each replica every ``CHECK_S``: its replayed store version and, when that is
 behind the primary's, the time since its last replayed commit (``pg_last_xact_replay_timestamp()``, PostgreSQL
 docs, "System Administration Functions", Table 9.89). A database error while reading from a replica marks it down
-and the request is run once more on the primary (``ReadRouting``), so a replica that dies costs no 5xx unless the
+and the request is run once more on the primary (app/read_routing.py), so a replica that dies costs no 5xx unless the
 answer had already started. Cached answers stay keyed by the store version alone (app/read_cache.py): the same
 version is the same data on the primary and on every replica.
 """
@@ -27,26 +27,20 @@ from contextvars import ContextVar
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-import anyio
 from sqlalchemy import Engine, create_engine, text
 from sqlalchemy.engine import make_url
-from sqlalchemy.exc import DBAPIError, InterfaceError, OperationalError
+from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session
-from starlette.datastructures import MutableHeaders
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app.config import get_settings
 
 log = logging.getLogger("stabdb.replicas")
 
-VERSION_HEADER = "StabDB-Version"  # the store version a write answer carries and a read may send back
-SOURCE_HEADER = "StabDB-Read-From"  # "replica" or "primary": where a read answer's data came from
 CHECK_S = 0.5  # between two health checks of the replicas [s]
 STALE_S = 5.0  # a health check older than this (the poller stuck on a hung host) counts as down [s]
 CONNECT_TIMEOUT_S = 2  # a replica that does not accept a connection within this is down [s]
-REPLAY_MAX_BYTES = 4 * 1024 * 1024  # a request body up to this is kept so the request can run again [bytes]
 
-_VERSION = text("SELECT version FROM store_version WHERE id = 1")
+VERSION = text("SELECT version FROM store_version WHERE id = 1")
 _REPLICA = text("SELECT (SELECT version FROM store_version WHERE id = 1), "
                 "EXTRACT(EPOCH FROM now() - pg_last_xact_replay_timestamp())")
 
@@ -62,13 +56,13 @@ class Routing:
     replica: Replica | None = None  # the replica chosen, if one was
 
 
-_routing: ContextVar[Routing | None] = ContextVar("stabdb_routing", default=None)
+ROUTING: ContextVar[Routing | None] = ContextVar("stabdb_routing", default=None)  # set by app/read_routing.py
 
 
 def mark_write() -> None:
     """The current request writes (it authorised as a writer or admin): its reads go to the primary, and its
     answer carries the store version."""
-    routing = _routing.get()
+    routing = ROUTING.get()
     if routing is not None:
         routing.write = True
 
@@ -129,7 +123,7 @@ class ReplicaSet:
         """One round of health checks: the primary's version first, so a replica is never judged ahead of it."""
         try:
             with self.primary.connect() as conn:
-                self._primary_version = int(conn.execute(_VERSION).scalar() or 0)
+                self._primary_version = int(conn.execute(VERSION).scalar() or 0)
         except DBAPIError:
             pass  # the primary down: judge the replicas against the last version it had
         for r in self.replicas:
@@ -188,7 +182,7 @@ def close_replicas() -> None:
 def read_engine(primary: Engine) -> Engine:
     """The engine the current request reads from (the module docstring's rules); ``primary`` is the primary's
     read engine."""
-    routing = _routing.get()
+    routing = ROUTING.get()
     if routing is None or routing.write or routing.primary_only:
         return primary
     if routing.engine is None:
@@ -208,95 +202,3 @@ class ReadSession(Session):
             primary = super().get_bind(mapper, **kw)
             chosen = self.info["routed_bind"] = read_engine(primary) if isinstance(primary, Engine) else primary
         return chosen
-
-
-def _primary_version() -> int | None:
-    from app.db import get_engine
-
-    try:
-        with get_engine().connect() as conn:
-            return int(conn.execute(_VERSION).scalar() or 0)
-    except DBAPIError:
-        return None
-
-
-def _wanted(scope: Scope) -> tuple[int | None, str | None]:
-    """The StabDB-Version the client sent: (version, None), or (None, what is wrong with it)."""
-    raw = next((v.decode("latin-1") for k, v in scope.get("headers", ()) if k == b"stabdb-version"), None)
-    if raw is None:
-        return None, None
-    raw = raw.strip()
-    if not raw.isdigit() or len(raw) > 18:
-        return None, raw
-    return int(raw), None
-
-
-class ReadRouting:
-    """Pure ASGI: sets each request's ``Routing``; adds ``StabDB-Version`` to a write's answer and
-    ``StabDB-Read-From`` to an answer that read; runs a request once more on the primary when a replica failed
-    under it before its answer started."""
-
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        wanted, bad = _wanted(scope)
-        if bad is not None:
-            from app import errors
-
-            reason = "not a store version (a whole number ≥ 0, as a write's answer gave it)"
-            await errors.envelope(422, "invalid", f"invalid {VERSION_HEADER} header: {reason}", [
-                {"field": VERSION_HEADER, "value": bad[:200], "message": reason}])(scope, receive, send)
-            return
-        routing = Routing(wanted)
-        token = _routing.set(routing)
-        kept: list[Message] | None = []
-        kept_bytes = 0
-        started = False
-
-        async def keeping() -> Message:
-            nonlocal kept, kept_bytes
-            message = await receive()
-            if kept is not None:
-                kept.append(message)
-                kept_bytes += len(message.get("body", b""))
-                if kept_bytes > REPLAY_MAX_BYTES:
-                    kept = None  # too big to keep: this request cannot run twice
-            return message
-
-        async def sending(message: Message) -> None:
-            nonlocal started
-            if message["type"] == "http.response.start":
-                started = True
-                headers = MutableHeaders(scope=message)
-                if routing.write:
-                    version = await anyio.to_thread.run_sync(_primary_version)
-                    if version is not None:
-                        headers[VERSION_HEADER] = str(version)
-                if routing.engine is not None:
-                    headers[SOURCE_HEADER] = "replica" if routing.replica is not None else "primary"
-            await send(message)
-
-        try:
-            try:
-                await self.app(scope, keeping, sending)
-            except DBAPIError as exc:
-                failed = routing.replica
-                if failed is None or started or kept is None:
-                    raise
-                if isinstance(exc, (OperationalError, InterfaceError)):
-                    failed.failed(exc)
-                log.info("a read on replica %s failed (%s): answered from the primary", failed.name,
-                         type(exc.orig).__name__ if exc.orig is not None else type(exc).__name__)
-                again = list(kept)
-
-                async def replaying() -> Message:
-                    return again.pop(0) if again else await receive()
-
-                routing.primary_only, routing.engine, routing.replica = True, None, None
-                await self.app(scope, replaying, sending)
-        finally:
-            _routing.reset(token)
