@@ -17,7 +17,7 @@ Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--
 ingest and with and without a streaming replica taking the reads, on a primary and a replica this script starts
 itself (tests/helpers/replication.py: initdb, ``pg_basebackup -R``, two loopback ports), so nothing else is
 needed. Each of the 8 runs is ``--duration`` s (8 by default) and ``--max-requests`` at most; one table at the
-end: per run and route, requests/s, p50/p99 [ms], errors, and requests/s as a ratio to the first run (one
+end: per run and route, requests/s, p50/p99 [ms], errors, and requests/s as a ratio to the first row (one
 worker, no ingest, no replica). About 2 minutes in all on an idle machine; no run starts after ``--max-total`` s
 (240), so a busy machine prints fewer runs rather than running on.
 
@@ -44,6 +44,7 @@ import threading
 import time
 from collections import Counter
 from pathlib import Path
+from typing import TYPE_CHECKING
 from urllib.parse import urlencode
 
 import httpx
@@ -56,6 +57,9 @@ os.environ.setdefault("STABDB_TEST_POSTGRES_URL", "postgresql+psycopg://postgres
 from bench.modes_bench import INLINE  # noqa: E402
 from tests.helpers.api import wait_ready  # noqa: E402
 from tests.helpers.db import create_pg_database, drop_pg_database  # noqa: E402
+
+if TYPE_CHECKING:
+    from tests.helpers.replication import Cluster
 
 COEFS = ["Cm_q", "Cm_alpha", "CL_alpha", "Cn_r", "Cl_p", "Cn_beta", "Cl_beta", "CY_beta", "Cm_alphadot", "CL_q",
          "Cn_p", "Cl_r", "CY_p", "CY_r", "Cl_q", "Cn_q", "Cm_p", "Cm_r", "CD_alpha", "Cm_de", "CL", "CD", "Cm", "Cl",
@@ -189,10 +193,52 @@ def _ingest_into(out: dict[str, float], base: str, key: str, csv: Path) -> None:
     out["s"], out["code"] = ingest(base, key, csv)
 
 
+def _one_run(args: argparse.Namespace, c: Cluster, keys: list[str], n: int, workers: int, with_ingest: bool,
+             with_replica: bool, work: Path) -> tuple[dict[str, tuple[float, ...]], str]:
+    """One run of --matrix: its servers started, warmed, loaded for --duration s (and an ingest), stopped."""
+    from tests.helpers.server import launch
+
+    auth = {"Authorization": f"Bearer {keys[0]}"}
+    env = {"STABDB_READ_DATABASE_URL": c.replica.url} if with_replica else {}
+    with launch(c.primary.url, work / "spool", keys, workers, **env) as (_proc, server):
+        base = server.base
+        made = httpx.post(f"{base}/api/v1/configurations", headers=auth, json={
+            "slug": "bench-cfg", "name": "load test", "vehicle_kind": "missile", "s_ref": 0.1, "b_ref": 0.3,
+            "c_ref": 0.3})
+        assert made.status_code in (201, 409), made.text  # 409: an earlier run made it
+        csv = work / f"run{n}.csv"
+        if with_ingest:
+            httpx.post(f"{base}/api/v1/sources", headers=auth, json={
+                "slug": f"bench-run{n}", "kind": "cfd", "name": f"load test run {n}"}).raise_for_status()
+            write_csv(csv, f"bench-run{n}", args.rows)
+        c.wait_replayed()
+        if with_replica:  # until the workers' health checks have seen the replica
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline and httpx.get(
+                    f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
+                time.sleep(0.1)
+        asyncio.run(load(base, args.users, 1.0, 10_000, MIXES["mixed"]))  # warm: caches, connections
+        ingest_out: dict[str, float] = {}
+        t = None
+        STATUSES.clear()
+        if with_ingest:
+            t = threading.Thread(target=_ingest_into, args=(ingest_out, base, keys[0], csv))
+            t.start()
+        stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests,
+                                                  MIXES["mixed"]))
+        if t is not None:
+            t.join()
+        other = ", ".join(f"{code or 'no answer'}×{k}" for code, k in sorted(STATUSES.items()) if code != 200)
+        note = "; ".join(x for x in (
+            f"ingest of {args.rows:,} rows {ingest_out['s']:.1f} s, HTTP {int(ingest_out['code'])}"
+            if with_ingest else "", f"answers other than 200: {other}" if other else "") if x)
+        return summary(stats, errors, elapsed), note
+
+
 def matrix(args: argparse.Namespace) -> None:
     """The ``--matrix`` runs (module docstring): a table of 8 runs × the routes, ratios to the first run."""
     from tests.helpers.replication import cluster
-    from tests.helpers.server import launch, prepare_store
+    from tests.helpers.server import prepare_store
 
     work = Path(tempfile.mkdtemp(prefix="stabdb-loadtest-"))
     runs = [(w, ing, rep) for w in (1, 2) for ing in (False, True) for rep in (False, True)]
@@ -200,53 +246,26 @@ def matrix(args: argparse.Namespace) -> None:
     t_start = time.perf_counter()
     with cluster(durable=True) as c:
         keys = prepare_store(c.primary.url, ("writer", "admin"))
-        auth = {"Authorization": f"Bearer {keys[0]}"}
         for n, (workers, with_ingest, with_replica) in enumerate(runs):
             if n and time.perf_counter() - t_start > args.max_total:
                 print(f"run {n + 1}/{len(runs)} and later: skipped, past --max-total {args.max_total:.0f} s",
                       flush=True)
                 break
-            env = {"STABDB_READ_DATABASE_URL": c.replica.url} if with_replica else {}
-            with launch(c.primary.url, work / "spool", keys, workers, **env) as (_proc, server):
-                base = server.base
-                if n == 0:
-                    httpx.post(f"{base}/api/v1/configurations", headers=auth, json={
-                        "slug": "bench-cfg", "name": "load test", "vehicle_kind": "missile", "s_ref": 0.1,
-                        "b_ref": 0.3, "c_ref": 0.3}).raise_for_status()
-                csv = work / f"run{n}.csv"
-                if with_ingest:
-                    httpx.post(f"{base}/api/v1/sources", headers=auth, json={
-                        "slug": f"bench-run{n}", "kind": "cfd", "name": f"load test run {n}"}).raise_for_status()
-                    write_csv(csv, f"bench-run{n}", args.rows)
-                c.wait_replayed()
-                if with_replica:  # until the workers' health checks have seen the replica
-                    deadline = time.monotonic() + 10
-                    while time.monotonic() < deadline and httpx.get(
-                            f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
-                        time.sleep(0.1)
-                asyncio.run(load(base, args.users, 1.0, 10_000, MIXES["mixed"]))  # warm: caches, connections
-                ingest_out: dict[str, float] = {}
-                t = None
-                STATUSES.clear()
-                if with_ingest:
-                    t = threading.Thread(target=_ingest_into, args=(ingest_out, base, keys[0], csv))
-                    t.start()
-                stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests,
-                                                          MIXES["mixed"]))
-                if t is not None:
-                    t.join()
-                other = ", ".join(f"{code or 'no answer'}×{k}" for code, k in sorted(STATUSES.items()) if code != 200)
-                note = "; ".join(x for x in (
-                    f"ingest of {args.rows:,} rows {ingest_out['s']:.1f} s, HTTP {int(ingest_out['code'])}"
-                    if with_ingest else "", f"answers other than 200: {other}" if other else "") if x)
-                name = f"{workers} worker{'s' * (workers > 1)}, {'ingest' if with_ingest else 'no ingest'}, " \
-                       f"{'replica' if with_replica else 'primary only'}"
-                rows.append((name, summary(stats, errors, elapsed), note))
-                print(f"run {n + 1}/{len(runs)}: {name} done", flush=True)
+            name = f"{workers} worker{'s' * (workers > 1)}, {'ingest' if with_ingest else 'no ingest'}, " \
+                   f"{'replica' if with_replica else 'primary only'}"
+            try:
+                rows.append((name, *_one_run(args, c, keys, n, workers, with_ingest, with_replica, work)))
+            except (RuntimeError, httpx.HTTPError) as exc:  # a server that did not start on a very busy machine
+                print(f"run {n + 1}/{len(runs)}: {name} failed: {exc}", flush=True)
+                continue
+            print(f"run {n + 1}/{len(runs)}: {name} done", flush=True)
+    if not rows:
+        print("no run finished")
+        return
     base_run = rows[0][1]
     print(f"\nload test: {args.users} clients, mixed reads (curves 60 %, interpolations 15 %, inline modes 20 %, "
           f"stored root loci 5 %), {args.duration:.0f} s a run, loopback; {time.perf_counter() - t_start:.0f} s in all")
-    print(f"{'run':38s} {'route':12s} {'req/s':>8s} {'p50 ms':>8s} {'p99 ms':>8s} {'errors':>6s} {'× run 1':>8s}")
+    print(f"{'run':38s} {'route':12s} {'req/s':>8s} {'p50 ms':>8s} {'p99 ms':>8s} {'errors':>6s} {'× row 1':>8s}")
     for name, per_route, note in rows:
         for kind, (rps, p50, p99, err) in per_route.items():
             ratio = rps / base_run[kind][0] if kind in base_run else float("nan")
