@@ -7,7 +7,7 @@ export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: venv run migrate seed test lint typecheck pytest bench container-test clean
+.PHONY: venv run migrate seed test lint typecheck pytest bench container-test loadtest clean
 
 $(BIN)/stabdb: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -57,6 +57,11 @@ bench: venv
 # Dockerfile built on it and its ENTRYPOINT run by buildah, every check printed (root; tests/container/check_image.py)
 container-test:
 	$(PY) tests/container/check_image.py
+
+# Mixed reads against 1 and 2 workers, with and without an ingest and a streaming replica (its own primary and
+# replica on loopback, started and removed by the script); about 2 minutes: bench/load_test.py --matrix.
+loadtest: venv
+	$(BIN)/python bench/load_test.py --matrix
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache
