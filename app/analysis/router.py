@@ -5,7 +5,9 @@ from __future__ import annotations
 from fastapi import APIRouter, Depends, Header, Response
 from fastapi.responses import HTMLResponse
 
+from app.analysis import envelope as envelope_service
 from app.analysis import service, studies
+from app.analysis.envelope_schemas import EnvelopeRequest, EnvelopeResponse
 from app.analysis.report import report_html
 from app.analysis.schemas import ModesRequest, ModesResponse
 from app.analysis.study_schemas import (
@@ -34,6 +36,14 @@ def modes(body: ModesRequest) -> Response:
     """Eigenvalues, named modes (ω_n [rad/s], ζ, period [s], T½/T2 [s], cycles to half), eigenvectors, the
     state matrix (states u, v, w [m/s], p, q, r [rad/s], φ, θ [rad]), quartics and flying-qualities verdicts."""
     return json_response(service.modes(body))
+
+
+@router.post("/envelope", response_model=EnvelopeResponse,
+             summary="Modes and MIL-F-8785C levels at every condition of a stored Mach × α (or × altitude) grid")
+def envelope(body: EnvelopeRequest) -> Response:
+    """Each condition analysed as POST /modes analyses it (the same answer to the last digit); a condition that
+    request refuses is listed with the refusal. Conditions × 50 within STABDB_ANALYSIS_MAX_POINTS."""
+    return json_response(envelope_service.envelope(body))
 
 
 @router.post("/root-locus", response_model=RootLocusResponse | RootLocusColumnarResponse,
