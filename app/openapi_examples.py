@@ -91,6 +91,8 @@ EXAMPLES: dict[tuple[str, str], Any] = {
     ("/api/v1/ingest", "multipart/form-data"): {"file": _CSV, "dry_run": "true"},
     ("/api/v1/ingest/stream", "text/csv"): _CSV,
     ("/api/v1/analysis/modes", "application/json"): {"stored": _NAVION, "criteria": _CRITERIA},
+    ("/api/v1/analysis/envelope", "application/json"): {
+        "configuration": "navion", "grid": "mach_alpha", "altitude": 609.6, "criteria": _CRITERIA},
     ("/api/v1/analysis/root-locus", "application/json"): {
         "stored": _NAVION, "derivative": "Cm_alpha", "range": [-2.0, 0.5], "steps": 201},
     ("/api/v1/analysis/sensitivity", "application/json"): {"stored": _NAVION, "criteria": _CRITERIA},

@@ -20,6 +20,7 @@ from app.analysis.envelope_schemas import (
     EnvelopeModeOut,
     EnvelopeRequest,
     EnvelopeResponse,
+    ReportRequest,
 )
 from app.analysis.prepare import Request, _mass_case, as_request, prepare_stored
 from app.analysis.present import respond
@@ -47,6 +48,17 @@ def condition_request(req: EnvelopeRequest, mach: float, altitude: float, alpha_
     return ModesRequest(stored=stored, criteria=req.criteria)
 
 
+def for_report(req: ReportRequest) -> EnvelopeRequest:
+    """The envelope a report asks for: its stored model (without the condition and α) over its grid."""
+    s, grid = req.stored, req.envelope
+    assert s is not None and grid is not None and req.criteria is not None  # ReportRequest checks it
+    return EnvelopeRequest(**grid.model_dump(exclude_unset=True), configuration=s.configuration, mass_case=s.mass_case,
+                           sources=s.sources, beta_deg=s.beta_deg, offset=s.offset, combined=s.combined,
+                           extrapolate=s.extrapolate, fill_missing=s.fill_missing, assume_zero=s.assume_zero,
+                           allow_missing=s.allow_missing, gamma_deg=s.motion.gamma_deg,
+                           load_factor=s.motion.load_factor, criteria=req.criteria)
+
+
 def stored_grid(db: Session, configuration_id: int, source_ids: list[int]) -> tuple[list[float], list[float]]:
     """The Mach numbers and α [deg] stored for the configuration in these sources (a Mach-independent table holds
     at every Mach, so it adds α but no Mach)."""
@@ -54,7 +66,7 @@ def stored_grid(db: Session, configuration_id: int, source_ids: list[int]) -> tu
                       .join(ValueSeries, ValueSeries.id == DerivativeValue.series_id)
                       .where(DerivativeValue.configuration_id == configuration_id,
                              DerivativeValue.source_id.in_(source_ids)).distinct()).all()
-    machs = sorted({float(m) for m, _, free in rows if not free and 0 < m < 30})
+    machs = sorted({float(m) for m, _, free in rows if not free and 1e-3 <= m < 30})
     alphas = sorted({float(a) for _, a, _ in rows if -90 < a < 90})
     return machs, alphas
 
@@ -117,12 +129,13 @@ def _condition(db: Session, req: EnvelopeRequest, mach: float, altitude: float,
 
 
 def _maps(conditions: list[EnvelopeConditionOut]) -> list[EnvelopeMapOut]:
-    """Every verdict that gives a level at some condition, in the order the modes answer lists them."""
+    """Every verdict judged by levels, in the order the modes answer lists them: one that gives a level at some
+    condition, or says at one that it meets none (app/dynamics/criteria.py words that "No level: …")."""
     seen: dict[tuple[str, str, str], EnvelopeMapOut] = {}
     for c in conditions:
         for v in c.verdicts:
             key = (v.criterion, v.mode, v.quantity)
-            if v.level is not None and key not in seen:
+            if (v.level is not None or v.sentence.startswith("No level")) and key not in seen:
                 seen[key] = EnvelopeMapOut(criterion=v.criterion, mode=v.mode, quantity=v.quantity, paragraph=v.paragraph)
     return list(seen.values())
 

@@ -8,15 +8,48 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.analysis.schemas import Complex, CriteriaIn, MissingPolicy, RealRootOut, VerdictOut
+from app.analysis.study_schemas import RootLocusRequest
 from app.schemas_common import Num, Slug
 
 MAX_AXIS = 200  # values on one axis of the grid
-Mach = Annotated[Num, Field(gt=0, lt=30)]
+Mach = Annotated[Num, Field(ge=1e-3, lt=30)]  # as ConditionIn.mach
 Alpha = Annotated[Num, Field(gt=-90, lt=90)]
 Altitude = Annotated[Num, Field(ge=-5000, le=80000)]
 
 
-class EnvelopeRequest(MissingPolicy):
+class EnvelopeGrid(BaseModel):
+    """Which flight conditions: the stored Mach × α grid at one altitude, or Mach × altitude with the trim solved."""
+
+    model_config = ConfigDict(extra="forbid")
+    grid: Literal["mach_alpha", "mach_altitude"] = Field(
+        default="mach_alpha", description="mach_alpha: the stored Mach × α grid at one altitude (V from Mach and the "
+                                          "ISA); mach_altitude: Mach × altitude with the trim α solved at each")
+    altitude: Num | None = Field(default=None, ge=-5000, le=80000,
+                                 description="mach_alpha: the geopotential altitude of every condition [m] (ISA)")
+    altitudes: list[Altitude] | None = Field(default=None, min_length=1, max_length=MAX_AXIS,
+                                             description="mach_altitude: the altitudes [m] (ISA)")
+    mach: list[Mach] | None = Field(default=None, min_length=1, max_length=MAX_AXIS,
+                                    description="the Mach numbers (default: every Mach stored for the configuration)")
+    alpha_deg: list[Alpha] | None = Field(default=None, min_length=1, max_length=MAX_AXIS,
+                                          description="mach_alpha: the α [deg] (default: every α stored)")
+
+    @model_validator(mode="after")
+    def _grid(self) -> EnvelopeGrid:
+        if self.grid == "mach_alpha":
+            if self.altitude is None:
+                raise ValueError("grid mach_alpha needs 'altitude' [m]")
+            if self.altitudes is not None:
+                raise ValueError("'altitudes' belongs to grid mach_altitude; give 'altitude'")
+        else:
+            if not self.altitudes:
+                raise ValueError("grid mach_altitude needs 'altitudes' [m]")
+            if self.altitude is not None or self.alpha_deg is not None:
+                raise ValueError("grid mach_altitude solves α at each condition: give 'altitudes', not 'altitude' "
+                                 "or 'alpha_deg'")
+        return self
+
+
+class EnvelopeRequest(EnvelopeGrid, MissingPolicy):
     """The stored model of a modes request without its flight condition, and the grid of conditions to take it to."""
 
     model_config = ConfigDict(extra="forbid")
@@ -34,32 +67,6 @@ class EnvelopeRequest(MissingPolicy):
     gamma_deg: Num = Field(default=0.0, ge=-90, le=90, description="climb angle [deg] at every condition")
     load_factor: Num = Field(default=1.0, ge=1.0, le=100.0, description="n of a steady level coordinated turn [g]")
     criteria: CriteriaIn = Field(description="MIL-F-8785C class and category the levels are given for")
-    grid: Literal["mach_alpha", "mach_altitude"] = Field(
-        default="mach_alpha", description="mach_alpha: the stored Mach × α grid at one altitude (V from Mach and the "
-                                          "ISA); mach_altitude: Mach × altitude with the trim α solved at each")
-    altitude: Num | None = Field(default=None, ge=-5000, le=80000,
-                                 description="mach_alpha: the geopotential altitude of every condition [m] (ISA)")
-    altitudes: list[Altitude] | None = Field(default=None, min_length=1, max_length=MAX_AXIS,
-                                             description="mach_altitude: the altitudes [m] (ISA)")
-    mach: list[Mach] | None = Field(default=None, min_length=1, max_length=MAX_AXIS,
-                                    description="the Mach numbers (default: every Mach stored for the configuration)")
-    alpha_deg: list[Alpha] | None = Field(default=None, min_length=1, max_length=MAX_AXIS,
-                                          description="mach_alpha: the α [deg] (default: every α stored)")
-
-    @model_validator(mode="after")
-    def _grid(self) -> EnvelopeRequest:
-        if self.grid == "mach_alpha":
-            if self.altitude is None:
-                raise ValueError("grid mach_alpha needs 'altitude' [m]")
-            if self.altitudes is not None:
-                raise ValueError("'altitudes' belongs to grid mach_altitude; give 'altitude'")
-        else:
-            if not self.altitudes:
-                raise ValueError("grid mach_altitude needs 'altitudes' [m]")
-            if self.altitude is not None or self.alpha_deg is not None:
-                raise ValueError("grid mach_altitude solves α at each condition: give 'altitudes', not 'altitude' "
-                                 "or 'alpha_deg'")
-        return self
 
 
 class EnvelopeModeOut(BaseModel):
@@ -118,3 +125,18 @@ class EnvelopeResponse(BaseModel):
     maps: list[EnvelopeMapOut]
     conditions: list[EnvelopeConditionOut] = Field(description="Mach-major: every y value at the first Mach, then the next")
     warnings: list[str]
+
+
+class ReportRequest(RootLocusRequest):
+    """The report's body: a root-locus request, and optionally the envelope map of its stored model."""
+
+    envelope: EnvelopeGrid | None = Field(
+        default=None, description="also draw the envelope map over this grid (needs 'stored' and 'criteria'): the "
+                                  "stored model's configuration, mass case, sources, policies and motion (γ, n) at "
+                                  "every condition")
+
+    @model_validator(mode="after")
+    def _envelope_needs(self) -> ReportRequest:
+        if self.envelope is not None and (self.stored is None or self.criteria is None):
+            raise ValueError("'envelope' needs a 'stored' model and 'criteria' (the levels it maps)")
+        return self

@@ -10,10 +10,12 @@ import numpy as np
 import plotly.graph_objects as go
 from sqlalchemy.orm import Session
 
+from app.analysis.envelope import envelope, for_report
+from app.analysis.envelope_report import envelope_section
+from app.analysis.envelope_schemas import ReportRequest
 from app.analysis.schemas import ModeOut
 from app.analysis.service import modes as analyse
 from app.analysis.studies import root_locus
-from app.analysis.study_schemas import RootLocusRequest
 from app.derivatives.suspects import SUSPECT_PREFIX
 
 MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "#d62728", "roll": "#2ca02c",
@@ -31,7 +33,7 @@ def _fmt(x: float | None, spec: str = ".4g") -> str:
     return "—" if x is None else format(x, spec)
 
 
-def _of(req: RootLocusRequest, db: Session | None) -> str:
+def _of(req: ReportRequest, db: Session | None) -> str:
     """What the report is of: the stored configuration's name (user text: escaped wherever it goes), or an inline
     model."""
     if req.stored is None:
@@ -52,7 +54,7 @@ def _roots(m: ModeOut) -> str:
     return f"{m.eigenvalue.re:.4g} ± {abs(m.eigenvalue.im):.4g}j" if m.eigenvalue.im else f"{m.eigenvalue.re:.4g}"
 
 
-def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
+def report_html(req: ReportRequest, db: Session | None = None) -> str:
     modes = analyse(req.modes_request(), db)
     of = _of(req, db)
     fig = go.Figure()
@@ -94,6 +96,8 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
     used = "".join(f"<tr><td>{html.escape(u.name)}</td><td>{u.value:.5g}</td>"
                    f"<td>{html.escape(u.source or u.note or '')}</td></tr>" for u in modes.derivatives_used)
     figure = fig.to_html(include_plotlyjs=True, full_html=False)
+    derived = [f"{u.name} derived: {u.note}" for u in modes.derivatives_used if u.kind == "derived"]
+    section = envelope_section(envelope(for_report(req), db)) if req.envelope is not None else ""
     parts: list[Any] = [
         f"<!doctype html><html lang='en'><head><meta charset='utf-8'><title>StabDB modes report: {html.escape(of)}</title>",
         "<style>body{font-family:system-ui,sans-serif;margin:1.5rem;color:#1b2430}table{border-collapse:collapse;margin:.5rem 0}"
@@ -109,7 +113,9 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         verdicts, "</table>", figure,
         "<h2>Derivatives used</h2><table><tr><th>name</th><th>value [per rad]</th><th>source</th></tr>", used, "</table>",
         f"<p>Assumed zero: {html.escape(', '.join(modes.assumed_zero)) or 'none'}.</p>",
-        "".join(f"<p>Note: {html.escape(w)}</p>" for w in modes.warnings if not w.startswith(SUSPECT_PREFIX)),
+        "".join(f"<p>Note: {html.escape(w)}</p>" for w in [*derived, *modes.warnings] if not w.startswith(SUSPECT_PREFIX)),
+        "".join(f"<p>Note: {html.escape(m.name)}: {html.escape(w)}</p>" for m in modes.modes for w in m.warnings),
+        section,
         "</body></html>",
     ]
     return "".join(parts)

@@ -7,7 +7,7 @@ from fastapi.responses import HTMLResponse
 
 from app.analysis import envelope as envelope_service
 from app.analysis import service, studies
-from app.analysis.envelope_schemas import EnvelopeRequest, EnvelopeResponse
+from app.analysis.envelope_schemas import EnvelopeRequest, EnvelopeResponse, ReportRequest
 from app.analysis.report import report_html
 from app.analysis.schemas import ModesRequest, ModesResponse
 from app.analysis.study_schemas import (
@@ -89,7 +89,8 @@ def response(body: ResponseRequest, accept: str = Header(default="application/js
 
 @router.post("/report", summary="The modes (and a root locus) as a standalone HTML report, plotly.js inlined",
              response_class=Response, responses={200: {"content": {"text/html": {}}, "description": "the report"}})
-def report(body: RootLocusRequest) -> HTMLResponse:
-    """Same body as root-locus; without 'derivative' only the modes are drawn. Works offline once saved."""
+def report(body: ReportRequest) -> HTMLResponse:
+    """Same body as root-locus; without 'derivative' only the modes are drawn; with 'envelope' the envelope map
+    (its verdict sentences and every condition's warnings) follows. Works offline once saved."""
     disposition = 'attachment; filename="stabdb-modes-report.html"'
     return HTMLResponse(report_html(body), headers={"Content-Disposition": disposition})

@@ -31,7 +31,7 @@ class ConditionIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     V: Num | None = Field(default=None, ge=0.1, le=1e4, description="true airspeed [m/s] or [ft/s]")
     rho: Num | None = Field(default=None, ge=1e-9, le=100, description="air density [kg/m³] or [slug/ft³]")
-    mach: Num | None = Field(default=None, gt=0, lt=30, description="Mach number")
+    mach: Num | None = Field(default=None, ge=1e-3, lt=30, description="Mach number (at least 0.001)")
     altitude: Num | None = Field(default=None, ge=-5000, le=80000, description="geopotential altitude [m] or [ft] (ISA)")
 
     @model_validator(mode="after")
