@@ -1,12 +1,13 @@
 // Dashboard entry: one view at a time, the view is part of the URL state.
 import { showCompare } from "./compare.js";
 import { showCurves } from "./curves.js";
+import { showEnvelope } from "./envelope.js";
 import { showIngest } from "./ingest.js";
 import { showModes } from "./modes.js";
 import { showReduce } from "./reduce.js";
 import { setKey, showError } from "./api.js";
 
-const VIEWS = { curves: showCurves, compare: showCompare, modes: showModes, ingest: showIngest, reduce: showReduce };
+const VIEWS = { curves: showCurves, compare: showCompare, modes: showModes, envelope: showEnvelope, ingest: showIngest, reduce: showReduce };
 
 async function show(view) {
   const name = VIEWS[view] ? view : "curves";
