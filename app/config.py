@@ -52,7 +52,8 @@ class Settings(BaseSettings):
     analysis_queue: int = Field(default=8, ge=0, description=(
         "Heavy requests per worker that may wait (up to 2 s) for a place; beyond it a 503 with Retry-After"))
     analysis_max_points: int = Field(default=20_000, ge=100, description=(
-        "Budget of one analysis request: locus derivatives × steps (and 5× this in response samples)"))
+        "Budget of one analysis request: locus derivatives × steps (and 5× this in response samples; 50 per "
+        "envelope condition)"))
     rate_limit_per_minute: float = Field(default=120.0, ge=0, description=(
         "Heavy requests (analysis, reduction) a minute per key, or per address without one; 0 turns it off"))
     rate_limit_loopback: bool = Field(default=False, description="also rate-limit clients on 127.0.0.1/::1")

@@ -85,8 +85,8 @@ async function draw() {
   await Plotly.react(gd, [trace], layout, plotConfig("envelope"));
   gd.removeAllListeners?.("plotly_click");
   gd.on("plotly_click", (ev) => {
-    const p = ev.points[0];
-    const c = env.conditions.find((x) => x.mach === p.x && (env.grid === "mach_alpha" ? x.alpha_deg : x.altitude) === p.y);
+    const [i, j] = ev.points[0].pointIndex;  // a heatmap's cell: [row (y), column (x)]
+    const c = env.conditions[j * ys.length + i];
     if (c) location.assign(modesLink(env, c));
   });
   saveState();

@@ -40,10 +40,10 @@ def test_the_map_and_a_click_to_the_modes(live: str, browser: Any) -> None:
     pg.shot("envelope-view")
 
     target = next(c for c in env["conditions"] if c["analysed"] and c["alpha_deg"] == 4.0)
-    box = pg.page.evaluate("""(([x, y]) => { const gd = document.getElementById('e-plot'); const L = gd._fullLayout;
-        const r = gd.querySelector('.nsewdrag').getBoundingClientRect();
-        return [r.left + L.xaxis.l2p(L.xaxis.d2l(x)), r.top + L.yaxis.l2p(L.yaxis.d2l(y))]; })""",
-                           [target["mach"], target["alpha_deg"]])
+    j, i = env["mach"].index(target["mach"]), env["alpha_deg"].index(target["alpha_deg"])
+    box = pg.page.evaluate("""(([j, i]) => { const gd = document.getElementById('e-plot'); const L = gd._fullLayout;
+        const r = gd.querySelector('.nsewdrag').getBoundingClientRect();  // category axes: a cell's index
+        return [r.left + L.xaxis.l2p(j), r.top + L.yaxis.l2p(i)]; })""", [j, i])
     pg.page.mouse.move(box[0], box[1])
     pg.page.mouse.click(box[0], box[1])
     pg.page.wait_for_url("**view=modes**")

@@ -1,0 +1,87 @@
+"""Flight-envelope latency: POST /api/v1/analysis/envelope over 200 conditions, in-process and over HTTP, as a ratio
+to the bare eigen-solves (numpy.linalg.eig of the same 200 state matrices, one call each, and batched) timed in the
+same process. Target: 200 conditions answer within 2 s.
+
+Two stores of the seed: the Navion's stored derivatives (10 Mach × 20 α, Mach clamped to its one stored Mach), and
+the F-16's coefficient tables (10 Mach × 20 α), whose every derivative is a slope derived from the tables.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from bench.common import RawHttp, seeded_sqlite, server
+from tests.helpers.server import free_port
+
+ALPHAS = [round(-2.0 + 14.0 * i / 19, 4) for i in range(20)]  # -2 … 12 deg
+CASES: dict[str, dict[str, Any]] = {
+    "Navion, stored derivatives": {"configuration": "navion", "altitude": 609.6, "extrapolate": "nearest",
+                                   "mach": [round(0.10 + 0.015 * i, 4) for i in range(10)], "alpha_deg": ALPHAS,
+                                   "criteria": {"vehicle_class": "I", "category": "B"}},
+    "F-16, slopes from tables": {"configuration": "f-16", "altitude": 3048.0,
+                                 "mach": [round(0.2 + 0.05 * i, 4) for i in range(10)], "alpha_deg": ALPHAS,
+                                 "criteria": {"vehicle_class": "IV", "category": "A"}},
+}
+
+
+def _matrices(body: dict[str, Any]) -> np.ndarray:
+    """The 200 state matrices the envelope solves, built by the same preparation."""
+    from app.analysis.envelope import condition_request
+    from app.analysis.envelope_schemas import EnvelopeRequest
+    from app.analysis.prepare import prepare
+
+    req = EnvelopeRequest.model_validate(body)
+    assert req.mach is not None and req.alpha_deg is not None and req.altitude is not None
+    mats = [np.asarray(prepare(None, condition_request(req, m, req.altitude, a)).model.A)
+            for m in req.mach for a in req.alpha_deg]
+    return np.stack(mats)
+
+
+def _median_s(fn: Any, n: int) -> float:
+    out = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        fn()
+        out.append(time.perf_counter() - t0)
+    return statistics.median(out)
+
+
+def main() -> None:
+    url = seeded_sqlite("stabdb-bench-envelope-")
+    from app.analysis.envelope import envelope
+
+    port = free_port()
+    rows = []
+    with server(url, port) as client:
+        raw = RawHttp(port)
+        for label, body in CASES.items():
+            answer = envelope(body)
+            analysed = sum(c.analysed for c in answer.conditions)
+            assert len(answer.conditions) == 200, len(answer.conditions)
+            mats = _matrices(body)
+            single = _median_s(lambda mats=mats: [np.linalg.eig(a) for a in mats], 20)
+            batched = _median_s(lambda mats=mats: np.linalg.eig(mats), 20)
+            runs = 5 if label.startswith("Navion") else 3
+            in_proc = _median_s(lambda body=body: envelope(body), runs)
+            payload = json.dumps(body).encode()
+            assert client.post("/api/v1/analysis/envelope", json=body).status_code == 200
+            http = _median_s(lambda payload=payload: raw.request("POST", "/api/v1/analysis/envelope", payload), runs)
+            rows.append((label, analysed, single, batched, in_proc, http))
+        raw.close()
+    print("200 conditions per request; bare eigen-solves of the same 200 state matrices in this process")
+    for label, analysed, single, batched, in_proc, http in rows:
+        print(f"{label:28s} analysed {analysed:3d}/200  eig x200 {single * 1e3:6.2f} ms  batched eig {batched * 1e3:6.2f} ms"
+              f"  in-process {in_proc * 1e3:7.0f} ms ({in_proc / single:5.0f}x)  HTTP {http * 1e3:7.0f} ms "
+              f"({http / single:5.0f}x)  (target <= 2000 ms)")
+
+
+if __name__ == "__main__":
+    main()
