@@ -61,7 +61,6 @@ def main() -> None:
     port = free_port()
     rows = []
     with server(url, port) as client:
-        raw = RawHttp(port)
         for label, body in CASES.items():
             answer = envelope(body)
             analysed = sum(c.analysed for c in answer.conditions)
@@ -69,13 +68,16 @@ def main() -> None:
             mats = _matrices(body)
             single = _median_s(lambda mats=mats: [np.linalg.eig(a) for a in mats], 20)
             batched = _median_s(lambda mats=mats: np.linalg.eig(mats), 20)
-            runs = 5 if label.startswith("Navion") else 3
+            runs = 5 if label.startswith("Navion") else 2
             in_proc = _median_s(lambda body=body: envelope(body), runs)
             payload = json.dumps(body).encode()
             assert client.post("/api/v1/analysis/envelope", json=body).status_code == 200
-            http = _median_s(lambda payload=payload: raw.request("POST", "/api/v1/analysis/envelope", payload), runs)
+            raw = RawHttp(port)  # a new connection: the server closes one left idle past its keep-alive
+            http = _median_s(lambda raw=raw, payload=payload: raw.request("POST", "/api/v1/analysis/envelope", payload),
+                             runs)
+            raw.close()
             rows.append((label, analysed, single, batched, in_proc, http))
-        raw.close()
+            print(f"{label}: done", flush=True)
     print("200 conditions per request; bare eigen-solves of the same 200 state matrices in this process")
     for label, analysed, single, batched, in_proc, http in rows:
         print(f"{label:28s} analysed {analysed:3d}/200  eig x200 {single * 1e3:6.2f} ms  batched eig {batched * 1e3:6.2f} ms"

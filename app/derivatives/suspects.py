@@ -19,7 +19,7 @@ import pyarrow.compute as pc
 from sqlalchemy import Connection, and_, bindparam, case, exists, func, insert, select, update
 from sqlalchemy.orm import Session, aliased
 
-from app import store_version
+from app import read_cache, store_version
 from app.configurations.models import Configuration
 from app.derivatives.lookup import Found
 from app.derivatives.models import OPTIONAL_INDEX, SERIES_KEY, DerivativeValue, SuspectFlag, ValueSeries
@@ -241,6 +241,33 @@ def review(db: Session, flag_id: int, by: str) -> dict[str, Any]:
     return _as_dicts(db, [flag])[0]
 
 
+@dataclass(frozen=True)
+class _OpenFlag:
+    id: int
+    coefficient: str
+    source_id: int
+    batch_id: int
+    mach: float
+    beta_deg: float
+    offset_x: float | None
+    offset_y: float | None
+    offset_z: float | None
+    reason: str
+
+
+def _open_flags(db: Session, configuration_id: int) -> tuple[_OpenFlag, ...]:
+    """The configuration's unreviewed flags, from the result cache while the store version holds (a flag is
+    written, and reviewed, with a version bump): one query per configuration and version, not one per analysis
+    (an envelope analyses hundreds of conditions)."""
+    def compute() -> tuple[_OpenFlag, ...]:
+        rows = db.scalars(select(SuspectFlag).where(SuspectFlag.configuration_id == configuration_id,
+                                                    SuspectFlag.reviewed_at.is_(None)).order_by(SuspectFlag.id)).all()
+        return tuple(_OpenFlag(f.id, f.coefficient, f.source_id, f.batch_id, f.mach, f.beta_deg, f.offset_x, f.offset_y,
+                               f.offset_z, f.reason) for f in rows)
+
+    return read_cache.cached(db, ("open_suspect_flags", configuration_id), compute)
+
+
 def suspect_warnings(db: Session, configuration_id: int, found: Mapping[str, Found]) -> list[str]:
     """A warning for every open flag on a stored value an analysis used: the flag's batch wrote one of the points
     the value was interpolated from (with a weight), in the sweep of that derivative, source, Mach, β and
@@ -253,10 +280,8 @@ def suspect_warnings(db: Session, configuration_id: int, found: Mapping[str, Fou
                 used.setdefault((name, hit.source.id, int(batch)), set()).add(tuple(p.coords[:5]))
     if not used:
         return []
-    flags = db.scalars(select(SuspectFlag).where(
-        SuspectFlag.configuration_id == configuration_id, SuspectFlag.reviewed_at.is_(None),
-        SuspectFlag.batch_id.in_({b for _, _, b in used}), SuspectFlag.coefficient.in_({n for n, _, _ in used}))
-        .order_by(SuspectFlag.id)).all()
+    batches, names = {b for _, _, b in used}, {n for n, _, _ in used}
+    flags = [f for f in _open_flags(db, configuration_id) if f.batch_id in batches and f.coefficient in names]
     out = []
     for f in flags:
         where = (f.mach, f.beta_deg, f.offset_x, f.offset_y, f.offset_z)
