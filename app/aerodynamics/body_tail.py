@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import (
@@ -23,15 +24,40 @@ from app.aerodynamics.buildup import (
     surface_zero_lift,
 )
 from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
+from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.tail_lattice import junction
 
 
-def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],
-                       naca: Mapping[str, str]) -> Estimate:
-    """The estimate of a case whose deck has a $BODY and no $WGPLNF (``rd`` its namelists, refusals already
-    checked), at ``machs`` and the angles of attack ``linear`` [deg] of the linear range."""
+@dataclass(frozen=True)
+class _BodyLayout:
+    """A wingless configuration as the build-up reads it: the body, its tails, the reference geometry [m, m²] (the
+    deck's, required), the moment centre [m], section slopes per Mach [1/rad] and the body's slender-body slopes."""
+
+    body: Body
+    tail: Panel | None
+    fin: Panel | None
+    ventral: Panel | None
+    s_ref: float
+    c_ref: float
+    b_ref: float
+    x_cg: float
+    z_cg: float
+    tail_slopes: tuple[float, ...]
+    fin_slopes: tuple[float, ...]
+    ventral_slopes: tuple[float, ...]
+    fin_up: bool
+    tail_dihedral: float  # [rad]
+    k2k1: float
+    cn_alpha_b: float  # [1/rad] the body's C_Nα (4.2.1.1)
+    cm_alpha_b: float  # [1/rad] the body's C_mα (4.2.2.1)
+    zero_h: float  # [rad] the tail's zero lift
+    cm0: float  # the tail's zero-lift moment (4.1.4.1), referred to S and c̄
+
+
+def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> _BodyLayout:
+    """The body and its tails, every default assumed noted in the order it is read; no body is refused."""
     body = rd.body()
     if body is None:
         raise Refused("WGPLNF", None, "neither a wing nor a body: nothing to estimate")
@@ -51,56 +77,71 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
     tail_dihedral = math.radians(rd.number("HTPLNF", "DHDADI", 0.0, why="no dihedral")) if tail is not None else 0.0
     k2k1 = apparent_mass(rd, body)
     cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, s_ref, c_ref, x_cg)
-    alphas_rad = tuple(math.radians(a) for a in linear)
-    values: dict[str, list[float]] = {"CL_alpha": [], "Cm_alpha": []}
-    if tail is not None:
-        values.update({"CL_q": [], "Cm_q": []})
-    by_alpha: dict[str, list[tuple[float, ...]]] = {"CY_beta": [], "Cn_beta": [], "Cl_beta": []}
-    if fin is not None:
-        by_alpha["Cn_r"] = []
-        by_alpha["Cl_r"] = []
-    parts: dict[str, list[float]] = {"CNa_body": [], "Cma_body": []}
-    sections: dict[str, tuple[str, ...]] = {"CL_alpha": ("4.2.1.1",), "Cm_alpha": ("4.2.2.1",)}
-    lateral_sections: tuple[str, ...] = ()
     zero_h, cm0 = 0.0, 0.0
     if tail is not None:  # the tail's zero lift and zero-lift moment (4.1.4.1), referred to S and c̄
         at_zero = surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca, "ALIH")
         zero_h, cm0 = at_zero.alpha, at_zero.moment * tail.area * tail.mac / (s_ref * c_ref)
-    coefficients: dict[str, list[tuple[float, ...]]] = {"CL": [], "Cm": []}
-    for i, mach in enumerate(machs):
-        cl_alpha, cm_alpha = cn_alpha_b, cm_alpha_b
-        lifting = [Lifting(cn_alpha_b, 0.0, x_cg)]  # the body's lift, its moment a couple (below)
-        parts["CNa_body"].append(cn_alpha_b)
-        parts["Cma_body"].append(cm_alpha_b)
-        horizontal = None
-        if tail is not None:
-            # the tail's exposed panels on the body (4.1.3.2, 4.3.1.2) in the free stream: no wing, no downwash
-            ht = panels_on_body(tail, tail_slopes[i], mach, s_ref, True)
-            cla_h, kh, kb = ht.lift, ht.k_panels, ht.k_body
-            arm = (ht.x_ac - x_cg) / c_ref
-            cl_alpha += cla_h
-            cm_alpha -= cla_h * arm
-            values["CL_q"].append(m.tail_pitch_rate_lift(cla_h, 1.0, arm))
-            values["Cm_q"].append(m.tail_pitch_damping(cla_h, 1.0, arm))
-            for k, v in (("CLa_H", cla_h), ("K_H(B)", kh), ("K_B(H)", kb)):
-                parts.setdefault(k, []).append(v)
-            horizontal = Surface(tail, cla_h, m.section_slope_ratio(tail_slopes[i], mach), tail_dihedral, zero_h)
-            lifting.append(Lifting(cla_h, zero_h, ht.x_ac))
-        for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cm0, x_cg, c_ref, cm_alpha_b),
-                                  strict=True):
-            coefficients[k].append(coefficient)
-        values["CL_alpha"].append(cl_alpha)
-        values["Cm_alpha"].append(cm_alpha)
-        lat = lateral(None, body, k2k1, horizontal, Fin(fin, fin_slopes[i], fin_up) if fin is not None else None,
-                      mach, alphas_rad, s_ref, b_ref, c_ref, x_cg, z_cg,
-                      Fin(ventral, ventral_slopes[i], False) if ventral is not None else None)
-        for k, t in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
-                     ("Cn_r", lat.cn_r), ("Cl_r", lat.cl_r)):
-            if t is not None and k in by_alpha:
-                by_alpha[k].append(t)
-        for k, v in lat.parts.items():
-            parts.setdefault(k, []).append(v)
-        lateral_sections = lat.sections
+    return _BodyLayout(body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, tail_slopes, fin_slopes,
+                       ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0)
+
+
+@dataclass
+class _BodyTables:
+    """What the build-up gathers Mach by Mach (the configuration decides which derivatives there are)."""
+
+    values: dict[str, list[float]]
+    by_alpha: dict[str, list[tuple[float, ...]]]
+    parts: dict[str, list[float]] = field(default_factory=lambda: {"CNa_body": [], "Cma_body": []})
+    coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
+    lateral_sections: tuple[str, ...] = ()
+
+
+def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float, ...], t: _BodyTables) -> None:
+    """Every derivative at one Mach: the body's slender-body slopes, the horizontal tail on it in the free stream,
+    C_L and C_m, and the lateral derivatives (app/aerodynamics/lateral.py without a wing)."""
+    tail = cfg.tail
+    cl_alpha, cm_alpha = cfg.cn_alpha_b, cfg.cm_alpha_b
+    lifting = [Lifting(cfg.cn_alpha_b, 0.0, cfg.x_cg)]  # the body's lift, its moment a couple (below)
+    t.parts["CNa_body"].append(cfg.cn_alpha_b)
+    t.parts["Cma_body"].append(cfg.cm_alpha_b)
+    horizontal = None
+    if tail is not None:
+        # the tail's exposed panels on the body (4.1.3.2, 4.3.1.2) in the free stream: no wing, no downwash
+        ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, True)
+        cla_h, kh, kb = ht.lift, ht.k_panels, ht.k_body
+        arm = (ht.x_ac - cfg.x_cg) / cfg.c_ref
+        cl_alpha += cla_h
+        cm_alpha -= cla_h * arm
+        t.values["CL_q"].append(m.tail_pitch_rate_lift(cla_h, 1.0, arm))
+        t.values["Cm_q"].append(m.tail_pitch_damping(cla_h, 1.0, arm))
+        for k, v in (("CLa_H", cla_h), ("K_H(B)", kh), ("K_B(H)", kb)):
+            t.parts.setdefault(k, []).append(v)
+        horizontal = Surface(tail, cla_h, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral,
+                             cfg.zero_h)
+        lifting.append(Lifting(cla_h, cfg.zero_h, ht.x_ac))
+    for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref,
+                                                            cfg.cm_alpha_b), strict=True):
+        t.coefficients[k].append(coefficient)
+    t.values["CL_alpha"].append(cl_alpha)
+    t.values["Cm_alpha"].append(cm_alpha)
+    fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
+    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
+    lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref,
+                  cfg.x_cg, cfg.z_cg, ventral)
+    for k, got in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
+                   ("Cn_r", lat.cn_r), ("Cl_r", lat.cl_r)):
+        if got is not None and k in t.by_alpha:
+            t.by_alpha[k].append(got)
+    for k, v in lat.parts.items():
+        t.parts.setdefault(k, []).append(v)
+    t.lateral_sections = lat.sections
+
+
+def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) -> tuple[str, dict[str, tuple[str, ...]]]:
+    """The configuration's name as DATCOM prints it and the sections of every derivative; what is not estimated,
+    noted."""
+    tail, fin = cfg.tail, cfg.fin
+    sections: dict[str, tuple[str, ...]] = {"CL_alpha": ("4.2.1.1",), "Cm_alpha": ("4.2.2.1",)}
     if tail is not None:
         sections = {"CL_alpha": ("4.2.1.1", "4.1.3.2", "4.3.1.2"), "Cm_alpha": ("4.2.2.1", "4.1.3.2", "4.3.1.2"),
                     "CL_q": ("7.4.1.1",), "Cm_q": ("7.4.1.3",)}
@@ -111,23 +152,43 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
         if tail is None else ""))
     rd.notes.append("body alone: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), the "
                     "viscous cross-flow lift that grows with α² (4.2.1.2) not included")
-    for name in by_alpha:
-        sections[name] = lateral_sections
-    by_alpha.update(coefficients)
+    for name in t.by_alpha:
+        sections[name] = t.lateral_sections
+    t.by_alpha.update(t.coefficients)
     sections["CL"], sections["Cm"] = sections["CL_alpha"], sections["Cm_alpha"] + (("4.1.4.1",) if tail else ())
     rd.notes.append("CL and Cm: linear in α, the body's from zero at α = 0" + (
         ", the horizontal tail's from its zero lift (its section's and its incidence) with its zero-lift moment "
         "(DATCOM 4.1.4.1 without its twist and Mach terms)" if tail is not None else "")
         + "; the vertical offsets of the lifts and the drag's moment are not included")
-    if "Cn_r" in by_alpha:
+    if "Cn_r" in t.by_alpha:
         sections["Cn_r"] = ("5.3.1.1", "7.4.3.3")
         sections["Cl_r"] = ("5.3.1.1", "7.4.3.2")
         rd.notes.append("Cn_r and Cl_r: the vertical tail's terms (DATCOM 7.4.3.3, 7.4.3.2); the body's are not "
                         "included")
-    rd.notes.extend(lateral_notes(fin is not None, True, junction(fin, tail, fin_up)[2] if fin is not None else "none",
-                                  wing=False, horizontal=tail is not None))
+    rd.notes.extend(lateral_notes(fin is not None, True, junction(fin, tail, cfg.fin_up)[2] if fin is not None
+                                  else "none", wing=False, horizontal=tail is not None))
     config = "BODY" + ("-VERTICAL TAIL" if fin is not None else "") + ("-HORIZONTAL TAIL" if tail is not None else "") \
-        + ("-VENTRAL FIN" if ventral is not None else "")
-    if config == "BODY":
-        config = "BODY ALONE"
-    return assemble(rd, config, machs, linear, values, by_alpha, sections, parts, s_ref, b_ref, c_ref, (x_cg, z_cg))
+        + ("-VENTRAL FIN" if cfg.ventral is not None else "")
+    return ("BODY ALONE" if config == "BODY" else config), sections
+
+
+def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],
+                       naca: Mapping[str, str]) -> Estimate:
+    """The estimate of a case whose deck has a $BODY and no $WGPLNF (``rd`` its namelists, refusals already
+    checked), at ``machs`` and the angles of attack ``linear`` [deg] of the linear range: the layout, each Mach,
+    then the sections each derivative comes from."""
+    cfg = _body_layout(rd, machs, naca)
+    alphas_rad = tuple(math.radians(a) for a in linear)
+    values: dict[str, list[float]] = {"CL_alpha": [], "Cm_alpha": []}
+    if cfg.tail is not None:
+        values.update({"CL_q": [], "Cm_q": []})
+    by_alpha: dict[str, list[tuple[float, ...]]] = {"CY_beta": [], "Cn_beta": [], "Cl_beta": []}
+    if cfg.fin is not None:
+        by_alpha["Cn_r"] = []
+        by_alpha["Cl_r"] = []
+    t = _BodyTables(values, by_alpha)
+    for i, mach in enumerate(machs):
+        _body_tail_at(cfg, i, mach, alphas_rad, t)
+    config, sections = _body_tail_sections(rd, cfg, t)
+    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.s_ref, cfg.b_ref,
+                    cfg.c_ref, (cfg.x_cg, cfg.z_cg))

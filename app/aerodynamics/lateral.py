@@ -26,7 +26,7 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -94,79 +94,100 @@ def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: floa
     return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
 
 
-def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
-            mach: float, alphas: tuple[float, ...], s_ref: float, b_ref: float, c_ref: float, x_cg: float,
-            z_cg: float, ventral: Fin | None = None) -> Lateral:
-    """The build-up at ``mach`` and the angles of attack ``alphas`` [rad] (see the module); without a wing, a body
-    with its tails (the body's yawing moment then its own slender-body one, as DATCOM gives a body alone or with a
-    vertical tail, Munk's where a horizontal surface sits on it). A ventral fin ($VFPLNF) is a second vertical
-    panel, below the body, without the horizontal tail's end plate or the wing's sidewash."""
-    parts: dict[str, float] = {}
-    cn_r = cl_r = None
-    sections: list[str] = []
-    alpha = np.array(alphas)
-    cy, cn, cl = np.zeros(alpha.shape), np.zeros(alpha.shape), np.zeros(alpha.shape)
-    wing_cl_own = np.zeros(alpha.shape)
+@dataclass
+class _Sums:
+    """The lateral derivatives at each α as the components add to them [1/rad], and what each contributed."""
 
-    def on_reference(p: Panel) -> float:
+    alpha: np.ndarray  # [rad]
+    s_ref: float  # [m²]
+    b_ref: float  # [m]
+    cy: np.ndarray = field(init=False)
+    cn: np.ndarray = field(init=False)
+    cl: np.ndarray = field(init=False)
+    cl_r: np.ndarray | None = None
+    wing_cl_own: np.ndarray = field(init=False)  # the wing's own lift coefficient on its area
+    parts: dict[str, float] = field(default_factory=dict)
+    sections: list[str] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.cy, self.cn, self.cl = (np.zeros(self.alpha.shape) for _ in range(3))
+        self.wing_cl_own = np.zeros(self.alpha.shape)
+
+    def on_reference(self, p: Panel) -> float:
         """A moment coefficient on ``p``'s own area and span, to the estimate's S and b."""
-        return p.area * p.span / (s_ref * b_ref)
+        return p.area * p.span / (self.s_ref * self.b_ref)
 
+
+def _wing_terms(wing: Surface, mach: float, x_cg: float, t: _Sums) -> None:
+    """The wing: dihedral's side force (5.1.1.1), the rolling moment of sweep and aspect ratio with the lift and of
+    the dihedral (5.1.2.1, by the vortex lattice), the yawing moment of the lift's drag (5.1.3.1), and C_lr
+    (7.1.3.2) with its twist term."""
+    t.sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
+    w, parts = wing.panel, t.parts
+    wing_scale = t.on_reference(w)
+    t.wing_cl_own = wing.lift * (t.alpha - wing.alpha_zero) * t.s_ref / w.area
+    slip = sideslip_converged(w, mach)
+    parts["Clb/CL_wing"] = slip.per_lift
+    parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
+    t.cy = t.cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / t.s_ref
+    t.cl = t.cl + (t.wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
+    x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
+    parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar)
+    t.cn = t.cn + t.wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
+    # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ, the zero-Mach chart by the vortex lattice
+    sweep = math.atan(w.tan_sweep(0.25))
+    parts["Clr/CL_wing"] = yaw_roll_per_lift(w) * m.wing_yaw_roll_mach_factor(w.aspect, mach, math.cos(sweep))
+    parts["dClr/dihedral_wing"] = m.wing_yaw_roll_per_dihedral(w.aspect, sweep)
+    t.cl_r = (t.wing_cl_own * parts["Clr/CL_wing"] + wing.dihedral * parts["dClr/dihedral_wing"]) * wing_scale
+    if wing.twist != 0.0:  # and its twist term, the zero-lift load's (vortex.twist)
+        parts["dClr/twist_wing"] = twist(w).yaw_roll
+        t.cl_r = t.cl_r + wing.twist * parts["dClr/twist_wing"] * wing_scale
+
+
+def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
+    """The horizontal tail's rolling moment in sideslip with its lift and dihedral (5.1.2.1)."""
+    h = tail.panel
+    tail_slip = sideslip_converged(h, mach)
+    tail_cl_own = tail.lift * (t.alpha - tail.alpha_zero) * t.s_ref / h.area
+    t.cl = t.cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
+        * t.on_reference(h)
+    t.parts["Clb/CL_tail"] = tail_slip.per_lift
+    t.sections += [] if with_wing else ["5.1.2.1"]
+
+
+def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, c_ref: float, x_cg: float,
+                t: _Sums) -> None:
+    """The body's side force and yawing moment (5.2.1.1, 5.2.3.1: Munk's with a surface on it, else its own
+    slender-body one) and the wing's height and dihedral increments on it (5.2.2.1)."""
+    t.sections += ["5.2.1.1", "5.2.2.1", "5.2.3.1"] if wing is not None else ["5.2.1.1", "5.2.3.1"]
+    parts = t.parts
+    cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, t.s_ref, c_ref, x_cg)
+    parts["CYb_body"] = -cn_alpha_b
+    if wing is not None or with_tail:
+        parts["Cnb_body"] = m.body_yaw_moment_munk(k2k1, body.volume_to(body.x[-1]), body.area_at(body.x[-1]),
+                                                   body.x[-1] - x_cg, t.s_ref, t.b_ref)
+    else:
+        parts["Cnb_body"] = -cm_alpha_b * c_ref / t.b_ref
+    t.cy = t.cy + parts["CYb_body"]
+    t.cn = t.cn + parts["Cnb_body"]
     if wing is not None:
-        sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
         w = wing.panel
-        wing_scale = on_reference(w)
-        # the wing: dihedral's side force (5.1.1.1), the rolling moment of sweep and aspect ratio with the lift and
-        # of the dihedral (5.1.2.1, by the vortex lattice), the yawing moment of the lift's drag (5.1.3.1)
-        wing_cl_own = wing.lift * (alpha - wing.alpha_zero) * s_ref / w.area
-        slip = sideslip_converged(w, mach)
-        parts["Clb/CL_wing"] = slip.per_lift
-        parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
-        cy = cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / s_ref
-        cl = cl + (wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
-        x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
-        parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar)
-        cn = cn + wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
-        # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ, the zero-Mach chart by the vortex lattice
-        sweep = math.atan(w.tan_sweep(0.25))
-        parts["Clr/CL_wing"] = yaw_roll_per_lift(w) * m.wing_yaw_roll_mach_factor(w.aspect, mach, math.cos(sweep))
-        parts["dClr/dihedral_wing"] = m.wing_yaw_roll_per_dihedral(w.aspect, sweep)
-        cl_r = (wing_cl_own * parts["Clr/CL_wing"] + wing.dihedral * parts["dClr/dihedral_wing"]) * wing_scale
-        if wing.twist != 0.0:  # and its twist term, the zero-lift load's (vortex.twist)
-            parts["dClr/twist_wing"] = twist(w).yaw_roll
-            cl_r = cl_r + wing.twist * parts["dClr/twist_wing"] * wing_scale
-    if tail is not None:
-        h = tail.panel
-        tail_slip = sideslip_converged(h, mach)
-        tail_cl_own = tail.lift * (alpha - tail.alpha_zero) * s_ref / h.area
-        cl = cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
-            * on_reference(h)
-        parts["Clb/CL_tail"] = tail_slip.per_lift
-        sections += [] if wing is not None else ["5.1.2.1"]
-    depth = 0.0
-    if body is not None:
-        sections += ["5.2.1.1", "5.2.2.1", "5.2.3.1"] if wing is not None else ["5.2.1.1", "5.2.3.1"]
-        cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, s_ref, c_ref, x_cg)
-        parts["CYb_body"] = -cn_alpha_b
-        if wing is not None or tail is not None:
-            parts["Cnb_body"] = m.body_yaw_moment_munk(k2k1, body.volume_to(body.x[-1]), body.area_at(body.x[-1]),
-                                                       body.x[-1] - x_cg, s_ref, b_ref)
-        else:
-            parts["Cnb_body"] = -cm_alpha_b * c_ref / b_ref
-        cy = cy + parts["CYb_body"]
-        cn = cn + parts["Cnb_body"]
-        depth = body.max_diameter
-        if wing is not None:
-            exposed = w.exposed()
-            x_root = exposed.x_apex + 0.25 * exposed.root_chord
-            d_root = 2.0 * body.radius_at(x_root)
-            parts["dClb_wing_height"] = m.wing_height_roll(w.aspect, -w.z / w.span, d_root / w.span) * wing_scale
-            parts["dClb/dihedral_body"] = m.wing_body_dihedral_increment(w.aspect, d_root / w.span)
-            cl = cl + parts["dClb_wing_height"] + wing.dihedral * parts["dClb/dihedral_body"] * wing_scale
-    panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
-    if panels:
-        sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
-    fins_cn_r, fins_cl_r = np.zeros(alpha.shape), np.zeros(alpha.shape)
+        exposed = w.exposed()
+        x_root = exposed.x_apex + 0.25 * exposed.root_chord
+        d_root = 2.0 * body.radius_at(x_root)
+        wing_scale = t.on_reference(w)
+        parts["dClb_wing_height"] = m.wing_height_roll(w.aspect, -w.z / w.span, d_root / w.span) * wing_scale
+        parts["dClb/dihedral_body"] = m.wing_body_dihedral_increment(w.aspect, d_root / w.span)
+        t.cl = t.cl + parts["dClb_wing_height"] + wing.dihedral * parts["dClb/dihedral_body"] * wing_scale
+
+
+def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body | None, tail: Surface | None,
+               mach: float, x_cg: float, z_cg: float, t: _Sums) -> tuple[np.ndarray, np.ndarray]:
+    """Each vertical panel's side force (5.3.1.1 with the horizontal tail as its end plate, the body's span factor,
+    5.4.1.1's sidewash) and its moments (5.4.2.1, 5.4.3.1) in the stability axes; their C_nr and C_lr (7.4.3.3,
+    7.4.3.2)."""
+    fins_cn_r, fins_cl_r = np.zeros(t.alpha.shape), np.zeros(t.alpha.shape)
+    depth = body.max_diameter if body is not None else 0.0
     for f, tag in panels:
         v = f.panel
         sv = v.area / 2.0  # the one panel's area
@@ -178,31 +199,54 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
         k_v = m.fin_span_factor(v.semispan / (2.0 * r1)) if r1 > 0.0 else 1.0
         # 5.4.1.1's sidewash is the wing-body's at a vertical tail above it; a fin without a wing ahead of it, or
         # a ventral fin, is taken in the free stream
-        sidewash = 1.0 if wing is None or tag == "VF" else m.sidewash(
-            sv / s_ref, 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2), -w.z / depth if depth > 0.0 else 0.0, w.aspect)
-        cy_v = -k_v * cla_v * sidewash * sv / s_ref
+        w = wing.panel if wing is not None else None
+        sidewash = 1.0 if w is None or tag == "VF" else m.sidewash(
+            sv / t.s_ref, 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2), -w.z / depth if depth > 0.0 else 0.0,
+            w.aspect)
+        cy_v = -k_v * cla_v * sidewash * sv / t.s_ref
         names = ("CLa_V", "k_v", "sidewash", "CYb_V") if tag == "V" else ("CLa_VF", "k_VF", "sidewash_VF", "CYb_VF")
-        parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
+        t.parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
         arm = v.x_quarter_mac() - x_cg  # l_v [m], aft
         height = (v.z + (v.y_mac if f.up else -v.y_mac)) - z_cg  # z_v [m], up
-        cy = cy + cy_v
-        arm_s = arm * np.cos(alpha) + height * np.sin(alpha)  # the panel's arm in the stability axes
-        height_s = height * np.cos(alpha) - arm * np.sin(alpha)
-        cn = cn - cy_v * arm_s / b_ref
-        cl = cl + cy_v * height_s / b_ref
+        t.cy = t.cy + cy_v
+        arm_s = arm * np.cos(t.alpha) + height * np.sin(t.alpha)  # the panel's arm in the stability axes
+        height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)
+        t.cn = t.cn - cy_v * arm_s / t.b_ref
+        t.cl = t.cl + cy_v * height_s / t.b_ref
         # 7.4.3.3's and 7.4.3.2's fin terms
-        fins_cn_r = fins_cn_r + m.tail_yaw_damping(cy_v, arm_s / b_ref)
-        fins_cl_r = fins_cl_r + m.tail_yaw_roll(cy_v, arm_s / b_ref, height_s / b_ref)
+        fins_cn_r = fins_cn_r + m.tail_yaw_damping(cy_v, arm_s / t.b_ref)
+        fins_cl_r = fins_cl_r + m.tail_yaw_roll(cy_v, arm_s / t.b_ref, height_s / t.b_ref)
+    return fins_cn_r, fins_cl_r
+
+
+def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
+            mach: float, alphas: tuple[float, ...], s_ref: float, b_ref: float, c_ref: float, x_cg: float,
+            z_cg: float, ventral: Fin | None = None) -> Lateral:
+    """The build-up at ``mach`` and the angles of attack ``alphas`` [rad] (see the module); without a wing, a body
+    with its tails (the body's yawing moment then its own slender-body one, as DATCOM gives a body alone or with a
+    vertical tail, Munk's where a horizontal surface sits on it). A ventral fin ($VFPLNF) is a second vertical
+    panel, below the body, without the horizontal tail's end plate or the wing's sidewash. Component by
+    component: the wing, the horizontal tail, the body, the vertical panels."""
+    t = _Sums(np.array(alphas), s_ref, b_ref)
+    if wing is not None:
+        _wing_terms(wing, mach, x_cg, t)
+    if tail is not None:
+        _tail_terms(tail, mach, wing is not None, t)
+    if body is not None:
+        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, t)
+    panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
+    cn_r = None
     if panels:
-        cn_r = fins_cn_r
-        cl_r = fins_cl_r if cl_r is None else cl_r + fins_cl_r
+        t.sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
+        cn_r, fins_cl_r = _fin_terms(panels, wing, body, tail, mach, x_cg, z_cg, t)
+        t.cl_r = fins_cl_r if t.cl_r is None else t.cl_r + fins_cl_r
         if wing is not None:  # the induced-drag part of the wing's 7.1.3.3 term (C_nr/C_L² by the lattice)
-            parts["Cnr/CL2_wing"] = yaw_damping_per_lift_squared(w, mach)
-            cn_r = cn_r + wing_cl_own ** 2 * parts["Cnr/CL2_wing"] * wing_scale
-    return Lateral(cy_beta=tuple(float(x) for x in cy), cn_beta=tuple(float(x) for x in cn),
-                   cl_beta=tuple(float(x) for x in cl), parts=parts, sections=tuple(dict.fromkeys(sections)),
+            t.parts["Cnr/CL2_wing"] = yaw_damping_per_lift_squared(wing.panel, mach)
+            cn_r = cn_r + t.wing_cl_own ** 2 * t.parts["Cnr/CL2_wing"] * t.on_reference(wing.panel)
+    return Lateral(cy_beta=tuple(float(x) for x in t.cy), cn_beta=tuple(float(x) for x in t.cn),
+                   cl_beta=tuple(float(x) for x in t.cl), parts=t.parts, sections=tuple(dict.fromkeys(t.sections)),
                    cn_r=None if cn_r is None else tuple(float(x) for x in cn_r),
-                   cl_r=None if cl_r is None else tuple(float(x) for x in cl_r))
+                   cl_r=None if t.cl_r is None else tuple(float(x) for x in t.cl_r))
 
 
 def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool = True,
