@@ -233,104 +233,124 @@ class _Open:
     touched: bool = False
 
 
-def parse_deck(text: str) -> Deck:
-    """Every case of a for005 deck (``NEXT CASE`` ends one; the last needs none)."""
-    lines = [line[:CARD_COLUMNS] for line in text.splitlines()]
-    cases: list[Case] = []
-    saved: dict[str, dict[str, Value | tuple[Value, ...]]] = {}
-    dim: Dim = "FT"
-    deriv: Deriv = "DEG"
+class _DeckReader:
+    """Reads a deck card by card: namelists (over as many cards as they take), NACA cards and control cards,
+    closing a case at each ``NEXT CASE`` with what ``SAVE`` kept from the one before."""
 
-    cur = _Open()
+    def __init__(self, text: str) -> None:
+        self.lines = [line[:CARD_COLUMNS] for line in text.splitlines()]
+        self.i = 0  # the next card
+        self.cases: list[Case] = []
+        self.saved: dict[str, dict[str, Value | tuple[Value, ...]]] = {}
+        self.dim: Dim = "FT"
+        self.deriv: Deriv = "DEG"
+        self.cur = _Open()
 
-    def close() -> None:
-        nonlocal saved
+    def close(self) -> None:
+        """The open case, if anything was given in it, merged over what the last ``SAVE`` kept."""
+        cur = self.cur
         if not cur.touched:
             return
-        merged = {k: dict(v) for k, v in saved.items()}
+        merged = {k: dict(v) for k, v in self.saved.items()}
         for a in cur.given:
             _apply(merged, a)
         f = cur.flags
-        case = Case(number=len(cases) + 1, line=cur.line, caseid=cur.caseid, dim=dim, deriv=deriv, damp=f["damp"],
-                    part=f["part"], build=f["build"], trim=f["trim"], save=f["save"],
+        case = Case(number=len(self.cases) + 1, line=cur.line, caseid=cur.caseid, dim=self.dim, deriv=self.deriv,
+                    damp=f["damp"], part=f["part"], build=f["build"], trim=f["trim"], save=f["save"],
                     namelists=MappingProxyType({k: MappingProxyType(v) for k, v in merged.items()}),
                     naca=tuple(cur.naca), given=tuple(cur.given))
-        cases.append(case)
-        saved = merged if case.save else {}
+        self.cases.append(case)
+        self.saved = merged if case.save else {}
 
-    i = 0
-    while i < len(lines):
-        raw = lines[i].rstrip()
-        n = i + 1
-        i += 1
-        if not raw.strip() or raw.startswith("*"):
-            continue
-        body = raw.strip()
-        col = raw.index(body[0]) + 1
-        if not cur.touched:
-            cur.line = n
-        if body.startswith("$"):
-            m = re.match(r"\$\s*([A-Za-z0-9]+)", body)
-            if not m:
-                raise DeckError(n, col, "a namelist must start with $NAME")
-            name = m.group(1).upper()
-            if name not in NAMELISTS:
-                raise DeckError(n, col + 1, f"unknown namelist ${name}")
-            chars = _Chars()
-            rest_start = col - 1 + m.end()
-            line_text, line_no, offset = raw[rest_start:], n, rest_start + 1
-            while True:
-                end = line_text.find("$")
-                if end >= 0:
-                    chars.add(line_text[:end] + " ", line_no, offset)
-                    tail = line_text[end + 1:].strip()
-                    if tail:
-                        raise DeckError(line_no, offset + end + 1 + line_text[end + 1:].index(tail[0]),
-                                        f"text after the end of ${name}: {tail!r}")
-                    break
-                chars.add(line_text + " ", line_no, offset)
-                while i < len(lines) and lines[i].startswith("*"):
-                    i += 1  # a comment card inside a namelist
-                if i >= len(lines):
-                    raise DeckError(n, col, f"${name} is not closed by '$'")
-                line_text, line_no, offset = lines[i].rstrip(), i + 1, 1
-                i += 1
-            cur.given += _assignments(name, chars, 0)
-            cur.touched = True
-            continue
+    def read(self) -> Deck:
+        while self.i < len(self.lines):
+            raw = self.lines[self.i].rstrip()
+            n = self.i + 1
+            self.i += 1
+            if not raw.strip() or raw.startswith("*"):
+                continue
+            body = raw.strip()
+            col = raw.index(body[0]) + 1
+            if not self.cur.touched:
+                self.cur.line = n
+            if body.startswith("$"):
+                self.namelist(raw, body, n, col)
+            elif body.split()[0].upper().startswith("NACA"):
+                self.naca(body, n, col)
+            else:
+                self.control(body, n, col)
+        self.close()
+        if not self.cases:
+            raise DeckError(1, 1, "the deck holds no case (no namelist, NACA or control card)")
+        return Deck(tuple(self.cases))
+
+    def namelist(self, raw: str, body: str, n: int, col: int) -> None:
+        """A namelist from its ``$NAME`` on card ``n`` to its closing ``$``, comment cards inside it skipped."""
+        m = re.match(r"\$\s*([A-Za-z0-9]+)", body)
+        if not m:
+            raise DeckError(n, col, "a namelist must start with $NAME")
+        name = m.group(1).upper()
+        if name not in NAMELISTS:
+            raise DeckError(n, col + 1, f"unknown namelist ${name}")
+        chars = _Chars()
+        rest_start = col - 1 + m.end()
+        line_text, line_no, offset = raw[rest_start:], n, rest_start + 1
+        lines = self.lines
+        while True:
+            end = line_text.find("$")
+            if end >= 0:
+                chars.add(line_text[:end] + " ", line_no, offset)
+                tail = line_text[end + 1:].strip()
+                if tail:
+                    raise DeckError(line_no, offset + end + 1 + line_text[end + 1:].index(tail[0]),
+                                    f"text after the end of ${name}: {tail!r}")
+                break
+            chars.add(line_text + " ", line_no, offset)
+            while self.i < len(lines) and lines[self.i].startswith("*"):
+                self.i += 1  # a comment card inside a namelist
+            if self.i >= len(lines):
+                raise DeckError(n, col, f"${name} is not closed by '$'")
+            line_text, line_no, offset = lines[self.i].rstrip(), self.i + 1, 1
+            self.i += 1
+        self.cur.given += _assignments(name, chars, 0)
+        self.cur.touched = True
+
+    def naca(self, body: str, n: int, col: int) -> None:
+        m2 = _NACA.match(body)
+        if not m2:
+            raise DeckError(n, col, f"a NACA card is NACA <W|H|V|F> <series> <designation>, not {body!r}")
+        surface: Literal["W", "H", "V", "F"] = m2.group(1).upper()  # type: ignore[assignment]  # the pattern's [WHVF]
+        self.cur.naca.append(NacaCard(surface, m2.group(2).upper(), m2.group(3).upper(), n))
+        self.cur.touched = True
+
+    def control(self, body: str, n: int, col: int) -> None:
+        """CASEID, DIM, DERIV, NEXT CASE and the flag cards (DAMP, PART, BUILD, TRIM, SAVE, …)."""
         words = body.split()
         word = words[0].upper()
-        if word.startswith("NACA"):
-            m2 = _NACA.match(body)
-            if not m2:
-                raise DeckError(n, col, f"a NACA card is NACA <W|H|V|F> <series> <designation>, not {body!r}")
-            surface: Literal["W", "H", "V", "F"] = m2.group(1).upper()  # type: ignore[assignment]  # the pattern's [WHVF]
-            cur.naca.append(NacaCard(surface, m2.group(2).upper(), m2.group(3).upper(), n))
-            cur.touched = True
-            continue
         if word not in CONTROL_WORDS:
             raise DeckError(n, col, f"unknown card {words[0]!r} (a namelist starts with $, a control card with one of "
                                     f"{', '.join(sorted(CONTROL_WORDS))})")
-        cur.touched = True
+        self.cur.touched = True
         arg = words[1].upper() if len(words) > 1 else ""
         if word == "CASEID":
-            cur.caseid = body[len("CASEID"):].strip() or None
+            self.cur.caseid = body[len("CASEID"):].strip() or None
         elif word == "DIM":
             if arg not in ("FT", "IN", "M", "CM"):
                 raise DeckError(n, col + 4, f"DIM takes FT, IN, M or CM, not {arg or 'nothing'!r}")
-            dim = arg  # type: ignore[assignment]
+            self.dim = arg  # type: ignore[assignment]
         elif word == "DERIV":
             if arg not in ("DEG", "RAD"):
                 raise DeckError(n, col + 6, f"DERIV takes DEG or RAD, not {arg or 'nothing'!r}")
-            deriv = arg  # type: ignore[assignment]
+            self.deriv = arg  # type: ignore[assignment]
         elif word == "NEXT":
             if arg != "CASE":
                 raise DeckError(n, col, f"expected NEXT CASE, found {body!r}")
-            close()
-            cur = _Open()
-        elif word.lower() in cur.flags:
-            cur.flags[word.lower()] = True
-    close()
-    if not cases:
-        raise DeckError(1, 1, "the deck holds no case (no namelist, NACA or control card)")
-    return Deck(tuple(cases))
+            self.close()
+            self.cur = _Open()
+        elif word.lower() in self.cur.flags:
+            self.cur.flags[word.lower()] = True
+
+
+def parse_deck(text: str) -> Deck:
+    """Every case of a for005 deck (``NEXT CASE`` ends one; the last needs none)."""
+    return _DeckReader(text).read()
