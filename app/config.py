@@ -49,6 +49,10 @@ class Settings(BaseSettings):
     analysis_concurrency: int = Field(default=1, ge=1, description=(
         "Analysis and reduction requests computed at once per worker (one per core with one worker per core keeps "
         "/healthz and reads answering); more wait in the queue"))
+    analysis_processes: int = Field(default=1, ge=0, description=(
+        "Processes per web worker that compute the analysis and reduction requests (started with the worker), so "
+        "a computation never holds the interpreter lock the worker's event loop needs; 0 computes on the worker's "
+        "threads"))
     analysis_queue: int = Field(default=8, ge=0, description=(
         "Heavy requests per worker that may wait (up to 2 s) for a place; beyond it a 503 with Retry-After"))
     analysis_max_points: int = Field(default=20_000, ge=100, description=(

@@ -66,6 +66,11 @@ def get_engine() -> Engine:
     return _engine
 
 
+def engine_url() -> str:
+    """The app's database URL, password included, for the processes that open their own engine on it."""
+    return get_engine().url.render_as_string(hide_password=False)
+
+
 def set_engine(engine: Engine) -> None:
     """Point the app at another engine (tests, CLI ``--database-url``)."""
     global _engine, _sessionmaker

@@ -217,6 +217,13 @@ def _is_json(req: Request) -> bool:
     return kind == "application/json" or (kind.startswith("application/") and kind.endswith("+json"))
 
 
+def refused_value(exc: Exception) -> Invalid:
+    """The 422 for a value the database refused that the schema let through (``sqlalchemy.exc.DataError``: a NUL
+    character in text, an out-of-range number)."""
+    reason = str(getattr(exc, "orig", exc)).splitlines()[0][:200]
+    return Invalid(f"a value could not be stored or compared: {reason}", [{"field": None, "value": None, "message": reason}])
+
+
 def install(app: FastAPI) -> None:
     from fastapi.exceptions import RequestValidationError
     from sqlalchemy.exc import DataError
@@ -254,11 +261,9 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(DataError)
     async def _data(req: Request, exc: DataError) -> JSONResponse:
-        # the database refused a value the schema let through (a NUL character in text, an out-of-range number)
-        reason = str(getattr(exc, "orig", exc)).splitlines()[0][:200]
-        log.info("database refused a value on %s %s: %s", req.method, req.url.path, reason)
-        return envelope(422, "invalid", f"a value could not be stored or compared: {reason}",
-                        [{"field": None, "value": None, "message": reason}])
+        err = refused_value(exc)
+        log.info("database refused a value on %s %s: %s", req.method, req.url.path, err.details[0]["message"])
+        return envelope(err.status, err.code, err.message, err.details)
 
     @app.exception_handler(Exception)
     async def _unhandled(req: Request, exc: Exception) -> JSONResponse:

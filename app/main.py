@@ -26,7 +26,7 @@ from starlette.datastructures import MutableHeaders
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app import __version__, errors, spool
+from app import __version__, compute, errors, spool
 from app.analysis.router import router as analysis_router
 from app.auth.deps import read_guard
 from app.auth.router import router as keys_router
@@ -129,8 +129,10 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # (Python docs, gc.freeze; docs/benchmarks.md, /healthz under load).
     gc.freeze()
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
+    compute.warm()  # nor the first analysis for its analysis process
     threading.Thread(target=_warm_reads, name="stabdb-warm-reads", daemon=True).start()
     yield
+    compute.shutdown()
     ingest_process.shutdown()
     spool.release()
 

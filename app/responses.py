@@ -22,11 +22,15 @@ MAT = "application/x-matlab-data"
 PARQUET = "application/vnd.apache.parquet"
 
 
+def to_json(data: BaseModel | Any) -> bytes:
+    """An already-validated response model (or plain JSON data) serialised once with pydantic-core."""
+    return data.model_dump_json().encode() if isinstance(data, BaseModel) else pydantic_core.to_json(data)
+
+
 def json_response(data: BaseModel | Any, status_code: int = 200) -> Response:
-    """Serialise an already-validated response model (or plain JSON data) once with pydantic-core, skipping
-    FastAPI's re-validation. Endpoints keep ``response_model=`` so the OpenAPI schema still documents the shape."""
-    content = data.model_dump_json() if isinstance(data, BaseModel) else pydantic_core.to_json(data)
-    return Response(content=content, status_code=status_code, media_type=JSON)
+    """The JSON response of ``to_json(data)``, skipping FastAPI's re-validation. Endpoints keep ``response_model=``
+    so the OpenAPI schema still documents the shape."""
+    return Response(content=to_json(data), status_code=status_code, media_type=JSON)
 
 
 def report_response(report: IngestReport, shown: dict[str, Any] | None = None,

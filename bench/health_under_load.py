@@ -1,6 +1,6 @@
 """/healthz while uncertainty requests arrive at the rate limit's edge.
 
-    python bench/health_under_load.py [--postgres] [--count 2000] [--seconds 20] [--workers 1]
+    python bench/health_under_load.py [--postgres] [--count 2000] [--seconds 20] [--workers 1] [--analysis-processes N]
 
 One real server on loopback (`stabdb serve`, a seeded SQLite or PostgreSQL store), with the rate limit on for
 loopback clients and set to exactly the load's rate (``count / seconds`` a second, STABDB_RATE_LIMIT_PER_MINUTE),
@@ -98,12 +98,19 @@ def main() -> None:
     ap.add_argument("--count", type=int, default=2000, help="uncertainty requests in all")
     ap.add_argument("--seconds", type=float, default=20.0, help="over this many seconds")
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument("--analysis-processes", type=int, default=None,
+                    help="STABDB_ANALYSIS_PROCESSES (default: the server's; 0 computes on the worker's threads)")
     args = ap.parse_args()
     backend = "postgres" if args.postgres else "sqlite"
     rate = args.count / args.seconds * 60.0  # per minute: the limit equals the load's rate
     tmp = Path(tempfile.mkdtemp(prefix="stabdb-health-"))
     env = {"STABDB_RATE_LIMIT_PER_MINUTE": f"{rate:g}", "STABDB_RATE_LIMIT_LOOPBACK": "true"}
+    if args.analysis_processes is not None:
+        env["STABDB_ANALYSIS_PROCESSES"] = str(args.analysis_processes)
     with serve(backend, tmp, workers=args.workers, **env) as s:
+        # the analysis processes are started with the worker: one answer each before timing anything
+        for _ in range(args.workers):
+            httpx.post(s.base + "/api/v1/analysis/modes", json=navion_inline_nd(), timeout=120).raise_for_status()
         idle, idle_bad = _probe(s.base, IDLE_SECONDS)
         q: Any = mp.Queue()
         loader = mp.Process(target=load, args=(s.base, args.count, args.seconds, q))
@@ -113,7 +120,8 @@ def main() -> None:
         loader.join(30)
     ms = 1e3
     print(f"/healthz under {args.count} uncertainty requests (2,000 samples) in {args.seconds:g} s, rate limit "
-          f"{rate:g}/min on loopback, {args.workers} worker(s), {backend}:")
+          f"{rate:g}/min on loopback, {args.workers} worker(s), {backend}, analysis processes "
+          f"{'default' if args.analysis_processes is None else args.analysis_processes}:")
     for label, xs, bad in (("idle  ", idle, idle_bad), ("loaded", loaded, loaded_bad)):
         print(f"  {label}: p50 {pct(xs, 50) * ms:6.2f} ms  p99 {pct(xs, 99) * ms:6.2f} ms  max {max(xs) * ms:6.2f} ms  "
               f"over {len(xs)} probes, {sum(x > 0.1 for x in xs)} over 100 ms, {bad} not 200")

@@ -17,10 +17,13 @@ from sqlalchemy import Engine, insert, select, text
 
 from app.db import make_engine, set_engine
 from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database, load_seed_data
+from tests.helpers.server import IN_PROCESS_ONLY
 
 # The in-process client calls from "testclient", which is not loopback, so the heavy routes' rate limit would
 # apply to the whole suite; it is off here and tested on its own server (tests/test_hostile_server.py).
 os.environ.setdefault("STABDB_RATE_LIMIT_PER_MINUTE", "0")
+for _name, _value in IN_PROCESS_ONLY.items():  # analyses computed on the request's thread (tests/helpers/server.py)
+    os.environ.setdefault(_name, _value)
 TABLES = ("suspect_flag",  # references ingest_batch, configuration and source (migration 0009)
           "value_history", "derivative_value", "value_series", "mass_case", "configuration_geometry", "ingest_batch", "source",
           "configuration", "api_key")

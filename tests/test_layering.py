@@ -43,7 +43,7 @@ def _module_name(path: Path) -> str:
 CORE = ("app.units", "app.timeutil")
 FOUNDATION = ("app.config", "app.errors", "app.registry", "app.db", "app.schemas_common", "app.store_version",
               "app.read_cache", "app.known_names")
-WEB = ("app.limits", "app.uploads", "app.responses")
+WEB = ("app.limits", "app.uploads", "app.responses", "app.compute")
 
 
 def _layer(module: str) -> int:

@@ -1,4 +1,5 @@
-"""/api/v1/analysis: modal analysis (CPU-bound, so plain ``def`` endpoints run in the thread pool)."""
+"""/api/v1/analysis: modal analysis. CPU-bound: each plain ``def`` endpoint holds its place in the worker's
+analysis pool on a thread while an analysis process computes the answer (``app.compute``)."""
 
 from __future__ import annotations
 
@@ -20,9 +21,10 @@ from app.analysis.study_schemas import (
     UncertaintyRequest,
     UncertaintyResponse,
 )
+from app.compute import compute, json_answer
 from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
-from app.responses import ARROW, json_response
+from app.responses import ARROW
 
 router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=HEAVY_RESPONSES, dependencies=[Depends(heavy)])
 # No per-request session dependency: an inline model never touches the store, and a stored one opens its
@@ -33,7 +35,7 @@ router = APIRouter(prefix="/api/v1/analysis", tags=["analysis"], responses=HEAVY
 def modes(body: ModesRequest) -> Response:
     """Eigenvalues, named modes (ω_n [rad/s], ζ, period [s], T½/T2 [s], cycles to half), eigenvectors, the
     state matrix (states u, v, w [m/s], p, q, r [rad/s], φ, θ [rad]), quartics and flying-qualities verdicts."""
-    return json_response(service.modes(body))
+    return json_answer(service.modes, body)
 
 
 @router.post("/root-locus", response_model=RootLocusResponse | RootLocusColumnarResponse,
@@ -45,14 +47,14 @@ def root_locus(body: RootLocusRequest, accept: str = Header(default="application
     """Branches joined by assignment, mode names along them, neutral-stability values by root-finding
     (AEDC missile sensitivity §4). ``"format": "columnar"`` gives one array per branch and quantity."""
     if ARROW in accept:
-        return Response(content=studies.root_locus_arrow(body), media_type=ARROW)
-    return json_response(studies.root_locus(body))
+        return Response(content=compute(studies.root_locus_arrow, body), media_type=ARROW)
+    return json_answer(studies.root_locus, body)
 
 
 @router.post("/sensitivity", response_model=SensitivityResponse, summary="∂λ/∂d for every mode and derivative, ranked")
 def sensitivity(body: SensitivityRequest) -> Response:
     """From left and right eigenvectors; verdicts per derivative; Orlik-Rückemann term ratios (eqs 13-15)."""
-    return json_response(studies.sensitivity(body))
+    return json_answer(studies.sensitivity, body)
 
 
 @router.post("/uncertainty", response_model=UncertaintyResponse | UncertaintyColumnarResponse,
@@ -63,8 +65,8 @@ def sensitivity(body: SensitivityRequest) -> Response:
 def uncertainty(body: UncertaintyRequest, accept: str = Header(default="application/json")) -> Response:
     """Normal samples (independent unless correlated), one batched eigenproblem; quantiles and probabilities per mode."""
     if ARROW in accept:
-        return Response(content=studies.uncertainty_arrow(body), media_type=ARROW)
-    return json_response(studies.uncertainty(body))
+        return Response(content=compute(studies.uncertainty_arrow, body), media_type=ARROW)
+    return json_answer(studies.uncertainty, body)
 
 
 @router.post("/response", response_model=ResponseOut, summary="Time response to a control input or an initial disturbance",
@@ -73,8 +75,8 @@ def uncertainty(body: UncertaintyRequest, accept: str = Header(default="applicat
 def response(body: ResponseRequest, accept: str = Header(default="application/json")) -> Response:
     """Exact zero-order-hold discretisation of the same linear model (AEDC missile sensitivity Figs 9b-43b)."""
     if ARROW in accept:
-        return Response(content=studies.response_arrow(body), media_type=ARROW)
-    return json_response(studies.response(body))
+        return Response(content=compute(studies.response_arrow, body), media_type=ARROW)
+    return json_answer(studies.response, body)
 
 
 @router.post("/report", summary="The modes (and a root locus) as a standalone HTML report, plotly.js inlined",
@@ -82,4 +84,4 @@ def response(body: ResponseRequest, accept: str = Header(default="application/js
 def report(body: RootLocusRequest) -> HTMLResponse:
     """Same body as root-locus; without 'derivative' only the modes are drawn. Works offline once saved."""
     disposition = 'attachment; filename="stabdb-modes-report.html"'
-    return HTMLResponse(report_html(body), headers={"Content-Disposition": disposition})
+    return HTMLResponse(compute(report_html, body), headers={"Content-Disposition": disposition})

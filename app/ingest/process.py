@@ -1,41 +1,26 @@
 """Uploads ingested in a separate process: a web worker serves requests on threads that share one interpreter
 lock with everything else in it, so a 1M-row ingest run there slowed its neighbours' requests and was slowed
 by them (under the ingest load test (docs/benchmarks.md) it took 3.3-3.8x its time alone; in its own process 1.3-2.0x,
-docs/benchmarks.md, session 6). The pool is started on first use and kept: spawning a process and importing the
-ingest costs about a second, so the web app starts one as it starts (``warm``), not on the first upload.
+docs/benchmarks.md, session 6). The pool (``app.processes``) is started as the web app starts and kept.
 
-An application error raised in the ingest process (an invalid option, say) comes back as the same error
-class, so the error envelope is the same as in-process.
-
-The ingest processes live and die with the web worker that started them (docs/ingest_crashes.md): on
-Linux the kernel kills them when it ends (``prctl(PR_SET_PDEATHSIG, SIGKILL)``); elsewhere, and as a second guard,
-a thread in each polls its parent pid and ends the process when the parent is gone; and a commit checks the parent
-right before COMMIT, so a batch whose client can no longer be told is not committed. Killing an ingest process
-closes its database connection, which rolls back its transaction (PostgreSQL aborts a transaction whose client is
-gone; SQLite's write lock is a file lock the kernel releases, and a transaction without its commit record is
-ignored by the next reader). An ingest process that dies under a running ingest is answered with a 503
-and Retry-After, and a new pool is started for the next ingest."""
+The ingest processes live and die with the web worker that started them (``app.processes``,
+docs/ingest_crashes.md), and a commit checks the parent right before COMMIT, so a batch whose client can no longer
+be told is not committed. Killing an ingest process closes its database connection, which rolls back its
+transaction (PostgreSQL aborts a transaction whose client is gone; SQLite's write lock is a file lock the kernel
+releases, and a transaction without its commit record is ignored by the next reader). An ingest process that dies
+under a running ingest is answered with a 503 and Retry-After, and a new pool is started for the next ingest."""
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
-import ctypes
 import io
 import logging
-import multiprocessing
 import os
-import queue
-import signal
-import sys
-import threading
-import time
-from collections.abc import AsyncIterator, Callable
-from concurrent.futures import Future, ProcessPoolExecutor
+from collections.abc import AsyncIterator
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 import anyio
 from sqlalchemy import Connection, Engine, event
@@ -43,37 +28,23 @@ from sqlalchemy import Connection, Engine, event
 from app import errors
 from app.arrow_start import arrow_without_pandas
 from app.config import get_settings
-from app.db import get_engine, make_engine
-from app.errors import TooLarge, Unavailable
+from app.db import engine_url, make_engine
+from app.errors import TooLarge
 from app.ingest.arriving import Abandoned, Arrival, ArrivingFile
 from app.ingest.options import IngestOptions
 from app.ingest.reader import BLOCK
 from app.ingest.report import IngestReport
 from app.ingest.service import ingest_file
+from app.processes import Pool, Raised, answer, parent_gone
 from app.spool import own_spool
 
-T = TypeVar("T")
 log = logging.getLogger("stabdb.ingest")
-_pool: ProcessPoolExecutor | None = None
-_pool_lock = threading.Lock()
 _engines: dict[str, Engine] = {}  # in the ingest process: one engine per database URL
-_parent: int | None = None  # in the ingest process: the pid of the web worker that started it
-PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
-WATCH_S = 0.05  # [s] how often an ingest process checks that its web worker is still there (the fallback guard)
 CLIENT_CHECK_MS = 1000  # [ms] PostgreSQL: how often a busy ingest backend checks that its client is there
-RETRY_AFTER_S = 1  # [s] a 503 for a lost ingest process: a new pool is ready in about a second
-
-
-@dataclass(frozen=True)
-class _Raised:
-    kind: str
-    message: str
-    details: list[dict[str, Any]] = field(default_factory=list)
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: str,
-         sha256: str | None = None, arriving: bool = False) -> IngestReport | _Raised:
+         sha256: str | None = None, arriving: bool = False) -> IngestReport | Raised:
     """In the ingest process. ``arriving``: the file is still being written (``app.ingest.arriving``)."""
     engine = _engine(url)
     try:
@@ -84,9 +55,9 @@ def _run(url: str, path: str, file_name: str, opts: IngestOptions, created_by: s
         with open(path, "rb") as fh:
             return ingest_file(fh, file_name, opts, created_by=created_by, engine=engine, sha256=sha256)
     except errors.AppError as exc:
-        return _Raised(type(exc).__name__, exc.message, exc.details, exc.extra)
+        return Raised.of(exc)
     except Abandoned as exc:  # nobody waits for this answer: the web worker answers with its own error
-        return _Raised("AppError", str(exc))
+        return Raised("AppError", str(exc))
 
 
 def _engine(url: str) -> Engine:
@@ -118,43 +89,15 @@ def _commit_guard(_conn: Connection) -> None:
     """Right before COMMIT (SQLAlchemy's ``commit`` event fires just before the driver's commit): if the web
     worker has gone, nobody can be told of the batch, so end the process instead: its connection drops and the
     database rolls the transaction back."""
-    if _parent is not None and os.getppid() != _parent:
+    if parent_gone():
         os._exit(70)  # nothing to answer to; exiting drops the connection, which rolls the transaction back
 
 
-def _watch_parent(parent: int) -> None:
-    """The portable guard (and the one that covers a lost death signal): end this process once its parent is gone
-    (the process is then re-parented, so ``getppid`` changes)."""
-    while os.getppid() == parent:
-        time.sleep(WATCH_S)
-    os._exit(70)
-
-
-def _bind_to_parent(parent: int) -> None:
-    """In each ingest process as it starts: end with the web worker ``parent``. On Linux the kernel sends SIGKILL
-    the moment the parent thread ends (prctl(2), PR_SET_PDEATHSIG); the pool starts its processes from one thread
-    that lives as long as the worker (``_on_keeper``). A parent that died before the signal was asked for is seen
-    by the ``getppid`` check after it."""
-    global _parent
-    _parent = parent
-    if sys.platform == "linux":
-        libc = ctypes.CDLL(None, use_errno=True)
-        if libc.prctl(PR_SET_PDEATHSIG, ctypes.c_ulong(signal.SIGKILL), ctypes.c_ulong(0), ctypes.c_ulong(0),
-                      ctypes.c_ulong(0)) != 0:
-            log.warning("prctl(PR_SET_PDEATHSIG) failed (errno %d): only the parent watch ends this process",
-                        ctypes.get_errno())
-    if os.getppid() != parent:
-        os._exit(70)
-    threading.Thread(target=_watch_parent, args=(parent,), name="stabdb-parent-watch", daemon=True).start()
-
-
-def _start(url: str, parent: int | None = None) -> None:
-    """In each ingest process as it starts: bound to its web worker ``parent`` (``_bind_to_parent``), then what
-    the first ingest would otherwise pay in its hot path (measured, 1M rows on PostgreSQL: 3.4-4.0 s in a process
-    that had not ingested before against 3.1-3.2 s in one that had, docs/benchmarks.md, session 15): pyarrow's
-    first array without its look for pandas, the database driver's import and the engine's first connection."""
-    if parent is not None:
-        _bind_to_parent(parent)
+def _start(url: str) -> None:
+    """In each ingest process as it starts (bound to its web worker by then, ``app.processes``): what the first
+    ingest would otherwise pay in its hot path (measured, 1M rows on PostgreSQL: 3.4-4.0 s in a process that had
+    not ingested before against 3.1-3.2 s in one that had, docs/benchmarks.md, session 15): pyarrow's first array
+    without its look for pandas, the database driver's import and the engine's first connection."""
     arrow_without_pandas()
     try:
         with _engine(url).connect():
@@ -163,91 +106,11 @@ def _start(url: str, parent: int | None = None) -> None:
         log.warning("the ingest process could not connect at start-up", exc_info=True)
 
 
-def _url() -> str:
-    """The app's database URL, password included, for the ingest processes."""
-    return get_engine().url.render_as_string(hide_password=False)
-
-
-_keeper: threading.Thread | None = None
-_keeper_jobs: queue.SimpleQueue[tuple[Callable[[], Any], Future[Any]]] = queue.SimpleQueue()
-
-
-def _keep() -> None:
-    while True:
-        job, done = _keeper_jobs.get()
-        try:
-            done.set_result(job())
-        except BaseException as exc:
-            done.set_exception(exc)
-
-
-def _on_keeper(job: Callable[[], T]) -> T:
-    """``job()`` on the one thread that starts ingest processes. PR_SET_PDEATHSIG fires when the thread that
-    started a process ends, not its process (prctl(2)), and request threads come and go (anyio ends a thread idle
-    for 10 s), so the processes are all started from this thread, which lives as long as the web worker."""
-    global _keeper
-    if threading.current_thread() is _keeper:
-        return job()
-    if _keeper is None or not _keeper.is_alive():
-        _keeper = threading.Thread(target=_keep, name="stabdb-ingest-keeper", daemon=True)
-        _keeper.start()
-    done: Future[T] = Future()
-    _keeper_jobs.put((job, done))
-    return done.result()
-
-
-def _new_pool(size: int) -> ProcessPoolExecutor:
-    """A pool with its ``size`` processes started (on the keeper thread), not waited for: processes start on
-    demand, one per job submitted while none is idle, so ``size`` jobs at once start ``size`` of them, and no
-    later submit starts another."""
-    pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=_start, initargs=(_url(), os.getpid()))
-    for _ in range(size):
-        pool.submit(_ready)
-    return pool
-
-
-def _executor(size: int) -> ProcessPoolExecutor:
-    global _pool
-    with _pool_lock:
-        if _pool is None:
-            _pool = _on_keeper(lambda: _new_pool(size))
-        return _pool
-
-
-def _lost(broken: ProcessPoolExecutor, exc: BrokenProcessPool) -> Unavailable:
-    """An ingest process died under an ingest (killed, out of memory; its transaction never committed): a new pool
-    for the next one (unless another request has already started it), and the 503 to answer."""
-    global _pool
-    log.error("an ingest process died during an ingest: %s", exc)
-    with _pool_lock:
-        if _pool is broken:
-            _pool = None
-    broken.shutdown(wait=False, cancel_futures=True)
-    with contextlib.suppress(Exception):  # a pool that cannot start is reported by the next ingest
-        warm()
-    return Unavailable("the ingest process died during this ingest (nothing of it was written); try again",
-                       headers={"Retry-After": str(RETRY_AFTER_S)})
-
-
-def _ready() -> bool:
-    return True
-
-
-def warm() -> None:
-    """Start every ingest process now, without waiting for them (web app startup)."""
-    size = get_settings().ingest_processes
-    if size:
-        _executor(size)
-
-
-def shutdown() -> None:
-    """Let a running ingest finish, drop queued ones, and stop the ingest processes (web app shutdown)."""
-    global _pool
-    with _pool_lock:
-        pool, _pool = _pool, None
-    if pool is not None:
-        pool.shutdown(wait=True, cancel_futures=True)
+POOL = Pool("stabdb-ingest", lambda: get_settings().ingest_processes,
+            "the ingest process died during this ingest (nothing of it was written); try again",
+            _start, lambda: (engine_url(),))
+warm = POOL.warm  # web app startup: every ingest process started, not waited for
+shutdown = POOL.shutdown  # web app shutdown: a running ingest finishes, queued ones are dropped
 
 
 def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str = "",
@@ -259,19 +122,7 @@ def ingest_path(path: Path, file_name: str, opts: IngestOptions, created_by: str
     if size == 0:
         with path.open("rb") as fh:
             return ingest_file(fh, file_name, opts, created_by=created_by, sha256=sha256)
-    pool = _executor(size)
-    try:
-        out = pool.submit(_run, _url(), str(path), file_name, opts, created_by, sha256).result()
-    except BrokenProcessPool as exc:
-        raise _lost(pool, exc) from exc
-    return _answer(out)
-
-
-def _answer(out: IngestReport | _Raised) -> IngestReport:
-    if isinstance(out, _Raised):
-        cls = getattr(errors, out.kind, errors.AppError)
-        raise cls(out.message, out.details, **out.extra)
-    return out
+    return POOL.run(_run, engine_url(), str(path), file_name, opts, created_by, sha256)
 
 
 async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOptions,
@@ -292,11 +143,7 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
             arrival.end()
             return await anyio.to_thread.run_sync(
                 ingest_path, arrival.path, file_name, opts, created_by, arrival.sha256)
-        pool = _executor(size)
-        try:
-            future = pool.submit(_run, _url(), str(arrival.path), file_name, opts, created_by, None, True)
-        except BrokenProcessPool as exc:
-            raise _lost(pool, exc) from exc
+        pool, future = POOL.submit(_run, engine_url(), str(arrival.path), file_name, opts, created_by, None, True)
         try:
             async for block in body:
                 # answered before the end (a header error, say): the rest is only hashed, for the report
@@ -311,9 +158,9 @@ async def ingest_body(body: AsyncIterator[bytes], file_name: str, opts: IngestOp
                     await asyncio.wrap_future(future)  # its transaction rolled back before the error is answered
             raise
         try:
-            report = _answer(await asyncio.wrap_future(future))
+            report = answer(await asyncio.wrap_future(future))
         except BrokenProcessPool as exc:
-            raise _lost(pool, exc) from exc
+            raise POOL.lost(pool, exc) from exc
         report.sha256 = report.sha256 or arrival.sha256
         return report
     finally:

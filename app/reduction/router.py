@@ -8,6 +8,7 @@ from fastapi import APIRouter, Depends, File, Form, Request, Response, UploadFil
 from sqlalchemy.orm import Session
 
 from app.auth.deps import authorise_request
+from app.compute import compute
 from app.db import get_session
 from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
@@ -54,4 +55,4 @@ def oscillation(
                            frequency_hz=frequency_hz, angle_units=angle_units, transient_s=transient_s, trim=trim,
                            reynolds=reynolds, source=source)
     return json_response(service.reduce_upload(db, data, file.filename or "upload.csv", meta, store,
-                                               who.label if who else ""))
+                                               who.label if who else "", compute=compute))

@@ -7,8 +7,9 @@ import io
 import math
 import re
 import zipfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
+from typing import Any, TypeVar
 
 import numpy as np
 from sqlalchemy.orm import Session
@@ -22,6 +23,7 @@ from app.ingest.service import ingest_rows
 from app.reduction.schemas import FitOut, ReducedDerivative, ReductionOut, RunOut
 
 MAX_RUNS = 500
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -160,13 +162,37 @@ def _parse_bytes(raw: bytes, name: str, file_name: str, meta: RunMeta) -> tuple[
     return parse_run(text, name, meta)
 
 
+def _here(fn: Callable[..., T], *args: Any) -> T:
+    return fn(*args)
+
+
 def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store: bool,
-                  created_by: str = "") -> ReductionOut:
+                  created_by: str = "", compute: Callable[..., Any] = _here) -> ReductionOut:
+    """The runs of an upload reduced (by ``compute(reduce_runs, ...)``: in the web app an analysis process,
+    ``app.compute``; by default here) for the configuration ``meta`` names, and stored as one batch if ``store``."""
     config = get_configuration(db, meta.configuration)
+    runs, rows = compute(reduce_runs, data, file_name, meta, config.slug, config.c_ref, config.b_ref)
+    stored = None
+    if store:
+        if not meta.source and any(r["source"] is None for r in rows):
+            raise Invalid.at("source", None, "store=true needs the source the derivatives belong to", file_name)
+        report = ingest_rows(rows, f"reduction:{file_name}", IngestOptions(on_conflict="reject"), kind="reduction",
+                             created_by=created_by)
+        if not report.ok:
+            raise Invalid(f"storing the reduced derivatives was refused: {report.message}", report.errors[:50])
+        stored = report.as_dict()
+    first = runs[0]
+    return ReductionOut(derivatives=first.derivatives, fit=first.fit, loops=first.loops, runs=runs, stored=stored)
+
+
+def reduce_runs(data: bytes, file_name: str, meta: RunMeta, slug: str, c_ref: float, b_ref: float
+                ) -> tuple[list[RunOut], list[dict[str, object]]]:
+    """Each run of an upload (a CSV, or a zip of them) reduced for the configuration ``slug`` of reference chord
+    ``c_ref`` and span ``b_ref`` [m]: the answer's runs, and the rows that storing them writes."""
     runs: list[RunOut] = []
     rows: list[dict[str, object]] = []
     for name, m, cols in _runs(data, file_name, meta):
-        if m.configuration != config.slug:
+        if m.configuration != slug:
             raise Invalid.at("configuration", m.configuration,
                              "every run of one request must be for the same configuration", name)
         to_rad = math.pi / 180 if m.angle_units == "deg" else 1.0
@@ -175,7 +201,7 @@ def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store
         if m.velocity is None and m.reduced_frequency is None:
             raise Invalid.at("velocity", None, "give velocity [m/s] or reduced_frequency", name)
         primary = PRIMARY_COLUMN[m.primary_axis]
-        ref = config.c_ref if m.primary_axis == "pitch" else config.b_ref
+        ref = c_ref if m.primary_axis == "pitch" else b_ref
         coefs = {k: v for k, v in cols.items() if k in COEFFICIENT_COLUMNS}
         try:
             red = reduce_oscillation(cols["time"], cols[primary] * to_rad, coefs, m.primary_axis, ref, m.velocity,
@@ -196,17 +222,7 @@ def reduce_upload(db: Session, data: bytes, file_name: str, meta: RunMeta, store
         runs.append(RunOut(file_name=name, alpha0_deg=m.alpha0_deg, beta0_deg=m.beta0_deg, mach=m.mach,
                            primary_axis=m.primary_axis, derivatives=derivs, fit=fit, loops=red.loops))
         for d in red.derivatives:
-            rows.append({"configuration": config.slug, "source": m.source, "coefficient": d.name, "mach": m.mach,
+            rows.append({"configuration": slug, "source": m.source, "coefficient": d.name, "mach": m.mach,
                          "alpha_deg": m.alpha0_deg, "beta_deg": m.beta0_deg, "value": d.value, "uncertainty": d.uncertainty,
                          "k": red.k, "amplitude_deg": math.degrees(red.amplitude), "reynolds": m.reynolds, "axes": "body"})
-    stored = None
-    if store:
-        if not meta.source and any(r["source"] is None for r in rows):
-            raise Invalid.at("source", None, "store=true needs the source the derivatives belong to", file_name)
-        report = ingest_rows(rows, f"reduction:{file_name}", IngestOptions(on_conflict="reject"), kind="reduction",
-                             created_by=created_by)
-        if not report.ok:
-            raise Invalid(f"storing the reduced derivatives was refused: {report.message}", report.errors[:50])
-        stored = report.as_dict()
-    first = runs[0]
-    return ReductionOut(derivatives=first.derivatives, fit=first.fit, loops=first.loops, runs=runs, stored=stored)
+    return runs, rows

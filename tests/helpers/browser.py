@@ -16,7 +16,7 @@ import pytest
 from app.config import REPO_ROOT
 from tests.helpers.api import wait_ready
 from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
-from tests.helpers.server import free_port, prepare_store
+from tests.helpers.server import free_port, prepare_store, server_environ
 
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("STABDB_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
@@ -33,7 +33,7 @@ def live_server(backend: str, tmp_path_factory: pytest.TempPathFactory) -> Itera
         url = create_pg_database("stabdb_ui")
     else:
         url = f"sqlite:///{tmp_path_factory.mktemp('ui') / 'ui.sqlite3'}"
-    env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "open-local"}  # as `make run`
+    env = {**server_environ(), "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "open-local"}  # as `make run`
     prepare_store(url)
     port = free_port()
     proc = subprocess.Popen([sys.executable, "-m", "uvicorn", "app.main:create_app", "--factory", "--host", "127.0.0.1",

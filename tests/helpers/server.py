@@ -25,6 +25,14 @@ from tests.helpers.api import wait_ready
 from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database, load_seed_data
 
 CLI = [sys.executable, "-m", "app.cli_entry"]
+# Settings for the in-process app of the test process only (tests/conftest.py): its analyses are computed on the
+# request's thread, so a test's changed settings apply to them. A server process the tests start gets its defaults.
+IN_PROCESS_ONLY = {"STABDB_ANALYSIS_PROCESSES": "0"}
+
+
+def server_environ() -> dict[str, str]:
+    """The test process's environment for a server process: without the in-process-only settings."""
+    return {k: v for k, v in os.environ.items() if k not in IN_PROCESS_ONLY}
 
 
 def free_port() -> int:
@@ -144,7 +152,7 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
     stopped (SIGTERM, then SIGKILL) on leaving unless the test already ended it. Launched again on the same store
     and spool, it is the same server restarted."""
     spool.mkdir(parents=True, exist_ok=True)
-    full = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
+    full = {**server_environ(), "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
             "TMPDIR": str(spool), **env}
     port = free_port()
     proc = subprocess.Popen([*CLI, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers)],
@@ -153,7 +161,7 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
     base = f"http://127.0.0.1:{port}"
     try:
         wait_ready(base)
-        time.sleep(0.3)  # the ingest process starts with the worker
+        time.sleep(0.3)  # the ingest and analysis processes start with the worker
         yield proc, Server(base, proc.pid, keys[0], keys[1], spool, url)
     finally:
         proc.terminate()
@@ -192,6 +200,19 @@ def cmdline(pid: int) -> str:
         return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace").strip()
     except OSError:
         return ""
+
+
+def pool_processes(pid: int, name: str) -> list[int]:
+    """The processes below ``pid`` of the pool called ``name`` (``stabdb-ingest``, ``stabdb-analysis``: the name
+    app.processes gives them, as ps and /proc/<pid>/comm show it)."""
+    out = []
+    for p in descendants(pid):
+        try:
+            if Path(f"/proc/{p}/comm").read_text().strip() == name:
+                out.append(p)
+        except OSError:
+            continue
+    return out
 
 
 def chunked_post(base: str, path: str, headers: dict[str, str], total: int, piece: int = 64 * 1024,

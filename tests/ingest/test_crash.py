@@ -26,7 +26,16 @@ from app.config import REPO_ROOT
 from app.db import make_engine
 from tests.helpers.api import count_values
 from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
-from tests.helpers.server import Server, alive, cmdline, descendants, launch, prepare_store, spool_files
+from tests.helpers.server import (
+    Server,
+    alive,
+    cmdline,
+    descendants,
+    launch,
+    pool_processes,
+    prepare_store,
+    spool_files,
+)
 
 ROWS = 200_000  # big enough that the ingest is still running when the test has seen it start and kills
 GONE_S = 5.0  # [s] what the processes and transactions of a killed server may take to go
@@ -215,7 +224,7 @@ def test_a_killed_ingest_process_is_a_503_and_the_next_ingest_works(store: Store
             sock, rest = _request(server, "/api/v1/ingest", headers, len(body)), b""
         sock.sendall(body)
         assert _poll(lambda: _writing(store), 60, sock), "the ingest never started writing"
-        workers = [p for p in descendants(server.pid) if "spawn_main" in cmdline(p)]
+        workers = pool_processes(server.pid, "stabdb-ingest")
         assert len(workers) == 1, [cmdline(p) for p in descendants(server.pid)]
         os.kill(workers[0], signal.SIGKILL)
         for i in range(0, len(rest), 64 * 1024):  # the rest, until the server answers (it need not read it all)
@@ -237,14 +246,15 @@ def test_a_killed_ingest_process_is_a_503_and_the_next_ingest_works(store: Store
         retry = _post(server, stream, big_csv)
         assert retry.status_code == 201, retry.text
         assert retry.json()["inserted"] == ROWS
-        assert [p for p in descendants(server.pid) if "spawn_main" in cmdline(p)] != workers  # a new process did it
+        assert pool_processes(server.pid, "stabdb-ingest") != workers  # a new process did it
 
 
 _GUARDED = """
 import os, sys
+from app import processes
 from app.ingest import process
 from app.ingest.options import IngestOptions
-process._parent = os.getppid() if sys.argv[3] == "alive" else os.getppid() + 1
+processes._parent = os.getppid() if sys.argv[3] == "alive" else os.getppid() + 1
 out = process._run(sys.argv[1], sys.argv[2], "guard.csv", IngestOptions(), "tests")
 print(out.status if hasattr(out, "status") else out, flush=True)
 """
@@ -271,8 +281,8 @@ def test_an_ingest_process_commits_only_while_its_parent_lives(store: Store, tmp
 
 _WATCHED = """
 import os, threading, time
-from app.ingest import process
-threading.Thread(target=process._watch_parent, args=(os.getppid(),), daemon=True).start()
+from app import processes
+threading.Thread(target=processes._watch_parent, args=(os.getppid(),), daemon=True).start()
 print("watching", flush=True)
 time.sleep(120)
 """

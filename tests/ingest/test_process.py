@@ -33,7 +33,7 @@ def test_an_upload_is_ingested_in_another_process(seeded: Engine, tmp_path: Path
     report = process.ingest_path(_csv(tmp_path / "a.csv", 50), "a.csv", IngestOptions(), created_by="tests")
     assert report.status == "committed" and report.inserted == 50, report.message
     assert count_values(seeded) == before + 50
-    pool = process._pool
+    pool = process.POOL.running
     assert pool is not None
     pids = set(pool._processes)  # type: ignore[attr-defined]
     assert pids and os.getpid() not in pids
@@ -68,13 +68,13 @@ def test_the_web_app_starts_an_ingest_process_and_stops_it(engine: Engine) -> No
     process.shutdown()
     with TestClient(app) as client:  # runs the app's startup and shutdown
         assert client.get("/healthz").status_code == 200
-        pool = process._pool
+        pool = process.POOL.running
         assert pool is not None
         deadline = time.monotonic() + 60
         while not pool._processes and time.monotonic() < deadline:  # type: ignore[attr-defined]
             time.sleep(0.05)
         assert pool._processes  # type: ignore[attr-defined]
-    assert process._pool is None
+    assert process.POOL.running is None
 
 
 async def _pieces(data: bytes, piece: int = 4096) -> AsyncIterator[bytes]:
