@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import logging
 import os
 from collections.abc import Callable
 from typing import Any, TypeVar
@@ -29,6 +30,7 @@ from app.processes import Pool, Raised
 from app.responses import JSON, to_json
 
 T = TypeVar("T")
+log = logging.getLogger("stabdb.compute")
 # what each analysis process imports as it starts, so that its first request does not (about a second)
 WARM = ("app.analysis.service", "app.analysis.studies", "app.analysis.report", "app.reduction.service", "pyarrow")
 NICE = 10  # an analysis process yields a shared CPU to its web worker's event loop (and to reads, ingests)
@@ -51,7 +53,16 @@ def _start(url: str) -> None:
 
 POOL = Pool("stabdb-analysis", lambda: get_settings().analysis_processes,
             "the analysis process died while computing this request; try again", _start, lambda: (engine_url(),))
-warm = POOL.warm  # web app startup: every analysis process started, not waited for
+STARTED_S = 60.0  # [s] the longest a starting web worker waits for its analysis processes
+
+
+def start() -> None:
+    """Web app startup: every analysis process started and waited for (about a second on a quiet machine), so the
+    worker's first analyses do not hold their places, and the queued ones their 2 s, while it imports."""
+    if POOL.size() and not POOL.wait_started(STARTED_S):
+        log.warning("the analysis processes had not started after %g s; the first analyses wait for them", STARTED_S)
+
+
 shutdown = POOL.shutdown  # web app shutdown
 
 

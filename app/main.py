@@ -16,6 +16,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import anyio
 import plotly
 from fastapi import Depends, FastAPI, Request
 from fastapi.openapi.docs import get_swagger_ui_html
@@ -129,7 +130,7 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # (Python docs, gc.freeze; docs/benchmarks.md, /healthz under load).
     gc.freeze()
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
-    compute.warm()  # nor the first analysis for its analysis process
+    await anyio.to_thread.run_sync(compute.start)  # nor the first analyses for their process (waited for)
     threading.Thread(target=_warm_reads, name="stabdb-warm-reads", daemon=True).start()
     yield
     compute.shutdown()

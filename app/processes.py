@@ -24,7 +24,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable
-from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures import Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
@@ -148,6 +148,7 @@ class Pool:
         self.name, self.size, self.lost_message = name, size, lost
         self.init, self.init_args = init, init_args
         self.running: ProcessPoolExecutor | None = None
+        self._started: list[Future[bool]] = []
         self._lock = threading.Lock()
 
     def _new(self, size: int) -> ProcessPoolExecutor:
@@ -156,8 +157,7 @@ class Pool:
         later submit starts another."""
         pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
                                    initializer=_begin, initargs=(os.getpid(), self.name, self.init, self.init_args()))
-        for _ in range(size):
-            pool.submit(_ready)
+        self._started = [pool.submit(_ready) for _ in range(size)]
         return pool
 
     def executor(self) -> ProcessPoolExecutor:
@@ -171,6 +171,13 @@ class Pool:
         """Start every process now, without waiting for them (web app startup); nothing when ``size()`` is 0."""
         if self.size():
             self.executor()
+
+    def wait_started(self, timeout: float) -> bool:
+        """Start every process (``warm``) and wait, at most ``timeout`` [s], until each has started (its imports
+        done): whether they all did in time."""
+        self.warm()
+        done, pending = wait(self._started, timeout)
+        return not pending and all(f.exception() is None for f in done)
 
     def shutdown(self) -> None:
         """Let running jobs finish, drop queued ones, and stop the processes (web app shutdown)."""
