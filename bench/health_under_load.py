@@ -7,7 +7,8 @@ loopback clients and set to exactly the load's rate (``count / seconds`` a secon
 so every request is one the limiter lets through. A load process sends ``count`` 2,000-sample Monte-Carlo
 requests (`/api/v1/analysis/uncertainty`, an inline Navion) paced evenly over ``seconds`` from 48 threads (open
 loop: a request is sent on schedule whatever the earlier ones got; those beyond the pool's queue get 503s); a probe
-process (another interpreter: it shares no lock with the load) GETs `/healthz` every 100 ms, first for 5 s against
+process (another interpreter: it shares no lock with the load, and runs at normal priority where the load runs at
+nice 10, as clients elsewhere would) GETs `/healthz` every 100 ms, first for 5 s against
 the idle server (the raw baseline, same client, same run), then for the whole load. Prints p50/p99/max of both, the
 ratio of the p99s and the analysis status counts. Bounded: at most ``count`` requests, ``seconds`` + 60 s in all.
 """
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import multiprocessing as mp
+import os
 import sys
 import tempfile
 import threading
@@ -33,6 +35,7 @@ from tests.helpers.models import navion_inline_nd  # noqa: E402
 from tests.helpers.server import serve  # noqa: E402
 
 LOAD_THREADS = 48  # enough that the schedule holds while queued requests wait (up to 2 s) for a place
+LOAD_NICE = 10
 PROBE_EVERY = 0.1  # [s]
 IDLE_SECONDS = 5.0
 SIGMA = {"Cm_q": 30.0, "Cm_alpha": 1.0, "Cn_r": 6.0, "Cl_p": 6.0, "Cn_beta": 1.0, "CL_q": 15.0, "Cn_p": 2.0, "Cl_r": 2.0}
@@ -56,7 +59,9 @@ def probe(base: str, seconds: float, out: Any) -> None:
 
 def load(base: str, count: int, seconds: float, out: Any) -> None:
     """In its own process: ``count`` uncertainty requests, the k-th sent at k·seconds/count from the start (or as
-    soon as a thread is free), over LOAD_THREADS threads; the status counts to ``out``."""
+    soon as a thread is free), over LOAD_THREADS threads; the status counts to ``out``. At nice LOAD_NICE: it stands
+    in for clients on other machines, so its own CPU (48 threads of httpx) should not be what the server waits for."""
+    os.nice(LOAD_NICE)
     body = {**navion_inline_nd(), "samples": 2000, "uncertainties": SIGMA}
     codes: dict[int, int] = {}
     lock = threading.Lock()
