@@ -283,7 +283,7 @@ def heavy(request: Request) -> Iterator[None]:
     """Dependency of the heavy routes (analysis, reduction): a place in the worker's pool of
     STABDB_ANALYSIS_CONCURRENCY (waiting up to QUEUE_WAIT in a queue of STABDB_ANALYSIS_QUEUE), or a 503 with
     Retry-After (the client's rate limit was taken in ``Guard``). The place is held until the response is
-    produced."""
+    produced, while the worker's analysis process computes it (``app.compute``)."""
     s = get_settings()
     if not POOL.acquire(s.analysis_concurrency, s.analysis_queue, QUEUE_WAIT):
         raise HTTPException(503, _busy(), headers={"Retry-After": "1"})
