@@ -16,6 +16,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+import anyio
 import plotly
 from fastapi import Depends, FastAPI, Request
 from fastapi.openapi.docs import get_swagger_ui_html
@@ -26,7 +27,7 @@ from starlette.datastructures import MutableHeaders
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app import __version__, errors, spool
+from app import __version__, compute, errors, spool
 from app.analysis.router import router as analysis_router
 from app.auth.deps import read_guard
 from app.auth.router import router as keys_router
@@ -130,8 +131,10 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # (Python docs, gc.freeze; docs/benchmarks.md, /healthz under load).
     gc.freeze()
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
+    await anyio.to_thread.run_sync(compute.start)  # nor the first analyses for their process (waited for)
     threading.Thread(target=_warm_reads, name="stabdb-warm-reads", daemon=True).start()
     yield
+    compute.shutdown()
     ingest_process.shutdown()
     spool.release()
 

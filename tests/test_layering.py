@@ -43,7 +43,7 @@ def _module_name(path: Path) -> str:
 CORE = ("app.units", "app.timeutil", "app.configurations.deck")  # the deck reader: stdlib only (tested below)
 FOUNDATION = ("app.config", "app.errors", "app.registry", "app.db", "app.schemas_common", "app.store_version",
               "app.read_cache", "app.known_names", "app.replicas")
-WEB = ("app.limits", "app.uploads", "app.responses", "app.ingest.responses", "app.read_routing")
+WEB = ("app.limits", "app.uploads", "app.responses", "app.ingest.responses", "app.read_routing", "app.compute")
 
 
 def _layer(module: str) -> int:
