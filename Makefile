@@ -7,7 +7,7 @@ export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: venv run migrate seed test lint typecheck pytest bench clean
+.PHONY: venv run migrate seed test lint typecheck pytest bench screenshots clean
 
 $(BIN)/stabdb: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -52,6 +52,10 @@ bench: venv
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/scale_bench.py
 	$(BIN)/python bench/load_test.py
 	$(BIN)/python bench/health_under_load.py
+
+# every view of the seeded store at 1400×900 in headless Chromium, into docs/screenshots/ (docs/dashboard.md)
+screenshots: venv
+	$(BIN)/python -m tests.helpers.screenshots docs/screenshots
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache

@@ -15,9 +15,7 @@ from app.analysis.service import modes as analyse
 from app.analysis.studies import root_locus
 from app.analysis.study_schemas import RootLocusRequest
 from app.derivatives.suspects import SUSPECT_PREFIX
-
-MODE_COLOURS = {"short_period": "#1f77b4", "phugoid": "#17becf", "dutch_roll": "#d62728", "roll": "#2ca02c",
-                "spiral": "#9467bd", "roll_spiral": "#8c564b", "coupled": "#7f7f7f"}
+from app.plot_style import MODE_COLOURS, mode_words  # the dashboard's visual language (frontend/js/style.js)
 
 
 def plot_text(s: str) -> str:
@@ -62,7 +60,8 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
             pts = b["points"]
             fig.add_trace(go.Scatter(x=[p["re"] for p in pts], y=[p["im"] for p in pts], mode="lines",
                                      line={"color": MODE_COLOURS.get(b["mode"], "#444"), "width": 1.5},
-                                     name=plot_text(f"{b['mode']} ({loc['derivative']} sweep)"), legendgroup=b["mode"],
+                                     name=plot_text(f"{mode_words(b['mode'])} ({loc['derivative']} sweep)"),
+                                     legendgroup=b["mode"],
                                      showlegend=b["upper"]))
         for c in loc["neutral"]:
             fig.add_trace(go.Scatter(x=[c["re"]], y=[c["im"]], mode="markers",
@@ -75,7 +74,7 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
         for sign in (1, -1):
             fig.add_trace(go.Scatter(x=[m.eigenvalue.re], y=[sign * m.eigenvalue.im], mode="markers",
                                      marker={"size": 10, "color": MODE_COLOURS.get(m.name, "#444"), "line": {"width": 1}},
-                                     name=plot_text(m.name), showlegend=sign == 1, legendgroup=m.name))
+                                     name=plot_text(mode_words(m.name)), showlegend=sign == 1, legendgroup=m.name))
     wmax = max([abs(z.im) for z in modes.eigenvalues] + [1.0])
     for zeta in (0.1, 0.2, 0.35, 0.5, 0.7):  # lines of constant damping ratio
         th = math.acos(zeta)
@@ -84,11 +83,12 @@ def report_html(req: RootLocusRequest, db: Session | None = None) -> str:
                                  line={"color": "#ccc", "width": 0.8, "dash": "dot"}))
     fig.update_layout(title=title, xaxis_title="σ [1/s]", yaxis_title="ω [rad/s]", template="plotly_white", height=560)
     rows = "".join(
-        f"<tr><td>{html.escape(m.name)}{' (overdamped)' if m.overdamped else ''}</td><td>{_roots(m)}</td><td>{m.wn:.4g}</td>"
+        f"<tr><td>{html.escape(mode_words(m.name))}{' (overdamped)' if m.overdamped else ''}</td><td>{_roots(m)}</td>"
+        f"<td>{m.wn:.4g}</td>"
         f"<td>{m.zeta:.3f}</td><td>{_fmt(m.period)}</td><td>{_fmt(m.t_half if m.t_half is not None else m.t_double)}</td>"
         f"<td>{_fmt(m.cycles_to_half, '.3g')}</td><td>{m.longitudinal_participation:.2f}</td></tr>" for m in modes.modes)
     verdicts = "".join(  # the sentence a reviewer reads, not the code's names of the quantities
-        f"<tr class='{'pass' if v.passed else 'fail'}'><td>{html.escape(v.mode.replace('_', ' '))}</td>"
+        f"<tr class='{'pass' if v.passed else 'fail'}'><td>{html.escape(mode_words(v.mode))}</td>"
         f"<td>{html.escape(v.sentence)}</td><td>{html.escape(v.limits)}</td></tr>" for v in modes.criteria)
     t = modes.trim
     used = "".join(f"<tr><td>{html.escape(u.name)}</td><td>{u.value:.5g}</td>"

@@ -8,14 +8,25 @@ export class ApiError extends Error {
   }
 }
 
+// The envelope in one sentence: the message, then the details that add to it, each said once (a detail that
+// repeats the message, "source: alpha_deg = 50 is outside …" per derivative, is left out; equal ones are merged).
 function explain(status, body) {
   const err = body && body.error;
   if (!err) return `The server answered ${status} without an explanation.`;
-  const details = (err.details || []).slice(0, 3).map((d) => {
+  const message = err.message || "";
+  const said = new Set();
+  const details = [];
+  for (const d of err.details || []) {
+    const text = String(d.message ?? "");
+    const core = text.includes(": ") ? text.slice(text.indexOf(": ") + 2) : text;
+    if (!text || message.includes(text) || message.includes(core)) continue;
     const where = [d.line != null ? `line ${d.line}` : "", d.field || d.column || ""].filter(Boolean).join(", ");
-    return where ? `${where}: ${d.message}` : d.message;
-  });
-  return [err.message, ...details].filter(Boolean).join(" — ");
+    const line = where ? `${where}: ${text}` : text;
+    if (said.has(line)) continue;
+    said.add(line);
+    details.push(line);
+  }
+  return [message, ...details.slice(0, 3)].filter(Boolean).join(" — ");
 }
 
 // The API key (when the server needs one for writes, or for reads): kept for this browser tab only.

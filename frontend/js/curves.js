@@ -3,7 +3,8 @@ import { api, showError } from "./api.js";
 import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { $, fill } from "./dom.js";
-import { KIND_STYLE, loadRegistry, offsetKey, offsetLabel, offsetParams, selected, unitLabel } from "./vocab.js";
+import { coefficientLabel, legendText, seriesStyle, sourceMarkers } from "./style.js";
+import { loadRegistry, loadSources, offsetKey, offsetLabel, offsetParams, selected, unitLabel } from "./vocab.js";
 
 const FAMILY_LABEL = { static: "static", dynamic_direct: "direct damping", cross: "cross", cross_coupling: "cross-coupling",
   control: "control", absolute: "absolute coefficients", combined: "combined (as measured)" };
@@ -22,6 +23,7 @@ async function refreshChoices(level, q) {
   const cfg = $("c-configuration").value;
   if (level <= 1) {
     const idx = await api("/api/v1/index", { params: { configuration: cfg } });
+    $("c-configuration").dataset.sources = idx.sources.map((s) => s.slug).join(" ");  // every plot's marker per source
     const reg = await loadRegistry();
     const groups = new Map();
     idx.coefficients.forEach((c) => {
@@ -48,17 +50,21 @@ async function refreshChoices(level, q) {
   }
 }
 
-function traceFor(series, name, unitsLabel, x, sign = 1, extra = {}) {
-  const st = KIND_STYLE[series.kind] || KIND_STYLE.measured;
+// One series as every plot draws it (style.js): colour by coefficient, dash by source kind, marker by source; the
+// legend "C_mq · Digital DATCOM (estimated)" and ``suffix`` (an offset, a β); the slug in the hover and in meta.
+function traceFor(series, look, unitsLabel, x, { sign = 1, suffix = "", extra = {} } = {}) {
+  const src = { ...(look.sources.get(series.source) || { slug: series.source }), slug: series.source, kind: series.kind };
+  const st = seriesStyle(series.coefficient, src, look.markers);
   const pts = series.points;
   return {
-    name: plotText(name), x: pts.map((p) => p[x]), y: pts.map((p) => sign * p.value), mode: "lines+markers",
-    marker: { symbol: st.symbol, color: st.color, size: 7 }, line: { dash: st.dash, color: st.color },
-    error_y: { type: "data", array: pts.map((p) => p.uncertainty || 0), visible: pts.some((p) => p.uncertainty) },
+    name: plotText(legendText(series.coefficient, src) + suffix), x: pts.map((p) => p[x]), y: pts.map((p) => sign * p.value),
+    mode: "lines+markers", marker: st.marker, line: { ...st.line, ...(extra.line || {}) },
+    meta: { source: series.source, coefficient: series.coefficient },
+    error_y: { type: "data", array: pts.map((p) => p.uncertainty || 0), visible: pts.some((p) => p.uncertainty), color: st.line.color },
     customdata: pts.map((p) => [plotText(series.source), p.batch, p.mach, p.beta_deg, p.offset_x, p.offset_y, p.k, plotText(p.note)]),
     hovertemplate: `%{customdata[0]}<br>${x} %{x}<br>value %{y:.5g} ${plotText(unitsLabel)}<br>Mach %{customdata[2]} · β %{customdata[3]}°`
       + "<br>offset %{customdata[4]}, %{customdata[5]} · k %{customdata[6]}<br>batch %{customdata[1]}<br>%{customdata[7]}<extra></extra>",
-    ...extra,
+    ...(extra.marker ? { marker: { ...st.marker, ...extra.marker } } : {}),
   };
 }
 
@@ -72,37 +78,40 @@ export async function drawCurves() {
   const withOffset = (p, key) => ({ ...p, ...offsetParams(key) });
   const reg = await loadRegistry();
   const unitOf = (c) => unitLabel(reg, c, $("c-units").value);
+  const sources = await loadSources();
+  const slugs = [...$("c-configuration").dataset.sources?.split(" ") || []];
+  const look = { sources, markers: sourceMarkers(slugs) };
   let traces = [];
   let summary;
   if (view === "formation") {
     const keys = [...$("c-offset").options].map((o) => o.value);
     const all = await Promise.all(keys.map((k) => api("/api/v1/curves", { params: withOffset(base, k) })));
-    all.forEach((res, i) => res.series.forEach((s) => traces.push(traceFor(s, `${s.coefficient} — ${offsetLabel(keys[i])} — ${s.source}`,
-      unitOf(s.coefficient), "alpha_deg", 1, { line: { dash: i === 0 ? "solid" : "dash", width: i === 0 ? 3 : 1.5 } }))));
+    all.forEach((res, i) => res.series.forEach((s) => traces.push(traceFor(s, look, unitOf(s.coefficient), "alpha_deg",
+      { suffix: ` — ${offsetLabel(keys[i])}`, extra: { line: { width: i === 0 ? 3 : 1.5 } } }))));
     summary = `${keys.length} formation positions.`;
   } else if (view === "symmetry") {
     const beta = Math.abs(Number($("c-beta").value)) || 5;
     const [plus, minus] = await Promise.all([beta, -beta].map((b) => api("/api/v1/curves", { params: withOffset({ ...base, beta_deg: b }, off) })));
-    plus.series.forEach((s) => traces.push(traceFor(s, `${s.coefficient} at β = +${beta}° — ${s.source}`, unitOf(s.coefficient), "alpha_deg")));
+    plus.series.forEach((s) => traces.push(traceFor(s, look, unitOf(s.coefficient), "alpha_deg", { suffix: ` at β = +${beta}°` })));
     minus.series.forEach((s) => {
       const odd = reg[s.coefficient] && reg[s.coefficient].coupling === "cross_coupling";
-      traces.push(traceFor(s, `${odd ? "−" : ""}${s.coefficient} at β = −${beta}° — ${s.source}`, unitOf(s.coefficient), "alpha_deg", odd ? -1 : 1,
-        { line: { dash: "dot", width: 2 }, marker: { symbol: "circle-open", size: 8 } }));
+      traces.push(traceFor(s, look, unitOf(s.coefficient), "alpha_deg", { sign: odd ? -1 : 1,
+        suffix: ` at β = −${beta}°${odd ? ", sign flipped" : ""}`, extra: { line: { width: 1 }, marker: { symbol: "circle-open", size: 10 } } }));
     });
     summary = "Orlik-Rückemann Fig. 9: longitudinal-only and lateral-only derivatives should coincide at ±β; cross-coupling ones are sign-flipped here.";
   } else {
     const res = await api("/api/v1/curves", { params: withOffset(base, off) });
-    traces = res.series.map((s) => traceFor(s, `${s.coefficient} — ${s.source} (${s.kind})`, unitOf(s.coefficient), "alpha_deg"));
-    summary = res.series.map((s) => `${s.coefficient} · ${s.source}: ${s.points.length} points`).join("; ");
+    traces = res.series.map((s) => traceFor(s, look, unitOf(s.coefficient), "alpha_deg"));
+    summary = res.series.map((s) => `${coefficientLabel(s.coefficient)} · ${s.source}: ${s.points.length} points`).join("; ");
     exportLinks(cfg, [...new Set(res.series.map((s) => s.source))]);
   }
   // a plot that stands alone (an exported PNG keeps it): what, of which configuration, at which condition
   const cfgName = $("c-configuration").selectedOptions[0] ? $("c-configuration").selectedOptions[0].textContent : cfg;
   const where = `Mach ${base.mach}, β ${view === "symmetry" ? "±" + (Math.abs(Number(base.beta_deg)) || 5) : base.beta_deg}°`
     + (view === "formation" ? ", every formation offset" : off === "single" ? "" : `, offset (${off})`);
-  const ylabel = coefs.map((c) => `${c} [${unitOf(c)}]`).join(", ");
-  const layout = { title: { text: plotText(`${cfgName}: ${coefs.join(", ")} at ${where}`), font: { size: 14 } },
-    xaxis: { title: { text: "α [deg]" } }, yaxis: { title: { text: plotText(ylabel) } },
+  const ylabel = coefs.map((c) => `${coefficientLabel(c)} [${unitOf(c)}]`).join(", ");
+  const layout = { title: { text: plotText(`${cfgName}: ${coefs.map(coefficientLabel).join(", ")} at ${where}`), font: { size: 14 } },
+    xaxis: { title: { text: "α [deg]" }, automargin: true }, yaxis: { title: { text: plotText(ylabel) }, automargin: true },
     showlegend: true, margin: { t: 40, r: 10 }, legend: { orientation: "h", y: -0.2 } };
   await Plotly.react("c-plot", traces, layout, plotConfig(`${cfg}-${coefs.join("-")}`));
   $("c-summary").textContent = traces.length ? summary : "No stored values for this choice.";
@@ -158,8 +167,14 @@ async function runEstimate() {
     return;
   }
   const est = body.estimate;
-  status.textContent = `${body.status}: ${Object.keys(est.values).join(", ")} at Mach ${est.mach.join(", ")} stored as `
-    + `${body.source} (${est.configuration}). Assumed: ${est.notes.join("; ")}`;
+  const head = document.createElement("span");
+  head.textContent = `${body.status}: ${Object.keys(est.values).join(", ")} at Mach ${est.mach.join(", ")} stored as `
+    + `${body.source} (${est.configuration}). Assumed:`;
+  const list = document.createElement("ul");
+  list.className = "notes-list";
+  list.append(...est.notes.map((n) => { const li = document.createElement("li"); li.textContent = n; return li; }));
+  status.replaceChildren(head, list);
+  await loadSources(true);  // the new source's name for the legend
   await update(1);
   document.body.dataset.estimated = String(Number(document.body.dataset.estimated || 0) + 1);
 }

@@ -41,6 +41,7 @@ async function send(dryRun) {
     + (total ? ` (${total} error${total === 1 ? "" : "s"}; the file was not written)` : "")
     + (report.notes && report.notes.length ? `. Not stored: ${report.notes.join("; ")}` : "");
   $("i-commit").disabled = !(dryRun && ok && report.status === "dry_run");
+  document.body.dataset.ingestChecked = String(Number(document.body.dataset.ingestChecked || 0) + 1);
   if (!dryRun) await batches();
 }
 

@@ -78,7 +78,8 @@ class Watched(Page):
 
 
 def _trace(pg: Page, plot: str, needle: str) -> int:
-    names: list[str] = pg.page.evaluate(f"document.getElementById('{plot}').data.map((t) => t.name || '')")
+    names: list[str] = pg.page.evaluate(f"document.getElementById('{plot}').data"
+                                        ".map((t) => `${t.name || ''} ${(t.meta || {}).source || ''}`)")
     return next(i for i, n in enumerate(names) if needle in n)
 
 

@@ -49,6 +49,15 @@ def live_server(backend: str, tmp_path_factory: pytest.TempPathFactory) -> Itera
             drop_pg_database(url)
 
 
+def api_get(base: str, path: str, **params: Any) -> Any:
+    """A GET the page would make, answered 200; its JSON (what a view's plot is checked against)."""
+    import httpx
+
+    r = httpx.get(f"{base}{path}", params=params)
+    assert r.status_code == 200, r.text
+    return r.json()
+
+
 def launch_browser() -> Iterator[Any]:
     from playwright.sync_api import sync_playwright
 
@@ -93,3 +102,22 @@ class Page:
 
     def close(self) -> None:
         self.context.close()
+
+
+# What a person sees of one plot: its title and axis titles, legend entries, whether the legend scrolls, and whether
+# the title or an axis title is cut by the plot's edge or lies over the tick labels.
+SEEN = """(id) => {
+  const g = document.getElementById(id);
+  const L = g._fullLayout;
+  const box = g.getBoundingClientRect();
+  const rect = (el) => (el ? el.getBoundingClientRect() : null);
+  const inside = (r) => !r || (r.left >= box.left - 1 && r.right <= box.right + 1 && r.top >= box.top - 1);
+  const title = rect(g.querySelector('.gtitle'));
+  const ytitle = rect(g.querySelector('.ytitle'));
+  const yticks = [...g.querySelectorAll('.yaxislayer-above .ytick text')].map(rect);
+  const sb = g.querySelector('.legend .scrollbar');
+  return { title: L.title.text || '', x: (L.xaxis.title || {}).text || '', y: (L.yaxis.title || {}).text || '',
+    legend: g.data.filter((t) => t.showlegend !== false && t.name).map((t) => t.name),
+    legendScrolls: !!sb && sb.getBBox().height > 0, titleInside: inside(title),
+    ytitleClear: !ytitle || yticks.every((t) => t.left >= ytitle.right - 1) };
+}"""
