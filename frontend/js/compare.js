@@ -85,14 +85,16 @@ async function drawOverlay(base, reg) {
     traces.push({ x: flagged.map((p) => p.x), y: flagged.map((p) => p.difference), mode: "markers", yaxis: "y2",
       name: "beyond the combined 1σ", marker: { symbol: "x", size: 12, color: "#c00", line: { width: 2 } } });
   }
+  const diffs = Boolean(cmp && cmp.points.length);
   const cfgName = $("k-configuration").selectedOptions[0]?.textContent || base.configuration;
   const where = `Mach ${base.mach}, β ${base.beta_deg}°${$("k-offset").value === "single" ? "" : `, ${offsetLabel($("k-offset").value)}`}`;
   await Plotly.react("k-plot", traces, {
     title: { text: plotText(`${cfgName}: ${coefficientLabel(coef)} from ${series.length} source${series.length === 1 ? "" : "s"} at ${where}`), font: { size: 14 } },
     grid: { rows: 2, columns: 1, pattern: "coupled", roworder: "top to bottom" },
     xaxis: { title: { text: "α [deg]" }, automargin: true },
-    yaxis: { title: { text: plotText(`${coefficientLabel(coef)} [${unit}]`) }, domain: [0.38, 1], automargin: true },
-    yaxis2: { title: { text: plotText(`difference [${unit}]`) }, domain: [0, 0.26], zeroline: true, automargin: true },
+    // the differences' panel only when there are differences: one source has the whole height
+    yaxis: { title: { text: plotText(`${coefficientLabel(coef)} [${unit}]`) }, domain: diffs ? [0.38, 1] : [0, 1], automargin: true },
+    yaxis2: { title: { text: plotText(`difference [${unit}]`) }, domain: [0, 0.26], zeroline: true, automargin: true, visible: diffs },
     showlegend: true, legend: { orientation: "h", y: -0.18 }, margin: { t: 50, r: 10 } }, plotConfig(`compare-${base.configuration}-${coef}`));
   $("k-words").textContent = words(cmp, unit);
   return series;

@@ -236,9 +236,9 @@ async function response() {
       { x: res.t, y: res.alpha_deg, mode: "lines", name: "Δα [deg]", line: { dash: "dot" } },
       { x: res.t, y: res.beta_deg, mode: "lines", name: "Δβ [deg]", line: { dash: "dot" } },
       { x: res.t, y: deg(res.controls[ctl]), mode: "lines", name: `${CONTROL_WORDS[ctl]} [deg]`, line: { color: "#aaa" } }];
-    await Plotly.react("m-response-plot", traces, { title: { text: plotText(`${cfgName()}: response to a 1° ${CONTROL_WORDS[ctl]} doublet`) },
+    await Plotly.react("m-response-plot", traces, { title: { text: `Response to a 1° ${CONTROL_WORDS[ctl]} doublet<br><span style="font-size:11px">${plotText(cfgName())}</span>` },
       xaxis: { title: { text: "t [s]" } }, yaxis: { title: { text: "state [deg, deg/s]" }, automargin: true },
-      margin: { t: 40 }, legend: { orientation: "h", y: -0.3 } }, plotConfig(`response-${ctl}`));
+      margin: { t: 60 }, legend: { orientation: "h", y: -0.3 } }, plotConfig(`response-${ctl}`));
     if (res.warnings.length) $("m-notes").textContent = res.warnings.join(" ");
     document.body.dataset.responseDrawn = String(Number(document.body.dataset.responseDrawn || 0) + 1);
   } catch (e) {

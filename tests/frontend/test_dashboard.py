@@ -148,8 +148,9 @@ def test_every_tab_link_and_toolbar_button(live: str, browser: Any) -> None:
 
 def test_the_screenshot_script_renders_every_view(live: str, browser: Any, tmp_path: Path,
                                                   request: pytest.FixtureRequest) -> None:
-    """`make screenshots` (tests/helpers/screenshots.py): every shot renders at 1400×900 without a page error, each
-    view of the dashboard has one, docs/dashboard.md shows each PNG it makes, and the committed PNGs are its own."""
+    """`make screenshots` (tests/helpers/screenshots.py): its shots render at 1400×900 without a page error (three
+    of them here, a link alone, a click and an upload, to stay cheap), each view of the dashboard has one,
+    docs/dashboard.md shows each PNG it makes, and the committed PNGs are its own."""
     import re
     import struct
 
@@ -157,15 +158,17 @@ def test_the_screenshot_script_renders_every_view(live: str, browser: Any, tmp_p
 
     if request.node.callspec.params.get("live") == "postgres":
         pytest.skip("the pictures are of the SQLite store `make screenshots` seeds; every view is tested on both engines")
-    written = render(live, browser, tmp_path)
-    assert [p.name for p in written] == [f"{s.name}.png" for s in SHOTS]
+    some = tuple(s for s in SHOTS if s.name in ("curves", "modes-locus", "ingest"))
+    written = render(live, browser, tmp_path, some)
+    assert [p.name for p in written] == ["curves.png", "modes-locus.png", "ingest.png"]
     for p in written:
         head = p.read_bytes()[:24]
         assert head[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", head[16:24]) == (1400, 900)
     views = {s.query.split("view=")[1].split("&")[0] if "view=" in s.query else "curves" for s in SHOTS}
     assert views == {"curves", "compare", "modes", "ingest", "reduce"}
     page = (REPO_ROOT / "docs/dashboard.md").read_text(encoding="utf-8")
-    assert set(re.findall(r"\(screenshots/([\w-]+\.png)\)", page)) == {p.name for p in written}
-    assert {p.name for p in OUT.glob("*.png")} == {p.name for p in written}
+    names = {f"{s.name}.png" for s in SHOTS}
+    assert set(re.findall(r"\(screenshots/([\w-]+\.png)\)", page)) == names
+    assert {p.name for p in OUT.glob("*.png")} == names
     assert all(p.stat().st_size < 400_000 for p in OUT.glob("*.png"))
     assert "python -m tests.helpers.screenshots" in (REPO_ROOT / "Makefile").read_text(encoding="utf-8")

@@ -1,6 +1,7 @@
 """`make screenshots`: every view of the seeded store, rendered by headless Chromium at 1400×900 into
-docs/screenshots/ (docs/dashboard.md shows each with a sentence). Run as ``python -m tests.helpers.screenshots
-[DIR]``; it starts its own seeded SQLite store and server on a free loopback port and leaves nothing running."""
+docs/screenshots/ (docs/dashboard.md shows each with a sentence). Run as
+``python -m tests.helpers.screenshots [DIR [NAME ...]]`` (only the named shots); it starts its own seeded SQLite
+store and server on a free loopback port and leaves nothing running."""
 
 from __future__ import annotations
 
@@ -66,14 +67,15 @@ class Shot:
 
 SHOTS = (
     Shot("curves", "", DRAWN.format("curvesDrawn")),
-    Shot("curves-sources", "view=curves&configuration=saccon&coefficient=Cm_q&coefficient=Cm_alphadot&mach=0.147",
+    Shot("curves-sources", "view=curves&configuration=btt-missile&coefficient=Cm_alpha&coefficient=Cm_q&mach=0.8",
          DRAWN.format("curvesDrawn")),
     Shot("compare", "view=compare", DRAWN.format("compareDrawn")),
     Shot("modes", "view=modes", DRAWN.format("modesDrawn")),
     Shot("modes-locus", "view=modes&configuration=navion&mach=0.158&altitude=609.6&alpha=0.6&class=I&missing=allow",
          DRAWN.format("modesDrawn"), (_click("#m-locus", "locusDrawn"),), "#m-locus-plot"),
-    Shot("modes-response", "view=modes&configuration=navion&mach=0.158&altitude=609.6&alpha=0.6&class=I&missing=allow",
-         DRAWN.format("modesDrawn"), (_click("#m-response", "responseDrawn"),), "#m-damping-plot"),
+    Shot("modes-response", "view=modes&configuration=btt-missile&mach=0.8&altitude=3048&alpha=1.5",
+         DRAWN.format("modesDrawn"), (_click("#m-locus", "locusDrawn"), _click("#m-response", "responseDrawn")),
+         "#m-damping-plot"),
     Shot("ingest", "view=ingest", VIEW.format("ingest"),
          (_upload("#i-file", "bad.csv", _bad_csv()), _click("#i-dry", "ingestChecked"))),
     Shot("reduce", "view=reduce", VIEW.format("reduce"),
@@ -129,10 +131,11 @@ def main(argv: list[str]) -> int:
     from playwright.sync_api import sync_playwright
 
     out = Path(argv[0]) if argv else OUT
+    shots = tuple(s for s in SHOTS if s.name in argv[1:]) or SHOTS
     with seeded_server() as base, sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--headless", "--no-sandbox", "--disable-gpu"])
         try:
-            for path in render(base, browser, out):
+            for path in render(base, browser, out, shots):
                 shown = path.relative_to(REPO_ROOT) if path.is_relative_to(REPO_ROOT) else path
                 print(f"{shown}: {path.stat().st_size // 1024} KB")
         finally:
