@@ -54,7 +54,7 @@ def test_compare_view_overlays_sources_with_bands_differences_and_maps(live: str
     srcs = [t["src"] for t in plot["traces"]]
     assert "seneca-ui-cfd" in srcs and "seneca-ui-tunnel" in srcs
     assert "datcom-seneca-ii" not in srcs  # not selected in the link
-    assert "C_mα · Seneca II CFD (test) (CFD)" in names  # the legend's words: coefficient · source (kind)
+    assert "C_mα · Seneca II CFD (CFD)" in names  # the legend's words: coefficient · source (kind)
     assert any(t["fill"] == "tonexty" and t["band"] and t["src"] == "seneca-ui-tunnel" and t["name"] == "Seneca II tunnel ±1σ"
                for t in plot["traces"])  # its band
     diff = next(t for t in plot["traces"] if t["name"] == f"{pair[1]} − {pair[0]}")
