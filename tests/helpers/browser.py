@@ -53,7 +53,7 @@ def api_get(base: str, path: str, **params: Any) -> Any:
     """A GET the page would make, answered 200; its JSON (what a view's plot is checked against)."""
     import httpx
 
-    r = httpx.get(f"{base}{path}", params=params)
+    r = httpx.get(f"{base}{path}", params=params, timeout=60)  # a shared machine's first request can be slow
     assert r.status_code == 200, r.text
     return r.json()
 
