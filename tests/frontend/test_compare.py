@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import time
+from functools import partial
 from typing import Any
 
 import httpx
@@ -14,6 +15,7 @@ from tests.helpers.browser import NEEDS_BROWSER, Page
 from tests.helpers.browser import api_get as _api
 
 pytestmark = NEEDS_BROWSER
+_post = partial(httpx.post, timeout=60)  # writes on a loaded shared machine can pass httpx's 5 s default
 
 
 def test_compare_view_overlays_sources_with_bands_differences_and_maps(live: str, browser: Any) -> None:
@@ -23,9 +25,9 @@ def test_compare_view_overlays_sources_with_bands_differences_and_maps(live: str
     the formation offsets."""
 
     ref = _api(live, "/api/v1/curves", configuration="seneca-ii", coefficient="Cm_alpha", mach=0.242)["series"][0]["points"]
-    assert httpx.post(f"{live}/api/v1/sources", json={"slug": "seneca-ui-tunnel", "kind": "measured",
+    assert _post(f"{live}/api/v1/sources", json={"slug": "seneca-ui-tunnel", "kind": "measured",
                                                       "name": "Seneca II tunnel (test, per deg by mistake)"}).status_code == 201
-    assert httpx.post(f"{live}/api/v1/sources", json={"slug": "seneca-ui-cfd", "kind": "cfd",
+    assert _post(f"{live}/api/v1/sources", json={"slug": "seneca-ui-cfd", "kind": "cfd",
                                                       "name": "Seneca II CFD (test)"}).status_code == 201
     values = [{"configuration": "seneca-ii", "source": "seneca-ui-tunnel", "coefficient": "Cm_alpha", "mach": 0.242,
                "alpha_deg": p["alpha_deg"], "beta_deg": 0.0, "value": p["value"] * 180 / math.pi, "uncertainty": 0.05}
@@ -35,7 +37,7 @@ def test_compare_view_overlays_sources_with_bands_differences_and_maps(live: str
     formation = [{"configuration": "saccon", "source": "seed001-saccon-fluent", "coefficient": "Cn_q", "mach": 0.147,
                   "alpha_deg": 0.0, "beta_deg": 0.0, "value": 0.01 * ox * oy, "offset_x": ox, "offset_y": oy, "offset_z": 0.0}
                  for ox in (2.0, 3.0, 4.0) for oy in (1.0, 1.5, 2.0)]
-    r = httpx.post(f"{live}/api/v1/derivatives", json={"values": values + formation, "on_conflict": "skip"})
+    r = _post(f"{live}/api/v1/derivatives", json={"values": values + formation, "on_conflict": "skip"})
     assert r.status_code in (200, 201), r.text
     # the view lists sources in the store's order and takes the selected ones in that order (the first is the reference)
     order = [s["slug"] for s in _api(live, "/api/v1/index", configuration="seneca-ii", coefficient="Cm_alpha")["sources"]]

@@ -5,6 +5,7 @@ what a person sees of each derivative curve: the title, the axis labels with uni
 from __future__ import annotations
 
 import time
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +17,7 @@ from tests.helpers.browser import NEEDS_BROWSER, Page
 from tests.helpers.browser import api_get as _api
 
 pytestmark = NEEDS_BROWSER
+_post = partial(httpx.post, timeout=60)  # writes on a loaded shared machine can pass httpx's 5 s default
 
 
 def test_curves_view(live: str, browser: Any) -> None:
@@ -101,7 +103,7 @@ def test_formation_and_symmetry_views(live: str, browser: Any) -> None:
             rows.append({"coefficient": "Cl_q", "beta_deg": 0.0, "alpha_deg": a, "value": 0.02 * oy,
                          "offset_x": ox, "offset_y": oy, "offset_z": 0.0})
     values = [{"configuration": "saccon", "source": "seed001-saccon-fluent", "mach": 0.147, **r} for r in rows]
-    r = httpx.post(f"{live}/api/v1/derivatives", json={"values": values, "on_conflict": "skip"})
+    r = _post(f"{live}/api/v1/derivatives", json={"values": values, "on_conflict": "skip"})
     assert r.status_code in (200, 201), r.text
     pg = Page(browser)
     pg.page.goto(f"{live}/?view=curves&configuration=saccon&coefficient=Cl_q&mach=0.147&beta_deg=5&mode=symmetry")
@@ -121,12 +123,12 @@ def test_datcom_import_in_the_browser_then_its_curve_beside_the_tunnel(live: str
     ft = 0.3048
     cfg = {"slug": "navion-ui", "name": "Navion", "vehicle_kind": "aircraft", "s_ref": 184.0 * ft * ft,
            "b_ref": 33.4 * ft, "c_ref": 5.7 * ft}
-    assert httpx.post(f"{live}/api/v1/configurations", json=cfg).status_code == 201
-    assert httpx.post(f"{live}/api/v1/sources", json={"slug": "navion-ui-tunnel", "kind": "measured",
+    assert _post(f"{live}/api/v1/configurations", json=cfg).status_code == 201
+    assert _post(f"{live}/api/v1/sources", json={"slug": "navion-ui-tunnel", "kind": "measured",
                                                       "name": "Navion tunnel (test)"}).status_code == 201
     csv = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n" + "".join(
         f"navion-ui,navion-ui-tunnel,Cm_q,0.158,{a},0,{-15.0 + a / 10}\n" for a in (0, 4, 8))
-    assert httpx.post(f"{live}/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
+    assert _post(f"{live}/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
     pg = Page(browser)
     pg.page.goto(f"{live}/?view=ingest")
     pg.page.wait_for_function("document.body.dataset.view === 'ingest'")
@@ -177,9 +179,9 @@ def test_estimate_a_deck_in_the_ingest_view_then_estimate_again_from_the_curves_
     pg.page.wait_for_function("document.getElementById('i-status').textContent.includes('committed')")
     csv = "configuration,source,coefficient,mach,alpha_deg,beta_deg,value\n" + "".join(
         f"ex3-ui,ex3-ui-tunnel,CL_alpha,0.3,{a},0,{3.5 + a / 50}\n" for a in (-4, 0, 4, 8))
-    assert httpx.post(f"{live}/api/v1/sources", json={"slug": "ex3-ui-tunnel", "kind": "measured",
+    assert _post(f"{live}/api/v1/sources", json={"slug": "ex3-ui-tunnel", "kind": "measured",
                                                       "name": "ex3 tunnel (test)"}).status_code == 201
-    assert httpx.post(f"{live}/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
+    assert _post(f"{live}/api/v1/ingest", files={"file": ("t.csv", csv.encode())}).status_code == 201
     pg.page.goto(f"{live}/?view=curves&configuration=ex3-ui&coefficient=CL_alpha&mach=0.3")
     pg.wait("curvesDrawn", 1)
     assert pg.page.is_visible("#c-estimate")
@@ -219,11 +221,11 @@ def test_sources_and_coefficients_look_apart(live: str, browser: Any) -> None:
     """C_mq and C_mα̇ from two estimated sources: four lines, colour by coefficient, dash by kind (both dotted),
     marker by source, and legends in words."""
     for slug, name in (("ui-est-a", "Digital DATCOM"), ("ui-est-b", "Missile DATCOM (test)")):
-        assert httpx.post(f"{live}/api/v1/sources", json={"slug": slug, "kind": "estimated", "name": name}).status_code == 201
+        assert _post(f"{live}/api/v1/sources", json={"slug": slug, "kind": "estimated", "name": name}).status_code == 201
     pairs = (("Cm_q", -200.0), ("Cm_alphadot", -60.0))
     values = [{"configuration": "btt-missile", "source": slug, "coefficient": c, "mach": 0.8, "alpha_deg": a, "beta_deg": 0.0,
                "value": v * (1 + a / 20)} for slug in ("ui-est-a", "ui-est-b") for c, v in pairs for a in (0.0, 4.0, 8.0)]
-    r = httpx.post(f"{live}/api/v1/derivatives", json={"values": values})
+    r = _post(f"{live}/api/v1/derivatives", json={"values": values})
     assert r.status_code in (200, 201), r.text
     pg = Page(browser, 1400, 900)
     pg.page.goto(f"{live}/?view=curves&configuration=btt-missile&coefficient=Cm_q&coefficient=Cm_alphadot&mach=0.8")
