@@ -7,7 +7,7 @@ export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 HOST ?= 127.0.0.1
 PORT ?= 8000
 
-.PHONY: venv run migrate seed test lint typecheck pytest bench container-test loadtest clean
+.PHONY: venv run migrate seed test lint typecheck pytest bench container-test loadtest screenshots clean
 
 $(BIN)/stabdb: pyproject.toml constraints.txt
 	$(PY) -m venv $(VENV)
@@ -63,6 +63,10 @@ container-test:
 # replica on loopback, started and removed by the script); about 2 minutes: bench/load_test.py --matrix.
 loadtest: venv
 	$(BIN)/python bench/load_test.py --matrix
+
+# every view of the seeded store at 1400×900 in headless Chromium, into docs/screenshots/ (docs/dashboard.md)
+screenshots: venv
+	$(BIN)/python -m tests.helpers.screenshots docs/screenshots
 
 clean:
 	rm -rf $(VENV) stabdb.sqlite3 stabdb.sqlite3-wal stabdb.sqlite3-shm .pytest_cache .mypy_cache .ruff_cache
