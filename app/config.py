@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field
-from pydantic_settings import BaseSettings, SettingsConfigDict
+from pydantic import Field, IPvAnyNetwork, field_validator
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
@@ -56,6 +56,18 @@ class Settings(BaseSettings):
     rate_limit_per_minute: float = Field(default=120.0, ge=0, description=(
         "Heavy requests (analysis, reduction) a minute per key, or per address without one; 0 turns it off"))
     rate_limit_loopback: bool = Field(default=False, description="also rate-limit clients on 127.0.0.1/::1")
+    trusted_proxies: Annotated[tuple[IPvAnyNetwork, ...], NoDecode] = Field(default=(), description=(
+        "Reverse proxies (addresses or networks, comma-separated) whose X-Forwarded-For / Forwarded headers name "
+        "the client (app/proxy.py); empty: no header is believed"))
+    log_format: Literal["text", "json"] = Field(default="text", description=(
+        "text: log lines for people; json: one JSON object a line, each with the request id of its request"))
+    metrics_auth: Literal["open", "required"] = Field(default="open", description=(
+        "who may read /metrics: open, or required (any valid key, e.g. a reader key for the scraper)"))
+
+    @field_validator("trusted_proxies", mode="before")
+    @classmethod
+    def _comma_separated(cls, value: Any) -> Any:
+        return [p.strip() for p in value.split(",") if p.strip()] if isinstance(value, str) else value
 
     @property
     def max_upload_bytes(self) -> int:

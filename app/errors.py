@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Iterator
+from contextvars import ContextVar
 from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, Field
@@ -21,6 +22,9 @@ if TYPE_CHECKING:
     from fastapi.routing import APIRoute
 
 log = logging.getLogger("stabdb.errors")
+# The id of the request being handled, in its task and the threads it starts (set by app/observability.py's
+# RequestLog): every envelope and every log line of the request repeats it.
+REQUEST_ID: ContextVar[str | None] = ContextVar("stabdb_request_id", default=None)
 
 
 class ErrorDetail(BaseModel):
@@ -35,6 +39,7 @@ class ErrorBody(BaseModel):
     code: str
     message: str
     details: list[dict[str, Any]] = Field(default_factory=list)
+    request_id: str | None = Field(default=None, description="The request's id, as its X-Request-ID header gives it")
 
 
 class ErrorEnvelope(BaseModel):
@@ -142,11 +147,13 @@ def _clean(value: Any) -> Any:
 
 
 def envelope(status: int, code: str, message: str, details: list[dict[str, Any]] | None = None,
-             headers: dict[str, str] | None = None, **extra: Any) -> JSONResponse:
+             headers: dict[str, str] | None = None, request_id: str | None = None, **extra: Any) -> JSONResponse:
+    """The error response; ``request_id`` by default that of the request being handled (``REQUEST_ID``)."""
     from fastapi.responses import JSONResponse
 
     body: dict[str, Any] = {"code": code, "message": message, "details": [_clean(d) for d in details or []]}
     body.update({k: _clean(v) for k, v in extra.items()})
+    body["request_id"] = request_id or REQUEST_ID.get()
     return JSONResponse(status_code=status, content={"error": body}, headers=headers)
 
 
@@ -262,6 +269,8 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(Exception)
     async def _unhandled(req: Request, exc: Exception) -> JSONResponse:
+        # answered by Starlette's outermost layer, outside the request log: the id comes from the scope
         rid = req.scope.get("state", {}).get("request_id", "-")
-        log.exception("unhandled error on %s %s (request %s)", req.method, req.url.path, rid)
-        return envelope(500, "internal", "internal error; the server log has the details")
+        log.exception("unhandled error on %s %s (request %s)", req.method, req.url.path, rid, extra={"request_id": rid})
+        return envelope(500, "internal", "internal error; the server log has the details", request_id=rid,
+                        headers={"X-Request-ID": rid})

@@ -20,7 +20,7 @@ from starlette.exceptions import HTTPException
 from starlette.routing import compile_path
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from app import errors
+from app import errors, metrics
 from app.config import get_settings
 from app.errors import api_routes
 
@@ -195,10 +195,12 @@ class _Pool:
         with self._cond:
             if self._busy < size:
                 self._busy += 1
+                self._show()
                 return True
             if self._waiting >= queue:
                 return False
             self._waiting += 1
+            self._show()
             try:
                 if not self._cond.wait_for(lambda: self._busy < size, timeout=wait):
                     return False
@@ -206,6 +208,11 @@ class _Pool:
                 return True
             finally:
                 self._waiting -= 1
+                self._show()
+
+    def _show(self) -> None:
+        metrics.ANALYSIS.labels("running").set(self._busy)
+        metrics.ANALYSIS.labels("queued").set(self._waiting)
 
     def full(self, size: int, queue: int) -> bool:
         """Whether ``acquire`` would refuse at once now (every place and every queue place taken)."""
@@ -215,6 +222,7 @@ class _Pool:
     def release(self) -> None:
         with self._cond:
             self._busy -= 1
+            self._show()
             self._cond.notify()
 
 
@@ -249,12 +257,13 @@ BUCKETS = _Buckets()
 
 
 def _client(request: Request) -> tuple[str, bool]:
-    from app.auth.service import is_loopback
+    """(who the rate limit keys, whether local): the client trusted proxies forwarded for (app/proxy.py)."""
+    from app.proxy import is_local
 
     auth = request.headers.get("authorization", "")
     host = request.client.host if request.client else None
     who = f"key {auth.partition(' ')[2].strip()[:16]}" if auth else f"address {host}"
-    return who, is_loopback(host)
+    return who, is_local(request.scope)
 
 
 def _busy() -> str:
@@ -271,10 +280,12 @@ def heavy_refusal(request: Request) -> Any:
     if s.rate_limit_per_minute > 0 and (s.rate_limit_loopback or not loopback):
         wait = BUCKETS.take(who, s.rate_limit_per_minute)
         if wait > 0:
+            metrics.REFUSALS.labels("rate_limit").inc()
             return errors.envelope(429, "too_many_requests", f"more than {s.rate_limit_per_minute:g} heavy requests a "
                                    f"minute from {who} (STABDB_RATE_LIMIT_PER_MINUTE)",
                                    headers={"Retry-After": str(math.ceil(wait))})
     if POOL.full(s.analysis_concurrency, s.analysis_queue):
+        metrics.REFUSALS.labels("busy").inc()
         return errors.envelope(503, "unavailable", _busy(), headers={"Retry-After": "1"})
     return None
 
@@ -286,6 +297,7 @@ def heavy(request: Request) -> Iterator[None]:
     produced."""
     s = get_settings()
     if not POOL.acquire(s.analysis_concurrency, s.analysis_queue, QUEUE_WAIT):
+        metrics.REFUSALS.labels("busy").inc()
         raise HTTPException(503, _busy(), headers={"Retry-After": "1"})
     try:
         yield

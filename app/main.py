@@ -3,16 +3,12 @@
 from __future__ import annotations
 
 import gc
-import json
 import logging
 import re
 import sys
 import threading
-import time
-import uuid
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -22,14 +18,14 @@ from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import text
-from starlette.datastructures import MutableHeaders
 from starlette.exceptions import HTTPException
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import Receive, Scope, Send
 
-from app import __version__, errors, spool
+from app import __version__, errors, metrics, spool
 from app.analysis.router import router as analysis_router
 from app.auth.deps import read_guard
 from app.auth.router import router as keys_router
+from app.auth.service import authorise
 from app.config import REPO_ROOT, get_settings
 from app.configurations.router import router as configurations_router
 from app.db import get_engine
@@ -39,7 +35,9 @@ from app.formats.router import router as formats_router
 from app.ingest import process as ingest_process
 from app.ingest.router import router as ingest_router
 from app.limits import Guard, Health
+from app.observability import RequestLog
 from app.openapi_examples import add_examples
+from app.proxy import ClientAddress, is_local
 from app.query.router import router as query_router
 from app.reduction.router import router as reduction_router
 from app.sources.router import router as sources_router
@@ -49,44 +47,6 @@ PLOTLY_JS = Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
 DOCS_DIR = REPO_ROOT / "docs"  # the repository's docs/, served at /guide/
 GUIDE_NAME = re.compile(r"[a-z_]+\.md")
 log = logging.getLogger("stabdb")
-
-
-_RID = re.compile(r"^[A-Za-z0-9._-]{1,64}$")
-access_log = logging.getLogger("stabdb.access")
-
-
-class RequestLog:
-    """One JSON line per request on the ``stabdb.access`` logger, and an ``X-Request-ID`` on every response
-    (the caller's, when it sends a sane one, else a new one). Pure ASGI, so it costs microseconds."""
-
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
-        given = next((v.decode("latin-1") for k, v in scope.get("headers", ()) if k == b"x-request-id"), "")
-        rid = given if _RID.match(given) else uuid.uuid4().hex
-        scope.setdefault("state", {})["request_id"] = rid
-        status = [500]
-        t0 = time.perf_counter()
-
-        async def send_with_id(message: Message) -> None:
-            if message["type"] == "http.response.start":
-                status[0] = message["status"]
-                MutableHeaders(scope=message)["x-request-id"] = rid
-            await send(message)
-
-        try:
-            await self.app(scope, receive, send_with_id)
-        finally:
-            if access_log.isEnabledFor(logging.INFO):
-                client = scope.get("client")
-                access_log.info(json.dumps({
-                    "ts": datetime.now(UTC).isoformat(timespec="milliseconds"), "level": "info", "request_id": rid,
-                    "method": scope.get("method"), "path": scope.get("path"), "status": status[0],
-                    "ms": round((time.perf_counter() - t0) * 1e3, 2), "client": client[0] if client else None}))
 
 
 class Frontend(StaticFiles):
@@ -130,7 +90,9 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     gc.freeze()
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
     threading.Thread(target=_warm_reads, name="stabdb-warm-reads", daemon=True).start()
+    metrics.worker_started()
     yield
+    metrics.worker_stopping()
     ingest_process.shutdown()
     spool.release()
 
@@ -148,10 +110,15 @@ def create_app() -> FastAPI:
     )
     if settings.write_auth == "open-local":
         log.warning("STABDB_WRITE_AUTH=open-local: writes from 127.0.0.1/::1 need no key (development mode)")
+        if settings.trusted_proxies:
+            log.warning("STABDB_TRUSTED_PROXIES: a request from a trusted proxy is local only when the address it "
+                        "forwards for is loopback, and not local without X-Forwarded-For or Forwarded")
     errors.install(app)
+    metrics.watch_pools()
 
     app.add_middleware(Guard, fastapi_app=app)  # body limits as bytes arrive, early key check, HEAD
     app.add_middleware(Health)  # /healthz answered before everything but the request log (app.limits)
+    app.add_middleware(ClientAddress)  # the client trusted proxies forwarded for, before anything looks (app.proxy)
     app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id
 
     for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
@@ -180,6 +147,19 @@ def create_app() -> FastAPI:
             log.warning("readiness check failed: %s", exc)
             return errors.envelope(503, "unavailable", "database not reachable")
         return JSONResponse({"status": "ready"})
+
+    @app.get("/metrics", include_in_schema=False)
+    def prometheus_metrics(request: Request) -> Response:
+        """Prometheus text exposition (app/metrics.py); with STABDB_METRICS_AUTH=required, any valid key."""
+        s = get_settings()
+        if s.metrics_auth == "required":
+            from app.db import session_scope
+
+            with session_scope() as db:
+                authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
+                          "reader", s.write_auth, "required", is_local(request.scope))
+        body, kind = metrics.render()
+        return Response(body, media_type=kind)
 
     @app.get("/docs", include_in_schema=False)
     def docs() -> HTMLResponse:

@@ -16,6 +16,10 @@ from sqlalchemy.orm import Session
 
 from app.store_version import current
 
+# Called with "hit" or "miss" on each lookup: the web app's metrics (app/metrics.py) count them; the command line
+# never loads prometheus-client for this.
+LOOKUP_HOOKS: list[Callable[[str], None]] = []
+
 
 class ResultCache:
     """Answers by (key, store version); the least recently used go first beyond ``size`` entries."""
@@ -31,12 +35,15 @@ class ResultCache:
             return None
         with self._lock:
             item = self._items.get(key)
-            if item is None or item[0] != version:
+            hit = item is not None and item[0] == version
+            if hit:
+                self._items.move_to_end(key)
+                self.hits += 1
+            else:
                 self.misses += 1
-                return None
-            self._items.move_to_end(key)
-            self.hits += 1
-            return item[1]
+        for hook in LOOKUP_HOOKS:
+            hook("hit" if hit else "miss")
+        return item[1] if hit and item is not None else None
 
     def put(self, key: Hashable, version: tuple[int, int], value: Any) -> None:
         if self.size <= 0:

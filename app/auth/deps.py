@@ -8,13 +8,14 @@ from sqlalchemy.orm import Session
 from app.auth.service import Principal, authorise
 from app.config import get_settings
 from app.db import get_session
+from app.proxy import is_local
 
 
 def authorise_request(db: Session, request: Request, role: str) -> Principal:
     """The request's principal for ``role`` under the current settings (its key, or open-local), or 401/403."""
     s = get_settings()
     return authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
-                     role, s.write_auth, s.read_auth)
+                     role, s.write_auth, s.read_auth, is_local(request.scope))
 
 
 def _need(role: str):  # type: ignore[no-untyped-def]

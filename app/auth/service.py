@@ -7,7 +7,6 @@ hash (no salt or slow KDF is needed; those protect guessable passwords). Compari
 from __future__ import annotations
 
 import hashlib
-import ipaddress
 import re
 import secrets
 from dataclasses import dataclass
@@ -17,6 +16,7 @@ from sqlalchemy.orm import Session
 
 from app.auth.models import ROLES, ApiKey
 from app.errors import Conflict, Forbidden, Invalid, NotFound, Unauthorized
+from app.proxy import is_loopback
 from app.timeutil import utcnow
 
 RANK = {r: i for i, r in enumerate(ROLES)}
@@ -101,16 +101,10 @@ def _a(role: str) -> str:
     return f"{'an' if role[:1] in 'aeiou' else 'a'} {role}"
 
 
-def is_loopback(host: str | None) -> bool:
-    try:
-        return host is not None and ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
-
-
 def authorise(db: Session, authorization: str | None, client_host: str | None, need: str, write_auth: str,
-              read_auth: str) -> Principal:
-    """The principal for a request that needs role ``need`` (reader | writer | admin), or 401/403."""
+              read_auth: str, local: bool | None = None) -> Principal:
+    """The principal for a request that needs role ``need`` (reader | writer | admin), or 401/403. ``local``:
+    whether the request counts as from this host (``app.proxy.is_local``; by default, a loopback address)."""
     p = principal_for(db, authorization)
     if p is not None:
         if RANK[p.role] < RANK[need]:
@@ -119,8 +113,13 @@ def authorise(db: Session, authorization: str | None, client_host: str | None, n
         return p
     if need == "reader" and read_auth == "open":
         return Principal("reader", None, "anonymous")
-    if write_auth == "open-local" and is_loopback(client_host):
+    if write_auth == "open-local" and (is_loopback(client_host) if local is None else local):
         return Principal("admin", None, f"open-local {client_host}")
+    if write_auth == "open-local" and is_loopback(client_host):  # loopback, yet not local: a proxy's (app/proxy.py)
+        raise Unauthorized(f"this needs {_a(need)} key: the request from {client_host} is not local for open-local: it "
+                           "was forwarded (X-Forwarded-For or Forwarded) by a proxy not in STABDB_TRUSTED_PROXIES, or "
+                           "came from a trusted proxy without naming its client",
+                           [{"field": "X-Forwarded-For", "value": client_host, "message": "not a local client"}])
     raise Unauthorized(f"this needs {_a(need)} key: send 'Authorization: Bearer <key>' "
                        f"(create one with `stabdb keys create --role {need}`)",
                        [{"field": "Authorization", "value": None, "message": f"{need} key required"}])

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.table import Table
@@ -141,37 +142,50 @@ def keys_revoke(key_id: int) -> None:
 
 @cli.command(rich_help_panel="Store")
 def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: bool = False) -> None:
-    """Serve the API and the dashboard. Refuses to start with writes open (open-local) on a non-loopback address."""
+    """Serve the API and the dashboard. Refuses to start with writes open (open-local) on a non-loopback address
+    or with trusted proxies on other hosts."""
     import uvicorn
 
-    from app.auth.service import is_loopback
+    from app import metrics
+    from app.observability import log_config
+    from app.proxy import TrustedProxies, open_local_refusal
 
     settings = _settings()
+    say = _say(settings.log_format)
     if settings.write_auth == "open-local":
-        if not is_loopback(host if host != "localhost" else "127.0.0.1"):
-            err.print(f"refusing to serve on {host}: STABDB_WRITE_AUTH=open-local opens writes without a key; "
-                      "use STABDB_WRITE_AUTH=required (and `stabdb keys create`) on a non-loopback address")
+        refusal = open_local_refusal(host, TrustedProxies(settings.trusted_proxies))
+        if refusal:
+            say(refusal, "error")
             raise typer.Exit(2)
-        err.print("[bold yellow]development mode: writes from 127.0.0.1 need no key (STABDB_WRITE_AUTH=open-local)[/]")
+        say("[bold yellow]development mode: writes from 127.0.0.1 need no key (STABDB_WRITE_AUTH=open-local)[/]",
+            "warning")
 
-    err.print(f"StabDB on http://{host}:{port}  (database {_redacted(_settings().database_url)})")
-    uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info",
-                log_config=log_config(), access_log=False)  # stabdb.access replaces uvicorn's access lines
+    say(f"StabDB on http://{host}:{port}  (database {_redacted(_settings().database_url)})", "info")
+    shared, made = metrics.prepare_multiprocess(workers)  # one exposition over every worker (app/metrics.py)
+    try:
+        # proxy_headers off: which forwarded address to believe is STABDB_TRUSTED_PROXIES's alone (app/proxy.py)
+        uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info",
+                    log_config=log_config(settings.log_format), access_log=False, proxy_headers=False)
+    finally:
+        metrics.finish_multiprocess(shared, made)
 
 
-def log_config() -> dict[str, Any]:
-    """uvicorn's logging plus ours: one JSON line per request on stderr (logger stabdb.access), the rest plain."""
-    import copy
+def _say(log_format: str) -> Callable[[str, str], None]:
+    """How `serve` tells the operator something: on the console, or as a JSON log line (STABDB_LOG_FORMAT=json)."""
+    if log_format != "json":
+        return lambda message, _level: err.print(message)
+    import logging
+    import re
+    import sys
 
-    from uvicorn.config import LOGGING_CONFIG
+    from app.observability import JsonFormatter
 
-    cfg = copy.deepcopy(LOGGING_CONFIG)
-    cfg["formatters"]["json_line"] = {"format": "%(message)s"}
-    cfg["handlers"]["stabdb_access"] = {"class": "logging.StreamHandler", "formatter": "json_line",
-                                        "stream": "ext://sys.stderr"}
-    cfg["loggers"]["stabdb.access"] = {"handlers": ["stabdb_access"], "level": "INFO", "propagate": False}
-    cfg["loggers"]["stabdb"] = {"handlers": ["default"], "level": "INFO", "propagate": False}
-    return cfg
+    def line(message: str, level: str) -> None:
+        record = logging.makeLogRecord({"name": "stabdb.serve", "levelname": level.upper(),
+                                        "msg": re.sub(r"\[/?[a-z ]*\]", "", message)})  # without the console's markup
+        print(JsonFormatter().format(record), file=sys.stderr, flush=True)
+
+    return line
 
 
 @cli.command(rich_help_panel="Store")

@@ -46,6 +46,7 @@ def assert_envelope(resp: object, status: int) -> dict:  # type: ignore[type-arg
     assert isinstance(err["code"], str) and err["code"]
     assert isinstance(err["message"], str) and err["message"]
     assert isinstance(err["details"], list)
+    assert err["request_id"] == resp.headers["x-request-id"], (err, resp.headers)  # the one id of app/observability.py
     return err  # type: ignore[no-any-return]
 
 

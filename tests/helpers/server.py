@@ -119,8 +119,9 @@ def serve_param(request: pytest.FixtureRequest, factory: pytest.TempPathFactory,
 
 
 @contextmanager
-def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Server]:
-    """A seeded store on ``backend`` served by `stabdb serve` with ``STABDB_*`` overrides."""
+def serve(backend: str, tmp: Path, workers: int = 1, log: Path | None = None, **env: str) -> Iterator[Server]:
+    """A seeded store on ``backend`` served by `stabdb serve` with ``STABDB_*`` overrides (its stderr, the log, to the
+    file ``log`` when given)."""
     if backend == "postgres":
         assert PG_URL
         url = create_pg_database("stabdb_hs")
@@ -130,7 +131,7 @@ def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Ser
     spool.mkdir(parents=True, exist_ok=True)
     try:
         keys = prepare_store(url, ("writer", "admin"))
-        with launch(url, spool, keys, workers, **env) as (_proc, server):
+        with launch(url, spool, keys, workers, log, **env) as (_proc, server):
             yield server
     finally:
         if backend == "postgres":
@@ -138,7 +139,7 @@ def serve(backend: str, tmp: Path, workers: int = 1, **env: str) -> Iterator[Ser
 
 
 @contextmanager
-def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
+def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1, log: Path | None = None,
            **env: str) -> Iterator[tuple[subprocess.Popen[bytes], Server]]:
     """`stabdb serve` on the prepared store at ``url`` (``keys``: its writer and admin keys), spooling to ``spool``;
     stopped (SIGTERM, then SIGKILL) on leaving unless the test already ended it. Launched again on the same store
@@ -147,9 +148,10 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
     full = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required", "STABDB_SPOOL_DIR": str(spool),
             "TMPDIR": str(spool), **env}
     port = free_port()
+    stderr = log.open("wb") if log is not None else None
     proc = subprocess.Popen([*CLI, "serve", "--host", "127.0.0.1", "--port", str(port), "--workers", str(workers)],
-                            env=full, cwd=REPO_ROOT,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+                            env=full, cwd=REPO_ROOT, stdout=subprocess.DEVNULL,
+                            stderr=stderr or subprocess.DEVNULL, start_new_session=True)
     base = f"http://127.0.0.1:{port}"
     try:
         wait_ready(base)
@@ -162,6 +164,8 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1,
         except subprocess.TimeoutExpired:
             proc.kill()
             proc.wait()
+        if stderr is not None:
+            stderr.close()
 
 
 def spool_files(spool: Path) -> list[str]:
