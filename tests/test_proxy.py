@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ipaddress
 import json
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from sqlalchemy import Engine
 from app.proxy import Client, TrustedProxies, open_local_refusal
 from tests.helpers.api import assert_envelope
 from tests.helpers.cli import run_cli
+from tests.helpers.metrics import samples, value
 from tests.helpers.nginx import nginx
 from tests.helpers.server import Server, chunked_post, serve
 from tests.helpers.settings import settings_from
@@ -133,3 +135,21 @@ def test_behind_nginx_the_client_is_the_one_nginx_saw(proxied: tuple[Server, str
                                                                              "/api/v1/derivatives")
     assert next(ln["client"] for ln in access if ln["request_id"] == "direct-1") == "203.0.113.4"
     assert all(len(ln["request_id"]) >= 1 for ln in lines) and len({ln["request_id"] for ln in access}) == len(access)
+
+
+def test_metrics_behind_nginx_are_summed_over_both_workers(proxied: tuple[Server, str, Path]) -> None:
+    server, front, _log = proxied
+    with _from("127.0.0.3", front) as c:
+        # each worker's gauge, summed: one exposition for both (the second may still be starting: up to 30 s)
+        deadline = time.monotonic() + 30
+        while value(samples(c.get("/metrics").text), "stabdb_worker_processes") != 2:
+            assert time.monotonic() < deadline, c.get("/metrics").text
+            time.sleep(0.2)
+        before = samples(c.get("/metrics").text)
+        for _ in range(6):  # the kernel hands each connection to either worker
+            assert c.get("/api/v1/sources", headers={"Connection": "close"}).status_code == 200
+        after = samples(c.get("/metrics").text)
+    labels = {"route": "/api/v1/sources", "method": "GET", "status": "200"}
+    assert value(after, "stabdb_http_requests_total", **labels) - value(before, "stabdb_http_requests_total", **labels) == 6
+    shared = list(server.spool.glob("stabdb-metrics-*"))  # TMPDIR of the server (tests/helpers/server.py)
+    assert len(shared) == 1 and list(shared[0].glob("counter_*.db"))
