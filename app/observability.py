@@ -16,26 +16,41 @@ import time
 import uuid
 from datetime import UTC, datetime
 from typing import Any
+from weakref import WeakKeyDictionary
 
 from starlette.datastructures import MutableHeaders
+from starlette.routing import compile_path
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from app import metrics
-from app.errors import REQUEST_ID
+from app.errors import REQUEST_ID, api_routes
 
 _RID = re.compile(r"^[A-Za-z0-9._-]{1,64}$")
 access_log = logging.getLogger("stabdb.access")
 
 
+_TEMPLATES: WeakKeyDictionary[Any, list[tuple[re.Pattern[str], str]]] = WeakKeyDictionary()
+
+
 def _route(scope: Scope) -> str:
-    """The metric label of a request: its route's template, never its raw path (bounded cardinality)."""
+    """The metric label of a request: its route's template, never its raw path (bounded cardinality). A request
+    answered before routing (``app.limits``: /healthz, a refusal from the headers, a HEAD) is matched here."""
     route = scope.get("route")
     path = getattr(route, "path_format", None)
     if isinstance(path, str) and path:
         return path
-    if scope.get("path") == "/healthz":  # answered before routing (app.limits.Health)
+    if route is not None:
+        return "static"  # the dashboard's files (app.main.Frontend)
+    if scope.get("path") == "/healthz":
         return "/healthz"
-    return "static" if route is not None else "unmatched"
+    app = scope.get("app")
+    if app is None or not hasattr(app, "router"):
+        return "unmatched"
+    table = _TEMPLATES.get(app)
+    if table is None:
+        table = _TEMPLATES[app] = [(compile_path(t)[0], t) for t, _r in api_routes(app.router.routes)]
+    found = str(scope.get("path", ""))
+    return next((t for pattern, t in table if pattern.match(found)), "unmatched")
 
 
 class RequestLog:

@@ -15,7 +15,7 @@ count as local for STABDB_WRITE_AUTH=open-local and the loopback exemption of th
 - one from a trusted proxy without a forwarding header is not local (the proxy did not say whom it forwarded);
 - one resolved through trusted proxies is local when the address found is loopback.
 
-The rules and what ``stabdb serve`` refuses at start are in docs/conventions.md, "Clients behind a reverse proxy".
+The rules and what ``stabdb serve`` refuses at start: docs/operations.md, Clients behind a reverse proxy.
 """
 
 from __future__ import annotations

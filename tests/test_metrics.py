@@ -28,8 +28,10 @@ def _scrape(client: TestClient) -> dict[tuple[str, frozenset[tuple[str, str]]], 
     return samples(r.text)
 
 
-def test_requests_latency_ingests_cache_and_pool_are_counted(seeded: Engine, client: TestClient) -> None:
+def test_requests_latency_ingests_cache_and_pool_are_counted(seeded: Engine, client: TestClient,
+                                                             anonymous: TestClient) -> None:
     before = _scrape(client)
+    assert anonymous.post("/api/v1/configurations", json={}).status_code == 401  # refused before routing
     for _ in range(3):
         assert client.get("/api/v1/configurations").status_code == 200
     assert client.get("/api/v1/configurations/none-such").status_code == 404
@@ -47,6 +49,7 @@ def test_requests_latency_ingests_cache_and_pool_are_counted(seeded: Engine, cli
     assert delta("stabdb_http_requests_total", **route, status="200") == 3
     assert delta("stabdb_http_requests_total", route="/api/v1/configurations/{slug}", method="GET", status="404") == 1
     assert delta("stabdb_http_request_duration_seconds_count", **route) == 3
+    assert delta("stabdb_http_requests_total", route="/api/v1/configurations", method="POST", status="401") == 1
     assert delta("stabdb_http_request_duration_seconds_bucket", **route, le="+Inf") == 3
     assert delta("stabdb_ingest_batches_total", status="committed") == 1
     assert delta("stabdb_ingest_batches_total", status="rejected") == 1
