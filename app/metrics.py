@@ -51,6 +51,19 @@ _CACHE_RESULTS = {r: CACHE.labels(r) for r in ("hit", "miss")}
 read_cache.LOOKUP_HOOKS.append(lambda result: _CACHE_RESULTS[result].inc())
 
 
+_children: dict[tuple[str, str, int], tuple[Any, Any]] = {}  # labels() costs more than the count itself
+
+
+def request_done(route: str, method: str, status: int, elapsed: float) -> None:
+    """One answered request (app/observability.py): its count and its time [s]."""
+    key = (route, method, status)
+    found = _children.get(key)
+    if found is None:
+        found = _children[key] = (REQUESTS.labels(route, method, str(status)), LATENCY.labels(route, method))
+    found[0].inc()
+    found[1].observe(elapsed)
+
+
 def multiprocess_dir() -> Path | None:
     value = os.environ.get(MULTIPROC_ENV)
     return Path(value) if value else None

@@ -83,8 +83,7 @@ class RequestLog:
         finally:
             elapsed = time.perf_counter() - t0
             route, method = _route(scope), str(scope.get("method"))
-            metrics.REQUESTS.labels(route, method, str(status[0])).inc()
-            metrics.LATENCY.labels(route, method).observe(elapsed)
+            metrics.request_done(route, method, status[0], elapsed)
             if access_log.isEnabledFor(logging.INFO):
                 client, peer = scope.get("client"), scope["state"].get("peer")
                 fields = {"method": method, "path": scope.get("path"), "route": route, "status": status[0],

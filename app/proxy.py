@@ -23,6 +23,7 @@ from __future__ import annotations
 import ipaddress
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
@@ -30,6 +31,15 @@ if TYPE_CHECKING:
 
 Network = ipaddress.IPv4Network | ipaddress.IPv6Network
 _LOOPBACK = (ipaddress.ip_network("127.0.0.0/8"), ipaddress.ip_network("::1/128"))
+
+
+@lru_cache(maxsize=4096)
+def _ip(text: str) -> ipaddress.IPv4Address | ipaddress.IPv6Address | None:
+    """The address ``text`` spells, or None (cached: a server sees the same few addresses over and over)."""
+    try:
+        return ipaddress.ip_address(text)
+    except ValueError:
+        return None
 
 
 def parse_address(token: str) -> str | None:
@@ -41,10 +51,8 @@ def parse_address(token: str) -> str | None:
         token = token[1:].partition("]")[0]
     elif token.count(":") == 1:
         token = token.partition(":")[0]
-    try:
-        return str(ipaddress.ip_address(token))
-    except ValueError:
-        return None
+    address = _ip(token)
+    return None if address is None else str(address)
 
 
 def _x_forwarded_for(values: Iterable[str]) -> list[str]:
@@ -77,10 +85,8 @@ class Client:
 
 
 def is_loopback(host: str | None) -> bool:
-    try:
-        return host is not None and ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
+    address = None if host is None else _ip(host)
+    return address is not None and address.is_loopback
 
 
 class TrustedProxies:
@@ -90,13 +96,8 @@ class TrustedProxies:
         self.networks = tuple(networks)
 
     def trusts(self, host: str | None) -> bool:
-        if host is None or not self.networks:
-            return False
-        try:
-            address = ipaddress.ip_address(host)
-        except ValueError:
-            return False
-        return any(address in n for n in self.networks)
+        address = None if host is None or not self.networks else _ip(host)
+        return address is not None and any(address in n for n in self.networks)
 
     def _rightmost_untrusted(self, nodes: list[str]) -> str | None:
         """The nearest node that is not a trusted proxy (the left-most when all are); None when the walk meets a
@@ -143,27 +144,46 @@ def open_local_refusal(host: str, trusted: TrustedProxies) -> str | None:
     return None
 
 
+_trusted: tuple[object, TrustedProxies] | None = None
+
+
 def trusted_proxies() -> TrustedProxies:
+    """STABDB_TRUSTED_PROXIES, made once per settings object."""
+    global _trusted
     from app.config import get_settings
 
-    return TrustedProxies(get_settings().trusted_proxies)
+    s = get_settings()
+    if _trusted is None or _trusted[0] is not s:
+        _trusted = (s, TrustedProxies(s.trusted_proxies))
+    return _trusted[1]
+
+
+_FORWARDING = (b"x-forwarded-for", b"forwarded")
 
 
 class ClientAddress:
     """Pure ASGI: the request's ``client`` replaced by the one trusted proxies forwarded for, and
-    ``scope["state"]["local"]`` set (module docstring); microseconds a request."""
+    ``scope["state"]["local"]`` set (module docstring). A request without a forwarding header to a server that
+    trusts no proxy passes untouched (``is_local`` then reads its address)."""
 
     def __init__(self, app: ASGIApp) -> None:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "http":
-            peer = scope.get("client")
-            c = trusted_proxies().resolve(peer[0] if peer else None, scope.get("headers", ()))
-            state: dict[str, Any] = scope.setdefault("state", {})
-            state["local"], state["peer"] = c.local, c.peer
-            if c.host != c.peer:
-                scope["client"] = (c.host, 0)
+            trusted = trusted_proxies()
+            headers = scope.get("headers", ())
+            if trusted.networks or any(k in _FORWARDING for k, _v in headers):
+                peer = scope.get("client")
+                c = trusted.resolve(peer[0] if peer else None, headers)
+                state: dict[str, Any] = scope.setdefault("state", {})
+                state["local"], state["peer"] = c.local, c.peer
+                if c.host != c.peer:
+                    scope["client"] = (c.host, 0)
+                if trusted.trusts(c.peer):  # the scheme the client used (redirects the app makes keep https)
+                    proto = next((v for k, v in headers if k == b"x-forwarded-proto"), b"").strip().lower()
+                    if proto in (b"http", b"https"):
+                        scope["scheme"] = proto.decode()
         await self.app(scope, receive, send)
 
 

@@ -43,6 +43,24 @@ def test_the_client_is_the_right_most_address_no_trusted_proxy_wrote() -> None:
     assert _resolve("127.0.0.1", x_forwarded_for="192.0.2.1", forwarded="for=192.0.2.1").host == "192.0.2.1"
 
 
+def test_a_trusted_proxy_also_says_the_scheme(monkeypatch: pytest.MonkeyPatch) -> None:
+    import asyncio
+
+    from app.proxy import ClientAddress
+
+    seen: list[tuple[str, object]] = []
+
+    async def inner(scope: dict, _r: object, _s: object) -> None:  # type: ignore[type-arg]
+        seen.append((scope["scheme"], scope["client"]))
+
+    headers = [(b"x-forwarded-proto", b"https"), (b"x-forwarded-for", b"192.0.2.8")]
+    with settings_from(monkeypatch, STABDB_TRUSTED_PROXIES="127.0.0.1"):
+        for peer in ("127.0.0.1", "127.0.0.9"):
+            scope = {"type": "http", "scheme": "http", "headers": headers, "client": (peer, 1)}
+            asyncio.run(ClientAddress(inner)(scope, None, None))  # type: ignore[arg-type]
+    assert seen == [("https", ("192.0.2.8", 0)), ("http", ("127.0.0.9", 1))]  # believed from the trusted one only
+
+
 def test_what_counts_as_local() -> None:
     nobody = TrustedProxies([])
     assert _resolve("127.0.0.1", nobody) == Client("127.0.0.1", True, "127.0.0.1")  # a local client
