@@ -51,6 +51,7 @@ def test_two_workers_on_postgres_keyed_writes_and_concurrent_reads() -> None:
         finally:
             os.killpg(proc.pid, signal.SIGTERM)
             _, stderr = proc.communicate(timeout=30)
-        assert b'"path": "/api/v1/curves"' in stderr  # one JSON log line per request
+        lines = [ln for ln in stderr.splitlines() if b"GET /api/v1/curves 200 " in ln]  # one access line a request
+        assert len(lines) == 80 and all(ln.rstrip().endswith(b"]") for ln in lines), lines[:3]  # ...with its request id
     finally:
         drop_pg_database(url)
