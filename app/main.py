@@ -39,6 +39,7 @@ from app.observability import RequestLog
 from app.openapi_examples import add_examples
 from app.proxy import ClientAddress, is_local
 from app.query.router import router as query_router
+from app.read_routing import ReadRouting
 from app.reduction.router import router as reduction_router
 from app.sources.router import router as sources_router
 from app.strict import strict_inputs
@@ -116,6 +117,7 @@ def create_app() -> FastAPI:
     errors.install(app)
     metrics.watch_pools()
 
+    app.add_middleware(ReadRouting)  # innermost: reads to a replica, a write's StabDB-Version (app/read_routing.py)
     app.add_middleware(Guard, fastapi_app=app)  # body limits as bytes arrive, early key check, HEAD
     app.add_middleware(Health)  # /healthz answered before everything but the request log (app.limits)
     app.add_middleware(ClientAddress)  # the client trusted proxies forwarded for, before anything looks (app.proxy)

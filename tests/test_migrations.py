@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 from alembic import command
@@ -13,9 +14,21 @@ from alembic.migration import MigrationContext
 from sqlalchemy import CheckConstraint, Connection, inspect, text
 from sqlalchemy.exc import IntegrityError
 
+from app import revisions
 from app.db import make_engine
 from app.models import metadata
-from tests.helpers.db import PG_URL, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.db import PG_URL, ScratchStores, alembic_config, create_pg_database, drop_pg_database
+from tests.helpers.revisions import (
+    CONTENT_FROM,
+    GEOMETRY,
+    answers,
+    content_of,
+    engine_for,
+    fill,
+    navion_values,
+    replacement,
+    snapshot,
+)
 
 
 @pytest.fixture(params=["sqlite", "postgres"])
@@ -284,3 +297,74 @@ def test_0006_groups_stored_values_into_series_and_back(empty_url: str) -> None:
             c.execute(text(value.format(c="Cm_q", a=2.0, off="NULL, NULL, NULL", k="NULL")))
     finally:
         eng.dispose()
+
+
+# --- Upgrades that lose nothing: a store at each earlier revision, filled as that revision's StabDB left it ---
+
+@pytest.fixture(scope="module")
+def fresh_store(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    """An empty store on each call (SQLite: a new file; PostgreSQL: this module's database, emptied)."""
+    stores = ScratchStores(tmp_path_factory.mktemp("up"))
+
+    def fresh(kind: str) -> str:
+        if kind == "postgres" and not PG_URL:
+            pytest.skip("STABDB_TEST_POSTGRES_URL not set")
+        return stores.fresh(kind)
+
+    yield fresh
+    stores.close()
+
+
+@pytest.fixture(scope="module")
+def head_way(fresh_store: Any) -> Any:
+    """Per engine and kind of data: (snapshot, answers) of a store made at head and filled the head way."""
+    cache: dict[tuple[str, str], Any] = {}
+
+    def get(kind: str, content: str) -> Any:
+        if (kind, content) not in cache:
+            url = fresh_store(kind)
+            command.upgrade(alembic_config(url), "head")
+            eng = engine_for(url)
+            with eng.begin() as conn:
+                written = fill(conn, revisions.head(), content)
+            snap = snapshot(eng)
+            assert {t: len(r) for t, r in snap.items()} == {t: len(r) for t, r in written.items()}
+            cache[(kind, content)] = snap, answers(eng, content)
+            eng.dispose()
+        return cache[(kind, content)]
+
+    return get
+
+
+@pytest.mark.parametrize("revision", revisions.known()[:-1])
+@pytest.mark.parametrize("kind", ["sqlite", "postgres"])
+def test_upgrading_from_each_revision_loses_nothing(kind: str, revision: str, head_way: Any,
+                                                    fresh_store: Any) -> None:
+    """A store at ``revision`` with data of every kind that revision holds (plain SQL on its tables), upgraded to
+    head: every row of every table is the one the same data written at head has, and the store answers as that
+    one does (a curve, the modal analysis of its values, keys, geometry, suspect flags, batch rollbacks that put the
+    replaced value back from the history), and as the data says."""
+    content = content_of(revision)
+    snap, expected = head_way(kind, content)  # first: on PostgreSQL both use the module's one database
+    url = fresh_store(kind)
+    command.upgrade(alembic_config(url), revision)
+    eng = engine_for(url)
+    with eng.begin() as conn:
+        fill(conn, revision, revision)
+    command.upgrade(alembic_config(url), "head")
+    assert snapshot(eng) == snap
+    got = answers(eng, content)
+    eng.dispose()
+    assert got == expected
+    values = navion_values()
+    assert got["curve"] == [(0.0, replacement()), (4.0, values[("Cm_q", 4.0)])]
+    assert got["after"] == [(0.0, values[("Cm_q", 0.0)]), (4.0, values[("Cm_q", 4.0)])]  # bit for bit, from history
+    assert [(r["restored"], r["removed"]) for r in got["rollbacks"]] == [(1, 0), (0, 4)]  # the fix; the reduction
+    used = {u["name"]: u for u in got["modes"]["derivatives_used"]}
+    assert used["Cm_q"]["value"] == pytest.approx((replacement() + values[("Cm_q", 4.0)]) / 2)
+    assert sorted(m["name"] for m in got["modes"]["modes"]) == ["dutch_roll", "phugoid", "roll", "short_period",
+                                                                "spiral"]
+    if content >= CONTENT_FROM["api_key"]:
+        assert got["revoked"] == (401, "unauthorized")
+    if content >= CONTENT_FROM["configuration_geometry"]:
+        assert got["geometry"]["document"] == GEOMETRY

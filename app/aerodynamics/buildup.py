@@ -1,0 +1,138 @@
+"""The pieces both build-ups share, the wing's (``app.aerodynamics.estimate``) and the wingless body's
+(``app.aerodynamics.body_tail``) (docs/estimation.md, "The methods"): a surface's exposed panels on the body, the
+body's apparent-mass factor, the lift and pitching moment of the lifting parts at each α, and the answer's
+assembly.
+
+Pure Python and numpy: frozen dataclasses in and out. Lengths [m].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from types import MappingProxyType
+from typing import NamedTuple
+
+import numpy as np
+
+from app.aerodynamics import methods as m
+from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
+from app.aerodynamics.result import Estimate
+from app.aerodynamics.vortex import twist
+
+
+class PanelsOnBody(NamedTuple):
+    """A lifting surface's exposed panels with the body between them, referred to S_ref: their lift slope
+    [1/rad] with the carry-over, the centre of that lift [m], K_W(B) and K_B(W), and the exposed panels' own lift
+    slope [1/rad]."""
+
+    lift: float
+    x_ac: float
+    k_panels: float
+    k_body: float
+    exposed: float
+
+
+def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_body: bool) -> PanelsOnBody:
+    """The exposed panels of ``panel`` (section slope ``slope`` [1/rad]) at ``mach`` (4.1.3.2) and their
+    interference with the body (4.3.1.2; none when not ``on_body``): the panels' own lift at their quarter-MAC,
+    the carry-over onto the body at the exposed root chord's quarter chord (an approximation of DATCOM 4.3.2.2's
+    chart for the carry-over's centre)."""
+    e = panel.exposed()
+    cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5)) * e.area / s_ref
+    kw, kb = m.interference(panel.body_semiwidth / panel.semispan if on_body else 0.0)
+    x_panels = (kw * e.x_quarter_mac() + kb * (e.x_apex + 0.25 * e.root_chord)) / (kw + kb)
+    return PanelsOnBody((kw + kb) * cla_e, x_panels, kw, kb, cla_e)
+
+
+class Lifting(NamedTuple):
+    """One lifting part of a configuration in the linear range: its lift slope [1/rad] referred to S_ref (with
+    its carry-over, downwash and dynamic-pressure ratio), the angle of attack of its zero lift [rad] and the centre
+    of its lift [m]."""
+
+    slope: float
+    alpha_zero: float
+    x_ac: float
+
+
+def lift_and_moment(alphas: Sequence[float], parts: Sequence[Lifting], cm0: float, x_cg: float,
+                    c_ref: float, couple: float = 0.0) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """C_L and C_m about x_cg at each α [rad]: C_L = Σ C_Lα,i (α − α0,i) (DATCOM 4.5.1.1) and C_m = C_m0 − Σ C_Lα,i
+    (α − α0,i)(x_ac,i − x_cg)/c̄ + (∂C_m/∂α)_couple α (4.5.2.1), C_m0 the surfaces' zero-lift moments referred to
+    S_ref and c̄, ``couple`` a moment slope without a lift (a body's, whose lift may vanish); the vertical offsets
+    of the lifts and the drag's moment are left out."""
+    a = np.asarray(alphas)
+    lifts = [p.slope * (a - p.alpha_zero) for p in parts]
+    cl = np.sum(lifts, axis=0)
+    cm = cm0 + couple * a - np.sum([lift * (p.x_ac - x_cg) / c_ref for lift, p in zip(lifts, parts, strict=True)],
+                                   axis=0)
+    return tuple(float(x) for x in cl), tuple(float(x) for x in cm)
+
+
+class ZeroLift(NamedTuple):
+    """A surface at zero lift: the angle of attack of its zero lift [rad] (its section's, its incidence and its
+    twist's shift) and its zero-lift moment about its quarter-MAC on its own area and chord, and its twist [rad]."""
+
+    alpha: float
+    moment: float
+    twist: float
+
+
+def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: str, panel: Panel, slope: float,
+                      naca: Mapping[str, str], incidence: str) -> ZeroLift:
+    """``reader.zero_lift`` and 4.1.4.1's A cos²Λ/(A + 2 cos Λ) c_m0 of the surface ``panel`` ($WGPLNF/$WGSCHR,
+    $HTPLNF/$HTSCHR), with a linear twist's terms (``namelist`` TWISTA: 4.1.3.1's Δα0/θ and 4.1.4.1's ΔC_m0/θ, by
+    the vortex lattice, ``vortex.twist``)."""
+    alpha = zero_lift(rd, section, surface, slope, naca, incidence)
+    moment = m.wing_zero_lift_moment(panel.aspect, math.atan(panel.tan_sweep(0.25)),
+                                     section_moment(rd, section, surface, naca))
+    theta = math.radians(rd.number(namelist, "TWISTA", 0.0, why="no twist"))
+    if theta != 0.0:
+        terms = twist(panel)
+        alpha += terms.zero_lift * theta
+        moment += terms.moment * theta
+    return ZeroLift(alpha, moment, theta)
+
+
+def apparent_mass(rd: NamelistReader, body: Body) -> float:
+    """The body's k₂ − k₁ (``methods.apparent_mass``), noted."""
+    k2k1 = m.apparent_mass(body.fineness)
+    rd.notes.append(f"body apparent-mass factor k2-k1 = {k2k1:.4f}: the prolate spheroid of fineness "
+                    f"{body.fineness:.2f}")
+    return k2k1
+
+
+# What DATCOM's power methods (4.6: propeller and jet) change, which it prints "included in the longitudinal
+# stability results": with $PROPWR or $JETPWR these are not given (the methods are not implemented). DATCOM's
+# lateral-directional (Section 5) and dynamic (Section 7) methods have no power terms.
+POWERED = ("CL_alpha", "Cm_alpha", "CL", "Cm", "CD", "CD_alpha")
+POWER = {"PROPWR": "propeller", "JETPWR": "jet"}
+
+
+def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], ...]]) -> None:
+    """Removes from ``table`` what a deck's power changes (``POWERED``), noting it."""
+    for namelist, kind in POWER.items():
+        if rd.has(namelist):
+            for k in POWERED:
+                table.pop(k, None)
+            rd.notes.append(f"${namelist} {rd.first(namelist)}: {kind} power effects (DATCOM 4.6) are not implemented, "
+                            f"so the longitudinal static results they change ({', '.join(POWERED)}) are not given; the "
+                            "lateral-directional and dynamic derivatives are DATCOM's power-off methods, which it "
+                            "applies with power too")
+
+
+def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alphas_deg: tuple[float, ...],
+             values: Mapping[str, Sequence[float]], by_alpha: Mapping[str, Sequence[tuple[float, ...]]],
+             sections: Mapping[str, tuple[str, ...]], parts: Mapping[str, Sequence[float]], s_ref: float,
+             b_ref: float, c_ref: float, moment_centre: tuple[float, float]) -> Estimate:
+    """The answer: ``values`` (one per Mach, constant over the α range) and ``by_alpha`` (per Mach, one per α)
+    as one table per Mach and α, the sections of each, the parts given, and the reader's notes once each."""
+    table = {k: tuple(tuple(x for _ in alphas_deg) for x in v) for k, v in values.items()}
+    table.update({k: tuple(v) for k, v in by_alpha.items()})
+    without_power(rd, table)
+    return Estimate(configuration=configuration, machs=tuple(machs), alphas_deg=alphas_deg,
+                    values=MappingProxyType(table), sections=MappingProxyType({k: sections[k] for k in table}),
+                    parts=MappingProxyType({k: tuple(v) for k, v in parts.items() if v}),
+                    s_ref=s_ref, b_ref=b_ref, c_ref=c_ref, moment_centre=moment_centre,
+                    notes=tuple(dict.fromkeys(rd.notes)))

@@ -1,0 +1,230 @@
+"""The static lateral-directional derivatives C_Yβ, C_nβ, C_lβ of a configuration, subsonic, in the linear
+range (docs/estimation.md, "The lateral derivatives"), built up as the USAF DATCOM's Section 5 does: the wing
+(5.1.1.1, 5.1.2.1, 5.1.3.1), the body and the wing-body (5.2.1.1, 5.2.2.1, 5.2.3.1), the vertical tail in the
+sidewash of the wing and body (5.3.1.1, 5.4.1.1), its moments (5.4.2.1, 5.4.3.1), and the horizontal tail as a
+wing (5.1.2.1); the yaw damping C_nr of the vertical tail (7.4.3.3) and of the wing's induced drag (7.1.3.3);
+and the rolling moment due to yaw rate C_lr of the wing (7.1.3.2, its zero-Mach chart by the vortex lattice) and
+of the vertical tail (7.4.3.2). Derivatives per radian (of β, of rb/2V), in the stability axes at each α, referred to S, b of the
+estimate.
+
+Approximations, each also in an estimate's notes when used:
+- the vertical tail's side-force slope is the vortex lattice's of the fin with the horizontal tail
+  (``app.aerodynamics.tail_lattice``: 5.3.1.1's horizontal-tail end-plate effect computed) from thin-airfoil
+  sections scaled by κ; the body's end-plate effect (5.3.1.1's chart of A_v(B)/A_v) is not included;
+- the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
+  x₀, which is what DATCOM prints for a body alone), without 5.2.1.1's factor of the wing's height; its yawing
+  moment is the whole body's potential-flow (Munk) moment, which stands for 5.2.3.1's empirical chart of the body
+  in a wing-body (Munk, docs/references.md; within 4 % of example 3's wing-body value DATCOM printed from that
+  chart, where the body-alone moment with the x₀ cut-off is 25 % short: docs/estimation.md, "Accuracy");
+- the sweep term of the wing's C_lβ without 5.1.2.1's compressibility and body factors (K_MΛ, K_f);
+- each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
+  α = 0 is otherwise not in C_lβ and C_nβ.
+
+Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.aerodynamics import methods as m
+from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
+from app.aerodynamics.vortex import sideslip_converged, twist, yaw_damping_per_lift_squared, yaw_roll_per_lift
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A lifting surface for the lateral build-up: its planform, its lift slope [1/rad] referred to the
+    estimate's S (with the body's carry-over and, for a tail, the downwash and dynamic-pressure ratio), its
+    section slope ratio κ = (c_lα)_M/(2π/β), dihedral [rad], the angle of attack [rad] of its zero lift and its
+    linear twist [rad] (TWISTA)."""
+
+    panel: Panel
+    lift: float
+    kappa: float
+    dihedral: float = 0.0
+    alpha_zero: float = 0.0
+    twist: float = 0.0
+
+
+@dataclass(frozen=True)
+class Fin:
+    """A vertical tail ($VTPLNF: SSPN its height from the body axis): the planform as DATCOM gives it (one
+    panel; ``panel`` holds it with its mirror image), its section lift slope [1/rad] and whether it stands up."""
+
+    panel: Panel
+    section_slope: float
+    up: bool = True
+
+
+@dataclass(frozen=True)
+class Lateral:
+    """C_Yβ, C_nβ, C_lβ [1/rad] at each α of the estimate, C_nr [1/rad per rb/2V] (None without a vertical
+    tail), C_lr [1/rad per rb/2V] (None with neither a wing nor a vertical tail), and the intermediate quantities
+    of the build-up."""
+
+    cy_beta: tuple[float, ...]
+    cn_beta: tuple[float, ...]
+    cl_beta: tuple[float, ...]
+    parts: dict[str, float]
+    sections: tuple[str, ...]
+    cn_r: tuple[float, ...] | None = None
+    cl_r: tuple[float, ...] | None = None
+
+
+def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: float) -> tuple[float, float]:
+    """(C_Nα, C_mα) [1/rad] of the body alone by slender-body theory, DATCOM 4.2.1.1 and 4.2.2.1: the lift grows
+    with dS/dx up to x₀, where the flow stops being potential, x₀/l = 0.378 + 0.527 x₁/l with x₁ the station where
+    dS/dx reaches its most negative value (the slope taken over the interval ending at each station; x₀ = l when
+    the cross-section never decreases): C_Nα = 2 (k₂ − k₁) S₀/S and C_mα = 2 (k₂ − k₁) [V₀ − S₀ (x₀ − x_m)]/(S c̄),
+    V₀ the volume ahead of x₀ and x_m the moment centre (positive: nose up, the body alone is unstable)."""
+    xs = np.array(body.x)
+    areas = np.array([body.area_at(x) for x in body.x])
+    slopes = np.diff(areas) / np.diff(xs)
+    length = body.length
+    x0 = body.x[-1]
+    if slopes.min() < 0.0:
+        x1 = float(xs[int(np.argmin(slopes)) + 1]) - body.x[0]
+        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
+    s0, v0 = body.area_at(x0), body.volume_to(x0)
+    return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
+
+
+def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
+            mach: float, alphas: tuple[float, ...], s_ref: float, b_ref: float, c_ref: float, x_cg: float,
+            z_cg: float, ventral: Fin | None = None) -> Lateral:
+    """The build-up at ``mach`` and the angles of attack ``alphas`` [rad] (see the module); without a wing, a body
+    with its tails (the body's yawing moment then its own slender-body one, as DATCOM gives a body alone or with a
+    vertical tail, Munk's where a horizontal surface sits on it). A ventral fin ($VFPLNF) is a second vertical
+    panel, below the body, without the horizontal tail's end plate or the wing's sidewash."""
+    parts: dict[str, float] = {}
+    cn_r = cl_r = None
+    sections: list[str] = []
+    alpha = np.array(alphas)
+    cy, cn, cl = np.zeros(alpha.shape), np.zeros(alpha.shape), np.zeros(alpha.shape)
+    wing_cl_own = np.zeros(alpha.shape)
+
+    def on_reference(p: Panel) -> float:
+        """A moment coefficient on ``p``'s own area and span, to the estimate's S and b."""
+        return p.area * p.span / (s_ref * b_ref)
+
+    if wing is not None:
+        sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
+        w = wing.panel
+        wing_scale = on_reference(w)
+        # the wing: dihedral's side force (5.1.1.1), the rolling moment of sweep and aspect ratio with the lift and
+        # of the dihedral (5.1.2.1, by the vortex lattice), the yawing moment of the lift's drag (5.1.3.1)
+        wing_cl_own = wing.lift * (alpha - wing.alpha_zero) * s_ref / w.area
+        slip = sideslip_converged(w, mach)
+        parts["Clb/CL_wing"] = slip.per_lift
+        parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
+        cy = cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / s_ref
+        cl = cl + (wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
+        x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
+        parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar)
+        cn = cn + wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
+        # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ, the zero-Mach chart by the vortex lattice
+        sweep = math.atan(w.tan_sweep(0.25))
+        parts["Clr/CL_wing"] = yaw_roll_per_lift(w) * m.wing_yaw_roll_mach_factor(w.aspect, mach, math.cos(sweep))
+        parts["dClr/dihedral_wing"] = m.wing_yaw_roll_per_dihedral(w.aspect, sweep)
+        cl_r = (wing_cl_own * parts["Clr/CL_wing"] + wing.dihedral * parts["dClr/dihedral_wing"]) * wing_scale
+        if wing.twist != 0.0:  # and its twist term, the zero-lift load's (vortex.twist)
+            parts["dClr/twist_wing"] = twist(w).yaw_roll
+            cl_r = cl_r + wing.twist * parts["dClr/twist_wing"] * wing_scale
+    if tail is not None:
+        h = tail.panel
+        tail_slip = sideslip_converged(h, mach)
+        tail_cl_own = tail.lift * (alpha - tail.alpha_zero) * s_ref / h.area
+        cl = cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
+            * on_reference(h)
+        parts["Clb/CL_tail"] = tail_slip.per_lift
+        sections += [] if wing is not None else ["5.1.2.1"]
+    depth = 0.0
+    if body is not None:
+        sections += ["5.2.1.1", "5.2.2.1", "5.2.3.1"] if wing is not None else ["5.2.1.1", "5.2.3.1"]
+        cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, s_ref, c_ref, x_cg)
+        parts["CYb_body"] = -cn_alpha_b
+        if wing is not None or tail is not None:
+            parts["Cnb_body"] = m.body_yaw_moment_munk(k2k1, body.volume_to(body.x[-1]), body.area_at(body.x[-1]),
+                                                       body.x[-1] - x_cg, s_ref, b_ref)
+        else:
+            parts["Cnb_body"] = -cm_alpha_b * c_ref / b_ref
+        cy = cy + parts["CYb_body"]
+        cn = cn + parts["Cnb_body"]
+        depth = body.max_diameter
+        if wing is not None:
+            exposed = w.exposed()
+            x_root = exposed.x_apex + 0.25 * exposed.root_chord
+            d_root = 2.0 * body.radius_at(x_root)
+            parts["dClb_wing_height"] = m.wing_height_roll(w.aspect, -w.z / w.span, d_root / w.span) * wing_scale
+            parts["dClb/dihedral_body"] = m.wing_body_dihedral_increment(w.aspect, d_root / w.span)
+            cl = cl + parts["dClb_wing_height"] + wing.dihedral * parts["dClb/dihedral_body"] * wing_scale
+    panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
+    if panels:
+        sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
+    fins_cn_r, fins_cl_r = np.zeros(alpha.shape), np.zeros(alpha.shape)
+    for f, tag in panels:
+        v = f.panel
+        sv = v.area / 2.0  # the one panel's area
+        # the horizontal tail is the vertical tail's end plate (5.3.1.1); a ventral fin below the body has none
+        horizontal = tail.panel if tail is not None and tag == "V" else None
+        cla_v = m.section_slope_ratio(f.section_slope, mach) \
+            * fin_side_force_slope_converged(v, horizontal, mach, f.up, n_span=4)
+        r1 = body.radius_at(v.x_apex + 0.25 * v.root_chord) if body is not None else 0.0
+        k_v = m.fin_span_factor(v.semispan / (2.0 * r1)) if r1 > 0.0 else 1.0
+        # 5.4.1.1's sidewash is the wing-body's at a vertical tail above it; a fin without a wing ahead of it, or
+        # a ventral fin, is taken in the free stream
+        sidewash = 1.0 if wing is None or tag == "VF" else m.sidewash(
+            sv / s_ref, 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2), -w.z / depth if depth > 0.0 else 0.0, w.aspect)
+        cy_v = -k_v * cla_v * sidewash * sv / s_ref
+        names = ("CLa_V", "k_v", "sidewash", "CYb_V") if tag == "V" else ("CLa_VF", "k_VF", "sidewash_VF", "CYb_VF")
+        parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
+        arm = v.x_quarter_mac() - x_cg  # l_v [m], aft
+        height = (v.z + (v.y_mac if f.up else -v.y_mac)) - z_cg  # z_v [m], up
+        cy = cy + cy_v
+        arm_s = arm * np.cos(alpha) + height * np.sin(alpha)  # the panel's arm in the stability axes
+        height_s = height * np.cos(alpha) - arm * np.sin(alpha)
+        cn = cn - cy_v * arm_s / b_ref
+        cl = cl + cy_v * height_s / b_ref
+        # 7.4.3.3's and 7.4.3.2's fin terms
+        fins_cn_r = fins_cn_r + m.tail_yaw_damping(cy_v, arm_s / b_ref)
+        fins_cl_r = fins_cl_r + m.tail_yaw_roll(cy_v, arm_s / b_ref, height_s / b_ref)
+    if panels:
+        cn_r = fins_cn_r
+        cl_r = fins_cl_r if cl_r is None else cl_r + fins_cl_r
+        if wing is not None:  # the induced-drag part of the wing's 7.1.3.3 term (C_nr/C_L² by the lattice)
+            parts["Cnr/CL2_wing"] = yaw_damping_per_lift_squared(w, mach)
+            cn_r = cn_r + wing_cl_own ** 2 * parts["Cnr/CL2_wing"] * wing_scale
+    return Lateral(cy_beta=tuple(float(x) for x in cy), cn_beta=tuple(float(x) for x in cn),
+                   cl_beta=tuple(float(x) for x in cl), parts=parts, sections=tuple(dict.fromkeys(sections)),
+                   cn_r=None if cn_r is None else tuple(float(x) for x in cn_r),
+                   cl_r=None if cl_r is None else tuple(float(x) for x in cl_r))
+
+
+def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool = True,
+                  horizontal: bool = True) -> list[str]:
+    """The approximations of the lateral build-up that an estimate of this configuration used (see the module)."""
+    notes = []
+    if wing or horizontal:
+        notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: sweep, aspect ratio "
+                     "and dihedral by a vortex lattice in sideslip (the lifting-surface theory DATCOM 5.1.2.1's charts "
+                     "plot); 5.1.2.1's compressibility and body factors of the sweep term (K_MΛ, K_f) are not applied")
+    if body and (wing or horizontal):
+        notes.append("body C_Ybeta: the slender-body normal force turned through 90° (DATCOM's body alone), without "
+                     "5.2.1.1's wing-height factor; body C_nbeta: the whole body's potential-flow (Munk) moment in "
+                     "place of 5.2.3.1's empirical chart")
+    elif body:
+        notes.append("body C_Ybeta and C_nbeta: the slender-body normal force and pitching moment turned through 90° "
+                     "(DATCOM's body alone); its C_lbeta is zero, a body of revolution")
+    if fin:
+        where = {"root": "with the horizontal tail at its root", "tip": "with the horizontal tail at its tip",
+                 "cruciform": "with the horizontal tail crossing it", "apart": "with the horizontal tail clear of it",
+                 "none": "alone"}[end_plate_at]
+        notes.append(f"vertical tail side-force slope by a vortex lattice of the fin {where} (the lifting-surface "
+                     "problem of DATCOM 5.3.1.1's horizontal-tail factor); the body's end-plate effect (5.3.1.1's "
+                     "A_v(B)/A_v chart) is not included")
+    return notes

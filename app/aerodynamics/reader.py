@@ -1,0 +1,244 @@
+"""Typed access to one case's namelists for the DATCOM methods (docs/estimation.md, "What is estimated"): values
+in metres from the deck's DIM unit, each default it falls back on noted, and the refusals that name the namelist
+and variable the implemented methods cannot take (``Refused``). Planforms and bodies come out as the frozen
+dataclasses of ``app.aerodynamics.planform``."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Mapping
+
+from app.aerodynamics import methods as m
+from app.aerodynamics.planform import Body, Crank, Panel
+from app.aerodynamics.sections import zero_lift_angle, zero_lift_moment
+from app.units import CM, FT, INCH, RAD_TO_DEG
+
+Value = float | bool
+Namelists = Mapping[str, Mapping[str, Value | tuple[Value, ...]]]
+
+DIM_METRES = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
+
+
+class Refused(ValueError):
+    """The deck asks for what the implemented methods do not cover (or gives too little to use them)."""
+
+    def __init__(self, namelist: str, variable: str | None, message: str) -> None:
+        where = f"${namelist}" + (f" {variable}" if variable else "")
+        super().__init__(f"{where}: {message}")
+        self.namelist, self.variable, self.message = namelist, variable, message
+
+
+
+class NamelistReader:
+    """Typed access to the namelists, in metres, with every default it falls back on noted."""
+
+    def __init__(self, namelists: Namelists, dim: str):
+        self.nl = namelists
+        self.scale = DIM_METRES[dim]
+        self.notes: list[str] = []
+
+    def has(self, namelist: str) -> bool:
+        return bool(self.nl.get(namelist))
+
+    def first(self, namelist: str) -> str:
+        """The first variable a given namelist sets: what a refusal of the whole namelist names."""
+        return next(iter(self.nl[namelist]))
+
+    def raw(self, namelist: str, name: str) -> Value | tuple[Value, ...] | None:
+        return self.nl.get(namelist, {}).get(name)
+
+    def number(self, namelist: str, name: str, default: float | None = None, length: bool = False,
+               why: str = "", positive: bool = False) -> float:
+        """The variable's value (in metres when ``length``), or ``default`` noted as assumed; ``positive``: a value
+        that is not above zero is refused (a zero span or chord would divide by zero in the methods)."""
+        v = self.raw(namelist, name)
+        if isinstance(v, tuple):
+            v = v[0] if v else None
+        if v is None or isinstance(v, bool):
+            if default is None:
+                raise Refused(namelist, name, "required by the methods and not given" + (f": {why}" if why else ""))
+            self.notes.append(f"${namelist} {name} not given: {default:g} assumed" + (f" ({why})" if why else ""))
+            return default * (self.scale if length else 1.0)
+        if positive and not float(v) > 0.0:
+            raise Refused(namelist, name, f"{float(v):g}: must be positive")
+        return float(v) * (self.scale if length else 1.0)
+
+    def array(self, namelist: str, name: str, length: bool = False) -> tuple[float, ...] | None:
+        v = self.raw(namelist, name)
+        if v is None:
+            return None
+        vals = v if isinstance(v, tuple) else (v,)
+        if any(isinstance(x, bool) for x in vals):
+            raise Refused(namelist, name, "a logical where numbers are expected")
+        return tuple(float(x) * (self.scale if length else 1.0) for x in vals)
+
+    def panel(self, namelist: str, xname: str, zname: str) -> Panel:
+        typ = self.raw(namelist, "TYPE")
+        if typ == 0.0:
+            self.notes.append(f"${namelist} TYPE=0 is not one of DATCOM's planform types: read as straight-tapered "
+                              "(TYPE=1), as Digital DATCOM goes on after its warning")
+        elif typ is not None and float(typ) != 1.0:  # type: ignore[arg-type]
+            raise Refused(namelist, "TYPE", f"planform type {typ:g} (only straight-tapered, TYPE=1, is implemented)")
+        twist = self.raw(namelist, "TWISTA")
+        if twist not in (None, 0.0):
+            self.notes.append(f"${namelist} TWISTA={twist}: the linear twist's terms of the zero lift (DATCOM "
+                              "4.1.3.1), the zero-lift moment (4.1.4.1) and, for the wing, Cl_r (7.1.3.2) by the vortex "
+                              "lattice; its terms of C_lbeta (5.1.2.1) and of the induced drag are not included")
+        semispan = self.number(namelist, "SSPN", length=True, positive=True)
+        exposed = self.number(namelist, "SSPNE", semispan / self.scale, length=True, why="no body inside the panel",
+                              positive=True)
+        if exposed > semispan:
+            raise Refused(namelist, "SSPNE", "the exposed semispan is larger than the theoretical one (SSPN)")
+        tip = self.number(namelist, "CHRDTP", length=True)
+        if tip < 0.0:
+            raise Refused(namelist, "CHRDTP", f"{tip / self.scale:g}: a chord cannot be negative")
+        chstat = self.number(namelist, "CHSTAT", 0.0, why="the sweep is the leading edge's, DATCOM's default")
+        root = self.number(namelist, "CHRDR", length=True, positive=True)
+        sweep = math.radians(self.number(namelist, "SAVSI", length=False))
+        outboard = self.raw(namelist, "SSPNOP")
+        crank = None
+        if isinstance(outboard, float) and outboard > 0.0:  # a break in the planform (SSPNOP = 0: none)
+            root, tip, sweep, chstat, crank = self._equivalent(namelist, root, tip, semispan, sweep, chstat)
+        else:
+            for cranked in ("CHRDBP", "SAVSO"):
+                if self.raw(namelist, cranked) not in (None, 0.0):
+                    raise Refused(namelist, cranked, "given without an outboard panel (SSPNOP)")
+        return Panel(root_chord=root, tip_chord=tip, semispan=semispan, semispan_exposed=exposed, sweep=sweep,
+                     sweep_chord=chstat,
+                     x_apex=self.number("SYNTHS", xname, 0.0, length=True, why="DATCOM's default"),
+                     z=self.number("SYNTHS", zname, 0.0, length=True, why="DATCOM's default"), crank=crank)
+
+    def _equivalent(self, namelist: str, root: float, tip: float, semispan: float, sweep: float,
+                    chstat: float) -> tuple[float, float, float, float, Crank]:
+        """A cranked planform (an inboard panel to the break, SSPN − SSPNOP from the centreline, with chord CHRDBP
+        there and sweep SAVSI, and an outboard panel of semispan SSPNOP and sweep SAVSO, both at CHSTAT): its true
+        outline for the vortex lattice, and for the closed-form methods the straight-tapered wing of the same span,
+        area and root chord whose quarter-chord line joins the true root's and tip's quarter-chord points: (root
+        chord, tip chord, quarter-chord sweep, 0.25, the true outline). An approximation, noted: DATCOM's methods
+        for cranked planforms are not implemented."""
+        outboard = self.number(namelist, "SSPNOP", length=True, positive=True)
+        if outboard >= semispan:
+            raise Refused(namelist, "SSPNOP", "the outboard panel is as long as the whole semispan (SSPN)")
+        brk = semispan - outboard
+        chord_b = self.number(namelist, "CHRDBP", length=True, positive=True)
+        sweep_o = math.radians(self.number(namelist, "SAVSO", 0.0, why="an unswept outboard panel"))
+        # the leading edge's x at the break and at the tip, from each panel's sweep at CHSTAT
+        le_b = brk * math.tan(sweep) + chstat * (root - chord_b)
+        le_t = le_b + outboard * math.tan(sweep_o) + chstat * (chord_b - tip)
+        area_half = 0.5 * (root + chord_b) * brk + 0.5 * (chord_b + tip) * outboard
+        tip_eq = 2.0 * area_half / semispan - root
+        if tip_eq <= 0.0:
+            raise Refused(namelist, "CHRDBP", "a cranked planform with no straight-tapered equivalent of its span, "
+                                              "area and root chord")
+        tan_quarter = (le_t + 0.25 * tip - 0.25 * root) / semispan
+        self.notes.append(f"${namelist}: a cranked planform (SSPNOP, CHRDBP, SAVSO): the vortex lattice's terms on its "
+                          "true outline, the closed-form methods on the straight-tapered wing of the same span, area "
+                          f"and root chord (tip chord {tip_eq / self.scale:.3g}), its quarter-chord line through the "
+                          "true root's and tip's: an approximation, DATCOM's methods for cranked planforms are not "
+                          "implemented")
+        return root, tip_eq, math.atan(tan_quarter), 0.25, Crank(brk, le_b, chord_b, le_t, tip)
+
+    def body(self) -> Body | None:
+        if not self.has("BODY"):
+            return None
+        x = self.array("BODY", "X", length=True)
+        r = self.array("BODY", "R", length=True)
+        s = self.array("BODY", "S", length=False)
+        if x is None:
+            raise Refused("BODY", "X", "body stations are required")
+        if r is None and s is not None:
+            area = self.scale ** 2
+            r = tuple(math.sqrt(max(a, 0.0) * area / math.pi) for a in s)
+            self.notes.append("$BODY R not given: radii from the areas S, a body of revolution assumed")
+        if r is None:
+            raise Refused("BODY", "R", "body radii (R, or areas S) are required")
+        n = int(self.number("BODY", "NX", float(len(x))))
+        if len(x) < n or len(r) < n or n < 2:
+            raise Refused("BODY", "NX", f"NX={n} but X has {len(x)} and R {len(r)} values")
+        if any(b <= a for a, b in itertools.pairwise(x[:n])):
+            raise Refused("BODY", "X", "stations must increase")
+        if any(v < 0.0 for v in r[:n]) or max(r[:n]) <= 0.0:
+            raise Refused("BODY", "R" if self.raw("BODY", "R") is not None else "S",
+                          "radii must not be negative, and some must be positive")
+        areas = None
+        if s is not None:
+            if len(s) < n or any(a < 0.0 for a in s[:n]) or max(s[:n]) <= 0.0:
+                raise Refused("BODY", "S", f"NX={n} areas, none negative and some positive, are required")
+            areas = tuple(a * self.scale ** 2 for a in s[:n])
+        if self.raw("BODY", "ZU") is not None or self.raw("BODY", "ZL") is not None:
+            self.notes.append("$BODY ZU/ZL given (a cambered body): its camber is not used, the slopes are those of "
+                              "the straight body of the same cross-sections")
+        perimeters = self.array("BODY", "P", length=True)
+        if perimeters is not None and (len(perimeters) < n or any(v < 0.0 for v in perimeters[:n])):
+            raise Refused("BODY", "P", f"NX={n} perimeters, none negative, are required")
+        return Body(x=x[:n], r=r[:n], s=areas, p=perimeters[:n] if perimeters is not None else None)
+
+
+def section_slopes(rd: NamelistReader, namelist: str, machs: tuple[float, ...], surface: str,
+                    naca: Mapping[str, str]) -> tuple[float, ...]:
+    """The section lift-curve slope [1/rad] at each Mach: ``CLALPA`` (per degree, one per Mach; the last for
+    the rest when fewer are given) or the empirical mean of NACA sections."""
+    given = rd.array(namelist, "CLALPA")
+    if given:
+        if len(given) < len(machs):
+            rd.notes.append(f"${namelist} CLALPA gives {len(given)} value(s) for {len(machs)} Mach numbers: the last "
+                            "one used for the rest")
+        return tuple(RAD_TO_DEG * given[min(i, len(given) - 1)] for i in range(len(machs)))
+    rd.notes.append(f"{surface} section lift-curve slope 0.1/deg/β, the empirical mean of NACA sections"
+                    + (f" (NACA {naca[surface]} not analysed)" if surface in naca else "")
+                    + ": DATCOM 4.1.1.2's section method is not applied (±10 % against DATCOM's own)")
+    return tuple(m.section_slope_empirical(mach) for mach in machs)
+
+
+def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: float, naca: Mapping[str, str],
+              incidence: str) -> float:
+    """The angle of attack [rad] of a surface's zero lift: its section's, less its incidence (``incidence``,
+    e.g. $SYNTHS ALIW). The section's is ``ALPHAO`` when given; else α_i − c_li/c_lα from its ideal angle and
+    design lift coefficient (``ALPHAI``, ``CLI``) when given; else thin-airfoil theory on the NACA card's mean
+    line (app/aerodynamics/sections.py); else zero, noted."""
+    alpha0 = rd.raw(namelist, "ALPHAO")
+    cli = rd.raw(namelist, "CLI")
+    if isinstance(alpha0, float):
+        section = math.radians(alpha0)
+    elif isinstance(cli, float):
+        alphai = rd.raw(namelist, "ALPHAI")
+        section = (math.radians(alphai) if isinstance(alphai, float) else 0.0) - cli / section_slope
+    elif surface in naca and (thin := zero_lift_angle(naca[surface])) is not None:
+        section = thin
+        rd.notes.append(f"{surface} section zero-lift angle {math.degrees(thin):.2f}° by thin-airfoil theory on the "
+                        f"NACA {naca[surface]} mean line")
+    else:
+        section = 0.0
+        rd.notes.append(f"${namelist} ALPHAO not given (nor CLI, nor a NACA mean line read): the {surface} surface "
+                        "taken to lift from zero at zero incidence (camber's lift not in CL, C_lβ, C_nβ, C_nr, C_D)")
+    return section - math.radians(rd.number("SYNTHS", incidence, 0.0, why="DATCOM's default"))
+
+
+def section_moment(rd: NamelistReader, namelist: str, surface: str, naca: Mapping[str, str]) -> float:
+    """The section's zero-lift pitching moment about its quarter chord, c_m0 (nose up positive): ``CMO`` when
+    given; else thin-airfoil theory on the NACA card's mean line (app/aerodynamics/sections.py); else zero, noted."""
+    given = rd.raw(namelist, "CMO")
+    if isinstance(given, float):
+        return given
+    if surface in naca and (thin := zero_lift_moment(naca[surface])) is not None:
+        rd.notes.append(f"{surface} section zero-lift moment c_m0 = {thin:.4f} by thin-airfoil theory on the NACA "
+                        f"{naca[surface]} mean line")
+        return thin
+    rd.notes.append(f"${namelist} CMO not given (nor a NACA mean line read): the {surface} section's zero-lift "
+                    "moment taken as zero")
+    return 0.0
+
+
+def ventral_fin(rd: NamelistReader, has_fin: bool) -> Panel | None:
+    """The ventral fin ($VFPLNF, its apex at $SYNTHS XVF, ZVF), a vertical panel below the body, or None; refused
+    without a vertical tail (its C_nr and C_lr are the vertical panels' together)."""
+    if not rd.has("VFPLNF"):
+        return None
+    if not has_fin:
+        raise Refused("VFPLNF", rd.first("VFPLNF"), "a ventral fin without a vertical tail ($VTPLNF) is not implemented")
+    rd.notes.append("ventral fin ($VFPLNF): a vertical panel below the body, its side-force slope by the fin lattice "
+                    "without the horizontal tail's end plate, in the free stream (5.4.1.1's sidewash is a vertical "
+                    "tail's above the wing-body), with 5.4.1.1's k_v; its moments and C_nr, C_lr terms as the vertical "
+                    "tail's (5.4.2.1, 5.4.3.1, 7.4.3.3, 7.4.3.2), its C_D0 by 4.1.5.1")
+    return rd.panel("VFPLNF", "XVF", "ZVF")
