@@ -54,7 +54,10 @@ http {{
 def nginx(tmp: Path, upstreams: Sequence[str]) -> Iterator[str]:
     """nginx proxying to ``upstreams`` (host:port); yields its base URL. Stopped on leaving."""
     if not Path(NGINX).exists():
-        pytest.skip(f"{NGINX} not installed (Debian package nginx)")
+        missing = f"{NGINX} not installed (Debian package nginx: apt-get install nginx)"
+        if os.environ.get("CI"):
+            pytest.fail(missing)  # in CI a missing nginx is a failure, not a skip
+        pytest.skip(missing)
     tmp.mkdir(parents=True, exist_ok=True)
     port = free_port()
     conf = tmp / "nginx.conf"
