@@ -8,6 +8,7 @@ from sqlalchemy.orm import Session
 from app.auth.service import Principal, authorise
 from app.config import get_settings
 from app.db import get_session
+from app.proxy import is_local
 from app.replicas import mark_write
 
 
@@ -15,7 +16,7 @@ def authorise_request(db: Session, request: Request, role: str) -> Principal:
     """The request's principal for ``role`` under the current settings (its key, or open-local), or 401/403."""
     s = get_settings()
     who = authorise(db, request.headers.get("authorization"), request.client.host if request.client else None,
-                    role, s.write_auth, s.read_auth)
+                    role, s.write_auth, s.read_auth, is_local(request.scope))
     if role != "reader":
         mark_write()  # a write: its reads go to the primary, its answer carries the store version (app/replicas.py)
     return who
