@@ -58,7 +58,8 @@ function saveState() {
 function renderTable(res) {
   const rows = res.modes.map((m) => {
     const verdicts = res.criteria.filter((v) => v.mode === m.name);
-    const ok = verdicts.every((v) => v.passed);
+    // a requirement that could not be judged (no n/α, say) is neither a pass nor a fail: it does not colour the row
+    const ok = verdicts.every((v) => v.passed || v.judged === false);
     const tr = document.createElement("tr");
     tr.className = verdicts.length ? (ok ? "pass" : "fail") : "";
     // an overdamped pair: both real roots with their time constants, and the pair's quadratic ζ and ω_n
@@ -75,7 +76,7 @@ function renderTable(res) {
     td.className = "verdict";
     verdicts.forEach((v) => {
       const b = document.createElement("span");
-      b.className = `badge sentence ${v.passed ? "pass" : "fail"}`;
+      b.className = `badge sentence ${v.passed ? "pass" : v.judged === false ? "unjudged" : "fail"}`;
       b.title = verdictTitle(v);  // "MIL-F-8785C phugoid damping ratio ζ (3.2.1.2). Level 1: ζ ≥ 0.04; …"
       b.textContent = v.sentence;  // "Level 1: ζ 0.205 ≥ 0.08, 3.3.1.1 (Table VI)", never a code name
       td.append(b);
