@@ -40,6 +40,7 @@ def current(db: Session) -> tuple[int, int]:
     memo = db.info.get("store_version")
     if txn is not None and memo is not None and memo[0] is txn:
         return memo[1]  # type: ignore[no-any-return]
-    version = (id(db.get_bind()), int(db.execute(_READ).scalar() or 0))
+    # through the Core connection: the ORM's execution context costs more than this one-row read
+    version = (id(db.get_bind()), int(db.connection().execute(_READ).scalar() or 0))
     db.info["store_version"] = (db.get_transaction(), version)
     return version

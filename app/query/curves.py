@@ -6,9 +6,11 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from operator import itemgetter
 from typing import Any
 
-from sqlalchemy import literal, or_, select
+import pydantic_core
+from sqlalchemy import bindparam, literal, or_, select
 from sqlalchemy.orm import Session
 
 from app import read_cache, registry
@@ -26,7 +28,7 @@ from app.derivatives.models import (
 from app.dynamics.axes import body_to_stability, split_name, stability_to_body
 from app.errors import Invalid, NotFound
 from app.query import files
-from app.query.schemas import CurvePoint, CurvesOut, NearMiss, Series
+from app.query.schemas import CurvePoint, CurvesOut, NearMiss
 from app.registry import Family
 from app.sources.models import Source
 from app.units import DEG
@@ -75,45 +77,89 @@ _SELECT_POINTS = select(*(_DV[c] for c in _POINT_COLUMNS), _VS.mach_independent)
     DerivativeValue.__table__, ValueSeries.__table__, _DV.series_id == _VS.id)
 
 
+# one statement per shape of query (the x variable, which fields are fixed, filtered or absent), its values bound
+# at execution: building the WHERE clause and its cache key anew cost more than running it (docs/benchmarks.md,
+# Session 18, "Per-request overhead")
+_STATEMENTS: dict[tuple[Any, ...], Any] = {}
+
+
+def _statement(shape: tuple[Any, ...]) -> Any:
+    stmt = _STATEMENTS.get(shape)
+    if stmt is not None:
+        return stmt
+    x, by_source, fixed_dims, clean, offsets = shape
+    dv, vs, col = _DV, _VS, filter_column
+    stmt = _SELECT_POINTS.where(vs.configuration_id == bindparam("config_id"),
+                                vs.coefficient.in_(bindparam("names", expanding=True)))
+    if by_source:
+        stmt = stmt.where(vs.source_id.in_(bindparam("source_ids", expanding=True)))
+    for dim in fixed_dims:
+        # a Mach-independent table answers at every Mach
+        stmt = stmt.where(or_(col(dim) == bindparam(dim), _VS.mach_independent) if dim == "mach"
+                          else col(dim) == bindparam(dim))
+    delta = col("delta_deg")
+    stmt = stmt.where(absent_or(delta, literal(0.0)) if clean else delta == bindparam("delta_deg"))
+    for comp, how in zip(("offset_x", "offset_y", "offset_z"), offsets, strict=True):
+        stmt = stmt.where(present(col(comp)) if how == "x" else absent(col(comp)) if how == "absent"
+                          else col(comp) == bindparam(comp))
+    stmt = stmt.order_by(dv.source_id, dv.coefficient, col(x), dv.id)
+    _STATEMENTS[shape] = stmt
+    return stmt
+
+
+# a point's condition fields in the order CurvePoint declares them (extras after), as its serialisation orders them
+_COND_ORDER = (*(f for f in CurvePoint.model_fields if f in CONDITION_FIELDS),
+               *(f for f in CONDITION_FIELDS if f not in CurvePoint.model_fields))
+_cond_values = itemgetter(*(1 + CONDITION_FIELDS.index(f) for f in _COND_ORDER))  # from a (source, *condition) key
+_POINT_KEYS = ("value", "uncertainty", "batch", *_COND_ORDER, "note")
+
+
 def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, Sequence[Any], dict[int, Source]]:
     """The stored points of the curves asked: rows of ``_POINT_COLUMNS``, ordered by source, coefficient and x."""
     config = configuration_ref(db, q.configuration)
     all_sources = {s.id: s for s in lookup_sources(db)}
-    dv, vs, col = _DV, _VS, filter_column
-    stmt = _SELECT_POINTS.where(vs.configuration_id == config.id, vs.coefficient.in_(sorted(names)))
+    params: dict[str, Any] = {"config_id": config.id, "names": sorted(names)}
     if q.sources:
         by_slug = {s.slug: s for s in all_sources.values()}
         missing = [s for s in q.sources if s not in by_slug]
         if missing:
             raise NotFound(f"unknown source '{missing[0]}'",
                            [{"field": "source", "value": missing[0], "message": "no such source"}])
-        stmt = stmt.where(vs.source_id.in_([by_slug[s].id for s in q.sources]))
+        params["source_ids"] = [by_slug[s].id for s in q.sources]
     fixed = {"mach": q.mach, "beta_deg": q.beta_deg, "alpha_deg": q.alpha_deg}
     for dim, val in fixed.items():
         if dim == q.x:
             continue
         if val is None:
             raise Invalid.at(dim, None, f"required when x = {q.x}")
-        # a Mach-independent table answers at every Mach
-        stmt = stmt.where(or_(col(dim) == val, _VS.mach_independent) if dim == "mach" else col(dim) == val)
-    delta = col("delta_deg")
-    stmt = stmt.where(absent_or(delta, literal(0.0)) if q.delta_deg is None else delta == q.delta_deg)
+        params[dim] = val
+    if q.delta_deg is not None:
+        params["delta_deg"] = q.delta_deg
+    offsets = []
     for comp, val in zip(("offset_x", "offset_y", "offset_z"), q.offset, strict=True):
         if comp == q.x:
-            stmt = stmt.where(present(col(comp)))
+            offsets.append("x")
         elif val is None:
             if q.x.startswith("offset_"):
                 raise Invalid.at(comp, None, f"required when x = {q.x} (the other offset components are held fixed)")
-            stmt = stmt.where(absent(col(comp)))
+            offsets.append("absent")
         else:
-            stmt = stmt.where(col(comp) == val)
+            offsets.append("value")
+            params[comp] = val
+    shape = (q.x, bool(q.sources), tuple(d for d in fixed if d != q.x), q.delta_deg is None, tuple(offsets))
     # through the Core connection: the ORM's execution context costs ~0.3 ms a call and maps nothing here
-    rows = db.connection().execute(stmt.order_by(dv.source_id, dv.coefficient, col(q.x), dv.id)).all()
+    rows = db.connection().execute(_statement(shape), params).all()
     return config, rows, all_sources
 
 
 def curves(db: Session, q: CurveQuery) -> CurvesOut:
     """One series per (source, coefficient) with every stored point of the curve, in the units and axes asked."""
+    return CurvesOut.model_validate(_curves_data(db, q))
+
+
+def _curves_data(db: Session, q: CurveQuery) -> dict[str, Any]:
+    """``curves``' answer as plain data in the shape and field order of ``CurvesOut``: the JSON answer is
+    serialised from it directly, without building a model per point first (docs/benchmarks.md, Session 18)."""
     for name in q.coefficients:
         c = known(name)
         if q.axes != "stored" and c.family == Family.combined:
@@ -124,28 +170,34 @@ def curves(db: Session, q: CurveQuery) -> CurvesOut:
             names |= _partners(name)
     config, rows, sources = _fetch_curves(db, q, names)
     per_deg = registry.angle_unit_names() if q.units == "per_deg" else frozenset()
-    # (source, condition) -> coefficient -> (axes, value, uncertainty, batch): the rows of one index point
-    groups: dict[tuple[Any, ...], dict[str, tuple[Any, ...]]] = defaultdict(dict)
+    # (source, condition) -> coefficient -> its row: the rows of one index point (a later row of a key wins)
+    groups: dict[tuple[Any, ...], dict[str, Any]] = {}
     stored_axes: dict[tuple[int, str], set[str]] = defaultdict(set)
-    mach_at = _N_HEAD + CONDITION_FIELDS.index("mach")
+    mach_at = 1 + CONDITION_FIELDS.index("mach")
+    at_mach = q.x != "mach"
     for r in rows:
-        cond_of = list(r[_N_HEAD:-1])
-        if r[-1] and q.x != "mach":  # Mach-independent: the point stands at the Mach asked, not at its key's 0
-            cond_of[mach_at - _N_HEAD] = q.mach
-        groups[(r[0], *cond_of)][r[1]] = r[2:_N_HEAD]
+        key = r[:1] + r[_N_HEAD:-1]
+        if r[-1] and at_mach:  # Mach-independent: the point stands at the Mach asked, not at its key's 0
+            key = (*key[:mach_at], q.mach, *key[mach_at + 1:])
+        by_name = groups.get(key)
+        if by_name is None:
+            groups[key] = by_name = {}
+        by_name[r[1]] = r
         stored_axes[(r[0], r[1])].add(r[2])
-    alpha_at = CONDITION_FIELDS.index("alpha_deg")
-    series: dict[tuple[int, str], list[CurvePoint]] = defaultdict(list)
+    alpha_at = 1 + CONDITION_FIELDS.index("alpha_deg")
+    # plain dicts, validated once as a whole at the end: one pydantic call instead of one per point and series
+    series: dict[tuple[int, str], list[dict[str, Any]]] = defaultdict(list)
     for key, by_name in groups.items():
-        cond = dict(zip(CONDITION_FIELDS, key[1:], strict=True))
+        cond = _cond_values(key)
         for name in q.coefficients:
-            if name not in by_name:
+            r = by_name.get(name)
+            if r is None:
                 continue
-            axes, value, unc, batch = by_name[name]
+            axes, value, unc, batch = r[2:_N_HEAD]
             note = None
             if q.axes != "stored" and axes != q.axes:
-                alpha = key[1 + alpha_at]
-                closure = {n: by_name[n][1] for n in _partners(name) if n in by_name}
+                alpha = key[alpha_at]
+                closure = {n: by_name[n][3] for n in _partners(name) if n in by_name}
                 missing = sorted(_partners(name) - set(closure))
                 rot = (stability_to_body if q.axes == "body" else body_to_stability)(closure, alpha * DEG)
                 value = rot.get(name, 0.0)
@@ -155,23 +207,24 @@ def curves(db: Session, q: CurveQuery) -> CurvesOut:
             if name in per_deg:
                 value *= DEG
                 unc = None if unc is None else unc * DEG
-            series[(key[0], name)].append(CurvePoint(value=value, uncertainty=unc, batch=batch, note=note, **cond))
+            series[(key[0], name)].append(dict(zip(_POINT_KEYS, (value, unc, batch, *cond, note), strict=True)))
     out = []
     for (sid, name), pts in sorted(series.items(), key=lambda kv: (sources[kv[0][0]].slug, kv[0][1])):
         src = sources[sid]
-        pts.sort(key=lambda p: getattr(p, q.x))
+        pts.sort(key=itemgetter(q.x))
         c = registry.REGISTRY[name]
         units = "absolute" if c.family == Family.absolute else (q.units if name in registry.angle_unit_names() else "per_unit")
         kinds = stored_axes[(sid, name)]
         axes = q.axes if q.axes != "stored" else (next(iter(kinds)) if len(kinds) == 1 else "mixed")
-        out.append(Series(source=src.slug, kind=src.kind, coefficient=name, axes=axes, units=units, points=pts))
+        out.append({"source": src.slug, "kind": src.kind, "coefficient": name, "axes": axes, "units": units,
+                    "points": pts})
     fixed = {"mach": q.mach, "beta_deg": q.beta_deg, "alpha_deg": q.alpha_deg,
              "offset_x": q.offset[0], "offset_y": q.offset[1], "offset_z": q.offset[2]}
     fixed.pop(q.x, None)
     if q.x == "alpha_deg":
         fixed.pop("alpha_deg", None)
     near = _near_misses(db, config.id, names, sources, fixed, q.sources) if not out else []
-    return CurvesOut(configuration=config.slug, x=q.x, fixed=fixed, series=out, nearest=near)  # type: ignore[arg-type]
+    return {"configuration": config.slug, "x": q.x, "fixed": fixed, "series": out, "nearest": near}
 
 
 def _near_misses(db: Session, config_id: int, names: set[str], sources: dict[int, Source],
@@ -205,7 +258,8 @@ def curves_cached(db: Session, q: CurveQuery, fmt: str) -> bytes:
     """The curves answer serialised as ``fmt`` (json, csv, parquet or mat: MATLAB v5), from the per-process cache
     while the store version is unchanged."""
     def compute() -> bytes:
-        result = curves(db, q)
-        return files.encode(result, fmt)
+        if fmt == "json":  # the same bytes as CurvesOut's model_dump_json (tests/query/test_curves_json.py)
+            return pydantic_core.to_json(_curves_data(db, q), inf_nan_mode="null")
+        return files.encode(curves(db, q), fmt)
 
     return read_cache.cached(db, ("curves", q, fmt), compute)
