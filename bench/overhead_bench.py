@@ -28,9 +28,11 @@ import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from bench.common import scratch_postgres  # noqa: E402
+from bench.common import new_conditions, scratch_postgres, seeded_sqlite  # noqa: E402
 from bench.query_bench import ALPHAS, BETAS, COEFS, MACHS, SOURCES, setup, write_csv  # noqa: E402
 
 CURVE_GOAL, MODES_GOAL, LOCUS_GOAL = 8.0, 6.0, 3.0
@@ -131,6 +133,45 @@ def bench_curves(args: argparse.Namespace) -> None:
         rounds(f"{label}: a new 123-point curve", measured, raw, n, args.rounds, CURVE_GOAL, args.profile)
 
 
+def bench_modes(args: argparse.Namespace) -> None:
+    from scipy import linalg
+
+    from app.analysis.schemas import ModesRequest
+    from app.analysis.service import modes, prepare
+    from app.dynamics import analyse
+    from bench.modes_bench import STORED
+
+    prep = prepare(None, ModesRequest.model_validate(STORED))
+    A = np.asarray(prep.model.A)
+    fresh = new_conditions(STORED["stored"])
+    eig = lambda: linalg.eig(A, left=True, right=True)  # noqa: E731
+    core = lambda: analyse(prep.model)  # noqa: E731
+    print(f"one scipy.linalg.eig with both vectors {_median_ms(eig, 2000) * 1e3:.1f} µs, the core's whole analysis "
+          f"(app.dynamics.analyse: eigen-decomposition, mode figures and names, quartics) "
+          f"{_median_ms(core, 500) * 1e3:.1f} µs")
+    rounds("stored modal analysis against the core's analysis of its model", lambda: modes(next(fresh)), core,
+           args.calls, args.rounds, MODES_GOAL, args.profile)
+    rounds("stored modal analysis against one eig with both vectors", lambda: modes(next(fresh)), eig,
+           args.calls, args.rounds, MODES_GOAL, args.profile)
+
+
+def bench_locus(args: argparse.Namespace) -> None:
+    from app.analysis import studies
+    from app.analysis.schemas import ModesRequest
+    from app.analysis.service import prepare
+    from app.dynamics.family import affine_family
+    from bench.studies_bench import SIGMA, STORED
+
+    prep = prepare(None, ModesRequest.model_validate({"stored": STORED}))
+    assert prep.rebuild is not None
+    sweep = affine_family(prep.rebuild, prep.nominal, list(SIGMA)).sweep("Cm_q", np.linspace(-1000, 1000, 1000))
+    fresh = new_conditions(STORED)
+    body = {"stored": STORED, "derivative": "Cm_q", "steps": 1000}
+    rounds("1,000-step root locus as Arrow against the batched eigvals of its matrices",
+           lambda: studies.root_locus_arrow({**body, **next(fresh)}), lambda: np.linalg.eigvals(sweep),
+           max(5, args.calls // 4), args.rounds, LOCUS_GOAL, args.profile)
+
+
 def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--rounds", type=int, default=7)
@@ -139,6 +180,15 @@ def main() -> None:
     p.add_argument("--only", default="curve,modes,locus")
     args = p.parse_args()
     only = set(args.only.split(","))
+    if "modes" in only or "locus" in only:
+        url = seeded_sqlite("stabdb-bench-overhead-")
+        from app.db import make_engine, set_engine
+
+        set_engine(make_engine(url))
+    if "modes" in only:
+        bench_modes(args)
+    if "locus" in only:
+        bench_locus(args)
     if "curve" in only:
         bench_curves(args)
 

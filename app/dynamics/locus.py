@@ -72,7 +72,21 @@ def _unambiguous(prev: CArray, nxt: CArray) -> tuple[NDArray[np.bool_], NDArray[
     return ok, perm
 
 
+def _compose_prefix(perm: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Row i: perm[i] ∘ perm[i-1] ∘ … ∘ perm[0] (x ↦ perm[i][…perm[0][x]]), by doubling (Hillis & Steele 1986,
+    "Data parallel algorithms", the scan): log₂(m) batched gathers instead of m steps of Python."""
+    out = perm.copy()
+    d = 1
+    while d < len(out):
+        out[d:] = np.take_along_axis(out[d:], out[:-d], axis=1)
+        d *= 2
+    return out
+
+
 def _track_from(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray, v0: float, r0: CArray) -> CArray:
+    """Order every step's roots into branches, outwards from ``r0`` at ``v0``: an assignment (``_follow``) at the
+    first step and after each ambiguous one, and across each run of unambiguous steps the nearest-root
+    permutations composed (the order at a step is the permutation of its step applied to the order before)."""
     out = np.empty_like(raw)
     k0 = int(np.searchsorted(values, v0))
     for idx in (np.arange(k0, len(values)), np.arange(k0 - 1, -1, -1)):
@@ -80,18 +94,19 @@ def _track_from(family: AffineFamily, name: str, values: NDArray[np.float64], ra
             continue
         seq = raw[idx]
         ok, perm = _unambiguous(seq[:-1], seq[1:])
+        # runs: a solved step, then the unambiguous steps after it (ok[t - 1]: step t follows step t - 1 by perm)
+        starts = [0, *(np.flatnonzero(~ok) + 1).tolist(), len(idx)]
         prev_v, prev = v0, r0
-        order: NDArray[np.int64] = np.arange(raw.shape[1])
-        for step, k in enumerate(idx):
-            if step > 0 and ok[step - 1]:
-                # prev = seq[step-1][order]; the nearest-root permutation carries the order to this step
-                order = perm[step - 1][order]
-                cur = seq[step][order]
-            else:
-                cur = _follow(family, name, prev_v, prev, float(values[k]), raw[k])
-                order = np.abs(seq[step][None, :] - cur[:, None]).argmin(axis=1)
+        for s, e in itertools.pairwise(starts):
+            k = idx[s]
+            cur = _follow(family, name, prev_v, prev, float(values[k]), raw[k])
             out[k] = prev = cur
-            prev_v = float(values[k])
+            if e > s + 1:
+                order = np.abs(seq[s][None, :] - cur[:, None]).argmin(axis=1)
+                run = np.take_along_axis(seq[s + 1:e], _compose_prefix(perm[s:e - 1])[:, order], axis=1)
+                out[idx[s + 1:e]] = run
+                prev = run[-1]
+            prev_v = float(values[idx[e - 1]])
     return out
 
 
