@@ -36,6 +36,13 @@ class Settings(BaseSettings):
     ingest_processes: int = Field(default=2, ge=0, description=(
         "Processes per web worker that ingest uploaded files (each has its own interpreter lock, so a large "
         "ingest neither stalls the worker's other requests nor waits for them); 0 ingests in the worker itself"))
+    ingest_nice: int = Field(default=10, ge=0, le=19, description=(
+        "CPU niceness the ingest processes add to their own (nice(2)): requests served during a large ingest "
+        "keep the cores first; 0 leaves them at the web worker's priority"))
+    ingest_nice_backend: bool = Field(default=False, description=(
+        "Also lower the priority of the PostgreSQL backend process that runs an ingest's COPY (by its pid, "
+        "setpriority(2)); only when the server runs on this host and this user may renice it (root, or the "
+        "server's own user); otherwise it is skipped with a warning"))
     write_auth: Literal["required", "open-local"] = Field(
         default="required",
         description="required: every write needs a writer key (production); open-local: writes from 127.0.0.1/::1 "

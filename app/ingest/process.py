@@ -96,6 +96,8 @@ def _engine(url: str) -> Engine:
         event.listen(engine, "commit", _commit_guard)
         if engine.dialect.name == "postgresql":
             event.listen(engine, "connect", _check_client)
+            if get_settings().ingest_nice_backend and get_settings().ingest_nice > 0:
+                event.listen(engine, "connect", _renice_backend)
         _engines[url] = engine
     return _engines[url]
 
@@ -148,6 +150,36 @@ def _bind_to_parent(parent: int) -> None:
     threading.Thread(target=_watch_parent, args=(parent,), name="stabdb-parent-watch", daemon=True).start()
 
 
+def _lower_priority() -> None:
+    """In each ingest process as it starts: nice(2) by ``STABDB_INGEST_NICE``, so that the web workers' requests
+    get the cores first while a large file goes in (docs/benchmarks.md, Session 18, "Reads during an ingest")."""
+    step = get_settings().ingest_nice
+    if step > 0 and hasattr(os, "nice"):
+        try:
+            os.nice(step)
+        except OSError as exc:
+            log.warning("the ingest process could not lower its priority: %s", exc)
+
+
+def _renice_backend(dbapi_conn: Any, _record: Any) -> None:
+    """PostgreSQL with ``STABDB_INGEST_NICE_BACKEND``: the server process of this ingest connection (it runs the
+    COPY and the index upkeep, most of an ingest's CPU) at the ingest's niceness, by its pid. Only a server on this
+    host can be reniced, and only by a user allowed to; otherwise a warning and the ingest runs as before."""
+    try:
+        with dbapi_conn.cursor() as cur:
+            cur.execute("SELECT pg_backend_pid()")
+            pid = int(cur.fetchone()[0])
+        dbapi_conn.commit()
+        # a remote server's pid may name another process here: renice only a local postgres process
+        if Path(f"/proc/{pid}/comm").read_text().strip() != "postgres":
+            raise OSError(f"process {pid} on this host is not a PostgreSQL backend")
+        os.setpriority(os.PRIO_PROCESS, pid, get_settings().ingest_nice)
+    except Exception as exc:  # a remote server (no such local pid), or no permission
+        with contextlib.suppress(Exception):
+            dbapi_conn.rollback()
+        log.warning("the ingest connection's server process was not reniced: %s", exc)
+
+
 def _start(url: str, parent: int | None = None) -> None:
     """In each ingest process as it starts: bound to its web worker ``parent`` (``_bind_to_parent``), then what
     the first ingest would otherwise pay in its hot path (measured, 1M rows on PostgreSQL: 3.4-4.0 s in a process
@@ -155,6 +187,7 @@ def _start(url: str, parent: int | None = None) -> None:
     first array without its look for pandas, the database driver's import and the engine's first connection."""
     if parent is not None:
         _bind_to_parent(parent)
+    _lower_priority()
     arrow_without_pandas()
     try:
         with _engine(url).connect():

@@ -127,3 +127,28 @@ def test_a_body_over_the_limit_is_413_and_rolled_back(seeded: Engine, tmp_path: 
         assert spool_files(tmp_path) == []
     finally:
         get_settings.cache_clear()
+
+
+def test_the_ingest_processes_run_at_a_lower_priority(seeded: Engine, tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    """STABDB_INGEST_NICE lowers the ingest processes' CPU priority; on PostgreSQL with
+    STABDB_INGEST_NICE_BACKEND the server process running the COPY is reniced too."""
+    from sqlalchemy import text
+
+    monkeypatch.setenv("STABDB_INGEST_NICE", "7")
+    monkeypatch.setenv("STABDB_INGEST_NICE_BACKEND", "true")
+    process.shutdown()  # a new pool: its processes read the settings as they start
+    try:
+        report = process.ingest_path(_csv(tmp_path / "n.csv", 20), "n.csv", IngestOptions(), created_by="tests")
+        assert report.status == "committed"
+        pool = process._pool
+        assert pool is not None
+        mine = os.getpriority(os.PRIO_PROCESS, 0)
+        assert {os.getpriority(os.PRIO_PROCESS, pid) for pid in pool._processes} == {min(mine + 7, 19)}  # type: ignore[attr-defined]
+        if seeded.dialect.name == "postgresql":
+            with seeded.connect() as conn:
+                pids = conn.execute(text("SELECT pid FROM pg_stat_activity WHERE datname = current_database() "
+                                         "AND backend_type = 'client backend'")).scalars().all()
+            assert 7 in {os.getpriority(os.PRIO_PROCESS, pid) for pid in pids}
+    finally:
+        process.shutdown()
