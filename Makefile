@@ -50,7 +50,9 @@ bench: venv
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/lookup_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/parquet_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/scale_bench.py
+	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/overhead_bench.py
 	$(BIN)/python bench/load_test.py
+	$(BIN)/python bench/load_test.py --phases reads --duration 15
 	$(BIN)/python bench/health_under_load.py
 
 clean:

@@ -116,9 +116,10 @@ LOCUS_BODY = json.dumps(LOCUS).encode()
 
 
 async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list[float]],
-               errors: dict[str, int], rng: random.Random, mix: tuple[float, float, float]) -> None:
+               errors: dict[str, int], rng: random.Random, mix: tuple[float, float, float],
+               done: threading.Event | None = None) -> None:
     machs = [0.8, 1.1]
-    while time.perf_counter() < stop and budget[0] > 0:
+    while time.perf_counter() < stop and budget[0] > 0 and not (done is not None and done.is_set()):
         budget[0] -= 1
         x = rng.random()  # cumulative shares: below mix[0] a curve, below mix[1] an interpolation, …
         if x < mix[0]:
@@ -144,8 +145,9 @@ async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list
             errors[kind] += 1
 
 
-async def load(base: str, users: int, duration: float, max_requests: int,
-               mix: tuple[float, float, float]) -> tuple[dict[str, list[float]], dict[str, int], float]:
+async def load(base: str, users: int, duration: float, max_requests: int, mix: tuple[float, float, float],
+               done: threading.Event | None = None) -> tuple[dict[str, list[float]], dict[str, int], float]:
+    """``users`` closed-loop clients for ``duration`` s (or until ``done`` is set)."""
     stats: dict[str, list[float]] = {k: [] for k in ("curves", "interpolate", "modes", "root-locus")}
     errors = dict.fromkeys(stats, 0)
     budget = [max_requests]
@@ -153,11 +155,45 @@ async def load(base: str, users: int, duration: float, max_requests: int,
     conns = [Conn(host, int(port)) for _ in range(users)]
     t0 = time.perf_counter()
     stop = t0 + duration
-    await asyncio.gather(*(user(c, stop, budget, stats, errors, random.Random(i), mix) for i, c in enumerate(conns)))
+    await asyncio.gather(*(user(c, stop, budget, stats, errors, random.Random(i), mix, done)
+                           for i, c in enumerate(conns)))
     for c in conns:
         if c.writer is not None:
             c.writer.close()
     return stats, errors, time.perf_counter() - t0
+
+
+def _summary(stats: dict[str, list[float]], elapsed: float) -> tuple[float, float]:
+    xs = np.asarray(stats["curves"])
+    return len(xs) / elapsed, float(np.percentile(xs, 99))
+
+
+def reads_during_ingest(base: str, key: str, csv: Path, args: argparse.Namespace) -> None:
+    """Uncached curve queries for ``--duration`` s alone, then for as long as a ``--rows`` ingest runs (at most
+    ``--duration`` s): throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8× and ≤ 1.5×)."""
+    mix = MIXES["curves"]
+    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix))
+    rate0, p99_0 = _summary(stats, elapsed)
+    print(f"phase reads, alone: {rate0:7.1f} uncached curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  "
+          f"p99 {p99_0:6.1f} ms  errors {errors['curves']}")
+    done, result = threading.Event(), {}
+
+    def background() -> None:
+        result["s"], result["code"] = ingest(base, key, csv)
+        done.set()
+
+    t = threading.Thread(target=background)
+    t.start()
+    time.sleep(0.5)  # the upload under way: the ingest's own work is what is measured against
+    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix, done))
+    t.join()
+    rate1, p99_1 = _summary(stats, elapsed)
+    print(f"phase reads, during the ingest ({elapsed:.1f} s of it; the ingest took {result['s']:.1f} s, "
+          f"HTTP {int(result['code'])}): {rate1:7.1f} curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  "
+          f"p99 {p99_1:6.1f} ms  errors {errors['curves']}")
+    r, q = rate1 / rate0, p99_1 / p99_0
+    print(f"  throughput {r:.2f}x alone (goal >= 0.8: {'met' if r >= 0.8 else 'NOT met'}), p99 {q:.2f}x alone "
+          f"(goal <= 1.5: {'met' if q <= 1.5 else 'NOT met'})")
 
 
 def main() -> None:
@@ -167,10 +203,16 @@ def main() -> None:
     ap.add_argument("--users", type=int, default=8)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--max-requests", type=int, default=200_000)
-    ap.add_argument("--phases", default="curves,modes,mixed", help="curves (figure 1), modes (figure 2), mixed")
+    ap.add_argument("--phases", default="curves,modes,mixed",
+                    help="curves (figure 1), modes (figure 2), mixed; reads: uncached curves alone, then during an ingest")
+    ap.add_argument("--ingest-nice", type=int, default=None, help="STABDB_INGEST_NICE for the server (default: its own)")
     args = ap.parse_args()
     url = create_pg_database("stabdb_load")
     env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required"}
+    if "reads" in args.phases.split(","):
+        env["STABDB_QUERY_CACHE_ENTRIES"] = "0"  # every curve computed: the reads-during-ingest figure is uncached
+    if args.ingest_nice is not None:
+        env["STABDB_INGEST_NICE"] = str(args.ingest_nice)
     cli = [sys.executable, "-m", "app.cli_entry"]
     work = Path(tempfile.mkdtemp(prefix="stabdb-load-"))
     proc = None
@@ -198,6 +240,9 @@ def main() -> None:
         alone_s, code = ingest(base, key, alone_csv)
         print(f"ingest alone: {n:,} rows in {alone_s:.1f} s ({n / alone_s:,.0f} rows/s), HTTP {code}")
         for ph in phases:
+            if ph == "reads":
+                reads_during_ingest(base, key, work / "reads.csv", args)
+                continue
             result: dict[str, float] = {}
 
             def background(csv: Path = work / f"{ph}.csv", out: dict[str, float] = result) -> None:

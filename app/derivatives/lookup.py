@@ -279,7 +279,8 @@ def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sou
     out = LookupResult()
     brackets, mach_free = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
     by_id = {s.id: s for s in sources}
-    queue = {coef: [s.id for s in sources if (coef, s.id) in brackets] for coef in coefficients}
+    ids = [s.id for s in sources]  # once: an ORM attribute read costs more than the membership test
+    queue = {coef: [i for i in ids if (coef, i) in brackets] for coef in coefficients}
     while True:
         pending = {(coef, sids[0]): brackets[(coef, sids[0])] for coef, sids in queue.items() if sids}
         if not pending:

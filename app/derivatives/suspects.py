@@ -246,10 +246,11 @@ def suspect_warnings(db: Session, configuration_id: int, found: Mapping[str, Fou
     offset. Names the derivative, the source and the reason."""
     used: dict[tuple[str, int, int], set[tuple[Any, ...]]] = {}
     for name, hit in found.items():
+        sid = hit.source.id  # once per derivative: an ORM attribute read costs more than the rest of the loop
         for p, w in hit.result.used:
             batch = p.ref.get("batch") if isinstance(p.ref, dict) else None
             if w != 0.0 and batch is not None:
-                used.setdefault((name, hit.source.id, int(batch)), set()).add(tuple(p.coords[:5]))
+                used.setdefault((name, sid, int(batch)), set()).add(tuple(p.coords[:5]))
     if not used:
         return []
     flags = db.scalars(select(SuspectFlag).where(
