@@ -12,6 +12,9 @@ Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--
    5 %). ``--users`` concurrent keep-alive connections, each sending its next request when the last one is
    answered. Reported per kind: requests/s, p50/p99 [ms], errors (non-2xx or transport errors); and the
    ingest's time under load over its time alone.
+4. ``--phases reads`` (the server's result cache off): uncached curve queries alone for ``--duration`` s, then for
+   as long as a 1M-row ingest runs; throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8×, ≤ 1.5×).
+   ``--ingest-nice N`` sets STABDB_INGEST_NICE for the server, to compare priorities.
 
 The load generator runs on the same machine as the server and the database (2 cores here) and takes CPU
 from them; it is a minimal HTTP/1.1 client for that reason (httpx cost more CPU per request than the server).
