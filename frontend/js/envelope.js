@@ -5,6 +5,8 @@ import { api, eng, showError } from "./api.js";
 import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { $, fill } from "./dom.js";
+import { modeWords } from "./style.js";
+import { quantityWords } from "./vocab.js";
 
 // z of a cell: 0 no verdict (the mode is absent, or the condition not analysed), 1-3 the level, 4 none met; the
 // report's colours (app/analysis/envelope_report.py)
@@ -75,7 +77,7 @@ async function draw() {
   });
   const trace = { type: "heatmap", x: env.mach, y: ys, z, text, hoverinfo: "text", zmin: -0.5, zmax: 4.5, xgap: 1, ygap: 1,
     colorscale: colourscale(), colorbar: { title: { text: "level" }, tickvals: [0, 1, 2, 3, 4], ticktext: LEVEL_NAMES } };
-  const title = `Envelope of ${env.name}: ${m.mode.replaceAll("_", " ")} ${m.quantity}, ${m.paragraph}, class `
+  const title = `Envelope of ${env.name}: ${modeWords(m.mode)} ${quantityWords(m.quantity)}, ${m.paragraph}, class `
     + `${env.criteria.vehicle_class}, category ${env.criteria.category}`;
   const layout = { title: { text: plotText(title) }, margin: { t: 60 },
     // one cell per stored value, however unevenly the grid is spaced
@@ -106,7 +108,7 @@ async function run() {
     return;
   }
   const wanted = $("e-map").value || getState().get("map");
-  fill($("e-map"), last.maps.map((m) => ({ value: key(m), label: `${m.mode.replaceAll("_", " ")} ${m.quantity} (${m.paragraph})` })),
+  fill($("e-map"), last.maps.map((m) => ({ value: key(m), label: `${modeWords(m.mode)} ${quantityWords(m.quantity)} (${m.paragraph})` })),
     wanted);
   const analysed = last.conditions.filter((c) => c.analysed).length;
   $("e-notes").textContent = [`${analysed} of ${last.conditions.length} conditions analysed.`, ...last.warnings,

@@ -7,7 +7,7 @@ import { modeWords } from "./style.js";
 // what a verdict's or a column's quantity code means to a reader (the API's names stay in the API)
 export const QUANTITY_WORDS = { zeta: "damping ratio ζ", wn: "natural frequency ω_n", zeta_wn: "ζω_n",
   t_half: "time to half amplitude T½", t_double: "time to double amplitude T2", cycles_to_half: "cycles to half amplitude C½",
-  time_constant: "time constant τ", period: "period" };
+  time_constant: "time constant τ", period: "period", cap: "control anticipation parameter CAP" };
 
 export function quantityWords(code) { return QUANTITY_WORDS[code] ?? String(code).replaceAll("_", " "); }
 

@@ -165,7 +165,7 @@ def test_the_screenshot_script_renders_every_view(live: str, browser: Any, tmp_p
         head = p.read_bytes()[:24]
         assert head[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", head[16:24]) == (1400, 900)
     views = {s.query.split("view=")[1].split("&")[0] if "view=" in s.query else "curves" for s in SHOTS}
-    assert views == {"curves", "compare", "modes", "ingest", "reduce"}
+    assert views == set(re.findall(r'data-view="(\w+)"', (REPO_ROOT / "frontend/index.html").read_text(encoding="utf-8")))
     page = (REPO_ROOT / "docs/dashboard.md").read_text(encoding="utf-8")
     names = {f"{s.name}.png" for s in SHOTS}
     assert set(re.findall(r"\(screenshots/([\w-]+\.png)\)", page)) == names

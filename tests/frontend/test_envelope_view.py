@@ -8,6 +8,7 @@ from typing import Any
 
 import httpx
 
+from app.plot_style import MODE_WORDS
 from tests.helpers.browser import NEEDS_BROWSER, Page
 
 pytestmark = NEEDS_BROWSER
@@ -26,7 +27,7 @@ def test_the_map_and_a_click_to_the_modes(live: str, browser: Any) -> None:
         return {title: gd.layout.title.text, x: gd.layout.xaxis.title.text, y: gd.layout.yaxis.title.text,
                 ticks: t.colorbar.ticktext, z: t.z, xs: t.x, ys: t.y,
                 svg: [...gd.querySelectorAll('.gtitle, .xtitle, .ytitle, .colorbar text')].map(e => e.textContent)}; })()""")
-    assert plot["title"] == (f"Envelope of {env['name']}: short period zeta, 3.2.2.1.2 (Table IV), class I, "
+    assert plot["title"] == (f"Envelope of {env['name']}: short period damping ratio ζ, 3.2.2.1.2 (Table IV), class I, "
                              "category B")
     assert (plot["x"], plot["y"]) == ("Mach", "α [deg]")
     assert plot["ticks"] == LEVELS
@@ -51,6 +52,7 @@ def test_the_map_and_a_click_to_the_modes(live: str, browser: Any) -> None:
     assert pg.page.input_value("#m-mach") == "0.158" and float(pg.page.input_value("#m-alpha")) == 4.0
     assert float(pg.page.input_value("#m-altitude")) == 609.6 and pg.page.input_value("#m-class") == "I"
     shown = pg.page.evaluate("[...document.querySelectorAll('#m-table tbody tr td:first-child')].map(td => td.textContent)")
-    assert [s.split(" ")[0].lstrip("⚠") for s in shown] == [m["name"] for m in target["modes"]]
+    words = [MODE_WORDS.get(m["name"], m["name"]) for m in target["modes"]]  # the table names modes in words
+    assert len(shown) == len(words) and all(s.lstrip("⚠ ").startswith(w) for s, w in zip(shown, words, strict=True))
     pg.clean()
     pg.close()

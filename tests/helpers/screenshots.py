@@ -76,6 +76,8 @@ SHOTS = (
     Shot("modes-response", "view=modes&configuration=btt-missile&mach=0.8&altitude=3048&alpha=1.5",
          DRAWN.format("modesDrawn"), (_click("#m-locus", "locusDrawn"), _click("#m-response", "responseDrawn")),
          "#m-damping-plot"),
+    Shot("envelope", "view=envelope&configuration=navion&missing=allow&class=I&category=B", VIEW.format("envelope"),
+         (_click("#e-run", "envelopeDrawn"),)),
     Shot("ingest", "view=ingest", VIEW.format("ingest"),
          (_upload("#i-file", "bad.csv", _bad_csv()), _click("#i-dry", "ingestChecked"))),
     Shot("reduce", "view=reduce", VIEW.format("reduce"),
