@@ -163,7 +163,9 @@ def test_replica_killed_under_load_costs_no_error_and_no_stale_read(stack: Stack
     finally:
         stop.set()
         for t in threads:
-            t.join(30)
+            t.join(120)
+    # a request still in flight after the stop would be counted below before it is written (seen under load)
+    assert not [t.name for t in threads if t.is_alive()]
     assert not failures, failures[:5]
     assert all(code < 500 for code in statuses), statuses
     assert set(statuses) == {200}, statuses

@@ -141,7 +141,7 @@ def test_the_ingest_processes_run_at_a_lower_priority(seeded: Engine, tmp_path: 
     try:
         report = process.ingest_path(_csv(tmp_path / "n.csv", 20), "n.csv", IngestOptions(), created_by="tests")
         assert report.status == "committed"
-        pool = process._pool
+        pool = process.POOL.running
         assert pool is not None
         mine = os.getpriority(os.PRIO_PROCESS, 0)
         assert {os.getpriority(os.PRIO_PROCESS, pid) for pid in pool._processes} == {min(mine + 7, 19)}  # type: ignore[attr-defined]
