@@ -68,6 +68,7 @@ def test_the_web_app_starts_an_ingest_process_and_stops_it(engine: Engine) -> No
     process.shutdown()
     with TestClient(app) as client:  # runs the app's startup and shutdown
         assert client.get("/healthz").status_code == 200
+        assert process.POOL.wait_started(60)  # every process past its start, where it lowers its priority
         pool = process.POOL.running
         assert pool is not None
         deadline = time.monotonic() + 60
@@ -144,7 +145,11 @@ def test_the_ingest_processes_run_at_a_lower_priority(seeded: Engine, tmp_path: 
         pool = process.POOL.running
         assert pool is not None
         mine = os.getpriority(os.PRIO_PROCESS, 0)
-        assert {os.getpriority(os.PRIO_PROCESS, pid) for pid in pool._processes} == {min(mine + 7, 19)}  # type: ignore[attr-defined]
+        deadline = time.monotonic() + 60  # a process still starting has not reached its nice(2) yet
+        while (seen := {os.getpriority(os.PRIO_PROCESS, pid) for pid in pool._processes}) != {min(mine + 7, 19)} \
+                and time.monotonic() < deadline:  # type: ignore[attr-defined]
+            time.sleep(0.1)
+        assert seen == {min(mine + 7, 19)}
         if seeded.dialect.name == "postgresql":
             with seeded.connect() as conn:
                 pids = conn.execute(text("SELECT pid FROM pg_stat_activity WHERE datname = current_database() "
