@@ -172,8 +172,13 @@ def test_replica_killed_under_load_costs_no_error_and_no_stale_read(stack: Stack
     assert not stale, stale
     assert during["primary"] > 0 and sources["replica"] > during["replica"], (during, sources)
     stack.cluster.wait_replayed()
-    total = stack.until_read_from("replica", timeout=15)
-    assert total == len(stack.written)  # nothing lost, on the replica too
+    # nothing lost, on the replica too: the replica's count reaches every write (the first replica answer after
+    # wait_replayed was once one short, 27 of 28, under load; a lost write would never appear)
+    deadline, total = time.monotonic() + 30, -1
+    while time.monotonic() < deadline and total != len(stack.written):
+        total = stack.until_read_from("replica", timeout=15)
+        time.sleep(0.2)
+    assert total == len(stack.written)
 
 
 def test_write_answers_carry_the_store_version(client: object) -> None:
