@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from app.dynamics.axes import AxisSystem
 from app.schemas_common import MAX_DERIVATIVES, DerivativeValue, Num, Slug
 
 
@@ -76,7 +77,7 @@ class InlineModel(MissingPolicy):
     reference: ReferenceIn | None = Field(default=None, description="needed with non-dimensional derivatives")
     condition: ConditionIn
     motion: MotionIn
-    axes: Literal["body", "stability"] = Field(
+    axes: AxisSystem = Field(
         default="stability", description="axes the derivatives are given in: Cl/Cn and p/r of non-dimensional ones; "
                                          "every dimensional one (the model is then built in those axes)")
     coefficients: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=6,

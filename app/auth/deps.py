@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 from fastapi import Depends, Request
 from sqlalchemy.orm import Session
 
 from app.auth.service import Principal, authorise
 from app.config import get_settings
-from app.db import get_session
+from app.deps import SessionDep
 from app.proxy import is_local
 from app.replicas import mark_write
 
@@ -23,7 +25,7 @@ def authorise_request(db: Session, request: Request, role: str) -> Principal:
 
 
 def _need(role: str):  # type: ignore[no-untyped-def]
-    def dep(request: Request, db: Session = Depends(get_session)) -> Principal:
+    def dep(request: Request, db: SessionDep) -> Principal:
         return authorise_request(db, request, role)
     dep.__name__ = f"require_{role}"
     return dep
@@ -32,6 +34,9 @@ def _need(role: str):  # type: ignore[no-untyped-def]
 reader = _need("reader")
 writer = _need("writer")
 admin = _need("admin")
+
+#: The principal of a route that needs a writer key (the full-stack template's ``CurrentUser``).
+WriterDep = Annotated[Principal, Depends(writer)]
 
 
 async def read_guard(request: Request) -> None:

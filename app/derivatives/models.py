@@ -44,6 +44,7 @@ from sqlalchemy.sql.compiler import SQLCompiler
 from sqlalchemy.sql.visitors import InternalTraversal
 
 from app.db import Base
+from app.dynamics.axes import AXIS_SYSTEMS
 from app.timeutil import UtcDateTime, utcnow
 
 # No valid optional index value can equal this (validation bounds every field far inside it).
@@ -58,7 +59,7 @@ INDEX_FIELDS = ("configuration_id", "source_id", "coefficient", *CONDITION_FIELD
 # a series is every index field but α; its unique key in this order (filters lead with the usual constants)
 SERIES_KEY = ("configuration_id", "coefficient", "mach", "beta_deg", "offset_x", "offset_y", "offset_z", "source_id",
               "delta_deg", "k", "amplitude_deg", "reynolds")
-AXES = ("body", "stability")
+AXES = AXIS_SYSTEMS
 
 
 # Ingest batches: every stored value belongs to exactly one.

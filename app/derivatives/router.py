@@ -1,22 +1,21 @@
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
-from fastapi import APIRouter, Depends, Path, Query
+from fastapi import APIRouter, Path, Query
 from fastapi.responses import Response
 
-from app.auth.deps import writer
-from app.auth.service import Principal
+from app.auth.deps import WriterDep
 from app.deps import ReadSessionDep, SessionDep
 from app.derivatives import service, suspects
 from app.derivatives.lookup import Condition
 from app.derivatives.schemas import CoefficientOut, DerivativePage, InterpolatedOut, SuspectOut
+from app.dynamics.axes import AxisSystem
 from app.errors import ERROR_RESPONSES, Invalid
 from app.registry import Family
 from app.responses import JSON, PARQUET, json_response
 
 router = APIRouter(prefix="/api/v1", tags=["derivatives"], responses=ERROR_RESPONSES)
-WriterDep = Annotated[Principal, Depends(writer)]
 
 
 @router.get("/derivatives/suspects", response_model=list[SuspectOut],
@@ -56,7 +55,7 @@ def list_derivatives(
     k: float | None = Query(allow_inf_nan=False, default=None, ge=0, description="reduced frequency"),
     amplitude_deg: float | None = Query(allow_inf_nan=False, default=None, gt=0, description="oscillation amplitude [deg]"),
     reynolds: float | None = Query(allow_inf_nan=False, default=None, gt=0),
-    axes: Literal["body", "stability"] | None = Query(default=None),
+    axes: AxisSystem | None = Query(default=None),
     batch: int | None = Query(default=None, ge=1, description="ingest batch id"),
     limit: int = Query(default=100, ge=1, le=10_000),
     offset: int = Query(default=0, ge=0),

@@ -14,6 +14,11 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Mapping
+from typing import Literal, get_args
+
+#: The two axis systems a derivative can be given in (docs/conventions.md); the one spelling of the concept.
+AxisSystem = Literal["body", "stability"]
+AXIS_SYSTEMS: tuple[AxisSystem, ...] = get_args(AxisSystem)
 
 COEFFICIENTS = ("CL", "CD", "CX", "CZ", "CN", "CA", "CY", "Cl", "Cm", "Cn")
 VARIABLES = ("u", "mach", "alpha", "beta", "p", "q", "r", "alphadot", "betadot", "qdot", "de", "da", "dr")

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Literal
 
+from app.dynamics.axes import AxisSystem
 from app.dynamics.errors import InputError
 from app.units import G0
 
@@ -79,7 +79,7 @@ class Aerodynamics:
 
     derivatives: Mapping[str, float]
     coefficients: Mapping[str, float] = field(default_factory=dict)
-    axes: Literal["body", "stability"] = "stability"
+    axes: AxisSystem = "stability"
 
 
 # Names of the dimensional (Heffley & Jewell / Teper / Nelson) derivatives, docs/conventions.md "Dimensional
@@ -124,4 +124,4 @@ class DimensionalDerivatives:
 
     values: Mapping[str, float]
     primed: bool = False
-    axes: Literal["body", "stability"] = "stability"
+    axes: AxisSystem = "stability"

@@ -21,7 +21,8 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
+
+from app.dynamics.axes import AxisSystem
 
 
 @dataclass(frozen=True)
@@ -49,7 +50,7 @@ def from_lift_slope(qbar: float, area: float, weight: float, derivatives: Mappin
     return LoadPerAlpha(None, "the model has no C_Lα (nor C_Nα, C_Zα) to form n/α = q̄SC_Lα/W")
 
 
-def from_heave_damping(speed: float, g: float, dimensional: Mapping[str, float], axes: Literal["body", "stability"],
+def from_heave_damping(speed: float, g: float, dimensional: Mapping[str, float], axes: AxisSystem,
                        alpha0: float) -> LoadPerAlpha:
     """n/α = −V·Z_w/g [g/rad] from V [m/s], g [m/s²] and dimensional derivatives [1/s] in ``axes`` at α0 [rad].
 

@@ -11,12 +11,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
-from app.dynamics.axes import split_name, stability_to_body
+from app.dynamics.axes import AxisSystem, split_name, stability_to_body
 from app.dynamics.inputs import (
     DIMENSIONAL_NAMES,
     ESSENTIAL_DERIVATIVES,
@@ -74,7 +73,7 @@ class LinearModel:
     B: Array
     V: float
     trim: TrimState
-    axes: Literal["body", "stability"]
+    axes: AxisSystem
     used: Mapping[str, float]
     assumed_zero: tuple[str, ...]
     not_used: tuple[str, ...]
@@ -184,7 +183,7 @@ def _assemble(mass: MassProperties, trim: TrimState, g: float, fa: Array, ea: Ar
 
 
 def _finish(mass: MassProperties, trim: TrimState, cond: FlightCondition, fa: Array, ea: Array, ga: Array,
-            axes: Literal["body", "stability"], used: Mapping[str, float], assumed_zero: tuple[str, ...],
+            axes: AxisSystem, used: Mapping[str, float], assumed_zero: tuple[str, ...],
             not_used: tuple[str, ...]) -> LinearModel:
     E, F, G = _assemble(mass, trim, cond.g, fa, ea, ga)
     try:

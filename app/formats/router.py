@@ -2,13 +2,12 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, File, Form, Path, Query, UploadFile
+from fastapi import APIRouter, File, Form, Path, Query, UploadFile
 from fastapi.responses import JSONResponse, Response
-from sqlalchemy.orm import Session
 
-from app.auth.deps import writer
-from app.auth.service import Principal
-from app.db import get_session
+from app.auth.deps import WriterDep
+from app.deps import SessionDep
+from app.dynamics.axes import AxisSystem
 from app.errors import ERROR_RESPONSES
 from app.formats import service
 from app.formats.schemas import ImportReportOut
@@ -25,6 +24,7 @@ router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
              summary="Import a Digital DATCOM output, a DAVE-ML model or an AVL ST output, all or nothing",
              responses={200: {"model": ImportReportOut, "description": "dry run or already imported"}})
 def import_file(
+    who: WriterDep,
     fmt: Literal["datcom", "daveml", "avl"] = Path(description="file format"),
     file: UploadFile = File(description="the file as the tool wrote it"),
     configuration: str | None = Form(default=None, description="configuration slug (created from the file when new)"),
@@ -33,9 +33,8 @@ def import_file(
     dry_run: Annotated[FormBool, Form(description="parse, validate and report; write nothing")] = False,
     kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
     length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
-    axes: Literal["body", "stability"] | None = Form(
+    axes: AxisSystem | None = Form(
         default=None, description="DAVE-ML: axes of outputs whose file declares none (no axisSystem or standard name)"),
-    who: Principal = Depends(writer),
 ) -> JSONResponse:
     opts = service.ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict,
                                  dry_run=dry_run, kind=kind, length_unit=length_unit, axes=axes)
@@ -47,11 +46,11 @@ def import_file(
             "or a MATLAB file of gridded tables", response_class=Response,
             responses={200: {"content": {"application/xml": {}, MAT: {}}}})
 def export_file(
+    db: SessionDep,
     fmt: Literal["daveml", "jsbsim", "mat"] = Path(description="file format; mat: MATLAB v5, one struct per "
                                                                "coefficient with breakpoint vectors (interpn-ready)"),
     configuration: str = Query(description="configuration slug"),
     source: str = Query(description="source slug"),
-    db: Session = Depends(get_session),
 ) -> Response:
     if fmt == "mat":
         return Response(content=service.export_mat(db, configuration, source), media_type=MAT,

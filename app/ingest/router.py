@@ -1,16 +1,15 @@
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated
 
 from fastapi import APIRouter, Depends, File, Form, Header, Path, Query, Request, UploadFile
 from fastapi.responses import JSONResponse
 from sqlalchemy import select
-from sqlalchemy.orm import Session
 
-from app.auth.deps import writer
-from app.auth.service import Principal
-from app.db import get_session
+from app.auth.deps import WriterDep, writer
+from app.deps import SessionDep
 from app.derivatives.models import IngestBatch
+from app.dynamics.axes import AxisSystem
 from app.errors import ERROR_RESPONSES, ErrorEnvelope, NotFound, Unsupported
 from app.ingest import process, service
 from app.ingest.options import AngleUnits, DerivativeUnits, IngestOptions, OnConflict
@@ -30,15 +29,15 @@ _UPLOAD_RESPONSES: dict[int | str, dict[str, object]] = {
              response_model=IngestReportOut, status_code=201,
              responses=_UPLOAD_RESPONSES)
 def ingest(
+    who: WriterDep,
     file: UploadFile = File(description="CSV, UTF-8 (BOM allowed), comma or semicolon"),
     configuration: str | None = Form(default=None, description="configuration slug (wide files)"),
     source: str | None = Form(default=None, description="source slug (wide files)"),
     on_conflict: OnConflict = Form(default="reject"),
     units: DerivativeUnits = Form(default="per_rad", description="derivative units of the file"),
     angle_units: AngleUnits = Form(default="deg", description="units of alpha_deg and beta_deg"),
-    axes: Literal["body", "stability"] = Form(default="body", description="axis system of rows without one"),
+    axes: AxisSystem = Form(default="body", description="axis system of rows without one"),
     dry_run: Annotated[FormBool, Form(description="validate and report, write nothing")] = False,
-    who: Principal = Depends(writer),
 ) -> JSONResponse:
     with spooled(file) as (path, sha256):
         opts = IngestOptions(configuration=configuration, source=source, on_conflict=on_conflict, units=units,
@@ -61,6 +60,7 @@ _STREAM_BODY = {"required": True, "description": "the file itself, CSV (UTF-8, B
                          "is a 413 and nothing is written; so is a client that goes away before the end.")
 async def ingest_stream(
     request: Request,
+    who: WriterDep,
     content_type: Annotated[str, Header(description=f"one of {', '.join(STREAM_TYPES)}")],
     file_name: Annotated[str, Query(max_length=255, description="the file's name, for the report and batch")
                          ] = "upload.csv",
@@ -69,9 +69,8 @@ async def ingest_stream(
     on_conflict: OnConflict = "reject",
     units: Annotated[DerivativeUnits, Query(description="derivative units of the file")] = "per_rad",
     angle_units: Annotated[AngleUnits, Query(description="units of alpha_deg and beta_deg")] = "deg",
-    axes: Annotated[Literal["body", "stability"], Query(description="axis system of rows without one")] = "body",
+    axes: Annotated[AxisSystem, Query(description="axis system of rows without one")] = "body",
     dry_run: Annotated[bool, Query(description="validate and report, write nothing")] = False,
-    who: Principal = Depends(writer),
 ) -> JSONResponse:
     media = content_type.split(";")[0].strip().lower()
     if media not in STREAM_TYPES:
@@ -86,7 +85,7 @@ async def ingest_stream(
 @router.post("/derivatives", summary="Write values (validated like a CSV ingest; one batch, all or nothing)",
              response_model=IngestReportOut, status_code=201, tags=["derivatives"],
              responses={200: {"model": IngestReportOut, "description": "a dry run, or values already ingested"}})
-def write_derivatives(body: DerivativeWrite, who: Principal = Depends(writer)) -> JSONResponse:
+def write_derivatives(who: WriterDep, body: DerivativeWrite) -> JSONResponse:
     rows = [v.model_dump() for v in body.values]
     report = service.ingest_rows(rows, "api", IngestOptions(on_conflict=body.on_conflict, dry_run=body.dry_run),
                                  created_by=who.label)
@@ -94,12 +93,12 @@ def write_derivatives(body: DerivativeWrite, who: Principal = Depends(writer)) -
 
 
 @router.get("/ingest", response_model=list[BatchOut], summary="List ingest batches, newest first")
-def list_batches(db: Session = Depends(get_session)) -> list[BatchOut]:
+def list_batches(db: SessionDep) -> list[BatchOut]:
     return [BatchOut.model_validate(b) for b in db.scalars(select(IngestBatch).order_by(IngestBatch.id.desc()))]
 
 
 @router.get("/ingest/{batch:int}", response_model=BatchOut, summary="One ingest batch")
-def get_batch(batch: int = Path(ge=1), db: Session = Depends(get_session)) -> BatchOut:
+def get_batch(db: SessionDep, batch: int = Path(ge=1)) -> BatchOut:
     row = db.get(IngestBatch, batch)
     if row is None:
         raise NotFound(f"no ingest batch {batch}", [{"field": "batch", "value": batch, "message": "unknown"}])

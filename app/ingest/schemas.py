@@ -1,11 +1,12 @@
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool
 
 from app.derivatives.schemas import SuspectOut
+from app.dynamics.axes import AxisSystem
 from app.ingest.options import DerivativeUnits, OnConflict
 from app.schemas_common import Finite, Slug
 
@@ -81,7 +82,7 @@ class DerivativeIn(BaseModel):
     k: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
     amplitude_deg: Annotated[float, Field(gt=0, le=90, allow_inf_nan=False)] | None = None
     reynolds: Annotated[float, Field(gt=0, allow_inf_nan=False)] | None = None
-    axes: Literal["body", "stability"] = "body"
+    axes: AxisSystem = "body"
     units: DerivativeUnits = "per_rad"
 
 

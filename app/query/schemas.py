@@ -6,6 +6,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from app.dynamics.axes import AxisSystem
 from app.schemas_common import Num
 
 XVar = Literal["alpha_deg", "mach", "beta_deg", "offset_x", "offset_y", "offset_z"]
@@ -84,8 +85,8 @@ class CompareOut(BaseModel):
 class ConvertAxesIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     alpha_deg: Num = Field(ge=-90, le=90, description="reference angle of attack α0 of the rotation [deg]")
-    from_axes: Literal["body", "stability"] = Field(alias="from")
-    to_axes: Literal["body", "stability"] = Field(alias="to")
+    from_axes: AxisSystem = Field(alias="from")
+    to_axes: AxisSystem = Field(alias="to")
     derivatives: dict[str, Num] = Field(description="canonical names, per rad; coefficients Cl, Cn allowed too")
 
 
@@ -102,7 +103,7 @@ class ConvertMrpIn(BaseModel):
     dz: Num = Field(default=0.0, description="new MRP minus old, along z (down) [m]")
     b: Num = Field(ge=1e-6, description="lateral reference length [m] (a micron at least: dx/b must be finite)")
     c: Num = Field(ge=1e-6, description="longitudinal reference length [m] (a micron at least)")
-    axes: Literal["body", "stability"] = Field(default="stability")
+    axes: AxisSystem = Field(default="stability")
     alpha_deg: Num = Field(default=0.0, description="α0 of body-axis data (resolves lift and drag) [deg]")
     coefficients: dict[str, Num] = Field(default_factory=dict, description="reference CL, CD (for the lift/drag terms)")
     derivatives: dict[str, Num] = Field(description="about the old MRP, per rad")

@@ -5,11 +5,10 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from fastapi import APIRouter, Depends, File, Form, Request, Response, UploadFile
-from sqlalchemy.orm import Session
 
 from app.auth.deps import authorise_request
 from app.compute import compute
-from app.db import get_session
+from app.deps import SessionDep
 from app.errors import HEAVY_RESPONSES
 from app.limits import heavy
 from app.reduction import service
@@ -24,6 +23,7 @@ router = APIRouter(prefix="/api/v1/reduction", tags=["reduction"], responses=HEA
 @router.post("/oscillation", response_model=ReductionOut, summary="Reduce forced-oscillation runs (CSV or a zip of CSVs)")
 def oscillation(
     request: Request,
+    db: SessionDep,
     file: UploadFile = File(description="CSV: time [s], theta|psi|phi, then any of Cl Cm Cn CL CD CY CX CZ; or a zip of runs"),
     configuration: str = Form(description="configuration slug (reference lengths)"),
     primary_axis: Literal["pitch", "yaw", "roll"] = Form(description="axis of the forced oscillation (body axes)"),
@@ -43,7 +43,6 @@ def oscillation(
     reynolds: float | None = Form(allow_inf_nan=False, default=None, gt=0, le=1e12),
     store: Annotated[FormBool, Form(description="write the derivatives as one ingest batch")] = False,
     source: str | None = Form(default=None, description="source slug of the stored values"),
-    db: Session = Depends(get_session),
 ) -> Response:
     """Fits C0 + a·sin ωt + b·cos ωt over whole cycles (SACCON formation CFD eqs 5-7) and names each result
     by Orlik-Rückemann Tables 1-2."""
