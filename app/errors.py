@@ -66,9 +66,21 @@ HEAVY_RESPONSES: dict[int | str, dict[str, Any]] = {
 }
 
 
+#: The envelope's ``code`` of every status the API answers: the one table, for the error classes below (each
+#: takes its code from its status) and for the HTTP errors FastAPI raises (``http_error``).
+STATUS_CODES: dict[int, str] = {
+    400: "bad_request", 401: "unauthorized", 403: "forbidden", 404: "not_found", 405: "method_not_allowed",
+    409: "conflict", 413: "too_large", 415: "unsupported_media_type", 422: "invalid", 429: "too_many_requests",
+    503: "unavailable"}
+
+
 class AppError(Exception):
     status = 400
-    code = "bad_request"
+    code = STATUS_CODES[400]
+
+    def __init_subclass__(cls, **kw: Any) -> None:
+        super().__init_subclass__(**kw)
+        cls.code = STATUS_CODES[cls.status]
 
     def __init__(self, message: str, details: list[dict[str, Any]] | None = None, **kw: Any):
         super().__init__(message)
@@ -79,17 +91,14 @@ class AppError(Exception):
 
 class NotFound(AppError):
     status = 404
-    code = "not_found"
 
 
 class Conflict(AppError):
     status = 409
-    code = "conflict"
 
 
 class Invalid(AppError):
     status = 422
-    code = "invalid"
 
     @classmethod
     def at(cls, field: str, value: Any, message: str, where: str = "") -> Invalid:
@@ -101,17 +110,14 @@ class Invalid(AppError):
 
 class Unauthorized(AppError):
     status = 401
-    code = "unauthorized"
 
 
 class Forbidden(AppError):
     status = 403
-    code = "forbidden"
 
 
 class TooLarge(AppError):
     status = 413
-    code = "too_large"
 
     @classmethod
     def upload(cls, limit: int) -> TooLarge:
@@ -121,14 +127,12 @@ class TooLarge(AppError):
 
 class Unsupported(AppError):
     status = 415
-    code = "unsupported_media_type"
 
 
 class Unavailable(AppError):
     """Try again shortly; raised with ``headers={"Retry-After": "<s>"}``, which go on the response (``envelope``)."""
 
     status = 503
-    code = "unavailable"
 
 
 def _clean(value: Any) -> Any:
@@ -182,11 +186,6 @@ def _validation_details(exc: RequestValidationError, route: Any = None) -> list[
             continue
         out.append({"field": field, "value": err.get("input"), "message": err.get("msg", "")})
     return out
-
-
-_STATUS_CODES = {400: "bad_request", 401: "unauthorized", 403: "forbidden", 404: "not_found",
-                 405: "method_not_allowed", 409: "conflict", 413: "too_large", 415: "unsupported_media_type",
-                 422: "invalid", 429: "too_many_requests", 503: "unavailable"}
 
 
 def api_routes(routes: Any, prefix: str = "") -> Iterator[tuple[str, APIRoute]]:
@@ -260,7 +259,7 @@ def install(app: FastAPI) -> None:
             reason = f"not valid JSON: not UTF-8 text ({str(cause)[:120]})"
             return envelope(422, "invalid", f"invalid body: {reason}", [{"field": "body", "value": None,
                                                                           "message": reason}])
-        code = _STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
+        code = STATUS_CODES.get(exc.status_code, "error" if exc.status_code >= 500 else "bad_request")
         headers = dict(getattr(exc, "headers", None) or {})
         if exc.status_code == 405:  # Allow lists every method of the path, not only the first matching route's
             headers["Allow"] = ", ".join(allowed_methods(req))

@@ -7,7 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from app.dynamics.axes import AxisSystem
-from app.schemas_common import MAX_DERIVATIVES, DerivativeValue, Num, Slug
+from app.schemas_common import MAX_DERIVATIVES, DerivativeNumber, Num, Slug
 
 
 class MassIn(BaseModel):
@@ -80,13 +80,13 @@ class InlineModel(MissingPolicy):
     axes: AxisSystem = Field(
         default="stability", description="axes the derivatives are given in: Cl/Cn and p/r of non-dimensional ones; "
                                          "every dimensional one (the model is then built in those axes)")
-    coefficients: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=6,
+    coefficients: dict[str, DerivativeNumber] = Field(default_factory=dict, max_length=6,
                                                   description="reference CL, CD (and CY, Cl, Cm, Cn)")
-    derivatives: dict[str, DerivativeValue] | None = Field(default=None, max_length=MAX_DERIVATIVES,
+    derivatives: dict[str, DerivativeNumber] | None = Field(default=None, max_length=MAX_DERIVATIVES,
                                                           description="non-dimensional, canonical names, per rad")
-    uncertainties: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
+    uncertainties: dict[str, DerivativeNumber] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
                                                    description="1-σ per derivative (same units as the values)")
-    dimensional: dict[str, DerivativeValue | bool] | None = Field(
+    dimensional: dict[str, DerivativeNumber | bool] | None = Field(
         default=None, max_length=MAX_DERIVATIVES,
         description="Heffley & Jewell dimensional derivatives in the declared units and in the axes 'axes' names (body "
                     "or stability at α0), plus 'primed': true when L and N have Ixz folded in (with those axes' inertias)")

@@ -18,7 +18,7 @@ from app.analysis.schemas import (
     StoredModel,
 )
 from app.config import get_settings
-from app.schemas_common import MAX_DERIVATIVES, DerivativeValue, Num
+from app.schemas_common import MAX_DERIVATIVES, DerivativeNumber, Num
 
 
 class _ModelRequest(BaseModel):
@@ -42,7 +42,7 @@ class _ModelRequest(BaseModel):
 class RootLocusRequest(_ModelRequest):
     derivative: str | None = Field(default=None, description="the derivative to sweep (canonical or dimensional name)")
     derivatives: list[str] | None = Field(default=None, max_length=20, description="several derivatives: one locus each")
-    range: tuple[DerivativeValue, DerivativeValue] | None = Field(
+    range: tuple[DerivativeNumber, DerivativeNumber] | None = Field(
         default=None, description="[lo, hi] per rad; default ±1000 for moment rate derivatives, ±500 for force and "
                                   "cross-coupling (AEDC missile sensitivity)")
     steps: int = Field(default=201, ge=2, le=10_000, description="number of values in the sweep")
@@ -191,7 +191,7 @@ class UncertaintyRequest(_ModelRequest):
     samples: StrictInt = Field(default=2000, ge=1, le=50_000,
                          description="Monte-Carlo samples, solved as one batched eigenproblem")
     seed: StrictInt = Field(default=0, description="random seed (results are reproducible)")
-    uncertainties: dict[str, DerivativeValue] | None = Field(default=None, max_length=MAX_DERIVATIVES,
+    uncertainties: dict[str, DerivativeNumber] | None = Field(default=None, max_length=MAX_DERIVATIVES,
                                                    description="1-σ per derivative; overrides stored/inline values")
     correlations: list[CorrelationIn] = Field(default_factory=list, max_length=MAX_DERIVATIVES)
     cloud_points: StrictInt = Field(default=500, ge=0, le=50_000, description="samples per mode returned for plotting")
@@ -249,11 +249,11 @@ class InputIn(BaseModel):
 
 class ResponseRequest(_ModelRequest):
     input: InputIn | None = Field(default=None, description="a control input (the model needs that control's derivatives)")
-    initial: dict[str, DerivativeValue] | None = Field(default=None, max_length=8,
+    initial: dict[str, DerivativeNumber] | None = Field(default=None, max_length=8,
                                                     description="initial perturbation per state (SI: m/s, rad/s, rad)")
     duration: Num = Field(default=10.0, gt=0, le=3600, description="[s]")
     dt: Num = Field(default=0.01, ge=1e-5, le=60, description="output and hold step [s]")
-    overrides: dict[str, DerivativeValue] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
+    overrides: dict[str, DerivativeNumber] = Field(default_factory=dict, max_length=MAX_DERIVATIVES,
                                                  description="derivative values to use instead of nominal")
     format: Literal["columnar"] = Field(
         default="columnar", description="the answer is columnar already: one array per quantity, sharing t. "

@@ -25,8 +25,10 @@ if TYPE_CHECKING:
     import xarray as xr
 
 ARROW = "application/vnd.apache.arrow.stream"
-INDEX_FIELDS = ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
-                "amplitude_deg", "reynolds")  # the server's index fields, in its order (app.derivatives.models)
+#: The server's condition fields in its order (app.derivatives.models.CONDITION_FIELDS, pinned by a test: the
+#: client imports nothing of the server).
+CONDITION_FIELDS = ("mach", "alpha_deg", "beta_deg", "offset_x", "offset_y", "offset_z", "delta_deg", "k",
+                    "amplitude_deg", "reynolds")
 UNITS = {"mach": "-", "alpha_deg": "deg", "beta_deg": "deg", "delta_deg": "deg", "amplitude_deg": "deg", "k": "-",
          "reynolds": "-", "offset_x": "as stored", "offset_y": "as stored", "offset_z": "as stored"}
 
@@ -160,8 +162,8 @@ class Client:
         df = self.derivatives(configuration=configuration, coefficient=coefficient, source=source)
         if df.empty:
             raise StabDBError(404, "not_found", f"no stored {coefficient} of {configuration} from {source}", [])
-        dims = [f for f in INDEX_FIELDS if df[f].notna().any() and df[f].nunique(dropna=False) > 1]
-        fixed = {f: df[f].iloc[0] for f in INDEX_FIELDS if f not in dims and df[f].notna().all()}
+        dims = [f for f in CONDITION_FIELDS if df[f].notna().any() and df[f].nunique(dropna=False) > 1]
+        fixed = {f: df[f].iloc[0] for f in CONDITION_FIELDS if f not in dims and df[f].notna().all()}
         if any(df[d].isna().any() for d in dims):
             bad = next(d for d in dims if df[d].isna().any())
             raise StabDBError(422, "invalid", f"{coefficient}: stored both with and without {bad}; "

@@ -120,3 +120,12 @@ def test_keys_and_conversions(server: Server) -> None:
     with Client(server.base, key=server.key) as writer, pytest.raises(StabDBError) as err:
         writer.keys()
     assert err.value.status == 403
+
+
+def test_the_client_knows_the_servers_condition_fields_in_its_order() -> None:
+    """The client cannot import the server, so its copy of the condition fields is pinned here."""
+    from app.client import client
+    from app.derivatives.models import CONDITION_FIELDS
+
+    assert client.CONDITION_FIELDS == CONDITION_FIELDS
+    assert set(client.UNITS) == set(CONDITION_FIELDS)
