@@ -16,7 +16,7 @@ import pytest
 from app.config import REPO_ROOT
 from tests.helpers.api import wait_ready
 from tests.helpers.db import PG_URL, create_pg_database, drop_pg_database
-from tests.helpers.server import free_port, prepare_store, server_environ
+from tests.helpers.server import free_port, prepare_store, server_environ, stop_process
 
 CHROMIUM = "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("STABDB_TEST_ARTIFACTS", REPO_ROOT / "test-artifacts"))
@@ -43,8 +43,7 @@ def live_server(backend: str, tmp_path_factory: pytest.TempPathFactory) -> Itera
         wait_ready(base, "/healthz")
         yield base
     finally:
-        proc.terminate()
-        proc.wait(10)
+        stop_process(proc)
         if backend == "postgres":
             drop_pg_database(url)
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.helpers.server import free_port
+from tests.helpers.server import free_port, stop_process
 
 NGINX = "/usr/sbin/nginx"
 
@@ -78,12 +78,7 @@ def nginx(tmp: Path, upstreams: Sequence[str]) -> Iterator[str]:
                 time.sleep(0.05)
         yield f"http://127.0.0.1:{port}"
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop_process(proc)
         if proc.stderr:
             proc.stderr.close()
         for kind in ("client_body", "proxy", "fastcgi", "uwsgi", "scgi"):

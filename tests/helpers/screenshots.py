@@ -17,7 +17,7 @@ from typing import Any
 
 from app.config import REPO_ROOT
 from tests.helpers.api import wait_ready
-from tests.helpers.server import free_port, prepare_store
+from tests.helpers.server import free_port, prepare_store, stop_process
 
 CHROMIUM = "/usr/bin/chromium"
 WIDTH, HEIGHT = 1400, 900
@@ -101,8 +101,7 @@ def seeded_server() -> Iterator[str]:
             wait_ready(base, "/healthz")
             yield base
         finally:
-            proc.terminate()
-            proc.wait(10)
+            stop_process(proc)
 
 
 def render(base: str, browser: Any, out: Path, shots: tuple[Shot, ...] = SHOTS) -> list[Path]:

@@ -168,14 +168,20 @@ def launch(url: str, spool: Path, keys: Sequence[str], workers: int = 1, log: Pa
         time.sleep(0.3)  # the ingest and analysis processes start with the worker
         yield proc, Server(base, proc.pid, keys[0], keys[1], spool, url)
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        stop_process(proc)
         if stderr is not None:
             stderr.close()
+
+
+def stop_process(proc: subprocess.Popen[bytes], grace_s: float = 10.0) -> None:
+    """SIGTERM, up to ``grace_s`` [s] for a clean exit, then SIGKILL: every server, proxy and browser the tests
+    start is stopped this way."""
+    proc.terminate()
+    try:
+        proc.wait(grace_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
 
 
 def spool_files(spool: Path) -> list[str]:
