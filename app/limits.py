@@ -312,8 +312,8 @@ _HEALTH_START: Message = {"type": "http.response.start", "status": 200, "headers
 
 class Health:
     """``GET``/``HEAD /healthz`` answered here, a few microseconds of the event loop, before the body limits, the
-    router, the app-wide dependencies and the response model (which cost ~1 ms of interpreter time a request, time
-    the loop waits for behind analysis threads); every other request passes on. The route in the app stays for
+    router, the app-wide dependencies and the response model (interpreter time a request, which the loop waits for behind
+    analysis threads: docs/benchmarks.md); every other request passes on. The route in the app stays for
     the OpenAPI schema and gives the same answer."""
 
     def __init__(self, app: ASGIApp) -> None:

@@ -64,8 +64,8 @@ class Frontend(StaticFiles):
 
 def _warm_reads() -> None:
     """Open a connection in each pool and run the first screen's reads once, so that the first page after a start
-    does not pay for connecting, the first compilation of each statement and lazy imports (~250 ms on PostgreSQL:
-    docs/benchmarks.md, Session 10, "Dashboard"). On a thread: the server answers meanwhile."""
+    does not pay for connecting, the first compilation of each statement and lazy imports (measured in
+    docs/benchmarks.md, "Dashboard"). On a thread: the server answers meanwhile."""
     try:
         from app.configurations.service import list_configurations
         from app.db import read_session_scope, session_scope
@@ -83,7 +83,7 @@ def _warm_reads() -> None:
 @asynccontextmanager
 async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # The event loop waits for the interpreter lock whenever an analysis thread holds it; the default 5 ms hand-over
-    # made /healthz wait tens of ms behind a root locus. 1 ms keeps it answering (docs/benchmarks.md, hostile bench).
+    # made /healthz wait behind a root locus; 1 ms keeps it answering (measured in docs/benchmarks.md, hostile bench).
     sys.setswitchinterval(0.001)
     spool.sweep()  # the spool files of a worker that was killed (docs/ingest_crashes.md)
     # A full collection walks every object the imports made (~170,000): tens of ms with the interpreter lock held,

@@ -28,7 +28,7 @@ BLOCK = 1024 * 1024
 MAX_LINE = 64 * 1024  # a longer line is hostile or broken; refuse it
 CHUNK_BYTES = 4 * 1024 * 1024  # a chunk is cut at this size too (a 16,384-row chunk of normal rows is ~1 MB)
 # the first chunk is small and each next one twice the last, up to chunk_rows: the database starts writing
-# after ~15 ms of reading and validating instead of ~60 ms, while the reading thread gets ahead
+# after a small fraction of a full chunk's reading and validating, while the reading thread gets ahead
 FIRST_CHUNK_ROWS = 2048
 _DIRECTIVE = re.compile(rb"^#\s*([A-Za-z_]+)\s*[=:]\s*(\S+)\s*$")
 

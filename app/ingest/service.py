@@ -432,9 +432,8 @@ def _analyze(conn: Connection) -> None:
     SQLite's planner keeps no statistics unless asked, so nothing to do there.
 
     The sample is small (``ANALYZE_STATISTICS_TARGET``: 3,000 rows instead of the default 30,000, which on a
-    1M-value table is every page of it): 18 ms instead of 160 ms after a 1M-row load, and the plans of the
-    curve, interpolation and index queries came out the same with either sample (docs/benchmarks.md, session
-    15). The statistics then stay that coarse until autovacuum next analyses the table, with its own target."""
+    1M-value table is every page of it): a tenth of the time after a 1M-row load, and the plans of the curve,
+    interpolation and index queries came out the same with either sample (measured in docs/benchmarks.md). The statistics then stay that coarse until autovacuum next analyses the table, with its own target."""
     if conn.dialect.name != "postgresql":
         return
     try:

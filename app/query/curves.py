@@ -70,7 +70,7 @@ def _partners(name: str) -> set[str]:
 _POINT_COLUMNS = ("source_id", "coefficient", "axes", "value", "uncertainty", "batch_id", *CONDITION_FIELDS)
 _N_HEAD = 6
 # the tables' own columns, not the ORM attributes: a cached statement built from annotated attributes is matched
-# to its compiled form column by column on every call (~0.4 ms for this select)
+# to its compiled form column by column on every call (docs/benchmarks.md, "Per-request overhead")
 _DV, _VS = DerivativeValue.__table__.c, ValueSeries.__table__.c
 # the last column: the series holds at every Mach (migration 0010)
 _SELECT_POINTS = select(*(_DV[c] for c in _POINT_COLUMNS), _VS.mach_independent).join_from(
@@ -147,7 +147,7 @@ def _fetch_curves(db: Session, q: CurveQuery, names: set[str]) -> tuple[Any, Seq
             offsets.append("value")
             params[comp] = val
     shape = (q.x, bool(q.sources), tuple(d for d in fixed if d != q.x), q.delta_deg is None, tuple(offsets))
-    # through the Core connection: the ORM's execution context costs ~0.3 ms a call and maps nothing here
+    # through the Core connection: the ORM's execution context costs time on every call and maps nothing here
     rows = db.connection().execute(_statement(shape), params).all()
     return config, rows, all_sources
 
