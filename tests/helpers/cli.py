@@ -21,14 +21,19 @@ class Ran:
 
 
 def run_cli(engine: Engine, *args: str, **env: str) -> Ran:
+    from app.cli import app as cli_app
     from app.cli import cli
 
     url = engine.url.render_as_string(hide_password=False)
+    # Rich reads the terminal width when its consoles are made (at import, in whatever environment the test
+    # process had then: 80 columns under pytest-xdist's workers), so the width is set on them, not only in COLUMNS
+    width = int(env.get("COLUMNS", "200"))
+    cli_app.out.width = cli_app.err.width = width
     before = get_engine()
     get_settings.cache_clear()
     set_engine(engine)
     try:
-        res = CliRunner().invoke(cli, list(args), env={"STABDB_DATABASE_URL": url, "COLUMNS": "200", **env},
+        res = CliRunner().invoke(cli, list(args), env={"STABDB_DATABASE_URL": url, "COLUMNS": str(width), **env},
                                  catch_exceptions=False)
     finally:
         get_settings.cache_clear()
