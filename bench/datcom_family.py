@@ -36,7 +36,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-VERSION = "1"
+VERSION = "2"
 DEFAULT_DATCOM = Path("/work/shared/digital-datcom/run-datcom")
 FAMILIES = ("wing", "body", "wing-body", "wing-body-tail", "canard")
 
@@ -346,7 +346,7 @@ def make(rng: random.Random, family: str, name: str) -> Deck:
     p["wing_section"] = wsp
     if family == "wing":
         xw = 0.0
-        xcg = r3(xw + wing.mac_le() + rng.uniform(0.15, 0.35) * cbar)
+        xcg = r3(xw + wing.mac_le() + rng.uniform(0.0, 0.12) * cbar)  # ahead of the aerodynamic centre
         synths = [("XCG", xcg), ("ZCG", 0.0), ("XW", xw), ("ZW", 0.0), ("ALIW", r3(rng.choice((0.0, 2.0))))]
         lines = [namelist("FLTCON", fl), namelist("OPTINS", optins), namelist("SYNTHS", synths), wsec,
                  namelist("WGPLNF", wing.items())]
@@ -370,7 +370,7 @@ def make(rng: random.Random, family: str, name: str) -> Deck:
         xc = r3(length * rng.uniform(0.12, 0.25))
         xc = max(xc, r3(0.6 * body.x[[i for i, r in enumerate(body.r) if r >= 0.99 * radius][0]]))
         x_ac = xh + wing.mac_le() + 0.25 * cbar
-        xcg = r3(x_ac - rng.uniform(0.05, 0.25) * cbar)
+        xcg = r3(x_ac - rng.uniform(0.15, 0.35) * cbar)
         zc, zh = r3(rng.uniform(-0.5, 0.5) * radius), r3(rng.uniform(-0.7, 0.5) * radius)
         synths = [("XCG", xcg), ("ZCG", 0.0), ("XW", xc), ("ZW", zc), ("ALIW", 0.0), ("XH", xh), ("ZH", zh),
                   ("ALIH", 0.0)]
@@ -400,7 +400,8 @@ def make(rng: random.Random, family: str, name: str) -> Deck:
     zw = r3(rng.uniform(-0.8, 0.8) * radius)
     rw = body.radius(xw + wing.root / 3)
     x_ac = xw + wing.mac_le() + 0.25 * cbar
-    xcg = r3(x_ac - rng.uniform(0.0, 0.15) * cbar)
+    xcg = r3(x_ac - rng.uniform(0.0, 0.15) * cbar) if family == "wing-body-tail" else r3(
+        x_ac - rng.uniform(0.1, 0.25) * cbar)  # a wing-body: the centre of gravity well ahead of the wing's
     synths = [("XCG", xcg), ("ZCG", r3(rng.choice((0.0, zw)))), ("XW", xw), ("ZW", zw),
               ("ALIW", r3(rng.choice((0.0, 1.0, 2.0))))]
     if family == "wing-body-tail":
