@@ -36,7 +36,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-VERSION = "2"
+VERSION = "3"
 DEFAULT_DATCOM = Path("/work/shared/digital-datcom/run-datcom")
 FAMILIES = ("wing", "body", "wing-body", "wing-body-tail", "canard")
 
@@ -265,15 +265,19 @@ def draw_tail(rng: random.Random, area: float, ar: tuple[float, float], taper: t
                 dihedral=r3(rng.choice((0.0, rng.uniform(0.0, 8.0)))))
 
 
-def section(rng: random.Random, surface: str, tail: bool = False, plain: bool = True) -> tuple[str, dict[str, object]]:
-    """A NACA card, or (``plain`` and sometimes) a $xxSCHR without CLALPA."""
+def section(rng: random.Random, surface: str, tail: bool = False, plain: bool = True,
+            machs: tuple[float, ...] = ()) -> tuple[str, dict[str, object]]:
+    """A NACA card, or (``plain`` and sometimes) a $xxSCHR, half of them without CLALPA; the others give it at
+    each of the deck's ``machs`` (CLALPA is an array by Mach number: DATCOM ends abnormally at the second Mach
+    number of a deck that gives only CLALPA(1)), Prandtl-Glauert-scaled from its incompressible value."""
     if plain and rng.random() < 0.15:
         tovc = r3(rng.uniform(0.06, 0.15))
         items: list[tuple[str, object]] = [("TOVC", tovc), ("XOVC", r3(rng.uniform(0.3, 0.4))),
                                            ("LERI", r3(1.1 * tovc * tovc)), ("DELTAY", r3(26.0 * tovc)),
                                            ("CLI", 0.0), ("ALPHAI", 0.0), ("CMO", 0.0)]
         if rng.random() < 0.5:  # half of them with a section lift-curve slope [1/deg], half without
-            items.append(("CLALPA", [r3(rng.uniform(0.095, 0.11))]))
+            c0 = rng.uniform(0.095, 0.11)
+            items.append(("CLALPA", [r3(c0 / math.sqrt(1 - m * m)) for m in machs]))
         prefix = {"W": "WG", "H": "HT", "V": "VT", "F": "VF"}[surface]
         return namelist(prefix + "SCHR", items), {"schr": dict(items)}
     pool = TAIL_NACA if tail else rng.choice((NACA4, NACA5, NACA6))
@@ -342,7 +346,7 @@ def make(rng: random.Random, family: str, name: str) -> Deck:
                    **({"break_semi": wing.break_semi, "break_chord": wing.break_chord, "sweep_out": wing.sweep_out}
                       if wing.kind != 1 else {})})
     optins = [("SREF", r3(s)), ("CBARR", r3(cbar)), ("BLREF", r3(b))]
-    wsec, wsp = section(rng, "W")
+    wsec, wsp = section(rng, "W", machs=tuple(pf["mach"]))  # type: ignore[arg-type]
     p["wing_section"] = wsp
     if family == "wing":
         xw = 0.0
