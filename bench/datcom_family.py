@@ -36,7 +36,7 @@ import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
-VERSION = "3"
+VERSION = "4"
 DEFAULT_DATCOM = Path("/work/shared/digital-datcom/run-datcom")
 FAMILIES = ("wing", "body", "wing-body", "wing-body-tail", "canard")
 
@@ -269,7 +269,8 @@ def section(rng: random.Random, surface: str, tail: bool = False, plain: bool = 
             machs: tuple[float, ...] = ()) -> tuple[str, dict[str, object]]:
     """A NACA card, or (``plain`` and sometimes) a $xxSCHR, half of them without CLALPA; the others give it at
     each of the deck's ``machs`` (CLALPA is an array by Mach number: DATCOM ends abnormally at the second Mach
-    number of a deck that gives only CLALPA(1)), Prandtl-Glauert-scaled from its incompressible value."""
+    number of a deck that gives only CLALPA(1)), Prandtl-Glauert-scaled from its incompressible value, with
+    CLMAX at each and CLAMO."""
     if plain and rng.random() < 0.15:
         tovc = r3(rng.uniform(0.06, 0.15))
         items: list[tuple[str, object]] = [("TOVC", tovc), ("XOVC", r3(rng.uniform(0.3, 0.4))),
@@ -278,6 +279,9 @@ def section(rng: random.Random, surface: str, tail: bool = False, plain: bool = 
         if rng.random() < 0.5:  # half of them with a section lift-curve slope [1/deg], half without
             c0 = rng.uniform(0.095, 0.11)
             items.append(("CLALPA", [r3(c0 / math.sqrt(1 - m * m)) for m in machs]))
+            # its maximum lift and the slope at zero lift too: without them DATCOM's nonlinear terms go astray
+            # (C_Lα of 0.18, 0.42, −1.49 /rad at α = −2, 0, 2° in one deck)
+            items += [("CLMAX", [r3(rng.uniform(1.1, 1.5))] * len(machs)), ("CLAMO", 0.105)]
         prefix = {"W": "WG", "H": "HT", "V": "VT", "F": "VF"}[surface]
         return namelist(prefix + "SCHR", items), {"schr": dict(items)}
     pool = TAIL_NACA if tail else rng.choice((NACA4, NACA5, NACA6))
