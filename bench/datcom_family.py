@@ -15,8 +15,9 @@ DATCOM's Reynolds number is the standard atmosphere's there), α schedules cover
 ``DAMP`` on most decks, ``PART`` on some, ``DUMP`` on a few.
 
 Everything is drawn from ``random.Random(seed)`` in a fixed order, so the same seed gives the same decks. A deck
-DATCOM rejects (no output, a print that stops before END OF JOB, an error message, or NaN/asterisks in a printed table) is dropped, counted and its
-reason recorded in the manifest; drawing goes on until each family has its number of kept decks.
+DATCOM rejects (no output, a print that stops before END OF JOB, an error message, or NaN/asterisks in a printed
+table) is dropped, counted and its reason recorded in the manifest; drawing goes on until each family has its
+number of kept decks.
 
 Run: ``.venv/bin/python bench/datcom_family.py --out DIR [--seed N] [--per-family K]``. It needs Digital DATCOM
 at /work/shared/digital-datcom/run-datcom (or ``--datcom``); without it, it says so and stops.
@@ -323,7 +324,6 @@ def make(rng: random.Random, family: str, name: str) -> Deck:
     cards, p = controls(rng, family)
     fl, pf = flight(rng)
     p.update(pf)
-    body_lines: list[str] = []
     lines: list[str] = []
     if family == "body":
         length = rng.uniform(10.0, 80.0)
@@ -376,7 +376,7 @@ def make(rng: random.Random, family: str, name: str) -> Deck:
         sc = s * rng.uniform(0.1, 0.3)
         canard = draw_tail(rng, sc, (2.5, 6.0), (0.3, 0.9), (0.0, 45.0))
         xc = r3(length * rng.uniform(0.12, 0.25))
-        xc = max(xc, r3(0.6 * body.x[[i for i, r in enumerate(body.r) if r >= 0.99 * radius][0]]))
+        xc = max(xc, r3(0.6 * body.x[next(i for i, r in enumerate(body.r) if r >= 0.99 * radius)]))
         x_ac = xh + wing.mac_le() + 0.25 * cbar
         xcg = r3(x_ac - rng.uniform(0.15, 0.35) * cbar)
         zc, zh = r3(rng.uniform(-0.5, 0.5) * radius), r3(rng.uniform(-0.7, 0.5) * radius)
@@ -465,7 +465,7 @@ def verdict(text: str) -> str | None:
         return "the print stops before END OF JOB (the program ended abnormally mid-case)"
     body = text.split("INPUT DATA CARDS", 1)[-1]
     body = body[body.find("\n1") if "\n1" in body else 0:]  # after the echo of the cards
-    for n, line in enumerate(body.splitlines()):
+    for line in body.splitlines():
         tokens = line.split()
         if _BAD.search(line):
             return f"NaN in the print: {line.strip()[:100]}"
