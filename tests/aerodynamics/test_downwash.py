@@ -1,0 +1,81 @@
+"""DATCOM 4.4.1's downwash and wake dynamic pressure at the horizontal tail (app/aerodynamics/downwash.py) against
+what Digital DATCOM printed in its dumps (tests/aerodynamics/data/datcom-runs/pitch/README.md): given the wing's
+geometry and C_L table as the program holds them (its A, B, WING and WB arrays), the method reproduces the ε,
+dε/dα and q_H/q it prints (DWSH(1…60)) and its vortex heights and spans (FACT(62…), FACT(82…))."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, downwash, separates_at_leading_edge, table_value
+
+DATA = Path(__file__).parent / "data" / "datcom-runs" / "pitch"
+
+
+def _arrays(name: str) -> dict[str, dict[int, float]]:
+    out: dict[str, dict[int, float]] = {}
+    for array, index, value in re.findall(r"\b([A-Z]+)\(\s*(\d+)\)=\s*([-0-9.E+]+)", (DATA / name).read_text()):
+        out.setdefault(array, {}).setdefault(int(index), float(value))
+    return out
+
+
+def _run(name: str, deck: dict[str, float], tail_semispan: float) -> tuple[dict[str, dict[int, float]], Downwash]:
+    """The method on the program's own inputs: the exposed wing's A(3), A(7), A(16), A(27), the sweep A(40), tan Λ_LE
+    A(62), α0 A(126), α_CLmax A(127), l₂ A(24), h_H A(12), x_LE,mac A(195), K_W(B) WB(2), C_D0 B(46), the schedule
+    B(23…) and C_L table WING(21…); the deck's theoretical chords, semispan, dihedral and Δy."""
+    v = _arrays(name)
+    a, b = v["A"], v["B"]
+    alphas = tuple(b[i] for i in range(23, 43) if b[i] != 1e-30)  # the schedule; 1E-30 marks an unused slot
+    cl = tuple(v["WING"][21 + i] for i in range(len(alphas)))
+    sweep = math.radians(a[40])
+    wing = WakeWing(aspect=a[7], taper=a[27], area=a[3], mac=a[16], taper_theoretical=deck["ct"] / deck["cr"],
+                    semispan=deck["s"], root_chord=deck["cr"], tip_chord=deck["ct"], sweep_c4=sweep, tan_le=a[62],
+                    dihedral=math.radians(deck["dihedral"]), k_wb=v["WB"][2], x_le_mac=a[195],
+                    leading_edge_separation=separates_at_leading_edge(sweep, deck["delta_y"]))
+    got = downwash(wing, TailPlace(a[12], a[24], tail_semispan), deck["sref"], alphas, cl, a[126], a[127], b[46])
+    return v, got
+
+
+CASES = {
+    # deck's $WGPLNF (CHRDR, CHRDTP, SSPN, DHDADI), $OPTINS SREF, the section's Δy (the Navion's NACA 64-618:
+    # none given, far above every threshold), the tail's SSPN
+    "navion_dump.out": ({"cr": 7.29, "ct": 3.73, "s": 16.70, "dihedral": 8.5, "sref": 184.0, "delta_y": 99.0}, 6.59),
+    "ex3_dump.out": ({"cr": 1.16, "ct": 0.346, "s": 1.5, "dihedral": 0.0, "sref": 2.25, "delta_y": 1.3}, 0.67),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_downwash_and_dynamic_pressure_against_datcom(name: str) -> None:
+    deck, tail_semispan = CASES[name]
+    v, got = _run(name, deck, tail_semispan)
+    dwsh = v["DWSH"]
+    for i, alpha in enumerate(got.alphas_deg):
+        assert got.epsilon_deg[i] == pytest.approx(dwsh[21 + i], rel=1e-4, abs=1e-4), alpha
+        assert got.gradient[i] == pytest.approx(dwsh[41 + i], rel=1e-4, abs=1e-4), alpha
+        assert got.q_ratio[i] == pytest.approx(dwsh[1 + i], rel=1e-5), alpha
+    if name.startswith("navion"):  # trailing-edge separation: the vortex's height and span as FACT holds them
+        for i in range(len(got.alphas_deg)):
+            assert got.vortex_distance[i] == pytest.approx(v["FACT"][62 + i], abs=1e-4)
+            assert got.vortex_span[i] == pytest.approx(v["FACT"][82 + i], rel=1e-5)
+
+
+def test_the_navion_tail_sits_above_the_wake_and_ex3s_in_it() -> None:
+    """The program's q_H/q: 1 on the Navion in the linear range (its tail well above the wake), below 1 on
+    example 3 at small α (its tail in the wing's plane)."""
+    nav = _run("navion_dump.out", *CASES["navion_dump.out"])[1]
+    ex3 = _run("ex3_dump.out", *CASES["ex3_dump.out"])[1]
+    assert all(q == 1.0 for q in nav.q_ratio[:6])
+    assert min(ex3.q_ratio[:3]) < 0.95
+
+
+def test_table_slope_is_the_parabolas() -> None:
+    """TBFUNX's reading of a table: on a parabola, its slope exactly; at the ends, the chord's slope."""
+    xs, ys = (-2.0, 0.0, 1.0, 4.0), tuple(3.0 * x * x - x + 2.0 for x in (-2.0, 0.0, 1.0, 4.0))
+    for x in (-1.0, 0.0, 0.5, 2.0):
+        assert table_value(x, xs, ys)[1] == pytest.approx(6.0 * x - 1.0)
+    assert table_value(-2.0, xs, ys)[1] == pytest.approx((ys[1] - ys[0]) / 2.0)
+    assert table_value(4.0, xs, ys)[1] == pytest.approx((ys[3] - ys[2]) / 3.0)
