@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -34,6 +34,8 @@ from app.aerodynamics.buildup import (
 )
 from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.pitch import TailTerms, tail_terms, wake_geometry, wing_lift_table
+from app.aerodynamics.downwash import downwash
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
@@ -120,6 +122,8 @@ class _Layout:
     zero_h: float
     cm0: float  # the surfaces' zero-lift moments, referred to S and c̄ (4.1.4.1)
     k2k1: float  # the body's apparent-mass factor (0 without a body)
+    schedule: tuple[float, ...] = ()  # [deg] every α of the case (the downwash's table, 4.4.1)
+    delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
 
     @property
     def zero_w(self) -> float:
@@ -154,9 +158,7 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
     z_cg = rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default")
     dihedral = math.radians(rd.number("WGPLNF", "DHDADI", 0.0, why="no dihedral"))
-    eta = 1.0
-    if tail is not None:
-        rd.notes.append("tail dynamic-pressure ratio q_H/q = 1 assumed (DATCOM 4.4.1's wake method is not applied)")
+    eta = 1.0  # the zero-lift moment's; q_H/q at each α: app/aerodynamics/downwash.py
     wing_slopes = section_slopes(rd, "WGSCHR", machs, "W", naca)
     tail_slopes = section_slopes(rd, "HTSCHR", machs, "H", naca) if tail is not None else ()
     fin_slopes = section_slopes(rd, "VTSCHR", machs, "V", naca) if fin is not None else ()
@@ -175,9 +177,11 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
         rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
                         "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
                         "centre of pressure (an approximation of DATCOM 4.3.2.2)")
+    delta_y = rd.raw("WGSCHR", "DELTAY")
     return _Layout(wing, body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
-                   at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1)
+                   at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
+                   delta_y=delta_y if isinstance(delta_y, float) else None)
 
 
 @dataclass
@@ -193,6 +197,8 @@ class _Tables:
     parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
         "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
         "Clp_wing", "Clp_dihedral_factor")})
+
+    per_alpha: dict[str, tuple[float, ...]] = field(default_factory=dict)  # this Mach's terms varying with α
 
     def part(self, name: str, value: float) -> None:
         self.parts.setdefault(name, []).append(value)
@@ -225,31 +231,27 @@ def _wing_body_pitch(cfg: _Layout, wb: PanelsOnBody, t: _Tables) -> dict[str, fl
             "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
 
 
-def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, d: dict[str, float], lifting: list[Lifting],
-                t: _Tables) -> Surface:
-    """The horizontal tail behind the wing's downwash (4.4.1) added to ``d``: 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4;
-    its lift for C_L and C_m appended to ``lifting``; the tail as the lateral methods take it."""
-    wing, eta = cfg.wing, cfg.eta
+def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
+                alphas_rad: tuple[float, ...], cd0_w: float | None, t: _Tables) -> tuple[Surface, TailTerms]:
+    """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py)
+    added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``): 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail
+    as the lateral methods take it."""
     ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None)
     cla_h, xac_h = ht.lift, ht.x_ac
-    slope_ratio = (m.lift_curve_slope(wing.aspect, mach, cfg.wing_slopes[i], wing.tan_sweep(0.5))
-                   / m.lift_curve_slope(wing.aspect, 0.0, cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach),
-                                        wing.tan_sweep(0.5)))
-    deps = m.downwash_gradient(wing.aspect, wing.taper, wing.tan_sweep(0.25), (tail.z - wing.z) / wing.span,
-                               (tail.x_quarter_mac() - wing.x_quarter_mac()) / wing.span, slope_ratio)
     arm = (xac_h - cfg.x_cg) / cfg.c_ref
-    d["CL_alpha"] += cla_h * eta * (1.0 - deps)
-    d["Cm_alpha"] -= cla_h * eta * (1.0 - deps) * arm
-    d["CL_q"] += m.tail_pitch_rate_lift(cla_h, eta, arm)
-    d["Cm_q"] = m.tail_pitch_damping(cla_h, eta, arm)
-    d["CL_alphadot"] = m.tail_alphadot_lift(cla_h, eta, deps, arm)
-    d["Cm_alphadot"] = m.tail_alphadot_moment(cla_h, eta, deps, arm)
-    # behind the downwash ε = (dε/dα)(α − α0,W): its lift is zero where α − α0,H = ε
-    lifting.append(Lifting(cla_h * eta * (1.0 - deps), (cfg.zero_h - deps * cfg.zero_w) / (1.0 - deps), xac_h))
-    for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body), ("deps_dalpha", deps)):
+    # the exposed wing's C_L over the case's schedule, linear in α (its slope the wing-body's exposed panels')
+    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
+    flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule, wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w),
+                    math.degrees(cfg.zero_w), None, cd0_w)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
+    for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
+                         ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
+        t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
+    for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body),
+                 ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
-    return Surface(tail, cla_h * eta * (1.0 - deps), m.section_slope_ratio(cfg.tail_slopes[i], mach),
-                   cfg.tail_dihedral, cfg.zero_h)
+    mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
+    return Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms
 
 
 def _roll_damping(cfg: _Layout, i: int, mach: float, kappa_w: float, t: _Tables) -> float:
@@ -315,14 +317,23 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
     d = _wing_body_pitch(cfg, wb, t)
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac)]
-    tail_lateral = _tail_pitch(cfg, cfg.tail, i, mach, d, lifting, t) if cfg.tail is not None else None
+    t.per_alpha = {}
+    tail_lateral = None
+    cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
+    if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
+        cd0 = zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.s_ref, reynolds_per_m)
+        tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
+                                          None if cd0 is None else cd0[1]["CD0_W"], t)
+        cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
+                 tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     d["Cl_p"] = _roll_damping(cfg, i, mach, kappa_w, t)
-    for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref),
-                              strict=True):
+    for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
         t.coefficients[k].append(coefficient)
     for k in DERIVATIVES:
         t.values[k].append(d[k])
+        if k in t.per_alpha:
+            t.by_alpha.setdefault(k, []).append(t.per_alpha[k])
     wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist)
     _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t)
     _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t)
@@ -351,7 +362,10 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
     # The aerodynamic centre is estimated to within a few per cent of the chord (docs/estimation.md, "Accuracy"):
     # with the moment centre nearer than that, not even the sign of Cm_alpha is known, and none is given, and the
     # moment coefficient goes with it.
-    margins = [-cma / cla for cma, cla in zip(t.values["Cm_alpha"], t.values["CL_alpha"], strict=True)]
+    cm_alpha = t.by_alpha.get("Cm_alpha") or [(x,) for x in t.values["Cm_alpha"]]
+    cl_alpha = t.by_alpha.get("CL_alpha") or [(x,) for x in t.values["CL_alpha"]]
+    margins = [-cma / cla for cms, cls in zip(cm_alpha, cl_alpha, strict=True)
+               for cma, cla in zip(cms, cls, strict=True)]
     t.by_alpha.update(t.coefficients)
     sections["CL"] = sections["CL_alpha"]
     sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)
@@ -361,6 +375,7 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
                     "lifts and the drag's moment are not included")
     if any(abs(h) < AC_UNCERTAINTY for h in margins):
         del t.values["Cm_alpha"]
+        t.by_alpha.pop("Cm_alpha", None)
         del t.by_alpha["Cm"]
         rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
@@ -411,7 +426,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     machs, linear = _conditions(rd, machs, alphas_deg)
     if not rd.has("WGPLNF"):
         return estimate_body_tail(rd, machs, linear, naca)  # a body alone or with its tails
-    cfg = _layout(rd, machs, naca)
+    cfg = replace(_layout(rd, machs, naca), schedule=tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear))))
     alphas_rad = tuple(math.radians(a) for a in linear)
     t = _Tables()
     for i, mach in enumerate(machs):

@@ -1,0 +1,86 @@
+"""The horizontal tail behind a wing as DATCOM's wing-body-tail build-up takes it, subsonic (docs/estimation.md,
+"The methods"): the downwash and dynamic pressure at the tail at each angle of attack (4.4.1,
+``app.aerodynamics.downwash``) from the configuration's planforms, and the tail's terms of C_Lα, C_mα (4.5.1.1,
+4.5.2.1), C_Lq, C_mq (7.4.1.1, 7.4.1.3) and C_Lα̇, C_mα̇ (7.4.1.4) at each α with them.
+
+Pure Python: frozen dataclasses in and out. Lengths [m], angles of attack [deg] where named so.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from app.aerodynamics import methods as m
+from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, downwash, separates_at_leading_edge
+from app.aerodynamics.planform import Panel
+
+
+def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float,
+                  delta_y: float | None) -> tuple[WakeWing, TailPlace]:
+    """The wing and tail as 4.4.1's method reads them (``downwash.WakeWing``, ``TailPlace``): the exposed
+    panels' aspect ratio, taper, area and mean chord, the theoretical wing's, l₂ from the theoretical root chord's
+    trailing edge to the quarter chord of the tail's exposed mean aerodynamic chord (DATCOM's A(24), its incidence
+    rotations left out), h_H = z_H − z_W; the flow's separation at the leading edge from the section's Δy
+    [% chord] (4.4.1-68A; trailing-edge separation without it)."""
+    e = wing.exposed()
+    sweep = math.atan(wing.tan_sweep(0.25))
+    tan_le = wing.tan_sweep(0.0)
+    w = WakeWing(aspect=e.aspect, taper=e.taper, area=e.area, mac=e.mac, taper_theoretical=wing.taper,
+                 semispan=wing.semispan, root_chord=wing.root_chord, tip_chord=wing.tip_chord, sweep_c4=sweep,
+                 tan_le=tan_le, dihedral=dihedral, k_wb=k_wb, x_le_mac=wing.y_mac * tan_le,
+                 leading_edge_separation=delta_y is not None and separates_at_leading_edge(sweep, delta_y))
+    l2 = tail.exposed().x_quarter_mac() - (wing.x_apex + wing.root_chord)
+    return w, TailPlace(tail.z - wing.z, l2, tail.semispan)
+
+
+@dataclass(frozen=True)
+class TailTerms:
+    """The tail's terms at each α of the linear range [1/rad]: its lift slope C_Lα,H q_H/q (1 − dε/dα) and moment
+    slope, C_Lq, C_mq, C_Lα̇, C_mα̇; its C_L and C_m (about the moment centre) from its lift at α − ε; and the
+    downwash and dynamic-pressure ratio there."""
+
+    cl_alpha: tuple[float, ...]
+    cm_alpha: tuple[float, ...]
+    cl_q: tuple[float, ...]
+    cm_q: tuple[float, ...]
+    cl_alphadot: tuple[float, ...]
+    cm_alphadot: tuple[float, ...]
+    cl: tuple[float, ...]
+    cm: tuple[float, ...]
+    gradient: tuple[float, ...]
+    epsilon_deg: tuple[float, ...]
+    q_ratio: tuple[float, ...]
+
+
+def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
+               tail_zero_lift: float) -> TailTerms:
+    """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
+    to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
+    zero lift [rad]:
+    C_Lα,H = C_Lα,H q_H/q (1 − dε/dα) (4.5.1.1; DATCOM's wing-body-tail lift slope, WBTAIL), C_mα,H = −C_Lα,H l_H/c̄
+    (4.5.2.1), C_Lq, C_mq (7.4.1.1, 7.4.1.3) and C_Lα̇, C_mα̇ (7.4.1.4) with dε/dα and q_H/q at each α, and
+    C_L,H = C_Lα,H q_H/q (α − ε − α0,H)."""
+    at = [flow.alphas_deg.index(a) for a in alphas_deg]
+    eta = [flow.q_ratio[i] for i in at]
+    deps = [flow.gradient[i] for i in at]
+    eps = [math.radians(flow.epsilon_deg[i]) for i in at]
+    cla = tuple(tail_lift_slope * q * (1.0 - g) for q, g in zip(eta, deps, strict=True))
+    cl = tuple(tail_lift_slope * q * (math.radians(a) - e - tail_zero_lift)
+               for q, a, e in zip(eta, alphas_deg, eps, strict=True))
+    return TailTerms(
+        cl_alpha=cla, cm_alpha=tuple(-c * arm_over_c for c in cla),
+        cl_q=tuple(m.tail_pitch_rate_lift(tail_lift_slope, q, arm_over_c) for q in eta),
+        cm_q=tuple(m.tail_pitch_damping(tail_lift_slope, q, arm_over_c) for q in eta),
+        cl_alphadot=tuple(m.tail_alphadot_lift(tail_lift_slope, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
+        cm_alphadot=tuple(m.tail_alphadot_moment(tail_lift_slope, q, g, arm_over_c)
+                          for q, g in zip(eta, deps, strict=True)),
+        cl=cl, cm=tuple(-c * arm_over_c for c in cl), gradient=tuple(deps),
+        epsilon_deg=tuple(flow.epsilon_deg[i] for i in at), q_ratio=tuple(eta))
+
+
+def wing_lift_table(schedule_deg: Sequence[float], lift_slope: float, alpha_zero: float) -> tuple[float, ...]:
+    """The exposed wing's C_L at each α [deg] of the schedule, linear: C_Lα,e (α − α0), its slope [1/rad] referred
+    to S_ref and α0 [rad] (where the wing's nonlinear lift, 4.1.3.3, is not estimated)."""
+    return tuple(lift_slope * (math.radians(a) - alpha_zero) for a in schedule_deg)
