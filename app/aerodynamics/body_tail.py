@@ -24,6 +24,7 @@ from app.aerodynamics.buildup import (
     surface_zero_lift,
 )
 from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
+from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
@@ -54,6 +55,7 @@ class _BodyLayout:
     cm_alpha_b: float  # [1/rad] the body's C_mα (4.2.2.1)
     zero_h: float  # [rad] the tail's zero lift
     cm0: float  # the tail's zero-lift moment (4.1.4.1), referred to S and c̄
+    body_pitch: tuple[float, float, float, float]  # the body's C_Lq, C_mq, C_Lα̇, C_mα̇ (7.2.1.1-7.2.1.3) [1/rad]
 
 
 def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> _BodyLayout:
@@ -81,8 +83,12 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
     if tail is not None:  # the tail's zero lift and zero-lift moment (4.1.4.1), referred to S and c̄
         at_zero = surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca, "ALIH")
         zero_h, cm0 = at_zero.alpha, at_zero.moment * tail.area * tail.mac / (s_ref * c_ref)
+    length = body.length  # DATCOM's l_B: BLN + BLA where the deck gives them
+    if isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
+        length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
     return _BodyLayout(body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, tail_slopes, fin_slopes,
-                       ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0)
+                       ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
+                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg))
 
 
 @dataclass
@@ -112,8 +118,8 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
         arm = (ht.x_ac - cfg.x_cg) / cfg.c_ref
         cl_alpha += cla_h
         cm_alpha -= cla_h * arm
-        t.values["CL_q"].append(m.tail_pitch_rate_lift(cla_h, 1.0, arm))
-        t.values["Cm_q"].append(m.tail_pitch_damping(cla_h, 1.0, arm))
+        t.values["CL_q"].append(m.tail_pitch_rate_lift(cla_h, 1.0, arm) + cfg.body_pitch[0])
+        t.values["Cm_q"].append(m.tail_pitch_damping(cla_h, 1.0, arm) + cfg.body_pitch[1])
         for k, v in (("CLa_H", cla_h), ("K_H(B)", kh), ("K_B(H)", kb)):
             t.parts.setdefault(k, []).append(v)
         horizontal = Surface(tail, cla_h, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral,
@@ -124,6 +130,9 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
         t.coefficients[k].append(coefficient)
     t.values["CL_alpha"].append(cl_alpha)
     t.values["Cm_alpha"].append(cm_alpha)
+    if tail is None:  # the body alone: its four pitch terms (with a tail, DATCOM gives no α̇ terms)
+        for k, v in zip(("CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot"), cfg.body_pitch, strict=True):
+            t.values[k].append(v)
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
     lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref,
@@ -144,12 +153,17 @@ def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) ->
     sections: dict[str, tuple[str, ...]] = {"CL_alpha": ("4.2.1.1",), "Cm_alpha": ("4.2.2.1",)}
     if tail is not None:
         sections = {"CL_alpha": ("4.2.1.1", "4.1.3.2", "4.3.1.2"), "Cm_alpha": ("4.2.2.1", "4.1.3.2", "4.3.1.2"),
-                    "CL_q": ("7.4.1.1",), "Cm_q": ("7.4.1.3",)}
+                    "CL_q": ("7.2.1.1", "7.4.1.1"), "Cm_q": ("7.2.1.2", "7.4.1.3")}
         rd.notes.append("no wing: the horizontal tail in the free stream (no downwash), q_H/q = 1; CL_q and Cm_q are its "
-                        "terms (7.4.1.1, 7.4.1.3) without the body's own (7.2.1.1, 7.2.1.2)")
-    rd.notes.append("no wing: CL_alphadot, Cm_alphadot and Cl_p are not estimated" + (
-        ", nor CL_q and Cm_q (the body's own pitch-rate terms, 7.2.1.1 and 7.2.1.2, are not implemented)"
-        if tail is None else ""))
+                        "terms (7.4.1.1, 7.4.1.3) and the body's (7.2.1.1, 7.2.1.2)")
+    else:
+        sections.update({"CL_q": ("7.2.1.1",), "Cm_q": ("7.2.1.2",), "CL_alphadot": ("7.2.1.3",),
+                         "Cm_alphadot": ("7.2.1.3",)})
+    rd.notes.append("no wing: Cl_p is not estimated" + (", nor CL_alphadot and Cm_alphadot (DATCOM gives none for a "
+                                                        "body with a tail)" if tail is not None else ""))
+    rd.notes.append("the body's CL_q, Cm_q" + (", CL_alphadot, Cm_alphadot" if tail is None else "") + ": Digital "
+                    "DATCOM's equations of 7.2.1.1-7.2.1.3 (app/aerodynamics/methods.py, body_pitch_terms) from its "
+                    "slender-body C_Nalpha and C_malpha")
     rd.notes.append("body alone: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), the "
                     "viscous cross-flow lift that grows with α² (4.2.1.2) not included")
     for name in t.by_alpha:
@@ -179,9 +193,9 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
     then the sections each derivative comes from."""
     cfg = _body_layout(rd, machs, naca)
     alphas_rad = tuple(math.radians(a) for a in linear)
-    values: dict[str, list[float]] = {"CL_alpha": [], "Cm_alpha": []}
-    if cfg.tail is not None:
-        values.update({"CL_q": [], "Cm_q": []})
+    values: dict[str, list[float]] = {"CL_alpha": [], "Cm_alpha": [], "CL_q": [], "Cm_q": []}
+    if cfg.tail is None:
+        values.update({"CL_alphadot": [], "Cm_alphadot": []})
     by_alpha: dict[str, list[tuple[float, ...]]] = {"CY_beta": [], "Cn_beta": [], "Cl_beta": []}
     if cfg.fin is not None:
         by_alpha["Cn_r"] = []

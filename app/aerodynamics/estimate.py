@@ -32,10 +32,10 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
+from app.aerodynamics.downwash import downwash
 from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
-from app.aerodynamics.pitch import TailTerms, tail_terms, wake_geometry, wing_lift_table
-from app.aerodynamics.downwash import downwash
+from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
@@ -57,6 +57,10 @@ NOT_USED = {"SYMFLP": "symmetric flaps (control derivatives are not estimated)",
             "ASYFLP": "asymmetric controls (control derivatives are not estimated)",
             "CONTAB": "control tabs", "EXPR01": "experimental data"}
 
+DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
+                 "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
+                 "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
+                 "angle), l2 without the surfaces' incidence rotations")
 DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot", "Cl_p")
 LATERAL = ("CY_beta", "Cn_beta", "Cl_beta", "Cn_r", "Cl_r")  # varying with α (app/aerodynamics/lateral.py)
 
@@ -124,6 +128,7 @@ class _Layout:
     k2k1: float  # the body's apparent-mass factor (0 without a body)
     schedule: tuple[float, ...] = ()  # [deg] every α of the case (the downwash's table, 4.4.1)
     delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
+    body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
 
     @property
     def zero_w(self) -> float:
@@ -178,10 +183,13 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
                         "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
                         "centre of pressure (an approximation of DATCOM 4.3.2.2)")
     delta_y = rd.raw("WGSCHR", "DELTAY")
+    body_length = 0.0 if body is None else body.length
+    if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
+        body_length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
     return _Layout(wing, body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
-                   delta_y=delta_y if isinstance(delta_y, float) else None)
+                   delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length)
 
 
 @dataclass
@@ -217,25 +225,37 @@ def _wing_body(cfg: _Layout, mach: float, slope: float) -> PanelsOnBody:
     return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + nose * x_nose) / total)
 
 
-def _wing_body_pitch(cfg: _Layout, wb: PanelsOnBody, t: _Tables) -> dict[str, float]:
-    """The wing-body's C_Lα, C_mα (4.3.1.2, 4.2.1.1) and C_Lq (7.3.1.1) at one Mach."""
+def _wing_body_pitch(cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, t: _Tables) -> dict[str, float]:
+    """The wing-body's C_Lα, C_mα (4.3.1.2, 4.2.1.1), C_Lq and C_mq (7.3.1.1, 7.3.1.3) at one Mach: the exposed
+    panels' C_Lq (7.1.1.1) and C_mq (7.1.2.2's equation, ``methods.wing_pitch_damping``) about the moment centre
+    on their own area and chord, times K_W(B) + K_B(W) and referred to S and c̄, plus the body's (7.2.1.1,
+    7.2.1.2: ``pitch.body_pitch``), as DATCOM's DNPAWB adds them (datcom.f lines 7726-7727)."""
     for k, v in (("CLa_W_exposed", wb.exposed), ("CLa_WB", wb.lift), ("xac_WB", wb.x_ac), ("K_W(B)", wb.k_panels),
                  ("K_B(W)", wb.k_body)):
         t.parts[k].append(v)
-    # 7.3.1.1: the exposed panels' C_Lq (7.1.1.1, about their own quarter-MAC and chord) times K_W(B) + K_B(W),
-    # referred to S and c̄; the body's own pitch-rate lift (7.2.1.1) is left out
     e = cfg.wing.exposed()
-    cl_q = (wb.k_panels + wb.k_body) * m.wing_pitch_rate_lift(wb.exposed, (e.x_quarter_mac() - cfg.x_cg) / e.mac) \
-        * e.mac / cfg.c_ref
-    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.x_cg) / cfg.c_ref, "CL_q": cl_q, "Cm_q": 0.0,
+    x_bar = (e.x_quarter_mac() - cfg.x_cg) / e.mac
+    k_sum = wb.k_panels + wb.k_body
+    cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.c_ref
+    cm_q_w = m.wing_pitch_damping(cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
+                                  math.atan(e.tan_sweep(0.25)), x_bar, mach) * e.area / cfg.s_ref * (e.mac / cfg.c_ref) ** 2
+    t.part("Cmq_W_exposed", cm_q_w)
+    cm_q = k_sum * cm_q_w
+    if cfg.body is not None:
+        cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.s_ref, cfg.c_ref, cfg.x_cg)[:2]
+        t.part("CLq_body", cl_q_b)
+        t.part("Cmq_body", cm_q_b)
+        cl_q += cl_q_b
+        cm_q += cm_q_b
+    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.x_cg) / cfg.c_ref, "CL_q": cl_q, "Cm_q": cm_q,
             "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
 
 
 def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
                 alphas_rad: tuple[float, ...], cd0_w: float | None, t: _Tables) -> tuple[Surface, TailTerms]:
     """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py)
-    added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``): 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail
-    as the lateral methods take it."""
+    added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``): 4.5.1.1, 4.5.2.1,
+    7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
     ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None)
     cla_h, xac_h = ht.lift, ht.x_ac
     arm = (xac_h - cfg.x_cg) / cfg.c_ref
@@ -315,7 +335,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
     horizontal tail, roll damping, C_L and C_m, the lateral derivatives, the drag."""
     wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
-    d = _wing_body_pitch(cfg, wb, t)
+    d = _wing_body_pitch(cfg, i, mach, wb, t)
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac)]
     t.per_alpha = {}
     tail_lateral = None
@@ -324,6 +344,12 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
         cd0 = zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.s_ref, reynolds_per_m)
         tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
                                           None if cd0 is None else cd0[1]["CD0_W"], t)
+        rd.notes.append(DOWNWASH_NOTE + (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if
+                                         cfg.delta_y is not None else "; no $WGSCHR DELTAY: the flow taken to separate "
+                                         "at the trailing edge (4.4.1-68A not read)"))
+        if cd0 is None:
+            rd.notes.append("q_H/q = 1 assumed at the horizontal tail: the wing's C_D0, which sets its wake's loss "
+                            "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
@@ -343,20 +369,25 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
     """The configuration's name as DATCOM prints it and the sections of the longitudinal derivatives; what the
     configuration lacks is left out, and noted."""
     sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"), "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"),
-                "CL_q": ("7.1.1.1", "7.3.1.1"), "Cl_p": ("7.1.2.1",)}
+                "CL_q": ("7.1.1.1", "7.3.1.1") + (("7.2.1.1",) if cfg.body is not None else ()),
+                "Cm_q": ("7.1.1.2",) + (("7.2.1.2", "7.3.1.3") if cfg.body is not None else ()), "Cl_p": ("7.1.2.1",)}
     config = ("WING-BODY" if cfg.body is not None else "WING") + ("-VERTICAL TAIL" if cfg.fin is not None else "")
+    rd.notes.append("CL_q and Cm_q of the wing: DATCOM 7.1.1.1 and 7.1.1.2's equations about the exposed panels' "
+                    "quarter-MAC (not 4.1.4.2's aerodynamic centre)" + (
+                        ", times K_W(B) + K_B(W), with the body's 7.2.1.1 and 7.2.1.2 terms (Digital DATCOM's "
+                        "equations, from the body's slender-body C_Lalpha and C_malpha)" if cfg.body is not None else ""))
     if cfg.tail is None:
-        for d in ("Cm_q", "CL_alphadot", "Cm_alphadot"):
+        for d in ("CL_alphadot", "Cm_alphadot"):
             del t.values[d]
-        rd.notes.append("no horizontal tail: Cm_q, CL_alphadot and Cm_alphadot are not estimated (the wing's own "
-                        "terms, DATCOM 7.1.1.3 and 7.1.1.4, are not implemented)")
+        rd.notes.append("no horizontal tail: CL_alphadot and Cm_alphadot are not estimated (Digital DATCOM gives the "
+                        "wing's, 7.1.4.1 and 7.1.4.2, only for a pointed wing, taper 0, and the wing-body's with them)")
     else:  # the tail's methods after the wing-body's
         for name, more in (("CL_alpha", ("4.4.1", "4.5.1.1")), ("Cm_alpha", ("4.4.1", "4.5.2.1")), ("CL_q", ("7.4.1.1",)),
                            ("Cm_q", ("7.4.1.3",)), ("CL_alphadot", ("4.4.1", "7.4.1.4")),
                            ("Cm_alphadot", ("4.4.1", "7.4.1.4")), ("Cl_p", ("7.4.2.1",))):
             sections[name] = sections.get(name, ()) + more
-        rd.notes.append("Cm_q: the horizontal tail's term (DATCOM 7.4.1.3) only; the wing-body's own pitch damping "
-                        "(7.3.1.3) is not included")
+        rd.notes.append("CL_alphadot and Cm_alphadot: the horizontal tail's terms with the downwash gradient at each α "
+                        "(as Digital DATCOM gives them for a tapered wing: no wing or body terms)")
         config += "-HORIZONTAL TAIL"
     config += "-VENTRAL FIN" if cfg.ventral is not None else ""
     # The aerodynamic centre is estimated to within a few per cent of the chord (docs/estimation.md, "Accuracy"):

@@ -265,3 +265,49 @@ def wing_zero_lift_moment(aspect: float, quarter_sweep: float, section_moment: f
     twist and Mach-number terms, read from charts, are not included)."""
     c = math.cos(quarter_sweep)
     return aspect * c * c / (aspect + 2.0 * c) * section_moment
+
+
+def wing_pitch_damping(section_slope_incompressible: float, aspect: float, quarter_sweep: float, x_bar: float,
+                       mach: float) -> float:
+    """C_mq of a wing [1/rad] on its own area and mean aerodynamic chord, about a moment centre x̄ c̄ ahead of its
+    aerodynamic centre (x̄ the aerodynamic centre's distance aft of the moment centre over c̄), DATCOM 7.1.1.2 as
+    Digital DATCOM evaluates it (SUBPAW, datcom.f lines 29387-29400):
+
+        C_mq,M=0 = −0.7 c_lα,M=0 cos Λ [A (½ x̄ + 2 x̄²)/(A + 2 cos Λ) + A³ tan²Λ/(24 (A + 6 cos Λ)) + ⅛],
+
+    and above M = 0.2 times [A³ tan²Λ/(A B + 6 cos Λ) + 3/B] / [A³ tan²Λ/(A + 6 cos Λ) + 3], B = √(1 − M² cos²Λ),
+    with the section's incompressible lift slope c_lα,M=0 [1/rad] and Λ the quarter-chord sweep [rad]."""
+    c, tan2 = math.cos(quarter_sweep), math.tan(quarter_sweep) ** 2
+    a3 = aspect ** 3 * tan2
+    low = -0.7 * section_slope_incompressible * c * (aspect * (0.5 * x_bar + 2.0 * x_bar ** 2) / (aspect + 2.0 * c)
+                                                     + a3 / (24.0 * (aspect + 6.0 * c)) + 0.125)
+    if mach <= 0.2:
+        return low
+    b = math.sqrt(1.0 - mach * mach * c * c)
+    return (a3 / (aspect * b + 6.0 * c) + 3.0 / b) / (a3 / (aspect + 6.0 * c) + 3.0) * low
+
+
+def body_pitch_terms(lift_slope: float, moment_slope: float, length: float, x_cg: float, volume: float,
+                     centroid: float, max_area: float, base_area: float, s_ref: float,
+                     c_ref: float) -> tuple[float, float, float, float]:
+    """(C_Lq, C_mq, C_Lα̇, C_mα̇) [1/rad] of a body, referred to S and c̄, DATCOM 7.2.1.1, 7.2.1.2 and 7.2.1.3 as
+    Digital DATCOM evaluates them subsonic (DYNBOD, datcom.f lines 8942-8967; S_b' of lines 1894-1900), from the
+    body's C_Lα and C_mα (about the moment centre) [1/rad] on S and c̄, its length l_B [m], the moment centre x_cg
+    [m] from its nose, its volume V_B [m³] and the volume's centroid x_c [m] from the nose, its largest and base
+    cross-sections [m²]: with x_m = x_cg/l_B, τ = V_B/(S_max l_B), S_b' = max(S_base, 0.3 S_max), k = S_b'/S,
+
+        C_Lq = 2 C_Lα (1 − x_m) k (l_B/c̄)²,
+        C_mq = 2 C_mα [(1 − x_m)² − τ (x_c/l_B − x_m)]/(1 − x_m − τ) k (l_B/c̄)²,
+        C_Lα̇ = 2 C_Lα τ k l_B/c̄,    C_mα̇ = 2 C_mα τ (x_c/l_B − x_m)/(1 − x_m − τ) k (l_B/c̄)²
+
+    (the program's scaling: its C_Lα and C_mα are already on S and c̄)."""
+    xm = x_cg / length
+    tau = volume / (max_area * length)
+    k = max(base_area, 0.3 * max_area) / s_ref
+    ratio = length / c_ref
+    den = 1.0 - xm - tau
+    cl_q = 2.0 * lift_slope * (1.0 - xm) * k * ratio ** 2
+    cm_q = 2.0 * moment_slope * ((1.0 - xm) ** 2 - tau * (centroid / length - xm)) / den * k * ratio ** 2
+    cl_ad = 2.0 * lift_slope * tau * k * ratio
+    cm_ad = 2.0 * moment_slope * tau * (centroid / length - xm) / den * k * ratio ** 2
+    return cl_q, cm_q, cl_ad, cm_ad

@@ -13,8 +13,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, downwash, separates_at_leading_edge
-from app.aerodynamics.planform import Panel
+from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_at_leading_edge
+from app.aerodynamics.lateral import body_slender
+from app.aerodynamics.planform import Body, Panel
 
 
 def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float,
@@ -62,7 +63,7 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     C_Lα,H = C_Lα,H q_H/q (1 − dε/dα) (4.5.1.1; DATCOM's wing-body-tail lift slope, WBTAIL), C_mα,H = −C_Lα,H l_H/c̄
     (4.5.2.1), C_Lq, C_mq (7.4.1.1, 7.4.1.3) and C_Lα̇, C_mα̇ (7.4.1.4) with dε/dα and q_H/q at each α, and
     C_L,H = C_Lα,H q_H/q (α − ε − α0,H)."""
-    at = [flow.alphas_deg.index(a) for a in alphas_deg]
+    at = [_nearest(flow.alphas_deg, a) for a in alphas_deg]
     eta = [flow.q_ratio[i] for i in at]
     deps = [flow.gradient[i] for i in at]
     eps = [math.radians(flow.epsilon_deg[i]) for i in at]
@@ -80,7 +81,26 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
         epsilon_deg=tuple(flow.epsilon_deg[i] for i in at), q_ratio=tuple(eta))
 
 
+def _nearest(values: Sequence[float], x: float) -> int:
+    return min(range(len(values)), key=lambda j: abs(values[j] - x))
+
+
 def wing_lift_table(schedule_deg: Sequence[float], lift_slope: float, alpha_zero: float) -> tuple[float, ...]:
     """The exposed wing's C_L at each α [deg] of the schedule, linear: C_Lα,e (α − α0), its slope [1/rad] referred
     to S_ref and α0 [rad] (where the wing's nonlinear lift, 4.1.3.3, is not estimated)."""
     return tuple(lift_slope * (math.radians(a) - alpha_zero) for a in schedule_deg)
+
+
+def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: float,
+               x_cg: float) -> tuple[float, float, float, float]:
+    """The body's (C_Lq, C_mq, C_Lα̇, C_mα̇) [1/rad] on S and c̄ (7.2.1.1-7.2.1.3, ``methods.body_pitch_terms``) with
+    its slender-body C_Lα and C_mα about the moment centre (4.2.1.1, 4.2.2.1: ``lateral.body_slender``), its
+    volume and the volume's centroid by trapezoids over the deck's stations (DYNBOD, datcom.f lines 8940-8945),
+    lengths from its nose; ``length`` DATCOM's l_B [m]."""
+    lift, moment = body_slender(body, k2k1, s_ref, c_ref, x_cg)
+    xs = [x - body.x[0] for x in body.x]
+    areas = [body.area_at(x) for x in body.x]
+    volume = sum(0.5 * (xs[j] - xs[j - 1]) * (areas[j] + areas[j - 1]) for j in range(1, len(xs)))
+    first = sum(0.5 * (xs[j] - xs[j - 1]) * (areas[j] * xs[j] + areas[j - 1] * xs[j - 1]) for j in range(1, len(xs)))
+    return m.body_pitch_terms(lift, moment, length, x_cg - body.x[0], volume, first / volume, body.max_area,
+                              areas[-1], s_ref, c_ref)

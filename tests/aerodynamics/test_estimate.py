@@ -85,7 +85,7 @@ def test_every_default_assumed_is_in_the_notes() -> None:
     notes = "\n".join(e.notes)  # type: ignore[attr-defined]
     for said in ("$OPTINS SREF not given", "$OPTINS CBARR not given", "$SYNTHS XCG not given",
                  "$WGPLNF CHSTAT not given", "W section lift-curve slope 0.1/deg/β",
-                 "q_H/q = 1 assumed", "k2-k1", "values given at α within ±8°"):
+                 "DELTAY: the flow taken to separate", "k2-k1", "values given at α within ±8°"):
         assert said in notes, said
     assert "$HTPLNF CHSTAT" not in notes  # given for the tail
 
@@ -95,10 +95,10 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     namelists = {k: v for k, v in case.namelists.items() if k not in ("HTPLNF", "HTSCHR")}
     e = estimate(namelists, case.dim)
     assert e.configuration == "WING-BODY"
-    assert any("Cm_q, CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
+    assert any("CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
     # example 3's wing-body has its moment centre almost at its aerodynamic centre (DATCOM prints C_mα = -0.106
     # against C_Lα = 3.59, a margin of 3 % c̄): inside the accuracy of the estimated centre, so no C_mα is given
-    assert set(e.values) == {"CL_alpha", "CL_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha", "CL"}
+    assert set(e.values) == {"CL_alpha", "CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha", "CL"}
     assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 5%") for n in e.notes)
     moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": 2.0}}  # the cg 0.6 ft ahead: stable, and given
     assert estimate(moved, case.dim).values["Cm_alpha"][0][0] < 0
@@ -111,7 +111,8 @@ def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> 
     assert e.machs == (0.2, 0.6)  # type: ignore[attr-defined]
     cla = e.values["CL_alpha"]  # type: ignore[attr-defined]
     assert cla[1][0] > cla[0][0] > 0  # Prandtl-Glauert: the lift slope grows with Mach
-    assert all(len(row) == 4 and len(set(row)) == 1 for row in cla)  # constant over the linear range
+    # the tail behind DATCOM 4.4.1's downwash at each α: C_Lα varies a little over the linear range
+    assert all(len(row) == 4 and max(row) - min(row) < 0.1 * max(row) for row in cla)
     assert all(v < 0 for row in e.values["Cm_q"] for v in row)  # type: ignore[attr-defined]
     clb = e.values["Cl_beta"][1]  # type: ignore[attr-defined]
     assert clb[3] < clb[2] < clb[1] < clb[0]  # the swept wing's dihedral effect grows with the lift
@@ -145,11 +146,12 @@ def test_lift_and_moment_coefficients_against_datcom() -> None:
     docs/estimation.md, "Accuracy"); a body alone lifts from zero at α = 0."""
     e = estimate(cases("ex3")[0].namelists, "FT", machs=(0.6,))
     a = e.alphas_deg
-    for j in range(len(a) - 1):
+    for j in range(len(a) - 1):  # the slopes at each α (the downwash's): the coefficients' changes between them
         step = math.radians(a[j + 1] - a[j])
         for coefficient, slope in (("CL", "CL_alpha"), ("Cm", "Cm_alpha")):
             change = (e.values[coefficient][0][j + 1] - e.values[coefficient][0][j]) / step
-            assert change == pytest.approx(e.values[slope][0][j], rel=1e-9), (coefficient, a[j])
+            mean = 0.5 * (e.values[slope][0][j] + e.values[slope][0][j + 1])
+            assert change == pytest.approx(mean, rel=0.1, abs=0.01), (coefficient, a[j])  # ε(α) curves
     cl = printed("ex3", "CONFIGURATION BUILDUP, EXAMPLE PROBLEM 3, CASE 1", "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL",
                  0.6, "CL")
     for j, alpha in enumerate(a):
