@@ -70,7 +70,7 @@ def test_a_body_with_a_tail_and_no_wing_is_estimated_with_its_references_given()
     e = estimate(parse_deck(deck).cases[0].namelists, "FT")
     assert e.configuration == "BODY-HORIZONTAL TAIL"
     assert {"CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CY_beta", "Cn_beta", "Cl_beta", "CL", "Cm"} == set(e.values)
-    assert any(n.startswith("no wing: CL_alphadot, Cm_alphadot and Cl_p are not estimated") for n in e.notes)
+    assert any(n.startswith("no wing: Cl_p is not estimated, nor CL_alphadot and Cm_alphadot") for n in e.notes)
     without = "\n".join(line for line in deck.splitlines() if "$OPTINS" not in line)
     with pytest.raises(Refused) as err:
         estimate(parse_deck(without).cases[0].namelists, "FT")

@@ -313,7 +313,7 @@ def test_a_body_alone_against_datcoms() -> None:
             assert e.values[derivative][0][j] == pytest.approx(printed(name, case, conf, 0.6, column)[-2.0],
                                                                rel=0.02), (name, derivative)
         assert e.values["Cl_beta"][0][j] == 0.0
-        assert "Cl_p" not in e.values and "CL_q" not in e.values
+        assert "Cl_p" not in e.values and "CL_q" in e.values  # the body's own pitch terms (7.2.1.1-7.2.1.3)
 
 
 def test_a_body_with_its_horizontal_tail_against_example_3() -> None:
