@@ -457,7 +457,11 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     machs, linear = _conditions(rd, machs, alphas_deg)
     if not rd.has("WGPLNF"):
         return estimate_body_tail(rd, machs, linear, naca)  # a body alone or with its tails
-    cfg = replace(_layout(rd, machs, naca), schedule=tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear))))
+    schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
+    if len(schedule) == 1 and rd.has("HTPLNF"):  # the downwash's slope needs neighbours (DATCOM's would be zero)
+        schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)
+        rd.notes.append("a single angle of attack: the downwash's slope dε/dα taken over α ± 1°")
+    cfg = replace(_layout(rd, machs, naca), schedule=schedule)
     alphas_rad = tuple(math.radians(a) for a in linear)
     t = _Tables()
     for i, mach in enumerate(machs):

@@ -79,3 +79,18 @@ def test_table_slope_is_the_parabolas() -> None:
         assert table_value(x, xs, ys)[1] == pytest.approx(6.0 * x - 1.0)
     assert table_value(-2.0, xs, ys)[1] == pytest.approx((ys[1] - ys[0]) / 2.0)
     assert table_value(4.0, xs, ys)[1] == pytest.approx((ys[3] - ys[2]) / 3.0)
+
+
+def test_a_two_angle_schedule_gives_one_slope_over_it() -> None:
+    """With two angles of attack the program's table reading takes the chord between them for both: ε grows
+    with α, and dε/dα is the same at both, the chord's."""
+    deck, tail_semispan = CASES["navion_dump.out"]
+    v = _arrays("navion_dump.out")
+    a = v["A"]
+    wing = WakeWing(aspect=a[7], taper=a[27], area=a[3], mac=a[16], taper_theoretical=deck["ct"] / deck["cr"],
+                    semispan=deck["s"], root_chord=deck["cr"], tip_chord=deck["ct"], sweep_c4=math.radians(a[40]),
+                    tan_le=a[62], dihedral=math.radians(deck["dihedral"]), k_wb=v["WB"][2])
+    got = downwash(wing, TailPlace(a[12], a[24], tail_semispan), deck["sref"], (0.0, 4.0), (0.30, 0.58), a[126])
+    assert got.epsilon_deg[1] > got.epsilon_deg[0] > 0.0
+    assert got.gradient[0] == got.gradient[1] == pytest.approx((got.epsilon_deg[1] - got.epsilon_deg[0]) / 4.0)
+    assert got.q_ratio == (1.0, 1.0)  # no C_D0 given: no wake loss
