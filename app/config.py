@@ -79,6 +79,12 @@ class Settings(BaseSettings):
         "text: log lines for people; json: one JSON object a line, each with the request id of its request"))
     metrics_auth: Literal["open", "required"] = Field(default="open", description=(
         "who may read /metrics: open, or required (any valid key, e.g. a reader key for the scraper)"))
+    datcom: Path | None = Field(default=None, description=(
+        "The Digital DATCOM executable an estimate may run as its engine (`stabdb estimate --engine "
+        "digital-datcom`, the estimate route's engine field); unset: that engine is refused. Only this setting (or "
+        "the CLI's --datcom) names it, never an API client"))
+    datcom_timeout_s: float = Field(default=30.0, gt=0, le=600, description=(
+        "Longest a Digital DATCOM run may take [s]; then it is killed and the estimate answers 504"))
 
     @field_validator("trusted_proxies", mode="before")
     @classmethod

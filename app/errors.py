@@ -124,6 +124,14 @@ class Unsupported(AppError):
     code = "unsupported_media_type"
 
 
+class TimedOut(AppError):
+    """A program the server runs for the request (Digital DATCOM as an estimate's engine) did not finish within
+    its time limit and was killed."""
+
+    status = 504
+    code = "timeout"
+
+
 class Unavailable(AppError):
     """Try again shortly; raised with ``headers={"Retry-After": "<s>"}``, which go on the response (``envelope``)."""
 

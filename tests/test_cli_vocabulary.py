@@ -44,6 +44,7 @@ CLI_ONLY = {
            "--all` is `reviewed` left unset",
     "by": "who reviewed: the API takes it from the writer key's name",
     "allow_missing": "model.allow_missing", "case": "the deck's case number (the route takes one deck)",
+    "datcom": "the Digital DATCOM executable: the server's setting STABDB_DATCOM, never a client's path",
 }
 
 

@@ -139,7 +139,7 @@ def _report_import(run: Callable[[], ImportResult], as_json: bool) -> None:
         else:
             err.print(f"rejected: {exc.message}")
         code = 2 if exc.__class__.__name__ == "Invalid" and any(
-            d.get("field") in ("configuration", "length_unit", "kind", "case") for d in exc.details) else 1
+            d.get("field") in ("configuration", "length_unit", "kind", "case", "engine") for d in exc.details) else 1
         raise typer.Exit(code) from exc
     if as_json:
         print(json.dumps(result.as_dict(), default=str))
@@ -154,23 +154,40 @@ def _report_import(run: Callable[[], ImportResult], as_json: bool) -> None:
 
 @cli.command(rich_help_panel="Data")
 def estimate(
-    deck: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True, help="Digital DATCOM input deck")],
+    deck: Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True, help=(
+        "Digital DATCOM input deck, or a Digital DATCOM output (its input echo is the deck)"))],
     configuration: Annotated[str | None, typer.Option(help="configuration slug (created from the deck when new)")] = None,
     source: Annotated[str | None, typer.Option(help="source slug for the estimate (created when new)")] = None,
     case: Annotated[int | None, typer.Option(min=1, help="the deck's case to estimate (needed when several)")] = None,
     on_conflict: Annotated[str, typer.Option(help="reject | replace | skip")] = "reject",
     dry_run: Annotated[bool, typer.Option("--dry-run", help="answer the tables, store nothing")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print the report as JSON on stdout")] = False,
+    engine: Annotated[str, typer.Option(help="stabdb (our DATCOM methods) | digital-datcom (the program, run on "
+                                             "the deck) | both (two estimated sources)")] = "stabdb",
+    datcom: Annotated[Path | None, typer.Option(dir_okay=False, help="the Digital DATCOM executable (default: the "
+                                                                     "setting STABDB_DATCOM)")] = None,
 ) -> None:
-    """Estimate a deck's derivatives by the DATCOM methods and store them as an estimated source.
-    Exit 0 committed (or dry run), 1 rejected, 2 usage error."""
+    """Estimate a deck's derivatives by the DATCOM methods (or by Digital DATCOM itself) and store them as an
+    estimated source. Exit 0 committed (or dry run), 1 rejected, 2 usage error."""
     _check_on_conflict(on_conflict)
+    from app.config import get_settings
+    from app.estimates.digital_datcom import ENGINES, NOT_CONFIGURED
+
+    if engine not in ENGINES:
+        err.print(f"usage: --engine must be {', '.join(ENGINES)}, not {engine!r}")
+        raise typer.Exit(2)
+    exe = datcom or get_settings().datcom
+    if engine != "stabdb" and exe is None:
+        err.print(f"usage: --engine {engine}: {NOT_CONFIGURED}")
+        raise typer.Exit(2)
     arrow_without_pandas()
     from app.estimates.service import estimate_deck
     from app.formats.service import ImportOptions
 
     opts = ImportOptions(configuration=configuration, source=source, on_conflict=on_conflict, dry_run=dry_run)
-    _report_import(lambda: estimate_deck(deck.read_bytes(), deck.name, opts, "cli", case), as_json)
+    timeout = get_settings().datcom_timeout_s
+    _report_import(lambda: estimate_deck(deck.read_bytes(), deck.name, opts, "cli", case, engine, exe, timeout),
+                   as_json)
 
 
 FileArg = Annotated[Path, typer.Argument(exists=True, dir_okay=False, readable=True)]

@@ -3,7 +3,7 @@ answer is the import report with the estimate's tables (docs/estimation.md, "Est
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated
 
 from fastapi import APIRouter, Depends, Query, Request
 from fastapi.concurrency import run_in_threadpool
@@ -13,37 +13,25 @@ from starlette.datastructures import UploadFile
 
 from app.auth.deps import writer
 from app.auth.service import Principal
+from app.config import get_settings
 from app.db import session_scope
-from app.errors import ERROR_RESPONSES, Invalid, TooLarge
+from app.errors import ERROR_RESPONSES, ErrorEnvelope, Invalid, TooLarge
 from app.estimates import service
-from app.estimates.schemas import EstimateReportOut, EstimateRequest
+from app.estimates.schemas import EstimateForm, EstimateReportOut, EstimateRequest
 from app.formats.common import ImportOptions
-from app.ingest.options import ON_CONFLICT
 from app.ingest.responses import report_response
 from app.strict import unknown_form_field, validation_error
 
 router = APIRouter(prefix="/api/v1", tags=["estimates"], responses=ERROR_RESPONSES)
 
-_FORM_FIELDS = ("configuration", "source", "on_conflict", "dry_run", "case")
+_FORM_FIELDS = tuple(EstimateForm.model_fields)
 MAX_DECK_BYTES = 256 * 1024  # Digital DATCOM decks are a few kB (300 cards of 80 columns is 24 kB)
 _MULTIPART = {"multipart/form-data": {"schema": {"type": "object", "required": ["file"], "properties": {
-    "file": {"type": "string", "format": "binary", "description": "a Digital DATCOM input deck (for005)"},
-    "configuration": {"type": "string", "description": "configuration slug (created from the deck when new)"},
-    "source": {"type": "string", "description": "source slug for the estimate (created when new)"},
-    "on_conflict": {"type": "string", "enum": list(ON_CONFLICT), "default": "reject"},
-    "dry_run": {"type": "boolean", "default": False, "description": "answer the tables, store nothing"},
-    "case": {"type": "integer", "minimum": 1, "description": "the deck's case to estimate (needed when several)"},
+    "file": {"type": "string", "format": "binary", "description": "a Digital DATCOM input deck (for005), or a Digital "
+             "DATCOM output (for006) whose input echo is the deck"},
+    **EstimateForm.model_json_schema()["properties"],
 }}}}
 _JSON = {"application/json": {"schema": EstimateRequest.model_json_schema(ref_template="#/components/schemas/{model}")}}
-
-
-def _flag(name: str, raw: Any) -> bool:
-    if raw is None:
-        return False
-    text = str(raw).strip().lower()
-    if text not in ("true", "false", "1", "0", "yes", "no", "on", "off"):
-        raise Invalid.at(name, raw, "a boolean (true or false)")
-    return text in ("true", "1", "yes", "on")
 
 
 def _dry_run(query: bool | None, body: bool, in_body: bool) -> bool:
@@ -59,7 +47,9 @@ def _dry_run(query: bool | None, body: bool, in_body: bool) -> bool:
 @router.post("/estimate/datcom", response_model=EstimateReportOut, status_code=201,
              summary="Estimate derivatives by the DATCOM methods from a deck or a stored geometry; store them as "
                      "an estimated source (a dry run stores nothing)",
-             responses={200: {"model": EstimateReportOut, "description": "dry run or already stored"}},
+             responses={200: {"model": EstimateReportOut, "description": "dry run or already stored"},
+                        504: {"model": ErrorEnvelope, "description": "engine digital-datcom: the program did not "
+                              "finish within STABDB_DATCOM_TIMEOUT_S and was stopped"}},
              openapi_extra={"requestBody": {"required": True, "content": {**_MULTIPART, **_JSON}}})
 async def estimate_datcom(
     request: Request,
@@ -76,29 +66,26 @@ async def estimate_datcom(
         unknown = sorted(k for k in form if k not in (*_FORM_FIELDS, "file"))
         if unknown:
             raise unknown_form_field(unknown[0], form[unknown[0]], ("file", *_FORM_FIELDS))
-        on_conflict = str(form.get("on_conflict") or "reject")
-        if on_conflict not in ON_CONFLICT:
-            raise Invalid.at("on_conflict", on_conflict, f"one of {', '.join(ON_CONFLICT)}")
-        case_raw = form.get("case")
-        case = None
-        if case_raw not in (None, ""):
-            try:
-                case = int(str(case_raw))
-            except ValueError:
-                raise Invalid.at("case", case_raw, "an integer case number") from None
-        opts = ImportOptions(configuration=str(form["configuration"]) if form.get("configuration") else None,
-                             source=str(form["source"]) if form.get("source") else None, on_conflict=on_conflict,
-                             dry_run=_dry_run(dry_run, _flag("dry_run", form.get("dry_run")), "dry_run" in form))
+        try:
+            fields = EstimateForm.model_validate({k: v for k, v in form.items() if k != "file"})
+        except ValidationError as exc:
+            raise validation_error(exc, EstimateForm) from exc
+        opts = ImportOptions(configuration=fields.configuration, source=fields.source, on_conflict=fields.on_conflict,
+                             dry_run=_dry_run(dry_run, fields.dry_run, "dry_run" in form))
+        settings = get_settings()
         data = await run_in_threadpool(upload.file.read, MAX_DECK_BYTES + 1)
         if len(data) > MAX_DECK_BYTES:  # a deck is a few kB of cards: its parse is bounded before it starts
             raise TooLarge(f"a DATCOM deck larger than {MAX_DECK_BYTES // 1024} KiB")
         result = await run_in_threadpool(service.estimate_deck, data, upload.filename or "deck.dcm", opts, who.label,
-                                         case)
+                                         fields.case, fields.engine, settings.datcom, settings.datcom_timeout_s)
     elif kind == "application/json":
         try:
             body = TypeAdapter(EstimateRequest).validate_json(await request.body())
         except ValidationError as exc:
             raise validation_error(exc, EstimateRequest) from exc
+        if body.engine != "stabdb":
+            raise Invalid.at("engine", body.engine, "Digital DATCOM runs on an input deck: send the deck as a "
+                             "multipart file (field file) to use this engine")
         opts = ImportOptions(configuration=body.configuration, source=body.source, on_conflict=body.on_conflict,
                              dry_run=_dry_run(dry_run, body.dry_run, "dry_run" in body.model_fields_set))
 

@@ -2,10 +2,39 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 from app.formats.schemas import ImportReportOut
 from app.ingest.options import OnConflict
+from app.schemas_common import FormBool
+
+Engine = Literal["stabdb", "digital-datcom", "both"]
+ENGINE_DESCRIPTION = ("stabdb: our DATCOM methods; digital-datcom: the Digital DATCOM program the server is "
+                      "configured with (STABDB_DATCOM) run on the deck, its print file stored as an estimated source; "
+                      "both: the two, as two estimated sources of the one configuration")
+
+
+def _blank_is_none(value: Any) -> Any:
+    """An empty form field is a field not given (a browser's form sends its empty inputs)."""
+    return None if isinstance(value, str) and not value.strip() else value
+
+
+class EstimateForm(BaseModel):
+    """The form fields beside the deck file of ``POST /api/v1/estimate/datcom`` (multipart), read as the import
+    routes read theirs: strict booleans, the policies by name, unknown fields refused."""
+
+    model_config = ConfigDict(extra="forbid")
+    configuration: Annotated[str | None, BeforeValidator(_blank_is_none)] = Field(
+        default=None, description="configuration slug (created from the deck when new)")
+    source: Annotated[str | None, BeforeValidator(_blank_is_none)] = Field(
+        default=None, description="source slug for the estimate (created when new)")
+    on_conflict: OnConflict = "reject"
+    dry_run: FormBool = Field(default=False, description="answer the tables, store nothing")
+    case: Annotated[int | None, BeforeValidator(_blank_is_none)] = Field(
+        default=None, ge=1, description="the deck's case to estimate (needed when several)")
+    engine: Engine = Field(default="stabdb", description=ENGINE_DESCRIPTION)
 
 
 class Conditions(BaseModel):
@@ -26,6 +55,8 @@ class EstimateRequest(BaseModel):
     source: str | None = Field(default=None, description="source slug for the estimate (created when new)")
     on_conflict: OnConflict = "reject"
     dry_run: bool = Field(default=False, description="answer the tables, store nothing")
+    engine: Engine = Field(default="stabdb", description="stabdb only: Digital DATCOM runs on a deck (send the deck "
+                                                         "as a multipart file to use it)")
 
 
 class EstimateTables(BaseModel):

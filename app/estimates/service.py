@@ -9,6 +9,7 @@ import hashlib
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 from sqlalchemy.orm import Session
@@ -20,8 +21,20 @@ from app.configurations.geometry import from_deck_case, latest
 from app.configurations.schemas import DatcomGeometry
 from app.configurations.service import configuration_ref
 from app.errors import Invalid, NotFound
+from app.estimates import digital_datcom
 from app.formats import datcom_echo
-from app.formats.common import ConfigSpec, ImportOptions, ImportResult, SourceSpec, rejected, slug_ends, slugify, store
+from app.formats.common import (
+    REF_TOLERANCE,
+    ConfigSpec,
+    ImportOptions,
+    ImportResult,
+    SourceSpec,
+    rejected,
+    slug_ends,
+    slugify,
+    store,
+)
+from app.formats.import_datcom import datcom_batch
 
 FORMAT = "estimate"
 
@@ -90,10 +103,16 @@ FROM_ECHO = ("the deck was rebuilt from the Digital DATCOM output's input echo; 
 
 
 def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: str = "",
-                  case_number: int | None = None) -> EstimateResult:
+                  case_number: int | None = None, engine: str = "stabdb", datcom: Path | None = None,
+                  timeout_s: float = 30.0) -> EstimateResult:
     """Estimate one case of a Digital DATCOM input deck (``case_number``, 1-based; needed when the deck has
     several) and store it: into ``opts.configuration`` when named (its reference dimensions must agree), else a
-    new configuration with the deck's geometry."""
+    new configuration with the deck's geometry. ``engine``: ``stabdb`` (our DATCOM methods), ``digital-datcom``
+    (the program ``datcom`` run on the deck, its print file read as ``stabdb import datcom`` reads it) or ``both``
+    (the two, as two estimated sources of the one configuration, in one batch)."""
+    if engine not in digital_datcom.ENGINES:
+        raise Invalid.at("engine", engine, f"one of {', '.join(digital_datcom.ENGINES)}")
+    exe = digital_datcom.executable(datcom) if engine != "stabdb" else None  # refused before any work
     sha = hashlib.sha256(data).hexdigest()
     try:
         text = data.decode("utf-8")
@@ -119,24 +138,67 @@ def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     if not 1 <= n <= len(deck.cases):
         raise Invalid.at("case", n, f"the deck holds {len(deck.cases)} case(s)")
     case = deck.cases[n - 1]
-    reynolds, note = deck_reynolds(case)
-    try:
-        e = _with_note(estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
-                                reynolds_per_m=reynolds), note)
-        if echoed is not None:
-            e = replace(e, notes=(*e.notes, FROM_ECHO))
-    except Refused as exc:
-        return _refusal(file_name, sha, exc)
     what = case.caseid or file_name
-    x_cg, z_cg = e.moment_centre
-    # a new configuration is created with the deck's geometry; a named existing one gets it as a new version
-    # when it differs, and must have the same reference dimensions
-    spec = ConfigSpec(slug=opts.configuration or slug_ends(slugify(what), limit=60), name=what[:200], s_ref=e.s_ref,
-                      b_ref=e.b_ref, c_ref=e.c_ref, mrp=(x_cg, 0.0, z_cg),
-                      mrp_datum="DATCOM body-axis origin (X aft from the nose datum, Z up)",
-                      description=f"created by a DATCOM-method estimate of {file_name}",
-                      geometry=from_deck_case(case), geometry_origin=f"estimate of {file_name}")
-    return _store(e, spec, file_name, sha, opts, created_by, what)
+    cslug = opts.configuration or slug_ends(slugify(what), limit=60)
+    e: Estimate | None = None
+    spec: ConfigSpec | None = None
+    rows: list[dict[str, Any]] = []
+    sources: list[SourceSpec] = []
+    notes: list[str] = []
+    if engine != "digital-datcom":
+        reynolds, note = deck_reynolds(case)
+        try:
+            e = _with_note(estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                                    reynolds_per_m=reynolds), note)
+            if echoed is not None:
+                e = replace(e, notes=(*e.notes, FROM_ECHO))
+        except Refused as exc:
+            return _refusal(file_name, sha, exc)
+        x_cg, z_cg = e.moment_centre
+        # a new configuration is created with the deck's geometry; a named existing one gets it as a new version
+        # when it differs, and must have the same reference dimensions
+        spec = ConfigSpec(slug=cslug, name=what[:200], s_ref=e.s_ref, b_ref=e.b_ref, c_ref=e.c_ref,
+                          mrp=(x_cg, 0.0, z_cg), mrp_datum="DATCOM body-axis origin (X aft from the nose datum, Z up)",
+                          description=f"created by a DATCOM-method estimate of {file_name}",
+                          geometry=from_deck_case(case), geometry_origin=f"estimate of {file_name}")
+        sslug = opts.source or slug_ends(f"estimate-{slugify(what)}", limit=54)
+        rows, sources, notes = _rows(e, cslug, sslug), [_source(e, sslug, what)], list(e.notes)
+    if exe is None:
+        assert spec is not None
+        res = store(FORMAT, file_name, sha, rows, list(range(1, len(rows) + 1)), [spec], sources, opts, notes,
+                    created_by)
+        return EstimateResult.of(res, e)
+    if len(deck.cases) > 1 and sum((c.caseid or "").strip() == (case.caseid or "").strip() for c in deck.cases) > 1:
+        raise Invalid.at("case", n, "Digital DATCOM's print file tells the cases apart by their CASEID titles, and "
+                         "this case's title is not its own: give each case of the deck its own CASEID card")
+    default = f"digital-datcom-{slugify(what)}"
+    dslug = (opts.source if engine == "digital-datcom" else f"{opts.source}-digital-datcom") if opts.source else default
+    ran = digital_datcom.run(exe, text, timeout_s)
+    batch = datcom_batch(ran.output, f"{file_name} (Digital DATCOM run)", replace(
+        opts, configuration=cslug, source=slug_ends(dslug, limit=54)), case.caseid or "")
+    if isinstance(batch, ImportResult):  # the program's print file could not be read: said as the importer says it
+        return EstimateResult.of(batch, e)
+    run_notes = [f"Digital DATCOM {batch.version or '(no version line)'}: the executable {ran.executable} (sha256 "
+                 f"{ran.executable_sha256[:16]}) ran on the deck (sha256 {sha[:16]}) in {ran.seconds:.2f} s; its print "
+                 "file is read as `stabdb import datcom` reads it", *batch.notes]
+    program = [replace(s, name=f"Digital DATCOM run: {what}"[:200], citation=file_name, notes="; ".join(run_notes),
+                       method=f"Digital DATCOM {batch.version} ({ran.executable}, sha256 {ran.executable_sha256[:16]}) "
+                              f"on deck sha256 {sha[:16]}"[:200]) for s in batch.sources]
+    if spec is None:
+        configs = batch.configs
+    else:
+        configs = [spec]  # the program's rows go into our configuration: the same deck, the same references
+        theirs = batch.configs[0] if batch.configs else None
+        if theirs is not None and any(a is not None and b is not None and abs(a - b) > REF_TOLERANCE * abs(a) for a, b
+                                      in ((spec.s_ref, theirs.s_ref), (spec.c_ref, theirs.c_ref), (spec.b_ref,
+                                                                                                     theirs.b_ref))):
+            run_notes.append(f"Digital DATCOM printed other reference dimensions (S {theirs.s_ref}, c {theirs.c_ref}, "
+                             f"b {theirs.b_ref} in m) than the estimate read (S {spec.s_ref}, c {spec.c_ref}, b "
+                             f"{spec.b_ref})")
+    lines = list(range(1, len(rows) + 1)) + batch.lines
+    res = store(FORMAT, file_name, hashlib.sha256(f"{sha}|{engine}".encode()).hexdigest(), rows + batch.rows, lines,
+                configs, sources + program, opts, notes + run_notes, created_by)
+    return EstimateResult.of(res, e)
 
 
 def isa_reynolds(altitude_m: float, machs: tuple[float, ...]) -> tuple[float, ...]:

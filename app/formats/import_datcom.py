@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+from dataclasses import dataclass
 from typing import Any
 
 from app.configurations.deck import Case, DeckError, parse_deck
@@ -24,7 +25,29 @@ from app.formats.datcom_echo import deck_from_output
 from app.formats.errors import FormatError
 
 
+@dataclass(frozen=True)
+class Batch:
+    """What an import of a print file stores: its rows (with their lines), configurations and sources."""
+
+    sha: str
+    version: str  # the program's version line (e.g. "REV. JAN 96")
+    rows: list[dict[str, Any]]
+    lines: list[int]
+    configs: list[ConfigSpec]
+    sources: list[SourceSpec]
+    notes: list[str]
+
+
 def import_datcom(data: bytes, file_name: str, opts: ImportOptions, created_by: str = "") -> ImportResult:
+    b = datcom_batch(data, file_name, opts)
+    if isinstance(b, ImportResult):
+        return b
+    return store("datcom", file_name, b.sha, b.rows, b.lines, b.configs, b.sources, opts, b.notes, created_by)
+
+
+def datcom_batch(data: bytes, file_name: str, opts: ImportOptions, case: str | None = None) -> Batch | ImportResult:
+    """A print file read into what its import stores (or the rejected result): every case, or only the case with
+    the CASEID title ``case`` (an estimate's Digital DATCOM engine, docs/estimation.md)."""
     sha = hashlib.sha256(data).hexdigest()
     try:
         text = datcom.decode(data)
@@ -32,6 +55,8 @@ def import_datcom(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         values, notes = datcom.values(parsed)
     except FormatError as exc:
         return rejected("datcom", file_name, sha, exc.line, exc.message, exc.column, exc.value)
+    if case is not None:
+        values = [v for v in values if v.case.strip() == case.strip()]
     cases = list(dict.fromkeys(v.case for v in values))
     deck_cases = _echoed_cases(text, notes)
     # A configuration is its geometry: the reference dimensions, the components and the geometry cards of
@@ -119,7 +144,7 @@ def import_datcom(data: bytes, file_name: str, opts: ImportOptions, created_by: 
                      "alpha_deg": v.alpha_deg, "beta_deg": 0.0, "value": v.value,
                      "units": "per_deg" if v.per == "deg" else "per_rad", "axes": v.axes, "reynolds": v.reynolds})
         lines.append(v.line)
-    return store("datcom", file_name, sha, rows, lines, configs, sources, opts, notes, created_by)
+    return Batch(sha, parsed.version, rows, lines, configs, sources, notes)
 
 
 
