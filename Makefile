@@ -47,6 +47,7 @@ bench: venv
 	$(BIN)/python bench/studies_bench.py
 	$(BIN)/python bench/envelope_bench.py
 	$(BIN)/python bench/estimate_accuracy.py
+	$(BIN)/python bench/estimate_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/query_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/lookup_bench.py
 	STABDB_BENCH_POSTGRES_URL=$${STABDB_BENCH_POSTGRES_URL-postgresql+psycopg://postgres@127.0.0.1:5432/postgres} $(BIN)/python bench/parquet_bench.py

@@ -1,0 +1,85 @@
+"""The time of one complete aircraft's estimate (``app.aerodynamics.estimate``) against reading its deck
+(``parse_deck``, the raw baseline): the Navion (its deck rebuilt from tests/formats/data/real/datcom/Navion.out)
+and a wing-body-tail deck generated here (example 3's wing, body, horizontal and vertical tails at four Mach
+numbers and nine α). Each estimate from cold: the vortex lattice's caches are cleared before every run, so no run
+reuses an earlier one's solve. Prints absolute ms, the ratio and the target (100 ms per complete aircraft).
+
+Run: ``make bench`` (or ``.venv/bin/python bench/estimate_bench.py``); ``--profile`` prints the cProfile of the
+estimates, by cumulative time, instead.
+"""
+
+from __future__ import annotations
+
+import cProfile
+import pstats
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from app.aerodynamics import estimate, vortex  # noqa: E402
+from app.configurations.deck import Case, parse_deck  # noqa: E402
+from app.estimates.service import deck_reynolds  # noqa: E402
+from app.formats.datcom_echo import deck_from_output  # noqa: E402
+from tests.helpers.decks import FIN, ex3  # noqa: E402
+
+TARGET_MS = 100.0
+RUNS = 50
+
+
+def decks() -> dict[str, str]:
+    navion = deck_from_output((ROOT / "tests/formats/data/real/datcom/Navion.out").read_text()) or ""
+    generated = ex3(("NMACH=1.0, MACH(1)=0.6, NALPHA=5.0,", "NMACH=4.0, MACH(1)=0.2,0.3,0.4,0.5, NALPHA=9.0,"),
+                    ("ALSCHD(1)=-2.0,0.0,2.0,4.0,12.0, RNNUB(1)=4.26E6$",
+                     "ALSCHD(1)=-4.,-2.,0.,2.,4.,6.,8.,10.,12., RNNUB(1)=4.26E6$"), extra=FIN)
+    return {"Navion (Navion.out's deck)": navion, "generated wing-body-tail (ex3 + fin, 4 Mach × 9 α)": generated}
+
+
+def _cold() -> None:
+    for f in vars(vortex).values():
+        if hasattr(f, "cache_clear"):
+            f.cache_clear()
+
+
+def run(case: Case) -> object:
+    reynolds, _ = deck_reynolds(case)
+    return estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                    reynolds_per_m=reynolds)
+
+
+def median_ms(f: Callable[[], object], runs: int = RUNS) -> float:
+    ts = []
+    for _ in range(runs):
+        _cold()
+        t = time.perf_counter()
+        f()
+        ts.append(time.perf_counter() - t)
+    return statistics.median(ts) * 1e3
+
+
+def main() -> None:
+    cases = {name: (text, parse_deck(text).cases[0]) for name, text in decks().items()}
+    if "--profile" in sys.argv:
+        prof = cProfile.Profile()
+        for _, case in cases.values():
+            for _ in range(3):
+                _cold()
+                prof.runcall(run, case)
+        pstats.Stats(prof).sort_stats("cumulative").print_stats(25)
+        return
+    print("| deck | estimate [ms] | reading the deck [ms] | ratio | target |")
+    print("| --- | --- | --- | --- | --- |")
+    for name, (text, case) in cases.items():
+        est = median_ms(lambda case=case: run(case))  # type: ignore[misc]
+        read = median_ms(lambda text=text: parse_deck(text))  # type: ignore[misc]
+        print(f"| {name} | {est:.1f} | {read:.2f} | {est / read:.0f} | {'✓' if est <= TARGET_MS else '✗'} "
+              f"< {TARGET_MS:.0f} ms |")
+    print(f"\nmedian of {RUNS} runs each, every estimate from cold (the lattice caches cleared)")
+
+
+if __name__ == "__main__":
+    main()
