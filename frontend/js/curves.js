@@ -1,5 +1,6 @@
 // Curves view: derivatives against α (one trace per source), formation and β-symmetry views.
 import { api, showError } from "./api.js";
+import { conflictReport, offerConflict } from "./conflict.js";
 import { plotConfig, plotText } from "./plots.js";
 import { getState, setState } from "./state.js";
 import { $, fill } from "./dom.js";
@@ -151,16 +152,22 @@ async function offerEstimate(cfg) {
   btn.dataset.version = btn.hidden ? "" : String(config.geometry_version);
 }
 
-async function runEstimate() {
+async function runEstimate({ onConflict = "reject", source = null } = {}) {
   const cfg = $("c-estimate").dataset.configuration;
   const mach = Number($("c-mach").value);
   const status = $("c-estimate-status");
   status.textContent = "Estimating…";
   let body;
   try {
-    body = await api("/api/v1/estimate/datcom", { body: { configuration: cfg,
-      conditions: { mach: [mach], alpha_deg: ESTIMATE_ALPHAS } } });
+    body = await api("/api/v1/estimate/datcom", { body: { configuration: cfg, on_conflict: onConflict,
+      ...(source ? { source } : {}), conditions: { mach: [mach], alpha_deg: ESTIMATE_ALPHAS } } });
   } catch (e) {
+    const conflict = conflictReport(e);
+    if (conflict) {  // already estimated here: replace it, or keep both (a new source)
+      await offerConflict(status, conflict, (again) => runEstimate(again).catch((err) => showError(`Could not estimate: ${err.message}`)), "c-estimate");
+      document.body.dataset.estimated = String(Number(document.body.dataset.estimated || 0) + 1);
+      return;
+    }
     const report = e.body && e.body.error && e.body.error.report;
     status.textContent = `Not estimated: ${report && report.message ? report.message : e.message}`;
     document.body.dataset.estimated = String(Number(document.body.dataset.estimated || 0) + 1);
@@ -200,7 +207,7 @@ export async function showCurves() {
     if (q.get("axes")) $("c-axes").value = q.get("axes");
     if (q.get("mode")) document.querySelector(`input[name=c-view][value=${q.get("mode")}]`)?.click();
     $("c-configuration").addEventListener("change", () => update(1));
-    $("c-estimate").addEventListener("click", () => runEstimate().catch((e) => showError(`Could not estimate: ${e.message}`)));
+    $("c-estimate").addEventListener("click", () => runEstimate({}).catch((e) => showError(`Could not estimate: ${e.message}`)));
     $("c-coefficient").addEventListener("change", () => update(2));
     for (const id of ["c-mach", "c-beta", "c-offset", "c-units", "c-axes"]) $(id).addEventListener("change", () => update(3));
     document.querySelectorAll("input[name=c-view]").forEach((r) => r.addEventListener("change", () => update(3)));

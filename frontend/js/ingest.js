@@ -1,5 +1,6 @@
 // Ingest view: dry run with the rejected cells in a table, then commit; batches with rollback.
 import { api, ApiError, showError } from "./api.js";
+import { conflictReport, offerConflict } from "./conflict.js";
 import { $, cell } from "./dom.js";
 
 let ready = false;
@@ -26,6 +27,18 @@ async function send(dryRun) {
   } catch (e) {
     if (!(e instanceof ApiError) || !e.body) throw e;
     body = e.body; ok = false;  // a rejected file: its report and the cells at fault ride in the error envelope
+    const conflict = fmt === "estimate" ? conflictReport(e) : null;
+    if (conflict) {  // an estimate already stored there: replace it, or store this one as a new source
+      $("i-errors").tBodies[0].replaceChildren();
+      $("i-commit").disabled = true;
+      await offerConflict($("i-status"), conflict, ({ onConflict, source }) => {
+        $("i-conflict").value = onConflict;
+        if (source) $("i-source").value = source;
+        send(dryRun).catch((err) => showError(`Could not estimate: ${err.message}`));
+      }, "i-estimate");
+      document.body.dataset.ingestChecked = String(Number(document.body.dataset.ingestChecked || 0) + 1);
+      return;
+    }
   }
   const report = body.error ? body.error.report : body;
   const errors = body.error ? body.error.details : [];
