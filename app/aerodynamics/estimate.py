@@ -80,13 +80,15 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
     for i, mach in enumerate(machs):
         if not 0.0 <= mach <= MAX_MACH:
             raise Refused("FLTCON", f"MACH({i + 1})", f"Mach {mach:g}: only subsonic flight below Mach "
-                                                      f"{MAX_MACH:g} (subcritical) is implemented")
+                                                      f"{MAX_MACH:g} (subcritical) is implemented",
+                          f"MACH({i + 1}) at most {MAX_MACH:g}, the highest Mach accepted" if mach > MAX_MACH else None)
     alphas = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD")
     if not alphas:
         raise Refused("FLTCON", "ALSCHD", "no angle of attack given")
     linear = tuple(a for a in alphas if abs(a) <= LINEAR_ALPHA_DEG)
     if not linear:
-        raise Refused("FLTCON", "ALSCHD", f"no angle of attack within the linear range (±{LINEAR_ALPHA_DEG:g}°)")
+        raise Refused("FLTCON", "ALSCHD", f"no angle of attack within the linear range (±{LINEAR_ALPHA_DEG:g}°)",
+                      f"an ALSCHD angle between −{LINEAR_ALPHA_DEG:g}° and {LINEAR_ALPHA_DEG:g}°")
     if len(linear) < len(alphas):
         rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only: the α-dependence of DATCOM's "
                         "nonlinear methods (4.1.3.3, 4.3.1.3) is not estimated")

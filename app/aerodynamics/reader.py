@@ -21,12 +21,13 @@ DIM_METRES = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
 
 
 class Refused(ValueError):
-    """The deck asks for what the implemented methods do not cover (or gives too little to use them)."""
+    """The deck asks for what the implemented methods do not cover (or gives too little to use them); ``nearest``,
+    where there is one, the nearest input they do take (said after the message)."""
 
-    def __init__(self, namelist: str, variable: str | None, message: str) -> None:
+    def __init__(self, namelist: str, variable: str | None, message: str, nearest: str | None = None) -> None:
         where = f"${namelist}" + (f" {variable}" if variable else "")
-        super().__init__(f"{where}: {message}")
-        self.namelist, self.variable, self.message = namelist, variable, message
+        super().__init__(f"{where}: {message}" + (f"; nearest supported: {nearest}" if nearest else ""))
+        self.namelist, self.variable, self.message, self.nearest = namelist, variable, message, nearest
 
 
 
@@ -79,7 +80,10 @@ class NamelistReader:
             self.notes.append(f"${namelist} TYPE=0 is not one of DATCOM's planform types: read as straight-tapered "
                               "(TYPE=1), as Digital DATCOM goes on after its warning")
         elif typ is not None and float(typ) != 1.0:  # type: ignore[arg-type]
-            raise Refused(namelist, "TYPE", f"planform type {typ:g} (only straight-tapered, TYPE=1, is implemented)")
+            raise Refused(namelist, "TYPE", f"planform type {typ:g} (only straight-tapered, TYPE=1, is implemented)",
+                          "TYPE=1.0 with the same cards: a break given by SSPNOP, CHRDBP and SAVSO is then read as a "
+                          "cranked planform (the lattice on its true outline, the closed-form methods on a "
+                          "straight-tapered equivalent, noted as an approximation)")
         twist = self.raw(namelist, "TWISTA")
         if twist not in (None, 0.0):
             self.notes.append(f"${namelist} TWISTA={twist}: the linear twist's terms of the zero lift (DATCOM "
