@@ -21,8 +21,12 @@ RUN python3 -m venv /opt/stabdb \
  && pip install --no-cache-dir --disable-pip-version-check -c constraints.txt -e . \
  && useradd --system --uid 10001 --home-dir /srv/stabdb --shell /usr/sbin/nologin stabdb \
  && mkdir -p /data && chown stabdb /data
+# one BLAS thread per process: the workers and their analysis processes are the parallelism (one per core), and
+# OpenBLAS's own threads contending with them make the estimate's small lattice solves 10-100 times slower
+# (docs/benchmarks.md, the estimate's time)
 ENV STABDB_DATABASE_URL=sqlite:////data/stabdb.sqlite3 \
-    STABDB_WRITE_AUTH=required
+    STABDB_WRITE_AUTH=required \
+    OPENBLAS_NUM_THREADS=1
 USER stabdb
 VOLUME /data
 EXPOSE 8000

@@ -4,6 +4,10 @@ and a wing-body-tail deck generated here (example 3's wing, body, horizontal and
 numbers and nine α). Each estimate from cold: the vortex lattice's caches are cleared before every run, so no run
 reuses an earlier one's solve. Prints absolute ms, the ratio and the target (100 ms per complete aircraft).
 
+The table is measured twice, each in a process of its own: with OpenBLAS's threads as the environment leaves them,
+and with one thread (OPENBLAS_NUM_THREADS=1, as the container sets it): on a loaded machine the library's threads
+contend with every other process and the lattice's small solves slow down by 10-100 times.
+
 Run: ``make bench`` (or ``.venv/bin/python bench/estimate_bench.py``); ``--profile`` prints the cProfile of the
 estimates, by cumulative time, instead.
 """
@@ -11,8 +15,10 @@ estimates, by cumulative time, instead.
 from __future__ import annotations
 
 import cProfile
+import os
 import pstats
 import statistics
+import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -28,7 +34,7 @@ from app.formats.datcom_echo import deck_from_output  # noqa: E402
 from tests.helpers.decks import FIN, ex3  # noqa: E402
 
 TARGET_MS = 100.0
-RUNS = 50
+RUNS = 20
 
 
 def decks() -> dict[str, str]:
@@ -71,14 +77,22 @@ def main() -> None:
                 prof.runcall(run, case)
         pstats.Stats(prof).sort_stats("cumulative").print_stats(25)
         return
-    print("| deck | estimate [ms] | reading the deck [ms] | ratio | target |")
-    print("| --- | --- | --- | --- | --- |")
+    if "--table" not in sys.argv:
+        print("| deck | BLAS threads | estimate [ms] | reading the deck [ms] | ratio | target |")
+        print("| --- | --- | --- | --- | --- | --- |")
+        for threads in (os.environ.get("OPENBLAS_NUM_THREADS"), "1"):
+            env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+            subprocess.run([sys.executable, __file__, "--table"], check=True,
+                           env=env if threads is None else {**env, "OPENBLAS_NUM_THREADS": threads})
+        print(f"\nmedian of {RUNS} runs each, every estimate from cold (the lattice caches cleared); load average "
+              f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+        return
+    threads = os.environ.get("OPENBLAS_NUM_THREADS", "OpenBLAS's default")
     for name, (text, case) in cases.items():
         est = median_ms(lambda case=case: run(case))  # type: ignore[misc]
         read = median_ms(lambda text=text: parse_deck(text))  # type: ignore[misc]
-        print(f"| {name} | {est:.1f} | {read:.2f} | {est / read:.0f} | {'✓' if est <= TARGET_MS else '✗'} "
-              f"< {TARGET_MS:.0f} ms |")
-    print(f"\nmedian of {RUNS} runs each, every estimate from cold (the lattice caches cleared)")
+        print(f"| {name} | {threads} | {est:.1f} | {read:.2f} | {est / read:.0f} | "
+              f"{'✓' if est <= TARGET_MS else '✗'} < {TARGET_MS:.0f} ms |", flush=True)
 
 
 if __name__ == "__main__":

@@ -220,8 +220,8 @@ def induced_drag(panel: Panel, mach: float = 0.0, n_span: int = 8, n_chord: int 
         mesh = build_mesh(panel, mach, n, n_chord)
         matrix = influence(mesh)
         # α = 1 rad, and a yaw rate rb/2V = 1: the stream's normal velocity −(1 − 2y/b) per unit α
-        gamma0 = np.linalg.solve(matrix, -np.ones(len(mesh.y)))
-        dgamma = np.linalg.solve(matrix, 2.0 * mesh.y / panel.span)
+        gamma0, dgamma = np.linalg.solve(matrix, np.stack([-np.ones(len(mesh.y)), 2.0 * mesh.y / panel.span],
+                                                          axis=1)).T  # one factorisation for both
         g0, w0, ym, dy = _trefftz(mesh, n_chord, gamma0)
         dg, dw, _, _ = _trefftz(mesh, n_chord, dgamma)
         if not (g0 * w0 * dy).sum() > 0.0:
