@@ -1,6 +1,7 @@
 """The dashboard's Estimate actions when an estimate is already stored there (a real browser, both engines): the
 conflict is not a failure; the view offers to replace the stored values or to store the estimate as a new source,
-and either choice is then stored (docs/dashboard.md, Ingest and Curves)."""
+and either choice is then stored (docs/dashboard.md, Ingest and Curves); the Compare view then draws the
+differences of two estimated sources of the one configuration."""
 
 from __future__ import annotations
 
@@ -84,5 +85,18 @@ def test_an_estimate_stored_again_offers_replace_or_a_new_source(live: str, brow
     (series,) = [s for s in _api(live, "/api/v1/curves", configuration="ex3-cf", coefficient="CL_alpha", mach=0.6,
                                  source=slug)["series"]]
     assert next(p["value"] for p in series["points"] if p["alpha_deg"] == 0.0) != 1.0  # replaced by the estimate
+    # the Compare view takes two estimated sources of the one configuration and draws their differences
+    cmp = _api(live, "/api/v1/compare", configuration="ex3-cf", coefficient="CL_alpha", mach=0.6,
+               source=["ex3-cf-est", slug])
+    pg.page.goto(f"{live}/?view=compare&configuration=ex3-cf&coefficient=CL_alpha&mach=0.6&source=ex3-cf-est"
+                 f"&source={slug}")
+    pg.wait("compareDrawn", 1)
+    traces = pg.page.evaluate("document.getElementById('k-plot').data.map(t => ({src: (t.meta || {}).source || '', "
+                              "diff: !!(t.meta || {}).difference, x: t.x, y: t.y}))")
+    assert {"ex3-cf-est", slug} <= {t["src"] for t in traces}
+    (diff,) = [t for t in traces if t["diff"]]
+    assert diff["x"] == [p["x"] for p in cmp["points"]] == [-2.0, 0.0, 2.0, 4.0]
+    assert diff["y"] == [p["difference"] for p in cmp["points"]]
+    assert "largest |difference|" in pg.page.inner_text("#k-words")
     pg.clean()
     pg.close()
