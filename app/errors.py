@@ -71,7 +71,7 @@ HEAVY_RESPONSES: dict[int | str, dict[str, Any]] = {
 STATUS_CODES: dict[int, str] = {
     400: "bad_request", 401: "unauthorized", 403: "forbidden", 404: "not_found", 405: "method_not_allowed",
     409: "conflict", 413: "too_large", 415: "unsupported_media_type", 422: "invalid", 429: "too_many_requests",
-    503: "unavailable"}
+    503: "unavailable", 504: "timeout"}
 
 
 class AppError(Exception):
@@ -134,7 +134,6 @@ class TimedOut(AppError):
     its time limit and was killed."""
 
     status = 504
-    code = "timeout"
 
 
 class Unavailable(AppError):

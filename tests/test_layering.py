@@ -193,3 +193,12 @@ def test_the_readme_layout_names_every_package_and_module() -> None:
     names += [f"`{p.name}`" for p in sorted((ROOT / "app").glob("*.py")) if p.name != "__init__.py"]
     missing = [n for n in names if n not in layout]
     assert not missing, missing
+
+
+def test_routes_take_sessions_and_writers_through_the_dependency_aliases() -> None:
+    """One style for dependencies (the full-stack template's): ``db: SessionDep`` (or ``ReadSessionDep``) and
+    ``who: WriterDep``, never a route's own ``Depends(get_session)`` or ``Principal = Depends(writer)``."""
+    bad = {str(p.relative_to(ROOT)): n for p in ROOT.glob("app/**/router.py")
+           if (n := sum(p.read_text().count(s) for s in ("Depends(get_session)", "Depends(get_read_session)",
+                                                         "Principal = Depends(")))}
+    assert not bad, bad

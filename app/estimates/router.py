@@ -5,14 +5,13 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, Query, Request
+from fastapi import APIRouter, Query, Request
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import JSONResponse
 from pydantic import TypeAdapter, ValidationError
 from starlette.datastructures import UploadFile
 
-from app.auth.deps import writer
-from app.auth.service import Principal
+from app.auth.deps import WriterDep
 from app.config import get_settings
 from app.db import session_scope
 from app.errors import ERROR_RESPONSES, ErrorEnvelope, Invalid, TooLarge
@@ -53,9 +52,9 @@ def _dry_run(query: bool | None, body: bool, in_body: bool) -> bool:
              openapi_extra={"requestBody": {"required": True, "content": {**_MULTIPART, **_JSON}}})
 async def estimate_datcom(
     request: Request,
+    who: WriterDep,
     dry_run: Annotated[bool | None, Query(description="the same as the body's (or form's) dry_run: answer the "
                                                       "tables, store nothing")] = None,
-    who: Principal = Depends(writer),
 ) -> JSONResponse:
     kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
     if kind == "multipart/form-data":
