@@ -16,7 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.vortex import twist
@@ -40,7 +40,8 @@ def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_bod
     the carry-over onto the body at the exposed root chord's quarter chord (an approximation of DATCOM 4.3.2.2's
     chart for the carry-over's centre)."""
     e = panel.exposed()
-    cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5)) * e.area / s_ref
+    cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5)) * e.area / s_ref \
+        * cranked_lift_ratio(e, m.prandtl_glauert_beta(mach))
     kw, kb = m.interference(panel.body_semiwidth / panel.semispan if on_body else 0.0)
     x_panels = (kw * e.x_quarter_mac() + kb * (e.x_apex + 0.25 * e.root_chord)) / (kw + kb)
     return PanelsOnBody((kw + kb) * cla_e, x_panels, kw, kb, cla_e)

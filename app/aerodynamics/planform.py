@@ -8,7 +8,15 @@ USAF DATCOM's Section 2.2.2 (planform parameters): taper λ = c_t/c_r, area S = 
 ratio A = b²/S, mean aerodynamic chord c̄ = ⅔ c_r (1 + λ + λ²)/(1 + λ), its spanwise station
 ȳ = (s/3)(1 + 2λ)/(1 + λ), and the sweep of any other chord line,
 tan Λ_n = tan Λ_m − (4/A) (n − m)(1 − λ)/(1 + λ). The exposed panel is the part outboard of the body: its root
-chord is the theoretical chord at the body side. Lengths in metres [m], angles in radians [rad].
+chord is the theoretical chord at the body side.
+
+A cranked planform (``SSPNOP``, ``CHRDBP``, ``SAVSO``: DATCOM's TYPE 1 with a break, 2 double-delta, 3 cranked) is two
+straight-tapered panels; its quantities are those Digital DATCOM's planform routine computes for it (WTGEOM, datcom.f
+lines 49303-49425): the area the sum of the panels', the aspect ratio b²/S, the mean aerodynamic chord and its
+station the panels' area-weighted (the true ones), the x of the quarter-MAC the area-weighted quarter-MACs', and the
+sweep of each chord line the equivalent one, cos Λ_n = (S_i cos Λ_n,i + S_o cos Λ_n,o)/(S_i + S_o) over the
+exposed panels' areas (lines 49356-49376); the taper ratio c_t/c_r (A(118), A(27)). Lengths in metres [m], angles in
+radians [rad].
 
 Pure Python and numpy, like ``app.dynamics``: frozen dataclasses in and out.
 """
@@ -19,6 +27,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from app.aerodynamics.charts_planform import chart
 
 
 @dataclass(frozen=True)
@@ -49,13 +59,43 @@ class Panel:
     x_apex: float = 0.0
     z: float = 0.0
     crank: Crank | None = None
+    planform_type: int = 1  # DATCOM's TYPE: 1 straight-tapered (with or without a break), 2 double-delta, 3 cranked
 
     @property
     def taper(self) -> float:
         return self.tip_chord / self.root_chord
 
+    def _halves(self) -> tuple[tuple[float, float, float, float, float], ...]:
+        """The straight-tapered panels of one half, from the root out: (y of their inner end [m], its leading
+        edge's x from the apex [m], its chord [m], their outer end's y and chord) (one panel without a crank)."""
+        if self.crank is None:
+            return ((0.0, 0.0, self.root_chord, self.semispan, self.tip_chord),)
+        c = self.crank
+        return ((0.0, 0.0, self.root_chord, c.y, c.chord), (c.y, c.le, c.chord, self.semispan, c.chord_tip))
+
+    def _le_x(self, y: float) -> float:
+        ys, les, _ = self.outline()
+        return float(np.interp(y, ys, les))
+
+    def _chord(self, y: float) -> float:
+        ys, _, chords = self.outline()
+        return float(np.interp(y, ys, chords))
+
+    def _parts(self) -> tuple[tuple[float, float, float, float], ...]:
+        """Per panel of one half: its area [m²], its MAC [m], its MAC's station [m] and its MAC's leading-edge x [m]
+        (DATCOM 2.2.2 for each straight-tapered panel)."""
+        out = []
+        for y0, _, c0, y1, c1 in self._halves():
+            width = y1 - y0
+            y_bar = y0 + width / 3.0 * (c0 + 2.0 * c1) / (c0 + c1)
+            out.append((0.5 * (c0 + c1) * width, 2.0 / 3.0 * (c0 * c0 + c0 * c1 + c1 * c1) / (c0 + c1), y_bar,
+                        self._le_x(y_bar)))
+        return tuple(out)
+
     @property
     def area(self) -> float:
+        if self.crank is not None:
+            return 2.0 * sum(p[0] for p in self._parts())
         return (self.root_chord + self.tip_chord) * self.semispan
 
     @property
@@ -68,22 +108,59 @@ class Panel:
 
     @property
     def mac(self) -> float:
+        if self.crank is not None:  # the panels' MACs area-weighted (WTGEOM's A(16), A(122))
+            parts = self._parts()
+            return sum(p[0] * p[1] for p in parts) / sum(p[0] for p in parts)
         lam = self.taper
         return 2.0 / 3.0 * self.root_chord * (1.0 + lam + lam * lam) / (1.0 + lam)
 
     @property
     def y_mac(self) -> float:
         """Spanwise station of the mean aerodynamic chord [m] from the panel's own root."""
+        if self.crank is not None:  # the panels' stations area-weighted (WTGEOM's A(31), A(136))
+            parts = self._parts()
+            return sum(p[0] * p[2] for p in parts) / sum(p[0] for p in parts)
         lam = self.taper
         return self.semispan / 3.0 * (1.0 + 2.0 * lam) / (1.0 + lam)
 
     def tan_sweep(self, chord_fraction: float) -> float:
-        """tan Λ of the line at ``chord_fraction`` of the chord (DATCOM 2.2.2)."""
+        """tan Λ of the line at ``chord_fraction`` of the chord (DATCOM 2.2.2); of a cranked planform the
+        equivalent one, cos Λ the exposed panels' cos Λ area-weighted (WTGEOM, datcom.f lines 49356-49376; the sign
+        that of the area-weighted tan Λ, which the program's arccos leaves positive)."""
+        if self.crank is not None:
+            return self._equivalent_tan(chord_fraction)
         lam = self.taper
         return math.tan(self.sweep) - 4.0 / self.aspect * (chord_fraction - self.sweep_chord) * (1.0 - lam) / (1.0 + lam)
 
+    def panel_tan_sweeps(self, chord_fraction: float) -> tuple[float, ...]:
+        """tan Λ of the line at ``chord_fraction`` of each straight-tapered panel of one half, root out."""
+        out = []
+        for y0, le0, c0, y1, c1 in self._halves():
+            out.append((self._le_x(y1) + chord_fraction * c1 - le0 - chord_fraction * c0) / (y1 - y0))
+        return tuple(out)
+
+    def panel_areas_exposed(self) -> tuple[float, ...]:
+        """[m²] the exposed part of each panel of one half (outboard of ``body_semiwidth``), root out."""
+        y_body = self.body_semiwidth
+        out = []
+        for y0, _, _, y1, _ in self._halves():
+            a, b = max(y0, y_body), y1
+            out.append(0.5 * (self._chord(a) + self._chord(b)) * (b - a) if b > a else 0.0)
+        return tuple(out)
+
+    def _equivalent_tan(self, chord_fraction: float) -> float:
+        tans = self.panel_tan_sweeps(chord_fraction)
+        areas = self.panel_areas_exposed()
+        cos = sum(a / math.sqrt(1.0 + t * t) for a, t in zip(areas, tans, strict=True)) / sum(areas)
+        weighted = sum(a * t for a, t in zip(areas, tans, strict=True))
+        return math.copysign(math.sqrt(max(1.0 / (cos * cos) - 1.0, 0.0)), weighted)
+
     def x_quarter_mac(self) -> float:
-        """x [m] of the quarter-chord point of the mean aerodynamic chord (from the body nose)."""
+        """x [m] of the quarter-chord point of the mean aerodynamic chord (from the body nose); of a cranked planform
+        the quarter-MAC plus the panels' MAC leading edges' x area-weighted (WTGEOM's A(161), A(195))."""
+        if self.crank is not None:
+            parts = self._parts()
+            return self.x_apex + sum(p[0] * p[3] for p in parts) / sum(p[0] for p in parts) + 0.25 * self.mac
         return self.x_apex + self.y_mac * self.tan_sweep(0.0) + 0.25 * self.mac
 
     @property
@@ -117,13 +194,30 @@ class Panel:
 
     def exposed(self) -> Panel:
         """The panel outboard of the body, with the theoretical chord at the body side as its root and its apex
-        moved back along the leading edge."""
+        moved back along the leading edge (of a cranked planform cut inboard of its break: still cranked, at the
+        break's distance from the body side; cut outboard of it: the outboard panel's part)."""
         y0 = self.body_semiwidth
+        if self.crank is not None:
+            return self._exposed_cranked(y0)
         root = self.root_chord - (self.root_chord - self.tip_chord) * y0 / self.semispan
         tan_le = self.tan_sweep(0.0)  # the same leading edge: cutting the panel at y0 leaves its sweep alone
         return Panel(root_chord=root, tip_chord=self.tip_chord, semispan=self.semispan_exposed,
                      semispan_exposed=self.semispan_exposed, sweep=math.atan(tan_le), sweep_chord=0.0,
-                     x_apex=self.x_apex + y0 * tan_le, z=self.z)
+                     x_apex=self.x_apex + y0 * tan_le, z=self.z, planform_type=self.planform_type)
+
+    def _exposed_cranked(self, y0: float) -> Panel:
+        c = self.crank
+        assert c is not None
+        le0, root = self._le_x(y0), self._chord(y0)
+        if y0 < c.y:
+            crank: Crank | None = Crank(c.y - y0, c.le - le0, c.chord, c.le_tip - le0, c.chord_tip)
+            return Panel(root_chord=root, tip_chord=self.tip_chord, semispan=self.semispan_exposed,
+                         semispan_exposed=self.semispan_exposed, sweep=math.atan(self.tan_sweep(0.0)), sweep_chord=0.0,
+                         x_apex=self.x_apex + le0, z=self.z, crank=crank, planform_type=self.planform_type)
+        tan_le = (c.le_tip - le0) / (self.semispan - y0)
+        return Panel(root_chord=root, tip_chord=self.tip_chord, semispan=self.semispan_exposed,
+                     semispan_exposed=self.semispan_exposed, sweep=math.atan(tan_le), sweep_chord=0.0,
+                     x_apex=self.x_apex + le0, z=self.z, planform_type=self.planform_type)
 
 
 @dataclass(frozen=True)
@@ -177,3 +271,12 @@ class Body:
     @property
     def max_area(self) -> float:
         return max(self.area_at(x) for x in self.x)
+
+
+def cranked_lift_ratio(panel: Panel, beta: float) -> float:
+    """DATCOM 4.1.3.2's factor on the lift-curve slope of a cranked wing (TYPE=3; 1 for the other types): the
+    ratio of figure 4.1.3.2-52 at β·A, A the exposed planform's aspect ratio (WTLIFT, datcom.f lines 49533-49534 and
+    49590-49597), on the Helmbold slope of the equivalent planform."""
+    if panel.planform_type != 3:
+        return 1.0
+    return chart("4.1.3.2-52_cranked_CLa_ratio")(beta * panel.aspect)

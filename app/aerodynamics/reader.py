@@ -75,11 +75,15 @@ class NamelistReader:
 
     def panel(self, namelist: str, xname: str, zname: str) -> Panel:
         typ = self.raw(namelist, "TYPE")
+        kind = 1
         if typ == 0.0:
             self.notes.append(f"${namelist} TYPE=0 is not one of DATCOM's planform types: read as straight-tapered "
                               "(TYPE=1), as Digital DATCOM goes on after its warning")
+        elif typ is not None and float(typ) in (2.0, 3.0):  # type: ignore[arg-type]
+            kind = int(float(typ))  # type: ignore[arg-type]
         elif typ is not None and float(typ) != 1.0:  # type: ignore[arg-type]
-            raise Refused(namelist, "TYPE", f"planform type {typ:g} (only straight-tapered, TYPE=1, is implemented)")
+            raise Refused(namelist, "TYPE", f"planform type {typ:g} (straight-tapered, double-delta and cranked, "
+                                            "TYPE=1, 2, 3, are implemented; curved, 4, is not)")
         twist = self.raw(namelist, "TWISTA")
         if twist not in (None, 0.0):
             self.notes.append(f"${namelist} TWISTA={twist}: the linear twist's terms of the zero lift (DATCOM "
@@ -99,45 +103,50 @@ class NamelistReader:
         outboard = self.raw(namelist, "SSPNOP")
         crank = None
         if isinstance(outboard, float) and outboard > 0.0:  # a break in the planform (SSPNOP = 0: none)
-            root, tip, sweep, chstat, crank = self._equivalent(namelist, root, tip, semispan, sweep, chstat)
+            crank = self._crank(namelist, root, tip, semispan, exposed, sweep, chstat, kind)
         else:
+            if kind != 1:
+                raise Refused(namelist, "SSPNOP", f"planform type {kind} needs its outboard panel (SSPNOP, CHRDBP)")
             for cranked in ("CHRDBP", "SAVSO"):
                 if self.raw(namelist, cranked) not in (None, 0.0):
                     raise Refused(namelist, cranked, "given without an outboard panel (SSPNOP)")
         return Panel(root_chord=root, tip_chord=tip, semispan=semispan, semispan_exposed=exposed, sweep=sweep,
                      sweep_chord=chstat,
                      x_apex=self.number("SYNTHS", xname, 0.0, length=True, why="DATCOM's default"),
-                     z=self.number("SYNTHS", zname, 0.0, length=True, why="DATCOM's default"), crank=crank)
+                     z=self.number("SYNTHS", zname, 0.0, length=True, why="DATCOM's default"), crank=crank,
+                     planform_type=kind)
 
-    def _equivalent(self, namelist: str, root: float, tip: float, semispan: float, sweep: float,
-                    chstat: float) -> tuple[float, float, float, float, Crank]:
+    def _crank(self, namelist: str, root: float, tip: float, semispan: float, exposed: float, sweep: float,
+               chstat: float, kind: int) -> Crank:
         """A cranked planform (an inboard panel to the break, SSPN − SSPNOP from the centreline, with chord CHRDBP
         there and sweep SAVSI, and an outboard panel of semispan SSPNOP and sweep SAVSO, both at CHSTAT): its true
-        outline for the vortex lattice, and for the closed-form methods the straight-tapered wing of the same span,
-        area and root chord whose quarter-chord line joins the true root's and tip's quarter-chord points: (root
-        chord, tip chord, quarter-chord sweep, 0.25, the true outline). An approximation, noted: DATCOM's methods
-        for cranked planforms are not implemented."""
+        outline, whose area, aspect ratio, MAC and equivalent sweeps the methods take as DATCOM's planform routine
+        computes them (``Panel``; WTGEOM, datcom.f lines 49303-49425)."""
         outboard = self.number(namelist, "SSPNOP", length=True, positive=True)
         if outboard >= semispan:
             raise Refused(namelist, "SSPNOP", "the outboard panel is as long as the whole semispan (SSPN)")
+        if outboard < 1e-3 * semispan or semispan - outboard < 1e-3 * semispan:
+            raise Refused(namelist, "SSPNOP", f"{outboard / self.scale:g}: a panel of less than 0.1 % of the semispan "
+                                              "(SSPN) on one side of the break")
+        if outboard > exposed:
+            raise Refused(namelist, "SSPNOP", "the outboard panel is longer than the exposed semispan (SSPNE)")
         brk = semispan - outboard
         chord_b = self.number(namelist, "CHRDBP", length=True, positive=True)
         sweep_o = math.radians(self.number(namelist, "SAVSO", 0.0, why="an unswept outboard panel"))
         # the leading edge's x at the break and at the tip, from each panel's sweep at CHSTAT
         le_b = brk * math.tan(sweep) + chstat * (root - chord_b)
         le_t = le_b + outboard * math.tan(sweep_o) + chstat * (chord_b - tip)
-        area_half = 0.5 * (root + chord_b) * brk + 0.5 * (chord_b + tip) * outboard
-        tip_eq = 2.0 * area_half / semispan - root
-        if tip_eq <= 0.0:
-            raise Refused(namelist, "CHRDBP", "a cranked planform with no straight-tapered equivalent of its span, "
-                                              "area and root chord")
-        tan_quarter = (le_t + 0.25 * tip - 0.25 * root) / semispan
-        self.notes.append(f"${namelist}: a cranked planform (SSPNOP, CHRDBP, SAVSO): the vortex lattice's terms on its "
-                          "true outline, the closed-form methods on the straight-tapered wing of the same span, area "
-                          f"and root chord (tip chord {tip_eq / self.scale:.3g}), its quarter-chord line through the "
-                          "true root's and tip's: an approximation, DATCOM's methods for cranked planforms are not "
-                          "implemented")
-        return root, tip_eq, math.atan(tan_quarter), 0.25, Crank(brk, le_b, chord_b, le_t, tip)
+        what = {1: "straight-tapered with a break", 2: "double-delta", 3: "cranked"}[kind]
+        self.notes.append(f"${namelist}: a cranked planform ({what}, TYPE={kind}; SSPNOP, CHRDBP, SAVSO): its area, "
+                          "aspect ratio, mean aerodynamic chord and its place as the two panels' together, the sweep "
+                          "of each chord line the equivalent one of DATCOM's planform routine (the exposed panels' "
+                          "cos Λ area-weighted), the vortex lattice on the true outline"
+                          + ("; 4.1.3.2's lift-curve slope times figure 4.1.3.2-52's ratio" if kind == 3 else "")
+                          + ("; DATCOM's double-delta C_L curve (its slope above 4.1.3.2's) is not estimated"
+                             if kind == 2 else "")
+                          + "; the aerodynamic centre at the quarter-MAC (4.1.4.2's method for non-straight-tapered "
+                            "wings is not applied)")
+        return Crank(brk, le_b, chord_b, le_t, tip)
 
     def body(self) -> Body | None:
         if not self.has("BODY"):

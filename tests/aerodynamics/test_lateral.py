@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 from app.aerodynamics import methods as m
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Crank, Panel
-from app.aerodynamics.reader import NamelistReader, Refused
+from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
 from app.aerodynamics.vortex import (
     converged,
@@ -273,7 +273,8 @@ def test_the_twist_terms_tend_to_strip_theory_and_move_the_citations_zero_lift()
 def test_a_cranked_wing_is_meshed_on_its_true_outline() -> None:
     """A cranked planform (SSPNOP, CHRDBP, SAVSO): the lattice meshes its true outline, and a break placed on the
     straight-tapered wing's own edges changes nothing; the ASW-20's wing read from its deck has the area and aspect
-    ratio DATCOM printed for it (111.9 ft², 21.75), and a crank that moves area outboard damps the roll more."""
+    ratio DATCOM printed for it (111.9 ft², 21.75), as has the B-737's, and a crank that moves area outboard damps
+    the roll more."""
     straight = Panel(1.0, 0.4, 5.0, 5.0, math.radians(20.0), 0.25)
     ys, les, chords = straight.outline()
     at = 0.6 * straight.semispan
@@ -289,8 +290,9 @@ def test_a_cranked_wing_is_meshed_on_its_true_outline() -> None:
     assert wing.crank is not None and wing.crank.chord == pytest.approx(2.247 * FT, rel=1e-12)
     assert wing.area / FT ** 2 == pytest.approx(111.9, rel=0.001) and wing.aspect == pytest.approx(21.75, rel=0.001)
     assert any("a cranked planform" in n for n in rd.notes)
-    with pytest.raises(Refused, match="CHRDBP"):  # the B-737's: no straight equivalent of its root chord
-        NamelistReader(cases("B-737")[0].namelists, "FT").panel("WGPLNF", "XW", "ZW")
+    # the B-737's (no straight-tapered equivalent of its root chord): read on its true outline, DATCOM's area
+    b737 = NamelistReader(cases("B-737")[0].namelists, "FT").panel("WGPLNF", "XW", "ZW")
+    assert b737.area / FT ** 2 == pytest.approx(1107.0, rel=0.001) and b737.aspect == pytest.approx(7.949, rel=0.001)
 
 
 def _without(name: str, *namelists: str) -> dict[str, object]:
