@@ -32,6 +32,7 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
+from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Body, Panel
@@ -120,6 +121,8 @@ class _Layout:
     zero_h: float
     cm0: float  # the surfaces' zero-lift moments, referred to S and c̄ (4.1.4.1)
     k2k1: float  # the body's apparent-mass factor (0 without a body)
+    canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
+    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry)
 
     @property
     def zero_w(self) -> float:
@@ -127,18 +130,17 @@ class _Layout:
 
 
 def _surfaces(rd: NamelistReader) -> tuple[Panel, Body | None, Panel | None, Panel | None, Panel | None]:
-    """The wing, body, horizontal and vertical tails and ventral fin; a canard is refused, naming why."""
+    """The wing, body, horizontal and vertical tails and ventral fin (of a canard configuration, DATCOM's: the canard
+    the wing, the main wing the horizontal tail, app/aerodynamics/canard.py); a horizontal surface ahead of the wing
+    and smaller than it is refused, naming why."""
     wing = rd.panel("WGPLNF", "XW", "ZW")
     body = rd.body()
     tail = rd.panel("HTPLNF", "XH", "ZH") if rd.has("HTPLNF") else None
     fin = rd.panel("VTPLNF", "XV", "ZV") if rd.has("VTPLNF") else None
     ventral = ventral_fin(rd, fin is not None)
     if tail is not None and tail.x_quarter_mac() < wing.x_quarter_mac():
-        raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing (a canard): not implemented")
-    if tail is not None and tail.area > wing.area:
-        # DATCOM's canard convention: the forward surface is $WGPLNF and the main wing behind it $HTPLNF
-        raise Refused("HTPLNF", "SSPN", "the horizontal surface is larger than the wing: a canard configuration as "
-                                        "DATCOM describes one (its canard downwash method is not implemented)")
+        raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing: a canard is given as DATCOM's "
+                                      "convention has it, the canard as $WGPLNF and the main wing behind it $HTPLNF")
     return wing, body, tail, fin, ventral
 
 
@@ -175,9 +177,16 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
         rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
                         "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
                         "centre of pressure (an approximation of DATCOM 4.3.2.2)")
+    canard = tail is not None and tail.area > wing.area  # the larger surface behind: the main wing (DATCOM's canard)
+    if canard:
+        rd.notes.append("a canard configuration ($HTPLNF larger than $WGPLNF, behind it): the main wing's lift with the "
+                        "canard vortices' interference of DATCOM 4.4.1's canard method (at α = 0) in place of a "
+                        "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x)")
     return _Layout(wing, body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
-                   at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1)
+                   at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1, canard,
+                   (math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
+                    math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))) if canard else (0.0, 0.0))
 
 
 @dataclass
@@ -226,7 +235,7 @@ def _wing_body_pitch(cfg: _Layout, wb: PanelsOnBody, t: _Tables) -> dict[str, fl
 
 
 def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, d: dict[str, float], lifting: list[Lifting],
-                t: _Tables) -> Surface:
+                t: _Tables, wb: PanelsOnBody | None = None) -> Surface:
     """The horizontal tail behind the wing's downwash (4.4.1) added to ``d``: 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4;
     its lift for C_L and C_m appended to ``lifting``; the tail as the lateral methods take it."""
     wing, eta = cfg.wing, cfg.eta
@@ -237,6 +246,12 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, d: dict[str, flo
                                         wing.tan_sweep(0.5)))
     deps = m.downwash_gradient(wing.aspect, wing.taper, wing.tan_sweep(0.25), (tail.z - wing.z) / wing.span,
                                (tail.x_quarter_mac() - wing.x_quarter_mac()) / wing.span, slope_ratio)
+    if cfg.canard and wb is not None:  # the canard's vortices on the main wing (app/aerodynamics/canard.py)
+        vortex = canard_vortex(wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body, eta,
+                               cfg.s_ref, *cfg.incidences)
+        deps = vortex.downwash
+        t.part("canard_vortex_i", vortex.interference)
+        t.part("canard_dCLa", vortex.lift_increment)
     arm = (xac_h - cfg.x_cg) / cfg.c_ref
     d["CL_alpha"] += cla_h * eta * (1.0 - deps)
     d["Cm_alpha"] -= cla_h * eta * (1.0 - deps) * arm
@@ -315,7 +330,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
     d = _wing_body_pitch(cfg, wb, t)
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac)]
-    tail_lateral = _tail_pitch(cfg, cfg.tail, i, mach, d, lifting, t) if cfg.tail is not None else None
+    tail_lateral = _tail_pitch(cfg, cfg.tail, i, mach, d, lifting, t, wb) if cfg.tail is not None else None
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     d["Cl_p"] = _roll_damping(cfg, i, mach, kappa_w, t)
     for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref),

@@ -1,0 +1,83 @@
+"""Canard configurations (app/aerodynamics/canard.py, DATCOM's convention: the canard $WGPLNF, the main wing
+$HTPLNF behind it): the canard vortices' interference on the main wing against what Digital DATCOM printed for the
+user's manual example 4 at Mach 0.6 (its PART output: tests/aerodynamics/data/datcom-runs/planform/ex4-canard-part.out,
+README there) and the configuration's lift against the printed tables of ex4.out and canard.out."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from app.aerodynamics.canard import canard_vortex, vortex_interference
+from app.aerodynamics.estimate import estimate
+from app.aerodynamics.reader import NamelistReader
+from app.configurations.deck import parse_deck
+from app.units import RAD_TO_DEG
+from tests.helpers.datcom import cases, printed
+
+RUN = Path(__file__).parent / "data" / "datcom-runs" / "planform" / "ex4-canard-part.out"
+_PART = re.compile(r"([A-Z][A-Z/-]*\([A-Z]\))=\s*(-?[\d.]+E[+-]\d+)")
+
+
+def _part() -> tuple[dict[str, float], float, float]:
+    """The interference line values, IV-W(H) and the effective dε/dα at α = 0 as the run printed them."""
+    lines = RUN.read_text().splitlines()
+    values = {k: float(v) for line in lines if "K-" in line for k, v in _PART.findall(line)}
+    iv = next(float(ln.split()[2]) for ln in lines if re.match(r"\s+0\.000\s+0\.0000E\+00\s+-", ln))
+    at = next(i for i, ln in enumerate(lines) if "CANARD EFFECTIVE DOWNWASH" in ln)
+    deps = float(lines[at + 2].split()[2])
+    return values, iv, deps
+
+
+def _ex4() -> tuple[object, NamelistReader]:
+    case = parse_deck(RUN.with_suffix(".inp").read_text()).cases[0]
+    return case, NamelistReader(case.namelists, case.dim)
+
+
+def test_canard_vortex_on_the_main_wing_is_datcoms() -> None:
+    """Example 4 at Mach 0.6: the interference factor of the canard's vortices on the main wing (figure 4.4.1-71's
+    vortex station, the vortex height from the geometry, the strip-theory factor) as DATCOM printed it (IV-W(H)
+    −2.017), and with the slopes and body factors DATCOM printed (CLA-W(B)/K-W(B), CLA-H(B)/K-H(B)) the main wing's
+    effective downwash it printed (0.1487)."""
+    values, iv, deps = _part()
+    _, rd = _ex4()
+    canard, wing = rd.panel("WGPLNF", "XW", "ZW"), rd.panel("HTPLNF", "XH", "ZH")
+    s_ref = rd.number("OPTINS", "SREF") * rd.scale ** 2
+    k_c, k_w = values["K-W(B)"], values["K-H(B)"] + values["K-B(H)"]
+    v = canard_vortex(canard, wing, 0.6, values["CLA-W(B)"] / values["K-W(B)"] * RAD_TO_DEG, k_c,
+                      values["CLA-H(B)"] / values["K-H(B)"] * RAD_TO_DEG, k_w, 1.0, s_ref, 0.0, 0.0)
+    assert v.interference == pytest.approx(iv, rel=0.002)
+    assert v.downwash == pytest.approx(deps, rel=0.005)
+    assert v.lift_increment < 0.0 and canard.body_semiwidth < v.span_station < canard.semispan
+
+
+def test_interference_factor_limits() -> None:
+    """Closed-form limits of the strip-theory factor: a vortex far above the panel induces nothing, one in the panel's
+    plane inboard of its tip a downwash (i < 0), one below the plane what one as far above does, and one farther
+    away less."""
+    s, r, lam = 10.0, 1.0, 0.4
+    assert abs(vortex_interference(1e4, 5.0, s, r, lam)) < 1e-5
+    assert vortex_interference(0.0, 5.0, s, r, lam) < 0.0
+    assert vortex_interference(0.7, 5.0, s, r, lam) == pytest.approx(vortex_interference(-0.7, 5.0, s, r, lam))
+    assert abs(vortex_interference(2.0, 5.0, s, r, lam)) < abs(vortex_interference(0.5, 5.0, s, r, lam))
+
+
+@pytest.mark.parametrize("name", ["ex4", "canard"])
+def test_canard_configurations_are_estimated_with_datcoms_lift(name: str) -> None:
+    """Example 4's canard configuration (ex4.out, and canard.out's copy of it) is estimated, not refused: its C_Lα
+    within 5 % and C_L within 0.02 of the printed tables at Mach 0.6 over the printed α of the linear range."""
+    case = cases(name)[-1] if name == "canard" else cases(name)[0]
+    e = estimate(case.namelists, case.dim, machs=(0.6,), naca={c.surface: c.designation for c in case.naca})
+    assert e.configuration == "WING-BODY-HORIZONTAL TAIL"
+    assert any("a canard configuration" in n for n in e.notes)
+    cla = printed(name, case.caseid or "", "WING-BODY-HORIZONTAL TAIL", 0.6, "CLA")
+    cl = printed(name, case.caseid or "", "WING-BODY-HORIZONTAL TAIL", 0.6, "CL")
+    assert cla and cl
+    for j, alpha in enumerate(e.alphas_deg):
+        if alpha in cla:
+            assert e.values["CL_alpha"][0][j] == pytest.approx(cla[alpha], rel=0.05), alpha
+            assert e.values["CL"][0][j] == pytest.approx(cl[alpha], abs=0.02), alpha
+            assert all(math.isfinite(x) for t in e.values.values() for x in t[0])
