@@ -181,7 +181,9 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     if canard:
         rd.notes.append("a canard configuration ($HTPLNF larger than $WGPLNF, behind it): the main wing's lift with the "
                         "canard vortices' interference of DATCOM 4.4.1's canard method (at α = 0) in place of a "
-                        "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x)")
+                        "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x); the main "
+                        "wing's C_lp in full (b_W/b_H < 1.5)" + ("" if wing.tip_chord == 0.0 else
+                        "; DATCOM gives a canard of non-zero taper no α̇ term of the main wing, the estimate 7.4.1.4's"))
     return _Layout(wing, body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1, canard,
@@ -257,6 +259,9 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, d: dict[str, flo
     d["Cm_alpha"] -= cla_h * eta * (1.0 - deps) * arm
     d["CL_q"] += m.tail_pitch_rate_lift(cla_h, eta, arm)
     d["Cm_q"] = m.tail_pitch_damping(cla_h, eta, arm)
+    if cfg.canard and wb is not None:  # the vortex increment once, not doubled (DNPWBT, datcom.f lines 7880-7895)
+        d["CL_q"] += t.parts["canard_dCLa"][-1] * arm
+        d["Cm_q"] -= t.parts["canard_dCLa"][-1] * arm ** 2
     d["CL_alphadot"] = m.tail_alphadot_lift(cla_h, eta, deps, arm)
     d["Cm_alphadot"] = m.tail_alphadot_moment(cla_h, eta, deps, arm)
     # behind the downwash ε = (dε/dα)(α − α0,W): its lift is zero where α − α0,H = ε
@@ -276,9 +281,10 @@ def _roll_damping(cfg: _Layout, i: int, mach: float, kappa_w: float, t: _Tables)
     t.parts["Clp_wing"].append(clp_wing)
     t.parts["Clp_dihedral_factor"].append(dihedral_factor)
     cl_p = clp_wing * wing.area / cfg.s_ref * (wing.span / cfg.b_ref) ** 2 * dihedral_factor
-    if tail is not None:
+    if tail is not None:  # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
         cl_p += m.tail_roll_damping(roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
-                                    tail.area / cfg.s_ref, tail.span / cfg.b_ref)
+                                    tail.area / cfg.s_ref, tail.span / cfg.b_ref) \
+            * (1.0 if wing.span >= 1.5 * tail.span else 2.0)
     return cl_p
 
 

@@ -15,6 +15,7 @@ from app.aerodynamics.canard import canard_vortex, vortex_interference
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
+from app.formats import datcom
 from app.units import RAD_TO_DEG
 from tests.helpers.datcom import cases, printed
 
@@ -81,3 +82,19 @@ def test_canard_configurations_are_estimated_with_datcoms_lift(name: str) -> Non
             assert e.values["CL_alpha"][0][j] == pytest.approx(cla[alpha], rel=0.05), alpha
             assert e.values["CL"][0][j] == pytest.approx(cl[alpha], abs=0.02), alpha
             assert all(math.isfinite(x) for t in e.values.values() for x in t[0])
+
+
+def test_canard_roll_damping_takes_the_main_wing_in_full() -> None:
+    """7.4.2.1's ½ on the horizontal surface's roll damping holds where b_W/b_H ≥ 1.5 (datcom.f line 12368); a
+    canard's main wing counts in full: example 4's C_lp within 5 % of the CLP its DAMP run printed (−4.600E-03/deg),
+    the canard's own term as its PART output prints it (CLP(GAMMA=CL=0) = −0.1777)."""
+    case, _ = _ex4()
+    e = estimate(case.namelists, case.dim, machs=(0.6,), naca={c.surface: c.designation for c in case.naca})
+    blocks = [b for b in datcom.parse(RUN.read_text()).blocks if "CLP" in b.table.columns]
+    assert blocks
+    table = blocks[0].table
+    per = RAD_TO_DEG if table.per == "deg" else 1.0
+    clp = {a: v * per for a, v in zip(table.alpha_deg, table.columns["CLP"], strict=False) if v is not None}
+    assert e.parts["Clp_wing"][0] == pytest.approx(-0.1777, rel=0.05)
+    for j, alpha in enumerate(e.alphas_deg):
+        assert e.values["Cl_p"][0][j] == pytest.approx(clp[alpha], rel=0.05), alpha
