@@ -32,7 +32,8 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
-from app.aerodynamics.downwash import downwash
+from app.aerodynamics.canard import canard_vortex
+from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
@@ -131,6 +132,8 @@ class _Layout:
     schedule: tuple[float, ...] = ()  # [deg] every α of the case (the downwash's table, 4.4.1)
     delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
     body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
+    canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
+    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry)
 
     @property
     def zero_w(self) -> float:
@@ -138,18 +141,17 @@ class _Layout:
 
 
 def _surfaces(rd: NamelistReader) -> tuple[Panel, Body | None, Panel | None, Panel | None, Panel | None]:
-    """The wing, body, horizontal and vertical tails and ventral fin; a canard is refused, naming why."""
+    """The wing, body, horizontal and vertical tails and ventral fin (of a canard configuration, DATCOM's: the canard
+    the wing, the main wing the horizontal tail, app/aerodynamics/canard.py); a horizontal surface ahead of the wing
+    and smaller than it is refused, naming why."""
     wing = rd.panel("WGPLNF", "XW", "ZW")
     body = rd.body()
     tail = rd.panel("HTPLNF", "XH", "ZH") if rd.has("HTPLNF") else None
     fin = rd.panel("VTPLNF", "XV", "ZV") if rd.has("VTPLNF") else None
     ventral = ventral_fin(rd, fin is not None)
     if tail is not None and tail.x_quarter_mac() < wing.x_quarter_mac():
-        raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing (a canard): not implemented")
-    if tail is not None and tail.area > wing.area:
-        # DATCOM's canard convention: the forward surface is $WGPLNF and the main wing behind it $HTPLNF
-        raise Refused("HTPLNF", "SSPN", "the horizontal surface is larger than the wing: a canard configuration as "
-                                        "DATCOM describes one (its canard downwash method is not implemented)")
+        raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing: a canard is given as DATCOM's "
+                                      "convention has it, the canard as $WGPLNF and the main wing behind it $HTPLNF")
     return wing, body, tail, fin, ventral
 
 
@@ -188,10 +190,20 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     body_length = 0.0 if body is None else body.length
     if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
         body_length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
+    canard = tail is not None and tail.area > wing.area  # the larger surface behind: the main wing (DATCOM's canard)
+    if canard:
+        rd.notes.append("a canard configuration ($HTPLNF larger than $WGPLNF, behind it): the main wing's lift with the "
+                        "canard vortices' interference of DATCOM 4.4.1's canard method (at α = 0) in place of a "
+                        "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x); the main "
+                        "wing's C_lp in full (b_W/b_H < 1.5)" + ("" if wing.tip_chord == 0.0 else
+                        "; DATCOM gives a canard of non-zero taper no α̇ term of the main wing, the estimate 7.4.1.4's"))
     return _Layout(wing, body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
-                   delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length)
+                   delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
+                   incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
+                               math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")))
+                   if canard else (0.0, 0.0))
 
 
 @dataclass
@@ -253,22 +265,41 @@ def _wing_body_pitch(cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, t: _Ta
             "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
 
 
+def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float, q_ratio: float) -> Downwash:
+    """A downwash of constant dε/dα = ``gradient`` from the wing's zero lift ``zero_w`` [rad], at ``q_ratio``, over
+    ``schedule`` [deg] (the canard's vortices, taken at α = 0: app/aerodynamics/canard.py)."""
+    eps = tuple(gradient * (a - math.degrees(zero_w)) for a in schedule)
+    n = len(schedule)
+    return Downwash(tuple(schedule), eps, (gradient,) * n, (q_ratio,) * n, (0.0,) * n, (0.0,) * n, (0.0,) * n)
+
+
 def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
                 alphas_rad: tuple[float, ...], cd0_w: float | None, t: _Tables) -> tuple[Surface, TailTerms]:
-    """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py)
-    added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``): 4.5.1.1, 4.5.2.1,
-    7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
+    """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
+    for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
+    app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``):
+    4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
     ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None)
     cla_h, xac_h = ht.lift, ht.x_ac
     arm = (xac_h - cfg.x_cg) / cfg.c_ref
-    # the exposed wing's C_L over the case's schedule, linear in α (its slope the wing-body's exposed panels')
-    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
-    flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule, wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w),
-                    math.degrees(cfg.zero_w), None, cd0_w)
+    if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
+        vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
+                               cfg.eta, cfg.s_ref, *cfg.incidences)
+        t.part("canard_vortex_i", vortex.interference)
+        t.part("canard_dCLa", vortex.lift_increment)
+        flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, cfg.eta)
+    else:  # the exposed wing's C_L over the case's schedule, linear in α (its slope the wing-body's exposed panels')
+        wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
+        flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule,
+                        wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w), math.degrees(cfg.zero_w), None, cd0_w)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
+    if cfg.canard:  # the vortex increment once, not doubled (DNPWBT, datcom.f lines 7880-7895)
+        dcla = t.parts["canard_dCLa"][-1]
+        t.per_alpha["CL_q"] = tuple(x + dcla * arm for x in t.per_alpha["CL_q"])
+        t.per_alpha["Cm_q"] = tuple(x - dcla * arm ** 2 for x in t.per_alpha["Cm_q"])
     for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body),
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
@@ -285,9 +316,10 @@ def _roll_damping(cfg: _Layout, i: int, mach: float, kappa_w: float, t: _Tables)
     t.parts["Clp_wing"].append(clp_wing)
     t.parts["Clp_dihedral_factor"].append(dihedral_factor)
     cl_p = clp_wing * wing.area / cfg.s_ref * (wing.span / cfg.b_ref) ** 2 * dihedral_factor
-    if tail is not None:
+    if tail is not None:  # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
         cl_p += m.tail_roll_damping(roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
-                                    tail.area / cfg.s_ref, tail.span / cfg.b_ref)
+                                    tail.area / cfg.s_ref, tail.span / cfg.b_ref) \
+            * (1.0 if wing.span >= 1.5 * tail.span else 2.0)
     return cl_p
 
 
@@ -343,13 +375,15 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     tail_lateral = None
     cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
     if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
-        cd0 = zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.s_ref, reynolds_per_m)
+        cd0 = None if cfg.canard else zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca,
+                                                     cfg.s_ref, reynolds_per_m)
         tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
                                           None if cd0 is None else cd0[1]["CD0_W"], t)
-        rd.notes.append(DOWNWASH_NOTE + (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if
-                                         cfg.delta_y is not None else "; no $WGSCHR DELTAY: the flow taken to separate "
-                                         "at the trailing edge (4.4.1-68A not read)"))
-        if cd0 is None:
+        if not cfg.canard:
+            rd.notes.append(DOWNWASH_NOTE + (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if
+                                             cfg.delta_y is not None else "; no $WGSCHR DELTAY: the flow taken to "
+                                             "separate at the trailing edge (4.4.1-68A not read)"))
+        if cd0 is None and not cfg.canard:
             rd.notes.append("q_H/q = 1 assumed at the horizontal tail: the wing's C_D0, which sets its wake's loss "
                             "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
