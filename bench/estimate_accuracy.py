@@ -29,12 +29,13 @@ from app.units import RAD_TO_DEG  # noqa: E402
 DATA = ROOT / "tests" / "formats" / "data" / "real" / "datcom"
 COLUMNS = {"CL_alpha": "CLA", "Cm_alpha": "CMA", "CL_q": "CLQ", "Cm_q": "CMQ", "CL_alphadot": "CLAD",
            "Cm_alphadot": "CMAD", "Cl_p": "CLP", "CY_beta": "CYB", "Cn_beta": "CNB", "Cl_beta": "CLB", "Cn_r": "CNR",
-           "Cl_r": "CLR", "CD": "CD", "CL": "CL", "Cm": "CM"}
+           "Cl_r": "CLR", "CY_p": "CYP", "Cn_p": "CNP", "CD": "CD", "CL": "CL", "Cm": "CM"}
 COEFFICIENTS = frozenset({"CD", "CL", "Cm"})  # not per degree in DATCOM's print
 ABSOLUTE = frozenset({"CL", "Cm"})  # compared by their difference (they pass through zero in the linear range)
 DERIVATIVE_COLUMNS = frozenset(COLUMNS) - COEFFICIENTS
 GOAL = {"CL_alpha": 0.05, "CL_q": 0.05, "Cm_q": 0.05, "Cm_alpha": 0.10, "CL_alphadot": 0.10, "Cm_alphadot": 0.10,
-        "Cl_p": 0.10, "CY_beta": 0.10, "Cn_beta": 0.10, "Cl_beta": 0.10, "Cn_r": 0.10, "Cl_r": 0.10, "CD": 0.10}
+        "Cl_p": 0.10, "CY_beta": 0.10, "Cn_beta": 0.10, "Cl_beta": 0.10, "Cn_r": 0.10, "Cl_r": 0.10, "CD": 0.10,
+        "CY_p": 0.30, "Cn_p": 0.30}
 
 
 def rows() -> list[tuple[str, str, str, str]]:

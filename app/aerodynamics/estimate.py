@@ -37,8 +37,17 @@ from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.rotary import (
+    ROTARY_NOTES,
+    FinArm,
+    WingGeometry,
+    WingPolar,
+    fin_rotary,
+    wing_rotary,
+    zero_lift_roll_damping,
+)
 from app.aerodynamics.tail_lattice import junction
-from app.aerodynamics.vortex import induced_drag_factor, roll_damping
+from app.aerodynamics.vortex import induced_drag_factor
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
@@ -55,8 +64,9 @@ NOT_USED = {"SYMFLP": "symmetric flaps (control derivatives are not estimated)",
             "ASYFLP": "asymmetric controls (control derivatives are not estimated)",
             "CONTAB": "control tabs", "EXPR01": "experimental data"}
 
-DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot", "Cl_p")
-LATERAL = ("CY_beta", "Cn_beta", "Cl_beta", "Cn_r", "Cl_r")  # varying with α (app/aerodynamics/lateral.py)
+DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
+LATERAL = ("CY_beta", "Cn_beta", "Cl_beta")  # varying with α (app/aerodynamics/lateral.py)
+ROTARY = ("Cl_p", "CY_p", "Cn_p", "Cn_r", "Cl_r")  # varying with α (app/aerodynamics/rotary.py)
 
 
 def _refuse_unmodelled(rd: NamelistReader) -> None:
@@ -186,13 +196,13 @@ class _Tables:
     C_L and C_m, and the intermediate quantities (``parts``)."""
 
     values: dict[str, list[float]] = field(default_factory=lambda: {d: [] for d in DERIVATIVES})
-    by_alpha: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {d: [] for d in LATERAL})
+    by_alpha: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {d: [] for d in LATERAL + ROTARY})
     drag: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CD": [], "CD_alpha": []})
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
     parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
         "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
-        "Clp_wing", "Clp_dihedral_factor")})
+    )})
 
     def part(self, name: str, value: float) -> None:
         self.parts.setdefault(name, []).append(value)
@@ -252,41 +262,66 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, d: dict[str, flo
                    cfg.tail_dihedral, cfg.zero_h)
 
 
-def _roll_damping(cfg: _Layout, i: int, mach: float, kappa_w: float, t: _Tables) -> float:
-    """C_lp: 7.1.2.1 (the theoretical wing, by the vortex lattice: app/aerodynamics/vortex.py) with its dihedral
-    factor, and 7.4.2.1's horizontal-tail term."""
-    wing, tail = cfg.wing, cfg.tail
-    clp_wing = roll_damping(wing, mach, kappa_w)
-    dihedral_factor = m.roll_damping_dihedral_factor((wing.z - cfg.z_cg) / wing.span, cfg.dihedral)
-    t.parts["Clp_wing"].append(clp_wing)
-    t.parts["Clp_dihedral_factor"].append(dihedral_factor)
-    cl_p = clp_wing * wing.area / cfg.s_ref * (wing.span / cfg.b_ref) ** 2 * dihedral_factor
-    if tail is not None:
-        cl_p += m.tail_roll_damping(roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
-                                    tail.area / cfg.s_ref, tail.span / cfg.b_ref)
-    return cl_p
+def _tail_roll_damping(cfg: _Layout, i: int, mach: float) -> float:
+    """7.4.2.1's horizontal-tail term of C_lp (the tail's own at zero lift from 7.1.2.1's chart, as the wing's)."""
+    tail = cfg.tail
+    if tail is None:
+        return 0.0
+    return m.tail_roll_damping(zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
+                               tail.area / cfg.s_ref, tail.span / cfg.b_ref)
+
+
+def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
+            drag: tuple[float, float] | None, lat_parts: dict[str, float], t: _Tables) -> None:
+    """C_lp, C_Yp, C_np, C_nr, C_lr at each α (app/aerodynamics/rotary.py): the wing's along its C_L and C_D (the
+    exposed panels' lift, 4.1.3.2, from the wing's zero lift, on the theoretical wing's area, as DATCOM's wing
+    arrays hold it in a wing-body: example 5's DUMP DYN(45); its C_D0 and induced drag from ``drag``, (C_D0,
+    C_Di/C_L²) on its own area), the horizontal tail's C_lp, the vertical panels' terms."""
+    wing = cfg.wing
+    lift = wb.exposed * cfg.s_ref / wing.area
+    alpha = np.array(alphas_rad)
+    cl = lift * (alpha - cfg.zero_w)
+    cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
+    cd = (cd0 or 0.0) + k_i * cl ** 2
+    polar = WingPolar(alphas_rad, tuple(cl), tuple(cd), cfg.zero_w, cd0)
+    e = wing.exposed()
+    # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
+    geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.x_cg) / e.mac, wing.z - cfg.z_cg, cfg.dihedral,
+                            math.degrees(cfg.at_zero_w.twist))
+    r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.s_ref, cfg.b_ref)
+    fins = tuple(FinArm(lat_parts[f"CYb_{tag}"], lat_parts[f"l_{tag}"], lat_parts[f"z_{tag}"])
+                 for tag in ("V", "VF") if f"CYb_{tag}" in lat_parts)
+    f = fin_rotary(fins, alphas_rad, cfg.b_ref)
+    tail = _tail_roll_damping(cfg, i, mach)
+    values = {"Cl_p": np.array(r.cl_p) + tail + f["Cl_p"], "CY_p": np.array(r.cy_p) + f["CY_p"],
+              "Cn_p": np.array(r.cn_p) + f["Cn_p"], "Cl_r": np.array(r.cl_r) + f["Cl_r"]}
+    values["Cn_r"] = np.array(r.cn_r) + f["Cn_r"]
+    for k, v in values.items():
+        t.by_alpha[k].append(tuple(float(x) for x in v))
+    for k, x in r.parts.items():
+        t.part(k, x)
+    t.part("Clp_tail", tail)
 
 
 def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],
-             t: _Tables) -> None:
+             t: _Tables) -> dict[str, float]:
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
     lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref, cfg.x_cg,
                   cfg.z_cg, ventral)
-    for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
-                 ("Cn_r", lat.cn_r), ("Cl_r", lat.cl_r)):
-        if v is not None:
-            t.by_alpha[k].append(v)
+    for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta)):
+        t.by_alpha[k].append(v)
     for k, x in lat.parts.items():
         t.part(k, x)
     t.lateral_sections = lat.sections
+    return lat.parts
 
 
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
-          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables) -> None:
-    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's induced drag (4.1.5.2), and
-    7.1.3.3's profile-drag term of the wing's C_nr with the wing's own C_D0."""
+          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables) -> tuple[float, float] | None:
+    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's induced drag (4.1.5.2); the wing's
+    own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a drag estimate)."""
     wing, s_ref = cfg.wing, cfg.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     surfaces = [("WGSCHR", "W", wing, False)] + ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else []) \
@@ -294,18 +329,14 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
         + ([("VFSCHR", "F", cfg.ventral, True)] if cfg.ventral is not None else [])
     cd0 = zero_lift_drag(rd, mach, cfg.body, surfaces, naca, s_ref, reynolds_per_m)
     if cd0 is None:
-        return
+        return None
     k_i = induced_drag_factor(wing, mach)
     cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
     t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
     t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * wb.lift))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
-    if cfg.fin is not None:  # 7.1.3.3's profile-drag term of the wing's C_nr, with the wing's own C_D0
-        profile = m.wing_profile_yaw_damping(wing.taper, cd0[1]["CD0_W"] * s_ref / wing.area) \
-            * wing.area * wing.span ** 2 / (s_ref * cfg.b_ref ** 2)
-        t.part("dCnr_wing_profile", profile)
-        t.by_alpha["Cn_r"][-1] = tuple(x + profile for x in t.by_alpha["Cn_r"][-1])
+    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_i
 
 
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
@@ -317,15 +348,15 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac)]
     tail_lateral = _tail_pitch(cfg, cfg.tail, i, mach, d, lifting, t) if cfg.tail is not None else None
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
-    d["Cl_p"] = _roll_damping(cfg, i, mach, kappa_w, t)
     for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref),
                               strict=True):
         t.coefficients[k].append(coefficient)
     for k in DERIVATIVES:
         t.values[k].append(d[k])
     wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist)
-    _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t)
-    _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t)
+    lat_parts = _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t)
+    drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t)
+    _rotary(cfg, i, mach, kappa_w, wb, alphas_rad, drag, lat_parts, t)
 
 
 def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tuple[str, dict[str, tuple[str, ...]]]:
@@ -365,9 +396,6 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
         rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
                         "accuracy of the aerodynamic-centre estimate")
-    rd.notes.append("Cl_p: the wing's lifting-surface roll damping by a vortex lattice (the theory DATCOM 7.1.2.1's "
-                    "chart plots), its dihedral factor and the horizontal tail's term; the vertical tail's term of "
-                    "7.4.2.1 and the drag term are not included")
     return config, sections
 
 
@@ -376,19 +404,17 @@ def _lateral_sections(rd: NamelistReader, cfg: _Layout, t: _Tables, sections: di
     fin = cfg.fin
     for name in LATERAL:
         sections[name] = t.lateral_sections
-    sections["Cn_r"] = ("5.3.1.1", "5.4.1.1", "7.1.3.3", "7.4.3.3")
-    sections["Cl_r"] = ("7.1.3.2",) + (("5.3.1.1", "5.4.1.1", "7.4.3.2") if fin is not None else ())
-    rd.notes.append("Cl_r: the wing's term (DATCOM 7.1.3.2: its zero-Mach chart of C_lr/C_L by the vortex lattice, "
-                    "its Mach correction and dihedral term)" + (" and the vertical tail's (7.4.3.2)" if fin is not None
-                                                                 else ""))
-    if fin is None:
-        del t.by_alpha["Cn_r"]
-        rd.notes.append("no vertical tail: Cn_r is not estimated (the wing's 7.1.3.3 drag terms alone, without the "
-                        "fin's 7.4.3.3 term, would leave out most of it)")
-    else:
-        rd.notes.append("Cn_r: the vertical tail's term (DATCOM 7.4.3.3), the wing's induced-drag term (7.1.3.3's "
-                        "C_nr/C_L², by the vortex lattice) and, where CD is estimated, its profile-drag term (7.1.3.3's "
-                        "C_nr/C_D0, by strips); the body's is not included")
+    fin_sections = ("5.3.1.1", "5.4.1.1") if fin is not None else ()
+    sections["Cl_p"] = sections["Cl_p"] + (("7.4.2.1",) if fin is not None and "7.4.2.1" not in sections["Cl_p"]
+                                           else ())
+    sections["CY_p"] = ("7.1.2.1",) + fin_sections + (("7.4.2.2",) if fin is not None else ())
+    sections["Cn_p"] = ("7.1.2.1", "7.1.2.3") + fin_sections + (("7.4.2.3",) if fin is not None else ())
+    sections["Cn_r"] = ("7.1.3.3",) + fin_sections + (("7.4.3.3",) if fin is not None else ())
+    sections["Cl_r"] = ("7.1.3.2",) + fin_sections + (("7.4.3.2",) if fin is not None else ())
+    rd.notes.extend(ROTARY_NOTES)
+    if not t.drag["CD"]:
+        rd.notes.append("no drag estimate: the wing's C_D0 is taken as 0 in Cn_r (7.1.3.3's C_nr/C_D0 term, with the "
+                        "induced drag alone) and Cl_p (7.1.2.1's -C_D0/8)")
     if cfg.body is None and fin is None:
         del t.by_alpha["CY_beta"]
         rd.notes.append("wing alone: CY_beta is not estimated (the wing's side force at lift is not implemented)")

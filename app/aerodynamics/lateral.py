@@ -33,7 +33,7 @@ import numpy as np
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
-from app.aerodynamics.vortex import sideslip_converged, twist, yaw_damping_per_lift_squared, yaw_roll_per_lift
+from app.aerodynamics.vortex import sideslip_converged
 
 
 @dataclass(frozen=True)
@@ -134,14 +134,7 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, t: _Sums) -> None:
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar)
     t.cn = t.cn + t.wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
-    # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ, the zero-Mach chart by the vortex lattice
-    sweep = math.atan(w.tan_sweep(0.25))
-    parts["Clr/CL_wing"] = yaw_roll_per_lift(w) * m.wing_yaw_roll_mach_factor(w.aspect, mach, math.cos(sweep))
-    parts["dClr/dihedral_wing"] = m.wing_yaw_roll_per_dihedral(w.aspect, sweep)
-    t.cl_r = (t.wing_cl_own * parts["Clr/CL_wing"] + wing.dihedral * parts["dClr/dihedral_wing"]) * wing_scale
-    if wing.twist != 0.0:  # and its twist term, the zero-lift load's (vortex.twist)
-        parts["dClr/twist_wing"] = twist(w).yaw_roll
-        t.cl_r = t.cl_r + wing.twist * parts["dClr/twist_wing"] * wing_scale
+    # the wing's C_lr (7.1.3.2) and C_nr (7.1.3.3): app.aerodynamics.rotary
 
 
 def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
@@ -208,6 +201,7 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
         t.parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
         arm = v.x_quarter_mac() - x_cg  # l_v [m], aft
         height = (v.z + (v.y_mac if f.up else -v.y_mac)) - z_cg  # z_v [m], up
+        t.parts.update({f"l_{tag}": arm, f"z_{tag}": height})  # for the rotary terms (app.aerodynamics.rotary)
         t.cy = t.cy + cy_v
         arm_s = arm * np.cos(t.alpha) + height * np.sin(t.alpha)  # the panel's arm in the stability axes
         height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)
@@ -240,9 +234,6 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
         t.sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
         cn_r, fins_cl_r = _fin_terms(panels, wing, body, tail, mach, x_cg, z_cg, t)
         t.cl_r = fins_cl_r if t.cl_r is None else t.cl_r + fins_cl_r
-        if wing is not None:  # the induced-drag part of the wing's 7.1.3.3 term (C_nr/C_L² by the lattice)
-            t.parts["Cnr/CL2_wing"] = yaw_damping_per_lift_squared(wing.panel, mach)
-            cn_r = cn_r + t.wing_cl_own ** 2 * t.parts["Cnr/CL2_wing"] * t.on_reference(wing.panel)
     return Lateral(cy_beta=tuple(float(x) for x in t.cy), cn_beta=tuple(float(x) for x in t.cn),
                    cl_beta=tuple(float(x) for x in t.cl), parts=t.parts, sections=tuple(dict.fromkeys(t.sections)),
                    cn_r=None if cn_r is None else tuple(float(x) for x in cn_r),

@@ -98,7 +98,8 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     assert any("Cm_q, CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
     # example 3's wing-body has its moment centre almost at its aerodynamic centre (DATCOM prints C_mα = -0.106
     # against C_Lα = 3.59, a margin of 3 % c̄): inside the accuracy of the estimated centre, so no C_mα is given
-    assert set(e.values) == {"CL_alpha", "CL_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha", "CL"}
+    assert set(e.values) == {"CL_alpha", "CL_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha", "CL",
+                             "CY_p", "Cn_p", "Cn_r"}
     assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 5%") for n in e.notes)
     moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": 2.0}}  # the cg 0.6 ft ahead: stable, and given
     assert estimate(moved, case.dim).values["Cm_alpha"][0][0] < 0

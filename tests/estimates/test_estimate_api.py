@@ -182,8 +182,8 @@ def test_a_stored_modal_analysis_fills_what_the_store_lacks_from_the_geometry_on
 
 def test_a_configuration_with_only_its_geometry_gets_a_whole_modal_analysis(client: TestClient) -> None:
     """Every decisive derivative of a stored modal analysis (docs/conventions.md) comes from the geometry when no
-    chosen source holds it: with a vertical tail the estimate gives the lateral statics, C_nr and C_lr too, each listed
-    as estimated, and the lateral modes come out."""
+    chosen source holds it: with a vertical tail the estimate gives the lateral statics, C_nr, C_lr, C_Yp and C_np too,
+    each listed as estimated, and the lateral modes come out."""
     cfg = _estimated_with_measured(client, ex3(("XCG=2.60", "XCG=2.30"), extra=FIN), "ex3-one-value",
                                    {"CL_alpha": 3.9})
     stored = {"configuration": cfg, "condition": {"mach": 0.3, "altitude": 0.0}, "motion": {"alpha_deg": 2.0},
@@ -191,7 +191,7 @@ def test_a_configuration_with_only_its_geometry_gets_a_whole_modal_analysis(clie
     r = client.post("/api/v1/analysis/modes", json={"stored": stored})
     assert r.status_code == 200, r.text
     used = {u["name"]: u for u in r.json()["derivatives_used"]}
-    for name in ("CY_beta", "Cn_beta", "Cl_beta", "Cl_p", "Cn_r", "Cl_r", "Cm_alpha", "Cm_q"):
+    for name in ("CY_beta", "Cn_beta", "Cl_beta", "Cl_p", "Cn_r", "Cl_r", "CY_p", "Cn_p", "Cm_alpha", "Cm_q"):
         assert used[name]["kind"] == "estimated", name
     assert used["Cn_beta"]["value"] > 0 and used["Cn_r"]["value"] < 0 and used["Cl_beta"]["value"] < 0
     assert used["Cl_r"]["value"] > 0  # the lift's, at α = 2°, and the fin's above the moment centre

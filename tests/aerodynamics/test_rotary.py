@@ -1,0 +1,93 @@
+"""The rotary derivatives (app/aerodynamics/rotary.py) against what Digital DATCOM printed: its DUMP DYN
+intermediate quantities of the Navion (tests/aerodynamics/data/datcom-runs/rotary, README there) and example 5
+(tests/formats/data/real/datcom/ex5.out), its dynamic-derivative tables, and closed-form limits."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.aerodynamics import estimate
+from app.aerodynamics.rotary import FinArm, fin_rotary, side_force_per_lift, suction_factor, yaw_per_lift
+from app.configurations.deck import parse_deck
+
+RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
+REAL = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
+
+
+def dyn(text: str) -> dict[int, float]:
+    """The last DUMP DYN block of a DATCOM print: DYN(i) by i."""
+    out: dict[int, float] = {}
+    for i, v in re.findall(r"DYN\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        out[int(i)] = float(v)
+    return out
+
+
+def test_the_navions_chart_readings_are_datcoms() -> None:
+    """The estimate of the Navion reads 7.1.2.2-24, 7.1.2.1-9A/B/C, 7.1.2.3-12, 7.1.3.3-6/-7 and the dihedral
+    factor of 7.1.2.1 to what the program's DUMP DYN printed (its own geometry through our planform), within 1 %."""
+    text = (RUNS / "navion_dyn.out").read_text()
+    d = dyn(text)
+    case = parse_deck((RUNS / "navion_dyn.inp").read_text()).cases[0]
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    for part, index in (("Clp_dihedral_factor", 68), ("dClp_drag/CL2_wing", 69), ("CYp/CL_wing", 180),
+                        ("Cnp/CL_wing", 46), ("dCnp/twist_wing", 95), ("Cnr/CL2_wing", 182),
+                        ("Cnr/CD0_wing", 183)):
+        assert e.parts[part][0] == pytest.approx(d[index], rel=0.01), part
+
+
+def test_the_navions_roll_rate_side_force_against_datcom() -> None:
+    """C_Yp of the Navion (the wing's K (C_Yp/C_L) C_L and dihedral term, the fin's 2 (z_s − z)/b (C_Yβ)_V) within
+    5 % of DATCOM's printed table at every α of the linear range."""
+    text = (RUNS / "navion_dyn.out").read_text()
+    case = parse_deck((RUNS / "navion_dyn.inp").read_text()).cases[0]
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    table = text.split("DYNAMIC DERIVATIVES (PER RADIAN)")[1].split("\n1")[0]
+    printed = {}
+    for line in table.splitlines():
+        cells = line.split()
+        if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
+            printed[float(cells[0])] = float(cells[-4])  # the last five: CLP CYP CNP CNR CLR
+    for a, ours in zip(e.alphas_deg, e.values["CY_p"][0], strict=True):
+        assert ours == pytest.approx(printed[a], rel=0.05), a
+
+
+def test_example_5s_side_force_per_lift_and_yaw_per_lift() -> None:
+    """Example 5 (A = 3.98, Λ_c/4 = 45°, exposed taper 0.331, M = 0.6): (C_Yp/C_L)_M and (C_np/C_L) at M = 0 and
+    0.6 as its DUMP DYN printed them (DYN 180, 92, 46), x̄ from its DYN(21) = dC_m/dC_L and exposed MAC."""
+    d = dyn((REAL / "ex5.out").read_text())
+    assert side_force_per_lift(3.984, 45.0, 0.331, 0.6) == pytest.approx(d[180], rel=0.005)
+    exposed_root = 1.16 - (1.16 - 0.346) * 0.21 / 1.5
+    taper = 0.346 / exposed_root
+    mac = 2.0 / 3.0 * exposed_root * (1 + taper + taper ** 2) / (1 + taper)
+    xbar = -d[21] * 0.822 / mac
+    assert yaw_per_lift(3.984, math.radians(45.0), xbar, 0.0) == pytest.approx(d[92], rel=0.005)
+    assert yaw_per_lift(3.984, math.radians(45.0), xbar, 0.6) == pytest.approx(d[46], rel=0.005)
+
+
+def test_the_suction_factor_closed_form() -> None:
+    """K = 1 where C_L = 0; with a linear C_L = a(α − α0) and C_D − C_D0 = k C_L², at small α K tends to
+    (1 − k a)/(1 − a/(πA)); full suction (k = 1/(πA)) gives K = 1 and no suction (C_D − C_D0 = C_L tan α) K = 0."""
+    alpha = np.radians(np.linspace(-1.0, 1.0, 11))
+    a, aspect = 4.5, 6.0
+    cl = a * alpha
+    for k in (1.0 / (math.pi * aspect), 0.08):
+        kay = suction_factor(alpha, cl, k * cl ** 2, 0.0, aspect)
+        assert kay[5] == 1.0
+        assert kay[4] == pytest.approx((1 - k * a) / (1 - a / (math.pi * aspect)), rel=1e-3)
+    assert suction_factor(alpha, cl, cl * np.tan(alpha), 0.0, aspect)[3] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_fins_rotary_terms() -> None:
+    """At α = 0 the fin's C_Yp, C_np and C_lp vanish (z_s = z) and C_nr = 2 l² (C_Yβ)_V/b², C_lr = −2 l z
+    (C_Yβ)_V/b²; rotating the arm through α turns them as the stability axes do."""
+    f = fin_rotary((FinArm(-0.2, 5.0, 1.0),), (0.0, 0.1), 10.0)
+    assert f["CY_p"][0] == 0.0 and f["Cn_p"][0] == 0.0 and f["Cl_p"][0] == 0.0
+    assert f["Cn_r"][0] == pytest.approx(2 * 25 * -0.2 / 100)
+    assert f["Cl_r"][0] == pytest.approx(-2 * 5 * 1 * -0.2 / 100)
+    z_s = 1.0 * math.cos(0.1) - 5.0 * math.sin(0.1)
+    assert f["CY_p"][1] == pytest.approx(2 * (z_s - 1.0) / 10 * -0.2)
