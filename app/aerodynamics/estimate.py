@@ -279,11 +279,15 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     C_Di/C_L²) on its own area), the horizontal tail's C_lp, the vertical panels' terms."""
     wing = cfg.wing
     lift = wb.exposed * cfg.s_ref / wing.area
-    alpha = np.array(alphas_rad)
+    # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule (one α
+    # included); the derivatives are then taken at the α asked for
+    half = math.radians(0.5)
+    alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
+    at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w)
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
     cd = (cd0 or 0.0) + k_i * cl ** 2
-    polar = WingPolar(alphas_rad, tuple(cl), tuple(cd), cfg.zero_w, cd0)
+    polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.x_cg) / e.mac, wing.z - cfg.z_cg, cfg.dihedral,
@@ -293,9 +297,9 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
                  for tag in ("V", "VF") if f"CYb_{tag}" in lat_parts)
     f = fin_rotary(fins, alphas_rad, cfg.b_ref)
     tail = _tail_roll_damping(cfg, i, mach)
-    values = {"Cl_p": np.array(r.cl_p) + tail + f["Cl_p"], "CY_p": np.array(r.cy_p) + f["CY_p"],
-              "Cn_p": np.array(r.cn_p) + f["Cn_p"], "Cl_r": np.array(r.cl_r) + f["Cl_r"]}
-    values["Cn_r"] = np.array(r.cn_r) + f["Cn_r"]
+    values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
+              "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],
+              "Cn_r": np.array(r.cn_r)[at] + f["Cn_r"]}
     for k, v in values.items():
         t.by_alpha[k].append(tuple(float(x) for x in v))
     for k, x in r.parts.items():

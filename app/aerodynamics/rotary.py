@@ -12,8 +12,8 @@ Each wing term is the equation Digital DATCOM's routine SUBRYW (datcom.f lines 2
 follow its own tables.
 
 Approximations, each also in an estimate's notes when used:
-- slopes along α are numerical (second-order differences of the tables; the program's own table derivative,
-  TBFUNX, differs a little where the points are unevenly spaced).
+- slopes along α are numerical (second-order differences of the tables the caller gives; the estimate gives the
+  polar at each α and ½° either side; the program's own table derivative, TBFUNX, takes its α schedule).
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad] unless named [deg].
 """
@@ -144,7 +144,7 @@ def yaw_roll_per_lift(aspect_exposed: float, taper_exposed: float, sweep: float,
     [1 + A(1 − B²)/(2B(AB + 2 cos Λ)) + (AB + 2 cos Λ)/(AB + 4 cos Λ) tan²Λ/8] / [1 + (A + 2 cos Λ)/(A + 4 cos Λ)
     tan²Λ/8], B = √(1 − M² cos² Λ) (lines 4396-4398). DATCOM reads it with the exposed panels' A (A(7)) and taper
     (A(27)); none for a swept-forward wing (line 4416)."""
-    if sweep < 0.0:
+    if sweep < -1e-9:  # swept forward (an unswept quarter-chord line's rounding is not)
         return 0.0
     u = grid("7.1.3.2-10_Clr_scale").at(aspect_exposed, taper_exposed, hold=(EXTRAPOLATE, EXTRAPOLATE))
     scales = columns("7.1.3.2-10_Clr_sweep_scales")

@@ -91,3 +91,14 @@ def test_the_fins_rotary_terms() -> None:
     assert f["Cl_r"][0] == pytest.approx(-2 * 5 * 1 * -0.2 / 100)
     z_s = 1.0 * math.cos(0.1) - 5.0 * math.sin(0.1)
     assert f["CY_p"][1] == pytest.approx(2 * (z_s - 1.0) / 10 * -0.2)
+
+
+def test_one_angle_of_attack_gives_what_a_schedule_gives_there() -> None:
+    """The slopes along α (K, C_Lα(α)) are there for a schedule of one α (a modal analysis asks for one): the
+    Navion's rotary derivatives at α = 2° alone are its schedule's at 2°."""
+    case = parse_deck((RUNS / "navion_dyn.inp").read_text()).cases[0]
+    one = estimate(case.namelists, case.dim, alphas_deg=(2.0,))
+    many = estimate(case.namelists, case.dim)
+    for name in ("Cl_p", "CY_p", "Cn_p", "Cn_r", "Cl_r"):
+        assert math.isfinite(one.values[name][0][0]), name
+        assert one.values[name][0][0] == pytest.approx(many.values[name][0][many.alphas_deg.index(2.0)], rel=1e-9)
