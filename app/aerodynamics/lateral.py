@@ -2,10 +2,10 @@
 range (docs/estimation.md, "The lateral derivatives"), built up as the USAF DATCOM's Section 5 does: the wing
 (5.1.1.1, 5.1.2.1, 5.1.3.1), the body and the wing-body (5.2.1.1, 5.2.2.1, 5.2.3.1), the vertical tail in the
 sidewash of the wing and body (5.3.1.1, 5.4.1.1), its moments (5.4.2.1, 5.4.3.1), and the horizontal tail as a
-wing (5.1.2.1); the yaw damping C_nr of the vertical tail (7.4.3.3) and of the wing's induced drag (7.1.3.3);
-and the rolling moment due to yaw rate C_lr of the wing (7.1.3.2, its zero-Mach chart by the vortex lattice) and
-of the vertical tail (7.4.3.2). Derivatives per radian (of β, of rb/2V), in the stability axes at each α, referred to S, b of the
-estimate.
+wing (5.1.2.1); the vertical panels' yaw damping C_nr (7.4.3.3) and rolling moment due to yaw rate C_lr
+(7.4.3.2), and their arms and heights for the rotary derivatives (the estimate takes all five rotary derivatives,
+the wing's and the panels', from ``app.aerodynamics.rotary``). Derivatives per radian (of β, of rb/2V), in the
+stability axes at each α, referred to S, b of the estimate.
 
 Approximations, each also in an estimate's notes when used:
 - the vertical tail's side-force slope is the vortex lattice's of the fin with the horizontal tail
@@ -63,9 +63,9 @@ class Fin:
 
 @dataclass(frozen=True)
 class Lateral:
-    """C_Yβ, C_nβ, C_lβ [1/rad] at each α of the estimate, C_nr [1/rad per rb/2V] (None without a vertical
-    tail), C_lr [1/rad per rb/2V] (None with neither a wing nor a vertical tail), and the intermediate quantities
-    of the build-up."""
+    """C_Yβ, C_nβ, C_lβ [1/rad] at each α of the estimate, the vertical panels' C_nr and C_lr [1/rad per rb/2V]
+    (None without one), and the intermediate quantities of the build-up (with each panel's C_Yβ, arm and height:
+    CYb_V, l_V, z_V; CYb_VF, l_VF, z_VF)."""
 
     cy_beta: tuple[float, ...]
     cn_beta: tuple[float, ...]
