@@ -1,0 +1,204 @@
+"""The chart methods of the static lateral-directional derivatives C_Yβ, C_nβ, C_lβ, subsonic, as Digital DATCOM
+applies USAF DATCOM's Section 5 (routine SUBLAT of its source, with the geometry of routine M29O35): the charts are
+``app/aerodynamics/charts/*.csv`` (their headers name the DATA statements), looked up with the extrapolation each
+of the program's calls asks for (``app.aerodynamics.charts_latstat``). The geometry is taken as the program takes
+it; where that departs from the handbook's words it is said at the function.
+
+Every result per radian of sideslip; lengths [m], angles [rad] unless a name says [deg].
+
+Pure Python and numpy: frozen dataclasses in and out.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from app.aerodynamics.charts_latstat import CLAMP, LINEAR, QUADRATIC, chart
+from app.aerodynamics.planform import Body, Panel
+
+DEG = 180.0 / math.pi  # [deg/rad]
+
+
+def wing_height_below_axis(wing: Panel, dihedral: float, incidence: float = 0.0) -> float:
+    """z_w [m] of 5.2.1.1's K_i, positive below: M29O35 lines 20130-20131 take −ZW (the wing's height above the
+    deck's reference line, which the program takes as the body's axis), lowered by the incidence's drop of the
+    exposed root's quarter chord and raised by the dihedral over the body's half-width, SSPN − SSPNE."""
+    e = wing.exposed()
+    quarter = e.x_apex - wing.x_apex + 0.25 * e.root_chord
+    return -wing.z + quarter * math.sin(incidence) - wing.body_semiwidth * math.tan(dihedral)
+
+
+def wing_body_side_force_factor(z_below: float, body_width: float) -> float:
+    """K_i of DATCOM 5.2.1.1 (figure 5.2.1.1-7), as the program codes it (SUBLAT lines 29024-29031): two straight
+    lines in z_w/(d/2), 1 + 0.49 z_w/(d/2) for a wing below the axis and 1 − 0.85 z_w/(d/2) above it, continued
+    beyond the body's top and bottom (|z_w| > d/2) rather than held; d = 2 (SSPN − SSPNE) (line 20133)."""
+    arg = 2.0 * z_below / body_width
+    return 1.0 + 0.49 * arg if arg >= 0.0 else 1.0 - 0.85 * arg
+
+
+@dataclass(frozen=True)
+class FinSlope:
+    """5.3.1.1's vertical-tail side-force slope and its parts: A_v(B)/A_v (figure 22A), A_v(HB)/A_v(B) (22B), K_H
+    (22C), the effective aspect ratio, C_Lα,v [1/rad], k_v (22D) and 5.4.1.1's sidewash factor."""
+
+    av_b_ratio: float
+    av_hb_ratio: float
+    k_h: float
+    aspect_eff: float
+    lift_slope: float
+    k_v: float
+    sidewash: float
+
+    @property
+    def side_force_on_fin(self) -> float:
+        """C_Yβ,v on the one panel's area [1/rad]: −k_v C_Lα,v (1 + dσ/dβ) q_v/q."""
+        return -self.k_v * self.lift_slope * self.sidewash
+
+
+def fin_slope(fin: Panel, section_slope: float, mach: float, tail: Panel | None, wing: Panel | None,
+              body_depth: float, wing_below: float = 0.0) -> FinSlope:
+    """The vertical panel's C_Lα,v by DATCOM 5.3.1.1 as SUBLAT takes it (lines 29097-29127):
+
+    - A_v = SSPN²/S_v, S_v the one panel's theoretical area (from the body axis);
+    - A_v(B)/A_v from figure 22A at the panel's taper (held at the chart's 0.6 and 1.0) and b_v/2r₁ with
+      2r₁ = 2 (SSPN − SSPNE);
+    - with a horizontal tail at or above the axis (ZH ≥ 0), A_v(HB)/A_v(B) from 22B at x̄/c_v (x̄ from the fin's
+      leading edge at the tail's height to the tail's quarter-MAC, c_v the fin's chord there, M29O35 lines
+      20165-20166) and −ZH/b_v (ZH the deck's, measured from the reference line), and K_H from 22C at S_H/S_v
+      (S_H the tail's theoretical area); otherwise K_H = 0;
+    - A_eff = (A_v(B)/A_v) A_v [1 + K_H (A_v(HB)/A_v(B) − 1)];
+    - C_Lα,v = 2π A_eff / (2 + √(A_eff² β²/κ² (1 + tan²Λ_c/2/β²) + 4)) (4.1.3.2 with the section slope at Mach);
+    - k_v from 22D at b_v/2r₁;
+    - 5.4.1.1's sidewash 0.724 + 3.06 (S_v/S_w)/(1 + cos Λ_c/4) + 0.4 z_w/h + 0.009 A_w (line 29125; S_w the wing's
+      theoretical area, z_w = ``wing_below`` = −ZW + (c_r/4) sin i_w (M29O35 line 20132), h the body's greatest depth),
+      1 without a wing."""
+    sv = fin.area / 2.0
+    bv = fin.semispan
+    r1x2 = 2.0 * (fin.semispan - fin.semispan_exposed)
+    span_ratio = bv / r1x2 if r1x2 > 0.0 else 1e3
+    av = bv * bv / sv
+    av_b = chart("5.3.1.1-22A_Av_B_over_Av")(fin.taper, span_ratio)
+    av_hb, k_h = 1.0, 0.0
+    if tail is not None and tail.z >= 0.0:
+        chord = fin.root_chord - (fin.root_chord - fin.tip_chord) * tail.z / bv
+        x_bar = tail.x_quarter_mac() - fin.x_apex - tail.z * fin.tan_sweep(0.0)
+        av_hb = chart("5.3.1.1-22B_AvHB_over_AvB")(x_bar / chord, -tail.z / bv, below=(CLAMP, CLAMP),
+                                                   above=(QUADRATIC, CLAMP))
+        k_h = chart("5.3.1.1-22C_KH")(tail.area / sv)
+    aspect_eff = av_b * av * (1.0 + k_h * (av_hb - 1.0))
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    kappa_over_beta = section_slope / (2.0 * math.pi)
+    root = math.sqrt(aspect_eff ** 2 / kappa_over_beta ** 2 * (1.0 + fin.tan_sweep(0.5) ** 2 / beta ** 2) + 4.0)
+    lift_slope = 2.0 * math.pi * aspect_eff / (2.0 + root)
+    k_v = chart("5.3.1.1-22D_k_v")(span_ratio)
+    if wing is None:
+        side = 1.0
+    else:
+        cos_q = 1.0 / math.sqrt(1.0 + wing.tan_sweep(0.25) ** 2)
+        height = 0.4 * wing_below / body_depth if body_depth > 0.0 else 0.0
+        side = 0.724 + 3.06 * (sv / wing.area) / (1.0 + cos_q) + height + 0.009 * wing.aspect
+    return FinSlope(av_b, av_hb, k_h, aspect_eff, lift_slope, k_v, side)
+
+
+def body_depths(body: Body, upper: tuple[float, ...] | None, lower: tuple[float, ...] | None) -> tuple[float, ...]:
+    """The body's depth [m] at each station: ZU − ZL where the deck gives them (M29O35 line 20145), else twice the
+    half-width."""
+    if upper is not None and lower is not None and len(upper) == len(lower) == len(body.x):
+        return tuple(u - lo for u, lo in zip(upper, lower, strict=True))
+    return tuple(2.0 * r for r in body.r)
+
+
+def body_yaw_factor(body: Body, depths: tuple[float, ...], x_cg: float) -> float:
+    """K_N [1/deg] of DATCOM 5.2.3.1 (figure 5.2.3.1-8, three charts in turn, SUBLAT lines 29035-29045) at
+    l_B²/S_BS, x_m/l_B, √(h₁/h₂) and h/w; S_BS the body's side area (the trapezoidal integral of its depths), h₁, h₂
+    its depths at l_B/4 and 3l_B/4 (linear between stations), h its greatest depth and w its greatest width
+    (M29O35 lines 20141-20165)."""
+    length = body.length
+    side_area = float(np.trapezoid(depths, body.x))
+    h1 = float(np.interp(body.x[0] + 0.25 * length, body.x, depths))
+    h2 = float(np.interp(body.x[0] + 0.75 * length, body.x, depths))
+    stage_a = chart("5.2.3.1-8A_KN_a")(length ** 2 / side_area, (x_cg - body.x[0]) / length,
+                                       below=(QUADRATIC, LINEAR), above=(QUADRATIC, LINEAR))
+    stage_b = chart("5.2.3.1-8B_KN_b")(math.sqrt(h1 / h2), stage_a, below=(QUADRATIC, CLAMP),
+                                       above=(QUADRATIC, LINEAR))
+    return chart("5.2.3.1-8C_KN")(max(depths) / (2.0 * max(body.r)), stage_b, below=(QUADRATIC, CLAMP),
+                                  above=(QUADRATIC, LINEAR))
+
+
+def body_yaw_moment_chart(body: Body, depths: tuple[float, ...], x_cg: float, reynolds_per_m: float, s_ref: float,
+                          b_ref: float) -> float:
+    """C_nβ [1/rad] of the body in a wing-body, DATCOM 5.2.3.1: −57.3 K_N K_Rl S_BS l_B/(S b), with
+    K_Rl = 1 + ln(Re_l/10⁶)/4.86 (the program's fit of figure 5.2.3.1-9, line 29035), Re_l on the body's length."""
+    length = body.length
+    side_area = float(np.trapezoid(depths, body.x))
+    k_rl = 1.0 + math.log(reynolds_per_m * length * 1e-6) / 4.86
+    return -DEG * body_yaw_factor(body, depths, x_cg) * k_rl * side_area * length / (s_ref * b_ref)
+
+
+@dataclass(frozen=True)
+class WingRoll:
+    """The chart factors of a straight-tapered wing's C_lβ, DATCOM 5.1.2.1 and 5.2.2.1: (C_lβ/C_L) of sweep
+    (figure 27) and of aspect ratio (28B) [1/rad], K_MΛ (28A), K_f (5.2.2.1-26, 1 without a body), C_lβ/Γ (29)
+    [1/rad²] and K_MΓ (30A), the twist term ΔC_lβ/(θ tan Λ_c/4) (30B) [1/rad²]."""
+
+    per_lift_sweep: float
+    per_lift_aspect: float
+    k_m_sweep: float
+    k_f: float
+    per_dihedral: float
+    k_m_dihedral: float
+    per_twist: float
+
+    @property
+    def per_lift(self) -> float:
+        """C_lβ/C_L [1/rad]: (C_lβ/C_L)_Λ K_MΛ K_f + (C_lβ/C_L)_A."""
+        return self.per_lift_sweep * self.k_m_sweep * self.k_f + self.per_lift_aspect
+
+
+def wing_roll(wing: Panel, mach: float, body: bool) -> WingRoll:
+    """The factors of :class:`WingRoll` for ``wing`` (theoretical planform) at ``mach``, as SUBLAT looks them up
+    (lines 28975-29014, 29057-29061): by the taper, aspect ratio and half-chord sweep Λ (figure 27 and 29 at |Λ|,
+    figure 27's value made positive for a negative Λ as the program does); K_MΛ and K_MΓ at A/cos Λ and M cos Λ;
+    K_f at A/cos Λ and l_f/b, l_f from the nose (the deck's x = 0) to the half chord of the wing's tip."""
+    taper, aspect = wing.taper, wing.aspect
+    sweep_half = math.degrees(math.atan(wing.tan_sweep(0.5)))
+    cos_half = math.cos(math.radians(sweep_half))
+    sweep_term = chart("5.1.2.1-27_Clb_over_CL_sweep")(taper, aspect, abs(sweep_half), below=(CLAMP, CLAMP, LINEAR),
+                                                       above=(CLAMP, QUADRATIC, QUADRATIC))
+    if sweep_half < 0.0:
+        sweep_term = abs(sweep_term)
+    k_m = chart("5.1.2.1-28A_K_M_sweep")(aspect / cos_half, mach * cos_half, below=(CLAMP, LINEAR),
+                                         above=(QUADRATIC, QUADRATIC))
+    aspect_term = chart("5.1.2.1-28B_Clb_over_CL_aspect")(taper, aspect)
+    per_dihedral = chart("5.1.2.1-29_Clb_over_dihedral")(taper, abs(sweep_half), aspect,
+                                                         above=(CLAMP, QUADRATIC, QUADRATIC))
+    k_m_dihedral = chart("5.1.2.1-30A_K_M_dihedral")(aspect / cos_half, mach * cos_half,
+                                                     below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, QUADRATIC))
+    per_twist = chart("5.1.2.1-30B_dClb_twist")(taper, aspect, below=(CLAMP, QUADRATIC), above=(CLAMP, QUADRATIC))
+    k_f = 1.0
+    if body:
+        tip_half_chord = wing.x_apex + wing.semispan * wing.tan_sweep(0.0) + 0.5 * wing.tip_chord
+        k_f = chart("5.2.2.1-26_K_f")(aspect / cos_half, tip_half_chord / wing.span, above=(CLAMP, LINEAR))
+    return WingRoll(sweep_term * DEG, aspect_term * DEG, k_m, k_f, per_dihedral * DEG ** 2, k_m_dihedral,
+                    per_twist * DEG ** 2)
+
+
+def wing_root_below_axis(wing: Panel, incidence: float) -> float:
+    """z_w [m] of 5.2.2.1 and 5.4.1.1, positive below the axis: −ZW + (c_r/4) sin i_w (M29O35 line 20132)."""
+    return -wing.z + 0.25 * wing.root_chord * math.sin(incidence)
+
+
+def wing_body_roll_increments(wing: Panel, dihedral: float, z_below: float) -> tuple[float, float]:
+    """DATCOM 5.2.2.1's increments of C_lβ [1/rad] on the wing's area and span, as SUBLAT codes them (lines
+    29052-29053): the body's effect on the dihedral, −0.0005 √A Γ (d/b)² per degree of Γ and of β, and the wing's
+    height, 1.2 √A (z_w/b)(2d/b) per degree of β; d = 2 (SSPN − SSPNE), z_w = −ZW + (c_r/4) sin i_w positive below
+    the axis. (The program takes √A in the dihedral term where the handbook's equation has A.)"""
+    d = 2.0 * wing.body_semiwidth
+    b = wing.span
+    root_a = math.sqrt(wing.aspect)
+    dihedral_term = -0.0005 * root_a * math.degrees(dihedral) * (d / b) ** 2 * DEG
+    height_term = 1.2 * root_a * (z_below / b) * (2.0 * d / b)
+    return dihedral_term, height_term

@@ -1,0 +1,120 @@
+"""The static lateral derivatives' chart methods (app/aerodynamics/lateral_static.py) against the intermediate
+numbers Digital DATCOM printed with DUMP CASE (tests/aerodynamics/data/datcom-runs/latstat, README there), and
+the chart look-up's closed-form behaviour."""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.aerodynamics import estimate
+from app.aerodynamics.charts_latstat import CLAMP, LINEAR, QUADRATIC, Chart, chart
+from app.aerodynamics.lateral_static import wing_body_side_force_factor
+from app.configurations.deck import parse_deck
+from app.estimates.service import deck_reynolds
+
+RUNS = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
+DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")
+DEG = 180.0 / math.pi
+
+
+@functools.cache
+def dump(name: str) -> dict[tuple[str, int], float]:
+    """The first value each dumped array element took in DATCOM's output."""
+    text = (RUNS / f"{name}.out").read_text()
+    out: dict[tuple[str, int], float] = {}
+    for m in re.finditer(r"\b(STB|BW|VT|BODY)\(\s*(\d+)\)=\s*(\S+)", text):
+        out.setdefault((m.group(1), int(m.group(2))), float(m.group(3)))
+    return out
+
+
+@functools.cache
+def parts(name: str) -> tuple[dict[str, float], dict[str, tuple[float, ...]]]:
+    """The estimate's parts at its one Mach, and its CY_beta, Cn_beta, Cl_beta at each α."""
+    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+    reynolds, _ = deck_reynolds(case, None)
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                 reynolds_per_m=reynolds)
+    return ({k: v[0] for k, v in e.parts.items() if v}, {k: e.values[k][0] for k in ("CY_beta", "Cn_beta", "Cl_beta")})
+
+
+def close(ours: float, datcom: float, rel: float) -> bool:
+    return abs(ours - datcom) <= rel * abs(datcom)
+
+
+@pytest.mark.parametrize("name", DECKS)
+def test_fin_charts_as_datcom(name: str) -> None:
+    """5.3.1.1's end-plate charts, k_v and 5.4.1.1's sidewash as SUBLAT's STB(116...121), C_Lα,v STB(5), and the
+    tail's C_Yβ VT(141) [1/deg]."""
+    p, d = parts(name)[0], dump(name)
+    assert close(p["Av(B)/Av"], d["STB", 120], 0.002)
+    assert close(p["Av(HB)/Av(B)"], d["STB", 121], 0.002)
+    assert close(p["K_H_fin"], d["STB", 119], 0.002)
+    assert close(p["Av_eff"], d["STB", 116], 0.002)
+    assert close(p["k_v"], d["STB", 118], 1e-6)
+    assert close(p["sidewash"], d["STB", 117], 0.002)
+    # the section slope is ours (4.1.1.2 from the NACA designation or CLALPA), so C_Lα,v within 3 %
+    assert close(p["CLa_V"], d["STB", 5], 0.03)
+    assert close(p["CYb_V"], d["VT", 141] * DEG, 0.03)
+
+
+@pytest.mark.parametrize("name", DECKS)
+def test_wing_body_side_force_and_body_yaw_as_datcom(name: str) -> None:
+    """5.2.1.1's K_i (STB(57)) and 5.2.3.1's K_N (STB(15)) and the body's C_nβ (BW(161))."""
+    p, d = parts(name)[0], dump(name)
+    assert close(p["K_i"], d["STB", 57], 0.002)
+    assert close(p["K_N"], d["STB", 15], 0.01)
+    assert close(p["Cnb_body"], d["BW", 161] * DEG, 0.015)
+
+
+@pytest.mark.parametrize("name", DECKS)
+def test_wing_roll_charts_as_datcom(name: str) -> None:
+    """5.1.2.1's chart values (STB(66...71)) and 5.2.2.1's K_f (STB(8)) and increments (STB(13), STB(14)),
+    per degree in the dump, per radian in the estimate."""
+    p, d = parts(name)[0], dump(name)
+    assert close(p["Clb/CL_sweep_wing"], d["STB", 68] * DEG, 0.002)
+    assert close(p["K_M_sweep_wing"], d["STB", 71], 0.002)
+    assert close(p["Clb/CL_aspect_wing"], d["STB", 70] * DEG, 0.002)
+    assert close(p["K_f_wing"], d["STB", 8], 0.002)
+    assert close(p["Clb/dihedral_wing"], d["STB", 67] * DEG ** 2, 0.002)
+    assert close(p["K_M_dihedral_wing"], d["STB", 66], 0.002)
+    assert close(p["dClb/twist_wing"], d["STB", 69] * DEG ** 2, 0.002)
+
+
+def test_example_3_totals_as_datcom() -> None:
+    """Example 3 (wing, body, fin on the body with the horizontal tail at its root): C_Yβ and C_nβ the sums DATCOM
+    printed (BW + VT), the same at every α."""
+    p, lat = parts("ex3_case1_dump")
+    d = dump("ex3_case1_dump")
+    assert close(lat["CY_beta"][0], (d["BW", 141] + d["VT", 141]) * DEG, 0.01)
+    assert close(lat["Cn_beta"][0], (d["BW", 161] + d["VT", 161]) * DEG, 0.01)
+    assert len(set(lat["Cn_beta"])) == 1  # DATCOM's C_nβ has the body-axis arm at every α
+    assert p["K_i"] == pytest.approx(1.0)  # a mid wing
+
+
+def test_k_i_is_two_straight_lines() -> None:
+    """K_i continues its two lines beyond the body (the Citation's wing above the top of its body)."""
+    assert wing_body_side_force_factor(0.0, 2.0) == 1.0
+    assert wing_body_side_force_factor(1.0, 2.0) == pytest.approx(1.49)
+    assert wing_body_side_force_factor(-1.0, 2.0) == pytest.approx(1.85)
+    assert wing_body_side_force_factor(-1.5, 2.0) == pytest.approx(1.0 + 0.85 * 1.5)
+
+
+def test_chart_lookup_modes() -> None:
+    """Linear inside; held, straight or parabolic beyond an end; a descending axis the same; tensor product."""
+    c = Chart("test", ("x", "y"), ((0.0, 1.0, 2.0),), np.array([0.0, 1.0, 4.0]))
+    assert c(0.5) == pytest.approx(0.5)
+    assert c(3.0) == pytest.approx(4.0)
+    assert c(3.0, above=(LINEAR,)) == pytest.approx(7.0)
+    assert c(3.0, above=(QUADRATIC,)) == pytest.approx(9.0)
+    assert c(-1.0, below=(QUADRATIC,)) == pytest.approx(1.0)
+    down = Chart("down", ("x", "y"), ((2.0, 1.0, 0.0),), np.array([4.0, 1.0, 0.0]))
+    assert down(3.0, below=(QUADRATIC,)) == pytest.approx(9.0)
+    assert down(3.0, below=(CLAMP,)) == pytest.approx(4.0)
+    k_h = chart("5.3.1.1-22C_KH")
+    assert k_h(0.75) == pytest.approx((0.77 + 0.83) / 2.0)  # figure 22C's points at 0.7 and 0.8
