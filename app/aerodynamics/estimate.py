@@ -32,7 +32,7 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
-from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
+from app.aerodynamics.drag import DRAG_NOTES, _reynolds_per_metre, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
@@ -268,12 +268,13 @@ def _roll_damping(cfg: _Layout, i: int, mach: float, kappa_w: float, t: _Tables)
 
 
 def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],
-             t: _Tables) -> None:
+             t: _Tables, reynolds_per_m: float | None = None,
+             body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> None:
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
     lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref, cfg.x_cg,
-                  cfg.z_cg, ventral)
+                  cfg.z_cg, ventral, reynolds_per_m, body_heights)
     for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
                  ("Cn_r", lat.cn_r), ("Cl_r", lat.cl_r)):
         if v is not None:
@@ -323,8 +324,14 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
         t.coefficients[k].append(coefficient)
     for k in DERIVATIVES:
         t.values[k].append(d[k])
-    wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist)
-    _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t)
+    wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
+                   math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")))
+    noted = len(rd.notes)  # the Reynolds number of 5.2.3.1's K_Rl; the drag's own look-up says what it assumed
+    reynolds = _reynolds_per_metre(rd, mach, reynolds_per_m)
+    del rd.notes[noted:]
+    upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
+    _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t, reynolds,
+             (upper, lower) if upper is not None and lower is not None else None)
     _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t)
 
 
@@ -392,8 +399,11 @@ def _lateral_sections(rd: NamelistReader, cfg: _Layout, t: _Tables, sections: di
     if cfg.body is None and fin is None:
         del t.by_alpha["CY_beta"]
         rd.notes.append("wing alone: CY_beta is not estimated (the wing's side force at lift is not implemented)")
+    cranked = cfg.wing.crank is not None or (cfg.tail is not None and cfg.tail.crank is not None)
     rd.notes.extend(lateral_notes(fin is not None, cfg.body is not None,
-                                  junction(fin, cfg.tail, cfg.fin_up)[2] if fin is not None else "none"))
+                                  junction(fin, cfg.tail, cfg.fin_up)[2] if fin is not None else "none",
+                                  horizontal=cfg.tail is not None, reynolds="K_N" in t.parts, cranked=cranked,
+                                  ventral=cfg.ventral is not None))
 
 
 def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | None = None,

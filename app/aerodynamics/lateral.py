@@ -7,18 +7,23 @@ and the rolling moment due to yaw rate C_lr of the wing (7.1.3.2, its zero-Mach 
 of the vertical tail (7.4.3.2). Derivatives per radian (of β, of rb/2V), in the stability axes at each α, referred to S, b of the
 estimate.
 
+The static derivatives follow Digital DATCOM's own sum (routine SUBLAT): the charts of 5.1.2.1, 5.2.2.1, 5.2.3.1,
+5.3.1.1 and 5.4.1.1 (``app.aerodynamics.lateral_static``), the wing-body's C_Yβ and C_nβ without the wing's C_L²
+terms (as the program's 5.2.1.1 and 5.2.3.1 sums have them not), the fin's C_nβ with its body-axis arm at every α
+and its C_lβ with z_v cos α − l_v sin α.
+
 Approximations, each also in an estimate's notes when used:
-- the vertical tail's side-force slope is the vortex lattice's of the fin with the horizontal tail
-  (``app.aerodynamics.tail_lattice``: 5.3.1.1's horizontal-tail end-plate effect computed) from thin-airfoil
-  sections scaled by κ; the body's end-plate effect (5.3.1.1's chart of A_v(B)/A_v) is not included;
 - the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
-  x₀, which is what DATCOM prints for a body alone), without 5.2.1.1's factor of the wing's height; its yawing
-  moment is the whole body's potential-flow (Munk) moment, which stands for 5.2.3.1's empirical chart of the body
-  in a wing-body (Munk, docs/references.md; within 4 % of example 3's wing-body value DATCOM printed from that
-  chart, where the body-alone moment with the x₀ cut-off is 25 % short: docs/estimation.md, "Accuracy");
-- the sweep term of the wing's C_lβ without 5.1.2.1's compressibility and body factors (K_MΛ, K_f);
+  x₀, which is what DATCOM prints for a body alone), at α = 0; DATCOM takes its body's C_Nα at the first α of the
+  schedule;
+- without a Reynolds number the body's yawing moment in a wing-body is the whole body's potential-flow (Munk) moment
+  in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
+- a cranked wing's C_lβ and a ventral fin's side-force slope by vortex lattices (``vortex.sideslip``,
+  ``app.aerodynamics.tail_lattice``; DATCOM has charts of the cranked planform's panels, and the ventral fin is not
+  in SUBLAT's vertical-tail charts);
+- the horizontal tail's C_lβ takes its lift behind the downwash (DATCOM's the tail alone's);
 - each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
-  α = 0 is otherwise not in C_lβ and C_nβ.
+  α = 0 is otherwise not in C_lβ.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 """
@@ -30,6 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
@@ -49,6 +55,8 @@ class Surface:
     dihedral: float = 0.0
     alpha_zero: float = 0.0
     twist: float = 0.0
+    incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
+    cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
 
 
 @dataclass(frozen=True)
@@ -118,22 +126,53 @@ class _Sums:
         return p.area * p.span / (self.s_ref * self.b_ref)
 
 
-def _wing_terms(wing: Surface, mach: float, x_cg: float, t: _Sums) -> None:
-    """The wing: dihedral's side force (5.1.1.1), the rolling moment of sweep and aspect ratio with the lift and of
-    the dihedral (5.1.2.1, by the vortex lattice), the yawing moment of the lift's drag (5.1.3.1), and C_lr
-    (7.1.3.2) with its twist term."""
+def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
+    """The surface's C_L on S at each α: the estimate's when given, else its slope from its zero lift."""
+    if surface.cl is not None:
+        return np.array(surface.cl)
+    return surface.lift * (t.alpha - surface.alpha_zero)
+
+
+def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray | None:
+    """5.1.2.1's C_lβ of a straight-tapered surface by its charts (app.aerodynamics.lateral_static.wing_roll) on S
+    and b: C_L [(C_lβ/C_L)_Λ K_MΛ K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)]
+    (S_w b_w)/(S b), as SUBLAT sums them (lines 29004-29016, 29071-29073); None for a cranked surface."""
+    p = surface.panel
+    if p.crank is not None:
+        return None
+    r = ls.wing_roll(p, mach, body)
+    parts = t.parts
+    parts.update({f"Clb/CL_sweep_{tag}": r.per_lift_sweep, f"Clb/CL_aspect_{tag}": r.per_lift_aspect,
+                  f"K_M_sweep_{tag}": r.k_m_sweep, f"K_f_{tag}": r.k_f, f"Clb/dihedral_{tag}": r.per_dihedral,
+                  f"K_M_dihedral_{tag}": r.k_m_dihedral, f"dClb/twist_{tag}": r.per_twist,
+                  f"Clb/CL_{tag}": r.per_lift})
+    fixed = surface.dihedral * r.per_dihedral * r.k_m_dihedral + surface.twist * p.tan_sweep(0.25) * r.per_twist
+    return (_lift_on_reference(surface, t) * r.per_lift + fixed * p.area / t.s_ref) * p.span / t.b_ref
+
+
+def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -> None:
+    """The wing: dihedral's side force (5.1.1.1; on a body, 5.2.1.1's), the rolling moment of sweep, aspect ratio,
+    dihedral and twist (5.1.2.1's charts; a cranked wing by the vortex lattice), the yawing moment of the lift's
+    drag (5.1.3.1; not in a wing-body's, as DATCOM's 5.2.3.1 sum has it not), and C_lr (7.1.3.2) with its twist
+    term."""
     t.sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
     w, parts = wing.panel, t.parts
     wing_scale = t.on_reference(w)
     t.wing_cl_own = wing.lift * (t.alpha - wing.alpha_zero) * t.s_ref / w.area
-    slip = sideslip_converged(w, mach)
-    parts["Clb/CL_wing"] = slip.per_lift
-    parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
-    t.cy = t.cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / t.s_ref
-    t.cl = t.cl + (t.wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
+    if not body:
+        t.cy = t.cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / t.s_ref
+    charted = _chart_roll(wing, mach, body, t, "wing")
+    if charted is not None:
+        t.cl = t.cl + charted
+    else:
+        slip = sideslip_converged(w, mach)
+        parts["Clb/CL_wing"] = slip.per_lift
+        parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
+        t.cl = t.cl + (t.wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar)
-    t.cn = t.cn + t.wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
+    if not body:
+        t.cn = t.cn + t.wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
     # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ, the zero-Mach chart by the vortex lattice
     sweep = math.atan(w.tan_sweep(0.25))
     parts["Clr/CL_wing"] = yaw_roll_per_lift(w) * m.wing_yaw_roll_mach_factor(w.aspect, mach, math.cos(sweep))
@@ -145,64 +184,86 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, t: _Sums) -> None:
 
 
 def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
-    """The horizontal tail's rolling moment in sideslip with its lift and dihedral (5.1.2.1)."""
+    """The horizontal tail's rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as a wing
+    alone; a cranked tail by the vortex lattice)."""
     h = tail.panel
-    tail_slip = sideslip_converged(h, mach)
-    tail_cl_own = tail.lift * (t.alpha - tail.alpha_zero) * t.s_ref / h.area
-    t.cl = t.cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
-        * t.on_reference(h)
-    t.parts["Clb/CL_tail"] = tail_slip.per_lift
+    charted = _chart_roll(tail, mach, False, t, "tail")
+    if charted is not None:
+        t.cl = t.cl + charted
+    else:
+        tail_slip = sideslip_converged(h, mach)
+        tail_cl_own = tail.lift * (t.alpha - tail.alpha_zero) * t.s_ref / h.area
+        t.cl = t.cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
+            * t.on_reference(h)
+        t.parts["Clb/CL_tail"] = tail_slip.per_lift
     t.sections += [] if with_wing else ["5.1.2.1"]
 
 
 def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, c_ref: float, x_cg: float,
-                t: _Sums) -> None:
-    """The body's side force and yawing moment (5.2.1.1, 5.2.3.1: Munk's with a surface on it, else its own
-    slender-body one) and the wing's height and dihedral increments on it (5.2.2.1)."""
+                reynolds_per_m: float | None, depths: tuple[float, ...], t: _Sums) -> None:
+    """The body's side force (its own slender-body one, times 5.2.1.1's K_i of the wing's height with a wing, and
+    the wing's dihedral term), its yawing moment (5.2.3.1's chart with a wing and the Reynolds number, else Munk's
+    with a surface on it, else its own slender-body one) and the wing's height and dihedral increments of C_lβ
+    (5.2.2.1)."""
     t.sections += ["5.2.1.1", "5.2.2.1", "5.2.3.1"] if wing is not None else ["5.2.1.1", "5.2.3.1"]
     parts = t.parts
     cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, t.s_ref, c_ref, x_cg)
     parts["CYb_body"] = -cn_alpha_b
-    if wing is not None or with_tail:
+    if wing is not None:
+        w = wing.panel
+        z_w = ls.wing_height_below_axis(w, wing.dihedral, wing.incidence)
+        parts["z_w_Ki"] = z_w
+        parts["K_i"] = ls.wing_body_side_force_factor(z_w, 2.0 * w.body_semiwidth)
+        parts["CYb_WB"] = parts["K_i"] * parts["CYb_body"] + m.wing_dihedral_side_force(wing.dihedral)
+        t.cy = t.cy + parts["CYb_WB"]
+    else:
+        t.cy = t.cy + parts["CYb_body"]
+    if wing is not None and reynolds_per_m is not None:
+        parts["K_N"] = ls.body_yaw_factor(body, depths, x_cg)
+        parts["Cnb_body"] = ls.body_yaw_moment_chart(body, depths, x_cg, reynolds_per_m, t.s_ref, t.b_ref)
+    elif wing is not None or with_tail:
         parts["Cnb_body"] = m.body_yaw_moment_munk(k2k1, body.volume_to(body.x[-1]), body.area_at(body.x[-1]),
                                                    body.x[-1] - x_cg, t.s_ref, t.b_ref)
     else:
         parts["Cnb_body"] = -cm_alpha_b * c_ref / t.b_ref
-    t.cy = t.cy + parts["CYb_body"]
     t.cn = t.cn + parts["Cnb_body"]
     if wing is not None:
         w = wing.panel
-        exposed = w.exposed()
-        x_root = exposed.x_apex + 0.25 * exposed.root_chord
-        d_root = 2.0 * body.radius_at(x_root)
-        wing_scale = t.on_reference(w)
-        parts["dClb_wing_height"] = m.wing_height_roll(w.aspect, -w.z / w.span, d_root / w.span) * wing_scale
-        parts["dClb/dihedral_body"] = m.wing_body_dihedral_increment(w.aspect, d_root / w.span)
-        t.cl = t.cl + parts["dClb_wing_height"] + wing.dihedral * parts["dClb/dihedral_body"] * wing_scale
+        z_root = ls.wing_root_below_axis(w, wing.incidence)
+        dihedral_term, height_term = ls.wing_body_roll_increments(w, wing.dihedral, z_root)
+        scale = t.on_reference(w)
+        parts["dClb_wing_height"] = height_term * scale
+        parts["dClb_dihedral_body"] = dihedral_term * scale
+        t.cl = t.cl + (dihedral_term + height_term) * scale
 
 
 def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body | None, tail: Surface | None,
-               mach: float, x_cg: float, z_cg: float, t: _Sums) -> tuple[np.ndarray, np.ndarray]:
+               mach: float, x_cg: float, z_cg: float, depth: float, t: _Sums) -> tuple[np.ndarray, np.ndarray]:
     """Each vertical panel's side force (5.3.1.1 with the horizontal tail as its end plate, the body's span factor,
     5.4.1.1's sidewash) and its moments (5.4.2.1, 5.4.3.1) in the stability axes; their C_nr and C_lr (7.4.3.3,
     7.4.3.2)."""
     fins_cn_r, fins_cl_r = np.zeros(t.alpha.shape), np.zeros(t.alpha.shape)
-    depth = body.max_diameter if body is not None else 0.0
     for f, tag in panels:
         v = f.panel
         sv = v.area / 2.0  # the one panel's area
         # the horizontal tail is the vertical tail's end plate (5.3.1.1); a ventral fin below the body has none
-        horizontal = tail.panel if tail is not None and tag == "V" else None
-        cla_v = m.section_slope_ratio(f.section_slope, mach) \
-            * fin_side_force_slope_converged(v, horizontal, mach, f.up, n_span=4)
-        r1 = body.radius_at(v.x_apex + 0.25 * v.root_chord) if body is not None else 0.0
-        k_v = m.fin_span_factor(v.semispan / (2.0 * r1)) if r1 > 0.0 else 1.0
-        # 5.4.1.1's sidewash is the wing-body's at a vertical tail above it; a fin without a wing ahead of it, or
-        # a ventral fin, is taken in the free stream
-        w = wing.panel if wing is not None else None
-        sidewash = 1.0 if w is None or tag == "VF" else m.sidewash(
-            sv / t.s_ref, 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2), -w.z / depth if depth > 0.0 else 0.0,
-            w.aspect)
+        if tag == "V":
+            # 5.3.1.1's charts of the body's and the horizontal tail's end plates, 5.4.1.1's k_v and sidewash
+            # (app.aerodynamics.lateral_static.fin_slope)
+            slope = ls.fin_slope(v, f.section_slope, mach, tail.panel if tail is not None else None,
+                                 wing.panel if wing is not None else None, depth,
+                                 ls.wing_root_below_axis(wing.panel, wing.incidence) if wing is not None else 0.0)
+            cla_v, k_v, sidewash = slope.lift_slope, slope.k_v, slope.sidewash
+            t.parts.update({"Av(B)/Av": slope.av_b_ratio, "Av(HB)/Av(B)": slope.av_hb_ratio, "K_H_fin": slope.k_h,
+                            "Av_eff": slope.aspect_eff})
+        else:
+            # a ventral fin: no chart in DATCOM's 5.3.1.1 for it here; the vortex lattice of the fin alone, the
+            # body's span factor, in the free stream
+            cla_v = m.section_slope_ratio(f.section_slope, mach) \
+                * fin_side_force_slope_converged(v, None, mach, f.up, n_span=4)
+            r1 = body.radius_at(v.x_apex + 0.25 * v.root_chord) if body is not None else 0.0
+            k_v = m.fin_span_factor(v.semispan / (2.0 * r1)) if r1 > 0.0 else 1.0
+            sidewash = 1.0
         cy_v = -k_v * cla_v * sidewash * sv / t.s_ref
         names = ("CLa_V", "k_v", "sidewash", "CYb_V") if tag == "V" else ("CLa_VF", "k_VF", "sidewash_VF", "CYb_VF")
         t.parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
@@ -211,7 +272,9 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
         t.cy = t.cy + cy_v
         arm_s = arm * np.cos(t.alpha) + height * np.sin(t.alpha)  # the panel's arm in the stability axes
         height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)
-        t.cn = t.cn - cy_v * arm_s / t.b_ref
+        # 5.4.3.1 and 5.4.2.1 as SUBLAT takes them (lines 29128-29130): C_nβ = −C_Yβ,v l_v/b with the body-axis
+        # arm at every α, C_lβ = C_Yβ,v (z_v cos α − l_v sin α)/b
+        t.cn = t.cn - cy_v * arm / t.b_ref
         t.cl = t.cl + cy_v * height_s / t.b_ref
         # 7.4.3.3's and 7.4.3.2's fin terms
         fins_cn_r = fins_cn_r + m.tail_yaw_damping(cy_v, arm_s / t.b_ref)
@@ -221,24 +284,27 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
 
 def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
             mach: float, alphas: tuple[float, ...], s_ref: float, b_ref: float, c_ref: float, x_cg: float,
-            z_cg: float, ventral: Fin | None = None) -> Lateral:
+            z_cg: float, ventral: Fin | None = None, reynolds_per_m: float | None = None,
+            body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> Lateral:
     """The build-up at ``mach`` and the angles of attack ``alphas`` [rad] (see the module); without a wing, a body
     with its tails (the body's yawing moment then its own slender-body one, as DATCOM gives a body alone or with a
     vertical tail, Munk's where a horizontal surface sits on it). A ventral fin ($VFPLNF) is a second vertical
     panel, below the body, without the horizontal tail's end plate or the wing's sidewash. Component by
     component: the wing, the horizontal tail, the body, the vertical panels."""
     t = _Sums(np.array(alphas), s_ref, b_ref)
+    # the body's depths (ZU − ZL when given) for 5.2.3.1's chart and 5.4.1.1's sidewash
+    depths = ls.body_depths(body, *(body_heights or (None, None))) if body is not None else ()
     if wing is not None:
-        _wing_terms(wing, mach, x_cg, t)
+        _wing_terms(wing, mach, x_cg, body is not None, t)
     if tail is not None:
         _tail_terms(tail, mach, wing is not None, t)
     if body is not None:
-        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, t)
+        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, t)
     panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
     cn_r = None
     if panels:
         t.sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
-        cn_r, fins_cl_r = _fin_terms(panels, wing, body, tail, mach, x_cg, z_cg, t)
+        cn_r, fins_cl_r = _fin_terms(panels, wing, body, tail, mach, x_cg, z_cg, max(depths, default=0.0), t)
         t.cl_r = fins_cl_r if t.cl_r is None else t.cl_r + fins_cl_r
         if wing is not None:  # the induced-drag part of the wing's 7.1.3.3 term (C_nr/C_L² by the lattice)
             t.parts["Cnr/CL2_wing"] = yaw_damping_per_lift_squared(wing.panel, mach)
@@ -250,25 +316,38 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
 
 
 def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool = True,
-                  horizontal: bool = True) -> list[str]:
+                  horizontal: bool = True, reynolds: bool = True, cranked: bool = False,
+                  ventral: bool = False) -> list[str]:
     """The approximations of the lateral build-up that an estimate of this configuration used (see the module)."""
     notes = []
     if wing or horizontal:
-        notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: sweep, aspect ratio "
-                     "and dihedral by a vortex lattice in sideslip (the lifting-surface theory DATCOM 5.1.2.1's charts "
-                     "plot); 5.1.2.1's compressibility and body factors of the sweep term (K_MΛ, K_f) are not applied")
-    if body and (wing or horizontal):
-        notes.append("body C_Ybeta: the slender-body normal force turned through 90° (DATCOM's body alone), without "
-                     "5.2.1.1's wing-height factor; body C_nbeta: the whole body's potential-flow (Munk) moment in "
-                     "place of 5.2.3.1's empirical chart")
+        notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: DATCOM 5.1.2.1's "
+                     "charts as Digital DATCOM reads them (sweep, aspect ratio, dihedral, twist, K_MΛ, K_MΓ, and "
+                     "5.2.2.1's K_f on a body), with the surface's C_L linear from its zero lift"
+                     + ("; the horizontal tail's lift taken behind the downwash (DATCOM's: the tail alone's)"
+                        if horizontal else ""))
+    if cranked:
+        notes.append("C_lbeta of a cranked surface: sweep, aspect ratio and dihedral by a vortex lattice in sideslip "
+                     "(the lifting-surface theory DATCOM 5.1.2.1's charts plot), not the charts of its panels")
+    if body and wing:
+        notes.append("body C_Ybeta: the slender-body normal force at α = 0 turned through 90° (DATCOM takes its body's "
+                     "C_Nalpha at the first α of the schedule) times 5.2.1.1's K_i of the wing's height; the wing's "
+                     "own C_L² terms of C_Ybeta and C_nbeta left out of the wing-body's, as DATCOM's sum has them")
+        if not reynolds:
+            notes.append("body C_nbeta: no Reynolds number for 5.2.3.1's K_Rl, so the whole body's potential-flow "
+                         "(Munk) moment in place of 5.2.3.1's chart")
+    elif body and horizontal:
+        notes.append("body C_Ybeta: the slender-body normal force turned through 90° (DATCOM's body alone); body "
+                     "C_nbeta: the whole body's potential-flow (Munk) moment (5.2.3.1's chart is a wing-body's)")
     elif body:
         notes.append("body C_Ybeta and C_nbeta: the slender-body normal force and pitching moment turned through 90° "
                      "(DATCOM's body alone); its C_lbeta is zero, a body of revolution")
     if fin:
-        where = {"root": "with the horizontal tail at its root", "tip": "with the horizontal tail at its tip",
-                 "cruciform": "with the horizontal tail crossing it", "apart": "with the horizontal tail clear of it",
-                 "none": "alone"}[end_plate_at]
-        notes.append(f"vertical tail side-force slope by a vortex lattice of the fin {where} (the lifting-surface "
-                     "problem of DATCOM 5.3.1.1's horizontal-tail factor); the body's end-plate effect (5.3.1.1's "
-                     "A_v(B)/A_v chart) is not included")
+        notes.append("vertical tail side-force slope by DATCOM 5.3.1.1's charts (the body's and the horizontal tail's "
+                     "end plates, A_v(B)/A_v, A_v(HB)/A_v(B), K_H) and 5.4.1.1's k_v and sidewash, as Digital "
+                     "DATCOM takes them")
+    if ventral:
+        notes.append("ventral fin side-force slope by a vortex lattice of the fin alone with 5.4.1.1's k_v, in the "
+                     "free stream (no DATCOM chart for it in SUBLAT)")
+    del end_plate_at
     return notes
