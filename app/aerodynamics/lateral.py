@@ -18,9 +18,10 @@ Approximations, each also in an estimate's notes when used:
   schedule;
 - without a Reynolds number the body's yawing moment in a wing-body is the whole body's potential-flow (Munk) moment
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
-- a cranked wing's C_lβ and a ventral fin's side-force slope by vortex lattices (``vortex.sideslip``,
-  ``app.aerodynamics.tail_lattice``; DATCOM has charts of the cranked planform's panels, and the ventral fin is not
-  in SUBLAT's vertical-tail charts);
+- a cranked wing's C_lβ by the sideslip vortex lattice (``vortex.sideslip``; DATCOM has charts of the cranked
+  planform's panels);
+- a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
+  its sidewash takes the horizontal tail's height without its incidence;
 - the horizontal tail's C_lβ takes its lift behind the downwash (DATCOM's the tail alone's);
 - each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
   α = 0 is otherwise not in C_lβ.
@@ -38,7 +39,6 @@ import numpy as np
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
 from app.aerodynamics.vortex import sideslip_converged, twist, yaw_damping_per_lift_squared, yaw_roll_per_lift
 
 
@@ -87,19 +87,39 @@ class Lateral:
 def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: float) -> tuple[float, float]:
     """(C_Nα, C_mα) [1/rad] of the body alone by slender-body theory, DATCOM 4.2.1.1 and 4.2.2.1: the lift grows
     with dS/dx up to x₀, where the flow stops being potential, x₀/l = 0.378 + 0.527 x₁/l with x₁ the station where
-    dS/dx reaches its most negative value (the slope taken over the interval ending at each station; x₀ = l when
-    the cross-section never decreases): C_Nα = 2 (k₂ − k₁) S₀/S and C_mα = 2 (k₂ − k₁) [V₀ − S₀ (x₀ − x_m)]/(S c̄),
-    V₀ the volume ahead of x₀ and x_m the moment centre (positive: nose up, the body alone is unstable)."""
+    dS/dx reaches its most negative value (figure 4.2.1.1-20; x₀ = l when the cross-section never decreases):
+    C_Nα = 2 (k₂ − k₁) S₀/S and C_mα = 2 (k₂ − k₁) [V₀ − S₀ (x₀ − x_m)]/(S c̄), V₀ the volume ahead of x₀ and x_m
+    the moment centre (positive: nose up, the body alone is unstable). dS/dx at each station is the slope of the
+    parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
+    S₀ linear between
+    stations, as Digital DATCOM takes them (its body routine's lines 2416-2440 print −dS/dx as BD(175...))."""
     xs = np.array(body.x)
     areas = np.array([body.area_at(x) for x in body.x])
-    slopes = np.diff(areas) / np.diff(xs)
     length = body.length
     x0 = body.x[-1]
-    if slopes.min() < 0.0:
-        x1 = float(xs[int(np.argmin(slopes)) + 1]) - body.x[0]
+    if len(xs) >= 3 and np.any(np.diff(areas) < 0.0):
+        x1 = float(xs[int(np.argmin(_station_slopes(xs, areas)))]) - body.x[0]
+        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
+    elif np.any(np.diff(areas) < 0.0):
+        x1 = float(xs[-1]) - body.x[0]
         x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
     s0, v0 = body.area_at(x0), body.volume_to(x0)
     return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
+
+
+def _station_slopes(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """dy/dx at each station: the parabola's through the station and its neighbours, at the first station the
+    parabola's through the first three, at the last the last interval's (as the program's BD(175...) print)."""
+    out = np.empty(len(xs))
+    out[-1] = (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
+    for k in range(len(xs) - 1):
+        j = min(max(k - 1, 0), len(xs) - 3)
+        a, b, c = xs[j:j + 3]
+        ya, yb, yc = ys[j:j + 3]
+        x = xs[k]
+        out[k] = (ya * (2 * x - b - c) / ((a - b) * (a - c)) + yb * (2 * x - a - c) / ((b - a) * (b - c))
+                  + yc * (2 * x - a - b) / ((c - a) * (c - b)))
+    return out
 
 
 @dataclass
@@ -253,17 +273,15 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
             slope = ls.fin_slope(v, f.section_slope, mach, tail.panel if tail is not None else None,
                                  wing.panel if wing is not None else None, depth,
                                  ls.wing_root_below_axis(wing.panel, wing.incidence) if wing is not None else 0.0)
-            cla_v, k_v, sidewash = slope.lift_slope, slope.k_v, slope.sidewash
-            t.parts.update({"Av(B)/Av": slope.av_b_ratio, "Av(HB)/Av(B)": slope.av_hb_ratio, "K_H_fin": slope.k_h,
-                            "Av_eff": slope.aspect_eff})
         else:
-            # a ventral fin: no chart in DATCOM's 5.3.1.1 for it here; the vortex lattice of the fin alone, the
-            # body's span factor, in the free stream
-            cla_v = m.section_slope_ratio(f.section_slope, mach) \
-                * fin_side_force_slope_converged(v, None, mach, f.up, n_span=4)
-            r1 = body.radius_at(v.x_apex + 0.25 * v.root_chord) if body is not None else 0.0
-            k_v = m.fin_span_factor(v.semispan / (2.0 * r1)) if r1 > 0.0 else 1.0
-            sidewash = 1.0
+            # a ventral fin as Digital DATCOM's second pass of SUBLAT takes it (lines 19478-19479): the same charts
+            # without an end plate, its sidewash that of the horizontal tail in the wing's place
+            h = tail.panel if tail is not None else None
+            slope = ls.fin_slope(v, f.section_slope, mach, None, h, depth, -h.z if h is not None else 0.0)
+        cla_v, k_v, sidewash = slope.lift_slope, slope.k_v, slope.sidewash
+        suffix = "" if tag == "V" else "_VF"
+        t.parts.update({f"Av(B)/Av{suffix}": slope.av_b_ratio, f"Av(HB)/Av(B){suffix}": slope.av_hb_ratio,
+                        f"K_H_fin{suffix}": slope.k_h, f"Av_eff{suffix}": slope.aspect_eff})
         cy_v = -k_v * cla_v * sidewash * sv / t.s_ref
         names = ("CLa_V", "k_v", "sidewash", "CYb_V") if tag == "V" else ("CLa_VF", "k_VF", "sidewash_VF", "CYb_VF")
         t.parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
@@ -347,7 +365,8 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
                      "end plates, A_v(B)/A_v, A_v(HB)/A_v(B), K_H) and 5.4.1.1's k_v and sidewash, as Digital "
                      "DATCOM takes them")
     if ventral:
-        notes.append("ventral fin side-force slope by a vortex lattice of the fin alone with 5.4.1.1's k_v, in the "
-                     "free stream (no DATCOM chart for it in SUBLAT)")
+        notes.append("ventral fin: 5.3.1.1's charts without an end plate and 5.4.1.1's sidewash with the horizontal "
+                     "tail in the wing's place (as Digital DATCOM's second SUBLAT pass), the horizontal tail's "
+                     "incidence left out of it; its height below ZVF as the deck gives it")
     del end_plate_at
     return notes

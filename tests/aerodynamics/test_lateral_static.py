@@ -28,7 +28,7 @@ def dump(name: str) -> dict[tuple[str, int], float]:
     """The first value each dumped array element took in DATCOM's output."""
     text = (RUNS / f"{name}.out").read_text()
     out: dict[tuple[str, int], float] = {}
-    for m in re.finditer(r"\b(STB|BW|VT|BODY)\(\s*(\d+)\)=\s*(\S+)", text):
+    for m in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY)\(\s*(\d+)\)=\s*(\S+)", text):
         out.setdefault((m.group(1), int(m.group(2))), float(m.group(3)))
     return out
 
@@ -84,6 +84,17 @@ def test_wing_roll_charts_as_datcom(name: str) -> None:
     assert close(p["Clb/dihedral_wing"], d["STB", 67] * DEG ** 2, 0.002)
     assert close(p["K_M_dihedral_wing"], d["STB", 66], 0.002)
     assert close(p["dClb/twist_wing"], d["STB", 69] * DEG ** 2, 0.002)
+
+
+def test_ventral_fin_as_datcom() -> None:
+    """The Citation's ventral fin as SUBLAT's second pass takes it (STBH(116...118), its C_Yβ VF(141)): the charts
+    without an end plate, the horizontal tail's sidewash."""
+    p, d = parts("citation_total_dump")[0], dump("citation_total_dump")
+    assert close(p["Av_eff_VF"], d["STBH", 116], 0.002)
+    assert close(p["sidewash_VF"], d["STBH", 117], 0.002)
+    assert close(p["k_VF"], d["STBH", 118], 1e-6)
+    # its section slope is ours (NACA F 4 0012), 5 % under the program's
+    assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.06)
 
 
 def test_example_3_totals_as_datcom() -> None:
