@@ -120,28 +120,28 @@ def test_wing_yaw_stiffness_against_example_3s_wing_alone() -> None:
 
 
 def test_the_navions_directional_stability_against_datcom() -> None:
-    """The Navion, where Digital DATCOM applied its fin and body charts: C_nβ, C_Yβ and C_lβ within 35 % of DATCOM's
-    printed values at every α of the linear range (docs/estimation.md, "Accuracy", says why they are not closer:
-    Munk's moment of the Navion's deep cabin is more destabilising than DATCOM's empirical body chart), all of
-    DATCOM's sign; the published set (Nelson's) is stiffer still."""
+    """The Navion, with DATCOM's fin and body charts as the program takes them: C_nβ and C_lβ within 10 % of
+    DATCOM's printed values at every α of the linear range, C_Yβ within 35 % (docs/estimation.md, "Accuracy":
+    DATCOM's C_Nα of the Navion's ZU/ZL body is 2.5 times the slender-body one), all of DATCOM's sign; the
+    published set (Nelson's) is stiffer still."""
     e = estimate(cases("Navion")[0].namelists, "FT")
     conf = "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL"
     case = "TOTAL: NAVlON WITH ELEVATORS AND NO FLAPS OR AILERON DEFLECTIONS"
-    for name, column in (("Cn_beta", "CNB"), ("CY_beta", "CYB"), ("Cl_beta", "CLB")):
+    for name, column, rel in (("Cn_beta", "CNB", 0.10), ("CY_beta", "CYB", 0.35), ("Cl_beta", "CLB", 0.10)):
         table = printed("Navion", case, conf, 0.158, column)
         for j, a in enumerate(e.alphas_deg):
-            assert e.values[name][0][j] == pytest.approx(table[a], rel=0.35), (name, a)
+            assert e.values[name][0][j] == pytest.approx(table[a], rel=rel), (name, a)
     published, _ = navion_nondimensional()
     assert 0.0 < e.values["Cn_beta"][0][e.alphas_deg.index(0.0)] < published["Cn_beta"]
-    assert any("with the horizontal tail crossing it" in n for n in e.notes)
+    assert any("5.3.1.1's charts" in n for n in e.notes)
     assert e.sections["Cn_beta"][-1] == "5.4.3.1"
 
 
 def test_the_body_in_sideslip_against_example_3() -> None:
     """Example 3's body: DATCOM's body-alone C_Yβ is −C_Nα and its C_nβ is −C_mα c̄/b at each α (its normal force
     and pitching moment turned through 90°); the build-up's side force, the slender-body C_Nα with its x₀, and
-    its yawing moment, Munk's, are within 2 % and 5 % of the wing-body's DATCOM printed (its yawing moment from
-    5.2.3.1's chart; the wing, without lift at α = 0, adds nothing there)."""
+    its yawing moment by 5.2.3.1's chart are within 2 % and 5 % of the wing-body's DATCOM printed (a mid wing:
+    K_i = 1)."""
     cla = printed("ex3", EX3, "DATCOM BODY ALONE", 0.6, "CLA")
     cyb = printed("ex3", EX3, "DATCOM BODY ALONE", 0.6, "CYB")
     cma = printed("ex3", EX3, "DATCOM BODY ALONE", 0.6, "CMA")

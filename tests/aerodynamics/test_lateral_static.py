@@ -14,6 +14,7 @@ import pytest
 
 from app.aerodynamics import estimate
 from app.aerodynamics.charts_latstat import CLAMP, LINEAR, QUADRATIC, Chart, chart
+from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
@@ -28,7 +29,7 @@ def dump(name: str) -> dict[tuple[str, int], float]:
     """The first value each dumped array element took in DATCOM's output."""
     text = (RUNS / f"{name}.out").read_text()
     out: dict[tuple[str, int], float] = {}
-    for m in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY)\(\s*(\d+)\)=\s*(\S+)", text):
+    for m in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
         out.setdefault((m.group(1), int(m.group(2))), float(m.group(3)))
     return out
 
@@ -106,6 +107,21 @@ def test_example_3_totals_as_datcom() -> None:
     assert close(lat["Cn_beta"][0], (d["BW", 161] + d["VT", 161]) * DEG, 0.01)
     assert len(set(lat["Cn_beta"])) == 1  # DATCOM's C_nβ has the body-axis arm at every α
     assert p["K_i"] == pytest.approx(1.0)  # a mid wing
+
+
+def test_body_slopes_as_datcom() -> None:
+    """dS/dx at example 3's body stations (figure 4.2.1.1-20's x₁) as the program prints −dS/dx, BD(175...)."""
+    deck = (RUNS / "ex3_case1_dump.inp").read_text()
+
+    def values(name: str) -> np.ndarray:
+        m = re.search(name + r"\(1\)=([-0-9.,\s]+?)(?:,\s*[A-Z]|\$)", deck)
+        assert m is not None
+        return np.array([float(v) for v in m.group(1).replace("\n", " ").split(",") if v.strip()])
+
+    x, area = values(r"\bX"), values(r"\bS")
+    d = dump("ex3_case1_dump")
+    printed = np.array([d["BD", 175 + k] for k in range(len(x))])
+    assert np.allclose(-_station_slopes(x, area), printed, rtol=1e-4, atol=1e-7)
 
 
 def test_k_i_is_two_straight_lines() -> None:
