@@ -190,7 +190,9 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
         parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
         t.cl = t.cl + (t.wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
-    parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar)
+    cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)
+    parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar) \
+        * ls.wing_yaw_mach_factor(w.aspect, cos_q, mach)
     if not body:
         t.cn = t.cn + t.wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
     # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ, the zero-Mach chart by the vortex lattice

@@ -202,3 +202,14 @@ def wing_body_roll_increments(wing: Panel, dihedral: float, z_below: float) -> t
     dihedral_term = -0.0005 * root_a * math.degrees(dihedral) * (d / b) ** 2 * DEG
     height_term = 1.2 * root_a * (z_below / b) * (2.0 * d / b)
     return dihedral_term, height_term
+
+
+def wing_yaw_mach_factor(aspect: float, cos_quarter_sweep: float, mach: float) -> float:
+    """The compressibility factor of a wing's C_nβ/C_L² (5.1.3.1), as SUBLAT applies it (lines 28889-28905):
+    (A + 4 cos Λ)/(A B + 4 cos Λ) × (A²B² + 4 A B cos Λ − 8 cos²Λ)/(A² + 4 A cos Λ − 8 cos²Λ), with
+    B = √(1 − M² cos²Λ) and Λ the quarter-chord sweep; 1 at M = 0."""
+    c = cos_quarter_sweep
+    b = math.sqrt(1.0 - (mach * c) ** 2)
+    ab = aspect * b
+    return (aspect + 4.0 * c) / (ab + 4.0 * c) * (ab * ab + 4.0 * ab * c - 8.0 * c * c) \
+        / (aspect * aspect + 4.0 * aspect * c - 8.0 * c * c)

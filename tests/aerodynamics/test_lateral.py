@@ -124,7 +124,8 @@ def test_the_navions_directional_stability_against_datcom() -> None:
     DATCOM's printed values at every α of the linear range, C_Yβ within 35 % (docs/estimation.md, "Accuracy":
     DATCOM's C_Nα of the Navion's ZU/ZL body is 2.5 times the slender-body one), all of DATCOM's sign; the
     published set (Nelson's) is stiffer still."""
-    e = estimate(cases("Navion")[0].namelists, "FT")
+    case_ = cases("Navion")[0]  # with its NACA sections: the cambered wing's lift at α = 0 is in C_lβ's C_L
+    e = estimate(case_.namelists, "FT", naca={c.surface: c.designation for c in case_.naca})
     conf = "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL"
     case = "TOTAL: NAVlON WITH ELEVATORS AND NO FLAPS OR AILERON DEFLECTIONS"
     for name, column, rel in (("Cn_beta", "CNB", 0.10), ("CY_beta", "CYB", 0.35), ("Cl_beta", "CLB", 0.10)):

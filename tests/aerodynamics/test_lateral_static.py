@@ -13,9 +13,10 @@ import numpy as np
 import pytest
 
 from app.aerodynamics import estimate
+from app.aerodynamics import methods as m
 from app.aerodynamics.charts_latstat import CLAMP, LINEAR, QUADRATIC, Chart, chart
 from app.aerodynamics.lateral import _station_slopes
-from app.aerodynamics.lateral_static import wing_body_side_force_factor
+from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
 
@@ -29,8 +30,8 @@ def dump(name: str) -> dict[tuple[str, int], float]:
     """The first value each dumped array element took in DATCOM's output."""
     text = (RUNS / f"{name}.out").read_text()
     out: dict[tuple[str, int], float] = {}
-    for m in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
-        out.setdefault((m.group(1), int(m.group(2))), float(m.group(3)))
+    for hit in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
+        out.setdefault((hit.group(1), int(hit.group(2))), float(hit.group(3)))
     return out
 
 
@@ -114,9 +115,9 @@ def test_body_slopes_as_datcom() -> None:
     deck = (RUNS / "ex3_case1_dump.inp").read_text()
 
     def values(name: str) -> np.ndarray:
-        m = re.search(name + r"\(1\)=([-0-9.,\s]+?)(?:,\s*[A-Z]|\$)", deck)
-        assert m is not None
-        return np.array([float(v) for v in m.group(1).replace("\n", " ").split(",") if v.strip()])
+        hit = re.search(name + r"\(1\)=([-0-9.,\s]+?)(?:,\s*[A-Z]|\$)", deck)
+        assert hit is not None
+        return np.array([float(v) for v in hit.group(1).replace("\n", " ").split(",") if v.strip()])
 
     x, area = values(r"\bX"), values(r"\bS")
     d = dump("ex3_case1_dump")
@@ -145,3 +146,11 @@ def test_chart_lookup_modes() -> None:
     assert down(3.0, below=(CLAMP,)) == pytest.approx(4.0)
     k_h = chart("5.3.1.1-22C_KH")
     assert k_h(0.75) == pytest.approx((0.77 + 0.83) / 2.0)  # figure 22C's points at 0.7 and 0.8
+
+
+def test_wing_yaw_stiffness_as_datcom() -> None:
+    """5.1.3.1's C_nβ/C_L² of example 3's wing where its x̄ term vanishes (α = 0: DATCOM's C_m/C_N taken as zero
+    there), STB(77) [1/deg]; the compressibility factor is 1 at M = 0."""
+    d = dump("ex3_case1_dump")
+    assert m.wing_yaw_stiffness_per_lift_squared(3.98406, 1.0, 0.0) / DEG == pytest.approx(d["STB", 77], rel=1e-4)
+    assert wing_yaw_mach_factor(3.98406, math.sqrt(0.5), 0.0) == pytest.approx(1.0)
