@@ -5,7 +5,8 @@ Each file is one figure of the USAF DATCOM, transcribed from the ``DATA`` statem
 DATCOM source (PDAS edition, ``lkampoli/DATCOM`` ``DIGITAL/datcom.f`` @52d19e9): ``#`` header lines name the
 routine, the source lines and the figure; then one line of column names, the arguments first and the value last;
 then one row per tabulated point. A chart's points need not form a full grid: a figure is a family of curves, each
-curve (the rows sharing the leading arguments) with its own abscissae, as the program's tables are.
+curve (the rows sharing the leading arguments) with its own abscissae, as the program's tables are; the rows may
+list a grid's first argument fastest or its last.
 
 A lookup is linear between points along each argument, curve by curve from the last argument to the first (on a
 full grid this is multilinear interpolation), as DATCOM's TLINEX/TLIN3X do. Beyond a curve's ends each argument,
@@ -110,24 +111,21 @@ def _lagrange(axis: tuple[float, ...], pts: list[int], i: int, x: float) -> floa
 
 
 def _tree(rows: tuple[tuple[float, ...], ...], k: int, name: str) -> _Node:
-    """The family of curves of ``rows`` from argument ``k`` on (rows sharing argument ``k`` adjacent)."""
+    """The family of curves of ``rows`` from argument ``k`` on: the rows grouped by argument ``k`` in the order its
+    values first appear (so a grid may list either its first or its last argument fastest), each group's rows in
+    the file's order."""
     last = len(rows[0]) - 2
-    keys: list[float] = []
-    groups: list[list[tuple[float, ...]]] = []
+    groups: dict[float, list[tuple[float, ...]]] = {}
     for r in rows:
-        if not keys or r[k] != keys[-1]:
-            if r[k] in keys:
-                raise ValueError(f"{name}: the rows of argument {k} = {r[k]} are not adjacent")
-            keys.append(r[k])
-            groups.append([])
-        groups[-1].append(r)
+        groups.setdefault(r[k], []).append(r)
+    keys = list(groups)
     if len(keys) > 1 and any((b > a) != (keys[1] > keys[0]) for a, b in itertools.pairwise(keys)):
         raise ValueError(f"{name}: argument {k} is not monotonic: {keys}")
     if k == last:
-        if any(len(g) != 1 for g in groups):
+        if any(len(g) != 1 for g in groups.values()):
             raise ValueError(f"{name}: a point is given twice")
-        return _Node(tuple(keys), tuple(g[0][-1] for g in groups))
-    return _Node(tuple(keys), tuple(_tree(tuple(g), k + 1, name) for g in groups))
+        return _Node(tuple(keys), tuple(g[0][-1] for g in groups.values()))
+    return _Node(tuple(keys), tuple(_tree(tuple(g), k + 1, name) for g in groups.values()))
 
 
 def read_chart(path: Path) -> Chart:

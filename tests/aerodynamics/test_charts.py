@@ -38,6 +38,12 @@ def test_curves_with_their_own_abscissae_interpolate_curve_by_curve(tmp_path: Pa
     assert c(0.0, 3.0) == pytest.approx(1.0)  # held at the curve's end
 
 
+def test_a_grid_may_list_its_first_argument_fastest(tmp_path: Path) -> None:
+    rows = [(a, b, 10 * a + b) for b in (0.0, 1.0, 2.0) for a in (1.0, 2.0)]
+    c = read_chart(_write(tmp_path, "columns", "a,b,y", rows))
+    assert c(1.5, 0.5) == pytest.approx(15.5) and c.arguments == 2
+
+
 def test_beyond_the_ends_held_continued_or_along_a_parabola(tmp_path: Path) -> None:
     rows = [(x, x * x) for x in (1.0, 2.0, 3.0, 4.0)]
     c = read_chart(_write(tmp_path, "square", "x,y", rows))
@@ -52,8 +58,6 @@ def test_beyond_the_ends_held_continued_or_along_a_parabola(tmp_path: Path) -> N
 def test_a_malformed_chart_is_refused_naming_it(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="twice"):
         read_chart(_write(tmp_path, "dup", "x,y", [(1.0, 1.0), (1.0, 2.0)]))
-    with pytest.raises(ValueError, match="not adjacent"):
-        read_chart(_write(tmp_path, "split", "a,b,y", [(0.0, 0.0, 1.0), (1.0, 0.0, 1.0), (0.0, 1.0, 1.0)]))
     with pytest.raises(ValueError, match="monotonic"):
         read_chart(_write(tmp_path, "zigzag", "x,y", [(0.0, 1.0), (2.0, 1.0), (1.0, 1.0)]))
     with pytest.raises(ValueError, match="arguments expected"):

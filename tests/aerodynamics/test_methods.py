@@ -232,5 +232,5 @@ def test_the_estimate_of_the_navion_carries_its_roll_damping_parts() -> None:
     case = cases("Navion")[0]
     e = estimate(case.namelists, case.dim)
     assert e.parts["Clp_dihedral_factor"][0] == pytest.approx(1.0298, abs=1e-4)
-    assert -0.45 < e.parts["Clp_wing"][0] < -0.38  # DATCOM's −0.4266 with its own (10 % steeper) section slope
-    assert e.values["Cl_p"][0][0] == pytest.approx(e.parts["Clp_wing"][0] * 1.0298, rel=0.03)  # the tail adds ~1 %
+    assert -0.45 < e.parts["Clp_wing_zero_lift"][0] < -0.38  # DATCOM's −0.4266 with its own (10 % steeper) section slope
+    assert e.values["Cl_p"][0][0] == pytest.approx(e.parts["Clp_wing_zero_lift"][0] * 1.0298, rel=0.03)  # the tail adds ~1 %
