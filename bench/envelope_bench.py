@@ -1,6 +1,7 @@
 """Flight-envelope latency: POST /api/v1/analysis/envelope over 200 conditions, in-process and over HTTP, as a ratio
 to the bare eigen-solves (numpy.linalg.eig of the same 200 state matrices, one call each, and batched) timed in the
-same process. Target: 200 conditions answer within 2 s.
+same process. Target: 200 conditions answer within 2 s. Each timed request is a new one: in process the result
+cache is emptied before it, over HTTP its Mach numbers move by 1e-9 (``--runs`` requests, the median).
 
 Two stores of the seed: the Navion's stored derivatives (10 Mach × 20 α, Mach clamped to its one stored Mach), and
 the F-16's coefficient tables (10 Mach × 20 α), whose every derivative is a slope derived from the tables.
@@ -8,10 +9,15 @@ the F-16's coefficient tables (10 Mach × 20 α), whose every derivative is a sl
 
 from __future__ import annotations
 
+import argparse
+import contextlib
+import itertools
 import json
+import math
 import statistics
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -54,13 +60,29 @@ def _median_s(fn: Any, n: int) -> float:
     return statistics.median(out)
 
 
+def _moved(body: dict[str, Any]) -> Iterator[bytes]:
+    """The request with its Mach numbers moved by 1e-9 more on each call: no condition is one the server's result
+    cache answered before (what a new envelope costs, not a repeated one)."""
+    for i in itertools.count(1):
+        yield json.dumps({**body, "mach": [m + 1e-9 * i for m in body["mach"]]}).encode()
+
+
 def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--runs", type=int, default=3, help="timed requests per case (median)")
+    p.add_argument("--no-http", action="store_true", help="in-process only")
+    args = p.parse_args()
     url = seeded_sqlite("stabdb-bench-envelope-")
     from app.analysis.envelope import envelope
+    from app.read_cache import result_cache
+
+    def cold(body: dict[str, Any]) -> None:
+        result_cache().clear()  # every request starts from an empty process cache: nothing from the one before
+        envelope(body)
 
     port = free_port()
     rows = []
-    with server(url, port) as client:
+    with server(url, port) if not args.no_http else contextlib.nullcontext() as client:
         for label, body in CASES.items():
             answer = envelope(body)
             analysed = sum(c.analysed for c in answer.conditions)
@@ -68,14 +90,15 @@ def main() -> None:
             mats = _matrices(body)
             single = _median_s(lambda mats=mats: [np.linalg.eig(a) for a in mats], 20)
             batched = _median_s(lambda mats=mats: np.linalg.eig(mats), 20)
-            runs = 5 if label.startswith("Navion") else 2
-            in_proc = _median_s(lambda body=body: envelope(body), runs)
-            payload = json.dumps(body).encode()
-            assert client.post("/api/v1/analysis/envelope", json=body).status_code == 200
-            raw = RawHttp(port)  # a new connection: the server closes one left idle past its keep-alive
-            http = _median_s(lambda raw=raw, payload=payload: raw.request("POST", "/api/v1/analysis/envelope", payload),
-                             runs)
-            raw.close()
+            in_proc = _median_s(lambda body=body: cold(body), args.runs)
+            http = math.nan
+            if client is not None:
+                assert client.post("/api/v1/analysis/envelope", json=body).status_code == 200
+                raw = RawHttp(port)  # a new connection: the server closes one left idle past its keep-alive
+                moved = _moved(body)
+                http = _median_s(lambda raw=raw, moved=moved: raw.request("POST", "/api/v1/analysis/envelope",
+                                                                          next(moved)), args.runs)
+                raw.close()
             rows.append((label, analysed, single, batched, in_proc, http))
             print(f"{label}: done", flush=True)
     print("200 conditions per request; bare eigen-solves of the same 200 state matrices in this process")

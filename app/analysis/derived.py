@@ -24,15 +24,18 @@ from __future__ import annotations
 
 import bisect
 import contextlib
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from scipy.optimize import brentq
 from sqlalchemy.orm import Session
 
-from app.derivatives.lookup import Condition, Found, LookupResult, fetch, lookup, stored_breakpoints
-from app.dynamics.interpolate import Interpolated, OutOfRange, Point, interpolate
+from app import read_cache
+from app.derivatives.lookup import Condition, Found, LookupResult, fetch, stored_breakpoints
+from app.derivatives.sweeps import lookup_swept
+from app.dynamics.interpolate import Interpolated, Keyed, OutOfRange, Point, interpolate_keyed, keyed
 from app.errors import Invalid
 from app.sources.models import Source
 
@@ -88,17 +91,32 @@ class Table:
     axes: str
     cond: Condition
     sweeps: Mapping[float | None, Sequence[Point]]
+    # what the table gave at each (δ, α) asked, and each sweep keyed for interpolation: a table is only read, and
+    # is shared by every condition at its Mach, β and offset while the store version holds (``load_tables``)
+    _memo: dict[tuple[float | None, float], Lin] = field(default_factory=dict, compare=False, repr=False)
+    _keyed: dict[float | None, list[Keyed]] = field(default_factory=dict, compare=False, repr=False)
 
-    @property
+    @functools.cached_property
     def deltas(self) -> list[float]:
         return sorted(d for d in self.sweeps if d is not None)
 
-    def alphas(self) -> list[float]:
+    @functools.cached_property
+    def _alphas(self) -> list[float]:
         return sorted({float(p.coords[5]) for pts in self.sweeps.values() for p in pts if p.coords[5] is not None})
 
+    def alphas(self) -> list[float]:
+        return list(self._alphas)
+
     def _at(self, delta: float | None, alpha: float) -> Lin:
+        hit = self._memo.get((delta, alpha))
+        if hit is not None:
+            return hit
+        pts = self._keyed.get(delta)
+        if pts is None:
+            pts = self._keyed[delta] = keyed(self.sweeps[delta])
         target = Condition(self.cond.mach, alpha, self.cond.beta_deg, self.cond.offset).target()
-        return Lin.of(interpolate(self.sweeps[delta], target).used)
+        lin = self._memo[(delta, alpha)] = Lin.of(interpolate_keyed(pts, target).used)
+        return lin
 
     def at(self, alpha: float, delta: float | None = None) -> Lin:
         """C at α [deg] and δ [deg], linear between the stored δ; δ None is the clean configuration (δ = 0)."""
@@ -148,9 +166,18 @@ def _slope(xs: Sequence[float], x: float, dim: str, f: Callable[[float], Lin]) -
 
 
 def load_tables(db: Session, configuration_id: int, sources: Sequence[Source], cond: Condition,
-                names: Sequence[str] = TABLES) -> dict[str, Table]:
+                names: Sequence[str] = TABLES) -> Mapping[str, Table]:
     """The first source's table of each coefficient that covers the condition's Mach, β and offset, with its
-    α-sweeps at every stored δ."""
+    α-sweeps at every stored δ. They do not depend on α: kept in the result cache under the store version
+    (app/read_cache.py), so the conditions of an envelope at one Mach, and the analyses at one Mach and β, read
+    them once; the tables are only read."""
+    at = Condition(cond.mach, 0.0, cond.beta_deg, cond.offset)
+    key = ("tables", configuration_id, tuple(s.id for s in sources), tuple(names), at)
+    return read_cache.cached(db, key, lambda: _load_tables(db, configuration_id, sources, at, names))
+
+
+def _load_tables(db: Session, configuration_id: int, sources: Sequence[Source], cond: Condition,
+                 names: Sequence[str]) -> dict[str, Table]:
     out: dict[str, Table] = {}
     clean = fetch(db, configuration_id, list(names), sources, cond, False, LookupResult())
     for name in names:
@@ -340,7 +367,8 @@ def derive(db: Session, configuration_id: int, sources: Sequence[Source], cond: 
                                slope_note("Cm", "δ (the elevator)", m)))
     _lateral(db, configuration_id, sources, cond, put, slope_note)
     # body-axis rate derivatives of C_X, C_Z: the lift and drag ones at α (C_L = −C_Z cos α + C_X sin α)
-    rates = lookup(db, configuration_id, [f"{c}_{v}" for v in _BODY_RATE_VARS for c in ("CX", "CZ")], sources, cond)
+    rates = lookup_swept(db, configuration_id, [f"{c}_{v}" for v in _BODY_RATE_VARS for c in ("CX", "CZ")], sources,
+                         cond)
     for var in _BODY_RATE_VARS:
         bx, bz = rates.found.get(f"CX_{var}"), rates.found.get(f"CZ_{var}")
         if bx is None or bz is None:

@@ -19,9 +19,10 @@ from app.analysis.schemas import ConditionIn, InlineModel, ModesRequest, StoredM
 from app.atmosphere import isa
 from app.configurations.service import ConfigurationView, MassCaseView, configuration_view
 from app.db import read_session_scope
-from app.derivatives.lookup import Condition, LookupResult, fetch, lookup, points_used, resolve_sources
+from app.derivatives.lookup import Condition, LookupResult, fetch, points_used, resolve_sources
 from app.derivatives.models import ValueSeries
 from app.derivatives.suspects import suspect_warnings
+from app.derivatives.sweeps import lookup_swept
 from app.dynamics import (
     Aerodynamics,
     DimensionalDerivatives,
@@ -374,8 +375,8 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     else:
         alpha_deg = s.motion.alpha_deg
     wanted = [*MODEL_DERIVATIVES, *COMBINED_NAMES, "CL", "CD"]
-    res = lookup(db, config.id, wanted, sources, Condition(cond.mach, alpha_deg, s.beta_deg, s.offset),
-                 nearest=s.extrapolate == "nearest")
+    res = lookup_swept(db, config.id, wanted, sources, Condition(cond.mach, alpha_deg, s.beta_deg, s.offset),
+                       nearest=s.extrapolate == "nearest")
     if not any(n in MODEL_DERIVATIVES for n in res.found) and s.fill_missing == "none":
         misses = [(n, sl, msg) for n, rs in sorted(res.not_covered.items()) for sl, msg in rs]
         details = [{"field": "stored.condition", "value": n, "message": f"{sl}: {msg}"} for n, sl, msg in misses[:50]]

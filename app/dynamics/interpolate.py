@@ -127,13 +127,22 @@ def bracketing(index: GridIndex, target: Sequence[float | None], nearest: bool =
     return sorted(pick(index, 0))
 
 
+def keyed(points: Sequence[Point]) -> list[Keyed]:
+    """The points with their coordinates rounded once, for ``interpolate_keyed`` (a table interpolated many times)."""
+    return [(tuple(map(_key, p.coords)), p) for p in points]
+
+
 def interpolate(points: Sequence[Point], target: Sequence[float | None], nearest: bool = False) -> Interpolated:
     """Value at ``target`` (DIMENSIONS order). Raises OutOfRange naming the dimension and covered range,
     unless ``nearest`` clamps to the closest stored breakpoint (reported in ``extrapolated``)."""
-    if not points:
+    return interpolate_keyed(keyed(points), target, nearest)
+
+
+def interpolate_keyed(keyed: Sequence[Keyed], target: Sequence[float | None], nearest: bool = False) -> Interpolated:
+    """``interpolate`` of points already ``keyed``: the same answer, without rounding their coordinates again."""
+    if not keyed:
         raise OutOfRange(DIMENSIONS[0], target[0], (None, None))
     extrapolated: set[str] = set()
-    keyed = [(tuple(map(_key, p.coords)), p) for p in points]
     keyed_target = tuple(map(_key, target))
     used = [(p, w) for p, w in _interp(keyed, target, keyed_target, 0, nearest, extrapolated) if w > 0.0]
     value = math.fsum(p.value * w for p, w in used)
