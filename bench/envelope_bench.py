@@ -13,7 +13,6 @@ import argparse
 import contextlib
 import itertools
 import json
-import math
 import statistics
 import sys
 import time
@@ -51,13 +50,37 @@ def _matrices(body: dict[str, Any]) -> np.ndarray:
     return np.stack(mats)
 
 
-def _median_s(fn: Any, n: int) -> float:
+# the clock every figure is timed on: wall-clock (perf_counter), or with --clock cpu this process's CPU time
+# (process_time), which a machine shared with other jobs inflates far less
+CLOCK = [time.perf_counter]
+
+
+def _median_s(fn: Any, n: int, clock: Any = None) -> float:
+    clock = clock or CLOCK[0]
     out = []
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        out.append(time.perf_counter() - t0)
+        out.append(clock() - t0)
     return statistics.median(out)
+
+
+def _rounds(fn: Any, base: Any, n: int, clock: Any = None) -> tuple[list[float], list[float]]:
+    """``n`` rounds of one call of ``fn`` between two medians of 5 calls of ``base``: each call's time [s] and its
+    ratio to the round's baseline."""
+    times, ratios = [], []
+    for _ in range(n):
+        b0 = _median_s(base, 5, clock)
+        t = _median_s(fn, 1, clock)
+        b = statistics.median([b0, _median_s(base, 5, clock)])
+        times.append(t)
+        ratios.append(t / b)
+    return times, ratios
+
+
+def _spread(times: list[float], ratios: list[float]) -> str:
+    return (f"{statistics.median(times) * 1e3:7.0f} ms ({min(times) * 1e3:.0f}-{max(times) * 1e3:.0f}), "
+            f"{statistics.median(ratios):4.0f}x ({min(ratios):.0f}-{max(ratios):.0f}x)")
 
 
 def _moved(body: dict[str, Any]) -> Iterator[bytes]:
@@ -71,7 +94,10 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--runs", type=int, default=3, help="timed requests per case (median)")
     p.add_argument("--no-http", action="store_true", help="in-process only")
+    p.add_argument("--clock", choices=("wall", "cpu"), default="wall", help="cpu: in-process figures in CPU time")
     args = p.parse_args()
+    if args.clock == "cpu":
+        CLOCK[0] = time.process_time
     url = seeded_sqlite("stabdb-bench-envelope-")
     from app.analysis.envelope import envelope
     from app.read_cache import result_cache
@@ -88,24 +114,29 @@ def main() -> None:
             analysed = sum(c.analysed for c in answer.conditions)
             assert len(answer.conditions) == 200, len(answer.conditions)
             mats = _matrices(body)
-            single = _median_s(lambda mats=mats: [np.linalg.eig(a) for a in mats], 20)
+            eig200 = lambda mats=mats: [np.linalg.eig(a) for a in mats]  # noqa: E731
+            single = _median_s(eig200, 20)
             batched = _median_s(lambda mats=mats: np.linalg.eig(mats), 20)
-            in_proc = _median_s(lambda body=body: cold(body), args.runs)
-            http = math.nan
+            in_proc = _rounds(lambda body=body: cold(body), eig200, args.runs)
+            http: tuple[list[float], list[float]] | None = None
             if client is not None:
                 assert client.post("/api/v1/analysis/envelope", json=body).status_code == 200
                 raw = RawHttp(port)  # a new connection: the server closes one left idle past its keep-alive
                 moved = _moved(body)
-                http = _median_s(lambda raw=raw, moved=moved: raw.request("POST", "/api/v1/analysis/envelope",
-                                                                          next(moved)), args.runs)
+                http = _rounds(lambda raw=raw, moved=moved: raw.request("POST", "/api/v1/analysis/envelope",
+                                                                        next(moved)), eig200, args.runs,
+                               time.perf_counter)  # over HTTP the time is the server's: wall-clock
                 raw.close()
             rows.append((label, analysed, single, batched, in_proc, http))
             print(f"{label}: done", flush=True)
-    print("200 conditions per request; bare eigen-solves of the same 200 state matrices in this process")
+    clock = "CPU time" if CLOCK[0] is time.process_time else "wall-clock"
+    print(f"200 conditions per request; bare eigen-solves of the same 200 state matrices in this process; in-process "
+          f"in {clock}, HTTP in wall-clock; median (min-max) of {args.runs} requests, each a ratio to the 200 single "
+          "eig calls timed around it")
     for label, analysed, single, batched, in_proc, http in rows:
         print(f"{label:28s} analysed {analysed:3d}/200  eig x200 {single * 1e3:6.2f} ms  batched eig {batched * 1e3:6.2f} ms"
-              f"  in-process {in_proc * 1e3:7.0f} ms ({in_proc / single:5.0f}x)  HTTP {http * 1e3:7.0f} ms "
-              f"({http / single:5.0f}x)  (target <= 2000 ms)")
+              f"  in-process {_spread(*in_proc)}" + (f"  HTTP {_spread(*http)}" if http else "")
+              + "  (target <= 2000 ms)")
 
 
 if __name__ == "__main__":

@@ -38,12 +38,17 @@ from bench.query_bench import ALPHAS, BETAS, COEFS, MACHS, SOURCES, setup, write
 CURVE_GOAL, MODES_GOAL, LOCUS_GOAL = 8.0, 6.0, 3.0
 
 
+# the clock every figure is timed on: wall-clock (perf_counter), or with --clock cpu this process's CPU time
+# (process_time), which a machine shared with other jobs inflates far less
+CLOCK = [time.perf_counter]
+
+
 def _median_ms(fn: Callable[[], object], n: int) -> float:
     out = []
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0 = CLOCK[0]()
         fn()
-        out.append(time.perf_counter() - t0)
+        out.append(CLOCK[0]() - t0)
     return statistics.median(out) * 1e3
 
 
@@ -178,7 +183,10 @@ def main() -> None:
     p.add_argument("--calls", type=int, default=60)
     p.add_argument("--profile", action="store_true")
     p.add_argument("--only", default="curve,modes,locus")
+    p.add_argument("--clock", choices=("wall", "cpu"), default="wall")
     args = p.parse_args()
+    if args.clock == "cpu":
+        CLOCK[0] = time.process_time
     only = set(args.only.split(","))
     if "modes" in only or "locus" in only:
         url = seeded_sqlite("stabdb-bench-overhead-")
