@@ -29,7 +29,7 @@ from app.derivatives.lookup import (
     _points,
     _sweeps_statement,
 )
-from app.dynamics.interpolate import OutOfRange, interpolate
+from app.dynamics.interpolate import Keyed, OutOfRange, interpolate_keyed, keyed
 from app.sources.models import Source
 
 # per α-sweep (value_series id): its stored α ascending, and the value row at each (one per α: the unique
@@ -52,23 +52,67 @@ def _sweep_rows(db: Session, ids: Sequence[int]) -> SweepRows:
     return read_cache.cached(db, ("sweep-rows", tuple(ids)), compute)
 
 
-def _around(sweep: tuple[list[float], list[tuple[Any, ...]]], alpha: float, nearest: bool) -> list[tuple[Any, ...]]:
-    """The rows of one sweep the value query of ``app.derivatives.lookup._bracketing_rows`` reads at ``alpha``: the
-    greatest stored α ≤ it and the least ≥ it (one row when equal); beyond an end and not clamped, both ends too."""
-    alphas, rows = sweep
+# per α-sweep of a (coefficient, source): its stored α ascending and the interpolation point at each, keyed
+Sweep = tuple[list[float], list[Keyed]]
+# what a lookup at a Mach, β and offset needs whatever its α: the refusals of the bracketing, and per coefficient
+# its candidate sources in order, each with the α-sweeps that bracket the condition and its axes
+Plan = tuple[list[tuple[str, str, str]], dict[str, list[tuple[int, list[Sweep], str]]]]
+
+
+def _plan(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
+          cond: Condition, nearest: bool) -> Plan:
+    """The α-free part of a lookup at ``cond`` (its α unused), kept under the store version: the bracketing of
+    Mach, β and offset (``_bracketing_series``), and the points of the sweeps it picks, as ``_points`` makes them
+    (those of a Mach-independent pair at the Mach asked) and keyed for ``interpolate_keyed``."""
+    def compute() -> Plan:
+        probe = LookupResult()
+        brackets, mach_free = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, probe)
+        ids = sorted({i for v in brackets.values() for i in v})
+        rows = _sweep_rows(db, ids) if ids else {}
+        refused = [(coef, slug, msg) for coef, reasons in probe.not_covered.items() for slug, msg in reasons]
+        pairs: dict[str, list[tuple[int, list[Sweep], str]]] = {}
+        source_ids = [s.id for s in sources]  # once: an ORM attribute read costs more than the membership test
+        for coef in coefficients:
+            for sid in source_ids:
+                picked = brackets.get((coef, sid))
+                if picked is None:
+                    continue
+                sweeps: list[Sweep] = []
+                axes = "body"
+                for i in picked:
+                    alphas, sweep_rows = rows[i]
+                    points, axes_of = _points(sweep_rows, mach_free, cond.mach)
+                    sweeps.append((alphas, keyed(points[(coef, sid)])))
+                    axes = axes_of[(coef, sid)]
+                pairs.setdefault(coef, []).append((sid, sweeps, axes))
+        return refused, pairs
+
+    key = ("lookup-plan", configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond.mach,
+           cond.beta_deg, cond.offset, nearest)
+    return read_cache.cached(db, key, compute)
+
+
+def _around(sweep: Sweep, alpha: float, nearest: bool) -> list[Keyed]:
+    """The points of one sweep the value query of ``app.derivatives.lookup._bracketing_rows`` reads at ``alpha``:
+    the greatest stored α ≤ it and the least ≥ it (one point when equal); beyond an end and not clamped, both
+    ends too."""
+    alphas, points = sweep
     i = bisect.bisect_right(alphas, alpha) - 1  # greatest α ≤ alpha, or -1
     j = bisect.bisect_left(alphas, alpha)  # least α ≥ alpha, or len
-    picked = [k for k in dict.fromkeys((i, j)) if 0 <= k < len(rows)]
-    if not nearest and (i < 0 or j >= len(rows)):
-        picked = list(dict.fromkeys([*picked, 0, len(rows) - 1]))
-    return [rows[k] for k in picked]
+    n = len(points)
+    if i == j or (j == i + 1 and i >= 0 and j < n):
+        return [points[i]] if i == j else [points[i], points[j]]
+    picked = [k for k in dict.fromkeys((i, j)) if 0 <= k < n]
+    if not nearest and (i < 0 or j >= n):
+        picked = list(dict.fromkeys([*picked, 0, n - 1]))
+    return [points[k] for k in picked]
 
 
 def lookup_swept(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
                  cond: Condition, nearest: bool = False) -> LookupResult:
     """``app.derivatives.lookup.lookup``'s answer (every coefficient at ``cond``, the first source in ``sources``
-    that covers it winning; ``rows_read`` counts the points interpolated from), its α-sweeps read by
-    ``_sweep_rows``. Kept in the result cache under the store version; callers only read it."""
+    that covers it winning; ``rows_read`` counts the points interpolated from), from the α-free ``_plan`` at its
+    Mach, β and offset. Kept in the result cache under the store version; callers only read it."""
     if not coefficients or not sources:
         return LookupResult()
     key = ("lookup-swept", configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond, nearest)
@@ -78,26 +122,21 @@ def lookup_swept(db: Session, configuration_id: int, coefficients: Sequence[str]
 def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
             cond: Condition, nearest: bool) -> LookupResult:
     out = LookupResult()
-    brackets, mach_free = _bracketing_series(db, configuration_id, coefficients, sources, cond, nearest, out)
-    ids = sorted({i for v in brackets.values() for i in v})
-    sweeps = _sweep_rows(db, ids) if ids else {}
+    refused, pairs = _plan(db, configuration_id, coefficients, sources, cond, nearest)
+    for coef, slug, msg in refused:
+        out.not_covered.setdefault(coef, []).append((slug, msg))
     by_id = {s.id: s for s in sources}
-    source_ids = [s.id for s in sources]  # once: an ORM attribute read costs more than the membership test
     alpha = round(cond.alpha_deg, 9)  # breakpoints are compared to 1e-9, as the interpolation compares them
     target = cond.target()
     for coef in coefficients:
-        for sid in source_ids:
-            picked = brackets.get((coef, sid))
-            if picked is None:
-                continue
-            rows = [r for i in picked for r in _around(sweeps[i], alpha, nearest)]
-            points, axes_of = _points(rows, mach_free, cond.mach)
-            out.rows_read += len(rows)
+        for sid, sweeps, axes in pairs.get(coef, ()):
+            points = [p for sweep in sweeps for p in _around(sweep, alpha, nearest)]
+            out.rows_read += len(points)
             try:
-                res = interpolate(points.get((coef, sid), []), target, nearest=nearest)
+                res = interpolate_keyed(points, target, nearest=nearest)
             except OutOfRange as exc:
                 out.not_covered.setdefault(coef, []).append((by_id[sid].slug, str(exc)))
                 continue
-            out.found[coef] = Found(coef, by_id[sid], res, axes_of.get((coef, sid), "body"))
+            out.found[coef] = Found(coef, by_id[sid], res, axes)
             break
     return out
