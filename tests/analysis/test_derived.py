@@ -282,7 +282,7 @@ def test_the_stencil_brackets_the_reference_and_is_exact_for_quadratics_at_its_c
     x = xs[0] + u * (xs[-1] - xs[0])
     lo, hi = stencil(xs, x, "alpha_deg")
     assert lo in xs and hi in xs and lo < hi
-    assert lo <= x <= hi
+    assert lo - 1e-9 <= x <= hi + 1e-9  # x = xs[0] + u·(xs[-1] − xs[0]) can round past the last breakpoint
     inner = [v for v in xs if lo < v < hi]
     assert inner == [] or (len(inner) == 1 and abs(inner[0] - x) <= 1e-9)
 
