@@ -17,6 +17,8 @@ from numpy.typing import NDArray
 from scipy import optimize
 
 from app.dynamics.family import AffineFamily
+from app.dynamics.matching import Adjacent
+from app.dynamics.matching import unambiguous as _unambiguous
 from app.dynamics.modes import _scale_vector, _select, classify
 
 CArray = NDArray[np.complex128]
@@ -60,18 +62,6 @@ def _follow(family: AffineFamily, name: str, a: float, ra: CArray, b: float, rb:
     return ordered
 
 
-def _unambiguous(prev: CArray, nxt: CArray) -> tuple[NDArray[np.bool_], NDArray[np.int64]]:
-    """Vectorised over steps: where nearest-root matching is a permutation and every root moves by less than a
-    third of the gap to its nearest neighbour, that permutation is the assignment (no solver needed)."""
-    dist = np.abs(prev[:, :, None] - nxt[:, None, :])  # (m, 8, 8)
-    perm = dist.argmin(axis=2)
-    disp = np.take_along_axis(dist, perm[:, :, None], axis=2)[:, :, 0]
-    gaps = np.abs(prev[:, :, None] - prev[:, None, :])
-    gaps[:, np.arange(prev.shape[1]), np.arange(prev.shape[1])] = np.inf
-    ok = (np.sort(perm, axis=1) == np.arange(prev.shape[1])).all(axis=1) & (disp < gaps.min(axis=2) / 3).all(axis=1)
-    return ok, perm
-
-
 def _compose_prefix(perm: NDArray[np.int64]) -> NDArray[np.int64]:
     """Row i: perm[i] ∘ perm[i-1] ∘ … ∘ perm[0] (x ↦ perm[i][…perm[0][x]]), by doubling (Hillis & Steele 1986,
     "Data parallel algorithms", the scan): log₂(m) batched gathers instead of m steps of Python."""
@@ -83,17 +73,22 @@ def _compose_prefix(perm: NDArray[np.int64]) -> NDArray[np.int64]:
     return out
 
 
-def _track_from(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray, v0: float, r0: CArray) -> CArray:
+def _track_from(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray, v0: float, r0: CArray,
+                adjacent: Adjacent | None = None) -> CArray:
     """Order every step's roots into branches, outwards from ``r0`` at ``v0``: an assignment (``_follow``) at the
     first step and after each ambiguous one, and across each run of unambiguous steps the nearest-root
     permutations composed (the order at a step is the permutation of its step applied to the order before)."""
     out = np.empty_like(raw)
+    adjacent = adjacent or Adjacent.of(raw)
     k0 = int(np.searchsorted(values, v0))
     for idx in (np.arange(k0, len(values)), np.arange(k0 - 1, -1, -1)):
         if len(idx) == 0:
             continue
         seq = raw[idx]
-        ok, perm = _unambiguous(seq[:-1], seq[1:])
+        if idx[0] == k0:  # outwards up: the pairs (k, k + 1) from k0
+            ok, perm = adjacent.forward[0][k0:], adjacent.forward[1][k0:]
+        else:  # outwards down: the pairs (k, k − 1) from k0 − 1, the backward matching of (k − 1, k)
+            ok, perm = adjacent.backward[0][:k0 - 1][::-1], adjacent.backward[1][:k0 - 1][::-1]
         # runs: a solved step, then the unambiguous steps after it (ok[t - 1]: step t follows step t - 1 by perm)
         starts = [0, *(np.flatnonzero(~ok) + 1).tolist(), len(idx)]
         prev_v, prev = v0, r0
@@ -169,11 +164,12 @@ def root_locus(family: AffineFamily, name: str, values: NDArray[np.float64], V: 
     if np.any(np.diff(values) <= 0):
         raise ValueError("sweep values must be strictly increasing")
     start = np.asarray(w0, dtype=complex)
-    roots = _track_from(family, name, values, raw, nominal, start)
+    adjacent = Adjacent.of(raw)
+    roots = _track_from(family, name, values, raw, nominal, start, adjacent)
     names = _names_along(A, roots, V)
     nominal_names = tuple(names0)
     upper = tuple(bool(z.imag >= -1e-12 * max(1.0, abs(z))) for z in start)
-    crossings = _crossings(family, name, values, raw, roots, V, zeta_target)
+    crossings = _crossings(family, name, values, raw, roots, V, zeta_target, adjacent)
     return Locus(name, values, roots, names, nominal, start, nominal_names, upper, tuple(crossings))
 
 
@@ -218,7 +214,8 @@ def _locate(family: AffineFamily, name: str, test: _Test, a: float, b: float, k:
 
 
 def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray,
-                      zeta_target: float | None = None) -> list[tuple[str, float, str, complex]]:
+                      zeta_target: float | None = None, adjacent: Adjacent | None = None
+                      ) -> list[tuple[str, float, str, complex]]:
     """Every change of stability (Re λ = 0) and of ζ against ``zeta_target`` along a sweep, found from the
     eigenvalues at each step without branch labels: ``(kind, value [per rad], direction, eigenvalue [1/s])``.
 
@@ -246,7 +243,7 @@ def stability_changes(family: AffineFamily, name: str, values: NDArray[np.float6
         failing = (score < -tol).sum(axis=1)
         zero = (np.abs(score) <= tol).sum(axis=1)
         found: list[tuple[float, str, complex]] = []
-        turned = _sign_changes(raw, score, tol)
+        turned = _sign_changes(raw, score, tol, adjacent)
         bracketed = np.asarray(((failing[:-1] != failing[1:]) | turned) & finite[:-1] & finite[1:], dtype=np.bool_)
         for i in np.nonzero(bracketed)[0]:
             found.extend(_resolve(family, name, test, float(values[i]), raw[i], float(values[i + 1]), raw[i + 1],
@@ -282,12 +279,13 @@ def _moves(test: _Test, wa: CArray, wb: CArray, tol: float) -> tuple[int, int]:
     return int(((sa > tol) & (sb < -tol)).sum()), int(((sa < -tol) & (sb > tol)).sum())
 
 
-def _sign_changes(raw: CArray, score: NDArray[np.float64], tol: float) -> NDArray[np.bool_]:
+def _sign_changes(raw: CArray, score: NDArray[np.float64], tol: float, adjacent: Adjacent | None = None
+                  ) -> NDArray[np.bool_]:
     """Per pair of adjacent steps: does some root's score change sign (roots matched to their nearest, by the
     vectorised test where it is unambiguous and by optimal assignment elsewhere)?"""
     if len(raw) < 2:
         return np.zeros(0, dtype=bool)
-    ok, perm = _unambiguous(raw[:-1], raw[1:])
+    ok, perm = adjacent.forward if adjacent is not None else _unambiguous(raw[:-1], raw[1:])
     nxt = np.take_along_axis(score[1:], perm, axis=1)
     out = np.asarray(((score[:-1] > tol) & (nxt < -tol) | (score[:-1] < -tol) & (nxt > tol)).any(axis=1), dtype=bool)
     for i in np.nonzero(~ok)[0]:
@@ -333,10 +331,10 @@ def _direction(test: _Test, rising: bool) -> str:
 
 
 def _crossings(family: AffineFamily, name: str, values: NDArray[np.float64], raw: CArray, roots: CArray, V: float,
-               zeta_target: float | None) -> list[Crossing]:
+               zeta_target: float | None, adjacent: Adjacent | None = None) -> list[Crossing]:
     """The stability changes with the nearest branch and the mode name the classifier gives the crossing root."""
     out: list[Crossing] = []
-    for kind, x, direction, lam in stability_changes(family, name, values, raw, zeta_target):
+    for kind, x, direction, lam in stability_changes(family, name, values, raw, zeta_target, adjacent):
         k = int(np.clip(np.searchsorted(values, x), 0, len(values) - 1))
         w, nm = names_of(family.sweep(name, np.array([x]))[0], V)
         mode = nm[int(np.argmin(np.abs(w - lam)))]

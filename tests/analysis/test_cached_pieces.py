@@ -6,6 +6,7 @@ PostgreSQL; and the swept lookup against the lookup that reads the bracketing va
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
@@ -17,7 +18,47 @@ from app.db import read_session_scope
 from app.derivatives.lookup import Condition, lookup, resolve_sources
 from app.derivatives.sweeps import lookup_swept
 from app.dynamics.inputs import MODEL_DERIVATIVES
-from tests.analysis.test_derived import CM, _cfg, _dq, _ingest, _q, _tables, _used
+
+CM, CX, CZ = (0.05, -0.012, -0.0004), (-0.03, 0.001, 0.00015), (-0.2, -0.08, 0.0002)  # C(α) = c0 + c1·α + c2·α²
+
+
+def _q(c: tuple[float, float, float], x: float) -> float:
+    return c[0] + c[1] * x + c[2] * x * x
+
+
+def _dq(c: tuple[float, float, float], x: float) -> float:  # [per deg]
+    return c[1] + 2 * c[2] * x
+
+
+def _cfg(client: TestClient, slug: str) -> None:
+    cfg = {"slug": slug, "name": slug, "vehicle_kind": "aircraft", "s_ref": 16.0, "b_ref": 10.0, "c_ref": 1.6,
+           "mass_cases": [{"name": "m", "mass": 1000.0, "ix": 1500.0, "iy": 3000.0, "iz": 4000.0, "ixz": 0.0}]}
+    assert client.post("/api/v1/configurations", json=cfg).status_code == 201
+    assert client.post("/api/v1/sources", json={"slug": f"{slug}-src", "kind": "measured", "name": "t"}).status_code == 201
+
+
+def _ingest(client: TestClient, text: str) -> dict[str, Any]:
+    r = client.post("/api/v1/ingest", files={"file": ("t.csv", text.encode())})
+    assert r.status_code == 201, r.text
+    return r.json()  # type: ignore[no-any-return]
+
+
+def _tables(slug: str) -> str:
+    """C_m, C_X, C_Z tabulated every 5° of α (quadratics), and rate and lateral derivatives stored as such."""
+    lines = ["configuration,source,coefficient,mach,alpha_deg,beta_deg,value,axes"]
+    for a in range(-10, 21, 5):
+        lines += [f"{slug},{slug}-src,{name},0.2,{a},0,{_q(c, a)!r},body" for name, c in (("Cm", CM), ("CX", CX), ("CZ", CZ))]
+        lines += [f"{slug},{slug}-src,{name},0.2,{a},0,{v},stability" for name, v in (
+            ("Cm_q", -12.0), ("Cl_p", -0.45), ("Cn_r", -0.1), ("Cl_beta", -0.08), ("Cn_beta", 0.1), ("CY_beta", -0.5))]
+    return "\n".join(lines) + "\n"
+
+
+def _used(client: TestClient, slug: str, alpha: float) -> dict[str, dict[str, Any]]:
+    r = client.post("/api/v1/analysis/modes", json={"stored": {
+        "configuration": slug, "condition": {"mach": 0.2, "altitude": 1000.0}, "motion": {"alpha_deg": alpha},
+        "allow_missing": True}})
+    assert r.status_code == 200, r.text
+    return {u["name"]: u for u in r.json()["derivatives_used"]}
 
 
 def test_a_write_is_seen_by_the_next_analysis_at_the_same_mach(seeded: Engine, client: TestClient) -> None:
