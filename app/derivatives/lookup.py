@@ -250,14 +250,19 @@ def fetch(db: Session, configuration_id: int, coefficients: Sequence[str], sourc
 def stored_breakpoints(db: Session, configuration_id: int, coefficient: str, source_id: int, column: str
                        ) -> list[float]:
     """The distinct stored values of one series field (``beta_deg`` or ``delta_deg``; NULL left out) of a
-    coefficient of one source: the breakpoints a slope over that variable is taken on."""
+    coefficient of one source: the breakpoints a slope over that variable is taken on. Those of every coefficient
+    and source of the configuration are read by one query, kept under the store version."""
     col = ValueSeries.__table__.c[column]
-    def compute() -> list[float]:
-        return sorted(float(v) for v in db.scalars(select(col).where(
-            ValueSeries.configuration_id == configuration_id, ValueSeries.coefficient == coefficient,
-            ValueSeries.source_id == source_id, col.is_not(None)).distinct()))
 
-    return read_cache.cached(db, ("breakpoints", configuration_id, coefficient, source_id, column), compute)
+    def compute() -> dict[tuple[str, int], list[float]]:
+        out: dict[tuple[str, int], list[float]] = defaultdict(list)
+        for coef, sid, v in db.execute(select(ValueSeries.coefficient, ValueSeries.source_id, col).where(
+                ValueSeries.configuration_id == configuration_id, col.is_not(None)).distinct()):
+            out[(coef, sid)].append(float(v))
+        return {k: sorted(v) for k, v in out.items()}
+
+    every = read_cache.cached(db, ("breakpoints", configuration_id, column), compute)
+    return list(every.get((coefficient, source_id), ()))
 
 
 def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
