@@ -29,14 +29,12 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
-from scipy.optimize import brentq
 from sqlalchemy.orm import Session
 
 from app import read_cache
 from app.derivatives.lookup import Condition, Found, LookupResult, fetch, stored_breakpoints
 from app.derivatives.sweeps import lookup_swept
 from app.dynamics.interpolate import Interpolated, Keyed, OutOfRange, Point, interpolate_keyed, keyed
-from app.errors import Invalid
 from app.sources.models import Source
 
 RAD = 180.0 / math.pi  # [deg/rad]: a slope per degree of a table over degrees, per radian
@@ -213,61 +211,6 @@ def lift_drag(tables: Mapping[str, Table], alpha: float, delta: float | None) ->
 
 def has_lift(tables: Mapping[str, Table]) -> bool:
     return "CL" in tables or ("CX" in tables and "CZ" in tables)
-
-
-@dataclass(frozen=True)
-class Trim:
-    alpha_deg: float
-    delta_deg: float | None  # the trim deflection [deg] when the pitching moment is stored over δ
-    note: str
-
-
-def _first_root(f: Callable[[float], float], xs: Sequence[float]) -> float | None:
-    """The first x (ascending) where f changes sign between consecutive breakpoints, by Brent's method."""
-    vals = [f(x) for x in xs]
-    for i, (x0, f0) in enumerate(zip(xs, vals, strict=True)):
-        if f0 == 0.0:
-            return x0
-        if i + 1 < len(xs) and not math.isnan(f0) and f0 * vals[i + 1] < 0.0:
-            return float(brentq(f, x0, xs[i + 1], xtol=1e-10))
-    return None
-
-
-def solve_trim(tables: Mapping[str, Table], cl_required: float) -> Trim | None:
-    """The reference α [deg] (and δ [deg], when C_m is stored over δ) from the stored tables: C_L(α, δ) = C_L
-    required and, with δ, C_m(α, δ) = 0. None when no lift is stored in any form. C_L is that of ``lift_drag``
-    (the exact rotation of the interpolated C_X, C_Z), solved by Brent's method in the interval where it crosses."""
-    if not has_lift(tables):
-        return None
-    lift = tables["CL"] if "CL" in tables else tables["CZ"]
-    src = lift.source.slug
-
-    def alpha_at(delta: float | None) -> float | None:
-        def f(a: float) -> float:
-            got = lift_drag(tables, a, delta)
-            assert got is not None
-            return got[0].value - cl_required
-        return _first_root(f, lift.alphas())
-
-    cm = tables.get("Cm")
-    if cm is not None and len(cm.deltas) >= 2:
-        def moment(d: float) -> float:
-            a = alpha_at(d)
-            return math.nan if a is None else cm.at(a, d).value
-
-        d = _first_root(moment, cm.deltas)
-        if d is None:
-            raise Invalid.at("stored.motion.alpha_deg", None, f"the stored C_m of {src} is not zero at the required "
-                             f"C_L {cl_required:.4g} for any stored δ from {cm.deltas[0]:g} to {cm.deltas[-1]:g} deg")
-        a = alpha_at(d)
-        assert a is not None
-        return Trim(a, d, f"trim α = {a:.4f} deg and δ = {d:.4f} deg solved from the stored tables of {src} "
-                          f"(C_L = {cl_required:.4f}, C_m = 0)")
-    a = alpha_at(None)
-    if a is None:
-        raise Invalid.at("stored.motion.alpha_deg", None, f"the lift of {src} derived from its stored tables never "
-                         f"reaches the required C_L {cl_required:.4g}")
-    return Trim(a, None, f"trim α = {a:.4f} deg solved from the stored tables of {src} (C_L = {cl_required:.4f})")
 
 
 @dataclass(frozen=True)

@@ -16,10 +16,11 @@ from sqlalchemy.orm import Session
 from app import registry
 from app.analysis import derived
 from app.analysis.schemas import ConditionIn, InlineModel, ModesRequest, StoredModel, UsedDerivative
+from app.analysis.trim import reference_trim
 from app.atmosphere import isa
 from app.configurations.service import ConfigurationView, MassCaseView, configuration_view
 from app.db import read_session_scope
-from app.derivatives.lookup import Condition, LookupResult, fetch, points_used, resolve_sources
+from app.derivatives.lookup import Condition, LookupResult, points_used, resolve_sources
 from app.derivatives.models import ValueSeries
 from app.derivatives.suspects import suspect_warnings
 from app.derivatives.sweeps import lookup_swept
@@ -37,7 +38,6 @@ from app.dynamics import (
 )
 from app.dynamics.axes import body_to_stability
 from app.dynamics.inputs import DIMENSIONAL_NAMES, ESSENTIAL_DERIVATIVES, MODEL_DERIVATIVES, missing_decisive
-from app.dynamics.interpolate import OutOfRange, interpolate
 from app.dynamics.load_factor import LoadPerAlpha, from_heave_damping, from_lift_slope
 from app.errors import Invalid, NotFound
 from app.units import FT, G0, SLUG
@@ -178,55 +178,6 @@ def prepare_inline(m: InlineModel) -> Prepared:
                                    m.allow_missing, lambda: "not in the inline model")
     return Prepared(model, cond, used, [*more, *warnings], rebuild, nominal, sweepable, default_set, sigma, lengths,
                     assumed, n_alpha)
-
-
-def _solve_trim_alpha(db: Session, config_id: int, sources: list[Any], mach: float, beta: float,
-                      offset: tuple[float, float, float] | None, cl_required: float) -> tuple[float, str]:
-    """α where the stored C_L(α) (first source holding it) meets the required lift; exact on a piecewise-linear curve."""
-    probe = LookupResult()
-    got = fetch(db, config_id, ["CL"], sources, Condition(mach, 0.0, beta, offset), False, probe)
-    for src in sources:
-        pts = got.get(("CL", src.id))
-        if not pts:
-            continue
-        alphas = sorted({float(p.coords[5]) for p in pts if p.coords[5] is not None})
-        vals = []
-        for a in alphas:
-            try:
-                vals.append(interpolate(pts, Condition(mach, a, beta, offset).target()).value)
-            except OutOfRange:
-                vals.append(math.nan)
-        for (a0, c0), (a1, c1) in zip(zip(alphas, vals, strict=True), zip(alphas[1:], vals[1:], strict=True), strict=False):
-            if math.isnan(c0) or math.isnan(c1) or c0 == c1:
-                continue
-            if min(c0, c1) <= cl_required <= max(c0, c1):
-                return a0 + (cl_required - c0) * (a1 - a0) / (c1 - c0), src.slug
-        raise Invalid.at("stored.motion.alpha_deg", None, f"the stored CL of source {src.slug} at Mach {mach} "
-                       f"(from {min(vals):.4g} to {max(vals):.4g}) never reaches the required CL {cl_required:.4g}")
-    raise Invalid.at("stored.motion.alpha_deg", None, f"no CL stored at Mach {mach} to solve the trim α from; give alpha_deg")
-
-
-def _trim(db: Session, config_id: int, sources: list[Any], mach: float, s: StoredModel, cl_required: float
-          ) -> tuple[float, float | None, str]:
-    """The reference α [deg], the trim δ [deg] or None, and the note saying how (docs/conventions.md,
-    Derivatives from coefficient tables): α and δ from the tables when the pitching moment is stored over δ;
-    else α from the stored C_L, or from the lift the body-axis C_X, C_Z give when no C_L is stored."""
-    tables = derived.load_tables(db, config_id, sources, Condition(mach, 0.0, s.beta_deg, s.offset))
-    cm = tables.get("Cm")
-    if not derived.has_lift(tables) or cm is None or len(cm.deltas) < 2:
-        try:
-            alpha, src = _solve_trim_alpha(db, config_id, sources, mach, s.beta_deg, s.offset, cl_required)
-            return alpha, None, f"trim α = {alpha:.4f} deg solved from the stored CL of {src} (CL = {cl_required:.4f})"
-        except Invalid:
-            if "CL" in tables or not derived.has_lift(tables):
-                raise
-    try:
-        trim = derived.solve_trim(tables, cl_required)
-    except (OutOfRange, ValueError) as exc:  # a table not covering δ = 0, or a crossing Brent's method cannot close
-        raise Invalid.at("stored.motion.alpha_deg", None, f"no trim from the stored tables: {exc}; give alpha_deg") \
-            from exc
-    assert trim is not None  # has_lift
-    return trim.alpha_deg, trim.delta_deg, trim.note
 
 
 def _with_derived(db: Session, config_id: int, sources: list[Any], at: Condition, delta: float | None,
@@ -370,7 +321,7 @@ def prepare_stored(db: Session, s: StoredModel) -> Prepared:
     warnings: list[str] = []
     trim_delta: float | None = None
     if s.motion.alpha_deg is None:
-        alpha_deg, trim_delta, trim_note = _trim(db, config.id, sources, cond.mach, s, cl_required)
+        alpha_deg, trim_delta, trim_note = reference_trim(db, config.id, sources, cond.mach, s, cl_required)
         warnings.append(trim_note)
     else:
         alpha_deg = s.motion.alpha_deg
