@@ -144,3 +144,13 @@ def read_chart(path: Path) -> Chart:
 def chart(name: str) -> Chart:
     """The chart in ``charts/<name>.csv``, read once."""
     return read_chart(CHARTS / f"{name}.csv")
+
+
+@functools.cache
+def columns(name: str) -> dict[str, tuple[float, ...]]:
+    """The columns by name of ``charts/<name>.csv`` when it is a table of several curves on one abscissa (each
+    column after the first a curve's values), as some figures' scales are."""
+    lines = [s for s in (CHARTS / f"{name}.csv").read_text().splitlines() if s.strip() and not s.startswith("#")]
+    names = [c.strip() for c in lines[0].split(",")]
+    rows = [[float(v) for v in s.split(",")] for s in lines[1:]]
+    return {n: tuple(r[k] for r in rows) for k, n in enumerate(names)}

@@ -44,7 +44,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from app.aerodynamics.charts_pitch import chart
+from app.aerodynamics.charts import chart
 
 RAD = 180.0 / math.pi
 

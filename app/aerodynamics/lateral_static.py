@@ -1,7 +1,7 @@
 """The chart methods of the static lateral-directional derivatives C_Yβ, C_nβ, C_lβ, subsonic, as Digital DATCOM
 applies USAF DATCOM's Section 5 (routine SUBLAT of its source, with the geometry of routine M29O35): the charts are
 ``app/aerodynamics/charts/*.csv`` (their headers name the DATA statements), looked up with the extrapolation each
-of the program's calls asks for (``app.aerodynamics.charts_latstat``). The geometry is taken as the program takes
+of the program's calls asks for (``app.aerodynamics.charts``). The geometry is taken as the program takes
 it; where that departs from the handbook's words it is said at the function.
 
 Every result per radian of sideslip; lengths [m], angles [rad] unless a name says [deg].
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts_latstat import CLAMP, LINEAR, QUADRATIC, chart
+from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel
 
 DEG = 180.0 / math.pi  # [deg/rad]

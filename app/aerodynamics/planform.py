@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts_planform import chart
+from app.aerodynamics.charts import chart
 
 
 @dataclass(frozen=True)

@@ -26,10 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts_rotary import columns, grid
+from app.aerodynamics.charts import CLAMP, LINEAR, chart, columns
 from app.aerodynamics.planform import Panel
-
-HOLD, EXTRAPOLATE = (True, True), (False, False)
 
 
 @dataclass(frozen=True)
@@ -76,8 +74,8 @@ def roll_damping_parameter(beta_aspect_over_kappa: float, sweep_beta_deg: float,
     taper = min(max(taper_exposed, 0.0), 1.0)
     for (t0, lo), (t1, hi) in itertools.pairwise(charts):
         if taper <= t1:
-            y0 = grid(f"7.1.2.2-20{lo}_betaClp_over_kappa").at(beta_aspect_over_kappa, sweep_beta_deg)
-            y1 = grid(f"7.1.2.2-20{hi}_betaClp_over_kappa").at(beta_aspect_over_kappa, sweep_beta_deg)
+            y0 = chart(f"7.1.2.2-20{lo}_betaClp_over_kappa")(beta_aspect_over_kappa, sweep_beta_deg)
+            y1 = chart(f"7.1.2.2-20{hi}_betaClp_over_kappa")(beta_aspect_over_kappa, sweep_beta_deg)
             return y0 + (y1 - y0) * (taper - t0) / (t1 - t0)
     raise AssertionError("unreachable: the taper is clipped to [0, 1]")
 
@@ -119,9 +117,9 @@ def side_force_per_lift(aspect: float, sweep_deg: float, taper_exposed: float, m
     """(C_Yp/C_L) at C_L = 0 of 7.1.2.1 with its Mach correction [1/rad per pb/2V]: the nomograph of figures
     7.1.2.1-9A (T from A), -9B (U from Λ_c/4 and T), -9C (from the exposed taper and U), SUBRYW lines 29886-29897
     (DUMP DYN 178-180)."""
-    t = grid("7.1.2.1-9A_CYp_transfer_vs_A").at(aspect, hold=((False, True),))
-    u = grid("7.1.2.1-9B_CYp_transfer_vs_sweep").at(sweep_deg, t, hold=(EXTRAPOLATE, EXTRAPOLATE))
-    per_lift = grid("7.1.2.1-9C_CYp_over_CL").at(taper_exposed, u, hold=(HOLD, EXTRAPOLATE))
+    t = chart("7.1.2.1-9A_CYp_transfer_vs_A")(aspect, below=(LINEAR,))
+    u = chart("7.1.2.1-9B_CYp_transfer_vs_sweep")(sweep_deg, t, below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
+    per_lift = chart("7.1.2.1-9C_CYp_over_CL")(taper_exposed, u, below=(CLAMP, LINEAR), above=(CLAMP, LINEAR))
     return per_lift * mach_factor_side(aspect, mach, math.cos(math.radians(sweep_deg)))
 
 
@@ -146,7 +144,8 @@ def yaw_roll_per_lift(aspect_exposed: float, taper_exposed: float, sweep: float,
     (A(27)); none for a swept-forward wing (line 4416)."""
     if sweep < -1e-9:  # swept forward (an unswept quarter-chord line's rounding is not)
         return 0.0
-    u = grid("7.1.3.2-10_Clr_scale").at(aspect_exposed, taper_exposed, hold=(EXTRAPOLATE, EXTRAPOLATE))
+    u = chart("7.1.3.2-10_Clr_scale")(aspect_exposed, taper_exposed, below=(LINEAR, LINEAR),
+                                          above=(LINEAR, LINEAR))
     scales = columns("7.1.3.2-10_Clr_sweep_scales")
     sw = math.degrees(sweep)
     at_zero = _extrapolated(sw, scales["sweep_c4_deg"], scales["intercept_I"]) \
@@ -195,7 +194,8 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     dihedral_factor = 1.0 - 2.0 * zb * sg + 3.0 * zb ** 2 * sg ** 2  # DYN 68
     cla = slope(alpha, cl)
     cla_zero = float(np.interp(polar.alpha_zero, alpha, cla))
-    drag_per_cl2 = grid("7.1.2.2-24_dClp_drag_over_CL2").at(math.degrees(sweep), a, hold=(EXTRAPOLATE, EXTRAPOLATE))
+    drag_per_cl2 = chart("7.1.2.2-24_dClp_drag_over_CL2")(math.degrees(sweep), a, below=(LINEAR, LINEAR),
+                                                     above=(LINEAR, LINEAR))
     cd0 = polar.cd0 if polar.cd0 is not None else 0.0
     clp_own = roll_damping_zero_lift * dihedral_factor * cla / cla_zero + drag_per_cl2 * cl ** 2 - cd0 / 8.0
     parts.update({"Clp_dihedral_factor": dihedral_factor, "dClp_drag/CL2_wing": drag_per_cl2,
@@ -208,22 +208,22 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     parts["CYp/CL_wing"] = cyp_per_cl
     # 7.1.2.3: C_np = −C_lp tan(α − α0)(1 − K) + K (C_np/C_L)_M C_L + (ΔC_np/θ) θ (C_lp as above)
     cnp_per_cl = yaw_per_lift(a, sweep, g.xbar, mach)
-    per_twist = grid("7.1.2.3-12_dCnp_dtheta").at(e.taper, a, hold=(EXTRAPOLATE, EXTRAPOLATE))
+    per_twist = chart("7.1.2.3-12_dCnp_dtheta")(e.taper, a, below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
     cnp_own = (k - 1.0) * clp_own * np.tan(alpha - polar.alpha_zero) + k * cnp_per_cl * cl + per_twist * g.twist_deg
     parts.update({"Cnp/CL_wing": cnp_per_cl, "dCnp/twist_wing": per_twist})
     # 7.1.3.3: C_nr = (C_nr/C_L²) C_L² + (C_nr/C_D0)(C_D − C_L²/(πA))
-    xbar_hold = ((True, False), (False, False), (True, False))
-    transfer = grid("7.1.3.3-6_Cnr_transfer").at(math.degrees(sweep), a, g.xbar, hold=(
-        (False, True), (False, False), (True, False)))
-    cnr_per_cl2 = grid("7.1.3.3-6D_Cnr_over_CL2").at(e.taper, transfer, hold=(HOLD, EXTRAPOLATE))
-    cnr_per_cd0 = grid("7.1.3.3-7_Cnr_over_CD0").at(abs(math.degrees(sweep)), a, g.xbar, hold=xbar_hold)
+    transfer = chart("7.1.3.3-6_Cnr_transfer")(math.degrees(sweep), a, g.xbar, below=(LINEAR, LINEAR, CLAMP),
+                                               above=(CLAMP, LINEAR, LINEAR))
+    cnr_per_cl2 = chart("7.1.3.3-6D_Cnr_over_CL2")(e.taper, transfer, below=(CLAMP, LINEAR), above=(CLAMP, LINEAR))
+    cnr_per_cd0 = chart("7.1.3.3-7_Cnr_over_CD0")(abs(math.degrees(sweep)), a, g.xbar, below=(CLAMP, LINEAR, CLAMP),
+                                                 above=(LINEAR, LINEAR, LINEAR))
     cn_r = (cnr_per_cl2 * cl ** 2 + cnr_per_cd0 * (cd - cl ** 2 / (math.pi * a))) * own
     parts.update({"Cnr/CL2_wing": cnr_per_cl2, "Cnr/CD0_wing": cnr_per_cd0})
     # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ + (ΔC_lr/θ) θ, as CLRDER sums it on S: the lift term with the
     # wing's C_L on S, the dihedral and twist terms as the charts give them (lines 4396-4434)
     clr_per_cl = yaw_roll_per_lift(e.aspect, e.taper, math.atan(e.tan_sweep(0.25)), mach)
     per_dihedral = math.pi * e.aspect * math.sin(sweep) / (12.0 * (e.aspect + 4.0 * cs))
-    clr_per_twist = grid("7.1.3.2-11_dClr_dtheta").at(e.aspect, min(e.taper, 0.4))
+    clr_per_twist = chart("7.1.3.2-11_dClr_dtheta")(e.aspect, min(e.taper, 0.4))
     cl_r = cl * w.area / s_ref * clr_per_cl + per_dihedral * g.dihedral + clr_per_twist * g.twist_deg
     parts.update({"Clr/CL_wing": clr_per_cl, "dClr/dihedral_wing": per_dihedral, "dClr/twist_wing": clr_per_twist})
     side = w.area * w.span / (s_ref * b_ref)

@@ -14,7 +14,7 @@ import pytest
 
 from app.aerodynamics import estimate
 from app.aerodynamics import methods as m
-from app.aerodynamics.charts_latstat import CLAMP, LINEAR, QUADRATIC, Chart, chart
+from app.aerodynamics.charts import chart
 from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
 from app.configurations.deck import parse_deck
@@ -133,19 +133,9 @@ def test_k_i_is_two_straight_lines() -> None:
     assert wing_body_side_force_factor(-1.5, 2.0) == pytest.approx(1.0 + 0.85 * 1.5)
 
 
-def test_chart_lookup_modes() -> None:
-    """Linear inside; held, straight or parabolic beyond an end; a descending axis the same; tensor product."""
-    c = Chart("test", ("x", "y"), ((0.0, 1.0, 2.0),), np.array([0.0, 1.0, 4.0]))
-    assert c(0.5) == pytest.approx(0.5)
-    assert c(3.0) == pytest.approx(4.0)
-    assert c(3.0, above=(LINEAR,)) == pytest.approx(7.0)
-    assert c(3.0, above=(QUADRATIC,)) == pytest.approx(9.0)
-    assert c(-1.0, below=(QUADRATIC,)) == pytest.approx(1.0)
-    down = Chart("down", ("x", "y"), ((2.0, 1.0, 0.0),), np.array([4.0, 1.0, 0.0]))
-    assert down(3.0, below=(QUADRATIC,)) == pytest.approx(9.0)
-    assert down(3.0, below=(CLAMP,)) == pytest.approx(4.0)
-    k_h = chart("5.3.1.1-22C_KH")
-    assert k_h(0.75) == pytest.approx((0.77 + 0.83) / 2.0)  # figure 22C's points at 0.7 and 0.8
+def test_a_carried_chart_reads_between_its_points() -> None:
+    """Figure 5.3.1.1-22C (K_H) between two of its points (the lookup's modes: tests/aerodynamics/test_charts.py)."""
+    assert chart("5.3.1.1-22C_KH")(0.75) == pytest.approx((0.77 + 0.83) / 2.0)  # its points at 0.7 and 0.8
 
 
 def test_wing_yaw_stiffness_as_datcom() -> None:
