@@ -61,14 +61,15 @@ def body_zero_lift_drag(cf: float, fineness: float, wetted_area: float, max_area
     return friction, pressure, base
 
 
-def _reynolds_per_metre(rd: NamelistReader, mach: float, given: float | None) -> float | None:
+def _reynolds_per_metre(rd: NamelistReader, mach: float, given: float | None, note: bool = True) -> float | None:
     """The Reynolds number per metre [1/m] at ``mach``: the deck's RNNUB at that Mach (scaled from its first
     condition's in proportion to the Mach number for one it does not give, noted), else ``given``; None, noted,
-    with neither."""
+    with neither (noted only when ``note``)."""
+    notes: list[str] = rd.notes if note else []
     rn = rd.array("FLTCON", "RNNUB")
     if not rn:
         if given is None:
-            rd.notes.append("CD not estimated: $FLTCON RNNUB (the Reynolds number per unit length) not given, nor an "
+            notes.append("CD not estimated: $FLTCON RNNUB (the Reynolds number per unit length) not given, nor an "
                             "altitude to take it from")
         return given
     deck_machs = rd.array("FLTCON", "MACH") or ()
@@ -76,11 +77,26 @@ def _reynolds_per_metre(rd: NamelistReader, mach: float, given: float | None) ->
     if at:
         return rn[min(at[0], len(rn) - 1)] / rd.scale
     if not deck_machs or deck_machs[0] <= 0.0:
-        rd.notes.append(f"CD not estimated: no Reynolds number at Mach {mach:g} (the deck's $FLTCON gives none)")
+        notes.append(f"CD not estimated: no Reynolds number at Mach {mach:g} (the deck's $FLTCON gives none)")
         return None
-    rd.notes.append(f"CD at Mach {mach:g}: $FLTCON RNNUB scaled from Mach {deck_machs[0]:g} in proportion to the "
+    notes.append(f"CD at Mach {mach:g}: $FLTCON RNNUB scaled from Mach {deck_machs[0]:g} in proportion to the "
                     "Mach number (the same altitude assumed)")
     return rn[0] / rd.scale * mach / deck_machs[0]
+
+
+def chord_reynolds(rd: NamelistReader, machs: Sequence[float], panel: Panel) -> tuple[float | None, ...]:
+    """The Reynolds number on ``panel``'s exposed mean aerodynamic chord at each Mach from the deck's own
+    $FLTCON RNNUB (``_reynolds_per_metre``), None where the deck gives none: what Digital DATCOM's section method
+    takes (RNNUB times the exposed panel's MAC, routines THEORY and SECI, datcom.f lines 40459, 26506-26525). A deck
+    giving its altitude instead has no Reynolds number yet when the sections are computed, and DATCOM takes 10⁶
+    (SLOPE, line 27057): its printed slopes for such decks (example: the Citation's NACA 23014 at Mach 0.4, 0.10164
+    per degree) are those at 10⁶."""
+    chord = panel.exposed().mac
+    out = []
+    for mach in machs:
+        per_metre = _reynolds_per_metre(rd, mach, None, note=False)
+        out.append(None if per_metre is None else per_metre * chord)
+    return tuple(out)
 
 
 def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,

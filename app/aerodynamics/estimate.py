@@ -32,7 +32,7 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
-from app.aerodynamics.drag import DRAG_NOTES, zero_lift_drag
+from app.aerodynamics.drag import DRAG_NOTES, chord_reynolds, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
@@ -144,7 +144,8 @@ def _surfaces(rd: NamelistReader) -> tuple[Panel, Body | None, Panel | None, Pan
 
 def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> _Layout:
     """The configuration's surfaces, reference geometry ($OPTINS, or the wing's), moment centre ($SYNTHS), section
-    slopes and zero lift, every default assumed noted in the order it is read."""
+    slopes (at each surface's exposed-MAC Reynolds number from the deck's RNNUB, ``drag.chord_reynolds``) and zero
+    lift, every default assumed noted in the order it is read."""
     wing, body, tail, fin, ventral = _surfaces(rd)
     s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area",
                       positive=True) * rd.scale ** 2
@@ -157,10 +158,13 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     eta = 1.0
     if tail is not None:
         rd.notes.append("tail dynamic-pressure ratio q_H/q = 1 assumed (DATCOM 4.4.1's wake method is not applied)")
-    wing_slopes = section_slopes(rd, "WGSCHR", machs, "W", naca)
-    tail_slopes = section_slopes(rd, "HTSCHR", machs, "H", naca) if tail is not None else ()
-    fin_slopes = section_slopes(rd, "VTSCHR", machs, "V", naca) if fin is not None else ()
-    ventral_slopes = section_slopes(rd, "VFSCHR", machs, "F", naca) if ventral is not None else ()
+    def slopes(namelist: str, surface: str, panel: Panel) -> tuple[float, ...]:
+        return section_slopes(rd, namelist, machs, surface, naca, chord_reynolds(rd, machs, panel))
+
+    wing_slopes = slopes("WGSCHR", "W", wing)
+    tail_slopes = slopes("HTSCHR", "H", tail) if tail is not None else ()
+    fin_slopes = slopes("VTSCHR", "V", fin) if fin is not None else ()
+    ventral_slopes = slopes("VFSCHR", "F", ventral) if ventral is not None else ()
     # the angle of attack of each surface's zero lift (reader.zero_lift), with the first Mach's section slope
     at_zero_w = surface_zero_lift(rd, "WGPLNF", "WGSCHR", "W", wing, wing_slopes[0], naca, "ALIW")
     at_zero_h = None if tail is None else surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca,

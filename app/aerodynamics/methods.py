@@ -4,10 +4,10 @@ the handbook's equations; every input and output is non-dimensional unless its u
 Derivatives are per radian.
 
 Approximations (each also listed in an estimate's notes when it is used):
-- ``section_slope_empirical``: without a given section slope (``CLALPA``), the slope measured NACA sections
-  cluster around, 0.1 per degree (Abbott and von Doenhoff's section data), with the Prandtl-Glauert factor; DATCOM
-  4.1.1.2's own method (thickness, trailing-edge angle and a chart of its viscous correction against Reynolds
-  number) is not applied. Against the section slopes Digital DATCOM printed for five aircraft it is within ±10 %
+- ``section_slope_empirical``: without a given section slope (``CLALPA``) and without a NACA section that
+  ``sections.section_lift_slope`` reads (DATCOM 4.1.1.2's own method), the slope measured NACA sections
+  cluster around, 0.1 per degree (Abbott and von Doenhoff's section data), with the Prandtl-Glauert factor.
+  Against the section slopes Digital DATCOM printed for five aircraft it is within ±10 %
   (thin-airfoil theory's 2π/β is 10 % high on average).
 - ``apparent_mass``: Munk's apparent-mass factor (k₂ − k₁) of the body taken as that of the prolate spheroid of
   the body's fineness ratio (Lamb, Hydrodynamics §373), which is what DATCOM's chart of (k₂ − k₁) plots.

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Crank, Panel
-from app.aerodynamics.sections import zero_lift_angle, zero_lift_moment
+from app.aerodynamics.sections import section_lift_slope, section_shape, zero_lift_angle, zero_lift_moment
 from app.units import CM, FT, INCH, RAD_TO_DEG
 
 Value = float | bool
@@ -176,15 +176,31 @@ class NamelistReader:
 
 
 def section_slopes(rd: NamelistReader, namelist: str, machs: tuple[float, ...], surface: str,
-                    naca: Mapping[str, str]) -> tuple[float, ...]:
+                   naca: Mapping[str, str], reynolds: tuple[float | None, ...] | None = None) -> tuple[float, ...]:
     """The section lift-curve slope [1/rad] at each Mach: ``CLALPA`` (per degree, one per Mach; the last for
-    the rest when fewer are given) or the empirical mean of NACA sections."""
+    the rest when fewer are given); else DATCOM 4.1.1.2 on the NACA card's section (``sections.section_lift_slope``,
+    at the chord Reynolds number ``reynolds`` of each Mach, 10⁶ where it is None, as Digital DATCOM takes it without
+    one); else the empirical mean of NACA sections."""
     given = rd.array(namelist, "CLALPA")
     if given:
         if len(given) < len(machs):
             rd.notes.append(f"${namelist} CLALPA gives {len(given)} value(s) for {len(machs)} Mach numbers: the last "
                             "one used for the rest")
         return tuple(RAD_TO_DEG * given[min(i, len(given) - 1)] for i in range(len(machs)))
+    if surface in naca and section_shape(naca[surface]) is not None:
+        res = [None if reynolds is None else reynolds[i] for i in range(len(machs))]
+        if any(r is None for r in res):
+            rd.notes.append(f"{surface} section lift-curve slope at a chord Reynolds number of 10^6 ($FLTCON RNNUB not "
+                            "given), as Digital DATCOM takes it without one")
+        out = []
+        for mach, re_ in zip(machs, res, strict=True):
+            slope = section_lift_slope(naca[surface], mach, 1.0e6 if re_ is None else re_)
+            assert slope is not None  # the shape is read
+            out.append(slope)
+        rd.notes.append(f"{surface} section lift-curve slope by DATCOM 4.1.1.2 on the NACA {naca[surface]} section: "
+                        "Weber's second-order inviscid slope at the Mach number, figure 4.1.1.2-8A's viscous "
+                        "correction on the exposed MAC's Reynolds number, times 1.05")
+        return tuple(out)
     rd.notes.append(f"{surface} section lift-curve slope 0.1/deg/β, the empirical mean of NACA sections"
                     + (f" (NACA {naca[surface]} not analysed)" if surface in naca else "")
                     + ": DATCOM 4.1.1.2's section method is not applied (±10 % against DATCOM's own)")

@@ -15,8 +15,10 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 # the five-digit mean lines 210 … 250 (design c_l 0.3): P → (r, k₁), Abbott & von Doenhoff §6.5
 FIVE_DIGIT = {1: (0.0580, 361.4), 2: (0.1260, 51.64), 3: (0.2025, 15.957), 4: (0.2900, 6.643), 5: (0.3910, 3.230)}
@@ -108,3 +110,238 @@ def thickness(designation: str, series: str | None = None) -> tuple[float, float
     if series == "6" and six:
         return int(six.group(1)) / 100.0, 0.4
     return None
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# The section lift-curve slope, DATCOM 4.1.1.2 as Digital DATCOM computes it: the inviscid slope of the thick,
+# cambered section by Weber's second-order method (J. Weber, RAE R&M 2918 and 3026; Digital DATCOM's routines
+# IDEAL, datcom.f lines 13434-13540, and SLOPE, lines 26963-27075), including compressibility through the local
+# velocities and the isentropic pressure coefficient, times the viscous correction of figure 4.1.1.2-8A in its
+# closed form (SLOPE, lines 27060-27070) and the handbook's factor 1.05.
+
+# The chordwise stations [x/c] at which Digital DATCOM defines a NACA section (its "WING SECTION DEFINITION"
+# print); the section's ordinates there are interpolated onto Weber's points.
+STATIONS = np.concatenate([[0.0], np.arange(1, 11) * 0.001, np.arange(2, 31) * 0.01, np.arange(35, 81, 5) * 0.01,
+                           np.arange(82, 99, 2) * 0.01, [1.0]])
+WEBER_POINTS = 32  # N of Weber's method: θ_ν = νπ/N, x_ν = (1 + cos θ_ν)/2, ν = 1 … N (SLOPE, XN = 32)
+REYNOLDS_FLOOR = 2.7182e5  # below it the correction is held at this Reynolds number (SLOPE, line 27059)
+VISCOUS_FLOOR = 0.6896  # the correction's least value (SLOPE, line 27066)
+HANDBOOK_FACTOR = 1.05  # DATCOM 4.1.1.2: c_lα = 1.05 (c_lα/(c_lα)_theory) (c_lα)_theory
+
+
+@dataclass(frozen=True)
+class SectionShape:
+    """A section as Weber's method takes it: the half thickness and the mean line [x/c] at ``STATIONS`` (zero at
+    both ends) and the leading-edge radius [c]."""
+
+    half_thickness: np.ndarray
+    camber: np.ndarray
+    le_radius: float
+
+
+def _four_digit_thickness(t: float, x: np.ndarray) -> np.ndarray:
+    """The NACA four- and five-digit half thickness (Abbott and von Doenhoff §6.4; COORD4, datcom.f line 5947)."""
+    out: np.ndarray = 5.0 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x ** 2 + 0.2843 * x ** 3
+                                 - 0.1015 * x ** 4)
+    return out
+
+
+def _five_digit_camber(digits: str, x: np.ndarray) -> np.ndarray | None:
+    """The five-digit LPQxx mean line as Digital DATCOM defines it (COORD5, datcom.f lines 5994-6034): maximum
+    camber at p = P/20, the end of its cubic part r the root in (p, 1) of (r − 1)³ + (6p − 3)(r − 1) − 2 + 6p − 3p²
+    = 0, and the camber at p equal to L per cent of the chord (the program reads the first digit so, not as the
+    design lift 0.15 L); with Q ≠ 0 the reflexed line k₁/6 [(x − r)³ − k₂/k₁ (1 − r)³ x − r³ x + r³] ahead of r and
+    k₁/6 [k₂/k₁ (x − r)³ − k₂/k₁ (1 − r)³ x − r³ x + r³] aft of it, k₂/k₁ = (3(r − p)² − r³)/(1 − r)³."""
+    first, p, q = int(digits[0]), int(digits[1]) / 20.0, int(digits[2])
+    if p <= 0.0:
+        return None
+    roots = np.roots([1.0, 0.0, 6.0 * p - 3.0, -2.0 + 6.0 * p - 3.0 * p * p]) + 1.0
+    real = [z.real for z in roots if abs(z.imag) < 1e-9 and p < z.real < 1.0]
+    if not real:
+        return None
+    r = float(real[0])
+    camber = first * 0.01
+    if q == 0:
+        k1 = 6.0 * camber / (p ** 3 - 3.0 * r * p ** 2 + r ** 2 * (3.0 - r) * p)
+        out: np.ndarray = np.where(x < r, k1 / 6.0 * (x ** 3 - 3.0 * r * x ** 2 + r ** 2 * (3.0 - r) * x),
+                                   k1 / 6.0 * r ** 3 * (1.0 - x))
+        return out
+    ratio = (3.0 * (r - p) ** 2 - r ** 3) / (1.0 - r) ** 3
+    k1 = 6.0 * camber / ((p - r) ** 3 - ratio * (1.0 - r) ** 3 * p - r ** 3 * p + r ** 3)
+    tail = -ratio * (1.0 - r) ** 3 * x - r ** 3 * x + r ** 3
+    reflexed: np.ndarray = np.where(x < r, k1 / 6.0 * ((x - r) ** 3 + tail), k1 / 6.0 * (ratio * (x - r) ** 3 + tail))
+    return reflexed
+
+
+_SIX = re.compile(r"6(\d)(\d)?(A)?-?(\d)(\d)(\d)")
+# The six-series thickness as Digital DATCOM approximates it (COORD6, datcom.f lines 6075-6140): by the second digit,
+# the station of the maximum thickness x_t and the constants (s, r₀) of the trailing-edge slope d₁ = (s (t − 0.06)
+# + r₀) t (d₁ = k t instead on the A sections).
+SIX_SERIES_THICKNESS = {3: (0.35, -0.6116, 0.46, 1.0), 4: (0.40, -0.6888, 0.523, 1.04), 5: (0.40, -0.8833, 0.65, 1.17)}
+SIX_SERIES_OTHER = (0.45, -1.268, 0.873, None)  # the other series (66, 67)
+
+
+def _six_series(designation: str) -> SectionShape | None:
+    """A six-series section 6J[K][A]-LTT with the uniform-load mean line (a = 1.0) of design lift L/10 and
+    thickness TT per cent (COORD6): a forward part a₀√x + a₁x + a₂x² + a₃x³ to the maximum thickness t/2 at x_t,
+    with a₀ = √(2ρ), ρ = 0.01 (68.682 t² + 0.0182 t + 0.0014), zero slope there and its curvature matched to the aft
+    part d₁(1 − x) + d₂(1 − x)² + d₃(1 − x)³."""
+    six = _SIX.fullmatch(designation)
+    if six is None:
+        return None
+    series, modified = int(six.group(1)), six.group(3) is not None
+    design, t = int(six.group(4)) / 10.0, int(six.group(5)) / 10.0 + int(six.group(6)) / 100.0
+    x_t, s, r0, k_a = SIX_SERIES_THICKNESS.get(series, SIX_SERIES_OTHER)
+    d1 = k_a * t if modified and k_a is not None else (s * (t - 0.06) + r0) * t
+    c = 1.0 - x_t
+    d2, d3 = np.linalg.solve([[-2.0 * c, -3.0 * c * c], [c * c, c ** 3]], [d1, t / 2.0 - d1 * c])
+    rho = 0.01 * (68.682 * t * t + 0.0182 * t + 0.0014)
+    a0 = math.sqrt(2.0 * rho)
+    a1, a2, a3 = np.linalg.solve([[0.0, 2.0, 6.0 * x_t], [1.0, 2.0 * x_t, 3.0 * x_t ** 2], [x_t, x_t ** 2, x_t ** 3]],
+                                 [2.0 * d2 + 6.0 * d3 * c + a0 / (4.0 * x_t ** 1.5), -a0 / (2.0 * math.sqrt(x_t)),
+                                  -a0 * math.sqrt(x_t) + t / 2.0])
+    x = STATIONS
+    u = 1.0 - x
+    half = np.where(x < x_t, a0 * np.sqrt(x) + a1 * x + a2 * x ** 2 + a3 * x ** 3, d1 * u + d2 * u ** 2 + d3 * u ** 3)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        camber = -design / (4.0 * math.pi) * (np.nan_to_num(u * np.log(u)) + np.nan_to_num(x * np.log(x)))
+    return _closed(half, camber, rho)
+
+
+def _closed(half: np.ndarray, camber: np.ndarray, rho: float) -> SectionShape:
+    half, camber = half.copy(), camber.copy()
+    half[0] = half[-1] = camber[0] = camber[-1] = 0.0  # closed at both ends, as Digital DATCOM sets them
+    return SectionShape(half, camber, rho)
+
+
+def section_shape(designation: str, series: str | None = None) -> SectionShape | None:
+    """The NACA section's half thickness, mean line and leading-edge radius at ``STATIONS`` (the four-digit,
+    five-digit and six-series sections with a = 1.0 mean line), or None for one not read (a modified
+    four-digit section such as 0012-25)."""
+    series = series or series_of(designation)
+    x = STATIONS
+    if series == "4" and re.fullmatch(r"\d{4}", designation):
+        t = int(designation[2:]) / 100.0
+        m, p = int(designation[0]) / 100.0, int(designation[1]) / 10.0
+        camber = np.zeros_like(x) if m == 0.0 or p == 0.0 else np.where(
+            x < p, m / p ** 2 * (2.0 * p * x - x * x), m / (1.0 - p) ** 2 * (1.0 - 2.0 * p + 2.0 * p * x - x * x))
+        return _closed(_four_digit_thickness(t, x), camber, 1.1019 * t * t)
+    if series == "5" and re.fullmatch(r"\d{5}", designation):
+        t = int(designation[3:]) / 100.0
+        camber5 = _five_digit_camber(designation, x)
+        return None if camber5 is None else _closed(_four_digit_thickness(t, x), camber5, 1.1019 * t * t)
+    if series == "6" or (series is None and designation.startswith("6")):
+        return _six_series(designation)
+    return None
+
+
+def _weber_terms(shape: SectionShape) -> tuple[np.ndarray, ...]:
+    """Weber's influence sums at his points x_ν (ν = 1 … N, the leading edge last) of the half thickness z_t and
+    mean line z_c (interpolated onto the points by a cubic spline through ``STATIONS``): S⁽¹⁾ the source
+    distribution in parallel flow (with the leading-edge term N√(2ρ) at ν = N), S⁽²⁾ the thickness slope, S⁽³⁾ the
+    vortex distribution in normal flow (with its leading-edge terms in √(ρ/2)), S⁽⁴⁾ the camber's vortex
+    distribution and S⁽⁵⁾ the mean-line slope, each Σ_μ s_μν z_μ over μ = 1 … N − 1 (R&M 2918 eqs. for the
+    symmetrical section, R&M 3026 for camber; the coefficients as IDEAL, datcom.f lines 13478-13540, holds them)."""
+    n = WEBER_POINTS
+    nu = np.arange(1, n + 1)[:, None]
+    mu = np.arange(1, n)[None, :]
+    tn, tm = nu * math.pi / n, mu * math.pi / n
+    cn, cm, sn, sm = np.cos(tn), np.cos(tm), np.sin(tn), np.sin(tm)
+    xm = 0.5 * (np.cos(np.arange(1, n) * math.pi / n) + 1.0)
+    zt = CubicSpline(STATIONS, shape.half_thickness)(xm)
+    zc = CubicSpline(STATIONS, shape.camber)(xm)
+    alt = (-1.0) ** (mu - nu)
+    diag = mu == nu
+    dc = np.where(diag, 1.0, cm - cn)  # the diagonal's terms are given apart
+    s_n = np.where(sn == 0.0, 1.0, sn)  # row N (the leading edge) has no diagonal term
+    s1 = np.where(diag, n / s_n, (alt - 1.0) / n * 2.0 * sm / dc ** 2)
+    s2 = np.where(diag, cn / s_n ** 2, -2.0 * alt * sm / (s_n * dc))
+    s3 = np.where(diag, n / s_n, (alt - 1.0) / n * 2.0 * sm / dc ** 2 + 2.0 / n * (1.0 - alt) / (sm * dc))
+    s4 = np.where(diag, n / s_n - 2.0 * ((-1.0) ** mu - 1.0) / (n * s_n * (1.0 - cn)),
+                  2.0 * (alt - 1.0) / (n * s_n) * (1.0 - cm * cn) / dc ** 2
+                  - 2.0 * ((-1.0) ** mu - 1.0) / (n * s_n * (1.0 - cm)))
+    s5 = np.where(diag, -cn / s_n ** 2, -2.0 * alt / dc)
+    a0 = math.sqrt(2.0 * shape.le_radius)
+    t1, t2, t3, t4, t5 = (s @ z for s, z in ((s1, zt), (s2, zt), (s3, zt), (s4, zc), (s5, zc)))
+    t1[-1] += n * a0
+    k = np.arange(1, n + 1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        le = np.where(k == n, n / 2.0 * a0, ((-1.0) ** k - 1.0) / (n * (1.0 + np.cos(k * math.pi / n)))
+                      * math.sqrt(shape.le_radius / 2.0))
+    return t1, t2, t3 + le, t4, t5
+
+
+def _weber_lift(terms: tuple[np.ndarray, ...], alpha: float, mach: float) -> float:
+    """c_l at ``alpha`` [rad] and ``mach`` by Weber's surface velocities
+    v/V = [cos α (1 + S⁽¹⁾/B ± S⁽⁴⁾/β) ± (sin α/β)(1 + S⁽³⁾/B) √((1 − x)/x)] / √(1 + ((S⁽²⁾ ± S⁽⁵⁾)/B)²)
+    (upper +, lower −), B = √(1 − M²(1 − M c_p,i)) from the thickness's incompressible pressure c_p,i = 1 −
+    (1 + S⁽¹⁾)²/(1 + S⁽²⁾²), the isentropic c_p = (2/(γM²))[(1 + 0.2M²(1 − v²/V²))^3.5 − 1], integrated as
+    c_l = π/(N cos α) Σ (c_p,l − c_p,u) sin θ_ν /2 (SLOPE, datcom.f lines 26994-27046)."""
+    s1, s2, s3, s4, s5 = (t[:-1] for t in terms)
+    n = WEBER_POINTS
+    theta = np.arange(1, n) * math.pi / n
+    x = 0.5 * (np.cos(theta) + 1.0)
+    beta = math.sqrt(1.0 - mach * mach)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cpi = 1.0 - (1.0 + s1) ** 2 / (1.0 + s2 ** 2)
+    b = np.sqrt(1.0 - mach ** 2 * (1.0 - mach * cpi))
+    root = np.sqrt((1.0 - x) / x)
+    v_u = (ca * (1.0 + s1 / b + s4 / beta) + sa / beta * (1.0 + s3 / b) * root) / np.sqrt(1.0 + ((s2 + s5) / b) ** 2)
+    v_l = (ca * (1.0 + s1 / b - s4 / beta) - sa / beta * (1.0 + s3 / b) * root) / np.sqrt(1.0 + ((s2 - s5) / b) ** 2)
+
+    def cp(v: np.ndarray) -> np.ndarray:
+        if mach == 0.0:
+            low: np.ndarray = 1.0 - v * v
+            return low
+        out: np.ndarray = ((1.0 + 0.2 * mach ** 2 * (1.0 - v * v)) ** 3.5 - 1.0) / (0.7 * mach ** 2)
+        return out
+
+    return float(np.sum((cp(v_l) - cp(v_u)) * np.sin(theta) / 2.0) * math.pi / (ca * n))
+
+
+def weber_lift_slope(shape: SectionShape, mach: float, alpha_start: float = 0.0) -> tuple[float, float]:
+    """The inviscid (c_lα, α₀) [1/rad, rad] of the section at ``mach`` by Weber's method: c_l found at α₀ and α₀ +
+    1°, α₀ by the secant through those two from ``alpha_start`` until |c_l(α₀)| ≤ 0.001, the slope their difference
+    per degree, as SLOPE (datcom.f lines 27047-27053) takes it."""
+    if not 0.0 <= mach < 1.0:
+        raise ValueError(f"Mach {mach} is not subsonic")
+    terms = _weber_terms(shape)
+    step = math.radians(1.0)
+    a = alpha_start
+    for _ in range(50):
+        c1, c2 = _weber_lift(terms, a, mach), _weber_lift(terms, a + step, mach)
+        if abs(c1) <= 0.001:
+            break
+        a -= c1 / (c2 - c1) * step
+    return (c2 - c1) / step, a
+
+
+def trailing_edge_parameter(shape: SectionShape) -> float:
+    """tan(φ'_TE/2) of figure 4.1.1.2-8A: the half thickness at Weber's points ν = 6, 7 (x ≈ 0.90) less that at ν = 2
+    (x ≈ 0.99), over 0.089272624 (SLOPE, datcom.f line 27063)."""
+    n = WEBER_POINTS
+    z = CubicSpline(STATIONS, shape.half_thickness)(0.5 * (np.cos(np.array([2, 6, 7]) * math.pi / n) + 1.0))
+    return float(((z[1] + z[2]) / 2.0 - z[0]) / 0.089272624)
+
+
+def viscous_correction(tan_half_te: float, reynolds: float) -> float:
+    """c_lα/(c_lα)_theory, figure 4.1.1.2-8A in Digital DATCOM's closed form (SLOPE, datcom.f lines 27060-27066):
+    1 − (ln(Re/10⁵))^(−1 + 2.5p) (0.232 + 1.785p − 2.950p²), p = tan(φ'_TE/2), at least 0.6896, Re [−] on the chord
+    held at 2.7182·10⁵ below it. The table of the figure (app/aerodynamics/charts/4.1.1.2-8A_cla_ratio.csv) is
+    what this fit stands for."""
+    re_ = max(reynolds, REYNOLDS_FLOOR)
+    p = tan_half_te
+    factor = float(math.log(re_ / 1.0e5) ** (-1.0 + 2.5 * p))
+    return max(1.0 - factor * (0.232 + 1.785 * p - 2.950 * p * p), VISCOUS_FLOOR)
+
+
+def section_lift_slope(designation: str, mach: float, reynolds: float, series: str | None = None) -> float | None:
+    """The section lift-curve slope [1/rad] of the NACA section at ``mach`` and chord Reynolds number ``reynolds``
+    as Digital DATCOM computes it (DATCOM 4.1.1.2): 1.05 × ``viscous_correction`` × Weber's inviscid slope at that
+    Mach; None for a designation ``section_shape`` does not read."""
+    shape = section_shape(designation, series)
+    if shape is None:
+        return None
+    start = zero_lift_angle(designation, series) or 0.0
+    slope, _ = weber_lift_slope(shape, mach, start)
+    return HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope

@@ -1,0 +1,105 @@
+"""The wing-lift methods against Digital DATCOM's printed output (tests/aerodynamics/data/datcom-runs/lift, its
+README) and their closed-form limits."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.aerodynamics.drag import chord_reynolds
+from app.aerodynamics.reader import NamelistReader, section_slopes
+from app.aerodynamics.sections import (
+    STATIONS,
+    WEBER_POINTS,
+    SectionShape,
+    section_lift_slope,
+    section_shape,
+    viscous_correction,
+    weber_lift_slope,
+)
+from app.configurations.deck import parse_deck
+
+RUNS = Path(__file__).parent / "data" / "datcom-runs" / "lift"
+EXPOSED_MAC_FT = 2.0 * 5.0 * (1.0 + 0.5 + 0.25) / (3.0 * 1.5)  # the decks' wing: root 5 ft, taper 0.5
+
+
+def _section_runs() -> list[tuple[str, str, float, float, float]]:
+    out = []
+    for deck in sorted(RUNS.glob("section_*.inp")):
+        text, printed = deck.read_text(), deck.with_suffix(".out").read_text()
+        designation = re.search(r"NACA-W-(\w)-(\S+)", text)
+        mach = re.search(r" MACH=([\d.]+)", text)
+        rnnub = re.search(r"RNNUB=([\dE.]+)", text)
+        slope = re.search(r"MACH= *[\d.]+ LIFT-CURVE-SLOPE = +([\d.]+) /DEG", printed)
+        assert designation and mach and slope, deck.name
+        # without RNNUB (an altitude given) DATCOM's section method takes a chord Reynolds number of 10⁶
+        chord_reynolds = float(rnnub.group(1)) * EXPOSED_MAC_FT if rnnub else 1.0e6
+        out.append((designation.group(1), designation.group(2), float(mach.group(1)), chord_reynolds,
+                    float(slope.group(1))))
+    return out
+
+
+SECTION_RUNS = _section_runs()
+
+
+def test_the_runs_cover_each_series() -> None:
+    assert len(SECTION_RUNS) == 18
+    assert {s for s, *_ in SECTION_RUNS} == {"4", "5", "6"}
+
+
+@pytest.mark.parametrize(("series", "designation", "mach", "reynolds", "printed"), SECTION_RUNS,
+                         ids=[f"{d}-M{m:g}" for _, d, m, _, _ in SECTION_RUNS])
+def test_section_slope_as_datcom_prints_it(series: str, designation: str, mach: float, reynolds: float,
+                                           printed: float) -> None:
+    """4.1.1.2: within 0.3 % of the slope DATCOM printed (Re on the exposed MAC: RNNUB per ft times 3.8889 ft)."""
+    slope = section_lift_slope(designation, mach, reynolds, series)
+    assert slope is not None
+    assert math.radians(slope) == pytest.approx(printed, rel=3e-3)
+
+
+def test_zero_thickness_is_thin_airfoil_theory() -> None:
+    """A flat plate: thin-airfoil theory's 2π, as Weber's N-point sum gives it (its loading 4α√((1 − x)/x) summed
+    over ν = 1 … N − 1 is 2πα (N − 1)/N, the leading-edge point left out), and 2π/β (Prandtl-Glauert) at Mach 0.5
+    within 1 %."""
+    plate = SectionShape(np.zeros_like(STATIONS), np.zeros_like(STATIONS), 0.0)
+    quadrature = (WEBER_POINTS - 1) / WEBER_POINTS
+    assert weber_lift_slope(plate, 0.0)[0] == pytest.approx(2.0 * math.pi * quadrature, rel=1e-3)
+    assert weber_lift_slope(plate, 0.5)[0] == pytest.approx(2.0 * math.pi * quadrature / math.sqrt(0.75), rel=1e-2)
+    assert weber_lift_slope(plate, 0.0)[1] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_thickness_raises_the_inviscid_slope() -> None:
+    """Potential flow: a thicker symmetrical section lifts more per radian (about 2π(1 + 0.77 t/c))."""
+    thin, thick = (weber_lift_slope(s, 0.0)[0] for s in (section_shape("0006"), section_shape("0018")))
+    assert 2.0 * math.pi < thin < thick
+    assert thick / thin == pytest.approx(1.0 + 0.77 * 0.12, abs=0.04)
+
+
+def test_viscous_correction_follows_its_chart() -> None:
+    """The closed form against figure 4.1.1.2-8A's table (the chart's own points, within 3 %) and its floor."""
+    chart = Path(__file__).parent.parent.parent / "app" / "aerodynamics" / "charts" / "4.1.1.2-8A_cla_ratio.csv"
+    rows = [line.split(",") for line in chart.read_text().splitlines() if line and not line.startswith("#")][1:]
+    for log_re, tan_half, ratio in ((float(a), float(b), float(c)) for a, b, c in rows):
+        assert viscous_correction(tan_half, 10.0 ** log_re) == pytest.approx(ratio, rel=0.03)
+    assert viscous_correction(0.5, 3e5) == pytest.approx(0.6896)
+
+
+def test_the_deck_reynolds_number_reaches_the_section() -> None:
+    """Through the reader: the deck's RNNUB on the exposed MAC, 10⁶ when the deck gives an altitude instead."""
+    for name, printed in (("section_02", 0.11089), ("section_17", 0.09705)):
+        case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+        rd = NamelistReader(case.namelists, case.dim)
+        wing = rd.panel("WGPLNF", "XW", "ZW")
+        machs = (float(rd.number("FLTCON", "MACH")),)
+        naca = {c.surface: c.designation for c in case.naca}
+        (slope,) = section_slopes(rd, "WGSCHR", machs, "W", naca, chord_reynolds(rd, machs, wing))
+        assert math.radians(slope) == pytest.approx(printed, rel=3e-3)
+
+
+def test_unread_designations() -> None:
+    assert section_shape("0012-25") is None  # a modified four-digit section
+    assert section_lift_slope("12", 0.2, 1e6) is None
