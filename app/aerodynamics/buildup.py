@@ -47,23 +47,24 @@ def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_bod
 
 
 class Lifting(NamedTuple):
-    """One lifting part of a configuration in the linear range: its lift slope [1/rad] referred to S_ref (with
-    its carry-over, downwash and dynamic-pressure ratio), the angle of attack of its zero lift [rad] and the centre
-    of its lift [m]."""
+    """One lifting part of a configuration: its lift slope [1/rad] referred to S_ref (with its carry-over, downwash
+    and dynamic-pressure ratio), the angle of attack of its zero lift [rad] and the centre of its lift [m]; and
+    ``curve``, its lift at each α where it is not linear (the wing's along 4.1.3.3: ``wing_lift``), else None."""
 
     slope: float
     alpha_zero: float
     x_ac: float
+    curve: tuple[float, ...] | None = None
 
 
 def lift_and_moment(alphas: Sequence[float], parts: Sequence[Lifting], cm0: float, x_cg: float,
                     c_ref: float, couple: float = 0.0) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """C_L and C_m about x_cg at each α [rad]: C_L = Σ C_Lα,i (α − α0,i) (DATCOM 4.5.1.1) and C_m = C_m0 − Σ C_Lα,i
-    (α − α0,i)(x_ac,i − x_cg)/c̄ + (∂C_m/∂α)_couple α (4.5.2.1), C_m0 the surfaces' zero-lift moments referred to
-    S_ref and c̄, ``couple`` a moment slope without a lift (a body's, whose lift may vanish); the vertical offsets
-    of the lifts and the drag's moment are left out."""
+    """C_L and C_m about x_cg at each α [rad]: C_L = Σ C_L,i (DATCOM 4.5.1.1) and C_m = C_m0 − Σ C_L,i (x_ac,i −
+    x_cg)/c̄ + (∂C_m/∂α)_couple α (4.5.2.1), each part's C_L,i its ``curve`` or C_Lα,i (α − α0,i), C_m0 the
+    surfaces' zero-lift moments referred to S_ref and c̄, ``couple`` a moment slope without a lift (a body's, whose
+    lift may vanish); the vertical offsets of the lifts and the drag's moment are left out."""
     a = np.asarray(alphas)
-    lifts = [p.slope * (a - p.alpha_zero) for p in parts]
+    lifts = [np.asarray(p.curve) if p.curve is not None else p.slope * (a - p.alpha_zero) for p in parts]
     cl = np.sum(lifts, axis=0)
     cm = cm0 + couple * a - np.sum([lift * (p.x_ac - x_cg) / c_ref for lift, p in zip(lifts, parts, strict=True)],
                                    axis=0)

@@ -39,6 +39,7 @@ from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor, roll_damping
+from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
@@ -88,8 +89,8 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
     if not linear:
         raise Refused("FLTCON", "ALSCHD", f"no angle of attack within the linear range (±{LINEAR_ALPHA_DEG:g}°)")
     if len(linear) < len(alphas):
-        rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only: the α-dependence of DATCOM's "
-                        "nonlinear methods (4.1.3.3, 4.3.1.3) is not estimated")
+        rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only (the wing's lift along 4.1.3.3 is "
+                        "computed over the whole α schedule for its local slope)")
     return tuple(machs), linear
 
 
@@ -194,6 +195,7 @@ class _Tables:
     drag: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CD": [], "CD_alpha": []})
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
+    schedule: tuple[float, ...] = ()  # [rad] the whole α schedule, the linear range's α among it (wing_lift)
     parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
         "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
         "Clp_wing", "Clp_dihedral_factor")})
@@ -312,14 +314,61 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
         t.by_alpha["Cn_r"][-1] = tuple(x + profile for x in t.by_alpha["Cn_r"][-1])
 
 
+def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody,
+                           alphas_rad: tuple[float, ...], naca: Mapping[str, str], t: _Tables) -> \
+        tuple[tuple[float, ...], np.ndarray] | None:
+    """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad], the exposed
+    panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) + K_B(W), with the
+    nose's linear lift; None, noted, where the section's Δy or c_lmax is not known."""
+    e = cfg.wing.exposed()
+    clmax = rd.array("WGSCHR", "CLMAX")
+    deltay = rd.raw("WGSCHR", "DELTAY")
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("W"),
+                            chord_reynolds(rd, (mach,), cfg.wing)[0])
+    if section is None:
+        rd.notes.append("CL linear in α: the wing section's leading-edge sharpness and maximum lift ($WGSCHR DELTAY "
+                        "and CLMAX, or a NACA card read) are not known, so DATCOM 4.1.3.3/4.1.3.4 are not applied")
+        return None
+    slope_e = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    arcl = rd.raw("WGPLNF", "ARCL")
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e,
+                       cfg.zero_w, min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT)
+    for k, v in (("CLmax_W_exposed", stall.cl_max * e.area / cfg.s_ref),
+                 ("alpha_CLmax_W", stall.alpha_span + cfg.zero_w), ("delta_y_W", section.delta_y),
+                 ("clmax_section_W", section.clmax)):
+        t.part(k, v)
+    schedule = np.asarray(t.schedule)
+    k_sum = wb.k_panels + wb.k_body
+    curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.s_ref \
+        + (wb.lift - k_sum * wb.exposed) * (schedule - cfg.zero_w)
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
+                    f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the nose's "
+                    "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
+                    "prints them (charts read linearly, held at their ends)"
+                    + ("" if stall.high_aspect else "; the wing is of low aspect ratio for 4.1.3.4: its lift kept "
+                       "linear (DATCOM's low-aspect-ratio maximum lift is not written)"))
+    if stall.high_aspect and float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
+        rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
+                        "not written")
+    return tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at]
+
+
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
     horizontal tail, roll damping, C_L and C_m, the lateral derivatives, the drag."""
     wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
     d = _wing_body_pitch(cfg, wb, t)
-    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac)]
+    along = _wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t)
+    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along[0] if along is not None else None)]
     tail_lateral = _tail_pitch(cfg, cfg.tail, i, mach, d, lifting, t) if cfg.tail is not None else None
+    if along is not None:  # the wing-body's local slope in place of its linear one, the tail's terms kept
+        extra = along[1] - wb.lift
+        t.by_alpha.setdefault("CL_alpha", []).append(tuple(float(x) for x in d["CL_alpha"] + extra))
+        t.by_alpha.setdefault("Cm_alpha", []).append(
+            tuple(float(x) for x in d["Cm_alpha"] - extra * (wb.x_ac - cfg.x_cg) / cfg.c_ref))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     d["Cl_p"] = _roll_damping(cfg, i, mach, kappa_w, t)
     for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref),
@@ -359,13 +408,15 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
     t.by_alpha.update(t.coefficients)
     sections["CL"] = sections["CL_alpha"]
     sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)
-    rd.notes.append("CL and Cm: linear in α from each surface's zero lift (its section's and its incidence; the tail's "
-                    "behind the downwash, zero at the wing's zero lift), Cm about the moment centre with the surfaces' "
+    rd.notes.append("CL and Cm: each surface's lift from its zero lift (its section's and its incidence; the wing-body's "
+                    "along DATCOM 4.1.3.3 where noted, else linear; the tail's linear behind the downwash, zero at the "
+                    "wing's zero lift), Cm about the moment centre with the surfaces' "
                     "zero-lift moments (DATCOM 4.1.4.1 without its twist and Mach terms); the vertical offsets of the "
                     "lifts and the drag's moment are not included")
     if any(abs(h) < AC_UNCERTAINTY for h in margins):
         del t.values["Cm_alpha"]
         del t.by_alpha["Cm"]
+        t.by_alpha.pop("Cm_alpha", None)
         rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
                         "accuracy of the aerodynamic-centre estimate")
@@ -417,7 +468,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         return estimate_body_tail(rd, machs, linear, naca)  # a body alone or with its tails
     cfg = _layout(rd, machs, naca)
     alphas_rad = tuple(math.radians(a) for a in linear)
-    t = _Tables()
+    schedule = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
+    t = _Tables(schedule=tuple(math.radians(a) for a in sorted(set(schedule) | set(linear))))
     for i, mach in enumerate(machs):
         _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
     config, sections = _longitudinal_sections(rd, cfg, t)

@@ -11,7 +11,13 @@ from collections.abc import Mapping
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Crank, Panel
-from app.aerodynamics.sections import section_lift_slope, section_shape, zero_lift_angle, zero_lift_moment
+from app.aerodynamics.sections import (
+    datcom_zero_lift_angle,
+    section_lift_slope,
+    section_shape,
+    zero_lift_angle,
+    zero_lift_moment,
+)
 from app.units import CM, FT, INCH, RAD_TO_DEG
 
 Value = float | bool
@@ -211,7 +217,8 @@ def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: fl
               incidence: str) -> float:
     """The angle of attack [rad] of a surface's zero lift: its section's, less its incidence (``incidence``,
     e.g. $SYNTHS ALIW). The section's is ``ALPHAO`` when given; else α_i − c_li/c_lα from its ideal angle and
-    design lift coefficient (``ALPHAI``, ``CLI``) when given; else thin-airfoil theory on the NACA card's mean
+    design lift coefficient (``ALPHAI``, ``CLI``) when given; else Weber's method on the NACA card's section as
+    DATCOM computes it (``sections.datcom_zero_lift_angle``), or thin-airfoil theory on its mean
     line (app/aerodynamics/sections.py); else zero, noted."""
     alpha0 = rd.raw(namelist, "ALPHAO")
     cli = rd.raw(namelist, "CLI")
@@ -220,6 +227,10 @@ def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: fl
     elif isinstance(cli, float):
         alphai = rd.raw(namelist, "ALPHAI")
         section = (math.radians(alphai) if isinstance(alphai, float) else 0.0) - cli / section_slope
+    elif surface in naca and (weber := datcom_zero_lift_angle(naca[surface])) is not None:
+        section = weber
+        rd.notes.append(f"{surface} section zero-lift angle {math.degrees(weber):.2f}° by Weber's method on the NACA "
+                        f"{naca[surface]} section, as Digital DATCOM computes it (thickness and camber)")
     elif surface in naca and (thin := zero_lift_angle(naca[surface])) is not None:
         section = thin
         rd.notes.append(f"{surface} section zero-lift angle {math.degrees(thin):.2f}° by thin-airfoil theory on the "

@@ -345,3 +345,33 @@ def section_lift_slope(designation: str, mach: float, reynolds: float, series: s
     start = zero_lift_angle(designation, series) or 0.0
     slope, _ = weber_lift_slope(shape, mach, start)
     return HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope
+
+
+def weber_zero_lift(shape: SectionShape) -> float:
+    """The thin-airfoil zero-lift angle [rad] as Digital DATCOM's routine IDEAL computes it to start its search for the
+    section's (datcom.f lines 13556-13583): the integral by a quadrature on Weber's points, the trailing edge apart,
+
+        α₀ = −0.7834 z₄ + 0.09518 S⁽⁵⁾₁ − (2/N) [½ z₄/(1 − cos θ₄) + Σ_{ν=5}^{N−1} z_ν/(1 − cos θ_ν)],
+
+    z_ν the mean line at x_ν = (1 + cos θ_ν)/2 (z₄ at 96 % of the chord) and S⁽⁵⁾₁ its slope at the first point
+    (within 0.001° of the exact integral, ``zero_lift_angle``'s: NACA 2412 −2.077°)."""
+    n = WEBER_POINTS
+    theta = np.arange(1, n) * math.pi / n
+    z = CubicSpline(STATIONS, shape.camber)(0.5 * (np.cos(theta) + 1.0))
+    s5 = _weber_terms(shape)[4][0]
+    z4, c4 = z[3], math.cos(theta[3])
+    quadrature = 0.5 * z4 / (1.0 - c4) + float(np.sum(z[4:] / (1.0 - np.cos(theta[4:]))))
+    return float(-0.7834 * z4 + 0.09518 * s5 - 2.0 / n * quadrature)
+
+
+def datcom_zero_lift_angle(designation: str, series: str | None = None) -> float | None:
+    """The section's zero-lift angle [rad] as Digital DATCOM prints it ("ZERO LIFT ANGLE OF ATTACK"): Weber's
+    c_l = 0 at Mach 0 (``weber_lift_slope``), the secant started from IDEAL's quadrature (``weber_zero_lift``) and
+    stopped at |c_l| ≤ 0.001 (routine SLOPE, datcom.f lines 27047-27053), thickness and all; None for a designation
+    ``section_shape`` does not read. Within 0.001° of DATCOM's on four- and five-digit sections, 0.03° on six-series
+    ones (DATCOM −3.043° on the 65-415, this −3.072°); thin-airfoil theory's (``zero_lift_angle``) is up to 0.5° further
+    from zero on thick cambered sections."""
+    shape = section_shape(designation, series)
+    if shape is None:
+        return None
+    return weber_lift_slope(shape, 0.0, weber_zero_lift(shape))[1]

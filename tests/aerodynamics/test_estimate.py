@@ -139,8 +139,8 @@ def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg:
 
 
 def test_lift_and_moment_coefficients_against_datcom() -> None:
-    """CL and Cm at each α of the linear range, the slopes' own lines through each surface's zero lift: their
-    changes with α are C_Lα and C_mα; example 3's uncambered configuration within 1 % of the CL DATCOM printed; the
+    """CL and Cm at each α of the linear range, each surface's lift from its zero lift (the wing's along 4.1.3.3):
+    their changes with α are C_Lα and C_mα; example 3's uncambered configuration within 1 % of the CL DATCOM printed; the
     Navion's cambered wing lifts at α = 0 and its CL is within 20 % of DATCOM's at every α ≥ 0 (its zero-lift angle,
     docs/estimation.md, "Accuracy"); a body alone lifts from zero at α = 0."""
     e = estimate(cases("ex3")[0].namelists, "FT", machs=(0.6,))
@@ -148,8 +148,10 @@ def test_lift_and_moment_coefficients_against_datcom() -> None:
     for j in range(len(a) - 1):
         step = math.radians(a[j + 1] - a[j])
         for coefficient, slope in (("CL", "CL_alpha"), ("Cm", "Cm_alpha")):
+            # the local slopes along the (nonlinear, 4.1.3.3) curve: the chord between two α is about their mean
             change = (e.values[coefficient][0][j + 1] - e.values[coefficient][0][j]) / step
-            assert change == pytest.approx(e.values[slope][0][j], rel=1e-9), (coefficient, a[j])
+            mean = 0.5 * (e.values[slope][0][j] + e.values[slope][0][j + 1])
+            assert change == pytest.approx(mean, rel=0.02), (coefficient, a[j])
     cl = printed("ex3", "CONFIGURATION BUILDUP, EXAMPLE PROBLEM 3, CASE 1", "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL",
                  0.6, "CL")
     for j, alpha in enumerate(a):

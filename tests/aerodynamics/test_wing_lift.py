@@ -5,13 +5,17 @@ from __future__ import annotations
 
 import math
 import re
+from functools import cache
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from app.aerodynamics.charts_lift import chart
 from app.aerodynamics.drag import chord_reynolds
+from app.aerodynamics.estimate import estimate
 from app.aerodynamics.reader import NamelistReader, section_slopes
+from app.aerodynamics.result import Estimate
 from app.aerodynamics.sections import (
     STATIONS,
     WEBER_POINTS,
@@ -21,7 +25,9 @@ from app.aerodynamics.sections import (
     viscous_correction,
     weber_lift_slope,
 )
+from app.aerodynamics.wing_lift import local_slope, naca_max_lift, wing_lift, wing_stall
 from app.configurations.deck import parse_deck
+from app.formats import datcom
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "lift"
 EXPOSED_MAC_FT = 2.0 * 5.0 * (1.0 + 0.5 + 0.25) / (3.0 * 1.5)  # the decks' wing: root 5 ft, taper 0.5
@@ -103,3 +109,83 @@ def test_the_deck_reynolds_number_reaches_the_section() -> None:
 def test_unread_designations() -> None:
     assert section_shape("0012-25") is None  # a modified four-digit section
     assert section_lift_slope("12", 0.2, 1e6) is None
+
+
+# --- the wing's lift to its maximum (4.1.1.4, 4.1.3.4, 4.1.3.3) --------------------------------------------------
+
+def _dump(name: str) -> tuple[str, dict[str, dict[int, float]]]:
+    text = (RUNS / f"{name}.out").read_text()
+    arrays: dict[str, dict[int, float]] = {"A": {}, "B": {}}
+    for array, index, value in re.findall(r"\b([AB])\(\s*(\d+)\)=\s*(\S+)", text):
+        arrays[array][int(index)] = float(value)
+    return text, arrays
+
+
+MAXLIFT = sorted(p.stem for p in RUNS.glob("maxlift_*.inp"))
+
+
+@pytest.mark.parametrize("name", MAXLIFT)
+def test_section_maximum_lift_as_datcom_dumps_it(name: str) -> None:
+    """4.1.1.4's c_lmax (A(132)) within 0.1 %, the section's Δy as DATCOM prints it, and 4.1.3.4-21A/B's
+    C_Lmax/c_lmax (A(145)) and Δα_CLmax (A(144)) on the decks' 5° leading-edge sweep."""
+    deck = (RUNS / f"{name}.inp").read_text()
+    text, arrays = _dump(name)
+    designation = re.search(r"NACA-W-\w-(\S+)", deck)
+    rnnub = re.search(r"RNNUB=([\dE.]+)", deck)
+    printed_dy = re.search(r"DELTA-Y = +([\d.]+)", text)
+    assert designation and rnnub and printed_dy
+    got = naca_max_lift(designation.group(1), float(rnnub.group(1)) * EXPOSED_MAC_FT)
+    assert got is not None
+    dy, clmax = got
+    assert dy == pytest.approx(float(printed_dy.group(1)), abs=2e-4)
+    assert clmax == pytest.approx(arrays["A"][132], rel=1e-3)
+    assert chart("4.1.3.4-21A_CLmax_over_clmax")(dy, 5.0) == pytest.approx(arrays["A"][145], abs=1e-4)
+    assert chart("4.1.3.4-21B_dalpha_CLmax")(dy, 5.0) == pytest.approx(arrays["A"][144], abs=1e-4)
+
+
+@cache
+def _wing_alone(name: str) -> tuple[Estimate, dict[float, tuple[float, float]]]:
+    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    block = next(b for b in datcom.parse((RUNS / f"{name}.out").read_text()).blocks if "CLA" in b.table.columns)
+    return e, dict(zip(block.table.alpha_deg, zip(block.table.columns["CL"], block.table.columns["CLA"],
+                                                  strict=True), strict=True))
+
+
+def test_wing_maximum_lift_as_datcom_dumps_it() -> None:
+    """The NACA 2412 wing at Mach 0.3: C_Lmax (B(44), with 4.1.3.4-22's Mach increment) and α_CLmax (B(43))."""
+    e, _ = _wing_alone("maxlift_02")
+    _, arrays = _dump("maxlift_02")
+    assert e.parts["CLmax_W_exposed"][0] == pytest.approx(arrays["B"][44], rel=2e-3)
+    assert math.degrees(e.parts["alpha_CLmax_W"][0]) == pytest.approx(arrays["B"][43], abs=0.05)
+
+
+@pytest.mark.parametrize("name", ["maxlift_02", "maxlift_06", "maxlift_09"])
+def test_wing_lift_along_alpha_as_datcom_prints_it(name: str) -> None:
+    """A wing alone (NACA 2412, 23012, 65-415): C_L within 0.004 of DATCOM's printed C_L at every α of −2…8°, and
+    C_Lα, the local slope of that curve, within 0.5 % (rising by 10 % from −2° to 6° and falling beyond)."""
+    e, printed = _wing_alone(name)
+    for j, alpha in enumerate(e.alphas_deg):
+        cl, cla = printed[alpha]
+        assert e.values["CL"][0][j] == pytest.approx(cl, abs=4e-3), alpha
+        assert math.radians(e.values["CL_alpha"][0][j]) == pytest.approx(cla, rel=5e-3), alpha
+    assert any(n.startswith("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3") for n in e.notes)
+
+
+def test_small_angles_are_the_linear_lift() -> None:
+    """Near the zero lift the 4.1.3.3 curve is C_Lα (α − α0) (its C_N_AA term is of second order)."""
+    slope, zero = 5.0, math.radians(-2.0)
+    stall = wing_stall(7.0, 0.5, math.tan(math.radians(5.0)), 0.2, 3.0, 1.6, slope, zero)
+    for d in (1e-3, -1e-3):
+        assert float(wing_lift(stall, slope, zero, [zero + d])[0]) == pytest.approx(slope * d, rel=2e-2)
+    low = wing_stall(1.5, 0.5, math.tan(math.radians(5.0)), 0.2, 3.0, 1.6, slope, zero)
+    assert not low.high_aspect
+    assert wing_lift(low, slope, zero, [0.1])[0] == pytest.approx(slope * (0.1 - zero))
+
+
+def test_local_slope_is_exact_on_a_parabola() -> None:
+    """On an uneven schedule the three-point slope of a parabola is its derivative, ends included."""
+    a = np.radians([-4.0, -2.0, 0.0, 1.0, 2.0, 5.0, 8.0, 9.0])
+    lift = 0.1 + 5.0 * a - 3.0 * a ** 2
+    assert local_slope(a, lift) == pytest.approx(5.0 - 6.0 * a, rel=1e-9)
+    assert local_slope(a, lift, first=4.0)[0] == 4.0
