@@ -13,17 +13,23 @@ Approximations (each in an estimate's notes when used):
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
+import numpy as np
+
+from app.aerodynamics.charts_lift import CHARTS, chart
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import thickness
+from app.aerodynamics.wing_lift import local_slope
 
 DRAG_NOTES = (
     "CD: turbulent skin friction by Prandtl-Schlichting with (1 + 0.144 M²)^-0.65 for DATCOM 4.1.5.1's chart, no "
-    "roughness cut-off; surfaces' wetted area twice the exposed, R_LS = 1; the wing's induced drag by the vortex "
-    "lattice (4.1.5.2), the tails' left out; no interference, camber, trim or control drag",
+    "roughness cut-off; surfaces' wetted area twice the exposed, R_LS = 1; the wing's drag due to lift as noted "
+    "(4.1.5.2), the tails' left out; no interference, camber, trim or control drag",
 )
 
 
@@ -84,6 +90,11 @@ def _reynolds_per_metre(rd: NamelistReader, mach: float, given: float | None, no
     return rn[0] / rd.scale * mach / deck_machs[0]
 
 
+def reynolds_at(rd: NamelistReader, mach: float, given: float | None) -> float | None:
+    """The Reynolds number per metre [1/m] at ``mach`` (``_reynolds_per_metre``, not noted again)."""
+    return _reynolds_per_metre(rd, mach, given, note=False)
+
+
 def chord_reynolds(rd: NamelistReader, machs: Sequence[float], panel: Panel) -> tuple[float | None, ...]:
     """The Reynolds number on ``panel``'s exposed mean aerodynamic chord at each Mach from the deck's own
     $FLTCON RNNUB (``_reynolds_per_metre``), None where the deck gives none: what Digital DATCOM's section method
@@ -128,3 +139,85 @@ def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,
         parts[f"CD0_{surface}"] = surface_zero_lift_drag(cf, section[0], section[1],
                                                          exposed.area / 2.0 if single else exposed.area, s_ref)
     return sum(parts.values()), parts
+
+
+# The wing's drag due to lift, DATCOM 4.1.5.2 as Digital DATCOM computes it for a straight-tapered wing (routine
+# CDRAG, datcom.f lines 3503-3547): C_D,L = C_L²/(π A e) on the wing's own area, with
+# e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π), C_Lα [1/rad] its linear lift slope and R the leading-edge suction
+# parameter of figure 4.1.5.2-53 against the leading-edge Reynolds number R_v and A λ/cos Λ_LE. Its twist terms
+# (figures 4.1.5.2-42 and -48) are not written.
+SUCTION_REYNOLDS_SPLIT = 1.3e5  # R_v up to which figure 53-A's polynomials apply (CDRAG line 3514)
+
+
+def suction_parameter(rv: float, z: float) -> float:
+    """R of figure 4.1.5.2-53: for R_v ≤ 1.3·10⁵ the fifth-degree polynomial in log₁₀ R_v of the curves of A λ/cos Λ_LE
+    (``4.1.5.2-53A_poly.csv``, routine FIG53A lines 9467-9502: linear between the curves, the last curve beyond it, at
+    least 0), above it the table against A λ/cos Λ_LE (``4.1.5.2-53B_R_suction.csv``, held at its ends)."""
+    if rv <= 0.0:
+        return 0.0
+    if rv > SUCTION_REYNOLDS_SPLIT:
+        return chart("4.1.5.2-53B_R_suction")(z)
+    lines = [ln for ln in (CHARTS / "4.1.5.2-53A_poly.csv").read_text().splitlines()
+             if ln and not ln.startswith("#")][1:]
+    curves = [[float(v) for v in ln.split(",")] for ln in lines]
+    x = math.log10(rv)
+
+    def poly(c: list[float]) -> float:
+        return c[1] * x ** 5 + c[2] * x ** 4 + c[3] * x ** 3 + c[4] * x ** 2 + c[5] * x
+
+    for lo, hi in itertools.pairwise(curves):
+        if lo[0] <= z < hi[0]:
+            r = poly(lo) + (z - lo[0]) / (hi[0] - lo[0]) * (poly(hi) - poly(lo))
+            return max(r, 0.0)
+    return max(poly(curves[-1] if z >= curves[-1][0] else curves[0]), 0.0)
+
+
+def span_efficiency(lift_slope: float, aspect: float, suction: float) -> float:
+    """e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π) of DATCOM 4.1.5.2, C_Lα [1/rad] on the wing's own area."""
+    ratio = lift_slope / aspect
+    return 1.1 * ratio / (suction * ratio + (1.0 - suction) * math.pi)
+
+
+def wing_suction(panel: Panel, mach: float, reynolds_per_m: float, le_radius: float) -> float:
+    """R of ``suction_parameter`` for ``panel`` at ``mach``: R_v = Re_LER cot Λ_LE √(1 − M² cos² Λ_LE), Re_LER the
+    Reynolds number on the leading-edge radius (``le_radius`` [c] times the MAC), with A λ/cos Λ_LE (CDRAG lines
+    3503-3507)."""
+    tan_le = panel.tan_sweep(0.0)
+    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
+    re_ler = reynolds_per_m * le_radius * panel.mac
+    rv = math.inf if abs(tan_le) < 1e-12 else re_ler / abs(tan_le) * math.sqrt(1.0 - (mach * cos_le) ** 2)
+    return suction_parameter(rv, panel.aspect * panel.taper / cos_le)
+
+
+def drag_due_to_lift(lift: Sequence[float] | np.ndarray, aspect: float, efficiency: float) -> np.ndarray:
+    """C_D − C_D0 = C_L²/(π A e) at each C_L (on the wing's own area)."""
+    out: np.ndarray = np.asarray(lift, dtype=float) ** 2 / (math.pi * aspect * efficiency)
+    return out
+
+
+@dataclass(frozen=True)
+class SuctionSlopes:
+    """The slopes 7.1.2.1/7.1.2.3's leading-edge-suction factor K is built from, at each α, per radian: of
+    C_L tan(α − α0), of C_D − C_D0 and of C_L²/(π A), and K = (dC_Lt − dC_Dl)/(dC_Lt − dC_Li) itself, 1 where
+    C_L = 0 (routine SUBRYW, datcom.f lines 29852-29875)."""
+
+    lift_tangent: np.ndarray
+    drag_due_to_lift: np.ndarray
+    ideal_drag: np.ndarray
+    k: np.ndarray
+
+
+def suction_slopes(alphas: Sequence[float] | np.ndarray, lift: Sequence[float] | np.ndarray,
+                   drag: Sequence[float] | np.ndarray, zero_lift_drag: float, alpha_zero: float,
+                   aspect: float) -> SuctionSlopes:
+    """The wing's ``SuctionSlopes`` along its α schedule [rad] from its C_L and C_D there (on its own area), C_D0 its
+    drag at zero lift, α0 [rad] its zero-lift angle and A its theoretical aspect ratio; the slopes are the
+    three-point derivatives on the schedule (``wing_lift.local_slope``)."""
+    a = np.asarray(alphas, dtype=float)
+    cl, cd = np.asarray(lift, dtype=float), np.asarray(drag, dtype=float)
+    d_t = local_slope(a, cl * np.tan(a - alpha_zero))
+    d_l = local_slope(a, cd - zero_lift_drag)
+    d_i = local_slope(a, cl ** 2 / (math.pi * aspect))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        k = np.where(np.abs(cl) < 1e-12, 1.0, (d_t - d_l) / (d_t - d_i))
+    return SuctionSlopes(d_t, d_l, d_i, k)

@@ -32,11 +32,12 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
-from app.aerodynamics.drag import DRAG_NOTES, chord_reynolds, zero_lift_drag
+from app.aerodynamics.drag import DRAG_NOTES, chord_reynolds, reynolds_at, span_efficiency, wing_suction, zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.sections import section_shape
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor, roll_damping
 from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
@@ -289,10 +290,37 @@ def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | N
     t.lateral_sections = lat.sections
 
 
+def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca: Mapping[str, str],
+                             reynolds_per_m: float | None, t: _Tables) -> float:
+    """1/(π A e) of the wing's drag due to lift (4.1.5.2, ``drag.span_efficiency``) on its exposed panels' aspect
+    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's); without one,
+    noted, the vortex lattice's induced drag."""
+    e = cfg.wing.exposed()
+    leri = rd.raw("WGSCHR", "LERI")
+    shape = section_shape(naca["W"]) if "W" in naca else None
+    radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
+    per_metre = reynolds_at(rd, mach, reynolds_per_m)
+    if radius is None or per_metre is None:
+        rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
+                        "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
+        return float(induced_drag_factor(cfg.wing, mach))
+    suction = wing_suction(e, mach, per_metre, radius)
+    slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    efficiency = span_efficiency(slope, e.aspect, suction)
+    t.part("R_suction_W", suction)
+    t.part("e_W", efficiency)
+    rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from the "
+                    "leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the wing's C_L along "
+                    "α; its twist terms (figures 4.1.5.2-42, -48) are not included")
+    return 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
+
+
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
-          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables) -> None:
-    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's induced drag (4.1.5.2), and
-    7.1.3.3's profile-drag term of the wing's C_nr with the wing's own C_D0."""
+          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables,
+          along: tuple[tuple[float, ...], np.ndarray] | None = None) -> None:
+    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's drag due to lift (4.1.5.2) along its
+    C_L (``along``: the wing-body's lift and local slope at each α, else linear), and 7.1.3.3's profile-drag term of
+    the wing's C_nr with the wing's own C_D0."""
     wing, s_ref = cfg.wing, cfg.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     surfaces = [("WGSCHR", "W", wing, False)] + ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else []) \
@@ -301,10 +329,14 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
     cd0 = zero_lift_drag(rd, mach, cfg.body, surfaces, naca, s_ref, reynolds_per_m)
     if cd0 is None:
         return
-    k_i = induced_drag_factor(wing, mach)
-    cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
+    if along is None:
+        cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
+        slope_own = np.full(len(alphas_rad), wb.lift * s_ref / wing.area)
+    else:
+        cl_own, slope_own = np.asarray(along[0]) * s_ref / wing.area, along[1] * s_ref / wing.area
+    k_i = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
     t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
-    t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * wb.lift))
+    t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * slope_own * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
     if cfg.fin is not None:  # 7.1.3.3's profile-drag term of the wing's C_nr, with the wing's own C_D0
@@ -378,7 +410,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
         t.values[k].append(d[k])
     wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist)
     _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t)
-    _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t)
+    _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t, along)
 
 
 def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tuple[str, dict[str, tuple[str, ...]]]:

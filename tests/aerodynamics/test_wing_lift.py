@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from app.aerodynamics.charts_lift import chart
-from app.aerodynamics.drag import chord_reynolds
+from app.aerodynamics.drag import chord_reynolds, span_efficiency, suction_parameter, suction_slopes
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.reader import NamelistReader, section_slopes
 from app.aerodynamics.result import Estimate
@@ -189,3 +189,44 @@ def test_local_slope_is_exact_on_a_parabola() -> None:
     lift = 0.1 + 5.0 * a - 3.0 * a ** 2
     assert local_slope(a, lift) == pytest.approx(5.0 - 6.0 * a, rel=1e-9)
     assert local_slope(a, lift, first=4.0)[0] == 4.0
+
+
+# --- the drag due to lift (4.1.5.2) and the leading-edge-suction slopes of 7.1.2.1/7.1.2.3's K -------------------
+
+@pytest.mark.parametrize("name", ["maxlift_02", "maxlift_09"])
+def test_drag_rise_along_alpha_as_datcom_prints_it(name: str) -> None:
+    """C_D − C_D(−2°) within 0.0015 of DATCOM's at every α of −2…8° (C_L²/(π A e) along the 4.1.3.3 curve, e by
+    figure 4.1.5.2-53's suction parameter); the zero-lift drag is 4.1.5.1's, measured elsewhere."""
+    e, _ = _wing_alone(name)
+    block = next(b for b in datcom.parse((RUNS / f"{name}.out").read_text()).blocks if "CD" in b.table.columns)
+    printed = dict(zip(block.table.alpha_deg, block.table.columns["CD"], strict=True))
+    ours = e.values["CD"][0]
+    for j, alpha in enumerate(e.alphas_deg):
+        assert ours[j] - ours[0] == pytest.approx(printed[alpha] - printed[e.alphas_deg[0]], abs=1.5e-3), alpha
+    assert any("by DATCOM 4.1.5.2 on the exposed panels" in n for n in e.notes)
+
+
+def test_span_efficiency_limits() -> None:
+    """Full suction (R = 1): e = 1.1; none (R = 0): e = 1.1 C_Lα/(π A), the drag of the lift tilted back by α."""
+    assert span_efficiency(4.5, 6.0, 1.0) == pytest.approx(1.1)
+    assert span_efficiency(4.5, 6.0, 0.0) == pytest.approx(1.1 * 4.5 / (6.0 * math.pi))
+    assert suction_parameter(0.0, 3.0) == 0.0
+    assert suction_parameter(1e7, 3.0) == pytest.approx(0.9453)  # figure 53-B's table
+
+
+def test_suction_slopes_closed_forms_and_example_5() -> None:
+    """K = 1 when all the suction is kept (C_D − C_D0 = C_L²/(π A)), 0 when none is (C_D − C_D0 = C_L tan(α − α0)),
+    and from the three slopes example 5's DUMP DYN prints, the K it prints (SUBRYW's formula)."""
+    a = np.radians([-2.0, 0.0, 2.0, 4.0, 8.0, 12.0])
+    zero, aspect = math.radians(-1.0), 4.0
+    cl = 3.5 * (a - zero)
+    full = suction_slopes(a, cl, 0.01 + cl ** 2 / (math.pi * aspect), 0.01, zero, aspect)
+    none = suction_slopes(a, cl, 0.01 + cl * np.tan(a - zero), 0.01, zero, aspect)
+    assert full.k == pytest.approx(np.ones(len(a)))
+    assert none.k == pytest.approx(np.zeros(len(a)), abs=1e-9)
+    rows = [ln.split(",") for ln in (RUNS / "7.1.2.3_K_ex5_dump.csv").read_text().splitlines()
+            if ln and not ln.startswith("#")][1:]
+    for _, tangent, drag, ideal, k, _ in rows:
+        if float(tangent) != 1e-30:
+            slopes = float(tangent), float(drag), float(ideal)
+            assert (slopes[0] - slopes[1]) / (slopes[0] - slopes[2]) == pytest.approx(float(k), rel=1e-4)
