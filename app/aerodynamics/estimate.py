@@ -351,7 +351,7 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
         tuple[tuple[float, ...], np.ndarray] | None:
     """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad], the exposed
     panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) + K_B(W), with the
-    nose's linear lift; None, noted, where the section's Δy or c_lmax is not known."""
+    nose's linear lift from α = 0 (4.2.1.1); None, noted, where the section's Δy or c_lmax is not known."""
     e = cfg.wing.exposed()
     clmax = rd.array("WGSCHR", "CLMAX")
     deltay = rd.raw("WGSCHR", "DELTAY")
@@ -373,7 +373,7 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
     schedule = np.asarray(t.schedule)
     k_sum = wb.k_panels + wb.k_body
     curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.s_ref \
-        + (wb.lift - k_sum * wb.exposed) * (schedule - cfg.zero_w)
+        + (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
     at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
     rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
                     f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the nose's "
