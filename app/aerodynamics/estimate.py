@@ -293,13 +293,17 @@ def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | N
 def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca: Mapping[str, str],
                              reynolds_per_m: float | None, t: _Tables) -> float:
     """1/(π A e) of the wing's drag due to lift (4.1.5.2, ``drag.span_efficiency``) on its exposed panels' aspect
-    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's); without one,
-    noted, the vortex lattice's induced drag."""
+    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's), for a wing alone;
+    on a body, or without a radius, noted, the vortex lattice's induced drag."""
     e = cfg.wing.exposed()
     leri = rd.raw("WGSCHR", "LERI")
     shape = section_shape(naca["W"]) if "W" in naca else None
     radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
     per_metre = reynolds_at(rd, mach, reynolds_per_m)
+    if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
+        rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
+                        "wing-body's C_L (DATCOM's wing-body drag polar is not written)")
+        return float(induced_drag_factor(cfg.wing, mach))
     if radius is None or per_metre is None:
         rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
