@@ -34,7 +34,14 @@ from app.aerodynamics.buildup import (
 )
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
-from app.aerodynamics.drag import DRAG_NOTES, _reynolds_per_metre, zero_lift_drag
+from app.aerodynamics.drag import (
+    DRAG_NOTES,
+    chord_reynolds,
+    reynolds_at,
+    span_efficiency,
+    wing_suction,
+    zero_lift_drag,
+)
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
 from app.aerodynamics.planform import Body, Panel
@@ -49,8 +56,10 @@ from app.aerodynamics.rotary import (
     wing_rotary,
     zero_lift_roll_damping,
 )
+from app.aerodynamics.sections import section_shape
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
+from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
@@ -107,8 +116,8 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
         raise Refused("FLTCON", "ALSCHD", f"no angle of attack within the linear range (±{LINEAR_ALPHA_DEG:g}°)",
                       f"an ALSCHD angle between −{LINEAR_ALPHA_DEG:g}° and {LINEAR_ALPHA_DEG:g}°")
     if len(linear) < len(alphas):
-        rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only: the α-dependence of DATCOM's "
-                        "nonlinear methods (4.1.3.3, 4.3.1.3) is not estimated")
+        rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only (the wing's lift along 4.1.3.3 is "
+                        "computed over the whole α schedule for its local slope)")
     return tuple(machs), linear
 
 
@@ -167,7 +176,8 @@ def _surfaces(rd: NamelistReader) -> tuple[Panel, Body | None, Panel | None, Pan
 
 def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> _Layout:
     """The configuration's surfaces, reference geometry ($OPTINS, or the wing's), moment centre ($SYNTHS), section
-    slopes and zero lift, every default assumed noted in the order it is read."""
+    slopes (at each surface's exposed-MAC Reynolds number from the deck's RNNUB, ``drag.chord_reynolds``) and zero
+    lift, every default assumed noted in the order it is read."""
     wing, body, tail, fin, ventral = _surfaces(rd)
     s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area",
                       positive=True) * rd.scale ** 2
@@ -178,10 +188,14 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     z_cg = rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default")
     dihedral = math.radians(rd.number("WGPLNF", "DHDADI", 0.0, why="no dihedral"))
     eta = 1.0  # the zero-lift moment's; q_H/q at each α: app/aerodynamics/downwash.py
-    wing_slopes = section_slopes(rd, "WGSCHR", machs, "W", naca)
-    tail_slopes = section_slopes(rd, "HTSCHR", machs, "H", naca) if tail is not None else ()
-    fin_slopes = section_slopes(rd, "VTSCHR", machs, "V", naca) if fin is not None else ()
-    ventral_slopes = section_slopes(rd, "VFSCHR", machs, "F", naca) if ventral is not None else ()
+
+    def slopes(namelist: str, surface: str, panel: Panel) -> tuple[float, ...]:
+        return section_slopes(rd, namelist, machs, surface, naca, chord_reynolds(rd, machs, panel))
+
+    wing_slopes = slopes("WGSCHR", "W", wing)
+    tail_slopes = slopes("HTSCHR", "H", tail) if tail is not None else ()
+    fin_slopes = slopes("VTSCHR", "V", fin) if fin is not None else ()
+    ventral_slopes = slopes("VFSCHR", "F", ventral) if ventral is not None else ()
     # the angle of attack of each surface's zero lift (reader.zero_lift), with the first Mach's section slope
     at_zero_w = surface_zero_lift(rd, "WGPLNF", "WGSCHR", "W", wing, wing_slopes[0], naca, "ALIW")
     at_zero_h = None if tail is None else surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca,
@@ -226,6 +240,7 @@ class _Tables:
     drag: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CD": [], "CD_alpha": []})
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
+    schedule: tuple[float, ...] = ()  # [rad] the whole α schedule, the linear range's α among it (wing_lift)
     parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
         "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
     )})
@@ -380,10 +395,41 @@ def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | N
     return lat.parts
 
 
+def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca: Mapping[str, str],
+                             reynolds_per_m: float | None, t: _Tables) -> float:
+    """1/(π A e) of the wing's drag due to lift (4.1.5.2, ``drag.span_efficiency``) on its exposed panels' aspect
+    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's), for a wing alone;
+    on a body, or without a radius, noted, the vortex lattice's induced drag."""
+    e = cfg.wing.exposed()
+    leri = rd.raw("WGSCHR", "LERI")
+    shape = section_shape(naca["W"]) if "W" in naca else None
+    radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
+    per_metre = reynolds_at(rd, mach, reynolds_per_m)
+    if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
+        rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
+                        "wing-body's C_L (DATCOM's wing-body drag polar is not written)")
+        return float(induced_drag_factor(cfg.wing, mach))
+    if radius is None or per_metre is None:
+        rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
+                        "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
+        return float(induced_drag_factor(cfg.wing, mach))
+    suction = wing_suction(e, mach, per_metre, radius)
+    slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    efficiency = span_efficiency(slope, e.aspect, suction)
+    t.part("R_suction_W", suction)
+    t.part("e_W", efficiency)
+    rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from the "
+                    "leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the wing's C_L along "
+                    "α; its twist terms (figures 4.1.5.2-42, -48) are not included")
+    return 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
+
+
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
-          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables) -> tuple[float, float] | None:
-    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's induced drag (4.1.5.2); the wing's
-    own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a drag estimate)."""
+          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables,
+          along: tuple[tuple[float, ...], np.ndarray] | None = None) -> tuple[float, float] | None:
+    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's drag due to lift (4.1.5.2) along its
+    C_L (``along``: the wing-body's lift and local slope at each α, else linear); the wing's own (C_D0, C_Di/C_L²)
+    on its area, for the rotary derivatives (None without a drag estimate)."""
     wing, s_ref = cfg.wing, cfg.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     surfaces = [("WGSCHR", "W", wing, False)] + ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else []) \
@@ -392,13 +438,62 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
     cd0 = zero_lift_drag(rd, mach, cfg.body, surfaces, naca, s_ref, reynolds_per_m)
     if cd0 is None:
         return None
-    k_i = induced_drag_factor(wing, mach)
-    cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
+    if along is None:
+        cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
+        slope_own = np.full(len(alphas_rad), wb.lift * s_ref / wing.area)
+    else:
+        cl_own, slope_own = np.asarray(along[0]) * s_ref / wing.area, along[1] * s_ref / wing.area
+    k_i = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
     t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
-    t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * wb.lift))
+    t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * slope_own * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
     return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_i
+
+
+def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody,
+                           alphas_rad: tuple[float, ...], naca: Mapping[str, str], t: _Tables) -> \
+        tuple[tuple[float, ...], np.ndarray] | None:
+    """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad], the exposed
+    panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) + K_B(W), with the
+    nose's linear lift from α = 0 (4.2.1.1); None, noted, where the section's Δy or c_lmax is not known."""
+    if cfg.wing.planform_type != 1:
+        rd.notes.append("CL linear in α: DATCOM's lift along α of a double-delta or cranked planform (TYPE=2, 3) is "
+                        "not written (4.1.3.3/4.1.3.4 are for straight-tapered wings)")
+        return None
+    e = cfg.wing.exposed()
+    clmax = rd.array("WGSCHR", "CLMAX")
+    deltay = rd.raw("WGSCHR", "DELTAY")
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("W"),
+                            chord_reynolds(rd, (mach,), cfg.wing)[0])
+    if section is None:
+        rd.notes.append("CL linear in α: the wing section's leading-edge sharpness and maximum lift ($WGSCHR DELTAY "
+                        "and CLMAX, or a NACA card read) are not known, so DATCOM 4.1.3.3/4.1.3.4 are not applied")
+        return None
+    slope_e = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    arcl = rd.raw("WGPLNF", "ARCL")
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e,
+                       cfg.zero_w, min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT)
+    for k, v in (("CLmax_W_exposed", stall.cl_max * e.area / cfg.s_ref),
+                 ("alpha_CLmax_W", stall.alpha_span + cfg.zero_w), ("delta_y_W", section.delta_y),
+                 ("clmax_section_W", section.clmax)):
+        t.part(k, v)
+    schedule = np.asarray(t.schedule)
+    k_sum = wb.k_panels + wb.k_body
+    curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.s_ref \
+        + (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
+                    f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the nose's "
+                    "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
+                    "prints them (charts read linearly, held at their ends)"
+                    + ("" if stall.high_aspect else "; the wing is of low aspect ratio for 4.1.3.4: its lift kept "
+                       "linear (DATCOM's low-aspect-ratio maximum lift is not written)"))
+    if stall.high_aspect and float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
+        rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
+                        "not written")
+    return tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at]
 
 
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
@@ -407,7 +502,8 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     horizontal tail, roll damping, C_L and C_m, the lateral derivatives, the drag."""
     wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
     d = _wing_body_pitch(cfg, i, mach, wb, t)
-    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac)]
+    along = _wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t)
+    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along[0] if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
     cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
@@ -425,6 +521,14 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
                             "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
+    if along is not None:  # the wing-body's local slope in place of its linear one, the tail's terms kept
+        extra = along[1] - wb.lift
+        n = len(alphas_rad)
+        cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
+        cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
+        t.per_alpha["CL_alpha"] = tuple(float(c + x) for c, x in zip(cl_alpha, extra, strict=True))
+        t.per_alpha["Cm_alpha"] = tuple(float(c - x * (wb.x_ac - cfg.x_cg) / cfg.c_ref)
+                                        for c, x in zip(cm_alpha, extra, strict=True))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
         t.coefficients[k].append(coefficient)
@@ -434,13 +538,11 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
             t.by_alpha.setdefault(k, []).append(t.per_alpha[k])
     wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")))
-    noted = len(rd.notes)  # the Reynolds number of 5.2.3.1's K_Rl; the drag's own look-up says what it assumed
-    reynolds = _reynolds_per_metre(rd, mach, reynolds_per_m)
-    del rd.notes[noted:]
+    reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     lat_parts = _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t, reynolds,
                          (upper, lower) if upper is not None and lower is not None else None)
-    drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t)
+    drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t, along)
     _rotary(cfg, i, mach, kappa_w, wb, alphas_rad, drag, lat_parts, t)
 
 
@@ -479,8 +581,9 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
     t.by_alpha.update(t.coefficients)
     sections["CL"] = sections["CL_alpha"]
     sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)
-    rd.notes.append("CL and Cm: linear in α from each surface's zero lift (its section's and its incidence; the tail's "
-                    "behind the downwash, zero at the wing's zero lift), Cm about the moment centre with the surfaces' "
+    rd.notes.append("CL and Cm: each surface's lift from its zero lift (its section's and its incidence; the wing-body's "
+                    "along DATCOM 4.1.3.3 where noted, else linear; the tail's linear behind the downwash, zero at the "
+                    "wing's zero lift), Cm about the moment centre with the surfaces' "
                     "zero-lift moments (DATCOM 4.1.4.1 without its twist and Mach terms); the vertical offsets of the "
                     "lifts and the drag's moment are not included")
     if any(abs(h) < AC_UNCERTAINTY for h in margins):
@@ -540,7 +643,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         rd.notes.append("a single angle of attack: the downwash's slope dε/dα taken over α ± 1°")
     cfg = replace(_layout(rd, machs, naca), schedule=schedule)
     alphas_rad = tuple(math.radians(a) for a in linear)
-    t = _Tables()
+    given = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
+    t = _Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))))
     for i, mach in enumerate(machs):
         _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
     config, sections = _longitudinal_sections(rd, cfg, t)

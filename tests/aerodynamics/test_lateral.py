@@ -257,7 +257,8 @@ def test_the_twist_terms_tend_to_strip_theory_and_move_the_citations_zero_lift()
     flat = estimate(untwisted, "FT", machs=(0.4,), naca=naca)
     for j, a in enumerate(e.alphas_deg):
         assert e.values["CL"][0][j] == pytest.approx(table[a], abs=0.05), a
-        assert flat.values["CL"][0][j] - e.values["CL"][0][j] > 0.08, a
+        # the 1.1° shift of the zero lift times the local slope along 4.1.3.3 (least at 8°, near the maximum)
+        assert flat.values["CL"][0][j] - e.values["CL"][0][j] > 0.06, a
     assert "dClr/twist_wing" in e.parts and any("TWISTA=-3.0: the linear twist's terms" in n for n in e.notes)
 
 

@@ -96,7 +96,7 @@ def test_ventral_fin_as_datcom() -> None:
     assert close(p["sidewash_VF"], d["STBH", 117], 0.002)
     assert close(p["k_VF"], d["STBH", 118], 1e-6)
     # its section slope is ours (NACA F 4 0012), 5 % under the program's
-    assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.06)
+    assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.07)  # 6.1 % with 4.1.1.2's section slope at the deck's Re
 
 
 def test_example_3_totals_as_datcom() -> None:
