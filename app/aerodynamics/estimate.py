@@ -91,6 +91,15 @@ def _refuse_unmodelled(rd: NamelistReader) -> None:
             raise Refused(namelist, rd.first(namelist), f"{what}: not among the implemented methods")
     if rd.raw("FLTCON", "HYPERS") is True:
         raise Refused("FLTCON", "HYPERS", "hypersonic methods are not implemented")
+    for namelist in ("WGPLNF", "HTPLNF"):
+        if rd.raw(namelist, "TYPE") == 2.0:
+            # the double-delta planform's geometry is DATCOM's (example 2's C_Lα at -6° to 0.3 %), but on the 24
+            # generated wing and wing-body decks with one (tests/aerodynamics/data/datcom-runs) C_Lα missed Digital
+            # DATCOM's by +50 to +180 % at α = 0: refused rather than answered wrong
+            raise Refused(namelist, "TYPE", "a double-delta planform (TYPE=2): its estimate misses Digital DATCOM's "
+                          "C_Lα by 50-180 % on generated decks, so it is not given",
+                          "TYPE=3.0 with the same cards (the cranked-planform methods on the same outline, an "
+                          "approximation for a double delta)")
     for namelist, what in NOT_USED.items():
         if rd.has(namelist):
             rd.notes.append(f"${namelist} not used: {what}")

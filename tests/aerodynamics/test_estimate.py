@@ -25,7 +25,7 @@ def _run(deck: str) -> object:
     (ex3(("MACH(1)=0.6", "MACH(1)=1.4")), "FLTCON", "MACH(1)"),
     (ex3(("NMACH=1.0, MACH(1)=0.6", "NMACH=2.0, MACH(1)=0.6,0.9")), "FLTCON", "MACH(2)"),
     (ex3(("TYPE=1.0$\n $WGSCHR", "TYPE=4.0$\n $WGSCHR")), "WGPLNF", "TYPE"),  # curved: not implemented
-    (ex3(("TYPE=1.0$\n $WGSCHR", "TYPE=2.0$\n $WGSCHR")), "WGPLNF", "SSPNOP"),  # a double delta without its break
+    (ex3(("TYPE=1.0$\n $WGSCHR", "TYPE=3.0$\n $WGSCHR")), "WGPLNF", "SSPNOP"),  # a cranked wing without its break
     (ex3(("SSPN=1.5,", "SSPN=1.5, SSPNOP=0.5,")), "WGPLNF", "CHRDBP"),  # a break needs its chord
     (ex3(("SSPN=1.5,", "SSPN=1.5, SSPNOP=1.5, CHRDBP=0.5,")), "WGPLNF", "SSPNOP"),
     (ex3(("SSPN=1.5,", "SSPN=1.5, CHRDBP=0.5,")), "WGPLNF", "CHRDBP"),  # a break chord without the break

@@ -81,18 +81,21 @@ def test_broken_wings_have_the_planform_datcom_printed(name: str, theoretical: t
                 assert g == pytest.approx(e, rel=0.006, abs=0.006), (what, g, e)
 
 
-def test_cranked_and_double_delta_lift_curve_slopes_are_datcoms() -> None:
-    """4.1.3.2 on example 2's exposed wings at Mach 0.6: the Helmbold slope of the equivalent planform (its aspect
-    ratio and half-chord sweep), times figure 4.1.3.2-52's ratio at βA for the cranked wing (1.219 at βA = 1.31):
-    the cranked wing's CLA as printed over −6°…2°, the double-delta's as printed at −6° (the program prints there
-    4.1.3.2's slope; at the other angles the slope of its double-delta C_L curve, 0.0327/deg, not estimated)."""
-    for case, at in ((1, (-6.0, -4.0, -2.0, 0.0, 2.0)), (2, (-6.0,))):
-        c = cases("ex2")[case]
-        e = estimate(c.namelists, c.dim, machs=(0.6,))
-        table = printed("ex2", c.caseid or "", "WING ALONE", 0.6, "CLA")
-        for alpha in at:
-            j = e.alphas_deg.index(alpha)
-            assert e.values["CL_alpha"][0][j] == pytest.approx(table[alpha], rel=0.003), (case, alpha)
+def test_cranked_lift_curve_slope_is_datcoms_and_a_double_delta_is_refused() -> None:
+    """4.1.3.2 on example 2's exposed cranked wing at Mach 0.6: the Helmbold slope of the equivalent planform (its
+    aspect ratio and half-chord sweep) times figure 4.1.3.2-52's ratio at βA (1.219 at βA = 1.31), its CLA as printed
+    over −6°…2°. The double delta (TYPE=2) is refused, naming TYPE=3 as the nearest input: its geometry is DATCOM's,
+    but on the generated decks its C_Lα missed DATCOM's by 50-180 %."""
+    c = cases("ex2")[1]
+    e = estimate(c.namelists, c.dim, machs=(0.6,))
+    table = printed("ex2", c.caseid or "", "WING ALONE", 0.6, "CLA")
+    for alpha in (-6.0, -4.0, -2.0, 0.0, 2.0):
+        j = e.alphas_deg.index(alpha)
+        assert e.values["CL_alpha"][0][j] == pytest.approx(table[alpha], rel=0.003), alpha
+    double = cases("ex2")[2]
+    with pytest.raises(Refused, match="double-delta") as refused:
+        estimate(double.namelists, double.dim, machs=(0.6,))
+    assert refused.value.variable == "TYPE" and "TYPE=3.0" in (refused.value.nearest or "")
 
 
 def test_a_crank_on_the_straight_wings_own_edges_changes_nothing() -> None:
@@ -125,7 +128,7 @@ def test_b737_is_estimated_with_datcoms_roll_damping() -> None:
 
 @pytest.mark.parametrize(("change", "variable"), [
     (("TYPE=1.0$\n $WGSCHR", "TYPE=4.0$\n $WGSCHR"), "TYPE"),  # curved planforms: not implemented
-    (("TYPE=1.0$\n $WGSCHR", "TYPE=2.0$\n $WGSCHR"), "SSPNOP"),  # a double delta needs its outboard panel
+    (("TYPE=1.0$\n $WGSCHR", "TYPE=3.0$\n $WGSCHR"), "SSPNOP"),  # a cranked wing needs its outboard panel
     (("SSPN=1.5,", "SSPN=1.5, SSPNOP=1.4, CHRDBP=0.5,"), "SSPNOP"),  # a break inside the body
 ])
 def test_planforms_outside_the_methods_are_refused(change: tuple[str, str], variable: str) -> None:

@@ -30,19 +30,21 @@ def test_a_deck_becomes_a_configuration_with_its_geometry_and_an_estimated_sourc
     est = body["estimate"]
     assert est["configuration"] == "WING-BODY-HORIZONTAL TAIL" and est["mach"] == [0.6]
     assert est["alpha_deg"] == [-2.0, 0.0, 2.0, 4.0]  # 12° is outside the linear range
-    assert body["inserted"] == 15 * 4  # eleven derivatives, C_D, C_Dα, C_L and C_m at four α
+    # fourteen derivatives (the longitudinal six, C_Yβ, C_nβ, C_lβ and the rotary five: C_lp, C_Yp, C_np, C_nr, C_lr),
+    # C_D, C_Dα, C_L and C_m at four α
+    assert body["inserted"] == 18 * 4
     cl_beta = est["values"]["Cl_beta"][0]
     assert len(cl_beta) == 4 and cl_beta[3] < cl_beta[2] < cl_beta[1]  # it varies with α: with the swept wing's lift
     curve = client.get("/api/v1/curves", params={"configuration": body["configuration"], "coefficient": "Cl_beta",
                                                 "mach": 0.6}).json()
     (series,) = [s for s in curve["series"] if s["source"] == body["source"]]
     assert [p["value"] for p in series["points"]] == pytest.approx(cl_beta)
-    assert "4.1.3.2" in est["sections"]["CL_alpha"] and est["sections"]["Cm_q"] == ["7.4.1.3"]
+    assert "4.1.3.2" in est["sections"]["CL_alpha"] and est["sections"]["Cm_q"][-1] == "7.4.1.3"  # the tail last
     cfg, src = body["configuration"], body["source"]
     assert cfg == "example-3-wing-body-tail" and src == "estimate-example-3-wing-body-tail"
     source = client.get(f"/api/v1/sources/{src}").json()
     assert source["kind"] == "estimated" and "USAF DATCOM 4.1.3.2" in source["method"]
-    assert "q_H/q = 1 assumed" in source["notes"]  # every default assumed is kept with the values
+    assert "$WGPLNF DHDADI not given: 0 assumed" in source["notes"]  # every default assumed is kept with the values
     geometry = client.get(f"/api/v1/configurations/{cfg}/geometry").json()
     assert geometry["version"] == 1 and geometry["document"]["namelists"]["WGPLNF"]["SSPN"] == 1.5
     config = client.get(f"/api/v1/configurations/{cfg}").json()
@@ -103,7 +105,8 @@ def test_a_stored_geometry_is_estimated_at_the_conditions_given(client: TestClie
     assert r.status_code == 201, r.text
     body = r.json()
     assert body["source"] == "ex3-estimate-m02" and body["estimate"]["mach"] == [0.2, 0.4]
-    assert body["inserted"] == 13 * 2 * 2  # C_L and C_m, no C_D: the stored geometry holds no flight condition's Reynolds number
+    # the fourteen derivatives, C_L and C_m, no C_D: the stored geometry holds no flight condition's Reynolds number
+    assert body["inserted"] == 16 * 2 * 2
     assert any("RNNUB" in n for n in body["estimate"]["notes"]) and "CD" not in body["estimate"]["values"]
     refused = client.post("/api/v1/estimate/datcom", json={
         "configuration": "example-3-wing-body-tail", "conditions": {"mach": [0.95], "alpha_deg": [0.0]}})
@@ -172,7 +175,8 @@ def test_a_stored_modal_analysis_fills_what_the_store_lacks_from_the_geometry_on
         assert used[name]["kind"] == "estimated" and used[name]["source"] is None
         assert used[name]["note"].startswith("estimated from geometry v1 by the DATCOM methods")
     est = client.post("/api/v1/estimate/datcom", json={"configuration": cfg, "dry_run": True,
-                                                      "conditions": {"mach": [0.3], "alpha_deg": [2.0]}}).json()
+                                                      "conditions": {"mach": [0.3], "alpha_deg": [2.0],
+                                                                     "altitude_m": 0.0}}).json()  # as the analysis's
     assert used["Cm_q"]["value"] == pytest.approx(est["estimate"]["values"]["Cm_q"][0][0])
     assert any(w.startswith("fill_missing: ") for w in r.json()["warnings"])
     high = client.post("/api/v1/analysis/modes", json={"stored": {**stored, "fill_missing": "estimate",

@@ -15,7 +15,7 @@ CASES = {
     "a Mach above the highest": (("MACH(1)=0.6", "MACH(1)=0.8"), "MACH(1) at most 0.6", ("MACH(1)=0.8", "MACH(1)=0.6")),
     "no α in the linear range": (("ALSCHD(1)=-2.0,0.0,2.0,4.0,12.0", "ALSCHD(1)=-12.,10.,11.,12.,13."),
                                  "an ALSCHD angle between −8° and 8°", ("-12.,10.,", "-12.,0.0,")),
-    "a cranked planform type": (CRANK, "TYPE=1.0 with the same cards", ("TYPE=2.0", "TYPE=1.0")),
+    "a double-delta planform type": (CRANK, "TYPE=3.0 with the same cards", ("TYPE=2.0", "TYPE=3.0")),
 }
 
 
