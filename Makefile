@@ -3,6 +3,13 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
+# one BLAS thread per process: the web workers, their ingest and analysis processes and the test workers each take
+# a core already, and OpenBLAS's own threads on top contended for them (docs/benchmarks.md, Session 19, "a
+# complete aircraft's estimate")
+export OPENBLAS_NUM_THREADS ?= 1
+export OMP_NUM_THREADS ?= 1
+# pytest's workers (pytest-xdist): one per core, each test module kept on one worker (its servers and databases)
+PYTEST_WORKERS ?= 2
 # `make run PORT=8123 HOST=127.0.0.1`: where `make run` serves (open-local writes refuse a non-loopback HOST)
 HOST ?= 127.0.0.1
 PORT ?= 8000
@@ -37,7 +44,7 @@ typecheck: venv
 	$(BIN)/mypy app
 
 pytest: venv
-	$(BIN)/pytest -q -p no:cacheprovider tests
+	$(BIN)/pytest -q -p no:cacheprovider -n $(PYTEST_WORKERS) --dist loadfile tests
 
 test: lint typecheck pytest
 
