@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -80,6 +81,10 @@ DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
                  "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
                  "angle), l2 without the surfaces' incidence rotations")
+DOWNWASH_ALONG_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and "
+                       "wake (app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L "
+                       "along 4.1.3.3 and its effective aspect ratio at α_CLmax's fraction (4.4.1-66), l2 without "
+                       "the surfaces' incidence rotations")
 DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
 LATERAL = ("CY_beta", "Cn_beta", "Cl_beta")  # varying with α (app/aerodynamics/lateral.py)
 ROTARY = ("Cl_p", "CY_p", "Cn_p", "Cn_r", "Cl_r")  # varying with α (app/aerodynamics/rotary.py)
@@ -308,7 +313,8 @@ def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: flo
 
 
 def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
-                alphas_rad: tuple[float, ...], cd0_w: float | None, t: _Tables) -> tuple[Surface, TailTerms]:
+                alphas_rad: tuple[float, ...], cd0_w: float | None, t: _Tables,
+                along: _Along | None = None) -> tuple[Surface, TailTerms]:
     """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``):
@@ -322,10 +328,11 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody
         t.part("canard_vortex_i", vortex.interference)
         t.part("canard_dCLa", vortex.lift_increment)
         flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, cfg.eta)
-    else:  # the exposed wing's C_L over the case's schedule, linear in α (its slope the wing-body's exposed panels')
+    else:  # the exposed wing's C_L over the case's schedule: along 4.1.3.3 where known, else linear in α
         wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
-        flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule,
-                        wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w), math.degrees(cfg.zero_w), None, cd0_w)
+        wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
+        flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
+                        along.stall_deg if along is not None else None, cd0_w)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
@@ -435,7 +442,7 @@ def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: flo
 
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables,
-          along: tuple[tuple[float, ...], np.ndarray] | None = None) -> tuple[float, float] | None:
+          along: _Along | None = None) -> tuple[float, float] | None:
     """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's drag due to lift (4.1.5.2) along its
     C_L (``along``: the wing-body's lift and local slope at each α, else linear); the wing's own (C_D0, C_Di/C_L²)
     on its area, for the rotary derivatives (None without a drag estimate)."""
@@ -451,7 +458,7 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
         cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
         slope_own = np.full(len(alphas_rad), wb.lift * s_ref / wing.area)
     else:
-        cl_own, slope_own = np.asarray(along[0]) * s_ref / wing.area, along[1] * s_ref / wing.area
+        cl_own, slope_own = np.asarray(along.lift) * s_ref / wing.area, along.slope * s_ref / wing.area
     k_i = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
     t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
     t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * slope_own * wing.area / s_ref))
@@ -460,12 +467,22 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
     return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_i
 
 
+class _Along(NamedTuple):
+    """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad]; the exposed
+    panels' own lift on S_ref at each α [deg] of the layout's schedule (the downwash's input, 4.4.1) and the α of
+    the wing's maximum lift [deg] (None for a wing of low aspect ratio, whose lift is linear)."""
+
+    lift: tuple[float, ...]
+    slope: np.ndarray
+    exposed: tuple[float, ...]
+    stall_deg: float | None
+
+
 def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody,
-                           alphas_rad: tuple[float, ...], naca: Mapping[str, str], t: _Tables) -> \
-        tuple[tuple[float, ...], np.ndarray] | None:
-    """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad], the exposed
-    panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) + K_B(W), with the
-    nose's linear lift from α = 0 (4.2.1.1); None, noted, where the section's Δy or c_lmax is not known."""
+                           alphas_rad: tuple[float, ...], naca: Mapping[str, str], t: _Tables) -> _Along | None:
+    """The exposed panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) +
+    K_B(W), with the nose's linear lift from α = 0 (4.2.1.1), as ``_Along``; None, noted, where the section's Δy or
+    c_lmax is not known."""
     if cfg.wing.planform_type != 1:
         rd.notes.append("CL linear in α: DATCOM's lift along α of a double-delta or cranked planform (TYPE=2, 3) is "
                         "not written (4.1.3.3/4.1.3.4 are for straight-tapered wings)")
@@ -502,7 +519,10 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
     if stall.high_aspect and float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
         rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
                         "not written")
-    return tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at]
+    exposed = wing_lift(stall, slope_e, cfg.zero_w, np.radians(cfg.schedule)) * e.area / cfg.s_ref
+    return _Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at],
+                  tuple(float(x) for x in exposed),
+                  math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None)
 
 
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
@@ -512,7 +532,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
     d = _wing_body_pitch(cfg, i, mach, wb, t)
     along = _wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t)
-    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along[0] if along is not None else None)]
+    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
     cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
@@ -520,18 +540,19 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
         cd0 = None if cfg.canard else zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca,
                                                      cfg.s_ref, reynolds_per_m)
         tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
-                                          None if cd0 is None else cd0[1]["CD0_W"], t)
+                                          None if cd0 is None else cd0[1]["CD0_W"], t, along)
         if not cfg.canard:
-            rd.notes.append(DOWNWASH_NOTE + (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if
-                                             cfg.delta_y is not None else "; no $WGSCHR DELTAY: the flow taken to "
-                                             "separate at the trailing edge (4.4.1-68A not read)"))
+            separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
+                          else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
+                          "read)")
+            rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
         if cd0 is None and not cfg.canard:
             rd.notes.append("q_H/q = 1 assumed at the horizontal tail: the wing's C_D0, which sets its wake's loss "
                             "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
     if along is not None:  # the wing-body's local slope in place of its linear one, the tail's terms kept
-        extra = along[1] - wb.lift
+        extra = along.slope - wb.lift
         n = len(alphas_rad)
         cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
         cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)

@@ -102,11 +102,21 @@ def test_tail_terms_of_the_dynamic_derivatives_against_the_navion() -> None:
 
 
 def test_downwash_gradient_of_example_3() -> None:
-    """DATCOM 4.4.1's empirical downwash gradient against the one example 3 prints (0.617, constant over α): within
-    6 %. (Digital DATCOM's own downwash for the Navion, 0.662, is 0.42 by this formula: docs/estimation.md lists it.)"""
+    """The estimate's dε/dα at the tail (4.4.1 at each α, along the wing's 4.1.3.3 lift), averaged over example 3's
+    linear range, against the average of what Digital DATCOM holds there (its DUMP's DWSH(41…), 0.617 at −2° falling
+    to 0.493 at 8°: tests/aerodynamics/data/datcom-runs/pitch): within 2 %."""
+    import re
+    from pathlib import Path
+
+    dump = (Path(__file__).parent / "data" / "datcom-runs" / "pitch" / "ex3_dump.out").read_text()
+    arrays: dict[str, dict[int, float]] = {}
+    for array, index, value in re.findall(r"\b([A-Z]+)\(\s*(\d+)\)=\s*([-0-9.E+]+)", dump):
+        arrays.setdefault(array, {}).setdefault(int(index), float(value))
+    schedule = [arrays["B"][i] for i in range(23, 43) if arrays["B"][i] != 1e-30]
     case = cases("ex3")[0]
     e = estimate(case.namelists, case.dim, machs=(0.6,))
-    assert e.parts["deps_dalpha"][0] == pytest.approx(0.617, rel=0.06)
+    theirs = [arrays["DWSH"][41 + schedule.index(a)] for a in e.alphas_deg]
+    assert e.parts["deps_dalpha"][0] == pytest.approx(sum(theirs) / len(theirs), rel=0.02)
 
 
 @settings(max_examples=30, deadline=None)
