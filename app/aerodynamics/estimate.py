@@ -15,7 +15,7 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths in the deck's DIM 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from typing import NamedTuple
 
@@ -360,11 +360,13 @@ def _tail_roll_damping(cfg: _Layout, i: int, mach: float) -> float:
 
 
 def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
-            drag: tuple[float, float] | None, lat_parts: dict[str, float], t: _Tables) -> None:
+            drag: tuple[float, float] | None, lat_parts: dict[str, float], t: _Tables,
+            along: _Along | None = None) -> None:
     """C_lp, C_Yp, C_np, C_nr, C_lr at each α (app/aerodynamics/rotary.py): the wing's along its C_L and C_D (the
-    exposed panels' lift, 4.1.3.2, from the wing's zero lift, on the theoretical wing's area, as DATCOM's wing
-    arrays hold it in a wing-body: example 5's DUMP DYN(45); its C_D0 and induced drag from ``drag``, (C_D0,
-    C_Di/C_L²) on its own area), the horizontal tail's C_lp, the vertical panels' terms."""
+    exposed panels' lift, along 4.1.3.3 where ``along`` knows it, else 4.1.3.2's straight line from the wing's zero
+    lift, on the theoretical wing's area, as DATCOM's wing arrays hold it in a wing-body: example 5's DUMP
+    DYN(45); its C_D0 and induced drag from ``drag``, (C_D0, C_Di/C_L²) on its own area), the horizontal tail's
+    C_lp, the vertical panels' terms."""
     wing = cfg.wing
     lift = wb.exposed * cfg.s_ref / wing.area
     # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule (one α
@@ -372,7 +374,7 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     half = math.radians(0.5)
     alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
-    cl = lift * (alpha - cfg.zero_w)
+    cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
     cd = (cd0 or 0.0) + k_i * cl ** 2
     polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
@@ -470,12 +472,14 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
 class _Along(NamedTuple):
     """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad]; the exposed
     panels' own lift on S_ref at each α [deg] of the layout's schedule (the downwash's input, 4.4.1) and the α of
-    the wing's maximum lift [deg] (None for a wing of low aspect ratio, whose lift is linear)."""
+    the wing's maximum lift [deg] (None for a wing of low aspect ratio, whose lift is linear); and that lift at
+    any α."""
 
     lift: tuple[float, ...]
     slope: np.ndarray
     exposed: tuple[float, ...]
     stall_deg: float | None
+    curve: Callable[[np.ndarray], np.ndarray]  # the exposed panels' lift on S_ref at any α [rad]
 
 
 def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody,
@@ -519,10 +523,13 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
     if stall.high_aspect and float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
         rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
                         "not written")
-    exposed = wing_lift(stall, slope_e, cfg.zero_w, np.radians(cfg.schedule)) * e.area / cfg.s_ref
+    def exposed(alphas: np.ndarray) -> np.ndarray:
+        out: np.ndarray = wing_lift(stall, slope_e, cfg.zero_w, alphas) * e.area / cfg.s_ref
+        return out
+
     return _Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at],
-                  tuple(float(x) for x in exposed),
-                  math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None)
+                  tuple(float(x) for x in exposed(np.radians(cfg.schedule))),
+                  math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
 
 
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
@@ -573,7 +580,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     lat_parts = _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t, reynolds,
                          (upper, lower) if upper is not None and lower is not None else None)
     drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t, along)
-    _rotary(cfg, i, mach, kappa_w, wb, alphas_rad, drag, lat_parts, t)
+    _rotary(cfg, i, mach, kappa_w, wb, alphas_rad, drag, lat_parts, t, along)
 
 
 def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tuple[str, dict[str, tuple[str, ...]]]:
