@@ -39,7 +39,8 @@ def test_an_estimate_stored_again_offers_replace_or_a_new_source(live: str, brow
     again = ex3(("RNNUB(1)=4.26E6", "RNNUB(1)=4.260E6"))
     _check(pg, again, 3)
     status = pg.page.inner_text("#i-status")
-    assert "already stored as ex3-cf-est" in status and "60 values would be overwritten" in status, status
+    # every value of the first estimate: its 14 derivatives, C_D, C_Dα, C_L and C_m at ex3's four α of the linear range
+    assert "already stored as ex3-cf-est" in status and "72 values would be overwritten" in status, status
     assert pg.page.is_disabled("#i-commit")
     assert pg.page.input_value("#i-estimate-new-slug") == "ex3-cf-est-2"
     pg.errors = [e for e in pg.errors if "422" not in e]  # the conflict's answer, shown as a choice
@@ -86,11 +87,14 @@ def test_an_estimate_stored_again_offers_replace_or_a_new_source(live: str, brow
                                  source=slug)["series"]]
     assert next(p["value"] for p in series["points"] if p["alpha_deg"] == 0.0) != 1.0  # replaced by the estimate
     # the Compare view takes two estimated sources of the one configuration and draws their differences
-    cmp = _api(live, "/api/v1/compare", configuration="ex3-cf", coefficient="CL_alpha", mach=0.6,
-               source=["ex3-cf-est", slug])
     pg.page.goto(f"{live}/?view=compare&configuration=ex3-cf&coefficient=CL_alpha&mach=0.6&source=ex3-cf-est"
                  f"&source={slug}")
     pg.wait("compareDrawn", 1)
+    # the differences are the last selected source minus the first, in the list's order (the view says which)
+    order = pg.page.evaluate("[...document.getElementById('k-sources').selectedOptions].map(o => o.value)")
+    assert sorted(order) == sorted(["ex3-cf-est", slug])
+    cmp = _api(live, "/api/v1/compare", configuration="ex3-cf", coefficient="CL_alpha", mach=0.6, source=order)
+    assert any(p["difference"] != 0.0 for p in cmp["points"])  # the two estimates differ (the deck has RNNUB)
     traces = pg.page.evaluate("document.getElementById('k-plot').data.map(t => ({src: (t.meta || {}).source || '', "
                               "diff: !!(t.meta || {}).difference, x: t.x, y: t.y}))")
     assert {"ex3-cf-est", slug} <= {t["src"] for t in traces}
