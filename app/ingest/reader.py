@@ -78,6 +78,14 @@ class CsvStream:
         self._eof = False
         self._pending: deque[bytes] = deque()  # popleft is O(1): 400k blank lines stay linear
         self.header = self._read_header()
+        # where the rows start: the file's position and what was read past the header (``rewind``)
+        self._start = (fh.tell(), tuple(self._pending), self._carry, self._line, self._eof)
+
+    def rewind(self) -> None:
+        """Back to the first line after the header, to read the rows again (the header is not read again)."""
+        position, pending, self._carry, self._line, self._eof = self._start
+        self.fh.seek(position)
+        self._pending = deque(pending)
 
     # -- raw line access -------------------------------------------------------------
     def _more(self) -> bool:

@@ -15,7 +15,7 @@ def insert_values(conn: Connection, rows: list[dict[str, Any]]) -> list[int]:
     from sqlalchemy import insert
 
     from app.derivatives.models import DerivativeValue
-    from app.ingest.writer import SeriesIds
+    from app.ingest.series import SeriesIds
 
     series = SeriesIds(conn, threading.Lock(), defer=False).for_rows(rows)
     return [int(conn.execute(insert(DerivativeValue).values(**row, series_id=sid).returning(DerivativeValue.id))

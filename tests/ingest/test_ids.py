@@ -1,5 +1,5 @@
 """Value ids of a bulk load: on PostgreSQL the ingest numbers its rows from blocks of the id sequence
-(migration 0005, app.ingest.writer.IdPool); the ids stay unique against rows the column default numbers
+(migration 0005, app.ingest.series.IdPool); the ids stay unique against rows the column default numbers
 meanwhile, against a second ingest, through chunks larger than the pool holds, and with a sequence that
 hands out one id at a time. SQLite numbers rows by rowid, checked for the same uniqueness."""
 

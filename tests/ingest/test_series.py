@@ -20,8 +20,8 @@ from sqlalchemy import Engine, text
 from app.derivatives.models import SERIES_KEY
 from app.ingest.options import IngestOptions
 from app.ingest.report import IngestReport
+from app.ingest.series import group_series
 from app.ingest.service import ingest_file, rollback_batch
-from app.ingest.writer import group_series
 
 HEAD = "configuration,source,coefficient,mach,alpha_deg,beta_deg,offset_x,offset_y,offset_z,k,value\n"
 FLOATS = {"mach": [0.3, 0.7], "beta_deg": [-5.0, 0.0, -0.0, 5.0], "offset_x": [None, 0.0, 1.5],
