@@ -116,6 +116,7 @@ class Pipeline:
     sweeps: suspects.SweepStats
     keep_checking: bool
     drop: frozenset[int] = frozenset()
+    failed: BaseException | None = None  # what ended the reading thread, once it has ended
 
     def _produce(self, chunks: Iterable[Chunk], put: Any) -> None:
         validator = self.validator
@@ -135,6 +136,7 @@ class Pipeline:
                     return
             put(_END)
         except BaseException as exc:  # handed to the writing thread, raised there
+            self.failed = exc
             put(exc)
 
     def run(self, chunks: Iterable[Chunk]) -> Generator[tuple[int, Encoded | None], None, None]:

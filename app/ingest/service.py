@@ -29,7 +29,7 @@ from app.ingest.header import HeaderCheck, check_header, detect_shape
 from app.ingest.options import IngestOptions
 from app.ingest.reader import is_parquet, sha256_of
 from app.ingest.report import IngestReport
-from app.ingest.retry import is_unique_violation, retrying
+from app.ingest.retry import is_transient, is_unique_violation, retrying
 from app.ingest.rollback import rollback_batch as rollback_batch  # the service's other door
 from app.ingest.validate import ChunkValidator
 from app.ingest.writer import BulkWriter
@@ -235,16 +235,24 @@ def _write(conn: Connection, job: _Job, batch_id: int, now: datetime, staging: b
                         pairs=job.pairs)
     sweeps = suspects.SweepStats()
     total_rows = 0
-    with closing(Pipeline(validator, writer, sweeps, staging, drop).run(job.source.chunks())) as chunks:
-        for n, encoded in chunks:
-            total_rows += n
-            if errors.total and not staging:
-                raise _Recheck
-            if encoded is not None:
-                with db_lock:
-                    writer.send(encoded)
-            if progress:
-                progress(n)
+    pipeline = Pipeline(validator, writer, sweeps, staging, drop)
+    try:
+        with closing(pipeline.run(job.source.chunks())) as chunks:
+            for n, encoded in chunks:
+                total_rows += n
+                if errors.total and not staging:
+                    raise _Recheck
+                if encoded is not None:
+                    with db_lock:
+                        writer.send(encoded)
+                if progress:
+                    progress(n)
+    except Exception as exc:
+        # the reading thread lost its lock wait as a deadlock victim while this one wrote: the write then failed
+        # on the aborted transaction ("current transaction is aborted"), and the deadlock is what to retry
+        if pipeline.failed is not None and pipeline.failed is not exc and is_transient(pipeline.failed):
+            raise pipeline.failed from exc
+        raise
     return _Written(errors, writer, configs, sources, sweeps, writer.rows if errors.total == 0 else total_rows)
 
 
