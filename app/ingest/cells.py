@@ -114,7 +114,7 @@ def to_float(col: pa.ChunkedArray | pa.Array, lines: np.ndarray, name: str,
     become errors. Cells longer than ``MAX_NUMBER_CHARS`` are refused before any parsing, so a file of
     60 KB digit strings costs no more to refuse than to read."""
     arr = col.combine_chunks() if isinstance(col, pa.ChunkedArray) else col
-    if pa.types.is_floating(arr.type) or pa.types.is_integer(arr.type):  # typed already (Parquet): no parsing
+    if pa.types.is_floating(arr.type) or pa.types.is_integer(arr.type):  # typed already (Parquet, in-memory rows): no parsing
         none = arr.is_null().to_numpy(zero_copy_only=False)
         vals = pc.fill_null(pc.cast(arr, pa.float64()), float("nan")).to_numpy(zero_copy_only=False)
         return vals, none, none

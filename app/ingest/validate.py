@@ -1,7 +1,8 @@
 """Column-wise validation of ingested rows (numpy / Arrow, no Python loop per row).
 
-Each chunk of strings becomes typed columns ready for the database, or errors that
-name the line, the column, the value and what is wrong with it.
+Each chunk (a CSV's text cells, or the numbers Parquet and in-memory rows hand over as they are) becomes typed
+columns ready for the database, or errors that name the line, the column, the value and what is wrong with it;
+the cells' checks are in ``app.ingest.cells``, the header's in ``app.ingest.header``.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ OUTPUT_COLUMNS = ("line", "configuration_id", "source_id", "coefficient", *CONDI
 
 
 class ChunkValidator:
-    """Turns string chunks into typed, converted columns, or into errors."""
+    """Turns chunks (text cells from a CSV, typed numbers from Parquet or in-memory rows) into typed, converted
+    columns, or into errors."""
 
     def __init__(self, columns: list[str], opts: IngestOptions, resolve_configuration: Resolver,
                  resolve_source: Resolver, errors: ErrorCollector, directives: dict[str, str] | None = None):

@@ -31,6 +31,8 @@ def _as_text(values: list[object]) -> pa.Array:
 def _checked(col: pa.Array) -> tuple[bytes, list[bool], list[bool], list[tuple[object, ...]]]:
     errors = ErrorCollector()
     vals, null, empty = to_float(col, np.arange(1, len(col) + 1), "value", errors)
+    # every NaN one NaN: a NaN is refused whatever its payload bits (the text "nan" has none), never stored
+    vals = np.where(np.isnan(vals), np.nan, vals)
     return vals.tobytes(), null.tolist(), empty.tolist(), [(e["line"], e["message"], repr(e["value"]))
                                                            for e in errors.items]
 
