@@ -57,16 +57,13 @@ def respond(prep: Prepared, result: ModalAnalysis, criteria: CriteriaIn | None) 
         states=list(model.states), state_units=STATE_UNITS, state_axes=model.axes,
         state_matrix=np.asarray(model.A).tolist(), control_matrix=np.asarray(model.B).tolist(), controls=list(model.controls),
         decoupled=result.decoupled,
-        quartics=[QuarticOut(block=q.block, A=q.A, B=q.B, C=q.C, D=q.D, E=q.E, routh_discriminant=q.routh_discriminant,
-                             stable_by_routh=q.stable_by_routh) for q in result.quartics],
+        quartics=[QuarticOut.model_validate(q, from_attributes=True) for q in result.quartics],
         trim=TrimOut(V=cond.V, rho=cond.rho, mach=cond.mach, qbar=t.qbar, alpha_deg=math.degrees(t.alpha),
                      theta_deg=math.degrees(t.theta), phi_deg=math.degrees(t.phi), turn_rate_deg_s=math.degrees(t.turn_rate),
                      P0=t.P0, Q0=t.Q0, R0=t.R0, CL=_finite(t.CL), CD=_finite(t.CD)),
         derivatives_used=prep.used, assumed_zero=list(dict.fromkeys([*prep.assumed, *model.assumed_zero])),
         not_used=list(model.not_used),
-        criteria=[VerdictOut(criterion=v.criterion, paragraph=v.paragraph, mode=v.mode, quantity=v.quantity, value=v.value,
-                             level=v.level, passed=v.passed, limits=v.limits,
-                             sentence=v.sentence, n_alpha=v.n_alpha, judged=v.judged) for v in verdicts],
+        criteria=[VerdictOut.model_validate(v, from_attributes=True) for v in verdicts],
         warnings=prep.warnings,
     )
 

@@ -175,6 +175,9 @@ class ModeOut(BaseModel):
 
 
 class QuarticOut(BaseModel):
+    """`app.dynamics.modes.Quartic` as answered: read from it field for field (``from_attributes``), its
+    ``stable_by_routh`` property included; tests/analysis/test_schemas_mirror.py keeps the two alike."""
+
     block: str
     A: float
     B: float
@@ -186,6 +189,9 @@ class QuarticOut(BaseModel):
 
 
 class VerdictOut(BaseModel):
+    """`app.dynamics.criteria.Verdict` as answered, with each field's description for the OpenAPI schema: read from
+    it field for field (``from_attributes``); tests/analysis/test_schemas_mirror.py keeps the two alike."""
+
     criterion: str
     paragraph: str
     mode: str
