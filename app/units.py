@@ -6,6 +6,7 @@ unit by its constant to get SI.
 from __future__ import annotations
 
 import math
+from typing import Literal, get_args
 
 FT = 0.3048  # [m] international foot (exact)
 INCH = 0.0254  # [m] (exact)
@@ -17,4 +18,5 @@ SLUG = 14.59390294  # [kg] (lbf s²/ft)
 G0 = 9.80665  # [m/s²] standard gravity (exact)
 
 # length unit names as files and users write them → metres
-LENGTH_UNITS: dict[str, float] = {"m": 1.0, "ft": FT, "in": INCH, "cm": CM, "mm": MM}
+LengthUnit = Literal["m", "ft", "in", "cm", "mm"]  # the names a request or a command may give
+LENGTH_UNITS: dict[str, float] = dict(zip(get_args(LengthUnit), (1.0, FT, INCH, CM, MM), strict=True))

@@ -15,12 +15,13 @@ from app.ingest.options import OnConflict
 from app.ingest.responses import report_response
 from app.responses import MAT, XML
 from app.schemas_common import FormBool
+from app.units import LengthUnit
 from app.uploads import read_upload
 
-router = APIRouter(tags=["formats"], responses=ERROR_RESPONSES)
+router = APIRouter(prefix="/api/v1", tags=["formats"], responses=ERROR_RESPONSES)
 
 
-@router.post("/api/v1/import/{fmt}", response_model=ImportReportOut, status_code=201,
+@router.post("/import/{fmt}", response_model=ImportReportOut, status_code=201,
              summary="Import a Digital DATCOM output, a DAVE-ML model or an AVL ST output, all or nothing",
              responses={200: {"model": ImportReportOut, "description": "dry run or already imported"}})
 def import_file(
@@ -32,7 +33,7 @@ def import_file(
     on_conflict: OnConflict = Form(default="reject"),
     dry_run: Annotated[FormBool, Form(description="parse, validate and report; write nothing")] = False,
     kind: Literal["cfd", "estimated"] | None = Form(default=None, description="AVL: source kind (default cfd)"),
-    length_unit: Literal["m", "ft", "in", "cm", "mm"] = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
+    length_unit: LengthUnit = Form(default="m", description="AVL: unit of Sref, Bref, Cref"),
     axes: AxisSystem | None = Form(
         default=None, description="DAVE-ML: axes of outputs whose file declares none (no axisSystem or standard name)"),
 ) -> JSONResponse:
@@ -42,7 +43,7 @@ def import_file(
     return report_response(result.report, result.as_dict(), ImportReportOut)
 
 
-@router.get("/api/v1/export/{fmt}", summary="Export a configuration's values from one source as DAVE-ML, JSBSim XML "
+@router.get("/export/{fmt}", summary="Export a configuration's values from one source as DAVE-ML, JSBSim XML "
             "or a MATLAB file of gridded tables", response_class=Response,
             responses={200: {"content": {"application/xml": {}, MAT: {}}}})
 def export_file(
