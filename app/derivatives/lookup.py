@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import functools
 from collections import defaultdict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, cast
 
@@ -273,10 +273,19 @@ def lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sour
     candidate does not cover the point (e.g. α outside its table) moves to its next source. The answer is
     kept in the result cache under the store version; callers only read it.
     """
+    return cached_lookup("lookup", _lookup, db, configuration_id, coefficients, sources, cond, nearest)
+
+
+def cached_lookup(tag: str, compute: Callable[[Session, int, Sequence[str], Sequence[Source], Condition, bool],
+                                              LookupResult],
+                  db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
+                  cond: Condition, nearest: bool) -> LookupResult:
+    """``compute``'s answer for these arguments from the result cache (keyed by ``tag`` and them, under the store
+    version), computed on a miss; nothing to look up is an empty answer. The one cache door of both lookups."""
     if not coefficients or not sources:
         return LookupResult()
-    key = ("lookup", configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond, nearest)
-    return read_cache.cached(db, key, lambda: _lookup(db, configuration_id, coefficients, sources, cond, nearest))
+    key = (tag, configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond, nearest)
+    return read_cache.cached(db, key, lambda: compute(db, configuration_id, coefficients, sources, cond, nearest))
 
 
 def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],

@@ -28,6 +28,7 @@ from app.derivatives.lookup import (
     _bracketing_series,
     _points,
     _sweeps_statement,
+    cached_lookup,
 )
 from app.dynamics.interpolate import Keyed, OutOfRange, interpolate_keyed, keyed
 from app.sources.models import Source
@@ -113,10 +114,7 @@ def lookup_swept(db: Session, configuration_id: int, coefficients: Sequence[str]
     """``app.derivatives.lookup.lookup``'s answer (every coefficient at ``cond``, the first source in ``sources``
     that covers it winning; ``rows_read`` counts the points interpolated from), from the α-free ``_plan`` at its
     Mach, β and offset. Kept in the result cache under the store version; callers only read it."""
-    if not coefficients or not sources:
-        return LookupResult()
-    key = ("lookup-swept", configuration_id, tuple(coefficients), tuple(s.id for s in sources), cond, nearest)
-    return read_cache.cached(db, key, lambda: _lookup(db, configuration_id, coefficients, sources, cond, nearest))
+    return cached_lookup("lookup-swept", _lookup, db, configuration_id, coefficients, sources, cond, nearest)
 
 
 def _lookup(db: Session, configuration_id: int, coefficients: Sequence[str], sources: Sequence[Source],
