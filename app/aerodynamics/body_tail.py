@@ -23,6 +23,7 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     surface_zero_lift,
 )
+from app.aerodynamics.drag import zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
 from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
@@ -186,8 +187,32 @@ def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) ->
     return ("BODY ALONE" if config == "BODY" else config), sections
 
 
+def _body_drag(rd: NamelistReader, cfg: _BodyLayout, machs: tuple[float, ...], alphas_rad: tuple[float, ...],
+               naca: Mapping[str, str], reynolds_per_m: tuple[float, ...] | None, t: _BodyTables,
+               sections: dict[str, tuple[str, ...]]) -> None:
+    """A body alone's C_D at each α: 4.2.3.1's C_D0 (app.aerodynamics.drag) as the axial force C_A = C_D0 cos² α,
+    which Digital DATCOM's body prints (C_A 0.022 at α = 0 to 0.021 at 12° for C_D0 = 0.022), with the normal force
+    that gives the estimate's C_L: C_D = C_N sin α + C_A cos α = C_L tan α + C_D0 cos α. Not given, and noted by
+    the drag's own look-up, when the deck has no Reynolds number and the caller gave none."""
+    drag: list[tuple[float, ...]] = []
+    for i, mach in enumerate(machs):
+        got = zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.s_ref, reynolds_per_m[i] if reynolds_per_m else None)
+        if got is None:
+            return
+        cd0, parts = got
+        for k, v in parts.items():
+            t.parts.setdefault(k, []).append(v)
+        drag.append(tuple(float(cl * math.tan(a) + cd0 * math.cos(a))
+                          for cl, a in zip(t.coefficients["CL"][i], alphas_rad, strict=True)))
+    t.by_alpha["CD"] = drag
+    sections["CD"] = ("4.2.3.1",)
+    rd.notes.append("CD of the body alone: 4.2.3.1's C_D0 (skin friction, pressure and base, the base at least 0.3 "
+                    "of the largest cross-section as Digital DATCOM takes it) as the axial force C_D0 cos² α, with "
+                    "the normal force of the estimate's C_L: C_D = C_L tan α + C_D0 cos α")
+
+
 def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],
-                       naca: Mapping[str, str]) -> Estimate:
+                       naca: Mapping[str, str], reynolds_per_m: tuple[float, ...] | None = None) -> Estimate:
     """The estimate of a case whose deck has a $BODY and no $WGPLNF (``rd`` its namelists, refusals already
     checked), at ``machs`` and the angles of attack ``linear`` [deg] of the linear range: the layout, each Mach,
     then the sections each derivative comes from."""
@@ -204,5 +229,7 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
     for i, mach in enumerate(machs):
         _body_tail_at(cfg, i, mach, alphas_rad, t)
     config, sections = _body_tail_sections(rd, cfg, t)
+    if cfg.tail is None and cfg.fin is None and cfg.ventral is None:
+        _body_drag(rd, cfg, machs, alphas_rad, naca, reynolds_per_m, t, sections)
     return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.s_ref, cfg.b_ref,
                     cfg.c_ref, (cfg.x_cg, cfg.z_cg))

@@ -33,6 +33,9 @@ DRAG_NOTES = (
 )
 
 
+BOAT_TAIL_BASE = 0.3  # the least base area of 4.2.3.1's base drag, a fraction of S_B (datcom.f line 1899)
+
+
 def skin_friction(reynolds: float, mach: float) -> float:
     """Turbulent flat-plate skin-friction coefficient at the Reynolds number ``reynolds`` of the component's
     length (see the module)."""
@@ -57,13 +60,14 @@ def body_zero_lift_drag(cf: float, fineness: float, wetted_area: float, max_area
                         s_ref: float) -> tuple[float, float, float]:
     """(friction, pressure, base) C_D0 of a body, DATCOM 4.2.3.1: C_f S_wet/S, C_f [60/(l/d)³ + 0.0025 l/d]
     S_wet/S, and the base 0.029 (d_b/d)³/√C_Df on the maximum cross-section S_B (C_Df the friction and pressure
-    drag referred to it), d_b/d = √(S_base/S_B)."""
+    drag referred to it), d_b/d = √(S_base/S_B), the base area taken as at least 0.3 S_B
+    (Digital DATCOM's "adjust base area if body is boat tailed", its body C_D0, datcom.f lines 1897-1900): a body
+    closing to a point keeps the base drag of a base of 0.3 S_B."""
     friction = cf * wetted_area / s_ref
     pressure = friction * (60.0 / fineness ** 3 + 0.0025 * fineness)
-    base = 0.0
-    if base_area > 0.0:
-        on_max = (friction + pressure) * s_ref / max_area
-        base = 0.029 * (base_area / max_area) ** 1.5 / math.sqrt(on_max) * max_area / s_ref
+    base_area = max(base_area, BOAT_TAIL_BASE * max_area)
+    on_max = (friction + pressure) * s_ref / max_area
+    base = 0.029 * (base_area / max_area) ** 1.5 / math.sqrt(on_max) * max_area / s_ref
     return friction, pressure, base
 
 

@@ -673,7 +673,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     _refuse_unmodelled(rd)
     machs, linear = _conditions(rd, machs, alphas_deg)
     if not rd.has("WGPLNF"):
-        return estimate_body_tail(rd, machs, linear, naca)  # a body alone or with its tails
+        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m)  # a body alone or with its tails
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
     if len(schedule) == 1 and rd.has("HTPLNF"):  # the downwash's slope needs neighbours (DATCOM's would be zero)
         schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)

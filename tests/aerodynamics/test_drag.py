@@ -93,10 +93,6 @@ def test_the_lattice_induced_drag_is_nearly_elliptic_on_a_tapered_wing() -> None
         assert 1.0 / (math.pi * aspect * k) == pytest.approx(1.0, abs=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the Navion's configuration C_D at 1 deg is 12 % above DATCOM's now that its C_L follows 4.1.3.3 with "
-    "DATCOM's section slope (C_L itself +0.03 high: the tail and wing-body polar); DATCOM's wing-body "
-    "drag polar is not written"))
 def test_the_drag_polar_against_datcom() -> None:
     """C_D of the Navion (a cambered wing: its zero lift by thin-airfoil theory) within 10 % of what DATCOM
     printed at α up to 4°, and of example 3 at α up to 2°; above, DATCOM's drag due to lift grows faster than the
