@@ -19,6 +19,7 @@ from app.aerodynamics.buildup import (
     Lifting,
     apparent_mass,
     assemble,
+    fin_arms,
     lift_and_moment,
     panels_on_body,
     surface_zero_lift,
@@ -28,6 +29,7 @@ from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.rotary import fin_rotary
 from app.aerodynamics.tail_lattice import junction
 
 
@@ -137,9 +139,10 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
     lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref,
                   cfg.x_cg, cfg.z_cg, ventral)
+    rotary = fin_rotary(fin_arms(lat.parts), alphas_rad, cfg.b_ref)  # the vertical panels' C_nr, C_lr
     for k, got in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
-                   ("Cn_r", lat.cn_r), ("Cl_r", lat.cl_r)):
-        if got is not None and k in t.by_alpha:
+                   ("Cn_r", tuple(float(x) for x in rotary["Cn_r"])), ("Cl_r", tuple(float(x) for x in rotary["Cl_r"]))):
+        if k in t.by_alpha:
             t.by_alpha[k].append(got)
     for k, v in lat.parts.items():
         t.parts.setdefault(k, []).append(v)

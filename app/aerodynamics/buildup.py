@@ -1,7 +1,7 @@
 """The pieces both build-ups share, the wing's (``app.aerodynamics.estimate``) and the wingless body's
 (``app.aerodynamics.body_tail``) (docs/estimation.md, "The methods"): a surface's exposed panels on the body, the
-body's apparent-mass factor, the lift and pitching moment of the lifting parts at each α, and the answer's
-assembly.
+body's apparent-mass factor, the lift and pitching moment of the lifting parts at each α, the vertical panels
+for their rotary terms, and the answer's assembly.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m].
 """
@@ -19,6 +19,7 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.rotary import FinArm
 from app.aerodynamics.vortex import twist
 
 
@@ -95,6 +96,13 @@ def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: 
         alpha += terms.zero_lift * theta
         moment += terms.moment * theta
     return ZeroLift(alpha, moment, theta)
+
+
+def fin_arms(parts: Mapping[str, float]) -> tuple[FinArm, ...]:
+    """The vertical panels (the fin V, the ventral fin VF) as the lateral build-up left them in its ``parts``:
+    each one's C_Yβ, arm and height (CYb_V, l_V, z_V; ...), for their rotary terms (``rotary.fin_rotary``)."""
+    return tuple(FinArm(parts[f"CYb_{tag}"], parts[f"l_{tag}"], parts[f"z_{tag}"])
+                 for tag in ("V", "VF") if f"CYb_{tag}" in parts)
 
 
 def apparent_mass(rd: NamelistReader, body: Body) -> float:

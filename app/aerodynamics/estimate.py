@@ -29,6 +29,7 @@ from app.aerodynamics.buildup import (
     ZeroLift,
     apparent_mass,
     assemble,
+    fin_arms,
     lift_and_moment,
     panels_on_body,
     surface_zero_lift,
@@ -50,7 +51,6 @@ from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import (
     ROTARY_NOTES,
-    FinArm,
     WingGeometry,
     WingPolar,
     fin_rotary,
@@ -383,9 +383,7 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.x_cg) / e.mac, wing.z - cfg.z_cg, cfg.dihedral,
                             math.degrees(cfg.at_zero_w.twist))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.s_ref, cfg.b_ref)
-    fins = tuple(FinArm(lat_parts[f"CYb_{tag}"], lat_parts[f"l_{tag}"], lat_parts[f"z_{tag}"])
-                 for tag in ("V", "VF") if f"CYb_{tag}" in lat_parts)
-    f = fin_rotary(fins, alphas_rad, cfg.b_ref)
+    f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.b_ref)
     tail = _tail_roll_damping(cfg, i, mach)
     values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
               "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],

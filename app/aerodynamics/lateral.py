@@ -2,10 +2,9 @@
 range (docs/estimation.md, "The lateral derivatives"), built up as the USAF DATCOM's Section 5 does: the wing
 (5.1.1.1, 5.1.2.1, 5.1.3.1), the body and the wing-body (5.2.1.1, 5.2.2.1, 5.2.3.1), the vertical tail in the
 sidewash of the wing and body (5.3.1.1, 5.4.1.1), its moments (5.4.2.1, 5.4.3.1), and the horizontal tail as a
-wing (5.1.2.1); the vertical panels' yaw damping C_nr (7.4.3.3) and rolling moment due to yaw rate C_lr
-(7.4.3.2), and their arms and heights for the rotary derivatives (the estimate takes all five rotary derivatives,
-the wing's and the panels', from ``app.aerodynamics.rotary``). Derivatives per radian (of β, of rb/2V), in the
-stability axes at each α, referred to S, b of the estimate.
+wing (5.1.2.1); the vertical panels' side-force slopes, arms and heights for the rotary derivatives (the estimates
+take all of those, the wing's and the panels', from ``app.aerodynamics.rotary``). Derivatives per radian (of β),
+in the stability axes at each α, referred to S, b of the estimate.
 
 The static derivatives follow Digital DATCOM's own sum (routine SUBLAT): the charts of 5.1.2.1, 5.2.2.1, 5.2.3.1,
 5.3.1.1 and 5.4.1.1 (``app.aerodynamics.lateral_static``), the wing-body's C_Yβ and C_nβ without the wing's C_L²
@@ -71,17 +70,15 @@ class Fin:
 
 @dataclass(frozen=True)
 class Lateral:
-    """C_Yβ, C_nβ, C_lβ [1/rad] at each α of the estimate, the vertical panels' C_nr and C_lr [1/rad per rb/2V]
-    (None without one), and the intermediate quantities of the build-up (with each panel's C_Yβ, arm and height:
-    CYb_V, l_V, z_V; CYb_VF, l_VF, z_VF)."""
+    """C_Yβ, C_nβ, C_lβ [1/rad] at each α of the estimate and the intermediate quantities of the build-up (with
+    each panel's C_Yβ, arm and height: CYb_V, l_V, z_V; CYb_VF, l_VF, z_VF, from which
+    ``app.aerodynamics.rotary.fin_rotary`` takes the panels' rotary terms)."""
 
     cy_beta: tuple[float, ...]
     cn_beta: tuple[float, ...]
     cl_beta: tuple[float, ...]
     parts: dict[str, float]
     sections: tuple[str, ...]
-    cn_r: tuple[float, ...] | None = None
-    cl_r: tuple[float, ...] | None = None
 
 
 def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: float) -> tuple[float, float]:
@@ -132,7 +129,6 @@ class _Sums:
     cy: np.ndarray = field(init=False)
     cn: np.ndarray = field(init=False)
     cl: np.ndarray = field(init=False)
-    cl_r: np.ndarray | None = None
     wing_cl_own: np.ndarray = field(init=False)  # the wing's own lift coefficient on its area
     parts: dict[str, float] = field(default_factory=dict)
     sections: list[str] = field(default_factory=list)
@@ -253,11 +249,10 @@ def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, 
 
 
 def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body | None, tail: Surface | None,
-               mach: float, x_cg: float, z_cg: float, depth: float, t: _Sums) -> tuple[np.ndarray, np.ndarray]:
+               mach: float, x_cg: float, z_cg: float, depth: float, t: _Sums) -> None:
     """Each vertical panel's side force (5.3.1.1 with the horizontal tail as its end plate, the body's span factor,
-    5.4.1.1's sidewash) and its moments (5.4.2.1, 5.4.3.1) in the stability axes; their C_nr and C_lr (7.4.3.3,
-    7.4.3.2)."""
-    fins_cn_r, fins_cl_r = np.zeros(t.alpha.shape), np.zeros(t.alpha.shape)
+    5.4.1.1's sidewash) and its moments (5.4.2.1, 5.4.3.1) in the stability axes; its C_Yβ, arm and height in
+    ``t.parts`` for its rotary terms (``app.aerodynamics.rotary.fin_rotary``)."""
     for f, tag in panels:
         v = f.panel
         sv = v.area / 2.0  # the one panel's area
@@ -284,16 +279,11 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
         height = (v.z + (v.y_mac if f.up else -v.y_mac)) - z_cg  # z_v [m], up
         t.parts.update({f"l_{tag}": arm, f"z_{tag}": height})  # for the rotary terms (app.aerodynamics.rotary)
         t.cy = t.cy + cy_v
-        arm_s = arm * np.cos(t.alpha) + height * np.sin(t.alpha)  # the panel's arm in the stability axes
-        height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)
+        height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)  # the panel's height in the stability axes
         # 5.4.3.1 and 5.4.2.1 as SUBLAT takes them (lines 29128-29130): C_nβ = −C_Yβ,v l_v/b with the body-axis
         # arm at every α, C_lβ = C_Yβ,v (z_v cos α − l_v sin α)/b
         t.cn = t.cn - cy_v * arm / t.b_ref
         t.cl = t.cl + cy_v * height_s / t.b_ref
-        # 7.4.3.3's and 7.4.3.2's fin terms
-        fins_cn_r = fins_cn_r + m.tail_yaw_damping(cy_v, arm_s / t.b_ref)
-        fins_cl_r = fins_cl_r + m.tail_yaw_roll(cy_v, arm_s / t.b_ref, height_s / t.b_ref)
-    return fins_cn_r, fins_cl_r
 
 
 def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
@@ -315,15 +305,11 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
     if body is not None:
         _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, t)
     panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
-    cn_r = None
     if panels:
         t.sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
-        cn_r, fins_cl_r = _fin_terms(panels, wing, body, tail, mach, x_cg, z_cg, max(depths, default=0.0), t)
-        t.cl_r = fins_cl_r if t.cl_r is None else t.cl_r + fins_cl_r
+        _fin_terms(panels, wing, body, tail, mach, x_cg, z_cg, max(depths, default=0.0), t)
     return Lateral(cy_beta=tuple(float(x) for x in t.cy), cn_beta=tuple(float(x) for x in t.cn),
-                   cl_beta=tuple(float(x) for x in t.cl), parts=t.parts, sections=tuple(dict.fromkeys(t.sections)),
-                   cn_r=None if cn_r is None else tuple(float(x) for x in cn_r),
-                   cl_r=None if t.cl_r is None else tuple(float(x) for x in t.cl_r))
+                   cl_beta=tuple(float(x) for x in t.cl), parts=t.parts, sections=tuple(dict.fromkeys(t.sections)))
 
 
 def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool = True,

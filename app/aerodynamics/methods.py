@@ -216,14 +216,6 @@ def body_yaw_moment_munk(k2k1: float, volume: float, base_area: float, base_arm:
     return -2.0 * k2k1 * (volume - base_area * base_arm) / (s_ref * b_ref)
 
 
-def tail_yaw_damping(cy_beta_tail: float | np.ndarray, arm_over_b: float | np.ndarray) -> np.ndarray:
-    """The vertical tail's C_nr [1/rad per rb/2V], DATCOM 7.4.3.3: 2 (C_Yβ)_V (l_v cos α + z_v sin α)²/b², its
-    side-force slope referred to S and its arm in the stability axes over the span (a yaw rate r meets the fin
-    at the sideslip −r l/V)."""
-    out: np.ndarray = 2.0 * np.asarray(cy_beta_tail) * np.asarray(arm_over_b) ** 2
-    return out
-
-
 def wing_profile_yaw_damping(taper: float, section_drag: float) -> float:
     """The profile-drag part of a straight-tapered wing's C_nr [1/rad per rb/2V] on its own area and span, the
     term DATCOM 7.1.3.3 reads from its chart of C_nr/C_D0: by strips, −(4/(S b²)) c_d0 ∫ c y² dy, a yaw rate
@@ -248,15 +240,6 @@ def wing_yaw_roll_per_dihedral(aspect: float, quarter_sweep: float) -> float:
     """ΔC_lr/Γ [1/rad per rb/2V, per radian of dihedral] of a wing, DATCOM 7.1.3.2: (1/12) π A sin Λ/(A + 4 cos Λ),
     Λ the quarter-chord sweep (nothing on a straight wing)."""
     return math.pi * aspect * math.sin(quarter_sweep) / (12.0 * (aspect + 4.0 * math.cos(quarter_sweep)))
-
-
-def tail_yaw_roll(cy_beta_tail: float | np.ndarray, arm_over_b: float | np.ndarray,
-                  height_over_b: float | np.ndarray) -> np.ndarray:
-    """The vertical tail's C_lr [1/rad per rb/2V], DATCOM 7.4.3.2: −2 (C_Yβ)_V (l_v cos α + z_v sin α)(z_v cos α −
-    l_v sin α)/b², its side-force slope referred to S, its arm and height in the stability axes over the span (the
-    side force of the sideslip −r l/V a yaw rate meets it at, acting at its height)."""
-    out: np.ndarray = -2.0 * np.asarray(cy_beta_tail) * np.asarray(arm_over_b) * np.asarray(height_over_b)
-    return out
 
 
 def wing_zero_lift_moment(aspect: float, quarter_sweep: float, section_moment: float) -> float:

@@ -18,6 +18,7 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Crank, Panel
 from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.rotary import FinArm, fin_rotary
 from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
 from app.aerodynamics.vortex import (
     converged,
@@ -228,7 +229,7 @@ def test_the_rolling_moment_due_to_yaw_rate_against_datcom() -> None:
     assert all(v > 0 for v in ours.values())
     assert e.sections["Cl_r"][-1] == "7.4.3.2"
     # the fin's term alone: positive with the fin above the moment centre
-    assert float(m.tail_yaw_roll(-0.2, 0.5, 0.08)) > 0.0
+    assert fin_rotary((FinArm(-0.2, 5.0, 0.8),), (0.0,), 10.0)["Cl_r"][0] > 0.0
 
 
 def test_the_twist_terms_tend_to_strip_theory_and_move_the_citations_zero_lift() -> None:
