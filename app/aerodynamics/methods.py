@@ -96,23 +96,6 @@ def nose_lift_slope(k2_k1: float, area_at_end: float, s_ref: float) -> float:
     return 2.0 * k2_k1 * area_at_end / s_ref
 
 
-def downwash_gradient(aspect: float, taper: float, tan_quarter_sweep: float, h_over_b: float, l_over_b: float,
-                      slope_ratio: float) -> float:
-    """dε/dα at the horizontal tail, DATCOM 4.4.1 (subsonic, the linear range):
-
-        dε/dα = 4.44 [K_A K_λ K_H √cos Λ_c/4]^1.19 · (C_Lα)_M / (C_Lα)_M=0,
-        K_A = 1/A − 1/(1 + A^1.7),  K_λ = (10 − 3λ)/7,  K_H = (1 − |h_H/b|) / (2 l_H/b)^(1/3),
-
-    with the wing's aspect ratio, taper and quarter-chord sweep, h_H the height of the tail above the wing's
-    root-chord plane and l_H the distance from the wing's to the tail's quarter-chord point of the mean
-    aerodynamic chord, both over the wing span b."""
-    ka = 1.0 / aspect - 1.0 / (1.0 + aspect ** 1.7)
-    kl = (10.0 - 3.0 * taper) / 7.0
-    kh = (1.0 - abs(h_over_b)) / (2.0 * l_over_b) ** (1.0 / 3.0)
-    cos_sweep = 1.0 / math.sqrt(1.0 + tan_quarter_sweep ** 2)
-    return float(4.44 * (ka * kl * kh * math.sqrt(cos_sweep)) ** 1.19 * slope_ratio)
-
-
 def wing_pitch_rate_lift(lift_slope: float, x_ac_aft_of_cg_over_c: float) -> float:
     """C_Lq of a wing [1/rad] per its own area and mean chord, DATCOM 7.1.1.1 (subsonic):
     C_Lq = (½ + 2 x̄/c̄) C_Lα, x̄ the distance of the aerodynamic centre aft of the moment centre."""
@@ -214,32 +197,6 @@ def body_yaw_moment_munk(k2k1: float, volume: float, base_area: float, base_arm:
     ahead of the base: −2 (k₂ − k₁) [V − S_base l_base]/(S b), V [m³] the body's volume and S_base [m²] its base
     area. Destabilising (negative) for any body longer than it is wide."""
     return -2.0 * k2k1 * (volume - base_area * base_arm) / (s_ref * b_ref)
-
-
-def wing_profile_yaw_damping(taper: float, section_drag: float) -> float:
-    """The profile-drag part of a straight-tapered wing's C_nr [1/rad per rb/2V] on its own area and span, the
-    term DATCOM 7.1.3.3 reads from its chart of C_nr/C_D0: by strips, −(4/(S b²)) c_d0 ∫ c y² dy, a yaw rate
-    slowing the right half's air (V − r y) and its drag with it; −c_d0 (1 + 3λ)/(6 (1 + λ)) for taper λ
-    (−c_d0/3 untapered)."""
-    return -section_drag * (1.0 + 3.0 * taper) / (6.0 * (1.0 + taper))
-
-
-def wing_yaw_roll_mach_factor(aspect: float, mach: float, cos_quarter_sweep: float) -> float:
-    """(C_lr/C_L)_M / (C_lr/C_L)_M=0 of a wing, DATCOM 7.1.3.2's compressibility correction of its zero-Mach chart:
-    [1 + A(1 − B²)/(2B(AB + 2 cos Λ)) + (AB + 2 cos Λ)/(AB + 4 cos Λ) tan²Λ/8] / [1 + (A + 2 cos Λ)/(A + 4 cos Λ)
-    tan²Λ/8], B = √(1 − M² cos² Λ), Λ the quarter-chord sweep."""
-    c = cos_quarter_sweep
-    t2 = (1.0 - c * c) / (c * c)
-    b = math.sqrt(1.0 - mach * mach * c * c)
-    ab = aspect * b
-    top = 1.0 + aspect * (1.0 - b * b) / (2.0 * b * (ab + 2.0 * c)) + (ab + 2.0 * c) / (ab + 4.0 * c) * t2 / 8.0
-    return top / (1.0 + (aspect + 2.0 * c) / (aspect + 4.0 * c) * t2 / 8.0)
-
-
-def wing_yaw_roll_per_dihedral(aspect: float, quarter_sweep: float) -> float:
-    """ΔC_lr/Γ [1/rad per rb/2V, per radian of dihedral] of a wing, DATCOM 7.1.3.2: (1/12) π A sin Λ/(A + 4 cos Λ),
-    Λ the quarter-chord sweep (nothing on a straight wing)."""
-    return math.pi * aspect * math.sin(quarter_sweep) / (12.0 * (aspect + 4.0 * math.cos(quarter_sweep)))
 
 
 def wing_zero_lift_moment(aspect: float, quarter_sweep: float, section_moment: float) -> float:

@@ -19,9 +19,7 @@ from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Crank, Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.rotary import FinArm, fin_rotary
-from app.aerodynamics.tail_lattice import fin_side_force_slope_converged
 from app.aerodynamics.vortex import (
-    converged,
     induced_drag_factor,
     roll_damping,
     sideslip_converged,
@@ -67,22 +65,6 @@ def test_a_vertical_tail_alone_acts_at_its_arm() -> None:
         # DATCOM keeps the arm l_v at every α; the stability axes turn it, l_v cos α + z_v sin α (+3 % at 8°)
         assert dn / dy == pytest.approx(cnb[0.0] / cyb[0.0], rel=0.005 if a == 0.0 else 0.04)
         assert dl / dy == pytest.approx(clb[a] / cyb[a], rel=0.01)
-
-
-def test_the_fin_lattice_against_its_limits_and_the_end_plate_chart() -> None:
-    """The fin alone is 4.1.3.2's wing of the panel's own aspect ratio (within 5 %); a wide plate at its root
-    makes it the panel with its mirror image (within 10 % on the coarse plate used here); and a horizontal tail
-    helps most at the fin's root or tip, least half-way up, the shape of DATCOM 5.3.1.1's chart of A_v(HB)/A_v(B)
-    against z_H/b_v."""
-    fin, tail = _panel("Navion", "VTPLNF"), _panel("Navion", "HTPLNF")
-    alone = fin_side_force_slope_converged(fin, None)
-    assert alone == pytest.approx(m.lift_curve_slope(fin.aspect / 2, 0.0, 2 * math.pi, fin.tan_sweep(0.5)), rel=0.05)
-    wide = Panel(3 * fin.root_chord, 3 * fin.root_chord, 6 * fin.semispan, 6 * fin.semispan, 0.0, 0.0,
-                 x_apex=fin.x_apex - fin.root_chord, z=fin.z)
-    mirrored = converged(fin).cl_alpha
-    assert alone < fin_side_force_slope_converged(fin, wide, n_span=8) == pytest.approx(mirrored, rel=0.10)
-    at = {t: fin_side_force_slope_converged(fin, replace(tail, z=fin.z + t * fin.semispan)) for t in (0.0, 0.5, 1.0)}
-    assert at[0.5] < at[1.0] and at[0.5] < at[0.0] and at[0.5] == pytest.approx(alone, rel=0.05)
 
 
 def test_the_sideslip_lattice_against_datcoms_wing_and_tail_alone() -> None:
@@ -198,9 +180,6 @@ def test_the_yaw_rate_rolling_moment_lattice_tends_to_strip_theory() -> None:
         assert yaw_roll_per_lift(Panel(1.0, taper, 6.0 * (1.0 + taper) / 4.0, 1.0, 0.0, 0.25)) < 0.95 * strip
     swept = [yaw_roll_per_lift(Panel(1.0, 0.5, 4.5, 4.5, math.radians(d), 0.25)) for d in (0.0, 20.0, 40.0, 60.0)]
     assert swept == sorted(swept)
-    assert m.wing_yaw_roll_mach_factor(6.0, 0.0, 0.8) == pytest.approx(1.0, rel=1e-12)
-    assert m.wing_yaw_roll_mach_factor(6.0, 0.6, 0.8) > 1.0
-    assert m.wing_yaw_roll_per_dihedral(6.0, 0.0) == 0.0
 
 
 def test_the_rolling_moment_due_to_yaw_rate_against_datcom() -> None:
@@ -323,17 +302,6 @@ def test_a_body_with_its_horizontal_tail_against_example_3() -> None:
     assert e.values["Cm_q"][0][j] < 0 < e.values["CL_q"][0][j]
 
 
-def test_the_profile_drag_yaw_damping_is_the_strip_integral() -> None:
-    """−(4/(S b²)) c_d0 ∫ c y² dy: −c_d0/3 untapered, and the closed form for taper λ equal to the quadrature."""
-    assert m.wing_profile_yaw_damping(1.0, 0.01) == pytest.approx(-0.01 / 3, rel=1e-12)
-    for taper in (0.0, 0.3, 0.7):
-        y = np.linspace(-1.0, 1.0, 20001)  # s = 1, root chord 1
-        chord = 1.0 - (1.0 - taper) * np.abs(y)
-        area, span = 1.0 + taper, 2.0
-        strips = -4.0 / (area * span ** 2) * 0.01 * float(np.trapezoid(chord * y ** 2, y))
-        assert m.wing_profile_yaw_damping(taper, 0.01) == pytest.approx(strips, rel=1e-6)
-
-
 @settings(max_examples=15, deadline=None)
 @given(st.floats(1e-3, 1e3), st.floats(0.0, 0.6), st.floats(0.0, 50.0))
 def test_the_lattices_do_not_depend_on_the_size_of_the_geometry(scale: float, mach: float, sweep_deg: float) -> None:
@@ -350,13 +318,9 @@ def test_the_lattices_do_not_depend_on_the_size_of_the_geometry(scale: float, ma
 
     wing = Panel(1.0, 0.4, 3.0, 2.7, math.radians(sweep_deg), 0.25)
     cranked = replace(wing, crank=Crank(1.2, 0.5, 0.8, 1.9, 0.35))
-    fin = Panel(1.0, 0.45, 0.9, 0.75, math.radians(sweep_deg), 0.25, x_apex=3.0)
-    tail = Panel(0.6, 0.3, 1.2, 1.0, math.radians(sweep_deg), 0.25, x_apex=3.3)
     for f in (lambda p: sideslip_converged(p, mach).per_lift, lambda p: sideslip_converged(p, mach).per_dihedral,
               lambda p: yaw_damping_per_lift_squared(p, mach), lambda p: induced_drag_factor(p, mach),
               yaw_roll_per_lift, lambda p: twist(p).zero_lift, lambda p: twist(p).moment, lambda p: twist(p).yaw_roll,
               lambda p: roll_damping(p, mach, 0.9)):
         assert f(sized(wing)) == pytest.approx(f(wing), rel=1e-9)
         assert f(sized(cranked)) == pytest.approx(f(cranked), rel=1e-9)
-    assert fin_side_force_slope_converged(sized(fin), sized(tail), mach) == pytest.approx(
-        fin_side_force_slope_converged(fin, tail, mach), rel=1e-9)

@@ -12,7 +12,14 @@ import numpy as np
 import pytest
 
 from app.aerodynamics import estimate
-from app.aerodynamics.rotary import FinArm, fin_rotary, side_force_per_lift, suction_factor, yaw_per_lift
+from app.aerodynamics.rotary import (
+    FinArm,
+    fin_rotary,
+    side_force_per_lift,
+    suction_factor,
+    yaw_per_lift,
+    yaw_roll_per_lift,
+)
 from app.configurations.deck import parse_deck
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
@@ -82,6 +89,19 @@ def test_the_suction_factor_closed_form() -> None:
         assert kay[5] == 1.0
         assert kay[4] == pytest.approx((1 - k * a) / (1 - a / (math.pi * aspect)), rel=1e-3)
     assert suction_factor(alpha, cl, cl * np.tan(alpha), 0.0, aspect)[3] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_yaw_rate_rolling_moments_mach_correction() -> None:
+    """7.1.3.2's (C_lr/C_L)_M is its zero-Mach nomograph's times the compressibility factor [1 + A(1 − B²)/(2B(AB +
+    2 cos Λ)) + (AB + 2 cos Λ)/(AB + 4 cos Λ) tan²Λ/8]/[1 + (A + 2 cos Λ)/(A + 4 cos Λ) tan²Λ/8], B = √(1 − M²
+    cos² Λ): the ratio of Mach 0.6's to Mach 0's is that closed form, above 1."""
+    aspect, c = 6.0, 0.8
+    t2, b = (1 - c * c) / (c * c), math.sqrt(1 - 0.36 * c * c)
+    factor = (1 + aspect * (1 - b * b) / (2 * b * (aspect * b + 2 * c)) + (aspect * b + 2 * c) / (aspect * b + 4 * c)
+              * t2 / 8) / (1 + (aspect + 2 * c) / (aspect + 4 * c) * t2 / 8)
+    ratio = yaw_roll_per_lift(aspect, 0.5, math.acos(c), 0.6) / yaw_roll_per_lift(aspect, 0.5, math.acos(c), 0.0)
+    assert factor > 1.0
+    assert ratio == pytest.approx(factor, rel=1e-12)
 
 
 def test_the_fins_rotary_terms() -> None:
