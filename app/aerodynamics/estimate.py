@@ -167,6 +167,7 @@ class _Layout:
     body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
     incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry)
+    wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
 
     @property
     def zero_w(self) -> float:
@@ -206,7 +207,8 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     def slopes(namelist: str, surface: str, panel: Panel) -> tuple[float, ...]:
         return section_slopes(rd, namelist, machs, surface, naca, chord_reynolds(rd, machs, panel))
 
-    wing_slopes = slopes("WGSCHR", "W", wing)
+    wing_reynolds = chord_reynolds(rd, machs, wing)
+    wing_slopes = section_slopes(rd, "WGSCHR", machs, "W", naca, wing_reynolds)
     tail_slopes = slopes("HTSCHR", "H", tail) if tail is not None else ()
     fin_slopes = slopes("VTSCHR", "V", fin) if fin is not None else ()
     ventral_slopes = slopes("VFSCHR", "F", ventral) if ventral is not None else ()
@@ -241,7 +243,7 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
                    delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
                    incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")))
-                   if canard else (0.0, 0.0))
+                   if canard else (0.0, 0.0), wing_reynolds=wing_reynolds)
 
 
 @dataclass
@@ -440,18 +442,40 @@ def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: flo
     return 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
 
 
+def _wing_zero_lift_drag(rd: NamelistReader, cfg: _Layout, mach: float, naca: Mapping[str, str],
+                         reynolds_per_m: float | None) -> tuple[float, dict[str, float]] | None:
+    """The wing's C_D0 (4.1.5.1, ``drag.zero_lift_drag``) on S at ``mach``; None, noted, without its Reynolds number
+    or section thickness."""
+    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.s_ref, reynolds_per_m)
+
+
+def _configuration_zero_lift_drag(rd: NamelistReader, cfg: _Layout, mach: float, naca: Mapping[str, str],
+                                  reynolds_per_m: float | None,
+                                  wing: tuple[float, dict[str, float]] | None) -> tuple[float, dict[str, float]] | None:
+    """The configuration's C_D0 and its parts (the body's, 4.2.3.1, then each surface's, 4.1.5.1), the wing's
+    ``wing`` (``_wing_zero_lift_drag``) among them; None, noted, where a component's is not estimated."""
+    if wing is None:
+        return None
+    body = zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.s_ref, reynolds_per_m)
+    tails = zero_lift_drag(rd, mach, None, ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else [])
+                           + ([("VTSCHR", "V", cfg.fin, True)] if cfg.fin is not None else [])
+                           + ([("VFSCHR", "F", cfg.ventral, True)] if cfg.ventral is not None else []),
+                           naca, cfg.s_ref, reynolds_per_m)
+    if body is None or tails is None:
+        return None
+    parts = {**body[1], **wing[1], **tails[1]}
+    return sum(parts.values()), parts
+
+
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
-          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables,
-          along: _Along | None = None) -> tuple[float, float] | None:
-    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1) and the wing's drag due to lift (4.1.5.2) along its
-    C_L (``along``: the wing-body's lift and local slope at each α, else linear); the wing's own (C_D0, C_Di/C_L²)
-    on its area, for the rotary derivatives (None without a drag estimate)."""
+          naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables, along: _Along | None,
+          wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
+    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1; the wing's ``wing_cd0``) and the wing's drag due to
+    lift (4.1.5.2) along its C_L (``along``: the wing-body's lift and local slope at each α, else linear); the
+    wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a drag estimate)."""
     wing, s_ref = cfg.wing, cfg.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
-    surfaces = [("WGSCHR", "W", wing, False)] + ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else []) \
-        + ([("VTSCHR", "V", cfg.fin, True)] if cfg.fin is not None else []) \
-        + ([("VFSCHR", "F", cfg.ventral, True)] if cfg.ventral is not None else [])
-    cd0 = zero_lift_drag(rd, mach, cfg.body, surfaces, naca, s_ref, reynolds_per_m)
+    cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, wing_cd0)
     if cd0 is None:
         return None
     if along is None:
@@ -494,7 +518,7 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
     deltay = rd.raw("WGSCHR", "DELTAY")
     section = panel_section(deltay if isinstance(deltay, float) else None,
                             clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("W"),
-                            chord_reynolds(rd, (mach,), cfg.wing)[0])
+                            cfg.wing_reynolds[i])
     if section is None:
         rd.notes.append("CL linear in α: the wing section's leading-edge sharpness and maximum lift ($WGSCHR DELTAY "
                         "and CLMAX, or a NACA card read) are not known, so DATCOM 4.1.3.3/4.1.3.4 are not applied")
@@ -541,9 +565,10 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     t.per_alpha = {}
     tail_lateral = None
     cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
-    if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
-        cd0 = None if cfg.canard else zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca,
-                                                     cfg.s_ref, reynolds_per_m)
+    # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
+    wake = cfg.tail is not None and not cfg.canard
+    cd0 = _wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
+    if cfg.tail is not None:
         tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
                                           None if cd0 is None else cd0[1]["CD0_W"], t, along)
         if not cfg.canard:
@@ -577,7 +602,8 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     lat_parts = _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t, reynolds,
                          (upper, lower) if upper is not None and lower is not None else None)
-    drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t, along)
+    drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t, along,
+                 cd0 if wake else _wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m))
     _rotary(cfg, i, mach, kappa_w, wb, alphas_rad, drag, lat_parts, t, along)
 
 
