@@ -62,14 +62,6 @@ class Chart:
             raise ValueError(f"{self.name}: one extrapolation flag per argument ({n})")
         return _look(self.tree, tuple(float(v) for v in x), lo, hi, 0)
 
-    def line(self, x: float) -> float:
-        """A one-argument chart at ``x``, held at its end values beyond them."""
-        return self(x)
-
-    def grid(self, x1: float, x2: float) -> float:
-        """A two-argument chart at (``x1``, ``x2``), held at its end values beyond them."""
-        return self(x1, x2)
-
 
 def _look(node: _Node, x: tuple[float, ...], below: tuple[int, ...], above: tuple[int, ...], k: int) -> float:
     total = 0.0

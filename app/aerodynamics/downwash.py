@@ -98,7 +98,7 @@ class Downwash:
 def separates_at_leading_edge(sweep_c4: float, delta_y: float) -> bool:
     """Whether the wing's flow separates at its leading edge (4.4.1-68A): its section's Δy [% chord] below the
     chart's threshold at its quarter-chord sweep [rad] (DWASH lines 8777-8779)."""
-    return chart("4.4.1-68A_separation_type").line(math.degrees(sweep_c4)) > delta_y
+    return chart("4.4.1-68A_separation_type")(math.degrees(sweep_c4)) > delta_y
 
 
 def table_value(x: float, xs: Sequence[float], ys: Sequence[float], below: int = 1,
@@ -175,7 +175,7 @@ def downwash(wing: WakeWing, tail: TailPlace, s_ref: float, alphas_deg: Sequence
                 - 0.5 * b_eff * math.tan(wing.dihedral)
             b_v = b_eff if cl_panels == 0.0 else \
                 b_eff - (b_eff - roll_up * b_eff) * math.sqrt(abs(x_v / (s * 0.56 * wing.aspect / cl_panels)))
-            ratio = max(0.0, ratio68b.grid(abs(2.0 * a / b_v), 2.0 * tail.semispan / b_v))
+            ratio = max(0.0, ratio68b(abs(2.0 * a / b_v), 2.0 * tail.semispan / b_v))
         integral = sum(0.5 * (grid[k] - grid[k - 1]) * (gradient[k] + gradient[k - 1]) for k in range(1, na))
         eps.append(integral * ratio)
         ratios.append(ratio)
