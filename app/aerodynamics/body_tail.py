@@ -17,11 +17,13 @@ from dataclasses import dataclass, field
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import (
     Lifting,
+    Reference,
     apparent_mass,
     assemble,
     fin_arms,
     lift_and_moment,
     panels_on_body,
+    reference,
     surface_zero_lift,
 )
 from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
@@ -36,17 +38,13 @@ from app.aerodynamics.tail_lattice import junction
 @dataclass(frozen=True)
 class _BodyLayout:
     """A wingless configuration as the build-up reads it: the body, its tails, the reference geometry [m, m²] (the
-    deck's, required), the moment centre [m], section slopes per Mach [1/rad] and the body's slender-body slopes."""
+    deck's, required) and moment centre [m], section slopes per Mach [1/rad] and the body's slender-body slopes."""
 
     body: Body
     tail: Panel | None
     fin: Panel | None
     ventral: Panel | None
-    s_ref: float
-    c_ref: float
-    b_ref: float
-    x_cg: float
-    z_cg: float
+    ref: Reference
     tail_slopes: tuple[float, ...]
     fin_slopes: tuple[float, ...]
     ventral_slopes: tuple[float, ...]
@@ -68,12 +66,8 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
     tail = rd.panel("HTPLNF", "XH", "ZH") if rd.has("HTPLNF") else None
     fin = rd.panel("VTPLNF", "XV", "ZV") if rd.has("VTPLNF") else None
     ventral = ventral_fin(rd, fin is not None)
-    why = "required without a wing (there is no wing area or chord to default to)"
-    s_ref = rd.number("OPTINS", "SREF", why=why, positive=True) * rd.scale ** 2
-    c_ref = rd.number("OPTINS", "CBARR", length=True, why=why, positive=True)
-    b_ref = rd.number("OPTINS", "BLREF", length=True, why=why, positive=True)
-    x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
-    z_cg = rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default")
+    ref = reference(rd, None)
+    s_ref, c_ref, x_cg = ref.s_ref, ref.c_ref, ref.x_cg
     tail_slopes = section_slopes(rd, "HTSCHR", machs, "H", naca) if tail is not None else ()
     fin_slopes = section_slopes(rd, "VTSCHR", machs, "V", naca) if fin is not None else ()
     ventral_slopes = section_slopes(rd, "VFSCHR", machs, "F", naca) if ventral is not None else ()
@@ -88,7 +82,7 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
     length = body.length  # DATCOM's l_B: BLN + BLA where the deck gives them
     if isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
         length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
-    return _BodyLayout(body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, tail_slopes, fin_slopes,
+    return _BodyLayout(body, tail, fin, ventral, ref, tail_slopes, fin_slopes,
                        ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
                        body_pitch(body, length, k2k1, s_ref, c_ref, x_cg))
 
@@ -109,15 +103,15 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
     C_L and C_m, and the lateral derivatives (app/aerodynamics/lateral.py without a wing)."""
     tail = cfg.tail
     cl_alpha, cm_alpha = cfg.cn_alpha_b, cfg.cm_alpha_b
-    lifting = [Lifting(cfg.cn_alpha_b, 0.0, cfg.x_cg)]  # the body's lift, its moment a couple (below)
+    lifting = [Lifting(cfg.cn_alpha_b, 0.0, cfg.ref.x_cg)]  # the body's lift, its moment a couple (below)
     t.parts["CNa_body"].append(cfg.cn_alpha_b)
     t.parts["Cma_body"].append(cfg.cm_alpha_b)
     horizontal = None
     if tail is not None:
         # the tail's exposed panels on the body (4.1.3.2, 4.3.1.2) in the free stream: no wing, no downwash
-        ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, True)
+        ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, True)
         cla_h, kh, kb = ht.lift, ht.k_panels, ht.k_body
-        arm = (ht.x_ac - cfg.x_cg) / cfg.c_ref
+        arm = (ht.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref
         cl_alpha += cla_h
         cm_alpha -= cla_h * arm
         t.values["CL_q"].append(m.tail_pitch_rate_lift(cla_h, 1.0, arm) + cfg.body_pitch[0])
@@ -127,7 +121,7 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
         horizontal = Surface(tail, cla_h, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral,
                              cfg.zero_h)
         lifting.append(Lifting(cla_h, cfg.zero_h, ht.x_ac))
-    for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref,
+    for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref,
                                                             cfg.cm_alpha_b), strict=True):
         t.coefficients[k].append(coefficient)
     t.values["CL_alpha"].append(cl_alpha)
@@ -137,9 +131,9 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
             t.values[k].append(v)
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
-    lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref,
-                  cfg.x_cg, cfg.z_cg, ventral)
-    rotary = fin_rotary(fin_arms(lat.parts), alphas_rad, cfg.b_ref)  # the vertical panels' C_nr, C_lr
+    lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.ref.s_ref, cfg.ref.b_ref, cfg.ref.c_ref,
+                  cfg.ref.x_cg, cfg.ref.z_cg, ventral)
+    rotary = fin_rotary(fin_arms(lat.parts), alphas_rad, cfg.ref.b_ref)  # the vertical panels' C_nr, C_lr
     for k, got in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
                    ("Cn_r", tuple(float(x) for x in rotary["Cn_r"])), ("Cl_r", tuple(float(x) for x in rotary["Cl_r"]))):
         if k in t.by_alpha:
@@ -207,5 +201,4 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
     for i, mach in enumerate(machs):
         _body_tail_at(cfg, i, mach, alphas_rad, t)
     config, sections = _body_tail_sections(rd, cfg, t)
-    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.s_ref, cfg.b_ref,
-                    cfg.c_ref, (cfg.x_cg, cfg.z_cg))
+    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref)

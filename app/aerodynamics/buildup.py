@@ -1,7 +1,7 @@
 """The pieces both build-ups share, the wing's (``app.aerodynamics.estimate``) and the wingless body's
-(``app.aerodynamics.body_tail``) (docs/estimation.md, "The methods"): a surface's exposed panels on the body, the
-body's apparent-mass factor, the lift and pitching moment of the lifting parts at each α, the vertical panels
-for their rotary terms, and the answer's assembly.
+(``app.aerodynamics.body_tail``) (docs/estimation.md, "The methods"): the reference geometry, a surface's exposed
+panels on the body, the body's apparent-mass factor, the lift and pitching moment of the lifting parts at each α,
+the vertical panels for their rotary terms, and the answer's assembly.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m].
 """
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from types import MappingProxyType
 from typing import NamedTuple
 
@@ -21,6 +22,37 @@ from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import FinArm
 from app.aerodynamics.vortex import twist
+
+
+@dataclass(frozen=True)
+class Reference:
+    """What the coefficients are referred to: the reference area S [m²], chord c̄ and span b [m], and the moment
+    centre (x, z) [m] in the deck's axes."""
+
+    s_ref: float
+    c_ref: float
+    b_ref: float
+    x_cg: float
+    z_cg: float
+
+
+def reference(rd: NamelistReader, wing: Panel | None) -> Reference:
+    """The case's ``Reference``: $OPTINS SREF, CBARR, BLREF, for a wing each defaulting (noted) to its theoretical
+    area, mean aerodynamic chord and span, required without one; the moment centre $SYNTHS XCG, ZCG (DATCOM's
+    default 0, noted)."""
+    if wing is not None:
+        s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area",
+                          positive=True) * rd.scale ** 2
+        c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord",
+                          positive=True)
+        b_ref = rd.number("OPTINS", "BLREF", wing.span / rd.scale, length=True, why="the wing span", positive=True)
+    else:
+        why = "required without a wing (there is no wing area or chord to default to)"
+        s_ref = rd.number("OPTINS", "SREF", why=why, positive=True) * rd.scale ** 2
+        c_ref = rd.number("OPTINS", "CBARR", length=True, why=why, positive=True)
+        b_ref = rd.number("OPTINS", "BLREF", length=True, why=why, positive=True)
+    return Reference(s_ref, c_ref, b_ref, rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default"),
+                     rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default"))
 
 
 class PanelsOnBody(NamedTuple):
@@ -134,8 +166,8 @@ def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], 
 
 def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alphas_deg: tuple[float, ...],
              values: Mapping[str, Sequence[float]], by_alpha: Mapping[str, Sequence[tuple[float, ...]]],
-             sections: Mapping[str, tuple[str, ...]], parts: Mapping[str, Sequence[float]], s_ref: float,
-             b_ref: float, c_ref: float, moment_centre: tuple[float, float]) -> Estimate:
+             sections: Mapping[str, tuple[str, ...]], parts: Mapping[str, Sequence[float]],
+             ref: Reference) -> Estimate:
     """The answer: ``values`` (one per Mach, constant over the α range) and ``by_alpha`` (per Mach, one per α)
     as one table per Mach and α, the sections of each, the parts given, and the reader's notes once each."""
     table = {k: tuple(tuple(x for _ in alphas_deg) for x in v) for k, v in values.items()}
@@ -144,5 +176,5 @@ def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alp
     return Estimate(configuration=configuration, machs=tuple(machs), alphas_deg=alphas_deg,
                     values=MappingProxyType(table), sections=MappingProxyType({k: sections[k] for k in table}),
                     parts=MappingProxyType({k: tuple(v) for k, v in parts.items() if v}),
-                    s_ref=s_ref, b_ref=b_ref, c_ref=c_ref, moment_centre=moment_centre,
+                    s_ref=ref.s_ref, b_ref=ref.b_ref, c_ref=ref.c_ref, moment_centre=(ref.x_cg, ref.z_cg),
                     notes=tuple(dict.fromkeys(rd.notes)))

@@ -26,12 +26,14 @@ from app.aerodynamics.body_tail import estimate_body_tail
 from app.aerodynamics.buildup import (
     Lifting,
     PanelsOnBody,
+    Reference,
     ZeroLift,
     apparent_mass,
     assemble,
     fin_arms,
     lift_and_moment,
     panels_on_body,
+    reference,
     surface_zero_lift,
 )
 from app.aerodynamics.canard import canard_vortex
@@ -145,11 +147,7 @@ class _Layout:
     tail: Panel | None
     fin: Panel | None
     ventral: Panel | None
-    s_ref: float
-    c_ref: float
-    b_ref: float
-    x_cg: float
-    z_cg: float
+    ref: Reference
     dihedral: float  # [rad] the wing's
     tail_dihedral: float  # [rad]
     eta: float  # q_H/q
@@ -194,13 +192,8 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     slopes (at each surface's exposed-MAC Reynolds number from the deck's RNNUB, ``drag.chord_reynolds``) and zero
     lift, every default assumed noted in the order it is read."""
     wing, body, tail, fin, ventral = _surfaces(rd)
-    s_ref = rd.number("OPTINS", "SREF", wing.area / rd.scale ** 2, why="the theoretical wing area",
-                      positive=True) * rd.scale ** 2
-    c_ref = rd.number("OPTINS", "CBARR", wing.mac / rd.scale, length=True, why="the wing's mean aerodynamic chord",
-                      positive=True)
-    b_ref = rd.number("OPTINS", "BLREF", wing.span / rd.scale, length=True, why="the wing span", positive=True)
-    x_cg = rd.number("SYNTHS", "XCG", 0.0, length=True, why="DATCOM's default")
-    z_cg = rd.number("SYNTHS", "ZCG", 0.0, length=True, why="DATCOM's default")
+    ref = reference(rd, wing)
+    s_ref, c_ref = ref.s_ref, ref.c_ref
     dihedral = math.radians(rd.number("WGPLNF", "DHDADI", 0.0, why="no dihedral"))
     eta = 1.0  # the zero-lift moment's; q_H/q at each α: app/aerodynamics/downwash.py
 
@@ -237,7 +230,7 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
                         "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x); the main "
                         "wing's C_lp in full (b_W/b_H < 1.5)" + ("" if wing.tip_chord == 0.0 else
                         "; DATCOM gives a canard of non-zero taper no α̇ term of the main wing, the estimate 7.4.1.4's"))
-    return _Layout(wing, body, tail, fin, ventral, s_ref, c_ref, b_ref, x_cg, z_cg, dihedral, tail_dihedral, eta,
+    return _Layout(wing, body, tail, fin, ventral, ref, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
                    delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
@@ -269,12 +262,12 @@ class _Tables:
 
 def _wing_body(cfg: _Layout, mach: float, slope: float) -> PanelsOnBody:
     """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
-    panels = panels_on_body(cfg.wing, slope, mach, cfg.s_ref, cfg.body is not None)
+    panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None)
     if cfg.body is None:
         return panels
     x_nose_end = cfg.wing.exposed().x_apex
     area_end = cfg.body.area_at(x_nose_end)
-    nose = m.nose_lift_slope(cfg.k2k1, area_end, cfg.s_ref)
+    nose = m.nose_lift_slope(cfg.k2k1, area_end, cfg.ref.s_ref)
     x_nose = x_nose_end - cfg.body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
     total = panels.lift + nose
     return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + nose * x_nose) / total)
@@ -289,20 +282,21 @@ def _wing_body_pitch(cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, t: _Ta
                  ("K_B(W)", wb.k_body)):
         t.parts[k].append(v)
     e = cfg.wing.exposed()
-    x_bar = (e.x_quarter_mac() - cfg.x_cg) / e.mac
+    x_bar = (e.x_quarter_mac() - cfg.ref.x_cg) / e.mac
     k_sum = wb.k_panels + wb.k_body
-    cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.c_ref
+    cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.ref.c_ref
     cm_q_w = m.wing_pitch_damping(cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
-                                  math.atan(e.tan_sweep(0.25)), x_bar, mach) * e.area / cfg.s_ref * (e.mac / cfg.c_ref) ** 2
+                                  math.atan(e.tan_sweep(0.25)), x_bar, mach) \
+        * e.area / cfg.ref.s_ref * (e.mac / cfg.ref.c_ref) ** 2
     t.part("Cmq_W_exposed", cm_q_w)
     cm_q = k_sum * cm_q_w
     if cfg.body is not None:
-        cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.s_ref, cfg.c_ref, cfg.x_cg)[:2]
+        cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)[:2]
         t.part("CLq_body", cl_q_b)
         t.part("Cmq_body", cm_q_b)
         cl_q += cl_q_b
         cm_q += cm_q_b
-    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.x_cg) / cfg.c_ref, "CL_q": cl_q, "Cm_q": cm_q,
+    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref, "CL_q": cl_q, "Cm_q": cm_q,
             "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
 
 
@@ -321,19 +315,19 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``):
     4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
-    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None)
+    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, cfg.body is not None)
     cla_h, xac_h = ht.lift, ht.x_ac
-    arm = (xac_h - cfg.x_cg) / cfg.c_ref
+    arm = (xac_h - cfg.ref.x_cg) / cfg.ref.c_ref
     if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
         vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
-                               cfg.eta, cfg.s_ref, *cfg.incidences)
+                               cfg.eta, cfg.ref.s_ref, *cfg.incidences)
         t.part("canard_vortex_i", vortex.interference)
         t.part("canard_dCLa", vortex.lift_increment)
         flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, cfg.eta)
     else:  # the exposed wing's C_L over the case's schedule: along 4.1.3.3 where known, else linear in α
         wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
         wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
-        flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
+        flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                         along.stall_deg if along is not None else None, cd0_w)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
@@ -357,7 +351,7 @@ def _tail_roll_damping(cfg: _Layout, i: int, mach: float) -> float:
         return 0.0
     # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
     return m.tail_roll_damping(zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
-                               tail.area / cfg.s_ref, tail.span / cfg.b_ref) \
+                               tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) \
         * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
 
 
@@ -370,22 +364,22 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     DYN(45); its C_D0 and induced drag from ``drag``, (C_D0, C_Di/C_L²) on its own area), the horizontal tail's
     C_lp, the vertical panels' terms."""
     wing = cfg.wing
-    lift = wb.exposed * cfg.s_ref / wing.area
+    lift = wb.exposed * cfg.ref.s_ref / wing.area
     # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule (one α
     # included); the derivatives are then taken at the α asked for
     half = math.radians(0.5)
     alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
-    cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.s_ref / wing.area
+    cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
     cd = (cd0 or 0.0) + k_i * cl ** 2
     polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
-    geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.x_cg) / e.mac, wing.z - cfg.z_cg, cfg.dihedral,
+    geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,
                             math.degrees(cfg.at_zero_w.twist))
-    r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.s_ref, cfg.b_ref)
-    f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.b_ref)
+    r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
+    f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
     tail = _tail_roll_damping(cfg, i, mach)
     values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
               "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],
@@ -403,8 +397,9 @@ def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | N
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
-    lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref, cfg.x_cg,
-                  cfg.z_cg, ventral, reynolds_per_m, body_heights)
+    ref = cfg.ref
+    lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, ref.s_ref, ref.b_ref, ref.c_ref, ref.x_cg,
+                  ref.z_cg, ventral, reynolds_per_m, body_heights)
     for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta)):
         t.by_alpha[k].append(v)
     for k, x in lat.parts.items():
@@ -446,7 +441,7 @@ def _wing_zero_lift_drag(rd: NamelistReader, cfg: _Layout, mach: float, naca: Ma
                          reynolds_per_m: float | None) -> tuple[float, dict[str, float]] | None:
     """The wing's C_D0 (4.1.5.1, ``drag.zero_lift_drag``) on S at ``mach``; None, noted, without its Reynolds number
     or section thickness."""
-    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.s_ref, reynolds_per_m)
+    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.ref.s_ref, reynolds_per_m)
 
 
 def _configuration_zero_lift_drag(rd: NamelistReader, cfg: _Layout, mach: float, naca: Mapping[str, str],
@@ -456,11 +451,11 @@ def _configuration_zero_lift_drag(rd: NamelistReader, cfg: _Layout, mach: float,
     ``wing`` (``_wing_zero_lift_drag``) among them; None, noted, where a component's is not estimated."""
     if wing is None:
         return None
-    body = zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.s_ref, reynolds_per_m)
+    body = zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.ref.s_ref, reynolds_per_m)
     tails = zero_lift_drag(rd, mach, None, ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else [])
                            + ([("VTSCHR", "V", cfg.fin, True)] if cfg.fin is not None else [])
                            + ([("VFSCHR", "F", cfg.ventral, True)] if cfg.ventral is not None else []),
-                           naca, cfg.s_ref, reynolds_per_m)
+                           naca, cfg.ref.s_ref, reynolds_per_m)
     if body is None or tails is None:
         return None
     parts = {**body[1], **wing[1], **tails[1]}
@@ -473,7 +468,7 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
     """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1; the wing's ``wing_cd0``) and the wing's drag due to
     lift (4.1.5.2) along its C_L (``along``: the wing-body's lift and local slope at each α, else linear); the
     wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a drag estimate)."""
-    wing, s_ref = cfg.wing, cfg.s_ref
+    wing, s_ref = cfg.wing, cfg.ref.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, wing_cd0)
     if cd0 is None:
@@ -527,13 +522,13 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
     arcl = rd.raw("WGPLNF", "ARCL")
     stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e,
                        cfg.zero_w, min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT)
-    for k, v in (("CLmax_W_exposed", stall.cl_max * e.area / cfg.s_ref),
+    for k, v in (("CLmax_W_exposed", stall.cl_max * e.area / cfg.ref.s_ref),
                  ("alpha_CLmax_W", stall.alpha_span + cfg.zero_w), ("delta_y_W", section.delta_y),
                  ("clmax_section_W", section.clmax)):
         t.part(k, v)
     schedule = np.asarray(t.schedule)
     k_sum = wb.k_panels + wb.k_body
-    curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.s_ref \
+    curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.ref.s_ref \
         + (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
     at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
     rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
@@ -546,7 +541,7 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
         rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
                         "not written")
     def exposed(alphas: np.ndarray) -> np.ndarray:
-        out: np.ndarray = wing_lift(stall, slope_e, cfg.zero_w, alphas) * e.area / cfg.s_ref
+        out: np.ndarray = wing_lift(stall, slope_e, cfg.zero_w, alphas) * e.area / cfg.ref.s_ref
         return out
 
     return _Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at],
@@ -564,7 +559,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
-    cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
+    cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
     wake = cfg.tail is not None and not cfg.canard
     cd0 = _wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
@@ -587,7 +582,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
         cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
         cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
         t.per_alpha["CL_alpha"] = tuple(float(c + x) for c, x in zip(cl_alpha, extra, strict=True))
-        t.per_alpha["Cm_alpha"] = tuple(float(c - x * (wb.x_ac - cfg.x_cg) / cfg.c_ref)
+        t.per_alpha["Cm_alpha"] = tuple(float(c - x * (wb.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref)
                                         for c, x in zip(cm_alpha, extra, strict=True))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
@@ -714,5 +709,4 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         t.by_alpha.update(t.drag)
         sections.update({"CD": ("4.1.5.1", "4.1.5.2", "4.2.3.1"), "CD_alpha": ("4.1.5.2",)})
         rd.notes.extend(DRAG_NOTES)
-    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.s_ref, cfg.b_ref,
-                    cfg.c_ref, (cfg.x_cg, cfg.z_cg))
+    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref)
