@@ -2,7 +2,8 @@
 DATCOM methods (docs/estimation.md). The planform and body quantities the methods use (``planform``), the methods
 themselves, one function each (``methods``, with the vortex lattice of ``vortex`` and ``tail_lattice``), the
 namelists of one case read into them (``reader``), and the build-up of a case into its derivatives (``estimate``,
-``body_tail``, ``lateral``, ``drag``). Pure Python and numpy, like ``app.dynamics``: no database, no web; a DATCOM
+by its steps ``estimate_layout``, ``estimate_longitudinal``, ``estimate_lateral``, ``estimate_drag``; ``body_tail``
+without a wing; ``buildup``, what both share). Pure Python and numpy, like ``app.dynamics``: no database, no web; a DATCOM
 input deck is read into namelists by ``app.configurations.deck``, which the outer packages call."""
 
 from app.aerodynamics.estimate import LINEAR_ALPHA_DEG, MAX_MACH, UNMODELLED, estimate

@@ -1,5 +1,5 @@
-"""The estimate's build-up (app/aerodynamics/estimate.py): what it refuses, naming the namelist and variable, and
-what it says it assumed."""
+"""The estimate's build-up (app/aerodynamics/estimate.py and its steps, estimate_*.py): what it refuses, naming the
+namelist and variable, and what it says it assumed."""
 
 from __future__ import annotations
 
@@ -132,7 +132,8 @@ def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg:
         return estimate(nl, case.dim)
 
     a, b = at(x_cg), at(x_cg + dx)
-    # within 5 % c̄ of the neutral point C_mα is withheld (estimate.py): no transfer to check there
+    # within 5 % c̄ of the neutral point C_mα is withheld (estimate_longitudinal.longitudinal_sections): no transfer
+    # to check there
     assume("Cm_alpha" in a.values and "Cm_alpha" in b.values)  # type: ignore[attr-defined]
     assert b.values["CL_alpha"] == a.values["CL_alpha"]  # type: ignore[attr-defined]
     assert b.values["Cm_alpha"][0][0] == pytest.approx(  # type: ignore[attr-defined]

@@ -1,0 +1,121 @@
+"""The lateral-directional and rotary steps of the estimate of a wing configuration (docs/estimation.md, "The
+lateral derivatives", "The rotary derivatives"), one Mach at a time: C_Yβ, C_nβ, C_lβ at each α
+(``app.aerodynamics.lateral``), then C_lp, C_Yp, C_np, C_nr, C_lr along the wing's C_L and C_D
+(``app.aerodynamics.rotary``: the wing's, the horizontal tail's C_lp, the vertical panels' terms); and the sections
+of these derivatives, with what the configuration lacks left out and noted.
+
+Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from app.aerodynamics import methods as m
+from app.aerodynamics.buildup import PanelsOnBody, fin_arms
+from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
+from app.aerodynamics.estimate_longitudinal import Along
+from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.rotary import (
+    ROTARY_NOTES,
+    WingGeometry,
+    WingPolar,
+    fin_rotary,
+    wing_rotary,
+    zero_lift_roll_damping,
+)
+from app.aerodynamics.tail_lattice import junction
+from app.aerodynamics.vortex import induced_drag_factor
+
+
+def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],
+             t: Tables, reynolds_per_m: float | None = None,
+             body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> dict[str, float]:
+    """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
+    fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
+    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
+    ref = cfg.ref
+    lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, ref.s_ref, ref.b_ref, ref.c_ref, ref.x_cg,
+                  ref.z_cg, ventral, reynolds_per_m, body_heights)
+    for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta)):
+        t.by_alpha[k].append(v)
+    for k, x in lat.parts.items():
+        t.part(k, x)
+    t.lateral_sections = lat.sections
+    return lat.parts
+
+
+def _tail_roll_damping(cfg: Layout, i: int, mach: float) -> float:
+    """7.4.2.1's horizontal-tail term of C_lp (the tail's own at zero lift from 7.1.2.1's chart, as the wing's)."""
+    tail = cfg.tail
+    if tail is None:
+        return 0.0
+    # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
+    return m.tail_roll_damping(zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
+                               tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) \
+        * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
+
+
+def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
+            drag: tuple[float, float] | None, lat_parts: dict[str, float], t: Tables,
+            along: Along | None = None) -> None:
+    """C_lp, C_Yp, C_np, C_nr, C_lr at each α (app/aerodynamics/rotary.py): the wing's along its C_L and C_D (the
+    exposed panels' lift, along 4.1.3.3 where ``along`` knows it, else 4.1.3.2's straight line from the wing's zero
+    lift, on the theoretical wing's area, as DATCOM's wing arrays hold it in a wing-body: example 5's DUMP
+    DYN(45); its C_D0 and induced drag from ``drag``, (C_D0, C_Di/C_L²) on its own area), the horizontal tail's
+    C_lp, the vertical panels' terms."""
+    wing = cfg.wing
+    lift = wb.exposed * cfg.ref.s_ref / wing.area
+    # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule (one α
+    # included); the derivatives are then taken at the α asked for
+    half = math.radians(0.5)
+    alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
+    at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
+    cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
+    cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
+    cd = (cd0 or 0.0) + k_i * cl ** 2
+    polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
+    e = wing.exposed()
+    # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
+    geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,
+                            math.degrees(cfg.at_zero_w.twist))
+    r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
+    f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
+    tail = _tail_roll_damping(cfg, i, mach)
+    values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
+              "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],
+              "Cn_r": np.array(r.cn_r)[at] + f["Cn_r"]}
+    for k, v in values.items():
+        t.by_alpha[k].append(tuple(float(x) for x in v))
+    for k, x in r.parts.items():
+        t.part(k, x)
+    t.part("Clp_tail", tail)
+
+
+def lateral_sections(rd: NamelistReader, cfg: Layout, t: Tables, sections: dict[str, tuple[str, ...]]) -> None:
+    """The sections of the lateral derivatives; what the configuration lacks is left out, and noted."""
+    fin = cfg.fin
+    for name in LATERAL:
+        sections[name] = t.lateral_sections
+    fin_sections = ("5.3.1.1", "5.4.1.1") if fin is not None else ()
+    sections["Cl_p"] = sections["Cl_p"] + (("7.4.2.1",) if fin is not None and "7.4.2.1" not in sections["Cl_p"]
+                                           else ())
+    sections["CY_p"] = ("7.1.2.1",) + fin_sections + (("7.4.2.2",) if fin is not None else ())
+    sections["Cn_p"] = ("7.1.2.1", "7.1.2.3") + fin_sections + (("7.4.2.3",) if fin is not None else ())
+    sections["Cn_r"] = ("7.1.3.3",) + fin_sections + (("7.4.3.3",) if fin is not None else ())
+    sections["Cl_r"] = ("7.1.3.2",) + fin_sections + (("7.4.3.2",) if fin is not None else ())
+    rd.notes.extend(ROTARY_NOTES)
+    if not t.drag["CD"]:
+        rd.notes.append("no drag estimate: the wing's C_D0 is taken as 0 in Cn_r (7.1.3.3's C_nr/C_D0 term, with the "
+                        "induced drag alone) and Cl_p (7.1.2.1's -C_D0/8)")
+    if cfg.body is None and fin is None:
+        del t.by_alpha["CY_beta"]
+        rd.notes.append("wing alone: CY_beta is not estimated (the wing's side force at lift is not implemented)")
+    cranked = cfg.wing.crank is not None or (cfg.tail is not None and cfg.tail.crank is not None)
+    rd.notes.extend(lateral_notes(fin is not None, cfg.body is not None,
+                                  junction(fin, cfg.tail, cfg.fin_up)[2] if fin is not None else "none",
+                                  horizontal=cfg.tail is not None, reynolds="K_N" in t.parts, cranked=cranked,
+                                  ventral=cfg.ventral is not None))

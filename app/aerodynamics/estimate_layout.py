@@ -1,0 +1,146 @@
+"""The layout of a wing configuration as the estimate's build-up reads it (docs/estimation.md, "The methods"): the
+surfaces and body ($WGPLNF, $BODY, $HTPLNF, $VTPLNF, $VFPLNF; a canard configuration as DATCOM's convention has it),
+the reference geometry and moment centre (``buildup.reference``), each surface's section lift slopes per Mach at
+its exposed-MAC Reynolds number and its zero lift and zero-lift moment (4.1.4.1); and ``Tables``, what the steps of
+the build-up (``estimate_longitudinal``, ``estimate_lateral``, ``estimate_drag``) gather Mach by Mach.
+
+Pure Python: frozen dataclasses in and out. Lengths [m], angles [rad] unless named in degrees.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from app.aerodynamics.buildup import Reference, ZeroLift, apparent_mass, reference, surface_zero_lift
+from app.aerodynamics.drag import chord_reynolds
+from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
+
+DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
+LATERAL = ("CY_beta", "Cn_beta", "Cl_beta")  # varying with α (app/aerodynamics/lateral.py)
+ROTARY = ("Cl_p", "CY_p", "Cn_p", "Cn_r", "Cl_r")  # varying with α (app/aerodynamics/rotary.py)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A wing configuration as the build-up reads it: the surfaces and body, the reference geometry [m, m²] and
+    moment centre [m], each surface's section lift slopes [1/rad] per Mach and zero lift [rad]."""
+
+    wing: Panel
+    body: Body | None
+    tail: Panel | None
+    fin: Panel | None
+    ventral: Panel | None
+    ref: Reference
+    dihedral: float  # [rad] the wing's
+    tail_dihedral: float  # [rad]
+    eta: float  # q_H/q
+    wing_slopes: tuple[float, ...]
+    tail_slopes: tuple[float, ...]
+    fin_slopes: tuple[float, ...]
+    ventral_slopes: tuple[float, ...]
+    fin_up: bool
+    at_zero_w: ZeroLift
+    zero_h: float
+    cm0: float  # the surfaces' zero-lift moments, referred to S and c̄ (4.1.4.1)
+    k2k1: float  # the body's apparent-mass factor (0 without a body)
+    schedule: tuple[float, ...] = ()  # [deg] every α of the case (the downwash's table, 4.4.1)
+    delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
+    body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
+    canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
+    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry)
+    wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
+
+    @property
+    def zero_w(self) -> float:
+        return self.at_zero_w.alpha
+
+
+def _surfaces(rd: NamelistReader) -> tuple[Panel, Body | None, Panel | None, Panel | None, Panel | None]:
+    """The wing, body, horizontal and vertical tails and ventral fin (of a canard configuration, DATCOM's: the canard
+    the wing, the main wing the horizontal tail, app/aerodynamics/canard.py); a horizontal surface ahead of the wing
+    and smaller than it is refused, naming why."""
+    wing = rd.panel("WGPLNF", "XW", "ZW")
+    body = rd.body()
+    tail = rd.panel("HTPLNF", "XH", "ZH") if rd.has("HTPLNF") else None
+    fin = rd.panel("VTPLNF", "XV", "ZV") if rd.has("VTPLNF") else None
+    ventral = ventral_fin(rd, fin is not None)
+    if tail is not None and tail.x_quarter_mac() < wing.x_quarter_mac():
+        raise Refused("SYNTHS", "XH", "the horizontal surface is ahead of the wing: a canard is given as DATCOM's "
+                                      "convention has it, the canard as $WGPLNF and the main wing behind it $HTPLNF")
+    return wing, body, tail, fin, ventral
+
+
+def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> Layout:
+    """The configuration's surfaces, reference geometry ($OPTINS, or the wing's), moment centre ($SYNTHS), section
+    slopes (at each surface's exposed-MAC Reynolds number from the deck's RNNUB, ``drag.chord_reynolds``) and zero
+    lift, every default assumed noted in the order it is read."""
+    wing, body, tail, fin, ventral = _surfaces(rd)
+    ref = reference(rd, wing)
+    s_ref, c_ref = ref.s_ref, ref.c_ref
+    dihedral = math.radians(rd.number("WGPLNF", "DHDADI", 0.0, why="no dihedral"))
+    eta = 1.0  # the zero-lift moment's; q_H/q at each α: app/aerodynamics/downwash.py
+
+    def slopes(namelist: str, surface: str, panel: Panel) -> tuple[float, ...]:
+        return section_slopes(rd, namelist, machs, surface, naca, chord_reynolds(rd, machs, panel))
+
+    wing_reynolds = chord_reynolds(rd, machs, wing)
+    wing_slopes = section_slopes(rd, "WGSCHR", machs, "W", naca, wing_reynolds)
+    tail_slopes = slopes("HTSCHR", "H", tail) if tail is not None else ()
+    fin_slopes = slopes("VTSCHR", "V", fin) if fin is not None else ()
+    ventral_slopes = slopes("VFSCHR", "F", ventral) if ventral is not None else ()
+    # the angle of attack of each surface's zero lift (reader.zero_lift), with the first Mach's section slope
+    at_zero_w = surface_zero_lift(rd, "WGPLNF", "WGSCHR", "W", wing, wing_slopes[0], naca, "ALIW")
+    at_zero_h = None if tail is None else surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca,
+                                                             "ALIH")
+    tail_dihedral = math.radians(rd.number("HTPLNF", "DHDADI", 0.0, why="no dihedral")) if tail is not None else 0.0
+    # the surfaces' zero-lift moments about their quarter-MAC (4.1.4.1), referred to S and c̄
+    cm0 = at_zero_w.moment * wing.area * wing.mac / (s_ref * c_ref)
+    if tail is not None and at_zero_h is not None:
+        cm0 += eta * at_zero_h.moment * tail.area * tail.mac / (s_ref * c_ref)
+    k2k1 = apparent_mass(rd, body) if body is not None else 0.0
+    if body is not None:
+        rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
+                        "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
+                        "centre of pressure (an approximation of DATCOM 4.3.2.2)")
+    delta_y = rd.raw("WGSCHR", "DELTAY")
+    body_length = 0.0 if body is None else body.length
+    if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
+        body_length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
+    canard = tail is not None and tail.area > wing.area  # the larger surface behind: the main wing (DATCOM's canard)
+    if canard:
+        rd.notes.append("a canard configuration ($HTPLNF larger than $WGPLNF, behind it): the main wing's lift with the "
+                        "canard vortices' interference of DATCOM 4.4.1's canard method (at α = 0) in place of a "
+                        "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x); the main "
+                        "wing's C_lp in full (b_W/b_H < 1.5)" + ("" if wing.tip_chord == 0.0 else
+                        "; DATCOM gives a canard of non-zero taper no α̇ term of the main wing, the estimate 7.4.1.4's"))
+    return Layout(wing, body, tail, fin, ventral, ref, dihedral, tail_dihedral, eta,
+                   wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
+                   at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
+                   delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
+                   incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
+                               math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")))
+                   if canard else (0.0, 0.0), wing_reynolds=wing_reynolds)
+
+
+@dataclass
+class Tables:
+    """What the build-up gathers Mach by Mach: derivatives constant in α, those varying with it, the drag polar,
+    C_L and C_m, and the intermediate quantities (``parts``)."""
+
+    values: dict[str, list[float]] = field(default_factory=lambda: {d: [] for d in DERIVATIVES})
+    by_alpha: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {d: [] for d in LATERAL + ROTARY})
+    drag: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CD": [], "CD_alpha": []})
+    coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
+    lateral_sections: tuple[str, ...] = ()
+    schedule: tuple[float, ...] = ()  # [rad] the whole α schedule, the linear range's α among it (wing_lift)
+    parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
+        "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
+    )})
+
+    per_alpha: dict[str, tuple[float, ...]] = field(default_factory=dict)  # this Mach's terms varying with α
+
+    def part(self, name: str, value: float) -> None:
+        self.parts.setdefault(name, []).append(value)

@@ -1,0 +1,295 @@
+"""The longitudinal steps of the estimate of a wing configuration (docs/estimation.md, "The methods"), one Mach at
+a time: the wing's exposed panels on the body with the nose ahead of them (4.1.3.2, 4.3.1.2, 4.2.1.1), their
+pitch-rate terms and the body's (7.1.1.1, 7.1.1.2, 7.2.1.1, 7.2.1.2, 7.3.1.1, 7.3.1.3), the wing-body's lift along α
+(4.1.3.3, 4.1.3.4); then the horizontal tail behind the wing's downwash and wake (4.4.1; a canard configuration's
+main wing behind the canard's vortices), its terms (4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4) and C_L, C_m at each α; and
+the sections of the longitudinal derivatives, with what the configuration lacks left out and noted.
+
+Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad] unless named in degrees.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from typing import NamedTuple
+
+import numpy as np
+
+from app.aerodynamics import methods as m
+from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
+from app.aerodynamics.canard import canard_vortex
+from app.aerodynamics.downwash import Downwash, downwash
+from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
+from app.aerodynamics.lateral import Surface
+from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
+from app.aerodynamics.planform import Panel
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
+
+AC_UNCERTAINTY = 0.05  # [c̄] how well the wing-body aerodynamic centre is placed (ex3's against DATCOM: 3 % c̄)
+DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
+                 "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
+                 "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
+                 "angle), l2 without the surfaces' incidence rotations")
+DOWNWASH_ALONG_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and "
+                       "wake (app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L "
+                       "along 4.1.3.3 and its effective aspect ratio at α_CLmax's fraction (4.4.1-66), l2 without "
+                       "the surfaces' incidence rotations")
+
+
+class Along(NamedTuple):
+    """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad]; the exposed
+    panels' own lift on S_ref at each α [deg] of the layout's schedule (the downwash's input, 4.4.1) and the α of
+    the wing's maximum lift [deg] (None for a wing of low aspect ratio, whose lift is linear); and that lift at
+    any α."""
+
+    lift: tuple[float, ...]
+    slope: np.ndarray
+    exposed: tuple[float, ...]
+    stall_deg: float | None
+    curve: Callable[[np.ndarray], np.ndarray]  # the exposed panels' lift on S_ref at any α [rad]
+
+
+class WingBody(NamedTuple):
+    """The wing-body at one Mach: its panels on the body with the nose's lift (``panels``), its longitudinal
+    derivatives without the tail's (``derivatives``, 1/rad) and its lift along α (``along``: None where linear)."""
+
+    panels: PanelsOnBody
+    derivatives: dict[str, float]
+    along: Along | None
+
+
+def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
+                 naca: Mapping[str, str], t: Tables) -> WingBody:
+    """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the nose ahead of them (4.1.3.2,
+    4.3.1.2, 4.2.1.1), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
+    4.1.3.4 where the section is known), the intermediate quantities into ``t``."""
+    wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
+    d = _wing_body_pitch(cfg, i, mach, wb, t)
+    return WingBody(wb, d, _wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t))
+
+
+def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: WingBody, alphas_rad: tuple[float, ...],
+                    wing_cd0: tuple[float, dict[str, float]] | None, t: Tables) -> Surface | None:
+    """The longitudinal derivatives and C_L, C_m at each α of the ``i``-th Mach into ``t``: the wing-body's ``w``
+    with the horizontal tail's terms behind the wing's downwash and wake (its q_H/q from the wing's C_D0,
+    ``wing_cd0``: ``estimate_drag.wing_zero_lift_drag``; 4.4.1, 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4), C_L and C_m
+    about the moment centre (4.5.1.1, 4.5.2.1, 4.1.4.1); the tail as the lateral methods take it (None without)."""
+    wb, d, along = w
+    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
+    t.per_alpha = {}
+    tail_lateral = None
+    cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)
+    if cfg.tail is not None:
+        tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
+                                          None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)
+        if not cfg.canard:
+            separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
+                          else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
+                          "read)")
+            rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
+        if wing_cd0 is None and not cfg.canard:
+            rd.notes.append("q_H/q = 1 assumed at the horizontal tail: the wing's C_D0, which sets its wake's loss "
+                            "(4.4.1), is not estimated")
+        cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
+                 tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
+    if along is not None:  # the wing-body's local slope in place of its linear one, the tail's terms kept
+        extra = along.slope - wb.lift
+        n = len(alphas_rad)
+        cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
+        cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
+        t.per_alpha["CL_alpha"] = tuple(float(c + x) for c, x in zip(cl_alpha, extra, strict=True))
+        t.per_alpha["Cm_alpha"] = tuple(float(c - x * (wb.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref)
+                                        for c, x in zip(cm_alpha, extra, strict=True))
+    for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
+        t.coefficients[k].append(coefficient)
+    for k in DERIVATIVES:
+        t.values[k].append(d[k])
+        if k in t.per_alpha:
+            t.by_alpha.setdefault(k, []).append(t.per_alpha[k])
+    return tail_lateral
+
+
+def _wing_body(cfg: Layout, mach: float, slope: float) -> PanelsOnBody:
+    """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
+    panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None)
+    if cfg.body is None:
+        return panels
+    x_nose_end = cfg.wing.exposed().x_apex
+    area_end = cfg.body.area_at(x_nose_end)
+    nose = m.nose_lift_slope(cfg.k2k1, area_end, cfg.ref.s_ref)
+    x_nose = x_nose_end - cfg.body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
+    total = panels.lift + nose
+    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + nose * x_nose) / total)
+
+
+def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables) -> dict[str, float]:
+    """The wing-body's C_Lα, C_mα (4.3.1.2, 4.2.1.1), C_Lq and C_mq (7.3.1.1, 7.3.1.3) at one Mach: the exposed
+    panels' C_Lq (7.1.1.1) and C_mq (7.1.2.2's equation, ``methods.wing_pitch_damping``) about the moment centre
+    on their own area and chord, times K_W(B) + K_B(W) and referred to S and c̄, plus the body's (7.2.1.1,
+    7.2.1.2: ``pitch.body_pitch``), as DATCOM's DNPAWB adds them (datcom.f lines 7726-7727)."""
+    for k, v in (("CLa_W_exposed", wb.exposed), ("CLa_WB", wb.lift), ("xac_WB", wb.x_ac), ("K_W(B)", wb.k_panels),
+                 ("K_B(W)", wb.k_body)):
+        t.parts[k].append(v)
+    e = cfg.wing.exposed()
+    x_bar = (e.x_quarter_mac() - cfg.ref.x_cg) / e.mac
+    k_sum = wb.k_panels + wb.k_body
+    cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.ref.c_ref
+    cm_q_w = m.wing_pitch_damping(cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
+                                  math.atan(e.tan_sweep(0.25)), x_bar, mach) \
+        * e.area / cfg.ref.s_ref * (e.mac / cfg.ref.c_ref) ** 2
+    t.part("Cmq_W_exposed", cm_q_w)
+    cm_q = k_sum * cm_q_w
+    if cfg.body is not None:
+        cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)[:2]
+        t.part("CLq_body", cl_q_b)
+        t.part("Cmq_body", cm_q_b)
+        cl_q += cl_q_b
+        cm_q += cm_q_b
+    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref, "CL_q": cl_q, "Cm_q": cm_q,
+            "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
+
+
+def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody,
+                           alphas_rad: tuple[float, ...], naca: Mapping[str, str], t: Tables) -> Along | None:
+    """The exposed panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) +
+    K_B(W), with the nose's linear lift from α = 0 (4.2.1.1), as ``Along``; None, noted, where the section's Δy or
+    c_lmax is not known."""
+    if cfg.wing.planform_type != 1:
+        rd.notes.append("CL linear in α: DATCOM's lift along α of a double-delta or cranked planform (TYPE=2, 3) is "
+                        "not written (4.1.3.3/4.1.3.4 are for straight-tapered wings)")
+        return None
+    e = cfg.wing.exposed()
+    clmax = rd.array("WGSCHR", "CLMAX")
+    deltay = rd.raw("WGSCHR", "DELTAY")
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("W"),
+                            cfg.wing_reynolds[i])
+    if section is None:
+        rd.notes.append("CL linear in α: the wing section's leading-edge sharpness and maximum lift ($WGSCHR DELTAY "
+                        "and CLMAX, or a NACA card read) are not known, so DATCOM 4.1.3.3/4.1.3.4 are not applied")
+        return None
+    slope_e = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    arcl = rd.raw("WGPLNF", "ARCL")
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e,
+                       cfg.zero_w, min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT)
+    for k, v in (("CLmax_W_exposed", stall.cl_max * e.area / cfg.ref.s_ref),
+                 ("alpha_CLmax_W", stall.alpha_span + cfg.zero_w), ("delta_y_W", section.delta_y),
+                 ("clmax_section_W", section.clmax)):
+        t.part(k, v)
+    schedule = np.asarray(t.schedule)
+    k_sum = wb.k_panels + wb.k_body
+    curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.ref.s_ref \
+        + (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
+                    f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the nose's "
+                    "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
+                    "prints them (charts read linearly, held at their ends)"
+                    + ("" if stall.high_aspect else "; the wing is of low aspect ratio for 4.1.3.4: its lift kept "
+                       "linear (DATCOM's low-aspect-ratio maximum lift is not written)"))
+    if stall.high_aspect and float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
+        rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
+                        "not written")
+    def exposed(alphas: np.ndarray) -> np.ndarray:
+        out: np.ndarray = wing_lift(stall, slope_e, cfg.zero_w, alphas) * e.area / cfg.ref.s_ref
+        return out
+
+    return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at],
+                  tuple(float(x) for x in exposed(np.radians(cfg.schedule))),
+                  math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
+
+
+def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float, q_ratio: float) -> Downwash:
+    """A downwash of constant dε/dα = ``gradient`` from the wing's zero lift ``zero_w`` [rad], at ``q_ratio``, over
+    ``schedule`` [deg] (the canard's vortices, taken at α = 0: app/aerodynamics/canard.py)."""
+    eps = tuple(gradient * (a - math.degrees(zero_w)) for a in schedule)
+    n = len(schedule)
+    return Downwash(tuple(schedule), eps, (gradient,) * n, (q_ratio,) * n, (0.0,) * n, (0.0,) * n, (0.0,) * n)
+
+
+def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
+                alphas_rad: tuple[float, ...], cd0_w: float | None, t: Tables,
+                along: Along | None = None) -> tuple[Surface, TailTerms]:
+    """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
+    for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
+    app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``Tables.per_alpha``):
+    4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
+    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, cfg.body is not None)
+    cla_h, xac_h = ht.lift, ht.x_ac
+    arm = (xac_h - cfg.ref.x_cg) / cfg.ref.c_ref
+    if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
+        vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
+                               cfg.eta, cfg.ref.s_ref, *cfg.incidences)
+        t.part("canard_vortex_i", vortex.interference)
+        t.part("canard_dCLa", vortex.lift_increment)
+        flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, cfg.eta)
+    else:  # the exposed wing's C_L over the case's schedule: along 4.1.3.3 where known, else linear in α
+        wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
+        wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
+        flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
+                        along.stall_deg if along is not None else None, cd0_w)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
+    for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
+                         ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
+        t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
+    if cfg.canard:  # the vortex increment once, not doubled (DNPWBT, datcom.f lines 7880-7895)
+        dcla = t.parts["canard_dCLa"][-1]
+        t.per_alpha["CL_q"] = tuple(x + dcla * arm for x in t.per_alpha["CL_q"])
+        t.per_alpha["Cm_q"] = tuple(x - dcla * arm ** 2 for x in t.per_alpha["Cm_q"])
+    for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body),
+                 ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
+        t.parts[k].append(v)
+    mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
+    return Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms
+
+
+def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[str, dict[str, tuple[str, ...]]]:
+    """The configuration's name as DATCOM prints it and the sections of the longitudinal derivatives; what the
+    configuration lacks is left out, and noted."""
+    sections = {"CL_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"), "Cm_alpha": ("4.1.3.2", "4.3.1.2", "4.2.1.1"),
+                "CL_q": ("7.1.1.1", "7.3.1.1") + (("7.2.1.1",) if cfg.body is not None else ()),
+                "Cm_q": ("7.1.1.2",) + (("7.2.1.2", "7.3.1.3") if cfg.body is not None else ()), "Cl_p": ("7.1.2.1",)}
+    config = ("WING-BODY" if cfg.body is not None else "WING") + ("-VERTICAL TAIL" if cfg.fin is not None else "")
+    rd.notes.append("CL_q and Cm_q of the wing: DATCOM 7.1.1.1 and 7.1.1.2's equations about the exposed panels' "
+                    "quarter-MAC (not 4.1.4.2's aerodynamic centre)" + (
+                        ", times K_W(B) + K_B(W), with the body's 7.2.1.1 and 7.2.1.2 terms (Digital DATCOM's "
+                        "equations, from the body's slender-body C_Lalpha and C_malpha)" if cfg.body is not None else ""))
+    if cfg.tail is None:
+        for d in ("CL_alphadot", "Cm_alphadot"):
+            del t.values[d]
+        rd.notes.append("no horizontal tail: CL_alphadot and Cm_alphadot are not estimated (Digital DATCOM gives the "
+                        "wing's, 7.1.4.1 and 7.1.4.2, only for a pointed wing, taper 0, and the wing-body's with them)")
+    else:  # the tail's methods after the wing-body's
+        for name, more in (("CL_alpha", ("4.4.1", "4.5.1.1")), ("Cm_alpha", ("4.4.1", "4.5.2.1")), ("CL_q", ("7.4.1.1",)),
+                           ("Cm_q", ("7.4.1.3",)), ("CL_alphadot", ("4.4.1", "7.4.1.4")),
+                           ("Cm_alphadot", ("4.4.1", "7.4.1.4")), ("Cl_p", ("7.4.2.1",))):
+            sections[name] = sections.get(name, ()) + more
+        rd.notes.append("CL_alphadot and Cm_alphadot: the horizontal tail's terms with the downwash gradient at each α "
+                        "(as Digital DATCOM gives them for a tapered wing: no wing or body terms)")
+        config += "-HORIZONTAL TAIL"
+    config += "-VENTRAL FIN" if cfg.ventral is not None else ""
+    # The aerodynamic centre is estimated to within a few per cent of the chord (docs/estimation.md, "Accuracy"):
+    # with the moment centre nearer than that, not even the sign of Cm_alpha is known, and none is given, and the
+    # moment coefficient goes with it.
+    cm_alpha = t.by_alpha.get("Cm_alpha") or [(x,) for x in t.values["Cm_alpha"]]
+    cl_alpha = t.by_alpha.get("CL_alpha") or [(x,) for x in t.values["CL_alpha"]]
+    margins = [-cma / cla for cms, cls in zip(cm_alpha, cl_alpha, strict=True)
+               for cma, cla in zip(cms, cls, strict=True)]
+    t.by_alpha.update(t.coefficients)
+    sections["CL"] = sections["CL_alpha"]
+    sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)
+    rd.notes.append("CL and Cm: each surface's lift from its zero lift (its section's and its incidence; the wing-body's "
+                    "along DATCOM 4.1.3.3 where noted, else linear; the tail's linear behind the downwash, zero at the "
+                    "wing's zero lift), Cm about the moment centre with the surfaces' "
+                    "zero-lift moments (DATCOM 4.1.4.1 without its twist and Mach terms); the vertical offsets of the "
+                    "lifts and the drag's moment are not included")
+    if any(abs(h) < AC_UNCERTAINTY for h in margins):
+        del t.values["Cm_alpha"]
+        t.by_alpha.pop("Cm_alpha", None)
+        del t.by_alpha["Cm"]
+        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
+                        f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
+                        "accuracy of the aerodynamic-centre estimate")
+    return config, sections
