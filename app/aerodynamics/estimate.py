@@ -399,12 +399,13 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
 
 def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],
              t: _Tables, reynolds_per_m: float | None = None,
-             body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> dict[str, float]:
+             body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+             planform_body: bool = False) -> dict[str, float]:
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
     lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, cfg.s_ref, cfg.b_ref, cfg.c_ref, cfg.x_cg,
-                  cfg.z_cg, ventral, reynolds_per_m, body_heights)
+                  cfg.z_cg, ventral, reynolds_per_m, body_heights, planform_body)
     for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta)):
         t.by_alpha[k].append(v)
     for k, x in lat.parts.items():
@@ -577,8 +578,10 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
+    method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)
     lat_parts = _lateral(cfg, i, mach, wing, tail_lateral, alphas_rad, t, reynolds,
-                         (upper, lower) if upper is not None and lower is not None else None)
+                         (upper, lower) if upper is not None and lower is not None else None,
+                         upper is not None and lower is not None and (not method or method[0] <= 1.5))
     drag = _drag(rd, cfg, i, mach, wb, alphas_rad, naca, reynolds_per_m, t, along)
     _rotary(cfg, i, mach, kappa_w, wb, alphas_rad, drag, lat_parts, t, along)
 
@@ -656,7 +659,7 @@ def _lateral_sections(rd: NamelistReader, cfg: _Layout, t: _Tables, sections: di
     rd.notes.extend(lateral_notes(fin is not None, cfg.body is not None,
                                   junction(fin, cfg.tail, cfg.fin_up)[2] if fin is not None else "none",
                                   horizontal=cfg.tail is not None, reynolds="K_N" in t.parts, cranked=cranked,
-                                  ventral=cfg.ventral is not None))
+                                  ventral=cfg.ventral is not None, planform_body="CNa_body_planform" in t.parts))
 
 
 def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | None = None,

@@ -15,7 +15,11 @@ and its C_lβ with z_v cos α − l_v sin α.
 Approximations, each also in an estimate's notes when used:
 - the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
   x₀, which is what DATCOM prints for a body alone), at α = 0; DATCOM takes its body's C_Nα at the first α of the
-  schedule;
+  schedule; for a body given by ZU and ZL in a wing-body (``planform_body``), 4.2.1.2's potential normal force of
+  its planform, the slope Digital DATCOM's asymmetric-body routine gives at every α;
+- the horizontal tail's side force with a wing (5.1.1.1 as a surface alone, DATCOM's HT(141)) takes its lift at
+  the first α of the estimate's schedule, 4.1.3.2's slope from its zero lift (DATCOM's own lift curves at the
+  first α of its schedule);
 - without a Reynolds number the body's yawing moment in a wing-body is the whole body's potential-flow (Munk) moment
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
 - a cranked wing's C_lβ by the sideslip vortex lattice (``vortex.sideslip``; DATCOM has charts of the cranked
@@ -199,9 +203,14 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
 
 
 def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
-    """The horizontal tail's rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as a wing
-    alone; a cranked tail by the vortex lattice)."""
+    """The horizontal tail's side force with a wing (5.1.1.1 as a surface alone, at the first α, as DATCOM adds
+    HT(141) to the wing-body's) and its rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as
+    a wing alone; a cranked tail by the vortex lattice)."""
     h = tail.panel
+    if with_wing:
+        t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
+                                                 float(t.alpha[0]) - tail.alpha_zero, t.s_ref)
+        t.cy = t.cy + t.parts["CYb_H"]
     charted = _chart_roll(tail, mach, False, t, "tail")
     if charted is not None:
         t.cl = t.cl + charted
@@ -215,15 +224,18 @@ def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
 
 
 def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, c_ref: float, x_cg: float,
-                reynolds_per_m: float | None, depths: tuple[float, ...], t: _Sums) -> None:
-    """The body's side force (its own slender-body one, times 5.2.1.1's K_i of the wing's height with a wing, and
-    the wing's dihedral term), its yawing moment (5.2.3.1's chart with a wing and the Reynolds number, else Munk's
-    with a surface on it, else its own slender-body one) and the wing's height and dihedral increments of C_lβ
-    (5.2.2.1)."""
+                reynolds_per_m: float | None, depths: tuple[float, ...], planform: bool, t: _Sums) -> None:
+    """The body's side force (its own slender-body one, or with ``planform`` 4.2.1.2's planform one, times 5.2.1.1's
+    K_i of the wing's height with a wing, and the wing's dihedral term), its yawing moment (5.2.3.1's chart with a
+    wing and the Reynolds number, else Munk's with a surface on it, else its own slender-body one) and the wing's
+    height and dihedral increments of C_lβ (5.2.2.1)."""
     t.sections += ["5.2.1.1", "5.2.2.1", "5.2.3.1"] if wing is not None else ["5.2.1.1", "5.2.3.1"]
     parts = t.parts
     cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, t.s_ref, c_ref, x_cg)
     parts["CYb_body"] = -cn_alpha_b
+    if planform:
+        parts["CNa_body_planform"] = ls.planform_body_normal_slope(body, t.s_ref)
+        parts["CYb_body"] = -parts["CNa_body_planform"]
     if wing is not None:
         w = wing.panel
         z_w = ls.wing_height_below_axis(w, wing.dihedral, wing.incidence)
@@ -299,12 +311,14 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
 def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
             mach: float, alphas: tuple[float, ...], s_ref: float, b_ref: float, c_ref: float, x_cg: float,
             z_cg: float, ventral: Fin | None = None, reynolds_per_m: float | None = None,
-            body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> Lateral:
+            body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+            planform_body: bool = False) -> Lateral:
     """The build-up at ``mach`` and the angles of attack ``alphas`` [rad] (see the module); without a wing, a body
     with its tails (the body's yawing moment then its own slender-body one, as DATCOM gives a body alone or with a
     vertical tail, Munk's where a horizontal surface sits on it). A ventral fin ($VFPLNF) is a second vertical
-    panel, below the body, without the horizontal tail's end plate or the wing's sidewash. Component by
-    component: the wing, the horizontal tail, the body, the vertical panels."""
+    panel, below the body, without the horizontal tail's end plate or the wing's sidewash. ``planform_body``: the
+    body's side force by 4.2.1.2's planform method, as Digital DATCOM takes it for a body given by ZU and ZL ($BODY
+    METHOD 1). Component by component: the wing, the horizontal tail, the body, the vertical panels."""
     t = _Sums(np.array(alphas), s_ref, b_ref)
     # the body's depths (ZU − ZL when given) for 5.2.3.1's chart and 5.4.1.1's sidewash
     depths = ls.body_depths(body, *(body_heights or (None, None))) if body is not None else ()
@@ -313,7 +327,7 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
     if tail is not None:
         _tail_terms(tail, mach, wing is not None, t)
     if body is not None:
-        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, t)
+        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, planform_body, t)
     panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
     cn_r = None
     if panels:
@@ -328,22 +342,28 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
 
 def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool = True,
                   horizontal: bool = True, reynolds: bool = True, cranked: bool = False,
-                  ventral: bool = False) -> list[str]:
+                  ventral: bool = False, planform_body: bool = False) -> list[str]:
     """The approximations of the lateral build-up that an estimate of this configuration used (see the module)."""
     notes = []
     if wing or horizontal:
         notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: DATCOM 5.1.2.1's "
                      "charts as Digital DATCOM reads them (sweep, aspect ratio, dihedral, twist, K_MΛ, K_MΓ, and "
                      "5.2.2.1's K_f on a body), with the surface's C_L linear from its zero lift"
+                     + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
+                        "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
+                        if wing and horizontal else "")
                      + ("; the horizontal tail's lift taken behind the downwash (DATCOM's: the tail alone's)"
                         if horizontal else ""))
     if cranked:
         notes.append("C_lbeta of a cranked surface: sweep, aspect ratio and dihedral by a vortex lattice in sideslip "
                      "(the lifting-surface theory DATCOM 5.1.2.1's charts plot), not the charts of its panels")
     if body and wing:
-        notes.append("body C_Ybeta: the slender-body normal force at α = 0 turned through 90° (DATCOM takes its body's "
-                     "C_Nalpha at the first α of the schedule) times 5.2.1.1's K_i of the wing's height; the wing's "
-                     "own C_L² terms of C_Ybeta and C_nbeta left out of the wing-body's, as DATCOM's sum has them")
+        notes.append("body C_Ybeta: " + (
+            "4.2.1.2's potential normal force of the body's planform, K_p S_p/S (the body is given by ZU and ZL: "
+            "Digital DATCOM's asymmetric-body slope)" if planform_body else
+            "the slender-body normal force at α = 0 turned through 90° (DATCOM takes its body's C_Nalpha at the "
+            "first α of the schedule)") + " times 5.2.1.1's K_i of the wing's height; the wing's own C_L² terms "
+            "of C_Ybeta and C_nbeta left out of the wing-body's, as DATCOM's sum has them")
         if not reynolds:
             notes.append("body C_nbeta: no Reynolds number for 5.2.3.1's K_Rl, so the whole body's potential-flow "
                          "(Munk) moment in place of 5.2.3.1's chart")

@@ -22,6 +22,39 @@ from app.aerodynamics.planform import Body, Panel
 DEG = 180.0 / math.pi  # [deg/rad]
 
 
+def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: float, alpha: float,
+                       s_ref: float) -> float:
+    """C_Yβ [1/rad] on S of a lifting surface alone at ``alpha`` [rad] from its zero lift, DATCOM 5.1.1.1 as SUBLAT
+    codes it (datcom.f lines 28830-28840):
+
+        K_M [C_L,0² 6 tan Λ sin Λ/(πA (A + 4 cos Λ)) − 0.0001 (180/π)² |Γ|] C_L/C_L,0,
+        K_M = (A + 4 cos Λ)/(A B + 4 cos Λ),  B = √(1 − M² cos²Λ),
+
+    Λ the quarter-chord sweep, A the theoretical planform's aspect ratio, C_L and C_L,0 the surface's lift on S at
+    ``mach`` and at Mach 0 (the program's own lift curves, the one at Mach 0 with the section slope of the Mach
+    number, routine CLMCH0; here 4.1.3.2's slope times ``alpha``, at Mach 0 with κ/β); 0 at zero lift, as the
+    program sets it. The program multiplies the dihedral's term, too, by K_M and
+    C_L/C_L,0, and refers it to S, not to the surface's area (the horizontal tail's side force, HT(141))."""
+    if alpha == 0.0:
+        return 0.0
+    a = surface.aspect
+    tan_q = surface.tan_sweep(0.25)
+    cos_q = 1.0 / math.sqrt(1.0 + tan_q * tan_q)
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    on_s = surface.area / s_ref
+    cl = lift_slope(a, beta, kappa, surface.tan_sweep(0.5)) * alpha * on_s
+    cl0 = lift_slope(a, 1.0, kappa / beta, surface.tan_sweep(0.5)) * alpha * on_s
+    k_m = (a + 4.0 * cos_q) / (a * math.sqrt(1.0 - (mach * cos_q) ** 2) + 4.0 * cos_q)
+    per_lift2 = 6.0 * tan_q * (tan_q * cos_q) / (math.pi * a * (a + 4.0 * cos_q))
+    return k_m * (cl0 * cl0 * per_lift2 - 0.0001 * DEG ** 2 * abs(dihedral)) * cl / cl0
+
+
+def lift_slope(aspect: float, beta: float, kappa: float, tan_half_chord: float) -> float:
+    """4.1.3.2's C_Lα [1/rad] of a straight-tapered planform at Prandtl-Glauert β with the section's κ."""
+    return 2.0 * math.pi * aspect / (2.0 + math.sqrt(aspect ** 2 * beta ** 2 / kappa ** 2
+                                                     * (1.0 + tan_half_chord ** 2 / beta ** 2) + 4.0))
+
+
 def wing_height_below_axis(wing: Panel, dihedral: float, incidence: float = 0.0) -> float:
     """z_w [m] of 5.2.1.1's K_i, positive below: M29O35 lines 20130-20131 take −ZW (the wing's height above the
     deck's reference line, which the program takes as the body's axis), lowered by the incidence's drop of the
@@ -109,6 +142,21 @@ def body_depths(body: Body, upper: tuple[float, ...] | None, lower: tuple[float,
     if upper is not None and lower is not None and len(upper) == len(lower) == len(body.x):
         return tuple(u - lo for u, lo in zip(upper, lower, strict=True))
     return tuple(2.0 * r for r in body.r)
+
+
+def planform_body_normal_slope(body: Body, s_ref: float) -> float:
+    """C_Nα [1/rad] on S of a body whose deck gives ZU and ZL (a cambered or non-circular one), by DATCOM 4.2.1.2's
+    planform method as Digital DATCOM takes it for such a body (routine BODOPT, METHOD 1; datcom.f lines
+    1993-2019, 2154): K_p S_p/S, S_p = 2 ∫ r dx the planform area (the half-widths resampled linearly at 20 equal
+    steps from the nose to the base, then trapezoids), K_p from figure 4.2.1.2-36A at the planform's aspect ratio
+    4 r_max²/S_p. The program takes this slope, the one of its first α, for the body's C_Yβ in a wing-body
+    (−K_i C_Nα, SUBLAT line 29032)."""
+    xs = np.linspace(body.x[0], body.x[-1], 20)
+    planform = 2.0 * float(np.trapezoid(np.interp(xs, body.x, body.r), xs))
+    if planform <= 0.0:
+        return 0.0
+    k_p = chart("4.2.1.2-36A_Kp")(4.0 * max(body.r) ** 2 / planform, below=(CLAMP,), above=(QUADRATIC,))
+    return k_p * planform / s_ref
 
 
 def body_yaw_factor(body: Body, depths: tuple[float, ...], x_cg: float) -> float:

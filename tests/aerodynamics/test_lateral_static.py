@@ -21,7 +21,7 @@ from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
-DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")
+DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")  # (and citation_tail_dump, below)
 DEG = 180.0 / math.pi
 
 
@@ -30,7 +30,7 @@ def dump(name: str) -> dict[tuple[str, int], float]:
     """The first value each dumped array element took in DATCOM's output."""
     text = (RUNS / f"{name}.out").read_text()
     out: dict[tuple[str, int], float] = {}
-    for hit in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
+    for hit in re.finditer(r"\b(STBH|STB|BWHV|BWH|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
         out.setdefault((hit.group(1), int(hit.group(2))), float(hit.group(3)))
     return out
 
@@ -97,6 +97,24 @@ def test_ventral_fin_as_datcom() -> None:
     assert close(p["k_VF"], d["STBH", 118], 1e-6)
     # its section slope is ours (NACA F 4 0012), 5 % under the program's
     assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.07)  # 6.1 % with 4.1.1.2's section slope at the deck's Re
+
+
+@pytest.mark.parametrize("name", ("citation_total_dump", "navion_total_dump"))
+def test_a_body_with_upper_and_lower_lines_takes_its_planform_slope(name: str) -> None:
+    """A body given by ZU/ZL: its C_Yβ is −K_p S_p/S (4.2.1.2's planform method, routine BODOPT's BODY(101), per
+    degree in the dump), and the wing-body's K_i times it plus the dihedral term is BW(141)."""
+    p, d = parts(name)[0], dump(name)
+    assert close(p["CYb_body"], -d["BODY", 101] * DEG, 1e-4)
+    assert close(p["CYb_WB"], d["BW", 141] * DEG, 1e-4)
+
+
+def test_horizontal_tail_side_force_as_datcom() -> None:
+    """The Citation's horizontal tail (9.2° of dihedral) as a surface alone, 5.1.1.1 as SUBLAT takes it, at the
+    first α of the schedule: HT(141) = BWH(141) − BW(141), and the complete aircraft's C_Yβ BWHV(141) [1/deg]."""
+    p, lat = parts("citation_tail_dump")
+    d = dump("citation_tail_dump")
+    assert close(p["CYb_H"], (d["BWH", 141] - d["BW", 141]) * DEG, 0.01)
+    assert close(lat["CY_beta"][0], d["BWHV", 141] * DEG, 0.015)
 
 
 def test_example_3_totals_as_datcom() -> None:
