@@ -22,8 +22,10 @@ Approximations, each also in an estimate's notes when used:
   first α of its schedule);
 - without a Reynolds number the body's yawing moment in a wing-body is the whole body's potential-flow (Munk) moment
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
-- a cranked wing's C_lβ by the sideslip vortex lattice (``vortex.sideslip``; DATCOM has charts of the cranked
-  planform's panels);
+- a cranked wing's (TYPE 3) C_lβ by 5.1.2.1's charts of its two panels as SUBLAT takes them, with no dihedral or
+  twist term (the program has none for it); on a body 5.2.2.1's increments as for a straight wing (the program
+  refers the dihedral's to S, not to the wing's area); with a dihedral break (SSPNDD, ``partial_dihedral``) the
+  sideslip vortex lattice (``vortex.sideslip``; DATCOM's figure 5.1.2.1-31 is not carried);
 - a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
   its sidewash takes the horizontal tail's height without its incidence;
 - the horizontal tail's C_lβ takes its lift behind the downwash (DATCOM's the tail alone's);
@@ -61,6 +63,7 @@ class Surface:
     twist: float = 0.0
     incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
+    partial_dihedral: bool = False  # SSPNDD given: DATCOM's figure 5.1.2.1-31, not carried (the vortex lattice)
 
 
 @dataclass(frozen=True)
@@ -157,15 +160,23 @@ def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
     return surface.lift * (t.alpha - surface.alpha_zero)
 
 
-def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray | None:
-    """5.1.2.1's C_lβ of a straight-tapered surface by its charts (app.aerodynamics.lateral_static.wing_roll) on S
-    and b: C_L [(C_lβ/C_L)_Λ K_MΛ K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)]
-    (S_w b_w)/(S b), as SUBLAT sums them (lines 29004-29016, 29071-29073); None for a cranked surface."""
-    p = surface.panel
-    if p.crank is not None:
-        return None
+def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray:
+    """5.1.2.1's C_lβ of a surface by its charts on S and b, as SUBLAT sums them (lines 29004-29016, 29071-29073):
+    straight-tapered (TYPE 1, with a break its equivalent planform; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
+    K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b); cranked
+    (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels' charts."""
+    p, parts = surface.panel, t.parts
+    if p.crank is not None and p.planform_type != 1:
+        c = ls.cranked_roll(p, mach, surface.kappa, body)
+        parts.update({f"Clb/CL_{tag}": c.on_body if body else c.alone, f"Clb/CL_inboard_{tag}": c.per_lift[0],
+                      f"Clb/CL_outboard_{tag}": c.per_lift[1]})
+        return _lift_on_reference(surface, t) * (c.on_body if body else c.alone) * p.span / t.b_ref
+    if surface.partial_dihedral:  # the lifting-surface problem 5.1.2.1's charts plot, in sideslip
+        slip = sideslip_converged(p, mach)
+        parts.update({f"Clb/CL_{tag}": slip.per_lift, f"Clb/dihedral_{tag}": slip.per_dihedral * surface.kappa})
+        own = _lift_on_reference(surface, t) * t.s_ref / p.area
+        return (own * slip.per_lift + surface.dihedral * slip.per_dihedral * surface.kappa) * t.on_reference(p)
     r = ls.wing_roll(p, mach, body)
-    parts = t.parts
     parts.update({f"Clb/CL_sweep_{tag}": r.per_lift_sweep, f"Clb/CL_aspect_{tag}": r.per_lift_aspect,
                   f"K_M_sweep_{tag}": r.k_m_sweep, f"K_f_{tag}": r.k_f, f"Clb/dihedral_{tag}": r.per_dihedral,
                   f"K_M_dihedral_{tag}": r.k_m_dihedral, f"dClb/twist_{tag}": r.per_twist,
@@ -176,23 +187,15 @@ def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -
 
 def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -> None:
     """The wing: dihedral's side force (5.1.1.1; on a body, 5.2.1.1's), the rolling moment of sweep, aspect ratio,
-    dihedral and twist (5.1.2.1's charts; a cranked wing by the vortex lattice), the yawing moment of the lift's
-    drag (5.1.3.1; not in a wing-body's, as DATCOM's 5.2.3.1 sum has it not), and C_lr (7.1.3.2) with its twist
-    term."""
+    dihedral and twist (5.1.2.1's charts), the yawing moment of the lift's drag (5.1.3.1; not in a wing-body's, as
+    DATCOM's 5.2.3.1 sum has it not)."""
     t.sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
     w, parts = wing.panel, t.parts
     wing_scale = t.on_reference(w)
     t.wing_cl_own = wing.lift * (t.alpha - wing.alpha_zero) * t.s_ref / w.area
     if not body:
         t.cy = t.cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / t.s_ref
-    charted = _chart_roll(wing, mach, body, t, "wing")
-    if charted is not None:
-        t.cl = t.cl + charted
-    else:
-        slip = sideslip_converged(w, mach)
-        parts["Clb/CL_wing"] = slip.per_lift
-        parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
-        t.cl = t.cl + (t.wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
+    t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)
     parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar) \
@@ -205,21 +208,13 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
 def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
     """The horizontal tail's side force with a wing (5.1.1.1 as a surface alone, at the first α, as DATCOM adds
     HT(141) to the wing-body's) and its rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as
-    a wing alone; a cranked tail by the vortex lattice)."""
+    a wing alone)."""
     h = tail.panel
     if with_wing:
         t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
                                                  float(t.alpha[0]) - tail.alpha_zero, t.s_ref)
         t.cy = t.cy + t.parts["CYb_H"]
-    charted = _chart_roll(tail, mach, False, t, "tail")
-    if charted is not None:
-        t.cl = t.cl + charted
-    else:
-        tail_slip = sideslip_converged(h, mach)
-        tail_cl_own = tail.lift * (t.alpha - tail.alpha_zero) * t.s_ref / h.area
-        t.cl = t.cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
-            * t.on_reference(h)
-        t.parts["Clb/CL_tail"] = tail_slip.per_lift
+    t.cl = t.cl + _chart_roll(tail, mach, False, t, "tail")
     t.sections += [] if with_wing else ["5.1.2.1"]
 
 
@@ -355,8 +350,11 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
                      + ("; the horizontal tail's lift taken behind the downwash (DATCOM's: the tail alone's)"
                         if horizontal else ""))
     if cranked:
-        notes.append("C_lbeta of a cranked surface: sweep, aspect ratio and dihedral by a vortex lattice in sideslip "
-                     "(the lifting-surface theory DATCOM 5.1.2.1's charts plot), not the charts of its panels")
+        notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
+                     "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "
+                     "program has none for a cranked planform; a straight-tapered one with a break: its equivalent "
+                     "planform's charts; with a dihedral break (SSPNDD) the sideslip vortex lattice in place of "
+                     "figure 5.1.2.1-31")
     if body and wing:
         notes.append("body C_Ybeta: " + (
             "4.2.1.2's potential normal force of the body's planform, K_p S_p/S (the body is given by ZU and ZL: "

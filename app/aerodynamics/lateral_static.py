@@ -226,12 +226,80 @@ def wing_roll(wing: Panel, mach: float, body: bool) -> WingRoll:
     k_m_dihedral = chart("5.1.2.1-30A_K_M_dihedral")(aspect / cos_half, mach * cos_half,
                                                      below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, QUADRATIC))
     per_twist = chart("5.1.2.1-30B_dClb_twist")(taper, aspect, below=(CLAMP, QUADRATIC), above=(CLAMP, QUADRATIC))
-    k_f = 1.0
-    if body:
-        tip_half_chord = wing.x_apex + wing.semispan * wing.tan_sweep(0.0) + 0.5 * wing.tip_chord
-        k_f = chart("5.2.2.1-26_K_f")(aspect / cos_half, tip_half_chord / wing.span, above=(CLAMP, LINEAR))
+    k_f = body_flow_factor(wing) if body else 1.0
     return WingRoll(sweep_term * DEG, aspect_term * DEG, k_m, k_f, per_dihedral * DEG ** 2, k_m_dihedral,
                     per_twist * DEG ** 2)
+
+
+def body_flow_factor(wing: Panel) -> float:
+    """K_f of DATCOM 5.2.2.1 (figure 5.2.2.1-26, SUBLAT lines 29065-29068) at A/cos Λ_c/2 (a cranked wing's
+    equivalent sweep) and l_f/b, l_f from the nose (the deck's x = 0) to the half chord of the wing's tip (M29O35
+    line 20134: along the leading edge of each panel)."""
+    cos_half = 1.0 / math.sqrt(1.0 + wing.tan_sweep(0.5) ** 2)
+    tip_half_chord = wing.x_apex + wing.outline()[1][-1] + 0.5 * wing.tip_chord
+    return chart("5.2.2.1-26_K_f")(wing.aspect / cos_half, tip_half_chord / wing.span, above=(CLAMP, LINEAR))
+
+
+@dataclass(frozen=True)
+class CrankedRoll:
+    """C_lβ/C_L [1/rad] of a cranked wing (TYPE 3) by 5.1.2.1's charts on its two panels as SUBLAT takes them, alone
+    and on a body, and its panels' chart values (inboard, outboard): (C_lβ/C_L)_Λ K_MΛ + (C_lβ/C_L)_A, the sweep
+    term (C_lβ/C_L)_Λ K_MΛ, and each panel's lift slope [1/rad] times its area [m²] (the program's weights)."""
+
+    alone: float
+    on_body: float
+    per_lift: tuple[float, float]
+    sweep_terms: tuple[float, float]
+    weights: tuple[float, float]
+
+
+def _panel_per_lift(aspect: float, taper: float, tan_half: float, mach: float) -> tuple[float, float, float]:
+    """One panel's (C_lβ/C_L)_Λ K_MΛ, (C_lβ/C_L)_A [1/deg] (figures 27, 28A, 28B as for a straight wing, at |Λ_c/2|
+    and with no sign made positive, lines 28946-28963) and its C_lβ/C_L, −2/(3A) per radian below A = 1."""
+    sweep = abs(math.degrees(math.atan(tan_half)))
+    cos_half = 1.0 / math.sqrt(1.0 + tan_half * tan_half)
+    sweep_term = chart("5.1.2.1-27_Clb_over_CL_sweep")(taper, aspect, sweep, below=(CLAMP, CLAMP, LINEAR),
+                                                       above=(CLAMP, QUADRATIC, QUADRATIC))
+    k_m = chart("5.1.2.1-28A_K_M_sweep")(aspect / cos_half, mach * cos_half, below=(CLAMP, LINEAR),
+                                         above=(QUADRATIC, QUADRATIC))
+    aspect_term = chart("5.1.2.1-28B_Clb_over_CL_aspect")(taper, aspect)
+    alone = sweep_term * k_m + aspect_term if aspect >= 1.0 else -2.0 / (3.0 * DEG * aspect)
+    return sweep_term * k_m, aspect_term, alone
+
+
+def cranked_roll(wing: Panel, mach: float, kappa: float, body: bool) -> CrankedRoll:
+    """C_lβ/C_L of a cranked wing as SUBLAT computes it (lines 28946-29001; the panels' geometry WTGEOM's, lines
+    49303-49418, and their lift slopes WTLIFT's, lines 49549-49562): the inboard panel, from the centreline to the
+    break, of aspect ratio 4 b_i²/S_i (S_i its theoretical area) and taper c_b/c_r; the outboard one continued
+    inboard to the middle of the exposed inboard panel (semispan s_o = b_e/2 + b_o, b_e the exposed inboard span,
+    b_o the outboard's; its root chord the outboard's taper line continued there), each at its own half-chord
+    sweep. Alone (the wing's C_L): the panels' C_lβ/C_L weighted by C_Lα,i S_e,i and C_Lα,o S_o (4.1.3.2's slopes of
+    the exposed inboard panel and of the continued outboard one, S their areas), the inboard's times b_e/s (s the
+    wing's semispan). On a body (the wing-body's C_L, lines 29070-29073): K_f (the panels' sweep terms summed) plus
+    their aspect-ratio terms summed, unweighted. No dihedral or twist term either way (the program has none for a
+    cranked wing; 5.2.2.1's increments are added on a body)."""
+    c = wing.crank
+    assert c is not None
+    c_r, c_b, c_t, s = wing.root_chord, c.chord, wing.tip_chord, wing.semispan
+    b_i, b_o, b_e = c.y, s - c.y, c.y - wing.body_semiwidth
+    tan_i, tan_o = wing.panel_tan_sweeps(0.5)
+    aspect_i = 4.0 * b_i * b_i / ((c_r + c_b) * b_i)
+    root_e = c_r * (c_b / c_r + (1.0 - c_b / c_r) * b_e / b_i)  # the chord at the body side
+    area_e = (root_e + c_b) * b_e
+    s_o = 0.5 * b_e + b_o
+    root_o = c_t + s_o * (c_b - c_t) / b_o
+    area_o = (root_o + c_t) * s_o
+    aspect_o = 4.0 * s_o * s_o / area_o
+    sweep_i, aspect_term_i, alone_i = _panel_per_lift(aspect_i, c_b / c_r, tan_i, mach)
+    sweep_o, aspect_term_o, alone_o = _panel_per_lift(aspect_o, c_t / root_o, tan_o, mach)
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    w_i = lift_slope(4.0 * b_e * b_e / area_e, beta, kappa, tan_i) * area_e if b_e > 0.0 else 0.0
+    w_o = lift_slope(aspect_o, beta, kappa, tan_o) * area_o
+    alone = (w_i * alone_i * b_e / s + w_o * alone_o) / (w_i + w_o)
+    k_f = body_flow_factor(wing) if body else 1.0
+    on_body = k_f * (sweep_i + sweep_o) + aspect_term_i + aspect_term_o
+    return CrankedRoll(alone * DEG, on_body * DEG, (alone_i * DEG, alone_o * DEG), (sweep_i * DEG, sweep_o * DEG),
+                       (w_i, w_o))
 
 
 def wing_root_below_axis(wing: Panel, incidence: float) -> float:

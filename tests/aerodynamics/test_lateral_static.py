@@ -42,7 +42,8 @@ def parts(name: str) -> tuple[dict[str, float], dict[str, tuple[float, ...]]]:
     reynolds, _ = deck_reynolds(case, None)
     e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
                  reynolds_per_m=reynolds)
-    return ({k: v[0] for k, v in e.parts.items() if v}, {k: e.values[k][0] for k in ("CY_beta", "Cn_beta", "Cl_beta")})
+    return ({k: v[0] for k, v in e.parts.items() if v},
+            {k: e.values[k][0] for k in ("CY_beta", "Cn_beta", "Cl_beta") if k in e.values})
 
 
 def close(ours: float, datcom: float, rel: float) -> bool:
@@ -115,6 +116,27 @@ def test_horizontal_tail_side_force_as_datcom() -> None:
     d = dump("citation_tail_dump")
     assert close(p["CYb_H"], (d["BWH", 141] - d["BW", 141]) * DEG, 0.01)
     assert close(lat["CY_beta"][0], d["BWHV", 141] * DEG, 0.015)
+
+
+def test_cranked_wing_alone_as_datcom() -> None:
+    """A cranked wing alone (generated wing-01): C_lβ/C_L of its two panels' charts weighted by their lift, as SUBLAT
+    sums them, (STB(127) + STB(126))/STB(58) [1/deg], and the inboard and outboard panels' own values."""
+    p, d = parts("wing01_cranked_dump")[0], dump("wing01_cranked_dump")
+    assert close(p["Clb/CL_wing"], (d["STB", 127] + d["STB", 126]) / d["STB", 58] * DEG, 1e-4)
+    assert close(p["Clb/CL_inboard_wing"], (d["STB", 132] * d["STB", 134] + d["STB", 133]) * DEG, 1e-4)
+    assert close(p["Clb/CL_outboard_wing"], (d["STB", 128] * d["STB", 130] + d["STB", 129]) * DEG, 1e-4)
+
+
+def test_cranked_wing_on_a_body_as_datcom() -> None:
+    """A cranked wing on a body (generated wing-body-06, 7.2° of dihedral): K_f on the panels' sweep terms plus their
+    aspect-ratio terms, unweighted, and no dihedral term; the wing-body's C_lβ BW(181) from the program's own C_L
+    BW(21) through it and 5.2.2.1's increments STB(13), STB(14) [1/deg]."""
+    p, d = parts("wingbody06_cranked_dump")[0], dump("wingbody06_cranked_dump")
+    on_body = d["STB", 8] * (d["STB", 132] * d["STB", 134] + d["STB", 128] * d["STB", 130]) + d["STB", 133] \
+        + d["STB", 129]
+    assert close(p["Clb/CL_wing"], on_body * DEG, 1e-4)
+    assert close(d["BW", 21] * on_body + d["STB", 13] + d["STB", 14], d["BW", 181], 1e-3)  # the program's own sum
+    assert close(p["dClb_dihedral_body"] + p["dClb_wing_height"], (d["STB", 13] + d["STB", 14]) * DEG, 0.01)
 
 
 def test_example_3_totals_as_datcom() -> None:
