@@ -415,32 +415,36 @@ def _lateral(cfg: _Layout, i: int, mach: float, wing: Surface, tail: Surface | N
 
 
 def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca: Mapping[str, str],
-                             reynolds_per_m: float | None, t: _Tables) -> float:
+                             reynolds_per_m: float | None, t: _Tables) -> tuple[float, float]:
     """1/(π A e) of the wing's drag due to lift (4.1.5.2, ``drag.span_efficiency``) on its exposed panels' aspect
-    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's), for a wing alone;
-    on a body, or without a radius, noted, the vortex lattice's induced drag."""
+    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's): (the drag's, the
+    rotary derivatives'); on a body the drag's is the vortex lattice's induced drag and the rotary derivatives' still
+    4.1.5.2's (DATCOM's SUBRYW takes the wing's own drag polar, WING(1...)); without a radius both the lattice's."""
     e = cfg.wing.exposed()
     leri = rd.raw("WGSCHR", "LERI")
     shape = section_shape(naca["W"]) if "W" in naca else None
     radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
     per_metre = reynolds_at(rd, mach, reynolds_per_m)
-    if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
-        rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
-                        "wing-body's C_L (DATCOM's wing-body drag polar is not written)")
-        return float(induced_drag_factor(cfg.wing, mach))
+    lattice = float(induced_drag_factor(cfg.wing, mach))
     if radius is None or per_metre is None:
         rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
-        return float(induced_drag_factor(cfg.wing, mach))
+        return lattice, lattice
     suction = wing_suction(e, mach, per_metre, radius)
     slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
     efficiency = span_efficiency(slope, e.aspect, suction)
     t.part("R_suction_W", suction)
     t.part("e_W", efficiency)
+    own = 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
+    if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
+        rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
+                        "wing-body's C_L (DATCOM's wing-body drag polar is not written); the rotary derivatives take "
+                        "the wing's own, DATCOM 4.1.5.2's C_L²/(π A e) on the exposed panels")
+        return lattice, own
     rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from the "
                     "leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the wing's C_L along "
                     "α; its twist terms (figures 4.1.5.2-42, -48) are not included")
-    return 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
+    return own, own
 
 
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
@@ -462,12 +466,12 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
         slope_own = np.full(len(alphas_rad), wb.lift * s_ref / wing.area)
     else:
         cl_own, slope_own = np.asarray(along.lift) * s_ref / wing.area, along.slope * s_ref / wing.area
-    k_i = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
+    k_i, k_own = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
     t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
     t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * slope_own * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
-    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_i
+    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own
 
 
 class _Along(NamedTuple):

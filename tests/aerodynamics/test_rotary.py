@@ -53,9 +53,9 @@ def test_the_navions_roll_rate_side_force_against_datcom() -> None:
         if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
             printed[float(cells[0])] = float(cells[-4])  # the last five: CLP CYP CNP CNR CLR
     for a, ours in zip(e.alphas_deg, e.values["CY_p"][0], strict=True):
-        # at 8° the wing's 4.1.3.3 lift meets a K from the lattice's ideal induced drag (the wing-body's drag polar is
-        # not written, "Drag and zero lift"), which keeps too much suction there: 6 % beyond DATCOM's
-        assert ours == pytest.approx(printed[a], rel=0.05 if a < 8.0 else 0.07), a
+        # K from the wing's own 4.1.5.2 drag polar, as SUBRYW takes it (with the lattice's ideal induced drag: 6 %
+        # beyond DATCOM's at 8°)
+        assert ours == pytest.approx(printed[a], rel=0.05), a
 
 
 def test_example_5s_side_force_per_lift_and_yaw_per_lift() -> None:
@@ -69,6 +69,37 @@ def test_example_5s_side_force_per_lift_and_yaw_per_lift() -> None:
     xbar = -d[21] * 0.822 / mac
     assert yaw_per_lift(3.984, math.radians(45.0), xbar, 0.0) == pytest.approx(d[92], rel=0.005)
     assert yaw_per_lift(3.984, math.radians(45.0), xbar, 0.6) == pytest.approx(d[46], rel=0.005)
+
+
+def _printed_dynamic(text: str, column: int) -> dict[float, float]:
+    """One column of the first DYNAMIC DERIVATIVES table of a print, by α [deg], per radian; ``column`` counted
+    from the end of each row (CLP CYP CNP CNR CLR are the last five)."""
+    unit, table = text.split("DYNAMIC DERIVATIVES (PER ")[1].split(")", 1)
+    per = 180.0 / math.pi if unit == "DEGREE" else 1.0
+    out = {}
+    for line in table.split("\n1")[0].splitlines():
+        cells = line.split()
+        if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
+            out[float(cells[0])] = float(cells[column]) * per
+    return out
+
+
+def test_example_5s_yaw_damping_takes_the_wings_own_drag_polar() -> None:
+    """Example 5's wing-body: 7.1.3.3's profile term (C_nr/C_D0)(C_D − C_L²/(πA)) takes the wing's own drag polar
+    (4.1.5.2's C_L²/(π A e), as SUBRYW takes WING(1...)), whose drag due to lift exceeds the ideal one, not the
+    lattice's near-ideal induced drag: C_nr within 17 % of the printed table over −2…8° (with the lattice's: 76 %
+    short at 8°), and C_Yp (through the suction's K) within its goal, 30 % or 0.01/rad (with the lattice's: +112 %)."""
+    from app.estimates.service import deck_reynolds
+    from app.formats.datcom_echo import deck_from_output
+
+    text = (REAL / "ex5.out").read_text()
+    case = parse_deck(deck_from_output(text) or "").cases[0]
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                 reynolds_per_m=deck_reynolds(case, None)[0])
+    cn_r, cy_p = _printed_dynamic(text, -2), _printed_dynamic(text, -4)
+    for a, ours_n, ours_y in zip(e.alphas_deg, e.values["Cn_r"][0], e.values["CY_p"][0], strict=True):
+        assert ours_n == pytest.approx(cn_r[a], rel=0.17), a
+        assert abs(ours_y - cy_p[a]) <= max(0.3 * abs(cy_p[a]), 0.01), a
 
 
 def test_the_suction_factor_closed_form() -> None:
