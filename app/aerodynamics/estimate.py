@@ -657,9 +657,6 @@ def _lateral_sections(rd: NamelistReader, cfg: _Layout, t: _Tables, sections: di
     if not t.drag["CD"]:
         rd.notes.append("no drag estimate: the wing's C_D0 is taken as 0 in Cn_r (7.1.3.3's C_nr/C_D0 term, with the "
                         "induced drag alone) and Cl_p (7.1.2.1's -C_D0/8)")
-    if cfg.body is None and fin is None:
-        del t.by_alpha["CY_beta"]
-        rd.notes.append("wing alone: CY_beta is not estimated (the wing's side force at lift is not implemented)")
     cranked = cfg.wing.crank is not None or (cfg.tail is not None and cfg.tail.crank is not None)
     rd.notes.extend(lateral_notes(fin is not None, cfg.body is not None,
                                   junction(fin, cfg.tail, cfg.fin_up)[2] if fin is not None else "none",

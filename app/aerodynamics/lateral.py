@@ -193,8 +193,9 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
     w, parts = wing.panel, t.parts
     wing_scale = t.on_reference(w)
     t.wing_cl_own = wing.lift * (t.alpha - wing.alpha_zero) * t.s_ref / w.area
-    if not body:
-        t.cy = t.cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / t.s_ref
+    if not body:  # a wing alone's at each α along its lift (with a body, the wing-body's 5.2.1.1)
+        t.cy = t.cy + np.array([ls.surface_side_force(w, wing.dihedral, mach, wing.kappa, float(c))
+                                for c in _lift_on_reference(wing, t)])
     t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)
@@ -211,8 +212,10 @@ def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
     a wing alone)."""
     h = tail.panel
     if with_wing:
+        beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+        alone = ls.lift_slope(h.aspect, beta, tail.kappa, h.tan_sweep(0.5)) * h.area / t.s_ref  # on S
         t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
-                                                 float(t.alpha[0]) - tail.alpha_zero, t.s_ref)
+                                                 alone * (float(t.alpha[0]) - tail.alpha_zero))
         t.cy = t.cy + t.parts["CYb_H"]
     t.cl = t.cl + _chart_roll(tail, mach, False, t, "tail")
     t.sections += [] if with_wing else ["5.1.2.1"]

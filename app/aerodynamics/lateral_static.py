@@ -22,28 +22,26 @@ from app.aerodynamics.planform import Body, Panel
 DEG = 180.0 / math.pi  # [deg/rad]
 
 
-def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: float, alpha: float,
-                       s_ref: float) -> float:
-    """C_Yβ [1/rad] on S of a lifting surface alone at ``alpha`` [rad] from its zero lift, DATCOM 5.1.1.1 as SUBLAT
+def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: float, cl: float) -> float:
+    """C_Yβ [1/rad] on S of a lifting surface alone at its lift coefficient ``cl`` on S, DATCOM 5.1.1.1 as SUBLAT
     codes it (datcom.f lines 28830-28840):
 
         K_M [C_L,0² 6 tan Λ sin Λ/(πA (A + 4 cos Λ)) − 0.0001 (180/π)² |Γ|] C_L/C_L,0,
         K_M = (A + 4 cos Λ)/(A B + 4 cos Λ),  B = √(1 − M² cos²Λ),
 
-    Λ the quarter-chord sweep, A the theoretical planform's aspect ratio, C_L and C_L,0 the surface's lift on S at
-    ``mach`` and at Mach 0 (the program's own lift curves, the one at Mach 0 with the section slope of the Mach
-    number, routine CLMCH0; here 4.1.3.2's slope times ``alpha``, at Mach 0 with κ/β); 0 at zero lift, as the
-    program sets it. The program multiplies the dihedral's term, too, by K_M and
-    C_L/C_L,0, and refers it to S, not to the surface's area (the horizontal tail's side force, HT(141))."""
-    if alpha == 0.0:
+    Λ the quarter-chord sweep, A the theoretical planform's aspect ratio, C_L,0 the surface's lift at Mach 0 (the
+    program's own lift curve there, routine CLMCH0, with the section slope of the Mach number; here C_L times the
+    ratio of 4.1.3.2's slopes, at Mach 0 with κ/β); 0 at zero lift, as the program sets it. The program multiplies
+    the dihedral's term, too, by K_M and C_L/C_L,0, and refers it to S, not to the surface's area (the horizontal
+    tail's side force, HT(141))."""
+    if cl == 0.0:
         return 0.0
     a = surface.aspect
     tan_q = surface.tan_sweep(0.25)
     cos_q = 1.0 / math.sqrt(1.0 + tan_q * tan_q)
     beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
-    on_s = surface.area / s_ref
-    cl = lift_slope(a, beta, kappa, surface.tan_sweep(0.5)) * alpha * on_s
-    cl0 = lift_slope(a, 1.0, kappa / beta, surface.tan_sweep(0.5)) * alpha * on_s
+    cl0 = cl * lift_slope(a, 1.0, kappa / beta, surface.tan_sweep(0.5)) / lift_slope(a, beta, kappa,
+                                                                                     surface.tan_sweep(0.5))
     k_m = (a + 4.0 * cos_q) / (a * math.sqrt(1.0 - (mach * cos_q) ** 2) + 4.0 * cos_q)
     per_lift2 = 6.0 * tan_q * (tan_q * cos_q) / (math.pi * a * (a + 4.0 * cos_q))
     return k_m * (cl0 * cl0 * per_lift2 - 0.0001 * DEG ** 2 * abs(dihedral)) * cl / cl0

@@ -19,6 +19,7 @@ from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
+from tests.helpers import datcom_accuracy as acc
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
 DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")  # (and citation_tail_dump, below)
@@ -163,6 +164,18 @@ def test_body_slopes_as_datcom() -> None:
     d = dump("ex3_case1_dump")
     printed = np.array([d["BD", 175 + k] for k in range(len(x))])
     assert np.allclose(-_station_slopes(x, area), printed, rtol=1e-4, atol=1e-7)
+
+
+@pytest.mark.parametrize(("name", "rel"), (("wing-06", 0.02), ("wing-11", 0.25)))
+def test_a_wing_alones_side_force_as_datcom_printed(name: str, rel: float) -> None:
+    """A wing alone's C_Yβ at each α (5.1.1.1 as SUBLAT codes it, with its Mach factor on the dihedral's term too)
+    against the generated decks' printed tables: wing-06's 7.6° of dihedral within 2 %; wing-11's, no dihedral and
+    23° of sweep, its C_L² term alone, within 25 % (it goes with the square of the estimate's lift)."""
+    runs = acc.RUNS / "wing"
+    [result] = acc.compare_print("wing", name, (runs / f"{name}.out").read_text(), (runs / f"{name}.inp").read_text())
+    points = [p for p in result.points if p.name == "CY_beta"]
+    assert len(points) >= 6
+    assert all(abs(p.error) <= rel for p in points), [(p.alpha_deg, p.datcom, p.ours) for p in points]
 
 
 def test_k_i_is_two_straight_lines() -> None:
