@@ -383,7 +383,7 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.x_cg) / e.mac, wing.z - cfg.z_cg, cfg.dihedral,
                             math.degrees(cfg.at_zero_w.twist))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.s_ref, cfg.b_ref)
-    fins = tuple(FinArm(lat_parts[f"CYb_{tag}"], lat_parts[f"l_{tag}"], lat_parts[f"z_{tag}"])
+    fins = tuple(FinArm(lat_parts[f"CYb_{tag}"], lat_parts[f"l_{tag}"], lat_parts[f"z_{tag}"], tag == "VF")
                  for tag in ("V", "VF") if f"CYb_{tag}" in lat_parts)
     f = fin_rotary(fins, alphas_rad, cfg.b_ref)
     tail = _tail_roll_damping(cfg, i, mach)

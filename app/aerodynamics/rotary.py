@@ -240,22 +240,27 @@ class FinArm:
     cy_beta: float
     arm: float
     height: float
+    ventral: bool = False  # a ventral fin ($VFPLNF), whose terms SUBWBT and CLRDER code their own way
 
 
 def fin_rotary(fins: tuple[FinArm, ...], alpha: tuple[float, ...], b_ref: float) -> dict[str, np.ndarray]:
     """The vertical panels' C_Yp, C_np, C_lp, C_nr, C_lr at each α [1/rad per pb/2V or rb/2V], with z_s = z cos α −
     l sin α, l_s = l cos α + z sin α (SUBWBT lines 29960-29966; CLRDER lines 4442-4462): C_Yp = 2 (z_s − z)/b C_Yβ
     (7.4.2.2), C_np = −2 l_s (z_s − z)/b² C_Yβ (7.4.2.3), C_lp = 2 z_s (z_s − z)/b² C_Yβ (7.4.2.1), C_nr =
-    2 l_s²/b² C_Yβ (7.4.3.3), C_lr = −2 l_s z_s/b² C_Yβ (7.4.3.2)."""
+    2 l_s²/b² C_Yβ (7.4.3.3), C_lr = −2 l_s z_s/b² C_Yβ (7.4.3.2). A ventral fin's as the program codes them (SUBWBT
+    lines 29969-29973, CLRDER lines 4452-4453): C_Yp = (2 z_s − z)/b C_Yβ,F, and C_lp and C_nr with the vertical
+    tail's C_Yβ,V in place of its own (its C_np and C_lr with its own)."""
     a = np.array(alpha)
     out = {k: np.zeros(a.shape) for k in ("CY_p", "Cn_p", "Cl_p", "Cn_r", "Cl_r")}
+    main = next((f.cy_beta for f in fins if not f.ventral), 0.0)
     for f in fins:
         z_s = f.height * np.cos(a) - f.arm * np.sin(a)
         l_s = f.arm * np.cos(a) + f.height * np.sin(a)
-        out["CY_p"] += 2.0 * (z_s - f.height) / b_ref * f.cy_beta
+        other = main if f.ventral else f.cy_beta  # the side-force slope the program's C_lp and C_nr take
+        out["CY_p"] += ((2.0 * z_s - f.height) if f.ventral else 2.0 * (z_s - f.height)) / b_ref * f.cy_beta
         out["Cn_p"] += -2.0 * l_s * (z_s - f.height) / b_ref ** 2 * f.cy_beta
-        out["Cl_p"] += 2.0 * z_s * (z_s - f.height) / b_ref ** 2 * f.cy_beta
-        out["Cn_r"] += 2.0 * l_s ** 2 / b_ref ** 2 * f.cy_beta
+        out["Cl_p"] += 2.0 * z_s * (z_s - f.height) / b_ref ** 2 * other
+        out["Cn_r"] += 2.0 * l_s ** 2 / b_ref ** 2 * other
         out["Cl_r"] += -2.0 * l_s * z_s / b_ref ** 2 * f.cy_beta
     return out
 

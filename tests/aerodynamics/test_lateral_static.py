@@ -20,20 +20,11 @@ from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_ya
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
 from tests.helpers import datcom_accuracy as acc
+from tests.helpers.datcom_dump import dump
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
 DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")  # (and citation_tail_dump, below)
 DEG = 180.0 / math.pi
-
-
-@functools.cache
-def dump(name: str) -> dict[tuple[str, int], float]:
-    """The first value each dumped array element took in DATCOM's output."""
-    text = (RUNS / f"{name}.out").read_text()
-    out: dict[tuple[str, int], float] = {}
-    for hit in re.finditer(r"\b(STBH|STB|BWHV|BWH|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
-        out.setdefault((hit.group(1), int(hit.group(2))), float(hit.group(3)))
-    return out
 
 
 @functools.cache

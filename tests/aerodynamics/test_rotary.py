@@ -14,6 +14,7 @@ import pytest
 from app.aerodynamics import estimate
 from app.aerodynamics.rotary import FinArm, fin_rotary, side_force_per_lift, suction_factor, yaw_per_lift
 from app.configurations.deck import parse_deck
+from tests.helpers.datcom_dump import dump as latstat_dump
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
 REAL = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
@@ -100,6 +101,22 @@ def test_example_5s_yaw_damping_takes_the_wings_own_drag_polar() -> None:
     for a, ours_n, ours_y in zip(e.alphas_deg, e.values["Cn_r"][0], e.values["CY_p"][0], strict=True):
         assert ours_n == pytest.approx(cn_r[a], rel=0.17), a
         assert abs(ours_y - cy_p[a]) <= max(0.3 * abs(cy_p[a]), 0.01), a
+
+
+def test_a_ventral_fins_rotary_terms_as_the_program_codes_them() -> None:
+    """The Citation's ventral fin with the program's own arms and side-force slopes (STB(11), STB(12), VT(141) of the
+    vertical tail, STBH(11), STBH(12), VF(141) of the ventral fin; its DUMP CASE run under latstat): its C_Yp, C_np,
+    C_lp, C_nr, C_lr at α = −16° and −8° are VF(301...), VF(321...), VF(281...), VF(341...), VF(361...) [1/deg]:
+    C_Yp with (2 z_s − z), C_lp and C_nr with the vertical tail's C_Yβ."""
+    d, deg = latstat_dump("citation_total_dump"), 180.0 / math.pi
+    v = FinArm(d["VT", 141] * deg, d["STB", 11], d["STB", 12])
+    f = FinArm(d["VF", 141] * deg, d["STBH", 11], d["STBH", 12], ventral=True)
+    alpha = (math.radians(-16.0), math.radians(-8.0))
+    both, alone = fin_rotary((v, f), alpha, 51.7), fin_rotary((v,), alpha, 51.7)
+    for name, first in (("CY_p", 301), ("Cn_p", 321), ("Cl_p", 281), ("Cn_r", 341), ("Cl_r", 361)):
+        ventral = both[name] - alone[name]
+        for j in range(2):
+            assert ventral[j] == pytest.approx(d["VF", first + j] * deg, rel=1e-3), (name, j)
 
 
 def test_the_suction_factor_closed_form() -> None:
