@@ -580,6 +580,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
             t.by_alpha.setdefault(k, []).append(t.per_alpha[k])
     wing = Surface(cfg.wing, wb.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
+                   cl=along.lift if along is not None else None,
                    partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)

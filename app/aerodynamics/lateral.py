@@ -346,7 +346,8 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
     if wing or horizontal:
         notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: DATCOM 5.1.2.1's "
                      "charts as Digital DATCOM reads them (sweep, aspect ratio, dihedral, twist, K_MΛ, K_MΓ, and "
-                     "5.2.2.1's K_f on a body), with the surface's C_L linear from its zero lift"
+                     "5.2.2.1's K_f on a body), with the wing's C_L the estimate's (along 4.1.3.3 where noted, as "
+                     "DATCOM's sum takes its own), the tail's linear from its zero lift"
                      + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
                         "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
                         if wing and horizontal else "")
