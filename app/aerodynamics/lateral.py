@@ -28,7 +28,8 @@ Approximations, each also in an estimate's notes when used:
   sideslip vortex lattice (``vortex.sideslip``; DATCOM's figure 5.1.2.1-31 is not carried);
 - a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
   its sidewash takes the horizontal tail's height without its incidence;
-- the horizontal tail's C_lβ takes its lift behind the downwash (DATCOM's the tail alone's);
+- a canard's main wing's C_lβ takes its lift behind the canard's vortices (a tail behind a wing: the tail alone's,
+  as DATCOM's);
 - each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
   α = 0 is otherwise not in C_lβ.
 
@@ -38,7 +39,7 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -206,19 +207,23 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
     # the wing's C_lr (7.1.3.2) and C_nr (7.1.3.3): app.aerodynamics.rotary
 
 
-def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
+def _tail_terms(tail: Surface, mach: float, wing: Surface | None, t: _Sums) -> None:
     """The horizontal tail's side force with a wing (5.1.1.1 as a surface alone, at the first α, as DATCOM adds
     HT(141) to the wing-body's) and its rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as
     a wing alone)."""
     h = tail.panel
-    if with_wing:
-        beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
-        alone = ls.lift_slope(h.aspect, beta, tail.kappa, h.tan_sweep(0.5)) * h.area / t.s_ref  # on S
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    alone = ls.lift_slope(h.aspect, beta, tail.kappa, h.tan_sweep(0.5)) * h.area / t.s_ref  # on S, in free stream
+    if wing is not None:
         t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
                                                  alone * (float(t.alpha[0]) - tail.alpha_zero))
         t.cy = t.cy + t.parts["CYb_H"]
-    t.cl = t.cl + _chart_roll(tail, mach, False, t, "tail")
-    t.sections += [] if with_wing else ["5.1.2.1"]
+    # behind a wing, the tail alone's lift, as DATCOM adds HT(181...) (its C_L without the downwash) to the
+    # wing-body's; a canard's main wing (the larger surface behind) keeps its lift behind the canard's vortices
+    behind = wing is not None and h.area <= wing.panel.area
+    free = replace(tail, cl=tuple(float(x) for x in alone * (t.alpha - tail.alpha_zero))) if behind else tail
+    t.cl = t.cl + _chart_roll(free, mach, False, t, "tail")
+    t.sections += [] if wing is not None else ["5.1.2.1"]
 
 
 def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, c_ref: float, x_cg: float,
@@ -323,7 +328,7 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
     if wing is not None:
         _wing_terms(wing, mach, x_cg, body is not None, t)
     if tail is not None:
-        _tail_terms(tail, mach, wing is not None, t)
+        _tail_terms(tail, mach, wing, t)
     if body is not None:
         _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, planform_body, t)
     panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
@@ -351,8 +356,8 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
                      + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
                         "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
                         if wing and horizontal else "")
-                     + ("; the horizontal tail's lift taken behind the downwash (DATCOM's: the tail alone's)"
-                        if horizontal else ""))
+                     + ("; the horizontal tail's lift the tail alone's, in the free stream, as DATCOM's (a canard's "
+                        "main wing: behind the canard's vortices)" if horizontal else ""))
     if cranked:
         notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
                      "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "

@@ -169,6 +169,16 @@ def test_a_wing_alones_side_force_as_datcom_printed(name: str, rel: float) -> No
     assert all(abs(p.error) <= rel for p in points), [(p.alpha_deg, p.datcom, p.ours) for p in points]
 
 
+def test_the_navions_rolling_moment_in_sideslip_as_datcom_printed() -> None:
+    """The Navion's C_lβ over −2…8°: the wing-body's along its 4.1.3.3 lift (SUBLAT's BW(21...)), the fin's arm in
+    the stability axes, and the horizontal tail's with the tail alone's lift (HT(181...), no downwash), within 1 % of
+    the printed table (with the tail's lift behind the downwash and the wing's straight one: −1…+7 %)."""
+    [result] = acc.compare_print("public", "Navion", (acc.PUBLIC / "Navion.out").read_text())
+    points = [p for p in result.points if p.name == "Cl_beta"]
+    assert len(points) >= 5
+    assert all(abs(p.error) <= 0.01 for p in points), [(p.alpha_deg, p.datcom, p.ours) for p in points]
+
+
 def test_k_i_is_two_straight_lines() -> None:
     """K_i continues its two lines beyond the body (the Citation's wing above the top of its body)."""
     assert wing_body_side_force_factor(0.0, 2.0) == 1.0
