@@ -133,7 +133,7 @@ def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: 
 def fin_arms(parts: Mapping[str, float]) -> tuple[FinArm, ...]:
     """The vertical panels (the fin V, the ventral fin VF) as the lateral build-up left them in its ``parts``:
     each one's C_Yβ, arm and height (CYb_V, l_V, z_V; ...), for their rotary terms (``rotary.fin_rotary``)."""
-    return tuple(FinArm(parts[f"CYb_{tag}"], parts[f"l_{tag}"], parts[f"z_{tag}"])
+    return tuple(FinArm(parts[f"CYb_{tag}"], parts[f"l_{tag}"], parts[f"z_{tag}"], tag == "VF")
                  for tag in ("V", "VF") if f"CYb_{tag}" in parts)
 
 

@@ -105,11 +105,15 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t)
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
-                   math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")))
+                   math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
+                   cl=w.along.lift if w.along is not None else None,
+                   partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
+    method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)
     lat_parts = lateral_at(cfg, i, mach, wing, tail, alphas_rad, t, reynolds,
-                           (upper, lower) if upper is not None and lower is not None else None)
+                           (upper, lower) if upper is not None and lower is not None else None,
+                           upper is not None and lower is not None and (not method or method[0] <= 1.5))
     drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, w.along,
                    cd0 if wake else wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m))
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)

@@ -33,13 +33,14 @@ from app.aerodynamics.vortex import induced_drag_factor
 
 def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],
              t: Tables, reynolds_per_m: float | None = None,
-             body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> dict[str, float]:
+             body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+             planform_body: bool = False) -> dict[str, float]:
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
     ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
     ref = cfg.ref
     lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, ref.s_ref, ref.b_ref, ref.c_ref, ref.x_cg,
-                  ref.z_cg, ventral, reynolds_per_m, body_heights)
+                  ref.z_cg, ventral, reynolds_per_m, body_heights, planform_body)
     for k, v in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta)):
         t.by_alpha[k].append(v)
     for k, x in lat.parts.items():
@@ -111,11 +112,8 @@ def lateral_sections(rd: NamelistReader, cfg: Layout, t: Tables, sections: dict[
     if not t.drag["CD"]:
         rd.notes.append("no drag estimate: the wing's C_D0 is taken as 0 in Cn_r (7.1.3.3's C_nr/C_D0 term, with the "
                         "induced drag alone) and Cl_p (7.1.2.1's -C_D0/8)")
-    if cfg.body is None and fin is None:
-        del t.by_alpha["CY_beta"]
-        rd.notes.append("wing alone: CY_beta is not estimated (the wing's side force at lift is not implemented)")
     cranked = cfg.wing.crank is not None or (cfg.tail is not None and cfg.tail.crank is not None)
     rd.notes.extend(lateral_notes(fin is not None, cfg.body is not None,
                                   junction(fin, cfg.tail, cfg.fin_up)[2] if fin is not None else "none",
                                   horizontal=cfg.tail is not None, reynolds="K_N" in t.parts, cranked=cranked,
-                                  ventral=cfg.ventral is not None))
+                                  ventral=cfg.ventral is not None, planform_body="CNa_body_planform" in t.parts))

@@ -14,14 +14,21 @@ and its C_lβ with z_v cos α − l_v sin α.
 Approximations, each also in an estimate's notes when used:
 - the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
   x₀, which is what DATCOM prints for a body alone), at α = 0; DATCOM takes its body's C_Nα at the first α of the
-  schedule;
+  schedule; for a body given by ZU and ZL in a wing-body (``planform_body``), 4.2.1.2's potential normal force of
+  its planform, the slope Digital DATCOM's asymmetric-body routine gives at every α;
+- the horizontal tail's side force with a wing (5.1.1.1 as a surface alone, DATCOM's HT(141)) takes its lift at
+  the first α of the estimate's schedule, 4.1.3.2's slope from its zero lift (DATCOM's own lift curves at the
+  first α of its schedule);
 - without a Reynolds number the body's yawing moment in a wing-body is the whole body's potential-flow (Munk) moment
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
-- a cranked wing's C_lβ by the sideslip vortex lattice (``vortex.sideslip``; DATCOM has charts of the cranked
-  planform's panels);
+- a cranked wing's (TYPE 3) C_lβ by 5.1.2.1's charts of its two panels as SUBLAT takes them, with no dihedral or
+  twist term (the program has none for it); on a body 5.2.2.1's increments as for a straight wing (the program
+  refers the dihedral's to S, not to the wing's area); with a dihedral break (SSPNDD, ``partial_dihedral``) the
+  sideslip vortex lattice (``vortex.sideslip``; DATCOM's figure 5.1.2.1-31 is not carried);
 - a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
   its sidewash takes the horizontal tail's height without its incidence;
-- the horizontal tail's C_lβ takes its lift behind the downwash (DATCOM's the tail alone's);
+- a canard's main wing's C_lβ takes its lift behind the canard's vortices (a tail behind a wing: the tail alone's,
+  as DATCOM's);
 - each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
   α = 0 is otherwise not in C_lβ.
 
@@ -31,7 +38,7 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -56,6 +63,7 @@ class Surface:
     twist: float = 0.0
     incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
+    partial_dihedral: bool = False  # SSPNDD given: DATCOM's figure 5.1.2.1-31, not carried (the vortex lattice)
 
 
 @dataclass(frozen=True)
@@ -149,15 +157,23 @@ def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
     return surface.lift * (t.alpha - surface.alpha_zero)
 
 
-def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray | None:
-    """5.1.2.1's C_lβ of a straight-tapered surface by its charts (app.aerodynamics.lateral_static.wing_roll) on S
-    and b: C_L [(C_lβ/C_L)_Λ K_MΛ K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)]
-    (S_w b_w)/(S b), as SUBLAT sums them (lines 29004-29016, 29071-29073); None for a cranked surface."""
-    p = surface.panel
-    if p.crank is not None:
-        return None
+def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray:
+    """5.1.2.1's C_lβ of a surface by its charts on S and b, as SUBLAT sums them (lines 29004-29016, 29071-29073):
+    straight-tapered (TYPE 1, with a break its equivalent planform; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
+    K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b); cranked
+    (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels' charts."""
+    p, parts = surface.panel, t.parts
+    if p.crank is not None and p.planform_type != 1:
+        c = ls.cranked_roll(p, mach, surface.kappa, body)
+        parts.update({f"Clb/CL_{tag}": c.on_body if body else c.alone, f"Clb/CL_inboard_{tag}": c.per_lift[0],
+                      f"Clb/CL_outboard_{tag}": c.per_lift[1]})
+        return _lift_on_reference(surface, t) * (c.on_body if body else c.alone) * p.span / t.b_ref
+    if surface.partial_dihedral:  # the lifting-surface problem 5.1.2.1's charts plot, in sideslip
+        slip = sideslip_converged(p, mach)
+        parts.update({f"Clb/CL_{tag}": slip.per_lift, f"Clb/dihedral_{tag}": slip.per_dihedral * surface.kappa})
+        own = _lift_on_reference(surface, t) * t.s_ref / p.area
+        return (own * slip.per_lift + surface.dihedral * slip.per_dihedral * surface.kappa) * t.on_reference(p)
     r = ls.wing_roll(p, mach, body)
-    parts = t.parts
     parts.update({f"Clb/CL_sweep_{tag}": r.per_lift_sweep, f"Clb/CL_aspect_{tag}": r.per_lift_aspect,
                   f"K_M_sweep_{tag}": r.k_m_sweep, f"K_f_{tag}": r.k_f, f"Clb/dihedral_{tag}": r.per_dihedral,
                   f"K_M_dihedral_{tag}": r.k_m_dihedral, f"dClb/twist_{tag}": r.per_twist,
@@ -168,23 +184,16 @@ def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -
 
 def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -> None:
     """The wing: dihedral's side force (5.1.1.1; on a body, 5.2.1.1's), the rolling moment of sweep, aspect ratio,
-    dihedral and twist (5.1.2.1's charts; a cranked wing by the vortex lattice), the yawing moment of the lift's
-    drag (5.1.3.1; not in a wing-body's, as DATCOM's 5.2.3.1 sum has it not), and C_lr (7.1.3.2) with its twist
-    term."""
+    dihedral and twist (5.1.2.1's charts), the yawing moment of the lift's drag (5.1.3.1; not in a wing-body's, as
+    DATCOM's 5.2.3.1 sum has it not)."""
     t.sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
     w, parts = wing.panel, t.parts
     wing_scale = t.on_reference(w)
     t.wing_cl_own = wing.lift * (t.alpha - wing.alpha_zero) * t.s_ref / w.area
-    if not body:
-        t.cy = t.cy + m.wing_dihedral_side_force(wing.dihedral) * w.area / t.s_ref
-    charted = _chart_roll(wing, mach, body, t, "wing")
-    if charted is not None:
-        t.cl = t.cl + charted
-    else:
-        slip = sideslip_converged(w, mach)
-        parts["Clb/CL_wing"] = slip.per_lift
-        parts["Clb/dihedral_wing"] = slip.per_dihedral * wing.kappa
-        t.cl = t.cl + (t.wing_cl_own * slip.per_lift + wing.dihedral * slip.per_dihedral * wing.kappa) * wing_scale
+    if not body:  # a wing alone's at each α along its lift (with a body, the wing-body's 5.2.1.1)
+        t.cy = t.cy + np.array([ls.surface_side_force(w, wing.dihedral, mach, wing.kappa, float(c))
+                                for c in _lift_on_reference(wing, t)])
+    t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)
     parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar) \
@@ -194,32 +203,38 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
     # the wing's C_lr (7.1.3.2) and C_nr (7.1.3.3): app.aerodynamics.rotary
 
 
-def _tail_terms(tail: Surface, mach: float, with_wing: bool, t: _Sums) -> None:
-    """The horizontal tail's rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as a wing
-    alone; a cranked tail by the vortex lattice)."""
+def _tail_terms(tail: Surface, mach: float, wing: Surface | None, t: _Sums) -> None:
+    """The horizontal tail's side force with a wing (5.1.1.1 as a surface alone, at the first α, as DATCOM adds
+    HT(141) to the wing-body's) and its rolling moment in sideslip with its lift and dihedral (5.1.2.1's charts, as
+    a wing alone)."""
     h = tail.panel
-    charted = _chart_roll(tail, mach, False, t, "tail")
-    if charted is not None:
-        t.cl = t.cl + charted
-    else:
-        tail_slip = sideslip_converged(h, mach)
-        tail_cl_own = tail.lift * (t.alpha - tail.alpha_zero) * t.s_ref / h.area
-        t.cl = t.cl + (tail_cl_own * tail_slip.per_lift + tail.dihedral * tail_slip.per_dihedral * tail.kappa) \
-            * t.on_reference(h)
-        t.parts["Clb/CL_tail"] = tail_slip.per_lift
-    t.sections += [] if with_wing else ["5.1.2.1"]
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    alone = ls.lift_slope(h.aspect, beta, tail.kappa, h.tan_sweep(0.5)) * h.area / t.s_ref  # on S, in free stream
+    if wing is not None:
+        t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
+                                                 alone * (float(t.alpha[0]) - tail.alpha_zero))
+        t.cy = t.cy + t.parts["CYb_H"]
+    # behind a wing, the tail alone's lift, as DATCOM adds HT(181...) (its C_L without the downwash) to the
+    # wing-body's; a canard's main wing (the larger surface behind) keeps its lift behind the canard's vortices
+    behind = wing is not None and h.area <= wing.panel.area
+    free = replace(tail, cl=tuple(float(x) for x in alone * (t.alpha - tail.alpha_zero))) if behind else tail
+    t.cl = t.cl + _chart_roll(free, mach, False, t, "tail")
+    t.sections += [] if wing is not None else ["5.1.2.1"]
 
 
 def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, c_ref: float, x_cg: float,
-                reynolds_per_m: float | None, depths: tuple[float, ...], t: _Sums) -> None:
-    """The body's side force (its own slender-body one, times 5.2.1.1's K_i of the wing's height with a wing, and
-    the wing's dihedral term), its yawing moment (5.2.3.1's chart with a wing and the Reynolds number, else Munk's
-    with a surface on it, else its own slender-body one) and the wing's height and dihedral increments of C_lβ
-    (5.2.2.1)."""
+                reynolds_per_m: float | None, depths: tuple[float, ...], planform: bool, t: _Sums) -> None:
+    """The body's side force (its own slender-body one, or with ``planform`` 4.2.1.2's planform one, times 5.2.1.1's
+    K_i of the wing's height with a wing, and the wing's dihedral term), its yawing moment (5.2.3.1's chart with a
+    wing and the Reynolds number, else Munk's with a surface on it, else its own slender-body one) and the wing's
+    height and dihedral increments of C_lβ (5.2.2.1)."""
     t.sections += ["5.2.1.1", "5.2.2.1", "5.2.3.1"] if wing is not None else ["5.2.1.1", "5.2.3.1"]
     parts = t.parts
     cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, t.s_ref, c_ref, x_cg)
     parts["CYb_body"] = -cn_alpha_b
+    if planform:
+        parts["CNa_body_planform"] = ls.planform_body_normal_slope(body, t.s_ref)
+        parts["CYb_body"] = -parts["CNa_body_planform"]
     if wing is not None:
         w = wing.panel
         z_w = ls.wing_height_below_axis(w, wing.dihedral, wing.incidence)
@@ -289,21 +304,23 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
 def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface | None, fin: Fin | None,
             mach: float, alphas: tuple[float, ...], s_ref: float, b_ref: float, c_ref: float, x_cg: float,
             z_cg: float, ventral: Fin | None = None, reynolds_per_m: float | None = None,
-            body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None) -> Lateral:
+            body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+            planform_body: bool = False) -> Lateral:
     """The build-up at ``mach`` and the angles of attack ``alphas`` [rad] (see the module); without a wing, a body
     with its tails (the body's yawing moment then its own slender-body one, as DATCOM gives a body alone or with a
     vertical tail, Munk's where a horizontal surface sits on it). A ventral fin ($VFPLNF) is a second vertical
-    panel, below the body, without the horizontal tail's end plate or the wing's sidewash. Component by
-    component: the wing, the horizontal tail, the body, the vertical panels."""
+    panel, below the body, without the horizontal tail's end plate or the wing's sidewash. ``planform_body``: the
+    body's side force by 4.2.1.2's planform method, as Digital DATCOM takes it for a body given by ZU and ZL ($BODY
+    METHOD 1). Component by component: the wing, the horizontal tail, the body, the vertical panels."""
     t = _Sums(np.array(alphas), s_ref, b_ref)
     # the body's depths (ZU − ZL when given) for 5.2.3.1's chart and 5.4.1.1's sidewash
     depths = ls.body_depths(body, *(body_heights or (None, None))) if body is not None else ()
     if wing is not None:
         _wing_terms(wing, mach, x_cg, body is not None, t)
     if tail is not None:
-        _tail_terms(tail, mach, wing is not None, t)
+        _tail_terms(tail, mach, wing, t)
     if body is not None:
-        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, t)
+        _body_terms(body, k2k1, wing, tail is not None, c_ref, x_cg, reynolds_per_m, depths, planform_body, t)
     panels = [(f, tag) for f, tag in ((fin, "V"), (ventral, "VF")) if f is not None]
     if panels:
         t.sections += ["5.3.1.1", "5.4.1.1", "5.4.2.1", "5.4.3.1"]
@@ -314,22 +331,32 @@ def lateral(wing: Surface | None, body: Body | None, k2k1: float, tail: Surface 
 
 def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool = True,
                   horizontal: bool = True, reynolds: bool = True, cranked: bool = False,
-                  ventral: bool = False) -> list[str]:
+                  ventral: bool = False, planform_body: bool = False) -> list[str]:
     """The approximations of the lateral build-up that an estimate of this configuration used (see the module)."""
     notes = []
     if wing or horizontal:
         notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: DATCOM 5.1.2.1's "
                      "charts as Digital DATCOM reads them (sweep, aspect ratio, dihedral, twist, K_MΛ, K_MΓ, and "
-                     "5.2.2.1's K_f on a body), with the surface's C_L linear from its zero lift"
-                     + ("; the horizontal tail's lift taken behind the downwash (DATCOM's: the tail alone's)"
-                        if horizontal else ""))
+                     "5.2.2.1's K_f on a body), with the wing's C_L the estimate's (along 4.1.3.3 where noted, as "
+                     "DATCOM's sum takes its own), the tail's linear from its zero lift"
+                     + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
+                        "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
+                        if wing and horizontal else "")
+                     + ("; the horizontal tail's lift the tail alone's, in the free stream, as DATCOM's (a canard's "
+                        "main wing: behind the canard's vortices)" if horizontal else ""))
     if cranked:
-        notes.append("C_lbeta of a cranked surface: sweep, aspect ratio and dihedral by a vortex lattice in sideslip "
-                     "(the lifting-surface theory DATCOM 5.1.2.1's charts plot), not the charts of its panels")
+        notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
+                     "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "
+                     "program has none for a cranked planform; a straight-tapered one with a break: its equivalent "
+                     "planform's charts; with a dihedral break (SSPNDD) the sideslip vortex lattice in place of "
+                     "figure 5.1.2.1-31")
     if body and wing:
-        notes.append("body C_Ybeta: the slender-body normal force at α = 0 turned through 90° (DATCOM takes its body's "
-                     "C_Nalpha at the first α of the schedule) times 5.2.1.1's K_i of the wing's height; the wing's "
-                     "own C_L² terms of C_Ybeta and C_nbeta left out of the wing-body's, as DATCOM's sum has them")
+        notes.append("body C_Ybeta: " + (
+            "4.2.1.2's potential normal force of the body's planform, K_p S_p/S (the body is given by ZU and ZL: "
+            "Digital DATCOM's asymmetric-body slope)" if planform_body else
+            "the slender-body normal force at α = 0 turned through 90° (DATCOM takes its body's C_Nalpha at the "
+            "first α of the schedule)") + " times 5.2.1.1's K_i of the wing's height; the wing's own C_L² terms "
+            "of C_Ybeta and C_nbeta left out of the wing-body's, as DATCOM's sum has them")
         if not reynolds:
             notes.append("body C_nbeta: no Reynolds number for 5.2.3.1's K_Rl, so the whole body's potential-flow "
                          "(Munk) moment in place of 5.2.3.1's chart")

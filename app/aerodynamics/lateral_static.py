@@ -22,6 +22,37 @@ from app.aerodynamics.planform import Body, Panel
 DEG = 180.0 / math.pi  # [deg/rad]
 
 
+def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: float, cl: float) -> float:
+    """C_Yβ [1/rad] on S of a lifting surface alone at its lift coefficient ``cl`` on S, DATCOM 5.1.1.1 as SUBLAT
+    codes it (datcom.f lines 28830-28840):
+
+        K_M [C_L,0² 6 tan Λ sin Λ/(πA (A + 4 cos Λ)) − 0.0001 (180/π)² |Γ|] C_L/C_L,0,
+        K_M = (A + 4 cos Λ)/(A B + 4 cos Λ),  B = √(1 − M² cos²Λ),
+
+    Λ the quarter-chord sweep, A the theoretical planform's aspect ratio, C_L,0 the surface's lift at Mach 0 (the
+    program's own lift curve there, routine CLMCH0, with the section slope of the Mach number; here C_L times the
+    ratio of 4.1.3.2's slopes, at Mach 0 with κ/β); 0 at zero lift, as the program sets it. The program multiplies
+    the dihedral's term, too, by K_M and C_L/C_L,0, and refers it to S, not to the surface's area (the horizontal
+    tail's side force, HT(141))."""
+    if cl == 0.0:
+        return 0.0
+    a = surface.aspect
+    tan_q = surface.tan_sweep(0.25)
+    cos_q = 1.0 / math.sqrt(1.0 + tan_q * tan_q)
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    cl0 = cl * lift_slope(a, 1.0, kappa / beta, surface.tan_sweep(0.5)) / lift_slope(a, beta, kappa,
+                                                                                     surface.tan_sweep(0.5))
+    k_m = (a + 4.0 * cos_q) / (a * math.sqrt(1.0 - (mach * cos_q) ** 2) + 4.0 * cos_q)
+    per_lift2 = 6.0 * tan_q * (tan_q * cos_q) / (math.pi * a * (a + 4.0 * cos_q))
+    return k_m * (cl0 * cl0 * per_lift2 - 0.0001 * DEG ** 2 * abs(dihedral)) * cl / cl0
+
+
+def lift_slope(aspect: float, beta: float, kappa: float, tan_half_chord: float) -> float:
+    """4.1.3.2's C_Lα [1/rad] of a straight-tapered planform at Prandtl-Glauert β with the section's κ."""
+    return 2.0 * math.pi * aspect / (2.0 + math.sqrt(aspect ** 2 * beta ** 2 / kappa ** 2
+                                                     * (1.0 + tan_half_chord ** 2 / beta ** 2) + 4.0))
+
+
 def wing_height_below_axis(wing: Panel, dihedral: float, incidence: float = 0.0) -> float:
     """z_w [m] of 5.2.1.1's K_i, positive below: M29O35 lines 20130-20131 take −ZW (the wing's height above the
     deck's reference line, which the program takes as the body's axis), lowered by the incidence's drop of the
@@ -111,6 +142,21 @@ def body_depths(body: Body, upper: tuple[float, ...] | None, lower: tuple[float,
     return tuple(2.0 * r for r in body.r)
 
 
+def planform_body_normal_slope(body: Body, s_ref: float) -> float:
+    """C_Nα [1/rad] on S of a body whose deck gives ZU and ZL (a cambered or non-circular one), by DATCOM 4.2.1.2's
+    planform method as Digital DATCOM takes it for such a body (routine BODOPT, METHOD 1; datcom.f lines
+    1993-2019, 2154): K_p S_p/S, S_p = 2 ∫ r dx the planform area (the half-widths resampled linearly at 20 equal
+    steps from the nose to the base, then trapezoids), K_p from figure 4.2.1.2-36A at the planform's aspect ratio
+    4 r_max²/S_p. The program takes this slope, the one of its first α, for the body's C_Yβ in a wing-body
+    (−K_i C_Nα, SUBLAT line 29032)."""
+    xs = np.linspace(body.x[0], body.x[-1], 20)
+    planform = 2.0 * float(np.trapezoid(np.interp(xs, body.x, body.r), xs))
+    if planform <= 0.0:
+        return 0.0
+    k_p = chart("4.2.1.2-36A_Kp")(4.0 * max(body.r) ** 2 / planform, below=(CLAMP,), above=(QUADRATIC,))
+    return k_p * planform / s_ref
+
+
 def body_yaw_factor(body: Body, depths: tuple[float, ...], x_cg: float) -> float:
     """K_N [1/deg] of DATCOM 5.2.3.1 (figure 5.2.3.1-8, three charts in turn, SUBLAT lines 29035-29045) at
     l_B²/S_BS, x_m/l_B, √(h₁/h₂) and h/w; S_BS the body's side area (the trapezoidal integral of its depths), h₁, h₂
@@ -178,12 +224,80 @@ def wing_roll(wing: Panel, mach: float, body: bool) -> WingRoll:
     k_m_dihedral = chart("5.1.2.1-30A_K_M_dihedral")(aspect / cos_half, mach * cos_half,
                                                      below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, QUADRATIC))
     per_twist = chart("5.1.2.1-30B_dClb_twist")(taper, aspect, below=(CLAMP, QUADRATIC), above=(CLAMP, QUADRATIC))
-    k_f = 1.0
-    if body:
-        tip_half_chord = wing.x_apex + wing.semispan * wing.tan_sweep(0.0) + 0.5 * wing.tip_chord
-        k_f = chart("5.2.2.1-26_K_f")(aspect / cos_half, tip_half_chord / wing.span, above=(CLAMP, LINEAR))
+    k_f = body_flow_factor(wing) if body else 1.0
     return WingRoll(sweep_term * DEG, aspect_term * DEG, k_m, k_f, per_dihedral * DEG ** 2, k_m_dihedral,
                     per_twist * DEG ** 2)
+
+
+def body_flow_factor(wing: Panel) -> float:
+    """K_f of DATCOM 5.2.2.1 (figure 5.2.2.1-26, SUBLAT lines 29065-29068) at A/cos Λ_c/2 (a cranked wing's
+    equivalent sweep) and l_f/b, l_f from the nose (the deck's x = 0) to the half chord of the wing's tip (M29O35
+    line 20134: along the leading edge of each panel)."""
+    cos_half = 1.0 / math.sqrt(1.0 + wing.tan_sweep(0.5) ** 2)
+    tip_half_chord = wing.x_apex + wing.outline()[1][-1] + 0.5 * wing.tip_chord
+    return chart("5.2.2.1-26_K_f")(wing.aspect / cos_half, tip_half_chord / wing.span, above=(CLAMP, LINEAR))
+
+
+@dataclass(frozen=True)
+class CrankedRoll:
+    """C_lβ/C_L [1/rad] of a cranked wing (TYPE 3) by 5.1.2.1's charts on its two panels as SUBLAT takes them, alone
+    and on a body, and its panels' chart values (inboard, outboard): (C_lβ/C_L)_Λ K_MΛ + (C_lβ/C_L)_A, the sweep
+    term (C_lβ/C_L)_Λ K_MΛ, and each panel's lift slope [1/rad] times its area [m²] (the program's weights)."""
+
+    alone: float
+    on_body: float
+    per_lift: tuple[float, float]
+    sweep_terms: tuple[float, float]
+    weights: tuple[float, float]
+
+
+def _panel_per_lift(aspect: float, taper: float, tan_half: float, mach: float) -> tuple[float, float, float]:
+    """One panel's (C_lβ/C_L)_Λ K_MΛ, (C_lβ/C_L)_A [1/deg] (figures 27, 28A, 28B as for a straight wing, at |Λ_c/2|
+    and with no sign made positive, lines 28946-28963) and its C_lβ/C_L, −2/(3A) per radian below A = 1."""
+    sweep = abs(math.degrees(math.atan(tan_half)))
+    cos_half = 1.0 / math.sqrt(1.0 + tan_half * tan_half)
+    sweep_term = chart("5.1.2.1-27_Clb_over_CL_sweep")(taper, aspect, sweep, below=(CLAMP, CLAMP, LINEAR),
+                                                       above=(CLAMP, QUADRATIC, QUADRATIC))
+    k_m = chart("5.1.2.1-28A_K_M_sweep")(aspect / cos_half, mach * cos_half, below=(CLAMP, LINEAR),
+                                         above=(QUADRATIC, QUADRATIC))
+    aspect_term = chart("5.1.2.1-28B_Clb_over_CL_aspect")(taper, aspect)
+    alone = sweep_term * k_m + aspect_term if aspect >= 1.0 else -2.0 / (3.0 * DEG * aspect)
+    return sweep_term * k_m, aspect_term, alone
+
+
+def cranked_roll(wing: Panel, mach: float, kappa: float, body: bool) -> CrankedRoll:
+    """C_lβ/C_L of a cranked wing as SUBLAT computes it (lines 28946-29001; the panels' geometry WTGEOM's, lines
+    49303-49418, and their lift slopes WTLIFT's, lines 49549-49562): the inboard panel, from the centreline to the
+    break, of aspect ratio 4 b_i²/S_i (S_i its theoretical area) and taper c_b/c_r; the outboard one continued
+    inboard to the middle of the exposed inboard panel (semispan s_o = b_e/2 + b_o, b_e the exposed inboard span,
+    b_o the outboard's; its root chord the outboard's taper line continued there), each at its own half-chord
+    sweep. Alone (the wing's C_L): the panels' C_lβ/C_L weighted by C_Lα,i S_e,i and C_Lα,o S_o (4.1.3.2's slopes of
+    the exposed inboard panel and of the continued outboard one, S their areas), the inboard's times b_e/s (s the
+    wing's semispan). On a body (the wing-body's C_L, lines 29070-29073): K_f (the panels' sweep terms summed) plus
+    their aspect-ratio terms summed, unweighted. No dihedral or twist term either way (the program has none for a
+    cranked wing; 5.2.2.1's increments are added on a body)."""
+    c = wing.crank
+    assert c is not None
+    c_r, c_b, c_t, s = wing.root_chord, c.chord, wing.tip_chord, wing.semispan
+    b_i, b_o, b_e = c.y, s - c.y, c.y - wing.body_semiwidth
+    tan_i, tan_o = wing.panel_tan_sweeps(0.5)
+    aspect_i = 4.0 * b_i * b_i / ((c_r + c_b) * b_i)
+    root_e = c_r * (c_b / c_r + (1.0 - c_b / c_r) * b_e / b_i)  # the chord at the body side
+    area_e = (root_e + c_b) * b_e
+    s_o = 0.5 * b_e + b_o
+    root_o = c_t + s_o * (c_b - c_t) / b_o
+    area_o = (root_o + c_t) * s_o
+    aspect_o = 4.0 * s_o * s_o / area_o
+    sweep_i, aspect_term_i, alone_i = _panel_per_lift(aspect_i, c_b / c_r, tan_i, mach)
+    sweep_o, aspect_term_o, alone_o = _panel_per_lift(aspect_o, c_t / root_o, tan_o, mach)
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    w_i = lift_slope(4.0 * b_e * b_e / area_e, beta, kappa, tan_i) * area_e if b_e > 0.0 else 0.0
+    w_o = lift_slope(aspect_o, beta, kappa, tan_o) * area_o
+    alone = (w_i * alone_i * b_e / s + w_o * alone_o) / (w_i + w_o)
+    k_f = body_flow_factor(wing) if body else 1.0
+    on_body = k_f * (sweep_i + sweep_o) + aspect_term_i + aspect_term_o
+    return CrankedRoll(alone * DEG, on_body * DEG, (alone_i * DEG, alone_o * DEG), (sweep_i * DEG, sweep_o * DEG),
+                       (w_i, w_o))
 
 
 def wing_root_below_axis(wing: Panel, incidence: float) -> float:

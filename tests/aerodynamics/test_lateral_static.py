@@ -19,20 +19,12 @@ from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
+from tests.helpers import datcom_accuracy as acc
+from tests.helpers.datcom_dump import dump
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
-DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")
+DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")  # (and citation_tail_dump, below)
 DEG = 180.0 / math.pi
-
-
-@functools.cache
-def dump(name: str) -> dict[tuple[str, int], float]:
-    """The first value each dumped array element took in DATCOM's output."""
-    text = (RUNS / f"{name}.out").read_text()
-    out: dict[tuple[str, int], float] = {}
-    for hit in re.finditer(r"\b(STBH|STB|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
-        out.setdefault((hit.group(1), int(hit.group(2))), float(hit.group(3)))
-    return out
 
 
 @functools.cache
@@ -42,7 +34,8 @@ def parts(name: str) -> tuple[dict[str, float], dict[str, tuple[float, ...]]]:
     reynolds, _ = deck_reynolds(case, None)
     e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
                  reynolds_per_m=reynolds)
-    return ({k: v[0] for k, v in e.parts.items() if v}, {k: e.values[k][0] for k in ("CY_beta", "Cn_beta", "Cl_beta")})
+    return ({k: v[0] for k, v in e.parts.items() if v},
+            {k: e.values[k][0] for k in ("CY_beta", "Cn_beta", "Cl_beta") if k in e.values})
 
 
 def close(ours: float, datcom: float, rel: float) -> bool:
@@ -99,6 +92,45 @@ def test_ventral_fin_as_datcom() -> None:
     assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.07)  # 6.1 % with 4.1.1.2's section slope at the deck's Re
 
 
+@pytest.mark.parametrize("name", ("citation_total_dump", "navion_total_dump"))
+def test_a_body_with_upper_and_lower_lines_takes_its_planform_slope(name: str) -> None:
+    """A body given by ZU/ZL: its C_Yβ is −K_p S_p/S (4.2.1.2's planform method, routine BODOPT's BODY(101), per
+    degree in the dump), and the wing-body's K_i times it plus the dihedral term is BW(141)."""
+    p, d = parts(name)[0], dump(name)
+    assert close(p["CYb_body"], -d["BODY", 101] * DEG, 1e-4)
+    assert close(p["CYb_WB"], d["BW", 141] * DEG, 1e-4)
+
+
+def test_horizontal_tail_side_force_as_datcom() -> None:
+    """The Citation's horizontal tail (9.2° of dihedral) as a surface alone, 5.1.1.1 as SUBLAT takes it, at the
+    first α of the schedule: HT(141) = BWH(141) − BW(141), and the complete aircraft's C_Yβ BWHV(141) [1/deg]."""
+    p, lat = parts("citation_tail_dump")
+    d = dump("citation_tail_dump")
+    assert close(p["CYb_H"], (d["BWH", 141] - d["BW", 141]) * DEG, 0.01)
+    assert close(lat["CY_beta"][0], d["BWHV", 141] * DEG, 0.015)
+
+
+def test_cranked_wing_alone_as_datcom() -> None:
+    """A cranked wing alone (generated wing-01): C_lβ/C_L of its two panels' charts weighted by their lift, as SUBLAT
+    sums them, (STB(127) + STB(126))/STB(58) [1/deg], and the inboard and outboard panels' own values."""
+    p, d = parts("wing01_cranked_dump")[0], dump("wing01_cranked_dump")
+    assert close(p["Clb/CL_wing"], (d["STB", 127] + d["STB", 126]) / d["STB", 58] * DEG, 1e-4)
+    assert close(p["Clb/CL_inboard_wing"], (d["STB", 132] * d["STB", 134] + d["STB", 133]) * DEG, 1e-4)
+    assert close(p["Clb/CL_outboard_wing"], (d["STB", 128] * d["STB", 130] + d["STB", 129]) * DEG, 1e-4)
+
+
+def test_cranked_wing_on_a_body_as_datcom() -> None:
+    """A cranked wing on a body (generated wing-body-06, 7.2° of dihedral): K_f on the panels' sweep terms plus their
+    aspect-ratio terms, unweighted, and no dihedral term; the wing-body's C_lβ BW(181) from the program's own C_L
+    BW(21) through it and 5.2.2.1's increments STB(13), STB(14) [1/deg]."""
+    p, d = parts("wingbody06_cranked_dump")[0], dump("wingbody06_cranked_dump")
+    on_body = d["STB", 8] * (d["STB", 132] * d["STB", 134] + d["STB", 128] * d["STB", 130]) + d["STB", 133] \
+        + d["STB", 129]
+    assert close(p["Clb/CL_wing"], on_body * DEG, 1e-4)
+    assert close(d["BW", 21] * on_body + d["STB", 13] + d["STB", 14], d["BW", 181], 1e-3)  # the program's own sum
+    assert close(p["dClb_dihedral_body"] + p["dClb_wing_height"], (d["STB", 13] + d["STB", 14]) * DEG, 0.01)
+
+
 def test_example_3_totals_as_datcom() -> None:
     """Example 3 (wing, body, fin on the body with the horizontal tail at its root): C_Yβ and C_nβ the sums DATCOM
     printed (BW + VT), the same at every α."""
@@ -123,6 +155,28 @@ def test_body_slopes_as_datcom() -> None:
     d = dump("ex3_case1_dump")
     printed = np.array([d["BD", 175 + k] for k in range(len(x))])
     assert np.allclose(-_station_slopes(x, area), printed, rtol=1e-4, atol=1e-7)
+
+
+@pytest.mark.parametrize(("name", "rel"), (("wing-06", 0.02), ("wing-11", 0.25)))
+def test_a_wing_alones_side_force_as_datcom_printed(name: str, rel: float) -> None:
+    """A wing alone's C_Yβ at each α (5.1.1.1 as SUBLAT codes it, with its Mach factor on the dihedral's term too)
+    against the generated decks' printed tables: wing-06's 7.6° of dihedral within 2 %; wing-11's, no dihedral and
+    23° of sweep, its C_L² term alone, within 25 % (it goes with the square of the estimate's lift)."""
+    runs = acc.RUNS / "wing"
+    [result] = acc.compare_print("wing", name, (runs / f"{name}.out").read_text(), (runs / f"{name}.inp").read_text())
+    points = [p for p in result.points if p.name == "CY_beta"]
+    assert len(points) >= 6
+    assert all(abs(p.error) <= rel for p in points), [(p.alpha_deg, p.datcom, p.ours) for p in points]
+
+
+def test_the_navions_rolling_moment_in_sideslip_as_datcom_printed() -> None:
+    """The Navion's C_lβ over −2…8°: the wing-body's along its 4.1.3.3 lift (SUBLAT's BW(21...)), the fin's arm in
+    the stability axes, and the horizontal tail's with the tail alone's lift (HT(181...), no downwash), within 1 % of
+    the printed table (with the tail's lift behind the downwash and the wing's straight one: −1…+7 %)."""
+    [result] = acc.compare_print("public", "Navion", (acc.PUBLIC / "Navion.out").read_text())
+    points = [p for p in result.points if p.name == "Cl_beta"]
+    assert len(points) >= 5
+    assert all(abs(p.error) <= 0.01 for p in points), [(p.alpha_deg, p.datcom, p.ours) for p in points]
 
 
 def test_k_i_is_two_straight_lines() -> None:
