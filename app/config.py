@@ -47,6 +47,10 @@ class Settings(BaseSettings):
         "Also lower the priority of the PostgreSQL backend process that runs an ingest's COPY (by its pid, "
         "setpriority(2)); only when the server runs on this host and this user may renice it (root, or the "
         "server's own user); otherwise it is skipped with a warning"))
+    reuse_port: bool = Field(default=True, description=(
+        "`stabdb serve --workers N` on Linux: a listening socket per worker (SO_REUSEPORT), the kernel spreading "
+        "new connections over the workers; false: one socket every worker shares, where the first worker to "
+        "accept takes every waiting connection (app/listening.py)"))
     write_auth: Literal["required", "open-local"] = Field(
         default="required",
         description="required: every write needs a writer key (production); open-local: writes from 127.0.0.1/::1 "

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.table import Table
@@ -144,7 +144,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: b
     or with trusted proxies on other hosts."""
     import uvicorn
 
-    from app import metrics
+    from app import listening, metrics
     from app.observability import log_config
     from app.proxy import TrustedProxies, open_local_refusal
 
@@ -163,8 +163,12 @@ def serve(host: str = "127.0.0.1", port: int = 8000, workers: int = 1, reload: b
     shared, made = metrics.prepare_multiprocess(workers)  # one exposition over every worker (app/metrics.py)
     try:
         # proxy_headers off: which forwarded address to believe is STABDB_TRUSTED_PROXIES's alone (app/proxy.py)
-        uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, log_level="info",
-                    log_config=log_config(settings.log_format), access_log=False, proxy_headers=False)
+        options: dict[str, Any] = {"log_level": "info", "log_config": log_config(settings.log_format),
+                                   "access_log": False, "proxy_headers": False}
+        if workers > 1 and not reload and settings.reuse_port and listening.available():
+            listening.run_workers("app.main:app", host, port, workers, **options)  # a socket per worker
+        else:
+            uvicorn.run("app.main:app", host=host, port=port, workers=workers, reload=reload, **options)
     finally:
         metrics.finish_multiprocess(shared, made)
 

@@ -265,3 +265,47 @@ def chunked_post(base: str, path: str, headers: dict[str, str], total: int, piec
         sock.close()
     status = int(reply.split(b" ", 2)[1]) if reply.startswith(b"HTTP/") else 0
     return status, sent, time.perf_counter() - t0
+
+
+def web_workers(pid: int) -> list[int]:
+    """The web workers of the `stabdb serve` process ``pid``: its uvicorn worker processes, or the process itself
+    when it serves alone (one worker)."""
+    kids = []
+    for kid in children(pid):
+        try:
+            args = Path(f"/proc/{kid}/cmdline").read_bytes()
+        except OSError:
+            continue
+        if b"spawn_main" in args:  # not the resource tracker multiprocessing starts beside them
+            kids.append(kid)
+    return sorted(kids) or [pid]
+
+
+def connection_owners(pid: int, port: int, client_ports: Sequence[int]) -> dict[int, int]:
+    """Which web worker of the server ``pid`` (listening on ``port``) holds the server side of each of this host's
+    TCP connections from ``client_ports``: {client port: worker pid}, read from /proc (Linux)."""
+    wanted, inodes = set(client_ports), {}
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            f = line.split()
+            local, remote = int(f[1].rsplit(":", 1)[1], 16), int(f[2].rsplit(":", 1)[1], 16)
+            if local == port and remote in wanted and f[3] == "01":  # 01: established
+                inodes[f"socket:[{f[9]}]"] = remote
+    owners = {}
+    for worker in web_workers(pid):
+        try:
+            fds = list(Path(f"/proc/{worker}/fd").iterdir())
+        except OSError:
+            continue
+        for fd in fds:
+            try:
+                target = os.readlink(fd)
+            except OSError:
+                continue
+            if target in inodes:
+                owners[inodes[target]] = worker
+    return owners
