@@ -14,15 +14,21 @@ Run: ``make bench`` or ``.venv/bin/python bench/load_test.py [--duration 60] [--
    ingest's time under load over its time alone.
 4. ``--phases reads`` (the server's result cache off): uncached curve queries alone for ``--duration`` s, then for
    as long as a 1M-row ingest runs; throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8×, ≤ 1.5×).
-   ``--ingest-nice N`` sets STABDB_INGEST_NICE for the server, to compare priorities.
+   ``--ingest-nice N`` sets STABDB_INGEST_NICE for the server, to compare priorities (the other settings it
+   prints, STABDB_REUSE_PORT, STABDB_INGEST_NICE_BACKEND, ..., are taken from this script's environment);
+   ``--replica``: on a primary and a streaming replica started here, the reads sent to the replica. Each phase
+   also prints how the clients' connections fell over the workers ("5 + 3"; a star on the worker that received
+   the upload) and the load average: a client stays on the worker that accepted it, so a phase with every
+   connection on one worker measures one worker.
 
 ``--matrix`` (``make loadtest``): the same mixed reads against 1 and 2 workers, each with and without a concurrent
 ingest and with and without a streaming replica taking the reads, on a primary and a replica this script starts
 itself (tests/helpers/replication.py: initdb, ``pg_basebackup -R``, two loopback ports), so nothing else is
 needed. Each of the 8 runs is ``--duration`` s (8 by default) and ``--max-requests`` at most; one table at the
-end: per run and route, requests/s, p50/p99 [ms], errors, and requests/s as a ratio to the first row (one
-worker, no ingest, no replica). About 2 minutes in all on an idle machine; no run starts after ``--max-total`` s
-(240), so a busy machine prints fewer runs rather than running on.
+end: per run and route, requests/s, p50/p99 [ms], errors, requests/s as a ratio to the first row (one
+worker, no ingest, no replica) and, for a run with an ingest, its requests/s and p99 as ratios to the same run
+without one (the reads-during-an-ingest goal: ≥ 0.8×, ≤ 1.5×). About 2 minutes in all on an idle machine; no
+run starts after ``--max-total`` s (240), so a busy machine prints fewer runs rather than running on.
 
 The load generator runs on the same machine as the server and the database (2 cores here) and takes CPU
 from them; it is a minimal HTTP/1.1 client for that reason (httpx cost more CPU per request than the server).
@@ -34,6 +40,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import json
 import os
 import random
@@ -166,8 +173,10 @@ async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list
 
 
 async def load(base: str, users: int, duration: float, max_requests: int, mix: tuple[float, float, float],
-               done: threading.Event | None = None) -> tuple[dict[str, list[float]], dict[str, int], float]:
-    """``users`` closed-loop clients for ``duration`` s (or until ``done`` is set)."""
+               done: threading.Event | None = None, split: Split | None = None,
+               ) -> tuple[dict[str, list[float]], dict[str, int], float]:
+    """``users`` closed-loop clients for ``duration`` s (or until ``done`` is set); ``split``: filled with how
+    many of their connections each web worker held at the end."""
     stats: dict[str, list[float]] = {k: [] for k in ("curves", "interpolate", "modes", "root-locus")}
     errors = dict.fromkeys(stats, 0)
     budget = [max_requests]
@@ -177,10 +186,34 @@ async def load(base: str, users: int, duration: float, max_requests: int, mix: t
     stop = t0 + duration
     await asyncio.gather(*(user(c, stop, budget, stats, errors, random.Random(i), mix, done)
                            for i, c in enumerate(conns)))
+    elapsed = time.perf_counter() - t0
+    if split is not None:
+        split.count(conns)
     for c in conns:
         if c.writer is not None:
             c.writer.close()
-    return stats, errors, time.perf_counter() - t0
+    return stats, errors, elapsed
+
+
+class Split:
+    """How the clients' keep-alive connections fell over the server's web workers (read from /proc: the bench and
+    the server share the host). A client stays on the worker that accepted it, so a phase whose connections all
+    went to one worker measures one worker (docs/benchmarks.md, Session 21)."""
+
+    def __init__(self, server_pid: int, port: int) -> None:
+        self.server_pid, self.port = server_pid, port
+        self.per_worker: dict[int, int] = {}
+
+    def count(self, conns: list[Conn]) -> None:
+        from tests.helpers.server import connection_owners, web_workers
+
+        ports = [int(c.writer.get_extra_info("sockname")[1]) for c in conns if c.writer is not None]
+        owners = connection_owners(self.server_pid, self.port, ports)
+        self.per_worker = {w: list(owners.values()).count(w) for w in web_workers(self.server_pid)}
+
+    def text(self, marked: frozenset[int] | set[int] = frozenset()) -> str:
+        """E.g. "4 + 4" (a worker in ``marked``, the upload's, with a star)."""
+        return " + ".join(f"{n}{'*' * (w in marked)}" for w, n in sorted(self.per_worker.items())) or "?"
 
 
 def summary(stats: dict[str, list[float]], errors: dict[str, int], elapsed: float) -> dict[str, tuple[float, ...]]:
@@ -218,11 +251,8 @@ def _one_run(args: argparse.Namespace, c: Cluster, keys: list[str], n: int, work
                 "slug": f"bench-run{n}", "kind": "cfd", "name": f"load test run {n}"}).raise_for_status()
             write_csv(csv, f"bench-run{n}", args.rows)
         c.wait_replayed()
-        if with_replica:  # until the workers' health checks have seen the replica
-            deadline = time.monotonic() + 10
-            while time.monotonic() < deadline and httpx.get(
-                    f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
-                time.sleep(0.1)
+        if with_replica:
+            on_replica(base)
         asyncio.run(load(base, args.users, 1.0, 10_000, MIXES["mixed"]))  # warm: caches, connections
         ingest_out: dict[str, float] = {}
         t = None
@@ -230,14 +260,16 @@ def _one_run(args: argparse.Namespace, c: Cluster, keys: list[str], n: int, work
         if with_ingest:
             t = threading.Thread(target=_ingest_into, args=(ingest_out, base, keys[0], csv))
             t.start()
+        split = Split(server.pid, int(base.rsplit(":", 1)[1]))
         stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests,
-                                                  MIXES["mixed"]))
+                                                  MIXES["mixed"], split=split))
         if t is not None:
             t.join()
         other = ", ".join(f"{code or 'no answer'}×{k}" for code, k in sorted(STATUSES.items()) if code != 200)
         note = "; ".join(x for x in (
             f"ingest of {args.rows:,} rows {ingest_out['s']:.1f} s, HTTP {int(ingest_out['code'])}"
-            if with_ingest else "", f"answers other than 200: {other}" if other else "") if x)
+            if with_ingest else "", f"answers other than 200: {other}" if other else "",
+            f"connections per worker {split.text()}", load_average()) if x)
         return summary(stats, errors, elapsed), note
 
 
@@ -249,6 +281,7 @@ def matrix(args: argparse.Namespace) -> None:
     work = Path(tempfile.mkdtemp(prefix="stabdb-loadtest-"))
     runs = [(w, ing, rep) for w in (1, 2) for ing in (False, True) for rep in (False, True)]
     rows: list[tuple[str, dict[str, tuple[float, ...]], str]] = []
+    done_runs: list[tuple[int, bool, bool]] = []
     t_start = time.perf_counter()
     with cluster(durable=True) as c:
         keys = prepare_store(c.primary.url, ("writer", "admin"))
@@ -261,6 +294,7 @@ def matrix(args: argparse.Namespace) -> None:
                    f"{'replica' if with_replica else 'primary only'}"
             try:
                 rows.append((name, *_one_run(args, c, keys, n, workers, with_ingest, with_replica, work)))
+                done_runs.append((workers, with_ingest, with_replica))
             except (RuntimeError, httpx.HTTPError) as exc:  # a server that did not start on a very busy machine
                 print(f"run {n + 1}/{len(runs)}: {name} failed: {exc}", flush=True)
                 continue
@@ -271,11 +305,17 @@ def matrix(args: argparse.Namespace) -> None:
     base_run = rows[0][1]
     print(f"\nload test: {args.users} clients, mixed reads (curves 60 %, interpolations 15 %, inline modes 20 %, "
           f"stored root loci 5 %), {args.duration:.0f} s a run, loopback; {time.perf_counter() - t_start:.0f} s in all")
-    print(f"{'run':38s} {'route':12s} {'req/s':>8s} {'p50 ms':>8s} {'p99 ms':>8s} {'errors':>6s} {'× row 1':>8s}")
-    for name, per_route, note in rows:
+    print("× row 1: requests/s over the first run's; during an ingest, requests/s and p99 over the same run "
+          "without one (the same workers, the same replica or none): the goal is >= 0.8 and <= 1.5")
+    print(f"{'run':38s} {'route':12s} {'req/s':>8s} {'p50 ms':>8s} {'p99 ms':>8s} {'errors':>6s} {'× row 1':>8s} "
+          f"{'req/s × no ingest':>17s} {'p99 × no ingest':>15s}")
+    by_run = {run: per_route for run, (_, per_route, _) in zip(done_runs, rows, strict=True)}
+    for (workers, with_ingest, with_replica), (name, per_route, note) in zip(done_runs, rows, strict=True):
+        quiet = by_run.get((workers, False, with_replica), {}) if with_ingest else {}
         for kind, (rps, p50, p99, err) in per_route.items():
             ratio = rps / base_run[kind][0] if kind in base_run else float("nan")
-            print(f"{name:38s} {kind:12s} {rps:8.1f} {p50:8.1f} {p99:8.1f} {int(err):6d} {ratio:8.2f}")
+            vs = (f"{rps / quiet[kind][0]:17.2f} {p99 / quiet[kind][2]:15.2f}" if kind in quiet else "")
+            print(f"{name:38s} {kind:12s} {rps:8.1f} {p50:8.1f} {p99:8.1f} {int(err):6d} {ratio:8.2f} {vs}")
             name = ""
         if note:
             print(f"{'':38s} {note}")
@@ -287,32 +327,64 @@ def _summary(stats: dict[str, list[float]], elapsed: float) -> tuple[float, floa
     return len(xs) / elapsed, float(np.percentile(xs, 99))
 
 
-def reads_during_ingest(base: str, key: str, csv: Path, args: argparse.Namespace) -> None:
+SETTINGS = ("reuse_port", "ingest_nice", "ingest_nice_backend", "ingest_chunk_rows", "ingest_processes")
+
+
+def server_settings(env: dict[str, str]) -> str:
+    """The settings the reads figure depends on, as the server sees them (its environment, else the default)."""
+    from app.config import Settings
+
+    return "  ".join(f"STABDB_{k.upper()}={env.get(f'STABDB_{k.upper()}', str(Settings.model_fields[k].default).lower())}"
+                     for k in SETTINGS)
+
+
+def load_average() -> str:
+    return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def _uploads(spool: Path, seen: set[int], done: threading.Event) -> None:
+    """Until ``done``: the web workers (by pid) holding an upload in their spool directories (app/spool.py)."""
+    while not done.wait(0.05):
+        for f in spool.glob("stabdb-spool-*/upload-*"):
+            with contextlib.suppress(ValueError):
+                seen.add(int(f.parent.name.rsplit("-", 1)[1]))
+
+
+def reads_during_ingest(base: str, key: str, csv: Path, args: argparse.Namespace, server_pid: int,
+                        spool: Path) -> None:
     """Uncached curve queries for ``--duration`` s alone, then for as long as a ``--rows`` ingest runs (at most
-    ``--duration`` s): throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8× and ≤ 1.5×)."""
+    ``--duration`` s): throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8× and ≤ 1.5×), and how
+    the clients' connections fell over the workers in each phase."""
     mix = MIXES["curves"]
-    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix))
+    port = int(base.rsplit(":", 1)[1])
+    split0, split1 = Split(server_pid, port), Split(server_pid, port)
+    load0 = load_average()
+    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix, split=split0))
     rate0, p99_0 = _summary(stats, elapsed)
     print(f"phase reads, alone: {rate0:7.1f} uncached curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  "
-          f"p99 {p99_0:6.1f} ms  errors {errors['curves']}")
-    done, result = threading.Event(), {}
+          f"p99 {p99_0:6.1f} ms  errors {errors['curves']}; connections per worker {split0.text()}; {load0}")
+    done, result, upload_on = threading.Event(), {}, set[int]()
 
     def background() -> None:
         result["s"], result["code"] = ingest(base, key, csv)
         done.set()
 
     t = threading.Thread(target=background)
+    watcher = threading.Thread(target=_uploads, args=(spool, upload_on, done), daemon=True)
+    load1 = load_average()
     t.start()
+    watcher.start()
     time.sleep(0.5)  # the upload under way: the ingest's own work is what is measured against
-    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix, done))
+    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix, done, split1))
     t.join()
     rate1, p99_1 = _summary(stats, elapsed)
     print(f"phase reads, during the ingest ({elapsed:.1f} s of it; the ingest took {result['s']:.1f} s, "
           f"HTTP {int(result['code'])}): {rate1:7.1f} curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  "
-          f"p99 {p99_1:6.1f} ms  errors {errors['curves']}")
+          f"p99 {p99_1:6.1f} ms  errors {errors['curves']}; connections per worker {split1.text(upload_on)} "
+          f"(* the upload's worker); {load1}")
     r, q = rate1 / rate0, p99_1 / p99_0
     print(f"  throughput {r:.2f}x alone (goal >= 0.8: {'met' if r >= 0.8 else 'NOT met'}), p99 {q:.2f}x alone "
-          f"(goal <= 1.5: {'met' if q <= 1.5 else 'NOT met'})")
+          f"(goal <= 1.5: {'met' if q <= 1.5 else 'NOT met'}); {load_average()} at the end")
 
 
 def main() -> None:
@@ -328,6 +400,8 @@ def main() -> None:
     ap.add_argument("--phases", default="curves,modes,mixed",
                     help="curves (figure 1), modes (figure 2), mixed; reads: uncached curves alone, then during an ingest")
     ap.add_argument("--ingest-nice", type=int, default=None, help="STABDB_INGEST_NICE for the server (default: its own)")
+    ap.add_argument("--replica", action="store_true", help="on a primary and a streaming replica started here "
+                    "(tests/helpers/replication.py), the reads sent to the replica (STABDB_READ_DATABASE_URL)")
     args = ap.parse_args()
     if args.matrix:
         if "--duration" not in sys.argv:
@@ -336,15 +410,34 @@ def main() -> None:
             args.rows = 200_000
         matrix(args)
         return
-    url = create_pg_database("stabdb_load")
-    env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required"}
+    with contextlib.ExitStack() as stack:
+        if args.replica:
+            from tests.helpers.replication import cluster
+
+            c = stack.enter_context(cluster(durable=True))
+            phased(args, c.primary.url, c)
+        else:
+            url = create_pg_database("stabdb_load")
+            stack.callback(drop_pg_database, url)
+            phased(args, url, None)
+
+
+def phased(args: argparse.Namespace, url: str, c: Cluster | None) -> None:
+    """The ingest alone, then the ``--phases`` (module docstring), on the store at ``url`` (and ``c``'s replica)."""
+    work = Path(tempfile.mkdtemp(prefix="stabdb-load-"))
+    env = {**os.environ, "STABDB_DATABASE_URL": url, "STABDB_WRITE_AUTH": "required",
+           "STABDB_SPOOL_DIR": str(work / "spool")}
     if "reads" in args.phases.split(","):
         env["STABDB_QUERY_CACHE_ENTRIES"] = "0"  # every curve computed: the reads-during-ingest figure is uncached
     if args.ingest_nice is not None:
         env["STABDB_INGEST_NICE"] = str(args.ingest_nice)
+    if c is not None:
+        env["STABDB_READ_DATABASE_URL"] = c.replica.url
     cli = [sys.executable, "-m", "app.cli_entry"]
-    work = Path(tempfile.mkdtemp(prefix="stabdb-load-"))
     proc = None
+    print(f"{args.workers} workers, {args.users} clients, {args.rows:,} rows, PostgreSQL"
+          f"{' and a streaming replica taking the reads' if c is not None else ''}; {server_settings(env)}; "
+          f"{load_average()}", flush=True)
     try:
         for a in (["db", "upgrade"], ["seed"]):
             subprocess.run([*cli, *a], env=env, check=True, capture_output=True, cwd=ROOT)
@@ -367,10 +460,13 @@ def main() -> None:
         for s in ["bench-alone", *(f"bench-{ph}" for ph in phases)]:
             httpx.post(f"{base}/api/v1/sources", headers=auth, json={"slug": s, "kind": "cfd", "name": s})
         alone_s, code = ingest(base, key, alone_csv)
-        print(f"ingest alone: {n:,} rows in {alone_s:.1f} s ({n / alone_s:,.0f} rows/s), HTTP {code}")
+        print(f"ingest alone: {n:,} rows in {alone_s:.1f} s ({n / alone_s:,.0f} rows/s), HTTP {code}", flush=True)
+        if c is not None:
+            c.wait_replayed()
+            on_replica(base)
         for ph in phases:
             if ph == "reads":
-                reads_during_ingest(base, key, work / "reads.csv", args)
+                reads_during_ingest(base, key, work / "reads.csv", args, proc.pid, work / "spool")
                 continue
             result: dict[str, float] = {}
 
@@ -394,7 +490,15 @@ def main() -> None:
         if proc is not None:
             os.killpg(proc.pid, signal.SIGTERM)
             proc.wait(30)
-        drop_pg_database(url)
+        shutil.rmtree(work, ignore_errors=True)
+
+
+def on_replica(base: str) -> None:
+    """Until the workers' health checks have seen the replica (its reads' answers say where they read)."""
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and httpx.get(
+            f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
+        time.sleep(0.1)
 
 
 if __name__ == "__main__":
