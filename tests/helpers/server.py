@@ -273,10 +273,12 @@ def web_workers(pid: int) -> list[int]:
     kids = []
     for kid in children(pid):
         try:
-            args = Path(f"/proc/{kid}/cmdline").read_bytes()
+            args, name = Path(f"/proc/{kid}/cmdline").read_bytes(), Path(f"/proc/{kid}/comm").read_text()
         except OSError:
             continue
-        if b"spawn_main" in args:  # not the resource tracker multiprocessing starts beside them
+        # not the resource tracker multiprocessing starts beside them, nor a lone worker's own process pools
+        # (app/processes.py names them stabdb-ingest, stabdb-analysis)
+        if b"spawn_main" in args and not name.startswith("stabdb-"):
             kids.append(kid)
     return sorted(kids) or [pid]
 
