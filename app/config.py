@@ -45,8 +45,9 @@ class Settings(BaseSettings):
         "keep the cores first; 0 leaves them at the web worker's priority"))
     ingest_nice_backend: bool = Field(default=False, description=(
         "Also lower the priority of the PostgreSQL backend process that runs an ingest's COPY (by its pid, "
-        "setpriority(2)); only when the server runs on this host and this user may renice it (root, or the "
-        "server's own user); otherwise it is skipped with a warning"))
+        "setpriority(2)); only the process of this host that holds the server end of the ingest's own "
+        "connection, and only when this user may renice it (root, or the server's own user); otherwise skipped "
+        "(logged)"))
     reuse_port: bool = Field(default=True, description=(
         "`stabdb serve --workers N` on Linux: a listening socket per worker (SO_REUSEPORT), the kernel spreading "
         "new connections over the workers; false: one socket every worker shares, where the first worker to "
