@@ -47,8 +47,7 @@ def _bind_own(family: int, address: tuple[Any, ...]) -> socket.socket:
         sock.close()
         log.error("the worker could not bind its own socket to %s: %s", address, exc)
         sys.exit(STARTUP_FAILURE)
-    sock.set_inheritable(True)
-    return sock
+    return sock  # not inheritable: a process the worker starts must not hold its queue
 
 
 class WorkerListener(socket.socket):

@@ -463,7 +463,8 @@ def phased(args: argparse.Namespace, url: str, c: Cluster | None) -> None:
         print(f"ingest alone: {n:,} rows in {alone_s:.1f} s ({n / alone_s:,.0f} rows/s), HTTP {code}", flush=True)
         if c is not None:
             c.wait_replayed()
-            on_replica(base)
+            print(f"reads from {'the replica' if on_replica(base) else 'the PRIMARY (the replica not seen in 10 s)'}",
+                  flush=True)
         for ph in phases:
             if ph == "reads":
                 reads_during_ingest(base, key, work / "reads.csv", args, proc.pid, work / "spool")
@@ -493,12 +494,15 @@ def phased(args: argparse.Namespace, url: str, c: Cluster | None) -> None:
         shutil.rmtree(work, ignore_errors=True)
 
 
-def on_replica(base: str) -> None:
-    """Until the workers' health checks have seen the replica (its reads' answers say where they read)."""
+def on_replica(base: str) -> bool:
+    """Until the workers' health checks have seen the replica (its reads' answers say where they read), 10 s at
+    most: whether they have."""
     deadline = time.monotonic() + 10
-    while time.monotonic() < deadline and httpx.get(
-            f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
+    while httpx.get(f"{base}/api/v1/index?configuration=btt-missile").headers.get("StabDB-Read-From") != "replica":
+        if time.monotonic() > deadline:
+            return False
         time.sleep(0.1)
+    return True
 
 
 if __name__ == "__main__":

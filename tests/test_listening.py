@@ -9,7 +9,6 @@ import select
 import signal
 import socket
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -20,7 +19,7 @@ from app import listening
 from app.config import REPO_ROOT
 from tests.helpers.server import CLI, connection_owners, serve, server_environ, web_workers
 
-pytestmark = pytest.mark.skipif(not listening.available() or sys.platform != "linux",
+pytestmark = pytest.mark.skipif(not listening.available(),
                                 reason="SO_REUSEPORT spreads connections on Linux only (and /proc tells their owner)")
 CLIENTS = 32
 REQUEST = b"GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
