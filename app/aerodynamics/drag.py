@@ -32,6 +32,9 @@ DRAG_NOTES = (
     "(4.1.5.2), the tails' left out; no interference, camber, trim or control drag",
 )
 
+DOUBLE_DELTA_DRAG_NOTE = ("CD: the double-delta wing's drag due to lift 0.95 C_L tan(α + ALIW), as Digital DATCOM takes "
+                          "4.1.5.2 for one (CDRAG), in place of the C_L²/(π A e) noted")
+
 
 def skin_friction(reynolds: float, mach: float) -> float:
     """Turbulent flat-plate skin-friction coefficient at the Reynolds number ``reynolds`` of the component's
@@ -221,3 +224,11 @@ def suction_slopes(alphas: Sequence[float] | np.ndarray, lift: Sequence[float] |
     with np.errstate(divide="ignore", invalid="ignore"):
         k = np.where(np.abs(cl) < 1e-12, 1.0, (d_t - d_l) / (d_t - d_i))
     return SuctionSlopes(d_t, d_l, d_i, k)
+
+
+def double_delta_drag(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
+    """The drag due to lift of a double-delta wing (TYPE=2) as Digital DATCOM takes 4.1.5.2 for one (CDRAG, datcom.f
+    lines 3674-3684, its factor D(3) = 1 at line 3453): ΔC_D = 0.95 C_L tan α, C_L at each α [rad] of the wing's
+    chord plane (α plus the incidence), on the area ``lift`` is referred to."""
+    out: np.ndarray = 0.95 * np.asarray(lift, dtype=float) * np.tan(np.asarray(alphas, dtype=float))
+    return out

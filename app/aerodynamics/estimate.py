@@ -36,8 +36,10 @@ from app.aerodynamics.buildup import (
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.drag import (
+    DOUBLE_DELTA_DRAG_NOTE,
     DRAG_NOTES,
     chord_reynolds,
+    double_delta_drag,
     reynolds_at,
     span_efficiency,
     wing_suction,
@@ -45,7 +47,7 @@ from app.aerodynamics.drag import (
 )
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
-from app.aerodynamics.planform import Body, Panel
+from app.aerodynamics.planform import Body, Panel, double_delta_lift
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import (
@@ -60,7 +62,14 @@ from app.aerodynamics.rotary import (
 from app.aerodynamics.sections import section_shape
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
-from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
+from app.aerodynamics.wing_lift import (
+    ARCL_DEFAULT,
+    DOUBLE_DELTA_NOTE,
+    local_slope,
+    panel_section,
+    wing_lift,
+    wing_stall,
+)
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
@@ -96,15 +105,6 @@ def _refuse_unmodelled(rd: NamelistReader) -> None:
             raise Refused(namelist, rd.first(namelist), f"{what}: not among the implemented methods")
     if rd.raw("FLTCON", "HYPERS") is True:
         raise Refused("FLTCON", "HYPERS", "hypersonic methods are not implemented")
-    for namelist in ("WGPLNF", "HTPLNF"):
-        if rd.raw(namelist, "TYPE") == 2.0:
-            # the double-delta planform's geometry is DATCOM's (example 2's C_Lα at -6° to 0.3 %), but on the 24
-            # generated wing and wing-body decks with one (tests/aerodynamics/data/datcom-runs) C_Lα missed Digital
-            # DATCOM's by +50 to +180 % at α = 0: refused rather than answered wrong
-            raise Refused(namelist, "TYPE", "a double-delta planform (TYPE=2): its estimate misses Digital DATCOM's "
-                          "C_Lα by 50-180 % on generated decks, so it is not given",
-                          "TYPE=3.0 with the same cards (the cranked-planform methods on the same outline, an "
-                          "approximation for a double delta)")
     for namelist, what in NOT_USED.items():
         if rd.has(namelist):
             rd.notes.append(f"${namelist} not used: {what}")
@@ -166,7 +166,7 @@ class _Layout:
     delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
     body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
-    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry)
+    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry; a double delta's ALIW)
 
     @property
     def zero_w(self) -> float:
@@ -239,9 +239,9 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
                    delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
-                   incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
-                               math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")))
-                   if canard else (0.0, 0.0))
+                   incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+                               if canard or wing.planform_type == 2 else 0.0,
+                               math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0))
 
 
 @dataclass
@@ -376,7 +376,7 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
-    cd = (cd0 or 0.0) + k_i * cl ** 2
+    cd = (cd0 or 0.0) + (k_i * cl ** 2 if wing.planform_type != 2 else double_delta_drag(cl, alpha + cfg.incidences[0]))
     polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
@@ -462,8 +462,14 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
     else:
         cl_own, slope_own = np.asarray(along.lift) * s_ref / wing.area, along.slope * s_ref / wing.area
     k_i = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
-    t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
-    t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * slope_own * wing.area / s_ref))
+    cd_l, cd_l_alpha = k_i * cl_own ** 2, 2.0 * k_i * cl_own * slope_own
+    if wing.planform_type == 2 and cfg.body is None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
+        rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
+        tilted = np.asarray(alphas_rad) + cfg.incidences[0]
+        cd_l = double_delta_drag(cl_own, tilted)
+        cd_l_alpha = 0.95 * (slope_own * np.tan(tilted) + cl_own / np.cos(tilted) ** 2)
+    t.drag["CD"].append(tuple(float(x) for x in cd0[0] + cd_l * wing.area / s_ref))
+    t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
     return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_i
@@ -487,9 +493,20 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
     """The exposed panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) +
     K_B(W), with the nose's linear lift from α = 0 (4.2.1.1), as ``_Along``; None, noted, where the section's Δy or
     c_lmax is not known."""
+    if cfg.wing.planform_type == 2:  # 4.1.3.3's double-delta lift (planform.double_delta_lift), no stall
+        def dd(a: np.ndarray) -> np.ndarray:  # the exposed panels' on S_ref, at the wing's chord plane α + ALIW
+            return double_delta_lift(cfg.wing.exposed(), m.prandtl_glauert_beta(mach), wb.exposed, a + cfg.incidences[0])
+
+        schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
+        curve = k_sum * dd(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
+        at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+        rd.notes.append(DOUBLE_DELTA_NOTE)
+        first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
+        return _Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, first)[at],
+                      tuple(float(x) for x in dd(np.radians(cfg.schedule))), None, dd)
     if cfg.wing.planform_type != 1:
-        rd.notes.append("CL linear in α: DATCOM's lift along α of a double-delta or cranked planform (TYPE=2, 3) is "
-                        "not written (4.1.3.3/4.1.3.4 are for straight-tapered wings)")
+        rd.notes.append("CL linear in α: DATCOM's lift along α of a cranked planform (TYPE=3) is not written "
+                        "(4.1.3.3/4.1.3.4 are for straight-tapered wings)")
         return None
     e = cfg.wing.exposed()
     clmax = rd.array("WGSCHR", "CLMAX")

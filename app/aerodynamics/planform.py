@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts import chart
+from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 
 
 @dataclass(frozen=True)
@@ -280,3 +280,24 @@ def cranked_lift_ratio(panel: Panel, beta: float) -> float:
     if panel.planform_type != 3:
         return 1.0
     return chart("4.1.3.2-52_cranked_CLa_ratio")(beta * panel.aspect)
+
+
+def double_delta_lift(panel: Panel, beta: float, lift_slope: float, alphas: np.ndarray) -> np.ndarray:
+    """C_L of a double-delta wing (TYPE=2) at each of ``alphas`` [rad], the angle of its chord plane (α plus the
+    incidence; the section's zero lift is not used), on the area ``lift_slope`` [1/rad] is referred to:
+    4.1.3.3's lift of a double-delta planform as Digital DATCOM applies it (LIFTCF, datcom.f lines 17359-17393),
+
+        C_L = sign(α) F(|α|, β tan Λ_LE,i) C_Lα (b_i/b)/A_i = sign(α) F C_Lα (c_r + c_b)/(4 s),
+
+    F of figure 4.1.3.3-56's solid curves (the dashed ones are for Mach 0.7 and above), Λ_LE,i the inboard panel's
+    leading-edge sweep, b_i/b the inboard panel's share of the span and A_i its aspect ratio 4 s_i/(c_r + c_b)
+    (WTGEOM's A(23)/SSPNE and A(5)), C_Lα 4.1.3.2's (WTLIFT's AOUT(101)); ``panel`` the wing as the method sees it
+    (its exposed panels, of root chord c_r, chord c_b at the break, semispan s)."""
+    if panel.crank is None or panel.crank.y <= 0.0:
+        raise ValueError("a double-delta planform needs its inboard panel")
+    tan_le = panel.panel_tan_sweeps(0.0)[0]
+    f = chart("4.1.3.3-56_double_delta_lift")
+    a = np.degrees(np.asarray(alphas, dtype=float))
+    values = np.array([f(abs(x), beta * tan_le, below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, LINEAR)) for x in a])
+    out: np.ndarray = np.sign(a) * values * lift_slope * (panel.root_chord + panel.crank.chord) / (4.0 * panel.semispan)
+    return out

@@ -140,6 +140,9 @@ class NamelistReader:
                                               "(SSPN) on one side of the break")
         if outboard > exposed:
             raise Refused(namelist, "SSPNOP", "the outboard panel is longer than the exposed semispan (SSPNE)")
+        if kind == 2 and outboard >= exposed:  # 4.1.3.3's double-delta lift divides by the inboard panel's span
+            raise Refused(namelist, "SSPNOP", "a double delta's inboard panel ends at the body side (SSPNOP = SSPNE): "
+                                              "4.1.3.3's double-delta lift needs an exposed inboard panel")
         brk = semispan - outboard
         chord_b = self.number(namelist, "CHRDBP", length=True, positive=True)
         sweep_o = math.radians(self.number(namelist, "SAVSO", 0.0, why="an unswept outboard panel"))
@@ -152,8 +155,8 @@ class NamelistReader:
                           "of each chord line the equivalent one of DATCOM's planform routine (the exposed panels' "
                           "cos Λ area-weighted), the vortex lattice on the true outline"
                           + ("; 4.1.3.2's lift-curve slope times figure 4.1.3.2-52's ratio" if kind == 3 else "")
-                          + ("; DATCOM's double-delta C_L curve (its slope above 4.1.3.2's) is not estimated"
-                             if kind == 2 else "")
+                          + ("; its lift along α by 4.1.3.3's double-delta method (figure 4.1.3.3-56) on "
+                             "4.1.3.2's slope" if kind == 2 else "")
                           + "; the aerodynamic centre at the quarter-MAC (4.1.4.2's method for non-straight-tapered "
                             "wings is not applied)")
         return Crank(brk, le_b, chord_b, le_t, tip)

@@ -35,6 +35,11 @@ from app.aerodynamics.charts import chart
 from app.aerodynamics.sections import STATIONS, SectionShape, section_shape
 
 ARCL_DEFAULT = 3.5  # $WGPLNF ARCL, the aspect-ratio classification constant (datcom.f line 3826)
+DOUBLE_DELTA_NOTE = ("CL along α: the double-delta wing's (TYPE=2) by DATCOM 4.1.3.3's method for double deltas "
+                     "(figure 4.1.3.3-56's solid curves at the inboard panel's β tan Λ_LE, on 4.1.3.2's slope; the "
+                     "section's zero lift not used, the incidence ALIW is), times K_W(B) + K_B(W) with the nose's "
+                     "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
+                     "prints them")
 NO_REYNOLDS = 9.0e6  # 4.1.1.4's Reynolds number where the deck gives none (MAXCL, datcom.f line 22538)
 
 

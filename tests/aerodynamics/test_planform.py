@@ -81,21 +81,16 @@ def test_broken_wings_have_the_planform_datcom_printed(name: str, theoretical: t
                 assert g == pytest.approx(e, rel=0.006, abs=0.006), (what, g, e)
 
 
-def test_cranked_lift_curve_slope_is_datcoms_and_a_double_delta_is_refused() -> None:
+def test_cranked_lift_curve_slope_is_datcoms() -> None:
     """4.1.3.2 on example 2's exposed cranked wing at Mach 0.6: the Helmbold slope of the equivalent planform (its
     aspect ratio and half-chord sweep) times figure 4.1.3.2-52's ratio at βA (1.219 at βA = 1.31), its CLA as printed
-    over −6°…2°. The double delta (TYPE=2) is refused, naming TYPE=3 as the nearest input: its geometry is DATCOM's,
-    but on the generated decks its C_Lα missed DATCOM's by 50-180 %."""
+    over −6°…2°. (The double delta, TYPE=2: tests/aerodynamics/test_planform_double_delta.py.)"""
     c = cases("ex2")[1]
     e = estimate(c.namelists, c.dim, machs=(0.6,))
     table = printed("ex2", c.caseid or "", "WING ALONE", 0.6, "CLA")
     for alpha in (-6.0, -4.0, -2.0, 0.0, 2.0):
         j = e.alphas_deg.index(alpha)
         assert e.values["CL_alpha"][0][j] == pytest.approx(table[alpha], rel=0.003), alpha
-    double = cases("ex2")[2]
-    with pytest.raises(Refused, match="double-delta") as refused:
-        estimate(double.namelists, double.dim, machs=(0.6,))
-    assert refused.value.variable == "TYPE" and "TYPE=3.0" in (refused.value.nearest or "")
 
 
 def test_a_crank_on_the_straight_wings_own_edges_changes_nothing() -> None:

@@ -9,13 +9,13 @@ from app.aerodynamics import Refused, estimate
 from app.configurations.deck import parse_deck
 from tests.helpers.decks import ex3
 
-CRANK = ("SAVSI=45.0, CHSTAT=0.25, TWISTA=0.0, TYPE=1.0$\n $WGSCHR",
-         "SAVSI=45.0, CHSTAT=0.25, TWISTA=0.0, TYPE=2.0,\n   SSPNOP=0.6, CHRDBP=0.6, SAVSO=30.0$\n $WGSCHR")
+CURVED = ("SAVSI=45.0, CHSTAT=0.25, TWISTA=0.0, TYPE=1.0$\n $WGSCHR",
+          "SAVSI=45.0, CHSTAT=0.25, TWISTA=0.0, TYPE=4.0,\n   SSPNOP=0.6, CHRDBP=0.6, SAVSO=30.0$\n $WGSCHR")
 CASES = {
     "a Mach above the highest": (("MACH(1)=0.6", "MACH(1)=0.8"), "MACH(1) at most 0.6", ("MACH(1)=0.8", "MACH(1)=0.6")),
     "no α in the linear range": (("ALSCHD(1)=-2.0,0.0,2.0,4.0,12.0", "ALSCHD(1)=-12.,10.,11.,12.,13."),
                                  "an ALSCHD angle between −8° and 8°", ("-12.,10.,", "-12.,0.0,")),
-    "a double-delta planform type": (CRANK, "TYPE=3.0 with the same cards", ("TYPE=2.0", "TYPE=3.0")),
+    "a curved planform type": (CURVED, "TYPE=3.0 (cranked)", ("TYPE=4.0", "TYPE=3.0")),
 }
 
 
