@@ -105,6 +105,10 @@ def _refuse_unmodelled(rd: NamelistReader) -> None:
             raise Refused(namelist, rd.first(namelist), f"{what}: not among the implemented methods")
     if rd.raw("FLTCON", "HYPERS") is True:
         raise Refused("FLTCON", "HYPERS", "hypersonic methods are not implemented")
+    if rd.raw("HTPLNF", "TYPE") == 2.0:  # LIFTCF's double-delta lift is the tail's too (M16O20): not written for it
+        raise Refused("HTPLNF", "TYPE", "a double-delta horizontal tail (TYPE=2): 4.1.3.3's double-delta lift is "
+                      "written for the wing only", "TYPE=3.0 with the same cards (the cranked-planform methods on the "
+                      "same outline)")
     for namelist, what in NOT_USED.items():
         if rd.has(namelist):
             rd.notes.append(f"${namelist} not used: {what}")

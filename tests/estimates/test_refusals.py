@@ -16,6 +16,9 @@ CASES = {
     "no α in the linear range": (("ALSCHD(1)=-2.0,0.0,2.0,4.0,12.0", "ALSCHD(1)=-12.,10.,11.,12.,13."),
                                  "an ALSCHD angle between −8° and 8°", ("-12.,10.,", "-12.,0.0,")),
     "a curved planform type": (CURVED, "TYPE=3.0 (cranked)", ("TYPE=4.0", "TYPE=3.0")),
+    "a double-delta horizontal tail": (("CHSTAT=0.25, TWISTA=0.0, TYPE=1.0$\n $HTSCHR",
+                                        "CHSTAT=0.25, TWISTA=0.0, TYPE=2.0,\n   SSPNOP=0.3, CHRDBP=0.3$\n $HTSCHR"),
+                                       "TYPE=3.0 with the same cards", ("TYPE=2.0", "TYPE=3.0")),
 }
 
 
