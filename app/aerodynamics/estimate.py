@@ -380,7 +380,8 @@ def _rotary(cfg: _Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody,
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
-    cd = (cd0 or 0.0) + (k_i * cl ** 2 if wing.planform_type != 2 else double_delta_drag(cl, alpha + cfg.incidences[0]))
+    cd = (cd0 or 0.0) + (k_i * cl ** 2 if along is None or wing.planform_type != 2
+                         else _double_delta_drag(cfg, wb, along, alpha) * cfg.s_ref / wing.area)
     polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
@@ -446,6 +447,13 @@ def _drag_due_to_lift_factor(rd: NamelistReader, cfg: _Layout, i: int, mach: flo
     return 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
 
 
+def _double_delta_drag(cfg: _Layout, wb: PanelsOnBody, along: _Along, alphas: np.ndarray) -> np.ndarray:
+    """[on S_ref] A double delta's drag due to lift at each α [rad] (``drag.double_delta_drag``) on the exposed panels'
+    lift, times K_W(B) on a body (CDRAG, datcom.f lines 3463-3472)."""
+    return (wb.k_panels if cfg.body is not None else 1.0) * double_delta_drag(along.curve(alphas),
+                                                                              alphas + cfg.incidences[0])
+
+
 def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables,
           along: _Along | None = None) -> tuple[float, float] | None:
@@ -467,11 +475,12 @@ def _drag(rd: NamelistReader, cfg: _Layout, i: int, mach: float, wb: PanelsOnBod
         cl_own, slope_own = np.asarray(along.lift) * s_ref / wing.area, along.slope * s_ref / wing.area
     k_i = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
     cd_l, cd_l_alpha = k_i * cl_own ** 2, 2.0 * k_i * cl_own * slope_own
-    if wing.planform_type == 2 and cfg.body is None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
+    if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
-        tilted = np.asarray(alphas_rad) + cfg.incidences[0]
-        cd_l = double_delta_drag(cl_own, tilted)
-        cd_l_alpha = 0.95 * (slope_own * np.tan(tilted) + cl_own / np.cos(tilted) ** 2)
+        a, h = np.asarray(alphas_rad), 1e-4
+        cd_l = _double_delta_drag(cfg, wb, along, a) * s_ref / wing.area
+        cd_l_alpha = (_double_delta_drag(cfg, wb, along, a + h) - _double_delta_drag(cfg, wb, along, a - h)) / (2 * h) \
+            * s_ref / wing.area
     t.drag["CD"].append(tuple(float(x) for x in cd0[0] + cd_l * wing.area / s_ref))
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
