@@ -15,7 +15,15 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody
-from app.aerodynamics.drag import DRAG_NOTES, reynolds_at, span_efficiency, wing_suction, zero_lift_drag
+from app.aerodynamics.drag import (
+    DOUBLE_DELTA_DRAG_NOTE,
+    DRAG_NOTES,
+    double_delta_drag,
+    reynolds_at,
+    span_efficiency,
+    wing_suction,
+    zero_lift_drag,
+)
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.reader import NamelistReader
@@ -81,6 +89,13 @@ def _drag_due_to_lift_factor(rd: NamelistReader, cfg: Layout, i: int, mach: floa
     return own, own
 
 
+def double_delta_drag_on_reference(cfg: Layout, wb: PanelsOnBody, along: Along, alphas: np.ndarray) -> np.ndarray:
+    """[on S_ref] A double delta's drag due to lift at each α [rad] (``drag.double_delta_drag``) on the exposed panels'
+    lift, times K_W(B) on a body (CDRAG, datcom.f lines 3463-3472)."""
+    return (wb.k_panels if cfg.body is not None else 1.0) * double_delta_drag(along.curve(alphas),
+                                                                              alphas + cfg.incidences[0])
+
+
 def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables, along: Along | None,
           wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
@@ -98,8 +113,15 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     else:
         cl_own, slope_own = np.asarray(along.lift) * s_ref / wing.area, along.slope * s_ref / wing.area
     k_i, k_own = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
-    t.drag["CD"].append(tuple(float(x) for x in cd0[0] + k_i * cl_own ** 2 * wing.area / s_ref))
-    t.drag["CD_alpha"].append(tuple(float(x) for x in 2.0 * k_i * cl_own * slope_own * wing.area / s_ref))
+    cd_l, cd_l_alpha = k_i * cl_own ** 2, 2.0 * k_i * cl_own * slope_own
+    if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
+        rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
+        a, h = np.asarray(alphas_rad), 1e-4
+        cd_l = double_delta_drag_on_reference(cfg, wb, along, a) * s_ref / wing.area
+        cd_l_alpha = (double_delta_drag_on_reference(cfg, wb, along, a + h)
+                      - double_delta_drag_on_reference(cfg, wb, along, a - h)) / (2 * h) * s_ref / wing.area
+    t.drag["CD"].append(tuple(float(x) for x in cd0[0] + cd_l * wing.area / s_ref))
+    t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
     return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own

@@ -15,6 +15,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
+from app.aerodynamics.estimate_drag import double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
@@ -77,7 +78,8 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
-    cd = (cd0 or 0.0) + k_i * cl ** 2
+    cd = (cd0 or 0.0) + (k_i * cl ** 2 if along is None or wing.planform_type != 2
+                         else double_delta_drag_on_reference(cfg, wb, along, alpha) * cfg.ref.s_ref / wing.area)
     polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC

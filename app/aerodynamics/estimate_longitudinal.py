@@ -23,9 +23,16 @@ from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
-from app.aerodynamics.planform import Panel
+from app.aerodynamics.planform import Panel, double_delta_lift
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
+from app.aerodynamics.wing_lift import (
+    ARCL_DEFAULT,
+    DOUBLE_DELTA_NOTE,
+    local_slope,
+    panel_section,
+    wing_lift,
+    wing_stall,
+)
 
 AC_UNCERTAINTY = 0.05  # [c̄] how well the wing-body aerodynamic centre is placed (ex3's against DATCOM: 3 % c̄)
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
@@ -156,9 +163,20 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float,
     """The exposed panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) +
     K_B(W), with the nose's linear lift from α = 0 (4.2.1.1), as ``Along``; None, noted, where the section's Δy or
     c_lmax is not known."""
+    if cfg.wing.planform_type == 2:  # 4.1.3.3's double-delta lift (planform.double_delta_lift), no stall
+        def dd(a: np.ndarray) -> np.ndarray:  # the exposed panels' on S_ref, at the wing's chord plane α + ALIW
+            return double_delta_lift(cfg.wing.exposed(), m.prandtl_glauert_beta(mach), wb.exposed, a + cfg.incidences[0])
+
+        schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
+        curve = k_sum * dd(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
+        at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+        rd.notes.append(DOUBLE_DELTA_NOTE)
+        first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
+        return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, first)[at],
+                     tuple(float(x) for x in dd(np.radians(cfg.schedule))), None, dd)
     if cfg.wing.planform_type != 1:
-        rd.notes.append("CL linear in α: DATCOM's lift along α of a double-delta or cranked planform (TYPE=2, 3) is "
-                        "not written (4.1.3.3/4.1.3.4 are for straight-tapered wings)")
+        rd.notes.append("CL linear in α: DATCOM's lift along α of a cranked planform (TYPE=3) is not written "
+                        "(4.1.3.3/4.1.3.4 are for straight-tapered wings)")
         return None
     e = cfg.wing.exposed()
     clmax = rd.array("WGSCHR", "CLMAX")
