@@ -27,6 +27,7 @@ from app.dynamics.inputs import (
     ReferenceGeometry,
     ReferenceMotion,
 )
+from app.dynamics.motion import TrimState, trim_state
 
 STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta")
 CONTROLS = ("de", "da", "dr")
@@ -39,25 +40,6 @@ _AERO_VARS = ("u", "alpha", "beta", "p", "q", "r", "alphadot", "betadot")
 _ROWS = ("CX", "CY", "CZ", "Cl", "Cm", "Cn")  # body-axis force and moment coefficients
 
 Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class TrimState:
-    """Reference motion in the model's axes: α0, Θ0, Φ0 [rad], velocities [m/s], rates [rad/s]."""
-
-    alpha: float
-    theta: float
-    phi: float
-    U0: float
-    V0: float
-    W0: float
-    P0: float
-    Q0: float
-    R0: float
-    turn_rate: float
-    qbar: float
-    CL: float
-    CD: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,41 +59,6 @@ class LinearModel:
     used: Mapping[str, float]
     assumed_zero: tuple[str, ...]
     not_used: tuple[str, ...]
-
-
-def trim_state(motion: ReferenceMotion, cond: FlightCondition, frame_alpha: float, cl: float, cd: float,
-               qbar: float) -> TrimState:
-    """Reference attitude and rates of level flight, a climb or a level coordinated turn, for a model frame at
-    ``frame_alpha`` [rad] from the velocity (α0 for body axes, 0 for stability axes); docs/conventions.md
-    "Reference motion".
-
-    The flight path is banked by μ = arccos(1/n) about the velocity (lift normal to the path carries n·W) and
-    turns at Ω = g·tanμ/V about the vertical; its axes have Euler angles (γ, μ). The model frame is those axes
-    rotated by ``frame_alpha`` about y, so its Euler angles come from the direction cosines and its rates are
-    Ω times the vertical expressed in it. With β0 = 0 this is coordinated at every α0 (no side force), and one
-    motion whichever frame the model uses; at α0 = 0 it is the body-axis Φ0 = arccos(1/n) of the AEDC missile
-    sensitivity report (docs/references.md).
-    """
-    n = motion.load_factor
-    gamma = math.radians(motion.gamma_deg)
-    if n < 1.0:
-        raise ModelError("motion.load_factor", f"a steady level turn needs n >= 1, got {n}")
-    if n > 1.0 and gamma != 0.0:
-        raise ModelError("motion.gamma_deg", "a climbing turn is not modelled; give gamma_deg = 0 with load_factor > 1")
-    mu = math.acos(1.0 / n)
-    turn_rate = cond.g * math.tan(mu) / cond.V
-    cg, sg, cm, sm = math.cos(gamma), math.sin(gamma), math.cos(mu), math.sin(mu)
-    path = np.array([[cg, 0.0, -sg], [sm * sg, cm, sm * cg], [cm * sg, -sm, cm * cg]])  # Earth → path axes, (θ, φ) = (γ, μ)
-    ca, sa = math.cos(frame_alpha), math.sin(frame_alpha)
-    dcm = np.array([[ca, 0.0, -sa], [0.0, 1.0, 0.0], [sa, 0.0, ca]]) @ path  # Earth → model frame
-    theta = -math.asin(max(-1.0, min(1.0, float(dcm[0, 2]))))
-    phi = math.atan2(float(dcm[1, 2]), float(dcm[2, 2]))
-    p0, q0, r0 = (turn_rate * float(x) for x in dcm[:, 2])  # Ω about the vertical, in the model frame
-    return TrimState(
-        alpha=frame_alpha, theta=theta, phi=phi,
-        U0=cond.V * ca, V0=0.0, W0=cond.V * sa,
-        P0=p0, Q0=q0, R0=r0, turn_rate=turn_rate, qbar=qbar, CL=cl, CD=cd,
-    )
 
 
 def _check_positive(name: str, value: float) -> None:
@@ -200,6 +147,20 @@ def _finish(mass: MassProperties, trim: TrimState, cond: FlightCondition, fa: Ar
                        used=dict(used), assumed_zero=assumed_zero, not_used=not_used)
 
 
+@dataclass(frozen=True)
+class _Coefficients:
+    """What ``build_model`` takes of its non-dimensional input: the derivatives [per rad] in body axes and as given
+    (``used``), the names it does not use, the reference coefficients, and C_L0, C_D0 and C_l0, C_n0 (body axes)."""
+
+    derivs: dict[str, float]
+    used: dict[str, float]
+    not_used: tuple[str, ...]
+    coefs: dict[str, float]
+    cl0: float
+    cd0: float
+    moments: dict[str, float]
+
+
 def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightCondition, motion: ReferenceMotion,
                 aero: Aerodynamics) -> LinearModel:
     """Linear model from non-dimensional derivatives (docs/conventions.md, Linear model), states in body axes.
@@ -208,6 +169,9 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
     Non-dimensional derivatives); lift and drag
     are rotated into body axes at the perturbed α, so their α-derivative includes the rotation; a
     reference coefficient C0 contributes 2·C0·ΔV/V through q̄. Thrust balances drag and is constant.
+    The steps: the inputs checked (``_coefficients``), the coefficients per aerodynamic variable
+    (``_coefficient_jacobians``) times the variables per state (``_variable_jacobians``) and q̄·S·ℓ make the
+    dimensional derivatives, and the rigid-body equations around them the matrices (``_finish``).
     """
     _check_inputs(mass, cond)
     for nm in ("S", "b", "c"):
@@ -216,13 +180,30 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
     if not -math.pi / 2 < alpha0 < math.pi / 2:
         raise ModelError("motion.alpha_deg", f"must lie in (-90, 90), got {motion.alpha_deg}")
     qbar = 0.5 * cond.rho * cond.V**2
+    co = _coefficients(mass, geometry, cond, motion, aero, alpha0, qbar)
+    trim = trim_state(motion, cond, alpha0, co.cl0, co.cd0, qbar)
+    D, Dc = _coefficient_jacobians(co, geometry, cond, trim, alpha0)
+    Gs, Gd = _variable_jacobians(geometry, cond, trim)
+    b, c = geometry.b, geometry.c
+    Q = qbar * geometry.S * np.array([1.0, 1.0, 1.0, b, c, b])[:, None]
+    fa, ea, ga = Q * (D @ Gs), Q * (D @ Gd), Q * Dc
+    essential = [n for n in ESSENTIAL_DERIVATIVES if n not in co.used]
+    if "CD" not in co.coefs:
+        essential.insert(0, "CD")
+    return _finish(mass, trim, cond, fa, ea, ga, "body", co.used, tuple(essential), co.not_used)
+
+
+def _coefficients(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightCondition, motion: ReferenceMotion,
+                  aero: Aerodynamics, alpha0: float, qbar: float) -> _Coefficients:
+    """The derivatives checked (finite; a name without a variable, or over q̇, is not used) and turned to body
+    axes at ``alpha0`` [rad]; the reference coefficients checked, C_L0 from the trim lift when not given."""
     derivs: dict[str, float] = {}
     not_used: list[str] = []
     for name, value in aero.derivatives.items():
         if not math.isfinite(value):
             raise ModelError(f"derivatives.{name}", f"must be finite, got {value}")
         try:
-            coef, var = split_name(name)
+            _, var = split_name(name)
         except ValueError:
             not_used.append(name)
             continue
@@ -245,16 +226,23 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
         moments = stability_to_body({k: coefs.get(k, 0.0) for k in ("Cl", "Cn")}, alpha0)
     else:
         moments = {k: coefs.get(k, 0.0) for k in ("Cl", "Cn")}
-    trim = trim_state(motion, cond, alpha0, cl0, cd0, qbar)
+    return _Coefficients(derivs, used, tuple(not_used), coefs, cl0, cd0, moments)
 
+
+def _coefficient_jacobians(co: _Coefficients, geometry: ReferenceGeometry, cond: FlightCondition, trim: TrimState,
+                           alpha0: float) -> tuple[Array, Array]:
+    """The body-axis coefficients ``_ROWS`` per unit aerodynamic variable ``_AERO_VARS`` (6×8) and per unit
+    control [rad] (6×3): lift and drag rotated at α0, the reference forces' rotation with α, q̄'s 2·C0·ΔV/V and
+    the hatted rates' normalisation by the perturbed speed."""
     ca, sa = math.cos(alpha0), math.sin(alpha0)
+    cl0, cd0 = co.cl0, co.cd0
     D = np.zeros((6, len(_AERO_VARS)))
     Dc = np.zeros((6, 3))
     row = {n: i for i, n in enumerate(_ROWS)}
     col = {n: i for i, n in enumerate(_AERO_VARS)}
     ccol = {n: i for i, n in enumerate(CONTROLS)}
     seen_force: dict[str, str] = {}
-    for name, value in derivs.items():
+    for name, value in co.derivs.items():
         coef, var = split_name(name)
         assert var is not None
         if var == "mach":
@@ -284,8 +272,8 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
     # the rotation of the reference lift and drag with α: ∂C_X/∂α ⊃ C_D0 sinα0 + C_L0 cosα0, …
     D[row["CX"], col["alpha"]] += cd0 * sa + cl0 * ca
     D[row["CZ"], col["alpha"]] += -cd0 * ca + cl0 * sa
-    c0 = np.array([-cd0 * ca + cl0 * sa, coefs.get("CY", 0.0), -cd0 * sa - cl0 * ca,
-                   moments["Cl"], coefs.get("Cm", 0.0), moments["Cn"]])
+    c0 = np.array([-cd0 * ca + cl0 * sa, co.coefs.get("CY", 0.0), -cd0 * sa - cl0 * ca,
+                   co.moments["Cl"], co.coefs.get("Cm", 0.0), co.moments["Cn"]])
     D[:, col["u"]] += 2.0 * c0  # q̄ varies with V²: ΔC ⊃ 2·C0·ΔV/V
     # p̂ = p·b/2V (and q̂, r̂) is normalised by the perturbed speed: Δp̂ = (b/2V)·Δp − p̂0·ΔV/V, which matters
     # when the reference motion has rates (a turn); docs/conventions.md "Linear model"
@@ -293,9 +281,14 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
                  "r": trim.R0 * geometry.b / (2 * cond.V)}
     for var, hat0 in rate_hat0.items():
         D[:, col["u"]] -= D[:, col[var]] * hat0
+    return D, Dc
 
+
+def _variable_jacobians(geometry: ReferenceGeometry, cond: FlightCondition, trim: TrimState) -> tuple[Array, Array]:
+    """The aerodynamic variables ``_AERO_VARS`` per unit state (8×8) and per unit u̇, v̇, ẇ (8×3) [SI]."""
     V, U0, W0 = cond.V, trim.U0, trim.W0
     b, c = geometry.b, geometry.c
+    col = {n: i for i, n in enumerate(_AERO_VARS)}
     Gs = np.zeros((len(_AERO_VARS), 8))  # aerodynamic variables per unit state
     Gd = np.zeros((len(_AERO_VARS), 3))  # … per unit u̇, v̇, ẇ
     Gs[col["u"], [0, 2]] = [U0 / V**2, W0 / V**2]  # ΔV/V = (U0 u + W0 w)/V²
@@ -306,12 +299,7 @@ def build_model(mass: MassProperties, geometry: ReferenceGeometry, cond: FlightC
     Gs[col["r"], 5] = b / (2 * V)  # r̂ = r·b/2V
     Gd[col["alphadot"], [0, 2]] = [-W0 / V**2 * c / (2 * V), U0 / V**2 * c / (2 * V)]  # α̇̂ = α̇·c̄/2V
     Gd[col["betadot"], 1] = b / (2 * V**2)  # β̇̂ = β̇·b/2V, β̇ = v̇/V
-    Q = qbar * geometry.S * np.array([1.0, 1.0, 1.0, b, c, b])[:, None]
-    fa, ea, ga = Q * (D @ Gs), Q * (D @ Gd), Q * Dc
-    essential = [n for n in ESSENTIAL_DERIVATIVES if n not in used]
-    if "CD" not in coefs:
-        essential.insert(0, "CD")
-    return _finish(mass, trim, cond, fa, ea, ga, "body", used, tuple(essential), tuple(not_used))
+    return Gs, Gd
 
 
 def rotate_inertia(mass: MassProperties, angle: float) -> MassProperties:
