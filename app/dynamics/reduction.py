@@ -116,38 +116,15 @@ def reduce_oscillation(t: Array, primary: Array, coefficients: Mapping[str, Arra
                        velocity: float | None = None, reduced_frequency: float | None = None,
                        frequency_hz: float | None = None, transient_s: float = 0.0, trim: bool = False,
                        declared_amplitude: float | None = None, detect_transient: bool = True) -> Reduction:
-    """Reduce one run. Angles in rad, ``ref_length`` [m] (c̄ for pitch, b for yaw/roll), ``velocity`` [m/s]."""
-    if axis not in PRIMARY_COLUMN:
-        raise ReductionError("primary_axis", "must be pitch, yaw or roll")
-    t = np.asarray(t, dtype=float)
-    x = np.asarray(primary, dtype=float)
-    if len(t) < 8:
-        raise ReductionError("file", f"only {len(t)} samples")
-    if np.any(np.diff(t) <= 0):
-        raise ReductionError("time", "time must increase strictly")
-    if float(np.ptp(x)) <= 1e-9 * max(1.0, float(np.abs(x).max())):
-        raise ReductionError(PRIMARY_COLUMN[axis], "the primary angle is constant: nothing oscillates")
-    if not coefficients:
-        raise ReductionError("file", f"no coefficient column (expected any of {', '.join(COEFFICIENT_COLUMNS)})")
+    """Reduce one run. Angles in rad, ``ref_length`` [m] (c̄ for pitch, b for yaw/roll), ``velocity`` [m/s].
+
+    The steps: the record checked (``_checked``), cut to the settled whole cycles (``_settled``), the primary
+    fitted, and every coefficient fitted against it (``_fit_coefficient``)."""
+    t, x = _checked(t, primary, coefficients, axis)
     keep = t >= t[0] + transient_s
     tb, xb = t[keep], x[keep]
     cb = {k: np.asarray(v, dtype=float)[keep] for k, v in coefficients.items()}
-    omega = 2 * math.pi * frequency_hz if frequency_hz else estimate_frequency(tb, xb)
-    dt = float(np.median(np.diff(tb)))
-    start, dropped = float(tb[0]), 0
-    # Whole cycles from the start, then any leading cycles that are start-up transient; when the frequency is
-    # estimated, it is estimated again on what is kept (a ramped start biases a whole-record estimate) and the
-    # record re-cut, until nothing more is dropped (docs/conventions.md "Forced-oscillation reduction").
-    for attempt in range(4):
-        sel = tb >= start - 0.5 * dt
-        t, x, coefs, whole, period = _whole_cycles(tb[sel], xb[sel], {k: v[sel] for k, v in cb.items()}, omega, dt, trim)
-        more = _transient_cycles(t, x, coefs, omega, period, whole) if detect_transient and attempt < 3 else 0
-        if not more:
-            break
-        start, dropped = float(t[0]) + more * period, dropped + more
-        if not frequency_hz:
-            kept = tb >= start - 0.5 * dt
-            omega = estimate_frequency(tb[kept], xb[kept])
+    t, x, coefs, whole, period, omega, dropped = _settled(tb, xb, cb, frequency_hz, trim, detect_transient)
     (_, xs, xc), x_rms = _fit(t, x, omega)
     amp = math.hypot(xs, xc)
     r2 = 1.0 - x_rms**2 / float(np.var(x)) if np.var(x) > 0 else 0.0
@@ -170,31 +147,84 @@ def reduce_oscillation(t: Array, primary: Array, coefficients: Mapping[str, Arra
     cycle_index = np.floor((t - t[0]) / period + 1e-9).astype(int)
     step = max(1, len(t) // 2000)
     for name, y in coefs.items():
-        (c0, a, b), rms = _fit(tau, y, omega)
-        residual[name] = rms
-        mean[name] = float(c0)
-        in_name, out_name = MEASURES.get((axis, name), (None, None))
-        per_in, per_out = [], []
-        for c in range(whole):
-            m = cycle_index == c
-            if m.sum() >= 4:
-                (_, ac, bc), _ = _fit(tau[m], y[m], omega)
-                per_in.append(ac / amp)  # in-phase / amplitude (SACCON formation CFD eq 7)
-                per_out.append(bc / (k * amp))  # out-of-phase / (k·amplitude) (SACCON formation CFD eq 6)
-        for kind, nm, val, per in (("in_phase", in_name, a / amp, per_in), ("out_of_phase", out_name, b / (k * amp), per_out)):
-            if nm is None:
-                unnamed.append(f"{name} {kind} ({axis} primary)")
-                continue
-            unc = float(np.std(per, ddof=1)) if len(per) > 1 else None
-            derivs.append(Derivative(nm, name, kind, float(val), unc, tuple(float(p) for p in per)))
-        fit_curve = c0 + a * np.sin(omega * tau) + b * np.cos(omega * tau)
-        loops[name] = {"angle_deg": np.degrees(x[::step]).tolist(), "value": y[::step].tolist(),
-                       "fit": fit_curve[::step].tolist()}
+        c0, rms, got, missing, loops[name] = _fit_coefficient(name, y, axis, tau, x, omega, k, amp, cycle_index, whole,
+                                                              step)
+        residual[name], mean[name] = rms, c0
+        derivs += got
+        unnamed += missing
     if declared_amplitude is not None and abs(amp - declared_amplitude) > 0.05 * declared_amplitude:
         unnamed.append(f"note: fitted amplitude {math.degrees(amp):.4g}° differs from the declared "
                        f"{math.degrees(declared_amplitude):.4g}°")
     return Reduction(tuple(derivs), omega / (2 * math.pi), omega, k, amp, whole, float(t[0]), float(t[-1]), r2, dropped,
                      residual, mean, loops, tuple(unnamed))
+
+
+def _checked(t: Array, primary: Array, coefficients: Mapping[str, Array], axis: str) -> tuple[Array, Array]:
+    """Time [s] and the primary angle [rad] as float arrays, once the run is one that can be reduced."""
+    if axis not in PRIMARY_COLUMN:
+        raise ReductionError("primary_axis", "must be pitch, yaw or roll")
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(primary, dtype=float)
+    if len(t) < 8:
+        raise ReductionError("file", f"only {len(t)} samples")
+    if np.any(np.diff(t) <= 0):
+        raise ReductionError("time", "time must increase strictly")
+    if float(np.ptp(x)) <= 1e-9 * max(1.0, float(np.abs(x).max())):
+        raise ReductionError(PRIMARY_COLUMN[axis], "the primary angle is constant: nothing oscillates")
+    if not coefficients:
+        raise ReductionError("file", f"no coefficient column (expected any of {', '.join(COEFFICIENT_COLUMNS)})")
+    return t, x
+
+
+def _settled(tb: Array, xb: Array, cb: dict[str, Array], frequency_hz: float | None, trim: bool,
+             detect_transient: bool) -> tuple[Array, Array, dict[str, Array], int, float, float, int]:
+    """The record after the declared transient cut to its settled whole cycles: time, primary, coefficients, the
+    number of cycles, the period [s], ω [rad/s] and the leading cycles dropped as start-up transient."""
+    omega = 2 * math.pi * frequency_hz if frequency_hz else estimate_frequency(tb, xb)
+    dt = float(np.median(np.diff(tb)))
+    start, dropped = float(tb[0]), 0
+    # Whole cycles from the start, then any leading cycles that are start-up transient; when the frequency is
+    # estimated, it is estimated again on what is kept (a ramped start biases a whole-record estimate) and the
+    # record re-cut, until nothing more is dropped (docs/conventions.md "Forced-oscillation reduction").
+    for attempt in range(4):
+        sel = tb >= start - 0.5 * dt
+        t, x, coefs, whole, period = _whole_cycles(tb[sel], xb[sel], {k: v[sel] for k, v in cb.items()}, omega, dt, trim)
+        more = _transient_cycles(t, x, coefs, omega, period, whole) if detect_transient and attempt < 3 else 0
+        if not more:
+            break
+        start, dropped = float(t[0]) + more * period, dropped + more
+        if not frequency_hz:
+            kept = tb >= start - 0.5 * dt
+            omega = estimate_frequency(tb[kept], xb[kept])
+    return t, x, coefs, whole, period, omega, dropped
+
+
+def _fit_coefficient(name: str, y: Array, axis: str, tau: Array, x: Array, omega: float, k: float, amp: float,
+                     cycle_index: Array, whole: int, step: int,
+                     ) -> tuple[float, float, list[Derivative], list[str], dict[str, list[float]]]:
+    """One coefficient fitted over the whole record and cycle by cycle (``tau``: time shifted so the primary of
+    amplitude ``amp`` [rad] is a pure sine): C0, the fit's rms residual, the named derivatives, the terms with no
+    name, and its loop (angle [deg], value and fit, every ``step``-th sample)."""
+    (c0, a, b), rms = _fit(tau, y, omega)
+    in_name, out_name = MEASURES.get((axis, name), (None, None))
+    per_in, per_out = [], []
+    for c in range(whole):
+        m = cycle_index == c
+        if m.sum() >= 4:
+            (_, ac, bc), _ = _fit(tau[m], y[m], omega)
+            per_in.append(ac / amp)  # in-phase / amplitude (SACCON formation CFD eq 7)
+            per_out.append(bc / (k * amp))  # out-of-phase / (k·amplitude) (SACCON formation CFD eq 6)
+    derivs: list[Derivative] = []
+    unnamed: list[str] = []
+    for kind, nm, val, per in (("in_phase", in_name, a / amp, per_in), ("out_of_phase", out_name, b / (k * amp), per_out)):
+        if nm is None:
+            unnamed.append(f"{name} {kind} ({axis} primary)")
+            continue
+        unc = float(np.std(per, ddof=1)) if len(per) > 1 else None
+        derivs.append(Derivative(nm, name, kind, float(val), unc, tuple(float(p) for p in per)))
+    fit_curve = c0 + a * np.sin(omega * tau) + b * np.cos(omega * tau)
+    loop = {"angle_deg": np.degrees(x[::step]).tolist(), "value": y[::step].tolist(), "fit": fit_curve[::step].tolist()}
+    return float(c0), rms, derivs, unnamed, loop
 
 
 def _whole_cycles(t: Array, x: Array, coefs: dict[str, Array], omega: float, dt: float, trim: bool,
