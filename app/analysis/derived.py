@@ -239,77 +239,100 @@ def points_of(lin: Lin) -> list[dict[str, float | int | None]]:
     return out
 
 
+class _Derived:
+    """What ``derive`` gathers: each derived value as a lookup result, its note and its stored points; a name the
+    lookup found, or derived already, is kept as it is."""
+
+    def __init__(self, res: LookupResult, at: str) -> None:
+        self.res, self.at = res, at
+        self.found: dict[str, Found] = {}
+        self.notes: dict[str, str] = {}
+        self.lins: dict[str, Lin] = {}
+
+    def put(self, name: str, lin: Lin, src: Source, axes: str, note: str) -> None:
+        if name in self.res.found or name in self.found:
+            return
+        self.found[name], self.notes[name], self.lins[name] = _found(name, lin, src, axes), note, lin
+
+    def slope_note(self, what: str, var: str, t: Table, where: str | None = None) -> str:
+        return (f"derived: slope of the stored {what} table of {t.source.slug} over {var} at {where or self.at} "
+                "(piecewise-linear table: the interval's slope, or the centred difference on a breakpoint; "
+                "docs/conventions.md, Derivatives from coefficient tables)")
+
+
+def _safely(f: Callable[[], None]) -> None:
+    with contextlib.suppress(OutOfRange):  # not derivable here: the name stays missing, and is reported so
+        f()
+
+
 def derive(db: Session, configuration_id: int, sources: Sequence[Source], cond: Condition, delta: float | None,
            res: LookupResult) -> Derived:
     """The static and control derivatives the lookup ``res`` lacks, from the coefficient tables at ``cond`` (α
     the reference) and trim δ; and the body-axis rate pairs C_X_v, C_Z_v turned into C_L_v, C_D_v at α."""
-    alpha, a = cond.alpha_deg, math.radians(cond.alpha_deg)
-    ca, sa = math.cos(a), math.sin(a)
+    alpha = cond.alpha_deg
     tables = load_tables(db, configuration_id, sources, cond)
-    found: dict[str, Found] = {}
-    notes: dict[str, str] = {}
-    lins: dict[str, Lin] = {}
-    at = f"α = {alpha:.4g} deg" + (f", δ = {delta:.4g} deg" if delta is not None else "")
-
-    def put(name: str, lin: Lin, src: Source, axes: str, note: str) -> None:
-        if name in res.found or name in found:
-            return
-        found[name], notes[name], lins[name] = _found(name, lin, src, axes), note, lin
-
-    def slope_note(what: str, var: str, t: Table, where: str = at) -> str:
-        return (f"derived: slope of the stored {what} table of {t.source.slug} over {var} at {where} (piecewise-linear "
-                "table: the interval's slope, or the centred difference on a breakpoint; docs/conventions.md, "
-                "Derivatives from coefficient tables)")
-
-    def safely(f: Callable[[], None]) -> None:
-        with contextlib.suppress(OutOfRange):  # not derivable here: the name stays missing, and is reported so
-            f()
-
+    out = _Derived(res, f"α = {alpha:.4g} deg" + (f", δ = {delta:.4g} deg" if delta is not None else ""))
+    _lift_and_drag(tables, alpha, delta, out)
     cd0: float | None = None
-    if "CL" in tables:
-        t = tables["CL"]
-        safely(lambda: put("CL_alpha", t.slope_alpha(alpha, delta), t.source, "stability", slope_note("CL", "α", t)))
-        if "CD" in tables:
-            d = tables["CD"]
-            safely(lambda: put("CD_alpha", d.slope_alpha(alpha, delta), d.source, "stability",
-                               slope_note("CD", "α", d)))
-    elif "CX" in tables and "CZ" in tables:
-        x, z = tables["CX"], tables["CZ"]
-        note = (f"derived: C_X, C_Z of {x.source.slug} (body axes) turned to lift and drag at {at} and their slopes "
-                "over α taken with the rotation (C_Lα = −C_Zα cos α + C_Xα sin α + C_Z sin α + C_X cos α; "
-                "docs/conventions.md, Derivatives from coefficient tables)")
-
-        def lift_alpha() -> None:
-            cx, cz = x.at(alpha, delta), z.at(alpha, delta)
-            cxa, cza = x.slope_alpha(alpha, delta), z.slope_alpha(alpha, delta)
-            put("CL_alpha", combine((-ca, cza), (sa, cxa), (sa, cz), (ca, cx)), x.source, "stability", note)
-            put("CD_alpha", combine((-ca, cxa), (-sa, cza), (sa, cx), (-ca, cz)), x.source, "stability",
-                note.replace("C_Lα = −C_Zα cos α + C_Xα sin α + C_Z sin α + C_X cos α",
-                             "C_Dα = −C_Xα cos α − C_Zα sin α + C_X sin α − C_Z cos α"))
-        safely(lift_alpha)
-        if len(x.deltas) >= 2 and len(z.deltas) >= 2:
-            def lift_delta() -> None:
-                cxd, czd = x.slope_delta(alpha, delta), z.slope_delta(alpha, delta)
-                dn = note.replace("their slopes over α taken with the rotation", "their slopes over δ (the "
-                                  "elevator) rotated at α").split(" (C_L")[0]
-                put("CL_de", combine((-ca, czd), (sa, cxd)), x.source, "stability", dn)
-                put("CD_de", combine((-ca, cxd), (-sa, czd)), x.source, "stability", dn)
-            safely(lift_delta)
     if has_lift(tables):
         def drag() -> None:
             got = lift_drag(tables, alpha, delta)
             if got is not None and got[1]:
                 nonlocal cd0
                 cd0 = got[1].value
-        safely(drag)
+        _safely(drag)
     if "Cm" in tables:
         m = tables["Cm"]
-        safely(lambda: put("Cm_alpha", m.slope_alpha(alpha, delta), m.source, m.axes, slope_note("Cm", "α", m)))
+        _safely(lambda: out.put("Cm_alpha", m.slope_alpha(alpha, delta), m.source, m.axes, out.slope_note("Cm", "α", m)))
         if len(m.deltas) >= 2:
-            safely(lambda: put("Cm_de", m.slope_delta(alpha, delta), m.source, m.axes,
-                               slope_note("Cm", "δ (the elevator)", m)))
-    _lateral(db, configuration_id, sources, cond, put, slope_note)
-    # body-axis rate derivatives of C_X, C_Z: the lift and drag ones at α (C_L = −C_Z cos α + C_X sin α)
+            _safely(lambda: out.put("Cm_de", m.slope_delta(alpha, delta), m.source, m.axes,
+                                    out.slope_note("Cm", "δ (the elevator)", m)))
+    _lateral(db, configuration_id, sources, cond, out.put, out.slope_note)
+    _body_rates(db, configuration_id, sources, cond, out)
+    return Derived(out.found, out.notes, {n: points_of(v) for n, v in out.lins.items()}, cd0)
+
+
+def _lift_and_drag(tables: Mapping[str, Table], alpha: float, delta: float | None, out: _Derived) -> None:
+    """C_Lα, C_Dα from the C_L, C_D tables, or from C_X, C_Z (body axes) turned to lift and drag at α [deg] with the
+    rotation; and then C_Lδe, C_Dδe from C_X, C_Z stored over δ."""
+    a = math.radians(alpha)
+    ca, sa = math.cos(a), math.sin(a)
+    if "CL" in tables:
+        t = tables["CL"]
+        _safely(lambda: out.put("CL_alpha", t.slope_alpha(alpha, delta), t.source, "stability",
+                                out.slope_note("CL", "α", t)))
+        if "CD" in tables:
+            d = tables["CD"]
+            _safely(lambda: out.put("CD_alpha", d.slope_alpha(alpha, delta), d.source, "stability",
+                                    out.slope_note("CD", "α", d)))
+    elif "CX" in tables and "CZ" in tables:
+        x, z = tables["CX"], tables["CZ"]
+        note = (f"derived: C_X, C_Z of {x.source.slug} (body axes) turned to lift and drag at {out.at} and their "
+                "slopes over α taken with the rotation (C_Lα = −C_Zα cos α + C_Xα sin α + C_Z sin α + C_X cos α; "
+                "docs/conventions.md, Derivatives from coefficient tables)")
+
+        def lift_alpha() -> None:
+            cx, cz = x.at(alpha, delta), z.at(alpha, delta)
+            cxa, cza = x.slope_alpha(alpha, delta), z.slope_alpha(alpha, delta)
+            out.put("CL_alpha", combine((-ca, cza), (sa, cxa), (sa, cz), (ca, cx)), x.source, "stability", note)
+            out.put("CD_alpha", combine((-ca, cxa), (-sa, cza), (sa, cx), (-ca, cz)), x.source, "stability",
+                    note.replace("C_Lα = −C_Zα cos α + C_Xα sin α + C_Z sin α + C_X cos α",
+                                 "C_Dα = −C_Xα cos α − C_Zα sin α + C_X sin α − C_Z cos α"))
+        _safely(lift_alpha)
+        if len(x.deltas) >= 2 and len(z.deltas) >= 2:
+            def lift_delta() -> None:
+                cxd, czd = x.slope_delta(alpha, delta), z.slope_delta(alpha, delta)
+                dn = note.replace("their slopes over α taken with the rotation", "their slopes over δ (the "
+                                  "elevator) rotated at α").split(" (C_L")[0]
+                out.put("CL_de", combine((-ca, czd), (sa, cxd)), x.source, "stability", dn)
+                out.put("CD_de", combine((-ca, cxd), (-sa, czd)), x.source, "stability", dn)
+            _safely(lift_delta)
+
+
+def _body_rates(db: Session, configuration_id: int, sources: Sequence[Source], cond: Condition, out: _Derived) -> None:
+    """The body-axis rate derivatives of C_X, C_Z turned to the lift and drag ones at α (C_L = −C_Z cos α + C_X sin α)."""
+    a = math.radians(cond.alpha_deg)
+    ca, sa = math.cos(a), math.sin(a)
     rates = lookup_swept(db, configuration_id, [f"{c}_{v}" for v in _BODY_RATE_VARS for c in ("CX", "CZ")], sources,
                          cond)
     for var in _BODY_RATE_VARS:
@@ -317,16 +340,15 @@ def derive(db: Session, configuration_id: int, sources: Sequence[Source], cond: 
         if bx is None or bz is None:
             continue
         lx, lz = Lin.of(bx.result.used), Lin.of(bz.result.used)
-        note = (f"derived: CX_{var}, CZ_{var} of {bx.source.slug} (body axes) turned at α = {alpha:.4g} deg "
+        note = (f"derived: CX_{var}, CZ_{var} of {bx.source.slug} (body axes) turned at α = {cond.alpha_deg:.4g} deg "
                 f"(C_L_{var} = −CZ_{var} cos α + CX_{var} sin α, C_D_{var} = −CX_{var} cos α − CZ_{var} sin α)")
-        put(f"CL_{var}", combine((-ca, lz), (sa, lx)), bx.source, "stability", note)
-        put(f"CD_{var}", combine((-ca, lx), (-sa, lz)), bx.source, "stability", note)
-    return Derived(found, notes, {n: points_of(v) for n, v in lins.items()}, cd0)
+        out.put(f"CL_{var}", combine((-ca, lz), (sa, lx)), bx.source, "stability", note)
+        out.put(f"CD_{var}", combine((-ca, lx), (-sa, lz)), bx.source, "stability", note)
 
 
 def _lateral(db: Session, configuration_id: int, sources: Sequence[Source], cond: Condition,
              put: Callable[[str, Lin, Source, str, str], None],
-             slope_note: Callable[[str, str, Table, str], str]) -> None:
+             slope_note: Callable[[str, str, Table, str | None], str]) -> None:
     """C_Yβ, C_lβ, C_nβ from C_Y, C_l, C_n stored over β (clean configuration): the tables at the two stored β
     of the stencil around the reference β."""
     for coef in ("CY", "Cl", "Cn"):
