@@ -16,7 +16,7 @@ from sqlalchemy.orm import Session
 
 from app.aerodynamics import DIM_METRES, Estimate, Refused, estimate
 from app.atmosphere import isa
-from app.configurations.deck import Case, DeckError, parse_deck
+from app.configurations.deck import Case, Deck, DeckError, parse_deck
 from app.configurations.geometry import from_deck_case, latest
 from app.configurations.schemas import DatcomGeometry
 from app.configurations.service import configuration_ref
@@ -109,11 +109,48 @@ def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: 
     several) and store it: into ``opts.configuration`` when named (its reference dimensions must agree), else a
     new configuration with the deck's geometry. ``engine``: ``stabdb`` (our DATCOM methods), ``digital-datcom``
     (the program ``datcom`` run on the deck, its print file read as ``stabdb import datcom`` reads it) or ``both``
-    (the two, as two estimated sources of the one configuration, in one batch)."""
+    (the two, as two estimated sources of the one configuration, in one batch).
+
+    The steps: the deck read (``_read_deck``), its case chosen (``_case``), our estimate (``_ours``), and the
+    program's run beside it (``_with_program``)."""
     if engine not in digital_datcom.ENGINES:
         raise Invalid.at("engine", engine, f"one of {', '.join(digital_datcom.ENGINES)}")
     exe = digital_datcom.executable(datcom) if engine != "stabdb" else None  # refused before any work
     sha = hashlib.sha256(data).hexdigest()
+    read = _read_deck(data, file_name, sha)
+    if isinstance(read, EstimateResult):
+        return read
+    text, echoed, deck = read
+    n, case = _case(deck, case_number)
+    what = case.caseid or file_name
+    cslug = opts.configuration or slug_ends(slugify(what), limit=60)
+    e: Estimate | None = None
+    spec: ConfigSpec | None = None
+    rows: list[dict[str, Any]] = []
+    sources: list[SourceSpec] = []
+    notes: list[str] = []
+    if engine != "digital-datcom":
+        try:
+            e, spec = _ours(case, file_name, cslug, what, echoed is not None)
+        except Refused as exc:
+            return _refusal(file_name, sha, exc)
+        sslug = opts.source or slug_ends(f"estimate-{slugify(what)}", limit=54)
+        rows, sources, notes = _rows(e, cslug, sslug), [_source(e, sslug, what)], list(e.notes)
+    if exe is None:
+        assert spec is not None
+        res = store(FORMAT, file_name, sha, rows, list(range(1, len(rows) + 1)), [spec], sources, opts, notes,
+                    created_by)
+        return EstimateResult.of(res, e)
+    if len(deck.cases) > 1 and sum((c.caseid or "").strip() == (case.caseid or "").strip() for c in deck.cases) > 1:
+        raise Invalid.at("case", n, "Digital DATCOM's print file tells the cases apart by their CASEID titles, and "
+                         "this case's title is not its own: give each case of the deck its own CASEID card")
+    return _with_program(exe, text, timeout_s, file_name, sha, engine, opts, created_by, case, cslug, what, e, spec,
+                         rows, sources, notes)
+
+
+def _read_deck(data: bytes, file_name: str, sha: str) -> tuple[str, str | None, Deck] | EstimateResult:
+    """The deck's text, the deck rebuilt from a print file's input echo (or None: the file is a deck) and the deck
+    parsed; or the refusal to answer."""
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -131,46 +168,43 @@ def estimate_deck(data: bytes, file_name: str, opts: ImportOptions, created_by: 
         return _refusal(file_name, sha, exc)
     if not deck.cases:
         return EstimateResult.of(rejected(FORMAT, file_name, sha, None, "the deck holds no case"), None)
+    return text, echoed, deck
+
+
+def _case(deck: Deck, case_number: int | None) -> tuple[int, Case]:
+    """The deck's case to estimate and its 1-based number (refused naming ``case``)."""
     if case_number is None and len(deck.cases) > 1:
         raise Invalid.at("case", None, f"the deck holds {len(deck.cases)} cases: name the one to estimate (1-"
                          f"{len(deck.cases)})")
     n = case_number or 1
     if not 1 <= n <= len(deck.cases):
         raise Invalid.at("case", n, f"the deck holds {len(deck.cases)} case(s)")
-    case = deck.cases[n - 1]
-    what = case.caseid or file_name
-    cslug = opts.configuration or slug_ends(slugify(what), limit=60)
-    e: Estimate | None = None
-    spec: ConfigSpec | None = None
-    rows: list[dict[str, Any]] = []
-    sources: list[SourceSpec] = []
-    notes: list[str] = []
-    if engine != "digital-datcom":
-        reynolds, note = deck_reynolds(case)
-        try:
-            e = _with_note(estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
-                                    reynolds_per_m=reynolds), note)
-            if echoed is not None:
-                e = replace(e, notes=(*e.notes, FROM_ECHO))
-        except Refused as exc:
-            return _refusal(file_name, sha, exc)
-        x_cg, z_cg = e.moment_centre
-        # a new configuration is created with the deck's geometry; a named existing one gets it as a new version
-        # when it differs, and must have the same reference dimensions
-        spec = ConfigSpec(slug=cslug, name=what[:200], s_ref=e.s_ref, b_ref=e.b_ref, c_ref=e.c_ref,
-                          mrp=(x_cg, 0.0, z_cg), mrp_datum="DATCOM body-axis origin (X aft from the nose datum, Z up)",
-                          description=f"created by a DATCOM-method estimate of {file_name}",
-                          geometry=from_deck_case(case), geometry_origin=f"estimate of {file_name}")
-        sslug = opts.source or slug_ends(f"estimate-{slugify(what)}", limit=54)
-        rows, sources, notes = _rows(e, cslug, sslug), [_source(e, sslug, what)], list(e.notes)
-    if exe is None:
-        assert spec is not None
-        res = store(FORMAT, file_name, sha, rows, list(range(1, len(rows) + 1)), [spec], sources, opts, notes,
-                    created_by)
-        return EstimateResult.of(res, e)
-    if len(deck.cases) > 1 and sum((c.caseid or "").strip() == (case.caseid or "").strip() for c in deck.cases) > 1:
-        raise Invalid.at("case", n, "Digital DATCOM's print file tells the cases apart by their CASEID titles, and "
-                         "this case's title is not its own: give each case of the deck its own CASEID card")
+    return n, deck.cases[n - 1]
+
+
+def _ours(case: Case, file_name: str, cslug: str, what: str, from_echo: bool) -> tuple[Estimate, ConfigSpec]:
+    """Our DATCOM-method estimate of the case (may raise ``Refused``) and the configuration it goes into: a new
+    one is created with the deck's geometry; a named existing one gets it as a new version when it differs, and
+    must have the same reference dimensions."""
+    reynolds, note = deck_reynolds(case)
+    e = _with_note(estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                            reynolds_per_m=reynolds), note)
+    if from_echo:
+        e = replace(e, notes=(*e.notes, FROM_ECHO))
+    x_cg, z_cg = e.moment_centre
+    spec = ConfigSpec(slug=cslug, name=what[:200], s_ref=e.s_ref, b_ref=e.b_ref, c_ref=e.c_ref,
+                      mrp=(x_cg, 0.0, z_cg), mrp_datum="DATCOM body-axis origin (X aft from the nose datum, Z up)",
+                      description=f"created by a DATCOM-method estimate of {file_name}",
+                      geometry=from_deck_case(case), geometry_origin=f"estimate of {file_name}")
+    return e, spec
+
+
+def _with_program(exe: Path, text: str, timeout_s: float, file_name: str, sha: str, engine: str, opts: ImportOptions,
+                  created_by: str, case: Case, cslug: str, what: str, e: Estimate | None, spec: ConfigSpec | None,
+                  rows: list[dict[str, Any]], sources: list[SourceSpec], notes: list[str]) -> EstimateResult:
+    """Digital DATCOM run on the deck, its print file read as ``stabdb import datcom`` reads it, and stored as its
+    own estimated source beside ours (``rows``, ``sources``, ``notes``: empty for ``engine`` digital-datcom), in
+    one batch."""
     default = f"digital-datcom-{slugify(what)}"
     dslug = (opts.source if engine == "digital-datcom" else f"{opts.source}-digital-datcom") if opts.source else default
     ran = digital_datcom.run(exe, text, timeout_s)
