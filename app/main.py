@@ -102,6 +102,9 @@ async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
 
 
 def create_app() -> FastAPI:
+    """The app, in steps: its middleware (``_add_middleware``), the routers, the OpenAPI document with examples,
+    the health, metrics and documentation routes (``_add_service_routes``) and the dashboard's files. The error
+    envelope's exception handlers are installed first (``errors.install``)."""
     settings = get_settings()
     app = FastAPI(
         lifespan=lifespan,
@@ -119,25 +122,41 @@ def create_app() -> FastAPI:
                         "forwards for is loopback, and not local without X-Forwarded-For or Forwarded")
     errors.install(app)
     metrics.watch_pools()
+    _add_middleware(app)
+    for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
+              query_router, reduction_router, formats_router, estimates_router, keys_router):
+        app.include_router(r)
+    _add_examples(app)
+    _add_service_routes(app)
+    if settings.frontend_dir.is_dir():
+        app.mount("/", Frontend(directory=settings.frontend_dir, html=True), name="frontend")
+    return app
 
+
+def _add_middleware(app: FastAPI) -> None:
+    """The middleware, innermost first."""
     app.add_middleware(ReadRouting)  # innermost: reads to a replica, a write's StabDB-Version (app/read_routing.py)
     app.add_middleware(Guard, fastapi_app=app)  # body limits as bytes arrive, early key check, HEAD
     app.add_middleware(Health)  # /healthz answered before everything but the request log (app.limits)
     app.add_middleware(ClientAddress)  # the client trusted proxies forwarded for, before anything looks (app.proxy)
     app.add_middleware(RequestLog)  # outermost: every response, the 413s included, carries its request id
 
-    for r in (configurations_router, sources_router, derivatives_router, ingest_router, analysis_router,
-              query_router, reduction_router, formats_router, estimates_router, keys_router):
-        app.include_router(r)
 
+def _add_examples(app: FastAPI) -> None:
+    """The generated OpenAPI document, with each POST route's example (app/openapi_examples.py)."""
     generated = app.openapi
 
-    def openapi() -> dict[str, Any]:  # the generated document, with each POST route's example (app/openapi_examples.py)
+    def openapi() -> dict[str, Any]:
         if app.openapi_schema is None:
             app.openapi_schema = add_examples(generated())
         return app.openapi_schema
 
     app.openapi = openapi  # type: ignore[method-assign]
+
+
+def _add_service_routes(app: FastAPI) -> None:
+    """The routes beside the API: health and readiness, Prometheus metrics, the Swagger UI, docs/ as text and
+    the vendored plotly.js."""
 
     @app.get("/healthz", tags=["health"], summary="The process is up")
     async def healthz() -> dict[str, str]:  # async: never waits for a thread while heavy requests hold them
@@ -185,10 +204,6 @@ def create_app() -> FastAPI:
     @app.get("/vendor/plotly.min.js", include_in_schema=False)
     def plotly_js() -> FileResponse:
         return FileResponse(PLOTLY_JS, media_type="application/javascript")
-
-    if settings.frontend_dir.is_dir():
-        app.mount("/", Frontend(directory=settings.frontend_dir, html=True), name="frontend")
-    return app
 
 
 app = create_app()
