@@ -1,7 +1,8 @@
 """The ``stabdb`` command line. Every command honours STABDB_DATABASE_URL.
 
-Command groups by what they do: ``store`` (schema, seed, restore, keys, serve), ``data`` (ingest, import,
-export, rollback, curve, interp) and ``analysis`` (modes, locus, sensitivity, uncertainty, response, reduce).
+Command groups by what they do: ``store`` (schema, seed, restore, keys, serve), the data commands (``data``: ingest;
+``imports``: import, estimate; ``stored``: export, suspects, rollback; ``query``: curve, interp), ``catalog``
+(configurations, sources) and ``analysis`` (modes, locus, sensitivity, uncertainty, response, reduce).
 
 Each command imports the services it calls inside its own body, on purpose: ``stabdb --help`` and the light
 commands then load Typer and Rich only, not the web framework, the ORM and the numerical stack every command
@@ -32,7 +33,8 @@ def __getattr__(name: str) -> Any:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     from app.cli import app
 
-    for group in ("store", "data", "catalog", "analysis"):  # importing a group registers its commands, in this order
+    # importing a group registers its commands, in this order (the order of `stabdb --help`)
+    for group in ("store", "data", "imports", "stored", "query", "catalog", "analysis"):
         importlib.import_module(f"app.cli.{group}")
     return getattr(app, name)
 
