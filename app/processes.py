@@ -16,7 +16,6 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import logging
-import multiprocessing
 import os
 import queue
 import signal
@@ -27,6 +26,8 @@ from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
+from multiprocessing.context import SpawnContext, SpawnProcess
+from multiprocessing.process import BaseProcess
 from typing import Any, TypeVar
 
 from app import errors
@@ -139,6 +140,22 @@ def _ready() -> bool:
     return True
 
 
+class _Recording(SpawnContext):
+    """The spawn start method, keeping every process started through it: ``ProcessPoolExecutor`` launches its
+    workers with the context it is given (``mp_context``: "used to launch the workers", concurrent.futures docs), so
+    this is a pool's own record of its processes, with no look at the executor's private state."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.processes: list[BaseProcess] = []
+
+    def Process(self, *args: Any, **kwargs: Any) -> SpawnProcess:  # type: ignore[override]
+        """A spawn process, as ``SpawnContext.Process`` makes it, recorded (a method here, a class there)."""
+        process = SpawnProcess(*args, **kwargs)
+        self.processes.append(process)
+        return process
+
+
 class Pool:
     """A pool of ``size()`` processes per web worker, named ``name``, each started by ``init(*init_args())`` (after
     it is bound to the worker); ``lost`` is the 503's message when one dies under a job."""
@@ -148,6 +165,7 @@ class Pool:
         self.name, self.size, self.lost_message = name, size, lost
         self.init, self.init_args = init, init_args
         self.running: ProcessPoolExecutor | None = None
+        self._context = _Recording()  # the running pool's processes
         self._started: list[Future[bool]] = []
         self._jobs: set[Future[Any]] = set()  # submitted and not yet done (under _lock)
         self._lock = threading.Lock()
@@ -156,7 +174,8 @@ class Pool:
         """A pool with its ``size`` processes started (on the keeper thread), not waited for: processes start on
         demand, one per job submitted while none is idle, so ``size`` jobs at once start ``size`` of them, and no
         later submit starts another."""
-        pool = ProcessPoolExecutor(max_workers=size, mp_context=multiprocessing.get_context("spawn"),
+        self._context = _Recording()
+        pool = ProcessPoolExecutor(max_workers=size, mp_context=self._context,
                                    initializer=_begin, initargs=(os.getpid(), self.name, self.init, self.init_args()))
         self._started = [pool.submit(_ready) for _ in range(size)]
         return pool
@@ -173,6 +192,12 @@ class Pool:
         if self.size():
             self.executor()
 
+    def pids(self) -> list[int]:
+        """The process ids of the running pool's processes, as they were started (none before ``warm``)."""
+        with self._lock:
+            running, processes = self.running, list(self._context.processes)
+        return [p.pid for p in processes if p.pid is not None] if running is not None else []
+
     def wait_started(self, timeout: float) -> bool:
         """Start every process (``warm``) and wait, at most ``timeout`` [s], until each has started (its imports
         done): whether they all did in time."""
@@ -187,12 +212,12 @@ class Pool:
         stop grace period."""
         with self._lock:
             pool, self.running, idle = self.running, None, not self._jobs
+            procs = [p for p in self._context.processes if p.pid is not None]  # the pool's own record of them
         if pool is None:
             return
         if not idle:
             pool.shutdown(wait=True, cancel_futures=True)
             return
-        procs = list((getattr(pool, "_processes", None) or {}).values())  # the executor's own record of them
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in procs:
             proc.terminate()

@@ -33,9 +33,8 @@ def test_an_upload_is_ingested_in_another_process(seeded: Engine, tmp_path: Path
     report = process.ingest_path(_csv(tmp_path / "a.csv", 50), "a.csv", IngestOptions(), created_by="tests")
     assert report.status == "committed" and report.inserted == 50, report.message
     assert count_values(seeded) == before + 50
-    pool = process.POOL.running
-    assert pool is not None
-    pids = set(pool._processes)  # type: ignore[attr-defined]
+    assert process.POOL.running is not None
+    pids = set(process.POOL.pids())
     assert pids and os.getpid() not in pids
     again = process.ingest_path(tmp_path / "a.csv", "a.csv", IngestOptions())
     assert again.status == "already_ingested" and again.batch == report.batch
@@ -69,12 +68,11 @@ def test_the_web_app_starts_an_ingest_process_and_stops_it(engine: Engine) -> No
     with TestClient(app) as client:  # runs the app's startup and shutdown
         assert client.get("/healthz").status_code == 200
         assert process.POOL.wait_started(60)  # every process past its start, where it lowers its priority
-        pool = process.POOL.running
-        assert pool is not None
+        assert process.POOL.running is not None
         deadline = time.monotonic() + 60
-        while not pool._processes and time.monotonic() < deadline:  # type: ignore[attr-defined]
+        while not process.POOL.pids() and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert pool._processes  # type: ignore[attr-defined]
+        assert process.POOL.pids()
     assert process.POOL.running is None
 
 
@@ -142,12 +140,11 @@ def test_the_ingest_processes_run_at_a_lower_priority(seeded: Engine, tmp_path: 
     try:
         report = process.ingest_path(_csv(tmp_path / "n.csv", 20), "n.csv", IngestOptions(), created_by="tests")
         assert report.status == "committed"
-        pool = process.POOL.running
-        assert pool is not None
+        assert process.POOL.running is not None
         mine = os.getpriority(os.PRIO_PROCESS, 0)
         deadline = time.monotonic() + 60  # a process still starting has not reached its nice(2) yet
-        while (seen := {os.getpriority(os.PRIO_PROCESS, pid) for pid in pool._processes}) != {min(mine + 7, 19)} \
-                and time.monotonic() < deadline:  # type: ignore[attr-defined]
+        while (seen := {os.getpriority(os.PRIO_PROCESS, pid) for pid in process.POOL.pids()}) != {min(mine + 7, 19)} \
+                and time.monotonic() < deadline:
             time.sleep(0.1)
         assert seen == {min(mine + 7, 19)}
         if seeded.dialect.name == "postgresql":
