@@ -23,7 +23,7 @@ RUN python3 -m venv /opt/stabdb \
  && mkdir -p /data && chown stabdb /data
 # one BLAS thread per process: the workers and their analysis processes are the parallelism (one per core), and
 # OpenBLAS's own threads contending with them make the estimate's small lattice solves 10-100 times slower
-# (docs/benchmarks.md, the estimate's time)
+# (docs/benchmarks.md, The estimate from geometry)
 ENV STABDB_DATABASE_URL=sqlite:////data/stabdb.sqlite3 \
     STABDB_WRITE_AUTH=required \
     OPENBLAS_NUM_THREADS=1

@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export STABDB_DATABASE_URL ?= sqlite:///./stabdb.sqlite3
 # one BLAS thread per process: the web workers, their ingest and analysis processes and the test workers each take
-# a core already, and OpenBLAS's own threads on top contended for them (docs/benchmarks.md, Session 19, "a
+# a core already, and OpenBLAS's own threads on top contended for them (docs/benchmarks_history.md, Session 19, "a
 # complete aircraft's estimate")
 export OPENBLAS_NUM_THREADS ?= 1
 export OMP_NUM_THREADS ?= 1

@@ -17,9 +17,10 @@ def arrow_without_pandas() -> None:
     """Let pyarrow's first array look for pandas and find none.
 
     pyarrow imports pandas, when it is installed, the first time it builds any array or scalar, only to recognise
-    pandas objects handed to it (0.13-0.2 s, paid by the ingest's first chunk). The store's commands never hand
-    it one. With this, that one look finds no pandas; pyarrow then still imports pandas itself the moment a
-    ``to_pandas`` or ``from_pandas`` asks for it, and ``import pandas`` works as before for anyone else."""
+    pandas objects handed to it (paid by the ingest's first chunk: docs/benchmarks_history.md, Session 11). The
+    store's commands never hand it one. With this, that one look finds no pandas; pyarrow then still imports pandas
+    itself the moment a ``to_pandas`` or ``from_pandas`` asks for it, and ``import pandas`` works as before for
+    anyone else."""
     import sys
 
     if "pandas" in sys.modules:

@@ -57,8 +57,8 @@ STARTED_S = 60.0  # [s] the longest a starting web worker waits for its analysis
 
 
 def start() -> None:
-    """Web app startup: every analysis process started and waited for (about a second on a quiet machine), so the
-    worker's first analyses do not hold their places, and the queued ones their 2 s, while it imports."""
+    """Web app startup: every analysis process started and waited for (their imports), so the worker's first
+    analyses do not hold their places, and the queued ones their 2 s, while it imports."""
     if POOL.size() and not POOL.wait_started(STARTED_S):
         log.warning("the analysis processes had not started after %g s; the first analyses wait for them", STARTED_S)
 

@@ -102,7 +102,7 @@ def read_session_factory() -> sessionmaker[Session]:
 
     On PostgreSQL their connections run in autocommit, from a pool of their own: no BEGIN before the first
     statement and no ROLLBACK when the connection goes back to the pool, two of a stored analysis's five round
-    trips (measured in docs/benchmarks.md, "Reads without a transaction"). What a read
+    trips (measured in docs/benchmarks_history.md, Session 10, "Reads without a transaction"). What a read
     sees does not change: under READ COMMITTED, PostgreSQL's default and ours, every statement takes its own
     snapshot inside a transaction too, and the read cache reads the store version before the data either way
     (app/read_cache.py). Nothing that writes may use these sessions: writes go through the ingest path and

@@ -2,7 +2,7 @@
 
 The exception classes are plain Python; the web framework is imported only where a response is built
 (``envelope``, ``install``), so the CLI's ingest and import paths do not load FastAPI at start-up
-(docs/benchmarks.md, Session 10, "`stabdb ingest`").
+(docs/benchmarks_history.md, Session 10, "`stabdb ingest`").
 """
 
 from __future__ import annotations

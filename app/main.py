@@ -83,12 +83,13 @@ def _warm_reads() -> None:
 @asynccontextmanager
 async def lifespan(_app: FastAPI) -> AsyncIterator[None]:
     # The event loop waits for the interpreter lock whenever an analysis thread holds it; the default 5 ms hand-over
-    # made /healthz wait behind a root locus; 1 ms keeps it answering (measured in docs/benchmarks.md, hostile bench).
+    # made /healthz wait behind a root locus; 1 ms keeps it answering (bench/hostile_bench.py, measured in
+    # docs/benchmarks_history.md, Session 7, "/healthz while every worker's analysis pool is full").
     sys.setswitchinterval(0.001)
     spool.sweep()  # the spool files of a worker that was killed (docs/ingest_crashes.md)
-    # A full collection walks every object the imports made (~170,000): tens of ms with the interpreter lock held,
-    # stalling /healthz with everything else whenever load made one due. Frozen, they are never walked again
-    # (Python docs, gc.freeze; docs/benchmarks.md, /healthz under load).
+    # A full collection walks every object the imports made with the interpreter lock held, stalling /healthz with
+    # everything else whenever load made one due. Frozen, they are never walked again (Python docs, gc.freeze;
+    # bench/health_under_load.py, docs/benchmarks_history.md, Session 16).
     gc.freeze()
     ingest_process.warm()  # the first upload should not wait for its ingest process to start
     await anyio.to_thread.run_sync(compute.start)  # nor the first analyses for their process (waited for)

@@ -2,8 +2,8 @@
 (``app.ingest.process``) and the analysis processes (``app.compute``). Each has its own interpreter lock, so the
 work sent there neither stalls the worker's event loop and its other requests nor waits for them.
 
-A pool is started as the worker starts (``Pool.warm``: spawning a process and importing what it runs costs about a
-second) and kept. Its processes end with the worker (docs/ingest_crashes.md): on Linux the kernel kills them when
+A pool is started as the worker starts (``Pool.warm``: spawning a process and importing what it runs is the slow part
+of a first job) and kept. Its processes end with the worker (docs/ingest_crashes.md): on Linux the kernel kills them when
 the thread that started them ends (``prctl(PR_SET_PDEATHSIG, SIGKILL)``; they are all started from one thread that
 lives as long as the worker, ``_on_keeper``); elsewhere, and as a second guard, a thread in each polls its parent pid
 and ends the process when the parent is gone. An application error raised in a pool's process comes back as the
@@ -208,8 +208,8 @@ class Pool:
     def shutdown(self) -> None:
         """Let running jobs finish, drop queued ones, and stop the processes (web app shutdown). With no job
         running, the processes are ended at once: one still starting (importing, connecting) holds no transaction,
-        and waiting for it made a stop right after a start take over 10 s on a loaded machine, past a container's
-        stop grace period."""
+        and waiting for it made a stop right after a start on a loaded machine outlast a container's stop grace
+        period."""
         with self._lock:
             pool, self.running, idle = self.running, None, not self._jobs
             procs = [p for p in self._context.processes if p.pid is not None]  # the pool's own record of them

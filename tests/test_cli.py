@@ -201,7 +201,7 @@ def test_real_process_exit_codes_output_and_closed_store(seeded: Engine, tmp_pat
 
 def test_ingest_path_loads_no_web_framework_or_unused_driver() -> None:
     """`stabdb ingest` into SQLite pays for what it uses: importing the CLI and the ingest service loads neither
-    FastAPI (app/errors.py builds responses lazily) nor psycopg (docs/benchmarks.md, Session 10)."""
+    FastAPI (app/errors.py builds responses lazily) nor psycopg (docs/benchmarks_history.md, Session 10)."""
     code = ("import sys, app.cli, app.ingest.service; "
             "print(sorted(m for m in ('fastapi', 'starlette', 'psycopg', 'uvicorn') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)

@@ -129,7 +129,7 @@ def root_locus(request: Request | RootLocusRequest, db: Session | None = None) -
     shape = _locus_columnar if req.format == "columnar" else _locus_out
     out = [shape(loc, lo, hi, req.steps) for loc, lo, hi in loci]
     # one derivative: the answer is its locus; several: the first at top level and all of them in "loci"
-    # (not repeated for one, which would double a 1,000-step answer's 1 MB)
+    # (not repeated for one, which would double a 1,000-step answer)
     return {**out[0], "loci": out if len(out) > 1 else None, "warnings": warnings}
 
 

@@ -6,12 +6,13 @@ Command groups by what they do: ``store`` (schema, seed, restore, keys, serve), 
 
 Each command imports the services it calls inside its own body, on purpose: ``stabdb --help`` and the light
 commands then load Typer and Rich only, not the web framework, the ORM and the numerical stack every command
-would otherwise pay for at start-up (docs/benchmarks.md, Session 9, "CLI start-up"). ``stabdb ingest FILE
+would otherwise pay for at start-up (docs/benchmarks_history.md, Session 9, "CLI start-up"). ``stabdb ingest FILE
 --server URL --json`` loads not even those: ``main`` runs it through ``app.cli.quick`` before Typer is imported.
 
 The process ends through ``os._exit`` once the command has returned, its output is flushed and its database
 connections are closed (SQLite checkpoints its WAL then): tearing down the interpreter's modules one by one
-costs ~0.15 s and frees nothing the operating system does not free anyway (Session 10, "`stabdb ingest`").
+takes time and frees nothing the operating system does not free anyway (docs/benchmarks_history.md, Session 10,
+"`stabdb ingest`").
 """
 
 from __future__ import annotations

@@ -78,7 +78,8 @@ def _answer(report: IngestReport, as_json: bool) -> NoReturn:
 
 def _hash_in_background(path: Path) -> Callable[[], str]:
     """Start the file's SHA-256 on a thread (hashlib and file reads release the GIL), so that hashing a large file
-    overlaps the ~0.5 s of imports a command pays at start-up; the returned function waits for the digest."""
+    overlaps the imports a command pays at start-up (``bench/ingest_bench.py --big-rows 0``); the returned
+    function waits for the digest."""
     result: list[str] = []
 
     def run() -> None:

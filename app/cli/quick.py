@@ -1,12 +1,12 @@
 """``stabdb ingest FILE --server URL --json``, the scripted way into a running server, run without Typer or Rich.
 
 The command's own work is one HTTP request (``app.cli.remote``); what it paid before that was the interpreter's
-and the CLI's start-up (Typer, Rich and the command tree), a few per cent of a 1M-row ingest (measured in
-docs/benchmarks.md). ``main`` (``app/cli/__init__.py``) asks ``fast`` first: an argument list made only of the
-``ingest`` command's own options, with a server (``--server`` or ``STABDB_SERVER``), ``--json`` and an existing
-file, runs here; anything else, ``--help``, a typo, the human report, goes to Typer as before, which parses it
-and calls ``ingest_remote`` for the same request. tests/test_cli_remote.py checks that the options below are the
-command's, so the two cannot drift apart.
+and the CLI's start-up (Typer, Rich and the command tree), measured against a 1M-row ingest by
+``bench/ingest_bench.py --big-rows 0`` (docs/benchmarks.md, the CLI figure). ``main`` (``app/cli/__init__.py``)
+asks ``fast`` first: an argument list made only of the ``ingest`` command's own options, with a server
+(``--server`` or ``STABDB_SERVER``), ``--json`` and an existing file, runs here; anything else, ``--help``, a typo,
+the human report, goes to Typer as before, which parses it and calls ``ingest_remote`` for the same request.
+tests/test_cli_remote.py checks that the options below are the command's, so the two cannot drift apart.
 
 Standard library only."""
 

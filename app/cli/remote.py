@@ -1,11 +1,11 @@
 """A file sent to a running StabDB server's upload route, for ``stabdb ingest --server``: the server's resident
 ingest process (``app.ingest.process``, its imports done at start-up) does the work, so the command itself loads
-no more than the standard library beyond the CLI (docs/benchmarks.md, session 14).
+no more than the standard library beyond the CLI (docs/benchmarks_history.md, Session 14).
 
 The file is the whole body of ``POST /api/v1/ingest/stream`` (the options in the query string), streamed from the
 file in 1 MiB blocks, its length known in advance: the server counts the bytes as they arrive and refuses a body
 over its limit before reading the rest, and its ingest parses and writes the file while it is still being sent
-(docs/benchmarks.md, session 15). A server without that route gets the ``multipart/form-data`` upload of
+(docs/benchmarks_history.md, Session 15). A server without that route gets the ``multipart/form-data`` upload of
 ``POST /api/v1/ingest``."""
 
 from __future__ import annotations

@@ -19,8 +19,8 @@ cli.add_typer(db_cli, name="db", rich_help_panel="Store")
 
 
 def _settings() -> Settings:
-    """The settings, imported when a command needs them: pydantic-settings costs ~0.15 s of start-up that
-    ``stabdb ingest --server`` and ``--help`` have no use for."""
+    """The settings, imported when a command needs them: pydantic-settings adds start-up time
+    (docs/benchmarks_history.md, Session 15) that ``stabdb ingest --server`` and ``--help`` have no use for."""
     from app.config import get_settings
 
     return get_settings()

@@ -224,7 +224,7 @@ IN_SERIES = DerivativeValue.series_id == ValueSeries.id
 def filter_column(name: str) -> Any:
     """The column to filter an index field on: the series' (``SERIES_KEY``), else the value's (α, axes, ...). The
     table's own column, not the ORM attribute: a cached statement built from annotated attributes is matched to its
-    compiled form column by column on every call (docs/benchmarks.md, Session 10, "Curves as plain columns")."""
+    compiled form column by column on every call (docs/benchmarks_history.md, Session 10, "Curves as plain columns")."""
     return (ValueSeries if name in SERIES_KEY else DerivativeValue).__table__.c[name]
 
 

@@ -66,11 +66,12 @@ def _partners(name: str) -> set[str]:
 
 
 # what a curve point needs, read as plain columns in this order: loading ORM objects for 41 rows and reading their
-# attributes cost more than the query itself (docs/benchmarks.md, Session 10, "Curves as plain columns")
+# attributes cost more than the query itself (docs/benchmarks_history.md, Session 10,
+# "Curves as plain columns")
 _POINT_COLUMNS = ("source_id", "coefficient", "axes", "value", "uncertainty", "batch_id", *CONDITION_FIELDS)
 _N_HEAD = 6
 # the tables' own columns, not the ORM attributes: a cached statement built from annotated attributes is matched
-# to its compiled form column by column on every call (docs/benchmarks.md, "Per-request overhead")
+# to its compiled form column by column on every call (docs/benchmarks_history.md, Session 10, "Curves as plain columns")
 _DV, _VS = DerivativeValue.__table__.c, ValueSeries.__table__.c
 # the last column: the series holds at every Mach (migration 0010)
 _SELECT_POINTS = select(*(_DV[c] for c in _POINT_COLUMNS), _VS.mach_independent).join_from(
@@ -78,8 +79,8 @@ _SELECT_POINTS = select(*(_DV[c] for c in _POINT_COLUMNS), _VS.mach_independent)
 
 
 # one statement per shape of query (the x variable, which fields are fixed, filtered or absent), its values bound
-# at execution: building the WHERE clause and its cache key anew cost more than running it (docs/benchmarks.md,
-# Session 18, "Per-request overhead")
+# at execution: building the WHERE clause and its cache key anew cost more than running it
+# (docs/benchmarks_history.md, Session 18, "Per-request overhead")
 _STATEMENTS: dict[tuple[Any, ...], Any] = {}
 
 
@@ -159,7 +160,7 @@ def curves(db: Session, q: CurveQuery) -> CurvesOut:
 
 def _curves_data(db: Session, q: CurveQuery) -> dict[str, Any]:
     """``curves``' answer as plain data in the shape and field order of ``CurvesOut``: the JSON answer is
-    serialised from it directly, without building a model per point first (docs/benchmarks.md, Session 18)."""
+    serialised from it directly, without building a model per point first (docs/benchmarks_history.md, Session 18)."""
     for name in q.coefficients:
         c = known(name)
         if q.axes != "stored" and c.family == Family.combined:

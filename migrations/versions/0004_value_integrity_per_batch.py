@@ -2,7 +2,7 @@
 
 PostgreSQL checks a foreign key with one trigger call per inserted row; on a 1M-row ingest the three
 foreign keys of derivative_value cost more than everything else together (56k rows/s with them,
-150-200k without, docs/benchmarks.md). The ingest already resolves every configuration and source slug
+150-200k without, docs/benchmarks_history.md, Session 4). The ingest already resolves every configuration and source slug
 once per file and locks those rows FOR KEY SHARE for its transaction (app/ingest/service.py), and the
 batch row is its own. So the foreign keys of derivative_value go; what they guarded is kept by:
 

@@ -1,7 +1,7 @@
 """PostgreSQL: a leaner unique key for derivative_value, and value ids drawn in blocks
 
 On PostgreSQL a bulk load spends most of its time in the server keeping the 13-column unique index
-(docs/benchmarks.md, session 5). Three changes make each row cheaper, without changing what is unique:
+(docs/benchmarks_history.md, Session 5). Three changes make each row cheaper, without changing what is unique:
 
 - The unique index stores the plain columns with NULLS NOT DISTINCT (PostgreSQL 15 and later), so a NULL
   optional field equals another NULL there, as the COALESCE sentinel made it before. The server no longer

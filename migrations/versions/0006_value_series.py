@@ -1,7 +1,7 @@
 """value_series: one row per α-sweep; derivative_value unique over (series, α)
 
 A bulk load into PostgreSQL spent nearly all its server time keeping the 13-column unique index of
-derivative_value (docs/benchmarks.md, sessions 5-6): 56-64-byte entries, inserted wherever each coefficient's
+derivative_value (docs/benchmarks_history.md, Session 5 and Session 6): 56-64-byte entries, inserted wherever each coefficient's
 block falls in the index, so every leaf page split 50/50. Everything in that key but α names one α-sweep of
 one coefficient (a DATCOM table, a tunnel polar). So:
 
@@ -14,7 +14,7 @@ one coefficient (a DATCOM table, a tunnel polar). So:
 - value_history records the series a value belonged to, so a rollback puts a replaced value back in it.
 - PostgreSQL: (series_id, alpha_deg) is the table's key, and derivative_value.id loses its own index (the
   primary-key constraint): nothing looks a value up by id, and that second btree cost a sixth of a bulk load
-  (docs/benchmarks.md, session 6). Ids stay unique as they come from the sequence (in blocks, migration 0005)
+  (docs/benchmarks_history.md, Session 6). Ids stay unique as they come from the sequence (in blocks, migration 0005)
   and are never written twice: a rollback restores a replaced value under the id it had, after deleting the
   row that held it. The key's index is the table's replica identity. SQLite keeps id as its rowid (free).
 
