@@ -1,16 +1,18 @@
 """The ``stabdb`` command line. Every command honours STABDB_DATABASE_URL.
 
-Command groups by what they do: ``store`` (schema, seed, restore, keys, serve), ``data`` (ingest, import,
-export, rollback, curve, interp) and ``analysis`` (modes, locus, sensitivity, uncertainty, response, reduce).
+Command groups by what they do: ``store`` (schema, seed, restore, keys, serve), the data commands (``data``: ingest;
+``imports``: import, estimate; ``stored``: export, suspects, rollback; ``query``: curve, interp), ``catalog``
+(configurations, sources) and ``analysis`` (modes, locus, sensitivity, uncertainty, response, reduce).
 
 Each command imports the services it calls inside its own body, on purpose: ``stabdb --help`` and the light
 commands then load Typer and Rich only, not the web framework, the ORM and the numerical stack every command
-would otherwise pay for at start-up (docs/benchmarks.md, Session 9, "CLI start-up"). ``stabdb ingest FILE
+would otherwise pay for at start-up (docs/benchmarks_history.md, Session 9, "CLI start-up"). ``stabdb ingest FILE
 --server URL --json`` loads not even those: ``main`` runs it through ``app.cli.quick`` before Typer is imported.
 
 The process ends through ``os._exit`` once the command has returned, its output is flushed and its database
 connections are closed (SQLite checkpoints its WAL then): tearing down the interpreter's modules one by one
-costs ~0.15 s and frees nothing the operating system does not free anyway (Session 10, "`stabdb ingest`").
+takes time and frees nothing the operating system does not free anyway (docs/benchmarks_history.md, Session 10,
+"`stabdb ingest`").
 """
 
 from __future__ import annotations
@@ -32,7 +34,8 @@ def __getattr__(name: str) -> Any:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     from app.cli import app
 
-    for group in ("store", "data", "catalog", "analysis"):  # importing a group registers its commands, in this order
+    # importing a group registers its commands, in this order (the order of `stabdb --help`)
+    for group in ("store", "data", "imports", "stored", "query", "catalog", "analysis"):
         importlib.import_module(f"app.cli.{group}")
     return getattr(app, name)
 

@@ -1,4 +1,4 @@
-"""The answers that carry a core dataclass as it is (issue 42: one concept, one definition): each pydantic model
+"""The answers that carry a core dataclass as it is (one concept, one definition): each pydantic model
 has exactly the dataclass's fields (and the properties it answers), so a field added to the core cannot be dropped
 from the answer, nor one kept in the answer that the core no longer has."""
 
