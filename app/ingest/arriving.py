@@ -1,6 +1,6 @@
 """An upload ingested while it is still arriving: the web worker writes the request body to a spool file as its
 bytes come in, and the ingest process reads that same file behind it, so parsing and writing to the database start
-with the first megabyte instead of after the last (``POST /api/v1/ingest/stream``, docs/benchmarks.md, session 15).
+with the first megabyte instead of after the last (``POST /api/v1/ingest/stream``, docs/benchmarks_history.md, session 15).
 
 The two sides share nothing but the spool directory. The writer (``Arrival``, in the web worker) appends blocks and
 hashes them; at the end it writes a small marker beside the body with the size and SHA-256, or a marker saying the

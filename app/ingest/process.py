@@ -1,7 +1,7 @@
 """Uploads ingested in a separate process: a web worker serves requests on threads that share one interpreter
 lock with everything else in it, so a 1M-row ingest run there slowed its neighbours' requests and was slowed
-by them (under the ingest load test (docs/benchmarks.md) it took 3.3-3.8x its time alone; in its own process 1.3-2.0x,
-docs/benchmarks.md, session 6). The pool (``app.processes``) is started as the web app starts and kept.
+by them (the ingest load test, bench/load_test.py: docs/benchmarks_history.md, session 6). The pool
+(``app.processes``) is started as the web app starts and kept.
 
 The ingest processes live and die with the web worker that started them (``app.processes``,
 docs/ingest_crashes.md), and a commit checks the parent right before COMMIT, so a batch whose client can no longer
@@ -99,7 +99,7 @@ def _commit_guard(_conn: Connection) -> None:
 
 def _lower_priority() -> None:
     """In each ingest process as it starts: nice(2) by ``STABDB_INGEST_NICE``, so that the web workers' requests
-    get the cores first while a large file goes in (docs/benchmarks.md, Session 18, "Reads during an ingest")."""
+    get the cores first while a large file goes in (docs/benchmarks_history.md, Session 18, "Reads during an ingest")."""
     step = get_settings().ingest_nice
     if step > 0 and hasattr(os, "nice"):
         try:
@@ -152,8 +152,8 @@ def _serves(pid: int, fd: int) -> bool:
 
 def _start(url: str) -> None:
     """In each ingest process as it starts (bound to its web worker by then, ``app.processes``): what the first
-    ingest would otherwise pay in its hot path (measured, 1M rows on PostgreSQL: 3.4-4.0 s in a process that had
-    not ingested before against 3.1-3.2 s in one that had, docs/benchmarks.md, session 15): pyarrow's first array
+    ingest would otherwise pay in its hot path (a first 1M-row ingest in a fresh process was measurably slower:
+    bench/ingest_bench.py, docs/benchmarks_history.md, session 15): pyarrow's first array
     without its look for pandas, the database driver's import and the engine's first connection."""
     _lower_priority()
     arrow_without_pandas()

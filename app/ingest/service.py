@@ -338,7 +338,7 @@ def _prior_batch(conn: Connection, sha256: str, this_batch: int | None = None) -
 def _analyze(conn: Connection) -> None:
     """PostgreSQL: refresh derivative_value's planner statistics after a large batch. Until autovacuum gets to
     it (a minute or more), the planner would plan every lookup for the table as it was before the load, and
-    lookups right after a bulk load were measurably slower (docs/benchmarks.md, Session 4, "Query API again").
+    lookups right after a bulk load were measurably slower (docs/benchmarks_history.md, Session 4, "Query API again").
     SQLite's planner keeps no statistics unless asked, so nothing to do there.
 
     The sample is small (``ANALYZE_STATISTICS_TARGET``: 3,000 rows instead of the default 30,000, which on a

@@ -152,7 +152,7 @@ class BulkWriter:
         """SQLite's direct write: each row binds only what is its own (series id, α, value, uncertainty, and
         its axes if they vary in the chunk); the series fields every value keeps a copy of are read from the
         series row, written just before, by one rowid lookup inside SQLite. A third of the parameters of a
-        full row, bound under the GIL, and the rest copied in C (1M rows: 2.6 → 1.6 s of inserts)."""
+        full row, bound under the GIL, and the rest copied in C (bench/ingest_bench.py measured it)."""
         bound = ["series_id", "alpha_deg", "value"]
         sel = {"series_id": "s.id", "alpha_deg": "v.column2", "value": "v.column3",
                "batch_id": str(int(self.batch_id or 0)), "updated_at": _sql_text(str(self.now_db))}
