@@ -129,8 +129,8 @@ def test_every_import_runs_downhill_between_packages() -> None:
     assert not bad, bad
 
 
-PURE_READERS = ("avl", "datcom", "datcom_echo", "daveml", "daveml_eval", "daveml_export", "daveml_names", "jsbsim", "mathml",
-                "names")
+PURE_READERS = ("avl", "datcom", "datcom_echo", "daveml", "daveml_eval", "daveml_export", "daveml_model", "daveml_names",
+                "jsbsim", "mathml", "names")
 
 
 def test_the_file_readers_touch_no_database_and_no_web_framework() -> None:

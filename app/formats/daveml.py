@@ -1,7 +1,8 @@
 """DAVE-ML 2.0 (ANSI/AIAA S-119-2011): read function tables of derivatives, write a store selection back.
 
-Pure: bytes in, frozen dataclasses out; XML text out. Parsing goes through defusedxml: no entity
-expansion, no external entities or DTD retrieval (the DOCTYPE line itself is allowed and ignored).
+Pure: bytes in, frozen dataclasses out (app.formats.daveml_model); XML text out. Parsing goes through
+defusedxml: no entity expansion, no external entities or DTD retrieval (the DOCTYPE line itself is allowed
+and ignored).
 
 Read: ``variableDef`` (units, initial values, reference geometry), ``breakpointDef``, ``griddedTableDef``
 and ``ungriddedTableDef`` (top level or inline in ``functionDefn``), the simple ``independentVarPts`` /
@@ -16,14 +17,16 @@ import math
 import re
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 from defusedxml import DefusedXmlException
 from defusedxml.ElementTree import DefusedXMLParser
 
+from app.formats.daveml_model import CheckCase, Function, Model, Signal, Variable
 from app.formats.errors import FormatError
 from app.formats.mathml import local_name
+
+__all__ = ["NS", "CheckCase", "DaveError", "Function", "Model", "Signal", "Variable", "parse", "sigma"]
 
 NS = "http://daveml.org/2010/DAVEML"
 _SPLIT = re.compile(r"[,\s]+")
@@ -71,71 +74,6 @@ def _floats(text: str | None, el: ET.Element, what: str) -> list[float]:
             raise DaveError(_line(el), f"{what}: {tok!r} is not finite", what, tok)
         out.append(v)
     return out
-
-
-@dataclass(frozen=True)
-class Variable:
-    var_id: str
-    name: str
-    units: str
-    initial: float | None
-    description: str
-    line: int
-    calculation: ET.Element | None = None  # the MathML <math> element of a <calculation>
-    axis_system: str = ""  # the axisSystem attribute, as written
-    standard: bool = False  # <isStdAIAA/>: the name is an S-119 standard name
-    is_input: bool = False
-    is_output: bool = False
-    min_value: float | None = None
-    max_value: float | None = None
-    uncertainty: ET.Element | None = None  # a variable-level <uncertainty>, applied to the function writing it
-
-
-@dataclass(frozen=True)
-class Function:
-    """A table: ``points[i]`` are the independent values (in ``inputs`` order), ``values[i]`` the output."""
-
-    name: str
-    output: str  # varID
-    inputs: tuple[str, ...]  # varIDs
-    points: tuple[tuple[float, ...], ...]
-    values: tuple[float, ...]
-    sigma: tuple[float | None, ...]  # 1σ absolute uncertainty per point, None where not given
-    line: int
-    grid: tuple[tuple[float, ...], ...] | None = None  # a gridded table's breakpoints per input
-    extrapolate: tuple[str, ...] = ()  # per input: neither | min | max | both (S-119 independentVarRef)
-    interpolate: tuple[str, ...] = ()  # per input: linear (default) | discrete | floor | ceiling | …
-
-
-@dataclass(frozen=True)
-class Signal:
-    name: str  # signalName (a variable's name) or varID
-    units: str
-    value: float
-    tol: float | None = None
-
-
-@dataclass(frozen=True)
-class CheckCase:
-    """One ``checkData`` static shot: inputs, and the outputs the model must give within their tolerance."""
-
-    name: str
-    line: int
-    inputs: tuple[Signal, ...]
-    outputs: tuple[Signal, ...]
-
-
-@dataclass(frozen=True)
-class Model:
-    name: str
-    author: str
-    created: str
-    description: str
-    variables: dict[str, Variable]
-    functions: tuple[Function, ...]
-    check_cases: int = 0
-    notes: tuple[str, ...] = field(default_factory=tuple)
-    checks: tuple[CheckCase, ...] = ()
 
 
 def sigma(unc: ET.Element | None, values: Sequence[float], n: int) -> list[float | None]:
