@@ -174,122 +174,17 @@ def _ungridded(tab: ET.Element, n_in: int) -> tuple[list[tuple[float, ...]], lis
 
 
 def parse(data: bytes) -> Model:
-    builder = _LineBuilder()
-    parser = DefusedXMLParser(target=builder, forbid_dtd=False, forbid_entities=True, forbid_external=True)
-    builder.parser = parser
-    try:
-        parser.feed(data)
-        root = parser.close()
-    except ET.ParseError as exc:
-        line = exc.position[0] if getattr(exc, "position", None) else None
-        raise DaveError(line, f"not well-formed XML: {exc}") from exc
-    except DefusedXmlException as exc:
-        raise DaveError(None, f"refused: {exc} (entity declarations and external references are not read)") from exc
-    if local_name(root.tag) != "DAVEfunc":
-        raise DaveError(_line(root), f"root element is {local_name(root.tag)!r}, not DAVEfunc")
+    """A DAVE-ML document read element by element: ``fileHeader``, ``variableDef``, ``breakpointDef``, the
+    ``function`` elements with their gridded or ungridded tables, ``checkData``."""
+    root = _document(data)
     header = _child(root, "fileHeader")
+    variables = _variables(root)
+    functions = _functions(root, variables, _breakpoints(root))
+    check = _child(root, "checkData")
+    checks = tuple(_check_case(shot) for shot in (_children(check, "staticShot") if check is not None else []))
     author = _child(header, "author") if header is not None else None
     created = _child(header, "creationDate") if header is not None else None
     desc = _child(header, "description") if header is not None else None
-    variables: dict[str, Variable] = {}
-    for v in _children(root, "variableDef"):
-        vid = v.get("varID")
-        if not vid:
-            raise DaveError(_line(v), "variableDef without varID", "varID")
-        init = v.get("initialValue")
-        try:
-            initial = float(init) if init not in (None, "") else None
-        except ValueError as exc:
-            raise DaveError(_line(v), f"initialValue {init!r} is not a number", "initialValue", init) from exc
-        d = _child(v, "description")
-        calc = _child(v, "calculation")
-        math_el = _child(calc, "math") if calc is not None else None
-        if calc is not None and math_el is None:
-            raise DaveError(_line(calc), f"variableDef {vid!r}: <calculation> without a MathML <math> element")
-        limits = []
-        for attr in ("minValue", "maxValue"):
-            raw = v.get(attr)
-            try:
-                limits.append(float(raw) if raw not in (None, "") else None)
-            except ValueError as exc:
-                raise DaveError(_line(v), f"{attr} {raw!r} is not a number", attr, raw) from exc
-        variables[vid] = Variable(vid, v.get("name", vid).strip(), v.get("units", "").strip(), initial,
-                                  " ".join((d.text or "").split()) if d is not None else "", _line(v),
-                                  calculation=math_el, axis_system=v.get("axisSystem", "").strip(),
-                                  standard=_child(v, "isStdAIAA") is not None,
-                                  is_input=_child(v, "isInput") is not None,
-                                  is_output=_child(v, "isOutput") is not None,
-                                  min_value=limits[0], max_value=limits[1], uncertainty=_child(v, "uncertainty"))
-    bps: dict[str, list[float]] = {}
-    for bp in _children(root, "breakpointDef"):
-        vals = _child(bp, "bpVals")
-        if vals is None:
-            raise DaveError(_line(bp), "breakpointDef without bpVals")
-        bps[bp.get("bpID", "").strip()] = _floats(vals.text, vals, "bpVals")
-    tables = {t.get("gtID", "").strip(): t for t in _children(root, "griddedTableDef")}
-    utables = {t.get("utID", "").strip(): t for t in _children(root, "ungriddedTableDef")}
-    functions: list[Function] = []
-    for fn in _children(root, "function"):
-        name = fn.get("name", "")
-        dep = _child(fn, "dependentVarRef")
-        if dep is None:  # the simple form: independentVarPts + dependentVarPts
-            ipts = _children(fn, "independentVarPts")
-            dpts = _child(fn, "dependentVarPts")
-            if not ipts or dpts is None:
-                raise DaveError(_line(fn), f"function {name!r} has neither dependentVarRef nor dependentVarPts")
-            axes = [_floats(p.text, p, "independentVarPts") for p in ipts]
-            dep_vals = _floats(dpts.text, dpts, "dependentVarPts")
-            size = math.prod(len(a) for a in axes)
-            if len(dep_vals) != size:
-                raise DaveError(_line(dpts), f"dependentVarPts holds {len(dep_vals)} values; the inputs need {size}",
-                                "dependentVarPts", len(dep_vals))
-            pts: list[tuple[float, ...]] = [()]
-            for a in axes:
-                pts = [(*p, x) for p in pts for x in a]
-            functions.append(Function(name, dpts.get("varID", ""), tuple(p.get("varID", "") for p in ipts),
-                                      tuple(pts), tuple(dep_vals), (None,) * len(dep_vals), _line(fn)))
-            continue
-        refs = _children(fn, "independentVarRef")
-        inputs = tuple(r.get("varID", "").strip() for r in refs)
-        extrapolate = tuple(r.get("extrapolate", "neither").strip() for r in refs)
-        interpolate = tuple(r.get("interpolate", "linear").strip() for r in refs)
-        defn = _child(fn, "functionDefn")
-        if defn is None:
-            raise DaveError(_line(fn), f"function {name!r} without functionDefn")
-        body = next(iter(defn), None)
-        if body is None:
-            raise DaveError(_line(defn), f"function {name!r}: empty functionDefn")
-        kind = local_name(body.tag)
-        if kind == "griddedTableRef":
-            ref = body.get("gtID", "").strip()  # an ID is a name token: surrounding blanks are not part of it
-            if ref not in tables:
-                also = " (an ungriddedTableDef has that utID: the file refers to it with the wrong element)" \
-                    if ref in utables else ""
-                raise DaveError(_line(body), f"griddedTableRef to unknown gtID {ref!r}{also}", "gtID", ref)
-            body, kind = tables[ref], "griddedTableDef"
-        elif kind == "ungriddedTableRef":
-            ref = body.get("utID", "").strip()
-            if ref not in utables:
-                raise DaveError(_line(body), f"ungriddedTableRef to unknown utID {ref!r}", "utID", ref)
-            body, kind = utables[ref], "ungriddedTableDef"
-        out_id = dep.get("varID", "").strip()
-        out_var = variables.get(out_id)
-        grid: tuple[tuple[float, ...], ...] | None = None
-        if kind in ("griddedTableDef", "griddedTable"):
-            points, values, sig, grid = _gridded(body, bps)
-            if len(grid) != len(inputs):
-                raise DaveError(_line(body), f"function {name!r}: {len(inputs)} independentVarRef for a table of "
-                                             f"{len(grid)} breakpoint sets")
-        elif kind in ("ungriddedTableDef", "ungriddedTable"):
-            points, values, sig = _ungridded(body, len(inputs))
-        else:
-            raise DaveError(_line(body), f"function {name!r}: unsupported functionDefn content {kind!r}")
-        if all(x is None for x in sig) and out_var is not None and out_var.uncertainty is not None:
-            sig = sigma(out_var.uncertainty, values, len(values))  # the output variable's own uncertainty
-        functions.append(Function(name, out_id, inputs, tuple(points), tuple(values), tuple(sig), _line(fn),
-                                  grid=grid, extrapolate=extrapolate, interpolate=interpolate))
-    check = _child(root, "checkData")
-    checks = tuple(_check_case(shot) for shot in (_children(check, "staticShot") if check is not None else []))
     return Model(
         name=header.get("name", "") if header is not None else "",
         author=", ".join(x for x in (author.get("name", ""), author.get("org", "")) if x) if author is not None else "",
@@ -298,6 +193,165 @@ def parse(data: bytes) -> Model:
         variables=variables, functions=tuple(functions),
         check_cases=len(checks), checks=checks,
     )
+
+
+def _document(data: bytes) -> ET.Element:
+    """The root ``DAVEfunc`` element, every element noting its line; entities and external references refused."""
+    builder = _LineBuilder()
+    parser = DefusedXMLParser(target=builder, forbid_dtd=False, forbid_entities=True, forbid_external=True)
+    builder.parser = parser
+    try:
+        parser.feed(data)
+        root: ET.Element = parser.close()
+    except ET.ParseError as exc:
+        line = exc.position[0] if getattr(exc, "position", None) else None
+        raise DaveError(line, f"not well-formed XML: {exc}") from exc
+    except DefusedXmlException as exc:
+        raise DaveError(None, f"refused: {exc} (entity declarations and external references are not read)") from exc
+    if local_name(root.tag) != "DAVEfunc":
+        raise DaveError(_line(root), f"root element is {local_name(root.tag)!r}, not DAVEfunc")
+    return root
+
+
+def _variables(root: ET.Element) -> dict[str, Variable]:
+    """Every ``variableDef``, by varID (a later one of the same varID wins)."""
+    variables: dict[str, Variable] = {}
+    for v in _children(root, "variableDef"):
+        var = _variable(v)
+        variables[var.var_id] = var
+    return variables
+
+
+def _variable(v: ET.Element) -> Variable:
+    """One ``variableDef``: its attributes, description, MathML calculation, flags, limits and uncertainty."""
+    vid = v.get("varID")
+    if not vid:
+        raise DaveError(_line(v), "variableDef without varID", "varID")
+    init = v.get("initialValue")
+    try:
+        initial = float(init) if init not in (None, "") else None
+    except ValueError as exc:
+        raise DaveError(_line(v), f"initialValue {init!r} is not a number", "initialValue", init) from exc
+    d = _child(v, "description")
+    calc = _child(v, "calculation")
+    math_el = _child(calc, "math") if calc is not None else None
+    if calc is not None and math_el is None:
+        raise DaveError(_line(calc), f"variableDef {vid!r}: <calculation> without a MathML <math> element")
+    limits = []
+    for attr in ("minValue", "maxValue"):
+        raw = v.get(attr)
+        try:
+            limits.append(float(raw) if raw not in (None, "") else None)
+        except ValueError as exc:
+            raise DaveError(_line(v), f"{attr} {raw!r} is not a number", attr, raw) from exc
+    return Variable(vid, v.get("name", vid).strip(), v.get("units", "").strip(), initial,
+                    " ".join((d.text or "").split()) if d is not None else "", _line(v),
+                    calculation=math_el, axis_system=v.get("axisSystem", "").strip(),
+                    standard=_child(v, "isStdAIAA") is not None,
+                    is_input=_child(v, "isInput") is not None,
+                    is_output=_child(v, "isOutput") is not None,
+                    min_value=limits[0], max_value=limits[1], uncertainty=_child(v, "uncertainty"))
+
+
+def _breakpoints(root: ET.Element) -> dict[str, list[float]]:
+    """Every ``breakpointDef``'s ``bpVals``, by bpID."""
+    bps: dict[str, list[float]] = {}
+    for bp in _children(root, "breakpointDef"):
+        vals = _child(bp, "bpVals")
+        if vals is None:
+            raise DaveError(_line(bp), "breakpointDef without bpVals")
+        bps[bp.get("bpID", "").strip()] = _floats(vals.text, vals, "bpVals")
+    return bps
+
+
+def _functions(root: ET.Element, variables: Mapping[str, Variable], bps: Mapping[str, list[float]]) -> list[Function]:
+    """Every ``function``: the simple form (``independentVarPts`` / ``dependentVarPts``) or a ``functionDefn``
+    with its table, inline or a reference to a top-level ``griddedTableDef`` / ``ungriddedTableDef``."""
+    tables = {t.get("gtID", "").strip(): t for t in _children(root, "griddedTableDef")}
+    utables = {t.get("utID", "").strip(): t for t in _children(root, "ungriddedTableDef")}
+    functions: list[Function] = []
+    for fn in _children(root, "function"):
+        dep = _child(fn, "dependentVarRef")
+        if dep is None:
+            functions.append(_simple_function(fn))
+        else:
+            functions.append(_table_function(fn, dep, variables, bps, tables, utables))
+    return functions
+
+
+def _simple_function(fn: ET.Element) -> Function:
+    """A ``function`` in the simple form: ``independentVarPts`` per input and ``dependentVarPts``."""
+    name = fn.get("name", "")
+    ipts = _children(fn, "independentVarPts")
+    dpts = _child(fn, "dependentVarPts")
+    if not ipts or dpts is None:
+        raise DaveError(_line(fn), f"function {name!r} has neither dependentVarRef nor dependentVarPts")
+    axes = [_floats(p.text, p, "independentVarPts") for p in ipts]
+    dep_vals = _floats(dpts.text, dpts, "dependentVarPts")
+    size = math.prod(len(a) for a in axes)
+    if len(dep_vals) != size:
+        raise DaveError(_line(dpts), f"dependentVarPts holds {len(dep_vals)} values; the inputs need {size}",
+                        "dependentVarPts", len(dep_vals))
+    pts: list[tuple[float, ...]] = [()]
+    for a in axes:
+        pts = [(*p, x) for p in pts for x in a]
+    return Function(name, dpts.get("varID", ""), tuple(p.get("varID", "") for p in ipts),
+                    tuple(pts), tuple(dep_vals), (None,) * len(dep_vals), _line(fn))
+
+
+def _table_of(fn: ET.Element, tables: Mapping[str, ET.Element],
+              utables: Mapping[str, ET.Element]) -> tuple[ET.Element, str]:
+    """The table a ``functionDefn`` holds or refers to, and its kind (its element's local name)."""
+    name = fn.get("name", "")
+    defn = _child(fn, "functionDefn")
+    if defn is None:
+        raise DaveError(_line(fn), f"function {name!r} without functionDefn")
+    body = next(iter(defn), None)
+    if body is None:
+        raise DaveError(_line(defn), f"function {name!r}: empty functionDefn")
+    kind = local_name(body.tag)
+    if kind == "griddedTableRef":
+        ref = body.get("gtID", "").strip()  # an ID is a name token: surrounding blanks are not part of it
+        if ref not in tables:
+            also = " (an ungriddedTableDef has that utID: the file refers to it with the wrong element)" \
+                if ref in utables else ""
+            raise DaveError(_line(body), f"griddedTableRef to unknown gtID {ref!r}{also}", "gtID", ref)
+        return tables[ref], "griddedTableDef"
+    if kind == "ungriddedTableRef":
+        ref = body.get("utID", "").strip()
+        if ref not in utables:
+            raise DaveError(_line(body), f"ungriddedTableRef to unknown utID {ref!r}", "utID", ref)
+        return utables[ref], "ungriddedTableDef"
+    return body, kind
+
+
+def _table_function(fn: ET.Element, dep: ET.Element, variables: Mapping[str, Variable],
+                    bps: Mapping[str, list[float]], tables: Mapping[str, ET.Element],
+                    utables: Mapping[str, ET.Element]) -> Function:
+    """A ``function`` with ``independentVarRef`` / ``dependentVarRef`` and a table; without an uncertainty of
+    its own, the table takes its output variable's."""
+    name = fn.get("name", "")
+    refs = _children(fn, "independentVarRef")
+    inputs = tuple(r.get("varID", "").strip() for r in refs)
+    extrapolate = tuple(r.get("extrapolate", "neither").strip() for r in refs)
+    interpolate = tuple(r.get("interpolate", "linear").strip() for r in refs)
+    body, kind = _table_of(fn, tables, utables)
+    out_id = dep.get("varID", "").strip()
+    out_var = variables.get(out_id)
+    grid: tuple[tuple[float, ...], ...] | None = None
+    if kind in ("griddedTableDef", "griddedTable"):
+        points, values, sig, grid = _gridded(body, bps)
+        if len(grid) != len(inputs):
+            raise DaveError(_line(body), f"function {name!r}: {len(inputs)} independentVarRef for a table of "
+                                         f"{len(grid)} breakpoint sets")
+    elif kind in ("ungriddedTableDef", "ungriddedTable"):
+        points, values, sig = _ungridded(body, len(inputs))
+    else:
+        raise DaveError(_line(body), f"function {name!r}: unsupported functionDefn content {kind!r}")
+    if all(x is None for x in sig) and out_var is not None and out_var.uncertainty is not None:
+        sig = sigma(out_var.uncertainty, values, len(values))  # the output variable's own uncertainty
+    return Function(name, out_id, inputs, tuple(points), tuple(values), tuple(sig), _line(fn),
+                    grid=grid, extrapolate=extrapolate, interpolate=interpolate)
 
 
 def _signals(parent: ET.Element | None, what: str) -> tuple[Signal, ...]:
