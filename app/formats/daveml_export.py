@@ -43,6 +43,7 @@ class ExportHeader:
 
 
 _INPUTS = (("MACH", "mach", "ND"), ("ALPHA", "angleOfAttack", "deg"), ("BETA", "angleOfSideslip", "deg"))
+_Grid = tuple[list[int], list[list[float]]]  # a gridded table's input dimensions (into _INPUTS) and breakpoints
 
 
 def var_id(name: str) -> str:
@@ -60,17 +61,33 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     """A DAVE-ML 2.0 document: one function per coefficient, gridded over the breakpoints it has when the
     stored points fill the grid, ungridded otherwise; uncertainty as additive 1σ normal bounds; and
     ``checkData`` static shots taken from the stored values themselves."""
-    out: list[str] = ['<?xml version="1.0" encoding="UTF-8"?>',
-                      '<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"',
-                      '  "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">',
-                      f'<DAVEfunc xmlns="{NS}">',
-                      f"  <fileHeader name={xmltext.attr(header.name)}>",
-                      f"    <author name={xmltext.attr(header.author)} org={xmltext.attr(header.org)}/>",
-                      f"    <creationDate date={xmltext.attr(header.created)}/>",
-                      f"    <description>{xmltext.text(header.description)}</description>",
-                      "  </fileHeader>"]
-    for vid, name, units in _INPUTS:
-        out.append(f'  <variableDef name="{name}" varID="{vid}" units="{units}"><isInput/><isStdAIAA/></variableDef>')
+    out = _file_header(header) + _variable_defs(header, tables)
+    grids, bp_lines = _breakpoint_defs(tables)
+    out.extend(bp_lines)
+    for n, (t, grid) in enumerate(grids):
+        out.extend(_function(header, t, grid, n == 0))
+    out.extend(_check_data(tables, checks))
+    out.append("</DAVEfunc>")
+    return "\n".join(out) + "\n"
+
+
+def _file_header(header: ExportHeader) -> list[str]:
+    """The XML declaration, the DOCTYPE, the root element and its ``fileHeader``."""
+    return ['<?xml version="1.0" encoding="UTF-8"?>',
+            '<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"',
+            '  "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">',
+            f'<DAVEfunc xmlns="{NS}">',
+            f"  <fileHeader name={xmltext.attr(header.name)}>",
+            f"    <author name={xmltext.attr(header.author)} org={xmltext.attr(header.org)}/>",
+            f"    <creationDate date={xmltext.attr(header.created)}/>",
+            f"    <description>{xmltext.text(header.description)}</description>",
+            "  </fileHeader>"]
+
+
+def _variable_defs(header: ExportHeader, tables: Sequence[ExportTable]) -> list[str]:
+    """``variableDef`` of the inputs (Mach, α, β), the reference geometry and every table's output."""
+    out = [f'  <variableDef name="{name}" varID="{vid}" units="{units}"><isInput/><isStdAIAA/></variableDef>'
+           for vid, name, units in _INPUTS]
     out.append(f'  <variableDef name="referenceWingArea" varID="SREF" units="m2" initialValue="{_fmt(header.s_ref)}">'
                "<isStdAIAA/></variableDef>")
     out.append(f'  <variableDef name="referenceWingSpan" varID="BREF" units="m" initialValue="{_fmt(header.b_ref)}">'
@@ -80,8 +97,13 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
     for t in tables:
         out.append(f"  <variableDef name={xmltext.attr(t.coefficient)} varID={xmltext.attr(t.var_id or var_id(t.coefficient))} "
                    f'units="{t.units}" axisSystem={xmltext.attr(t.axes)}><isOutput/></variableDef>')
-    # per table: the input dimensions (indexes into _INPUTS) and their breakpoints, or None for an ungridded table
-    grids: list[tuple[ExportTable, tuple[list[int], list[list[float]]] | None]] = []
+    return out
+
+
+def _breakpoint_defs(tables: Sequence[ExportTable]) -> tuple[list[tuple[ExportTable, _Grid | None]], list[str]]:
+    """Per table its grid (None for an ungridded table: the points do not fill one), and the ``breakpointDef``
+    lines of the gridded ones. β is a dimension only when a table has a β other than 0."""
+    grids: list[tuple[ExportTable, _Grid | None]] = []
     bp_lines: list[str] = []
     for t in tables:
         axes = [sorted({p[d] for p in t.points}) for d in range(3)]
@@ -97,67 +119,83 @@ def export(header: ExportHeader, tables: Sequence[ExportTable], checks: int = 3)
             grids.append((t, (dims, kept)))
         else:
             grids.append((t, None))
-    out.extend(bp_lines)
-    prov_done = False
-    for t, grid in grids:
-        vid = t.var_id or var_id(t.coefficient)
-        out.append(f"  <function name={xmltext.attr(t.coefficient)}>")
-        if t.description:
-            out.append(f"    <description>{xmltext.text(t.description)}</description>")
-        if not prov_done:
-            out.append('    <provenance provID="STORE">')
-            out.append(f"      <author name={xmltext.attr(header.author)} org={xmltext.attr(header.org)}/>")
-            out.append(f"      <creationDate date={xmltext.attr(header.created)}/>")
-            out.append(f"      <description>{xmltext.text(header.provenance)}</description>")
-            out.append("    </provenance>")
-            prov_done = True
-        else:
-            out.append('    <provenanceRef provID="STORE"/>')
-        if grid is not None:
-            dims, breakpoints = grid
-            for d in dims:
-                out.append(f'    <independentVarRef varID="{_INPUTS[d][0]}"/>')
-            out.append(f'    <dependentVarRef varID="{vid}"/>')
-            lookup = {tuple(p[d] for d in dims): (v, s) for p, v, s in zip(t.points, t.values, t.sigma, strict=True)}
-            keys: list[tuple[float, ...]] = [()]
-            for axis in breakpoints:
-                keys = [(*k, x) for k in keys for x in axis]
-            out.append(f'    <functionDefn><griddedTableDef gtID="{vid}_table"><breakpointRefs>')
-            out.extend(f'      <bpRef bpID="{vid}_{_INPUTS[d][0]}"/>' for d in dims)
-            out.append("    </breakpointRefs>")
-            if any(s is not None for s in t.sigma):
-                sig = ", ".join(_fmt(lookup[k][1] or 0.0) for k in keys)
-                out.append('    <uncertainty effect="additive"><normalPDF numSigmas="1"><bounds>'
-                           f"<dataTable>{sig}</dataTable></bounds></normalPDF></uncertainty>")
-            out.append(f"    <dataTable>{', '.join(_fmt(lookup[k][0]) for k in keys)}</dataTable>")
-            out.append("    </griddedTableDef></functionDefn>")
-        else:
-            for vid_in, _n, _u in _INPUTS:
-                out.append(f'    <independentVarRef varID="{vid_in}"/>')
-            out.append(f'    <dependentVarRef varID="{vid}"/>')
-            out.append(f'    <functionDefn><ungriddedTableDef utID="{vid}_table">')
-            out.extend(f"      <dataPoint>{', '.join(map(_fmt, p))}, {_fmt(v)}</dataPoint>"
-                       for p, v in zip(t.points, t.values, strict=True))
-            out.append("    </ungriddedTableDef></functionDefn>")
-        out.append("  </function>")
+    return grids, bp_lines
+
+
+def _function(header: ExportHeader, t: ExportTable, grid: _Grid | None, first: bool) -> list[str]:
+    """One ``function``: description, provenance (in full in the first function, referred to after), the
+    input and output references and its table."""
+    vid = t.var_id or var_id(t.coefficient)
+    out = [f"  <function name={xmltext.attr(t.coefficient)}>"]
+    if t.description:
+        out.append(f"    <description>{xmltext.text(t.description)}</description>")
+    if first:
+        out.append('    <provenance provID="STORE">')
+        out.append(f"      <author name={xmltext.attr(header.author)} org={xmltext.attr(header.org)}/>")
+        out.append(f"      <creationDate date={xmltext.attr(header.created)}/>")
+        out.append(f"      <description>{xmltext.text(header.provenance)}</description>")
+        out.append("    </provenance>")
+    else:
+        out.append('    <provenanceRef provID="STORE"/>')
+    out.extend(_gridded_table(t, vid, grid) if grid is not None else _ungridded_table(t, vid))
+    out.append("  </function>")
+    return out
+
+
+def _gridded_table(t: ExportTable, vid: str, grid: _Grid) -> list[str]:
+    """The references and the ``griddedTableDef`` of a table that fills its grid (last breakpoint set fastest),
+    with its 1σ as additive normal bounds when any is stored."""
+    dims, breakpoints = grid
+    out = [f'    <independentVarRef varID="{_INPUTS[d][0]}"/>' for d in dims]
+    out.append(f'    <dependentVarRef varID="{vid}"/>')
+    lookup = {tuple(p[d] for d in dims): (v, s) for p, v, s in zip(t.points, t.values, t.sigma, strict=True)}
+    keys: list[tuple[float, ...]] = [()]
+    for axis in breakpoints:
+        keys = [(*k, x) for k in keys for x in axis]
+    out.append(f'    <functionDefn><griddedTableDef gtID="{vid}_table"><breakpointRefs>')
+    out.extend(f'      <bpRef bpID="{vid}_{_INPUTS[d][0]}"/>' for d in dims)
+    out.append("    </breakpointRefs>")
+    if any(s is not None for s in t.sigma):
+        sig = ", ".join(_fmt(lookup[k][1] or 0.0) for k in keys)
+        out.append('    <uncertainty effect="additive"><normalPDF numSigmas="1"><bounds>'
+                   f"<dataTable>{sig}</dataTable></bounds></normalPDF></uncertainty>")
+    out.append(f"    <dataTable>{', '.join(_fmt(lookup[k][0]) for k in keys)}</dataTable>")
+    out.append("    </griddedTableDef></functionDefn>")
+    return out
+
+
+def _ungridded_table(t: ExportTable, vid: str) -> list[str]:
+    """The references (Mach, α, β) and the ``ungriddedTableDef`` of a table whose points do not fill a grid."""
+    out = [f'    <independentVarRef varID="{vid_in}"/>' for vid_in, _n, _u in _INPUTS]
+    out.append(f'    <dependentVarRef varID="{vid}"/>')
+    out.append(f'    <functionDefn><ungriddedTableDef utID="{vid}_table">')
+    out.extend(f"      <dataPoint>{', '.join(map(_fmt, p))}, {_fmt(v)}</dataPoint>"
+               for p, v in zip(t.points, t.values, strict=True))
+    out.append("    </ungriddedTableDef></functionDefn>")
+    return out
+
+
+def _check_data(tables: Sequence[ExportTable], checks: int) -> list[str]:
+    """``checkData``: up to ``checks`` static shots per table (its first, middle and last stored point), each
+    expecting the stored value; nothing when there are none."""
     shots = []
     for t in tables:
         idx = sorted({0, len(t.points) // 2, len(t.points) - 1})[:checks]
         for i in idx:
             shots.append((t, t.points[i], t.values[i]))
-    if shots:
-        out.append("  <checkData>")
-        for n, (t, p, v) in enumerate(shots, 1):
-            out.append(f"    <staticShot name={xmltext.attr(f'stored value {n}: {t.coefficient}')}>")
-            out.append("      <checkInputs>")
-            for (_vid, name, units), x in zip(_INPUTS, p, strict=True):
-                out.append(f"        <signal><signalName>{name}</signalName><signalUnits>{units}</signalUnits>"
-                           f"<signalValue>{_fmt(x)}</signalValue></signal>")
-            out.append("      </checkInputs>")
-            out.append(f"      <checkOutputs><signal><signalName>{xmltext.text(t.coefficient)}</signalName>"
-                       f"<signalUnits>{t.units}</signalUnits><signalValue>{_fmt(v)}</signalValue>"
-                       f"<tol>{_fmt(max(abs(v) * 1e-9, 1e-12))}</tol></signal></checkOutputs>")
-            out.append("    </staticShot>")
-        out.append("  </checkData>")
-    out.append("</DAVEfunc>")
-    return "\n".join(out) + "\n"
+    if not shots:
+        return []
+    out = ["  <checkData>"]
+    for n, (t, p, v) in enumerate(shots, 1):
+        out.append(f"    <staticShot name={xmltext.attr(f'stored value {n}: {t.coefficient}')}>")
+        out.append("      <checkInputs>")
+        for (_vid, name, units), x in zip(_INPUTS, p, strict=True):
+            out.append(f"        <signal><signalName>{name}</signalName><signalUnits>{units}</signalUnits>"
+                       f"<signalValue>{_fmt(x)}</signalValue></signal>")
+        out.append("      </checkInputs>")
+        out.append(f"      <checkOutputs><signal><signalName>{xmltext.text(t.coefficient)}</signalName>"
+                   f"<signalUnits>{t.units}</signalUnits><signalValue>{_fmt(v)}</signalValue>"
+                   f"<tol>{_fmt(max(abs(v) * 1e-9, 1e-12))}</tol></signal></checkOutputs>")
+        out.append("    </staticShot>")
+    out.append("  </checkData>")
+    return out
