@@ -16,6 +16,7 @@ from typing import NamedTuple
 import numpy as np
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
@@ -24,27 +25,30 @@ from app.aerodynamics.vortex import twist
 
 class PanelsOnBody(NamedTuple):
     """A lifting surface's exposed panels with the body between them, referred to S_ref: their lift slope
-    [1/rad] with the carry-over, the centre of that lift [m], K_W(B) and K_B(W), and the exposed panels' own lift
-    slope [1/rad]."""
+    [1/rad] with the carry-over, the centre of that lift [m], K_W(B) and K_B(W), the exposed panels' own lift
+    slope [1/rad] and the centre of the panels' and carry-over's lift alone [m] (``x_ac`` may hold a nose's too)."""
 
     lift: float
     x_ac: float
     k_panels: float
     k_body: float
     exposed: float
+    x_panels: float = 0.0
 
 
-def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_body: bool) -> PanelsOnBody:
-    """The exposed panels of ``panel`` (section slope ``slope`` [1/rad]) at ``mach`` (4.1.3.2) and their
-    interference with the body (4.3.1.2; none when not ``on_body``): the panels' own lift at their quarter-MAC,
-    the carry-over onto the body at the exposed root chord's quarter chord (an approximation of DATCOM 4.3.2.2's
-    chart for the carry-over's centre)."""
+def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_body: bool,
+                   section_ac: float | None = None, arcl: float = ARCL_DEFAULT) -> PanelsOnBody:
+    """The exposed panels of ``panel`` (section slope ``slope`` [1/rad], aerodynamic centre ``section_ac`` [x/c]
+    or None, $xxPLNF ARCL ``arcl``) at ``mach`` (4.1.3.2) and their interference with the body (4.3.1.2; none when
+    not ``on_body``): the panels' own lift at their aerodynamic centre (4.1.4.2), the carry-over onto the body at
+    its centre (4.3.2.2) (``aerodynamic_centre``)."""
     e = panel.exposed()
     cla_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5)) * e.area / s_ref \
         * cranked_lift_ratio(e, m.prandtl_glauert_beta(mach))
     kw, kb = m.interference(panel.body_semiwidth / panel.semispan if on_body else 0.0)
-    x_panels = (kw * e.x_quarter_mac() + kb * (e.x_apex + 0.25 * e.root_chord)) / (kw + kb)
-    return PanelsOnBody((kw + kb) * cla_e, x_panels, kw, kb, cla_e)
+    x_w = panels_centre(panel, mach, slope, section_ac, arcl)
+    x_panels = (kw * x_w + kb * carryover_centre(panel, mach)) / (kw + kb) if kb > 0.0 else x_w
+    return PanelsOnBody((kw + kb) * cla_e, x_panels, kw, kb, cla_e, x_panels)
 
 
 class Lifting(NamedTuple):

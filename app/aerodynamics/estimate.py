@@ -43,10 +43,25 @@ from app.aerodynamics.drag import (
     wing_suction,
     zero_lift_drag,
 )
-from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
-from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
+from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
+from app.aerodynamics.pitch import (
+    TailTerms,
+    body_pitch,
+    tail_terms,
+    wake_geometry,
+    wing_body_moment,
+    wing_lift_table,
+)
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_slopes, ventral_fin
+from app.aerodynamics.reader import (
+    NamelistReader,
+    Namelists,
+    Refused,
+    section_centres,
+    section_slopes,
+    surface_arcl,
+    ventral_fin,
+)
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import (
     ROTARY_NOTES,
@@ -167,6 +182,8 @@ class _Layout:
     body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
     incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry)
+    centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
+    arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
 
     @property
     def zero_w(self) -> float:
@@ -241,7 +258,11 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
                    delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
                    incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")))
-                   if canard else (0.0, 0.0))
+                   if canard else (0.0, 0.0),
+                   centres=(section_centres(rd, "WGSCHR", machs, "W", naca, chord_reynolds(rd, machs, wing)),
+                            () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca,
+                                                                    chord_reynolds(rd, machs, tail))),
+                   arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))
 
 
 @dataclass
@@ -265,9 +286,9 @@ class _Tables:
         self.parts.setdefault(name, []).append(value)
 
 
-def _wing_body(cfg: _Layout, mach: float, slope: float) -> PanelsOnBody:
+def _wing_body(cfg: _Layout, mach: float, slope: float, i: int = 0) -> PanelsOnBody:
     """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
-    panels = panels_on_body(cfg.wing, slope, mach, cfg.s_ref, cfg.body is not None)
+    panels = panels_on_body(cfg.wing, slope, mach, cfg.s_ref, cfg.body is not None, cfg.centres[0][i], cfg.arcl[0])
     if cfg.body is None:
         return panels
     x_nose_end = cfg.wing.exposed().x_apex
@@ -300,7 +321,11 @@ def _wing_body_pitch(cfg: _Layout, i: int, mach: float, wb: PanelsOnBody, t: _Ta
         t.part("Cmq_body", cm_q_b)
         cl_q += cl_q_b
         cm_q += cm_q_b
-    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.x_cg) / cfg.c_ref, "CL_q": cl_q, "Cm_q": cm_q,
+    cm_body = body_slender(cfg.body, cfg.k2k1, cfg.s_ref, cfg.c_ref, cfg.x_cg)[1] if cfg.body is not None else 0.0
+    if cfg.body is not None:  # the body alone's moment in place of its nose lift's (WBCM, datcom.f line 47689)
+        t.part("Cma_body", cm_body)
+    cm_alpha = cm_body - (k_sum * wb.exposed) * (wb.x_panels - cfg.x_cg) / cfg.c_ref
+    return {"CL_alpha": wb.lift, "Cm_alpha": cm_alpha, "CL_q": cl_q, "Cm_q": cm_q,
             "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
 
 
@@ -319,7 +344,7 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``):
     4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
-    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None)
+    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None, cfg.centres[1][i], cfg.arcl[1])
     cla_h, xac_h = ht.lift, ht.x_ac
     arm = (xac_h - cfg.x_cg) / cfg.c_ref
     if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
@@ -532,17 +557,33 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
                   math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
 
 
+def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along: _Along | None, d: dict[str, float],
+                      t: _Tables, alphas_rad: tuple[float, ...]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The wing-body's C_m and C_mα at each α of the linear range (``pitch.wing_body_moment``): the panels' lift
+    along 4.1.3.3 where ``along`` knows it, else linear, over the whole schedule, with the body alone's moment."""
+    schedule = np.asarray(t.schedule)
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    k_sum = wb.k_panels + wb.k_body
+    panels = k_sum * (along.curve(schedule) if along is not None else wb.exposed * (schedule - cfg.zero_w))
+    incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    cm, slope = wing_body_moment(schedule, panels, incidence, (wb.x_panels - cfg.x_cg) / cfg.c_ref,
+                                 t.parts["Cma_body"][-1] if cfg.body is not None else 0.0, cfg.cm0,
+                                 d["Cm_alpha"] if cfg.body is None else None)
+    return tuple(float(cm[j]) for j in at), tuple(float(slope[j]) for j in at)
+
+
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: _Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
     horizontal tail, roll damping, C_L and C_m, the lateral derivatives, the drag."""
-    wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
+    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i)
     d = _wing_body_pitch(cfg, i, mach, wb, t)
     along = _wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t)
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
-    cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)
+    cm_wb, cma_wb = _wing_body_moment(rd, cfg, wb, along, d, t, alphas_rad)
+    cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)[0], cm_wb)
     if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
         cd0 = None if cfg.canard else zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca,
                                                      cfg.s_ref, reynolds_per_m)
@@ -558,14 +599,12 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
                             "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
-    if along is not None:  # the wing-body's local slope in place of its linear one, the tail's terms kept
-        extra = along.slope - wb.lift
-        n = len(alphas_rad)
-        cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
-        cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
-        t.per_alpha["CL_alpha"] = tuple(float(c + x) for c, x in zip(cl_alpha, extra, strict=True))
-        t.per_alpha["Cm_alpha"] = tuple(float(c - x * (wb.x_ac - cfg.x_cg) / cfg.c_ref)
-                                        for c, x in zip(cm_alpha, extra, strict=True))
+    n = len(alphas_rad)  # the wing-body's local slopes in place of its linear ones, the tail's terms kept
+    cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
+    t.per_alpha["Cm_alpha"] = tuple(float(c - d["Cm_alpha"] + x) for c, x in zip(cm_alpha, cma_wb, strict=True))
+    cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
+    slope = along.slope if along is not None else (wb.lift,) * n
+    t.per_alpha["CL_alpha"] = tuple(float(c + x - wb.lift) for c, x in zip(cl_alpha, slope, strict=True))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
         t.coefficients[k].append(coefficient)

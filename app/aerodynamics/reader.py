@@ -13,6 +13,7 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Crank, Panel
 from app.aerodynamics.sections import (
     datcom_zero_lift_angle,
+    section_aerodynamic_centre,
     section_lift_slope,
     section_shape,
     zero_lift_angle,
@@ -224,6 +225,34 @@ def section_slopes(rd: NamelistReader, namelist: str, machs: tuple[float, ...], 
                     + (f" (NACA {naca[surface]} not analysed)" if surface in naca else "")
                     + ": DATCOM 4.1.1.2's section method is not applied (±10 % against DATCOM's own)")
     return tuple(m.section_slope_empirical(mach) for mach in machs)
+
+
+def surface_arcl(rd: NamelistReader, namelist: str) -> float:
+    """A surface's aspect-ratio classification constant, ``namelist`` ARCL held within 3-4 (3.5 by default, datcom.f
+    line 3826), as 4.1.3.4 and 4.1.4.2 classify a planform by it."""
+    arcl = rd.raw(namelist, "ARCL")
+    return min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else 3.5
+
+
+def section_centres(rd: NamelistReader, namelist: str, machs: tuple[float, ...], surface: str,
+                    naca: Mapping[str, str], reynolds: tuple[float | None, ...] | None = None
+                    ) -> tuple[float | None, ...]:
+    """The section's aerodynamic centre [x/c] at each Mach, as 4.1.4.2 moves a high-aspect-ratio wing's by it:
+    ``XAC`` (one per Mach; the last for the rest) when given; else Digital DATCOM's on the NACA card's section
+    (``sections.section_aerodynamic_centre``, at the Reynolds numbers ``section_slopes`` takes); else None (the
+    quarter chord, as the program takes it without either)."""
+    given = rd.array(namelist, "XAC")
+    if given:
+        return tuple(given[min(i, len(given) - 1)] for i in range(len(machs)))
+    if rd.array(namelist, "CLALPA") or surface not in naca:
+        return (None,) * len(machs)
+    out = tuple(section_aerodynamic_centre(naca[surface], mach, 1.0e6 if reynolds is None or reynolds[i] is None
+                                           else reynolds[i]) for i, mach in enumerate(machs))
+    if out and out[0] is not None:
+        rd.notes.append(f"{surface} section aerodynamic centre at x/c = {out[0]:.4f} by Weber's method on the NACA "
+                        f"{naca[surface]} section, as Digital DATCOM computes it (a high-aspect-ratio straight-tapered "
+                        "surface's aerodynamic centre moved by it off the MAC's quarter chord, 4.1.4.2)")
+    return out
 
 
 def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: float, naca: Mapping[str, str],

@@ -272,11 +272,16 @@ def _weber_terms(shape: SectionShape) -> tuple[np.ndarray, ...]:
 
 
 def _weber_lift(terms: tuple[np.ndarray, ...], alpha: float, mach: float) -> float:
-    """c_l at ``alpha`` [rad] and ``mach`` by Weber's surface velocities
+    return _weber_loads(terms, alpha, mach)[0]
+
+
+def _weber_loads(terms: tuple[np.ndarray, ...], alpha: float, mach: float) -> tuple[float, float]:
+    """(c_l, c_m about the quarter chord) at ``alpha`` [rad] and ``mach`` by Weber's surface velocities
     v/V = [cos α (1 + S⁽¹⁾/B ± S⁽⁴⁾/β) ± (sin α/β)(1 + S⁽³⁾/B) √((1 − x)/x)] / √(1 + ((S⁽²⁾ ± S⁽⁵⁾)/B)²)
     (upper +, lower −), B = √(1 − M²(1 − M c_p,i)) from the thickness's incompressible pressure c_p,i = 1 −
     (1 + S⁽¹⁾)²/(1 + S⁽²⁾²), the isentropic c_p = (2/(γM²))[(1 + 0.2M²(1 − v²/V²))^3.5 − 1], integrated as
-    c_l = π/(N cos α) Σ (c_p,l − c_p,u) sin θ_ν /2 (SLOPE, datcom.f lines 26994-27046)."""
+    c_l = π/(N cos α) Σ (c_p,l − c_p,u) sin θ_ν /2 and c_m = (π/N) Σ (c_p,u − c_p,l)(x_ν − ¼) sin θ_ν /2 (SLOPE,
+    datcom.f lines 26994-27046)."""
     s1, s2, s3, s4, s5 = (t[:-1] for t in terms)
     n = WEBER_POINTS
     theta = np.arange(1, n) * math.pi / n
@@ -296,7 +301,8 @@ def _weber_lift(terms: tuple[np.ndarray, ...], alpha: float, mach: float) -> flo
         out: np.ndarray = ((1.0 + 0.2 * mach ** 2 * (1.0 - v * v)) ** 3.5 - 1.0) / (0.7 * mach ** 2)
         return out
 
-    return float(np.sum((cp(v_l) - cp(v_u)) * np.sin(theta) / 2.0) * math.pi / (ca * n))
+    load = (cp(v_l) - cp(v_u)) * np.sin(theta) / 2.0
+    return float(np.sum(load) * math.pi / (ca * n)), float(-np.sum(load * (x - 0.25)) * math.pi / n)
 
 
 def weber_lift_slope(shape: SectionShape, mach: float, alpha_start: float = 0.0) -> tuple[float, float]:
@@ -345,6 +351,20 @@ def section_lift_slope(designation: str, mach: float, reynolds: float, series: s
     start = zero_lift_angle(designation, series) or 0.0
     slope, _ = weber_lift_slope(shape, mach, start)
     return HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope
+
+
+def section_aerodynamic_centre(designation: str, mach: float, reynolds: float, series: str | None = None) -> float | None:
+    """x_ac/c of the NACA section at ``mach`` and chord Reynolds number ``reynolds`` as Digital DATCOM prints it
+    ("XAC", routine SLOPE, datcom.f lines 27036-27075): ¼ − (∂c_m/∂α)/c_lα, Weber's c_m about the quarter chord at
+    the two angles of the lift slope (α₀, α₀ + 1°), inviscid, over ``section_lift_slope``'s viscous-corrected
+    slope; None for a designation ``section_shape`` does not read."""
+    shape = section_shape(designation, series)
+    if shape is None:
+        return None
+    slope, a0 = weber_lift_slope(shape, mach, zero_lift_angle(designation, series) or 0.0)
+    terms, step = _weber_terms(shape), math.radians(1.0)
+    moment = (_weber_loads(terms, a0 + step, mach)[1] - _weber_loads(terms, a0, mach)[1]) / step
+    return 0.25 - moment / (HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope)
 
 
 def weber_zero_lift(shape: SectionShape) -> float:

@@ -123,20 +123,23 @@ def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> 
 @settings(max_examples=40, deadline=None)
 @given(st.floats(1.6, 2.4), st.floats(-0.3, 0.3))
 def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg: float, dx: float) -> None:
-    """C_mα about a point dx further aft is C_mα + C_Lα dx/c̄ (the lift's moment transfer); the lift derivatives do
-    not depend on the moment centre at all."""
+    """C_mα about a point dx further aft is C_mα + F dx/c̄, F the normal-force slope the moment is taken from (the
+    panels' C_N and the body alone's, as DATCOM's WBCM takes them: not the printed C_Lα, which holds the nose's
+    lift instead of the body's), the same F wherever the centre is, and positive; the lift derivatives do not
+    depend on the moment centre at all."""
     case = parse_deck(ex3()).cases[0]
 
     def at(x: float) -> object:
         nl = {**case.namelists, "SYNTHS": {**case.namelists["SYNTHS"], "XCG": x}}
         return estimate(nl, case.dim)
 
-    a, b = at(x_cg), at(x_cg + dx)
+    a, b, c = at(x_cg), at(x_cg + dx), at(x_cg + 2.0 * dx)
     # within 5 % c̄ of the neutral point C_mα is withheld (estimate.py): no transfer to check there
-    assume("Cm_alpha" in a.values and "Cm_alpha" in b.values)  # type: ignore[attr-defined]
+    assume(all("Cm_alpha" in e.values for e in (a, b, c)))  # type: ignore[attr-defined]
     assert b.values["CL_alpha"] == a.values["CL_alpha"]  # type: ignore[attr-defined]
-    assert b.values["Cm_alpha"][0][0] == pytest.approx(  # type: ignore[attr-defined]
-        a.values["Cm_alpha"][0][0] + a.values["CL_alpha"][0][0] * dx / 0.822, rel=1e-9, abs=1e-12)  # type: ignore[attr-defined]
+    cma = [e.values["Cm_alpha"][0][0] for e in (a, b, c)]  # type: ignore[attr-defined]
+    assert cma[2] - cma[1] == pytest.approx(cma[1] - cma[0], rel=1e-6, abs=1e-9)
+    assert (cma[1] - cma[0]) * dx >= 0.0
     assert b.values["Cm_q"][0][0] < 0 and a.values["Cm_q"][0][0] < 0  # type: ignore[attr-defined]
     assert b.values["CY_beta"] == a.values["CY_beta"]  # type: ignore[attr-defined]
 
