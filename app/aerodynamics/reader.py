@@ -246,8 +246,9 @@ def section_centres(rd: NamelistReader, namelist: str, machs: tuple[float, ...],
         return tuple(given[min(i, len(given) - 1)] for i in range(len(machs)))
     if rd.array(namelist, "CLALPA") or surface not in naca:
         return (None,) * len(machs)
-    out = tuple(section_aerodynamic_centre(naca[surface], mach, 1.0e6 if reynolds is None or reynolds[i] is None
-                                           else reynolds[i]) for i, mach in enumerate(machs))
+    res = [1.0e6 if reynolds is None or reynolds[i] is None else reynolds[i] for i in range(len(machs))]
+    out = tuple(section_aerodynamic_centre(naca[surface], mach, float(re_ or 1.0e6))
+                for mach, re_ in zip(machs, res, strict=True))
     if out and out[0] is not None:
         rd.notes.append(f"{surface} section aerodynamic centre at x/c = {out[0]:.4f} by Weber's method on the NACA "
                         f"{naca[surface]} section, as Digital DATCOM computes it (a high-aspect-ratio straight-tapered "
