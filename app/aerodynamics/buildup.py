@@ -87,12 +87,12 @@ class ZeroLift(NamedTuple):
 
 def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: str, panel: Panel, slope: float,
                       naca: Mapping[str, str], incidence: str) -> ZeroLift:
-    """``reader.zero_lift`` and 4.1.4.1's A cos²Λ/(A + 2 cos Λ) c_m0 of the surface ``panel`` ($WGPLNF/$WGSCHR,
+    """``reader.zero_lift`` and 4.1.4.1's A cos²Λ/(A + 2 cos Λ) c_m0 of the exposed panels of ``panel`` ($WGPLNF/$WGSCHR,
     $HTPLNF/$HTSCHR), with a linear twist's terms (``namelist`` TWISTA: 4.1.3.1's Δα0/θ and 4.1.4.1's ΔC_m0/θ, by
     the vortex lattice, ``vortex.twist``)."""
     alpha = zero_lift(rd, section, surface, slope, naca, incidence)
-    moment = m.wing_zero_lift_moment(panel.aspect, math.atan(panel.tan_sweep(0.25)),
-                                     section_moment(rd, section, surface, naca))
+    e = panel.exposed()  # CMALPH's A(7), A(43): the exposed panels' (datcom.f line 4841)
+    moment = m.wing_zero_lift_moment(e.aspect, math.atan(e.tan_sweep(0.25)), section_moment(rd, section, surface, naca))
     theta = math.radians(rd.number(namelist, "TWISTA", 0.0, why="no twist"))
     if theta != 0.0:
         terms = twist(panel)

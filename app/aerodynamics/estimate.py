@@ -22,6 +22,7 @@ from typing import NamedTuple
 import numpy as np
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.aerodynamic_centre import panels_centre
 from app.aerodynamics.body_tail import estimate_body_tail
 from app.aerodynamics.buildup import (
     Lifting,
@@ -34,6 +35,7 @@ from app.aerodynamics.buildup import (
     surface_zero_lift,
 )
 from app.aerodynamics.canard import canard_vortex
+from app.aerodynamics.charts import chart
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.drag import (
     DRAG_NOTES,
@@ -76,10 +78,11 @@ from app.aerodynamics.sections import section_shape
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
+from app.aerodynamics.wing_moment import low_aspect_alpha_max, nonlinear_range, pressure_centre
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
-AC_UNCERTAINTY = 0.05  # [c̄] how well the wing-body aerodynamic centre is placed (ex3's against DATCOM: 3 % c̄)
+AC_UNCERTAINTY = 0.04
 
 # Namelists whose effects these methods do not model: a deck giving one is refused, naming it.
 UNMODELLED = {
@@ -232,10 +235,10 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
     at_zero_h = None if tail is None else surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca,
                                                              "ALIH")
     tail_dihedral = math.radians(rd.number("HTPLNF", "DHDADI", 0.0, why="no dihedral")) if tail is not None else 0.0
-    # the surfaces' zero-lift moments about their quarter-MAC (4.1.4.1), referred to S and c̄
-    cm0 = at_zero_w.moment * wing.area * wing.mac / (s_ref * c_ref)
+    # the surfaces' zero-lift moments about their quarter-MAC (4.1.4.1), the exposed panels' referred to S and c̄
+    cm0 = at_zero_w.moment * wing.exposed().area * wing.exposed().mac / (s_ref * c_ref)
     if tail is not None and at_zero_h is not None:
-        cm0 += eta * at_zero_h.moment * tail.area * tail.mac / (s_ref * c_ref)
+        cm0 += eta * at_zero_h.moment * tail.exposed().area * tail.exposed().mac / (s_ref * c_ref)
     k2k1 = apparent_mass(rd, body) if body is not None else 0.0
     if body is not None:
         rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
@@ -276,6 +279,7 @@ class _Tables:
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
     schedule: tuple[float, ...] = ()  # [rad] the whole α schedule, the linear range's α among it (wing_lift)
+    linear: tuple[float, ...] = ()  # [deg] the α the answer is given at
     parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
         "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
     )})
@@ -557,8 +561,40 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: _Layout, i: int, mach: float
                   math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
 
 
+def _pressure_shift(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca: Mapping[str, str],
+                    wing_alphas: np.ndarray) -> np.ndarray | float:
+    """How far aft of its aerodynamic centre 4.1.4.3 moves the exposed wing's centre of pressure at each of its own
+    angles ``wing_alphas`` [rad], over c̄ (``wing_moment``); 0 outside its range or where the wing's α_CLmax (4.1.3.4,
+    high aspect ratio, its section's Δy and c_lmax known) is not."""
+    e = cfg.wing.exposed()
+    if not nonlinear_range(e):
+        return 0.0
+    clmax, deltay = rd.array("WGSCHR", "CLMAX"), rd.raw("WGSCHR", "DELTAY")
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("W"),
+                            chord_reynolds(rd, (mach,), cfg.wing)[0])
+    if section is None:
+        rd.notes.append("Cm linear in the wing's normal force: DATCOM 4.1.4.3's centre of pressure along α needs the "
+                        "wing section's Δy ($WGSCHR DELTAY or a NACA card read)")
+        return 0.0
+    slope_e = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    zero = cfg.zero_w + math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))  # the wing's own
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e, zero,
+                       cfg.arcl[0])
+    alpha_max = stall.alpha_span + zero if stall.high_aspect else low_aspect_alpha_max(e, mach)
+    x_ac = (panels_centre(cfg.wing, mach, cfg.wing_slopes[i], cfg.centres[0][i], cfg.arcl[0]) - e.x_apex) / e.root_chord
+    middle = (e.x_quarter_mac() - e.x_apex + 0.25 * e.mac) / e.root_chord
+    centre = pressure_centre(e, x_ac, section.delta_y, alpha_max, cfg.wing.planform_type == 1, middle)
+    rd.notes.append("Cm of a low-aspect-ratio wing: its centre of pressure moved along α by DATCOM 4.1.4.3, with the "
+                    "wing's α_CLmax by 4.1.3.4 (its high- or low-aspect-ratio method on the exposed planform; of a "
+                    "cranked one its straight-tapered equivalent's)")
+    shift: np.ndarray = (centre.at(wing_alphas) - x_ac) * e.root_chord / cfg.c_ref
+    return shift
+
+
 def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along: _Along | None, d: dict[str, float],
-                      t: _Tables, alphas_rad: tuple[float, ...]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+                      t: _Tables, alphas_rad: tuple[float, ...], i: int = 0, mach: float = 0.0,
+                      naca: Mapping[str, str] | None = None) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """The wing-body's C_m and C_mα at each α of the linear range (``pitch.wing_body_moment``): the panels' lift
     along 4.1.3.3 where ``along`` knows it, else linear, over the whole schedule, with the body alone's moment."""
     schedule = np.asarray(t.schedule)
@@ -566,8 +602,11 @@ def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along:
     k_sum = wb.k_panels + wb.k_body
     panels = k_sum * (along.curve(schedule) if along is not None else wb.exposed * (schedule - cfg.zero_w))
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
-    cm, slope = wing_body_moment(schedule, panels, incidence, (wb.x_panels - cfg.x_cg) / cfg.c_ref,
-                                 t.parts["Cma_body"][-1] if cfg.body is not None else 0.0, cfg.cm0,
+    arm = (wb.x_panels - cfg.x_cg) / cfg.c_ref + _pressure_shift(rd, cfg, i, mach, naca or {}, schedule + incidence) \
+        * wb.k_panels / k_sum
+    cm, slope = wing_body_moment(schedule, panels, incidence, arm,
+                                 t.parts["Cma_body"][-1] if cfg.body is not None else 0.0,
+                                 cfg.cm0 * chart("4.1.4.1-6_cm0_mach").line(mach),  # 4.1.4.1's Mach factor
                                  d["Cm_alpha"] if cfg.body is None else None)
     return tuple(float(cm[j]) for j in at), tuple(float(slope[j]) for j in at)
 
@@ -582,7 +621,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
-    cm_wb, cma_wb = _wing_body_moment(rd, cfg, wb, along, d, t, alphas_rad)
+    cm_wb, cma_wb = _wing_body_moment(rd, cfg, wb, along, d, t, alphas_rad, i, mach, naca)
     cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)[0], cm_wb)
     if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
         cd0 = None if cfg.canard else zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca,
@@ -649,11 +688,12 @@ def _longitudinal_sections(rd: NamelistReader, cfg: _Layout, t: _Tables) -> tupl
     config += "-VENTRAL FIN" if cfg.ventral is not None else ""
     # The aerodynamic centre is estimated to within a few per cent of the chord (docs/estimation.md, "Accuracy"):
     # with the moment centre nearer than that, not even the sign of Cm_alpha is known, and none is given, and the
-    # moment coefficient goes with it.
+    # moment coefficient goes with it. The margin is the one at the α nearest 0 (the aerodynamic centre's): along α
+    # a low-aspect-ratio wing's centre of pressure moves by 4.1.4.3 and C_mα may change sign as DATCOM's does.
     cm_alpha = t.by_alpha.get("Cm_alpha") or [(x,) for x in t.values["Cm_alpha"]]
     cl_alpha = t.by_alpha.get("CL_alpha") or [(x,) for x in t.values["CL_alpha"]]
-    margins = [-cma / cla for cms, cls in zip(cm_alpha, cl_alpha, strict=True)
-               for cma, cla in zip(cms, cls, strict=True)]
+    near = min(range(len(cm_alpha[0])), key=lambda j: abs(t.linear[j])) if len(cm_alpha[0]) > 1 else 0
+    margins = [-cms[near] / cls[near] for cms, cls in zip(cm_alpha, cl_alpha, strict=True)]
     t.by_alpha.update(t.coefficients)
     sections["CL"] = sections["CL_alpha"]
     sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)
@@ -720,7 +760,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     cfg = replace(_layout(rd, machs, naca), schedule=schedule)
     alphas_rad = tuple(math.radians(a) for a in linear)
     given = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
-    t = _Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))))
+    t = _Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))), linear=linear)
     for i, mach in enumerate(machs):
         _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
     config, sections = _longitudinal_sections(rd, cfg, t)

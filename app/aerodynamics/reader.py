@@ -13,7 +13,7 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Crank, Panel
 from app.aerodynamics.sections import (
     datcom_zero_lift_angle,
-    section_aerodynamic_centre,
+    section_centre,
     section_lift_slope,
     section_shape,
     zero_lift_angle,
@@ -239,7 +239,7 @@ def section_centres(rd: NamelistReader, namelist: str, machs: tuple[float, ...],
                     ) -> tuple[float | None, ...]:
     """The section's aerodynamic centre [x/c] at each Mach, as 4.1.4.2 moves a high-aspect-ratio wing's by it:
     ``XAC`` (one per Mach; the last for the rest) when given; else Digital DATCOM's on the NACA card's section
-    (``sections.section_aerodynamic_centre``, at the Reynolds numbers ``section_slopes`` takes); else None (the
+    (``sections.section_centre``, at the Reynolds numbers ``section_slopes`` takes); else None (the
     quarter chord, as the program takes it without either)."""
     given = rd.array(namelist, "XAC")
     if given:
@@ -247,8 +247,8 @@ def section_centres(rd: NamelistReader, namelist: str, machs: tuple[float, ...],
     if rd.array(namelist, "CLALPA") or surface not in naca:
         return (None,) * len(machs)
     res = [1.0e6 if reynolds is None or reynolds[i] is None else reynolds[i] for i in range(len(machs))]
-    out = tuple(section_aerodynamic_centre(naca[surface], mach, float(re_ or 1.0e6))
-                for mach, re_ in zip(machs, res, strict=True))
+    both = [section_centre(naca[surface], mach, float(re_ or 1.0e6)) for mach, re_ in zip(machs, res, strict=True)]
+    out = tuple(None if b is None else b[0] for b in both)
     if out and out[0] is not None:
         rd.notes.append(f"{surface} section aerodynamic centre at x/c = {out[0]:.4f} by Weber's method on the NACA "
                         f"{naca[surface]} section, as Digital DATCOM computes it (a high-aspect-ratio straight-tapered "
@@ -287,10 +287,15 @@ def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: fl
 
 def section_moment(rd: NamelistReader, namelist: str, surface: str, naca: Mapping[str, str]) -> float:
     """The section's zero-lift pitching moment about its quarter chord, c_m0 (nose up positive): ``CMO`` when
-    given; else thin-airfoil theory on the NACA card's mean line (app/aerodynamics/sections.py); else zero, noted."""
+    given; else Weber's on the NACA card's section as Digital DATCOM computes it (``sections.section_centre``), or
+    thin-airfoil theory on its mean line (app/aerodynamics/sections.py); else zero, noted."""
     given = rd.raw(namelist, "CMO")
     if isinstance(given, float):
         return given
+    if surface in naca and (weber := section_centre(naca[surface], 0.0, 1.0e6)) is not None:
+        rd.notes.append(f"{surface} section zero-lift moment c_m0 = {weber[1]:.4f} by Weber's method on the NACA "
+                        f"{naca[surface]} section at Mach 0, as Digital DATCOM computes it")
+        return weber[1]
     if surface in naca and (thin := zero_lift_moment(naca[surface])) is not None:
         rd.notes.append(f"{surface} section zero-lift moment c_m0 = {thin:.4f} by thin-airfoil theory on the NACA "
                         f"{naca[surface]} mean line")

@@ -353,18 +353,21 @@ def section_lift_slope(designation: str, mach: float, reynolds: float, series: s
     return HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope
 
 
-def section_aerodynamic_centre(designation: str, mach: float, reynolds: float, series: str | None = None) -> float | None:
-    """x_ac/c of the NACA section at ``mach`` and chord Reynolds number ``reynolds`` as Digital DATCOM prints it
-    ("XAC", routine SLOPE, datcom.f lines 27036-27075): ¼ − (∂c_m/∂α)/c_lα, Weber's c_m about the quarter chord at
-    the two angles of the lift slope (α₀, α₀ + 1°), inviscid, over ``section_lift_slope``'s viscous-corrected
-    slope; None for a designation ``section_shape`` does not read."""
+def section_centre(designation: str, mach: float, reynolds: float, series: str | None = None
+                   ) -> tuple[float, float] | None:
+    """(x_ac/c, c_m0) of the NACA section at ``mach`` and chord Reynolds number ``reynolds`` as Digital DATCOM prints
+    them ("XAC", and at Mach 0 "ZERO LIFT PITCHING MOMENT COEFFICIENT"; routine SLOPE, datcom.f lines 27036-27075):
+    x_ac = ¼ − (∂c_m/∂α)/c_lα, Weber's c_m about the quarter chord at the two angles of the lift slope (α₀, α₀ + 1°),
+    inviscid, over ``section_lift_slope``'s viscous-corrected slope, and c_m0 Weber's c_m at α₀; None for a
+    designation ``section_shape`` does not read."""
     shape = section_shape(designation, series)
     if shape is None:
         return None
     slope, a0 = weber_lift_slope(shape, mach, zero_lift_angle(designation, series) or 0.0)
     terms, step = _weber_terms(shape), math.radians(1.0)
-    moment = (_weber_loads(terms, a0 + step, mach)[1] - _weber_loads(terms, a0, mach)[1]) / step
-    return 0.25 - moment / (HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope)
+    cm0 = _weber_loads(terms, a0, mach)[1]
+    moment = (_weber_loads(terms, a0 + step, mach)[1] - cm0) / step
+    return 0.25 - moment / (HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope), cm0
 
 
 def weber_zero_lift(shape: SectionShape) -> float:

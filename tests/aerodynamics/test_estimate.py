@@ -101,7 +101,7 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     # against C_Lα = 3.59, a margin of 3 % c̄): inside the accuracy of the estimated centre, so no C_mα is given
     assert set(e.values) == {"CL_alpha", "CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha",
                              "CL", "CY_p", "Cn_p", "Cn_r"}
-    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 5%") for n in e.notes)
+    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 4%") for n in e.notes)
     moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": 2.0}}  # the cg 0.6 ft ahead: stable, and given
     assert estimate(moved, case.dim).values["Cm_alpha"][0][0] < 0
 
@@ -173,7 +173,10 @@ def test_lift_and_moment_coefficients_against_datcom() -> None:
     for alpha in e.alphas_deg:
         if alpha >= 0.0:
             assert ours[alpha] == pytest.approx(cl[alpha], rel=0.20), alpha
-    assert any(n.startswith("W section zero-lift moment c_m0 = -0.1500") for n in e.notes)
+    # the section's c_m0 by Weber's method, as DATCOM prints it for the NACA 64(3)-618 ("ZERO LIFT PITCHING MOMENT
+    # COEFFICIENT = -.12721", Navion.out line 199)
+    (note,) = [n for n in e.notes if n.startswith("W section zero-lift moment c_m0 = ")]
+    assert float(note.split("= ")[1].split()[0]) == pytest.approx(-0.12721, abs=0.002)
     body = estimate(cases("ex1")[0].namelists, "FT", machs=(0.6,))
     assert body.values["CL"][0][body.alphas_deg.index(0.0)] == 0.0
 
