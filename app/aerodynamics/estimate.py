@@ -82,7 +82,7 @@ from app.aerodynamics.wing_moment import low_aspect_alpha_max, nonlinear_range, 
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
-AC_UNCERTAINTY = 0.04
+AC_UNCERTAINTY = 0.04  # [c̄] the neutral point against DATCOM: 90th percentile 0.041 (wing-body-tail), 0.013 (wing-body)
 
 # Namelists whose effects these methods do not model: a deck giving one is refused, naming it.
 UNMODELLED = {
@@ -241,9 +241,9 @@ def _layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str
         cm0 += eta * at_zero_h.moment * tail.exposed().area * tail.exposed().mac / (s_ref * c_ref)
     k2k1 = apparent_mass(rd, body) if body is not None else 0.0
     if body is not None:
-        rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
-                        "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
-                        "centre of pressure (an approximation of DATCOM 4.3.2.2)")
+        rd.notes.append("wing-body moment: the panels' lift at their aerodynamic centre (4.1.4.2), the lift carried "
+                        "over onto the body at its centre (4.3.2.2), the body alone's moment (4.2.2.1), as DATCOM's "
+                        "WBCM sums them")
     delta_y = rd.raw("WGSCHR", "DELTAY")
     body_length = 0.0 if body is None else body.length
     if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
