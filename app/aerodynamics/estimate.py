@@ -343,14 +343,15 @@ def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: flo
 
 def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
                 alphas_rad: tuple[float, ...], cd0_w: float | None, t: _Tables,
-                along: _Along | None = None) -> tuple[Surface, TailTerms]:
+                along: _Along | None = None) -> tuple[Surface, TailTerms, TailTerms]:
     """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``_Tables.per_alpha``):
     4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
     ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.s_ref, cfg.body is not None, cfg.centres[1][i], cfg.arcl[1])
-    cla_h, xac_h = ht.lift, ht.x_ac
-    arm = (xac_h - cfg.x_cg) / cfg.c_ref
+    cla_h = ht.lift
+    # the tail's arm: its panels' aerodynamic centre alone, as WBTAIL's BD(63) and DATCOM's 7.4.1.x take it
+    arm = (panels_centre(tail, mach, cfg.tail_slopes[i], cfg.centres[1][i], cfg.arcl[1]) - cfg.x_cg) / cfg.c_ref
     if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
         vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
                                cfg.eta, cfg.s_ref, *cfg.incidences)
@@ -362,7 +363,8 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody
         wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
         flow = downwash(wake_wing, place, cfg.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                         along.stall_deg if along is not None else None, cd0_w)
-    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h,
+                       None if cfg.canard else (tail.z - cfg.z_cg) / cfg.c_ref)  # its height: WBTAIL's BD(64)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -374,7 +376,9 @@ def _tail_pitch(cfg: _Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    return Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, None if cfg.canard else (tail.z - cfg.z_cg) / cfg.c_ref)
+    return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
+            full)
 
 
 def _tail_roll_damping(cfg: _Layout, i: int, mach: float) -> float:
@@ -594,11 +598,10 @@ def _pressure_shift(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca:
 
 def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along: _Along | None, d: dict[str, float],
                       t: _Tables, alphas_rad: tuple[float, ...], i: int = 0, mach: float = 0.0,
-                      naca: Mapping[str, str] | None = None) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """The wing-body's C_m and C_mα at each α of the linear range (``pitch.wing_body_moment``): the panels' lift
-    along 4.1.3.3 where ``along`` knows it, else linear, over the whole schedule, with the body alone's moment."""
+                      naca: Mapping[str, str] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The wing-body's C_m and C_mα at each α of the whole schedule (``pitch.wing_body_moment``): the panels' lift
+    along 4.1.3.3 where ``along`` knows it, else linear, with the body alone's moment."""
     schedule = np.asarray(t.schedule)
-    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
     k_sum = wb.k_panels + wb.k_body
     panels = k_sum * (along.curve(schedule) if along is not None else wb.exposed * (schedule - cfg.zero_w))
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
@@ -608,7 +611,7 @@ def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along:
                                  t.parts["Cma_body"][-1] if cfg.body is not None else 0.0,
                                  cfg.cm0 * chart("4.1.4.1-6_cm0_mach").line(mach),  # 4.1.4.1's Mach factor
                                  d["Cm_alpha"] if cfg.body is None else None)
-    return tuple(float(cm[j]) for j in at), tuple(float(slope[j]) for j in at)
+    return cm, slope
 
 
 def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
@@ -621,13 +624,17 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
-    cm_wb, cma_wb = _wing_body_moment(rd, cfg, wb, along, d, t, alphas_rad, i, mach, naca)
-    cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)[0], cm_wb)
+    cm_full, cma_full = _wing_body_moment(rd, cfg, wb, along, d, t, alphas_rad, i, mach, naca)
+    at = [int(np.argmin(np.abs(np.asarray(t.schedule) - a))) for a in alphas_rad]
+    cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)[0],
+             tuple(float(cm_full[j]) for j in at))
     if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
         cd0 = None if cfg.canard else zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca,
                                                      cfg.s_ref, reynolds_per_m)
-        tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
-                                          None if cd0 is None else cd0[1]["CD0_W"], t, along)
+        tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
+                                                     None if cd0 is None else cd0[1]["CD0_W"], t, along)
+        # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
+        cma_full = local_slope(t.schedule, cm_full + np.asarray(tail_full.cm), cma_full[0] + tail_full.cm_alpha[0])
         if not cfg.canard:
             separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
                           else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
@@ -638,9 +645,8 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
                             "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
-    n = len(alphas_rad)  # the wing-body's local slopes in place of its linear ones, the tail's terms kept
-    cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
-    t.per_alpha["Cm_alpha"] = tuple(float(c - d["Cm_alpha"] + x) for c, x in zip(cm_alpha, cma_wb, strict=True))
+    n = len(alphas_rad)  # the local slopes in place of the linear ones
+    t.per_alpha["Cm_alpha"] = tuple(float(cma_full[j]) for j in at)
     cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
     slope = along.slope if along is not None else (wb.lift,) * n
     t.per_alpha["CL_alpha"] = tuple(float(c + x - wb.lift) for c, x in zip(cl_alpha, slope, strict=True))

@@ -59,13 +59,16 @@ class TailTerms:
 
 
 def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
-               tail_zero_lift: float) -> TailTerms:
+               tail_zero_lift: float, height_over_c: float | None = None) -> TailTerms:
     """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
     to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
     zero lift [rad]:
     C_Lα,H = C_Lα,H q_H/q (1 − dε/dα) (4.5.1.1; DATCOM's wing-body-tail lift slope, WBTAIL), C_mα,H = −C_Lα,H l_H/c̄
     (4.5.2.1), C_Lq, C_mq (7.4.1.1, 7.4.1.3) and C_Lα̇, C_mα̇ (7.4.1.4) with dε/dα and q_H/q at each α, and
-    C_L,H = C_Lα,H q_H/q (α − ε − α0,H)."""
+    C_L,H = C_Lα,H q_H/q (α − ε − α0,H). Given the tail's height above the moment centre over c̄, ``height_over_c``,
+    its lift acts at its arm and height in body axes as WBTAIL takes it (datcom.f lines 48205-48240, the tail's
+    drag left out): C_m,H = −C_L,H (l cos α + h sin α)/c̄ and C_mα,H = −[(C_Lα,H cos α − C_L,H' sin α) l +
+    (C_Lα,H sin α + C_L,H' cos α) h] q_H/q (1 − dε/dα)/c̄, C_L,H' its lift without q_H/q."""
     at = [_nearest(flow.alphas_deg, a) for a in alphas_deg]
     eta = [flow.q_ratio[i] for i in at]
     deps = [flow.gradient[i] for i in at]
@@ -73,14 +76,24 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     cla = tuple(tail_lift_slope * q * (1.0 - g) for q, g in zip(eta, deps, strict=True))
     cl = tuple(tail_lift_slope * q * (math.radians(a) - e - tail_zero_lift)
                for q, a, e in zip(eta, alphas_deg, eps, strict=True))
+    cm_alpha = tuple(-c * arm_over_c for c in cla)
+    cm = tuple(-c * arm_over_c for c in cl)
+    if height_over_c is not None:
+        h, arm = height_over_c, arm_over_c
+        a = [math.radians(x) for x in alphas_deg]
+        cm = tuple(-c * (arm * math.cos(x) + h * math.sin(x)) for c, x in zip(cl, a, strict=True))
+        cm_alpha = tuple(
+            -((tail_lift_slope * math.cos(x) - c / q * math.sin(x)) * arm
+              + (tail_lift_slope * math.sin(x) + c / q * math.cos(x)) * h) * q * (1.0 - g)
+            for c, x, q, g in zip(cl, a, eta, deps, strict=True))
     return TailTerms(
-        cl_alpha=cla, cm_alpha=tuple(-c * arm_over_c for c in cla),
+        cl_alpha=cla, cm_alpha=cm_alpha,
         cl_q=tuple(m.tail_pitch_rate_lift(tail_lift_slope, q, arm_over_c) for q in eta),
         cm_q=tuple(m.tail_pitch_damping(tail_lift_slope, q, arm_over_c) for q in eta),
         cl_alphadot=tuple(m.tail_alphadot_lift(tail_lift_slope, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
         cm_alphadot=tuple(m.tail_alphadot_moment(tail_lift_slope, q, g, arm_over_c)
                           for q, g in zip(eta, deps, strict=True)),
-        cl=cl, cm=tuple(-c * arm_over_c for c in cl), gradient=tuple(deps),
+        cl=cl, cm=cm, gradient=tuple(deps),
         epsilon_deg=tuple(flow.epsilon_deg[i] for i in at), q_ratio=tuple(eta))
 
 
