@@ -78,7 +78,7 @@ from app.aerodynamics.sections import section_shape
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_lift import ARCL_DEFAULT, local_slope, panel_section, wing_lift, wing_stall
-from app.aerodynamics.wing_moment import low_aspect_alpha_max, nonlinear_range, pressure_centre
+from app.aerodynamics.wing_moment import nonlinear_range, pressure_shift
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)
@@ -581,19 +581,12 @@ def _pressure_shift(rd: NamelistReader, cfg: _Layout, i: int, mach: float, naca:
         rd.notes.append("Cm linear in the wing's normal force: DATCOM 4.1.4.3's centre of pressure along α needs the "
                         "wing section's Δy ($WGSCHR DELTAY or a NACA card read)")
         return 0.0
-    slope_e = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
     zero = cfg.zero_w + math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))  # the wing's own
-    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e, zero,
-                       cfg.arcl[0])
-    alpha_max = stall.alpha_span + zero if stall.high_aspect else low_aspect_alpha_max(e, mach)
-    x_ac = (panels_centre(cfg.wing, mach, cfg.wing_slopes[i], cfg.centres[0][i], cfg.arcl[0]) - e.x_apex) / e.root_chord
-    middle = (e.x_quarter_mac() - e.x_apex + 0.25 * e.mac) / e.root_chord
-    centre = pressure_centre(e, x_ac, section.delta_y, alpha_max, cfg.wing.planform_type == 1, middle)
     rd.notes.append("Cm of a low-aspect-ratio wing: its centre of pressure moved along α by DATCOM 4.1.4.3, with the "
                     "wing's α_CLmax by 4.1.3.4 (its high- or low-aspect-ratio method on the exposed planform; of a "
                     "cranked one its straight-tapered equivalent's)")
-    shift: np.ndarray = (centre.at(wing_alphas) - x_ac) * e.root_chord / cfg.c_ref
-    return shift
+    return pressure_shift(cfg.wing, mach, cfg.wing_slopes[i], section, cfg.centres[0][i], cfg.arcl[0], zero,
+                          cfg.c_ref, wing_alphas)
 
 
 def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along: _Along | None, d: dict[str, float],

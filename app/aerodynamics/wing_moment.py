@@ -28,8 +28,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.aerodynamics import methods as m
+from app.aerodynamics.aerodynamic_centre import panels_centre
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Panel
+from app.aerodynamics.wing_lift import PanelSection, wing_stall
 
 _EDGE = (QUADRATIC, CLAMP)  # 4.1.4.3-23A/B and -24B-1/2: TLINEX 2,0,2,0
 
@@ -117,3 +120,22 @@ def pressure_centre(exposed: Panel, x_ac: float, delta_y: float, alpha_max: floa
                                                       above=(QUADRATIC, CLAMP))
     return PressureCentre(x_ac, reference, centroid, alpha_max, math.atan(math.tan(alpha_max) / 0.6), stability,
                           aspect_index)
+
+
+def pressure_shift(wing: Panel, mach: float, slope: float, section: PanelSection, section_ac: float | None,
+                   arcl: float, zero_own: float, c_ref: float, wing_alphas: np.ndarray) -> np.ndarray:
+    """How far aft of its aerodynamic centre (4.1.4.2, ``aerodynamic_centre.panels_centre``) 4.1.4.3 moves the
+    exposed wing's centre of pressure at each of its own angles ``wing_alphas`` [rad], over c̄ [m]: its section
+    lift slope ``slope`` [1/rad], Δy and c_lmax ``section``, aerodynamic centre ``section_ac`` [x/c], ARCL, the
+    wing's zero-lift angle in its own axes ``zero_own`` [rad]; α_CLmax by 4.1.3.4 (``wing_lift.wing_stall``) for a
+    wing of high aspect ratio, else ``low_aspect_alpha_max``."""
+    e = wing.exposed()
+    slope_e = m.lift_curve_slope(e.aspect, mach, slope, e.tan_sweep(0.5))
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e, zero_own,
+                       arcl)
+    alpha_max = stall.alpha_span + zero_own if stall.high_aspect else low_aspect_alpha_max(e, mach)
+    x_ac = (panels_centre(wing, mach, slope, section_ac, arcl) - e.x_apex) / e.root_chord
+    middle = (e.x_quarter_mac() - e.x_apex + 0.25 * e.mac) / e.root_chord
+    centre = pressure_centre(e, x_ac, section.delta_y, alpha_max, wing.planform_type == 1, middle)
+    shift: np.ndarray = (centre.at(wing_alphas) - x_ac) * e.root_chord / c_ref
+    return shift
