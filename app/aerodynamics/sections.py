@@ -13,6 +13,7 @@ dθ), with x = (1 − cos θ)/2, by quadrature of the slope of the mean line; th
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from dataclasses import dataclass
@@ -353,13 +354,12 @@ def section_lift_slope(designation: str, mach: float, reynolds: float, series: s
     return HANDBOOK_FACTOR * viscous_correction(trailing_edge_parameter(shape), reynolds) * slope
 
 
+@functools.cache
 def section_centre(designation: str, mach: float, reynolds: float, series: str | None = None
                    ) -> tuple[float, float] | None:
-    """(x_ac/c, c_m0) of the NACA section at ``mach`` and chord Reynolds number ``reynolds`` as Digital DATCOM prints
-    them ("XAC", and at Mach 0 "ZERO LIFT PITCHING MOMENT COEFFICIENT"; routine SLOPE, datcom.f lines 27036-27075):
-    x_ac = ¼ − (∂c_m/∂α)/c_lα, Weber's c_m about the quarter chord at the two angles of the lift slope (α₀, α₀ + 1°),
-    inviscid, over ``section_lift_slope``'s viscous-corrected slope, and c_m0 Weber's c_m at α₀; None for a
-    designation ``section_shape`` does not read."""
+    """(x_ac/c, c_m0) of the NACA section at ``mach`` and chord Reynolds number ``reynolds`` as DATCOM prints them
+    ("XAC"; at Mach 0 "ZERO LIFT PITCHING MOMENT COEFFICIENT"; SLOPE, datcom.f lines 27036-27075): ¼ − (∂c_m/∂α)/c_lα,
+    Weber's inviscid c_m (c/4) at α₀ and α₀ + 1° over ``section_lift_slope``'s slope, and c_m0 = c_m(α₀); or None."""
     shape = section_shape(designation, series)
     if shape is None:
         return None
