@@ -594,7 +594,7 @@ def _wing_body_moment(rd: NamelistReader, cfg: _Layout, wb: PanelsOnBody, along:
                       naca: Mapping[str, str] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The wing-body's C_m and C_mα at each α of the whole schedule (``pitch.wing_body_moment``): the panels' lift
     along 4.1.3.3 where ``along`` knows it, else linear, with the body alone's moment."""
-    schedule = np.asarray(t.schedule)
+    schedule = np.radians(cfg.schedule)  # the whole schedule (a single α with its neighbours ± 1°)
     k_sum = wb.k_panels + wb.k_body
     panels = k_sum * (along.curve(schedule) if along is not None else wb.exposed * (schedule - cfg.zero_w))
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
@@ -618,7 +618,7 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
     t.per_alpha = {}
     tail_lateral = None
     cm_full, cma_full = _wing_body_moment(rd, cfg, wb, along, d, t, alphas_rad, i, mach, naca)
-    at = [int(np.argmin(np.abs(np.asarray(t.schedule) - a))) for a in alphas_rad]
+    at = [int(np.argmin(np.abs(np.radians(cfg.schedule) - a))) for a in alphas_rad]
     cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.x_cg, cfg.c_ref)[0],
              tuple(float(cm_full[j]) for j in at))
     if cfg.tail is not None:  # the wing's C_D0 for its wake's q_H/q (4.4.1); none without the deck's Reynolds number
@@ -627,7 +627,8 @@ def _at_mach(rd: NamelistReader, cfg: _Layout, i: int, mach: float, alphas_rad: 
         tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
                                                      None if cd0 is None else cd0[1]["CD0_W"], t, along)
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
-        cma_full = local_slope(t.schedule, cm_full + np.asarray(tail_full.cm), cma_full[0] + tail_full.cm_alpha[0])
+        cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
+                               cma_full[0] + tail_full.cm_alpha[0])
         if not cfg.canard:
             separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
                           else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
@@ -753,9 +754,9 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     if not rd.has("WGPLNF"):
         return estimate_body_tail(rd, machs, linear, naca)  # a body alone or with its tails
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
-    if len(schedule) == 1 and rd.has("HTPLNF"):  # the downwash's slope needs neighbours (DATCOM's would be zero)
+    if len(schedule) == 1:  # the downwash's and the moment's slopes need neighbours (DATCOM's would be zero)
         schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)
-        rd.notes.append("a single angle of attack: the downwash's slope dε/dα taken over α ± 1°")
+        rd.notes.append("a single angle of attack: the slopes of the downwash (dε/dα) and of C_m taken over α ± 1°")
     cfg = replace(_layout(rd, machs, naca), schedule=schedule)
     alphas_rad = tuple(math.radians(a) for a in linear)
     given = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
