@@ -97,7 +97,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
     wake = cfg.tail is not None and not cfg.canard
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
-    tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t)
+    tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
@@ -130,13 +130,13 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     if not rd.has("WGPLNF"):
         return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m)  # a body alone or with its tails
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
-    if len(schedule) == 1 and rd.has("HTPLNF"):  # the downwash's slope needs neighbours (DATCOM's would be zero)
+    if len(schedule) == 1:  # the downwash's and the moment's slopes need neighbours (DATCOM's would be zero)
         schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)
-        rd.notes.append("a single angle of attack: the downwash's slope dε/dα taken over α ± 1°")
+        rd.notes.append("a single angle of attack: the slopes of the downwash (dε/dα) and of C_m taken over α ± 1°")
     cfg = replace(layout(rd, machs, naca), schedule=schedule)
     alphas_rad = tuple(math.radians(a) for a in linear)
     given = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
-    t = Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))))
+    t = Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))), linear=linear)
     for i, mach in enumerate(machs):
         _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
     config, sections = longitudinal_sections(rd, cfg, t)

@@ -16,7 +16,14 @@ from dataclasses import dataclass, field
 from app.aerodynamics.buildup import Reference, ZeroLift, apparent_mass, reference, surface_zero_lift
 from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
+from app.aerodynamics.reader import (
+    NamelistReader,
+    Refused,
+    section_centres,
+    section_slopes,
+    surface_arcl,
+    ventral_fin,
+)
 
 DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
 LATERAL = ("CY_beta", "Cn_beta", "Cl_beta")  # varying with α (app/aerodynamics/lateral.py)
@@ -52,6 +59,8 @@ class Layout:
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
     incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry; a double delta's ALIW)
     wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
+    centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
+    arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
 
     @property
     def zero_w(self) -> float:
@@ -96,15 +105,15 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
     at_zero_h = None if tail is None else surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca,
                                                              "ALIH")
     tail_dihedral = math.radians(rd.number("HTPLNF", "DHDADI", 0.0, why="no dihedral")) if tail is not None else 0.0
-    # the surfaces' zero-lift moments about their quarter-MAC (4.1.4.1), referred to S and c̄
-    cm0 = at_zero_w.moment * wing.area * wing.mac / (s_ref * c_ref)
+    # the surfaces' zero-lift moments about their quarter-MAC (4.1.4.1), the exposed panels' referred to S and c̄
+    cm0 = at_zero_w.moment * wing.exposed().area * wing.exposed().mac / (s_ref * c_ref)
     if tail is not None and at_zero_h is not None:
-        cm0 += eta * at_zero_h.moment * tail.area * tail.mac / (s_ref * c_ref)
+        cm0 += eta * at_zero_h.moment * tail.exposed().area * tail.exposed().mac / (s_ref * c_ref)
     k2k1 = apparent_mass(rd, body) if body is not None else 0.0
     if body is not None:
-        rd.notes.append("wing-body aerodynamic centre: panel lift at the exposed panels' quarter-MAC, the lift carried "
-                        "over onto the body at the exposed root chord's quarter chord, nose lift at its slender-body "
-                        "centre of pressure (an approximation of DATCOM 4.3.2.2)")
+        rd.notes.append("wing-body moment: the panels' lift at their aerodynamic centre (4.1.4.2), the lift carried "
+                        "over onto the body at its centre (4.3.2.2), the body alone's moment (4.2.2.1), as DATCOM's "
+                        "WBCM sums them")
     delta_y = rd.raw("WGSCHR", "DELTAY")
     body_length = 0.0 if body is None else body.length
     if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
@@ -123,7 +132,11 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                    incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
                                if canard or wing.planform_type == 2 else 0.0,
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0),
-                   wing_reynolds=wing_reynolds)
+                   wing_reynolds=wing_reynolds,
+                   centres=(section_centres(rd, "WGSCHR", machs, "W", naca, wing_reynolds),
+                            () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca,
+                                                                    chord_reynolds(rd, machs, tail))),
+                   arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))
 
 
 @dataclass
@@ -137,6 +150,7 @@ class Tables:
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
     schedule: tuple[float, ...] = ()  # [rad] the whole α schedule, the linear range's α among it (wing_lift)
+    linear: tuple[float, ...] = ()  # [deg] the α the answer is given at
     parts: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in (
         "CLa_WB", "xac_WB", "K_W(B)", "K_B(W)", "CLa_H", "K_H(B)", "K_B(H)", "deps_dalpha", "CLa_W_exposed",
     )})

@@ -17,11 +17,13 @@ from typing import NamedTuple
 import numpy as np
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.aerodynamic_centre import panels_centre
 from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
-from app.aerodynamics.lateral import Surface
+from app.aerodynamics.estimate_moment import wing_body_moment_at
+from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
 from app.aerodynamics.planform import Panel, double_delta_lift
 from app.aerodynamics.reader import NamelistReader
@@ -34,7 +36,7 @@ from app.aerodynamics.wing_lift import (
     wing_stall,
 )
 
-AC_UNCERTAINTY = 0.05  # [c̄] how well the wing-body aerodynamic centre is placed (ex3's against DATCOM: 3 % c̄)
+AC_UNCERTAINTY = 0.04  # [c̄] the neutral point against DATCOM: 90th percentile 0.041 (wing-body-tail), 0.013 (wing-body)
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
                  "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
@@ -72,13 +74,14 @@ def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_ra
     """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the nose ahead of them (4.1.3.2,
     4.3.1.2, 4.2.1.1), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
     4.1.3.4 where the section is known), the intermediate quantities into ``t``."""
-    wb = _wing_body(cfg, mach, cfg.wing_slopes[i])
+    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i)
     d = _wing_body_pitch(cfg, i, mach, wb, t)
     return WingBody(wb, d, _wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t))
 
 
 def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: WingBody, alphas_rad: tuple[float, ...],
-                    wing_cd0: tuple[float, dict[str, float]] | None, t: Tables) -> Surface | None:
+                    wing_cd0: tuple[float, dict[str, float]] | None, t: Tables,
+                    naca: Mapping[str, str] | None = None) -> Surface | None:
     """The longitudinal derivatives and C_L, C_m at each α of the ``i``-th Mach into ``t``: the wing-body's ``w``
     with the horizontal tail's terms behind the wing's downwash and wake (its q_H/q from the wing's C_D0,
     ``wing_cd0``: ``estimate_drag.wing_zero_lift_drag``; 4.4.1, 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4), C_L and C_m
@@ -87,10 +90,16 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
-    cl_cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)
+    cm_full, cma_full = wing_body_moment_at(rd, cfg, wb, along, d, t, i, mach, naca or {})
+    at = [int(np.argmin(np.abs(np.radians(cfg.schedule) - a))) for a in alphas_rad]
+    cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)[0],
+             tuple(float(cm_full[j]) for j in at))
     if cfg.tail is not None:
-        tail_lateral, terms = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
-                                          None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)
+        tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
+                                                     None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)
+        # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
+        cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
+                               cma_full[0] + tail_full.cm_alpha[0])
         if not cfg.canard:
             separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
                           else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
@@ -101,14 +110,11 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                             "(4.4.1), is not estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
-    if along is not None:  # the wing-body's local slope in place of its linear one, the tail's terms kept
-        extra = along.slope - wb.lift
-        n = len(alphas_rad)
-        cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
-        cm_alpha = t.per_alpha.get("Cm_alpha", (d["Cm_alpha"],) * n)
-        t.per_alpha["CL_alpha"] = tuple(float(c + x) for c, x in zip(cl_alpha, extra, strict=True))
-        t.per_alpha["Cm_alpha"] = tuple(float(c - x * (wb.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref)
-                                        for c, x in zip(cm_alpha, extra, strict=True))
+    n = len(alphas_rad)  # the local slopes in place of the linear ones
+    t.per_alpha["Cm_alpha"] = tuple(float(cma_full[j]) for j in at)
+    cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
+    slope = along.slope if along is not None else (wb.lift,) * n
+    t.per_alpha["CL_alpha"] = tuple(float(c + x - wb.lift) for c, x in zip(cl_alpha, slope, strict=True))
     for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
         t.coefficients[k].append(coefficient)
     for k in DERIVATIVES:
@@ -118,9 +124,10 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     return tail_lateral
 
 
-def _wing_body(cfg: Layout, mach: float, slope: float) -> PanelsOnBody:
+def _wing_body(cfg: Layout, mach: float, slope: float, i: int = 0) -> PanelsOnBody:
     """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
-    panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None)
+    panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[0][i],
+                            cfg.arcl[0])
     if cfg.body is None:
         return panels
     x_nose_end = cfg.wing.exposed().x_apex
@@ -154,8 +161,13 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
         t.part("Cmq_body", cm_q_b)
         cl_q += cl_q_b
         cm_q += cm_q_b
-    return {"CL_alpha": wb.lift, "Cm_alpha": -wb.lift * (wb.x_ac - cfg.ref.x_cg) / cfg.ref.c_ref, "CL_q": cl_q, "Cm_q": cm_q,
-            "CL_alphadot": 0.0, "Cm_alphadot": 0.0}
+    ref = cfg.ref
+    cm_body = body_slender(cfg.body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[1] if cfg.body is not None else 0.0
+    if cfg.body is not None:  # the body alone's moment in place of its nose lift's (WBCM, datcom.f line 47689)
+        t.part("Cma_body", cm_body)
+    cm_alpha = cm_body - (k_sum * wb.exposed) * (wb.x_panels - ref.x_cg) / ref.c_ref
+    return {"CL_alpha": wb.lift, "Cm_alpha": cm_alpha, "CL_q": cl_q, "Cm_q": cm_q, "CL_alphadot": 0.0,
+            "Cm_alphadot": 0.0}
 
 
 def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody,
@@ -229,14 +241,17 @@ def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: flo
 
 def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
                 alphas_rad: tuple[float, ...], cd0_w: float | None, t: Tables,
-                along: Along | None = None) -> tuple[Surface, TailTerms]:
+                along: Along | None = None) -> tuple[Surface, TailTerms, TailTerms]:
     """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``Tables.per_alpha``):
     4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
-    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, cfg.body is not None)
-    cla_h, xac_h = ht.lift, ht.x_ac
-    arm = (xac_h - cfg.ref.x_cg) / cfg.ref.c_ref
+    ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[1][i],
+                        cfg.arcl[1])
+    cla_h = ht.lift
+    # the tail's arm: its panels' aerodynamic centre alone, as WBTAIL's BD(63) and DATCOM's 7.4.1.x take it
+    arm = (panels_centre(tail, mach, cfg.tail_slopes[i], cfg.centres[1][i], cfg.arcl[1]) - cfg.ref.x_cg) / cfg.ref.c_ref
+    height = None if cfg.canard else (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref  # its height: WBTAIL's BD(64)
     if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
         vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
                                cfg.eta, cfg.ref.s_ref, *cfg.incidences)
@@ -248,7 +263,7 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
         wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
         flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                         along.stall_deg if along is not None else None, cd0_w)
-    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h, height)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -260,7 +275,9 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    return Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, height)
+    return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
+            full)
 
 
 def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[str, dict[str, tuple[str, ...]]]:
@@ -290,11 +307,12 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
     config += "-VENTRAL FIN" if cfg.ventral is not None else ""
     # The aerodynamic centre is estimated to within a few per cent of the chord (docs/estimation.md, "Accuracy"):
     # with the moment centre nearer than that, not even the sign of Cm_alpha is known, and none is given, and the
-    # moment coefficient goes with it.
+    # moment coefficient goes with it. The margin is the one at the α nearest 0 (the aerodynamic centre's): along α
+    # a low-aspect-ratio wing's centre of pressure moves by 4.1.4.3 and C_mα may change sign as DATCOM's does.
     cm_alpha = t.by_alpha.get("Cm_alpha") or [(x,) for x in t.values["Cm_alpha"]]
     cl_alpha = t.by_alpha.get("CL_alpha") or [(x,) for x in t.values["CL_alpha"]]
-    margins = [-cma / cla for cms, cls in zip(cm_alpha, cl_alpha, strict=True)
-               for cma, cla in zip(cms, cls, strict=True)]
+    near = min(range(len(cm_alpha[0])), key=lambda j: abs(t.linear[j])) if len(cm_alpha[0]) > 1 else 0
+    margins = [-cms[near] / cls[near] for cms, cls in zip(cm_alpha, cl_alpha, strict=True)]
     t.by_alpha.update(t.coefficients)
     sections["CL"] = sections["CL_alpha"]
     sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)

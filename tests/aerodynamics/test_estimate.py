@@ -101,7 +101,7 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     # against C_Lα = 3.59, a margin of 3 % c̄): inside the accuracy of the estimated centre, so no C_mα is given
     assert set(e.values) == {"CL_alpha", "CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha",
                              "CL", "CY_p", "Cn_p", "Cn_r"}
-    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 5%") for n in e.notes)
+    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 4%") for n in e.notes)
     moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": 2.0}}  # the cg 0.6 ft ahead: stable, and given
     assert estimate(moved, case.dim).values["Cm_alpha"][0][0] < 0
 
@@ -123,21 +123,23 @@ def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> 
 @settings(max_examples=40, deadline=None)
 @given(st.floats(1.6, 2.4), st.floats(-0.3, 0.3))
 def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg: float, dx: float) -> None:
-    """C_mα about a point dx further aft is C_mα + C_Lα dx/c̄ (the lift's moment transfer); the lift derivatives do
-    not depend on the moment centre at all."""
+    """C_mα about a point dx further aft is C_mα + F dx/c̄, F the normal-force slope the moment is taken from (the
+    panels' C_N and the body alone's, as DATCOM's WBCM takes them: not the printed C_Lα, which holds the nose's
+    lift instead of the body's), the same F wherever the centre is, and positive; the lift derivatives do not
+    depend on the moment centre at all."""
     case = parse_deck(ex3()).cases[0]
 
     def at(x: float) -> object:
         nl = {**case.namelists, "SYNTHS": {**case.namelists["SYNTHS"], "XCG": x}}
         return estimate(nl, case.dim)
 
-    a, b = at(x_cg), at(x_cg + dx)
-    # within 5 % c̄ of the neutral point C_mα is withheld (estimate_longitudinal.longitudinal_sections): no transfer
-    # to check there
-    assume("Cm_alpha" in a.values and "Cm_alpha" in b.values)  # type: ignore[attr-defined]
+    a, b, c = at(x_cg), at(x_cg + dx), at(x_cg + 2.0 * dx)
+    # within 4 % c̄ of the neutral point C_mα is withheld (estimate_longitudinal.longitudinal_sections): no transfer to check there
+    assume(all("Cm_alpha" in e.values for e in (a, b, c)))  # type: ignore[attr-defined]
     assert b.values["CL_alpha"] == a.values["CL_alpha"]  # type: ignore[attr-defined]
-    assert b.values["Cm_alpha"][0][0] == pytest.approx(  # type: ignore[attr-defined]
-        a.values["Cm_alpha"][0][0] + a.values["CL_alpha"][0][0] * dx / 0.822, rel=1e-9, abs=1e-12)  # type: ignore[attr-defined]
+    cma = [e.values["Cm_alpha"][0][0] for e in (a, b, c)]  # type: ignore[attr-defined]
+    assert cma[2] - cma[1] == pytest.approx(cma[1] - cma[0], rel=1e-6, abs=1e-9)
+    assert (cma[1] - cma[0]) * dx >= 0.0
     assert b.values["Cm_q"][0][0] < 0 and a.values["Cm_q"][0][0] < 0  # type: ignore[attr-defined]
     assert b.values["CY_beta"] == a.values["CY_beta"]  # type: ignore[attr-defined]
 
@@ -171,7 +173,10 @@ def test_lift_and_moment_coefficients_against_datcom() -> None:
     for alpha in e.alphas_deg:
         if alpha >= 0.0:
             assert ours[alpha] == pytest.approx(cl[alpha], rel=0.20), alpha
-    assert any(n.startswith("W section zero-lift moment c_m0 = -0.1500") for n in e.notes)
+    # the section's c_m0 by Weber's method, as DATCOM prints it for the NACA 64(3)-618 ("ZERO LIFT PITCHING MOMENT
+    # COEFFICIENT = -.12721", Navion.out line 199)
+    (note,) = [n for n in e.notes if n.startswith("W section zero-lift moment c_m0 = ")]
+    assert float(note.split("= ")[1].split()[0]) == pytest.approx(-0.12721, abs=0.002)
     body = estimate(cases("ex1")[0].namelists, "FT", machs=(0.6,))
     assert body.values["CL"][0][body.alphas_deg.index(0.0)] == 0.0
 
