@@ -3,6 +3,9 @@ analysis pool on a thread while an analysis process computes the answer (``app.c
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 from fastapi import APIRouter, Depends, Header, Response
 from fastapi.responses import HTMLResponse
 
@@ -48,17 +51,26 @@ def envelope(body: EnvelopeRequest) -> Response:
     return json_answer(envelope_service.envelope, body)
 
 
+def _arrow_or_json(rows: str) -> dict[int | str, dict[str, Any]]:
+    """The 200 answer of a study that answers JSON or, asked for it, an Arrow IPC stream of ``rows``."""
+    return {200: {"content": {ARROW: {"schema": {"type": "string", "format": "binary"}}},
+                  "description": f"points or columnar JSON (\"format\"), or an Arrow IPC stream (Accept: {ARROW}; {rows})"}}
+
+
+def _answer(arrow: Callable[..., bytes], as_json: Callable[..., Any], body: object, accept: str) -> Response:
+    """The study computed (``app.compute``) as the Accept header asks: Arrow bytes, else its JSON answer."""
+    if ARROW in accept:
+        return Response(content=compute(arrow, body), media_type=ARROW)
+    return json_answer(as_json, body)
+
+
 @router.post("/root-locus", response_model=RootLocusResponse | RootLocusColumnarResponse,
              summary="Root locus as one (or several) derivatives are swept",
-             responses={200: {"content": {ARROW: {"schema": {"type": "string", "format": "binary"}}},
-                              "description": "points or columnar JSON (\"format\"), or an Arrow IPC stream "
-                                             f"(Accept: {ARROW}; one row per locus, branch and swept value)"}})
+             responses=_arrow_or_json("one row per locus, branch and swept value"))
 def root_locus(body: RootLocusRequest, accept: str = Header(default="application/json")) -> Response:
     """Branches joined by assignment, mode names along them, neutral-stability values by root-finding
     (AEDC missile sensitivity §4). ``"format": "columnar"`` gives one array per branch and quantity."""
-    if ARROW in accept:
-        return Response(content=compute(studies.root_locus_arrow, body), media_type=ARROW)
-    return json_answer(studies.root_locus, body)
+    return _answer(studies.root_locus_arrow, studies.root_locus, body, accept)
 
 
 @router.post("/sensitivity", response_model=SensitivityResponse, summary="∂λ/∂d for every mode and derivative, ranked")
@@ -69,14 +81,10 @@ def sensitivity(body: SensitivityRequest) -> Response:
 
 @router.post("/uncertainty", response_model=UncertaintyResponse | UncertaintyColumnarResponse,
              summary="Monte-Carlo of the modes from derivative uncertainty",
-             responses={200: {"content": {ARROW: {"schema": {"type": "string", "format": "binary"}}},
-                              "description": "points or columnar JSON (\"format\"), or an Arrow IPC stream "
-                                             f"(Accept: {ARROW}; one row per mode and cloud sample)"}})
+             responses=_arrow_or_json("one row per mode and cloud sample"))
 def uncertainty(body: UncertaintyRequest, accept: str = Header(default="application/json")) -> Response:
     """Normal samples (independent unless correlated), one batched eigenproblem; quantiles and probabilities per mode."""
-    if ARROW in accept:
-        return Response(content=compute(studies.uncertainty_arrow, body), media_type=ARROW)
-    return json_answer(studies.uncertainty, body)
+    return _answer(studies.uncertainty_arrow, studies.uncertainty, body, accept)
 
 
 @router.post("/response", response_model=ResponseOut, summary="Time response to a control input or an initial disturbance",
