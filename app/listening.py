@@ -7,7 +7,7 @@ takes every connection then waiting (asyncio accepts up to the backlog at each w
 stays on the worker that took it. Clients that connected while one worker's loop was busy (receiving an upload's
 body, say) all went to the other, which then served every read alone while the first sat idle: the reads during a
 1M-row ingest fell to about half their rate (bench/load_test.py --phases reads: docs/benchmarks_history.md,
-Session 20).
+Session 21).
 
 ``listener`` binds a socket in the supervisor that holds the port and never listens; uvicorn hands its sockets to
 every worker it starts (or restarts) by pickling them, and this socket unpickles in the worker as a new socket of

@@ -1,7 +1,7 @@
 """The time of one complete aircraft's estimate (``app.aerodynamics.estimate``) against reading its deck
 (``parse_deck``, the raw baseline): the Navion (its deck rebuilt from tests/formats/data/real/datcom/Navion.out)
 and a wing-body-tail deck generated here (example 3's wing, body, horizontal and vertical tails at four Mach
-numbers and nine α). Each estimate from cold: the vortex lattice's caches are cleared before every run, so no run
+numbers and nine α). Each estimate from cold: the lattices' and sections' caches are cleared before every run, so no run
 reuses an earlier one's solve. Prints absolute ms, the ratio and the target (100 ms per complete aircraft).
 
 The table is measured twice, each in a process of its own: with OpenBLAS's threads as the environment leaves them,
@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from app.aerodynamics import estimate, vortex  # noqa: E402
+from app.aerodynamics import canard, estimate, sections, vortex  # noqa: E402
 from app.configurations.deck import Case, parse_deck  # noqa: E402
 from app.estimates.service import deck_reynolds  # noqa: E402
 from app.formats.datcom_echo import deck_from_output  # noqa: E402
@@ -46,9 +46,12 @@ def decks() -> dict[str, str]:
 
 
 def _cold() -> None:
-    for f in vars(vortex).values():
-        if hasattr(f, "cache_clear"):
-            f.cache_clear()
+    """Every result cache of the estimate's methods cleared (the vortex lattices', the sections' aerodynamic
+    centres, the canard's vortex table): the chart tables alone stay read, as a server keeps them."""
+    for module in (vortex, sections, canard):
+        for f in vars(module).values():
+            if hasattr(f, "cache_clear"):
+                f.cache_clear()
 
 
 def run(case: Case) -> object:
@@ -84,7 +87,7 @@ def main() -> None:
             env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
             subprocess.run([sys.executable, __file__, "--table"], check=True,
                            env=env if threads is None else {**env, "OPENBLAS_NUM_THREADS": threads})
-        print(f"\nmedian of {RUNS} runs each, every estimate from cold (the lattice caches cleared); load average "
+        print(f"\nmedian of {RUNS} runs each, every estimate from cold (the lattice and section caches cleared); load average "
               f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
         return
     threads = os.environ.get("OPENBLAS_NUM_THREADS", "OpenBLAS's default")
