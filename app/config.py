@@ -43,6 +43,10 @@ class Settings(BaseSettings):
     ingest_nice: int = Field(default=10, ge=0, le=19, description=(
         "CPU niceness the ingest processes add to their own (nice(2)): requests served during a large ingest "
         "keep the cores first; 0 leaves them at the web worker's priority"))
+    ingest_duty: float = Field(default=1.0, gt=0.0, le=1.0, description=(
+        "Share of the time an ingest spends writing: after each COPY batch (STABDB_INGEST_CHUNK_ROWS rows) it "
+        "pauses for (1/duty - 1) times the batch's write, so reads served from the same cores keep more of them "
+        "(docs/benchmarks.md, reads during an ingest); 1 writes without pausing"))
     ingest_nice_backend: bool = Field(default=False, description=(
         "Also lower the priority of the PostgreSQL backend process that runs an ingest's COPY (by its pid, "
         "setpriority(2)); only the process of this host that holds the server end of the ingest's own "

@@ -203,6 +203,15 @@ class _Written:
         return None
 
 
+def _pace(spent: float, duty: float) -> None:
+    """After a batch's write that took ``spent`` [s], pause so that writing is ``duty`` of the ingest's time
+    (STABDB_INGEST_DUTY; 1: no pause): the ingest's process and its database backend leave the cores to the reads
+    meanwhile. The pause is inside the ingest's transaction; it lengthens the ingest by (1/duty − 1) of its
+    writes."""
+    if duty < 1.0 and spent > 0.0:
+        time.sleep(spent * (1.0 / duty - 1.0))
+
+
 def _open_batch(conn: Connection, job: _Job, now: datetime) -> int:
     """The batch row comes first: on SQLite that write takes the one write lock (waiting busy_timeout for it)
     before anything is read; a read first would pin a snapshot that a writer committing meanwhile makes stale,
@@ -243,8 +252,10 @@ def _write(conn: Connection, job: _Job, batch_id: int, now: datetime, staging: b
                 if errors.total and not staging:
                     raise _Recheck
                 if encoded is not None:
+                    started = time.monotonic()
                     with db_lock:
                         writer.send(encoded)
+                    _pace(time.monotonic() - started, settings.ingest_duty)
                 if progress:
                     progress(n)
     except Exception as exc:
