@@ -97,7 +97,8 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
 
     wing_reynolds = chord_reynolds(rd, machs, wing)
     wing_slopes = section_slopes(rd, "WGSCHR", machs, "W", naca, wing_reynolds)
-    tail_slopes = slopes("HTSCHR", "H", tail) if tail is not None else ()
+    tail_reynolds = chord_reynolds(rd, machs, tail) if tail is not None else ()
+    tail_slopes = section_slopes(rd, "HTSCHR", machs, "H", naca, tail_reynolds) if tail is not None else ()
     fin_slopes = slopes("VTSCHR", "V", fin) if fin is not None else ()
     ventral_slopes = slopes("VFSCHR", "F", ventral) if ventral is not None else ()
     # the angle of attack of each surface's zero lift (reader.zero_lift), with the first Mach's section slope
@@ -134,8 +135,7 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0),
                    wing_reynolds=wing_reynolds,
                    centres=(section_centres(rd, "WGSCHR", machs, "W", naca, wing_reynolds),
-                            () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca,
-                                                                    chord_reynolds(rd, machs, tail))),
+                            () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca, tail_reynolds)),
                    arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))
 
 

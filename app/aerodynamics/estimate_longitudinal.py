@@ -81,7 +81,7 @@ def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_ra
 
 def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: WingBody, alphas_rad: tuple[float, ...],
                     wing_cd0: tuple[float, dict[str, float]] | None, t: Tables,
-                    naca: Mapping[str, str] | None = None) -> Surface | None:
+                    naca: Mapping[str, str]) -> Surface | None:
     """The longitudinal derivatives and C_L, C_m at each α of the ``i``-th Mach into ``t``: the wing-body's ``w``
     with the horizontal tail's terms behind the wing's downwash and wake (its q_H/q from the wing's C_D0,
     ``wing_cd0``: ``estimate_drag.wing_zero_lift_drag``; 4.4.1, 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4), C_L and C_m
@@ -90,7 +90,8 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
-    cm_full, cma_full = wing_body_moment_at(rd, cfg, wb, along, d, t, i, mach, naca or {})
+    cm_full, cma_full = wing_body_moment_at(rd, cfg, wb, along.curve if along is not None else None, d, t, i, mach,
+                                            naca)
     at = [int(np.argmin(np.abs(np.radians(cfg.schedule) - a))) for a in alphas_rad]
     cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)[0],
              tuple(float(cm_full[j]) for j in at))
@@ -124,7 +125,7 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     return tail_lateral
 
 
-def _wing_body(cfg: Layout, mach: float, slope: float, i: int = 0) -> PanelsOnBody:
+def _wing_body(cfg: Layout, mach: float, slope: float, i: int) -> PanelsOnBody:
     """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
     panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[0][i],
                             cfg.arcl[0])
