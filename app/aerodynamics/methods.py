@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 
 def prandtl_glauert_beta(mach: float) -> float:
     """β = √(1 − M²), subsonic only."""
@@ -156,30 +154,6 @@ def wing_yaw_stiffness_per_lift_squared(aspect: float, tan_quarter_sweep: float,
     sin = tan_quarter_sweep * cos
     bracket = cos - aspect / 2.0 - aspect ** 2 / (8.0 * cos) + 6.0 * x_bar * sin / aspect
     return 1.0 / (4.0 * math.pi * aspect) - tan_quarter_sweep / (math.pi * aspect * (aspect + 4.0 * cos)) * bracket
-
-
-def wing_height_roll(aspect: float, z_below_over_b: float, d_over_b: float) -> float:
-    """The increment of C_lβ [1/rad] of a wing-body from the wing's height on the body, DATCOM 5.2.2.1:
-    1.2 √A (z_w/b)(2d/b), z_w the distance of the wing root below the body axis and d the body's diameter there,
-    over the wing span b (positive, that is destabilising, for a low wing)."""
-    return 1.2 * math.sqrt(aspect) * z_below_over_b * 2.0 * d_over_b
-
-
-def wing_body_dihedral_increment(aspect: float, d_over_b: float) -> float:
-    """The body's increment of a wing's C_lβ/Γ [1/rad²], DATCOM 5.2.2.1: −0.0005 A (d/b)² per degree of sideslip
-    and degree of dihedral, d the body's diameter at the wing root and b the wing span."""
-    return -0.0005 * aspect * d_over_b ** 2 * (180.0 / math.pi) ** 2
-
-
-# DATCOM 5.4.1.1's chart of the empirical factor k of a vertical tail's side force against b_v/2r₁ (the tail's
-# span from the body axis over the body's depth at its quarter chord): 0.75 up to 2, 1 from 3.5, straight between.
-FIN_SPAN_FACTOR = ((2.0, 0.75), (3.5, 1.0))
-
-
-def fin_span_factor(bv_over_2r1: float) -> float:
-    """DATCOM 5.4.1.1's k for a single vertical tail on a body (FIN_SPAN_FACTOR)."""
-    (x0, k0), (x1, k1) = FIN_SPAN_FACTOR
-    return float(np.interp(bv_over_2r1, (x0, x1), (k0, k1)))
 
 
 def sidewash(sv_over_s: float, cos_quarter_sweep: float, zw_over_d: float, aspect: float) -> float:
