@@ -27,7 +27,7 @@ class Settings(BaseSettings):
     seed_dir: Path = Field(default=REPO_ROOT / "seed_data")
     frontend_dir: Path = Field(default=REPO_ROOT / "frontend")
     error_list_cap: int = Field(default=1000, ge=1, description="Errors returned per report")
-    ingest_chunk_rows: int = Field(default=16384, ge=1024, description=(
+    ingest_chunk_rows: int = Field(default=4096, ge=1024, description=(
         "Rows per ingest chunk; about four chunks are in memory at once (reading, queued, writing), so this "
         "bounds the ingest's memory"))
     spool_dir: Path | None = Field(default=None, description="Where uploads are spooled (tmp dir)")
@@ -43,10 +43,15 @@ class Settings(BaseSettings):
     ingest_nice: int = Field(default=10, ge=0, le=19, description=(
         "CPU niceness the ingest processes add to their own (nice(2)): requests served during a large ingest "
         "keep the cores first; 0 leaves them at the web worker's priority"))
-    ingest_duty: float = Field(default=1.0, gt=0.0, le=1.0, description=(
-        "Share of the time an ingest spends writing: after each COPY batch (STABDB_INGEST_CHUNK_ROWS rows) it "
-        "pauses for (1/duty - 1) times the batch's write, so reads served from the same cores keep more of them "
-        "(docs/benchmarks.md, reads during an ingest); 1 writes without pausing"))
+    ingest_duty: float = Field(default=0.33, gt=0.0, le=1.0, description=(
+        "Share of the time an ingest spends writing while other work keeps the host's cores busy "
+        "(STABDB_INGEST_BUSY_CORES): after each COPY batch (STABDB_INGEST_CHUNK_ROWS rows) it pauses for "
+        "(1/duty - 1) times the batch's write, so reads served from the same cores keep more of them "
+        "(app/ingest/pacing.py; docs/benchmarks.md, reads during an ingest); 1 writes without pausing"))
+    ingest_busy_cores: float = Field(default=0.5, ge=0.0, description=(
+        "Cores [count] the rest of the host must keep busy (/proc/stat less the ingest's own process and database "
+        "backend, over 0.2 s) for a paced ingest (STABDB_INGEST_DUTY < 1) to pause after a batch; below it the "
+        "ingest writes at full speed; 0 pauses after every batch"))
     ingest_nice_backend: bool = Field(default=False, description=(
         "Also lower the priority of the PostgreSQL backend process that runs an ingest's COPY (by its pid, "
         "setpriority(2)); only the process of this host that holds the server end of the ingest's own "

@@ -327,7 +327,8 @@ def _summary(stats: dict[str, list[float]], elapsed: float) -> tuple[float, floa
     return len(xs) / elapsed, float(np.percentile(xs, 99))
 
 
-SETTINGS = ("reuse_port", "ingest_nice", "ingest_nice_backend", "ingest_chunk_rows", "ingest_processes")
+SETTINGS = ("reuse_port", "ingest_nice", "ingest_nice_backend", "ingest_chunk_rows", "ingest_duty", "ingest_busy_cores",
+            "ingest_processes")
 
 
 def server_settings(env: dict[str, str]) -> str:

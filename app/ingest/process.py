@@ -17,8 +17,6 @@ import contextlib
 import io
 import logging
 import os
-import socket
-import struct
 from collections.abc import AsyncIterator
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -34,6 +32,7 @@ from app.db import engine_url, make_engine
 from app.errors import TooLarge
 from app.ingest.arriving import Abandoned, Arrival, ArrivingFile
 from app.ingest.options import IngestOptions
+from app.ingest.pacing import serves
 from app.ingest.reader import BLOCK
 from app.ingest.report import IngestReport
 from app.ingest.service import ingest_file
@@ -111,14 +110,14 @@ def _lower_priority() -> None:
 def _renice_backend(dbapi_conn: Any, _record: Any) -> None:
     """PostgreSQL with ``STABDB_INGEST_NICE_BACKEND``: the server process of this ingest connection (it runs the
     COPY and the index upkeep, most of an ingest's CPU) at the ingest's niceness, by its pid. Only the process of
-    this host that holds the server's end of this very connection is reniced (``_serves``): a server elsewhere (on
-    another host, or in a container with pids of its own) has no such process here, and is left alone."""
+    this host that holds the server's end of this very connection is reniced (``app.ingest.pacing.serves``): a
+    server elsewhere (on another host, or in a container with pids of its own) has no such process here."""
     try:
         with dbapi_conn.cursor() as cur:
             cur.execute("SELECT pg_backend_pid()")
             pid = int(cur.fetchone()[0])
         dbapi_conn.commit()
-        if not _serves(pid, dbapi_conn.pgconn.socket):
+        if not serves(pid, dbapi_conn.pgconn.socket):
             log.info("the ingest connection's server process is not on this host (or not visible): not reniced")
             return
         os.setpriority(os.PRIO_PROCESS, pid, get_settings().ingest_nice)
@@ -126,28 +125,6 @@ def _renice_backend(dbapi_conn: Any, _record: Any) -> None:
         with contextlib.suppress(Exception):
             dbapi_conn.rollback()
         log.warning("the ingest connection's server process was not reniced: %s", exc)
-
-
-def _serves(pid: int, fd: int) -> bool:
-    """Whether process ``pid`` of this host is the PostgreSQL backend at the other end of our connection's socket
-    ``fd``: over TCP, it holds the socket whose ports are ours swapped (/proc/net/tcp); over a Unix socket, its
-    parent is the process that listens there (SO_PEERCRED names the postmaster)."""
-    with socket.socket(fileno=os.dup(fd)) as sock:
-        if sock.family == socket.AF_UNIX:
-            peer = int(struct.unpack("3i", sock.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, 12))[0])
-            stat = Path(f"/proc/{pid}/stat").read_text()
-            return peer > 0 and int(stat.rsplit(")", 1)[1].split()[1]) == peer
-        mine, theirs = int(sock.getsockname()[1]), int(sock.getpeername()[1])
-    inodes = set()
-    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
-        with contextlib.suppress(OSError):
-            for line in Path(table).read_text().splitlines()[1:]:
-                f = line.split()
-                if int(f[1].rsplit(":", 1)[1], 16) == theirs and int(f[2].rsplit(":", 1)[1], 16) == mine:
-                    inodes.add(f"socket:[{f[9]}]")
-    if not inodes or Path(f"/proc/{pid}/comm").read_text().strip() != "postgres":
-        return False
-    return any(os.readlink(entry) in inodes for entry in Path(f"/proc/{pid}/fd").iterdir())
 
 
 def _start(url: str) -> None:

@@ -27,6 +27,7 @@ from app.ingest.cells import ErrorCollector
 from app.ingest.chunks import ChunkSource, CsvSource, ParquetSource, Pipeline, RowsSource
 from app.ingest.header import HeaderCheck, check_header, detect_shape
 from app.ingest.options import IngestOptions
+from app.ingest.pacing import pacer
 from app.ingest.reader import is_parquet, sha256_of
 from app.ingest.report import IngestReport
 from app.ingest.retry import is_transient, is_unique_violation, retrying
@@ -203,15 +204,6 @@ class _Written:
         return None
 
 
-def _pace(spent: float, duty: float) -> None:
-    """After a batch's write that took ``spent`` [s], pause so that writing is ``duty`` of the ingest's time
-    (STABDB_INGEST_DUTY; 1: no pause): the ingest's process and its database backend leave the cores to the reads
-    meanwhile. The pause is inside the ingest's transaction; it lengthens the ingest by (1/duty − 1) of its
-    writes."""
-    if duty < 1.0 and spent > 0.0:
-        time.sleep(spent * (1.0 / duty - 1.0))
-
-
 def _open_batch(conn: Connection, job: _Job, now: datetime) -> int:
     """The batch row comes first: on SQLite that write takes the one write lock (waiting busy_timeout for it)
     before anything is read; a read first would pin a snapshot that a writer committing meanwhile makes stale,
@@ -243,6 +235,7 @@ def _write(conn: Connection, job: _Job, batch_id: int, now: datetime, staging: b
     writer = BulkWriter(conn, batch_id, now, staging=staging, lock=db_lock, chunk_rows=settings.ingest_chunk_rows,
                         pairs=job.pairs)
     sweeps = suspects.SweepStats()
+    pace = pacer(conn, settings.ingest_duty, settings.ingest_busy_cores)
     total_rows = 0
     pipeline = Pipeline(validator, writer, sweeps, staging, drop)
     try:
@@ -255,7 +248,7 @@ def _write(conn: Connection, job: _Job, batch_id: int, now: datetime, staging: b
                     started = time.monotonic()
                     with db_lock:
                         writer.send(encoded)
-                    _pace(time.monotonic() - started, settings.ingest_duty)
+                    pace.after_batch(time.monotonic() - started)
                 if progress:
                     progress(n)
     except Exception as exc:
@@ -264,6 +257,8 @@ def _write(conn: Connection, job: _Job, batch_id: int, now: datetime, staging: b
         if pipeline.failed is not None and pipeline.failed is not exc and is_transient(pipeline.failed):
             raise pipeline.failed from exc
         raise
+    if pace.pauses:
+        log.info("the ingest paused %d times (%.1f s in all) for the work beside it", pace.pauses, pace.paused_s)
     return _Written(errors, writer, configs, sources, sweeps, writer.rows if errors.total == 0 else total_rows)
 
 

@@ -8,7 +8,6 @@ import os
 import time
 from collections.abc import AsyncIterator
 from pathlib import Path
-from typing import Any
 
 import anyio
 import pytest
@@ -127,23 +126,6 @@ def test_a_body_over_the_limit_is_413_and_rolled_back(seeded: Engine, tmp_path: 
         assert spool_files(tmp_path) == []
     finally:
         get_settings.cache_clear()
-
-
-def test_only_the_backend_of_this_very_connection_is_taken_for_renicing(seeded: Engine) -> None:
-    """STABDB_INGEST_NICE_BACKEND renices the process pg_backend_pid() names only when it is the one at the other
-    end of the ingest's own connection: a pid from a server elsewhere names some other process here."""
-    from sqlalchemy import text
-
-    if seeded.dialect.name != "postgresql":
-        pytest.skip("a PostgreSQL backend")
-    with seeded.connect() as a, seeded.connect() as b:
-        pid_a, pid_b = (c.execute(text("SELECT pg_backend_pid()")).scalar_one() for c in (a, b))
-        dbapi: Any = a.connection.dbapi_connection
-        fd = dbapi.pgconn.socket
-        assert process._serves(pid_a, fd)
-        if not dbapi.info.host.startswith("/"):  # over a Unix socket any backend of its postmaster passes
-            assert not process._serves(pid_b, fd)
-        assert not process._serves(os.getpid(), fd)
 
 
 def test_the_ingest_processes_run_at_a_lower_priority(seeded: Engine, tmp_path: Path,
