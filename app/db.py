@@ -159,9 +159,3 @@ async def get_read_session() -> AsyncIterator[Session]:
 def read_session_scope() -> Iterator[Session]:
     with read_session_factory()() as session:
         yield session
-
-
-
-def is_postgres(engine_or_session: Engine | Session) -> bool:
-    bind = engine_or_session.get_bind() if isinstance(engine_or_session, Session) else engine_or_session
-    return bind.dialect.name == "postgresql"

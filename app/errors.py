@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from contextvars import ContextVar
 from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, ConfigDict, Field
 
 if TYPE_CHECKING:
     from fastapi import FastAPI, Request
@@ -28,6 +28,11 @@ REQUEST_ID: ContextVar[str | None] = ContextVar("stabdb_request_id", default=Non
 
 
 class ErrorDetail(BaseModel):
+    """One entry of ``details``: what is at fault and where. An entry may carry more keys (the row of a JSON
+    body, the route parameter)."""
+
+    model_config = ConfigDict(extra="allow")
+
     field: str | None = Field(default=None, description="Field (or CSV column) at fault")
     value: Any = Field(default=None, description="The offending value, as received")
     message: str
@@ -38,7 +43,7 @@ class ErrorDetail(BaseModel):
 class ErrorBody(BaseModel):
     code: str
     message: str
-    details: list[dict[str, Any]] = Field(default_factory=list)
+    details: list[ErrorDetail] = Field(default_factory=list)
     request_id: str | None = Field(default=None, description="The request's id, as its X-Request-ID header gives it")
 
 

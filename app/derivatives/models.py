@@ -68,7 +68,7 @@ BATCH_STATUSES = ("committed", "rolled_back")
 
 class IngestBatch(Base):
     __tablename__ = "ingest_batch"
-    __table_args__ = (CheckConstraint("status IN ('committed', 'rolled_back')", name="status_known"),)
+    __table_args__ = (CheckConstraint(f"status IN ({', '.join(repr(s) for s in BATCH_STATUSES)})", name="status_known"),)
 
     id: Mapped[int] = mapped_column(primary_key=True)
     file_name: Mapped[str] = mapped_column(String(255))
