@@ -89,6 +89,18 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
     return tuple(machs), linear
 
 
+def _dihedral_break(rd: NamelistReader, cfg: Layout) -> tuple[float, float] | None:
+    """The wing's dihedral break for 5.1.2.1's figure 31, as SUBLAT takes it (lines 28869-28870, 28922-28942): a
+    straight-tapered wing (TYPE 1) with an outboard dihedral panel ($WGPLNF SSPNDD, its semispan, not zero) gives
+    (η, Γ_o), η = (SSPN − SSPNDD)/SSPN, Γ_o = DHDADO [rad] (DHDADI where not given, M29O35 line 20193); else None."""
+    sspndd = rd.array("WGPLNF", "SSPNDD", length=True)
+    if not sspndd or sspndd[0] == 0.0 or cfg.wing.planform_type != 1:
+        return None
+    outboard = rd.raw("WGPLNF", "DHDADO")
+    dihedral_out = math.radians(float(outboard)) if isinstance(outboard, float) else cfg.dihedral
+    return (cfg.wing.semispan - sspndd[0]) / cfg.wing.semispan, dihedral_out
+
+
 def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
@@ -102,7 +114,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
                    cl=w.along.lift if w.along is not None else None,
-                   partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()))
+                   dihedral_break=_dihedral_break(rd, cfg))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)

@@ -23,8 +23,7 @@ Approximations, each also in an estimate's notes when used:
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
 - a cranked wing's (TYPE 3) C_lβ by 5.1.2.1's charts of its two panels as SUBLAT takes them, with no dihedral or
   twist term (the program has none for it); on a body 5.2.2.1's increments as for a straight wing (the program
-  refers the dihedral's to S, not to the wing's area); with a dihedral break (SSPNDD, ``partial_dihedral``) the
-  sideslip vortex lattice (``vortex.sideslip``; DATCOM's figure 5.1.2.1-31 is not carried);
+  refers the dihedral's to S, not to the wing's area);
 - a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
   its sidewash takes the horizontal tail's height without its incidence;
 - a canard's main wing's C_lβ takes its lift behind the canard's vortices (a tail behind a wing: the tail alone's,
@@ -45,7 +44,6 @@ import numpy as np
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.vortex import sideslip_converged
 
 
 @dataclass(frozen=True)
@@ -63,7 +61,9 @@ class Surface:
     twist: float = 0.0
     incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
-    partial_dihedral: bool = False  # SSPNDD given: DATCOM's figure 5.1.2.1-31, not carried (the vortex lattice)
+    # SSPNDD given: (η, Γ_o), the inboard panel's span over the semispan, (SSPN − SSPNDD)/SSPN, and the outboard
+    # panel's dihedral [rad] (``dihedral`` the inboard's), for 5.1.2.1's figure 31
+    dihedral_break: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -160,25 +160,29 @@ def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
 def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray:
     """5.1.2.1's C_lβ of a surface by its charts on S and b, as SUBLAT sums them (lines 29004-29016, 29071-29073):
     straight-tapered (TYPE 1, with a break its equivalent planform; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
-    K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b); cranked
-    (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels' charts."""
+    K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b), with a
+    dihedral break (SSPNDD) figure 31's dihedral term in place of Γ (C_lβ/Γ) K_MΓ (lateral_static.partial_dihedral_roll,
+    lines 28922-28942); cranked (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels'
+    charts."""
     p, parts = surface.panel, t.parts
     if p.crank is not None and p.planform_type != 1:
         c = ls.cranked_roll(p, mach, surface.kappa, body)
         parts.update({f"Clb/CL_{tag}": c.on_body if body else c.alone, f"Clb/CL_inboard_{tag}": c.per_lift[0],
                       f"Clb/CL_outboard_{tag}": c.per_lift[1]})
         return _lift_on_reference(surface, t) * (c.on_body if body else c.alone) * p.span / t.b_ref
-    if surface.partial_dihedral:  # the lifting-surface problem 5.1.2.1's charts plot, in sideslip
-        slip = sideslip_converged(p, mach)
-        parts.update({f"Clb/CL_{tag}": slip.per_lift, f"Clb/dihedral_{tag}": slip.per_dihedral * surface.kappa})
-        own = _lift_on_reference(surface, t) * t.s_ref / p.area
-        return (own * slip.per_lift + surface.dihedral * slip.per_dihedral * surface.kappa) * t.on_reference(p)
     r = ls.wing_roll(p, mach, body)
     parts.update({f"Clb/CL_sweep_{tag}": r.per_lift_sweep, f"Clb/CL_aspect_{tag}": r.per_lift_aspect,
                   f"K_M_sweep_{tag}": r.k_m_sweep, f"K_f_{tag}": r.k_f, f"Clb/dihedral_{tag}": r.per_dihedral,
                   f"K_M_dihedral_{tag}": r.k_m_dihedral, f"dClb/twist_{tag}": r.per_twist,
                   f"Clb/CL_{tag}": r.per_lift})
-    fixed = surface.dihedral * r.per_dihedral * r.k_m_dihedral + surface.twist * p.tan_sweep(0.25) * r.per_twist
+    if surface.dihedral_break is not None:  # figure 31 in place of 29 and 30A (SUBLAT lines 28922-28942)
+        eta, outboard = surface.dihedral_break
+        dihedral, inner, whole = ls.partial_dihedral_roll(p, mach, surface.kappa, eta, surface.dihedral, outboard)
+        parts.update({f"Clb_dihedral_break_{tag}": dihedral, f"eta_dihedral_break_{tag}": eta,
+                      f"F31_inboard_{tag}": inner, f"F31_tip_{tag}": whole})
+    else:
+        dihedral = surface.dihedral * r.per_dihedral * r.k_m_dihedral
+    fixed = dihedral + surface.twist * p.tan_sweep(0.25) * r.per_twist
     return (_lift_on_reference(surface, t) * r.per_lift + fixed * p.area / t.s_ref) * p.span / t.b_ref
 
 
@@ -348,8 +352,7 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
         notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
                      "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "
                      "program has none for a cranked planform; a straight-tapered one with a break: its equivalent "
-                     "planform's charts; with a dihedral break (SSPNDD) the sideslip vortex lattice in place of "
-                     "figure 5.1.2.1-31")
+                     "planform's charts")
     if body and wing:
         notes.append("body C_Ybeta: " + (
             "4.2.1.2's potential normal force of the body's planform, K_p S_p/S (the body is given by ZU and ZL: "

@@ -229,6 +229,30 @@ def wing_roll(wing: Panel, mach: float, body: bool) -> WingRoll:
                     per_twist * DEG ** 2)
 
 
+def partial_dihedral_roll(wing: Panel, mach: float, kappa: float, eta: float, inboard: float,
+                          outboard: float) -> tuple[float, float, float]:
+    """The dihedral's C_lβ [1/rad] on the wing's area and span of a straight-tapered wing whose dihedral changes at
+    the span station η (the inboard panel's span over the semispan, (SSPN − SSPNDD)/SSPN): DATCOM 5.1.2.1's
+    figure 31 as SUBLAT takes it (lines 28922-28942), in place of figures 29 and 30A,
+
+        (κ/β) [Γ_i F(η) + Γ_o (F(1) − F(η))],  F = (β/κ)(C_lβ/Γ) of a dihedral from the root to η,
+
+    F [1/deg of β, per rad of Γ] read at the taper, βA/κ, the compressible quarter-chord sweep atan(tan Λ_c/4/β)
+    and η; κ = c_lα,M/2π the program's (``kappa``/β of 4.1.3.2's κ here), Γ_i, Γ_o the inboard and outboard
+    dihedral [rad]. Returns the term, F(η) and F(1) (SUBLAT's STB(64), STB(65))."""
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    k = kappa / beta  # c_lα,M / 2π
+    sweep = math.degrees(math.atan(wing.tan_sweep(0.25) / beta))
+    f = chart("5.1.2.1-31_dClb_partial_dihedral")
+
+    def at(station: float) -> float:
+        return f(wing.taper, beta * wing.aspect / k, sweep, station, below=(CLAMP, LINEAR, CLAMP, CLAMP),
+                 above=(CLAMP, LINEAR, QUADRATIC, QUADRATIC))
+
+    inner, whole = at(eta), at(1.0)
+    return DEG * k / beta * (inboard * inner + outboard * (whole - inner)), inner, whole
+
+
 def body_flow_factor(wing: Panel) -> float:
     """K_f of DATCOM 5.2.2.1 (figure 5.2.2.1-26, SUBLAT lines 29065-29068) at A/cos Λ_c/2 (a cranked wing's
     equivalent sweep) and l_f/b, l_f from the nose (the deck's x = 0) to the half chord of the wing's tip (M29O35

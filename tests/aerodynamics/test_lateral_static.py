@@ -131,6 +131,23 @@ def test_cranked_wing_on_a_body_as_datcom() -> None:
     assert close(p["dClb_dihedral_body"] + p["dClb_wing_height"], (d["STB", 13] + d["STB", 14]) * DEG, 0.01)
 
 
+def test_a_dihedral_break_takes_figure_31_as_datcom() -> None:
+    """The ASW-20's wing (SSPNDD: 3° of dihedral inboard and outboard of the break at 63 % of the semispan): 5.1.2.1's
+    figure 31 in place of 29 and 30A, read at the inboard panel's span station STB(2) and at the tip (STB(64),
+    STB(65)), its dihedral term (κ/β) [Γ_i F(η) + Γ_o (F(1) − F(η))] with the program's κ = STB(7) [1/deg of β],
+    and the complete aircraft's C_lβ BWHV(181...) [1/deg]."""
+    p, lat = parts("asw20_total_dump")
+    d = dump("asw20_total_dump")
+    assert close(p["eta_dihedral_break_wing"], d["STB", 2], 1e-4)
+    assert close(p["F31_inboard_wing"], d["STB", 64], 0.002)
+    assert close(p["F31_tip_wing"], d["STB", 65], 0.002)
+    beta, dihedral = math.sqrt(1.0 - 0.1 ** 2), math.radians(3.0)
+    term = d["STB", 7] / beta * (dihedral * d["STB", 64] + dihedral * (d["STB", 65] - d["STB", 64]))
+    assert close(p["Clb_dihedral_break_wing"], term * DEG, 0.01)  # the section slope ours, 0.5 % from the program's
+    for j, ours in enumerate(lat["Cl_beta"]):
+        assert close(ours, d["BWHV", 181 + j] * DEG, 0.02), j
+
+
 def test_example_3_totals_as_datcom() -> None:
     """Example 3 (wing, body, fin on the body with the horizontal tail at its root): C_Yβ and C_nβ the sums DATCOM
     printed (BW + VT), the same at every α."""
