@@ -159,7 +159,7 @@ def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
 
 def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray:
     """5.1.2.1's C_lβ of a surface by its charts on S and b, as SUBLAT sums them (lines 29004-29016, 29071-29073):
-    straight-tapered (TYPE 1, with a break its equivalent planform; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
+    straight-tapered (TYPE 1, with a break its inboard panel's sweep; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
     K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b), with a
     dihedral break (SSPNDD) figure 31's dihedral term in place of Γ (C_lβ/Γ) K_MΓ (lateral_static.partial_dihedral_roll,
     lines 28922-28942); cranked (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels'
@@ -182,7 +182,7 @@ def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -
                       f"F31_inboard_{tag}": inner, f"F31_tip_{tag}": whole})
     else:
         dihedral = surface.dihedral * r.per_dihedral * r.k_m_dihedral
-    fixed = dihedral + surface.twist * p.tan_sweep(0.25) * r.per_twist
+    fixed = dihedral + surface.twist * r.tan_quarter * r.per_twist
     return (_lift_on_reference(surface, t) * r.per_lift + fixed * p.area / t.s_ref) * p.span / t.b_ref
 
 
@@ -351,8 +351,8 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
     if cranked:
         notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
                      "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "
-                     "program has none for a cranked planform; a straight-tapered one with a break: its equivalent "
-                     "planform's charts")
+                     "program has none for a cranked planform; a straight-tapered one with a break: the charts at its "
+                     "inboard panel's sweep, as the program reads them")
     if body and wing:
         notes.append("body C_Ybeta: " + (
             "4.2.1.2's potential normal force of the body's planform, K_p S_p/S (the body is given by ZU and ZL: "

@@ -188,7 +188,8 @@ def body_yaw_moment_chart(body: Body, depths: tuple[float, ...], x_cg: float, re
 class WingRoll:
     """The chart factors of a straight-tapered wing's C_lβ, DATCOM 5.1.2.1 and 5.2.2.1: (C_lβ/C_L) of sweep
     (figure 27) and of aspect ratio (28B) [1/rad], K_MΛ (28A), K_f (5.2.2.1-26, 1 without a body), C_lβ/Γ (29)
-    [1/rad²] and K_MΓ (30A), the twist term ΔC_lβ/(θ tan Λ_c/4) (30B) [1/rad²]."""
+    [1/rad²] and K_MΓ (30A), the twist term ΔC_lβ/(θ tan Λ_c/4) (30B) [1/rad²], and the tan Λ_c/4 that term and
+    figure 31 take (the inboard panel's, as the charts' sweep: :func:`inboard_tan_sweep`)."""
 
     per_lift_sweep: float
     per_lift_aspect: float
@@ -197,6 +198,7 @@ class WingRoll:
     per_dihedral: float
     k_m_dihedral: float
     per_twist: float
+    tan_quarter: float
 
     @property
     def per_lift(self) -> float:
@@ -204,13 +206,23 @@ class WingRoll:
         return self.per_lift_sweep * self.k_m_sweep * self.k_f + self.per_lift_aspect
 
 
+def inboard_tan_sweep(wing: Panel, chord_fraction: float) -> float:
+    """tan Λ at ``chord_fraction`` of the chord as SUBLAT reads 5.1.2.1's charts for a straight-tapered wing (TYPE 1):
+    the inboard panel's (WTGEOM's A(64...75), the root to the break), the wing's own without a break."""
+    if wing.crank is not None and wing.planform_type == 1:
+        return wing.panel_tan_sweeps(chord_fraction)[0]
+    return wing.tan_sweep(chord_fraction)
+
+
 def wing_roll(wing: Panel, mach: float, body: bool) -> WingRoll:
     """The factors of :class:`WingRoll` for ``wing`` (theoretical planform) at ``mach``, as SUBLAT looks them up
     (lines 28975-29014, 29057-29061): by the taper, aspect ratio and half-chord sweep Λ (figure 27 and 29 at |Λ|,
     figure 27's value made positive for a negative Λ as the program does); K_MΛ and K_MΓ at A/cos Λ and M cos Λ;
-    K_f at A/cos Λ and l_f/b, l_f from the nose (the deck's x = 0) to the half chord of the wing's tip."""
+    K_f at A/cos Λ and l_f/b, l_f from the nose (the deck's x = 0) to the half chord of the wing's tip. With a break,
+    Λ of figures 27, 28A, 29, 30A and the twist term's Λ_c/4 are the inboard panel's (A(70), A(73), A(68): the SenecaII's
+    14.3° at the half chord where its equivalent planform's is 5.9°), K_f's the equivalent planform's (A(49))."""
     taper, aspect = wing.taper, wing.aspect
-    sweep_half = math.degrees(math.atan(wing.tan_sweep(0.5)))
+    sweep_half = math.degrees(math.atan(inboard_tan_sweep(wing, 0.5)))
     cos_half = math.cos(math.radians(sweep_half))
     sweep_term = chart("5.1.2.1-27_Clb_over_CL_sweep")(taper, aspect, abs(sweep_half), below=(CLAMP, CLAMP, LINEAR),
                                                        above=(CLAMP, QUADRATIC, QUADRATIC))
@@ -226,7 +238,7 @@ def wing_roll(wing: Panel, mach: float, body: bool) -> WingRoll:
     per_twist = chart("5.1.2.1-30B_dClb_twist")(taper, aspect, below=(CLAMP, QUADRATIC), above=(CLAMP, QUADRATIC))
     k_f = body_flow_factor(wing) if body else 1.0
     return WingRoll(sweep_term * DEG, aspect_term * DEG, k_m, k_f, per_dihedral * DEG ** 2, k_m_dihedral,
-                    per_twist * DEG ** 2)
+                    per_twist * DEG ** 2, inboard_tan_sweep(wing, 0.25))
 
 
 def partial_dihedral_roll(wing: Panel, mach: float, kappa: float, eta: float, inboard: float,
@@ -242,7 +254,7 @@ def partial_dihedral_roll(wing: Panel, mach: float, kappa: float, eta: float, in
     dihedral [rad]. Returns the term, F(η) and F(1) (SUBLAT's STB(64), STB(65))."""
     beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
     k = kappa / beta  # c_lα,M / 2π
-    sweep = math.degrees(math.atan(wing.tan_sweep(0.25) / beta))
+    sweep = math.degrees(math.atan(inboard_tan_sweep(wing, 0.25) / beta))
     f = chart("5.1.2.1-31_dClb_partial_dihedral")
 
     def at(station: float) -> float:

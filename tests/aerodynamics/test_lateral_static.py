@@ -148,6 +148,20 @@ def test_a_dihedral_break_takes_figure_31_as_datcom() -> None:
         assert close(ours, d["BWHV", 181 + j] * DEG, 0.02), j
 
 
+def test_a_straight_wing_with_a_break_reads_the_charts_at_its_inboard_panels_sweep() -> None:
+    """The Seneca II's wing (TYPE 1, its trailing edge broken at 24 % of the semispan): figures 27, 28A, 29 and 30A
+    read at the inboard panel's half-chord sweep A(70) = 14.3° (its equivalent planform's is 5.9°) and the twist
+    term at its quarter-chord sweep, as SUBLAT does (STB(68), STB(71), STB(67), STB(66), STB(69)); K_f at the
+    equivalent planform's (STB(8))."""
+    p, d = parts("senecaii_total_dump")[0], dump("senecaii_total_dump")
+    assert close(p["Clb/CL_sweep_wing"], d["STB", 68] * DEG, 0.002)
+    assert close(p["K_M_sweep_wing"], d["STB", 71], 0.002)
+    assert close(p["Clb/dihedral_wing"], d["STB", 67] * DEG ** 2, 0.002)
+    assert close(p["K_M_dihedral_wing"], d["STB", 66], 0.002)
+    assert close(p["dClb/twist_wing"], d["STB", 69] * DEG ** 2, 0.002)
+    assert close(p["K_f_wing"], d["STB", 8], 0.002)
+
+
 def test_example_3_totals_as_datcom() -> None:
     """Example 3 (wing, body, fin on the body with the horizontal tail at its root): C_Yβ and C_nβ the sums DATCOM
     printed (BW + VT), the same at every α."""
