@@ -113,7 +113,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
-                   cl=w.along.lift if w.along is not None else None,
+                   cl=t.per_alpha["CL_WB"],  # the wing-body's C_L as printed, as SUBLAT's C_lβ takes it (BW(21...))
                    dihedral_break=_dihedral_break(rd, cfg))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)

@@ -95,6 +95,7 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     at = [int(np.argmin(np.abs(np.radians(cfg.schedule) - a))) for a in alphas_rad]
     cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)[0],
              tuple(float(cm_full[j]) for j in at))
+    t.per_alpha["CL_WB"] = cl_cm[0]  # the wing-body's C_L (without the tail's): C_lβ's, SUBLAT's BW(21...)
     if cfg.tail is not None:
         tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
                                                      None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)

@@ -262,9 +262,11 @@ def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, 
         z_root = ls.wing_root_below_axis(w, wing.incidence)
         dihedral_term, height_term = ls.wing_body_roll_increments(w, wing.dihedral, z_root)
         scale = t.on_reference(w)
+        # a cranked wing's dihedral increment on S, not on the wing's area (SUBLAT's EPART = STB(13), line 29075)
+        cranked = w.crank is not None and w.planform_type != 1
         parts["dClb_wing_height"] = height_term * scale
-        parts["dClb_dihedral_body"] = dihedral_term * scale
-        t.cl = t.cl + (dihedral_term + height_term) * scale
+        parts["dClb_dihedral_body"] = dihedral_term * (w.span / t.b_ref if cranked else scale)
+        t.cl = t.cl + parts["dClb_wing_height"] + parts["dClb_dihedral_body"]
 
 
 def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body | None, tail: Surface | None,
