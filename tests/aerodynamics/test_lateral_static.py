@@ -229,3 +229,26 @@ def test_wing_yaw_stiffness_as_datcom() -> None:
     d = dump("ex3_case1_dump")
     assert m.wing_yaw_stiffness_per_lift_squared(3.98406, 1.0, 0.0) / DEG == pytest.approx(d["STB", 77], rel=1e-4)
     assert wing_yaw_mach_factor(3.98406, math.sqrt(0.5), 0.0) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("name", ("wing-body-02", "wing-body-03", "wing-body-06", "wing-body-09", "wing-body-17",
+                                  "wing-body-23"))
+def test_a_wing_bodys_rolling_moment_in_sideslip_along_its_lift_as_datcom_printed(name: str) -> None:
+    """The wing-body's C_lβ is SUBLAT's BW(21...) (its printed C_L) times C_lβ/C_L plus the constant terms (line
+    29082): against the printed table, our C_lβ over our C_L has the slope and intercept of DATCOM's printed CLB over
+    its printed CL, whatever our C_L's own error (the cranked wing-body-03, -06 and -23 lift from the section's zero
+    lift, DATCOM's from α = 0)."""
+    deck = acc.RUNS / "wing-body" / f"{name}.inp"
+    [result] = acc.compare_print("wing-body", name, acc.read_text(deck.with_suffix(".out")), deck.read_text())
+    mach = result.machs[0]
+    by = {(p.name, p.alpha_deg): p for p in result.points if p.mach == mach}
+    alphas = sorted(a for n, a in by if n == "Cl_beta" and ("CL", a) in by)
+    assert len(alphas) >= 5
+    fits = []
+    for side in ("datcom", "ours"):
+        cl = [getattr(by["CL", a], side) for a in alphas]
+        clb = [getattr(by["Cl_beta", a], side) for a in alphas]
+        fits.append(np.polyfit(cl, clb, 1))
+    (slope_d, icpt_d), (slope_o, icpt_o) = fits
+    assert slope_o == pytest.approx(slope_d, rel=0.005)
+    assert icpt_o == pytest.approx(icpt_d, abs=2e-4)
