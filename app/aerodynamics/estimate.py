@@ -27,7 +27,7 @@ from app.aerodynamics.body_tail import estimate_body_tail
 from app.aerodynamics.buildup import assemble
 from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lift_drag
-from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at
+from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
 from app.aerodynamics.lateral import Surface
@@ -110,6 +110,8 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     wake = cfg.tail is not None and not cfg.canard
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
+    if tail is not None:  # its C_lβ along the tail alone's lift, as SUBLAT's HT(21...)
+        tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),

@@ -10,11 +10,13 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
+from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.estimate_drag import double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
@@ -30,6 +32,35 @@ from app.aerodynamics.rotary import (
 )
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
+from app.aerodynamics.wing_lift import panel_section, wing_lift, wing_stall
+
+
+def tail_alone_lift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
+                    alphas_rad: tuple[float, ...]) -> tuple[float, ...] | None:
+    """The horizontal tail alone's C_L on S at each α (a canard's main wing's too), as SUBLAT's second pass takes it
+    for the tail's C_lβ (HT(21...), DATCOM's tail as a wing alone): its exposed panels' lift in the free stream from
+    the tail's zero lift (its incidence included), along 4.1.3.3 up to 4.1.3.4's maximum where its section's Δy and
+    c_lmax are known ($HTSCHR DELTAY, CLMAX or the NACA H card), else 4.1.3.2's straight line, as the wing's own
+    (``estimate_longitudinal``; DATCOM's WING(21...) of a wing on a body is its exposed panels' lift likewise);
+    None without a tail."""
+    tail = cfg.tail
+    if tail is None:
+        return None
+    e = tail.exposed()
+    slope = m.lift_curve_slope(e.aspect, mach, cfg.tail_slopes[i], e.tan_sweep(0.5))
+    alphas = np.asarray(alphas_rad)
+    clmax = rd.array("HTSCHR", "CLMAX")
+    deltay = rd.raw("HTSCHR", "DELTAY")
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("H"),
+                            chord_reynolds(rd, (mach,), tail)[0]) if tail.planform_type == 1 else None
+    if section is None:
+        lift = slope * (alphas - cfg.zero_h)
+    else:
+        stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope,
+                           cfg.zero_h, cfg.arcl[1])
+        lift = wing_lift(stall, slope, cfg.zero_h, alphas)
+    return tuple(float(x) * e.area / cfg.ref.s_ref for x in lift)
 
 
 def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],

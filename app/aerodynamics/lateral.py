@@ -26,8 +26,9 @@ Approximations, each also in an estimate's notes when used:
   refers the dihedral's to S, not to the wing's area);
 - a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
   its sidewash takes the horizontal tail's height without its incidence;
-- a canard's main wing's C_lβ takes its lift behind the canard's vortices (a tail behind a wing: the tail alone's,
-  as DATCOM's);
+- the horizontal tail's C_lβ (a canard's main wing's too) takes the tail alone's lift, its exposed panels' in the
+  free stream (``Surface.cl``, the estimate's), as DATCOM's HT(21...); of a tail of low aspect ratio for 4.1.3.4
+  linear (DATCOM's low-aspect-ratio lift along α is not written);
 - each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
   α = 0 is otherwise not in C_lβ.
 
@@ -218,10 +219,12 @@ def _tail_terms(tail: Surface, mach: float, wing: Surface | None, t: _Sums) -> N
         t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
                                                  alone * (float(t.alpha[0]) - tail.alpha_zero))
         t.cy = t.cy + t.parts["CYb_H"]
-    # behind a wing, the tail alone's lift, as DATCOM adds HT(181...) (its C_L without the downwash) to the
-    # wing-body's; a canard's main wing (the larger surface behind) keeps its lift behind the canard's vortices
+    # the tail alone's lift (its ``cl``, the estimate's: its exposed panels' in the free stream, along 4.1.3.3), as
+    # DATCOM adds HT(181...) (HT(21...) its C_L without the downwash) to the wing-body's, a canard's main wing's too;
+    # without it, behind a wing 4.1.3.2's straight line in the free stream, a canard's main wing its own lift
     behind = wing is not None and h.area <= wing.panel.area
-    free = replace(tail, cl=tuple(float(x) for x in alone * (t.alpha - tail.alpha_zero))) if behind else tail
+    free = tail if tail.cl is not None or not behind else replace(
+        tail, cl=tuple(float(x) for x in alone * (t.alpha - tail.alpha_zero)))
     t.cl = t.cl + _chart_roll(free, mach, False, t, "tail")
     t.sections += [] if wing is not None else ["5.1.2.1"]
 
@@ -348,8 +351,9 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
                      + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
                         "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
                         if wing and horizontal else "")
-                     + ("; the horizontal tail's lift the tail alone's, in the free stream, as DATCOM's (a canard's "
-                        "main wing: behind the canard's vortices)" if horizontal else ""))
+                     + ("; the horizontal tail's lift (a canard's main wing's too) the tail alone's, its exposed "
+                        "panels' in the free stream along 4.1.3.3 where its section is known, as DATCOM's HT(21...)"
+                        if horizontal else ""))
     if cranked:
         notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
                      "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "

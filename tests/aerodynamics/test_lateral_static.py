@@ -15,8 +15,11 @@ import pytest
 from app.aerodynamics import estimate
 from app.aerodynamics import methods as m
 from app.aerodynamics.charts import chart
+from app.aerodynamics.estimate_lateral import tail_alone_lift
+from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
+from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
 from tests.helpers import datcom_accuracy as acc
@@ -252,3 +255,22 @@ def test_a_wing_bodys_rolling_moment_in_sideslip_along_its_lift_as_datcom_printe
     (slope_d, icpt_d), (slope_o, icpt_o) = fits
     assert slope_o == pytest.approx(slope_d, rel=0.005)
     assert icpt_o == pytest.approx(icpt_d, abs=2e-4)
+
+
+@pytest.mark.parametrize(("name", "highest"), (("navion_total_dump", 20.0), ("citation_tail_dump", 14.0),
+                                               ("asw20_total_dump", 4.0), ("senecaii_total_dump", 18.0)))
+def test_the_horizontal_tails_rolling_moment_takes_the_tail_alones_lift_as_datcom(name: str, highest: float) -> None:
+    """The horizontal tail's C_lβ lift is the tail alone's, SUBLAT's HT(21...): its exposed panels' in the free
+    stream from its zero lift (its incidence in), along 4.1.3.3 to 4.1.3.4's maximum, as DATCOM's WING(21...) of a
+    wing on a body, within 0.5 % (or 2e-4) up to the α where the program's post-stall branch, not written, takes
+    over."""
+    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    naca = {c.surface: c.designation for c in case.naca}
+    machs, alphas = rd.array("FLTCON", "MACH") or (), rd.array("FLTCON", "ALSCHD") or ()
+    ours = tail_alone_lift(rd, layout(rd, machs, naca), 0, machs[0], naca, tuple(math.radians(a) for a in alphas))
+    assert ours is not None
+    d = dump(name)
+    for j, (a, x) in enumerate(zip(alphas, ours, strict=True)):
+        if abs(a) <= highest:
+            assert x == pytest.approx(d["HT", 21 + j], rel=0.005, abs=2e-4), a

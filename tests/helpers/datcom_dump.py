@@ -15,6 +15,6 @@ def dump(name: str) -> dict[tuple[str, int], float]:
     """The first value each dumped array element took in ``latstat/<name>.out``."""
     text = (LATSTAT / f"{name}.out").read_text()
     out: dict[tuple[str, int], float] = {}
-    for hit in re.finditer(r"\b(STBH|STB|BWHV|BWH|BW|VT|VF|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
+    for hit in re.finditer(r"\b(STBH|STB|BWHV|BWH|BW|VT|VF|HT|BODY|BD)\(\s*(\d+)\)=\s*(\S+)", text):
         out.setdefault((hit.group(1), int(hit.group(2))), float(hit.group(3)))
     return out
