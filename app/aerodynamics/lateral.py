@@ -347,12 +347,13 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
         notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: DATCOM 5.1.2.1's "
                      "charts as Digital DATCOM reads them (sweep, aspect ratio, dihedral, twist, K_MΛ, K_MΓ, and "
                      "5.2.2.1's K_f on a body), with the wing's C_L the estimate's (along 4.1.3.3 where noted, as "
-                     "DATCOM's sum takes its own), the tail's linear from its zero lift"
+                     "DATCOM's sum takes its own)"
                      + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
                         "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
                         if wing and horizontal else "")
                      + ("; the horizontal tail's lift (a canard's main wing's too) the tail alone's, its exposed "
-                        "panels' in the free stream along 4.1.3.3 where its section is known, as DATCOM's HT(21...)"
+                        "panels' in the free stream along 4.1.3.3 where its section is known and its aspect ratio "
+                        "high for 4.1.3.4 (else straight), as DATCOM's HT(21...)"
                         if horizontal else ""))
     if cranked:
         notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
