@@ -27,7 +27,7 @@ from app.aerodynamics.body_tail import estimate_body_tail
 from app.aerodynamics.buildup import assemble
 from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lift_drag
-from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at
+from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
 from app.aerodynamics.lateral import Surface
@@ -89,6 +89,18 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
     return tuple(machs), linear
 
 
+def _dihedral_break(rd: NamelistReader, cfg: Layout) -> tuple[float, float] | None:
+    """The wing's dihedral break for 5.1.2.1's figure 31, as SUBLAT takes it (lines 28869-28870, 28922-28942): a
+    straight-tapered wing (TYPE 1) with an outboard dihedral panel ($WGPLNF SSPNDD, its semispan, not zero) gives
+    (η, Γ_o), η = (SSPN − SSPNDD)/SSPN, Γ_o = DHDADO [rad] (DHDADI where not given, M29O35 line 20193); else None."""
+    sspndd = rd.array("WGPLNF", "SSPNDD", length=True)
+    if not sspndd or sspndd[0] == 0.0 or cfg.wing.planform_type != 1:
+        return None
+    outboard = rd.raw("WGPLNF", "DHDADO")
+    dihedral_out = math.radians(float(outboard)) if isinstance(outboard, float) else cfg.dihedral
+    return (cfg.wing.semispan - sspndd[0]) / cfg.wing.semispan, dihedral_out
+
+
 def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
@@ -98,11 +110,13 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     wake = cfg.tail is not None and not cfg.canard
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
+    if tail is not None:  # its C_lβ along the tail alone's lift, as SUBLAT's HT(21...)
+        tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
-                   cl=w.along.lift if w.along is not None else None,
-                   partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()))
+                   cl=t.per_alpha["CL_WB"],  # the wing-body's C_L as printed, as SUBLAT's C_lβ takes it (BW(21...))
+                   dihedral_break=_dihedral_break(rd, cfg))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)

@@ -23,12 +23,12 @@ Approximations, each also in an estimate's notes when used:
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
 - a cranked wing's (TYPE 3) C_lβ by 5.1.2.1's charts of its two panels as SUBLAT takes them, with no dihedral or
   twist term (the program has none for it); on a body 5.2.2.1's increments as for a straight wing (the program
-  refers the dihedral's to S, not to the wing's area); with a dihedral break (SSPNDD, ``partial_dihedral``) the
-  sideslip vortex lattice (``vortex.sideslip``; DATCOM's figure 5.1.2.1-31 is not carried);
+  refers the dihedral's to S, not to the wing's area);
 - a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
   its sidewash takes the horizontal tail's height without its incidence;
-- a canard's main wing's C_lβ takes its lift behind the canard's vortices (a tail behind a wing: the tail alone's,
-  as DATCOM's);
+- the horizontal tail's C_lβ (a canard's main wing's too) takes the tail alone's lift, its exposed panels' in the
+  free stream (``Surface.cl``, the estimate's), as DATCOM's HT(21...); of a tail of low aspect ratio for 4.1.3.4
+  linear (DATCOM's low-aspect-ratio lift along α is not written);
 - each surface lifts from zero at α = 0 unless its zero-lift angle is given (``alpha_zero``): camber's lift at
   α = 0 is otherwise not in C_lβ.
 
@@ -45,7 +45,6 @@ import numpy as np
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.vortex import sideslip_converged
 
 
 @dataclass(frozen=True)
@@ -63,7 +62,9 @@ class Surface:
     twist: float = 0.0
     incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
-    partial_dihedral: bool = False  # SSPNDD given: DATCOM's figure 5.1.2.1-31, not carried (the vortex lattice)
+    # SSPNDD given: (η, Γ_o), the inboard panel's span over the semispan, (SSPN − SSPNDD)/SSPN, and the outboard
+    # panel's dihedral [rad] (``dihedral`` the inboard's), for 5.1.2.1's figure 31
+    dihedral_break: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -159,26 +160,30 @@ def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
 
 def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray:
     """5.1.2.1's C_lβ of a surface by its charts on S and b, as SUBLAT sums them (lines 29004-29016, 29071-29073):
-    straight-tapered (TYPE 1, with a break its equivalent planform; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
-    K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b); cranked
-    (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels' charts."""
+    straight-tapered (TYPE 1, with a break its inboard panel's sweep; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
+    K_f + (C_lβ/C_L)_A] (b_w/b) + [Γ (C_lβ/Γ) K_MΓ + θ tan Λ_c/4 ΔC_lβ/(θ tan Λ_c/4)] (S_w b_w)/(S b), with a
+    dihedral break (SSPNDD) figure 31's dihedral term in place of Γ (C_lβ/Γ) K_MΓ (lateral_static.partial_dihedral_roll,
+    lines 28922-28942); cranked (TYPE 3; lateral_static.cranked_roll), C_L (C_lβ/C_L) (b_w/b) of its two panels'
+    charts."""
     p, parts = surface.panel, t.parts
     if p.crank is not None and p.planform_type != 1:
         c = ls.cranked_roll(p, mach, surface.kappa, body)
         parts.update({f"Clb/CL_{tag}": c.on_body if body else c.alone, f"Clb/CL_inboard_{tag}": c.per_lift[0],
                       f"Clb/CL_outboard_{tag}": c.per_lift[1]})
         return _lift_on_reference(surface, t) * (c.on_body if body else c.alone) * p.span / t.b_ref
-    if surface.partial_dihedral:  # the lifting-surface problem 5.1.2.1's charts plot, in sideslip
-        slip = sideslip_converged(p, mach)
-        parts.update({f"Clb/CL_{tag}": slip.per_lift, f"Clb/dihedral_{tag}": slip.per_dihedral * surface.kappa})
-        own = _lift_on_reference(surface, t) * t.s_ref / p.area
-        return (own * slip.per_lift + surface.dihedral * slip.per_dihedral * surface.kappa) * t.on_reference(p)
     r = ls.wing_roll(p, mach, body)
     parts.update({f"Clb/CL_sweep_{tag}": r.per_lift_sweep, f"Clb/CL_aspect_{tag}": r.per_lift_aspect,
                   f"K_M_sweep_{tag}": r.k_m_sweep, f"K_f_{tag}": r.k_f, f"Clb/dihedral_{tag}": r.per_dihedral,
                   f"K_M_dihedral_{tag}": r.k_m_dihedral, f"dClb/twist_{tag}": r.per_twist,
                   f"Clb/CL_{tag}": r.per_lift})
-    fixed = surface.dihedral * r.per_dihedral * r.k_m_dihedral + surface.twist * p.tan_sweep(0.25) * r.per_twist
+    if surface.dihedral_break is not None:  # figure 31 in place of 29 and 30A (SUBLAT lines 28922-28942)
+        eta, outboard = surface.dihedral_break
+        dihedral, inner, whole = ls.partial_dihedral_roll(p, mach, surface.kappa, eta, surface.dihedral, outboard)
+        parts.update({f"Clb_dihedral_break_{tag}": dihedral, f"eta_dihedral_break_{tag}": eta,
+                      f"F31_inboard_{tag}": inner, f"F31_tip_{tag}": whole})
+    else:
+        dihedral = surface.dihedral * r.per_dihedral * r.k_m_dihedral
+    fixed = dihedral + surface.twist * r.tan_quarter * r.per_twist
     return (_lift_on_reference(surface, t) * r.per_lift + fixed * p.area / t.s_ref) * p.span / t.b_ref
 
 
@@ -214,10 +219,12 @@ def _tail_terms(tail: Surface, mach: float, wing: Surface | None, t: _Sums) -> N
         t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
                                                  alone * (float(t.alpha[0]) - tail.alpha_zero))
         t.cy = t.cy + t.parts["CYb_H"]
-    # behind a wing, the tail alone's lift, as DATCOM adds HT(181...) (its C_L without the downwash) to the
-    # wing-body's; a canard's main wing (the larger surface behind) keeps its lift behind the canard's vortices
+    # the tail alone's lift (its ``cl``, the estimate's: its exposed panels' in the free stream, along 4.1.3.3), as
+    # DATCOM adds HT(181...) (HT(21...) its C_L without the downwash) to the wing-body's, a canard's main wing's too;
+    # without it, behind a wing 4.1.3.2's straight line in the free stream, a canard's main wing its own lift
     behind = wing is not None and h.area <= wing.panel.area
-    free = replace(tail, cl=tuple(float(x) for x in alone * (t.alpha - tail.alpha_zero))) if behind else tail
+    free = tail if tail.cl is not None or not behind else replace(
+        tail, cl=tuple(float(x) for x in alone * (t.alpha - tail.alpha_zero)))
     t.cl = t.cl + _chart_roll(free, mach, False, t, "tail")
     t.sections += [] if wing is not None else ["5.1.2.1"]
 
@@ -258,9 +265,11 @@ def _body_terms(body: Body, k2k1: float, wing: Surface | None, with_tail: bool, 
         z_root = ls.wing_root_below_axis(w, wing.incidence)
         dihedral_term, height_term = ls.wing_body_roll_increments(w, wing.dihedral, z_root)
         scale = t.on_reference(w)
+        # a cranked wing's dihedral increment on S, not on the wing's area (SUBLAT's EPART = STB(13), line 29075)
+        cranked = w.crank is not None and w.planform_type != 1
         parts["dClb_wing_height"] = height_term * scale
-        parts["dClb_dihedral_body"] = dihedral_term * scale
-        t.cl = t.cl + (dihedral_term + height_term) * scale
+        parts["dClb_dihedral_body"] = dihedral_term * (w.span / t.b_ref if cranked else scale)
+        t.cl = t.cl + parts["dClb_wing_height"] + parts["dClb_dihedral_body"]
 
 
 def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body | None, tail: Surface | None,
@@ -338,18 +347,19 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
         notes.append(f"C_lbeta of the {'wing and horizontal tail' if wing else 'horizontal tail'}: DATCOM 5.1.2.1's "
                      "charts as Digital DATCOM reads them (sweep, aspect ratio, dihedral, twist, K_MΛ, K_MΓ, and "
                      "5.2.2.1's K_f on a body), with the wing's C_L the estimate's (along 4.1.3.3 where noted, as "
-                     "DATCOM's sum takes its own), the tail's linear from its zero lift"
+                     "DATCOM's sum takes its own)"
                      + ("; the horizontal tail's side force 5.1.1.1's of a surface alone (with Digital DATCOM's "
                         "Mach factor on its dihedral term) at the schedule's first α, added to the wing-body's"
                         if wing and horizontal else "")
-                     + ("; the horizontal tail's lift the tail alone's, in the free stream, as DATCOM's (a canard's "
-                        "main wing: behind the canard's vortices)" if horizontal else ""))
+                     + ("; the horizontal tail's lift (a canard's main wing's too) the tail alone's, its exposed "
+                        "panels' in the free stream along 4.1.3.3 where its section is known and its aspect ratio "
+                        "high for 4.1.3.4 (else straight), as DATCOM's HT(21...)"
+                        if horizontal else ""))
     if cranked:
         notes.append("C_lbeta of a cranked surface: 5.1.2.1's charts of its inboard and outboard panels as Digital "
                      "DATCOM takes them (with a body K_f on their sweep terms), no dihedral or twist term, as the "
-                     "program has none for a cranked planform; a straight-tapered one with a break: its equivalent "
-                     "planform's charts; with a dihedral break (SSPNDD) the sideslip vortex lattice in place of "
-                     "figure 5.1.2.1-31")
+                     "program has none for a cranked planform; a straight-tapered one with a break: the charts at its "
+                     "inboard panel's sweep, as the program reads them")
     if body and wing:
         notes.append("body C_Ybeta: " + (
             "4.2.1.2's potential normal force of the body's planform, K_p S_p/S (the body is given by ZU and ZL: "

@@ -15,8 +15,11 @@ import pytest
 from app.aerodynamics import estimate
 from app.aerodynamics import methods as m
 from app.aerodynamics.charts import chart
+from app.aerodynamics.estimate_lateral import tail_alone_lift
+from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
+from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
 from tests.helpers import datcom_accuracy as acc
@@ -131,6 +134,37 @@ def test_cranked_wing_on_a_body_as_datcom() -> None:
     assert close(p["dClb_dihedral_body"] + p["dClb_wing_height"], (d["STB", 13] + d["STB", 14]) * DEG, 0.01)
 
 
+def test_a_dihedral_break_takes_figure_31_as_datcom() -> None:
+    """The ASW-20's wing (SSPNDD: 3° of dihedral inboard and outboard of the break at 63 % of the semispan): 5.1.2.1's
+    figure 31 in place of 29 and 30A, read at the inboard panel's span station STB(2) and at the tip (STB(64),
+    STB(65)), its dihedral term (κ/β) [Γ_i F(η) + Γ_o (F(1) − F(η))] with the program's κ = STB(7) [1/deg of β],
+    and the complete aircraft's C_lβ BWHV(181...) [1/deg]."""
+    p, lat = parts("asw20_total_dump")
+    d = dump("asw20_total_dump")
+    assert close(p["eta_dihedral_break_wing"], d["STB", 2], 1e-4)
+    assert close(p["F31_inboard_wing"], d["STB", 64], 0.002)
+    assert close(p["F31_tip_wing"], d["STB", 65], 0.002)
+    beta, dihedral = math.sqrt(1.0 - 0.1 ** 2), math.radians(3.0)
+    term = d["STB", 7] / beta * (dihedral * d["STB", 64] + dihedral * (d["STB", 65] - d["STB", 64]))
+    assert close(p["Clb_dihedral_break_wing"], term * DEG, 0.01)  # the section slope ours, 0.5 % from the program's
+    for j, ours in enumerate(lat["Cl_beta"]):
+        assert close(ours, d["BWHV", 181 + j] * DEG, 0.02), j
+
+
+def test_a_straight_wing_with_a_break_reads_the_charts_at_its_inboard_panels_sweep() -> None:
+    """The Seneca II's wing (TYPE 1, its trailing edge broken at 24 % of the semispan): figures 27, 28A, 29 and 30A
+    read at the inboard panel's half-chord sweep A(70) = 14.3° (its equivalent planform's is 5.9°) and the twist
+    term at its quarter-chord sweep, as SUBLAT does (STB(68), STB(71), STB(67), STB(66), STB(69)); K_f at the
+    equivalent planform's (STB(8))."""
+    p, d = parts("senecaii_total_dump")[0], dump("senecaii_total_dump")
+    assert close(p["Clb/CL_sweep_wing"], d["STB", 68] * DEG, 0.002)
+    assert close(p["K_M_sweep_wing"], d["STB", 71], 0.002)
+    assert close(p["Clb/dihedral_wing"], d["STB", 67] * DEG ** 2, 0.002)
+    assert close(p["K_M_dihedral_wing"], d["STB", 66], 0.002)
+    assert close(p["dClb/twist_wing"], d["STB", 69] * DEG ** 2, 0.002)
+    assert close(p["K_f_wing"], d["STB", 8], 0.002)
+
+
 def test_example_3_totals_as_datcom() -> None:
     """Example 3 (wing, body, fin on the body with the horizontal tail at its root): C_Yβ and C_nβ the sums DATCOM
     printed (BW + VT), the same at every α."""
@@ -198,3 +232,45 @@ def test_wing_yaw_stiffness_as_datcom() -> None:
     d = dump("ex3_case1_dump")
     assert m.wing_yaw_stiffness_per_lift_squared(3.98406, 1.0, 0.0) / DEG == pytest.approx(d["STB", 77], rel=1e-4)
     assert wing_yaw_mach_factor(3.98406, math.sqrt(0.5), 0.0) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("name", ("wing-body-02", "wing-body-03", "wing-body-06", "wing-body-09", "wing-body-17",
+                                  "wing-body-23"))
+def test_a_wing_bodys_rolling_moment_in_sideslip_along_its_lift_as_datcom_printed(name: str) -> None:
+    """The wing-body's C_lβ is SUBLAT's BW(21...) (its printed C_L) times C_lβ/C_L plus the constant terms (line
+    29082): against the printed table, our C_lβ over our C_L has the slope and intercept of DATCOM's printed CLB over
+    its printed CL, whatever our C_L's own error (the cranked wing-body-03, -06 and -23 lift from the section's zero
+    lift, DATCOM's from α = 0)."""
+    deck = acc.RUNS / "wing-body" / f"{name}.inp"
+    [result] = acc.compare_print("wing-body", name, acc.read_text(deck.with_suffix(".out")), deck.read_text())
+    mach = result.machs[0]
+    by = {(p.name, p.alpha_deg): p for p in result.points if p.mach == mach}
+    alphas = sorted(a for n, a in by if n == "Cl_beta" and ("CL", a) in by)
+    assert len(alphas) >= 5
+    fits = []
+    for side in ("datcom", "ours"):
+        cl = [getattr(by["CL", a], side) for a in alphas]
+        clb = [getattr(by["Cl_beta", a], side) for a in alphas]
+        fits.append(np.polyfit(cl, clb, 1))
+    (slope_d, icpt_d), (slope_o, icpt_o) = fits
+    assert slope_o == pytest.approx(slope_d, rel=0.005)
+    assert icpt_o == pytest.approx(icpt_d, abs=2e-4)
+
+
+@pytest.mark.parametrize(("name", "highest"), (("navion_total_dump", 20.0), ("citation_tail_dump", 14.0),
+                                               ("asw20_total_dump", 4.0), ("senecaii_total_dump", 18.0)))
+def test_the_horizontal_tails_rolling_moment_takes_the_tail_alones_lift_as_datcom(name: str, highest: float) -> None:
+    """The horizontal tail's C_lβ lift is the tail alone's, SUBLAT's HT(21...): its exposed panels' in the free
+    stream from its zero lift (its incidence in), along 4.1.3.3 to 4.1.3.4's maximum, as DATCOM's WING(21...) of a
+    wing on a body, within 0.5 % (or 2e-4) up to the α where the program's post-stall branch, not written, takes
+    over."""
+    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    naca = {c.surface: c.designation for c in case.naca}
+    machs, alphas = rd.array("FLTCON", "MACH") or (), rd.array("FLTCON", "ALSCHD") or ()
+    ours = tail_alone_lift(rd, layout(rd, machs, naca), 0, machs[0], naca, tuple(math.radians(a) for a in alphas))
+    assert ours is not None
+    d = dump(name)
+    for j, (a, x) in enumerate(zip(alphas, ours, strict=True)):
+        if abs(a) <= highest:
+            assert x == pytest.approx(d["HT", 21 + j], rel=0.005, abs=2e-4), a
