@@ -73,15 +73,18 @@ def _drag_due_to_lift_factor(rd: NamelistReader, cfg: Layout, i: int, mach: floa
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
         return lattice, lattice
     suction = wing_suction(e, mach, per_metre, radius)
-    slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    # on a body, CDRAG takes the panels' lift and its slope times K_W(B) (figure 4.3.1.2-10A at (b − b_e)/b,
+    # datcom.f lines 3462-3471): the drag due to lift of the panels' own C_L is K_W(B)² times theirs alone
+    k_wb = m.interference(cfg.wing.body_semiwidth / cfg.wing.semispan)[0] if cfg.body is not None else 1.0
+    slope = k_wb * m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
     efficiency = span_efficiency(slope, e.aspect, suction)
     t.part("R_suction_W", suction)
     t.part("e_W", efficiency)
-    own = 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
+    own = k_wb ** 2 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
     if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
         rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
                         "wing-body's C_L (DATCOM's wing-body drag polar is not written); the rotary derivatives take "
-                        "the wing's own, DATCOM 4.1.5.2's C_L²/(π A e) on the exposed panels")
+                        "the wing's own, DATCOM 4.1.5.2's C_L²/(π A e) on the exposed panels with their lift times K_W(B)")
         return lattice, own
     rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from the "
                     "leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the wing's C_L along "

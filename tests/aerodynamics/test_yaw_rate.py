@@ -1,0 +1,57 @@
+"""The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py) against Digital DATCOM's own intermediate
+quantities: its DUMP DYN and DUMP WING of generated decks (tests/aerodynamics/data/datcom-runs/rotary, README
+there), the wing's drag polar WING(1…20), WING(21…40) at C_L, C_D0 DYN(94), that SUBRYW takes."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from app.aerodynamics import estimate
+from app.aerodynamics.result import Estimate
+from app.configurations.deck import parse_deck
+from app.estimates.service import deck_reynolds
+
+RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
+
+
+def first_dump(text: str, name: str) -> dict[int, float]:
+    """The first DUMP block of array ``name`` in a print (the first Mach number's): its elements by index."""
+    out: dict[int, float] = {}
+    for i, v in re.findall(rf"\b{name}\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        if int(i) in out:
+            break
+        out[int(i)] = float(v)
+    return out
+
+
+def _run(stem: str) -> tuple[dict[int, float], dict[int, float], Estimate]:
+    """The deck's first Mach: DATCOM's DYN and WING arrays, and the estimate's answer there."""
+    text = (RUNS / f"{stem}_dyn.out").read_text()
+    case = parse_deck((RUNS / f"{stem}_dyn.inp").read_text()).cases[0]
+    machs = case.namelists["FLTCON"]["MACH"]
+    first = machs[0] if isinstance(machs, tuple) else machs
+    assert isinstance(first, float)
+    mach = (first,)
+    e = estimate(case.namelists, case.dim, machs=mach, naca={c.surface: c.designation for c in case.naca},
+                 reynolds_per_m=deck_reynolds(case, mach)[0])
+    return first_dump(text, "DYN"), first_dump(text, "WING"), e
+
+
+@pytest.mark.parametrize("stem", ["wing-body-05", "wing-body-18"])
+def test_the_polar_takes_the_panels_lift_in_the_bodys_presence(stem: str) -> None:
+    """On a body the wing's drag polar SUBRYW takes (CDRAG's 4.1.5.2) has the panels' C_L and lift slope times
+    K_W(B): its drag due to lift (C_D − C_D0)/C_L², on S, within 1.5 % of DATCOM's WING arrays at every α of the
+    schedule where C_L is not small."""
+    dyn, wing, e = _run(stem)
+    ours = e.parts["dCD/CL2_wing_polar"][0]
+    checked = 0
+    for j in range(20):
+        cl, cd = wing.get(21 + j), wing.get(1 + j)
+        if cl is None or cd is None or abs(cl) < 0.1 or abs(cl) > 1e20:
+            continue
+        assert ours == pytest.approx((cd - dyn[94]) / cl ** 2, rel=0.015), j
+        checked += 1
+    assert checked >= 3
