@@ -14,11 +14,13 @@ import math
 import numpy as np
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.aerodynamic_centre import high_aspect, panels_centre
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
 from app.aerodynamics.estimate_drag import double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.rotary import (
     ROTARY_NOTES,
@@ -61,6 +63,31 @@ def _tail_roll_damping(cfg: Layout, i: int, mach: float) -> float:
         * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
 
 
+def _centre_ahead_at_mach_zero(cfg: Layout, i: int) -> float:
+    """x̄ of 7.1.3.3's charts, DATCOM's XBOCB = −(dC_m/dC_L) c̄/c̄_e: the moment centre ahead of the wing's
+    aerodynamic centre at M = 0 in the exposed panels' MAC. The centre is the one routine CMALPO gives DYN(21)
+    (datcom.f lines 5240-5383): 4.1.4.2's, with the section's own aerodynamic centre left out, and for a
+    straight-tapered wing of high aspect ratio (4.1.3.4's classification) the quarter-MAC of the theoretical
+    wing (line 5300, A(161)), not the exposed panels' (as the longitudinal methods' routine CMALPH has it)."""
+    wing = cfg.wing
+    e = wing.exposed()
+    if wing.planform_type == 1 and high_aspect(e, cfg.arcl[0]):
+        x_ac = wing.x_quarter_mac()
+    else:
+        x_ac = panels_centre(wing, 0.0, cfg.wing_slopes[i], None, cfg.arcl[0])
+    return (x_ac - cfg.ref.x_cg) / e.mac
+
+
+def _chart_sweep(wing: Panel) -> float:
+    """The quarter-chord sweep [rad] SUBRYW reads 7.1.3.3's charts at (A(64)): the wing's, and of a cranked or
+    double-delta wing its inboard panel's (the program's planform routine keeps the inboard panel's sweep in
+    A(64), as its print of the inboard panels shows; datcom.f lines 1233-1235)."""
+    c = wing.crank
+    if c is None or wing.planform_type == 1:
+        return math.atan(wing.tan_sweep(0.25))
+    return math.atan((c.le + 0.25 * (c.chord - wing.root_chord)) / c.y)
+
+
 def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
             drag: tuple[float, float] | None, lat_parts: dict[str, float], t: Tables,
             along: Along | None = None) -> None:
@@ -85,7 +112,8 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,
-                            math.degrees(cfg.at_zero_w.twist))
+                            math.degrees(cfg.at_zero_w.twist), _centre_ahead_at_mach_zero(cfg, i),
+                            _chart_sweep(wing))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
     f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
     tail = _tail_roll_damping(cfg, i, mach)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts import CLAMP, LINEAR, chart, columns
+from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart, columns
 from app.aerodynamics.planform import Panel
 
 
@@ -175,6 +175,8 @@ class WingGeometry:
     z: float
     dihedral: float
     twist_deg: float
+    xbar_ac: float  # 7.1.3.3's x̄ [c̄ of the exposed panels]: ahead of the aerodynamic centre at M = 0 (XBOCB)
+    sweep_charts: float  # 7.1.3.3's quarter-chord sweep [rad] (A(64): a cranked wing's inboard panel's)
 
 
 def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float, mach: float, s_ref: float,
@@ -212,13 +214,15 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     cnp_own = (k - 1.0) * clp_own * np.tan(alpha - polar.alpha_zero) + k * cnp_per_cl * cl + per_twist * g.twist_deg
     parts.update({"Cnp/CL_wing": cnp_per_cl, "dCnp/twist_wing": per_twist})
     # 7.1.3.3: C_nr = (C_nr/C_L²) C_L² + (C_nr/C_D0)(C_D − C_L²/(πA))
-    transfer = chart("7.1.3.3-6_Cnr_transfer")(math.degrees(sweep), a, g.xbar, below=(LINEAR, LINEAR, CLAMP),
-                                               above=(CLAMP, LINEAR, LINEAR))
+    sweep_n = math.degrees(g.sweep_charts)
+    transfer = chart("7.1.3.3-6_Cnr_transfer")(sweep_n, a, g.xbar_ac, below=(CLAMP, LINEAR, CLAMP),
+                                               above=(QUADRATIC, LINEAR, LINEAR))
     cnr_per_cl2 = chart("7.1.3.3-6D_Cnr_over_CL2")(e.taper, transfer, below=(CLAMP, LINEAR), above=(CLAMP, LINEAR))
-    cnr_per_cd0 = chart("7.1.3.3-7_Cnr_over_CD0")(abs(math.degrees(sweep)), a, g.xbar, below=(CLAMP, LINEAR, CLAMP),
-                                                 above=(LINEAR, LINEAR, LINEAR))
+    cnr_per_cd0 = chart("7.1.3.3-7_Cnr_over_CD0")(abs(sweep_n), a, g.xbar_ac,
+                                                 below=(CLAMP, LINEAR, CLAMP), above=(QUADRATIC, LINEAR, LINEAR))
     cn_r = (cnr_per_cl2 * cl ** 2 + cnr_per_cd0 * (cd - cl ** 2 / (math.pi * a))) * own
-    parts.update({"Cnr/CL2_wing": cnr_per_cl2, "Cnr/CD0_wing": cnr_per_cd0})
+    parts.update({"Cnr/CL2_wing": cnr_per_cl2, "Cnr/CD0_wing": cnr_per_cd0, "Cnr_transfer_wing": transfer,
+                  "xbar_ac_wing": g.xbar_ac})
     # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ + (ΔC_lr/θ) θ, as CLRDER sums it on S: the lift term with the
     # wing's C_L on S, the dihedral and twist terms as the charts give them (lines 4396-4434)
     clr_per_cl = yaw_roll_per_lift(e.aspect, e.taper, math.atan(e.tan_sweep(0.25)), mach)

@@ -1,6 +1,7 @@
 """The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py) against Digital DATCOM's own intermediate
-quantities: its DUMP DYN and DUMP WING of generated decks (tests/aerodynamics/data/datcom-runs/rotary, README
-there), the wing's drag polar WING(1…20), WING(21…40) at C_L, C_D0 DYN(94), that SUBRYW takes."""
+quantities: its DUMP DYN and DUMP WING of four generated decks (tests/aerodynamics/data/datcom-runs/rotary, README
+there), the charts' readings DYN(181) (the transfer value of figure 7.1.3.3-6), DYN(182) C_nr/C_L² and DYN(183)
+C_nr/C_D0, and the wing's drag polar WING(1…20), WING(21…40) at C_L, C_D0 DYN(94), that SUBRYW takes."""
 
 from __future__ import annotations
 
@@ -38,6 +39,18 @@ def _run(stem: str) -> tuple[dict[int, float], dict[int, float], Estimate]:
     e = estimate(case.namelists, case.dim, machs=mach, naca={c.surface: c.designation for c in case.naca},
                  reynolds_per_m=deck_reynolds(case, mach)[0])
     return first_dump(text, "DYN"), first_dump(text, "WING"), e
+
+
+@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18"])
+def test_the_yaw_damping_charts_are_read_where_datcom_reads_them(stem: str) -> None:
+    """7.1.3.3's charts at DATCOM's x̄ (the moment centre ahead of the aerodynamic centre at M = 0, CMALPO's) and
+    sweep, with its extrapolation, within 0.5 % of the printed readings: a wing swept forward (wing-09, Λ_c/4 =
+    −6°: the transfer chart's sweep continued quadratically below 0°), a straight-tapered wing of high aspect ratio
+    on a body (wing-body-05: x̄ from the theoretical wing's quarter-MAC), a cranked wing on a body (wing-body-06:
+    the inboard panel's sweep, 59.4° where the equivalent wing's is 42.4°) and an unswept one (wing-body-18)."""
+    dyn, _, e = _run(stem)
+    for part, index in (("Cnr_transfer_wing", 181), ("Cnr/CL2_wing", 182), ("Cnr/CD0_wing", 183)):
+        assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.005, abs=2e-5), part
 
 
 @pytest.mark.parametrize("stem", ["wing-body-05", "wing-body-18"])
