@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts import CHARTS, chart
+from app.aerodynamics.charts import CHARTS, CLAMP, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import thickness
@@ -57,6 +57,33 @@ def surface_zero_lift_drag(cf: float, t_over_c: float, x_t: float, exposed_area:
     """C_D0 of a lifting surface, DATCOM 4.1.5.1: C_f [1 + L (t/c) + 100 (t/c)⁴] R_LS S_wet/S with S_wet twice the
     exposed area and R_LS = 1 (see the module)."""
     return cf * surface_form_factor(t_over_c, x_t) * 2.0 * exposed_area / s_ref
+
+
+def lifting_surface_factor(mach: float, tan_sweep_thickest: float, dashed: bool = False) -> float:
+    """R_LS of DATCOM 4.1.5.1, figure 4.1.5.1-28B, against the Mach number (held at the ends of 0.25-0.9) and the
+    cosine of the sweep of the maximum-thickness line, as Digital DATCOM's CDRAG reads it: its solid curves
+    (continued along the parabola of the last three points below a cosine of 0.5; datcom.f lines 3498, 3605), or
+    ``dashed`` its dashed ones, held at their ends (the inboard panel of a cranked or double-delta wing, line
+    3577)."""
+    cos_sweep = 1.0 / math.sqrt(1.0 + tan_sweep_thickest ** 2)
+    if dashed:
+        return chart("4.1.5.1-28B_R_LS_dashed")(mach, cos_sweep)
+    return chart("4.1.5.1-28B_R_LS")(mach, cos_sweep, below=(CLAMP, QUADRATIC), above=(CLAMP, QUADRATIC))
+
+
+def _drag_panels(panel: Panel, x_thickest: float) -> list[tuple[float, float, float, bool | None]]:
+    """The exposed panels 4.1.5.1 takes one by one: (area [m²], MAC [m], tan Λ of the maximum-thickness line,
+    whether R_LS is the dashed curves'); a cranked or double-delta wing's inboard and outboard panels apart, each
+    on its own MAC (CDRAG, datcom.f lines 3550-3611), any other planform whole."""
+    e = panel.exposed()
+    if e.crank is None or panel.planform_type == 1:
+        return [(e.area, e.mac, e.tan_sweep(x_thickest), False)]
+    halves = e._halves()
+    tans = e.panel_tan_sweeps(x_thickest)
+    out: list[tuple[float, float, float, bool | None]] = []
+    for k, ((y0, _, c0, y1, c1), tan) in enumerate(zip(halves, tans, strict=True)):
+        out.append(((c0 + c1) * (y1 - y0), 2.0 / 3.0 * (c0 * c0 + c0 * c1 + c1 * c1) / (c0 + c1), tan, k == 0))
+    return out
 
 
 def body_zero_lift_drag(cf: float, fineness: float, wetted_area: float, max_area: float, base_area: float,
@@ -119,11 +146,14 @@ def chord_reynolds(rd: NamelistReader, machs: Sequence[float], panel: Panel) -> 
 
 def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,
                    surfaces: Sequence[tuple[str, str, Panel, bool]], naca: Mapping[str, str],
-                   s_ref: float, reynolds_per_m: float | None = None) -> tuple[float, dict[str, float]] | None:
+                   s_ref: float, reynolds_per_m: float | None = None,
+                   correlated: bool = False) -> tuple[float, dict[str, float]] | None:
     """The configuration's C_D0 at ``mach``: the body's (4.2.3.1) and each surface's (4.1.5.1; given as
     (namelist of its section, NACA surface letter, planform, a single fin panel)), with the parts; None, noted,
     when the deck lacks what it needs (its Reynolds number per length ``$FLTCON RNNUB``, or the caller's
-    ``reynolds_per_m`` [1/m] in its place, a section's thickness)."""
+    ``reynolds_per_m`` [1/m] in its place, a section's thickness). ``correlated``: each surface's with its
+    lifting-surface correlation factor R_LS and a cranked or double-delta one panel by panel, as Digital DATCOM's
+    CDRAG computes the wing's C_D0 (``_drag_panels``, ``lifting_surface_factor``); else R_LS = 1 (the module)."""
     per_metre = _reynolds_per_metre(rd, mach, reynolds_per_m)
     if per_metre is None:
         return None
@@ -141,10 +171,13 @@ def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,
             rd.notes.append(f"CD not estimated: the {surface} section's thickness (${namelist} TOVC or a NACA card) "
                             "not given")
             return None
-        exposed = panel.exposed()
-        cf = skin_friction(per_metre * exposed.mac, mach)
-        parts[f"CD0_{surface}"] = surface_zero_lift_drag(cf, section[0], section[1],
-                                                         exposed.area / 2.0 if single else exposed.area, s_ref)
+        panels = _drag_panels(panel, section[1]) if correlated else [(panel.exposed().area, panel.exposed().mac,
+                                                                         0.0, None)]
+        parts[f"CD0_{surface}"] = sum(
+            surface_zero_lift_drag(skin_friction(per_metre * mac, mach), section[0], section[1],
+                                   area / 2.0 if single else area, s_ref)
+            * (1.0 if dashed is None else lifting_surface_factor(mach, tan_thickest, dashed))
+            for area, mac, tan_thickest, dashed in panels)
     return sum(parts.values()), parts
 
 

@@ -32,10 +32,11 @@ from app.aerodynamics.vortex import induced_drag_factor
 
 
 def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
-                         reynolds_per_m: float | None) -> tuple[float, dict[str, float]] | None:
-    """The wing's C_D0 (4.1.5.1, ``drag.zero_lift_drag``) on S at ``mach``; None, noted, without its Reynolds number
-    or section thickness."""
-    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.ref.s_ref, reynolds_per_m)
+                        reynolds_per_m: float | None, correlated: bool = False) -> tuple[float, dict[str, float]] | None:
+    """The wing's C_D0 (4.1.5.1, ``drag.zero_lift_drag``; ``correlated``: with R_LS, as CDRAG) on S at ``mach``;
+    None, noted, without its Reynolds number or section thickness."""
+    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.ref.s_ref, reynolds_per_m,
+                          correlated)
 
 
 def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
@@ -127,7 +128,9 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
-    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own
+    # the rotary derivatives' polar: the wing's C_D0 as CDRAG computes it, with 4.1.5.1's R_LS (docs/estimation.md)
+    own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True)
+    return float((own or cd0)[1]["CD0_W"]) * s_ref / wing.area, k_own
 
 
 def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, sections: dict[str, tuple[str, ...]]) -> None:

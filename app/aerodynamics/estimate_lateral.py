@@ -109,6 +109,7 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
                          else double_delta_drag_on_reference(cfg, wb, along, alpha) * cfg.ref.s_ref / wing.area)
     polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
     t.part("dCD/CL2_wing_polar", k_i * cfg.ref.s_ref / wing.area)  # the polar's drag due to lift, C_D and C_L on S
+    t.part("CD0_wing_polar", (cd0 or 0.0) * wing.area / cfg.ref.s_ref)  # its C_D0, on S
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,

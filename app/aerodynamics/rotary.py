@@ -273,7 +273,8 @@ ROTARY_NOTES = (
     "Cl_p, CY_p, Cn_p, Cn_r, Cl_r: Digital DATCOM's equations (SUBRYW, CLRDER, SUBWBT) on its charts 7.1.2.1-9A/B/C, "
     "7.1.2.2-20A-D, 7.1.2.2-24, 7.1.2.3-12, 7.1.3.2-10/-11, 7.1.3.3-6/-7, along the wing's own C_L and C_D; the "
     "wing's C_L linear "
-    "in alpha from its zero lift (4.1.3.2's slope) and its C_D the estimate's C_D0 and induced drag, so that the "
+    "in alpha from its zero lift (4.1.3.2's slope) and its C_D the wing's C_D0 (4.1.5.1 with R_LS, as DATCOM's "
+    "CDRAG; the configuration's C_D takes R_LS = 1) and its drag due to lift, so that the "
     "lift-slope ratio of C_lp is 1 and K of C_Yp/C_np follows the induced-drag factor; slopes along alpha by "
     "second-order differences",
     "Cl_r: the wing's dihedral and twist terms are added on S as DATCOM adds them (not scaled by the wing's area and "

@@ -1,7 +1,7 @@
 """The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py) against Digital DATCOM's own intermediate
 quantities: its DUMP DYN and DUMP WING of four generated decks (tests/aerodynamics/data/datcom-runs/rotary, README
 there), the charts' readings DYN(181) (the transfer value of figure 7.1.3.3-6), DYN(182) C_nr/C_L² and DYN(183)
-C_nr/C_D0, and the wing's drag polar WING(1…20), WING(21…40) at C_L, C_D0 DYN(94), that SUBRYW takes."""
+C_nr/C_D0, and the wing's drag polar WING(1…20), WING(21…40) at C_L and its C_D0 DYN(94), that SUBRYW takes."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from app.aerodynamics import estimate
+from app.aerodynamics.drag import lifting_surface_factor
 from app.aerodynamics.result import Estimate
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
@@ -68,3 +69,23 @@ def test_the_polar_takes_the_panels_lift_in_the_bodys_presence(stem: str) -> Non
         assert ours == pytest.approx((cd - dyn[94]) / cl ** 2, rel=0.015), j
         checked += 1
     assert checked >= 3
+
+
+@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18"])
+def test_the_polar_takes_the_wings_zero_lift_drag_as_cdrag_computes_it(stem: str) -> None:
+    """The polar's C_D0 is 4.1.5.1's with the lifting-surface correlation factor R_LS of figure 4.1.5.1-28B (the
+    cranked wing-body-06 panel by panel, its inboard panel on the dashed curves): within 6 % of DATCOM's DYN(94)
+    on a NACA 23009 at Mach 0.52 (wing-09), within 1 % on the others; R_LS = 1 is 9-17 % short on the three
+    straight-tapered wings."""
+    dyn, _, e = _run(stem)
+    assert e.parts["CD0_wing_polar"][0] == pytest.approx(dyn[94], rel=0.06 if stem == "wing-09" else 0.01)
+
+
+def test_the_lifting_surface_correlation_factor_reads_figure_28b() -> None:
+    """R_LS at the figure's points (unswept at Mach 0.25: 1.07; cos Λ = 0.5 at Mach 0.6: 0.88; the dashed curves'
+    0.925 at cos Λ = 0.45 and Mach 0.25), the Mach number held below 0.25 and above 0.9."""
+    assert lifting_surface_factor(0.25, 0.0) == pytest.approx(1.07)
+    assert lifting_surface_factor(0.6, 3.0 ** 0.5) == pytest.approx(0.88)
+    assert lifting_surface_factor(0.1, 0.0) == pytest.approx(1.07)
+    assert lifting_surface_factor(0.95, 0.0) == pytest.approx(1.36)
+    assert lifting_surface_factor(0.25, (1.0 / 0.45 ** 2 - 1.0) ** 0.5, dashed=True) == pytest.approx(0.925)
