@@ -32,10 +32,11 @@ from app.aerodynamics.vortex import induced_drag_factor
 
 
 def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
-                         reynolds_per_m: float | None) -> tuple[float, dict[str, float]] | None:
-    """The wing's C_D0 (4.1.5.1, ``drag.zero_lift_drag``) on S at ``mach``; None, noted, without its Reynolds number
-    or section thickness."""
-    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.ref.s_ref, reynolds_per_m)
+                        reynolds_per_m: float | None, correlated: bool = False) -> tuple[float, dict[str, float]] | None:
+    """The wing's C_D0 (4.1.5.1, ``drag.zero_lift_drag``; ``correlated``: with R_LS, as CDRAG) on S at ``mach``;
+    None, noted, without its Reynolds number or section thickness."""
+    return zero_lift_drag(rd, mach, None, [("WGSCHR", "W", cfg.wing, False)], naca, cfg.ref.s_ref, reynolds_per_m,
+                          correlated)
 
 
 def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
@@ -73,15 +74,18 @@ def _drag_due_to_lift_factor(rd: NamelistReader, cfg: Layout, i: int, mach: floa
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
         return lattice, lattice
     suction = wing_suction(e, mach, per_metre, radius)
-    slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+    # on a body, CDRAG takes the panels' lift and its slope times K_W(B) (figure 4.3.1.2-10A at (b − b_e)/b,
+    # datcom.f lines 3462-3471): the drag due to lift of the panels' own C_L is K_W(B)² times theirs alone
+    k_wb = m.interference(cfg.wing.body_semiwidth / cfg.wing.semispan)[0] if cfg.body is not None else 1.0
+    slope = k_wb * m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
     efficiency = span_efficiency(slope, e.aspect, suction)
     t.part("R_suction_W", suction)
     t.part("e_W", efficiency)
-    own = 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
+    own = k_wb ** 2 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
     if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
         rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
                         "wing-body's C_L (DATCOM's wing-body drag polar is not written); the rotary derivatives take "
-                        "the wing's own, DATCOM 4.1.5.2's C_L²/(π A e) on the exposed panels")
+                        "the wing's own, DATCOM 4.1.5.2's C_L²/(π A e) on the exposed panels with their lift times K_W(B)")
         return lattice, own
     rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from the "
                     "leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the wing's C_L along "
@@ -124,7 +128,9 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha * wing.area / s_ref))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
         t.part(k, v)
-    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own
+    # the rotary derivatives' polar: the wing's C_D0 as CDRAG computes it, with 4.1.5.1's R_LS (docs/estimation.md)
+    own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True)
+    return float((own or cd0)[1]["CD0_W"]) * s_ref / wing.area, k_own
 
 
 def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, sections: dict[str, tuple[str, ...]]) -> None:
