@@ -17,7 +17,7 @@ from typing import NamedTuple
 import numpy as np
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.aerodynamic_centre import panels_centre
+from app.aerodynamics.aerodynamic_centre import damping_centre, panels_centre
 from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
@@ -148,11 +148,13 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
                  ("K_B(W)", wb.k_body)):
         t.parts[k].append(v)
     e = cfg.wing.exposed()
-    x_bar = (e.x_quarter_mac() - cfg.ref.x_cg) / e.mac
+    x_w = panels_centre(cfg.wing, mach, cfg.wing_slopes[i], cfg.centres[0][i], cfg.arcl[0])
+    x_bar = (x_w - cfg.ref.x_cg) / e.mac
     k_sum = wb.k_panels + wb.k_body
     cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.ref.c_ref
+    x_0 = (damping_centre(cfg.wing, cfg.wing_slopes[i], cfg.arcl[0]) - cfg.ref.x_cg) / e.mac
     cm_q_w = m.wing_pitch_damping(cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
-                                  math.atan(e.tan_sweep(0.25)), x_bar, mach) \
+                                  math.atan(e.panel_tan_sweeps(0.25)[0]), x_0, mach) \
         * e.area / cfg.ref.s_ref * (e.mac / cfg.ref.c_ref) ** 2
     t.part("Cmq_W_exposed", cm_q_w)
     cm_q = k_sum * cm_q_w
