@@ -59,6 +59,7 @@ class Layout:
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
     incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry; a double delta's ALIW)
     wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
+    tail_reynolds: tuple[float | None, ...] = ()  # the horizontal tail's, likewise
     centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
     arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
 
@@ -133,7 +134,7 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                    incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
                                if canard or wing.planform_type == 2 else 0.0,
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0),
-                   wing_reynolds=wing_reynolds,
+                   wing_reynolds=wing_reynolds, tail_reynolds=tail_reynolds,
                    centres=(section_centres(rd, "WGSCHR", machs, "W", naca, wing_reynolds),
                             () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca, tail_reynolds)),
                    arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))

@@ -24,12 +24,21 @@ from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.estimate_moment import wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
-from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
+from app.aerodynamics.pitch import (
+    TailTerms,
+    body_pitch,
+    tail_rate_slope,
+    tail_terms,
+    thickness_station,
+    wake_geometry,
+    wing_lift_table,
+)
 from app.aerodynamics.planform import Panel, double_delta_lift
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.wing_lift import (
     ARCL_DEFAULT,
     DOUBLE_DELTA_NOTE,
+    PanelSection,
     local_slope,
     panel_section,
     wing_lift,
@@ -97,7 +106,8 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
              tuple(float(cm_full[j]) for j in at))
     if cfg.tail is not None:
         tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
-                                                     None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)
+                                                     None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along,
+                                                     _tail_section(rd, cfg, i, naca))
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
         cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
                                cma_full[0] + tail_full.cm_alpha[0])
@@ -106,6 +116,10 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                           else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
                           "read)")
             rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
+        if t.parts.get("CLa_H_rate"):
+            rd.notes.append("CL_q, Cm_q, CL_alphadot and Cm_alphadot: the tail's lift slope in 7.4.1.x the local slope "
+                            "at the case's first α of its own lift along α (4.1.3.3 to 4.1.3.4's maximum), as Digital "
+                            "DATCOM takes it for a tail of A ≤ 6/((C1 + 1) cos Λ_LE)")
         if wing_cd0 is None and not cfg.canard:
             rd.notes.append("q_H/q = 1 assumed at the horizontal tail: the wing's C_D0, which sets its wake's loss "
                             "(4.4.1), is not estimated")
@@ -141,9 +155,13 @@ def _wing_body(cfg: Layout, mach: float, slope: float, i: int) -> PanelsOnBody:
 
 def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables) -> dict[str, float]:
     """The wing-body's C_Lα, C_mα (4.3.1.2, 4.2.1.1), C_Lq and C_mq (7.3.1.1, 7.3.1.3) at one Mach: the exposed
-    panels' C_Lq (7.1.1.1) and C_mq (7.1.2.2's equation, ``methods.wing_pitch_damping``) about the moment centre
+    panels' C_Lq (7.1.1.1) and C_mq (7.1.1.2's equation, ``methods.wing_pitch_damping``) about the moment centre
     on their own area and chord, times K_W(B) + K_B(W) and referred to S and c̄, plus the body's (7.2.1.1,
-    7.2.1.2: ``pitch.body_pitch``), as DATCOM's DNPAWB adds them (datcom.f lines 7726-7727)."""
+    7.2.1.2: ``pitch.body_pitch``), as DATCOM's DNPAWB adds them (datcom.f lines 7726-7727). As SUBPAW takes them
+    (lines 29376-29400): C_Lq with x̄ from the panels' 4.1.4.2 centre at the Mach number (its C(7),
+    ``aerodynamic_centre.panels_centre``), C_mq with x̄ from the centre at M = 0 (DYN(21),
+    ``aerodynamic_centre.damping_centre``) and, for a cranked planform, the inboard panel's quarter-chord sweep
+    (WTGEOM's A(67), A(68))."""
     for k, v in (("CLa_W_exposed", wb.exposed), ("CLa_WB", wb.lift), ("xac_WB", wb.x_ac), ("K_W(B)", wb.k_panels),
                  ("K_B(W)", wb.k_body)):
         t.parts[k].append(v)
@@ -242,9 +260,23 @@ def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: flo
     return Downwash(tuple(schedule), eps, (gradient,) * n, (q_ratio,) * n, (0.0,) * n, (0.0,) * n, (0.0,) * n)
 
 
+def _tail_section(rd: NamelistReader, cfg: Layout, i: int,
+                  naca: Mapping[str, str]) -> tuple[float, PanelSection | None, float | None]:
+    """The horizontal tail's incidence [rad] ($SYNTHS ALIH), its section's Δy and c_lmax ($HTSCHR DELTAY, CLMAX or
+    the NACA card's: ``panel_section``) and maximum thickness's x_t/c ($HTSCHR XOVC or the card's:
+    ``pitch.thickness_station``), for its lift along α."""
+    deltay, xovc, clmax = rd.raw("HTSCHR", "DELTAY"), rd.raw("HTSCHR", "XOVC"), rd.array("HTSCHR", "CLMAX")
+    reynolds = cfg.tail_reynolds[i] if i < len(cfg.tail_reynolds) else None
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("H"), reynolds)
+    return (math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), section,
+            xovc if isinstance(xovc, float) else thickness_station(naca.get("H")))
+
+
 def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
-                alphas_rad: tuple[float, ...], cd0_w: float | None, t: Tables,
-                along: Along | None = None) -> tuple[Surface, TailTerms, TailTerms]:
+                alphas_rad: tuple[float, ...], cd0_w: float | None, t: Tables, along: Along | None = None,
+                section: tuple[float, PanelSection | None, float | None] = (0.0, None, None)) -> tuple[
+                    Surface, TailTerms, TailTerms]:
     """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``Tables.per_alpha``):
@@ -266,7 +298,11 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
         wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
         flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                         along.stall_deg if along is not None else None, cd0_w)
-    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h, height)
+    own = tail_rate_slope(tail, mach, cfg.tail_slopes[i], cfg.zero_h, *section, cfg.schedule, cfg.ref.s_ref, cfg.arcl[1])
+    rate = None if own is None else (ht.k_panels + ht.k_body) * own
+    if rate is not None:
+        t.part("CLa_H_rate", rate)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h, height, rate)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -278,7 +314,7 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, height)
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, height, rate)
     return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
             full)
 
@@ -290,8 +326,10 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
                 "CL_q": ("7.1.1.1", "7.3.1.1") + (("7.2.1.1",) if cfg.body is not None else ()),
                 "Cm_q": ("7.1.1.2",) + (("7.2.1.2", "7.3.1.3") if cfg.body is not None else ()), "Cl_p": ("7.1.2.1",)}
     config = ("WING-BODY" if cfg.body is not None else "WING") + ("-VERTICAL TAIL" if cfg.fin is not None else "")
-    rd.notes.append("CL_q and Cm_q of the wing: DATCOM 7.1.1.1 and 7.1.1.2's equations about the exposed panels' "
-                    "quarter-MAC (not 4.1.4.2's aerodynamic centre)" + (
+    rd.notes.append("CL_q and Cm_q of the wing: DATCOM 7.1.1.1's equation about the exposed panels' 4.1.4.2 "
+                    "aerodynamic centre and 7.1.1.2's about that centre at M = 0 (a straight wing of high aspect "
+                    "ratio: the theoretical planform's quarter-MAC), a cranked planform's with its inboard panel's "
+                    "sweep, as Digital DATCOM takes them" + (
                         ", times K_W(B) + K_B(W), with the body's 7.2.1.1 and 7.2.1.2 terms (Digital DATCOM's "
                         "equations, from the body's slender-body C_Lalpha and C_malpha)" if cfg.body is not None else ""))
     if cfg.tail is None:

@@ -9,16 +9,20 @@ Pure Python: frozen dataclasses in and out. Lengths [m], angles of attack [deg] 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.charts import chart
 from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_at_leading_edge
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.wing_lift import local_slope
+from app.aerodynamics.sections import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, series_of
+from app.aerodynamics.wing_lift import PanelSection, local_slope, low_aspect_stall, nonlinear_lift, wing_stall
+from app.aerodynamics.wing_moment import low_aspect_alpha_max
 
 
 def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float,
@@ -58,8 +62,49 @@ class TailTerms:
     q_ratio: tuple[float, ...]
 
 
+def thickness_station(designation: str | None) -> float | None:
+    """x_t/c of a NACA section's maximum thickness as Digital DATCOM holds it ($xxSCHR XOVC's place): 0.3 for the
+    four- and five-digit sections, the six-series' of its thickness form (0.35 for the 63, 0.40 for the 64 and
+    65); None when not read."""
+    series = series_of(designation) if designation else None
+    if series in ("4", "5"):
+        return 0.3
+    six = re.match(r"6(\d)", designation or "")
+    return SIX_SERIES_THICKNESS.get(int(six.group(1)), SIX_SERIES_OTHER)[0] if series == "6" and six else None
+
+
+def tail_rate_slope(tail: Panel, mach: float, section_slope: float, zero_lift: float, incidence: float,
+                    section: PanelSection | None, x_t: float | None, schedule_deg: Sequence[float], s_ref: float,
+                    arcl: float) -> float | None:
+    """The exposed tail's own lift slope [1/rad] on S_ref as DATCOM's 7.4.1.x terms take it (DNPWBT's CLAH =
+    HT(101), datcom.f line 7812) where it differs from its 4.1.3.2 slope: for a straight-tapered tail of A ≤ 6/((C1 +
+    1) cos Λ_LE), whose printed C_Lα the program leaves at the local slopes of its C_L table (M33O41, lines
+    20415-20431; for any other it puts the linear slope back), the local slope at the α schedule's first point
+    (``local_slope``, one-sided) of the tail alone's lift along α: 4.1.3.3's nonlinear lift (``nonlinear_lift``) to
+    4.1.3.4's maximum (``wing_stall``, or of low aspect ratio ``low_aspect_stall``), on its 4.1.3.2 slope from its
+    zero lift ``zero_lift`` [rad] (its ``incidence`` [rad] in it). None for the linear slope: another tail, or one whose lift
+    along α cannot be had (no section Δy in ``section``; of high aspect ratio no c_lmax, of low aspect ratio no
+    thickness station ``x_t``; fewer than three α)."""
+    e = tail.exposed()
+    tan_le = e.tan_sweep(0.0)
+    if (tail.planform_type != 1 or e.crank is not None or section is None or len(schedule_deg) < 3
+            or e.aspect > 6.0 * math.sqrt(1.0 + tan_le * tan_le) / (chart("4.1.3.4-24A_C1")(e.taper) + 1.0)):
+        return None
+    slope = m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5))
+    zero = zero_lift + incidence  # the tail's own angles, from its chord, as LIFTCF takes them (its B(23...), B(49))
+    stall = wing_stall(e.aspect, e.taper, tan_le, mach, section.delta_y, section.clmax, slope, zero, arcl)
+    if not stall.high_aspect:
+        if x_t is None:
+            return None
+        stall = low_aspect_stall(e.aspect, e.taper, tan_le, mach, section.delta_y, x_t, slope, zero,
+                                 low_aspect_alpha_max(e, mach))
+    alphas = np.radians(np.asarray(schedule_deg, dtype=float)) + incidence
+    return float(local_slope(alphas, nonlinear_lift(stall, slope, zero, alphas))[0]) * e.area / s_ref
+
+
 def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
-               tail_zero_lift: float, height_over_c: float | None = None) -> TailTerms:
+               tail_zero_lift: float, height_over_c: float | None = None,
+               rate_slope: float | None = None) -> TailTerms:
     """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
     to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
     zero lift [rad]:
@@ -68,7 +113,8 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     C_L,H = C_Lα,H q_H/q (α − ε − α0,H). Given the tail's height above the moment centre over c̄, ``height_over_c``,
     its lift acts at its arm and height in body axes as WBTAIL takes it (datcom.f lines 48205-48240, the tail's
     drag left out): C_m,H = −C_L,H (l cos α + h sin α)/c̄ and C_mα,H = −[(C_Lα,H cos α − C_L,H' sin α) l +
-    (C_Lα,H sin α + C_L,H' cos α) h] q_H/q (1 − dε/dα)/c̄, C_L,H' its lift without q_H/q."""
+    (C_Lα,H sin α + C_L,H' cos α) h] q_H/q (1 − dε/dα)/c̄, C_L,H' its lift without q_H/q. The 7.4.1.x terms take
+    ``rate_slope`` [1/rad, on S_ref, with the carry-over] where given (``tail_rate_slope``'s), else the lift slope."""
     at = [_nearest(flow.alphas_deg, a) for a in alphas_deg]
     eta = [flow.q_ratio[i] for i in at]
     deps = [flow.gradient[i] for i in at]
@@ -86,13 +132,13 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
             -((tail_lift_slope * math.cos(x) - c / q * math.sin(x)) * arm
               + (tail_lift_slope * math.sin(x) + c / q * math.cos(x)) * h) * q * (1.0 - g)
             for c, x, q, g in zip(cl, a, eta, deps, strict=True))
+    rate = tail_lift_slope if rate_slope is None else rate_slope
     return TailTerms(
         cl_alpha=cla, cm_alpha=cm_alpha,
-        cl_q=tuple(m.tail_pitch_rate_lift(tail_lift_slope, q, arm_over_c) for q in eta),
-        cm_q=tuple(m.tail_pitch_damping(tail_lift_slope, q, arm_over_c) for q in eta),
-        cl_alphadot=tuple(m.tail_alphadot_lift(tail_lift_slope, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
-        cm_alphadot=tuple(m.tail_alphadot_moment(tail_lift_slope, q, g, arm_over_c)
-                          for q, g in zip(eta, deps, strict=True)),
+        cl_q=tuple(m.tail_pitch_rate_lift(rate, q, arm_over_c) for q in eta),
+        cm_q=tuple(m.tail_pitch_damping(rate, q, arm_over_c) for q in eta),
+        cl_alphadot=tuple(m.tail_alphadot_lift(rate, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
+        cm_alphadot=tuple(m.tail_alphadot_moment(rate, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
         cl=cl, cm=cm, gradient=tuple(deps),
         epsilon_deg=tuple(flow.epsilon_deg[i] for i in at), q_ratio=tuple(eta))
 

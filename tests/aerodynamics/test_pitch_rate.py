@@ -1,0 +1,103 @@
+"""The wing's and the horizontal tail's pitch-rate terms as Digital DATCOM takes them, against its dumps of generated
+decks (tests/aerodynamics/data/datcom-runs/pitch/README.md): the exposed panels' C_Lq and C_mq about the centres
+and with the sweep SUBPAW reads (a double delta's, wing-body-24; a straight high-aspect-ratio wing's on a body,
+wing-body-25), and the tail's lift slope DNPWBT puts in 7.4.1.x (HT(101): the local slope at the first α of the
+tail's own lift along α, 4.1.3.3 to 4.1.3.4's maximum; a tail of low aspect ratio, wing-body-tail-08, and one of
+high, wing-body-tail-11)."""
+
+from __future__ import annotations
+
+import math
+import re
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from app.aerodynamics import estimate
+from app.aerodynamics.aerodynamic_centre import damping_centre
+from app.aerodynamics.planform import Panel
+from app.aerodynamics.wing_lift import low_aspect_stall
+from app.aerodynamics.wing_moment import low_aspect_alpha_max
+from app.configurations.deck import parse_deck
+from tests.helpers.datcom_accuracy import _reynolds
+
+DATA = Path(__file__).parent / "data" / "datcom-runs" / "pitch"
+RAD = 180.0 / math.pi
+FT = 0.3048
+
+
+@cache
+def _dump(name: str) -> dict[tuple[str, int], float]:
+    """The first value each dumped array element took in ``pitch/<name>.out``."""
+    out: dict[tuple[str, int], float] = {}
+    for array, index, value in re.findall(r"\b([A-Z]+)\(\s*(\d+)\)=\s*([-+]?\d\.\d+E[-+]\d+)",
+                                          (DATA / f"{name}.out").read_text()):
+        out.setdefault((array, int(index)), float(value))
+    return out
+
+
+@cache
+def _estimate(name: str) -> dict[str, tuple[float, ...]]:
+    """The estimate's parts at the deck's first Mach, with its C_Lq and C_mq there (at the first α)."""
+    case = parse_deck((DATA / f"{name}.inp").read_text()).cases[0]
+    machs = case.namelists["FLTCON"]["MACH"]
+    first = (float(machs[0] if isinstance(machs, tuple) else machs),)  # type: ignore[arg-type]
+    e = estimate(case.namelists, case.dim, machs=first, naca={c.surface: c.designation for c in case.naca},
+                 reynolds_per_m=_reynolds(case, first))
+    return {**e.parts, "CL_q": e.values["CL_q"][0], "Cm_q": e.values["Cm_q"][0]}
+
+
+def test_double_delta_wing_pitch_rate_terms_against_datcom() -> None:
+    """wing-body-24's exposed double delta: its C_Lq about its 4.1.4.2 centre (C(7)) and C_mq with the inboard
+    panel's quarter-chord sweep (A(67)), times K_W(B) + K_B(W), plus the body's: DATCOM's WING(201), WING(221) and
+    the wing-body's BW(201), BW(221) within 1 %, where the exposed quarter-MAC and the area-weighted sweep miss the
+    wing's by 52 % and 67 %."""
+    d, e = _dump("wingbody24_dump"), _estimate("wingbody24_dump")
+    k = e["K_W(B)"][0] + e["K_B(W)"][0]
+    assert e["Cmq_W_exposed"][0] == pytest.approx(d[("WING", 221)] * RAD, rel=0.01)
+    assert e["CL_q"][0] == pytest.approx(d[("BW", 201)] * RAD, rel=0.01)
+    assert e["Cm_q"][0] == pytest.approx(d[("BW", 221)] * RAD, rel=0.02)
+    assert (e["CL_q"][0] - e["CLq_body"][0]) / k == pytest.approx(d[("WING", 201)] * RAD, rel=0.01)
+
+
+def test_straight_wing_damping_centre_is_the_theoretical_quarter_mac() -> None:
+    """wing-body-25 (A = 6.2 exposed, of high aspect ratio): CMALPO's dC_m/dC_L at M = 0, DYN(21) = (x_cg −
+    x_ac)/c̄, puts the centre at the theoretical planform's quarter-MAC, 0.33 c̄ ahead of the exposed panels' that
+    the C_Lq's C(7) takes; and the wing-body's C_mq follows (BW(221))."""
+    d, e = _dump("wingbody25_dump"), _estimate("wingbody25_dump")
+    wing = Panel(root_chord=4.032 * FT, tip_chord=2.078 * FT, semispan=10.455 * FT, sweep=math.radians(21.45),
+                 sweep_chord=0.0, x_apex=7.521 * FT, semispan_exposed=8.996 * FT)
+    x_cg, c_ref = 9.463 * FT, 3.159 * FT
+    assert (x_cg - damping_centre(wing, 0.1)) / c_ref == pytest.approx(d[("DYN", 21)], abs=2e-4)
+    assert e["Cm_q"][0] == pytest.approx(d[("BW", 221)] * RAD, rel=0.01)
+
+
+def test_low_aspect_ratio_maximum_lift_against_datcom() -> None:
+    """wing-body-tail-08's exposed tail (A = 2.76, below ARCL/((C1 + 1) cos Λ_LE) = 3.18): 4.1.3.4-23A/24A's C_Lmax
+    and 4.1.3.4-25's α_CLmax as WTLIFT holds them, BHT(44) (on S_ref) and BHT(43)."""
+    d = _dump("wbt08_dump")
+    case = parse_deck((DATA / "wbt08_dump.inp").read_text()).cases[0]
+    h = case.namelists["HTPLNF"]
+    tail = Panel(root_chord=float(h["CHRDR"]) * FT, tip_chord=float(h["CHRDTP"]) * FT,  # type: ignore[arg-type]
+                 semispan=float(h["SSPN"]) * FT, sweep=math.radians(float(h["SAVSI"])),  # type: ignore[arg-type]
+                 sweep_chord=float(h["CHSTAT"]), x_apex=0.0, semispan_exposed=float(h["SSPNE"]) * FT)  # type: ignore[arg-type]
+    e = tail.exposed()
+    assert e.aspect == pytest.approx(d[("AHT", 7)], rel=1e-4)
+    mach = 0.45
+    alpha_max = low_aspect_alpha_max(e, mach)
+    assert math.degrees(alpha_max) == pytest.approx(d[("BHT", 43)], abs=0.02)
+    stall = low_aspect_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, d[("HTIN", 17)], d[("HTIN", 18)], 3.0, 0.0,
+                             alpha_max)
+    s_ref = float(case.namelists["OPTINS"]["SREF"])  # type: ignore[arg-type]
+    assert stall.cl_max * d[("AHT", 3)] / s_ref == pytest.approx(d[("BHT", 44)], rel=1e-3)
+
+
+@pytest.mark.parametrize("name", ["wbt08_dump", "wbt11_dump"])
+def test_tail_rate_slope_against_datcom(name: str) -> None:
+    """The tail's slope in the 7.4.1.x terms, DNPWBT's HT(101) (the tail alone's C_Lα DATCOM prints at its first
+    α: the slope of its nonlinear lift there, 8-21 % above its 4.1.3.2 slope), times K_H(B) + K_B(H), within 0.5 %."""
+    d, e = _dump(name), _estimate(name)
+    k = e["K_H(B)"][0] + e["K_B(H)"][0]
+    assert e["CLa_H_rate"][0] / k == pytest.approx(d[("HT", 101)] * RAD, rel=5e-3)
+    assert e["CLa_H_rate"][0] > 1.08 * e["CLa_H"][0]
