@@ -116,6 +116,8 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                           else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
                           "read)")
             rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
+        rd.notes.append("CL_q and Cm_q: the tail's terms (7.4.1.1, 7.4.1.3) with q_H/q at the case's first α, the one "
+                        "value Digital DATCOM prints for all α")
         if t.parts.get("CLa_H_rate"):
             rd.notes.append("CL_q, Cm_q, CL_alphadot and Cm_alphadot: the tail's lift slope in 7.4.1.x the local slope "
                             "at the case's first α of its own lift along α (4.1.3.3 to 4.1.3.4's maximum), as Digital "
@@ -302,7 +304,8 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
     rate = None if own is None else (ht.k_panels + ht.k_body) * own
     if rate is not None:
         t.part("CLa_H_rate", rate)
-    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h, height, rate)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h, height, rate,
+                       flow.q_ratio[0])
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -314,7 +317,7 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, height, rate)
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, height, rate, flow.q_ratio[0])
     return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
             full)
 

@@ -104,7 +104,7 @@ def tail_rate_slope(tail: Panel, mach: float, section_slope: float, zero_lift: f
 
 def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
                tail_zero_lift: float, height_over_c: float | None = None,
-               rate_slope: float | None = None) -> TailTerms:
+               rate_slope: float | None = None, rate_q: float | None = None) -> TailTerms:
     """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
     to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
     zero lift [rad]:
@@ -114,7 +114,9 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     its lift acts at its arm and height in body axes as WBTAIL takes it (datcom.f lines 48205-48240, the tail's
     drag left out): C_m,H = −C_L,H (l cos α + h sin α)/c̄ and C_mα,H = −[(C_Lα,H cos α − C_L,H' sin α) l +
     (C_Lα,H sin α + C_L,H' cos α) h] q_H/q (1 − dε/dα)/c̄, C_L,H' its lift without q_H/q. The 7.4.1.x terms take
-    ``rate_slope`` [1/rad, on S_ref, with the carry-over] where given (``tail_rate_slope``'s), else the lift slope."""
+    ``rate_slope`` [1/rad, on S_ref, with the carry-over] where given (``tail_rate_slope``'s), else the lift slope;
+    C_Lq and C_mq the q_H/q ``rate_q`` where given (DATCOM prints DNPWBT's value at the case's first α only, its
+    q_H/q there, datcom.f lines 7866-7867), else each α's."""
     at = [_nearest(flow.alphas_deg, a) for a in alphas_deg]
     eta = [flow.q_ratio[i] for i in at]
     deps = [flow.gradient[i] for i in at]
@@ -135,8 +137,8 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     rate = tail_lift_slope if rate_slope is None else rate_slope
     return TailTerms(
         cl_alpha=cla, cm_alpha=cm_alpha,
-        cl_q=tuple(m.tail_pitch_rate_lift(rate, q, arm_over_c) for q in eta),
-        cm_q=tuple(m.tail_pitch_damping(rate, q, arm_over_c) for q in eta),
+        cl_q=tuple(m.tail_pitch_rate_lift(rate, q if rate_q is None else rate_q, arm_over_c) for q in eta),
+        cm_q=tuple(m.tail_pitch_damping(rate, q if rate_q is None else rate_q, arm_over_c) for q in eta),
         cl_alphadot=tuple(m.tail_alphadot_lift(rate, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
         cm_alphadot=tuple(m.tail_alphadot_moment(rate, q, g, arm_over_c) for q, g in zip(eta, deps, strict=True)),
         cl=cl, cm=cm, gradient=tuple(deps),
