@@ -95,7 +95,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     horizontal tail, C_L and C_m, the lateral derivatives, the drag, the rotary derivatives."""
     w = wing_body_at(rd, cfg, i, mach, alphas_rad, naca, t)
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
-    wake = cfg.tail is not None and not cfg.canard
+    wake = cfg.tail is not None
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)

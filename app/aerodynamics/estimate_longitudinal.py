@@ -122,9 +122,10 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
             rd.notes.append("CL_q, Cm_q, CL_alphadot and Cm_alphadot: the tail's lift slope in 7.4.1.x the local slope "
                             "at the case's first α of its own lift along α (4.1.3.3 to 4.1.3.4's maximum), as Digital "
                             "DATCOM takes it for a tail of A ≤ 6/((C1 + 1) cos Λ_LE)")
-        if wing_cd0 is None and not cfg.canard:
-            rd.notes.append("q_H/q = 1 assumed at the horizontal tail: the wing's C_D0, which sets its wake's loss "
-                            "(4.4.1), is not estimated")
+        if wing_cd0 is None:
+            rd.notes.append(f"q_H/q = 1 assumed at the {'main wing' if cfg.canard else 'horizontal tail'}: the "
+                            f"{'canard' if cfg.canard else 'wing'}'s C_D0, which sets its wake's loss (4.4.1), is not "
+                            "estimated")
         cl_cm = (tuple(x + y for x, y in zip(cl_cm[0], terms.cl, strict=True)),
                  tuple(x + y for x, y in zip(cl_cm[1], terms.cm, strict=True)))
     n = len(alphas_rad)  # the local slopes in place of the linear ones
@@ -254,12 +255,13 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float,
                   math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
 
 
-def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float, q_ratio: float) -> Downwash:
-    """A downwash of constant dε/dα = ``gradient`` from the wing's zero lift ``zero_w`` [rad], at ``q_ratio``, over
-    ``schedule`` [deg] (the canard's vortices, taken at α = 0: app/aerodynamics/canard.py)."""
+def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float,
+                       q_ratio: tuple[float, ...]) -> Downwash:
+    """A downwash of constant dε/dα = ``gradient`` from the wing's zero lift ``zero_w`` [rad], at ``q_ratio`` (one per
+    α), over ``schedule`` [deg] (the canard's vortices, taken at α = 0: app/aerodynamics/canard.py)."""
     eps = tuple(gradient * (a - math.degrees(zero_w)) for a in schedule)
     n = len(schedule)
-    return Downwash(tuple(schedule), eps, (gradient,) * n, (q_ratio,) * n, (0.0,) * n, (0.0,) * n, (0.0,) * n)
+    return Downwash(tuple(schedule), eps, (gradient,) * n, q_ratio, (0.0,) * n, (0.0,) * n, (0.0,) * n)
 
 
 def _tail_section(rd: NamelistReader, cfg: Layout, i: int,
@@ -294,12 +296,14 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
                                cfg.eta, cfg.ref.s_ref, *cfg.incidences)
         t.part("canard_vortex_i", vortex.interference)
         t.part("canard_dCLa", vortex.lift_increment)
-        flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, cfg.eta)
-    else:  # the exposed wing's C_L over the case's schedule: along 4.1.3.3 where known, else linear in α
-        wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
-        wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
-        flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
-                        along.stall_deg if along is not None else None, cd0_w)
+    # the exposed wing's C_L over the case's schedule (along 4.1.3.3 where known, else linear in α) for 4.4.1's
+    # downwash and wake at the tail; a canard's wake sets q_H/q at the main wing (DATCOM's DWASH(1...) there)
+    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
+    wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
+    flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
+                    along.stall_deg if along is not None else None, cd0_w)
+    if cfg.canard:  # with the canard vortices' effective dε/dα in place of the downwash
+        flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, flow.q_ratio)
     own = tail_rate_slope(tail, mach, cfg.tail_slopes[i], cfg.zero_h, *section, cfg.schedule, cfg.ref.s_ref, cfg.arcl[1])
     rate = None if own is None else (ht.k_panels + ht.k_body) * own
     if rate is not None:
