@@ -109,10 +109,10 @@ class CanardVortex:
 
 def canard_vortex(canard: Panel, wing: Panel, mach: float, canard_exposed_slope: float, k_canard: float,
                   wing_exposed_slope: float, k_wing_total: float, eta: float, s_ref: float, incidence_c: float,
-                  incidence_w: float) -> CanardVortex:
+                  incidence_w: float, alpha: float = 0.0) -> CanardVortex:
     """The canard's vortex interference on the main wing at Mach ``mach`` (the module's equations): the exposed
     slopes [1/rad] on S_ref, K_W(B) of the canard, K_W(B) + K_B(W) of the main wing, q_w/q ``eta``, the incidences
-    [rad]; at α = 0."""
+    [rad]; at α = ``alpha`` [rad] (the vortex's height z_v at tan(α + i_c): WGEOTL, line 48739), 0 by default."""
     beta = math.sqrt(1.0 - mach * mach)
     r_c = canard.body_semiwidth
     y_v = vortex_span_fraction(beta * canard.aspect, canard.aspect * canard.tan_sweep(0.0), canard.taper)
@@ -125,7 +125,7 @@ def canard_vortex(canard: Panel, wing: Panel, mach: float, canard_exposed_slope:
     turned = dz * math.tan(incidence_c)
     length = (dx - turned) * math.cos(incidence_c)
     height = dz / math.cos(incidence_c) + (dx - turned) * math.sin(incidence_c)
-    z_v = height - (length - canard.tan_sweep(1.0) * b_v2) * math.tan(incidence_c)
+    z_v = height - (length - canard.tan_sweep(1.0) * b_v2) * math.tan(alpha + incidence_c)
     i = vortex_interference(z_v, b_v2, wing.semispan, wing.body_semiwidth, ew.taper)
     delta = (canard_exposed_slope * wing_exposed_slope * eta * k_canard * i * wing.semispan_exposed
              / (2.0 * math.pi * ew.aspect * (b_v2 - r_c)) * s_ref / ew.area)

@@ -291,18 +291,18 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
     # the tail's arm: its panels' aerodynamic centre alone, as WBTAIL's BD(63) and DATCOM's 7.4.1.x take it
     arm = (panels_centre(tail, mach, cfg.tail_slopes[i], cfg.centres[1][i], cfg.arcl[1]) - cfg.ref.x_cg) / cfg.ref.c_ref
     height = None if cfg.canard else (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref  # its height: WBTAIL's BD(64)
-    if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα
-        vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
-                               cfg.eta, cfg.ref.s_ref, *cfg.incidences)
-        t.part("canard_vortex_i", vortex.interference)
-        t.part("canard_dCLa", vortex.lift_increment)
     # the exposed wing's C_L over the case's schedule (along 4.1.3.3 where known, else linear in α) for 4.4.1's
     # downwash and wake at the tail; a canard's wake sets q_H/q at the main wing (DATCOM's DWASH(1...) there)
     wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
     wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
     flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                     along.stall_deg if along is not None else None, cd0_w)
-    if cfg.canard:  # with the canard vortices' effective dε/dα in place of the downwash
+    if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα in the downwash's
+        # place; their lift with the wake's q/q at the first α, as the C_Lq DATCOM prints takes it (DTJ(1))
+        vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
+                               flow.q_ratio[0], cfg.ref.s_ref, *cfg.incidences)
+        t.part("canard_vortex_i", vortex.interference)
+        t.part("canard_dCLa", vortex.lift_increment)
         flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, flow.q_ratio)
     own = tail_rate_slope(tail, mach, cfg.tail_slopes[i], cfg.zero_h, *section, cfg.schedule, cfg.ref.s_ref, cfg.arcl[1])
     rate = None if own is None else (ht.k_panels + ht.k_body) * own
@@ -313,8 +313,12 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
-    if cfg.canard:  # the vortex increment once, not doubled (DNPWBT, datcom.f lines 7880-7895)
-        dcla = t.parts["canard_dCLa"][-1]
+    if cfg.canard:  # the vortex increment once, not doubled (DNPWBT, datcom.f lines 7880-7895), at the first α
+        # with the main wing's slope there, as the C_Lq DATCOM prints takes it (its DTJ(1), WBTAIL lines 48168-48170)
+        dcla = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed if own is None else own,
+                             ht.k_panels + ht.k_body, flow.q_ratio[0], cfg.ref.s_ref, *cfg.incidences,
+                             math.radians(cfg.schedule[0])).lift_increment
+        t.part("canard_dCLa_first_alpha", dcla)
         t.per_alpha["CL_q"] = tuple(x + dcla * arm for x in t.per_alpha["CL_q"])
         t.per_alpha["Cm_q"] = tuple(x - dcla * arm ** 2 for x in t.per_alpha["Cm_q"])
     for k, v in (("CLa_H", cla_h), ("K_H(B)", ht.k_panels), ("K_B(H)", ht.k_body),

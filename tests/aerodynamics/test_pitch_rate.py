@@ -3,7 +3,7 @@ decks (tests/aerodynamics/data/datcom-runs/pitch/README.md): the exposed panels'
 and with the sweep SUBPAW reads (a double delta's, wing-body-24; a straight high-aspect-ratio wing's on a body,
 wing-body-25), and the tail's lift slope DNPWBT puts in 7.4.1.x (HT(101): the local slope at the first α of the
 tail's own lift along α, 4.1.3.3 to 4.1.3.4's maximum; a tail of low aspect ratio, wing-body-tail-08, and one of
-high, wing-body-tail-11)."""
+high, wing-body-tail-11), and the canard vortices' lift in a canard configuration's C_Lq (canard-06)."""
 
 from __future__ import annotations
 
@@ -101,3 +101,12 @@ def test_tail_rate_slope_against_datcom(name: str) -> None:
     k = e["K_H(B)"][0] + e["K_B(H)"][0]
     assert e["CLa_H_rate"][0] / k == pytest.approx(d[("HT", 101)] * RAD, rel=5e-3)
     assert e["CLa_H_rate"][0] > 1.08 * e["CLa_H"][0]
+
+
+def test_canard_vortex_lift_in_the_pitch_rate_terms_against_datcom() -> None:
+    """canard-06: the canard vortices' lift on the main wing that DNPWBT adds to the printed C_Lq, DTJ(1) = WBT(26)
+    (WBTAIL: at the first α, −4°, with the main wing's slope there, HT(101), and the wake's q/q, DWASH(1)), within
+    2 %; at α = 0 with the linear slope it was 27 % short."""
+    d, e = _dump("canard06_dump"), _estimate("canard06_dump")
+    assert e["canard_dCLa_first_alpha"][0] == pytest.approx(d[("WBT", 26)] * RAD, rel=0.02)
+    assert e["canard_dCLa"][0] > 0.8 * d[("WBT", 26)] * RAD  # the one at α = 0 (the effective downwash's)
