@@ -60,6 +60,7 @@ class Layout:
     incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry; a double delta's ALIW)
     wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
     tail_reynolds: tuple[float | None, ...] = ()  # the horizontal tail's, likewise
+    damping_slope: float = 0.0  # [1/rad] c_lα,M=0 of the wing's C_mq at every Mach: the first Mach's slope × β there
     centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
     arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
 
@@ -135,6 +136,7 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                                if canard or wing.planform_type == 2 else 0.0,
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0),
                    wing_reynolds=wing_reynolds, tail_reynolds=tail_reynolds,
+                   damping_slope=wing_slopes[0] * math.sqrt(abs(1.0 - machs[0] ** 2)) if machs else 0.0,
                    centres=(section_centres(rd, "WGSCHR", machs, "W", naca, wing_reynolds),
                             () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca, tail_reynolds)),
                    arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))

@@ -164,7 +164,8 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
     (lines 29376-29400): C_Lq with x̄ from the panels' 4.1.4.2 centre at the Mach number (its C(7),
     ``aerodynamic_centre.panels_centre``), C_mq with x̄ from the centre at M = 0 (DYN(21),
     ``aerodynamic_centre.damping_centre``) and, for a cranked planform, the inboard panel's quarter-chord sweep
-    (WTGEOM's A(67), A(68))."""
+    (WTGEOM's A(67), A(68)), its c_lα,M=0 at every Mach the first Mach's section slope times β there (CLASM,
+    line 29382: ``Layout.damping_slope``)."""
     for k, v in (("CLa_W_exposed", wb.exposed), ("CLa_WB", wb.lift), ("xac_WB", wb.x_ac), ("K_W(B)", wb.k_panels),
                  ("K_B(W)", wb.k_body)):
         t.parts[k].append(v)
@@ -174,7 +175,7 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
     k_sum = wb.k_panels + wb.k_body
     cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.ref.c_ref
     x_0 = (damping_centre(cfg.wing, cfg.wing_slopes[i], cfg.arcl[0]) - cfg.ref.x_cg) / e.mac
-    cm_q_w = m.wing_pitch_damping(cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
+    cm_q_w = m.wing_pitch_damping(cfg.damping_slope or cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
                                   math.atan(e.panel_tan_sweeps(0.25)[0]), x_0, mach) \
         * e.area / cfg.ref.s_ref * (e.mac / cfg.ref.c_ref) ** 2
     t.part("Cmq_W_exposed", cm_q_w)
