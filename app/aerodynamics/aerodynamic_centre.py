@@ -97,11 +97,11 @@ def panels_centre(panel: Panel, mach: float, slope: float, section_ac: float | N
 def damping_centre(panel: Panel, slope: float, arcl: float = ARCL_DEFAULT) -> float:
     """x [m] of the centre about which Digital DATCOM takes the exposed panels' C_mq (7.1.1.2; its dC_m/dC_L at
     M = 0, routine CMALPO, datcom.f lines 5105-5385, SUBPAW's DYN(21)): the panels' centre of ``panels_centre``
-    at M = 0 without the section's aerodynamic centre, except that a straight-tapered planform of high aspect
-    ratio is taken at the quarter chord of the theoretical planform's mean aerodynamic chord (its A(161), line
-    5318), not the exposed panels'."""
+    at M = 0 without the section's aerodynamic centre, except that a straight-tapered planform (TYPE 1, with a break
+    or without) of high aspect ratio is taken at the quarter chord of the theoretical planform's mean aerodynamic
+    chord (its A(161), line 5318), not the exposed panels'."""
     e = panel.exposed()
-    if panel.planform_type == 1 and e.crank is None and e.tan_sweep(0.0) >= 0.0 and high_aspect(e, arcl):
+    if panel.planform_type == 1 and e.tan_sweep(0.0) >= 0.0 and high_aspect(e, arcl):
         return panel.x_quarter_mac()
     return panels_centre(panel, 0.0, slope, None, arcl)
 

@@ -16,10 +16,13 @@ import pytest
 
 from app.aerodynamics import estimate
 from app.aerodynamics.aerodynamic_centre import damping_centre
+from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.planform import Panel
+from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.wing_lift import low_aspect_stall
 from app.aerodynamics.wing_moment import low_aspect_alpha_max
 from app.configurations.deck import parse_deck
+from app.formats.datcom_echo import deck_from_output
 from tests.helpers.datcom_accuracy import _reynolds
 
 DATA = Path(__file__).parent / "data" / "datcom-runs" / "pitch"
@@ -110,3 +113,16 @@ def test_canard_vortex_lift_in_the_pitch_rate_terms_against_datcom() -> None:
     d, e = _dump("canard06_dump"), _estimate("canard06_dump")
     assert e["canard_dCLa_first_alpha"][0] == pytest.approx(d[("WBT", 26)] * RAD, rel=0.02)
     assert e["canard_dCLa"][0] > 0.8 * d[("WBT", 26)] * RAD  # the one at α = 0 (the effective downwash's)
+
+
+
+def test_broken_straight_wing_damping_centre_is_the_theoretical_quarter_mac() -> None:
+    """A straight-tapered wing with a break (TYPE 1: the B-737's, tests/formats/data/real/datcom/B-737.out, exposed
+    A = 7.9): CMALPO puts its C_mq's centre at the theoretical planform's quarter-MAC as for an unbroken one,
+    DYN(21) = −0.163103 on the program's DUMP CASE run of that deck (the exposed quarter-MAC's is −0.354)."""
+    text = (Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom" / "B-737.out").read_text()
+    case = parse_deck(deck_from_output(text) or "").cases[0]
+    cfg = layout(NamelistReader(case.namelists, case.dim), (0.2,), {c.surface: c.designation for c in case.naca})
+    assert cfg.wing.planform_type == 1 and cfg.wing.exposed().crank is not None
+    x_0 = (cfg.ref.x_cg - damping_centre(cfg.wing, cfg.wing_slopes[0], cfg.arcl[0])) / cfg.ref.c_ref
+    assert x_0 == pytest.approx(-0.163103, abs=2e-4)
