@@ -21,7 +21,8 @@ from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_a
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.sections import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, series_of
-from app.aerodynamics.wing_lift import PanelSection, local_slope, low_aspect_stall, nonlinear_lift, wing_stall
+from app.aerodynamics.surface_lift import low_aspect_stall, nonlinear_lift
+from app.aerodynamics.wing_lift import PanelSection, local_slope, wing_stall
 from app.aerodynamics.wing_moment import low_aspect_alpha_max
 
 

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
+from app.aerodynamics.charts import chart
 from app.aerodynamics.sections import STATIONS, SectionShape, section_shape
 
 ARCL_DEFAULT = 3.5  # $WGPLNF ARCL, the aspect-ratio classification constant (datcom.f line 3826)
@@ -105,53 +105,22 @@ def wing_stall(aspect: float, taper: float, tan_le: float, mach: float, delta_y:
     cl_max = chart("4.1.3.4-21A_CLmax_over_clmax")(delta_y, sweep_deg) * clmax \
         + chart("4.1.3.4-22_dCLmax_mach")(mach, delta_y, sweep_deg)
     alpha_max = cl_max / lift_slope + alpha_zero + math.radians(chart("4.1.3.4-21B_dalpha_CLmax")(delta_y, sweep_deg))
-    return _stall(cl_max, alpha_max - alpha_zero, lift_slope, aspect, tan_le, c1, c2, beta, high)
-
-
-def _stall(cl_max: float, span: float, lift_slope: float, aspect: float, tan_le: float, c1: float, c2: float,
-           beta: float, high: bool) -> WingStall:
-    """The ``WingStall`` of a maximum lift ``cl_max`` at ``span`` [rad] from the zero lift: C_N_AA there and J."""
+    span = alpha_max - alpha_zero
     s, c = math.sin(span), math.cos(span)
     cn_aa_max = (cl_max / (s * c) - lift_slope * c) / abs(s)
-    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
     j = 0.3 * (c1 + 1.0) * aspect * cos_le * ((c1 + 1.0) * (c2 + 1.0) - ((c2 + 1.0) * tan_le * aspect / 7.0) ** 3) / beta
     return WingStall(cl_max, span, cn_aa_max, j, high)
-
-
-def low_aspect_stall(aspect: float, taper: float, tan_le: float, mach: float, delta_y: float,
-                     thickness_station: float, lift_slope: float, alpha_zero: float, alpha_max: float) -> WingStall:
-    """4.1.3.4 for a straight-tapered wing of low aspect ratio, A < ARCL/((C1 + 1) cos Λ_LE) (routine WTLIFT, datcom.f
-    lines 49609-49624, and CLMXBS, lines 4237-4310): C_Lmax = C_Lmax,base + ΔC_Lmax, the base of figure 4.1.3.4-23A
-    (the section's maximum thickness at x_t/c ≤ 0.35, ``thickness_station``; -23B aft of it) at Δy and (C1 + 1) A
-    cos Λ_LE/β, the increment of figure 4.1.3.4-24A at Mach and (C2 + 1) A tan Λ_LE; at ``alpha_max`` [rad], the
-    angle of figures 4.1.3.4-25A/B (``wing_moment.low_aspect_alpha_max``); C_N_AA and J as ``wing_stall``'s. The
-    answer's ``high_aspect`` is False: ``nonlinear_lift`` takes it, ``wing_lift`` keeps such a wing linear."""
-    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
-    c1, c2 = chart("4.1.3.4-24A_C1")(taper), chart("4.1.3.4-24B_C2")(taper)
-    beta = math.sqrt(1.0 - mach * mach)
-    base = "4.1.3.4-23A_CLmax_base_low" if thickness_station <= 0.35 else "4.1.3.4-23B_CLmax_base_low"
-    cl_max = chart(base)(delta_y, (c1 + 1.0) * aspect * cos_le / beta) \
-        + chart("4.1.3.4-24A_dCLmax_mach_low")(mach, (c2 + 1.0) * aspect * tan_le, below=(CLAMP, QUADRATIC),
-                                                above=(CLAMP, QUADRATIC))
-    return _stall(cl_max, alpha_max - alpha_zero, lift_slope, aspect, tan_le, c1, c2, beta, False)
 
 
 def wing_lift(stall: WingStall, lift_slope: float, alpha_zero: float,
               alphas: Sequence[float] | np.ndarray) -> np.ndarray:
     """C_L at each α [rad] on the wing's own area, 4.1.3.3 (see the module); linear, C_Lα (α − α0), for a wing of
     low aspect ratio."""
-    if not stall.high_aspect:
-        out: np.ndarray = lift_slope * (np.asarray(alphas, dtype=float) - alpha_zero)
-        return out
-    return nonlinear_lift(stall, lift_slope, alpha_zero, alphas)
-
-
-def nonlinear_lift(stall: WingStall, lift_slope: float, alpha_zero: float,
-                   alphas: Sequence[float] | np.ndarray) -> np.ndarray:
-    """C_L at each α [rad] on the wing's own area by 4.1.3.3's formula (see the module) below the maximum of
-    ``stall``, of high aspect ratio or low (LIFTCF takes both alike below α_CLmax, datcom.f lines 17323-17345)."""
     a = np.asarray(alphas, dtype=float)
     rel = a - alpha_zero
+    if not stall.high_aspect:
+        out: np.ndarray = lift_slope * rel
+        return out
     ratio = np.abs(np.tan(rel) / math.tan(stall.alpha_span))
     increment = np.array([chart("4.1.3.3-55A_dCNAA")(stall.j, float(r)) for r in ratio])
     cn = (lift_slope * np.cos(rel) + (stall.cn_aa_max + increment) * np.abs(np.sin(rel))) * np.sin(rel)

@@ -19,7 +19,7 @@ from app.aerodynamics.aerodynamic_centre import damping_centre
 from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.wing_lift import low_aspect_stall
+from app.aerodynamics.surface_lift import low_aspect_stall
 from app.aerodynamics.wing_moment import low_aspect_alpha_max
 from app.configurations.deck import parse_deck
 from app.formats.datcom_echo import deck_from_output
