@@ -97,3 +97,13 @@ def test_the_ceilings_cover_every_family_and_derivative_compared() -> None:
     results = _results()
     for family, rs in results.items():
         assert set(acc.stats(rs)) <= set(_ceilings()[family]), family
+
+
+def test_only_the_prints_that_ran_away_are_left_out() -> None:
+    """A print whose C_L or C_D has run away below α = 8° (``acc.DIVERGED``) is no reference and is not compared;
+    the rule leaves out exactly these three of the 120 generated decks, each of which prints a C_D above 4 at
+    α = −2° (wing-14 10.1, wing-body-01 48.3, wing-body-tail-06 4.7), and none of the public prints."""
+    results = _results()
+    out = {r.label for rs in results.values() for r in rs
+           if r.skipped is not None and r.skipped.startswith("DATCOM's print diverged")}
+    assert out == {"wing-14", "wing-body-01", "wing-body-tail-06"}

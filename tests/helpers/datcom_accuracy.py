@@ -42,6 +42,7 @@ COEFFICIENTS = frozenset({"CD", "CL", "Cm"})  # not per degree in DATCOM's print
 ABSOLUTE = frozenset({"CL", "Cm"})  # compared by their difference
 EITHER = frozenset({"CY_p", "Cn_p"})  # 30 % or 0.01 per rad
 EITHER_FLOOR = 0.01  # [1/rad]
+DIVERGED = {"CL": 2.0, "CD": 1.0}  # a print beyond these below α = 8° has run away (``_diverged``)
 GOAL = {"CL_alpha": 0.05, "Cm_alpha": 0.05, "CL_q": 0.05, "Cm_q": 0.05, "CL_alphadot": 0.10, "Cm_alphadot": 0.10,
         "CY_beta": 0.10, "Cn_beta": 0.10, "Cl_beta": 0.10, "Cl_p": 0.10, "Cn_r": 0.10, "Cl_r": 0.10, "CY_p": 0.30,
         "Cn_p": 0.30, "CL": 0.02, "Cm": 0.02, "CD": 0.10}
@@ -135,6 +136,22 @@ def _error(name: str, ours: float, theirs: float) -> float | None:
     return rel
 
 
+def _diverged(blocks: list[datcom.Block]) -> str | None:
+    """Why DATCOM's print of a case is no reference, when it is not: in any of its blocks (a component's too,
+    whose numbers the complete configuration's are built from), a C_L beyond ``DIVERGED["CL"]`` or a C_D beyond
+    ``DIVERGED["CD"]`` at an α of −2…8° and a subsonic Mach number, which nothing reaches in attached flow (the
+    program's iterations have run away: wing-14 prints C_D = 10 at α = −2°)."""
+    for b in blocks:
+        if b.condition.mach > MAX_MACH + 5e-4:
+            continue
+        for name, limit in DIVERGED.items():
+            for a, v in zip(b.table.alpha_deg, b.table.columns.get(name, ()), strict=False):
+                if v is not None and ALPHA_RANGE[0] <= a <= ALPHA_RANGE[1] and abs(v) > limit:
+                    return (f"DATCOM's print diverged: {name} = {v:.3g} at α = {a:g}°, Mach {b.condition.mach:g} "
+                            f"(beyond {limit:g}: no reference)")
+    return None
+
+
 def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]) -> CaseResult:
     """Estimate one case and compare it with DATCOM's blocks of that case."""
     if any(k.startswith("EXPR") for k in case.namelists):
@@ -153,6 +170,8 @@ def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]
                     want.append((name, b.condition.mach, a, v * per))
     if not want:
         return CaseResult(family, label, "-", (), (), skipped="nothing printed at Mach ≤ 0.6 and α of −2…8°")
+    if (wild := _diverged(blocks)) is not None:
+        return CaseResult(family, label, "-", (), (), skipped=wild)
     machs_raw = case.namelists.get("FLTCON", {}).get("MACH")
     machs_all = machs_raw if isinstance(machs_raw, tuple) else (machs_raw,)
     machs = tuple(float(m) for m in machs_all if isinstance(m, float) and m <= MAX_MACH)
