@@ -1,6 +1,7 @@
 """A body alone or with its tails and no wing (a missile's body and fins, DATCOM's body-alone and body-tail
 configurations), subsonic, in the linear range (docs/estimation.md, "Bodies and their tails"): the body by
-slender-body theory with its viscous cut-off (DATCOM 4.2.1.1, 4.2.2.1), a horizontal tail on it as a wing on a
+slender-body theory with its viscous cut-off (DATCOM 4.2.1.1, 4.2.2.1), alone with 4.2.1.2's viscous cross-flow
+along α (``body_lift``), a horizontal tail on it as a wing on a
 body (4.1.3.2, 4.3.1.2) without downwash, its pitch-rate terms (7.4.1.1, 7.4.1.3), and the lateral build-up of
 ``app.aerodynamics.lateral`` without a wing. Called by ``app.aerodynamics.estimate.estimate`` for a deck without
 ``$WGPLNF``.
@@ -14,7 +15,10 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import crossflow
 from app.aerodynamics.buildup import (
     Lifting,
     Reference,
@@ -34,6 +38,7 @@ from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ven
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import fin_rotary
 from app.aerodynamics.tail_lattice import junction
+from app.aerodynamics.wing_lift import local_slope
 
 
 @dataclass(frozen=True)
@@ -97,6 +102,7 @@ class _BodyTables:
     parts: dict[str, list[float]] = field(default_factory=lambda: {"CNa_body": [], "Cma_body": []})
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
+    schedule: tuple[float, ...] = ()  # [rad] the case's whole α schedule (the body alone's slopes along it)
 
 
 def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float, ...], t: _BodyTables) -> None:
@@ -137,11 +143,34 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
     rotary = fin_rotary(fin_arms(lat.parts), alphas_rad, cfg.ref.b_ref)  # the vertical panels' C_nr, C_lr
     for k, got in (("CY_beta", lat.cy_beta), ("Cn_beta", lat.cn_beta), ("Cl_beta", lat.cl_beta),
                    ("Cn_r", tuple(float(x) for x in rotary["Cn_r"])), ("Cl_r", tuple(float(x) for x in rotary["Cl_r"]))):
-        if k in t.by_alpha:
+        if k in t.by_alpha and (fin is not None or k not in ("Cn_r", "Cl_r")):
             t.by_alpha[k].append(got)
     for k, v in lat.parts.items():
         t.parts.setdefault(k, []).append(v)
     t.lateral_sections = lat.sections
+    if tail is None and fin is None and ventral is None:
+        _body_alone_along(cfg, mach, alphas_rad, t)
+
+
+def _body_alone_along(cfg: _BodyLayout, mach: float, alphas_rad: tuple[float, ...], t: _BodyTables) -> None:
+    """The body alone along α as Digital DATCOM prints it (BODYRT and M06O06, datcom.f lines 2526-2554 and
+    19085-19093): its C_L and C_m the slender-body terms plus 4.2.1.2's viscous cross-flow (``body_lift``) over the
+    whole α schedule, C_Lα and C_mα their local slopes there (the linear ones at its first α), C_Yβ = −C_Lα and
+    C_nβ = −(c̄/b) C_mα at each α (the body turned through 90°), C_lβ nil; and C_lr nil, an axisymmetric body
+    about its own axis having no rolling moment (DATCOM prints zero), when the moment centre is on that axis."""
+    ref, sched = cfg.ref, np.asarray(t.schedule)
+    dcn, dcm = crossflow(cfg.body, mach, sched, ref.s_ref, ref.c_ref, ref.x_cg)
+    cl, cm = cfg.cn_alpha_b * sched + dcn, cfg.cm_alpha_b * sched + dcm
+    cla, cma = local_slope(sched, cl, cfg.cn_alpha_b), local_slope(sched, cm, cfg.cm_alpha_b)
+    at = [int(np.argmin(np.abs(sched - a))) for a in alphas_rad]
+    for k, v in (("CL", cl), ("Cm", cm)):
+        t.coefficients[k][-1] = tuple(float(v[j]) for j in at)
+    for k, v in (("CL_alpha", cla), ("Cm_alpha", cma)):
+        t.by_alpha.setdefault(k, []).append(tuple(float(v[j]) for j in at))
+    for k, v in (("CY_beta", -cla), ("Cn_beta", -cma * ref.c_ref / ref.b_ref), ("Cl_beta", 0.0 * cla)):
+        t.by_alpha[k][-1] = tuple(float(v[j]) for j in at)
+    if ref.z_cg == 0.0:
+        t.by_alpha.setdefault("Cl_r", []).append(tuple(0.0 for _ in at))
 
 
 def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) -> tuple[str, dict[str, tuple[str, ...]]]:
@@ -162,16 +191,33 @@ def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) ->
     rd.notes.append("the body's CL_q, Cm_q" + (", CL_alphadot, Cm_alphadot" if tail is None else "") + ": Digital "
                     "DATCOM's equations of 7.2.1.1-7.2.1.3 (app/aerodynamics/methods.py, body_pitch_terms) from its "
                     "slender-body C_Nalpha and C_malpha")
-    rd.notes.append("body alone: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), the "
-                    "viscous cross-flow lift that grows with α² (4.2.1.2) not included")
+    alone = tail is None and fin is None and cfg.ventral is None
+    if alone:
+        sections = {**sections, "CL_alpha": ("4.2.1.1", "4.2.1.2"), "Cm_alpha": ("4.2.2.1", "4.2.1.2")}
+        rd.notes.append("body alone: C_L and C_m by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1) plus the "
+                        "viscous cross-flow behind x0 (4.2.1.2: eta and c_dc of figures 4.2.1.2-35A/B) along the whole "
+                        "α schedule, as Digital DATCOM's BODYRT (its normal force taken for the lift); CL_alpha and "
+                        "Cm_alpha their local slopes along it (the linear ones at its first α), CY_beta and Cn_beta "
+                        "those turned through 90° at each α")
+    else:
+        rd.notes.append("body: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), the "
+                        "viscous cross-flow lift that grows with α² (4.2.1.2) not included")
     for name in t.by_alpha:
-        sections[name] = t.lateral_sections
+        if name not in ("CL_alpha", "Cm_alpha"):  # the lateral ones (the body alone's slopes are along α too)
+            sections[name] = t.lateral_sections
     t.by_alpha.update(t.coefficients)
     sections["CL"], sections["Cm"] = sections["CL_alpha"], sections["Cm_alpha"] + (("4.1.4.1",) if tail else ())
     rd.notes.append("CL and Cm: linear in α, the body's from zero at α = 0" + (
         ", the horizontal tail's from its zero lift (its section's and its incidence) with its zero-lift moment "
         "(DATCOM 4.1.4.1 without its twist and Mach terms)" if tail is not None else "")
         + "; the vertical offsets of the lifts and the drag's moment are not included")
+    if alone and "Cl_r" in t.by_alpha:
+        sections["Cl_r"] = ("7.1.3.2",)
+        rd.notes.append("Cl_r of the body alone: nil, an axisymmetric body yawing about its own axis having no "
+                        "rolling moment (DATCOM has no body term and prints zero)")
+    elif alone:
+        rd.notes.append("Cl_r of the body alone not estimated: the moment centre is off the body's axis (ZCG), "
+                        "where its side force due to yaw rate, not estimated, has an arm")
     if "Cn_r" in t.by_alpha:
         sections["Cn_r"] = ("5.3.1.1", "7.4.3.3")
         sections["Cl_r"] = ("5.3.1.1", "7.4.3.2")
@@ -209,10 +255,12 @@ def _body_drag(rd: NamelistReader, cfg: _BodyLayout, machs: tuple[float, ...], a
 
 
 def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],
-                       naca: Mapping[str, str], reynolds_per_m: tuple[float, ...] | None = None) -> Estimate:
+                       naca: Mapping[str, str], reynolds_per_m: tuple[float, ...] | None = None,
+                       schedule: tuple[float, ...] = ()) -> Estimate:
     """The estimate of a case whose deck has a $BODY and no $WGPLNF (``rd`` its namelists, refusals already
-    checked), at ``machs`` and the angles of attack ``linear`` [deg] of the linear range: the layout, each Mach,
-    then the sections each derivative comes from."""
+    checked), at ``machs`` and the angles of attack ``linear`` [deg] of the linear range, the body alone's slopes
+    along the whole α ``schedule`` [deg] (``linear`` where not given): the layout, each Mach, then the sections each
+    derivative comes from."""
     cfg = _body_layout(rd, machs, naca)
     alphas_rad = tuple(math.radians(a) for a in linear)
     values: dict[str, list[float]] = {"CL_alpha": [], "Cm_alpha": [], "CL_q": [], "Cm_q": []}
@@ -222,7 +270,7 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
     if cfg.fin is not None:
         by_alpha["Cn_r"] = []
         by_alpha["Cl_r"] = []
-    t = _BodyTables(values, by_alpha)
+    t = _BodyTables(values, by_alpha, schedule=tuple(math.radians(a) for a in sorted(set(schedule) | set(linear))))
     for i, mach in enumerate(machs):
         _body_tail_at(cfg, i, mach, alphas_rad, t)
     config, sections = _body_tail_sections(rd, cfg, t)

@@ -127,9 +127,9 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     naca = naca or {}
     _refuse_unmodelled(rd)
     machs, linear = _conditions(rd, machs, alphas_deg)
-    if not rd.has("WGPLNF"):
-        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m)  # a body alone or with its tails
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
+    if not rd.has("WGPLNF"):  # a body alone or with its tails
+        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m, schedule)
     if len(schedule) == 1:  # the downwash's and the moment's slopes need neighbours (DATCOM's would be zero)
         schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)
         rd.notes.append("a single angle of attack: the slopes of the downwash (dε/dα) and of C_m taken over α ± 1°")

@@ -13,7 +13,7 @@ and its C_lβ with z_v cos α − l_v sin α.
 
 Approximations, each also in an estimate's notes when used:
 - the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
-  x₀, which is what DATCOM prints for a body alone), at α = 0; DATCOM takes its body's C_Nα at the first α of the
+  x₀; a body alone's follows its lift along α, ``body_tail``), at α = 0; DATCOM takes its body's C_Nα at the first α of the
   schedule; for a body given by ZU and ZL in a wing-body (``planform_body``), 4.2.1.2's potential normal force of
   its planform, the slope Digital DATCOM's asymmetric-body routine gives at every α;
 - the horizontal tail's side force with a wing (5.1.1.1 as a surface alone, DATCOM's HT(141)) takes its lift at
@@ -98,18 +98,20 @@ def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: floa
     parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
     S₀ linear between
     stations, as Digital DATCOM takes them (its body routine's lines 2416-2440 print −dS/dx as BD(175...))."""
+    x0 = potential_end(body)
+    s0, v0 = body.area_at(x0), body.volume_to(x0)
+    return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
+
+
+def potential_end(body: Body) -> float:
+    """x₀ [m], where the body's flow stops being potential (figure 4.2.1.1-20, ``body_slender``)."""
     xs = np.array(body.x)
     areas = np.array([body.area_at(x) for x in body.x])
     length = body.length
-    x0 = body.x[-1]
-    if len(xs) >= 3 and np.any(np.diff(areas) < 0.0):
-        x1 = float(xs[int(np.argmin(_station_slopes(xs, areas)))]) - body.x[0]
-        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
-    elif np.any(np.diff(areas) < 0.0):
-        x1 = float(xs[-1]) - body.x[0]
-        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
-    s0, v0 = body.area_at(x0), body.volume_to(x0)
-    return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
+    if not np.any(np.diff(areas) < 0.0):
+        return body.x[-1]
+    x1 = (float(xs[int(np.argmin(_station_slopes(xs, areas)))]) if len(xs) >= 3 else float(xs[-1])) - body.x[0]
+    return body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
 
 
 def _station_slopes(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:

@@ -1,0 +1,78 @@
+"""A body alone's lift and moment along α: slender-body theory with DATCOM 4.2.1.2's viscous cross-flow behind x₀
+(app.aerodynamics.body_lift, app.aerodynamics.body_tail), against what Digital DATCOM printed for the generated
+bodies kept in tests/aerodynamics/data/datcom-runs/body (their README gives the provenance), and the cross-flow's
+integrals against closed forms."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from app.aerodynamics.body_lift import crossflow, crossflow_drag, crossflow_eta, crossflow_integrals
+from app.aerodynamics.estimate import estimate
+from app.aerodynamics.planform import Body
+from app.configurations.deck import parse_deck
+from app.formats import datcom
+from app.units import RAD_TO_DEG
+from tests.helpers.datcom_accuracy import RUNS, _reynolds
+
+
+def test_the_cross_flow_charts_at_their_tabulated_points() -> None:
+    """Figure 4.2.1.2-35A's η (0.66 at l/d = 8, 0.76 at 20) and 35B's c_dc (1.2 up to a cross-flow Mach number of
+    0.2, 1.5 at 0.6), as BODYRT's DATA statements give them; η continued beyond the chart along its parabola."""
+    assert crossflow_eta(8.0) == pytest.approx(0.66)
+    assert crossflow_eta(20.0) == pytest.approx(0.76)
+    assert crossflow_eta(30.0) > 0.79
+    assert crossflow_drag(0.6, math.radians(8.0)) == pytest.approx(1.2)
+    assert crossflow_drag(0.6, math.pi / 2) == pytest.approx(1.5)
+
+
+def test_the_cross_flow_integrals_of_a_boat_tail_behind_x0() -> None:
+    """A nose cone, a cylinder and a conical boat tail to half the radius: dS/dx is the most negative at x₁ = 7, so
+    x₀ = 0.378 l + 0.527 x₁ falls inside the boat tail, and the station at 7 moves to x₀ with its own radius, as
+    Digital DATCOM takes it: ∫ r dx and ∫ r (x − x_m) dx are those of the frustum from (x₀, 0.75) to (8, 0.5)."""
+    body = Body(x=(0.0, 2.0, 6.0, 7.0, 8.0), r=(0.0, 1.0, 1.0, 0.75, 0.5))
+    x0 = 0.378 * 8.0 + 0.527 * 7.0
+    area, moment = crossflow_integrals(body, 3.0)
+    h = 8.0 - x0
+    assert area == pytest.approx(0.5 * h * (0.75 + 0.5))
+    assert moment == pytest.approx(h / 6.0 * (0.75 * (2 * x0 + 8.0) + 0.5 * (x0 + 2 * 8.0)) - 3.0 * area)
+    dcn, dcm = crossflow(body, 0.3, np.radians([-4.0, 0.0, 4.0]), 2.0, 8.0, 3.0)
+    eta = crossflow_eta(body.fineness)
+    assert dcn[2] == pytest.approx(2.0 * eta * 1.2 * math.sin(math.radians(4.0)) ** 2 * area / 2.0)
+    assert dcn[0] == pytest.approx(-dcn[2]) and dcn[1] == 0.0
+    assert dcm[2] == pytest.approx(-dcn[2] * moment / (area * 8.0))
+
+
+@pytest.mark.parametrize("name", ["body-01", "body-05", "body-11", "body-14", "body-18", "body-22"])
+def test_a_body_alones_slopes_along_alpha_against_datcom(name: str) -> None:
+    """C_Lα at every printed α of −2…8° and every Mach within 2 % (the slope grows by up to 35 % over that range on
+    these bodies), C_mα within 4 % (its linear term, 4.2.2.1's, differs by up to 3 % here: the program integrates
+    x dS/dx numerically on 20 resampled points), and C_Yβ = −C_Lα, C_nβ = −C_mα c̄/b, C_lβ and C_lr nil, as DATCOM prints them;
+    the linear slopes alone missed C_Lα by up to 27 % (body-18 at 8°)."""
+    case = parse_deck((RUNS / "body" / f"{name}.inp").read_text()).cases[0]
+    raw = case.namelists["FLTCON"]["MACH"]
+    machs = tuple(float(m) for m in (raw if isinstance(raw, tuple) else (raw,)))
+    e = estimate(case.namelists, case.dim, machs=machs, reynolds_per_m=_reynolds(case, machs))
+    checked = 0
+    for block in datcom.parse((RUNS / "body" / f"{name}.out").read_text()).blocks:
+        if block.table.kind != "static":
+            continue
+        per = RAD_TO_DEG if block.table.per == "deg" else 1.0
+        i = next(k for k, m in enumerate(e.machs) if abs(m - block.condition.mach) < 5e-4)
+        cols = block.table.columns
+        for j, alpha in enumerate(block.table.alpha_deg):
+            if not -2.0 <= alpha <= 8.0:
+                continue
+            k = e.alphas_deg.index(alpha)
+            assert e.values["CL_alpha"][i][k] == pytest.approx(cols["CLA"][j] * per, rel=0.02), alpha
+            assert e.values["Cm_alpha"][i][k] == pytest.approx(cols["CMA"][j] * per, rel=0.04), alpha
+            assert e.values["CY_beta"][i][k] == pytest.approx(-e.values["CL_alpha"][i][k])
+            assert e.values["Cn_beta"][i][k] == pytest.approx(-e.values["Cm_alpha"][i][k] * e.c_ref / e.b_ref)
+            assert e.values["Cl_beta"][i][k] == 0.0
+            checked += 1
+    assert checked >= 6
+    assert all(v == 0.0 for row in e.values["Cl_r"] for v in row)
+    assert e.sections["CL_alpha"] == ("4.2.1.1", "4.2.1.2")
