@@ -114,6 +114,22 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
 
+def _withhold_undefined_depths(rd: NamelistReader, cfg: Layout, t: Tables) -> None:
+    """Withholds C_nβ where 5.2.3.1's chart took the body's depths (``K_N``) but $BODY gives ZU or ZL at fewer
+    stations than the body has: its side area and its depths at l/4 and 3l/4 are then not defined (Digital DATCOM
+    takes the missing heights as nil, which makes the depth at 3l/4 vanish and the chart's √(h₁/h₂) unbounded;
+    the estimate's fall-back to the half-widths would be a different body)."""
+    heights = [rd.array("BODY", k) for k in ("ZU", "ZL")]
+    if cfg.body is None or "K_N" not in t.parts or any(h is None for h in heights):
+        return
+    if all(h is not None and len(h) >= len(cfg.body.x) for h in heights):
+        return
+    t.by_alpha.pop("Cn_beta", None)
+    rd.notes.append(f"Cn_beta not estimated: $BODY gives ZU/ZL at {min(len(h or ()) for h in heights)} of its "
+                    f"{len(cfg.body.x)} stations, so the body's side area and depths that 5.2.3.1's chart takes are "
+                    "not defined")
+
+
 def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | None = None,
              alphas_deg: tuple[float, ...] | None = None, naca: Mapping[str, str] | None = None,
              reynolds_per_m: tuple[float, ...] | None = None) -> Estimate:
@@ -139,6 +155,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     t = Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))), linear=linear)
     for i, mach in enumerate(machs):
         _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
+    _withhold_undefined_depths(rd, cfg, t)
     config, sections = longitudinal_sections(rd, cfg, t)
     lateral_sections(rd, cfg, t, sections)
     drag_sections(rd, machs, t, sections)

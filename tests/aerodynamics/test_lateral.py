@@ -324,3 +324,20 @@ def test_the_lattices_do_not_depend_on_the_size_of_the_geometry(scale: float, ma
               lambda p: roll_damping(p, mach, 0.9)):
         assert f(sized(wing)) == pytest.approx(f(wing), rel=1e-9)
         assert f(sized(cranked)) == pytest.approx(f(cranked), rel=1e-9)
+
+
+def test_the_body_yawing_moment_is_withheld_where_its_depths_are_not_defined() -> None:
+    """The "canard" print's deck carries example 1's ZU/ZL (10 stations) onto example 4's 19-station body: the side
+    area and the depths 5.2.3.1's chart takes are not defined there (DATCOM reads the missing heights as nil and
+    prints a C_nβ of +5.5e-5/deg where example 4's own deck gives −6.04e-4), so C_nβ is withheld, with a note; the
+    side force, which takes the half-widths, is still DATCOM's within 1 %. Example 4's own deck keeps its C_nβ."""
+    case = next(c for c in cases("canard") if "BODY PLUS WING PLUS CANARD" in (c.caseid or ""))
+    e = estimate(case.namelists, "FT", machs=(0.6,), naca={c.surface: c.designation for c in case.naca})
+    assert "Cn_beta" not in e.values
+    assert any(n.startswith("Cn_beta not estimated: $BODY gives ZU/ZL at 10 of its 19 stations") for n in e.notes)
+    cyb = printed("canard", case.caseid or "", "WING-BODY-HORIZONTAL TAIL", 0.6, "CYB")
+    assert e.values["CY_beta"][0][0] == pytest.approx(cyb[0.0], rel=0.01)
+    ex4 = next(c for c in cases("ex4") if "BODY PLUS WING PLUS CANARD" in (c.caseid or ""))
+    own = estimate(ex4.namelists, "FT", machs=(0.6,), naca={c.surface: c.designation for c in ex4.naca})
+    assert own.values["Cn_beta"][0][0] == pytest.approx(
+        printed("ex4", ex4.caseid or "", "WING-BODY-HORIZONTAL TAIL", 0.6, "CNB")[0.0], rel=0.02)
