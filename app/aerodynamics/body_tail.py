@@ -30,11 +30,12 @@ from app.aerodynamics.buildup import (
     reference,
     surface_zero_lift,
 )
+from app.aerodynamics.cambered_body import CamberedBody, cambered_body, cambered_lift, linear_slopes
 from app.aerodynamics.drag import zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
 from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ventral_fin
+from app.aerodynamics.reader import CAMBER_NOT_USED, NamelistReader, Refused, section_slopes, ventral_fin
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import fin_rotary
 from app.aerodynamics.tail_lattice import junction
@@ -62,6 +63,7 @@ class _BodyLayout:
     zero_h: float  # [rad] the tail's zero lift
     cm0: float  # the tail's zero-lift moment (4.1.4.1), referred to S and c̄
     body_pitch: tuple[float, float, float, float]  # the body's C_Lq, C_mq, C_Lα̇, C_mα̇ (7.2.1.1-7.2.1.3) [1/rad]
+    camber: CamberedBody | None = None  # a cambered body alone's 4.2.1.2 terms (ZU/ZL, METHOD 1)
 
 
 def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> _BodyLayout:
@@ -90,7 +92,25 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
         length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
     return _BodyLayout(body, tail, fin, ventral, ref, tail_slopes, fin_slopes,
                        ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
-                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg))
+                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg),
+                       _camber(rd, body, ref) if tail is None and fin is None and ventral is None else None)
+
+
+def _camber(rd: NamelistReader, body: Body, ref: Reference) -> CamberedBody | None:
+    """A body alone's 4.2.1.2 terms of its camber and planform (``cambered_body``) where the deck gives ZU and ZL at
+    every station and METHOD 1 (its default: Digital DATCOM's BODOPT); else None (the body of revolution)."""
+    upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
+    method = rd.array("BODY", "METHOD")
+    n = len(body.x)
+    if upper is None or lower is None or (method and method[0] > 1.5):
+        return None
+    if len(upper) < n or len(lower) < n:
+        rd.notes.append(f"$BODY ZU/ZL at fewer than its {n} stations: the body taken as the straight one of its "
+                        "cross-sections")
+        return None
+    if CAMBER_NOT_USED in rd.notes:
+        rd.notes.remove(CAMBER_NOT_USED)
+    return cambered_body(body, upper[:n], lower[:n], ref.x_cg, ref.s_ref, ref.c_ref)
 
 
 @dataclass
@@ -102,6 +122,8 @@ class _BodyTables:
     parts: dict[str, list[float]] = field(default_factory=lambda: {"CNa_body": [], "Cma_body": []})
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
     lateral_sections: tuple[str, ...] = ()
+    cd0: tuple[float, ...] = ()  # the body's C_D0 at each Mach, where its camber's lift takes it (0 without)
+    camber_drag: list[np.ndarray] = field(default_factory=list)  # the cambered body's C_D along the schedule
     schedule: tuple[float, ...] = ()  # [rad] the case's whole α schedule (the body alone's slopes along it)
 
 
@@ -159,9 +181,16 @@ def _body_alone_along(cfg: _BodyLayout, mach: float, alphas_rad: tuple[float, ..
     C_nβ = −(c̄/b) C_mα at each α (the body turned through 90°), C_lβ nil; and C_lr nil, an axisymmetric body
     about its own axis having no rolling moment (DATCOM prints zero), when the moment centre is on that axis."""
     ref, sched = cfg.ref, np.asarray(t.schedule)
-    dcn, dcm = crossflow(cfg.body, mach, sched, ref.s_ref, ref.c_ref, ref.x_cg)
-    cl, cm = cfg.cn_alpha_b * sched + dcn, cfg.cm_alpha_b * sched + dcm
-    cla, cma = local_slope(sched, cl, cfg.cn_alpha_b), local_slope(sched, cm, cfg.cm_alpha_b)
+    if cfg.camber is not None:  # 4.2.1.2's cambered body (BODOPT), with its own linear slopes at the first α
+        cl, cm, cd = cambered_lift(cfg.camber, sched, t.cd0[len(t.coefficients["CL"]) - 1] if t.cd0 else 0.0,
+                                   ref.s_ref, ref.c_ref)
+        t.camber_drag.append(cd)
+        first = linear_slopes(cfg.camber, ref.s_ref, ref.c_ref)
+    else:
+        dcn, dcm = crossflow(cfg.body, mach, sched, ref.s_ref, ref.c_ref, ref.x_cg)
+        cl, cm = cfg.cn_alpha_b * sched + dcn, cfg.cm_alpha_b * sched + dcm
+        first = (cfg.cn_alpha_b, cfg.cm_alpha_b)
+    cla, cma = local_slope(sched, cl, first[0]), local_slope(sched, cm, first[1])
     at = [int(np.argmin(np.abs(sched - a))) for a in alphas_rad]
     for k, v in (("CL", cl), ("Cm", cm)):
         t.coefficients[k][-1] = tuple(float(v[j]) for j in at)
@@ -192,7 +221,16 @@ def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) ->
                     "DATCOM's equations of 7.2.1.1-7.2.1.3 (app/aerodynamics/methods.py, body_pitch_terms) from its "
                     "slender-body C_Nalpha and C_malpha")
     alone = tail is None and fin is None and cfg.ventral is None
-    if alone:
+    if cfg.camber is not None:
+        sections = {**sections, "CL_alpha": ("4.2.1.2",), "Cm_alpha": ("4.2.1.2",)}
+        rd.notes.append(f"cambered body alone: DATCOM 4.2.1.2's method for bodies of arbitrary planform and camber "
+                        f"as Digital DATCOM's BODOPT (app/aerodynamics/cambered_body.py): zero lift at α0 = "
+                        f"{math.degrees(cfg.camber.alpha_zero):.2f}° from its camber line, the planform's potential "
+                        f"normal force (K_p = {cfg.camber.k_p:.3f}) and its vortex term above α_v = "
+                        f"{math.degrees(cfg.camber.alpha_vortex):.1f}°, C_m0 from the camber; CL_alpha and Cm_alpha "
+                        "the local slopes along the whole α schedule (the linear ones at its first α), CY_beta and "
+                        "Cn_beta those turned through 90° at each α")
+    elif alone:
         sections = {**sections, "CL_alpha": ("4.2.1.1", "4.2.1.2"), "Cm_alpha": ("4.2.2.1", "4.2.1.2")}
         rd.notes.append("body alone: C_L and C_m by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1) plus the "
                         "viscous cross-flow behind x0 (4.2.1.2: eta and c_dc of figures 4.2.1.2-35A/B) along the whole "
@@ -207,10 +245,11 @@ def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) ->
             sections[name] = t.lateral_sections
     t.by_alpha.update(t.coefficients)
     sections["CL"], sections["Cm"] = sections["CL_alpha"], sections["Cm_alpha"] + (("4.1.4.1",) if tail else ())
-    rd.notes.append("CL and Cm: linear in α, the body's from zero at α = 0" + (
-        ", the horizontal tail's from its zero lift (its section's and its incidence) with its zero-lift moment "
-        "(DATCOM 4.1.4.1 without its twist and Mach terms)" if tail is not None else "")
-        + "; the vertical offsets of the lifts and the drag's moment are not included")
+    if not alone:
+        rd.notes.append("CL and Cm: linear in α, the body's from zero at α = 0" + (
+            ", the horizontal tail's from its zero lift (its section's and its incidence) with its zero-lift moment "
+            "(DATCOM 4.1.4.1 without its twist and Mach terms)" if tail is not None else "")
+            + "; the vertical offsets of the lifts and the drag's moment are not included")
     if alone and "Cl_r" in t.by_alpha:
         sections["Cl_r"] = ("7.1.3.2",)
         rd.notes.append("Cl_r of the body alone: nil, an axisymmetric body yawing about its own axis having no "
@@ -245,13 +284,19 @@ def _body_drag(rd: NamelistReader, cfg: _BodyLayout, machs: tuple[float, ...], a
         cd0, parts = got
         for k, v in parts.items():
             t.parts.setdefault(k, []).append(v)
+        if cfg.camber is not None:  # the program's C_N sin(α − α0) + C_D0 (cambered_body), taken with the lift
+            at = [int(np.argmin(np.abs(np.asarray(t.schedule) - a))) for a in alphas_rad]
+            drag.append(tuple(float(t.camber_drag[i][j]) for j in at))
+            continue
         drag.append(tuple(float(cl * math.tan(a) + cd0 * math.cos(a))
                           for cl, a in zip(t.coefficients["CL"][i], alphas_rad, strict=True)))
     t.by_alpha["CD"] = drag
-    sections["CD"] = ("4.2.3.1",)
+    sections["CD"] = ("4.2.3.1",) + (("4.2.1.2",) if cfg.camber is not None else ())
     rd.notes.append("CD of the body alone: 4.2.3.1's C_D0 (skin friction, pressure and base, the base at least 0.3 "
-                    "of the largest cross-section as Digital DATCOM takes it) as the axial force C_D0 cos² α, with "
-                    "the normal force of the estimate's C_L: C_D = C_L tan α + C_D0 cos α")
+                    "of the largest cross-section as Digital DATCOM takes it) " + (
+                        "with the cambered body's normal force as Digital DATCOM's BODOPT adds it: C_D = C_N sin(α − "
+                        "α0) + C_D0" if cfg.camber is not None else "as the axial force C_D0 cos² α, with the normal "
+                        "force of the estimate's C_L: C_D = C_L tan α + C_D0 cos α"))
 
 
 def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],
@@ -271,6 +316,13 @@ def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tup
         by_alpha["Cn_r"] = []
         by_alpha["Cl_r"] = []
     t = _BodyTables(values, by_alpha, schedule=tuple(math.radians(a) for a in sorted(set(schedule) | set(linear))))
+    if cfg.camber is not None:  # its C_D0 enters the program's lift, C_L = (C_N − C_D sin α)/cos α
+        drag = [zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.ref.s_ref,
+                               reynolds_per_m[i] if reynolds_per_m else None) for i, mach in enumerate(machs)]
+        t.cd0 = tuple(d[0] if d is not None else 0.0 for d in drag)
+        if any(d is None for d in drag):
+            rd.notes.append("the cambered body's C_D0 taken as 0 in its lift, C_L = (C_N − C_D sin α)/cos α: no "
+                            "Reynolds number for 4.2.3.1")
     for i, mach in enumerate(machs):
         _body_tail_at(cfg, i, mach, alphas_rad, t)
     config, sections = _body_tail_sections(rd, cfg, t)

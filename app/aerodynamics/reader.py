@@ -27,6 +27,11 @@ Namelists = Mapping[str, Mapping[str, Value | tuple[Value, ...]]]
 DIM_METRES = {"FT": FT, "IN": INCH, "M": 1.0, "CM": CM}
 
 
+# the note of a body given by ZU/ZL wherever its camber is not used (a body alone's is: app.aerodynamics.body_tail)
+CAMBER_NOT_USED = ("$BODY ZU/ZL given (a cambered body): its camber is not used, the slopes are those of the straight "
+                   "body of the same cross-sections")
+
+
 class Refused(ValueError):
     """The deck asks for what the implemented methods do not cover (or gives too little to use them); ``nearest``,
     where there is one, the nearest input they do take (said after the message)."""
@@ -190,8 +195,7 @@ class NamelistReader:
                 raise Refused("BODY", "S", f"NX={n} areas, none negative and some positive, are required")
             areas = tuple(a * self.scale ** 2 for a in s[:n])
         if self.raw("BODY", "ZU") is not None or self.raw("BODY", "ZL") is not None:
-            self.notes.append("$BODY ZU/ZL given (a cambered body): its camber is not used, the slopes are those of "
-                              "the straight body of the same cross-sections")
+            self.notes.append(CAMBER_NOT_USED)
         perimeters = self.array("BODY", "P", length=True)
         if perimeters is not None and (len(perimeters) < n or any(v < 0.0 for v in perimeters[:n])):
             raise Refused("BODY", "P", f"NX={n} perimeters, none negative, are required")

@@ -1,7 +1,8 @@
 """A body alone's lift and moment along α: slender-body theory with DATCOM 4.2.1.2's viscous cross-flow behind x₀
-(app.aerodynamics.body_lift, app.aerodynamics.body_tail), against what Digital DATCOM printed for the generated
-bodies kept in tests/aerodynamics/data/datcom-runs/body (their README gives the provenance), and the cross-flow's
-integrals against closed forms."""
+(app.aerodynamics.body_lift, app.aerodynamics.body_tail), and a cambered body's by 4.2.1.2's camber and planform
+terms (app.aerodynamics.cambered_body), against what Digital DATCOM printed for the generated bodies kept in
+tests/aerodynamics/data/datcom-runs/body (their README gives the provenance) and example 1's cambered body, and the
+cross-flow's integrals against closed forms."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ from app.aerodynamics.planform import Body
 from app.configurations.deck import parse_deck
 from app.formats import datcom
 from app.units import RAD_TO_DEG
+from tests.helpers.datcom import cases, printed
 from tests.helpers.datcom_accuracy import RUNS, _reynolds
 
 
@@ -76,3 +78,29 @@ def test_a_body_alones_slopes_along_alpha_against_datcom(name: str) -> None:
     assert checked >= 6
     assert all(v == 0.0 for row in e.values["Cl_r"] for v in row)
     assert e.sections["CL_alpha"] == ("4.2.1.1", "4.2.1.2")
+
+
+def test_example_1s_cambered_body_against_datcom() -> None:
+    """Example 1's cambered body alone (ZU/ZL, METHOD 1): 4.2.1.2's camber and planform terms (BODOPT) give its C_L
+    and C_m at every printed α of −6…20° within the print's rounding (zero lift at α0 = −1.5°, the vortex term from
+    α_v = 15.9°), C_Lα and C_mα at −2° and 0° within 0.5 % and C_Yβ = −C_Lα there; the straight body of its
+    cross-sections missed C_Lα by 22 %. DATCOM's slopes at α > 0 are not compared: the deck says NALPHA = 11 with ten
+    angles, and the program's table slope reads its eleventh, unset (10⁻³⁰), as the schedule's last."""
+    case = next(c for c in cases("ex1") if "CASE 2" in (c.caseid or ""))
+    e = estimate(case.namelists, "FT", machs=(0.6,), alphas_deg=(-6.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0, 12.0, 16.0,
+                                                                   20.0))
+    title = (case.caseid or "").strip()
+    cl, cm = (printed("ex1", title, "DATCOM BODY ALONE", 0.6, k) for k in ("CL", "CM"))
+    assert e.alphas_deg == (-6.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0)  # the estimate's linear range
+    for j, a in enumerate(e.alphas_deg):
+        assert e.values["CL"][0][j] == pytest.approx(cl[a], abs=6e-4), a
+        assert e.values["Cm"][0][j] == pytest.approx(cm[a], abs=6e-5), a
+    cla, cma = (printed("ex1", title, "DATCOM BODY ALONE", 0.6, k) for k in ("CLA", "CMA"))
+    for a in (-2.0, 0.0):
+        j = e.alphas_deg.index(a)
+        assert e.values["CL_alpha"][0][j] == pytest.approx(cla[a], rel=0.005), a
+        assert e.values["Cm_alpha"][0][j] == pytest.approx(cma[a], rel=0.005), a
+        assert e.values["CY_beta"][0][j] == pytest.approx(-e.values["CL_alpha"][0][j])
+    assert e.sections["CL_alpha"] == ("4.2.1.2",)
+    assert any("zero lift at α0 = -1.50°" in n for n in e.notes)
+    assert not any("its camber is not used" in n for n in e.notes)
