@@ -96,10 +96,13 @@ def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: floa
     C_Nα = 2 (k₂ − k₁) S₀/S and C_mα = 2 (k₂ − k₁) [V₀ − S₀ (x₀ − x_m)]/(S c̄), V₀ the volume ahead of x₀ and x_m
     the moment centre (positive: nose up, the body alone is unstable). dS/dx at each station is the slope of the
     parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
-    S₀ linear between
-    stations, as Digital DATCOM takes them (its body routine's lines 2416-2440 print −dS/dx as BD(175...))."""
+    S₀ and V₀ with the area linear between stations (π r² at each where the deck gives radii), as Digital DATCOM
+    takes them (BODYRT lines 2416-2440 print −dS/dx as BD(175...); S₀ its table look-up of S at x₀, lines 2440-2441)."""
     x0 = potential_end(body)
-    s0, v0 = body.area_at(x0), body.volume_to(x0)
+    areas = [body.area_at(x) for x in body.x]  # the program's S, linear between stations (π r² of the radii given)
+    s0 = float(np.interp(x0, body.x, areas))
+    ahead = [k for k, x in enumerate(body.x) if x < x0]
+    v0 = float(np.trapezoid([areas[k] for k in ahead] + [s0], [body.x[k] for k in ahead] + [x0]))
     return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
 
 
