@@ -31,6 +31,7 @@ from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rota
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
 from app.aerodynamics.lateral import Surface
+from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
 
@@ -39,7 +40,7 @@ LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (th
 
 # Namelists whose effects these methods do not model: a deck giving one is refused, naming it.
 UNMODELLED = {
-    "TRNJET": "transverse-jet control", "LARWB": "low-aspect-ratio wing-body methods",
+    "TRNJET": "transverse-jet control",
     "HYPEFF": "hypersonic flap effects", "GRNDEF": "ground effect", "TVTPAN": "twin vertical panels",
 }
 # Namelists read only for what this estimate leaves out (control devices): kept, noted. Power ($PROPWR, $JETPWR):
@@ -144,6 +145,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     _refuse_unmodelled(rd)
     machs, linear = _conditions(rd, machs, alphas_deg)
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
+    if rd.has("LARWB"):  # a low-aspect-ratio wing-body given by its overall geometry
+        return estimate_lifting_body(rd, machs, linear, schedule, reynolds_per_m)
     if not rd.has("WGPLNF"):  # a body alone or with its tails
         return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m, schedule)
     if len(schedule) == 1:  # the downwash's and the moment's slopes need neighbours (DATCOM's would be zero)
