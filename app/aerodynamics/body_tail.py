@@ -82,7 +82,7 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
     fin_up = rd.raw("SYNTHS", "VERTUP") is not False
     tail_dihedral = math.radians(rd.number("HTPLNF", "DHDADI", 0.0, why="no dihedral")) if tail is not None else 0.0
     k2k1 = apparent_mass(rd, body)
-    cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, s_ref, c_ref, x_cg)
+    cn_alpha_b, cm_alpha_b = body_slender(body, k2k1, s_ref, c_ref, x_cg, program_moment=True)
     zero_h, cm0 = 0.0, 0.0
     if tail is not None:  # the tail's zero lift and zero-lift moment (4.1.4.1), referred to S and c̄
         at_zero = surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca, "ALIH")
@@ -92,7 +92,7 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
         length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
     return _BodyLayout(body, tail, fin, ventral, ref, tail_slopes, fin_slopes,
                        ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
-                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg),
+                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg, program_moment=True),
                        _camber(rd, body, ref) if tail is None and fin is None and ventral is None else None)
 
 

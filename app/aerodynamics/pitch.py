@@ -108,12 +108,12 @@ def wing_lift_table(schedule_deg: Sequence[float], lift_slope: float, alpha_zero
 
 
 def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: float,
-               x_cg: float) -> tuple[float, float, float, float]:
+               x_cg: float, program_moment: bool = False) -> tuple[float, float, float, float]:
     """The body's (C_Lq, C_mq, C_Lα̇, C_mα̇) [1/rad] on S and c̄ (7.2.1.1-7.2.1.3, ``methods.body_pitch_terms``) with
     its slender-body C_Lα and C_mα about the moment centre (4.2.1.1, 4.2.2.1: ``lateral.body_slender``), its
     volume and the volume's centroid by trapezoids over the deck's stations (DYNBOD, datcom.f lines 8940-8945),
     lengths from its nose; ``length`` DATCOM's l_B [m]."""
-    lift, moment = body_slender(body, k2k1, s_ref, c_ref, x_cg)
+    lift, moment = body_slender(body, k2k1, s_ref, c_ref, x_cg, program_moment)
     xs = [x - body.x[0] for x in body.x]
     areas = [body.area_at(x) for x in body.x]
     volume = sum(0.5 * (xs[j] - xs[j - 1]) * (areas[j] + areas[j - 1]) for j in range(1, len(xs)))

@@ -11,9 +11,13 @@ import math
 import numpy as np
 import pytest
 
+from app.aerodynamics import methods as m
 from app.aerodynamics.body_lift import crossflow, crossflow_drag, crossflow_eta, crossflow_integrals
+from app.aerodynamics.buildup import reference
 from app.aerodynamics.estimate import estimate
+from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body
+from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
 from app.formats import datcom
 from app.units import RAD_TO_DEG
@@ -51,9 +55,9 @@ def test_the_cross_flow_integrals_of_a_boat_tail_behind_x0() -> None:
 @pytest.mark.parametrize("name", ["body-01", "body-05", "body-11", "body-14", "body-18", "body-22"])
 def test_a_body_alones_slopes_along_alpha_against_datcom(name: str) -> None:
     """C_Lα at every printed α of −2…8° and every Mach within 2 % (the slope grows by up to 35 % over that range on
-    these bodies), C_mα within 4 % (its linear term, 4.2.2.1's, differs by up to 3 % here: the program integrates
-    x dS/dx numerically on 20 resampled points), and C_Yβ = −C_Lα, C_nβ = −C_mα c̄/b, C_lβ and C_lr nil, as DATCOM prints them;
-    the linear slopes alone missed C_Lα by up to 27 % (body-18 at 8°)."""
+    these bodies), C_mα within 2 % (its linear term 4.2.2.1's with the program's numerical ∫ x dS/dx: with the
+    outline's exact one it was up to 3.3 % off here, 6.4 % on body-06), and C_Yβ = −C_Lα, C_nβ = −C_mα c̄/b, C_lβ
+    and C_lr nil, as DATCOM prints them; the linear slopes alone missed C_Lα by up to 27 % (body-18 at 8°)."""
     case = parse_deck((RUNS / "body" / f"{name}.inp").read_text()).cases[0]
     raw = case.namelists["FLTCON"]["MACH"]
     machs = tuple(float(m) for m in (raw if isinstance(raw, tuple) else (raw,)))
@@ -70,7 +74,7 @@ def test_a_body_alones_slopes_along_alpha_against_datcom(name: str) -> None:
                 continue
             k = e.alphas_deg.index(alpha)
             assert e.values["CL_alpha"][i][k] == pytest.approx(cols["CLA"][j] * per, rel=0.02), alpha
-            assert e.values["Cm_alpha"][i][k] == pytest.approx(cols["CMA"][j] * per, rel=0.04), alpha
+            assert e.values["Cm_alpha"][i][k] == pytest.approx(cols["CMA"][j] * per, rel=0.02), alpha
             assert e.values["CY_beta"][i][k] == pytest.approx(-e.values["CL_alpha"][i][k])
             assert e.values["Cn_beta"][i][k] == pytest.approx(-e.values["Cm_alpha"][i][k] * e.c_ref / e.b_ref)
             assert e.values["Cl_beta"][i][k] == 0.0
@@ -104,3 +108,25 @@ def test_example_1s_cambered_body_against_datcom() -> None:
     assert e.sections["CL_alpha"] == ("4.2.1.2",)
     assert any("zero lift at α0 = -1.50°" in n for n in e.notes)
     assert not any("its camber is not used" in n for n in e.notes)
+
+
+def test_the_program_moment_of_a_body_against_its_printed_linear_slopes() -> None:
+    """4.2.2.1's C_mα of the body alone with Digital DATCOM's numerical ∫ x dS/dx (``body_slender`` with
+    ``program_moment``) is within 1.5 % of the linear C_mα the program printed at the first α of every generated
+    body (the printed first-α slope is its linear one); with the outline's exact integral, up to 6.4 % off."""
+    worst = exact_worst = 0.0
+    for name in [f"body-{k:02d}" for k in range(1, 25)]:
+        case = parse_deck((RUNS / "body" / f"{name}.inp").read_text()).cases[0]
+        rd = NamelistReader(case.namelists, case.dim)
+        body = rd.body()
+        assert body is not None
+        ref = reference(rd, None)
+        k2k1 = m.apparent_mass(body.fineness)
+        block = next(b for b in datcom.parse((RUNS / "body" / f"{name}.out").read_text()).blocks
+                     if b.table.kind == "static")
+        printed_first = block.table.columns["CMA"][0] * (RAD_TO_DEG if block.table.per == "deg" else 1.0)
+        ours = body_slender(body, k2k1, ref.s_ref, ref.c_ref, ref.x_cg, program_moment=True)[1]
+        exact = body_slender(body, k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[1]
+        worst = max(worst, abs(ours / printed_first - 1.0))
+        exact_worst = max(exact_worst, abs(exact / printed_first - 1.0))
+    assert worst < 0.015 < 0.06 < exact_worst
