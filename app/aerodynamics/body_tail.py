@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.body_lift import crossflow
+from app.aerodynamics.body_lift import body_slender, crossflow
 from app.aerodynamics.buildup import (
     Lifting,
     Reference,
@@ -32,7 +32,7 @@ from app.aerodynamics.buildup import (
 )
 from app.aerodynamics.cambered_body import CamberedBody, cambered_body, cambered_lift, linear_slopes
 from app.aerodynamics.drag import zero_lift_drag
-from app.aerodynamics.lateral import Fin, Surface, body_slender, lateral, lateral_notes
+from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import CAMBER_NOT_USED, NamelistReader, Refused, section_slopes, ventral_fin

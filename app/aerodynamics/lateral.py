@@ -44,6 +44,7 @@ import numpy as np
 
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import body_slender
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.vortex import sideslip_converged
 
@@ -87,73 +88,6 @@ class Lateral:
     cl_beta: tuple[float, ...]
     parts: dict[str, float]
     sections: tuple[str, ...]
-
-
-def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: float,
-                 program_moment: bool = False) -> tuple[float, float]:
-    """(C_Nα, C_mα) [1/rad] of the body alone by slender-body theory, DATCOM 4.2.1.1 and 4.2.2.1: the lift grows
-    with dS/dx up to x₀, where the flow stops being potential, x₀/l = 0.378 + 0.527 x₁/l with x₁ the station where
-    dS/dx reaches its most negative value (figure 4.2.1.1-20; x₀ = l when the cross-section never decreases):
-    C_Nα = 2 (k₂ − k₁) S₀/S and C_mα = 2 (k₂ − k₁) [V₀ − S₀ (x₀ − x_m)]/(S c̄), V₀ the volume ahead of x₀ and x_m
-    the moment centre (positive: nose up, the body alone is unstable). dS/dx at each station is the slope of the
-    parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
-    S₀ and V₀ with the area linear between stations (π r² at each where the deck gives radii), as Digital DATCOM
-    takes them (BODYRT lines 2416-2440 print −dS/dx as BD(175...); S₀ its table look-up of S at x₀, lines 2440-2441).
-    With ``program_moment`` (a wingless configuration: the body routine's own C_mα) V₀ − S₀ x₀ is the program's
-    numerical −∫ x dS/dx (``_first_moment``); without (a wing-body's body terms), that of the stations' outline."""
-    x0 = potential_end(body)
-    areas = [body.area_at(x) for x in body.x]  # the program's S, linear between stations (π r² of the radii given)
-    s0 = float(np.interp(x0, body.x, areas))
-    if program_moment:
-        first = _first_moment(body.x, areas, x0, s0)
-    else:
-        ahead = [k for k, x in enumerate(body.x) if x < x0]
-        first = x0 * s0 - float(np.trapezoid([areas[k] for k in ahead] + [s0], [body.x[k] for k in ahead] + [x0]))
-    return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (x_cg * s0 - first) / (s_ref * c_ref)
-
-
-def _first_moment(xs: tuple[float, ...], areas: list[float], x0: float, s0: float) -> float:
-    """∫ x dS/dx dx [m³] from the nose to x₀ as Digital DATCOM evaluates it for 4.2.2.1 (BODYRT lines 2468-2488):
-    the stations to the first at or behind x₀, that one moved to x₀ with S₀, up to the last whose area changes; S
-    linear between them at 20 equal steps, dS/dx at each the slope of the parabola through it and its neighbours
-    (the first or last three at the ends), trapezoids. For the stations' own outline the integral is x₀ S₀ − V₀;
-    the program's differs from it by up to 6 % on the generated bodies (the parabolas round the outline's kinks),
-    and its C_mα with it."""
-    k = next(j for j, x in enumerate(xs) if x >= x0 - 1e-12)
-    px, ps = [*xs[:k], x0], [*areas[:k], s0]
-    last = max((j for j in range(1, len(px)) if ps[j] != ps[j - 1]), default=0)
-    if last == 0:
-        return 0.0
-    grid = np.linspace(px[0], px[last], 20)
-    return float(np.trapezoid(grid * _station_slopes(grid, np.interp(grid, px[:last + 1], ps[:last + 1]),
-                                                     ends=True), grid))
-
-
-def potential_end(body: Body) -> float:
-    """x₀ [m], where the body's flow stops being potential (figure 4.2.1.1-20, ``body_slender``)."""
-    xs = np.array(body.x)
-    areas = np.array([body.area_at(x) for x in body.x])
-    length = body.length
-    if not np.any(np.diff(areas) < 0.0):
-        return body.x[-1]
-    x1 = (float(xs[int(np.argmin(_station_slopes(xs, areas)))]) if len(xs) >= 3 else float(xs[-1])) - body.x[0]
-    return body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
-
-
-def _station_slopes(xs: np.ndarray, ys: np.ndarray, ends: bool = False) -> np.ndarray:
-    """dy/dx at each station: the parabola's through the station and its neighbours, at the first station the
-    parabola's through the first three, at the last the last interval's (as the program's BD(175...) print), or
-    with ``ends`` the parabola's through the last three (its table look-up's slope at a table's end)."""
-    out = np.empty(len(xs))
-    out[-1] = (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
-    for k in range(len(xs) - (0 if ends else 1)):
-        j = min(max(k - 1, 0), len(xs) - 3)
-        a, b, c = xs[j:j + 3]
-        ya, yb, yc = ys[j:j + 3]
-        x = xs[k]
-        out[k] = (ya * (2 * x - b - c) / ((a - b) * (a - c)) + yb * (2 * x - a - c) / ((b - a) * (b - c))
-                  + yc * (2 * x - a - b) / ((c - a) * (c - b)))
-    return out
 
 
 @dataclass

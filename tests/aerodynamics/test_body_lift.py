@@ -12,10 +12,9 @@ import numpy as np
 import pytest
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.body_lift import crossflow, crossflow_drag, crossflow_eta, crossflow_integrals
+from app.aerodynamics.body_lift import body_slender, crossflow, crossflow_drag, crossflow_eta, crossflow_integrals
 from app.aerodynamics.buildup import reference
 from app.aerodynamics.estimate import estimate
-from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body
 from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
