@@ -18,13 +18,12 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import panels_centre
-from app.aerodynamics.body_lift import body_slender
 from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.estimate_moment import wing_body_moment_at
-from app.aerodynamics.lateral import Surface
+from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
 from app.aerodynamics.planform import Panel, double_delta_lift
 from app.aerodynamics.reader import NamelistReader

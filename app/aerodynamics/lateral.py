@@ -44,7 +44,9 @@ import numpy as np
 
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
-from app.aerodynamics.body_lift import body_slender
+from app.aerodynamics.body_lift import _station_slopes as _station_slopes  # the body's terms, re-exported
+from app.aerodynamics.body_lift import body_slender as body_slender
+from app.aerodynamics.body_lift import potential_end as potential_end
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.vortex import sideslip_converged
 

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.body_lift import body_slender
 from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_at_leading_edge
+from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.wing_lift import local_slope
 
@@ -110,7 +110,7 @@ def wing_lift_table(schedule_deg: Sequence[float], lift_slope: float, alpha_zero
 def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: float,
                x_cg: float, program_moment: bool = False) -> tuple[float, float, float, float]:
     """The body's (C_Lq, C_mq, C_Lα̇, C_mα̇) [1/rad] on S and c̄ (7.2.1.1-7.2.1.3, ``methods.body_pitch_terms``) with
-    its slender-body C_Lα and C_mα about the moment centre (4.2.1.1, 4.2.2.1: ``body_lift.body_slender``), its
+    its slender-body C_Lα and C_mα about the moment centre (4.2.1.1, 4.2.2.1: ``lateral.body_slender``), its
     volume and the volume's centroid by trapezoids over the deck's stations (DYNBOD, datcom.f lines 8940-8945),
     lengths from its nose; ``length`` DATCOM's l_B [m]."""
     lift, moment = body_slender(body, k2k1, s_ref, c_ref, x_cg, program_moment)

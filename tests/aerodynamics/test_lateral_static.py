@@ -14,8 +14,8 @@ import pytest
 
 from app.aerodynamics import estimate
 from app.aerodynamics import methods as m
-from app.aerodynamics.body_lift import _station_slopes
 from app.aerodynamics.charts import chart
+from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
