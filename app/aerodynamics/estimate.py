@@ -31,6 +31,7 @@ from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rota
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
 from app.aerodynamics.lateral import Surface
+from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
 
@@ -39,7 +40,7 @@ LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (th
 
 # Namelists whose effects these methods do not model: a deck giving one is refused, naming it.
 UNMODELLED = {
-    "TRNJET": "transverse-jet control", "LARWB": "low-aspect-ratio wing-body methods",
+    "TRNJET": "transverse-jet control",
     "HYPEFF": "hypersonic flap effects", "GRNDEF": "ground effect", "TVTPAN": "twin vertical panels",
 }
 # Namelists read only for what this estimate leaves out (control devices): kept, noted. Power ($PROPWR, $JETPWR):
@@ -128,6 +129,22 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
 
+def _withhold_undefined_depths(rd: NamelistReader, cfg: Layout, t: Tables) -> None:
+    """Withholds C_nβ where 5.2.3.1's chart took the body's depths (``K_N``) but $BODY gives ZU or ZL at fewer
+    stations than the body has: its side area and its depths at l/4 and 3l/4 are then not defined (Digital DATCOM
+    takes the missing heights as nil, which makes the depth at 3l/4 vanish and the chart's √(h₁/h₂) unbounded;
+    the estimate's fall-back to the half-widths would be a different body)."""
+    heights = [rd.array("BODY", k) for k in ("ZU", "ZL")]
+    if cfg.body is None or "K_N" not in t.parts or any(h is None for h in heights):
+        return
+    if all(h is not None and len(h) >= len(cfg.body.x) for h in heights):
+        return
+    t.by_alpha.pop("Cn_beta", None)
+    rd.notes.append(f"Cn_beta not estimated: $BODY gives ZU/ZL at {min(len(h or ()) for h in heights)} of its "
+                    f"{len(cfg.body.x)} stations, so the body's side area and depths that 5.2.3.1's chart takes are "
+                    "not defined")
+
+
 def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | None = None,
              alphas_deg: tuple[float, ...] | None = None, naca: Mapping[str, str] | None = None,
              reynolds_per_m: tuple[float, ...] | None = None) -> Estimate:
@@ -141,9 +158,11 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     naca = naca or {}
     _refuse_unmodelled(rd)
     machs, linear = _conditions(rd, machs, alphas_deg)
-    if not rd.has("WGPLNF"):
-        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m)  # a body alone or with its tails
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
+    if rd.has("LARWB"):  # a low-aspect-ratio wing-body given by its overall geometry
+        return estimate_lifting_body(rd, machs, linear, schedule, reynolds_per_m)
+    if not rd.has("WGPLNF"):  # a body alone or with its tails
+        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m, schedule)
     if len(schedule) == 1:  # the downwash's and the moment's slopes need neighbours (DATCOM's would be zero)
         schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)
         rd.notes.append("a single angle of attack: the slopes of the downwash (dε/dα) and of C_m taken over α ± 1°")
@@ -153,6 +172,7 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     t = Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))), linear=linear)
     for i, mach in enumerate(machs):
         _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
+    _withhold_undefined_depths(rd, cfg, t)
     config, sections = longitudinal_sections(rd, cfg, t)
     lateral_sections(rd, cfg, t, sections)
     drag_sections(rd, machs, t, sections)

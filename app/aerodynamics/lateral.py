@@ -13,7 +13,7 @@ and its C_lβ with z_v cos α − l_v sin α.
 
 Approximations, each also in an estimate's notes when used:
 - the body's side force is its slender-body normal force turned through 90° (4.2.1.1 with its viscous cut-off at
-  x₀, which is what DATCOM prints for a body alone), at α = 0; DATCOM takes its body's C_Nα at the first α of the
+  x₀; a body alone's follows its lift along α, ``body_tail``), at α = 0; DATCOM takes its body's C_Nα at the first α of the
   schedule; for a body given by ZU and ZL in a wing-body (``planform_body``), 4.2.1.2's potential normal force of
   its planform, the slope Digital DATCOM's asymmetric-body routine gives at every α;
 - the horizontal tail's side force with a wing (5.1.1.1 as a surface alone, DATCOM's HT(141)) takes its lift at
@@ -44,6 +44,9 @@ import numpy as np
 
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import _station_slopes as _station_slopes  # the body's terms, re-exported
+from app.aerodynamics.body_lift import body_slender as body_slender
+from app.aerodynamics.body_lift import potential_end as potential_end
 from app.aerodynamics.planform import Body, Panel
 
 
@@ -88,44 +91,6 @@ class Lateral:
     cl_beta: tuple[float, ...]
     parts: dict[str, float]
     sections: tuple[str, ...]
-
-
-def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: float) -> tuple[float, float]:
-    """(C_Nα, C_mα) [1/rad] of the body alone by slender-body theory, DATCOM 4.2.1.1 and 4.2.2.1: the lift grows
-    with dS/dx up to x₀, where the flow stops being potential, x₀/l = 0.378 + 0.527 x₁/l with x₁ the station where
-    dS/dx reaches its most negative value (figure 4.2.1.1-20; x₀ = l when the cross-section never decreases):
-    C_Nα = 2 (k₂ − k₁) S₀/S and C_mα = 2 (k₂ − k₁) [V₀ − S₀ (x₀ − x_m)]/(S c̄), V₀ the volume ahead of x₀ and x_m
-    the moment centre (positive: nose up, the body alone is unstable). dS/dx at each station is the slope of the
-    parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
-    S₀ linear between
-    stations, as Digital DATCOM takes them (its body routine's lines 2416-2440 print −dS/dx as BD(175...))."""
-    xs = np.array(body.x)
-    areas = np.array([body.area_at(x) for x in body.x])
-    length = body.length
-    x0 = body.x[-1]
-    if len(xs) >= 3 and np.any(np.diff(areas) < 0.0):
-        x1 = float(xs[int(np.argmin(_station_slopes(xs, areas)))]) - body.x[0]
-        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
-    elif np.any(np.diff(areas) < 0.0):
-        x1 = float(xs[-1]) - body.x[0]
-        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
-    s0, v0 = body.area_at(x0), body.volume_to(x0)
-    return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
-
-
-def _station_slopes(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """dy/dx at each station: the parabola's through the station and its neighbours, at the first station the
-    parabola's through the first three, at the last the last interval's (as the program's BD(175...) print)."""
-    out = np.empty(len(xs))
-    out[-1] = (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
-    for k in range(len(xs) - 1):
-        j = min(max(k - 1, 0), len(xs) - 3)
-        a, b, c = xs[j:j + 3]
-        ya, yb, yc = ys[j:j + 3]
-        x = xs[k]
-        out[k] = (ya * (2 * x - b - c) / ((a - b) * (a - c)) + yb * (2 * x - a - c) / ((b - a) * (b - c))
-                  + yc * (2 * x - a - b) / ((c - a) * (c - b)))
-    return out
 
 
 @dataclass
