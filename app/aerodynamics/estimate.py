@@ -30,6 +30,7 @@ from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lif
 from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
+from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
@@ -96,8 +97,9 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     w = wing_body_at(rd, cfg, i, mach, alphas_rad, naca, t)
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
     wake = cfg.tail is not None and not cfg.canard
-    cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
-    tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
+    cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m)
+    polar = wing_polar(rd, cfg, i, mach, naca, reynolds_per_m, cd0[1]["CD0_W"] if cd0 is not None else None)
+    tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0 if wake else None, t, naca, polar)
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
@@ -110,7 +112,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
                            (upper, lower) if upper is not None and lower is not None else None,
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
     drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, w.along,
-                   cd0 if wake else wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m))
+                   cd0)
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
 

@@ -22,7 +22,7 @@ from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, pan
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
-from app.aerodynamics.estimate_moment import wing_body_moment_at
+from app.aerodynamics.estimate_moment import Polar, wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
 from app.aerodynamics.planform import Panel, double_delta_lift
@@ -81,17 +81,18 @@ def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_ra
 
 def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: WingBody, alphas_rad: tuple[float, ...],
                     wing_cd0: tuple[float, dict[str, float]] | None, t: Tables,
-                    naca: Mapping[str, str]) -> Surface | None:
+                    naca: Mapping[str, str], polar: Polar | None = None) -> Surface | None:
     """The longitudinal derivatives and C_L, C_m at each α of the ``i``-th Mach into ``t``: the wing-body's ``w``
     with the horizontal tail's terms behind the wing's downwash and wake (its q_H/q from the wing's C_D0,
     ``wing_cd0``: ``estimate_drag.wing_zero_lift_drag``; 4.4.1, 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4), C_L and C_m
-    about the moment centre (4.5.1.1, 4.5.2.1, 4.1.4.1); the tail as the lateral methods take it (None without)."""
+    about the moment centre (4.5.1.1, 4.5.2.1, 4.1.4.1), the wing's axial force at its height from its drag polar
+    ``polar`` (``estimate_moment.wing_polar``; none without); the tail as the lateral methods take it (None without)."""
     wb, d, along = w
     lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
     t.per_alpha = {}
     tail_lateral = None
     cm_full, cma_full = wing_body_moment_at(rd, cfg, wb, along.curve if along is not None else None, d, t, i, mach,
-                                            naca)
+                                            naca, polar)
     at = [int(np.argmin(np.abs(np.radians(cfg.schedule) - a))) for a in alphas_rad]
     cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)[0],
              tuple(float(cm_full[j]) for j in at))
@@ -320,8 +321,12 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
     rd.notes.append("CL and Cm: each surface's lift from its zero lift (its section's and its incidence; the wing-body's "
                     "along DATCOM 4.1.3.3 where noted, else linear; the tail's linear behind the downwash, zero at the "
                     "wing's zero lift), Cm about the moment centre with the surfaces' "
-                    "zero-lift moments (DATCOM 4.1.4.1 without its twist and Mach terms); the vertical offsets of the "
-                    "lifts and the drag's moment are not included")
+                    "zero-lift moments (DATCOM 4.1.4.1 without its twist and Mach terms)" + (
+                        "; on a body the wing alone's axial force, C_D cos α − C_L sin α from its C_D0 (4.1.5.1) and "
+                        "drag due to lift (4.1.5.2), at the wing's height above the moment centre (Digital DATCOM's "
+                        "WBCM); the other vertical offsets of the lifts and drags are not included"
+                        if cfg.body is not None else "; the vertical offsets of the lifts and the drag's moment are "
+                        "not included"))
     if any(abs(h) < AC_UNCERTAINTY for h in margins):
         del t.values["Cm_alpha"]
         t.by_alpha.pop("Cm_alpha", None)

@@ -1,7 +1,8 @@
 """The wing-body's pitching moment along α, a step of the estimate (app/aerodynamics/estimate.py): the exposed
 panels' lift at their aerodynamic centre (4.1.4.2), its centre of pressure moving along α on a low-aspect-ratio
-wing (4.1.4.3), the body alone's moment (4.2.2.1) and the zero-lift moment (4.1.4.1) with its Mach factor, summed
-as Digital DATCOM's WBCM sums them (docs/estimation.md, "The methods")."""
+wing (4.1.4.3), the body alone's moment (4.2.2.1), the zero-lift moment (4.1.4.1) with its Mach factor and the wing's
+axial force at its height (its drag polar: 4.1.5.1, 4.1.5.2), summed as Digital DATCOM's WBCM sums them
+(docs/estimation.md, "The methods")."""
 
 from __future__ import annotations
 
@@ -10,11 +11,14 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
+from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody
 from app.aerodynamics.charts import chart
+from app.aerodynamics.drag import double_delta_drag, reynolds_at, span_efficiency, wing_suction
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.pitch import wing_body_moment
 from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.sections import section_shape
 from app.aerodynamics.wing_lift import panel_section
 from app.aerodynamics.wing_moment import nonlinear_range, pressure_shift
 
@@ -43,19 +47,62 @@ def _pressure_shift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
                           cfg.ref.c_ref, wing_alphas)
 
 
+Polar = Callable[[np.ndarray, np.ndarray], np.ndarray]  # the wing alone's C_D at its C_L and α [rad], on S_ref
+
+
+def wing_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
+               reynolds_per_m: float | None, cd0_w: float | None) -> Polar:
+    """The wing alone's drag polar as the axial force of its moment needs it (C_D at its C_L on S_ref and α [rad]):
+    its C_D0 ``cd0_w`` (4.1.5.1, 0 where not estimated) and 4.1.5.2's drag due to lift as Digital DATCOM's CDRAG
+    takes it, C_L²/(π A e) on the exposed panels (e from the leading-edge suction parameter,
+    ``drag.span_efficiency``; e = 1 without the section's leading-edge radius or the Reynolds number), of a double
+    delta 0.95 C_L tan(α + i_W) (``drag.double_delta_drag``; datcom.f lines 3674-3684)."""
+    cd0 = cd0_w or 0.0
+    if cfg.wing.planform_type == 2:
+        def double_delta(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
+            return cd0 + double_delta_drag(lift, alphas + cfg.incidences[0])
+
+        return double_delta
+    e = cfg.wing.exposed()
+    leri = rd.raw("WGSCHR", "LERI")
+    shape = section_shape(naca["W"]) if "W" in naca else None
+    radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
+    per_metre = reynolds_at(rd, mach, reynolds_per_m)
+    efficiency = 1.0
+    if radius is not None and per_metre is not None:
+        slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
+        efficiency = span_efficiency(slope, e.aspect, wing_suction(e, mach, per_metre, radius))
+    k = cfg.ref.s_ref / (math.pi * e.aspect * efficiency * e.area)
+
+    def polar(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
+        out: np.ndarray = cd0 + k * np.asarray(lift, dtype=float) ** 2
+        return out
+
+    return polar
+
+
 def wing_body_moment_at(rd: NamelistReader, cfg: Layout, wb: PanelsOnBody,
                         curve: Callable[[np.ndarray], np.ndarray] | None, d: dict[str, float], t: Tables, i: int,
-                        mach: float, naca: Mapping[str, str]) -> tuple[np.ndarray, np.ndarray]:
+                        mach: float, naca: Mapping[str, str],
+                        polar: Polar | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The wing-body's C_m and C_mα at each α of the whole schedule (``pitch.wing_body_moment``): the panels' lift
     along 4.1.3.3 where ``curve`` gives it (the exposed panels' lift on S_ref at any α [rad]), else linear, with the
-    body alone's moment."""
+    body alone's moment; on a body, the wing alone's axial force C_A = C_D cos α − C_L sin α (its C_L that lift
+    without the carry-over, its C_D ``polar``'s: ``wing_polar``) at the wing's height z_W − z_cg, as Digital
+    DATCOM's WBCM adds it (WINGC(40+J)·(ZW − ZCG)/c̄, datcom.f line 47701; the wing alone's C_A, CNCA line 5430)."""
     schedule = np.radians(cfg.schedule)  # the whole schedule (a single α with its neighbours ± 1°)
     k_sum = wb.k_panels + wb.k_body
     panels = k_sum * (curve(schedule) if curve is not None else wb.exposed * (schedule - cfg.zero_w))
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
     arm = (wb.x_panels - cfg.ref.x_cg) / cfg.ref.c_ref \
         + _pressure_shift(rd, cfg, i, mach, naca, schedule + incidence) * wb.k_panels / k_sum
+    axial: np.ndarray | float = 0.0
+    if cfg.body is not None and polar is not None:
+        own = curve(schedule) if curve is not None else wb.exposed * (schedule - cfg.zero_w)  # the wing alone's C_L
+        axial = (polar(own, schedule) * np.cos(schedule) - own * np.sin(schedule)) * (cfg.wing.z - cfg.ref.z_cg) \
+            / cfg.ref.c_ref
     return wing_body_moment(schedule, panels, incidence, arm,
                             t.parts["Cma_body"][-1] if cfg.body is not None else 0.0,
                             cfg.cm0 * chart("4.1.4.1-6_cm0_mach")(mach),  # 4.1.4.1's Mach factor
-                            d["Cm_alpha"] if cfg.body is None else None)
+                            d["Cm_alpha"] if cfg.body is None else None,
+                            axial)
