@@ -14,7 +14,10 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import crossflow
 from app.aerodynamics.buildup import (
     Lifting,
     Reference,
@@ -34,6 +37,7 @@ from app.aerodynamics.reader import NamelistReader, Refused, section_slopes, ven
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import fin_rotary
 from app.aerodynamics.tail_lattice import junction
+from app.aerodynamics.wing_lift import local_slope
 
 
 @dataclass(frozen=True)
@@ -57,9 +61,12 @@ class _BodyLayout:
     zero_h: float  # [rad] the tail's zero lift
     cm0: float  # the tail's zero-lift moment (4.1.4.1), referred to S and c̄
     body_pitch: tuple[float, float, float, float]  # the body's C_Lq, C_mq, C_Lα̇, C_mα̇ (7.2.1.1-7.2.1.3) [1/rad]
+    schedule: tuple[float, ...] = ()  # [rad] the case's whole α schedule (the local slopes along α)
+    revolution: bool = True  # a body of revolution (no ZU/ZL): 4.2.1.2's cross-flow lift added along α
 
 
-def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]) -> _BodyLayout:
+def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str],
+                 schedule: tuple[float, ...]) -> _BodyLayout:
     """The body and its tails, every default assumed noted in the order it is read; no body is refused."""
     body = rd.body()
     if body is None:
@@ -85,7 +92,8 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
         length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
     return _BodyLayout(body, tail, fin, ventral, ref, tail_slopes, fin_slopes,
                        ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
-                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg))
+                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg), schedule,
+                       rd.array("BODY", "ZU") is None and rd.array("BODY", "ZL") is None)
 
 
 @dataclass
@@ -96,6 +104,7 @@ class _BodyTables:
     by_alpha: dict[str, list[tuple[float, ...]]]
     parts: dict[str, list[float]] = field(default_factory=lambda: {"CNa_body": [], "Cma_body": []})
     coefficients: dict[str, list[tuple[float, ...]]] = field(default_factory=lambda: {"CL": [], "Cm": []})
+    along: dict[str, list[tuple[float, ...]]] = field(default_factory=dict)  # C_Lα, C_mα at each α (4.2.1.2)
     lateral_sections: tuple[str, ...] = ()
 
 
@@ -122,9 +131,11 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
         horizontal = Surface(tail, cla_h, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral,
                              cfg.zero_h)
         lifting.append(Lifting(cla_h, cfg.zero_h, ht.x_ac))
-    for k, coefficient in zip(("CL", "Cm"), lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref,
-                                                            cfg.cm_alpha_b), strict=True):
-        t.coefficients[k].append(coefficient)
+    cl, cm = lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref, cfg.cm_alpha_b)
+    if cfg.revolution and len(cfg.schedule) > 1:
+        cl, cm = _crossflow_along(cfg, mach, alphas_rad, (cl_alpha, cm_alpha), (cl, cm), t)
+    t.coefficients["CL"].append(cl)
+    t.coefficients["Cm"].append(cm)
     t.values["CL_alpha"].append(cl_alpha)
     t.values["Cm_alpha"].append(cm_alpha)
     if tail is None:  # the body alone: its four pitch terms (with a tail, DATCOM gives no α̇ terms)
@@ -142,6 +153,22 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
     for k, v in lat.parts.items():
         t.parts.setdefault(k, []).append(v)
     t.lateral_sections = lat.sections
+
+
+def _crossflow_along(cfg: _BodyLayout, mach: float, alphas_rad: tuple[float, ...], slopes: tuple[float, float],
+                     linear: tuple[tuple[float, ...], tuple[float, ...]],
+                     t: _BodyTables) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """C_L and C_m at each α with the body's viscous cross-flow (4.2.1.2, ``body_lift.crossflow``) added to the
+    ``linear`` ones, and C_Lα, C_mα at each α into ``t.along``: the local slopes of those curves over the whole α
+    schedule as DATCOM prints them (``wing_lift.local_slope``, the linear ``slopes`` at its first α)."""
+    schedule = np.asarray(cfg.schedule)
+    extra = crossflow(cfg.body, mach, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg, schedule)
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    for k, slope, more in zip(("CL_alpha", "Cm_alpha"), slopes, extra, strict=True):
+        local = local_slope(schedule, slope * schedule + more, slope)
+        t.along.setdefault(k, []).append(tuple(float(local[j]) for j in at))
+    return (tuple(c + float(extra[0][j]) for c, j in zip(linear[0], at, strict=True)),
+            tuple(c + float(extra[1][j]) for c, j in zip(linear[1], at, strict=True)))
 
 
 def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) -> tuple[str, dict[str, tuple[str, ...]]]:
@@ -162,13 +189,24 @@ def _body_tail_sections(rd: NamelistReader, cfg: _BodyLayout, t: _BodyTables) ->
     rd.notes.append("the body's CL_q, Cm_q" + (", CL_alphadot, Cm_alphadot" if tail is None else "") + ": Digital "
                     "DATCOM's equations of 7.2.1.1-7.2.1.3 (app/aerodynamics/methods.py, body_pitch_terms) from its "
                     "slender-body C_Nalpha and C_malpha")
-    rd.notes.append("body alone: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), the "
-                    "viscous cross-flow lift that grows with α² (4.2.1.2) not included")
+    if t.along:
+        sections["CL_alpha"] += ("4.2.1.2",)
+        sections["Cm_alpha"] += ("4.2.1.2",)
+        rd.notes.append("the body: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), with "
+                        "the viscous cross-flow lift that grows with sin² α aft of x0 and its moment (4.2.1.2, as "
+                        "Digital DATCOM's BODYRT adds them); CL_alpha and Cm_alpha the local slopes along the α "
+                        "schedule as DATCOM prints them")
+    else:
+        rd.notes.append("the body: C_Nalpha and C_malpha by slender-body theory to x0 (DATCOM 4.2.1.1, 4.2.2.1), the "
+                        "viscous cross-flow lift that grows with α² (4.2.1.2) not included" + (
+                            " (a body given by ZU/ZL)" if not cfg.revolution else " (a single α)"))
     for name in t.by_alpha:
         sections[name] = t.lateral_sections
     t.by_alpha.update(t.coefficients)
+    t.by_alpha.update(t.along)
     sections["CL"], sections["Cm"] = sections["CL_alpha"], sections["Cm_alpha"] + (("4.1.4.1",) if tail else ())
-    rd.notes.append("CL and Cm: linear in α, the body's from zero at α = 0" + (
+    rd.notes.append("CL and Cm: the body's from zero at α = 0" + (" with its cross-flow lift (4.2.1.2)" if t.along
+                                                                   else ", linear in α") + (
         ", the horizontal tail's from its zero lift (its section's and its incidence) with its zero-lift moment "
         "(DATCOM 4.1.4.1 without its twist and Mach terms)" if tail is not None else "")
         + "; the vertical offsets of the lifts and the drag's moment are not included")
@@ -209,11 +247,12 @@ def _body_drag(rd: NamelistReader, cfg: _BodyLayout, machs: tuple[float, ...], a
 
 
 def estimate_body_tail(rd: NamelistReader, machs: tuple[float, ...], linear: tuple[float, ...],
-                       naca: Mapping[str, str], reynolds_per_m: tuple[float, ...] | None = None) -> Estimate:
+                       naca: Mapping[str, str], reynolds_per_m: tuple[float, ...] | None = None,
+                       schedule_deg: tuple[float, ...] = ()) -> Estimate:
     """The estimate of a case whose deck has a $BODY and no $WGPLNF (``rd`` its namelists, refusals already
     checked), at ``machs`` and the angles of attack ``linear`` [deg] of the linear range: the layout, each Mach,
     then the sections each derivative comes from."""
-    cfg = _body_layout(rd, machs, naca)
+    cfg = _body_layout(rd, machs, naca, tuple(math.radians(a) for a in sorted(set(schedule_deg) | set(linear))))
     alphas_rad = tuple(math.radians(a) for a in linear)
     values: dict[str, list[float]] = {"CL_alpha": [], "Cm_alpha": [], "CL_q": [], "Cm_q": []}
     if cfg.tail is None:

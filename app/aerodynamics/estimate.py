@@ -103,7 +103,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
-                   cl=w.along.lift if w.along is not None else None,
+                   cl=w.along.panels_lift or w.along.lift if w.along is not None else None,
                    partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
@@ -111,7 +111,10 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     lat_parts = lateral_at(cfg, i, mach, wing, tail, alphas_rad, t, reynolds,
                            (upper, lower) if upper is not None and lower is not None else None,
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
-    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, w.along,
+    along = w.along  # the drag's lift: the panels' at the full incidence, without the body's cross-flow
+    if along is not None and along.drag_slope is not None:
+        along = along._replace(lift=along.drag_lift, slope=along.drag_slope)
+    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, along,
                    cd0)
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
@@ -130,7 +133,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     _refuse_unmodelled(rd)
     machs, linear = _conditions(rd, machs, alphas_deg)
     if not rd.has("WGPLNF"):
-        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m)  # a body alone or with its tails
+        return estimate_body_tail(rd, machs, linear, naca, reynolds_per_m,  # a body alone or with its tails
+                                  tuple(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear))
     schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
     if len(schedule) == 1:  # the downwash's and the moment's slopes need neighbours (DATCOM's would be zero)
         schedule = (schedule[0] - 1.0, schedule[0], schedule[0] + 1.0)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -22,11 +23,12 @@ from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, pan
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
-from app.aerodynamics.estimate_moment import Polar, wing_body_moment_at
+from app.aerodynamics.estimate_moment import Polar, body_crossflow, incidence_shift, wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
 from app.aerodynamics.planform import Panel, double_delta_lift
 from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.surface_lift import tail_lift_curve
 from app.aerodynamics.wing_lift import (
     ARCL_DEFAULT,
     DOUBLE_DELTA_NOTE,
@@ -36,7 +38,8 @@ from app.aerodynamics.wing_lift import (
     wing_stall,
 )
 
-AC_UNCERTAINTY = 0.04  # [c̄] the neutral point against DATCOM: 90th percentile 0.041 (wing-body-tail), 0.013 (wing-body)
+AC_UNCERTAINTY = 0.03  # [c̄] the neutral point against DATCOM: 90th percentile 0.028 over the wing-body, wing-body-tail
+# and canard decks estimated (0.026, 0.035, 0.028 by family), h_n = −C_mα/C_Lα at the α nearest 0
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
                  "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
@@ -50,14 +53,18 @@ DOWNWASH_ALONG_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DA
 class Along(NamedTuple):
     """The wing-body's lift at each α of the linear range and its local slope dC_L/dα there [1/rad]; the exposed
     panels' own lift on S_ref at each α [deg] of the layout's schedule (the downwash's input, 4.4.1) and the α of
-    the wing's maximum lift [deg] (None for a wing of low aspect ratio, whose lift is linear); and that lift at
-    any α."""
+    the wing's maximum lift [deg] (None for a wing of low aspect ratio, whose lift is linear); that lift at any α;
+    and the wing-body's lift and slope as the drag polar takes them (its panels' at the wing's full incidence,
+    without the body's cross-flow: DATCOM's drag adds the wing alone's own, WBDRAG)."""
 
     lift: tuple[float, ...]
     slope: np.ndarray
     exposed: tuple[float, ...]
     stall_deg: float | None
     curve: Callable[[np.ndarray], np.ndarray]  # the exposed panels' lift on S_ref at any α [rad]
+    drag_lift: tuple[float, ...] = ()  # the lift the drag polar takes: without the incidence's k or the cross-flow
+    drag_slope: np.ndarray | None = None
+    panels_lift: tuple[float, ...] = ()  # the lateral methods' C_L: no cross-flow, a low-aspect-ratio wing's linear
 
 
 class WingBody(NamedTuple):
@@ -88,7 +95,9 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     about the moment centre (4.5.1.1, 4.5.2.1, 4.1.4.1), the wing's axial force at its height from its drag polar
     ``polar`` (``estimate_moment.wing_polar``; none without); the tail as the lateral methods take it (None without)."""
     wb, d, along = w
-    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, along.lift if along is not None else None)]
+    lift, slope = (along.lift, along.slope) if along is not None else _linear_lift(rd, cfg, mach, wb,
+                                                                                    np.asarray(t.schedule), alphas_rad)
+    lifting = [Lifting(wb.lift, cfg.zero_w, wb.x_ac, lift)]
     t.per_alpha = {}
     tail_lateral = None
     cm_full, cma_full = wing_body_moment_at(rd, cfg, wb, along.curve if along is not None else None, d, t, i, mach,
@@ -97,11 +106,14 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     cl_cm = (lift_and_moment(alphas_rad, lifting, cfg.cm0, cfg.ref.x_cg, cfg.ref.c_ref)[0],
              tuple(float(cm_full[j]) for j in at))
     if cfg.tail is not None:
-        tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
-                                                     None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)
+        tail_lateral, terms, tail_full = _tail_pitch(rd, cfg, cfg.tail, i, mach, wb, d, alphas_rad,
+                                                     None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, naca, along)
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
         cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
                                cma_full[0] + tail_full.cm_alpha[0])
+        # and its C_Lα: the tail's the local slope of its lift along α too (its first α's linear, as C_mα's)
+        tail_cla = local_slope(np.radians(cfg.schedule), np.asarray(tail_full.cl), tail_full.cl_alpha[0])
+        t.per_alpha["CL_alpha"] = tuple(d["CL_alpha"] + float(tail_cla[j]) for j in at)
         if not cfg.canard:
             separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
                           else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
@@ -115,7 +127,6 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     n = len(alphas_rad)  # the local slopes in place of the linear ones
     t.per_alpha["Cm_alpha"] = tuple(float(cma_full[j]) for j in at)
     cl_alpha = t.per_alpha.get("CL_alpha", (d["CL_alpha"],) * n)
-    slope = along.slope if along is not None else (wb.lift,) * n
     t.per_alpha["CL_alpha"] = tuple(float(c + x - wb.lift) for c, x in zip(cl_alpha, slope, strict=True))
     for k, coefficient in zip(("CL", "Cm"), cl_cm, strict=True):
         t.coefficients[k].append(coefficient)
@@ -124,6 +135,27 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         if k in t.per_alpha:
             t.by_alpha.setdefault(k, []).append(t.per_alpha[k])
     return tail_lateral
+
+
+def _linear_lift(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBody, schedule: np.ndarray,
+                 alphas_rad: tuple[float, ...]) -> tuple[tuple[float, ...], np.ndarray]:
+    """The wing-body's lift linear in α at each α and its local slope there [1/rad]: the panels' from their zero lift,
+    the incidence's with k (``incidence_shift``, WBLIFT), the nose's from α = 0 (4.2.1.1) and the body's cross-flow
+    (4.2.1.2), the slope over the whole α ``schedule`` [rad] as DATCOM prints it."""
+    k_sum = wb.k_panels + wb.k_body
+    curve = k_sum * wb.exposed * (schedule - cfg.zero_w - _wing_shift(rd, cfg, wb)) \
+        + (wb.lift - k_sum * wb.exposed) * schedule + body_crossflow(rd, cfg, mach, schedule)[0]
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
+    slope = local_slope(schedule, curve, first) if len(schedule) > 1 else np.full(1, wb.lift)
+    return tuple(float(curve[j]) for j in at), slope[at]
+
+
+def _wing_shift(rd: NamelistReader, cfg: Layout, wb: PanelsOnBody) -> float:
+    """[rad] The wing's incidence ($SYNTHS ALIW) the wing-body's lift does not see (``incidence_shift``: its lift
+    with k, not K, WBLIFT)."""
+    incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    return incidence_shift(cfg, cfg.wing, wb.k_panels + wb.k_body, incidence)
 
 
 def _wing_body(cfg: Layout, mach: float, slope: float, i: int) -> PanelsOnBody:
@@ -182,55 +214,78 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float,
             return double_delta_lift(cfg.wing.exposed(), m.prandtl_glauert_beta(mach), wb.exposed, a + cfg.incidences[0])
 
         schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
-        curve = k_sum * dd(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
-        at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+        shift = _wing_shift(rd, cfg, wb)
+        nose = (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
         rd.notes.append(DOUBLE_DELTA_NOTE)
         first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
-        return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, first)[at],
-                     tuple(float(x) for x in dd(np.radians(cfg.schedule))), None, dd)
+        shifted = k_sum * dd(schedule - shift) + nose
+        return _along(rd, cfg, mach, schedule, alphas_rad, (shifted, k_sum * dd(schedule) + nose, shifted), first,
+                      tuple(float(x) for x in dd(np.radians(cfg.schedule))), None, dd)
     if cfg.wing.planform_type != 1:
         rd.notes.append("CL linear in α: DATCOM's lift along α of a cranked planform (TYPE=3) is not written "
                         "(4.1.3.3/4.1.3.4 are for straight-tapered wings)")
         return None
     e = cfg.wing.exposed()
     clmax = rd.array("WGSCHR", "CLMAX")
-    deltay = rd.raw("WGSCHR", "DELTAY")
+    deltay, xovc = rd.raw("WGSCHR", "DELTAY"), rd.raw("WGSCHR", "XOVC")
     section = panel_section(deltay if isinstance(deltay, float) else None,
                             clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("W"),
-                            cfg.wing_reynolds[i])
+                            cfg.wing_reynolds[i], xovc if isinstance(xovc, float) else None)
     if section is None:
         rd.notes.append("CL linear in α: the wing section's leading-edge sharpness and maximum lift ($WGSCHR DELTAY "
                         "and CLMAX, or a NACA card read) are not known, so DATCOM 4.1.3.3/4.1.3.4 are not applied")
         return None
     slope_e = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
     arcl = rd.raw("WGPLNF", "ARCL")
+    incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
     stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope_e,
-                       cfg.zero_w, min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT)
+                       cfg.zero_w, min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT,
+                       (section.x_thickness, incidence))
     for k, v in (("CLmax_W_exposed", stall.cl_max * e.area / cfg.ref.s_ref),
                  ("alpha_CLmax_W", stall.alpha_span + cfg.zero_w), ("delta_y_W", section.delta_y),
                  ("clmax_section_W", section.clmax)):
         t.part(k, v)
     schedule = np.asarray(t.schedule)
     k_sum = wb.k_panels + wb.k_body
-    curve = k_sum * wing_lift(stall, slope_e, cfg.zero_w, schedule) * e.area / cfg.ref.s_ref \
-        + (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
-    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    shift = _wing_shift(rd, cfg, wb)
+    nose = (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
+    # the drag's as before: at the full incidence, a low-aspect-ratio wing's linear (its polar is the drag's step);
+    # the lateral methods' with the incidence's k, a low-aspect-ratio wing's linear (their C_l_beta/C_L is theirs)
+    linear = replace(stall, along=stall.high_aspect)
+    curves = [k_sum * wing_lift(s, slope_e, cfg.zero_w, schedule - d) * e.area / cfg.ref.s_ref + nose
+              for s, d in ((stall, shift), (linear, 0.0), (linear, shift))]
     rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
                     f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the nose's "
                     "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
                     "prints them (charts read linearly, held at their ends)"
-                    + ("" if stall.high_aspect else "; the wing is of low aspect ratio for 4.1.3.4: its lift kept "
-                       "linear (DATCOM's low-aspect-ratio maximum lift is not written)"))
-    if stall.high_aspect and float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
+                    + ("" if stall.high_aspect else "; the wing is of low aspect ratio for 4.1.3.4: its C_Lmax and "
+                       "α_CLmax by 4.1.3.4's low-aspect-ratio method (figures 4.1.3.4-23, -24A, -25), the section "
+                       f"thickest at x/c {section.x_thickness:.2f}"))
+    if float(np.max(schedule)) >= stall.alpha_span + cfg.zero_w:
         rd.notes.append("CL above the wing's α_CLmax by 4.1.3.3's formula carried on: DATCOM's post-stall branch is "
                         "not written")
     def exposed(alphas: np.ndarray) -> np.ndarray:
         out: np.ndarray = wing_lift(stall, slope_e, cfg.zero_w, alphas) * e.area / cfg.ref.s_ref
         return out
 
-    return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at],
+    first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
+    return _along(rd, cfg, mach, schedule, alphas_rad, (curves[0], curves[1], curves[2]), first,
                   tuple(float(x) for x in exposed(np.radians(cfg.schedule))),
                   math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
+
+
+def _along(rd: NamelistReader, cfg: Layout, mach: float, schedule: np.ndarray, alphas_rad: tuple[float, ...],
+           curves: tuple[np.ndarray, np.ndarray, np.ndarray], first: float | None, exposed: tuple[float, ...],
+           stall_deg: float | None, curve: Callable[[np.ndarray], np.ndarray]) -> Along:
+    """``Along`` from the wing-body's lift over the α ``schedule`` [rad], ``curves``: its own (the incidence's with
+    k), the drag's and the lateral methods' (as they took it before this lift: the incidence's with K, a wing of
+    low aspect ratio linear; the incidence's with k, linear), the body's cross-flow lift (4.2.1.2) added to the
+    first: their values at ``alphas_rad`` and local slopes (``local_slope``, ``first`` at the first α)."""
+    lift = curves[0] + body_crossflow(rd, cfg, mach, schedule)[0]
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    return Along(tuple(float(lift[j]) for j in at), local_slope(schedule, lift, first)[at], exposed, stall_deg, curve,
+                 tuple(float(curves[1][j]) for j in at), local_slope(schedule, curves[1], first)[at],
+                 tuple(float(curves[2][j]) for j in at))
 
 
 def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float, q_ratio: float) -> Downwash:
@@ -241,13 +296,15 @@ def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: flo
     return Downwash(tuple(schedule), eps, (gradient,) * n, (q_ratio,) * n, (0.0,) * n, (0.0,) * n, (0.0,) * n)
 
 
-def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody, d: dict[str, float],
-                alphas_rad: tuple[float, ...], cd0_w: float | None, t: Tables,
-                along: Along | None = None) -> tuple[Surface, TailTerms, TailTerms]:
+def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
+                d: dict[str, float], alphas_rad: tuple[float, ...], cd0_w: float | None, t: Tables,
+                naca: Mapping[str, str], along: Along | None = None) -> tuple[Surface, TailTerms, TailTerms]:
     """The horizontal tail behind the wing's downwash and wake (4.4.1 at each α, app/aerodynamics/downwash.py), or
     for a canard configuration the main wing behind the canard's vortices (4.4.1's canard method,
     app/aerodynamics/canard.py), added to the wing-body's ``d`` (its terms then at each α, ``Tables.per_alpha``):
-    4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py); the tail as the lateral methods take it."""
+    4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4 (app/aerodynamics/pitch.py), its incidence ($SYNTHS ALIH) lifting with k, not K
+    (``incidence_shift``, WBTAIL), its lift along α where its section is known (``surface_lift.tail_lift_curve``);
+    the tail as the lateral methods take it."""
     ht = panels_on_body(tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[1][i],
                         cfg.arcl[1])
     cla_h = ht.lift
@@ -265,7 +322,10 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
         wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
         flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                         along.stall_deg if along is not None else None, cd0_w)
-    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, cfg.zero_h, height)
+    incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
+    zero_h = cfg.zero_h + incidence_shift(cfg, tail, ht.k_panels + ht.k_body, incidence)
+    curve = tail_lift_curve(rd, cfg, tail, i, mach, ht, zero_h, incidence, naca)
+    terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -277,7 +337,7 @@ def _tail_pitch(cfg: Layout, tail: Panel, i: int, mach: float, wb: PanelsOnBody,
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    full = tail_terms(flow, cfg.schedule, cla_h, arm, cfg.zero_h, height)
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve)
     return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
             full)
 

@@ -12,11 +12,13 @@ from collections.abc import Callable, Mapping
 import numpy as np
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import crossflow
 from app.aerodynamics.buildup import PanelsOnBody
 from app.aerodynamics.charts import chart
 from app.aerodynamics.drag import double_delta_drag, reynolds_at, span_efficiency, wing_suction
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.pitch import wing_body_moment
+from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape
 from app.aerodynamics.wing_lift import panel_section
@@ -45,6 +47,31 @@ def _pressure_shift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
                     "cranked one its straight-tapered equivalent's)")
     return pressure_shift(cfg.wing, mach, cfg.wing_slopes[i], section, cfg.centres[0][i], cfg.arcl[0], zero,
                           cfg.ref.c_ref, wing_alphas)
+
+
+def incidence_shift(cfg: Layout, panel: Panel, big_k: float, incidence: float) -> float:
+    """[rad] How much less of a surface's incidence i (``incidence`` [rad], $SYNTHS ALIW or ALIH) the lift of its
+    panels on the body sees than the surface alone's: (1 − (k_W(B) + k_B(W))/(K_W(B) + K_B(W))) i, ``big_k`` the
+    panels' K_W(B) + K_B(W) (their lift from an angle of attack) and k_W(B), k_B(W) of figures 4.3.1.2-12-A1/-A2 at
+    d/b (from an incidence). Digital DATCOM's WBLIFT reads the wing alone's lift (at its incidence) at α less that
+    (ALPEF, datcom.f line 48006; WBTAIL the tail's, line 48177), and WBCM takes the incidence's normal force with k
+    in place of K (lines 47696-47699). 0 off a body or without incidence."""
+    if cfg.body is None or incidence == 0.0:
+        return 0.0
+    tau = panel.body_semiwidth / panel.semispan
+    small = chart("4.3.1.2-12A1_kWB")(tau) + chart("4.3.1.2-12A2_kBW")(tau)
+    return (1.0 - small / big_k) * incidence
+
+
+def body_crossflow(rd: NamelistReader, cfg: Layout, mach: float, alphas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ΔC_L, ΔC_m) of the body's viscous cross-flow at each α [rad] (4.2.1.2, ``body_lift.crossflow``), which
+    Digital DATCOM's wing-body lift and moment take with the body alone's (BODY(J+20), BODY(J+40) in WBLIFT and WBCM,
+    datcom.f lines 48010 and 47695); zeros without a body, or for a body given by ZU/ZL (DATCOM's asymmetric-body
+    routine, not written)."""
+    a = np.asarray(alphas, dtype=float)
+    if cfg.body is None or rd.array("BODY", "ZU") is not None or rd.array("BODY", "ZL") is not None:
+        return np.zeros_like(a), np.zeros_like(a)
+    return crossflow(cfg.body, mach, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg, a)
 
 
 Polar = Callable[[np.ndarray, np.ndarray], np.ndarray]  # the wing alone's C_D at its C_L and α [rad], on S_ref
@@ -86,23 +113,25 @@ def wing_body_moment_at(rd: NamelistReader, cfg: Layout, wb: PanelsOnBody,
                         mach: float, naca: Mapping[str, str],
                         polar: Polar | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The wing-body's C_m and C_mα at each α of the whole schedule (``pitch.wing_body_moment``): the panels' lift
-    along 4.1.3.3 where ``curve`` gives it (the exposed panels' lift on S_ref at any α [rad]), else linear, with the
-    body alone's moment; on a body, the wing alone's axial force C_A = C_D cos α − C_L sin α (its C_L that lift
+    along 4.1.3.3 where ``curve`` gives it (the exposed panels' lift on S_ref at any α [rad]), else linear, the
+    incidence's with k (``incidence_shift``), with the body alone's moment and its cross-flow's (4.2.1.2,
+    ``body_crossflow``); on a body, the wing alone's axial force C_A = C_D cos α − C_L sin α (its C_L that lift
     without the carry-over, its C_D ``polar``'s: ``wing_polar``) at the wing's height z_W − z_cg, as Digital
     DATCOM's WBCM adds it (WINGC(40+J)·(ZW − ZCG)/c̄, datcom.f line 47701; the wing alone's C_A, CNCA line 5430)."""
     schedule = np.radians(cfg.schedule)  # the whole schedule (a single α with its neighbours ± 1°)
     k_sum = wb.k_panels + wb.k_body
-    panels = k_sum * (curve(schedule) if curve is not None else wb.exposed * (schedule - cfg.zero_w))
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    shift = incidence_shift(cfg, cfg.wing, k_sum, incidence)  # the incidence's normal force with k, not K (WBCM)
+    panels = k_sum * (curve(schedule - shift) if curve is not None else wb.exposed * (schedule - shift - cfg.zero_w))
     arm = (wb.x_panels - cfg.ref.x_cg) / cfg.ref.c_ref \
         + _pressure_shift(rd, cfg, i, mach, naca, schedule + incidence) * wb.k_panels / k_sum
-    axial: np.ndarray | float = 0.0
+    extra = body_crossflow(rd, cfg, mach, schedule)[1]  # the body's cross-flow moment (4.2.1.2)
     if cfg.body is not None and polar is not None:
         own = curve(schedule) if curve is not None else wb.exposed * (schedule - cfg.zero_w)  # the wing alone's C_L
-        axial = (polar(own, schedule) * np.cos(schedule) - own * np.sin(schedule)) * (cfg.wing.z - cfg.ref.z_cg) \
-            / cfg.ref.c_ref
+        extra = extra + (polar(own, schedule) * np.cos(schedule) - own * np.sin(schedule)) \
+            * (cfg.wing.z - cfg.ref.z_cg) / cfg.ref.c_ref
     return wing_body_moment(schedule, panels, incidence, arm,
                             t.parts["Cma_body"][-1] if cfg.body is not None else 0.0,
                             cfg.cm0 * chart("4.1.4.1-6_cm0_mach")(mach),  # 4.1.4.1's Mach factor
                             d["Cm_alpha"] if cfg.body is None else None,
-                            axial)
+                            extra)

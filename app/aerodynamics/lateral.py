@@ -44,6 +44,7 @@ import numpy as np
 
 from app.aerodynamics import lateral_static as ls
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import potential_end
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.vortex import sideslip_converged
 
@@ -98,33 +99,9 @@ def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: floa
     parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
     S₀ linear between
     stations, as Digital DATCOM takes them (its body routine's lines 2416-2440 print −dS/dx as BD(175...))."""
-    xs = np.array(body.x)
-    areas = np.array([body.area_at(x) for x in body.x])
-    length = body.length
-    x0 = body.x[-1]
-    if len(xs) >= 3 and np.any(np.diff(areas) < 0.0):
-        x1 = float(xs[int(np.argmin(_station_slopes(xs, areas)))]) - body.x[0]
-        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
-    elif np.any(np.diff(areas) < 0.0):
-        x1 = float(xs[-1]) - body.x[0]
-        x0 = body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
+    x0 = potential_end(body)
     s0, v0 = body.area_at(x0), body.volume_to(x0)
     return 2.0 * k2k1 * s0 / s_ref, 2.0 * k2k1 * (v0 - s0 * (x0 - x_cg)) / (s_ref * c_ref)
-
-
-def _station_slopes(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-    """dy/dx at each station: the parabola's through the station and its neighbours, at the first station the
-    parabola's through the first three, at the last the last interval's (as the program's BD(175...) print)."""
-    out = np.empty(len(xs))
-    out[-1] = (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
-    for k in range(len(xs) - 1):
-        j = min(max(k - 1, 0), len(xs) - 3)
-        a, b, c = xs[j:j + 3]
-        ya, yb, yc = ys[j:j + 3]
-        x = xs[k]
-        out[k] = (ya * (2 * x - b - c) / ((a - b) * (a - c)) + yb * (2 * x - a - c) / ((b - a) * (b - c))
-                  + yc * (2 * x - a - b) / ((c - a) * (c - b)))
-    return out
 
 
 @dataclass

@@ -9,7 +9,7 @@ Pure Python: frozen dataclasses in and out. Lengths [m], angles of attack [deg] 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,7 +59,8 @@ class TailTerms:
 
 
 def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
-               tail_zero_lift: float, height_over_c: float | None = None) -> TailTerms:
+               tail_zero_lift: float, height_over_c: float | None = None,
+               lift: Callable[[float, float], float] | None = None) -> TailTerms:
     """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
     to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
     zero lift [rad]:
@@ -74,7 +75,7 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     deps = [flow.gradient[i] for i in at]
     eps = [math.radians(flow.epsilon_deg[i]) for i in at]
     cla = tuple(tail_lift_slope * q * (1.0 - g) for q, g in zip(eta, deps, strict=True))
-    cl = tuple(tail_lift_slope * q * (math.radians(a) - e - tail_zero_lift)
+    cl = tuple(q * (lift(math.radians(a), e) if lift is not None else tail_lift_slope * (math.radians(a) - e - tail_zero_lift))
                for q, a, e in zip(eta, alphas_deg, eps, strict=True))
     cm_alpha = tuple(-c * arm_over_c for c in cla)
     cm = tuple(-c * arm_over_c for c in cl)
@@ -124,15 +125,15 @@ def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: floa
 
 def wing_body_moment(schedule: np.ndarray, panels_lift: np.ndarray, incidence: float,
                      arm_over_c: float | np.ndarray, couple: float, cm0: float,
-                     first: float | None, axial: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+                     first: float | None, extra: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """The wing-body's C_m about the moment centre at each α [rad] of the schedule, and its local slope
     dC_m/dα [1/rad] there as Digital DATCOM prints its C_mα column (``wing_lift.local_slope``; at the first α
     ``first`` where given): the panels' normal force C_N = C_L/cos(α + i_W) (their lift ``panels_lift`` with the
     carry-over, as the wing's lift method gives C_N, 4.1.3.3) at their centre, ``arm_over_c`` = (x_ac − x_cg)/c̄
     (one per α where 4.1.4.3 moves the wing's centre of pressure: ``wing_moment``),
     with the body alone's moment slope ``couple`` (4.2.2.1), the zero-lift moments ``cm0`` (4.1.4.1) and the
-    moment of the wing's axial force at its height, ``axial`` = C_A,W (z_W − z_cg)/c̄ at each α:
-    C_m = C_m0 + (C_mα)_B α − C_N (x_ac − x_cg)/c̄ + C_A,W (z_W − z_cg)/c̄ (routines CMALPH, datcom.f lines
+    moments ``extra`` at each α (the body's cross-flow's, 4.2.1.2, and the wing's axial force C_A,W at its height):
+    C_m = C_m0 + (C_mα)_B α + ΔC_m,B − C_N (x_ac − x_cg)/c̄ + C_A,W (z_W − z_cg)/c̄ (routines CMALPH, datcom.f lines
     4961-4963 and 5083-5084, and WBCM, lines 47667-47701, with the wing's C_m linear in C_N, 4.1.4.2)."""
-    cm = cm0 + couple * schedule - panels_lift / np.cos(schedule + incidence) * arm_over_c + axial
+    cm = cm0 + couple * schedule - panels_lift / np.cos(schedule + incidence) * arm_over_c + extra
     return cm, local_slope(schedule, cm, first)

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts import chart
+from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
 from app.aerodynamics.sections import STATIONS, SectionShape, section_shape
 
 ARCL_DEFAULT = 3.5  # $WGPLNF ARCL, the aspect-ratio classification constant (datcom.f line 3826)
@@ -82,43 +82,83 @@ def naca_max_lift(designation: str, reynolds: float | None) -> tuple[float, floa
 @dataclass(frozen=True)
 class WingStall:
     """A wing's maximum lift and what its lift curve below it needs, on the wing's own area: C_Lmax, α_CLmax − α0
-    [rad], C_N_AA at the maximum [1/rad²], J, and whether the wing is of high aspect ratio (else none of these is
-    used and the lift stays linear)."""
+    [rad], C_N_AA at the maximum [1/rad²], J, whether the wing is of high aspect ratio (its C_Lmax and α_CLmax by
+    4.1.3.4's high-aspect-ratio method, else by its low-aspect-ratio one) and whether 4.1.3.3's curve is used (else
+    the lift stays linear)."""
 
     cl_max: float
     alpha_span: float
     cn_aa_max: float
     j: float
     high_aspect: bool
+    along: bool = True
+
+
+def low_aspect_alpha_max(aspect: float, taper: float, tan_le: float, mach: float) -> float:
+    """α_CLmax [rad] of a wing of low aspect ratio for 4.1.3.4, in its own axes (routine WTLIFT, datcom.f lines
+    49610-49624): figure 4.1.3.4-25A at (C₁ + 1) A cos Λ_LE/β plus figure 4.1.3.4-25B's increment, at Mach and
+    (C₂ + 1) A tan Λ_LE where that exceeds 4.5, else at A cos Λ_LE (1 + 4λ²) and it; C₁, C₂ of figure 4.1.3.4-24
+    at the taper ratio λ."""
+    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
+    c1, c2 = chart("4.1.3.4-24A_C1")(taper), chart("4.1.3.4-24B_C2")(taper)
+    base = chart("4.1.3.4-25A_alpha_CLmax_base")(aspect * (c1 + 1.0) * cos_le / math.sqrt(1.0 - mach * mach))
+    j = (c2 + 1.0) * aspect * tan_le
+    if j > 4.5:
+        more = chart("4.1.3.4-25B_dalpha_CLmax_high")(mach, j, below=(CLAMP, CLAMP), above=(QUADRATIC, CLAMP))
+    else:
+        more = chart("4.1.3.4-25B_dalpha_CLmax_low")(aspect * cos_le * (1.0 + 4.0 * taper * taper), j,
+                                                     below=(CLAMP, CLAMP), above=(QUADRATIC, CLAMP))
+    return math.radians(base + more)
+
+
+def low_aspect_max_lift(aspect: float, taper: float, tan_le: float, mach: float, delta_y: float,
+                        x_thickness: float) -> float:
+    """C_Lmax of a wing of low aspect ratio, 4.1.3.4 as routine CLMXBS computes it (datcom.f lines 4288-4306), on
+    its own area: figure 4.1.3.4-23A (a section thickest at x/c ≤ 0.35, else 23B) at Δy [% chord] and (C₁ + 1) A
+    cos Λ_LE/β, plus figure 4.1.3.4-24A's ΔC_Lmax at Mach and (C₂ + 1) A tan Λ_LE."""
+    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
+    c1, c2 = chart("4.1.3.4-24A_C1")(taper), chart("4.1.3.4-24B_C2")(taper)
+    base = chart("4.1.3.4-23A_CLmax_low_base" if x_thickness <= 0.35 else "4.1.3.4-23B_CLmax_low_base")(
+        delta_y, aspect * (c1 + 1.0) * cos_le / math.sqrt(1.0 - mach * mach))
+    more = chart("4.1.3.4-24A_dCLmax_low")(mach, (c2 + 1.0) * aspect * tan_le, below=(CLAMP, QUADRATIC),
+                                           above=(CLAMP, QUADRATIC))
+    return base + more
 
 
 def wing_stall(aspect: float, taper: float, tan_le: float, mach: float, delta_y: float, clmax: float,
-               lift_slope: float, alpha_zero: float, arcl: float = ARCL_DEFAULT) -> WingStall:
+               lift_slope: float, alpha_zero: float, arcl: float = ARCL_DEFAULT,
+               low: tuple[float, float] | None = None) -> WingStall:
     """4.1.3.4 for a straight-tapered wing (see the module): ``lift_slope`` [1/rad] its linear C_Lα and
     ``alpha_zero`` [rad] its zero-lift angle, ``clmax`` its section's maximum lift and ``delta_y`` [% chord] its
-    leading-edge sharpness."""
+    leading-edge sharpness. A wing of low aspect ratio takes 4.1.3.4's low-aspect-ratio C_Lmax and α_CLmax
+    (``low_aspect_max_lift``, ``low_aspect_alpha_max``) where ``low`` gives its section's station of maximum
+    thickness [x/c] and its incidence [rad] (α_CLmax is in the wing's own axes: LIFTCF's α'_max = α_CLmax − α0,
+    datcom.f line 17294), its lift then along 4.1.3.3 as a high-aspect-ratio wing's; else it stays linear."""
     sweep_deg = math.degrees(math.atan(tan_le))
     cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
     c1, c2 = chart("4.1.3.4-24A_C1")(taper), chart("4.1.3.4-24B_C2")(taper)
     beta = math.sqrt(1.0 - mach * mach)
     high = aspect >= arcl / ((c1 + 1.0) * cos_le)
-    cl_max = chart("4.1.3.4-21A_CLmax_over_clmax")(delta_y, sweep_deg) * clmax \
-        + chart("4.1.3.4-22_dCLmax_mach")(mach, delta_y, sweep_deg)
-    alpha_max = cl_max / lift_slope + alpha_zero + math.radians(chart("4.1.3.4-21B_dalpha_CLmax")(delta_y, sweep_deg))
-    span = alpha_max - alpha_zero
+    if high or low is None:
+        cl_max = chart("4.1.3.4-21A_CLmax_over_clmax")(delta_y, sweep_deg) * clmax \
+            + chart("4.1.3.4-22_dCLmax_mach")(mach, delta_y, sweep_deg)
+        span = cl_max / lift_slope + math.radians(chart("4.1.3.4-21B_dalpha_CLmax")(delta_y, sweep_deg))
+    else:
+        cl_max = low_aspect_max_lift(aspect, taper, tan_le, mach, delta_y, low[0])
+        span = low_aspect_alpha_max(aspect, taper, tan_le, mach) - (alpha_zero + low[1])
     s, c = math.sin(span), math.cos(span)
     cn_aa_max = (cl_max / (s * c) - lift_slope * c) / abs(s)
     j = 0.3 * (c1 + 1.0) * aspect * cos_le * ((c1 + 1.0) * (c2 + 1.0) - ((c2 + 1.0) * tan_le * aspect / 7.0) ** 3) / beta
-    return WingStall(cl_max, span, cn_aa_max, j, high)
+    return WingStall(cl_max, span, cn_aa_max, j, high, high or low is not None)
 
 
 def wing_lift(stall: WingStall, lift_slope: float, alpha_zero: float,
               alphas: Sequence[float] | np.ndarray) -> np.ndarray:
-    """C_L at each α [rad] on the wing's own area, 4.1.3.3 (see the module); linear, C_Lα (α − α0), for a wing of
-    low aspect ratio."""
+    """C_L at each α [rad] on the wing's own area, 4.1.3.3 (see the module); linear, C_Lα (α − α0), where
+    ``stall`` does not take the curve (a wing of low aspect ratio without its section's thickness station)."""
     a = np.asarray(alphas, dtype=float)
     rel = a - alpha_zero
-    if not stall.high_aspect:
+    if not stall.along:
         out: np.ndarray = lift_slope * rel
         return out
     ratio = np.abs(np.tan(rel) / math.tan(stall.alpha_span))
@@ -149,18 +189,23 @@ class PanelSection:
     delta_y: float
     clmax: float
     source: str
+    x_thickness: float = 0.3  # the station of its maximum thickness [x/c] (4.1.3.4's low-aspect-ratio C_Lmax)
 
 
 def panel_section(deltay: float | None, clmax_given: float | None, designation: str | None,
-                  reynolds: float | None) -> PanelSection | None:
-    """The section's Δy and c_lmax: the deck's ($WGSCHR DELTAY, CLMAX) where given, else from the NACA card
-    (``naca_max_lift``); None when neither gives Δy."""
+                  reynolds: float | None, x_thickness: float | None = None) -> PanelSection | None:
+    """The section's Δy, c_lmax and station of maximum thickness: the deck's ($WGSCHR DELTAY, CLMAX, XOVC:
+    ``x_thickness``) where given, else from the NACA card (``naca_max_lift``, its shape's station; 0.3 without
+    either); None when neither gives Δy."""
     naca = naca_max_lift(designation, reynolds) if designation else None
+    shape = section_shape(designation) if designation else None
+    x_t = x_thickness if x_thickness is not None else (
+        _camber_and_thickness_stations(shape)[2] if shape is not None else 0.3)
     dy = deltay if deltay is not None else (naca[0] if naca else None)
     if dy is None:
         return None
     if clmax_given is not None:
-        return PanelSection(dy, clmax_given, "CLMAX given")
+        return PanelSection(dy, clmax_given, "CLMAX given", x_t)
     if naca is None:
         return None
-    return PanelSection(dy, naca[1], f"c_lmax {naca[1]:.3f} by 4.1.1.4 on the NACA {designation} section")
+    return PanelSection(dy, naca[1], f"c_lmax {naca[1]:.3f} by 4.1.1.4 on the NACA {designation} section", x_t)

@@ -33,6 +33,7 @@ from app.aerodynamics.aerodynamic_centre import panels_centre
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.wing_lift import PanelSection, wing_stall
+from app.aerodynamics.wing_lift import low_aspect_alpha_max as alpha_max_low
 
 _EDGE = (QUADRATIC, CLAMP)  # 4.1.4.3-23A/B and -24B-1/2: TLINEX 2,0,2,0
 
@@ -46,21 +47,9 @@ def nonlinear_range(exposed: Panel) -> bool:
 
 
 def low_aspect_alpha_max(exposed: Panel, mach: float) -> float:
-    """α_CLmax [rad] of a wing of low aspect ratio for 4.1.3.4 (the angle only, as 4.1.4.3 needs it; routine WTLIFT,
-    datcom.f lines 49610-49624): figure 4.1.3.4-25A at (C₁ + 1) A cos Λ_LE/β plus figure 4.1.3.4-25B's increment,
-    at Mach and (C₂ + 1) A tan Λ_LE where that exceeds 4.5, else at A cos Λ_LE (1 + 4λ²) and it; C₁, C₂ of figure
-    4.1.3.4-24 at the taper ratio, the exposed planform's."""
-    aspect, taper, tan_le = exposed.aspect, exposed.taper, exposed.tan_sweep(0.0)
-    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
-    c1, c2 = chart("4.1.3.4-24A_C1")(taper), chart("4.1.3.4-24B_C2")(taper)
-    base = chart("4.1.3.4-25A_alpha_CLmax_base")(aspect * (c1 + 1.0) * cos_le / math.sqrt(1.0 - mach * mach))
-    j = (c2 + 1.0) * aspect * tan_le
-    if j > 4.5:
-        more = chart("4.1.3.4-25B_dalpha_CLmax_high")(mach, j, below=(CLAMP, CLAMP), above=(QUADRATIC, CLAMP))
-    else:
-        more = chart("4.1.3.4-25B_dalpha_CLmax_low")(aspect * cos_le * (1.0 + 4.0 * taper * taper), j,
-                                                     below=(CLAMP, CLAMP), above=(QUADRATIC, CLAMP))
-    return math.radians(base + more)
+    """α_CLmax [rad] of a wing of low aspect ratio for 4.1.3.4 (the angle only, as 4.1.4.3 needs it), of the
+    exposed planform: ``wing_lift.low_aspect_alpha_max``."""
+    return alpha_max_low(exposed.aspect, exposed.taper, exposed.tan_sweep(0.0), mach)
 
 
 @dataclass(frozen=True)

@@ -97,13 +97,18 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     e = estimate(namelists, case.dim)
     assert e.configuration == "WING-BODY"
     assert any("CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
-    # example 3's wing-body has its moment centre almost at its aerodynamic centre (DATCOM prints C_mα = -0.106
-    # against C_Lα = 3.59, a margin of 3 % c̄): inside the accuracy of the estimated centre, so no C_mα is given
+    # example 3's wing-body has its moment centre close to its aerodynamic centre: DATCOM prints C_mα = -0.106
+    # against C_Lα = 3.59 per rad at α = 0, a margin of 3.0 % c̄, just outside the accuracy of the estimated centre
     assert set(e.values) == {"CL_alpha", "CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha",
-                             "CL", "CY_p", "Cn_p", "Cn_r"}
-    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 4%") for n in e.notes)
-    moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": 2.0}}  # the cg 0.6 ft ahead: stable, and given
-    assert estimate(moved, case.dim).values["Cm_alpha"][0][0] < 0
+                             "CL", "Cm", "Cm_alpha", "CY_p", "Cn_p", "Cn_r"}
+    at_zero = e.alphas_deg.index(0.0)
+    assert e.values["Cm_alpha"][0][at_zero] == pytest.approx(-0.106, rel=0.05)
+    assert e.values["CL_alpha"][0][at_zero] == pytest.approx(3.59, rel=0.05)
+    # the cg 0.015 ft (2 % c̄) aft: inside that accuracy, and no C_mα is given
+    moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": namelists["SYNTHS"]["XCG"] + 0.015}}
+    near = estimate(moved, case.dim)
+    assert "Cm_alpha" not in near.values and "Cm" not in near.values
+    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 3%") for n in near.notes)
 
 
 def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> None:

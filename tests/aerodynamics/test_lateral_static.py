@@ -14,8 +14,8 @@ import pytest
 
 from app.aerodynamics import estimate
 from app.aerodynamics import methods as m
+from app.aerodynamics.body_lift import station_slopes
 from app.aerodynamics.charts import chart
-from app.aerodynamics.lateral import _station_slopes
 from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_yaw_mach_factor
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
@@ -154,7 +154,7 @@ def test_body_slopes_as_datcom() -> None:
     x, area = values(r"\bX"), values(r"\bS")
     d = dump("ex3_case1_dump")
     printed = np.array([d["BD", 175 + k] for k in range(len(x))])
-    assert np.allclose(-_station_slopes(x, area), printed, rtol=1e-4, atol=1e-7)
+    assert np.allclose(-station_slopes(x, area), printed, rtol=1e-4, atol=1e-7)
 
 
 @pytest.mark.parametrize(("name", "rel"), (("wing-06", 0.02), ("wing-11", 0.25)))
