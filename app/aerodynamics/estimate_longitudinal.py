@@ -378,9 +378,10 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
     t.by_alpha.update(t.coefficients)
     sections["CL"] = sections["CL_alpha"]
     sections["Cm"] = sections["Cm_alpha"] + ("4.1.4.1",)
-    rd.notes.append("CL and Cm: each surface's lift from its zero lift (its section's and its incidence; the wing-body's "
-                    "along DATCOM 4.1.3.3 where noted, else linear; the tail's linear behind the downwash, zero at the "
-                    "wing's zero lift), Cm about the moment centre with the surfaces' "
+    rd.notes.append("CL and Cm: each surface's lift from its zero lift (its section's and its incidence, on a body the "
+                    "incidence's with k_W(B) + k_B(W) of 4.3.1.2-12; the wing-body's along DATCOM 4.1.3.3 where noted, "
+                    "else linear, with a body of revolution's viscous cross-flow lift, 4.2.1.2; the tail's behind the downwash, "
+                    "along 4.1.3.3 where noted, else linear), Cm about the moment centre with the surfaces' "
                     "zero-lift moments (DATCOM 4.1.4.1 without its twist and Mach terms)" + (
                         "; on a body the wing alone's axial force, C_D cos α − C_L sin α from its C_D0 (4.1.5.1) and "
                         "drag due to lift (4.1.5.2), at the wing's height above the moment centre (Digital DATCOM's "
