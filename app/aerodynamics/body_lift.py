@@ -105,7 +105,7 @@ def _first_moment(xs: tuple[float, ...], areas: list[float], x0: float, s0: floa
     if last == 0:
         return 0.0
     grid = np.linspace(px[0], px[last], 20)
-    return float(np.trapezoid(grid * _station_slopes(grid, np.interp(grid, px[:last + 1], ps[:last + 1]),
+    return float(np.trapezoid(grid * station_slopes(grid, np.interp(grid, px[:last + 1], ps[:last + 1]),
                                                      ends=True), grid))
 
 
@@ -116,11 +116,11 @@ def potential_end(body: Body) -> float:
     length = body.length
     if not np.any(np.diff(areas) < 0.0):
         return body.x[-1]
-    x1 = (float(xs[int(np.argmin(_station_slopes(xs, areas)))]) if len(xs) >= 3 else float(xs[-1])) - body.x[0]
+    x1 = (float(xs[int(np.argmin(station_slopes(xs, areas)))]) if len(xs) >= 3 else float(xs[-1])) - body.x[0]
     return body.x[0] + min(length, (0.378 + 0.527 * x1 / length) * length)
 
 
-def _station_slopes(xs: np.ndarray, ys: np.ndarray, ends: bool = False) -> np.ndarray:
+def station_slopes(xs: np.ndarray, ys: np.ndarray, ends: bool = False) -> np.ndarray:
     """dy/dx at each station: the parabola's through the station and its neighbours, at the first station the
     parabola's through the first three, at the last the last interval's (as the program's BD(175...) print), or
     with ``ends`` the parabola's through the last three (its table look-up's slope at a table's end)."""

@@ -30,6 +30,7 @@ from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lif
 from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
+from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
@@ -108,9 +109,10 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     horizontal tail, C_L and C_m, the lateral derivatives, the drag, the rotary derivatives."""
     w = wing_body_at(rd, cfg, i, mach, alphas_rad, naca, t)
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
-    wake = cfg.tail is not None
-    cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
-    tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
+    wake = cfg.tail is not None  # a canard configuration too: the main wing sits in the canard's wake
+    cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m)
+    polar = wing_polar(rd, cfg, i, mach, naca, reynolds_per_m, cd0[1]["CD0_W"] if cd0 is not None else None)
+    tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0 if wake else None, t, naca, polar)
     if tail is not None:  # its C_lβ along the tail alone's lift, as SUBLAT's HT(21...)
         tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
@@ -124,8 +126,11 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     lat_parts = lateral_at(cfg, i, mach, wing, tail, alphas_rad, t, reynolds,
                            (upper, lower) if upper is not None and lower is not None else None,
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
-    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, w.along,
-                   cd0 if wake else wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m))
+    along = w.along  # the drag's lift: the panels' at the full incidence, without the body's cross-flow
+    if along is not None and along.drag_slope is not None:
+        along = along._replace(lift=along.drag_lift, slope=along.drag_slope)
+    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, along,
+                   cd0)
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
 

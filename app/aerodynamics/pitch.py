@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,9 +21,7 @@ from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_a
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.sections import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, series_of
-from app.aerodynamics.surface_lift import low_aspect_stall, nonlinear_lift
-from app.aerodynamics.wing_lift import PanelSection, local_slope, wing_stall
-from app.aerodynamics.wing_moment import low_aspect_alpha_max
+from app.aerodynamics.wing_lift import PanelSection, local_slope, wing_lift, wing_stall
 
 
 def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float,
@@ -81,8 +79,8 @@ def tail_rate_slope(tail: Panel, mach: float, section_slope: float, zero_lift: f
     HT(101), datcom.f line 7812) where it differs from its 4.1.3.2 slope: for a straight-tapered tail of A ≤ 6/((C1 +
     1) cos Λ_LE), whose printed C_Lα the program leaves at the local slopes of its C_L table (M33O41, lines
     20415-20431; for any other it puts the linear slope back), the local slope at the α schedule's first point
-    (``local_slope``, one-sided) of the tail alone's lift along α: 4.1.3.3's nonlinear lift (``nonlinear_lift``) to
-    4.1.3.4's maximum (``wing_stall``, or of low aspect ratio ``low_aspect_stall``), on its 4.1.3.2 slope from its
+    (``local_slope``, one-sided) of the tail alone's lift along α: 4.1.3.3's nonlinear lift (``wing_lift``) to
+    4.1.3.4's maximum (``wing_stall``, of high aspect ratio or low), on its 4.1.3.2 slope from its
     zero lift ``zero_lift`` [rad] (its ``incidence`` [rad] in it). None for the linear slope: another tail, or one whose lift
     along α cannot be had (no section Δy in ``section``; of high aspect ratio no c_lmax, of low aspect ratio no
     thickness station ``x_t``; fewer than three α)."""
@@ -93,19 +91,18 @@ def tail_rate_slope(tail: Panel, mach: float, section_slope: float, zero_lift: f
         return None
     slope = m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5))
     zero = zero_lift + incidence  # the tail's own angles, from its chord, as LIFTCF takes them (its B(23...), B(49))
-    stall = wing_stall(e.aspect, e.taper, tan_le, mach, section.delta_y, section.clmax, slope, zero, arcl)
-    if not stall.high_aspect:
-        if x_t is None:
-            return None
-        stall = low_aspect_stall(e.aspect, e.taper, tan_le, mach, section.delta_y, x_t, slope, zero,
-                                 low_aspect_alpha_max(e, mach))
+    stall = wing_stall(e.aspect, e.taper, tan_le, mach, section.delta_y, section.clmax, slope, zero, arcl,
+                       None if x_t is None else (x_t, 0.0))  # ``zero`` has the incidence in it already
+    if not stall.along:
+        return None
     alphas = np.radians(np.asarray(schedule_deg, dtype=float)) + incidence
-    return float(local_slope(alphas, nonlinear_lift(stall, slope, zero, alphas))[0]) * e.area / s_ref
+    return float(local_slope(alphas, wing_lift(stall, slope, zero, alphas))[0]) * e.area / s_ref
 
 
 def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
                tail_zero_lift: float, height_over_c: float | None = None,
-               rate_slope: float | None = None, rate_q: float | None = None) -> TailTerms:
+               lift: Callable[[float, float], float] | None = None, rate_slope: float | None = None,
+               rate_q: float | None = None) -> TailTerms:
     """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
     to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
     zero lift [rad]:
@@ -123,7 +120,7 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     deps = [flow.gradient[i] for i in at]
     eps = [math.radians(flow.epsilon_deg[i]) for i in at]
     cla = tuple(tail_lift_slope * q * (1.0 - g) for q, g in zip(eta, deps, strict=True))
-    cl = tuple(tail_lift_slope * q * (math.radians(a) - e - tail_zero_lift)
+    cl = tuple(q * (lift(math.radians(a), e) if lift is not None else tail_lift_slope * (math.radians(a) - e - tail_zero_lift))
                for q, a, e in zip(eta, alphas_deg, eps, strict=True))
     cm_alpha = tuple(-c * arm_over_c for c in cla)
     cm = tuple(-c * arm_over_c for c in cl)
@@ -173,14 +170,15 @@ def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: floa
 
 def wing_body_moment(schedule: np.ndarray, panels_lift: np.ndarray, incidence: float,
                      arm_over_c: float | np.ndarray, couple: float, cm0: float,
-                     first: float | None) -> tuple[np.ndarray, np.ndarray]:
+                     first: float | None, extra: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """The wing-body's C_m about the moment centre at each α [rad] of the schedule, and its local slope
     dC_m/dα [1/rad] there as Digital DATCOM prints its C_mα column (``wing_lift.local_slope``; at the first α
     ``first`` where given): the panels' normal force C_N = C_L/cos(α + i_W) (their lift ``panels_lift`` with the
     carry-over, as the wing's lift method gives C_N, 4.1.3.3) at their centre, ``arm_over_c`` = (x_ac − x_cg)/c̄
     (one per α where 4.1.4.3 moves the wing's centre of pressure: ``wing_moment``),
-    with the body alone's moment slope ``couple`` (4.2.2.1) and the zero-lift moments ``cm0`` (4.1.4.1):
-    C_m = C_m0 + (C_mα)_B α − C_N (x_ac − x_cg)/c̄ (routines CMALPH, datcom.f lines 4961-4963 and 5083-5084, and
-    WBCM, lines 47667-47700, with the wing's C_m linear in C_N, 4.1.4.2)."""
-    cm = cm0 + couple * schedule - panels_lift / np.cos(schedule + incidence) * arm_over_c
+    with the body alone's moment slope ``couple`` (4.2.2.1), the zero-lift moments ``cm0`` (4.1.4.1) and the
+    moments ``extra`` at each α (the body's cross-flow's, 4.2.1.2, and the wing's axial force C_A,W at its height):
+    C_m = C_m0 + (C_mα)_B α + ΔC_m,B − C_N (x_ac − x_cg)/c̄ + C_A,W (z_W − z_cg)/c̄ (routines CMALPH, datcom.f lines
+    4961-4963 and 5083-5084, and WBCM, lines 47667-47701, with the wing's C_m linear in C_N, 4.1.4.2)."""
+    cm = cm0 + couple * schedule - panels_lift / np.cos(schedule + incidence) * arm_over_c + extra
     return cm, local_slope(schedule, cm, first)

@@ -1,50 +1,66 @@
-"""A straight-tapered surface's own lift along α below its maximum at any aspect ratio, subsonic, as Digital
-DATCOM's routine LIFTCF computes it for a surface alone (docs/estimation.md, "The methods"): 4.1.3.3's nonlinear
-lift of ``wing_lift`` (LIFTCF takes a wing of low aspect ratio alike below α_CLmax, datcom.f lines 17323-17345),
-to 4.1.3.4's maximum of a wing of low aspect ratio (routine WTLIFT, lines 49609-49624, and CLMXBS, lines
-4237-4310), which ``wing_lift.wing_stall`` does not give. Used for the horizontal tail's lift slope at the case's
-first α, which DATCOM's pitch-rate terms take (``pitch.tail_rate_slope``). Chart values from
-app/aerodynamics/charts (``charts.chart``), each file naming its datcom.f routine and lines.
+"""The horizontal tail's lift along α, subsonic, as Digital DATCOM's WBTAIL takes it (docs/estimation.md, "The
+methods"): the tail alone's lift table, 4.1.3.3's curve to the maximum of 4.1.3.4 (``wing_lift``) on its exposed
+panels, read at the tail's angle — α less the downwash ε behind a wing (ALPEF, datcom.f lines 48177-48179), its
+incidence's with k (``estimate_moment.incidence_shift``) — times K_H(B) + K_B(H) and q_H/q (lines 48186-48189).
+For a canard configuration, whose "tail" is the main wing, the table is read at α and the canard's vortices add
+their lift linearly (the estimate's effective ε times the tail's lift slope; lines 48190-48191).
 
-Pure Python and numpy; angles [rad].
+Pure Python and numpy: lengths [m], angles [rad].
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
-from dataclasses import replace
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
-from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
-from app.aerodynamics.wing_lift import WingStall, wing_lift
+from app.aerodynamics import methods as m
+from app.aerodynamics.buildup import PanelsOnBody
+from app.aerodynamics.drag import chord_reynolds
+from app.aerodynamics.estimate_layout import Layout
+from app.aerodynamics.planform import Panel
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.wing_lift import ARCL_DEFAULT, panel_section, wing_lift, wing_stall
+
+TailLift = Callable[[float, float], float]  # the tail's lift on S_ref (q_H/q not included) at α and ε [rad]
 
 
-def low_aspect_stall(aspect: float, taper: float, tan_le: float, mach: float, delta_y: float,
-                     thickness_station: float, lift_slope: float, alpha_zero: float, alpha_max: float) -> WingStall:
-    """4.1.3.4 for a straight-tapered wing of low aspect ratio, A < ARCL/((C1 + 1) cos Λ_LE): C_Lmax = C_Lmax,base +
-    ΔC_Lmax, the base of figure 4.1.3.4-23A (the section's maximum thickness at x_t/c ≤ 0.35,
-    ``thickness_station``; -23B aft of it) at Δy and (C1 + 1) A cos Λ_LE/β, the increment of figure 4.1.3.4-24A at
-    Mach and (C2 + 1) A tan Λ_LE, on the wing's own area; at ``alpha_max`` [rad], the angle of figures 4.1.3.4-25A/B
-    (``wing_moment.low_aspect_alpha_max``), ``alpha_zero`` [rad] its zero lift; C_N_AA at the maximum and J as
-    ``wing_lift.wing_stall`` has them. Its ``high_aspect`` is False: ``nonlinear_lift`` takes it."""
-    cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
-    c1, c2 = chart("4.1.3.4-24A_C1")(taper), chart("4.1.3.4-24B_C2")(taper)
-    beta = math.sqrt(1.0 - mach * mach)
-    base = "4.1.3.4-23A_CLmax_base_low" if thickness_station <= 0.35 else "4.1.3.4-23B_CLmax_base_low"
-    cl_max = chart(base)(delta_y, (c1 + 1.0) * aspect * cos_le / beta) \
-        + chart("4.1.3.4-24A_dCLmax_mach_low")(mach, (c2 + 1.0) * aspect * tan_le, below=(CLAMP, QUADRATIC),
-                                                above=(CLAMP, QUADRATIC))
-    span = alpha_max - alpha_zero
-    s, c = math.sin(span), math.cos(span)
-    cn_aa_max = (cl_max / (s * c) - lift_slope * c) / abs(s)
-    j = 0.3 * (c1 + 1.0) * aspect * cos_le * ((c1 + 1.0) * (c2 + 1.0) - ((c2 + 1.0) * tan_le * aspect / 7.0) ** 3) / beta
-    return WingStall(cl_max, span, cn_aa_max, j, False)
+def tail_lift_curve(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: float, ht: PanelsOnBody,
+                    zero: float, incidence: float, naca: Mapping[str, str]) -> TailLift | None:
+    """The horizontal tail's lift at α and ε (see the module), its zero lift ``zero`` [rad] in body axes (with its
+    incidence's ``incidence`` [rad] shift), the tail's $HTSCHR section (DELTAY, CLMAX, XOVC, or its NACA card);
+    None, and its lift stays linear, for a tail not straight-tapered or of unknown section."""
+    if tail.planform_type != 1:
+        return None
+    clmax, deltay, xovc = rd.array("HTSCHR", "CLMAX"), rd.raw("HTSCHR", "DELTAY"), rd.raw("HTSCHR", "XOVC")
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("H"),
+                            chord_reynolds(rd, (mach,), tail)[0], xovc if isinstance(xovc, float) else None)
+    if section is None:
+        return None
+    e = tail.exposed()
+    slope = m.lift_curve_slope(e.aspect, mach, cfg.tail_slopes[i], e.tan_sweep(0.5))
+    arcl = rd.raw("HTPLNF", "ARCL")
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope, zero,
+                       min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT,
+                       (section.x_thickness, incidence))
+    scale = (ht.k_panels + ht.k_body) * e.area / cfg.ref.s_ref
 
+    def own(a: float) -> float:
+        return scale * float(wing_lift(stall, slope, zero, np.array([a]))[0])
 
-def nonlinear_lift(stall: WingStall, lift_slope: float, alpha_zero: float,
-                   alphas: Sequence[float] | np.ndarray) -> np.ndarray:
-    """C_L at each α [rad] on the surface's own area by 4.1.3.3's formula (``wing_lift``'s) below the maximum of
-    ``stall``, of high aspect ratio or low."""
-    return wing_lift(replace(stall, high_aspect=True), lift_slope, alpha_zero, alphas)
+    rd.notes.append(("the main wing's" if cfg.canard else "the horizontal tail's") + " lift along α: its exposed "
+                    f"panels' by DATCOM 4.1.3.3 to the maximum of 4.1.3.4 ({section.source}; Δy "
+                    f"{section.delta_y:.2f} % chord) " + ("at α, the canard's vortices' lift linear" if cfg.canard
+                                                           else "at α − ε") + ", times K_H(B) + K_B(H) and q_H/q, "
+                    "as WBTAIL reads the tail alone's table")
+    if cfg.canard:
+        def behind_canard(alpha: float, eps: float) -> float:
+            return own(alpha) - ht.lift * eps
+
+        return behind_canard
+
+    def behind_wing(alpha: float, eps: float) -> float:
+        return own(alpha - eps)
+
+    return behind_wing

@@ -19,7 +19,7 @@ from app.aerodynamics.aerodynamic_centre import damping_centre
 from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.surface_lift import low_aspect_stall
+from app.aerodynamics.wing_lift import wing_stall
 from app.aerodynamics.wing_moment import low_aspect_alpha_max
 from app.configurations.deck import parse_deck
 from app.formats.datcom_echo import deck_from_output
@@ -90,8 +90,10 @@ def test_low_aspect_ratio_maximum_lift_against_datcom() -> None:
     mach = 0.45
     alpha_max = low_aspect_alpha_max(e, mach)
     assert math.degrees(alpha_max) == pytest.approx(d[("BHT", 43)], abs=0.02)
-    stall = low_aspect_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, d[("HTIN", 17)], d[("HTIN", 18)], 3.0, 0.0,
-                             alpha_max)
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, d[("HTIN", 17)], 1.0, 3.0, 0.0,
+                       low=(d[("HTIN", 18)], 0.0))  # c_lmax 1.0 unread: a wing of low aspect ratio does not take it
+    assert not stall.high_aspect and stall.along
+    assert stall.alpha_span == pytest.approx(alpha_max, rel=1e-12)
     s_ref = float(case.namelists["OPTINS"]["SREF"])  # type: ignore[arg-type]
     assert stall.cl_max * d[("AHT", 3)] / s_ref == pytest.approx(d[("BHT", 44)], rel=1e-3)
 
