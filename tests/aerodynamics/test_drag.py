@@ -36,6 +36,14 @@ def test_thin_airfoil_zero_lift_angles() -> None:
     assert thickness("643-618") == (0.18, 0.4) and thickness("23014") == (0.14, 0.3)
 
 
+def test_the_thickness_of_modified_six_series_sections() -> None:
+    """The A-modified six-series sections (NACA 64A010, 65A006) and a 63-series one: the last two digits the thickness,
+    its station aft of 0.3 of the chord (0.40 on the 64 and 65 series, 0.35 on the 63, Abbott and von Doenhoff's
+    tables), so that 4.1.5.1's form factor takes L = 1.2 on them."""
+    assert thickness("64A010") == (0.10, 0.40) and thickness("65A006") == (0.06, 0.40)
+    assert thickness("631-012") == (0.12, 0.35) and thickness("64-010") == (0.10, 0.40)
+
+
 def test_thin_airfoil_zero_lift_moments() -> None:
     """c_m,c/4 = (π/4)(A₂ − A₁): NACA 2412 −0.053 (thin-airfoil theory's classic value, Anderson's and Abbott and
     von Doenhoff's), symmetric sections none, the uniform-load line −c_li/4 (its load centred at mid-chord); the
