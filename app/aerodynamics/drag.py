@@ -28,8 +28,9 @@ from app.aerodynamics.wing_lift import local_slope
 
 DRAG_NOTES = (
     "CD: turbulent skin friction by Prandtl-Schlichting with (1 + 0.144 M²)^-0.65 for DATCOM 4.1.5.1's chart, no "
-    "roughness cut-off; surfaces' wetted area twice the exposed, R_LS = 1; the wing's drag due to lift as noted "
-    "(4.1.5.2), the tails' left out; no interference, camber, trim or control drag",
+    "roughness cut-off; surfaces' wetted area twice the exposed, R_LS = 1; the wing's and the horizontal tail's drag "
+    "due to lift as noted (4.1.5.2, 4.5.3.1); on a body the wing-body interference factor R_WB of 4.3.3.1; no "
+    "camber, trim or control drag",
 )
 
 DOUBLE_DELTA_DRAG_NOTE = ("CD: the double-delta wing's drag due to lift 0.95 C_L tan(α + ALIW), as Digital DATCOM takes "

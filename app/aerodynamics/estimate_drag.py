@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.buildup import PanelsOnBody
+from app.aerodynamics.buildup import PanelsOnBody, panels_on_body
+from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.drag import (
     DOUBLE_DELTA_DRAG_NOTE,
     DRAG_NOTES,
@@ -26,6 +28,8 @@ from app.aerodynamics.drag import (
 )
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
+from app.aerodynamics.lateral import body_slender
+from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape
 from app.aerodynamics.vortex import induced_drag_factor
@@ -56,37 +60,60 @@ def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, 
     return sum(parts.values()), parts
 
 
-def _drag_due_to_lift_factor(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
-                             reynolds_per_m: float | None, t: Tables) -> tuple[float, float]:
-    """1/(π A e) of the wing's drag due to lift (4.1.5.2, ``drag.span_efficiency``) on its exposed panels' aspect
-    ratio and lift slope, from the section's leading-edge radius ($WGSCHR LERI or the NACA card's): (the drag's, the
-    rotary derivatives'); on a body the drag's is the vortex lattice's induced drag and the rotary derivatives' still
-    4.1.5.2's (DATCOM's SUBRYW takes the wing's own drag polar, WING(1...)); without a radius both the lattice's."""
-    e = cfg.wing.exposed()
-    leri = rd.raw("WGSCHR", "LERI")
-    shape = section_shape(naca["W"]) if "W" in naca else None
-    radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
-    per_metre = reynolds_at(rd, mach, reynolds_per_m)
-    lattice = float(induced_drag_factor(cfg.wing, mach))
+def _leading_edge_radius(rd: NamelistReader, schr: str, surface: str, naca: Mapping[str, str]) -> float | None:
+    """The section's leading-edge radius [c]: ``schr`` LERI, else the NACA card's section, else None."""
+    leri = rd.raw(schr, "LERI")
+    shape = section_shape(naca[surface]) if surface in naca else None
+    return leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
+
+
+class LiftDrag(NamedTuple):
+    """A lifting surface's drag due to lift as Digital DATCOM's CDRAG takes it (4.1.5.2): C_D,L = ``factor`` C_Le²,
+    C_Le its exposed panels' lift on S_ref; and the leading-edge suction parameter R and span efficiency e (None
+    where the vortex lattice's induced drag stands for it)."""
+
+    factor: float
+    suction: float | None
+    efficiency: float | None
+
+
+def lift_drag(panel: Panel, section_slope: float, mach: float, per_metre: float | None, radius: float | None,
+              k_body: float, s_ref: float) -> LiftDrag:
+    """``LiftDrag`` of ``panel`` on a body (K_W(B) ``k_body``, 1 without one): C_D,L = (K C_Le)²/(π A_e e) S/S_e on the
+    exposed panels (A_e, S_e), e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π) with C_Lα = K times the exposed panels' own
+    4.1.3.2 slope and R of figure 4.1.5.2-53 from the leading-edge radius ``radius`` [c] (``drag.span_efficiency``,
+    ``drag.wing_suction``): Digital DATCOM scales the surface's lift and its slope by K_W(B) when a body is present
+    (CDRAG, datcom.f lines 3453-3466, 3521-3547). Without a radius or a Reynolds number, the vortex lattice's
+    C_Di/C_L² of the theoretical panel (``vortex.induced_drag_factor``) in place of 1/(π A_e e) S/S_e."""
+    e = panel.exposed()
     if radius is None or per_metre is None:
+        return LiftDrag(k_body ** 2 * float(induced_drag_factor(panel, mach)) * s_ref / panel.area, None, None)
+    suction = wing_suction(e, mach, per_metre, radius)
+    efficiency = span_efficiency(k_body * m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5)),
+                                 e.aspect, suction)
+    return LiftDrag(k_body ** 2 * s_ref / (math.pi * e.aspect * efficiency * e.area), suction, efficiency)
+
+
+def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
+                    per_metre: float | None, wb: PanelsOnBody, t: Tables) -> tuple[LiftDrag, float]:
+    """The wing's ``LiftDrag`` in the configuration (on a body with K_W(B)) and its own C_Di/C_L² on its area for
+    the rotary derivatives (DATCOM's SUBRYW takes the wing's CL unscaled, WING(21...)), noted."""
+    radius = _leading_edge_radius(rd, "WGSCHR", "W", naca)
+    config = lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius,
+                       wb.k_panels if cfg.body is not None else 1.0, cfg.ref.s_ref)
+    own = lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius, 1.0, cfg.ref.s_ref)
+    if config.suction is None or own.efficiency is None:
         rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
-        return lattice, lattice
-    suction = wing_suction(e, mach, per_metre, radius)
-    slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
-    efficiency = span_efficiency(slope, e.aspect, suction)
-    t.part("R_suction_W", suction)
-    t.part("e_W", efficiency)
-    own = 1.0 / (math.pi * e.aspect * efficiency) * cfg.wing.area / e.area
-    if cfg.body is not None:  # DATCOM's wing-body drag polar (its minimum at α = 0 on a cambered wing) is not written
-        rd.notes.append("CD: the wing-body's drag due to lift by the vortex lattice's induced drag of the wing along the "
-                        "wing-body's C_L (DATCOM's wing-body drag polar is not written); the rotary derivatives take "
-                        "the wing's own, DATCOM 4.1.5.2's C_L²/(π A e) on the exposed panels")
-        return lattice, own
-    rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from the "
-                    "leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the wing's C_L along "
-                    "α; its twist terms (figures 4.1.5.2-42, -48) are not included")
-    return own, own
+    else:
+        t.part("R_suction_W", config.suction)
+        t.part("e_W", own.efficiency)
+        rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from "
+                        "the leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the exposed "
+                        "panels' C_L along α" + (", C_L and slope times K_W(B) on the body as Digital DATCOM's wing-body "
+                                                 "polar takes them" if cfg.body is not None else "")
+                        + "; its twist terms (figures 4.1.5.2-42, -48) are not included")
+    return config, own.factor * cfg.wing.area / cfg.ref.s_ref
 
 
 def double_delta_drag_on_reference(cfg: Layout, wb: PanelsOnBody, along: Along, alphas: np.ndarray) -> np.ndarray:
@@ -96,33 +123,115 @@ def double_delta_drag_on_reference(cfg: Layout, wb: PanelsOnBody, along: Along, 
                                                                               alphas + cfg.incidences[0])
 
 
+def wing_body_interference(cfg: Layout, mach: float, per_metre: float | None) -> float:
+    """R_WB of DATCOM 4.3.3.1 (figure 4.3.3.1-37, ``4.3.3.1-37_R_WB.csv``) against Mach and the Reynolds number on the
+    body's length, which multiplies the wing's and the body's friction and pressure C_D0 of a wing-body (WBDRAG,
+    datcom.f lines 47862-47865: read linearly, along the parabola through the first three Mach numbers below 0.25
+    and the first three Reynolds numbers below 3·10⁶, along the last two above 7·10⁸); 1 without a body or a Reynolds
+    number."""
+    if cfg.body is None or per_metre is None:
+        return 1.0
+    return chart("4.3.3.1-37_R_WB")(mach, per_metre * cfg.body.length, below=(QUADRATIC, QUADRATIC),
+                                    above=(QUADRATIC, LINEAR))
+
+
+def _exposed_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The wing's exposed panels' C_L on S_ref at each α [rad] and its slope: along 4.1.3.3 where known (``along``),
+    else 4.1.3.2's line from the wing's zero lift."""
+    if along is None:
+        return wb.exposed * (a - cfg.zero_w), np.full(len(a), wb.exposed)
+    h = 1e-4
+    return along.curve(a), (along.curve(a + h) - along.curve(a - h)) / (2.0 * h)
+
+
+def _body_lift_drag(cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The body's drag due to lift in the wing-body, C_N,B sin α with its slender-body C_N,B = C_Nα,B α (4.2.1.1,
+    ``lateral.body_slender``), as Digital DATCOM adds the body's (WBDRAG's BD(J+214), datcom.f lines 2151, 47871),
+    and its slope; none without a body."""
+    if cfg.body is None:
+        return np.zeros(len(a)), np.zeros(len(a))
+    cn_alpha = body_slender(cfg.body, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)[0]
+    return cn_alpha * a * np.sin(a), cn_alpha * (np.sin(a) + a * np.cos(a))
+
+
+def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str], per_metre: float | None,
+              a: np.ndarray, t: Tables, cd0_h: float) -> tuple[np.ndarray, np.ndarray]:
+    """The horizontal tail's C_D on S_ref at each α [rad] and its slope, as Digital DATCOM adds it to the wing-body
+    (4.5.3.1; WBTAIL, datcom.f lines 48114-48125 and 48248-48256): its own polar C_D,H = C_D0,H + C_D,L,H
+    (``lift_drag`` with K_H(B)) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic
+    pressure behind the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H = C_Lα,He (α_H − α0,H) its exposed panels' lift
+    on S_ref from its zero lift without its incidence (DATCOM's tail-alone polar is tabulated at α and read at α − ε,
+    so the incidence does not enter), α_H = α − ε. A canard configuration's main wing (DATCOM's $HTPLNF there) is
+    read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α − α0,H, up at α, so
+    that C_L,H = C_Lα,He α. Zero without a horizontal tail."""
+    if cfg.tail is None:
+        return np.zeros(len(a)), np.zeros(len(a))
+    on_body = cfg.body is not None
+    ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
+    ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, _leading_edge_radius(rd, "HTSCHR", "H", naca),
+                   ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
+    n = len(a)
+    q = np.asarray(t.per_alpha.get("tail_q_ratio", (1.0,) * n))
+    if cfg.canard:
+        eps, g = np.zeros(n), np.zeros(n)
+        cl, cla = ht.exposed * a, np.full(n, ht.exposed)
+    else:
+        eps = np.radians(t.per_alpha.get("tail_epsilon_deg", (0.0,) * n))
+        g = np.asarray(t.per_alpha.get("tail_gradient", (0.0,) * n))
+        alih = rd.raw("SYNTHS", "ALIH")
+        zero = cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0)
+        cl, cla = ht.exposed * (a - eps - zero), ht.exposed * (1.0 - g)
+    cd_h = cd0_h + ld.factor * cl ** 2
+    cd = q * (cd_h * np.cos(eps) + cl * np.sin(eps))
+    cd_alpha = q * (2.0 * ld.factor * cl * cla * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps)
+                    + cl * g * np.cos(eps))
+    t.part("CDL/CLe2_H", ld.factor)
+    if ld.suction is not None:
+        t.part("R_suction_H", ld.suction)
+    rd.notes.append("CD: the horizontal tail's polar (its C_D0 and 4.1.5.2's drag due to lift on its exposed panels, "
+                    + ("e from its leading-edge suction" if ld.suction is not None else
+                       "the vortex lattice's induced drag: no $HTSCHR LERI or NACA card")
+                    + (", at α + α0,H without downwash, as Digital DATCOM reads a canard configuration's main wing"
+                       if cfg.canard else ", at α − ε with its lift tilted by ε, times q_H/q")
+                    + ", added to the wing-body's (DATCOM 4.5.3.1 as WBTAIL builds it up); no interference drag")
+    return cd, cd_alpha
+
+
 def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables, along: Along | None,
           wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
-    """The drag polar: the components' C_D0 (4.1.5.1, 4.2.3.1; the wing's ``wing_cd0``) and the wing's drag due to
-    lift (4.1.5.2) along its C_L (``along``: the wing-body's lift and local slope at each α, else linear); the
-    wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a drag estimate)."""
+    """The drag polar as Digital DATCOM builds it up (4.5.3.1; WBDRAG and WBTAIL): the wing-body's C_D0 (4.1.5.1,
+    4.2.3.1; the wing's ``wing_cd0``), the wing's drag due to lift (4.1.5.2) along its exposed panels' C_L and the
+    body's C_N sin α, the vertical panels' C_D0, and the horizontal tail's polar behind the downwash
+    (``tail_drag``); the wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a
+    drag estimate)."""
     wing, s_ref = cfg.wing, cfg.ref.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, wing_cd0)
     if cd0 is None:
         return None
-    if along is None:
-        cl_own = wb.lift * (np.array(alphas_rad) - cfg.zero_w) * s_ref / wing.area
-        slope_own = np.full(len(alphas_rad), wb.lift * s_ref / wing.area)
-    else:
-        cl_own, slope_own = np.asarray(along.lift) * s_ref / wing.area, along.slope * s_ref / wing.area
-    k_i, k_own = _drag_due_to_lift_factor(rd, cfg, i, mach, naca, reynolds_per_m, t)
-    cd_l, cd_l_alpha = k_i * cl_own ** 2, 2.0 * k_i * cl_own * slope_own
+    per_metre = reynolds_at(rd, mach, reynolds_per_m)
+    a = np.asarray(alphas_rad, dtype=float)
+    lift_w, k_own = _wing_lift_drag(rd, cfg, i, mach, naca, per_metre, wb, t)
+    cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
+    cd_l, cd_l_alpha = lift_w.factor * cl_e ** 2, 2.0 * lift_w.factor * cl_e * cl_e_alpha
     if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
-        a, h = np.asarray(alphas_rad), 1e-4
-        cd_l = double_delta_drag_on_reference(cfg, wb, along, a) * s_ref / wing.area
+        h = 1e-4
+        cd_l = double_delta_drag_on_reference(cfg, wb, along, a)
         cd_l_alpha = (double_delta_drag_on_reference(cfg, wb, along, a + h)
-                      - double_delta_drag_on_reference(cfg, wb, along, a - h)) / (2 * h) * s_ref / wing.area
-    t.drag["CD"].append(tuple(float(x) for x in cd0[0] + cd_l * wing.area / s_ref))
-    t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha * wing.area / s_ref))
-    for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDi/CL2_wing", k_i)):
+                      - double_delta_drag_on_reference(cfg, wb, along, a - h)) / (2 * h)
+    body_l, body_l_alpha = _body_lift_drag(cfg, a)
+    tail = tail_drag(rd, cfg, i, mach, naca, per_metre, a, t, cd0[1].get("CD0_H", 0.0))
+    r_wb = wing_body_interference(cfg, mach, per_metre)
+    parts = cd0[1]
+    zero = cd0[0] - parts.get("CD0_H", 0.0) + (r_wb - 1.0) * (  # the tail's C_D0 is in its polar, behind the wing
+        parts["CD0_W"] + parts.get("CD0_body_friction", 0.0) + parts.get("CD0_body_pressure", 0.0))
+    if cfg.body is not None:
+        t.part("R_WB", r_wb)
+    t.drag["CD"].append(tuple(float(x) for x in zero + cd_l + body_l + tail[0]))
+    t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha + body_l_alpha + tail[1]))
+    for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDL/CLe2_W", lift_w.factor)):
         t.part(k, v)
     return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own
 
@@ -131,5 +240,6 @@ def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, secti
     """The drag polar into the answer's tables with its sections and notes, where every Mach has one."""
     if len(t.drag["CD"]) == len(machs):
         t.by_alpha.update(t.drag)
-        sections.update({"CD": ("4.1.5.1", "4.1.5.2", "4.2.3.1"), "CD_alpha": ("4.1.5.2",)})
+        body, tail = ("4.3.3.1",) if t.parts.get("R_WB") else (), ("4.5.3.1",) if t.parts.get("CDL/CLe2_H") else ()
+        sections.update({"CD": ("4.1.5.1", "4.1.5.2", "4.2.3.1", *body, *tail), "CD_alpha": ("4.1.5.2", *tail)})
         rd.notes.extend(DRAG_NOTES)

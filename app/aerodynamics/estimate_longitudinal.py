@@ -98,6 +98,8 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     if cfg.tail is not None:
         tail_lateral, terms, tail_full = _tail_pitch(cfg, cfg.tail, i, mach, wb, d, alphas_rad,
                                                      None if wing_cd0 is None else wing_cd0[1]["CD0_W"], t, along)
+        # the downwash and dynamic pressure at the tail for its drag (estimate_drag.tail_drag)
+        t.per_alpha.update(tail_epsilon_deg=terms.epsilon_deg, tail_q_ratio=terms.q_ratio, tail_gradient=terms.gradient)
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
         cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
                                cma_full[0] + tail_full.cm_alpha[0])

@@ -9,12 +9,16 @@ import math
 import pytest
 
 from app.aerodynamics import drag
+from app.aerodynamics import methods as m
+from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.estimate import estimate
+from app.aerodynamics.estimate_drag import lift_drag
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import series_of, thickness, zero_lift_angle, zero_lift_moment
 from app.aerodynamics.vortex import induced_drag_factor
 from app.units import FT
+from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
 
 # Reynolds number per foot and Mach number of each file's first case, as its $FLTCON gives them
@@ -115,7 +119,7 @@ def test_the_drag_polar_against_datcom() -> None:
             if a <= top:
                 assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.10), (name, a)
         assert e.values["CD"][0][-1] < table[e.alphas_deg[-1]]
-        assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1")
+        assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1", "4.3.3.1", "4.5.3.1")
     nl = {k: v for k, v in cases("Navion")[0].namelists.items()}
     nl["FLTCON"] = {k: v for k, v in nl["FLTCON"].items() if k != "RNNUB"}
     without = estimate(nl, "FT")
@@ -127,3 +131,40 @@ def test_a_mach_number_the_deck_does_not_give_scales_its_reynolds_number_and_say
     e = estimate(c.namelists, "FT", machs=(0.3,), naca={x.surface: x.designation for x in c.naca})
     assert "CD" in e.values
     assert any("RNNUB scaled from Mach 0.158" in n for n in e.notes)
+
+
+def test_the_wing_body_interference_factor_against_datcoms_dump() -> None:
+    """R_WB of figure 4.3.3.1-37 as WBDRAG reads it: 1.07163 for the generated wing-body-04 at Mach 0.22 on a body
+    Reynolds number of 1.69111·10⁷ (DATCOM's DUMP WB: WB(18), WB(19)), below the chart's lowest Mach along the
+    parabola through its first three; at a tabulated point the table's value."""
+    r_wb = chart("4.3.3.1-37_R_WB")
+    assert r_wb(0.22, 1.69111e7, below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, LINEAR)) == pytest.approx(
+        1.07163, abs=2e-5)
+    assert r_wb(0.6, 1.0e7) == pytest.approx(0.9965)
+
+
+def test_the_drag_due_to_lift_on_a_body_scales_the_lift_by_k_w_b() -> None:
+    """4.1.5.2 as CDRAG takes a surface on a body: C_D,L = (K C_Le)²/(π A_e e) S/S_e with e from the slope K C_Lα,e;
+    with K = 1 the wing's own 1/(π A_e e) S/S_e, with the suction parameter's e of the closed form."""
+    panel = Panel(2.0, 1.0, 4.0, 4.0, 0.0, 0.25)
+    e = panel.exposed()
+    own = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, 1.0, 10.0)
+    on_body = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, 1.2, 10.0)
+    assert own.suction is not None and own.efficiency is not None and on_body.efficiency is not None
+    slope = m.lift_curve_slope(e.aspect, 0.3, 2 * math.pi, e.tan_sweep(0.5))
+    assert own.efficiency == pytest.approx(drag.span_efficiency(slope, e.aspect, own.suction))
+    assert on_body.efficiency == pytest.approx(drag.span_efficiency(1.2 * slope, e.aspect, own.suction))
+    assert own.factor == pytest.approx(10.0 / (math.pi * e.aspect * own.efficiency * e.area))
+    assert on_body.factor == pytest.approx(1.44 * own.factor * own.efficiency / on_body.efficiency)
+
+
+@pytest.mark.parametrize(("family", "deck", "within"), [("canard", "canard-19", 0.12),
+                                                          ("wing-body-tail", "wing-body-tail-17", 0.03)])
+def test_the_tails_polar_against_datcom(family: str, deck: str, within: float) -> None:
+    """The configuration's C_D with the horizontal surface's own polar (4.5.3.1 as WBTAIL adds it) against what DATCOM
+    printed for two generated decks kept with its print: the canard configuration whose main wing carries most of
+    the lift (−62 % at α = 8° with its C_D0 alone) and a wing-body-tail, at every printed α of −2…8°."""
+    inp = acc.RUNS / family / f"{deck}.inp"
+    (result,) = acc.compare_print(family, deck, acc.read_text(inp.with_suffix(".out")), inp.read_text())
+    points = [p for p in result.points if p.name == "CD"]
+    assert points and all(abs(p.error) <= within for p in points), [(p.alpha_deg, p.error) for p in points]
