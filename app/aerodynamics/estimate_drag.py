@@ -83,7 +83,7 @@ def lift_drag(panel: Panel, section_slope: float, mach: float, per_metre: float 
     exposed panels (A_e, S_e), e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π) with C_Lα = K times the exposed panels' own
     4.1.3.2 slope and R of figure 4.1.5.2-53 from the leading-edge radius ``radius`` [c] (``drag.span_efficiency``,
     ``drag.wing_suction``): Digital DATCOM scales the surface's lift and its slope by K_W(B) when a body is present
-    (CDRAG, datcom.f lines 3453-3466, 3521-3547). Without a radius or a Reynolds number, the vortex lattice's
+    (CDRAG, datcom.f lines 3461-3472, 3521-3547). Without a radius or a Reynolds number, the vortex lattice's
     C_Di/C_L² of the theoretical panel (``vortex.induced_drag_factor``) in place of 1/(π A_e e) S/S_e."""
     e = panel.exposed()
     if radius is None or per_metre is None:
@@ -96,24 +96,25 @@ def lift_drag(panel: Panel, section_slope: float, mach: float, per_metre: float 
 
 def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
                     per_metre: float | None, wb: PanelsOnBody, t: Tables) -> tuple[LiftDrag, float]:
-    """The wing's ``LiftDrag`` in the configuration (on a body with K_W(B)) and its own C_Di/C_L² on its area for
-    the rotary derivatives (DATCOM's SUBRYW takes the wing's CL unscaled, WING(21...)), noted."""
+    """The wing's ``LiftDrag`` in the configuration (on a body with K_W(B)) and the same as C_Di/C_L² on the wing's
+    area along its own C_L, for the rotary derivatives: DATCOM's SUBRYW takes the wing's CD, WING(1...), which CDRAG
+    computes with the K_W(B)-scaled lift, along its CL, WING(21...), which it restores (datcom.f lines 3461-3472,
+    3689-3693); noted."""
     radius = _leading_edge_radius(rd, "WGSCHR", "W", naca)
     config = lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius,
                        wb.k_panels if cfg.body is not None else 1.0, cfg.ref.s_ref)
-    own = lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius, 1.0, cfg.ref.s_ref)
-    if config.suction is None or own.efficiency is None:
+    if config.suction is None or config.efficiency is None:
         rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
     else:
         t.part("R_suction_W", config.suction)
-        t.part("e_W", own.efficiency)
+        t.part("e_W", config.efficiency)
         rd.notes.append("CD: the wing's drag due to lift C_L²/(π A e) by DATCOM 4.1.5.2 on the exposed panels, e from "
                         "the leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the exposed "
                         "panels' C_L along α" + (", C_L and slope times K_W(B) on the body as Digital DATCOM's wing-body "
                                                  "polar takes them" if cfg.body is not None else "")
                         + "; its twist terms (figures 4.1.5.2-42, -48) are not included")
-    return config, own.factor * cfg.wing.area / cfg.ref.s_ref
+    return config, config.factor * cfg.wing.area / cfg.ref.s_ref
 
 
 def double_delta_drag_on_reference(cfg: Layout, wb: PanelsOnBody, along: Along, alphas: np.ndarray) -> np.ndarray:
