@@ -80,7 +80,11 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
     cd = (cd0 or 0.0) + (k_i * cl ** 2 if along is None or wing.planform_type != 2
                          else double_delta_drag_on_reference(cfg, wb, along, alpha) * cfg.ref.s_ref / wing.area)
-    polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
+    # the zero lift of the polar's C_L: a double delta's lift along α (4.1.3.3's, planform.double_delta_lift) is zero
+    # at its chord plane's α = 0, α = −ALIW, whatever its section's zero lift
+    double_delta = along is not None and wing.planform_type == 2
+    polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd),
+                      -cfg.incidences[0] if double_delta else cfg.zero_w, cd0)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,
