@@ -31,8 +31,9 @@ from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import section_shape
+from app.aerodynamics.sections import section_shape, thickness
 from app.aerodynamics.vortex import induced_drag_factor
+from app.aerodynamics.wing_body_drag import Section, nose_length, regression_drag, regression_terms
 
 
 def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
@@ -198,6 +199,33 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
     return cd, cd_alpha
 
 
+REGRESSION_NOTE = ("CD: the wing-body's drag due to lift by DATCOM 4.3.3.2's regression of test data (Digital DATCOM's "
+                   "WBCD, WBCDL), which the program takes in place of its build-up for a straight-tapered wing on a body "
+                   "within the data's range: symmetric about alpha = 0 whatever the camber; the section's design lift "
+                   "coefficient taken as 0, as DATCOM leaves it")
+
+
+def _regression_terms(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str],
+                      per_metre: float | None) -> tuple[float, ...] | None:
+    """The wing-body's terms of 4.3.3.2's regression (``wing_body_drag.regression_terms``), or None where it does not
+    apply: no body or Reynolds number, a section whose thickness or leading-edge radius is not known, or a wing or
+    body outside the data's range."""
+    if cfg.body is None or per_metre is None:
+        return None
+    tovc = rd.raw("WGSCHR", "TOVC")
+    t_c = tovc if isinstance(tovc, float) else (thickness(naca["W"]) or (None, 0.0))[0] if "W" in naca else None
+    radius = _leading_edge_radius(rd, "WGSCHR", "W", naca)
+    if t_c is None or radius is None:
+        return None
+    shape = section_shape(naca["W"]) if "W" in naca else None
+    camber = float(np.max(shape.camber)) if shape is not None else 0.0
+    bln = rd.raw("BODY", "BLN")
+    tr = rd.raw("FLTCON", "TR")
+    section = Section(t_c, radius, camber, 0.0, rd.number("WGPLNF", "TWISTA", 0.0, why="no twist"))
+    nose = nose_length(cfg.body, rd.number("BODY", "BLN", length=True) if isinstance(bln, float) else None)
+    return regression_terms(cfg.wing, cfg.body, section, nose, per_metre, tr if isinstance(tr, float) else 0.0)
+
+
 def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables, along: Along | None,
           wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
@@ -223,6 +251,14 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         cd_l_alpha = (double_delta_drag_on_reference(cfg, wb, along, a + h)
                       - double_delta_drag_on_reference(cfg, wb, along, a - h)) / (2 * h)
     body_l, body_l_alpha = _body_lift_drag(cfg, a)
+    regression = _regression_terms(rd, cfg, naca, per_metre)
+    if regression is not None:  # 4.3.3.2's regression in place of the wing's and the body's drag due to lift
+        h = 1e-4
+        cd_l, body_l = regression_drag(regression, a), np.zeros(len(a))
+        cd_l_alpha, body_l_alpha = (regression_drag(regression, a + h) - regression_drag(regression, a - h)) / (2 * h), \
+            np.zeros(len(a))
+        t.part("CDL_regression_WB", 1.0)
+        rd.notes.append(REGRESSION_NOTE)
     tail = tail_drag(rd, cfg, i, mach, naca, per_metre, a, t, cd0[1].get("CD0_H", 0.0))
     r_wb = wing_body_interference(cfg, mach, per_metre)
     parts = cd0[1]
@@ -241,6 +277,7 @@ def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, secti
     """The drag polar into the answer's tables with its sections and notes, where every Mach has one."""
     if len(t.drag["CD"]) == len(machs):
         t.by_alpha.update(t.drag)
-        body, tail = ("4.3.3.1",) if t.parts.get("R_WB") else (), ("4.5.3.1",) if t.parts.get("CDL/CLe2_H") else ()
+        body = (("4.3.3.1",) if t.parts.get("R_WB") else ()) + (("4.3.3.2",) if t.parts.get("CDL_regression_WB") else ())
+        tail = ("4.5.3.1",) if t.parts.get("CDL/CLe2_H") else ()
         sections.update({"CD": ("4.1.5.1", "4.1.5.2", "4.2.3.1", *body, *tail), "CD_alpha": ("4.1.5.2", *tail)})
         rd.notes.extend(DRAG_NOTES)

@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
-from app.aerodynamics import drag
+from app.aerodynamics import drag, wing_body_drag
 from app.aerodynamics import methods as m
 from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.estimate import estimate
@@ -119,7 +120,8 @@ def test_the_drag_polar_against_datcom() -> None:
             if a <= top:
                 assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.10), (name, a)
         assert e.values["CD"][0][-1] < table[e.alphas_deg[-1]]
-        assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1", "4.3.3.1", "4.5.3.1")
+        assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1", "4.3.3.1") + (("4.3.3.2",) if name == "ex3" else ()) \
+            + ("4.5.3.1",)
     nl = {k: v for k, v in cases("Navion")[0].namelists.items()}
     nl["FLTCON"] = {k: v for k, v in nl["FLTCON"].items() if k != "RNNUB"}
     without = estimate(nl, "FT")
@@ -181,3 +183,26 @@ def test_a_double_deltas_rotary_polar_takes_its_lift_curves_zero() -> None:
     for name in ("CY_p", "Cn_p"):
         points = [p for p in result.points if p.name == name]
         assert points and all(abs(p.error) <= 0.30 for p in points), (name, [(p.alpha_deg, p.error) for p in points])
+
+
+def test_the_wing_body_regression_against_example_5s_dump() -> None:
+    """4.3.3.2's wing-body drag due to lift by the regression Digital DATCOM takes for example 5's thin straight
+    wing on its body: l_N = 4.66 and l_A = 3.775 body diameters as WBCD forms them, and C_D,L at α = ±2°, 4°, 8° as
+    its DUMP BW prints them less BW at α = 0 (0.0015658, 0.0093825, 0.052990), symmetric about α = 0; outside the data's
+    range (t/c 0.12) the build-up stands."""
+    c = cases("ex5")[0]
+    rd = NamelistReader(c.namelists, c.dim)
+    wing, body = rd.panel("WGPLNF", "XW", "ZW"), rd.body()
+    assert body is not None
+    nose = wing_body_drag.nose_length(body, rd.number("BODY", "BLN", length=True))
+    assert wing_body_drag.body_lengths(wing, body, nose) == pytest.approx((4.66, 3.775), abs=0.001)
+    section = wing_body_drag.Section(0.06, 0.0025, 0.0, 0.0, 0.0)
+    terms = wing_body_drag.regression_terms(wing, body, section, nose, 4.26e6 / FT, 0.0)
+    assert terms is not None
+    got = wing_body_drag.regression_drag(terms, np.radians([-2.0, 2.0, 4.0, 8.0]))
+    assert got == pytest.approx([0.0015658, 0.0015658, 0.0093825, 0.052990], abs=2e-7)
+    assert wing_body_drag.regression_terms(wing, body, section._replace(t_over_c=0.12), nose, 4.26e6 / FT, 0.0) is None
+    e = estimate(c.namelists, c.dim, machs=(0.6,))
+    table = printed("ex5", "BODY-WING DAMPING DERIVATIVES, EXAMPLE PROBLEM 5, CASE 1", "WING-BODY", 0.6, "CD")
+    for j, a in enumerate(e.alphas_deg):
+        assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.07), a
