@@ -156,6 +156,16 @@ def _body_lift_drag(cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return cn_alpha * a * np.sin(a), cn_alpha * (np.sin(a) + a * np.cos(a))
 
 
+def _read_table(xs: np.ndarray, ys: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``ys`` over ascending ``xs`` at ``x``: linear between the points, and beyond the ends along the first or last
+    two (DATCOM's TBFUNX with its extrapolation flags 1)."""
+    out: np.ndarray = np.interp(x, xs, ys)
+    lo, hi = x < xs[0], x > xs[-1]
+    out[lo] = ys[0] + (ys[1] - ys[0]) / (xs[1] - xs[0]) * (x[lo] - xs[0])
+    out[hi] = ys[-1] + (ys[-1] - ys[-2]) / (xs[-1] - xs[-2]) * (x[hi] - xs[-1])
+    return out
+
+
 def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str], per_metre: float | None,
               a: np.ndarray, t: Tables, cd0_h: float) -> tuple[np.ndarray, np.ndarray]:
     """The horizontal tail's C_D on S_ref at each α [rad] and its slope, as Digital DATCOM adds it to the wing-body
@@ -164,8 +174,10 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
     pressure behind the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H = C_Lα,He (α_H − α0,H) its exposed panels' lift
     on S_ref from its zero lift without its incidence (DATCOM's tail-alone polar is tabulated at α and read at α − ε,
     so the incidence does not enter), α_H = α − ε. A canard configuration's main wing (DATCOM's $HTPLNF there) is
-    read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α − α0,H, up at α, so
-    that C_L,H = C_Lα,He α. Zero without a horizontal tail."""
+    read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α − α0,H, up at α. The
+    tail alone's polar is DATCOM's table over the α schedule, read linearly between its points and beyond its ends
+    (along the last two): a canard configuration's main wing of much camber is read below the schedule's first α,
+    where the line carries on down. Zero without a horizontal tail."""
     if cfg.tail is None:
         return np.zeros(len(a)), np.zeros(len(a))
     on_body = cfg.body is not None
@@ -174,19 +186,25 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
                    ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
     n = len(a)
     q = np.asarray(t.per_alpha.get("tail_q_ratio", (1.0,) * n))
+    alih = rd.raw("SYNTHS", "ALIH")
+    zero = cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0)  # its zero lift without its incidence
     if cfg.canard:
         eps, g = np.zeros(n), np.zeros(n)
-        cl, cla = ht.exposed * a, np.full(n, ht.exposed)
+        x, dx = a + zero, np.ones(n)
     else:
         eps = np.radians(t.per_alpha.get("tail_epsilon_deg", (0.0,) * n))
         g = np.asarray(t.per_alpha.get("tail_gradient", (0.0,) * n))
-        alih = rd.raw("SYNTHS", "ALIH")
-        zero = cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0)
-        cl, cla = ht.exposed * (a - eps - zero), ht.exposed * (1.0 - g)
-    cd_h = cd0_h + ld.factor * cl ** 2
+        x, dx = a - eps, 1.0 - g
+    # the tail alone's polar on the α schedule, read as WBTAIL's TBFUNX reads it: linear between its points and
+    # beyond its ends along the last two (datcom.f lines 48119-48125)
+    schedule = np.radians(np.asarray(cfg.schedule, dtype=float))
+    cl_table = ht.exposed * (schedule - zero)
+    cd_table = cd0_h + ld.factor * cl_table ** 2
+    cl, cla = _read_table(schedule, cl_table, x), ht.exposed * dx
+    cd_h, h = _read_table(schedule, cd_table, x), 1e-5
+    cd_h_alpha = (_read_table(schedule, cd_table, x + h) - _read_table(schedule, cd_table, x - h)) / (2 * h) * dx
     cd = q * (cd_h * np.cos(eps) + cl * np.sin(eps))
-    cd_alpha = q * (2.0 * ld.factor * cl * cla * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps)
-                    + cl * g * np.cos(eps))
+    cd_alpha = q * (cd_h_alpha * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps) + cl * g * np.cos(eps))
     t.part("CDL/CLe2_H", ld.factor)
     if ld.suction is not None:
         t.part("R_suction_H", ld.suction)

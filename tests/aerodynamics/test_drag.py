@@ -160,12 +160,14 @@ def test_the_drag_due_to_lift_on_a_body_scales_the_lift_by_k_w_b() -> None:
     assert on_body.factor == pytest.approx(1.44 * own.factor * own.efficiency / on_body.efficiency)
 
 
-@pytest.mark.parametrize(("family", "deck", "within"), [("canard", "canard-19", 0.12),
+@pytest.mark.parametrize(("family", "deck", "within"), [("canard", "canard-19", 0.12), ("canard", "canard-07", 0.05),
                                                           ("wing-body-tail", "wing-body-tail-17", 0.03)])
 def test_the_tails_polar_against_datcom(family: str, deck: str, within: float) -> None:
     """The configuration's C_D with the horizontal surface's own polar (4.5.3.1 as WBTAIL adds it) against what DATCOM
-    printed for two generated decks kept with its print: the canard configuration whose main wing carries most of
-    the lift (−62 % at α = 8° with its C_D0 alone) and a wing-body-tail, at every printed α of −2…8°."""
+    printed for generated decks kept with its print: the canard configuration whose main wing carries most of the
+    lift (−62 % at α = 8° with its C_D0 alone), one whose main wing's camber (α0,H = −3.6°) puts its reading below
+    the α schedule, on the table's line carried on (+30 % at α = −2° read as a parabola), and a wing-body-tail, at
+    every printed α of −2…8°."""
     inp = acc.RUNS / family / f"{deck}.inp"
     (result,) = acc.compare_print(family, deck, acc.read_text(inp.with_suffix(".out")), inp.read_text())
     points = [p for p in result.points if p.name == "CD"]
