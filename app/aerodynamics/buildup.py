@@ -156,16 +156,24 @@ POWERED = ("CL_alpha", "Cm_alpha", "CL", "Cm", "CD", "CD_alpha")
 POWER = {"PROPWR": "propeller", "JETPWR": "jet"}
 
 
+# Digital DATCOM's jet power adds no drag: its increment is set to zero ("no methods are defined for this change
+# in drag", datcom.f lines 16458-16463) and added to the power-off C_D (lines 11656-11662), so the drag polar stands
+JET_UNCHANGED = ("CD", "CD_alpha")
+
+
 def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], ...]]) -> None:
-    """Removes from ``table`` what a deck's power changes (``POWERED``), noting it."""
+    """Removes from ``table`` what a deck's power changes (``POWERED``; with jet power, which DATCOM gives no drag,
+    the drag polar stays: ``JET_UNCHANGED``), noting it."""
     for namelist, kind in POWER.items():
         if rd.has(namelist):
-            for k in POWERED:
+            changed = tuple(k for k in POWERED if not (namelist == "JETPWR" and k in JET_UNCHANGED))
+            for k in changed:
                 table.pop(k, None)
             rd.notes.append(f"${namelist} {rd.first(namelist)}: {kind} power effects (DATCOM 4.6) are not implemented, "
-                            f"so the longitudinal static results they change ({', '.join(POWERED)}) are not given; the "
+                            f"so the longitudinal static results they change ({', '.join(changed)}) are not given; the "
                             "lateral-directional and dynamic derivatives are DATCOM's power-off methods, which it "
-                            "applies with power too")
+                            "applies with power too" + ("; CD and CD_alpha are the power-off polar, to which DATCOM's "
+                                                        "jet power adds no drag" if namelist == "JETPWR" else ""))
 
 
 def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alphas_deg: tuple[float, ...],

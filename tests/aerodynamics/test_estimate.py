@@ -186,11 +186,18 @@ def test_lift_and_moment_coefficients_against_datcom() -> None:
 def test_a_powered_deck_gets_what_power_does_not_change(power: str, kind: str) -> None:
     """DATCOM applies its power effects (4.6) to the longitudinal static results only ("POWER EFFECTS INCLUDED IN THE
     LONGITUDINAL STABILITY RESULTS", its print says): with $PROPWR or $JETPWR, whose methods are not implemented,
-    those are not given, and the lateral-directional and dynamic derivatives are, the same as without power."""
+    those are not given, and the lateral-directional and dynamic derivatives are, the same as without power. Its jet
+    power adds no drag (its increment is set to zero, datcom.f lines 16458-16463): with $JETPWR the drag polar is the
+    power-off one."""
     plain = _run(ex3())
     powered = _run(ex3(extra=power))
-    for name in ("CL_alpha", "Cm_alpha", "CL", "Cm", "CD", "CD_alpha"):
+    for name in ("CL_alpha", "Cm_alpha", "CL", "Cm"):
         assert name in plain.values and name not in powered.values, name  # type: ignore[attr-defined]
+    for name in ("CD", "CD_alpha"):
+        if kind == "jet":
+            assert powered.values[name] == plain.values[name], name  # type: ignore[attr-defined]
+        else:
+            assert name in plain.values and name not in powered.values, name  # type: ignore[attr-defined]
     for name in ("CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta"):
         assert powered.values[name] == plain.values[name], name  # type: ignore[attr-defined]
     namelist = power.split()[0]
