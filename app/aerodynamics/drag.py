@@ -5,7 +5,8 @@ number. Coefficients referred to the estimate's S; lengths [m].
 Approximations (each in an estimate's notes when used):
 - the turbulent flat-plate skin friction is Prandtl-Schlichting's 0.455/(log₁₀ Re)^2.58 with the compressibility
   factor (1 + 0.144 M²)^-0.65, standing for DATCOM 4.1.5.1's chart (within 1 % of the coefficients Digital
-  DATCOM printed at Mach 0.16, 4-5 % above them at Mach 0.6); no roughness cut-off;
+  DATCOM printed at Mach 0.16, 4-5 % above them at Mach 0.6), at the Reynolds number of the component's length
+  or, where lower, the cut-off Reynolds number of its surface roughness (``roughness_cutoff``);
 - a lifting surface's wetted area is twice its exposed area, and 4.1.5.1's lifting-surface correlation factor
   R_LS (a chart against the sweep of the maximum-thickness line and Mach) is taken as 1: Digital DATCOM's own
   values imply 1.00 on example 3's 45°-swept surfaces at Mach 0.6 and 1.07 on the Navion's straight ones.
@@ -25,10 +26,12 @@ from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import thickness
 from app.aerodynamics.wing_lift import local_slope
+from app.units import CM, FT, INCH
 
 DRAG_NOTES = (
-    "CD: turbulent skin friction by Prandtl-Schlichting with (1 + 0.144 M²)^-0.65 for DATCOM 4.1.5.1's chart, no "
-    "roughness cut-off; surfaces' wetted area twice the exposed, R_LS = 1; the wing's and the horizontal tail's drag "
+    "CD: turbulent skin friction by Prandtl-Schlichting with (1 + 0.144 M²)^-0.65 for DATCOM 4.1.5.1's chart, at "
+    "the Reynolds number held at 4.1.5.1's roughness cut-off ($OPTINS ROUGFC, DATCOM's default 0.16e-3 in); surfaces' "
+    "wetted area twice the exposed, R_LS = 1; the wing's and the horizontal tail's drag "
     "due to lift as noted (4.1.5.2, 4.5.3.1); on a body the wing-body interference factor R_WB of 4.3.3.1; no "
     "camber, trim or control drag",
 )
@@ -40,12 +43,37 @@ DOUBLE_DELTA_DRAG_NOTE = ("CD: the double-delta wing's drag due to lift 0.95 C_L
 BOAT_TAIL_BASE = 0.3  # the least base area of 4.2.3.1's base drag, a fraction of S_B (datcom.f line 1899)
 
 
+TURBULENT_MIN = 1.0e5  # the least Reynolds number the turbulent skin friction is taken at
+
+
 def skin_friction(reynolds: float, mach: float) -> float:
     """Turbulent flat-plate skin-friction coefficient at the Reynolds number ``reynolds`` of the component's
     length (see the module)."""
-    if reynolds <= 1.0e5:
+    if reynolds <= TURBULENT_MIN:
         raise ValueError(f"Reynolds number {reynolds:g}: too low for turbulent skin friction")
     return float(0.455 / math.log10(reynolds) ** 2.58 * (1.0 + 0.144 * mach * mach) ** -0.65)
+
+
+ROUGHNESS_DEFAULT = 1.6e-4  # [in] DATCOM's $OPTINS ROUGFC default (datcom.f line 6968)
+CUTOFF_MACH = (0.0, 1.0, 2.0, 3.0)  # figure 4.1.5.1-27's equation, its intercept against Mach (CDRAG X27M, X27I)
+CUTOFF_INTERCEPT = (1.57780, 1.67221, 1.98509, 2.28874)
+
+
+def roughness_cutoff(length: float, roughness: float, mach: float) -> float:
+    """The cut-off Reynolds number of figure 4.1.5.1-27, R_cutoff = (l/k)^1.0482 10^c(M), l the component's length and
+    k its equivalent sand roughness (the same unit), c linear in Mach between the program's points (CDRAG lines
+    3283-3284, 3452, 3487-3490; the body's, lines 1861-1862, 1901-1910): the skin friction is taken at the lower of it and the
+    Reynolds number of the length."""
+    return float((length / roughness) ** 1.0482 * 10.0 ** np.interp(mach, CUTOFF_MACH, CUTOFF_INTERCEPT))
+
+
+def deck_roughness(rd: NamelistReader) -> float:
+    """[m] The deck's $OPTINS ROUGFC (inches with DIM FT or IN, centimetres with M or CM, as DATCOM reads it: datcom.f
+    lines 5657-5681), DATCOM's default 0.16·10⁻³ in without it."""
+    given = rd.raw("OPTINS", "ROUGFC")
+    if not isinstance(given, float) or given <= 0.0:
+        return ROUGHNESS_DEFAULT * INCH
+    return given * (INCH if rd.scale in (FT, INCH) else CM)
 
 
 def surface_form_factor(t_over_c: float, x_t: float) -> float:
@@ -129,8 +157,14 @@ def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,
     if per_metre is None:
         return None
     parts: dict[str, float] = {}
+    k = deck_roughness(rd)
+    lengths = ([body.length] if body is not None else []) + [panel.exposed().mac for _, _, panel, _ in surfaces]
+    if any(min(per_metre * x, roughness_cutoff(x, k, mach)) <= TURBULENT_MIN for x in lengths):
+        rd.notes.append(f"CD not estimated: a component's Reynolds number (or its roughness cut-off, $OPTINS ROUGFC) at "
+                        f"Mach {mach:g} is below {TURBULENT_MIN:g}, where the turbulent skin friction does not hold")
+        return None
     if body is not None:
-        cf = skin_friction(per_metre * body.length, mach)
+        cf = skin_friction(min(per_metre * body.length, roughness_cutoff(body.length, k, mach)), mach)
         friction, pressure, base = body_zero_lift_drag(cf, body.fineness, body.wetted_area, body.max_area,
                                                        body.area_at(body.x[-1]), s_ref)
         parts.update({"CD0_body_friction": friction, "CD0_body_pressure": pressure, "CD0_body_base": base})
@@ -143,7 +177,7 @@ def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,
                             "not given")
             return None
         exposed = panel.exposed()
-        cf = skin_friction(per_metre * exposed.mac, mach)
+        cf = skin_friction(min(per_metre * exposed.mac, roughness_cutoff(exposed.mac, k, mach)), mach)
         parts[f"CD0_{surface}"] = surface_zero_lift_drag(cf, section[0], section[1],
                                                          exposed.area / 2.0 if single else exposed.area, s_ref)
     return sum(parts.values()), parts

@@ -208,3 +208,14 @@ def test_the_wing_body_regression_against_example_5s_dump() -> None:
     table = printed("ex5", "BODY-WING DAMPING DERIVATIVES, EXAMPLE PROBLEM 5, CASE 1", "WING-BODY", 0.6, "CD")
     for j, a in enumerate(e.alphas_deg):
         assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.07), a
+
+
+def test_the_skin_friction_is_held_at_the_roughness_cut_off() -> None:
+    """4.1.5.1's cut-off Reynolds number (l/k)^1.0482 10^c(M) of the default roughness 0.16·10⁻³ in: the B-737 deck's
+    RNNUB of 2.01·10⁷ per foot puts its wing's exposed MAC (11.4 ft) at 2.3·10⁸, above the cut-off 6.5·10⁷, where
+    DATCOM's printed friction coefficient, 0.223·10⁻², is (within 1.5 %; 0.189·10⁻² at the full Reynolds number)."""
+    cutoff = drag.roughness_cutoff(11.4 * FT, 1.6e-4 * 0.0254, 0.2)
+    assert cutoff == pytest.approx(6.52e7, rel=0.01)
+    assert drag.skin_friction(min(2.0121e7 * 11.4, cutoff), 0.2) == pytest.approx(0.223e-2, rel=0.015)
+    assert drag.deck_roughness(NamelistReader({}, "FT")) == pytest.approx(1.6e-4 * 0.0254)
+    assert drag.deck_roughness(NamelistReader({"OPTINS": {"ROUGFC": 0.05}}, "M")) == pytest.approx(0.05 * 0.01)

@@ -122,10 +122,13 @@ def test_downwash_gradient_of_example_3() -> None:
 @settings(max_examples=30, deadline=None)
 @given(st.sampled_from(["FT", "IN", "M", "CM"]))
 def test_derivatives_do_not_depend_on_the_length_unit(dim: str) -> None:
-    """Every estimated derivative is non-dimensional: the same deck in any DIM unit gives the same numbers."""
+    """Every estimated derivative is non-dimensional: the same deck in any DIM unit gives the same numbers (with a
+    surface roughness, $OPTINS ROUGFC, too fine for 4.1.5.1's cut-off Reynolds number to apply in any of them: that
+    cut-off compares the deck's lengths with a roughness DATCOM reads in inches or centimetres)."""
     case = cases("ex3")[0]
-    ref = estimate(case.namelists, case.dim, machs=(0.6,))
-    other = estimate(case.namelists, dim, machs=(0.6,))
+    namelists = {**case.namelists, "OPTINS": {**case.namelists["OPTINS"], "ROUGFC": 1.0e-9}}
+    ref = estimate(namelists, case.dim, machs=(0.6,))
+    other = estimate(namelists, dim, machs=(0.6,))
     for k, v in ref.values.items():
         assert [x for row in other.values[k] for x in row] == pytest.approx([x for row in v for x in row], rel=1e-9)
 
