@@ -223,7 +223,8 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
 REGRESSION_NOTE = ("CD: the wing-body's drag due to lift by DATCOM 4.3.3.2's regression of test data (Digital DATCOM's "
                    "WBCD, WBCDL), which the program takes in place of its build-up for a straight-tapered wing on a body "
                    "within the data's range: symmetric about alpha = 0 whatever the camber; the section's design lift "
-                   "coefficient taken as 0, as DATCOM leaves it")
+                   "coefficient taken as 0, as DATCOM leaves it; the wing's 4.1.5.2 drag due to lift noted is then the "
+                   "rotary derivatives' only (DATCOM's SUBRYW takes the wing's own polar)")
 
 
 def _regression_terms(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str],
