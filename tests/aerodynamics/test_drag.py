@@ -6,15 +6,20 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
-from app.aerodynamics import drag
+from app.aerodynamics import drag, wing_body_drag
+from app.aerodynamics import methods as m
+from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.estimate import estimate
+from app.aerodynamics.estimate_drag import lift_drag
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import series_of, thickness, zero_lift_angle, zero_lift_moment
 from app.aerodynamics.vortex import induced_drag_factor
 from app.units import FT
+from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
 
 # Reynolds number per foot and Mach number of each file's first case, as its $FLTCON gives them
@@ -34,6 +39,14 @@ def test_thin_airfoil_zero_lift_angles() -> None:
     assert zero_lift_angle("23112") is None and zero_lift_angle("X12") is None
     assert (series_of("643-618"), series_of("23014"), series_of("2412")) == ("6", "5", "4")
     assert thickness("643-618") == (0.18, 0.4) and thickness("23014") == (0.14, 0.3)
+
+
+def test_the_thickness_of_modified_six_series_sections() -> None:
+    """The A-modified six-series sections (NACA 64A010, 65A006) and a 63-series one: the last two digits the thickness,
+    its station aft of 0.3 of the chord (0.40 on the 64 and 65 series, 0.35 on the 63, Abbott and von Doenhoff's
+    tables), so that 4.1.5.1's form factor takes L = 1.2 on them."""
+    assert thickness("64A010") == (0.10, 0.40) and thickness("65A006") == (0.06, 0.40)
+    assert thickness("631-012") == (0.12, 0.35) and thickness("64-010") == (0.10, 0.40)
 
 
 def test_thin_airfoil_zero_lift_moments() -> None:
@@ -107,7 +120,8 @@ def test_the_drag_polar_against_datcom() -> None:
             if a <= top:
                 assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.10), (name, a)
         assert e.values["CD"][0][-1] < table[e.alphas_deg[-1]]
-        assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1")
+        assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1", "4.3.3.1") + (("4.3.3.2",) if name == "ex3" else ()) \
+            + ("4.5.3.1",)
     nl = {k: v for k, v in cases("Navion")[0].namelists.items()}
     nl["FLTCON"] = {k: v for k, v in nl["FLTCON"].items() if k != "RNNUB"}
     without = estimate(nl, "FT")
@@ -119,3 +133,89 @@ def test_a_mach_number_the_deck_does_not_give_scales_its_reynolds_number_and_say
     e = estimate(c.namelists, "FT", machs=(0.3,), naca={x.surface: x.designation for x in c.naca})
     assert "CD" in e.values
     assert any("RNNUB scaled from Mach 0.158" in n for n in e.notes)
+
+
+def test_the_wing_body_interference_factor_against_datcoms_dump() -> None:
+    """R_WB of figure 4.3.3.1-37 as WBDRAG reads it: 1.07163 for the generated wing-body-04 at Mach 0.22 on a body
+    Reynolds number of 1.69111·10⁷ (DATCOM's DUMP WB: WB(18), WB(19)), below the chart's lowest Mach along the
+    parabola through its first three; at a tabulated point the table's value."""
+    r_wb = chart("4.3.3.1-37_R_WB")
+    assert r_wb(0.22, 1.69111e7, below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, LINEAR)) == pytest.approx(
+        1.07163, abs=2e-5)
+    assert r_wb(0.6, 1.0e7) == pytest.approx(0.9965)
+
+
+def test_the_drag_due_to_lift_on_a_body_scales_the_lift_by_k_w_b() -> None:
+    """4.1.5.2 as CDRAG takes a surface on a body: C_D,L = (K C_Le)²/(π A_e e) S/S_e with e from the slope K C_Lα,e;
+    with K = 1 the wing's own 1/(π A_e e) S/S_e, with the suction parameter's e of the closed form."""
+    panel = Panel(2.0, 1.0, 4.0, 4.0, 0.0, 0.25)
+    e = panel.exposed()
+    own = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, 1.0, 10.0)
+    on_body = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, 1.2, 10.0)
+    assert own.suction is not None and own.efficiency is not None and on_body.efficiency is not None
+    slope = m.lift_curve_slope(e.aspect, 0.3, 2 * math.pi, e.tan_sweep(0.5))
+    assert own.efficiency == pytest.approx(drag.span_efficiency(slope, e.aspect, own.suction))
+    assert on_body.efficiency == pytest.approx(drag.span_efficiency(1.2 * slope, e.aspect, own.suction))
+    assert own.factor == pytest.approx(10.0 / (math.pi * e.aspect * own.efficiency * e.area))
+    assert on_body.factor == pytest.approx(1.44 * own.factor * own.efficiency / on_body.efficiency)
+
+
+@pytest.mark.parametrize(("family", "deck", "within"), [("canard", "canard-19", 0.12), ("canard", "canard-07", 0.05),
+                                                          ("wing-body-tail", "wing-body-tail-17", 0.03)])
+def test_the_tails_polar_against_datcom(family: str, deck: str, within: float) -> None:
+    """The configuration's C_D with the horizontal surface's own polar (4.5.3.1 as WBTAIL adds it) against what DATCOM
+    printed for generated decks kept with its print: the canard configuration whose main wing carries most of the
+    lift (−62 % at α = 8° with its C_D0 alone), one whose main wing's camber (α0,H = −3.6°) puts its reading below
+    the α schedule, on the table's line carried on (+30 % at α = −2° read as a parabola), and a wing-body-tail, at
+    every printed α of −2…8°."""
+    inp = acc.RUNS / family / f"{deck}.inp"
+    (result,) = acc.compare_print(family, deck, acc.read_text(inp.with_suffix(".out")), inp.read_text())
+    points = [p for p in result.points if p.name == "CD"]
+    assert points and all(abs(p.error) <= within for p in points), [(p.alpha_deg, p.error) for p in points]
+
+
+def test_a_double_deltas_rotary_polar_takes_its_lift_curves_zero() -> None:
+    """The suction factor K of C_Yp and C_np from the wing's polar, on a double delta with an incidence (generated
+    wing-body-tail-13, ALIW = 1°): its lift along α is zero at α = −ALIW, not at its section's zero lift, and K taken
+    from that zero keeps C_Yp within 30 % and C_np within 0.01 per rad of what DATCOM printed at every α of −2…8° (with
+    the section's zero lift, C_Yp was +430 % at α = −2°, where K divided nearly zero by nearly zero)."""
+    inp = acc.RUNS / "wing-body-tail" / "wing-body-tail-13.inp"
+    (result,) = acc.compare_print("wing-body-tail", "wing-body-tail-13", acc.read_text(inp.with_suffix(".out")),
+                                  inp.read_text())
+    for name in ("CY_p", "Cn_p"):
+        points = [p for p in result.points if p.name == name]
+        assert points and all(abs(p.error) <= 0.30 for p in points), (name, [(p.alpha_deg, p.error) for p in points])
+
+
+def test_the_wing_body_regression_against_example_5s_dump() -> None:
+    """4.3.3.2's wing-body drag due to lift by the regression Digital DATCOM takes for example 5's thin straight
+    wing on its body: l_N = 4.66 and l_A = 3.775 body diameters as WBCD forms them, and C_D,L at α = ±2°, 4°, 8° as
+    its DUMP BW prints them less BW at α = 0 (0.0015658, 0.0093825, 0.052990), symmetric about α = 0; outside the data's
+    range (t/c 0.12) the build-up stands."""
+    c = cases("ex5")[0]
+    rd = NamelistReader(c.namelists, c.dim)
+    wing, body = rd.panel("WGPLNF", "XW", "ZW"), rd.body()
+    assert body is not None
+    nose = wing_body_drag.nose_length(body, rd.number("BODY", "BLN", length=True))
+    assert wing_body_drag.body_lengths(wing, body, nose) == pytest.approx((4.66, 3.775), abs=0.001)
+    section = wing_body_drag.Section(0.06, 0.0025, 0.0, 0.0, 0.0)
+    terms = wing_body_drag.regression_terms(wing, body, section, nose, 4.26e6 / FT, 0.0)
+    assert terms is not None
+    got = wing_body_drag.regression_drag(terms, np.radians([-2.0, 2.0, 4.0, 8.0]))
+    assert got == pytest.approx([0.0015658, 0.0015658, 0.0093825, 0.052990], abs=2e-7)
+    assert wing_body_drag.regression_terms(wing, body, section._replace(t_over_c=0.12), nose, 4.26e6 / FT, 0.0) is None
+    e = estimate(c.namelists, c.dim, machs=(0.6,))
+    table = printed("ex5", "BODY-WING DAMPING DERIVATIVES, EXAMPLE PROBLEM 5, CASE 1", "WING-BODY", 0.6, "CD")
+    for j, a in enumerate(e.alphas_deg):
+        assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.07), a
+
+
+def test_the_skin_friction_is_held_at_the_roughness_cut_off() -> None:
+    """4.1.5.1's cut-off Reynolds number (l/k)^1.0482 10^c(M) of the default roughness 0.16·10⁻³ in: the B-737 deck's
+    RNNUB of 2.01·10⁷ per foot puts its wing's exposed MAC (11.4 ft) at 2.3·10⁸, above the cut-off 6.5·10⁷, where
+    DATCOM's printed friction coefficient, 0.223·10⁻², is (within 1.5 %; 0.189·10⁻² at the full Reynolds number)."""
+    cutoff = drag.roughness_cutoff(11.4 * FT, 1.6e-4 * 0.0254, 0.2)
+    assert cutoff == pytest.approx(6.52e7, rel=0.01)
+    assert drag.skin_friction(min(2.0121e7 * 11.4, cutoff), 0.2) == pytest.approx(0.223e-2, rel=0.015)
+    assert drag.deck_roughness(NamelistReader({}, "FT")) == pytest.approx(1.6e-4 * 0.0254)
+    assert drag.deck_roughness(NamelistReader({"OPTINS": {"ROUGFC": 0.05}}, "M")) == pytest.approx(0.05 * 0.01)
