@@ -236,3 +236,41 @@ def double_delta_drag(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
     chord plane (α plus the incidence), on the area ``lift`` is referred to."""
     out: np.ndarray = 0.95 * np.asarray(lift, dtype=float) * np.tan(np.asarray(alphas, dtype=float))
     return out
+
+
+def cranked_suction(panel: Panel, mach: float, reynolds_per_m: float, radii: tuple[float, float]) -> float:
+    """R' of a cranked wing (TYPE=3), DATCOM 4.1.5.2 as CDRAG takes it (datcom.f lines 3614-3650): each panel's
+    leading-edge suction parameter of figure 4.1.5.2-53 (``suction_parameter``) at its own R_v = Re_LER cot Λ_LE
+    √(1 − M² cos² Λ_LE), Re_LER on its leading-edge radius ``radii`` [c] (inboard, outboard) times its own MAC, the
+    inboard panel's at A λ/cos Λ_LE = 0 and the outboard's at its own, weighted by the panels' shares of the
+    semispan: R' = R_i b_i/b + R_o (1 − b_i/b)."""
+    c = panel.crank
+    if c is None or not 0.0 < c.y < panel.semispan:
+        raise ValueError("a cranked planform needs its two panels")
+    spans = (c.y, panel.semispan - c.y)
+    chords = ((panel.root_chord, c.chord), (c.chord, c.chord_tip))
+    out = []
+    for k, (tan_le, (c0, c1), radius) in enumerate(zip(panel.panel_tan_sweeps(0.0), chords, radii, strict=True)):
+        cos_le = 1.0 / math.sqrt(1.0 + tan_le * tan_le)
+        mac = 2.0 / 3.0 * (c0 * c0 + c0 * c1 + c1 * c1) / (c0 + c1)
+        re_ler = reynolds_per_m * radius * mac
+        rv = math.inf if abs(tan_le) < 1e-12 else re_ler / abs(tan_le) * math.sqrt(1.0 - (mach * cos_le) ** 2)
+        z = 0.0 if k == 0 else 4.0 * spans[1] / (c0 + c1) * (c1 / c0) / cos_le
+        out.append(suction_parameter(rv, z))
+    share = spans[0] / panel.semispan
+    return out[0] * share + out[1] * (1.0 - share)
+
+
+def cranked_span_efficiency(lift_slope: float, aspect: float, suction: float) -> float:
+    """e = (C_Lα/A)/(R' C_Lα/A + (1 − R') π) of a cranked wing (CDRAG line 3654: without the straight-tapered
+    wing's factor 1.1), C_Lα [1/rad] on the wing's own area."""
+    ratio = lift_slope / aspect
+    return ratio / (suction * ratio + (1.0 - suction) * math.pi)
+
+
+def cranked_drag_increment(lift: Sequence[float] | np.ndarray, aspect: float) -> np.ndarray:
+    """ΔC_D,L of figure 4.1.5.2-54, a cranked wing's drag due to lift beyond C_L²/(π A e), at each C_L (on the
+    wing's own area) and its aspect ratio A, on that area (CDRAG lines 3652-3662; the chart held at its ends)."""
+    f = chart("4.1.5.2-54_cranked_dCDL")
+    out: np.ndarray = np.array([f(abs(x) / aspect, aspect) for x in np.asarray(lift, dtype=float)])
+    return out

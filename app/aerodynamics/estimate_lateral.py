@@ -15,7 +15,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
-from app.aerodynamics.estimate_drag import double_delta_drag_on_reference
+from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
@@ -25,6 +25,7 @@ from app.aerodynamics.rotary import (
     WingGeometry,
     WingPolar,
     fin_rotary,
+    table_slope_ratio,
     wing_rotary,
     zero_lift_roll_damping,
 )
@@ -61,6 +62,23 @@ def _tail_roll_damping(cfg: Layout, i: int, mach: float) -> float:
         * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
 
 
+def _drag_due_to_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, alpha: np.ndarray, cl: np.ndarray,
+                      factor: float) -> np.ndarray:
+    """The wing's drag due to lift at each α on its own area for the rotary derivatives: ``factor`` C_L², or along
+    a double delta's or cranked wing's lift CDRAG's for them (their C_L times K_W(B) on a body, as the WING arrays
+    SUBRYW reads hold it)."""
+    to_own = cfg.ref.s_ref / cfg.wing.area
+    if along is not None and cfg.wing.planform_type == 2:
+        out: np.ndarray = double_delta_drag_on_reference(cfg, wb, along, alpha) * to_own
+        return out
+    if along is not None and cfg.wing.planform_type == 3:
+        k_wb = wb.k_panels if cfg.body is not None else 1.0
+        out = cranked_drag_on_reference(cfg, k_wb, factor, along, alpha) * to_own
+        return out
+    out = factor * cl ** 2
+    return out
+
+
 def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
             drag: tuple[float, float] | None, lat_parts: dict[str, float], t: Tables,
             along: Along | None = None) -> None:
@@ -71,16 +89,21 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
     C_lp, the vertical panels' terms."""
     wing = cfg.wing
     lift = wb.exposed * cfg.ref.s_ref / wing.area
-    # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule (one α
-    # included); the derivatives are then taken at the α asked for
-    half = math.radians(0.5)
-    alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
+    table = along is not None and wing.planform_type == 3
+    if table:  # a cranked wing's polar on the α schedule, its slopes the table's as SUBRYW takes them (its lift
+        # breaks near zero angle and at figure 4.1.3.3-56's nodes, where slopes ½° either side are not the table's)
+        alpha = np.radians(sorted({round(a, 9) for a in (*cfg.schedule, *(math.degrees(x) for x in alphas_rad))}))
+    else:  # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule
+        half = math.radians(0.5)  # (one α included); the derivatives are then taken at the α asked for
+        alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
-    cd = (cd0 or 0.0) + (k_i * cl ** 2 if along is None or wing.planform_type != 2
-                         else double_delta_drag_on_reference(cfg, wb, along, alpha) * cfg.ref.s_ref / wing.area)
-    polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd), cfg.zero_w, cd0)
+    cd = (cd0 or 0.0) + _drag_due_to_lift(cfg, wb, along, alpha, cl, k_i)
+    # C_lp's lift-slope ratio from the table, and its zero lift at the chord plane's zero angle (α = −ALIW)
+    polar = WingPolar(tuple(float(a) for a in alpha), tuple(cl), tuple(cd),
+                      -cfg.incidences[0] if table else cfg.zero_w, cd0,
+                      tuple(float(x) for x in table_slope_ratio(alpha, cl)) if table else None, table)
     e = wing.exposed()
     # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
     geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,

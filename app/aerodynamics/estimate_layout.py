@@ -57,7 +57,7 @@ class Layout:
     delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
     body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
-    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (the canard's vortex geometry; a double delta's ALIW)
+    incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (canard vortices; a double delta's, cranked wing's ALIW)
     wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
     centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
     arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
@@ -131,7 +131,7 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
                    delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
                    incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
-                               if canard or wing.planform_type == 2 else 0.0,
+                               if canard or wing.planform_type in (2, 3) else 0.0,
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0),
                    wing_reynolds=wing_reynolds,
                    centres=(section_centres(rd, "WGSCHR", machs, "W", naca, wing_reynolds),

@@ -25,10 +25,12 @@ from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.estimate_moment import wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import TailTerms, body_pitch, tail_terms, wake_geometry, wing_lift_table
-from app.aerodynamics.planform import Panel, double_delta_lift
+from app.aerodynamics.planform import Panel, cranked_break, cranked_lift, double_delta_lift
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.wing_lift import (
     ARCL_DEFAULT,
+    CRANKED_LINEAR_NOTE,
+    CRANKED_NOTE,
     DOUBLE_DELTA_NOTE,
     local_slope,
     panel_section,
@@ -176,21 +178,8 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float,
     """The exposed panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) +
     K_B(W), with the nose's linear lift from α = 0 (4.2.1.1), as ``Along``; None, noted, where the section's Δy or
     c_lmax is not known."""
-    if cfg.wing.planform_type == 2:  # 4.1.3.3's double-delta lift (planform.double_delta_lift), no stall
-        def dd(a: np.ndarray) -> np.ndarray:  # the exposed panels' on S_ref, at the wing's chord plane α + ALIW
-            return double_delta_lift(cfg.wing.exposed(), m.prandtl_glauert_beta(mach), wb.exposed, a + cfg.incidences[0])
-
-        schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
-        curve = k_sum * dd(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
-        at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
-        rd.notes.append(DOUBLE_DELTA_NOTE)
-        first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
-        return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, first)[at],
-                     tuple(float(x) for x in dd(np.radians(cfg.schedule))), None, dd)
-    if cfg.wing.planform_type != 1:
-        rd.notes.append("CL linear in α: DATCOM's lift along α of a cranked planform (TYPE=3) is not written "
-                        "(4.1.3.3/4.1.3.4 are for straight-tapered wings)")
-        return None
+    if cfg.wing.planform_type in (2, 3):
+        return _cranked_along(rd, cfg, mach, wb, alphas_rad, t)
     e = cfg.wing.exposed()
     clmax = rd.array("WGSCHR", "CLMAX")
     deltay = rd.raw("WGSCHR", "DELTAY")
@@ -230,6 +219,39 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float,
     return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, wb.lift)[at],
                   tuple(float(x) for x in exposed(np.radians(cfg.schedule))),
                   math.degrees(stall.alpha_span + cfg.zero_w) if stall.high_aspect else None, exposed)
+
+
+def _cranked_along(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
+                   t: Tables) -> Along | None:
+    """The lift along α of a double-delta (TYPE=2, planform.double_delta_lift) or cranked (TYPE=3,
+    planform.cranked_lift) wing by 4.1.3.3's methods for them, no stall, times K_W(B) + K_B(W) with the nose's
+    linear lift from α = 0 (4.2.1.1), as ``Along``; None, noted, for a cranked wing whose break figure 4.1.3.3-57
+    has no positive angle for."""
+    e, beta = cfg.wing.exposed(), m.prandtl_glauert_beta(mach)
+    method, note = double_delta_lift, DOUBLE_DELTA_NOTE
+    if cfg.wing.planform_type == 3:
+        try:
+            brk = cranked_break(e)
+        except ValueError:
+            rd.notes.append(CRANKED_LINEAR_NOTE + " (its inboard panel is not swept back)")
+            return None
+        if brk < 0.0:
+            rd.notes.append(CRANKED_LINEAR_NOTE + f" (figure 4.1.3.3-57 carried to the inboard panel's cot Λ_LE as "
+                            f"DATCOM does gives a break at {brk:.0f}°, and the program's C_L then not nil at zero "
+                            "angle)")
+            return None
+        method, note = cranked_lift, CRANKED_NOTE
+
+    def lift(a: np.ndarray) -> np.ndarray:  # the exposed panels' on S_ref, at the wing's chord plane α + ALIW
+        return method(e, beta, wb.exposed, a + cfg.incidences[0])
+
+    schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
+    curve = k_sum * lift(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
+    at = [int(np.argmin(np.abs(schedule - a))) for a in alphas_rad]
+    rd.notes.append(note)
+    first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
+    return Along(tuple(float(curve[j]) for j in at), local_slope(schedule, curve, first)[at],
+                 tuple(float(x) for x in lift(np.radians(cfg.schedule))), None, lift)
 
 
 def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float, q_ratio: float) -> Downwash:

@@ -301,3 +301,56 @@ def double_delta_lift(panel: Panel, beta: float, lift_slope: float, alphas: np.n
     values = np.array([f(abs(x), beta * tan_le, below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, LINEAR)) for x in a])
     out: np.ndarray = np.sign(a) * values * lift_slope * (panel.root_chord + panel.crank.chord) / (4.0 * panel.semispan)
     return out
+
+
+def cranked_break(panel: Panel) -> float:
+    """The angle [deg] of the chord plane at which a cranked wing's lift (TYPE=3) leaves 4.1.3.2's straight line:
+    figure 4.1.3.3-57 at cot Λ_LE,i of the inboard panel, continued beyond cot Λ_LE,i = 1 (an inboard sweep under
+    45°) along the parabola through its last three points, as Digital DATCOM reads it (LIFTCF, datcom.f lines
+    17398-17403). ValueError for an inboard panel not swept back (the figure has no value there)."""
+    if panel.crank is None or panel.crank.y <= 0.0:
+        raise ValueError("a cranked planform needs its inboard panel")
+    tan_le = panel.panel_tan_sweeps(0.0)[0]
+    if tan_le <= 0.0:
+        raise ValueError("figure 4.1.3.3-57 needs an inboard panel swept back")
+    return chart("4.1.3.3-57_cranked_break")(1.0 / tan_le, above=(QUADRATIC,))
+
+
+def cranked_methods_apply(panel: Panel) -> bool:
+    """Whether a surface is estimated by 4.1.3.3's and 4.1.5.2's methods for cranked wings: TYPE=3, two panels, and
+    a break of figure 4.1.3.3-57 (``cranked_break``, of its exposed panels) at a positive angle; otherwise its
+    straight-tapered equivalent's methods apply."""
+    if panel.planform_type != 3 or panel.crank is None:
+        return False
+    try:
+        return cranked_break(panel.exposed()) >= 0.0
+    except ValueError:
+        return False
+
+
+def cranked_lift(panel: Panel, beta: float, lift_slope: float, alphas: np.ndarray) -> np.ndarray:
+    """C_L of a cranked wing (TYPE=3) at each of ``alphas`` [rad], the angle of its chord plane (α plus the
+    incidence; the section's zero lift is not used), on the area ``lift_slope`` [1/rad] is referred to: 4.1.3.3's
+    lift of a cranked planform as Digital DATCOM applies it (LIFTCF, datcom.f lines 17395-17446),
+
+        C_L = C_Lα α                                                      for α ≤ α_b,
+        C_L = C_Lα α_b + [F(α, β tan Λ_LE,i) − F(α_b, β tan Λ_LE,i)] C_Lα (c_r + c_b)/(4 s)    above,
+
+    α_b of figure 4.1.3.3-57 (``cranked_break``), F figure 4.1.3.3-56's solid curves read as the double delta's
+    (``double_delta_lift``; quadratic beyond α's ends and below β tan Λ_LE,i's, linear above it), C_Lα 4.1.3.2's
+    (WTLIFT's AOUT(101)); ``panel`` the wing as the method sees it (its exposed panels, of root chord c_r, chord
+    c_b at the break, semispan s)."""
+    brk, crank = cranked_break(panel), panel.crank
+    if crank is None:  # pragma: no cover - cranked_break refused it
+        raise ValueError("a cranked planform needs its inboard panel")
+    x = panel.panel_tan_sweeps(0.0)[0] * beta
+    f = chart("4.1.3.3-56_double_delta_lift")
+
+    def curve(a_deg: float) -> float:
+        return f(a_deg, x, below=(QUADRATIC, QUADRATIC), above=(QUADRATIC, LINEAR))
+
+    con = (panel.root_chord + crank.chord) / (4.0 * panel.semispan)
+    a = np.degrees(np.asarray(alphas, dtype=float))
+    above = math.radians(brk) + con * (np.array([curve(v) for v in a]) - curve(brk))
+    out: np.ndarray = lift_slope * np.where(a <= brk, np.radians(a), above)
+    return out

@@ -13,7 +13,8 @@ follow its own tables.
 
 Approximations, each also in an estimate's notes when used:
 - slopes along α are numerical (second-order differences of the tables the caller gives; the estimate gives the
-  polar at each α and ½° either side; the program's own table derivative, TBFUNX, takes its α schedule).
+  polar at each α and ½° either side, a cranked wing's on the α schedule itself; the program's own table
+  derivative, TBFUNX, takes its α schedule).
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad] unless named [deg].
 """
@@ -27,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.aerodynamics.charts import CLAMP, LINEAR, chart, columns
-from app.aerodynamics.planform import Panel
+from app.aerodynamics.planform import Panel, cranked_methods_apply
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,39 @@ class WingPolar:
     cd: tuple[float, ...]
     alpha_zero: float
     cd0: float | None
+    slope_ratio: tuple[float, ...] | None = None  # C_Lα(α)/C_Lα at zero lift at each α (None: from the slopes)
+    table: bool = False  # the polar is the case's α table: K's slopes at its ends those of the end two points
+
+
+def table_slope_ratio(alpha: np.ndarray, cl: np.ndarray) -> np.ndarray:
+    """C_Lα(α)/C_Lα(α_0) at each α of a C_L table over the case's α schedule, as SUBRYW takes C_lp's lift-slope
+    ratio from the wing's table (datcom.f lines 29779-29805, TBFUNX): α_0 where the table's C_L is nil (linear
+    between its points, continued along the end two beyond them; the point (α_0, 0) added to a table that does not
+    reach it); C_Lα(α_0) the slope of the parabola through the points about α_0 inside the table, that of the end
+    two at or beyond its ends; C_Lα at each α the slope of the parabola through it and its neighbours (one-sided at
+    the ends)."""
+    a, c = np.asarray(alpha, dtype=float), np.asarray(cl, dtype=float)
+    if len(a) < 3:
+        return np.ones(len(a))
+    slopes = np.gradient(c, a, edge_order=2)
+    first, last = (c[1] - c[0]) / (a[1] - a[0]), (c[-1] - c[-2]) / (a[-1] - a[-2])
+    if c[0] >= 0.0 or abs(c[0]) < 1e-12:
+        zero = a[0] - c[0] / first
+    elif c[-1] <= 0.0 or abs(c[-1]) < 1e-12:
+        zero = a[-1] - c[-1] / last
+    else:
+        j = max(i for i in range(len(a) - 1) if c[i] <= 0.0)
+        zero = a[j] - c[j] * (a[j + 1] - a[j]) / (c[j + 1] - c[j])
+    if zero <= a[0] + 1e-9:
+        at_zero = first if c[0] <= 1e-12 else c[0] / (a[0] - zero)
+    elif zero >= a[-1] - 1e-9:
+        at_zero = last if c[-1] >= -1e-12 else c[-1] / (a[-1] - zero)
+    else:
+        k = max(1, min(int(np.searchsorted(a, zero, side="right")) - 1, len(a) - 2))
+        x, y = a[k - 1:k + 2], c[k - 1:k + 2]
+        at_zero = float(np.polyval(np.polyder(np.polyfit(x, y, 2)), zero))
+    out: np.ndarray = slopes / at_zero
+    return out
 
 
 @dataclass(frozen=True)
@@ -54,6 +88,13 @@ class Rotary:
     cn_r: tuple[float, ...]
     cl_r: tuple[float, ...]
     parts: dict[str, float]
+
+
+def rotary_tan_sweep(panel: Panel) -> float:
+    """tan Λ_c/4 the rotary derivatives take: of a cranked planform its methods apply to (TYPE 3,
+    ``planform.cranked_methods_apply``) its inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) (datcom.f
+    lines 29503-29506; CLRDER's C_lr takes the equivalent planform's, A(41)), else the planform's."""
+    return panel.panel_tan_sweeps(0.25)[0] if cranked_methods_apply(panel) else panel.tan_sweep(0.25)
 
 
 def slope(alpha: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -85,19 +126,27 @@ def zero_lift_roll_damping(panel: Panel, mach: float, kappa: float) -> float:
     βC_lp/κ of ``roll_damping_parameter`` at the theoretical planform's A and the exposed panels' taper, κ =
     (c_lα)_M/(2π/β) (SUBRYW lines 29812-29831; DUMP DYN 176)."""
     beta = math.sqrt(1.0 - mach * mach)
-    sweep_beta = math.degrees(math.atan(panel.tan_sweep(0.25) / beta))
+    sweep_beta = math.degrees(math.atan(rotary_tan_sweep(panel) / beta))
     return roll_damping_parameter(beta * panel.aspect / kappa, sweep_beta, panel.exposed().taper) * kappa / beta
 
 
 def suction_factor(alpha: np.ndarray, cl: np.ndarray, cd: np.ndarray, alpha_zero: float, aspect: float,
-                   cd0: float = 0.0) -> np.ndarray:
+                   cd0: float = 0.0, table: bool = False) -> np.ndarray:
     """K of 7.1.2.1 and 7.1.2.3, the part of the leading-edge suction the wing keeps, at each α: from the slopes of
     its C_L tan(α − α0), C_D − C_D0 and C_L²/(πA) along α, K = (d[C_L tan(α−α0)] − d[C_D − C_D0]) /
     (d[C_L tan(α−α0)] − d[C_L²/(πA)]), and K = 1 where C_L = 0 (SUBRYW, lines 29852-29876; DUMP DYN 96…175).
-    C_L and C_D on the wing's own area, A its theoretical aspect ratio (A(120))."""
-    d_tan = slope(alpha, cl * np.tan(alpha - alpha_zero))
-    d_drag = slope(alpha, cd - cd0)
-    d_ideal = slope(alpha, cl ** 2 / (math.pi * aspect))
+    C_L and C_D on the wing's own area, A its theoretical aspect ratio (A(120)); on the case's α ``table`` the
+    slopes at its ends those of its end two points, as TBFUNX's there (flags 1, 1)."""
+    def d(y: np.ndarray) -> np.ndarray:
+        out = slope(alpha, y)
+        if table and len(alpha) > 2:
+            out[0] = (y[1] - y[0]) / (alpha[1] - alpha[0])
+            out[-1] = (y[-1] - y[-2]) / (alpha[-1] - alpha[-2])
+        return out
+
+    d_tan = d(cl * np.tan(alpha - alpha_zero))
+    d_drag = d(cd - cd0)
+    d_ideal = d(cl ** 2 / (math.pi * aspect))
     den = d_tan - d_ideal
     k = np.ones_like(cl)
     ok = (np.abs(cl) > 1e-12) & (np.abs(den) > 1e-15)
@@ -184,24 +233,26 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     and span (DUMP DYN 176, CLPG)."""
     w, e = g.wing, g.wing.exposed()
     alpha, cl, cd = (np.array(x) for x in (polar.alpha, polar.cl, polar.cd))
-    a, sweep = w.aspect, math.atan(w.tan_sweep(0.25))
-    cs = math.cos(sweep)
+    a, sweep = w.aspect, math.atan(rotary_tan_sweep(w))
     own = w.area * w.span ** 2 / (s_ref * b_ref ** 2)  # a moment on the wing's area and span, to S and b
     parts: dict[str, float] = {}
     # 7.1.2.1: C_lp = (βC_lp/κ)(κ/β) Γ-factor C_Lα(α)/C_Lα(α0) + (ΔC_lp/C_L²)_drag C_L² − C_D0/8
     sg = math.sin(g.dihedral)
     zb = g.z / (w.span / 2.0)
     dihedral_factor = 1.0 - 2.0 * zb * sg + 3.0 * zb ** 2 * sg ** 2  # DYN 68
-    cla = slope(alpha, cl)
-    cla_zero = float(np.interp(polar.alpha_zero, alpha, cla))
+    if polar.slope_ratio is not None:
+        ratio = np.asarray(polar.slope_ratio, dtype=float)
+    else:
+        cla = slope(alpha, cl)
+        ratio = cla / float(np.interp(polar.alpha_zero, alpha, cla))
     drag_per_cl2 = chart("7.1.2.2-24_dClp_drag_over_CL2")(math.degrees(sweep), a, below=(LINEAR, LINEAR),
                                                      above=(LINEAR, LINEAR))
     cd0 = polar.cd0 if polar.cd0 is not None else 0.0
-    clp_own = roll_damping_zero_lift * dihedral_factor * cla / cla_zero + drag_per_cl2 * cl ** 2 - cd0 / 8.0
+    clp_own = roll_damping_zero_lift * dihedral_factor * ratio + drag_per_cl2 * cl ** 2 - cd0 / 8.0
     parts.update({"Clp_dihedral_factor": dihedral_factor, "dClp_drag/CL2_wing": drag_per_cl2,
                   "Clp_wing_zero_lift": roll_damping_zero_lift})
     # K of 7.1.2.1 and 7.1.2.3
-    k = suction_factor(alpha, cl, cd, polar.alpha_zero, a, cd0)
+    k = suction_factor(alpha, cl, cd, polar.alpha_zero, a, cd0, polar.table)
     # 7.1.2.1: C_Yp = 3 sin Γ (1 − 4 z/b sin Γ)(C_lp)_Γ=0 + K (C_Yp/C_L)_M C_L, on the wing's area and span
     cyp_per_cl = side_force_per_lift(a, math.degrees(sweep), e.taper, mach)
     cyp_own = 3.0 * sg * (1.0 - 2.0 * zb * sg) * roll_damping_zero_lift + k * cyp_per_cl * cl
@@ -221,8 +272,10 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     parts.update({"Cnr/CL2_wing": cnr_per_cl2, "Cnr/CD0_wing": cnr_per_cd0})
     # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ + (ΔC_lr/θ) θ, as CLRDER sums it on S: the lift term with the
     # wing's C_L on S, the dihedral and twist terms as the charts give them (lines 4396-4434)
-    clr_per_cl = yaw_roll_per_lift(e.aspect, e.taper, math.atan(e.tan_sweep(0.25)), mach)
-    per_dihedral = math.pi * e.aspect * math.sin(sweep) / (12.0 * (e.aspect + 4.0 * cs))
+    # (CLRDER takes the equivalent planform's quarter-chord sweep, A(41), where SUBRYW takes the inboard panel's)
+    sweep_eq = math.atan(e.tan_sweep(0.25))
+    clr_per_cl = yaw_roll_per_lift(e.aspect, e.taper, sweep_eq, mach)
+    per_dihedral = math.pi * e.aspect * math.sin(sweep_eq) / (12.0 * (e.aspect + 4.0 * math.cos(sweep_eq)))
     clr_per_twist = chart("7.1.3.2-11_dClr_dtheta")(e.aspect, min(e.taper, 0.4))
     cl_r = cl * w.area / s_ref * clr_per_cl + per_dihedral * g.dihedral + clr_per_twist * g.twist_deg
     parts.update({"Clr/CL_wing": clr_per_cl, "dClr/dihedral_wing": per_dihedral, "dClr/twist_wing": clr_per_twist})
