@@ -22,6 +22,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import replace
 
+import numpy as np
+
 from app.aerodynamics import methods as m
 from app.aerodynamics.body_tail import estimate_body_tail
 from app.aerodynamics.buildup import assemble
@@ -89,6 +91,22 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
     return tuple(machs), linear
 
 
+def _wing_alone_cp_arm(rd: NamelistReader, cfg: Layout, i: int, alphas_rad: tuple[float, ...],
+                       t: Tables) -> tuple[float, ...] | None:
+    """A wing alone's x̄ of 5.1.3.1 at each α as SUBLAT takes it (datcom.f lines 28867-28871): C_m/C_N of the
+    estimate at that α over CBARR in the deck's own length unit (the program divides by the reference length a
+    moment coefficient already referred to it), C_N = C_L cos α + C_D sin α (C_L cos α without a drag estimate), 0
+    where C_N is; None for another configuration."""
+    if cfg.body is not None or cfg.tail is not None or cfg.fin is not None or len(t.coefficients["Cm"]) != i + 1:
+        return None
+    a = np.array(alphas_rad)
+    cl, cm = np.array(t.coefficients["CL"][-1]), np.array(t.coefficients["Cm"][-1])
+    cd = np.array(t.drag["CD"][-1]) if len(t.drag["CD"]) == i + 1 else np.zeros(len(a))
+    cn = cl * np.cos(a) + cd * np.sin(a)
+    cbarr = cfg.ref.c_ref / rd.scale
+    return tuple(float(m_ / n / cbarr) if n != 0.0 else 0.0 for m_, n in zip(cm, cn, strict=True))
+
+
 def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
@@ -98,19 +116,20 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     wake = cfg.tail is not None and not cfg.canard
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m) if wake else None
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0, t, naca)
+    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, w.along,
+                   cd0 if wake else wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m))
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
                    cl=w.along.lift if w.along is not None else None,
-                   partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()))
+                   partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()),
+                   cp_arm=_wing_alone_cp_arm(rd, cfg, i, alphas_rad, t))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)
     lat_parts = lateral_at(cfg, i, mach, wing, tail, alphas_rad, t, reynolds,
                            (upper, lower) if upper is not None and lower is not None else None,
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
-    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, w.along,
-                   cd0 if wake else wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m))
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
 

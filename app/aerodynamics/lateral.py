@@ -64,6 +64,7 @@ class Surface:
     incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
     partial_dihedral: bool = False  # SSPNDD given: DATCOM's figure 5.1.2.1-31, not carried (the vortex lattice)
+    cp_arm: tuple[float, ...] | None = None  # a wing alone's x̄ of 5.1.3.1 at each α as SUBLAT takes it (C_m/C_N/CBARR)
 
 
 @dataclass(frozen=True)
@@ -189,17 +190,22 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
     t.sections += ["5.1.1.1", "5.1.2.1", "5.1.3.1"]
     w, parts = wing.panel, t.parts
     wing_scale = t.on_reference(w)
-    t.wing_cl_own = wing.lift * (t.alpha - wing.alpha_zero) * t.s_ref / w.area
+    t.wing_cl_own = _lift_on_reference(wing, t) * t.s_ref / w.area  # along 4.1.3.3 where the estimate has it
     if not body:  # a wing alone's at each α along its lift (with a body, the wing-body's 5.2.1.1)
         t.cy = t.cy + np.array([ls.surface_side_force(w, wing.dihedral, mach, wing.kappa, float(c))
                                 for c in _lift_on_reference(wing, t)])
     t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)
-    parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, w.tan_sweep(0.25), x_bar) \
+    # SUBLAT takes |tan Λ| and |sin Λ| (datcom.f lines 28859-28866): a forward-swept quarter chord as swept back
+    parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, abs(w.tan_sweep(0.25)), x_bar) \
         * ls.wing_yaw_mach_factor(w.aspect, cos_q, mach)
     if not body:
-        t.cn = t.cn + t.wing_cl_own ** 2 * parts["Cnb/CL2_wing"] * wing_scale
+        per_lift2 = np.full(t.alpha.shape, parts["Cnb/CL2_wing"])
+        if wing.cp_arm is not None:  # SUBLAT's x̄ at each α, C_m/C_N over CBARR (datcom.f lines 28867-28871)
+            per_lift2 = np.array([m.wing_yaw_stiffness_per_lift_squared(w.aspect, abs(w.tan_sweep(0.25)), x)
+                                  for x in wing.cp_arm]) * ls.wing_yaw_mach_factor(w.aspect, cos_q, mach)
+        t.cn = t.cn + t.wing_cl_own ** 2 * per_lift2 * wing_scale
     # the wing's C_lr (7.1.3.2) and C_nr (7.1.3.3): app.aerodynamics.rotary
 
 
