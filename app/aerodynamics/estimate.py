@@ -33,6 +33,7 @@ from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rota
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
 from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
 from app.aerodynamics.lateral import Surface
+from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
 
@@ -107,6 +108,20 @@ def _wing_alone_cp_arm(rd: NamelistReader, cfg: Layout, i: int, alphas_rad: tupl
     return tuple(float(m_ / n / cbarr) if n != 0.0 else 0.0 for m_, n in zip(cm, cn, strict=True))
 
 
+def _planform_lift_at_mach_zero(cfg: Layout, alphas_rad: tuple[float, ...]) -> tuple[float, ...] | None:
+    """A double-delta or cranked wing's C_L on S at Mach 0 at each α, 5.1.1.1's C_L,0 as CLMCH0 builds it
+    (datcom.f lines 4122-4161: the lift routine at β = 1 with the section slope of the first Mach number); None for
+    another wing (its C_L,0 ``lateral_static.surface_side_force``'s)."""
+    wing = cfg.wing
+    if wing.planform_type not in (2, 3) or (wing.planform_type == 3 and not cranked_methods_apply(wing)):
+        return None
+    e = wing.exposed()
+    slope = m.lift_curve_slope(e.aspect, 0.0, cfg.wing_slopes[0], e.tan_sweep(0.5)) * e.area / cfg.ref.s_ref \
+        * cranked_lift_ratio(e, 1.0)
+    method = double_delta_lift if wing.planform_type == 2 else cranked_lift
+    return tuple(float(x) for x in method(e, 1.0, slope, np.array(alphas_rad) + cfg.incidences[0]))
+
+
 def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
@@ -123,7 +138,8 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
                    cl=w.along.lift if w.along is not None else None,
                    partial_dihedral=any(v != 0.0 for v in rd.array("WGPLNF", "SSPNDD") or ()),
-                   cp_arm=_wing_alone_cp_arm(rd, cfg, i, alphas_rad, t))
+                   cp_arm=_wing_alone_cp_arm(rd, cfg, i, alphas_rad, t),
+                   cl_mach0=_planform_lift_at_mach_zero(cfg, alphas_rad) if w.along is not None else None)
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)

@@ -65,6 +65,7 @@ class Surface:
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
     partial_dihedral: bool = False  # SSPNDD given: DATCOM's figure 5.1.2.1-31, not carried (the vortex lattice)
     cp_arm: tuple[float, ...] | None = None  # a wing alone's x̄ of 5.1.3.1 at each α as SUBLAT takes it (C_m/C_N/CBARR)
+    cl_mach0: tuple[float, ...] | None = None  # its C_L on S at Mach 0 at each α (5.1.1.1's C_L,0), where known
 
 
 @dataclass(frozen=True)
@@ -192,8 +193,9 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
     wing_scale = t.on_reference(w)
     t.wing_cl_own = _lift_on_reference(wing, t) * t.s_ref / w.area  # along 4.1.3.3 where the estimate has it
     if not body:  # a wing alone's at each α along its lift (with a body, the wing-body's 5.2.1.1)
-        t.cy = t.cy + np.array([ls.surface_side_force(w, wing.dihedral, mach, wing.kappa, float(c))
-                                for c in _lift_on_reference(wing, t)])
+        zero = wing.cl_mach0 or (None,) * len(t.alpha)
+        t.cy = t.cy + np.array([ls.surface_side_force(w, wing.dihedral, mach, wing.kappa, float(c), z)
+                                for c, z in zip(_lift_on_reference(wing, t), zero, strict=True)])
     t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
     cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)

@@ -22,7 +22,8 @@ from app.aerodynamics.planform import Body, Panel
 DEG = 180.0 / math.pi  # [deg/rad]
 
 
-def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: float, cl: float) -> float:
+def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: float, cl: float,
+                       cl_mach0: float | None = None) -> float:
     """C_Yβ [1/rad] on S of a lifting surface alone at its lift coefficient ``cl`` on S, DATCOM 5.1.1.1 as SUBLAT
     codes it (datcom.f lines 28830-28840):
 
@@ -31,7 +32,8 @@ def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: floa
 
     Λ the quarter-chord sweep, A the theoretical planform's aspect ratio, C_L,0 the surface's lift at Mach 0 (the
     program's own lift curve there, routine CLMCH0, with the section slope of the Mach number; here C_L times the
-    ratio of 4.1.3.2's slopes, at Mach 0 with κ/β); 0 at zero lift, as the program sets it. The program multiplies
+    ratio of 4.1.3.2's slopes, at Mach 0 with κ/β, or ``cl_mach0`` where the caller has that curve); 0 at zero
+    lift, as the program sets it. The program multiplies
     the dihedral's term, too, by K_M and C_L/C_L,0, and refers it to S, not to the surface's area (the horizontal
     tail's side force, HT(141))."""
     if cl == 0.0:
@@ -40,8 +42,8 @@ def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: floa
     tan_q = surface.tan_sweep(0.25)
     cos_q = 1.0 / math.sqrt(1.0 + tan_q * tan_q)
     beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
-    cl0 = cl * lift_slope(a, 1.0, kappa / beta, surface.tan_sweep(0.5)) / lift_slope(a, beta, kappa,
-                                                                                     surface.tan_sweep(0.5))
+    cl0 = cl_mach0 if cl_mach0 is not None and cl_mach0 != 0.0 else \
+        cl * lift_slope(a, 1.0, kappa / beta, surface.tan_sweep(0.5)) / lift_slope(a, beta, kappa, surface.tan_sweep(0.5))
     k_m = (a + 4.0 * cos_q) / (a * math.sqrt(1.0 - (mach * cos_q) ** 2) + 4.0 * cos_q)
     per_lift2 = 6.0 * tan_q * (tan_q * cos_q) / (math.pi * a * (a + 4.0 * cos_q))
     return k_m * (cl0 * cl0 * per_lift2 - 0.0001 * DEG ** 2 * abs(dihedral)) * cl / cl0
