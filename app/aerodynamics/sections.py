@@ -102,14 +102,17 @@ def zero_lift_moment(designation: str, series: str | None = None) -> float | Non
 def thickness(designation: str, series: str | None = None) -> tuple[float, float] | None:
     """(t/c, x_t/c) of the NACA section: the last two digits are the thickness in per cent of the chord; the
     maximum thickness lies at 0.3 of the chord on four- and five-digit sections and aft of it on six-series ones
-    (0.35-0.45: what DATCOM 4.1.5.1's form factor needs to know is only that it is aft of 0.3). None when the
-    designation is not read."""
+    (0.35-0.45: what DATCOM 4.1.5.1's form factor needs to know is only that it is aft of 0.3), the A-modified
+    six-series ones (64A010, 65A006) among them. None when the designation is not read."""
     series = series or series_of(designation)
     if series in ("4", "5") and re.fullmatch(r"\d{4,5}(-\d+)?", designation):
         return int(designation.split("-")[0][-2:]) / 100.0, 0.3
     six = re.fullmatch(r"6\d{1,2}-\d(\d{2})", designation)
     if series == "6" and six:
         return int(six.group(1)) / 100.0, 0.4
+    six_a = re.fullmatch(r"6\d{1,2}A\d(\d{2})", designation)  # an A-modified six-series section (64A010)
+    if six_a:
+        return int(six_a.group(1)) / 100.0, 0.4
     return None
 
 

@@ -5,6 +5,7 @@ of app/aerodynamics/vortex.py) against closed forms and the component drags real
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -119,3 +120,14 @@ def test_a_mach_number_the_deck_does_not_give_scales_its_reynolds_number_and_say
     e = estimate(c.namelists, "FT", machs=(0.3,), naca={x.surface: x.designation for x in c.naca})
     assert "CD" in e.values
     assert any("RNNUB scaled from Mach 0.158" in n for n in e.notes)
+
+
+def test_an_a_modified_six_series_section_is_read_for_its_thickness() -> None:
+    """The A-modified six-series sections of the generated wing-08 and wing-14 (NACA 65A006, 64A010): the
+    thickness DATCOM prints for them ("MAXIMUM AIRFOIL THICKNESS = 0.06000 / 0.10000 FRACTION CHORD"), its maximum
+    aft of 0.3 of the chord (4.1.5.1's L = 1.2)."""
+    for name, designation in (("wing-08", "65A006"), ("wing-14", "64A010")):
+        text = (Path(__file__).parent / "data" / "datcom-runs" / "wing" / f"{name}.out").read_text()
+        printed = float(text.split("MAXIMUM AIRFOIL THICKNESS =")[1].split()[0])
+        t_over_c, x_t = thickness(designation) or (0.0, 0.0)
+        assert t_over_c == pytest.approx(printed, abs=1e-9) and x_t >= 0.3
