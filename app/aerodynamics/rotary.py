@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.aerodynamics.charts import CLAMP, LINEAR, chart, columns
+from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart, columns
 from app.aerodynamics.planform import Panel, cranked_methods_apply
 
 
@@ -263,11 +263,13 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     cnp_own = (k - 1.0) * clp_own * np.tan(alpha - polar.alpha_zero) + k * cnp_per_cl * cl + per_twist * g.twist_deg
     parts.update({"Cnp/CL_wing": cnp_per_cl, "dCnp/twist_wing": per_twist})
     # 7.1.3.3: C_nr = (C_nr/C_L²) C_L² + (C_nr/C_D0)(C_D − C_L²/(πA))
-    transfer = chart("7.1.3.3-6_Cnr_transfer")(math.degrees(sweep), a, g.xbar, below=(LINEAR, LINEAR, CLAMP),
-                                               above=(CLAMP, LINEAR, LINEAR))
+    # TLIP3X's flags 0,1,0 / 2,1,1 at the table's first and last points (datcom.f line 29905; its sweeps run 60° down
+    # to 0°, so a forward-swept quarter chord is beyond the last, along the parabola through 50°, 40° and 0°)
+    transfer = chart("7.1.3.3-6_Cnr_transfer")(math.degrees(sweep), a, g.xbar, below=(CLAMP, LINEAR, CLAMP),
+                                               above=(QUADRATIC, LINEAR, LINEAR))
     cnr_per_cl2 = chart("7.1.3.3-6D_Cnr_over_CL2")(e.taper, transfer, below=(CLAMP, LINEAR), above=(CLAMP, LINEAR))
     cnr_per_cd0 = chart("7.1.3.3-7_Cnr_over_CD0")(abs(math.degrees(sweep)), a, g.xbar, below=(CLAMP, LINEAR, CLAMP),
-                                                 above=(LINEAR, LINEAR, LINEAR))
+                                                 above=(QUADRATIC, LINEAR, LINEAR))
     cn_r = (cnr_per_cl2 * cl ** 2 + cnr_per_cd0 * (cd - cl ** 2 / (math.pi * a))) * own
     parts.update({"Cnr/CL2_wing": cnr_per_cl2, "Cnr/CD0_wing": cnr_per_cd0})
     # 7.1.3.2: C_lr = C_L (C_lr/C_L)_M + (ΔC_lr/Γ) Γ + (ΔC_lr/θ) θ, as CLRDER sums it on S: the lift term with the
