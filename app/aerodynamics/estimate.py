@@ -22,6 +22,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import replace
 
+import numpy as np
+
 from app.aerodynamics import methods as m
 from app.aerodynamics.body_tail import estimate_body_tail
 from app.aerodynamics.buildup import assemble
@@ -33,6 +35,7 @@ from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal
 from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
+from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
 
@@ -103,6 +106,36 @@ def _dihedral_break(rd: NamelistReader, cfg: Layout) -> tuple[float, float] | No
     return (cfg.wing.semispan - sspndd[0]) / cfg.wing.semispan, dihedral_out
 
 
+def _wing_alone_cp_arm(rd: NamelistReader, cfg: Layout, i: int, alphas_rad: tuple[float, ...],
+                       t: Tables) -> tuple[float, ...] | None:
+    """A wing alone's x̄ of 5.1.3.1 at each α as SUBLAT takes it (datcom.f lines 28867-28871): C_m/C_N of the
+    estimate at that α over CBARR in the deck's own length unit (the program divides by the reference length a
+    moment coefficient already referred to it), C_N = C_L cos α + C_D sin α (C_L cos α without a drag estimate), 0
+    where C_N is; None for another configuration."""
+    if cfg.body is not None or cfg.tail is not None or cfg.fin is not None or len(t.coefficients["Cm"]) != i + 1:
+        return None
+    a = np.array(alphas_rad)
+    cl, cm = np.array(t.coefficients["CL"][-1]), np.array(t.coefficients["Cm"][-1])
+    cd = np.array(t.drag["CD"][-1]) if len(t.drag["CD"]) == i + 1 else np.zeros(len(a))
+    cn = cl * np.cos(a) + cd * np.sin(a)
+    cbarr = cfg.ref.c_ref / rd.scale
+    return tuple(float(m_ / n / cbarr) if n != 0.0 else 0.0 for m_, n in zip(cm, cn, strict=True))
+
+
+def _planform_lift_at_mach_zero(cfg: Layout, alphas_rad: tuple[float, ...]) -> tuple[float, ...] | None:
+    """A double-delta or cranked wing's C_L on S at Mach 0 at each α, 5.1.1.1's C_L,0 as CLMCH0 builds it
+    (datcom.f lines 4122-4161: the lift routine at β = 1 with the section slope of the first Mach number); None for
+    another wing (its C_L,0 ``lateral_static.surface_side_force``'s)."""
+    wing = cfg.wing
+    if wing.planform_type not in (2, 3) or (wing.planform_type == 3 and not cranked_methods_apply(wing)):
+        return None
+    e = wing.exposed()
+    slope = m.lift_curve_slope(e.aspect, 0.0, cfg.wing_slopes[0], e.tan_sweep(0.5)) * e.area / cfg.ref.s_ref \
+        * cranked_lift_ratio(e, 1.0)
+    method = double_delta_lift if wing.planform_type == 2 else cranked_lift
+    return tuple(float(x) for x in method(e, 1.0, slope, np.array(alphas_rad) + cfg.incidences[0]))
+
+
 def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
              naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables) -> None:
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
@@ -115,22 +148,23 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, cd0 if wake else None, t, naca, polar)
     if tail is not None:  # its C_lβ along the tail alone's lift, as SUBLAT's HT(21...)
         tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad))
+    along = w.along  # the drag's lift: the panels' at the full incidence, without the body's cross-flow
+    if along is not None and along.drag_slope is not None:
+        along = along._replace(lift=along.drag_lift, slope=along.drag_slope)
+    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, along, cd0)  # before C_nβ's x̄
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
                    cl=t.per_alpha["CL_WB"],  # the wing-body's C_L as printed, as SUBLAT's C_lβ takes it (BW(21...))
-                   dihedral_break=_dihedral_break(rd, cfg))
+                   dihedral_break=_dihedral_break(rd, cfg),
+                   cp_arm=_wing_alone_cp_arm(rd, cfg, i, alphas_rad, t),
+                   cl_mach0=_planform_lift_at_mach_zero(cfg, alphas_rad) if w.along is not None else None)
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)
     lat_parts = lateral_at(cfg, i, mach, wing, tail, alphas_rad, t, reynolds,
                            (upper, lower) if upper is not None and lower is not None else None,
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
-    along = w.along  # the drag's lift: the panels' at the full incidence, without the body's cross-flow
-    if along is not None and along.drag_slope is not None:
-        along = along._replace(lift=along.drag_lift, slope=along.drag_slope)
-    drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, along,
-                   cd0)
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
 
 

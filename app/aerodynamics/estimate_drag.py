@@ -23,6 +23,9 @@ from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.drag import (
     DOUBLE_DELTA_DRAG_NOTE,
     DRAG_NOTES,
+    cranked_drag_increment,
+    cranked_span_efficiency,
+    cranked_suction,
     double_delta_drag,
     reynolds_at,
     span_efficiency,
@@ -32,11 +35,16 @@ from app.aerodynamics.drag import (
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.lateral import body_slender
-from app.aerodynamics.planform import Panel
+from app.aerodynamics.planform import Panel, cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape, thickness
 from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_body_drag import Section, nose_length, regression_drag, regression_terms
+
+CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM 4.1.5.2 as Digital DATCOM's CDRAG "
+                     "takes it: C_L²/(π A e) with e = (C_Lα/A)/(R' C_Lα/A + (1 − R') π), R' its two panels' "
+                     "suction parameters of figure 4.1.5.2-53 weighted by their spans, plus figure 4.1.5.2-54's "
+                     "increment at |C_L|/A")
 
 
 def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
@@ -63,6 +71,26 @@ def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, 
         return None
     parts = {**body[1], **wing[1], **tails[1]}
     return sum(parts.values()), parts
+
+
+def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope: float, per_metre: float | None,
+                     radius: float | None, k_wb: float, t: Tables) -> tuple[float, float] | None:
+    """1/(π A e) on the wing's theoretical area of a cranked wing (``cranked_methods_apply``) as CDRAG computes it
+    (datcom.f lines 3614-3662): R' of its two panels' leading-edge radii ($WGSCHR LERI, LERO), e without the straight
+    wing's factor 1.1 (``drag.cranked_span_efficiency``), its lift slope the cranked wing's; (on a body, with the
+    lift slope times K_W(B) ``k_wb``; alone). None without a radius or a Reynolds number."""
+    if radius is None or per_metre is None:
+        return None
+    e = cfg.wing.exposed()
+    outboard = rd.raw("WGSCHR", "LERO")
+    suction = cranked_suction(e, mach, per_metre, (radius, outboard if isinstance(outboard, float) else radius))
+    slope = m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5)) \
+        * cranked_lift_ratio(e, m.prandtl_glauert_beta(mach))
+    on_body, own = (1.0 / (math.pi * e.aspect * cranked_span_efficiency(slope * k, e.aspect, suction))
+                    * cfg.wing.area / e.area for k in (k_wb, 1.0))
+    t.part("R_suction_W", suction)
+    rd.notes.append(CRANKED_DRAG_NOTE)
+    return on_body, own
 
 
 def _leading_edge_radius(rd: NamelistReader, schr: str, surface: str, naca: Mapping[str, str]) -> float | None:
@@ -120,6 +148,25 @@ def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
                                                  "polar takes them" if cfg.body is not None else "")
                         + "; its twist terms (figures 4.1.5.2-42, -48) are not included")
     return config, config.factor * cfg.wing.area / cfg.ref.s_ref
+
+
+def cranked_increment(cfg: Layout, lift_own: np.ndarray) -> np.ndarray:
+    """A cranked wing's drag-due-to-lift increment of figure 4.1.5.2-54 (``drag.cranked_drag_increment``) at each
+    C_L on its own area, on that area, nil for a wing of another type."""
+    if not cranked_methods_apply(cfg.wing):
+        return np.zeros(len(lift_own))
+    return cranked_drag_increment(lift_own, cfg.wing.exposed().aspect)
+
+
+def cranked_drag_on_reference(cfg: Layout, k_wb: float, factor: float, along: Along, alphas: np.ndarray) -> np.ndarray:
+    """[on S_ref] A cranked wing's drag due to lift at each α [rad] as CDRAG takes it (datcom.f lines 3650-3662):
+    C_L²/(π A e) + ΔC_D,L of figure 4.1.5.2-54 on the exposed panels, C_L their lift times K_W(B) ``k_wb`` on a
+    body, ``factor`` 1/(π A e) on the wing's theoretical area."""
+    e, s_ref = cfg.wing.exposed(), cfg.ref.s_ref
+    lift = k_wb * along.curve(alphas) * s_ref / e.area
+    own = factor * e.area / cfg.wing.area * lift ** 2 + cranked_drag_increment(lift, e.aspect)
+    out: np.ndarray = own * e.area / s_ref
+    return out
 
 
 def double_delta_drag_on_reference(cfg: Layout, wb: PanelsOnBody, along: Along, alphas: np.ndarray) -> np.ndarray:
@@ -267,6 +314,16 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     lift_w, k_own = _wing_lift_drag(rd, cfg, i, mach, naca, per_metre, wb, t)
     cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
     cd_l, cd_l_alpha = lift_w.factor * cl_e ** 2, 2.0 * lift_w.factor * cl_e * cl_e_alpha
+    if cranked_methods_apply(wing) and along is not None:  # CDRAG's cranked wing, on the exposed panels' lift
+        k_wb = wb.k_panels if cfg.body is not None else 1.0
+        factors = _cranked_factors(rd, cfg, mach, cfg.wing_slopes[i], per_metre,
+                                   _leading_edge_radius(rd, "WGSCHR", "W", naca), k_wb, t)
+        if factors is not None:
+            h = 1e-4
+            cd_l = cranked_drag_on_reference(cfg, k_wb, factors[0], along, a)
+            cd_l_alpha = (cranked_drag_on_reference(cfg, k_wb, factors[0], along, a + h)
+                          - cranked_drag_on_reference(cfg, k_wb, factors[0], along, a - h)) / (2 * h)
+            k_own = factors[0]  # the rotary derivatives take CDRAG's polar, its lift times K_W(B) (the WING arrays)
     if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
         h = 1e-4

@@ -34,11 +34,13 @@ from app.aerodynamics.pitch import (
     wake_geometry,
     wing_lift_table,
 )
-from app.aerodynamics.planform import Panel, double_delta_lift
+from app.aerodynamics.planform import Panel, cranked_break, cranked_lift, double_delta_lift
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.surface_lift import tail_lift_curve
 from app.aerodynamics.wing_lift import (
     ARCL_DEFAULT,
+    CRANKED_LINEAR_NOTE,
+    CRANKED_NOTE,
     DOUBLE_DELTA_NOTE,
     PanelSection,
     local_slope,
@@ -248,10 +250,8 @@ def _wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float,
         shifted = k_sum * dd(schedule - shift) + nose
         return _along(rd, cfg, mach, schedule, alphas_rad, (shifted, k_sum * dd(schedule) + nose, shifted), first,
                       tuple(float(x) for x in dd(np.radians(cfg.schedule))), None, dd)
-    if cfg.wing.planform_type != 1:
-        rd.notes.append("CL linear in α: DATCOM's lift along α of a cranked planform (TYPE=3) is not written "
-                        "(4.1.3.3/4.1.3.4 are for straight-tapered wings)")
-        return None
+    if cfg.wing.planform_type == 3:
+        return _cranked_along(rd, cfg, mach, wb, alphas_rad, t)
     e = cfg.wing.exposed()
     clmax = rd.array("WGSCHR", "CLMAX")
     deltay, xovc = rd.raw("WGSCHR", "DELTAY"), rd.raw("WGSCHR", "XOVC")
@@ -313,6 +313,34 @@ def _along(rd: NamelistReader, cfg: Layout, mach: float, schedule: np.ndarray, a
     return Along(tuple(float(lift[j]) for j in at), local_slope(schedule, lift, first)[at], exposed, stall_deg, curve,
                  tuple(float(curves[1][j]) for j in at), local_slope(schedule, curves[1], first)[at],
                  tuple(float(curves[2][j]) for j in at))
+
+
+def _cranked_along(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
+                   t: Tables) -> Along | None:
+    """The lift along α of a cranked (TYPE=3, planform.cranked_lift) wing by 4.1.3.3's method for it, no stall,
+    times K_W(B) + K_B(W) with the nose's linear lift from α = 0 (4.2.1.1) and the body's cross-flow (``_along``);
+    None, noted, for a cranked wing whose break figure 4.1.3.3-57 has no positive angle for."""
+    e, beta = cfg.wing.exposed(), m.prandtl_glauert_beta(mach)
+    try:
+        brk = cranked_break(e)
+    except ValueError:
+        rd.notes.append(CRANKED_LINEAR_NOTE + " (its inboard panel is not swept back)")
+        return None
+    if brk < 0.0:
+        rd.notes.append(CRANKED_LINEAR_NOTE + f" (figure 4.1.3.3-57 carried to the inboard panel's cot Λ_LE as "
+                        f"DATCOM does gives a break at {brk:.0f}°, and the program's C_L then not nil at zero "
+                        "angle)")
+        return None
+
+    def lift(a: np.ndarray) -> np.ndarray:  # the exposed panels' on S_ref, at the wing's chord plane α + ALIW
+        return cranked_lift(e, beta, wb.exposed, a + cfg.incidences[0])
+
+    schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
+    curve = k_sum * lift(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
+    rd.notes.append(CRANKED_NOTE)
+    first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
+    return _along(rd, cfg, mach, schedule, alphas_rad, (curve, curve, curve), first,
+                  tuple(float(x) for x in lift(np.radians(cfg.schedule))), None, lift)
 
 
 def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float,

@@ -5,6 +5,7 @@ of app/aerodynamics/vortex.py) against closed forms and the component drags real
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -167,11 +168,13 @@ def test_the_tails_polar_against_datcom(family: str, deck: str, within: float) -
     printed for generated decks kept with its print: the canard configuration whose main wing carries most of the
     lift (−62 % at α = 8° with its C_D0 alone), one whose main wing's camber (α0,H = −3.6°) puts its reading below
     the α schedule, on the table's line carried on (+30 % at α = −2° read as a parabola), and a wing-body-tail, at
-    every printed α of −2…8°."""
+    every printed α of −2…8°, within ``within`` of DATCOM's value and half its last printed digit (C_D is printed to
+    three decimals: 0.013 is 0.0125…0.0135, ±4 % of itself)."""
     inp = acc.RUNS / family / f"{deck}.inp"
     (result,) = acc.compare_print(family, deck, acc.read_text(inp.with_suffix(".out")), inp.read_text())
     points = [p for p in result.points if p.name == "CD"]
-    assert points and all(abs(p.error) <= within for p in points), [(p.alpha_deg, p.error) for p in points]
+    assert points and all(p.ours is not None and abs(p.ours - p.datcom) <= within * abs(p.datcom) + 0.0005
+                          for p in points), [(p.alpha_deg, p.error) for p in points]
 
 
 def test_a_double_deltas_rotary_polar_takes_its_lift_curves_zero() -> None:
@@ -219,3 +222,14 @@ def test_the_skin_friction_is_held_at_the_roughness_cut_off() -> None:
     assert drag.skin_friction(min(2.0121e7 * 11.4, cutoff), 0.2) == pytest.approx(0.223e-2, rel=0.015)
     assert drag.deck_roughness(NamelistReader({}, "FT")) == pytest.approx(1.6e-4 * 0.0254)
     assert drag.deck_roughness(NamelistReader({"OPTINS": {"ROUGFC": 0.05}}, "M")) == pytest.approx(0.05 * 0.01)
+
+
+def test_an_a_modified_six_series_section_is_read_for_its_thickness() -> None:
+    """The A-modified six-series sections of the generated wing-08 and wing-14 (NACA 65A006, 64A010): the
+    thickness DATCOM prints for them ("MAXIMUM AIRFOIL THICKNESS = 0.06000 / 0.10000 FRACTION CHORD"), its maximum
+    aft of 0.3 of the chord (4.1.5.1's L = 1.2)."""
+    for name, designation in (("wing-08", "65A006"), ("wing-14", "64A010")):
+        text = (Path(__file__).parent / "data" / "datcom-runs" / "wing" / f"{name}.out").read_text()
+        printed = float(text.split("MAXIMUM AIRFOIL THICKNESS =")[1].split()[0])
+        t_over_c, x_t = thickness(designation) or (0.0, 0.0)
+        assert t_over_c == pytest.approx(printed, abs=1e-9) and x_t >= 0.3
