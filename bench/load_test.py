@@ -173,15 +173,17 @@ async def user(conn: Conn, stop: float, budget: list[int], stats: dict[str, list
 
 
 async def load(base: str, users: int, duration: float, max_requests: int, mix: tuple[float, float, float],
-               done: threading.Event | None = None, split: Split | None = None,
+               done: threading.Event | None = None, split: Split | None = None, conns: list[Conn] | None = None,
                ) -> tuple[dict[str, list[float]], dict[str, int], float]:
     """``users`` closed-loop clients for ``duration`` s (or until ``done`` is set); ``split``: filled with how
-    many of their connections each web worker held at the end."""
+    many of their connections each web worker held at the end. ``conns``: the clients' connections, kept open
+    for the caller's next phase (else new ones, closed at the end)."""
     stats: dict[str, list[float]] = {k: [] for k in ("curves", "interpolate", "modes", "root-locus")}
     errors = dict.fromkeys(stats, 0)
     budget = [max_requests]
     host, port = base.removeprefix("http://").split(":")
-    conns = [Conn(host, int(port)) for _ in range(users)]
+    keep = conns is not None
+    conns = conns if conns is not None else [Conn(host, int(port)) for _ in range(users)]
     t0 = time.perf_counter()
     stop = t0 + duration
     await asyncio.gather(*(user(c, stop, budget, stats, errors, random.Random(i), mix, done)
@@ -189,7 +191,7 @@ async def load(base: str, users: int, duration: float, max_requests: int, mix: t
     elapsed = time.perf_counter() - t0
     if split is not None:
         split.count(conns)
-    for c in conns:
+    for c in conns if not keep else ():
         if c.writer is not None:
             c.writer.close()
     return stats, errors, elapsed
@@ -354,38 +356,52 @@ def _uploads(spool: Path, seen: set[int], done: threading.Event) -> None:
 def reads_during_ingest(base: str, key: str, csv: Path, args: argparse.Namespace, server_pid: int,
                         spool: Path) -> None:
     """Uncached curve queries for ``--duration`` s alone, then for as long as a ``--rows`` ingest runs (at most
-    ``--duration`` s): throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8× and ≤ 1.5×), and how
-    the clients' connections fell over the workers in each phase."""
+    ``--duration`` s): throughput and p99 during the ingest as ratios to alone (goal ≥ 0.8× and ≤ 1.5×). Both phases
+    run on the same keep-alive connections, so the clients fall over the workers alike in both (with a connection
+    each, the kernel's SO_REUSEPORT hash puts 8 clients 6 + 2 or worse about a third of the time, and a phase on new
+    connections compared a 4 + 4 split with a 6 + 2: docs/benchmarks_history.md, session 22); the split is printed."""
     mix = MIXES["curves"]
-    port = int(base.rsplit(":", 1)[1])
-    split0, split1 = Split(server_pid, port), Split(server_pid, port)
-    load0 = load_average()
-    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix, split=split0))
-    rate0, p99_0 = _summary(stats, elapsed)
-    print(f"phase reads, alone: {rate0:7.1f} uncached curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  "
-          f"p99 {p99_0:6.1f} ms  errors {errors['curves']}; connections per worker {split0.text()}; {load0}")
+    host, port = base.removeprefix("http://").split(":")
+    split0, split1 = Split(server_pid, int(port)), Split(server_pid, int(port))
     done, result, upload_on = threading.Event(), {}, set[int]()
 
     def background() -> None:
         result["s"], result["code"] = ingest(base, key, csv)
         done.set()
 
-    t = threading.Thread(target=background)
-    watcher = threading.Thread(target=_uploads, args=(spool, upload_on, done), daemon=True)
-    load1 = load_average()
-    t.start()
-    watcher.start()
-    time.sleep(0.5)  # the upload under way: the ingest's own work is what is measured against
-    stats, errors, elapsed = asyncio.run(load(base, args.users, args.duration, args.max_requests, mix, done, split1))
-    t.join()
-    rate1, p99_1 = _summary(stats, elapsed)
-    print(f"phase reads, during the ingest ({elapsed:.1f} s of it; the ingest took {result['s']:.1f} s, "
-          f"HTTP {int(result['code'])}): {rate1:7.1f} curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  "
-          f"p99 {p99_1:6.1f} ms  errors {errors['curves']}; connections per worker {split1.text(upload_on)} "
-          f"(* the upload's worker); {load1}")
+    async def phases() -> tuple[tuple[dict[str, list[float]], dict[str, int], float], ...]:
+        conns = [Conn(host, int(port)) for _ in range(args.users)]
+        alone = await load(base, args.users, args.duration, args.max_requests, mix, split=split0, conns=conns)
+        print(f"phase reads, alone: {_phase_text(alone)}; connections per worker {split0.text()}; "
+              f"{load_average()}", flush=True)
+        threading.Thread(target=background).start()
+        threading.Thread(target=_uploads, args=(spool, upload_on, done), daemon=True).start()
+        await asyncio.sleep(0.5)  # the upload under way: the ingest's own work is what is measured against
+        during = await load(base, args.users, args.duration, args.max_requests, mix, done, split1, conns)
+        for c in conns:
+            if c.writer is not None:
+                c.writer.close()
+        return alone, during
+
+    load0 = load_average()
+    alone, during = asyncio.run(phases())
+    while not done.wait(0.1):
+        pass
+    rate0, p99_0 = _summary(alone[0], alone[2])
+    rate1, p99_1 = _summary(during[0], during[2])
+    print(f"phase reads, during the ingest ({during[2]:.1f} s of it; the ingest took {result['s']:.1f} s, "
+          f"HTTP {int(result['code'])}): {_phase_text(during)}; connections per worker {split1.text(upload_on)} "
+          f"(* the upload's worker); {load0} before the first phase")
     r, q = rate1 / rate0, p99_1 / p99_0
     print(f"  throughput {r:.2f}x alone (goal >= 0.8: {'met' if r >= 0.8 else 'NOT met'}), p99 {q:.2f}x alone "
           f"(goal <= 1.5: {'met' if q <= 1.5 else 'NOT met'}); {load_average()} at the end")
+
+
+def _phase_text(phase: tuple[dict[str, list[float]], dict[str, int], float]) -> str:
+    stats, errors, elapsed = phase
+    rate, p99 = _summary(stats, elapsed)
+    return (f"{rate:7.1f} uncached curves/s  p50 {np.percentile(stats['curves'], 50):6.1f} ms  p99 {p99:6.1f} ms  "
+            f"errors {errors['curves']}")
 
 
 def main() -> None:
