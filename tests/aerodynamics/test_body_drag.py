@@ -9,10 +9,9 @@ import math
 import pytest
 
 from app.aerodynamics.drag import body_zero_lift_drag
-from app.aerodynamics.estimate import estimate
-from app.configurations.deck import parse_deck
 from app.formats import datcom
-from tests.helpers.datcom_accuracy import RUNS, _reynolds
+from tests.helpers.datcom_accuracy import RUNS
+from tests.helpers.kept_runs import estimate_run
 
 
 def test_a_pointed_body_keeps_the_base_drag_of_03_of_its_section() -> None:
@@ -29,10 +28,7 @@ def test_a_pointed_body_keeps_the_base_drag_of_03_of_its_section() -> None:
 @pytest.mark.parametrize("name", ["body-01", "body-03", "body-08", "body-12", "body-18", "body-24"])
 def test_a_body_alones_drag_against_datcom(name: str) -> None:
     """C_D at every printed α of −2…8° and every Mach within 5 % (C_D printed to three places: 0.018 is ±3 %)."""
-    case = parse_deck((RUNS / "body" / f"{name}.inp").read_text()).cases[0]
-    raw = case.namelists["FLTCON"]["MACH"]
-    machs = tuple(float(m) for m in (raw if isinstance(raw, tuple) else (raw,)))
-    e = estimate(case.namelists, case.dim, machs=machs, reynolds_per_m=_reynolds(case, machs))
+    e = estimate_run(RUNS / "body" / f"{name}.inp")
     checked = 0
     for block in datcom.parse((RUNS / "body" / f"{name}.out").read_text()).blocks:
         if block.table.kind != "static":

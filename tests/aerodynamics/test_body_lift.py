@@ -21,7 +21,8 @@ from app.configurations.deck import parse_deck
 from app.formats import datcom
 from app.units import RAD_TO_DEG
 from tests.helpers.datcom import cases, printed
-from tests.helpers.datcom_accuracy import RUNS, _reynolds
+from tests.helpers.datcom_accuracy import RUNS
+from tests.helpers.kept_runs import estimate_run
 
 
 def test_the_cross_flow_charts_at_their_tabulated_points() -> None:
@@ -57,10 +58,7 @@ def test_a_body_alones_slopes_along_alpha_against_datcom(name: str) -> None:
     these bodies), C_mα within 2 % (its linear term 4.2.2.1's with the program's numerical ∫ x dS/dx: with the
     outline's exact one it was up to 3.3 % off here, 6.4 % on body-06), and C_Yβ = −C_Lα, C_nβ = −C_mα c̄/b, C_lβ
     and C_lr nil, as DATCOM prints them; the linear slopes alone missed C_Lα by up to 27 % (body-18 at 8°)."""
-    case = parse_deck((RUNS / "body" / f"{name}.inp").read_text()).cases[0]
-    raw = case.namelists["FLTCON"]["MACH"]
-    machs = tuple(float(m) for m in (raw if isinstance(raw, tuple) else (raw,)))
-    e = estimate(case.namelists, case.dim, machs=machs, reynolds_per_m=_reynolds(case, machs))
+    e = estimate_run(RUNS / "body" / f"{name}.inp")
     checked = 0
     for block in datcom.parse((RUNS / "body" / f"{name}.out").read_text()).blocks:
         if block.table.kind != "static":

@@ -8,7 +8,6 @@ generated wing and wing-body decks, and wing-14's print, whose C_L the program b
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
@@ -16,63 +15,20 @@ import pytest
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.drag import cranked_drag_increment, cranked_span_efficiency, cranked_suction
-from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Panel, cranked_break, cranked_lift, cranked_methods_apply
-from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape
-from app.configurations.deck import parse_deck
-from app.formats import datcom
 from app.units import FT, RAD_TO_DEG
-from tests.helpers.datcom_accuracy import _reynolds
+from tests.helpers.kept_runs import deck_wing, dump_blocks, estimate_run, printed_column
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs"
 DUMP = RUNS / "latstat" / "wing01_cranked_dump.out"
-_ARRAY = re.compile(r"\b(A|WING)\(\s*(\d+)\)=\s*(-?[\d.]+E[+-]\d+)")
-
-
-def _dumps(path: Path, array: str) -> list[dict[int, float]]:
-    """Each DUMP block of ``array`` (A, WING) in a print file, in order: index → value."""
-    blocks: list[dict[int, float]] = []
-    current: dict[int, float] = {}
-    for line in path.read_text().splitlines():
-        found = [(int(i), float(v)) for name, i, v in _ARRAY.findall(line) if name == array]
-        if found:
-            current.update(found)
-        elif current:
-            blocks.append(current)
-            current = {}
-    return blocks
-
-
-def _wing(path: Path) -> tuple[Panel, dict[str, object]]:
-    case = parse_deck(path.read_text()).cases[0]
-    return NamelistReader(case.namelists, case.dim).panel("WGPLNF", "XW", "ZW"), case.namelists
-
-
-def _estimate(path: Path):  # type: ignore[no-untyped-def]
-    case = parse_deck(path.read_text()).cases[0]
-    raw = case.namelists["FLTCON"]["MACH"]
-    machs = tuple(float(x) for x in (raw if isinstance(raw, tuple) else (raw,)))  # type: ignore[arg-type]
-    return estimate(case.namelists, case.dim, machs=machs, naca={c.surface: c.designation for c in case.naca},
-                    reynolds_per_m=_reynolds(case, machs))
-
-
-def _printed(path: Path, column: str) -> dict[tuple[float, float], float]:
-    """(Mach, α) → the printed ``column`` of the deck's print (a derivative per radian)."""
-    out = {}
-    for b in datcom.parse(path.read_text()).blocks:
-        per = RAD_TO_DEG if b.table.per == "deg" and column not in ("CL", "CD", "CM") else 1.0
-        for a, v in zip(b.table.alpha_deg, b.table.columns.get(column, ()), strict=False):
-            if v is not None:
-                out[(round(b.condition.mach, 4), a)] = v * per
-    return out
 
 
 def test_the_break_is_figure_57_carried_along_its_parabola() -> None:
     """Figure 4.1.3.3-57 at cot Λ_LE,i: on the figure (wing-20, Λ_LE,i = 47.78°: 5.76°) and beyond it as TBFUNX
     continues it, along the parabola through its last three points (wing-01, 32.03°: 0.22°; wing-14, 12.67°: −73°);
     an inboard panel not swept back has none."""
-    breaks = {name: cranked_break(_wing(RUNS / "wing" / f"{name}.inp")[0].exposed())
+    breaks = {name: cranked_break(deck_wing(RUNS / "wing" / f"{name}.inp")[0].exposed())
               for name in ("wing-01", "wing-14", "wing-20")}
     cot = 1.0 / math.tan(math.radians(47.78))
     assert breaks["wing-20"] == pytest.approx(5.8 + (cot - 0.9) / 0.1 * (5.3 - 5.8), rel=1e-9)
@@ -90,9 +46,9 @@ def test_the_cranked_lift_is_datcoms() -> None:
     """4.1.3.3's cranked-wing lift (LIFTCF): wing-01's C_L at each α of −2…8° (the wing at α + ALIW = α + 2°; the
     section's zero lift not used) from DATCOM's own 4.1.3.2 slope WING(101), against WING(21)…WING(31) to 1e-4 at
     each of its three Mach numbers: straight to the break at 0.22°, then figure 4.1.3.3-56's curve."""
-    wing, namelists = _wing(DUMP.with_suffix(".inp"))
+    wing, namelists = deck_wing(DUMP.with_suffix(".inp"))
     schedule = np.array(namelists["FLTCON"]["ALSCHD"])  # type: ignore[arg-type]
-    for block, mach in zip(_dumps(DUMP, "WING"), (0.29, 0.34, 0.48), strict=True):
+    for block, mach in zip(dump_blocks(DUMP, "WING"), (0.29, 0.34, 0.48), strict=True):
         lift = cranked_lift(wing.exposed(), m.prandtl_glauert_beta(mach), block[101] * RAD_TO_DEG,
                             np.radians(schedule + 2.0))
         for j, cl in enumerate(lift):
@@ -105,15 +61,15 @@ def test_the_program_builds_wing_14s_lift_on_its_negative_break() -> None:
     printed first C_Lα (DATCOM prints 4.1.3.2's slope there). The estimate does not take it: it keeps the
     straight-tapered equivalent's linear lift (nil at zero angle), noted."""
     path = RUNS / "wing" / "wing-14"
-    wing, _ = _wing(path.with_suffix(".inp"))
+    wing, _ = deck_wing(path.with_suffix(".inp"))
     assert not cranked_methods_apply(wing)
-    cla, cl = _printed(path.with_suffix(".out"), "CLA"), _printed(path.with_suffix(".out"), "CL")
+    cla, cl = printed_column(path.with_suffix(".out"), "CLA"), printed_column(path.with_suffix(".out"), "CL")
     alphas = sorted(a for (_, a) in cl)
     lift = cranked_lift(wing.exposed(), m.prandtl_glauert_beta(0.42), cla[(0.42, -2.0)], np.radians(np.array(alphas)
                                                                                                       + 2.0))
     for a, ours in zip(alphas, lift, strict=True):
         assert ours == pytest.approx(cl[(0.42, a)], abs=2e-3), a
-    e = _estimate(path.with_suffix(".inp"))
+    e = estimate_run(path.with_suffix(".inp"))
     assert abs(e.values["CL"][0][e.alphas_deg.index(-2.0)]) < 1e-9
     assert any("break at -73°" in n for n in e.notes)
 
@@ -123,10 +79,10 @@ def test_the_cranked_drag_due_to_lift_is_datcoms() -> None:
     first α) at each α and Mach to 2e-6, from its C_L WING(21...) and slope WING(101): C_L²/(π A e) with e of R',
     the two panels' suction parameters (each at its own MAC's leading-edge Reynolds number, A(129) per foot), and
     figure 4.1.5.2-54's increment; A(7) the aspect ratio."""
-    wing, _ = _wing(DUMP.with_suffix(".inp"))
+    wing, _ = deck_wing(DUMP.with_suffix(".inp"))
     e = wing.exposed()
     radius = section_shape("23018").le_radius  # type: ignore[union-attr]
-    for a, block, mach in zip(_dumps(DUMP, "A")[::2], _dumps(DUMP, "WING"), (0.29, 0.34, 0.48), strict=False):
+    for a, block, mach in zip(dump_blocks(DUMP, "A")[::2], dump_blocks(DUMP, "WING"), (0.29, 0.34, 0.48), strict=False):
         assert e.aspect == pytest.approx(a[7], rel=2e-5)
         suction = cranked_suction(e, mach, a[129] / FT, (radius, radius))
         efficiency = cranked_span_efficiency(block[101] * RAD_TO_DEG * a[4] * FT ** 2 / e.area * 129.5 / a[4],
@@ -146,16 +102,16 @@ def test_a_generated_cranked_wing_is_datcoms(name: str) -> None:
     lift (C_D over its value at zero lift, α = −2°) within 5 % or 0.001 (C_D printed to three digits; the C_D0 is
     the house's skin friction, 5-14 % under the program's here)."""
     path = RUNS / "wing" / name
-    e = _estimate(path.with_suffix(".inp"))
+    e = estimate_run(path.with_suffix(".inp"))
     out = path.with_suffix(".out")
     for column, key, tol in (("CL", "CL", {"abs": 1e-3}), ("CLA", "CL_alpha", {"rel": 0.005}),
                              ("CLB", "Cl_beta", {"rel": 0.005}), ("CLP", "Cl_p", {"rel": 0.02}),
                              ("CLR", "Cl_r", {"rel": 0.01})):
-        for (mach, alpha), value in _printed(out, column).items():
+        for (mach, alpha), value in printed_column(out, column).items():
             if -2.0 <= alpha <= 8.0 and abs(value) > 1e-9:
                 ours = e.values[key][e.machs.index(mach)][e.alphas_deg.index(alpha)]
                 assert ours == pytest.approx(value, **tol), (column, mach, alpha)
-    drag = _printed(out, "CD")
+    drag = printed_column(out, "CD")
     for (mach, alpha), value in drag.items():  # the drag due to lift: over the C_D at α = −2° (zero lift)
         if -2.0 <= alpha <= 8.0:
             row = e.values["CD"][e.machs.index(mach)]
@@ -169,10 +125,10 @@ def test_a_cranked_wing_on_a_body_lifts_and_rolls_as_datcom_prints() -> None:
     5 % at each α of −2…8° and Mach (the rotary derivatives on the inboard panel's quarter-chord sweep, 59.4°, as
     SUBRYW takes WTGEOM's A(64), and on the cranked wing's polar over the α schedule)."""
     path = RUNS / "wing-body" / "wing-body-06"
-    e = _estimate(path.with_suffix(".inp"))
+    e = estimate_run(path.with_suffix(".inp"))
     out = path.with_suffix(".out")
     for column, key, tol in (("CL", "CL", {"abs": 0.032}), ("CLP", "Cl_p", {"rel": 0.05})):
-        for (mach, alpha), value in _printed(out, column).items():
+        for (mach, alpha), value in printed_column(out, column).items():
             if -2.0 <= alpha <= 8.0:
                 ours = e.values[key][e.machs.index(mach)][e.alphas_deg.index(alpha)]
                 assert ours == pytest.approx(value, **tol), (column, mach, alpha)

@@ -7,7 +7,6 @@ WING, and the kept prints of the generated wing and wing-body decks."""
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
@@ -16,54 +15,12 @@ import pytest
 from app.aerodynamics import methods as m
 from app.aerodynamics.drag import double_delta_drag
 from app.aerodynamics.estimate import estimate
-from app.aerodynamics.planform import Panel, double_delta_lift
-from app.aerodynamics.reader import NamelistReader
-from app.configurations.deck import parse_deck
-from app.formats import datcom
+from app.aerodynamics.planform import double_delta_lift
 from app.units import FT, RAD_TO_DEG
 from tests.helpers.datcom import cases, printed
-from tests.helpers.datcom_accuracy import _reynolds
+from tests.helpers.kept_runs import deck_wing, dump_blocks, estimate_run, printed_column
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs"
-_ARRAY = re.compile(r"\b(A|WING|WB)\(\s*(\d+)\)=\s*(-?[\d.]+E[+-]\d+)")
-
-
-def _dumps(path: Path, array: str) -> list[dict[int, float]]:
-    """Each DUMP block of ``array`` (A, WING, WB) in a print file, in order: index → value."""
-    blocks: list[dict[int, float]] = []
-    current: dict[int, float] = {}
-    for line in path.read_text().splitlines():
-        found = [(int(i), float(v)) for name, i, v in _ARRAY.findall(line) if name == array]
-        if found:
-            current.update(found)
-        elif current:
-            blocks.append(current)
-            current = {}
-    return blocks
-
-
-def _deck(path: Path) -> tuple[Panel, dict[str, object]]:
-    case = parse_deck(path.read_text()).cases[0]
-    return NamelistReader(case.namelists, case.dim).panel("WGPLNF", "XW", "ZW"), case.namelists
-
-
-def _estimate(path: Path):  # type: ignore[no-untyped-def]
-    case = parse_deck(path.read_text()).cases[0]
-    raw = case.namelists["FLTCON"]["MACH"]
-    machs = tuple(float(x) for x in (raw if isinstance(raw, tuple) else (raw,)))  # type: ignore[arg-type]
-    return estimate(case.namelists, case.dim, machs=machs, naca={c.surface: c.designation for c in case.naca},
-                    reynolds_per_m=_reynolds(case, machs))
-
-
-def _printed(path: Path, column: str) -> dict[tuple[float, float], float]:
-    """(Mach, α) → the printed ``column`` of the deck's print (a derivative per radian)."""
-    out = {}
-    for b in datcom.parse(path.read_text()).blocks:
-        per = RAD_TO_DEG if b.table.per == "deg" and column not in ("CL", "CD", "CM") else 1.0
-        for a, v in zip(b.table.alpha_deg, b.table.columns.get(column, ()), strict=False):
-            if v is not None:
-                out[(round(b.condition.mach, 4), a)] = v * per
-    return out
 
 
 DUMP = RUNS / "planform" / "wing-body-09-dump.out"
@@ -73,8 +30,8 @@ def test_the_double_deltas_inboard_panel_is_datcoms() -> None:
     """What the method takes of the planform, as WTGEOM's DUMP A prints it for wing-body-09's exposed wing: the
     inboard panel's exposed span A(23), its aspect ratio A(5) = 4 A(23)/(c_r + c_b), its tan Λ_LE A(62), the body
     side's chord A(10), the exposed area A(3) and aspect ratio A(7)."""
-    a = _dumps(DUMP, "A")[0]
-    wing, _ = _deck(RUNS / "planform" / "wing-body-09-dump.inp")
+    a = dump_blocks(DUMP, "A")[0]
+    wing, _ = deck_wing(RUNS / "planform" / "wing-body-09-dump.inp")
     e = wing.exposed()
     assert wing.planform_type == 2 and e.crank is not None
     got = {23: e.crank.y / FT, 5: 4.0 * e.crank.y / (e.root_chord + e.crank.chord), 62: e.panel_tan_sweeps(0.0)[0],
@@ -89,14 +46,14 @@ def test_the_double_delta_lift_is_datcoms(block: int, mach: float) -> None:
     the wing at α + ALIW = α + 1°) from DATCOM's own 4.1.3.2 slope WING(101), against WING(21)…WING(31) to 1e-4
     (figure 4.1.3.3-56's solid curves at β tan Λ_LE,i = 1.45, odd in α); and the estimate's 4.1.3.2 slope of the
     exposed panels against WING(101) within 0.5 %."""
-    wing_dump = _dumps(DUMP, "WING")[block]
-    wing, namelists = _deck(RUNS / "planform" / "wing-body-09-dump.inp")
+    wing_dump = dump_blocks(DUMP, "WING")[block]
+    wing, namelists = deck_wing(RUNS / "planform" / "wing-body-09-dump.inp")
     schedule = np.array(namelists["FLTCON"]["ALSCHD"])  # type: ignore[arg-type]
     slope = wing_dump[101] * RAD_TO_DEG  # [1/rad] on SREF
     lift = double_delta_lift(wing.exposed(), m.prandtl_glauert_beta(mach), slope, np.radians(schedule + 1.0))
     for j, cl in enumerate(lift):
         assert cl == pytest.approx(wing_dump[21 + j], rel=1e-4, abs=1e-7), schedule[j]
-    ours = _estimate(RUNS / "planform" / "wing-body-09-dump.inp").parts["CLa_W_exposed"][block]
+    ours = estimate_run(RUNS / "planform" / "wing-body-09-dump.inp").parts["CLa_W_exposed"][block]
     assert ours == pytest.approx(slope, rel=0.005)
 
 
@@ -120,11 +77,11 @@ def test_a_generated_double_delta_wing_is_datcoms() -> None:
     α = −2°) at Mach 0.27 and 0.3: C_L to the printed digits and C_Lα within 0.5 % at each α of −2…8°, and C_D
     = C_D0 + 0.95 C_L tan(α + 2°) within 5 %."""
     path = RUNS / "wing" / "wing-04"
-    e = _estimate(path.with_suffix(".inp"))
+    e = estimate_run(path.with_suffix(".inp"))
     out = path.with_suffix(".out")
     for column, name, tol in (("CL", "CL", {"abs": 6e-4}), ("CLA", "CL_alpha", {"rel": 0.005}),
                               ("CD", "CD", {"rel": 0.05})):
-        for (mach, alpha), value in _printed(out, column).items():
+        for (mach, alpha), value in printed_column(out, column).items():
             if -2.0 <= alpha <= 8.0:
                 ours = e.values[name][e.machs.index(mach)][e.alphas_deg.index(alpha)]
                 assert ours == pytest.approx(value, **tol), (column, mach, alpha)
@@ -144,10 +101,10 @@ def test_a_double_delta_on_a_body_lifts_as_datcom_prints() -> None:
     each α of −6…8° at Mach 0.23 and 0.51 (K_W(B) + K_B(W) times the exposed wing's double-delta lift with the
     nose's, the slope at every α, the first too, that of the wing-body's C_L table as WBAERO takes it)."""
     path = RUNS / "wing-body" / "wing-body-10"
-    e = _estimate(path.with_suffix(".inp"))
+    e = estimate_run(path.with_suffix(".inp"))
     out = path.with_suffix(".out")
     for column, name, tol in (("CL", "CL", {"abs": 0.01}), ("CLA", "CL_alpha", {"rel": 0.02})):
-        for (mach, alpha), value in _printed(out, column).items():
+        for (mach, alpha), value in printed_column(out, column).items():
             if -6.0 <= alpha <= 8.0:
                 ours = e.values[name][e.machs.index(mach)][e.alphas_deg.index(alpha)]
                 assert ours == pytest.approx(value, **tol), (column, mach, alpha)
