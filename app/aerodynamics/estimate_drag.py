@@ -33,7 +33,7 @@ from app.aerodynamics.drag import (
     zero_lift_drag,
 )
 from app.aerodynamics.estimate_layout import Layout, Tables
-from app.aerodynamics.estimate_longitudinal import Along
+from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Panel, cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader

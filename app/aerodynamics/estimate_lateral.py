@@ -20,7 +20,7 @@ from app.aerodynamics.buildup import PanelsOnBody, fin_arms
 from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
-from app.aerodynamics.estimate_longitudinal import Along
+from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader

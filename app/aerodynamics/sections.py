@@ -100,11 +100,9 @@ def zero_lift_moment(designation: str, series: str | None = None) -> float | Non
 
 
 def thickness(designation: str, series: str | None = None) -> tuple[float, float] | None:
-    """(t/c, x_t/c) of the NACA section: the last two digits are the thickness in per cent of the chord; the
-    maximum thickness lies at 0.3 of the chord on four- and five-digit sections and aft of it on six-series ones,
-    the A-modified (64A010) among them, at COORD6's station by the series (``SIX_SERIES_THICKNESS``; 0.35-0.45: what
-    DATCOM 4.1.5.1's form factor needs to know is only that it is aft of 0.3). None when the designation is not
-    read."""
+    """(t/c, x_t/c) of the NACA section: the last two digits are the thickness in % chord; the maximum thickness at
+    0.3 of the chord on four- and five-digit sections, on six-series ones (the A-modified 64A010 too) COORD6's
+    station by the series (``SIX_SERIES_THICKNESS``, 0.35-0.45). None when the designation is not read."""
     series = series or series_of(designation)
     if series in ("4", "5") and re.fullmatch(r"\d{4,5}(-\d+)?", designation):
         return int(designation.split("-")[0][-2:]) / 100.0, 0.3
