@@ -167,11 +167,8 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
                       tuple(float(x) for x in table_slope_ratio(alpha, cl)) if table else None, table)
     t.part("dCD/CL2_wing_polar", k_i * cfg.ref.s_ref / wing.area)  # the polar's drag due to lift, C_D and C_L on S
     t.part("CD0_wing_polar", (cd0 or 0.0) * wing.area / cfg.ref.s_ref)  # its C_D0, on S
-    e = wing.exposed()
-    # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
-    geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,
-                            math.degrees(cfg.at_zero_w.twist), _centre_ahead_at_mach_zero(cfg, i),
-                            _chart_sweep(wing))
+    geometry = WingGeometry(wing, wing.z - cfg.ref.z_cg, cfg.dihedral, math.degrees(cfg.at_zero_w.twist),
+                            _centre_ahead_at_mach_zero(cfg, i), _chart_sweep(wing))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
     f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
     tail = _tail_roll_damping(cfg, i, mach)

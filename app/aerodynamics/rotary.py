@@ -215,16 +215,16 @@ def _extrapolated(x: float, xs: tuple[float, ...], ys: tuple[float, ...]) -> flo
 
 @dataclass(frozen=True)
 class WingGeometry:
-    """What the wing's rotary methods read of it: the theoretical planform and its exposed panels, the moment
-    centre ahead of the aerodynamic centre x̄ [c̄ of the exposed panels, DATCOM's XBOCB], the height of the wing's
-    root above the moment centre z [m] (DATCOM's ZW − ZCG), dihedral [rad] and linear twist θ [deg] (TWISTA)."""
+    """What the wing's rotary methods read of it: the theoretical planform and its exposed panels, the height of the
+    wing's root above the moment centre z [m] (DATCOM's ZW − ZCG), dihedral [rad], linear twist θ [deg] (TWISTA),
+    the moment centre ahead of the aerodynamic centre x̄ [c̄ of the exposed panels] that (C_np/C_L) and 7.1.3.3's
+    charts take (SUBRYW's one XBOCB = −DYN(21) c̄/c̄_e, datcom.f line 29807) and the sweep of those charts."""
 
     wing: Panel
-    xbar: float
     z: float
     dihedral: float
     twist_deg: float
-    xbar_ac: float  # 7.1.3.3's x̄ [c̄ of the exposed panels]: ahead of the aerodynamic centre at M = 0 (XBOCB)
+    xbar_ac: float  # x̄ of C_np and C_nr [c̄ of the exposed panels]: ahead of the aerodynamic centre at M = 0 (XBOCB)
     sweep_charts: float  # 7.1.3.3's quarter-chord sweep [rad] (A(64): a cranked wing's inboard panel's)
 
 
@@ -259,8 +259,9 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     cyp_per_cl = side_force_per_lift(a, math.degrees(sweep), e.taper, mach)
     cyp_own = 3.0 * sg * (1.0 - 2.0 * zb * sg) * roll_damping_zero_lift + k * cyp_per_cl * cl
     parts["CYp/CL_wing"] = cyp_per_cl
-    # 7.1.2.3: C_np = −C_lp tan(α − α0)(1 − K) + K (C_np/C_L)_M C_L + (ΔC_np/θ) θ (C_lp as above)
-    cnp_per_cl = yaw_per_lift(a, sweep, g.xbar, mach)
+    # 7.1.2.3: C_np = −C_lp tan(α − α0)(1 − K) + K (C_np/C_L)_M C_L + (ΔC_np/θ) θ (C_lp as above), (C_np/C_L) at
+    # the same x̄ as C_nr's charts, SUBRYW's XBOCB (lines 29807, 29845-29846)
+    cnp_per_cl = yaw_per_lift(a, sweep, g.xbar_ac, mach)
     per_twist = chart("7.1.2.3-12_dCnp_dtheta")(e.taper, a, below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
     cnp_own = (k - 1.0) * clp_own * np.tan(alpha - polar.alpha_zero) + k * cnp_per_cl * cl + per_twist * g.twist_deg
     parts.update({"Cnp/CL_wing": cnp_per_cl, "dCnp/twist_wing": per_twist})

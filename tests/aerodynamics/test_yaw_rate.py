@@ -1,7 +1,8 @@
-"""The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py) against Digital DATCOM's own intermediate
-quantities: its DUMP DYN and DUMP WING of four generated decks (tests/aerodynamics/data/datcom-runs/rotary, README
-there), the charts' readings DYN(181) (the transfer value of figure 7.1.3.3-6), DYN(182) C_nr/C_L² and DYN(183)
-C_nr/C_D0, and the wing's drag polar WING(1…20), WING(21…40) at C_L and its C_D0 DYN(94), that SUBRYW takes."""
+"""The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py), and the x̄ C_np shares with it, against
+Digital DATCOM's own intermediate quantities: its DUMP DYN and DUMP WING of four generated decks
+(tests/aerodynamics/data/datcom-runs/rotary, README there), the charts' readings DYN(181) (the transfer value of
+figure 7.1.3.3-6), DYN(182) C_nr/C_L², DYN(183) C_nr/C_D0 and DYN(46) (C_np/C_L)_M, and the wing's drag polar
+WING(1…20), WING(21…40) at C_L and its C_D0 DYN(94), that SUBRYW takes."""
 
 from __future__ import annotations
 
@@ -52,6 +53,15 @@ def test_the_yaw_damping_charts_are_read_where_datcom_reads_them(stem: str) -> N
     dyn, _, e = _run(stem)
     for part, index in (("Cnr_transfer_wing", 181), ("Cnr/CL2_wing", 182), ("Cnr/CD0_wing", 183)):
         assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.005, abs=2e-5), part
+
+
+@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18"])
+def test_the_yaw_due_to_roll_takes_the_yaw_dampings_centre(stem: str) -> None:
+    """SUBRYW's (C_np/C_L)_M of 7.1.2.3 takes the same x̄ as 7.1.3.3's charts, its one XBOCB from DYN(21): within
+    0.1 % of the printed DYN(46) on all four (on the cranked wing-body-06, the quarter-MAC's x̄ put it 61 % off the
+    printed C_np)."""
+    dyn, _, e = _run(stem)
+    assert e.parts["Cnp/CL_wing"][0] == pytest.approx(dyn[46], rel=0.001)
 
 
 @pytest.mark.parametrize("stem", ["wing-body-05", "wing-body-18"])
