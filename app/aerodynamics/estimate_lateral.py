@@ -29,6 +29,7 @@ from app.aerodynamics.rotary import (
     WingGeometry,
     WingPolar,
     fin_rotary,
+    rotary_tan_sweep,
     table_slope_ratio,
     wing_rotary,
     zero_lift_roll_damping,
@@ -111,13 +112,10 @@ def _centre_ahead_at_mach_zero(cfg: Layout, i: int) -> float:
 
 
 def _chart_sweep(wing: Panel) -> float:
-    """The quarter-chord sweep [rad] SUBRYW reads 7.1.3.3's charts at (A(64)): the wing's, and of a cranked or
-    double-delta wing its inboard panel's (the program's planform routine keeps the inboard panel's sweep in
-    A(64), as its print of the inboard panels shows; datcom.f lines 1233-1235)."""
-    c = wing.crank
-    if c is None or wing.planform_type == 1:
-        return math.atan(wing.tan_sweep(0.25))
-    return math.atan((c.le + 0.25 * (c.chord - wing.root_chord)) / c.y)
+    """The quarter-chord sweep [rad] SUBRYW reads 7.1.3.3's charts at (A(64), ``rotary.rotary_tan_sweep``): the
+    wing's, and of a cranked or double-delta wing its inboard panel's (the program's planform routine keeps the
+    inboard panel's sweep in A(64), as its print of the inboard panels shows; datcom.f lines 1233-1235)."""
+    return math.atan(rotary_tan_sweep(wing))
 
 
 def _drag_due_to_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, alpha: np.ndarray, cl: np.ndarray,

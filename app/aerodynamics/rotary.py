@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart, columns
-from app.aerodynamics.planform import Panel, cranked_methods_apply
+from app.aerodynamics.planform import Panel
 
 
 @dataclass(frozen=True)
@@ -91,10 +91,13 @@ class Rotary:
 
 
 def rotary_tan_sweep(panel: Panel) -> float:
-    """tan Λ_c/4 the rotary derivatives take: of a cranked planform its methods apply to (TYPE 3,
-    ``planform.cranked_methods_apply``) its inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) (datcom.f
-    lines 29503-29506; CLRDER's C_lr takes the equivalent planform's, A(41)), else the planform's."""
-    return panel.panel_tan_sweeps(0.25)[0] if cranked_methods_apply(panel) else panel.tan_sweep(0.25)
+    """tan Λ_c/4 the rotary derivatives take: of a double-delta or cranked planform (TYPE 2, 3, two panels) its
+    inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) (datcom.f lines 29503-29506; WTGEOM keeps the
+    inboard panel's sweeps in A(58…81), the equivalent planform's in A(34…57), lines 49355-49368; CLRDER's C_lr takes
+    the equivalent planform's, A(41)), else the planform's (a straight-tapered wing with a break, TYPE 1: its
+    equivalent planform's, as the B-737's print bears out)."""
+    two_panel = panel.crank is not None and panel.planform_type != 1
+    return panel.panel_tan_sweeps(0.25)[0] if two_panel else panel.tan_sweep(0.25)
 
 
 def slope(alpha: np.ndarray, y: np.ndarray) -> np.ndarray:

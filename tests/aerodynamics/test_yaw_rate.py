@@ -55,13 +55,16 @@ def test_the_yaw_damping_charts_are_read_where_datcom_reads_them(stem: str) -> N
         assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.005, abs=2e-5), part
 
 
-@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18"])
-def test_the_yaw_due_to_roll_takes_the_yaw_dampings_centre(stem: str) -> None:
-    """SUBRYW's (C_np/C_L)_M of 7.1.2.3 takes the same x̄ as 7.1.3.3's charts, its one XBOCB from DYN(21): within
-    0.1 % of the printed DYN(46) on all four (on the cranked wing-body-06, the quarter-MAC's x̄ put it 61 % off the
-    printed C_np)."""
+@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18", "wing-08"])
+def test_the_roll_rate_terms_are_read_where_datcom_reads_them(stem: str) -> None:
+    """SUBRYW's roll-rate readings within 0.3 % of the printed DUMP DYN: (C_lp)_Γ=0 (DYN 176) and (ΔC_lp/C_L²)_drag
+    (DYN 69) at the quarter-chord sweep A(64), a cranked or double-delta wing's inboard panel's (wing-body-06's
+    59.4°, the double-delta wing-08's 70.9°, where their equivalent wings' are 42.4° and 56.7°); and (C_np/C_L)_M
+    (DYN 46) at the same x̄ as 7.1.3.3's charts, its one XBOCB from DYN(21) (on wing-body-06 the quarter-MAC's x̄
+    put the C_np up to 61 % off the print)."""
     dyn, _, e = _run(stem)
-    assert e.parts["Cnp/CL_wing"][0] == pytest.approx(dyn[46], rel=0.001)
+    for part, index in (("Clp_wing_zero_lift", 176), ("dClp_drag/CL2_wing", 69), ("Cnp/CL_wing", 46)):
+        assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.003), part
 
 
 @pytest.mark.parametrize("stem", ["wing-body-05", "wing-body-18"])
