@@ -168,10 +168,12 @@ def mach_factor_side(aspect: float, mach: float, cos_sweep: float) -> float:
 def side_force_per_lift(aspect: float, sweep_deg: float, taper_exposed: float, mach: float) -> float:
     """(C_Yp/C_L) at C_L = 0 of 7.1.2.1 with its Mach correction [1/rad per pb/2V]: the nomograph of figures
     7.1.2.1-9A (T from A), -9B (U from Λ_c/4 and T), -9C (from the exposed taper and U), SUBRYW lines 29886-29897
-    (DUMP DYN 178-180)."""
+    (DUMP DYN 178-180), each held or extrapolated at its ends as those calls' flags say."""
     t = chart("7.1.2.1-9A_CYp_transfer_vs_A")(aspect, below=(LINEAR,))
     u = chart("7.1.2.1-9B_CYp_transfer_vs_sweep")(sweep_deg, t, below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
-    per_lift = chart("7.1.2.1-9C_CYp_over_CL")(taper_exposed, u, below=(CLAMP, LINEAR), above=(CLAMP, LINEAR))
+    # TLIP2X's flags (0, 0, 1, 1) are both arguments' lower ends, then both upper ones; U's points are listed
+    # descending (4.53, −0.963), so a U above 4.53 (a wing swept 70° at its quarter chord) is held there
+    per_lift = chart("7.1.2.1-9C_CYp_over_CL")(taper_exposed, u, below=(CLAMP, CLAMP), above=(LINEAR, LINEAR))
     return per_lift * mach_factor_side(aspect, mach, math.cos(math.radians(sweep_deg)))
 
 

@@ -59,11 +59,14 @@ def test_the_yaw_damping_charts_are_read_where_datcom_reads_them(stem: str) -> N
 def test_the_roll_rate_terms_are_read_where_datcom_reads_them(stem: str) -> None:
     """SUBRYW's roll-rate readings within 0.3 % of the printed DUMP DYN: (C_lp)_Γ=0 (DYN 176) and (ΔC_lp/C_L²)_drag
     (DYN 69) at the quarter-chord sweep A(64), a cranked or double-delta wing's inboard panel's (wing-body-06's
-    59.4°, the double-delta wing-08's 70.9°, where their equivalent wings' are 42.4° and 56.7°); and (C_np/C_L)_M
+    59.4°, the double-delta wing-08's 70.9°, where their equivalent wings' are 42.4° and 56.7°); (C_Yp/C_L)_M (DYN
+    180) there, figure 7.1.2.1-9C held at its U = 4.53 above it as the program's flags hold it (wing-08's U is
+    4.86: extrapolated, 8.6 % over); and (C_np/C_L)_M
     (DYN 46) at the same x̄ as 7.1.3.3's charts, its one XBOCB from DYN(21) (on wing-body-06 the quarter-MAC's x̄
     put the C_np up to 61 % off the print)."""
     dyn, _, e = _run(stem)
-    for part, index in (("Clp_wing_zero_lift", 176), ("dClp_drag/CL2_wing", 69), ("Cnp/CL_wing", 46)):
+    for part, index in (("Clp_wing_zero_lift", 176), ("dClp_drag/CL2_wing", 69), ("CYp/CL_wing", 180),
+                        ("Cnp/CL_wing", 46)):
         assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.003), part
 
 
