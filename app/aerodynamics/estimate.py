@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 
@@ -165,7 +166,8 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     lat_parts = lateral_at(cfg, i, mach, wing, tail, alphas_rad, t, reynolds,
                            (upper, lower) if upper is not None and lower is not None else None,
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
-    rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along)
+    rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along,
+              partial(tail_alone_lift, rd, cfg, i, mach, naca))
 
 
 def _withhold_undefined_depths(rd: NamelistReader, cfg: Layout, t: Tables) -> None:

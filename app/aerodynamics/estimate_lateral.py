@@ -10,13 +10,14 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import high_aspect, panels_centre
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
+from app.aerodynamics.charts import LINEAR, chart
 from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
@@ -30,6 +31,7 @@ from app.aerodynamics.rotary import (
     WingPolar,
     fin_rotary,
     rotary_tan_sweep,
+    slope,
     table_slope_ratio,
     wing_rotary,
     zero_lift_roll_damping,
@@ -85,15 +87,29 @@ def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | 
     return lat.parts
 
 
-def _tail_roll_damping(cfg: Layout, i: int, mach: float) -> float:
-    """7.4.2.1's horizontal-tail term of C_lp (the tail's own at zero lift from 7.1.2.1's chart, as the wing's)."""
+TailLift = Callable[[tuple[float, ...]], tuple[float, ...] | None]  # ``tail_alone_lift`` at given α [rad]
+
+
+def _tail_roll_damping(cfg: Layout, i: int, mach: float, alpha: np.ndarray, lift: TailLift | None) -> np.ndarray:
+    """7.4.2.1's horizontal-tail term of C_lp at each ``alpha`` [rad], 7.1.2.1 on the tail's own arrays as SUBHYW
+    evaluates it (datcom.f lines 28125-28330, SUBRYW's C_lp on the tail): its C_lp at zero lift times the local
+    slope's ratio C_Lα(α)/C_Lα(α0) along the tail alone's lift (``tail_alone_lift``), plus (ΔC_lp/C_L²)_drag C_L²
+    (figure 7.1.2.2-24 at its quarter-chord sweep); at zero lift alone without its lift."""
     tail = cfg.tail
     if tail is None:
-        return 0.0
+        return np.zeros(alpha.shape)
+    own = np.full(alpha.shape, zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)))
+    along = lift(tuple(float(a) for a in alpha)) if lift is not None else None
+    if along is not None:
+        cl = np.asarray(along) * cfg.ref.s_ref / tail.area
+        cla = slope(alpha, cl)
+        per_cl2 = chart("7.1.2.2-24_dClp_drag_over_CL2")(math.degrees(math.atan(rotary_tan_sweep(tail))), tail.aspect,
+                                                         below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
+        own = own * cla / float(np.interp(cfg.zero_h, alpha, cla)) + per_cl2 * cl ** 2
     # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
-    return m.tail_roll_damping(zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
-                               tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) \
+    out: np.ndarray = m.tail_roll_damping(1.0, tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) * own \
         * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
+    return out
 
 
 def _centre_ahead_at_mach_zero(cfg: Layout, i: int) -> float:
@@ -137,7 +153,7 @@ def _drag_due_to_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, alpha:
 
 def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
             drag: tuple[float, float] | None, lat_parts: dict[str, float], t: Tables,
-            along: Along | None = None) -> None:
+            along: Along | None = None, tail_lift: TailLift | None = None) -> None:
     """C_lp, C_Yp, C_np, C_nr, C_lr at each α (app/aerodynamics/rotary.py): the wing's along its C_L and C_D (the
     exposed panels' lift, along 4.1.3.3 where ``along`` knows it, else 4.1.3.2's straight line from the wing's zero
     lift, on the theoretical wing's area, as DATCOM's wing arrays hold it in a wing-body: example 5's DUMP
@@ -169,7 +185,7 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
                             _centre_ahead_at_mach_zero(cfg, i), _chart_sweep(wing))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
     f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
-    tail = _tail_roll_damping(cfg, i, mach)
+    tail = _tail_roll_damping(cfg, i, mach, alpha, tail_lift)[at]
     values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
               "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],
               "Cn_r": np.array(r.cn_r)[at] + f["Cn_r"]}
@@ -177,7 +193,7 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
         t.by_alpha[k].append(tuple(float(x) for x in v))
     for k, x in r.parts.items():
         t.part(k, x)
-    t.part("Clp_tail", tail)
+    t.part("Clp_tail", float(tail[0]))  # at the first α
 
 
 def lateral_sections(rd: NamelistReader, cfg: Layout, t: Tables, sections: dict[str, tuple[str, ...]]) -> None:

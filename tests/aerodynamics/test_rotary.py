@@ -172,3 +172,33 @@ def test_one_angle_of_attack_gives_what_a_schedule_gives_there() -> None:
     for name in ("Cl_p", "CY_p", "Cn_p", "Cn_r", "Cl_r"):
         assert math.isfinite(one.values[name][0][0]), name
         assert one.values[name][0][0] == pytest.approx(many.values[name][0][many.alphas_deg.index(2.0)], rel=1e-9)
+
+
+def test_a_canards_main_wing_damps_roll_along_its_own_lift() -> None:
+    """canard-13's main wing (DATCOM's horizontal tail, A = 6.9): SUBHYW's C_lp follows the tail's own lift along
+    α, its exposed panels' by 4.1.3.3, whose slope grows 17 % over −2…8°, with (ΔC_lp/C_L²)_drag C_L².
+    ``tail_alone_lift`` (the tail's C_lβ lift too) gives the program's HT(21...) (its DUMP HT, on S) within 0.002 at
+    every α, and the configuration's C_lp is within 2.5 % of the print at each α (at zero lift alone it was 13 %
+    short at 8°)."""
+    from app.aerodynamics.estimate_lateral import tail_alone_lift
+    from app.aerodynamics.estimate_layout import layout
+    from app.aerodynamics.reader import NamelistReader
+    from tests.helpers.datcom_accuracy import _reynolds
+
+    case = parse_deck((RUNS / "canard13_ht_dump.inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    machs = (0.13, 0.23)
+    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
+    text = (RUNS / "canard13_ht_dump.out").read_text()
+    printed = _printed_dynamic(text, -5)
+    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
+        assert ours == pytest.approx(printed[a], rel=0.025), a
+    rd = NamelistReader(case.namelists, case.dim)
+    cfg = layout(rd, machs, naca)
+    lift = tail_alone_lift(rd, cfg, 0, 0.13, naca, tuple(math.radians(a) for a in range(-2, 9)))
+    assert lift is not None
+    ht: dict[int, float] = {}  # the first Mach's block
+    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        ht.setdefault(int(i), float(v))
+    for j, value in enumerate(lift):
+        assert value == pytest.approx(ht[21 + j], abs=0.002), j
