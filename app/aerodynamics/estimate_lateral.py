@@ -90,11 +90,13 @@ def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | 
 TailLift = Callable[[tuple[float, ...]], tuple[float, ...] | None]  # ``tail_alone_lift`` at given α [rad]
 
 
-def _tail_roll_damping(cfg: Layout, i: int, mach: float, alpha: np.ndarray, lift: TailLift | None) -> np.ndarray:
+def _tail_roll_damping(cfg: Layout, i: int, mach: float, alpha: np.ndarray, lift: TailLift | None,
+                       cd0: float | None) -> np.ndarray:
     """7.4.2.1's horizontal-tail term of C_lp at each ``alpha`` [rad], 7.1.2.1 on the tail's own arrays as SUBHYW
     evaluates it (datcom.f lines 28125-28330, SUBRYW's C_lp on the tail): its C_lp at zero lift times the local
     slope's ratio C_Lα(α)/C_Lα(α0) along the tail alone's lift (``tail_alone_lift``), plus (ΔC_lp/C_L²)_drag C_L²
-    (figure 7.1.2.2-24 at its quarter-chord sweep); at zero lift alone without its lift."""
+    (figure 7.1.2.2-24 at its quarter-chord sweep), at zero lift alone without its lift; and −C_D0/8 of its own
+    C_D0 (``cd0``, on S, where the drag estimated it; SUBHYW's CDO, its C_D at zero lift)."""
     tail = cfg.tail
     if tail is None:
         return np.zeros(alpha.shape)
@@ -106,6 +108,8 @@ def _tail_roll_damping(cfg: Layout, i: int, mach: float, alpha: np.ndarray, lift
         per_cl2 = chart("7.1.2.2-24_dClp_drag_over_CL2")(math.degrees(math.atan(rotary_tan_sweep(tail))), tail.aspect,
                                                          below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
         own = own * cla / float(np.interp(cfg.zero_h, alpha, cla)) + per_cl2 * cl ** 2
+    if cd0 is not None:
+        own = own - cd0 * cfg.ref.s_ref / tail.area / 8.0
     # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
     out: np.ndarray = m.tail_roll_damping(1.0, tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) * own \
         * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
@@ -185,7 +189,8 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
                             _centre_ahead_at_mach_zero(cfg, i), _chart_sweep(wing))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
     f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
-    tail = _tail_roll_damping(cfg, i, mach, alpha, tail_lift)[at]
+    tail_cd0 = t.parts.get("CD0_H", [])  # the tail's C_D0 on S at this Mach, where the drag estimated it
+    tail = _tail_roll_damping(cfg, i, mach, alpha, tail_lift, tail_cd0[i] if len(tail_cd0) == i + 1 else None)[at]
     values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
               "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],
               "Cn_r": np.array(r.cn_r)[at] + f["Cn_r"]}

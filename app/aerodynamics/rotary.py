@@ -339,6 +339,6 @@ ROTARY_NOTES = (
     "Cl_r: the wing's dihedral and twist terms are added on S as DATCOM adds them (not scaled by the wing's area and "
     "span); the vertical panels' rotary terms (7.4.2.1-7.4.2.3, 7.4.3.2, 7.4.3.3) from their side-force slope at "
     "their arm and height in the stability axes; the horizontal tail's C_lp (7.4.2.1) along its own lift as SUBHYW "
-    "takes it, without its -C_D0/8; the body's own rotary terms and the horizontal tail's C_Yp, C_np (zero in "
-    "DATCOM) are not included",
+    "takes it, with its -C_D0/8 where its C_D0 is estimated; the body's own rotary terms and the horizontal tail's "
+    "C_Yp, C_np (zero in DATCOM) are not included",
 )

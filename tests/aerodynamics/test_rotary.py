@@ -176,7 +176,7 @@ def test_one_angle_of_attack_gives_what_a_schedule_gives_there() -> None:
 
 def test_a_canards_main_wing_damps_roll_along_its_own_lift() -> None:
     """canard-13's main wing (DATCOM's horizontal tail, A = 6.9): SUBHYW's C_lp follows the tail's own lift along
-    α, its exposed panels' by 4.1.3.3, whose slope grows 17 % over −2…8°, with (ΔC_lp/C_L²)_drag C_L².
+    α, its exposed panels' by 4.1.3.3, whose slope grows 17 % over −2…8°, with (ΔC_lp/C_L²)_drag C_L² and −C_D0/8.
     ``tail_alone_lift`` (the tail's C_lβ lift too) gives the program's HT(21...) (its DUMP HT, on S) within 0.002 at
     every α, and the configuration's C_lp is within 2.5 % of the print at each α (at zero lift alone it was 13 %
     short at 8°)."""
