@@ -170,8 +170,9 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
         # breaks near zero angle and at figure 4.1.3.3-56's nodes, where slopes ½° either side are not the table's)
         alpha = np.radians(sorted({round(a, 9) for a in (*cfg.schedule, *(math.degrees(x) for x in alphas_rad))}))
     else:  # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule
-        half = math.radians(0.5)  # (one α included); the derivatives are then taken at the α asked for
-        alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
+        half = math.radians(0.5)  # (one α included); the derivatives are then taken at the α asked for; rounded,
+        # so that one α's ½° above and the next one's ½° below (1e-17 rad apart) are one point, not a slope's noise
+        alpha = np.array(sorted({round(a + d, 12) for a in alphas_rad for d in (-half, 0.0, half)}))
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
