@@ -202,3 +202,47 @@ def test_a_canards_main_wing_damps_roll_along_its_own_lift() -> None:
         ht.setdefault(int(i), float(v))
     for j, value in enumerate(lift):
         assert value == pytest.approx(ht[21 + j], abs=0.002), j
+
+
+def _dyn_blocks(text: str) -> list[dict[int, float]]:
+    """Every DUMP DYN block of a print, one a Mach number in the deck's order: DYN(i) by i."""
+    blocks: list[dict[int, float]] = []
+    for i, v in re.findall(r"DYN\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        if int(i) == 1:
+            blocks.append({})
+        blocks[-1][int(i)] = float(v)
+    return blocks
+
+
+def test_the_suction_factor_takes_the_programs_drag_polar(monkeypatch: pytest.MonkeyPatch) -> None:
+    """K of 7.1.2.1 and 7.1.2.3 from the polar CDRAG gives SUBRYW, on a body its lift (and lift slope, in 4.1.5.2's
+    e) times K_W(B) (lines 3463-3472), a cranked wing's by its cranked branch: within 0.01 of DUMP DYN(156...) at
+    every α of example 5 (0.47; with the wing's own polar 0.57), the Navion (0.81; with its own 0.89) and the
+    cranked wing-body-06 (0.35 to 0.67)."""
+    from app.aerodynamics import rotary
+    from app.estimates.service import deck_reynolds
+    from app.formats.datcom_echo import deck_from_output
+
+    seen: list[tuple[rotary.WingGeometry, rotary.WingPolar]] = []
+    original = rotary.wing_rotary
+
+    def spy(g: rotary.WingGeometry, polar: rotary.WingPolar, *rest: float) -> rotary.Rotary:
+        seen.append((g, polar))
+        return original(g, polar, *rest)
+
+    monkeypatch.setattr("app.aerodynamics.estimate_lateral.wing_rotary", spy)
+    ex5 = (REAL / "ex5.out").read_text()
+    for text, deck in ((ex5, deck_from_output(ex5) or ""),
+                       ((RUNS / "navion_dyn.out").read_text(), (RUNS / "navion_dyn.inp").read_text()),
+                       ((RUNS / "wing-body-06_dyn.out").read_text(), (RUNS / "wing-body-06_dyn.inp").read_text())):
+        case = parse_deck(deck).cases[0]
+        seen.clear()
+        e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                     reynolds_per_m=deck_reynolds(case, None)[0])
+        g, polar = seen[0]
+        alpha = np.array(polar.alpha)
+        k = rotary.suction_factor(alpha, np.array(polar.cl), np.array(polar.cd), polar.alpha_zero, g.wing.aspect,
+                                  polar.cd0 or 0.0, polar.table)
+        d = _dyn_blocks(text)[0]
+        for j, a in enumerate(e.alphas_deg):
+            assert k[int(np.argmin(np.abs(alpha - math.radians(a))))] == pytest.approx(d[156 + j], abs=0.01), a

@@ -55,7 +55,7 @@ def test_the_yaw_damping_charts_are_read_where_datcom_reads_them(stem: str) -> N
         assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.005, abs=2e-5), part
 
 
-@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18", "wing-08"])
+@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18", "wing-08", "wing-01"])
 def test_the_roll_rate_terms_are_read_where_datcom_reads_them(stem: str) -> None:
     """SUBRYW's roll-rate readings within 0.3 % of the printed DUMP DYN: (C_lp)_Γ=0 (DYN 176) and (ΔC_lp/C_L²)_drag
     (DYN 69) at the quarter-chord sweep A(64), a cranked or double-delta wing's inboard panel's (wing-body-06's
@@ -105,3 +105,19 @@ def test_the_lifting_surface_correlation_factor_reads_figure_28b() -> None:
     assert lifting_surface_factor(0.1, 0.0) == pytest.approx(1.07)
     assert lifting_surface_factor(0.95, 0.0) == pytest.approx(1.36)
     assert lifting_surface_factor(0.25, (1.0 / 0.45 ** 2 - 1.0) ** 0.5, dashed=True) == pytest.approx(0.925)
+
+
+@pytest.mark.parametrize(("stem", "within"), [("wing-01", 0.0005), ("wing-body-06", 0.0025)])
+def test_a_cranked_wings_roll_rate_derivatives_are_the_programs(stem: str, within: float) -> None:
+    """A cranked wing's C_lp, C_Yp and C_np along LIFTCF's bending lift, from its chord plane's zero α (−ALIW: wing-01's
+    C_Yp and C_np are nil at −2°, as printed), with the inboard panel's sweep, CDRAG's cranked polar in K and the
+    program's x̄: within 0.0005/rad of the print at every α on wing-01 (alone; its break at 0.2° of the chord plane)
+    and 0.0025/rad on wing-body-06 (on a body, dihedral 7.2°; its C_Yp is 0.02/rad at 4…8°)."""
+    from tests.aerodynamics.test_rotary import _printed_dynamic
+
+    _, _, e = _run(stem)
+    text = (RUNS / f"{stem}_dyn.out").read_text()
+    for name, column in (("Cl_p", -5), ("CY_p", -4), ("Cn_p", -3)):
+        printed = _printed_dynamic(text, column)
+        for a, ours in zip(e.alphas_deg, e.values[name][0], strict=True):
+            assert ours == pytest.approx(printed[a], abs=within), (name, a)
