@@ -23,6 +23,7 @@ from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_del
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_longitudinal import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.pitch import thickness_station
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.rotary import (
@@ -63,8 +64,11 @@ def tail_alone_lift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
     if section is None:
         lift = slope * (alphas - cfg.zero_h)
     else:
+        xovc = rd.raw("HTSCHR", "XOVC")
+        station = xovc if isinstance(xovc, float) else thickness_station(naca.get("H"))
+        incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
         stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope,
-                           cfg.zero_h, cfg.arcl[1])
+                           cfg.zero_h, cfg.arcl[1], (station, incidence) if station is not None else None)
         lift = wing_lift(stall, slope, cfg.zero_h, alphas)
     return tuple(float(x) * e.area / cfg.ref.s_ref for x in lift)
 

@@ -246,3 +246,32 @@ def test_the_suction_factor_takes_the_programs_drag_polar(monkeypatch: pytest.Mo
         d = _dyn_blocks(text)[0]
         for j, a in enumerate(e.alphas_deg):
             assert k[int(np.argmin(np.abs(alpha - math.radians(a))))] == pytest.approx(d[156 + j], abs=0.01), a
+
+
+def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method() -> None:
+    """canard-17's main wing (DATCOM's horizontal tail, exposed A = 2.7): the tail alone's lift along 4.1.3.3's
+    method for a wing of low aspect ratio (its section's station of maximum thickness and the tail's incidence given
+    to 4.1.3.4, as the wing's own takes them), whose slope grows 15 % over −2…8° in the program's HT(101...): its
+    HT(21...) within 0.003 at every α (the straight line was 0.03 short at 8°), and the configuration's C_lp, which
+    SUBHYW takes along it, within 1 % of the print at every α (12 % with the straight line)."""
+    from app.aerodynamics.estimate_lateral import tail_alone_lift
+    from app.aerodynamics.estimate_layout import layout
+    from app.aerodynamics.reader import NamelistReader
+    from tests.helpers.datcom_accuracy import _reynolds
+
+    case = parse_deck((RUNS / "canard17_ht_dump.inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    machs = (0.44, 0.57)
+    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
+    text = (RUNS / "canard17_ht_dump.out").read_text()
+    printed = _printed_dynamic(text, -5)
+    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
+        assert ours == pytest.approx(printed[a], rel=0.01), a
+    rd = NamelistReader(case.namelists, case.dim)
+    lift = tail_alone_lift(rd, layout(rd, machs, naca), 0, 0.44, naca, tuple(math.radians(a) for a in range(-2, 9)))
+    assert lift is not None
+    ht: dict[int, float] = {}  # the first Mach's block
+    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        ht.setdefault(int(i), float(v))
+    for j, value in enumerate(lift):
+        assert value == pytest.approx(ht[21 + j], abs=0.003), j
