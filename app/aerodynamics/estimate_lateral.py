@@ -10,18 +10,20 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import high_aspect, panels_centre
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
+from app.aerodynamics.charts import LINEAR, chart
 from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.pitch import thickness_station
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.rotary import (
@@ -29,6 +31,8 @@ from app.aerodynamics.rotary import (
     WingGeometry,
     WingPolar,
     fin_rotary,
+    rotary_tan_sweep,
+    slope,
     table_slope_ratio,
     wing_rotary,
     zero_lift_roll_damping,
@@ -60,8 +64,11 @@ def tail_alone_lift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
     if section is None:
         lift = slope * (alphas - cfg.zero_h)
     else:
+        xovc = rd.raw("HTSCHR", "XOVC")
+        station = xovc if isinstance(xovc, float) else thickness_station(naca.get("H"))
+        incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
         stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope,
-                           cfg.zero_h, cfg.arcl[1])
+                           cfg.zero_h, cfg.arcl[1], (station, incidence) if station is not None else None)
         lift = wing_lift(stall, slope, cfg.zero_h, alphas)
     return tuple(float(x) * e.area / cfg.ref.s_ref for x in lift)
 
@@ -84,15 +91,33 @@ def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | 
     return lat.parts
 
 
-def _tail_roll_damping(cfg: Layout, i: int, mach: float) -> float:
-    """7.4.2.1's horizontal-tail term of C_lp (the tail's own at zero lift from 7.1.2.1's chart, as the wing's)."""
+TailLift = Callable[[tuple[float, ...]], tuple[float, ...] | None]  # ``tail_alone_lift`` at given α [rad]
+
+
+def _tail_roll_damping(cfg: Layout, i: int, mach: float, alpha: np.ndarray, lift: TailLift | None,
+                       cd0: float | None) -> np.ndarray:
+    """7.4.2.1's horizontal-tail term of C_lp at each ``alpha`` [rad], 7.1.2.1 on the tail's own arrays as SUBHYW
+    evaluates it (datcom.f lines 28125-28330, SUBRYW's C_lp on the tail): its C_lp at zero lift times the local
+    slope's ratio C_Lα(α)/C_Lα(α0) along the tail alone's lift (``tail_alone_lift``), plus (ΔC_lp/C_L²)_drag C_L²
+    (figure 7.1.2.2-24 at its quarter-chord sweep), at zero lift alone without its lift; and −C_D0/8 of its own
+    C_D0 (``cd0``, on S, where the drag estimated it; SUBHYW's CDO, its C_D at zero lift)."""
     tail = cfg.tail
     if tail is None:
-        return 0.0
+        return np.zeros(alpha.shape)
+    own = np.full(alpha.shape, zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)))
+    along = lift(tuple(float(a) for a in alpha)) if lift is not None else None
+    if along is not None:
+        cl = np.asarray(along) * cfg.ref.s_ref / tail.area
+        cla = slope(alpha, cl)
+        per_cl2 = chart("7.1.2.2-24_dClp_drag_over_CL2")(math.degrees(math.atan(rotary_tan_sweep(tail))), tail.aspect,
+                                                         below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
+        own = own * cla / float(np.interp(cfg.zero_h, alpha, cla)) + per_cl2 * cl ** 2
+    if cd0 is not None:
+        own = own - cd0 * cfg.ref.s_ref / tail.area / 8.0
     # 7.4.2.1's ½ only where b_W/b_H >= 1.5 (datcom.f line 12368): a canard's main wing in full
-    return m.tail_roll_damping(zero_lift_roll_damping(tail, mach, m.section_slope_ratio(cfg.tail_slopes[i], mach)),
-                               tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) \
+    out: np.ndarray = m.tail_roll_damping(1.0, tail.area / cfg.ref.s_ref, tail.span / cfg.ref.b_ref) * own \
         * (1.0 if cfg.wing.span >= 1.5 * tail.span else 2.0)
+    return out
 
 
 def _centre_ahead_at_mach_zero(cfg: Layout, i: int) -> float:
@@ -111,13 +136,10 @@ def _centre_ahead_at_mach_zero(cfg: Layout, i: int) -> float:
 
 
 def _chart_sweep(wing: Panel) -> float:
-    """The quarter-chord sweep [rad] SUBRYW reads 7.1.3.3's charts at (A(64)): the wing's, and of a cranked or
-    double-delta wing its inboard panel's (the program's planform routine keeps the inboard panel's sweep in
-    A(64), as its print of the inboard panels shows; datcom.f lines 1233-1235)."""
-    c = wing.crank
-    if c is None or wing.planform_type == 1:
-        return math.atan(wing.tan_sweep(0.25))
-    return math.atan((c.le + 0.25 * (c.chord - wing.root_chord)) / c.y)
+    """The quarter-chord sweep [rad] SUBRYW reads 7.1.3.3's charts at (A(64), ``rotary.rotary_tan_sweep``): the
+    wing's, and of a cranked or double-delta wing its inboard panel's (the program's planform routine keeps the
+    inboard panel's sweep in A(64), as its print of the inboard panels shows; datcom.f lines 1233-1235)."""
+    return math.atan(rotary_tan_sweep(wing))
 
 
 def _drag_due_to_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, alpha: np.ndarray, cl: np.ndarray,
@@ -139,7 +161,7 @@ def _drag_due_to_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, alpha:
 
 def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
             drag: tuple[float, float] | None, lat_parts: dict[str, float], t: Tables,
-            along: Along | None = None) -> None:
+            along: Along | None = None, tail_lift: TailLift | None = None) -> None:
     """C_lp, C_Yp, C_np, C_nr, C_lr at each α (app/aerodynamics/rotary.py): the wing's along its C_L and C_D (the
     exposed panels' lift, along 4.1.3.3 where ``along`` knows it, else 4.1.3.2's straight line from the wing's zero
     lift, on the theoretical wing's area, as DATCOM's wing arrays hold it in a wing-body: example 5's DUMP
@@ -152,8 +174,9 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
         # breaks near zero angle and at figure 4.1.3.3-56's nodes, where slopes ½° either side are not the table's)
         alpha = np.radians(sorted({round(a, 9) for a in (*cfg.schedule, *(math.degrees(x) for x in alphas_rad))}))
     else:  # the polar at each α and ½° either side of it, so that its slopes along α are there for any schedule
-        half = math.radians(0.5)  # (one α included); the derivatives are then taken at the α asked for
-        alpha = np.array(sorted({a + d for a in alphas_rad for d in (-half, 0.0, half)}))
+        half = math.radians(0.5)  # (one α included); the derivatives are then taken at the α asked for; rounded,
+        # so that one α's ½° above and the next one's ½° below (1e-17 rad apart) are one point, not a slope's noise
+        alpha = np.array(sorted({round(a + d, 12) for a in alphas_rad for d in (-half, 0.0, half)}))
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
     cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
@@ -167,14 +190,12 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
                       tuple(float(x) for x in table_slope_ratio(alpha, cl)) if table else None, table)
     t.part("dCD/CL2_wing_polar", k_i * cfg.ref.s_ref / wing.area)  # the polar's drag due to lift, C_D and C_L on S
     t.part("CD0_wing_polar", (cd0 or 0.0) * wing.area / cfg.ref.s_ref)  # its C_D0, on S
-    e = wing.exposed()
-    # x̄: the moment centre ahead of the wing's aerodynamic centre (its quarter-MAC), in the exposed panels' MAC
-    geometry = WingGeometry(wing, (wing.x_quarter_mac() - cfg.ref.x_cg) / e.mac, wing.z - cfg.ref.z_cg, cfg.dihedral,
-                            math.degrees(cfg.at_zero_w.twist), _centre_ahead_at_mach_zero(cfg, i),
-                            _chart_sweep(wing))
+    geometry = WingGeometry(wing, wing.z - cfg.ref.z_cg, cfg.dihedral, math.degrees(cfg.at_zero_w.twist),
+                            _centre_ahead_at_mach_zero(cfg, i), _chart_sweep(wing))
     r = wing_rotary(geometry, polar, zero_lift_roll_damping(wing, mach, kappa_w), mach, cfg.ref.s_ref, cfg.ref.b_ref)
     f = fin_rotary(fin_arms(lat_parts), alphas_rad, cfg.ref.b_ref)
-    tail = _tail_roll_damping(cfg, i, mach)
+    tail_cd0 = t.parts.get("CD0_H", [])  # the tail's C_D0 on S at this Mach, where the drag estimated it
+    tail = _tail_roll_damping(cfg, i, mach, alpha, tail_lift, tail_cd0[i] if len(tail_cd0) == i + 1 else None)[at]
     values = {"Cl_p": np.array(r.cl_p)[at] + tail + f["Cl_p"], "CY_p": np.array(r.cy_p)[at] + f["CY_p"],
               "Cn_p": np.array(r.cn_p)[at] + f["Cn_p"], "Cl_r": np.array(r.cl_r)[at] + f["Cl_r"],
               "Cn_r": np.array(r.cn_r)[at] + f["Cn_r"]}
@@ -182,7 +203,7 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
         t.by_alpha[k].append(tuple(float(x) for x in v))
     for k, x in r.parts.items():
         t.part(k, x)
-    t.part("Clp_tail", tail)
+    t.part("Clp_tail", float(tail[0]))  # at the first α
 
 
 def lateral_sections(rd: NamelistReader, cfg: Layout, t: Tables, sections: dict[str, tuple[str, ...]]) -> None:

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart, columns
-from app.aerodynamics.planform import Panel, cranked_methods_apply
+from app.aerodynamics.planform import Panel
 
 
 @dataclass(frozen=True)
@@ -91,10 +91,13 @@ class Rotary:
 
 
 def rotary_tan_sweep(panel: Panel) -> float:
-    """tan Λ_c/4 the rotary derivatives take: of a cranked planform its methods apply to (TYPE 3,
-    ``planform.cranked_methods_apply``) its inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) (datcom.f
-    lines 29503-29506; CLRDER's C_lr takes the equivalent planform's, A(41)), else the planform's."""
-    return panel.panel_tan_sweeps(0.25)[0] if cranked_methods_apply(panel) else panel.tan_sweep(0.25)
+    """tan Λ_c/4 the rotary derivatives take: of a double-delta or cranked planform (TYPE 2, 3, two panels) its
+    inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) (datcom.f lines 29503-29506; WTGEOM keeps the
+    inboard panel's sweeps in A(58…81), the equivalent planform's in A(34…57), lines 49355-49368; CLRDER's C_lr takes
+    the equivalent planform's, A(41)), else the planform's (a straight-tapered wing with a break, TYPE 1: its
+    equivalent planform's, as the B-737's print bears out)."""
+    two_panel = panel.crank is not None and panel.planform_type != 1
+    return panel.panel_tan_sweeps(0.25)[0] if two_panel else panel.tan_sweep(0.25)
 
 
 def slope(alpha: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -165,10 +168,12 @@ def mach_factor_side(aspect: float, mach: float, cos_sweep: float) -> float:
 def side_force_per_lift(aspect: float, sweep_deg: float, taper_exposed: float, mach: float) -> float:
     """(C_Yp/C_L) at C_L = 0 of 7.1.2.1 with its Mach correction [1/rad per pb/2V]: the nomograph of figures
     7.1.2.1-9A (T from A), -9B (U from Λ_c/4 and T), -9C (from the exposed taper and U), SUBRYW lines 29886-29897
-    (DUMP DYN 178-180)."""
+    (DUMP DYN 178-180), each held or extrapolated at its ends as those calls' flags say."""
     t = chart("7.1.2.1-9A_CYp_transfer_vs_A")(aspect, below=(LINEAR,))
     u = chart("7.1.2.1-9B_CYp_transfer_vs_sweep")(sweep_deg, t, below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
-    per_lift = chart("7.1.2.1-9C_CYp_over_CL")(taper_exposed, u, below=(CLAMP, LINEAR), above=(CLAMP, LINEAR))
+    # TLIP2X's flags (0, 0, 1, 1) are both arguments' lower ends, then both upper ones; U's points are listed
+    # descending (4.53, −0.963), so a U above 4.53 (a wing swept 70° at its quarter chord) is held there
+    per_lift = chart("7.1.2.1-9C_CYp_over_CL")(taper_exposed, u, below=(CLAMP, CLAMP), above=(LINEAR, LINEAR))
     return per_lift * mach_factor_side(aspect, mach, math.cos(math.radians(sweep_deg)))
 
 
@@ -215,16 +220,16 @@ def _extrapolated(x: float, xs: tuple[float, ...], ys: tuple[float, ...]) -> flo
 
 @dataclass(frozen=True)
 class WingGeometry:
-    """What the wing's rotary methods read of it: the theoretical planform and its exposed panels, the moment
-    centre ahead of the aerodynamic centre x̄ [c̄ of the exposed panels, DATCOM's XBOCB], the height of the wing's
-    root above the moment centre z [m] (DATCOM's ZW − ZCG), dihedral [rad] and linear twist θ [deg] (TWISTA)."""
+    """What the wing's rotary methods read of it: the theoretical planform and its exposed panels, the height of the
+    wing's root above the moment centre z [m] (DATCOM's ZW − ZCG), dihedral [rad], linear twist θ [deg] (TWISTA),
+    the moment centre ahead of the aerodynamic centre x̄ [c̄ of the exposed panels] that (C_np/C_L) and 7.1.3.3's
+    charts take (SUBRYW's one XBOCB = −DYN(21) c̄/c̄_e, datcom.f line 29807) and the sweep of those charts."""
 
     wing: Panel
-    xbar: float
     z: float
     dihedral: float
     twist_deg: float
-    xbar_ac: float  # 7.1.3.3's x̄ [c̄ of the exposed panels]: ahead of the aerodynamic centre at M = 0 (XBOCB)
+    xbar_ac: float  # x̄ of C_np and C_nr [c̄ of the exposed panels]: ahead of the aerodynamic centre at M = 0 (XBOCB)
     sweep_charts: float  # 7.1.3.3's quarter-chord sweep [rad] (A(64): a cranked wing's inboard panel's)
 
 
@@ -259,8 +264,9 @@ def wing_rotary(g: WingGeometry, polar: WingPolar, roll_damping_zero_lift: float
     cyp_per_cl = side_force_per_lift(a, math.degrees(sweep), e.taper, mach)
     cyp_own = 3.0 * sg * (1.0 - 2.0 * zb * sg) * roll_damping_zero_lift + k * cyp_per_cl * cl
     parts["CYp/CL_wing"] = cyp_per_cl
-    # 7.1.2.3: C_np = −C_lp tan(α − α0)(1 − K) + K (C_np/C_L)_M C_L + (ΔC_np/θ) θ (C_lp as above)
-    cnp_per_cl = yaw_per_lift(a, sweep, g.xbar, mach)
+    # 7.1.2.3: C_np = −C_lp tan(α − α0)(1 − K) + K (C_np/C_L)_M C_L + (ΔC_np/θ) θ (C_lp as above), (C_np/C_L) at
+    # the same x̄ as C_nr's charts, SUBRYW's XBOCB (lines 29807, 29845-29846)
+    cnp_per_cl = yaw_per_lift(a, sweep, g.xbar_ac, mach)
     per_twist = chart("7.1.2.3-12_dCnp_dtheta")(e.taper, a, below=(LINEAR, LINEAR), above=(LINEAR, LINEAR))
     cnp_own = (k - 1.0) * clp_own * np.tan(alpha - polar.alpha_zero) + k * cnp_per_cl * cl + per_twist * g.twist_deg
     parts.update({"Cnp/CL_wing": cnp_per_cl, "dCnp/twist_wing": per_twist})
@@ -332,6 +338,7 @@ ROTARY_NOTES = (
     "second-order differences",
     "Cl_r: the wing's dihedral and twist terms are added on S as DATCOM adds them (not scaled by the wing's area and "
     "span); the vertical panels' rotary terms (7.4.2.1-7.4.2.3, 7.4.3.2, 7.4.3.3) from their side-force slope at "
-    "their arm and height in the stability axes; the body's own rotary terms and the horizontal tail's C_Yp, C_np "
-    "(zero in DATCOM) are not included",
+    "their arm and height in the stability axes; the horizontal tail's C_lp (7.4.2.1) along its own lift as SUBHYW "
+    "takes it, with its -C_D0/8 where its C_D0 is estimated; the body's own rotary terms and the horizontal tail's "
+    "C_Yp, C_np (zero in DATCOM) are not included",
 )

@@ -172,3 +172,106 @@ def test_one_angle_of_attack_gives_what_a_schedule_gives_there() -> None:
     for name in ("Cl_p", "CY_p", "Cn_p", "Cn_r", "Cl_r"):
         assert math.isfinite(one.values[name][0][0]), name
         assert one.values[name][0][0] == pytest.approx(many.values[name][0][many.alphas_deg.index(2.0)], rel=1e-9)
+
+
+def test_a_canards_main_wing_damps_roll_along_its_own_lift() -> None:
+    """canard-13's main wing (DATCOM's horizontal tail, A = 6.9): SUBHYW's C_lp follows the tail's own lift along
+    α, its exposed panels' by 4.1.3.3, whose slope grows 17 % over −2…8°, with (ΔC_lp/C_L²)_drag C_L² and −C_D0/8.
+    ``tail_alone_lift`` (the tail's C_lβ lift too) gives the program's HT(21...) (its DUMP HT, on S) within 0.002 at
+    every α, and the configuration's C_lp is within 2.5 % of the print at each α (at zero lift alone it was 13 %
+    short at 8°)."""
+    from app.aerodynamics.estimate_lateral import tail_alone_lift
+    from app.aerodynamics.estimate_layout import layout
+    from app.aerodynamics.reader import NamelistReader
+    from tests.helpers.datcom_accuracy import _reynolds
+
+    case = parse_deck((RUNS / "canard13_ht_dump.inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    machs = (0.13, 0.23)
+    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
+    text = (RUNS / "canard13_ht_dump.out").read_text()
+    printed = _printed_dynamic(text, -5)
+    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
+        assert ours == pytest.approx(printed[a], rel=0.025), a
+    rd = NamelistReader(case.namelists, case.dim)
+    cfg = layout(rd, machs, naca)
+    lift = tail_alone_lift(rd, cfg, 0, 0.13, naca, tuple(math.radians(a) for a in range(-2, 9)))
+    assert lift is not None
+    ht: dict[int, float] = {}  # the first Mach's block
+    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        ht.setdefault(int(i), float(v))
+    for j, value in enumerate(lift):
+        assert value == pytest.approx(ht[21 + j], abs=0.002), j
+
+
+def _dyn_blocks(text: str) -> list[dict[int, float]]:
+    """Every DUMP DYN block of a print, one a Mach number in the deck's order: DYN(i) by i."""
+    blocks: list[dict[int, float]] = []
+    for i, v in re.findall(r"DYN\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        if int(i) == 1:
+            blocks.append({})
+        blocks[-1][int(i)] = float(v)
+    return blocks
+
+
+def test_the_suction_factor_takes_the_programs_drag_polar(monkeypatch: pytest.MonkeyPatch) -> None:
+    """K of 7.1.2.1 and 7.1.2.3 from the polar CDRAG gives SUBRYW, on a body its lift (and lift slope, in 4.1.5.2's
+    e) times K_W(B) (lines 3463-3472), a cranked wing's by its cranked branch: within 0.01 of DUMP DYN(156...) at
+    every α of example 5 (0.47; with the wing's own polar 0.57), the Navion (0.81; with its own 0.89) and the
+    cranked wing-body-06 (0.35 to 0.67)."""
+    from app.aerodynamics import rotary
+    from app.estimates.service import deck_reynolds
+    from app.formats.datcom_echo import deck_from_output
+
+    seen: list[tuple[rotary.WingGeometry, rotary.WingPolar]] = []
+    original = rotary.wing_rotary
+
+    def spy(g: rotary.WingGeometry, polar: rotary.WingPolar, *rest: float) -> rotary.Rotary:
+        seen.append((g, polar))
+        return original(g, polar, *rest)
+
+    monkeypatch.setattr("app.aerodynamics.estimate_lateral.wing_rotary", spy)
+    ex5 = (REAL / "ex5.out").read_text()
+    for text, deck in ((ex5, deck_from_output(ex5) or ""),
+                       ((RUNS / "navion_dyn.out").read_text(), (RUNS / "navion_dyn.inp").read_text()),
+                       ((RUNS / "wing-body-06_dyn.out").read_text(), (RUNS / "wing-body-06_dyn.inp").read_text())):
+        case = parse_deck(deck).cases[0]
+        seen.clear()
+        e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                     reynolds_per_m=deck_reynolds(case, None)[0])
+        g, polar = seen[0]
+        alpha = np.array(polar.alpha)
+        k = rotary.suction_factor(alpha, np.array(polar.cl), np.array(polar.cd), polar.alpha_zero, g.wing.aspect,
+                                  polar.cd0 or 0.0, polar.table)
+        d = _dyn_blocks(text)[0]
+        for j, a in enumerate(e.alphas_deg):
+            assert k[int(np.argmin(np.abs(alpha - math.radians(a))))] == pytest.approx(d[156 + j], abs=0.01), a
+
+
+def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method() -> None:
+    """canard-17's main wing (DATCOM's horizontal tail, exposed A = 2.7): the tail alone's lift along 4.1.3.3's
+    method for a wing of low aspect ratio (its section's station of maximum thickness and the tail's incidence given
+    to 4.1.3.4, as the wing's own takes them), whose slope grows 15 % over −2…8° in the program's HT(101...): its
+    HT(21...) within 0.003 at every α (the straight line was 0.03 short at 8°), and the configuration's C_lp, which
+    SUBHYW takes along it, within 1 % of the print at every α (12 % with the straight line)."""
+    from app.aerodynamics.estimate_lateral import tail_alone_lift
+    from app.aerodynamics.estimate_layout import layout
+    from app.aerodynamics.reader import NamelistReader
+    from tests.helpers.datcom_accuracy import _reynolds
+
+    case = parse_deck((RUNS / "canard17_ht_dump.inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    machs = (0.44, 0.57)
+    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
+    text = (RUNS / "canard17_ht_dump.out").read_text()
+    printed = _printed_dynamic(text, -5)
+    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
+        assert ours == pytest.approx(printed[a], rel=0.01), a
+    rd = NamelistReader(case.namelists, case.dim)
+    lift = tail_alone_lift(rd, layout(rd, machs, naca), 0, 0.44, naca, tuple(math.radians(a) for a in range(-2, 9)))
+    assert lift is not None
+    ht: dict[int, float] = {}  # the first Mach's block
+    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        ht.setdefault(int(i), float(v))
+    for j, value in enumerate(lift):
+        assert value == pytest.approx(ht[21 + j], abs=0.003), j

@@ -1,7 +1,8 @@
-"""The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py) against Digital DATCOM's own intermediate
-quantities: its DUMP DYN and DUMP WING of four generated decks (tests/aerodynamics/data/datcom-runs/rotary, README
-there), the charts' readings DYN(181) (the transfer value of figure 7.1.3.3-6), DYN(182) C_nr/C_L² and DYN(183)
-C_nr/C_D0, and the wing's drag polar WING(1…20), WING(21…40) at C_L and its C_D0 DYN(94), that SUBRYW takes."""
+"""The wing's yaw damping C_nr (7.1.3.3, app/aerodynamics/rotary.py), and the x̄ C_np shares with it, against
+Digital DATCOM's own intermediate quantities: its DUMP DYN and DUMP WING of four generated decks
+(tests/aerodynamics/data/datcom-runs/rotary, README there), the charts' readings DYN(181) (the transfer value of
+figure 7.1.3.3-6), DYN(182) C_nr/C_L², DYN(183) C_nr/C_D0 and DYN(46) (C_np/C_L)_M, and the wing's drag polar
+WING(1…20), WING(21…40) at C_L and its C_D0 DYN(94), that SUBRYW takes."""
 
 from __future__ import annotations
 
@@ -54,6 +55,21 @@ def test_the_yaw_damping_charts_are_read_where_datcom_reads_them(stem: str) -> N
         assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.005, abs=2e-5), part
 
 
+@pytest.mark.parametrize("stem", ["wing-09", "wing-body-05", "wing-body-06", "wing-body-18", "wing-08", "wing-01"])
+def test_the_roll_rate_terms_are_read_where_datcom_reads_them(stem: str) -> None:
+    """SUBRYW's roll-rate readings within 0.3 % of the printed DUMP DYN: (C_lp)_Γ=0 (DYN 176) and (ΔC_lp/C_L²)_drag
+    (DYN 69) at the quarter-chord sweep A(64), a cranked or double-delta wing's inboard panel's (wing-body-06's
+    59.4°, the double-delta wing-08's 70.9°, where their equivalent wings' are 42.4° and 56.7°); (C_Yp/C_L)_M (DYN
+    180) there, figure 7.1.2.1-9C held at its U = 4.53 above it as the program's flags hold it (wing-08's U is
+    4.86: extrapolated, 8.6 % over); and (C_np/C_L)_M
+    (DYN 46) at the same x̄ as 7.1.3.3's charts, its one XBOCB from DYN(21) (on wing-body-06 the quarter-MAC's x̄
+    put the C_np up to 61 % off the print)."""
+    dyn, _, e = _run(stem)
+    for part, index in (("Clp_wing_zero_lift", 176), ("dClp_drag/CL2_wing", 69), ("CYp/CL_wing", 180),
+                        ("Cnp/CL_wing", 46)):
+        assert e.parts[part][0] == pytest.approx(dyn[index], rel=0.003), part
+
+
 @pytest.mark.parametrize("stem", ["wing-body-05", "wing-body-18"])
 def test_the_polar_takes_the_panels_lift_in_the_bodys_presence(stem: str) -> None:
     """On a body the wing's drag polar SUBRYW takes (CDRAG's 4.1.5.2) has the panels' C_L and lift slope times
@@ -89,3 +105,19 @@ def test_the_lifting_surface_correlation_factor_reads_figure_28b() -> None:
     assert lifting_surface_factor(0.1, 0.0) == pytest.approx(1.07)
     assert lifting_surface_factor(0.95, 0.0) == pytest.approx(1.36)
     assert lifting_surface_factor(0.25, (1.0 / 0.45 ** 2 - 1.0) ** 0.5, dashed=True) == pytest.approx(0.925)
+
+
+@pytest.mark.parametrize(("stem", "within"), [("wing-01", 0.0005), ("wing-body-06", 0.0025)])
+def test_a_cranked_wings_roll_rate_derivatives_are_the_programs(stem: str, within: float) -> None:
+    """A cranked wing's C_lp, C_Yp and C_np along LIFTCF's bending lift, from its chord plane's zero α (−ALIW: wing-01's
+    C_Yp and C_np are nil at −2°, as printed), with the inboard panel's sweep, CDRAG's cranked polar in K and the
+    program's x̄: within 0.0005/rad of the print at every α on wing-01 (alone; its break at 0.2° of the chord plane)
+    and 0.0025/rad on wing-body-06 (on a body, dihedral 7.2°; its C_Yp is 0.02/rad at 4…8°)."""
+    from tests.aerodynamics.test_rotary import _printed_dynamic
+
+    _, _, e = _run(stem)
+    text = (RUNS / f"{stem}_dyn.out").read_text()
+    for name, column in (("Cl_p", -5), ("CY_p", -4), ("Cn_p", -3)):
+        printed = _printed_dynamic(text, column)
+        for a, ours in zip(e.alphas_deg, e.values[name][0], strict=True):
+            assert ours == pytest.approx(printed[a], abs=within), (name, a)
