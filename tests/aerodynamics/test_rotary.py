@@ -22,6 +22,7 @@ from app.aerodynamics.rotary import (
 )
 from app.configurations.deck import parse_deck
 from tests.helpers.datcom_dump import dump as latstat_dump
+from tests.helpers.kept_runs import printed_dynamic
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
 REAL = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
@@ -79,19 +80,6 @@ def test_example_5s_side_force_per_lift_and_yaw_per_lift() -> None:
     assert yaw_per_lift(3.984, math.radians(45.0), xbar, 0.6) == pytest.approx(d[46], rel=0.005)
 
 
-def _printed_dynamic(text: str, column: int) -> dict[float, float]:
-    """One column of the first DYNAMIC DERIVATIVES table of a print, by α [deg], per radian; ``column`` counted
-    from the end of each row (CLP CYP CNP CNR CLR are the last five)."""
-    unit, table = text.split("DYNAMIC DERIVATIVES (PER ")[1].split(")", 1)
-    per = 180.0 / math.pi if unit == "DEGREE" else 1.0
-    out = {}
-    for line in table.split("\n1")[0].splitlines():
-        cells = line.split()
-        if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
-            out[float(cells[0])] = float(cells[column]) * per
-    return out
-
-
 def test_example_5s_yaw_damping_takes_the_wings_own_drag_polar() -> None:
     """Example 5's wing-body: 7.1.3.3's profile term (C_nr/C_D0)(C_D − C_L²/(πA)) takes the wing's own drag polar
     (4.1.5.2's C_L²/(π A e), as SUBRYW takes WING(1...)), whose drag due to lift exceeds the ideal one, not the
@@ -104,7 +92,7 @@ def test_example_5s_yaw_damping_takes_the_wings_own_drag_polar() -> None:
     case = parse_deck(deck_from_output(text) or "").cases[0]
     e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
                  reynolds_per_m=deck_reynolds(case, None)[0])
-    cn_r, cy_p = _printed_dynamic(text, -2), _printed_dynamic(text, -4)
+    cn_r, cy_p = printed_dynamic(text, -2), printed_dynamic(text, -4)
     for a, ours_n, ours_y in zip(e.alphas_deg, e.values["Cn_r"][0], e.values["CY_p"][0], strict=True):
         assert ours_n == pytest.approx(cn_r[a], rel=0.17), a
         assert abs(ours_y - cy_p[a]) <= max(0.3 * abs(cy_p[a]), 0.01), a
@@ -190,7 +178,7 @@ def test_a_canards_main_wing_damps_roll_along_its_own_lift() -> None:
     machs = (0.13, 0.23)
     e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
     text = (RUNS / "canard13_ht_dump.out").read_text()
-    printed = _printed_dynamic(text, -5)
+    printed = printed_dynamic(text, -5)
     for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
         assert ours == pytest.approx(printed[a], rel=0.025), a
     rd = NamelistReader(case.namelists, case.dim)
@@ -264,7 +252,7 @@ def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method()
     machs = (0.44, 0.57)
     e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
     text = (RUNS / "canard17_ht_dump.out").read_text()
-    printed = _printed_dynamic(text, -5)
+    printed = printed_dynamic(text, -5)
     for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
         assert ours == pytest.approx(printed[a], rel=0.01), a
     rd = NamelistReader(case.namelists, case.dim)

@@ -113,11 +113,11 @@ def test_a_cranked_wings_roll_rate_derivatives_are_the_programs(stem: str, withi
     C_Yp and C_np are nil at −2°, as printed), with the inboard panel's sweep, CDRAG's cranked polar in K and the
     program's x̄: within 0.0005/rad of the print at every α on wing-01 (alone; its break at 0.2° of the chord plane)
     and 0.0025/rad on wing-body-06 (on a body, dihedral 7.2°; its C_Yp is 0.02/rad at 4…8°)."""
-    from tests.aerodynamics.test_rotary import _printed_dynamic
+    from tests.helpers.kept_runs import printed_dynamic
 
     _, _, e = _run(stem)
     text = (RUNS / f"{stem}_dyn.out").read_text()
     for name, column in (("Cl_p", -5), ("CY_p", -4), ("Cn_p", -3)):
-        printed = _printed_dynamic(text, column)
+        printed = printed_dynamic(text, column)
         for a, ours in zip(e.alphas_deg, e.values[name][0], strict=True):
             assert ours == pytest.approx(printed[a], abs=within), (name, a)

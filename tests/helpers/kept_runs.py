@@ -5,6 +5,7 @@ blocks of one array."""
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 
@@ -58,3 +59,16 @@ def dump_blocks(path: Path, array: str) -> list[dict[int, float]]:
             blocks.append(current)
             current = {}
     return blocks
+
+
+def printed_dynamic(text: str, column: int) -> dict[float, float]:
+    """One column of the first DYNAMIC DERIVATIVES table of a print, by α [deg], per radian; ``column`` counted
+    from the end of each row (CLP CYP CNP CNR CLR are the last five)."""
+    unit, table = text.split("DYNAMIC DERIVATIVES (PER ")[1].split(")", 1)
+    per = 180.0 / math.pi if unit == "DEGREE" else 1.0
+    out = {}
+    for line in table.split("\n1")[0].splitlines():
+        cells = line.split()
+        if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
+            out[float(cells[0])] = float(cells[column]) * per
+    return out
