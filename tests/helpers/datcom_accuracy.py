@@ -19,7 +19,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-from app.aerodynamics import DIM_METRES, MAX_MACH, Refused, estimate
+from app.aerodynamics import DIM_METRES, MAX_MACH, Estimate, Refused, estimate
 from app.configurations.deck import Case, parse_deck
 from app.estimates.service import deck_reynolds, isa_reynolds
 from app.formats import datcom
@@ -152,35 +152,24 @@ def _diverged(blocks: list[datcom.Block]) -> str | None:
     return None
 
 
-def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]) -> CaseResult:
-    """Estimate one case and compare it with DATCOM's blocks of that case."""
-    if any(k.startswith("EXPR") for k in case.namelists):
-        return CaseResult(family, label, "-", (), (), skipped="DATCOM substituted experimental data ($EXPR)")
-    top = max(b.components for b in blocks)
-    printed = [b for b in blocks if b.components == top and b.condition.mach <= MAX_MACH + 5e-4]
-    # DATCOM's points: (name, mach, α, value per rad)
-    want: list[tuple[str, float, float, float]] = []
+def _altitudes(case: Case, printed: list[datcom.Block]) -> tuple[float | None, ...]:
+    """The flight conditions to estimate ``printed`` at, by altitude [m]: one estimate (None) unless the deck gives
+    no RNNUB and prints one Mach number at several altitudes ($FLTCON LOOP=2 or 3: ex2's second case runs Mach
+    0.6 at 0 and 90 000 ft), where each printed altitude is a condition of its own, its Reynolds number the ISA's
+    there as DATCOM computes it."""
+    if case.namelists.get("FLTCON", {}).get("RNNUB") is not None:
+        return (None,)
+    alts = [b.condition.altitude for b in printed]
+    per_mach: dict[float, set[float | None]] = {}
     for b in printed:
-        for name, column in COLUMNS.items():
-            if column not in b.table.columns:
-                continue
-            per = RAD_TO_DEG if b.table.per == "deg" and name not in COEFFICIENTS else 1.0
-            for a, v in zip(b.table.alpha_deg, b.table.columns[column], strict=False):
-                if v is not None and ALPHA_RANGE[0] <= a <= ALPHA_RANGE[1]:
-                    want.append((name, b.condition.mach, a, v * per))
-    if not want:
-        return CaseResult(family, label, "-", (), (), skipped="nothing printed at Mach ≤ 0.6 and α of −2…8°")
-    if (wild := _diverged(blocks)) is not None:
-        return CaseResult(family, label, "-", (), (), skipped=wild)
-    machs_raw = case.namelists.get("FLTCON", {}).get("MACH")
-    machs_all = machs_raw if isinstance(machs_raw, tuple) else (machs_raw,)
-    machs = tuple(float(m) for m in machs_all if isinstance(m, float) and m <= MAX_MACH)
-    try:
-        e = estimate(case.namelists, case.dim, machs=machs or None,
-                     naca={c.surface: c.designation for c in case.naca}, reynolds_per_m=_reynolds(case, machs))
-    except Refused as exc:
-        miss = tuple(Point(n, m, a, v, None, math.inf) for n, m, a, v in want)
-        return CaseResult(family, label, "-", machs, miss, refused=str(exc))
+        per_mach.setdefault(round(b.condition.mach, 4), set()).add(b.condition.altitude)
+    if any(a is None for a in alts) or all(len(v) == 1 for v in per_mach.values()):
+        return (None,)
+    return tuple(sorted({a for a in alts if a is not None}))
+
+
+def _points(want: list[tuple[str, float, float, float]], e: Estimate) -> tuple[list[Point], set[str]]:
+    """DATCOM's points (name, Mach, α, value) set against the estimate ``e``: the points and the misses."""
     points, misses = [], set()
     for name, mach, a, v in want:
         at = [i for i, m in enumerate(e.machs) if abs(m - mach) < 5e-4]
@@ -192,6 +181,52 @@ def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]
         err = _error(name, ours, v)
         if err is not None:
             points.append(Point(name, mach, a, v, ours, err))
+    return points, misses
+
+
+def _wanted(printed: list[datcom.Block]) -> list[tuple[float | None, str, float, float, float]]:
+    """DATCOM's points of ``printed``: (altitude [m], name, Mach, α [deg], value per rad or the coefficient)."""
+    want = []
+    for b in printed:
+        for name, column in COLUMNS.items():
+            if column not in b.table.columns:
+                continue
+            per = RAD_TO_DEG if b.table.per == "deg" and name not in COEFFICIENTS else 1.0
+            for a, v in zip(b.table.alpha_deg, b.table.columns[column], strict=False):
+                if v is not None and ALPHA_RANGE[0] <= a <= ALPHA_RANGE[1]:
+                    want.append((b.condition.altitude, name, b.condition.mach, a, v * per))
+    return want
+
+
+def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]) -> CaseResult:
+    """Estimate one case and compare it with DATCOM's blocks of that case: one estimate for them all, or one per
+    printed altitude where the deck runs a Mach number at several (``_altitudes``)."""
+    if any(k.startswith("EXPR") for k in case.namelists):
+        return CaseResult(family, label, "-", (), (), skipped="DATCOM substituted experimental data ($EXPR)")
+    top = max(b.components for b in blocks)
+    printed = [b for b in blocks if b.components == top and b.condition.mach <= MAX_MACH + 5e-4]
+    want = _wanted(printed)
+    if not want:
+        return CaseResult(family, label, "-", (), (), skipped="nothing printed at Mach ≤ 0.6 and α of −2…8°")
+    if (wild := _diverged(blocks)) is not None:
+        return CaseResult(family, label, "-", (), (), skipped=wild)
+    machs_raw = case.namelists.get("FLTCON", {}).get("MACH")
+    machs_all = machs_raw if isinstance(machs_raw, tuple) else (machs_raw,)
+    machs = tuple(float(m) for m in machs_all if isinstance(m, float) and m <= MAX_MACH)
+    points: list[Point] = []
+    misses: set[str] = set()
+    for alt in _altitudes(case, printed):
+        mine = [(n, m, a, v) for at, n, m, a, v in want if alt is None or at == alt]
+        rn = _reynolds(case, machs) if alt is None else isa_reynolds(alt, machs)
+        try:
+            e = estimate(case.namelists, case.dim, machs=machs or None,
+                         naca={c.surface: c.designation for c in case.naca}, reynolds_per_m=rn)
+        except Refused as exc:
+            miss = tuple(Point(n, m, a, v, None, math.inf) for _, n, m, a, v in want)
+            return CaseResult(family, label, "-", machs, miss, refused=str(exc))
+        got, missed = _points(mine, e)
+        points += got
+        misses |= missed
     return CaseResult(family, label, e.configuration, e.machs, tuple(points), misses=tuple(sorted(misses)))
 
 
