@@ -11,9 +11,9 @@ panel-body factor (4.3.1.2), s_e,w, A_e,w, S_e,w the main wing's exposed semispa
 body's half-width at the canard; the vortex's span station b_v/2 = r_c + y_v s_e,c (y_v of figure 4.4.1-71 at
 β A_c, A_c tan Λ_LE,c and λ_c of the canard's theoretical planform) and its height above the main wing's plane at
 its quarter-MAC z_v = h − (l − b_v/2 tan Λ_TE,c) tan(α + i_c) (h and l from the canard's root trailing edge to the
-main wing's exposed quarter-MAC, turned through the canard's incidence: INFTGM, lines 13599-13645), taken at α = 0
-(the linear range); i the interference factor of a vortex pair and its images in the body on the main wing's
-exposed panels (strip theory; function ALI, lines 243-270):
+main wing's exposed quarter-MAC, turned through the canard's incidence: INFTGM, lines 13599-13645), taken at each α
+as DATCOM does (WGEOTL's FACT(J+41), b_v/2 held); i the interference factor of a vortex pair and its images in the
+body on the main wing's exposed panels (strip theory; function ALI, lines 243-270):
 
     i = 2/(1 + λ) [L(f, h) − L(−f, h) − L(f_i, h_i) + L(−f_i, h_i)],   f_i = r² f/(f² + h²), h_i = r² h/(f² + h²),
     L(f, h) = [(s − r λ) − f (1 − λ)]/(2 (s − r)) · ln[(h² + (f − s)²)/(h² + (f − r)²)]

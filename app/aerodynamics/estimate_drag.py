@@ -218,7 +218,8 @@ def _read_table(xs: np.ndarray, ys: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str], per_metre: float | None,
-              a: np.ndarray, t: Tables, cd0_h: float) -> tuple[np.ndarray, np.ndarray]:
+              a: np.ndarray, t: Tables, cd0_h: float, record: bool = True,
+              q_ratio: tuple[float, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The horizontal tail's C_D on S_ref at each α [rad] and its slope, as Digital DATCOM adds it to the wing-body
     (4.5.3.1; WBTAIL, datcom.f lines 48114-48125 and 48248-48256): its own polar C_D,H = C_D0,H + C_D,L,H
     (``lift_drag`` with K_H(B)) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic
@@ -228,7 +229,8 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
     read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α − α0,H, up at α. The
     tail alone's polar is DATCOM's table over the α schedule, read linearly between its points and beyond its ends
     (along the last two): a canard configuration's main wing of much camber is read below the schedule's first α,
-    where the line carries on down. Zero without a horizontal tail."""
+    where the line carries on down. Zero without a horizontal tail. ``record``: its parts and note into ``t`` and
+    the notes (not for the moment's look-up, ``estimate_longitudinal``, which gives q_H/q at each α, ``q_ratio``)."""
     if cfg.tail is None:
         return np.zeros(len(a)), np.zeros(len(a))
     on_body = cfg.body is not None
@@ -236,7 +238,7 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
     ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, _leading_edge_radius(rd, "HTSCHR", "H", naca),
                    ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
     n = len(a)
-    q = np.asarray(t.per_alpha.get("tail_q_ratio", (1.0,) * n))
+    q = np.asarray(q_ratio if q_ratio is not None else t.per_alpha.get("tail_q_ratio", (1.0,) * n))
     alih = rd.raw("SYNTHS", "ALIH")
     zero = cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0)  # its zero lift without its incidence
     if cfg.canard:
@@ -256,6 +258,8 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
     cd_h_alpha = (_read_table(schedule, cd_table, x + h) - _read_table(schedule, cd_table, x - h)) / (2 * h) * dx
     cd = q * (cd_h * np.cos(eps) + cl * np.sin(eps))
     cd_alpha = q * (cd_h_alpha * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps) + cl * g * np.cos(eps))
+    if not record:
+        return cd, cd_alpha
     t.part("CDL/CLe2_H", ld.factor)
     if ld.suction is not None:
         t.part("R_suction_H", ld.suction)

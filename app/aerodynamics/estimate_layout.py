@@ -124,8 +124,9 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
     canard = tail is not None and tail.area > wing.area  # the larger surface behind: the main wing (DATCOM's canard)
     if canard:
         rd.notes.append("a canard configuration ($HTPLNF larger than $WGPLNF, behind it): the main wing's lift with the "
-                        "canard vortices' interference of DATCOM 4.4.1's canard method (at α = 0) in place of a "
-                        "downwash, as its effective dε/dα in the tail methods (4.5.1.1, 4.5.2.1, 7.4.1.x); the main "
+                        "canard vortices' interference of DATCOM 4.4.1's canard method (at each α, the vortex "
+                        "rising with it) in place of a downwash, as its effective dε/dα in the tail methods (4.5.1.1, "
+                        "4.5.2.1, 7.4.1.x), its lift and drag at its arm and height in C_m; the main "
                         "wing's C_lp in full (b_W/b_H < 1.5)" + ("" if wing.tip_chord == 0.0 else
                         "; DATCOM gives a canard of non-zero taper no α̇ term of the main wing, the estimate 7.4.1.4's"))
     return Layout(wing, body, tail, fin, ventral, ref, dihedral, tail_dihedral, eta,

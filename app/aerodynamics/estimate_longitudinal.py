@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -21,6 +22,8 @@ from app.aerodynamics.aerodynamic_centre import damping_centre, panels_centre
 from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
+from app.aerodynamics.drag import reynolds_at, zero_lift_drag
+from app.aerodynamics.estimate_drag import tail_drag
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.estimate_lift import Along, linear_lift, wing_lift_along_alpha
 from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
@@ -76,7 +79,8 @@ def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_ra
 
 def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: WingBody, alphas_rad: tuple[float, ...],
                     wing_cd0: tuple[float, dict[str, float]] | None, t: Tables,
-                    naca: Mapping[str, str], polar: Polar | None = None) -> Surface | None:
+                    naca: Mapping[str, str], polar: Polar | None = None,
+                    reynolds_per_m: float | None = None) -> Surface | None:
     """The longitudinal derivatives and C_L, C_m at each α of the ``i``-th Mach into ``t``: the wing-body's ``w``
     with the horizontal tail's terms behind the wing's downwash and wake (its q_H/q from the wing's C_D0,
     ``wing_cd0``: ``estimate_drag.wing_zero_lift_drag``; 4.4.1, 4.5.1.1, 4.5.2.1, 7.4.1.1-7.4.1.4), C_L and C_m
@@ -100,6 +104,11 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                                                      _tail_section(rd, cfg, i, naca))
         # the downwash and dynamic pressure at the tail for its drag (estimate_drag.tail_drag)
         t.per_alpha.update(tail_epsilon_deg=terms.epsilon_deg, tail_q_ratio=terms.q_ratio, tail_gradient=terms.gradient)
+        drag_moment = (_main_wing_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, t, tail_full.q_ratio)
+                       if cfg.canard else None)
+        if drag_moment is not None:
+            tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)))
+            terms = replace(terms, cm=tuple(c + drag_moment[j] for c, j in zip(terms.cm, at, strict=True)))
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
         cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
                                cma_full[0] + tail_full.cm_alpha[0])
@@ -189,13 +198,33 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
             "Cm_alphadot": 0.0}
 
 
-def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: float,
-                       q_ratio: tuple[float, ...]) -> Downwash:
-    """A downwash of constant dε/dα = ``gradient`` from the wing's zero lift ``zero_w`` [rad], at ``q_ratio`` (one per
-    α), over ``schedule`` [deg] (the canard's vortices, taken at α = 0: app/aerodynamics/canard.py)."""
-    eps = tuple(gradient * (a - math.degrees(zero_w)) for a in schedule)
+def _main_wing_drag_moment(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
+                           reynolds_per_m: float | None, t: Tables,
+                           q_ratio: tuple[float, ...]) -> tuple[float, ...] | None:
+    """A canard configuration's main wing's drag as a moment about the moment centre at each α of the schedule:
+    q_H/q C_D,H (−l sin α + h cos α)/c̄, its polar (``estimate_drag.tail_drag``) at its arm l and height h (WBTAIL's
+    C_m, datcom.f lines 48233-48238: BD(63), BD(64) times CDHQ); None without its C_D0."""
+    tail = cfg.tail
+    if tail is None:
+        return None
+    cd0 = zero_lift_drag(rd, mach, None, [("HTSCHR", "H", tail, False)], naca, cfg.ref.s_ref, reynolds_per_m)
+    if cd0 is None:
+        return None
+    a = np.radians(np.asarray(cfg.schedule, dtype=float))
+    cd = tail_drag(rd, cfg, i, mach, naca, reynolds_at(rd, mach, reynolds_per_m), a, t, cd0[0], False, q_ratio)[0]
+    arm = (panels_centre(tail, mach, cfg.tail_slopes[i], cfg.centres[1][i], cfg.arcl[1]) - cfg.ref.x_cg) / cfg.ref.c_ref
+    height = (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref
+    return tuple(float(x) for x in cd * (-arm * np.sin(a) + height * np.cos(a)))
+
+
+def _vortex_downwash(schedule: tuple[float, ...], gradient: tuple[float, ...], zero_w: float,
+                     q_ratio: tuple[float, ...]) -> Downwash:
+    """The canard's vortices as a downwash: dε/dα = ``gradient`` at each α of ``schedule`` [deg] (the vortex's height
+    there, WGEOTL), ε = dε/dα (α − α0) from the canard's zero lift ``zero_w`` [rad] (WBTAIL's FACT(J+101), datcom.f
+    lines 48189-48190), at ``q_ratio`` (one per α): app/aerodynamics/canard.py."""
+    eps = tuple(g * (a - math.degrees(zero_w)) for g, a in zip(gradient, schedule, strict=True))
     n = len(schedule)
-    return Downwash(tuple(schedule), eps, (gradient,) * n, q_ratio, (0.0,) * n, (0.0,) * n, (0.0,) * n)
+    return Downwash(tuple(schedule), eps, tuple(gradient), q_ratio, (0.0,) * n, (0.0,) * n, (0.0,) * n)
 
 
 def _tail_section(rd: NamelistReader, cfg: Layout, i: int,
@@ -227,20 +256,22 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     cla_h = ht.lift
     # the tail's arm: its panels' aerodynamic centre alone, as WBTAIL's BD(63) and DATCOM's 7.4.1.x take it
     arm = (panels_centre(tail, mach, cfg.tail_slopes[i], cfg.centres[1][i], cfg.arcl[1]) - cfg.ref.x_cg) / cfg.ref.c_ref
-    height = None if cfg.canard else (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref  # its height: WBTAIL's BD(64)
+    height = (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref  # its height: WBTAIL's BD(64), a canard's main wing's too
     # the exposed wing's C_L over the case's schedule (along 4.1.3.3 where known, else linear in α) for 4.4.1's
     # downwash and wake at the tail; a canard's wake sets q_H/q at the main wing (DATCOM's DWASH(1...) there)
     wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
     wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
     flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
                     along.stall_deg if along is not None else None, cd0_w)
-    if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα in the downwash's
-        # place; their lift with the wake's q/q at the first α, as the C_Lq DATCOM prints takes it (DTJ(1))
-        vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
-                               flow.q_ratio[0], cfg.ref.s_ref, *cfg.incidences)
-        t.part("canard_vortex_i", vortex.interference)
-        t.part("canard_dCLa", vortex.lift_increment)
-        flow = _constant_downwash(cfg.schedule, vortex.downwash, cfg.zero_w, flow.q_ratio)
+    if cfg.canard:  # the canard's vortices on the main wing at each α (the vortex's height there, WGEOTL) with the
+        # wake's q/q there (WBTAIL's DWASH(J)), as its effective dε/dα in the downwash's place
+        vortices = [canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
+                                  q, cfg.ref.s_ref, *cfg.incidences, math.radians(a))
+                    for a, q in zip(cfg.schedule, flow.q_ratio, strict=True)]
+        at_zero = min(range(len(cfg.schedule)), key=lambda j: abs(cfg.schedule[j]))
+        t.part("canard_vortex_i", vortices[at_zero].interference)
+        t.part("canard_dCLa", vortices[at_zero].lift_increment)
+        flow = _vortex_downwash(cfg.schedule, tuple(v.downwash for v in vortices), cfg.zero_w, flow.q_ratio)
     own = tail_rate_slope(tail, mach, cfg.tail_slopes[i], cfg.zero_h, *section, cfg.schedule, cfg.ref.s_ref, cfg.arcl[1])
     rate = None if own is None else (ht.k_panels + ht.k_body) * own
     if rate is not None:

@@ -16,6 +16,7 @@ import pytest
 
 from app.aerodynamics import estimate
 from app.aerodynamics.aerodynamic_centre import damping_centre
+from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
@@ -128,3 +129,22 @@ def test_broken_straight_wing_damping_centre_is_the_theoretical_quarter_mac() ->
     assert cfg.wing.planform_type == 1 and cfg.wing.exposed().crank is not None
     x_0 = (cfg.ref.x_cg - damping_centre(cfg.wing, cfg.wing_slopes[0], cfg.arcl[0])) / cfg.ref.c_ref
     assert x_0 == pytest.approx(-0.163103, abs=2e-4)
+
+
+def test_canard_vortex_rises_with_alpha_as_datcoms() -> None:
+    """canard-06 at Mach 0.45: the interference factor of the canard's vortices on the main wing at each α of the
+    schedule (−4…12°), the vortex's height at tan(α + i_c), as WGEOTL's FACT(42…50) (−1.555 to −0.835), within
+    0.01 %; its effective downwash falls with it, as FACT(122…130) does (0.105 to 0.056)."""
+    d = _dump("canard06_dump")
+    case = parse_deck((DATA / "canard06_dump.inp").read_text()).cases[0]
+    cfg = layout(NamelistReader(case.namelists, case.dim), (0.45,), {c.surface: c.designation for c in case.naca})
+    assert cfg.canard and cfg.tail is not None
+    schedule = case.namelists["FLTCON"]["ALSCHD"]
+    assert isinstance(schedule, tuple) and len(schedule) == 9
+    vortices = [canard_vortex(cfg.wing, cfg.tail, 0.45, 1.0, 1.0, 1.0, 1.0, 1.0, cfg.ref.s_ref, *cfg.incidences,
+                              math.radians(float(alpha))) for alpha in schedule]
+    at_zero = schedule.index(0.0)
+    for j, v in enumerate(vortices):
+        assert v.interference == pytest.approx(d[("FACT", 42 + j)], rel=1e-4)
+        assert v.downwash / vortices[at_zero].downwash == pytest.approx(
+            d[("FACT", 122 + j)] / d[("FACT", 122 + at_zero)], rel=1e-3)
