@@ -48,6 +48,8 @@ from app.aerodynamics.wing_lift import (
 
 AC_UNCERTAINTY = 0.03  # [c̄] the neutral point against DATCOM: 90th percentile 0.028 over the wing-body, wing-body-tail
 # and canard decks estimated (0.026, 0.035, 0.028 by family), h_n = −C_mα/C_Lα at the α nearest 0
+AC_UNCERTAINTY_CANARD = 0.01  # [c̄] a canard configuration's, since its vortices are taken per α with the main wing's
+# height and drag: 0.0086 at the 90th percentile of the canard decks estimated (0.012 the worst, canard-05 at M 0.57)
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
                  "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
@@ -349,11 +351,12 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
                         "WBCM); the other vertical offsets of the lifts and drags are not included"
                         if cfg.body is not None else "; the vertical offsets of the lifts and the drag's moment are "
                         "not included"))
-    if any(abs(h) < AC_UNCERTAINTY for h in margins):
+    uncertainty = AC_UNCERTAINTY_CANARD if cfg.canard else AC_UNCERTAINTY
+    if any(abs(h) < uncertainty for h in margins):
         del t.values["Cm_alpha"]
         t.by_alpha.pop("Cm_alpha", None)
         del t.by_alpha["Cm"]
-        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {AC_UNCERTAINTY:.0%} of the chord of the "
+        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {uncertainty:.0%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
                         "accuracy of the aerodynamic-centre estimate")
     return config, sections
