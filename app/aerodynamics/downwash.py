@@ -25,7 +25,9 @@ The method, at each angle of attack α of the schedule:
 
 Here e, λ, A, S_e and c̄_e are the exposed panels' (the wing as DATCOM's wing-body reads it), b, c_r, c_t and λ_th
 the theoretical wing's, l₂ the distance from the theoretical root chord's trailing edge to the quarter chord of the
-tail's exposed mean aerodynamic chord and h_H the tail's root chord above the wing's.
+tail's exposed mean aerodynamic chord and h_H that point's height above it, both in the wing's chord plane with
+each surface at its incidence (``pitch.wake_geometry``, DATCOM's A(24), A(12)); the angles α, α0 and α_CLmax are the
+wing chord plane's, α + i_W (DWASH's schedule B(23…)), as the caller gives them.
 
 The dynamic pressure (DYPRLS): with ε_w = 1.62 C_L,e (S/S_e)/(π A) [rad], γ = atan(h_H/l₂) and the wake's
 x = l₂ cos(γ − α + ε_w)/(c̄_e cos γ):

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -36,9 +37,11 @@ from app.aerodynamics.pitch import (
 )
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.sections import section_shape
 from app.aerodynamics.surface_lift import tail_lift_curve
 from app.aerodynamics.wing_lift import (
     PanelSection,
+    leading_edge_sharpness,
     local_slope,
     panel_section,
 )
@@ -48,11 +51,11 @@ AC_UNCERTAINTY = 0.03  # [c̄] the neutral point against DATCOM: 90th percentile
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
                  "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
-                 "angle), l2 without the surfaces' incidence rotations")
+                 "angle), l2 and h_H in the wing's chord plane with the surfaces at their incidences, at α + i_W")
 DOWNWASH_ALONG_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and "
                        "wake (app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L "
-                       "along 4.1.3.3 and its effective aspect ratio at α_CLmax's fraction (4.4.1-66), l2 without "
-                       "the surfaces' incidence rotations")
+                       "along 4.1.3.3 and its effective aspect ratio at α_CLmax's fraction (4.4.1-66), l2 and h_H "
+                       "in the wing's chord plane with the surfaces at their incidences, at α + i_W")
 
 
 class WingBody(NamedTuple):
@@ -107,9 +110,10 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         tail_cla = local_slope(np.radians(cfg.schedule), np.asarray(tail_full.cl), tail_full.cl_alpha[0])
         t.per_alpha["CL_alpha"] = tuple(d["CL_alpha"] + float(tail_cla[j]) for j in at)
         if not cfg.canard:
-            separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
-                          else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
-                          "read)")
+            separation = ("; the flow's separation at the leading or trailing edge by 4.4.1-68A at the wing "
+                          "section's Δy ($WGSCHR DELTAY, else the NACA card's)" if _wing_delta_y(cfg, naca) is not None
+                          else "; no NACA card read for the wing's section, nor $WGSCHR DELTAY: the flow taken to "
+                          "separate at the trailing edge (4.4.1-68A not read)")
             rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
         rd.notes.append("CL_q and Cm_q: the tail's terms (7.4.1.1, 7.4.1.3) with q_H/q at the case's first α, the one "
                         "value Digital DATCOM prints for all α")
@@ -198,6 +202,13 @@ def _constant_downwash(schedule: tuple[float, ...], gradient: float, zero_w: flo
     return Downwash(tuple(schedule), eps, (gradient,) * n, q_ratio, (0.0,) * n, (0.0,) * n, (0.0,) * n)
 
 
+def _wing_delta_y(cfg: Layout, naca: Mapping[str, str]) -> float | None:
+    """The wing section's Δy [% chord] for 4.4.1-68A: $WGSCHR DELTAY, else the NACA card's (as the program
+    sets its DELTAY from the card, the one DWASH reads); None without either."""
+    shape = section_shape(naca["W"]) if cfg.delta_y is None and "W" in naca else None
+    return cfg.delta_y if shape is None else leading_edge_sharpness(shape)
+
+
 def _tail_section(rd: NamelistReader, cfg: Layout, i: int,
                   naca: Mapping[str, str]) -> tuple[float, PanelSection | None, float | None]:
     """The horizontal tail's incidence [rad] ($SYNTHS ALIH), its section's Δy and c_lmax ($HTSCHR DELTAY, CLMAX or
@@ -230,10 +241,18 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     height = None if cfg.canard else (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref  # its height: WBTAIL's BD(64)
     # the exposed wing's C_L over the case's schedule (along 4.1.3.3 where known, else linear in α) for 4.4.1's
     # downwash and wake at the tail; a canard's wake sets q_H/q at the main wing (DATCOM's DWASH(1...) there)
-    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
+    # in the wing's chord plane, as DWASH takes them: the tail placed there, the α of the schedule the wing's own
+    # (α + i_W, the program's B(23...)), its zero lift and stall too; the answers at the schedule's points
+    i_w = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    hinge = rd.raw("SYNTHS", "HINAX")
+    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, _wing_delta_y(cfg, naca), (i_w, section[0]),
+                                     rd.number("SYNTHS", "HINAX", length=True) if isinstance(hinge, float) else None)
     wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
-    flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
-                    along.stall_deg if along is not None else None, cd0_w)
+    shift = math.degrees(i_w)
+    stall = along.stall_deg if along is not None else None
+    flow = downwash(wake_wing, place, cfg.ref.s_ref, tuple(a + shift for a in cfg.schedule), wing_cl,
+                    math.degrees(cfg.zero_w) + shift, None if stall is None else stall + shift, cd0_w)
+    flow = replace(flow, alphas_deg=tuple(cfg.schedule))
     if cfg.canard:  # the canard's vortices on the main wing, at α = 0, as its effective dε/dα in the downwash's
         # place; their lift with the wake's q/q at the first α, as the C_Lq DATCOM prints takes it (DTJ(1))
         vortex = canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,

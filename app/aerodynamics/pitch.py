@@ -24,13 +24,17 @@ from app.aerodynamics.sections import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, se
 from app.aerodynamics.wing_lift import PanelSection, local_slope, wing_lift, wing_stall
 
 
-def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float,
-                  delta_y: float | None) -> tuple[WakeWing, TailPlace]:
+def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float, delta_y: float | None,
+                  incidences: tuple[float, float] = (0.0, 0.0),
+                  hinge: float | None = None) -> tuple[WakeWing, TailPlace]:
     """The wing and tail as 4.4.1's method reads them (``downwash.WakeWing``, ``TailPlace``): the exposed
-    panels' aspect ratio, taper, area and mean chord, the theoretical wing's, l₂ from the theoretical root chord's
-    trailing edge to the quarter chord of the tail's exposed mean aerodynamic chord (DATCOM's A(24), its incidence
-    rotations left out), h_H = z_H − z_W; the flow's separation at the leading edge from the section's Δy
-    [% chord] (4.4.1-68A; trailing-edge separation without it)."""
+    panels' aspect ratio, taper, area and mean chord, the theoretical wing's; the flow's separation at the leading
+    edge from the section's Δy [% chord] (4.4.1-68A; trailing-edge separation without it); and where the tail is
+    in the wing's chord plane, as Digital DATCOM places it (datcom.f lines 13623-13644, DATCOM's A(24) and A(12)):
+    the quarter chord of the tail's exposed mean aerodynamic chord, on the tail's chord set at its incidence i_H
+    (``incidences`` (i_W, i_H) [rad]; about its hinge at x = ``hinge`` [m], $SYNTHS HINAX, where given, else
+    about its apex), from the theoretical root chord's trailing edge of the wing set at i_W, rotated by i_W into
+    the wing's chord plane: l₂ along it, h_H normal to it."""
     e = wing.exposed()
     sweep = math.atan(wing.tan_sweep(0.25))
     tan_le = wing.tan_sweep(0.0)
@@ -38,8 +42,15 @@ def wake_geometry(wing: Panel, tail: Panel, dihedral: float, k_wb: float,
                  semispan=wing.semispan, root_chord=wing.root_chord, tip_chord=wing.tip_chord, sweep_c4=sweep,
                  tan_le=tan_le, dihedral=dihedral, k_wb=k_wb, x_le_mac=wing.y_mac * tan_le,
                  leading_edge_separation=delta_y is not None and separates_at_leading_edge(sweep, delta_y))
-    l2 = tail.exposed().x_quarter_mac() - (wing.x_apex + wing.root_chord)
-    return w, TailPlace(tail.z - wing.z, l2, tail.semispan)
+    i_w, i_h = incidences
+    x_h, z_h = tail.x_apex, tail.z
+    if hinge is not None:  # the tail turned about its hinge line (lines 13628-13629)
+        x_h, z_h = hinge + (x_h - hinge) * math.cos(i_h), z_h + (hinge - x_h) * math.sin(i_h)
+    to_quarter = tail.exposed().x_quarter_mac() - tail.x_apex
+    dx = x_h + to_quarter * math.cos(i_h) - (wing.x_apex + wing.root_chord * math.cos(i_w))
+    dz = z_h - to_quarter * math.sin(i_h) - (wing.z - wing.root_chord * math.sin(i_w))
+    l2 = dx * math.cos(i_w) - dz * math.sin(i_w)
+    return w, TailPlace(dz * math.cos(i_w) + dx * math.sin(i_w), l2, tail.semispan)
 
 
 @dataclass(frozen=True)

@@ -8,12 +8,19 @@ from __future__ import annotations
 import math
 import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 
+from app.aerodynamics import DIM_METRES, estimate, estimate_longitudinal
 from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, downwash, separates_at_leading_edge, table_value
+from app.aerodynamics.pitch import wake_geometry
+from app.aerodynamics.reader import NamelistReader
+from app.configurations.deck import Case, parse_deck
+from app.estimates.service import deck_reynolds
 
 DATA = Path(__file__).parent / "data" / "datcom-runs" / "pitch"
+FT = DIM_METRES["FT"]
 
 
 def _arrays(name: str) -> dict[str, dict[int, float]]:
@@ -94,3 +101,49 @@ def test_a_two_angle_schedule_gives_one_slope_over_it() -> None:
     assert got.epsilon_deg[1] > got.epsilon_deg[0] > 0.0
     assert got.gradient[0] == got.gradient[1] == pytest.approx((got.epsilon_deg[1] - got.epsilon_deg[0]) / 4.0)
     assert got.q_ratio == (1.0, 1.0)  # no C_D0 given: no wake loss
+
+
+def _deck_case(name: str) -> Case:
+    return parse_deck((DATA / name).read_text()).cases[0]
+
+
+def test_the_tail_is_placed_in_the_wing_chord_plane_as_the_program_places_it() -> None:
+    """Generated deck wing-body-tail-25 (ALIW 1°, ALIH −2°, the tail a few inches above the wing's root chord):
+    l₂ and h_H measured in the wing's chord plane, from its root chord's trailing edge to the quarter chord of the
+    tail's exposed mean aerodynamic chord with the tail at its incidence, are DATCOM's A(24) and A(12); without
+    the incidences h_H would be −0.11 ft against the program's 0.41 ft."""
+    v = _arrays("wbt25_dump.out")
+    case = _deck_case("wbt25_dump.inp")
+    rd = NamelistReader(case.namelists, case.dim)
+    wing, tail = rd.panel("WGPLNF", "XW", "ZW"), rd.panel("HTPLNF", "XH", "ZH")
+    place = wake_geometry(wing, tail, 0.0, 1.0, None, (math.radians(1.0), math.radians(-2.0)))[1]
+    assert place.l2 / FT == pytest.approx(v["A"][24], rel=2e-4)
+    assert place.height / FT == pytest.approx(v["A"][12], rel=2e-3)
+    flat = wake_geometry(wing, tail, 0.0, 1.0, None)[1]
+    assert flat.height / FT == pytest.approx(-0.114, abs=1e-3)
+
+
+def test_the_estimates_downwash_is_the_programs_on_wing_body_tail_25(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The estimate's downwash at the tail of deck wing-body-tail-25 (from its own wing lift along α) against what
+    the program printed: DWASH works at the wing's chord-plane angle α + i_W (its B(23…)), and the NACA card's
+    Δy of the 0006 section (1.56 % chord, below 4.4.1-68A's threshold at 41° of sweep) makes the flow separate at
+    the leading edge, the vortex's drop taken from the mean aerodynamic chord's leading edge (FACT(62…)). ε within
+    0.02°, dε/dα 1 %, q_H/q 0.002, the vortex's distance below the tail 0.01 ft."""
+    v = _arrays("wbt25_dump.out")
+    got: list[Downwash] = []
+
+    def spy(*args: Any, **kwargs: Any) -> Downwash:
+        got.append(downwash(*args, **kwargs))
+        return got[-1]
+
+    monkeypatch.setattr(estimate_longitudinal, "downwash", spy)
+    case = _deck_case("wbt25_dump.inp")
+    estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+             reynolds_per_m=deck_reynolds(case, None)[0])
+    flow, dwsh = got[0], v["DWSH"]
+    assert flow.alphas_deg == pytest.approx(tuple(v["B"][23 + i] for i in range(10)))  # α + i_W
+    for i in range(6):  # α of −2…8°, where the estimate is compared (above it our wing's C_L departs more)
+        assert flow.epsilon_deg[i] == pytest.approx(dwsh[21 + i], abs=0.02)
+        assert flow.gradient[i] == pytest.approx(dwsh[41 + i], rel=0.01)
+        assert flow.q_ratio[i] == pytest.approx(dwsh[1 + i], abs=2e-3)  # our wing C_D0 1.7 % below B(46)
+        assert flow.vortex_distance[i] / FT == pytest.approx(v["FACT"][62 + i], abs=0.01)
