@@ -46,9 +46,12 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from app.aerodynamics.charts import chart
+from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 
 RAD = 180.0 / math.pi
+# 4.4.1-68B beyond its ends as DWASH reads it (TLINEX flags 1, 2, line 8849): along a/(b_v/2) the straight line of
+# the two end curves, along b_H/b_v the parabola through the last three points (a tail wider than the vortex pair)
+EXTRAPOLATE_68B = (LINEAR, QUADRATIC)
 
 
 @dataclass(frozen=True)
@@ -177,7 +180,8 @@ def downwash(wing: WakeWing, tail: TailPlace, s_ref: float, alphas_deg: Sequence
                 - 0.5 * b_eff * math.tan(wing.dihedral)
             b_v = b_eff if cl_panels == 0.0 else \
                 b_eff - (b_eff - roll_up * b_eff) * math.sqrt(abs(x_v / (s * 0.56 * wing.aspect / cl_panels)))
-            ratio = max(0.0, ratio68b(abs(2.0 * a / b_v), 2.0 * tail.semispan / b_v))
+            ratio = max(0.0, ratio68b(abs(2.0 * a / b_v), 2.0 * tail.semispan / b_v, below=EXTRAPOLATE_68B,
+                                      above=EXTRAPOLATE_68B))
         integral = sum(0.5 * (grid[k] - grid[k - 1]) * (gradient[k] + gradient[k - 1]) for k in range(1, na))
         eps.append(integral * ratio)
         ratios.append(ratio)

@@ -180,3 +180,31 @@ def _cranked_along(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBod
     first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
     return _along(rd, cfg, mach, schedule, alphas_rad, (curve, curve, curve), first,
                   tuple(float(x) for x in lift(np.radians(cfg.schedule))), None, lift)
+
+
+def downwash_stall_deg(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str]) -> float | None:
+    """[deg] The straight-tapered wing's α_CLmax as 4.4.1-66's effective aspect ratio takes it in Digital DATCOM
+    (DWASH's A(127), set once by CLMCH0, datcom.f lines 4122-4159): 4.1.3.4's at M = 0 (``wing_stall``, the first
+    Mach's section slope) with the section's low-speed maximum lift $WGSCHR CLMAXL, else the NACA card's c_lmax at
+    the first Mach's Reynolds number; a section given by $WGSCHR without CLMAXL has it 0, the program's unset
+    value (noted). None where the section's Δy is not known, or for a double-delta or cranked wing."""
+    if cfg.wing.planform_type in (2, 3) or not cfg.wing_slopes:
+        return None
+    deltay, xovc, low = rd.raw("WGSCHR", "DELTAY"), rd.raw("WGSCHR", "XOVC"), rd.raw("WGSCHR", "CLMAXL")
+    deltay = deltay if isinstance(deltay, float) else None
+    xovc = xovc if isinstance(xovc, float) else None
+    reynolds = cfg.wing_reynolds[0] if cfg.wing_reynolds else None
+    section = panel_section(deltay, low if isinstance(low, float) else None, naca.get("W"), reynolds, xovc)
+    if section is None and deltay is not None:
+        section = panel_section(deltay, rd.number("WGSCHR", "CLMAXL", 0.0, why="Digital DATCOM's unset value, "
+                                                  "in 4.4.1-66's α_CLmax (CLMCH0)"), None, reynolds, xovc)
+    if section is None:
+        return None
+    e = cfg.wing.exposed()
+    arcl = rd.raw("WGPLNF", "ARCL")
+    incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), 0.0, section.delta_y, section.clmax,
+                       m.lift_curve_slope(e.aspect, 0.0, cfg.wing_slopes[0], e.tan_sweep(0.5)), cfg.zero_w,
+                       min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT,
+                       (section.x_thickness, incidence))
+    return math.degrees(stall.alpha_span + cfg.zero_w)

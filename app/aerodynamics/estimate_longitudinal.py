@@ -23,7 +23,7 @@ from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, pan
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
-from app.aerodynamics.estimate_lift import Along, linear_lift, wing_lift_along_alpha
+from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
 from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import (
@@ -50,12 +50,12 @@ AC_UNCERTAINTY = 0.03  # [c̄] the neutral point against DATCOM: 90th percentile
 # and canard decks estimated (0.026, 0.035, 0.028 by family), h_n = −C_mα/C_Lα at the α nearest 0
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
-                 "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
-                 "angle), l2 and h_H in the wing's chord plane with the surfaces at their incidences, at α + i_W")
+                 "α (4.1.3.3's nonlinear lift not used)")
 DOWNWASH_ALONG_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and "
                        "wake (app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L "
-                       "along 4.1.3.3 and its effective aspect ratio at α_CLmax's fraction (4.4.1-66), l2 and h_H "
-                       "in the wing's chord plane with the surfaces at their incidences, at α + i_W")
+                       "along 4.1.3.3")
+DOWNWASH_PLACE_NOTE = ("; l2 and h_H in the wing's chord plane with the surfaces at their incidences, at α + i_W; "
+                       "the effective aspect ratio of 4.4.1-66 ")
 
 
 class WingBody(NamedTuple):
@@ -114,7 +114,9 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                           "section's Δy ($WGSCHR DELTAY, else the NACA card's)" if _wing_delta_y(cfg, naca) is not None
                           else "; no NACA card read for the wing's section, nor $WGSCHR DELTAY: the flow taken to "
                           "separate at the trailing edge (4.4.1-68A not read)")
-            rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
+            rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + DOWNWASH_PLACE_NOTE + (
+                "A (the wing's α_CLmax not known)" if t.parts.get("alpha_CLmax_downwash") is None else "at the "
+                "fraction of the wing's α_CLmax at M = 0 as Digital DATCOM takes it (CLMCH0)") + separation)
         rd.notes.append("CL_q and Cm_q: the tail's terms (7.4.1.1, 7.4.1.3) with q_H/q at the case's first α, the one "
                         "value Digital DATCOM prints for all α")
         if t.parts.get("CLa_H_rate"):
@@ -249,7 +251,9 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
                                      rd.number("SYNTHS", "HINAX", length=True) if isinstance(hinge, float) else None)
     wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
     shift = math.degrees(i_w)
-    stall = along.stall_deg if along is not None else None
+    stall = downwash_stall_deg(rd, cfg, naca)
+    if stall is not None:
+        t.part("alpha_CLmax_downwash", math.radians(stall))
     flow = downwash(wake_wing, place, cfg.ref.s_ref, tuple(a + shift for a in cfg.schedule), wing_cl,
                     math.degrees(cfg.zero_w) + shift, None if stall is None else stall + shift, cd0_w)
     flow = replace(flow, alphas_deg=tuple(cfg.schedule))

@@ -52,6 +52,9 @@ CASES = {
     # none given, far above every threshold), the tail's SSPN
     "navion_dump.out": ({"cr": 7.29, "ct": 3.73, "s": 16.70, "dihedral": 8.5, "sref": 184.0, "delta_y": 99.0}, 6.59),
     "ex3_dump.out": ({"cr": 1.16, "ct": 0.346, "s": 1.5, "dihedral": 0.0, "sref": 2.25, "delta_y": 1.3}, 0.67),
+    # a tail wider than the vortex pair above α' = 4° (b_H/b_v to 2.1, 4.4.1-68B's parabola beyond its 1.5, ε 0 at
+    # 10°) and the wing's α_CLmax 4.1° (A(127): its $WGSCHR gives no CLMAXL)
+    "wbt22_dump.out": ({"cr": 3.399, "ct": 3.244, "s": 9.605, "dihedral": 0.0, "sref": 63.81, "delta_y": 2.43}, 4.0485),
 }
 
 
@@ -60,9 +63,10 @@ def test_downwash_and_dynamic_pressure_against_datcom(name: str) -> None:
     deck, tail_semispan = CASES[name]
     v, got = _run(name, deck, tail_semispan)
     dwsh = v["DWSH"]
+    tol = 5e-4 if name.startswith("wbt22") else 1e-4  # its ε bending at 6°…10°: the slopes' 4th digit
     for i, alpha in enumerate(got.alphas_deg):
         assert got.epsilon_deg[i] == pytest.approx(dwsh[21 + i], rel=1e-4, abs=1e-4), alpha
-        assert got.gradient[i] == pytest.approx(dwsh[41 + i], rel=1e-4, abs=1e-4), alpha
+        assert got.gradient[i] == pytest.approx(dwsh[41 + i], rel=tol, abs=tol), alpha
         assert got.q_ratio[i] == pytest.approx(dwsh[1 + i], rel=1e-5), alpha
     if name.startswith("navion"):  # trailing-edge separation: the vortex's height and span as FACT holds them
         for i in range(len(got.alphas_deg)):
@@ -147,3 +151,30 @@ def test_the_estimates_downwash_is_the_programs_on_wing_body_tail_25(monkeypatch
         assert flow.gradient[i] == pytest.approx(dwsh[41 + i], rel=0.01)
         assert flow.q_ratio[i] == pytest.approx(dwsh[1 + i], abs=2e-3)  # our wing C_D0 1.7 % below B(46)
         assert flow.vortex_distance[i] / FT == pytest.approx(v["FACT"][62 + i], abs=0.01)
+
+
+def _estimated_flow(name: str, monkeypatch: pytest.MonkeyPatch) -> list[tuple[tuple[Any, ...], Downwash]]:
+    """The downwash calls of the estimate of the deck ``name`` (its arguments and answers)."""
+    got: list[tuple[tuple[Any, ...], Downwash]] = []
+
+    def spy(*args: Any) -> Downwash:
+        got.append((args, downwash(*args)))
+        return got[-1][1]
+
+    monkeypatch.setattr(estimate_longitudinal, "downwash", spy)
+    case = _deck_case(name)
+    estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+             reynolds_per_m=deck_reynolds(case, None)[0])
+    return got
+
+
+@pytest.mark.parametrize("name", ["wbt22_dump", "wbt25_dump"])
+def test_the_downwashs_stall_angle_is_the_programs_at_mach_zero(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """4.4.1-66's α_CLmax as DWASH takes it (A(127), from CLMCH0 at M = 0), from the wing's zero lift (A(126)):
+    wing-body-tail-22's straight wing with $WGSCHR and no CLMAXL, whose unset low-speed c_lmax leaves 4.1.3.4's
+    Δα_CLmax alone (2.67°); wing-body-tail-25's wing of low aspect ratio, 4.1.3.4's low-aspect-ratio angle
+    (24.6°)."""
+    v = _arrays(f"{name}.out")
+    args = _estimated_flow(f"{name}.inp", monkeypatch)[0][0]
+    alpha_zero, stall = args[5], args[6]
+    assert stall - alpha_zero == pytest.approx(v["A"][127] - v["A"][126], abs=0.01)
