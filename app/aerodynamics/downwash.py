@@ -158,7 +158,9 @@ def downwash(wing: WakeWing, tail: TailPlace, s_ref: float, alphas_deg: Sequence
     spans: list[float] = []
     for alpha in alphas_deg:
         na = min(21, max(2, int(abs(alpha) + 1.5)))
-        grid = [alpha_zero_deg + k * (alpha - alpha_zero_deg) / (na - 1) for k in range(na)]
+        # the last point α itself, not its rounding: at a point of the C_L table the slope's parabola is the one
+        # from that point on (TBFUNX), and 0.9999… would take the one before
+        grid = [alpha_zero_deg + k * (alpha - alpha_zero_deg) / (na - 1) for k in range(na - 1)] + [alpha]
         gradient = []
         ratio = a = b_v = 0.0
         for x in grid:
