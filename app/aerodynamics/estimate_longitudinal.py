@@ -289,6 +289,10 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
     full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate, rate_q=flow.q_ratio[0])
+    if rate is not None:  # at the first α WBTAIL's C_Lα and C_mα take the tail's CLAH(1) (lines 37903-37933,
+        # 38016-38029), its own local slope there, as the 7.4.1.x terms do; the local slopes after it
+        first = tail_terms(flow, cfg.schedule[:1], rate, arm, zero_h, height, curve)
+        full = replace(full, cl_alpha=first.cl_alpha + full.cl_alpha[1:], cm_alpha=first.cm_alpha + full.cm_alpha[1:])
     return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
             full)
 

@@ -18,6 +18,7 @@ from app.aerodynamics.pitch import wake_geometry
 from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import Case, parse_deck
 from app.estimates.service import deck_reynolds
+from tests.helpers.datcom_accuracy import RUNS, compare_print, read_text
 
 DATA = Path(__file__).parent / "data" / "datcom-runs" / "pitch"
 FT = DIM_METRES["FT"]
@@ -178,3 +179,16 @@ def test_the_downwashs_stall_angle_is_the_programs_at_mach_zero(name: str, monke
     args = _estimated_flow(f"{name}.inp", monkeypatch)[0][0]
     alpha_zero, stall = args[5], args[6]
     assert stall - alpha_zero == pytest.approx(v["A"][127] - v["A"][126], abs=0.01)
+
+
+def test_the_first_alphas_pitch_slope_takes_the_tails_own_local_slope() -> None:
+    """At the schedule's first α Digital DATCOM's wing-body-tail C_mα is WBTAIL's build-up, the tail's lift slope
+    there its CLAH(1): for a tail of low aspect ratio the local slope of its own lift along α at that α (8 % above
+    its linear slope on wing-body-tail-25), as the 7.4.1.x terms take it. The estimate's C_mα at −2° against the
+    program's print, at each of the deck's three Mach numbers: within 3 % (9 % with the linear slope)."""
+    inp = RUNS / "wing-body-tail" / "wing-body-tail-25.inp"
+    points = [p for r in compare_print("wing-body-tail", inp.stem, read_text(inp.with_suffix(".out")), inp.read_text())
+              for p in r.points if p.name == "Cm_alpha" and p.alpha_deg == -2.0]
+    assert len(points) == 3
+    for p in points:
+        assert abs(p.error) < 0.03, p
