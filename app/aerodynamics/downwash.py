@@ -25,7 +25,9 @@ The method, at each angle of attack α of the schedule:
 
 Here e, λ, A, S_e and c̄_e are the exposed panels' (the wing as DATCOM's wing-body reads it), b, c_r, c_t and λ_th
 the theoretical wing's, l₂ the distance from the theoretical root chord's trailing edge to the quarter chord of the
-tail's exposed mean aerodynamic chord and h_H the tail's root chord above the wing's.
+tail's exposed mean aerodynamic chord and h_H that point's height above it, both in the wing's chord plane with
+each surface at its incidence (``pitch.wake_geometry``, DATCOM's A(24), A(12)); the angles α, α0 and α_CLmax are the
+wing chord plane's, α + i_W (DWASH's schedule B(23…)), as the caller gives them.
 
 The dynamic pressure (DYPRLS): with ε_w = 1.62 C_L,e (S/S_e)/(π A) [rad], γ = atan(h_H/l₂) and the wake's
 x = l₂ cos(γ − α + ε_w)/(c̄_e cos γ):
@@ -44,9 +46,12 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from app.aerodynamics.charts import chart
+from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 
 RAD = 180.0 / math.pi
+# 4.4.1-68B beyond its ends as DWASH reads it (TLINEX flags 1, 2, line 8849): along a/(b_v/2) the straight line of
+# the two end curves, along b_H/b_v the parabola through the last three points (a tail wider than the vortex pair)
+EXTRAPOLATE_68B = (LINEAR, QUADRATIC)
 
 
 @dataclass(frozen=True)
@@ -153,7 +158,9 @@ def downwash(wing: WakeWing, tail: TailPlace, s_ref: float, alphas_deg: Sequence
     spans: list[float] = []
     for alpha in alphas_deg:
         na = min(21, max(2, int(abs(alpha) + 1.5)))
-        grid = [alpha_zero_deg + k * (alpha - alpha_zero_deg) / (na - 1) for k in range(na)]
+        # the last point α itself, not its rounding: at a point of the C_L table the slope's parabola is the one
+        # from that point on (TBFUNX), and 0.9999… would take the one before
+        grid = [alpha_zero_deg + k * (alpha - alpha_zero_deg) / (na - 1) for k in range(na - 1)] + [alpha]
         gradient = []
         ratio = a = b_v = 0.0
         for x in grid:
@@ -175,7 +182,8 @@ def downwash(wing: WakeWing, tail: TailPlace, s_ref: float, alphas_deg: Sequence
                 - 0.5 * b_eff * math.tan(wing.dihedral)
             b_v = b_eff if cl_panels == 0.0 else \
                 b_eff - (b_eff - roll_up * b_eff) * math.sqrt(abs(x_v / (s * 0.56 * wing.aspect / cl_panels)))
-            ratio = max(0.0, ratio68b(abs(2.0 * a / b_v), 2.0 * tail.semispan / b_v))
+            ratio = max(0.0, ratio68b(abs(2.0 * a / b_v), 2.0 * tail.semispan / b_v, below=EXTRAPOLATE_68B,
+                                      above=EXTRAPOLATE_68B))
         integral = sum(0.5 * (grid[k] - grid[k - 1]) * (gradient[k] + gradient[k - 1]) for k in range(1, na))
         eps.append(integral * ratio)
         ratios.append(ratio)

@@ -25,7 +25,7 @@ from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.drag import reynolds_at, zero_lift_drag
 from app.aerodynamics.estimate_drag import tail_drag
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
-from app.aerodynamics.estimate_lift import Along, linear_lift, wing_lift_along_alpha
+from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
 from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
 from app.aerodynamics.pitch import (
@@ -39,9 +39,11 @@ from app.aerodynamics.pitch import (
 )
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.sections import section_shape
 from app.aerodynamics.surface_lift import tail_lift_curve
 from app.aerodynamics.wing_lift import (
     PanelSection,
+    leading_edge_sharpness,
     local_slope,
     panel_section,
 )
@@ -52,12 +54,12 @@ AC_UNCERTAINTY_CANARD = 0.01  # [c̄] a canard configuration's, since its vortic
 # height and drag: 0.0086 at the 90th percentile of the canard decks estimated (0.012 the worst, canard-05 at M 0.57)
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
-                 "α (4.1.3.3's nonlinear lift not used) and its effective aspect ratio A (4.4.1-66 without the stall "
-                 "angle), l2 without the surfaces' incidence rotations")
+                 "α (4.1.3.3's nonlinear lift not used)")
 DOWNWASH_ALONG_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and "
                        "wake (app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L "
-                       "along 4.1.3.3 and its effective aspect ratio at α_CLmax's fraction (4.4.1-66), l2 without "
-                       "the surfaces' incidence rotations")
+                       "along 4.1.3.3")
+DOWNWASH_PLACE_NOTE = ("; l2 and h_H in the wing's chord plane with the surfaces at their incidences, at α + i_W; "
+                       "the effective aspect ratio of 4.4.1-66 ")
 
 
 class WingBody(NamedTuple):
@@ -118,10 +120,13 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         tail_cla = local_slope(np.radians(cfg.schedule), np.asarray(tail_full.cl), tail_full.cl_alpha[0])
         t.per_alpha["CL_alpha"] = tuple(d["CL_alpha"] + float(tail_cla[j]) for j in at)
         if not cfg.canard:
-            separation = (" with leading-edge separation (4.4.1-68A at $WGSCHR DELTAY)" if cfg.delta_y is not None
-                          else "; no $WGSCHR DELTAY: the flow taken to separate at the trailing edge (4.4.1-68A not "
-                          "read)")
-            rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + separation)
+            separation = ("; the flow's separation at the leading or trailing edge by 4.4.1-68A at the wing "
+                          "section's Δy ($WGSCHR DELTAY, else the NACA card's)" if _wing_delta_y(cfg, naca) is not None
+                          else "; no NACA card read for the wing's section, nor $WGSCHR DELTAY: the flow taken to "
+                          "separate at the trailing edge (4.4.1-68A not read)")
+            rd.notes.append((DOWNWASH_NOTE if along is None else DOWNWASH_ALONG_NOTE) + DOWNWASH_PLACE_NOTE + (
+                "A (the wing's α_CLmax not known)" if t.parts.get("alpha_CLmax_downwash") is None else "at the "
+                "fraction of the wing's α_CLmax at M = 0 as Digital DATCOM takes it (CLMCH0)") + separation)
         rd.notes.append("CL_q and Cm_q: the tail's terms (7.4.1.1, 7.4.1.3) with q_H/q at the case's first α, the one "
                         "value Digital DATCOM prints for all α")
         if t.parts.get("CLa_H_rate"):
@@ -229,6 +234,13 @@ def _vortex_downwash(schedule: tuple[float, ...], gradient: tuple[float, ...], z
     return Downwash(tuple(schedule), eps, tuple(gradient), q_ratio, (0.0,) * n, (0.0,) * n, (0.0,) * n)
 
 
+def _wing_delta_y(cfg: Layout, naca: Mapping[str, str]) -> float | None:
+    """The wing section's Δy [% chord] for 4.4.1-68A: $WGSCHR DELTAY, else the NACA card's (as the program
+    sets its DELTAY from the card, the one DWASH reads); None without either."""
+    shape = section_shape(naca["W"]) if cfg.delta_y is None and "W" in naca else None
+    return cfg.delta_y if shape is None else leading_edge_sharpness(shape)
+
+
 def _tail_section(rd: NamelistReader, cfg: Layout, i: int,
                   naca: Mapping[str, str]) -> tuple[float, PanelSection | None, float | None]:
     """The horizontal tail's incidence [rad] ($SYNTHS ALIH), its section's Δy and c_lmax ($HTSCHR DELTAY, CLMAX or
@@ -261,10 +273,20 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     height = (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref  # its height: WBTAIL's BD(64), a canard's main wing's too
     # the exposed wing's C_L over the case's schedule (along 4.1.3.3 where known, else linear in α) for 4.4.1's
     # downwash and wake at the tail; a canard's wake sets q_H/q at the main wing (DATCOM's DWASH(1...) there)
-    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, cfg.delta_y)
+    # in the wing's chord plane, as DWASH takes them: the tail placed there, the α of the schedule the wing's own
+    # (α + i_W, the program's B(23...)), its zero lift and stall too; the answers at the schedule's points
+    i_w = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    hinge = rd.raw("SYNTHS", "HINAX")
+    wake_wing, place = wake_geometry(cfg.wing, tail, cfg.dihedral, wb.k_panels, _wing_delta_y(cfg, naca), (i_w, section[0]),
+                                     rd.number("SYNTHS", "HINAX", length=True) if isinstance(hinge, float) else None)
     wing_cl = along.exposed if along is not None else wing_lift_table(cfg.schedule, wb.exposed, cfg.zero_w)
-    flow = downwash(wake_wing, place, cfg.ref.s_ref, cfg.schedule, wing_cl, math.degrees(cfg.zero_w),
-                    along.stall_deg if along is not None else None, cd0_w)
+    shift = math.degrees(i_w)
+    stall = downwash_stall_deg(rd, cfg, naca)
+    if stall is not None:
+        t.part("alpha_CLmax_downwash", math.radians(stall))
+    flow = downwash(wake_wing, place, cfg.ref.s_ref, tuple(a + shift for a in cfg.schedule), wing_cl,
+                    math.degrees(cfg.zero_w) + shift, None if stall is None else stall + shift, cd0_w)
+    flow = replace(flow, alphas_deg=tuple(cfg.schedule))
     if cfg.canard:  # the canard's vortices on the main wing at each α (the vortex's height there, WGEOTL) with the
         # wake's q/q there (WBTAIL's DWASH(J)), as its effective dε/dα in the downwash's place
         vortices = [canard_vortex(cfg.wing, tail, mach, wb.exposed, wb.k_panels, ht.exposed, ht.k_panels + ht.k_body,
@@ -299,6 +321,10 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
     full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate, rate_q=flow.q_ratio[0])
+    if rate is not None:  # at the first α WBTAIL's C_Lα and C_mα take the tail's CLAH(1) (lines 37903-37933,
+        # 38016-38029), its own local slope there, as the 7.4.1.x terms do; the local slopes after it
+        first = tail_terms(flow, cfg.schedule[:1], rate, arm, zero_h, height, curve)
+        full = replace(full, cl_alpha=first.cl_alpha + full.cl_alpha[1:], cm_alpha=first.cm_alpha + full.cm_alpha[1:])
     return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
             full)
 
