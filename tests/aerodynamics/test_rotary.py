@@ -162,34 +162,39 @@ def test_one_angle_of_attack_gives_what_a_schedule_gives_there() -> None:
         assert one.values[name][0][0] == pytest.approx(many.values[name][0][many.alphas_deg.index(2.0)], rel=1e-9)
 
 
+def _tail_roll_against_dump(name: str, machs: tuple[float, float], clp_rel: float, lift_abs: float) -> None:
+    """A kept run with DUMP HT of a canard configuration (its main wing DATCOM's horizontal tail): the estimate's
+    C_lp within ``clp_rel`` of the print at every α of the first Mach, and ``tail_alone_lift`` within ``lift_abs`` of
+    the program's HT(21...) there (on S)."""
+    from app.aerodynamics.estimate_lateral import tail_alone_lift
+    from app.aerodynamics.estimate_layout import layout
+    from app.aerodynamics.reader import NamelistReader
+    from tests.helpers.datcom_accuracy import _reynolds
+
+    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
+    text = (RUNS / f"{name}.out").read_text()
+    printed = printed_dynamic(text, -5)
+    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
+        assert ours == pytest.approx(printed[a], rel=clp_rel), a
+    rd = NamelistReader(case.namelists, case.dim)
+    lift = tail_alone_lift(rd, layout(rd, machs, naca), 0, machs[0], naca, tuple(math.radians(a) for a in range(-2, 9)))
+    assert lift is not None
+    ht: dict[int, float] = {}  # the first Mach's block
+    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
+        ht.setdefault(int(i), float(v))
+    for j, value in enumerate(lift):
+        assert value == pytest.approx(ht[21 + j], abs=lift_abs), j
+
+
 def test_a_canards_main_wing_damps_roll_along_its_own_lift() -> None:
     """canard-13's main wing (DATCOM's horizontal tail, A = 6.9): SUBHYW's C_lp follows the tail's own lift along
     α, its exposed panels' by 4.1.3.3, whose slope grows 17 % over −2…8°, with (ΔC_lp/C_L²)_drag C_L² and −C_D0/8.
     ``tail_alone_lift`` (the tail's C_lβ lift too) gives the program's HT(21...) (its DUMP HT, on S) within 0.002 at
     every α, and the configuration's C_lp is within 2.5 % of the print at each α (at zero lift alone it was 13 %
     short at 8°)."""
-    from app.aerodynamics.estimate_lateral import tail_alone_lift
-    from app.aerodynamics.estimate_layout import layout
-    from app.aerodynamics.reader import NamelistReader
-    from tests.helpers.datcom_accuracy import _reynolds
-
-    case = parse_deck((RUNS / "canard13_ht_dump.inp").read_text()).cases[0]
-    naca = {c.surface: c.designation for c in case.naca}
-    machs = (0.13, 0.23)
-    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
-    text = (RUNS / "canard13_ht_dump.out").read_text()
-    printed = printed_dynamic(text, -5)
-    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
-        assert ours == pytest.approx(printed[a], rel=0.025), a
-    rd = NamelistReader(case.namelists, case.dim)
-    cfg = layout(rd, machs, naca)
-    lift = tail_alone_lift(rd, cfg, 0, 0.13, naca, tuple(math.radians(a) for a in range(-2, 9)))
-    assert lift is not None
-    ht: dict[int, float] = {}  # the first Mach's block
-    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
-        ht.setdefault(int(i), float(v))
-    for j, value in enumerate(lift):
-        assert value == pytest.approx(ht[21 + j], abs=0.002), j
+    _tail_roll_against_dump("canard13_ht_dump", (0.13, 0.23), clp_rel=0.025, lift_abs=0.002)
 
 
 def _dyn_blocks(text: str) -> list[dict[int, float]]:
@@ -242,24 +247,4 @@ def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method()
     to 4.1.3.4, as the wing's own takes them), whose slope grows 15 % over −2…8° in the program's HT(101...): its
     HT(21...) within 0.003 at every α (the straight line was 0.03 short at 8°), and the configuration's C_lp, which
     SUBHYW takes along it, within 1 % of the print at every α (12 % with the straight line)."""
-    from app.aerodynamics.estimate_lateral import tail_alone_lift
-    from app.aerodynamics.estimate_layout import layout
-    from app.aerodynamics.reader import NamelistReader
-    from tests.helpers.datcom_accuracy import _reynolds
-
-    case = parse_deck((RUNS / "canard17_ht_dump.inp").read_text()).cases[0]
-    naca = {c.surface: c.designation for c in case.naca}
-    machs = (0.44, 0.57)
-    e = estimate(case.namelists, case.dim, machs=machs, naca=naca, reynolds_per_m=_reynolds(case, machs))
-    text = (RUNS / "canard17_ht_dump.out").read_text()
-    printed = printed_dynamic(text, -5)
-    for a, ours in zip(e.alphas_deg, e.values["Cl_p"][0], strict=True):
-        assert ours == pytest.approx(printed[a], rel=0.01), a
-    rd = NamelistReader(case.namelists, case.dim)
-    lift = tail_alone_lift(rd, layout(rd, machs, naca), 0, 0.44, naca, tuple(math.radians(a) for a in range(-2, 9)))
-    assert lift is not None
-    ht: dict[int, float] = {}  # the first Mach's block
-    for i, v in re.findall(r"\bHT\(\s*(\d+)\)=\s*([-+0-9.E]+)", text):
-        ht.setdefault(int(i), float(v))
-    for j, value in enumerate(lift):
-        assert value == pytest.approx(ht[21 + j], abs=0.003), j
+    _tail_roll_against_dump("canard17_ht_dump", (0.44, 0.57), clp_rel=0.01, lift_abs=0.003)
