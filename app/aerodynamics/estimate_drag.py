@@ -12,7 +12,7 @@ Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import NamedTuple
 
 import numpy as np
@@ -74,11 +74,11 @@ def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, 
 
 
 def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope: float, per_metre: float | None,
-                     radius: float | None, k_wb: float, t: Tables) -> tuple[float, float] | None:
+                     radius: float | None, k_wb: float, t: Tables) -> float | None:
     """1/(π A e) on the wing's theoretical area of a cranked wing (``cranked_methods_apply``) as CDRAG computes it
     (datcom.f lines 3614-3662): R' of its two panels' leading-edge radii ($WGSCHR LERI, LERO), e without the straight
-    wing's factor 1.1 (``drag.cranked_span_efficiency``), its lift slope the cranked wing's; (on a body, with the
-    lift slope times K_W(B) ``k_wb``; alone). None without a radius or a Reynolds number."""
+    wing's factor 1.1 (``drag.cranked_span_efficiency``), its lift slope the cranked wing's times K_W(B) ``k_wb`` on
+    a body. None without a radius or a Reynolds number."""
     if radius is None or per_metre is None:
         return None
     e = cfg.wing.exposed()
@@ -86,11 +86,9 @@ def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope
     suction = cranked_suction(e, mach, per_metre, (radius, outboard if isinstance(outboard, float) else radius))
     slope = m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5)) \
         * cranked_lift_ratio(e, m.prandtl_glauert_beta(mach))
-    on_body, own = (1.0 / (math.pi * e.aspect * cranked_span_efficiency(slope * k, e.aspect, suction))
-                    * cfg.wing.area / e.area for k in (k_wb, 1.0))
     t.part("R_suction_W", suction)
     rd.notes.append(CRANKED_DRAG_NOTE)
-    return on_body, own
+    return 1.0 / (math.pi * e.aspect * cranked_span_efficiency(slope * k_wb, e.aspect, suction)) * cfg.wing.area / e.area
 
 
 def _leading_edge_radius(rd: NamelistReader, schr: str, surface: str, naca: Mapping[str, str]) -> float | None:
@@ -186,6 +184,12 @@ def wing_body_interference(cfg: Layout, mach: float, per_metre: float | None) ->
         return 1.0
     return chart("4.3.3.1-37_R_WB")(mach, per_metre * cfg.body.length, below=(QUADRATIC, QUADRATIC),
                                     above=(QUADRATIC, LINEAR))
+
+
+def _with_slope(f: Callable[[np.ndarray], np.ndarray], a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``f`` at each α [rad] of ``a`` and its slope there by central differences over ±10⁻⁴ rad."""
+    h = 1e-4
+    return f(a), (f(a + h) - f(a - h)) / (2 * h)
 
 
 def _exposed_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -315,32 +319,30 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         return None
     per_metre = reynolds_at(rd, mach, reynolds_per_m)
     a = np.asarray(alphas_rad, dtype=float)
-    lift_w, k_own = _wing_lift_drag(rd, cfg, i, mach, naca, per_metre, wb, t)
-    cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
-    cd_l, cd_l_alpha = lift_w.factor * cl_e ** 2, 2.0 * lift_w.factor * cl_e * cl_e_alpha
-    if cranked_methods_apply(wing) and along is not None:  # CDRAG's cranked wing, on the exposed panels' lift
-        k_wb = wb.k_panels if cfg.body is not None else 1.0
-        factors = _cranked_factors(rd, cfg, mach, cfg.wing_slopes[i], per_metre,
-                                   _leading_edge_radius(rd, "WGSCHR", "W", naca), k_wb, t)
-        if factors is not None:
-            h = 1e-4
-            cd_l = cranked_drag_on_reference(cfg, k_wb, factors[0], along, a)
-            cd_l_alpha = (cranked_drag_on_reference(cfg, k_wb, factors[0], along, a + h)
-                          - cranked_drag_on_reference(cfg, k_wb, factors[0], along, a - h)) / (2 * h)
-            k_own = factors[0]  # the rotary derivatives take CDRAG's polar, its lift times K_W(B) (the WING arrays)
+    k_wb = wb.k_panels if cfg.body is not None else 1.0
+    cranked = None if along is None or not cranked_methods_apply(wing) else _cranked_factors(
+        rd, cfg, mach, cfg.wing_slopes[i], per_metre, _leading_edge_radius(rd, "WGSCHR", "W", naca), k_wb, t)
+    if cranked is not None:  # CDRAG's cranked wing on the exposed panels' lift; the rotary derivatives take its
+        # polar, its lift times K_W(B) (the WING arrays)
+        assert along is not None
+        curve = along
+        cd_l, cd_l_alpha = _with_slope(lambda x: cranked_drag_on_reference(cfg, k_wb, cranked, curve, x), a)
+        k_own, straight = cranked, None
+    else:
+        lift_w, k_own = _wing_lift_drag(rd, cfg, i, mach, naca, per_metre, wb, t)
+        cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
+        cd_l, cd_l_alpha = lift_w.factor * cl_e ** 2, 2.0 * lift_w.factor * cl_e * cl_e_alpha
+        straight = lift_w.factor
     if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
-        h = 1e-4
-        cd_l = double_delta_drag_on_reference(cfg, wb, along, a)
-        cd_l_alpha = (double_delta_drag_on_reference(cfg, wb, along, a + h)
-                      - double_delta_drag_on_reference(cfg, wb, along, a - h)) / (2 * h)
+        dd = along
+        cd_l, cd_l_alpha = _with_slope(lambda x: double_delta_drag_on_reference(cfg, wb, dd, x), a)
     body_l, body_l_alpha = _body_lift_drag(cfg, a)
     regression = _regression_terms(rd, cfg, naca, per_metre)
     if regression is not None:  # 4.3.3.2's regression in place of the wing's and the body's drag due to lift
-        h = 1e-4
-        cd_l, body_l = regression_drag(regression, a), np.zeros(len(a))
-        cd_l_alpha, body_l_alpha = (regression_drag(regression, a + h) - regression_drag(regression, a - h)) / (2 * h), \
-            np.zeros(len(a))
+        terms = regression
+        (cd_l, cd_l_alpha), body_l, body_l_alpha = _with_slope(lambda x: regression_drag(terms, x), a), \
+            np.zeros(len(a)), np.zeros(len(a))
         t.part("CDL_regression_WB", 1.0)
         rd.notes.append(REGRESSION_NOTE)
     tail = tail_drag(rd, cfg, i, mach, naca, per_metre, a, t, cd0[1].get("CD0_H", 0.0))
@@ -352,7 +354,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         t.part("R_WB", r_wb)
     t.drag["CD"].append(tuple(float(x) for x in zero + cd_l + body_l + tail[0]))
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha + body_l_alpha + tail[1]))
-    for k, v in (*cd0[1].items(), ("CD0", cd0[0]), ("CDL/CLe2_W", lift_w.factor)):
+    for k, v in (*cd0[1].items(), ("CD0", cd0[0]), *((("CDL/CLe2_W", straight),) if straight is not None else ())):
         t.part(k, v)
     # the rotary derivatives' polar: the wing's C_D0 as CDRAG computes it, with 4.1.5.1's R_LS (docs/estimation.md)
     own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True)
