@@ -18,13 +18,16 @@ import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from app.aerodynamics import methods as m
 from app.aerodynamics.charts import CHARTS, CLAMP, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import thickness
+from app.aerodynamics.sections import section_shape, thickness
+from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_lift import local_slope
 from app.units import CM, FT, INCH
 
@@ -342,3 +345,37 @@ def cranked_drag_increment(lift: Sequence[float] | np.ndarray, aspect: float) ->
     f = chart("4.1.5.2-54_cranked_dCDL")
     out: np.ndarray = np.array([f(abs(x) / aspect, aspect) for x in np.asarray(lift, dtype=float)])
     return out
+
+
+def leading_edge_radius(rd: NamelistReader, schr: str, surface: str, naca: Mapping[str, str]) -> float | None:
+    """The section's leading-edge radius [c]: ``schr`` LERI, else the NACA card's section, else None."""
+    leri = rd.raw(schr, "LERI")
+    shape = section_shape(naca[surface]) if surface in naca else None
+    return leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
+
+
+class LiftDrag(NamedTuple):
+    """A lifting surface's drag due to lift as Digital DATCOM's CDRAG takes it (4.1.5.2): C_D,L = ``factor`` C_Le²,
+    C_Le its exposed panels' lift on S_ref; and the leading-edge suction parameter R and span efficiency e (None
+    where the vortex lattice's induced drag stands for it)."""
+
+    factor: float
+    suction: float | None
+    efficiency: float | None
+
+
+def lift_drag(panel: Panel, section_slope: float, mach: float, per_metre: float | None, radius: float | None,
+              k_body: float, s_ref: float) -> LiftDrag:
+    """``LiftDrag`` of ``panel`` on a body (K_W(B) ``k_body``, 1 without one): C_D,L = (K C_Le)²/(π A_e e) S/S_e on the
+    exposed panels (A_e, S_e), e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π) with C_Lα = K times the exposed panels' own
+    4.1.3.2 slope and R of figure 4.1.5.2-53 from the leading-edge radius ``radius`` [c] (``drag.span_efficiency``,
+    ``drag.wing_suction``): Digital DATCOM scales the surface's lift and its slope by K_W(B) when a body is present
+    (CDRAG, datcom.f lines 3461-3472, 3521-3547). Without a radius or a Reynolds number, the vortex lattice's
+    C_Di/C_L² of the theoretical panel (``vortex.induced_drag_factor``) in place of 1/(π A_e e) S/S_e."""
+    e = panel.exposed()
+    if radius is None or per_metre is None:
+        return LiftDrag(k_body ** 2 * float(induced_drag_factor(panel, mach)) * s_ref / panel.area, None, None)
+    suction = wing_suction(e, mach, per_metre, radius)
+    efficiency = span_efficiency(k_body * m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5)),
+                                 e.aspect, suction)
+    return LiftDrag(k_body ** 2 * s_ref / (math.pi * e.aspect * efficiency * e.area), suction, efficiency)

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from typing import NamedTuple
 
 import numpy as np
 
@@ -23,22 +22,22 @@ from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.drag import (
     DOUBLE_DELTA_DRAG_NOTE,
     DRAG_NOTES,
+    LiftDrag,
     cranked_drag_increment,
     cranked_span_efficiency,
     cranked_suction,
     double_delta_drag,
+    leading_edge_radius,
+    lift_drag,
     reynolds_at,
-    span_efficiency,
-    wing_suction,
     zero_lift_drag,
 )
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import body_slender
-from app.aerodynamics.planform import Panel, cranked_lift_ratio, cranked_methods_apply
+from app.aerodynamics.planform import cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape, thickness
-from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_body_drag import Section, nose_length, regression_drag, regression_terms
 
 CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM 4.1.5.2 as Digital DATCOM's CDRAG "
@@ -91,47 +90,13 @@ def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope
     return 1.0 / (math.pi * e.aspect * cranked_span_efficiency(slope * k_wb, e.aspect, suction)) * cfg.wing.area / e.area
 
 
-def _leading_edge_radius(rd: NamelistReader, schr: str, surface: str, naca: Mapping[str, str]) -> float | None:
-    """The section's leading-edge radius [c]: ``schr`` LERI, else the NACA card's section, else None."""
-    leri = rd.raw(schr, "LERI")
-    shape = section_shape(naca[surface]) if surface in naca else None
-    return leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
-
-
-class LiftDrag(NamedTuple):
-    """A lifting surface's drag due to lift as Digital DATCOM's CDRAG takes it (4.1.5.2): C_D,L = ``factor`` C_Le²,
-    C_Le its exposed panels' lift on S_ref; and the leading-edge suction parameter R and span efficiency e (None
-    where the vortex lattice's induced drag stands for it)."""
-
-    factor: float
-    suction: float | None
-    efficiency: float | None
-
-
-def lift_drag(panel: Panel, section_slope: float, mach: float, per_metre: float | None, radius: float | None,
-              k_body: float, s_ref: float) -> LiftDrag:
-    """``LiftDrag`` of ``panel`` on a body (K_W(B) ``k_body``, 1 without one): C_D,L = (K C_Le)²/(π A_e e) S/S_e on the
-    exposed panels (A_e, S_e), e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π) with C_Lα = K times the exposed panels' own
-    4.1.3.2 slope and R of figure 4.1.5.2-53 from the leading-edge radius ``radius`` [c] (``drag.span_efficiency``,
-    ``drag.wing_suction``): Digital DATCOM scales the surface's lift and its slope by K_W(B) when a body is present
-    (CDRAG, datcom.f lines 3461-3472, 3521-3547). Without a radius or a Reynolds number, the vortex lattice's
-    C_Di/C_L² of the theoretical panel (``vortex.induced_drag_factor``) in place of 1/(π A_e e) S/S_e."""
-    e = panel.exposed()
-    if radius is None or per_metre is None:
-        return LiftDrag(k_body ** 2 * float(induced_drag_factor(panel, mach)) * s_ref / panel.area, None, None)
-    suction = wing_suction(e, mach, per_metre, radius)
-    efficiency = span_efficiency(k_body * m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5)),
-                                 e.aspect, suction)
-    return LiftDrag(k_body ** 2 * s_ref / (math.pi * e.aspect * efficiency * e.area), suction, efficiency)
-
-
 def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
                     per_metre: float | None, wb: PanelsOnBody, t: Tables) -> tuple[LiftDrag, float]:
     """The wing's ``LiftDrag`` in the configuration (on a body with K_W(B)) and the same as C_Di/C_L² on the wing's
     area along its own C_L, for the rotary derivatives: DATCOM's SUBRYW takes the wing's CD, WING(1...), which CDRAG
     computes with the K_W(B)-scaled lift, along its CL, WING(21...), which it restores (datcom.f lines 3461-3472,
     3689-3693); noted."""
-    radius = _leading_edge_radius(rd, "WGSCHR", "W", naca)
+    radius = leading_edge_radius(rd, "WGSCHR", "W", naca)
     config = lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius,
                        wb.k_panels if cfg.body is not None else 1.0, cfg.ref.s_ref)
     if config.suction is None or config.efficiency is None:
@@ -239,7 +204,7 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
         return np.zeros(len(a)), np.zeros(len(a))
     on_body = cfg.body is not None
     ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
-    ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, _leading_edge_radius(rd, "HTSCHR", "H", naca),
+    ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, leading_edge_radius(rd, "HTSCHR", "H", naca),
                    ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
     n = len(a)
     q = np.asarray(q_ratio if q_ratio is not None else t.per_alpha.get("tail_q_ratio", (1.0,) * n))
@@ -292,7 +257,7 @@ def _regression_terms(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str],
         return None
     tovc = rd.raw("WGSCHR", "TOVC")
     t_c = tovc if isinstance(tovc, float) else (thickness(naca["W"]) or (None, 0.0))[0] if "W" in naca else None
-    radius = _leading_edge_radius(rd, "WGSCHR", "W", naca)
+    radius = leading_edge_radius(rd, "WGSCHR", "W", naca)
     if t_c is None or radius is None:
         return None
     shape = section_shape(naca["W"]) if "W" in naca else None
@@ -321,7 +286,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     a = np.asarray(alphas_rad, dtype=float)
     k_wb = wb.k_panels if cfg.body is not None else 1.0
     cranked = None if along is None or not cranked_methods_apply(wing) else _cranked_factors(
-        rd, cfg, mach, cfg.wing_slopes[i], per_metre, _leading_edge_radius(rd, "WGSCHR", "W", naca), k_wb, t)
+        rd, cfg, mach, cfg.wing_slopes[i], per_metre, leading_edge_radius(rd, "WGSCHR", "W", naca), k_wb, t)
     if cranked is not None:  # CDRAG's cranked wing on the exposed panels' lift; the rotary derivatives take its
         # polar, its lift times K_W(B) (the WING arrays)
         assert along is not None

@@ -11,16 +11,14 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
-from app.aerodynamics import methods as m
 from app.aerodynamics.body_lift import crossflow
 from app.aerodynamics.buildup import PanelsOnBody
 from app.aerodynamics.charts import chart
-from app.aerodynamics.drag import double_delta_drag, reynolds_at, span_efficiency, wing_suction
+from app.aerodynamics.drag import double_delta_drag, leading_edge_radius, lift_drag, reynolds_at
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.pitch import wing_body_moment
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import section_shape
 from app.aerodynamics.wing_lift import panel_section
 from app.aerodynamics.wing_moment import nonlinear_range, pressure_shift
 
@@ -91,15 +89,9 @@ def wing_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
 
         return double_delta
     e = cfg.wing.exposed()
-    leri = rd.raw("WGSCHR", "LERI")
-    shape = section_shape(naca["W"]) if "W" in naca else None
-    radius = leri if isinstance(leri, float) else (shape.le_radius if shape is not None else None)
-    per_metre = reynolds_at(rd, mach, reynolds_per_m)
-    efficiency = 1.0
-    if radius is not None and per_metre is not None:
-        slope = m.lift_curve_slope(e.aspect, mach, cfg.wing_slopes[i], e.tan_sweep(0.5))
-        efficiency = span_efficiency(slope, e.aspect, wing_suction(e, mach, per_metre, radius))
-    k = cfg.ref.s_ref / (math.pi * e.aspect * efficiency * e.area)
+    radius, per_metre = leading_edge_radius(rd, "WGSCHR", "W", naca), reynolds_at(rd, mach, reynolds_per_m)
+    k = (lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius, 1.0, cfg.ref.s_ref).factor
+         if radius is not None and per_metre is not None else cfg.ref.s_ref / (math.pi * e.aspect * e.area))
 
     def polar(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
         out: np.ndarray = cd0 + k * np.asarray(lift, dtype=float) ** 2

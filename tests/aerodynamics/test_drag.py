@@ -13,8 +13,8 @@ import pytest
 from app.aerodynamics import drag, wing_body_drag
 from app.aerodynamics import methods as m
 from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
+from app.aerodynamics.drag import lift_drag
 from app.aerodynamics.estimate import estimate
-from app.aerodynamics.estimate_drag import lift_drag
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import series_of, thickness, zero_lift_angle, zero_lift_moment
