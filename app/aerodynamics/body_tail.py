@@ -30,12 +30,20 @@ from app.aerodynamics.buildup import (
     reference,
     surface_zero_lift,
 )
-from app.aerodynamics.cambered_body import CamberedBody, cambered_body, cambered_lift, linear_slopes
+from app.aerodynamics.cambered_body import CamberedBody, cambered_body, cambered_lift, linear_slopes, planform_slopes
 from app.aerodynamics.drag import zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.reader import CAMBER_NOT_USED, NamelistReader, Refused, section_slopes, ventral_fin
+from app.aerodynamics.reader import (
+    CAMBER_NOT_USED,
+    NamelistReader,
+    Refused,
+    body_reference_length,
+    planform_method_body,
+    section_slopes,
+    ventral_fin,
+)
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import fin_rotary
 from app.aerodynamics.tail_lattice import junction
@@ -87,12 +95,11 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
     if tail is not None:  # the tail's zero lift and zero-lift moment (4.1.4.1), referred to S and c̄
         at_zero = surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca, "ALIH")
         zero_h, cm0 = at_zero.alpha, at_zero.moment * tail.area * tail.mac / (s_ref * c_ref)
-    length = body.length  # DATCOM's l_B: BLN + BLA where the deck gives them
-    if isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
-        length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
+    slopes = planform_slopes(body, x_cg, s_ref, c_ref) if planform_method_body(rd) else None  # BODOPT's, for ZU/ZL
     return _BodyLayout(body, tail, fin, ventral, ref, tail_slopes, fin_slopes,
                        ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
-                       body_pitch(body, length, k2k1, s_ref, c_ref, x_cg, program_moment=True),
+                       body_pitch(body, body_reference_length(rd, body), k2k1, s_ref, c_ref, x_cg, program_moment=True,
+                                  slopes=slopes),
                        _camber(rd, body, ref) if tail is None and fin is None and ventral is None else None)
 
 

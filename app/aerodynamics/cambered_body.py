@@ -90,12 +90,8 @@ def _potential_centre(body: Body) -> float:
     return 2.0 * exponent / (2.0 * exponent + 1.0) * (x96 - body.x[0]) / body.length
 
 
-def cambered_body(body: Body, upper: Sequence[float], lower: Sequence[float], x_m: float, s_ref: float,
-                  c_ref: float) -> CamberedBody:
-    """The terms of 4.2.1.2 of ``body`` with its outlines ``upper``, ``lower`` (ZU, ZL [m] at its stations) about the
-    moment centre ``x_m`` [m], its moment on ``s_ref`` [m²] and ``c_ref`` [m] (the module)."""
-    length = body.length
-    alpha_zero, moment = _camber_integrals(body, upper, lower)
+def _planform(body: Body) -> tuple[float, float, float, float]:
+    """(S_p [m²], its centroid's x [m], K_p, K_v) of the body's planform (the module)."""
     grid, r = _resampled(body.x, body.r)
     halves = 0.5 * np.diff(grid) * (r[1:] + r[:-1])
     planform = 2.0 * float(np.sum(halves))
@@ -103,6 +99,16 @@ def cambered_body(body: Body, upper: Sequence[float], lower: Sequence[float], x_
     aspect = 4.0 * max(body.r) ** 2 / planform
     k_p = chart("4.2.1.2-36A_Kp")(aspect, below=(CLAMP,), above=(QUADRATIC,))
     k_v = chart("4.2.1.2-36B_Kv")(aspect, below=(CLAMP,), above=(QUADRATIC,))
+    return planform, centroid, k_p, k_v
+
+
+def cambered_body(body: Body, upper: Sequence[float], lower: Sequence[float], x_m: float, s_ref: float,
+                  c_ref: float) -> CamberedBody:
+    """The terms of 4.2.1.2 of ``body`` with its outlines ``upper``, ``lower`` (ZU, ZL [m] at its stations) about the
+    moment centre ``x_m`` [m], its moment on ``s_ref`` [m²] and ``c_ref`` [m] (the module)."""
+    length = body.length
+    alpha_zero, moment = _camber_integrals(body, upper, lower)
+    planform, centroid, k_p, k_v = _planform(body)
     base = body.area_at(body.x[-1])
     ratio, fineness = 3.0, 10.0  # the program's for a pointed body
     if base > 0.0:
@@ -112,6 +118,16 @@ def cambered_body(body: Body, upper: Sequence[float], lower: Sequence[float], x_
     x_rel = (x_m - body.x[0]) / length
     return CamberedBody(alpha_zero, math.radians(alpha_v), 2.0 * moment * planform / s_ref * length / c_ref, k_p, k_v,
                         planform, x_rel - _potential_centre(body), x_rel - (centroid - body.x[0]) / length, length)
+
+
+def planform_slopes(body: Body, x_m: float, s_ref: float, c_ref: float) -> tuple[float, float]:
+    """(C_Nα, C_mα) [1/rad] on ``s_ref`` and ``c_ref`` of the planform's potential term about the moment centre
+    ``x_m`` [m], K_p S_p/S and K_p (S_p/S)(l/c̄)(x_m/l − x_cp/l): BODOPT's BODY(101) and BODY(121) (lines 2153-2154),
+    the body's slopes Digital DATCOM's other methods take (its 7.2.1.x terms, DYNBOD) wherever the deck gives ZU and
+    ZL with METHOD 1, camber or none (the outlines set only the zero lift and its moment)."""
+    planform, _, k_p, _ = _planform(body)
+    scale = k_p * planform / s_ref
+    return scale, scale * body.length / c_ref * ((x_m - body.x[0]) / body.length - _potential_centre(body))
 
 
 def cambered_lift(cb: CamberedBody, alphas: Sequence[float] | np.ndarray, cd0: float, s_ref: float,

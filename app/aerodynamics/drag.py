@@ -26,7 +26,8 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.charts import CHARTS, CLAMP, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import section_shape, thickness
+from app.aerodynamics.section_shapes import section_shape
+from app.aerodynamics.sections import thickness
 from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_lift import local_slope
 from app.units import CM, FT, INCH

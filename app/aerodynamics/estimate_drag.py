@@ -37,7 +37,8 @@ from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import section_shape, thickness
+from app.aerodynamics.section_shapes import section_shape
+from app.aerodynamics.sections import thickness
 from app.aerodynamics.wing_body_drag import Section, nose_length, regression_drag, regression_terms
 
 CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM 4.1.5.2 as Digital DATCOM's CDRAG "

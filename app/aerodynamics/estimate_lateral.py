@@ -137,7 +137,8 @@ def _centre_ahead_at_mach_zero(cfg: Layout, i: int) -> float:
 
 def _chart_sweep(wing: Panel) -> float:
     """The quarter-chord sweep [rad] SUBRYW reads 7.1.3.3's charts at (A(64), ``rotary.rotary_tan_sweep``): the
-    wing's, and of a cranked or double-delta wing its inboard panel's (the program's planform routine keeps the
+    wing's, and of a cranked or double-delta wing or one with a break its inboard panel's (the program's planform
+    routine keeps the
     inboard panel's sweep in A(64), as its print of the inboard panels shows; datcom.f lines 1233-1235)."""
     return math.atan(rotary_tan_sweep(wing))
 

@@ -14,11 +14,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from app.aerodynamics.buildup import Reference, ZeroLift, apparent_mass, reference, surface_zero_lift
+from app.aerodynamics.cambered_body import planform_slopes
 from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import (
     NamelistReader,
     Refused,
+    body_reference_length,
+    planform_method_body,
     section_centres,
     section_slopes,
     surface_arcl,
@@ -55,7 +58,8 @@ class Layout:
     k2k1: float  # the body's apparent-mass factor (0 without a body)
     schedule: tuple[float, ...] = ()  # [deg] every α of the case (the downwash's table, 4.4.1)
     delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
-    body_length: float = 0.0  # [m] DATCOM's l_B: $BODY BLN + BLA, or the last station's x
+    body_length: float = 0.0  # [m] DATCOM's l_B (``reader.body_reference_length``)
+    body_slopes: tuple[float, float] | None = None  # the body's (C_Lα, C_mα) [1/rad] of its 7.2.1.x terms, if not its own
     canard: bool = False  # DATCOM's canard configuration: $WGPLNF the canard, $HTPLNF the main wing behind it
     incidences: tuple[float, float] = (0.0, 0.0)  # [rad] ALIW, ALIH (canard vortices; a double delta's, cranked wing's ALIW)
     wing_reynolds: tuple[float | None, ...] = ()  # the wing's exposed-MAC Reynolds number per Mach (drag.chord_reynolds)
@@ -118,9 +122,10 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                         "over onto the body at its centre (4.3.2.2), the body alone's moment (4.2.2.1), as DATCOM's "
                         "WBCM sums them")
     delta_y = rd.raw("WGSCHR", "DELTAY")
-    body_length = 0.0 if body is None else body.length
-    if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):
-        body_length = rd.number("BODY", "BLN", length=True) + rd.number("BODY", "BLA", length=True)
+    body_length = 0.0 if body is None else body_reference_length(rd, body)
+    # a body given by ZU and ZL: its 7.2.1.x terms on BODOPT's planform slopes (DYNBOD's BODY(101), BODY(121))
+    body_slopes = planform_slopes(body, ref.x_cg, s_ref, c_ref) if body is not None and planform_method_body(rd) \
+        else None
     canard = tail is not None and tail.area > wing.area  # the larger surface behind: the main wing (DATCOM's canard)
     if canard:
         rd.notes.append("a canard configuration ($HTPLNF larger than $WGPLNF, behind it): the main wing's lift with the "
@@ -132,7 +137,8 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
     return Layout(wing, body, tail, fin, ventral, ref, dihedral, tail_dihedral, eta,
                    wing_slopes, tail_slopes, fin_slopes, ventral_slopes, rd.raw("SYNTHS", "VERTUP") is not False,
                    at_zero_w, 0.0 if at_zero_h is None else at_zero_h.alpha, cm0, k2k1,
-                   delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length, canard=canard,
+                   delta_y=delta_y if isinstance(delta_y, float) else None, body_length=body_length,
+                   body_slopes=body_slopes, canard=canard,
                    incidences=(math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
                                if canard or wing.planform_type in (2, 3) else 0.0,
                                math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")) if canard else 0.0),

@@ -39,7 +39,7 @@ from app.aerodynamics.pitch import (
 )
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import section_shape
+from app.aerodynamics.section_shapes import section_shape
 from app.aerodynamics.surface_lift import tail_lift_curve
 from app.aerodynamics.wing_lift import (
     PanelSection,
@@ -191,7 +191,8 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
     t.part("Cmq_W_exposed", cm_q_w)
     cm_q = k_sum * cm_q_w
     if cfg.body is not None:
-        cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)[:2]
+        cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg,
+                                    slopes=cfg.body_slopes)[:2]
         t.part("CLq_body", cl_q_b)
         t.part("Cmq_body", cm_q_b)
         cl_q += cl_q_b

@@ -20,7 +20,8 @@ from app.aerodynamics.charts import chart
 from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_at_leading_edge
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.sections import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, series_of
+from app.aerodynamics.section_shapes import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, series_of
+from app.aerodynamics.sections import thickness
 from app.aerodynamics.wing_lift import PanelSection, local_slope, wing_lift, wing_stall
 
 
@@ -74,11 +75,12 @@ class TailTerms:
 
 def thickness_station(designation: str | None) -> float | None:
     """x_t/c of a NACA section's maximum thickness as Digital DATCOM holds it ($xxSCHR XOVC's place): 0.3 for the
-    four- and five-digit sections, the six-series' of its thickness form (0.35 for the 63, 0.40 for the 64 and
-    65); None when not read."""
+    four- and five-digit sections, X/10 for a modified four-digit one MPTT-IX (``sections.thickness``), the
+    six-series' of its thickness form (0.35 for the 63, 0.40 for the 64 and 65); None when not read."""
     series = series_of(designation) if designation else None
-    if series in ("4", "5"):
-        return 0.3
+    if designation and series in ("4", "5"):
+        read = thickness(designation, series)
+        return 0.3 if read is None else read[1]
     six = re.match(r"6(\d)", designation or "")
     return SIX_SERIES_THICKNESS.get(int(six.group(1)), SIX_SERIES_OTHER)[0] if series == "6" and six else None
 
@@ -165,12 +167,14 @@ def wing_lift_table(schedule_deg: Sequence[float], lift_slope: float, alpha_zero
 
 
 def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: float,
-               x_cg: float, program_moment: bool = False) -> tuple[float, float, float, float]:
+               x_cg: float, program_moment: bool = False,
+               slopes: tuple[float, float] | None = None) -> tuple[float, float, float, float]:
     """The body's (C_Lq, C_mq, C_Lα̇, C_mα̇) [1/rad] on S and c̄ (7.2.1.1-7.2.1.3, ``methods.body_pitch_terms``) with
-    its slender-body C_Lα and C_mα about the moment centre (4.2.1.1, 4.2.2.1: ``lateral.body_slender``), its
+    its C_Lα and C_mα about the moment centre ``slopes`` [1/rad] where given (a body given by ZU and ZL: BODOPT's,
+    ``cambered_body.planform_slopes``), else its slender-body ones (4.2.1.1, 4.2.2.1: ``lateral.body_slender``), its
     volume and the volume's centroid by trapezoids over the deck's stations (DYNBOD, datcom.f lines 8940-8945),
-    lengths from its nose; ``length`` DATCOM's l_B [m]."""
-    lift, moment = body_slender(body, k2k1, s_ref, c_ref, x_cg, program_moment)
+    lengths from its nose; ``length`` DATCOM's l_B [m] (``reader.body_reference_length``)."""
+    lift, moment = slopes or body_slender(body, k2k1, s_ref, c_ref, x_cg, program_moment)
     xs = [x - body.x[0] for x in body.x]
     areas = [body.area_at(x) for x in body.x]
     volume = sum(0.5 * (xs[j] - xs[j - 1]) * (areas[j] + areas[j - 1]) for j in range(1, len(xs)))

@@ -11,11 +11,11 @@ from collections.abc import Mapping
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.planform import Body, Crank, Panel
+from app.aerodynamics.section_shapes import section_shape
 from app.aerodynamics.sections import (
     datcom_zero_lift_angle,
     section_centre,
     section_lift_slope,
-    section_shape,
     zero_lift_angle,
     zero_lift_moment,
 )
@@ -324,3 +324,28 @@ def ventral_fin(rd: NamelistReader, has_fin: bool) -> Panel | None:
                     "tail's above the wing-body), with 5.4.1.1's k_v; its moments and C_nr, C_lr terms as the vertical "
                     "tail's (5.4.2.1, 5.4.3.1, 7.4.3.3, 7.4.3.2), its C_D0 by 4.1.5.1")
     return rd.panel("VFPLNF", "XVF", "ZVF")
+
+
+def planform_method_body(rd: NamelistReader) -> bool:
+    """Whether Digital DATCOM takes the body by its asymmetric-body routine BODOPT (DATCOM 4.2.1.2's method for
+    bodies of arbitrary planform): $BODY gives ZU and ZL and METHOD 1, its default (the program's test, datcom.f
+    line 21709, on ZL and METHOD)."""
+    method = rd.array("BODY", "METHOD")
+    return (rd.array("BODY", "ZU") is not None and rd.array("BODY", "ZL") is not None
+            and (not method or method[0] <= 1.5))
+
+
+def body_reference_length(rd: NamelistReader, body: Body) -> float:
+    """[m] l_B of the body's 7.2.1.x terms as Digital DATCOM takes it (DYNBOD, datcom.f lines 8926-8927): $BODY BLN
+    + BLA, the body's length when neither is given. Where the deck gives only one of them, the program adds the
+    other's unset value (10⁻³⁰) and so takes that one alone as the body's length (the B-737: BLA 20 ft of a 90 ft
+    body); a slip of the program's that the estimate reproduces, noted."""
+    bln, bla = rd.raw("BODY", "BLN"), rd.raw("BODY", "BLA")
+    if not isinstance(bln, float) and not isinstance(bla, float):
+        return body.length
+    if not (isinstance(bln, float) and isinstance(bla, float)):
+        given = "BLN" if isinstance(bln, float) else "BLA"
+        rd.notes.append(f"body C_Lq, C_mq, C_Lalphadot, C_malphadot on a body length l_B of $BODY {given} alone (the "
+                        "other not given): Digital DATCOM's DYNBOD takes l_B = BLN + BLA with the missing one unset "
+                        "(10^-30), a slip of the program's reproduced here")
+    return sum(rd.number("BODY", k, length=True) for k, v in (("BLN", bln), ("BLA", bla)) if isinstance(v, float))

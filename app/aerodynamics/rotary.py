@@ -91,13 +91,13 @@ class Rotary:
 
 
 def rotary_tan_sweep(panel: Panel) -> float:
-    """tan Λ_c/4 the rotary derivatives take: of a double-delta or cranked planform (TYPE 2, 3, two panels) its
-    inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) (datcom.f lines 29503-29506; WTGEOM keeps the
-    inboard panel's sweeps in A(58…81), the equivalent planform's in A(34…57), lines 49355-49368; CLRDER's C_lr takes
-    the equivalent planform's, A(41)), else the planform's (a straight-tapered wing with a break, TYPE 1: its
-    equivalent planform's, as the B-737's print bears out)."""
-    two_panel = panel.crank is not None and panel.planform_type != 1
-    return panel.panel_tan_sweeps(0.25)[0] if two_panel else panel.tan_sweep(0.25)
+    """tan Λ_c/4 the rotary derivatives take: of a planform of two panels (TYPE 2, 3, and a straight-tapered one with
+    a break, TYPE 1 with SSPNOP) its inboard panel's, as SUBRYW reads WTGEOM's A(64), A(67), A(68) for every
+    planform (datcom.f lines 29503-29506; WTGEOM keeps the inboard panel's sweeps in A(58…81), the equivalent
+    planform's in A(34…57), lines 49355-49368; CLRDER's C_lr takes the equivalent planform's, A(41)): the B-737's
+    (C_Yp/C_L)_M, DUMP DYN(180) 0.19106, is 7.1.2.1-9's at its inboard 29°, not at the equivalent 27.06°; else the
+    planform's."""
+    return panel.panel_tan_sweeps(0.25)[0] if panel.crank is not None else panel.tan_sweep(0.25)
 
 
 def slope(alpha: np.ndarray, y: np.ndarray) -> np.ndarray:

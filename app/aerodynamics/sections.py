@@ -16,10 +16,20 @@ from __future__ import annotations
 import functools
 import math
 import re
-from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicSpline
+
+from app.aerodynamics.section_shapes import (
+    MODIFIED_FOUR_DIGIT_PATTERN,
+    SIX_SERIES_OTHER,
+    SIX_SERIES_PATTERN,
+    SIX_SERIES_THICKNESS,
+    STATIONS,
+    SectionShape,
+    section_shape,
+    series_of,
+)
 
 # the five-digit mean lines 210 … 250 (design c_l 0.3): P → (r, k₁), Abbott & von Doenhoff §6.5
 FIVE_DIGIT = {1: (0.0580, 361.4), 2: (0.1260, 51.64), 3: (0.2025, 15.957), 4: (0.2900, 6.643), 5: (0.3910, 3.230)}
@@ -64,18 +74,6 @@ def _six_series_design_lift(designation: str, series: str | None) -> float | Non
     return int(six.group(1)) / 10.0 if series == "6" and six else None
 
 
-def series_of(designation: str) -> str | None:
-    """The NACA series a designation is written in: "4" (0012, 2412, 0012-25), "5" (23012), "6" (643-618,
-    65-415), or None."""
-    if re.fullmatch(r"\d{4}(-\d{2})?", designation):
-        return "4"
-    if re.fullmatch(r"\d{5}", designation):
-        return "5"
-    if re.fullmatch(r"6\d{1,2}-\d{3}", designation):
-        return "6"
-    return None
-
-
 def zero_lift_angle(designation: str, series: str | None = None) -> float | None:
     """Thin-airfoil α_L0 [rad] of the NACA section (the deck's NACA card designation, its series as the card
     gives it or as ``series_of`` reads it), or None for a designation this module does not read (a reflexed
@@ -101,12 +99,15 @@ def zero_lift_moment(designation: str, series: str | None = None) -> float | Non
 
 def thickness(designation: str, series: str | None = None) -> tuple[float, float] | None:
     """(t/c, x_t/c) of the NACA section: the last two digits are the thickness in % chord; the maximum thickness at
-    0.3 of the chord on four- and five-digit sections, on six-series ones (the A-modified 64A010 too) COORD6's
-    station by the series (``SIX_SERIES_THICKNESS``, 0.35-0.45). None when the designation is not read."""
+    0.3 of the chord on four- and five-digit sections, at X/10 on a modified four-digit one MPTT-IX (where the
+    program's THN peaks), on six-series ones (the A-modified 64A010 too) COORD6's station by the series
+    (``SIX_SERIES_THICKNESS``, 0.35-0.45). None when the designation is not read."""
     series = series or series_of(designation)
+    if series == "4" and (mod := MODIFIED_FOUR_DIGIT_PATTERN.fullmatch(designation)):
+        return int(mod.group(3)) / 100.0, int(mod.group(5)) / 10.0
     if series in ("4", "5") and re.fullmatch(r"\d{4,5}(-\d+)?", designation):
         return int(designation.split("-")[0][-2:]) / 100.0, 0.3
-    six = _SIX.fullmatch(designation)
+    six = SIX_SERIES_PATTERN.fullmatch(designation)
     if (series == "6" or (series is None and designation.startswith("6"))) and six:
         return int(six.group(5) + six.group(6)) / 100.0, SIX_SERIES_THICKNESS.get(int(six.group(1)),
                                                                                  SIX_SERIES_OTHER)[0]
@@ -120,120 +121,10 @@ def thickness(designation: str, series: str | None = None) -> tuple[float, float
 # velocities and the isentropic pressure coefficient, times the viscous correction of figure 4.1.1.2-8A in its
 # closed form (SLOPE, lines 27060-27070) and the handbook's factor 1.05.
 
-# The chordwise stations [x/c] at which Digital DATCOM defines a NACA section (its "WING SECTION DEFINITION"
-# print); the section's ordinates there are interpolated onto Weber's points.
-STATIONS = np.concatenate([[0.0], np.arange(1, 11) * 0.001, np.arange(2, 31) * 0.01, np.arange(35, 81, 5) * 0.01,
-                           np.arange(82, 99, 2) * 0.01, [1.0]])
 WEBER_POINTS = 32  # N of Weber's method: θ_ν = νπ/N, x_ν = (1 + cos θ_ν)/2, ν = 1 … N (SLOPE, XN = 32)
 REYNOLDS_FLOOR = 2.7182e5  # below it the correction is held at this Reynolds number (SLOPE, line 27059)
 VISCOUS_FLOOR = 0.6896  # the correction's least value (SLOPE, line 27066)
 HANDBOOK_FACTOR = 1.05  # DATCOM 4.1.1.2: c_lα = 1.05 (c_lα/(c_lα)_theory) (c_lα)_theory
-
-
-@dataclass(frozen=True)
-class SectionShape:
-    """A section as Weber's method takes it: the half thickness and the mean line [x/c] at ``STATIONS`` (zero at
-    both ends) and the leading-edge radius [c]."""
-
-    half_thickness: np.ndarray
-    camber: np.ndarray
-    le_radius: float
-
-
-def _four_digit_thickness(t: float, x: np.ndarray) -> np.ndarray:
-    """The NACA four- and five-digit half thickness (Abbott and von Doenhoff §6.4; COORD4, datcom.f line 5947)."""
-    out: np.ndarray = 5.0 * t * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x ** 2 + 0.2843 * x ** 3
-                                 - 0.1015 * x ** 4)
-    return out
-
-
-def _five_digit_camber(digits: str, x: np.ndarray) -> np.ndarray | None:
-    """The five-digit LPQxx mean line as Digital DATCOM defines it (COORD5, datcom.f lines 5994-6034): maximum
-    camber at p = P/20, the end of its cubic part r the root in (p, 1) of (r − 1)³ + (6p − 3)(r − 1) − 2 + 6p − 3p²
-    = 0, and the camber at p equal to L per cent of the chord (the program reads the first digit so, not as the
-    design lift 0.15 L); with Q ≠ 0 the reflexed line k₁/6 [(x − r)³ − k₂/k₁ (1 − r)³ x − r³ x + r³] ahead of r and
-    k₁/6 [k₂/k₁ (x − r)³ − k₂/k₁ (1 − r)³ x − r³ x + r³] aft of it, k₂/k₁ = (3(r − p)² − r³)/(1 − r)³."""
-    first, p, q = int(digits[0]), int(digits[1]) / 20.0, int(digits[2])
-    if p <= 0.0:
-        return None
-    roots = np.roots([1.0, 0.0, 6.0 * p - 3.0, -2.0 + 6.0 * p - 3.0 * p * p]) + 1.0
-    real = [z.real for z in roots if abs(z.imag) < 1e-9 and p < z.real < 1.0]
-    if not real:
-        return None
-    r = float(real[0])
-    camber = first * 0.01
-    if q == 0:
-        k1 = 6.0 * camber / (p ** 3 - 3.0 * r * p ** 2 + r ** 2 * (3.0 - r) * p)
-        out: np.ndarray = np.where(x < r, k1 / 6.0 * (x ** 3 - 3.0 * r * x ** 2 + r ** 2 * (3.0 - r) * x),
-                                   k1 / 6.0 * r ** 3 * (1.0 - x))
-        return out
-    ratio = (3.0 * (r - p) ** 2 - r ** 3) / (1.0 - r) ** 3
-    k1 = 6.0 * camber / ((p - r) ** 3 - ratio * (1.0 - r) ** 3 * p - r ** 3 * p + r ** 3)
-    tail = -ratio * (1.0 - r) ** 3 * x - r ** 3 * x + r ** 3
-    reflexed: np.ndarray = np.where(x < r, k1 / 6.0 * ((x - r) ** 3 + tail), k1 / 6.0 * (ratio * (x - r) ** 3 + tail))
-    return reflexed
-
-
-_SIX = re.compile(r"6(\d)(\d)?(A)?-?(\d)(\d)(\d)")
-# The six-series thickness as Digital DATCOM approximates it (COORD6, datcom.f lines 6075-6140): by the second digit,
-# the station of the maximum thickness x_t and the constants (s, r₀) of the trailing-edge slope d₁ = (s (t − 0.06)
-# + r₀) t (d₁ = k t instead on the A sections).
-SIX_SERIES_THICKNESS = {3: (0.35, -0.6116, 0.46, 1.0), 4: (0.40, -0.6888, 0.523, 1.04), 5: (0.40, -0.8833, 0.65, 1.17)}
-SIX_SERIES_OTHER = (0.45, -1.268, 0.873, None)  # the other series (66, 67)
-
-
-def _six_series(designation: str) -> SectionShape | None:
-    """A six-series section 6J[K][A]-LTT with the uniform-load mean line (a = 1.0) of design lift L/10 and
-    thickness TT per cent (COORD6): a forward part a₀√x + a₁x + a₂x² + a₃x³ to the maximum thickness t/2 at x_t,
-    with a₀ = √(2ρ), ρ = 0.01 (68.682 t² + 0.0182 t + 0.0014), zero slope there and its curvature matched to the aft
-    part d₁(1 − x) + d₂(1 − x)² + d₃(1 − x)³."""
-    six = _SIX.fullmatch(designation)
-    if six is None:
-        return None
-    series, modified = int(six.group(1)), six.group(3) is not None
-    design, t = int(six.group(4)) / 10.0, int(six.group(5)) / 10.0 + int(six.group(6)) / 100.0
-    x_t, s, r0, k_a = SIX_SERIES_THICKNESS.get(series, SIX_SERIES_OTHER)
-    d1 = k_a * t if modified and k_a is not None else (s * (t - 0.06) + r0) * t
-    c = 1.0 - x_t
-    d2, d3 = np.linalg.solve([[-2.0 * c, -3.0 * c * c], [c * c, c ** 3]], [d1, t / 2.0 - d1 * c])
-    rho = 0.01 * (68.682 * t * t + 0.0182 * t + 0.0014)
-    a0 = math.sqrt(2.0 * rho)
-    a1, a2, a3 = np.linalg.solve([[0.0, 2.0, 6.0 * x_t], [1.0, 2.0 * x_t, 3.0 * x_t ** 2], [x_t, x_t ** 2, x_t ** 3]],
-                                 [2.0 * d2 + 6.0 * d3 * c + a0 / (4.0 * x_t ** 1.5), -a0 / (2.0 * math.sqrt(x_t)),
-                                  -a0 * math.sqrt(x_t) + t / 2.0])
-    x = STATIONS
-    u = 1.0 - x
-    half = np.where(x < x_t, a0 * np.sqrt(x) + a1 * x + a2 * x ** 2 + a3 * x ** 3, d1 * u + d2 * u ** 2 + d3 * u ** 3)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        camber = -design / (4.0 * math.pi) * (np.nan_to_num(u * np.log(u)) + np.nan_to_num(x * np.log(x)))
-    return _closed(half, camber, rho)
-
-
-def _closed(half: np.ndarray, camber: np.ndarray, rho: float) -> SectionShape:
-    half, camber = half.copy(), camber.copy()
-    half[0] = half[-1] = camber[0] = camber[-1] = 0.0  # closed at both ends, as Digital DATCOM sets them
-    return SectionShape(half, camber, rho)
-
-
-def section_shape(designation: str, series: str | None = None) -> SectionShape | None:
-    """The NACA section's half thickness, mean line and leading-edge radius at ``STATIONS`` (the four-digit,
-    five-digit and six-series sections with a = 1.0 mean line), or None for one not read (a modified
-    four-digit section such as 0012-25)."""
-    series = series or series_of(designation)
-    x = STATIONS
-    if series == "4" and re.fullmatch(r"\d{4}", designation):
-        t = int(designation[2:]) / 100.0
-        m, p = int(designation[0]) / 100.0, int(designation[1]) / 10.0
-        camber = np.zeros_like(x) if m == 0.0 or p == 0.0 else np.where(
-            x < p, m / p ** 2 * (2.0 * p * x - x * x), m / (1.0 - p) ** 2 * (1.0 - 2.0 * p + 2.0 * p * x - x * x))
-        return _closed(_four_digit_thickness(t, x), camber, 1.1019 * t * t)
-    if series == "5" and re.fullmatch(r"\d{5}", designation):
-        t = int(designation[3:]) / 100.0
-        camber5 = _five_digit_camber(designation, x)
-        return None if camber5 is None else _closed(_four_digit_thickness(t, x), camber5, 1.1019 * t * t)
-    if series == "6" or (series is None and designation.startswith("6")):
-        return _six_series(designation)
-    return None
 
 
 def _weber_terms(shape: SectionShape) -> tuple[np.ndarray, ...]:

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
-from app.aerodynamics.sections import STATIONS, SectionShape, section_shape
+from app.aerodynamics.section_shapes import STATIONS, SectionShape, section_shape
 
 ARCL_DEFAULT = 3.5  # $WGPLNF ARCL, the aspect-ratio classification constant (datcom.f line 3826)
 DOUBLE_DELTA_NOTE = ("CL along α: the double-delta wing's (TYPE=2) by DATCOM 4.1.3.3's method for double deltas "

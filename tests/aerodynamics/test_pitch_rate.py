@@ -3,7 +3,8 @@ decks (tests/aerodynamics/data/datcom-runs/pitch/README.md): the exposed panels'
 and with the sweep SUBPAW reads (a double delta's, wing-body-24; a straight high-aspect-ratio wing's on a body,
 wing-body-25), and the tail's lift slope DNPWBT puts in 7.4.1.x (HT(101): the local slope at the first α of the
 tail's own lift along α, 4.1.3.3 to 4.1.3.4's maximum; a tail of low aspect ratio, wing-body-tail-08, and one of
-high, wing-body-tail-11), and the canard vortices' lift in a canard configuration's C_Lq (canard-06)."""
+high, wing-body-tail-11), the canard vortices' lift in a canard configuration's C_Lq (canard-06), and the B-737's
+body, wing and tail terms (b737_dump, b737_iom)."""
 
 from __future__ import annotations
 
@@ -17,7 +18,8 @@ import pytest
 from app.aerodynamics import estimate
 from app.aerodynamics.aerodynamic_centre import damping_centre
 from app.aerodynamics.canard import canard_vortex
-from app.aerodynamics.estimate_layout import layout
+from app.aerodynamics.estimate_layout import Layout, layout
+from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.wing_lift import wing_stall
@@ -148,3 +150,38 @@ def test_canard_vortex_rises_with_alpha_as_datcoms() -> None:
         assert v.interference == pytest.approx(d[("FACT", 42 + j)], rel=1e-4)
         assert v.downwash / vortices[at_zero].downwash == pytest.approx(
             d[("FACT", 122 + j)] / d[("FACT", 122 + at_zero)], rel=1e-3)
+
+
+def _b737() -> tuple[NamelistReader, Layout]:
+    case = parse_deck((DATA / "b737_dump.inp").read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    return rd, layout(rd, (0.2,), {c.surface: c.designation for c in case.naca})
+
+
+def test_b737_body_pitch_terms_on_datcoms_length_and_planform_slopes() -> None:
+    """The B-737's body (given by ZU and ZL, BLA without BLN): DYNBOD's l_B = BLN + BLA with BLN unset (BDIN(124)
+    10⁻³⁰), so 20 ft of its 90.4 ft, noted as the program's slip, and BODOPT's planform slopes (BODY(101),
+    BODY(121) of the IOM run) give its C_Lq, C_mq, C_Lα̇, C_mα̇ (BODY(201…261)) within 0.1 %; the slender-body
+    slopes on the whole length made its C_mq −2.49 where DATCOM's is −0.0088."""
+    d, iom = _dump("b737_dump"), _dump("b737_iom")
+    rd, cfg = _b737()
+    assert cfg.body is not None and cfg.body_slopes is not None
+    assert d[("BDIN", 124)] == 1.0e-30 and cfg.body_length / FT == pytest.approx(d[("BDIN", 125)], rel=1e-9)
+    assert any("l_B of $BODY BLA alone" in n and "slip of the program's" in n for n in rd.notes)
+    assert cfg.body_slopes[0] == pytest.approx(iom[("BODY", 101)] * RAD, rel=1e-4)
+    assert cfg.body_slopes[1] == pytest.approx(iom[("BODY", 121)] * RAD, rel=1e-4)
+    got = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg,
+                     slopes=cfg.body_slopes)
+    assert got == pytest.approx([d[("BODY", i)] * RAD for i in (201, 221, 241, 261)], rel=1e-3)
+
+
+def test_b737_pitch_rate_terms_against_datcom() -> None:
+    """The B-737 at Mach 0.2: its exposed wing's C_mq (WING(221)), its tail's slope in the 7.4.1.x terms (HT(101) of
+    the IOM run: of its NACA 0012-25 section, the modified four-digit one, Weber's slope and Δy along 4.1.3.3) and
+    the configuration's C_Lq and C_mq (BWH(201), BWH(221)) within 0.5 %."""
+    d, iom, e = _dump("b737_dump"), _dump("b737_iom"), _estimate("b737_dump")
+    assert e["Cmq_W_exposed"][0] == pytest.approx(d[("WING", 221)] * RAD, rel=5e-3)
+    k_h = e["K_H(B)"][0] + e["K_B(H)"][0]
+    assert e["CLa_H_rate"][0] / k_h == pytest.approx(iom[("HT", 101)] * RAD, rel=5e-3)
+    assert e["CL_q"][0] == pytest.approx(d[("BWH", 201)] * RAD, rel=5e-3)
+    assert e["Cm_q"][0] == pytest.approx(d[("BWH", 221)] * RAD, rel=5e-3)

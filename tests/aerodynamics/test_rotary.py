@@ -22,7 +22,7 @@ from app.aerodynamics.rotary import (
 )
 from app.configurations.deck import parse_deck
 from tests.helpers.datcom_dump import dump as latstat_dump
-from tests.helpers.kept_runs import printed_dynamic
+from tests.helpers.kept_runs import estimate_run, printed_dynamic
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
 REAL = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
@@ -248,3 +248,12 @@ def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method()
     HT(21...) within 0.003 at every α (the straight line was 0.03 short at 8°), and the configuration's C_lp, which
     SUBHYW takes along it, within 1 % of the print at every α (12 % with the straight line)."""
     _tail_roll_against_dump("canard17_ht_dump", (0.44, 0.57), clp_rel=0.01, lift_abs=0.003)
+
+
+def test_a_broken_straight_wings_side_force_per_lift_takes_its_inboard_sweep() -> None:
+    """The B-737 (TYPE 1 with a break, inboard quarter chord 29°, the equivalent planform's 27.06°): SUBRYW's
+    (C_Yp/C_L)_M, DUMP DYN(180) = 0.19106, is 7.1.2.1-9's at the inboard panel's sweep (A(64)); at the equivalent
+    sweep it was 0.1666, 13 % short."""
+    run = Path(__file__).parent / "data" / "datcom-runs" / "pitch" / "b737_dump.inp"
+    d = dyn(run.with_suffix(".out").read_text())
+    assert estimate_run(run).parts["CYp/CL_wing"][0] == pytest.approx(d[180], rel=1e-3)

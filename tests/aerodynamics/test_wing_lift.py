@@ -16,12 +16,11 @@ from app.aerodynamics.drag import chord_reynolds, span_efficiency, suction_param
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.reader import NamelistReader, section_slopes
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.section_shapes import STATIONS, SectionShape, section_shape
 from app.aerodynamics.sections import (
-    STATIONS,
     WEBER_POINTS,
-    SectionShape,
     section_lift_slope,
-    section_shape,
+    thickness,
     viscous_correction,
     weber_lift_slope,
 )
@@ -53,8 +52,9 @@ SECTION_RUNS = _section_runs()
 
 
 def test_the_runs_cover_each_series() -> None:
-    assert len(SECTION_RUNS) == 18
+    assert len(SECTION_RUNS) == 22
     assert {s for s, *_ in SECTION_RUNS} == {"4", "5", "6"}
+    assert sum("-" in d for s, d, *_ in SECTION_RUNS if s == "4") == 4  # the modified four-digit ones
 
 
 @pytest.mark.parametrize(("series", "designation", "mach", "reynolds", "printed"), SECTION_RUNS,
@@ -106,8 +106,23 @@ def test_the_deck_reynolds_number_reaches_the_section() -> None:
         assert math.radians(slope) == pytest.approx(printed, rel=3e-3)
 
 
+def test_modified_four_digit_section_as_datcom_defines_it() -> None:
+    """CORD4M's 0012-25 (the B-737's section) as DATCOM's PART print lists it (section_19): its half thickness at
+    0.1 %, 1 %, 10 %, 30 %, 50 % (its maximum), 80 % and 98 % of the chord and its leading-edge radius; and the
+    maximum-thickness station X/10 that the thickness ratio and station read."""
+    shape = section_shape("0012-25")
+    assert shape is not None
+    text = (RUNS / "section_19.out").read_text()
+    printed = {float(x): float(y) for x, y in re.findall(r"^ +([\d.]+) +([\d.]+) +[\d.]+ +-[\d.]+ ", text, re.M)}
+    for x in (0.001, 0.01, 0.1, 0.3, 0.5, 0.8, 0.98):
+        assert float(np.interp(x, STATIONS, shape.half_thickness)) == pytest.approx(printed[x], abs=6e-6)
+    radius = re.search(r"LEADING EDGE RADIUS = +([\d.]+)", text)
+    assert radius and shape.le_radius == pytest.approx(float(radius.group(1)), abs=6e-6)
+    assert thickness("0012-25") == (0.12, 0.5) and thickness("2412-34") == (0.12, 0.4)
+
+
 def test_unread_designations() -> None:
-    assert section_shape("0012-25") is None  # a modified four-digit section
+    assert section_shape("0012-27") is None  # a modified four-digit section of no trailing-edge slope in CORD4M
     assert section_lift_slope("12", 0.2, 1e6) is None
 
 
