@@ -91,10 +91,12 @@ def _potential_centre(body: Body) -> float:
 
 
 def _planform(body: Body) -> tuple[float, float, float, float]:
-    """(S_p [m²], its centroid's x [m], K_p, K_v) of the body's planform (the module)."""
+    """(S_p [m²], its centroid's x [m], K_p, K_v) of the body's planform (the module); nil for a body of no width."""
     grid, r = _resampled(body.x, body.r)
     halves = 0.5 * np.diff(grid) * (r[1:] + r[:-1])
     planform = 2.0 * float(np.sum(halves))
+    if planform <= 0.0:
+        return 0.0, body.x[0], 0.0, 0.0
     centroid = float(np.sum(halves * 0.5 * (grid[1:] + grid[:-1]))) * 2.0 / planform
     aspect = 4.0 * max(body.r) ** 2 / planform
     k_p = chart("4.2.1.2-36A_Kp")(aspect, below=(CLAMP,), above=(QUADRATIC,))

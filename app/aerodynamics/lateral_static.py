@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.aerodynamics.cambered_body import planform_slopes
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel
 
@@ -147,16 +148,10 @@ def body_depths(body: Body, upper: tuple[float, ...] | None, lower: tuple[float,
 def planform_body_normal_slope(body: Body, s_ref: float) -> float:
     """C_Nα [1/rad] on S of a body whose deck gives ZU and ZL (a cambered or non-circular one), by DATCOM 4.2.1.2's
     planform method as Digital DATCOM takes it for such a body (routine BODOPT, METHOD 1; datcom.f lines
-    1993-2019, 2154): K_p S_p/S, S_p = 2 ∫ r dx the planform area (the half-widths resampled linearly at 20 equal
-    steps from the nose to the base, then trapezoids), K_p from figure 4.2.1.2-36A at the planform's aspect ratio
-    4 r_max²/S_p. The program takes this slope, the one of its first α, for the body's C_Yβ in a wing-body
-    (−K_i C_Nα, SUBLAT line 29032)."""
-    xs = np.linspace(body.x[0], body.x[-1], 20)
-    planform = 2.0 * float(np.trapezoid(np.interp(xs, body.x, body.r), xs))
-    if planform <= 0.0:
-        return 0.0
-    k_p = chart("4.2.1.2-36A_Kp")(4.0 * max(body.r) ** 2 / planform, below=(CLAMP,), above=(QUADRATIC,))
-    return k_p * planform / s_ref
+    1993-2019, 2154): K_p S_p/S (``cambered_body.planform_slopes``; S_p = 2 ∫ r dx on 20 equal steps, K_p from
+    figure 4.2.1.2-36A at the planform's aspect ratio 4 r_max²/S_p). The program takes this slope, the one of its
+    first α, for the body's C_Yβ in a wing-body (−K_i C_Nα, SUBLAT line 29032)."""
+    return planform_slopes(body, body.x[0], s_ref, 1.0)[0]
 
 
 def body_yaw_factor(body: Body, depths: tuple[float, ...], x_cg: float) -> float:

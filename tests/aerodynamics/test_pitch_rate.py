@@ -16,7 +16,8 @@ from pathlib import Path
 import pytest
 
 from app.aerodynamics import estimate
-from app.aerodynamics.aerodynamic_centre import damping_centre
+from app.aerodynamics import methods as m
+from app.aerodynamics.aerodynamic_centre import damping_centre, panels_centre
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.estimate_layout import Layout, layout
 from app.aerodynamics.pitch import body_pitch
@@ -185,3 +186,16 @@ def test_b737_pitch_rate_terms_against_datcom() -> None:
     assert e["CLa_H_rate"][0] / k_h == pytest.approx(iom[("HT", 101)] * RAD, rel=5e-3)
     assert e["CL_q"][0] == pytest.approx(d[("BWH", 201)] * RAD, rel=5e-3)
     assert e["Cm_q"][0] == pytest.approx(d[("BWH", 221)] * RAD, rel=5e-3)
+
+
+def test_b737_wing_pitch_rate_lift_centre_against_datcom() -> None:
+    """The B-737's wing (TYPE 1 with a break, of high aspect ratio): SUBPAW's C_Lq takes x̄ = −C(7) c̄/c̄_e, C(7) =
+    (A(170) − C(6)) c_r/c̄ with C(6) the exposed quarter-MAC moved by the section's XAC (0.28306 of its 0012-25):
+    the estimate's x̄ from ``panels_centre`` within 0.05 %, and the exposed wing's C_Lq WING(201) within 0.5 %."""
+    d, e = _dump("b737_dump"), _estimate("b737_dump")
+    _, cfg = _b737()
+    x_w = panels_centre(cfg.wing, 0.2, cfg.wing_slopes[0], cfg.centres[0][0], cfg.arcl[0])
+    mac = cfg.wing.exposed().mac
+    assert (x_w - cfg.ref.x_cg) / mac == pytest.approx(-d[("C", 7)] * cfg.ref.c_ref / mac, rel=5e-4)
+    assert m.wing_pitch_rate_lift(e["CLa_W_exposed"][0], (x_w - cfg.ref.x_cg) / mac) * mac / cfg.ref.c_ref \
+        == pytest.approx(d[("WING", 201)] * RAD, rel=5e-3)
