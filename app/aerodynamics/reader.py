@@ -329,10 +329,18 @@ def ventral_fin(rd: NamelistReader, has_fin: bool) -> Panel | None:
 def planform_method_body(rd: NamelistReader) -> bool:
     """Whether Digital DATCOM takes the body by its asymmetric-body routine BODOPT (DATCOM 4.2.1.2's method for
     bodies of arbitrary planform): $BODY gives ZU and ZL and METHOD 1, its default (the program's test, datcom.f
-    line 21709, on ZL and METHOD)."""
+    line 21709, on ZL and METHOD); noted where so, as the body's 7.2.1.x terms then take BODOPT's slopes."""
     method = rd.array("BODY", "METHOD")
-    return (rd.array("BODY", "ZU") is not None and rd.array("BODY", "ZL") is not None
-            and (not method or method[0] <= 1.5))
+    asymmetric = (rd.array("BODY", "ZU") is not None and rd.array("BODY", "ZL") is not None
+                  and (not method or method[0] <= 1.5))
+    if asymmetric and PLANFORM_PITCH not in rd.notes:
+        rd.notes.append(PLANFORM_PITCH)
+    return asymmetric
+
+
+PLANFORM_PITCH = ("body C_Lq, C_mq, C_Lalphadot, C_malphadot (7.2.1.1-7.2.1.3) on the C_Nalpha and C_malpha of the "
+                  "body's planform, K_p S_p/S at its potential centre (4.2.1.2), as Digital DATCOM's DYNBOD takes "
+                  "BODOPT's for a body given by ZU and ZL")
 
 
 def body_reference_length(rd: NamelistReader, body: Body) -> float:
