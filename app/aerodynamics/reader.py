@@ -319,8 +319,20 @@ def ventral_fin(rd: NamelistReader, has_fin: bool) -> Panel | None:
         return None
     if not has_fin:
         raise Refused("VFPLNF", rd.first("VFPLNF"), "a ventral fin without a vertical tail ($VTPLNF) is not implemented")
-    rd.notes.append("ventral fin ($VFPLNF): a vertical panel below the body, its side-force slope by the fin lattice "
-                    "without the horizontal tail's end plate, in the free stream (5.4.1.1's sidewash is a vertical "
-                    "tail's above the wing-body), with 5.4.1.1's k_v; its moments and C_nr, C_lr terms as the vertical "
-                    "tail's (5.4.2.1, 5.4.3.1, 7.4.3.3, 7.4.3.2), its C_D0 by 4.1.5.1")
+    rd.notes.append("ventral fin ($VFPLNF): a vertical panel below the body; its moments and C_Yp, C_np, C_lp, "
+                    "C_nr, C_lr terms as the vertical tail's (5.4.2.1, 5.4.3.1, 7.4.3.3, 7.4.3.2), its C_D0 by 4.1.5.1")
+    _ventral_sweep_note(rd)
     return rd.panel("VFPLNF", "XVF", "ZVF")
+
+
+def _ventral_sweep_note(rd: NamelistReader) -> None:
+    """Digital DATCOM does not read $VFPLNF SAVSI: on the Citation II deck its print is the same to the last digit
+    with the ventral fin's SAVSI at 80° or 60°, and its printed quarter-chord sweep of the fin (−33°) is the one of
+    the vertical tail's SAVSI (32.3°) on the fin's chords. The estimate keeps the deck's sweep and says so; with
+    the vertical tail's sweep it gives the program's C_nr to 7 % (tests/aerodynamics/test_rotary.py,
+    docs/estimation.md "The vertical panels")."""
+    ventral, fin = rd.raw("VFPLNF", "SAVSI"), rd.raw("VTPLNF", "SAVSI")
+    if isinstance(ventral, float) and isinstance(fin, float) and abs(ventral - fin) > 1e-9:
+        rd.notes.append(f"ventral fin's sweep: the deck's $VFPLNF SAVSI = {ventral:g}° is kept; Digital DATCOM "
+                        f"does not read it and sweeps the ventral fin by the vertical tail's SAVSI = {fin:g}°, so "
+                        "its C_nr, C_lr and C_nβ differ from this estimate's by the ventral fin's arm")

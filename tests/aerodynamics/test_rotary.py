@@ -55,12 +55,7 @@ def test_the_navions_roll_rate_side_force_against_datcom() -> None:
     text = (RUNS / "navion_dyn.out").read_text()
     case = parse_deck((RUNS / "navion_dyn.inp").read_text()).cases[0]
     e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
-    table = text.split("DYNAMIC DERIVATIVES (PER RADIAN)")[1].split("\n1")[0]
-    printed = {}
-    for line in table.splitlines():
-        cells = line.split()
-        if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
-            printed[float(cells[0])] = float(cells[-4])  # the last five: CLP CYP CNP CNR CLR
+    printed = printed_dynamic(text, -4)  # the last five: CLP CYP CNP CNR CLR
     for a, ours in zip(e.alphas_deg, e.values["CY_p"][0], strict=True):
         # K from the wing's own 4.1.5.2 drag polar, as SUBRYW takes it (with the lattice's ideal induced drag: 6 %
         # beyond DATCOM's at 8°)
@@ -248,3 +243,27 @@ def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method()
     HT(21...) within 0.003 at every α (the straight line was 0.03 short at 8°), and the configuration's C_lp, which
     SUBHYW takes along it, within 1 % of the print at every α (12 % with the straight line)."""
     _tail_roll_against_dump("canard17_ht_dump", (0.44, 0.57), clp_rel=0.01, lift_abs=0.003)
+
+
+def test_the_citations_ventral_fin_sweep_is_what_the_program_ignores() -> None:
+    """Digital DATCOM does not read $VFPLNF SAVSI and sweeps the Citation II's ventral fin by the vertical tail's
+    SAVSI (32.3°, where the deck gives 80°). The estimate keeps the deck's sweep and notes the program's: its C_nr
+    is then 16-25 % beyond the printed table's over −2…8°; with the vertical tail's sweep put in the ventral fin's
+    place, it is within 10 % of the print at every α, so the sweep is the whole of that difference."""
+    from app.estimates.service import deck_reynolds
+    from app.formats.datcom_echo import deck_from_output
+
+    text = (REAL / "Citation_simple.out").read_text()
+    deck = deck_from_output(text) or ""
+    printed = printed_dynamic(text, -2)
+    worst = {}
+    for label, d in (("deck", deck), ("program's", deck.replace("SAVSI=80.0", "SAVSI=32.3"))):
+        case = parse_deck(d).cases[0]
+        e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
+                     reynolds_per_m=deck_reynolds(case, None)[0])
+        worst[label] = max(abs(ours / printed[a] - 1.0) for a, ours in zip(e.alphas_deg, e.values["Cn_r"][0],
+                                                                            strict=True) if -2.0 <= a <= 8.0)
+        swept = [n for n in e.notes if n.startswith("ventral fin's sweep")]
+        assert bool(swept) == (label == "deck"), swept
+    assert worst["deck"] > 0.15
+    assert worst["program's"] < 0.10

@@ -69,6 +69,6 @@ def printed_dynamic(text: str, column: int) -> dict[float, float]:
     out = {}
     for line in table.split("\n1")[0].splitlines():
         cells = line.split()
-        if len(cells) >= 6 and re.fullmatch(r"-?\d+\.\d+", cells[0]):
+        if len(cells) >= 6 and re.fullmatch(r"-?\d*\.\d+", cells[0]):
             out[float(cells[0])] = float(cells[column]) * per
     return out
