@@ -23,7 +23,6 @@ from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_del
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
-from app.aerodynamics.pitch import thickness_station
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.rotary import (
@@ -37,6 +36,7 @@ from app.aerodynamics.rotary import (
     wing_rotary,
     zero_lift_roll_damping,
 )
+from app.aerodynamics.sections import thickness_station
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
 from app.aerodynamics.wing_lift import panel_section, wing_lift, wing_stall

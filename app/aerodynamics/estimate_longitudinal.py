@@ -33,13 +33,12 @@ from app.aerodynamics.pitch import (
     body_pitch,
     tail_rate_slope,
     tail_terms,
-    thickness_station,
     wake_geometry,
     wing_lift_table,
 )
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import section_shape
+from app.aerodynamics.sections import section_shape, thickness_station
 from app.aerodynamics.surface_lift import tail_lift_curve
 from app.aerodynamics.wing_lift import (
     PanelSection,
@@ -245,7 +244,7 @@ def _tail_section(rd: NamelistReader, cfg: Layout, i: int,
                   naca: Mapping[str, str]) -> tuple[float, PanelSection | None, float | None]:
     """The horizontal tail's incidence [rad] ($SYNTHS ALIH), its section's Δy and c_lmax ($HTSCHR DELTAY, CLMAX or
     the NACA card's: ``panel_section``) and maximum thickness's x_t/c ($HTSCHR XOVC or the card's:
-    ``pitch.thickness_station``), for its lift along α."""
+    ``sections.thickness_station``), for its lift along α."""
     deltay, xovc, clmax = rd.raw("HTSCHR", "DELTAY"), rd.raw("HTSCHR", "XOVC"), rd.array("HTSCHR", "CLMAX")
     reynolds = cfg.tail_reynolds[i] if i < len(cfg.tail_reynolds) else None
     section = panel_section(deltay if isinstance(deltay, float) else None,

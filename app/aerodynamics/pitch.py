@@ -9,7 +9,6 @@ Pure Python: frozen dataclasses in and out. Lengths [m], angles of attack [deg] 
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -20,7 +19,6 @@ from app.aerodynamics.charts import chart
 from app.aerodynamics.downwash import Downwash, TailPlace, WakeWing, separates_at_leading_edge
 from app.aerodynamics.lateral import body_slender
 from app.aerodynamics.planform import Body, Panel
-from app.aerodynamics.sections import SIX_SERIES_OTHER, SIX_SERIES_THICKNESS, series_of
 from app.aerodynamics.wing_lift import PanelSection, local_slope, wing_lift, wing_stall
 
 
@@ -70,17 +68,6 @@ class TailTerms:
     gradient: tuple[float, ...]
     epsilon_deg: tuple[float, ...]
     q_ratio: tuple[float, ...]
-
-
-def thickness_station(designation: str | None) -> float | None:
-    """x_t/c of a NACA section's maximum thickness as Digital DATCOM holds it ($xxSCHR XOVC's place): 0.3 for the
-    four- and five-digit sections, the six-series' of its thickness form (0.35 for the 63, 0.40 for the 64 and
-    65); None when not read."""
-    series = series_of(designation) if designation else None
-    if series in ("4", "5"):
-        return 0.3
-    six = re.match(r"6(\d)", designation or "")
-    return SIX_SERIES_THICKNESS.get(int(six.group(1)), SIX_SERIES_OTHER)[0] if series == "6" and six else None
 
 
 def tail_rate_slope(tail: Panel, mach: float, section_slope: float, zero_lift: float, incidence: float,

@@ -113,6 +113,13 @@ def thickness(designation: str, series: str | None = None) -> tuple[float, float
     return None
 
 
+def thickness_station(designation: str | None) -> float | None:
+    """x_t/c of a NACA section's maximum thickness (``thickness``'s, what Digital DATCOM holds in $xxSCHR XOVC's
+    place for a NACA card), or None for no card or a designation not read."""
+    t = thickness(designation) if designation else None
+    return None if t is None else t[1]
+
+
 # ---------------------------------------------------------------------------------------------------------------
 # The section lift-curve slope, DATCOM 4.1.1.2 as Digital DATCOM computes it: the inviscid slope of the thick,
 # cambered section by Weber's second-order method (J. Weber, RAE R&M 2918 and 3026; Digital DATCOM's routines

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
-from app.aerodynamics.sections import STATIONS, SectionShape, section_shape
+from app.aerodynamics.sections import STATIONS, SectionShape, section_shape, thickness_station
 
 ARCL_DEFAULT = 3.5  # $WGPLNF ARCL, the aspect-ratio classification constant (datcom.f line 3826)
 DOUBLE_DELTA_NOTE = ("CL along α: the double-delta wing's (TYPE=2) by DATCOM 4.1.3.3's method for double deltas "
@@ -57,10 +57,10 @@ def leading_edge_sharpness(shape: SectionShape) -> float:
                           - np.interp(0.0015, STATIONS, shape.half_thickness)))
 
 
-def _camber_and_thickness_stations(shape: SectionShape) -> tuple[float, float, float]:
-    """(maximum camber [c], its station, the station of the maximum thickness) on ``STATIONS``."""
+def _camber_and_station(shape: SectionShape) -> tuple[float, float]:
+    """(maximum camber [c], its station) on ``STATIONS``."""
     i = int(np.argmax(shape.camber))
-    return float(shape.camber[i]), float(STATIONS[i]), float(STATIONS[int(np.argmax(shape.half_thickness))])
+    return float(shape.camber[i]), float(STATIONS[i])
 
 
 def section_max_lift(delta_y: float, x_thickness: float, camber: float, x_camber: float,
@@ -82,8 +82,8 @@ def naca_max_lift(designation: str, reynolds: float | None) -> tuple[float, floa
     if shape is None:
         return None
     dy = leading_edge_sharpness(shape)
-    camber, x_camber, x_t = _camber_and_thickness_stations(shape)
-    return dy, section_max_lift(dy, x_t, camber, x_camber, reynolds)
+    camber, x_camber = _camber_and_station(shape)
+    return dy, section_max_lift(dy, thickness_station(designation) or 0.3, camber, x_camber, reynolds)
 
 
 @dataclass(frozen=True)
@@ -202,12 +202,10 @@ class PanelSection:
 def panel_section(deltay: float | None, clmax_given: float | None, designation: str | None,
                   reynolds: float | None, x_thickness: float | None = None) -> PanelSection | None:
     """The section's Δy, c_lmax and station of maximum thickness: the deck's ($WGSCHR DELTAY, CLMAX, XOVC:
-    ``x_thickness``) where given, else from the NACA card (``naca_max_lift``, its shape's station; 0.3 without
-    either); None when neither gives Δy."""
+    ``x_thickness``) where given, else from the NACA card (``naca_max_lift``, ``sections.thickness_station``; 0.3
+    without either); None when neither gives Δy."""
     naca = naca_max_lift(designation, reynolds) if designation else None
-    shape = section_shape(designation) if designation else None
-    x_t = x_thickness if x_thickness is not None else (
-        _camber_and_thickness_stations(shape)[2] if shape is not None else 0.3)
+    x_t = x_thickness if x_thickness is not None else (thickness_station(designation) or 0.3)
     dy = deltay if deltay is not None else (naca[0] if naca else None)
     if dy is None:
         return None

@@ -17,7 +17,7 @@ from app.aerodynamics.drag import lift_drag
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.sections import series_of, thickness, zero_lift_angle, zero_lift_moment
+from app.aerodynamics.sections import series_of, thickness, thickness_station, zero_lift_angle, zero_lift_moment
 from app.aerodynamics.vortex import induced_drag_factor
 from app.units import FT
 from tests.helpers import datcom_accuracy as acc
@@ -48,6 +48,9 @@ def test_the_thickness_of_modified_six_series_sections() -> None:
     tables), so that 4.1.5.1's form factor takes L = 1.2 on them."""
     assert thickness("64A010") == (0.10, 0.40) and thickness("65A006") == (0.06, 0.40)
     assert thickness("631-012") == (0.12, 0.35) and thickness("64-010") == (0.10, 0.40)
+    # the one station the lift methods read too (4.1.1.4's and 4.1.3.4's c_lmax, the tail's lift along α)
+    assert thickness_station("63A210") == 0.35 and thickness_station("65A004") == 0.40
+    assert thickness_station(None) is None and thickness_station("X12") is None
 
 
 def test_thin_airfoil_zero_lift_moments() -> None:
