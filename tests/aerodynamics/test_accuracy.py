@@ -107,3 +107,14 @@ def test_only_the_prints_that_ran_away_are_left_out() -> None:
     out = {r.label for rs in results.values() for r in rs
            if r.skipped is not None and r.skipped.startswith("DATCOM's print diverged")}
     assert out == {"wing-14", "wing-body-01", "wing-body-tail-06"}
+
+
+def test_a_coefficient_is_compared_with_the_interval_its_print_stands_for() -> None:
+    """DATCOM prints C_D to 0.001: 0.005 is any value of [0.0045, 0.0055). An estimate inside it has no error, one
+    outside it the distance to its nearer end; a derivative (printed to four digits) keeps its plain relative
+    error, and C_m (to 0.0001) its difference less 0.00005."""
+    assert acc.point_error("CD", 0.0046, 0.005) == 0.0
+    assert acc.point_error("CD", 0.0044, 0.005) == pytest.approx(-0.02)
+    assert acc.point_error("CD", 0.0060, 0.005) == pytest.approx(0.10)
+    assert acc.point_error("Cm", 0.0101, 0.0100) == pytest.approx(0.00005)
+    assert acc.point_error("CL_alpha", 4.4, 4.0) == pytest.approx(0.10)

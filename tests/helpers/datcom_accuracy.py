@@ -8,7 +8,8 @@ The error of one point: relative, (ours − DATCOM)/|DATCOM|, for the derivative
 C_m (they pass through zero in that range); for C_Yp and C_np the smaller of the relative error and 0.30 × |Δ| /
 (0.01 per rad), so that the goal "30 % or 0.01 per rad" reads as 0.30 either way. A case the estimate refuses, and a
 derivative DATCOM printed but the estimate does not give, count as misses (an infinite error, with the reason).
-A point where DATCOM prints zero (|value| < 1e-9) has no relative error and is left out.
+A point where DATCOM prints zero (|value| < 1e-9) has no relative error and is left out. C_D, C_L and C_m are
+compared with the interval their rounded print stands for (``PRINTED_HALF_UNIT``).
 """
 
 from __future__ import annotations
@@ -39,6 +40,10 @@ COLUMNS = {"CL_alpha": "CLA", "Cm_alpha": "CMA", "CL_q": "CLQ", "Cm_q": "CMQ", "
            "Cm_alphadot": "CMAD", "CY_beta": "CYB", "Cn_beta": "CNB", "Cl_beta": "CLB", "Cl_p": "CLP",
            "Cn_r": "CNR", "Cl_r": "CLR", "CY_p": "CYP", "Cn_p": "CNP", "CL": "CL", "Cm": "CM", "CD": "CD"}
 COEFFICIENTS = frozenset({"CD", "CL", "Cm"})  # not per degree in DATCOM's print
+# DATCOM prints its coefficients in fixed point: C_D and C_L to 0.001, C_m to 0.0001 (F8.3, F9.4; its derivatives in
+# E format to four digits). A printed C_D of 0.005 stands for any value in [0.0045, 0.0055): a point's error is its
+# distance to that interval, not to its middle, which at C_D = 0.005 alone would be up to 10 %.
+PRINTED_HALF_UNIT = {"CD": 0.0005, "CL": 0.0005, "Cm": 0.00005}
 ABSOLUTE = frozenset({"CL", "Cm"})  # compared by their difference
 EITHER = frozenset({"CY_p", "Cn_p"})  # 30 % or 0.01 per rad
 EITHER_FLOOR = 0.01  # [1/rad]
@@ -124,12 +129,16 @@ def _reynolds(case: Case, machs: tuple[float, ...]) -> tuple[float, ...] | None:
     return deck_reynolds(case, machs or None)[0]
 
 
-def _error(name: str, ours: float, theirs: float) -> float | None:
+def point_error(name: str, ours: float, theirs: float) -> float | None:
+    """The signed error of one point (see the module), None where DATCOM's value is zero."""
+    gap = ours - theirs
+    if name in PRINTED_HALF_UNIT:  # the distance to the interval DATCOM's rounded print stands for
+        gap = math.copysign(max(0.0, abs(gap) - PRINTED_HALF_UNIT[name]), gap)
     if name in ABSOLUTE:
-        return ours - theirs
+        return gap
     if abs(theirs) < 1e-9:
         return None
-    rel = (ours - theirs) / abs(theirs)
+    rel = gap / abs(theirs)
     if name in EITHER:
         scaled = GOAL[name] * (ours - theirs) / EITHER_FLOOR
         return rel if abs(rel) <= abs(scaled) else scaled
@@ -178,7 +187,7 @@ def _points(want: list[tuple[str, float, float, float]], e: Estimate) -> tuple[l
             points.append(Point(name, mach, a, v, None, math.inf))
             continue
         ours = e.values[name][at[0]][e.alphas_deg.index(a)]
-        err = _error(name, ours, v)
+        err = point_error(name, ours, v)
         if err is not None:
             points.append(Point(name, mach, a, v, ours, err))
     return points, misses
