@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
+from typing import NamedTuple
 
 import numpy as np
 
@@ -39,6 +40,7 @@ from app.aerodynamics.planform import cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape, thickness
 from app.aerodynamics.wing_body_drag import Section, nose_length, regression_drag, regression_terms
+from app.aerodynamics.wing_lift import read_table
 
 CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM 4.1.5.2 as Digital DATCOM's CDRAG "
                      "takes it: C_L²/(π A e) with e = (C_Lα/A)/(R' C_Lα/A + (1 − R') π), R' its two panels' "
@@ -176,14 +178,37 @@ def _body_lift_drag(cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return cn_alpha * a * np.sin(a), cn_alpha * (np.sin(a) + a * np.cos(a))
 
 
-def _read_table(xs: np.ndarray, ys: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """``ys`` over ascending ``xs`` at ``x``: linear between the points, and beyond the ends along the first or last
-    two (DATCOM's TBFUNX with its extrapolation flags 1)."""
-    out: np.ndarray = np.interp(x, xs, ys)
-    lo, hi = x < xs[0], x > xs[-1]
-    out[lo] = ys[0] + (ys[1] - ys[0]) / (xs[1] - xs[0]) * (x[lo] - xs[0])
-    out[hi] = ys[-1] + (ys[-1] - ys[-2]) / (xs[-1] - xs[-2]) * (x[hi] - xs[-1])
-    return out
+class TailPolar(NamedTuple):
+    """The horizontal tail alone's polar as WBTAIL tabulates it over the α schedule [rad] (``schedule``): its
+    exposed panels' lift ``cl`` on S_ref from its zero lift ``zero`` [rad] in body axes, its incidence in it (the
+    tail alone at α + i_H: HT(1...), HT(21...) of the program's dump, zero at α = α0,H − i_H), and its drag ``cd``
+    on S_ref (C_D0,H and 4.1.5.2's drag due to lift ``lift_drag``, with K_H(B)); ``slope`` the exposed panels'
+    C_Lα [1/rad]; ``section_zero`` its section's zero lift α0,H [rad] (BHT(49))."""
+
+    schedule: np.ndarray
+    cl: np.ndarray
+    cd: np.ndarray
+    lift_drag: LiftDrag
+    slope: float
+    zero: float
+    section_zero: float
+
+
+def tail_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str], per_metre: float | None,
+               cd0_h: float, lift: tuple[float, ...] | None = None) -> TailPolar:
+    """The horizontal tail alone's polar over the α schedule (``TailPolar``), at the ``i``-th Mach ``mach``, its C_D0
+    ``cd0_h``; its lift there ``lift`` where given (the tail alone's along 4.1.3.3, ``estimate_lateral.tail_alone_lift``:
+    HT(21...), which the program's tail-alone drag squares), else linear."""
+    assert cfg.tail is not None
+    on_body = cfg.body is not None
+    ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
+    ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, leading_edge_radius(rd, "HTSCHR", "H", naca),
+                   ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
+    alih = rd.raw("SYNTHS", "ALIH")
+    schedule = np.radians(np.asarray(cfg.schedule, dtype=float))
+    cl_table = ht.exposed * (schedule - cfg.zero_h) if lift is None else np.asarray(lift)
+    return TailPolar(schedule, cl_table, cd0_h + ld.factor * cl_table ** 2, ld, ht.exposed, cfg.zero_h,
+                     cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0))
 
 
 def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str], per_metre: float | None,
@@ -191,40 +216,35 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
               q_ratio: tuple[float, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The horizontal tail's C_D on S_ref at each α [rad] and its slope, as Digital DATCOM adds it to the wing-body
     (4.5.3.1; WBTAIL, datcom.f lines 48114-48125 and 48248-48256): its own polar C_D,H = C_D0,H + C_D,L,H
-    (``lift_drag`` with K_H(B)) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic
-    pressure behind the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H = C_Lα,He (α_H − α0,H) its exposed panels' lift
-    on S_ref from its zero lift without its incidence (DATCOM's tail-alone polar is tabulated at α and read at α − ε,
-    so the incidence does not enter), α_H = α − ε. A canard configuration's main wing (DATCOM's $HTPLNF there) is
-    read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α − α0,H, up at α. The
-    tail alone's polar is DATCOM's table over the α schedule, read linearly between its points and beyond its ends
-    (along the last two): a canard configuration's main wing of much camber is read below the schedule's first α,
-    where the line carries on down. Zero without a horizontal tail. ``record``: its parts and note into ``t`` and
-    the notes (not for the moment's look-up, ``estimate_longitudinal``, which gives q_H/q at each α, ``q_ratio``)."""
+    (``tail_polar``) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic
+    pressure behind the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H its exposed panels' lift on S_ref, the tail
+    alone's at α + i_H tabulated against α and read at α_H = α − ε (WBTAIL's ALPAT against its ANG, lines
+    48119-48122: both shifted by i_H − α0,H). A canard configuration's main wing (DATCOM's $HTPLNF there) is read
+    without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α + i_H − α0,H, up at α + i_H.
+    The tail alone's polar is DATCOM's table over the α schedule, read linearly between its points and beyond its
+    ends (along the last two): a canard configuration's main wing of much camber is read below the schedule's first
+    α, where the line carries on down. Zero without a horizontal tail. ``record``: its parts
+    and note into ``t`` and the notes (not for the moment's look-up, ``estimate_longitudinal``, which gives q_H/q at
+    each α, ``q_ratio``)."""
     if cfg.tail is None:
         return np.zeros(len(a)), np.zeros(len(a))
-    on_body = cfg.body is not None
-    ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
-    ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, leading_edge_radius(rd, "HTSCHR", "H", naca),
-                   ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
+    polar = tail_polar(rd, cfg, i, mach, naca, per_metre, cd0_h)
+    ld = polar.lift_drag
     n = len(a)
     q = np.asarray(q_ratio if q_ratio is not None else t.per_alpha.get("tail_q_ratio", (1.0,) * n))
-    alih = rd.raw("SYNTHS", "ALIH")
-    zero = cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0)  # its zero lift without its incidence
     if cfg.canard:
         eps, g = np.zeros(n), np.zeros(n)
-        x, dx = a + zero, np.ones(n)
+        x, dx = a + polar.section_zero, np.ones(n)
     else:
         eps = np.radians(t.per_alpha.get("tail_epsilon_deg", (0.0,) * n))
         g = np.asarray(t.per_alpha.get("tail_gradient", (0.0,) * n))
         x, dx = a - eps, 1.0 - g
     # the tail alone's polar on the α schedule, read as WBTAIL's TBFUNX reads it: linear between its points and
     # beyond its ends along the last two (datcom.f lines 48119-48125)
-    schedule = np.radians(np.asarray(cfg.schedule, dtype=float))
-    cl_table = ht.exposed * (schedule - zero)
-    cd_table = cd0_h + ld.factor * cl_table ** 2
-    cl, cla = _read_table(schedule, cl_table, x), ht.exposed * dx
-    cd_h, h = _read_table(schedule, cd_table, x), 1e-5
-    cd_h_alpha = (_read_table(schedule, cd_table, x + h) - _read_table(schedule, cd_table, x - h)) / (2 * h) * dx
+    schedule = polar.schedule
+    cl, cla = read_table(schedule, polar.cl, x), polar.slope * dx
+    cd_h, h = read_table(schedule, polar.cd, x), 1e-5
+    cd_h_alpha = (read_table(schedule, polar.cd, x + h) - read_table(schedule, polar.cd, x - h)) / (2 * h) * dx
     cd = q * (cd_h * np.cos(eps) + cl * np.sin(eps))
     cd_alpha = q * (cd_h_alpha * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps) + cl * g * np.cos(eps))
     if not record:

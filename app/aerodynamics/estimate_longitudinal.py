@@ -22,8 +22,7 @@ from app.aerodynamics.aerodynamic_centre import damping_centre, panels_centre
 from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
-from app.aerodynamics.drag import reynolds_at, zero_lift_drag
-from app.aerodynamics.estimate_drag import tail_drag
+from app.aerodynamics.estimate_lateral import tail_alone_lift
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
 from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
@@ -40,7 +39,7 @@ from app.aerodynamics.pitch import (
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import section_shape
-from app.aerodynamics.surface_lift import tail_lift_curve
+from app.aerodynamics.surface_lift import tail_drag_moment, tail_lift_curve
 from app.aerodynamics.wing_lift import (
     PanelSection,
     leading_edge_sharpness,
@@ -108,8 +107,11 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                                                      _tail_section(rd, cfg, i, naca))
         # the downwash and dynamic pressure at the tail for its drag (estimate_drag.tail_drag)
         t.per_alpha.update(tail_epsilon_deg=terms.epsilon_deg, tail_q_ratio=terms.q_ratio, tail_gradient=terms.gradient)
-        drag_moment = (_main_wing_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, t, tail_full.q_ratio)
-                       if cfg.canard else None)
+        # the tail alone's lift over the schedule (HT(21...)), which its polar squares (the drag's too)
+        alone = tail_alone_lift(rd, cfg, i, mach, naca, tuple(float(x) for x in np.radians(cfg.schedule)))
+        if alone is not None:
+            t.per_alpha["tail_alone_lift"] = alone
+        drag_moment = tail_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, tail_full, alone)
         if drag_moment is not None:
             tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)))
             terms = replace(terms, cm=tuple(c + drag_moment[j] for c, j in zip(terms.cm, at, strict=True)))
@@ -205,25 +207,6 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
             "Cm_alphadot": 0.0}
 
 
-def _main_wing_drag_moment(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
-                           reynolds_per_m: float | None, t: Tables,
-                           q_ratio: tuple[float, ...]) -> tuple[float, ...] | None:
-    """A canard configuration's main wing's drag as a moment about the moment centre at each α of the schedule:
-    q_H/q C_D,H (−l sin α + h cos α)/c̄, its polar (``estimate_drag.tail_drag``) at its arm l and height h (WBTAIL's
-    C_m, datcom.f lines 48233-48238: BD(63), BD(64) times CDHQ); None without its C_D0."""
-    tail = cfg.tail
-    if tail is None:
-        return None
-    cd0 = zero_lift_drag(rd, mach, None, [("HTSCHR", "H", tail, False)], naca, cfg.ref.s_ref, reynolds_per_m)
-    if cd0 is None:
-        return None
-    a = np.radians(np.asarray(cfg.schedule, dtype=float))
-    cd = tail_drag(rd, cfg, i, mach, naca, reynolds_at(rd, mach, reynolds_per_m), a, t, cd0[0], False, q_ratio)[0]
-    arm = (panels_centre(tail, mach, cfg.tail_slopes[i], cfg.centres[1][i], cfg.arcl[1]) - cfg.ref.x_cg) / cfg.ref.c_ref
-    height = (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref
-    return tuple(float(x) for x in cd * (-arm * np.sin(a) + height * np.cos(a)))
-
-
 def _vortex_downwash(schedule: tuple[float, ...], gradient: tuple[float, ...], zero_w: float,
                      q_ratio: tuple[float, ...]) -> Downwash:
     """The canard's vortices as a downwash: dε/dα = ``gradient`` at each α of ``schedule`` [deg] (the vortex's height
@@ -303,8 +286,9 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
     zero_h = cfg.zero_h + incidence_shift(cfg, tail, ht.k_panels + ht.k_body, incidence)
     curve = tail_lift_curve(rd, cfg, tail, i, mach, ht, zero_h, incidence, naca)
+    behind = not cfg.canard  # its arm and height turned through α − ε (WBTAIL's ALPA)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve,
-                       rate_slope=rate, rate_q=flow.q_ratio[0])
+                       rate_slope=rate, rate_q=flow.q_ratio[0], downwash_axes=behind)
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -320,10 +304,11 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate, rate_q=flow.q_ratio[0])
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate, rate_q=flow.q_ratio[0],
+                      downwash_axes=behind)
     if rate is not None:  # at the first α WBTAIL's C_Lα and C_mα take the tail's CLAH(1) (lines 37903-37933,
         # 38016-38029), its own local slope there, as the 7.4.1.x terms do; the local slopes after it
-        first = tail_terms(flow, cfg.schedule[:1], rate, arm, zero_h, height, curve)
+        first = tail_terms(flow, cfg.schedule[:1], rate, arm, zero_h, height, curve, downwash_axes=behind)
         full = replace(full, cl_alpha=first.cl_alpha + full.cl_alpha[1:], cm_alpha=first.cm_alpha + full.cm_alpha[1:])
     return (Surface(tail, mean, m.section_slope_ratio(cfg.tail_slopes[i], mach), cfg.tail_dihedral, cfg.zero_h), terms,
             full)

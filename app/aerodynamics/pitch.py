@@ -113,7 +113,7 @@ def tail_rate_slope(tail: Panel, mach: float, section_slope: float, zero_lift: f
 def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: float, arm_over_c: float,
                tail_zero_lift: float, height_over_c: float | None = None,
                lift: Callable[[float, float], float] | None = None, rate_slope: float | None = None,
-               rate_q: float | None = None) -> TailTerms:
+               rate_q: float | None = None, downwash_axes: bool = False) -> TailTerms:
     """The tail's terms at each α of ``alphas_deg`` (a subset of the downwash's schedule), its lift slope referred
     to S_ref with its carry-over [1/rad], its aerodynamic centre aft of the moment centre over c̄ and the α of its
     zero lift [rad]:
@@ -121,8 +121,11 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     (4.5.2.1), C_Lq, C_mq (7.4.1.1, 7.4.1.3) and C_Lα̇, C_mα̇ (7.4.1.4) with dε/dα and q_H/q at each α, and
     C_L,H = C_Lα,H q_H/q (α − ε − α0,H). Given the tail's height above the moment centre over c̄, ``height_over_c``,
     its lift acts at its arm and height in body axes as WBTAIL takes it (datcom.f lines 48205-48240, the tail's
-    drag left out): C_m,H = −C_L,H (l cos α + h sin α)/c̄ and C_mα,H = −[(C_Lα,H cos α − C_L,H' sin α) l +
-    (C_Lα,H sin α + C_L,H' cos α) h] q_H/q (1 − dε/dα)/c̄, C_L,H' its lift without q_H/q. The 7.4.1.x terms take
+    drag left out: ``surface_lift.tail_drag_moment``): C_m,H = −C_L,H (l cos α + h sin α)/c̄ and C_mα,H =
+    −[(C_Lα,H cos α − C_L,H' sin α) l + (C_Lα,H sin α + C_L,H' cos α) h] q_H/q (1 − dε/dα)/c̄, C_L,H' its lift
+    without q_H/q; with ``downwash_axes``
+    the arm and height turned through α − ε in place of α, as WBTAIL turns a tail behind a wing (its ALPA, SA, CA,
+    datcom.f lines 48193 and 48200-48202; a canard configuration's main wing through α). The 7.4.1.x terms take
     ``rate_slope`` [1/rad, on S_ref, with the carry-over] where given (``tail_rate_slope``'s), else the lift slope;
     C_Lq and C_mq the q_H/q ``rate_q`` where given (DATCOM prints DNPWBT's value at the case's first α only, its
     q_H/q there, datcom.f lines 7866-7867), else each α's."""
@@ -137,7 +140,7 @@ def tail_terms(flow: Downwash, alphas_deg: Sequence[float], tail_lift_slope: flo
     cm = tuple(-c * arm_over_c for c in cl)
     if height_over_c is not None:
         h, arm = height_over_c, arm_over_c
-        a = [math.radians(x) for x in alphas_deg]
+        a = [math.radians(x) - (e if downwash_axes else 0.0) for x, e in zip(alphas_deg, eps, strict=True)]
         cm = tuple(-c * (arm * math.cos(x) + h * math.sin(x)) for c, x in zip(cl, a, strict=True))
         cm_alpha = tuple(
             -((tail_lift_slope * math.cos(x) - c / q * math.sin(x)) * arm

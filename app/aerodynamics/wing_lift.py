@@ -189,6 +189,17 @@ def local_slope(alphas: Sequence[float] | np.ndarray, lift: Sequence[float] | np
     return out
 
 
+def read_table(xs: np.ndarray, ys: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``ys`` over ascending ``xs`` at ``x``: linear between the points, and beyond the ends along the first or last
+    two (DATCOM's TBFUNX with its extrapolation flags 1, datcom.f lines 39152-39225), as the program reads a
+    component's table over the α schedule at another angle (a tail's lift and drag at α − ε)."""
+    out: np.ndarray = np.interp(x, xs, ys)
+    lo, hi = x < xs[0], x > xs[-1]
+    out[lo] = ys[0] + (ys[1] - ys[0]) / (xs[1] - xs[0]) * (x[lo] - xs[0])
+    out[hi] = ys[-1] + (ys[-1] - ys[-2]) / (xs[-1] - xs[-2]) * (x[hi] - xs[-1])
+    return out
+
+
 @dataclass(frozen=True)
 class PanelSection:
     """What 4.1.3.4 needs of a surface's section: Δy [% chord], c_lmax, and where they come from (for the notes)."""
