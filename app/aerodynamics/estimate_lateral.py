@@ -18,7 +18,6 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import high_aspect, panels_centre
 from app.aerodynamics.buildup import PanelsOnBody, fin_arms
 from app.aerodynamics.charts import LINEAR, chart
-from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_lift import Along
@@ -36,10 +35,9 @@ from app.aerodynamics.rotary import (
     wing_rotary,
     zero_lift_roll_damping,
 )
-from app.aerodynamics.sections import thickness_station
+from app.aerodynamics.surface_lift import tail_alone
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.vortex import induced_drag_factor
-from app.aerodynamics.wing_lift import panel_section, wing_lift, wing_stall
 
 
 def tail_alone_lift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
@@ -53,24 +51,9 @@ def tail_alone_lift(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
     tail = cfg.tail
     if tail is None:
         return None
-    e = tail.exposed()
-    slope = m.lift_curve_slope(e.aspect, mach, cfg.tail_slopes[i], e.tan_sweep(0.5))
-    alphas = np.asarray(alphas_rad)
-    clmax = rd.array("HTSCHR", "CLMAX")
-    deltay = rd.raw("HTSCHR", "DELTAY")
-    section = panel_section(deltay if isinstance(deltay, float) else None,
-                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("H"),
-                            chord_reynolds(rd, (mach,), tail)[0]) if tail.planform_type == 1 else None
-    if section is None:
-        lift = slope * (alphas - cfg.zero_h)
-    else:
-        xovc = rd.raw("HTSCHR", "XOVC")
-        station = xovc if isinstance(xovc, float) else thickness_station(naca.get("H"))
-        incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
-        stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope,
-                           cfg.zero_h, cfg.arcl[1], (station, incidence) if station is not None else None)
-        lift = wing_lift(stall, slope, cfg.zero_h, alphas)
-    return tuple(float(x) * e.area / cfg.ref.s_ref for x in lift)
+    incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
+    lift = tail_alone(rd, cfg, tail, i, mach, naca, cfg.zero_h, incidence).lift(cfg.zero_h, np.asarray(alphas_rad))
+    return tuple(float(x) for x in lift)
 
 
 def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | None, alphas_rad: tuple[float, ...],

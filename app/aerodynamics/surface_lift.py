@@ -14,6 +14,7 @@ Pure Python and numpy: lengths [m], angles [rad].
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -26,9 +27,45 @@ from app.aerodynamics.estimate_layout import Layout
 from app.aerodynamics.pitch import TailTerms
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
-from app.aerodynamics.wing_lift import ARCL_DEFAULT, panel_section, read_table, wing_lift, wing_stall
+from app.aerodynamics.wing_lift import PanelSection, WingStall, panel_section, read_table, wing_lift, wing_stall
 
 TailLift = Callable[[float, float], float]  # the tail's lift on S_ref (q_H/q not included) at α and ε [rad]
+
+
+@dataclass(frozen=True)
+class TailAlone:
+    """The exposed horizontal tail alone (a canard configuration's main wing): its 4.1.3.2 lift slope on its exposed
+    area [1/rad], and where its section is known (straight-tapered, Δy and c_lmax from $HTSCHR or the NACA H card)
+    the section and 4.1.3.4's maximum its 4.1.3.3 curve rises to; its exposed area over S_ref."""
+
+    slope: float
+    section: PanelSection | None
+    stall: WingStall | None
+    area_ratio: float
+
+    def lift(self, zero: float, alphas: np.ndarray) -> np.ndarray:
+        """Its C_L on S_ref at ``alphas`` [rad] from its zero lift ``zero`` [rad]: along 4.1.3.3 to the maximum
+        (``wing_lift``), else 4.1.3.2's straight line."""
+        own = self.slope * (alphas - zero) if self.stall is None else wing_lift(self.stall, self.slope, zero, alphas)
+        return self.area_ratio * own
+
+
+def tail_alone(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: float, naca: Mapping[str, str],
+               zero: float, incidence: float) -> TailAlone:
+    """The tail alone's lift curve (``TailAlone``) of its exposed panels at Mach ``mach`` (the case's ``i``-th), its
+    zero lift ``zero`` [rad] and incidence ``incidence`` [rad] (4.1.3.4's low-aspect-ratio α_CLmax is in the tail's
+    own axes), its section's $HTSCHR DELTAY, CLMAX, XOVC or NACA card (``wing_lift.panel_section``)."""
+    clmax, deltay, xovc = rd.array("HTSCHR", "CLMAX"), rd.raw("HTSCHR", "DELTAY"), rd.raw("HTSCHR", "XOVC")
+    e = tail.exposed()
+    slope = m.lift_curve_slope(e.aspect, mach, cfg.tail_slopes[i], e.tan_sweep(0.5))
+    section = panel_section(deltay if isinstance(deltay, float) else None,
+                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("H"),
+                            chord_reynolds(rd, (mach,), tail)[0], xovc if isinstance(xovc, float) else None
+                            ) if tail.planform_type == 1 else None
+    stall = None if section is None else wing_stall(
+        e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope, zero, cfg.arcl[1],
+        (section.x_thickness, incidence))
+    return TailAlone(slope, section, stall, e.area / cfg.ref.s_ref)
 
 
 def tail_lift_curve(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: float, ht: PanelsOnBody,
@@ -36,25 +73,14 @@ def tail_lift_curve(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: 
     """The horizontal tail's lift at α and ε (see the module), its zero lift ``zero`` [rad] in body axes (with its
     incidence's ``incidence`` [rad] shift), the tail's $HTSCHR section (DELTAY, CLMAX, XOVC, or its NACA card);
     None, and its lift stays linear, for a tail not straight-tapered or of unknown section."""
-    if tail.planform_type != 1:
-        return None
-    clmax, deltay, xovc = rd.array("HTSCHR", "CLMAX"), rd.raw("HTSCHR", "DELTAY"), rd.raw("HTSCHR", "XOVC")
-    section = panel_section(deltay if isinstance(deltay, float) else None,
-                            clmax[min(i, len(clmax) - 1)] if clmax else None, naca.get("H"),
-                            chord_reynolds(rd, (mach,), tail)[0], xovc if isinstance(xovc, float) else None)
+    alone = tail_alone(rd, cfg, tail, i, mach, naca, zero, incidence)
+    section = alone.section
     if section is None:
         return None
-    e = tail.exposed()
-    slope = m.lift_curve_slope(e.aspect, mach, cfg.tail_slopes[i], e.tan_sweep(0.5))
-    arcl = rd.raw("HTPLNF", "ARCL")
-    stall = wing_stall(e.aspect, e.taper, e.tan_sweep(0.0), mach, section.delta_y, section.clmax, slope, zero,
-                       min(max(arcl, 3.0), 4.0) if isinstance(arcl, float) else ARCL_DEFAULT,
-                       (section.x_thickness, incidence))
-    scale = (ht.k_panels + ht.k_body) * e.area / cfg.ref.s_ref
     # the tail alone's table over the α schedule (HT(21...)), at the tail alone's angles: its incidence's shift
     # (1 − k/K) i_H, ``zero`` less the tail's own zero lift, moves the angles it is read at, not the table's lift
     nodes = np.radians(np.asarray(cfg.schedule, dtype=float)) + (zero - cfg.zero_h)
-    table = scale * wing_lift(stall, slope, zero, nodes)
+    table = (ht.k_panels + ht.k_body) * alone.lift(zero, nodes)
 
     def own(a: float) -> float:
         return float(read_table(nodes, table, np.array([a]))[0])
