@@ -37,6 +37,7 @@ from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
+from app.aerodynamics.power import jet_power
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
 
@@ -48,8 +49,8 @@ UNMODELLED = {
     "TRNJET": "transverse-jet control",
     "HYPEFF": "hypersonic flap effects", "GRNDEF": "ground effect", "TVTPAN": "twin vertical panels",
 }
-# Namelists read only for what this estimate leaves out (control devices): kept, noted. Power ($PROPWR, $JETPWR):
-# buildup.without_power.
+# Namelists read only for what this estimate leaves out (control devices): kept, noted. Power: $JETPWR
+# app.aerodynamics.power, $PROPWR withheld (buildup.without_power).
 NOT_USED = {"SYMFLP": "symmetric flaps (control derivatives are not estimated)",
             "ASYFLP": "asymmetric controls (control derivatives are not estimated)",
             "CONTAB": "control tabs", "EXPR01": "experimental data"}
@@ -217,4 +218,5 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     config, sections = longitudinal_sections(rd, cfg, t)
     lateral_sections(rd, cfg, t, sections)
     drag_sections(rd, machs, t, sections)
-    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref)
+    jet = jet_power(rd, cfg.wing, cfg.zero_w, cfg.tail is not None, cfg.ref, linear) if rd.has("JETPWR") else None
+    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref, jet)

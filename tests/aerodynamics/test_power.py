@@ -1,0 +1,127 @@
+"""Jet power's increments (app/aerodynamics/power.py) against Digital DATCOM's: its POWER array (DUMP POWR: C_L
+21…40, C_m 41…60, CLA 101…120 and CMA 121…140 per degree, at each α of the schedule) of the kept runs in
+tests/aerodynamics/data/datcom-runs/power (README there), and the estimate with and without $JETPWR."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from app.aerodynamics import estimate
+from app.aerodynamics.estimate_layout import layout
+from app.aerodynamics.power import jet_power, upwash_gradient
+from app.aerodynamics.reader import NamelistReader
+from app.configurations.deck import parse_deck
+from tests.helpers.kept_runs import dump_blocks, estimate_run, printed_column
+
+RUNS = Path(__file__).parent / "data" / "datcom-runs" / "power"
+DEG = math.pi / 180.0
+
+
+def _increment(deck: Path):  # type: ignore[no-untyped-def]
+    case = parse_deck(deck.read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    cfg = layout(rd, (0.2,), {c.surface: c.designation for c in case.naca})
+    schedule = rd.array("FLTCON", "ALSCHD")
+    assert schedule is not None
+    return jet_power(rd, cfg.wing, cfg.zero_w, cfg.tail is not None, cfg.ref, schedule), schedule, rd.notes
+
+
+def _datcom(name: str) -> dict[int, float]:
+    (block,) = dump_blocks(RUNS / f"{name}.out", "POWR")
+    return block
+
+
+# The B-737's wing is symmetric and untwisted (α0 = 0 as DATCOM's); the Citation's NACA 23014 twisted −3° has a
+# zero-lift angle of DATCOM's within 0.1°, which the large upwash gradient ahead of it (its inlets sit behind the
+# quarter chord: x̄ < 0, the chart continued) turns into 5e-4 of C_L.
+@pytest.mark.parametrize(("name", "tol"), [("b737_notail", 2e-6), ("b737_thrust_notail", 2e-6),
+                                           ("cit_notail", 5e-4), ("cit_thrust_notail", 5e-4)])
+def test_inlet_and_thrust_terms_are_datcoms_without_a_tail(name: str, tol: float) -> None:
+    inc, schedule, _ = _increment(RUNS / f"{name}.inp")
+    assert inc is not None
+    d = _datcom(name)
+    for j, _a in enumerate(schedule):
+        assert inc.cl[j] == pytest.approx(d[21 + j], abs=tol)
+        assert inc.cm[j] == pytest.approx(d[41 + j], abs=tol)
+        assert inc.cl_alpha[j] * DEG == pytest.approx(d[101 + j], abs=tol / 4.0, rel=0.03)
+        assert inc.cm_alpha[j] * DEG == pytest.approx(d[121 + j], abs=tol / 4.0, rel=0.03)
+
+
+def test_the_thrust_terms_are_the_difference_the_thrust_makes() -> None:
+    """DATCOM's ΔC_L,T = N C_T sin(α + i_T) and ΔC_m,T = −N C_T z̄/c̄: the runs with C_T = 0.08 less the one with
+    C_T = 0 and the same i_T differ by exactly these (closed form, B-737 geometry: z̄ = cos i_T (z_e − z_cg) +
+    sin i_T (x_e − x_cg), JEVLOC −5.2, JEALOC 58.0, XCG 41.3, ZCG 0, c̄ 14.3 ft)."""
+    with_thrust, schedule, _ = _increment(RUNS / "b737_thrust_notail.inp")
+    text = (RUNS / "b737_thrust_notail.inp").read_text().replace("THSTCJ=0.08", "THSTCJ=0.0")
+    case = parse_deck(text).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    cfg = layout(rd, (0.2,), {c.surface: c.designation for c in case.naca})
+    without = jet_power(rd, cfg.wing, cfg.zero_w, False, cfg.ref, schedule)
+    assert with_thrust is not None and without is not None
+    i_t = 3.0 * DEG
+    z_bar = math.cos(i_t) * (-5.2 - 0.0) + math.sin(i_t) * (58.0 - 41.3)
+    for j, a in enumerate(schedule):
+        assert with_thrust.cl[j] - without.cl[j] == pytest.approx(2 * 0.08 * math.sin(a * DEG + i_t), abs=1e-12)
+        assert with_thrust.cm[j] - without.cm[j] == pytest.approx(-2 * 0.08 * z_bar / 14.3, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["b737_on", "b737_thrust", "cit_on"])
+def test_with_a_tail_only_the_jet_wakes_downwash_is_left_out(name: str) -> None:
+    """With a tail DATCOM adds the jet wake's downwash there (figures 4.6.1-28…-32), which is not implemented: the
+    increment differs from DATCOM's by that term alone, the same as the run without the tail shows (B-737: 5.2e-4
+    of C_L, 1.5e-3 of C_m; the Citation's none, its JEANGL unset), and the notes say it is left out."""
+    inc, schedule, notes = _increment(RUNS / f"{name}.inp")
+    assert inc is not None
+    d = _datcom(name)
+    assert any("jet wake's downwash at the horizontal tail" in n for n in notes)
+    tol = 5e-4 if name.startswith("cit") else 2e-6
+    for j, a in enumerate(schedule):
+        if abs(a) > 8.0:
+            continue
+        assert abs(inc.cl[j] - d[21 + j]) <= 5.3e-4 + tol
+        assert abs(inc.cm[j] - d[41 + j]) <= 1.6e-3 + tol
+
+
+@pytest.mark.parametrize("deck", ["b737", "cit"])
+def test_the_estimate_adds_the_increment_to_the_power_off_coefficients(deck: str) -> None:
+    """Power on less power off of the estimate: DATCOM's printed difference to within its jet-wake term and the
+    print's rounding (C_L 3 decimals, C_m 4); the drag polar the same."""
+    on, off = estimate_run(RUNS / f"{deck}_on.inp"), estimate_run(RUNS / f"{deck}_off.inp")
+    p_on, p_off = (printed_column(RUNS / f"{deck}_{k}.out", "CL") for k in ("on", "off"))
+    m_on, m_off = (printed_column(RUNS / f"{deck}_{k}.out", "CM") for k in ("on", "off"))
+    mach = on.machs[0]
+    for j, a in enumerate(on.alphas_deg):
+        assert on.values["CL"][0][j] - off.values["CL"][0][j] == pytest.approx(
+            p_on[(mach, a)] - p_off[(mach, a)], abs=1.6e-3)
+        assert on.values["Cm"][0][j] - off.values["Cm"][0][j] == pytest.approx(
+            m_on[(mach, a)] - m_off[(mach, a)], abs=1.8e-3)
+        assert on.values["CD"][0][j] == off.values["CD"][0][j]
+    assert "4.6.1" in on.sections["CL_alpha"] and "4.6.1" not in off.sections["CL_alpha"]
+
+
+def test_a_missing_inlet_input_withholds_what_jet_power_changes() -> None:
+    case = parse_deck((RUNS / "b737_on.inp").read_text()).cases[0]
+    namelists = {k: dict(v) for k, v in case.namelists.items()}
+    del namelists["JETPWR"]["JINLTA"]
+    e = estimate(namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    assert not {"CL", "Cm", "CL_alpha", "Cm_alpha"} & set(e.values) and "CD" in e.values
+    assert any("$JETPWR JINLTA" in n for n in e.notes)
+
+
+def test_propeller_power_stays_withheld() -> None:
+    case = parse_deck((RUNS / "b737_off.inp").read_text()).cases[0]
+    namelists = {**case.namelists, "PROPWR": {"NENGSP": 2.0, "THSTCP": 0.0}}
+    e = estimate(namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    assert not {"CL", "Cm", "CL_alpha", "Cm_alpha", "CD", "CD_alpha"} & set(e.values)
+    assert any("$PROPWR" in n and "not implemented" in n for n in e.notes)
+
+
+def test_the_upwash_chart_is_figure_4_4_1_73() -> None:
+    """The DATA statement's points (JETPWE lines 16243-16247), and its parabola beyond x̄ = 0.25."""
+    assert upwash_gradient(6.0, 0.5) == pytest.approx(0.52)
+    assert upwash_gradient(12.0, 2.0) == pytest.approx(0.14)
+    assert upwash_gradient(7.5, 0.25) == pytest.approx(0.5 * (1.18 + 1.30))
+    assert upwash_gradient(4.0, 0.1) > 1.08
