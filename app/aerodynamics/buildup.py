@@ -150,8 +150,8 @@ def apparent_mass(rd: NamelistReader, body: Body) -> float:
 
 
 # What DATCOM's power methods (4.6: propeller and jet) change, which it prints "included in the longitudinal
-# stability results": jet power's are added where estimated (``app.aerodynamics.power``); propeller power's, and
-# jet power's where not estimated, are withheld. DATCOM's lateral-directional (Section 5) and dynamic (Section 7)
+# stability results": added where estimated (``app.aerodynamics.power``, ``app.aerodynamics.propeller``), else
+# withheld. DATCOM's lateral-directional (Section 5) and dynamic (Section 7)
 # methods have no power terms.
 POWERED = ("CL_alpha", "Cm_alpha", "CL", "Cm", "CD", "CD_alpha")
 POWER = {"PROPWR": "propeller", "JETPWR": "jet"}
@@ -177,45 +177,43 @@ class PowerIncrement:
 _POWER_SUMS = ("CL", "Cm", "CL_alpha", "Cm_alpha")
 
 
-def _add_power(table: dict[str, tuple[tuple[float, ...], ...]], increment: PowerIncrement) -> None:
-    for k, inc in zip(_POWER_SUMS, (increment.cl, increment.cm, increment.cl_alpha, increment.cm_alpha), strict=True):
-        if k in table:
-            table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True)) for row in table[k])
-
-
 def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], ...]],
-                  jet: PowerIncrement | None = None) -> None:
-    """Adds jet power's ``jet`` increment (the same at every Mach) to ``table``; removes what a deck's power changes
+                  power: Sequence[PowerIncrement] | None = None) -> None:
+    """Adds the deck's power increment ``power`` (one per Mach) to ``table``; removes what a deck's power changes
     where it is not estimated (``POWERED``; with jet power, which DATCOM gives no drag, the drag polar stays:
     ``JET_UNCHANGED``), noting it."""
+    if power is not None:
+        for k, sums in zip(_POWER_SUMS, zip(*((p.cl, p.cm, p.cl_alpha, p.cm_alpha) for p in power), strict=True),
+                           strict=True):
+            if k in table:
+                table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True))
+                                 for row, inc in zip(table[k], sums, strict=True))
+        return
     for namelist, kind in POWER.items():
         if not rd.has(namelist):
-            continue
-        if namelist == "JETPWR" and jet is not None:
-            _add_power(table, jet)
             continue
         changed = tuple(k for k in POWERED if not (namelist == "JETPWR" and k in JET_UNCHANGED))
         for k in changed:
             table.pop(k, None)
-        rd.notes.append(f"${namelist} {rd.first(namelist)}: {kind} power effects (DATCOM 4.6) are not "
-                        + ("implemented" if namelist == "PROPWR" else "estimated for this case")
-                        + f", so the longitudinal static results they change ({', '.join(changed)}) are not given; "
-                        "the lateral-directional and dynamic derivatives are DATCOM's power-off methods, which it "
-                        "applies with power too" + ("; CD and CD_alpha are the power-off polar, to which DATCOM's "
-                                                    "jet power adds no drag" if namelist == "JETPWR" else ""))
+        rd.notes.append(f"${namelist} {rd.first(namelist)}: {kind} power effects (DATCOM 4.6) are not estimated "
+                        f"for this case, so the longitudinal static results they change ({', '.join(changed)}) are "
+                        "not given; the lateral-directional and dynamic derivatives are DATCOM's power-off methods, "
+                        "which it applies with power too" + ("; CD and CD_alpha are the power-off polar, to which "
+                                                            "DATCOM's jet power adds no drag"
+                                                            if namelist == "JETPWR" else ""))
 
 
 def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alphas_deg: tuple[float, ...],
              values: Mapping[str, Sequence[float]], by_alpha: Mapping[str, Sequence[tuple[float, ...]]],
              sections: Mapping[str, tuple[str, ...]], parts: Mapping[str, Sequence[float]],
-             ref: Reference, jet: PowerIncrement | None = None) -> Estimate:
+             ref: Reference, power: Sequence[PowerIncrement] | None = None) -> Estimate:
     """The answer: ``values`` (one per Mach, constant over the α range) and ``by_alpha`` (per Mach, one per α)
     as one table per Mach and α, the sections of each, the parts given, and the reader's notes once each; with
-    ``jet``, jet power's increment added (``without_power``)."""
+    ``power``, the deck's power increment at each Mach added (``without_power``)."""
     table = {k: tuple(tuple(x for _ in alphas_deg) for x in v) for k, v in values.items()}
     table.update({k: tuple(v) for k, v in by_alpha.items()})
-    without_power(rd, table, jet)
-    more = jet.sections if jet is not None and rd.has("JETPWR") else ()
+    without_power(rd, table, power)
+    more = power[0].sections if power else ()
     return Estimate(configuration=configuration, machs=tuple(machs), alphas_deg=alphas_deg,
                     values=MappingProxyType(table),
                     sections=MappingProxyType({k: sections[k] + (more if k in _POWER_SUMS else ()) for k in table}),

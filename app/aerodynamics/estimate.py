@@ -27,7 +27,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.body_tail import estimate_body_tail
-from app.aerodynamics.buildup import assemble
+from app.aerodynamics.buildup import PowerIncrement, assemble
 from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lift_drag
 from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
@@ -38,6 +38,7 @@ from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
 from app.aerodynamics.power import jet_power
+from app.aerodynamics.propeller import Tail, Wing, propeller_power
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
 
@@ -49,8 +50,8 @@ UNMODELLED = {
     "TRNJET": "transverse-jet control",
     "HYPEFF": "hypersonic flap effects", "GRNDEF": "ground effect", "TVTPAN": "twin vertical panels",
 }
-# Namelists read only for what this estimate leaves out (control devices): kept, noted. Power: $JETPWR
-# app.aerodynamics.power, $PROPWR withheld (buildup.without_power).
+# Namelists read only for what this estimate leaves out (control devices): kept, noted. Power ($JETPWR,
+# $PROPWR): app.aerodynamics.power, app.aerodynamics.propeller.
 NOT_USED = {"SYMFLP": "symmetric flaps (control derivatives are not estimated)",
             "ASYFLP": "asymmetric controls (control derivatives are not estimated)",
             "CONTAB": "control tabs", "EXPR01": "experimental data"}
@@ -218,5 +219,31 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     config, sections = longitudinal_sections(rd, cfg, t)
     lateral_sections(rd, cfg, t, sections)
     drag_sections(rd, machs, t, sections)
-    jet = jet_power(rd, cfg.wing, cfg.zero_w, cfg.tail is not None, cfg.ref, linear) if rd.has("JETPWR") else None
-    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref, jet)
+    return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref,
+                    _power(rd, cfg, linear, t))
+
+
+def _power(rd: NamelistReader, cfg: Layout, linear: tuple[float, ...], t: Tables) -> list[PowerIncrement] | None:
+    """The deck's power increment at each Mach (4.6): its jet's (``power``) or its propellers' (``propeller``);
+    None without power, or where not estimated (noted: ``buildup.without_power`` then withholds what it changes)."""
+    if rd.has("JETPWR") and rd.has("PROPWR"):
+        rd.notes.append("$JETPWR with $PROPWR: Digital DATCOM applies one kind of power at a time")
+        return None
+    if rd.has("JETPWR"):
+        jet = jet_power(rd, cfg.wing, cfg.zero_w, cfg.tail is not None, cfg.ref, linear)
+        return None if jet is None else [jet for _ in t.values["CL_alpha"]]
+    if not rd.has("PROPWR"):
+        return None
+    if cfg.canard:
+        rd.notes.append("$PROPWR with a canard: PRPWEF's wing and tail terms are written for a wing ahead of its tail")
+        return None
+    wing = Wing(cfg.wing, cfg.zero_w, math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")))
+    out = []
+    for i in range(len(t.values["CL_alpha"])):
+        tail = None if cfg.tail is None else Tail(
+            cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), *t.tail_lift[i])
+        increment = propeller_power(rd, wing, tail, cfg.ref, linear)
+        if increment is None:
+            return None
+        out.append(increment)
+    return out

@@ -160,6 +160,8 @@ class Tables:
     )})
 
     per_alpha: dict[str, tuple[float, ...]] = field(default_factory=dict)  # this Mach's terms varying with α
+    # per Mach, the horizontal tail's C_L on S_ref and the downwash ε [deg] at it at each α (propeller power's terms)
+    tail_lift: list[tuple[tuple[float, ...], tuple[float, ...]]] = field(default_factory=list)
 
     def part(self, name: str, value: float) -> None:
         self.parts.setdefault(name, []).append(value)

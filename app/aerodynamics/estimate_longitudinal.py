@@ -108,6 +108,7 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                                                      _tail_section(rd, cfg, i, naca))
         # the downwash and dynamic pressure at the tail for its drag (estimate_drag.tail_drag)
         t.per_alpha.update(tail_epsilon_deg=terms.epsilon_deg, tail_q_ratio=terms.q_ratio, tail_gradient=terms.gradient)
+        t.tail_lift.append((terms.cl, terms.epsilon_deg))
         drag_moment = (_main_wing_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, t, tail_full.q_ratio)
                        if cfg.canard else None)
         if drag_moment is not None:

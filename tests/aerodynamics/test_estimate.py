@@ -190,8 +190,8 @@ def test_lift_and_moment_coefficients_against_datcom() -> None:
                                              (" $JETPWR AIETLJ=0.0, NENGSJ=1.0$\n", "jet")])
 def test_a_powered_deck_gets_what_power_does_not_change(power: str, kind: str) -> None:
     """DATCOM applies its power effects (4.6) to the longitudinal static results only ("POWER EFFECTS INCLUDED IN THE
-    LONGITUDINAL STABILITY RESULTS", its print says): with $PROPWR, whose methods are not implemented, or a $JETPWR
-    without the inlet's inputs (here JINLTA, JIALOC, JELLOC; app/aerodynamics/power.py), those are not given, and
+    LONGITUDINAL STABILITY RESULTS", its print says): with a $PROPWR or $JETPWR lacking the inputs of their methods
+    (here PRPRAD, JINLTA; app/aerodynamics/power.py, propeller.py), those are not given, and
     the lateral-directional and dynamic derivatives are, the same as without power. Its jet
     power adds no drag (its increment is set to zero, datcom.f lines 16458-16463): with $JETPWR the drag polar is the
     power-off one."""
@@ -207,11 +207,10 @@ def test_a_powered_deck_gets_what_power_does_not_change(power: str, kind: str) -
     for name in ("CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta"):
         assert powered.values[name] == plain.values[name], name  # type: ignore[attr-defined]
     namelist = power.split()[0]
-    why = "implemented" if kind == "propeller" else "estimated for this case"
-    assert any(n.startswith(f"{namelist} A") and f"{kind} power effects (DATCOM 4.6) are not {why}" in n
+    assert any(n.startswith(f"{namelist} A") and f"{kind} power effects (DATCOM 4.6) are not estimated" in n
                for n in powered.notes)  # type: ignore[attr-defined]
-    if kind == "jet":
-        assert any(n.startswith("$JETPWR JINLTA: required") for n in powered.notes)  # type: ignore[attr-defined]
+    missing = "$JETPWR JINLTA: required" if kind == "jet" else "$PROPWR PRPRAD: required"
+    assert any(n.startswith(missing) for n in powered.notes)  # type: ignore[attr-defined]
 
 
 def test_a_ventral_fin_is_a_vertical_panel_below_the_body() -> None:

@@ -10,8 +10,10 @@ from pathlib import Path
 import pytest
 
 from app.aerodynamics import estimate
+from app.aerodynamics.charts import chart
 from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.power import jet_power, upwash_gradient
+from app.aerodynamics.propeller import Wing, propeller_power
 from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
 from tests.helpers.kept_runs import dump_blocks, estimate_run, printed_column
@@ -111,12 +113,63 @@ def test_a_missing_inlet_input_withholds_what_jet_power_changes() -> None:
     assert any("$JETPWR JINLTA" in n for n in e.notes)
 
 
-def test_propeller_power_stays_withheld() -> None:
-    case = parse_deck((RUNS / "b737_off.inp").read_text()).cases[0]
-    namelists = {**case.namelists, "PROPWR": {"NENGSP": 2.0, "THSTCP": 0.0}}
-    e = estimate(namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+def _propeller(name: str):  # type: ignore[no-untyped-def]
+    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    cfg = layout(rd, (0.24,), {c.surface: c.designation for c in case.naca})
+    schedule = rd.array("FLTCON", "ALSCHD")
+    assert schedule is not None
+    wing = Wing(cfg.wing, cfg.zero_w, math.radians(rd.number("SYNTHS", "ALIW", 0.0)))
+    return propeller_power(rd, wing, None, cfg.ref, schedule), schedule, rd.notes
+
+
+def test_the_propellers_normal_force_is_datcoms_without_a_tail() -> None:
+    """The Seneca II (twin propellers, THSTCP = 0, BAPR75 unset: figure 4.6.1-25A continued to 0°, a slightly
+    negative (C_Nα)_p) without its tail: C_m is the normal force's moment but for the wing's lift change behind
+    the propellers (ΔC_L,α, left out), which is C_L's difference (≤ 2.7e-4 over −8…8°, 7.6e-4 to 20°)."""
+    inc, schedule, notes = _propeller("sen_notail")
+    assert inc is not None
+    assert any("BAPR75 not given" in n for n in notes) and any("are left out" in n for n in notes)
+    d = _datcom("sen_notail")
+    for j, a in enumerate(schedule):
+        assert inc.cm[j] == pytest.approx(d[41 + j], rel=0.04, abs=5e-6)
+        assert abs(inc.cl[j] - d[21 + j]) <= (2.7e-4 if abs(a) <= 8.0 else 7.6e-4)
+
+
+def test_the_tails_dynamic_pressure_is_datcoms() -> None:
+    """With the tail, DATCOM's zero-thrust propellers take a tenth off its dynamic pressure (figure 4.6.3-16 at
+    T_c' = 0: Δq_H/q = −0.1), C_L,H ΔC_L,H its moment arm: the estimate's power-on less power-off C_L, C_m and
+    slopes against DATCOM's POWR, to within the left-out wing term and the tail lift's own error."""
+    on, off = estimate_run(RUNS / "sen_on.inp"), estimate_run(RUNS / "sen_off.inp")
+    d = _datcom("sen_on")
+    schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
+    for j, a in enumerate(on.alphas_deg):
+        k = schedule.index(a)
+        for name, at, tol in (("CL", 21, 4e-4), ("Cm", 41, 4e-4), ("CL_alpha", 101, 1e-4 / DEG),
+                              ("Cm_alpha", 121, 1.5e-4 / DEG)):
+            scale = DEG if name.endswith("alpha") else 1.0
+            assert (on.values[name][0][j] - off.values[name][0][j]) * scale == pytest.approx(
+                d[at + k], abs=tol * scale), (name, a)
+        assert on.values["CD"][0][j] == off.values["CD"][0][j]
+    assert "4.6.3" in on.sections["Cm"]
+
+
+def test_a_propeller_with_thrust_is_withheld_naming_it() -> None:
+    """Its slipstream's terms are not implemented (DATCOM's are large: sen_thrust.out)."""
+    case = parse_deck((RUNS / "sen_thrust.inp").read_text()).cases[0]
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
     assert not {"CL", "Cm", "CL_alpha", "Cm_alpha", "CD", "CD_alpha"} & set(e.values)
-    assert any("$PROPWR" in n and "not implemented" in n for n in e.notes)
+    assert any(n.startswith("$PROPWR THSTCP: 0.1") for n in e.notes)
+    assert abs(_datcom("sen_thrust")[21]) > 0.04  # what would be missed: DATCOM's ΔC_L at −8° (0.041)
+
+
+def test_the_propeller_charts_are_datcoms() -> None:
+    """Figure 4.6.1-25A's DATA points (PRPWEF lines 24497-24502), figure 4.6.3-16 at zero thrust."""
+    cna = chart("4.6.1-25A_CNa_propeller")
+    assert cna(3.0, 25.0) == pytest.approx(0.160) and cna(6.0, 60.0) == pytest.approx(0.5)
+    assert chart("4.6.3-16A_slipstream_parameter")(0.6, 0.0) == 0.0
+    assert chart("4.6.3-16B_dynamic_pressure")(0.7, 0.0) == pytest.approx(-0.1)
+    assert chart("4.6.3-16B_dynamic_pressure")(0.7, 20.0) == pytest.approx(1.31)
 
 
 def test_the_upwash_chart_is_figure_4_4_1_73() -> None:
