@@ -37,7 +37,7 @@ from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
-from app.aerodynamics.power import jet_power
+from app.aerodynamics.power import JetTail, jet_power
 from app.aerodynamics.propeller import Tail, Wing, propeller_power
 from app.aerodynamics.reader import NamelistReader, Namelists, Refused
 from app.aerodynamics.result import Estimate
@@ -220,18 +220,23 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     lateral_sections(rd, cfg, t, sections)
     drag_sections(rd, machs, t, sections)
     return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref,
-                    _power(rd, cfg, linear, t))
+                    _power(rd, cfg, machs, linear, t))
 
 
-def _power(rd: NamelistReader, cfg: Layout, linear: tuple[float, ...], t: Tables) -> list[PowerIncrement] | None:
+def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tuple[float, ...],
+           t: Tables) -> list[PowerIncrement] | None:
     """The deck's power increment at each Mach (4.6): its jet's (``power``) or its propellers' (``propeller``);
     None without power, or where not estimated (noted: ``buildup.without_power`` then withholds what it changes)."""
     if rd.has("JETPWR") and rd.has("PROPWR"):
         rd.notes.append("$JETPWR with $PROPWR: Digital DATCOM applies one kind of power at a time")
         return None
     if rd.has("JETPWR"):
-        jet = jet_power(rd, cfg.wing, cfg.zero_w, cfg.tail is not None, cfg.ref, linear)
-        return None if jet is None else [jet for _ in t.values["CL_alpha"]]
+        if cfg.canard:
+            rd.notes.append("the jet wake's downwash at the horizontal tail (DATCOM 4.6.1) left out: a canard "
+                            "configuration, whose $HTPLNF is the main wing")
+        jet_tail = None if cfg.tail is None or cfg.canard else JetTail(
+            cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), t.tail_lift)
+        return jet_power(rd, cfg.wing, cfg.zero_w, jet_tail, cfg.ref, linear, machs)
     if not rd.has("PROPWR"):
         return None
     if cfg.canard:
@@ -241,7 +246,8 @@ def _power(rd: NamelistReader, cfg: Layout, linear: tuple[float, ...], t: Tables
     out = []
     for i in range(len(t.values["CL_alpha"])):
         tail = None if cfg.tail is None else Tail(
-            cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), *t.tail_lift[i])
+            cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), t.tail_lift[i].cl,
+            t.tail_lift[i].epsilon_deg)
         increment = propeller_power(rd, wing, tail, cfg.ref, linear)
         if increment is None:
             return None

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from app.aerodynamics.buildup import Reference, ZeroLift, apparent_mass, reference, surface_zero_lift
 from app.aerodynamics.drag import chord_reynolds
@@ -143,6 +144,17 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                    arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))
 
 
+class TailLift(NamedTuple):
+    """The horizontal tail in the build-up at one Mach, as the power terms (4.6) read it: its C_L on S_ref, the
+    downwash ε [deg] and q_H/q at it at each α of the answer, and its own lift slope at the first α [1/rad] on S_ref
+    (DATCOM's HT(101): ``pitch.tail_rate_slope``, else the exposed panels' 4.1.3.2 slope)."""
+
+    cl: tuple[float, ...]
+    epsilon_deg: tuple[float, ...]
+    q_ratio: tuple[float, ...]
+    slope: float
+
+
 @dataclass
 class Tables:
     """What the build-up gathers Mach by Mach: derivatives constant in α, those varying with it, the drag polar,
@@ -160,8 +172,7 @@ class Tables:
     )})
 
     per_alpha: dict[str, tuple[float, ...]] = field(default_factory=dict)  # this Mach's terms varying with α
-    # per Mach, the horizontal tail's C_L on S_ref and the downwash ε [deg] at it at each α (propeller power's terms)
-    tail_lift: list[tuple[tuple[float, ...], tuple[float, ...]]] = field(default_factory=list)
+    tail_lift: list[TailLift] = field(default_factory=list)  # per Mach, for the power terms (4.6)
 
     def part(self, name: str, value: float) -> None:
         self.parts.setdefault(name, []).append(value)

@@ -24,7 +24,7 @@ from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.drag import reynolds_at, zero_lift_drag
 from app.aerodynamics.estimate_drag import tail_drag
-from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
+from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables, TailLift
 from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
 from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
@@ -108,7 +108,6 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
                                                      _tail_section(rd, cfg, i, naca))
         # the downwash and dynamic pressure at the tail for its drag (estimate_drag.tail_drag)
         t.per_alpha.update(tail_epsilon_deg=terms.epsilon_deg, tail_q_ratio=terms.q_ratio, tail_gradient=terms.gradient)
-        t.tail_lift.append((terms.cl, terms.epsilon_deg))
         drag_moment = (_main_wing_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, t, tail_full.q_ratio)
                        if cfg.canard else None)
         if drag_moment is not None:
@@ -306,6 +305,7 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     curve = tail_lift_curve(rd, cfg, tail, i, mach, ht, zero_h, incidence, naca)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve,
                        rate_slope=rate, rate_q=flow.q_ratio[0])
+    t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own))
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)

@@ -14,9 +14,8 @@ Jet power (4.6.1, 4.6.2; subroutine JETPWE, datcom.f lines 16181-16465), per eng
   JEALOC; lines 16409-16410), and the inlet force's, ΔC_m,N = −ΔC_L,N (x_in − x_cg)/c̄ (JIALOC; lines 16431-16432);
 - no drag ("no methods are defined", lines 16458-16463).
 
-The jet wake's downwash at the horizontal tail (figures 4.6.1-28 to -32, lines 16339-16399 and FG6115) is not
-implemented: with a tail it is left out, and noted. Propeller power (PRPWEF, datcom.f lines 24373-25001) is not
-implemented: its coefficients are withheld (``buildup.without_power``).
+With a horizontal tail, the jet wake's downwash at it (figures 4.6.1-28 to -32, lines 16336-16408 and FG6115:
+``jet_wake``), where the deck gives what it needs; else left out, noted. Propeller power: ``propeller``.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad] unless named [deg].
 """
@@ -32,6 +31,8 @@ import numpy as np
 from app.aerodynamics.buildup import PowerIncrement, Reference
 from app.aerodynamics.charts import QUADRATIC, chart
 from app.aerodynamics.downwash import table_value
+from app.aerodynamics.estimate_layout import TailLift
+from app.aerodynamics.jet_wake import JetWake, WakeGeometry, read_wake, wake_downwash, wake_increment
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader, Refused
 
@@ -116,10 +117,49 @@ def jet_increment(jet: Jet, wing: Panel, wing_zero_lift: float, wing_incidence: 
     return PowerIncrement(cl, cms, slopes(alphas_deg, cl), slopes(alphas_deg, cms), ("4.6.1", "4.6.2"))
 
 
-def jet_power(rd: NamelistReader, wing: Panel, wing_zero_lift: float, tail: bool, ref: Reference,
-              alphas_deg: Sequence[float]) -> PowerIncrement | None:
-    """A deck's jet power increment (the same at every Mach: the terms do not depend on it), noted; None, noted,
-    when $JETPWR lacks an input the terms need (``buildup.without_power`` then withholds what it changes)."""
+@dataclass(frozen=True)
+class JetTail:
+    """The horizontal tail as the jet wake's term reads it: its planform and incidence [rad], and the build-up's
+    tail at each Mach (its own slope at the first α and q_H/q at each α: ``estimate_layout.TailLift``)."""
+
+    panel: Panel
+    incidence: float
+    at_mach: Sequence[TailLift]
+
+
+def _with_wake(rd: NamelistReader, jet: Jet, tail: JetTail, machs: Sequence[float], ref: Reference,
+               base: PowerIncrement, alphas_deg: Sequence[float]) -> list[PowerIncrement]:
+    """``base`` with the jet wake's downwash at the tail (``jet_wake``) at each Mach, noted; without it, noted, where
+    the deck lacks what the term needs."""
+    wake = read_wake(rd)
+    exit_given = all(isinstance(rd.raw("JETPWR", k), float) for k in ("JEALOC", "JEVLOC"))
+    if isinstance(wake, JetWake) and not exit_given:
+        wake = "$JETPWR JEALOC or JEVLOC not given"
+    out = []
+    for mach, at in zip(machs, tail.at_mach, strict=True):
+        found = wake if isinstance(wake, str) else wake_downwash(
+            wake, WakeGeometry(jet.incidence, rd.number("JETPWR", "JEALOC", length=True),
+                               rd.number("JETPWR", "JEVLOC", length=True), jet.y_engine),
+            tail.panel, tail.incidence, mach, jet.thrust, ref.s_ref)
+        if isinstance(found, str):
+            rd.notes.append(f"the jet wake's downwash at the horizontal tail (DATCOM 4.6.1, figures 4.6.1-28 to -32) "
+                            f"left out: {found}")
+            return [base for _ in machs]
+        x_h = tail.panel.x_apex + (tail.panel.x_quarter_mac() - tail.panel.x_apex) * math.cos(tail.incidence)
+        dcl, dcm = wake_increment(*found, at.slope, at.q_ratio, x_h - ref.x_cg, ref.c_ref)
+        cl = tuple(float(x) for x in np.asarray(base.cl) + dcl)
+        cm = tuple(float(x) for x in np.asarray(base.cm) + dcm)
+        out.append(PowerIncrement(cl, cm, slopes(alphas_deg, cl), slopes(alphas_deg, cm), base.sections))
+        rd.notes.append(f"the jet wake's downwash at the horizontal tail at Mach {mach:g}: Δε = {found[0]:.3f}°, "
+                        f"Δε̄/Δε = {found[1]:.3f} (DATCOM 4.6.1, figures 4.6.1-28 to -32), times the tail's slope at "
+                        "the first α and q_H/q")
+    return out
+
+
+def jet_power(rd: NamelistReader, wing: Panel, wing_zero_lift: float, tail: JetTail | None, ref: Reference,
+              alphas_deg: Sequence[float], machs: Sequence[float]) -> list[PowerIncrement] | None:
+    """A deck's jet power increment at each Mach, noted; None, noted, when $JETPWR lacks an input the inlet's
+    terms need (``buildup.without_power`` then withholds what it changes)."""
     try:
         jet = read_jet(rd)
     except Refused as r:
@@ -132,7 +172,6 @@ def jet_power(rd: NamelistReader, wing: Panel, wing_zero_lift: float, tail: bool
         "jet power included in CL, Cm, CL_alpha, Cm_alpha (DATCOM 4.6.1, 4.6.2, Digital DATCOM's JETPWE): the thrust "
         "vector's lift and its offset's moment, the inlets' normal force in the wing's upwash (figure 4.4.1-73, "
         f"dε_u/dα = {upwash_gradient(wing.aspect, x_bar):.3f} at A = {wing.aspect:.2f}, x̄ = {x_bar:.3f}) and its "
-        "moment; CD and CD_alpha are the power-off polar (DATCOM's jet power adds no drag)"
-        + ("; the jet wake's downwash at the horizontal tail (figures 4.6.1-28 to -32) is not implemented and is "
-           "left out" if tail else ""))
-    return jet_increment(jet, wing, wing_zero_lift, incidence, ref, alphas_deg)
+        "moment; CD and CD_alpha are the power-off polar (DATCOM's jet power adds no drag)")
+    base = jet_increment(jet, wing, wing_zero_lift, incidence, ref, alphas_deg)
+    return [base for _ in machs] if tail is None else _with_wake(rd, jet, tail, machs, ref, base, alphas_deg)

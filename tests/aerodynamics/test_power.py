@@ -22,13 +22,15 @@ RUNS = Path(__file__).parent / "data" / "datcom-runs" / "power"
 DEG = math.pi / 180.0
 
 
-def _increment(deck: Path):  # type: ignore[no-untyped-def]
-    case = parse_deck(deck.read_text()).cases[0]
+def _increment(deck: Path | str):  # type: ignore[no-untyped-def]
+    """The inlet and thrust terms of a deck (its path or text), without the tail's."""
+    case = parse_deck(deck.read_text() if isinstance(deck, Path) else deck).cases[0]
     rd = NamelistReader(case.namelists, case.dim)
     cfg = layout(rd, (0.2,), {c.surface: c.designation for c in case.naca})
     schedule = rd.array("FLTCON", "ALSCHD")
     assert schedule is not None
-    return jet_power(rd, cfg.wing, cfg.zero_w, cfg.tail is not None, cfg.ref, schedule), schedule, rd.notes
+    inc = jet_power(rd, cfg.wing, cfg.zero_w, None, cfg.ref, schedule, (0.2,))
+    return (None if inc is None else inc[0]), schedule, rd.notes
 
 
 def _datcom(name: str) -> dict[int, float]:
@@ -57,11 +59,7 @@ def test_the_thrust_terms_are_the_difference_the_thrust_makes() -> None:
     C_T = 0 and the same i_T differ by exactly these (closed form, B-737 geometry: z̄ = cos i_T (z_e − z_cg) +
     sin i_T (x_e − x_cg), JEVLOC −5.2, JEALOC 58.0, XCG 41.3, ZCG 0, c̄ 14.3 ft)."""
     with_thrust, schedule, _ = _increment(RUNS / "b737_thrust_notail.inp")
-    text = (RUNS / "b737_thrust_notail.inp").read_text().replace("THSTCJ=0.08", "THSTCJ=0.0")
-    case = parse_deck(text).cases[0]
-    rd = NamelistReader(case.namelists, case.dim)
-    cfg = layout(rd, (0.2,), {c.surface: c.designation for c in case.naca})
-    without = jet_power(rd, cfg.wing, cfg.zero_w, False, cfg.ref, schedule)
+    without, _, _ = _increment((RUNS / "b737_thrust_notail.inp").read_text().replace("THSTCJ=0.08", "THSTCJ=0.0"))
     assert with_thrust is not None and without is not None
     i_t = 3.0 * DEG
     z_bar = math.cos(i_t) * (-5.2 - 0.0) + math.sin(i_t) * (58.0 - 41.3)
@@ -70,21 +68,50 @@ def test_the_thrust_terms_are_the_difference_the_thrust_makes() -> None:
         assert with_thrust.cm[j] - without.cm[j] == pytest.approx(-2 * 0.08 * z_bar / 14.3, abs=1e-12)
 
 
-@pytest.mark.parametrize("name", ["b737_on", "b737_thrust", "cit_on"])
-def test_with_a_tail_only_the_jet_wakes_downwash_is_left_out(name: str) -> None:
-    """With a tail DATCOM adds the jet wake's downwash there (figures 4.6.1-28…-32), which is not implemented: the
-    increment differs from DATCOM's by that term alone, the same as the run without the tail shows (B-737: 5.2e-4
-    of C_L, 1.5e-3 of C_m; the Citation's none, its JEANGL unset), and the notes say it is left out."""
-    inc, schedule, notes = _increment(RUNS / f"{name}.inp")
-    assert inc is not None
+@pytest.mark.parametrize(("name", "missing"), [("b737_on", "JEVELO"), ("b737_thrust", "JEVELO"),
+                                               ("cit_on", "JEANGL")])
+def test_without_the_jets_inputs_the_wakes_downwash_is_left_out(name: str, missing: str) -> None:
+    """The public decks give no jet velocity (nor the Citation's its exit angle): DATCOM then runs its wake term on
+    its unset values (the B-737's: 5.2e-4 of C_L, 1.5e-3 of C_m; the Citation's none), which the estimate leaves
+    out, naming the input; the estimate's power-on less power-off is DATCOM's increment but for that term and the
+    power-off tail's own error."""
+    on, off = estimate_run(RUNS / f"{name}.inp"), estimate_run(RUNS / f"{name.split('_')[0]}_off.inp")
+    assert any(n.endswith(f"left out: $JETPWR {missing} not given") for n in on.notes)
+    inc, schedule, _ = _increment(RUNS / f"{name}.inp")
     d = _datcom(name)
-    assert any("jet wake's downwash at the horizontal tail" in n for n in notes)
     tol = 5e-4 if name.startswith("cit") else 2e-6
-    for j, a in enumerate(schedule):
-        if abs(a) > 8.0:
-            continue
-        assert abs(inc.cl[j] - d[21 + j]) <= 5.3e-4 + tol
-        assert abs(inc.cm[j] - d[41 + j]) <= 1.6e-3 + tol
+    for j, a in enumerate(on.alphas_deg):
+        k = schedule.index(a)
+        assert on.values["CL"][0][j] - off.values["CL"][0][j] == pytest.approx(inc.cl[k], abs=1e-12)
+        assert abs(inc.cl[k] - d[21 + k]) <= 5.3e-4 + tol
+        assert abs(inc.cm[k] - d[41 + k]) <= 1.6e-3 + tol
+
+
+@pytest.mark.parametrize(("name", "kind"), [("b737_wake", "near"), ("b737_wake_far", "far"),
+                                            ("b737_wake_super", "supersonic"), ("cit_wake", "near")])
+def test_the_jet_wakes_downwash_at_the_tail_is_datcoms(name: str, kind: str) -> None:
+    """Decks with the jet's velocity, temperatures, exit angle (and the supersonic jet's pressures): a subsonic
+    jet 11 exit radii ahead of the tail (figure 4.6.1-30 at V_j'/V between its parts A and B), one 20 radii ahead
+    (figure 4.6.1-31, with thrust), a supersonic one (figures 4.6.1-32A, -32B). DATCOM's wake term is its run with
+    the tail less the one without; the estimate's, its power-on less power-off less the inlet and thrust terms.
+    They agree within 8 % (the tail's slope and q_H/q are the estimate's own: 6 % below DATCOM's on the B-737)."""
+    on, off = estimate_run(RUNS / f"{name}.inp"), estimate_run(RUNS / f"{name.split('_')[0]}_off.inp")
+    assert any(n.startswith("the jet wake's downwash at the horizontal tail at Mach") for n in on.notes), kind
+    base, schedule, _ = _increment(RUNS / f"{name}.inp")
+    d, bare = _datcom(name), _datcom(f"{name}_notail")
+    for j, a in enumerate(on.alphas_deg):
+        k = schedule.index(a)
+        for key, at in (("CL", 21), ("Cm", 41)):
+            ours = on.values[key][0][j] - off.values[key][0][j] - (base.cl if key == "CL" else base.cm)[k]
+            assert ours == pytest.approx(d[at + k] - bare[at + k], rel=0.08), (key, a)
+
+
+def test_a_supersonic_jet_without_its_pressure_leaves_the_wake_out_naming_it() -> None:
+    text = (RUNS / "b737_wake_super.inp").read_text().replace(", JETOTP=5000.0", "")
+    case = parse_deck(text).cases[0]
+    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    assert "CL" in e.values
+    assert any(n.endswith("left out: $JETPWR JETOTP not given (a supersonic jet)") for n in e.notes)
 
 
 @pytest.mark.parametrize("deck", ["b737", "cit"])
