@@ -228,7 +228,8 @@ def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tu
     """The deck's power increment at each Mach (4.6): its jet's (``power``) or its propellers' (``propeller``);
     None without power, or where not estimated (noted: ``buildup.without_power`` then withholds what it changes)."""
     if rd.has("JETPWR") and rd.has("PROPWR"):
-        rd.notes.append("$JETPWR with $PROPWR: Digital DATCOM applies one kind of power at a time")
+        rd.notes.append("$JETPWR with $PROPWR: Digital DATCOM applies the one it read last, on the storage the two "
+                        "namelists share, which these namelists do not order")
         return None
     if rd.has("JETPWR"):
         if cfg.canard:

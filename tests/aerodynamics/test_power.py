@@ -205,3 +205,12 @@ def test_the_upwash_chart_is_figure_4_4_1_73() -> None:
     assert upwash_gradient(12.0, 2.0) == pytest.approx(0.14)
     assert upwash_gradient(7.5, 0.25) == pytest.approx(0.5 * (1.18 + 1.30))
     assert upwash_gradient(4.0, 0.1) > 1.08
+
+
+def test_jet_and_propeller_power_together_are_withheld() -> None:
+    """Digital DATCOM applies the namelist it read last (on storage both share): with both, not estimated."""
+    case = parse_deck((RUNS / "b737_on.inp").read_text()).cases[0]
+    namelists = {**case.namelists, "PROPWR": {"NENGSP": 2.0, "THSTCP": 0.0, "PRPRAD": 3.0}}
+    e = estimate(namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
+    assert not {"CL", "Cm", "CL_alpha", "Cm_alpha"} & set(e.values)
+    assert any(n.startswith("$JETPWR with $PROPWR") for n in e.notes)
