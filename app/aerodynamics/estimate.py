@@ -243,9 +243,10 @@ def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tu
     if cfg.canard:
         rd.notes.append("$PROPWR with a canard: PRPWEF's wing and tail terms are written for a wing ahead of its tail")
         return None
-    wing = Wing(cfg.wing, cfg.zero_w, math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")))
+    incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
     out = []
     for i in range(len(t.values["CL_alpha"])):
+        wing = Wing(cfg.wing, cfg.zero_w, incidence, t.parts["CLa_W_exposed"][i])
         tail = None if cfg.tail is None else Tail(
             cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), t.tail_lift[i].cl,
             t.tail_lift[i].epsilon_deg)

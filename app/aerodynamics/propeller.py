@@ -8,15 +8,19 @@ how they are added), for a deck whose propellers give no thrust ($PROPWR THSTCP 
   24700-24716), α_p = α + i_p + (dε_u/dα)(α − α0,W) with figure 4.4.1-73's upwash gradient at the propeller (none,
   −1, where the propeller is less than a quarter of the local chord ahead of the wing: lines 24675-24689); its moment
   ΔC_m,N = ΔC_L,N (x_cg − x_p)/(c̄ cos(α + i_p)) (line 24916);
+- of twin propellers, the wing's lift lost to their downwash over the span their slipstream washes (lines
+  24826-24878), C_Lα,W Δα S_i K/S (1 + 8 T_c'/π) with figure 4.6.1-27's K, and its moment about the exposed
+  panels' quarter-MAC (line 24918);
 - the horizontal tail's lift in the slipstream's changed dynamic pressure, ΔC_L,H = Δ(q_H/q) C_L,H and its moment
   −ΔC_L,H (x_H − x_cg)/c̄ (lines 24970, 24921), Δ(q_H/q) from figure 4.6.3-16 (its first part at the fraction of
   the tail in the slipstream, lines 24737-24765, its second at the tail's height over the slipstream's axis, lines
   24962-24969).
 
-With thrust the slipstream's terms (the wing's lift and drag in it, figure 4.6.1-27 and 4.6.4; the tail's
-downwash increment, figures 4.6.3-14 and -15) and the thrust's own are not implemented, and the coefficients are
-withheld (``buildup.without_power``). At T_c' = 0 these vanish but for the wing's lift change behind the propeller
-(ΔC_L,α, lines 24874-24876) and the drag's (lines 24928-24937): both are left out, noted (C_D the power-off polar).
+With thrust the slipstream's further terms (the wing's added lift and moment in it, figure 4.6.1-27 and 4.1.4.1;
+the tail's downwash increment, figures 4.6.3-14 and -15; the drag, 4.6.4) and the thrust's own are not
+implemented, and the coefficients are withheld (``buildup.without_power``). At T_c' = 0 these vanish but for the
+drag's change (lines 24928-24937), which is left out, noted (C_D the power-off polar), and a single propeller's
+wing-lift change (its strip on the wing's inboard panel, lines 24842-24861), left out, noted.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad] unless named [deg].
 """
@@ -102,7 +106,8 @@ def _ahead(wing: Panel, p: Propeller, incidence: float) -> tuple[float, float]:
 def _tail_immersed(p: Propeller, tail: Panel, alpha_p0: float, z_s: float, arm: float) -> float:
     """S_i/S_H: the fraction of the tail in the slipstream at α = 0 (lines 24737-24762): none when the tail's height
     over the slipstream's axis exceeds R; of twin propellers the span inboard of the propeller's outer edge; of one
-    the chord strip of the slipstream's width there."""
+    the chord strip of the slipstream's width there over the exposed tail's area (SRH = AHT(3), the exposed panels'
+    as A(3) is the wing's). At T_c' = 0 figure 4.6.3-16 does not depend on it."""
     height = z_s - tail.z + arm * math.tan(alpha_p0)
     if p.radius ** 2 < height ** 2:
         return 0.0
@@ -112,17 +117,19 @@ def _tail_immersed(p: Propeller, tail: Panel, alpha_p0: float, z_s: float, arm: 
     if p.radius >= half:
         return 1.0
     chord_r = tail.root_chord - p.radius * (tail.root_chord - tail.tip_chord) / half
-    return math.sqrt(max(0.0, p.radius ** 2 - height ** 2)) * (tail.root_chord + chord_r) / tail.area
+    return math.sqrt(max(0.0, p.radius ** 2 - height ** 2)) * (tail.root_chord + chord_r) / tail.exposed().area
 
 
 @dataclass(frozen=True)
 class Wing:
     """The wing as the propeller's terms read it: its planform, zero-lift angle of attack α0,W [rad] (relative to the
-    body axis) and incidence i_W [rad]."""
+    body axis) and incidence i_W [rad], and its exposed panels' lift slope on S_ref [1/rad] at the Mach number
+    (DATCOM's WING(101); 0 leaves the wing's lift change out)."""
 
     panel: Panel
     zero_lift: float
     incidence: float
+    slope: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -155,6 +162,13 @@ def propeller_increment(p: Propeller, wing: Wing, tail: Tail | None, ref: Refere
     a_p = a_t + gradient * (a - wing.zero_lift)
     cl = p.engines * inflow * cna * math.pi * p.radius ** 2 / ref.s_ref * a_p * np.cos(a_t)
     cm = cl * (ref.x_cg - p.x) / (ref.c_ref * np.cos(a_t))
+    if p.engines == 2.0:  # the wing's lift change (DCML, line 24918) at XBRSRR (line 24793): the exposed panels'
+        # quarter-MAC from their root's leading edge, laid off from the theoretical apex
+        wing_cl = _wing_lift_change(p, wing, t_c, gradient, downwash, x_bar, a_p, ref.s_ref)
+        e = wing.panel.exposed()
+        x_w = wing.panel.x_apex + (e.x_quarter_mac() - e.x_apex) * math.cos(wing.incidence)
+        cl = cl + wing_cl
+        cm = cm - wing_cl * (x_w - ref.x_cg) / ref.c_ref
     if tail is not None:
         dcl = _tail_dynamic_pressure(p, wing, tail, t_c, gradient, downwash, x_bar, a_p) * np.asarray(tail.lift)
         x_h = tail.panel.x_apex + (tail.panel.x_quarter_mac() - tail.panel.x_apex) * math.cos(tail.incidence)
@@ -162,6 +176,32 @@ def propeller_increment(p: Propeller, wing: Wing, tail: Tail | None, ref: Refere
         cm = cm - dcl * (x_h - ref.x_cg) / ref.c_ref
     cls, cms = tuple(float(x) for x in cl), tuple(float(x) for x in cm)
     return PowerIncrement(cls, cms, slopes(alphas_deg, cls), slopes(alphas_deg, cms), ("4.6.1", "4.6.2", "4.6.3"))
+
+
+def _wing_lift_change(p: Propeller, wing: Wing, t_c: float, gradient: float, downwash: float, x_bar: float,
+                      a_p: np.ndarray, s_ref: float) -> np.ndarray:
+    """ΔC_L,α of twin propellers at each α (lines 24826-24878): the wing's lift lost to the propellers' downwash over
+    the span they wash, C_Lα,W Δα S_i K/S (1 + 8 T_c'/π), Δα = −ε_p/(1 + dε_u/dα), S_i = 4 b_i c_p the two strips of
+    half-width b_i = √(R² − (z_s − z_W)²) at the slipstream's axis height z_s and the local chord c_p, K figure
+    4.6.1-27's at the strips' aspect ratio 2 b_i/c_p, the wing's and T_c'; none where the propeller sees no upwash."""
+    if gradient == -1.0:
+        return np.zeros(len(a_p))
+    chord = _ahead(wing.panel, p, wing.incidence)[1]
+    out = []
+    for alpha_p in a_p:
+        eps = downwash * alpha_p
+        z_s = p.z + x_bar * math.tan(alpha_p - eps)
+        if z_s - wing.panel.z > p.radius:
+            z_s = p.radius
+        half = math.sqrt(max(0.0, p.radius ** 2 - (z_s - wing.panel.z) ** 2))
+        first = chart("4.6.1-27A_wing_lift_parameter")(2.0 * half / chord, wing.panel.aspect,
+                                                      below=(CLAMP, CLAMP), above=(QUADRATIC, CLAMP))
+        second = chart("4.6.1-27B_thrust_parameter")(t_c, below=(CLAMP,), above=(QUADRATIC,))
+        combined = chart("4.6.1-27C_combined_parameter")(second, first)
+        factor = chart("4.6.1-27D_lift_factor")(t_c, combined)
+        out.append(wing.slope * (-eps / (1.0 + gradient)) * 4.0 * half * chord * factor / s_ref
+                   * (1.0 + 8.0 * t_c / math.pi))
+    return np.asarray(out)
 
 
 def _tail_dynamic_pressure(p: Propeller, wing: Wing, tail: Tail, t_c: float, gradient: float, downwash: float,
@@ -204,6 +244,7 @@ def propeller_power(rd: NamelistReader, wing: Wing, tail: Tail | None, ref: Refe
         f"THSTCP = 0): the propellers' normal force ((C_Nalpha)_p = {normal_force_parameter(p):.4f} by figure "
         "4.6.1-25A) and its moment" + (", the tail's lift in the slipstream's dynamic pressure (figure 4.6.3-16)"
                                        if tail is not None else "")
-        + "; the wing's lift change in the propellers' downwash and the drag's change (4.6.4) are left out: CD "
-        "and CD_alpha are the power-off polar")
+        + (", the wing's lift lost to their downwash (figure 4.6.1-27)" if p.engines == 2.0 else
+           "; a single propeller's wing-lift change (figure 4.6.1-27) is left out")
+        + "; the drag's change (4.6.4) is left out: CD and CD_alpha are the power-off polar")
     return increment

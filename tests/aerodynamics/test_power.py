@@ -140,39 +140,37 @@ def test_a_missing_inlet_input_withholds_what_jet_power_changes() -> None:
     assert any("$JETPWR JINLTA" in n for n in e.notes)
 
 
-def _propeller(name: str):  # type: ignore[no-untyped-def]
-    case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
+def test_the_propellers_normal_force_and_wing_term_are_datcoms_without_a_tail() -> None:
+    """The Seneca II (twin propellers, THSTCP = 0, BAPR75 unset: figure 4.6.1-25A continued to 0°, a slightly
+    negative (C_Nα)_p) without its tail: the normal force and the wing's lift lost to the propellers' downwash
+    (figure 4.6.1-27, the exposed panels' slope WING(101)) with their moments, DATCOM's to its printed digits."""
+    case = parse_deck((RUNS / "sen_notail.inp").read_text()).cases[0]
     rd = NamelistReader(case.namelists, case.dim)
-    cfg = layout(rd, (0.24,), {c.surface: c.designation for c in case.naca})
+    cfg = layout(rd, (0.2418852,), {c.surface: c.designation for c in case.naca})
     schedule = rd.array("FLTCON", "ALSCHD")
     assert schedule is not None
-    wing = Wing(cfg.wing, cfg.zero_w, math.radians(rd.number("SYNTHS", "ALIW", 0.0)))
-    return propeller_power(rd, wing, None, cfg.ref, schedule), schedule, rd.notes
-
-
-def test_the_propellers_normal_force_is_datcoms_without_a_tail() -> None:
-    """The Seneca II (twin propellers, THSTCP = 0, BAPR75 unset: figure 4.6.1-25A continued to 0°, a slightly
-    negative (C_Nα)_p) without its tail: C_m is the normal force's moment but for the wing's lift change behind
-    the propellers (ΔC_L,α, left out), which is C_L's difference (≤ 2.7e-4 over −8…8°, 7.6e-4 to 20°)."""
-    inc, schedule, notes = _propeller("sen_notail")
+    slope = estimate_run(RUNS / "sen_notail.inp").parts["CLa_W_exposed"][0]
+    inc = propeller_power(rd, Wing(cfg.wing, cfg.zero_w, math.radians(3.7), slope), None, cfg.ref, schedule)
     assert inc is not None
-    assert any("BAPR75 not given" in n for n in notes) and any("are left out" in n for n in notes)
+    assert any("BAPR75 not given" in n for n in rd.notes) and any("is left out" in n for n in rd.notes)
     d = _datcom("sen_notail")
-    for j, a in enumerate(schedule):
-        assert inc.cm[j] == pytest.approx(d[41 + j], rel=0.04, abs=5e-6)
-        assert abs(inc.cl[j] - d[21 + j]) <= (2.7e-4 if abs(a) <= 8.0 else 7.6e-4)
+    for j, _a in enumerate(schedule):
+        assert inc.cl[j] == pytest.approx(d[21 + j], abs=3e-6)
+        assert inc.cm[j] == pytest.approx(d[41 + j], abs=3e-6)
+        assert inc.cl_alpha[j] * DEG == pytest.approx(d[101 + j], abs=4e-6)
+        assert inc.cm_alpha[j] * DEG == pytest.approx(d[121 + j], abs=4e-6)
 
 
 def test_the_tails_dynamic_pressure_is_datcoms() -> None:
     """With the tail, DATCOM's zero-thrust propellers take a tenth off its dynamic pressure (figure 4.6.3-16 at
     T_c' = 0: Δq_H/q = −0.1), C_L,H ΔC_L,H its moment arm: the estimate's power-on less power-off C_L, C_m and
-    slopes against DATCOM's POWR, to within the left-out wing term and the tail lift's own error."""
+    slopes against DATCOM's POWR, to within a tenth of the estimate's tail lift's own error."""
     on, off = estimate_run(RUNS / "sen_on.inp"), estimate_run(RUNS / "sen_off.inp")
     d = _datcom("sen_on")
     schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
     for j, a in enumerate(on.alphas_deg):
         k = schedule.index(a)
-        for name, at, tol in (("CL", 21, 4e-4), ("Cm", 41, 4e-4), ("CL_alpha", 101, 1e-4 / DEG),
+        for name, at, tol in (("CL", 21, 1.5e-4), ("Cm", 41, 4e-4), ("CL_alpha", 101, 1e-4 / DEG),
                               ("Cm_alpha", 121, 1.5e-4 / DEG)):
             scale = DEG if name.endswith("alpha") else 1.0
             assert (on.values[name][0][j] - off.values[name][0][j]) * scale == pytest.approx(
