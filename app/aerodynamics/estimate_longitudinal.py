@@ -23,7 +23,7 @@ from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, pan
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_lateral import tail_alone_lift
-from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
+from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables, TailLift
 from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
 from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
 from app.aerodynamics.lateral import Surface, body_slender
@@ -290,6 +290,7 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     behind = not cfg.canard  # its arm and height turned through α − ε (WBTAIL's ALPA)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve,
                        rate_slope=rate, rate_q=flow.q_ratio[0], downwash_axes=behind)
+    t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own))
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
