@@ -1,6 +1,6 @@
 """The wing-body's lift along α, one Mach at a time, as the longitudinal steps take it (``estimate_longitudinal``;
 docs/estimation.md, "The lift along α"): a straight-tapered wing's along 4.1.3.3 to 4.1.3.4's maximum, a double
-delta's and a cranked wing's by 4.1.3.3's methods for them, else linear (4.1.3.2), each with the nose's and the
+delta's and a cranked wing's by 4.1.3.3's methods for them, else linear (4.1.3.2), each with the body's own and the
 body's cross-flow lift (4.2.1.1, 4.2.1.2) and the wing's incidence lifting with k (4.3.1.2), and its local slope
 as DATCOM prints C_Lα.
 
@@ -54,7 +54,7 @@ class Along(NamedTuple):
 def linear_lift(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBody, schedule: np.ndarray,
                  alphas_rad: tuple[float, ...]) -> tuple[tuple[float, ...], np.ndarray]:
     """The wing-body's lift linear in α at each α and its local slope there [1/rad]: the panels' from their zero lift,
-    the incidence's with k (``incidence_shift``, WBLIFT), the nose's from α = 0 (4.2.1.1) and the body's cross-flow
+    the incidence's with k (``incidence_shift``, WBLIFT), the body's own from α = 0 (4.2.1.1) and its cross-flow
     (4.2.1.2), the slope over the whole α ``schedule`` [rad] as DATCOM prints it."""
     k_sum = wb.k_panels + wb.k_body
     curve = k_sum * wb.exposed * (schedule - cfg.zero_w - _wing_shift(rd, cfg, wb)) \
@@ -75,15 +75,15 @@ def _wing_shift(rd: NamelistReader, cfg: Layout, wb: PanelsOnBody) -> float:
 def wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody,
                            alphas_rad: tuple[float, ...], naca: Mapping[str, str], t: Tables) -> Along | None:
     """The exposed panels' lift along 4.1.3.3/4.1.3.4 (``wing_lift``) over the whole α schedule, times K_W(B) +
-    K_B(W), with the nose's linear lift from α = 0 (4.2.1.1), as ``Along``; None, noted, where the section's Δy or
-    c_lmax is not known."""
+    K_B(W), with the body's own linear lift from α = 0 (``estimate_longitudinal._wing_body``), as ``Along``; None,
+    noted, where the section's Δy or c_lmax is not known."""
     if cfg.wing.planform_type == 2:  # 4.1.3.3's double-delta lift (planform.double_delta_lift), no stall
         def dd(a: np.ndarray) -> np.ndarray:  # the exposed panels' on S_ref, at the wing's chord plane α + ALIW
             return double_delta_lift(cfg.wing.exposed(), m.prandtl_glauert_beta(mach), wb.exposed, a + cfg.incidences[0])
 
         schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
         shift = _wing_shift(rd, cfg, wb)
-        nose = (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
+        nose = (wb.lift - k_sum * wb.exposed) * schedule  # the body's from α = 0 (4.2.1.1)
         rd.notes.append(DOUBLE_DELTA_NOTE)
         first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
         shifted = k_sum * dd(schedule - shift) + nose
@@ -114,14 +114,14 @@ def wing_lift_along_alpha(rd: NamelistReader, cfg: Layout, i: int, mach: float, 
     schedule = np.asarray(t.schedule)
     k_sum = wb.k_panels + wb.k_body
     shift = _wing_shift(rd, cfg, wb)
-    nose = (wb.lift - k_sum * wb.exposed) * schedule  # the nose lifts from α = 0 (4.2.1.1)
+    nose = (wb.lift - k_sum * wb.exposed) * schedule  # the body lifts from α = 0 (4.2.1.1)
     # the drag's as before: at the full incidence, a low-aspect-ratio wing's linear (its polar is the drag's step);
     # the lateral methods' with the incidence's k, a low-aspect-ratio wing's linear (their C_l_beta/C_L is theirs)
     linear = replace(stall, along=stall.high_aspect)
     curves = [k_sum * wing_lift(s, slope_e, cfg.zero_w, schedule - d) * e.area / cfg.ref.s_ref + nose
               for s, d in ((stall, shift), (linear, 0.0), (linear, shift))]
     rd.notes.append("CL along α: the exposed wing panels' lift by DATCOM 4.1.3.3 up to the maximum of 4.1.3.4 "
-                    f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the nose's "
+                    f"({section.source}; Δy {section.delta_y:.2f} % chord), times K_W(B) + K_B(W) with the body's "
                     "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
                     "prints them (charts read linearly, held at their ends)"
                     + ("" if stall.high_aspect else "; the wing is of low aspect ratio for 4.1.3.4: its C_Lmax and "
@@ -157,7 +157,8 @@ def _along(rd: NamelistReader, cfg: Layout, mach: float, schedule: np.ndarray, a
 def _cranked_along(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
                    t: Tables) -> Along | None:
     """The lift along α of a cranked (TYPE=3, planform.cranked_lift) wing by 4.1.3.3's method for it, no stall,
-    times K_W(B) + K_B(W) with the nose's linear lift from α = 0 (4.2.1.1) and the body's cross-flow (``_along``);
+    times K_W(B) + K_B(W), its incidence's with k (WBLIFT's ALPEF, datcom.f line 48006), with the body's own linear
+    lift from α = 0 and the body's cross-flow (``_along``);
     None, noted, for a cranked wing whose break figure 4.1.3.3-57 has no positive angle for."""
     e, beta = cfg.wing.exposed(), m.prandtl_glauert_beta(mach)
     try:
@@ -175,10 +176,11 @@ def _cranked_along(rd: NamelistReader, cfg: Layout, mach: float, wb: PanelsOnBod
         return cranked_lift(e, beta, wb.exposed, a + cfg.incidences[0])
 
     schedule, k_sum = np.asarray(t.schedule), wb.k_panels + wb.k_body
-    curve = k_sum * lift(schedule) + (wb.lift - k_sum * wb.exposed) * schedule  # the nose's from α = 0 (4.2.1.1)
+    nose = (wb.lift - k_sum * wb.exposed) * schedule  # the body's from α = 0 (4.2.1.1)
+    shifted = k_sum * lift(schedule - _wing_shift(rd, cfg, wb)) + nose  # the incidence's with k (WBLIFT's ALPEF)
     rd.notes.append(CRANKED_NOTE)
     first = None if cfg.body is not None else wb.lift  # WBAERO differentiates the table at every α (47285-47287)
-    return _along(rd, cfg, mach, schedule, alphas_rad, (curve, curve, curve), first,
+    return _along(rd, cfg, mach, schedule, alphas_rad, (shifted, k_sum * lift(schedule) + nose, shifted), first,
                   tuple(float(x) for x in lift(np.radians(cfg.schedule))), None, lift)
 
 

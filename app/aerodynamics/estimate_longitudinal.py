@@ -63,7 +63,7 @@ DOWNWASH_PLACE_NOTE = ("; l2 and h_H in the wing's chord plane with the surfaces
 
 
 class WingBody(NamedTuple):
-    """The wing-body at one Mach: its panels on the body with the nose's lift (``panels``), its longitudinal
+    """The wing-body at one Mach: its panels on the body with the body's own lift (``panels``), its longitudinal
     derivatives without the tail's (``derivatives``, 1/rad) and its lift along α (``along``: None where linear)."""
 
     panels: PanelsOnBody
@@ -73,10 +73,15 @@ class WingBody(NamedTuple):
 
 def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
                  naca: Mapping[str, str], t: Tables) -> WingBody:
-    """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the nose ahead of them (4.1.3.2,
-    4.3.1.2, 4.2.1.1), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
+    """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the body's own lift (4.1.3.2,
+    4.3.1.2, 4.2.1.1: ``_wing_body``), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
     4.1.3.4 where the section is known), the intermediate quantities into ``t``."""
-    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i)
+    revolution = rd.array("BODY", "ZU") is None and rd.array("BODY", "ZL") is None
+    if cfg.body is not None and not revolution:
+        rd.notes.append("the wing-body's lift with the nose's ahead of the exposed panels (4.2.1.1) in place of the "
+                        "body alone's: DATCOM's lift of a body given by its outlines ($BODY ZU, ZL) is not written "
+                        "for the wing-body")
+    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i, revolution)
     d = _wing_body_pitch(cfg, i, mach, wb, t)
     return WingBody(wb, d, wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t))
 
@@ -152,18 +157,27 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     return tail_lateral
 
 
-def _wing_body(cfg: Layout, mach: float, slope: float, i: int) -> PanelsOnBody:
-    """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
+def _wing_body(cfg: Layout, mach: float, slope: float, i: int, revolution: bool = True) -> PanelsOnBody:
+    """The wing's panels on the body with the body's own lift: of a body of revolution the body alone's (4.2.1.1,
+    ``body_lift.body_slender``, at its centre from the body alone's moment), as Digital DATCOM's WBLIFT adds the
+    body alone's C_L (BODY(J+20), datcom.f line 48009); of a body given by its outlines ($BODY ZU, ZL:
+    ``revolution`` False), whose asymmetric-body lift is not written for the wing-body, the nose's ahead of the
+    exposed panels (4.2.1.1) in its place."""
     panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[0][i],
                             cfg.arcl[0])
     if cfg.body is None:
         return panels
-    x_nose_end = cfg.wing.exposed().x_apex
-    area_end = cfg.body.area_at(x_nose_end)
-    nose = m.nose_lift_slope(cfg.k2k1, area_end, cfg.ref.s_ref)
-    x_nose = x_nose_end - cfg.body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
-    total = panels.lift + nose
-    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + nose * x_nose) / total)
+    ref = cfg.ref
+    if revolution:
+        body, moment = body_slender(cfg.body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)
+        x_body = ref.x_cg - moment * ref.c_ref / body if body > 0.0 else ref.x_cg
+    else:
+        x_nose_end = cfg.wing.exposed().x_apex
+        area_end = cfg.body.area_at(x_nose_end)
+        body = m.nose_lift_slope(cfg.k2k1, area_end, ref.s_ref)
+        x_body = x_nose_end - cfg.body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
+    total = panels.lift + body
+    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + body * x_body) / total)
 
 
 def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables) -> dict[str, float]:

@@ -37,14 +37,14 @@ from app.aerodynamics.sections import STATIONS, SectionShape, section_shape
 ARCL_DEFAULT = 3.5  # $WGPLNF ARCL, the aspect-ratio classification constant (datcom.f line 3826)
 DOUBLE_DELTA_NOTE = ("CL along α: the double-delta wing's (TYPE=2) by DATCOM 4.1.3.3's method for double deltas "
                      "(figure 4.1.3.3-56's solid curves at the inboard panel's β tan Λ_LE, on 4.1.3.2's slope; the "
-                     "section's zero lift not used, the incidence ALIW is), times K_W(B) + K_B(W) with the nose's "
-                     "linear lift; CL_alpha and Cm_alpha the local slope of that curve over the α schedule as DATCOM "
-                     "prints them")
+                     "section's zero lift not used, the incidence ALIW is, on a body with k_W(B) + k_B(W)), times "
+                     "K_W(B) + K_B(W) with the body's linear lift; CL_alpha and Cm_alpha the local slope of that "
+                     "curve over the α schedule as DATCOM prints them")
 CRANKED_NOTE = ("CL along α: the cranked wing's (TYPE=3) by DATCOM 4.1.3.3's method for cranked wings (4.1.3.2's "
                 "straight line up to the break of figure 4.1.3.3-57 at the inboard panel's cot Λ_LE, above it figure "
                 "4.1.3.3-56's solid curves at its β tan Λ_LE; the section's zero lift not used, the incidence ALIW "
-                "is), times K_W(B) + K_B(W) with the nose's linear lift; CL_alpha and Cm_alpha the local slope of "
-                "that curve over the α schedule as DATCOM prints them")
+                "is, on a body with k_W(B) + k_B(W)), times K_W(B) + K_B(W) with the body's linear lift; CL_alpha "
+                "and Cm_alpha the local slope of that curve over the α schedule as DATCOM prints them")
 CRANKED_LINEAR_NOTE = ("CL linear in α from the wing's zero lift: DATCOM 4.1.3.3's lift of a cranked wing (TYPE=3) "
                        "is not applied")
 NO_REYNOLDS = 9.0e6  # 4.1.1.4's Reynolds number where the deck gives none (MAXCL, datcom.f line 22538)

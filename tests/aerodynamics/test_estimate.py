@@ -129,9 +129,8 @@ def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> 
 @given(st.floats(1.6, 2.4), st.floats(-0.3, 0.3))
 def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg: float, dx: float) -> None:
     """C_mα about a point dx further aft is C_mα + F dx/c̄, F the normal-force slope the moment is taken from (the
-    panels' C_N and the body alone's, as DATCOM's WBCM takes them: not the printed C_Lα, which holds the nose's
-    lift instead of the body's), the same F wherever the centre is, and positive; the lift derivatives do not
-    depend on the moment centre at all."""
+    panels' C_N and the body alone's, as DATCOM's WBCM takes them), the same F wherever the centre is, and
+    positive; the lift derivatives do not depend on the moment centre at all."""
     case = parse_deck(ex3()).cases[0]
 
     def at(x: float) -> object:

@@ -97,14 +97,18 @@ def test_the_double_delta_drag_due_to_lift_is_datcoms_form() -> None:
 
 
 def test_a_double_delta_on_a_body_lifts_as_datcom_prints() -> None:
-    """The generated wing-body-10 (its print keeps DUMP WB): the wing-body's C_Lα within 2 % and C_L within 0.01 at
-    each α of −6…8° at Mach 0.23 and 0.51 (K_W(B) + K_B(W) times the exposed wing's double-delta lift with the
-    nose's, the slope at every α, the first too, that of the wing-body's C_L table as WBAERO takes it)."""
+    """The generated wing-body-10 (its print keeps DUMP WB): the wing-body's C_L within 0.003 and C_Lα within 2 % at
+    each α of −6…8° at Mach 0.23 and 0.51 (K_W(B) + K_B(W) times the exposed wing's double-delta lift with the body
+    alone's, the slope at every α, the first too, that of the wing-body's C_L table as WBAERO takes it); at the
+    first α, whose one-sided slope sets 0.5 % less K_W(B) + K_B(W) (slender-body theory's 1.295 against the
+    program's table's 1.301, figures 4.3.1.2-10A/B in WBLIFT) against the difference of its α's lift to the next two's,
+    within 3.5 %."""
     path = RUNS / "wing-body" / "wing-body-10"
     e = estimate_run(path.with_suffix(".inp"))
     out = path.with_suffix(".out")
-    for column, name, tol in (("CL", "CL", {"abs": 0.01}), ("CLA", "CL_alpha", {"rel": 0.02})):
+    for column, name in (("CL", "CL"), ("CLA", "CL_alpha")):
         for (mach, alpha), value in printed_column(out, column).items():
             if -6.0 <= alpha <= 8.0:
+                tol = {"abs": 0.003} if name == "CL" else {"rel": 0.035 if alpha == -6.0 else 0.02}
                 ours = e.values[name][e.machs.index(mach)][e.alphas_deg.index(alpha)]
                 assert ours == pytest.approx(value, **tol), (column, mach, alpha)

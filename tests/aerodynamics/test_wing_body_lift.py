@@ -30,6 +30,10 @@ def _worst(family: str, label: str, name: str) -> float:
     ("body", "body-18", "CL_alpha", 0.02), ("body", "body-18", "Cm_alpha", 0.02), ("body", "body-18", "CL", 0.003),
     # a wing of aspect ratio 2.6 on a body: its lift along 4.1.3.3 (C_L 0.06 low at 8° when linear)
     ("wing-body", "wing-body-14", "CL", 0.01), ("wing-body", "wing-body-14", "CL_alpha", 0.02),
+    # the body alone's lift with the panels' (WBLIFT): DATCOM's C_Lα 9 % below the nose's lift ahead of the panels
+    ("wing-body", "wing-body-24", "CL_alpha", 0.01), ("wing-body", "wing-body-24", "CL", 0.002),
+    # a cranked wing at 2° incidence, lifting with k_W(B) + k_B(W): its C_L 0.018 high with K_W(B) + K_B(W)
+    ("wing-body", "wing-body-06", "CL", 0.003),
     # a low wing (z_W − z_cg = −0.30 c̄): its axial force turns DATCOM's C_mα from −0.49 to −0.17 per rad
     ("wing-body", "wing-body-19", "Cm", 0.004), ("wing-body", "wing-body-19", "Cm_alpha", 0.2),
     # a low-aspect-ratio wing and tail, the tail at −2° incidence behind a downwash of dε/dα 0.6-0.95
