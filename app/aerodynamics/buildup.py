@@ -18,6 +18,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
+from app.aerodynamics.charts import chart
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
@@ -67,6 +68,17 @@ class PanelsOnBody(NamedTuple):
     k_body: float
     exposed: float
     x_panels: float = 0.0
+
+
+def body_interference(tau: float) -> tuple[float, float]:
+    """(K_W(B), K_B(W)) of 4.3.1.2 at d/b = ``tau`` as Digital DATCOM's WBLIFT reads them, figures 4.3.1.2-10A and
+    -10B (its tables, datcom.f lines 47903-47910 and 47963-47970) up to d/b = 0.8; beyond, where the program takes
+    the wing along the whole body (figure 4.3.1.2-12C), slender-body theory's (``methods.interference``)."""
+    if tau <= 0.0:
+        return 1.0, 0.0
+    if tau > 0.8:
+        return m.interference(tau)
+    return chart("4.3.1.2-10A_KWB")(tau), chart("4.3.1.2-10B_KBW")(tau)
 
 
 def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_body: bool,

@@ -114,9 +114,10 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
         cm0 += eta * at_zero_h.moment * tail.exposed().area * tail.exposed().mac / (s_ref * c_ref)
     k2k1 = apparent_mass(rd, body) if body is not None else 0.0
     if body is not None:
-        rd.notes.append("wing-body moment: the panels' lift at their aerodynamic centre (4.1.4.2), the lift carried "
-                        "over onto the body at its centre (4.3.2.2), the body alone's moment (4.2.2.1), as DATCOM's "
-                        "WBCM sums them")
+        rd.notes.append("wing-body moment: the wing alone's normal force on the panels (K_W(B), its incidence's "
+                        "k_W(B)) at its centre of pressure (4.1.4.2), the lift carried over onto the body (K_B(W), "
+                        "k_B(W)) at its centre (4.3.2.2), K of figures 4.3.1.2-10A/B as the program's tables hold "
+                        "them, the body alone's moment (4.2.2.1), as DATCOM's WBCM sums them")
     delta_y = rd.raw("WGSCHR", "DELTAY")
     body_length = 0.0 if body is None else body.length
     if body is not None and isinstance(rd.raw("BODY", "BLN"), float) and isinstance(rd.raw("BODY", "BLA"), float):

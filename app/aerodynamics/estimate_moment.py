@@ -11,8 +11,9 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
+from app.aerodynamics.aerodynamic_centre import carryover_centre, panels_centre
 from app.aerodynamics.body_lift import crossflow
-from app.aerodynamics.buildup import PanelsOnBody
+from app.aerodynamics.buildup import PanelsOnBody, body_interference
 from app.aerodynamics.charts import chart
 from app.aerodynamics.drag import double_delta_drag, leading_edge_radius, lift_drag, reynolds_at
 from app.aerodynamics.estimate_layout import Layout, Tables
@@ -100,30 +101,61 @@ def wing_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
     return polar
 
 
+def _normal_force_moment(cfg: Layout, wb: PanelsOnBody, mach: float, i: int, incidence: float, own: np.ndarray,
+                         cd: np.ndarray, shift: np.ndarray | float, schedule: np.ndarray) -> np.ndarray:
+    """C_m of the panels' and the carry-over's normal force at each α [rad] of ``schedule`` as Digital DATCOM's
+    WBCM sums it (datcom.f lines 47682-47701), from the wing alone's C_L ``own`` and C_D ``cd`` at each α (on S_ref,
+    the incidence in them): its normal force C_N,W = C_L cos α + C_D sin α (M31O37, line 20325), C_Nα,W its 4.1.3.2
+    slope and i_W the incidence ``incidence`` [rad];
+
+        −(x_cp,W − x_cg)/c̄ · r (K_W(B) C_N,W − (K_W(B) − k_W(B)) C_Nα,W i_W)
+        − (x_ac,B(W) − x_cg)/c̄ · (K_B(W) C_N,W − (K_B(W) − k_B(W)) C_Nα,W i_W),
+
+    K_W(B), K_B(W) of figures 4.3.1.2-10A/-B as the program's tables hold them (WBCM's WB(2), WB(3):
+    ``buildup.body_interference``; the lift's, slender-body theory's, are within 1.2 % of their sum up to d/b =
+    0.35), k of figures 4.3.1.2-12A1/-A2, all at d/b. The wing's centre of pressure is its 4.1.4.2 centre with 4.1.4.3's
+    ``shift`` [c̄] along its own α, the carry-over's 4.3.2.2's (``aerodynamic_centre``). WBCM takes the wing's arm
+    from its moment, (C_m,W − C_m0)/C_N,W, which CMALPH computed from the normal force C_L/cos(α + i_W) before
+    CACALC added the drag's: r = C_L/(cos(α + i_W) C_N,W), nil where the wing alone's lift is (a cranked or
+    double-delta wing, or one of a symmetrical section, at α = −i_W: there the panels' incidence lift is left out
+    of the moment)."""
+    tau = cfg.wing.body_semiwidth / cfg.wing.semispan
+    large = body_interference(tau)  # WBCM's WB(2), WB(3): figures 4.3.1.2-10A/B as WBLIFT reads them
+    small = (chart("4.3.1.2-12A1_kWB")(tau), chart("4.3.1.2-12A2_kBW")(tau)) if incidence != 0.0 else (0.0, 0.0)
+    normal = own * np.cos(schedule) + cd * np.sin(schedule)
+    lifted = own / np.cos(schedule + incidence)
+    ratio = np.divide(lifted, normal, out=np.zeros_like(normal), where=(normal != 0.0) & (own != 0.0))
+    arms = [(panels_centre(cfg.wing, mach, cfg.wing_slopes[i], cfg.centres[0][i], cfg.arcl[0]) - cfg.ref.x_cg)
+            / cfg.ref.c_ref + shift, (carryover_centre(cfg.wing, mach) - cfg.ref.x_cg) / cfg.ref.c_ref]
+    out: np.ndarray = -sum(arm * r * (big * normal - (big - k) * wb.exposed * incidence)
+                           for big, k, arm, r in ((large[0], small[0], arms[0], ratio),
+                                                  (large[1], small[1], arms[1], 1.0)))
+    return out
+
+
 def wing_body_moment_at(rd: NamelistReader, cfg: Layout, wb: PanelsOnBody,
                         curve: Callable[[np.ndarray], np.ndarray] | None, d: dict[str, float], t: Tables, i: int,
                         mach: float, naca: Mapping[str, str],
                         polar: Polar | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """The wing-body's C_m and C_mα at each α of the whole schedule (``pitch.wing_body_moment``): the panels' lift
-    along 4.1.3.3 where ``curve`` gives it (the exposed panels' lift on S_ref at any α [rad]), else linear, the
-    incidence's with k (``incidence_shift``), with the body alone's moment and its cross-flow's (4.2.1.2,
-    ``body_crossflow``); on a body, the wing alone's axial force C_A = C_D cos α − C_L sin α (its C_L that lift
-    without the carry-over, its C_D ``polar``'s: ``wing_polar``) at the wing's height z_W − z_cg, as Digital
-    DATCOM's WBCM adds it (WINGC(40+J)·(ZW − ZCG)/c̄, datcom.f line 47701; the wing alone's C_A, CNCA line 5430)."""
+    """The wing-body's C_m and C_mα at each α of the whole schedule (``pitch.wing_body_moment``): the wing alone's lift
+    along 4.1.3.3 where ``curve`` gives it (the exposed panels' lift on S_ref at any α [rad]), else linear; on a
+    body its normal force and the carry-over's as WBCM sums them (``_normal_force_moment``, the wing alone's C_D
+    ``polar``'s: ``wing_polar``), with the body alone's moment and its cross-flow's (4.2.1.2, ``body_crossflow``)
+    and the wing alone's axial force C_A = C_D cos α − C_L sin α at the wing's height z_W − z_cg (WINGC(40+J)·(ZW −
+    ZCG)/c̄, datcom.f line 47701; the wing alone's C_A, CNCA line 5430); a wing alone's normal force C_L/cos(α +
+    i_W) at its centre of pressure."""
     schedule = np.radians(cfg.schedule)  # the whole schedule (a single α with its neighbours ± 1°)
-    k_sum = wb.k_panels + wb.k_body
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
-    shift = incidence_shift(cfg, cfg.wing, k_sum, incidence)  # the incidence's normal force with k, not K (WBCM)
-    panels = k_sum * (curve(schedule - shift) if curve is not None else wb.exposed * (schedule - shift - cfg.zero_w))
-    arm = (wb.x_panels - cfg.ref.x_cg) / cfg.ref.c_ref \
-        + _pressure_shift(rd, cfg, i, mach, naca, schedule + incidence) * wb.k_panels / k_sum
+    shift = _pressure_shift(rd, cfg, i, mach, naca, schedule + incidence)
+    own = curve(schedule) if curve is not None else wb.exposed * (schedule - cfg.zero_w)  # the wing alone's C_L
+    if cfg.body is None:
+        arm = (wb.x_panels - cfg.ref.x_cg) / cfg.ref.c_ref + shift
+        return wing_body_moment(schedule, -own / np.cos(schedule + incidence) * arm, 0.0,
+                                cfg.cm0 * chart("4.1.4.1-6_cm0_mach")(mach), d["Cm_alpha"])
+    cd = polar(own, schedule) if polar is not None else np.zeros_like(own)
     extra = body_crossflow(rd, cfg, mach, schedule)[1]  # the body's cross-flow moment (4.2.1.2)
-    if cfg.body is not None and polar is not None:
-        own = curve(schedule) if curve is not None else wb.exposed * (schedule - cfg.zero_w)  # the wing alone's C_L
-        extra = extra + (polar(own, schedule) * np.cos(schedule) - own * np.sin(schedule)) \
-            * (cfg.wing.z - cfg.ref.z_cg) / cfg.ref.c_ref
-    return wing_body_moment(schedule, panels, incidence, arm,
-                            t.parts["Cma_body"][-1] if cfg.body is not None else 0.0,
-                            cfg.cm0 * chart("4.1.4.1-6_cm0_mach")(mach),  # 4.1.4.1's Mach factor
-                            d["Cm_alpha"] if cfg.body is None else None,
-                            extra)
+    if polar is not None:
+        extra = extra + (cd * np.cos(schedule) - own * np.sin(schedule)) * (cfg.wing.z - cfg.ref.z_cg) / cfg.ref.c_ref
+    return wing_body_moment(schedule, _normal_force_moment(cfg, wb, mach, i, incidence, own, cd, shift, schedule),
+                            t.parts["Cma_body"][-1], cfg.cm0 * chart("4.1.4.1-6_cm0_mach")(mach),  # 4.1.4.1's Mach factor
+                            None, extra)

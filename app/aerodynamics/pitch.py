@@ -179,17 +179,15 @@ def body_pitch(body: Body, length: float, k2k1: float, s_ref: float, c_ref: floa
                               areas[-1], s_ref, c_ref)
 
 
-def wing_body_moment(schedule: np.ndarray, panels_lift: np.ndarray, incidence: float,
-                     arm_over_c: float | np.ndarray, couple: float, cm0: float,
+def wing_body_moment(schedule: np.ndarray, normal_moment: np.ndarray, couple: float, cm0: float,
                      first: float | None, extra: np.ndarray | float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """The wing-body's C_m about the moment centre at each α [rad] of the schedule, and its local slope
     dC_m/dα [1/rad] there as Digital DATCOM prints its C_mα column (``wing_lift.local_slope``; at the first α
-    ``first`` where given): the panels' normal force C_N = C_L/cos(α + i_W) (their lift ``panels_lift`` with the
-    carry-over, as the wing's lift method gives C_N, 4.1.3.3) at their centre, ``arm_over_c`` = (x_ac − x_cg)/c̄
-    (one per α where 4.1.4.3 moves the wing's centre of pressure: ``wing_moment``),
-    with the body alone's moment slope ``couple`` (4.2.2.1), the zero-lift moments ``cm0`` (4.1.4.1) and the
-    moments ``extra`` at each α (the body's cross-flow's, 4.2.1.2, and the wing's axial force C_A,W at its height):
-    C_m = C_m0 + (C_mα)_B α + ΔC_m,B − C_N (x_ac − x_cg)/c̄ + C_A,W (z_W − z_cg)/c̄ (routines CMALPH, datcom.f lines
-    4961-4963 and 5083-5084, and WBCM, lines 47667-47701, with the wing's C_m linear in C_N, 4.1.4.2)."""
-    cm = cm0 + couple * schedule - panels_lift / np.cos(schedule + incidence) * arm_over_c + extra
+    ``first`` where given): the moment of the panels' and carry-over's normal force ``normal_moment``
+    (``estimate_moment``: −C_N (x_cp − x_cg)/c̄ with the carry-over's, as WBCM sums them), with the body alone's moment
+    slope ``couple`` (4.2.2.1), the zero-lift moments ``cm0`` (4.1.4.1) and the moments ``extra`` at each α (the
+    body's cross-flow's, 4.2.1.2, and the wing's axial force C_A,W at its height):
+    C_m = C_m0 + (C_mα)_B α + ΔC_m,B + ΔC_m,N + C_A,W (z_W − z_cg)/c̄ (routines CMALPH, datcom.f lines 4961-4963 and
+    5083-5084, and WBCM, lines 47667-47701)."""
+    cm = cm0 + couple * schedule + normal_moment + extra
     return cm, local_slope(schedule, cm, first)

@@ -34,6 +34,13 @@ def _worst(family: str, label: str, name: str) -> float:
     ("wing-body", "wing-body-24", "CL_alpha", 0.01), ("wing-body", "wing-body-24", "CL", 0.002),
     # a cranked wing at 2° incidence, lifting with k_W(B) + k_B(W): its C_L 0.018 high with K_W(B) + K_B(W)
     ("wing-body", "wing-body-06", "CL", 0.003),
+    # the moment as WBCM sums it (the panels' normal force at the wing alone's centre of pressure, the carry-over's
+    # at its own, the incidence's with k): a cranked wing and a double delta at 2° and 1° of incidence, whose
+    # moment at α = −i_W leaves the panels' incidence lift out (the wing alone's lift nil there), and a
+    # symmetrical section at 2°: C_mα 62 %, 69 % and 19 % off before
+    ("wing-body", "wing-body-22", "Cm_alpha", 0.1), ("wing-body", "wing-body-22", "Cm", 0.002),
+    ("wing-body", "wing-body-12", "Cm_alpha", 0.07), ("wing-body", "wing-body-16", "Cm_alpha", 0.05),
+    ("wing-body", "wing-body-06", "Cm_alpha", 0.11), ("wing-body", "wing-body-06", "Cm", 0.006),
     # a low wing (z_W − z_cg = −0.30 c̄): its axial force turns DATCOM's C_mα from −0.49 to −0.17 per rad
     ("wing-body", "wing-body-19", "Cm", 0.004), ("wing-body", "wing-body-19", "Cm_alpha", 0.2),
     # a low-aspect-ratio wing and tail, the tail at −2° incidence behind a downwash of dε/dα 0.6-0.95
