@@ -93,10 +93,10 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
     return _BodyLayout(body, tail, fin, ventral, ref, tail_slopes, fin_slopes,
                        ventral_slopes, fin_up, tail_dihedral, k2k1, cn_alpha_b, cm_alpha_b, zero_h, cm0,
                        body_pitch(body, length, k2k1, s_ref, c_ref, x_cg, program_moment=True),
-                       _camber(rd, body, ref) if tail is None and fin is None and ventral is None else None)
+                       body_camber(rd, body, ref) if tail is None and fin is None and ventral is None else None)
 
 
-def _camber(rd: NamelistReader, body: Body, ref: Reference) -> CamberedBody | None:
+def body_camber(rd: NamelistReader, body: Body, ref: Reference) -> CamberedBody | None:
     """A body alone's 4.2.1.2 terms of its camber and planform (``cambered_body``) where the deck gives ZU and ZL at
     every station and METHOD 1 (its default: Digital DATCOM's BODOPT); else None (the body of revolution)."""
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)

@@ -26,8 +26,8 @@ from app.aerodynamics.drag import reynolds_at, zero_lift_drag
 from app.aerodynamics.estimate_drag import tail_drag
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables
 from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
-from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
-from app.aerodynamics.lateral import Surface, body_slender
+from app.aerodynamics.estimate_moment import Polar, body_linear, incidence_shift, wing_body_moment_at
+from app.aerodynamics.lateral import Surface
 from app.aerodynamics.pitch import (
     TailTerms,
     body_pitch,
@@ -76,13 +76,9 @@ def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_ra
     """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the body's own lift (4.1.3.2,
     4.3.1.2, 4.2.1.1: ``_wing_body``), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
     4.1.3.4 where the section is known), the intermediate quantities into ``t``."""
-    revolution = rd.array("BODY", "ZU") is None and rd.array("BODY", "ZL") is None
-    if cfg.body is not None and not revolution:
-        rd.notes.append("the wing-body's lift with the nose's ahead of the exposed panels (4.2.1.1) in place of the "
-                        "body alone's: DATCOM's lift of a body given by its outlines ($BODY ZU, ZL) is not written "
-                        "for the wing-body")
-    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i, revolution)
-    d = _wing_body_pitch(cfg, i, mach, wb, t)
+    body = body_linear(rd, cfg)
+    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i, body[:2])
+    d = _wing_body_pitch(cfg, i, mach, wb, t, body[2])
     return WingBody(wb, d, wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t))
 
 
@@ -157,30 +153,19 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     return tail_lateral
 
 
-def _wing_body(cfg: Layout, mach: float, slope: float, i: int, revolution: bool = True) -> PanelsOnBody:
-    """The wing's panels on the body with the body's own lift: of a body of revolution the body alone's (4.2.1.1,
-    ``body_lift.body_slender``, at its centre from the body alone's moment), as Digital DATCOM's WBLIFT adds the
-    body alone's C_L (BODY(J+20), datcom.f line 48009); of a body given by its outlines ($BODY ZU, ZL:
-    ``revolution`` False), whose asymmetric-body lift is not written for the wing-body, the nose's ahead of the
-    exposed panels (4.2.1.1) in its place."""
+def _wing_body(cfg: Layout, mach: float, slope: float, i: int, body: tuple[float, float]) -> PanelsOnBody:
+    """The wing's panels on the body with the body's own lift ``body`` (its C_Nα [1/rad] and the centre of that lift
+    [m]: ``estimate_moment.body_linear``), as Digital DATCOM's WBLIFT adds the body alone's lift."""
     panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[0][i],
                             cfg.arcl[0])
     if cfg.body is None:
         return panels
-    ref = cfg.ref
-    if revolution:
-        body, moment = body_slender(cfg.body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)
-        x_body = ref.x_cg - moment * ref.c_ref / body if body > 0.0 else ref.x_cg
-    else:
-        x_nose_end = cfg.wing.exposed().x_apex
-        area_end = cfg.body.area_at(x_nose_end)
-        body = m.nose_lift_slope(cfg.k2k1, area_end, ref.s_ref)
-        x_body = x_nose_end - cfg.body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
-    total = panels.lift + body
-    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + body * x_body) / total)
+    total = panels.lift + body[0]
+    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + body[0] * body[1]) / total)
 
 
-def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables) -> dict[str, float]:
+def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables,
+                     cm_body: float = 0.0) -> dict[str, float]:
     """The wing-body's C_Lα, C_mα (4.3.1.2, 4.2.1.1), C_Lq and C_mq (7.3.1.1, 7.3.1.3) at one Mach: the exposed
     panels' C_Lq (7.1.1.1) and C_mq (7.1.1.2's equation, ``methods.wing_pitch_damping``) about the moment centre
     on their own area and chord, times K_W(B) + K_B(W) and referred to S and c̄, plus the body's (7.2.1.1,
@@ -211,7 +196,6 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
         cl_q += cl_q_b
         cm_q += cm_q_b
     ref = cfg.ref
-    cm_body = body_slender(cfg.body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[1] if cfg.body is not None else 0.0
     if cfg.body is not None:  # the body alone's moment in place of its nose lift's (WBCM, datcom.f line 47689)
         t.part("Cma_body", cm_body)
     cm_alpha = cm_body - (k_sum * wb.exposed) * (wb.x_panels - ref.x_cg) / ref.c_ref

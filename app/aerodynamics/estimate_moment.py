@@ -11,9 +11,12 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 
+from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import carryover_centre, panels_centre
-from app.aerodynamics.body_lift import crossflow
+from app.aerodynamics.body_lift import body_slender, crossflow
+from app.aerodynamics.body_tail import body_camber
 from app.aerodynamics.buildup import PanelsOnBody, body_interference
+from app.aerodynamics.cambered_body import cambered_lift, linear_slopes
 from app.aerodynamics.charts import chart
 from app.aerodynamics.drag import double_delta_drag, leading_edge_radius, lift_drag, reynolds_at
 from app.aerodynamics.estimate_layout import Layout, Tables
@@ -62,15 +65,59 @@ def incidence_shift(cfg: Layout, panel: Panel, big_k: float, incidence: float) -
     return (1.0 - small / big_k) * incidence
 
 
+def body_linear(rd: NamelistReader, cfg: Layout) -> tuple[float, float, float]:
+    """The body's own linear terms in the wing-body: (C_Nα [1/rad] on S_ref, the centre of that lift [m], C_mα [1/rad]
+    on S_ref and c̄ about the moment centre). Of a body of revolution the body alone's slender-body terms (4.2.1.1,
+    4.2.2.1, ``body_lift.body_slender``), as Digital DATCOM's WBLIFT and WBCM add the body alone's lift and moment
+    (BODY(J+20), BODY(J+40), datcom.f lines 48009 and 47689); of a cambered one (``body_tail.body_camber``) the
+    potential terms of 4.2.1.2 (``cambered_body.linear_slopes``), the rest along α ``body_crossflow``'s; of a body
+    given by outlines the program's asymmetric-body routine does not take (METHOD 2, or ZU/ZL at fewer stations),
+    the nose's ahead of the exposed panels (4.2.1.1) and the straight body's moment, noted."""
+    body, ref = cfg.body, cfg.ref
+    if body is None:
+        return 0.0, ref.x_cg, 0.0
+    moment = body_slender(body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[1]
+    camber = body_camber(rd, body, ref) if _outlined(rd) else None
+    if camber is not None:
+        lift, moment = linear_slopes(camber, ref.s_ref, ref.c_ref)
+        rd.notes.append("the wing-body's body: its lift and moment along α by DATCOM 4.2.1.2's method for a body of "
+                        "arbitrary camber (Digital DATCOM's BODOPT), as WBLIFT and WBCM take the body alone's; its "
+                        "C_D0's share of its lift (C_D sin α) left out")
+    elif _outlined(rd):
+        rd.notes.append("the wing-body's lift with the nose's ahead of the exposed panels (4.2.1.1) in place of the "
+                        "body alone's: DATCOM's lift of this body given by its outlines is not written")
+        x_end = cfg.wing.exposed().x_apex
+        area_end = body.area_at(x_end)
+        lift = m.nose_lift_slope(cfg.k2k1, area_end, ref.s_ref)
+        return lift, x_end - body.volume_to(x_end) / area_end if area_end > 0 else x_end, moment
+    else:
+        lift = body_slender(body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[0]
+    return lift, ref.x_cg - moment * ref.c_ref / lift if lift > 0.0 else ref.x_cg, moment
+
+
+def _outlined(rd: NamelistReader) -> bool:
+    return rd.array("BODY", "ZU") is not None or rd.array("BODY", "ZL") is not None
+
+
 def body_crossflow(rd: NamelistReader, cfg: Layout, mach: float, alphas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(ΔC_L, ΔC_m) of the body's viscous cross-flow at each α [rad] (4.2.1.2, ``body_lift.crossflow``), which
-    Digital DATCOM's wing-body lift and moment take with the body alone's (BODY(J+20), BODY(J+40) in WBLIFT and WBCM,
-    datcom.f lines 48010 and 47695); zeros without a body, or for a body given by ZU/ZL (DATCOM's asymmetric-body
-    routine, not written)."""
+    """(ΔC_L, ΔC_m) of the body beyond its linear terms (``body_linear``) at each α [rad]: of a body of revolution
+    its viscous cross-flow's (4.2.1.2, ``body_lift.crossflow``), of a cambered body the rest of its 4.2.1.2 lift and
+    moment along α (its zero-lift angle and moment and its vortex term: ``cambered_body.cambered_lift``, its C_D0 left
+    out of the lift), as Digital DATCOM's wing-body lift and moment take the body alone's (BODY(J+20), BODY(J+40) in
+    WBLIFT and WBCM, datcom.f lines 48009 and 47689); zeros without a body or for an outlined body the asymmetric-body
+    routine does not take."""
     a = np.asarray(alphas, dtype=float)
-    if cfg.body is None or rd.array("BODY", "ZU") is not None or rd.array("BODY", "ZL") is not None:
+    body, ref = cfg.body, cfg.ref
+    if body is None:
         return np.zeros_like(a), np.zeros_like(a)
-    return crossflow(cfg.body, mach, a, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)
+    if not _outlined(rd):
+        return crossflow(body, mach, a, ref.s_ref, ref.c_ref, ref.x_cg)
+    camber = body_camber(rd, body, ref)
+    if camber is None:
+        return np.zeros_like(a), np.zeros_like(a)
+    lift, moment, _ = cambered_lift(camber, a, 0.0, ref.s_ref, ref.c_ref)
+    slopes = linear_slopes(camber, ref.s_ref, ref.c_ref)
+    return lift - slopes[0] * a, moment - slopes[1] * a
 
 
 Polar = Callable[[np.ndarray, np.ndarray], np.ndarray]  # the wing alone's C_D at its C_L and α [rad], on S_ref

@@ -85,3 +85,15 @@ def test_a_low_aspect_ratio_wings_maximum_lift_reads_datcoms_charts() -> None:
     assert chart("4.1.3.4-24A_dCLmax_low")(0.2, 0.0 * (c2 + 1.0)) == pytest.approx(-0.11)
     assert low_aspect_max_lift(aspect, 1.0, 0.0, 0.2, 0.0, 0.3) == pytest.approx(1.58 - 0.11)
     assert low_aspect_max_lift(aspect, 1.0, 0.0, 0.2, 0.0, 0.4) == pytest.approx(1.37 - 0.11)
+
+
+def test_a_cambered_bodys_lift_and_moment_in_the_wing_body_are_the_body_alones() -> None:
+    """The Citation's wing-body (its first case, the public print): a body given by ZU/ZL, whose lift and moment in
+    WBLIFT and WBCM are the asymmetric-body routine's (4.2.1.2, ``cambered_body``: a zero-lift moment of +0.029 at
+    the moment centre): C_m within 0.002 of DATCOM's and C_mα within 2 % over −2…8° (with the straight body's
+    slender-body terms C_m was 0.033 low and C_mα 26 % high), C_Lα within 3 %."""
+    text = (acc.PUBLIC / "Citation.out").read_text()
+    result = next(r for r in acc.compare_print(acc.PUBLIC_FAMILY, "Citation", text) if "FLAPS" in r.label)
+    for name, within in (("Cm", 0.002), ("Cm_alpha", 0.02), ("CL_alpha", 0.03)):
+        errors = [abs(p.error) for p in result.points if p.name == name]
+        assert errors and max(errors) <= within, (name, max(errors))
