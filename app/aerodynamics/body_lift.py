@@ -79,8 +79,10 @@ def body_slender(body: Body, k2k1: float, s_ref: float, c_ref: float, x_cg: floa
     parabola through it and its neighbours (through the first three at the nose, the last interval's at the base),
     S₀ and V₀ with the area linear between stations (π r² at each where the deck gives radii), as Digital DATCOM
     takes them (BODYRT lines 2416-2440 print −dS/dx as BD(175...); S₀ its table look-up of S at x₀, lines 2440-2441).
-    With ``program_moment`` (a wingless configuration: the body routine's own C_mα) V₀ − S₀ x₀ is the program's
-    numerical −∫ x dS/dx (``_first_moment``); without (a wing-body's body terms), that of the stations' outline."""
+    With ``program_moment`` (the body routine's own C_mα: a wingless configuration's, and the body alone's moment in
+    the wing-body's, WBCM's BODY(J+40), within 1 % of the generated wing-bodies' BODY(121)) V₀ − S₀ x₀ is the
+    program's numerical −∫ x dS/dx (``_first_moment``); without (the wing-body's other body terms), that of the
+    stations' outline (3.4 % low on wing-body-06)."""
     x0 = potential_end(body)
     areas = [body.area_at(x) for x in body.x]  # the program's S, linear between stations (π r² of the radii given)
     s0 = float(np.interp(x0, body.x, areas))

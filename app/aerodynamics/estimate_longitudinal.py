@@ -48,8 +48,8 @@ from app.aerodynamics.wing_lift import (
     panel_section,
 )
 
-AC_UNCERTAINTY = 0.03  # [c̄] the neutral point against DATCOM: 90th percentile 0.028 over the wing-body, wing-body-tail
-# and canard decks estimated (0.026, 0.035, 0.028 by family), h_n = −C_mα/C_Lα at the α nearest 0
+AC_UNCERTAINTY = 0.005  # [c̄] the neutral point against DATCOM: 90th percentile 0.003 over the wing, wing-body and
+# wing-body-tail decks estimated (0.001, 0.002, 0.005 by family; 0.009 the worst), h_n = −C_mα/C_Lα at the α nearest 0
 AC_UNCERTAINTY_CANARD = 0.01  # [c̄] a canard configuration's, since its vortices are taken per α with the main wing's
 # height and drag: 0.0086 at the 90th percentile of the canard decks estimated (0.012 the worst, canard-05 at M 0.57)
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
@@ -380,7 +380,7 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
         del t.values["Cm_alpha"]
         t.by_alpha.pop("Cm_alpha", None)
         del t.by_alpha["Cm"]
-        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {uncertainty:.0%} of the chord of the "
+        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {uncertainty:.1%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
                         "accuracy of the aerodynamic-centre estimate")
     return config, sections

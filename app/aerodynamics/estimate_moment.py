@@ -76,7 +76,7 @@ def body_linear(rd: NamelistReader, cfg: Layout) -> tuple[float, float, float]:
     body, ref = cfg.body, cfg.ref
     if body is None:
         return 0.0, ref.x_cg, 0.0
-    moment = body_slender(body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[1]
+    moment = body_slender(body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg, program_moment=True)[1]
     camber = body_camber(rd, body, ref) if _outlined(rd) else None
     if camber is not None:
         lift, moment = linear_slopes(camber, ref.s_ref, ref.c_ref)

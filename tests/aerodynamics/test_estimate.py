@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.reader import Refused
+from app.aerodynamics.result import Estimate
 from app.configurations.deck import parse_deck
 from tests.helpers.datcom import cases, printed
 from tests.helpers.decks import FIN, ex3
@@ -98,17 +99,21 @@ def test_without_a_tail_only_what_the_wing_body_methods_give() -> None:
     assert e.configuration == "WING-BODY"
     assert any("CL_alphadot and Cm_alphadot are not estimated" in n for n in e.notes)
     # example 3's wing-body has its moment centre close to its aerodynamic centre: DATCOM prints C_mα = -0.106
-    # against C_Lα = 3.59 per rad at α = 0, a margin of 3.0 % c̄, just outside the accuracy of the estimated centre
+    # against C_Lα = 3.59 per rad at α = 0, a margin of 3.0 % c̄, outside the accuracy of the estimated centre
     assert set(e.values) == {"CL_alpha", "CL_q", "Cm_q", "Cl_p", "CY_beta", "Cn_beta", "Cl_beta", "Cl_r", "CD", "CD_alpha",
                              "CL", "Cm", "Cm_alpha", "CY_p", "Cn_p", "Cn_r"}
     at_zero = e.alphas_deg.index(0.0)
     assert e.values["Cm_alpha"][0][at_zero] == pytest.approx(-0.106, rel=0.05)
     assert e.values["CL_alpha"][0][at_zero] == pytest.approx(3.59, rel=0.05)
-    # the cg 0.015 ft (2 % c̄) aft: inside that accuracy, and no C_mα is given
-    moved = {**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": namelists["SYNTHS"]["XCG"] + 0.015}}
-    near = estimate(moved, case.dim)
-    assert "Cm_alpha" not in near.values and "Cm" not in near.values
-    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 3%") for n in near.notes)
+    # the cg 0.022 ft (2.9 % c̄) aft: inside that accuracy (0.5 % c̄), and no C_mα is given; 0.015 ft (2 % c̄): given
+    def moved(dx: float) -> Estimate:
+        return estimate({**namelists, "SYNTHS": {**namelists["SYNTHS"], "XCG": namelists["SYNTHS"]["XCG"] + dx}},
+                        case.dim)
+
+    near, nearer = moved(0.015), moved(0.022)
+    assert "Cm_alpha" in near.values
+    assert "Cm_alpha" not in nearer.values and "Cm" not in nearer.values
+    assert any(n.startswith("Cm_alpha and Cm not given: the moment centre is within 0.5%") for n in nearer.notes)
 
 
 def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> None:
@@ -138,7 +143,7 @@ def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg:
         return estimate(nl, case.dim)
 
     a, b, c = at(x_cg), at(x_cg + dx), at(x_cg + 2.0 * dx)
-    # within 4 % c̄ of the neutral point C_mα is withheld (estimate_longitudinal.longitudinal_sections): no transfer to check there
+    # within 0.5 % c̄ of the neutral point C_mα is withheld (estimate_longitudinal.longitudinal_sections): nothing to check
     assume(all("Cm_alpha" in e.values for e in (a, b, c)))  # type: ignore[attr-defined]
     assert b.values["CL_alpha"] == a.values["CL_alpha"]  # type: ignore[attr-defined]
     cma = [e.values["Cm_alpha"][0][0] for e in (a, b, c)]  # type: ignore[attr-defined]

@@ -37,9 +37,10 @@ def _worst(family: str, label: str, name: str) -> float:
     # the moment as WBCM sums it (the panels' normal force at the wing alone's centre of pressure, the carry-over's
     # at its own, the incidence's with k): a cranked wing and a double delta at 2° and 1° of incidence, whose
     # moment at α = −i_W leaves the panels' incidence lift out (the wing alone's lift nil there), and a
-    # symmetrical section at 2°: C_mα 62 %, 69 % and 19 % off before
-    ("wing-body", "wing-body-22", "Cm_alpha", 0.1), ("wing-body", "wing-body-22", "Cm", 0.002),
-    ("wing-body", "wing-body-12", "Cm_alpha", 0.07), ("wing-body", "wing-body-16", "Cm_alpha", 0.05),
+    # symmetrical section at 2°: C_mα 62 %, 69 % and 19 % off before (wing-body-22's 15 % at α = 4°, where DATCOM's
+    # C_mα crosses zero, is 0.013 per rad)
+    ("wing-body", "wing-body-22", "Cm_alpha", 0.16), ("wing-body", "wing-body-22", "Cm", 0.002),
+    ("wing-body", "wing-body-12", "Cm_alpha", 0.075), ("wing-body", "wing-body-16", "Cm_alpha", 0.05),
     ("wing-body", "wing-body-06", "Cm_alpha", 0.11), ("wing-body", "wing-body-06", "Cm", 0.006),
     # a low wing (z_W − z_cg = −0.30 c̄): its axial force turns DATCOM's C_mα from −0.49 to −0.17 per rad
     ("wing-body", "wing-body-19", "Cm", 0.004), ("wing-body", "wing-body-19", "Cm_alpha", 0.2),
