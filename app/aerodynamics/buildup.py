@@ -23,6 +23,7 @@ from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import FinArm
+from app.aerodynamics.sections import datcom_zero_lift_angle, thickness
 from app.aerodynamics.vortex import twist
 
 
@@ -144,6 +145,24 @@ def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: 
         alpha += terms.zero_lift * theta
         moment += terms.moment * theta
     return ZeroLift(alpha, moment, theta)
+
+
+def mach_zero_lift(rd: NamelistReader, section: str, surface: str, panel: Panel, naca: Mapping[str, str],
+                   zero: float, incidence: str, mach: float) -> float:
+    """The angle of attack [rad] of a surface's zero lift at ``mach`` from ``zero``, its low-speed one (its section's
+    with its twist's shift, less its incidence: ``surface_zero_lift``): of a cambered section (a NACA card's whose
+    mean line lifts, or ``section`` CAMBER=.TRUE.) the section's and twist's part times (α0)_M/(α0)_M=0 of figure
+    4.1.3.1-5 at M cos Λ_c/4 and the section's t/c (``section`` TOVC, else the card's), as Digital DATCOM's CALCA0
+    takes it (B(49) = YAG1 A(134), datcom.f lines 2940-2976); else ``zero``."""
+    cambered = rd.raw(section, "CAMBER") is True or (
+        surface in naca and abs(datcom_zero_lift_angle(naca[surface]) or 0.0) > 0.0)
+    tovc = rd.raw(section, "TOVC")
+    t_c = tovc if isinstance(tovc, float) else (thickness(naca[surface]) or (None,))[0] if surface in naca else None
+    if not cambered or t_c is None:
+        return zero
+    i = math.radians(rd.number("SYNTHS", incidence, 0.0, why="DATCOM's default"))
+    ratio = chart("4.1.3.1-5_alpha0_mach")(100.0 * t_c, mach / math.sqrt(1.0 + panel.tan_sweep(0.25) ** 2))
+    return ratio * (zero + i) - i
 
 
 def fin_arms(parts: Mapping[str, float]) -> tuple[FinArm, ...]:

@@ -27,7 +27,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.body_tail import estimate_body_tail
-from app.aerodynamics.buildup import assemble
+from app.aerodynamics.buildup import assemble, mach_zero_lift
 from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lift_drag
 from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
@@ -170,6 +170,15 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
               partial(tail_alone_lift, rd, cfg, i, mach, naca))
 
 
+def _at_mach_zero_lift(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str]) -> Layout:
+    """The layout with the wing's and tail's zero lift at ``mach`` (a cambered section's moved by figure 4.1.3.1-5:
+    ``buildup.mach_zero_lift``)."""
+    zero_w = mach_zero_lift(rd, "WGSCHR", "W", cfg.wing, naca, cfg.zero_w, "ALIW", mach)
+    zero_h = cfg.zero_h if cfg.tail is None else mach_zero_lift(rd, "HTSCHR", "H", cfg.tail, naca, cfg.zero_h,
+                                                                 "ALIH", mach)
+    return replace(cfg, at_zero_w=cfg.at_zero_w._replace(alpha=zero_w), zero_h=zero_h)
+
+
 def _withhold_undefined_depths(rd: NamelistReader, cfg: Layout, t: Tables) -> None:
     """Withholds C_nβ where 5.2.3.1's chart took the body's depths (``K_N``) but $BODY gives ZU or ZL at fewer
     stations than the body has: its side area and its depths at l/4 and 3l/4 are then not defined (Digital DATCOM
@@ -212,7 +221,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     given = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
     t = Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))), linear=linear)
     for i, mach in enumerate(machs):
-        _at_mach(rd, cfg, i, mach, alphas_rad, naca, reynolds_per_m[i] if reynolds_per_m else None, t)
+        _at_mach(rd, _at_mach_zero_lift(rd, cfg, mach, naca), i, mach, alphas_rad, naca,
+                 reynolds_per_m[i] if reynolds_per_m else None, t)
     _withhold_undefined_depths(rd, cfg, t)
     config, sections = longitudinal_sections(rd, cfg, t)
     lateral_sections(rd, cfg, t, sections)
