@@ -142,9 +142,49 @@ def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: 
     theta = math.radians(rd.number(namelist, "TWISTA", 0.0, why="no twist"))
     if theta != 0.0:
         terms = twist(panel)
-        alpha += terms.zero_lift * theta
+        # the wing's zero lift shifted as the program reads its chart (only from 0.5° of twist, CALCA0 line 2879);
+        # a tail's by the lattice still (the chart's moves a canard's main wing's C_Lq away from DATCOM's: its
+        # local lift slope at the first α, canard-10, −4 % to −10 %)
+        chart_shift = twist_zero_lift(e.taper, e.aspect, math.degrees(math.atan(e.tan_sweep(0.25)))) \
+            if abs(math.degrees(theta)) >= 0.5 else 0.0
+        alpha += (chart_shift if namelist == "WGPLNF" else terms.zero_lift) * theta
         moment += terms.moment * theta
     return ZeroLift(alpha, moment, theta)
+
+
+_TWIST_TAPERS, _TWIST_ASPECTS = (0.0, 0.5, 1.0), (1.5, 3.5, 6.0, 10.0)  # CALCA0's TR and AR (datcom.f line 2828)
+
+
+def _bracket(x: float, points: tuple[float, ...]) -> tuple[int, float | None]:
+    """The program's bracket of ``x`` in ``points``: the index (1-based) of the first point above it and the fraction
+    from the one before, None where it takes the one point alone (within 0.02 of it, below the first, above the
+    last: CALCA0's NOINTP tests)."""
+    for k, p in enumerate(points, start=1):
+        if abs(x - p) < 2e-2:
+            return k, None
+        if x < p:
+            return k, None if k == 1 else (x - points[k - 2]) / (p - points[k - 2])
+    return len(points), None
+
+
+def twist_zero_lift(taper: float, aspect: float, sweep_deg: float) -> float:
+    """Δα0/θ of 4.1.3.1, the zero lift's shift per unit linear twist, of the exposed panels (taper, aspect ratio,
+    quarter-chord sweep [deg]) as Digital DATCOM's CALCA0 reads its chart (datcom.f lines 2879-2936; the table as
+    ``charts/4.1.3.1-twist_alpha0.csv``): each column linear in the sweep; at the taper ratio above (0, 0.5, 1) the
+    columns 3k + j − 1 and 3k + j (k the taper's index less one, j the aspect ratio's of 1.5, 3.5, 6, 10) linear in
+    the aspect ratio, then at the taper below the same with j held at 3 at most, and linear between the two tapers."""
+    column = chart("4.1.3.1-twist_alpha0")
+    t_index, t_frac = _bracket(taper, _TWIST_TAPERS)
+    a_index, a_frac = _bracket(aspect, _TWIST_ASPECTS)
+
+    def at(offset: int, j: int) -> float:
+        upper = column(float(offset + j), sweep_deg)
+        return upper if a_frac is None else column(float(offset + j - 1), sweep_deg) + a_frac * (
+            upper - column(float(offset + j - 1), sweep_deg))
+
+    high = at(3 * (t_index - 1), a_index)
+    return high if t_frac is None else at(3 * (t_index - 2), min(a_index, 3)) + t_frac * (
+        high - at(3 * (t_index - 2), min(a_index, 3)))
 
 
 def mach_zero_lift(rd: NamelistReader, section: str, surface: str, panel: Panel, naca: Mapping[str, str],
