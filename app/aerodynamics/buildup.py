@@ -18,7 +18,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
-from app.aerodynamics.charts import chart
+from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
@@ -148,7 +148,11 @@ def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: 
         chart_shift = twist_zero_lift(e.taper, e.aspect, math.degrees(math.atan(e.tan_sweep(0.25)))) \
             if abs(math.degrees(theta)) >= 0.5 else 0.0
         alpha += (chart_shift if namelist == "WGPLNF" else terms.zero_lift) * theta
-        moment += terms.moment * theta
+        # the zero-lift moment's, per degree, of the program's modified figure 4.1.4.1-5 at the exposed panels'
+        # aspect ratio, quarter-chord sweep and taper (CMALPH, datcom.f lines 4848-4853: C(4))
+        moment += chart("4.1.4.1-5_twist_cm0")(e.aspect, math.degrees(math.atan(e.tan_sweep(0.25))), e.taper,
+                                               below=(QUADRATIC, QUADRATIC, CLAMP),
+                                               above=(QUADRATIC, QUADRATIC, CLAMP)) * math.degrees(theta)
     return ZeroLift(alpha, moment, theta)
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from app.aerodynamics.buildup import twist_zero_lift
+from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
 from tests.helpers.datcom_accuracy import RUNS
 from tests.helpers.kept_runs import dump_blocks
 
@@ -23,3 +24,13 @@ def test_the_twist_chart_holds_its_ends_and_meets_its_points() -> None:
     assert twist_zero_lift(1.0, 10.0, -45.0) == pytest.approx(-0.469)
     assert twist_zero_lift(1.0, 10.0, 75.0) == pytest.approx(-0.425)
     assert twist_zero_lift(0.0, 1.5, 0.0) == pytest.approx(-0.400)
+
+
+def test_a_twisted_wings_zero_lift_moment_is_the_programs_chart() -> None:
+    """4.1.4.1's ΔC_m0/θ per degree of twist as CMALPH reads its modified figure 4.1.4.1-5 (TLIN3X at the exposed
+    aspect ratio A(7), quarter-chord sweep A(40) and taper A(27)): the Citation's C(4), −3.19164e-4."""
+    path = RUNS / "latstat" / "citation_total_dump.out"
+    a, c = dump_blocks(path, "A")[0], dump_blocks(path, "C")[0]
+    value = chart("4.1.4.1-5_twist_cm0")(a[7], a[40], a[27], below=(QUADRATIC, QUADRATIC, CLAMP),
+                                         above=(QUADRATIC, QUADRATIC, CLAMP))
+    assert value == pytest.approx(c[4], abs=2e-8)

@@ -45,6 +45,9 @@ def _worst(family: str, label: str, name: str) -> float:
     # a cambered 18 % section at M cos Λ_c/4 = 0.46: its zero lift −4.39° × 0.930 of figure 4.1.3.1-5 (DATCOM's
     # B(49) −4.086°, YAG1 = A(137) 0.930336 in its DUMP), C_L 0.037 high at Mach 0.49 with the low-speed angle
     ("wing-body", "wing-body-05", "CL", 0.012),
+    # 3.5° of washout: the zero lift's shift and the zero-lift moment's as the program reads its charts (C_L 0.013
+    # and C_m 0.007 high with the vortex lattice's)
+    ("wing-body", "wing-body-13", "CL", 0.003), ("wing-body", "wing-body-13", "Cm", 0.0015),
     # a low wing (z_W − z_cg = −0.30 c̄): its axial force turns DATCOM's C_mα from −0.49 to −0.17 per rad
     ("wing-body", "wing-body-19", "Cm", 0.004), ("wing-body", "wing-body-19", "Cm_alpha", 0.2),
     # a low-aspect-ratio wing and tail, the tail at −2° incidence behind a downwash of dε/dα 0.6-0.95
