@@ -18,10 +18,12 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
+from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import FinArm
+from app.aerodynamics.sections import datcom_zero_lift_angle, thickness
 from app.aerodynamics.vortex import twist
 
 
@@ -67,6 +69,17 @@ class PanelsOnBody(NamedTuple):
     k_body: float
     exposed: float
     x_panels: float = 0.0
+
+
+def body_interference(tau: float) -> tuple[float, float]:
+    """(K_W(B), K_B(W)) of 4.3.1.2 at d/b = ``tau`` as Digital DATCOM's WBLIFT reads them, figures 4.3.1.2-10A and
+    -10B (its tables, datcom.f lines 47903-47910 and 47963-47970) up to d/b = 0.8; beyond, where the program takes
+    the wing along the whole body (figure 4.3.1.2-12C), slender-body theory's (``methods.interference``)."""
+    if tau <= 0.0:
+        return 1.0, 0.0
+    if tau > 0.8:
+        return m.interference(tau)
+    return chart("4.3.1.2-10A_KWB")(tau), chart("4.3.1.2-10B_KBW")(tau)
 
 
 def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_body: bool,
@@ -129,9 +142,71 @@ def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: 
     theta = math.radians(rd.number(namelist, "TWISTA", 0.0, why="no twist"))
     if theta != 0.0:
         terms = twist(panel)
-        alpha += terms.zero_lift * theta
-        moment += terms.moment * theta
+        # the wing's zero lift shifted as the program reads its chart (only from 0.5° of twist, CALCA0 line 2879);
+        # a tail's by the lattice still (the chart's moves a canard's main wing's C_Lq away from DATCOM's: its
+        # local lift slope at the first α, canard-10, −4 % to −10 %)
+        chart_shift = twist_zero_lift(e.taper, e.aspect, math.degrees(math.atan(e.tan_sweep(0.25)))) \
+            if abs(math.degrees(theta)) >= 0.5 else 0.0
+        alpha += (chart_shift if namelist == "WGPLNF" else terms.zero_lift) * theta
+        # the zero-lift moment's, per degree, of the program's modified figure 4.1.4.1-5 at the exposed panels'
+        # aspect ratio, quarter-chord sweep and taper (CMALPH, datcom.f lines 4848-4853: C(4))
+        moment += chart("4.1.4.1-5_twist_cm0")(e.aspect, math.degrees(math.atan(e.tan_sweep(0.25))), e.taper,
+                                               below=(QUADRATIC, QUADRATIC, CLAMP),
+                                               above=(QUADRATIC, QUADRATIC, CLAMP)) * math.degrees(theta)
     return ZeroLift(alpha, moment, theta)
+
+
+_TWIST_TAPERS, _TWIST_ASPECTS = (0.0, 0.5, 1.0), (1.5, 3.5, 6.0, 10.0)  # CALCA0's TR and AR (datcom.f line 2828)
+
+
+def _bracket(x: float, points: tuple[float, ...]) -> tuple[int, float | None]:
+    """The program's bracket of ``x`` in ``points``: the index (1-based) of the first point above it and the fraction
+    from the one before, None where it takes the one point alone (within 0.02 of it, below the first, above the
+    last: CALCA0's NOINTP tests)."""
+    for k, p in enumerate(points, start=1):
+        if abs(x - p) < 2e-2:
+            return k, None
+        if x < p:
+            return k, None if k == 1 else (x - points[k - 2]) / (p - points[k - 2])
+    return len(points), None
+
+
+def twist_zero_lift(taper: float, aspect: float, sweep_deg: float) -> float:
+    """Δα0/θ of 4.1.3.1, the zero lift's shift per unit linear twist, of the exposed panels (taper, aspect ratio,
+    quarter-chord sweep [deg]) as Digital DATCOM's CALCA0 reads its chart (datcom.f lines 2879-2936; the table as
+    ``charts/4.1.3.1-twist_alpha0.csv``): each column linear in the sweep; at the taper ratio above (0, 0.5, 1) the
+    columns 3k + j − 1 and 3k + j (k the taper's index less one, j the aspect ratio's of 1.5, 3.5, 6, 10) linear in
+    the aspect ratio, then at the taper below the same with j held at 3 at most, and linear between the two tapers."""
+    column = chart("4.1.3.1-twist_alpha0")
+    t_index, t_frac = _bracket(taper, _TWIST_TAPERS)
+    a_index, a_frac = _bracket(aspect, _TWIST_ASPECTS)
+
+    def at(offset: int, j: int) -> float:
+        upper = column(float(offset + j), sweep_deg)
+        return upper if a_frac is None else column(float(offset + j - 1), sweep_deg) + a_frac * (
+            upper - column(float(offset + j - 1), sweep_deg))
+
+    high = at(3 * (t_index - 1), a_index)
+    return high if t_frac is None else at(3 * (t_index - 2), min(a_index, 3)) + t_frac * (
+        high - at(3 * (t_index - 2), min(a_index, 3)))
+
+
+def mach_zero_lift(rd: NamelistReader, section: str, surface: str, panel: Panel, naca: Mapping[str, str],
+                   zero: float, incidence: str, mach: float) -> float:
+    """The angle of attack [rad] of a surface's zero lift at ``mach`` from ``zero``, its low-speed one (its section's
+    with its twist's shift, less its incidence: ``surface_zero_lift``): of a cambered section (a NACA card's whose
+    mean line lifts, or ``section`` CAMBER=.TRUE.) the section's and twist's part times (α0)_M/(α0)_M=0 of figure
+    4.1.3.1-5 at M cos Λ_c/4 and the section's t/c (``section`` TOVC, else the card's), as Digital DATCOM's CALCA0
+    takes it (B(49) = YAG1 A(134), datcom.f lines 2940-2976); else ``zero``."""
+    cambered = rd.raw(section, "CAMBER") is True or (
+        surface in naca and abs(datcom_zero_lift_angle(naca[surface]) or 0.0) > 0.0)
+    tovc = rd.raw(section, "TOVC")
+    t_c = tovc if isinstance(tovc, float) else (thickness(naca[surface]) or (None,))[0] if surface in naca else None
+    if not cambered or t_c is None:
+        return zero
+    i = math.radians(rd.number("SYNTHS", incidence, 0.0, why="DATCOM's default"))
+    ratio = chart("4.1.3.1-5_alpha0_mach")(100.0 * t_c, mach / math.sqrt(1.0 + panel.tan_sweep(0.25) ** 2))
+    return ratio * (zero + i) - i
 
 
 def fin_arms(parts: Mapping[str, float]) -> tuple[FinArm, ...]:

@@ -25,8 +25,8 @@ from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_lateral import tail_alone_lift
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables, TailLift
 from app.aerodynamics.estimate_lift import Along, downwash_stall_deg, linear_lift, wing_lift_along_alpha
-from app.aerodynamics.estimate_moment import Polar, incidence_shift, wing_body_moment_at
-from app.aerodynamics.lateral import Surface, body_slender
+from app.aerodynamics.estimate_moment import Polar, body_linear, incidence_shift, wing_body_moment_at
+from app.aerodynamics.lateral import Surface
 from app.aerodynamics.pitch import (
     TailTerms,
     body_pitch,
@@ -47,8 +47,8 @@ from app.aerodynamics.wing_lift import (
     panel_section,
 )
 
-AC_UNCERTAINTY = 0.03  # [c̄] the neutral point against DATCOM: 90th percentile 0.028 over the wing-body, wing-body-tail
-# and canard decks estimated (0.026, 0.035, 0.028 by family), h_n = −C_mα/C_Lα at the α nearest 0
+AC_UNCERTAINTY = 0.005  # [c̄] the neutral point against DATCOM: 90th percentile 0.003 over the wing, wing-body and
+# wing-body-tail decks estimated (0.001, 0.002, 0.005 by family; 0.009 the worst), h_n = −C_mα/C_Lα at the α nearest 0
 AC_UNCERTAINTY_CANARD = 0.01  # [c̄] a canard configuration's, since its vortices are taken per α with the main wing's
 # height and drag: 0.0086 at the 90th percentile of the canard decks estimated (0.012 the worst, canard-05 at M 0.57)
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
@@ -62,7 +62,7 @@ DOWNWASH_PLACE_NOTE = ("; l2 and h_H in the wing's chord plane with the surfaces
 
 
 class WingBody(NamedTuple):
-    """The wing-body at one Mach: its panels on the body with the nose's lift (``panels``), its longitudinal
+    """The wing-body at one Mach: its panels on the body with the body's own lift (``panels``), its longitudinal
     derivatives without the tail's (``derivatives``, 1/rad) and its lift along α (``along``: None where linear)."""
 
     panels: PanelsOnBody
@@ -72,11 +72,12 @@ class WingBody(NamedTuple):
 
 def wing_body_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: tuple[float, ...],
                  naca: Mapping[str, str], t: Tables) -> WingBody:
-    """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the nose ahead of them (4.1.3.2,
-    4.3.1.2, 4.2.1.1), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
+    """The wing-body at the ``i``-th Mach ``mach``: its panels on the body with the body's own lift (4.1.3.2,
+    4.3.1.2, 4.2.1.1: ``_wing_body``), their pitch-rate terms and the body's (7.3.1.1, 7.3.1.3) and its lift along α (4.1.3.3,
     4.1.3.4 where the section is known), the intermediate quantities into ``t``."""
-    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i)
-    d = _wing_body_pitch(cfg, i, mach, wb, t)
+    body = body_linear(rd, cfg)
+    wb = _wing_body(cfg, mach, cfg.wing_slopes[i], i, body[:2])
+    d = _wing_body_pitch(cfg, i, mach, wb, t, body[2])
     return WingBody(wb, d, wing_lift_along_alpha(rd, cfg, i, mach, wb, alphas_rad, naca, t))
 
 
@@ -154,21 +155,19 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
     return tail_lateral
 
 
-def _wing_body(cfg: Layout, mach: float, slope: float, i: int) -> PanelsOnBody:
-    """The wing's panels on the body with the nose ahead of them (4.2.1.1)."""
+def _wing_body(cfg: Layout, mach: float, slope: float, i: int, body: tuple[float, float]) -> PanelsOnBody:
+    """The wing's panels on the body with the body's own lift ``body`` (its C_Nα [1/rad] and the centre of that lift
+    [m]: ``estimate_moment.body_linear``), as Digital DATCOM's WBLIFT adds the body alone's lift."""
     panels = panels_on_body(cfg.wing, slope, mach, cfg.ref.s_ref, cfg.body is not None, cfg.centres[0][i],
                             cfg.arcl[0])
     if cfg.body is None:
         return panels
-    x_nose_end = cfg.wing.exposed().x_apex
-    area_end = cfg.body.area_at(x_nose_end)
-    nose = m.nose_lift_slope(cfg.k2k1, area_end, cfg.ref.s_ref)
-    x_nose = x_nose_end - cfg.body.volume_to(x_nose_end) / area_end if area_end > 0 else x_nose_end
-    total = panels.lift + nose
-    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + nose * x_nose) / total)
+    total = panels.lift + body[0]
+    return panels._replace(lift=total, x_ac=(panels.lift * panels.x_ac + body[0] * body[1]) / total)
 
 
-def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables) -> dict[str, float]:
+def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tables,
+                     cm_body: float = 0.0) -> dict[str, float]:
     """The wing-body's C_Lα, C_mα (4.3.1.2, 4.2.1.1), C_Lq and C_mq (7.3.1.1, 7.3.1.3) at one Mach: the exposed
     panels' C_Lq (7.1.1.1) and C_mq (7.1.1.2's equation, ``methods.wing_pitch_damping``) about the moment centre
     on their own area and chord, times K_W(B) + K_B(W) and referred to S and c̄, plus the body's (7.2.1.1,
@@ -200,7 +199,6 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
         cl_q += cl_q_b
         cm_q += cm_q_b
     ref = cfg.ref
-    cm_body = body_slender(cfg.body, cfg.k2k1, ref.s_ref, ref.c_ref, ref.x_cg)[1] if cfg.body is not None else 0.0
     if cfg.body is not None:  # the body alone's moment in place of its nose lift's (WBCM, datcom.f line 47689)
         t.part("Cma_body", cm_body)
     cm_alpha = cm_body - (k_sum * wb.exposed) * (wb.x_panels - ref.x_cg) / ref.c_ref
@@ -369,7 +367,7 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
         del t.values["Cm_alpha"]
         t.by_alpha.pop("Cm_alpha", None)
         del t.by_alpha["Cm"]
-        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {uncertainty:.0%} of the chord of the "
+        rd.notes.append(f"Cm_alpha and Cm not given: the moment centre is within {uncertainty:.1%} of the chord of the "
                         f"estimated neutral point (static margin {min(margins, key=abs):+.3f} c̄), inside the "
                         "accuracy of the aerodynamic-centre estimate")
     return config, sections
