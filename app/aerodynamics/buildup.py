@@ -82,6 +82,14 @@ def body_interference(tau: float) -> tuple[float, float]:
     return chart("4.3.1.2-10A_KWB")(tau), chart("4.3.1.2-10B_KBW")(tau)
 
 
+def rate_interference(panel: Panel, on_body: bool) -> float:
+    """K_W(B) + K_B(W) of ``panel`` as Digital DATCOM's pitch-rate terms take them: its WBLIFT's WB(2) + WB(3)
+    (figure 4.3.1.2-10, ``body_interference``) in the wing-body's (DNPAWB, datcom.f lines 7684-7685, 7726-7727), its
+    WBT(1) + WBT(2) in the tail's 7.4.1.x terms (DNPWBT, lines 7806-7814); 1 off a body. The lift's
+    ``panels_on_body`` keeps slender-body theory's closed form (``methods.interference``), within 2 % of it."""
+    return sum(body_interference(panel.body_semiwidth / panel.semispan)) if on_body else 1.0
+
+
 def panels_on_body(panel: Panel, slope: float, mach: float, s_ref: float, on_body: bool,
                    section_ac: float | None = None, arcl: float = ARCL_DEFAULT) -> PanelsOnBody:
     """The exposed panels of ``panel`` (section slope ``slope`` [1/rad], aerodynamic centre ``section_ac`` [x/c]

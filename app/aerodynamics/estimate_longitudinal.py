@@ -19,7 +19,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import damping_centre, panels_centre
-from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body
+from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body, rate_interference
 from app.aerodynamics.canard import canard_vortex
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_lateral import tail_alone_lift
@@ -184,13 +184,14 @@ def _wing_body_pitch(cfg: Layout, i: int, mach: float, wb: PanelsOnBody, t: Tabl
     x_w = panels_centre(cfg.wing, mach, cfg.wing_slopes[i], cfg.centres[0][i], cfg.arcl[0])
     x_bar = (x_w - cfg.ref.x_cg) / e.mac
     k_sum = wb.k_panels + wb.k_body
-    cl_q = k_sum * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.ref.c_ref
+    k_rate = rate_interference(cfg.wing, cfg.body is not None)  # DNPAWB's WB(2) + WB(3)
+    cl_q = k_rate * m.wing_pitch_rate_lift(wb.exposed, x_bar) * e.mac / cfg.ref.c_ref
     x_0 = (damping_centre(cfg.wing, cfg.wing_slopes[i], cfg.arcl[0]) - cfg.ref.x_cg) / e.mac
     cm_q_w = m.wing_pitch_damping(cfg.damping_slope or cfg.wing_slopes[i] * m.prandtl_glauert_beta(mach), e.aspect,
                                   math.atan(e.panel_tan_sweeps(0.25)[0]), x_0, mach) \
         * e.area / cfg.ref.s_ref * (e.mac / cfg.ref.c_ref) ** 2
     t.part("Cmq_W_exposed", cm_q_w)
-    cm_q = k_sum * cm_q_w
+    cm_q = k_rate * cm_q_w
     if cfg.body is not None:
         cl_q_b, cm_q_b = body_pitch(cfg.body, cfg.body_length, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg,
                                     slopes=cfg.body_slopes)[:2]
@@ -279,15 +280,20 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
         t.part("canard_dCLa", vortices[at_zero].lift_increment)
         flow = _vortex_downwash(cfg.schedule, tuple(v.downwash for v in vortices), cfg.zero_w, flow.q_ratio)
     own = tail_rate_slope(tail, mach, cfg.tail_slopes[i], cfg.zero_h, *section, cfg.schedule, cfg.ref.s_ref, cfg.arcl[1])
-    rate = None if own is None else (ht.k_panels + ht.k_body) * own
+    # the 7.4.1.x terms (DNPWBT, datcom.f lines 7806-7814) and WBTAIL's first α (its WBT(3) + WBT(4)) take
+    # K_H(B) + K_B(H) of figure 4.3.1.2-10 (WBT(1), WBT(2): lines 48152-48155)
+    k_rate = rate_interference(tail, cfg.body is not None)
+    rate = None if own is None else k_rate * own
+    t.part("K_H_rate", k_rate)
     if rate is not None:
         t.part("CLa_H_rate", rate)
+    rate_terms = k_rate * (ht.exposed if own is None else own)
     incidence = math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default"))
     zero_h = cfg.zero_h + incidence_shift(cfg, tail, ht.k_panels + ht.k_body, incidence)
     curve = tail_lift_curve(rd, cfg, tail, i, mach, ht, zero_h, incidence, naca)
     behind = not cfg.canard  # its arm and height turned through α − ε (WBTAIL's ALPA)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve,
-                       rate_slope=rate, rate_q=flow.q_ratio[0], downwash_axes=behind)
+                       rate_slope=rate_terms, rate_q=flow.q_ratio[0], downwash_axes=behind)
     t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own))
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
@@ -304,7 +310,7 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
                  ("deps_dalpha", sum(terms.gradient) / len(terms.gradient))):
         t.parts[k].append(v)
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
-    full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate, rate_q=flow.q_ratio[0],
+    full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate_terms, rate_q=flow.q_ratio[0],
                       downwash_axes=behind)
     if rate is not None:  # at the first α WBTAIL's C_Lα and C_mα take the tail's CLAH(1) (lines 37903-37933,
         # 38016-38029), its own local slope there, as the 7.4.1.x terms do; the local slopes after it

@@ -105,9 +105,11 @@ def test_low_aspect_ratio_maximum_lift_against_datcom() -> None:
 @pytest.mark.parametrize("name", ["wbt08_dump", "wbt11_dump"])
 def test_tail_rate_slope_against_datcom(name: str) -> None:
     """The tail's slope in the 7.4.1.x terms, DNPWBT's HT(101) (the tail alone's C_Lα DATCOM prints at its first
-    α: the slope of its nonlinear lift there, 8-21 % above its 4.1.3.2 slope), times K_H(B) + K_B(H), within 0.5 %."""
+    α: the slope of its nonlinear lift there, 8-21 % above its 4.1.3.2 slope), times K_H(B) + K_B(H) of figure
+    4.3.1.2-10 (DNPWBT's WBT(1) + WBT(2)), within 0.5 %; that K within 2 % of the closed form's."""
     d, e = _dump(name), _estimate(name)
-    k = e["K_H(B)"][0] + e["K_B(H)"][0]
+    k = e["K_H_rate"][0]
+    assert k == pytest.approx(e["K_H(B)"][0] + e["K_B(H)"][0], rel=0.02)
     assert e["CLa_H_rate"][0] / k == pytest.approx(d[("HT", 101)] * RAD, rel=5e-3)
     assert e["CLa_H_rate"][0] > 1.08 * e["CLa_H"][0]
 
