@@ -197,8 +197,8 @@ def test_estimate_a_deck_in_the_ingest_view_then_estimate_again_from_the_curves_
     est = pg.page.evaluate("document.getElementById('c-plot').data.find(t => t.name.includes('(estimated)')).x")
     assert est == [-4, -2, 0, 2, 4, 6, 8]
     pg.shot("curves-estimate")
-    # the Seneca II's deck (kept with its DATCOM import) has propeller power: estimated without the longitudinal
-    # statics power changes, and the view says why
+    # the Seneca II's deck (kept with its DATCOM import) has propeller power: its longitudinal statics estimated
+    # with DATCOM's power increments (4.6), and the view says so
     pg.page.goto(f"{live}/?view=curves&configuration=seneca-ii&coefficient=Cm_alpha")
     pg.wait("curvesDrawn", 1)
     assert pg.page.is_visible("#c-estimate")
@@ -206,8 +206,8 @@ def test_estimate_a_deck_in_the_ingest_view_then_estimate_again_from_the_curves_
     pg.wait("estimated", 1)
     status = pg.page.inner_text("#c-estimate-status")
     estimated = status.split(" at Mach")[0].removeprefix("committed: ").split(", ")
-    assert status.startswith("committed: ") and "CY_beta" in estimated and "Cm_alpha" not in estimated, status
-    assert "$PROPWR" in status and "propeller power effects (DATCOM 4.6) are not implemented" in status
+    assert status.startswith("committed: ") and "CY_beta" in estimated and "Cm_alpha" in estimated, status
+    assert "propeller power included in CL, Cm, CL_alpha, Cm_alpha" in status, status
     pg.wait("curvesDrawn", 2)  # the curves drawn again with the estimate
     # a configuration without geometry is not offered the action
     pg.page.select_option("#c-configuration", "btt-missile")
