@@ -258,6 +258,9 @@ class PowerIncrement:
 
 
 _POWER_SUMS = ("CL", "Cm", "CL_alpha", "Cm_alpha")
+POWER_OFF_PRINT = ("CL_alpha and Cm_alpha are the slopes of the powered CL and Cm; Digital DATCOM prints its power-off "
+                   "slopes beside its powered coefficients (HEADR adds the power increments to CD, CL, Cm only, "
+                   "datcom.f lines 11654-11662), so its printed CLA and CMA compare with this deck's without power")
 
 
 def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], ...]],
@@ -266,6 +269,7 @@ def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], 
     where it is not estimated (``POWERED``; with jet power, which DATCOM gives no drag, the drag polar stays:
     ``JET_UNCHANGED``), noting it."""
     if power is not None:
+        rd.notes.append(POWER_OFF_PRINT)
         for k, sums in zip(_POWER_SUMS, zip(*((p.cl, p.cm, p.cl_alpha, p.cm_alpha) for p in power), strict=True),
                            strict=True):
             if k in table:

@@ -118,3 +118,26 @@ def test_a_coefficient_is_compared_with_the_interval_its_print_stands_for() -> N
     assert acc.point_error("CD", 0.0060, 0.005) == pytest.approx(0.10)
     assert acc.point_error("Cm", 0.0101, 0.0100) == pytest.approx(0.00005)
     assert acc.point_error("CL_alpha", 4.4, 4.0) == pytest.approx(0.10)
+
+
+def test_a_powered_prints_slopes_are_its_power_off_ones() -> None:
+    """Digital DATCOM adds the power increments to its printed coefficients only (HEADR, datcom.f lines
+    11654-11662). On the Citation II (jet power, inlets ahead of the centre of gravity) the printed C_m matches the
+    powered estimate (within 0.002; unpowered it is 0.01 off or more at some α), but the printed C_mα matches the unpowered
+    estimate's slope (within 2 %) and not the powered one's (10 % or more off at −2°): the accuracy compares the
+    slopes power-off (``acc.POWER_OFF_SLOPES``)."""
+    text = (acc.PUBLIC / "Citation_simple.out").read_text()
+    result = acc.compare_print(acc.PUBLIC_FAMILY, "Citation_simple", text)[0]
+    points = {(p.name, p.alpha_deg): p for p in result.points}
+    assert all(abs(p.error) < 0.02 for (n, _), p in points.items() if n == "Cm_alpha")
+    assert all(abs(p.error) < 0.002 for (n, _), p in points.items() if n == "Cm")
+    case = parse_deck(deck_from_output(text) or "").cases[0]
+    powered = acc.estimate(case.namelists, case.dim, machs=(0.4,), naca={c.surface: c.designation for c in case.naca},
+                           reynolds_per_m=acc.isa_reynolds(0.0, (0.4,)))
+    unpowered = acc.estimate({k: v for k, v in case.namelists.items() if k != "JETPWR"}, case.dim, machs=(0.4,),
+                             naca={c.surface: c.designation for c in case.naca},
+                             reynolds_per_m=acc.isa_reynolds(0.0, (0.4,)))
+    at = powered.alphas_deg.index(-2.0)
+    assert abs(powered.values["Cm_alpha"][0][at] / points["Cm_alpha", -2.0].datcom - 1.0) > 0.10
+    assert max(abs(unpowered.values["Cm"][0][powered.alphas_deg.index(a)] - p.datcom)
+               for (n, a), p in points.items() if n == "Cm") > 0.01

@@ -44,6 +44,12 @@ COEFFICIENTS = frozenset({"CD", "CL", "Cm"})  # not per degree in DATCOM's print
 # E format to four digits). A printed C_D of 0.005 stands for any value in [0.0045, 0.0055): a point's error is its
 # distance to that interval, not to its middle, which at C_D = 0.005 alone would be up to 10 %.
 PRINTED_HALF_UNIT = {"CD": 0.0005, "CL": 0.0005, "Cm": 0.00005}
+# Digital DATCOM adds a powered configuration's power increments (4.6) to its printed C_D, C_L, C_m, C_N and C_A
+# only (HEADR, datcom.f lines 11654-11662): the C_Lα and C_mα it prints beside them are the power-off slopes. The
+# estimate's own slopes are those of its powered C_L and C_m; these two are compared with the estimate of the same
+# deck without its power namelists.
+POWER_OFF_SLOPES = frozenset({"CL_alpha", "Cm_alpha"})
+POWER_NAMELISTS = frozenset({"JETPWR", "PROPWR"})
 ABSOLUTE = frozenset({"CL", "Cm"})  # compared by their difference
 EITHER = frozenset({"CY_p", "Cn_p"})  # 30 % or 0.01 per rad
 EITHER_FLOOR = 0.01  # [1/rad]
@@ -177,16 +183,19 @@ def _altitudes(case: Case, printed: list[datcom.Block]) -> tuple[float | None, .
     return tuple(sorted({a for a in alts if a is not None}))
 
 
-def _points(want: list[tuple[str, float, float, float]], e: Estimate) -> tuple[list[Point], set[str]]:
-    """DATCOM's points (name, Mach, α, value) set against the estimate ``e``: the points and the misses."""
+def _points(want: list[tuple[str, float, float, float]], e: Estimate,
+            unpowered: Estimate | None = None) -> tuple[list[Point], set[str]]:
+    """DATCOM's points (name, Mach, α, value) set against the estimate ``e``: the points and the misses; a powered
+    case's printed slopes against ``unpowered`` (``POWER_OFF_SLOPES``)."""
     points, misses = [], set()
     for name, mach, a, v in want:
+        src = unpowered if unpowered is not None and name in POWER_OFF_SLOPES else e
         at = [i for i, m in enumerate(e.machs) if abs(m - mach) < 5e-4]
-        if name not in e.values or not at or a not in e.alphas_deg:
+        if name not in src.values or not at or a not in src.alphas_deg:
             misses.add(name)
             points.append(Point(name, mach, a, v, None, math.inf))
             continue
-        ours = e.values[name][at[0]][e.alphas_deg.index(a)]
+        ours = src.values[name][at[0]][src.alphas_deg.index(a)]
         err = point_error(name, ours, v)
         if err is not None:
             points.append(Point(name, mach, a, v, ours, err))
@@ -205,6 +214,16 @@ def _wanted(printed: list[datcom.Block]) -> list[tuple[float | None, str, float,
                 if v is not None and ALPHA_RANGE[0] <= a <= ALPHA_RANGE[1]:
                     want.append((b.condition.altitude, name, b.condition.mach, a, v * per))
     return want
+
+
+def _unpowered(case: Case, machs: tuple[float, ...], rn: tuple[float, ...] | None) -> Estimate | None:
+    """The estimate of a powered case ($JETPWR, $PROPWR) without its power namelists, for the slopes DATCOM prints
+    power-off (``POWER_OFF_SLOPES``); None for a case without power."""
+    if not POWER_NAMELISTS & set(case.namelists):
+        return None
+    namelists = {k: v for k, v in case.namelists.items() if k not in POWER_NAMELISTS}
+    return estimate(namelists, case.dim, machs=machs or None, naca={c.surface: c.designation for c in case.naca},
+                    reynolds_per_m=rn)
 
 
 def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]) -> CaseResult:
@@ -233,7 +252,7 @@ def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]
         except Refused as exc:
             miss = tuple(Point(n, m, a, v, None, math.inf) for _, n, m, a, v in want)
             return CaseResult(family, label, "-", machs, miss, refused=str(exc))
-        got, missed = _points(mine, e)
+        got, missed = _points(mine, e, _unpowered(case, machs, rn))
         points += got
         misses |= missed
     return CaseResult(family, label, e.configuration, e.machs, tuple(points), misses=tuple(sorted(misses)))
