@@ -30,7 +30,7 @@ from app.aerodynamics.buildup import (
     reference,
     surface_zero_lift,
 )
-from app.aerodynamics.cambered_body import CamberedBody, cambered_body, cambered_lift, linear_slopes, planform_slopes
+from app.aerodynamics.cambered_body import CamberedBody, cambered_lift, deck_camber, linear_slopes, planform_slopes
 from app.aerodynamics.drag import zero_lift_drag
 from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import body_pitch
@@ -104,20 +104,11 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
 
 
 def _camber(rd: NamelistReader, body: Body, ref: Reference) -> CamberedBody | None:
-    """A body alone's 4.2.1.2 terms of its camber and planform (``cambered_body``) where the deck gives ZU and ZL at
-    every station and METHOD 1 (its default: Digital DATCOM's BODOPT); else None (the body of revolution)."""
-    upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
-    method = rd.array("BODY", "METHOD")
-    n = len(body.x)
-    if upper is None or lower is None or (method and method[0] > 1.5):
-        return None
-    if len(upper) < n or len(lower) < n:
-        rd.notes.append(f"$BODY ZU/ZL at fewer than its {n} stations: the body taken as the straight one of its "
-                        "cross-sections")
-        return None
-    if CAMBER_NOT_USED in rd.notes:
+    """A body alone's 4.2.1.2 terms of its camber and planform (``cambered_body.deck_camber``); its camber used."""
+    camber = deck_camber(rd, body, ref.x_cg, ref.s_ref, ref.c_ref)
+    if camber is not None and CAMBER_NOT_USED in rd.notes:
         rd.notes.remove(CAMBER_NOT_USED)
-    return cambered_body(body, upper[:n], lower[:n], ref.x_cg, ref.s_ref, ref.c_ref)
+    return camber
 
 
 @dataclass

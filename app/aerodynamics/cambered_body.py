@@ -32,6 +32,7 @@ import numpy as np
 
 from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
 from app.aerodynamics.planform import Body
+from app.aerodynamics.reader import NamelistReader
 
 STEPS = 20  # the program's equally spaced points along the body
 
@@ -132,17 +133,46 @@ def planform_slopes(body: Body, x_m: float, s_ref: float, c_ref: float) -> tuple
     return scale, scale * body.length / c_ref * ((x_m - body.x[0]) / body.length - _potential_centre(body))
 
 
+def deck_camber(rd: NamelistReader, body: Body, x_m: float, s_ref: float, c_ref: float) -> CamberedBody | None:
+    """The deck's body's terms of 4.2.1.2 (``cambered_body``) where it gives ZU and ZL at every station and METHOD 1
+    (its default: Digital DATCOM's BODOPT); else None (the body of revolution, noted where the outlines fall short)."""
+    upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
+    method = rd.array("BODY", "METHOD")
+    n = len(body.x)
+    if upper is None or lower is None or (method and method[0] > 1.5):
+        return None
+    if len(upper) < n or len(lower) < n:
+        rd.notes.append(f"$BODY ZU/ZL at fewer than its {n} stations: the body taken as the straight one of its "
+                        "cross-sections")
+        return None
+    return cambered_body(body, upper[:n], lower[:n], x_m, s_ref, c_ref)
+
+
+def _normal_force(cb: CamberedBody, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The potential and vortex terms of C_N at each α [rad] (the module's equations), per S_p/S."""
+    shifted = a - cb.alpha_zero
+    return (cb.k_p * np.sin(shifted) * np.cos(shifted),
+            np.where(a > cb.alpha_vortex, cb.k_v * np.sin(a - cb.alpha_vortex) ** 2, 0.0))
+
+
+def lift_drag(cb: CamberedBody, alphas: Sequence[float] | np.ndarray, s_ref: float) -> np.ndarray:
+    """The body's drag due to lift C_N sin(α − α₀) at each α [rad] on ``s_ref``: the program's body C_D less its C_D0
+    (BODOPT's BD(J+214), datcom.f line 2151), which its wing-body's C_D adds (WBDRAG, line 47871)."""
+    a = np.asarray(alphas, dtype=float)
+    potential, vortex = _normal_force(cb, a)
+    out: np.ndarray = (potential + vortex) * cb.planform / s_ref * np.sin(a - cb.alpha_zero)
+    return out
+
+
 def cambered_lift(cb: CamberedBody, alphas: Sequence[float] | np.ndarray, cd0: float, s_ref: float,
                   c_ref: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(C_L, C_m, C_D) at each α [rad] (the module's equations), C_D0 ``cd0`` on ``s_ref`` in the program's drag and
     lift."""
     a = np.asarray(alphas, dtype=float)
-    shifted = a - cb.alpha_zero
-    potential = cb.k_p * np.sin(shifted) * np.cos(shifted)
-    vortex = np.where(a > cb.alpha_vortex, cb.k_v * np.sin(a - cb.alpha_vortex) ** 2, 0.0)
+    potential, vortex = _normal_force(cb, a)
     scale = cb.planform / s_ref
     normal = (potential + vortex) * scale
-    drag = normal * np.sin(shifted) + cd0
+    drag = lift_drag(cb, a, s_ref) + cd0
     lift = (normal - drag * np.sin(a)) / np.cos(a)
     moment = cb.cm0 + scale * cb.length / c_ref * (potential * cb.potential_arm + vortex * cb.vortex_arm)
     return lift, moment, drag
