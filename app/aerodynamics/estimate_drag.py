@@ -19,6 +19,8 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody, panels_on_body
+from app.aerodynamics.cambered_body import deck_camber
+from app.aerodynamics.cambered_body import lift_drag as cambered_lift_drag
 from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.drag import (
     DOUBLE_DELTA_DRAG_NOTE,
@@ -47,6 +49,10 @@ CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM
                      "takes it: C_L²/(π A e) with e = (C_Lα/A)/(R' C_Lα/A + (1 − R') π), R' its two panels' "
                      "suction parameters of figure 4.1.5.2-53 weighted by their spans, plus figure 4.1.5.2-54's "
                      "increment at |C_L|/A")
+
+CAMBERED_DRAG_NOTE = ("CD: the cambered body's drag due to lift in the wing-body its own 4.2.1.2 normal force times "
+                      "sin(α − α0), α0 = {:.2f}° (Digital DATCOM's BODOPT and WBDRAG), though its lift and moment there "
+                      "are the straight body's")
 
 
 def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
@@ -169,12 +175,18 @@ def _exposed_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, a: np.ndar
     return along.curve(a), (along.curve(a + h) - along.curve(a - h)) / (2.0 * h)
 
 
-def _body_lift_drag(cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The body's drag due to lift in the wing-body, C_N,B sin α with its slender-body C_N,B = C_Nα,B α (4.2.1.1,
-    ``lateral.body_slender``), as Digital DATCOM adds the body's (WBDRAG's BD(J+214), datcom.f lines 2151, 47871),
-    and its slope; none without a body."""
+def _body_lift_drag(rd: NamelistReader, cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The body's drag due to lift in the wing-body and its slope, the body alone's C_D less its C_D0 as Digital
+    DATCOM's WBDRAG adds it (BD(J+214), datcom.f line 47871): of a cambered body (ZU, ZL with METHOD 1) its 4.2.1.2
+    normal force C_N sin(α − α₀) (``cambered_body.lift_drag``, BODOPT line 2151), noted; else C_N,B sin α with its
+    slender-body C_N,B = C_Nα,B α (4.2.1.1, ``lateral.body_slender``); none without a body."""
     if cfg.body is None:
         return np.zeros(len(a)), np.zeros(len(a))
+    camber = deck_camber(rd, cfg.body, cfg.ref.x_cg, cfg.ref.s_ref, cfg.ref.c_ref)
+    if camber is not None:
+        rd.notes.append(CAMBERED_DRAG_NOTE.format(math.degrees(camber.alpha_zero)))
+        s_ref = cfg.ref.s_ref
+        return _with_slope(lambda x: cambered_lift_drag(camber, x, s_ref), a)
     cn_alpha = body_slender(cfg.body, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)[0]
     return cn_alpha * a * np.sin(a), cn_alpha * (np.sin(a) + a * np.cos(a))
 
@@ -323,7 +335,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
         dd = along
         cd_l, cd_l_alpha = _with_slope(lambda x: double_delta_drag_on_reference(cfg, wb, dd, x), a)
-    body_l, body_l_alpha = _body_lift_drag(cfg, a)
+    body_l, body_l_alpha = _body_lift_drag(rd, cfg, a)
     regression = _regression_terms(rd, cfg, naca, per_metre)
     if regression is not None:  # 4.3.3.2's regression in place of the wing's and the body's drag due to lift
         terms = regression

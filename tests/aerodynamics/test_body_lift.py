@@ -14,6 +14,8 @@ import pytest
 from app.aerodynamics import methods as m
 from app.aerodynamics.body_lift import body_slender, crossflow, crossflow_drag, crossflow_eta, crossflow_integrals
 from app.aerodynamics.buildup import reference
+from app.aerodynamics.cambered_body import deck_camber
+from app.aerodynamics.cambered_body import lift_drag as cambered_lift_drag
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Body
 from app.aerodynamics.reader import NamelistReader
@@ -22,7 +24,7 @@ from app.formats import datcom
 from app.units import RAD_TO_DEG
 from tests.helpers.datcom import cases, printed
 from tests.helpers.datcom_accuracy import RUNS
-from tests.helpers.kept_runs import estimate_run
+from tests.helpers.kept_runs import dump_blocks, estimate_run
 
 
 def test_the_cross_flow_charts_at_their_tabulated_points() -> None:
@@ -105,6 +107,23 @@ def test_example_1s_cambered_body_against_datcom() -> None:
     assert e.sections["CL_alpha"] == ("4.2.1.2",)
     assert any("zero lift at α0 = -1.50°" in n for n in e.notes)
     assert not any("its camber is not used" in n for n in e.notes)
+
+
+def test_a_cambered_bodys_drag_due_to_lift_against_its_dump() -> None:
+    """The B-737's cambered body (ZU/ZL): its 4.2.1.2 normal force times sin(α − α0), which Digital DATCOM's
+    wing-body adds to its drag, against BODOPT's BD(215...) at every α of the schedule (−16…24°; the deck kept with
+    its print in datcom-runs/drag, README there)."""
+    path = RUNS / "drag" / "b737_dump.out"
+    case = parse_deck(path.with_suffix(".inp").read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    body, ref = rd.body(), reference(rd, rd.panel("WGPLNF", "XW", "ZW"))
+    assert body is not None
+    camber = deck_camber(rd, body, ref.x_cg, ref.s_ref, ref.c_ref)
+    assert camber is not None
+    schedule = (-16, -8, -6, -4, -2, 0, 2, 4, 8, 9, 10, 12, 14, 16, 18, 19, 20, 21, 22, 24)
+    bd = dump_blocks(path, "BD")[0]
+    got = cambered_lift_drag(camber, np.radians(schedule), ref.s_ref)
+    assert got == pytest.approx([bd[214 + k] for k in range(1, 21)], rel=2e-3, abs=2e-7)
 
 
 def test_the_program_moment_of_a_body_against_its_printed_linear_slopes() -> None:

@@ -22,6 +22,7 @@ from app.aerodynamics.vortex import induced_drag_factor
 from app.units import FT
 from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
+from tests.helpers.kept_runs import dump_blocks, estimate_run
 
 # Reynolds number per foot and Mach number of each file's first case, as its $FLTCON gives them
 FLIGHT = {"Navion": (1.07e6, 0.158), "ex3": (4.26e6, 0.6)}
@@ -236,3 +237,30 @@ def test_an_a_modified_six_series_section_is_read_for_its_thickness() -> None:
         printed = float(text.split("MAXIMUM AIRFOIL THICKNESS =")[1].split()[0])
         t_over_c, x_t = thickness(designation) or (0.0, 0.0)
         assert t_over_c == pytest.approx(printed, abs=1e-9) and x_t >= 0.3
+
+
+B737_DUMP = acc.RUNS / "drag" / "b737_dump.out"  # the B-737 with BUILD and DUMP cards (drag/README.md)
+B737_SCHEDULE = (-16, -8, -6, -4, -2, 0, 2, 4, 8, 9, 10, 12, 14, 16, 18, 19, 20, 21, 22, 24)
+
+
+def test_a_modified_four_digit_sections_radius_sets_the_suction() -> None:
+    """The B-737's wing (NACA 0012-25, its leading-edge radius 0.00176 by the section's radius index,
+    ``section_shapes``): 4.1.5.2's suction parameter R and span efficiency e as CDRAG dumps them (D(29) = 0.936788,
+    D(30) = 0.870160), where without the radius the lattice's induced drag stood in (C_D,L/C_L² 0.060 on S against
+    DATCOM's 0.095)."""
+    e = estimate_run(B737_DUMP.with_suffix(".inp"))
+    d = dump_blocks(B737_DUMP, "D")[0]
+    assert e.parts["R_suction_W"][0] == pytest.approx(d[29], rel=1e-5)
+    assert e.parts["e_W"][0] == pytest.approx(d[30], rel=5e-3)
+    assert e.parts["CDL/CLe2_W"][0] == pytest.approx(0.0947, abs=5e-4)
+
+
+def test_the_b737s_build_up_against_its_dump() -> None:
+    """The complete B-737's C_D at α of −8…8° within 3 % of the program's full-precision BWHV(1...) (its print, 0.013,
+    has three decimals): the wing's polar with its section's suction and the cambered body's own drag due to lift,
+    C_N sin(α − α0), which puts the polar's least drag at α ≈ 0 rather than at the wing's zero lift."""
+    e = estimate_run(B737_DUMP.with_suffix(".inp"))
+    total = dump_blocks(B737_DUMP, "BWHV")[0]
+    for j, a in enumerate(e.alphas_deg):
+        assert e.values["CD"][0][j] == pytest.approx(total[B737_SCHEDULE.index(int(a)) + 1], rel=0.03), a
+    assert any("cambered body's drag due to lift" in n for n in e.notes)
