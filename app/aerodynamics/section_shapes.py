@@ -72,19 +72,19 @@ SIX_SERIES_THICKNESS = {3: (0.35, -0.6116, 0.46, 1.0), 4: (0.40, -0.6888, 0.523,
 SIX_SERIES_OTHER = (0.45, -1.268, 0.873, None)  # the other series (66, 67)
 
 
-def _two_part_thickness(t: float, x_t: float, d0: float, d1: float, rho: float) -> np.ndarray:
-    """The half thickness at ``STATIONS`` of a section of thickness ``t`` whose maximum is at ``x_t`` (Abbott and von
-    Doenhoff §6.4's modified four-digit form, which COORD6 takes for the six-series too): a forward part a₀√x + a₁x
-    + a₂x² + a₃x³, a₀ = √(2ρ) from the leading-edge radius ``rho``, and an aft part d₀ + d₁(1 − x) + d₂(1 − x)² +
-    d₃(1 − x)³ of trailing-edge half thickness ``d0`` and slope ``d1``, both t/2 at x_t with zero slope there and
-    their curvatures matched (CORD4M, datcom.f lines 6234-6268; COORD6, lines 6100-6125)."""
+def two_part_thickness(t: float, x_t: float, d0: float, d1: float, rho: float,
+                       x: np.ndarray = STATIONS) -> np.ndarray:
+    """The half thickness at ``x`` (the program's ``STATIONS``) of a section of thickness ``t`` whose maximum is at
+    ``x_t`` (Abbott and von Doenhoff §6.4's modified four-digit form, which COORD6 takes for the six-series too): a
+    forward part a₀√x + a₁x + a₂x² + a₃x³, a₀ = √(2ρ) from the leading-edge radius ``rho``, and an aft part d₀ +
+    d₁(1 − x) + d₂(1 − x)² + d₃(1 − x)³ of trailing-edge half thickness ``d0`` and slope ``d1``, both t/2 at x_t with
+    zero slope there and their curvatures matched (CORD4M, datcom.f lines 6234-6268; COORD6, lines 6100-6125)."""
     c = 1.0 - x_t
     d2, d3 = np.linalg.solve([[-2.0 * c, -3.0 * c * c], [c * c, c ** 3]], [d1, t / 2.0 - d0 - d1 * c])
     a0 = math.sqrt(2.0 * rho)
     a1, a2, a3 = np.linalg.solve([[0.0, 2.0, 6.0 * x_t], [1.0, 2.0 * x_t, 3.0 * x_t ** 2], [x_t, x_t ** 2, x_t ** 3]],
                                  [2.0 * d2 + 6.0 * d3 * c + a0 / (4.0 * x_t ** 1.5), -a0 / (2.0 * math.sqrt(x_t)),
                                   -a0 * math.sqrt(x_t) + t / 2.0])
-    x = STATIONS
     u = 1.0 - x
     out: np.ndarray = np.where(x < x_t, a0 * np.sqrt(x) + a1 * x + a2 * x ** 2 + a3 * x ** 3,
                                d0 + d1 * u + d2 * u ** 2 + d3 * u ** 3)
@@ -93,7 +93,7 @@ def _two_part_thickness(t: float, x_t: float, d0: float, d1: float, rho: float) 
 
 def _six_series(designation: str) -> SectionShape | None:
     """A six-series section 6J[K][A]-LTT with the uniform-load mean line (a = 1.0) of design lift L/10 and
-    thickness TT per cent (COORD6): ``_two_part_thickness`` with ρ = 0.01 (68.682 t² + 0.0182 t + 0.0014), a
+    thickness TT per cent (COORD6): ``two_part_thickness`` with ρ = 0.01 (68.682 t² + 0.0182 t + 0.0014), a
     closed trailing edge and the slope d₁ = (s (t − 0.06) + r₀) t (d₁ = k t on the A sections) by the series."""
     six = SIX_SERIES_PATTERN.fullmatch(designation)
     if six is None:
@@ -107,7 +107,7 @@ def _six_series(designation: str) -> SectionShape | None:
     u = 1.0 - x
     with np.errstate(divide="ignore", invalid="ignore"):
         camber = -design / (4.0 * math.pi) * (np.nan_to_num(u * np.log(u)) + np.nan_to_num(x * np.log(x)))
-    return _closed(_two_part_thickness(t, x_t, 0.0, d1, rho), camber, rho)
+    return _closed(two_part_thickness(t, x_t, 0.0, d1, rho), camber, rho)
 
 
 # The modified four-digit section MPTT-IX: the trailing-edge slope d₁/t by the station x_t = X/10 of the maximum
@@ -127,14 +127,14 @@ def _four_digit_camber(m: float, p: float, x: np.ndarray) -> np.ndarray:
 
 
 def _modified_four_digit(designation: str) -> SectionShape | None:
-    """A modified four-digit section MPTT-IX (the four-digit mean line, ``_two_part_thickness`` with the module's
+    """A modified four-digit section MPTT-IX (the four-digit mean line, ``two_part_thickness`` with the module's
     constants); None for a station of the maximum thickness the program has no slope for (X outside 2-6)."""
     mod = MODIFIED_FOUR_DIGIT_PATTERN.fullmatch(designation)
     if mod is None or int(mod.group(5)) not in MODIFIED_FOUR_DIGIT_SLOPE:
         return None
     m, p, t = int(mod.group(1)) / 100.0, int(mod.group(2)) / 10.0, int(mod.group(3)) / 100.0
     x_t, rho = int(mod.group(5)) / 10.0, 1.1019 * (t * int(mod.group(4)) / 6.0) ** 2
-    half = _two_part_thickness(t, x_t, 0.01 * t, MODIFIED_FOUR_DIGIT_SLOPE[int(mod.group(5))] * t, rho)
+    half = two_part_thickness(t, x_t, 0.01 * t, MODIFIED_FOUR_DIGIT_SLOPE[int(mod.group(5))] * t, rho)
     return _closed(half, _four_digit_camber(m, p, STATIONS), rho)
 
 
