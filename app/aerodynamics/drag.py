@@ -7,9 +7,11 @@ Approximations (each in an estimate's notes when used):
   factor (1 + 0.144 M²)^-0.65, standing for DATCOM 4.1.5.1's chart (within 1 % of the coefficients Digital
   DATCOM printed at Mach 0.16, 4-5 % above them at Mach 0.6), at the Reynolds number of the component's length
   or, where lower, the cut-off Reynolds number of its surface roughness (``roughness_cutoff``);
-- a lifting surface's wetted area is twice its exposed area, and 4.1.5.1's lifting-surface correlation factor
-  R_LS (a chart against the sweep of the maximum-thickness line and Mach) is taken as 1: Digital DATCOM's own
-  values imply 1.00 on example 3's 45°-swept surfaces at Mach 0.6 and 1.07 on the Navion's straight ones.
+- a lifting surface's wetted area is twice its exposed area; 4.1.5.1's lifting-surface correlation factor R_LS
+  (figure 4.1.5.1-28B against the sweep of the maximum-thickness line and Mach, ``lifting_surface_factor``) is
+  in the configuration's drag polar and the rotary derivatives' (``zero_lift_drag``'s ``correlated``), as CDRAG
+  computes each surface's C_D0; the wing's C_D0 for its wake's dynamic pressure at the tail (4.4.1) is taken
+  with R_LS = 1.
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ from app.units import CM, FT, INCH
 DRAG_NOTES = (
     "CD: turbulent skin friction by Prandtl-Schlichting with (1 + 0.144 M²)^-0.65 for DATCOM 4.1.5.1's chart, at "
     "the Reynolds number held at 4.1.5.1's roughness cut-off ($OPTINS ROUGFC, DATCOM's default 0.16e-3 in); surfaces' "
-    "wetted area twice the exposed, R_LS = 1; the wing's and the horizontal tail's drag "
+    "wetted area twice the exposed, with 4.1.5.1's R_LS (figure 4.1.5.1-28B; 1 in the wing's C_D0 for its wake at the "
+    "tail, 4.4.1); the wing's and the horizontal tail's drag "
     "due to lift as noted (4.1.5.2, 4.5.3.1); on a body the wing-body interference factor R_WB of 4.3.3.1; no "
     "camber, trim or control drag",
 )

@@ -66,15 +66,17 @@ def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapp
 def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
                                   reynolds_per_m: float | None,
                                   wing: tuple[float, dict[str, float]] | None) -> tuple[float, dict[str, float]] | None:
-    """The configuration's C_D0 and its parts (the body's, 4.2.3.1, then each surface's, 4.1.5.1), the wing's
-    ``wing`` (``wing_zero_lift_drag``) among them; None, noted, where a component's is not estimated."""
+    """The configuration's C_D0 and its parts (the body's, 4.2.3.1, then each surface's, 4.1.5.1, with its R_LS as
+    CDRAG computes each surface's and WBDRAG and WBTAIL add them: D(20), datcom.f lines 3502, 47864), the
+    wing's ``wing`` (``wing_zero_lift_drag``, correlated) among them; None, noted, where a component's is not
+    estimated."""
     if wing is None:
         return None
     body = zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.ref.s_ref, reynolds_per_m)
     tails = zero_lift_drag(rd, mach, None, ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else [])
                            + ([("VTSCHR", "V", cfg.fin, True)] if cfg.fin is not None else [])
                            + ([("VFSCHR", "F", cfg.ventral, True)] if cfg.ventral is not None else []),
-                           naca, cfg.ref.s_ref, reynolds_per_m)
+                           naca, cfg.ref.s_ref, reynolds_per_m, correlated=True)
     if body is None or tails is None:
         return None
     parts = {**body[1], **wing[1], **tails[1]}
@@ -305,14 +307,19 @@ def _regression_terms(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str],
 def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables, along: Along | None,
           wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
-    """The drag polar as Digital DATCOM builds it up (4.5.3.1; WBDRAG and WBTAIL): the wing-body's C_D0 (4.1.5.1,
-    4.2.3.1; the wing's ``wing_cd0``), the wing's drag due to lift (4.1.5.2) along its exposed panels' C_L and the
-    body's C_N sin α, the vertical panels' C_D0, and the horizontal tail's polar behind the downwash
+    """The drag polar as Digital DATCOM builds it up (4.5.3.1; WBDRAG and WBTAIL): the wing-body's C_D0 (4.1.5.1
+    with R_LS, 4.2.3.1; None where ``wing_cd0`` is), the wing's drag due to lift (4.1.5.2) along its exposed panels'
+    C_L and the body's own drag due to lift, the vertical panels' C_D0, and the horizontal tail's polar behind the
+    downwash
     (``tail_drag``); the wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a
     drag estimate)."""
     wing, s_ref = cfg.wing, cfg.ref.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
-    cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, wing_cd0)
+    # the wing's C_D0 with its R_LS, as CDRAG computes it for the polar (D(20)) and the rotary derivatives (B(46));
+    # ``wing_cd0``, without it, is the one the wake's q_H/q takes (4.4.1, estimate_longitudinal) and says whether
+    # the drag is estimated at all
+    own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True) if wing_cd0 is not None else None
+    cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, own)
     if cd0 is None:
         return None
     per_metre = reynolds_at(rd, mach, reynolds_per_m)
@@ -354,9 +361,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha + body_l_alpha + tail[1]))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), *((("CDL/CLe2_W", straight),) if straight is not None else ())):
         t.part(k, v)
-    # the rotary derivatives' polar: the wing's C_D0 as CDRAG computes it, with 4.1.5.1's R_LS (docs/estimation.md)
-    own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True)
-    return float((own or cd0)[1]["CD0_W"]) * s_ref / wing.area, k_own
+    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own  # the rotary derivatives' polar's
 
 
 def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, sections: dict[str, tuple[str, ...]]) -> None:

@@ -116,7 +116,8 @@ def tail_drag_moment(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca:
     tail = cfg.tail
     if tail is None:
         return None
-    cd0 = zero_lift_drag(rd, mach, None, [("HTSCHR", "H", tail, False)], naca, cfg.ref.s_ref, reynolds_per_m)
+    cd0 = zero_lift_drag(rd, mach, None, [("HTSCHR", "H", tail, False)], naca, cfg.ref.s_ref, reynolds_per_m,
+                         correlated=True)
     if cd0 is None:
         return None
     a = np.radians(np.asarray(cfg.schedule, dtype=float))

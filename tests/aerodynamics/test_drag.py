@@ -112,19 +112,16 @@ def test_the_lattice_induced_drag_is_nearly_elliptic_on_a_tapered_wing() -> None
 
 
 def test_the_drag_polar_against_datcom() -> None:
-    """C_D of the Navion (a cambered wing: its zero lift by thin-airfoil theory) within 10 % of what DATCOM
-    printed at α up to 4°, and of example 3 at α up to 2°; above, DATCOM's drag due to lift grows faster than the
-    potential flow's (the leading-edge suction a thin swept wing loses), and this estimate is short of it."""
-    for name, case, mach, top in (("Navion", "TOTAL: NAVlON WITH ELEVATORS AND NO FLAPS OR AILERON DEFLECTIONS",
-                                   0.158, 4.0),
-                                  ("ex3", "CONFIGURATION BUILDUP, EXAMPLE PROBLEM 3, CASE 1", 0.6, 2.0)):
+    """C_D of the Navion (a cambered wing: its zero lift by thin-airfoil theory) and of example 3 within 3 % of what
+    DATCOM printed at every α of −2…8° (its three decimals are ±0.0005: ±3 % of 0.017), each surface's C_D0 with
+    its R_LS as CDRAG's (with R_LS = 1 both were 0-3 % short)."""
+    for name, case, mach in (("Navion", "TOTAL: NAVlON WITH ELEVATORS AND NO FLAPS OR AILERON DEFLECTIONS", 0.158),
+                             ("ex3", "CONFIGURATION BUILDUP, EXAMPLE PROBLEM 3, CASE 1", 0.6)):
         c = cases(name)[0]
         e = estimate(c.namelists, "FT", machs=(mach,), naca={x.surface: x.designation for x in c.naca})
         table = printed(name, case, "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", mach, "CD")
         for j, a in enumerate(e.alphas_deg):
-            if a <= top:
-                assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.10), (name, a)
-        assert e.values["CD"][0][-1] < table[e.alphas_deg[-1]]
+            assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.03), (name, a)
         assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1", "4.3.3.1") + (("4.3.3.2",) if name == "ex3" else ()) \
             + ("4.5.3.1",)
     nl = {k: v for k, v in cases("Navion")[0].namelists.items()}

@@ -75,12 +75,13 @@ def test_a_double_delta_wing_alone_lifts_and_drags_as_datcom_prints() -> None:
 def test_a_generated_double_delta_wing_is_datcoms() -> None:
     """The generated wing-04 (NACA 23018, ALIW = 2°: the section's zero lift is not used, the lift is nil at
     α = −2°) at Mach 0.27 and 0.3: C_L to the printed digits and C_Lα within 0.5 % at each α of −2…8°, and C_D
-    = C_D0 + 0.95 C_L tan(α + 2°) within 5 %."""
+    = C_D0 + 0.95 C_L tan(α + 2°) within 5 % or the print's last digit (its C_D0 with R_LS, CDRAG's D(20) =
+    0.0075126 at Mach 0.27, is printed 0.008)."""
     path = RUNS / "wing" / "wing-04"
     e = estimate_run(path.with_suffix(".inp"))
     out = path.with_suffix(".out")
     for column, name, tol in (("CL", "CL", {"abs": 6e-4}), ("CLA", "CL_alpha", {"rel": 0.005}),
-                              ("CD", "CD", {"rel": 0.05})):
+                              ("CD", "CD", {"rel": 0.05, "abs": 5e-4})):
         for (mach, alpha), value in printed_column(out, column).items():
             if -2.0 <= alpha <= 8.0:
                 ours = e.values[name][e.machs.index(mach)][e.alphas_deg.index(alpha)]
