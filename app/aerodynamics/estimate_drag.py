@@ -213,7 +213,8 @@ def tail_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
                cd0_h: float, lift: tuple[float, ...] | None = None) -> TailPolar:
     """The horizontal tail alone's polar over the α schedule (``TailPolar``), at the ``i``-th Mach ``mach``, its C_D0
     ``cd0_h``; its lift there ``lift`` where given (the tail alone's along 4.1.3.3, ``estimate_lateral.tail_alone_lift``:
-    HT(21...), which the program's tail-alone drag squares), else linear."""
+    HT(21...), which the program's tail-alone drag squares; both the drag's ``tail_drag`` and the moment's
+    ``surface_lift.tail_drag_moment`` give it), else linear."""
     assert cfg.tail is not None
     on_body = cfg.body is not None
     ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
@@ -231,19 +232,22 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
               q_ratio: tuple[float, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The horizontal tail's C_D on S_ref at each α [rad] and its slope, as Digital DATCOM adds it to the wing-body
     (4.5.3.1; WBTAIL, datcom.f lines 48114-48125 and 48248-48256): its own polar C_D,H = C_D0,H + C_D,L,H
-    (``tail_polar``) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic
-    pressure behind the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H its exposed panels' lift on S_ref, the tail
-    alone's at α + i_H tabulated against α and read at α_H = α − ε (WBTAIL's ALPAT against its ANG, lines
-    48119-48122: both shifted by i_H − α0,H). A canard configuration's main wing (DATCOM's $HTPLNF there) is read
-    without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α + i_H − α0,H, up at α + i_H.
-    The tail alone's polar is DATCOM's table over the α schedule, read linearly between its points and beyond its
-    ends (along the last two): a canard configuration's main wing of much camber is read below the schedule's first
-    α, where the line carries on down. Zero without a horizontal tail. ``record``: its parts
-    and note into ``t`` and the notes (not for the moment's look-up, ``estimate_longitudinal``, which gives q_H/q at
-    each α, ``q_ratio``)."""
+    (``tail_polar``) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic pressure behind
+    the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H its exposed panels' lift on S_ref, the tail alone's at α + i_H
+    (HT(21...): along 4.1.3.3 to 4.1.3.4's maximum where its section is known, the longitudinal step's
+    ``tail_alone_lift`` in ``t``, else linear) tabulated against α and read at α_H = α − ε (WBTAIL's ALPAT against
+    its ANG, lines 48119-48122: both shifted by i_H − α0,H); its slope the table's. A canard configuration's main
+    wing (DATCOM's $HTPLNF there) is read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated
+    against α + i_H − α0,H, up at α + i_H. The tail alone's polar is DATCOM's table over the α schedule, read
+    linearly between its points and beyond its ends (along the last two): a canard configuration's main wing of much
+    camber is read below the schedule's first α, where the line carries on down. Zero without a horizontal tail.
+    ``record``: its parts and note into ``t`` and the notes (not for the moment's look-up, ``estimate_longitudinal``,
+    which gives q_H/q at each α, ``q_ratio``)."""
     if cfg.tail is None:
         return np.zeros(len(a)), np.zeros(len(a))
-    polar = tail_polar(rd, cfg, i, mach, naca, per_metre, cd0_h)
+    # its lift the tail alone's over the schedule (HT(21...), ``estimate_lateral.tail_alone_lift``, which the
+    # longitudinal step leaves in ``t``): 4.1.3.3's curve to 4.1.3.4's maximum where its section is known
+    polar = tail_polar(rd, cfg, i, mach, naca, per_metre, cd0_h, t.per_alpha.get("tail_alone_lift"))
     ld = polar.lift_drag
     n = len(a)
     q = np.asarray(q_ratio if q_ratio is not None else t.per_alpha.get("tail_q_ratio", (1.0,) * n))
@@ -256,9 +260,10 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
         x, dx = a - eps, 1.0 - g
     # the tail alone's polar on the α schedule, read as WBTAIL's TBFUNX reads it: linear between its points and
     # beyond its ends along the last two (datcom.f lines 48119-48125)
-    schedule = polar.schedule
-    cl, cla = read_table(schedule, polar.cl, x), polar.slope * dx
-    cd_h, h = read_table(schedule, polar.cd, x), 1e-5
+    schedule, h = polar.schedule, 1e-5
+    cl = read_table(schedule, polar.cl, x)
+    cla = (read_table(schedule, polar.cl, x + h) - read_table(schedule, polar.cl, x - h)) / (2 * h) * dx
+    cd_h = read_table(schedule, polar.cd, x)
     cd_h_alpha = (read_table(schedule, polar.cd, x + h) - read_table(schedule, polar.cd, x - h)) / (2 * h) * dx
     cd = q * (cd_h * np.cos(eps) + cl * np.sin(eps))
     cd_alpha = q * (cd_h_alpha * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps) + cl * g * np.cos(eps))

@@ -19,6 +19,7 @@ from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import series_of, thickness, thickness_station, zero_lift_angle, zero_lift_moment
 from app.aerodynamics.vortex import induced_drag_factor
+from app.configurations.deck import parse_deck
 from app.units import FT
 from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
@@ -261,3 +262,42 @@ def test_the_b737s_build_up_against_its_dump() -> None:
     for j, a in enumerate(e.alphas_deg):
         assert e.values["CD"][0][j] == pytest.approx(total[B737_SCHEDULE.index(int(a)) + 1], rel=0.03), a
     assert any("cambered body's drag due to lift" in n for n in e.notes)
+
+
+def test_the_tails_polar_takes_its_incidence() -> None:
+    """The generated wing-body-tail-28 (ALIH = −2°, a NACA 0010 tail) at Mach 0.37: the horizontal tail's part of the
+    C_D, BWH(1...) − BW(1...) of the program's full-precision arrays, within 0.0007 at every α of −6…8° (the deck
+    kept with BUILD and DUMP cards in datcom-runs/drag). WBTAIL reads the tail alone's table, nil at α = 2° there,
+    at α − ε, so the tail's lift behind the downwash carries the incidence: 0.00007 at α = 4°, where its lift tilted
+    by ε all but cancels its own drag; without the incidence it was 0.0014."""
+    path = acc.RUNS / "drag" / "wbt28_dump.out"
+    schedule = (-6, -4, -2, 0, 2, 4, 8, 12, 16)
+    case = parse_deck(path.with_suffix(".inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    bw, bwh = dump_blocks(path, "BW")[0], dump_blocks(path, "BWH")[0]
+
+    def cd(drop: tuple[str, ...]) -> tuple[float, ...]:
+        nl = {k: v for k, v in case.namelists.items() if k not in drop}
+        e = estimate(nl, case.dim, machs=(0.37,), naca={s: d for s, d in naca.items() if f"{s}TPLNF" not in drop},
+                     reynolds_per_m=acc._reynolds(case, (0.37, 0.57))[:1])
+        assert e.alphas_deg == (-6.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0)
+        return e.values["CD"][0]
+
+    with_tail, without = cd(("VTPLNF",)), cd(("VTPLNF", "HTPLNF"))
+    for j, a in enumerate((-6, -4, -2, 0, 2, 4, 8)):
+        k = schedule.index(a) + 1
+        assert with_tail[j] - without[j] == pytest.approx(bwh[k] - bw[k], abs=7e-4), a
+
+
+def test_a_canard_configurations_main_wing_drags_along_its_own_lift_curve() -> None:
+    """The generated canard-06 (its main wing, DATCOM's horizontal tail, of exposed aspect ratio 4 and 42° sweep): the
+    configuration's C_D within 1 % of the program's full-precision BWH(1...) at every α of −4…8° at Mach 0.45 and 0.6
+    (the deck kept with DUMP IOM in datcom-runs/pitch). WBTAIL reads the main wing alone's polar, whose lift
+    HT(21...) is 4.1.3.3's curve (0.2816 at α = 8°, 2.02 per rad): on the linear slope (1.80) the C_D was 11 % short
+    there."""
+    path = acc.RUNS / "pitch" / "canard06_dump.out"
+    schedule = (-4, -2, 0, 2, 4, 6, 8, 10, 12)
+    e = estimate_run(path.with_suffix(".inp"))
+    for i, block in enumerate(dump_blocks(path, "BWH")):
+        for j, a in enumerate(e.alphas_deg):
+            assert e.values["CD"][i][j] == pytest.approx(block[schedule.index(int(a)) + 1], rel=0.01), (e.machs[i], a)
