@@ -90,8 +90,8 @@ def surface_form_factor(t_over_c: float, x_t: float) -> float:
 
 
 def surface_zero_lift_drag(cf: float, t_over_c: float, x_t: float, exposed_area: float, s_ref: float) -> float:
-    """C_D0 of a lifting surface, DATCOM 4.1.5.1: C_f [1 + L (t/c) + 100 (t/c)⁴] R_LS S_wet/S with S_wet twice the
-    exposed area and R_LS = 1 (see the module)."""
+    """C_D0 of a lifting surface, DATCOM 4.1.5.1: C_f [1 + L (t/c) + 100 (t/c)⁴] S_wet/S with S_wet twice the exposed
+    area, before its R_LS (``lifting_surface_factor``, which ``zero_lift_drag`` applies where ``correlated``)."""
     return cf * surface_form_factor(t_over_c, x_t) * 2.0 * exposed_area / s_ref
 
 

@@ -1,10 +1,11 @@
 """The drag step of the estimate of a wing configuration (docs/estimation.md, "Drag and zero lift"), one Mach at
-a time, built up as Digital DATCOM's WBDRAG and WBTAIL do (4.3.3.1, 4.5.3.1): the components' C_D0 (4.1.5.1,
-4.2.3.1, ``app.aerodynamics.drag``; the wing's first, its wake sets the horizontal tail's q_H/q, 4.4.1), the wing's
-and body's times R_WB on a body; the wing's drag due to lift (4.1.5.2, times K_W(B) on a body) along its exposed
-panels' C_L with the body's C_N sin α, or 4.3.3.2's regression where DATCOM takes it (``wing_body_drag``); the
-horizontal tail's own polar behind the downwash; into the polar C_D and C_D_alpha at each α; the wing's own C_D0
-and drag due to lift for the rotary derivatives.
+a time, built up as Digital DATCOM's WBDRAG and WBTAIL do (4.3.3.1, 4.5.3.1): the components' C_D0 (4.1.5.1 with
+each surface's R_LS, 4.2.3.1, ``app.aerodynamics.drag``; the wing's first, without R_LS, for its wake's q_H/q at the
+tail, 4.4.1), the wing's and body's times R_WB on a body; the wing's drag due to lift (4.1.5.2, times K_W(B) on a
+body) along its exposed panels' C_L with the body's own drag due to lift (a cambered body's C_N sin(α − α0)), or
+4.3.3.2's regression where DATCOM takes it (``wing_body_drag``); the horizontal tail's own polar along the tail
+alone's lift, behind the downwash; into the polar C_D and C_D_alpha at each α; the wing's own C_D0 and drag due to
+lift for the rotary derivatives.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 """

@@ -333,7 +333,7 @@ ROTARY_NOTES = (
     "7.1.2.2-20A-D, 7.1.2.2-24, 7.1.2.3-12, 7.1.3.2-10/-11, 7.1.3.3-6/-7, along the wing's own C_L and C_D; the "
     "wing's C_L linear "
     "in alpha from its zero lift (4.1.3.2's slope) and its C_D the wing's C_D0 (4.1.5.1 with R_LS, as DATCOM's "
-    "CDRAG; the configuration's C_D takes R_LS = 1) and its drag due to lift, so that the "
+    "CDRAG, as the configuration's C_D does) and its drag due to lift, so that the "
     "lift-slope ratio of C_lp is 1 and K of C_Yp/C_np follows the induced-drag factor; slopes along alpha by "
     "second-order differences",
     "Cl_r: the wing's dihedral and twist terms are added on S as DATCOM adds them (not scaled by the wing's area and "
