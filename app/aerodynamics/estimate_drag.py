@@ -348,7 +348,6 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
         dd = along
         cd_l, cd_l_alpha = _with_slope(lambda x: double_delta_drag_on_reference(cfg, wb, dd, x), a)
-    body_l, body_l_alpha = _body_lift_drag(rd, cfg, a)
     regression = _regression_terms(rd, cfg, naca, per_metre)
     if regression is not None:  # 4.3.3.2's regression in place of the wing's and the body's drag due to lift
         terms = regression
@@ -356,6 +355,8 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
             np.zeros(len(a)), np.zeros(len(a))
         t.part("CDL_regression_WB", 1.0)
         rd.notes.append(REGRESSION_NOTE)
+    else:
+        body_l, body_l_alpha = _body_lift_drag(rd, cfg, a)
     tail = tail_drag(rd, cfg, i, mach, naca, per_metre, a, t, cd0[1].get("CD0_H", 0.0))
     r_wb = wing_body_interference(cfg, mach, per_metre)
     parts = cd0[1]
