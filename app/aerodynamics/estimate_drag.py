@@ -1,10 +1,11 @@
 """The drag step of the estimate of a wing configuration (docs/estimation.md, "Drag and zero lift"), one Mach at
-a time, built up as Digital DATCOM's WBDRAG and WBTAIL do (4.3.3.1, 4.5.3.1): the components' C_D0 (4.1.5.1,
-4.2.3.1, ``app.aerodynamics.drag``; the wing's first, its wake sets the horizontal tail's q_H/q, 4.4.1), the wing's
-and body's times R_WB on a body; the wing's drag due to lift (4.1.5.2, times K_W(B) on a body) along its exposed
-panels' C_L with the body's C_N sin α, or 4.3.3.2's regression where DATCOM takes it (``wing_body_drag``); the
-horizontal tail's own polar behind the downwash; into the polar C_D and C_D_alpha at each α; the wing's own C_D0
-and drag due to lift for the rotary derivatives.
+a time, built up as Digital DATCOM's WBDRAG and WBTAIL do (4.3.3.1, 4.5.3.1): the components' C_D0 (4.1.5.1 with
+each surface's R_LS, 4.2.3.1, ``app.aerodynamics.drag``; the wing's first, without R_LS, for its wake's q_H/q at the
+tail, 4.4.1), the wing's and body's times R_WB on a body; the wing's drag due to lift (4.1.5.2, times K_W(B) on a
+body) along its exposed panels' C_L with the body's own drag due to lift (a cambered body's C_N sin(α − α0)), or
+4.3.3.2's regression where DATCOM takes it (``wing_body_drag``); the horizontal tail's own polar along the tail
+alone's lift, behind the downwash; into the polar C_D and C_D_alpha at each α; the wing's own C_D0 and drag due to
+lift for the rotary derivatives.
 
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad].
 """
@@ -19,6 +20,8 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.buildup import PanelsOnBody, panels_on_body
+from app.aerodynamics.cambered_body import deck_camber
+from app.aerodynamics.cambered_body import lift_drag as cambered_lift_drag
 from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.drag import (
     DOUBLE_DELTA_DRAG_NOTE,
@@ -48,6 +51,10 @@ CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM
                      "suction parameters of figure 4.1.5.2-53 weighted by their spans, plus figure 4.1.5.2-54's "
                      "increment at |C_L|/A")
 
+CAMBERED_DRAG_NOTE = ("CD: the cambered body's drag due to lift in the wing-body its own 4.2.1.2 normal force times "
+                      "sin(α − α0), α0 = {:.2f}° (Digital DATCOM's BODOPT and WBDRAG), though its lift and moment there "
+                      "are the straight body's")
+
 
 def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
                         reynolds_per_m: float | None, correlated: bool = False) -> tuple[float, dict[str, float]] | None:
@@ -60,15 +67,17 @@ def wing_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapp
 def _configuration_zero_lift_drag(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str],
                                   reynolds_per_m: float | None,
                                   wing: tuple[float, dict[str, float]] | None) -> tuple[float, dict[str, float]] | None:
-    """The configuration's C_D0 and its parts (the body's, 4.2.3.1, then each surface's, 4.1.5.1), the wing's
-    ``wing`` (``wing_zero_lift_drag``) among them; None, noted, where a component's is not estimated."""
+    """The configuration's C_D0 and its parts (the body's, 4.2.3.1, then each surface's, 4.1.5.1, with its R_LS as
+    CDRAG computes each surface's and WBDRAG and WBTAIL add them: D(20), datcom.f lines 3502, 47864), the
+    wing's ``wing`` (``wing_zero_lift_drag``, correlated) among them; None, noted, where a component's is not
+    estimated."""
     if wing is None:
         return None
     body = zero_lift_drag(rd, mach, cfg.body, [], naca, cfg.ref.s_ref, reynolds_per_m)
     tails = zero_lift_drag(rd, mach, None, ([("HTSCHR", "H", cfg.tail, False)] if cfg.tail is not None else [])
                            + ([("VTSCHR", "V", cfg.fin, True)] if cfg.fin is not None else [])
                            + ([("VFSCHR", "F", cfg.ventral, True)] if cfg.ventral is not None else []),
-                           naca, cfg.ref.s_ref, reynolds_per_m)
+                           naca, cfg.ref.s_ref, reynolds_per_m, correlated=True)
     if body is None or tails is None:
         return None
     parts = {**body[1], **wing[1], **tails[1]}
@@ -169,12 +178,18 @@ def _exposed_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, a: np.ndar
     return along.curve(a), (along.curve(a + h) - along.curve(a - h)) / (2.0 * h)
 
 
-def _body_lift_drag(cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The body's drag due to lift in the wing-body, C_N,B sin α with its slender-body C_N,B = C_Nα,B α (4.2.1.1,
-    ``lateral.body_slender``), as Digital DATCOM adds the body's (WBDRAG's BD(J+214), datcom.f lines 2151, 47871),
-    and its slope; none without a body."""
+def _body_lift_drag(rd: NamelistReader, cfg: Layout, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The body's drag due to lift in the wing-body and its slope, the body alone's C_D less its C_D0 as Digital
+    DATCOM's WBDRAG adds it (BD(J+214), datcom.f line 47871): of a cambered body (ZU, ZL with METHOD 1) its 4.2.1.2
+    normal force C_N sin(α − α₀) (``cambered_body.lift_drag``, BODOPT line 2151), noted; else C_N,B sin α with its
+    slender-body C_N,B = C_Nα,B α (4.2.1.1, ``lateral.body_slender``); none without a body."""
     if cfg.body is None:
         return np.zeros(len(a)), np.zeros(len(a))
+    camber = deck_camber(rd, cfg.body, cfg.ref.x_cg, cfg.ref.s_ref, cfg.ref.c_ref)
+    if camber is not None:
+        rd.notes.append(CAMBERED_DRAG_NOTE.format(math.degrees(camber.alpha_zero)))
+        s_ref = cfg.ref.s_ref
+        return _with_slope(lambda x: cambered_lift_drag(camber, x, s_ref), a)
     cn_alpha = body_slender(cfg.body, cfg.k2k1, cfg.ref.s_ref, cfg.ref.c_ref, cfg.ref.x_cg)[0]
     return cn_alpha * a * np.sin(a), cn_alpha * (np.sin(a) + a * np.cos(a))
 
@@ -199,7 +214,8 @@ def tail_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
                cd0_h: float, lift: tuple[float, ...] | None = None) -> TailPolar:
     """The horizontal tail alone's polar over the α schedule (``TailPolar``), at the ``i``-th Mach ``mach``, its C_D0
     ``cd0_h``; its lift there ``lift`` where given (the tail alone's along 4.1.3.3, ``estimate_lateral.tail_alone_lift``:
-    HT(21...), which the program's tail-alone drag squares), else linear."""
+    HT(21...), which the program's tail-alone drag squares; both the drag's ``tail_drag`` and the moment's
+    ``surface_lift.tail_drag_moment`` give it), else linear."""
     assert cfg.tail is not None
     on_body = cfg.body is not None
     ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
@@ -217,19 +233,22 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
               q_ratio: tuple[float, ...] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The horizontal tail's C_D on S_ref at each α [rad] and its slope, as Digital DATCOM adds it to the wing-body
     (4.5.3.1; WBTAIL, datcom.f lines 48114-48125 and 48248-48256): its own polar C_D,H = C_D0,H + C_D,L,H
-    (``tail_polar``) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic
-    pressure behind the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H its exposed panels' lift on S_ref, the tail
-    alone's at α + i_H tabulated against α and read at α_H = α − ε (WBTAIL's ALPAT against its ANG, lines
-    48119-48122: both shifted by i_H − α0,H). A canard configuration's main wing (DATCOM's $HTPLNF there) is read
-    without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated against α + i_H − α0,H, up at α + i_H.
-    The tail alone's polar is DATCOM's table over the α schedule, read linearly between its points and beyond its
-    ends (along the last two): a canard configuration's main wing of much camber is read below the schedule's first
-    α, where the line carries on down. Zero without a horizontal tail. ``record``: its parts
-    and note into ``t`` and the notes (not for the moment's look-up, ``estimate_longitudinal``, which gives q_H/q at
-    each α, ``q_ratio``)."""
+    (``tail_polar``) at its angle α_H, and its lift C_L,H tilted by the downwash, both at the dynamic pressure behind
+    the wing: q_H/q (C_D,H cos ε + C_L,H sin ε), C_L,H its exposed panels' lift on S_ref, the tail alone's at α + i_H
+    (HT(21...): along 4.1.3.3 to 4.1.3.4's maximum where its section is known, the longitudinal step's
+    ``tail_alone_lift`` in ``t``, else linear) tabulated against α and read at α_H = α − ε (WBTAIL's ALPAT against
+    its ANG, lines 48119-48122: both shifted by i_H − α0,H); its slope the table's. A canard configuration's main
+    wing (DATCOM's $HTPLNF there) is read without a downwash (ε = 0) at α + α0,H: WBTAIL looks its table, tabulated
+    against α + i_H − α0,H, up at α + i_H. The tail alone's polar is DATCOM's table over the α schedule, read
+    linearly between its points and beyond its ends (along the last two): a canard configuration's main wing of much
+    camber is read below the schedule's first α, where the line carries on down. Zero without a horizontal tail.
+    ``record``: its parts and note into ``t`` and the notes (not for the moment's look-up, ``estimate_longitudinal``,
+    which gives q_H/q at each α, ``q_ratio``)."""
     if cfg.tail is None:
         return np.zeros(len(a)), np.zeros(len(a))
-    polar = tail_polar(rd, cfg, i, mach, naca, per_metre, cd0_h)
+    # its lift the tail alone's over the schedule (HT(21...), ``estimate_lateral.tail_alone_lift``, which the
+    # longitudinal step leaves in ``t``): 4.1.3.3's curve to 4.1.3.4's maximum where its section is known
+    polar = tail_polar(rd, cfg, i, mach, naca, per_metre, cd0_h, t.per_alpha.get("tail_alone_lift"))
     ld = polar.lift_drag
     n = len(a)
     q = np.asarray(q_ratio if q_ratio is not None else t.per_alpha.get("tail_q_ratio", (1.0,) * n))
@@ -242,9 +261,10 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
         x, dx = a - eps, 1.0 - g
     # the tail alone's polar on the α schedule, read as WBTAIL's TBFUNX reads it: linear between its points and
     # beyond its ends along the last two (datcom.f lines 48119-48125)
-    schedule = polar.schedule
-    cl, cla = read_table(schedule, polar.cl, x), polar.slope * dx
-    cd_h, h = read_table(schedule, polar.cd, x), 1e-5
+    schedule, h = polar.schedule, 1e-5
+    cl = read_table(schedule, polar.cl, x)
+    cla = (read_table(schedule, polar.cl, x + h) - read_table(schedule, polar.cl, x - h)) / (2 * h) * dx
+    cd_h = read_table(schedule, polar.cd, x)
     cd_h_alpha = (read_table(schedule, polar.cd, x + h) - read_table(schedule, polar.cd, x - h)) / (2 * h) * dx
     cd = q * (cd_h * np.cos(eps) + cl * np.sin(eps))
     cd_alpha = q * (cd_h_alpha * np.cos(eps) - cd_h * g * np.sin(eps) + cla * np.sin(eps) + cl * g * np.cos(eps))
@@ -293,14 +313,19 @@ def _regression_terms(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str],
 def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables, along: Along | None,
           wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
-    """The drag polar as Digital DATCOM builds it up (4.5.3.1; WBDRAG and WBTAIL): the wing-body's C_D0 (4.1.5.1,
-    4.2.3.1; the wing's ``wing_cd0``), the wing's drag due to lift (4.1.5.2) along its exposed panels' C_L and the
-    body's C_N sin α, the vertical panels' C_D0, and the horizontal tail's polar behind the downwash
+    """The drag polar as Digital DATCOM builds it up (4.5.3.1; WBDRAG and WBTAIL): the wing-body's C_D0 (4.1.5.1
+    with R_LS, 4.2.3.1; None where ``wing_cd0`` is), the wing's drag due to lift (4.1.5.2) along its exposed panels'
+    C_L and the body's own drag due to lift, the vertical panels' C_D0, and the horizontal tail's polar behind the
+    downwash
     (``tail_drag``); the wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a
     drag estimate)."""
     wing, s_ref = cfg.wing, cfg.ref.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
-    cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, wing_cd0)
+    # the wing's C_D0 with its R_LS, as CDRAG computes it for the polar (D(20)) and the rotary derivatives (B(46));
+    # ``wing_cd0``, without it, is the one the wake's q_H/q takes (4.4.1, estimate_longitudinal) and says whether
+    # the drag is estimated at all
+    own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True) if wing_cd0 is not None else None
+    cd0 = _configuration_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, own)
     if cd0 is None:
         return None
     per_metre = reynolds_at(rd, mach, reynolds_per_m)
@@ -323,7 +348,6 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
         dd = along
         cd_l, cd_l_alpha = _with_slope(lambda x: double_delta_drag_on_reference(cfg, wb, dd, x), a)
-    body_l, body_l_alpha = _body_lift_drag(cfg, a)
     regression = _regression_terms(rd, cfg, naca, per_metre)
     if regression is not None:  # 4.3.3.2's regression in place of the wing's and the body's drag due to lift
         terms = regression
@@ -331,6 +355,8 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
             np.zeros(len(a)), np.zeros(len(a))
         t.part("CDL_regression_WB", 1.0)
         rd.notes.append(REGRESSION_NOTE)
+    else:
+        body_l, body_l_alpha = _body_lift_drag(rd, cfg, a)
     tail = tail_drag(rd, cfg, i, mach, naca, per_metre, a, t, cd0[1].get("CD0_H", 0.0))
     r_wb = wing_body_interference(cfg, mach, per_metre)
     parts = cd0[1]
@@ -342,9 +368,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha + body_l_alpha + tail[1]))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), *((("CDL/CLe2_W", straight),) if straight is not None else ())):
         t.part(k, v)
-    # the rotary derivatives' polar: the wing's C_D0 as CDRAG computes it, with 4.1.5.1's R_LS (docs/estimation.md)
-    own = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True)
-    return float((own or cd0)[1]["CD0_W"]) * s_ref / wing.area, k_own
+    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own  # the rotary derivatives' polar's
 
 
 def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, sections: dict[str, tuple[str, ...]]) -> None:

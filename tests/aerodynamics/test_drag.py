@@ -19,9 +19,11 @@ from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import series_of, thickness, thickness_station, zero_lift_angle, zero_lift_moment
 from app.aerodynamics.vortex import induced_drag_factor
+from app.configurations.deck import parse_deck
 from app.units import FT
 from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
+from tests.helpers.kept_runs import dump_blocks, estimate_run
 
 # Reynolds number per foot and Mach number of each file's first case, as its $FLTCON gives them
 FLIGHT = {"Navion": (1.07e6, 0.158), "ex3": (4.26e6, 0.6)}
@@ -111,19 +113,16 @@ def test_the_lattice_induced_drag_is_nearly_elliptic_on_a_tapered_wing() -> None
 
 
 def test_the_drag_polar_against_datcom() -> None:
-    """C_D of the Navion (a cambered wing: its zero lift by thin-airfoil theory) within 10 % of what DATCOM
-    printed at α up to 4°, and of example 3 at α up to 2°; above, DATCOM's drag due to lift grows faster than the
-    potential flow's (the leading-edge suction a thin swept wing loses), and this estimate is short of it."""
-    for name, case, mach, top in (("Navion", "TOTAL: NAVlON WITH ELEVATORS AND NO FLAPS OR AILERON DEFLECTIONS",
-                                   0.158, 4.0),
-                                  ("ex3", "CONFIGURATION BUILDUP, EXAMPLE PROBLEM 3, CASE 1", 0.6, 2.0)):
+    """C_D of the Navion (a cambered wing: its zero lift by thin-airfoil theory) and of example 3 within 3 % of what
+    DATCOM printed at every α of −2…8° (its three decimals are ±0.0005: ±3 % of 0.017), each surface's C_D0 with
+    its R_LS as CDRAG's (with R_LS = 1 both were 0-3 % short)."""
+    for name, case, mach in (("Navion", "TOTAL: NAVlON WITH ELEVATORS AND NO FLAPS OR AILERON DEFLECTIONS", 0.158),
+                             ("ex3", "CONFIGURATION BUILDUP, EXAMPLE PROBLEM 3, CASE 1", 0.6)):
         c = cases(name)[0]
         e = estimate(c.namelists, "FT", machs=(mach,), naca={x.surface: x.designation for x in c.naca})
         table = printed(name, case, "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", mach, "CD")
         for j, a in enumerate(e.alphas_deg):
-            if a <= top:
-                assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.10), (name, a)
-        assert e.values["CD"][0][-1] < table[e.alphas_deg[-1]]
+            assert e.values["CD"][0][j] == pytest.approx(table[a], rel=0.03), (name, a)
         assert e.sections["CD"] == ("4.1.5.1", "4.1.5.2", "4.2.3.1", "4.3.3.1") + (("4.3.3.2",) if name == "ex3" else ()) \
             + ("4.5.3.1",)
     nl = {k: v for k, v in cases("Navion")[0].namelists.items()}
@@ -236,3 +235,69 @@ def test_an_a_modified_six_series_section_is_read_for_its_thickness() -> None:
         printed = float(text.split("MAXIMUM AIRFOIL THICKNESS =")[1].split()[0])
         t_over_c, x_t = thickness(designation) or (0.0, 0.0)
         assert t_over_c == pytest.approx(printed, abs=1e-9) and x_t >= 0.3
+
+
+B737_DUMP = acc.RUNS / "drag" / "b737_dump.out"  # the B-737 with BUILD and DUMP cards (drag/README.md)
+B737_SCHEDULE = (-16, -8, -6, -4, -2, 0, 2, 4, 8, 9, 10, 12, 14, 16, 18, 19, 20, 21, 22, 24)
+
+
+def test_a_modified_four_digit_sections_radius_sets_the_suction() -> None:
+    """The B-737's wing (NACA 0012-25, its leading-edge radius 0.00176 by the section's radius index,
+    ``section_shapes``): 4.1.5.2's suction parameter R and span efficiency e as CDRAG dumps them (D(29) = 0.936788,
+    D(30) = 0.870160), where without the radius the lattice's induced drag stood in (C_D,L/C_L² 0.060 on S against
+    DATCOM's 0.095)."""
+    e = estimate_run(B737_DUMP.with_suffix(".inp"))
+    d = dump_blocks(B737_DUMP, "D")[0]
+    assert e.parts["R_suction_W"][0] == pytest.approx(d[29], rel=1e-5)
+    assert e.parts["e_W"][0] == pytest.approx(d[30], rel=5e-3)
+    assert e.parts["CDL/CLe2_W"][0] == pytest.approx(0.0947, abs=5e-4)
+
+
+def test_the_b737s_build_up_against_its_dump() -> None:
+    """The complete B-737's C_D at α of −8…8° within 3 % of the program's full-precision BWHV(1...) (its print, 0.013,
+    has three decimals): the wing's polar with its section's suction and the cambered body's own drag due to lift,
+    C_N sin(α − α0), which puts the polar's least drag at α ≈ 0 rather than at the wing's zero lift."""
+    e = estimate_run(B737_DUMP.with_suffix(".inp"))
+    total = dump_blocks(B737_DUMP, "BWHV")[0]
+    for j, a in enumerate(e.alphas_deg):
+        assert e.values["CD"][0][j] == pytest.approx(total[B737_SCHEDULE.index(int(a)) + 1], rel=0.03), a
+    assert any("cambered body's drag due to lift" in n for n in e.notes)
+
+
+def test_the_tails_polar_takes_its_incidence() -> None:
+    """The generated wing-body-tail-28 (ALIH = −2°, a NACA 0010 tail) at Mach 0.37: the horizontal tail's part of the
+    C_D, BWH(1...) − BW(1...) of the program's full-precision arrays, within 0.0007 at every α of −6…8° (the deck
+    kept with BUILD and DUMP cards in datcom-runs/drag). WBTAIL reads the tail alone's table, nil at α = 2° there,
+    at α − ε, so the tail's lift behind the downwash carries the incidence: 0.00007 at α = 4°, where its lift tilted
+    by ε all but cancels its own drag; without the incidence it was 0.0014."""
+    path = acc.RUNS / "drag" / "wbt28_dump.out"
+    schedule = (-6, -4, -2, 0, 2, 4, 8, 12, 16)
+    case = parse_deck(path.with_suffix(".inp").read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    bw, bwh = dump_blocks(path, "BW")[0], dump_blocks(path, "BWH")[0]
+
+    def cd(drop: tuple[str, ...]) -> tuple[float, ...]:
+        nl = {k: v for k, v in case.namelists.items() if k not in drop}
+        e = estimate(nl, case.dim, machs=(0.37,), naca={s: d for s, d in naca.items() if f"{s}TPLNF" not in drop},
+                     reynolds_per_m=acc._reynolds(case, (0.37, 0.57))[:1])
+        assert e.alphas_deg == (-6.0, -4.0, -2.0, 0.0, 2.0, 4.0, 8.0)
+        return e.values["CD"][0]
+
+    with_tail, without = cd(("VTPLNF",)), cd(("VTPLNF", "HTPLNF"))
+    for j, a in enumerate((-6, -4, -2, 0, 2, 4, 8)):
+        k = schedule.index(a) + 1
+        assert with_tail[j] - without[j] == pytest.approx(bwh[k] - bw[k], abs=7e-4), a
+
+
+def test_a_canard_configurations_main_wing_drags_along_its_own_lift_curve() -> None:
+    """The generated canard-06 (its main wing, DATCOM's horizontal tail, of exposed aspect ratio 4 and 42° sweep): the
+    configuration's C_D within 1 % of the program's full-precision BWH(1...) at every α of −4…8° at Mach 0.45 and 0.6
+    (the deck kept with DUMP IOM in datcom-runs/pitch). WBTAIL reads the main wing alone's polar, whose lift
+    HT(21...) is 4.1.3.3's curve (0.2816 at α = 8°, 2.02 per rad): on the linear slope (1.80) the C_D was 11 % short
+    there."""
+    path = acc.RUNS / "pitch" / "canard06_dump.out"
+    schedule = (-4, -2, 0, 2, 4, 6, 8, 10, 12)
+    e = estimate_run(path.with_suffix(".inp"))
+    for i, block in enumerate(dump_blocks(path, "BWH")):
+        for j, a in enumerate(e.alphas_deg):
+            assert e.values["CD"][i][j] == pytest.approx(block[schedule.index(int(a)) + 1], rel=0.01), (e.machs[i], a)
