@@ -172,6 +172,7 @@ class PowerIncrement:
     cl_alpha: tuple[float, ...]
     cm_alpha: tuple[float, ...]
     sections: tuple[str, ...] = ()
+    withheld: tuple[str, ...] = ()  # what it changes but does not estimate (its notes say why): removed
 
 
 _POWER_SUMS = ("CL", "Cm", "CL_alpha", "Cm_alpha")
@@ -188,6 +189,8 @@ def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], 
             if k in table:
                 table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True))
                                  for row, inc in zip(table[k], sums, strict=True))
+        for k in {k for p in power for k in p.withheld}:
+            table.pop(k, None)
         return
     for namelist, kind in POWER.items():
         if not rd.has(namelist):

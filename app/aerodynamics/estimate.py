@@ -32,14 +32,14 @@ from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lift_drag
 from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
 from app.aerodynamics.estimate_layout import Layout, Tables, layout
-from app.aerodynamics.estimate_longitudinal import longitudinal_at, longitudinal_sections, wing_body_at
+from app.aerodynamics.estimate_longitudinal import WingBody, longitudinal_at, longitudinal_sections, wing_body_at
 from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
 from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
 from app.aerodynamics.power import JetTail, jet_power
 from app.aerodynamics.propeller import Tail, Wing, propeller_power
-from app.aerodynamics.reader import NamelistReader, Namelists, Refused
+from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_moment
 from app.aerodynamics.result import Estimate
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
@@ -144,6 +144,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     """Every derivative at one Mach, component by component as DATCOM builds it up: the wing-body, the
     horizontal tail, C_L and C_m, the lateral derivatives, the drag, the rotary derivatives."""
     w = wing_body_at(rd, cfg, i, mach, alphas_rad, naca, t)
+    t.wing_lift.append(_exposed_lift(cfg, w, tuple(math.radians(a) for a in cfg.schedule), t.parts["CLa_W_exposed"][i]))
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
     wake = cfg.tail is not None  # a canard configuration too: the main wing sits in the canard's wake
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m)
@@ -170,6 +171,22 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along,
               partial(tail_alone_lift, rd, cfg, i, mach, naca))
+
+
+def _exposed_lift(cfg: Layout, w: WingBody, alphas_rad: tuple[float, ...], slope: float) -> tuple[float, ...]:
+    """The exposed panels' C_L on S_ref at each α, as PRPWEF takes the wing's (WING(21…)): along 4.1.3.3/4.1.3.4
+    where the estimate follows the wing's lift along α, else its linear lift from the wing's zero-lift angle."""
+    a = np.asarray(alphas_rad)
+    lift = w.along.curve(a) if w.along is not None else slope * (a - cfg.zero_w)
+    return tuple(float(x) for x in lift)
+
+
+def _at_answer(increment: PowerIncrement, schedule: tuple[float, ...], linear: tuple[float, ...]) -> PowerIncrement:
+    """The propellers' increment along the whole α ``schedule`` [deg] (its slopes along it, as DATCOM's) at the
+    answer's α ``linear``."""
+    at = [schedule.index(a) for a in linear]
+    pick = [tuple(v[k] for k in at) for v in (increment.cl, increment.cm, increment.cl_alpha, increment.cm_alpha)]
+    return replace(increment, cl=pick[0], cm=pick[1], cl_alpha=pick[2], cm_alpha=pick[3])
 
 
 def _withhold_undefined_depths(rd: NamelistReader, cfg: Layout, t: Tables) -> None:
@@ -220,11 +237,11 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     lateral_sections(rd, cfg, t, sections)
     drag_sections(rd, machs, t, sections)
     return assemble(rd, config, machs, linear, t.values, t.by_alpha, sections, t.parts, cfg.ref,
-                    _power(rd, cfg, machs, linear, t))
+                    _power(rd, cfg, machs, linear, t, naca))
 
 
 def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tuple[float, ...],
-           t: Tables) -> list[PowerIncrement] | None:
+           t: Tables, naca: Mapping[str, str]) -> list[PowerIncrement] | None:
     """The deck's power increment at each Mach (4.6): its jet's (``power``) or its propellers' (``propeller``);
     None without power, or where not estimated (noted: ``buildup.without_power`` then withholds what it changes)."""
     if rd.has("JETPWR") and rd.has("PROPWR"):
@@ -244,14 +261,19 @@ def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tu
         rd.notes.append("$PROPWR with a canard: PRPWEF's wing and tail terms are written for a wing ahead of its tail")
         return None
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    schedule = cfg.schedule if set(linear) <= set(cfg.schedule) else linear
     out = []
     for i in range(len(t.values["CL_alpha"])):
-        wing = Wing(cfg.wing, cfg.zero_w, incidence, t.parts["CLa_W_exposed"][i])
+        along = schedule is cfg.schedule and (cfg.tail is None or len(t.tail_lift[i].along) == 3)
+        wing = Wing(cfg.wing, cfg.zero_w, incidence, t.parts["CLa_W_exposed"][i],
+                    t.wing_lift[i] if along else (), section_moment(rd, "WGSCHR", "W", naca),
+                    rd.number("WGPLNF", "CHSTAT", 0.0, why="the sweep given at the leading edge"))
         tail = None if cfg.tail is None else Tail(
-            cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")), t.tail_lift[i].cl,
-            t.tail_lift[i].epsilon_deg)
-        increment = propeller_power(rd, wing, tail, cfg.ref, linear)
+            cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")),
+            *(t.tail_lift[i].along if along else (t.tail_lift[i].cl, t.tail_lift[i].epsilon_deg,
+                                                   t.tail_lift[i].q_ratio)))
+        increment = propeller_power(rd, wing, tail, cfg.ref, schedule if along else linear)
         if increment is None:
             return None
-        out.append(increment)
+        out.append(_at_answer(increment, schedule, linear) if along else increment)
     return out

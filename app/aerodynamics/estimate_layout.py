@@ -159,6 +159,7 @@ class TailLift(NamedTuple):
     epsilon_deg: tuple[float, ...]
     q_ratio: tuple[float, ...]
     slope: float
+    along: tuple[tuple[float, ...], ...] = ()  # C_L, ε [deg], q_H/q at each α of the layout's schedule (4.6)
 
 
 @dataclass
@@ -179,6 +180,8 @@ class Tables:
 
     per_alpha: dict[str, tuple[float, ...]] = field(default_factory=dict)  # this Mach's terms varying with α
     tail_lift: list[TailLift] = field(default_factory=list)  # per Mach, for the power terms (4.6)
+    wing_lift: list[tuple[float, ...]] = field(default_factory=list)  # per Mach, the exposed panels' C_L (4.6)
+    # at each α of the layout's schedule
 
     def part(self, name: str, value: float) -> None:
         self.parts.setdefault(name, []).append(value)

@@ -290,7 +290,10 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     behind = not cfg.canard  # its arm and height turned through α − ε (WBTAIL's ALPA)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve,
                        rate_slope=rate, rate_q=flow.q_ratio[0], downwash_axes=behind)
-    t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own))
+    whole = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate,
+                       rate_q=flow.q_ratio[0], downwash_axes=behind)  # the propeller's terms (4.6.3) along α
+    t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own,
+                                (whole.cl, whole.epsilon_deg, whole.q_ratio)))
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)

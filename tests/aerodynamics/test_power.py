@@ -179,15 +179,6 @@ def test_the_tails_dynamic_pressure_is_datcoms() -> None:
     assert "4.6.3" in on.sections["Cm"]
 
 
-def test_a_propeller_with_thrust_is_withheld_naming_it() -> None:
-    """Its slipstream's terms are not implemented (DATCOM's are large: sen_thrust.out)."""
-    case = parse_deck((RUNS / "sen_thrust.inp").read_text()).cases[0]
-    e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
-    assert not {"CL", "Cm", "CL_alpha", "Cm_alpha", "CD", "CD_alpha"} & set(e.values)
-    assert any(n.startswith("$PROPWR THSTCP: 0.1") for n in e.notes)
-    assert abs(_datcom("sen_thrust")[21]) > 0.04  # what would be missed: DATCOM's ΔC_L at −8° (0.041)
-
-
 def test_the_propeller_charts_are_datcoms() -> None:
     """Figure 4.6.1-25A's DATA points (PRPWEF lines 24497-24502), figure 4.6.3-16 at zero thrust."""
     cna = chart("4.6.1-25A_CNa_propeller")

@@ -18,7 +18,7 @@ from app.formats import datcom
 from app.units import RAD_TO_DEG
 from tests.helpers.datcom_accuracy import _reynolds
 
-_ARRAY = re.compile(r"\b(A|WING|WB|POWR)\(\s*(\d+)\)=\s*(-?[\d.]+E[+-]\d+)")
+_ARRAY = re.compile(r"\b(A|WING|WB|WBT|DWSH|POWR)\(\s*(\d+)\)=\s*(-?[\d.]+E[+-]\d+)")
 
 
 def estimate_run(path: Path) -> Estimate:
@@ -48,7 +48,7 @@ def deck_wing(path: Path) -> tuple[Panel, dict[str, object]]:
 
 
 def dump_blocks(path: Path, array: str) -> list[dict[int, float]]:
-    """Each DUMP block of ``array`` (A, WING, WB, POWR) in the print ``path``, in order: index → value."""
+    """Each DUMP block of ``array`` (A, WING, WB, WBT, DWSH, POWR) in the print ``path``, in order: index → value."""
     blocks: list[dict[int, float]] = []
     current: dict[int, float] = {}
     for line in path.read_text().splitlines():
