@@ -203,3 +203,17 @@ def test_jet_and_propeller_power_together_are_withheld() -> None:
     e = estimate(namelists, case.dim, naca={c.surface: c.designation for c in case.naca})
     assert not {"CL", "Cm", "CL_alpha", "Cm_alpha"} & set(e.values)
     assert any(n.startswith("$JETPWR with $PROPWR") for n in e.notes)
+
+
+def test_a_single_propellers_wing_terms_are_datcoms_without_a_tail() -> None:
+    """One propeller on the nose at zero thrust: its normal force and the exposed wing's lift lost to its downwash
+    across the body (figure 4.6.1-27 at the exposed strip's aspect ratio), DATCOM's DUMP POWR to its printed digits."""
+    on, off = estimate_run(RUNS / "sen1_t00_notail.inp"), estimate_run(RUNS / "sen_notail_off.inp")
+    d = _datcom("sen1_t00_notail")
+    schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
+    for j, a in enumerate(on.alphas_deg):
+        k = schedule.index(a)
+        for name, at in (("CL", 21), ("Cm", 41), ("CL_alpha", 101), ("Cm_alpha", 121)):
+            scale = DEG if name.endswith("alpha") else 1.0
+            assert (on.values[name][0][j] - off.values[name][0][j]) * scale == pytest.approx(d[at + k], abs=2e-6)
+    assert any("the wing's lift lost to their downwash" in n for n in on.notes)
