@@ -10,7 +10,7 @@ how they are added), T_c' = S T_c/(8 R²) (T_c = THSTCP):
   ΔC_m,N = ΔC_L,N (x_cg − x_p)/(c̄ cos(α + i_p)) (line 24916);
 - the wing's lift lost to the propellers' downwash over the area their slipstream washes (lines 24873-24921),
   C_Lα,W Δα S_i K/S (1 + 8 T_c'/π) with figure 4.6.1-27's K, and its moment about the exposed panels' quarter-MAC
-  (line 24918): of twin propellers two strips at their station, of one the exposed wing across the body;
+  (line 24984): of twin propellers two strips at their station, of one the exposed wing across the body;
 - the horizontal tail's lift in the slipstream's changed dynamic pressure, ΔC_L,H = Δ(q_H/q) C_L,H and its moment
   −ΔC_L,H (x_H − x_cg)/c̄ (lines 24970, 24921), Δ(q_H/q) from figure 4.6.3-16 (its first part at the fraction of
   the tail in the slipstream, lines 24737-24765, its second at the tail's height over the slipstream's axis, lines
@@ -185,7 +185,7 @@ def propeller_increment(p: Propeller, wing: Wing, tail: Tail | None, ref: Refere
     cm = cl * (ref.x_cg - p.x) / (ref.c_ref * np.cos(a_t))
     cl = cl + slipstream.thrust_lift(p.engines, p.thrust, a_t)
     cm = cm + slipstream.thrust_moment(p.engines, p.thrust, ref.z_cg, p.z, ref.c_ref)
-    # the wing's lift changes (DCML, line 24918) at XBRSRR (line 24793): the exposed panels' quarter-MAC from their
+    # the wing's lift changes (DCML, line 24984) at XBRSRR (line 24858): the exposed panels' quarter-MAC from their
     # root's leading edge, laid off from the theoretical apex
     wing_cl = _wing_lift_change(p, wing, st, a_p, ref.s_ref)
     e = wing.panel.exposed()
