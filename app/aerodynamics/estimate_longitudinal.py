@@ -280,9 +280,7 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
         t.part("canard_dCLa", vortices[at_zero].lift_increment)
         flow = _vortex_downwash(cfg.schedule, tuple(v.downwash for v in vortices), cfg.zero_w, flow.q_ratio)
     own = tail_rate_slope(tail, mach, cfg.tail_slopes[i], cfg.zero_h, *section, cfg.schedule, cfg.ref.s_ref, cfg.arcl[1])
-    # the 7.4.1.x terms (DNPWBT, datcom.f lines 7806-7814) and WBTAIL's first α (its WBT(3) + WBT(4)) take
-    # K_H(B) + K_B(H) of figure 4.3.1.2-10 (WBT(1), WBT(2): lines 48152-48155)
-    k_rate = rate_interference(tail, cfg.body is not None)
+    k_rate = rate_interference(tail, cfg.body is not None)  # DNPWBT's and WBTAIL's first α's WBT(1) + WBT(2)
     rate = None if own is None else k_rate * own
     t.part("K_H_rate", k_rate)
     if rate is not None:
@@ -294,7 +292,6 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     behind = not cfg.canard  # its arm and height turned through α − ε (WBTAIL's ALPA)
     terms = tail_terms(flow, tuple(math.degrees(a) for a in alphas_rad), cla_h, arm, zero_h, height, curve,
                        rate_slope=rate_terms, rate_q=flow.q_ratio[0], downwash_axes=behind)
-    t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own))
     for k, tail_term in (("CL_alpha", terms.cl_alpha), ("Cm_alpha", terms.cm_alpha), ("CL_q", terms.cl_q),
                          ("Cm_q", terms.cm_q), ("CL_alphadot", terms.cl_alphadot), ("Cm_alphadot", terms.cm_alphadot)):
         t.per_alpha[k] = tuple(d[k] + x for x in tail_term)
@@ -312,6 +309,8 @@ def _tail_pitch(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: floa
     mean = sum(terms.cl_alpha) / len(terms.cl_alpha)
     full = tail_terms(flow, cfg.schedule, cla_h, arm, zero_h, height, curve, rate_slope=rate_terms, rate_q=flow.q_ratio[0],
                       downwash_axes=behind)
+    t.tail_lift.append(TailLift(terms.cl, terms.epsilon_deg, terms.q_ratio, ht.exposed if own is None else own,
+                                (full.cl, full.epsilon_deg, full.q_ratio)))  # the propeller's terms (4.6.3) along α
     if rate is not None:  # at the first α WBTAIL's C_Lα and C_mα take the tail's CLAH(1) (lines 37903-37933,
         # 38016-38029), its own local slope there, as the 7.4.1.x terms do; the local slopes after it
         first = tail_terms(flow, cfg.schedule[:1], rate, arm, zero_h, height, curve, downwash_axes=behind)
