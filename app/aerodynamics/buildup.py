@@ -18,7 +18,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
-from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
+from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
 from app.aerodynamics.result import Estimate
@@ -225,10 +225,13 @@ def fin_arms(parts: Mapping[str, float]) -> tuple[FinArm, ...]:
 
 
 def apparent_mass(rd: NamelistReader, body: Body) -> float:
-    """The body's k₂ − k₁ (``methods.apparent_mass``), noted."""
-    k2k1 = m.apparent_mass(body.fineness)
-    rd.notes.append(f"body apparent-mass factor k2-k1 = {k2k1:.4f}: the prolate spheroid of fineness "
-                    f"{body.fineness:.2f}")
+    """The body's k₂ − k₁ as Digital DATCOM takes it: figure 4.2.1.1-20 (the prolate spheroid's curve,
+    ``methods.apparent_mass``, at ten fineness ratios) read linearly between its points, along the parabola of the
+    first three below and the line of the last two above, at l/d of the largest cross-section (BODYRT, datcom.f
+    lines 2387-2388 and 2450-2461: BD(9)); between the points 0.2-1 % below the spheroid's own, noted."""
+    k2k1 = chart("4.2.1.1-20_k2_k1")(body.fineness, below=(QUADRATIC,), above=(LINEAR,))
+    rd.notes.append(f"body apparent-mass factor k2-k1 = {k2k1:.4f}: figure 4.2.1.1-20 at fineness "
+                    f"{body.fineness:.2f}, read linearly between its points as Digital DATCOM does")
     return k2k1
 
 

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
-from app.aerodynamics.buildup import twist_zero_lift
+from app.aerodynamics import methods as m
+from app.aerodynamics.buildup import apparent_mass, twist_zero_lift
 from app.aerodynamics.charts import CLAMP, QUADRATIC, chart
+from app.aerodynamics.reader import NamelistReader
+from app.configurations.deck import parse_deck
 from tests.helpers.datcom_accuracy import RUNS
 from tests.helpers.kept_runs import dump_blocks
 
@@ -34,3 +39,19 @@ def test_a_twisted_wings_zero_lift_moment_is_the_programs_chart() -> None:
     value = chart("4.1.4.1-5_twist_cm0")(a[7], a[40], a[27], below=(QUADRATIC, QUADRATIC, CLAMP),
                                          above=(QUADRATIC, QUADRATIC, CLAMP))
     assert value == pytest.approx(c[4], abs=2e-8)
+
+
+def test_the_bodys_apparent_mass_is_the_programs_chart_reading() -> None:
+    """k₂ − k₁ as BODYRT reads figure 4.2.1.1-20 at the body's l/d (canard/canard-19's body, fineness 7.26,
+    between the chart's points at 6 and 8): its BD(9) 0.893365, where the prolate spheroid's own 0.9026 is 1 % more;
+    below the chart's first point along the parabola of its first three."""
+    path = RUNS / "canard-body" / "canard19_build.inp"
+    case = parse_deck(path.read_text()).cases[0]
+    rd = NamelistReader(case.namelists, case.dim)
+    body = rd.body()
+    assert body is not None
+    assert apparent_mass(rd, body) == pytest.approx(dump_blocks(path.with_suffix(".out"), "BD")[0][9], rel=2e-6)
+    assert m.apparent_mass(body.fineness) > 1.008 * apparent_mass(rd, body)
+    stubby = replace(body, x=tuple(x * 3.0 / body.fineness for x in body.x))
+    assert stubby.fineness == pytest.approx(3.0)
+    assert apparent_mass(rd, stubby) == pytest.approx(3 * 0.77 - 3 * 0.825 + 0.865)  # the parabola's 0.70 at l/d 3
