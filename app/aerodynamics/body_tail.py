@@ -105,7 +105,7 @@ def _body_layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str
 
 def body_camber(rd: NamelistReader, body: Body, ref: Reference) -> CamberedBody | None:
     """A body alone's 4.2.1.2 terms of its camber and planform (``cambered_body.deck_camber``: where the deck gives
-    ZU and ZL at every station and METHOD 1, Digital DATCOM's BODOPT; else None, the body of revolution); its camber
+    ZU and ZL and METHOD 1, Digital DATCOM's BODOPT; else None, the body of revolution); its camber
     used."""
     camber = deck_camber(rd, body, ref.x_cg, ref.s_ref, ref.c_ref)
     if camber is not None and CAMBER_NOT_USED in rd.notes:

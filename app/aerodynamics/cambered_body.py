@@ -134,17 +134,20 @@ def planform_slopes(body: Body, x_m: float, s_ref: float, c_ref: float) -> tuple
 
 
 def deck_camber(rd: NamelistReader, body: Body, x_m: float, s_ref: float, c_ref: float) -> CamberedBody | None:
-    """The deck's body's terms of 4.2.1.2 (``cambered_body``) where it gives ZU and ZL at every station and METHOD 1
-    (its default: Digital DATCOM's BODOPT); else None (the body of revolution, noted where the outlines fall short)."""
+    """The deck's body's terms of 4.2.1.2 (``cambered_body``) where it gives ZU and ZL and METHOD 1 (its default:
+    Digital DATCOM's BODOPT); else None (the body of revolution). Where ZU or ZL stops short of the body's stations
+    the rest are nil, as the program has them: INITZE sets the $BODY arrays to UNUSED (1e-30) before each case
+    (datcom.f lines 13923-13924) and BODOPT reads them so (the public canard deck's body of ZU/ZL at 10 of its 19
+    stations: DATCOM's wing-body C_m and C_mα reproduced so to 0.0001 and 0.1 %), noted."""
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")
     n = len(body.x)
     if upper is None or lower is None or (method and method[0] > 1.5):
         return None
     if len(upper) < n or len(lower) < n:
-        rd.notes.append(f"$BODY ZU/ZL at fewer than its {n} stations: the body taken as the straight one of its "
-                        "cross-sections")
-        return None
+        rd.notes.append(f"$BODY ZU/ZL at fewer than its {n} stations: the heights not given taken as nil, as Digital "
+                        "DATCOM's asymmetric-body routine reads them")
+        upper, lower = (tuple(h) + (0.0,) * (n - len(h)) for h in (upper, lower))
     return cambered_body(body, upper[:n], lower[:n], x_m, s_ref, c_ref)
 
 

@@ -71,7 +71,7 @@ def body_linear(rd: NamelistReader, cfg: Layout) -> tuple[float, float, float]:
     4.2.2.1, ``body_lift.body_slender``), as Digital DATCOM's WBLIFT and WBCM add the body alone's lift and moment
     (BODY(J+20), BODY(J+40), datcom.f lines 48009 and 47689); of a cambered one (``body_tail.body_camber``) the
     potential terms of 4.2.1.2 (``cambered_body.linear_slopes``), the rest along α ``body_crossflow``'s; of a body
-    given by outlines the program's asymmetric-body routine does not take (METHOD 2, or ZU/ZL at fewer stations),
+    given by outlines the program's asymmetric-body routine does not take (METHOD 2),
     the nose's ahead of the exposed panels (4.2.1.1) and the straight body's moment, noted."""
     body, ref = cfg.body, cfg.ref
     if body is None:

@@ -104,3 +104,41 @@ def test_canard_roll_damping_takes_the_main_wing_in_full() -> None:
     for alpha, v in zip(e.alphas_deg, ours, strict=True):
         assert v == pytest.approx(clp[alpha], rel=0.07), alpha
     assert sum(ours) == pytest.approx(sum(clp[a] for a in e.alphas_deg), rel=0.05)
+
+
+KEPT = Path(__file__).parent / "data" / "datcom-runs"
+
+
+def _block(path: Path, configuration: str, mach: float, column: str) -> dict[float, float]:
+    """α [deg] → ``column`` (a derivative per radian, a coefficient as it is) of ``configuration``'s block at
+    ``mach`` in the print ``path``."""
+    for b in datcom.parse(path.read_text()).blocks:
+        if b.configuration == configuration and abs(b.condition.mach - mach) < 1e-6:
+            per = RAD_TO_DEG if b.table.per == "deg" and column != "CM" else 1.0
+            return {a: v * per for a, v in zip(b.table.alpha_deg, b.table.columns[column], strict=False)
+                    if v is not None}
+    raise AssertionError(f"no {configuration} block at Mach {mach} in {path}")
+
+
+def test_the_public_canards_body_heights_stop_short_as_the_program_reads_them() -> None:
+    """canard.out's deck gives its 19-station body ZU and ZL at 10 stations (left from an earlier body): Digital
+    DATCOM takes the rest as nil, and its asymmetric-body routine the body so (its BUILD run,
+    datcom-runs/canard-body/canard_public_build.out). The canard on that body (DATCOM's wing-body) has its C_m to
+    0.0002 and C_mα to 0.5 % at α 0 and 5° (0.4703 at α 0, where the straight body of its cross-sections gave
+    0.544), and the whole configuration's C_mα within 2 % of canard.out's (−0.314, −0.278: 0.242 and 0.249 before)."""
+    path = KEPT / "canard-body" / "canard_public_build.inp"
+    case = parse_deck(path.read_text()).cases[0]
+    naca = {c.surface: c.designation for c in case.naca}
+    body_canard = estimate({k: v for k, v in case.namelists.items() if k != "HTPLNF"}, case.dim, machs=(0.6,),
+                           naca={k: v for k, v in naca.items() if k != "H"})
+    assert body_canard.configuration == "WING-BODY"
+    cm, cma = (_block(path.with_suffix(".out"), "WING-BODY", 0.6, c) for c in ("CM", "CMA"))
+    for j, alpha in enumerate(body_canard.alphas_deg):
+        assert body_canard.values["Cm"][0][j] == pytest.approx(cm[alpha], abs=2e-4), alpha
+        assert body_canard.values["Cm_alpha"][0][j] == pytest.approx(cma[alpha], rel=0.005), alpha
+    e = estimate(case.namelists, case.dim, machs=(0.6,), naca=naca)
+    assert body_canard.alphas_deg == e.alphas_deg == (0.0, 5.0)  # the schedule's within the linear range
+    total = printed("canard", cases("canard")[-1].caseid or "", "WING-BODY-HORIZONTAL TAIL", 0.6, "CMA")
+    for j, alpha in enumerate(e.alphas_deg):
+        assert e.values["Cm_alpha"][0][j] == pytest.approx(total[alpha], rel=0.02), alpha
+
