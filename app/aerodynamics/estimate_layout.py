@@ -55,7 +55,7 @@ class Layout:
     fin_up: bool
     at_zero_w: ZeroLift
     zero_h: float
-    cm0: float  # the surfaces' zero-lift moments, referred to S and c̄ (4.1.4.1)
+    cm0: float  # the surfaces' zero-lift moments, referred to S and c̄ (4.1.4.1), the tail's at q_H/q = ``eta``
     k2k1: float  # the body's apparent-mass factor (0 without a body)
     schedule: tuple[float, ...] = ()  # [deg] every α of the case (the downwash's table, 4.4.1)
     delta_y: float | None = None  # [% chord] the wing section's Δy ($WGSCHR DELTAY), for 4.4.1-68A
@@ -68,6 +68,7 @@ class Layout:
     damping_slope: float = 0.0  # [1/rad] c_lα,M=0 of the wing's C_mq at every Mach: the first Mach's slope × β there
     centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
     arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
+    cm0_tail: float = 0.0  # the horizontal tail's zero-lift moment on S and c̄ (4.1.4.1), in ``cm0`` at q_H/q = ``eta``
 
     @property
     def zero_w(self) -> float:
@@ -115,8 +116,9 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
     tail_dihedral = math.radians(rd.number("HTPLNF", "DHDADI", 0.0, why="no dihedral")) if tail is not None else 0.0
     # the surfaces' zero-lift moments about their quarter-MAC (4.1.4.1), the exposed panels' referred to S and c̄
     cm0 = at_zero_w.moment * wing.exposed().area * wing.exposed().mac / (s_ref * c_ref)
-    if tail is not None and at_zero_h is not None:
-        cm0 += eta * at_zero_h.moment * tail.exposed().area * tail.exposed().mac / (s_ref * c_ref)
+    cm0_tail = 0.0 if tail is None or at_zero_h is None else \
+        at_zero_h.moment * tail.exposed().area * tail.exposed().mac / (s_ref * c_ref)
+    cm0 += eta * cm0_tail
     k2k1 = apparent_mass(rd, body) if body is not None else 0.0
     if body is not None:
         rd.notes.append("wing-body moment: the wing alone's normal force on the panels (K_W(B), its incidence's "
@@ -148,7 +150,7 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
                    damping_slope=wing_slopes[0] * math.sqrt(abs(1.0 - machs[0] ** 2)) if machs else 0.0,
                    centres=(section_centres(rd, "WGSCHR", machs, "W", naca, wing_reynolds),
                             () if tail is None else section_centres(rd, "HTSCHR", machs, "H", naca, tail_reynolds)),
-                   arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")))
+                   arcl=(surface_arcl(rd, "WGPLNF"), surface_arcl(rd, "HTPLNF")), cm0_tail=cm0_tail)
 
 
 class TailLift(NamedTuple):

@@ -21,6 +21,7 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import damping_centre, panels_centre
 from app.aerodynamics.buildup import Lifting, PanelsOnBody, lift_and_moment, panels_on_body, rate_interference
 from app.aerodynamics.canard import canard_vortex
+from app.aerodynamics.charts import chart
 from app.aerodynamics.downwash import Downwash, downwash
 from app.aerodynamics.estimate_lateral import tail_alone_lift
 from app.aerodynamics.estimate_layout import DERIVATIVES, Layout, Tables, TailLift
@@ -112,7 +113,8 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         alone = tail_alone_lift(rd, cfg, i, mach, naca, tuple(float(x) for x in np.radians(cfg.schedule)))
         if alone is not None:
             t.per_alpha["tail_alone_lift"] = alone
-        drag_moment = tail_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, tail_full, alone)
+        drag_moment = _tail_zero_moment(cfg, mach, tail_full, tail_drag_moment(rd, cfg, i, mach, naca,
+                                                                                reynolds_per_m, tail_full, alone))
         if drag_moment is not None:
             tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)))
             terms = replace(terms, cm=tuple(c + drag_moment[j] for c, j in zip(terms.cm, at, strict=True)))
@@ -153,6 +155,19 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         if k in t.per_alpha:
             t.by_alpha.setdefault(k, []).append(t.per_alpha[k])
     return tail_lateral
+
+
+def _tail_zero_moment(cfg: Layout, mach: float, full: TailTerms,
+                      drag_moment: tuple[float, ...] | None) -> tuple[float, ...] | None:
+    """The tail's drag moment ``drag_moment`` over the schedule (``surface_lift.tail_drag_moment``) with its
+    zero-lift moment at its q_H/q at each α (``full.q_ratio``) in place of the q_H/q = 1 that ``Layout.cm0`` holds:
+    WBTAIL's CMOHQ = C_m0,H q_H/q (datcom.f lines 48238-48240), the Mach factor of 4.1.4.1-6 as the wing-body's
+    zero-lift moment takes it. Of a cambered tail, or a canard configuration's main wing in the canard's wake, its
+    local slope is C_m0,H d(q_H/q)/dα in the C_mα DATCOM prints."""
+    if cfg.cm0_tail == 0.0:
+        return drag_moment
+    zero = cfg.cm0_tail * chart("4.1.4.1-6_cm0_mach")(mach) * (np.asarray(full.q_ratio) - cfg.eta)
+    return tuple(float(x) for x in (zero if drag_moment is None else zero + np.asarray(drag_moment)))
 
 
 def _wing_body(cfg: Layout, mach: float, slope: float, i: int, body: tuple[float, float]) -> PanelsOnBody:

@@ -18,6 +18,7 @@ from app.configurations.deck import parse_deck
 from app.formats import datcom
 from app.units import RAD_TO_DEG
 from tests.helpers.datcom import cases, printed
+from tests.helpers.datcom_accuracy import _reynolds
 
 RUN = Path(__file__).parent / "data" / "datcom-runs" / "planform" / "ex4-canard-part.out"
 _PART = re.compile(r"([A-Z][A-Z/-]*\([A-Z]\))=\s*(-?[\d.]+E[+-]\d+)")
@@ -142,3 +143,20 @@ def test_the_public_canards_body_heights_stop_short_as_the_program_reads_them() 
     for j, alpha in enumerate(e.alphas_deg):
         assert e.values["Cm_alpha"][0][j] == pytest.approx(total[alpha], rel=0.02), alpha
 
+
+def test_the_main_wings_zero_lift_moment_goes_with_the_canards_wake() -> None:
+    """canard/canard-07: a cambered main wing (NACA 4415, its C_m0 −0.07 on S c̄) in the canard's wake, q_H/q from
+    0.90 at α 0 to 0.98 at 6° (DATCOM's DWSH(1…) there). WBTAIL's moment takes the main wing's zero-lift moment at
+    that q_H/q (CMOHQ, datcom.f line 48238), and the C_mα DATCOM prints, the local slope of C_m, its
+    C_m0,H d(q_H/q)/dα: −0.07 per rad at 4°, a sixth of the configuration's C_mα there. The estimate's within 1.5 %
+    of the printed at α −1…6° at both Mach numbers (8 to 16 % high at 2…5° with the moment at q_H/q = 1)."""
+    path = KEPT / "canard" / "canard-07.inp"
+    case = parse_deck(path.read_text()).cases[0]
+    machs = (0.32, 0.42)
+    e = estimate(case.namelists, case.dim, machs=machs, naca={c.surface: c.designation for c in case.naca},
+                 reynolds_per_m=_reynolds(case, machs))
+    for i, mach in enumerate(machs):
+        cma = _block(path.with_suffix(".out"), "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL", mach, "CMA")
+        for j, alpha in enumerate(e.alphas_deg):
+            if -1.0 <= alpha <= 6.0:
+                assert e.values["Cm_alpha"][i][j] == pytest.approx(cma[alpha], rel=0.015), (mach, alpha)
