@@ -49,9 +49,9 @@ from app.aerodynamics.wing_lift import (
 )
 
 AC_UNCERTAINTY = 0.005  # [c̄] the neutral point against DATCOM: 90th percentile 0.003 over the wing, wing-body and
-# wing-body-tail decks estimated (0.001, 0.002, 0.005 by family; 0.009 the worst), h_n = −C_mα/C_Lα at the α nearest 0
-AC_UNCERTAINTY_CANARD = 0.01  # [c̄] a canard configuration's, since its vortices are taken per α with the main wing's
-# height and drag: 0.0086 at the 90th percentile of the canard decks estimated (0.012 the worst, canard-05 at M 0.57)
+# wing-body-tail decks estimated (0.001, 0.002, 0.005 by family; 0.009 the worst), h_n = −C_mα/C_Lα at the α nearest 0;
+# the canard configuration's too: 0.0029 over its 24 decks at their 48 Mach numbers (0.0040 the worst, canard-05 at
+# M 0.57), with the body's k₂ − k₁ the program's chart and the main wing's zero-lift moment at its q_H/q
 DOWNWASH_NOTE = ("downwash and q_H/q at the horizontal tail at each α: DATCOM 4.4.1's rolled-up vortex and wake "
                  "(app/aerodynamics/downwash.py) over the case's α schedule, from the exposed wing's C_L taken linear in "
                  "α (4.1.3.3's nonlinear lift not used)")
@@ -382,7 +382,7 @@ def longitudinal_sections(rd: NamelistReader, cfg: Layout, t: Tables) -> tuple[s
                         "WBCM); the other vertical offsets of the lifts and drags are not included"
                         if cfg.body is not None else "; the vertical offsets of the lifts and the drag's moment are "
                         "not included"))
-    uncertainty = AC_UNCERTAINTY_CANARD if cfg.canard else AC_UNCERTAINTY
+    uncertainty = AC_UNCERTAINTY
     if any(abs(h) < uncertainty for h in margins):
         del t.values["Cm_alpha"]
         t.by_alpha.pop("Cm_alpha", None)
