@@ -148,9 +148,11 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     # the wing's C_D0, first for its wake's q_H/q (4.4.1; none without the deck's Reynolds number), then the drag's
     wake = cfg.tail is not None  # a canard configuration too: the main wing sits in the canard's wake
     cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m)
-    polar = wing_polar(rd, cfg, i, mach, naca, reynolds_per_m, cd0[1]["CD0_W"] if cd0 is not None else None)
-    # the wake's C_D0 with 4.1.5.1-28B's R_LS, as DWASH and DYPRLS take CDRAG's B(46) = D(20) (datcom.f line 3502)
-    wake_cd0 = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True) if wake else None
+    # the C_D0 with 4.1.5.1-28B's R_LS, CDRAG's B(46) = D(20) (datcom.f line 3502): the wake's, as DWASH and DYPRLS
+    # take it, and the wing alone's polar's (WING(1...)), whose axial force the wing-body's moment takes
+    correlated = wing_zero_lift_drag(rd, cfg, mach, naca, reynolds_per_m, correlated=True)
+    polar = wing_polar(rd, cfg, i, mach, naca, reynolds_per_m, correlated[1]["CD0_W"] if correlated is not None else None)
+    wake_cd0 = correlated if wake else None
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, wake_cd0, t, naca, polar, reynolds_per_m)
     if tail is not None:  # its C_lβ along the tail alone's lift, as SUBLAT's HT(21...)
         tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad))

@@ -125,21 +125,25 @@ Polar = Callable[[np.ndarray, np.ndarray], np.ndarray]  # the wing alone's C_D a
 
 def wing_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
                reynolds_per_m: float | None, cd0_w: float | None) -> Polar:
-    """The wing alone's drag polar as the axial force of its moment needs it (C_D at its C_L on S_ref and α [rad]):
-    its C_D0 ``cd0_w`` (4.1.5.1, 0 where not estimated) and 4.1.5.2's drag due to lift as Digital DATCOM's CDRAG
-    takes it, C_L²/(π A e) on the exposed panels (e from the leading-edge suction parameter,
-    ``drag.span_efficiency``; e = 1 without the section's leading-edge radius or the Reynolds number), of a double
-    delta 0.95 C_L tan(α + i_W) (``drag.double_delta_drag``; datcom.f lines 3674-3684)."""
+    """The wing alone's drag polar as the axial force of its moment needs it (C_D at its C_L on S_ref and α [rad]),
+    Digital DATCOM's WING(1...) from CDRAG: its C_D0 ``cd0_w`` (4.1.5.1 with R_LS, CDRAG's D(20) = B(46); 0 where
+    not estimated) and 4.1.5.2's drag due to lift, C_L²/(π A e) on the exposed panels (e from the leading-edge
+    suction parameter, ``drag.span_efficiency``; e = 1 without the section's leading-edge radius or the Reynolds
+    number), of a double delta 0.95 C_L tan(α + i_W) (``drag.double_delta_drag``; datcom.f lines 3674-3684). On a
+    body CDRAG takes the lift and its slope times K_W(B) of figure 4.3.1.2-10A (its RKWB, lines 3461-3472, the
+    table ``buildup.body_interference`` reads) before it restores the lift: C_D,L at K_W(B) C_L, e at K_W(B) C_Lα."""
     cd0 = cd0_w or 0.0
+    k_wb = body_interference(cfg.wing.body_semiwidth / cfg.wing.semispan)[0] if cfg.body is not None else 1.0
     if cfg.wing.planform_type == 2:
         def double_delta(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
-            return cd0 + double_delta_drag(lift, alphas + cfg.incidences[0])
+            return cd0 + double_delta_drag(k_wb * lift, alphas + cfg.incidences[0])
 
         return double_delta
     e = cfg.wing.exposed()
     radius, per_metre = leading_edge_radius(rd, "WGSCHR", "W", naca), reynolds_at(rd, mach, reynolds_per_m)
-    k = (lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius, 1.0, cfg.ref.s_ref).factor
-         if radius is not None and per_metre is not None else cfg.ref.s_ref / (math.pi * e.aspect * e.area))
+    k = (lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius, k_wb, cfg.ref.s_ref).factor
+         if radius is not None and per_metre is not None
+         else k_wb ** 2 * cfg.ref.s_ref / (math.pi * e.aspect * e.area))
 
     def polar(lift: np.ndarray, alphas: np.ndarray) -> np.ndarray:
         out: np.ndarray = cd0 + k * np.asarray(lift, dtype=float) ** 2
