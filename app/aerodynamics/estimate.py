@@ -27,7 +27,7 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.body_tail import estimate_body_tail
-from app.aerodynamics.buildup import PowerIncrement, assemble, mach_zero_lift
+from app.aerodynamics.buildup import PanelsOnBody, PowerIncrement, assemble, mach_zero_lift
 from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_drag import drag_at, drag_sections, wing_zero_lift_drag
 from app.aerodynamics.estimate_lateral import lateral_at, lateral_sections, rotary_at, tail_alone_lift
@@ -36,6 +36,7 @@ from app.aerodynamics.estimate_longitudinal import WingBody, longitudinal_at, lo
 from app.aerodynamics.estimate_moment import wing_polar
 from app.aerodynamics.lateral import Surface
 from app.aerodynamics.lifting_body import estimate_lifting_body
+from app.aerodynamics.pitch import first_alpha_wing_body_slope
 from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
 from app.aerodynamics.power import JetTail, jet_power
 from app.aerodynamics.propeller import Tail, Wing, propeller_power
@@ -160,6 +161,7 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     if along is not None and along.drag_slope is not None:
         along = along._replace(lift=along.drag_lift, slope=along.drag_slope)
     drag = drag_at(rd, cfg, i, mach, w.panels, alphas_rad, naca, reynolds_per_m, t, along, cd0)  # before C_nβ's x̄
+    _first_alpha_moment_slope(rd, cfg, w.panels, alphas_rad, t)  # with the wing-body's drag
     kappa_w = m.section_slope_ratio(cfg.wing_slopes[i], mach)
     wing = Surface(cfg.wing, w.panels.lift, kappa_w, cfg.dihedral, cfg.zero_w, cfg.at_zero_w.twist,
                    math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default")),
@@ -175,6 +177,32 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
                            upper is not None and lower is not None and (not method or method[0] <= 1.5))
     rotary_at(cfg, i, mach, kappa_w, w.panels, alphas_rad, drag, lat_parts, t, w.along,
               partial(tail_alone_lift, rd, cfg, i, mach, naca))
+
+
+def _first_alpha_moment_slope(rd: NamelistReader, cfg: Layout, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
+                              t: Tables) -> None:
+    """The configuration's C_mα at the case's first α as Digital DATCOM prints it for a wing-body and a tail behind
+    it: WBTAIL's own sum there (M10O12 takes the local slope from the second α on, datcom.f line 19254), its wing-body
+    part ``pitch.first_alpha_wing_body_slope`` from the wing-body's C_mα and C_Lα at that α (longitudinal_at's
+    ``Cma_WB_first``), its C_L and its C_D and dC_D/dα (``estimate_drag.drag_at``'s ``CD_WB``), at the height of
+    the wing's aerodynamic centre BD(70) = z_W − x_W tan i_W − x_ac sin i_W − z_cg (M01O01 line 21718, BD(68)
+    line 38220; x_ac the exposed panels' from their apex, C(6) c_r), in place of its local slope; the tail's part
+    as it was (its drag's terms in WBT(88) left out). Unchanged without a drag estimate or where the first α
+    printed is not the schedule's."""
+    first = t.per_alpha.get("Cma_WB_first")
+    if (first is None or cfg.canard or "CD_WB" not in t.per_alpha or "Cm_alpha" not in t.by_alpha
+            or abs(alphas_rad[0] - math.radians(cfg.schedule[0])) > 1e-9):
+        return
+    i_w = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
+    height = (cfg.wing.z - cfg.wing.x_apex * math.tan(i_w) - (wb.x_panels - cfg.wing.exposed().x_apex) * math.sin(i_w)
+              - cfg.ref.z_cg) / cfg.ref.c_ref
+    slope = first_alpha_wing_body_slope(alphas_rad[0], first[0], first[1], t.per_alpha["CL_WB"][0], t.per_alpha["CD_WB"][0],
+                                        t.per_alpha["CD_alpha_WB"][0], height)
+    row = t.by_alpha["Cm_alpha"][-1]
+    t.by_alpha["Cm_alpha"][-1] = (row[0] - first[0] + slope, *row[1:])
+    rd.notes.append("Cm_alpha at the first alpha of the schedule: Digital DATCOM's WBTAIL sum there, the wing-body's "
+                    "normal-force slope at its C_malpha/C_Lalpha arm and its axial force's at the wing's height, with the "
+                    "wing-body's C_L and C_D (4.5.2.1), not the local slope of C_m")
 
 
 def _at_mach_zero_lift(rd: NamelistReader, cfg: Layout, mach: float, naca: Mapping[str, str]) -> Layout:

@@ -364,6 +364,9 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         parts["CD0_W"] + parts.get("CD0_body_friction", 0.0) + parts.get("CD0_body_pressure", 0.0))
     if cfg.body is not None:
         t.part("R_WB", r_wb)
+    # the wing-body's own C_D and dC_D/dα [1/rad] (BW(1...), BD(95...)), for WBTAIL's C_mα at the first α
+    t.per_alpha["CD_WB"] = tuple(float(x) for x in zero + cd_l + body_l)
+    t.per_alpha["CD_alpha_WB"] = tuple(float(x) for x in cd_l_alpha + body_l_alpha)
     t.drag["CD"].append(tuple(float(x) for x in zero + cd_l + body_l + tail[0]))
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha + body_l_alpha + tail[1]))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), *((("CDL/CLe2_W", straight),) if straight is not None else ())):

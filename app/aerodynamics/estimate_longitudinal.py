@@ -116,6 +116,8 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         if drag_moment is not None:
             tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)))
             terms = replace(terms, cm=tuple(c + drag_moment[j] for c, j in zip(terms.cm, at, strict=True)))
+        # the wing-body's C_mα and C_Lα at the first α, for WBTAIL's sum there (estimate._first_alpha_moment_slope)
+        t.per_alpha["Cma_WB_first"] = (float(cma_full[0]), float(slope[0]))
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
         cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
                                cma_full[0] + tail_full.cm_alpha[0])

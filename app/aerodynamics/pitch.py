@@ -183,3 +183,19 @@ def wing_body_moment(schedule: np.ndarray, normal_moment: np.ndarray, couple: fl
     5083-5084, and WBCM, lines 47667-47701)."""
     cm = cm0 + couple * schedule + normal_moment + extra
     return cm, local_slope(schedule, cm, first)
+
+
+def first_alpha_wing_body_slope(alpha: float, cm_alpha: float, cl_alpha: float, cl: float, cd: float,
+                                cd_alpha: float, height_over_c: float) -> float:
+    """The wing-body's share [1/rad] of the C_mα Digital DATCOM prints for a wing-body-tail configuration at the
+    case's first α [rad], WBTAIL's APART − BPART (datcom.f lines 48205-48209, summed with the tail's WBT(88) at
+    line 48227, which M10O12 keeps at the first α, line 19254): the wing-body's normal-force slope at its arm
+    C_mα/C_Lα (``cm_alpha``, ``cl_alpha`` the wing-body's own at that α [1/rad]) less its axial force's at the
+    height of the wing's aerodynamic centre above the moment centre (``height_over_c``, BD(70)/c̄), with its C_L,
+    C_D and dC_D/dα [1/rad] there:
+
+        (C_mα/C_Lα) [(dC_D/dα − C_L) sin α + (C_Lα + C_D) cos α] − (z/c̄) [(C_Lα + C_D) sin α + (C_L − dC_D/dα) cos α].
+    """
+    s, c = math.sin(alpha), math.cos(alpha)
+    return (cm_alpha / cl_alpha * ((cd_alpha - cl) * s + (cl_alpha + cd) * c)
+            - height_over_c * ((cl_alpha + cd) * s + (cl - cd_alpha) * c))

@@ -57,13 +57,13 @@ def _printed_slopes(text: str, configuration: str) -> dict[float, float]:
 
 @pytest.mark.parametrize(("tails", "configuration", "tolerance"),
                          [(("HTPLNF", "VTPLNF"), "WING-BODY CONFIGURATION", 0.005),
-                          ((), "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL CONFIGURATION", 0.045)])
+                          ((), "WING-BODY-VERTICAL TAIL-HORIZONTAL TAIL CONFIGURATION", 0.015)])
 def test_the_navions_moment_slope_along_alpha_as_its_build_up_prints(tmp_path: Path, tails: tuple[str, ...],
                                                                      configuration: str, tolerance: float) -> None:
     """The Navion's wing-body (its BUILD deck without the tails) and the whole configuration: C_mα at each printed α
     of −2…8° within 0.5 % of the wing-body's table (+2…+5 % with the polar's drag due to lift without K_W(B)), and
-    within 4.5 % of the whole configuration's (its first α, −2°, the worst: there WBTAIL's own sum, not the local
-    slope, is printed)."""
+    within 1.5 % of the whole configuration's (at its first α, −2°, WBTAIL's own sum, not the local slope: +4.2 %
+    with the wing-body's local slope there; the tail's drag terms of that sum left out, +1.1 %)."""
     text = (DATA / "navion_build.inp").read_text()
     for namelist in tails:
         text = re.sub(r"\s\$" + namelist + r".*?\$", "", text, flags=re.S)

@@ -12,6 +12,8 @@ from pathlib import Path
 import pytest
 
 from app.aerodynamics import methods as m
+from app.aerodynamics.pitch import first_alpha_wing_body_slope
+from tests.helpers.kept_runs import dump_blocks
 
 DATA = Path(__file__).parent / "data" / "datcom-runs" / "pitch"
 RAD = 180.0 / math.pi
@@ -83,3 +85,18 @@ def test_wing_body_pitch_terms_are_the_sums_datcom_prints() -> None:
                                                    "WING-BODY CONFIGURATION"))
     for j in (0, 1):
         assert k * wing[j] + body[j] == pytest.approx(wing_body[j], rel=2e-3)
+
+
+@pytest.mark.parametrize(("name", "c_bar"), [("navion_wbt_dump", CBAR), ("wbt16_dump", 18.81)])
+def test_the_first_alphas_wing_body_share_is_wbtails(name: str, c_bar: float) -> None:
+    """At the case's first α the printed C_mα of the whole configuration, BWH(121), is WBTAIL's sum of the wing-body's
+    share and the tail's WBT(88): given the wing-body's C_Lα, C_mα, C_L, C_D and dC_D/dα there (BW(101), BW(121),
+    BW(21), BW(1), BD(95), per degree) and the wing's height BD(70) (the Navion's z_W − z_cg; wing-body-tail-16's
+    with its 2° of incidence), ``first_alpha_wing_body_slope`` is that share (0.306 per rad on the Navion, whose
+    wing-body alone prints 0.3275)."""
+    out = DATA / f"{name}.out"
+    bw, bd, bwh, wbt = (dump_blocks(out, a)[-1] for a in ("BW", "BD", "BWH", "WBT"))
+    alpha = math.radians(-2.0)  # both schedules' first
+    share = first_alpha_wing_body_slope(alpha, bw[121] * RAD, bw[101] * RAD, bw[21], bw[1], bd[95] * RAD, bd[70] / c_bar)
+    assert share == pytest.approx((bwh[121] - wbt[88]) * RAD, rel=1e-4)
+    assert share != pytest.approx(bw[121] * RAD, rel=0.05)  # not the wing-body's own slope
