@@ -112,9 +112,11 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         alone = tail_alone_lift(rd, cfg, i, mach, naca, tuple(float(x) for x in np.radians(cfg.schedule)))
         if alone is not None:
             t.per_alpha["tail_alone_lift"] = alone
-        drag_moment = tail_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, tail_full, alone)
-        if drag_moment is not None:
-            tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)))
+        drag = tail_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, tail_full, alone)
+        if drag is not None:  # its C_m along the schedule, and its share of WBTAIL's C_mα at the first α
+            drag_moment = drag[0]
+            tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)),
+                                cm_alpha=(tail_full.cm_alpha[0] + drag[1], *tail_full.cm_alpha[1:]))
             terms = replace(terms, cm=tuple(c + drag_moment[j] for c, j in zip(terms.cm, at, strict=True)))
         # the wing-body's C_mα and C_Lα at the first α, for WBTAIL's sum there (estimate._first_alpha_moment_slope)
         t.per_alpha["Cma_WB_first"] = (float(cma_full[0]), float(slope[0]))

@@ -104,7 +104,7 @@ def tail_lift_curve(rd: NamelistReader, cfg: Layout, tail: Panel, i: int, mach: 
 
 def tail_drag_moment(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
                      reynolds_per_m: float | None, full: TailTerms,
-                     alone: tuple[float, ...] | None) -> tuple[float, ...] | None:
+                     alone: tuple[float, ...] | None) -> tuple[tuple[float, ...], float] | None:
     """The horizontal tail's drag in its moment about the moment centre at each α of the schedule, as WBTAIL takes
     it (datcom.f lines 48224-48238, BD(63), BD(64) its arm l and height h): its own drag at q_H/q, D = q_H/q C_D,H
     (``estimate_drag.tail_polar`` read at α − ε; a canard configuration's main wing at α + α0,H, without a
@@ -112,7 +112,10 @@ def tail_drag_moment(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca:
     place of its lift q_H/q C_L,H (DCLHT, lines 48224-48225), that difference times −(l cos α' + h sin α')/c̄; α' the
     angle the program turns the arm and height through, α − ε behind a wing (ALPA, line 48193), a canard
     configuration's main wing α. The tail's terms ``full`` over the schedule, the tail alone's lift there ``alone``
-    (``estimate_lateral.tail_alone_lift``) for its polar; None without its C_D0."""
+    (``estimate_lateral.tail_alone_lift``) for its polar; None without its C_D0. With it, the drag's terms of the
+    tail's C_mα at the schedule's first α, where WBTAIL's own sum is printed (its WBT(88), lines 48214-48222:
+    CDHT and DCDDA, the polar and its slope read at α − ε): q_H/q (1 − dε/dα) [−l (dC_D,H/dα sin α' + C_D,H cos α')
+    − h (C_D,H sin α' − dC_D,H/dα cos α')]/c̄; 0 for a canard configuration's main wing."""
     tail = cfg.tail
     if tail is None:
         return None
@@ -129,4 +132,12 @@ def tail_drag_moment(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca:
     height = (tail.z - cfg.ref.z_cg) / cfg.ref.c_ref
     turn = a - eps  # behind a wing its arm and height turned through α − ε (ALPA, lines 48193, 48200-48202)
     cm = drag * (-arm * np.sin(turn) + height * np.cos(turn)) - normal * (arm * np.cos(turn) + height * np.sin(turn))
-    return tuple(float(x) for x in cm)
+    first = 0.0
+    if not cfg.canard:  # the polar and its slope at the first α's α − ε, as TBFUNX reads them (straight segments)
+        at, step = turn[:1], 1e-6
+        cd = float(read_table(a, polar.cd, at)[0])
+        cd_alpha = float(read_table(a, polar.cd, at + step)[0] - read_table(a, polar.cd, at - step)[0]) / (2 * step)
+        sa, ca = float(np.sin(at[0])), float(np.cos(at[0]))
+        first = full.q_ratio[0] * (1.0 - full.gradient[0]) * (-arm * (cd_alpha * sa + cd * ca)
+                                                              - height * (cd * sa - cd_alpha * ca))
+    return tuple(float(x) for x in cm), first

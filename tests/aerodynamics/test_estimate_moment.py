@@ -62,8 +62,8 @@ def test_the_navions_moment_slope_along_alpha_as_its_build_up_prints(tmp_path: P
                                                                      configuration: str, tolerance: float) -> None:
     """The Navion's wing-body (its BUILD deck without the tails) and the whole configuration: C_mα at each printed α
     of −2…8° within 0.5 % of the wing-body's table (+2…+5 % with the polar's drag due to lift without K_W(B)), and
-    within 1.5 % of the whole configuration's (at its first α, −2°, WBTAIL's own sum, not the local slope: +4.2 %
-    with the wing-body's local slope there; the tail's drag terms of that sum left out, +1.1 %)."""
+    within 1.5 % of the whole configuration's; at its first α, −2°, where WBTAIL's own sum is printed, not the local
+    slope, within 0.6 % (+4.2 % with the wing-body's local slope there, +1.1 % without the tail's drag terms)."""
     text = (DATA / "navion_build.inp").read_text()
     for namelist in tails:
         text = re.sub(r"\s\$" + namelist + r".*?\$", "", text, flags=re.S)
@@ -74,6 +74,7 @@ def test_the_navions_moment_slope_along_alpha_as_its_build_up_prints(tmp_path: P
     checked = 0
     for j, a in enumerate(e.alphas_deg):
         if -2.0 <= a <= 8.0 and a in printed:
-            assert e.values["Cm_alpha"][0][j] == pytest.approx(printed[a], rel=tolerance), a
+            first = a == e.alphas_deg[0] and not tails
+            assert e.values["Cm_alpha"][0][j] == pytest.approx(printed[a], rel=0.006 if first else tolerance), a
             checked += 1
     assert checked == 6 and math.isfinite(printed[-2.0])

@@ -43,10 +43,10 @@ def _tail_moments(name: str, monkeypatch: pytest.MonkeyPatch) -> list[list[float
     with its drag's (``surface_lift.tail_drag_moment``)."""
     got: list[list[float]] = []
 
-    def spy(*args: Any) -> tuple[float, ...] | None:
+    def spy(*args: Any) -> tuple[tuple[float, ...], float] | None:
         drag = surface_lift.tail_drag_moment(*args)
         full = args[6]
-        got.append([c + d for c, d in zip(full.cm, drag or (0.0,) * len(full.cm), strict=True)])
+        got.append([c + d for c, d in zip(full.cm, drag[0] if drag else (0.0,) * len(full.cm), strict=True)])
         return drag
 
     monkeypatch.setattr(estimate_longitudinal, "tail_drag_moment", spy)
