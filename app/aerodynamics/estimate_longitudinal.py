@@ -113,11 +113,16 @@ def longitudinal_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, w: Win
         alone = tail_alone_lift(rd, cfg, i, mach, naca, tuple(float(x) for x in np.radians(cfg.schedule)))
         if alone is not None:
             t.per_alpha["tail_alone_lift"] = alone
-        drag_moment = _tail_zero_moment(cfg, mach, tail_full, tail_drag_moment(rd, cfg, i, mach, naca,
-                                                                                reynolds_per_m, tail_full, alone))
+        drag = tail_drag_moment(rd, cfg, i, mach, naca, reynolds_per_m, tail_full, alone)
+        # its C_m along the schedule (with its zero-lift moment at q_H/q), its drag's share of WBTAIL's first-α C_mα
+        drag_moment = _tail_zero_moment(cfg, mach, tail_full, None if drag is None else drag[0])
         if drag_moment is not None:
-            tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)))
+            first = 0.0 if drag is None else drag[1]
+            tail_full = replace(tail_full, cm=tuple(c + x for c, x in zip(tail_full.cm, drag_moment, strict=True)),
+                                cm_alpha=(tail_full.cm_alpha[0] + first, *tail_full.cm_alpha[1:]))
             terms = replace(terms, cm=tuple(c + drag_moment[j] for c, j in zip(terms.cm, at, strict=True)))
+        # the wing-body's C_mα and C_Lα at the first α, for WBTAIL's sum there (estimate._first_alpha_moment_slope)
+        t.per_alpha["Cma_WB_first"] = (float(cma_full[0]), float(slope[0]))
         # DATCOM's C_mα with a tail: the local slope of the whole C_m along α (M10O12, datcom.f lines 19255-19258)
         cma_full = local_slope(np.radians(cfg.schedule), cm_full + np.asarray(tail_full.cm),
                                cma_full[0] + tail_full.cm_alpha[0])
