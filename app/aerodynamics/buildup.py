@@ -251,7 +251,7 @@ JET_UNCHANGED = ("CD", "CD_alpha")
 @dataclass(frozen=True)
 class PowerIncrement:
     """What power adds at one Mach at each α of the answer (``app.aerodynamics.power``): C_L, C_m and their slopes
-    [1/rad], and the sections of its methods."""
+    [1/rad], the sections of its methods, and C_D and its slope [1/rad] where its drag's change is estimated."""
 
     cl: tuple[float, ...]
     cm: tuple[float, ...]
@@ -259,6 +259,8 @@ class PowerIncrement:
     cm_alpha: tuple[float, ...]
     sections: tuple[str, ...] = ()
     withheld: tuple[str, ...] = ()  # what it changes but does not estimate (its notes say why): removed
+    cd: tuple[float, ...] = ()
+    cd_alpha: tuple[float, ...] = ()
 
 
 _POWER_SUMS = ("CL", "Cm", "CL_alpha", "Cm_alpha")
@@ -279,6 +281,11 @@ def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], 
             if k in table:
                 table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True))
                                  for row, inc in zip(table[k], sums, strict=True))
+        if all(p.cd for p in power):
+            for k, drag in (("CD", [p.cd for p in power]), ("CD_alpha", [p.cd_alpha for p in power])):
+                if k in table:
+                    table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True))
+                                     for row, inc in zip(table[k], drag, strict=True))
         for k in {k for p in power for k in p.withheld}:
             table.pop(k, None)
         return

@@ -226,8 +226,9 @@ def _at_answer(increment: PowerIncrement, schedule: tuple[float, ...], linear: t
     """The propellers' increment along the whole α ``schedule`` [deg] (its slopes along it, as DATCOM's) at the
     answer's α ``linear``."""
     at = [schedule.index(a) for a in linear]
-    pick = [tuple(v[k] for k in at) for v in (increment.cl, increment.cm, increment.cl_alpha, increment.cm_alpha)]
-    return replace(increment, cl=pick[0], cm=pick[1], cl_alpha=pick[2], cm_alpha=pick[3])
+    pick = [tuple(v[k] for k in at) if v else () for v in (increment.cl, increment.cm, increment.cl_alpha,
+                                                           increment.cm_alpha, increment.cd, increment.cd_alpha)]
+    return replace(increment, cl=pick[0], cm=pick[1], cl_alpha=pick[2], cm_alpha=pick[3], cd=pick[4], cd_alpha=pick[5])
 
 
 def _withhold_undefined_depths(rd: NamelistReader, cfg: Layout, t: Tables) -> None:

@@ -18,9 +18,9 @@ how they are added), T_c' = S T_c/(8 R²) (T_c = THSTCP):
 - with thrust, the thrust's own lift and moment, the wing's lift in the slipstream's dynamic pressure and its
   zero-lift moment there, the tail's downwash increment (``slipstream``).
 
-The drag's change (4.6.4, lines 24928-24937, 24990-25000) is not implemented: at T_c' = 0 it is left out, noted (C_D
-the power-off polar); with thrust C_D and its slope are withheld (``PowerIncrement.withheld``).
-
+The drag's change (4.6.4, ``propeller_drag``) of twin propellers where the wing's drag due to lift is given
+(``Wing.lift_drag``); else at T_c' = 0 it is left out, noted (C_D the power-off polar), with thrust C_D and its slope
+are withheld (``PowerIncrement.withheld``).
 Pure Python and numpy: frozen dataclasses in and out. Lengths [m], angles [rad] unless named [deg].
 """
 
@@ -37,6 +37,7 @@ from app.aerodynamics.buildup import PowerIncrement, Reference
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.power import slopes, upwash_gradient
+from app.aerodynamics.propeller_drag import DragInputs, drag_change, drag_note
 from app.aerodynamics.reader import NamelistReader, Refused
 
 
@@ -125,7 +126,8 @@ class Wing:
     """The wing as the propeller's terms read it: its planform, zero-lift angle of attack α0,W [rad] (relative to the
     body axis) and incidence i_W [rad], its exposed panels' lift slope on S_ref [1/rad] at the Mach number
     (DATCOM's WING(101); 0 leaves the wing's lift change out), and, for a propeller with thrust, the wing alone's C_L
-    on S_ref at each α (WING(21…)), its section's zero-lift moment c_m0 and the chord fraction of its given sweep."""
+    on S_ref at each α (WING(21…)), its section's zero-lift moment c_m0 and the chord fraction of its given sweep;
+    for the drag, its drag due to lift on S_ref (CDRAG's D(36…)), C_f inboard (D(10) + D(11)) and outboard (D(12))."""
 
     panel: Panel
     zero_lift: float
@@ -134,6 +136,8 @@ class Wing:
     lift: tuple[float, ...] = ()
     section_cm0: float = 0.0
     sweep_station: float = 0.0  # the chord fraction the deck's sweep is given at (CHSTAT)
+    lift_drag: tuple[float, ...] = ()
+    skin_friction: tuple[float, float] = (0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -187,7 +191,7 @@ def propeller_increment(p: Propeller, wing: Wing, tail: Tail | None, ref: Refere
     cm = cm + slipstream.thrust_moment(p.engines, p.thrust, ref.z_cg, p.z, ref.c_ref)
     # the wing's lift changes (DCML, line 24984) at XBRSRR (line 24858): the exposed panels' quarter-MAC from their
     # root's leading edge, laid off from the theoretical apex
-    wing_cl = _wing_lift_change(p, wing, st, a_p, ref.s_ref)
+    wing_cl = np.add(*_wing_lift_change(p, wing, st, a_p, ref.s_ref))
     e = wing.panel.exposed()
     x_w = wing.panel.x_apex + (e.x_quarter_mac() - e.x_apex) * math.cos(wing.incidence)
     cl = cl + wing_cl
@@ -196,8 +200,25 @@ def propeller_increment(p: Propeller, wing: Wing, tail: Tail | None, ref: Refere
         dcl, dcm = _tail_terms(p, wing, tail, st, a_p, alphas_deg, ref)
         cl, cm = cl + dcl, cm + dcm
     cls, cms = tuple(float(x) for x in cl), tuple(float(x) for x in cm)
-    return PowerIncrement(cls, cms, slopes(alphas_deg, cls), slopes(alphas_deg, cms), ("4.6.1", "4.6.2", "4.6.3"),
-                          ("CD", "CD_alpha") if p.thrust != 0.0 else ())
+    cd = _drag(p, wing, st, a_p, a_t, ref)
+    return PowerIncrement(cls, cms, slopes(alphas_deg, cls), slopes(alphas_deg, cms),
+                          ("4.6.1", "4.6.2", "4.6.3") + (("4.6.4",) if cd else ()),
+                          ("CD", "CD_alpha") if p.thrust != 0.0 and not cd else (), cd,
+                          slopes(alphas_deg, cd) if cd else ())
+
+
+def _drag(p: Propeller, wing: Wing, st: Stream, a_p: np.ndarray, a_t: np.ndarray, ref: Reference) -> tuple[float, ...]:
+    """ΔC_D at each α (``propeller_drag``) of twin propellers where the wing's drag due to lift is given, the strips'
+    skin friction where the slipstream stands at α = 0 (``_zero_alpha_strip``); () otherwise."""
+    if p.engines != 2.0 or len(wing.lift_drag) != len(a_p) or len(wing.lift) != len(a_p):
+        return ()
+    area = _strip_area(p, wing.panel, _zero_alpha_strip(p, wing, st), st.chord)[0]
+    outboard = wing.panel.crank is not None and p.y > wing.panel.crank.y
+    gained = np.zeros(len(a_p)) if st.gradient == -1.0 else _wing_lift_change(p, wing, st, a_p, ref.s_ref)[1]
+    d = DragInputs(p.engines, p.thrust, p.radius, normal_force_parameter(p), st.t_c, st.downwash, a_t, a_p,
+                   wing.panel.aspect, wing.panel.semispan, np.asarray(wing.lift), gained,
+                   np.asarray(wing.lift_drag), ref.s_ref, wing.skin_friction[1 if outboard else 0] * area)
+    return tuple(float(x) for x in drag_change(d))
 
 
 def _strip_area(p: Propeller, wing: Panel, half: float, chord: float) -> tuple[float, float]:
@@ -238,35 +259,40 @@ def _strips(p: Propeller, wing: Wing, st: Stream, alpha_p: float) -> tuple[float
     return eps, area, chart("4.6.1-27D_lift_factor")(st.t_c, combined)
 
 
-def _wing_lift_change(p: Propeller, wing: Wing, st: Stream, a_p: np.ndarray, s_ref: float) -> np.ndarray:
+def _wing_lift_change(p: Propeller, wing: Wing, st: Stream, a_p: np.ndarray,
+                      s_ref: float) -> tuple[np.ndarray, np.ndarray]:
     """ΔC_L of the propellers on the wing at each α (lines 24873-24921) over the area S_i they wash (``_strips``):
     the lift lost to their downwash C_Lα,W Δα S_i K/S (1 + 8 T_c'/π), Δα = −ε_p/(1 + dε_u/dα), and, with thrust,
     the wing's lift in their raised dynamic pressure (``slipstream.dynamic_pressure_lift``); none where the
     propeller sees no upwash."""
     if st.gradient == -1.0:
-        return np.zeros(len(a_p))
+        return np.zeros(len(a_p)), np.zeros(len(a_p))
     eps, area, factor = (np.array(x) for x in zip(*(_strips(p, wing, st, float(x)) for x in a_p), strict=True))
     lost = wing.slope * (-eps / (1.0 + st.gradient)) * area * factor / s_ref * (1.0 + 8.0 * st.t_c / math.pi)
     if st.t_c == 0.0:
-        return np.asarray(lost)
-    return np.asarray(lost + slipstream.dynamic_pressure_lift(st.t_c, area, factor, np.asarray(wing.lift), s_ref))
+        return np.asarray(lost), np.zeros(len(a_p))
+    return np.asarray(lost), slipstream.dynamic_pressure_lift(st.t_c, area, factor, np.asarray(wing.lift), s_ref)
+
+
+def _zero_alpha_strip(p: Propeller, wing: Wing, st: Stream) -> float:
+    """b_i [m]: the slipstream's half-width on the wing where it stands at α = 0 (α_p less its downwash, lines
+    24730-24735; over the wing's quarter-MAC lowered by x̄_W sin α_p, line 24770)."""
+    alpha_p0 = p.incidence - st.gradient * wing.zero_lift
+    alpha_p0 -= st.downwash * alpha_p0
+    z_w = wing.panel.z - (wing.panel.x_quarter_mac() - wing.panel.x_apex) * math.sin(alpha_p0)
+    return math.sqrt(max(0.0, p.radius ** 2 - (p.z + st.x_bar * math.tan(alpha_p0) - z_w) ** 2))
 
 
 def _strip_moment(p: Propeller, wing: Wing, st: Stream, ref: Reference) -> float:
-    """ΔC_m,q of the wing in the slipstream (``slipstream.strip_zero_lift_moment``) where the slipstream's axis stands
-    at α = 0 (α_p less its downwash, lines 24730-24735; over the wing's quarter-MAC lowered by x̄_W sin α_p, line
-    24770):
-    of twin propellers their strips on the panel they sit on (its sweep as the deck gives it, at CHSTAT: A(106) or
-    A(112), lines 24802-24806); of one the wing out to ±b_i, its theoretical area and mean chord, the exposed
-    part's A* (lines 24773-24782) and the inboard panel's quarter-chord sweep A(69), which the program stores in
-    radians and takes in degrees (cos Λ ≈ 1); refused where it reaches past the break."""
+    """ΔC_m,q of the wing in the slipstream (``slipstream.strip_zero_lift_moment``) where it stands at α = 0
+    (``_zero_alpha_strip``): of twin propellers their strips on the panel they sit on (its sweep as the deck gives
+    it, at CHSTAT: A(106) or A(112), lines 24802-24806); of one the wing out to ±b_i, its theoretical area and mean
+    chord, the exposed part's A* (lines 24773-24782) and the inboard panel's quarter-chord sweep A(69), which the
+    program stores in radians and takes in degrees (cos Λ ≈ 1); refused where it reaches past the break."""
     if st.t_c == 0.0:
         return 0.0
-    alpha_p0 = p.incidence - st.gradient * wing.zero_lift
-    alpha_p0 -= st.downwash * alpha_p0
     w = wing.panel
-    z_w = w.z - (w.x_quarter_mac() - w.x_apex) * math.sin(alpha_p0)
-    half = math.sqrt(max(0.0, p.radius ** 2 - (p.z + st.x_bar * math.tan(alpha_p0) - z_w) ** 2))
+    half = _zero_alpha_strip(p, wing, st)
     sweeps = w.panel_tan_sweeps(0.25)
     if p.engines == 2.0:
         given = w.panel_tan_sweeps(wing.sweep_station)
@@ -369,7 +395,6 @@ def propeller_power(rd: NamelistReader, wing: Wing, tail: Tail | None, ref: Refe
         + (", the tail's lift in the slipstream's dynamic pressure (figure 4.6.3-16)" if tail is not None else "")
         + (f" and its downwash increment there (figure 4.6.3-{14 if p.engines == 1.0 else 15})"
            if tail is not None and thrust else "")
-        + ("; the drag's change (4.6.4: the slipstream's skin friction and the lift's induced drag) is not "
-           "estimated, so CD and CD_alpha are not given" if thrust else
-           "; the drag's change (4.6.4) is left out: CD and CD_alpha are the power-off polar"))
+        + drag_note(p.engines, p.thrust, bool(increment.cd)))
     return increment
+
