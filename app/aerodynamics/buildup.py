@@ -313,10 +313,12 @@ def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alp
     table = {k: tuple(tuple(x for _ in alphas_deg) for x in v) for k, v in values.items()}
     table.update({k: tuple(v) for k, v in by_alpha.items()})
     without_power(rd, table, power)
-    more = power[0].sections if power else ()
+    more = {k: tuple(x for x in power[0].sections if x != "4.6.4") for k in _POWER_SUMS} if power else {}
+    if power and all(p.cd for p in power):  # the propellers' drag change (4.6.4)
+        more.update({"CD": ("4.6.4",), "CD_alpha": ("4.6.4",)})
     return Estimate(configuration=configuration, machs=tuple(machs), alphas_deg=alphas_deg,
                     values=MappingProxyType(table),
-                    sections=MappingProxyType({k: sections[k] + (more if k in _POWER_SUMS else ()) for k in table}),
+                    sections=MappingProxyType({k: sections[k] + more.get(k, ()) for k in table}),
                     parts=MappingProxyType({k: tuple(v) for k, v in parts.items() if v}),
                     s_ref=ref.s_ref, b_ref=ref.b_ref, c_ref=ref.c_ref, moment_centre=(ref.x_cg, ref.z_cg),
                     notes=tuple(dict.fromkeys(rd.notes)))

@@ -283,6 +283,20 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
                     _power(rd, cfg, machs, linear, t, naca))
 
 
+def _propeller_drag_inputs(rd: NamelistReader, t: Tables, n: int) -> list[tuple[float, tuple[float, ...]]]:
+    """The wing's flat-plate C_f and own drag due to lift along the schedule at each Mach, for the propellers' drag
+    change (4.6.4: ``propeller_drag``), where they are CDRAG's: a straight-tapered wing (TYPE 1, whose outboard
+    panel's C_f the program leaves nil) without twist; else none, noted where the wing is twisted."""
+    if len(t.wing_drag) != n:
+        return []
+    if rd.number("WGPLNF", "TWISTA", 0.0, why="no twist") != 0.0:
+        rd.notes.append("$WGPLNF TWISTA: the propellers' drag change (4.6.4) scales the wing's drag due to lift with "
+                        "4.1.5.2's twist terms (figures 4.1.5.2-42, -48), which the estimate does not compute and the "
+                        "change's ratio amplifies where the wing's lift is near zero (it divides by C_L,W squared)")
+        return []
+    return t.wing_drag
+
+
 def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tuple[float, ...],
            t: Tables, naca: Mapping[str, str]) -> list[PowerIncrement] | None:
     """The deck's power increment at each Mach (4.6): its jet's (``power``) or its propellers' (``propeller``);
@@ -305,12 +319,14 @@ def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tu
         return None
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
     schedule = cfg.schedule if set(linear) <= set(cfg.schedule) else linear
+    drag = _propeller_drag_inputs(rd, t, len(machs))
     out = []
     for i in range(len(t.values["CL_alpha"])):
         along = schedule is cfg.schedule and (cfg.tail is None or len(t.tail_lift[i].along) == 3)
         wing = Wing(cfg.wing, cfg.zero_w, incidence, t.parts["CLa_W_exposed"][i],
                     t.wing_lift[i] if along else (), section_moment(rd, "WGSCHR", "W", naca),
-                    rd.number("WGPLNF", "CHSTAT", 0.0, why="the sweep given at the leading edge"))
+                    rd.number("WGPLNF", "CHSTAT", 0.0, why="the sweep given at the leading edge"),
+                    drag[i][1] if along and drag else (), (drag[i][0], 0.0) if drag else (0.0, 0.0))
         tail = None if cfg.tail is None else Tail(
             cfg.tail, math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")),
             *(t.tail_lift[i].along if along else (t.tail_lift[i].cl, t.tail_lift[i].epsilon_deg,

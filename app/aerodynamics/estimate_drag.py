@@ -30,10 +30,13 @@ from app.aerodynamics.drag import (
     cranked_drag_increment,
     cranked_span_efficiency,
     cranked_suction,
+    deck_roughness,
     double_delta_drag,
     leading_edge_radius,
     lift_drag,
     reynolds_at,
+    roughness_cutoff,
+    skin_friction,
     zero_lift_drag,
 )
 from app.aerodynamics.estimate_layout import Layout, Tables
@@ -344,6 +347,11 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
         cd_l, cd_l_alpha = lift_w.factor * cl_e ** 2, 2.0 * lift_w.factor * cl_e * cl_e_alpha
         straight = lift_w.factor
+        if wing.planform_type == 1 and per_metre is not None:  # CDRAG's for the propellers' drag change (4.6.4)
+            mac = wing.exposed().mac
+            cf = skin_friction(min(per_metre * mac, roughness_cutoff(mac, deck_roughness(rd), mach)), mach)
+            on = _exposed_lift(cfg, wb, along, np.radians(cfg.schedule))[0]
+            t.wing_drag.append((cf, tuple(float(x) for x in straight * on ** 2)))
     if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
         dd = along

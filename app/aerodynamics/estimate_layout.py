@@ -185,6 +185,8 @@ class Tables:
     tail_lift: list[TailLift] = field(default_factory=list)  # per Mach, for the power terms (4.6)
     wing_lift: list[tuple[float, ...]] = field(default_factory=list)  # per Mach, the exposed panels' C_L (4.6)
     # at each α of the layout's schedule
+    wing_drag: list[tuple[float, tuple[float, ...]]] = field(default_factory=list)  # per Mach, the wing's flat-plate
+    # C_f and its own drag due to lift on S_ref at each α of the schedule, as CDRAG's D(10), D(36…) (4.6.4)
 
     def part(self, name: str, value: float) -> None:
         self.parts.setdefault(name, []).append(value)

@@ -79,7 +79,8 @@ def drag_change(d: DragInputs) -> np.ndarray:
 def drag_note(engines: float, thrust: float, given: bool) -> str:
     """The propeller power note's words on the drag's change (``given``: estimated)."""
     if given:
-        return ("; and in CD, CD_alpha the drag's change (4.6.4: the slipstream's skin friction on the wing, the wing's "
+        return ("; and in CD, CD_alpha the drag's change (4.6.4: the slipstream's skin friction on the wing, none on "
+                "strips outboard of a straight-tapered wing's break, whose C_f the program leaves unset; the wing's "
                 "drag due to lift scaled by PRPWEF's ratio, which divides by the wing's lift and is ill-conditioned "
                 "where that lift is near zero and its drag due to lift is not)")
     why = ("of a single propeller, the slipstream's skin friction on the body and tails is not implemented"

@@ -13,6 +13,7 @@ import pytest
 
 from app.aerodynamics.charts import chart
 from app.aerodynamics.estimate_layout import layout
+from app.aerodynamics.power import slopes
 from app.aerodynamics.propeller import Wing, propeller_increment, read_propeller
 from app.aerodynamics.propeller_drag import DragInputs, drag_change
 from app.aerodynamics.reader import NamelistReader, section_moment
@@ -84,9 +85,30 @@ def test_the_drag_charts_are_datcoms() -> None:
     assert chart("4.6.4-13B_average_downwash")(0.5, 0.0) == pytest.approx(1.0)
 
 
-def test_the_estimate_withholds_the_drag_naming_what_it_lacks() -> None:
-    """The estimate does not yet hand the term its wing's drag due to lift (its 4.1.5.2 has no twist terms, which
-    the twisted Seneca II's C_DL carries and the term's 1/C_L,W² amplifies): with thrust C_D stays withheld, noted."""
+def test_the_estimates_drag_change_on_an_untwisted_wing_is_datcoms() -> None:
+    """The Seneca II untwisted (TWISTA = 0, T_c' = 0.19): the estimate's own wing drag due to lift (4.1.5.2 with
+    K_W(B), CDRAG's without twist terms) and C_f in the term, its power-on less power-off C_D against DATCOM's POWR
+    within 1.3 % (+4.7e-4 at 8°: the estimate's exposed panels' lift, 1.5-2 % above DATCOM's), and C_D_alpha's against
+    the slope of DATCOM's increment along its schedule (as the program takes the increments' slopes, TBFUNX:
+    ``power.slopes``) within 3 %."""
+    on, off = estimate_run(RUNS / "sen_t10_flat.inp"), estimate_run(RUNS / "sen_flat_off.inp")
+    (d,) = dump_blocks(RUNS / "sen_t10_flat.out", "POWR")
+    schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 14.0, 16.0, 18.0,
+                20.0)
+    along = slopes(schedule, [d[1 + k] for k in range(len(schedule))])
+    for j, a in enumerate(on.alphas_deg):
+        k = schedule.index(a)
+        assert on.values["CD"][0][j] - off.values["CD"][0][j] == pytest.approx(d[1 + k], rel=0.013, abs=2e-5), a
+        ours = on.values["CD_alpha"][0][j] - off.values["CD_alpha"][0][j]
+        assert ours * DEG == pytest.approx(along[k] * DEG, rel=0.03, abs=2e-5), a
+    assert "4.6.4" in on.sections["CD"] and "4.6.4" in on.sections["CD_alpha"] and "4.6.4" not in on.sections["CL"]
+    assert any("and in CD, CD_alpha the drag's change (4.6.4" in n for n in on.notes)
+
+
+def test_the_estimate_withholds_the_drag_on_a_twisted_wing_naming_its_twist() -> None:
+    """A twisted wing's C_DL carries 4.1.5.2's twist terms (figures 4.1.5.2-42, -48), which the estimate does not
+    compute and the term's 1/C_L,W² amplifies (0.13 at α = −6° on the Seneca II): with thrust C_D stays withheld."""
     e = estimate_run(RUNS / "sen_thrust.inp")
     assert "CD" not in e.values and "CD_alpha" not in e.values
+    assert any(n.startswith("$WGPLNF TWISTA: the propellers' drag change (4.6.4)") for n in e.notes)
     assert any("the wing's drag due to lift along alpha, which it scales, is not at hand" in n for n in e.notes)
