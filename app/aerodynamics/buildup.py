@@ -251,7 +251,7 @@ JET_UNCHANGED = ("CD", "CD_alpha")
 @dataclass(frozen=True)
 class PowerIncrement:
     """What power adds at one Mach at each α of the answer (``app.aerodynamics.power``): C_L, C_m and their slopes
-    [1/rad], and the sections of its methods."""
+    [1/rad], the sections of its methods, and C_D and its slope [1/rad] where its drag's change is estimated."""
 
     cl: tuple[float, ...]
     cm: tuple[float, ...]
@@ -259,6 +259,8 @@ class PowerIncrement:
     cm_alpha: tuple[float, ...]
     sections: tuple[str, ...] = ()
     withheld: tuple[str, ...] = ()  # what it changes but does not estimate (its notes say why): removed
+    cd: tuple[float, ...] = ()
+    cd_alpha: tuple[float, ...] = ()
 
 
 _POWER_SUMS = ("CL", "Cm", "CL_alpha", "Cm_alpha")
@@ -279,6 +281,11 @@ def without_power(rd: NamelistReader, table: dict[str, tuple[tuple[float, ...], 
             if k in table:
                 table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True))
                                  for row, inc in zip(table[k], sums, strict=True))
+        if all(p.cd for p in power):
+            for k, drag in (("CD", [p.cd for p in power]), ("CD_alpha", [p.cd_alpha for p in power])):
+                if k in table:
+                    table[k] = tuple(tuple(x + d for x, d in zip(row, inc, strict=True))
+                                     for row, inc in zip(table[k], drag, strict=True))
         for k in {k for p in power for k in p.withheld}:
             table.pop(k, None)
         return
@@ -306,10 +313,12 @@ def assemble(rd: NamelistReader, configuration: str, machs: Sequence[float], alp
     table = {k: tuple(tuple(x for _ in alphas_deg) for x in v) for k, v in values.items()}
     table.update({k: tuple(v) for k, v in by_alpha.items()})
     without_power(rd, table, power)
-    more = power[0].sections if power else ()
+    more = {k: tuple(x for x in power[0].sections if x != "4.6.4") for k in _POWER_SUMS} if power else {}
+    if power and all(p.cd for p in power):  # the propellers' drag change (4.6.4)
+        more.update({"CD": ("4.6.4",), "CD_alpha": ("4.6.4",)})
     return Estimate(configuration=configuration, machs=tuple(machs), alphas_deg=alphas_deg,
                     values=MappingProxyType(table),
-                    sections=MappingProxyType({k: sections[k] + (more if k in _POWER_SUMS else ()) for k in table}),
+                    sections=MappingProxyType({k: sections[k] + more.get(k, ()) for k in table}),
                     parts=MappingProxyType({k: tuple(v) for k, v in parts.items() if v}),
                     s_ref=ref.s_ref, b_ref=ref.b_ref, c_ref=ref.c_ref, moment_centre=(ref.x_cg, ref.z_cg),
                     notes=tuple(dict.fromkeys(rd.notes)))
