@@ -199,17 +199,15 @@ def _body_lift_drag(rd: NamelistReader, cfg: Layout, a: np.ndarray) -> tuple[np.
 
 class TailPolar(NamedTuple):
     """The horizontal tail alone's polar as WBTAIL tabulates it over the α schedule [rad] (``schedule``): its
-    exposed panels' lift ``cl`` on S_ref from its zero lift ``zero`` [rad] in body axes, its incidence in it (the
+    exposed panels' lift ``cl`` on S_ref from the tail's zero lift in body axes, its incidence in it (the
     tail alone at α + i_H: HT(1...), HT(21...) of the program's dump, zero at α = α0,H − i_H), and its drag ``cd``
-    on S_ref (C_D0,H and 4.1.5.2's drag due to lift ``lift_drag``, with K_H(B)); ``slope`` the exposed panels'
-    C_Lα [1/rad]; ``section_zero`` its section's zero lift α0,H [rad] (BHT(49))."""
+    on S_ref (C_D0,H and 4.1.5.2's drag due to lift ``lift_drag``, with K_H(B)); ``section_zero`` its section's
+    zero lift α0,H [rad] (BHT(49))."""
 
     schedule: np.ndarray
     cl: np.ndarray
     cd: np.ndarray
     lift_drag: LiftDrag
-    slope: float
-    zero: float
     section_zero: float
 
 
@@ -227,7 +225,7 @@ def tail_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
     alih = rd.raw("SYNTHS", "ALIH")
     schedule = np.radians(np.asarray(cfg.schedule, dtype=float))
     cl_table = ht.exposed * (schedule - cfg.zero_h) if lift is None else np.asarray(lift)
-    return TailPolar(schedule, cl_table, cd0_h + ld.factor * cl_table ** 2, ld, ht.exposed, cfg.zero_h,
+    return TailPolar(schedule, cl_table, cd0_h + ld.factor * cl_table ** 2, ld,
                      cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0))
 
 
