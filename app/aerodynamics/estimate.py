@@ -126,6 +126,20 @@ def _wing_alone_cp_arm(rd: NamelistReader, cfg: Layout, i: int, alphas_rad: tupl
     return tuple(float(m_ / n / cbarr) if n != 0.0 else 0.0 for m_, n in zip(cm, cn, strict=True))
 
 
+def _tail_alone_cp_arm(rd: NamelistReader, cfg: Layout) -> tuple[float, ...] | None:
+    """The horizontal tail alone's x̄ of 5.1.3.1 as SUBLAT's second pass takes it for its C_nβ (datcom.f lines
+    28855-28862 on the tail's HT(41...), HT(61...)): C_m/C_N about the centre of gravity over CBARR in the deck's
+    own length unit, as for a wing alone (``_wing_alone_cp_arm``). Approximated by the lift through the quarter
+    chord of the tail's mean aerodynamic chord, its zero-lift moment left out: (x_cg − x_ac)/c̄ (the Citation II's
+    −18.9 ft where the program's C_m/C_N puts −20.1 ft, its C_nβ HT(161) 3 % under the program's, 0.1 % of the
+    aircraft's C_nβ); one value for every α."""
+    tail = cfg.tail
+    if tail is None:
+        return None
+    c_ref = cfg.ref.c_ref
+    return ((cfg.ref.x_cg - tail.x_quarter_mac()) / c_ref / (c_ref / rd.scale),) * len(cfg.schedule)
+
+
 def _planform_lift_at_mach_zero(cfg: Layout, alphas_rad: tuple[float, ...]) -> tuple[float, ...] | None:
     """A double-delta or cranked wing's C_L on S at Mach 0 at each α, 5.1.1.1's C_L,0 as CLMCH0 builds it
     (datcom.f lines 4122-4161: the lift routine at β = 1 with the section slope of the first Mach number); None for
@@ -156,7 +170,13 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
     wake_cd0 = correlated if wake else None
     tail = longitudinal_at(rd, cfg, i, mach, w, alphas_rad, wake_cd0, t, naca, polar, reynolds_per_m)
     if tail is not None:  # its C_lβ along the tail alone's lift, as SUBLAT's HT(21...)
-        tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad))
+        # its side force and yawing moment at the case's first α (SUBLAT's J = 1), which may be outside the estimate's,
+        # on its lift there and at Mach 0 (CLMCH0: the lift routine at β = 1, the first Mach number's section slope)
+        first = math.radians(cfg.schedule[0]) if cfg.schedule else alphas_rad[0]
+        lift, lift0 = (tail_alone_lift(rd, cfg, j, at, naca, (first,)) for j, at in ((i, mach), (0, 0.0)))
+        tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad), cp_arm=_tail_alone_cp_arm(rd, cfg),
+                       incidence=math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")),
+                       first=(first, lift[0], lift0[0]) if lift and lift0 else None)
     along = w.along  # the drag's lift: the panels' at the full incidence, without the body's cross-flow
     if along is not None and along.drag_slope is not None:
         along = along._replace(lift=along.drag_lift, slope=along.drag_slope)

@@ -16,15 +16,17 @@ Approximations, each also in an estimate's notes when used:
   x₀; a body alone's follows its lift along α, ``body_tail``), at α = 0; DATCOM takes its body's C_Nα at the first α of the
   schedule; for a body given by ZU and ZL in a wing-body (``planform_body``), 4.2.1.2's potential normal force of
   its planform, the slope Digital DATCOM's asymmetric-body routine gives at every α;
-- the horizontal tail's side force with a wing (5.1.1.1 as a surface alone, DATCOM's HT(141)) takes its lift at
-  the first α of the estimate's schedule, 4.1.3.2's slope from its zero lift (DATCOM's own lift curves at the
-  first α of its schedule);
+- the horizontal tail's side force and yawing moment with a wing (5.1.1.1 and 5.1.3.1 as a surface alone,
+  DATCOM's HT(141), HT(161)) are taken at the case's first α on the tail alone's lift there and at Mach 0, as the
+  program takes them; the yawing moment's x̄ from the tail's quarter-MAC, not the program's C_m/C_N of the tail
+  (2-6 % further aft on the kept runs); without that lift (``Surface.first``), the side force on 4.1.3.2's straight
+  line at the estimate's first α;
 - without a Reynolds number the body's yawing moment in a wing-body is the whole body's potential-flow (Munk) moment
   in place of 5.2.3.1's chart (its Reynolds factor K_Rl needs one);
 - a cranked wing's (TYPE 3) C_lβ by 5.1.2.1's charts of its two panels as SUBLAT takes them, with no dihedral or
   twist term (the program has none for it); on a body 5.2.2.1's increments as for a straight wing (the program
   refers the dihedral's to S, not to the wing's area);
-- a ventral fin's height is the deck's, below ZVF (Digital DATCOM's second SUBLAT pass puts it at −(ZVF + ȳ));
+- a ventral fin's height is Digital DATCOM's −(ZVF + ȳ) (its second SUBLAT pass), not the deck's ZVF − ȳ;
   its sidewash takes the horizontal tail's height without its incidence;
 - the horizontal tail's C_lβ (a canard's main wing's too) takes the tail alone's lift, its exposed panels' in the
   free stream (``Surface.cl``, the estimate's), as DATCOM's HT(21...); of a tail of low aspect ratio for 4.1.3.4
@@ -63,13 +65,17 @@ class Surface:
     dihedral: float = 0.0
     alpha_zero: float = 0.0
     twist: float = 0.0
-    incidence: float = 0.0  # [rad] ($SYNTHS ALIW), for the wing's height on the body (5.2.1.1, 5.2.2.1)
+    incidence: float = 0.0  # [rad] ($SYNTHS ALIW: the wing's height on the body, 5.2.1.1, 5.2.2.1; ALIH: the tail's ZH, 5.3.1.1)
     cl: tuple[float, ...] | None = None  # the surface's C_L on S at each α, when the estimate has it
     # SSPNDD given: (η, Γ_o), the inboard panel's span over the semispan, (SSPN − SSPNDD)/SSPN, and the outboard
     # panel's dihedral [rad] (``dihedral`` the inboard's), for 5.1.2.1's figure 31
     dihedral_break: tuple[float, float] | None = None
-    cp_arm: tuple[float, ...] | None = None  # a wing alone's x̄ of 5.1.3.1 at each α as SUBLAT takes it (C_m/C_N/CBARR)
+    cp_arm: tuple[float, ...] | None = None  # x̄ of 5.1.3.1 at each α as SUBLAT takes it (C_m/C_N/CBARR), a wing
+    # alone's or a horizontal tail's
     cl_mach0: tuple[float, ...] | None = None  # its C_L on S at Mach 0 at each α (5.1.1.1's C_L,0), where known
+    # a horizontal tail's (α [rad], C_L on S at the Mach number and at Mach 0) at the case's first α, where its side
+    # force and yawing moment are taken (without it: its straight line at the estimate's first α, and no C_nβ)
+    first: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -189,9 +195,23 @@ def _tail_terms(tail: Surface, mach: float, wing: Surface | None, t: _Sums) -> N
     beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
     alone = ls.lift_slope(h.aspect, beta, tail.kappa, h.tan_sweep(0.5)) * h.area / t.s_ref  # on S, in free stream
     if wing is not None:
-        t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa,
-                                                 alone * (float(t.alpha[0]) - tail.alpha_zero))
+        # at the case's first α (SUBLAT's J = 1): the tail alone's lift there at the Mach number and at Mach 0
+        # (HT(21), and CLMCH0's B(3), datcom.f lines 4122-4150), else its straight line at the estimate's first α
+        first, cl_first, cl_first_mach0 = tail.first or (float(t.alpha[0]), None, None)
+        if cl_first is None:
+            cl_first = alone * (first - tail.alpha_zero)
+        t.parts["CYb_H"] = ls.surface_side_force(h, tail.dihedral, mach, tail.kappa, cl_first, cl_first_mach0)
         t.cy = t.cy + t.parts["CYb_H"]
+        if tail.first is not None and tail.cp_arm is not None:
+            # its yawing moment as a wing alone's (5.1.3.1) on its lift and x̄ at the first α, as SUBLAT's second
+            # pass gives HT(161) and the complete configuration's C_nβ adds it there (the Citation's BWHV(161)):
+            # (C_nβ/C_L²) C_L² b_h S/(b S_h,exposed), C_L on S (lines 28861-28862: BDAT = 2 SSPN, A(3) the
+            # exposed area, as the program refers it)
+            cos_q = 1.0 / math.sqrt(1.0 + h.tan_sweep(0.25) ** 2)
+            per_lift2 = m.wing_yaw_stiffness_per_lift_squared(h.aspect, abs(h.tan_sweep(0.25)), tail.cp_arm[0]) \
+                * ls.wing_yaw_mach_factor(h.aspect, cos_q, mach)
+            t.parts["Cnb_H"] = per_lift2 * cl_first ** 2 * h.span * t.s_ref / (t.b_ref * h.exposed().area)
+            t.cn = t.cn + t.parts["Cnb_H"]
     # the tail alone's lift (its ``cl``, the estimate's: its exposed panels' in the free stream, along 4.1.3.3), as
     # DATCOM adds HT(181...) (HT(21...) its C_L without the downwash) to the wing-body's, a canard's main wing's too;
     # without it, behind a wing 4.1.3.2's straight line in the free stream, a canard's main wing its own lift
@@ -259,7 +279,8 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
             # (app.aerodynamics.lateral_static.fin_slope)
             slope = ls.fin_slope(v, f.section_slope, mach, tail.panel if tail is not None else None,
                                  wing.panel if wing is not None else None, depth,
-                                 ls.wing_root_below_axis(wing.panel, wing.incidence) if wing is not None else 0.0)
+                                 ls.wing_root_below_axis(wing.panel, wing.incidence) if wing is not None else 0.0,
+                                 tail.incidence if tail is not None else 0.0)
         else:
             # a ventral fin as Digital DATCOM's second pass of SUBLAT takes it (lines 19478-19479): the same charts
             # without an end plate, its sidewash that of the horizontal tail in the wing's place
@@ -273,7 +294,11 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
         names = ("CLa_V", "k_v", "sidewash", "CYb_V") if tag == "V" else ("CLa_VF", "k_VF", "sidewash_VF", "CYb_VF")
         t.parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
         arm = v.x_quarter_mac() - x_cg  # l_v [m], aft
-        height = (v.z + (v.y_mac if f.up else -v.y_mac)) - z_cg  # z_v [m], up
+        # z_v [m], up: the vertical tail's MAC at ZV ± ȳ; the ventral fin's at −(ZVF + ȳ), as the program puts it
+        # (M29O35, datcom.f lines 20236-20238: STBH(12) = −ZCG − AVF(136), AVF(136) = ȳ + ZVF by lines 18915-18917),
+        # which is below the body for a ZVF given positive down (the Citation II's 7.4 ft) and above ZVF's mirror
+        # for one given negative; SUBLAT's C_lβ and CLRDER's rotary terms take that height (ZPF, line 4392)
+        height = (v.z + (v.y_mac if f.up else -v.y_mac) if tag == "V" else -(v.z + v.y_mac)) - z_cg
         t.parts.update({f"l_{tag}": arm, f"z_{tag}": height})  # for the rotary terms (app.aerodynamics.rotary)
         t.cy = t.cy + cy_v
         height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)  # the panel's height in the stability axes
@@ -356,6 +381,7 @@ def lateral_notes(fin: bool, body: bool, end_plate_at: str = "none", wing: bool 
     if ventral:
         notes.append("ventral fin: 5.3.1.1's charts without an end plate and 5.4.1.1's sidewash with the horizontal "
                      "tail in the wing's place (as Digital DATCOM's second SUBLAT pass), the horizontal tail's "
-                     "incidence left out of it; its height below ZVF as the deck gives it")
+                     "incidence left out of it; its height the program's, −(ZVF + ȳ) (M29O35, datcom.f lines 20236-20238), "
+                     "where the deck's geometry puts it at ZVF − ȳ")
     del end_plate_at
     return notes

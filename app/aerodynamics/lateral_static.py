@@ -93,7 +93,7 @@ class FinSlope:
 
 
 def fin_slope(fin: Panel, section_slope: float, mach: float, tail: Panel | None, wing: Panel | None,
-              body_depth: float, wing_below: float = 0.0) -> FinSlope:
+              body_depth: float, wing_below: float = 0.0, tail_incidence: float = 0.0) -> FinSlope:
     """The vertical panel's C_Lα,v by DATCOM 5.3.1.1 as SUBLAT takes it (lines 29097-29127):
 
     - A_v = SSPN²/S_v, S_v the one panel's theoretical area (from the body axis);
@@ -101,8 +101,10 @@ def fin_slope(fin: Panel, section_slope: float, mach: float, tail: Panel | None,
       2r₁ = 2 (SSPN − SSPNE);
     - with a horizontal tail at or above the axis (ZH ≥ 0), A_v(HB)/A_v(B) from 22B at x̄/c_v (x̄ from the fin's
       leading edge at the tail's height to the tail's quarter-MAC, c_v the fin's chord there, M29O35 lines
-      20165-20166) and −ZH/b_v (ZH the deck's, measured from the reference line), and K_H from 22C at S_H/S_v
-      (S_H the tail's theoretical area); otherwise K_H = 0;
+      20165-20166) and −ZH/b_v, and K_H from 22C at S_H/S_v (S_H the tail's theoretical area); otherwise K_H = 0.
+      ZH is the height of the tail's quarter-MAC as SUBLAT turns it by the tail's incidence ``tail_incidence``
+      (ALIH, lines 29108-29109: ZH − ((SSPN − SSPNE) tan Λ_LE + x̄_c/4 of the exposed panel) sin i_h), the deck's ZH
+      in x̄/c_v;
     - A_eff = (A_v(B)/A_v) A_v [1 + K_H (A_v(HB)/A_v(B) − 1)];
     - C_Lα,v = 2π A_eff / (2 + √(A_eff² β²/κ² (1 + tan²Λ_c/2/β²) + 4)) (4.1.3.2 with the section slope at Mach);
     - k_v from 22D at b_v/2r₁;
@@ -116,10 +118,11 @@ def fin_slope(fin: Panel, section_slope: float, mach: float, tail: Panel | None,
     av = bv * bv / sv
     av_b = chart("5.3.1.1-22A_Av_B_over_Av")(fin.taper, span_ratio)
     av_hb, k_h = 1.0, 0.0
-    if tail is not None and tail.z >= 0.0:
+    z_h = tail.z - (tail.exposed().x_quarter_mac() - tail.x_apex) * math.sin(tail_incidence) if tail else 0.0
+    if tail is not None and z_h >= 0.0:
         chord = fin.root_chord - (fin.root_chord - fin.tip_chord) * tail.z / bv
         x_bar = tail.x_quarter_mac() - fin.x_apex - tail.z * fin.tan_sweep(0.0)
-        av_hb = chart("5.3.1.1-22B_AvHB_over_AvB")(x_bar / chord, -tail.z / bv, below=(CLAMP, CLAMP),
+        av_hb = chart("5.3.1.1-22B_AvHB_over_AvB")(x_bar / chord, -z_h / bv, below=(CLAMP, CLAMP),
                                                    above=(QUADRATIC, CLAMP))
         k_h = chart("5.3.1.1-22C_KH")(tail.area / sv)
     aspect_eff = av_b * av * (1.0 + k_h * (av_hb - 1.0))

@@ -5,6 +5,7 @@ dataclasses of ``app.aerodynamics.planform``."""
 
 from __future__ import annotations
 
+import copy
 import itertools
 import math
 from collections.abc import Mapping
@@ -85,6 +86,12 @@ class NamelistReader:
         if any(isinstance(x, bool) for x in vals):
             raise Refused(namelist, name, "a logical where numbers are expected")
         return tuple(float(x) * (self.scale if length else 1.0) for x in vals)
+
+    def substituted(self, namelist: str, values: Mapping[str, Value]) -> NamelistReader:
+        """A reader of the same namelists with ``values`` put in ``namelist``'s place, its notes the same list."""
+        other = copy.copy(self)
+        other.nl = {**self.nl, namelist: {**self.nl.get(namelist, {}), **values}}
+        return other
 
     def panel(self, namelist: str, xname: str, zname: str) -> Panel:
         typ = self.raw(namelist, "TYPE")
@@ -322,8 +329,7 @@ def ventral_fin(rd: NamelistReader, has_fin: bool) -> Panel | None:
         raise Refused("VFPLNF", rd.first("VFPLNF"), "a ventral fin without a vertical tail ($VTPLNF) is not implemented")
     rd.notes.append("ventral fin ($VFPLNF): a vertical panel below the body; its moments and C_Yp, C_np, C_lp, "
                     "C_nr, C_lr terms as the vertical tail's (5.4.2.1, 5.4.3.1, 7.4.3.3, 7.4.3.2), its C_D0 by 4.1.5.1")
-    _ventral_sweep_note(rd)
-    return rd.panel("VFPLNF", "XVF", "ZVF")
+    return _programs_ventral_sweep(rd).panel("VFPLNF", "XVF", "ZVF")
 
 
 def planform_method_body(rd: NamelistReader) -> bool:
@@ -359,14 +365,29 @@ def body_reference_length(rd: NamelistReader, body: Body) -> float:
     return sum(rd.number("BODY", k, length=True) for k, v in (("BLN", bln), ("BLA", bla)) if isinstance(v, float))
 
 
-def _ventral_sweep_note(rd: NamelistReader) -> None:
-    """Digital DATCOM does not read $VFPLNF SAVSI: on the Citation II deck its print is the same to the last digit
-    with the ventral fin's SAVSI at 80° or 60°, and its printed quarter-chord sweep of the fin (−33°) is the one of
-    the vertical tail's SAVSI (32.3°) on the fin's chords. The estimate keeps the deck's sweep and says so; with
-    the vertical tail's sweep it gives the program's C_nr to 7 % (tests/aerodynamics/test_rotary.py,
-    docs/estimation.md "The vertical panels")."""
-    ventral, fin = rd.raw("VFPLNF", "SAVSI"), rd.raw("VTPLNF", "SAVSI")
-    if isinstance(ventral, float) and isinstance(fin, float) and abs(ventral - fin) > 1e-9:
-        rd.notes.append(f"ventral fin's sweep: the deck's $VFPLNF SAVSI = {ventral:g}° is kept; Digital DATCOM "
-                        f"does not read it and sweeps the ventral fin by the vertical tail's SAVSI = {fin:g}°, so "
-                        "its C_nr, C_lr and C_nβ differ from this estimate's by the ventral fin's arm")
+def _programs_ventral_sweep(rd: NamelistReader) -> NamelistReader:
+    """The namelists with the ventral fin swept as Digital DATCOM sweeps it. XNAM20, which reads $VFPLNF, stores the
+    fin's SAVSI and SAVSO at A5C(169), A5C(170) of /VTI/ (its IEQU, datcom.f line 50130) but sets the fin's sweeps
+    AVF(106), AVF(112) from A5C(7), A5C(8), the vertical tail's (lines 50193-50194). So the fin takes the vertical
+    tail's SAVSI (and SAVSO) at its own CHSTAT when $VTPLNF is read before $VFPLNF, and the unset value, 0°, when
+    after: DUMP AVF of the Citation II deck gives AVF(106) = 32.3° (the vertical tail's; the deck's fin has 80°)
+    and 0° with the two namelists swapped. The estimate reproduces the slip, as it does the program's others, and
+    notes the deck's own sweep it set aside (tests/aerodynamics/test_rotary.py, docs/estimation.md "The vertical
+    panels"). The order is that of the case's namelists, which a SAVE'd case's come first in."""
+    names = list(rd.nl)
+    read_first = "VTPLNF" in names and names.index("VTPLNF") < names.index("VFPLNF")
+    keys = ["SAVSI"] + (["SAVSO"] if isinstance(rd.raw("VFPLNF", "SSPNOP"), float) else [])
+    taken: dict[str, Value] = {}
+    for key in keys:
+        fin = rd.raw("VTPLNF", key)
+        taken[key] = float(fin) if read_first and isinstance(fin, float) else 0.0
+    own = {key: rd.raw("VFPLNF", key) for key in keys}
+    if any(not isinstance(own[k], float) or abs(float(own[k]) - float(taken[k])) > 1e-9 for k in keys):  # type: ignore[arg-type]
+        given = ", ".join(f"{k} = {own[k]:g}°" if isinstance(own[k], float) else f"{k} (not given)" for k in keys)
+        source = ("the vertical tail's $VTPLNF " + ", ".join(f"{k} = {taken[k]:g}°" for k in keys) if read_first
+                  else "0° (the unset value: $VFPLNF comes before $VTPLNF)")
+        rd.notes.append(f"ventral fin's sweep: Digital DATCOM does not take the deck's $VFPLNF {given} but {source} "
+                        "(its reader XNAM20, datcom.f lines 50193-50194), and the estimate sweeps the fin as the "
+                        "program does; the deck's own sweep would change the ventral fin's share of C_nr, C_lr, "
+                        "C_nβ, C_lβ and C_Yβ")
+    return rd.substituted("VFPLNF", taken)

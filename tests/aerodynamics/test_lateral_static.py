@@ -22,11 +22,14 @@ from app.aerodynamics.lateral_static import wing_body_side_force_factor, wing_ya
 from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
 from app.estimates.service import deck_reynolds
+from app.units import FT
 from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom_dump import dump
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
 DECKS = ("ex3_case1_dump", "citation_total_dump", "navion_total_dump")  # (and citation_tail_dump, below)
+# and wing-body-tail-20 with DUMP CASE: a horizontal tail at −2° of incidence, its ZH turned by it for 22B
+FIN_DECKS = (*DECKS, "wbt20_dump")
 DEG = 180.0 / math.pi
 
 
@@ -45,7 +48,7 @@ def close(ours: float, datcom: float, rel: float) -> bool:
     return abs(ours - datcom) <= rel * abs(datcom)
 
 
-@pytest.mark.parametrize("name", DECKS)
+@pytest.mark.parametrize("name", FIN_DECKS)
 def test_fin_charts_as_datcom(name: str) -> None:
     """5.3.1.1's end-plate charts, k_v and 5.4.1.1's sidewash as SUBLAT's STB(116...121), C_Lα,v STB(5), and the
     tail's C_Yβ VT(141) [1/deg]."""
@@ -84,15 +87,32 @@ def test_wing_roll_charts_as_datcom(name: str) -> None:
     assert close(p["dClb/twist_wing"], d["STB", 69] * DEG ** 2, 0.002)
 
 
+@pytest.mark.parametrize("name", (*FIN_DECKS, "citation_tail_dump"))
+def test_a_horizontal_tails_side_force_and_yawing_moment_as_datcom(name: str) -> None:
+    """The horizontal tail's C_Yβ (5.1.1.1) and C_nβ (5.1.3.1) as a wing alone's at the case's first α, as SUBLAT's
+    second pass gives HT(141) and HT(161) [1/deg]: on the tail alone's lift there (HT(21)) over its lift at Mach 0
+    (CLMCH0's B(3)), and 5.1.3.1's x̄ (here from the tail's quarter-MAC, not the program's C_m/C_N: within 2 %).
+    The configuration's C_Yβ and C_nβ, BWHV(141), BWHV(161), add them there: within 0.2 % (the Citation's first α
+    is −16°, outside the estimate's ±8°; its HT(161) is 2.7 % of its C_nβ, wing-body-tail-20's 12 %)."""
+    (p, lat), d = parts(name), dump(name)
+    assert close(p["CYb_H"], d["HT", 141] * DEG, 0.002)
+    assert close(p["Cnb_H"], d["HT", 161] * DEG, 0.02)
+    assert close(lat["CY_beta"][0], d["BWHV", 141] * DEG, 0.002)
+    assert close(lat["Cn_beta"][0], d["BWHV", 161] * DEG, 0.002)
+
+
 def test_ventral_fin_as_datcom() -> None:
     """The Citation's ventral fin as SUBLAT's second pass takes it (STBH(116...118), its C_Yβ VF(141)): the charts
-    without an end plate, the horizontal tail's sidewash."""
+    without an end plate, the horizontal tail's sidewash, swept as the program sweeps it (the vertical tail's
+    SAVSI); its arm and height STBH(11), STBH(12) [ft], the height −(ZVF + ȳ) − ZCG where the deck's ZVF = 7.4 ft
+    would put the fin's MAC above the body's axis."""
     p, d = parts("citation_total_dump")[0], dump("citation_total_dump")
     assert close(p["Av_eff_VF"], d["STBH", 116], 0.002)
     assert close(p["sidewash_VF"], d["STBH", 117], 0.002)
     assert close(p["k_VF"], d["STBH", 118], 1e-6)
-    # its section slope is ours (NACA F 4 0012), 5 % under the program's
-    assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.07)  # 6.1 % with 4.1.1.2's section slope at the deck's Re
+    assert close(p["CYb_VF"], d["VF", 141] * DEG, 0.002)  # 6.1 % short with the deck's 80° of sweep
+    assert close(p["l_VF"] / FT, d["STBH", 11], 1e-5)
+    assert close(p["z_VF"] / FT, d["STBH", 12], 1e-5)
 
 
 @pytest.mark.parametrize("name", ("citation_total_dump", "navion_total_dump"))

@@ -26,6 +26,7 @@ from tests.helpers.kept_runs import estimate_run, printed_dynamic
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
 REAL = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
+LATSTAT = Path(__file__).parent / "data" / "datcom-runs" / "latstat"
 
 
 def dyn(text: str) -> dict[int, float]:
@@ -254,25 +255,27 @@ def test_a_broken_straight_wings_side_force_per_lift_takes_its_inboard_sweep() -
     assert estimate_run(run).parts["CYp/CL_wing"][0] == pytest.approx(d[180], rel=1e-3)
 
 
-def test_the_citations_ventral_fin_sweep_is_what_the_program_ignores() -> None:
-    """Digital DATCOM does not read $VFPLNF SAVSI and sweeps the Citation II's ventral fin by the vertical tail's
-    SAVSI (32.3°, where the deck gives 80°). The estimate keeps the deck's sweep and notes the program's: its C_nr
-    is then 16-25 % beyond the printed table's over −2…8°; with the vertical tail's sweep put in the ventral fin's
-    place, it is within 10 % of the print at every α, so the sweep is the whole of that difference."""
-    from app.estimates.service import deck_reynolds
-    from app.formats.datcom_echo import deck_from_output
+@pytest.mark.parametrize(("run", "sweep"), (("citation_total_dump", 32.3), ("senecaii_total_dump", 39.8),
+                                            ("citation_swapped_dump", 0.0)))
+def test_the_ventral_fin_is_swept_as_the_program_sweeps_it(run: str, sweep: float) -> None:
+    """Digital DATCOM sweeps the ventral fin by the vertical tail's SAVSI when $VTPLNF comes first in the deck, by
+    0° (the unset value) when $VFPLNF does, never by the fin's own (the Citation II's 80°, the Seneca II's 66.5°):
+    its DUMP AVF(106), run under latstat, is the sweep the estimate's reader gives the fin, and the notes name the
+    deck's own. With it the Citation's C_nr is within 10 % of the print at every α of −2…8° in either order (it was
+    16-25 % beyond it with the deck's sweep)."""
+    from app.aerodynamics.reader import NamelistReader, ventral_fin
 
-    text = (REAL / "Citation_simple.out").read_text()
-    deck = deck_from_output(text) or ""
-    printed = printed_dynamic(text, -2)
-    worst = {}
-    for label, d in (("deck", deck), ("program's", deck.replace("SAVSI=80.0", "SAVSI=32.3"))):
-        case = parse_deck(d).cases[0]
-        e = estimate(case.namelists, case.dim, naca={c.surface: c.designation for c in case.naca},
-                     reynolds_per_m=deck_reynolds(case, None)[0])
-        worst[label] = max(abs(ours / printed[a] - 1.0) for a, ours in zip(e.alphas_deg, e.values["Cn_r"][0],
-                                                                            strict=True) if -2.0 <= a <= 8.0)
-        swept = [n for n in e.notes if n.startswith("ventral fin's sweep")]
-        assert bool(swept) == (label == "deck"), swept
-    assert worst["deck"] > 0.15
-    assert worst["program's"] < 0.10
+    path = LATSTAT / f"{run}.inp"
+    case = parse_deck(path.read_text()).cases[0]
+    text = path.with_suffix(".out").read_text()
+    assert float(re.search(r"AVF\(106\)= *(\S+)", text).group(1)) == pytest.approx(sweep, abs=1e-6)  # type: ignore[union-attr]
+    rd = NamelistReader(case.namelists, case.dim)
+    fin = ventral_fin(rd, True)
+    assert fin is not None and math.degrees(fin.sweep) == pytest.approx(sweep, abs=1e-9)
+    own = case.namelists["VFPLNF"]["SAVSI"]
+    assert any(n.startswith("ventral fin's sweep") and f"SAVSI = {own:g}°" in n for n in rd.notes), rd.notes
+    if run.startswith("citation"):
+        e, printed = estimate_run(path), printed_dynamic(text, -2)
+        for a, ours in zip(e.alphas_deg, e.values["Cn_r"][0], strict=True):
+            if -2.0 <= a <= 8.0:
+                assert ours == pytest.approx(printed[a], rel=0.10), a
