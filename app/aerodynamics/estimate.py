@@ -40,7 +40,14 @@ from app.aerodynamics.pitch import first_alpha_wing_body_slope
 from app.aerodynamics.planform import cranked_lift, cranked_lift_ratio, cranked_methods_apply, double_delta_lift
 from app.aerodynamics.power import JetTail, jet_power
 from app.aerodynamics.propeller import Tail, Wing, propeller_power
-from app.aerodynamics.reader import NamelistReader, Namelists, Refused, section_moment
+from app.aerodynamics.reader import (
+    NamelistReader,
+    Namelists,
+    Refused,
+    mach_zero_lift_shift,
+    mach_zero_section_slope,
+    section_moment,
+)
 from app.aerodynamics.result import Estimate
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
@@ -188,7 +195,10 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
                    cl=t.per_alpha["CL_WB"],  # the wing-body's C_L as printed, as SUBLAT's C_lβ takes it (BW(21...))
                    dihedral_break=_dihedral_break(rd, cfg),
                    cp_arm=_wing_alone_cp_arm(rd, cfg, i, alphas_rad, t),
-                   cl_mach0=_planform_lift_at_mach_zero(cfg, alphas_rad) if w.along is not None else None)
+                   cl_mach0=_planform_lift_at_mach_zero(cfg, alphas_rad) if w.along is not None else None,
+                   alpha_zero_mach0=cfg.zero_w_mach0,
+                   kappa_mach0=None if (slope0 := mach_zero_section_slope(rd, "WGSCHR")) is None
+                   else slope0 / (2.0 * math.pi))
     reynolds = reynolds_at(rd, mach, reynolds_per_m)  # 5.2.3.1's K_Rl (the drag's own look-up notes what it assumed)
     upper, lower = rd.array("BODY", "ZU", length=True), rd.array("BODY", "ZL", length=True)
     method = rd.array("BODY", "METHOD")  # DATCOM's asymmetric-body routine for ZU/ZL with METHOD 1 (its default)
@@ -231,7 +241,9 @@ def _at_mach_zero_lift(rd: NamelistReader, cfg: Layout, mach: float, naca: Mappi
     zero_w = mach_zero_lift(rd, "WGSCHR", "W", cfg.wing, naca, cfg.zero_w, "ALIW", mach)
     zero_h = cfg.zero_h if cfg.tail is None else mach_zero_lift(rd, "HTSCHR", "H", cfg.tail, naca, cfg.zero_h,
                                                                  "ALIH", mach)
-    return replace(cfg, at_zero_w=cfg.at_zero_w._replace(alpha=zero_w), zero_h=zero_h)
+    low = cfg.zero_w + mach_zero_lift_shift(rd, "WGSCHR", cfg.wing_slopes[0])  # CLMCH0's, for 5.1.1.1's C_L,0
+    return replace(cfg, at_zero_w=cfg.at_zero_w._replace(alpha=zero_w), zero_h=zero_h,
+                   zero_w_mach0=low if abs(low - zero_w) > 1e-12 else None)
 
 
 def _exposed_lift(cfg: Layout, w: WingBody, alphas_rad: tuple[float, ...], slope: float) -> tuple[float, ...]:

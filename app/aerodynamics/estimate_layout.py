@@ -69,6 +69,7 @@ class Layout:
     centres: tuple[tuple[float | None, ...], ...] = ((), ())  # the wing's and tail's section x_ac/c per Mach (4.1.4.2)
     arcl: tuple[float, float] = (3.5, 3.5)  # the wing's and tail's ARCL (4.1.4.2's classification)
     cm0_tail: float = 0.0  # the horizontal tail's zero-lift moment on S and c̄ (4.1.4.1), in ``cm0`` at q_H/q = ``eta``
+    zero_w_mach0: float | None = None  # [rad] the wing's low-speed zero lift where the Mach number moves ``zero_w``
 
     @property
     def zero_w(self) -> float:

@@ -271,6 +271,26 @@ def section_centres(rd: NamelistReader, namelist: str, machs: tuple[float, ...],
     return out
 
 
+def mach_zero_section_slope(rd: NamelistReader, namelist: str) -> float | None:
+    """[1/rad] The section's lift-curve slope at Mach 0, ``CLAMO`` [1/deg], where given (the slope the program's
+    Mach-0 lift, CLMCH0, takes for 5.1.1.1's C_L,0); else None."""
+    clamo = rd.raw(namelist, "CLAMO")
+    return RAD_TO_DEG * clamo if isinstance(clamo, float) and clamo > 0.0 else None
+
+
+def mach_zero_lift_shift(rd: NamelistReader, namelist: str, section_slope: float) -> float:
+    """[rad] How far the surface's zero lift at Mach 0 lies from the one ``zero_lift`` gives with ``section_slope``
+    (the first Mach number's): where the section is given by its design lift, α_i − c_li/c_lα, and ``CLAMO`` (its
+    slope at Mach 0 [1/deg]) too, the program's Mach-0 lift (CLMCH0, for 5.1.1.1's C_L,0) takes that slope in c_lα:
+    example 2's straight wing, ALPHAI 0.123°, CLI 0.127, CLALPA 0.1335 and CLAMO 0.105, has its zero lift at
+    −0.828° at Mach 0.6 (A(134)) and at −1.0865° at Mach 0 (A(126)). 0 otherwise (ALPHAO given, no CLI or no
+    CLAMO)."""
+    cli, slope0 = rd.raw(namelist, "CLI"), mach_zero_section_slope(rd, namelist)
+    if isinstance(rd.raw(namelist, "ALPHAO"), float) or not isinstance(cli, float) or slope0 is None:
+        return 0.0
+    return cli / section_slope - cli / slope0
+
+
 def zero_lift(rd: NamelistReader, namelist: str, surface: str, section_slope: float, naca: Mapping[str, str],
               incidence: str) -> float:
     """The angle of attack [rad] of a surface's zero lift: its section's, less its incidence (``incidence``,

@@ -133,6 +133,30 @@ def test_horizontal_tail_side_force_as_datcom() -> None:
     assert close(lat["CY_beta"][0], d["BWHV", 141] * DEG, 0.015)
 
 
+def test_a_wing_alones_side_force_takes_its_lift_at_mach_zero_as_the_program_does() -> None:
+    """Example 2's straight wing (ALPHAI 0.123°, CLI 0.127, CLALPA 0.1335/deg, CLAMO 0.105/deg, ALIW 2°, Mach 0.6):
+    5.1.1.1's C_L,0 is the program's lift at Mach 0 (CLMCH0), from the zero lift α_i − c_li/CLAMO, −1.0865° (its
+    DUMP A(126), beside A(134) −0.8283° at Mach 0.6), on CLAMO's section slope. The wing's C_Yβ is then within
+    2 % of the print at every α of −2…8° (it was −19 % at −2°, where C_L is 0.022, with the Mach number's zero
+    lift and section slope)."""
+    from app.aerodynamics.reader import mach_zero_lift_shift, zero_lift
+    from app.formats.datcom_echo import deck_from_output
+
+    text = (Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom" / "ex2.out").read_text()
+    dumped: dict[int, float] = {}
+    for k, v in re.findall(r"A\(\s*(\d+)\)=\s*(\S+)", text):  # the first case's DUMP A: the straight wing
+        dumped.setdefault(int(k), float(v))
+    case = next(c for c in parse_deck(deck_from_output(text) or "").cases if "STRAIGHT" in (c.caseid or ""))
+    rd = NamelistReader(case.namelists, case.dim)
+    slope = math.degrees(0.1335)  # CLALPA [1/rad]
+    section = zero_lift(rd, "WGSCHR", "W", slope, {}, "ALIW") + math.radians(2.0)
+    assert math.degrees(section) == pytest.approx(dumped[134], abs=1e-4)
+    assert math.degrees(section + mach_zero_lift_shift(rd, "WGSCHR", slope)) == pytest.approx(dumped[126], abs=1e-4)
+    straight = next(r for r in acc.compare_print("public", "ex2", text) if "STRAIGHT" in r.label)
+    side_force = [p for p in straight.points if p.name == "CY_beta"]
+    assert len(side_force) == 5 and all(abs(p.error) <= 0.02 for p in side_force), side_force
+
+
 def test_cranked_wing_alone_as_datcom() -> None:
     """A cranked wing alone (generated wing-01): C_lβ/C_L of its two panels' charts weighted by their lift, as SUBLAT
     sums them, (STB(127) + STB(126))/STB(58) [1/deg], and the inboard and outboard panels' own values."""
