@@ -44,6 +44,7 @@ from app.aerodynamics.reader import (
     NamelistReader,
     Namelists,
     Refused,
+    flight_values,
     mach_zero_lift_shift,
     mach_zero_section_slope,
     section_moment,
@@ -81,10 +82,11 @@ def _refuse_unmodelled(rd: NamelistReader) -> None:
 
 
 def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
-                alphas_deg: tuple[float, ...] | None) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """The Mach numbers and the angles of attack [deg] within the linear range: the caller's or the case's
-    $FLTCON (MACH, ALSCHD), refused beyond what the methods cover."""
-    machs = machs if machs is not None else rd.array("FLTCON", "MACH")
+                alphas_deg: tuple[float, ...] | None) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    """The Mach numbers, the angles of attack [deg] within the linear range and all of them: the caller's or the
+    case's $FLTCON (MACH, ALSCHD, as DATCOM reads them with NMACH, NALPHA: ``reader.flight_values``), refused beyond
+    what the methods cover."""
+    machs = machs if machs is not None else flight_values(rd, "MACH", "NMACH")
     if not machs:
         raise Refused("FLTCON", "MACH", "no Mach number given")
     for i, mach in enumerate(machs):
@@ -92,7 +94,7 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
             raise Refused("FLTCON", f"MACH({i + 1})", f"Mach {mach:g}: only subsonic flight below Mach "
                                                       f"{MAX_MACH:g} (subcritical) is implemented",
                           f"MACH({i + 1}) at most {MAX_MACH:g}, the highest Mach accepted" if mach > MAX_MACH else None)
-    alphas = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD")
+    alphas = alphas_deg if alphas_deg is not None else flight_values(rd, "ALSCHD", "NALPHA")
     if not alphas:
         raise Refused("FLTCON", "ALSCHD", "no angle of attack given")
     linear = tuple(a for a in alphas if abs(a) <= LINEAR_ALPHA_DEG)
@@ -102,7 +104,7 @@ def _conditions(rd: NamelistReader, machs: tuple[float, ...] | None,
     if len(linear) < len(alphas):
         rd.notes.append(f"values given at α within ±{LINEAR_ALPHA_DEG:g}° only (the wing's lift along 4.1.3.3 is "
                         "computed over the whole α schedule for its local slope)")
-    return tuple(machs), linear
+    return tuple(machs), linear, tuple(alphas)
 
 
 def _dihedral_break(rd: NamelistReader, cfg: Layout) -> tuple[float, float] | None:
@@ -180,7 +182,9 @@ def _at_mach(rd: NamelistReader, cfg: Layout, i: int, mach: float, alphas_rad: t
         # its side force and yawing moment at the case's first α (SUBLAT's J = 1), which may be outside the estimate's,
         # on its lift there and at Mach 0 (CLMCH0: the lift routine at β = 1, the first Mach number's section slope)
         first = math.radians(cfg.schedule[0]) if cfg.schedule else alphas_rad[0]
-        lift, lift0 = (tail_alone_lift(rd, cfg, j, at, naca, (first,)) for j, at in ((i, mach), (0, 0.0)))
+        over_schedule = t.per_alpha.get("tail_alone_lift")  # the longitudinal step's, at this Mach number
+        lift = over_schedule[:1] if over_schedule and cfg.schedule else tail_alone_lift(rd, cfg, i, mach, naca, (first,))
+        lift0 = tail_alone_lift(rd, cfg, 0, 0.0, naca, (first,))
         tail = replace(tail, cl=tail_alone_lift(rd, cfg, i, mach, naca, alphas_rad), cp_arm=_tail_alone_cp_arm(rd, cfg),
                        incidence=math.radians(rd.number("SYNTHS", "ALIH", 0.0, why="DATCOM's default")),
                        first=(first, lift[0], lift0[0]) if lift and lift0 else None)
@@ -291,8 +295,8 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
     rd = NamelistReader(namelists, dim)
     naca = naca or {}
     _refuse_unmodelled(rd)
-    machs, linear = _conditions(rd, machs, alphas_deg)
-    schedule = tuple(sorted(set(alphas_deg or rd.array("FLTCON", "ALSCHD") or linear)))
+    machs, linear, given = _conditions(rd, machs, alphas_deg)
+    schedule = tuple(sorted(set(given)))
     if rd.has("LARWB"):  # a low-aspect-ratio wing-body given by its overall geometry
         return estimate_lifting_body(rd, machs, linear, schedule, reynolds_per_m)
     if not rd.has("WGPLNF"):  # a body alone or with its tails
@@ -302,7 +306,6 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
         rd.notes.append("a single angle of attack: the slopes of the downwash (dε/dα) and of C_m taken over α ± 1°")
     cfg = replace(layout(rd, machs, naca), schedule=schedule)
     alphas_rad = tuple(math.radians(a) for a in linear)
-    given = alphas_deg if alphas_deg is not None else rd.array("FLTCON", "ALSCHD") or linear
     t = Tables(schedule=tuple(math.radians(a) for a in sorted(set(given) | set(linear))), linear=linear)
     for i, mach in enumerate(machs):
         _at_mach(rd, _at_mach_zero_lift(rd, cfg, mach, naca), i, mach, alphas_rad, naca,

@@ -340,6 +340,31 @@ def section_moment(rd: NamelistReader, namelist: str, surface: str, naca: Mappin
     return 0.0
 
 
+def flight_values(rd: NamelistReader, name: str, count: str) -> tuple[float, ...] | None:
+    """$FLTCON's ``name`` (MACH, ALSCHD) as Digital DATCOM reads it: its first ``count`` (NMACH, NALPHA) values where
+    the count is given, the rest noted as not read; where the count exceeds the values given, those given, noted:
+    the program takes the missing ones as unset (10⁻³⁰, printed as NDM rows), and a table it then reads at an α
+    above that last, unset one (TBFUNX's upper-end branch, datcom.f lines 39108-39150, for every α > 0) gives the
+    slope of the parabola through the last three entries (example 1's NALPHA 11 for 10 angles: its cambered
+    body's printed C_Lα 1.495·10⁻³ per degree at 2°, where its C_L table's is 2.82·10⁻³, the estimate's and the
+    program's own with NALPHA 10: ``datcom-runs/body/ex1_cambered_nalpha``)."""
+    values = rd.array("FLTCON", name)
+    given = rd.raw("FLTCON", count)
+    if values is None or not isinstance(given, float):
+        return values
+    n = round(given)
+    if n < len(values):
+        rd.notes.append(f"$FLTCON {count} = {n}: the first {n} of the {len(values)} {name} values, as Digital DATCOM "
+                        f"reads them (the rest, {', '.join(f'{v:g}' for v in values[n:])}, not read)")
+        return values[:n]
+    if n > len(values):
+        rd.notes.append(f"$FLTCON {count} = {n} but {name} gives {len(values)} values: the estimate takes those given; "
+                        f"Digital DATCOM takes the other {n - len(values)} as unset (its NDM rows)"
+                        + (" and prints its tables' slopes at every α > 0 from the parabola through the schedule's last "
+                           "three entries, not its local ones" if name == "ALSCHD" else ""))
+    return values
+
+
 def ventral_fin(rd: NamelistReader, has_fin: bool) -> Panel | None:
     """The ventral fin ($VFPLNF, its apex at $SYNTHS XVF, ZVF), a vertical panel below the body, or None; refused
     without a vertical tail (its C_nr and C_lr are the vertical panels' together)."""

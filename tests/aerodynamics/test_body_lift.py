@@ -7,6 +7,8 @@ cross-flow's integrals against closed forms."""
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,7 +23,9 @@ from app.aerodynamics.planform import Body
 from app.aerodynamics.reader import NamelistReader
 from app.configurations.deck import parse_deck
 from app.formats import datcom
+from app.formats.datcom_echo import deck_from_output
 from app.units import RAD_TO_DEG
+from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import cases, printed
 from tests.helpers.datcom_accuracy import RUNS
 from tests.helpers.kept_runs import dump_blocks, estimate_run
@@ -146,3 +150,52 @@ def test_the_program_moment_of_a_body_against_its_printed_linear_slopes() -> Non
         worst = max(worst, abs(ours / printed_first - 1.0))
         exact_worst = max(exact_worst, abs(exact / printed_first - 1.0))
     assert worst < 0.015 < 0.06 < exact_worst
+
+
+NALPHA_RUNS = Path(__file__).parent / "data" / "datcom-runs" / "nalpha"
+
+
+def test_an_unset_last_alpha_makes_the_programs_slopes_a_parabolas() -> None:
+    """Example 1's cambered body with NALPHA 11 for its 10 angles (the manual's deck): the program's 11th α is unset
+    (10⁻³⁰), and at every α > 0 its printed C_Lα (DUMP BODY(105...110)) is the slope of the parabola through the
+    last three entries of its C_L table BODY(29...31), at 16°, 20° and that unset angle (TBFUNX's upper-end branch),
+    to the last digit, not its table's slope there; with NALPHA 10 it prints its table's slopes, which the
+    estimate's C_Lα, C_mα, C_Yβ and C_nβ match within 0.5 % at every α of −2…8°, and the estimate notes NALPHA."""
+    text = (NALPHA_RUNS / "ex1_cambered_nalpha11.out").read_text()
+    body: dict[int, float] = {}
+    for k, v in re.findall(r"BODY\(\s*(\d+)\)=\s*(\S+)", text):
+        body.setdefault(int(k), float(v))
+    parabola = np.polyder(np.polyfit((16.0, 20.0, 1e-30), (body[29], body[30], body[31]), 2))
+    for j, alpha in ((105, 2.0), (106, 4.0), (107, 8.0), (110, 20.0)):
+        assert body[j] == pytest.approx(float(np.polyval(parabola, alpha)), rel=1e-4), alpha
+    table_slope = (body[26] - body[24]) / 4.0  # its C_L table's central slope at 2°
+    assert body[105] < 0.6 * table_slope
+    case = parse_deck((NALPHA_RUNS / "ex1_cambered_nalpha11.inp").read_text()).cases[0]
+    e = estimate(case.namelists, case.dim, naca={})
+    assert any(n.startswith("$FLTCON NALPHA = 11 but ALSCHD gives 10 values") for n in e.notes), e.notes
+    fixed = (NALPHA_RUNS / "ex1_cambered_nalpha10.out").read_text()
+    result = acc.compare_print(acc.PUBLIC_FAMILY, "ex1 NALPHA 10", fixed,
+                               (NALPHA_RUNS / "ex1_cambered_nalpha10.inp").read_text())[0]
+    slopes = [p for p in result.points if p.name in ("CL_alpha", "Cm_alpha", "CY_beta", "Cn_beta")]
+    assert len(slopes) == 4 * 5 and all(abs(p.error) <= 0.005 for p in slopes), slopes
+
+
+def test_only_the_slopes_after_an_unset_alpha_are_left_out() -> None:
+    """``acc.unset_alpha`` leaves out of the comparison the printed slopes at α > 0 of a case whose NALPHA exceeds
+    its angles, and only those: of the public prints, example 1's (NALPHA 11 for 10 angles) at 2°, 4°, 8°; the
+    NALPHA-10 run of its cambered body keeps them all, as a case whose NALPHA is smaller than its angles (the
+    canard's 5 of 11) does."""
+    short = parse_deck((NALPHA_RUNS / "ex1_cambered_nalpha11.inp").read_text()).cases[0]
+    fixed = parse_deck((NALPHA_RUNS / "ex1_cambered_nalpha10.inp").read_text()).cases[0]
+    assert acc.unset_alpha(short, "DATCOM BODY ALONE", "CL_alpha", 2.0)
+    assert acc.unset_alpha(short, "DATCOM BODY ALONE", "CY_beta", 8.0)
+    assert not acc.unset_alpha(short, "DATCOM BODY ALONE", "CL_alpha", 0.0)
+    assert not acc.unset_alpha(short, "DATCOM BODY ALONE", "CL", 2.0)
+    assert not acc.unset_alpha(short, "WING-BODY", "CY_beta", 2.0)
+    assert not acc.unset_alpha(fixed, "DATCOM BODY ALONE", "CL_alpha", 2.0)
+    left_out = set()
+    for path in sorted(acc.PUBLIC.glob("*.out")):
+        for case in parse_deck(deck_from_output(path.read_text()) or "").cases:
+            if acc.unset_alpha(case, "WING", "CL_alpha", 2.0):
+                left_out.add(path.stem)
+    assert left_out == {"ex1"}

@@ -130,6 +130,19 @@ def test_an_estimate_is_given_at_the_linear_alphas_with_one_value_per_mach() -> 
     assert clb[3] < clb[2] < clb[1] < clb[0]  # the swept wing's dihedral effect grows with the lift
 
 
+def test_nmach_and_nalpha_count_the_values_read_as_datcom_counts_them() -> None:
+    """$FLTCON NMACH and NALPHA count the MACH and ALSCHD values Digital DATCOM reads: fewer than the deck gives,
+    the first ones, the rest named as not read; more, those given, noted (the program takes the rest as unset)."""
+    fewer = _run(ex3(("NMACH=1.0, MACH(1)=0.6", "NMACH=1.0, MACH(1)=0.6,0.3"), ("NALPHA=5.0", "NALPHA=3.0")))
+    assert fewer.machs == (0.6,) and fewer.alphas_deg == (-2.0, 0.0, 2.0)  # type: ignore[attr-defined]
+    notes = fewer.notes  # type: ignore[attr-defined]
+    assert any(n.startswith("$FLTCON NMACH = 1: the first 1 of the 2 MACH values") and "0.3" in n for n in notes)
+    assert any(n.startswith("$FLTCON NALPHA = 3: the first 3 of the 5 ALSCHD values") and "4, 12" in n for n in notes)
+    more = _run(ex3(("NALPHA=5.0", "NALPHA=6.0")))
+    assert more.alphas_deg == (-2.0, 0.0, 2.0, 4.0)  # type: ignore[attr-defined]
+    assert any(n.startswith("$FLTCON NALPHA = 6 but ALSCHD gives 5 values") for n in more.notes)  # type: ignore[attr-defined]
+
+
 @settings(max_examples=40, deadline=None)
 @given(st.floats(1.6, 2.4), st.floats(-0.3, 0.3))
 def test_moving_the_moment_centre_transfers_the_moment_as_statics_requires(x_cg: float, dx: float) -> None:

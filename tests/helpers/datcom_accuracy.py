@@ -54,6 +54,14 @@ ABSOLUTE = frozenset({"CL", "Cm"})  # compared by their difference
 EITHER = frozenset({"CY_p", "Cn_p"})  # 30 % or 0.01 per rad
 EITHER_FLOOR = 0.01  # [1/rad]
 DIVERGED = {"CL": 2.0, "CD": 1.0}  # a print beyond these below α = 8° has run away (``_diverged``)
+# A deck whose $FLTCON NALPHA exceeds the angles its ALSCHD gives leaves the program's last α unset (10⁻³⁰, its NDM
+# row). TBFUNX then reads each table at every α > 0 as beyond that "last" α, along the parabola through its last
+# three entries (datcom.f lines 39108-39150): example 1's cambered body prints that parabola's slope as its C_Lα
+# at 2°, 4°, 8° and 20°, to the last digit, and its table's own slope with NALPHA 10
+# (tests/aerodynamics/test_body_alone.py). Those slopes at α > 0 are no reference and are not compared: C_Lα and
+# C_mα, and a body alone's C_Yβ and C_nβ, which it prints as −C_Lα and −(c̄/b) C_mα (``_unset_alpha``).
+UNSET_ALPHA_SLOPES = frozenset({"CL_alpha", "Cm_alpha"})
+UNSET_ALPHA_BODY_SLOPES = frozenset({"CY_beta", "Cn_beta"})
 GOAL = {"CL_alpha": 0.05, "Cm_alpha": 0.05, "CL_q": 0.05, "Cm_q": 0.05, "CL_alphadot": 0.10, "Cm_alphadot": 0.10,
         "CY_beta": 0.10, "Cn_beta": 0.10, "Cl_beta": 0.10, "Cl_p": 0.10, "Cn_r": 0.10, "Cl_r": 0.10, "CY_p": 0.30,
         "Cn_p": 0.30, "CL": 0.02, "Cm": 0.02, "CD": 0.10}
@@ -216,6 +224,17 @@ def _wanted(printed: list[datcom.Block]) -> list[tuple[float | None, str, float,
     return want
 
 
+def unset_alpha(case: Case, configuration: str, name: str, alpha_deg: float) -> bool:
+    """Whether DATCOM's printed ``name`` at ``alpha_deg`` is the parabola of an unset last α (``UNSET_ALPHA_SLOPES``):
+    the case's NALPHA exceeds its ALSCHD, α > 0, and ``name`` a slope the program reads off its table there."""
+    fltcon = case.namelists.get("FLTCON", {})
+    count, alphas = fltcon.get("NALPHA"), fltcon.get("ALSCHD")
+    given = len(alphas) if isinstance(alphas, tuple) else int(alphas is not None)
+    if not isinstance(count, float) or round(count) <= given or alpha_deg <= 0.0:
+        return False
+    return name in UNSET_ALPHA_SLOPES or (configuration.endswith("BODY ALONE") and name in UNSET_ALPHA_BODY_SLOPES)
+
+
 def _unpowered(case: Case, machs: tuple[float, ...], rn: tuple[float, ...] | None) -> Estimate | None:
     """The estimate of a powered case ($JETPWR, $PROPWR) without its power namelists, for the slopes DATCOM prints
     power-off (``POWER_OFF_SLOPES``); None for a case without power."""
@@ -233,7 +252,8 @@ def compare_case(family: str, label: str, case: Case, blocks: list[datcom.Block]
         return CaseResult(family, label, "-", (), (), skipped="DATCOM substituted experimental data ($EXPR)")
     top = max(b.components for b in blocks)
     printed = [b for b in blocks if b.components == top and b.condition.mach <= MAX_MACH + 5e-4]
-    want = _wanted(printed)
+    want = [w for w in _wanted(printed) if not unset_alpha(case, printed[0].configuration if printed else "", w[1],
+                                                           w[3])]
     if not want:
         return CaseResult(family, label, "-", (), (), skipped="nothing printed at Mach ≤ 0.6 and α of −2…8°")
     if (wild := _diverged(blocks)) is not None:
