@@ -41,11 +41,11 @@ from app.aerodynamics.reader import (
     Refused,
     body_reference_length,
     planform_method_body,
-    section_slopes,
     ventral_fin,
 )
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import fin_rotary
+from app.aerodynamics.section_reader import section_slopes
 from app.aerodynamics.tail_lattice import junction
 from app.aerodynamics.wing_lift import local_slope
 

@@ -20,9 +20,10 @@ from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
-from app.aerodynamics.reader import NamelistReader, section_moment, zero_lift
+from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.result import Estimate
 from app.aerodynamics.rotary import FinArm
+from app.aerodynamics.section_reader import section_moment, zero_lift
 from app.aerodynamics.sections import datcom_zero_lift_angle, thickness
 from app.aerodynamics.vortex import twist
 
@@ -141,7 +142,7 @@ class ZeroLift(NamedTuple):
 
 def surface_zero_lift(rd: NamelistReader, namelist: str, section: str, surface: str, panel: Panel, slope: float,
                       naca: Mapping[str, str], incidence: str) -> ZeroLift:
-    """``reader.zero_lift`` and 4.1.4.1's A cos²Λ/(A + 2 cos Λ) c_m0 of the exposed panels of ``panel`` ($WGPLNF/$WGSCHR,
+    """``section_reader.zero_lift`` and 4.1.4.1's A cos²Λ/(A + 2 cos Λ) c_m0 of the exposed panels of ``panel`` ($WGPLNF/$WGSCHR,
     $HTPLNF/$HTSCHR), with a linear twist's terms (``namelist`` TWISTA: 4.1.3.1's Δα0/θ and 4.1.4.1's ΔC_m0/θ, by
     the vortex lattice, ``vortex.twist``)."""
     alpha = zero_lift(rd, section, surface, slope, naca, incidence)

@@ -45,11 +45,9 @@ from app.aerodynamics.reader import (
     Namelists,
     Refused,
     flight_values,
-    mach_zero_lift_shift,
-    mach_zero_section_slope,
-    section_moment,
 )
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.section_reader import mach_zero_lift_shift, mach_zero_section_slope, section_moment
 
 MAX_MACH = 0.6  # below every critical Mach of the sections these methods are used on; above it: refused
 LINEAR_ALPHA_DEG = 8.0  # values are given at the scheduled α within ±this (the linear range)

@@ -23,11 +23,9 @@ from app.aerodynamics.reader import (
     Refused,
     body_reference_length,
     planform_method_body,
-    section_centres,
-    section_slopes,
-    surface_arcl,
     ventral_fin,
 )
+from app.aerodynamics.section_reader import section_centres, section_slopes, surface_arcl
 
 DERIVATIVES = ("CL_alpha", "Cm_alpha", "CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot")
 LATERAL = ("CY_beta", "Cn_beta", "Cl_beta")  # varying with α (app/aerodynamics/lateral.py)
@@ -110,7 +108,7 @@ def layout(rd: NamelistReader, machs: tuple[float, ...], naca: Mapping[str, str]
     tail_slopes = section_slopes(rd, "HTSCHR", machs, "H", naca, tail_reynolds) if tail is not None else ()
     fin_slopes = slopes("VTSCHR", "V", fin) if fin is not None else ()
     ventral_slopes = slopes("VFSCHR", "F", ventral) if ventral is not None else ()
-    # the angle of attack of each surface's zero lift (reader.zero_lift), with the first Mach's section slope
+    # the angle of attack of each surface's zero lift (section_reader.zero_lift), with the first Mach's section slope
     at_zero_w = surface_zero_lift(rd, "WGPLNF", "WGSCHR", "W", wing, wing_slopes[0], naca, "ALIW")
     at_zero_h = None if tail is None else surface_zero_lift(rd, "HTPLNF", "HTSCHR", "H", tail, tail_slopes[0], naca,
                                                              "ALIH")

@@ -133,26 +133,6 @@ def _lift_on_reference(surface: Surface, t: _Sums) -> np.ndarray:
     return surface.lift * (t.alpha - surface.alpha_zero)
 
 
-def _straight_lift_at_mach_zero(wing: Surface, mach: float, t: _Sums) -> tuple[float, ...] | None:
-    """5.1.1.1's C_L,0 on S at each α of a wing whose lift at Mach 0 is not its lift at the Mach number times
-    4.1.3.2's slope ratio at the same section (``lateral_static.surface_side_force``'s): the program's Mach-0 lift
-    (CLMCH0, datcom.f lines 4122-4150) runs from the zero lift at Mach 0 ``alpha_zero_mach0`` (a cambered section's
-    before figure 4.1.3.1-5 moves it, or one given by CLI and CLAMO) on the section slope at Mach 0
-    ``kappa_mach0`` (CLAMO's): here the wing's lift at the Mach number moved by the two zero lifts' difference,
-    times the slope ratio (example 2's straight wing, CLAMO 0.105/deg: its C_Yβ within 1.5 % at every α of −2…8°,
-    where the same section's gave −19…+4 %). None where neither differs."""
-    if wing.alpha_zero_mach0 is None and wing.kappa_mach0 is None:
-        return None
-    w = wing.panel
-    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
-    kappa0 = wing.kappa_mach0 if wing.kappa_mach0 is not None else wing.kappa / beta
-    ratio = ls.lift_slope(w.aspect, 1.0, kappa0, w.tan_sweep(0.5)) / ls.lift_slope(
-        w.aspect, beta, wing.kappa, w.tan_sweep(0.5))
-    zero0 = wing.alpha_zero_mach0 if wing.alpha_zero_mach0 is not None else wing.alpha_zero
-    moved = _lift_on_reference(wing, t) + wing.lift * (wing.alpha_zero - zero0)
-    return tuple(float(x) for x in ratio * moved)
-
-
 def _chart_roll(surface: Surface, mach: float, body: bool, t: _Sums, tag: str) -> np.ndarray:
     """5.1.2.1's C_lβ of a surface by its charts on S and b, as SUBLAT sums them (lines 29004-29016, 29071-29073):
     straight-tapered (TYPE 1, with a break its inboard panel's sweep; lateral_static.wing_roll), C_L [(C_lβ/C_L)_Λ K_MΛ
@@ -191,7 +171,11 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
     wing_scale = t.on_reference(w)
     t.wing_cl_own = _lift_on_reference(wing, t) * t.s_ref / w.area  # along 4.1.3.3 where the estimate has it
     if not body:  # a wing alone's at each α along its lift (with a body, the wing-body's 5.2.1.1)
-        zero = wing.cl_mach0 or _straight_lift_at_mach_zero(wing, mach, t) or (None,) * len(t.alpha)
+        zero = wing.cl_mach0 or (None,) * len(t.alpha)
+        if wing.cl_mach0 is None and (wing.alpha_zero_mach0 is not None or wing.kappa_mach0 is not None):
+            shift = 0.0 if wing.alpha_zero_mach0 is None else wing.alpha_zero - wing.alpha_zero_mach0
+            zero = ls.lift_at_mach_zero(w, mach, wing.kappa, wing.kappa_mach0, wing.lift, _lift_on_reference(wing, t),
+                                        shift)
         t.cy = t.cy + np.array([ls.surface_side_force(w, wing.dihedral, mach, wing.kappa, float(c), z)
                                 for c, z in zip(_lift_on_reference(wing, t), zero, strict=True)])
     t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")

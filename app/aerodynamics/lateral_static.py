@@ -50,6 +50,22 @@ def surface_side_force(surface: Panel, dihedral: float, mach: float, kappa: floa
     return k_m * (cl0 * cl0 * per_lift2 - 0.0001 * DEG ** 2 * abs(dihedral)) * cl / cl0
 
 
+def lift_at_mach_zero(surface: Panel, mach: float, kappa: float, kappa_mach0: float | None, lift: float,
+                      cl: np.ndarray, zero_shift: float) -> tuple[float, ...]:
+    """5.1.1.1's C_L,0 on S at each α of a wing whose lift at Mach 0 is not its lift ``cl`` at ``mach`` times 4.1.3.2's
+    slope ratio on the same section (``surface_side_force``'s own): the program's Mach-0 lift (CLMCH0, datcom.f lines
+    4122-4150) runs from the zero lift at Mach 0, ``zero_shift`` [rad] below the Mach number's (a cambered section's
+    before figure 4.1.3.1-5 moves it, or one given by CLI and CLAMO), on the section's κ at Mach 0 ``kappa_mach0``
+    (CLAMO's; κ/β where None): here ``cl`` moved by ``lift`` [1/rad on S] times the shift, times the slope ratio
+    (example 2's straight wing, CLAMO 0.105/deg: its C_Yβ within 1.5 % at every α of −2…8°, where the same
+    section's gave −19…+4 %)."""
+    beta = math.sqrt(max(1.0 - mach * mach, 1e-6))
+    kappa0 = kappa_mach0 if kappa_mach0 is not None else kappa / beta
+    ratio = lift_slope(surface.aspect, 1.0, kappa0, surface.tan_sweep(0.5)) / lift_slope(
+        surface.aspect, beta, kappa, surface.tan_sweep(0.5))
+    return tuple(float(x) for x in ratio * (np.asarray(cl) + lift * zero_shift))
+
+
 def lift_slope(aspect: float, beta: float, kappa: float, tan_half_chord: float) -> float:
     """4.1.3.2's C_Lα [1/rad] of a straight-tapered planform at Prandtl-Glauert β with the section's κ."""
     return 2.0 * math.pi * aspect / (2.0 + math.sqrt(aspect ** 2 * beta ** 2 / kappa ** 2

@@ -139,7 +139,7 @@ def test_a_wing_alones_side_force_takes_its_lift_at_mach_zero_as_the_program_doe
     DUMP A(126), beside A(134) −0.8283° at Mach 0.6), on CLAMO's section slope. The wing's C_Yβ is then within
     2 % of the print at every α of −2…8° (it was −19 % at −2°, where C_L is 0.022, with the Mach number's zero
     lift and section slope)."""
-    from app.aerodynamics.reader import mach_zero_lift_shift, zero_lift
+    from app.aerodynamics.section_reader import mach_zero_lift_shift, zero_lift
     from app.formats.datcom_echo import deck_from_output
 
     text = (Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom" / "ex2.out").read_text()

@@ -16,7 +16,8 @@ from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.power import slopes
 from app.aerodynamics.propeller import Wing, propeller_increment, read_propeller
 from app.aerodynamics.propeller_drag import DragInputs, drag_change
-from app.aerodynamics.reader import NamelistReader, section_moment
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.section_reader import section_moment
 from app.configurations.deck import parse_deck
 from tests.helpers.kept_runs import dump_blocks, estimate_run
 

@@ -14,7 +14,8 @@ import pytest
 from app.aerodynamics import estimate
 from app.aerodynamics.estimate_layout import layout
 from app.aerodynamics.propeller import Tail, Wing, propeller_increment, read_propeller
-from app.aerodynamics.reader import NamelistReader, section_moment
+from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.section_reader import section_moment
 from app.aerodynamics.slipstream import tail_downwash_increment, thrust_moment
 from app.configurations.deck import parse_deck
 from tests.helpers.kept_runs import dump_blocks, estimate_run

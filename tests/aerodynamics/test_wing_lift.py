@@ -14,8 +14,9 @@ import pytest
 from app.aerodynamics.charts import chart
 from app.aerodynamics.drag import chord_reynolds, span_efficiency, suction_parameter, suction_slopes
 from app.aerodynamics.estimate import estimate
-from app.aerodynamics.reader import NamelistReader, section_slopes
+from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.result import Estimate
+from app.aerodynamics.section_reader import section_slopes
 from app.aerodynamics.section_shapes import STATIONS, SectionShape, section_shape
 from app.aerodynamics.sections import (
     WEBER_POINTS,
