@@ -159,7 +159,8 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
         for k, v in zip(("CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot"), cfg.body_pitch, strict=True):
             t.values[k].append(v)
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
-    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
+    # the ventral fin hangs opposite the vertical tail (its height STBH(12), M29O35, datcom.f lines 20236-20238)
+    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], not cfg.fin_up) if cfg.ventral is not None else None
     lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.ref.s_ref, cfg.ref.b_ref, cfg.ref.c_ref,
                   cfg.ref.x_cg, cfg.ref.z_cg, ventral)
     rotary = fin_rotary(fin_arms(lat.parts), alphas_rad, cfg.ref.b_ref)  # the vertical panels' C_nr, C_lr

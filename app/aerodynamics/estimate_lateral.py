@@ -62,7 +62,8 @@ def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | 
              planform_body: bool = False) -> dict[str, float]:
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
     fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
-    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], False) if cfg.ventral is not None else None
+    # the ventral fin hangs opposite the vertical tail (its height STBH(12), M29O35, datcom.f lines 20236-20238)
+    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], not cfg.fin_up) if cfg.ventral is not None else None
     ref = cfg.ref
     lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, ref.s_ref, ref.b_ref, ref.c_ref, ref.x_cg,
                   ref.z_cg, ventral, reynolds_per_m, body_heights, planform_body)

@@ -26,7 +26,8 @@ Approximations, each also in an estimate's notes when used:
 - a cranked wing's (TYPE 3) C_lβ by 5.1.2.1's charts of its two panels as SUBLAT takes them, with no dihedral or
   twist term (the program has none for it); on a body 5.2.2.1's increments as for a straight wing (the program
   refers the dihedral's to S, not to the wing's area);
-- a ventral fin's height is Digital DATCOM's −(ZVF + ȳ) (its second SUBLAT pass), not the deck's ZVF − ȳ;
+- a panel hanging down (a ventral fin, a vertical tail with VERTUP=.FALSE.) has its height at Digital DATCOM's
+  −(ZV + ȳ) (its SUBLAT passes), not the deck's ZV − ȳ;
   its sidewash takes the horizontal tail's height without its incidence;
 - the horizontal tail's C_lβ (a canard's main wing's too) takes the tail alone's lift, its exposed panels' in the
   free stream (``Surface.cl``, the estimate's), as DATCOM's HT(21...); of a tail of low aspect ratio for 4.1.3.4
@@ -300,11 +301,12 @@ def _fin_terms(panels: list[tuple[Fin, str]], wing: Surface | None, body: Body |
         names = ("CLa_V", "k_v", "sidewash", "CYb_V") if tag == "V" else ("CLa_VF", "k_VF", "sidewash_VF", "CYb_VF")
         t.parts.update(zip(names, (cla_v, k_v, sidewash, cy_v), strict=True))
         arm = v.x_quarter_mac() - x_cg  # l_v [m], aft
-        # z_v [m], up: the vertical tail's MAC at ZV ± ȳ; the ventral fin's at −(ZVF + ȳ), as the program puts it
-        # (M29O35, datcom.f lines 20236-20238: STBH(12) = −ZCG − AVF(136), AVF(136) = ȳ + ZVF by lines 18915-18917),
-        # which is below the body for a ZVF given positive down (the Citation II's 7.4 ft) and above ZVF's mirror
-        # for one given negative; SUBLAT's C_lβ and CLRDER's rotary terms take that height (ZPF, line 4392)
-        height = (v.z + (v.y_mac if f.up else -v.y_mac) if tag == "V" else -(v.z + v.y_mac)) - z_cg
+        # z_v [m], up: the panel's MAC at ZV + ȳ standing up, at −(ZV + ȳ) hanging down, as the program puts it
+        # (M29O35, datcom.f lines 20167-20169, 20236-20238: STB(12) = −ZCG ± AVT(136), STBH(12) = −ZCG ∓ AVF(136),
+        # AVT(136), AVF(136) = ȳ + ZV, ȳ + ZVF by lines 18912-18917): a ventral fin is below the body for a ZVF given
+        # positive down (the Citation II's 7.4 ft) and above ZVF's mirror image for one given negative; SUBLAT's C_lβ
+        # and CLRDER's rotary terms take that height (ZPF, line 4392)
+        height = (v.z + v.y_mac if f.up else -(v.z + v.y_mac)) - z_cg
         t.parts.update({f"l_{tag}": arm, f"z_{tag}": height})  # for the rotary terms (app.aerodynamics.rotary)
         t.cy = t.cy + cy_v
         height_s = height * np.cos(t.alpha) - arm * np.sin(t.alpha)  # the panel's height in the stability axes

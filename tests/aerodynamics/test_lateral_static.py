@@ -101,6 +101,16 @@ def test_a_horizontal_tails_side_force_and_yawing_moment_as_datcom(name: str) ->
     assert close(lat["Cn_beta"][0], d["BWHV", 161] * DEG, 0.002)
 
 
+@pytest.mark.parametrize("name", ("citation_total_dump", "wbt20_dump", "wbt20_fin_down_dump"))
+def test_a_vertical_panels_arm_and_height_are_the_programs(name: str) -> None:
+    """The vertical tail's arm and height in its C_lβ and rotary terms, STB(11), STB(12) [ft]: ZV + ȳ standing up,
+    −(ZV + ȳ) hanging down (VERTUP=.FALSE., wing-body-tail-20 with ZV 0.3 ft: −2.31 ft, where the deck's
+    geometry, ZV − ȳ, puts −1.71 ft)."""
+    p, d = parts(name)[0], dump(name)
+    assert close(p["l_V"] / FT, d["STB", 11], 1e-5)
+    assert close(p["z_V"] / FT, d["STB", 12], 1e-5)
+
+
 def test_ventral_fin_as_datcom() -> None:
     """The Citation's ventral fin as SUBLAT's second pass takes it (STBH(116...118), its C_Yβ VF(141)): the charts
     without an end plate, the horizontal tail's sidewash, swept as the program sweeps it (the vertical tail's
