@@ -226,8 +226,8 @@ def zero_lift_drag(rd: NamelistReader, mach: float, body: Body | None,
 # The wing's drag due to lift, DATCOM 4.1.5.2 as Digital DATCOM computes it for a straight-tapered wing (routine
 # CDRAG, datcom.f lines 3503-3547): C_D,L = C_L²/(π A e) on the wing's own area, with
 # e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π), C_Lα [1/rad] its linear lift slope and R the leading-edge suction
-# parameter of figure 4.1.5.2-53 against the leading-edge Reynolds number R_v and A λ/cos Λ_LE. Its twist terms
-# (figures 4.1.5.2-42 and -48) are not written.
+# parameter of figure 4.1.5.2-53 against the leading-edge Reynolds number R_v and A λ/cos Λ_LE; a linearly twisted
+# wing's adds C_L θ c_lα v + (θ c_lα)² w (figures 4.1.5.2-42 and -48, lines 3528-3545: ``twist_factors``).
 SUCTION_REYNOLDS_SPLIT = 1.3e5  # R_v up to which figure 53-A's polynomials apply (CDRAG line 3514)
 
 
@@ -269,6 +269,33 @@ def wing_suction(panel: Panel, mach: float, reynolds_per_m: float, le_radius: fl
     re_ler = reynolds_per_m * le_radius * panel.mac
     rv = math.inf if abs(tan_le) < 1e-12 else re_ler / abs(tan_le) * math.sqrt(1.0 - (mach * cos_le) ** 2)
     return suction_parameter(rv, panel.aspect * panel.taper / cos_le)
+
+
+TWIST_SECTION_SLOPE = 2.0 * math.pi  # c_lα [1/rad] in the twist terms' θ c_lα: CDRAG's 2π θ (line 3539)
+TWIST_BELOW, TWIST_ABOVE = (CLAMP, QUADRATIC, CLAMP), (QUADRATIC, QUADRATIC, CLAMP)  # TLIN3X flags 0,2,0 / 2,2,0
+
+
+def twist_factors(panel: Panel, mach: float) -> tuple[float, float]:
+    """v and w of DATCOM 4.1.5.2's drag due to lift of a linearly twisted wing, C_D,L = C_L²/(π A e) + C_L θ c_lα v +
+    (θ c_lα)² w on its own area, as Digital DATCOM's CDRAG reads them (datcom.f lines 3528-3541) for ``panel`` at
+    ``mach``: v of figure 4.1.5.2-42 (``4.1.5.2-42_twist_v.csv``, D(33)) and β w of figure 4.1.5.2-48
+    (``4.1.5.2-48_twist_beta_w.csv``, D(32)), w = (β w)/β, each against atan(tan Λ_c/4 / β) [deg], β A and λ (the
+    sweep argument read along the parabola through its last three points past one end, held past the other; β A
+    along the parabola past both; λ held). [1], [1]."""
+    beta = m.prandtl_glauert_beta(mach)
+    x = (math.degrees(math.atan(panel.tan_sweep(0.25) / beta)), beta * panel.aspect, panel.taper)
+    v = chart("4.1.5.2-42_twist_v")(*x, below=TWIST_BELOW, above=TWIST_ABOVE)
+    beta_w = chart("4.1.5.2-48_twist_beta_w")(*x, below=TWIST_BELOW, above=TWIST_ABOVE)
+    return v, beta_w / beta
+
+
+def twist_drag(lift: Sequence[float] | np.ndarray, twist: float, v: float, w: float) -> np.ndarray:
+    """The twist terms of 4.1.5.2's drag due to lift, C_L θ c_lα v + (θ c_lα)² w at each C_L on the wing's own area,
+    on that area: θ [rad] the linear twist of the tip to the root (negative for washout), c_lα = 2π [1/rad] as CDRAG
+    takes it (line 3539), v and w of ``twist_factors``; nil where θ = 0."""
+    t = twist * TWIST_SECTION_SLOPE
+    out: np.ndarray = np.asarray(lift, dtype=float) * t * v + t * t * w
+    return out
 
 
 def drag_due_to_lift(lift: Sequence[float] | np.ndarray, aspect: float, efficiency: float) -> np.ndarray:
@@ -359,27 +386,50 @@ def leading_edge_radius(rd: NamelistReader, schr: str, surface: str, naca: Mappi
 
 
 class LiftDrag(NamedTuple):
-    """A lifting surface's drag due to lift as Digital DATCOM's CDRAG takes it (4.1.5.2): C_D,L = ``factor`` C_Le²,
-    C_Le its exposed panels' lift on S_ref; and the leading-edge suction parameter R and span efficiency e (None
-    where the vortex lattice's induced drag stands for it)."""
+    """A lifting surface's drag due to lift as Digital DATCOM's CDRAG takes it (4.1.5.2): C_D,L = ``factor`` C_Le² +
+    ``linear`` C_Le + ``constant`` (the last two a twisted surface's terms, ``twist_factors``; nil without twist), C_Le
+    its exposed panels' lift on S_ref, C_D,L on S_ref; and the leading-edge suction parameter R and span efficiency e
+    (None where the vortex lattice's induced drag stands for it)."""
 
     factor: float
     suction: float | None
     efficiency: float | None
+    linear: float = 0.0
+    constant: float = 0.0
+
+    def at(self, lift: Sequence[float] | np.ndarray) -> np.ndarray:
+        """C_D,L [on S_ref] at each C_Le [on S_ref]."""
+        cl = np.asarray(lift, dtype=float)
+        out: np.ndarray = self.factor * cl ** 2 + self.linear * cl + self.constant
+        return out
+
+    def slope(self, lift: Sequence[float] | np.ndarray, lift_slope: Sequence[float] | np.ndarray) -> np.ndarray:
+        """dC_D,L/dα at each C_Le and its slope dC_Le/dα [1/rad]."""
+        out: np.ndarray = (2.0 * self.factor * np.asarray(lift, dtype=float) + self.linear) * np.asarray(lift_slope)
+        return out
 
 
 def lift_drag(panel: Panel, section_slope: float, mach: float, per_metre: float | None, radius: float | None,
-              k_body: float, s_ref: float) -> LiftDrag:
+              k_body: float, s_ref: float, twist: float = 0.0) -> LiftDrag:
     """``LiftDrag`` of ``panel`` on a body (K_W(B) ``k_body``, 1 without one): C_D,L = (K C_Le)²/(π A_e e) S/S_e on the
     exposed panels (A_e, S_e), e = 1.1 (C_Lα/A)/(R C_Lα/A + (1 − R) π) with C_Lα = K times the exposed panels' own
     4.1.3.2 slope and R of figure 4.1.5.2-53 from the leading-edge radius ``radius`` [c] (``drag.span_efficiency``,
     ``drag.wing_suction``): Digital DATCOM scales the surface's lift and its slope by K_W(B) when a body is present
     (CDRAG, datcom.f lines 3461-3472, 3521-3547). Without a radius or a Reynolds number, the vortex lattice's
-    C_Di/C_L² of the theoretical panel (``vortex.induced_drag_factor``) in place of 1/(π A_e e) S/S_e."""
+    C_Di/C_L² of the theoretical panel (``vortex.induced_drag_factor``) in place of 1/(π A_e e) S/S_e. A linear twist
+    ``twist`` θ [rad] adds 4.1.5.2's terms (``twist_factors``, ``twist_drag``) of the exposed panels, on S_ref: K C_Le θ
+    c_lα v + (θ c_lα)² w S_e/S, the lift times K as in the first term (CDRAG lines 3538-3545)."""
     e = panel.exposed()
+    linear = constant = 0.0
+    if twist != 0.0:
+        v, w = twist_factors(e, mach)
+        t = twist * TWIST_SECTION_SLOPE
+        linear, constant = k_body * t * v, t * t * w * e.area / s_ref
     if radius is None or per_metre is None:
-        return LiftDrag(k_body ** 2 * float(induced_drag_factor(panel, mach)) * s_ref / panel.area, None, None)
+        return LiftDrag(k_body ** 2 * float(induced_drag_factor(panel, mach)) * s_ref / panel.area, None, None,
+                        linear, constant)
     suction = wing_suction(e, mach, per_metre, radius)
     efficiency = span_efficiency(k_body * m.lift_curve_slope(e.aspect, mach, section_slope, e.tan_sweep(0.5)),
                                  e.aspect, suction)
-    return LiftDrag(k_body ** 2 * s_ref / (math.pi * e.aspect * efficiency * e.area), suction, efficiency)
+    return LiftDrag(k_body ** 2 * s_ref / (math.pi * e.aspect * efficiency * e.area), suction, efficiency, linear,
+                    constant)

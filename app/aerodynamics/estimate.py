@@ -319,13 +319,9 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
 def _propeller_drag_inputs(rd: NamelistReader, t: Tables, n: int) -> list[tuple[float, tuple[float, ...]]]:
     """The wing's flat-plate C_f and own drag due to lift along the schedule at each Mach, for the propellers' drag
     change (4.6.4: ``propeller_drag``), where they are CDRAG's: a straight-tapered wing (TYPE 1, whose outboard
-    panel's C_f the program leaves nil) without twist; else none, noted where the wing is twisted."""
+    panel's C_f the program leaves nil), its drag due to lift with 4.1.5.2's twist terms where it is twisted (CDRAG's
+    D(36...), which PRPWEF takes); else none."""
     if len(t.wing_drag) != n:
-        return []
-    if rd.number("WGPLNF", "TWISTA", 0.0, why="no twist") != 0.0:
-        rd.notes.append("$WGPLNF TWISTA: the propellers' drag change (4.6.4) scales the wing's drag due to lift with "
-                        "4.1.5.2's twist terms (figures 4.1.5.2-42, -48), which the estimate does not compute and the "
-                        "change's ratio amplifies where the wing's lift is near zero (it divides by C_L,W squared)")
         return []
     return t.wing_drag
 

@@ -42,7 +42,7 @@ from app.aerodynamics.drag import (
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import body_slender
-from app.aerodynamics.planform import cranked_lift_ratio, cranked_methods_apply
+from app.aerodynamics.planform import Panel, cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.section_shapes import section_shape
 from app.aerodynamics.sections import thickness
@@ -105,6 +105,19 @@ def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope
     return 1.0 / (math.pi * e.aspect * cranked_span_efficiency(slope * k_wb, e.aspect, suction)) * cfg.wing.area / e.area
 
 
+TWIST_DRAG_NOTE = ("; with its linear twist's terms C_L θ c_lα v + (θ c_lα)² w (θ = {:g}°, c_lα = 2π, v and w of figures "
+                   "4.1.5.2-42 and -48 on the exposed panels, as CDRAG takes them)")
+
+
+def surface_twist(rd: NamelistReader, planform: str, panel: Panel) -> float:
+    """The linear twist θ [rad] (``planform`` TWISTA, tip to root, negative for washout) that 4.1.5.2's twist terms
+    take: a straight-tapered surface's (TYPE 1), as CDRAG adds them only there (datcom.f lines 3528-3545); 0 for a
+    cranked or double-delta one, whose drag due to lift the program takes without them."""
+    if panel.planform_type != 1:
+        return 0.0
+    return math.radians(rd.number(planform, "TWISTA", 0.0, why="no twist"))
+
+
 def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
                     per_metre: float | None, wb: PanelsOnBody, t: Tables) -> tuple[LiftDrag, float]:
     """The wing's ``LiftDrag`` in the configuration (on a body with K_W(B)) and the same as C_Di/C_L² on the wing's
@@ -112,8 +125,9 @@ def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
     computes with the K_W(B)-scaled lift, along its CL, WING(21...), which it restores (datcom.f lines 3461-3472,
     3689-3693); noted."""
     radius = leading_edge_radius(rd, "WGSCHR", "W", naca)
+    twist = surface_twist(rd, "WGPLNF", cfg.wing)
     config = lift_drag(cfg.wing, cfg.wing_slopes[i], mach, per_metre, radius,
-                       wb.k_panels if cfg.body is not None else 1.0, cfg.ref.s_ref)
+                       wb.k_panels if cfg.body is not None else 1.0, cfg.ref.s_ref, twist)
     if config.suction is None or config.efficiency is None:
         rd.notes.append("CD: the wing's drag due to lift by the vortex lattice's induced drag (no leading-edge radius, "
                         "$WGSCHR LERI or a NACA card, for DATCOM 4.1.5.2's suction parameter)")
@@ -124,7 +138,7 @@ def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
                         "the leading-edge suction parameter of figure 4.1.5.2-53 and the lift slope, with the exposed "
                         "panels' C_L along α" + (", C_L and slope times K_W(B) on the body as Digital DATCOM's wing-body "
                                                  "polar takes them" if cfg.body is not None else "")
-                        + "; its twist terms (figures 4.1.5.2-42, -48) are not included")
+                        + (TWIST_DRAG_NOTE.format(math.degrees(twist)) if twist else ""))
     return config, config.factor * cfg.wing.area / cfg.ref.s_ref
 
 
@@ -221,11 +235,11 @@ def tail_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
     on_body = cfg.body is not None
     ht = panels_on_body(cfg.tail, cfg.tail_slopes[i], mach, cfg.ref.s_ref, on_body, cfg.centres[1][i], cfg.arcl[1])
     ld = lift_drag(cfg.tail, cfg.tail_slopes[i], mach, per_metre, leading_edge_radius(rd, "HTSCHR", "H", naca),
-                   ht.k_panels if on_body else 1.0, cfg.ref.s_ref)
+                   ht.k_panels if on_body else 1.0, cfg.ref.s_ref, surface_twist(rd, "HTPLNF", cfg.tail))
     alih = rd.raw("SYNTHS", "ALIH")
     schedule = np.radians(np.asarray(cfg.schedule, dtype=float))
     cl_table = ht.exposed * (schedule - cfg.zero_h) if lift is None else np.asarray(lift)
-    return TailPolar(schedule, cl_table, cd0_h + ld.factor * cl_table ** 2, ld,
+    return TailPolar(schedule, cl_table, cd0_h + ld.at(cl_table), ld,
                      cfg.zero_h + math.radians(alih if isinstance(alih, float) else 0.0))
 
 
@@ -275,6 +289,7 @@ def tail_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappin
     if ld.suction is not None:
         t.part("R_suction_H", ld.suction)
     rd.notes.append("CD: the horizontal tail's polar (its C_D0 and 4.1.5.2's drag due to lift on its exposed panels, "
+                    + ("with its linear twist's terms (figures 4.1.5.2-42, -48), " if ld.linear or ld.constant else "")
                     + ("e from its leading-edge suction" if ld.suction is not None else
                        "the vortex lattice's induced drag: no $HTSCHR LERI or NACA card")
                     + (", at α + α0,H without downwash, as Digital DATCOM reads a canard configuration's main wing"
@@ -319,7 +334,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     C_L and the body's own drag due to lift, the vertical panels' C_D0, and the horizontal tail's polar behind the
     downwash
     (``tail_drag``); the wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a
-    drag estimate)."""
+    drag estimate; a twisted wing's 4.1.5.2 terms are not in it)."""
     wing, s_ref = cfg.wing, cfg.ref.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     # the wing's C_D0 with its R_LS, as CDRAG computes it for the polar (D(20)) and the rotary derivatives (B(46));
@@ -343,13 +358,16 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     else:
         lift_w, k_own = _wing_lift_drag(rd, cfg, i, mach, naca, per_metre, wb, t)
         cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
-        cd_l, cd_l_alpha = lift_w.factor * cl_e ** 2, 2.0 * lift_w.factor * cl_e * cl_e_alpha
+        cd_l, cd_l_alpha = lift_w.at(cl_e), lift_w.slope(cl_e, cl_e_alpha)
         straight = lift_w.factor
+        if lift_w.linear or lift_w.constant:  # 4.1.5.2's twist terms, C_D,L = factor C_Le² + linear C_Le + constant
+            t.part("CDL_twist_linear_W", lift_w.linear)
+            t.part("CDL_twist_zero_W", lift_w.constant)
         if wing.planform_type == 1 and per_metre is not None:  # CDRAG's for the propellers' drag change (4.6.4)
             mac = wing.exposed().mac
             cf = skin_friction(min(per_metre * mac, roughness_cutoff(mac, deck_roughness(rd), mach)), mach)
             on = _exposed_lift(cfg, wb, along, np.radians(cfg.schedule))[0]
-            t.wing_drag.append((cf, tuple(float(x) for x in straight * on ** 2)))
+            t.wing_drag.append((cf, tuple(float(x) for x in lift_w.at(on))))
     if wing.planform_type == 2 and along is not None:  # 4.1.5.2 as DATCOM's CDRAG takes a double delta
         rd.notes.append(DOUBLE_DELTA_DRAG_NOTE)
         dd = along

@@ -102,8 +102,9 @@ class NamelistReader:
             self.notes.append(f"${namelist} TWISTA={twist}: the linear twist's terms of the zero lift (DATCOM "
                               "4.1.3.1: a wing's as Digital DATCOM reads its chart, a tail's by the vortex lattice) "
                               "and the zero-lift moment (4.1.4.1, the program's modified figure 4.1.4.1-5), for the "
-                              "wing Cl_r's and Cn_p's by DATCOM's charts 7.1.3.2-11 and 7.1.2.3-12; its terms of "
-                              "C_lbeta (5.1.2.1) and of the induced drag are not included")
+                              "wing Cl_r's and Cn_p's by DATCOM's charts 7.1.3.2-11 and 7.1.2.3-12, and the drag "
+                              "due to lift (4.1.5.2's figures 4.1.5.2-42 and -48, a straight-tapered surface's); its "
+                              "terms of C_lbeta (5.1.2.1) are not included")
         semispan = self.number(namelist, "SSPN", length=True, positive=True)
         exposed = self.number(namelist, "SSPNE", semispan / self.scale, length=True, why="no body inside the panel",
                               positive=True)

@@ -23,7 +23,7 @@ from app.configurations.deck import parse_deck
 from app.units import FT
 from tests.helpers import datcom_accuracy as acc
 from tests.helpers.datcom import body_drag, cases, planform_drag, printed
-from tests.helpers.kept_runs import dump_blocks, estimate_run
+from tests.helpers.kept_runs import deck_wing, dump_blocks, estimate_run
 
 # Reynolds number per foot and Mach number of each file's first case, as its $FLTCON gives them
 FLIGHT = {"Navion": (1.07e6, 0.158), "ex3": (4.26e6, 0.6)}
@@ -301,3 +301,111 @@ def test_a_canard_configurations_main_wing_drags_along_its_own_lift_curve() -> N
     for i, block in enumerate(dump_blocks(path, "BWH")):
         for j, a in enumerate(e.alphas_deg):
             assert e.values["CD"][i][j] == pytest.approx(block[schedule.index(int(a)) + 1], rel=0.01), (e.machs[i], a)
+
+
+TWISTED = ("twist_wing", "twist_swept", "twist_forward")  # drag/README.md: twisted wings with DUMP D, WING
+
+
+def _twisted(name: str) -> tuple[Panel, list[float], list[dict[int, float]], list[dict[int, float]]]:
+    """The deck ``name``'s wing, its Mach numbers, and CDRAG's D and the WING arrays DATCOM dumped at each."""
+    panel, namelists = deck_wing(acc.RUNS / "drag" / f"{name}.inp")
+    raw = namelists["FLTCON"]["MACH"]
+    machs = [float(x) for x in (raw if isinstance(raw, tuple) else (raw,))]  # type: ignore[union-attr]
+    out = acc.RUNS / "drag" / f"{name}.out"
+    d = [b for b in dump_blocks(out, "D") if abs(b.get(33, 0.0)) > 1e-20]
+    return panel, machs, d, dump_blocks(out, "WING")
+
+
+@pytest.mark.parametrize("name", TWISTED)
+def test_the_twist_charts_are_read_as_cdrag_reads_them(name: str) -> None:
+    """v of figure 4.1.5.2-42 and β w of -48 (CDRAG's D(33), D(32) at β A, D(31)) on three twisted wings: A = 5.9
+    unswept (Mach 0.14, 0.48), A = 6 with Λ_c/4 = 40° (Mach 0.3, 0.55: the sweep argument between the curves) and
+    A = 16 swept forward 12° (Mach 0.4: the sweep argument below 0° and β A = 14.7 beyond the charts, along the
+    parabolas): within 1e-3 of the program's (GLOOK snaps an argument within 0.1 % of a tabulated value to it, as
+    λ = 0.30016 of the swept wing to 0.3, 1e-3 of its v; the charts' lookups interpolate)."""
+    panel, machs, d, _ = _twisted(name)
+    assert len(d) == len(machs)
+    for k, mach in enumerate(machs):
+        beta = math.sqrt(1.0 - mach * mach)
+        v, w = drag.twist_factors(panel.exposed(), mach)
+        assert beta * panel.exposed().aspect == pytest.approx(d[k][31], rel=1e-5)
+        assert v == pytest.approx(d[k][33], rel=1e-3, abs=1e-8), mach
+        assert beta * w == pytest.approx(d[k][32], rel=1e-3), mach
+
+
+@pytest.mark.parametrize("name", TWISTED)
+def test_a_twisted_wings_drag_due_to_lift_is_cdrags(name: str) -> None:
+    """The estimate's 4.1.5.2 polar of a twisted wing alone, C_D,L = C_L²/(π A e) + C_L θ c_lα v + (θ c_lα)² w (its
+    parts CDL/CLe2_W, CDL_twist_linear_W, CDL_twist_zero_W), on DATCOM's own lift WING(21...): CDRAG's D(36...) within
+    5e-4 relative at every α and Mach (the estimate's e within 5e-4 of D(30)); without the twist terms it is 32-91 %
+    off near zero lift."""
+    _, machs, d, wing = _twisted(name)
+    e = estimate_run(acc.RUNS / "drag" / f"{name}.inp")
+    for k in range(len(machs)):
+        f, linear, zero = (e.parts[p][k] for p in ("CDL/CLe2_W", "CDL_twist_linear_W", "CDL_twist_zero_W"))
+        assert linear != 0.0 and zero > 0.0
+        for j in range(len(e.alphas_deg)):
+            cl = wing[k][21 + j]
+            assert f * cl * cl + linear * cl + zero == pytest.approx(d[k][36 + j], rel=5e-4), (k, j)
+        assert max(abs(f * wing[k][21 + j] ** 2 / d[k][36 + j] - 1.0) for j in range(len(e.alphas_deg))) > 0.3
+    assert any("with its linear twist's terms" in n for n in e.notes)
+
+
+@pytest.mark.parametrize(("path", "within"), [(acc.RUNS / "power" / "sen_on", 0.006),
+                                              (acc.RUNS / "drag" / "cit_dump", 0.006)])
+def test_a_twisted_wings_drag_due_to_lift_on_a_body_is_cdrags(path: Path, within: float) -> None:
+    """On a body (the Seneca II, θ = −3°, v = 0.0024; the Citation II, θ = −3°, v = −0.00085): the lift in the
+    linear term times K_W(B) as in the first (CDRAG lines 3463-3472, 3538-3545), the estimate's polar on DATCOM's own
+    lift WING(21...) within 0.6 % of D(36...) at every α (the estimate's K_W(B) and e, 2e-4 from D(30))."""
+    e = estimate_run(path.with_suffix(".inp"))
+    d = next(b for b in dump_blocks(path.with_suffix(".out"), "D") if abs(b.get(33, 0.0)) > 1e-20)
+    wing = dump_blocks(path.with_suffix(".out"), "WING")[0]
+    f, linear, zero = (e.parts[p][0] for p in ("CDL/CLe2_W", "CDL_twist_linear_W", "CDL_twist_zero_W"))
+    for j in range(20):
+        cl = wing[21 + j]
+        assert f * cl * cl + linear * cl + zero == pytest.approx(d[36 + j], rel=within), j
+
+
+def test_the_citations_wing_body_drag_with_its_twist_against_its_dump() -> None:
+    """The Citation II's wing-body (θ = −3°; Citation_simple's deck with BUILD, DUMP IOM, D): its C_D at α −8…8° within
+    1.5 % of the program's full-precision BW(1...) (the print's 0.025 at 4° has three decimals): the twist terms add
+    3.4e-4 at 4°, where the estimate's lift is 1 % above DATCOM's and its C_D0 1.3e-4."""
+    path = acc.RUNS / "drag" / "cit_dump"
+    case = parse_deck(path.with_suffix(".inp").read_text()).cases[0]
+    namelists = {k: v for k, v in case.namelists.items() if k not in ("HTPLNF", "VTPLNF", "VFPLNF", "JETPWR")}
+    e = estimate(namelists, case.dim, machs=(0.4,), naca={c.surface: c.designation for c in case.naca if c.surface == "W"},
+                 reynolds_per_m=acc._reynolds(case, (0.4,)))
+    bw = dump_blocks(path.with_suffix(".out"), "BW")[0]
+    schedule = (-16, -8, -6, -4, -2, 0, 2, 4, 8, 9, 10, 12, 14, 16, 18, 19, 20, 21, 22, 24)
+    for j, a in enumerate(e.alphas_deg):
+        assert e.values["CD"][0][j] == pytest.approx(bw[schedule.index(int(a)) + 1], rel=0.015), a
+
+
+def test_without_twist_the_drag_due_to_lift_is_the_untwisted_one() -> None:
+    """θ = 0 gives today's polar exactly (no linear or constant term, the same factor); with θ the terms are the
+    closed form K C_Le θ 2π v + (θ 2π)² w S_e/S on S_ref, on and off a body; ``twist_drag`` is nil at θ = 0."""
+    panel = Panel(2.0, 1.0, 4.0, 4.0, 0.3, 0.25)
+    for k in (1.0, 1.2):
+        flat = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, k, 10.0)
+        assert lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, k, 10.0, 0.0) == flat
+        assert flat.linear == 0.0 and flat.constant == 0.0
+        cl = np.array([-0.2, 0.0, 0.5])
+        assert np.array_equal(flat.at(cl), flat.factor * cl ** 2)
+        twisted = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, k, 10.0, math.radians(-3.0))
+        v, w = drag.twist_factors(panel.exposed(), 0.3)
+        t = 2 * math.pi * math.radians(-3.0)
+        assert twisted.factor == flat.factor
+        assert twisted.at(cl) == pytest.approx(flat.at(cl) + k * t * v * cl + t * t * w * panel.exposed().area / 10.0)
+        assert twisted.slope(cl, np.ones(3)) == pytest.approx(2 * flat.factor * cl + k * t * v)
+    assert np.array_equal(drag.twist_drag([0.1, 0.4], 0.0, 0.002, 0.001), np.zeros(2))
+
+
+def test_the_untwisted_twist_wing_keeps_its_polar() -> None:
+    """The twist_wing deck with TWISTA = 0: no twist parts, and the factor 1/(π A e) S/S_e as with its twist."""
+    path = acc.RUNS / "drag" / "twist_wing.inp"
+    case = parse_deck(path.read_text().replace("TWISTA=-1.823", "TWISTA=0.0")).cases[0]
+    flat = estimate(case.namelists, case.dim, machs=(0.14, 0.48), naca={c.surface: c.designation for c in case.naca},
+                    reynolds_per_m=acc._reynolds(case, (0.14, 0.48)))
+    twisted = estimate_run(path)
+    assert "CDL_twist_linear_W" not in flat.parts
+    assert flat.parts["CDL/CLe2_W"] == twisted.parts["CDL/CLe2_W"]

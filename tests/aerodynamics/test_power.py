@@ -166,7 +166,8 @@ def test_the_tails_dynamic_pressure_is_datcoms() -> None:
     T_c' = 0: Δq_H/q = −0.1), C_L,H ΔC_L,H its moment arm: the estimate's power-on less power-off C_L, C_m and
     slopes against DATCOM's POWR. The increment is a tenth of the tail's lift, so it carries the power-off tail
     lift's own difference from the program's, which grows with α (to 5.4e-4 of C_m at 8°): 2e-4 of C_L and
-    6e-4 of C_m."""
+    6e-4 of C_m. The drag's change (4.6.4: the averaged downwash and the normal force on the twisted wing's drag due
+    to lift, with 4.1.5.2's twist terms) within 2e-6 of DATCOM's (≤ 1.1e-4)."""
     on, off = estimate_run(RUNS / "sen_on.inp"), estimate_run(RUNS / "sen_off.inp")
     d = _datcom("sen_on")
     schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
@@ -177,8 +178,8 @@ def test_the_tails_dynamic_pressure_is_datcoms() -> None:
             scale = DEG if name.endswith("alpha") else 1.0
             assert (on.values[name][0][j] - off.values[name][0][j]) * scale == pytest.approx(
                 d[at + k], abs=tol * scale), (name, a)
-        assert on.values["CD"][0][j] == off.values["CD"][0][j]
-    assert "4.6.3" in on.sections["Cm"]
+        assert on.values["CD"][0][j] - off.values["CD"][0][j] == pytest.approx(d[1 + k], abs=2e-6), a
+    assert "4.6.3" in on.sections["Cm"] and "4.6.4" in on.sections["CD"]
 
 
 def test_the_propeller_charts_are_datcoms() -> None:

@@ -1,7 +1,8 @@
 """The drag's change with propeller power (app/aerodynamics/propeller_drag.py, 4.6.4) against Digital DATCOM's POWER
 array (DUMP POWR: C_D 1…20) of the kept Seneca II runs in tests/aerodynamics/data/datcom-runs/power (README there),
 on the program's own inputs: the wing's C_L WING(21…) and slope WING(101), and its D array (DUMP D): the flat-plate
-skin friction D(10)-D(12) and the drag due to lift D(36…), as CDRAG computes them (K_W(B) and the twist terms)."""
+skin friction D(10)-D(12) and the drag due to lift D(36…), as CDRAG computes them (K_W(B) and the twist terms), and
+the estimate's own on the untwisted and the twisted Seneca II."""
 
 from __future__ import annotations
 
@@ -106,10 +107,23 @@ def test_the_estimates_drag_change_on_an_untwisted_wing_is_datcoms() -> None:
     assert any("and in CD, CD_alpha the drag's change (4.6.4" in n for n in on.notes)
 
 
-def test_the_estimate_withholds_the_drag_on_a_twisted_wing_naming_its_twist() -> None:
-    """A twisted wing's C_DL carries 4.1.5.2's twist terms (figures 4.1.5.2-42, -48), which the estimate does not
-    compute and the term's 1/C_L,W² amplifies (0.13 at α = −6° on the Seneca II): with thrust C_D stays withheld."""
-    e = estimate_run(RUNS / "sen_thrust.inp")
-    assert "CD" not in e.values and "CD_alpha" not in e.values
-    assert any(n.startswith("$WGPLNF TWISTA: the propellers' drag change (4.6.4)") for n in e.notes)
-    assert any("the wing's drag due to lift along alpha, which it scales, is not at hand" in n for n in e.notes)
+@pytest.mark.parametrize("name", ["sen_thrust", "sen_t30_i2"])
+def test_the_estimates_drag_change_on_a_twisted_wing_is_datcoms(name: str) -> None:
+    """The Seneca II as DATCOM has it (TWISTA = −3°, T_c' = 0.19 and 0.56): the estimate's own wing drag due to lift,
+    now with 4.1.5.2's twist terms (figures 4.1.5.2-42, -48) as CDRAG's D(36…) has them, in the term; its power-on
+    less power-off C_D against DATCOM's POWR within 1.5 % at every α −8…8° but −6°, where the twisted wing's lift is
+    near zero and the term spikes (0.13 and 0.52), within 3 % (2.5 %: the estimate's lift there); C_D_alpha's against
+    the slope of DATCOM's increment within 3 %."""
+    on, off = estimate_run(RUNS / f"{name}.inp"), estimate_run(RUNS / "sen_off.inp")
+    d = dump_blocks(RUNS / f"{name}.out", "POWR")[0]
+    schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 14.0, 16.0, 18.0,
+                20.0)
+    along = slopes(schedule, [d[1 + k] for k in range(len(schedule))])
+    for j, a in enumerate(on.alphas_deg):
+        k = schedule.index(a)
+        ours = on.values["CD"][0][j] - off.values["CD"][0][j]
+        assert ours == pytest.approx(d[1 + k], rel=0.03 if a == -6.0 else 0.015, abs=2e-5), a
+        slope = on.values["CD_alpha"][0][j] - off.values["CD_alpha"][0][j]
+        assert slope == pytest.approx(along[k], rel=0.03, abs=2e-5 / DEG), a
+    assert on.values["CD"][0][on.alphas_deg.index(-6.0)] - off.values["CD"][0][on.alphas_deg.index(-6.0)] > 0.1
+    assert "4.6.4" in on.sections["CD"] and not any("TWISTA: the propellers' drag change" in n for n in on.notes)

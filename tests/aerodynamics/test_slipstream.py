@@ -77,11 +77,14 @@ def test_the_estimates_thrust_increment_is_datcoms(name: str, off: str) -> None:
     the estimate's tail lift, within 1e-3 of DATCOM's, times its arm of 3.2 c̄ into C_m. C_L within
     1.5e-3 + 0.02 T_c (5.9e-3 at T_c = 0.3); its slope within 1.5e-3 per degree (6 % at T_c = 0.3, 6°: the exposed
     panels' lift slope along α, the estimate's and not the program's); C_mα's within 3e-3 per degree with the tail
-    (its worst, 2.6e-3 at T_c = 0.3 and 8°, a quarter of the increment: the tail's lift and q_H/q along α there)."""
+    (its worst, 2.6e-3 at T_c = 0.3 and 8°, a quarter of the increment: the tail's lift and q_H/q along α there).
+    Twin propellers' C_D (4.6.4, on the twisted wing's drag due to lift with 4.1.5.2's twist terms) within 1.5 %, 3 %
+    at α = −6° where the wing's lift is near zero and the term spikes; one propeller's withheld."""
     on, bare = estimate_run(RUNS / f"{name}.inp"), estimate_run(RUNS / f"{off}.inp")
     tail = not name.endswith("_notail")
     case = parse_deck((RUNS / f"{name}.inp").read_text()).cases[0]
     thrust = float(case.namelists["PROPWR"]["THSTCP"])  # type: ignore[arg-type]
+    twin = float(case.namelists["PROPWR"]["NENGSP"]) == 2.0  # type: ignore[arg-type]
     for i, d in enumerate(dump_blocks(RUNS / f"{name}.out", "POWR")):
         schedule = (-8.0, -6.0, -4.0, -2.0, 0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
         for j, a in enumerate(on.alphas_deg):
@@ -93,8 +96,13 @@ def test_the_estimates_thrust_increment_is_datcoms(name: str, off: str) -> None:
             for key, at, tol in (("CL_alpha", 101, 1.5e-3), ("Cm_alpha", 121, 3e-3 if tail else 3e-5)):
                 ours = (on.values[key][i][j] - bare.values[key][i][j]) * DEG
                 assert ours == pytest.approx(d[at + k], abs=tol), (name, key, a)
-    assert "CD" not in on.values and "CD_alpha" not in on.values
-    assert any("CD and CD_alpha are not given" in n for n in on.notes)
+            if twin:
+                cd = on.values["CD"][i][j] - bare.values["CD"][i][j]
+                assert cd == pytest.approx(d[1 + k], rel=0.03 if a == -6.0 else 0.015, abs=2e-5), (name, a)
+    if twin:
+        assert "4.6.4" in on.sections["CD"] and not any("CD and CD_alpha are not given" in n for n in on.notes)
+    else:  # one propeller: its slipstream's friction on the body and tails is not written
+        assert "CD" not in on.values and any("of a single propeller" in n for n in on.notes)
 
 
 def test_the_thrust_terms_are_the_difference_the_thrust_line_makes() -> None:
