@@ -328,13 +328,13 @@ def _regression_terms(rd: NamelistReader, cfg: Layout, naca: Mapping[str, str],
 
 def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
           naca: Mapping[str, str], reynolds_per_m: float | None, t: Tables, along: Along | None,
-          wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float] | None:
+          wing_cd0: tuple[float, dict[str, float]] | None) -> tuple[float, float, float, float] | None:
     """The drag polar as Digital DATCOM builds it up (4.5.3.1; WBDRAG and WBTAIL): the wing-body's C_D0 (4.1.5.1
     with R_LS, 4.2.3.1; None where ``wing_cd0`` is), the wing's drag due to lift (4.1.5.2) along its exposed panels'
     C_L and the body's own drag due to lift, the vertical panels' C_D0, and the horizontal tail's polar behind the
     downwash
-    (``tail_drag``); the wing's own (C_D0, C_Di/C_L²) on its area, for the rotary derivatives (None without a
-    drag estimate; a twisted wing's 4.1.5.2 terms are not in it)."""
+    (``tail_drag``); the wing's own (C_D0, C_Di/C_L², and a twisted wing's terms of 4.1.5.2, C_Di = C_Di/C_L² C_L² +
+    linear C_L + constant) on its area, for the rotary derivatives (None without a drag estimate)."""
     wing, s_ref = cfg.wing, cfg.ref.s_ref
     t.part("alpha_zero_W", cfg.zero_w)
     # the wing's C_D0 with its R_LS, as CDRAG computes it for the polar (D(20)) and the rotary derivatives (B(46));
@@ -354,12 +354,13 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
         assert along is not None
         curve = along
         cd_l, cd_l_alpha = _with_slope(lambda x: cranked_drag_on_reference(cfg, k_wb, cranked, curve, x), a)
-        k_own, straight = cranked, None
+        k_own, straight, twist_own = cranked, None, (0.0, 0.0)
     else:
         lift_w, k_own = _wing_lift_drag(rd, cfg, i, mach, naca, per_metre, wb, t)
         cl_e, cl_e_alpha = _exposed_lift(cfg, wb, along, a)
         cd_l, cd_l_alpha = lift_w.at(cl_e), lift_w.slope(cl_e, cl_e_alpha)
         straight = lift_w.factor
+        twist_own = (lift_w.linear, lift_w.constant * s_ref / wing.area)  # on the wing's area, along its C_L
         if lift_w.linear or lift_w.constant:  # 4.1.5.2's twist terms, C_D,L = factor C_Le² + linear C_Le + constant
             t.part("CDL_twist_linear_W", lift_w.linear)
             t.part("CDL_twist_zero_W", lift_w.constant)
@@ -395,7 +396,7 @@ def drag_at(rd: NamelistReader, cfg: Layout, i: int, mach: float, wb: PanelsOnBo
     t.drag["CD_alpha"].append(tuple(float(x) for x in cd_l_alpha + body_l_alpha + tail[1]))
     for k, v in (*cd0[1].items(), ("CD0", cd0[0]), *((("CDL/CLe2_W", straight),) if straight is not None else ())):
         t.part(k, v)
-    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own  # the rotary derivatives' polar's
+    return float(cd0[1]["CD0_W"]) * s_ref / wing.area, k_own, *twist_own  # the rotary derivatives' polar's
 
 
 def drag_sections(rd: NamelistReader, machs: tuple[float, ...], t: Tables, sections: dict[str, tuple[str, ...]]) -> None:

@@ -145,12 +145,13 @@ def _drag_due_to_lift(cfg: Layout, wb: PanelsOnBody, along: Along | None, alpha:
 
 
 def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody, alphas_rad: tuple[float, ...],
-            drag: tuple[float, float] | None, lat_parts: dict[str, float], t: Tables,
+            drag: tuple[float, float, float, float] | None, lat_parts: dict[str, float], t: Tables,
             along: Along | None = None, tail_lift: TailLift | None = None) -> None:
     """C_lp, C_Yp, C_np, C_nr, C_lr at each α (app/aerodynamics/rotary.py): the wing's along its C_L and C_D (the
     exposed panels' lift, along 4.1.3.3 where ``along`` knows it, else 4.1.3.2's straight line from the wing's zero
     lift, on the theoretical wing's area, as DATCOM's wing arrays hold it in a wing-body: example 5's DUMP
-    DYN(45); its C_D0 and induced drag from ``drag``, (C_D0, C_Di/C_L²) on its own area), the horizontal tail's
+    DYN(45); its C_D0 and induced drag from ``drag``, (C_D0, C_Di/C_L², a twisted wing's 4.1.5.2 terms linear in C_L
+    and constant: ``estimate_drag.drag_at``) on its own area, as CDRAG's WING(1...) holds it), the horizontal tail's
     C_lp, the vertical panels' terms."""
     wing = cfg.wing
     lift = wb.exposed * cfg.ref.s_ref / wing.area
@@ -164,8 +165,8 @@ def rotary_at(cfg: Layout, i: int, mach: float, kappa_w: float, wb: PanelsOnBody
         alpha = np.array(sorted({round(a + d, 12) for a in alphas_rad for d in (-half, 0.0, half)}))
     at = [int(np.argmin(np.abs(alpha - a))) for a in alphas_rad]
     cl = lift * (alpha - cfg.zero_w) if along is None else along.curve(alpha) * cfg.ref.s_ref / wing.area
-    cd0, k_i = drag if drag is not None else (None, induced_drag_factor(wing, mach))
-    cd = (cd0 or 0.0) + _drag_due_to_lift(cfg, wb, along, alpha, cl, k_i)
+    cd0, k_i, linear, constant = drag if drag is not None else (None, induced_drag_factor(wing, mach), 0.0, 0.0)
+    cd = (cd0 or 0.0) + _drag_due_to_lift(cfg, wb, along, alpha, cl, k_i) + linear * cl + constant
     # the zero lift of the polar's C_L: a double delta's or a cranked wing's lift along α (4.1.3.3's,
     # planform.double_delta_lift, cranked_lift) is zero at its chord plane's α = 0, α = −ALIW, whatever its
     # section's zero lift; C_lp's lift-slope ratio from a cranked wing's table

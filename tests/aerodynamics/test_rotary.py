@@ -22,7 +22,7 @@ from app.aerodynamics.rotary import (
 )
 from app.configurations.deck import parse_deck
 from tests.helpers.datcom_dump import dump as latstat_dump
-from tests.helpers.kept_runs import estimate_run, printed_dynamic
+from tests.helpers.kept_runs import dump_blocks, estimate_run, printed_dynamic
 
 RUNS = Path(__file__).parent / "data" / "datcom-runs" / "rotary"
 REAL = Path(__file__).parents[1] / "formats" / "data" / "real" / "datcom"
@@ -236,6 +236,33 @@ def test_the_suction_factor_takes_the_programs_drag_polar(monkeypatch: pytest.Mo
         for j, a in enumerate(e.alphas_deg):
             assert k[int(np.argmin(np.abs(alpha - math.radians(a))))] == pytest.approx(d[156 + j], abs=0.01), a
 
+
+
+@pytest.mark.parametrize("name", ["twist_wing", "twist_swept", "twist_forward"])
+def test_the_suction_factor_takes_a_twisted_wings_polar(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A twisted wing's polar as CDRAG gives it to SUBRYW (WING(1...)), with 4.1.5.2's twist terms: K within 0.015 of
+    DUMP DYN(156...) at every α and Mach of the three twisted wings of datcom-runs/drag (without the terms 0.072 off
+    on the swept one at α = −2°, where its lift is near zero)."""
+    from app.aerodynamics import rotary
+
+    seen: list[tuple[rotary.WingGeometry, rotary.WingPolar]] = []
+    original = rotary.wing_rotary
+
+    def spy(g: rotary.WingGeometry, polar: rotary.WingPolar, *rest: float) -> rotary.Rotary:
+        seen.append((g, polar))
+        return original(g, polar, *rest)
+
+    monkeypatch.setattr("app.aerodynamics.estimate_lateral.wing_rotary", spy)
+    path = RUNS.parent / "drag" / f"{name}.out"
+    e = estimate_run(path.with_suffix(".inp"))
+    dyn = [b for b in dump_blocks(path, "DYN") if 156 in b]
+    assert len(seen) == len(dyn) == len(e.machs)
+    for (g, polar), d in zip(seen, dyn, strict=True):
+        alpha = np.array(polar.alpha)
+        k = rotary.suction_factor(alpha, np.array(polar.cl), np.array(polar.cd), polar.alpha_zero, g.wing.aspect,
+                                  polar.cd0 or 0.0, polar.table)
+        for j, a in enumerate(e.alphas_deg):
+            assert k[int(np.argmin(np.abs(alpha - math.radians(a))))] == pytest.approx(d[156 + j], abs=0.015), a
 
 def test_a_low_aspect_ratio_tail_alone_lifts_along_the_low_aspect_ratio_method() -> None:
     """canard-17's main wing (DATCOM's horizontal tail, exposed A = 2.7): the tail alone's lift along 4.1.3.3's
