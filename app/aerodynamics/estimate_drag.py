@@ -26,14 +26,7 @@ from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
 from app.aerodynamics.drag import (
     DOUBLE_DELTA_DRAG_NOTE,
     DRAG_NOTES,
-    LiftDrag,
-    cranked_drag_increment,
-    cranked_span_efficiency,
-    cranked_suction,
     deck_roughness,
-    double_delta_drag,
-    leading_edge_radius,
-    lift_drag,
     reynolds_at,
     roughness_cutoff,
     skin_friction,
@@ -42,11 +35,22 @@ from app.aerodynamics.drag import (
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.estimate_lift import Along
 from app.aerodynamics.lateral import body_slender
-from app.aerodynamics.planform import Panel, cranked_lift_ratio, cranked_methods_apply
+from app.aerodynamics.planform import cranked_lift_ratio, cranked_methods_apply
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.section_shapes import section_shape
 from app.aerodynamics.sections import thickness
 from app.aerodynamics.wing_body_drag import Section, nose_length, regression_drag, regression_terms
+from app.aerodynamics.wing_drag import (
+    TWIST_DRAG_NOTE,
+    LiftDrag,
+    cranked_drag_increment,
+    cranked_span_efficiency,
+    cranked_suction,
+    double_delta_drag,
+    leading_edge_radius,
+    lift_drag,
+    surface_twist,
+)
 from app.aerodynamics.wing_lift import read_table
 
 CRANKED_DRAG_NOTE = ("CD: the cranked wing's (TYPE=3) drag due to lift by DATCOM 4.1.5.2 as Digital DATCOM's CDRAG "
@@ -91,7 +95,7 @@ def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope
                      radius: float | None, k_wb: float, t: Tables) -> float | None:
     """1/(π A e) on the wing's theoretical area of a cranked wing (``cranked_methods_apply``) as CDRAG computes it
     (datcom.f lines 3614-3662): R' of its two panels' leading-edge radii ($WGSCHR LERI, LERO), e without the straight
-    wing's factor 1.1 (``drag.cranked_span_efficiency``), its lift slope the cranked wing's times K_W(B) ``k_wb`` on
+    wing's factor 1.1 (``wing_drag.cranked_span_efficiency``), its lift slope the cranked wing's times K_W(B) ``k_wb`` on
     a body. None without a radius or a Reynolds number."""
     if radius is None or per_metre is None:
         return None
@@ -103,19 +107,6 @@ def _cranked_factors(rd: NamelistReader, cfg: Layout, mach: float, section_slope
     t.part("R_suction_W", suction)
     rd.notes.append(CRANKED_DRAG_NOTE)
     return 1.0 / (math.pi * e.aspect * cranked_span_efficiency(slope * k_wb, e.aspect, suction)) * cfg.wing.area / e.area
-
-
-TWIST_DRAG_NOTE = ("; with its linear twist's terms C_L θ c_lα v + (θ c_lα)² w (θ = {:g}°, c_lα = 2π, v and w of figures "
-                   "4.1.5.2-42 and -48 on the exposed panels, as CDRAG takes them)")
-
-
-def surface_twist(rd: NamelistReader, planform: str, panel: Panel) -> float:
-    """The linear twist θ [rad] (``planform`` TWISTA, tip to root, negative for washout) that 4.1.5.2's twist terms
-    take: a straight-tapered surface's (TYPE 1), as CDRAG adds them only there (datcom.f lines 3528-3545); 0 for a
-    cranked or double-delta one, whose drag due to lift the program takes without them."""
-    if panel.planform_type != 1:
-        return 0.0
-    return math.radians(rd.number(planform, "TWISTA", 0.0, why="no twist"))
 
 
 def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mapping[str, str],
@@ -143,7 +134,7 @@ def _wing_lift_drag(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: 
 
 
 def cranked_increment(cfg: Layout, lift_own: np.ndarray) -> np.ndarray:
-    """A cranked wing's drag-due-to-lift increment of figure 4.1.5.2-54 (``drag.cranked_drag_increment``) at each
+    """A cranked wing's drag-due-to-lift increment of figure 4.1.5.2-54 (``wing_drag.cranked_drag_increment``) at each
     C_L on its own area, on that area, nil for a wing of another type."""
     if not cranked_methods_apply(cfg.wing):
         return np.zeros(len(lift_own))
@@ -162,7 +153,7 @@ def cranked_drag_on_reference(cfg: Layout, k_wb: float, factor: float, along: Al
 
 
 def double_delta_drag_on_reference(cfg: Layout, wb: PanelsOnBody, along: Along, alphas: np.ndarray) -> np.ndarray:
-    """[on S_ref] A double delta's drag due to lift at each α [rad] (``drag.double_delta_drag``) on the exposed panels'
+    """[on S_ref] A double delta's drag due to lift at each α [rad] (``wing_drag.double_delta_drag``) on the exposed panels'
     lift, times K_W(B) on a body (CDRAG, datcom.f lines 3463-3472)."""
     return (wb.k_panels if cfg.body is not None else 1.0) * double_delta_drag(along.curve(alphas),
                                                                               alphas + cfg.incidences[0])

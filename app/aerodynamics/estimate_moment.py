@@ -18,11 +18,12 @@ from app.aerodynamics.body_tail import body_camber
 from app.aerodynamics.buildup import PanelsOnBody, body_interference
 from app.aerodynamics.cambered_body import cambered_lift, linear_slopes
 from app.aerodynamics.charts import chart
-from app.aerodynamics.drag import double_delta_drag, leading_edge_radius, lift_drag, reynolds_at
+from app.aerodynamics.drag import reynolds_at
 from app.aerodynamics.estimate_layout import Layout, Tables
 from app.aerodynamics.pitch import wing_body_moment
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
+from app.aerodynamics.wing_drag import double_delta_drag, leading_edge_radius, lift_drag
 from app.aerodynamics.wing_lift import panel_section
 from app.aerodynamics.wing_moment import nonlinear_range, pressure_shift
 
@@ -128,8 +129,8 @@ def wing_polar(rd: NamelistReader, cfg: Layout, i: int, mach: float, naca: Mappi
     """The wing alone's drag polar as the axial force of its moment needs it (C_D at its C_L on S_ref and α [rad]),
     Digital DATCOM's WING(1...) from CDRAG: its C_D0 ``cd0_w`` (4.1.5.1 with R_LS, CDRAG's D(20) = B(46); 0 where
     not estimated) and 4.1.5.2's drag due to lift, C_L²/(π A e) on the exposed panels (e from the leading-edge
-    suction parameter, ``drag.span_efficiency``; e = 1 without the section's leading-edge radius or the Reynolds
-    number), of a double delta 0.95 C_L tan(α + i_W) (``drag.double_delta_drag``; datcom.f lines 3674-3684). On a
+    suction parameter, ``wing_drag.span_efficiency``; e = 1 without the section's leading-edge radius or the Reynolds
+    number), of a double delta 0.95 C_L tan(α + i_W) (``wing_drag.double_delta_drag``; datcom.f lines 3674-3684). On a
     body CDRAG takes the lift and its slope times K_W(B) of figure 4.3.1.2-10A (its RKWB, lines 3461-3472, the
     table ``buildup.body_interference`` reads) before it restores the lift: C_D,L at K_W(B) C_L, e at K_W(B) C_Lα."""
     cd0 = cd0_w or 0.0

@@ -10,15 +10,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.aerodynamics import drag, wing_body_drag
+from app.aerodynamics import drag, wing_body_drag, wing_drag
 from app.aerodynamics import methods as m
 from app.aerodynamics.charts import LINEAR, QUADRATIC, chart
-from app.aerodynamics.drag import lift_drag
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.sections import series_of, thickness, thickness_station, zero_lift_angle, zero_lift_moment
 from app.aerodynamics.vortex import induced_drag_factor
+from app.aerodynamics.wing_drag import lift_drag
 from app.configurations.deck import parse_deck
 from app.units import FT
 from tests.helpers import datcom_accuracy as acc
@@ -157,8 +157,8 @@ def test_the_drag_due_to_lift_on_a_body_scales_the_lift_by_k_w_b() -> None:
     on_body = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, 1.2, 10.0)
     assert own.suction is not None and own.efficiency is not None and on_body.efficiency is not None
     slope = m.lift_curve_slope(e.aspect, 0.3, 2 * math.pi, e.tan_sweep(0.5))
-    assert own.efficiency == pytest.approx(drag.span_efficiency(slope, e.aspect, own.suction))
-    assert on_body.efficiency == pytest.approx(drag.span_efficiency(1.2 * slope, e.aspect, own.suction))
+    assert own.efficiency == pytest.approx(wing_drag.span_efficiency(slope, e.aspect, own.suction))
+    assert on_body.efficiency == pytest.approx(wing_drag.span_efficiency(1.2 * slope, e.aspect, own.suction))
     assert own.factor == pytest.approx(10.0 / (math.pi * e.aspect * own.efficiency * e.area))
     assert on_body.factor == pytest.approx(1.44 * own.factor * own.efficiency / on_body.efficiency)
 
@@ -327,7 +327,7 @@ def test_the_twist_charts_are_read_as_cdrag_reads_them(name: str) -> None:
     assert len(d) == len(machs)
     for k, mach in enumerate(machs):
         beta = math.sqrt(1.0 - mach * mach)
-        v, w = drag.twist_factors(panel.exposed(), mach)
+        v, w = wing_drag.twist_factors(panel.exposed(), mach)
         assert beta * panel.exposed().aspect == pytest.approx(d[k][31], rel=1e-5)
         assert v == pytest.approx(d[k][33], rel=1e-3, abs=1e-8), mach
         assert beta * w == pytest.approx(d[k][32], rel=1e-3), mach
@@ -392,12 +392,12 @@ def test_without_twist_the_drag_due_to_lift_is_the_untwisted_one() -> None:
         cl = np.array([-0.2, 0.0, 0.5])
         assert np.array_equal(flat.at(cl), flat.factor * cl ** 2)
         twisted = lift_drag(panel, 2 * math.pi, 0.3, 3.0e6, 0.01, k, 10.0, math.radians(-3.0))
-        v, w = drag.twist_factors(panel.exposed(), 0.3)
+        v, w = wing_drag.twist_factors(panel.exposed(), 0.3)
         t = 2 * math.pi * math.radians(-3.0)
         assert twisted.factor == flat.factor
         assert twisted.at(cl) == pytest.approx(flat.at(cl) + k * t * v * cl + t * t * w * panel.exposed().area / 10.0)
         assert twisted.slope(cl, np.ones(3)) == pytest.approx(2 * flat.factor * cl + k * t * v)
-    assert np.array_equal(drag.twist_drag([0.1, 0.4], 0.0, 0.002, 0.001), np.zeros(2))
+    assert np.array_equal(wing_drag.twist_drag([0.1, 0.4], 0.0, 0.002, 0.001), np.zeros(2))
 
 
 def test_the_untwisted_twist_wing_keeps_its_polar() -> None:

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.drag import cranked_drag_increment, cranked_span_efficiency, cranked_suction
 from app.aerodynamics.planform import Panel, cranked_break, cranked_lift, cranked_methods_apply
 from app.aerodynamics.section_shapes import section_shape
+from app.aerodynamics.wing_drag import cranked_drag_increment, cranked_span_efficiency, cranked_suction
 from app.units import FT, RAD_TO_DEG
 from tests.helpers.kept_runs import deck_wing, dump_blocks, estimate_run, printed_column
 

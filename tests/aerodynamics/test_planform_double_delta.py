@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from app.aerodynamics import methods as m
-from app.aerodynamics.drag import double_delta_drag
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.planform import double_delta_lift
+from app.aerodynamics.wing_drag import double_delta_drag
 from app.units import FT, RAD_TO_DEG
 from tests.helpers.datcom import cases, printed
 from tests.helpers.kept_runs import deck_wing, dump_blocks, estimate_run, printed_column

@@ -14,6 +14,8 @@ import pytest
 from app.aerodynamics import estimate
 from app.aerodynamics.rotary import (
     FinArm,
+    WingGeometry,
+    WingPolar,
     fin_rotary,
     side_force_per_lift,
     suction_factor,
@@ -203,6 +205,22 @@ def _dyn_blocks(text: str) -> list[dict[int, float]]:
     return blocks
 
 
+def _recorded_wing_polars(monkeypatch: pytest.MonkeyPatch) -> list[tuple[WingGeometry, WingPolar]]:
+    """The (geometry, polar) each estimate hands the wing's rotary derivatives, recorded as it calls the real
+    ``rotary.wing_rotary`` (nothing replaced), one per Mach number."""
+    from app.aerodynamics import rotary
+
+    seen: list[tuple[WingGeometry, WingPolar]] = []
+    original = rotary.wing_rotary
+
+    def record(g: WingGeometry, polar: WingPolar, *rest: float) -> rotary.Rotary:
+        seen.append((g, polar))
+        return original(g, polar, *rest)
+
+    monkeypatch.setattr("app.aerodynamics.estimate_lateral.wing_rotary", record)
+    return seen
+
+
 def test_the_suction_factor_takes_the_programs_drag_polar(monkeypatch: pytest.MonkeyPatch) -> None:
     """K of 7.1.2.1 and 7.1.2.3 from the polar CDRAG gives SUBRYW, on a body its lift (and lift slope, in 4.1.5.2's
     e) times K_W(B) (lines 3463-3472), a cranked wing's by its cranked branch: within 0.01 of DUMP DYN(156...) at
@@ -212,14 +230,7 @@ def test_the_suction_factor_takes_the_programs_drag_polar(monkeypatch: pytest.Mo
     from app.estimates.service import deck_reynolds
     from app.formats.datcom_echo import deck_from_output
 
-    seen: list[tuple[rotary.WingGeometry, rotary.WingPolar]] = []
-    original = rotary.wing_rotary
-
-    def spy(g: rotary.WingGeometry, polar: rotary.WingPolar, *rest: float) -> rotary.Rotary:
-        seen.append((g, polar))
-        return original(g, polar, *rest)
-
-    monkeypatch.setattr("app.aerodynamics.estimate_lateral.wing_rotary", spy)
+    seen = _recorded_wing_polars(monkeypatch)
     ex5 = (REAL / "ex5.out").read_text()
     for text, deck in ((ex5, deck_from_output(ex5) or ""),
                        ((RUNS / "navion_dyn.out").read_text(), (RUNS / "navion_dyn.inp").read_text()),
@@ -245,14 +256,7 @@ def test_the_suction_factor_takes_a_twisted_wings_polar(name: str, monkeypatch: 
     on the swept one at α = −2°, where its lift is near zero)."""
     from app.aerodynamics import rotary
 
-    seen: list[tuple[rotary.WingGeometry, rotary.WingPolar]] = []
-    original = rotary.wing_rotary
-
-    def spy(g: rotary.WingGeometry, polar: rotary.WingPolar, *rest: float) -> rotary.Rotary:
-        seen.append((g, polar))
-        return original(g, polar, *rest)
-
-    monkeypatch.setattr("app.aerodynamics.estimate_lateral.wing_rotary", spy)
+    seen = _recorded_wing_polars(monkeypatch)
     path = RUNS.parent / "drag" / f"{name}.out"
     e = estimate_run(path.with_suffix(".inp"))
     dyn = [b for b in dump_blocks(path, "DYN") if 156 in b]

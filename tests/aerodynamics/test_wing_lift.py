@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from app.aerodynamics.charts import chart
-from app.aerodynamics.drag import chord_reynolds, span_efficiency, suction_parameter, suction_slopes
+from app.aerodynamics.drag import chord_reynolds
 from app.aerodynamics.estimate import estimate
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.result import Estimate
@@ -25,6 +25,7 @@ from app.aerodynamics.sections import (
     viscous_correction,
     weber_lift_slope,
 )
+from app.aerodynamics.wing_drag import span_efficiency, suction_parameter, suction_slopes
 from app.aerodynamics.wing_lift import local_slope, naca_max_lift, wing_lift, wing_stall
 from app.configurations.deck import parse_deck
 from app.formats import datcom
