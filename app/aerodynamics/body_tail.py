@@ -29,10 +29,11 @@ from app.aerodynamics.buildup import (
     panels_on_body,
     reference,
     surface_zero_lift,
+    vertical_panels,
 )
 from app.aerodynamics.cambered_body import CamberedBody, cambered_lift, deck_camber, linear_slopes, planform_slopes
 from app.aerodynamics.drag import zero_lift_drag
-from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.lateral import Surface, lateral, lateral_notes
 from app.aerodynamics.pitch import body_pitch
 from app.aerodynamics.planform import Body, Panel
 from app.aerodynamics.reader import (
@@ -158,9 +159,7 @@ def _body_tail_at(cfg: _BodyLayout, i: int, mach: float, alphas_rad: tuple[float
     if tail is None:  # the body alone: its four pitch terms (with a tail, DATCOM gives no α̇ terms)
         for k, v in zip(("CL_q", "Cm_q", "CL_alphadot", "Cm_alphadot"), cfg.body_pitch, strict=True):
             t.values[k].append(v)
-    fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
-    # the ventral fin hangs opposite the vertical tail (its height STBH(12), M29O35, datcom.f lines 20236-20238)
-    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], not cfg.fin_up) if cfg.ventral is not None else None
+    fin, ventral = vertical_panels(cfg.fin, cfg.fin_slopes, cfg.fin_up, cfg.ventral, cfg.ventral_slopes, i)
     lat = lateral(None, cfg.body, cfg.k2k1, horizontal, fin, mach, alphas_rad, cfg.ref.s_ref, cfg.ref.b_ref, cfg.ref.c_ref,
                   cfg.ref.x_cg, cfg.ref.z_cg, ventral)
     rotary = fin_rotary(fin_arms(lat.parts), alphas_rad, cfg.ref.b_ref)  # the vertical panels' C_nr, C_lr

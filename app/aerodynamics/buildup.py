@@ -19,6 +19,7 @@ import numpy as np
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import ARCL_DEFAULT, carryover_centre, panels_centre
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
+from app.aerodynamics.lateral import Fin
 from app.aerodynamics.planform import Body, Panel, cranked_lift_ratio
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.result import Estimate
@@ -216,6 +217,15 @@ def mach_zero_lift(rd: NamelistReader, section: str, surface: str, panel: Panel,
     i = math.radians(rd.number("SYNTHS", incidence, 0.0, why="DATCOM's default"))
     ratio = chart("4.1.3.1-5_alpha0_mach")(100.0 * t_c, mach / math.sqrt(1.0 + panel.tan_sweep(0.25) ** 2))
     return ratio * (zero + i) - i
+
+
+def vertical_panels(fin: Panel | None, fin_slopes: tuple[float, ...], fin_up: bool, ventral: Panel | None,
+                    ventral_slopes: tuple[float, ...], i: int) -> tuple[Fin | None, Fin | None]:
+    """The vertical tail and the ventral fin at the ``i``-th Mach number (their section slopes there), each None where
+    the deck has none: the ventral fin hangs opposite the vertical tail (its height STBH(12), M29O35, datcom.f lines
+    20236-20238)."""
+    return (Fin(fin, fin_slopes[i], fin_up) if fin is not None else None,
+            Fin(ventral, ventral_slopes[i], not fin_up) if ventral is not None else None)
 
 
 def fin_arms(parts: Mapping[str, float]) -> tuple[FinArm, ...]:

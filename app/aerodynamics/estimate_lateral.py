@@ -16,12 +16,12 @@ import numpy as np
 
 from app.aerodynamics import methods as m
 from app.aerodynamics.aerodynamic_centre import high_aspect, panels_centre
-from app.aerodynamics.buildup import PanelsOnBody, fin_arms
+from app.aerodynamics.buildup import PanelsOnBody, fin_arms, vertical_panels
 from app.aerodynamics.charts import LINEAR, chart
 from app.aerodynamics.estimate_drag import cranked_drag_on_reference, double_delta_drag_on_reference
 from app.aerodynamics.estimate_layout import LATERAL, Layout, Tables
 from app.aerodynamics.estimate_lift import Along
-from app.aerodynamics.lateral import Fin, Surface, lateral, lateral_notes
+from app.aerodynamics.lateral import Surface, lateral, lateral_notes
 from app.aerodynamics.planform import Panel
 from app.aerodynamics.reader import NamelistReader
 from app.aerodynamics.rotary import (
@@ -61,9 +61,7 @@ def lateral_at(cfg: Layout, i: int, mach: float, wing: Surface, tail: Surface | 
              body_heights: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
              planform_body: bool = False) -> dict[str, float]:
     """The lateral-directional derivatives at each α (app/aerodynamics/lateral.py) into ``t``."""
-    fin = Fin(cfg.fin, cfg.fin_slopes[i], cfg.fin_up) if cfg.fin is not None else None
-    # the ventral fin hangs opposite the vertical tail (its height STBH(12), M29O35, datcom.f lines 20236-20238)
-    ventral = Fin(cfg.ventral, cfg.ventral_slopes[i], not cfg.fin_up) if cfg.ventral is not None else None
+    fin, ventral = vertical_panels(cfg.fin, cfg.fin_slopes, cfg.fin_up, cfg.ventral, cfg.ventral_slopes, i)
     ref = cfg.ref
     lat = lateral(wing, cfg.body, cfg.k2k1, tail, fin, mach, alphas_rad, ref.s_ref, ref.b_ref, ref.c_ref, ref.x_cg,
                   ref.z_cg, ventral, reynolds_per_m, body_heights, planform_body)
