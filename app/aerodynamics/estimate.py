@@ -316,16 +316,6 @@ def estimate(namelists: Namelists, dim: str = "FT", machs: tuple[float, ...] | N
                     _power(rd, cfg, machs, linear, t, naca))
 
 
-def _propeller_drag_inputs(rd: NamelistReader, t: Tables, n: int) -> list[tuple[float, tuple[float, ...]]]:
-    """The wing's flat-plate C_f and own drag due to lift along the schedule at each Mach, for the propellers' drag
-    change (4.6.4: ``propeller_drag``), where they are CDRAG's: a straight-tapered wing (TYPE 1, whose outboard
-    panel's C_f the program leaves nil), its drag due to lift with 4.1.5.2's twist terms where it is twisted (CDRAG's
-    D(36...), which PRPWEF takes); else none."""
-    if len(t.wing_drag) != n:
-        return []
-    return t.wing_drag
-
-
 def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tuple[float, ...],
            t: Tables, naca: Mapping[str, str]) -> list[PowerIncrement] | None:
     """The deck's power increment at each Mach (4.6): its jet's (``power``) or its propellers' (``propeller``);
@@ -348,7 +338,10 @@ def _power(rd: NamelistReader, cfg: Layout, machs: tuple[float, ...], linear: tu
         return None
     incidence = math.radians(rd.number("SYNTHS", "ALIW", 0.0, why="DATCOM's default"))
     schedule = cfg.schedule if set(linear) <= set(cfg.schedule) else linear
-    drag = _propeller_drag_inputs(rd, t, len(machs))
+    # the wing's flat-plate C_f and own drag due to lift along the schedule at each Mach, for the propellers' drag
+    # change (4.6.4: ``propeller_drag``), where the drag step gave them as CDRAG's (a straight-tapered wing's,
+    # 4.1.5.2's twist terms in: D(36...), which PRPWEF takes); else none
+    drag = t.wing_drag if len(t.wing_drag) == len(machs) else []
     out = []
     for i in range(len(t.values["CL_alpha"])):
         along = schedule is cfg.schedule and (cfg.tail is None or len(t.tail_lift[i].along) == 3)
