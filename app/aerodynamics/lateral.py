@@ -181,15 +181,11 @@ def _wing_terms(wing: Surface, mach: float, x_cg: float, body: bool, t: _Sums) -
                                 for c, z in zip(_lift_on_reference(wing, t), zero, strict=True)])
     t.cl = t.cl + _chart_roll(wing, mach, body, t, "wing")
     x_bar = (x_cg - w.x_quarter_mac()) / w.mac  # the moment centre aft of the wing's aerodynamic centre [c̄]
-    cos_q = 1.0 / math.sqrt(1.0 + w.tan_sweep(0.25) ** 2)
-    # SUBLAT takes |tan Λ| and |sin Λ| (datcom.f lines 28859-28866): a forward-swept quarter chord as swept back
-    parts["Cnb/CL2_wing"] = m.wing_yaw_stiffness_per_lift_squared(w.aspect, abs(w.tan_sweep(0.25)), x_bar) \
-        * ls.wing_yaw_mach_factor(w.aspect, cos_q, mach)
+    parts["Cnb/CL2_wing"] = ls.surface_yaw_per_lift_squared(w, x_bar, mach)
     if not body:
         per_lift2 = np.full(t.alpha.shape, parts["Cnb/CL2_wing"])
         if wing.cp_arm is not None:  # SUBLAT's x̄ at each α, C_m/C_N over CBARR (datcom.f lines 28867-28871)
-            per_lift2 = np.array([m.wing_yaw_stiffness_per_lift_squared(w.aspect, abs(w.tan_sweep(0.25)), x)
-                                  for x in wing.cp_arm]) * ls.wing_yaw_mach_factor(w.aspect, cos_q, mach)
+            per_lift2 = np.array([ls.surface_yaw_per_lift_squared(w, x, mach) for x in wing.cp_arm])
         t.cn = t.cn + t.wing_cl_own ** 2 * per_lift2 * wing_scale
     # the wing's C_lr (7.1.3.2) and C_nr (7.1.3.3): app.aerodynamics.rotary
 
@@ -214,9 +210,7 @@ def _tail_terms(tail: Surface, mach: float, wing: Surface | None, t: _Sums) -> N
             # pass gives HT(161) and the complete configuration's C_nβ adds it there (the Citation's BWHV(161)):
             # (C_nβ/C_L²) C_L² b_h S/(b S_h,exposed), C_L on S (lines 28861-28862: BDAT = 2 SSPN, A(3) the
             # exposed area, as the program refers it)
-            cos_q = 1.0 / math.sqrt(1.0 + h.tan_sweep(0.25) ** 2)
-            per_lift2 = m.wing_yaw_stiffness_per_lift_squared(h.aspect, abs(h.tan_sweep(0.25)), tail.cp_arm[0]) \
-                * ls.wing_yaw_mach_factor(h.aspect, cos_q, mach)
+            per_lift2 = ls.surface_yaw_per_lift_squared(h, tail.cp_arm[0], mach)
             t.parts["Cnb_H"] = per_lift2 * cl_first ** 2 * h.span * t.s_ref / (t.b_ref * h.exposed().area)
             t.cn = t.cn + t.parts["Cnb_H"]
     # the tail alone's lift (its ``cl``, the estimate's: its exposed panels' in the free stream, along 4.1.3.3), as

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.aerodynamics import methods as m
 from app.aerodynamics.cambered_body import planform_slopes
 from app.aerodynamics.charts import CLAMP, LINEAR, QUADRATIC, chart
 from app.aerodynamics.planform import Body, Panel
@@ -368,6 +369,16 @@ def wing_body_roll_increments(wing: Panel, dihedral: float, z_below: float) -> t
     dihedral_term = -0.0005 * root_a * math.degrees(dihedral) * (d / b) ** 2 * DEG
     height_term = 1.2 * root_a * (z_below / b) * (2.0 * d / b)
     return dihedral_term, height_term
+
+
+def surface_yaw_per_lift_squared(panel: Panel, x_bar: float, mach: float) -> float:
+    """C_nβ/C_L² [1/rad] of a lifting surface alone on its own area and span, 5.1.3.1 as SUBLAT takes it (datcom.f
+    lines 28847-28866): ``methods.wing_yaw_stiffness_per_lift_squared`` at |tan Λ_c/4| (the program's absolute
+    values: a forward-swept quarter chord as swept back) with the moment centre ``x_bar`` [c̄] aft of the
+    surface's aerodynamic centre, times ``wing_yaw_mach_factor`` at ``mach``."""
+    tan_q = panel.tan_sweep(0.25)
+    return m.wing_yaw_stiffness_per_lift_squared(panel.aspect, abs(tan_q), x_bar) \
+        * wing_yaw_mach_factor(panel.aspect, 1.0 / math.sqrt(1.0 + tan_q ** 2), mach)
 
 
 def wing_yaw_mach_factor(aspect: float, cos_quarter_sweep: float, mach: float) -> float:
