@@ -4,7 +4,7 @@ refused anyway (rate limit, full pool) refused before their bodies are read. Fun
 
 from __future__ import annotations
 
-import uuid
+import itertools
 from collections.abc import Iterator
 
 import pytest
@@ -26,11 +26,16 @@ def settings_env(monkeypatch: pytest.MonkeyPatch) -> Iterator[pytest.MonkeyPatch
     get_settings.cache_clear()
 
 
+_ADDRESSES = itertools.count(1)  # one per client in this process, where the rate limit's buckets live
+
+
 def _client(engine: Engine) -> TestClient:
-    """The app as seen from an address of its own (the rate limit's buckets are per address)."""
+    """The app as seen from an address of its own (the rate limit's buckets are per address): a new one each call,
+    where a random one of 250 had let two clients share a bucket now and then."""
     from app.main import create_app
 
-    return TestClient(create_app(), raise_server_exceptions=False, client=(f"10.{uuid.uuid4().int % 250}.0.1", 50000))
+    n = next(_ADDRESSES)
+    return TestClient(create_app(), raise_server_exceptions=False, client=(f"10.{n // 256 % 256}.{n % 256}.1", 50000))
 
 
 def _post(c: TestClient, body: bytes) -> object:
